@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.18)
+project(swarmmap VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+# optimise fully in every build type we use; keep asserts (no -DNDEBUG) in RelWithDebInfo
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g")
+
+option(SWARM_BUILD_TESTS "Build the tests" ON)
+option(SWARM_SANITIZE "Build with ASan and UBSan" OFF)
+option(SWARM_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(SWARM_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
+if(SWARM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+# double-precision Bullet: the engine's state is double, so contacts need no conversion
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(server)
+
+if(SWARM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,16 @@
+# The simulation core: no I/O, no JSON, no threads. Bullet stays private.
+add_library(swarm_engine STATIC
+  src/arena.cc
+  src/bullet_world.cc
+  src/controller.cc
+  src/differential_drive.cc
+  src/epuck.cc
+  src/geometry.cc
+  src/ray_caster.cc
+  src/simulation.cc
+  src/trajectory.cc
+)
+target_include_directories(swarm_engine PUBLIC include)
+target_link_libraries(swarm_engine PRIVATE PkgConfig::BULLET)
+# bit-identical results need the same arithmetic: no fused multiply-add contraction
+target_compile_options(swarm_engine PRIVATE -ffp-contract=off)

@@ -1,0 +1,91 @@
+// The controller interface and the built-in controllers (tests, baselines).
+//
+// A controller sees only its robot's SensorFrame and returns wheel speeds. One instance per robot;
+// instances hold no shared or static state, so many run at once on many threads.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "swarm/epuck.h"
+#include "swarm/rng.h"
+#include "swarm/sensor_frame.h"
+
+namespace swarm {
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual WheelCommand act(const SensorFrame& frame) = 0;
+};
+
+// Makes the controller of one robot. `seed` is derived from (simulation seed, robot index).
+using ControllerFactory = std::function<std::unique_ptr<Controller>(int robot, uint64_t seed)>;
+
+// Fixed wheel speeds, whatever the sensors say.
+class ConstantController final : public Controller {
+ public:
+  explicit ConstantController(WheelCommand command) : command_(command) {}
+  WheelCommand act(const SensorFrame&) override { return command_; }
+
+ private:
+  WheelCommand command_;
+};
+
+struct BraitenbergParams {
+  double base_speed_fraction = 0.8;  // of the maximum wheel speed, when the way is clear
+  double turn_threshold_raw = 300.0; // front reading (ps0, ps1, ps6, ps7) that triggers a turn
+  double steer_gain = 0.6;           // side-sensor steering while driving, fraction of max speed
+};
+
+// Obstacle avoidance: drives at 0.8 x max speed, steers away from side readings, and turns in
+// place (away from the nearer side, keeping that direction until the front is clear) near
+// obstacles.
+class BraitenbergController final : public Controller {
+ public:
+  BraitenbergController(const EpuckParams& epuck, BraitenbergParams params = {})
+      : max_rad_s_(epuck.max_wheel_speed_rad_s), p_(params) {}
+  WheelCommand act(const SensorFrame& frame) override;
+
+ private:
+  double max_rad_s_;
+  BraitenbergParams p_;
+  int turning_ = 0;  // 0 straight, +1 turning left (counter-clockwise), -1 turning right
+};
+
+struct RandomWalkParams {
+  double speed_fraction = 0.8;        // forward speed, fraction of max
+  double mean_straight_s = 3.0;       // mean of the exponential straight-run duration
+  double max_turn_s = 1.0;            // turn in place for U[0.1, max] s in a random direction
+  double avoid_threshold_raw = 300.0; // front reading that starts a turn early
+};
+
+// Random walk: straight runs of random length separated by turns of random angle. Turns also
+// start when an obstacle is ahead. Its randomness comes from the seed it is built with.
+class RandomWalkController final : public Controller {
+ public:
+  RandomWalkController(const EpuckParams& epuck, uint64_t seed, double control_period_s,
+                       RandomWalkParams params = {});
+  WheelCommand act(const SensorFrame& frame) override;
+
+ private:
+  void start_straight();
+  void start_turn(int direction);
+
+  double max_rad_s_;
+  double dt_s_;
+  RandomWalkParams p_;
+  Rng rng_;
+  int steps_left_ = 0;
+  int turn_direction_ = 0;  // 0 while going straight
+};
+
+// Factories for the built-in controllers, one instance per robot.
+ControllerFactory constant_controllers(WheelCommand command);
+ControllerFactory braitenberg_controllers(const EpuckParams& epuck, BraitenbergParams params = {});
+ControllerFactory random_walk_controllers(const EpuckParams& epuck, double control_period_s,
+                                          RandomWalkParams params = {});
+
+}  // namespace swarm

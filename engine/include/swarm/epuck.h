@@ -1,0 +1,52 @@
+// The e-puck robot model (numbers and sources in ../shared/docs/EPUCK.md, Part A).
+//
+// Robot frame: x forward, y to the left, origin at the wheel-axle centre on the floor.
+#pragma once
+
+#include <array>
+
+#include "swarm/geometry.h"
+
+namespace swarm {
+
+struct EpuckParams {
+  double body_radius_m = 0.037;         // Webots collision cylinder
+  double wheel_radius_m = 0.0205;       // ARGoS / e-puck.org
+  double axle_length_m = 0.053;         // wheel spacing, ARGoS / e-puck.org
+  double max_wheel_speed_rad_s = 6.28;  // 1000 motor steps/s, one wheel turn per second
+  double max_speed_m_s() const { return wheel_radius_m * max_wheel_speed_rad_s; }
+};
+
+constexpr int kNumIr = 8;
+
+// One IR proximity sensor: mounting point and ray direction in the robot frame.
+struct IrMount {
+  Vec2 position_m;
+  double yaw_rad;
+};
+
+// ps0..ps7 from the Webots E-puck.proto (numbered clockwise seen from above, ps0 front-right).
+const std::array<IrMount, kNumIr>& epuck_ir_mounts();
+
+// One row of the Webots e-puck distance sensor lookup table.
+struct IrTableRow {
+  double distance_m;
+  double value;              // raw reading, 0..4095
+  double relative_noise_sd;  // standard deviation as a fraction of the value
+};
+
+constexpr int kIrTableRows = 10;
+const std::array<IrTableRow, kIrTableRows>& webots_ir_table();
+
+constexpr double kIrRange_m = 0.07;     // last row of the table
+constexpr double kIrMaxValue = 4095.0;  // 12-bit ADC
+
+// Noise-free response and relative noise at a distance (linear interpolation, clamped at both
+// ends as WbLookupTable does: beyond the range the sensor still reads about 67).
+struct IrResponse {
+  double value;
+  double relative_noise_sd;
+};
+IrResponse ir_response(double distance_m);
+
+}  // namespace swarm

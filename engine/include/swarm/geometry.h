@@ -1,0 +1,101 @@
+// Planar geometry in the world frame: x, y in metres, yaw in radians counter-clockwise from +x.
+//
+// The exact 2D queries here are the reference for the IR caster and the R&B line of sight: they
+// work on the same boxes and circles that the Bullet world holds.
+#pragma once
+
+#include <cmath>
+
+namespace swarm {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+
+  Vec2 operator+(Vec2 o) const { return {x + o.x, y + o.y}; }
+  Vec2 operator-(Vec2 o) const { return {x - o.x, y - o.y}; }
+  Vec2 operator*(double s) const { return {x * s, y * s}; }
+  Vec2& operator+=(Vec2 o) {
+    x += o.x;
+    y += o.y;
+    return *this;
+  }
+  Vec2& operator-=(Vec2 o) {
+    x -= o.x;
+    y -= o.y;
+    return *this;
+  }
+  bool operator==(Vec2 o) const { return x == o.x && y == o.y; }
+  bool operator!=(Vec2 o) const { return !(*this == o); }
+};
+
+inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+inline double length(Vec2 v) { return std::sqrt(dot(v, v)); }
+inline Vec2 rotate(Vec2 v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
+
+// Wraps an angle to [-pi, pi).
+inline double wrap_angle(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+struct Pose2 {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;  // counter-clockwise from +x, in [-pi, pi)
+
+  Vec2 position() const { return {x_m, y_m}; }
+  bool operator==(const Pose2& o) const {
+    return x_m == o.x_m && y_m == o.y_m && yaw_rad == o.yaw_rad;
+  }
+};
+
+// A rectangle with centre, half extents and rotation (an oriented box seen from above).
+struct Box2 {
+  Vec2 center;
+  Vec2 half_extents;  // > 0
+  double yaw_rad = 0.0;
+  double cos_yaw = 1.0;  // cached; use make_box() to keep them consistent
+  double sin_yaw = 0.0;
+
+  Vec2 to_local(Vec2 p) const {
+    const Vec2 d = p - center;
+    return {cos_yaw * d.x + sin_yaw * d.y, -sin_yaw * d.x + cos_yaw * d.y};
+  }
+  Vec2 to_world(Vec2 local) const { return center + rotate(local, cos_yaw, sin_yaw); }
+};
+
+inline Box2 make_box(Vec2 center, Vec2 half_extents, double yaw_rad) {
+  return Box2{center, half_extents, yaw_rad, std::cos(yaw_rad), std::sin(yaw_rad)};
+}
+
+struct Aabb2 {
+  Vec2 min;
+  Vec2 max;
+};
+
+Aabb2 aabb_of(const Box2& box);
+
+// Distance along a ray (unit direction) to the first boundary point of a circle, or a negative
+// value when there is none within [0, max_t]. A ray starting inside the circle hits at 0.
+double ray_circle(Vec2 origin, Vec2 dir, double max_t, Vec2 center, double radius);
+
+// Same for a box. A ray starting inside the box hits at 0.
+double ray_box(Vec2 origin, Vec2 dir, double max_t, const Box2& box);
+
+// True when the segment a-b intersects the (closed) box.
+bool segment_hits_box(Vec2 a, Vec2 b, const Box2& box);
+
+// Signed distance from a point to the box boundary: negative inside.
+double point_box_distance(Vec2 p, const Box2& box);
+
+// True when the circle overlaps the box (touching counts as overlap when clearance_m > 0).
+inline bool circle_overlaps_box(Vec2 c, double r, const Box2& box, double clearance_m = 0.0) {
+  return point_box_distance(c, box) < r + clearance_m;
+}
+
+}  // namespace swarm

@@ -1,0 +1,77 @@
+// Exact planar IR ray casting and line-of-sight tests over the arena's boxes and the robots'
+// circles, with uniform grids so that a robot only looks at what its rays can reach.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "swarm/epuck.h"
+#include "swarm/geometry.h"
+
+namespace swarm {
+
+struct IrHit;
+
+// Cell-bucketed points (robot centres), rebuilt every step. Iteration order is deterministic:
+// cells in row-major order, points in index order within a cell.
+class UniformGrid {
+ public:
+  UniformGrid() = default;
+  UniformGrid(Aabb2 bounds, double cell_m);
+  void build(const std::vector<Vec2>& points);
+  // Calls f(index) for every point in the cells overlapping the square [p - r, p + r].
+  template <class F>
+  void query(Vec2 p, double r, F&& f) const {
+    const int x0 = cell_x(p.x - r), x1 = cell_x(p.x + r);
+    const int y0 = cell_y(p.y - r), y1 = cell_y(p.y + r);
+    for (int cy = y0; cy <= y1; ++cy)
+      for (int cx = x0; cx <= x1; ++cx) {
+        const int c = cy * nx_ + cx;
+        for (int k = start_[c]; k < start_[c + 1]; ++k) f(items_[k]);
+      }
+  }
+
+ private:
+  int cell_x(double x) const;
+  int cell_y(double y) const;
+  Aabb2 bounds_{};
+  double inv_cell_ = 1.0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<int> start_;  // nx*ny + 1 offsets into items_
+  std::vector<int> items_;
+  std::vector<int> cell_of_;
+};
+
+class RayCaster {
+ public:
+  RayCaster(const std::vector<Box2>& statics, double robot_radius_m, double ir_range_m,
+            Aabb2 bounds);
+
+  // Indexes the robots at these positions; call before cast_ir() in a step.
+  void set_robots(const std::vector<Vec2>& centres);
+
+  // Casts ps0..ps7 of robot `self` at `pose`: nearest hit of each ray among the boxes and the
+  // other robots, or no hit within range.
+  void cast_ir(int self, const Pose2& pose, std::array<IrHit, kNumIr>& out) const;
+
+  // True when no wall or obstacle crosses the segment a-b.
+  bool line_of_sight(Vec2 a, Vec2 b) const;
+
+  double ir_reach_m() const { return reach_m_; }
+
+ private:
+  std::vector<Box2> statics_;
+  std::vector<Aabb2> static_aabbs_;
+  double radius_m_;
+  double range_m_;
+  double reach_m_;  // farthest point an IR ray can reach from the robot centre
+  std::vector<Vec2> robots_;
+  UniformGrid robot_grid_;
+  // static boxes near each cell (within reach of any centre in the cell)
+  Aabb2 bounds_{};
+  double static_cell_m_ = 0.25;
+  int snx_ = 1, sny_ = 1;
+  std::vector<std::vector<int>> static_cells_;
+};
+
+}  // namespace swarm

@@ -1,0 +1,123 @@
+// Deterministic random numbers with a fully specified algorithm.
+//
+// Every random draw in the engine comes from an Rng passed explicitly or owned by one object. The
+// generator is xoshiro256** (Blackman & Vigna 2018) seeded through SplitMix64; the uniform and
+// normal transforms are our own, so results do not depend on the standard library. Seeds derive
+// from identities (job seed, generation, genome, trial, robot, purpose) with derive_seed(), never
+// from order or time.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+
+namespace swarm {
+
+// One SplitMix64 step: advances `state` and returns a well-mixed 64-bit value.
+inline uint64_t splitmix64(uint64_t& state) {
+  uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+// Mixes a base seed with identity words, e.g. derive_seed(job_seed, {generation, genome, trial}).
+// Different word lists give independent-looking seeds; the order of the words matters.
+inline uint64_t derive_seed(uint64_t base, std::initializer_list<uint64_t> words) {
+  uint64_t state = base;
+  uint64_t h = splitmix64(state);
+  for (uint64_t w : words) {
+    state = h ^ (w + 0x632BE59BD9B4E019ULL);
+    h = splitmix64(state);
+  }
+  return h;
+}
+
+// Stream purposes, so that each consumer of randomness has its own independent stream.
+enum class Stream : uint64_t {
+  kPlacement = 1,
+  kIrNoise = 2,
+  kWheelNoise = 3,
+  kRabNoise = 4,
+  kController = 5,
+};
+
+class Rng {
+ public:
+  explicit Rng(uint64_t seed = 0) { reseed(seed); }
+
+  void reseed(uint64_t seed) {
+    uint64_t sm = seed;
+    for (auto& word : s_) word = splitmix64(sm);
+    has_spare_normal_ = false;
+  }
+
+  // Next raw 64-bit output of xoshiro256**.
+  uint64_t next_u64() {
+    const uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+
+  // Uniform in [0, 1) with 53 random bits.
+  double uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+
+  // Uniform in [lo, hi).
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
+
+  // Uniform integer in [0, n) without modulo bias (Lemire's method with rejection). n > 0.
+  uint64_t below(uint64_t n) {
+    unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * n;
+    uint64_t low = static_cast<uint64_t>(m);
+    if (low < n) {
+      const uint64_t threshold = (0 - n) % n;
+      while (low < threshold) {
+        m = static_cast<unsigned __int128>(next_u64()) * n;
+        low = static_cast<uint64_t>(m);
+      }
+    }
+    return static_cast<uint64_t>(m >> 64);
+  }
+
+  // True with probability p.
+  bool bernoulli(double p) { return uniform01() < p; }
+
+  // Standard normal N(0, 1) by the Marsaglia polar method; the second value of each pair is kept.
+  double normal() {
+    if (has_spare_normal_) {
+      has_spare_normal_ = false;
+      return spare_normal_;
+    }
+    double u, v, s;
+    do {
+      u = 2.0 * uniform01() - 1.0;
+      v = 2.0 * uniform01() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    spare_normal_ = v * f;
+    has_spare_normal_ = true;
+    return u * f;
+  }
+
+  bool operator==(const Rng& o) const {
+    return s_[0] == o.s_[0] && s_[1] == o.s_[1] && s_[2] == o.s_[2] && s_[3] == o.s_[3] &&
+           has_spare_normal_ == o.has_spare_normal_ &&
+           (!has_spare_normal_ || spare_normal_ == o.spare_normal_);
+  }
+
+ private:
+  static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+  uint64_t s_[4];
+  double spare_normal_ = 0.0;
+  bool has_spare_normal_ = false;
+};
+
+}  // namespace swarm

@@ -1,0 +1,184 @@
+#include "swarm/bullet_world.h"
+
+#include <algorithm>
+#include <btBulletCollisionCommon.h>
+#include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
+
+namespace swarm {
+
+namespace {
+constexpr double kBoxHalfHeight_m = 0.1;  // boxes extend above and below the sensor plane
+}  // namespace
+
+struct BulletWorld::Impl {
+  int robots = 0;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btSphereBoxCollisionAlgorithm::CreateFunc sphere_box;
+  btSphereBoxCollisionAlgorithm::CreateFunc box_sphere;
+  std::unique_ptr<btAxisSweep3> broadphase;
+  std::unique_ptr<btCollisionWorld> world;
+  btSphereShape sphere;
+  std::vector<std::unique_ptr<btBoxShape>> box_shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> objects;  // robots first, then statics
+  std::vector<Vec2> moved;                                  // per robot, scratch
+  std::vector<Contact> contacts;                            // scratch
+
+  explicit Impl(double radius) : sphere(radius) {}
+
+  void set_positions(const std::vector<Vec2>& p) {
+    for (int i = 0; i < robots; ++i) {
+      btTransform& t = objects[i]->getWorldTransform();
+      t.setOrigin(btVector3(p[i].x, p[i].y, 0.0));
+    }
+  }
+
+  void detect(std::vector<Contact>& out) {
+    out.clear();
+    // fresh points every pass: a persistent manifold would carry stale points across moves
+    const int nm = dispatcher.getNumManifolds();
+    for (int m = 0; m < nm; ++m) dispatcher.getManifoldByIndexInternal(m)->clearManifold();
+    world->performDiscreteCollisionDetection();
+    const int n = dispatcher.getNumManifolds();
+    for (int m = 0; m < n; ++m) {
+      const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(m);
+      const int np = man->getNumContacts();
+      if (np == 0) continue;
+      int ia = man->getBody0()->getUserIndex();
+      int ib = man->getBody1()->getUserIndex();
+      for (int k = 0; k < np; ++k) {
+        const btManifoldPoint& pt = man->getContactPoint(k);
+        const double dist = pt.getDistance();
+        if (!(dist < 0.0)) continue;
+        Vec2 nrm{pt.m_normalWorldOnB.x(), pt.m_normalWorldOnB.y()};  // from body1 to body0
+        int a = ia, b = ib;
+        if (a > b) {
+          std::swap(a, b);
+          nrm = nrm * -1.0;
+        }
+        // the plane is exact: renormalise the in-plane normal
+        const double len = length(nrm);
+        if (len > 0.0) nrm = nrm * (1.0 / len);
+        out.push_back({a, b, nrm, -dist});
+      }
+    }
+    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
+      return x.a != y.a ? x.a < y.a : x.b < y.b;
+    });
+  }
+};
+
+BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double robot_radius_m,
+                         Aabb2 bounds)
+    : impl_(std::make_unique<Impl>(robot_radius_m)) {
+  Impl& w = *impl_;
+  w.robots = robots;
+  // exact sphere-box depths: Bullet leaves this algorithm unregistered by default
+  w.box_sphere.m_swapped = true;
+  w.dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE,
+                                           &w.sphere_box);
+  w.dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
+                                           &w.box_sphere);
+  const double pad = 1.0;
+  const int handles = robots + static_cast<int>(statics.size()) + 8;
+  w.broadphase = std::make_unique<btAxisSweep3>(
+      btVector3(bounds.min.x - pad, bounds.min.y - pad, -1.0),
+      btVector3(bounds.max.x + pad, bounds.max.y + pad, 1.0),
+      static_cast<unsigned short>(std::min(handles, 65000)), nullptr,
+      /*disableRaycastAccelerator=*/true);
+  w.world = std::make_unique<btCollisionWorld>(&w.dispatcher, w.broadphase.get(), &w.config);
+  w.world->setForceUpdateAllAabbs(false);
+
+  // robots, in index order (a stable order keeps Bullet's pair cache deterministic)
+  for (int i = 0; i < robots; ++i) {
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(&w.sphere);
+    obj->setUserIndex(i);
+    obj->setActivationState(DISABLE_DEACTIVATION);
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(btVector3(bounds.min.x - 0.5 * pad, bounds.min.y - 0.5 * pad, 0.0));
+    obj->setWorldTransform(t);
+    w.world->addCollisionObject(obj.get(), btBroadphaseProxy::DefaultFilter,
+                                btBroadphaseProxy::AllFilter);
+    w.objects.push_back(std::move(obj));
+  }
+  // statics never move: they sleep, so their bounding boxes are not recomputed every pass
+  for (size_t k = 0; k < statics.size(); ++k) {
+    const Box2& b = statics[k];
+    auto shape = std::make_unique<btBoxShape>(
+        btVector3(b.half_extents.x, b.half_extents.y, kBoxHalfHeight_m));
+    shape->setMargin(0.0);  // keeps the outer extents; corners become sharp
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(shape.get());
+    obj->setUserIndex(robots + static_cast<int>(k));
+    obj->setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(btVector3(b.center.x, b.center.y, 0.0));
+    t.setRotation(btQuaternion(btVector3(0, 0, 1), b.yaw_rad));
+    obj->setWorldTransform(t);
+    w.world->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
+                                btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    obj->setActivationState(ISLAND_SLEEPING);
+    w.box_shapes.push_back(std::move(shape));
+    w.objects.push_back(std::move(obj));
+  }
+  w.world->updateAabbs();
+  w.moved.resize(robots);
+}
+
+BulletWorld::~BulletWorld() {
+  if (impl_ && impl_->world) {
+    for (auto& obj : impl_->objects) impl_->world->removeCollisionObject(obj.get());
+  }
+}
+
+int BulletWorld::num_robots() const { return impl_->robots; }
+
+void BulletWorld::detect(const std::vector<Vec2>& positions, std::vector<Contact>& out) {
+  impl_->set_positions(positions);
+  impl_->detect(out);
+}
+
+ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, int max_passes,
+                                      std::vector<Contact>* first) {
+  Impl& w = *impl_;
+  ProjectionResult r;
+  std::vector<Contact>& cs = w.contacts;
+  for (int pass = 0;; ++pass) {
+    w.set_positions(p);
+    w.detect(cs);
+    r.iterations = pass + 1;
+    if (pass == 0 && first) *first = cs;
+    double deepest = 0.0;
+    for (const Contact& c : cs) deepest = std::max(deepest, c.depth_m);
+    r.max_depth_m = deepest;
+    if (deepest <= tolerance_m) {
+      r.converged = true;
+      return r;
+    }
+    if (pass + 1 >= max_passes) {
+      r.converged = false;
+      return r;
+    }
+    // Gauss-Seidel over the sorted contacts: each correction sees the ones before it, with the
+    // depth updated to first order along the contact normal (exact for flat faces)
+    std::fill(w.moved.begin(), w.moved.end(), Vec2{});
+    for (const Contact& c : cs) {
+      const bool robot_pair = c.b < w.robots;
+      const Vec2 rel = robot_pair ? w.moved[c.a] - w.moved[c.b] : w.moved[c.a];
+      const double depth = c.depth_m - dot(rel, c.normal);
+      if (depth <= 0.0) continue;
+      if (robot_pair) {
+        w.moved[c.a] += c.normal * (0.5 * depth);
+        w.moved[c.b] -= c.normal * (0.5 * depth);
+      } else {
+        w.moved[c.a] += c.normal * depth;
+      }
+    }
+    for (int i = 0; i < w.robots; ++i) p[i] += w.moved[i];
+  }
+}
+
+}  // namespace swarm

@@ -1,0 +1,85 @@
+#include "swarm/controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarm {
+
+WheelCommand BraitenbergController::act(const SensorFrame& f) {
+  const auto& ir = f.ir_raw;
+  // right side: ps0, ps1, ps2; left side: ps5, ps6, ps7
+  const double front = std::max({ir[0], ir[1], ir[6], ir[7]});
+  const double right = ir[0] + ir[1] + 0.5 * ir[2];
+  const double left = ir[7] + ir[6] + 0.5 * ir[5];
+  if (front > p_.turn_threshold_raw) {
+    // keep the turn direction once chosen, so that a robot facing a corner does not dither
+    if (turning_ == 0) turning_ = left > right ? -1 : +1;
+    const double w = max_rad_s_ * turning_;
+    return {-w, w};
+  }
+  turning_ = 0;
+  const double base = p_.base_speed_fraction * max_rad_s_;
+  // steer away from the side that reads more; readings are normalised to [0, 1]
+  const double steer = p_.steer_gain * max_rad_s_ * (left - right) / (2.5 * kIrMaxValue);
+  const double l = std::clamp(base + steer, -max_rad_s_, max_rad_s_);
+  const double r = std::clamp(base - steer, -max_rad_s_, max_rad_s_);
+  return {l, r};
+}
+
+RandomWalkController::RandomWalkController(const EpuckParams& epuck, uint64_t seed,
+                                           double control_period_s, RandomWalkParams params)
+    : max_rad_s_(epuck.max_wheel_speed_rad_s), dt_s_(control_period_s), p_(params), rng_(seed) {
+  start_straight();
+}
+
+void RandomWalkController::start_straight() {
+  turn_direction_ = 0;
+  // exponential duration by inversion; 1 - u lies in (0, 1]
+  const double t_s = -p_.mean_straight_s * std::log(1.0 - rng_.uniform01());
+  steps_left_ = std::max(1, static_cast<int>(std::lround(t_s / dt_s_)));
+}
+
+void RandomWalkController::start_turn(int direction) {
+  turn_direction_ = direction;
+  const double t_s = rng_.uniform(0.1, std::max(0.1, p_.max_turn_s));
+  steps_left_ = std::max(1, static_cast<int>(std::lround(t_s / dt_s_)));
+}
+
+WheelCommand RandomWalkController::act(const SensorFrame& f) {
+  const auto& ir = f.ir_raw;
+  const double front = std::max({ir[0], ir[1], ir[6], ir[7]});
+  if (turn_direction_ == 0 && front > p_.avoid_threshold_raw) {
+    start_turn(ir[0] + ir[1] > ir[6] + ir[7] ? +1 : -1);
+  } else if (steps_left_ <= 0) {
+    if (turn_direction_ == 0)
+      start_turn(rng_.bernoulli(0.5) ? +1 : -1);
+    else
+      start_straight();
+  }
+  --steps_left_;
+  if (turn_direction_ != 0) {
+    const double w = max_rad_s_ * turn_direction_;
+    return {-w, w};
+  }
+  const double v = p_.speed_fraction * max_rad_s_;
+  return {v, v};
+}
+
+ControllerFactory constant_controllers(WheelCommand command) {
+  return [command](int, uint64_t) { return std::make_unique<ConstantController>(command); };
+}
+
+ControllerFactory braitenberg_controllers(const EpuckParams& epuck, BraitenbergParams params) {
+  return [epuck, params](int, uint64_t) {
+    return std::make_unique<BraitenbergController>(epuck, params);
+  };
+}
+
+ControllerFactory random_walk_controllers(const EpuckParams& epuck, double control_period_s,
+                                          RandomWalkParams params) {
+  return [epuck, control_period_s, params](int, uint64_t seed) {
+    return std::make_unique<RandomWalkController>(epuck, seed, control_period_s, params);
+  };
+}
+
+}  // namespace swarm

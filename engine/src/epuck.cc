@@ -1,0 +1,52 @@
+#include "swarm/epuck.h"
+
+namespace swarm {
+
+namespace {
+constexpr double deg(double d) { return d * kPi / 180.0; }
+}  // namespace
+
+const std::array<IrMount, kNumIr>& epuck_ir_mounts() {
+  static const std::array<IrMount, kNumIr> mounts = {{
+      {{0.030, -0.010}, deg(-17.2)},   // ps0 front-right
+      {{0.022, -0.025}, deg(-45.9)},   // ps1
+      {{0.000, -0.031}, deg(-90.0)},   // ps2 right
+      {{-0.030, -0.015}, deg(-151.5)}, // ps3 rear-right
+      {{-0.030, 0.015}, deg(151.2)},   // ps4 rear-left
+      {{0.000, 0.031}, deg(90.0)},     // ps5 left
+      {{0.022, 0.025}, deg(45.8)},     // ps6
+      {{0.030, 0.010}, deg(17.1)},     // ps7 front-left
+  }};
+  return mounts;
+}
+
+const std::array<IrTableRow, kIrTableRows>& webots_ir_table() {
+  static const std::array<IrTableRow, kIrTableRows> table = {{
+      {0.000, 4095.0, 0.002},
+      {0.005, 2133.33, 0.003},
+      {0.010, 1465.73, 0.007},
+      {0.015, 601.46, 0.0406},
+      {0.020, 383.84, 0.01472},
+      {0.030, 234.93, 0.0241},
+      {0.040, 158.03, 0.0287},
+      {0.050, 120.0, 0.04225},
+      {0.060, 104.09, 0.03065},
+      {0.070, 67.19, 0.04897},
+  }};
+  return table;
+}
+
+IrResponse ir_response(double d) {
+  const auto& t = webots_ir_table();
+  if (!(d > t[0].distance_m)) return {t[0].value, t[0].relative_noise_sd};
+  for (int i = 1; i < kIrTableRows; ++i) {
+    if (d <= t[i].distance_m) {
+      const double f = (d - t[i - 1].distance_m) / (t[i].distance_m - t[i - 1].distance_m);
+      return {t[i - 1].value + f * (t[i].value - t[i - 1].value),
+              t[i - 1].relative_noise_sd + f * (t[i].relative_noise_sd - t[i - 1].relative_noise_sd)};
+    }
+  }
+  return {t[kIrTableRows - 1].value, t[kIrTableRows - 1].relative_noise_sd};
+}
+
+}  // namespace swarm

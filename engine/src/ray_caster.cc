@@ -1,0 +1,134 @@
+#include "swarm/ray_caster.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "swarm/simulation.h"
+
+namespace swarm {
+
+UniformGrid::UniformGrid(Aabb2 bounds, double cell_m) : bounds_(bounds), inv_cell_(1.0 / cell_m) {
+  nx_ = std::max(1, static_cast<int>(std::ceil((bounds.max.x - bounds.min.x) * inv_cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((bounds.max.y - bounds.min.y) * inv_cell_)));
+  start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
+}
+
+int UniformGrid::cell_x(double x) const {
+  const int c = static_cast<int>(std::floor((x - bounds_.min.x) * inv_cell_));
+  return std::clamp(c, 0, nx_ - 1);
+}
+
+int UniformGrid::cell_y(double y) const {
+  const int c = static_cast<int>(std::floor((y - bounds_.min.y) * inv_cell_));
+  return std::clamp(c, 0, ny_ - 1);
+}
+
+void UniformGrid::build(const std::vector<Vec2>& points) {
+  // counting sort by cell: stable, so points stay in index order within a cell
+  const int n = static_cast<int>(points.size());
+  cell_of_.resize(n);
+  items_.resize(n);
+  std::fill(start_.begin(), start_.end(), 0);
+  for (int i = 0; i < n; ++i) {
+    const int c = cell_y(points[i].y) * nx_ + cell_x(points[i].x);
+    cell_of_[i] = c;
+    ++start_[c + 1];
+  }
+  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  // place using a moving cursor per cell (start_[c] shifts, then is restored)
+  for (int i = 0; i < n; ++i) items_[start_[cell_of_[i]]++] = i;
+  for (size_t c = start_.size() - 1; c > 0; --c) start_[c] = start_[c - 1];
+  start_[0] = 0;
+}
+
+RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, double ir_range_m,
+                     Aabb2 bounds)
+    : statics_(statics), radius_m_(robot_radius_m), range_m_(ir_range_m), bounds_(bounds) {
+  double mount_r = 0.0;
+  for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));
+  reach_m_ = mount_r + range_m_;
+  for (const Box2& b : statics_) static_aabbs_.push_back(aabb_of(b));
+  robot_grid_ = UniformGrid(bounds, std::max(0.05, reach_m_ + radius_m_));
+  // static boxes per cell: every box within reach of some point of the cell
+  snx_ = std::max(1, static_cast<int>(std::ceil((bounds.max.x - bounds.min.x) / static_cell_m_)));
+  sny_ = std::max(1, static_cast<int>(std::ceil((bounds.max.y - bounds.min.y) / static_cell_m_)));
+  static_cells_.assign(static_cast<size_t>(snx_) * sny_, {});
+  for (int cy = 0; cy < sny_; ++cy)
+    for (int cx = 0; cx < snx_; ++cx) {
+      const Vec2 lo{bounds.min.x + cx * static_cell_m_ - reach_m_,
+                    bounds.min.y + cy * static_cell_m_ - reach_m_};
+      const Vec2 hi{bounds.min.x + (cx + 1) * static_cell_m_ + reach_m_,
+                    bounds.min.y + (cy + 1) * static_cell_m_ + reach_m_};
+      for (size_t k = 0; k < statics_.size(); ++k) {
+        const Aabb2& a = static_aabbs_[k];
+        if (a.max.x >= lo.x && a.min.x <= hi.x && a.max.y >= lo.y && a.min.y <= hi.y)
+          static_cells_[cy * snx_ + cx].push_back(static_cast<int>(k));
+      }
+    }
+}
+
+void RayCaster::set_robots(const std::vector<Vec2>& centres) {
+  robots_ = centres;
+  robot_grid_.build(robots_);
+}
+
+void RayCaster::cast_ir(int self, const Pose2& pose, std::array<IrHit, kNumIr>& out) const {
+  const Vec2 c = pose.position();
+  for (auto& h : out) h = IrHit{range_m_, IrHit::kNone, -1};
+
+  // candidates: boxes and robots whose nearest point lies within reach of the centre
+  int boxes[64];
+  int nboxes = 0;
+  const int cx = std::clamp(static_cast<int>((c.x - bounds_.min.x) / static_cell_m_), 0, snx_ - 1);
+  const int cy = std::clamp(static_cast<int>((c.y - bounds_.min.y) / static_cell_m_), 0, sny_ - 1);
+  const std::vector<int>& cell = static_cells_[cy * snx_ + cx];
+  std::vector<int> overflow;
+  for (int k : cell) {
+    if (point_box_distance(c, statics_[k]) > reach_m_) continue;
+    if (nboxes < 64)
+      boxes[nboxes++] = k;
+    else
+      overflow.push_back(k);
+  }
+  int mates[64];
+  int nmates = 0;
+  const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
+  robot_grid_.query(c, reach_m_ + radius_m_, [&](int j) {
+    if (j == self || nmates >= 64) return;
+    const Vec2 d = robots_[j] - c;
+    if (dot(d, d) <= near2) mates[nmates++] = j;
+  });
+  if (nboxes == 0 && nmates == 0 && overflow.empty()) return;
+
+  const double cs = std::cos(pose.yaw_rad), sn = std::sin(pose.yaw_rad);
+  const auto& mounts = epuck_ir_mounts();
+  for (int s = 0; s < kNumIr; ++s) {
+    const Vec2 o = c + rotate(mounts[s].position_m, cs, sn);
+    const Vec2 d{std::cos(pose.yaw_rad + mounts[s].yaw_rad), std::sin(pose.yaw_rad + mounts[s].yaw_rad)};
+    IrHit& h = out[s];
+    auto try_box = [&](int k) {
+      const double t = ray_box(o, d, h.distance_m, statics_[k]);
+      if (t >= 0.0 && (h.kind == IrHit::kNone || t < h.distance_m)) h = {t, IrHit::kStatic, k};
+    };
+    for (int b = 0; b < nboxes; ++b) try_box(boxes[b]);
+    for (int k : overflow) try_box(k);
+    for (int m = 0; m < nmates; ++m) {
+      const int j = mates[m];
+      const double t = ray_circle(o, d, h.distance_m, robots_[j], radius_m_);
+      if (t >= 0.0 && (h.kind == IrHit::kNone || t < h.distance_m)) h = {t, IrHit::kRobot, j};
+    }
+  }
+}
+
+bool RayCaster::line_of_sight(Vec2 a, Vec2 b) const {
+  const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
+  const double y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+  for (size_t k = 0; k < statics_.size(); ++k) {
+    const Aabb2& bb = static_aabbs_[k];
+    if (bb.max.x < x0 || bb.min.x > x1 || bb.max.y < y0 || bb.min.y > y1) continue;
+    if (segment_hits_box(a, b, statics_[k])) return false;
+  }
+  return true;
+}
+
+}  // namespace swarm

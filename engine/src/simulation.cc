@@ -1,0 +1,331 @@
+#include "swarm/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "swarm/bullet_world.h"
+#include "swarm/differential_drive.h"
+#include "swarm/ray_caster.h"
+
+namespace swarm {
+
+// ---------------------------------------------------------------------------------------------
+// The tick. Everything a control step does, in order.
+
+void Simulation::step() {
+  // sense: IR rays and R&B from the current poses
+  sense();
+  // control: each controller sees only its own frame
+  for (int i = 0; i < spec_.robots; ++i) commands_[i] = controllers_[i]->act(frames_[i]);
+  // actuate + physics: motor noise and limits, arc integration, contact projection
+  actuate_and_move();
+  ++step_;
+  // observers: trajectory now; mapping and fitness later
+  for (StepObserver* o : observers_) o->on_step(*this);
+}
+
+void Simulation::run(int64_t steps) {
+  for (int64_t k = 0; k < steps; ++k) step();
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+Aabb2 world_bounds(const ArenaSpec& a) {
+  const double pad = a.wall_thickness_m + 0.05;
+  return {{a.x_min_m - pad, a.y_min_m - pad}, {a.x_max_m + pad, a.y_max_m + pad}};
+}
+
+bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+}  // namespace
+
+Problems validate(const SimulationSpec& s) {
+  Problems out = validate(s.arena);
+  prefix_paths(out, "arena");
+  if (s.robots < 1 || s.robots > kMaxRobots)
+    out.push_back({"robots", "must be in [1, " + std::to_string(kMaxRobots) + "]"});
+  const EpuckParams& e = s.epuck;
+  if (!finite_in(e.body_radius_m, 0.005, 0.5)) out.push_back({"epuck.body_radius_m", "must be in [0.005, 0.5]"});
+  if (!finite_in(e.wheel_radius_m, 0.001, 0.5)) out.push_back({"epuck.wheel_radius_m", "must be in [0.001, 0.5]"});
+  if (!finite_in(e.axle_length_m, 0.001, 1.0)) out.push_back({"epuck.axle_length_m", "must be in [0.001, 1]"});
+  if (!finite_in(e.max_wheel_speed_rad_s, 0.0, 100.0))
+    out.push_back({"epuck.max_wheel_speed_rad_s", "must be in [0, 100]"});
+  if (!(s.ir.range_m > 0.0) || !finite_in(s.ir.range_m, 0.0, 0.5))
+    out.push_back({"ir.range_m", "must be in (0, 0.5]"});
+  if (!finite_in(s.ir.noise_scale, 0.0, 10.0)) out.push_back({"ir.noise_scale", "must be in [0, 10]"});
+  if (!(s.rab.range_m > 0.0) || !finite_in(s.rab.range_m, 0.0, 100.0))
+    out.push_back({"rab.range_m", "must be in (0, 100]"});
+  if (!finite_in(s.rab.range_noise_sd_m, 0.0, 10.0))
+    out.push_back({"rab.range_noise_sd_m", "must be in [0, 10]"});
+  if (!finite_in(s.rab.bearing_noise_rad, 0.0, kPi))
+    out.push_back({"rab.bearing_noise_rad", "must be in [0, pi]"});
+  if (!finite_in(s.rab.loss_probability, 0.0, 1.0))
+    out.push_back({"rab.loss_probability", "must be in [0, 1]"});
+  if (!finite_in(s.motors.wheel_noise_fraction, 0.0, 0.999))
+    out.push_back({"motors.wheel_noise_fraction", "must be in [0, 1)"});
+  const PhysicsOptions& p = s.physics;
+  if (!(p.control_period_s > 0.0) || !finite_in(p.control_period_s, 0.0, 1.0))
+    out.push_back({"physics.control_period_s", "must be in (0, 1]"});
+  if (!finite_in(p.contact_tolerance_m, 1e-6, 0.01))
+    out.push_back({"physics.contact_tolerance_m", "must be in [1e-6, 0.01]"});
+  if (p.max_projection_iterations < 1 || p.max_projection_iterations > 1000)
+    out.push_back({"physics.max_projection_iterations", "must be in [1, 1000]"});
+  if (!(p.max_substep_travel_fraction > 0.0) || !finite_in(p.max_substep_travel_fraction, 0.0, 1.0))
+    out.push_back({"physics.max_substep_travel_fraction", "must be in (0, 1]"});
+  if (!s.start_poses.empty() && out.empty()) {
+    if (static_cast<int>(s.start_poses.size()) != s.robots) {
+      out.push_back({"start_poses", "needs exactly one pose per robot"});
+    } else {
+      const auto boxes = static_boxes(s.arena);
+      const double r = e.body_radius_m;
+      for (size_t i = 0; i < s.start_poses.size(); ++i) {
+        const Pose2& q = s.start_poses[i];
+        const std::string path = "start_poses[" + std::to_string(i) + "]";
+        if (!std::isfinite(q.x_m) || !std::isfinite(q.y_m) || !std::isfinite(q.yaw_rad)) {
+          out.push_back({path, "must be finite"});
+          continue;
+        }
+        bool blocked = false;
+        for (const Box2& b : boxes) blocked = blocked || circle_overlaps_box(q.position(), r, b);
+        if (blocked) out.push_back({path, "overlaps a wall or an obstacle"});
+        for (size_t j = 0; j < i; ++j) {
+          if (length(s.start_poses[j].position() - q.position()) < 2.0 * r) {
+            out.push_back({path, "overlaps robot " + std::to_string(j)});
+            break;
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+Result<std::vector<Pose2>> place_robots(const ArenaSpec& arena, int robots, double r,
+                                        uint64_t seed) {
+  Result<std::vector<Pose2>> res;
+  Rng rng(seed);
+  const auto boxes = static_boxes(arena);
+  const SpawnRegion& s = arena.spawn;
+  const double clearance = 0.001;
+  const int attempts = 20000;
+  for (int i = 0; i < robots; ++i) {
+    bool placed = false;
+    for (int k = 0; k < attempts && !placed; ++k) {
+      const Vec2 p{rng.uniform(s.x_min_m, s.x_max_m), rng.uniform(s.y_min_m, s.y_max_m)};
+      bool ok = true;
+      for (const Box2& b : boxes)
+        if (circle_overlaps_box(p, r, b, clearance)) {
+          ok = false;
+          break;
+        }
+      for (int j = 0; ok && j < i; ++j)
+        if (length(res.value[j].position() - p) < 2.0 * r + clearance) ok = false;
+      if (ok) {
+        const double yaw = s.yaw_max_rad > s.yaw_min_rad ? rng.uniform(s.yaw_min_rad, s.yaw_max_rad)
+                                                         : s.yaw_min_rad;
+        res.value.push_back({p.x, p.y, wrap_angle(yaw)});
+        placed = true;
+      }
+    }
+    if (!placed) {
+      res.problems.push_back({"robots", "cannot place robot " + std::to_string(i) + " of " +
+                                            std::to_string(robots) +
+                                            " without overlap in the spawn region of arena '" +
+                                            arena.name + "'"});
+      return res;
+    }
+  }
+  return res;
+}
+
+Simulation::Simulation(const SimulationSpec& spec) : spec_(spec) {}
+
+Simulation::~Simulation() = default;
+
+Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spec,
+                                                       const ControllerFactory& controllers) {
+  Result<std::unique_ptr<Simulation>> res;
+  res.problems = validate(spec);
+  if (!res.ok()) return res;
+  std::unique_ptr<Simulation> sim(new Simulation(spec));
+  Simulation& s = *sim;
+  const int n = spec.robots;
+  const double r = spec.epuck.body_radius_m;
+
+  if (spec.start_poses.empty()) {
+    auto placed = place_robots(spec.arena, n, r,
+                               derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kPlacement)}));
+    if (!placed.ok()) {
+      res.problems = placed.problems;
+      return res;
+    }
+    s.poses_ = placed.value;
+  } else {
+    s.poses_ = spec.start_poses;
+    for (Pose2& p : s.poses_) p.yaw_rad = wrap_angle(p.yaw_rad);
+  }
+
+  s.statics_ = static_boxes(spec.arena);
+  const Aabb2 bounds = world_bounds(spec.arena);
+  s.world_ = std::make_unique<BulletWorld>(s.statics_, n, r, bounds);
+  s.caster_ = std::make_unique<RayCaster>(s.statics_, r, spec.ir.range_m, bounds);
+
+  for (int i = 0; i < n; ++i) {
+    const uint64_t id = static_cast<uint64_t>(i);
+    s.ir_rng_.emplace_back(derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kIrNoise), id}));
+    s.wheel_rng_.emplace_back(
+        derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kWheelNoise), id}));
+    s.rab_rng_.emplace_back(derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kRabNoise), id}));
+    auto c = controllers ? controllers(i, derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kController), id}))
+                         : nullptr;
+    if (!c) {
+      res.problems.push_back({"controller", "no controller for robot " + std::to_string(i)});
+      return res;
+    }
+    s.controllers_.push_back(std::move(c));
+  }
+  s.frames_.resize(n);
+  for (int i = 0; i < n; ++i) s.frames_[i].robot = i;
+  s.ir_hits_.resize(n);
+  s.commands_.resize(n);
+  s.stats_.resize(n);
+  s.positions_.resize(n);
+  s.start_positions_.resize(n);
+  s.velocities_.resize(n);
+  s.touching_.resize(n);
+  res.value = std::move(sim);
+  return res;
+}
+
+void Simulation::sense() {
+  const int n = spec_.robots;
+  for (int i = 0; i < n; ++i) positions_[i] = poses_[i].position();
+  caster_->set_robots(positions_);
+
+  // IR: exact rays, then the Webots table and its relative noise
+  const double noise = spec_.ir.noise_scale;
+  for (int i = 0; i < n; ++i) {
+    SensorFrame& f = frames_[i];
+    f.step = step_;
+    caster_->cast_ir(i, poses_[i], ir_hits_[i]);
+    for (int s = 0; s < kNumIr; ++s) {
+      const IrResponse resp = ir_response(ir_hits_[i][s].distance_m);
+      double v = resp.value;
+      if (noise > 0.0) v *= 1.0 + noise * resp.relative_noise_sd * ir_rng_[i].normal();
+      f.ir_raw[s] = std::clamp(v, 0.0, kIrMaxValue);
+    }
+    f.rab.clear();
+  }
+  if (!spec_.rab.enabled) return;
+
+  // R&B: pairs within range and in line of sight, each pair tested once
+  const RabParams& rp = spec_.rab;
+  const double range2 = rp.range_m * rp.range_m;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const Vec2 d = positions_[j] - positions_[i];
+      if (dot(d, d) > range2) continue;
+      if (rp.occlusion && !caster_->line_of_sight(positions_[i], positions_[j])) continue;
+      frames_[i].rab.push_back({j, 0.0, 0.0});
+      frames_[j].rab.push_back({i, 0.0, 0.0});
+    }
+  }
+  // noise and loss per receiver, in sender order, from the receiver's own stream
+  for (int i = 0; i < n; ++i) {
+    auto& msgs = frames_[i].rab;
+    Rng& rng = rab_rng_[i];
+    size_t kept = 0;
+    for (size_t k = 0; k < msgs.size(); ++k) {
+      RabMessage m = msgs[k];
+      if (rp.loss_probability > 0.0 && rng.bernoulli(rp.loss_probability)) continue;
+      const Vec2 d = positions_[m.sender] - positions_[i];
+      double range = length(d);
+      double bearing = std::atan2(d.y, d.x) - poses_[i].yaw_rad;
+      if (rp.range_noise_sd_m > 0.0) range = std::max(0.0, range + rp.range_noise_sd_m * rng.normal());
+      if (rp.bearing_noise_rad > 0.0) bearing += rng.uniform(-rp.bearing_noise_rad, rp.bearing_noise_rad);
+      m.range_m = range;
+      m.bearing_rad = wrap_angle(bearing);
+      msgs[kept++] = m;
+    }
+    msgs.resize(kept);
+  }
+}
+
+void Simulation::actuate_and_move() {
+  const int n = spec_.robots;
+  const EpuckParams& e = spec_.epuck;
+  const double dt = spec_.physics.control_period_s;
+  const double wmax = e.max_wheel_speed_rad_s;
+  const double noise = spec_.motors.wheel_noise_fraction;
+
+  // actuate: reject non-finite commands, apply motor noise, clip to the motor limit
+  std::vector<BodyVelocity>& vel = velocities_;
+  double max_speed = 0.0;
+  for (int i = 0; i < n; ++i) {
+    WheelCommand& c = commands_[i];
+    if (!std::isfinite(c.left_rad_s) || !std::isfinite(c.right_rad_s)) {
+      ++health_.invalid_commands;
+      c = {};
+    }
+    if (noise > 0.0) {
+      c.left_rad_s *= wheel_rng_[i].uniform(1.0 - noise, 1.0 + noise);
+      c.right_rad_s *= wheel_rng_[i].uniform(1.0 - noise, 1.0 + noise);
+    }
+    c.left_rad_s = std::clamp(c.left_rad_s, -wmax, wmax);
+    c.right_rad_s = std::clamp(c.right_rad_s, -wmax, wmax);
+    vel[i] = body_velocity(c, e);
+    max_speed = std::max(max_speed, std::abs(vel[i].forward_m_s));
+  }
+
+  // physics: substeps small enough that no robot moves more than a fraction of its radius
+  const double max_travel = spec_.physics.max_substep_travel_fraction * e.body_radius_m;
+  const int substeps = std::max(1, static_cast<int>(std::ceil(max_speed * dt / max_travel)));
+  const double h = dt / substeps;
+  touching_now_.resize(n);
+  for (auto& t : touching_now_) t.clear();
+  for (int sub = 0; sub < substeps; ++sub) {
+    for (int i = 0; i < n; ++i) {
+      start_positions_[i] = poses_[i].position();
+      poses_[i] = integrate_pose(poses_[i], vel[i], h);
+      positions_[i] = poses_[i].position();
+    }
+    const ProjectionResult pr =
+        world_->resolve(positions_, spec_.physics.contact_tolerance_m,
+                        spec_.physics.max_projection_iterations, &first_contacts_);
+    if (!pr.converged) ++health_.unresolved_contacts;
+    health_.max_penetration_m = std::max(health_.max_penetration_m, pr.max_depth_m);
+    for (const Contact& c : first_contacts_) {
+      touching_now_[c.a].push_back(c.b);
+      if (c.b < n) touching_now_[c.b].push_back(c.a);
+    }
+    for (int i = 0; i < n; ++i) {
+      // the path length includes the projection: it is the path the body really took
+      stats_[i].distance_m += length(positions_[i] - start_positions_[i]);
+      poses_[i].x_m = positions_[i].x;
+      poses_[i].y_m = positions_[i].y;
+    }
+  }
+
+  // contacts: a collision is a contact with a body the robot was not touching the step before
+  const ArenaSpec& a = spec_.arena;
+  for (int i = 0; i < n; ++i) {
+    std::vector<int>& now = touching_now_[i];
+    std::sort(now.begin(), now.end());
+    now.erase(std::unique(now.begin(), now.end()), now.end());
+    const std::vector<int>& before = touching_[i];
+    for (int id : now)
+      if (!std::binary_search(before.begin(), before.end(), id)) ++stats_[i].collisions;
+    if (!now.empty()) ++stats_[i].contact_steps;
+    touching_[i].swap(now);
+    // a centre outside the walls means the physics failed; the trial is not to be trusted
+    const Pose2& p = poses_[i];
+    if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m) || p.x_m < a.x_min_m || p.x_m > a.x_max_m ||
+        p.y_m < a.y_min_m || p.y_m > a.y_max_m)
+      ++health_.escaped_robots;
+  }
+}
+
+}  // namespace swarm

@@ -1,0 +1,82 @@
+// `swarmmap`: runs the engine headless from the command line.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "config/arena_json.h"
+
+namespace swarm::cli {
+namespace {
+
+const char* kUsage =
+    "usage: swarmmap COMMAND [OPTIONS]\n"
+    "\n"
+    "commands:\n"
+    "  simulate --arena NAME|FILE --robots N --controller constant|braitenberg|random\n"
+    "           [--wheels L,R] [--steps K] [--seed S] [--rab on|off] [--wheel-noise F]\n"
+    "           [--ir-noise F] --out DIR\n"
+    "      run one swarm; writes DIR/trajectories.csv and DIR/summary.json\n"
+    "  bench [--robots 4,20,100] [--rab on|off] [--seconds S] [--runs R] [--json]\n"
+    "      robot-steps per second on the bench arena, one thread\n"
+    "  arenas [NAME|FILE]\n"
+    "      list the built-in arenas, or validate one and print its resolved JSON\n"
+    "  help\n"
+    "\n"
+    "exit codes: 0 ok, 1 failure while running, 2 bad arguments or input\n";
+
+int arenas(const std::vector<std::string>& args) {
+  if (args.size() > 1) throw UsageError("arenas takes at most one NAME or FILE");
+  if (args.empty()) {
+    for (const auto& f : config::builtin_arena_files()) {
+      auto a = config::parse_arena(f.text);
+      std::printf("%-16s %5.2f x %4.2f m, %zu obstacles\n", f.name.c_str(),
+                  a.value.x_max_m - a.value.x_min_m, a.value.y_max_m - a.value.y_min_m,
+                  a.value.obstacles.size());
+    }
+    return kExitOk;
+  }
+  auto a = config::load_arena(args[0]);
+  if (!a.ok()) {
+    std::string msg;
+    for (const auto& p : a.problems) msg += (msg.empty() ? "" : "\n  ") + to_string(p);
+    throw UsageError(msg);
+  }
+  std::printf("%s\n", config::arena_to_json(a.value).dump(2).c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int arenas_main(const std::vector<std::string>& args) { return arenas(args); }
+
+}  // namespace swarm::cli
+
+int main(int argc, char** argv) {
+  using namespace swarm::cli;
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return kExitUsage;
+  }
+  const std::string cmd = argv[1];
+  const std::vector<std::string> rest(argv + 2, argv + argc);
+  try {
+    if (cmd == "simulate") return simulate_main(rest);
+    if (cmd == "bench") return bench_main(rest);
+    if (cmd == "arenas") return arenas_main(rest);
+    if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+      std::fputs(kUsage, stdout);
+      return kExitOk;
+    }
+    throw UsageError("unknown command '" + cmd + "'");
+  } catch (const UsageError& e) {
+    std::cerr << "swarmmap " << cmd << ": " << e.what() << "\n(run 'swarmmap help' for usage)\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "swarmmap " << cmd << ": error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,165 @@
+// `swarmmap simulate`: one swarm run, written as trajectories.csv and summary.json.
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "config/arena_json.h"
+#include "swarm/simulation.h"
+#include "swarm/trajectory.h"
+
+namespace swarm::cli {
+
+std::string format_double(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+namespace {
+
+constexpr int64_t kMaxSteps = 1000000;
+constexpr int64_t kMaxRobotSteps = 20000000;  // bounds the trajectory file (about 2 GB)
+
+nlohmann::json pose_json(const Pose2& p) {
+  return {{"x_m", p.x_m}, {"y_m", p.y_m}, {"yaw_rad", p.yaw_rad}};
+}
+
+void write_trajectories(const std::filesystem::path& file, const TrajectoryRecorder& rec) {
+  std::ofstream out(file, std::ios::binary);
+  out << "step,robot,x,y,yaw";
+  for (int s = 0; s < kNumIr; ++s) out << ",ir" << s;
+  out << '\n';
+  std::string line;
+  for (const TrajectoryRow& r : rec.rows()) {
+    line.clear();
+    line += std::to_string(r.step);
+    line += ',';
+    line += std::to_string(r.robot);
+    for (double v : {r.pose.x_m, r.pose.y_m, r.pose.yaw_rad}) {
+      line += ',';
+      line += format_double(v);
+    }
+    for (double v : r.ir_raw) {
+      line += ',';
+      line += format_double(v);
+    }
+    line += '\n';
+    out << line;
+  }
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+}  // namespace
+
+int simulate_main(const std::vector<std::string>& argv) {
+  const Args args(argv, {"arena", "robots", "controller", "wheels", "steps", "seed", "out", "rab",
+                         "wheel-noise", "ir-noise"},
+                  {});
+  SimulationSpec spec;
+  auto arena = config::load_arena(args.required("arena"));
+  if (!arena.ok()) {
+    std::string msg = "--arena: ";
+    for (const auto& p : arena.problems) msg += "\n  " + to_string(p);
+    throw UsageError(msg);
+  }
+  spec.arena = arena.value;
+  spec.robots = static_cast<int>(args.integer("robots", 4, 1, kMaxRobots));
+  const int64_t steps = args.integer("steps", 1000, 1, kMaxSteps);
+  if (steps * spec.robots > kMaxRobotSteps)
+    throw UsageError("--steps x --robots must be at most " + std::to_string(kMaxRobotSteps));
+  spec.seed = args.u64("seed", 1);
+  spec.rab.enabled = args.on_off("rab", false);
+  spec.motors.wheel_noise_fraction = args.number("wheel-noise", 0.0, 0.0, 0.5);
+  spec.ir.noise_scale = args.number("ir-noise", 1.0, 0.0, 10.0);
+  const std::string out_dir = args.required("out");
+
+  const std::string kind = args.required("controller");
+  ControllerFactory factory;
+  nlohmann::json controller_json = {{"name", kind}};
+  if (kind == "constant") {
+    const double wmax = spec.epuck.max_wheel_speed_rad_s;
+    const auto w = args.has("wheels") ? args.number_list("wheels", 2, -wmax, wmax)
+                                      : std::vector<double>{wmax, wmax};
+    factory = constant_controllers({w[0], w[1]});
+    controller_json["wheels_rad_s"] = w;
+  } else if (kind == "braitenberg") {
+    factory = braitenberg_controllers(spec.epuck);
+  } else if (kind == "random") {
+    factory = random_walk_controllers(spec.epuck, spec.physics.control_period_s);
+  } else {
+    throw UsageError("--controller: expected constant, braitenberg or random, got '" + kind + "'");
+  }
+  if (args.has("wheels") && kind != "constant")
+    throw UsageError("--wheels: only with --controller constant");
+
+  auto created = Simulation::create(spec, factory);
+  if (!created.ok()) {
+    std::string msg;
+    for (const auto& p : created.problems) msg += (msg.empty() ? "" : "\n  ") + to_string(p);
+    throw UsageError(msg);
+  }
+  Simulation& sim = *created.value;
+  const std::vector<Pose2> initial = sim.poses();
+  TrajectoryRecorder rec;
+  sim.add_observer(&rec);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(steps);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::filesystem::path dir(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "swarmmap simulate: cannot create --out directory '" << out_dir
+              << "': " << ec.message() << "\n";
+    return kExitFailure;
+  }
+  write_trajectories(dir / "trajectories.csv", rec);
+
+  nlohmann::json summary;
+  summary["arena"] = spec.arena.name;
+  summary["controller"] = controller_json;
+  summary["seed"] = spec.seed;
+  summary["steps"] = steps;
+  summary["control_period_s"] = spec.physics.control_period_s;
+  summary["trajectory_hash"] = rec.hash();
+  const StepHealth& h = sim.health();
+  summary["health"] = {{"failed", h.failed()},
+                       {"invalid_commands", h.invalid_commands},
+                       {"unresolved_contacts", h.unresolved_contacts},
+                       {"escaped_robots", h.escaped_robots},
+                       {"max_penetration_m", h.max_penetration_m}};
+  nlohmann::json robots = nlohmann::json::array();
+  for (int i = 0; i < sim.num_robots(); ++i) {
+    const RobotStats& st = sim.robot_stats()[i];
+    robots.push_back({{"id", i},
+                      {"distance_m", st.distance_m},
+                      {"collisions", st.collisions},
+                      {"contact_steps", st.contact_steps},
+                      {"initial_pose", pose_json(initial[i])},
+                      {"final_pose", pose_json(sim.poses()[i])}});
+  }
+  summary["robots"] = robots;
+  {
+    std::ofstream out(dir / "summary.json", std::ios::binary);
+    out << summary.dump(2) << '\n';
+    if (!out) {
+      std::cerr << "swarmmap simulate: cannot write " << (dir / "summary.json").string() << "\n";
+      return kExitFailure;
+    }
+  }
+  std::printf("simulated %d robots x %lld steps in %s (%.3f s wall, %.0f robot-steps/s)\n",
+              sim.num_robots(), static_cast<long long>(steps), spec.arena.name.c_str(), wall_s,
+              wall_s > 0 ? sim.num_robots() * steps / wall_s : 0.0);
+  std::printf("trajectories: %s\nsummary:      %s\n", (dir / "trajectories.csv").c_str(),
+              (dir / "summary.json").c_str());
+  return h.failed() ? kExitFailure : kExitOk;
+}
+
+}  // namespace swarm::cli

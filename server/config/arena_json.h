@@ -1,0 +1,35 @@
+// Arena files (configs/arenas/*.json) <-> ArenaSpec, and the catalog of built-in arenas.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "swarm/arena.h"
+#include "swarm/problem.h"
+
+namespace swarm::config {
+
+constexpr int kArenaSchemaVersion = 1;
+
+// Parses and validates an arena document; every problem is reported with its path.
+Result<ArenaSpec> parse_arena(std::string_view text);
+// Reads an arena from an already parsed JSON value (paths are prefixed with `path`).
+Result<ArenaSpec> arena_from_json(const nlohmann::json& j, const std::string& path = "");
+// The canonical document of an arena (round-trips through parse_arena).
+nlohmann::json arena_to_json(const ArenaSpec& arena);
+
+// The arenas shipped in configs/arenas, embedded in the binary at build time.
+struct EmbeddedFile {
+  std::string name;  // file name without .json
+  std::string_view text;
+};
+const std::vector<EmbeddedFile>& builtin_arena_files();
+std::vector<std::string> builtin_arena_names();
+
+// Resolves a built-in arena name, or reads a JSON file when the argument is a path (contains a
+// '/' or ends in ".json"). Problems name the argument.
+Result<ArenaSpec> load_arena(const std::string& name_or_file);
+
+}  // namespace swarm::config

@@ -1,0 +1,225 @@
+#include "config/json_reader.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace swarm::config {
+
+namespace {
+
+// Rejects deep nesting before nlohmann's recursive parser sees it.
+bool nesting_ok(std::string_view text, int max_depth) {
+  int depth = 0;
+  bool in_string = false;
+  bool escaped = false;
+  for (char c : text) {
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) return false;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool parse_document(std::string_view text, json& out, Problems& problems) {
+  if (text.size() > kMaxDocumentBytes) {
+    problems.push_back({"", "document larger than " + std::to_string(kMaxDocumentBytes) + " bytes"});
+    return false;
+  }
+  if (!nesting_ok(text, kMaxNestingDepth)) {
+    problems.push_back({"", "nesting deeper than " + std::to_string(kMaxNestingDepth) + " levels"});
+    return false;
+  }
+  try {
+    out = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    // e.what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    std::string what = e.what();
+    const auto pos = what.find("parse error");
+    problems.push_back({"", "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos))});
+    return false;
+  }
+  return true;
+}
+
+std::string join(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::string index(const std::string& parent, size_t i) {
+  return parent + "[" + std::to_string(i) + "]";
+}
+
+const char* type_name(const json& v) {
+  switch (v.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array";
+    case json::value_t::string: return "a string";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::binary: return "binary";
+    case json::value_t::discarded: return "invalid";
+    default: return "a number";
+  }
+}
+
+void Reader::problem(const std::string& sub_path, const std::string& message) {
+  problems_.push_back({sub_path.empty() ? path_ : join(path_, sub_path), message});
+}
+
+bool Reader::expect_object(std::initializer_list<const char*> allowed) {
+  if (!j_.is_object()) {
+    problems_.push_back({path_, std::string("must be an object, got ") + type_name(j_)});
+    return false;
+  }
+  std::set<std::string> keys(allowed.begin(), allowed.end());
+  for (const auto& item : j_.items()) {
+    if (!keys.count(item.key())) {
+      std::string list;
+      for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
+      problems_.push_back({join(path_, item.key()), "unknown key (allowed: " + list + ")"});
+    }
+  }
+  return true;
+}
+
+void Reader::number(const char* key, double& out, bool required) {
+  if (!has(key)) {
+    if (required) problem(key, "is required");
+    return;
+  }
+  const json& v = j_.at(key);
+  if (!v.is_number()) {
+    problem(key, std::string("must be a number, got ") + type_name(v));
+    return;
+  }
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) {
+    problem(key, "must be finite");
+    return;
+  }
+  out = d;
+}
+
+void Reader::number_in(const char* key, double& out, double lo, double hi, bool required) {
+  double v = out;
+  const size_t before = problems_.size();
+  number(key, v, required);
+  if (problems_.size() != before || !has(key)) return;
+  if (v < lo || v > hi) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "must be in [%g, %g], got %g", lo, hi, v);
+    problem(key, buf);
+    return;
+  }
+  out = v;
+}
+
+void Reader::integer_in(const char* key, int64_t& out, int64_t lo, int64_t hi, bool required) {
+  if (!has(key)) {
+    if (required) problem(key, "is required");
+    return;
+  }
+  const json& v = j_.at(key);
+  if (!v.is_number_integer()) {
+    problem(key, std::string("must be an integer, got ") + type_name(v));
+    return;
+  }
+  int64_t x;
+  if (v.is_number_unsigned()) {
+    const uint64_t u = v.get<uint64_t>();
+    if (u > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
+      problem(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      return;
+    }
+    x = static_cast<int64_t>(u);
+  } else {
+    x = v.get<int64_t>();
+  }
+  if (x < lo || x > hi) {
+    problem(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                     std::to_string(x));
+    return;
+  }
+  out = x;
+}
+
+void Reader::boolean(const char* key, bool& out, bool required) {
+  if (!has(key)) {
+    if (required) problem(key, "is required");
+    return;
+  }
+  const json& v = j_.at(key);
+  if (!v.is_boolean()) {
+    problem(key, std::string("must be true or false, got ") + type_name(v));
+    return;
+  }
+  out = v.get<bool>();
+}
+
+void Reader::string(const char* key, std::string& out, bool required, size_t max_len) {
+  if (!has(key)) {
+    if (required) problem(key, "is required");
+    return;
+  }
+  const json& v = j_.at(key);
+  if (!v.is_string()) {
+    problem(key, std::string("must be a string, got ") + type_name(v));
+    return;
+  }
+  const auto& s = v.get_ref<const std::string&>();
+  if (s.size() > max_len) {
+    problem(key, "must be at most " + std::to_string(max_len) + " characters");
+    return;
+  }
+  out = s;
+}
+
+void Reader::pair(const char* key, double& a, double& b, bool required) {
+  if (!has(key)) {
+    if (required) problem(key, "is required");
+    return;
+  }
+  const json& v = j_.at(key);
+  if (!v.is_array() || v.size() != 2) {
+    problem(key, std::string("must be an array of two numbers, got ") + type_name(v) +
+                     (v.is_array() ? " of " + std::to_string(v.size()) : ""));
+    return;
+  }
+  bool ok = true;
+  double out[2];
+  for (size_t k = 0; k < 2; ++k) {
+    const std::string p = index(key, k);
+    if (!v[k].is_number()) {
+      problem(p, std::string("must be a number, got ") + type_name(v[k]));
+      ok = false;
+    } else {
+      out[k] = v[k].get<double>();
+      if (!std::isfinite(out[k])) {
+        problem(p, "must be finite");
+        ok = false;
+      }
+    }
+  }
+  if (ok) {
+    a = out[0];
+    b = out[1];
+  }
+}
+
+}  // namespace swarm::config

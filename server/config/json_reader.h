@@ -1,0 +1,61 @@
+// Strict reading of JSON documents into engine value types: unknown keys, wrong types and bad
+// values are all reported, each with its path, instead of stopping at the first.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "swarm/geometry.h"
+#include "swarm/problem.h"
+
+namespace swarm::config {
+
+using nlohmann::json;
+
+constexpr size_t kMaxDocumentBytes = 1 << 20;  // 1 MiB
+constexpr int kMaxNestingDepth = 32;
+
+// Parses text into `out`; on failure returns false and adds a problem at `path` ("" = document).
+bool parse_document(std::string_view text, json& out, Problems& problems);
+
+// Joins a parent path and a key: join("spawn", "x_m") == "spawn.x_m".
+std::string join(const std::string& parent, const std::string& key);
+std::string index(const std::string& parent, size_t i);
+
+class Reader {
+ public:
+  Reader(const json& object, std::string path, Problems& problems)
+      : j_(object), path_(std::move(path)), problems_(problems) {}
+
+  // Reports a problem unless the value is an object with only the allowed keys.
+  bool expect_object(std::initializer_list<const char*> allowed);
+  bool has(const char* key) const { return j_.is_object() && j_.contains(key); }
+  const json& at(const char* key) const { return j_.at(key); }
+  std::string path_of(const char* key) const { return join(path_, key); }
+
+  // Each reads `key` if present (keeping `out` as the default otherwise) and reports problems.
+  // With `required`, a missing key is a problem too.
+  void number(const char* key, double& out, bool required = false);
+  void number_in(const char* key, double& out, double lo, double hi, bool required = false);
+  void integer_in(const char* key, int64_t& out, int64_t lo, int64_t hi, bool required = false);
+  void boolean(const char* key, bool& out, bool required = false);
+  void string(const char* key, std::string& out, bool required = false, size_t max_len = 256);
+  // a two-element array of numbers
+  void pair(const char* key, double& a, double& b, bool required = false);
+  void vec2(const char* key, Vec2& out, bool required = false) { pair(key, out.x, out.y, required); }
+
+  void problem(const std::string& sub_path, const std::string& message);
+
+ private:
+  const json& j_;
+  std::string path_;
+  Problems& problems_;
+};
+
+const char* type_name(const json& v);
+
+}  // namespace swarm::config
