@@ -1,21 +1,26 @@
 #include "swarm/epuck.h"
 
+#include <cmath>
+
 namespace swarm {
 
 namespace {
-constexpr double deg(double d) { return d * kPi / 180.0; }
+IrMount mount(double x_m, double y_m, double yaw_deg) {
+  const double a = yaw_deg * kPi / 180.0;
+  return {{x_m, y_m}, a, {std::cos(a), std::sin(a)}};
+}
 }  // namespace
 
 const std::array<IrMount, kNumIr>& epuck_ir_mounts() {
   static const std::array<IrMount, kNumIr> mounts = {{
-      {{0.030, -0.010}, deg(-17.2)},   // ps0 front-right
-      {{0.022, -0.025}, deg(-45.9)},   // ps1
-      {{0.000, -0.031}, deg(-90.0)},   // ps2 right
-      {{-0.030, -0.015}, deg(-151.5)}, // ps3 rear-right
-      {{-0.030, 0.015}, deg(151.2)},   // ps4 rear-left
-      {{0.000, 0.031}, deg(90.0)},     // ps5 left
-      {{0.022, 0.025}, deg(45.8)},     // ps6
-      {{0.030, 0.010}, deg(17.1)},     // ps7 front-left
+      mount(0.030, -0.010, -17.2),   // ps0 front-right
+      mount(0.022, -0.025, -45.9),   // ps1
+      mount(0.000, -0.031, -90.0),   // ps2 right
+      mount(-0.030, -0.015, -151.5), // ps3 rear-right
+      mount(-0.030, 0.015, 151.2),   // ps4 rear-left
+      mount(0.000, 0.031, 90.0),     // ps5 left
+      mount(0.022, 0.025, 45.8),     // ps6
+      mount(0.030, 0.010, 17.1),     // ps7 front-left
   }};
   return mounts;
 }
@@ -39,14 +44,16 @@ const std::array<IrTableRow, kIrTableRows>& webots_ir_table() {
 IrResponse ir_response(double d) {
   const auto& t = webots_ir_table();
   if (!(d > t[0].distance_m)) return {t[0].value, t[0].relative_noise_sd};
-  for (int i = 1; i < kIrTableRows; ++i) {
-    if (d <= t[i].distance_m) {
-      const double f = (d - t[i - 1].distance_m) / (t[i].distance_m - t[i - 1].distance_m);
-      return {t[i - 1].value + f * (t[i].value - t[i - 1].value),
-              t[i - 1].relative_noise_sd + f * (t[i].relative_noise_sd - t[i - 1].relative_noise_sd)};
-    }
-  }
-  return {t[kIrTableRows - 1].value, t[kIrTableRows - 1].relative_noise_sd};
+  if (d >= t[kIrTableRows - 1].distance_m)
+    return {t[kIrTableRows - 1].value, t[kIrTableRows - 1].relative_noise_sd};
+  // rows are 5 mm apart up to 2 cm, then 1 cm apart: find the upper row directly
+  int i = d <= 0.02 ? static_cast<int>(std::ceil(d / 0.005)) : 4 + static_cast<int>(std::ceil((d - 0.02) / 0.01));
+  i = i < 1 ? 1 : (i > kIrTableRows - 1 ? kIrTableRows - 1 : i);
+  while (i > 1 && d <= t[i - 1].distance_m) --i;  // guard against rounding at row boundaries
+  while (i < kIrTableRows - 1 && d > t[i].distance_m) ++i;
+  const double f = (d - t[i - 1].distance_m) / (t[i].distance_m - t[i - 1].distance_m);
+  return {t[i - 1].value + f * (t[i].value - t[i - 1].value),
+          t[i - 1].relative_noise_sd + f * (t[i].relative_noise_sd - t[i - 1].relative_noise_sd)};
 }
 
 }  // namespace swarm

@@ -69,7 +69,9 @@ RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, do
 
 void RayCaster::set_robots(const std::vector<Vec2>& centres) {
   robots_ = centres;
-  robot_grid_.build(robots_);
+  // a linear scan beats the grid for small swarms
+  use_grid_ = robots_.size() > kGridMinRobots;
+  if (use_grid_) robot_grid_.build(robots_);
 }
 
 void RayCaster::cast_ir(int self, const Pose2& pose, std::array<IrHit, kNumIr>& out) const {
@@ -93,18 +95,23 @@ void RayCaster::cast_ir(int self, const Pose2& pose, std::array<IrHit, kNumIr>& 
   int mates[64];
   int nmates = 0;
   const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
-  robot_grid_.query(c, reach_m_ + radius_m_, [&](int j) {
+  auto consider = [&](int j) {
     if (j == self || nmates >= 64) return;
     const Vec2 d = robots_[j] - c;
     if (dot(d, d) <= near2) mates[nmates++] = j;
-  });
+  };
+  if (use_grid_) {
+    robot_grid_.query(c, reach_m_ + radius_m_, consider);
+  } else {
+    for (int j = 0; j < static_cast<int>(robots_.size()); ++j) consider(j);
+  }
   if (nboxes == 0 && nmates == 0 && overflow.empty()) return;
 
   const double cs = std::cos(pose.yaw_rad), sn = std::sin(pose.yaw_rad);
   const auto& mounts = epuck_ir_mounts();
   for (int s = 0; s < kNumIr; ++s) {
     const Vec2 o = c + rotate(mounts[s].position_m, cs, sn);
-    const Vec2 d{std::cos(pose.yaw_rad + mounts[s].yaw_rad), std::sin(pose.yaw_rad + mounts[s].yaw_rad)};
+    const Vec2 d = rotate(mounts[s].direction, cs, sn);
     IrHit& h = out[s];
     auto try_box = [&](int k) {
       const double t = ray_box(o, d, h.distance_m, statics_[k]);

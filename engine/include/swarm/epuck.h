@@ -23,6 +23,7 @@ constexpr int kNumIr = 8;
 struct IrMount {
   Vec2 position_m;
   double yaw_rad;
+  Vec2 direction;  // (cos yaw, sin yaw), precomputed
 };
 
 // ps0..ps7 from the Webots E-puck.proto (numbered clockwise seen from above, ps0 front-right).

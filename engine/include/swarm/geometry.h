@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <utility>
 
 namespace swarm {
 
@@ -82,16 +83,73 @@ Aabb2 aabb_of(const Box2& box);
 
 // Distance along a ray (unit direction) to the first boundary point of a circle, or a negative
 // value when there is none within [0, max_t]. A ray starting inside the circle hits at 0.
-double ray_circle(Vec2 origin, Vec2 dir, double max_t, Vec2 center, double radius);
+inline double ray_circle(Vec2 origin, Vec2 dir, double max_t, Vec2 center, double radius) {
+  const Vec2 oc = origin - center;
+  const double c = dot(oc, oc) - radius * radius;
+  if (c <= 0.0) return 0.0;  // starts inside or on the circle
+  const double b = dot(dir, oc);
+  if (b >= 0.0) return -1.0;  // pointing away
+  const double disc = b * b - c;
+  if (disc < 0.0) return -1.0;
+  // c / (-b + sqrt(disc)) is the cancellation-free form of the near root -b - sqrt(disc)
+  const double t = c / (-b + std::sqrt(disc));
+  return t <= max_t ? t : -1.0;
+}
+
+// Slab test of the ray lo + t ld, t in [0, max_t], against the box [-h, h] in its own frame:
+// the entry parameter, or -1 when the ray misses.
+inline double slab_entry(Vec2 lo, Vec2 ld, double max_t, Vec2 h) {
+  double t_enter = 0.0;
+  double t_exit = max_t;
+  if (ld.x == 0.0) {
+    if (lo.x < -h.x || lo.x > h.x) return -1.0;
+  } else {
+    const double inv = 1.0 / ld.x;
+    double t0 = (-h.x - lo.x) * inv;
+    double t1 = (h.x - lo.x) * inv;
+    if (t0 > t1) std::swap(t0, t1);
+    if (t0 > t_enter) t_enter = t0;
+    if (t1 < t_exit) t_exit = t1;
+    if (t_enter > t_exit) return -1.0;
+  }
+  if (ld.y == 0.0) {
+    if (lo.y < -h.y || lo.y > h.y) return -1.0;
+  } else {
+    const double inv = 1.0 / ld.y;
+    double t0 = (-h.y - lo.y) * inv;
+    double t1 = (h.y - lo.y) * inv;
+    if (t0 > t1) std::swap(t0, t1);
+    if (t0 > t_enter) t_enter = t0;
+    if (t1 < t_exit) t_exit = t1;
+    if (t_enter > t_exit) return -1.0;
+  }
+  return t_enter;
+}
 
 // Same for a box. A ray starting inside the box hits at 0.
-double ray_box(Vec2 origin, Vec2 dir, double max_t, const Box2& box);
+inline double ray_box(Vec2 origin, Vec2 dir, double max_t, const Box2& box) {
+  const Vec2 lo = box.to_local(origin);
+  const Vec2 ld{box.cos_yaw * dir.x + box.sin_yaw * dir.y, -box.sin_yaw * dir.x + box.cos_yaw * dir.y};
+  return slab_entry(lo, ld, max_t, box.half_extents);
+}
 
 // True when the segment a-b intersects the (closed) box.
-bool segment_hits_box(Vec2 a, Vec2 b, const Box2& box);
+inline bool segment_hits_box(Vec2 a, Vec2 b, const Box2& box) {
+  const Vec2 la = box.to_local(a);
+  const Vec2 lb = box.to_local(b);
+  return slab_entry(la, lb - la, 1.0, box.half_extents) >= 0.0;
+}
 
 // Signed distance from a point to the box boundary: negative inside.
-double point_box_distance(Vec2 p, const Box2& box);
+inline double point_box_distance(Vec2 p, const Box2& box) {
+  const Vec2 l = box.to_local(p);
+  const double dx = std::abs(l.x) - box.half_extents.x;
+  const double dy = std::abs(l.y) - box.half_extents.y;
+  const double ox = dx > 0.0 ? dx : 0.0;
+  const double oy = dy > 0.0 ? dy : 0.0;
+  const double inside = dx > dy ? dx : dy;
+  return std::sqrt(ox * ox + oy * oy) + (inside < 0.0 ? inside : 0.0);
+}
 
 // True when the circle overlaps the box (touching counts as overlap when clearance_m > 0).
 inline bool circle_overlaps_box(Vec2 c, double r, const Box2& box, double clearance_m = 0.0) {

@@ -65,8 +65,10 @@ class RayCaster {
   double radius_m_;
   double range_m_;
   double reach_m_;  // farthest point an IR ray can reach from the robot centre
+  static constexpr size_t kGridMinRobots = 24;
   std::vector<Vec2> robots_;
   UniformGrid robot_grid_;
+  bool use_grid_ = false;
   // static boxes near each cell (within reach of any centre in the cell)
   Aabb2 bounds_{};
   double static_cell_m_ = 0.25;
