@@ -9,3 +9,23 @@ function(swarm_test name)
     SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+swarm_test(engine_tests
+  engine/arena_test.cc
+  engine/bullet_world_test.cc
+  engine/controller_test.cc
+  engine/determinism_test.cc
+  engine/differential_drive_test.cc
+  engine/epuck_test.cc
+  engine/geometry_test.cc
+  engine/ray_caster_test.cc
+  engine/rng_test.cc
+  engine/simulation_test.cc
+)
+target_include_directories(engine_tests PRIVATE engine)
+
+swarm_test(server_tests
+  server/arena_json_test.cc
+  server/cli_test.cc
+)
+add_dependencies(server_tests swarmmap)

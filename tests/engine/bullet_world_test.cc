@@ -1,0 +1,154 @@
+// Tests for engine/src/bullet_world.cc: contacts detected by Bullet, resolved by projection.
+#include "swarm/bullet_world.h"
+
+#include <gtest/gtest.h>
+
+#include "swarm/rng.h"
+#include "swarm/simulation.h"
+#include "test_util.h"
+
+namespace swarm {
+namespace {
+
+using testing::max_exact_overlap;
+using testing::open_room;
+using testing::quiet_spec;
+
+constexpr double kR = 0.037;
+
+TEST(BulletWorld, ContactDepthsMatchExactGeometry) {
+  // random robot positions around boxes: every overlap that exact geometry sees, Bullet reports
+  // with the same depth and normal
+  Rng rng(5);
+  std::vector<Box2> boxes = {make_box({0, 0}, {0.1, 0.05}, 0.4), make_box({0.3, 0}, {0.02, 0.2}, 0)};
+  BulletWorld world(boxes, 2, kR, {{-1, -1}, {1, 1}});
+  std::vector<Contact> contacts;
+  int checked = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<Vec2> p = {{rng.uniform(-0.25, 0.45), rng.uniform(-0.3, 0.3)},
+                           {rng.uniform(-0.25, 0.45), rng.uniform(-0.3, 0.3)}};
+    // keep centres outside boxes: the dynamics never let them in
+    bool inside = false;
+    for (auto& q : p)
+      for (auto& b : boxes) inside = inside || point_box_distance(q, b) <= 0.002;
+    if (inside) continue;
+    world.detect(p, contacts);
+    for (int i = 0; i < 2; ++i)
+      for (size_t k = 0; k < boxes.size(); ++k) {
+        const double depth = kR - point_box_distance(p[i], boxes[k]);
+        const Contact* found = nullptr;
+        for (const auto& c : contacts)
+          if (c.a == i && c.b == 2 + static_cast<int>(k)) found = &c;
+        if (depth > 1e-9) {
+          ASSERT_NE(found, nullptr) << "missed contact, depth " << depth;
+          EXPECT_NEAR(found->depth_m, depth, 1e-9);
+          ++checked;
+        } else if (depth < -1e-9) {
+          EXPECT_EQ(found, nullptr);
+        }
+      }
+    const double rr = 2 * kR - length(p[0] - p[1]);
+    bool pair = false;
+    for (const auto& c : contacts) pair = pair || (c.a == 0 && c.b == 1);
+    if (rr > 1e-9) {
+      EXPECT_TRUE(pair);
+    } else if (rr < -1e-9) {
+      EXPECT_FALSE(pair);
+    }
+  }
+  EXPECT_GT(checked, 300);
+}
+
+TEST(BulletWorld, WallStopsARobot) {
+  // drive straight at the right wall of a 2 x 2 m room for 30 s
+  auto spec = quiet_spec(open_room(), {{0.5, 0.0, 0.0}});
+  auto sim = Simulation::create(spec, constant_controllers({6.28, 6.28}));
+  ASSERT_TRUE(sim.ok());
+  sim.value->run(300);
+  const Pose2& p = sim.value->poses()[0];
+  EXPECT_NEAR(p.x_m, 1.0 - kR, 2e-4);  // resting against the wall, within the tolerance
+  EXPECT_LE(p.x_m, 1.0 - kR + 2e-4);
+  EXPECT_NEAR(p.y_m, 0.0, 1e-9);
+  EXPECT_EQ(sim.value->robot_stats()[0].collisions, 1);  // one contact begun and held
+  EXPECT_GT(sim.value->robot_stats()[0].contact_steps, 200);
+  EXPECT_LE(sim.value->health().max_penetration_m, 2e-4);
+}
+
+TEST(BulletWorld, RobotSlidesAlongAWall) {
+  // heading 30 degrees into the right wall: the wall removes the normal part of the motion only
+  const double heading = 30.0 * kPi / 180.0;
+  auto spec = quiet_spec(open_room(), {{1.0 - kR - 0.001, -0.5, heading}});
+  auto sim = Simulation::create(spec, constant_controllers({6.28, 6.28}));
+  ASSERT_TRUE(sim.ok());
+  sim.value->run(20);  // 2 s
+  const Pose2& p = sim.value->poses()[0];
+  const double v = 6.28 * 0.0205;
+  EXPECT_NEAR(p.x_m, 1.0 - kR, 2e-4);
+  // the tangential part of the velocity survives unchanged
+  EXPECT_NEAR(p.y_m, -0.5 + v * std::sin(heading) * 2.0, 1e-3);
+  EXPECT_LE(max_exact_overlap(*sim.value), 2e-4 + 1e-9);
+}
+
+TEST(BulletWorld, HeadOnRobotsDoNotInterpenetrate) {
+  auto spec = quiet_spec(open_room(), {{-0.3, 0.0, 0.0}, {0.3, 0.0, kPi}});
+  auto sim = Simulation::create(spec, constant_controllers({6.28, 6.28}));
+  ASSERT_TRUE(sim.ok());
+  double worst = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    sim.value->step();
+    worst = std::max(worst, max_exact_overlap(*sim.value));
+  }
+  EXPECT_LE(worst, 2e-4 + 1e-9);
+  const auto& p = sim.value->poses();
+  EXPECT_NEAR(length(p[0].position() - p[1].position()), 2 * kR, 2e-4);
+  // symmetric push: they meet in the middle
+  EXPECT_NEAR(p[0].x_m + p[1].x_m, 0.0, 1e-9);
+  EXPECT_EQ(sim.value->robot_stats()[0].collisions, 1);
+  EXPECT_EQ(sim.value->robot_stats()[1].collisions, 1);
+}
+
+TEST(BulletWorld, FullSpeedPileAgainstAWallStaysWithinTolerance) {
+  // 30 robots in a column all driving at full speed into the left wall, plus a second column
+  // pushing diagonally into the first: chains of contacts that a single pass cannot resolve
+  std::vector<Pose2> poses;
+  for (int i = 0; i < 15; ++i) poses.push_back({-0.8 + i * 0.08, 0.0, kPi});
+  for (int i = 0; i < 15; ++i) poses.push_back({-0.8 + i * 0.08, 0.2, kPi - 0.5});
+  auto spec = quiet_spec(open_room(), poses);
+  auto sim = Simulation::create(spec, constant_controllers({6.28, 6.28}));
+  ASSERT_TRUE(sim.ok());
+  double worst = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    sim.value->step();
+    worst = std::max(worst, max_exact_overlap(*sim.value));
+    for (const Pose2& p : sim.value->poses()) {
+      ASSERT_GT(p.x_m, -1.0) << "tunnelled through the wall at step " << k;
+      ASSERT_LT(std::abs(p.y_m), 1.0);
+    }
+  }
+  EXPECT_LE(worst, 2e-4 + 1e-9) << "exact-geometry overlap after a step";
+  EXPECT_LE(sim.value->health().max_penetration_m, 2e-4);
+  EXPECT_EQ(sim.value->health().unresolved_contacts, 0);
+  EXPECT_FALSE(sim.value->health().failed());
+}
+
+TEST(BulletWorld, RandomSwarmsNeverOverlapOrEscape) {
+  // dense random walks in the bench-like box field
+  ArenaSpec a = open_room(0.5);
+  a.obstacles = {{"b1", {0.0, 0.0}, {0.15, 0.15}, 0.3}, {"b2", {0.3, 0.3}, {0.1, 0.2}, -0.7}};
+  SimulationSpec spec;
+  spec.arena = a;
+  spec.robots = 40;
+  spec.seed = 9;
+  auto sim = Simulation::create(spec, random_walk_controllers(spec.epuck, 0.1));
+  ASSERT_TRUE(sim.ok());
+  double worst = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    sim.value->step();
+    worst = std::max(worst, max_exact_overlap(*sim.value));
+  }
+  EXPECT_LE(worst, 2e-4 + 1e-9);
+  EXPECT_EQ(sim.value->health().escaped_robots, 0);
+}
+
+}  // namespace
+}  // namespace swarm

@@ -1,0 +1,75 @@
+// Determinism: the same spec and seed give bit-identical trajectories, on every run and whatever
+// runs on other threads; a golden hash catches unintended changes to the physics.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <thread>
+
+#include "swarm/simulation.h"
+#include "swarm/trajectory.h"
+#include "test_util.h"
+
+namespace swarm {
+namespace {
+
+SimulationSpec busy_spec(uint64_t seed) {
+  SimulationSpec s;
+  s.arena = testing::open_room(0.6);
+  s.arena.obstacles = {{"a", {0.2, 0.1}, {0.15, 0.1}, 0.4}, {"b", {-0.3, -0.2}, {0.1, 0.25}, -0.2}};
+  s.robots = 12;
+  s.seed = seed;
+  s.rab.enabled = true;
+  s.rab.loss_probability = 0.1;
+  s.motors.wheel_noise_fraction = 0.05;
+  return s;
+}
+
+uint64_t run_hash(const SimulationSpec& spec, const ControllerFactory& f, int steps) {
+  auto sim = Simulation::create(spec, f);
+  EXPECT_TRUE(sim.ok());
+  TrajectoryRecorder rec;
+  sim.value->add_observer(&rec);
+  sim.value->run(steps);
+  return rec.hash();
+}
+
+TEST(Determinism, SameSeedSameTrajectory) {
+  const auto spec = busy_spec(17);
+  const auto f = random_walk_controllers(spec.epuck, 0.1);
+  const uint64_t a = run_hash(spec, f, 400);
+  const uint64_t b = run_hash(spec, f, 400);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, run_hash(busy_spec(18), f, 400));
+}
+
+TEST(Determinism, UnaffectedByASimulationOnAnotherThread) {
+  const auto spec = busy_spec(5);
+  const auto f = braitenberg_controllers(spec.epuck);
+  const uint64_t alone = run_hash(spec, f, 400);
+  uint64_t other = 0, mine = 0;
+  std::thread t([&] { other = run_hash(busy_spec(6), random_walk_controllers(spec.epuck, 0.1), 800); });
+  mine = run_hash(spec, f, 400);
+  t.join();
+  EXPECT_EQ(mine, alone);
+  EXPECT_NE(other, 0u);
+  // and two copies of the same run in parallel agree
+  uint64_t p1 = 0, p2 = 0;
+  std::thread t1([&] { p1 = run_hash(spec, f, 400); });
+  std::thread t2([&] { p2 = run_hash(spec, f, 400); });
+  t1.join();
+  t2.join();
+  EXPECT_EQ(p1, alone);
+  EXPECT_EQ(p2, alone);
+}
+
+TEST(Determinism, GoldenTrajectoryHash) {
+  // Update deliberately when the physics, the sensors or the RNG change on purpose; the printed
+  // value is the new golden. A change here without such an intent is a regression.
+  const auto spec = busy_spec(2026);
+  const uint64_t h = run_hash(spec, random_walk_controllers(spec.epuck, 0.1), 300);
+  std::printf("golden trajectory hash: 0x%016llx\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, 0x0ULL);
+}
+
+}  // namespace
+}  // namespace swarm

@@ -1,0 +1,185 @@
+// Tests for engine/src/simulation.cc: validation, placement, Range & Bearing, health.
+#include "swarm/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+namespace swarm {
+namespace {
+
+using testing::open_room;
+using testing::quiet_spec;
+
+std::unique_ptr<Simulation> still(SimulationSpec spec) {
+  auto sim = Simulation::create(spec, constant_controllers({0.0, 0.0}));
+  EXPECT_TRUE(sim.ok()) << (sim.ok() ? "" : to_string(sim.problems.front()));
+  return std::move(sim.value);
+}
+
+TEST(RangeAndBearing, RangeLimit) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.59, 0.0, 0.0}, {0.0, 0.61, 0.0}});
+  spec.rab.enabled = true;
+  spec.rab.range_m = 0.6;
+  auto sim = still(spec);
+  sim->sense();
+  const auto& f0 = sim->frames()[0].rab;
+  ASSERT_EQ(f0.size(), 1u);
+  EXPECT_EQ(f0[0].sender, 1);
+  EXPECT_NEAR(f0[0].range_m, 0.59, 1e-12);
+  EXPECT_NEAR(f0[0].bearing_rad, 0.0, 1e-12);
+  // robot 2 hears nobody: 0.61 m from robot 0 and farther from robot 1
+  EXPECT_TRUE(sim->frames()[2].rab.empty());
+}
+
+TEST(RangeAndBearing, BearingIsInTheReceiversFrame) {
+  // receiver faces +y; the sender lies on the +x axis, i.e. on the receiver's right
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, kPi / 2}, {0.3, 0.0, 0.0}});
+  spec.rab.enabled = true;
+  auto sim = still(spec);
+  sim->sense();
+  ASSERT_EQ(sim->frames()[0].rab.size(), 1u);
+  EXPECT_NEAR(sim->frames()[0].rab[0].bearing_rad, -kPi / 2, 1e-12);
+  ASSERT_EQ(sim->frames()[1].rab.size(), 1u);
+  EXPECT_NEAR(std::abs(sim->frames()[1].rab[0].bearing_rad), kPi, 1e-12);
+}
+
+TEST(RangeAndBearing, BoxesOccludeTheLineOfSight) {
+  ArenaSpec a = open_room();
+  a.obstacles = {{"wall", {0.0, 0.0}, {0.05, 0.4}, 0.0}};
+  auto spec = quiet_spec(a, {{-0.3, 0.0, 0.0}, {0.3, 0.0, 0.0}, {-0.3, 0.5, 0.0}});
+  spec.rab.enabled = true;
+  auto sim = still(spec);
+  sim->sense();
+  // 0 and 1 are hidden from each other; 2 sees both over the box's end
+  auto senders = [&](int i) {
+    std::vector<int> s;
+    for (const auto& m : sim->frames()[i].rab) s.push_back(m.sender);
+    return s;
+  };
+  EXPECT_EQ(senders(0), std::vector<int>{2});
+  EXPECT_EQ(senders(1), std::vector<int>{2});
+  EXPECT_EQ(senders(2), (std::vector<int>{0, 1}));
+  // without occlusion everyone hears everyone
+  spec.rab.occlusion = false;
+  sim = still(spec);
+  sim->sense();
+  EXPECT_EQ(senders(0), (std::vector<int>{1, 2}));
+}
+
+TEST(RangeAndBearing, NoiseAndLossFollowTheirParameters) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.4, 0.0, 0.0}});
+  spec.rab.enabled = true;
+  spec.rab.range_noise_sd_m = 0.02;
+  spec.rab.bearing_noise_rad = 0.15;
+  spec.rab.loss_probability = 0.25;
+  auto sim = still(spec);
+  const int n = 20000;
+  int received = 0;
+  double sum = 0, sum2 = 0, max_bearing = 0;
+  for (int k = 0; k < n; ++k) {
+    sim->sense();
+    for (const auto& m : sim->frames()[0].rab) {
+      ++received;
+      sum += m.range_m;
+      sum2 += m.range_m * m.range_m;
+      max_bearing = std::max(max_bearing, std::abs(m.bearing_rad));
+    }
+  }
+  EXPECT_NEAR(received / double(n), 0.75, 0.015);
+  const double mean = sum / received;
+  EXPECT_NEAR(mean, 0.4, 0.001);
+  EXPECT_NEAR(std::sqrt(sum2 / received - mean * mean), 0.02, 0.001);
+  EXPECT_LE(max_bearing, 0.15);
+  EXPECT_GT(max_bearing, 0.14);  // the uniform noise reaches its bounds
+}
+
+TEST(RangeAndBearing, OffByDefault) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.1, 0.0, 0.0}});
+  auto sim = still(spec);
+  sim->sense();
+  EXPECT_TRUE(sim->frames()[0].rab.empty());
+}
+
+TEST(Placement, PlacesWithoutOverlapInsideTheSpawnRegion) {
+  ArenaSpec a = open_room(0.6);
+  a.obstacles = {{"b", {0.0, 0.0}, {0.3, 0.3}, 0.5}};
+  a.spawn = {-0.6, 0.6, -0.6, 0.6, 0.0, 0.5};
+  auto placed = place_robots(a, 60, 0.037, 123);
+  ASSERT_TRUE(placed.ok());
+  const auto boxes = static_boxes(a);
+  for (size_t i = 0; i < placed.value.size(); ++i) {
+    const Pose2& p = placed.value[i];
+    EXPECT_GE(p.yaw_rad, 0.0);
+    EXPECT_LT(p.yaw_rad, 0.5);
+    for (const Box2& b : boxes) EXPECT_GE(point_box_distance(p.position(), b), 0.037);
+    for (size_t j = 0; j < i; ++j)
+      EXPECT_GE(length(p.position() - placed.value[j].position()), 0.074);
+  }
+}
+
+TEST(Placement, ReportsARegionTooSmall) {
+  ArenaSpec a = open_room(0.2);
+  auto placed = place_robots(a, 200, 0.037, 1);
+  ASSERT_FALSE(placed.ok());
+  EXPECT_EQ(placed.problems[0].path, "robots");
+  EXPECT_NE(placed.problems[0].message.find("cannot place robot"), std::string::npos);
+}
+
+TEST(Validation, ListsEveryProblemWithItsPath) {
+  SimulationSpec s;
+  s.arena = open_room();
+  s.arena.obstacles = {{"bad", {0, 0}, {-1, 0.1}, 0}};
+  s.robots = 0;
+  s.ir.range_m = -1;
+  s.rab.loss_probability = 2;
+  s.physics.control_period_s = 0;
+  const Problems p = validate(s);
+  auto has = [&](const std::string& path) {
+    for (const auto& q : p)
+      if (q.path == path) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("arena.obstacles[0].size_m[0]"));
+  EXPECT_TRUE(has("robots"));
+  EXPECT_TRUE(has("ir.range_m"));
+  EXPECT_TRUE(has("rab.loss_probability"));
+  EXPECT_TRUE(has("physics.control_period_s"));
+}
+
+TEST(Validation, RejectsOverlappingStartPoses) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.05, 0.0, 0.0}, {0.99, 0.0, 0.0}});
+  const Problems p = validate(spec);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].path, "start_poses[1]");
+  EXPECT_EQ(p[1].path, "start_poses[2]");
+  auto sim = Simulation::create(spec, constant_controllers({}));
+  EXPECT_FALSE(sim.ok());
+  EXPECT_EQ(sim.value, nullptr);
+}
+
+TEST(Simulation, FramesCarryTheStepTheyWereSensedAt) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}});
+  auto sim = still(spec);
+  sim->run(3);
+  EXPECT_EQ(sim->steps_done(), 3);
+  EXPECT_EQ(sim->frames()[0].step, 2);
+  EXPECT_DOUBLE_EQ(sim->time_s(), 0.3);
+}
+
+struct CountingObserver : StepObserver {
+  std::vector<int64_t> steps;
+  void on_step(const Simulation& sim) override { steps.push_back(sim.steps_done()); }
+};
+
+TEST(Simulation, ObserversRunAfterPhysicsOncePerStep) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}});
+  auto sim = still(spec);
+  CountingObserver obs;
+  sim->add_observer(&obs);
+  sim->run(4);
+  EXPECT_EQ(obs.steps, (std::vector<int64_t>{1, 2, 3, 4}));
+}
+
+}  // namespace
+}  // namespace swarm

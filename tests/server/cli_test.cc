@@ -1,0 +1,170 @@
+// Tests for server/cli: the `swarmmap` binary end to end (exit codes, messages, output files).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun swarmmap(const std::string& args) {
+  const std::string cmd = std::string(SWARM_BINARY_DIR) + "/swarmmap " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string temp_dir(const std::string& name) {
+  const auto d = std::filesystem::path(::testing::TempDir()) / ("swarmmap_cli_" + name);
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+TEST(Cli, BadArgumentsExitTwoAndNameTheArgument) {
+  const std::string out = " --out " + temp_dir("bad");
+  struct Case {
+    std::string args;
+    std::string mention;
+  };
+  const Case cases[] = {
+      {"simulate --arena environment_1 --robots 0 --controller constant" + out, "--robots"},
+      {"simulate --arena environment_1 --robots x --controller constant" + out, "--robots"},
+      {"simulate --arena nowhere --robots 4 --controller constant" + out, "nowhere"},
+      {"simulate --arena environment_1 --robots 4 --controller dance" + out, "--controller"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --wheels 1" + out, "--wheels"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --wheels 1,99" + out, "--wheels"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --steps -5" + out, "--steps"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --seed -1" + out, "--seed"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --bogus 1" + out, "--bogus"},
+      {"simulate --robots 4 --controller constant" + out, "--arena"},
+      {"simulate --arena environment_1 --robots 4 --controller constant", "--out"},
+      {"simulate --arena environment_1 --robots 500 --controller constant" + out, "cannot place"},
+      {"bench --robots 4,abc", "--robots"},
+      {"bench --rab maybe", "--rab"},
+      {"frobnicate", "frobnicate"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = swarmmap(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.mention), std::string::npos) << c.args << "\n" << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(temp_dir("bad")));
+}
+
+TEST(Cli, BadArenaFileListsEveryProblem) {
+  const std::string dir = temp_dir("arena");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/broken.json";
+  std::ofstream(file) << R"({"schema_version": 1, "name": "b", "extra": 1,
+    "bounds_m": {"x": [0, 1], "y": [0, 1]},
+    "obstacles": [{"center_m": [0.5, 0.5], "size_m": [0, 0.1]}],
+    "spawn": {"x_m": [0.1, 0.9], "y_m": [0.1, 0.4]}})";
+  const CliRun r = swarmmap("arenas " + file);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("extra: unknown key"), std::string::npos) << r.output;
+  const CliRun s = swarmmap("simulate --arena " + file + " --robots 1 --controller braitenberg --out " + dir);
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.output.find("extra"), std::string::npos) << s.output;
+}
+
+TEST(Cli, SimulateWritesTrajectoriesAndSummary) {
+  const std::string dir = temp_dir("sim");
+  const CliRun r = swarmmap("simulate --arena environment_1 --robots 3 --controller braitenberg "
+                         "--steps 50 --seed 4 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("trajectories.csv"), std::string::npos);
+  std::ifstream csv(dir + "/trajectories.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "step,robot,x,y,yaw,ir0,ir1,ir2,ir3,ir4,ir5,ir6,ir7");
+  int rows = 0;
+  std::string line, last;
+  while (std::getline(csv, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_EQ(rows, 150);
+  std::ifstream js(dir + "/summary.json");
+  const auto summary = nlohmann::json::parse(js);
+  ASSERT_EQ(summary["robots"].size(), 3u);
+  for (const auto& rb : summary["robots"]) {
+    for (const char* key : {"id", "distance_m", "collisions", "final_pose"})
+      EXPECT_TRUE(rb.contains(key)) << key;
+    EXPECT_GT(rb["distance_m"].get<double>(), 0.2);
+  }
+  // the last CSV row is robot 2's final pose, printed losslessly
+  std::stringstream ss(last);
+  std::string step, robot, x;
+  std::getline(ss, step, ',');
+  std::getline(ss, robot, ',');
+  std::getline(ss, x, ',');
+  EXPECT_EQ(step, "50");
+  EXPECT_EQ(robot, "2");
+  EXPECT_EQ(std::stod(x), summary["robots"][2]["final_pose"]["x_m"].get<double>());
+}
+
+TEST(Cli, SimulateIsReproducible) {
+  const std::string a = temp_dir("rep_a"), b = temp_dir("rep_b");
+  const std::string args = "simulate --arena env_a_angled --robots 5 --controller random --steps 200 --seed 9 --rab on --out ";
+  ASSERT_EQ(swarmmap(args + a).code, 0);
+  ASSERT_EQ(swarmmap(args + b).code, 0);
+  auto slurp = [](const std::string& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(slurp(a + "/trajectories.csv"), slurp(b + "/trajectories.csv"));
+  EXPECT_EQ(slurp(a + "/summary.json"), slurp(b + "/summary.json"));
+}
+
+TEST(Cli, ConstantControllerDrivesStraight) {
+  const std::string dir = temp_dir("const");
+  const CliRun r = swarmmap("simulate --arena empty --robots 1 --controller constant --wheels 3,3 --steps 10 --ir-noise 0 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream js(dir + "/summary.json");
+  const auto s = nlohmann::json::parse(js);
+  EXPECT_NEAR(s["robots"][0]["distance_m"].get<double>(), 3 * 0.0205 * 1.0, 1e-9);
+}
+
+TEST(Cli, BenchPrintsJsonLines) {
+  const CliRun r = swarmmap("bench --robots 4,8 --seconds 0.05 --runs 1 --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::stringstream ss(r.output);
+  std::string line;
+  int n = 0;
+  while (std::getline(ss, line)) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["robots"].get<int>(), n == 0 ? 4 : 8);
+    EXPECT_FALSE(j["rab"].get<bool>());
+    EXPECT_GT(j["robot_steps_per_s"].get<double>(), 0.0);
+    EXPECT_LE(j["max_overlap_m"].get<double>(), 2e-4);
+    ++n;
+  }
+  EXPECT_EQ(n, 2);
+}
+
+TEST(Cli, ArenasListsTheBuiltins) {
+  const CliRun r = swarmmap("arenas");
+  ASSERT_EQ(r.code, 0);
+  for (const char* a : {"environment_1", "test_corridor", "env_a_angled", "env_b_corridor",
+                        "env_c_central", "empty", "bench"})
+    EXPECT_NE(r.output.find(a), std::string::npos) << a;
+}
+
+}  // namespace
