@@ -24,7 +24,39 @@ struct BulletWorld::Impl {
   std::vector<Vec2> moved;                                  // per robot, scratch
   std::vector<Contact> contacts;                            // scratch
 
+  std::vector<int> level;                                   // per robot, scratch
+  std::vector<int> queue;                                   // scratch
+
   explicit Impl(double radius) : sphere(radius) {}
+
+  static constexpr int kFree = 1 << 30;  // not connected to any wall or obstacle
+
+  // Breadth-first levels over the contact graph, from the robots touching statics.
+  void compute_levels(const std::vector<Contact>& cs) {
+    level.assign(robots, kFree);
+    queue.clear();
+    for (const Contact& c : cs)
+      if (c.b >= robots && level[c.a] != 0) {
+        level[c.a] = 0;
+        queue.push_back(c.a);
+      }
+    // contacts are sorted by (a, b); scan them per dequeued robot (small lists)
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const int r = queue[head];
+      for (const Contact& c : cs) {
+        if (c.b >= robots) continue;
+        const int other = c.a == r ? c.b : (c.b == r ? c.a : -1);
+        if (other >= 0 && level[other] == kFree) {
+          level[other] = level[r] + 1;
+          queue.push_back(other);
+        }
+      }
+    }
+  }
+
+  int contact_level(const Contact& c) const {
+    return c.b >= robots ? -1 : std::min(level[c.a], level[c.b]);
+  }
 
   void set_positions(const std::vector<Vec2>& p) {
     for (int i = 0; i < robots; ++i) {
@@ -162,19 +194,31 @@ ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, 
       r.converged = false;
       return r;
     }
-    // Gauss-Seidel over the sorted contacts: each correction sees the ones before it, with the
-    // depth updated to first order along the contact normal (exact for flat faces)
+    // shock propagation: a robot's level is its distance (in contacts) from a wall or obstacle;
+    // a robot yields fully to one nearer the walls, equals share. Contacts are solved from the
+    // walls outwards (Gauss-Seidel), so a jammed chain resolves in one pass instead of
+    // quadratically many.
+    w.compute_levels(cs);
+    std::sort(cs.begin(), cs.end(), [&](const Contact& x, const Contact& y) {
+      const int lx = w.contact_level(x), ly = w.contact_level(y);
+      if (lx != ly) return lx < ly;
+      return x.a != y.a ? x.a < y.a : x.b < y.b;
+    });
     std::fill(w.moved.begin(), w.moved.end(), Vec2{});
     for (const Contact& c : cs) {
       const bool robot_pair = c.b < w.robots;
       const Vec2 rel = robot_pair ? w.moved[c.a] - w.moved[c.b] : w.moved[c.a];
       const double depth = c.depth_m - dot(rel, c.normal);
       if (depth <= 0.0) continue;
-      if (robot_pair) {
+      if (!robot_pair) {
+        w.moved[c.a] += c.normal * depth;
+      } else if (w.level[c.a] < w.level[c.b]) {
+        w.moved[c.b] -= c.normal * depth;
+      } else if (w.level[c.b] < w.level[c.a]) {
+        w.moved[c.a] += c.normal * depth;
+      } else {
         w.moved[c.a] += c.normal * (0.5 * depth);
         w.moved[c.b] -= c.normal * (0.5 * depth);
-      } else {
-        w.moved[c.a] += c.normal * depth;
       }
     }
     for (int i = 0; i < w.robots; ++i) p[i] += w.moved[i];

@@ -297,6 +297,7 @@ void Simulation::actuate_and_move() {
                         spec_.physics.max_projection_iterations, &first_contacts_);
     if (!pr.converged) ++health_.unresolved_contacts;
     health_.max_penetration_m = std::max(health_.max_penetration_m, pr.max_depth_m);
+    health_.max_projection_passes = std::max(health_.max_projection_passes, pr.iterations);
     for (const Contact& c : first_contacts_) {
       touching_now_[c.a].push_back(c.b);
       if (c.b < n) touching_now_[c.b].push_back(c.a);

@@ -47,10 +47,11 @@ bool parse_document(std::string_view text, json& out, Problems& problems) {
   }
   try {
     out = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     // e.what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
     std::string what = e.what();
-    const auto pos = what.find("parse error");
+    auto pos = what.find("] ");
+    if (pos != std::string::npos) pos += 2;
     problems.push_back({"", "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos))});
     return false;
   }

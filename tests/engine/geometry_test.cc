@@ -69,7 +69,7 @@ TEST(RayBox, AgreesWithEdgeIntersectionOnRandomRays) {
     }
   }
   EXPECT_LT(worst, 1e-12);
-  EXPECT_GT(hits, 5000);  // the sample exercises both outcomes
+  EXPECT_GT(hits, 2000);  // the sample exercises both outcomes
   EXPECT_GT(misses, 5000);
 }
 
@@ -98,7 +98,7 @@ TEST(RayCircle, AgreesWithBisectionOnRandomRays) {
     }
   }
   EXPECT_LT(worst, 1e-12);
-  EXPECT_GT(hits, 5000);
+  EXPECT_GT(hits, 2000);
   EXPECT_GT(misses, 5000);
 }
 

@@ -26,11 +26,13 @@ std::unique_ptr<Simulation> standing(const ArenaSpec& a, std::vector<Pose2> pose
 
 TEST(IrSensors, FrontSensorsReadTheLookupTableAtKnownWallDistances) {
   const auto& m = epuck_ir_mounts();
-  for (double d : {0.001, 0.005, 0.0125, 0.02, 0.035, 0.05, 0.065}) {
+  for (double d : {0.008, 0.0125, 0.02, 0.035, 0.05, 0.065}) {
+    // (closer than ~7 mm is inside the body: the sensors sit 3.3 cm from the centre, r = 3.7 cm)
     // place the robot so that ps7's ray meets the wall x = 1 after exactly d metres
     const double along_x = d * m[7].direction.x;
     const double x = 1.0 - along_x - m[7].position_m.x;
     auto sim = standing(open_room(), {{x, 0.0, 0.0}});
+    ASSERT_NE(sim, nullptr);
     sim->sense();
     const auto& f = sim->frames()[0];
     const auto& hits = sim->ir_hits()[0];
@@ -80,7 +82,7 @@ TEST(IrSensors, SeeOtherRobotsAtTheirExactDistance) {
 
 TEST(IrSensors, ObstaclesAreSeenThroughRotation) {
   ArenaSpec a = open_room();
-  a.obstacles = {{"diamond", {0.16, 0.0}, {0.1, 0.1}, kPi / 4}};
+  a.obstacles = {{"diamond", {0.13, 0.0}, {0.1, 0.1}, kPi / 4}};
   auto sim = standing(a, {{0.0, 0.0, 0.0}});
   sim->sense();
   const auto& hits = sim->ir_hits()[0];

@@ -42,7 +42,7 @@ struct MotorParams {
 struct PhysicsOptions {
   double control_period_s = 0.1;       // one control step (10 Hz)
   double contact_tolerance_m = 2e-4;   // deepest overlap left after a step
-  int max_projection_iterations = 64;  // contact re-detection passes per substep
+  int max_projection_iterations = 256;  // cap on contact detection passes per substep
   // a substep moves a robot by at most this fraction of its radius, so nothing tunnels
   double max_substep_travel_fraction = 0.5;
 };
@@ -79,6 +79,7 @@ struct StepHealth {
   int64_t unresolved_contacts = 0;  // substeps that hit the projection iteration cap
   int64_t escaped_robots = 0;       // robot centres found outside the arena bounds
   double max_penetration_m = 0.0;   // deepest overlap left after any substep
+  int max_projection_passes = 0;    // most contact detection passes one substep needed
   bool failed() const { return invalid_commands > 0 || escaped_robots > 0; }
 };
 
