@@ -172,6 +172,7 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
   const Aabb2 bounds = world_bounds(spec.arena);
   s.world_ = std::make_unique<BulletWorld>(s.statics_, n, r, bounds);
   s.caster_ = std::make_unique<RayCaster>(s.statics_, r, spec.ir.range_m, bounds);
+  s.rab_grid_ = UniformGrid(bounds, std::max(0.05, spec.rab.range_m));
 
   for (int i = 0; i < n; ++i) {
     const uint64_t id = static_cast<uint64_t>(i);
@@ -221,17 +222,32 @@ void Simulation::sense() {
   }
   if (!spec_.rab.enabled) return;
 
-  // R&B: pairs within range and in line of sight, each pair tested once
+  // R&B: pairs within range and in line of sight, each pair tested once; a grid with cells of
+  // the range keeps the candidates to neighbouring cells in large arenas
   const RabParams& rp = spec_.rab;
   const double range2 = rp.range_m * rp.range_m;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const Vec2 d = positions_[j] - positions_[i];
-      if (dot(d, d) > range2) continue;
-      if (rp.occlusion && !caster_->line_of_sight(positions_[i], positions_[j])) continue;
-      frames_[i].rab.push_back({j, 0.0, 0.0});
-      frames_[j].rab.push_back({i, 0.0, 0.0});
+  auto consider = [&](int i, int j) {
+    const Vec2 d = positions_[j] - positions_[i];
+    if (dot(d, d) > range2) return;
+    if (rp.occlusion && !caster_->line_of_sight(positions_[i], positions_[j])) return;
+    frames_[i].rab.push_back({j, 0.0, 0.0});
+    frames_[j].rab.push_back({i, 0.0, 0.0});
+  };
+  if (n > kRabGridMinRobots && rab_grid_.num_cells() >= kRabGridMinCells) {
+    rab_grid_.build(positions_);
+    for (int i = 0; i < n; ++i)
+      rab_grid_.query(positions_[i], rp.range_m, [&](int j) {
+        if (j > i) consider(i, j);
+      });
+    // the grid visits cells in order, not senders: restore sender order
+    for (int i = 0; i < n; ++i) {
+      auto& m = frames_[i].rab;
+      std::sort(m.begin(), m.end(),
+                [](const RabMessage& x, const RabMessage& y) { return x.sender < y.sender; });
     }
+  } else {
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) consider(i, j);
   }
   // noise and loss per receiver, in sender order, from the receiver's own stream
   for (int i = 0; i < n; ++i) {
@@ -243,7 +259,7 @@ void Simulation::sense() {
       if (rp.loss_probability > 0.0 && rng.bernoulli(rp.loss_probability)) continue;
       const Vec2 d = positions_[m.sender] - positions_[i];
       double range = length(d);
-      double bearing = std::atan2(d.y, d.x) - poses_[i].yaw_rad;
+      double bearing = std::atan2(d.y, d.x) - poses_[i].yaw_rad;  // atan2: most of R&B's cost
       if (rp.range_noise_sd_m > 0.0) range = std::max(0.0, range + rp.range_noise_sd_m * rng.normal());
       if (rp.bearing_noise_rad > 0.0) bearing += rng.uniform(-rp.bearing_noise_rad, rp.bearing_noise_rad);
       m.range_m = range;

@@ -183,3 +183,50 @@ TEST(Simulation, ObserversRunAfterPhysicsOncePerStep) {
 
 }  // namespace
 }  // namespace swarm
+
+namespace swarm {
+namespace {
+
+TEST(RangeAndBearing, GridAndBruteForceAgreeInALargeArena) {
+  // 80 robots in a 6 x 6 m arena with boxes: the spatial grid is used; the messages must be
+  // exactly the pairs that exact geometry says are within range and in line of sight
+  SimulationSpec spec;
+  spec.arena = testing::open_room(3.0);
+  spec.arena.obstacles = {{"a", {0.0, 0.0}, {1.0, 0.1}, 0.3}, {"b", {1.5, -1.0}, {0.2, 1.5}, 0.0}};
+  spec.robots = 80;
+  spec.seed = 31;
+  spec.rab.enabled = true;
+  spec.rab.range_m = 0.7;
+  spec.rab.range_noise_sd_m = 0.0;
+  spec.rab.bearing_noise_rad = 0.0;
+  auto sim = Simulation::create(spec, random_walk_controllers(spec.epuck, 0.1));
+  ASSERT_TRUE(sim.ok());
+  int links = 0;
+  for (int k = 0; k < 20; ++k) {
+    sim.value->step();
+    // frames are sensed at the start of a step: sense again at the current poses
+    const auto& p = sim.value->poses();
+    sim.value->sense();
+    for (int i = 0; i < spec.robots; ++i) {
+      std::vector<int> want;
+      for (int j = 0; j < spec.robots; ++j) {
+        if (j == i || length(p[j].position() - p[i].position()) > 0.7) continue;
+        bool blocked = false;
+        for (const Box2& b : sim.value->static_geometry())
+          blocked = blocked || segment_hits_box(p[i].position(), p[j].position(), b);
+        if (!blocked) want.push_back(j);
+      }
+      std::vector<int> got;
+      for (const auto& m : sim.value->frames()[i].rab) {
+        got.push_back(m.sender);
+        EXPECT_NEAR(m.range_m, length(p[m.sender].position() - p[i].position()), 1e-12);
+      }
+      EXPECT_EQ(got, want) << "robot " << i << " step " << k;
+      links += static_cast<int>(got.size());
+    }
+  }
+  EXPECT_GT(links, 100);
+}
+
+}  // namespace
+}  // namespace swarm

@@ -39,6 +39,10 @@ inline Vec2 rotate(Vec2 v, double c, double s) { return {c * v.x - s * v.y, s * 
 
 // Wraps an angle to [-pi, pi).
 inline double wrap_angle(double a) {
+  // the common cases (within one turn) without fmod
+  if (a >= -kPi && a < kPi) return a;
+  if (a >= kPi && a < 3.0 * kPi) return a - 2.0 * kPi;
+  if (a < -kPi && a >= -3.0 * kPi) return a + 2.0 * kPi;
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a < 0) a += 2.0 * kPi;
   return a - kPi;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "swarm/epuck.h"
@@ -10,7 +11,14 @@
 
 namespace swarm {
 
-struct IrHit;
+// Ground truth behind one IR reading (for mapping and tests; controllers never see it).
+struct IrHit {
+  enum Kind : uint8_t { kNone = 0, kStatic = 1, kRobot = 2 };
+  double distance_m = 0.0;  // from the sensor; the ray length when nothing is hit
+  Kind kind = kNone;
+  int id = -1;              // static box index (walls first) or robot index
+};
+
 
 // Cell-bucketed points (robot centres), rebuilt every step. Iteration order is deterministic:
 // cells in row-major order, points in index order within a cell.
@@ -19,6 +27,7 @@ class UniformGrid {
   UniformGrid() = default;
   UniformGrid(Aabb2 bounds, double cell_m);
   void build(const std::vector<Vec2>& points);
+  int num_cells() const { return nx_ * ny_; }
   // Calls f(index) for every point in the cells overlapping the square [p - r, p + r].
   template <class F>
   void query(Vec2 p, double r, F&& f) const {

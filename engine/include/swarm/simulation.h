@@ -16,6 +16,7 @@
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
 #include "swarm/problem.h"
+#include "swarm/ray_caster.h"
 #include "swarm/sensor_frame.h"
 
 namespace swarm {
@@ -65,14 +66,6 @@ constexpr int kMaxRobots = 1000;
 // Every problem in the spec (arena included, with an "arena." prefix).
 Problems validate(const SimulationSpec& spec);
 
-// Ground truth behind one IR reading (for mapping and tests; controllers never see it).
-struct IrHit {
-  enum Kind : uint8_t { kNone = 0, kStatic = 1, kRobot = 2 };
-  double distance_m = 0.0;  // from the sensor; the ray length when nothing is hit
-  Kind kind = kNone;
-  int id = -1;              // static box index (walls first) or robot index
-};
-
 // Numerical health of the run; a trial with failed() should be discarded, not trusted.
 struct StepHealth {
   int64_t invalid_commands = 0;     // NaN or infinite wheel commands (replaced by 0)
@@ -89,7 +82,6 @@ struct RobotStats {
   int64_t contact_steps = 0;  // control steps with at least one contact
 };
 
-class RayCaster;
 class Simulation;
 
 // Called after every step, in the order given.
@@ -157,6 +149,11 @@ class Simulation {
   std::vector<Rng> ir_rng_;
   std::vector<Rng> wheel_rng_;
   std::vector<Rng> rab_rng_;
+
+  // the grid pays off only with many robots in an arena several ranges across
+  static constexpr int kRabGridMinRobots = 24;
+  static constexpr int kRabGridMinCells = 16;
+  UniformGrid rab_grid_;
 
   // scratch, reused every step
   std::vector<Vec2> positions_;
