@@ -7,6 +7,7 @@ add_library(swarm_engine STATIC
   src/epuck.cc
   src/geometry.cc
   src/ray_caster.cc
+  src/rng.cc
   src/simulation.cc
   src/trajectory.cc
 )

@@ -74,7 +74,8 @@ void RayCaster::set_robots(const std::vector<Vec2>& centres) {
   if (use_grid_) robot_grid_.build(robots_);
 }
 
-void RayCaster::cast_ir(int self, const Pose2& pose, std::array<IrHit, kNumIr>& out) const {
+void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading,
+                        std::array<IrHit, kNumIr>& out) const {
   const Vec2 c = pose.position();
   for (auto& h : out) h = IrHit{range_m_, IrHit::kNone, -1};
 
@@ -107,7 +108,7 @@ void RayCaster::cast_ir(int self, const Pose2& pose, std::array<IrHit, kNumIr>& 
   }
   if (nboxes == 0 && nmates == 0 && overflow.empty()) return;
 
-  const double cs = std::cos(pose.yaw_rad), sn = std::sin(pose.yaw_rad);
+  const double cs = heading.x, sn = heading.y;
   const auto& mounts = epuck_ir_mounts();
   for (int s = 0; s < kNumIr; ++s) {
     const Vec2 o = c + rotate(mounts[s].position_m, cs, sn);

@@ -168,6 +168,8 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
     for (Pose2& p : s.poses_) p.yaw_rad = wrap_angle(p.yaw_rad);
   }
 
+  for (const Pose2& p : s.poses_) s.headings_.push_back({std::cos(p.yaw_rad), std::sin(p.yaw_rad)});
+  s.no_hit_ = ir_response(spec.ir.range_m);
   s.statics_ = static_boxes(spec.arena);
   const Aabb2 bounds = world_bounds(spec.arena);
   s.world_ = std::make_unique<BulletWorld>(s.statics_, n, r, bounds);
@@ -211,9 +213,10 @@ void Simulation::sense() {
   for (int i = 0; i < n; ++i) {
     SensorFrame& f = frames_[i];
     f.step = step_;
-    caster_->cast_ir(i, poses_[i], ir_hits_[i]);
+    caster_->cast_ir(i, poses_[i], headings_[i], ir_hits_[i]);
     for (int s = 0; s < kNumIr; ++s) {
-      const IrResponse resp = ir_response(ir_hits_[i][s].distance_m);
+      const IrHit& hit = ir_hits_[i][s];
+      const IrResponse resp = hit.kind == IrHit::kNone ? no_hit_ : ir_response(hit.distance_m);
       double v = resp.value;
       if (noise > 0.0) v *= 1.0 + noise * resp.relative_noise_sd * ir_rng_[i].normal();
       f.ir_raw[s] = std::clamp(v, 0.0, kIrMaxValue);
@@ -305,7 +308,7 @@ void Simulation::actuate_and_move() {
   for (int sub = 0; sub < substeps; ++sub) {
     for (int i = 0; i < n; ++i) {
       start_positions_[i] = poses_[i].position();
-      poses_[i] = integrate_pose(poses_[i], vel[i], h);
+      poses_[i] = integrate_pose(poses_[i], headings_[i], vel[i], h);
       positions_[i] = poses_[i].position();
     }
     const ProjectionResult pr =

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "swarm/rng.h"
 #include "swarm/simulation.h"
 #include "test_util.h"
 
@@ -54,6 +55,22 @@ TEST(DifferentialDrive, ArcIsExactWhateverTheStepSize) {
   const double radius = v.forward_m_s / v.yaw_rate_rad_s;
   const Vec2 centre{0.1 - radius * std::sin(0.3), 0.2 + radius * std::cos(0.3)};
   EXPECT_NEAR(length(one.position() - centre), std::abs(radius), 1e-12);
+}
+
+TEST(DifferentialDrive, CarriedHeadingStaysTheCosineAndSineOfYaw) {
+  // the integrator carries (cos yaw, sin yaw) instead of recomputing it; it must not drift
+  const EpuckParams e;
+  Rng rng(8);
+  Pose2 p{0, 0, 1.0};
+  Vec2 heading{std::cos(1.0), std::sin(1.0)};
+  for (int i = 0; i < 100000; ++i) {
+    const double l = rng.uniform(-6.28, 6.28);
+    // a third of the steps nearly straight: the small-angle branch
+    const double r = i % 3 == 0 ? l + rng.uniform(-1e-8, 1e-8) : rng.uniform(-6.28, 6.28);
+    p = integrate_pose(p, heading, body_velocity({l, r}, e), 0.1);
+  }
+  EXPECT_NEAR(heading.x, std::cos(p.yaw_rad), 1e-11);
+  EXPECT_NEAR(heading.y, std::sin(p.yaw_rad), 1e-11);
 }
 
 TEST(DifferentialDrive, BodyVelocityFollowsTheWheelFormula) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <vector>
@@ -99,9 +100,33 @@ TEST(DeriveSeed, DependsOnEveryWordAndTheirOrder) {
   EXPECT_EQ(derive_seed(99, {1, 2, 3}), derive_seed(99, {1, 2, 3}));
 }
 
+TEST(Rng, NormalTailsAndCdfMatchTheGaussian) {
+  // the ziggurat's tail and wedge paths are rare: check the tail mass and the whole CDF
+  Rng r(13);
+  const int n = 400000;
+  std::vector<double> z(n);
+  int beyond3 = 0, beyond_r = 0;
+  for (auto& v : z) {
+    v = r.normal();
+    beyond3 += std::abs(v) > 3.0;
+    beyond_r += std::abs(v) > 3.442619855899;
+  }
+  EXPECT_NEAR(beyond3 / double(n), 0.0026998, 0.0004);
+  EXPECT_NEAR(beyond_r / double(n), 0.000576, 0.00015);
+  std::sort(z.begin(), z.end());
+  double ks = 0.0;  // Kolmogorov-Smirnov distance to Phi
+  for (int i = 0; i < n; ++i) {
+    const double phi = 0.5 * std::erfc(-z[i] / std::sqrt(2.0));
+    ks = std::max(ks, std::max(std::abs(phi - double(i) / n), std::abs(phi - double(i + 1) / n)));
+  }
+  EXPECT_LT(ks, 1.95 / std::sqrt(double(n)));  // the 0.1% critical value
+  // symmetric
+  EXPECT_NEAR(z[n / 2], 0.0, 0.01);
+}
+
 TEST(Rng, CopiesReplayTheSameStream) {
   Rng a(5);
-  a.normal();  // leaves a spare normal behind
+  a.normal();
   Rng b = a;
   EXPECT_TRUE(a == b);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(a.normal(), b.normal());

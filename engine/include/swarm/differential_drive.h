@@ -21,4 +21,8 @@ inline BodyVelocity body_velocity(const WheelCommand& wheels, const EpuckParams&
 // The pose after driving with constant body velocity for dt_s, along the exact arc.
 Pose2 integrate_pose(const Pose2& pose, const BodyVelocity& v, double dt_s);
 
+// Same, with the heading (cos yaw, sin yaw) carried along so that straight motion needs no
+// trigonometry and turning needs one sincos. `heading` is read and updated.
+Pose2 integrate_pose(const Pose2& pose, Vec2& heading, const BodyVelocity& v, double dt_s);
+
 }  // namespace swarm

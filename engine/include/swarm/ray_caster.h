@@ -59,9 +59,9 @@ class RayCaster {
   // Indexes the robots at these positions; call before cast_ir() in a step.
   void set_robots(const std::vector<Vec2>& centres);
 
-  // Casts ps0..ps7 of robot `self` at `pose`: nearest hit of each ray among the boxes and the
-  // other robots, or no hit within range.
-  void cast_ir(int self, const Pose2& pose, std::array<IrHit, kNumIr>& out) const;
+  // Casts ps0..ps7 of robot `self` at `pose` (heading = (cos yaw, sin yaw)): the nearest hit
+  // of each ray among the boxes and the other robots, or no hit within range.
+  void cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<IrHit, kNumIr>& out) const;
 
   // True when no wall or obstacle crosses the segment a-b.
   bool line_of_sight(Vec2 a, Vec2 b) const;

@@ -49,7 +49,6 @@ class Rng {
   void reseed(uint64_t seed) {
     uint64_t sm = seed;
     for (auto& word : s_) word = splitmix64(sm);
-    has_spare_normal_ = false;
   }
 
   // Next raw 64-bit output of xoshiro256**.
@@ -88,36 +87,18 @@ class Rng {
   // True with probability p.
   bool bernoulli(double p) { return uniform01() < p; }
 
-  // Standard normal N(0, 1) by the Marsaglia polar method; the second value of each pair is kept.
-  double normal() {
-    if (has_spare_normal_) {
-      has_spare_normal_ = false;
-      return spare_normal_;
-    }
-    double u, v, s;
-    do {
-      u = 2.0 * uniform01() - 1.0;
-      v = 2.0 * uniform01() - 1.0;
-      s = u * u + v * v;
-    } while (s >= 1.0 || s == 0.0);
-    const double f = std::sqrt(-2.0 * std::log(s) / s);
-    spare_normal_ = v * f;
-    has_spare_normal_ = true;
-    return u * f;
-  }
+  // Standard normal N(0, 1) by the ziggurat method (Doornik 2005, "ZIGNOR", 128 layers): one
+  // 64-bit draw for ~99% of the samples; exp/log only in the wedges and the tail.
+  double normal();
 
   bool operator==(const Rng& o) const {
-    return s_[0] == o.s_[0] && s_[1] == o.s_[1] && s_[2] == o.s_[2] && s_[3] == o.s_[3] &&
-           has_spare_normal_ == o.has_spare_normal_ &&
-           (!has_spare_normal_ || spare_normal_ == o.spare_normal_);
+    return s_[0] == o.s_[0] && s_[1] == o.s_[1] && s_[2] == o.s_[2] && s_[3] == o.s_[3];
   }
 
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
   uint64_t s_[4];
-  double spare_normal_ = 0.0;
-  bool has_spare_normal_ = false;
 };
 
 }  // namespace swarm

@@ -139,6 +139,8 @@ class Simulation {
 
   int64_t step_ = 0;
   std::vector<Pose2> poses_;
+  std::vector<Vec2> headings_;  // (cos yaw, sin yaw) per robot, carried by the integrator
+  IrResponse no_hit_{};         // the reading of a ray that hits nothing
   std::vector<SensorFrame> frames_;
   std::vector<std::array<IrHit, kNumIr>> ir_hits_;
   std::vector<WheelCommand> commands_;
