@@ -134,20 +134,40 @@ TEST(BulletWorld, FullSpeedPileAgainstAWallStaysWithinTolerance) {
 TEST(BulletWorld, RandomSwarmsNeverOverlapOrEscape) {
   // dense random walks in the bench-like box field
   ArenaSpec a = open_room(0.5);
-  a.obstacles = {{"b1", {0.0, 0.0}, {0.15, 0.15}, 0.3}, {"b2", {0.3, 0.3}, {0.1, 0.2}, -0.7}};
+  // includes a 5 mm thin plate, the thinnest an arena may hold: nothing may cross it
+  a.obstacles = {{"b1", {0.0, 0.0}, {0.15, 0.15}, 0.3},
+                 {"b2", {0.3, 0.3}, {0.1, 0.2}, -0.7},
+                 {"plate", {-0.25, 0.2}, {0.4, 0.005}, 0.2}};
   SimulationSpec spec;
   spec.arena = a;
   spec.robots = 40;
+  spec.motors.wheel_noise_fraction = 0.05;
   spec.seed = 9;
   auto sim = Simulation::create(spec, random_walk_controllers(spec.epuck, 0.1));
   ASSERT_TRUE(sim.ok());
   double worst = 0.0;
-  for (int k = 0; k < 500; ++k) {
+  // which side of the plate each robot is on, to catch tunnelling
+  const Box2 plate = make_box({-0.25, 0.2}, {0.2, 0.0025}, 0.2);
+  auto sides = [&] {
+    std::vector<int> side;
+    for (const Pose2& p : sim.value->poses()) side.push_back(plate.to_local(p.position()).y > 0);
+    return side;
+  };
+  std::vector<int> last = sides();
+  for (int k = 0; k < 1500; ++k) {
     sim.value->step();
     worst = std::max(worst, max_exact_overlap(*sim.value));
+    const std::vector<int> now = sides();
+    for (size_t i = 0; i < now.size(); ++i) {
+      // a side change is legal only around the plate's ends
+      const Vec2 l = plate.to_local(sim.value->poses()[i].position());
+      if (now[i] != last[i]) EXPECT_GT(std::abs(l.x), 0.2) << "robot " << i << " crossed the plate";
+    }
+    last = now;
   }
   EXPECT_LE(worst, 2e-4 + 1e-9);
   EXPECT_EQ(sim.value->health().escaped_robots, 0);
+  EXPECT_EQ(sim.value->health().unresolved_contacts, 0);
 }
 
 }  // namespace
