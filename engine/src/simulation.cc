@@ -233,8 +233,11 @@ void Simulation::sense() {
     const Vec2 d = positions_[j] - positions_[i];
     if (dot(d, d) > range2) return;
     if (rp.occlusion && !caster_->line_of_sight(positions_[i], positions_[j])) return;
-    frames_[i].rab.push_back({j, 0.0, 0.0});
-    frames_[j].rab.push_back({i, 0.0, 0.0});
+    // true range and world-frame direction, once per pair (atan2 dominates R&B's cost)
+    const double range = std::sqrt(dot(d, d));
+    const double angle = std::atan2(d.y, d.x);
+    frames_[i].rab.push_back({j, range, angle});
+    frames_[j].rab.push_back({i, range, wrap_angle(angle + kPi)});
   };
   if (n > kRabGridMinRobots && rab_grid_.num_cells() >= kRabGridMinCells) {
     rab_grid_.build(positions_);
@@ -260,9 +263,8 @@ void Simulation::sense() {
     for (size_t k = 0; k < msgs.size(); ++k) {
       RabMessage m = msgs[k];
       if (rp.loss_probability > 0.0 && rng.bernoulli(rp.loss_probability)) continue;
-      const Vec2 d = positions_[m.sender] - positions_[i];
-      double range = length(d);
-      double bearing = std::atan2(d.y, d.x) - poses_[i].yaw_rad;  // atan2: most of R&B's cost
+      double range = m.range_m;
+      double bearing = m.bearing_rad - poses_[i].yaw_rad;  // world direction -> receiver frame
       if (rp.range_noise_sd_m > 0.0) range = std::max(0.0, range + rp.range_noise_sd_m * rng.normal());
       if (rp.bearing_noise_rad > 0.0) bearing += rng.uniform(-rp.bearing_noise_rad, rp.bearing_noise_rad);
       m.range_m = range;

@@ -24,13 +24,35 @@ SimulationSpec busy_spec(uint64_t seed) {
   return s;
 }
 
+// Folds every R&B message (sender, noisy range and bearing) into a hash.
+struct RabHasher : StepObserver {
+  uint64_t h = 0xCBF29CE484222325ULL;
+  int64_t messages = 0;
+  void mix(const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 0x100000001B3ULL;
+  }
+  void on_step(const Simulation& sim) override {
+    for (const SensorFrame& f : sim.frames())
+      for (const RabMessage& m : f.rab) {
+        mix(&m.sender, sizeof m.sender);
+        mix(&m.range_m, sizeof m.range_m);
+        mix(&m.bearing_rad, sizeof m.bearing_rad);
+        ++messages;
+      }
+  }
+};
+
 uint64_t run_hash(const SimulationSpec& spec, const ControllerFactory& f, int steps) {
   auto sim = Simulation::create(spec, f);
   EXPECT_TRUE(sim.ok());
   TrajectoryRecorder rec;
+  RabHasher rab;
   sim.value->add_observer(&rec);
+  sim.value->add_observer(&rab);
   sim.value->run(steps);
-  return rec.hash();
+  EXPECT_GT(rab.messages, steps);  // R&B really ran
+  return rec.hash() ^ (rab.h * 31);
 }
 
 TEST(Determinism, SameSeedSameTrajectory) {
@@ -68,7 +90,7 @@ TEST(Determinism, GoldenTrajectoryHash) {
   const auto spec = busy_spec(2026);
   const uint64_t h = run_hash(spec, random_walk_controllers(spec.epuck, 0.1), 300);
   std::printf("golden trajectory hash: 0x%016llx\n", static_cast<unsigned long long>(h));
-  EXPECT_EQ(h, 0x416ac749aa70bba4ULL);
+  EXPECT_EQ(h, 0x571ecb1f8cd36f69ULL);
 }
 
 }  // namespace
