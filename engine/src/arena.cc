@@ -7,7 +7,9 @@ namespace swarm {
 
 namespace {
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v) {
+  return std::isfinite(v);
+}
 
 void check_range(Problems& out, const std::string& path, double lo_m, double hi_m) {
   if (!finite(lo_m) || !finite(hi_m)) {
@@ -15,8 +17,8 @@ void check_range(Problems& out, const std::string& path, double lo_m, double hi_
   } else if (!(lo_m < hi_m)) {
     out.push_back({path, "minimum must be less than maximum"});
   } else if (hi_m - lo_m > kMaxArenaSide_m || std::abs(lo_m) > 1e3 || std::abs(hi_m) > 1e3) {
-    out.push_back({path, "must span at most " + std::to_string(kMaxArenaSide_m) +
-                             " m within +-1000 m"});
+    out.push_back(
+        {path, "must span at most " + std::to_string(kMaxArenaSide_m) + " m within +-1000 m"});
   }
 }
 

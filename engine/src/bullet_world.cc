@@ -1,8 +1,8 @@
 #include "swarm/bullet_world.h"
 
-#include <algorithm>
-#include <btBulletCollisionCommon.h>
 #include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
+#include <btBulletCollisionCommon.h>
+#include <algorithm>
 
 namespace swarm {
 
@@ -24,8 +24,8 @@ struct BulletWorld::Impl {
   std::vector<Vec2> moved;                                  // per robot, scratch
   std::vector<Contact> contacts;                            // scratch
 
-  std::vector<int> level;                                   // per robot, scratch
-  std::vector<int> queue;                                   // scratch
+  std::vector<int> level;  // per robot, scratch
+  std::vector<int> queue;  // scratch
 
   explicit Impl(double radius) : sphere(radius) {}
 
@@ -113,11 +113,11 @@ BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double ro
                                            &w.box_sphere);
   const double pad = 1.0;
   const int handles = robots + static_cast<int>(statics.size()) + 8;
-  w.broadphase = std::make_unique<btAxisSweep3>(
-      btVector3(bounds.min.x - pad, bounds.min.y - pad, -1.0),
-      btVector3(bounds.max.x + pad, bounds.max.y + pad, 1.0),
-      static_cast<unsigned short>(std::min(handles, 65000)), nullptr,
-      /*disableRaycastAccelerator=*/true);
+  w.broadphase =
+      std::make_unique<btAxisSweep3>(btVector3(bounds.min.x - pad, bounds.min.y - pad, -1.0),
+                                     btVector3(bounds.max.x + pad, bounds.max.y + pad, 1.0),
+                                     static_cast<unsigned short>(std::min(handles, 65000)), nullptr,
+                                     /*disableRaycastAccelerator=*/true);
   w.world = std::make_unique<btCollisionWorld>(&w.dispatcher, w.broadphase.get(), &w.config);
   w.world->setForceUpdateAllAabbs(false);
 
@@ -166,7 +166,9 @@ BulletWorld::~BulletWorld() {
   }
 }
 
-int BulletWorld::num_robots() const { return impl_->robots; }
+int BulletWorld::num_robots() const {
+  return impl_->robots;
+}
 
 void BulletWorld::detect(const std::vector<Vec2>& positions, std::vector<Contact>& out) {
   impl_->set_positions(positions);

@@ -13,14 +13,14 @@ IrMount mount(double x_m, double y_m, double yaw_deg) {
 
 const std::array<IrMount, kNumIr>& epuck_ir_mounts() {
   static const std::array<IrMount, kNumIr> mounts = {{
-      mount(0.030, -0.010, -17.2),   // ps0 front-right
-      mount(0.022, -0.025, -45.9),   // ps1
-      mount(0.000, -0.031, -90.0),   // ps2 right
-      mount(-0.030, -0.015, -151.5), // ps3 rear-right
-      mount(-0.030, 0.015, 151.2),   // ps4 rear-left
-      mount(0.000, 0.031, 90.0),     // ps5 left
-      mount(0.022, 0.025, 45.8),     // ps6
-      mount(0.030, 0.010, 17.1),     // ps7 front-left
+      mount(0.030, -0.010, -17.2),    // ps0 front-right
+      mount(0.022, -0.025, -45.9),    // ps1
+      mount(0.000, -0.031, -90.0),    // ps2 right
+      mount(-0.030, -0.015, -151.5),  // ps3 rear-right
+      mount(-0.030, 0.015, 151.2),    // ps4 rear-left
+      mount(0.000, 0.031, 90.0),      // ps5 left
+      mount(0.022, 0.025, 45.8),      // ps6
+      mount(0.030, 0.010, 17.1),      // ps7 front-left
   }};
   return mounts;
 }
@@ -47,7 +47,8 @@ IrResponse ir_response(double d) {
   if (d >= t[kIrTableRows - 1].distance_m)
     return {t[kIrTableRows - 1].value, t[kIrTableRows - 1].relative_noise_sd};
   // rows are 5 mm apart up to 2 cm, then 1 cm apart: find the upper row directly
-  int i = d <= 0.02 ? static_cast<int>(std::ceil(d / 0.005)) : 4 + static_cast<int>(std::ceil((d - 0.02) / 0.01));
+  int i = d <= 0.02 ? static_cast<int>(std::ceil(d / 0.005))
+                    : 4 + static_cast<int>(std::ceil((d - 0.02) / 0.01));
   i = i < 1 ? 1 : (i > kIrTableRows - 1 ? kIrTableRows - 1 : i);
   while (i > 1 && d <= t[i - 1].distance_m) --i;  // guard against rounding at row boundaries
   while (i < kIrTableRows - 1 && d > t[i].distance_m) ++i;

@@ -7,7 +7,7 @@ namespace swarm {
 namespace {
 
 constexpr int kLayers = 128;
-constexpr double kTailStart = 3.442619855899;     // R: where the tail begins
+constexpr double kTailStart = 3.442619855899;       // R: where the tail begins
 constexpr double kLayerArea = 9.91256303526217e-3;  // V: area of each layer
 
 // Layer edges x[i] and the ratios x[i+1]/x[i] (the fast-accept bounds). Computed once, then

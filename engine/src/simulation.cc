@@ -38,7 +38,9 @@ Aabb2 world_bounds(const ArenaSpec& a) {
   return {{a.x_min_m - pad, a.y_min_m - pad}, {a.x_max_m + pad, a.y_max_m + pad}};
 }
 
-bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+bool finite_in(double v, double lo, double hi) {
+  return std::isfinite(v) && v >= lo && v <= hi;
+}
 
 }  // namespace
 
@@ -48,14 +50,18 @@ Problems validate(const SimulationSpec& s) {
   if (s.robots < 1 || s.robots > kMaxRobots)
     out.push_back({"robots", "must be in [1, " + std::to_string(kMaxRobots) + "]"});
   const EpuckParams& e = s.epuck;
-  if (!finite_in(e.body_radius_m, 0.005, 0.5)) out.push_back({"epuck.body_radius_m", "must be in [0.005, 0.5]"});
-  if (!finite_in(e.wheel_radius_m, 0.001, 0.5)) out.push_back({"epuck.wheel_radius_m", "must be in [0.001, 0.5]"});
-  if (!finite_in(e.axle_length_m, 0.001, 1.0)) out.push_back({"epuck.axle_length_m", "must be in [0.001, 1]"});
+  if (!finite_in(e.body_radius_m, 0.005, 0.5))
+    out.push_back({"epuck.body_radius_m", "must be in [0.005, 0.5]"});
+  if (!finite_in(e.wheel_radius_m, 0.001, 0.5))
+    out.push_back({"epuck.wheel_radius_m", "must be in [0.001, 0.5]"});
+  if (!finite_in(e.axle_length_m, 0.001, 1.0))
+    out.push_back({"epuck.axle_length_m", "must be in [0.001, 1]"});
   if (!finite_in(e.max_wheel_speed_rad_s, 0.0, 100.0))
     out.push_back({"epuck.max_wheel_speed_rad_s", "must be in [0, 100]"});
   if (!(s.ir.range_m > 0.0) || !finite_in(s.ir.range_m, 0.0, 0.5))
     out.push_back({"ir.range_m", "must be in (0, 0.5]"});
-  if (!finite_in(s.ir.noise_scale, 0.0, 10.0)) out.push_back({"ir.noise_scale", "must be in [0, 10]"});
+  if (!finite_in(s.ir.noise_scale, 0.0, 10.0))
+    out.push_back({"ir.noise_scale", "must be in [0, 10]"});
   if (!(s.rab.range_m > 0.0) || !finite_in(s.rab.range_m, 0.0, 100.0))
     out.push_back({"rab.range_m", "must be in (0, 100]"});
   if (!finite_in(s.rab.range_noise_sd_m, 0.0, 10.0))
@@ -131,10 +137,9 @@ Result<std::vector<Pose2>> place_robots(const ArenaSpec& arena, int robots, doub
       }
     }
     if (!placed) {
-      res.problems.push_back({"robots", "cannot place robot " + std::to_string(i) + " of " +
-                                            std::to_string(robots) +
-                                            " without overlap in the spawn region of arena '" +
-                                            arena.name + "'"});
+      res.problems.push_back(
+          {"robots", "cannot place robot " + std::to_string(i) + " of " + std::to_string(robots) +
+                         " without overlap in the spawn region of arena '" + arena.name + "'"});
       return res;
     }
   }
@@ -182,8 +187,10 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
     s.wheel_rng_.emplace_back(
         derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kWheelNoise), id}));
     s.rab_rng_.emplace_back(derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kRabNoise), id}));
-    auto c = controllers ? controllers(i, derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kController), id}))
-                         : nullptr;
+    auto c = controllers
+                 ? controllers(
+                       i, derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kController), id}))
+                 : nullptr;
     if (!c) {
       res.problems.push_back({"controller", "no controller for robot " + std::to_string(i)});
       return res;
@@ -265,8 +272,10 @@ void Simulation::sense() {
       if (rp.loss_probability > 0.0 && rng.bernoulli(rp.loss_probability)) continue;
       double range = m.range_m;
       double bearing = m.bearing_rad - poses_[i].yaw_rad;  // world direction -> receiver frame
-      if (rp.range_noise_sd_m > 0.0) range = std::max(0.0, range + rp.range_noise_sd_m * rng.normal());
-      if (rp.bearing_noise_rad > 0.0) bearing += rng.uniform(-rp.bearing_noise_rad, rp.bearing_noise_rad);
+      if (rp.range_noise_sd_m > 0.0)
+        range = std::max(0.0, range + rp.range_noise_sd_m * rng.normal());
+      if (rp.bearing_noise_rad > 0.0)
+        bearing += rng.uniform(-rp.bearing_noise_rad, rp.bearing_noise_rad);
       m.range_m = range;
       m.bearing_rad = wrap_angle(bearing);
       msgs[kept++] = m;

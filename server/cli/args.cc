@@ -55,7 +55,8 @@ std::string Args::required(const std::string& name) const {
 
 int64_t parse_integer(const std::string& t, const std::string& what, int64_t lo, int64_t hi) {
   const std::string range = " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  if (t.empty() || t.size() > 20) throw UsageError(what + ": expected an integer" + range + ", got '" + t + "'");
+  if (t.empty() || t.size() > 20)
+    throw UsageError(what + ": expected an integer" + range + ", got '" + t + "'");
   errno = 0;
   char* end = nullptr;
   const long long v = std::strtoll(t.c_str(), &end, 10);

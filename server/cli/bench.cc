@@ -51,10 +51,11 @@ int bench_main(const std::vector<std::string>& argv) {
   if (!arena.ok()) throw std::runtime_error("built-in arena 'bench' is broken");
 
   if (!as_json)
-    std::printf("bench arena, Braitenberg, dt 0.1 s, 8 IR, R&B %s, 1 thread, median of %d runs of "
-                ">= %g s\n%8s %18s %12s %14s\n",
-                rab ? "on" : "off", runs, seconds, "robots", "robot-steps/s", "steps/run",
-                "max overlap mm");
+    std::printf(
+        "bench arena, Braitenberg, dt 0.1 s, 8 IR, R&B %s, 1 thread, median of %d runs of "
+        ">= %g s\n%8s %18s %12s %14s\n",
+        rab ? "on" : "off", runs, seconds, "robots", "robot-steps/s", "steps/run",
+        "max overlap mm");
   for (int64_t n : counts) {
     SimulationSpec spec;
     spec.arena = arena.value;

@@ -51,7 +51,9 @@ int arenas(const std::vector<std::string>& args) {
 
 }  // namespace
 
-int arenas_main(const std::vector<std::string>& args) { return arenas(args); }
+int arenas_main(const std::vector<std::string>& args) {
+  return arenas(args);
+}
 
 }  // namespace swarm::cli
 

@@ -58,8 +58,9 @@ void write_trajectories(const std::filesystem::path& file, const TrajectoryRecor
 }  // namespace
 
 int simulate_main(const std::vector<std::string>& argv) {
-  const Args args(argv, {"arena", "robots", "controller", "wheels", "steps", "seed", "out", "rab",
-                         "wheel-noise", "ir-noise"},
+  const Args args(argv,
+                  {"arena", "robots", "controller", "wheels", "steps", "seed", "out", "rab",
+                   "wheel-noise", "ir-noise"},
                   {});
   SimulationSpec spec;
   auto arena = config::load_arena(args.required("arena"));
@@ -110,7 +111,8 @@ int simulate_main(const std::vector<std::string>& argv) {
   sim.add_observer(&rec);
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(steps);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::filesystem::path dir(out_dir);
   std::error_code ec;

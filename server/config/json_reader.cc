@@ -38,7 +38,8 @@ bool nesting_ok(std::string_view text, int max_depth) {
 
 bool parse_document(std::string_view text, json& out, Problems& problems) {
   if (text.size() > kMaxDocumentBytes) {
-    problems.push_back({"", "document larger than " + std::to_string(kMaxDocumentBytes) + " bytes"});
+    problems.push_back(
+        {"", "document larger than " + std::to_string(kMaxDocumentBytes) + " bytes"});
     return false;
   }
   if (!nesting_ok(text, kMaxNestingDepth)) {
@@ -52,7 +53,8 @@ bool parse_document(std::string_view text, json& out, Problems& problems) {
     std::string what = e.what();
     auto pos = what.find("] ");
     if (pos != std::string::npos) pos += 2;
-    problems.push_back({"", "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos))});
+    problems.push_back(
+        {"", "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos))});
     return false;
   }
   return true;
@@ -68,14 +70,22 @@ std::string index(const std::string& parent, size_t i) {
 
 const char* type_name(const json& v) {
   switch (v.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::binary: return "binary";
-    case json::value_t::discarded: return "invalid";
-    default: return "a number";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array";
+    case json::value_t::string:
+      return "a string";
+    case json::value_t::boolean:
+      return "a boolean";
+    case json::value_t::binary:
+      return "binary";
+    case json::value_t::discarded:
+      return "invalid";
+    default:
+      return "a number";
   }
 }
 

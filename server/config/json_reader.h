@@ -46,7 +46,9 @@ class Reader {
   void string(const char* key, std::string& out, bool required = false, size_t max_len = 256);
   // a two-element array of numbers
   void pair(const char* key, double& a, double& b, bool required = false);
-  void vec2(const char* key, Vec2& out, bool required = false) { pair(key, out.x, out.y, required); }
+  void vec2(const char* key, Vec2& out, bool required = false) {
+    pair(key, out.x, out.y, required);
+  }
 
   void problem(const std::string& sub_path, const std::string& message);
 

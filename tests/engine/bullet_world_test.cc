@@ -20,7 +20,8 @@ TEST(BulletWorld, ContactDepthsMatchExactGeometry) {
   // random robot positions around boxes: every overlap that exact geometry sees, Bullet reports
   // with the same depth and normal
   Rng rng(5);
-  std::vector<Box2> boxes = {make_box({0, 0}, {0.1, 0.05}, 0.4), make_box({0.3, 0}, {0.02, 0.2}, 0)};
+  std::vector<Box2> boxes = {make_box({0, 0}, {0.1, 0.05}, 0.4),
+                             make_box({0.3, 0}, {0.02, 0.2}, 0)};
   BulletWorld world(boxes, 2, kR, {{-1, -1}, {1, 1}});
   std::vector<Contact> contacts;
   int checked = 0;

@@ -29,7 +29,7 @@ TEST(Braitenberg, TurnsInPlaceAwayFromAFrontObstacle) {
   f.ir_raw[6] = 800;
   WheelCommand w = c.act(f);
   EXPECT_NEAR(w.left_rad_s, -w.right_rad_s, 1e-12);  // in place
-  EXPECT_GT(w.left_rad_s, 0.0);                       // clockwise: away from the left
+  EXPECT_GT(w.left_rad_s, 0.0);                      // clockwise: away from the left
   // keeps turning the same way while the front is blocked, even if the side readings swap
   f.ir_raw[0] = 2000;
   f.ir_raw[1] = 1000;

@@ -69,7 +69,8 @@ TEST(Determinism, UnaffectedByASimulationOnAnotherThread) {
   const auto f = braitenberg_controllers(spec.epuck);
   const uint64_t alone = run_hash(spec, f, 400);
   uint64_t other = 0, mine = 0;
-  std::thread t([&] { other = run_hash(busy_spec(6), random_walk_controllers(spec.epuck, 0.1), 800); });
+  std::thread t(
+      [&] { other = run_hash(busy_spec(6), random_walk_controllers(spec.epuck, 0.1), 800); });
   mine = run_hash(spec, f, 400);
   t.join();
   EXPECT_EQ(mine, alone);

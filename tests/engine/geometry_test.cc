@@ -51,9 +51,9 @@ TEST(RayBox, AgreesWithEdgeIntersectionOnRandomRays) {
   int hits = 0, misses = 0;
   double worst = 0.0;
   for (int i = 0; i < 50000; ++i) {
-    const Box2 b = make_box({rng.uniform(-1, 1), rng.uniform(-1, 1)},
-                            {rng.uniform(0.005, 0.4), rng.uniform(0.005, 0.4)},
-                            rng.uniform(-kPi, kPi));
+    const Box2 b =
+        make_box({rng.uniform(-1, 1), rng.uniform(-1, 1)},
+                 {rng.uniform(0.005, 0.4), rng.uniform(0.005, 0.4)}, rng.uniform(-kPi, kPi));
     const Vec2 o{rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)};
     const double a = rng.uniform(-kPi, kPi);
     const Vec2 d{std::cos(a), std::sin(a)};
@@ -105,8 +105,8 @@ TEST(RayCircle, AgreesWithBisectionOnRandomRays) {
 TEST(RayBox, KnownCases) {
   const Box2 b = make_box({1.0, 0.0}, {0.1, 0.2}, 0.0);
   EXPECT_DOUBLE_EQ(ray_box({0, 0}, {1, 0}, 2.0, b), 0.9);
-  EXPECT_LT(ray_box({0, 0}, {-1, 0}, 2.0, b), 0.0);   // pointing away
-  EXPECT_LT(ray_box({0, 0}, {1, 0}, 0.5, b), 0.0);    // too short
+  EXPECT_LT(ray_box({0, 0}, {-1, 0}, 2.0, b), 0.0);            // pointing away
+  EXPECT_LT(ray_box({0, 0}, {1, 0}, 0.5, b), 0.0);             // too short
   EXPECT_DOUBLE_EQ(ray_box({1.0, 0.0}, {1, 0}, 2.0, b), 0.0);  // starts inside
   // a box rotated 45 degrees presents its corner to the ray
   const Box2 r = make_box({1.0, 0.0}, {0.1, 0.1}, kPi / 4);

@@ -77,7 +77,8 @@ TEST(ArenaJson, TestCorridorGapLetsOneRobotThrough) {
   ASSERT_TRUE(a.ok());
   const auto& o = a.value.obstacles;
   ASSERT_EQ(o.size(), 2u);
-  const double gap = (o[1].center_m.x - 0.5 * o[1].size_m.x) - (o[0].center_m.x + 0.5 * o[0].size_m.x);
+  const double gap =
+      (o[1].center_m.x - 0.5 * o[1].size_m.x) - (o[0].center_m.x + 0.5 * o[0].size_m.x);
   EXPECT_GT(gap, 0.074);
   EXPECT_LT(gap, 0.1);
 }

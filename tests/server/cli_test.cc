@@ -1,6 +1,7 @@
 // Tests for server/cli: the `swarmmap` binary end to end (exit codes, messages, output files).
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -8,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
@@ -47,11 +47,15 @@ TEST(Cli, BadArgumentsExitTwoAndNameTheArgument) {
       {"simulate --arena environment_1 --robots x --controller constant" + out, "--robots"},
       {"simulate --arena nowhere --robots 4 --controller constant" + out, "nowhere"},
       {"simulate --arena environment_1 --robots 4 --controller dance" + out, "--controller"},
-      {"simulate --arena environment_1 --robots 4 --controller constant --wheels 1" + out, "--wheels"},
-      {"simulate --arena environment_1 --robots 4 --controller constant --wheels 1,99" + out, "--wheels"},
-      {"simulate --arena environment_1 --robots 4 --controller constant --steps -5" + out, "--steps"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --wheels 1" + out,
+       "--wheels"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --wheels 1,99" + out,
+       "--wheels"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --steps -5" + out,
+       "--steps"},
       {"simulate --arena environment_1 --robots 4 --controller constant --seed -1" + out, "--seed"},
-      {"simulate --arena environment_1 --robots 4 --controller constant --bogus 1" + out, "--bogus"},
+      {"simulate --arena environment_1 --robots 4 --controller constant --bogus 1" + out,
+       "--bogus"},
       {"simulate --robots 4 --controller constant" + out, "--arena"},
       {"simulate --arena environment_1 --robots 4 --controller constant", "--out"},
       {"simulate --arena environment_1 --robots 500 --controller constant" + out, "cannot place"},
@@ -78,15 +82,18 @@ TEST(Cli, BadArenaFileListsEveryProblem) {
   const CliRun r = swarmmap("arenas " + file);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("extra: unknown key"), std::string::npos) << r.output;
-  const CliRun s = swarmmap("simulate --arena " + file + " --robots 1 --controller braitenberg --out " + dir);
+  const CliRun s =
+      swarmmap("simulate --arena " + file + " --robots 1 --controller braitenberg --out " + dir);
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.output.find("extra"), std::string::npos) << s.output;
 }
 
 TEST(Cli, SimulateWritesTrajectoriesAndSummary) {
   const std::string dir = temp_dir("sim");
-  const CliRun r = swarmmap("simulate --arena environment_1 --robots 3 --controller braitenberg "
-                         "--steps 50 --seed 4 --out " + dir);
+  const CliRun r = swarmmap(
+      "simulate --arena environment_1 --robots 3 --controller braitenberg "
+      "--steps 50 --seed 4 --out " +
+      dir);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("trajectories.csv"), std::string::npos);
   std::ifstream csv(dir + "/trajectories.csv");
@@ -121,7 +128,9 @@ TEST(Cli, SimulateWritesTrajectoriesAndSummary) {
 
 TEST(Cli, SimulateIsReproducible) {
   const std::string a = temp_dir("rep_a"), b = temp_dir("rep_b");
-  const std::string args = "simulate --arena env_a_angled --robots 5 --controller random --steps 200 --seed 9 --rab on --out ";
+  const std::string args =
+      "simulate --arena env_a_angled --robots 5 --controller random --steps 200 --seed 9 --rab on "
+      "--out ";
   ASSERT_EQ(swarmmap(args + a).code, 0);
   ASSERT_EQ(swarmmap(args + b).code, 0);
   auto slurp = [](const std::string& f) {
@@ -134,7 +143,10 @@ TEST(Cli, SimulateIsReproducible) {
 
 TEST(Cli, ConstantControllerDrivesStraight) {
   const std::string dir = temp_dir("const");
-  const CliRun r = swarmmap("simulate --arena empty --robots 1 --controller constant --wheels 3,3 --steps 10 --ir-noise 0 --out " + dir);
+  const CliRun r = swarmmap(
+      "simulate --arena empty --robots 1 --controller constant --wheels 3,3 --steps 10 --ir-noise "
+      "0 --out " +
+      dir);
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream js(dir + "/summary.json");
   const auto s = nlohmann::json::parse(js);

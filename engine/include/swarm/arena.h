@@ -10,9 +10,9 @@
 namespace swarm {
 
 struct ObstacleSpec {
-  std::string name;        // optional, for humans
-  Vec2 center_m;           // world frame
-  Vec2 size_m;             // full width (local x) and depth (local y), each > 0
+  std::string name;           // optional, for humans
+  Vec2 center_m;              // world frame
+  Vec2 size_m;                // full width (local x) and depth (local y), each > 0
   double rotation_rad = 0.0;  // counter-clockwise
 };
 

@@ -17,16 +17,16 @@
 namespace swarm {
 
 struct Contact {
-  int a = 0;        // robot index
-  int b = 0;        // robot index (> a), or num_robots + static box index
-  Vec2 normal;      // unit, pointing from b towards a
+  int a = 0;             // robot index
+  int b = 0;             // robot index (> a), or num_robots + static box index
+  Vec2 normal;           // unit, pointing from b towards a
   double depth_m = 0.0;  // > 0
 };
 
 struct ProjectionResult {
-  int iterations = 0;             // detection passes used
-  bool converged = true;          // deepest contact <= tolerance at the end
-  double max_depth_m = 0.0;       // deepest contact left
+  int iterations = 0;        // detection passes used
+  bool converged = true;     // deepest contact <= tolerance at the end
+  double max_depth_m = 0.0;  // deepest contact left
 };
 
 class BulletWorld {

@@ -35,9 +35,9 @@ class ConstantController final : public Controller {
 };
 
 struct BraitenbergParams {
-  double base_speed_fraction = 0.8;  // of the maximum wheel speed, when the way is clear
-  double turn_threshold_raw = 300.0; // front reading (ps0, ps1, ps6, ps7) that triggers a turn
-  double steer_gain = 0.6;           // side-sensor steering while driving, fraction of max speed
+  double base_speed_fraction = 0.8;   // of the maximum wheel speed, when the way is clear
+  double turn_threshold_raw = 300.0;  // front reading (ps0, ps1, ps6, ps7) that triggers a turn
+  double steer_gain = 0.6;            // side-sensor steering while driving, fraction of max speed
 };
 
 // Obstacle avoidance: drives at 0.8 x max speed, steers away from side readings, and turns in
@@ -56,10 +56,10 @@ class BraitenbergController final : public Controller {
 };
 
 struct RandomWalkParams {
-  double speed_fraction = 0.8;        // forward speed, fraction of max
-  double mean_straight_s = 3.0;       // mean of the exponential straight-run duration
-  double max_turn_s = 1.0;            // turn in place for U[0.1, max] s in a random direction
-  double avoid_threshold_raw = 300.0; // front reading that starts a turn early
+  double speed_fraction = 0.8;         // forward speed, fraction of max
+  double mean_straight_s = 3.0;        // mean of the exponential straight-run duration
+  double max_turn_s = 1.0;             // turn in place for U[0.1, max] s in a random direction
+  double avoid_threshold_raw = 300.0;  // front reading that starts a turn early
 };
 
 // Random walk: straight runs of random length separated by turns of random angle. Turns also

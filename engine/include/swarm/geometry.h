@@ -32,10 +32,18 @@ struct Vec2 {
   bool operator!=(Vec2 o) const { return !(*this == o); }
 };
 
-inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double length(Vec2 v) { return std::sqrt(dot(v, v)); }
-inline Vec2 rotate(Vec2 v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
+inline double dot(Vec2 a, Vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
+inline double cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+inline double length(Vec2 v) {
+  return std::sqrt(dot(v, v));
+}
+inline Vec2 rotate(Vec2 v, double c, double s) {
+  return {c * v.x - s * v.y, s * v.x + c * v.y};
+}
 
 // Wraps an angle to [-pi, pi).
 inline double wrap_angle(double a) {
@@ -133,7 +141,8 @@ inline double slab_entry(Vec2 lo, Vec2 ld, double max_t, Vec2 h) {
 // Same for a box. A ray starting inside the box hits at 0.
 inline double ray_box(Vec2 origin, Vec2 dir, double max_t, const Box2& box) {
   const Vec2 lo = box.to_local(origin);
-  const Vec2 ld{box.cos_yaw * dir.x + box.sin_yaw * dir.y, -box.sin_yaw * dir.x + box.cos_yaw * dir.y};
+  const Vec2 ld{box.cos_yaw * dir.x + box.sin_yaw * dir.y,
+                -box.sin_yaw * dir.x + box.cos_yaw * dir.y};
   return slab_entry(lo, ld, max_t, box.half_extents);
 }
 

@@ -16,9 +16,8 @@ struct IrHit {
   enum Kind : uint8_t { kNone = 0, kStatic = 1, kRobot = 2 };
   double distance_m = 0.0;  // from the sensor; the ray length when nothing is hit
   Kind kind = kNone;
-  int id = -1;              // static box index (walls first) or robot index
+  int id = -1;  // static box index (walls first) or robot index
 };
-
 
 // Cell-bucketed points (robot centres), rebuilt every step. Iteration order is deterministic:
 // cells in row-major order, points in index order within a cell.

@@ -11,9 +11,9 @@ namespace swarm {
 
 // One message received over Range & Bearing from a team-mate in range and in line of sight.
 struct RabMessage {
-  int sender = 0;           // robot index of the emitter
-  double range_m = 0.0;     // noisy centre-to-centre distance
-  double bearing_rad = 0.0; // noisy direction of the sender in the receiver's frame, [-pi, pi)
+  int sender = 0;            // robot index of the emitter
+  double range_m = 0.0;      // noisy centre-to-centre distance
+  double bearing_rad = 0.0;  // noisy direction of the sender in the receiver's frame, [-pi, pi)
 };
 
 struct SensorFrame {

@@ -11,8 +11,8 @@
 
 #include "swarm/arena.h"
 #include "swarm/bullet_world.h"
-#include "swarm/differential_drive.h"
 #include "swarm/controller.h"
+#include "swarm/differential_drive.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
 #include "swarm/problem.h"
@@ -41,8 +41,8 @@ struct MotorParams {
 };
 
 struct PhysicsOptions {
-  double control_period_s = 0.1;       // one control step (10 Hz)
-  double contact_tolerance_m = 2e-4;   // deepest overlap left after a step
+  double control_period_s = 0.1;        // one control step (10 Hz)
+  double contact_tolerance_m = 2e-4;    // deepest overlap left after a step
   int max_projection_iterations = 256;  // cap on contact detection passes per substep
   // a substep moves a robot by at most this fraction of its radius, so nothing tunnels
   double max_substep_travel_fraction = 0.5;
@@ -77,8 +77,8 @@ struct StepHealth {
 };
 
 struct RobotStats {
-  double distance_m = 0.0;  // path length actually travelled
-  int64_t collisions = 0;   // contacts begun (with a wall, an obstacle or a robot)
+  double distance_m = 0.0;    // path length actually travelled
+  int64_t collisions = 0;     // contacts begun (with a wall, an obstacle or a robot)
   int64_t contact_steps = 0;  // control steps with at least one contact
 };
 
@@ -95,7 +95,7 @@ class Simulation {
  public:
   // Builds the world (placing robots unless start poses are given) and one controller per robot.
   static Result<std::unique_ptr<Simulation>> create(const SimulationSpec& spec,
-                                                     const ControllerFactory& controllers);
+                                                    const ControllerFactory& controllers);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -169,6 +169,5 @@ class Simulation {
 // Random, non-overlapping start poses in the arena's spawn region (1 mm clearance to everything).
 Result<std::vector<Pose2>> place_robots(const ArenaSpec& arena, int robots, double radius_m,
                                         uint64_t seed);
-
 
 }  // namespace swarm
