@@ -5,44 +5,31 @@
 namespace swarm {
 
 namespace {
-
-constexpr int kLayers = 128;
+constexpr int kLayers = kZigguratLayers;
 constexpr double kTailStart = 3.442619855899;       // R: where the tail begins
 constexpr double kLayerArea = 9.91256303526217e-3;  // V: area of each layer
+}  // namespace
 
-// Layer edges x[i] and the ratios x[i+1]/x[i] (the fast-accept bounds). Computed once, then
-// only read: a constant table, not shared mutable state.
-struct ZigguratTables {
-  double x[kLayers + 1];
-  double ratio[kLayers];
-  ZigguratTables() {
-    double f = std::exp(-0.5 * kTailStart * kTailStart);
-    x[0] = kLayerArea / f;  // the bottom layer includes the tail
-    x[1] = kTailStart;
-    x[kLayers] = 0.0;
-    for (int i = 2; i < kLayers; ++i) {
-      x[i] = std::sqrt(-2.0 * std::log(kLayerArea / x[i - 1] + f));
-      f = std::exp(-0.5 * x[i] * x[i]);
-    }
-    for (int i = 0; i < kLayers; ++i) ratio[i] = x[i + 1] / x[i];
+ZigguratTables::ZigguratTables() {
+  double f = std::exp(-0.5 * kTailStart * kTailStart);
+  x[0] = kLayerArea / f;  // the bottom layer includes the tail
+  x[1] = kTailStart;
+  x[kLayers] = 0.0;
+  for (int i = 2; i < kLayers; ++i) {
+    x[i] = std::sqrt(-2.0 * std::log(kLayerArea / x[i - 1] + f));
+    f = std::exp(-0.5 * x[i] * x[i]);
   }
-};
+  for (int i = 0; i < kLayers; ++i) ratio[i] = x[i + 1] / x[i];
+}
 
-const ZigguratTables& tables() {
+const ZigguratTables& ziggurat_tables() {
   static const ZigguratTables t;
   return t;
 }
 
-}  // namespace
-
-double Rng::normal() {
-  const ZigguratTables& t = tables();
+double Rng::normal_slow(int i, double u) {
+  const ZigguratTables& t = ziggurat_tables();
   for (;;) {
-    const uint64_t bits = next_u64();
-    const int i = static_cast<int>(bits & (kLayers - 1));
-    // the upper 53 bits give u in [-1, 1)
-    const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;
-    if (std::abs(u) < t.ratio[i]) return u * t.x[i];  // inside the layer's rectangle
     if (i == 0) {
       // the tail beyond R (Marsaglia 1964), sign from u
       double a, b;
@@ -57,6 +44,11 @@ double Rng::normal() {
     const double f0 = std::exp(-0.5 * (t.x[i] * t.x[i] - xx * xx));
     const double f1 = std::exp(-0.5 * (t.x[i + 1] * t.x[i + 1] - xx * xx));
     if (f1 + uniform01() * (f0 - f1) < 1.0) return xx;
+    // rejected: draw again, fast path first
+    const uint64_t bits = next_u64();
+    i = static_cast<int>(bits & (kLayers - 1));
+    u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;
+    if (std::abs(u) < t.ratio[i]) return u * t.x[i];
   }
 }
 

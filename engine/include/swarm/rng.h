@@ -42,6 +42,16 @@ enum class Stream : uint64_t {
   kController = 5,
 };
 
+// Layer edges x[i] and the ratios x[i+1]/x[i] of the normal ziggurat, computed once and then only
+// read (a constant table, not shared mutable state).
+constexpr int kZigguratLayers = 128;
+struct ZigguratTables {
+  ZigguratTables();
+  double x[kZigguratLayers + 1];
+  double ratio[kZigguratLayers];
+};
+const ZigguratTables& ziggurat_tables();
+
 class Rng {
  public:
   explicit Rng(uint64_t seed = 0) { reseed(seed); }
@@ -89,7 +99,15 @@ class Rng {
 
   // Standard normal N(0, 1) by the ziggurat method (Doornik 2005, "ZIGNOR", 128 layers): one
   // 64-bit draw for ~99% of the samples; exp/log only in the wedges and the tail.
-  double normal();
+  double normal() {
+    const ZigguratTables& t = ziggurat_tables();
+    const uint64_t bits = next_u64();
+    const int i = static_cast<int>(bits & (kZigguratLayers - 1));
+    // the upper 53 bits give u in [-1, 1)
+    const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;
+    if (std::abs(u) < t.ratio[i]) return u * t.x[i];  // inside the layer's rectangle
+    return normal_slow(i, u);
+  }
 
   bool operator==(const Rng& o) const {
     return s_[0] == o.s_[0] && s_[1] == o.s_[1] && s_[2] == o.s_[2] && s_[3] == o.s_[3];
@@ -97,6 +115,8 @@ class Rng {
 
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  // the wedge and tail of the ziggurat, after the fast path rejected layer i with value u
+  double normal_slow(int i, double u);
 
   uint64_t s_[4];
 };
