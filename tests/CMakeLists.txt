@@ -29,3 +29,11 @@ swarm_test(server_tests
   server/cli_test.cc
 )
 add_dependencies(server_tests swarmmap)
+
+# micro-benchmarks (Google Benchmark): built with the tests, smoke-run by ctest so they keep working
+find_package(benchmark REQUIRED)
+add_executable(engine_bench bench/engine_bench.cc)
+target_link_libraries(engine_bench PRIVATE swarm_config benchmark::benchmark)
+add_test(NAME engine_bench_smoke
+         COMMAND engine_bench --benchmark_min_time=0.001 --benchmark_filter=robots:4)
+set_tests_properties(engine_bench_smoke PROPERTIES LABELS bench)
