@@ -1,15 +1,6 @@
 #include "swarm/trajectory.h"
 
-#include <cstring>
-
 namespace swarm {
-
-void TrajectoryRecorder::on_step(const Simulation& sim) {
-  const auto& poses = sim.poses();
-  const auto& frames = sim.frames();
-  for (int i = 0; i < sim.num_robots(); ++i)
-    rows_.push_back({sim.steps_done(), i, poses[i], frames[i].ir_raw});
-}
 
 namespace {
 void fnv(uint64_t& h, const void* data, size_t n) {
@@ -21,16 +12,28 @@ void fnv(uint64_t& h, const void* data, size_t n) {
 }
 }  // namespace
 
-uint64_t TrajectoryRecorder::hash() const {
-  uint64_t h = 0xCBF29CE484222325ULL;
-  for (const TrajectoryRow& r : rows_) {
-    fnv(h, &r.step, sizeof r.step);
-    fnv(h, &r.robot, sizeof r.robot);
-    const double pose[3] = {r.pose.x_m, r.pose.y_m, r.pose.yaw_rad};
-    fnv(h, pose, sizeof pose);
-    fnv(h, r.ir_raw.data(), sizeof(double) * r.ir_raw.size());
+void TrajectoryHash::add(const TrajectoryRow& r) {
+  fnv(h_, &r.step, sizeof r.step);
+  fnv(h_, &r.robot, sizeof r.robot);
+  const double pose[3] = {r.pose.x_m, r.pose.y_m, r.pose.yaw_rad};
+  fnv(h_, pose, sizeof pose);
+  fnv(h_, r.ir_raw.data(), sizeof(double) * r.ir_raw.size());
+}
+
+void current_rows(const Simulation& sim, std::vector<TrajectoryRow>& out) {
+  out.clear();
+  const auto& poses = sim.poses();
+  const auto& frames = sim.frames();
+  for (int i = 0; i < sim.num_robots(); ++i)
+    out.push_back({sim.steps_done(), i, poses[i], frames[i].ir_raw});
+}
+
+void TrajectoryRecorder::on_step(const Simulation& sim) {
+  current_rows(sim, step_rows_);
+  for (const TrajectoryRow& r : step_rows_) {
+    hash_.add(r);
+    rows_.push_back(r);
   }
-  return h;
 }
 
 }  // namespace swarm

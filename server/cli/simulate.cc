@@ -24,36 +24,58 @@ std::string format_double(double v) {
 namespace {
 
 constexpr int64_t kMaxSteps = 1000000;
-constexpr int64_t kMaxRobotSteps = 20000000;  // bounds the trajectory file (about 2 GB)
+constexpr int64_t kMaxRobotSteps = 10000000;  // bounds the trajectory file (about 1.6 GB)
 
 nlohmann::json pose_json(const Pose2& p) {
   return {{"x_m", p.x_m}, {"y_m", p.y_m}, {"yaw_rad", p.yaw_rad}};
 }
 
-void write_trajectories(const std::filesystem::path& file, const TrajectoryRecorder& rec) {
-  std::ofstream out(file, std::ios::binary);
-  out << "step,robot,x,y,yaw";
-  for (int s = 0; s < kNumIr; ++s) out << ",ir" << s;
-  out << '\n';
-  std::string line;
-  for (const TrajectoryRow& r : rec.rows()) {
-    line.clear();
-    line += std::to_string(r.step);
-    line += ',';
-    line += std::to_string(r.robot);
-    for (double v : {r.pose.x_m, r.pose.y_m, r.pose.yaw_rad}) {
-      line += ',';
-      line += format_double(v);
-    }
-    for (double v : r.ir_raw) {
-      line += ',';
-      line += format_double(v);
-    }
-    line += '\n';
-    out << line;
+// Streams trajectories.csv while the simulation runs, so that memory does not grow with the run.
+class CsvTrajectoryWriter final : public StepObserver {
+ public:
+  explicit CsvTrajectoryWriter(const std::filesystem::path& file)
+      : file_(file), out_(file, std::ios::binary) {
+    out_ << "step,robot,x,y,yaw";
+    for (int s = 0; s < kNumIr; ++s) out_ << ",ir" << s;
+    out_ << '\n';
   }
-  if (!out) throw std::runtime_error("cannot write " + file.string());
-}
+
+  void on_step(const Simulation& sim) override {
+    current_rows(sim, rows_);
+    line_.clear();
+    for (const TrajectoryRow& r : rows_) {
+      hash_.add(r);
+      line_ += std::to_string(r.step);
+      line_ += ',';
+      line_ += std::to_string(r.robot);
+      for (double v : {r.pose.x_m, r.pose.y_m, r.pose.yaw_rad}) {
+        line_ += ',';
+        line_ += format_double(v);
+      }
+      for (double v : r.ir_raw) {
+        line_ += ',';
+        line_ += format_double(v);
+      }
+      line_ += '\n';
+    }
+    out_ << line_;
+  }
+
+  // Flushes and reports a write failure (disk full, removed directory) as an exception.
+  void finish() {
+    out_.flush();
+    if (!out_) throw std::runtime_error("cannot write " + file_.string());
+  }
+  bool ok() const { return static_cast<bool>(out_); }
+  uint64_t hash() const { return hash_.value(); }
+
+ private:
+  std::filesystem::path file_;
+  std::ofstream out_;
+  std::vector<TrajectoryRow> rows_;
+  std::string line_;
+  TrajectoryHash hash_;
+};
 
 }  // namespace
 
@@ -107,22 +129,21 @@ int simulate_main(const std::vector<std::string>& argv) {
   }
   Simulation& sim = *created.value;
   const std::vector<Pose2> initial = sim.poses();
-  TrajectoryRecorder rec;
-  sim.add_observer(&rec);
-  const auto t0 = std::chrono::steady_clock::now();
-  sim.run(steps);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::filesystem::path dir(out_dir);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    std::cerr << "swarmmap simulate: cannot create --out directory '" << out_dir
-              << "': " << ec.message() << "\n";
-    return kExitFailure;
-  }
-  write_trajectories(dir / "trajectories.csv", rec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw UsageError("--out: cannot create directory '" + out_dir + "'" +
+                     (ec ? ": " + ec.message() : ""));
+  CsvTrajectoryWriter csv(dir / "trajectories.csv");
+  if (!csv.ok()) throw UsageError("--out: cannot write in '" + out_dir + "'");
+  sim.add_observer(&csv);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(steps);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  csv.finish();
 
   nlohmann::json summary;
   summary["arena"] = spec.arena.name;
@@ -130,7 +151,7 @@ int simulate_main(const std::vector<std::string>& argv) {
   summary["seed"] = spec.seed;
   summary["steps"] = steps;
   summary["control_period_s"] = spec.physics.control_period_s;
-  summary["trajectory_hash"] = rec.hash();
+  summary["trajectory_hash"] = csv.hash();
   const StepHealth& h = sim.health();
   summary["health"] = {{"failed", h.failed()},
                        {"invalid_commands", h.invalid_commands},

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include "swarm/trajectory.h"
 
 namespace {
 
@@ -124,6 +126,48 @@ TEST(Cli, SimulateWritesTrajectoriesAndSummary) {
   EXPECT_EQ(step, "50");
   EXPECT_EQ(robot, "2");
   EXPECT_EQ(std::stod(x), summary["robots"][2]["final_pose"]["x_m"].get<double>());
+}
+
+TEST(Cli, CsvReproducesTheTrajectoryBitForBit) {
+  // hashing the parsed CSV rows gives the hash of the in-memory trajectory in summary.json
+  const std::string dir = temp_dir("bits");
+  const CliRun r = swarmmap(
+      "simulate --arena bench --robots 6 --controller random --steps 120 --seed 77 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream csv(dir + "/trajectories.csv");
+  std::string line;
+  std::getline(csv, line);
+  swarm::TrajectoryHash hash;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    ASSERT_EQ(f.size(), 13u);
+    swarm::TrajectoryRow row;
+    row.step = std::stoll(f[0]);
+    row.robot = std::stoi(f[1]);
+    row.pose = {std::strtod(f[2].c_str(), nullptr), std::strtod(f[3].c_str(), nullptr),
+                std::strtod(f[4].c_str(), nullptr)};
+    for (int k = 0; k < 8; ++k) row.ir_raw[k] = std::strtod(f[5 + k].c_str(), nullptr);
+    hash.add(row);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 720);
+  std::ifstream js(dir + "/summary.json");
+  const auto summary = nlohmann::json::parse(js);
+  EXPECT_EQ(summary["trajectory_hash"].get<uint64_t>(), hash.value());
+}
+
+TEST(Cli, OutMustBeADirectory) {
+  const std::string dir = temp_dir("notadir");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/file") << "x";
+  const CliRun r =
+      swarmmap("simulate --arena empty --robots 1 --controller braitenberg --out " + dir + "/file");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
 }
 
 TEST(Cli, SimulateIsReproducible) {
