@@ -89,6 +89,14 @@ const char* type_name(const json& v) {
   }
 }
 
+const json* Reader::find(const char* key, bool required) {
+  if (!has(key)) {
+    if (required) problem(key, "is required");
+    return nullptr;
+  }
+  return &j_.at(key);
+}
+
 void Reader::problem(const std::string& sub_path, const std::string& message) {
   problems_.push_back({sub_path.empty() ? path_ : join(path_, sub_path), message});
 }
@@ -110,11 +118,9 @@ bool Reader::expect_object(std::initializer_list<const char*> allowed) {
 }
 
 void Reader::number(const char* key, double& out, bool required) {
-  if (!has(key)) {
-    if (required) problem(key, "is required");
-    return;
-  }
-  const json& v = j_.at(key);
+  const json* found = find(key, required);
+  if (!found) return;
+  const json& v = *found;
   if (!v.is_number()) {
     problem(key, std::string("must be a number, got ") + type_name(v));
     return;
@@ -142,11 +148,9 @@ void Reader::number_in(const char* key, double& out, double lo, double hi, bool 
 }
 
 void Reader::integer_in(const char* key, int64_t& out, int64_t lo, int64_t hi, bool required) {
-  if (!has(key)) {
-    if (required) problem(key, "is required");
-    return;
-  }
-  const json& v = j_.at(key);
+  const json* found = find(key, required);
+  if (!found) return;
+  const json& v = *found;
   if (!v.is_number_integer()) {
     problem(key, std::string("must be an integer, got ") + type_name(v));
     return;
@@ -171,11 +175,9 @@ void Reader::integer_in(const char* key, int64_t& out, int64_t lo, int64_t hi, b
 }
 
 void Reader::boolean(const char* key, bool& out, bool required) {
-  if (!has(key)) {
-    if (required) problem(key, "is required");
-    return;
-  }
-  const json& v = j_.at(key);
+  const json* found = find(key, required);
+  if (!found) return;
+  const json& v = *found;
   if (!v.is_boolean()) {
     problem(key, std::string("must be true or false, got ") + type_name(v));
     return;
@@ -184,11 +186,9 @@ void Reader::boolean(const char* key, bool& out, bool required) {
 }
 
 void Reader::string(const char* key, std::string& out, bool required, size_t max_len) {
-  if (!has(key)) {
-    if (required) problem(key, "is required");
-    return;
-  }
-  const json& v = j_.at(key);
+  const json* found = find(key, required);
+  if (!found) return;
+  const json& v = *found;
   if (!v.is_string()) {
     problem(key, std::string("must be a string, got ") + type_name(v));
     return;
@@ -202,11 +202,9 @@ void Reader::string(const char* key, std::string& out, bool required, size_t max
 }
 
 void Reader::pair(const char* key, double& a, double& b, bool required) {
-  if (!has(key)) {
-    if (required) problem(key, "is required");
-    return;
-  }
-  const json& v = j_.at(key);
+  const json* found = find(key, required);
+  if (!found) return;
+  const json& v = *found;
   if (!v.is_array() || v.size() != 2) {
     problem(key, std::string("must be an array of two numbers, got ") + type_name(v) +
                      (v.is_array() ? " of " + std::to_string(v.size()) : ""));

@@ -53,6 +53,9 @@ class Reader {
   void problem(const std::string& sub_path, const std::string& message);
 
  private:
+  // the value at `key`, or null (reporting a problem when `required`)
+  const json* find(const char* key, bool required);
+
   const json& j_;
   std::string path_;
   Problems& problems_;

@@ -108,33 +108,26 @@ inline double ray_circle(Vec2 origin, Vec2 dir, double max_t, Vec2 center, doubl
   return t <= max_t ? t : -1.0;
 }
 
+// Clips [t_enter, t_exit] to the parameters where o + t d lies in [-h, h] along one axis; false
+// when nothing is left.
+inline bool clip_slab(double o, double d, double h, double& t_enter, double& t_exit) {
+  if (d == 0.0) return o >= -h && o <= h;
+  const double inv = 1.0 / d;
+  double t0 = (-h - o) * inv;
+  double t1 = (h - o) * inv;
+  if (t0 > t1) std::swap(t0, t1);
+  if (t0 > t_enter) t_enter = t0;
+  if (t1 < t_exit) t_exit = t1;
+  return t_enter <= t_exit;
+}
+
 // Slab test of the ray lo + t ld, t in [0, max_t], against the box [-h, h] in its own frame:
 // the entry parameter, or -1 when the ray misses.
 inline double slab_entry(Vec2 lo, Vec2 ld, double max_t, Vec2 h) {
   double t_enter = 0.0;
   double t_exit = max_t;
-  if (ld.x == 0.0) {
-    if (lo.x < -h.x || lo.x > h.x) return -1.0;
-  } else {
-    const double inv = 1.0 / ld.x;
-    double t0 = (-h.x - lo.x) * inv;
-    double t1 = (h.x - lo.x) * inv;
-    if (t0 > t1) std::swap(t0, t1);
-    if (t0 > t_enter) t_enter = t0;
-    if (t1 < t_exit) t_exit = t1;
-    if (t_enter > t_exit) return -1.0;
-  }
-  if (ld.y == 0.0) {
-    if (lo.y < -h.y || lo.y > h.y) return -1.0;
-  } else {
-    const double inv = 1.0 / ld.y;
-    double t0 = (-h.y - lo.y) * inv;
-    double t1 = (h.y - lo.y) * inv;
-    if (t0 > t1) std::swap(t0, t1);
-    if (t0 > t_enter) t_enter = t0;
-    if (t1 < t_exit) t_exit = t1;
-    if (t_enter > t_exit) return -1.0;
-  }
+  if (!clip_slab(lo.x, ld.x, h.x, t_enter, t_exit)) return -1.0;
+  if (!clip_slab(lo.y, ld.y, h.y, t_enter, t_exit)) return -1.0;
   return t_enter;
 }
 
