@@ -18,8 +18,10 @@ void Simulation::step() {
   sense();
   // control: each controller sees only its own frame
   for (int i = 0; i < spec_.robots; ++i) commands_[i] = controllers_[i]->act(frames_[i]);
-  // actuate + physics: motor noise and limits, arc integration, contact projection
-  actuate_and_move();
+  // actuate: reject non-finite commands, motor noise, motor limits
+  actuate();
+  // physics: arcs in substeps, contacts detected by Bullet and projected out
+  move();
   ++step_;
   // observers: trajectory now; mapping and fitness later
   for (StepObserver* o : observers_) o->on_step(*this);
@@ -243,6 +245,7 @@ void Simulation::sense() {
     // true range and world-frame direction, once per pair (atan2 dominates R&B's cost)
     const double range = std::sqrt(dot(d, d));
     const double angle = std::atan2(d.y, d.x);
+    // (the world-frame direction is turned into the receiver's bearing below)
     frames_[i].rab.push_back({j, range, angle});
     frames_[j].rab.push_back({i, range, wrap_angle(angle + kPi)});
   };
@@ -284,16 +287,11 @@ void Simulation::sense() {
   }
 }
 
-void Simulation::actuate_and_move() {
+void Simulation::actuate() {
   const int n = spec_.robots;
   const EpuckParams& e = spec_.epuck;
-  const double dt = spec_.physics.control_period_s;
   const double wmax = e.max_wheel_speed_rad_s;
   const double noise = spec_.motors.wheel_noise_fraction;
-
-  // actuate: reject non-finite commands, apply motor noise, clip to the motor limit
-  std::vector<BodyVelocity>& vel = velocities_;
-  double max_speed = 0.0;
   for (int i = 0; i < n; ++i) {
     WheelCommand& c = commands_[i];
     if (!std::isfinite(c.left_rad_s) || !std::isfinite(c.right_rad_s)) {
@@ -306,11 +304,19 @@ void Simulation::actuate_and_move() {
     }
     c.left_rad_s = std::clamp(c.left_rad_s, -wmax, wmax);
     c.right_rad_s = std::clamp(c.right_rad_s, -wmax, wmax);
-    vel[i] = body_velocity(c, e);
-    max_speed = std::max(max_speed, std::abs(vel[i].forward_m_s));
+    velocities_[i] = body_velocity(c, e);
   }
+}
 
-  // physics: substeps small enough that no robot moves more than a fraction of its radius
+void Simulation::move() {
+  const int n = spec_.robots;
+  const EpuckParams& e = spec_.epuck;
+  const double dt = spec_.physics.control_period_s;
+  const std::vector<BodyVelocity>& vel = velocities_;
+  double max_speed = 0.0;
+  for (const BodyVelocity& v : vel) max_speed = std::max(max_speed, std::abs(v.forward_m_s));
+
+  // substeps small enough that no robot moves more than a fraction of its radius
   const double max_travel = spec_.physics.max_substep_travel_fraction * e.body_radius_m;
   const int substeps = std::max(1, static_cast<int>(std::ceil(max_speed * dt / max_travel)));
   const double h = dt / substeps;

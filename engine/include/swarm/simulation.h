@@ -128,7 +128,8 @@ class Simulation {
 
  private:
   Simulation(const SimulationSpec& spec);
-  void actuate_and_move();
+  void actuate();
+  void move();
 
   SimulationSpec spec_;
   std::vector<Box2> statics_;
