@@ -82,7 +82,7 @@ class CsvTrajectoryWriter final : public StepObserver {
 int simulate_main(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"arena", "robots", "controller", "wheels", "steps", "seed", "out", "rab",
-                   "wheel-noise", "ir-noise"},
+                   "wheel-noise", "ir-noise", "rab-range"},
                   {});
   SimulationSpec spec;
   auto arena = config::load_arena(args.required("arena"));
@@ -98,6 +98,7 @@ int simulate_main(const std::vector<std::string>& argv) {
     throw UsageError("--steps x --robots must be at most " + std::to_string(kMaxRobotSteps));
   spec.seed = args.u64("seed", 1);
   spec.rab.enabled = args.on_off("rab", false);
+  spec.rab.range_m = args.number("rab-range", spec.rab.range_m, 0.01, 100.0);
   spec.motors.wheel_noise_fraction = args.number("wheel-noise", 0.0, 0.0, 0.5);
   spec.ir.noise_scale = args.number("ir-noise", 1.0, 0.0, 10.0);
   const std::string out_dir = args.required("out");
@@ -123,8 +124,13 @@ int simulate_main(const std::vector<std::string>& argv) {
 
   auto created = Simulation::create(spec, factory);
   if (!created.ok()) {
+    // name the command-line argument behind each problem where there is one
     std::string msg;
-    for (const auto& p : created.problems) msg += (msg.empty() ? "" : "\n  ") + to_string(p);
+    for (auto p : created.problems) {
+      if (p.path == "robots") p.path = "--robots";
+      if (p.path.rfind("rab.range_m", 0) == 0) p.path = "--rab-range";
+      msg += (msg.empty() ? "" : "\n  ") + to_string(p);
+    }
     throw UsageError(msg);
   }
   Simulation& sim = *created.value;
