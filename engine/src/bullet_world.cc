@@ -24,15 +24,31 @@ struct BulletWorld::Impl {
   std::vector<Vec2> moved;                                  // per robot, scratch
   std::vector<Contact> contacts;                            // scratch
 
-  std::vector<int> level;  // per robot, scratch
-  std::vector<int> queue;  // scratch
+  std::vector<int> level;                   // per robot, scratch
+  std::vector<int> queue;                   // scratch
+  std::vector<int> adj_start, adj, cursor;  // scratch: the contact graph
 
   explicit Impl(double radius) : sphere(radius) {}
 
   static constexpr int kFree = 1 << 30;  // not connected to any wall or obstacle
 
-  // Breadth-first levels over the contact graph, from the robots touching statics.
+  // Breadth-first levels over the contact graph, from the robots touching statics. The robot
+  // pairs become a compressed adjacency list first, so this is linear in the contacts.
   void compute_levels(const std::vector<Contact>& cs) {
+    adj_start.assign(robots + 1, 0);
+    for (const Contact& c : cs)
+      if (c.b < robots) {
+        ++adj_start[c.a + 1];
+        ++adj_start[c.b + 1];
+      }
+    for (int i = 0; i < robots; ++i) adj_start[i + 1] += adj_start[i];
+    adj.resize(adj_start[robots]);
+    cursor.assign(adj_start.begin(), adj_start.end() - 1);
+    for (const Contact& c : cs)
+      if (c.b < robots) {
+        adj[cursor[c.a]++] = c.b;
+        adj[cursor[c.b]++] = c.a;
+      }
     level.assign(robots, kFree);
     queue.clear();
     for (const Contact& c : cs)
@@ -40,17 +56,13 @@ struct BulletWorld::Impl {
         level[c.a] = 0;
         queue.push_back(c.a);
       }
-    // contacts are sorted by (a, b); scan them per dequeued robot (small lists)
     for (size_t head = 0; head < queue.size(); ++head) {
       const int r = queue[head];
-      for (const Contact& c : cs) {
-        if (c.b >= robots) continue;
-        const int other = c.a == r ? c.b : (c.b == r ? c.a : -1);
-        if (other >= 0 && level[other] == kFree) {
-          level[other] = level[r] + 1;
-          queue.push_back(other);
+      for (int k = adj_start[r]; k < adj_start[r + 1]; ++k)
+        if (level[adj[k]] == kFree) {
+          level[adj[k]] = level[r] + 1;
+          queue.push_back(adj[k]);
         }
-      }
     }
   }
 

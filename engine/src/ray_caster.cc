@@ -74,39 +74,31 @@ void RayCaster::set_robots(const std::vector<Vec2>& centres) {
   if (use_grid_) robot_grid_.build(robots_);
 }
 
-void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading,
-                        std::array<IrHit, kNumIr>& out) const {
+void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<IrHit, kNumIr>& out) {
   const Vec2 c = pose.position();
   for (auto& h : out) h = IrHit{range_m_, IrHit::kNone, -1};
 
   // candidates: boxes and robots whose nearest point lies within reach of the centre
-  int boxes[64];
-  int nboxes = 0;
+  std::vector<int>& boxes = box_candidates_;
+  std::vector<int>& mates = mate_candidates_;
+  boxes.clear();
+  mates.clear();
   const int cx = std::clamp(static_cast<int>((c.x - bounds_.min.x) / static_cell_m_), 0, snx_ - 1);
   const int cy = std::clamp(static_cast<int>((c.y - bounds_.min.y) / static_cell_m_), 0, sny_ - 1);
-  const std::vector<int>& cell = static_cells_[cy * snx_ + cx];
-  std::vector<int> overflow;
-  for (int k : cell) {
-    if (point_box_distance(c, statics_[k]) > reach_m_) continue;
-    if (nboxes < 64)
-      boxes[nboxes++] = k;
-    else
-      overflow.push_back(k);
-  }
-  int mates[64];
-  int nmates = 0;
+  for (int k : static_cells_[cy * snx_ + cx])
+    if (point_box_distance(c, statics_[k]) <= reach_m_) boxes.push_back(k);
   const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
   auto consider = [&](int j) {
-    if (j == self || nmates >= 64) return;
+    if (j == self) return;
     const Vec2 d = robots_[j] - c;
-    if (dot(d, d) <= near2) mates[nmates++] = j;
+    if (dot(d, d) <= near2) mates.push_back(j);
   };
   if (use_grid_) {
     robot_grid_.query(c, reach_m_ + radius_m_, consider);
   } else {
     for (int j = 0; j < static_cast<int>(robots_.size()); ++j) consider(j);
   }
-  if (nboxes == 0 && nmates == 0 && overflow.empty()) return;
+  if (boxes.empty() && mates.empty()) return;
 
   const double cs = heading.x, sn = heading.y;
   const auto& mounts = epuck_ir_mounts();
@@ -114,14 +106,11 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading,
     const Vec2 o = c + rotate(mounts[s].position_m, cs, sn);
     const Vec2 d = rotate(mounts[s].direction, cs, sn);
     IrHit& h = out[s];
-    auto try_box = [&](int k) {
+    for (int k : boxes) {
       const double t = ray_box(o, d, h.distance_m, statics_[k]);
       if (t >= 0.0 && (h.kind == IrHit::kNone || t < h.distance_m)) h = {t, IrHit::kStatic, k};
-    };
-    for (int b = 0; b < nboxes; ++b) try_box(boxes[b]);
-    for (int k : overflow) try_box(k);
-    for (int m = 0; m < nmates; ++m) {
-      const int j = mates[m];
+    }
+    for (int j : mates) {
       const double t = ray_circle(o, d, h.distance_m, robots_[j], radius_m_);
       if (t >= 0.0 && (h.kind == IrHit::kNone || t < h.distance_m)) h = {t, IrHit::kRobot, j};
     }

@@ -60,7 +60,8 @@ class RayCaster {
 
   // Casts ps0..ps7 of robot `self` at `pose` (heading = (cos yaw, sin yaw)): the nearest hit
   // of each ray among the boxes and the other robots, or no hit within range.
-  void cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<IrHit, kNumIr>& out) const;
+  // (Not const: it reuses candidate buffers; one RayCaster serves one simulation thread.)
+  void cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<IrHit, kNumIr>& out);
 
   // True when no wall or obstacle crosses the segment a-b.
   bool line_of_sight(Vec2 a, Vec2 b) const;
@@ -82,6 +83,8 @@ class RayCaster {
   double static_cell_m_ = 0.25;
   int snx_ = 1, sny_ = 1;
   std::vector<std::vector<int>> static_cells_;
+  std::vector<int> box_candidates_;   // scratch for cast_ir
+  std::vector<int> mate_candidates_;  // scratch for cast_ir
 };
 
 }  // namespace swarm
