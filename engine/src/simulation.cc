@@ -308,6 +308,32 @@ void Simulation::actuate() {
   }
 }
 
+double Simulation::stall_jammed_robots() {
+  // The projection did not converge (a dense jam). The substep's start positions were within
+  // tolerance, so put every robot still in a too-deep contact back where it started (its yaw
+  // keeps turning: rotation moves no circle), and repeat: each round stalls at least one more
+  // robot and all stalled robots together are a valid state, so this ends within tolerance.
+  const double tol = spec_.physics.contact_tolerance_m;
+  stalled_.assign(spec_.robots, 0);
+  for (;;) {
+    world_->detect(positions_, fallback_contacts_);
+    double deepest = 0.0;
+    bool stalled_any = false;
+    for (const Contact& c : fallback_contacts_) {
+      if (c.depth_m <= tol) continue;
+      deepest = std::max(deepest, c.depth_m);
+      for (int r : {c.a, c.b}) {
+        if (r >= spec_.robots || stalled_[r]) continue;
+        stalled_[r] = 1;
+        positions_[r] = start_positions_[r];
+        ++health_.stalled_robots;
+        stalled_any = true;
+      }
+    }
+    if (deepest <= tol || !stalled_any) return deepest;
+  }
+}
+
 void Simulation::move() {
   const int n = spec_.robots;
   const EpuckParams& e = spec_.epuck;
@@ -331,8 +357,12 @@ void Simulation::move() {
     const ProjectionResult pr =
         world_->resolve(positions_, spec_.physics.contact_tolerance_m,
                         spec_.physics.max_projection_iterations, &first_contacts_);
-    if (!pr.converged) ++health_.unresolved_contacts;
-    health_.max_penetration_m = std::max(health_.max_penetration_m, pr.max_depth_m);
+    double depth = pr.max_depth_m;
+    if (!pr.converged) {
+      ++health_.unresolved_contacts;
+      depth = stall_jammed_robots();
+    }
+    health_.max_penetration_m = std::max(health_.max_penetration_m, depth);
     health_.max_projection_passes = std::max(health_.max_projection_passes, pr.iterations);
     for (const Contact& c : first_contacts_) {
       touching_now_[c.a].push_back(c.b);

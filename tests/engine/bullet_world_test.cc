@@ -173,3 +173,36 @@ TEST(BulletWorld, RandomSwarmsNeverOverlapOrEscape) {
 
 }  // namespace
 }  // namespace swarm
+
+namespace swarm {
+namespace {
+
+TEST(BulletWorld, DenseJamStaysWithinToleranceByStallingTheJam) {
+  // 90 robots circling at full speed in a 1.2 m box (about 27% of the floor covered): clusters
+  // jam against the walls and each other. Where the projection cannot converge within its pass
+  // cap, the robots of the jam stay where they were for that substep (counted), so the contact
+  // tolerance holds at every step all the same.
+  SimulationSpec spec;
+  spec.arena = testing::open_room(0.6);
+  spec.robots = 90;
+  spec.seed = 5;
+  auto sim = Simulation::create(spec, constant_controllers({6.28, 6.0}));
+  ASSERT_TRUE(sim.ok());
+  double worst = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    sim.value->step();
+    worst = std::max(worst, testing::max_exact_overlap(*sim.value));
+  }
+  const StepHealth& h = sim.value->health();
+  EXPECT_LE(worst, 2e-4 + 1e-9);
+  EXPECT_LE(h.max_penetration_m, 2e-4);
+  EXPECT_EQ(h.escaped_robots, 0);
+  EXPECT_FALSE(h.failed());
+  // the fallback really ran here, and stalled only a minority of the robot-substeps
+  EXPECT_GT(h.unresolved_contacts, 0);
+  EXPECT_GT(h.stalled_robots, 0);
+  EXPECT_LT(h.stalled_robots, 90 * 400 / 5);
+}
+
+}  // namespace
+}  // namespace swarm

@@ -41,9 +41,10 @@ struct MotorParams {
 };
 
 struct PhysicsOptions {
-  double control_period_s = 0.1;        // one control step (10 Hz)
-  double contact_tolerance_m = 2e-4;    // deepest overlap left after a step
-  int max_projection_iterations = 256;  // cap on contact detection passes per substep
+  double control_period_s = 0.1;      // one control step (10 Hz)
+  double contact_tolerance_m = 2e-4;  // deepest overlap left after a step
+  // cap on contact detection passes per substep; a jam that needs more has its robots stalled
+  int max_projection_iterations = 256;
   // a substep moves a robot by at most this fraction of its radius, so nothing tunnels
   double max_substep_travel_fraction = 0.5;
 };
@@ -69,7 +70,8 @@ Problems validate(const SimulationSpec& spec);
 // Numerical health of the run; a trial with failed() should be discarded, not trusted.
 struct StepHealth {
   int64_t invalid_commands = 0;     // NaN or infinite wheel commands (replaced by 0)
-  int64_t unresolved_contacts = 0;  // substeps that hit the projection iteration cap
+  int64_t unresolved_contacts = 0;  // substeps that hit the projection pass cap (dense jams)
+  int64_t stalled_robots = 0;       // robot-substeps kept in place to resolve such a jam
   int64_t escaped_robots = 0;       // robot centres found outside the arena bounds
   double max_penetration_m = 0.0;   // deepest overlap left after any substep
   int max_projection_passes = 0;    // most contact detection passes one substep needed
@@ -130,6 +132,7 @@ class Simulation {
   Simulation(const SimulationSpec& spec);
   void actuate();
   void move();
+  double stall_jammed_robots();
 
   SimulationSpec spec_;
   std::vector<Box2> statics_;
@@ -163,6 +166,8 @@ class Simulation {
   std::vector<Vec2> start_positions_;
   std::vector<BodyVelocity> velocities_;
   std::vector<Contact> first_contacts_;
+  std::vector<Contact> fallback_contacts_;
+  std::vector<uint8_t> stalled_;
   std::vector<std::vector<int>> touching_;      // per robot, sorted ids in contact last step
   std::vector<std::vector<int>> touching_now_;  // per robot, this step
 };
