@@ -5,7 +5,13 @@ add_library(swarm_engine STATIC
   src/controller.cc
   src/differential_drive.cc
   src/epuck.cc
+  src/fitness.cc
+  src/genetic_algorithm.cc
   src/geometry.cc
+  src/map_metrics.cc
+  src/mapper.cc
+  src/occupancy_grid.cc
+  src/neural_network.cc
   src/ray_caster.cc
   src/rng.cc
   src/simulation.cc

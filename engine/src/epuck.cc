@@ -57,4 +57,16 @@ IrResponse ir_response(double d) {
           t[i - 1].relative_noise_sd + f * (t[i].relative_noise_sd - t[i - 1].relative_noise_sd)};
 }
 
+double ir_distance_from_raw(double raw) {
+  const auto& t = webots_ir_table();
+  if (raw >= t[0].value) return 0.0;
+  for (int i = 1; i < kIrTableRows; ++i) {
+    if (raw >= t[i].value) {
+      const double f = (t[i - 1].value - raw) / (t[i - 1].value - t[i].value);
+      return t[i - 1].distance_m + f * (t[i].distance_m - t[i - 1].distance_m);
+    }
+  }
+  return t[kIrTableRows - 1].distance_m;
+}
+
 }  // namespace swarm

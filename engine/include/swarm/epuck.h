@@ -50,4 +50,8 @@ struct IrResponse {
 };
 IrResponse ir_response(double distance_m);
 
+// The distance at which the noise-free table gives `raw` (the inverse of the table, which falls
+// strictly with distance): 0 at or above 4095, kIrRange_m at or below the far end.
+double ir_distance_from_raw(double raw);
+
 }  // namespace swarm

@@ -1,0 +1,58 @@
+// The fitness functions (formulas in README.md). Each is an observer accumulating over one trial;
+// result() gives the trial's fitness, >= 0, where 0 is the worst.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swarm/map_metrics.h"
+#include "swarm/mapper.h"
+#include "swarm/problem.h"
+#include "swarm/simulation.h"
+
+namespace swarm {
+
+enum class FitnessKind { kFloreano, kFloreanoProgress, kReportFinal, kGradedComms, kCoverage };
+
+struct FitnessSpec {
+  FitnessKind kind = FitnessKind::kReportFinal;
+  // graded_comms: full reward up to soft_range_m (rising linearly from 0), a cosine fall-off to
+  // 0 at max_range_m (0 = the R&B range), 0 beyond
+  double soft_range_m = 0.3;
+  double max_range_m = 0.0;
+  // graded_comms: multiply by the progress term pos_y as report_final does
+  bool progress = true;
+};
+
+const char* fitness_name(FitnessKind kind);
+// false if `name` is not one of floreano, floreano_progress, report_final, graded_comms, coverage
+bool parse_fitness_name(const std::string& name, FitnessKind& kind);
+
+Problems validate(const FitnessSpec& spec, const SimulationSpec& sim);
+
+class FitnessFunction : public StepObserver {
+ public:
+  virtual double result() const = 0;
+};
+
+// Builds the function for one trial. `mapper` and `links` are needed by coverage only (they are
+// the trial's own observers, registered before this one).
+std::unique_ptr<FitnessFunction> make_fitness(const FitnessSpec& spec, const SimulationSpec& sim,
+                                              const SharedMapper* mapper,
+                                              const ConnectivityTracker* links,
+                                              const std::vector<uint8_t>* truth);
+
+// The per-robot per-step terms, exposed for tests.
+namespace fitness_terms {
+// Floreano & Mondada: V (1 - sqrt(dV)) (1 - i), wheel speeds normalised to [-1, 1].
+double floreano(double left, double right, double max_ir_normalised);
+// Report eq. 2.2 motion terms with speeds mapped to [0, 1] (0 full reverse, 0.5 stop).
+double report_motion(double left, double right, double max_ir_normalised);
+// Normalised progress through the arena along y, in [0, 1].
+double progress(double y_m, const ArenaSpec& arena);
+// graded communication reward at centre distance d
+double graded(double d_m, double soft_m, double max_m);
+}  // namespace fitness_terms
+
+}  // namespace swarm

@@ -1,0 +1,61 @@
+// Builds the swarm's shared occupancy grid while a simulation runs (an observer).
+//
+// Each step, for every robot and every IR sensor, from the robot's continuous pose (ground truth,
+// as in the report): the noisy reading is turned back into a distance through the sensor table;
+// the cells the ray crosses before that distance become more free and the cell at it more
+// occupied. A reading too weak to tell from the sensor's no-return level (its value at the range
+// plus three noise deviations) is no return: the ray clears its whole range. A return whose
+// point lies on a team-mate (whose pose the swarm knows) is not written as an obstacle. Each
+// robot's footprint is marked visited and free.
+#pragma once
+
+#include <vector>
+
+#include "swarm/occupancy_grid.h"
+#include "swarm/problem.h"
+#include "swarm/simulation.h"
+
+namespace swarm {
+
+struct MappingParams {
+  double resolution_m = 0.01;
+  float hit_log_odds = 0.85f;    // added to the hit cell
+  float free_log_odds = -0.4f;   // added to each cell before the hit
+  float min_log_odds = -4.0f;    // clamps, so that the map can still change its mind
+  float max_log_odds = 4.0f;
+  double teammate_margin_m = 0.005;  // a return within radius + margin of a team-mate is skipped
+};
+
+constexpr double kMinMapResolution_m = 0.002;
+constexpr size_t kMaxMapCells = 4'000'000;
+
+Problems validate(const MappingParams& params, const ArenaSpec& arena);
+
+class SharedMapper final : public StepObserver {
+ public:
+  SharedMapper(const ArenaSpec& arena, const MappingParams& params, const EpuckParams& epuck,
+               const IrParams& ir);
+  void on_step(const Simulation& sim) override;
+  // Marks footprints of the start poses (call once before the first step, optional).
+  void mark_footprints(const std::vector<Pose2>& poses);
+  const OccupancyGrid& grid() const { return grid_; }
+
+ private:
+  void add(int i, int j, float delta);
+  void trace(Vec2 from, Vec2 to, bool hit);
+
+  MappingParams p_;
+  double radius_m_;
+  double range_m_;
+  double no_return_raw_;  // readings at or below this are no return
+  OccupancyGrid grid_;
+};
+
+// Calls f(i, j) for every grid cell the segment a-b crosses, in order from a to b (Amanatides &
+// Woo); the cell containing b comes last. Cells outside the grid are skipped.
+template <class F>
+void for_each_cell_on_segment(const OccupancyGrid& g, Vec2 a, Vec2 b, F&& f);
+
+}  // namespace swarm
+
+#include "swarm/mapper_inl.h"
