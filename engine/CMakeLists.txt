@@ -5,6 +5,8 @@ add_library(swarm_engine STATIC
   src/controller.cc
   src/differential_drive.cc
   src/epuck.cc
+  src/evaluation.cc
+  src/evolution.cc
   src/fitness.cc
   src/genetic_algorithm.cc
   src/geometry.cc

@@ -18,13 +18,19 @@ add_library(swarm_config STATIC
 target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_config PUBLIC swarm_engine nlohmann_json::nlohmann_json)
 
+add_library(swarm_jobs STATIC
+  jobs/thread_pool_evaluator.cc
+)
+target_include_directories(swarm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_jobs PUBLIC swarm_engine Threads::Threads)
+
 add_library(swarm_cli_lib STATIC
   cli/args.cc
   cli/bench.cc
   cli/simulate.cc
 )
 target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_cli_lib PUBLIC swarm_config)
+target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs)
 
 add_executable(swarmmap cli/main.cc)
 target_link_libraries(swarmmap PRIVATE swarm_cli_lib)

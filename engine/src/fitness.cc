@@ -7,19 +7,24 @@ namespace swarm {
 
 const char* fitness_name(FitnessKind k) {
   switch (k) {
-    case FitnessKind::kFloreano: return "floreano";
-    case FitnessKind::kFloreanoProgress: return "floreano_progress";
-    case FitnessKind::kReportFinal: return "report_final";
-    case FitnessKind::kGradedComms: return "graded_comms";
-    case FitnessKind::kCoverage: return "coverage";
+    case FitnessKind::kFloreano:
+      return "floreano";
+    case FitnessKind::kFloreanoProgress:
+      return "floreano_progress";
+    case FitnessKind::kReportFinal:
+      return "report_final";
+    case FitnessKind::kGradedComms:
+      return "graded_comms";
+    case FitnessKind::kCoverage:
+      return "coverage";
   }
   return "?";
 }
 
 bool parse_fitness_name(const std::string& name, FitnessKind& kind) {
-  for (FitnessKind k : {FitnessKind::kFloreano, FitnessKind::kFloreanoProgress,
-                        FitnessKind::kReportFinal, FitnessKind::kGradedComms,
-                        FitnessKind::kCoverage})
+  for (FitnessKind k :
+       {FitnessKind::kFloreano, FitnessKind::kFloreanoProgress, FitnessKind::kReportFinal,
+        FitnessKind::kGradedComms, FitnessKind::kCoverage})
     if (name == fitness_name(k)) {
       kind = k;
       return true;
@@ -111,14 +116,17 @@ class StepMean : public FitnessFunction {
     using namespace fitness_terms;
     const double y = s.poses()[i].y_m;
     switch (spec_.kind) {
-      case FitnessKind::kFloreano: return floreano(l, r, imax);
-      case FitnessKind::kFloreanoProgress: return floreano(l, r, imax) * progress(y, sim_.arena);
+      case FitnessKind::kFloreano:
+        return floreano(l, r, imax);
+      case FitnessKind::kFloreanoProgress:
+        return floreano(l, r, imax) * progress(y, sim_.arena);
       case FitnessKind::kReportFinal:
         return report_motion(l, r, imax) * comms(s, i) * progress(y, sim_.arena);
       case FitnessKind::kGradedComms:
         return report_motion(l, r, imax) * comms(s, i) *
                (spec_.progress ? progress(y, sim_.arena) : 1.0);
-      case FitnessKind::kCoverage: return 0.0;
+      case FitnessKind::kCoverage:
+        return 0.0;
     }
     return 0.0;
   }

@@ -45,8 +45,7 @@ MapMetrics score_map(const OccupancyGrid& g, const std::vector<uint8_t>& truth) 
       }
     }
   m.coverage = free_cells ? static_cast<double>(explored) / free_cells : 0.0;
-  m.occupied_precision =
-      m.mapped_occupied ? static_cast<double>(precise) / m.mapped_occupied : 1.0;
+  m.occupied_precision = m.mapped_occupied ? static_cast<double>(precise) / m.mapped_occupied : 1.0;
   m.occupied_recall = m.true_surface ? static_cast<double>(recalled) / m.true_surface : 0.0;
   return m;
 }

@@ -24,8 +24,7 @@ Problems validate(const MappingParams& p, const ArenaSpec& a) {
     out.push_back({"min_log_odds", "must be in [-100, 0)"});
   if (!(p.max_log_odds > 0.0f) || p.max_log_odds > 100.0f)
     out.push_back({"max_log_odds", "must be in (0, 100]"});
-  if (!std::isfinite(p.teammate_margin_m) || p.teammate_margin_m < 0.0 ||
-      p.teammate_margin_m > 0.1)
+  if (!std::isfinite(p.teammate_margin_m) || p.teammate_margin_m < 0.0 || p.teammate_margin_m > 0.1)
     out.push_back({"teammate_margin_m", "must be in [0, 0.1]"});
   return out;
 }

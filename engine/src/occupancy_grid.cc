@@ -19,20 +19,22 @@ OccupancyGrid make_grid(const ArenaSpec& a, double res) {
 }
 
 namespace {
-double probability(float l) { return 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(l))); }
+double probability(float l) {
+  return 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(l)));
+}
 }  // namespace
 
 std::vector<float> probability_map(const OccupancyGrid& g) {
   std::vector<float> p(g.size());
   for (size_t k = 0; k < g.size(); ++k)
-    p[k] = g.visited[k] && !g.is_occupied(k) ? 0.0f : static_cast<float>(probability(g.log_odds[k]));
+    p[k] =
+        g.visited[k] && !g.is_occupied(k) ? 0.0f : static_cast<float>(probability(g.log_odds[k]));
   return p;
 }
 
 std::vector<uint8_t> ternary_map(const OccupancyGrid& g) {
   std::vector<uint8_t> t(g.size());
-  for (size_t k = 0; k < g.size(); ++k)
-    t[k] = g.is_occupied(k) ? 1 : (g.is_known(k) ? 2 : 0);
+  for (size_t k = 0; k < g.size(); ++k) t[k] = g.is_occupied(k) ? 1 : (g.is_known(k) ? 2 : 0);
   return t;
 }
 

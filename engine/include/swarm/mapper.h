@@ -19,9 +19,9 @@ namespace swarm {
 
 struct MappingParams {
   double resolution_m = 0.01;
-  float hit_log_odds = 0.85f;    // added to the hit cell
-  float free_log_odds = -0.4f;   // added to each cell before the hit
-  float min_log_odds = -4.0f;    // clamps, so that the map can still change its mind
+  float hit_log_odds = 0.85f;   // added to the hit cell
+  float free_log_odds = -0.4f;  // added to each cell before the hit
+  float min_log_odds = -4.0f;   // clamps, so that the map can still change its mind
   float max_log_odds = 4.0f;
   double teammate_margin_m = 0.005;  // a return within radius + margin of a team-mate is skipped
 };

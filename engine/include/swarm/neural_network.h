@@ -16,9 +16,9 @@
 namespace swarm {
 
 struct NetworkShape {
-  int inputs = 8;   // the IR sensors
-  int hidden = 3;   // 0 = no hidden layer
-  int outputs = 4;  // wheels = (o0 - o1, o2 - o3) x max speed
+  int inputs = 8;            // the IR sensors
+  int hidden = 3;            // 0 = no hidden layer
+  int outputs = 4;           // wheels = (o0 - o1, o2 - o3) x max speed
   double weight_min = -5.0;  // a gene of 0 maps to this weight
   double weight_max = 5.0;   // a gene of 1 maps to this one
 };
@@ -51,7 +51,9 @@ class NeuralNetwork {
   std::vector<double> weights_;
 };
 
-inline double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+inline double sigmoid(double x) {
+  return 1.0 / (1.0 + std::exp(-x));
+}
 
 // A robot driven by a (shared, read-only) network: inputs = IR raw / 4095.
 class NeuralController final : public Controller {

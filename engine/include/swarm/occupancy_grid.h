@@ -16,16 +16,20 @@ struct OccupancyGrid {
   double origin_x_m = 0.0;  // world position of the corner of cell (0, 0)
   double origin_y_m = 0.0;
   double resolution_m = 0.01;
-  int width = 0;   // cells along x
-  int height = 0;  // cells along y
+  int width = 0;                 // cells along x
+  int height = 0;                // cells along y
   std::vector<float> log_odds;   // 0 = unknown, > 0 occupied, < 0 free
   std::vector<uint8_t> visited;  // 1 where a robot's footprint has been
 
   int index(int i, int j) const { return j * width + i; }
   bool contains(int i, int j) const { return i >= 0 && j >= 0 && i < width && j < height; }
   // the cell containing a world point (may be outside the grid)
-  int cell_x(double x) const { return static_cast<int>(std::floor((x - origin_x_m) / resolution_m)); }
-  int cell_y(double y) const { return static_cast<int>(std::floor((y - origin_y_m) / resolution_m)); }
+  int cell_x(double x) const {
+    return static_cast<int>(std::floor((x - origin_x_m) / resolution_m));
+  }
+  int cell_y(double y) const {
+    return static_cast<int>(std::floor((y - origin_y_m) / resolution_m));
+  }
   Vec2 cell_center(int i, int j) const {
     return {origin_x_m + (i + 0.5) * resolution_m, origin_y_m + (j + 0.5) * resolution_m};
   }

@@ -1,0 +1,67 @@
+#include "swarm/evolution.h"
+
+#include <cmath>
+
+namespace swarm {
+
+namespace {
+constexpr uint64_t kInitStream = 0x696e;  // "in"
+}
+
+Evolution::Evolution(const Experiment& e) : experiment_(e) {
+  Rng rng(derive_seed(e.seed, {kInitStream}));
+  population_ = random_population(e.ga.population, weight_count(e.network), rng);
+}
+
+Evolution::Evolution(const Experiment& e, int generation, std::vector<Genome> population)
+    : experiment_(e), generation_(generation), population_(std::move(population)) {}
+
+GenerationStats summarize(int generation, const std::vector<Genome>& pop,
+                          std::vector<GenomeResult> results) {
+  GenerationStats s;
+  s.generation = generation;
+  const int n = static_cast<int>(results.size());
+  std::vector<double> f(n);
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    f[i] = results[i].fitness;
+    sum += f[i];
+    if (results[i].failed_trials > 0) ++s.failed_genomes;
+    for (const TrialResult& t : results[i].trials) {
+      if (t.failure == TrialFailure::kInvalidCommand) ++s.failed_trials_invalid;
+      if (t.failure == TrialFailure::kEscaped) ++s.failed_trials_escaped;
+    }
+  }
+  s.mean = n ? sum / n : 0.0;
+  double var = 0.0;
+  s.best_index = 0;
+  s.best = n ? f[0] : 0.0;
+  s.worst = n ? f[0] : 0.0;
+  for (int i = 0; i < n; ++i) {
+    var += (f[i] - s.mean) * (f[i] - s.mean);
+    if (f[i] > s.best) {  // first best wins ties: deterministic
+      s.best = f[i];
+      s.best_index = i;
+    }
+    if (f[i] < s.worst) s.worst = f[i];
+  }
+  s.std = n ? std::sqrt(var / n) : 0.0;
+  if (n) {
+    s.best_genome = pop[s.best_index];
+    s.best_result = std::move(results[s.best_index]);
+  }
+  return s;
+}
+
+GenerationStats Evolution::step(Evaluator& evaluator) {
+  std::vector<GenomeResult> results = evaluator.evaluate(experiment_, generation_, population_);
+  std::vector<double> fitness;
+  for (const GenomeResult& r : results) fitness.push_back(r.fitness);
+  GenerationStats stats = summarize(generation_, population_, std::move(results));
+  Rng rng(ga_seed(experiment_.seed, generation_));
+  population_ = next_generation(population_, fitness, experiment_.ga, rng);
+  ++generation_;
+  return stats;
+}
+
+}  // namespace swarm
