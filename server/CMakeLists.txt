@@ -1,19 +1,28 @@
 # Everything with I/O lives here. For now: config parsing and the `swarmmap` CLI.
-file(GLOB SWARM_ARENA_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/arenas/*.json)
-list(SORT SWARM_ARENA_FILES)
-set(SWARM_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/embedded_arenas.cc)
-add_custom_command(
-  OUTPUT ${SWARM_EMBEDDED}
-  COMMAND ${CMAKE_COMMAND} "-DOUT=${SWARM_EMBEDDED}" "-DFILES=${SWARM_ARENA_FILES}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/config/embed_files.cmake
-  DEPENDS ${SWARM_ARENA_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/config/embed_files.cmake
-  COMMENT "Embedding configs/arenas"
-  VERBATIM)
+# swarm_embed(OUT FUNC GLOB): generates OUT defining FUNC() from the JSON files matching GLOB
+function(swarm_embed out func pattern)
+  file(GLOB files CONFIGURE_DEPENDS ${pattern})
+  list(SORT files)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} "-DOUT=${out}" "-DFUNC=${func}" "-DFILES=${files}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/config/embed_files.cmake
+    DEPENDS ${files} ${CMAKE_CURRENT_SOURCE_DIR}/config/embed_files.cmake
+    COMMENT "Embedding ${func}"
+    VERBATIM)
+endfunction()
+swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_arenas.cc builtin_arena_files
+            ${PROJECT_SOURCE_DIR}/configs/arenas/*.json)
+swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc builtin_job_files
+            ${PROJECT_SOURCE_DIR}/configs/jobs/*.json)
 
 add_library(swarm_config STATIC
   config/arena_json.cc
+  config/genome_json.cc
+  config/job_json.cc
   config/json_reader.cc
-  ${SWARM_EMBEDDED}
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_arenas.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc
 )
 target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_config PUBLIC swarm_engine nlohmann_json::nlohmann_json)
@@ -24,13 +33,22 @@ add_library(swarm_jobs STATIC
 target_include_directories(swarm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_jobs PUBLIC swarm_engine Threads::Threads)
 
+find_package(PNG REQUIRED)
+add_library(swarm_render STATIC
+  render/map_png.cc
+)
+target_include_directories(swarm_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_render PUBLIC swarm_engine PRIVATE PNG::PNG)
+
 add_library(swarm_cli_lib STATIC
   cli/args.cc
   cli/bench.cc
+  cli/evolve.cc
+  cli/replay.cc
   cli/simulate.cc
 )
 target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs)
+target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render)
 
 add_executable(swarmmap cli/main.cc)
 target_link_libraries(swarmmap PRIVATE swarm_cli_lib)

@@ -22,6 +22,14 @@ const char* kUsage =
     "      run one swarm; writes DIR/trajectories.csv and DIR/summary.json\n"
     "  bench [--robots 4,20,100] [--rab on|off] [--seconds S] [--runs R] [--json]\n"
     "      robot-steps per second on the bench arena, one thread\n"
+    "  validate JOB.json\n"
+    "      check a job file; exit 2 listing every problem by path\n"
+    "  evolve JOB.json --out DIR [--threads N] [--seed S] [--generations G] [--quiet]\n"
+    "      evolve a controller; writes job.json, generations.csv, best_genome.json,\n"
+    "      best_map.png, best_metrics.json (JOB may be a preset: report, coverage, quick)\n"
+    "  replay GENOME.json|--controller braitenberg|random --arena NAME|FILE [--robots N]\n"
+    "         [--steps K] [--seeds S1,S2,...] --out DIR\n"
+    "      run a genome (or a baseline) on several seeds; maps, trajectories, metrics\n"
     "  arenas [NAME|FILE]\n"
     "      list the built-in arenas, or validate one and print its resolved JSON\n"
     "  help\n"
@@ -69,6 +77,9 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return simulate_main(rest);
     if (cmd == "bench") return bench_main(rest);
     if (cmd == "arenas") return arenas_main(rest);
+    if (cmd == "validate") return validate_main(rest);
+    if (cmd == "evolve") return evolve_main(rest);
+    if (cmd == "replay") return replay_main(rest);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
       std::fputs(kUsage, stdout);
       return kExitOk;

@@ -26,6 +26,7 @@ struct Experiment {
   FitnessSpec fitness;
   MappingParams mapping;
   uint64_t seed = 1;  // the job seed every other seed derives from
+  std::string name;   // for humans
 };
 
 constexpr int kMaxGenerations = 100000;

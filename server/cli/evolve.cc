@@ -1,0 +1,192 @@
+// `swarmmap validate` and `swarmmap evolve`.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "config/genome_json.h"
+#include "config/job_json.h"
+#include "jobs/thread_pool_evaluator.h"
+#include "render/map_png.h"
+#include "swarm/evolution.h"
+
+namespace swarm::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_sigint(int) {
+  g_stop.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+std::string problems_text(const Problems& problems) {
+  std::string msg;
+  for (const auto& p : problems) msg += "\n  " + to_string(p);
+  return msg;
+}
+
+Experiment load_or_usage(const std::string& arg) {
+  auto job = config::load_job(arg);
+  if (!job.ok()) throw UsageError(arg + ":" + problems_text(job.problems));
+  return job.value;
+}
+
+// Writes through a temporary file and a rename, so a stop never leaves a half-written file.
+void write_atomically(const std::filesystem::path& file, const std::string& text) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, file);
+}
+
+std::string format_eta(double s) {
+  if (!(s >= 0) || s > 1e7) return "?";
+  char buf[32];
+  const int t = static_cast<int>(s + 0.5);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%dh%02dm", t / 3600, (t / 60) % 60);
+  else if (t >= 60)
+    std::snprintf(buf, sizeof buf, "%dm%02ds", t / 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ds", t);
+  return buf;
+}
+
+nlohmann::json metrics_json(const GenomeResult& r) {
+  nlohmann::json trials = nlohmann::json::array();
+  double cov = 0, prec = 0, rec = 0, conn = 0;
+  for (const TrialResult& t : r.trials) {
+    trials.push_back({{"fitness", t.fitness},
+                      {"failure", failure_name(t.failure)},
+                      {"coverage", t.map.coverage},
+                      {"occupied_precision", t.map.occupied_precision},
+                      {"occupied_recall", t.map.occupied_recall},
+                      {"connected_fraction", t.connected_fraction},
+                      {"path_length_m", t.path_length_m}});
+    cov += t.map.coverage;
+    prec += t.map.occupied_precision;
+    rec += t.map.occupied_recall;
+    conn += t.connected_fraction;
+  }
+  const double n = r.trials.empty() ? 1.0 : static_cast<double>(r.trials.size());
+  return {{"fitness", r.fitness},
+          {"failed_trials", r.failed_trials},
+          {"mean",
+           {{"coverage", cov / n},
+            {"occupied_precision", prec / n},
+            {"occupied_recall", rec / n},
+            {"connected_fraction", conn / n}}},
+          {"trials", trials}};
+}
+
+}  // namespace
+
+int validate_main(const std::vector<std::string>& argv) {
+  if (argv.size() != 1 || argv[0].rfind("--", 0) == 0)
+    throw UsageError("usage: swarmmap validate JOB.json");
+  auto job = config::load_job(argv[0]);
+  if (!job.ok()) {
+    std::cerr << argv[0] << ": " << job.problems.size() << " problem"
+              << (job.problems.size() == 1 ? "" : "s") << problems_text(job.problems) << "\n";
+    return kExitUsage;
+  }
+  std::printf("%s: valid (%s, %d robots, population %d, %d generations)\n", argv[0].c_str(),
+              fitness_name(job.value.fitness.kind), job.value.sim.robots, job.value.ga.population,
+              job.value.generations);
+  return kExitOk;
+}
+
+int evolve_main(const std::vector<std::string>& argv) {
+  if (argv.empty() || argv[0].rfind("--", 0) == 0)
+    throw UsageError(
+        "usage: swarmmap evolve JOB.json --out DIR [--threads N] [--seed S] "
+        "[--generations G]");
+  const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()),
+                  {"out", "threads", "seed", "generations"}, {"quiet"});
+  Experiment e = load_or_usage(argv[0]);
+  e.seed = args.u64("seed", e.seed);
+  e.generations = static_cast<int>(args.integer("generations", e.generations, 1, kMaxGenerations));
+  const int threads = static_cast<int>(args.integer("threads", 0, 0, 256));
+  const bool quiet = args.flag("quiet");
+  const std::filesystem::path dir(args.required("out"));
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw UsageError("--out: cannot create directory '" + dir.string() + "'");
+
+  write_atomically(dir / "job.json", config::job_to_json(e).dump(2) + "\n");
+  std::ofstream csv(dir / "generations.csv", std::ios::binary | std::ios::trunc);
+  csv << "generation,best,mean,worst,std,wall_s\n";
+  csv.flush();
+
+  jobs::ThreadPoolEvaluator evaluator(threads);
+  Evolution evo(e);
+  g_stop = false;
+  std::signal(SIGINT, on_sigint);
+  const double evals_per_gen = static_cast<double>(e.ga.population) * e.trials;
+  double best_ever = -1.0;
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  while (!evo.done() && !g_stop) {
+    const auto t0 = clock::now();
+    GenerationStats s = evo.step(evaluator);
+    const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+    const double total = std::chrono::duration<double>(clock::now() - start).count();
+    csv << s.generation << ',' << format_double(s.best) << ',' << format_double(s.mean) << ','
+        << format_double(s.worst) << ',' << format_double(s.std) << ',' << format_double(wall)
+        << '\n';
+    csv.flush();
+    if (!csv) throw std::runtime_error("cannot write generations.csv");
+    if (s.best > best_ever) {
+      best_ever = s.best;
+      config::GenomeFile g{e, s.best_genome, s.best, s.generation, s.best_index};
+      write_atomically(dir / "best_genome.json", config::genome_to_json(g).dump(2) + "\n");
+      nlohmann::json m = metrics_json(s.best_result);
+      m["generation"] = s.generation;
+      m["index"] = s.best_index;
+      write_atomically(dir / "best_metrics.json", m.dump(2) + "\n");
+      // the best genome's map: its first trial replayed (results are identity-seeded)
+      OccupancyGrid grid;
+      auto net = std::make_shared<const NeuralNetwork>(
+          e.network, weights_from_genes(e.network, s.best_genome));
+      TrialOutputs out;
+      out.grid = &grid;
+      run_trial(e, neural_controllers(net, e.sim.epuck),
+                trial_seed(e.seed, s.generation, s.best_index, 0), out);
+      std::string err;
+      const auto tmp = dir / "best_map.png.tmp";
+      if (!render::write_map_png(grid, tmp.string(), &err)) throw std::runtime_error(err);
+      std::filesystem::rename(tmp, dir / "best_map.png");
+    }
+    if (!quiet) {
+      const int done = s.generation + 1;
+      const double eta = total / done * (e.generations - done);
+      std::printf(
+          "gen %4d/%d  best %.5f  mean %.5f  worst %.5f  %.0f evals/s  ETA %s%s\n", s.generation,
+          e.generations, s.best, s.mean, s.worst, evals_per_gen / wall, format_eta(eta).c_str(),
+          s.failed_genomes ? ("  (" + std::to_string(s.failed_genomes) + " failed)").c_str() : "");
+      std::fflush(stdout);
+    }
+  }
+  std::signal(SIGINT, SIG_DFL);
+  if (g_stop) std::printf("stopped after generation %d (Ctrl-C)\n", evo.generation() - 1);
+  std::printf(
+      "outputs in %s: job.json generations.csv best_genome.json best_map.png "
+      "best_metrics.json\n",
+      dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,131 @@
+// `swarmmap replay`: a genome (or a baseline controller) on several seeds in any arena.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "cli/trajectory_csv.h"
+#include "config/genome_json.h"
+#include "config/job_json.h"
+#include "render/map_png.h"
+#include "swarm/evaluation.h"
+
+namespace swarm::cli {
+
+int replay_main(const std::vector<std::string>& argv) {
+  std::vector<std::string> rest = argv;
+  std::string genome_path;
+  if (!rest.empty() && rest[0].rfind("--", 0) != 0) {
+    genome_path = rest[0];
+    rest.erase(rest.begin());
+  }
+  const Args args(rest, {"controller", "arena", "robots", "steps", "seeds", "out", "job"}, {});
+  Experiment e;
+  ControllerFactory factory;
+  std::string controller_name;
+  if (!genome_path.empty()) {
+    if (args.has("controller")) throw UsageError("give either GENOME.json or --controller");
+    auto g = config::load_genome(genome_path);
+    if (!g.ok()) {
+      std::string msg = genome_path + ":";
+      for (const auto& p : g.problems) msg += "\n  " + to_string(p);
+      throw UsageError(msg);
+    }
+    e = g.value.job;
+    auto net = std::make_shared<const NeuralNetwork>(e.network,
+                                                     weights_from_genes(e.network, g.value.genes));
+    factory = neural_controllers(net, e.sim.epuck);
+    controller_name = "genome";
+  } else {
+    // baselines run with a job's sensors and mapping (default: the report preset)
+    auto job = config::load_job(args.str("job", "report"));
+    if (!job.ok()) throw UsageError("--job: " + to_string(job.problems.front()));
+    e = job.value;
+    controller_name = args.required("controller");
+    if (controller_name == "braitenberg")
+      factory = braitenberg_controllers(e.sim.epuck);
+    else if (controller_name == "random")
+      factory = random_walk_controllers(e.sim.epuck, e.sim.physics.control_period_s);
+    else
+      throw UsageError("--controller: expected braitenberg or random, got '" + controller_name +
+                       "'");
+  }
+  auto arena = config::load_arena(args.required("arena"));
+  if (!arena.ok()) throw UsageError("--arena: " + to_string(arena.problems.front()));
+  e.sim.arena = arena.value;
+  e.sim.robots = static_cast<int>(args.integer("robots", e.sim.robots, 1, kMaxRobots));
+  e.steps = static_cast<int>(args.integer("steps", e.steps, 1, kMaxSteps));
+  const auto seeds = args.integer_list("seeds", {1}, 0, INT64_MAX, 1000);
+  for (Problem p : validate(e)) throw UsageError(to_string(p));
+
+  const std::filesystem::path dir(args.required("out"));
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw UsageError("--out: cannot create directory '" + dir.string() + "'");
+
+  nlohmann::json per_seed = nlohmann::json::array();
+  double sum_f = 0, sum_cov = 0, sum_prec = 0, sum_rec = 0, sum_conn = 0, sum_path = 0;
+  for (int64_t seed : seeds) {
+    const std::filesystem::path sub = dir / ("seed_" + std::to_string(seed));
+    std::filesystem::create_directories(sub);
+    CsvTrajectoryWriter csv(sub / "trajectories.csv");
+    OccupancyGrid grid;
+    TrialOutputs out;
+    out.grid = &grid;
+    out.observer = &csv;
+    const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), out);
+    csv.finish();
+    std::string err;
+    if (!render::write_map_png(grid, (sub / "map.png").string(), &err))
+      throw std::runtime_error(err);
+    double path = 0;
+    for (double p : r.path_length_m) path += p;
+    path /= r.path_length_m.empty() ? 1.0 : r.path_length_m.size();
+    const nlohmann::json m = {{"seed", seed},
+                              {"fitness", r.fitness},
+                              {"failure", failure_name(r.failure)},
+                              {"coverage", r.map.coverage},
+                              {"occupied_precision", r.map.occupied_precision},
+                              {"occupied_recall", r.map.occupied_recall},
+                              {"connected_fraction", r.connected_fraction},
+                              {"mean_path_length_m", path},
+                              {"path_length_m", r.path_length_m}};
+    std::ofstream(sub / "metrics.json") << m.dump(2) << "\n";
+    per_seed.push_back(m);
+    sum_f += r.fitness;
+    sum_cov += r.map.coverage;
+    sum_prec += r.map.occupied_precision;
+    sum_rec += r.map.occupied_recall;
+    sum_conn += r.connected_fraction;
+    sum_path += path;
+    std::printf("seed %lld: fitness %.4f coverage %.3f precision %.3f recall %.3f connected %.3f\n",
+                static_cast<long long>(seed), r.fitness, r.map.coverage, r.map.occupied_precision,
+                r.map.occupied_recall, r.connected_fraction);
+  }
+  const double n = static_cast<double>(seeds.size());
+  nlohmann::json summary = {{"controller", controller_name},
+                            {"genome", genome_path},
+                            {"arena", e.sim.arena.name},
+                            {"robots", e.sim.robots},
+                            {"steps", e.steps},
+                            {"fitness_function", fitness_name(e.fitness.kind)},
+                            {"seeds", per_seed},
+                            {"mean",
+                             {{"fitness", sum_f / n},
+                              {"coverage", sum_cov / n},
+                              {"occupied_precision", sum_prec / n},
+                              {"occupied_recall", sum_rec / n},
+                              {"connected_fraction", sum_conn / n},
+                              {"mean_path_length_m", sum_path / n}}}};
+  std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
+  std::printf(
+      "mean over %zu seeds: fitness %.4f coverage %.3f precision %.3f recall %.3f "
+      "connected %.3f\noutputs in %s\n",
+      seeds.size(), sum_f / n, sum_cov / n, sum_prec / n, sum_rec / n, sum_conn / n, dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace swarm::cli

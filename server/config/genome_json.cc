@@ -1,0 +1,115 @@
+#include "config/genome_json.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "config/job_json.h"
+#include "config/json_reader.h"
+
+namespace swarm::config {
+
+std::string spec_hash(const Experiment& e) {
+  const std::string text = job_to_json(e).dump();
+  uint64_t h = 0xCBF29CE484222325ULL;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001B3ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+nlohmann::json genome_to_json(const GenomeFile& g) {
+  const NetworkShape& s = g.job.network;
+  json j;
+  j["format"] = "swarmmap.genome";
+  j["schema_version"] = 1;
+  j["engine_version"] = kEngineVersion;
+  j["network"] = {{"type", "feedforward"},
+                  {"inputs", s.inputs},
+                  {"hidden", s.hidden},
+                  {"outputs", s.outputs},
+                  {"activation", "sigmoid"},
+                  {"weight_bounds", {s.weight_min, s.weight_max}},
+                  {"input_scaling", "ir_raw / 4095"},
+                  {"wheels", "left = (o0 - o1) x max, right = (o2 - o3) x max"},
+                  {"layout",
+                   "per hidden unit: weights from inputs 0..n-1 then bias; per output "
+                   "unit: weights from hidden 0..h-1 then bias"}};
+  j["genes"] = g.genes;
+  j["weights"] = weights_from_genes(s, g.genes);
+  j["fitness"] = g.fitness;
+  j["fitness_function"] = fitness_name(g.job.fitness.kind);
+  j["generation"] = g.generation;
+  j["index"] = g.index;
+  j["seed"] = g.job.seed;
+  j["spec_hash"] = spec_hash(g.job);
+  j["job"] = job_to_json(g.job);
+  return j;
+}
+
+Result<GenomeFile> genome_from_json(const json& j) {
+  Result<GenomeFile> res;
+  Problems& pr = res.problems;
+  Reader r(j, "", pr);
+  if (!r.expect_object({"format", "schema_version", "engine_version", "network", "genes", "weights",
+                        "fitness", "fitness_function", "generation", "index", "seed", "spec_hash",
+                        "job"}))
+    return res;
+  std::string format;
+  r.string("format", format, true);
+  if (!format.empty() && format != "swarmmap.genome")
+    r.problem("format", "must be \"swarmmap.genome\"");
+  if (!r.has("job")) {
+    r.problem("job", "is required");
+    return res;
+  }
+  auto job = job_from_json(r.at("job"));
+  for (Problem p : job.problems) {
+    p.path = "job" + (p.path.empty() ? "" : "." + p.path);
+    pr.push_back(p);
+  }
+  if (!job.ok()) return res;
+  res.value.job = job.value;
+  r.number("fitness", res.value.fitness);
+  int64_t v = 0;
+  r.integer_in("generation", v, 0, kMaxGenerations);
+  res.value.generation = static_cast<int>(v);
+  v = 0;
+  r.integer_in("index", v, 0, kMaxPopulation);
+  res.value.index = static_cast<int>(v);
+  const int n = weight_count(res.value.job.network);
+  if (!r.has("genes") || !r.at("genes").is_array()) {
+    r.problem("genes", "must be an array of numbers in [0, 1]");
+    return res;
+  }
+  const json& genes = r.at("genes");
+  if (static_cast<int>(genes.size()) != n) {
+    r.problem("genes", "must have " + std::to_string(n) + " values for this network, got " +
+                           std::to_string(genes.size()));
+    return res;
+  }
+  for (size_t k = 0; k < genes.size(); ++k) {
+    if (!genes[k].is_number() || !std::isfinite(genes[k].get<double>()) ||
+        genes[k].get<double>() < 0.0 || genes[k].get<double>() > 1.0) {
+      r.problem(index("genes", k), "must be a number in [0, 1]");
+      continue;
+    }
+    res.value.genes.push_back(genes[k].get<double>());
+  }
+  return res;
+}
+
+Result<GenomeFile> load_genome(const std::string& path) {
+  Result<GenomeFile> res;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    res.problems.push_back({"", "cannot read genome file '" + path + "'"});
+    return res;
+  }
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  json j;
+  if (!parse_document(text, j, res.problems)) return res;
+  return genome_from_json(j);
+}
+
+}  // namespace swarm::config

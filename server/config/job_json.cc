@@ -1,0 +1,292 @@
+#include "config/job_json.h"
+
+#include <climits>
+#include <fstream>
+#include <utility>
+
+#include "config/json_reader.h"
+
+namespace swarm::config {
+
+namespace {
+
+constexpr int64_t kIntMax = INT_MAX;
+
+// engine validation paths -> job file paths
+const std::pair<const char*, const char*> kPathMap[] = {
+    {"robots", "swarm.robots"},
+    {"epuck.", "swarm.epuck."},
+    {"motors.wheel_noise_fraction", "swarm.wheel_noise_fraction"},
+    {"ir.", "sensors.ir."},
+    {"rab.", "sensors.rab."},
+    {"physics.control_period_s", "evaluation.control_period_s"},
+    {"physics.", "evaluation.physics."},
+    {"start_poses", "swarm.start_poses"},
+};
+
+std::string job_path(const std::string& engine_path) {
+  for (const auto& [from, to] : kPathMap) {
+    const std::string f = from;
+    if (engine_path.compare(0, f.size(), f) == 0) return to + engine_path.substr(f.size());
+  }
+  return engine_path;
+}
+
+void read_int(Reader& r, const char* key, int& out) {
+  int64_t v = out;
+  r.integer_in(key, v, 0, kIntMax);
+  out = static_cast<int>(v);
+}
+
+void read_float(Reader& r, const char* key, float& out) {
+  double v = out;
+  r.number(key, v);
+  out = static_cast<float>(v);
+}
+
+}  // namespace
+
+Result<Experiment> job_from_json(const json& j) {
+  Result<Experiment> res;
+  Experiment& e = res.value;
+  Problems& pr = res.problems;
+  Reader r(j, "", pr);
+  if (!r.expect_object({"schema_version", "name", "description", "seed", "arena", "swarm",
+                        "sensors", "controller", "evolution", "evaluation", "fitness", "mapping",
+                        "output"}))
+    return res;
+  int64_t version = 0;
+  r.integer_in("schema_version", version, kJobSchemaVersion, kJobSchemaVersion, true);
+  r.string("name", e.name, false, 64);
+  std::string description;
+  r.string("description", description, false, 4096);
+  if (r.has("seed")) {
+    const json& s = r.at("seed");
+    if (s.is_number_unsigned() || (s.is_number_integer() && s.get<int64_t>() >= 0))
+      e.seed = s.get<uint64_t>();
+    else
+      r.problem("seed", "must be an integer in [0, 2^64)");
+  }
+
+  // arena: a built-in name or an inline arena document
+  bool arena_ok = false;
+  if (!r.has("arena")) {
+    r.problem("arena", "is required (a built-in name or an arena object)");
+  } else if (r.at("arena").is_string()) {
+    auto a = load_arena(r.at("arena").get<std::string>());
+    if (a.ok()) {
+      e.sim.arena = a.value;
+      arena_ok = true;
+    } else {
+      for (auto p : a.problems) pr.push_back({"arena", to_string(p)});
+    }
+  } else {
+    auto a = arena_from_json(r.at("arena"), "arena");
+    if (a.ok()) {
+      e.sim.arena = a.value;
+      arena_ok = true;
+    }
+    pr.insert(pr.end(), a.problems.begin(), a.problems.end());
+  }
+
+  if (r.has("swarm")) {
+    Reader s(r.at("swarm"), "swarm", pr);
+    if (s.expect_object({"robots", "wheel_noise_fraction", "epuck"})) {
+      read_int(s, "robots", e.sim.robots);
+      s.number("wheel_noise_fraction", e.sim.motors.wheel_noise_fraction);
+      if (s.has("epuck")) {
+        Reader ep(s.at("epuck"), "swarm.epuck", pr);
+        if (ep.expect_object(
+                {"body_radius_m", "wheel_radius_m", "axle_length_m", "max_wheel_speed_rad_s"})) {
+          ep.number("body_radius_m", e.sim.epuck.body_radius_m);
+          ep.number("wheel_radius_m", e.sim.epuck.wheel_radius_m);
+          ep.number("axle_length_m", e.sim.epuck.axle_length_m);
+          ep.number("max_wheel_speed_rad_s", e.sim.epuck.max_wheel_speed_rad_s);
+        }
+      }
+    }
+  }
+  if (r.has("sensors")) {
+    Reader s(r.at("sensors"), "sensors", pr);
+    if (s.expect_object({"ir", "rab"})) {
+      if (s.has("ir")) {
+        Reader ir(s.at("ir"), "sensors.ir", pr);
+        if (ir.expect_object({"range_m", "noise_scale"})) {
+          ir.number("range_m", e.sim.ir.range_m);
+          ir.number("noise_scale", e.sim.ir.noise_scale);
+        }
+      }
+      if (s.has("rab")) {
+        Reader rb(s.at("rab"), "sensors.rab", pr);
+        if (rb.expect_object({"enabled", "range_m", "range_noise_sd_m", "bearing_noise_rad",
+                              "loss_probability", "occlusion"})) {
+          rb.boolean("enabled", e.sim.rab.enabled);
+          rb.number("range_m", e.sim.rab.range_m);
+          rb.number("range_noise_sd_m", e.sim.rab.range_noise_sd_m);
+          rb.number("bearing_noise_rad", e.sim.rab.bearing_noise_rad);
+          rb.number("loss_probability", e.sim.rab.loss_probability);
+          rb.boolean("occlusion", e.sim.rab.occlusion);
+        }
+      }
+    }
+  }
+  if (r.has("controller")) {
+    Reader c(r.at("controller"), "controller", pr);
+    if (c.expect_object({"type", "hidden", "weight_bounds"})) {
+      std::string type = "feedforward";
+      c.string("type", type);
+      if (type != "feedforward") c.problem("type", "must be \"feedforward\"");
+      read_int(c, "hidden", e.network.hidden);
+      c.pair("weight_bounds", e.network.weight_min, e.network.weight_max);
+    }
+  }
+  if (r.has("evolution")) {
+    Reader v(r.at("evolution"), "evolution", pr);
+    if (v.expect_object({"population", "elite", "mutation_rate", "crossover_rate", "selection",
+                         "generations"})) {
+      read_int(v, "population", e.ga.population);
+      read_int(v, "elite", e.ga.elite);
+      v.number("mutation_rate", e.ga.mutation_rate);
+      v.number("crossover_rate", e.ga.crossover_rate);
+      std::string selection = "roulette";
+      v.string("selection", selection);
+      if (selection != "roulette") v.problem("selection", "must be \"roulette\"");
+      read_int(v, "generations", e.generations);
+    }
+  }
+  if (r.has("evaluation")) {
+    Reader v(r.at("evaluation"), "evaluation", pr);
+    if (v.expect_object({"trials", "steps", "control_period_s"})) {
+      read_int(v, "trials", e.trials);
+      read_int(v, "steps", e.steps);
+      v.number("control_period_s", e.sim.physics.control_period_s);
+    }
+  }
+  if (r.has("fitness")) {
+    Reader f(r.at("fitness"), "fitness", pr);
+    if (f.expect_object({"name", "soft_range_m", "max_range_m", "progress"})) {
+      std::string name = fitness_name(e.fitness.kind);
+      f.string("name", name, true);
+      if (!parse_fitness_name(name, e.fitness.kind))
+        f.problem("name",
+                  "must be one of floreano, floreano_progress, report_final, "
+                  "graded_comms, coverage; got \"" +
+                      name + "\"");
+      f.number("soft_range_m", e.fitness.soft_range_m);
+      f.number("max_range_m", e.fitness.max_range_m);
+      f.boolean("progress", e.fitness.progress);
+    }
+  }
+  if (r.has("mapping")) {
+    Reader m(r.at("mapping"), "mapping", pr);
+    if (m.expect_object({"resolution_m", "hit_log_odds", "free_log_odds", "min_log_odds",
+                         "max_log_odds", "teammate_margin_m"})) {
+      m.number("resolution_m", e.mapping.resolution_m);
+      read_float(m, "hit_log_odds", e.mapping.hit_log_odds);
+      read_float(m, "free_log_odds", e.mapping.free_log_odds);
+      read_float(m, "min_log_odds", e.mapping.min_log_odds);
+      read_float(m, "max_log_odds", e.mapping.max_log_odds);
+      m.number("teammate_margin_m", e.mapping.teammate_margin_m);
+    }
+  }
+  if (r.has("output")) {
+    Reader o(r.at("output"), "output", pr);
+    o.expect_object({});  // nothing configurable yet
+  }
+
+  // the engine's own checks, with paths as the job file spells them
+  if (pr.empty() && arena_ok) {
+    for (Problem p : validate(e)) {
+      if (p.path.compare(0, 6, "arena.") == 0 && r.at("arena").is_string()) p.path = "arena";
+      p.path = job_path(p.path);
+      pr.push_back(p);
+    }
+    const double work = static_cast<double>(e.ga.population) * e.trials * e.steps * e.sim.robots;
+    if (pr.empty() && work > kMaxRobotStepsPerGeneration)
+      pr.push_back({"evaluation", "population x trials x steps x robots must be at most 2e9"});
+  }
+  return res;
+}
+
+Result<Experiment> parse_job(std::string_view text) {
+  Result<Experiment> res;
+  json j;
+  if (!parse_document(text, j, res.problems)) return res;
+  return job_from_json(j);
+}
+
+json job_to_json(const Experiment& e) {
+  json j;
+  j["schema_version"] = kJobSchemaVersion;
+  j["name"] = e.name;
+  j["seed"] = e.seed;
+  j["arena"] = arena_to_json(e.sim.arena);
+  j["swarm"] = {{"robots", e.sim.robots},
+                {"wheel_noise_fraction", e.sim.motors.wheel_noise_fraction},
+                {"epuck",
+                 {{"body_radius_m", e.sim.epuck.body_radius_m},
+                  {"wheel_radius_m", e.sim.epuck.wheel_radius_m},
+                  {"axle_length_m", e.sim.epuck.axle_length_m},
+                  {"max_wheel_speed_rad_s", e.sim.epuck.max_wheel_speed_rad_s}}}};
+  j["sensors"] = {{"ir", {{"range_m", e.sim.ir.range_m}, {"noise_scale", e.sim.ir.noise_scale}}},
+                  {"rab",
+                   {{"enabled", e.sim.rab.enabled},
+                    {"range_m", e.sim.rab.range_m},
+                    {"range_noise_sd_m", e.sim.rab.range_noise_sd_m},
+                    {"bearing_noise_rad", e.sim.rab.bearing_noise_rad},
+                    {"loss_probability", e.sim.rab.loss_probability},
+                    {"occlusion", e.sim.rab.occlusion}}}};
+  j["controller"] = {{"type", "feedforward"},
+                     {"hidden", e.network.hidden},
+                     {"weight_bounds", {e.network.weight_min, e.network.weight_max}}};
+  j["evolution"] = {{"population", e.ga.population},
+                    {"elite", e.ga.elite},
+                    {"mutation_rate", e.ga.mutation_rate},
+                    {"crossover_rate", e.ga.crossover_rate},
+                    {"selection", "roulette"},
+                    {"generations", e.generations}};
+  j["evaluation"] = {{"trials", e.trials},
+                     {"steps", e.steps},
+                     {"control_period_s", e.sim.physics.control_period_s}};
+  j["fitness"] = {{"name", fitness_name(e.fitness.kind)},
+                  {"soft_range_m", e.fitness.soft_range_m},
+                  {"max_range_m", e.fitness.max_range_m},
+                  {"progress", e.fitness.progress}};
+  j["mapping"] = {{"resolution_m", e.mapping.resolution_m},
+                  {"hit_log_odds", e.mapping.hit_log_odds},
+                  {"free_log_odds", e.mapping.free_log_odds},
+                  {"min_log_odds", e.mapping.min_log_odds},
+                  {"max_log_odds", e.mapping.max_log_odds},
+                  {"teammate_margin_m", e.mapping.teammate_margin_m}};
+  j["output"] = json::object();
+  return j;
+}
+
+Result<Experiment> load_job(const std::string& arg) {
+  Result<Experiment> res;
+  const bool is_path = arg.find('/') != std::string::npos ||
+                       (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0);
+  if (!is_path) {
+    for (const auto& f : builtin_job_files())
+      if (f.name == arg) return parse_job(f.text);
+    std::string known;
+    for (const auto& f : builtin_job_files()) known += (known.empty() ? "" : ", ") + f.name;
+    res.problems.push_back({"", "unknown job preset '" + arg + "' (built-in: " + known +
+                                    "; or give a path to a .json file)"});
+    return res;
+  }
+  std::ifstream in(arg, std::ios::binary);
+  if (!in) {
+    res.problems.push_back({"", "cannot read job file '" + arg + "'"});
+    return res;
+  }
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxDocumentBytes) break;
+  }
+  return parse_job(text);
+}
+
+}  // namespace swarm::config

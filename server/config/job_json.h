@@ -1,0 +1,30 @@
+// Job files (configs/jobs/*.json) <-> Experiment: strict, every problem listed by its path.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "config/arena_json.h"
+#include "swarm/evaluation.h"
+
+namespace swarm::config {
+
+constexpr int kJobSchemaVersion = 1;
+// a generation may not ask for more simulated robot-steps than this (population x trials x
+// steps x robots); the report's settings need 2e6
+constexpr double kMaxRobotStepsPerGeneration = 2e9;
+
+// Parses and validates a job document.
+Result<Experiment> parse_job(std::string_view text);
+Result<Experiment> job_from_json(const nlohmann::json& j);
+// The fully resolved document: every field, the arena inline (round-trips through parse_job).
+nlohmann::json job_to_json(const Experiment& e);
+
+// The job presets shipped in configs/jobs, embedded at build time.
+const std::vector<EmbeddedFile>& builtin_job_files();
+// A preset name or a path to a .json file (as load_arena).
+Result<Experiment> load_job(const std::string& name_or_file);
+
+}  // namespace swarm::config
