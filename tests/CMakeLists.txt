@@ -17,6 +17,11 @@ swarm_test(engine_tests
   engine/determinism_test.cc
   engine/differential_drive_test.cc
   engine/epuck_test.cc
+  engine/fitness_test.cc
+  engine/genetic_algorithm_test.cc
+  engine/map_metrics_test.cc
+  engine/mapper_test.cc
+  engine/neural_network_test.cc
   engine/geometry_test.cc
   engine/ray_caster_test.cc
   engine/rng_test.cc

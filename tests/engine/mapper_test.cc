@@ -1,0 +1,153 @@
+// Tests for engine/src/mapper.cc and occupancy_grid.cc: mapping known scenes.
+#include "swarm/mapper.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "swarm/rng.h"
+#include "test_util.h"
+
+namespace swarm {
+namespace {
+
+using testing::open_room;
+using testing::quiet_spec;
+
+TEST(GridTraversal, VisitsExactlyTheCellsTheSegmentCrossesInOrder) {
+  OccupancyGrid g = make_grid(open_room(0.5), 0.01);
+  Rng rng(3);
+  for (int t = 0; t < 2000; ++t) {
+    const Vec2 a{rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4)};
+    const double ang = rng.uniform(-kPi, kPi), len = rng.uniform(0.0, 0.1);
+    const Vec2 b = a + Vec2{std::cos(ang), std::sin(ang)} * len;
+    std::vector<std::pair<int, int>> cells;
+    for_each_cell_on_segment(g, a, b, [&](int i, int j) { cells.push_back({i, j}); });
+    ASSERT_FALSE(cells.empty());
+    EXPECT_EQ(cells.front(), std::make_pair(g.cell_x(a.x), g.cell_y(a.y)));
+    EXPECT_EQ(cells.back(), std::make_pair(g.cell_x(b.x), g.cell_y(b.y)));
+    for (size_t k = 1; k < cells.size(); ++k)  // 4-connected steps
+      EXPECT_EQ(std::abs(cells[k].first - cells[k - 1].first) +
+                    std::abs(cells[k].second - cells[k - 1].second),
+                1);
+    // every cell whose square the segment crosses (sampled finely) is in the list
+    std::set<std::pair<int, int>> got(cells.begin(), cells.end());
+    for (int s = 0; s <= 1000; ++s) {
+      const Vec2 p = a + (b - a) * (s / 1000.0);
+      const auto c = std::make_pair(g.cell_x(p.x), g.cell_y(p.y));
+      EXPECT_TRUE(got.count(c)) << "segment " << t;
+    }
+  }
+}
+
+SharedMapper map_one_step(const SimulationSpec& spec) {
+  auto sim = Simulation::create(spec, constant_controllers({0.0, 0.0}));
+  EXPECT_TRUE(sim.ok());
+  SharedMapper mapper(spec.arena, MappingParams{}, spec.epuck, spec.ir);
+  sim.value->add_observer(&mapper);
+  sim.value->step();
+  return mapper;
+}
+
+TEST(Mapper, MarksTheWallAheadOccupiedAndTheWayFree) {
+  // robot facing the right wall (x = 1) from 4 cm (ps0/ps7 rays reach it)
+  const double x = 1.0 - 0.037 - 0.01;
+  const auto spec = quiet_spec(open_room(), {{x, 0.0, 0.0}});
+  SharedMapper m = map_one_step(spec);
+  const OccupancyGrid& g = m.grid();
+  const auto& mounts = epuck_ir_mounts();
+  // ps7's ray: from its mount to the wall
+  const Vec2 o{x + mounts[7].position_m.x, mounts[7].position_m.y};
+  const Vec2 d = mounts[7].direction;
+  const double t = (1.0 - o.x) / d.x;
+  const Vec2 hit = o + d * t;
+  // the hit lies on the cell boundary x = 1.0: one of the two cells there holds the mark
+  const Vec2 before = hit - d * 1e-6, after = hit + d * 1e-6;
+  EXPECT_TRUE(g.is_occupied(g.index(g.cell_x(before.x), g.cell_y(before.y))) ||
+              g.is_occupied(g.index(g.cell_x(after.x), g.cell_y(after.y))));
+  // the middle of the ray is free
+  const Vec2 mid = o + d * (0.5 * t);
+  const size_t km = g.index(g.cell_x(mid.x), g.cell_y(mid.y));
+  EXPECT_TRUE(g.is_free(km));
+  // a rear sensor's ray (no return) clears its whole length
+  const Vec2 o3{x + mounts[3].position_m.x, mounts[3].position_m.y};
+  const Vec2 end3 = o3 + mounts[3].direction * 0.069;
+  EXPECT_TRUE(g.is_free(g.index(g.cell_x(end3.x), g.cell_y(end3.y))));
+  // the footprint is visited
+  EXPECT_TRUE(g.visited[g.index(g.cell_x(x), g.cell_y(0.0))]);
+  // nothing was marked occupied away from the wall
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i)
+      if (g.is_occupied(g.index(i, j))) EXPECT_GT(g.cell_center(i, j).x, 0.97);
+}
+
+TEST(Mapper, TeamMatesAreNotWrittenAsObstacles) {
+  // two robots facing each other 9 cm apart (centre to centre): their front sensors see each
+  // other; the map must stay free of obstacles
+  const auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.09, 0.0, kPi}});
+  auto sim = Simulation::create(spec, constant_controllers({0.0, 0.0}));
+  ASSERT_TRUE(sim.ok());
+  SharedMapper m(spec.arena, MappingParams{}, spec.epuck, spec.ir);
+  sim.value->add_observer(&m);
+  sim.value->run(5);
+  // they did see each other
+  EXPECT_GT(sim.value->frames()[0].ir_raw[0], 150.0);
+  int occupied = 0;
+  for (size_t k = 0; k < m.grid().size(); ++k) occupied += m.grid().is_occupied(k);
+  EXPECT_EQ(occupied, 0);
+}
+
+TEST(Mapper, RepeatedEvidenceRaisesConfidenceUpToTheClamp) {
+  const double x = 1.0 - 0.037 - 0.01;
+  const auto spec = quiet_spec(open_room(), {{x, 0.0, 0.0}});
+  auto sim = Simulation::create(spec, constant_controllers({0.0, 0.0}));
+  ASSERT_TRUE(sim.ok());
+  MappingParams p;
+  SharedMapper m(spec.arena, p, spec.epuck, spec.ir);
+  sim.value->add_observer(&m);
+  float top = 0;
+  for (int k = 0; k < 20; ++k) {
+    sim.value->step();
+    float now = 0;
+    for (float l : m.grid().log_odds) now = std::max(now, l);
+    EXPECT_GE(now, top);
+    top = now;
+  }
+  EXPECT_FLOAT_EQ(top, p.max_log_odds);
+}
+
+TEST(OccupancyGrid, ExportsFollowTheirConventions) {
+  OccupancyGrid g = make_grid(open_room(0.05), 0.01);
+  ASSERT_EQ(g.width, 14);  // 0.1 m of floor and two 0.02 m walls at 1 cm
+  g.log_odds[0] = 2.0f;    // occupied
+  g.log_odds[1] = -2.0f;   // free
+  g.visited[2] = 1;        // visited
+  const auto ros = ros_map(g);
+  const auto ter = ternary_map(g);
+  const auto prob = probability_map(g);
+  EXPECT_EQ(ros[0], static_cast<int8_t>(std::lround(100.0 * (1.0 - 1.0 / (1.0 + std::exp(2.0))))));
+  EXPECT_EQ(ros[1], 12);
+  EXPECT_EQ(ros[2], 0);
+  EXPECT_EQ(ros[3], -1);
+  EXPECT_EQ(ter[0], 1);
+  EXPECT_EQ(ter[1], 2);
+  EXPECT_EQ(ter[2], 2);
+  EXPECT_EQ(ter[3], 0);
+  EXPECT_FLOAT_EQ(prob[3], 0.5f);
+}
+
+TEST(OccupancyGrid, CoversTheArenaAndItsWalls) {
+  ArenaSpec a = open_room(0.6);
+  a.y_min_m = 0.0;
+  a.y_max_m = 2.0;
+  const OccupancyGrid g = make_grid(a, 0.01);
+  EXPECT_EQ(g.width, 124);
+  EXPECT_EQ(g.height, 204);
+  EXPECT_DOUBLE_EQ(g.origin_x_m, -0.62);
+  const auto truth = ground_truth_occupancy(g, a);
+  EXPECT_EQ(truth[g.index(0, 100)], 1);   // in the left wall
+  EXPECT_EQ(truth[g.index(60, 100)], 0);  // the middle of the floor
+}
+
+}  // namespace
+}  // namespace swarm
