@@ -32,6 +32,8 @@ target_include_directories(engine_tests PRIVATE engine)
 swarm_test(server_tests
   server/arena_json_test.cc
   server/cli_test.cc
+  server/job_json_test.cc
+  server/thread_pool_evaluator_test.cc
 )
 add_dependencies(server_tests swarmmap)
 

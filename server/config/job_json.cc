@@ -11,6 +11,7 @@ namespace swarm::config {
 namespace {
 
 constexpr int64_t kIntMax = INT_MAX;
+constexpr int64_t kIntMin = INT_MIN;
 
 // engine validation paths -> job file paths
 const std::pair<const char*, const char*> kPathMap[] = {
@@ -34,7 +35,7 @@ std::string job_path(const std::string& engine_path) {
 
 void read_int(Reader& r, const char* key, int& out) {
   int64_t v = out;
-  r.integer_in(key, v, 0, kIntMax);
+  r.integer_in(key, v, kIntMin, kIntMax);  // ranges are the engine's to check
   out = static_cast<int>(v);
 }
 
@@ -50,6 +51,8 @@ Result<Experiment> job_from_json(const json& j) {
   Result<Experiment> res;
   Experiment& e = res.value;
   Problems& pr = res.problems;
+  // the swarm communicates: R&B is on unless a job turns it off
+  e.sim.rab.enabled = true;
   Reader r(j, "", pr);
   if (!r.expect_object({"schema_version", "name", "description", "seed", "arena", "swarm",
                         "sensors", "controller", "evolution", "evaluation", "fitness", "mapping",
@@ -194,15 +197,16 @@ Result<Experiment> job_from_json(const json& j) {
     o.expect_object({});  // nothing configurable yet
   }
 
-  // the engine's own checks, with paths as the job file spells them
-  if (pr.empty() && arena_ok) {
+  // the engine's own checks, with paths as the job file spells them (fields that failed to read
+  // keep their defaults, so this adds no duplicates)
+  if (arena_ok) {
     for (Problem p : validate(e)) {
       if (p.path.compare(0, 6, "arena.") == 0 && r.at("arena").is_string()) p.path = "arena";
       p.path = job_path(p.path);
       pr.push_back(p);
     }
     const double work = static_cast<double>(e.ga.population) * e.trials * e.steps * e.sim.robots;
-    if (pr.empty() && work > kMaxRobotStepsPerGeneration)
+    if (work > kMaxRobotStepsPerGeneration)
       pr.push_back({"evaluation", "population x trials x steps x robots must be at most 2e9"});
   }
   return res;

@@ -1,0 +1,152 @@
+// Tests for server/config/job_json.cc and genome_json.cc.
+#include "config/job_json.h"
+
+#include <gtest/gtest.h>
+
+#include "config/genome_json.h"
+
+namespace swarm::config {
+namespace {
+
+bool has(const Problems& p, const std::string& path, const std::string& words = "") {
+  for (const auto& q : p)
+    if (q.path == path && q.message.find(words) != std::string::npos) return true;
+  return false;
+}
+
+std::string all(const Problems& p) {
+  std::string s;
+  for (const auto& q : p) s += to_string(q) + "\n";
+  return s;
+}
+
+TEST(JobJson, PresetsAreValidAndMatchTheReport) {
+  for (const char* name : {"report", "coverage", "quick"}) {
+    auto j = load_job(name);
+    ASSERT_TRUE(j.ok()) << name << ": " << all(j.problems);
+  }
+  const Experiment e = load_job("report").value;
+  EXPECT_EQ(e.sim.arena.name, "environment_1");
+  EXPECT_EQ(e.sim.robots, 4);
+  EXPECT_DOUBLE_EQ(e.sim.rab.range_m, 0.6);
+  EXPECT_TRUE(e.sim.rab.enabled);
+  EXPECT_EQ(e.fitness.kind, FitnessKind::kReportFinal);
+  EXPECT_EQ(e.ga.population, 100);
+  EXPECT_EQ(e.ga.elite, 20);
+  EXPECT_DOUBLE_EQ(e.ga.mutation_rate, 0.05);
+  EXPECT_DOUBLE_EQ(e.ga.crossover_rate, 0.3);
+  EXPECT_EQ(e.trials, 5);
+  EXPECT_EQ(e.steps, 1000);
+  EXPECT_EQ(e.generations, 100);
+  EXPECT_EQ(weight_count(e.network), 43);
+  EXPECT_EQ(load_job("coverage").value.fitness.kind, FitnessKind::kCoverage);
+}
+
+TEST(JobJson, ResolvedDocumentRoundTrips) {
+  const Experiment e = load_job("report").value;
+  const auto doc = job_to_json(e);
+  auto back = job_from_json(doc);
+  ASSERT_TRUE(back.ok()) << all(back.problems);
+  EXPECT_EQ(job_to_json(back.value), doc);
+  EXPECT_EQ(spec_hash(back.value), spec_hash(e));
+}
+
+TEST(JobJson, RejectsEveryProblemByPath) {
+  auto r = parse_job(R"({
+    "schema_version": 1, "arena": "environment_1", "colour": 3,
+    "swarm": {"robots": 0, "legs": 6},
+    "sensors": {"rab": {"enabled": "yes", "range_m": -1}},
+    "controller": {"hidden": -2, "weight_bounds": [5, -5]},
+    "evolution": {"population": 1, "elite": 3, "mutation_rate": 1.5, "selection": "tournament"},
+    "evaluation": {"trials": 0, "steps": 1e12},
+    "fitness": {"name": "speed"},
+    "mapping": {"resolution_m": 0}
+  })");
+  ASSERT_FALSE(r.ok());
+  const Problems& p = r.problems;
+  EXPECT_TRUE(has(p, "colour", "unknown key")) << all(p);
+  EXPECT_TRUE(has(p, "swarm.legs", "unknown key"));
+  EXPECT_TRUE(has(p, "sensors.rab.enabled", "true or false"));
+  EXPECT_TRUE(has(p, "evolution.selection", "roulette"));
+  EXPECT_TRUE(has(p, "evaluation.steps", "integer"));
+  EXPECT_TRUE(has(p, "fitness.name", "must be one of"));
+}
+
+TEST(JobJson, RangeProblemsCarryJobPaths) {
+  auto r = parse_job(R"({
+    "schema_version": 1, "arena": "environment_1",
+    "swarm": {"robots": 0},
+    "sensors": {"rab": {"enabled": true, "range_m": -1}},
+    "controller": {"hidden": -2},
+    "evolution": {"population": 1, "elite": 3, "mutation_rate": 1.5, "generations": 0},
+    "evaluation": {"trials": 0, "steps": 5},
+    "mapping": {"resolution_m": 0}
+  })");
+  ASSERT_FALSE(r.ok());
+  const Problems& p = r.problems;
+  EXPECT_TRUE(has(p, "swarm.robots")) << all(p);
+  EXPECT_TRUE(has(p, "sensors.rab.range_m"));
+  EXPECT_TRUE(has(p, "controller.hidden"));
+  EXPECT_TRUE(has(p, "evolution.population", "must be in [2"));
+  EXPECT_TRUE(has(p, "evolution.mutation_rate"));
+  EXPECT_TRUE(has(p, "evolution.generations"));
+  EXPECT_TRUE(has(p, "evaluation.trials"));
+  EXPECT_TRUE(has(p, "mapping.resolution_m"));
+}
+
+TEST(JobJson, HardCapsHoldAgainstHugeNumbers) {
+  auto r = parse_job(R"({"schema_version": 1, "arena": "empty",
+    "swarm": {"robots": 99999999999},
+    "evolution": {"population": 10000, "generations": 100000},
+    "evaluation": {"trials": 100, "steps": 100000},
+    "mapping": {"resolution_m": 0.002}})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(has(r.problems, "swarm.robots")) << all(r.problems);
+  auto w = parse_job(R"({"schema_version": 1, "arena": "empty",
+    "evolution": {"population": 10000, "elite": 10},
+    "evaluation": {"trials": 100, "steps": 100000}})");
+  ASSERT_FALSE(w.ok());
+  EXPECT_TRUE(has(w.problems, "evaluation", "2e9")) << all(w.problems);
+  auto m =
+      parse_job(R"({"schema_version": 1, "arena": "empty", "mapping": {"resolution_m": 0.0005}})");
+  EXPECT_TRUE(has(m.problems, "mapping.resolution_m")) << all(m.problems);
+}
+
+TEST(JobJson, CommFitnessNeedsRangeAndBearing) {
+  auto r =
+      parse_job(R"({"schema_version": 1, "arena": "empty", "sensors": {"rab": {"enabled": false}},
+                         "fitness": {"name": "coverage"}})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(has(r.problems, "fitness.name", "R&B")) << all(r.problems);
+}
+
+TEST(JobJson, InlineArenaProblemsArePrefixed) {
+  auto r = parse_job(R"({"schema_version": 1,
+    "arena": {"schema_version": 1, "name": "x", "bounds_m": {"x": [0, 1], "y": [0, 1]},
+              "spawn": {"x_m": [0.1, 0.9], "y_m": [0.1, 0.9]}, "wall": 1}})");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(has(r.problems, "arena.wall", "unknown key")) << all(r.problems);
+}
+
+TEST(GenomeJson, RoundTripsAndChecksTheGenes) {
+  GenomeFile g;
+  g.job = load_job("quick").value;
+  g.genes.assign(43, 0.25);
+  g.fitness = 0.5;
+  g.generation = 3;
+  const auto doc = genome_to_json(g);
+  EXPECT_EQ(doc["network"]["hidden"], 3);
+  EXPECT_EQ(doc["weights"][0].get<double>(), -2.5);
+  EXPECT_EQ(doc["spec_hash"].get<std::string>().size(), 16u);
+  auto back = genome_from_json(doc);
+  ASSERT_TRUE(back.ok()) << all(back.problems);
+  EXPECT_EQ(back.value.genes, g.genes);
+  auto bad = doc;
+  bad["genes"] = std::vector<double>(42, 0.5);
+  EXPECT_TRUE(has(genome_from_json(bad).problems, "genes", "43"));
+  bad["genes"] = std::vector<double>(43, 1.5);
+  EXPECT_FALSE(genome_from_json(bad).ok());
+}
+
+}  // namespace
+}  // namespace swarm::config

@@ -1,0 +1,117 @@
+// Tests for server/jobs/thread_pool_evaluator.cc and the evolution it drives: determinism across
+// thread counts and runs, failures, a golden value, and a quick evolution that improves.
+#include "jobs/thread_pool_evaluator.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include "config/job_json.h"
+#include "swarm/evolution.h"
+
+namespace swarm {
+namespace {
+
+Experiment quick(int generations) {
+  Experiment e = config::load_job("quick").value;
+  e.generations = generations;
+  return e;
+}
+
+// Every generation's statistics and best genome, folded into one hash.
+uint64_t evolution_hash(const Experiment& e, int threads,
+                        std::vector<GenerationStats>* out = nullptr) {
+  jobs::ThreadPoolEvaluator ev(threads);
+  Evolution evo(e);
+  uint64_t h = 0xCBF29CE484222325ULL;
+  auto mix = [&](const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 0x100000001B3ULL;
+  };
+  while (!evo.done()) {
+    GenerationStats s = evo.step(ev);
+    const double v[4] = {s.best, s.mean, s.worst, s.std};
+    mix(v, sizeof v);
+    mix(s.best_genome.data(), s.best_genome.size() * sizeof(double));
+    if (out) out->push_back(s);
+  }
+  for (const Genome& g : evo.population()) mix(g.data(), g.size() * sizeof(double));
+  return h;
+}
+
+TEST(ThreadPoolEvaluator, SameResultsWithOneOrTwoThreadsAndAcrossRuns) {
+  const Experiment e = quick(3);
+  const uint64_t one = evolution_hash(e, 1);
+  EXPECT_EQ(evolution_hash(e, 2), one);
+  EXPECT_EQ(evolution_hash(e, 2), one);
+  EXPECT_EQ(evolution_hash(e, 3), one);
+  Experiment other = e;
+  other.seed = 2;
+  EXPECT_NE(evolution_hash(other, 2), one);
+}
+
+TEST(ThreadPoolEvaluator, GoldenEvolutionHash) {
+  // Update deliberately when the physics, the sensors, the mapping or the GA change on purpose.
+  const uint64_t h = evolution_hash(quick(2), 2);
+  std::printf("golden evolution hash: 0x%016llx\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, 0xb137f10aed88c930ULL);
+}
+
+TEST(ThreadPoolEvaluator, ResultsComeBackInGenomeOrder) {
+  const Experiment e = quick(1);
+  Rng rng(1);
+  const auto pop = random_population(7, 43, rng);
+  jobs::ThreadPoolEvaluator ev(2);
+  const auto results = ev.evaluate(e, 0, pop);
+  ASSERT_EQ(results.size(), 7u);
+  for (int i = 0; i < 7; ++i)
+    EXPECT_EQ(results[i].fitness, evaluate_genome(e, pop[i], 0, i).fitness) << i;
+}
+
+TEST(Evaluation, ANumericalFailureGivesTheWorstFitnessAndAReason) {
+  const Experiment e = quick(1);
+  const TrialResult r =
+      run_trial(e, constant_controllers({std::nan(""), 1.0}), trial_seed(e.seed, 0, 0, 0));
+  EXPECT_EQ(r.failure, TrialFailure::kInvalidCommand);
+  EXPECT_EQ(r.fitness, 0.0);
+  EXPECT_STREQ(failure_name(r.failure), "invalid_command");
+}
+
+TEST(Evaluation, TrialSeedsComeFromIdentities) {
+  EXPECT_EQ(trial_seed(1, 2, 3, 4), trial_seed(1, 2, 3, 4));
+  EXPECT_NE(trial_seed(1, 2, 3, 4), trial_seed(1, 2, 4, 3));
+  EXPECT_NE(trial_seed(1, 2, 3, 4), trial_seed(1, 3, 3, 4));
+  EXPECT_NE(trial_seed(1, 2, 3, 4), ga_seed(1, 2));
+}
+
+TEST(Evolution, QuickEvolutionImproves) {
+  std::vector<GenerationStats> stats;
+  evolution_hash(quick(8), 2, &stats);
+  ASSERT_EQ(stats.size(), 8u);
+  double later_best = 0, later_mean = 0;
+  for (int g = 5; g < 8; ++g) {
+    later_best = std::max(later_best, stats[g].best);
+    later_mean += stats[g].mean / 3;
+  }
+  EXPECT_GT(later_best, stats[0].best);
+  EXPECT_GT(later_mean, 1.5 * stats[0].mean);
+}
+
+TEST(Evolution, ResumingFromAStateGivesTheSameHistory) {
+  const Experiment e = quick(4);
+  jobs::ThreadPoolEvaluator ev(2);
+  Evolution whole(e);
+  std::vector<double> a;
+  while (!whole.done()) a.push_back(whole.step(ev).best);
+  Evolution first(e);
+  std::vector<double> b;
+  b.push_back(first.step(ev).best);
+  b.push_back(first.step(ev).best);
+  Evolution resumed(e, first.generation(), first.population());  // a checkpoint
+  while (!resumed.done()) b.push_back(resumed.step(ev).best);
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace swarm
