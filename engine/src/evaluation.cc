@@ -55,8 +55,11 @@ const char* failure_name(TrialFailure f) {
   return "?";
 }
 
-TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
-                      TrialOutputs outputs) {
+namespace {
+
+// `truth`: the arena's ground truth on the mapping grid (the same for every trial of a job).
+TrialResult run_trial_with(const Experiment& e, const ControllerFactory& controllers,
+                           uint64_t seed, TrialOutputs outputs, const std::vector<uint8_t>& truth) {
   TrialResult res;
   SimulationSpec spec = e.sim;
   spec.seed = seed;
@@ -70,7 +73,6 @@ TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers,
   SharedMapper mapper(spec.arena, e.mapping, spec.epuck, spec.ir);
   mapper.mark_footprints(sim.poses());
   ConnectivityTracker links;
-  const std::vector<uint8_t> truth = ground_truth_occupancy(mapper.grid(), spec.arena);
   auto fitness = make_fitness(e.fitness, spec, &mapper, &links, &truth);
   sim.add_observer(&mapper);
   sim.add_observer(&links);
@@ -99,13 +101,26 @@ TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers,
   return res;
 }
 
+std::vector<uint8_t> truth_of(const Experiment& e) {
+  return ground_truth_occupancy(make_grid(e.sim.arena, e.mapping.resolution_m), e.sim.arena);
+}
+
+}  // namespace
+
+TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
+                      TrialOutputs outputs) {
+  return run_trial_with(e, controllers, seed, outputs, truth_of(e));
+}
+
 GenomeResult evaluate_genome(const Experiment& e, const Genome& genes, int generation, int index) {
   GenomeResult g;
   auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
   const ControllerFactory controllers = neural_controllers(net, e.sim.epuck);
+  const std::vector<uint8_t> truth = truth_of(e);
   double sum = 0.0;
   for (int t = 0; t < e.trials; ++t) {
-    TrialResult r = run_trial(e, controllers, trial_seed(e.seed, generation, index, t));
+    TrialResult r =
+        run_trial_with(e, controllers, trial_seed(e.seed, generation, index, t), {}, truth);
     if (r.failure != TrialFailure::kNone) ++g.failed_trials;
     sum += r.fitness;
     g.trials.push_back(std::move(r));

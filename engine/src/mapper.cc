@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace swarm {
 
@@ -39,39 +40,70 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   no_return_raw_ = far.value * (1.0 + 3.0 * far.relative_noise_sd * ir.noise_scale);
 }
 
-void SharedMapper::add(int i, int j, float delta) {
-  float& l = grid_.log_odds[grid_.index(i, j)];
-  l = std::clamp(l + delta, p_.min_log_odds, p_.max_log_odds);
-  // exactly 0 means "never observed": keep an observed cell distinguishable
-  if (l == 0.0f) l = delta > 0 ? 1e-6f : -1e-6f;
-}
+void SharedMapper::add(int i, int j, float delta) { update(grid_.log_odds[grid_.index(i, j)], delta); }
 
 void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
-  const int hi = grid_.cell_x(to.x), hj = grid_.cell_y(to.y);
-  for_each_cell_on_segment(grid_, from, to, [&](int i, int j) {
-    if (hit && i == hi && j == hj)
-      add(i, j, p_.hit_log_odds);
-    else
-      add(i, j, p_.free_log_odds);
-  });
+  const double inv = 1.0 / grid_.resolution_m;
+  const double fx = (from.x - grid_.origin_x_m) * inv, fy = (from.y - grid_.origin_y_m) * inv;
+  const double tx = (to.x - grid_.origin_x_m) * inv, ty = (to.y - grid_.origin_y_m) * inv;
+  const bool inside = fx >= 0 && fy >= 0 && tx >= 0 && ty >= 0 && fx < grid_.width &&
+                      tx < grid_.width && fy < grid_.height && ty < grid_.height;
+  if (!inside) {
+    // near the grid's edge: the general traversal, which skips cells outside
+    const int hi = grid_.cell_x(to.x), hj = grid_.cell_y(to.y);
+    for_each_cell_on_segment(grid_, from, to, [&](int i, int j) {
+      add(i, j, hit && i == hi && j == hj ? p_.hit_log_odds : p_.free_log_odds);
+    });
+    return;
+  }
+  // both ends inside (the grid is convex, so is the segment): Amanatides & Woo in cell units
+  // with a pointer walk and no bounds checks
+  int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  const int ie = static_cast<int>(tx), je = static_cast<int>(ty);
+  const double dx = tx - fx, dy = ty - fy;
+  const int si = dx > 0 ? 1 : -1, sj = dy > 0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  double t_x = dx != 0 ? ((i + (si > 0)) - fx) / dx : inf;
+  double t_y = dy != 0 ? ((j + (sj > 0)) - fy) / dy : inf;
+  const double d_x = dx != 0 ? 1.0 / std::abs(dx) : inf;
+  const double d_y = dy != 0 ? 1.0 / std::abs(dy) : inf;
+  float* cell = &grid_.log_odds[grid_.index(i, j)];
+  const int row = grid_.width;
+  for (int n = std::abs(ie - i) + std::abs(je - j); n > 0; --n) {
+    update(*cell, p_.free_log_odds);
+    if (t_x < t_y) {
+      cell += si;
+      t_x += d_x;
+    } else {
+      cell += sj * row;
+      t_y += d_y;
+    }
+  }
+  update(*cell, hit ? p_.hit_log_odds : p_.free_log_odds);
 }
 
 void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
-  const double r2 = radius_m_ * radius_m_;
+  // the cells whose centres lie within the body: row by row, the span of i is solved directly
+  const double res = grid_.resolution_m, r2 = radius_m_ * radius_m_;
   for (const Pose2& q : poses) {
-    const int i0 = grid_.cell_x(q.x_m - radius_m_), i1 = grid_.cell_x(q.x_m + radius_m_);
-    const int j0 = grid_.cell_y(q.y_m - radius_m_), j1 = grid_.cell_y(q.y_m + radius_m_);
-    for (int j = std::max(0, j0); j <= std::min(grid_.height - 1, j1); ++j)
-      for (int i = std::max(0, i0); i <= std::min(grid_.width - 1, i1); ++i) {
-        const Vec2 c = grid_.cell_center(i, j);
-        const double dx = c.x - q.x_m, dy = c.y - q.y_m;
-        if (dx * dx + dy * dy > r2) continue;
+    const int j0 = std::max(0, grid_.cell_y(q.y_m - radius_m_));
+    const int j1 = std::min(grid_.height - 1, grid_.cell_y(q.y_m + radius_m_));
+    for (int j = j0; j <= j1; ++j) {
+      const double dy = grid_.origin_y_m + (j + 0.5) * res - q.y_m;
+      const double half2 = r2 - dy * dy;
+      if (half2 < 0.0) continue;
+      const double half = std::sqrt(half2);
+      // centre x_i = origin + (i + 0.5) res must satisfy |x_i - x| <= half
+      const int i0 = std::max(0, static_cast<int>(std::ceil((q.x_m - half - grid_.origin_x_m) / res - 0.5)));
+      const int i1 = std::min(grid_.width - 1,
+                              static_cast<int>(std::floor((q.x_m + half - grid_.origin_x_m) / res - 0.5)));
+      for (int i = i0; i <= i1; ++i) {
         const int k = grid_.index(i, j);
-        if (!grid_.visited[k]) {
-          grid_.visited[k] = 1;
-          add(i, j, p_.free_log_odds);
-        }
+        if (grid_.visited[k]) continue;
+        grid_.visited[k] = 1;
+        add(i, j, p_.free_log_odds);
       }
+    }
   }
 }
 

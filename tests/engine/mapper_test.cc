@@ -116,6 +116,22 @@ TEST(Mapper, RepeatedEvidenceRaisesConfidenceUpToTheClamp) {
   EXPECT_FLOAT_EQ(top, p.max_log_odds);
 }
 
+TEST(Mapper, FootprintsAreExactlyTheCellsUnderTheBody) {
+  const ArenaSpec a = open_room(0.5);
+  SharedMapper m(a, MappingParams{}, EpuckParams{}, IrParams{});
+  Rng rng(12);
+  std::vector<Pose2> poses;
+  for (int k = 0; k < 50; ++k) poses.push_back({rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 0});
+  m.mark_footprints(poses);
+  const OccupancyGrid& g = m.grid();
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      bool under = false;
+      for (const Pose2& q : poses) under = under || length(g.cell_center(i, j) - q.position()) <= 0.037;
+      EXPECT_EQ(g.visited[g.index(i, j)] != 0, under) << i << "," << j;
+    }
+}
+
 TEST(OccupancyGrid, ExportsFollowTheirConventions) {
   OccupancyGrid g = make_grid(open_room(0.05), 0.01);
   ASSERT_EQ(g.width, 14);  // 0.1 m of floor and two 0.02 m walls at 1 cm

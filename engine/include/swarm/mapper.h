@@ -42,6 +42,12 @@ class SharedMapper final : public StepObserver {
 
  private:
   void add(int i, int j, float delta);
+  void update(float& l, float delta) const {
+    l += delta;
+    l = l < p_.min_log_odds ? p_.min_log_odds : (l > p_.max_log_odds ? p_.max_log_odds : l);
+    // exactly 0 means "never observed": keep an observed cell distinguishable
+    if (l == 0.0f) l = delta > 0 ? 1e-6f : -1e-6f;
+  }
   void trace(Vec2 from, Vec2 to, bool hit);
 
   MappingParams p_;
