@@ -21,10 +21,10 @@ Problems validate(const MappingParams& p, const ArenaSpec& a) {
     out.push_back({"hit_log_odds", "must be in (0, 10]"});
   if (!(p.free_log_odds < 0.0f) || p.free_log_odds < -10.0f)
     out.push_back({"free_log_odds", "must be in [-10, 0)"});
-  if (!(p.min_log_odds < 0.0f) || p.min_log_odds < -100.0f)
-    out.push_back({"min_log_odds", "must be in [-100, 0)"});
-  if (!(p.max_log_odds > 0.0f) || p.max_log_odds > 100.0f)
-    out.push_back({"max_log_odds", "must be in (0, 100]"});
+  if (!(p.min_log_odds < 0.0f) || p.min_log_odds < -30.0f)
+    out.push_back({"min_log_odds", "must be in [-30, 0)"});
+  if (!(p.max_log_odds > 0.0f) || p.max_log_odds > 30.0f)
+    out.push_back({"max_log_odds", "must be in (0, 30]"});
   if (!std::isfinite(p.teammate_margin_m) || p.teammate_margin_m < 0.0 || p.teammate_margin_m > 0.1)
     out.push_back({"teammate_margin_m", "must be in [0, 0.1]"});
   return out;
@@ -36,11 +36,16 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
       radius_m_(epuck.body_radius_m),
       range_m_(ir.range_m),
       grid_(make_grid(arena, params.resolution_m)) {
+  auto units = [](float v) { return static_cast<int>(std::lround(v * kLogOddsScale)); };
+  hit_ = std::max(1, units(p_.hit_log_odds));
+  free_ = std::min(-1, units(p_.free_log_odds));
+  min_ = units(p_.min_log_odds);
+  max_ = units(p_.max_log_odds);
   const IrResponse far = ir_response(range_m_);
   no_return_raw_ = far.value * (1.0 + 3.0 * far.relative_noise_sd * ir.noise_scale);
 }
 
-void SharedMapper::add(int i, int j, float delta) { update(grid_.log_odds[grid_.index(i, j)], delta); }
+void SharedMapper::add(int i, int j, int delta) { update(grid_.log_odds[grid_.index(i, j)], delta); }
 
 void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   const double inv = 1.0 / grid_.resolution_m;
@@ -52,7 +57,7 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
     // near the grid's edge: the general traversal, which skips cells outside
     const int hi = grid_.cell_x(to.x), hj = grid_.cell_y(to.y);
     for_each_cell_on_segment(grid_, from, to, [&](int i, int j) {
-      add(i, j, hit && i == hi && j == hj ? p_.hit_log_odds : p_.free_log_odds);
+      add(i, j, hit && i == hi && j == hj ? hit_ : free_);
     });
     return;
   }
@@ -67,10 +72,10 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   double t_y = dy != 0 ? ((j + (sj > 0)) - fy) / dy : inf;
   const double d_x = dx != 0 ? 1.0 / std::abs(dx) : inf;
   const double d_y = dy != 0 ? 1.0 / std::abs(dy) : inf;
-  float* cell = &grid_.log_odds[grid_.index(i, j)];
+  int16_t* cell = &grid_.log_odds[grid_.index(i, j)];
   const int row = grid_.width;
   for (int n = std::abs(ie - i) + std::abs(je - j); n > 0; --n) {
-    update(*cell, p_.free_log_odds);
+    update(*cell, free_);
     if (t_x < t_y) {
       cell += si;
       t_x += d_x;
@@ -79,7 +84,7 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
       t_y += d_y;
     }
   }
-  update(*cell, hit ? p_.hit_log_odds : p_.free_log_odds);
+  update(*cell, hit ? hit_ : free_);
 }
 
 void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
@@ -101,7 +106,7 @@ void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
         const int k = grid_.index(i, j);
         if (grid_.visited[k]) continue;
         grid_.visited[k] = 1;
-        add(i, j, p_.free_log_odds);
+        add(i, j, free_);
       }
     }
   }

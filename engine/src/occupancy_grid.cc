@@ -13,15 +13,13 @@ OccupancyGrid make_grid(const ArenaSpec& a, double res) {
   g.resolution_m = res;
   g.width = static_cast<int>(std::ceil((a.x_max_m - a.x_min_m + 2 * t) / res - 1e-9));
   g.height = static_cast<int>(std::ceil((a.y_max_m - a.y_min_m + 2 * t) / res - 1e-9));
-  g.log_odds.assign(g.size(), 0.0f);
+  g.log_odds.assign(g.size(), 0);
   g.visited.assign(g.size(), 0);
   return g;
 }
 
 namespace {
-double probability(float l) {
-  return 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(l)));
-}
+double probability(int16_t l) { return 1.0 - 1.0 / (1.0 + std::exp(l / kLogOddsScale)); }
 }  // namespace
 
 std::vector<float> probability_map(const OccupancyGrid& g) {

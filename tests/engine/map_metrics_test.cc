@@ -12,7 +12,7 @@ struct Scene {
   std::vector<uint8_t> truth;
   Scene() {
     g.width = g.height = 10;
-    g.log_odds.assign(100, 0.0f);
+    g.log_odds.assign(100, 0);
     g.visited.assign(100, 0);
     truth.assign(100, 0);
     for (int j = 4; j <= 5; ++j)
@@ -32,7 +32,7 @@ TEST(MapMetrics, EmptyMapCoversNothing) {
 TEST(MapMetrics, CoverageCountsExploredFreeCells) {
   Scene s;
   for (int k = 0; k < 48; ++k)
-    if (!s.truth[k]) s.g.log_odds[k] = -1.0f;  // the first rows seen free
+    if (!s.truth[k]) s.g.log_odds[k] = -1000;  // the first rows seen free
   s.g.visited[99] = 1;
   const MapMetrics m = score_map(s.g, s.truth);
   // 48 cells minus the 2 block cells among them, plus the visited one
@@ -41,9 +41,9 @@ TEST(MapMetrics, CoverageCountsExploredFreeCells) {
 
 TEST(MapMetrics, PrecisionAndRecallWithOneCellTolerance) {
   Scene s;
-  s.g.log_odds[s.g.index(3, 4)] = 1.0f;  // next to the block: counts as right
-  s.g.log_odds[s.g.index(5, 5)] = 1.0f;  // on the block
-  s.g.log_odds[s.g.index(0, 0)] = 1.0f;  // far away: wrong
+  s.g.log_odds[s.g.index(3, 4)] = 1000;  // next to the block: counts as right
+  s.g.log_odds[s.g.index(5, 5)] = 1000;  // on the block
+  s.g.log_odds[s.g.index(0, 0)] = 1000;  // far away: wrong
   const MapMetrics m = score_map(s.g, s.truth);
   EXPECT_EQ(m.mapped_occupied, 3);
   EXPECT_NEAR(m.occupied_precision, 2.0 / 3.0, 1e-12);
@@ -53,7 +53,7 @@ TEST(MapMetrics, PrecisionAndRecallWithOneCellTolerance) {
 
 TEST(MapMetrics, OccupiedCellsDoNotCountAsCoverage) {
   Scene s;
-  s.g.log_odds[0] = 1.0f;
+  s.g.log_odds[0] = 1000;
   EXPECT_EQ(score_map(s.g, s.truth).coverage, 0.0);
 }
 

@@ -105,15 +105,15 @@ TEST(Mapper, RepeatedEvidenceRaisesConfidenceUpToTheClamp) {
   MappingParams p;
   SharedMapper m(spec.arena, p, spec.epuck, spec.ir);
   sim.value->add_observer(&m);
-  float top = 0;
+  int top = 0;
   for (int k = 0; k < 20; ++k) {
     sim.value->step();
-    float now = 0;
-    for (float l : m.grid().log_odds) now = std::max(now, l);
+    int now = 0;
+    for (int l : m.grid().log_odds) now = std::max(now, l);
     EXPECT_GE(now, top);
     top = now;
   }
-  EXPECT_FLOAT_EQ(top, p.max_log_odds);
+  EXPECT_EQ(top, static_cast<int>(p.max_log_odds * kLogOddsScale));
 }
 
 TEST(Mapper, FootprintsAreExactlyTheCellsUnderTheBody) {
@@ -135,8 +135,8 @@ TEST(Mapper, FootprintsAreExactlyTheCellsUnderTheBody) {
 TEST(OccupancyGrid, ExportsFollowTheirConventions) {
   OccupancyGrid g = make_grid(open_room(0.05), 0.01);
   ASSERT_EQ(g.width, 14);  // 0.1 m of floor and two 0.02 m walls at 1 cm
-  g.log_odds[0] = 2.0f;    // occupied
-  g.log_odds[1] = -2.0f;   // free
+  g.log_odds[0] = 2000;   // occupied (log-odds 2)
+  g.log_odds[1] = -2000;  // free
   g.visited[2] = 1;        // visited
   const auto ros = ros_map(g);
   const auto ter = ternary_map(g);

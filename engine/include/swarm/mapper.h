@@ -41,16 +41,18 @@ class SharedMapper final : public StepObserver {
   const OccupancyGrid& grid() const { return grid_; }
 
  private:
-  void add(int i, int j, float delta);
-  void update(float& l, float delta) const {
-    l += delta;
-    l = l < p_.min_log_odds ? p_.min_log_odds : (l > p_.max_log_odds ? p_.max_log_odds : l);
+  void add(int i, int j, int delta);
+  void update(int16_t& cell, int delta) const {
+    int l = cell + delta;
+    l = l < min_ ? min_ : (l > max_ ? max_ : l);
     // exactly 0 means "never observed": keep an observed cell distinguishable
-    if (l == 0.0f) l = delta > 0 ? 1e-6f : -1e-6f;
+    if (l == 0) l = delta > 0 ? 1 : -1;
+    cell = static_cast<int16_t>(l);
   }
   void trace(Vec2 from, Vec2 to, bool hit);
 
   MappingParams p_;
+  int hit_, free_, min_, max_;  // the log-odds parameters in the grid's integer units
   double radius_m_;
   double range_m_;
   double no_return_raw_;  // readings at or below this are no return

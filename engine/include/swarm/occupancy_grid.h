@@ -12,13 +12,17 @@
 
 namespace swarm {
 
+// Log-odds are stored as integers in thousandths: exact, deterministic arithmetic and half the
+// memory of floats (the grid of a 1.2 x 2 m arena at 1 cm then fits in 50 KB).
+constexpr double kLogOddsScale = 1000.0;
+
 struct OccupancyGrid {
   double origin_x_m = 0.0;  // world position of the corner of cell (0, 0)
   double origin_y_m = 0.0;
   double resolution_m = 0.01;
   int width = 0;                 // cells along x
   int height = 0;                // cells along y
-  std::vector<float> log_odds;   // 0 = unknown, > 0 occupied, < 0 free
+  std::vector<int16_t> log_odds;  // x 1/1000; 0 = unknown, > 0 occupied, < 0 free
   std::vector<uint8_t> visited;  // 1 where a robot's footprint has been
 
   int index(int i, int j) const { return j * width + i; }
@@ -35,8 +39,8 @@ struct OccupancyGrid {
   }
   size_t size() const { return static_cast<size_t>(width) * height; }
 
-  bool is_known(size_t k) const { return log_odds[k] != 0.0f || visited[k] != 0; }
-  bool is_occupied(size_t k) const { return log_odds[k] > 0.0f; }
+  bool is_known(size_t k) const { return log_odds[k] != 0 || visited[k] != 0; }
+  bool is_occupied(size_t k) const { return log_odds[k] > 0; }
   bool is_free(size_t k) const { return !is_occupied(k) && is_known(k); }
 };
 
