@@ -10,6 +10,17 @@ namespace {
 constexpr double kBoxHalfHeight_m = 0.1;  // boxes extend above and below the sensor plane
 }  // namespace
 
+// Bullet's default pools hold 4096 manifolds and algorithms (several MB, cleared at creation):
+// most of the cost of building a world. A swarm needs about one per overlapping pair; Bullet
+// falls back to the heap if a pool runs out.
+btDefaultCollisionConstructionInfo pool_sizes(int robots, int statics) {
+  btDefaultCollisionConstructionInfo info;
+  const int pairs = std::min(4096, 16 + 4 * robots + robots / 2 + statics);
+  info.m_defaultMaxPersistentManifoldPoolSize = pairs;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = pairs;
+  return info;
+}
+
 struct BulletWorld::Impl {
   int robots = 0;
   btDefaultCollisionConfiguration config;
@@ -28,7 +39,7 @@ struct BulletWorld::Impl {
   std::vector<int> queue;                   // scratch
   std::vector<int> adj_start, adj, cursor;  // scratch: the contact graph
 
-  explicit Impl(double radius) : sphere(radius) {}
+  Impl(double radius, int n, int statics) : config(pool_sizes(n, statics)), sphere(radius) {}
 
   static constexpr int kFree = 1 << 30;  // not connected to any wall or obstacle
 
@@ -114,7 +125,7 @@ struct BulletWorld::Impl {
 
 BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double robot_radius_m,
                          Aabb2 bounds)
-    : impl_(std::make_unique<Impl>(robot_radius_m)) {
+    : impl_(std::make_unique<Impl>(robot_radius_m, robots, static_cast<int>(statics.size()))) {
   Impl& w = *impl_;
   w.robots = robots;
   // exact sphere-box depths: Bullet leaves this algorithm unregistered by default

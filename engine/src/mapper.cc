@@ -74,15 +74,14 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   const double d_y = dy != 0 ? 1.0 / std::abs(dy) : inf;
   int16_t* cell = &grid_.log_odds[grid_.index(i, j)];
   const int row = grid_.width;
+  // branch-free steps: which axis comes next is unpredictable, so select instead of branching
+  const std::ptrdiff_t step_x = si, step_y = static_cast<std::ptrdiff_t>(sj) * row;
   for (int n = std::abs(ie - i) + std::abs(je - j); n > 0; --n) {
     update(*cell, free_);
-    if (t_x < t_y) {
-      cell += si;
-      t_x += d_x;
-    } else {
-      cell += sj * row;
-      t_y += d_y;
-    }
+    const bool x_next = t_x < t_y;
+    cell += x_next ? step_x : step_y;
+    t_x += x_next ? d_x : 0.0;
+    t_y += x_next ? 0.0 : d_y;
   }
   update(*cell, hit ? hit_ : free_);
 }
