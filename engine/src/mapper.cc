@@ -36,6 +36,7 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
       radius_m_(epuck.body_radius_m),
       range_m_(ir.range_m),
       grid_(make_grid(arena, params.resolution_m)) {
+  inv_res_ = 1.0 / grid_.resolution_m;
   auto units = [](float v) { return static_cast<int>(std::lround(v * kLogOddsScale)); };
   hit_ = std::max(1, units(p_.hit_log_odds));
   free_ = std::min(-1, units(p_.free_log_odds));
@@ -48,7 +49,7 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
 void SharedMapper::add(int i, int j, int delta) { update(grid_.log_odds[grid_.index(i, j)], delta); }
 
 void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
-  const double inv = 1.0 / grid_.resolution_m;
+  const double inv = inv_res_;
   const double fx = (from.x - grid_.origin_x_m) * inv, fy = (from.y - grid_.origin_y_m) * inv;
   const double tx = (to.x - grid_.origin_x_m) * inv, ty = (to.y - grid_.origin_y_m) * inv;
   const bool inside = fx >= 0 && fy >= 0 && tx >= 0 && ty >= 0 && fx < grid_.width &&
@@ -68,10 +69,10 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   const double dx = tx - fx, dy = ty - fy;
   const int si = dx > 0 ? 1 : -1, sj = dy > 0 ? 1 : -1;
   const double inf = std::numeric_limits<double>::infinity();
-  double t_x = dx != 0 ? ((i + (si > 0)) - fx) / dx : inf;
-  double t_y = dy != 0 ? ((j + (sj > 0)) - fy) / dy : inf;
-  const double d_x = dx != 0 ? 1.0 / std::abs(dx) : inf;
-  const double d_y = dy != 0 ? 1.0 / std::abs(dy) : inf;
+  const double inv_dx = dx != 0 ? 1.0 / dx : inf, inv_dy = dy != 0 ? 1.0 / dy : inf;
+  double t_x = dx != 0 ? ((i + (si > 0)) - fx) * inv_dx : inf;
+  double t_y = dy != 0 ? ((j + (sj > 0)) - fy) * inv_dy : inf;
+  const double d_x = std::abs(inv_dx), d_y = std::abs(inv_dy);
   int16_t* cell = &grid_.log_odds[grid_.index(i, j)];
   const int row = grid_.width;
   // branch-free steps: which axis comes next is unpredictable, so select instead of branching
@@ -88,24 +89,25 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
 
 void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
   // the cells whose centres lie within the body: row by row, the span of i is solved directly
-  const double res = grid_.resolution_m, r2 = radius_m_ * radius_m_;
+  // (in cell units, so there is no division in the loop)
+  const double r = radius_m_ * inv_res_, r2 = r * r;
   for (const Pose2& q : poses) {
-    const int j0 = std::max(0, grid_.cell_y(q.y_m - radius_m_));
-    const int j1 = std::min(grid_.height - 1, grid_.cell_y(q.y_m + radius_m_));
+    const double cx = (q.x_m - grid_.origin_x_m) * inv_res_ - 0.5;  // centre, in cell-centre units
+    const double cy = (q.y_m - grid_.origin_y_m) * inv_res_ - 0.5;
+    const int j0 = std::max(0, static_cast<int>(std::ceil(cy - r)));
+    const int j1 = std::min(grid_.height - 1, static_cast<int>(std::floor(cy + r)));
     for (int j = j0; j <= j1; ++j) {
-      const double dy = grid_.origin_y_m + (j + 0.5) * res - q.y_m;
+      const double dy = j - cy;
       const double half2 = r2 - dy * dy;
       if (half2 < 0.0) continue;
       const double half = std::sqrt(half2);
-      // centre x_i = origin + (i + 0.5) res must satisfy |x_i - x| <= half
-      const int i0 = std::max(0, static_cast<int>(std::ceil((q.x_m - half - grid_.origin_x_m) / res - 0.5)));
-      const int i1 = std::min(grid_.width - 1,
-                              static_cast<int>(std::floor((q.x_m + half - grid_.origin_x_m) / res - 0.5)));
+      const int i0 = std::max(0, static_cast<int>(std::ceil(cx - half)));
+      const int i1 = std::min(grid_.width - 1, static_cast<int>(std::floor(cx + half)));
       for (int i = i0; i <= i1; ++i) {
         const int k = grid_.index(i, j);
         if (grid_.visited[k]) continue;
         grid_.visited[k] = 1;
-        add(i, j, free_);
+        update(grid_.log_odds[k], free_);
       }
     }
   }
