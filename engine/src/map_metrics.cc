@@ -50,11 +50,13 @@ MapMetrics score_map(const OccupancyGrid& g, const std::vector<uint8_t>& truth) 
   return m;
 }
 
-bool comm_connected(const std::vector<SensorFrame>& frames) {
+bool comm_connected(const std::vector<SensorFrame>& frames, std::vector<int>* scratch) {
   const int n = static_cast<int>(frames.size());
   if (n <= 1) return true;
   // union-find over the links
-  std::vector<int> parent(n);
+  std::vector<int> local;
+  std::vector<int>& parent = scratch ? *scratch : local;
+  parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];

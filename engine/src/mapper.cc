@@ -117,13 +117,14 @@ void SharedMapper::on_step(const Simulation& sim) {
   // the readings were sensed at the start of the step, from the poses before it moved: map
   // them from those poses (the frame's pose), not the new ones
   const auto& poses = sim.sensed_poses();
+  const auto& headings = sim.sensed_headings();
   const auto& frames = sim.frames();
   const auto& mounts = epuck_ir_mounts();
   const int n = sim.num_robots();
   const double mate_r = radius_m_ + p_.teammate_margin_m;
   for (int r = 0; r < n; ++r) {
     const Pose2& q = poses[r];
-    const double c = std::cos(q.yaw_rad), s = std::sin(q.yaw_rad);
+    const double c = headings[r].x, s = headings[r].y;
     for (int k = 0; k < kNumIr; ++k) {
       const Vec2 o = q.position() + rotate(mounts[k].position_m, c, s);
       const Vec2 d = rotate(mounts[k].direction, c, s);

@@ -215,6 +215,7 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
 void Simulation::sense() {
   const int n = spec_.robots;
   sensed_poses_ = poses_;
+  sensed_headings_ = headings_;
   for (int i = 0; i < n; ++i) positions_[i] = poses_[i].position();
   caster_->set_robots(positions_);
 

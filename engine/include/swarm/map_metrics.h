@@ -23,15 +23,15 @@ struct MapMetrics {
 MapMetrics score_map(const OccupancyGrid& grid, const std::vector<uint8_t>& truth);
 
 // True when the R&B links of these frames join every robot (a link = either robot heard the
-// other). One robot alone is connected.
-bool comm_connected(const std::vector<SensorFrame>& frames);
+// other). One robot alone is connected. `scratch` (optional) is reused to avoid allocation.
+bool comm_connected(const std::vector<SensorFrame>& frames, std::vector<int>* scratch = nullptr);
 
 // Counts the steps whose comm graph is connected (an observer).
 class ConnectivityTracker final : public StepObserver {
  public:
   void on_step(const Simulation& sim) override {
     ++steps_;
-    connected_ += comm_connected(sim.frames());
+    connected_ += comm_connected(sim.frames(), &scratch_);
   }
   double fraction() const { return steps_ ? static_cast<double>(connected_) / steps_ : 0.0; }
   int64_t steps() const { return steps_; }
@@ -39,6 +39,7 @@ class ConnectivityTracker final : public StepObserver {
  private:
   int64_t steps_ = 0;
   int64_t connected_ = 0;
+  std::vector<int> scratch_;
 };
 
 }  // namespace swarm

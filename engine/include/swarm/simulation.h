@@ -119,6 +119,8 @@ class Simulation {
   const std::vector<Pose2>& poses() const { return poses_; }
   // The poses the last frames were sensed at (the poses before the last step moved).
   const std::vector<Pose2>& sensed_poses() const { return sensed_poses_; }
+  // (cos yaw, sin yaw) of sensed_poses(), as the sensors used them
+  const std::vector<Vec2>& sensed_headings() const { return sensed_headings_; }
   // The frames sensed at the start of the last step (what the controllers acted on).
   const std::vector<SensorFrame>& frames() const { return frames_; }
   const std::vector<std::array<IrHit, kNumIr>>& ir_hits() const { return ir_hits_; }
@@ -146,6 +148,7 @@ class Simulation {
   int64_t step_ = 0;
   std::vector<Pose2> poses_;
   std::vector<Pose2> sensed_poses_;
+  std::vector<Vec2> sensed_headings_;
   std::vector<Vec2> headings_;  // (cos yaw, sin yaw) per robot, carried by the integrator
   IrResponse no_hit_{};         // the reading of a ray that hits nothing
   std::vector<SensorFrame> frames_;
