@@ -3,6 +3,7 @@
 #include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
 #include <btBulletCollisionCommon.h>
 #include <algorithm>
+#include <mutex>
 
 namespace swarm {
 
@@ -19,6 +20,14 @@ btDefaultCollisionConstructionInfo pool_sizes(int robots, int statics) {
   info.m_defaultMaxPersistentManifoldPoolSize = pairs;
   info.m_defaultMaxCollisionAlgorithmPoolSize = pairs;
   return info;
+}
+
+// Bullet inflates every bounding box by a global contact-breaking threshold (2 cm by default)
+// and then processes all pairs that near, although only overlaps matter here. A small threshold
+// skips that work; it is one process-wide constant, set once before the first world exists.
+void set_contact_threshold_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { gContactBreakingThreshold = 1e-4; });
 }
 
 struct BulletWorld::Impl {
@@ -125,7 +134,8 @@ struct BulletWorld::Impl {
 
 BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double robot_radius_m,
                          Aabb2 bounds)
-    : impl_(std::make_unique<Impl>(robot_radius_m, robots, static_cast<int>(statics.size()))) {
+    : impl_((set_contact_threshold_once(),
+             std::make_unique<Impl>(robot_radius_m, robots, static_cast<int>(statics.size())))) {
   Impl& w = *impl_;
   w.robots = robots;
   // exact sphere-box depths: Bullet leaves this algorithm unregistered by default

@@ -6,6 +6,10 @@
 
 namespace swarm {
 
+namespace {
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
 Problems validate(const MappingParams& p, const ArenaSpec& a) {
   Problems out;
   if (!std::isfinite(p.resolution_m) || p.resolution_m < kMinMapResolution_m ||
@@ -91,7 +95,12 @@ void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
   // the cells whose centres lie within the body: row by row, the span of i is solved directly
   // (in cell units, so there is no division in the loop)
   const double r = radius_m_ * inv_res_, r2 = r * r;
-  for (const Pose2& q : poses) {
+  if (last_marked_.size() != poses.size()) last_marked_.assign(poses.size(), Vec2{kNaN, kNaN});
+  for (size_t n = 0; n < poses.size(); ++n) {
+    const Pose2& q = poses[n];
+    // a robot that has not moved (turning in place, pressed on a wall) covers the same cells
+    if (q.position() == last_marked_[n]) continue;
+    last_marked_[n] = q.position();
     const double cx = (q.x_m - grid_.origin_x_m) * inv_res_ - 0.5;  // centre, in cell-centre units
     const double cy = (q.y_m - grid_.origin_y_m) * inv_res_ - 0.5;
     const int j0 = std::max(0, static_cast<int>(std::ceil(cy - r)));

@@ -54,6 +54,7 @@ class SharedMapper final : public StepObserver {
   MappingParams p_;
   int hit_, free_, min_, max_;  // the log-odds parameters in the grid's integer units
   double inv_res_;              // cells per metre
+  std::vector<Vec2> last_marked_;  // per robot: where its footprint was last marked
   double radius_m_;
   double range_m_;
   double no_return_raw_;  // readings at or below this are no return
