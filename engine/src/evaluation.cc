@@ -58,8 +58,8 @@ const char* failure_name(TrialFailure f) {
 namespace {
 
 // `truth`: the arena's ground truth on the mapping grid (the same for every trial of a job).
-TrialResult run_trial_with(const Experiment& e, const ControllerFactory& controllers,
-                           uint64_t seed, TrialOutputs outputs, const std::vector<uint8_t>& truth) {
+TrialResult run_trial_with(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
+                           TrialOutputs outputs, const std::vector<uint8_t>& truth) {
   TrialResult res;
   SimulationSpec spec = e.sim;
   spec.seed = seed;

@@ -50,7 +50,9 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   no_return_raw_ = far.value * (1.0 + 3.0 * far.relative_noise_sd * ir.noise_scale);
 }
 
-void SharedMapper::add(int i, int j, int delta) { update(grid_.log_odds[grid_.index(i, j)], delta); }
+void SharedMapper::add(int i, int j, int delta) {
+  update(grid_.log_odds[grid_.index(i, j)], delta);
+}
 
 void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   const double inv = inv_res_;

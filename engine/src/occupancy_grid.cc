@@ -19,7 +19,9 @@ OccupancyGrid make_grid(const ArenaSpec& a, double res) {
 }
 
 namespace {
-double probability(int16_t l) { return 1.0 - 1.0 / (1.0 + std::exp(l / kLogOddsScale)); }
+double probability(int16_t l) {
+  return 1.0 - 1.0 / (1.0 + std::exp(l / kLogOddsScale));
+}
 }  // namespace
 
 std::vector<float> probability_map(const OccupancyGrid& g) {

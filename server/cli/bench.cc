@@ -7,6 +7,10 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "config/arena_json.h"
+#include "config/job_json.h"
+#include "jobs/thread_pool_evaluator.h"
+#include "swarm/evolution.h"
+#include "swarm/mapper.h"
 #include "swarm/simulation.h"
 
 namespace swarm::cli {
@@ -20,10 +24,16 @@ struct RunResult {
   int64_t unresolved = 0;
 };
 
-RunResult run_once(const SimulationSpec& spec, double seconds) {
+RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping) {
   auto created = Simulation::create(spec, braitenberg_controllers(spec.epuck));
   if (!created.ok()) throw UsageError(to_string(created.problems.front()));
   Simulation& sim = *created.value;
+  std::unique_ptr<SharedMapper> mapper;
+  if (mapping) {
+    mapper = std::make_unique<SharedMapper>(spec.arena, MappingParams{}, spec.epuck, spec.ir);
+    mapper->mark_footprints(sim.poses());
+    sim.add_observer(mapper.get());
+  }
   sim.run(20);  // warm-up: caches, first allocations
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -40,8 +50,50 @@ RunResult run_once(const SimulationSpec& spec, double seconds) {
 
 }  // namespace
 
+// One generation of a job on all cores, timed; median of `runs`.
+int bench_generation(const std::string& job_arg, int runs, int threads, bool as_json) {
+  auto job = config::load_job(job_arg);
+  if (!job.ok()) throw UsageError("--generation: " + to_string(job.problems.front()));
+  const Experiment& e = job.value;
+  jobs::ThreadPoolEvaluator evaluator(threads);
+  const double robot_steps =
+      static_cast<double>(e.ga.population) * e.trials * e.steps * e.sim.robots;
+  std::vector<double> times;
+  for (int r = 0; r < runs; ++r) {
+    Evolution evo(e);
+    const auto t0 = std::chrono::steady_clock::now();
+    evo.step(evaluator);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::vector<double> sorted = times;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  if (as_json) {
+    nlohmann::json j = {{"job", e.name},
+                        {"threads", evaluator.threads()},
+                        {"generation_s", median},
+                        {"runs_s", times},
+                        {"robot_steps", robot_steps},
+                        {"robot_steps_per_s", robot_steps / median}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf(
+        "one generation of '%s' (%.0f robot-steps, R&B %s, mapping on) on %d threads: "
+        "median %.3f s of %d runs (%.0f robot-steps/s)\n",
+        e.name.c_str(), robot_steps, e.sim.rab.enabled ? "on" : "off", evaluator.threads(), median,
+        runs, robot_steps / median);
+  }
+  return kExitOk;
+}
+
 int bench_main(const std::vector<std::string>& argv) {
-  const Args args(argv, {"robots", "rab", "seconds", "runs"}, {"json"});
+  const Args args(argv, {"robots", "rab", "seconds", "runs", "mapping", "generation", "threads"},
+                  {"json"});
+  if (args.has("generation"))
+    return bench_generation(
+        args.str("generation", ""), static_cast<int>(args.integer("runs", 3, 1, 51)),
+        static_cast<int>(args.integer("threads", 0, 0, 256)), args.flag("json"));
+  const bool mapping = args.on_off("mapping", false);
   const auto counts = args.integer_list("robots", {4, 20, 100}, 1, 400, 16);
   const bool rab = args.on_off("rab", false);
   const double seconds = args.number("seconds", 3.0, 0.01, 600.0);
@@ -52,10 +104,10 @@ int bench_main(const std::vector<std::string>& argv) {
 
   if (!as_json)
     std::printf(
-        "bench arena, Braitenberg, dt 0.1 s, 8 IR, R&B %s, 1 thread, median of %d runs of "
-        ">= %g s\n%8s %18s %12s %14s\n",
-        rab ? "on" : "off", runs, seconds, "robots", "robot-steps/s", "steps/run",
-        "max overlap mm");
+        "bench arena, Braitenberg, dt 0.1 s, 8 IR, R&B %s, mapping %s, 1 thread, median of %d "
+        "runs of >= %g s\n%8s %18s %12s %14s\n",
+        rab ? "on" : "off", mapping ? "on" : "off", runs, seconds, "robots", "robot-steps/s",
+        "steps/run", "max overlap mm");
   for (int64_t n : counts) {
     SimulationSpec spec;
     spec.arena = arena.value;
@@ -64,7 +116,7 @@ int bench_main(const std::vector<std::string>& argv) {
     std::vector<RunResult> results;
     for (int r = 0; r < runs; ++r) {
       spec.seed = 1 + static_cast<uint64_t>(r);
-      results.push_back(run_once(spec, seconds));
+      results.push_back(run_once(spec, seconds, mapping));
     }
     std::vector<double> rates;
     double max_pen = 0.0;
@@ -80,6 +132,7 @@ int bench_main(const std::vector<std::string>& argv) {
     if (as_json) {
       nlohmann::json j = {{"robots", n},
                           {"rab", rab},
+                          {"mapping", mapping},
                           {"robot_steps_per_s", median},
                           {"runs", rates},
                           {"seconds_per_run", seconds},

@@ -1,7 +1,11 @@
 // Tests for server/cli: the `swarmmap` binary end to end (exit codes, messages, output files).
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 
 #include <array>
 #include <cstdio>
@@ -224,6 +228,136 @@ TEST(Cli, ArenasListsTheBuiltins) {
   for (const char* a : {"environment_1", "test_corridor", "env_a_angled", "env_b_corridor",
                         "env_c_central", "empty", "bench"})
     EXPECT_NE(r.output.find(a), std::string::npos) << a;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, ValidateAcceptsPresetsAndListsEveryProblem) {
+  EXPECT_EQ(swarmmap("validate quick").code, 0);
+  EXPECT_EQ(
+      swarmmap("validate " + std::string(SWARM_SOURCE_DIR) + "/configs/jobs/report.json").code, 0);
+  const std::string dir = temp_dir("validate");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/bad.json") << R"({"schema_version": 1, "arena": "environment_1",
+    "evolution": {"population": 1, "mutation_rate": 2}, "fitness": {"name": "nope"}, "x": 1})";
+  const CliRun r = swarmmap("validate " + dir + "/bad.json");
+  EXPECT_EQ(r.code, 2);
+  for (const char* path : {"evolution.population", "evolution.mutation_rate", "fitness.name", "x:"})
+    EXPECT_NE(r.output.find(path), std::string::npos) << path << "\n" << r.output;
+  EXPECT_EQ(swarmmap("validate /no/such/job.json").code, 2);
+}
+
+TEST(Cli, EvolveWritesEveryOutput) {
+  const std::string dir = temp_dir("evolve");
+  const CliRun r = swarmmap("evolve quick --generations 3 --threads 2 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("evals/s"), std::string::npos);
+  EXPECT_NE(r.output.find("ETA"), std::string::npos);
+  for (const char* f :
+       {"job.json", "generations.csv", "best_genome.json", "best_map.png", "best_metrics.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  std::ifstream csv(dir + "/generations.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "generation,best,mean,worst,std,wall_s");
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 3);
+  std::ifstream g(dir + "/best_genome.json");
+  const auto genome = nlohmann::json::parse(g);
+  EXPECT_EQ(genome["genes"].size(), 43u);
+  EXPECT_EQ(genome["network"]["activation"], "sigmoid");
+  // the resolved job reads back as a valid job
+  EXPECT_EQ(swarmmap("validate " + dir + "/job.json").code, 0);
+  // the PNG starts with its signature
+  std::ifstream png(dir + "/best_map.png", std::ios::binary);
+  char sig[8];
+  png.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+}
+
+TEST(Cli, EvolveIsReproducibleWhateverTheThreads) {
+  const std::string a = temp_dir("evo_a"), b = temp_dir("evo_b");
+  ASSERT_EQ(swarmmap("evolve quick --generations 2 --threads 1 --quiet --out " + a).code, 0);
+  ASSERT_EQ(swarmmap("evolve quick --generations 2 --threads 2 --quiet --out " + b).code, 0);
+  auto stats = [](const std::string& d) {
+    std::ifstream in(d + "/generations.csv");
+    std::string all, line;
+    while (std::getline(in, line)) all += line.substr(0, line.rfind(',')) + "\n";  // drop wall_s
+    return all;
+  };
+  EXPECT_EQ(stats(a), stats(b));
+  std::ifstream ga(a + "/best_genome.json"), gb(b + "/best_genome.json");
+  EXPECT_EQ(nlohmann::json::parse(ga)["genes"], nlohmann::json::parse(gb)["genes"]);
+}
+
+TEST(Cli, CtrlCStopsAfterTheCurrentGenerationWithOutputsIntact) {
+  const std::string dir = temp_dir("sigint");
+  std::filesystem::create_directories(dir);
+  const std::string cmd = std::string(SWARM_BINARY_DIR) +
+                          "/swarmmap evolve quick --generations 100000 " +
+                          "--threads 1 --quiet --out " + dir;
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + cmd + " >/dev/null 2>&1").c_str(), nullptr);
+    _exit(127);
+  }
+  // wait until two generations are on disk, then interrupt
+  for (int k = 0; k < 600; ++k) {
+    std::ifstream csv(dir + "/generations.csv");
+    std::string line;
+    int rows = -1;
+    while (std::getline(csv, line)) ++rows;
+    if (rows >= 2) break;
+    usleep(50 * 1000);
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed instead of stopping";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::ifstream csv(dir + "/generations.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) {
+    ++rows;
+    if (rows > 0) EXPECT_EQ(std::count(line.begin(), line.end(), ','), 5) << line;
+  }
+  EXPECT_GE(rows, 2);
+  EXPECT_LT(rows, 100000);
+  std::ifstream g(dir + "/best_genome.json");
+  EXPECT_NO_THROW(nlohmann::json::parse(g));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/best_genome.json.tmp"));
+}
+
+TEST(Cli, ReplayRunsGenomesAndBaselinesOnSeveralSeeds) {
+  const std::string evo = temp_dir("replay_evo"), out = temp_dir("replay_out"),
+                    base = temp_dir("replay_base");
+  ASSERT_EQ(swarmmap("evolve quick --generations 1 --quiet --out " + evo).code, 0);
+  const CliRun r =
+      swarmmap("replay " + evo + "/best_genome.json --arena env_c_central --steps 100 " +
+               "--seeds 1,2 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f :
+       {"summary.json", "seed_1/trajectories.csv", "seed_1/map.png", "seed_2/metrics.json"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  std::ifstream s(out + "/summary.json");
+  const auto summary = nlohmann::json::parse(s);
+  EXPECT_EQ(summary["seeds"].size(), 2u);
+  EXPECT_EQ(summary["arena"], "env_c_central");
+  const double cov = summary["mean"]["coverage"].get<double>();
+  EXPECT_GT(cov, 0.0);
+  EXPECT_LE(cov, 1.0);
+  const CliRun b = swarmmap(
+      "replay --controller random --arena env_c_central --steps 100 "
+      "--seeds 1,2 --out " +
+      base);
+  EXPECT_EQ(b.code, 0) << b.output;
+  EXPECT_EQ(swarmmap("replay --controller dance --arena empty --out " + base).code, 2);
+  EXPECT_EQ(swarmmap("replay /no/genome.json --arena empty --out " + base).code, 2);
 }
 
 }  // namespace

@@ -31,7 +31,9 @@ uint64_t evolution_hash(const Experiment& e, int threads,
   };
   while (!evo.done()) {
     GenerationStats s = evo.step(ev);
-    const double v[4] = {s.best, s.mean, s.worst, s.std};
+    const MapMetrics& m = s.best_result.trials.front().map;
+    const double v[7] = {s.best,           s.mean, s.worst, s.std, m.coverage, m.occupied_precision,
+                         m.occupied_recall};
     mix(v, sizeof v);
     mix(s.best_genome.data(), s.best_genome.size() * sizeof(double));
     if (out) out->push_back(s);
@@ -52,10 +54,11 @@ TEST(ThreadPoolEvaluator, SameResultsWithOneOrTwoThreadsAndAcrossRuns) {
 }
 
 TEST(ThreadPoolEvaluator, GoldenEvolutionHash) {
-  // Update deliberately when the physics, the sensors, the mapping or the GA change on purpose.
+  // Covers fitness statistics, genomes and the best map's metrics. Update deliberately when the
+  // physics, the sensors, the mapping or the GA change on purpose.
   const uint64_t h = evolution_hash(quick(2), 2);
   std::printf("golden evolution hash: 0x%016llx\n", static_cast<unsigned long long>(h));
-  EXPECT_EQ(h, 0xb137f10aed88c930ULL);
+  EXPECT_EQ(h, 0x4fed27b2e2652facULL);
 }
 
 TEST(ThreadPoolEvaluator, ResultsComeBackInGenomeOrder) {

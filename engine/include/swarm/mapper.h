@@ -52,8 +52,8 @@ class SharedMapper final : public StepObserver {
   void trace(Vec2 from, Vec2 to, bool hit);
 
   MappingParams p_;
-  int hit_, free_, min_, max_;  // the log-odds parameters in the grid's integer units
-  double inv_res_;              // cells per metre
+  int hit_, free_, min_, max_;     // the log-odds parameters in the grid's integer units
+  double inv_res_;                 // cells per metre
   std::vector<Vec2> last_marked_;  // per robot: where its footprint was last marked
   double radius_m_;
   double range_m_;

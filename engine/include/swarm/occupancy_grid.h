@@ -20,10 +20,10 @@ struct OccupancyGrid {
   double origin_x_m = 0.0;  // world position of the corner of cell (0, 0)
   double origin_y_m = 0.0;
   double resolution_m = 0.01;
-  int width = 0;                 // cells along x
-  int height = 0;                // cells along y
+  int width = 0;                  // cells along x
+  int height = 0;                 // cells along y
   std::vector<int16_t> log_odds;  // x 1/1000; 0 = unknown, > 0 occupied, < 0 free
-  std::vector<uint8_t> visited;  // 1 where a robot's footprint has been
+  std::vector<uint8_t> visited;   // 1 where a robot's footprint has been
 
   int index(int i, int j) const { return j * width + i; }
   bool contains(int i, int j) const { return i >= 0 && j >= 0 && i < width && j < height; }
