@@ -8,6 +8,17 @@ namespace swarm {
 
 namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// floor() and ceil() for values well within int range, without a libm call (baseline x86-64 has
+// no rounding instruction, and these run for every footprint row)
+int floor_int(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < i);
+}
+int ceil_int(double x) {
+  const int i = static_cast<int>(x);
+  return i + (x > i);
+}
 }  // namespace
 
 Problems validate(const MappingParams& p, const ArenaSpec& a) {
@@ -105,15 +116,15 @@ void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
     last_marked_[n] = q.position();
     const double cx = (q.x_m - grid_.origin_x_m) * inv_res_ - 0.5;  // centre, in cell-centre units
     const double cy = (q.y_m - grid_.origin_y_m) * inv_res_ - 0.5;
-    const int j0 = std::max(0, static_cast<int>(std::ceil(cy - r)));
-    const int j1 = std::min(grid_.height - 1, static_cast<int>(std::floor(cy + r)));
+    const int j0 = std::max(0, ceil_int(cy - r));
+    const int j1 = std::min(grid_.height - 1, floor_int(cy + r));
     for (int j = j0; j <= j1; ++j) {
       const double dy = j - cy;
       const double half2 = r2 - dy * dy;
       if (half2 < 0.0) continue;
       const double half = std::sqrt(half2);
-      const int i0 = std::max(0, static_cast<int>(std::ceil(cx - half)));
-      const int i1 = std::min(grid_.width - 1, static_cast<int>(std::floor(cx + half)));
+      const int i0 = std::max(0, ceil_int(cx - half));
+      const int i1 = std::min(grid_.width - 1, floor_int(cx + half));
       for (int i = i0; i <= i1; ++i) {
         const int k = grid_.index(i, j);
         if (grid_.visited[k]) continue;
