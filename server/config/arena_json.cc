@@ -119,9 +119,7 @@ std::vector<std::string> builtin_arena_names() {
 
 Result<ArenaSpec> load_arena(const std::string& arg) {
   Result<ArenaSpec> res;
-  const bool is_path = arg.find('/') != std::string::npos ||
-                       (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0);
-  if (!is_path) {
+  if (!names_a_file(arg)) {
     for (const auto& f : builtin_arena_files()) {
       if (f.name == arg) {
         res = parse_arena(f.text);
@@ -135,17 +133,8 @@ Result<ArenaSpec> load_arena(const std::string& arg) {
                                     "; or give a path to a .json file)"});
     return res;
   }
-  std::ifstream in(arg, std::ios::binary);
-  if (!in) {
-    res.problems.push_back({"", "cannot read arena file '" + arg + "'"});
-    return res;
-  }
   std::string text;
-  char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxDocumentBytes) break;
-  }
+  if (!read_text_file(arg, "arena", text, res.problems)) return res;
   res = parse_arena(text);
   for (auto& p : res.problems) p.path = arg + (p.path.empty() ? "" : ": " + p.path);
   return res;

@@ -101,12 +101,8 @@ Result<GenomeFile> genome_from_json(const json& j) {
 
 Result<GenomeFile> load_genome(const std::string& path) {
   Result<GenomeFile> res;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    res.problems.push_back({"", "cannot read genome file '" + path + "'"});
-    return res;
-  }
-  std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::string text;
+  if (!read_text_file(path, "genome", text, res.problems)) return res;
   json j;
   if (!parse_document(text, j, res.problems)) return res;
   return genome_from_json(j);

@@ -268,9 +268,7 @@ json job_to_json(const Experiment& e) {
 
 Result<Experiment> load_job(const std::string& arg) {
   Result<Experiment> res;
-  const bool is_path = arg.find('/') != std::string::npos ||
-                       (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0);
-  if (!is_path) {
+  if (!names_a_file(arg)) {
     for (const auto& f : builtin_job_files())
       if (f.name == arg) return parse_job(f.text);
     std::string known;
@@ -279,17 +277,8 @@ Result<Experiment> load_job(const std::string& arg) {
                                     "; or give a path to a .json file)"});
     return res;
   }
-  std::ifstream in(arg, std::ios::binary);
-  if (!in) {
-    res.problems.push_back({"", "cannot read job file '" + arg + "'"});
-    return res;
-  }
   std::string text;
-  char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxDocumentBytes) break;
-  }
+  if (!read_text_file(arg, "job", text, res.problems)) return res;
   return parse_job(text);
 }
 

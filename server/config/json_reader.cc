@@ -1,6 +1,7 @@
 #include "config/json_reader.h"
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <set>
 
@@ -56,6 +57,27 @@ bool parse_document(std::string_view text, json& out, Problems& problems) {
     problems.push_back(
         {"", "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos))});
     return false;
+  }
+  return true;
+}
+
+bool names_a_file(const std::string& arg) {
+  return arg.find('/') != std::string::npos ||
+         (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0);
+}
+
+bool read_text_file(const std::string& path, const char* what, std::string& out,
+                    Problems& problems) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    problems.push_back({"", std::string("cannot read ") + what + " file '" + path + "'"});
+    return false;
+  }
+  out.clear();
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    out.append(buf, static_cast<size_t>(in.gcount()));
+    if (out.size() > kMaxDocumentBytes) break;
   }
   return true;
 }

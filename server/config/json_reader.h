@@ -22,6 +22,15 @@ constexpr int kMaxNestingDepth = 32;
 // Parses text into `out`; on failure returns false and adds a problem at `path` ("" = document).
 bool parse_document(std::string_view text, json& out, Problems& problems);
 
+// True when a command-line argument names a file rather than a built-in config: it contains a
+// '/' or ends in ".json".
+bool names_a_file(const std::string& arg);
+
+// Reads a whole text file of at most kMaxDocumentBytes (+1, so that parsing reports the size);
+// on failure returns false and adds a problem naming `what` and the path.
+bool read_text_file(const std::string& path, const char* what, std::string& out,
+                    Problems& problems);
+
 // Joins a parent path and a key: join("spawn", "x_m") == "spawn.x_m".
 std::string join(const std::string& parent, const std::string& key);
 std::string index(const std::string& parent, size_t i);
