@@ -81,6 +81,21 @@ TEST(Evaluation, ANumericalFailureGivesTheWorstFitnessAndAReason) {
   EXPECT_STREQ(failure_name(r.failure), "invalid_command");
 }
 
+TEST(Evaluation, CoverageFitnessIsCoverageTimesConnectivity) {
+  Experiment e = config::load_job("coverage").value;
+  e.steps = 200;
+  // a random walk spreads the swarm: some steps connected, some not
+  const TrialResult r =
+      run_trial(e, random_walk_controllers(e.sim.epuck, 0.1), trial_seed(e.seed, 0, 0, 0));
+  ASSERT_EQ(r.failure, TrialFailure::kNone);
+  EXPECT_GT(r.map.coverage, 0.0);
+  EXPECT_GT(r.connected_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(r.fitness, r.map.coverage * r.connected_fraction);
+  // a still swarm explores only its footprints and sensor fans
+  const TrialResult still = run_trial(e, constant_controllers({0, 0}), trial_seed(e.seed, 0, 0, 0));
+  EXPECT_LT(still.map.coverage, r.map.coverage);
+}
+
 TEST(Evaluation, TrialSeedsComeFromIdentities) {
   EXPECT_EQ(trial_seed(1, 2, 3, 4), trial_seed(1, 2, 3, 4));
   EXPECT_NE(trial_seed(1, 2, 3, 4), trial_seed(1, 2, 4, 3));
