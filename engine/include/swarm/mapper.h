@@ -9,6 +9,8 @@
 // robot's footprint is marked visited and free.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "swarm/occupancy_grid.h"
@@ -43,8 +45,7 @@ class SharedMapper final : public StepObserver {
  private:
   void add(int i, int j, int delta);
   void update(int16_t& cell, int delta) const {
-    int l = cell + delta;
-    l = l < min_ ? min_ : (l > max_ ? max_ : l);
+    int l = std::min(std::max(cell + delta, min_), max_);
     // exactly 0 means "never observed": keep an observed cell distinguishable
     if (l == 0) l = delta > 0 ? 1 : -1;
     cell = static_cast<int16_t>(l);
