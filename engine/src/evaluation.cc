@@ -51,6 +51,8 @@ const char* failure_name(TrialFailure f) {
       return "invalid_command";
     case TrialFailure::kEscaped:
       return "escaped_arena";
+    case TrialFailure::kNoStartPoses:
+      return "no_start_poses";
   }
   return "?";
 }
@@ -66,7 +68,7 @@ TrialResult run_trial_with(const Experiment& e, const ControllerFactory& control
   auto created = Simulation::create(spec, controllers);
   if (!created.ok()) {
     // placement can fail for an unlucky seed in a crowded spawn region: a failed trial
-    res.failure = TrialFailure::kEscaped;
+    res.failure = TrialFailure::kNoStartPoses;
     return res;
   }
   Simulation& sim = *created.value;

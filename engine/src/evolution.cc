@@ -30,6 +30,7 @@ GenerationStats summarize(int generation, const std::vector<Genome>& pop,
     for (const TrialResult& t : results[i].trials) {
       if (t.failure == TrialFailure::kInvalidCommand) ++s.failed_trials_invalid;
       if (t.failure == TrialFailure::kEscaped) ++s.failed_trials_escaped;
+      if (t.failure == TrialFailure::kNoStartPoses) ++s.failed_trials_placement;
     }
   }
   s.mean = n ? sum / n : 0.0;

@@ -39,7 +39,7 @@ Problems validate(const Experiment& e);
 uint64_t trial_seed(uint64_t job_seed, int generation, int genome, int trial);
 uint64_t ga_seed(uint64_t job_seed, int generation);
 
-enum class TrialFailure { kNone = 0, kInvalidCommand, kEscaped };
+enum class TrialFailure { kNone = 0, kInvalidCommand, kEscaped, kNoStartPoses };
 const char* failure_name(TrialFailure f);
 
 struct TrialResult {

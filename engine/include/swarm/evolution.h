@@ -18,6 +18,7 @@ struct GenerationStats {
   int failed_genomes = 0;
   int failed_trials_invalid = 0;  // by reason
   int failed_trials_escaped = 0;
+  int failed_trials_placement = 0;
 };
 
 class Evolution {
