@@ -174,8 +174,9 @@ int evolve_main(const std::vector<std::string>& argv) {
       const int done = s.generation + 1;
       const double eta = total / done * (e.generations - done);
       std::printf(
-          "gen %4d/%d  best %.5f  mean %.5f  worst %.5f  %.0f evals/s  ETA %s%s\n", s.generation,
-          e.generations, s.best, s.mean, s.worst, evals_per_gen / wall, format_eta(eta).c_str(),
+          "gen %4d [%d/%d]  best %.5f  mean %.5f  worst %.5f  %.0f evals/s  ETA %s%s\n",
+          s.generation, done, e.generations, s.best, s.mean, s.worst, evals_per_gen / wall,
+          format_eta(eta).c_str(),
           s.failed_genomes ? ("  (" + std::to_string(s.failed_genomes) + " failed)").c_str() : "");
       std::fflush(stdout);
     }
