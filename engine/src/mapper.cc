@@ -104,12 +104,18 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   int16_t* cell = &grid_.log_odds[grid_.index(i, j)];
   const int64_t step_x = si, step_y = static_cast<int64_t>(sj) * grid_.width;
   const int n = std::abs(ie - i) + std::abs(je - j);
+  // count the steps left on each axis, so that rounding can never walk past the end cell (and
+  // out of the grid's memory): the walk stays in the box spanned by the two end cells
+  int left_x = std::abs(ie - i), left_y = std::abs(je - j);
   for (int k = n; k > 0; --k) {
     update(*cell, free_);
-    const int64_t x_next = -static_cast<int64_t>(t_x < t_y);  // all ones when x steps next
+    const int take_x = (left_x > 0) & ((left_y == 0) | (t_x < t_y));
+    const int64_t x_next = -static_cast<int64_t>(take_x);  // all ones when x steps next
     cell += (step_x & x_next) | (step_y & ~x_next);
     t_x += d_x & x_next;
     t_y += d_y & ~x_next;
+    left_x -= take_x;
+    left_y -= 1 - take_x;
   }
   update(*cell, hit ? hit_ : free_);
 }

@@ -23,15 +23,19 @@ void for_each_cell_on_segment(const OccupancyGrid& g, Vec2 a, Vec2 b, F&& f) {
   const double t_delta_y = d.y != 0.0 ? g.resolution_m / std::abs(d.y) : inf;
   // a segment crosses at most |di| + |dj| boundaries; the bound also guards against rounding
   const int max_cells = std::abs(i_end - i) + std::abs(j_end - j) + 1;
+  // steps left on each axis: rounding can then never walk past the end cell
+  int left_x = std::abs(i_end - i), left_y = std::abs(j_end - j);
   for (int n = 0; n < max_cells; ++n) {
     if (g.contains(i, j)) f(i, j);
-    if (i == i_end && j == j_end) return;
-    if (t_max_x < t_max_y) {
+    if (left_x == 0 && left_y == 0) return;
+    if (left_x > 0 && (left_y == 0 || t_max_x < t_max_y)) {
       i += step_i;
       t_max_x += t_delta_x;
+      --left_x;
     } else {
       j += step_j;
       t_max_y += t_delta_y;
+      --left_y;
     }
   }
 }
