@@ -69,8 +69,11 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   const double inv = inv_res_;
   const double fx = (from.x - grid_.origin_x_m) * inv, fy = (from.y - grid_.origin_y_m) * inv;
   const double tx = (to.x - grid_.origin_x_m) * inv, ty = (to.y - grid_.origin_y_m) * inv;
-  const bool inside = fx >= 0 && fy >= 0 && tx >= 0 && ty >= 0 && fx < grid_.width &&
-                      tx < grid_.width && fy < grid_.height && ty < grid_.height;
+  // the fast walk needs a margin of one cell around both ends: at a near-tie its rounding may
+  // step to a diagonal neighbour of the exact path, and it must never leave the grid's memory
+  const double lo = 1.0, hx = grid_.width - 1.0, hy = grid_.height - 1.0;
+  const bool inside =
+      fx >= lo && fy >= lo && tx >= lo && ty >= lo && fx < hx && tx < hx && fy < hy && ty < hy;
   if (!inside) {
     // near the grid's edge: the general traversal, which skips cells outside
     const int hi = grid_.cell_x(to.x), hj = grid_.cell_y(to.y);
@@ -104,18 +107,12 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   int16_t* cell = &grid_.log_odds[grid_.index(i, j)];
   const int64_t step_x = si, step_y = static_cast<int64_t>(sj) * grid_.width;
   const int n = std::abs(ie - i) + std::abs(je - j);
-  // count the steps left on each axis, so that rounding can never walk past the end cell (and
-  // out of the grid's memory): the walk stays in the box spanned by the two end cells
-  int left_x = std::abs(ie - i), left_y = std::abs(je - j);
   for (int k = n; k > 0; --k) {
     update(*cell, free_);
-    const int take_x = (left_x > 0) & ((left_y == 0) | (t_x < t_y));
-    const int64_t x_next = -static_cast<int64_t>(take_x);  // all ones when x steps next
+    const int64_t x_next = -static_cast<int64_t>(t_x < t_y);  // all ones when x steps next
     cell += (step_x & x_next) | (step_y & ~x_next);
     t_x += d_x & x_next;
     t_y += d_y & ~x_next;
-    left_x -= take_x;
-    left_y -= 1 - take_x;
   }
   update(*cell, hit ? hit_ : free_);
 }
