@@ -151,11 +151,14 @@ void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
 void SharedMapper::on_step(const Simulation& sim) {
   // the readings were sensed at the start of the step, from the poses before it moved: map
   // them from those poses (the frame's pose), not the new ones
-  const auto& poses = sim.sensed_poses();
-  const auto& headings = sim.sensed_headings();
-  const auto& frames = sim.frames();
+  update(sim.sensed_poses(), sim.sensed_headings(), sim.frames(), sim.poses());
+}
+
+void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec2>& headings,
+                          const std::vector<SensorFrame>& frames,
+                          const std::vector<Pose2>& poses_after) {
   const auto& mounts = epuck_ir_mounts();
-  const int n = sim.num_robots();
+  const int n = static_cast<int>(poses.size());
   const double mate_r = radius_m_ + p_.teammate_margin_m;
   for (int r = 0; r < n; ++r) {
     const Pose2& q = poses[r];
@@ -181,7 +184,7 @@ void SharedMapper::on_step(const Simulation& sim) {
       trace(o, p, true);
     }
   }
-  mark_footprints(sim.poses());
+  mark_footprints(poses_after);
 }
 
 }  // namespace swarm

@@ -38,6 +38,10 @@ class SharedMapper final : public StepObserver {
   SharedMapper(const ArenaSpec& arena, const MappingParams& params, const EpuckParams& epuck,
                const IrParams& ir);
   void on_step(const Simulation& sim) override;
+  // The same from values: the poses and headings the frames were sensed at, the frames, and the
+  // poses after the step (for the footprints).
+  void update(const std::vector<Pose2>& sensed_poses, const std::vector<Vec2>& sensed_headings,
+              const std::vector<SensorFrame>& frames, const std::vector<Pose2>& poses_after);
   // Marks footprints of the start poses (call once before the first step, optional).
   void mark_footprints(const std::vector<Pose2>& poses);
   const OccupancyGrid& grid() const { return grid_; }
