@@ -127,7 +127,8 @@ TEST(Mapper, FootprintsAreExactlyTheCellsUnderTheBody) {
   for (int j = 0; j < g.height; ++j)
     for (int i = 0; i < g.width; ++i) {
       bool under = false;
-      for (const Pose2& q : poses) under = under || length(g.cell_center(i, j) - q.position()) <= 0.037;
+      for (const Pose2& q : poses)
+        under = under || length(g.cell_center(i, j) - q.position()) <= 0.037;
       EXPECT_EQ(g.visited[g.index(i, j)] != 0, under) << i << "," << j;
     }
 }
@@ -135,8 +136,8 @@ TEST(Mapper, FootprintsAreExactlyTheCellsUnderTheBody) {
 TEST(OccupancyGrid, ExportsFollowTheirConventions) {
   OccupancyGrid g = make_grid(open_room(0.05), 0.01);
   ASSERT_EQ(g.width, 14);  // 0.1 m of floor and two 0.02 m walls at 1 cm
-  g.log_odds[0] = 2000;   // occupied (log-odds 2)
-  g.log_odds[1] = -2000;  // free
+  g.log_odds[0] = 2000;    // occupied (log-odds 2)
+  g.log_odds[1] = -2000;   // free
   g.visited[2] = 1;        // visited
   const auto ros = ros_map(g);
   const auto ter = ternary_map(g);

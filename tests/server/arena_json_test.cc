@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "problems_matchers.h"
+
 #include <fstream>
 
 #include "swarm/simulation.h"
@@ -17,21 +19,12 @@ const char* kMinimal = R"({
   "spawn": {"x_m": [0.1, 0.9], "y_m": [0.1, 0.4]}
 })";
 
-bool has_problem(const Problems& p, const std::string& path, const std::string& words = "") {
-  for (const auto& q : p)
-    if (q.path == path && q.message.find(words) != std::string::npos) return true;
-  return false;
-}
-
-std::string all(const Problems& p) {
-  std::string s;
-  for (const auto& q : p) s += to_string(q) + "\n";
-  return s;
-}
+using swarm::testing::all_problems;
+using swarm::testing::has_problem;
 
 TEST(ArenaJson, ParsesAMinimalArena) {
   auto r = parse_arena(kMinimal);
-  ASSERT_TRUE(r.ok()) << all(r.problems);
+  ASSERT_TRUE(r.ok()) << all_problems(r.problems);
   EXPECT_EQ(r.value.name, "t");
   EXPECT_DOUBLE_EQ(r.value.y_max_m, 2.0);
   ASSERT_EQ(r.value.obstacles.size(), 1u);
@@ -44,7 +37,7 @@ TEST(ArenaJson, RoundTripsThroughItsCanonicalForm) {
   auto r = parse_arena(kMinimal);
   ASSERT_TRUE(r.ok());
   auto again = parse_arena(arena_to_json(r.value).dump());
-  ASSERT_TRUE(again.ok()) << all(again.problems);
+  ASSERT_TRUE(again.ok()) << all_problems(again.problems);
   EXPECT_EQ(arena_to_json(again.value), arena_to_json(r.value));
 }
 
@@ -55,7 +48,7 @@ TEST(ArenaJson, EveryBuiltinArenaIsValidAndSpawnsFourRobots) {
     EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
   for (const auto& name : names) {
     auto a = load_arena(name);
-    ASSERT_TRUE(a.ok()) << name << ": " << all(a.problems);
+    ASSERT_TRUE(a.ok()) << name << ": " << all_problems(a.problems);
     EXPECT_EQ(a.value.name, name);
     const int robots = name == "test_corridor" ? 2 : 4;
     auto placed = place_robots(a.value, robots, 0.037, 1);
@@ -89,7 +82,7 @@ TEST(ArenaJson, RejectsUnknownKeysWithTheirPath) {
     "obstacles": [{"center_m": [0.5, 0.5], "size_m": [0.1, 0.1], "rotate": 3}],
     "spawn": {"x_m": [0.1, 0.9], "y_m": [0.1, 0.4]}})");
   EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(has_problem(r.problems, "colour", "unknown key")) << all(r.problems);
+  EXPECT_TRUE(has_problem(r.problems, "colour", "unknown key")) << all_problems(r.problems);
   EXPECT_TRUE(has_problem(r.problems, "bounds_m.z", "unknown key"));
   EXPECT_TRUE(has_problem(r.problems, "obstacles[0].rotate", "unknown key"));
 }
@@ -100,7 +93,8 @@ TEST(ArenaJson, RejectsBadValuesAndTypes) {
     "obstacles": [{"center_m": [0.5, "a"], "size_m": [0.1, -0.1]}],
     "spawn": {"x_m": [0.1, 0.9]}})");
   EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(has_problem(r.problems, "schema_version", "must be in [1, 1]")) << all(r.problems);
+  EXPECT_TRUE(has_problem(r.problems, "schema_version", "must be in [1, 1]"))
+      << all_problems(r.problems);
   EXPECT_TRUE(has_problem(r.problems, "name", "must be a string"));
   EXPECT_TRUE(has_problem(r.problems, "bounds_m.y", "two numbers"));
   EXPECT_TRUE(has_problem(r.problems, "obstacles[0].center_m[1]", "must be a number"));
@@ -112,7 +106,8 @@ TEST(ArenaJson, SemanticProblemsCarryPaths) {
     "bounds_m": {"x": [1, 0], "y": [0, 1]},
     "obstacles": [{"center_m": [0.5, 0.5], "size_m": [0.1, -0.1]}],
     "spawn": {"x_m": [0.1, 0.9], "y_m": [0.1, 0.4]}})");
-  EXPECT_TRUE(has_problem(r.problems, "bounds_m.x", "minimum must be less")) << all(r.problems);
+  EXPECT_TRUE(has_problem(r.problems, "bounds_m.x", "minimum must be less"))
+      << all_problems(r.problems);
   EXPECT_TRUE(has_problem(r.problems, "obstacles[0].size_m[1]"));
 }
 
@@ -143,7 +138,7 @@ TEST(ArenaJson, LoadsAFileByPath) {
   const std::string path = ::testing::TempDir() + "/arena_test.json";
   std::ofstream(path) << kMinimal;
   auto r = load_arena(path);
-  ASSERT_TRUE(r.ok()) << all(r.problems);
+  ASSERT_TRUE(r.ok()) << all_problems(r.problems);
   EXPECT_EQ(r.value.name, "t");
 }
 

@@ -3,27 +3,20 @@
 
 #include <gtest/gtest.h>
 
+#include "problems_matchers.h"
+
 #include "config/genome_json.h"
 
 namespace swarm::config {
 namespace {
 
-bool has(const Problems& p, const std::string& path, const std::string& words = "") {
-  for (const auto& q : p)
-    if (q.path == path && q.message.find(words) != std::string::npos) return true;
-  return false;
-}
-
-std::string all(const Problems& p) {
-  std::string s;
-  for (const auto& q : p) s += to_string(q) + "\n";
-  return s;
-}
+using swarm::testing::all_problems;
+using swarm::testing::has_problem;
 
 TEST(JobJson, PresetsAreValidAndMatchTheReport) {
   for (const char* name : {"report", "coverage", "quick"}) {
     auto j = load_job(name);
-    ASSERT_TRUE(j.ok()) << name << ": " << all(j.problems);
+    ASSERT_TRUE(j.ok()) << name << ": " << all_problems(j.problems);
   }
   const Experiment e = load_job("report").value;
   EXPECT_EQ(e.sim.arena.name, "environment_1");
@@ -46,7 +39,7 @@ TEST(JobJson, ResolvedDocumentRoundTrips) {
   const Experiment e = load_job("report").value;
   const auto doc = job_to_json(e);
   auto back = job_from_json(doc);
-  ASSERT_TRUE(back.ok()) << all(back.problems);
+  ASSERT_TRUE(back.ok()) << all_problems(back.problems);
   EXPECT_EQ(job_to_json(back.value), doc);
   EXPECT_EQ(spec_hash(back.value), spec_hash(e));
 }
@@ -64,12 +57,12 @@ TEST(JobJson, RejectsEveryProblemByPath) {
   })");
   ASSERT_FALSE(r.ok());
   const Problems& p = r.problems;
-  EXPECT_TRUE(has(p, "colour", "unknown key")) << all(p);
-  EXPECT_TRUE(has(p, "swarm.legs", "unknown key"));
-  EXPECT_TRUE(has(p, "sensors.rab.enabled", "true or false"));
-  EXPECT_TRUE(has(p, "evolution.selection", "roulette"));
-  EXPECT_TRUE(has(p, "evaluation.steps", "integer"));
-  EXPECT_TRUE(has(p, "fitness.name", "must be one of"));
+  EXPECT_TRUE(has_problem(p, "colour", "unknown key")) << all_problems(p);
+  EXPECT_TRUE(has_problem(p, "swarm.legs", "unknown key"));
+  EXPECT_TRUE(has_problem(p, "sensors.rab.enabled", "true or false"));
+  EXPECT_TRUE(has_problem(p, "evolution.selection", "roulette"));
+  EXPECT_TRUE(has_problem(p, "evaluation.steps", "integer"));
+  EXPECT_TRUE(has_problem(p, "fitness.name", "must be one of"));
 }
 
 TEST(JobJson, RangeProblemsCarryJobPaths) {
@@ -84,14 +77,14 @@ TEST(JobJson, RangeProblemsCarryJobPaths) {
   })");
   ASSERT_FALSE(r.ok());
   const Problems& p = r.problems;
-  EXPECT_TRUE(has(p, "swarm.robots")) << all(p);
-  EXPECT_TRUE(has(p, "sensors.rab.range_m"));
-  EXPECT_TRUE(has(p, "controller.hidden"));
-  EXPECT_TRUE(has(p, "evolution.population", "must be in [2"));
-  EXPECT_TRUE(has(p, "evolution.mutation_rate"));
-  EXPECT_TRUE(has(p, "evolution.generations"));
-  EXPECT_TRUE(has(p, "evaluation.trials"));
-  EXPECT_TRUE(has(p, "mapping.resolution_m"));
+  EXPECT_TRUE(has_problem(p, "swarm.robots")) << all_problems(p);
+  EXPECT_TRUE(has_problem(p, "sensors.rab.range_m"));
+  EXPECT_TRUE(has_problem(p, "controller.hidden"));
+  EXPECT_TRUE(has_problem(p, "evolution.population", "must be in [2"));
+  EXPECT_TRUE(has_problem(p, "evolution.mutation_rate"));
+  EXPECT_TRUE(has_problem(p, "evolution.generations"));
+  EXPECT_TRUE(has_problem(p, "evaluation.trials"));
+  EXPECT_TRUE(has_problem(p, "mapping.resolution_m"));
 }
 
 TEST(JobJson, HardCapsHoldAgainstHugeNumbers) {
@@ -101,15 +94,15 @@ TEST(JobJson, HardCapsHoldAgainstHugeNumbers) {
     "evaluation": {"trials": 100, "steps": 100000},
     "mapping": {"resolution_m": 0.002}})");
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(has(r.problems, "swarm.robots")) << all(r.problems);
+  EXPECT_TRUE(has_problem(r.problems, "swarm.robots")) << all_problems(r.problems);
   auto w = parse_job(R"({"schema_version": 1, "arena": "empty",
     "evolution": {"population": 10000, "elite": 10},
     "evaluation": {"trials": 100, "steps": 100000}})");
   ASSERT_FALSE(w.ok());
-  EXPECT_TRUE(has(w.problems, "evaluation", "2e9")) << all(w.problems);
+  EXPECT_TRUE(has_problem(w.problems, "evaluation", "2e9")) << all_problems(w.problems);
   auto m =
       parse_job(R"({"schema_version": 1, "arena": "empty", "mapping": {"resolution_m": 0.0005}})");
-  EXPECT_TRUE(has(m.problems, "mapping.resolution_m")) << all(m.problems);
+  EXPECT_TRUE(has_problem(m.problems, "mapping.resolution_m")) << all_problems(m.problems);
 }
 
 TEST(JobJson, CommFitnessNeedsRangeAndBearing) {
@@ -117,7 +110,7 @@ TEST(JobJson, CommFitnessNeedsRangeAndBearing) {
       parse_job(R"({"schema_version": 1, "arena": "empty", "sensors": {"rab": {"enabled": false}},
                          "fitness": {"name": "coverage"}})");
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(has(r.problems, "fitness.name", "R&B")) << all(r.problems);
+  EXPECT_TRUE(has_problem(r.problems, "fitness.name", "R&B")) << all_problems(r.problems);
 }
 
 TEST(JobJson, InlineArenaProblemsArePrefixed) {
@@ -125,7 +118,7 @@ TEST(JobJson, InlineArenaProblemsArePrefixed) {
     "arena": {"schema_version": 1, "name": "x", "bounds_m": {"x": [0, 1], "y": [0, 1]},
               "spawn": {"x_m": [0.1, 0.9], "y_m": [0.1, 0.9]}, "wall": 1}})");
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(has(r.problems, "arena.wall", "unknown key")) << all(r.problems);
+  EXPECT_TRUE(has_problem(r.problems, "arena.wall", "unknown key")) << all_problems(r.problems);
 }
 
 TEST(GenomeJson, RoundTripsAndChecksTheGenes) {
@@ -139,11 +132,11 @@ TEST(GenomeJson, RoundTripsAndChecksTheGenes) {
   EXPECT_EQ(doc["weights"][0].get<double>(), -2.5);
   EXPECT_EQ(doc["spec_hash"].get<std::string>().size(), 16u);
   auto back = genome_from_json(doc);
-  ASSERT_TRUE(back.ok()) << all(back.problems);
+  ASSERT_TRUE(back.ok()) << all_problems(back.problems);
   EXPECT_EQ(back.value.genes, g.genes);
   auto bad = doc;
   bad["genes"] = std::vector<double>(42, 0.5);
-  EXPECT_TRUE(has(genome_from_json(bad).problems, "genes", "43"));
+  EXPECT_TRUE(has_problem(genome_from_json(bad).problems, "genes", "43"));
   bad["genes"] = std::vector<double>(43, 1.5);
   EXPECT_FALSE(genome_from_json(bad).ok());
 }
