@@ -82,10 +82,7 @@ Result<ArenaSpec> arena_from_json(const json& j, const std::string& path) {
 }
 
 Result<ArenaSpec> parse_arena(std::string_view text) {
-  Result<ArenaSpec> res;
-  json j;
-  if (!parse_document(text, j, res.problems)) return res;
-  return arena_from_json(j);
+  return parse_with<ArenaSpec>(text, [](const json& j) { return arena_from_json(j); });
 }
 
 json arena_to_json(const ArenaSpec& a) {

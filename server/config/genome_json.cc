@@ -103,9 +103,7 @@ Result<GenomeFile> load_genome(const std::string& path) {
   Result<GenomeFile> res;
   std::string text;
   if (!read_text_file(path, "genome", text, res.problems)) return res;
-  json j;
-  if (!parse_document(text, j, res.problems)) return res;
-  return genome_from_json(j);
+  return parse_with<GenomeFile>(text, genome_from_json);
 }
 
 }  // namespace swarm::config

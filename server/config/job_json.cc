@@ -213,10 +213,7 @@ Result<Experiment> job_from_json(const json& j) {
 }
 
 Result<Experiment> parse_job(std::string_view text) {
-  Result<Experiment> res;
-  json j;
-  if (!parse_document(text, j, res.problems)) return res;
-  return job_from_json(j);
+  return parse_with<Experiment>(text, job_from_json);
 }
 
 json job_to_json(const Experiment& e) {

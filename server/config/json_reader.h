@@ -22,6 +22,15 @@ constexpr int kMaxNestingDepth = 32;
 // Parses text into `out`; on failure returns false and adds a problem at `path` ("" = document).
 bool parse_document(std::string_view text, json& out, Problems& problems);
 
+// Parses a document and reads it with from_json(const json&) -> Result<T>.
+template <class T, class F>
+Result<T> parse_with(std::string_view text, F&& from_json) {
+  Result<T> res;
+  json j;
+  if (!parse_document(text, j, res.problems)) return res;
+  return from_json(j);
+}
+
 // True when a command-line argument names a file rather than a built-in config: it contains a
 // '/' or ends in ".json".
 bool names_a_file(const std::string& arg);
