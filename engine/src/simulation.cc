@@ -366,6 +366,7 @@ void Simulation::move() {
     }
     health_.max_penetration_m = std::max(health_.max_penetration_m, depth);
     health_.max_projection_passes = std::max(health_.max_projection_passes, pr.iterations);
+    health_.projection_passes += pr.iterations;
     for (const Contact& c : first_contacts_) {
       touching_now_[c.a].push_back(c.b);
       if (c.b < n) touching_now_[c.b].push_back(c.a);

@@ -117,6 +117,7 @@ int simulate_main(const std::vector<std::string>& argv) {
                        {"invalid_commands", h.invalid_commands},
                        {"unresolved_contacts", h.unresolved_contacts},
                        {"stalled_robots", h.stalled_robots},
+                       {"projection_passes", h.projection_passes},
                        {"escaped_robots", h.escaped_robots},
                        {"max_penetration_m", h.max_penetration_m}};
   nlohmann::json robots = nlohmann::json::array();

@@ -75,6 +75,7 @@ struct StepHealth {
   int64_t escaped_robots = 0;       // robot centres found outside the arena bounds
   double max_penetration_m = 0.0;   // deepest overlap left after any substep
   int max_projection_passes = 0;    // most contact detection passes one substep needed
+  int64_t projection_passes = 0;    // contact detection passes in all (one per substep at best)
   bool failed() const { return invalid_commands > 0 || escaped_robots > 0; }
 };
 
