@@ -21,6 +21,7 @@ add_library(swarm_config STATIC
   config/genome_json.cc
   config/job_json.cc
   config/json_reader.cc
+  config/map_json.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_arenas.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc
 )

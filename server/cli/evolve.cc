@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
+#include "config/map_json.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "render/map_png.h"
 #include "swarm/evolution.h"
@@ -169,6 +170,7 @@ int evolve_main(const std::vector<std::string>& argv) {
       const auto tmp = dir / "best_map.png.tmp";
       if (!render::write_map_png(grid, tmp.string(), &err)) throw std::runtime_error(err);
       std::filesystem::rename(tmp, dir / "best_map.png");
+      write_atomically(dir / "best_map.json", config::map_to_json(grid).dump() + "\n");
     }
     if (!quiet) {
       const int done = s.generation + 1;

@@ -9,6 +9,7 @@
 #include "cli/trajectory_csv.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
+#include "config/map_json.h"
 #include "render/map_png.h"
 #include "swarm/evaluation.h"
 
@@ -94,6 +95,7 @@ int replay_main(const std::vector<std::string>& argv) {
                               {"mean_path_length_m", path},
                               {"path_length_m", r.path_length_m}};
     std::ofstream(sub / "metrics.json") << m.dump(2) << "\n";
+    std::ofstream(sub / "map.json") << config::map_to_json(grid).dump() << "\n";
     per_seed.push_back(m);
     sum_f += r.fitness;
     sum_cov += r.map.coverage;

@@ -269,6 +269,18 @@ TEST(Cli, EvolveWritesEveryOutput) {
   const auto genome = nlohmann::json::parse(g);
   EXPECT_EQ(genome["genes"].size(), 43u);
   EXPECT_EQ(genome["network"]["activation"], "sigmoid");
+  // the map in the ROS convention: width x height cells, each -1 or 0..100
+  std::ifstream mj(dir + "/best_map.json");
+  const auto map = nlohmann::json::parse(mj);
+  ASSERT_EQ(map["cells"].size(), map["width"].get<size_t>() * map["height"].get<size_t>());
+  int known = 0;
+  for (const auto& c : map["cells"]) {
+    ASSERT_GE(c.get<int>(), -1);
+    ASSERT_LE(c.get<int>(), 100);
+    known += c.get<int>() >= 0;
+  }
+  EXPECT_GT(known, 100);
+  EXPECT_DOUBLE_EQ(map["resolution_m"].get<double>(), 0.01);
   // the resolved job reads back as a valid job
   EXPECT_EQ(swarmmap("validate " + dir + "/job.json").code, 0);
   // the PNG starts with its signature
