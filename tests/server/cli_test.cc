@@ -222,6 +222,22 @@ TEST(Cli, BenchPrintsJsonLines) {
   EXPECT_EQ(n, 2);
 }
 
+TEST(Cli, BenchTimesMappingAndWholeGenerations) {
+  const CliRun m = swarmmap("bench --robots 4 --seconds 0.05 --runs 1 --mapping on --json");
+  ASSERT_EQ(m.code, 0) << m.output;
+  const auto jm = nlohmann::json::parse(m.output.substr(m.output.find('{')));
+  EXPECT_TRUE(jm["mapping"].get<bool>());
+  EXPECT_GT(jm["robot_steps_per_s"].get<double>(), 0.0);
+  const CliRun g = swarmmap("bench --generation quick --runs 1 --threads 2 --json");
+  ASSERT_EQ(g.code, 0) << g.output;
+  const auto jg = nlohmann::json::parse(g.output.substr(g.output.find('{')));
+  EXPECT_EQ(jg["job"], "quick");
+  EXPECT_EQ(jg["threads"], 2);
+  EXPECT_DOUBLE_EQ(jg["robot_steps"].get<double>(), 24.0 * 2 * 300 * 3);
+  EXPECT_GT(jg["generation_s"].get<double>(), 0.0);
+  EXPECT_EQ(swarmmap("bench --generation nosuchjob").code, 2);
+}
+
 TEST(Cli, ArenasListsTheBuiltins) {
   const CliRun r = swarmmap("arenas");
   ASSERT_EQ(r.code, 0);
