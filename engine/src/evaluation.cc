@@ -6,8 +6,6 @@
 namespace swarm {
 
 namespace {
-constexpr uint64_t kTrialStream = 0x7472;  // "tr"
-constexpr uint64_t kGaStream = 0x6761;     // "ga"
 
 void add_prefixed(Problems& out, Problems in, const std::string& prefix) {
   prefix_paths(in, prefix);
@@ -16,10 +14,7 @@ void add_prefixed(Problems& out, Problems in, const std::string& prefix) {
 }  // namespace
 
 Problems validate(const Experiment& e) {
-  Problems out;
-  SimulationSpec sim = e.sim;
-  Problems s = validate(sim);
-  out.insert(out.end(), s.begin(), s.end());
+  Problems out = validate(e.sim);
   add_prefixed(out, validate(e.network), "controller");
   add_prefixed(out, validate(e.ga), "evolution");
   if (e.generations < 1 || e.generations > kMaxGenerations)
@@ -35,12 +30,12 @@ Problems validate(const Experiment& e) {
 }
 
 uint64_t trial_seed(uint64_t job_seed, int generation, int genome, int trial) {
-  return derive_seed(job_seed, {kTrialStream, static_cast<uint64_t>(generation),
+  return derive_seed(job_seed, {stream_id(Stream::kTrial), static_cast<uint64_t>(generation),
                                 static_cast<uint64_t>(genome), static_cast<uint64_t>(trial)});
 }
 
 uint64_t ga_seed(uint64_t job_seed, int generation) {
-  return derive_seed(job_seed, {kGaStream, static_cast<uint64_t>(generation)});
+  return derive_seed(job_seed, {stream_id(Stream::kGa), static_cast<uint64_t>(generation)});
 }
 
 const char* failure_name(TrialFailure f) {

@@ -4,12 +4,8 @@
 
 namespace swarm {
 
-namespace {
-constexpr uint64_t kInitStream = 0x696e;  // "in"
-}
-
 Evolution::Evolution(const Experiment& e) : experiment_(e) {
-  Rng rng(derive_seed(e.seed, {kInitStream}));
+  Rng rng(derive_seed(e.seed, {stream_id(Stream::kInitialPopulation)}));
   population_ = random_population(e.ga.population, weight_count(e.network), rng);
 }
 

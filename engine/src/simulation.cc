@@ -163,8 +163,8 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
   const double r = spec.epuck.body_radius_m;
 
   if (spec.start_poses.empty()) {
-    auto placed = place_robots(spec.arena, n, r,
-                               derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kPlacement)}));
+    auto placed =
+        place_robots(spec.arena, n, r, derive_seed(spec.seed, {stream_id(Stream::kPlacement)}));
     if (!placed.ok()) {
       res.problems = placed.problems;
       return res;
@@ -185,13 +185,11 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
 
   for (int i = 0; i < n; ++i) {
     const uint64_t id = static_cast<uint64_t>(i);
-    s.ir_rng_.emplace_back(derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kIrNoise), id}));
-    s.wheel_rng_.emplace_back(
-        derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kWheelNoise), id}));
-    s.rab_rng_.emplace_back(derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kRabNoise), id}));
+    s.ir_rng_.emplace_back(derive_seed(spec.seed, {stream_id(Stream::kIrNoise), id}));
+    s.wheel_rng_.emplace_back(derive_seed(spec.seed, {stream_id(Stream::kWheelNoise), id}));
+    s.rab_rng_.emplace_back(derive_seed(spec.seed, {stream_id(Stream::kRabNoise), id}));
     auto c = controllers
-                 ? controllers(
-                       i, derive_seed(spec.seed, {static_cast<uint64_t>(Stream::kController), id}))
+                 ? controllers(i, derive_seed(spec.seed, {stream_id(Stream::kController), id}))
                  : nullptr;
     if (!c) {
       res.problems.push_back({"controller", "no controller for robot " + std::to_string(i)});

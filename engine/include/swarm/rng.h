@@ -33,14 +33,22 @@ inline uint64_t derive_seed(uint64_t base, std::initializer_list<uint64_t> words
   return h;
 }
 
-// Stream purposes, so that each consumer of randomness has its own independent stream.
+// Stream purposes, so that each consumer of randomness has its own independent stream. The values
+// are part of every derived seed: changing one changes results.
 enum class Stream : uint64_t {
   kPlacement = 1,
   kIrNoise = 2,
   kWheelNoise = 3,
   kRabNoise = 4,
   kController = 5,
+  kInitialPopulation = 0x696e,  // "in"
+  kGa = 0x6761,                 // "ga": breeding one generation
+  kTrial = 0x7472,              // "tr": one trial of one genome
 };
+
+inline uint64_t stream_id(Stream s) {
+  return static_cast<uint64_t>(s);
+}
 
 // Layer edges x[i] and the ratios x[i+1]/x[i] of the normal ziggurat, computed once and then only
 // read (a constant table, not shared mutable state).
