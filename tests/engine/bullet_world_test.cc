@@ -162,7 +162,9 @@ TEST(BulletWorld, RandomSwarmsNeverOverlapOrEscape) {
     for (size_t i = 0; i < now.size(); ++i) {
       // a side change is legal only around the plate's ends
       const Vec2 l = plate.to_local(sim.value->poses()[i].position());
-      if (now[i] != last[i]) EXPECT_GT(std::abs(l.x), 0.2) << "robot " << i << " crossed the plate";
+      if (now[i] != last[i]) {
+        EXPECT_GT(std::abs(l.x), 0.2) << "robot " << i << " crossed the plate";
+      }
     }
     last = now;
   }

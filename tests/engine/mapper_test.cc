@@ -78,7 +78,9 @@ TEST(Mapper, MarksTheWallAheadOccupiedAndTheWayFree) {
   // nothing was marked occupied away from the wall
   for (int j = 0; j < g.height; ++j)
     for (int i = 0; i < g.width; ++i)
-      if (g.is_occupied(g.index(i, j))) EXPECT_GT(g.cell_center(i, j).x, 0.97);
+      if (g.is_occupied(g.index(i, j))) {
+        EXPECT_GT(g.cell_center(i, j).x, 0.97);
+      }
 }
 
 TEST(Mapper, TeamMatesAreNotWrittenAsObstacles) {

@@ -146,8 +146,9 @@ TEST(UniformGrid, QueriesReturnEveryPointInRange) {
     grid.query(c, 0.14, [&](int i) { found.push_back(i); });
     for (int i = 0; i < 300; ++i) {
       const Vec2 d = pts[i] - c;
-      if (std::abs(d.x) <= 0.14 && std::abs(d.y) <= 0.14)
+      if (std::abs(d.x) <= 0.14 && std::abs(d.y) <= 0.14) {
         EXPECT_NE(std::find(found.begin(), found.end(), i), found.end());
+      }
     }
   }
 }

@@ -352,7 +352,9 @@ TEST(Cli, CtrlCStopsAfterTheCurrentGenerationWithOutputsIntact) {
   int rows = -1;
   while (std::getline(csv, line)) {
     ++rows;
-    if (rows > 0) EXPECT_EQ(std::count(line.begin(), line.end(), ','), 5) << line;
+    if (rows > 0) {
+      EXPECT_EQ(std::count(line.begin(), line.end(), ','), 5) << line;
+    }
   }
   EXPECT_GE(rows, 2);
   EXPECT_LT(rows, 100000);
