@@ -52,6 +52,8 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
       range_m_(ir.range_m),
       grid_(make_grid(arena, params.resolution_m)) {
   inv_res_ = 1.0 / grid_.resolution_m;
+  words_per_row_ = (grid_.width + 63) / 64;
+  visited_bits_.assign(static_cast<size_t>(words_per_row_) * grid_.height, 0);
   auto units = [](float v) { return static_cast<int>(std::lround(v * kLogOddsScale)); };
   hit_ = std::max(1, units(p_.hit_log_odds));
   free_ = std::min(-1, units(p_.free_log_odds));
@@ -138,12 +140,23 @@ void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
       const double half = std::sqrt(half2);
       const int i0 = std::max(0, ceil_int(cx - half));
       const int i1 = std::min(grid_.width - 1, floor_int(cx + half));
-      for (int i = i0; i <= i1; ++i) {
-        const int k = grid_.index(i, j);
-        if (grid_.visited[k]) continue;
-        grid_.visited[k] = 1;
-        update(grid_.log_odds[k], free_);
-      }
+      if (i0 <= i1) mark_span(j, i0, i1);
+    }
+  }
+}
+
+void SharedMapper::mark_span(int j, int i0, int i1) {
+  uint64_t* row = &visited_bits_[static_cast<size_t>(j) * words_per_row_];
+  for (int w = i0 >> 6; w <= i1 >> 6; ++w) {
+    const int lo = std::max(i0 - 64 * w, 0), hi = std::min(i1 - 64 * w, 63);
+    const uint64_t mask = (~uint64_t{0} >> (63 - hi)) & (~uint64_t{0} << lo);
+    uint64_t fresh = mask & ~row[w];
+    row[w] |= mask;
+    while (fresh != 0) {
+      const int k = grid_.index(64 * w + __builtin_ctzll(fresh), j);
+      fresh &= fresh - 1;
+      grid_.visited[k] = 1;
+      update(grid_.log_odds[k], free_);
     }
   }
 }

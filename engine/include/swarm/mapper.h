@@ -55,11 +55,16 @@ class SharedMapper final : public StepObserver {
     cell = static_cast<int16_t>(l);
   }
   void trace(Vec2 from, Vec2 to, bool hit);
+  void mark_span(int j, int i0, int i1);
 
   MappingParams p_;
   int hit_, free_, min_, max_;     // the log-odds parameters in the grid's integer units
   double inv_res_;                 // cells per metre
   std::vector<Vec2> last_marked_;  // per robot: where its footprint was last marked
+  // grid_.visited again, one bit per cell, rows padded to whole words: a footprint row is then
+  // tested and set a word at a time, and only its new cells are touched one by one
+  std::vector<uint64_t> visited_bits_;
+  int words_per_row_;
   double radius_m_;
   double range_m_;
   double no_return_raw_;  // readings at or below this are no return
