@@ -29,10 +29,11 @@ target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_config PUBLIC swarm_engine nlohmann_json::nlohmann_json)
 
 add_library(swarm_jobs STATIC
+  jobs/results.cc
   jobs/thread_pool_evaluator.cc
 )
 target_include_directories(swarm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_jobs PUBLIC swarm_engine Threads::Threads)
+target_link_libraries(swarm_jobs PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads)
 
 find_package(PNG REQUIRED)
 add_library(swarm_render STATIC

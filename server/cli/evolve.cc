@@ -13,6 +13,7 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
+#include "jobs/results.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "render/map_png.h"
 #include "swarm/evolution.h"
@@ -63,33 +64,6 @@ std::string format_eta(double s) {
   else
     std::snprintf(buf, sizeof buf, "%ds", t);
   return buf;
-}
-
-nlohmann::json metrics_json(const GenomeResult& r) {
-  nlohmann::json trials = nlohmann::json::array();
-  double cov = 0, prec = 0, rec = 0, conn = 0;
-  for (const TrialResult& t : r.trials) {
-    trials.push_back({{"fitness", t.fitness},
-                      {"failure", failure_name(t.failure)},
-                      {"coverage", t.map.coverage},
-                      {"occupied_precision", t.map.occupied_precision},
-                      {"occupied_recall", t.map.occupied_recall},
-                      {"connected_fraction", t.connected_fraction},
-                      {"path_length_m", t.path_length_m}});
-    cov += t.map.coverage;
-    prec += t.map.occupied_precision;
-    rec += t.map.occupied_recall;
-    conn += t.connected_fraction;
-  }
-  const double n = r.trials.empty() ? 1.0 : static_cast<double>(r.trials.size());
-  return {{"fitness", r.fitness},
-          {"failed_trials", r.failed_trials},
-          {"mean",
-           {{"coverage", cov / n},
-            {"occupied_precision", prec / n},
-            {"occupied_recall", rec / n},
-            {"connected_fraction", conn / n}}},
-          {"trials", trials}};
 }
 
 }  // namespace
@@ -154,18 +128,13 @@ int evolve_main(const std::vector<std::string>& argv) {
       best_ever = s.best;
       config::GenomeFile g{e, s.best_genome, s.best, s.generation, s.best_index};
       write_atomically(dir / "best_genome.json", config::genome_to_json(g).dump(2) + "\n");
-      nlohmann::json m = metrics_json(s.best_result);
+      nlohmann::json m = jobs::genome_metrics_json(s.best_result);
       m["generation"] = s.generation;
       m["index"] = s.best_index;
       write_atomically(dir / "best_metrics.json", m.dump(2) + "\n");
       // the best genome's map: its first trial replayed (results are identity-seeded)
-      OccupancyGrid grid;
-      auto net = std::make_shared<const NeuralNetwork>(
-          e.network, weights_from_genes(e.network, s.best_genome));
-      TrialOutputs out;
-      out.grid = &grid;
-      run_trial(e, neural_controllers(net, e.sim.epuck),
-                trial_seed(e.seed, s.generation, s.best_index, 0), out);
+      const OccupancyGrid grid =
+          jobs::best_genome_map(e, s.best_genome, s.generation, s.best_index);
       std::string err;
       const auto tmp = dir / "best_map.png.tmp";
       if (!render::write_map_png(grid, tmp.string(), &err)) throw std::runtime_error(err);

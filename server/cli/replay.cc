@@ -10,6 +10,7 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
+#include "jobs/results.h"
 #include "render/map_png.h"
 #include "swarm/evaluation.h"
 
@@ -68,7 +69,6 @@ int replay_main(const std::vector<std::string>& argv) {
     throw UsageError("--out: cannot create directory '" + dir.string() + "'");
 
   nlohmann::json per_seed = nlohmann::json::array();
-  double sum_f = 0, sum_cov = 0, sum_prec = 0, sum_rec = 0, sum_conn = 0, sum_path = 0;
   for (int64_t seed : seeds) {
     const std::filesystem::path sub = dir / ("seed_" + std::to_string(seed));
     std::filesystem::create_directories(sub);
@@ -82,32 +82,15 @@ int replay_main(const std::vector<std::string>& argv) {
     std::string err;
     if (!render::write_map_png(grid, (sub / "map.png").string(), &err))
       throw std::runtime_error(err);
-    double path = 0;
-    for (double p : r.path_length_m) path += p;
-    path /= r.path_length_m.empty() ? 1.0 : r.path_length_m.size();
-    const nlohmann::json m = {{"seed", seed},
-                              {"fitness", r.fitness},
-                              {"failure", failure_name(r.failure)},
-                              {"coverage", r.map.coverage},
-                              {"occupied_precision", r.map.occupied_precision},
-                              {"occupied_recall", r.map.occupied_recall},
-                              {"connected_fraction", r.connected_fraction},
-                              {"mean_path_length_m", path},
-                              {"path_length_m", r.path_length_m}};
+    const nlohmann::json m = jobs::replay_run_json(seed, r);
     std::ofstream(sub / "metrics.json") << m.dump(2) << "\n";
     std::ofstream(sub / "map.json") << config::map_to_json(grid).dump() << "\n";
     per_seed.push_back(m);
-    sum_f += r.fitness;
-    sum_cov += r.map.coverage;
-    sum_prec += r.map.occupied_precision;
-    sum_rec += r.map.occupied_recall;
-    sum_conn += r.connected_fraction;
-    sum_path += path;
     std::printf("seed %lld: fitness %.4f coverage %.3f precision %.3f recall %.3f connected %.3f\n",
                 static_cast<long long>(seed), r.fitness, r.map.coverage, r.map.occupied_precision,
                 r.map.occupied_recall, r.connected_fraction);
   }
-  const double n = static_cast<double>(seeds.size());
+  const nlohmann::json mean = jobs::replay_mean_json(per_seed);
   nlohmann::json summary = {{"controller", controller_name},
                             {"genome", genome_path},
                             {"arena", e.sim.arena.name},
@@ -115,18 +98,14 @@ int replay_main(const std::vector<std::string>& argv) {
                             {"steps", e.steps},
                             {"fitness_function", fitness_name(e.fitness.kind)},
                             {"seeds", per_seed},
-                            {"mean",
-                             {{"fitness", sum_f / n},
-                              {"coverage", sum_cov / n},
-                              {"occupied_precision", sum_prec / n},
-                              {"occupied_recall", sum_rec / n},
-                              {"connected_fraction", sum_conn / n},
-                              {"mean_path_length_m", sum_path / n}}}};
+                            {"mean", mean}};
   std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
   std::printf(
       "mean over %zu seeds: fitness %.4f coverage %.3f precision %.3f recall %.3f "
       "connected %.3f\noutputs in %s\n",
-      seeds.size(), sum_f / n, sum_cov / n, sum_prec / n, sum_rec / n, sum_conn / n, dir.c_str());
+      seeds.size(), mean["fitness"].get<double>(), mean["coverage"].get<double>(),
+      mean["occupied_precision"].get<double>(), mean["occupied_recall"].get<double>(),
+      mean["connected_fraction"].get<double>(), dir.c_str());
   return kExitOk;
 }
 

@@ -47,7 +47,7 @@ nlohmann::json genome_to_json(const GenomeFile& g) {
   return j;
 }
 
-Result<GenomeFile> genome_from_json(const json& j) {
+Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
   Result<GenomeFile> res;
   Problems& pr = res.problems;
   Reader r(j, "", pr);
@@ -63,7 +63,7 @@ Result<GenomeFile> genome_from_json(const json& j) {
     r.problem("job", "is required");
     return res;
   }
-  auto job = job_from_json(r.at("job"));
+  auto job = job_from_json(r.at("job"), allow_arena_files);
   for (Problem p : job.problems) {
     p.path = "job" + (p.path.empty() ? "" : "." + p.path);
     pr.push_back(p);
@@ -103,7 +103,7 @@ Result<GenomeFile> load_genome(const std::string& path) {
   Result<GenomeFile> res;
   std::string text;
   if (!read_text_file(path, "genome", text, res.problems)) return res;
-  return parse_with<GenomeFile>(text, genome_from_json);
+  return parse_with<GenomeFile>(text, [](const json& j) { return genome_from_json(j); });
 }
 
 }  // namespace swarm::config

@@ -23,7 +23,8 @@ struct GenomeFile {
 std::string spec_hash(const Experiment& e);
 
 nlohmann::json genome_to_json(const GenomeFile& g);
-Result<GenomeFile> genome_from_json(const nlohmann::json& j);
+// allow_arena_files as for job_from_json (false for documents from the network)
+Result<GenomeFile> genome_from_json(const nlohmann::json& j, bool allow_arena_files = true);
 Result<GenomeFile> load_genome(const std::string& path);
 
 }  // namespace swarm::config

@@ -47,7 +47,7 @@ void read_float(Reader& r, const char* key, float& out) {
 
 }  // namespace
 
-Result<Experiment> job_from_json(const json& j) {
+Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   Result<Experiment> res;
   Experiment& e = res.value;
   Problems& pr = res.problems;
@@ -75,6 +75,9 @@ Result<Experiment> job_from_json(const json& j) {
   bool arena_ok = false;
   if (!r.has("arena")) {
     r.problem("arena", "is required (a built-in name or an arena object)");
+  } else if (r.at("arena").is_string() && !allow_arena_files &&
+             names_a_file(r.at("arena").get<std::string>())) {
+    r.problem("arena", "must be a built-in arena name or an inline arena object, not a file path");
   } else if (r.at("arena").is_string()) {
     auto a = load_arena(r.at("arena").get<std::string>());
     if (a.ok()) {
@@ -212,8 +215,9 @@ Result<Experiment> job_from_json(const json& j) {
   return res;
 }
 
-Result<Experiment> parse_job(std::string_view text) {
-  return parse_with<Experiment>(text, job_from_json);
+Result<Experiment> parse_job(std::string_view text, bool allow_arena_files) {
+  return parse_with<Experiment>(text,
+                                [&](const json& j) { return job_from_json(j, allow_arena_files); });
 }
 
 json job_to_json(const Experiment& e) {

@@ -16,9 +16,10 @@ constexpr int kJobSchemaVersion = 1;
 // steps x robots); the report's settings need 2e6
 constexpr double kMaxRobotStepsPerGeneration = 2e9;
 
-// Parses and validates a job document.
-Result<Experiment> parse_job(std::string_view text);
-Result<Experiment> job_from_json(const nlohmann::json& j);
+// Parses and validates a job document. With allow_arena_files false (documents from the
+// network), "arena" must be a built-in name or an inline arena, never a path to read.
+Result<Experiment> parse_job(std::string_view text, bool allow_arena_files = true);
+Result<Experiment> job_from_json(const nlohmann::json& j, bool allow_arena_files = true);
 // The fully resolved document: every field, the arena inline (round-trips through parse_job).
 nlohmann::json job_to_json(const Experiment& e);
 

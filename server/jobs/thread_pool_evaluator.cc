@@ -30,6 +30,7 @@ std::vector<GenomeResult> ThreadPoolEvaluator::evaluate(const Experiment& e, int
   wake_.notify_all();
   done_.wait(lock, [&] { return finished_ == genomes.size(); });
   genomes_ = nullptr;
+  if (cancelled()) throw EvaluationCancelled();
   return results;
 }
 
@@ -38,6 +39,13 @@ void ThreadPoolEvaluator::work() {
   for (;;) {
     wake_.wait(lock, [&] { return stop_ || (genomes_ && next_ < genomes_->size()); });
     if (stop_) return;
+    if (cancelled()) {
+      // skip the rest of the batch; evaluate() reports it
+      finished_ += genomes_->size() - next_;
+      next_ = genomes_->size();
+      if (finished_ == genomes_->size()) done_.notify_all();
+      continue;
+    }
     const size_t i = next_++;
     const Experiment& e = *experiment_;
     const Genome& g = (*genomes_)[i];

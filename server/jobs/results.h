@@ -1,0 +1,26 @@
+// What a finished generation or replay run is worth, as JSON: shared by `swarmmap evolve`,
+// `swarmmap replay` and `swarmmapd`, so that files and API answers say the same thing.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+
+#include "swarm/evaluation.h"
+#include "swarm/occupancy_grid.h"
+
+namespace swarm::jobs {
+
+// A genome's evaluation: fitness, failures, per-trial map quality and their means.
+nlohmann::json genome_metrics_json(const GenomeResult& r);
+
+// The map of a generation's best genome: its first trial run again (trials are seeded from
+// identities, so this is the very trial the GA scored).
+OccupancyGrid best_genome_map(const Experiment& e, const Genome& genes, int generation, int index);
+
+// One replay run: the metrics of a trial on `seed` (fitness, failure, coverage, precision,
+// recall, connectivity, path lengths).
+nlohmann::json replay_run_json(int64_t seed, const TrialResult& r);
+// Means of replay_run_json() documents' numeric metrics.
+nlohmann::json replay_mean_json(const nlohmann::json& runs);
+
+}  // namespace swarm::jobs
