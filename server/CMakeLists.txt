@@ -22,6 +22,8 @@ add_library(swarm_config STATIC
   config/job_json.cc
   config/json_reader.cc
   config/map_json.cc
+  config/replay_json.cc
+  config/server_json.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_arenas.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc
 )
@@ -55,3 +57,19 @@ target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render)
 add_executable(swarmmap cli/main.cc)
 target_link_libraries(swarmmap PRIVATE swarm_cli_lib)
 set_target_properties(swarmmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+find_package(SQLite3 REQUIRED)
+add_library(swarm_store STATIC
+  store/job_state.cc
+  store/store.cc
+)
+target_include_directories(swarm_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_store PUBLIC swarm_engine PRIVATE SQLite::SQLite3)
+
+# the server's job and replay runners (on the store)
+add_library(swarm_service STATIC
+  jobs/job_manager.cc
+  jobs/replay_runner.cc
+)
+target_include_directories(swarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config)

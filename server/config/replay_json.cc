@@ -1,0 +1,152 @@
+#include "config/replay_json.h"
+
+#include "config/arena_json.h"
+#include "config/job_json.h"
+#include "config/json_reader.h"
+
+namespace swarm::config {
+
+namespace {
+constexpr size_t kMaxArenas = 100;
+constexpr size_t kMaxSeeds = 1000;
+}  // namespace
+
+Result<ReplayRequest> replay_request_from_json(const json& j) {
+  Result<ReplayRequest> res;
+  ReplayRequest& q = res.value;
+  Problems& pr = res.problems;
+  Reader r(j, "", pr);
+  if (!r.expect_object({"controller", "genome", "job", "generation", "spec", "preset", "arenas",
+                        "robots", "steps", "seeds", "trajectories"}))
+    return res;
+  r.string("controller", q.controller, false, 32);
+  const bool baseline = q.controller == "braitenberg" || q.controller == "random";
+  if (!baseline && q.controller != "genome")
+    r.problem("controller", "must be genome, braitenberg or random");
+  if (r.has("genome")) {
+    auto g = genome_from_json(r.at("genome"), false);
+    prefix_paths(g.problems, "genome");
+    pr.insert(pr.end(), g.problems.begin(), g.problems.end());
+    if (g.ok()) q.genome = std::move(g.value);
+  }
+  r.string("job", q.job_id, false, 64);
+  if (r.has("generation")) {
+    int64_t g = 0;
+    r.integer_in("generation", g, 0, kMaxGenerations);
+    q.generation = static_cast<int>(g);
+    if (q.job_id.empty()) r.problem("generation", "needs \"job\"");
+  }
+  if (r.has("spec")) {
+    auto e = job_from_json(r.at("spec"), false);
+    prefix_paths(e.problems, "spec");
+    pr.insert(pr.end(), e.problems.begin(), e.problems.end());
+    if (e.ok()) q.base = std::move(e.value);
+  }
+  r.string("preset", q.preset, false, 64);
+  if (q.controller == "genome") {
+    if (r.has("genome") == !q.job_id.empty())
+      r.problem("genome", "give exactly one of \"genome\" (a genome document) or \"job\"");
+    if (r.has("spec")) r.problem("spec", "only for baseline controllers");
+  } else if (r.has("genome")) {
+    r.problem("genome", "only for controller \"genome\"");
+  }
+  if (!r.has("arenas")) {
+    r.problem("arenas", "is required (built-in arena names or inline arena objects)");
+  } else if (!r.at("arenas").is_array() || r.at("arenas").empty() ||
+             r.at("arenas").size() > kMaxArenas) {
+    r.problem("arenas", "must be an array of 1 to " + std::to_string(kMaxArenas) + " arenas");
+  } else {
+    const json& arr = r.at("arenas");
+    for (size_t i = 0; i < arr.size(); ++i) {
+      const std::string path = index("arenas", i);
+      if (arr[i].is_string()) {
+        const std::string name = arr[i].get<std::string>();
+        if (names_a_file(name)) {
+          pr.push_back({path, "must be a built-in arena name or an inline arena object"});
+          continue;
+        }
+        auto a = load_arena(name);
+        if (a.ok())
+          q.arenas.push_back(a.value);
+        else
+          for (auto& p : a.problems) pr.push_back({path, to_string(p)});
+      } else {
+        auto a = arena_from_json(arr[i], path);
+        pr.insert(pr.end(), a.problems.begin(), a.problems.end());
+        if (a.ok()) q.arenas.push_back(a.value);
+      }
+    }
+  }
+  if (r.has("robots")) {
+    int64_t v = 0;
+    r.integer_in("robots", v, 1, kMaxRobots);
+    q.robots = static_cast<int>(v);
+  }
+  if (r.has("steps")) {
+    int64_t v = 0;
+    r.integer_in("steps", v, 1, kMaxSteps);
+    q.steps = static_cast<int>(v);
+  }
+  if (r.has("seeds")) {
+    const json& s = r.at("seeds");
+    if (!s.is_array() || s.empty() || s.size() > kMaxSeeds) {
+      r.problem("seeds", "must be an array of 1 to " + std::to_string(kMaxSeeds) + " integers");
+    } else {
+      q.seeds.clear();
+      for (size_t i = 0; i < s.size(); ++i) {
+        if (!s[i].is_number_integer() || (!s[i].is_number_unsigned() && s[i].get<int64_t>() < 0))
+          pr.push_back({index("seeds", i), "must be an integer in [0, 2^63)"});
+        else if (s[i].is_number_unsigned() &&
+                 s[i].get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))
+          pr.push_back({index("seeds", i), "must be an integer in [0, 2^63)"});
+        else
+          q.seeds.push_back(s[i].get<int64_t>());
+      }
+    }
+  }
+  r.boolean("trajectories", q.trajectories);
+  if (pr.empty() && baseline && !q.base && q.job_id.empty()) {
+    auto preset = load_job(q.preset);
+    if (preset.ok())
+      q.base = preset.value;
+    else
+      r.problem("preset", to_string(preset.problems.front()));
+  }
+  // robots and steps must suit every arena: validate each experiment
+  if (pr.empty() && (q.genome || q.base)) {
+    for (size_t i = 0; i < q.arenas.size(); ++i)
+      for (Problem p : validate(replay_experiment(q, q.arenas[i]))) {
+        if (p.path.rfind("arena", 0) == 0)
+          p.path = index("arenas", i) + p.path.substr(5);
+        else if (p.path == "evaluation.steps")
+          p.path = "steps";
+        pr.push_back(p);
+      }
+  }
+  return res;
+}
+
+Experiment replay_experiment(const ReplayRequest& r, const ArenaSpec& a) {
+  Experiment e = r.genome ? r.genome->job : r.base.value_or(Experiment{});
+  e.sim.arena = a;
+  if (r.robots) e.sim.robots = *r.robots;
+  if (r.steps) e.steps = *r.steps;
+  return e;
+}
+
+json replay_request_to_json(const ReplayRequest& r) {
+  json j;
+  j["controller"] = r.controller;
+  if (r.genome) j["genome"] = genome_to_json(*r.genome);
+  if (r.base) j["spec"] = job_to_json(*r.base);
+  json arenas = json::array();
+  for (const ArenaSpec& a : r.arenas) arenas.push_back(arena_to_json(a));
+  j["arenas"] = arenas;
+  if (r.robots) j["robots"] = *r.robots;
+  if (r.steps) j["steps"] = *r.steps;
+  j["seeds"] = r.seeds;
+  j["trajectories"] = r.trajectories;
+  return j;
+}
+
+}  // namespace swarm::config

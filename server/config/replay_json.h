@@ -1,0 +1,42 @@
+// Replay requests (POST /v1/replays): a controller (an evolved genome, or a baseline) run on
+// several seeds in several arenas. Strict, every problem by path.
+//
+// What the client sends may point at a job ("job", "generation"); the server resolves that to
+// the genome itself before storing the request, so that a stored request replays on its own
+// (after a restart, too) and says exactly what ran.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "config/genome_json.h"
+#include "swarm/arena.h"
+#include "swarm/evaluation.h"
+
+namespace swarm::config {
+
+struct ReplayRequest {
+  std::string controller = "genome";  // "genome", "braitenberg" or "random"
+  std::optional<GenomeFile> genome;   // inline genome (controller "genome")
+  std::string job_id;                 // or the genome of a job ...
+  std::optional<int> generation;      // ... of this generation (else its best overall)
+  std::optional<Experiment> base;     // the spec baselines run with (inline "spec")
+  std::string preset = "report";      // else this preset's
+  std::vector<ArenaSpec> arenas;      // required, at least one
+  std::optional<int> robots, steps;   // default: the genome's / spec's
+  std::vector<int64_t> seeds{1};
+  bool trajectories = true;  // include robot poses per step in the result
+};
+
+// Reads a request (from the network: arenas by built-in name or inline, never files).
+Result<ReplayRequest> replay_request_from_json(const nlohmann::json& j);
+
+// The experiment a request runs (its sensors, swarm, mapping, fitness), with robots and steps
+// applied, for arena `a`; and the resolved document stored for the request.
+Experiment replay_experiment(const ReplayRequest& r, const ArenaSpec& a);
+nlohmann::json replay_request_to_json(const ReplayRequest& r);
+
+}  // namespace swarm::config

@@ -1,0 +1,71 @@
+#include "config/server_json.h"
+
+#include "config/json_reader.h"
+
+namespace swarm::config {
+
+namespace {
+
+void read_int(Reader& r, const char* key, int& out, int64_t lo, int64_t hi) {
+  int64_t v = out;
+  r.integer_in(key, v, lo, hi);
+  out = static_cast<int>(v);
+}
+
+Result<ServerConfig> server_from_json(const json& j) {
+  Result<ServerConfig> res;
+  ServerConfig& c = res.value;
+  Reader r(j, "", res.problems);
+  if (!r.expect_object({"schema_version", "bind", "port", "data_dir", "workers",
+                        "max_running_jobs", "web_root", "limits"}))
+    return res;
+  int64_t version = 1;
+  r.integer_in("schema_version", version, 1, 1);
+  r.string("bind", c.bind, false, 64);
+  read_int(r, "port", c.port, 0, 65535);
+  r.string("data_dir", c.data_dir, false, 4096);
+  read_int(r, "workers", c.workers, 0, 1024);
+  read_int(r, "max_running_jobs", c.max_running_jobs, 1, 64);
+  r.string("web_root", c.web_root, false, 4096);
+  if (r.has("limits")) {
+    Reader l(r.at("limits"), "limits", res.problems);
+    ServerLimits& m = c.limits;
+    if (l.expect_object({"max_body_bytes", "max_queued_jobs", "max_page_size",
+                         "default_page_size", "max_event_streams", "max_replay_runs",
+                         "max_replay_robot_steps", "max_queued_replays", "http_threads",
+                         "max_png_px"})) {
+      int64_t body = static_cast<int64_t>(m.max_body_bytes);
+      l.integer_in("max_body_bytes", body, 1024, 64 << 20);
+      m.max_body_bytes = static_cast<size_t>(body);
+      read_int(l, "max_queued_jobs", m.max_queued_jobs, 1, 100000);
+      read_int(l, "max_page_size", m.max_page_size, 1, 100000);
+      read_int(l, "default_page_size", m.default_page_size, 1, 100000);
+      read_int(l, "max_event_streams", m.max_event_streams, 1, 10000);
+      read_int(l, "max_replay_runs", m.max_replay_runs, 1, 100000);
+      l.number_in("max_replay_robot_steps", m.max_replay_robot_steps, 1, 1e12);
+      read_int(l, "max_queued_replays", m.max_queued_replays, 1, 100000);
+      read_int(l, "http_threads", m.http_threads, 2, 1024);
+      read_int(l, "max_png_px", m.max_png_px, 16, 16384);
+      if (m.default_page_size > m.max_page_size)
+        l.problem("default_page_size", "must not exceed max_page_size");
+    }
+  }
+  return res;
+}
+
+}  // namespace
+
+Result<ServerConfig> parse_server_config(std::string_view text) {
+  return parse_with<ServerConfig>(text, server_from_json);
+}
+
+Result<ServerConfig> load_server_config(const std::string& path) {
+  Result<ServerConfig> res;
+  std::string text;
+  if (!read_text_file(path, "server config", text, res.problems)) return res;
+  res = parse_server_config(text);
+  for (auto& p : res.problems) p.path = path + (p.path.empty() ? "" : ": " + p.path);
+  return res;
+}
+
+}  // namespace swarm::config

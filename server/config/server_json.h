@@ -1,0 +1,38 @@
+// configs/server.json: where swarmmapd listens and stores, how many threads it uses and the
+// limits it enforces. Command-line flags override the file.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "swarm/problem.h"
+
+namespace swarm::config {
+
+struct ServerLimits {
+  size_t max_body_bytes = 1 << 20;  // larger requests get 413
+  int max_queued_jobs = 100;        // then POST /v1/jobs gets 429
+  int max_page_size = 1000;
+  int default_page_size = 50;
+  int max_event_streams = 32;       // concurrent SSE clients; more get 429
+  int max_replay_runs = 100;        // arenas x seeds in one replay
+  double max_replay_robot_steps = 5e7;  // robots x steps x runs in one replay
+  int max_queued_replays = 100;
+  int http_threads = 16;  // connections served at once (SSE streams hold one each)
+  int max_png_px = 4096;  // reserved for rendered images
+};
+
+struct ServerConfig {
+  std::string bind = "127.0.0.1";
+  int port = 8080;  // 0 = any free port (printed at start)
+  std::string data_dir = "data";
+  int workers = 0;  // evaluation threads; 0 = all cores
+  int max_running_jobs = 1;
+  std::string web_root = "web";
+  ServerLimits limits;
+};
+
+Result<ServerConfig> parse_server_config(std::string_view text);
+Result<ServerConfig> load_server_config(const std::string& path);
+
+}  // namespace swarm::config

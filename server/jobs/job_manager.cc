@@ -1,0 +1,251 @@
+#include "jobs/job_manager.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "config/genome_json.h"
+#include "config/job_json.h"
+#include "jobs/results.h"
+#include "jobs/thread_pool_evaluator.h"
+#include "swarm/evolution.h"
+
+namespace swarm::jobs {
+
+using store::JobAction;
+using store::JobRecord;
+using store::JobState;
+
+JobManager::JobManager(store::Store& store, EventHub& hub, JobManagerOptions options)
+    : store_(store), hub_(hub), options_(options) {
+  if (options_.workers <= 0)
+    options_.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options_.max_running_jobs = std::max(1, std::min(options_.max_running_jobs, options_.workers));
+}
+
+JobManager::~JobManager() { stop(); }
+
+void JobManager::start() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (started_) return;
+  started_ = true;
+  // jobs that were running when the last process ended come first, then the queue
+  for (JobState s : {JobState::kRunning, JobState::kQueued})
+    for (int64_t after = 0;;) {
+      auto page = store_.jobs(after, 1000, s);
+      if (page.empty()) break;
+      for (const JobRecord& j : page) queue_.push_back(j.id);
+      after = page.back().seq;
+    }
+  const int n = options_.max_running_jobs;
+  for (int r = 0; r < n; ++r) {
+    auto runner = std::make_unique<Runner>();
+    // the workers split as evenly as they go; the first runners get the remainder
+    const int threads = options_.workers / n + (r < options_.workers % n ? 1 : 0);
+    auto evaluator = std::make_unique<ThreadPoolEvaluator>(threads);
+    evaluator->set_cancel_flag(&runner->interrupt);
+    runner->evaluator = std::move(evaluator);
+    runners_.push_back(std::move(runner));
+  }
+  for (auto& r : runners_) {
+    Runner* raw = r.get();
+    raw->thread = std::thread([this, raw] { run(*raw); });
+  }
+}
+
+void JobManager::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopping_) return;
+    stopping_ = true;
+    for (auto& r : runners_) r->interrupt = true;
+  }
+  wake_.notify_all();
+  for (auto& r : runners_)
+    if (r->thread.joinable()) r->thread.join();
+}
+
+JobManager::Runner* JobManager::runner_of(const std::string& id) {
+  for (auto& r : runners_)
+    if (r->job_id == id) return r.get();
+  return nullptr;
+}
+
+ActionResult JobManager::submit(const Experiment& e, const std::string& spec_json,
+                                const std::string& request_id, JobRecord& out, bool& created) {
+  std::lock_guard<std::mutex> lock(mu_);
+  created = false;
+  if (!request_id.empty()) {
+    if (auto j = store_.job_by_request_id(request_id)) {
+      out = *j;
+      return ActionResult::kOk;
+    }
+  }
+  if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs) return ActionResult::kQueueFull;
+  out = store_.create_job(e.name.empty() ? "job" : e.name, spec_json, request_id, e.generations,
+                          store::now_rfc3339());
+  created = true;
+  queue_.push_back(out.id);
+  wake_.notify_all();
+  hub_.notify(out.id);
+  return ActionResult::kOk;
+}
+
+ActionResult JobManager::act(const std::string& id, JobAction action, JobRecord& out) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto j = store_.job(id);
+    if (!j) return ActionResult::kNotFound;
+    const auto next = store::apply(action, j->state);
+    if (!next) {
+      out = *j;
+      return ActionResult::kIllegal;
+    }
+    if (action == JobAction::kResume && static_cast<int>(queue_.size()) >= options_.max_queued_jobs)
+      return ActionResult::kQueueFull;
+    const std::string ended = store::is_terminal(*next) ? store::now_rfc3339() : std::string();
+    store_.set_job_state(id, *next, j->started_at, ended, "");
+    if (j->state == JobState::kQueued) queue_.erase(std::remove(queue_.begin(), queue_.end(), id),
+                                                    queue_.end());
+    if (j->state == JobState::kRunning)
+      if (Runner* r = runner_of(id)) r->interrupt = true;  // it stops after its running genomes
+    if (*next == JobState::kQueued) {
+      queue_.push_back(id);
+      wake_.notify_all();
+    }
+    out = *store_.job(id);
+  }
+  hub_.notify(id);
+  return ActionResult::kOk;
+}
+
+ActionResult JobManager::remove(const std::string& id) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto j = store_.job(id);
+    if (!j) return ActionResult::kNotFound;
+    if (j->state == JobState::kRunning) return ActionResult::kIllegal;
+    queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+    store_.delete_job(id);
+  }
+  hub_.notify(id);
+  return ActionResult::kOk;
+}
+
+int JobManager::queue_position(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = std::find(queue_.begin(), queue_.end(), id);
+  return it == queue_.end() ? 0 : static_cast<int>(it - queue_.begin()) + 1;
+}
+
+int JobManager::running_jobs() {
+  std::lock_guard<std::mutex> lock(mu_);
+  int n = 0;
+  for (auto& r : runners_) n += !r->job_id.empty();
+  return n;
+}
+
+void JobManager::run(Runner& runner) {
+  for (;;) {
+    std::string id;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      id = queue_.front();
+      queue_.pop_front();
+      runner.job_id = id;
+      runner.interrupt = false;
+    }
+    run_job(runner, id);
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      runner.job_id.clear();
+    }
+    hub_.notify(id);
+  }
+}
+
+void JobManager::run_job(Runner& runner, const std::string& id) {
+  std::optional<JobRecord> job;
+  Experiment e;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    job = store_.job(id);
+    // cancelled, paused or deleted while it waited
+    if (!job || (job->state != JobState::kQueued && job->state != JobState::kRunning)) return;
+    auto parsed = config::parse_job(job->spec_json, false);
+    if (!parsed.ok()) {
+      // a spec that validated when submitted no longer does (an engine change): say so
+      store_.set_job_state(id, JobState::kFailed, job->started_at, store::now_rfc3339(),
+                           "the stored spec no longer validates: " +
+                               to_string(parsed.problems.front()));
+      hub_.notify(id);
+      return;
+    }
+    e = parsed.value;
+    store_.set_job_state(id, JobState::kRunning,
+                         job->started_at.empty() ? store::now_rfc3339() : job->started_at, "",
+                         "");
+  }
+  hub_.notify(id);
+
+  std::string error;
+  bool finished = false;
+  try {
+    std::unique_ptr<Evolution> evo;
+    if (job->generations_done > 0) {
+      auto pop = store_.checkpoint(id, weight_count(e.network));
+      if (!pop) throw store::StoreError("job " + id + " has generations but no checkpoint");
+      evo = std::make_unique<Evolution>(e, job->generations_done, std::move(*pop));
+    } else {
+      evo = std::make_unique<Evolution>(e);
+    }
+    const double evals_per_generation = static_cast<double>(e.ga.population) * e.trials;
+    using clock = std::chrono::steady_clock;
+    while (!evo->done() && !runner.interrupt) {
+      const auto t0 = clock::now();
+      GenerationStats s;
+      try {
+        s = evo->step(*runner.evaluator);
+      } catch (const EvaluationCancelled&) {
+        break;  // the generation is dropped; the checkpoint before it stays
+      }
+      store::GenerationRecord g;
+      g.generation = s.generation;
+      g.best = s.best;
+      g.mean = s.mean;
+      g.worst = s.worst;
+      g.std = s.std;
+      g.wall_s = std::chrono::duration<double>(clock::now() - t0).count();
+      g.evals_per_s = g.wall_s > 0 ? evals_per_generation / g.wall_s : 0.0;
+      g.best_index = s.best_index;
+      g.failed_genomes = s.failed_genomes;
+      g.best_genome_json =
+          config::genome_to_json({e, s.best_genome, s.best, s.generation, s.best_index}).dump();
+      nlohmann::json m = genome_metrics_json(s.best_result);
+      m["generation"] = s.generation;
+      m["index"] = s.best_index;
+      g.metrics_json = m.dump();
+      store_.commit_generation(id, g, evo->population());
+      ++generations_committed_;
+      hub_.notify(id);
+    }
+    finished = evo->done();
+  } catch (const std::exception& ex) {
+    error = ex.what();
+    std::fprintf(stderr, "swarmmapd: job %s failed: %s\n", id.c_str(), error.c_str());
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  auto now = store_.job(id);
+  // an action (cancel, pause) or a delete decided the state meanwhile: it stands
+  if (!now || now->state != JobState::kRunning) return;
+  if (!error.empty())
+    store_.set_job_state(id, JobState::kFailed, now->started_at, store::now_rfc3339(),
+                         "internal error while evolving (see the server log)");
+  else if (finished)
+    store_.set_job_state(id, JobState::kSucceeded, now->started_at, store::now_rfc3339(), "");
+  // else: stopping; it stays RUNNING and resumes from its checkpoint at the next start
+}
+
+}  // namespace swarm::jobs

@@ -1,0 +1,78 @@
+// Runs evolution jobs from a FIFO queue, persisting every generation with its checkpoint, and
+// recovers after a restart: jobs that were running resume from their last committed generation
+// and end with exactly the history an uninterrupted run (or `swarmmap evolve`) produces.
+#pragma once
+
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "jobs/event_hub.h"
+#include "store/store.h"
+#include "swarm/evaluation.h"
+
+namespace swarm::jobs {
+
+struct JobManagerOptions {
+  int workers = 0;             // evaluation threads in all; 0 = one per hardware thread
+  int max_running_jobs = 1;    // jobs evolving at once (the workers are split between them)
+  int max_queued_jobs = 100;   // submissions beyond this are refused (HTTP 429)
+};
+
+// The outcome of an API action on a job.
+enum class ActionResult { kOk, kNotFound, kIllegal, kQueueFull };
+
+class JobManager {
+ public:
+  JobManager(store::Store& store, EventHub& hub, JobManagerOptions options);
+  ~JobManager();  // stop()
+  JobManager(const JobManager&) = delete;
+  JobManager& operator=(const JobManager&) = delete;
+
+  // Re-queues the jobs the store says were running or queued, then starts the runners.
+  void start();
+  // Interrupts running jobs after the genomes being evaluated (their last committed generation
+  // stays their checkpoint and they stay RUNNING, to resume at the next start), joins threads.
+  void stop();
+
+  // A new job from a validated experiment and its resolved spec document. With a request id
+  // that was already used, returns that job instead (idempotent retry; `created` false).
+  ActionResult submit(const Experiment& e, const std::string& spec_json,
+                      const std::string& request_id, store::JobRecord& out, bool& created);
+  ActionResult act(const std::string& id, store::JobAction action, store::JobRecord& out);
+  ActionResult remove(const std::string& id);
+
+  // 1-based position in the queue (0 when not queued).
+  int queue_position(const std::string& id);
+  int running_jobs();
+  int64_t generations_committed() const { return generations_committed_.load(); }
+
+ private:
+  struct Runner {
+    std::thread thread;
+    std::unique_ptr<Evaluator> evaluator;
+    std::atomic<bool> interrupt{false};
+    std::string job_id;  // guarded by mu_
+  };
+  void run(Runner& runner);
+  void run_job(Runner& runner, const std::string& id);
+  Runner* runner_of(const std::string& id);
+
+  store::Store& store_;
+  EventHub& hub_;
+  JobManagerOptions options_;
+  std::mutex mu_;
+  std::condition_variable wake_;
+  std::deque<std::string> queue_;
+  std::vector<std::unique_ptr<Runner>> runners_;
+  bool stopping_ = false;
+  bool started_ = false;
+  std::atomic<int64_t> generations_committed_{0};
+};
+
+}  // namespace swarm::jobs

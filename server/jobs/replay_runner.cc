@@ -1,0 +1,147 @@
+#include "jobs/replay_runner.h"
+
+#include <cstdio>
+#include <memory>
+
+#include "config/map_json.h"
+#include "jobs/results.h"
+#include "swarm/trajectory.h"
+
+namespace swarm::jobs {
+
+using store::JobState;
+
+namespace {
+
+struct ReplayStopped : std::runtime_error {
+  ReplayStopped() : std::runtime_error("replay stopped") {}
+};
+
+ControllerFactory controllers_for(const config::ReplayRequest& q, const Experiment& e) {
+  if (q.controller == "braitenberg") return braitenberg_controllers(e.sim.epuck);
+  if (q.controller == "random")
+    return random_walk_controllers(e.sim.epuck, e.sim.physics.control_period_s);
+  auto net = std::make_shared<const NeuralNetwork>(
+      e.network, weights_from_genes(e.network, q.genome->genes));
+  return neural_controllers(net, e.sim.epuck);
+}
+
+nlohmann::json trajectory_json(const std::vector<TrajectoryRow>& rows, int robots) {
+  // poses[step][robot] = [x, y, yaw]
+  nlohmann::json steps = nlohmann::json::array();
+  nlohmann::json current = nlohmann::json::array();
+  for (const TrajectoryRow& r : rows) {
+    current.push_back({r.pose.x_m, r.pose.y_m, r.pose.yaw_rad});
+    if (static_cast<int>(current.size()) == robots) {
+      steps.push_back(std::move(current));
+      current = nlohmann::json::array();
+    }
+  }
+  return {{"robots", robots}, {"steps", steps.size()}, {"poses", std::move(steps)}};
+}
+
+}  // namespace
+
+nlohmann::json run_replay(const config::ReplayRequest& q, const std::atomic<bool>* stop) {
+  nlohmann::json runs = nlohmann::json::array();
+  nlohmann::json matrix = nlohmann::json::array();
+  for (size_t a = 0; a < q.arenas.size(); ++a) {
+    const Experiment e = config::replay_experiment(q, q.arenas[a]);
+    const ControllerFactory factory = controllers_for(q, e);
+    nlohmann::json arena_runs = nlohmann::json::array();
+    for (int64_t seed : q.seeds) {
+      if (stop && stop->load()) throw ReplayStopped();
+      OccupancyGrid grid;
+      TrajectoryRecorder recorder;
+      TrialOutputs out;
+      out.grid = &grid;
+      if (q.trajectories) out.observer = &recorder;
+      const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), out);
+      nlohmann::json run = replay_run_json(seed, r);
+      arena_runs.push_back(run);
+      run["arena"] = e.sim.arena.name;
+      run["arena_index"] = a;
+      run["map"] = config::map_to_json(grid);
+      if (q.trajectories) run["trajectory"] = trajectory_json(recorder.rows(), e.sim.robots);
+      runs.push_back(std::move(run));
+    }
+    matrix.push_back({{"arena", e.sim.arena.name},
+                      {"arena_index", a},
+                      {"seeds", q.seeds.size()},
+                      {"mean", replay_mean_json(arena_runs)}});
+  }
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& r : runs) {
+    nlohmann::json m = r;
+    m.erase("map");
+    m.erase("trajectory");
+    all.push_back(std::move(m));
+  }
+  return {{"runs", std::move(runs)}, {"matrix", std::move(matrix)}, {"mean", replay_mean_json(all)}};
+}
+
+ReplayRunner::ReplayRunner(store::Store& store, EventHub& hub, int max_queued)
+    : store_(store), hub_(hub), max_queued_(max_queued) {}
+
+ReplayRunner::~ReplayRunner() { stop(); }
+
+void ReplayRunner::start() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (started_) return;
+  started_ = true;
+  for (JobState s : {JobState::kRunning, JobState::kQueued})
+    for (const auto& r : store_.replays_in_state(s)) queue_.push_back(r.id);
+  thread_ = std::thread([this] { run(); });
+}
+
+void ReplayRunner::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+bool ReplayRunner::submit(const config::ReplayRequest& request, store::ReplayRecord& out) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (static_cast<int>(queue_.size()) >= max_queued_) return false;
+  out = store_.create_replay(config::replay_request_to_json(request).dump(),
+                             store::now_rfc3339());
+  queue_.push_back(out.id);
+  wake_.notify_all();
+  return true;
+}
+
+void ReplayRunner::run() {
+  for (;;) {
+    std::string id;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      id = queue_.front();
+      queue_.pop_front();
+    }
+    auto rec = store_.replay(id);
+    if (!rec) continue;
+    store_.start_replay(id, store::now_rfc3339());
+    hub_.notify(id);
+    try {
+      auto parsed = config::replay_request_from_json(nlohmann::json::parse(rec->request_json));
+      if (!parsed.ok()) throw std::runtime_error(to_string(parsed.problems.front()));
+      const nlohmann::json result = run_replay(parsed.value, &stop_);
+      store_.finish_replay(id, JobState::kSucceeded, result.dump(), "", store::now_rfc3339());
+      ++completed_;
+    } catch (const ReplayStopped&) {
+      return;  // stays RUNNING: it runs again at the next start
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "swarmmapd: replay %s failed: %s\n", id.c_str(), e.what());
+      store_.finish_replay(id, JobState::kFailed, "", "internal error while replaying",
+                           store::now_rfc3339());
+    }
+    hub_.notify(id);
+  }
+}
+
+}  // namespace swarm::jobs

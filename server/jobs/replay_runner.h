@@ -1,0 +1,52 @@
+// Runs replay requests (a controller on seeds x arenas) one after another on a thread of its
+// own, next to the evolution jobs. Requests are stored resolved, so one that was queued or
+// running when the server stopped runs again from scratch at the next start, with the same
+// result.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "config/replay_json.h"
+#include "jobs/event_hub.h"
+#include "store/store.h"
+
+namespace swarm::jobs {
+
+// Runs a resolved request to its result document: per run (arena x seed) the metrics, the map
+// in the ROS convention and, if asked, the trajectories; per arena the means (the
+// generalisation matrix); the overall mean. `stop` is checked between runs (nullptr: never).
+nlohmann::json run_replay(const config::ReplayRequest& request,
+                          const std::atomic<bool>* stop = nullptr);
+
+class ReplayRunner {
+ public:
+  ReplayRunner(store::Store& store, EventHub& hub, int max_queued);
+  ~ReplayRunner();  // stop()
+  void start();     // re-queues stored QUEUED and RUNNING replays, starts the thread
+  void stop();
+  // Stores a resolved request and queues it; false when the queue is full.
+  bool submit(const config::ReplayRequest& request, store::ReplayRecord& out);
+  int64_t completed() const { return completed_.load(); }
+
+ private:
+  void run();
+
+  store::Store& store_;
+  EventHub& hub_;
+  int max_queued_;
+  std::mutex mu_;
+  std::condition_variable wake_;
+  std::deque<std::string> queue_;
+  std::atomic<bool> stop_{false};
+  bool started_ = false;
+  std::thread thread_;
+  std::atomic<int64_t> completed_{0};
+};
+
+}  // namespace swarm::jobs

@@ -1,0 +1,589 @@
+#include "store/store.h"
+
+#include <fcntl.h>
+#include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <ctime>
+
+namespace swarm::store {
+
+namespace {
+
+constexpr int kApplicationId = 0x53574d50;  // "SWMP"
+constexpr int kSchemaVersion = 1;
+constexpr const char* kDatabaseFile = "swarmmap.db";
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE counters (name TEXT PRIMARY KEY, value INTEGER NOT NULL) WITHOUT ROWID;
+CREATE TABLE jobs (
+  id TEXT PRIMARY KEY,
+  seq INTEGER NOT NULL UNIQUE,
+  name TEXT NOT NULL,
+  request_id TEXT UNIQUE,
+  state TEXT NOT NULL,
+  spec TEXT NOT NULL,
+  total_generations INTEGER NOT NULL,
+  created_at TEXT NOT NULL,
+  started_at TEXT NOT NULL DEFAULT '',
+  ended_at TEXT NOT NULL DEFAULT '',
+  error TEXT NOT NULL DEFAULT '',
+  generations_done INTEGER NOT NULL DEFAULT 0,
+  population BLOB,
+  best_fitness REAL,
+  last_mean_fitness REAL,
+  evals_per_s REAL NOT NULL DEFAULT 0,
+  run_wall_s REAL NOT NULL DEFAULT 0
+);
+CREATE TABLE generations (
+  job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  generation INTEGER NOT NULL,
+  best REAL NOT NULL, mean REAL NOT NULL, worst REAL NOT NULL, std REAL NOT NULL,
+  wall_s REAL NOT NULL, evals_per_s REAL NOT NULL,
+  best_index INTEGER NOT NULL, failed_genomes INTEGER NOT NULL,
+  best_genome TEXT NOT NULL,
+  metrics TEXT NOT NULL,
+  PRIMARY KEY (job_id, generation)
+) WITHOUT ROWID;
+CREATE TABLE replays (
+  id TEXT PRIMARY KEY,
+  seq INTEGER NOT NULL UNIQUE,
+  state TEXT NOT NULL,
+  request TEXT NOT NULL,
+  result TEXT NOT NULL DEFAULT '',
+  error TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL,
+  started_at TEXT NOT NULL DEFAULT '',
+  ended_at TEXT NOT NULL DEFAULT ''
+);
+)sql";
+
+// A prepared statement, finalized on scope exit; binds are 1-based as in SQLite.
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const char* sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
+      throw StoreError(std::string("database: ") + sqlite3_errmsg(db));
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt& bind(int i, const std::string& v) {
+    check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    return *this;
+  }
+  Stmt& bind(int i, int64_t v) {
+    check(sqlite3_bind_int64(s_, i, v));
+    return *this;
+  }
+  Stmt& bind(int i, int v) { return bind(i, static_cast<int64_t>(v)); }
+  Stmt& bind(int i, double v) {
+    check(sqlite3_bind_double(s_, i, v));
+    return *this;
+  }
+  Stmt& bind_blob(int i, const void* data, size_t n) {
+    check(sqlite3_bind_blob64(s_, i, data, n, SQLITE_TRANSIENT));
+    return *this;
+  }
+  Stmt& bind_null(int i) {
+    check(sqlite3_bind_null(s_, i));
+    return *this;
+  }
+  // true while there is a row
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw StoreError(std::string("database: ") + sqlite3_errmsg(db_));
+  }
+  void run() {
+    while (step()) {
+    }
+  }
+  std::string text(int c) const {
+    const auto* p = sqlite3_column_text(s_, c);
+    return p ? std::string(reinterpret_cast<const char*>(p),
+                           static_cast<size_t>(sqlite3_column_bytes(s_, c)))
+             : std::string();
+  }
+  int64_t i64(int c) const { return sqlite3_column_int64(s_, c); }
+  int i32(int c) const { return static_cast<int>(sqlite3_column_int64(s_, c)); }
+  double real(int c) const { return sqlite3_column_double(s_, c); }
+  bool is_null(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
+  const void* blob(int c, size_t& n) const {
+    const void* p = sqlite3_column_blob(s_, c);
+    n = static_cast<size_t>(sqlite3_column_bytes(s_, c));
+    return p;
+  }
+
+ private:
+  void check(int rc) {
+    if (rc != SQLITE_OK) throw StoreError(std::string("database: ") + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_;
+  sqlite3_stmt* s_ = nullptr;
+};
+
+void exec(sqlite3* db, const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string msg = err ? err : sqlite3_errmsg(db);
+    sqlite3_free(err);
+    throw StoreError("database: " + msg);
+  }
+}
+
+// Commits on commit(), rolls back otherwise (an exception mid-way leaves nothing behind).
+class Transaction {
+ public:
+  explicit Transaction(sqlite3* db) : db_(db) { exec(db_, "BEGIN IMMEDIATE"); }
+  ~Transaction() {
+    if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+  void commit() {
+    exec(db_, "COMMIT");
+    done_ = true;
+  }
+
+ private:
+  sqlite3* db_;
+  bool done_ = false;
+};
+
+const char* kJobColumns =
+    "id, seq, name, COALESCE(request_id, ''), state, spec, total_generations, created_at, "
+    "started_at, ended_at, error, generations_done, best_fitness, last_mean_fitness, "
+    "evals_per_s, run_wall_s";
+
+JobRecord read_job(const Stmt& s) {
+  JobRecord j;
+  j.id = s.text(0);
+  j.seq = s.i64(1);
+  j.name = s.text(2);
+  j.request_id = s.text(3);
+  j.state = parse_state(s.text(4)).value_or(JobState::kFailed);
+  j.spec_json = s.text(5);
+  j.total_generations = s.i32(6);
+  j.created_at = s.text(7);
+  j.started_at = s.text(8);
+  j.ended_at = s.text(9);
+  j.error = s.text(10);
+  j.generations_done = s.i32(11);
+  j.has_stats = !s.is_null(12);
+  j.best_fitness = s.real(12);
+  j.last_mean_fitness = s.real(13);
+  j.evals_per_s = s.real(14);
+  j.run_wall_s = s.real(15);
+  return j;
+}
+
+const char* kGenerationColumns =
+    "generation, best, mean, worst, std, wall_s, evals_per_s, best_index, failed_genomes, "
+    "best_genome, metrics";
+
+GenerationRecord read_generation(const Stmt& s) {
+  GenerationRecord g;
+  g.generation = s.i32(0);
+  g.best = s.real(1);
+  g.mean = s.real(2);
+  g.worst = s.real(3);
+  g.std = s.real(4);
+  g.wall_s = s.real(5);
+  g.evals_per_s = s.real(6);
+  g.best_index = s.i32(7);
+  g.failed_genomes = s.i32(8);
+  g.best_genome_json = s.text(9);
+  g.metrics_json = s.text(10);
+  return g;
+}
+
+const char* kReplayColumns =
+    "id, seq, state, request, result, error, created_at, started_at, ended_at";
+
+ReplayRecord read_replay(const Stmt& s) {
+  ReplayRecord r;
+  r.id = s.text(0);
+  r.seq = s.i64(1);
+  r.state = parse_state(s.text(2)).value_or(JobState::kFailed);
+  r.request_json = s.text(3);
+  r.result_json = s.text(4);
+  r.error = s.text(5);
+  r.created_at = s.text(6);
+  r.started_at = s.text(7);
+  r.ended_at = s.text(8);
+  return r;
+}
+
+// The checkpoint: genome count and length (uint32 each), then the genes as IEEE doubles, all
+// little-endian: bit-exact, so a resumed job continues exactly.
+std::string encode_population(const std::vector<Genome>& pop) {
+  static_assert(sizeof(double) == 8, "IEEE doubles");
+  const uint32_t n = static_cast<uint32_t>(pop.size());
+  const uint32_t len = n ? static_cast<uint32_t>(pop[0].size()) : 0;
+  std::string out(8 + static_cast<size_t>(n) * len * 8, '\0');
+  std::memcpy(&out[0], &n, 4);
+  std::memcpy(&out[4], &len, 4);
+  size_t at = 8;
+  for (const Genome& g : pop) {
+    if (g.size() != len) throw StoreError("checkpoint: genomes of different lengths");
+    std::memcpy(&out[at], g.data(), len * 8);
+    at += len * 8;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string now_rfc3339() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  const int ms = static_cast<int>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() %
+      1000);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
+  return buf;
+}
+
+std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir) {
+  std::unique_ptr<Store> s(new Store());
+  std::error_code ec;
+  std::filesystem::create_directories(data_dir, ec);
+  if (!std::filesystem::is_directory(data_dir))
+    throw StoreError("data directory " + data_dir.string() + ": cannot create it (" +
+                     ec.message() + ")");
+  s->dir_ = data_dir;
+  s->db_path_ = data_dir / kDatabaseFile;
+  // one server per directory: two writers would interleave their jobs' histories
+  const std::string lock = (data_dir / "LOCK").string();
+  s->lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (s->lock_fd_ < 0) throw StoreError("data directory: cannot open " + lock);
+  if (flock(s->lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    throw StoreError("data directory " + data_dir.string() +
+                     " is in use by another swarmmapd (lock " + lock + ")");
+
+  const bool existed = std::filesystem::exists(s->db_path_);
+  if (existed && !std::filesystem::is_regular_file(s->db_path_))
+    throw StoreError(s->db_path_.string() + " is not a regular file");
+  if (sqlite3_open_v2(s->db_path_.c_str(), &s->db_,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK)
+    throw StoreError(s->db_path_.string() + ": cannot open (" +
+                     (s->db_ ? sqlite3_errmsg(s->db_) : "out of memory") + ")");
+  sqlite3_busy_timeout(s->db_, 5000);
+  sqlite3_extended_result_codes(s->db_, 1);
+  const std::string where = s->db_path_.string();
+  int app_id = 0, version = 0;
+  try {
+    {
+      Stmt q(s->db_, "PRAGMA application_id");
+      if (q.step()) app_id = q.i32(0);
+    }
+    {
+      Stmt q(s->db_, "PRAGMA user_version");
+      if (q.step()) version = q.i32(0);
+    }
+  } catch (const StoreError& e) {
+    throw StoreError(where + " is not a swarmmap database (" + e.what() +
+                     "); move it away to start with an empty one");
+  }
+  int64_t tables = 0;
+  {
+    Stmt q(s->db_, "SELECT count(*) FROM sqlite_master");
+    if (q.step()) tables = q.i64(0);
+  }
+  if (tables == 0 && app_id == 0 && version == 0) {
+    // new (or empty) database
+    exec(s->db_, "PRAGMA journal_mode=WAL");
+    Transaction t(s->db_);
+    exec(s->db_, kSchema);
+    exec(s->db_, ("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
+    exec(s->db_, ("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
+    t.commit();
+  } else {
+    if (app_id != kApplicationId)
+      throw StoreError(where + " is a SQLite database of another program (application_id " +
+                       std::to_string(app_id) + "); move it away to start with an empty one");
+    if (version != kSchemaVersion)
+      throw StoreError(where + " has schema version " + std::to_string(version) +
+                       ", this swarmmapd reads version " + std::to_string(kSchemaVersion));
+    Stmt q(s->db_, "PRAGMA quick_check");
+    std::string result = q.step() ? q.text(0) : "no answer";
+    if (result != "ok") throw StoreError(where + " is corrupt (quick_check: " + result + ")");
+    exec(s->db_, "PRAGMA journal_mode=WAL");
+  }
+  // a committed generation survives a crash of the process and of the machine
+  exec(s->db_, "PRAGMA synchronous=FULL");
+  exec(s->db_, "PRAGMA foreign_keys=ON");
+  return s;
+}
+
+Store::~Store() {
+  if (db_) sqlite3_close_v2(db_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+int64_t Store::next_seq(const char* key) {
+  // ids are never reused, even after a delete: a stale link never shows another job
+  Stmt(db_, "INSERT INTO counters(name, value) VALUES (?, 1) "
+            "ON CONFLICT(name) DO UPDATE SET value = value + 1")
+      .bind(1, std::string(key))
+      .run();
+  Stmt q(db_, "SELECT value FROM counters WHERE name = ?");
+  q.bind(1, std::string(key));
+  q.step();
+  return q.i64(0);
+}
+
+JobRecord Store::create_job(const std::string& name, const std::string& spec_json,
+                            const std::string& request_id, int total_generations,
+                            const std::string& now) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Transaction t(db_);
+  JobRecord j;
+  j.seq = next_seq("job");
+  char id[32];
+  std::snprintf(id, sizeof id, "job-%06lld", static_cast<long long>(j.seq));
+  j.id = id;
+  j.name = name;
+  j.request_id = request_id;
+  j.spec_json = spec_json;
+  j.total_generations = total_generations;
+  j.created_at = now;
+  Stmt ins(db_,
+           "INSERT INTO jobs(id, seq, name, request_id, state, spec, total_generations, "
+           "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  ins.bind(1, j.id).bind(2, j.seq).bind(3, name);
+  if (request_id.empty())
+    ins.bind_null(4);
+  else
+    ins.bind(4, request_id);
+  ins.bind(5, std::string(state_name(JobState::kQueued)))
+      .bind(6, spec_json)
+      .bind(7, total_generations)
+      .bind(8, now);
+  ins.run();
+  t.commit();
+  return j;
+}
+
+std::optional<JobRecord> Store::job(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?").c_str());
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return read_job(q);
+}
+
+std::optional<JobRecord> Store::job_by_request_id(const std::string& request_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE request_id = ?").c_str());
+  q.bind(1, request_id);
+  if (!q.step()) return std::nullopt;
+  return read_job(q);
+}
+
+std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<JobState> state) {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE seq > ?";
+  if (state) sql += " AND state = ?";
+  sql += " ORDER BY seq LIMIT ?";
+  Stmt q(db_, sql.c_str());
+  int k = 1;
+  q.bind(k++, after_seq);
+  if (state) q.bind(k++, std::string(state_name(*state)));
+  q.bind(k++, limit);
+  std::vector<JobRecord> out;
+  while (q.step()) out.push_back(read_job(q));
+  return out;
+}
+
+int64_t Store::count_jobs(std::optional<JobState> state) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, state ? "SELECT count(*) FROM jobs WHERE state = ?" : "SELECT count(*) FROM jobs");
+  if (state) q.bind(1, std::string(state_name(*state)));
+  q.step();
+  return q.i64(0);
+}
+
+void Store::set_job_state(const std::string& id, JobState state, const std::string& started_at,
+                          const std::string& ended_at, const std::string& error) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt(db_,
+       "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
+      .bind(1, std::string(state_name(state)))
+      .bind(2, started_at)
+      .bind(3, ended_at)
+      .bind(4, error)
+      .bind(5, id)
+      .run();
+}
+
+bool Store::delete_job(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Transaction t(db_);
+  Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
+  Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
+  const bool deleted = sqlite3_changes(db_) > 0;
+  t.commit();
+  return deleted;
+}
+
+void Store::commit_generation(const std::string& job_id, const GenerationRecord& g,
+                              const std::vector<Genome>& next_population) {
+  const std::string blob = encode_population(next_population);
+  std::lock_guard<std::mutex> lock(mu_);
+  Transaction t(db_);
+  Stmt(db_,
+       "INSERT INTO generations(job_id, generation, best, mean, worst, std, wall_s, "
+       "evals_per_s, best_index, failed_genomes, best_genome, metrics) "
+       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+      .bind(1, job_id)
+      .bind(2, g.generation)
+      .bind(3, g.best)
+      .bind(4, g.mean)
+      .bind(5, g.worst)
+      .bind(6, g.std)
+      .bind(7, g.wall_s)
+      .bind(8, g.evals_per_s)
+      .bind(9, g.best_index)
+      .bind(10, g.failed_genomes)
+      .bind(11, g.best_genome_json)
+      .bind(12, g.metrics_json)
+      .run();
+  Stmt up(db_,
+          "UPDATE jobs SET generations_done = ?, population = ?, "
+          "best_fitness = max(COALESCE(best_fitness, ?), ?), last_mean_fitness = ?, "
+          "evals_per_s = ?, run_wall_s = run_wall_s + ? WHERE id = ?");
+  up.bind(1, g.generation + 1)
+      .bind_blob(2, blob.data(), blob.size())
+      .bind(3, g.best)
+      .bind(4, g.best)
+      .bind(5, g.mean)
+      .bind(6, g.evals_per_s)
+      .bind(7, g.wall_s)
+      .bind(8, job_id);
+  up.run();
+  if (sqlite3_changes(db_) != 1) throw StoreError("commit_generation: no job " + job_id);
+  t.commit();
+}
+
+std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id,
+                                                     int genome_length) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "SELECT population FROM jobs WHERE id = ?");
+  q.bind(1, job_id);
+  if (!q.step() || q.is_null(0)) return std::nullopt;
+  size_t n = 0;
+  const auto* p = static_cast<const unsigned char*>(q.blob(0, n));
+  uint32_t count = 0, len = 0;
+  if (n < 8) throw StoreError("checkpoint of " + job_id + " is truncated");
+  std::memcpy(&count, p, 4);
+  std::memcpy(&len, p + 4, 4);
+  if (static_cast<int>(len) != genome_length || n != 8 + static_cast<size_t>(count) * len * 8)
+    throw StoreError("checkpoint of " + job_id + " does not match its spec");
+  std::vector<Genome> pop(count, Genome(len));
+  for (uint32_t i = 0; i < count; ++i)
+    std::memcpy(pop[i].data(), p + 8 + static_cast<size_t>(i) * len * 8, len * 8);
+  return pop;
+}
+
+std::vector<GenerationRecord> Store::generations(const std::string& job_id, int from,
+                                                 int limit) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kGenerationColumns +
+               " FROM generations WHERE job_id = ? AND generation >= ? ORDER BY generation "
+               "LIMIT ?")
+                  .c_str());
+  q.bind(1, job_id).bind(2, from).bind(3, limit);
+  std::vector<GenerationRecord> out;
+  while (q.step()) out.push_back(read_generation(q));
+  return out;
+}
+
+std::optional<GenerationRecord> Store::generation(const std::string& job_id, int generation) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kGenerationColumns +
+               " FROM generations WHERE job_id = ? AND generation = ?")
+                  .c_str());
+  q.bind(1, job_id).bind(2, generation);
+  if (!q.step()) return std::nullopt;
+  return read_generation(q);
+}
+
+std::optional<GenerationRecord> Store::best_generation(const std::string& job_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kGenerationColumns +
+               " FROM generations WHERE job_id = ? ORDER BY best DESC, generation LIMIT 1")
+                  .c_str());
+  q.bind(1, job_id);
+  if (!q.step()) return std::nullopt;
+  return read_generation(q);
+}
+
+ReplayRecord Store::create_replay(const std::string& request_json, const std::string& now) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Transaction t(db_);
+  ReplayRecord r;
+  r.seq = next_seq("replay");
+  char id[32];
+  std::snprintf(id, sizeof id, "replay-%06lld", static_cast<long long>(r.seq));
+  r.id = id;
+  r.request_json = request_json;
+  r.created_at = now;
+  Stmt(db_, "INSERT INTO replays(id, seq, state, request, created_at) VALUES (?, ?, ?, ?, ?)")
+      .bind(1, r.id)
+      .bind(2, r.seq)
+      .bind(3, std::string(state_name(JobState::kQueued)))
+      .bind(4, request_json)
+      .bind(5, now)
+      .run();
+  t.commit();
+  return r;
+}
+
+std::optional<ReplayRecord> Store::replay(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kReplayColumns + " FROM replays WHERE id = ?").c_str());
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return read_replay(q);
+}
+
+std::vector<ReplayRecord> Store::replays_in_state(JobState state) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kReplayColumns +
+               " FROM replays WHERE state = ? ORDER BY seq")
+                  .c_str());
+  q.bind(1, std::string(state_name(state)));
+  std::vector<ReplayRecord> out;
+  while (q.step()) out.push_back(read_replay(q));
+  return out;
+}
+
+void Store::start_replay(const std::string& id, const std::string& started_at) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt(db_, "UPDATE replays SET state = ?, started_at = ? WHERE id = ?")
+      .bind(1, std::string(state_name(JobState::kRunning)))
+      .bind(2, started_at)
+      .bind(3, id)
+      .run();
+}
+
+void Store::finish_replay(const std::string& id, JobState state, const std::string& result_json,
+                          const std::string& error, const std::string& ended_at) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt(db_, "UPDATE replays SET state = ?, result = ?, error = ?, ended_at = ? WHERE id = ?")
+      .bind(1, std::string(state_name(state)))
+      .bind(2, result_json)
+      .bind(3, error)
+      .bind(4, ended_at)
+      .bind(5, id)
+      .run();
+}
+
+}  // namespace swarm::store

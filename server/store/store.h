@@ -1,0 +1,120 @@
+// Crash-safe persistence of jobs, their generations, checkpoints and replays: one SQLite
+// database in the data directory (WAL, synchronous=FULL). A generation's statistics, best genome
+// and the checkpoint to resume after it are committed in one transaction, so a crash at any
+// moment leaves either the whole generation or none of it.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "store/job_state.h"
+#include "swarm/genetic_algorithm.h"
+
+struct sqlite3;
+
+namespace swarm::store {
+
+struct JobRecord {
+  std::string id;
+  int64_t seq = 0;  // submission order: the queue and the listing follow it
+  std::string name;
+  std::string request_id;  // "" = none
+  JobState state = JobState::kQueued;
+  std::string spec_json;  // the fully resolved spec
+  int total_generations = 0;
+  std::string created_at, started_at, ended_at;  // RFC 3339, "" = not yet
+  std::string error;                             // when FAILED
+  int generations_done = 0;                      // = the generation a resume starts at
+  bool has_stats = false;                        // at least one generation done
+  double best_fitness = 0.0;                     // best of any generation so far
+  double last_mean_fitness = 0.0;                // of the latest generation
+  double evals_per_s = 0.0;                      // trials per second, latest generation
+  double run_wall_s = 0.0;                       // time spent evaluating, all generations
+};
+
+struct GenerationRecord {
+  int generation = 0;
+  double best = 0.0, mean = 0.0, worst = 0.0, std = 0.0;
+  double wall_s = 0.0, evals_per_s = 0.0;
+  int best_index = 0;
+  int failed_genomes = 0;
+  std::string best_genome_json;  // the self-describing genome file
+  std::string metrics_json;      // the best genome's metrics
+};
+
+struct ReplayRecord {
+  std::string id;
+  int64_t seq = 0;
+  JobState state = JobState::kQueued;
+  std::string request_json;  // the resolved request
+  std::string result_json;   // when SUCCEEDED
+  std::string error;
+  std::string created_at, started_at, ended_at;
+};
+
+// Opening failures (a foreign or corrupt database, a locked directory) and failed writes.
+struct StoreError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Store {
+ public:
+  // Creates the directory and the database if missing, else checks that the database is ours
+  // and intact; holds an exclusive lock on the directory while open. Throws StoreError.
+  static std::unique_ptr<Store> open(const std::filesystem::path& data_dir);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  const std::filesystem::path& database_path() const { return db_path_; }
+
+  // Jobs. create_job assigns id and seq.
+  JobRecord create_job(const std::string& name, const std::string& spec_json,
+                       const std::string& request_id, int total_generations,
+                       const std::string& now);
+  std::optional<JobRecord> job(const std::string& id);
+  std::optional<JobRecord> job_by_request_id(const std::string& request_id);
+  // Jobs with seq > after_seq in submission order, at most `limit`, optionally in one state.
+  std::vector<JobRecord> jobs(int64_t after_seq, int limit, std::optional<JobState> state);
+  int64_t count_jobs(std::optional<JobState> state);
+  void set_job_state(const std::string& id, JobState state, const std::string& started_at,
+                     const std::string& ended_at, const std::string& error);
+  bool delete_job(const std::string& id);
+
+  // One transaction: the generation's row, the job's progress and the checkpoint (the
+  // population to evaluate next, as generation g.generation + 1).
+  void commit_generation(const std::string& job_id, const GenerationRecord& g,
+                         const std::vector<Genome>& next_population);
+  std::optional<std::vector<Genome>> checkpoint(const std::string& job_id, int genome_length);
+  std::vector<GenerationRecord> generations(const std::string& job_id, int from, int limit);
+  std::optional<GenerationRecord> generation(const std::string& job_id, int generation);
+  // The generation with the highest best fitness (the earliest on ties).
+  std::optional<GenerationRecord> best_generation(const std::string& job_id);
+
+  // Replays.
+  ReplayRecord create_replay(const std::string& request_json, const std::string& now);
+  std::optional<ReplayRecord> replay(const std::string& id);
+  std::vector<ReplayRecord> replays_in_state(JobState state);
+  void finish_replay(const std::string& id, JobState state, const std::string& result_json,
+                     const std::string& error, const std::string& ended_at);
+  void start_replay(const std::string& id, const std::string& started_at);
+
+ private:
+  Store() = default;
+  int64_t next_seq(const char* key);
+
+  std::filesystem::path dir_, db_path_;
+  int lock_fd_ = -1;
+  sqlite3* db_ = nullptr;
+  std::mutex mu_;
+};
+
+// "2026-12-12T08:56:54.123Z"
+std::string now_rfc3339();
+
+}  // namespace swarm::store
