@@ -73,3 +73,17 @@ add_library(swarm_service STATIC
 )
 target_include_directories(swarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config)
+
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_library(swarm_api STATIC
+  api/api_server.cc
+  api/errors.cc
+  api/prometheus.cc
+  api/resources.cc
+)
+target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_api PUBLIC swarm_service PRIVATE PkgConfig::HTTPLIB)
+
+add_executable(swarmmapd daemon/swarmmapd.cc)
+target_link_libraries(swarmmapd PRIVATE swarm_api swarm_cli_lib)
+set_target_properties(swarmmapd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -35,12 +35,49 @@ bool nesting_ok(std::string_view text, int max_depth) {
   return true;
 }
 
+// Strict UTF-8 (no overlongs, no surrogates, at most U+10FFFF): JSON text must be UTF-8
+// (RFC 8259), and the parser would pass invalid bytes inside strings through.
+bool valid_utf8(std::string_view text) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const auto* end = p + text.size();
+  while (p < end) {
+    const unsigned c = *p;
+    if (c < 0x80) {
+      ++p;
+      continue;
+    }
+    int n = 0;
+    unsigned cp = 0, min = 0;
+    if ((c & 0xE0) == 0xC0) {
+      n = 1, cp = c & 0x1F, min = 0x80;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2, cp = c & 0x0F, min = 0x800;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3, cp = c & 0x07, min = 0x10000;
+    } else {
+      return false;
+    }
+    if (end - p <= n) return false;
+    for (int k = 1; k <= n; ++k) {
+      if ((p[k] & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (p[k] & 0x3F);
+    }
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    p += n + 1;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool parse_document(std::string_view text, json& out, Problems& problems) {
   if (text.size() > kMaxDocumentBytes) {
     problems.push_back(
         {"", "document larger than " + std::to_string(kMaxDocumentBytes) + " bytes"});
+    return false;
+  }
+  if (!valid_utf8(text)) {
+    problems.push_back({"", "not valid UTF-8"});
     return false;
   }
   if (!nesting_ok(text, kMaxNestingDepth)) {

@@ -112,18 +112,25 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
     else
       r.problem("preset", to_string(preset.problems.front()));
   }
-  // robots and steps must suit every arena: validate each experiment
+  // robots and steps must suit every arena (a job's genome is checked once resolved)
   if (pr.empty() && (q.genome || q.base)) {
-    for (size_t i = 0; i < q.arenas.size(); ++i)
-      for (Problem p : validate(replay_experiment(q, q.arenas[i]))) {
-        if (p.path.rfind("arena", 0) == 0)
-          p.path = index("arenas", i) + p.path.substr(5);
-        else if (p.path == "evaluation.steps")
-          p.path = "steps";
-        pr.push_back(p);
-      }
+    Problems more = validate_replay(q);
+    pr.insert(pr.end(), more.begin(), more.end());
   }
   return res;
+}
+
+Problems validate_replay(const ReplayRequest& q) {
+  Problems pr;
+  for (size_t i = 0; i < q.arenas.size(); ++i)
+    for (Problem p : validate(replay_experiment(q, q.arenas[i]))) {
+      if (p.path.rfind("arena", 0) == 0)
+        p.path = index("arenas", i) + p.path.substr(5);
+      else if (p.path == "evaluation.steps")
+        p.path = "steps";
+      pr.push_back(p);
+    }
+  return pr;
 }
 
 Experiment replay_experiment(const ReplayRequest& r, const ArenaSpec& a) {

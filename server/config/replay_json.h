@@ -34,6 +34,9 @@ struct ReplayRequest {
 // Reads a request (from the network: arenas by built-in name or inline, never files).
 Result<ReplayRequest> replay_request_from_json(const nlohmann::json& j);
 
+// Problems of the experiments a request with a genome or a base spec runs (robots, steps).
+Problems validate_replay(const ReplayRequest& r);
+
 // The experiment a request runs (its sensors, swarm, mapping, fitness), with robots and steps
 // applied, for arena `a`; and the resolved document stored for the request.
 Experiment replay_experiment(const ReplayRequest& r, const ArenaSpec& a);

@@ -23,7 +23,9 @@ JobManager::JobManager(store::Store& store, EventHub& hub, JobManagerOptions opt
   options_.max_running_jobs = std::max(1, std::min(options_.max_running_jobs, options_.workers));
 }
 
-JobManager::~JobManager() { stop(); }
+JobManager::~JobManager() {
+  stop();
+}
 
 void JobManager::start() {
   std::lock_guard<std::mutex> lock(mu_);
@@ -105,8 +107,8 @@ ActionResult JobManager::act(const std::string& id, JobAction action, JobRecord&
       return ActionResult::kQueueFull;
     const std::string ended = store::is_terminal(*next) ? store::now_rfc3339() : std::string();
     store_.set_job_state(id, *next, j->started_at, ended, "");
-    if (j->state == JobState::kQueued) queue_.erase(std::remove(queue_.begin(), queue_.end(), id),
-                                                    queue_.end());
+    if (j->state == JobState::kQueued)
+      queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
     if (j->state == JobState::kRunning)
       if (Runner* r = runner_of(id)) r->interrupt = true;  // it stops after its running genomes
     if (*next == JobState::kQueued) {
@@ -177,16 +179,15 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
     auto parsed = config::parse_job(job->spec_json, false);
     if (!parsed.ok()) {
       // a spec that validated when submitted no longer does (an engine change): say so
-      store_.set_job_state(id, JobState::kFailed, job->started_at, store::now_rfc3339(),
-                           "the stored spec no longer validates: " +
-                               to_string(parsed.problems.front()));
+      store_.set_job_state(
+          id, JobState::kFailed, job->started_at, store::now_rfc3339(),
+          "the stored spec no longer validates: " + to_string(parsed.problems.front()));
       hub_.notify(id);
       return;
     }
     e = parsed.value;
     store_.set_job_state(id, JobState::kRunning,
-                         job->started_at.empty() ? store::now_rfc3339() : job->started_at, "",
-                         "");
+                         job->started_at.empty() ? store::now_rfc3339() : job->started_at, "", "");
   }
   hub_.notify(id);
 

@@ -19,9 +19,9 @@
 namespace swarm::jobs {
 
 struct JobManagerOptions {
-  int workers = 0;             // evaluation threads in all; 0 = one per hardware thread
-  int max_running_jobs = 1;    // jobs evolving at once (the workers are split between them)
-  int max_queued_jobs = 100;   // submissions beyond this are refused (HTTP 429)
+  int workers = 0;            // evaluation threads in all; 0 = one per hardware thread
+  int max_running_jobs = 1;   // jobs evolving at once (the workers are split between them)
+  int max_queued_jobs = 100;  // submissions beyond this are refused (HTTP 429)
 };
 
 // The outcome of an API action on a job.

@@ -21,8 +21,8 @@ ControllerFactory controllers_for(const config::ReplayRequest& q, const Experime
   if (q.controller == "braitenberg") return braitenberg_controllers(e.sim.epuck);
   if (q.controller == "random")
     return random_walk_controllers(e.sim.epuck, e.sim.physics.control_period_s);
-  auto net = std::make_shared<const NeuralNetwork>(
-      e.network, weights_from_genes(e.network, q.genome->genes));
+  auto net = std::make_shared<const NeuralNetwork>(e.network,
+                                                   weights_from_genes(e.network, q.genome->genes));
   return neural_controllers(net, e.sim.epuck);
 }
 
@@ -77,13 +77,16 @@ nlohmann::json run_replay(const config::ReplayRequest& q, const std::atomic<bool
     m.erase("trajectory");
     all.push_back(std::move(m));
   }
-  return {{"runs", std::move(runs)}, {"matrix", std::move(matrix)}, {"mean", replay_mean_json(all)}};
+  return {
+      {"runs", std::move(runs)}, {"matrix", std::move(matrix)}, {"mean", replay_mean_json(all)}};
 }
 
 ReplayRunner::ReplayRunner(store::Store& store, EventHub& hub, int max_queued)
     : store_(store), hub_(hub), max_queued_(max_queued) {}
 
-ReplayRunner::~ReplayRunner() { stop(); }
+ReplayRunner::~ReplayRunner() {
+  stop();
+}
 
 void ReplayRunner::start() {
   std::lock_guard<std::mutex> lock(mu_);
@@ -106,8 +109,7 @@ void ReplayRunner::stop() {
 bool ReplayRunner::submit(const config::ReplayRequest& request, store::ReplayRecord& out) {
   std::lock_guard<std::mutex> lock(mu_);
   if (static_cast<int>(queue_.size()) >= max_queued_) return false;
-  out = store_.create_replay(config::replay_request_to_json(request).dump(),
-                             store::now_rfc3339());
+  out = store_.create_replay(config::replay_request_to_json(request).dump(), store::now_rfc3339());
   queue_.push_back(out.id);
   wake_.notify_all();
   return true;

@@ -4,19 +4,25 @@ namespace swarm::store {
 
 const char* state_name(JobState s) {
   switch (s) {
-    case JobState::kQueued: return "QUEUED";
-    case JobState::kRunning: return "RUNNING";
-    case JobState::kPaused: return "PAUSED";
-    case JobState::kSucceeded: return "SUCCEEDED";
-    case JobState::kFailed: return "FAILED";
-    case JobState::kCancelled: return "CANCELLED";
+    case JobState::kQueued:
+      return "QUEUED";
+    case JobState::kRunning:
+      return "RUNNING";
+    case JobState::kPaused:
+      return "PAUSED";
+    case JobState::kSucceeded:
+      return "SUCCEEDED";
+    case JobState::kFailed:
+      return "FAILED";
+    case JobState::kCancelled:
+      return "CANCELLED";
   }
   return "?";
 }
 
 std::optional<JobState> parse_state(const std::string& name) {
-  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kPaused,
-                     JobState::kSucceeded, JobState::kFailed, JobState::kCancelled})
+  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kPaused, JobState::kSucceeded,
+                     JobState::kFailed, JobState::kCancelled})
     if (name == state_name(s)) return s;
   return std::nullopt;
 }

@@ -239,8 +239,7 @@ std::string now_rfc3339() {
   const auto now = std::chrono::system_clock::now();
   const std::time_t t = std::chrono::system_clock::to_time_t(now);
   const int ms = static_cast<int>(
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() %
-      1000);
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000);
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[96];
@@ -254,8 +253,8 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir) {
   std::error_code ec;
   std::filesystem::create_directories(data_dir, ec);
   if (!std::filesystem::is_directory(data_dir))
-    throw StoreError("data directory " + data_dir.string() + ": cannot create it (" +
-                     ec.message() + ")");
+    throw StoreError("data directory " + data_dir.string() + ": cannot create it (" + ec.message() +
+                     ")");
   s->dir_ = data_dir;
   s->db_path_ = data_dir / kDatabaseFile;
   // one server per directory: two writers would interleave their jobs' histories
@@ -329,8 +328,9 @@ Store::~Store() {
 
 int64_t Store::next_seq(const char* key) {
   // ids are never reused, even after a delete: a stale link never shows another job
-  Stmt(db_, "INSERT INTO counters(name, value) VALUES (?, 1) "
-            "ON CONFLICT(name) DO UPDATE SET value = value + 1")
+  Stmt(db_,
+       "INSERT INTO counters(name, value) VALUES (?, 1) "
+       "ON CONFLICT(name) DO UPDATE SET value = value + 1")
       .bind(1, std::string(key))
       .run();
   Stmt q(db_, "SELECT value FROM counters WHERE name = ?");
@@ -413,8 +413,7 @@ int64_t Store::count_jobs(std::optional<JobState> state) {
 void Store::set_job_state(const std::string& id, JobState state, const std::string& started_at,
                           const std::string& ended_at, const std::string& error) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt(db_,
-       "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
+  Stmt(db_, "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
       .bind(1, std::string(state_name(state)))
       .bind(2, started_at)
       .bind(3, ended_at)
@@ -472,8 +471,7 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
   t.commit();
 }
 
-std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id,
-                                                     int genome_length) {
+std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id, int genome_length) {
   std::lock_guard<std::mutex> lock(mu_);
   Stmt q(db_, "SELECT population FROM jobs WHERE id = ?");
   q.bind(1, job_id);
@@ -492,8 +490,7 @@ std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id,
   return pop;
 }
 
-std::vector<GenerationRecord> Store::generations(const std::string& job_id, int from,
-                                                 int limit) {
+std::vector<GenerationRecord> Store::generations(const std::string& job_id, int from, int limit) {
   std::lock_guard<std::mutex> lock(mu_);
   Stmt q(db_, (std::string("SELECT ") + kGenerationColumns +
                " FROM generations WHERE job_id = ? AND generation >= ? ORDER BY generation "
@@ -556,9 +553,9 @@ std::optional<ReplayRecord> Store::replay(const std::string& id) {
 
 std::vector<ReplayRecord> Store::replays_in_state(JobState state) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt q(db_, (std::string("SELECT ") + kReplayColumns +
-               " FROM replays WHERE state = ? ORDER BY seq")
-                  .c_str());
+  Stmt q(db_,
+         (std::string("SELECT ") + kReplayColumns + " FROM replays WHERE state = ? ORDER BY seq")
+             .c_str());
   q.bind(1, std::string(state_name(state)));
   std::vector<ReplayRecord> out;
   while (q.step()) out.push_back(read_replay(q));

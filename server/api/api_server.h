@@ -1,0 +1,37 @@
+// The REST API of swarmmapd (resource-oriented, Google AIP style) on cpp-httplib: jobs, their
+// generations, genomes, maps and metrics, replays, arenas and presets, live events (SSE),
+// health and Prometheus metrics. Every route is documented in README.md.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "config/server_json.h"
+#include "jobs/event_hub.h"
+#include "jobs/job_manager.h"
+#include "jobs/replay_runner.h"
+#include "store/store.h"
+
+namespace swarm::api {
+
+class ApiServer {
+ public:
+  ApiServer(const config::ServerConfig& config, store::Store& store, jobs::JobManager& jobs,
+            jobs::ReplayRunner& replays, jobs::EventHub& hub);
+  ~ApiServer();
+  ApiServer(const ApiServer&) = delete;
+  ApiServer& operator=(const ApiServer&) = delete;
+
+  // Binds the configured address and port (0 = any free one); returns the port, or -1.
+  int bind();
+  // Serves until stop() (from another thread or a signal handler's watcher).
+  void serve();
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarm::api

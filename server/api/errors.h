@@ -1,0 +1,33 @@
+// API errors in the AIP-193 shape: {"error": {"code", "status", "message", "details"}}, each
+// detail naming a field. Messages never carry stack traces or file system paths.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "swarm/problem.h"
+
+namespace swarm::api {
+
+struct ApiError {
+  int code = 500;
+  std::string message;
+  Problems fields;  // -> details [{"field", "description"}]
+};
+
+// The canonical status name of an HTTP code: 400 INVALID_ARGUMENT, 404 NOT_FOUND, ...; 409 is
+// FAILED_PRECONDITION unless `aborted` (a conflict with another request).
+const char* status_name(int code, bool aborted = false);
+nlohmann::json error_body(const ApiError& e, bool aborted = false);
+
+inline ApiError invalid(const std::string& message, Problems fields = {}) {
+  return {400, message, std::move(fields)};
+}
+inline ApiError invalid_field(const std::string& field, const std::string& description) {
+  return {400, field + ": " + description, {{field, description}}};
+}
+inline ApiError not_found(const std::string& what) {
+  return {404, what + " not found", {}};
+}
+
+}  // namespace swarm::api

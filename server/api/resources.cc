@@ -1,0 +1,67 @@
+#include "api/resources.h"
+
+namespace swarm::api {
+
+namespace {
+void put_time(nlohmann::json& j, const char* key, const std::string& t) {
+  if (!t.empty()) j[key] = t;
+}
+}  // namespace
+
+nlohmann::json job_json(const store::JobRecord& j, int queue_position, bool with_spec) {
+  nlohmann::json out = {{"id", j.id},
+                        {"name", j.name},
+                        {"state", store::state_name(j.state)},
+                        {"generation", j.generations_done},
+                        {"generations", j.total_generations}};
+  if (!j.request_id.empty()) out["request_id"] = j.request_id;
+  if (queue_position > 0) out["queue_position"] = queue_position;
+  put_time(out, "create_time", j.created_at);
+  put_time(out, "start_time", j.started_at);
+  put_time(out, "end_time", j.ended_at);
+  if (j.has_stats) {
+    out["best_fitness"] = j.best_fitness;
+    out["mean_fitness"] = j.last_mean_fitness;
+    out["evaluations_per_second"] = j.evals_per_s;
+    if (j.state == store::JobState::kRunning || j.state == store::JobState::kQueued) {
+      const double per_generation = j.run_wall_s / j.generations_done;
+      out["eta_seconds"] = per_generation * (j.total_generations - j.generations_done);
+    }
+  }
+  if (j.state == store::JobState::kFailed) out["error"] = j.error;
+  if (with_spec) out["spec"] = nlohmann::json::parse(j.spec_json);
+  return out;
+}
+
+nlohmann::json generation_json(const store::GenerationRecord& g) {
+  return {{"generation", g.generation},
+          {"best", g.best},
+          {"mean", g.mean},
+          {"worst", g.worst},
+          {"std", g.std},
+          {"wall_s", g.wall_s},
+          {"evaluations_per_second", g.evals_per_s},
+          {"best_index", g.best_index},
+          {"failed_genomes", g.failed_genomes}};
+}
+
+nlohmann::json replay_json(const store::ReplayRecord& r, bool full) {
+  nlohmann::json out = {{"id", r.id}, {"state", store::state_name(r.state)}};
+  put_time(out, "create_time", r.created_at);
+  put_time(out, "start_time", r.started_at);
+  put_time(out, "end_time", r.ended_at);
+  if (r.state == store::JobState::kFailed) out["error"] = r.error;
+  if (full) out["request"] = nlohmann::json::parse(r.request_json);
+  if (r.state == store::JobState::kSucceeded && !r.result_json.empty()) {
+    nlohmann::json result = nlohmann::json::parse(r.result_json);
+    if (!full)
+      for (auto& run : result["runs"]) {
+        run.erase("map");
+        run.erase("trajectory");
+      }
+    out["result"] = std::move(result);
+  }
+  return out;
+}
+
+}  // namespace swarm::api

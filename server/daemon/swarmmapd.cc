@@ -1,0 +1,129 @@
+// swarmmapd: the long-running job server. Flags override configs/server.json (or the built-in
+// defaults); SIGINT/SIGTERM shut it down cleanly: running jobs keep their last committed
+// generation as checkpoint and resume at the next start.
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "api/api_server.h"
+#include "cli/args.h"
+#include "config/job_json.h"
+#include "config/server_json.h"
+#include "jobs/event_hub.h"
+#include "jobs/job_manager.h"
+#include "jobs/replay_runner.h"
+#include "store/store.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: swarmmapd [--config FILE] [--bind ADDR] [--port N] [--data-dir DIR] "
+    "[--workers N]\n"
+    "                 [--max-running-jobs N] [--web-root DIR] [--submit PRESET]";
+
+int run(const std::vector<std::string>& argv) {
+  using namespace swarm;
+  const cli::Args args(
+      argv,
+      {"config", "bind", "port", "data-dir", "workers", "max-running-jobs", "web-root", "submit"},
+      {});
+  config::ServerConfig cfg;
+  if (args.has("config")) {
+    auto c = config::load_server_config(args.required("config"));
+    if (!c.ok()) {
+      std::string msg = "--config:";
+      for (const auto& p : c.problems) msg += "\n  " + to_string(p);
+      throw cli::UsageError(msg);
+    }
+    cfg = c.value;
+  }
+  cfg.bind = args.str("bind", cfg.bind);
+  cfg.port = static_cast<int>(args.integer("port", cfg.port, 0, 65535));
+  cfg.data_dir = args.str("data-dir", cfg.data_dir);
+  cfg.workers = static_cast<int>(args.integer("workers", cfg.workers, 0, 1024));
+  cfg.max_running_jobs =
+      static_cast<int>(args.integer("max-running-jobs", cfg.max_running_jobs, 1, 64));
+  cfg.web_root = args.str("web-root", cfg.web_root);
+  std::optional<Experiment> preset;
+  if (args.has("submit")) {
+    auto job = config::load_job(args.required("submit"));
+    if (!job.ok()) throw cli::UsageError("--submit: " + to_string(job.problems.front()));
+    preset = job.value;
+  }
+
+  // signals go to one waiting thread, not to whichever thread they happen to hit
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  std::unique_ptr<store::Store> db;
+  try {
+    db = store::Store::open(cfg.data_dir);
+  } catch (const store::StoreError& e) {
+    std::fprintf(stderr, "swarmmapd: %s\n", e.what());
+    return cli::kExitFailure;
+  }
+  jobs::EventHub hub;
+  jobs::JobManager manager(*db, hub,
+                           {cfg.workers, cfg.max_running_jobs, cfg.limits.max_queued_jobs});
+  jobs::ReplayRunner replays(*db, hub, cfg.limits.max_queued_replays);
+  api::ApiServer server(cfg, *db, manager, replays, hub);
+  const int port = server.bind();
+  if (port < 0) {
+    std::fprintf(stderr, "swarmmapd: cannot listen on %s:%d (in use, or not an address here)\n",
+                 cfg.bind.c_str(), cfg.port);
+    return cli::kExitFailure;
+  }
+  manager.start();
+  replays.start();
+  if (preset) {
+    store::JobRecord rec;
+    bool created = false;
+    const std::string spec = config::job_to_json(*preset).dump();
+    // idempotent: a restart does not submit the preset again
+    manager.submit(*preset, spec, "submit-" + args.required("submit"), rec, created);
+    std::printf("swarmmapd: %s job %s (%s)\n", created ? "submitted" : "already have",
+                rec.id.c_str(), rec.name.c_str());
+  }
+  std::printf("swarmmapd: listening on http://%s:%d/ (data %s, %s)\n", cfg.bind.c_str(), port,
+              db->database_path().c_str(),
+              cfg.workers ? (std::to_string(cfg.workers) + " workers").c_str() : "all cores");
+  std::fflush(stdout);
+
+  std::thread watcher([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    std::printf("swarmmapd: signal %d: checkpointing and stopping\n", sig);
+    std::fflush(stdout);
+    hub.shutdown();  // ends event streams
+    server.stop();
+  });
+  server.serve();
+  manager.stop();
+  replays.stop();
+  // serve() can also return on its own (a listen error): let the watcher go
+  pthread_kill(watcher.native_handle(), SIGTERM);
+  watcher.join();
+  std::printf("swarmmapd: stopped\n");
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const swarm::cli::UsageError& e) {
+    std::cerr << "swarmmapd: " << e.what() << "\n" << kUsage << "\n";
+    return swarm::cli::kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "swarmmapd: " << e.what() << "\n";
+    return swarm::cli::kExitFailure;
+  }
+}
