@@ -58,7 +58,6 @@ add_executable(swarmmap cli/main.cc)
 target_link_libraries(swarmmap PRIVATE swarm_cli_lib)
 set_target_properties(swarmmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-find_package(SQLite3 REQUIRED)
 add_library(swarm_store STATIC
   store/job_state.cc
   store/store.cc
@@ -74,7 +73,6 @@ add_library(swarm_service STATIC
 target_include_directories(swarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config)
 
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_library(swarm_api STATIC
   api/api_server.cc
   api/errors.cc

@@ -37,6 +37,15 @@ swarm_test(server_tests
 )
 add_dependencies(server_tests swarmmap)
 
+# swarmmapd: the store, the API in process, and the daemon as a process (kill and recover)
+swarm_test(service_tests
+  server/api_test.cc
+  server/daemon_test.cc
+  server/store_test.cc
+)
+target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB)
+add_dependencies(service_tests swarmmap swarmmapd)
+
 # micro-benchmarks (Google Benchmark): built with the tests, smoke-run by ctest so they keep working
 find_package(benchmark REQUIRED)
 add_executable(engine_bench bench/engine_bench.cc)

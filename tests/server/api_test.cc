@@ -1,0 +1,514 @@
+// Tests for server/api: the REST API in process, over real HTTP (status codes, bodies, state
+// transitions, paging, events, replays), against the engine run directly.
+#include "api/api_server.h"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "config/job_json.h"
+#include "swarm/evolution.h"
+
+namespace swarm::api {
+namespace {
+
+using nlohmann::json;
+
+std::string quick_spec(int generations, int steps = 150) {
+  json j = json::parse(R"({"schema_version": 1, "name": "t", "seed": 7, "arena": "environment_1",
+    "swarm": {"robots": 3}, "sensors": {"rab": {"enabled": true, "range_m": 0.6}},
+    "evolution": {"population": 12, "elite": 2, "generations": 4},
+    "evaluation": {"trials": 2, "steps": 150}, "fitness": {"name": "report_final"}})");
+  j["evolution"]["generations"] = generations;
+  j["evaluation"]["steps"] = steps;
+  return j.dump();
+}
+
+// The generations an uninterrupted run of the spec produces, computed by the engine directly.
+std::vector<GenerationStats> reference_run(const std::string& spec) {
+  auto e = config::parse_job(spec);
+  EXPECT_TRUE(e.ok());
+  Evolution evo(e.value);
+  SerialEvaluator serial;
+  std::vector<GenerationStats> out;
+  while (!evo.done()) out.push_back(evo.step(serial));
+  return out;
+}
+
+class ApiTest : public ::testing::Test {
+ protected:
+  // start_jobs false: jobs stay queued (for the queue, paging and action tests)
+  void start(bool start_jobs = true, config::ServerConfig cfg = {}) {
+    dir_ = std::filesystem::path(::testing::TempDir()) /
+           ("swarmmap_api_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    cfg.port = 0;
+    cfg.workers = 2;
+    cfg.web_root = "";
+    cfg_ = cfg;
+    store_ = store::Store::open(dir_);
+    jobs_ = std::make_unique<jobs::JobManager>(
+        *store_, hub_, jobs::JobManagerOptions{2, 1, cfg.limits.max_queued_jobs});
+    replays_ = std::make_unique<jobs::ReplayRunner>(*store_, hub_, 10);
+    api_ = std::make_unique<ApiServer>(cfg, *store_, *jobs_, *replays_, hub_);
+    port_ = api_->bind();
+    ASSERT_GT(port_, 0);
+    serving_ = std::thread([this] { api_->serve(); });
+    if (start_jobs) jobs_->start();
+    replays_->start();
+    // wait until the server answers
+    for (int i = 0; i < 100; ++i) {
+      if (auto r = client().Get("/healthz"); r && r->status == 200) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    FAIL() << "server did not come up";
+  }
+  void TearDown() override {
+    hub_.shutdown();
+    if (api_) api_->stop();
+    if (serving_.joinable()) serving_.join();
+    if (jobs_) jobs_->stop();
+    if (replays_) replays_->stop();
+  }
+  httplib::Client client() {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+  struct Reply {
+    int status = 0;
+    json body;
+    std::string text;
+    httplib::Headers headers;
+  };
+  Reply call(const std::string& method, const std::string& path, const std::string& body = "") {
+    auto c = client();
+    httplib::Result r = method == "GET"      ? c.Get(path.c_str())
+                        : method == "DELETE" ? c.Delete(path.c_str())
+                                             : c.Post(path.c_str(), body, "application/json");
+    Reply out;
+    if (!r) return out;
+    out.status = r->status;
+    out.text = r->body;
+    out.headers = r->headers;
+    out.body = json::parse(r->body, nullptr, false);
+    return out;
+  }
+  json wait_for_state(const std::string& id, const std::string& state, double timeout_s = 120) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    json last;
+    while (std::chrono::steady_clock::now() < until) {
+      last = call("GET", "/v1/jobs/" + id).body;
+      if (last.value("state", "") == state) return last;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ADD_FAILURE() << "job " << id << " never reached " << state << "; last: " << last.dump();
+    return last;
+  }
+  void expect_error(const Reply& r, int code, const std::string& status,
+                    const std::string& field = "") {
+    EXPECT_EQ(r.status, code) << r.text;
+    ASSERT_TRUE(r.body.is_object()) << r.text;
+    EXPECT_EQ(r.body["error"]["code"], code) << r.text;
+    EXPECT_EQ(r.body["error"]["status"], status) << r.text;
+    EXPECT_FALSE(r.body["error"]["message"].get<std::string>().empty());
+    if (!field.empty()) {
+      bool named = false;
+      for (const auto& d : r.body["error"].value("details", json::array()))
+        named = named || d["field"] == field;
+      EXPECT_TRUE(named) << "no detail for " << field << " in " << r.text;
+    }
+  }
+
+  std::filesystem::path dir_;
+  config::ServerConfig cfg_;
+  std::unique_ptr<store::Store> store_;
+  jobs::EventHub hub_;
+  std::unique_ptr<jobs::JobManager> jobs_;
+  std::unique_ptr<jobs::ReplayRunner> replays_;
+  std::unique_ptr<ApiServer> api_;
+  std::thread serving_;
+  int port_ = 0;
+};
+
+TEST_F(ApiTest, HealthArenasAndPresets) {
+  start(false);
+  EXPECT_EQ(call("GET", "/healthz").body["status"], "ok");
+  const Reply arenas = call("GET", "/v1/arenas");
+  ASSERT_EQ(arenas.status, 200);
+  bool found = false;
+  for (const auto& a : arenas.body["arenas"]) found = found || a["name"] == "env_c_central";
+  EXPECT_TRUE(found);
+  const Reply one = call("GET", "/v1/arenas/env_c_central");
+  EXPECT_EQ(one.status, 200);
+  EXPECT_EQ(one.body["name"], "env_c_central");
+  expect_error(call("GET", "/v1/arenas/atlantis"), 404, "NOT_FOUND");
+  expect_error(call("GET", "/v1/arenas/..%2F..%2Fetc%2Fpasswd"), 404, "NOT_FOUND");
+  const Reply presets = call("GET", "/v1/presets");
+  ASSERT_EQ(presets.status, 200);
+  std::vector<std::string> names;
+  for (const auto& p : presets.body["presets"]) {
+    names.push_back(p["name"]);
+    EXPECT_TRUE(p["spec"].is_object());  // resolved, ready to POST
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"coverage", "quick", "report"}));
+  expect_error(call("GET", "/v1/nothing"), 404, "NOT_FOUND");
+}
+
+TEST_F(ApiTest, AJobRunsToTheSameHistoryAsTheEngine) {
+  start();
+  const std::string spec = quick_spec(4);
+  const Reply created = call("POST", "/v1/jobs", spec);
+  ASSERT_EQ(created.status, 201) << created.text;
+  const std::string id = created.body["id"];
+  EXPECT_EQ(created.body["generations"], 4);
+  EXPECT_EQ(created.body["spec"]["evolution"]["population"], 12);
+  EXPECT_EQ(created.body["spec"]["arena"]["name"], "environment_1");  // resolved inline
+  const json done = wait_for_state(id, "SUCCEEDED");
+  EXPECT_EQ(done["generation"], 4);
+  EXPECT_TRUE(done.contains("end_time"));
+
+  const auto ref = reference_run(spec);
+  const Reply gens = call("GET", "/v1/jobs/" + id + "/generations");
+  ASSERT_EQ(gens.status, 200);
+  ASSERT_EQ(gens.body["generations"].size(), ref.size());
+  double best = -1;
+  int best_gen = 0;
+  for (size_t g = 0; g < ref.size(); ++g) {
+    const json& s = gens.body["generations"][g];
+    EXPECT_EQ(s["generation"], static_cast<int>(g));
+    EXPECT_EQ(s["best"].get<double>(), ref[g].best);  // bit for bit
+    EXPECT_EQ(s["mean"].get<double>(), ref[g].mean);
+    EXPECT_EQ(s["worst"].get<double>(), ref[g].worst);
+    EXPECT_EQ(s["std"].get<double>(), ref[g].std);
+    EXPECT_EQ(s["best_index"], ref[g].best_index);
+    if (ref[g].best > best) best = ref[g].best, best_gen = static_cast<int>(g);
+  }
+  EXPECT_EQ(done["best_fitness"].get<double>(), best);
+
+  const Reply genome = call("GET", "/v1/jobs/" + id + "/genomes/best");
+  ASSERT_EQ(genome.status, 200);
+  EXPECT_NE(genome.headers.find("Content-Disposition"), genome.headers.end());
+  EXPECT_EQ(genome.body["generation"], best_gen);
+  EXPECT_EQ(genome.body["genes"].get<std::vector<double>>(), ref[best_gen].best_genome);
+  const Reply g1 = call("GET", "/v1/jobs/" + id + "/genomes/1");
+  EXPECT_EQ(g1.body["genes"].get<std::vector<double>>(), ref[1].best_genome);
+  expect_error(call("GET", "/v1/jobs/" + id + "/genomes/4"), 404, "NOT_FOUND");
+  expect_error(call("GET", "/v1/jobs/" + id + "/genomes/x1"), 400, "INVALID_ARGUMENT",
+               "generation");
+
+  const Reply map = call("GET", "/v1/jobs/" + id + "/map?generation=2");
+  ASSERT_EQ(map.status, 200);
+  const OccupancyGrid grid = make_grid(config::load_arena("environment_1").value, 0.01);
+  EXPECT_EQ(map.body["width"], grid.width);
+  EXPECT_EQ(map.body["height"], grid.height);
+  EXPECT_EQ(map.body["cells"].size(), grid.size());
+  EXPECT_EQ(map.body["generation"], 2);
+  int known = 0;
+  for (int c : map.body["cells"]) {
+    EXPECT_GE(c, -1);
+    EXPECT_LE(c, 100);
+    known += c >= 0;
+  }
+  EXPECT_GT(known, 100);  // the swarm mapped something
+  EXPECT_EQ(call("GET", "/v1/jobs/" + id + "/map").body["generation"], 3);  // the latest
+  expect_error(call("GET", "/v1/jobs/" + id + "/map?generation=9"), 404, "NOT_FOUND");
+  expect_error(call("GET", "/v1/jobs/" + id + "/map?generation=-1"), 400, "INVALID_ARGUMENT",
+               "generation");
+  const Reply metrics = call("GET", "/v1/jobs/" + id + "/metrics");
+  ASSERT_EQ(metrics.status, 200);
+  EXPECT_EQ(metrics.body["generation"], best_gen);
+  EXPECT_EQ(metrics.body["fitness"].get<double>(), best);
+  EXPECT_EQ(metrics.body["trials"].size(), 2u);
+  EXPECT_GT(metrics.body["mean"]["coverage"].get<double>(), 0.0);
+  expect_error(call("GET", "/v1/jobs/job-999999"), 404, "NOT_FOUND");
+  expect_error(call("GET", "/v1/jobs/job-999999/generations"), 404, "NOT_FOUND");
+}
+
+TEST_F(ApiTest, BadSpecsAndBodiesGetFieldErrors) {
+  start(false);
+  expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "empty",
+      "evolution": {"population": -3, "mutaton_rate": 0.1}})"),
+               400, "INVALID_ARGUMENT", "evolution.population");
+  const Reply both = call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "empty",
+      "evolution": {"population": -3, "mutaton_rate": 0.1}})");
+  EXPECT_GE(both.body["error"]["details"].size(), 2u);  // every problem, not the first
+  expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "empty",
+      "swarm": {"robots": "four"}})"),
+               400, "INVALID_ARGUMENT", "swarm.robots");
+  expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "empty",
+      "swarm": {"robots": 1e300}})"),
+               400, "INVALID_ARGUMENT", "swarm.robots");
+  expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "empty",
+      "evaluation": {"steps": 123456789012345678901234567890}})"),
+               400, "INVALID_ARGUMENT", "evaluation.steps");
+  expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "/etc/passwd"})"), 400,
+               "INVALID_ARGUMENT", "arena");
+  expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "../configs/x.json"})"),
+               400, "INVALID_ARGUMENT", "arena");
+  expect_error(call("POST", "/v1/jobs", "{\"schema_version\": 1, \"arena\""), 400,
+               "INVALID_ARGUMENT");
+  expect_error(call("POST", "/v1/jobs", "[1, 2]"), 400, "INVALID_ARGUMENT");
+  expect_error(call("POST", "/v1/jobs", ""), 400, "INVALID_ARGUMENT");
+  expect_error(call("POST", "/v1/jobs", std::string(200, '[') + std::string(200, ']')), 400,
+               "INVALID_ARGUMENT");
+  expect_error(call("POST", "/v1/jobs", "{\"schema_version\": 1, \"name\": \"\xff\xfe\"}"), 400,
+               "INVALID_ARGUMENT");
+  expect_error(call("POST", "/v1/jobs", "{\"name\": \"\xc0\xaf\"}"), 400,
+               "INVALID_ARGUMENT");  // an overlong '/'
+  const Reply big = call("POST", "/v1/jobs",
+                         "{\"name\": \"" + std::string(cfg_.limits.max_body_bytes, 'x') + "\"}");
+  expect_error(big, 413, "INVALID_ARGUMENT");
+  expect_error(call("POST", "/v1/jobs", R"({"request_id": 5, "schema_version": 1,
+      "arena": "empty"})"),
+               400, "INVALID_ARGUMENT", "request_id");
+  EXPECT_EQ(store_->count_jobs(std::nullopt), 0);  // nothing was created
+}
+
+TEST_F(ApiTest, RequestIdMakesRetriesIdempotent) {
+  start(false);
+  json body = json::parse(quick_spec(2));
+  body["request_id"] = "retry-1";
+  const Reply a = call("POST", "/v1/jobs", body.dump());
+  const Reply b = call("POST", "/v1/jobs", body.dump());
+  ASSERT_EQ(a.status, 201);
+  ASSERT_EQ(b.status, 201);
+  EXPECT_EQ(a.body["id"], b.body["id"]);
+  EXPECT_EQ(b.body["request_id"], "retry-1");
+  EXPECT_EQ(store_->count_jobs(std::nullopt), 1);
+  body["seed"] = 8;  // another job under the same request id
+  expect_error(call("POST", "/v1/jobs", body.dump()), 409, "ABORTED");
+  body.erase("request_id");
+  EXPECT_NE(call("POST", "/v1/jobs", body.dump()).body["id"], a.body["id"]);
+}
+
+TEST_F(ApiTest, ListsPageAndFilter) {
+  start(false);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) ids.push_back(call("POST", "/v1/jobs", quick_spec(2)).body["id"]);
+  const Reply p1 = call("GET", "/v1/jobs?page_size=2");
+  ASSERT_EQ(p1.status, 200);
+  ASSERT_EQ(p1.body["jobs"].size(), 2u);
+  EXPECT_EQ(p1.body["jobs"][0]["id"], ids[0]);
+  EXPECT_EQ(p1.body["jobs"][0]["queue_position"], 1);
+  EXPECT_EQ(p1.body["jobs"][1]["queue_position"], 2);
+  EXPECT_FALSE(p1.body["jobs"][0].contains("spec"));  // lists stay small
+  EXPECT_EQ(p1.body["total_size"], 3);
+  const std::string token = p1.body["next_page_token"];
+  const Reply p2 = call("GET", "/v1/jobs?page_size=2&page_token=" + token);
+  ASSERT_EQ(p2.body["jobs"].size(), 1u);
+  EXPECT_EQ(p2.body["jobs"][0]["id"], ids[2]);
+  EXPECT_FALSE(p2.body.contains("next_page_token"));
+  EXPECT_EQ(call("GET", "/v1/jobs?filter=state=QUEUED").body["jobs"].size(), 3u);
+  EXPECT_EQ(call("GET", "/v1/jobs?filter=state%3DRUNNING").body["jobs"].size(), 0u);
+  EXPECT_EQ(call("GET", "/v1/jobs?filter=state%20%3D%20%22queued%22").body["jobs"].size(), 3u);
+  expect_error(call("GET", "/v1/jobs?filter=state=DANCING"), 400, "INVALID_ARGUMENT", "filter");
+  expect_error(call("GET", "/v1/jobs?filter=name=x"), 400, "INVALID_ARGUMENT", "filter");
+  expect_error(call("GET", "/v1/jobs?page_size=-1"), 400, "INVALID_ARGUMENT", "page_size");
+  expect_error(call("GET", "/v1/jobs?page_size=ten"), 400, "INVALID_ARGUMENT", "page_size");
+  expect_error(call("GET", "/v1/jobs?page_token=zz"), 400, "INVALID_ARGUMENT", "page_token");
+  expect_error(call("GET", "/v1/jobs?filter=state=QUEUED&page_token=" + token), 400,
+               "INVALID_ARGUMENT", "page_token");  // made for another filter
+  EXPECT_EQ(call("GET", "/v1/jobs?page_size=100000").body["jobs"].size(), 3u);  // capped
+}
+
+TEST_F(ApiTest, ActionsFollowTheLegalTransitions) {
+  start(false);
+  const std::string id = call("POST", "/v1/jobs", quick_spec(2)).body["id"];
+  const std::string job = "/v1/jobs/" + id;
+  EXPECT_EQ(call("POST", job + ":pause").body["state"], "PAUSED");
+  expect_error(call("POST", job + ":pause"), 409, "FAILED_PRECONDITION");
+  EXPECT_EQ(call("POST", job + ":resume").body["state"], "QUEUED");
+  expect_error(call("POST", job + ":resume"), 409, "FAILED_PRECONDITION");
+  EXPECT_EQ(call("POST", job + ":cancel").body["state"], "CANCELLED");
+  for (const char* verb : {":cancel", ":pause", ":resume"})
+    expect_error(call("POST", job + verb), 409, "FAILED_PRECONDITION");
+  expect_error(call("POST", job + ":explode"), 404, "NOT_FOUND");
+  expect_error(call("POST", "/v1/jobs/job-999999:cancel"), 404, "NOT_FOUND");
+  EXPECT_EQ(call("DELETE", job).status, 200);
+  expect_error(call("GET", job), 404, "NOT_FOUND");
+  expect_error(call("DELETE", job), 404, "NOT_FOUND");
+}
+
+TEST_F(ApiTest, AFullQueueRefusesWith429) {
+  config::ServerConfig cfg;
+  cfg.limits.max_queued_jobs = 2;
+  start(false, cfg);
+  EXPECT_EQ(call("POST", "/v1/jobs", quick_spec(2)).status, 201);
+  EXPECT_EQ(call("POST", "/v1/jobs", quick_spec(2)).status, 201);
+  expect_error(call("POST", "/v1/jobs", quick_spec(2)), 429, "RESOURCE_EXHAUSTED");
+}
+
+TEST_F(ApiTest, PausingARunningJobAndResumingItChangesNothing) {
+  start();
+  const std::string spec = quick_spec(40, 600);
+  const std::string id = call("POST", "/v1/jobs", spec).body["id"];
+  const std::string job = "/v1/jobs/" + id;
+  wait_for_state(id, "RUNNING");
+  expect_error(call("DELETE", job), 409, "FAILED_PRECONDITION");
+  const Reply paused = call("POST", job + ":pause");
+  ASSERT_EQ(paused.status, 200) << paused.text;
+  // unless it finished first, it is paused and stays there
+  if (paused.body["state"] == "PAUSED") {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const json p = call("GET", job).body;
+    EXPECT_EQ(p["state"], "PAUSED");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_EQ(call("GET", job).body["generation"], p["generation"]);
+    EXPECT_EQ(call("POST", job + ":resume").body["state"], "QUEUED");
+  }
+  wait_for_state(id, "SUCCEEDED");
+  const auto ref = reference_run(spec);
+  const Reply gens = call("GET", "/v1/jobs/" + id + "/generations?page_size=100");
+  ASSERT_EQ(gens.body["generations"].size(), ref.size());
+  for (size_t g = 0; g < ref.size(); ++g) {
+    EXPECT_EQ(gens.body["generations"][g]["best"].get<double>(), ref[g].best) << g;
+    EXPECT_EQ(gens.body["generations"][g]["mean"].get<double>(), ref[g].mean) << g;
+  }
+}
+
+// Reads an event stream to its end (or `limit` bytes); returns the raw text.
+std::string read_events(int port, const std::string& path, const httplib::Headers& headers = {}) {
+  httplib::Client c("127.0.0.1", port);
+  c.set_read_timeout(60, 0);
+  std::string text;
+  auto r = c.Get(path.c_str(), headers, [&](const char* data, size_t n) {
+    text.append(data, n);
+    return text.find("event: end") == std::string::npos;
+  });
+  return text;
+}
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST_F(ApiTest, EventsFollowAJobGenerationByGeneration) {
+  start();
+  const std::string id = call("POST", "/v1/jobs", quick_spec(6)).body["id"];
+  const std::string live = read_events(port_, "/v1/jobs/" + id + "/events");
+  EXPECT_EQ(count(live, "event: generation"), 6) << live;
+  for (int g = 0; g < 6; ++g)
+    EXPECT_NE(live.find("id: " + std::to_string(g) + "\n"), std::string::npos);
+  EXPECT_NE(live.find("\"state\":\"SUCCEEDED\""), std::string::npos);
+  EXPECT_NE(live.find("event: end"), std::string::npos);
+  // a reconnecting client gets only what it missed
+  const std::string rest =
+      read_events(port_, "/v1/jobs/" + id + "/events", {{"Last-Event-ID", "3"}});
+  EXPECT_EQ(count(rest, "event: generation"), 2) << rest;
+  EXPECT_NE(rest.find("id: 4\n"), std::string::npos);
+  expect_error(call("GET", "/v1/jobs/job-999999/events"), 404, "NOT_FOUND");
+}
+
+json wait_replay(ApiTest* t, const std::function<json(const std::string&)>& get,
+                 const std::string& id) {
+  json r;
+  for (int i = 0; i < 3000; ++i) {
+    r = get(id);
+    if (r.value("state", "") == "SUCCEEDED" || r.value("state", "") == "FAILED") return r;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  (void)t;
+  return r;
+}
+
+TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
+  start();
+  const std::string id = call("POST", "/v1/jobs", quick_spec(2)).body["id"];
+  wait_for_state(id, "SUCCEEDED");
+  auto get = [this](const std::string& rid) { return call("GET", "/v1/replays/" + rid).body; };
+  const std::string req = R"({"job": ")" + id +
+                          R"(", "arenas": ["env_c_central", "empty"], "seeds": [1, 2],
+                          "steps": 100, "robots": 3})";
+  const Reply created = call("POST", "/v1/replays", req);
+  ASSERT_EQ(created.status, 201) << created.text;
+  EXPECT_TRUE(created.body["request"]["genome"].is_object());  // resolved and stored
+  const json done = wait_replay(this, get, created.body["id"]);
+  ASSERT_EQ(done["state"], "SUCCEEDED") << done.dump().substr(0, 500);
+  const json& result = done["result"];
+  ASSERT_EQ(result["runs"].size(), 4u);
+  ASSERT_EQ(result["matrix"].size(), 2u);
+  EXPECT_EQ(result["matrix"][0]["arena"], "env_c_central");
+  EXPECT_EQ(result["matrix"][1]["arena"], "empty");
+  for (const auto& run : result["runs"]) {
+    EXPECT_EQ(run["trajectory"]["steps"], 100);
+    EXPECT_EQ(run["trajectory"]["poses"][0].size(), 3u);
+    EXPECT_EQ(run["map"]["cells"].size(),
+              run["map"]["width"].get<size_t>() * run["map"]["height"].get<size_t>());
+    EXPECT_GT(run["coverage"].get<double>(), 0.0);
+  }
+  // the same request again: the same numbers (runs are seeded, not timed)
+  const json again = wait_replay(this, get, call("POST", "/v1/replays", req).body["id"]);
+  EXPECT_EQ(again["result"], result);
+  const json basic =
+      call("GET", "/v1/replays/" + done["id"].get<std::string>() + "?view=BASIC").body;
+  EXPECT_FALSE(basic["result"]["runs"][0].contains("map"));
+  EXPECT_FALSE(basic.contains("request"));
+  // a baseline on the same seeds
+  const Reply base = call("POST", "/v1/replays",
+                          R"({"controller": "braitenberg", "arenas": ["env_c_central"],
+                              "seeds": [1], "steps": 50, "trajectories": false})");
+  ASSERT_EQ(base.status, 201) << base.text;
+  const json b = wait_replay(this, get, base.body["id"]);
+  EXPECT_EQ(b["state"], "SUCCEEDED");
+  EXPECT_FALSE(b["result"]["runs"][0].contains("trajectory"));
+
+  expect_error(call("POST", "/v1/replays", R"({"job": ")" + id + R"("})"), 400, "INVALID_ARGUMENT",
+               "arenas");
+  expect_error(call("POST", "/v1/replays", R"({"job": "job-999999", "arenas": ["empty"]})"), 404,
+               "NOT_FOUND");
+  expect_error(
+      call("POST", "/v1/replays", R"({"job": ")" + id + R"(", "arenas": ["/etc/passwd"]})"), 400,
+      "INVALID_ARGUMENT", "arenas[0]");
+  expect_error(call("POST", "/v1/replays",
+                    R"({"job": ")" + id + R"(", "arenas": ["empty"], "seeds": [-1]})"),
+               400, "INVALID_ARGUMENT", "seeds[0]");
+  expect_error(call("POST", "/v1/replays",
+                    R"({"job": ")" + id + R"(", "arenas": ["empty"], "generation": 99})"),
+               404, "NOT_FOUND");
+  expect_error(call("POST", "/v1/replays", R"({"arenas": ["empty"]})"), 400, "INVALID_ARGUMENT",
+               "genome");
+  expect_error(call("POST", "/v1/replays", R"({"controller": "dance", "arenas": ["empty"]})"), 400,
+               "INVALID_ARGUMENT", "controller");
+  json many = {{"job", id}, {"arenas", {"empty"}}, {"seeds", json::array()}};
+  for (int s = 0; s < 101; ++s) many["seeds"].push_back(s);
+  expect_error(call("POST", "/v1/replays", many.dump()), 400, "INVALID_ARGUMENT", "seeds");
+  expect_error(call("POST", "/v1/replays",
+                    R"({"job": ")" + id +
+                        R"(", "arenas": ["empty"], "robots": 100,
+                                               "steps": 10000})"),
+               400, "INVALID_ARGUMENT", "trajectories");
+  expect_error(call("GET", "/v1/replays/replay-999999"), 404, "NOT_FOUND");
+  expect_error(call("GET", "/v1/replays/" + done["id"].get<std::string>() + "?view=ALL"), 400,
+               "INVALID_ARGUMENT", "view");
+}
+
+TEST_F(ApiTest, MetricsInPrometheusFormat) {
+  start(false);
+  call("POST", "/v1/jobs", quick_spec(2));
+  call("GET", "/v1/jobs/job-999999");
+  auto c = client();
+  auto r = c.Get("/metrics");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/plain; version=0.0.4");
+  const std::string& m = r->body;
+  EXPECT_NE(m.find("swarmmap_jobs{state=\"QUEUED\"} 1\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("swarmmap_http_requests_total{code=\"404\"} 1\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("swarmmap_http_requests_total{code=\"201\"} 1\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("# TYPE swarmmap_http_request_duration_seconds histogram"), std::string::npos);
+  EXPECT_NE(m.find("swarmmap_http_request_duration_seconds_bucket{le=\"+Inf\"}"),
+            std::string::npos);
+  EXPECT_NE(m.find("swarmmap_generations_total 0\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swarm::api

@@ -1,0 +1,221 @@
+// Tests for server/store: the SQLite store (persistence, checkpoints, opening checks) and the
+// job life cycle.
+#include "store/store.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+namespace swarm::store {
+namespace {
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::path(::testing::TempDir()) /
+                 ("swarmmap_store_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+GenerationRecord generation(int g, double best) {
+  GenerationRecord r;
+  r.generation = g;
+  r.best = best;
+  r.mean = best / 2;
+  r.worst = 0.0;
+  r.std = 0.1;
+  r.wall_s = 0.5;
+  r.evals_per_s = 1000;
+  r.best_index = g;
+  r.best_genome_json = "{\"g\":" + std::to_string(g) + "}";
+  r.metrics_json = "{}";
+  return r;
+}
+
+TEST(JobState, LegalTransitionsOnly) {
+  using A = JobAction;
+  using S = JobState;
+  EXPECT_EQ(apply(A::kPause, S::kRunning), S::kPaused);
+  EXPECT_EQ(apply(A::kPause, S::kQueued), S::kPaused);
+  EXPECT_EQ(apply(A::kResume, S::kPaused), S::kQueued);
+  EXPECT_EQ(apply(A::kCancel, S::kPaused), S::kCancelled);
+  EXPECT_EQ(apply(A::kCancel, S::kRunning), S::kCancelled);
+  EXPECT_EQ(apply(A::kCancel, S::kQueued), S::kCancelled);
+  for (S terminal : {S::kSucceeded, S::kFailed, S::kCancelled})
+    for (A a : {A::kPause, A::kResume, A::kCancel}) EXPECT_FALSE(apply(a, terminal));
+  EXPECT_FALSE(apply(A::kResume, S::kRunning));
+  EXPECT_FALSE(apply(A::kResume, S::kQueued));
+  EXPECT_FALSE(apply(A::kPause, S::kPaused));
+  for (S s : {S::kQueued, S::kRunning, S::kPaused, S::kSucceeded, S::kFailed, S::kCancelled})
+    EXPECT_EQ(parse_state(state_name(s)), s);
+  EXPECT_FALSE(parse_state("running"));
+}
+
+TEST(Store, JobsPersistAcrossReopenWithBitExactCheckpoint) {
+  const auto dir = fresh_dir("persist");
+  // awkward doubles: a checkpoint must restore every bit
+  const std::vector<Genome> pop = {{0.1, 1.0 / 3.0, std::nextafter(1.0, 0.0)}, {0.0, 5e-324, 0.7}};
+  {
+    auto s = Store::open(dir);
+    JobRecord a = s->create_job("a", "{\"spec\":1}", "", 10, "t0");
+    JobRecord b = s->create_job("b", "{\"spec\":2}", "req-1", 5, "t1");
+    EXPECT_EQ(a.id, "job-000001");
+    EXPECT_EQ(b.id, "job-000002");
+    EXPECT_LT(a.seq, b.seq);
+    s->set_job_state(a.id, JobState::kRunning, "t2", "", "");
+    s->commit_generation(a.id, generation(0, 0.25), pop);
+    s->commit_generation(a.id, generation(1, 0.125), pop);
+  }
+  auto s = Store::open(dir);
+  auto a = s->job("job-000001");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->state, JobState::kRunning);
+  EXPECT_EQ(a->started_at, "t2");
+  EXPECT_EQ(a->generations_done, 2);
+  EXPECT_TRUE(a->has_stats);
+  EXPECT_EQ(a->best_fitness, 0.25);         // best of all generations
+  EXPECT_EQ(a->last_mean_fitness, 0.0625);  // of the latest
+  auto cp = s->checkpoint(a->id, 3);
+  ASSERT_TRUE(cp);
+  ASSERT_EQ(cp->size(), pop.size());
+  for (size_t i = 0; i < pop.size(); ++i)
+    for (size_t k = 0; k < pop[i].size(); ++k)
+      EXPECT_EQ(std::memcmp(&(*cp)[i][k], &pop[i][k], sizeof(double)), 0);
+  EXPECT_THROW(s->checkpoint(a->id, 4), StoreError);  // the spec says another length
+  EXPECT_EQ(s->best_generation(a->id)->generation, 0);
+  auto gens = s->generations(a->id, 1, 10);
+  ASSERT_EQ(gens.size(), 1u);
+  EXPECT_EQ(gens[0].best, 0.125);
+  EXPECT_EQ(gens[0].best_genome_json, "{\"g\":1}");
+  EXPECT_EQ(s->job_by_request_id("req-1")->id, "job-000002");
+  EXPECT_FALSE(s->job_by_request_id("req-2"));
+  // a generation is committed once: a second commit of it fails and changes nothing
+  EXPECT_THROW(s->commit_generation(a->id, generation(1, 0.9), pop), StoreError);
+  EXPECT_EQ(s->job(a->id)->generations_done, 2);
+  EXPECT_EQ(s->generation(a->id, 1)->best, 0.125);
+}
+
+TEST(Store, ListsPageInSubmissionOrderAndFilterByState) {
+  auto s = Store::open(fresh_dir("list"));
+  for (int i = 0; i < 5; ++i) s->create_job("j" + std::to_string(i), "{}", "", 1, "t");
+  s->set_job_state("job-000002", JobState::kCancelled, "", "t", "");
+  s->set_job_state("job-000004", JobState::kCancelled, "", "t", "");
+  auto first = s->jobs(0, 2, std::nullopt);
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_EQ(first[1].id, "job-000002");
+  auto next = s->jobs(first.back().seq, 10, std::nullopt);
+  ASSERT_EQ(next.size(), 3u);
+  EXPECT_EQ(next[0].id, "job-000003");
+  auto cancelled = s->jobs(0, 10, JobState::kCancelled);
+  ASSERT_EQ(cancelled.size(), 2u);
+  EXPECT_EQ(cancelled[1].id, "job-000004");
+  EXPECT_EQ(s->count_jobs(JobState::kQueued), 3);
+  EXPECT_EQ(s->count_jobs(std::nullopt), 5);
+}
+
+TEST(Store, DeleteRemovesGenerationsAndIdsAreNeverReused) {
+  auto s = Store::open(fresh_dir("delete"));
+  JobRecord a = s->create_job("a", "{}", "", 3, "t");
+  s->commit_generation(a.id, generation(0, 0.5), {{0.5}});
+  EXPECT_TRUE(s->delete_job(a.id));
+  EXPECT_FALSE(s->delete_job(a.id));
+  EXPECT_FALSE(s->job(a.id));
+  EXPECT_TRUE(s->generations(a.id, 0, 10).empty());
+  EXPECT_EQ(s->create_job("b", "{}", "", 3, "t").id, "job-000002");
+}
+
+TEST(Store, ReplaysKeepTheirRequestAndResult) {
+  auto s = Store::open(fresh_dir("replay"));
+  ReplayRecord r = s->create_replay("{\"seeds\":[1]}", "t0");
+  EXPECT_EQ(r.id, "replay-000001");
+  EXPECT_EQ(s->replays_in_state(JobState::kQueued).size(), 1u);
+  s->start_replay(r.id, "t1");
+  EXPECT_EQ(s->replays_in_state(JobState::kRunning).size(), 1u);
+  s->finish_replay(r.id, JobState::kSucceeded, "{\"mean\":{}}", "", "t2");
+  auto back = s->replay(r.id);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->state, JobState::kSucceeded);
+  EXPECT_EQ(back->request_json, "{\"seeds\":[1]}");
+  EXPECT_EQ(back->result_json, "{\"mean\":{}}");
+  EXPECT_EQ(back->ended_at, "t2");
+}
+
+std::string open_error(const std::filesystem::path& dir) {
+  try {
+    Store::open(dir);
+  } catch (const StoreError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Store, RefusesAFileThatIsNotADatabase) {
+  const auto dir = fresh_dir("garbage");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "swarmmap.db") << "these are someone's notes, not a database\n";
+  const std::string err = open_error(dir);
+  EXPECT_NE(err.find("not a swarmmap database"), std::string::npos) << err;
+  // and leaves it alone
+  std::ifstream in(dir / "swarmmap.db");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "these are someone's notes, not a database");
+}
+
+TEST(Store, RefusesAnotherProgramsDatabase) {
+  const auto dir = fresh_dir("foreign");
+  std::filesystem::create_directories(dir);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE photos(id INTEGER); INSERT INTO photos VALUES (1);",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  const std::string err = open_error(dir);
+  EXPECT_NE(err.find("another program"), std::string::npos) << err;
+  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  sqlite3_prepare_v2(db, "SELECT count(*) FROM photos", -1, &q, nullptr);
+  ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(q, 0), 1);  // untouched
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+}
+
+TEST(Store, RefusesACorruptDatabase) {
+  const auto dir = fresh_dir("corrupt");
+  {
+    auto s = Store::open(dir);
+    for (int i = 0; i < 200; ++i)
+      s->create_job("job", std::string(2000, 'x'), "", 1, "t");  // several pages
+  }
+  // overwrite the middle of the file (past the header page) with junk
+  std::fstream f(dir / "swarmmap.db", std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(8192);
+  const std::string junk(16384, '\x5a');
+  f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  f.close();
+  std::filesystem::remove(dir / "swarmmap.db-wal");
+  const std::string err = open_error(dir);
+  EXPECT_FALSE(err.empty());
+  EXPECT_TRUE(err.find("corrupt") != std::string::npos ||
+              err.find("malformed") != std::string::npos)
+      << err;
+}
+
+TEST(Store, OneServerPerDirectory) {
+  const auto dir = fresh_dir("lock");
+  auto first = Store::open(dir);
+  const std::string err = open_error(dir);
+  EXPECT_NE(err.find("in use by another swarmmapd"), std::string::npos) << err;
+  first.reset();
+  EXPECT_NO_THROW(Store::open(dir));
+}
+
+}  // namespace
+}  // namespace swarm::store
