@@ -495,12 +495,20 @@ TEST_F(ApiTest, MetricsInPrometheusFormat) {
   start(false);
   call("POST", "/v1/jobs", quick_spec(2));
   call("GET", "/v1/jobs/job-999999");
+  // a request is counted just after its response is sent: poll until the counts are in
   auto c = client();
-  auto r = c.Get("/metrics");
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, 200);
-  EXPECT_EQ(r->get_header_value("Content-Type"), "text/plain; version=0.0.4");
-  const std::string& m = r->body;
+  std::string m;
+  for (int i = 0; i < 200; ++i) {
+    auto r = c.Get("/metrics");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+    EXPECT_EQ(r->get_header_value("Content-Type"), "text/plain; version=0.0.4");
+    m = r->body;
+    if (m.find("swarmmap_http_requests_total{code=\"404\"} 1\n") != std::string::npos &&
+        m.find("swarmmap_http_requests_total{code=\"201\"} 1\n") != std::string::npos)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_NE(m.find("swarmmap_jobs{state=\"QUEUED\"} 1\n"), std::string::npos) << m;
   EXPECT_NE(m.find("swarmmap_http_requests_total{code=\"404\"} 1\n"), std::string::npos) << m;
   EXPECT_NE(m.find("swarmmap_http_requests_total{code=\"201\"} 1\n"), std::string::npos) << m;
