@@ -11,8 +11,8 @@ namespace {
 
 void BM_CommitGeneration(benchmark::State& state) {
   const int population = static_cast<int>(state.range(0));
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("swarmmap_bench_store_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("swarmmap_bench_store_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   {
     auto store = swarm::store::Store::open(dir);
@@ -28,8 +28,11 @@ void BM_CommitGeneration(benchmark::State& state) {
   }
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_CommitGeneration)->Arg(100)->Arg(1000)->ArgName("population")->Unit(
-    benchmark::kMillisecond);
+BENCHMARK(BM_CommitGeneration)
+    ->Arg(100)
+    ->Arg(1000)
+    ->ArgName("population")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
