@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <atomic>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -59,6 +60,7 @@ int run(const std::vector<std::string>& argv) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
@@ -96,9 +98,12 @@ int run(const std::vector<std::string>& argv) {
               cfg.workers ? (std::to_string(cfg.workers) + " workers").c_str() : "all cores");
   std::fflush(stdout);
 
+  std::atomic<bool> signalled{false};
   std::thread watcher([&] {
     int sig = 0;
     sigwait(&signals, &sig);
+    signalled = true;
+    if (sig == SIGUSR1) return;  // serve() ended on its own
     std::printf("swarmmapd: signal %d: checkpointing and stopping\n", sig);
     std::fflush(stdout);
     hub.shutdown();  // ends event streams
@@ -108,7 +113,7 @@ int run(const std::vector<std::string>& argv) {
   manager.stop();
   replays.stop();
   // serve() can also return on its own (a listen error): let the watcher go
-  pthread_kill(watcher.native_handle(), SIGTERM);
+  if (!signalled) pthread_kill(watcher.native_handle(), SIGUSR1);
   watcher.join();
   std::printf("swarmmapd: stopped\n");
   return cli::kExitOk;
