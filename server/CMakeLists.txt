@@ -50,9 +50,10 @@ add_library(swarm_cli_lib STATIC
   cli/evolve.cc
   cli/replay.cc
   cli/simulate.cc
+  cli/sub.cc
 )
 target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render)
+target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render swarm_dds)
 
 add_executable(swarmmap cli/main.cc)
 target_link_libraries(swarmmap PRIVATE swarm_cli_lib)
@@ -65,6 +66,20 @@ add_library(swarm_store STATIC
 target_include_directories(swarm_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_store PUBLIC swarm_engine PRIVATE SQLite::SQLite3)
 
+# DDS (Cyclone DDS, C API): types generated from idl/ at build time; the generated C is compiled
+# into this library only (linked privately), the rest of the code sees plain C++ headers
+idlc_generate(TARGET swarm_idl
+  FILES ${PROJECT_SOURCE_DIR}/idl/swarmmap.idl ${PROJECT_SOURCE_DIR}/idl/ros2_types.idl
+  WARNINGS no-implicit-extensibility)
+add_library(swarm_dds STATIC
+  dds/participant.cc
+  dds/publisher.cc
+  dds/subscriber.cc
+)
+target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_dds PUBLIC swarm_engine CycloneDDS::ddsc nlohmann_json::nlohmann_json
+                      PRIVATE swarm_idl)
+
 # the server's job and replay runners (on the store)
 add_library(swarm_service STATIC
   jobs/job_manager.cc
@@ -73,6 +88,10 @@ add_library(swarm_service STATIC
 target_include_directories(swarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config)
 
+# the DDS side of swarmmapd: job and replay events to the publisher
+add_library(swarm_dds_bridge STATIC dds/bridge.cc)
+target_link_libraries(swarm_dds_bridge PUBLIC swarm_dds swarm_service)
+
 add_library(swarm_api STATIC
   api/api_server.cc
   api/errors.cc
@@ -80,8 +99,8 @@ add_library(swarm_api STATIC
   api/resources.cc
 )
 target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_api PUBLIC swarm_service PRIVATE PkgConfig::HTTPLIB)
+target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds PRIVATE PkgConfig::HTTPLIB)
 
 add_executable(swarmmapd daemon/swarmmapd.cc)
-target_link_libraries(swarmmapd PRIVATE swarm_api swarm_cli_lib)
+target_link_libraries(swarmmapd PRIVATE swarm_api swarm_dds_bridge swarm_cli_lib)
 set_target_properties(swarmmapd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

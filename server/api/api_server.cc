@@ -184,6 +184,7 @@ struct ApiServer::Impl {
   jobs::JobManager& jobs;
   jobs::ReplayRunner& replays;
   jobs::EventHub& hub;
+  const dds::Publisher* dds;
   httplib::Server svr;
   HttpMetrics http;
   std::atomic<int> streams{0};
@@ -191,8 +192,8 @@ struct ApiServer::Impl {
   std::deque<std::pair<std::string, std::string>> map_cache;  // "job/generation" -> JSON text
 
   Impl(const config::ServerConfig& c, store::Store& s, jobs::JobManager& j, jobs::ReplayRunner& r,
-       jobs::EventHub& h)
-      : cfg(c), store(s), jobs(j), replays(r), hub(h) {}
+       jobs::EventHub& h, const dds::Publisher* d)
+      : cfg(c), store(s), jobs(j), replays(r), hub(h), dds(d) {}
 
   using Handler = std::function<void(const Request&, Response&)>;
   Handler wrap(Handler f) {
@@ -241,8 +242,9 @@ struct ApiServer::Impl {
 };
 
 ApiServer::ApiServer(const config::ServerConfig& config, store::Store& store,
-                     jobs::JobManager& jobs, jobs::ReplayRunner& replays, jobs::EventHub& hub)
-    : impl_(std::make_unique<Impl>(config, store, jobs, replays, hub)) {
+                     jobs::JobManager& jobs, jobs::ReplayRunner& replays, jobs::EventHub& hub,
+                     const dds::Publisher* dds)
+    : impl_(std::make_unique<Impl>(config, store, jobs, replays, hub, dds)) {
   impl_->routes();
 }
 

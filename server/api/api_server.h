@@ -8,6 +8,7 @@
 #include <string>
 
 #include "config/server_json.h"
+#include "dds/publisher.h"
 #include "jobs/event_hub.h"
 #include "jobs/job_manager.h"
 #include "jobs/replay_runner.h"
@@ -17,8 +18,10 @@ namespace swarm::api {
 
 class ApiServer {
  public:
+  // `dds` (may be null) for its counters in /metrics.
   ApiServer(const config::ServerConfig& config, store::Store& store, jobs::JobManager& jobs,
-            jobs::ReplayRunner& replays, jobs::EventHub& hub);
+            jobs::ReplayRunner& replays, jobs::EventHub& hub,
+            const dds::Publisher* dds = nullptr);
   ~ApiServer();
   ApiServer(const ApiServer&) = delete;
   ApiServer& operator=(const ApiServer&) = delete;

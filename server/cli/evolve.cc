@@ -13,6 +13,7 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
+#include "dds/publisher.h"
 #include "jobs/results.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "render/map_png.h"
@@ -89,7 +90,8 @@ int evolve_main(const std::vector<std::string>& argv) {
         "usage: swarmmap evolve JOB.json --out DIR [--threads N] [--seed S] "
         "[--generations G]");
   const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()),
-                  {"out", "threads", "seed", "generations"}, {"quiet"});
+                  {"out", "threads", "seed", "generations", "dds-domain", "dds-config"},
+                  {"quiet", "dds"});
   Experiment e = load_or_usage(argv[0]);
   e.seed = args.u64("seed", e.seed);
   e.generations = static_cast<int>(args.integer("generations", e.generations, 1, kMaxGenerations));
@@ -106,6 +108,34 @@ int evolve_main(const std::vector<std::string>& argv) {
   csv << "generation,best,mean,worst,std,wall_s\n";
   csv.flush();
 
+  // --dds: the same topics as swarmmapd, as job "cli-<spec hash>"
+  std::unique_ptr<dds::Publisher> publisher;
+  const std::string job_id = "cli-" + config::spec_hash(e);
+  if (args.flag("dds") || args.has("dds-domain") || args.has("dds-config")) {
+    dds::DdsOptions o;
+    o.domain_id = static_cast<int>(args.integer("dds-domain", 0, 0, dds::kMaxDomainId));
+    o.config_uri = args.str("dds-config", "");
+    std::string error;
+    publisher = dds::Publisher::create(o, error);
+    if (!publisher) throw std::runtime_error("DDS: " + error);
+    std::printf("DDS: publishing job %s on domain %d\n", job_id.c_str(), o.domain_id);
+  }
+  auto progress = [&](const char* state, const GenerationStats* s, double best_so_far,
+                      double evals_per_s) {
+    if (!publisher) return;
+    dds::ProgressSample p;
+    p.job_id = job_id;
+    p.name = e.name;
+    p.state = state;
+    p.generation = s ? s->generation + 1 : 0;
+    p.generations = e.generations;
+    if (s) p.best = s->best, p.mean = s->mean, p.worst = s->worst;
+    p.best_so_far = best_so_far;
+    p.evaluations_per_second = evals_per_s;
+    publisher->publish(p);
+  };
+  progress("RUNNING", nullptr, 0.0, 0.0);
+
   jobs::ThreadPoolEvaluator evaluator(threads);
   Evolution evo(e);
   g_stop = false;
@@ -118,6 +148,7 @@ int evolve_main(const std::vector<std::string>& argv) {
     const auto t0 = clock::now();
     GenerationStats s = evo.step(evaluator);
     const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+    const int64_t end_ns = dds::unix_ns();
     const double total = std::chrono::duration<double>(clock::now() - start).count();
     csv << s.generation << ',' << format_double(s.best) << ',' << format_double(s.mean) << ','
         << format_double(s.worst) << ',' << format_double(s.std) << ',' << format_double(wall)
@@ -141,6 +172,18 @@ int evolve_main(const std::vector<std::string>& argv) {
       std::filesystem::rename(tmp, dir / "best_map.png");
       write_atomically(dir / "best_map.json", config::map_to_json(grid).dump() + "\n");
     }
+    if (publisher) {
+      progress("RUNNING", &s, std::max(best_ever, s.best), evals_per_gen / wall);
+      dds::MapSample m;
+      m.job_id = job_id;
+      m.generation = s.generation;
+      m.genome_index = s.best_index;
+      const OccupancyGrid grid =
+          jobs::best_genome_map(e, s.best_genome, s.generation, s.best_index, &m.metrics);
+      m.grid = &grid;
+      m.generation_end_ns = end_ns;
+      publisher->publish(m);
+    }
     if (!quiet) {
       const int done = s.generation + 1;
       const double eta = total / done * (e.generations - done);
@@ -154,6 +197,18 @@ int evolve_main(const std::vector<std::string>& argv) {
   }
   std::signal(SIGINT, SIG_DFL);
   if (g_stop) std::printf("stopped after generation %d (Ctrl-C)\n", evo.generation() - 1);
+  if (publisher) {
+    dds::ProgressSample p;
+    p.job_id = job_id;
+    p.name = e.name;
+    p.state = evo.done() ? "SUCCEEDED" : "CANCELLED";
+    p.generation = evo.generation();
+    p.generations = e.generations;
+    p.best_so_far = best_ever;
+    publisher->publish(p);
+    // let subscribers get the last samples before the writers go away with the process
+    publisher->wait_for_acks(2.0);
+  }
   std::printf(
       "outputs in %s: job.json generations.csv best_genome.json best_map.png "
       "best_metrics.json\n",

@@ -28,16 +28,22 @@ const char* kUsage =
     "  validate JOB.json\n"
     "      check a job file; exit 2 listing every problem by path\n"
     "  evolve JOB.json --out DIR [--threads N] [--seed S] [--generations G] [--quiet]\n"
+    "         [--dds] [--dds-domain N] [--dds-config URI]\n"
     "      evolve a controller; writes job.json, generations.csv, best_genome.json,\n"
-    "      best_map.png, best_metrics.json (JOB may be a preset: report, coverage, quick)\n"
+    "      best_map.png, best_metrics.json (JOB may be a preset: report, coverage, quick);\n"
+    "      with --dds also publishes progress and maps as swarmmapd does\n"
     "  replay GENOME.json|--controller braitenberg|random --arena NAME|FILE [--robots N]\n"
     "         [--steps K] [--seeds S1,S2,...] --out DIR\n"
     "      run a genome (or a baseline) on several seeds; maps, trajectories, metrics\n"
+    "  sub --topic progress|map|poses|ros-progress|ros-map|ros-poses [--job ID] [--once]\n"
+    "      [--count N] [--until-done] [--generation N] [--png FILE] [--json FILE]\n"
+    "      [--timeout S] [--domain N] [--dds-config URI] [--quiet]\n"
+    "      receive a DDS topic; exit 0 with what was asked, 3 on timeout\n"
     "  arenas [NAME|FILE]\n"
     "      list the built-in arenas, or validate one and print its resolved JSON\n"
     "  help\n"
     "\n"
-    "exit codes: 0 ok, 1 failure while running, 2 bad arguments or input\n";
+    "exit codes: 0 ok, 1 failure while running, 2 bad arguments or input, 3 sub timed out\n";
 
 int arenas(const std::vector<std::string>& args) {
   if (args.size() > 1) throw UsageError("arenas takes at most one NAME or FILE");
@@ -83,6 +89,7 @@ int main(int argc, char** argv) {
     if (cmd == "validate") return validate_main(rest);
     if (cmd == "evolve") return evolve_main(rest);
     if (cmd == "replay") return replay_main(rest);
+    if (cmd == "sub") return sub_main(rest);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
       std::fputs(kUsage, stdout);
       return kExitOk;

@@ -51,6 +51,23 @@ Result<ServerConfig> server_from_json(const json& j) {
         l.problem("default_page_size", "must not exceed max_page_size");
     }
   }
+  if (r.has("dds")) {
+    Reader d(r.at("dds"), "dds", res.problems);
+    dds::DdsOptions& o = c.dds;
+    if (d.expect_object({"enabled", "domain_id", "config_uri", "ros2", "poses"})) {
+      d.boolean("enabled", o.enabled);
+      read_int(d, "domain_id", o.domain_id, 0, dds::kMaxDomainId);
+      d.string("config_uri", o.config_uri, false, 4096);
+      d.boolean("ros2", o.ros2);
+      if (d.has("poses")) {
+        Reader p(d.at("poses"), "dds.poses", res.problems);
+        if (p.expect_object({"every_steps", "realtime_factor"})) {
+          read_int(p, "every_steps", o.poses_every_steps, 1, 1000000);
+          p.number_in("realtime_factor", o.poses_realtime_factor, 0, 1000);
+        }
+      }
+    }
+  }
   return res;
 }
 

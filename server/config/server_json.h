@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "dds/dds_options.h"
 #include "swarm/problem.h"
 
 namespace swarm::config {
@@ -30,6 +31,7 @@ struct ServerConfig {
   int max_running_jobs = 1;
   std::string web_root = "web";
   ServerLimits limits;
+  dds::DdsOptions dds;
 };
 
 Result<ServerConfig> parse_server_config(std::string_view text);

@@ -13,6 +13,8 @@
 #include "cli/args.h"
 #include "config/job_json.h"
 #include "config/server_json.h"
+#include "dds/bridge.h"
+#include "dds/publisher.h"
 #include "jobs/event_hub.h"
 #include "jobs/job_manager.h"
 #include "jobs/replay_runner.h"
@@ -23,14 +25,15 @@ namespace {
 constexpr const char* kUsage =
     "usage: swarmmapd [--config FILE] [--bind ADDR] [--port N] [--data-dir DIR] "
     "[--workers N]\n"
-    "                 [--max-running-jobs N] [--web-root DIR] [--submit PRESET]";
+    "                 [--max-running-jobs N] [--web-root DIR] [--submit PRESET]\n"
+    "                 [--dds on|off] [--dds-domain N] [--dds-config URI]";
 
 int run(const std::vector<std::string>& argv) {
   using namespace swarm;
-  const cli::Args args(
-      argv,
-      {"config", "bind", "port", "data-dir", "workers", "max-running-jobs", "web-root", "submit"},
-      {});
+  const cli::Args args(argv,
+                       {"config", "bind", "port", "data-dir", "workers", "max-running-jobs",
+                        "web-root", "submit", "dds", "dds-domain", "dds-config"},
+                       {});
   config::ServerConfig cfg;
   if (args.has("config")) {
     auto c = config::load_server_config(args.required("config"));
@@ -48,6 +51,10 @@ int run(const std::vector<std::string>& argv) {
   cfg.max_running_jobs =
       static_cast<int>(args.integer("max-running-jobs", cfg.max_running_jobs, 1, 64));
   cfg.web_root = args.str("web-root", cfg.web_root);
+  cfg.dds.enabled = args.on_off("dds", cfg.dds.enabled);
+  cfg.dds.domain_id =
+      static_cast<int>(args.integer("dds-domain", cfg.dds.domain_id, 0, dds::kMaxDomainId));
+  cfg.dds.config_uri = args.str("dds-config", cfg.dds.config_uri);
   std::optional<Experiment> preset;
   if (args.has("submit")) {
     auto job = config::load_job(args.required("submit"));
@@ -75,7 +82,21 @@ int run(const std::vector<std::string>& argv) {
   jobs::JobManager manager(*db, hub,
                            {cfg.workers, cfg.max_running_jobs, cfg.limits.max_queued_jobs});
   jobs::ReplayRunner replays(*db, hub, cfg.limits.max_queued_replays);
-  api::ApiServer server(cfg, *db, manager, replays, hub);
+  // DDS is a window on the jobs, not a part of them: if it cannot start, say so and go on
+  std::unique_ptr<dds::Publisher> publisher;
+  std::unique_ptr<dds::Bridge> bridge;
+  if (cfg.dds.enabled) {
+    std::string error;
+    publisher = dds::Publisher::create(cfg.dds, error);
+    if (publisher) {
+      bridge = std::make_unique<dds::Bridge>(*publisher, *db);
+      manager.add_listener(bridge.get());
+      replays.set_listener(bridge.get());
+    } else {
+      std::fprintf(stderr, "swarmmapd: DDS off: %s\n", error.c_str());
+    }
+  }
+  api::ApiServer server(cfg, *db, manager, replays, hub, publisher.get());
   const int port = server.bind();
   if (port < 0) {
     std::fprintf(stderr, "swarmmapd: cannot listen on %s:%d (in use, or not an address here)\n",
@@ -93,9 +114,14 @@ int run(const std::vector<std::string>& argv) {
     std::printf("swarmmapd: %s job %s (%s)\n", created ? "submitted" : "already have",
                 rec.id.c_str(), rec.name.c_str());
   }
-  std::printf("swarmmapd: listening on http://%s:%d/ (data %s, %s)\n", cfg.bind.c_str(), port,
+  const std::string dds_text =
+      publisher ? "DDS domain " + std::to_string(cfg.dds.domain_id) +
+                      (cfg.dds.config_uri.empty() ? "" : " (" + cfg.dds.config_uri + ")")
+                : std::string("DDS off");
+  std::printf("swarmmapd: listening on http://%s:%d/ (data %s, %s, %s)\n", cfg.bind.c_str(), port,
               db->database_path().c_str(),
-              cfg.workers ? (std::to_string(cfg.workers) + " workers").c_str() : "all cores");
+              cfg.workers ? (std::to_string(cfg.workers) + " workers").c_str() : "all cores",
+              dds_text.c_str());
   std::fflush(stdout);
 
   std::atomic<bool> signalled{false};
@@ -107,6 +133,7 @@ int run(const std::vector<std::string>& argv) {
     std::printf("swarmmapd: signal %d: checkpointing and stopping\n", sig);
     std::fflush(stdout);
     hub.shutdown();  // ends event streams
+    if (bridge) bridge->shutdown();
     server.stop();
   });
   server.serve();

@@ -73,23 +73,33 @@ JobManager::Runner* JobManager::runner_of(const std::string& id) {
   return nullptr;
 }
 
+void JobManager::tell_state(const std::string& id) {
+  if (listeners_.empty()) return;
+  if (auto j = store_.job(id))
+    for (JobListener* l : listeners_) l->on_job_state(*j);
+}
+
 ActionResult JobManager::submit(const Experiment& e, const std::string& spec_json,
                                 const std::string& request_id, JobRecord& out, bool& created) {
-  std::lock_guard<std::mutex> lock(mu_);
   created = false;
-  if (!request_id.empty()) {
-    if (auto j = store_.job_by_request_id(request_id)) {
-      out = *j;
-      return ActionResult::kOk;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!request_id.empty()) {
+      if (auto j = store_.job_by_request_id(request_id)) {
+        out = *j;
+        return ActionResult::kOk;
+      }
     }
+    if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs)
+      return ActionResult::kQueueFull;
+    out = store_.create_job(e.name.empty() ? "job" : e.name, spec_json, request_id, e.generations,
+                            store::now_rfc3339());
+    created = true;
+    queue_.push_back(out.id);
   }
-  if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs) return ActionResult::kQueueFull;
-  out = store_.create_job(e.name.empty() ? "job" : e.name, spec_json, request_id, e.generations,
-                          store::now_rfc3339());
-  created = true;
-  queue_.push_back(out.id);
   wake_.notify_all();
   hub_.notify(out.id);
+  tell_state(out.id);
   return ActionResult::kOk;
 }
 
@@ -118,6 +128,7 @@ ActionResult JobManager::act(const std::string& id, JobAction action, JobRecord&
     out = *store_.job(id);
   }
   hub_.notify(id);
+  tell_state(id);
   return ActionResult::kOk;
 }
 
@@ -165,6 +176,7 @@ void JobManager::run(Runner& runner) {
       runner.job_id.clear();
     }
     hub_.notify(id);
+    tell_state(id);
   }
 }
 
@@ -212,6 +224,9 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
       } catch (const EvaluationCancelled&) {
         break;  // the generation is dropped; the checkpoint before it stays
       }
+      const int64_t end_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::system_clock::now().time_since_epoch())
+                                 .count();
       store::GenerationRecord g;
       g.generation = s.generation;
       g.best = s.best;
@@ -231,6 +246,9 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
       store_.commit_generation(id, g, evo->population());
       ++generations_committed_;
       hub_.notify(id);
+      if (!listeners_.empty())
+        if (auto rec = store_.job(id))
+          for (JobListener* l : listeners_) l->on_generation(*rec, e, s, end_ns);
     }
     finished = evo->done();
   } catch (const std::exception& ex) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "jobs/event_hub.h"
+#include "jobs/listeners.h"
 #include "store/store.h"
 #include "swarm/evaluation.h"
 
@@ -34,6 +35,8 @@ class JobManager {
   JobManager(const JobManager&) = delete;
   JobManager& operator=(const JobManager&) = delete;
 
+  // Before start(): another party to tell of state changes and generations.
+  void add_listener(JobListener* listener) { listeners_.push_back(listener); }
   // Re-queues the jobs the store says were running or queued, then starts the runners.
   void start();
   // Interrupts running jobs after the genomes being evaluated (their last committed generation
@@ -62,6 +65,7 @@ class JobManager {
   void run(Runner& runner);
   void run_job(Runner& runner, const std::string& id);
   Runner* runner_of(const std::string& id);
+  void tell_state(const std::string& id);
 
   store::Store& store_;
   EventHub& hub_;
@@ -73,6 +77,7 @@ class JobManager {
   bool stopping_ = false;
   bool started_ = false;
   std::atomic<int64_t> generations_committed_{0};
+  std::vector<JobListener*> listeners_;
 };
 
 }  // namespace swarm::jobs

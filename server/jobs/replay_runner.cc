@@ -26,6 +26,26 @@ ControllerFactory controllers_for(const config::ReplayRequest& q, const Experime
   return neural_controllers(net, e.sim.epuck);
 }
 
+// Records the trajectory (if asked) and tells the listener (if any) of each step.
+class RunObserver final : public StepObserver {
+ public:
+  RunObserver(TrajectoryRecorder* recorder, ReplayListener* listener, const std::string& id,
+              int run, const std::string& arena, int64_t seed)
+      : recorder_(recorder), listener_(listener), id_(id), run_(run), arena_(arena), seed_(seed) {}
+  void on_step(const Simulation& sim) override {
+    if (recorder_) recorder_->on_step(sim);
+    if (listener_) listener_->on_replay_step(id_, run_, arena_, seed_, sim);
+  }
+
+ private:
+  TrajectoryRecorder* recorder_;
+  ReplayListener* listener_;
+  const std::string& id_;
+  int run_;
+  const std::string& arena_;
+  int64_t seed_;
+};
+
 nlohmann::json trajectory_json(const std::vector<TrajectoryRow>& rows, int robots) {
   // poses[step][robot] = [x, y, yaw]
   nlohmann::json steps = nlohmann::json::array();
@@ -42,7 +62,8 @@ nlohmann::json trajectory_json(const std::vector<TrajectoryRow>& rows, int robot
 
 }  // namespace
 
-nlohmann::json run_replay(const config::ReplayRequest& q, const std::atomic<bool>* stop) {
+nlohmann::json run_replay(const config::ReplayRequest& q, const std::atomic<bool>* stop,
+                          ReplayListener* listener, const std::string& replay_id) {
   nlohmann::json runs = nlohmann::json::array();
   nlohmann::json matrix = nlohmann::json::array();
   for (size_t a = 0; a < q.arenas.size(); ++a) {
@@ -53,9 +74,11 @@ nlohmann::json run_replay(const config::ReplayRequest& q, const std::atomic<bool
       if (stop && stop->load()) throw ReplayStopped();
       OccupancyGrid grid;
       TrajectoryRecorder recorder;
+      RunObserver observer(q.trajectories ? &recorder : nullptr, listener, replay_id,
+                           static_cast<int>(runs.size()), e.sim.arena.name, seed);
       TrialOutputs out;
       out.grid = &grid;
-      if (q.trajectories) out.observer = &recorder;
+      out.observer = &observer;
       const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), out);
       nlohmann::json run = replay_run_json(seed, r);
       arena_runs.push_back(run);
@@ -132,7 +155,7 @@ void ReplayRunner::run() {
     try {
       auto parsed = config::replay_request_from_json(nlohmann::json::parse(rec->request_json));
       if (!parsed.ok()) throw std::runtime_error(to_string(parsed.problems.front()));
-      const nlohmann::json result = run_replay(parsed.value, &stop_);
+      const nlohmann::json result = run_replay(parsed.value, &stop_, listener_, id);
       store_.finish_replay(id, JobState::kSucceeded, result.dump(), "", store::now_rfc3339());
       ++completed_;
     } catch (const ReplayStopped&) {

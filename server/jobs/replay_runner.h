@@ -14,15 +14,18 @@
 
 #include "config/replay_json.h"
 #include "jobs/event_hub.h"
+#include "jobs/listeners.h"
 #include "store/store.h"
 
 namespace swarm::jobs {
 
 // Runs a resolved request to its result document: per run (arena x seed) the metrics, the map
 // in the ROS convention and, if asked, the trajectories; per arena the means (the
-// generalisation matrix); the overall mean. `stop` is checked between runs (nullptr: never).
+// generalisation matrix); the overall mean. `stop` is checked between runs (nullptr: never);
+// `listener` hears of every step, as replay `replay_id`.
 nlohmann::json run_replay(const config::ReplayRequest& request,
-                          const std::atomic<bool>* stop = nullptr);
+                          const std::atomic<bool>* stop = nullptr,
+                          ReplayListener* listener = nullptr, const std::string& replay_id = "");
 
 class ReplayRunner {
  public:
@@ -30,6 +33,8 @@ class ReplayRunner {
   ~ReplayRunner();  // stop()
   void start();     // re-queues stored QUEUED and RUNNING replays, starts the thread
   void stop();
+  // Before start(): who hears of every step of every replay.
+  void set_listener(ReplayListener* listener) { listener_ = listener; }
   // Stores a resolved request and queues it; false when the queue is full.
   bool submit(const config::ReplayRequest& request, store::ReplayRecord& out);
   int64_t completed() const { return completed_.load(); }
@@ -47,6 +52,7 @@ class ReplayRunner {
   bool started_ = false;
   std::thread thread_;
   std::atomic<int64_t> completed_{0};
+  ReplayListener* listener_ = nullptr;
 };
 
 }  // namespace swarm::jobs

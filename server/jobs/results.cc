@@ -31,12 +31,15 @@ nlohmann::json genome_metrics_json(const GenomeResult& r) {
           {"trials", trials}};
 }
 
-OccupancyGrid best_genome_map(const Experiment& e, const Genome& genes, int generation, int index) {
+OccupancyGrid best_genome_map(const Experiment& e, const Genome& genes, int generation, int index,
+                              MapMetrics* metrics) {
   OccupancyGrid grid;
   auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
   TrialOutputs out;
   out.grid = &grid;
-  run_trial(e, neural_controllers(net, e.sim.epuck), trial_seed(e.seed, generation, index, 0), out);
+  const TrialResult r = run_trial(e, neural_controllers(net, e.sim.epuck),
+                                  trial_seed(e.seed, generation, index, 0), out);
+  if (metrics) *metrics = r.map;
   return grid;
 }
 

@@ -14,8 +14,9 @@ namespace swarm::jobs {
 nlohmann::json genome_metrics_json(const GenomeResult& r);
 
 // The map of a generation's best genome: its first trial run again (trials are seeded from
-// identities, so this is the very trial the GA scored).
-OccupancyGrid best_genome_map(const Experiment& e, const Genome& genes, int generation, int index);
+// identities, so this is the very trial the GA scored). `metrics` (if given) gets its metrics.
+OccupancyGrid best_genome_map(const Experiment& e, const Genome& genes, int generation, int index,
+                              MapMetrics* metrics = nullptr);
 
 // One replay run: the metrics of a trial on `seed` (fitness, failure, coverage, precision,
 // recall, connectivity, path lengths).

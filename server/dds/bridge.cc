@@ -1,0 +1,93 @@
+#include "dds/bridge.h"
+
+#include <thread>
+
+#include "jobs/results.h"
+
+namespace swarm::dds {
+
+Bridge::Bridge(Publisher& publisher, store::Store& store) : publisher_(publisher), store_(store) {}
+
+namespace {
+ProgressSample progress_of(const store::JobRecord& j) {
+  ProgressSample p;
+  p.job_id = j.id;
+  p.name = j.name;
+  p.state = store::state_name(j.state);
+  p.generation = j.generations_done;
+  p.generations = j.total_generations;
+  p.best_so_far = j.best_fitness;
+  p.mean = j.last_mean_fitness;
+  p.evaluations_per_second = j.evals_per_s;
+  return p;
+}
+}  // namespace
+
+void Bridge::on_job_state(const store::JobRecord& job) {
+  ProgressSample p = progress_of(job);
+  if (job.generations_done > 0)
+    if (auto g = store_.generation(job.id, job.generations_done - 1)) {
+      p.best = g->best;
+      p.mean = g->mean;
+      p.worst = g->worst;
+    }
+  publisher_.publish(p);
+}
+
+void Bridge::on_generation(const store::JobRecord& job, const Experiment& e,
+                           const GenerationStats& s, int64_t end_ns) {
+  ProgressSample p = progress_of(job);
+  p.best = s.best;
+  p.mean = s.mean;
+  p.worst = s.worst;
+  publisher_.publish(p);
+  MapSample m;
+  m.job_id = job.id;
+  m.generation = s.generation;
+  m.genome_index = s.best_index;
+  const OccupancyGrid grid =
+      jobs::best_genome_map(e, s.best_genome, s.generation, s.best_index, &m.metrics);
+  m.grid = &grid;
+  m.generation_end_ns = end_ns;
+  publisher_.publish(m);
+}
+
+void Bridge::on_replay_step(const std::string& replay_id, int run, const std::string& arena,
+                            int64_t seed, const Simulation& sim) {
+  const DdsOptions& o = publisher_.options();
+  const int64_t step = sim.steps_done();
+  if (o.poses_every_steps > 1 && step % o.poses_every_steps != 0) return;
+  if (o.poses_realtime_factor > 0) {
+    // step k goes out at run start + k dt / factor
+    std::unique_lock<std::mutex> lock(mu_);
+    const std::string key = replay_id + "/" + std::to_string(run);
+    if (key != run_key_) {
+      run_key_ = key;
+      run_start_ = std::chrono::steady_clock::now();
+    }
+    const auto due =
+        run_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(step * sim.spec().physics.control_period_s /
+                                                       o.poses_realtime_factor));
+    cv_.wait_until(lock, due, [&] { return shutdown_; });
+  }
+  PosesSample p;
+  p.replay_id = replay_id;
+  p.run = run;
+  p.arena = arena;
+  p.seed = seed;
+  p.step = step;
+  p.poses = &sim.poses();
+  p.frames = &sim.frames();
+  publisher_.publish(p);
+}
+
+void Bridge::shutdown() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    shutdown_ = true;
+  }
+  cv_.notify_all();
+}
+
+}  // namespace swarm::dds

@@ -1,0 +1,39 @@
+// Connects swarmmapd's job manager and replay runner to the DDS publisher: progress after every
+// generation and state change, the map of each generation's best genome, poses during replays
+// (every k-th step, optionally slowed to the simulated rate).
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+
+#include "dds/publisher.h"
+#include "jobs/listeners.h"
+#include "store/store.h"
+
+namespace swarm::dds {
+
+class Bridge final : public jobs::JobListener, public jobs::ReplayListener {
+ public:
+  Bridge(Publisher& publisher, store::Store& store);
+  void on_job_state(const store::JobRecord& job) override;
+  void on_generation(const store::JobRecord& job, const Experiment& e, const GenerationStats& stats,
+                     int64_t end_ns) override;
+  void on_replay_step(const std::string& replay_id, int run, const std::string& arena, int64_t seed,
+                      const Simulation& sim) override;
+  // Ends every wait for the simulated rate (at shutdown).
+  void shutdown();
+
+ private:
+  Publisher& publisher_;
+  store::Store& store_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool shutdown_ = false;
+  // per replay run: when its first step was published
+  std::string run_key_;
+  std::chrono::steady_clock::time_point run_start_;
+};
+
+}  // namespace swarm::dds
