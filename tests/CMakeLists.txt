@@ -41,6 +41,7 @@ add_dependencies(server_tests swarmmap)
 swarm_test(service_tests
   server/api_test.cc
   server/daemon_test.cc
+  server/dds_test.cc
   server/store_test.cc
 )
 target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB)

@@ -373,6 +373,23 @@ std::string ApiServer::Impl::metrics_text() {
                 "# TYPE swarmmap_event_streams gauge\nswarmmap_event_streams %d\n",
                 streams.load());
   out += line;
+  if (dds) {
+    const dds::PublishCounters c = dds->counters();
+    std::snprintf(line, sizeof line,
+                  "# HELP swarmmap_dds_samples_total Samples published over DDS, by kind.\n"
+                  "# TYPE swarmmap_dds_samples_total counter\n"
+                  "swarmmap_dds_samples_total{kind=\"progress\"} %llu\n"
+                  "swarmmap_dds_samples_total{kind=\"map\"} %llu\n"
+                  "swarmmap_dds_samples_total{kind=\"poses\"} %llu\n"
+                  "# HELP swarmmap_dds_write_failures_total Failed DDS writes.\n"
+                  "# TYPE swarmmap_dds_write_failures_total counter\n"
+                  "swarmmap_dds_write_failures_total %llu\n",
+                  static_cast<unsigned long long>(c.progress),
+                  static_cast<unsigned long long>(c.maps),
+                  static_cast<unsigned long long>(c.poses),
+                  static_cast<unsigned long long>(c.failures));
+    out += line;
+  }
   return out;
 }
 

@@ -148,6 +148,7 @@ int sub_main(const std::vector<std::string>& argv) {
         std::printf("writer on %s: type %s\n", dds::topic_name(topic), t.c_str());
         told_type = true;
       }
+      std::fflush(stdout);
     }
     for (const dds::Sample& s : samples) {
       // ROS maps and poses carry no job id: every sample counts

@@ -1,0 +1,286 @@
+// Tests for server/dds: swarmmapd (or `swarmmap evolve --dds`) publishes while a separate
+// `swarmmap sub` process receives, over the loopback configuration, each test on a domain of its
+// own: late joiners get the latest map and progress, the map equals the REST API's cell for
+// cell, the ROS 2 topics carry the ROS type names, replays stream poses.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "dds/participant.h"
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+fs::path temp_path(const std::string& name) {
+  const auto d =
+      fs::path(::testing::TempDir()) / ("swarmmap_dds_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CommandRun {
+  int code = -1;
+  std::string output;
+};
+
+// Runs a command to its end (stdout and stderr).
+CommandRun run(const std::string& cmd) {
+  CommandRun r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string bin(const std::string& name) {
+  return std::string(SWARM_BINARY_DIR) + "/" + name;
+}
+
+// A background process (its output in a file), killed at the end of the test if still running.
+class Process {
+ public:
+  Process(const std::string& cmd, const fs::path& log) : log_(log) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  ~Process() {
+    if (pid_ > 0 && code_ < 0) {
+      ::kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  int wait(double timeout_s) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (code_ < 0 && std::chrono::steady_clock::now() < until) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_)
+        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return code_;
+  }
+  std::string log() const { return read_file(log_); }
+  // waits until the log contains `text`
+  bool wait_for(const std::string& text, double timeout_s) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < until) {
+      if (log().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = -1;
+  int code_ = -1;
+};
+
+// swarmmapd on `domain` with the built-in loopback DDS configuration.
+class Server {
+ public:
+  Server(const std::string& name, int domain)
+      : proc_(bin("swarmmapd") + " --port 0 --workers 2 --data-dir " +
+                  temp_path(name + "_data").string() + " --dds-domain " + std::to_string(domain),
+              temp_path(name + "_log")) {
+    if (!proc_.wait_for("listening on http://127.0.0.1:", 30)) return;
+    const std::string log = proc_.log();
+    port_ = std::stoi(log.substr(log.find("127.0.0.1:") + 10));
+  }
+  int port() const { return port_; }
+  json get(const std::string& path) {
+    httplib::Client c("127.0.0.1", port_);
+    auto r = c.Get(path.c_str());
+    return r ? json::parse(r->body, nullptr, false) : json();
+  }
+  json post(const std::string& path, const std::string& body) {
+    httplib::Client c("127.0.0.1", port_);
+    auto r = c.Post(path.c_str(), body, "application/json");
+    return r ? json::parse(r->body, nullptr, false) : json();
+  }
+  json wait_state(const std::string& path, const std::string& state) {
+    json j;
+    for (int i = 0; i < 6000; ++i) {
+      j = get(path);
+      if (j.value("state", "") == state) return j;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ADD_FAILURE() << path << " never " << state << ": " << j.dump().substr(0, 300);
+    return j;
+  }
+  std::string log() const { return proc_.log(); }
+
+ private:
+  Process proc_;
+  int port_ = 0;
+};
+
+std::string sub(int domain, const std::string& args) {
+  return bin("swarmmap") + " sub --domain " + std::to_string(domain) + " " + args;
+}
+
+TEST(Dds, ALateSubscriberGetsTheLatestMapEqualToTheRestApis) {
+  constexpr int kDomain = 151;
+  Server s("late", kDomain);
+  ASSERT_GT(s.port(), 0) << s.log();
+  const std::string id = s.post(
+      "/v1/jobs", read_file(std::string(SWARM_SOURCE_DIR) + "/configs/jobs/quick.json"))["id"];
+  s.wait_state("/v1/jobs/" + id, "SUCCEEDED");
+  // subscribed only now: transient-local QoS hands over the last sample
+  const fs::path received = temp_path("late_map.json"), png = temp_path("late_map.png");
+  const CommandRun m = run(sub(kDomain, "--topic map --job " + id + " --once --timeout 20 --json " +
+                                            received.string() + " --png " + png.string()));
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_NE(m.output.find("type swarmmap::SharedMap"), std::string::npos) << m.output;
+  const json got = json::parse(read_file(received));
+  const json served = s.get("/v1/jobs/" + id + "/map");
+  EXPECT_EQ(got["generation"], 7);
+  EXPECT_EQ(got["generation"], served["generation"]);
+  EXPECT_EQ(got["width"], served["width"]);
+  EXPECT_EQ(got["height"], served["height"]);
+  EXPECT_EQ(got["resolution_m"], served["resolution_m"]);
+  EXPECT_EQ(got["origin_m"], served["origin_m"]);
+  ASSERT_EQ(got["cells"].size(), served["cells"].size());
+  EXPECT_EQ(got["cells"], served["cells"]);  // cell for cell
+  const json metrics = s.get("/v1/jobs/" + id + "/metrics?generation=7");
+  EXPECT_EQ(got["coverage"], metrics["trials"][0]["coverage"]);  // the first trial's map
+  EXPECT_GT(fs::file_size(png), 100u);
+
+  const CommandRun p =
+      run(sub(kDomain, "--topic progress --job " + id + " --until-done --timeout 20"));
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_NE(p.output.find("progress " + id + " SUCCEEDED generation 8/8"), std::string::npos)
+      << p.output;
+  // nothing for a job that does not exist: a timeout, exit 3
+  const CommandRun none = run(sub(kDomain, "--topic map --job job-999999 --once --timeout 1"));
+  EXPECT_EQ(none.code, 3) << none.output;
+  EXPECT_NE(none.output.find("timed out"), std::string::npos);
+}
+
+TEST(Dds, Ros2TopicsCarryRosTypesAndAValidGrid) {
+  constexpr int kDomain = 152;
+  Server s("ros", kDomain);
+  ASSERT_GT(s.port(), 0) << s.log();
+  const std::string id = s.post(
+      "/v1/jobs", read_file(std::string(SWARM_SOURCE_DIR) + "/configs/jobs/quick.json"))["id"];
+  s.wait_state("/v1/jobs/" + id, "SUCCEEDED");
+  const fs::path received = temp_path("ros_map.json");
+  const CommandRun m =
+      run(sub(kDomain, "--topic ros-map --once --timeout 20 --json " + received.string()));
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_NE(m.output.find("writer on rt/swarmmap/map: type nav_msgs::msg::dds_::OccupancyGrid_"),
+            std::string::npos)
+      << m.output;
+  const json got = json::parse(read_file(received));
+  EXPECT_EQ(got["frame_id"], "map");
+  EXPECT_EQ(got["orientation"], json::array({0.0, 0.0, 0.0, 1.0}));  // a valid quaternion
+  EXPECT_EQ(got["data_length"].get<size_t>(),
+            got["width"].get<size_t>() * got["height"].get<size_t>());
+  EXPECT_EQ(got["cells"], s.get("/v1/jobs/" + id + "/map")["cells"]);
+  const CommandRun p = run(sub(kDomain, "--topic ros-progress --once --timeout 20"));
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_NE(p.output.find("type std_msgs::msg::dds_::String_"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find("SUCCEEDED"), std::string::npos) << p.output;
+}
+
+TEST(Dds, ReplaysStreamPosesWithLinks) {
+  constexpr int kDomain = 153;
+  Server s("poses", kDomain);
+  ASSERT_GT(s.port(), 0) << s.log();
+  // volatile topics: the subscribers must be there before the replay starts
+  Process own(sub(kDomain, "--topic poses --count 150 --timeout 60"), temp_path("poses_sub"));
+  Process ros(sub(kDomain, "--topic ros-poses --count 150 --timeout 60"),
+              temp_path("poses_ros_sub"));
+  ASSERT_TRUE(own.wait_for("writer on swarmmap/poses", 30)) << own.log();
+  ASSERT_TRUE(ros.wait_for("writer on rt/swarmmap/poses", 30)) << ros.log();
+  const json r = s.post("/v1/replays", R"({"controller": "braitenberg", "arenas": ["empty"],
+                                          "robots": 6, "steps": 200, "seeds": [3]})");
+  ASSERT_TRUE(r.contains("id")) << r.dump();
+  EXPECT_EQ(own.wait(60), 0) << own.log();
+  EXPECT_EQ(ros.wait(60), 0) << ros.log();
+  const std::string text = own.log();
+  // (the first steps may go out before the writer has matched the new reader)
+  EXPECT_NE(text.find("poses " + r["id"].get<std::string>() + " run 0 empty seed 3 step "),
+            std::string::npos)
+      << text.substr(0, 500);
+  // the robots start close together with R&B on: some steps carry links
+  EXPECT_TRUE(std::regex_search(text, std::regex("robots 6 links [1-9]"))) << text.substr(0, 500);
+  EXPECT_NE(text.find("links"), std::string::npos);
+  EXPECT_NE(ros.log().find("ros-poses frame map poses 6"), std::string::npos) << ros.log();
+  s.wait_state("/v1/replays/" + r["id"].get<std::string>() + "?view=BASIC", "SUCCEEDED");
+  httplib::Client c("127.0.0.1", s.port());
+  auto metrics = c.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_NE(metrics->body.find("swarmmap_dds_samples_total{kind=\"poses\"} 200"), std::string::npos)
+      << metrics->body;
+  EXPECT_NE(metrics->body.find("swarmmap_dds_write_failures_total 0"), std::string::npos);
+}
+
+TEST(Dds, EvolveWithDdsPublishesTheSameTopics) {
+  constexpr int kDomain = 154;
+  Process progress(sub(kDomain, "--topic progress --until-done --timeout 90"),
+                   temp_path("cli_sub"));
+  Process maps(sub(kDomain, "--topic map --generation 7 --timeout 90"), temp_path("cli_maps"));
+  // give discovery a moment: the CLI's writers are transient-local, but leave when it ends
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const CommandRun evolve =
+      run(bin("swarmmap") + " evolve quick --quiet --dds --dds-domain " + std::to_string(kDomain) +
+          " --out " + temp_path("cli_out").string());
+  ASSERT_EQ(evolve.code, 0) << evolve.output;
+  EXPECT_NE(evolve.output.find("DDS: publishing job cli-"), std::string::npos);
+  EXPECT_EQ(progress.wait(90), 0) << progress.log();
+  EXPECT_NE(progress.log().find("SUCCEEDED generation 8/8"), std::string::npos) << progress.log();
+  EXPECT_EQ(maps.wait(90), 0) << maps.log();
+  EXPECT_NE(maps.log().find("map cli-"), std::string::npos) << maps.log();
+}
+
+TEST(Dds, BuiltInConfigIsTheShippedLoopbackFile) {
+  // the file without its comments, header and layout whitespace
+  std::string file = read_file(std::string(SWARM_SOURCE_DIR) + "/configs/cyclonedds-loopback.xml");
+  for (size_t a; (a = file.find("<!--")) != std::string::npos;)
+    file.erase(a, file.find("-->", a) + 3 - a);
+  file.erase(0, file.find("<CycloneDDS"));
+  std::string compact;
+  bool in_tag = false;
+  for (char c : file) {
+    if (c == '<') in_tag = true;
+    if (c == '>') in_tag = false;
+    if (!in_tag && (c == ' ' || c == '\n')) continue;
+    compact += c;
+  }
+  EXPECT_EQ(compact, swarm::dds::kLoopbackConfig);
+}
+
+}  // namespace
