@@ -55,6 +55,7 @@ add_test(NAME engine_bench_smoke
          COMMAND engine_bench --benchmark_min_time=0.001 --benchmark_filter=robots:4)
 set_tests_properties(engine_bench_smoke PROPERTIES LABELS bench)
 add_executable(service_bench bench/service_bench.cc)
-target_link_libraries(service_bench PRIVATE swarm_store benchmark::benchmark)
+target_link_libraries(service_bench PRIVATE swarm_store swarm_dds swarm_jobs swarm_config
+                      benchmark::benchmark)
 add_test(NAME service_bench_smoke COMMAND service_bench --benchmark_min_time=0.001)
 set_tests_properties(service_bench_smoke PROPERTIES LABELS bench)

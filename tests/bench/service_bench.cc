@@ -5,6 +5,10 @@
 
 #include <filesystem>
 
+#include "config/job_json.h"
+#include "dds/publisher.h"
+#include "jobs/results.h"
+#include "dds/subscriber.h"
 #include "store/store.h"
 
 namespace {
@@ -33,6 +37,62 @@ BENCHMARK(BM_CommitGeneration)
     ->Arg(1000)
     ->ArgName("population")
     ->Unit(benchmark::kMillisecond);
+
+// Publishing one map (swarmmap/map and rt/swarmmap/map): ROS conversion, serialisation and
+// delivery; with_reader 1 adds a matched reader in another participant of this process (local
+// delivery; between processes see README.md for the measured latency).
+void BM_PublishMap(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  swarm::dds::DdsOptions o;
+  o.domain_id = 200 + static_cast<int>(getpid() % 20);
+  std::string error;
+  auto pub = swarm::dds::Publisher::create(o, error);
+  if (!pub) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  std::unique_ptr<swarm::dds::Subscriber> sub;
+  if (state.range(2)) sub = swarm::dds::Subscriber::create(o, swarm::dds::Topic::kMap, error);
+  swarm::OccupancyGrid g;
+  g.width = w;
+  g.height = h;
+  g.log_odds.assign(g.size(), 0);
+  g.visited.assign(g.size(), 0);
+  for (size_t k = 0; k < g.size(); k += 3) g.log_odds[k] = static_cast<int16_t>(k % 7000 - 3500);
+  swarm::dds::MapSample m;
+  m.job_id = "job-000001";
+  m.grid = &g;
+  std::vector<swarm::dds::Sample> got;
+  for (auto _ : state) {
+    pub->publish(m);
+    ++m.generation;
+    if (sub) {
+      got.clear();
+      sub->take(0.0, got);
+    }
+  }
+  state.SetLabel(std::to_string(w) + "x" + std::to_string(h));
+}
+BENCHMARK(BM_PublishMap)
+    ->Args({120, 200, 0})
+    ->Args({120, 200, 1})
+    ->Args({1000, 1000, 0})
+    ->Args({1000, 1000, 1})
+    ->ArgNames({"w", "h", "with_reader"})
+    ->Unit(benchmark::kMillisecond);
+
+// What swarmmapd adds to a generation before publishing: the map of its best genome (its first
+// trial run again), for the report preset (4 robots, 1000 steps, environment_1).
+void BM_BestGenomeMapReport(benchmark::State& state) {
+  const auto job = swarm::config::load_job("report");
+  swarm::Rng rng(1);
+  const auto genomes = swarm::random_population(1, swarm::weight_count(job.value.network), rng);
+  for (auto _ : state) {
+    swarm::MapMetrics m;
+    benchmark::DoNotOptimize(swarm::jobs::best_genome_map(job.value, genomes[0], 0, 0, &m));
+  }
+}
+BENCHMARK(BM_BestGenomeMapReport)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
