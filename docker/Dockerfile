@@ -1,0 +1,32 @@
+# swarmmapd in a container. Build from the repository root:
+#   docker build -f docker/Dockerfile -t swarmmap .
+#   docker run --rm -p 127.0.0.1:8080:8080 -v swarmmap-data:/data swarmmap
+# The server listens on all interfaces inside the container (its own network namespace); publish
+# the port on 127.0.0.1 as above unless you mean to expose it. DDS stays on the container's
+# loopback unless CYCLONEDDS_URI names another configuration (e.g. with --network host).
+
+FROM debian:12 AS build
+ENV DEBIAN_FRONTEND=noninteractive
+WORKDIR /src
+# the dependency list lives in one place: scripts/setup-deps
+COPY scripts/setup-deps scripts/setup-deps
+RUN scripts/setup-deps && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWARM_BUILD_TESTS=OFF \
+ && cmake --build build -j "$(nproc)" --target swarmmap swarmmapd
+
+FROM debian:12-slim
+ENV DEBIAN_FRONTEND=noninteractive
+# runtime libraries only
+RUN apt-get update -q \
+ && apt-get install -y -q --no-install-recommends \
+      libbullet3.24 libpng16-16 libsqlite3-0 libcpp-httplib0.11 libddsc0debian curl \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --create-home --home-dir /data swarmmap
+COPY --from=build /src/build/swarmmap /src/build/swarmmapd /usr/local/bin/
+COPY --from=build /src/configs /etc/swarmmap
+USER swarmmap
+VOLUME /data
+EXPOSE 8080
+HEALTHCHECK --interval=30s --timeout=3s CMD ["curl", "-fsS", "http://127.0.0.1:8080/healthz"]
+ENTRYPOINT ["/usr/local/bin/swarmmapd", "--bind", "0.0.0.0", "--port", "8080", "--data-dir", "/data"]
