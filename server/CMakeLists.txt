@@ -38,17 +38,27 @@ target_include_directories(swarm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_jobs PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads)
 
 find_package(PNG REQUIRED)
+# OSMesa: off-screen GL on the CPU (llvmpipe). Link libOSMesa only, never libGL as well.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(swarm_render STATIC
+  render/gl_renderer.cc
+  render/image.cc
   render/map_png.cc
+  render/map_raster.cc
+  render/map_scene.cc
+  render/render_service.cc
+  render/stroke_font.cc
 )
 target_include_directories(swarm_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_render PUBLIC swarm_engine PRIVATE PNG::PNG)
+target_link_libraries(swarm_render PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE PNG::PNG PkgConfig::OSMESA)
 
 add_library(swarm_cli_lib STATIC
   cli/args.cc
   cli/bench.cc
   cli/evolve.cc
   cli/replay.cc
+  cli/render.cc
   cli/simulate.cc
   cli/sub.cc
 )

@@ -13,6 +13,7 @@ int validate_main(const std::vector<std::string>& args);
 int evolve_main(const std::vector<std::string>& args);
 int replay_main(const std::vector<std::string>& args);
 int sub_main(const std::vector<std::string>& args);
+int render_main(const std::vector<std::string>& args);
 
 // Shortest text that reads back as the same double (std::to_chars).
 std::string format_double(double v);

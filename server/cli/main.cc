@@ -39,6 +39,11 @@ const char* kUsage =
     "      [--count N] [--until-done] [--generation N] [--png FILE] [--json FILE]\n"
     "      [--timeout S] [--domain N] [--dds-config URI] [--quiet]\n"
     "      receive a DDS topic; exit 0 with what was asked, 3 on timeout\n"
+    "  render map MAP.json [--arena NAME|FILE] [--trajectories CSV] [--size PX]\n"
+    "         [--overlay on|off] --out PNG\n"
+    "  render fitness generations.csv [--width W] [--height H] --out PNG\n"
+    "  render arena NAME|FILE [--robots N] [--seed S] [--width W] [--height H] --out PNG\n"
+    "      the server's images from result files (off-screen OpenGL, OSMesa)\n"
     "  arenas [NAME|FILE]\n"
     "      list the built-in arenas, or validate one and print its resolved JSON\n"
     "  help\n"
@@ -90,6 +95,7 @@ int main(int argc, char** argv) {
     if (cmd == "evolve") return evolve_main(rest);
     if (cmd == "replay") return replay_main(rest);
     if (cmd == "sub") return sub_main(rest);
+    if (cmd == "render") return render_main(rest);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
       std::fputs(kUsage, stdout);
       return kExitOk;
