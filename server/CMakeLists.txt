@@ -109,7 +109,7 @@ add_library(swarm_api STATIC
   api/resources.cc
 )
 target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds PRIVATE PkgConfig::HTTPLIB)
+target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds swarm_render PRIVATE PkgConfig::HTTPLIB)
 
 add_executable(swarmmapd daemon/swarmmapd.cc)
 target_link_libraries(swarmmapd PRIVATE swarm_api swarm_dds_bridge swarm_cli_lib)

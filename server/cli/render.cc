@@ -80,8 +80,9 @@ int write_png(const render::Image& img, const std::string& out) {
 
 int render_map(const std::vector<std::string>& argv) {
   if (argv.empty() || argv[0].rfind("--", 0) == 0)
-    throw UsageError("usage: swarmmap render map MAP.json [--arena NAME|FILE] "
-                     "[--trajectories trajectories.csv] [--size PX] [--overlay on|off] --out PNG");
+    throw UsageError(
+        "usage: swarmmap render map MAP.json [--arena NAME|FILE] "
+        "[--trajectories trajectories.csv] [--size PX] [--overlay on|off] --out PNG");
   const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()),
                   {"arena", "trajectories", "size", "overlay", "out"}, {});
   nlohmann::json doc;
@@ -118,8 +119,9 @@ int render_map(const std::vector<std::string>& argv) {
 
 int render_fitness(const std::vector<std::string>& argv) {
   if (argv.empty() || argv[0].rfind("--", 0) == 0)
-    throw UsageError("usage: swarmmap render fitness generations.csv [--width W] [--height H] "
-                     "--out PNG");
+    throw UsageError(
+        "usage: swarmmap render fitness generations.csv [--width W] [--height H] "
+        "--out PNG");
   const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()),
                   {"width", "height", "out"}, {});
   render::PlotOptions o;
@@ -134,8 +136,9 @@ int render_fitness(const std::vector<std::string>& argv) {
 
 int render_arena(const std::vector<std::string>& argv) {
   if (argv.empty() || argv[0].rfind("--", 0) == 0)
-    throw UsageError("usage: swarmmap render arena NAME|FILE [--robots N] [--seed S] "
-                     "[--width W] [--height H] --out PNG");
+    throw UsageError(
+        "usage: swarmmap render arena NAME|FILE [--robots N] [--seed S] "
+        "[--width W] [--height H] --out PNG");
   const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()),
                   {"robots", "seed", "width", "height", "out"}, {});
   auto a = config::load_arena(argv[0]);

@@ -18,6 +18,7 @@
 #include "jobs/event_hub.h"
 #include "jobs/job_manager.h"
 #include "jobs/replay_runner.h"
+#include "render/render_service.h"
 #include "store/store.h"
 
 namespace {
@@ -96,7 +97,11 @@ int run(const std::vector<std::string>& argv) {
       std::fprintf(stderr, "swarmmapd: DDS off: %s\n", error.c_str());
     }
   }
-  api::ApiServer server(cfg, *db, manager, replays, hub, publisher.get());
+  // images: one render thread with its OSMesa context; without it the PNG endpoints answer 503
+  render::RenderService renderer;
+  if (!renderer.available())
+    std::fprintf(stderr, "swarmmapd: images off: %s\n", renderer.error().c_str());
+  api::ApiServer server(cfg, *db, manager, replays, hub, publisher.get(), &renderer);
   const int port = server.bind();
   if (port < 0) {
     std::fprintf(stderr, "swarmmapd: cannot listen on %s:%d (in use, or not an address here)\n",

@@ -18,6 +18,14 @@ nlohmann::json genome_metrics_json(const GenomeResult& r);
 OccupancyGrid best_genome_map(const Experiment& e, const Genome& genes, int generation, int index,
                               MapMetrics* metrics = nullptr);
 
+// The same trial with every robot's path recorded (for map pictures).
+struct BestTrial {
+  OccupancyGrid grid;
+  MapMetrics metrics;
+  std::vector<std::vector<Pose2>> paths;  // per robot: its pose after each step
+};
+BestTrial best_genome_trial(const Experiment& e, const Genome& genes, int generation, int index);
+
 // One replay run: the metrics of a trial on `seed` (fitness, failure, coverage, precision,
 // recall, connectivity, path lengths).
 nlohmann::json replay_run_json(int64_t seed, const TrialResult& r);

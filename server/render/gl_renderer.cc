@@ -17,15 +17,15 @@ namespace swarm::render {
 
 std::array<uint8_t, 3> robot_colour(int i) {
   static const std::array<std::array<uint8_t, 3>, 10> palette = {{{31, 119, 180},
-                                                                   {255, 127, 14},
-                                                                   {44, 160, 44},
-                                                                   {214, 39, 40},
-                                                                   {148, 103, 189},
-                                                                   {140, 86, 75},
-                                                                   {227, 119, 194},
-                                                                   {23, 190, 207},
-                                                                   {188, 189, 34},
-                                                                   {127, 127, 127}}};
+                                                                  {255, 127, 14},
+                                                                  {44, 160, 44},
+                                                                  {214, 39, 40},
+                                                                  {148, 103, 189},
+                                                                  {140, 86, 75},
+                                                                  {227, 119, 194},
+                                                                  {23, 190, 207},
+                                                                  {188, 189, 34},
+                                                                  {127, 127, 127}}};
   return palette[static_cast<size_t>(i) % palette.size()];
 }
 
@@ -147,8 +147,22 @@ void cylinder_3d(Vec2 c, double r, double z0, double z1, int n = 40) {
 // gluPerspective and gluLookAt, without GLU
 void perspective(double fovy_deg, double aspect, double z_near, double z_far) {
   const double f = 1.0 / std::tan(fovy_deg * kPi / 360.0);
-  const double m[16] = {f / aspect, 0, 0, 0, 0, f, 0, 0, 0, 0, (z_far + z_near) / (z_near - z_far),
-                        -1, 0, 0, 2 * z_far * z_near / (z_near - z_far), 0};
+  const double m[16] = {f / aspect,
+                        0,
+                        0,
+                        0,
+                        0,
+                        f,
+                        0,
+                        0,
+                        0,
+                        0,
+                        (z_far + z_near) / (z_near - z_far),
+                        -1,
+                        0,
+                        0,
+                        2 * z_far * z_near / (z_near - z_far),
+                        0};
   glMultMatrixd(m);
 }
 
@@ -229,8 +243,9 @@ Image GlRenderer::finish() {
 }
 
 Image GlRenderer::map(const MapScene& s, const MapImageOptions& o) {
-  const Viewport v = fit_viewport(s.origin_m.x, s.origin_m.y, s.origin_m.x + s.width * s.resolution_m,
-                                  s.origin_m.y + s.height * s.resolution_m, o.long_side_px);
+  const Viewport v =
+      fit_viewport(s.origin_m.x, s.origin_m.y, s.origin_m.x + s.width * s.resolution_m,
+                   s.origin_m.y + s.height * s.resolution_m, o.long_side_px);
   const int W = v.width_px, H = v.height_px;
   begin(W, H);
   pixel_projection(W, H);
@@ -352,7 +367,8 @@ Image GlRenderer::arena(const ArenaScene& s, const ArenaImageOptions& o) {
 
   const ArenaSpec& a = s.arena;
   const double cx = (a.x_min_m + a.x_max_m) / 2, cy = (a.y_min_m + a.y_max_m) / 2;
-  const double span = std::max(a.x_max_m - a.x_min_m, a.y_max_m - a.y_min_m) + 2 * a.wall_thickness_m;
+  const double span =
+      std::max(a.x_max_m - a.x_min_m, a.y_max_m - a.y_min_m) + 2 * a.wall_thickness_m;
   // from the front (low y), 50 degrees above the floor, far enough to see the whole arena
   const double fov = 40.0, elevation = 50.0 * kPi / 180.0;
   const double dist = 0.58 * span / std::tan(fov * kPi / 360.0);

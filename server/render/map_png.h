@@ -18,7 +18,7 @@ bool write_map_png(const OccupancyGrid& grid, const std::string& path, std::stri
 bool write_ros_map_png(int width, int height, const std::vector<int8_t>& cells,
                        const std::string& path, std::string* error, int scale = 2);
 // width x height RGB pixels, row-major.
-bool write_rgb_png(int width, int height, const std::vector<uint8_t>& rgb,
-                   const std::string& path, std::string* error);
+bool write_rgb_png(int width, int height, const std::vector<uint8_t>& rgb, const std::string& path,
+                   std::string* error);
 
 }  // namespace swarm::render

@@ -35,8 +35,7 @@ class RenderService {
   std::string error();
   // The cached image for `key`, else `draw` run on the render thread and encoded. Throws what
   // `draw` throws, or std::runtime_error when rendering is unavailable.
-  std::shared_ptr<const Png> render(const std::string& key,
-                                    std::function<Image(GlRenderer&)> draw);
+  std::shared_ptr<const Png> render(const std::string& key, std::function<Image(GlRenderer&)> draw);
   std::shared_ptr<const Png> cached(const std::string& key);
 
  private:
