@@ -33,8 +33,11 @@ swarm_test(server_tests
   server/arena_json_test.cc
   server/cli_test.cc
   server/job_json_test.cc
+  server/render_test.cc
   server/thread_pool_evaluator_test.cc
 )
+find_package(PNG REQUIRED)
+target_link_libraries(server_tests PRIVATE PNG::PNG)
 add_dependencies(server_tests swarmmap)
 
 # swarmmapd: the store, the API in process, and the daemon as a process (kill and recover)
@@ -56,6 +59,6 @@ add_test(NAME engine_bench_smoke
 set_tests_properties(engine_bench_smoke PROPERTIES LABELS bench)
 add_executable(service_bench bench/service_bench.cc)
 target_link_libraries(service_bench PRIVATE swarm_store swarm_dds swarm_jobs swarm_config
-                      benchmark::benchmark)
+                      swarm_render benchmark::benchmark)
 add_test(NAME service_bench_smoke COMMAND service_bench --benchmark_min_time=0.001)
 set_tests_properties(service_bench_smoke PROPERTIES LABELS bench)

@@ -277,6 +277,9 @@ Image GlRenderer::map(const MapScene& s, const MapImageOptions& o) {
   glDisable(GL_TEXTURE_2D);
   glDeleteTextures(1, &id);
 
+  // lines through pixel centres: a thin line on a cell boundary covers one pixel row fully
+  // instead of two by halves
+  glTranslated(0.5, 0.5, 0);
   const double line_px = std::max(1.0, o.long_side_px / 400.0);
   smooth_lines(line_px);
   if (o.overlay && s.has_arena) {

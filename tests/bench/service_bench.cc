@@ -7,8 +7,10 @@
 
 #include "config/job_json.h"
 #include "dds/publisher.h"
-#include "jobs/results.h"
 #include "dds/subscriber.h"
+#include "jobs/results.h"
+#include "render/gl_renderer.h"
+#include "render/map_scene.h"
 #include "store/store.h"
 
 namespace {
@@ -93,6 +95,31 @@ void BM_BestGenomeMapReport(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BestGenomeMapReport)->Unit(benchmark::kMillisecond);
+
+// Render + encode of a map image (the report arena's map with 4 trajectories of 1000 steps, the
+// overlay and poses), as GET /v1/jobs/{id}/map.png does on a cache miss, without the trial.
+void BM_RenderMapPng(benchmark::State& state) {
+  const auto job = swarm::config::load_job("report");
+  swarm::Rng rng(1);
+  const auto g = swarm::random_population(1, swarm::weight_count(job.value.network), rng);
+  const swarm::jobs::BestTrial t = swarm::jobs::best_genome_trial(job.value, g[0], 0, 0);
+  swarm::render::MapScene scene = swarm::render::map_scene(t.grid);
+  scene.arena = job.value.sim.arena;
+  scene.has_arena = true;
+  swarm::render::set_paths(scene, t.paths);
+  std::string error;
+  auto gl = swarm::render::GlRenderer::create(error);
+  if (!gl) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  swarm::render::MapImageOptions o;
+  o.long_side_px = static_cast<int>(state.range(0));
+  size_t bytes = 0;
+  for (auto _ : state) bytes = swarm::render::encode_png(gl->map(scene, o)).size();
+  state.SetLabel(std::to_string(bytes) + " bytes");
+}
+BENCHMARK(BM_RenderMapPng)->Arg(512)->Arg(2048)->ArgName("px")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
