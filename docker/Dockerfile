@@ -13,20 +13,27 @@ COPY scripts/setup-deps scripts/setup-deps
 RUN scripts/setup-deps && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWARM_BUILD_TESTS=OFF \
- && cmake --build build -j "$(nproc)" --target swarmmap swarmmapd
+ && cmake --build build -j "$(nproc)" --target swarmmap swarmmapd \
+ && scripts/web-deps
 
 FROM debian:12-slim
 ENV DEBIAN_FRONTEND=noninteractive
 # runtime libraries only
 RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
-      libbullet3.24 libpng16-16 libsqlite3-0 libcpp-httplib0.11 libddsc0debian curl \
+      libbullet3.24 libpng16-16 libsqlite3-0 libcpp-httplib0.11 libddsc0debian libosmesa6 curl \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --create-home --home-dir /data swarmmap
 COPY --from=build /src/build/swarmmap /src/build/swarmmapd /usr/local/bin/
 COPY --from=build /src/configs /etc/swarmmap
+# the dashboard: its pages and the vendored chart library, without the npm tree
+COPY --from=build /src/web/index.html /src/web/job.html /src/web/compare.html /usr/share/swarmmap/web/
+COPY --from=build /src/web/css /usr/share/swarmmap/web/css
+COPY --from=build /src/web/js /usr/share/swarmmap/web/js
+COPY --from=build /src/web/vendor /usr/share/swarmmap/web/vendor
 USER swarmmap
 VOLUME /data
 EXPOSE 8080
 HEALTHCHECK --interval=30s --timeout=3s CMD ["curl", "-fsS", "http://127.0.0.1:8080/healthz"]
-ENTRYPOINT ["/usr/local/bin/swarmmapd", "--bind", "0.0.0.0", "--port", "8080", "--data-dir", "/data"]
+ENTRYPOINT ["/usr/local/bin/swarmmapd", "--bind", "0.0.0.0", "--port", "8080", "--data-dir", "/data", \
+            "--web-root", "/usr/share/swarmmap/web"]

@@ -62,3 +62,11 @@ target_link_libraries(service_bench PRIVATE swarm_store swarm_dds swarm_jobs swa
                       swarm_render benchmark::benchmark)
 add_test(NAME service_bench_smoke COMMAND service_bench --benchmark_min_time=0.001)
 set_tests_properties(service_bench_smoke PROPERTIES LABELS bench)
+
+# the dashboard in a real browser (Debian's chromium, playwright-core from npm: scripts/test
+# installs both); screenshots go to build/screenshots/
+find_program(NODE_EXECUTABLE node REQUIRED)
+add_test(NAME dashboard_browser
+         COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/web/dashboard.test.mjs
+                 $<TARGET_FILE:swarmmapd> ${PROJECT_SOURCE_DIR}/web ${PROJECT_BINARY_DIR}/screenshots)
+set_tests_properties(dashboard_browser PROPERTIES TIMEOUT 600 LABELS browser)

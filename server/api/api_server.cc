@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <mutex>
 #include <regex>
+#include <thread>
 
 #include "api/errors.h"
 #include "api/prometheus.h"
@@ -241,6 +242,7 @@ struct ApiServer::Impl {
   void jobs_routes();
   void job_result_routes();
   void events_route();
+  void more_event_routes();
   void replay_routes();
   void catalogue_routes();
   std::string map_text(const std::string& job_id, const store::GenerationRecord& g);
@@ -281,9 +283,14 @@ void ApiServer::Impl::routes() {
   svr.set_write_timeout(10, 0);
   svr.set_keep_alive_timeout(5);
 
-  svr.set_pre_routing_handler([](const Request&, Response&) {
+  svr.set_pre_routing_handler([](const Request& req, Response& res) {
     t_request_start = std::chrono::steady_clock::now();
     t_request_started = true;
+    // the web root holds the dashboard; its npm tree and package files are not for serving
+    if (req.path.rfind("/node_modules", 0) == 0 || req.path.rfind("/package", 0) == 0) {
+      send_error(res, not_found("no such resource: " + req.path));
+      return httplib::Server::HandlerResponse::Handled;
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   svr.set_logger([this](const Request&, const Response& res) {
@@ -340,6 +347,7 @@ void ApiServer::Impl::routes() {
   jobs_routes();
   job_result_routes();
   events_route();
+  more_event_routes();
   replay_routes();
 
   if (!cfg.web_root.empty() && std::filesystem::is_directory(cfg.web_root))
@@ -613,6 +621,19 @@ void ApiServer::Impl::jobs_routes() {
              res.set_header("Location", "/v1/jobs/" + rec.id);
              send_json(res, 201, job_resource(rec));
            }));
+  // a dry run for forms: 200 with the verdict and every problem, so that a browser can show them
+  // without a failed request; nothing is created
+  svr.Post("/v1/jobs:validate", wrap([](const Request& req, Response& res) {
+             json body = parse_body(req);
+             body.erase("request_id");
+             auto job = config::job_from_json(body, false);
+             json problems = json::array();
+             for (const Problem& p : job.problems)
+               problems.push_back({{"field", p.path}, {"description", p.message}});
+             json out = {{"valid", job.ok()}, {"problems", problems}};
+             if (job.ok()) out["spec"] = config::job_to_json(job.value);
+             send_json(res, 200, out);
+           }));
   svr.Get("/v1/jobs", wrap([this](const Request& req, Response& res) {
             const std::string filter = raw_query_value(req, "filter");
             if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
@@ -807,6 +828,79 @@ void ApiServer::Impl::events_route() {
             },
             [this](bool) { --streams; });
       }));
+}
+
+// The other event streams: every job (the dashboard's list) and one replay. Both re-read the
+// store when the hub says something changed, like the job stream.
+void ApiServer::Impl::more_event_routes() {
+  auto open_stream = [this](Response& res) {
+    if (++streams > cfg.limits.max_event_streams) {
+      --streams;
+      throw ApiError{429, "too many open event streams; retry later", {}};
+    }
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Accel-Buffering", "no");
+  };
+  svr.Get("/v1/events", wrap([this, open_stream](const Request& req, Response& res) {
+            const int size = page_size(req, cfg.limits);
+            open_stream(res);
+            res.set_chunked_content_provider(
+                "text/event-stream",
+                [this, size](size_t, httplib::DataSink& sink) {
+                  auto send = [&](const std::string& t) { return sink.write(t.data(), t.size()); };
+                  if (!send("retry: 2000\n\n")) return false;
+                  while (!hub.is_shutdown()) {
+                    const uint64_t seen = hub.version(jobs::EventHub::kAny);
+                    json list = json::array();
+                    for (const auto& j : store.jobs(0, size, std::nullopt))
+                      list.push_back(job_resource(j, false));
+                    const json body = {{"jobs", list}, {"total_size", store.count_jobs(std::nullopt)}};
+                    if (!send("event: jobs\ndata: " + body.dump() + "\n\n")) return false;
+                    if (hub.wait(jobs::EventHub::kAny, seen, std::chrono::seconds(15)) == seen) {
+                      if (!hub.is_shutdown() && !send(": keep-alive\n\n")) return false;
+                    } else {
+                      // a burst of changes (generations of quick jobs) becomes one update
+                      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+                    }
+                  }
+                  sink.done();
+                  return true;
+                },
+                [this](bool) { --streams; });
+          }));
+  svr.Get(std::string("/v1/replays/") + kId + "/events",
+          wrap([this, open_stream](const Request& req, Response& res) {
+            const std::string id = req.matches[1];
+            if (!store.replay(id)) throw not_found("replay " + id);
+            open_stream(res);
+            res.set_chunked_content_provider(
+                "text/event-stream",
+                [this, id, last = std::string()](size_t, httplib::DataSink& sink) mutable {
+                  auto send = [&](const std::string& t) { return sink.write(t.data(), t.size()); };
+                  if (!send("retry: 2000\n\n")) return false;
+                  while (!hub.is_shutdown()) {
+                    const uint64_t seen = hub.version(id);
+                    auto r = store.replay(id);
+                    if (!r) break;
+                    const std::string state = store::state_name(r->state);
+                    if (state != last) {
+                      if (!send("event: state\ndata: " + replay_json(*r, false).dump() + "\n\n"))
+                        return false;
+                      last = state;
+                    }
+                    if (store::is_terminal(r->state)) {
+                      send("event: end\ndata: {}\n\n");
+                      break;
+                    }
+                    if (hub.wait(id, seen, std::chrono::seconds(15)) == seen && !hub.is_shutdown() &&
+                        !send(": keep-alive\n\n"))
+                      return false;
+                  }
+                  sink.done();
+                  return true;
+                },
+                [this](bool) { --streams; });
+          }));
 }
 
 void ApiServer::Impl::replay_routes() {

@@ -14,11 +14,15 @@ namespace swarm::jobs {
 
 class EventHub {
  public:
+  // The pseudo-id whose version changes with every resource's (for streams of all jobs).
+  static constexpr const char* kAny = "*";
+
   // A resource changed (a generation committed, a state changed).
   void notify(const std::string& id) {
     {
       std::lock_guard<std::mutex> lock(mu_);
       ++versions_[id];
+      ++versions_[kAny];
     }
     cv_.notify_all();
   }

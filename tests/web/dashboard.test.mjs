@@ -1,0 +1,155 @@
+// Browser test of the dashboard: a real swarmmapd with a temporary data directory, Debian's
+// Chromium driven by playwright-core. Submits a quick job from the form, waits for the chart to
+// show every generation and the map image to load (and not be blank), checks that a bad spec's
+// error appears next to its field, runs a replay, opens the compare page, and saves screenshots.
+// Any console error fails the test. Usage: node dashboard.test.mjs SWARMMAPD WEB_ROOT SHOTS_DIR
+import { spawn } from 'node:child_process';
+import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const [swarmmapd, webRoot, shots] = process.argv.slice(2);
+if (!swarmmapd || !webRoot || !shots) {
+  console.error('usage: node dashboard.test.mjs SWARMMAPD WEB_ROOT SCREENSHOTS_DIR');
+  process.exit(2);
+}
+mkdirSync(shots, { recursive: true });
+const dataDir = mkdtempSync(join(tmpdir(), 'swarmmap-dashboard-'));
+const failures = [];
+const consoleErrors = [];
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures.push(what);
+}
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const proc = spawn(swarmmapd, ['--port', '0', '--data-dir', dataDir, '--web-root', webRoot,
+      '--dds', 'off', '--workers', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    let out = '';
+    const timer = setTimeout(() => reject(new Error(`swarmmapd did not start: ${out}`)), 30000);
+    proc.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/listening on http:\/\/127\.0\.0\.1:(\d+)\//);
+      if (m) { clearTimeout(timer); resolve({ proc, base: `http://127.0.0.1:${m[1]}` }); }
+    });
+    proc.on('exit', (code) => reject(new Error(`swarmmapd exited with ${code}: ${out}`)));
+  });
+}
+
+// Distinct colours in an <img> (through a canvas): a blank or failed image has one or none.
+async function imageColours(page, selector) {
+  return page.$eval(selector, (img) => {
+    const c = document.createElement('canvas');
+    c.width = img.naturalWidth; c.height = img.naturalHeight;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const seen = new Set();
+    for (let k = 0; k < d.length; k += 4 * 7) seen.add((d[k] << 16) | (d[k + 1] << 8) | d[k + 2]);
+    return seen.size;
+  });
+}
+
+let server;
+let browser;
+try {
+  server = await startServer();
+  browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking'],
+  });
+  const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(`${page.url()}: ${m.text()}`); });
+  page.on('pageerror', (e) => consoleErrors.push(`${page.url()}: ${e.message}`));
+
+  // --- jobs page: submit the quick preset from the form ---
+  await page.goto(`${server.base}/`);
+  await page.waitForSelector('#preset option[value="quick"]', { state: 'attached' });
+  check(await page.$eval('#preset', (s) => s.value) === 'quick', 'the presets fill the form, quick first');
+  check((await page.$eval('#spec', (t) => JSON.parse(t.value).name)) === 'quick', 'the editor holds the preset');
+  await page.waitForSelector('#live:has-text("live")');
+  await page.click('#submit-button');
+  await page.waitForSelector('#new-job', { timeout: 20000 });
+  const jobId = await page.$eval('#new-job', (a) => a.textContent);
+  check(/^job-\d+$/.test(jobId), `the form submitted ${jobId}`);
+  await page.waitForSelector(`tr[data-job="${jobId}"]`, { timeout: 20000 });
+  check(true, 'the list shows it (live, from the event stream)');
+
+  // --- job page: the chart fills up, the map loads ---
+  await page.click('#new-job');
+  await page.waitForSelector('#chart canvas');
+  await page.waitForFunction(() => document.getElementById('chart-count').textContent === '8 generations',
+    null, { timeout: 120000 });
+  check(true, 'the chart shows all 8 generations');
+  await page.waitForFunction(() => {
+    const i = document.getElementById('map');
+    return i.complete && i.naturalWidth > 0 && i.src.includes('generation=7');
+  }, null, { timeout: 30000 });
+  const colours = await imageColours(page, '#map');
+  check(colours > 4, `the map image is not blank (${colours} colours)`);
+  await page.waitForSelector('#state .state.SUCCEEDED', { timeout: 30000 });
+  check(true, 'the state badge follows the job to SUCCEEDED');
+  check((await page.$$eval('#metrics dd', (d) => d.length)) === 5, 'the metrics are listed');
+  const genomeHref = await page.$eval('#genome', (a) => a.getAttribute('href'));
+  const genome = await page.evaluate(async (h) => (await fetch(h)).json(), genomeHref);
+  check(Array.isArray(genome.genes) && genome.genes.length === 43, 'the genome download is the genome file');
+  // the slider shows an earlier generation's map
+  await page.$eval('#generation', (s) => { s.value = '2'; s.dispatchEvent(new Event('input')); });
+  await page.waitForFunction(() => document.getElementById('map').src.includes('generation=2'));
+  await page.screenshot({ path: join(shots, 'job.png'), fullPage: true });
+
+  // --- a replay from the job page ---
+  await page.fill('#r-seeds', '1,2');
+  await page.fill('#r-steps', '200');
+  await page.click('#replay-button');
+  await page.waitForSelector('#matrix tbody tr', { timeout: 60000 });
+  const rows = await page.$$eval('#matrix tbody tr', (r) => r.map((x) => x.textContent));
+  check(rows.length === 1 && rows[0].startsWith('env_c_central'), `the generalisation matrix (${rows.length} row)`);
+  await page.waitForFunction(() => [...document.querySelectorAll('.replay-maps img')]
+    .every((i) => i.complete && i.naturalWidth > 0), null, { timeout: 30000 });
+  check((await page.$$('.replay-maps img')).length === 2, 'a replay map per seed');
+  await page.screenshot({ path: join(shots, 'replay.png'), fullPage: true });
+
+  // --- a bad spec: the error next to its field ---
+  await page.goto(`${server.base}/index.html`);
+  await page.waitForSelector('#preset option[value="quick"]', { state: 'attached' });
+  await page.fill('#f-population', '-3');
+  await page.click('#submit-button');
+  await page.waitForFunction(() => document.getElementById('err-evolution.population').textContent !== '');
+  const msg = await page.$eval('#err-evolution.population'.replace('.', '\\.'), (e) => e.textContent);
+  check(/must be in/.test(msg), `the population error shows next to its field ("${msg}")`);
+  check(await page.$eval('#f-population', (i) => i.getAttribute('aria-invalid')) === 'true',
+    'the field is marked invalid');
+  await page.fill('#spec', '{"schema_version": 1, "arena": "atlantis"}');
+  await page.click('#submit-button');
+  await page.waitForSelector('#spec-errors li[data-field="arena"]');
+  check(true, 'an error on a field without its own input is listed by path under the editor');
+  await page.screenshot({ path: join(shots, 'jobs-with-errors.png'), fullPage: true });
+
+  // --- accessibility basics: every control has a label ---
+  const unlabelled = await page.$$eval('input, select, textarea', (els) => els.filter((e) =>
+    !e.labels?.length && !e.getAttribute('aria-label')).map((e) => e.id || e.name));
+  check(unlabelled.length === 0, `every form control is labelled (${unlabelled.join(', ')})`);
+  await page.reload();
+  await page.keyboard.press('Tab');
+  check(await page.evaluate(() => document.activeElement?.tagName === 'A'), 'Tab reaches the navigation');
+
+  // --- compare page ---
+  await page.goto(`${server.base}/compare.html?ids=${jobId}`);
+  await page.waitForSelector('#chart canvas');
+  check(await page.$eval(`#choices input[value="${jobId}"]`, (i) => i.checked), 'the compare page charts the job');
+  await page.screenshot({ path: join(shots, 'compare.png'), fullPage: true });
+
+  check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? `: ${consoleErrors.join(' | ')}` : ''}`);
+} catch (e) {
+  failures.push(String(e.stack || e));
+  console.log(`FAIL ${e.stack || e}`);
+} finally {
+  if (browser) await browser.close();
+  if (server) server.proc.kill('SIGTERM');
+  rmSync(dataDir, { recursive: true, force: true });
+}
+console.log(failures.length ? `${failures.length} failure(s)` : 'all dashboard checks passed');
+process.exit(failures.length ? 1 : 0);

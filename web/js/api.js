@@ -1,0 +1,65 @@
+// Talking to swarmmapd: JSON in and out, AIP-193 errors turned into messages and field details.
+export async function api(method, path, body) {
+  const init = { method, headers: {} };
+  if (body !== undefined) {
+    init.body = typeof body === 'string' ? body : JSON.stringify(body);
+    init.headers['Content-Type'] = 'application/json';
+  }
+  const res = await fetch(path, init);
+  const text = await res.text();
+  let data = null;
+  try { data = text ? JSON.parse(text) : null; } catch { data = null; }
+  if (!res.ok) {
+    const e = (data && data.error) || {};
+    const err = new Error(e.message || `${res.status} ${res.statusText}`);
+    err.status = res.status;
+    err.details = e.details || [];
+    throw err;
+  }
+  return data;
+}
+
+export function fmt(x, digits = 4) {
+  if (x === undefined || x === null || Number.isNaN(x)) return '–';
+  return Number(x).toFixed(digits);
+}
+
+export function el(tag, attrs = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'class') e.className = v;
+    else if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
+    else if (v !== undefined && v !== null && v !== false) e.setAttribute(k, v === true ? '' : v);
+  }
+  for (const c of children.flat()) if (c !== undefined && c !== null)
+    e.append(c instanceof Node ? c : document.createTextNode(String(c)));
+  return e;
+}
+
+export function stateBadge(state) { return el('span', { class: `state ${state}` }, state); }
+
+// The actions a job's state allows (the server enforces the same transitions).
+export function legalActions(state) {
+  const out = [];
+  if (state === 'QUEUED' || state === 'RUNNING') out.push('pause');
+  if (state === 'PAUSED') out.push('resume');
+  if (state === 'QUEUED' || state === 'RUNNING' || state === 'PAUSED') out.push('cancel');
+  if (state !== 'RUNNING') out.push('delete');
+  return out;
+}
+
+export async function act(id, action) {
+  if (action === 'delete') return api('DELETE', `/v1/jobs/${id}`);
+  return api('POST', `/v1/jobs/${id}:${action}`);
+}
+
+export function actionButtons(job, onDone, onError) {
+  return el('div', { class: 'actions' }, legalActions(job.state).map((a) => el('button', {
+    type: 'button', class: a === 'delete' || a === 'cancel' ? 'danger' : '',
+    'aria-label': `${a} ${job.id}`,
+    onclick: async () => {
+      if (a === 'delete' && !confirm(`Delete ${job.id} and its history?`)) return;
+      try { await act(job.id, a); onDone(a); } catch (e) { onError(e); }
+    },
+  }, a)));
+}

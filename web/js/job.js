@@ -1,0 +1,155 @@
+// The job page: live chart from the job's event stream, the map per generation, metrics,
+// actions, the spec, genome download and replays (whose results also arrive as events).
+import { api, el, fmt, stateBadge, actionButtons } from './api.js';
+
+const id = new URLSearchParams(location.search).get('id');
+const errorBox = document.getElementById('error');
+const data = [[], [], [], []];  // generation, best, mean, worst
+let chart = null;
+let job = null;
+let done = 0;  // generations done
+
+function showError(e) { errorBox.textContent = e.message || String(e); }
+
+function makeChart() {
+  const box = document.getElementById('chart');
+  const width = Math.max(300, box.clientWidth || 500);
+  chart = new uPlot({
+    width, height: 300,
+    scales: { x: { time: false } },
+    axes: [{ label: 'generation' }, { label: 'fitness' }],
+    series: [{ label: 'generation' },
+      { label: 'best', stroke: '#1f77b4', width: 2 },
+      { label: 'mean', stroke: '#2ca02c', width: 2 },
+      { label: 'worst', stroke: '#d62728', width: 2 }],
+  }, data, box);
+  new ResizeObserver(() => chart.setSize({ width: Math.max(300, box.clientWidth), height: 300 }))
+    .observe(box);
+}
+
+function renderJob(j) {
+  job = j;
+  document.title = `swarmmap · ${j.id}`;
+  document.getElementById('title').textContent = `${j.id} · ${j.name}`;
+  document.getElementById('state').replaceChildren(stateBadge(j.state));
+  const parts = [`${j.generation} / ${j.generations} generations`];
+  if (j.best_fitness !== undefined) parts.push(`best ${fmt(j.best_fitness)}`);
+  if (j.evaluations_per_second) parts.push(`${Math.round(j.evaluations_per_second)} trials/s`);
+  if (j.eta_seconds !== undefined && j.state === 'RUNNING') parts.push(`ETA ${Math.round(j.eta_seconds)} s`);
+  if (j.queue_position) parts.push(`#${j.queue_position} in the queue`);
+  if (j.error) parts.push(`error: ${j.error}`);
+  document.getElementById('summary').textContent = parts.join(' · ');
+  document.getElementById('actions').replaceChildren(actionButtons(j, async (a) => {
+    if (a === 'delete') location.href = 'index.html';
+    else renderJob(await api('GET', `/v1/jobs/${id}`));
+  }, showError));
+}
+
+// --- map and metrics for the chosen generation ---
+const slider = document.getElementById('generation');
+const follow = document.getElementById('follow');
+const overlay = document.getElementById('overlay');
+const mapImg = document.getElementById('map');
+
+async function showGeneration(g) {
+  slider.value = g;
+  document.getElementById('generation-value').textContent = String(g);
+  mapImg.src = `/v1/jobs/${id}/map.png?generation=${g}&size=512&overlay=${overlay.checked ? 1 : 0}`;
+  try {
+    const m = await api('GET', `/v1/jobs/${id}/metrics?generation=${g}`);
+    const rows = [['fitness', m.fitness], ['coverage', m.mean.coverage],
+      ['occupied precision', m.mean.occupied_precision], ['occupied recall', m.mean.occupied_recall],
+      ['connected fraction', m.mean.connected_fraction]];
+    document.getElementById('metrics').replaceChildren(...rows.flatMap(([k, v]) =>
+      [el('dt', {}, k), el('dd', {}, fmt(v))]));
+  } catch (e) { showError(e); }
+}
+slider.addEventListener('input', () => { follow.checked = Number(slider.value) === done - 1; showGeneration(Number(slider.value)); });
+overlay.addEventListener('change', () => showGeneration(Number(slider.value)));
+follow.addEventListener('change', () => { if (follow.checked && done > 0) showGeneration(done - 1); });
+
+function onGeneration(g) {
+  data[0].push(g.generation); data[1].push(g.best); data[2].push(g.mean); data[3].push(g.worst);
+  chart.setData(data);
+  done = g.generation + 1;
+  document.getElementById('chart-count').textContent = `${done} generation${done === 1 ? '' : 's'}`;
+  slider.max = String(done - 1);
+  slider.disabled = false;
+  if (follow.checked) showGeneration(g.generation);
+}
+
+function followEvents() {
+  const source = new EventSource(`/v1/jobs/${id}/events`);
+  source.addEventListener('generation', (ev) => {
+    const g = JSON.parse(ev.data);
+    if (g.generation >= done) onGeneration(g);  // a reconnect replays nothing twice
+  });
+  source.addEventListener('state', (ev) => renderJob(JSON.parse(ev.data)));
+  source.addEventListener('end', () => source.close());
+  source.addEventListener('deleted', () => { source.close(); showError(`${id} was deleted`); });
+}
+
+// --- replays ---
+async function setupReplay() {
+  const arenas = (await api('GET', '/v1/arenas')).arenas;
+  document.getElementById('arenas').replaceChildren(...arenas.map((a, k) => el('label', {},
+    el('input', { type: 'checkbox', name: 'arena', value: a.name,
+      checked: a.name === 'env_c_central' || (k === 0 && !arenas.some((x) => x.name === 'env_c_central')) }),
+    ` ${a.name}`)));
+  document.getElementById('replay').addEventListener('submit', async (ev) => {
+    ev.preventDefault();
+    const status = document.getElementById('replay-status');
+    const errors = document.getElementById('replay-errors');
+    errors.replaceChildren();
+    const chosen = [...document.querySelectorAll('input[name=arena]:checked')].map((i) => i.value);
+    const num = (v) => (v.trim() === '' ? undefined : Number(v));
+    const body = { job: id, arenas: chosen, trajectories: true,
+      robots: num(document.getElementById('r-robots').value),
+      steps: num(document.getElementById('r-steps').value),
+      seeds: document.getElementById('r-seeds').value.split(',').map((s) => s.trim()).filter(Boolean).map(Number) };
+    try {
+      status.textContent = 'queued…';
+      const r = await api('POST', '/v1/replays', body);
+      const source = new EventSource(`/v1/replays/${r.id}/events`);
+      source.addEventListener('state', (e) => { status.textContent = `${r.id}: ${JSON.parse(e.data).state}`; });
+      source.addEventListener('end', async () => {
+        source.close();
+        showReplay(await api('GET', `/v1/replays/${r.id}?view=BASIC`));
+      });
+    } catch (e) {
+      status.textContent = '';
+      for (const d of (e.details.length ? e.details : [{ field: '', description: e.message }]))
+        errors.append(el('li', {}, d.field ? el('strong', {}, d.field) : '', d.field ? ': ' : '', d.description));
+    }
+  });
+}
+
+function showReplay(r) {
+  const box = document.getElementById('replay-result');
+  if (r.state !== 'SUCCEEDED') { box.replaceChildren(el('p', { class: 'errors' }, `${r.id}: ${r.state} ${r.error || ''}`)); return; }
+  const cols = ['coverage', 'occupied_precision', 'occupied_recall', 'connected_fraction', 'fitness'];
+  const head = el('tr', {}, el('th', {}, 'arena'), el('th', { class: 'num' }, 'seeds'),
+    cols.map((c) => el('th', { class: 'num' }, c.replace('_', ' '))));
+  const matrix = el('table', { id: 'matrix' }, el('caption', { class: 'muted' },
+    'Generalisation matrix: means over the seeds'), el('thead', {}, head),
+  el('tbody', {}, r.result.matrix.map((m) => el('tr', {}, el('td', {}, m.arena),
+    el('td', { class: 'num' }, m.seeds), cols.map((c) => el('td', { class: 'num' }, fmt(m.mean[c], 3)))))));
+  const maps = el('div', { class: 'replay-maps' }, r.result.runs.map((run, k) => el('figure', {},
+    el('img', { src: `/v1/replays/${r.id}/map.png?run=${k}&size=300`, alt: `map of ${run.arena} seed ${run.seed}`, loading: 'lazy' }),
+    el('figcaption', { class: 'muted' }, `${run.arena} · seed ${run.seed} · coverage ${fmt(run.coverage, 3)}`))));
+  box.replaceChildren(el('h3', {}, `${r.id}`), matrix, maps);
+}
+
+async function init() {
+  if (!id) { showError('no job id in the address (job.html?id=job-000001)'); return; }
+  try {
+    renderJob(await api('GET', `/v1/jobs/${id}`));
+  } catch (e) { showError(e); return; }
+  document.getElementById('spec').textContent = JSON.stringify(job.spec, null, 2);
+  document.getElementById('genome').href = `/v1/jobs/${id}/genomes/best`;
+  document.getElementById('fitness-png').href = `/v1/jobs/${id}/fitness.png`;
+  makeChart();
+  followEvents();
+  setupReplay().catch(showError);
+}
+init();

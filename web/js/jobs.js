@@ -1,0 +1,137 @@
+// The jobs page: the list, live from GET /v1/events (no polling), and the submit form.
+import { api, el, fmt, stateBadge, actionButtons } from './api.js';
+
+const tbody = document.querySelector('#jobs tbody');
+const listError = document.getElementById('list-error');
+const live = document.getElementById('live');
+
+function renderJobs(jobs) {
+  document.getElementById('empty').hidden = jobs.length > 0;
+  tbody.replaceChildren(...jobs.map((j) => el('tr', { 'data-job': j.id },
+    el('td', {}, el('a', { href: `job.html?id=${encodeURIComponent(j.id)}` }, j.id)),
+    el('td', {}, j.name),
+    el('td', {}, stateBadge(j.state),
+      j.queue_position ? el('span', { class: 'muted' }, ` #${j.queue_position} in queue`) : null),
+    el('td', {}, el('progress', { max: j.generations, value: j.generation,
+      'aria-label': `${j.generation} of ${j.generations} generations` }),
+      ` ${j.generation} / ${j.generations}`),
+    el('td', { class: 'num' }, j.best_fitness !== undefined ? fmt(j.best_fitness) : '–'),
+    el('td', {}, j.create_time ? new Date(j.create_time).toLocaleString() : ''),
+    el('td', {}, actionButtons(j, () => {}, (e) => { listError.textContent = e.message; })),
+  )));
+}
+
+function follow() {
+  const source = new EventSource('/v1/events?page_size=200');
+  source.addEventListener('jobs', (ev) => {
+    live.textContent = '· live';
+    listError.textContent = '';
+    renderJobs(JSON.parse(ev.data).jobs);
+  });
+  source.onerror = () => { live.textContent = '· reconnecting…'; };
+}
+
+// --- the submit form: a preset's document in the editor, common fields as inputs ---
+const spec = document.getElementById('spec');
+const presetSelect = document.getElementById('preset');
+const inputs = [...document.querySelectorAll('input[data-path]')];
+let presets = [];
+
+function get(obj, path) {
+  return path.split('.').reduce((o, k) => (o && typeof o === 'object' ? o[k] : undefined), obj);
+}
+function set(obj, path, value) {
+  const keys = path.split('.');
+  let o = obj;
+  for (const k of keys.slice(0, -1)) { if (typeof o[k] !== 'object' || o[k] === null) o[k] = {}; o = o[k]; }
+  o[keys[keys.length - 1]] = value;
+}
+function parseSpec() { try { return JSON.parse(spec.value); } catch { return null; } }
+
+function fillInputs() {
+  const doc = parseSpec();
+  for (const input of inputs) {
+    const v = doc ? get(doc, input.dataset.path) : undefined;
+    input.value = v === undefined ? '' : String(v);
+  }
+}
+
+for (const input of inputs) {
+  input.addEventListener('input', () => {
+    const doc = parseSpec();
+    if (!doc) return;
+    const raw = input.value.trim();
+    const num = Number(raw);
+    // numbers stay numbers (so that the server can say what is wrong with them)
+    set(doc, input.dataset.path, raw === '' ? undefined : (input.dataset.path === 'name' ? raw :
+      (Number.isFinite(num) && /^-?[0-9.e+-]+$/i.test(raw) ? num : raw)));
+    spec.value = JSON.stringify(doc, null, 2);
+  });
+}
+spec.addEventListener('change', fillInputs);
+
+presetSelect.addEventListener('change', () => {
+  const p = presets.find((x) => x.name === presetSelect.value);
+  if (p) { spec.value = JSON.stringify(p.document, null, 2); fillInputs(); clearErrors(); }
+});
+
+function clearErrors() {
+  document.getElementById('spec-errors').replaceChildren();
+  for (const e of document.querySelectorAll('.field-error')) e.textContent = '';
+  for (const e of document.querySelectorAll('[aria-invalid]')) e.removeAttribute('aria-invalid');
+}
+
+function showErrors(err) {
+  clearErrors();
+  const list = document.getElementById('spec-errors');
+  const details = err.details && err.details.length ? err.details : [{ field: '', description: err.message }];
+  for (const d of details) {
+    const input = inputs.find((i) => i.dataset.path === d.field);
+    if (input) {
+      // next to the field it concerns
+      input.setAttribute('aria-invalid', 'true');
+      document.getElementById(`err-${d.field}`).textContent = d.description;
+    } else {
+      spec.setAttribute('aria-invalid', 'true');
+      list.append(el('li', { 'data-field': d.field }, d.field ? el('strong', {}, d.field) : '',
+        d.field ? ': ' : '', d.description));
+    }
+  }
+}
+
+document.getElementById('submit').addEventListener('submit', async (ev) => {
+  ev.preventDefault();
+  const status = document.getElementById('submit-status');
+  status.textContent = 'checking…';
+  try {
+    let body;
+    try { body = JSON.parse(spec.value); } catch (e) {
+      throw Object.assign(new Error(`the spec is not valid JSON: ${e.message}`), { details: [] });
+    }
+    // the server's verdict first (a 200 either way), then the submission
+    const verdict = await api('POST', '/v1/jobs:validate', body);
+    if (!verdict.valid) {
+      status.textContent = '';
+      showErrors({ message: 'invalid spec', details: verdict.problems });
+      return;
+    }
+    status.textContent = 'submitting…';
+    const job = await api('POST', '/v1/jobs', body);
+    clearErrors();
+    status.replaceChildren('submitted ', el('a', { href: `job.html?id=${job.id}`, id: 'new-job' }, job.id));
+  } catch (e) {
+    status.textContent = '';
+    showErrors(e);
+  }
+});
+
+async function init() {
+  try {
+    presets = (await api('GET', '/v1/presets')).presets;
+    presetSelect.replaceChildren(...presets.map((p) => el('option', { value: p.name }, p.name)));
+    presetSelect.value = presets.some((p) => p.name === 'quick') ? 'quick' : presets[0].name;
+    presetSelect.dispatchEvent(new Event('change'));
+  } catch (e) { listError.textContent = `presets: ${e.message}`; }
+  follow();
+}
+init();
