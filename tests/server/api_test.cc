@@ -43,20 +43,22 @@ std::vector<GenerationStats> reference_run(const std::string& spec) {
 class ApiTest : public ::testing::Test {
  protected:
   // start_jobs false: jobs stay queued (for the queue, paging and action tests)
-  void start(bool start_jobs = true, config::ServerConfig cfg = {}) {
+  void start(bool start_jobs = true, config::ServerConfig cfg = {}, bool images = false) {
     dir_ = std::filesystem::path(::testing::TempDir()) /
            ("swarmmap_api_" + std::to_string(getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::remove_all(dir_);
     cfg.port = 0;
     cfg.workers = 2;
-    cfg.web_root = "";
+    if (cfg.web_root == config::ServerConfig{}.web_root) cfg.web_root = "";  // no dashboard
     cfg_ = cfg;
     store_ = store::Store::open(dir_);
     jobs_ = std::make_unique<jobs::JobManager>(
         *store_, hub_, jobs::JobManagerOptions{2, 1, cfg.limits.max_queued_jobs});
     replays_ = std::make_unique<jobs::ReplayRunner>(*store_, hub_, 10);
-    api_ = std::make_unique<ApiServer>(cfg, *store_, *jobs_, *replays_, hub_);
+    if (images) renderer_ = std::make_unique<render::RenderService>();
+    api_ = std::make_unique<ApiServer>(cfg, *store_, *jobs_, *replays_, hub_, nullptr,
+                                       renderer_.get());
     port_ = api_->bind();
     ASSERT_GT(port_, 0);
     serving_ = std::thread([this] { api_->serve(); });
@@ -132,6 +134,7 @@ class ApiTest : public ::testing::Test {
   jobs::EventHub hub_;
   std::unique_ptr<jobs::JobManager> jobs_;
   std::unique_ptr<jobs::ReplayRunner> replays_;
+  std::unique_ptr<render::RenderService> renderer_;
   std::unique_ptr<ApiServer> api_;
   std::thread serving_;
   int port_ = 0;
@@ -516,6 +519,112 @@ TEST_F(ApiTest, MetricsInPrometheusFormat) {
   EXPECT_NE(m.find("swarmmap_http_request_duration_seconds_bucket{le=\"+Inf\"}"),
             std::string::npos);
   EXPECT_NE(m.find("swarmmap_generations_total 0\n"), std::string::npos);
+}
+
+TEST_F(ApiTest, ImagesArePngsWithEtagsAndBadOptionsAreRefused) {
+  start(true, {}, true);
+  const std::string id = call("POST", "/v1/jobs", quick_spec(2)).body["id"];
+  wait_for_state(id, "SUCCEEDED");
+  auto c = client();
+  auto png = c.Get(("/v1/jobs/" + id + "/map.png?generation=1&size=256").c_str());
+  ASSERT_TRUE(png);
+  ASSERT_EQ(png->status, 200) << png->body;
+  EXPECT_EQ(png->get_header_value("Content-Type"), "image/png");
+  EXPECT_EQ(png->body.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png->get_header_value("Cache-Control"), "public, max-age=31536000, immutable");
+  const std::string etag = png->get_header_value("ETag");
+  ASSERT_FALSE(etag.empty());
+  auto again = c.Get(("/v1/jobs/" + id + "/map.png?generation=1&size=256").c_str(),
+                     {{"If-None-Match", etag}});
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 304);
+  EXPECT_TRUE(again->body.empty());
+  // the latest generation may change: revalidate
+  auto latest = c.Get(("/v1/jobs/" + id + "/map.png").c_str());
+  EXPECT_EQ(latest->get_header_value("Cache-Control"), "no-cache");
+  auto no_overlay = c.Get(("/v1/jobs/" + id + "/map.png?generation=1&size=256&overlay=0").c_str());
+  EXPECT_NE(no_overlay->get_header_value("ETag"), etag);  // another picture
+  expect_error(call("GET", "/v1/jobs/" + id + "/map.png?size=9"), 400, "INVALID_ARGUMENT", "size");
+  expect_error(call("GET", "/v1/jobs/" + id + "/map.png?size=99999"), 400, "INVALID_ARGUMENT",
+               "size");
+  expect_error(call("GET", "/v1/jobs/" + id + "/map.png?size=big"), 400, "INVALID_ARGUMENT",
+               "size");
+  expect_error(call("GET", "/v1/jobs/" + id + "/map.png?overlay=maybe"), 400, "INVALID_ARGUMENT",
+               "overlay");
+  expect_error(call("GET", "/v1/jobs/" + id + "/map.png?generation=5"), 404, "NOT_FOUND");
+  expect_error(call("GET", "/v1/jobs/" + id + "/map.png?generation=-2"), 400, "INVALID_ARGUMENT",
+               "generation");
+  auto fit = c.Get(("/v1/jobs/" + id + "/fitness.png").c_str());
+  EXPECT_EQ(fit->status, 200);
+  EXPECT_EQ(fit->get_header_value("Content-Type"), "image/png");
+  auto arena = c.Get("/v1/arenas/env_c_central.png?width=320&height=240&robots=3");
+  EXPECT_EQ(arena->status, 200);
+  EXPECT_EQ(arena->get_header_value("Content-Type"), "image/png");
+  expect_error(call("GET", "/v1/arenas/atlantis.png"), 404, "NOT_FOUND");
+  expect_error(call("GET", "/v1/arenas/empty.png?robots=500"), 400, "INVALID_ARGUMENT", "robots");
+  expect_error(call("GET", "/v1/jobs/job-999999/map.png"), 404, "NOT_FOUND");
+  // a replay's maps, once it has succeeded
+  const json r =
+      call("POST", "/v1/replays", R"({"controller": "random", "arenas": ["empty"], "steps": 50})")
+          .body;
+  for (int i = 0;
+       i < 500 &&
+       call("GET", "/v1/replays/" + r["id"].get<std::string>()).body["state"] != "SUCCEEDED";
+       ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  auto rmap = c.Get(("/v1/replays/" + r["id"].get<std::string>() + "/map.png?run=0").c_str());
+  EXPECT_EQ(rmap->status, 200);
+  expect_error(call("GET", "/v1/replays/" + r["id"].get<std::string>() + "/map.png?run=1"), 404,
+               "NOT_FOUND");
+}
+
+TEST_F(ApiTest, WithoutARendererImagesAnswer503) {
+  start(false);
+  call("POST", "/v1/jobs", quick_spec(2));
+  expect_error(call("GET", "/v1/arenas/empty.png"), 503, "UNAVAILABLE");
+}
+
+TEST_F(ApiTest, ValidateIsADryRun) {
+  start(false);
+  const Reply bad = call("POST", "/v1/jobs:validate", R"({"schema_version": 1, "arena": "empty",
+      "evolution": {"population": -3}})");
+  ASSERT_EQ(bad.status, 200);
+  EXPECT_EQ(bad.body["valid"], false);
+  bool named = false;
+  for (const auto& p : bad.body["problems"]) named = named || p["field"] == "evolution.population";
+  EXPECT_TRUE(named) << bad.text;
+  const Reply good = call("POST", "/v1/jobs:validate", quick_spec(2));
+  EXPECT_EQ(good.body["valid"], true);
+  EXPECT_EQ(good.body["spec"]["evolution"]["generations"], 2);
+  EXPECT_EQ(store_->count_jobs(std::nullopt), 0);  // nothing created
+  expect_error(call("POST", "/v1/jobs:validate", "[1]"), 400, "INVALID_ARGUMENT");
+}
+
+TEST_F(ApiTest, TheJobListStreamsChanges) {
+  config::ServerConfig cfg;
+  cfg.web_root = std::string(SWARM_SOURCE_DIR) + "/web";
+  start(false, cfg);
+  const std::string id = call("POST", "/v1/jobs", quick_spec(2)).body["id"];
+  httplib::Client c("127.0.0.1", port_);
+  c.set_read_timeout(30, 0);
+  std::string text;
+  c.Get("/v1/events", [&](const char* d, size_t n) {
+    text.append(d, n);
+    return text.find("\n\n", text.find("event: jobs")) == std::string::npos;
+  });
+  EXPECT_NE(text.find("event: jobs"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"id\":\"" + id + "\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"queue_position\":1"), std::string::npos) << text;
+  // the dashboard is served, its npm tree, package files and anything outside it are not
+  EXPECT_EQ(call("GET", "/index.html").status, 200);
+  EXPECT_EQ(call("GET", "/js/api.js").status, 200);
+  EXPECT_EQ(call("GET", "/node_modules/uplot/package.json").status, 404);
+  EXPECT_EQ(call("GET", "/package.json").status, 404);
+  EXPECT_EQ(call("GET", "/package-lock.json").status, 404);
+  const Reply up = call("GET", "/../CMakeLists.txt");
+  EXPECT_TRUE(up.status == 404 || up.status == 400) << up.status;
+  const Reply up2 = call("GET", "/%2e%2e/CMakeLists.txt");
+  EXPECT_TRUE(up2.status == 404 || up2.status == 400) << up2.status;
 }
 
 }  // namespace
