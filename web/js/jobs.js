@@ -126,12 +126,12 @@ document.getElementById('submit').addEventListener('submit', async (ev) => {
 });
 
 async function init() {
+  follow();  // the list does not wait for the form
   try {
     presets = (await api('GET', '/v1/presets')).presets;
     presetSelect.replaceChildren(...presets.map((p) => el('option', { value: p.name }, p.name)));
     presetSelect.value = presets.some((p) => p.name === 'quick') ? 'quick' : presets[0].name;
     presetSelect.dispatchEvent(new Event('change'));
   } catch (e) { listError.textContent = `presets: ${e.message}`; }
-  follow();
 }
 init();
