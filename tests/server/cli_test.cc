@@ -390,4 +390,51 @@ TEST(Cli, ReplayRunsGenomesAndBaselinesOnSeveralSeeds) {
   EXPECT_EQ(swarmmap("replay /no/genome.json --arena empty --out " + base).code, 2);
 }
 
+// Width and height from a PNG's IHDR chunk.
+std::pair<int, int> png_size(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  unsigned char h[24] = {0};
+  f.read(reinterpret_cast<char*>(h), 24);
+  if (!f || h[1] != 'P' || h[2] != 'N' || h[3] != 'G') return {0, 0};
+  auto be = [&](int k) { return (h[k] << 24) | (h[k + 1] << 16) | (h[k + 2] << 8) | h[k + 3]; };
+  return {be(16), be(20)};
+}
+
+TEST(Cli, RenderMakesTheServersPicturesFromResultFiles) {
+  const std::string run = temp_dir("render_run"), evo = temp_dir("render_evo"),
+                    out = temp_dir("render_out");
+  std::filesystem::create_directories(out);
+  ASSERT_EQ(
+      swarmmap("replay --controller braitenberg --arena env_c_central --steps 80 --out " + run)
+          .code,
+      0);
+  ASSERT_EQ(swarmmap("evolve quick --generations 2 --quiet --out " + evo).code, 0);
+  const CliRun map =
+      swarmmap("render map " + run + "/seed_1/map.json --arena env_c_central " + "--trajectories " +
+               run + "/seed_1/trajectories.csv --size 300 " + "--out " + out + "/map.png");
+  ASSERT_EQ(map.code, 0) << map.output;
+  // the arena's aspect ratio kept: 1.24 x 2.04 m incl. walls, 300 px on the long side
+  EXPECT_EQ(png_size(out + "/map.png"), std::make_pair(182, 300));
+  const CliRun fit =
+      swarmmap("render fitness " + evo + "/generations.csv --width 400 --height 200 " + "--out " +
+               out + "/fitness.png");
+  ASSERT_EQ(fit.code, 0) << fit.output;
+  EXPECT_EQ(png_size(out + "/fitness.png"), std::make_pair(400, 200));
+  const CliRun arena = swarmmap("render arena empty --robots 3 --width 320 --height 240 --out " +
+                                out + "/arena.png");
+  ASSERT_EQ(arena.code, 0) << arena.output;
+  EXPECT_EQ(png_size(out + "/arena.png"), std::make_pair(320, 240));
+  // bad input: exit 2, naming what is wrong
+  const CliRun size =
+      swarmmap("render map " + run + "/seed_1/map.json --size 5 --out " + out + "/x.png");
+  EXPECT_EQ(size.code, 2);
+  EXPECT_NE(size.output.find("--size"), std::string::npos) << size.output;
+  const CliRun not_map = swarmmap("render map " + run + "/summary.json --out " + out + "/x.png");
+  EXPECT_EQ(not_map.code, 2);
+  EXPECT_NE(not_map.output.find("width"), std::string::npos) << not_map.output;
+  EXPECT_EQ(swarmmap("render fitness " + run + "/summary.json --out " + out + "/x.png").code, 2);
+  EXPECT_EQ(swarmmap("render arena atlantis --out " + out + "/x.png").code, 2);
+  EXPECT_EQ(swarmmap("render paint --out " + out + "/x.png").code, 2);
+}
+
 }  // namespace
