@@ -14,26 +14,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include "child_process.h"
 #include "swarm/trajectory.h"
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using CliRun = swarm::testing::CommandRun;
 
 CliRun swarmmap(const std::string& args) {
-  const std::string cmd = std::string(SWARM_BINARY_DIR) + "/swarmmap " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return swarm::testing::run_command(swarm::testing::binary("swarmmap") + " " + args);
 }
 
 std::string temp_dir(const std::string& name) {

@@ -1,12 +1,8 @@
 // Tests for server/daemon: swarmmapd as a process. Killed with SIGKILL in the middle of a job,
 // or stopped with SIGINT, it resumes at the next start and ends with exactly the history of an
 // uninterrupted `swarmmap evolve` of the same spec. Bad start-ups fail with a clear message.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -15,95 +11,39 @@
 #include <sstream>
 #include <thread>
 
+#include "child_process.h"
+
 namespace {
 
 using nlohmann::json;
+using swarm::testing::read_file;
 namespace fs = std::filesystem;
 
 fs::path temp_path(const std::string& name) {
-  const auto d =
-      fs::path(::testing::TempDir()) / ("swarmmapd_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
+  return swarm::testing::temp_path("swarmmapd", name);
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A swarmmapd child process, its output in a log file.
-class Daemon {
+// swarmmapd on `data_dir`, without DDS, on a free port.
+class Daemon : public swarm::testing::ChildProcess {
  public:
   Daemon(const fs::path& data_dir, const fs::path& log, std::vector<std::string> extra = {})
-      : log_(log) {
-    std::vector<std::string> args = {std::string(SWARM_BINARY_DIR) + "/swarmmapd",
-                                     "--port",
-                                     "0",
-                                     "--data-dir",
-                                     data_dir.string(),
-                                     "--workers",
-                                     "2"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      dup2(fd, 1);
-      dup2(fd, 2);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~Daemon() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  // The port from "listening on http://127.0.0.1:PORT/", or 0 when the process ended first.
-  int wait_for_port(double timeout_s = 30) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < until) {
-      const std::string text = read_file(log_);
-      const size_t at = text.rfind("listening on http://127.0.0.1:");
-      if (at != std::string::npos) {
-        // the latest start's line
-        return std::stoi(text.substr(at + std::string("listening on http://127.0.0.1:").size()));
-      }
-      if (exit_code(0) >= 0) return 0;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return 0;
-  }
-  // The exit code once the process has ended within timeout_s (-1: still running; 128+n for a
-  // signal).
-  int exit_code(double timeout_s) {
-    if (exited_) return code_;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    do {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        return code_;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    } while (std::chrono::steady_clock::now() < until);
-    return -1;
-  }
-  void signal(int sig) { ::kill(pid_, sig); }
-  std::string log() const { return read_file(log_); }
+      : ChildProcess(args(data_dir, extra), log) {}
 
  private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int code_ = -1;
+  static std::vector<std::string> args(const fs::path& data_dir,
+                                       const std::vector<std::string>& extra) {
+    std::vector<std::string> a = {swarm::testing::binary("swarmmapd"),
+                                  "--port",
+                                  "0",
+                                  "--data-dir",
+                                  data_dir.string(),
+                                  "--workers",
+                                  "2",
+                                  "--dds",
+                                  "off"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
 };
 
 json get(int port, const std::string& path) {

@@ -2,12 +2,8 @@
 // `swarmmap sub` process receives, over the loopback configuration, each test on a domain of its
 // own: late joiners get the latest map and progress, the map equals the REST API's cell for
 // cell, the ROS 2 topics carry the ROS type names, replays stream poses.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <array>
 #include <chrono>
@@ -18,95 +14,31 @@
 #include <sstream>
 #include <thread>
 
+#include "child_process.h"
 #include "dds/participant.h"
 
 namespace {
 
 using nlohmann::json;
+using swarm::testing::CommandRun;
+using swarm::testing::read_file;
+const auto run = swarm::testing::run_command;
 namespace fs = std::filesystem;
 
 fs::path temp_path(const std::string& name) {
-  const auto d =
-      fs::path(::testing::TempDir()) / ("swarmmap_dds_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
+  return swarm::testing::temp_path("swarmmap_dds", name);
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct CommandRun {
-  int code = -1;
-  std::string output;
+// A command line in the background.
+class Process : public swarm::testing::ChildProcess {
+ public:
+  Process(const std::string& cmd, const fs::path& log) : ChildProcess(shell(cmd), log) {}
+  int wait(double timeout_s) { return exit_code(timeout_s); }
 };
-
-// Runs a command to its end (stdout and stderr).
-CommandRun run(const std::string& cmd) {
-  CommandRun r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 std::string bin(const std::string& name) {
-  return std::string(SWARM_BINARY_DIR) + "/" + name;
+  return swarm::testing::binary(name);
 }
-
-// A background process (its output in a file), killed at the end of the test if still running.
-class Process {
- public:
-  Process(const std::string& cmd, const fs::path& log) : log_(log) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 1);
-      dup2(fd, 2);
-      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-  }
-  ~Process() {
-    if (pid_ > 0 && code_ < 0) {
-      ::kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  int wait(double timeout_s) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (code_ < 0 && std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_)
-        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      else
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return code_;
-  }
-  std::string log() const { return read_file(log_); }
-  // waits until the log contains `text`
-  bool wait_for(const std::string& text, double timeout_s) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < until) {
-      if (log().find(text) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return false;
-  }
-
- private:
-  fs::path log_;
-  pid_t pid_ = -1;
-  int code_ = -1;
-};
 
 // swarmmapd on `domain` with the built-in loopback DDS configuration.
 class Server {
@@ -115,9 +47,7 @@ class Server {
       : proc_(bin("swarmmapd") + " --port 0 --workers 2 --data-dir " +
                   temp_path(name + "_data").string() + " --dds-domain " + std::to_string(domain),
               temp_path(name + "_log")) {
-    if (!proc_.wait_for("listening on http://127.0.0.1:", 30)) return;
-    const std::string log = proc_.log();
-    port_ = std::stoi(log.substr(log.find("127.0.0.1:") + 10));
+    port_ = proc_.wait_for_port();
   }
   int port() const { return port_; }
   json get(const std::string& path) {
