@@ -82,12 +82,13 @@ idlc_generate(TARGET swarm_idl
   FILES ${PROJECT_SOURCE_DIR}/idl/swarmmap.idl ${PROJECT_SOURCE_DIR}/idl/ros2_types.idl
   WARNINGS no-implicit-extensibility)
 add_library(swarm_dds STATIC
+  dds/best_map.cc
   dds/participant.cc
   dds/publisher.cc
   dds/subscriber.cc
 )
 target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_dds PUBLIC swarm_engine CycloneDDS::ddsc nlohmann_json::nlohmann_json
+target_link_libraries(swarm_dds PUBLIC swarm_jobs CycloneDDS::ddsc nlohmann_json::nlohmann_json
                       PRIVATE swarm_idl)
 
 # the server's job and replay runners (on the store)

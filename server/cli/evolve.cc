@@ -13,6 +13,7 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
+#include "dds/best_map.h"
 #include "dds/publisher.h"
 #include "jobs/results.h"
 #include "jobs/thread_pool_evaluator.h"
@@ -174,15 +175,7 @@ int evolve_main(const std::vector<std::string>& argv) {
     }
     if (publisher) {
       progress("RUNNING", &s, std::max(best_ever, s.best), evals_per_gen / wall);
-      dds::MapSample m;
-      m.job_id = job_id;
-      m.generation = s.generation;
-      m.genome_index = s.best_index;
-      const OccupancyGrid grid =
-          jobs::best_genome_map(e, s.best_genome, s.generation, s.best_index, &m.metrics);
-      m.grid = &grid;
-      m.generation_end_ns = end_ns;
-      publisher->publish(m);
+      dds::publish_best_map(*publisher, job_id, e, s, end_ns);
     }
     if (!quiet) {
       const int done = s.generation + 1;

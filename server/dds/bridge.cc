@@ -2,7 +2,7 @@
 
 #include <thread>
 
-#include "jobs/results.h"
+#include "dds/best_map.h"
 
 namespace swarm::dds {
 
@@ -41,15 +41,7 @@ void Bridge::on_generation(const store::JobRecord& job, const Experiment& e,
   p.mean = s.mean;
   p.worst = s.worst;
   publisher_.publish(p);
-  MapSample m;
-  m.job_id = job.id;
-  m.generation = s.generation;
-  m.genome_index = s.best_index;
-  const OccupancyGrid grid =
-      jobs::best_genome_map(e, s.best_genome, s.generation, s.best_index, &m.metrics);
-  m.grid = &grid;
-  m.generation_end_ns = end_ns;
-  publisher_.publish(m);
+  publish_best_map(publisher_, job.id, e, s, end_ns);
 }
 
 void Bridge::on_replay_step(const std::string& replay_id, int run, const std::string& arena,
