@@ -7,7 +7,8 @@ function(swarm_test name)
   target_link_libraries(${name} PRIVATE swarm_cli_lib GTest::gtest_main Threads::Threads)
   target_compile_definitions(${name} PRIVATE
     SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
 endfunction()
 
 swarm_test(engine_tests

@@ -34,7 +34,10 @@ struct GlRenderer::Context {
   std::vector<uint8_t> buffer;
   int width = 0, height = 0;
   ~Context() {
-    if (ctx) OSMesaDestroyContext(ctx);
+    if (!ctx) return;
+    // release it first: Mesa frees the framebuffer it made for our buffer only then
+    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+    OSMesaDestroyContext(ctx);
   }
 };
 
