@@ -106,6 +106,10 @@ target_link_libraries(swarm_dds_bridge PUBLIC swarm_dds swarm_service)
 add_library(swarm_api STATIC
   api/api_server.cc
   api/errors.cc
+  api/event_routes.cc
+  api/image_routes.cc
+  api/job_routes.cc
+  api/replay_routes.cc
   api/prometheus.cc
   api/resources.cc
 )

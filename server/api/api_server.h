@@ -9,10 +9,10 @@
 
 #include "config/server_json.h"
 #include "dds/publisher.h"
-#include "render/render_service.h"
 #include "jobs/event_hub.h"
 #include "jobs/job_manager.h"
 #include "jobs/replay_runner.h"
+#include "render/render_service.h"
 #include "store/store.h"
 
 namespace swarm::api {
@@ -22,8 +22,8 @@ class ApiServer {
   // `dds` (may be null) for its counters in /metrics; `renderer` (may be null: images then
   // answer 503) for the PNG endpoints.
   ApiServer(const config::ServerConfig& config, store::Store& store, jobs::JobManager& jobs,
-            jobs::ReplayRunner& replays, jobs::EventHub& hub,
-            const dds::Publisher* dds = nullptr, render::RenderService* renderer = nullptr);
+            jobs::ReplayRunner& replays, jobs::EventHub& hub, const dds::Publisher* dds = nullptr,
+            render::RenderService* renderer = nullptr);
   ~ApiServer();
   ApiServer(const ApiServer&) = delete;
   ApiServer& operator=(const ApiServer&) = delete;

@@ -1,0 +1,152 @@
+// Small pieces every route uses: JSON answers and errors, strict query parameters, page tokens.
+// Included only by the api/*.cc files (it brings in httplib.h).
+#pragma once
+
+// httplib.h defines _res (resolv.h): keep it out of headers that other code includes
+#include <httplib.h>
+
+#include <charconv>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <string>
+
+#include "api/errors.h"
+#include "config/json_reader.h"
+#include "config/server_json.h"
+
+namespace swarm::api {
+
+using httplib::Request;
+using httplib::Response;
+using nlohmann::json;
+
+inline constexpr const char* kJson = "application/json";
+inline constexpr const char* kId = "([A-Za-z0-9_-]{1,64})";
+inline constexpr size_t kMaxRequestIdBytes = 128;
+inline constexpr double kMaxTrajectoryRows =
+    5e5;  // robots x steps x runs kept in a replay's result
+inline constexpr size_t kMapCacheEntries = 32;
+
+inline void send_json(Response& res, int code, const json& body) {
+  res.status = code;
+  res.set_content(body.dump(), kJson);
+}
+
+inline void send_error(Response& res, const ApiError& e, bool aborted = false) {
+  send_json(res, e.code, error_body(e, aborted));
+}
+
+// A conflict with the resource's current state (409 FAILED_PRECONDITION) or with another
+// request (409 ABORTED).
+struct Conflict {
+  std::string message;
+  bool aborted = false;
+};
+
+// Strict non-negative integer query parameters; absent = fallback.
+inline int64_t query_int(const Request& req, const char* name, int64_t fallback, int64_t lo,
+                         int64_t hi) {
+  if (!req.has_param(name)) return fallback;
+  const std::string v = req.get_param_value(name);
+  int64_t x = 0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (r.ec != std::errc() || r.ptr != v.data() + v.size() || x < lo || x > hi)
+    throw invalid_field(
+        name, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
+
+// AIP-158: page_size 0 or absent = the default, larger than the maximum = the maximum.
+inline int page_size(const Request& req, const config::ServerLimits& l) {
+  const int64_t n = query_int(req, "page_size", 0, 0, INT32_MAX);
+  if (n == 0) return l.default_page_size;
+  return static_cast<int>(std::min<int64_t>(n, l.max_page_size));
+}
+
+// Page tokens are opaque to clients: hex of "<kind>/<position>/<context>", where the context
+// (the filter) must be the same as in the request that produced the token.
+inline std::string make_token(const std::string& kind, int64_t position,
+                              const std::string& context) {
+  const std::string plain = kind + "/" + std::to_string(position) + "/" + context;
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : plain) {
+    out += hex[c >> 4];
+    out += hex[c & 15];
+  }
+  return out;
+}
+
+inline int64_t read_token(const Request& req, const std::string& kind, const std::string& context) {
+  if (!req.has_param("page_token") || req.get_param_value("page_token").empty()) return -1;
+  const std::string t = req.get_param_value("page_token");
+  const ApiError bad = invalid_field("page_token", "is not a token this list returned");
+  if (t.size() % 2 || t.size() > 512) throw bad;
+  std::string plain;
+  for (size_t i = 0; i < t.size(); i += 2) {
+    int v = 0;
+    const auto r = std::from_chars(t.data() + i, t.data() + i + 2, v, 16);
+    if (r.ec != std::errc() || r.ptr != t.data() + i + 2) throw bad;
+    plain += static_cast<char>(v);
+  }
+  const std::string prefix = kind + "/";
+  if (plain.rfind(prefix, 0) != 0) throw bad;
+  const size_t slash = plain.find('/', prefix.size());
+  if (slash == std::string::npos) throw bad;
+  if (plain.substr(slash + 1) != context)
+    throw invalid_field("page_token", "was made for a different filter");
+  int64_t pos = 0;
+  const char* b = plain.data() + prefix.size();
+  const char* e = plain.data() + slash;
+  const auto r = std::from_chars(b, e, pos);
+  if (r.ec != std::errc() || r.ptr != e || pos < 0) throw bad;
+  return pos;
+}
+
+// The query value of `key` as sent, up to the next '&' and percent-decoded: httplib splits
+// values at '=', and a filter is itself "state=RUNNING".
+inline std::string raw_query_value(const Request& req, const std::string& key) {
+  const size_t q = req.target.find('?');
+  if (q == std::string::npos) return "";
+  const std::string query = req.target.substr(q + 1);
+  for (size_t at = 0; at <= query.size();) {
+    size_t amp = query.find('&', at);
+    if (amp == std::string::npos) amp = query.size();
+    const std::string part = query.substr(at, amp - at);
+    if (part.rfind(key + "=", 0) == 0) {
+      std::string v = part.substr(key.size() + 1), out;
+      for (size_t i = 0; i < v.size(); ++i) {
+        int hex = 0;
+        if (v[i] == '%' && i + 2 < v.size() &&
+            std::from_chars(v.data() + i + 1, v.data() + i + 3, hex, 16).ptr == v.data() + i + 3) {
+          out += static_cast<char>(hex);
+          i += 2;
+        } else {
+          out += v[i] == '+' ? ' ' : v[i];
+        }
+      }
+      return out;
+    }
+    at = amp + 1;
+  }
+  return "";
+}
+
+inline json parse_body(const Request& req) {
+  Problems problems;
+  json j;
+  if (!config::parse_document(req.body, j, problems))
+    throw invalid("request body: " + problems.front().message);
+  if (!j.is_object()) throw invalid("request body: must be a JSON object");
+  return j;
+}
+
+inline ApiError invalid_problems(const std::string& what, const Problems& problems) {
+  std::string msg = what + ": " + std::to_string(problems.size()) + " problem" +
+                    (problems.size() == 1 ? "" : "s") + " (" + to_string(problems.front()) +
+                    (problems.size() > 1 ? ", ..." : "") + ")";
+  return invalid(msg, problems);
+}
+
+}  // namespace swarm::api

@@ -1,0 +1,163 @@
+// Images: job and replay maps, 3D arena views, fitness plots (PNG, on the render thread).
+#include "api/server_impl.h"
+
+#include "config/arena_json.h"
+#include "config/genome_json.h"
+#include "jobs/results.h"
+#include "render/map_scene.h"
+#include "swarm/simulation.h"
+
+namespace swarm::api {
+
+// An image: from the cache or rendered now; 304 when the client has it already (ETag).
+void ApiServer::Impl::send_png(const Request& req, Response& res, const std::string& key,
+                               bool immutable,
+                               std::function<render::Image(render::GlRenderer&)> draw) {
+  if (!renderer || !renderer->available())
+    throw ApiError{503, "image rendering is unavailable on this server", {}};
+  const std::shared_ptr<const render::Png> png = renderer->render(key, std::move(draw));
+  res.set_header("ETag", png->etag);
+  // a given generation's picture never changes (ids are never reused); "the latest" does
+  res.set_header("Cache-Control", immutable ? "public, max-age=31536000, immutable" : "no-cache");
+  if (req.get_header_value("If-None-Match") == png->etag) {
+    res.status = 304;
+    return;
+  }
+  res.status = 200;
+  res.set_content(png->bytes, "image/png");
+}
+
+void ApiServer::Impl::image_routes() {
+  const int max_px = cfg.limits.max_png_px;
+  auto flag = [](const Request& req, const char* name, bool fallback) {
+    if (!req.has_param(name)) return fallback;
+    const std::string v = req.get_param_value(name);
+    if (v == "1" || v == "true") return true;
+    if (v == "0" || v == "false") return false;
+    throw invalid_field(name, "must be 0, 1, true or false");
+  };
+  const std::string job = std::string("/v1/jobs/") + kId;
+  svr.Get(
+      job + "/map.png", wrap([this, max_px, flag](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const store::GenerationRecord g = generation_of(req, j);
+        render::MapImageOptions o;
+        o.long_side_px = static_cast<int>(query_int(req, "size", 512, render::kMinImagePx, max_px));
+        o.overlay = flag(req, "overlay", true);
+        const std::string key = "jobmap/" + j.id + "/" + std::to_string(g.generation) + "/" +
+                                std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
+        auto genome = config::genome_from_json(json::parse(g.best_genome_json), false);
+        if (!genome.ok()) throw std::runtime_error("stored genome does not parse");
+        const config::GenomeFile file = genome.value;
+        send_png(req, res, key, req.has_param("generation"), [file, g, o](render::GlRenderer& gl) {
+          const jobs::BestTrial t =
+              jobs::best_genome_trial(file.job, file.genes, g.generation, g.best_index);
+          render::MapScene scene = render::map_scene(t.grid);
+          scene.arena = file.job.sim.arena;
+          scene.has_arena = true;
+          scene.robot_radius_m = file.job.sim.epuck.body_radius_m;
+          render::set_paths(scene, t.paths);
+          return gl.map(scene, o);
+        });
+      }));
+  svr.Get(job + "/fitness.png", wrap([this, max_px](const Request& req, Response& res) {
+            const store::JobRecord j = job_or_404(req.matches[1]);
+            render::PlotOptions o;
+            o.width_px = static_cast<int>(query_int(req, "width", 800, 64, max_px));
+            o.height_px = static_cast<int>(query_int(req, "height", 450, 64, max_px));
+            std::vector<render::PlotSeries> series = {{"best", {31, 119, 180}, {}},
+                                                      {"mean", {44, 160, 44}, {}},
+                                                      {"worst", {214, 39, 40}, {}}};
+            for (int from = 0;;) {
+              auto page = store.generations(j.id, from, 1000);
+              if (page.empty()) break;
+              for (const auto& g : page) {
+                series[0].y.push_back(g.best);
+                series[1].y.push_back(g.mean);
+                series[2].y.push_back(g.worst);
+              }
+              from = page.back().generation + 1;
+            }
+            const std::string key = "fitness/" + j.id + "/" + std::to_string(series[0].y.size()) +
+                                    "/" + std::to_string(o.width_px) + "x" +
+                                    std::to_string(o.height_px);
+            send_png(req, res, key, store::is_terminal(j.state),
+                     [series, o](render::GlRenderer& gl) { return gl.fitness_plot(series, o); });
+          }));
+  svr.Get(
+      std::string("/v1/replays/") + kId + "/map.png",
+      wrap([this, max_px, flag](const Request& req, Response& res) {
+        const std::string id = req.matches[1];
+        auto r = store.replay(id);
+        if (!r) throw not_found("replay " + id);
+        if (r->state != JobState::kSucceeded)
+          throw Conflict{"replay " + id + " is " + store::state_name(r->state) +
+                         ": its maps come when it has SUCCEEDED"};
+        const json result = json::parse(r->result_json);
+        const json request = json::parse(r->request_json);
+        const int64_t run = query_int(req, "run", 0, 0, 1000000);
+        if (run >= static_cast<int64_t>(result["runs"].size()))
+          throw ApiError{404,
+                         "replay " + id + " has no run " + std::to_string(run),
+                         {{"run", "out of range"}}};
+        render::MapImageOptions o;
+        o.long_side_px = static_cast<int>(query_int(req, "size", 512, render::kMinImagePx, max_px));
+        o.overlay = flag(req, "overlay", true);
+        const json& rj = result["runs"][run];
+        auto scene = render::map_scene_from_json(rj["map"]);
+        if (!scene.ok()) throw std::runtime_error("stored replay map does not parse");
+        auto arena = config::arena_from_json(request["arenas"][rj["arena_index"].get<size_t>()]);
+        if (arena.ok()) {
+          scene.value.arena = arena.value;
+          scene.value.has_arena = true;
+        }
+        if (rj.contains("trajectory")) {
+          const json& poses = rj["trajectory"]["poses"];
+          std::vector<std::vector<Pose2>> paths(rj["trajectory"]["robots"].get<size_t>());
+          for (const auto& step : poses)
+            for (size_t k = 0; k < step.size() && k < paths.size(); ++k)
+              paths[k].push_back(
+                  {step[k][0].get<double>(), step[k][1].get<double>(), step[k][2].get<double>()});
+          render::set_paths(scene.value, paths);
+        }
+        const std::string key = "replaymap/" + id + "/" + std::to_string(run) + "/" +
+                                std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
+        const render::MapScene s = scene.value;
+        send_png(req, res, key, true, [s, o](render::GlRenderer& gl) { return gl.map(s, o); });
+      }));
+  svr.Get("/v1/arenas/([A-Za-z0-9_-]{1,64})\\.png",
+          wrap([this, max_px](const Request& req, Response& res) {
+            const std::string name = req.matches[1];
+            bool known = false;
+            for (const auto& n : config::builtin_arena_names()) known = known || n == name;
+            if (!known) throw not_found("arena " + name);
+            render::ArenaScene scene;
+            scene.arena = config::load_arena(name).value;
+            render::ArenaImageOptions o;
+            o.width_px = static_cast<int>(
+                query_int(req, "width", 800, render::kMinImagePx, std::min(max_px, 2048)));
+            o.height_px = static_cast<int>(
+                query_int(req, "height", 600, render::kMinImagePx, std::min(max_px, 2048)));
+            const int64_t robots = query_int(req, "robots", 4, 0, 100);
+            const int64_t seed = query_int(req, "seed", 1, 0, INT64_MAX);
+            if (robots > 0) {
+              // where a trial with this seed would start them
+              SimulationSpec spec;
+              spec.arena = scene.arena;
+              spec.robots = static_cast<int>(robots);
+              spec.seed = static_cast<uint64_t>(seed);
+              auto sim = Simulation::create(spec, braitenberg_controllers(spec.epuck));
+              if (!sim.ok())
+                throw invalid_field("robots", "cannot place " + std::to_string(robots) +
+                                                  " robots in this arena's spawn region");
+              scene.robots = sim.value->poses();
+            }
+            const std::string key = "arena/" + name + "/" + std::to_string(o.width_px) + "x" +
+                                    std::to_string(o.height_px) + "/" + std::to_string(robots) +
+                                    "/" + std::to_string(seed);
+            send_png(req, res, key, true,
+                     [scene, o](render::GlRenderer& gl) { return gl.arena(scene, o); });
+          }));
+}
+
+}  // namespace swarm::api

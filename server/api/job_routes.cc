@@ -1,0 +1,200 @@
+// Jobs: submit, validate, list, get, delete, actions; their generations, genomes, maps, metrics.
+#include "api/server_impl.h"
+
+#include "config/genome_json.h"
+#include "config/job_json.h"
+#include "config/map_json.h"
+#include "jobs/results.h"
+
+namespace swarm::api {
+
+// The filter of GET /v1/jobs: empty, or state=NAME (AIP-160's equality on one field).
+std::optional<JobState> parse_filter(const std::string& text) {
+  static const std::regex re(R"re(^\s*state\s*=\s*"?([A-Za-z]+)"?\s*$)re");
+  std::smatch m;
+  if (text.find_first_not_of(" \t") == std::string::npos) return std::nullopt;
+  if (!std::regex_match(text, m, re))
+    throw invalid_field("filter", "must be empty or state=STATE (e.g. state=RUNNING)");
+  std::string name = m[1];
+  for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  auto s = store::parse_state(name);
+  if (!s)
+    throw invalid_field("filter",
+                        "unknown state '" + std::string(m[1]) +
+                            "' (QUEUED, RUNNING, PAUSED, SUCCEEDED, FAILED or CANCELLED)");
+  return s;
+}
+
+void ApiServer::Impl::jobs_routes() {
+  svr.Post("/v1/jobs", wrap([this](const Request& req, Response& res) {
+             json body = parse_body(req);
+             std::string request_id;
+             if (body.contains("request_id")) {
+               const json& r = body["request_id"];
+               static const std::regex ok("^[A-Za-z0-9._:-]+$");
+               if (!r.is_string() || r.get<std::string>().empty() ||
+                   r.get<std::string>().size() > kMaxRequestIdBytes ||
+                   !std::regex_match(r.get<std::string>(), ok))
+                 throw invalid_field("request_id",
+                                     "must be a string of 1 to 128 letters, digits or ._:-");
+               request_id = r.get<std::string>();
+               body.erase("request_id");
+             }
+             auto job = config::job_from_json(body, false);
+             if (!job.ok()) throw invalid_problems("job spec", job.problems);
+             const std::string spec = config::job_to_json(job.value).dump();
+             store::JobRecord rec;
+             bool created = false;
+             const auto r = jobs.submit(job.value, spec, request_id, rec, created);
+             if (r == jobs::ActionResult::kQueueFull)
+               throw ApiError{429, "the job queue is full; retry later", {}};
+             if (!created && rec.spec_json != spec)
+               throw Conflict{"request_id " + request_id + " was already used for job " + rec.id +
+                                  " with a different spec",
+                              true};
+             res.set_header("Location", "/v1/jobs/" + rec.id);
+             send_json(res, 201, job_resource(rec));
+           }));
+  // a dry run for forms: 200 with the verdict and every problem, so that a browser can show them
+  // without a failed request; nothing is created
+  svr.Post("/v1/jobs:validate", wrap([](const Request& req, Response& res) {
+             json body = parse_body(req);
+             body.erase("request_id");
+             auto job = config::job_from_json(body, false);
+             json problems = json::array();
+             for (const Problem& p : job.problems)
+               problems.push_back({{"field", p.path}, {"description", p.message}});
+             json out = {{"valid", job.ok()}, {"problems", problems}};
+             if (job.ok()) out["spec"] = config::job_to_json(job.value);
+             send_json(res, 200, out);
+           }));
+  svr.Get("/v1/jobs", wrap([this](const Request& req, Response& res) {
+            const std::string filter = raw_query_value(req, "filter");
+            if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
+            const auto state = parse_filter(filter);
+            const std::string context = state ? store::state_name(*state) : "";
+            const int size = page_size(req, cfg.limits);
+            const int64_t after = std::max<int64_t>(0, read_token(req, "jobs", context));
+            auto page = store.jobs(after, size + 1, state);
+            json list = json::array();
+            for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
+              list.push_back(job_resource(page[i], false));
+            json out = {{"jobs", list}, {"total_size", store.count_jobs(state)}};
+            if (static_cast<int>(page.size()) > size)
+              out["next_page_token"] = make_token("jobs", page[size - 1].seq, context);
+            send_json(res, 200, out);
+          }));
+  svr.Get(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {
+            send_json(res, 200, job_resource(job_or_404(req.matches[1])));
+          }));
+  svr.Delete(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {
+               const std::string id = req.matches[1];
+               const auto r = jobs.remove(id);
+               if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
+               if (r == jobs::ActionResult::kIllegal)
+                 throw Conflict{"job " + id + " is RUNNING: cancel or pause it first"};
+               send_json(res, 200, json::object());
+             }));
+  svr.Post(std::string("/v1/jobs/") + kId + ":(cancel|pause|resume)",
+           wrap([this](const Request& req, Response& res) {
+             const std::string id = req.matches[1], verb = req.matches[2];
+             const store::JobAction action = verb == "cancel"  ? store::JobAction::kCancel
+                                             : verb == "pause" ? store::JobAction::kPause
+                                                               : store::JobAction::kResume;
+             store::JobRecord rec;
+             const auto r = jobs.act(id, action, rec);
+             if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
+             if (r == jobs::ActionResult::kQueueFull)
+               throw ApiError{429, "the job queue is full; retry later", {}};
+             if (r == jobs::ActionResult::kIllegal)
+               throw Conflict{"cannot " + verb + " job " + id + " in state " +
+                              store::state_name(rec.state)};
+             send_json(res, 200, job_resource(rec));
+           }));
+}
+
+std::string ApiServer::Impl::map_text(const std::string& job_id, const store::GenerationRecord& g) {
+  const std::string key = job_id + "/" + std::to_string(g.generation);
+  {
+    std::lock_guard<std::mutex> lock(map_mu);
+    for (const auto& [k, v] : map_cache)
+      if (k == key) return v;
+  }
+  auto genome = config::genome_from_json(json::parse(g.best_genome_json), false);
+  if (!genome.ok()) throw std::runtime_error("stored genome of " + key + " does not parse");
+  const OccupancyGrid grid =
+      jobs::best_genome_map(genome.value.job, genome.value.genes, g.generation, g.best_index);
+  json doc = config::map_to_json(grid);
+  doc["job"] = job_id;
+  doc["generation"] = g.generation;
+  doc["genome_index"] = g.best_index;
+  std::string text = doc.dump();
+  std::lock_guard<std::mutex> lock(map_mu);
+  map_cache.emplace_back(key, text);
+  if (map_cache.size() > kMapCacheEntries) map_cache.pop_front();
+  return text;
+}
+
+void ApiServer::Impl::job_result_routes() {
+  const std::string job = std::string("/v1/jobs/") + kId;
+  svr.Get(job + "/generations", wrap([this](const Request& req, Response& res) {
+            const store::JobRecord j = job_or_404(req.matches[1]);
+            const int size = page_size(req, cfg.limits);
+            const int64_t from = std::max<int64_t>(0, read_token(req, "generations", j.id));
+            auto page = store.generations(j.id, static_cast<int>(from), size + 1);
+            json list = json::array();
+            for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
+              list.push_back(generation_json(page[i]));
+            json out = {{"generations", list}, {"total_size", j.generations_done}};
+            if (static_cast<int>(page.size()) > size)
+              out["next_page_token"] = make_token("generations", page[size].generation, j.id);
+            send_json(res, 200, out);
+          }));
+  auto send_genome = [](Response& res, const std::string& id, const store::GenerationRecord& g,
+                        const std::string& label) {
+    res.set_header("Content-Disposition",
+                   "attachment; filename=\"" + id + "-" + label + "-genome.json\"");
+    res.status = 200;
+    res.set_content(g.best_genome_json, kJson);
+  };
+  svr.Get(job + "/genomes/best", wrap([this, send_genome](const Request& req, Response& res) {
+            const store::JobRecord j = job_or_404(req.matches[1]);
+            auto g = store.best_generation(j.id);
+            if (!g) throw not_found("job " + j.id + " has no generation yet; its best genome");
+            send_genome(res, j.id, *g, "best");
+          }));
+  svr.Get(job + "/genomes/([^/]{1,32})",
+          wrap([this, send_genome](const Request& req, Response& res) {
+            const store::JobRecord j = job_or_404(req.matches[1]);
+            const std::string text = req.matches[2];
+            int64_t g = 0;
+            const auto r = std::from_chars(text.data(), text.data() + text.size(), g);
+            if (r.ec != std::errc() || r.ptr != text.data() + text.size() || g < 0)
+              throw invalid_field("generation", "must be \"best\" or a generation number >= 0");
+            auto rec =
+                g < j.generations_done ? store.generation(j.id, static_cast<int>(g)) : std::nullopt;
+            if (!rec) throw not_found("generation " + text + " of job " + j.id);
+            send_genome(res, j.id, *rec, "gen" + text);
+          }));
+  svr.Get(job + "/map", wrap([this](const Request& req, Response& res) {
+            const store::JobRecord j = job_or_404(req.matches[1]);
+            const store::GenerationRecord g = generation_of(req, j);
+            res.status = 200;
+            res.set_content(map_text(j.id, g), kJson);
+          }));
+  svr.Get(job + "/metrics", wrap([this](const Request& req, Response& res) {
+            const store::JobRecord j = job_or_404(req.matches[1]);
+            std::optional<store::GenerationRecord> g;
+            if (req.has_param("generation")) {
+              g = generation_of(req, j);
+            } else {
+              g = store.best_generation(j.id);
+              if (!g) throw not_found("job " + j.id + " has no generation yet; its metrics");
+            }
+            json m = json::parse(g->metrics_json);
+            m["job"] = j.id;
+            send_json(res, 200, m);
+          }));
+}
+
+}  // namespace swarm::api

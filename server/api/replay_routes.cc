@@ -1,0 +1,74 @@
+// Replays: submit (resolving a job reference to its genome) and get.
+#include "api/server_impl.h"
+
+#include "config/genome_json.h"
+#include "config/job_json.h"
+#include "config/replay_json.h"
+
+namespace swarm::api {
+
+void ApiServer::Impl::replay_routes() {
+  svr.Post("/v1/replays", wrap([this](const Request& req, Response& res) {
+             const json body = parse_body(req);
+             auto parsed = config::replay_request_from_json(body);
+             if (!parsed.ok()) throw invalid_problems("replay request", parsed.problems);
+             config::ReplayRequest q = std::move(parsed.value);
+             if (!q.job_id.empty()) {
+               const store::JobRecord j = job_or_404(q.job_id);
+               if (q.controller == "genome") {
+                 auto g = q.generation ? (*q.generation < j.generations_done
+                                              ? store.generation(j.id, *q.generation)
+                                              : std::nullopt)
+                                       : store.best_generation(j.id);
+                 if (!g)
+                   throw ApiError{404,
+                                  q.generation ? "generation " + std::to_string(*q.generation) +
+                                                     " of job " + j.id + " not found"
+                                               : "job " + j.id + " has no generation yet",
+                                  {{"job", "has no such generation"}}};
+                 auto genome = config::genome_from_json(json::parse(g->best_genome_json), false);
+                 if (!genome.ok()) throw std::runtime_error("stored genome does not parse");
+                 q.genome = genome.value;
+               } else {
+                 auto e = config::parse_job(j.spec_json, false);
+                 if (!e.ok()) throw std::runtime_error("stored spec does not parse");
+                 q.base = e.value;
+               }
+               q.job_id.clear();
+               q.generation.reset();
+               Problems more = config::validate_replay(q);
+               if (!more.empty()) throw invalid_problems("replay request", more);
+             }
+             const double runs = static_cast<double>(q.arenas.size()) * q.seeds.size();
+             if (runs > cfg.limits.max_replay_runs)
+               throw invalid_field("seeds", "arenas x seeds = " + std::to_string(int64_t(runs)) +
+                                                " runs; at most " +
+                                                std::to_string(cfg.limits.max_replay_runs));
+             const Experiment e0 = config::replay_experiment(q, q.arenas.front());
+             const double robot_steps = runs * e0.sim.robots * e0.steps;
+             if (robot_steps > cfg.limits.max_replay_robot_steps)
+               throw invalid_field("steps",
+                                   "robots x steps x runs exceeds the server's limit of " +
+                                       std::to_string(int64_t(cfg.limits.max_replay_robot_steps)));
+             if (q.trajectories && robot_steps > kMaxTrajectoryRows)
+               throw invalid_field("trajectories",
+                                   "robots x steps x runs above 500000 poses: set it false or "
+                                   "ask for fewer seeds or steps");
+             store::ReplayRecord rec;
+             if (!replays.submit(q, rec))
+               throw ApiError{429, "the replay queue is full; retry later", {}};
+             res.set_header("Location", "/v1/replays/" + rec.id);
+             send_json(res, 201, replay_json(rec, true));
+           }));
+  svr.Get(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
+            const std::string id = req.matches[1];
+            std::string view = req.has_param("view") ? req.get_param_value("view") : "FULL";
+            if (view != "FULL" && view != "BASIC")
+              throw invalid_field("view", "must be BASIC or FULL");
+            auto r = store.replay(id);
+            if (!r) throw not_found("replay " + id);
+            send_json(res, 200, replay_json(*r, view == "FULL"));
+          }));
+}
+
+}  // namespace swarm::api

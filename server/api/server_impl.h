@@ -1,0 +1,88 @@
+// swarmmapd's API server inside: its state and its route groups, one file each
+// (api_server.cc, job_routes.cc, image_routes.cc, event_routes.cc, replay_routes.cc).
+#pragma once
+
+#include <atomic>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <string>
+
+#include "api/api_server.h"
+#include "api/http_util.h"
+#include "api/prometheus.h"
+#include "api/resources.h"
+
+namespace swarm::api {
+
+using store::JobState;
+
+struct ApiServer::Impl {
+  config::ServerConfig cfg;
+  store::Store& store;
+  jobs::JobManager& jobs;
+  jobs::ReplayRunner& replays;
+  jobs::EventHub& hub;
+  const dds::Publisher* dds;
+  render::RenderService* renderer;
+  httplib::Server svr;
+  HttpMetrics http;
+  std::atomic<int> streams{0};
+  std::mutex map_mu;
+  std::deque<std::pair<std::string, std::string>> map_cache;  // "job/generation" -> JSON text
+
+  Impl(const config::ServerConfig& c, store::Store& s, jobs::JobManager& j, jobs::ReplayRunner& r,
+       jobs::EventHub& h, const dds::Publisher* d, render::RenderService* rs)
+      : cfg(c), store(s), jobs(j), replays(r), hub(h), dds(d), renderer(rs) {}
+
+  using Handler = std::function<void(const Request&, Response&)>;
+  Handler wrap(Handler f) {
+    return [f](const Request& req, Response& res) {
+      try {
+        f(req, res);
+      } catch (const ApiError& e) {
+        send_error(res, e);
+      } catch (const Conflict& c) {
+        send_error(res, {409, c.message, {}}, c.aborted);
+      }
+    };
+  }
+
+  store::JobRecord job_or_404(const std::string& id) {
+    auto j = store.job(id);
+    if (!j) throw not_found("job " + id);
+    return *j;
+  }
+  json job_resource(const store::JobRecord& j, bool with_spec = true) {
+    return job_json(j, j.state == JobState::kQueued ? jobs.queue_position(j.id) : 0, with_spec);
+  }
+  // generation query parameter (default: the latest done), checked against what is done
+  store::GenerationRecord generation_of(const Request& req, const store::JobRecord& j) {
+    if (j.generations_done == 0) throw not_found("job " + j.id + " has no generation yet; it");
+    const int64_t g = query_int(req, "generation", j.generations_done - 1, 0, kMaxGenerations);
+    if (g >= j.generations_done)
+      throw ApiError{404,
+                     "generation " + std::to_string(g) + " of job " + j.id +
+                         " not found (generations 0 to " + std::to_string(j.generations_done - 1) +
+                         " are done)",
+                     {{"generation", "not done yet"}}};
+    auto rec = store.generation(j.id, static_cast<int>(g));
+    if (!rec) throw not_found("generation " + std::to_string(g) + " of job " + j.id);
+    return *rec;
+  }
+
+  void routes();
+  void image_routes();
+  void send_png(const Request& req, Response& res, const std::string& key, bool immutable,
+                std::function<render::Image(render::GlRenderer&)> draw);
+  void jobs_routes();
+  void job_result_routes();
+  void events_route();
+  void more_event_routes();
+  void replay_routes();
+  void catalogue_routes();
+  std::string map_text(const std::string& job_id, const store::GenerationRecord& g);
+  std::string metrics_text();
+};
+
+}  // namespace swarm::api
