@@ -1,6 +1,7 @@
 // A shared map as a plain PNG (libpng): one pixel per cell (times `scale`), unknown grey, free
 // white, occupied black, visited cells light blue. Row 0 is the lowest y, so y grows downwards as
-// the report draws its arena. Richer off-screen rendering comes with the dashboard.
+// the report draws its arena (the CLI's best_map.png; the server's pictures come from
+// gl_renderer.h).
 #pragma once
 
 #include <cstdint>
