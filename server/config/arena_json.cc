@@ -114,6 +114,21 @@ std::vector<std::string> builtin_arena_names() {
   return names;
 }
 
+Result<ArenaSpec> load_builtin_arena(const std::string& name) {
+  Result<ArenaSpec> res;
+  for (const auto& f : builtin_arena_files()) {
+    if (f.name == name) {
+      res = parse_arena(f.text);
+      prefix_paths(res.problems, "arena '" + name + "'");
+      return res;
+    }
+  }
+  std::string known;
+  for (const auto& n : builtin_arena_names()) known += (known.empty() ? "" : ", ") + n;
+  res.problems.push_back({"", "unknown arena '" + name + "' (built-in: " + known + ")"});
+  return res;
+}
+
 Result<ArenaSpec> load_arena(const std::string& arg) {
   Result<ArenaSpec> res;
   if (!names_a_file(arg)) {

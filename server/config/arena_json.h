@@ -31,5 +31,7 @@ std::vector<std::string> builtin_arena_names();
 // Resolves a built-in arena name, or reads a JSON file when the argument is a path (contains a
 // '/' or ends in ".json"). Problems name the argument.
 Result<ArenaSpec> load_arena(const std::string& name_or_file);
+// A built-in arena by name only (for documents from the network: no files).
+Result<ArenaSpec> load_builtin_arena(const std::string& name);
 
 }  // namespace swarm::config

@@ -79,7 +79,8 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
              names_a_file(r.at("arena").get<std::string>())) {
     r.problem("arena", "must be a built-in arena name or an inline arena object, not a file path");
   } else if (r.at("arena").is_string()) {
-    auto a = load_arena(r.at("arena").get<std::string>());
+    const std::string name = r.at("arena").get<std::string>();
+    auto a = allow_arena_files ? load_arena(name) : load_builtin_arena(name);
     if (a.ok()) {
       e.sim.arena = a.value;
       arena_ok = true;

@@ -65,7 +65,7 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
           pr.push_back({path, "must be a built-in arena name or an inline arena object"});
           continue;
         }
-        auto a = load_arena(name);
+        auto a = load_builtin_arena(name);
         if (a.ok())
           q.arenas.push_back(a.value);
         else

@@ -251,6 +251,11 @@ TEST_F(ApiTest, BadSpecsAndBodiesGetFieldErrors) {
   expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "empty",
       "evaluation": {"steps": 123456789012345678901234567890}})"),
                400, "INVALID_ARGUMENT", "evaluation.steps");
+  const Reply unknown = call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "atlantis"})");
+  expect_error(unknown, 400, "INVALID_ARGUMENT", "arena");
+  // it lists the built-in arenas, and does not suggest a file path the server would refuse
+  EXPECT_NE(unknown.text.find("env_c_central"), std::string::npos) << unknown.text;
+  EXPECT_EQ(unknown.text.find(".json file"), std::string::npos) << unknown.text;
   expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "/etc/passwd"})"), 400,
                "INVALID_ARGUMENT", "arena");
   expect_error(call("POST", "/v1/jobs", R"({"schema_version": 1, "arena": "../configs/x.json"})"),
