@@ -68,7 +68,7 @@ for (const input of inputs) {
     spec.value = JSON.stringify(doc, null, 2);
   });
 }
-spec.addEventListener('change', fillInputs);
+spec.addEventListener('input', fillInputs);
 
 presetSelect.addEventListener('change', () => {
   const p = presets.find((x) => x.name === presetSelect.value);
