@@ -46,9 +46,7 @@ void ApiServer::Impl::image_routes() {
         o.overlay = flag(req, "overlay", true);
         const std::string key = "jobmap/" + j.id + "/" + std::to_string(g.generation) + "/" +
                                 std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
-        auto genome = config::genome_from_json(json::parse(g.best_genome_json), false);
-        if (!genome.ok()) throw std::runtime_error("stored genome does not parse");
-        const config::GenomeFile file = genome.value;
+        const config::GenomeFile file = stored_genome(g);
         send_png(req, res, key, req.has_param("generation"), [file, g, o](render::GlRenderer& gl) {
           const jobs::BestTrial t =
               jobs::best_genome_trial(file.job, file.genes, g.generation, g.best_index);

@@ -120,10 +120,9 @@ std::string ApiServer::Impl::map_text(const std::string& job_id, const store::Ge
     for (const auto& [k, v] : map_cache)
       if (k == key) return v;
   }
-  auto genome = config::genome_from_json(json::parse(g.best_genome_json), false);
-  if (!genome.ok()) throw std::runtime_error("stored genome of " + key + " does not parse");
+  const config::GenomeFile genome = stored_genome(g);
   const OccupancyGrid grid =
-      jobs::best_genome_map(genome.value.job, genome.value.genes, g.generation, g.best_index);
+      jobs::best_genome_map(genome.job, genome.genes, g.generation, g.best_index);
   json doc = config::map_to_json(grid);
   doc["job"] = job_id;
   doc["generation"] = g.generation;

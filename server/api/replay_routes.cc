@@ -26,9 +26,7 @@ void ApiServer::Impl::replay_routes() {
                                                      " of job " + j.id + " not found"
                                                : "job " + j.id + " has no generation yet",
                                   {{"job", "has no such generation"}}};
-                 auto genome = config::genome_from_json(json::parse(g->best_genome_json), false);
-                 if (!genome.ok()) throw std::runtime_error("stored genome does not parse");
-                 q.genome = genome.value;
+                 q.genome = stored_genome(*g);
                } else {
                  auto e = config::parse_job(j.spec_json, false);
                  if (!e.ok()) throw std::runtime_error("stored spec does not parse");

@@ -12,6 +12,7 @@
 #include "api/http_util.h"
 #include "api/prometheus.h"
 #include "api/resources.h"
+#include "config/genome_json.h"
 
 namespace swarm::api {
 
@@ -55,6 +56,14 @@ struct ApiServer::Impl {
   }
   json job_resource(const store::JobRecord& j, bool with_spec = true) {
     return job_json(j, j.state == JobState::kQueued ? jobs.queue_position(j.id) : 0, with_spec);
+  }
+  // a committed generation's best genome file (written by the job manager, so it parses)
+  config::GenomeFile stored_genome(const store::GenerationRecord& g) {
+    auto genome = config::genome_from_json(json::parse(g.best_genome_json), false);
+    if (!genome.ok())
+      throw std::runtime_error("stored genome of generation " + std::to_string(g.generation) +
+                               " does not parse");
+    return genome.value;
   }
   // generation query parameter (default: the latest done), checked against what is done
   store::GenerationRecord generation_of(const Request& req, const store::JobRecord& j) {

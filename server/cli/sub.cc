@@ -136,6 +136,13 @@ int sub_main(const std::vector<std::string>& argv) {
   const bool ros = topic == dds::Topic::kRosMap || topic == dds::Topic::kRosPoses ||
                    topic == dds::Topic::kRosProgress;
   bool told_type = false;
+  auto tell_types = [&] {
+    for (const std::string& t : sub->writer_types()) {
+      std::printf("writer on %s: type %s\n", dds::topic_name(topic), t.c_str());
+      told_type = true;
+    }
+    std::fflush(stdout);
+  };
   int64_t got = 0;
   dds::Sample last;
   std::vector<dds::Sample> samples;
@@ -143,13 +150,7 @@ int sub_main(const std::vector<std::string>& argv) {
     const double left = std::chrono::duration<double>(deadline - clock::now()).count();
     samples.clear();
     sub->take(std::min(left, 0.25), samples);
-    if (!told_type) {
-      for (const std::string& t : sub->writer_types()) {
-        std::printf("writer on %s: type %s\n", dds::topic_name(topic), t.c_str());
-        told_type = true;
-      }
-      std::fflush(stdout);
-    }
+    if (!told_type) tell_types();
     for (const dds::Sample& s : samples) {
       // ROS maps and poses carry no job id: every sample counts
       const std::string id = s.data.value(topic == dds::Topic::kPoses ? "replay_id" : "job_id", "");
@@ -162,9 +163,7 @@ int sub_main(const std::vector<std::string>& argv) {
       if (until_done && is_terminal(s.data.value("state", ""))) done = true;
       if (generation >= 0 && s.data.value("generation", -1) >= generation) done = true;
       if (done) {
-        if (ros && !told_type)
-          for (const std::string& t : sub->writer_types())
-            std::printf("writer on %s: type %s\n", dds::topic_name(topic), t.c_str());
+        if (ros && !told_type) tell_types();
         return save(topic, last, json, png) ? kExitOk : kExitFailure;
       }
     }

@@ -114,7 +114,9 @@ std::vector<std::string> builtin_arena_names() {
   return names;
 }
 
-Result<ArenaSpec> load_builtin_arena(const std::string& name) {
+namespace {
+// A built-in arena by name; an unknown name lists the built-ins, then `hint`.
+Result<ArenaSpec> builtin_arena(const std::string& name, const std::string& hint) {
   Result<ArenaSpec> res;
   for (const auto& f : builtin_arena_files()) {
     if (f.name == name) {
@@ -125,26 +127,18 @@ Result<ArenaSpec> load_builtin_arena(const std::string& name) {
   }
   std::string known;
   for (const auto& n : builtin_arena_names()) known += (known.empty() ? "" : ", ") + n;
-  res.problems.push_back({"", "unknown arena '" + name + "' (built-in: " + known + ")"});
+  res.problems.push_back({"", "unknown arena '" + name + "' (built-in: " + known + hint + ")"});
   return res;
+}
+}  // namespace
+
+Result<ArenaSpec> load_builtin_arena(const std::string& name) {
+  return builtin_arena(name, "");
 }
 
 Result<ArenaSpec> load_arena(const std::string& arg) {
+  if (!names_a_file(arg)) return builtin_arena(arg, "; or give a path to a .json file");
   Result<ArenaSpec> res;
-  if (!names_a_file(arg)) {
-    for (const auto& f : builtin_arena_files()) {
-      if (f.name == arg) {
-        res = parse_arena(f.text);
-        prefix_paths(res.problems, "arena '" + arg + "'");
-        return res;
-      }
-    }
-    std::string known;
-    for (const auto& n : builtin_arena_names()) known += (known.empty() ? "" : ", ") + n;
-    res.problems.push_back({"", "unknown arena '" + arg + "' (built-in: " + known +
-                                    "; or give a path to a .json file)"});
-    return res;
-  }
   std::string text;
   if (!read_text_file(arg, "arena", text, res.problems)) return res;
   res = parse_arena(text);

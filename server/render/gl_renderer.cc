@@ -47,14 +47,18 @@ void colour(const std::array<uint8_t, 3>& c, double alpha = 1.0) {
   glColor4d(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, alpha);
 }
 
-// Pixel coordinates, y down, for 2D pictures.
-void pixel_projection(int w, int h) {
+// A 2D picture on white, in pixel coordinates with y down.
+void start_2d(int w, int h) {
   glViewport(0, 0, w, h);
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glOrtho(0, w, h, 0, -1, 1);
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_LIGHTING);
+  glClearColor(1, 1, 1, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
 }
 
 void smooth_lines(double width_px) {
@@ -251,11 +255,7 @@ Image GlRenderer::map(const MapScene& s, const MapImageOptions& o) {
                    s.origin_m.y + s.height * s.resolution_m, o.long_side_px);
   const int W = v.width_px, H = v.height_px;
   begin(W, H);
-  pixel_projection(W, H);
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_LIGHTING);
-  glClearColor(1, 1, 1, 1);
-  glClear(GL_COLOR_BUFFER_BIT);
+  start_2d(W, H);
 
   // the grid: one texel per cell, nearest filtering (cells stay crisp squares)
   const Image tex = grid_to_rgba(s.width, s.height, s.cells);
@@ -443,11 +443,7 @@ Image GlRenderer::arena(const ArenaScene& s, const ArenaImageOptions& o) {
 Image GlRenderer::fitness_plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   const int W = o.width_px, H = o.height_px;
   begin(W, H);
-  pixel_projection(W, H);
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_LIGHTING);
-  glClearColor(1, 1, 1, 1);
-  glClear(GL_COLOR_BUFFER_BIT);
+  start_2d(W, H);
   const double cap = std::max(7.0, H / 45.0);
   const double left = cap * 9, right = cap * 2, top = cap * 3, bottom = cap * 5;
   const double pw = W - left - right, ph = H - top - bottom;
