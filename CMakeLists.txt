@@ -32,6 +32,7 @@ find_package(Threads REQUIRED)
 # Debian's cpp-httplib is a compiled library: link it and use its -D flags (class layouts)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)  # the store deflates recorded maps
 find_package(CycloneDDS REQUIRED)  # with idlc_generate() (needs cyclonedds-tools)
 
 add_subdirectory(engine)

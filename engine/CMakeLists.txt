@@ -8,6 +8,7 @@ add_library(swarm_engine STATIC
   src/evaluation.cc
   src/evolution.cc
   src/fitness.cc
+  src/generation_result.cc
   src/genetic_algorithm.cc
   src/geometry.cc
   src/map_metrics.cc

@@ -31,6 +31,7 @@ target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_config PUBLIC swarm_engine nlohmann_json::nlohmann_json)
 
 add_library(swarm_jobs STATIC
+  jobs/generation_loop.cc
   jobs/results.cc
   jobs/thread_pool_evaluator.cc
 )
@@ -72,9 +73,10 @@ set_target_properties(swarmmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 add_library(swarm_store STATIC
   store/job_state.cc
   store/store.cc
+  store/trial_record_codec.cc
 )
 target_include_directories(swarm_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_store PUBLIC swarm_engine PRIVATE SQLite::SQLite3)
+target_link_libraries(swarm_store PUBLIC swarm_engine PRIVATE SQLite::SQLite3 ZLIB::ZLIB)
 
 # DDS (Cyclone DDS, C API): types generated from idl/ at build time; the generated C is compiled
 # into this library only (linked privately), the rest of the code sees plain C++ headers
@@ -112,6 +114,7 @@ add_library(swarm_api STATIC
   api/replay_routes.cc
   api/prometheus.cc
   api/resources.cc
+  api/trial_cache.cc
 )
 target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds swarm_render PRIVATE PkgConfig::HTTPLIB)

@@ -1,6 +1,7 @@
 #include "swarm/evaluation.h"
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 namespace swarm {
@@ -52,11 +53,18 @@ const char* failure_name(TrialFailure f) {
   return "?";
 }
 
-namespace {
+ExperimentModel::ExperimentModel(const Experiment& e)
+    : e_(e),
+      statics_(static_boxes(e.sim.arena)),
+      truth_(ground_truth_occupancy(make_grid(e.sim.arena, e.mapping.resolution_m), e.sim.arena)) {}
 
-// `truth`: the arena's ground truth on the mapping grid (the same for every trial of a job).
-TrialResult run_trial_with(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
-                           TrialOutputs outputs, const std::vector<uint8_t>& truth) {
+bool fitness_reads_map(FitnessKind kind) {
+  return kind == FitnessKind::kCoverage;
+}
+
+TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
+                      TrialOutputs outputs) {
+  const Experiment& e = m.experiment();
   TrialResult res;
   SimulationSpec spec = e.sim;
   spec.seed = seed;
@@ -67,11 +75,16 @@ TrialResult run_trial_with(const Experiment& e, const ControllerFactory& control
     return res;
   }
   Simulation& sim = *created.value;
-  SharedMapper mapper(spec.arena, e.mapping, spec.epuck, spec.ir);
-  mapper.mark_footprints(sim.poses());
+  if (outputs.initial_poses) *outputs.initial_poses = sim.poses();
+  // the map costs more than the simulation: build it only where something reads it
+  std::unique_ptr<SharedMapper> mapper;
+  if (fitness_reads_map(e.fitness.kind) || outputs.grid || outputs.map_metrics) {
+    mapper = std::make_unique<SharedMapper>(spec.arena, e.mapping, spec.epuck, spec.ir);
+    mapper->mark_footprints(sim.poses());
+    sim.add_observer(mapper.get());
+  }
   ConnectivityTracker links;
-  auto fitness = make_fitness(e.fitness, spec, &mapper, &links, &truth);
-  sim.add_observer(&mapper);
+  auto fitness = make_fitness(e.fitness, spec, mapper.get(), &links, &m.truth());
   sim.add_observer(&links);
   sim.add_observer(fitness.get());
   if (outputs.observer) sim.add_observer(outputs.observer);
@@ -80,7 +93,10 @@ TrialResult run_trial_with(const Experiment& e, const ControllerFactory& control
     if (sim.health().failed()) break;  // a broken trial is not worth finishing
   }
   res.health = sim.health();
-  res.map = score_map(mapper.grid(), truth);
+  if (mapper) {
+    res.mapped = true;
+    res.map = score_map(mapper->grid(), m.truth());
+  }
   res.connected_fraction = links.fraction();
   for (const RobotStats& s : sim.robot_stats()) res.path_length_m.push_back(s.distance_m);
   if (res.health.invalid_commands > 0) {
@@ -94,30 +110,28 @@ TrialResult run_trial_with(const Experiment& e, const ControllerFactory& control
       res.failure = TrialFailure::kInvalidCommand;
     }
   }
-  if (outputs.grid) *outputs.grid = mapper.grid();
+  if (outputs.grid && mapper) *outputs.grid = mapper->grid();
   return res;
 }
 
-std::vector<uint8_t> truth_of(const Experiment& e) {
-  return ground_truth_occupancy(make_grid(e.sim.arena, e.mapping.resolution_m), e.sim.arena);
-}
-
-}  // namespace
-
 TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
                       TrialOutputs outputs) {
-  return run_trial_with(e, controllers, seed, outputs, truth_of(e));
+  return run_trial(ExperimentModel(e), controllers, seed, outputs);
 }
 
-GenomeResult evaluate_genome(const Experiment& e, const Genome& genes, int generation, int index) {
-  GenomeResult g;
+ControllerFactory genome_controllers(const Experiment& e, const Genome& genes) {
   auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
-  const ControllerFactory controllers = neural_controllers(net, e.sim.epuck);
-  const std::vector<uint8_t> truth = truth_of(e);
+  return neural_controllers(net, e.sim.epuck);
+}
+
+GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int generation,
+                             int index, TrialOutputs outputs) {
+  const Experiment& e = m.experiment();
+  GenomeResult g;
+  const ControllerFactory controllers = genome_controllers(e, genes);
   double sum = 0.0;
   for (int t = 0; t < e.trials; ++t) {
-    TrialResult r =
-        run_trial_with(e, controllers, trial_seed(e.seed, generation, index, t), {}, truth);
+    TrialResult r = run_trial(m, controllers, trial_seed(e.seed, generation, index, t), outputs);
     if (r.failure != TrialFailure::kNone) ++g.failed_trials;
     sum += r.fitness;
     g.trials.push_back(std::move(r));
@@ -127,11 +141,11 @@ GenomeResult evaluate_genome(const Experiment& e, const Genome& genes, int gener
   return g;
 }
 
-std::vector<GenomeResult> SerialEvaluator::evaluate(const Experiment& e, int generation,
+std::vector<GenomeResult> SerialEvaluator::evaluate(const ExperimentModel& m, int generation,
                                                     const std::vector<Genome>& genomes) {
   std::vector<GenomeResult> out;
   for (size_t i = 0; i < genomes.size(); ++i)
-    out.push_back(evaluate_genome(e, genomes[i], generation, static_cast<int>(i)));
+    out.push_back(evaluate_genome(m, genomes[i], generation, static_cast<int>(i)));
   return out;
 }
 

@@ -4,13 +4,20 @@
 
 namespace swarm {
 
-Evolution::Evolution(const Experiment& e) : experiment_(e) {
+Evolution::Evolution(const Experiment& e) : Evolution(std::make_shared<ExperimentModel>(e)) {}
+
+Evolution::Evolution(const Experiment& e, int generation, std::vector<Genome> population)
+    : Evolution(std::make_shared<ExperimentModel>(e), generation, std::move(population)) {}
+
+Evolution::Evolution(std::shared_ptr<const ExperimentModel> model) : model_(std::move(model)) {
+  const Experiment& e = model_->experiment();
   Rng rng(derive_seed(e.seed, {stream_id(Stream::kInitialPopulation)}));
   population_ = random_population(e.ga.population, weight_count(e.network), rng);
 }
 
-Evolution::Evolution(const Experiment& e, int generation, std::vector<Genome> population)
-    : experiment_(e), generation_(generation), population_(std::move(population)) {}
+Evolution::Evolution(std::shared_ptr<const ExperimentModel> model, int generation,
+                     std::vector<Genome> population)
+    : model_(std::move(model)), generation_(generation), population_(std::move(population)) {}
 
 GenerationStats summarize(int generation, const std::vector<Genome>& pop,
                           std::vector<GenomeResult> results) {
@@ -51,12 +58,13 @@ GenerationStats summarize(int generation, const std::vector<Genome>& pop,
 }
 
 GenerationStats Evolution::step(Evaluator& evaluator) {
-  std::vector<GenomeResult> results = evaluator.evaluate(experiment_, generation_, population_);
+  const Experiment& e = model_->experiment();
+  std::vector<GenomeResult> results = evaluator.evaluate(*model_, generation_, population_);
   std::vector<double> fitness;
   for (const GenomeResult& r : results) fitness.push_back(r.fitness);
   GenerationStats stats = summarize(generation_, population_, std::move(results));
-  Rng rng(ga_seed(experiment_.seed, generation_));
-  population_ = next_generation(population_, fitness, experiment_.ga, rng);
+  Rng rng(ga_seed(e.seed, generation_));
+  population_ = next_generation(population_, fitness, e.ga, rng);
   ++generation_;
   return stats;
 }

@@ -3,8 +3,8 @@
 
 #include "config/arena_json.h"
 #include "config/genome_json.h"
-#include "jobs/results.h"
 #include "render/map_scene.h"
+#include "swarm/rng.h"
 #include "swarm/simulation.h"
 
 namespace swarm::api {
@@ -37,27 +37,29 @@ void ApiServer::Impl::image_routes() {
     throw invalid_field(name, "must be 0, 1, true or false");
   };
   const std::string job = std::string("/v1/jobs/") + kId;
-  svr.Get(
-      job + "/map.png", wrap([this, max_px, flag](const Request& req, Response& res) {
-        const store::JobRecord j = job_or_404(req.matches[1]);
-        const store::GenerationRecord g = generation_of(req, j);
-        render::MapImageOptions o;
-        o.long_side_px = static_cast<int>(query_int(req, "size", 512, render::kMinImagePx, max_px));
-        o.overlay = flag(req, "overlay", true);
-        const std::string key = "jobmap/" + j.id + "/" + std::to_string(g.generation) + "/" +
-                                std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
-        const config::GenomeFile file = stored_genome(g);
-        send_png(req, res, key, req.has_param("generation"), [file, g, o](render::GlRenderer& gl) {
-          const jobs::BestTrial t =
-              jobs::best_genome_trial(file.job, file.genes, g.generation, g.best_index);
-          render::MapScene scene = render::map_scene(t.grid);
-          scene.arena = file.job.sim.arena;
-          scene.has_arena = true;
-          scene.robot_radius_m = file.job.sim.epuck.body_radius_m;
-          render::set_paths(scene, t.paths);
-          return gl.map(scene, o);
-        });
-      }));
+  svr.Get(job + "/map.png", wrap([this, max_px, flag](const Request& req, Response& res) {
+            const store::JobRecord j = job_or_404(req.matches[1]);
+            const store::GenerationRecord g = generation_of(req, j);
+            render::MapImageOptions o;
+            o.long_side_px =
+                static_cast<int>(query_int(req, "size", 512, render::kMinImagePx, max_px));
+            o.overlay = flag(req, "overlay", true);
+            const std::string key = "jobmap/" + j.id + "/" + std::to_string(g.generation) + "/" +
+                                    std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
+            const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
+            const config::GenomeFile file = stored_genome(g);
+            const ArenaSpec arena = file.job.sim.arena;
+            const double radius_m = file.job.sim.epuck.body_radius_m;
+            send_png(req, res, key, req.has_param("generation"),
+                     [t, arena, radius_m, o](render::GlRenderer& gl) {
+                       render::MapScene scene = render::map_scene(t->grid);
+                       scene.arena = arena;
+                       scene.has_arena = true;
+                       scene.robot_radius_m = radius_m;
+                       render::set_paths(scene, t->paths);
+                       return gl.map(scene, o);
+                     });
+          }));
   svr.Get(job + "/fitness.png", wrap([this, max_px](const Request& req, Response& res) {
             const store::JobRecord j = job_or_404(req.matches[1]);
             render::PlotOptions o;
@@ -140,15 +142,15 @@ void ApiServer::Impl::image_routes() {
             const int64_t seed = query_int(req, "seed", 1, 0, INT64_MAX);
             if (robots > 0) {
               // where a trial with this seed would start them
-              SimulationSpec spec;
-              spec.arena = scene.arena;
-              spec.robots = static_cast<int>(robots);
-              spec.seed = static_cast<uint64_t>(seed);
-              auto sim = Simulation::create(spec, braitenberg_controllers(spec.epuck));
-              if (!sim.ok())
+              // (the placement alone, as Simulation::create() does it; nothing is simulated)
+              const EpuckParams epuck;
+              auto placed = place_robots(
+                  scene.arena, static_cast<int>(robots), epuck.body_radius_m,
+                  derive_seed(static_cast<uint64_t>(seed), {stream_id(Stream::kPlacement)}));
+              if (!placed.ok())
                 throw invalid_field("robots", "cannot place " + std::to_string(robots) +
                                                   " robots in this arena's spawn region");
-              scene.robots = sim.value->poses();
+              scene.robots = placed.value;
             }
             const std::string key = "arena/" + name + "/" + std::to_string(o.width_px) + "x" +
                                     std::to_string(o.height_px) + "/" + std::to_string(robots) +

@@ -120,10 +120,8 @@ std::string ApiServer::Impl::map_text(const std::string& job_id, const store::Ge
     for (const auto& [k, v] : map_cache)
       if (k == key) return v;
   }
-  const config::GenomeFile genome = stored_genome(g);
-  const OccupancyGrid grid =
-      jobs::best_genome_map(genome.job, genome.genes, g.generation, g.best_index);
-  json doc = config::map_to_json(grid);
+  const std::shared_ptr<const TrialRecord> t = recorded_trial(job_id, g);
+  json doc = config::map_to_json(t->grid);
   doc["job"] = job_id;
   doc["generation"] = g.generation;
   doc["genome_index"] = g.best_index;

@@ -12,7 +12,9 @@
 #include "api/http_util.h"
 #include "api/prometheus.h"
 #include "api/resources.h"
+#include "api/trial_cache.h"
 #include "config/genome_json.h"
+#include "store/trial_record_codec.h"
 
 namespace swarm::api {
 
@@ -31,6 +33,7 @@ struct ApiServer::Impl {
   std::atomic<int> streams{0};
   std::mutex map_mu;
   std::deque<std::pair<std::string, std::string>> map_cache;  // "job/generation" -> JSON text
+  TrialCache trials{kTrialCacheBytes};
 
   Impl(const config::ServerConfig& c, store::Store& s, jobs::JobManager& j, jobs::ReplayRunner& r,
        jobs::EventHub& h, const dds::Publisher* d, render::RenderService* rs)
@@ -78,6 +81,25 @@ struct ApiServer::Impl {
     auto rec = store.generation(j.id, static_cast<int>(g));
     if (!rec) throw not_found("generation " + std::to_string(g) + " of job " + j.id);
     return *rec;
+  }
+
+  // A committed generation's recorded best trial (read from the store, decoded once, cached):
+  // what every map and map picture shows. 404 for generations recorded before schema 2.
+  std::shared_ptr<const TrialRecord> recorded_trial(const std::string& job_id,
+                                                    const store::GenerationRecord& g) {
+    return trials.get(job_id + "/" + std::to_string(g.generation), [&] {
+      auto bytes = store.trial_record(job_id, g.generation);
+      if (!bytes)
+        throw ApiError{404,
+                       "generation " + std::to_string(g.generation) + " of job " + job_id +
+                           " has no recorded trial (it was made by an older swarmmapd)",
+                       {{"generation", "no recorded trial"}}};
+      auto t = store::decode_trial_record(*bytes);
+      if (!t)
+        throw std::runtime_error("recorded trial of generation " + std::to_string(g.generation) +
+                                 " of job " + job_id + " does not decode");
+      return std::make_shared<const TrialRecord>(std::move(*t));
+    });
   }
 
   void routes();

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,7 @@
 #include "config/map_json.h"
 #include "dds/best_map.h"
 #include "dds/publisher.h"
+#include "jobs/generation_loop.h"
 #include "jobs/results.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "render/map_png.h"
@@ -137,25 +139,34 @@ int evolve_main(const std::vector<std::string>& argv) {
   };
   progress("RUNNING", nullptr, 0.0, 0.0);
 
-  jobs::ThreadPoolEvaluator evaluator(threads);
-  Evolution evo(e);
-  g_stop = false;
-  std::signal(SIGINT, on_sigint);
+  // what `evolve` does with each generation: a CSV row, the best genome's files when it
+  // improved, DDS samples, a console line
+  class FileSink final : public jobs::GenerationSink {
+   public:
+    std::function<void(const GenerationResult&)> handle;
+    void on_generation(const std::shared_ptr<const GenerationResult>& r,
+                       const Evolution&) override {
+      handle(*r);
+    }
+  } sink;
   const double evals_per_gen = static_cast<double>(e.ga.population) * e.trials;
   double best_ever = -1.0;
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
-  while (!evo.done() && !g_stop) {
-    const auto t0 = clock::now();
-    GenerationStats s = evo.step(evaluator);
-    const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-    const int64_t end_ns = dds::unix_ns();
+  sink.handle = [&](const GenerationResult& r) {
+    const GenerationStats& s = r.stats;
+    const double wall = r.wall_s;
     const double total = std::chrono::duration<double>(clock::now() - start).count();
     csv << s.generation << ',' << format_double(s.best) << ',' << format_double(s.mean) << ','
         << format_double(s.worst) << ',' << format_double(s.std) << ',' << format_double(wall)
         << '\n';
     csv.flush();
     if (!csv) throw std::runtime_error("cannot write generations.csv");
+    if (!r.reproduced)
+      std::fprintf(stderr,
+                   "warning: generation %d: the recorded best trial did not reproduce its "
+                   "evaluated fitness (nondeterminism)\n",
+                   s.generation);
     if (s.best > best_ever) {
       best_ever = s.best;
       config::GenomeFile g{e, s.best_genome, s.best, s.generation, s.best_index};
@@ -164,9 +175,8 @@ int evolve_main(const std::vector<std::string>& argv) {
       m["generation"] = s.generation;
       m["index"] = s.best_index;
       write_atomically(dir / "best_metrics.json", m.dump(2) + "\n");
-      // the best genome's map: its first trial replayed (results are identity-seeded)
-      const OccupancyGrid grid =
-          jobs::best_genome_map(e, s.best_genome, s.generation, s.best_index);
+      // the best genome's map: its first trial, as the generation recorded it
+      const OccupancyGrid& grid = r.best_trial.grid;
       std::string err;
       const auto tmp = dir / "best_map.png.tmp";
       if (!render::write_map_png(grid, tmp.string(), &err)) throw std::runtime_error(err);
@@ -175,7 +185,7 @@ int evolve_main(const std::vector<std::string>& argv) {
     }
     if (publisher) {
       progress("RUNNING", &s, std::max(best_ever, s.best), evals_per_gen / wall);
-      dds::publish_best_map(*publisher, job_id, e, s, end_ns);
+      dds::publish_best_map(*publisher, job_id, r);
     }
     if (!quiet) {
       const int done = s.generation + 1;
@@ -187,7 +197,13 @@ int evolve_main(const std::vector<std::string>& argv) {
           s.failed_genomes ? ("  (" + std::to_string(s.failed_genomes) + " failed)").c_str() : "");
       std::fflush(stdout);
     }
-  }
+  };
+
+  jobs::ThreadPoolEvaluator evaluator(threads);
+  Evolution evo(e);
+  g_stop = false;
+  std::signal(SIGINT, on_sigint);
+  jobs::run_generations(evo, evaluator, g_stop, sink);
   std::signal(SIGINT, SIG_DFL);
   if (g_stop) std::printf("stopped after generation %d (Ctrl-C)\n", evo.generation() - 1);
   if (publisher) {

@@ -34,20 +34,21 @@ void Bridge::on_job_state(const store::JobRecord& job) {
   publisher_.publish(p);
 }
 
-void Bridge::on_generation(const store::JobRecord& job, const Experiment& e,
-                           const GenerationStats& s, int64_t end_ns) {
+void Bridge::on_generation(const store::JobRecord& job,
+                           const std::shared_ptr<const GenerationResult>& result) {
+  const GenerationStats& s = result->stats;
   ProgressSample p = progress_of(job);
   p.best = s.best;
   p.mean = s.mean;
   p.worst = s.worst;
   publisher_.publish(p);
-  publish_best_map(publisher_, job.id, e, s, end_ns);
+  publish_best_map(publisher_, job.id, *result);
 }
 
 void Bridge::on_replay_step(const std::string& replay_id, int run, const std::string& arena,
-                            int64_t seed, const Simulation& sim) {
+                            int64_t seed, const Step& st) {
   const DdsOptions& o = publisher_.options();
-  const int64_t step = sim.steps_done();
+  const int64_t step = st.step;
   if (o.poses_every_steps > 1 && step % o.poses_every_steps != 0) return;
   if (o.poses_realtime_factor > 0) {
     // step k goes out at run start + k dt / factor
@@ -58,9 +59,9 @@ void Bridge::on_replay_step(const std::string& replay_id, int run, const std::st
       run_start_ = std::chrono::steady_clock::now();
     }
     const auto due =
-        run_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                         std::chrono::duration<double>(step * sim.spec().physics.control_period_s /
-                                                       o.poses_realtime_factor));
+        run_start_ +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(step * st.control_period_s / o.poses_realtime_factor));
     cv_.wait_until(lock, due, [&] { return shutdown_; });
   }
   PosesSample p;
@@ -69,8 +70,8 @@ void Bridge::on_replay_step(const std::string& replay_id, int run, const std::st
   p.arena = arena;
   p.seed = seed;
   p.step = step;
-  p.poses = &sim.poses();
-  p.frames = &sim.frames();
+  p.poses = st.poses;
+  p.frames = st.frames;
   publisher_.publish(p);
 }
 

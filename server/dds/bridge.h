@@ -18,10 +18,10 @@ class Bridge final : public jobs::JobListener, public jobs::ReplayListener {
  public:
   Bridge(Publisher& publisher, store::Store& store);
   void on_job_state(const store::JobRecord& job) override;
-  void on_generation(const store::JobRecord& job, const Experiment& e, const GenerationStats& stats,
-                     int64_t end_ns) override;
+  void on_generation(const store::JobRecord& job,
+                     const std::shared_ptr<const GenerationResult>& result) override;
   void on_replay_step(const std::string& replay_id, int run, const std::string& arena, int64_t seed,
-                      const Simulation& sim) override;
+                      const Step& step) override;
   // Ends every wait for the simulated rate (at shutdown).
   void shutdown();
 

@@ -1,13 +1,14 @@
 #include "jobs/job_manager.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 
 #include "config/genome_json.h"
 #include "config/job_json.h"
+#include "jobs/generation_loop.h"
 #include "jobs/results.h"
 #include "jobs/thread_pool_evaluator.h"
+#include "store/trial_record_codec.h"
 #include "swarm/evolution.h"
 
 namespace swarm::jobs {
@@ -180,6 +181,52 @@ void JobManager::run(Runner& runner) {
   }
 }
 
+// Commits each generation (statistics, best genome, checkpoint, recorded trial) in one
+// transaction, then tells the event hub and the listeners.
+class JobManager::CommitSink final : public GenerationSink {
+ public:
+  CommitSink(JobManager& m, const std::string& id) : m_(m), id_(id) {}
+  void on_generation(const std::shared_ptr<const GenerationResult>& r,
+                     const Evolution& evo) override {
+    const GenerationStats& s = r->stats;
+    const Experiment& e = evo.model().experiment();
+    store::GenerationRecord g;
+    g.generation = s.generation;
+    g.best = s.best;
+    g.mean = s.mean;
+    g.worst = s.worst;
+    g.std = s.std;
+    g.wall_s = r->wall_s;
+    g.evals_per_s =
+        r->wall_s > 0 ? static_cast<double>(e.ga.population) * e.trials / r->wall_s : 0.0;
+    g.best_index = s.best_index;
+    g.failed_genomes = s.failed_genomes;
+    g.best_genome_json =
+        config::genome_to_json({e, s.best_genome, s.best, s.generation, s.best_index}).dump();
+    nlohmann::json m = genome_metrics_json(s.best_result);
+    m["generation"] = s.generation;
+    m["index"] = s.best_index;
+    m["reproduced"] = r->reproduced;
+    g.metrics_json = m.dump();
+    if (!r->reproduced)
+      std::fprintf(stderr,
+                   "swarmmapd: job %s generation %d: the recorded best trial did not reproduce "
+                   "its evaluated fitness (nondeterminism)\n",
+                   id_.c_str(), s.generation);
+    m_.store_.commit_generation(id_, g, evo.population(),
+                                store::encode_trial_record(r->best_trial));
+    ++m_.generations_committed_;
+    m_.hub_.notify(id_);
+    if (!m_.listeners_.empty())
+      if (auto rec = m_.store_.job(id_))
+        for (JobListener* l : m_.listeners_) l->on_generation(*rec, r);
+  }
+
+ private:
+  JobManager& m_;
+  const std::string& id_;
+};
+
 void JobManager::run_job(Runner& runner, const std::string& id) {
   std::optional<JobRecord> job;
   Experiment e;
@@ -206,51 +253,18 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
   std::string error;
   bool finished = false;
   try {
+    auto model = std::make_shared<const ExperimentModel>(e);
     std::unique_ptr<Evolution> evo;
     if (job->generations_done > 0) {
       auto pop = store_.checkpoint(id, weight_count(e.network));
       if (!pop) throw store::StoreError("job " + id + " has generations but no checkpoint");
-      evo = std::make_unique<Evolution>(e, job->generations_done, std::move(*pop));
+      evo = std::make_unique<Evolution>(model, job->generations_done, std::move(*pop));
     } else {
-      evo = std::make_unique<Evolution>(e);
+      evo = std::make_unique<Evolution>(model);
     }
-    const double evals_per_generation = static_cast<double>(e.ga.population) * e.trials;
-    using clock = std::chrono::steady_clock;
-    while (!evo->done() && !runner.interrupt) {
-      const auto t0 = clock::now();
-      GenerationStats s;
-      try {
-        s = evo->step(*runner.evaluator);
-      } catch (const EvaluationCancelled&) {
-        break;  // the generation is dropped; the checkpoint before it stays
-      }
-      const int64_t end_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                 std::chrono::system_clock::now().time_since_epoch())
-                                 .count();
-      store::GenerationRecord g;
-      g.generation = s.generation;
-      g.best = s.best;
-      g.mean = s.mean;
-      g.worst = s.worst;
-      g.std = s.std;
-      g.wall_s = std::chrono::duration<double>(clock::now() - t0).count();
-      g.evals_per_s = g.wall_s > 0 ? evals_per_generation / g.wall_s : 0.0;
-      g.best_index = s.best_index;
-      g.failed_genomes = s.failed_genomes;
-      g.best_genome_json =
-          config::genome_to_json({e, s.best_genome, s.best, s.generation, s.best_index}).dump();
-      nlohmann::json m = genome_metrics_json(s.best_result);
-      m["generation"] = s.generation;
-      m["index"] = s.best_index;
-      g.metrics_json = m.dump();
-      store_.commit_generation(id, g, evo->population());
-      ++generations_committed_;
-      hub_.notify(id);
-      if (!listeners_.empty())
-        if (auto rec = store_.job(id))
-          for (JobListener* l : listeners_) l->on_generation(*rec, e, s, end_ns);
-    }
-    finished = evo->done();
+    CommitSink sink(*this, id);
+    finished =
+        run_generations(*evo, *runner.evaluator, runner.interrupt, sink) == LoopEnd::kFinished;
   } catch (const std::exception& ex) {
     error = ex.what();
     std::fprintf(stderr, "swarmmapd: job %s failed: %s\n", id.c_str(), error.c_str());

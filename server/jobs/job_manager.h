@@ -62,6 +62,7 @@ class JobManager {
     std::atomic<bool> interrupt{false};
     std::string job_id;  // guarded by mu_
   };
+  class CommitSink;
   void run(Runner& runner);
   void run_job(Runner& runner, const std::string& id);
   Runner* runner_of(const std::string& id);

@@ -34,7 +34,10 @@ class RunObserver final : public StepObserver {
       : recorder_(recorder), listener_(listener), id_(id), run_(run), arena_(arena), seed_(seed) {}
   void on_step(const Simulation& sim) override {
     if (recorder_) recorder_->on_step(sim);
-    if (listener_) listener_->on_replay_step(id_, run_, arena_, seed_, sim);
+    if (listener_)
+      listener_->on_replay_step(
+          id_, run_, arena_, seed_,
+          {sim.steps_done(), sim.spec().physics.control_period_s, &sim.poses(), &sim.frames()});
   }
 
  private:

@@ -1,9 +1,5 @@
 #include "jobs/results.h"
 
-#include <memory>
-
-#include "swarm/trajectory.h"
-
 namespace swarm::jobs {
 
 nlohmann::json genome_metrics_json(const GenomeResult& r) {
@@ -31,47 +27,6 @@ nlohmann::json genome_metrics_json(const GenomeResult& r) {
             {"occupied_recall", rec / n},
             {"connected_fraction", conn / n}}},
           {"trials", trials}};
-}
-
-OccupancyGrid best_genome_map(const Experiment& e, const Genome& genes, int generation, int index,
-                              MapMetrics* metrics) {
-  OccupancyGrid grid;
-  auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
-  TrialOutputs out;
-  out.grid = &grid;
-  const TrialResult r = run_trial(e, neural_controllers(net, e.sim.epuck),
-                                  trial_seed(e.seed, generation, index, 0), out);
-  if (metrics) *metrics = r.map;
-  return grid;
-}
-
-namespace {
-// Appends every robot's pose after each step.
-class PathRecorder final : public StepObserver {
- public:
-  explicit PathRecorder(std::vector<std::vector<Pose2>>& paths) : paths_(paths) {}
-  void on_step(const Simulation& sim) override {
-    const auto& poses = sim.poses();
-    if (paths_.size() < poses.size()) paths_.resize(poses.size());
-    for (size_t r = 0; r < poses.size(); ++r) paths_[r].push_back(poses[r]);
-  }
-
- private:
-  std::vector<std::vector<Pose2>>& paths_;
-};
-}  // namespace
-
-BestTrial best_genome_trial(const Experiment& e, const Genome& genes, int generation, int index) {
-  BestTrial t;
-  auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
-  PathRecorder recorder(t.paths);
-  TrialOutputs out;
-  out.grid = &t.grid;
-  out.observer = &recorder;
-  t.metrics = run_trial(e, neural_controllers(net, e.sim.epuck),
-                        trial_seed(e.seed, generation, index, 0), out)
-                  .map;
-  return t;
 }
 
 nlohmann::json replay_run_json(int64_t seed, const TrialResult& r) {

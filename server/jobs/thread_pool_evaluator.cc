@@ -16,11 +16,11 @@ ThreadPoolEvaluator::~ThreadPoolEvaluator() {
   for (auto& w : workers_) w.join();
 }
 
-std::vector<GenomeResult> ThreadPoolEvaluator::evaluate(const Experiment& e, int generation,
+std::vector<GenomeResult> ThreadPoolEvaluator::evaluate(const ExperimentModel& m, int generation,
                                                         const std::vector<Genome>& genomes) {
   std::vector<GenomeResult> results(genomes.size());
   std::unique_lock<std::mutex> lock(mu_);
-  experiment_ = &e;
+  model_ = &m;
   genomes_ = &genomes;
   results_ = &results;
   generation_ = generation;
@@ -47,12 +47,12 @@ void ThreadPoolEvaluator::work() {
       continue;
     }
     const size_t i = next_++;
-    const Experiment& e = *experiment_;
+    const ExperimentModel& m = *model_;
     const Genome& g = (*genomes_)[i];
     const int generation = generation_;
     std::vector<GenomeResult>& results = *results_;
     lock.unlock();
-    GenomeResult r = evaluate_genome(e, g, generation, static_cast<int>(i));
+    GenomeResult r = evaluate_genome(m, g, generation, static_cast<int>(i));
     lock.lock();
     results[i] = std::move(r);
     if (++finished_ == genomes_->size()) done_.notify_all();

@@ -28,7 +28,7 @@ class ThreadPoolEvaluator final : public Evaluator {
 
   // Genomes are handed out one at a time; each result depends only on its genome's identity,
   // so the output is the same whatever the thread count or the scheduling.
-  std::vector<GenomeResult> evaluate(const Experiment& e, int generation,
+  std::vector<GenomeResult> evaluate(const ExperimentModel& m, int generation,
                                      const std::vector<Genome>& genomes) override;
   int threads() const { return static_cast<int>(workers_.size()); }
   // While *flag is true, workers take no new genome and evaluate() throws EvaluationCancelled
@@ -44,7 +44,7 @@ class ThreadPoolEvaluator final : public Evaluator {
   std::condition_variable wake_, done_;
   bool stop_ = false;
   // the current batch
-  const Experiment* experiment_ = nullptr;
+  const ExperimentModel* model_ = nullptr;
   const std::vector<Genome>* genomes_ = nullptr;
   std::vector<GenomeResult>* results_ = nullptr;
   int generation_ = 0;

@@ -14,7 +14,7 @@ namespace swarm::store {
 namespace {
 
 constexpr int kApplicationId = 0x53574d50;  // "SWMP"
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -48,6 +48,12 @@ CREATE TABLE generations (
   metrics TEXT NOT NULL,
   PRIMARY KEY (job_id, generation)
 ) WITHOUT ROWID;
+CREATE TABLE generation_results (
+  job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  generation INTEGER NOT NULL,
+  trial_record BLOB NOT NULL,
+  PRIMARY KEY (job_id, generation)
+) WITHOUT ROWID;
 CREATE TABLE replays (
   id TEXT PRIMARY KEY,
   seq INTEGER NOT NULL UNIQUE,
@@ -59,6 +65,17 @@ CREATE TABLE replays (
   started_at TEXT NOT NULL DEFAULT '',
   ended_at TEXT NOT NULL DEFAULT ''
 );
+)sql";
+
+// Version 1 had no recorded trials: its generations keep none (their maps answer 404).
+constexpr const char* kMigrate1To2 = R"sql(
+CREATE TABLE generation_results (
+  job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  generation INTEGER NOT NULL,
+  trial_record BLOB NOT NULL,
+  PRIMARY KEY (job_id, generation)
+) WITHOUT ROWID;
+PRAGMA user_version=2;
 )sql";
 
 // A prepared statement, finalized on scope exit; binds are 1-based as in SQLite.
@@ -307,6 +324,12 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir) {
     if (app_id != kApplicationId)
       throw StoreError(where + " is a SQLite database of another program (application_id " +
                        std::to_string(app_id) + "); move it away to start with an empty one");
+    if (version == 1) {
+      Transaction t(s->db_);
+      exec(s->db_, kMigrate1To2);
+      t.commit();
+      version = 2;
+    }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +
                        ", this swarmmapd reads version " + std::to_string(kSchemaVersion));
@@ -426,6 +449,7 @@ bool Store::delete_job(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
   Transaction t(db_);
   Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
+  Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
   Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
   const bool deleted = sqlite3_changes(db_) > 0;
   t.commit();
@@ -433,7 +457,8 @@ bool Store::delete_job(const std::string& id) {
 }
 
 void Store::commit_generation(const std::string& job_id, const GenerationRecord& g,
-                              const std::vector<Genome>& next_population) {
+                              const std::vector<Genome>& next_population,
+                              const std::string& trial_record) {
   const std::string blob = encode_population(next_population);
   std::lock_guard<std::mutex> lock(mu_);
   Transaction t(db_);
@@ -468,7 +493,23 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
       .bind(8, job_id);
   up.run();
   if (sqlite3_changes(db_) != 1) throw StoreError("commit_generation: no job " + job_id);
+  if (!trial_record.empty())
+    Stmt(db_, "INSERT INTO generation_results(job_id, generation, trial_record) VALUES (?, ?, ?)")
+        .bind(1, job_id)
+        .bind(2, g.generation)
+        .bind_blob(3, trial_record.data(), trial_record.size())
+        .run();
   t.commit();
+}
+
+std::optional<std::string> Store::trial_record(const std::string& job_id, int generation) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "SELECT trial_record FROM generation_results WHERE job_id = ? AND generation = ?");
+  q.bind(1, job_id).bind(2, generation);
+  if (!q.step()) return std::nullopt;
+  size_t n = 0;
+  const void* p = q.blob(0, n);
+  return std::string(static_cast<const char*>(p), n);
 }
 
 std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id, int genome_length) {

@@ -86,10 +86,14 @@ class Store {
                      const std::string& ended_at, const std::string& error);
   bool delete_job(const std::string& id);
 
-  // One transaction: the generation's row, the job's progress and the checkpoint (the
-  // population to evaluate next, as generation g.generation + 1).
+  // One transaction: the generation's row, the job's progress, the checkpoint (the population
+  // to evaluate next, as generation g.generation + 1) and the generation's recorded trial
+  // (store/trial_record_codec.h; "" = none).
   void commit_generation(const std::string& job_id, const GenerationRecord& g,
-                         const std::vector<Genome>& next_population);
+                         const std::vector<Genome>& next_population,
+                         const std::string& trial_record = "");
+  // The encoded trial record of a generation (nullopt: none, e.g. from schema version 1).
+  std::optional<std::string> trial_record(const std::string& job_id, int generation);
   std::optional<std::vector<Genome>> checkpoint(const std::string& job_id, int genome_length);
   std::vector<GenerationRecord> generations(const std::string& job_id, int from, int limit);
   std::optional<GenerationRecord> generation(const std::string& job_id, int generation);

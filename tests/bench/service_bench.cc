@@ -8,12 +8,23 @@
 #include "config/job_json.h"
 #include "dds/publisher.h"
 #include "dds/subscriber.h"
-#include "jobs/results.h"
 #include "render/gl_renderer.h"
 #include "render/map_scene.h"
 #include "store/store.h"
+#include "store/trial_record_codec.h"
+#include "swarm/generation_result.h"
 
 namespace {
+
+// A report generation's best trial recorded once (record_trial: the map, 4 paths of 1000 steps),
+// then what the store does with it (encode + deflate) and what the API does on a cache miss
+// (inflate + decode).
+swarm::TrialRecord report_record() {
+  const auto job = swarm::config::load_job("report");
+  swarm::Rng rng(1);
+  const auto g = swarm::random_population(1, swarm::weight_count(job.value.network), rng);
+  return swarm::record_trial(swarm::ExperimentModel(job.value), g[0], 0, 0, 0);
+}
 
 void BM_CommitGeneration(benchmark::State& state) {
   const int population = static_cast<int>(state.range(0));
@@ -27,17 +38,20 @@ void BM_CommitGeneration(benchmark::State& state) {
     swarm::store::GenerationRecord g;
     g.best_genome_json = std::string(5000, 'g');  // a report genome file is about 5 KB
     g.metrics_json = std::string(1500, 'm');
+    const std::string record =
+        state.range(1) ? swarm::store::encode_trial_record(report_record()) : "";
     for (auto _ : state) {
-      store->commit_generation(job.id, g, pop);
+      store->commit_generation(job.id, g, pop, record);
       ++g.generation;
     }
   }
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_CommitGeneration)
-    ->Arg(100)
-    ->Arg(1000)
-    ->ArgName("population")
+    ->Args({100, 0})
+    ->Args({100, 1})
+    ->Args({1000, 1})
+    ->ArgNames({"population", "record"})
     ->Unit(benchmark::kMillisecond);
 
 // Publishing one map (swarmmap/map and rt/swarmmap/map): ROS conversion, serialisation and
@@ -83,26 +97,34 @@ BENCHMARK(BM_PublishMap)
     ->ArgNames({"w", "h", "with_reader"})
     ->Unit(benchmark::kMillisecond);
 
-// What swarmmapd adds to a generation before publishing: the map of its best genome (its first
-// trial run again), for the report preset (4 robots, 1000 steps, environment_1).
-void BM_BestGenomeMapReport(benchmark::State& state) {
+void BM_RecordTrialReport(benchmark::State& state) {
   const auto job = swarm::config::load_job("report");
+  const swarm::ExperimentModel model(job.value);
   swarm::Rng rng(1);
-  const auto genomes = swarm::random_population(1, swarm::weight_count(job.value.network), rng);
-  for (auto _ : state) {
-    swarm::MapMetrics m;
-    benchmark::DoNotOptimize(swarm::jobs::best_genome_map(job.value, genomes[0], 0, 0, &m));
-  }
+  const auto g = swarm::random_population(1, swarm::weight_count(job.value.network), rng);
+  for (auto _ : state) benchmark::DoNotOptimize(swarm::record_trial(model, g[0], 0, 0, 0));
 }
-BENCHMARK(BM_BestGenomeMapReport)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RecordTrialReport)->Unit(benchmark::kMillisecond);
+
+void BM_EncodeTrialRecord(benchmark::State& state) {
+  const swarm::TrialRecord t = report_record();
+  size_t bytes = 0;
+  for (auto _ : state) bytes = swarm::store::encode_trial_record(t).size();
+  state.SetLabel(std::to_string(bytes) + " bytes");
+}
+BENCHMARK(BM_EncodeTrialRecord)->Unit(benchmark::kMillisecond);
+
+void BM_DecodeTrialRecord(benchmark::State& state) {
+  const std::string bytes = swarm::store::encode_trial_record(report_record());
+  for (auto _ : state) benchmark::DoNotOptimize(swarm::store::decode_trial_record(bytes));
+}
+BENCHMARK(BM_DecodeTrialRecord)->Unit(benchmark::kMillisecond);
 
 // Render + encode of a map image (the report arena's map with 4 trajectories of 1000 steps, the
 // overlay and poses), as GET /v1/jobs/{id}/map.png does on a cache miss, without the trial.
 void BM_RenderMapPng(benchmark::State& state) {
   const auto job = swarm::config::load_job("report");
-  swarm::Rng rng(1);
-  const auto g = swarm::random_population(1, swarm::weight_count(job.value.network), rng);
-  const swarm::jobs::BestTrial t = swarm::jobs::best_genome_trial(job.value, g[0], 0, 0);
+  const swarm::TrialRecord t = report_record();
   swarm::render::MapScene scene = swarm::render::map_scene(t.grid);
   scene.arena = job.value.sim.arena;
   scene.has_arena = true;

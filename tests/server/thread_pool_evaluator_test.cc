@@ -1,6 +1,7 @@
 // Tests for server/jobs/thread_pool_evaluator.cc and the evolution it drives: determinism across
 // thread counts and runs, failures, a golden value, and a quick evolution that improves.
 #include "jobs/thread_pool_evaluator.h"
+#include "jobs/generation_loop.h"
 
 #include <gtest/gtest.h>
 
@@ -30,7 +31,8 @@ uint64_t evolution_hash(const Experiment& e, int threads,
     for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 0x100000001B3ULL;
   };
   while (!evo.done()) {
-    GenerationStats s = evo.step(ev);
+    // the generation as the job loop makes it: the best genome's trials recorded with maps
+    const GenerationStats s = jobs::run_generation(evo, ev)->stats;
     const MapMetrics& m = s.best_result.trials.front().map;
     const double v[7] = {s.best,           s.mean, s.worst, s.std, m.coverage, m.occupied_precision,
                          m.occupied_recall};
@@ -66,10 +68,11 @@ TEST(ThreadPoolEvaluator, ResultsComeBackInGenomeOrder) {
   Rng rng(1);
   const auto pop = random_population(7, 43, rng);
   jobs::ThreadPoolEvaluator ev(2);
-  const auto results = ev.evaluate(e, 0, pop);
+  const ExperimentModel model(e);
+  const auto results = ev.evaluate(model, 0, pop);
   ASSERT_EQ(results.size(), 7u);
   for (int i = 0; i < 7; ++i)
-    EXPECT_EQ(results[i].fitness, evaluate_genome(e, pop[i], 0, i).fitness) << i;
+    EXPECT_EQ(results[i].fitness, evaluate_genome(model, pop[i], 0, i).fitness) << i;
 }
 
 TEST(Evaluation, ANumericalFailureGivesTheWorstFitnessAndAReason) {

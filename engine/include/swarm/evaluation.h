@@ -45,19 +45,47 @@ const char* failure_name(TrialFailure f);
 struct TrialResult {
   double fitness = 0.0;  // 0 (the worst) when the trial failed
   TrialFailure failure = TrialFailure::kNone;
+  bool mapped = false;  // the map was built: `map` holds its scores (else zeros)
   MapMetrics map;
   double connected_fraction = 0.0;
   std::vector<double> path_length_m;  // per robot
   StepHealth health;
 };
 
-// What a trial can hand back besides its result (each optional).
-struct TrialOutputs {
-  OccupancyGrid* grid = nullptr;
-  StepObserver* observer = nullptr;  // e.g. a trajectory recorder, called after the others
+// What every trial of an experiment shares, built once and then only read (by any number of
+// threads): the experiment itself, the arena's static boxes and the ground truth on the map's
+// grid. A trial's own state (the simulation, its mapper) holds only what changes.
+class ExperimentModel {
+ public:
+  explicit ExperimentModel(const Experiment& e);
+  const Experiment& experiment() const { return e_; }
+  const std::vector<Box2>& statics() const { return statics_; }
+  // 1 where a map cell's centre lies in a wall or an obstacle (the metrics' reference)
+  const std::vector<uint8_t>& truth() const { return truth_; }
+
+ private:
+  Experiment e_;
+  std::vector<Box2> statics_;
+  std::vector<uint8_t> truth_;
 };
 
-// Runs one trial of `controllers` (a fresh simulation: reset = rebuild).
+// True for the fitness functions that read the shared map (only `coverage` so far): the others
+// are evaluated without a mapper.
+bool fitness_reads_map(FitnessKind kind);
+
+// What a trial can hand back besides its result (each optional).
+struct TrialOutputs {
+  OccupancyGrid* grid = nullptr;     // the final map (turns mapping on)
+  StepObserver* observer = nullptr;  // e.g. a trajectory recorder, called after the others
+  bool map_metrics = false;          // map and score it even if the fitness does not need it
+  std::vector<Pose2>* initial_poses = nullptr;  // where the robots started
+};
+
+// Runs one trial of `controllers` (a fresh simulation: reset = rebuild). The map is built, and
+// TrialResult::map scored, only where the fitness reads it or `outputs` asks for it.
+TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
+                      TrialOutputs outputs = {});
+// The same with a model built for this one trial (replays).
 TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
                       TrialOutputs outputs = {});
 
@@ -67,21 +95,25 @@ struct GenomeResult {
   std::vector<TrialResult> trials;
 };
 
-// All trials of one genome of one generation.
-GenomeResult evaluate_genome(const Experiment& e, const Genome& genes, int generation, int index);
+// All trials of one genome of one generation (`outputs` applies to every trial).
+GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int generation,
+                             int index, TrialOutputs outputs = {});
+
+// The controllers of a genome: every robot runs the same network.
+ControllerFactory genome_controllers(const Experiment& e, const Genome& genes);
 
 // Evaluates a batch of genomes; results in genome order. Implementations may use threads,
 // processes or machines: each result depends only on (experiment, genes, generation, index).
 class Evaluator {
  public:
   virtual ~Evaluator() = default;
-  virtual std::vector<GenomeResult> evaluate(const Experiment& e, int generation,
+  virtual std::vector<GenomeResult> evaluate(const ExperimentModel& m, int generation,
                                              const std::vector<Genome>& genomes) = 0;
 };
 
 class SerialEvaluator final : public Evaluator {
  public:
-  std::vector<GenomeResult> evaluate(const Experiment& e, int generation,
+  std::vector<GenomeResult> evaluate(const ExperimentModel& m, int generation,
                                      const std::vector<Genome>& genomes) override;
 };
 

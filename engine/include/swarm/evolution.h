@@ -3,6 +3,7 @@
 // (job seed, generation), so a checkpoint needs nothing else.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "swarm/evaluation.h"
@@ -25,16 +26,22 @@ class Evolution {
  public:
   explicit Evolution(const Experiment& e);  // generation 0, random population
   Evolution(const Experiment& e, int generation, std::vector<Genome> population);  // resume
+  // the same on a model shared with others (built once per job)
+  explicit Evolution(std::shared_ptr<const ExperimentModel> model);
+  Evolution(std::shared_ptr<const ExperimentModel> model, int generation,
+            std::vector<Genome> population);
 
   // Evaluates the current generation, then breeds the next.
   GenerationStats step(Evaluator& evaluator);
 
   int generation() const { return generation_; }
   const std::vector<Genome>& population() const { return population_; }
-  bool done() const { return generation_ >= experiment_.generations; }
+  bool done() const { return generation_ >= model_->experiment().generations; }
+  const ExperimentModel& model() const { return *model_; }
+  const std::shared_ptr<const ExperimentModel>& shared_model() const { return model_; }
 
  private:
-  Experiment experiment_;
+  std::shared_ptr<const ExperimentModel> model_;
   int generation_ = 0;
   std::vector<Genome> population_;
 };

@@ -1,0 +1,90 @@
+#include "swarm/generation_result.h"
+
+#include <algorithm>
+
+namespace swarm {
+
+namespace {
+
+// Keeps every robot's pose after every stride-th step (the start pose is added before).
+class PathRecorder final : public StepObserver {
+ public:
+  explicit PathRecorder(TrialRecord& rec) : rec_(rec) {}
+  void on_step(const Simulation& sim) override {
+    last_ = &sim;
+    if (sim.steps_done() % rec_.path_stride_steps != 0) return;
+    append(sim.poses());
+    recorded_step_ = sim.steps_done();
+  }
+  // the last step's poses, if the stride skipped them
+  void finish() {
+    if (!last_) return;
+    rec_.steps = last_->steps_done();
+    if (recorded_step_ != last_->steps_done()) append(last_->poses());
+    rec_.final_poses = last_->poses();
+  }
+  void append(const std::vector<Pose2>& poses) {
+    if (rec_.paths.size() < poses.size()) rec_.paths.resize(poses.size());
+    for (size_t r = 0; r < poses.size(); ++r) rec_.paths[r].push_back(poses[r]);
+  }
+
+ private:
+  TrialRecord& rec_;
+  const Simulation* last_ = nullptr;
+  int64_t recorded_step_ = -1;
+};
+
+}  // namespace
+
+TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int generation,
+                         int genome_index, int trial) {
+  const Experiment& e = model.experiment();
+  TrialRecord rec;
+  rec.generation = generation;
+  rec.genome_index = genome_index;
+  rec.trial = trial;
+  rec.seed = trial_seed(e.seed, generation, genome_index, trial);
+  const int64_t poses = static_cast<int64_t>(e.steps + 1) * e.sim.robots;
+  rec.path_stride_steps =
+      static_cast<int>(std::max<int64_t>(1, (poses + kMaxRecordedPoses - 1) / kMaxRecordedPoses));
+  PathRecorder recorder(rec);
+  TrialOutputs out;
+  out.grid = &rec.grid;
+  out.observer = &recorder;
+  out.map_metrics = true;
+  std::vector<Pose2> start;
+  out.initial_poses = &start;
+  rec.result = run_trial(model, genome_controllers(e, genes), rec.seed, out);
+  recorder.finish();
+  if (rec.paths.size() < start.size()) rec.paths.resize(start.size());
+  for (size_t r = 0; r < start.size(); ++r) rec.paths[r].insert(rec.paths[r].begin(), start[r]);
+  if (rec.final_poses.empty()) rec.final_poses = start;
+  return rec;
+}
+
+GenerationResult record_generation(const ExperimentModel& model, GenerationStats stats) {
+  const Experiment& e = model.experiment();
+  GenerationResult g;
+  g.best_trial = record_trial(model, stats.best_genome, stats.generation, stats.best_index, 0);
+  GenomeResult& best = stats.best_result;
+  if (!best.trials.empty()) {
+    g.reproduced = g.best_trial.result.fitness == best.trials[0].fitness;
+    best.trials[0] = g.best_trial.result;
+    if (best.trials.size() > 1 && !best.trials[1].mapped) {
+      const ControllerFactory controllers = genome_controllers(e, stats.best_genome);
+      TrialOutputs scored;
+      scored.map_metrics = true;
+      for (size_t t = 1; t < best.trials.size(); ++t) {
+        TrialResult r = run_trial(
+            model, controllers,
+            trial_seed(e.seed, stats.generation, stats.best_index, static_cast<int>(t)), scored);
+        g.reproduced = g.reproduced && r.fitness == best.trials[t].fitness;
+        best.trials[t] = std::move(r);
+      }
+    }
+  }
+  g.stats = std::move(stats);
+  return g;
+}
+
+}  // namespace swarm

@@ -1,0 +1,36 @@
+// The one generation loop, shared by `swarmmap evolve` and swarmmapd: evaluate a generation,
+// breed the next, record the best genome's first trial once (GenerationResult), and hand the
+// immutable result to a sink. The CLI and the daemon differ only in their sinks (files and a
+// console line; the store, the event hub and DDS).
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <vector>
+
+#include "swarm/evolution.h"
+#include "swarm/generation_result.h"
+
+namespace swarm::jobs {
+
+class GenerationSink {
+ public:
+  virtual ~GenerationSink() = default;
+  // After generation `result->stats.generation`; `evo` has bred the next one already (its
+  // population is the checkpoint to resume from). Exceptions end the loop and propagate.
+  virtual void on_generation(const std::shared_ptr<const GenerationResult>& result,
+                             const Evolution& evo) = 0;
+};
+
+enum class LoopEnd { kFinished, kStopped };
+
+// One generation: evaluated, bred, recorded and timed. Throws EvaluationCancelled when the
+// evaluator was cancelled (the generation is dropped; the population is unchanged).
+std::shared_ptr<const GenerationResult> run_generation(Evolution& evo, Evaluator& evaluator);
+
+// Generations until the job is done (kFinished) or `stop` is raised (kStopped: between two
+// generations, or in one through the evaluator's cancel flag, which drops that generation).
+LoopEnd run_generations(Evolution& evo, Evaluator& evaluator, const std::atomic<bool>& stop,
+                        GenerationSink& sink);
+
+}  // namespace swarm::jobs

@@ -1,0 +1,227 @@
+#include "store/trial_record_codec.h"
+
+#include <zlib.h>
+
+#include <cstring>
+#include <stdexcept>
+#include <type_traits>
+
+namespace swarm::store {
+
+namespace {
+
+constexpr char kMagic[4] = {'S', 'W', 'T', 'R'};
+constexpr size_t kHeader = 16;  // magic, format, raw size (u64)
+constexpr uint64_t kMaxRaw = 64ull << 20;
+
+class Writer {
+ public:
+  template <class T>
+  void put(T v) {
+    static_assert(std::is_arithmetic_v<T>);
+    const size_t n = out_.size();
+    out_.resize(n + sizeof(T));
+    std::memcpy(&out_[n], &v, sizeof(T));
+  }
+  template <class T>
+  void put_array(const T* p, size_t count) {
+    const size_t n = out_.size();
+    out_.resize(n + count * sizeof(T));
+    if (count) std::memcpy(&out_[n], p, count * sizeof(T));
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& s) : s_(s) {}
+  template <class T>
+  T get() {
+    T v{};
+    if (pos_ + sizeof(T) > s_.size()) {
+      ok_ = false;
+      return v;
+    }
+    std::memcpy(&v, &s_[pos_], sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  template <class T>
+  bool get_array(T* p, size_t count) {
+    if (count > (s_.size() - pos_) / sizeof(T)) return ok_ = false;
+    if (count) std::memcpy(p, &s_[pos_], count * sizeof(T));
+    pos_ += count * sizeof(T);
+    return true;
+  }
+  bool ok() const { return ok_; }
+  bool at_end() const { return pos_ == s_.size(); }
+
+ private:
+  const std::string& s_;
+  size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+void put_pose(Writer& w, const Pose2& p) {
+  w.put(p.x_m);
+  w.put(p.y_m);
+  w.put(p.yaw_rad);
+}
+Pose2 get_pose(Reader& r) {
+  Pose2 p;
+  p.x_m = r.get<double>();
+  p.y_m = r.get<double>();
+  p.yaw_rad = r.get<double>();
+  return p;
+}
+
+}  // namespace
+
+std::string encode_trial_record(const TrialRecord& t) {
+  Writer w;
+  w.put<int32_t>(t.generation);
+  w.put<int32_t>(t.genome_index);
+  w.put<int32_t>(t.trial);
+  w.put<uint64_t>(t.seed);
+  w.put<int64_t>(t.steps);
+  w.put<int32_t>(t.path_stride_steps);
+  const TrialResult& r = t.result;
+  w.put<double>(r.fitness);
+  w.put<int32_t>(static_cast<int32_t>(r.failure));
+  w.put<uint8_t>(r.mapped);
+  w.put<double>(r.map.coverage);
+  w.put<double>(r.map.occupied_precision);
+  w.put<double>(r.map.occupied_recall);
+  w.put<int64_t>(r.map.mapped_occupied);
+  w.put<int64_t>(r.map.true_surface);
+  w.put<double>(r.connected_fraction);
+  w.put<uint32_t>(static_cast<uint32_t>(r.path_length_m.size()));
+  w.put_array(r.path_length_m.data(), r.path_length_m.size());
+  const StepHealth& h = r.health;
+  w.put<int64_t>(h.invalid_commands);
+  w.put<int64_t>(h.unresolved_contacts);
+  w.put<int64_t>(h.stalled_robots);
+  w.put<int64_t>(h.escaped_robots);
+  w.put<double>(h.max_penetration_m);
+  w.put<int32_t>(h.max_projection_passes);
+  w.put<int64_t>(h.projection_passes);
+  const OccupancyGrid& g = t.grid;
+  w.put<double>(g.origin_x_m);
+  w.put<double>(g.origin_y_m);
+  w.put<double>(g.resolution_m);
+  w.put<int32_t>(g.width);
+  w.put<int32_t>(g.height);
+  w.put_array(g.log_odds.data(), g.log_odds.size());
+  w.put_array(g.visited.data(), g.visited.size());
+  w.put<uint32_t>(static_cast<uint32_t>(t.paths.size()));
+  for (const auto& path : t.paths) {
+    w.put<uint32_t>(static_cast<uint32_t>(path.size()));
+    for (const Pose2& p : path) {
+      w.put<float>(static_cast<float>(p.x_m));
+      w.put<float>(static_cast<float>(p.y_m));
+      w.put<float>(static_cast<float>(p.yaw_rad));
+    }
+  }
+  w.put<uint32_t>(static_cast<uint32_t>(t.final_poses.size()));
+  for (const Pose2& p : t.final_poses) put_pose(w, p);
+
+  const std::string& raw = w.bytes();
+  uLongf packed_size = compressBound(raw.size());
+  std::string out(kHeader + packed_size, '\0');
+  // level 1: most of the size gain of the default at a third of its time (the commit's budget)
+  if (compress2(reinterpret_cast<Bytef*>(&out[kHeader]), &packed_size,
+                reinterpret_cast<const Bytef*>(raw.data()), raw.size(), 1) != Z_OK)
+    throw std::runtime_error("trial record: compression failed");
+  out.resize(kHeader + packed_size);
+  std::memcpy(&out[0], kMagic, 4);
+  const uint32_t format = kTrialRecordFormat;
+  const uint64_t raw_size = raw.size();
+  std::memcpy(&out[4], &format, 4);
+  std::memcpy(&out[8], &raw_size, 8);
+  return out;
+}
+
+std::optional<TrialRecord> decode_trial_record(const std::string& bytes) {
+  if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, 4) != 0) return std::nullopt;
+  uint32_t format = 0;
+  uint64_t raw_size = 0;
+  std::memcpy(&format, &bytes[4], 4);
+  std::memcpy(&raw_size, &bytes[8], 8);
+  if (format != kTrialRecordFormat || raw_size > kMaxRaw) return std::nullopt;
+  std::string raw(raw_size, '\0');
+  uLongf got = raw_size;
+  if (uncompress(reinterpret_cast<Bytef*>(raw.data()), &got,
+                 reinterpret_cast<const Bytef*>(&bytes[kHeader]), bytes.size() - kHeader) != Z_OK ||
+      got != raw_size)
+    return std::nullopt;
+  Reader r(raw);
+  TrialRecord t;
+  t.generation = r.get<int32_t>();
+  t.genome_index = r.get<int32_t>();
+  t.trial = r.get<int32_t>();
+  t.seed = r.get<uint64_t>();
+  t.steps = r.get<int64_t>();
+  t.path_stride_steps = r.get<int32_t>();
+  TrialResult& res = t.result;
+  res.fitness = r.get<double>();
+  const int32_t failure = r.get<int32_t>();
+  if (failure < 0 || failure > static_cast<int32_t>(TrialFailure::kNoStartPoses))
+    return std::nullopt;
+  res.failure = static_cast<TrialFailure>(failure);
+  res.mapped = r.get<uint8_t>() != 0;
+  res.map.coverage = r.get<double>();
+  res.map.occupied_precision = r.get<double>();
+  res.map.occupied_recall = r.get<double>();
+  res.map.mapped_occupied = r.get<int64_t>();
+  res.map.true_surface = r.get<int64_t>();
+  res.connected_fraction = r.get<double>();
+  const uint32_t robots = r.get<uint32_t>();
+  if (!r.ok() || robots > static_cast<uint32_t>(kMaxRobots)) return std::nullopt;
+  res.path_length_m.resize(robots);
+  r.get_array(res.path_length_m.data(), robots);
+  StepHealth& h = res.health;
+  h.invalid_commands = r.get<int64_t>();
+  h.unresolved_contacts = r.get<int64_t>();
+  h.stalled_robots = r.get<int64_t>();
+  h.escaped_robots = r.get<int64_t>();
+  h.max_penetration_m = r.get<double>();
+  h.max_projection_passes = r.get<int32_t>();
+  h.projection_passes = r.get<int64_t>();
+  OccupancyGrid& g = t.grid;
+  g.origin_x_m = r.get<double>();
+  g.origin_y_m = r.get<double>();
+  g.resolution_m = r.get<double>();
+  g.width = r.get<int32_t>();
+  g.height = r.get<int32_t>();
+  if (!r.ok() || g.width < 0 || g.height < 0 ||
+      static_cast<uint64_t>(g.width) * static_cast<uint64_t>(g.height) > kMaxMapCells)
+    return std::nullopt;
+  g.log_odds.resize(g.size());
+  g.visited.resize(g.size());
+  if (!r.get_array(g.log_odds.data(), g.size()) || !r.get_array(g.visited.data(), g.size()))
+    return std::nullopt;
+  const uint32_t paths = r.get<uint32_t>();
+  if (!r.ok() || paths > static_cast<uint32_t>(kMaxRobots)) return std::nullopt;
+  t.paths.resize(paths);
+  for (auto& path : t.paths) {
+    const uint32_t n = r.get<uint32_t>();
+    if (!r.ok() || n > kMaxRecordedPoses + 2 * kMaxRobots) return std::nullopt;
+    path.resize(n);
+    for (Pose2& p : path) {
+      p.x_m = r.get<float>();
+      p.y_m = r.get<float>();
+      p.yaw_rad = r.get<float>();
+    }
+  }
+  const uint32_t finals = r.get<uint32_t>();
+  if (!r.ok() || finals > static_cast<uint32_t>(kMaxRobots)) return std::nullopt;
+  t.final_poses.resize(finals);
+  for (Pose2& p : t.final_poses) p = get_pose(r);
+  if (!r.ok() || !r.at_end()) return std::nullopt;
+  return t;
+}
+
+}  // namespace swarm::store
