@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "config/arena_json.h"
 #include "config/job_json.h"
+#include "jobs/generation_loop.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "swarm/evolution.h"
 #include "swarm/mapper.h"
@@ -50,49 +51,61 @@ RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping) {
 
 }  // namespace
 
-// One generation of a job on all cores, timed; median of `runs`.
-int bench_generation(const std::string& job_arg, int runs, int threads, bool as_json) {
+// Generations 0..G-1 of a job on all cores, each timed as the job loop runs it (evaluation,
+// breeding, recording the best trial); per generation the median of `runs` evolutions.
+int bench_generation(const std::string& job_arg, int runs, int threads, int generations,
+                     bool as_json) {
   auto job = config::load_job(job_arg);
   if (!job.ok()) throw UsageError("--generation: " + to_string(job.problems.front()));
-  const Experiment& e = job.value;
+  Experiment e = job.value;
+  e.generations = std::max(e.generations, generations);
   jobs::ThreadPoolEvaluator evaluator(threads);
   const double robot_steps =
       static_cast<double>(e.ga.population) * e.trials * e.steps * e.sim.robots;
-  std::vector<double> times;
+  std::vector<std::vector<double>> times(generations);
   for (int r = 0; r < runs; ++r) {
     Evolution evo(e);
-    const auto t0 = std::chrono::steady_clock::now();
-    evo.step(evaluator);
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    for (int g = 0; g < generations; ++g)
+      times[g].push_back(jobs::run_generation(evo, evaluator)->wall_s);
   }
-  std::vector<double> sorted = times;
-  std::sort(sorted.begin(), sorted.end());
-  const double median = sorted[sorted.size() / 2];
-  if (as_json) {
-    nlohmann::json j = {{"job", e.name},
-                        {"threads", evaluator.threads()},
-                        {"generation_s", median},
-                        {"runs_s", times},
-                        {"robot_steps", robot_steps},
-                        {"robot_steps_per_s", robot_steps / median}};
-    std::printf("%s\n", j.dump().c_str());
-  } else {
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  if (!as_json)
     std::printf(
-        "one generation of '%s' (%.0f robot-steps, R&B %s, mapping on) on %d threads: "
-        "median %.3f s of %d runs (%.0f robot-steps/s)\n",
-        e.name.c_str(), robot_steps, e.sim.rab.enabled ? "on" : "off", evaluator.threads(), median,
-        runs, robot_steps / median);
+        "'%s': %.0f robot-steps per generation, R&B %s, mapping in evaluation %s, %d threads, "
+        "median of %d runs\n%10s %12s %16s\n",
+        e.name.c_str(), robot_steps, e.sim.rab.enabled ? "on" : "off",
+        fitness_reads_map(e.fitness.kind) ? "on" : "off", evaluator.threads(), runs, "generation",
+        "seconds", "robot-steps/s");
+  for (int g = 0; g < generations; ++g) {
+    const double m = median(times[g]);
+    if (as_json) {
+      nlohmann::json j = {{"job", e.name},
+                          {"generation", g},
+                          {"threads", evaluator.threads()},
+                          {"generation_s", m},
+                          {"runs_s", times[g]},
+                          {"robot_steps", robot_steps},
+                          {"robot_steps_per_s", robot_steps / m}};
+      std::printf("%s\n", j.dump().c_str());
+    } else {
+      std::printf("%10d %12.3f %16.0f\n", g, m, robot_steps / m);
+    }
   }
   return kExitOk;
 }
 
 int bench_main(const std::vector<std::string>& argv) {
-  const Args args(argv, {"robots", "rab", "seconds", "runs", "mapping", "generation", "threads"},
-                  {"json"});
+  const Args args(
+      argv, {"robots", "rab", "seconds", "runs", "mapping", "generation", "generations", "threads"},
+      {"json"});
   if (args.has("generation"))
     return bench_generation(
         args.str("generation", ""), static_cast<int>(args.integer("runs", 3, 1, 51)),
-        static_cast<int>(args.integer("threads", 0, 0, 256)), args.flag("json"));
+        static_cast<int>(args.integer("threads", 0, 0, 256)),
+        static_cast<int>(args.integer("generations", 1, 1, 1000)), args.flag("json"));
   const bool mapping = args.on_off("mapping", false);
   const auto counts = args.integer_list("robots", {4, 20, 100}, 1, 400, 16);
   const bool rab = args.on_off("rab", false);
