@@ -19,6 +19,7 @@ swarm_test(engine_tests
   engine/differential_drive_test.cc
   engine/epuck_test.cc
   engine/fitness_test.cc
+  engine/generation_result_test.cc
   engine/genetic_algorithm_test.cc
   engine/map_metrics_test.cc
   engine/mapper_test.cc
@@ -36,6 +37,7 @@ swarm_test(server_tests
   server/job_json_test.cc
   server/render_test.cc
   server/thread_pool_evaluator_test.cc
+  server/transport_rule_test.cc
 )
 find_package(PNG REQUIRED)
 target_link_libraries(server_tests PRIVATE PNG::PNG)
@@ -47,6 +49,7 @@ swarm_test(service_tests
   server/daemon_test.cc
   server/dds_test.cc
   server/store_test.cc
+  server/trial_record_codec_test.cc
 )
 target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB)
 add_dependencies(service_tests swarmmap swarmmapd)

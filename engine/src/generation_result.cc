@@ -11,17 +11,16 @@ class PathRecorder final : public StepObserver {
  public:
   explicit PathRecorder(TrialRecord& rec) : rec_(rec) {}
   void on_step(const Simulation& sim) override {
-    last_ = &sim;
+    // the simulation ends with the trial: keep what the last step left (a few poses)
+    rec_.final_poses = sim.poses();
+    rec_.steps = sim.steps_done();
     if (sim.steps_done() % rec_.path_stride_steps != 0) return;
     append(sim.poses());
     recorded_step_ = sim.steps_done();
   }
   // the last step's poses, if the stride skipped them
   void finish() {
-    if (!last_) return;
-    rec_.steps = last_->steps_done();
-    if (recorded_step_ != last_->steps_done()) append(last_->poses());
-    rec_.final_poses = last_->poses();
+    if (rec_.steps > 0 && recorded_step_ != rec_.steps) append(rec_.final_poses);
   }
   void append(const std::vector<Pose2>& poses) {
     if (rec_.paths.size() < poses.size()) rec_.paths.resize(poses.size());
@@ -30,7 +29,6 @@ class PathRecorder final : public StepObserver {
 
  private:
   TrialRecord& rec_;
-  const Simulation* last_ = nullptr;
   int64_t recorded_step_ = -1;
 };
 

@@ -142,7 +142,7 @@ void ApiServer::Impl::image_routes() {
             const int64_t seed = query_int(req, "seed", 1, 0, INT64_MAX);
             if (robots > 0) {
               // where a trial with this seed would start them
-              // (the placement alone, as Simulation::create() does it; nothing is simulated)
+              // (the start poses alone, from the same placement stream a trial uses; no simulation)
               const EpuckParams epuck;
               auto placed = place_robots(
                   scene.arena, static_cast<int>(robots), epuck.body_radius_m,

@@ -12,7 +12,9 @@
 #include <thread>
 
 #include "config/job_json.h"
+#include "store/trial_record_codec.h"
 #include "swarm/evolution.h"
+#include "swarm/generation_result.h"
 
 namespace swarm::api {
 namespace {
@@ -43,21 +45,22 @@ std::vector<GenerationStats> reference_run(const std::string& spec) {
 class ApiTest : public ::testing::Test {
  protected:
   // start_jobs false: jobs stay queued (for the queue, paging and action tests)
-  void start(bool start_jobs = true, config::ServerConfig cfg = {}, bool images = false) {
+  void start(bool start_jobs = true, config::ServerConfig cfg = {}, bool images = false,
+             bool keep_data = false) {
     dir_ = std::filesystem::path(::testing::TempDir()) /
            ("swarmmap_api_" + std::to_string(getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
+    if (!keep_data) std::filesystem::remove_all(dir_);
     cfg.port = 0;
     cfg.workers = 2;
     if (cfg.web_root == config::ServerConfig{}.web_root) cfg.web_root = "";  // no dashboard
     cfg_ = cfg;
     store_ = store::Store::open(dir_);
     jobs_ = std::make_unique<jobs::JobManager>(
-        *store_, hub_, jobs::JobManagerOptions{2, 1, cfg.limits.max_queued_jobs});
-    replays_ = std::make_unique<jobs::ReplayRunner>(*store_, hub_, 10);
+        *store_, *hub_, jobs::JobManagerOptions{2, 1, cfg.limits.max_queued_jobs});
+    replays_ = std::make_unique<jobs::ReplayRunner>(*store_, *hub_, 10);
     if (images) renderer_ = std::make_unique<render::RenderService>();
-    api_ = std::make_unique<ApiServer>(cfg, *store_, *jobs_, *replays_, hub_, nullptr,
+    api_ = std::make_unique<ApiServer>(cfg, *store_, *jobs_, *replays_, *hub_, nullptr,
                                        renderer_.get());
     port_ = api_->bind();
     ASSERT_GT(port_, 0);
@@ -72,11 +75,22 @@ class ApiTest : public ::testing::Test {
     FAIL() << "server did not come up";
   }
   void TearDown() override {
-    hub_.shutdown();
+    hub_->shutdown();
     if (api_) api_->stop();
     if (serving_.joinable()) serving_.join();
     if (jobs_) jobs_->stop();
     if (replays_) replays_->stop();
+  }
+  // a process restart: everything closed, then opened again on the same data directory
+  void restart(bool images) {
+    TearDown();
+    api_.reset();
+    jobs_.reset();
+    replays_.reset();
+    renderer_.reset();
+    store_.reset();
+    hub_ = std::make_unique<jobs::EventHub>();
+    start(true, {}, images, true);
   }
   httplib::Client client() {
     httplib::Client c("127.0.0.1", port_);
@@ -131,7 +145,7 @@ class ApiTest : public ::testing::Test {
   std::filesystem::path dir_;
   config::ServerConfig cfg_;
   std::unique_ptr<store::Store> store_;
-  jobs::EventHub hub_;
+  std::unique_ptr<jobs::EventHub> hub_ = std::make_unique<jobs::EventHub>();
   std::unique_ptr<jobs::JobManager> jobs_;
   std::unique_ptr<jobs::ReplayRunner> replays_;
   std::unique_ptr<render::RenderService> renderer_;
@@ -232,6 +246,55 @@ TEST_F(ApiTest, AJobRunsToTheSameHistoryAsTheEngine) {
   EXPECT_GT(metrics.body["mean"]["coverage"].get<double>(), 0.0);
   expect_error(call("GET", "/v1/jobs/job-999999"), 404, "NOT_FOUND");
   expect_error(call("GET", "/v1/jobs/job-999999/generations"), 404, "NOT_FOUND");
+}
+
+TEST_F(ApiTest, MapsAreTheRecordedTrialAndSurviveARestart) {
+  // every generation's map is the record the job made of its best genome's first trial: equal,
+  // cell for cell, to that trial run afresh here; after a restart it is still served, unchanged
+  start(true, {}, true);
+  const std::string spec = quick_spec(3);
+  const std::string id = call("POST", "/v1/jobs", spec).body["id"];
+  wait_for_state(id, "SUCCEEDED");
+  const ExperimentModel model(config::parse_job(spec).value);
+  std::vector<std::string> maps, pngs;
+  for (int g = 0; g < 3; ++g) {
+    const std::string q = "?generation=" + std::to_string(g);
+    const Reply genome = call("GET", "/v1/jobs/" + id + "/genomes/" + std::to_string(g));
+    ASSERT_EQ(genome.status, 200);
+    const TrialRecord fresh = record_trial(model, genome.body["genes"].get<Genome>(), g,
+                                           genome.body["index"].get<int>(), 0);
+    const auto stored = store::decode_trial_record(*store_->trial_record(id, g));
+    ASSERT_TRUE(stored);
+    EXPECT_EQ(stored->grid.log_odds, fresh.grid.log_odds) << g;
+    EXPECT_EQ(stored->grid.visited, fresh.grid.visited) << g;
+    EXPECT_EQ(stored->seed, trial_seed(model.experiment().seed, g, genome.body["index"], 0));
+    ASSERT_EQ(stored->final_poses.size(), fresh.final_poses.size());
+    for (size_t r = 0; r < fresh.final_poses.size(); ++r) {
+      EXPECT_EQ(stored->final_poses[r].x_m, fresh.final_poses[r].x_m);
+      EXPECT_EQ(stored->final_poses[r].y_m, fresh.final_poses[r].y_m);
+    }
+    EXPECT_EQ(stored->result.map.coverage, fresh.result.map.coverage);
+    const Reply map = call("GET", "/v1/jobs/" + id + "/map" + q);
+    ASSERT_EQ(map.status, 200);
+    const std::vector<int8_t> cells = ros_map(fresh.grid);
+    EXPECT_EQ(map.body["cells"].get<std::vector<int>>(),
+              std::vector<int>(cells.begin(), cells.end()));
+    maps.push_back(map.text);
+    auto png = client().Get(("/v1/jobs/" + id + "/map.png" + q).c_str());
+    ASSERT_TRUE(png);
+    ASSERT_EQ(png->status, 200);
+    pngs.push_back(png->body);
+    // the metrics document says the recording reproduced the evaluated fitness
+    EXPECT_EQ(json::parse(store_->generation(id, g)->metrics_json)["reproduced"], true);
+  }
+  restart(true);
+  for (int g = 0; g < 3; ++g) {
+    const std::string q = "?generation=" + std::to_string(g);
+    EXPECT_EQ(call("GET", "/v1/jobs/" + id + "/map" + q).text, maps[g]) << g;
+    auto png = client().Get(("/v1/jobs/" + id + "/map.png" + q).c_str());
+    ASSERT_TRUE(png);
+    EXPECT_EQ(png->body, pngs[g]) << g;
+  }
 }
 
 TEST_F(ApiTest, BadSpecsAndBodiesGetFieldErrors) {
