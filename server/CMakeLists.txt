@@ -57,6 +57,7 @@ target_link_libraries(swarm_render PUBLIC swarm_engine nlohmann_json::nlohmann_j
 add_library(swarm_cli_lib STATIC
   cli/args.cc
   cli/bench.cc
+  cli/enki_workload.cc
   cli/evolve.cc
   cli/replay.cc
   cli/render.cc
@@ -65,6 +66,17 @@ add_library(swarm_cli_lib STATIC
 )
 target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render swarm_dds)
+# Enki (Debian's libenki-dev), for `bench --compare enki` only: optional at build time
+find_path(ENKI_INCLUDE_DIR enki/PhysicalEngine.h)
+find_library(ENKI_LIBRARY enki)
+if(ENKI_INCLUDE_DIR AND ENKI_LIBRARY)
+  message(STATUS "Enki found: ${ENKI_LIBRARY} (bench --compare enki)")
+  target_compile_definitions(swarm_cli_lib PUBLIC SWARM_HAVE_ENKI)
+  target_include_directories(swarm_cli_lib PRIVATE ${ENKI_INCLUDE_DIR})
+  target_link_libraries(swarm_cli_lib PRIVATE ${ENKI_LIBRARY})
+else()
+  message(STATUS "Enki not found: bench --compare enki will say so (install libenki-dev)")
+endif()
 
 add_executable(swarmmap cli/main.cc)
 target_link_libraries(swarmmap PRIVATE swarm_cli_lib)

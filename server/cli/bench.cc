@@ -6,12 +6,14 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/enki_workload.h"
 #include "config/arena_json.h"
 #include "config/job_json.h"
 #include "jobs/generation_loop.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "swarm/evolution.h"
 #include "swarm/mapper.h"
+#include "swarm/rng.h"
 #include "swarm/simulation.h"
 
 namespace swarm::cli {
@@ -23,9 +25,13 @@ struct RunResult {
   int64_t steps = 0;
   double max_penetration_m = 0.0;
   int64_t unresolved = 0;
+  double mean_speed_m_s = 0.0;          // path length per robot and simulated second
+  double contact_steps_fraction = 0.0;  // robot-steps touching something
+  double collisions_per_robot_s = 0.0;  // contacts begun
 };
 
-RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping) {
+// `steps` > 0: exactly that many timed steps instead of `seconds` of wall time.
+RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping, int64_t steps = 0) {
   auto created = Simulation::create(spec, braitenberg_controllers(spec.epuck));
   if (!created.ok()) throw UsageError(to_string(created.problems.front()));
   Simulation& sim = *created.value;
@@ -36,17 +42,122 @@ RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping) {
     sim.add_observer(mapper.get());
   }
   sim.run(20);  // warm-up: caches, first allocations
+  std::vector<RobotStats> before = sim.robot_stats();
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   double elapsed = 0.0;
-  int64_t steps = 0;
-  while (elapsed < seconds) {
-    sim.run(50);
-    steps += 50;
+  int64_t done = 0;
+  while (steps > 0 ? done < steps : elapsed < seconds) {
+    const int64_t chunk = steps > 0 ? std::min<int64_t>(50, steps - done) : 50;
+    sim.run(chunk);
+    done += chunk;
     elapsed = std::chrono::duration<double>(clock::now() - t0).count();
   }
-  return {spec.robots * steps / elapsed, steps, sim.health().max_penetration_m,
-          sim.health().unresolved_contacts};
+  RunResult r{spec.robots * done / elapsed, done, sim.health().max_penetration_m,
+              sim.health().unresolved_contacts};
+  double path = 0.0, contact = 0.0, collisions = 0.0;
+  for (int i = 0; i < spec.robots; ++i) {
+    path += sim.robot_stats()[i].distance_m - before[i].distance_m;
+    contact += static_cast<double>(sim.robot_stats()[i].contact_steps - before[i].contact_steps);
+    collisions += static_cast<double>(sim.robot_stats()[i].collisions - before[i].collisions);
+  }
+  const double robot_steps = static_cast<double>(spec.robots) * done;
+  r.mean_speed_m_s = path / (robot_steps * spec.physics.control_period_s);
+  r.contact_steps_fraction = contact / robot_steps;
+  r.collisions_per_robot_s = collisions / (robot_steps * spec.physics.control_period_s);
+  return r;
+}
+
+// The bench arena tiled nx x ny (no walls between the tiles): the density of the original.
+ArenaSpec tiled(const ArenaSpec& a, int nx, int ny) {
+  ArenaSpec t = a;
+  const double w = a.x_max_m - a.x_min_m, h = a.y_max_m - a.y_min_m;
+  t.name = a.name + "_" + std::to_string(nx) + "x" + std::to_string(ny);
+  t.x_max_m = a.x_min_m + nx * w;
+  t.y_max_m = a.y_min_m + ny * h;
+  t.obstacles.clear();
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      for (ObstacleSpec o : a.obstacles) {
+        o.center_m = o.center_m + Vec2{i * w, j * h};
+        t.obstacles.push_back(o);
+      }
+  t.spawn = {t.x_min_m, t.x_max_m, t.y_min_m, t.y_max_m, a.spawn.yaw_min_rad, a.spawn.yaw_max_rad};
+  return t;
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Ours and Enki's on the same workload, interleaved run by run in this process, one thread
+// each: N = 4, 20, 100 in the bench arena, N = 1000 in the bench arena tiled 5 x 2.
+int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64_t steps, int runs,
+                       bool as_json) {
+  if (!enki_available()) {
+    std::fprintf(stderr,
+                 "bench --compare enki: this swarmmap was built without Enki; install "
+                 "libenki-dev (scripts/setup-deps does) and rebuild\n");
+    return kExitFailure;
+  }
+  auto bench = config::load_arena("bench");
+  if (!bench.ok()) throw std::runtime_error("built-in arena 'bench' is broken");
+  if (!as_json)
+    std::printf(
+        "Braitenberg, dt 0.1 s, IR and wheel noise on, R&B off, 1 thread each, interleaved, "
+        "median of %d runs%s\n%6s %10s %14s %14s %7s %12s %12s %9s %9s\n",
+        runs, steps > 0 ? "" : (" of >= " + format_double(seconds) + " s").c_str(), "robots",
+        "arena", "swarmmap r-s/s", "Enki r-s/s", "ratio", "speed m/s", "Enki m/s", "rays",
+        "Enki rays");
+  for (int64_t n : counts) {
+    SimulationSpec spec;
+    spec.arena = n > 250 ? tiled(bench.value, 5, 2) : bench.value;
+    spec.robots = static_cast<int>(n);
+    spec.motors.wheel_noise_fraction = 0.05;  // Enki's e-puck: 5% per wheel
+    std::vector<double> ours, theirs, speed, enki_speed;
+    for (int r = 0; r < runs; ++r) {
+      spec.seed = 1 + static_cast<uint64_t>(r);
+      auto start = place_robots(spec.arena, spec.robots, spec.epuck.body_radius_m,
+                                derive_seed(spec.seed, {stream_id(Stream::kPlacement)}));
+      if (!start.ok()) throw UsageError(to_string(start.problems.front()));
+      spec.start_poses = start.value;
+      const RunResult a = run_once(spec, seconds, false, steps);
+      const EnkiRun b = run_enki(spec.arena, start.value, seconds, steps);
+      ours.push_back(a.robot_steps_per_s);
+      theirs.push_back(b.robot_steps_per_s);
+      speed.push_back(a.mean_speed_m_s);
+      enki_speed.push_back(b.mean_speed_m_s);
+      if (as_json) {
+        nlohmann::json j = {{"robots", n},
+                            {"arena", spec.arena.name},
+                            {"run", r},
+                            {"swarmmap",
+                             {{"robot_steps_per_s", a.robot_steps_per_s},
+                              {"steps", a.steps},
+                              {"mean_speed_m_s", a.mean_speed_m_s},
+                              {"rays_per_robot_step", kNumIr},
+                              {"contact_steps_fraction", a.contact_steps_fraction},
+                              {"collisions_per_robot_s", a.collisions_per_robot_s},
+                              {"max_overlap_m", a.max_penetration_m}}},
+                            {"enki",
+                             {{"robot_steps_per_s", b.robot_steps_per_s},
+                              {"steps", b.steps},
+                              {"mean_speed_m_s", b.mean_speed_m_s},
+                              {"rays_per_robot_step", b.rays_per_robot_step}}},
+                            {"ratio", a.robot_steps_per_s / b.robot_steps_per_s}};
+        std::printf("%s\n", j.dump().c_str());
+        std::fflush(stdout);
+      }
+    }
+    if (!as_json)
+      std::printf("%6lld %10s %14.0f %14.0f %6.2fx %12.3f %12.3f %9d %9d\n",
+                  static_cast<long long>(n), spec.arena.name.c_str(), median_of(ours),
+                  median_of(theirs), median_of(ours) / median_of(theirs), median_of(speed),
+                  median_of(enki_speed), kNumIr, 24);
+    std::fflush(stdout);
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -98,9 +209,17 @@ int bench_generation(const std::string& job_arg, int runs, int threads, int gene
 }
 
 int bench_main(const std::vector<std::string>& argv) {
-  const Args args(
-      argv, {"robots", "rab", "seconds", "runs", "mapping", "generation", "generations", "threads"},
-      {"json"});
+  const Args args(argv,
+                  {"robots", "rab", "seconds", "runs", "mapping", "generation", "generations",
+                   "threads", "compare", "steps"},
+                  {"json"});
+  if (args.has("compare")) {
+    if (args.str("compare", "") != "enki") throw UsageError("--compare: only 'enki' is known");
+    return bench_compare_enki(args.integer_list("robots", {4, 20, 100, 1000}, 1, 1000, 16),
+                              args.number("seconds", 3.0, 0.01, 600.0),
+                              args.integer("steps", 0, 0, 1000000),
+                              static_cast<int>(args.integer("runs", 3, 1, 51)), args.flag("json"));
+  }
   if (args.has("generation"))
     return bench_generation(
         args.str("generation", ""), static_cast<int>(args.integer("runs", 3, 1, 51)),

@@ -227,6 +227,34 @@ TEST(Cli, BenchTimesMappingAndWholeGenerations) {
   EXPECT_EQ(swarmmap("bench --generation nosuchjob").code, 2);
 }
 
+TEST(Cli, BenchComparesWithEnkiOnTheSameWorkload) {
+#ifndef SWARM_HAVE_ENKI
+  GTEST_SKIP() << "built without Enki (libenki-dev; scripts/setup-deps installs it)";
+#endif
+  // a few hundred steps of both engines: both really drive the robots, at about the e-puck's
+  // Braitenberg speed (0.8 x 0.129 m/s, less the turns); no timing is asserted
+  const CliRun r = swarmmap("bench --compare enki --robots 4,20 --steps 300 --runs 1 --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::stringstream ss(r.output);
+  std::string line;
+  int n = 0;
+  while (std::getline(ss, line)) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["robots"].get<int>(), n == 0 ? 4 : 20);
+    for (const char* engine : {"swarmmap", "enki"}) {
+      EXPECT_EQ(j[engine]["steps"].get<int>(), 300) << engine;
+      EXPECT_GT(j[engine]["mean_speed_m_s"].get<double>(), 0.06) << engine << ": " << line;
+      EXPECT_LT(j[engine]["mean_speed_m_s"].get<double>(), 0.13) << engine << ": " << line;
+      EXPECT_GT(j[engine]["robot_steps_per_s"].get<double>(), 0.0) << engine;
+    }
+    EXPECT_LE(j["swarmmap"]["max_overlap_m"].get<double>(), 2e-4);
+    ++n;
+  }
+  EXPECT_EQ(n, 2);
+  EXPECT_EQ(swarmmap("bench --compare argos").code, 2);
+}
+
 TEST(Cli, ArenasListsTheBuiltins) {
   const CliRun r = swarmmap("arenas");
   ASSERT_EQ(r.code, 0);
