@@ -3,12 +3,15 @@
 #include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
 #include <btBulletCollisionCommon.h>
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <mutex>
 
 namespace swarm {
 
 namespace {
 constexpr double kBoxHalfHeight_m = 0.1;  // boxes extend above and below the sensor plane
+constexpr int kMaxSweeps = 64;            // projection sweeps per detection pass
 }  // namespace
 
 // Bullet's default pools hold 4096 manifolds and algorithms (several MB, cleared at creation):
@@ -43,6 +46,8 @@ struct BulletWorld::Impl {
   std::vector<std::unique_ptr<btCollisionObject>> objects;  // robots first, then statics
   std::vector<Vec2> moved;                                  // per robot, scratch
   std::vector<Contact> contacts;                            // scratch
+  std::vector<Contact> held;                                // scratch: contacts of earlier passes
+  std::vector<Contact> merged;                              // scratch
 
   std::vector<int> level;                   // per robot, scratch
   std::vector<int> queue;                   // scratch
@@ -213,11 +218,35 @@ ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, 
   Impl& w = *impl_;
   ProjectionResult r;
   std::vector<Contact>& cs = w.contacts;
+  w.held.clear();
   for (int pass = 0;; ++pass) {
     w.set_positions(p);
     w.detect(cs);
     r.iterations = pass + 1;
     if (pass == 0 && first) *first = cs;
+    // Contacts of earlier passes that Bullet no longer reports (they were resolved) stay as
+    // one-sided constraints with their linearised depth (<= 0 once separated): a robot pushed
+    // out of a wall into a team-mate is then still held by the wall while the pair resolves,
+    // instead of the two contacts taking turns and halving the overlap each pass (evolved
+    // robots pressed into corners took 7 passes a step that way).
+    if (!w.held.empty()) {
+      w.merged.clear();
+      size_t i = 0, j = 0;
+      auto less = [](const Contact& x, const Contact& y) {
+        return x.a != y.a ? x.a < y.a : x.b < y.b;
+      };
+      while (i < cs.size() || j < w.held.size()) {
+        if (j == w.held.size() || (i < cs.size() && less(cs[i], w.held[j]))) {
+          w.merged.push_back(cs[i++]);
+        } else if (i == cs.size() || less(w.held[j], cs[i])) {
+          w.merged.push_back(w.held[j++]);
+        } else {
+          w.merged.push_back(cs[i++]);  // detected again: Bullet's depth and normal
+          ++j;
+        }
+      }
+      cs.swap(w.merged);
+    }
     double deepest = 0.0;
     for (const Contact& c : cs) deepest = std::max(deepest, c.depth_m);
     r.max_depth_m = deepest;
@@ -233,30 +262,64 @@ ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, 
     // a robot yields fully to one nearer the walls, equals share. Contacts are solved from the
     // walls outwards (Gauss-Seidel), so a jammed chain resolves in one pass instead of
     // quadratically many.
-    w.compute_levels(cs);
+    // levels from the overlaps only: a held contact constrains but does not make its robot
+    // one that the others must yield to
+    w.merged.clear();
+    for (const Contact& c : cs)
+      if (c.depth_m > 0.0) w.merged.push_back(c);
+    w.compute_levels(w.merged);
     std::sort(cs.begin(), cs.end(), [&](const Contact& x, const Contact& y) {
       const int lx = w.contact_level(x), ly = w.contact_level(y);
       if (lx != ly) return lx < ly;
       return x.a != y.a ? x.a < y.a : x.b < y.b;
     });
+    // Gauss-Seidel sweeps over this pass's contacts, linearised (a contact's depth shrinks by
+    // the relative move along its normal), while they keep converging: two robots wedged
+    // between walls settle in one detection pass instead of one pass per sweep. A jam that
+    // stops converging is left to further passes (and the stall fallback), and no robot moves
+    // farther in a pass than a quarter of its radius, so a correction cannot carry it through
+    // a wall. Bullet re-detects after every pass: whatever the moves created is still found.
     std::fill(w.moved.begin(), w.moved.end(), Vec2{});
-    for (const Contact& c : cs) {
-      const bool robot_pair = c.b < w.robots;
-      const Vec2 rel = robot_pair ? w.moved[c.a] - w.moved[c.b] : w.moved[c.a];
-      const double depth = c.depth_m - dot(rel, c.normal);
-      if (depth <= 0.0) continue;
-      if (!robot_pair) {
-        w.moved[c.a] += c.normal * depth;
-      } else if (w.level[c.a] < w.level[c.b]) {
-        w.moved[c.b] -= c.normal * depth;
-      } else if (w.level[c.b] < w.level[c.a]) {
-        w.moved[c.a] += c.normal * depth;
-      } else {
-        w.moved[c.a] += c.normal * (0.5 * depth);
-        w.moved[c.b] -= c.normal * (0.5 * depth);
+    const double settled = 0.25 * tolerance_m;
+    const double max_move2 = 0.0625 * w.sphere.getRadius() * w.sphere.getRadius();
+    double last_residual = std::numeric_limits<double>::infinity();
+    for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+      double residual = 0.0;
+      for (const Contact& c : cs) {
+        const bool robot_pair = c.b < w.robots;
+        const Vec2 rel = robot_pair ? w.moved[c.a] - w.moved[c.b] : w.moved[c.a];
+        const double depth = c.depth_m - dot(rel, c.normal);
+        if (depth <= 0.0) continue;
+        residual = std::max(residual, depth);
+        if (!robot_pair) {
+          w.moved[c.a] += c.normal * depth;
+        } else if (w.level[c.a] < w.level[c.b]) {
+          w.moved[c.b] -= c.normal * depth;
+        } else if (w.level[c.b] < w.level[c.a]) {
+          w.moved[c.a] += c.normal * depth;
+        } else {
+          w.moved[c.a] += c.normal * (0.5 * depth);
+          w.moved[c.b] -= c.normal * (0.5 * depth);
+        }
       }
+      for (Vec2& m : w.moved) {
+        const double m2 = dot(m, m);
+        if (m2 > max_move2) m = m * std::sqrt(max_move2 / m2);
+      }
+      if (residual <= settled || !(residual < 0.95 * last_residual)) break;
+      last_residual = residual;
     }
     for (int i = 0; i < w.robots; ++i) p[i] += w.moved[i];
+    // what each contact has left after the moves, for the next pass
+    w.held.clear();
+    for (Contact c : cs) {
+      const Vec2 rel = c.b < w.robots ? w.moved[c.a] - w.moved[c.b] : w.moved[c.a];
+      c.depth_m -= dot(rel, c.normal);
+      w.held.push_back(c);
+    }
+    std::sort(w.held.begin(), w.held.end(), [](const Contact& x, const Contact& y) {
+      return x.a != y.a ? x.a < y.a : x.b < y.b;
+    });
   }
 }
 

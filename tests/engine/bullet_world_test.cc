@@ -180,13 +180,13 @@ namespace swarm {
 namespace {
 
 TEST(BulletWorld, DenseJamStaysWithinToleranceByStallingTheJam) {
-  // 90 robots circling at full speed in a 1.2 m box (about 27% of the floor covered): clusters
+  // 130 robots circling at full speed in a 1.2 m box (about 39% of the floor covered): clusters
   // jam against the walls and each other. Where the projection cannot converge within its pass
   // cap, the robots of the jam stay where they were for that substep (counted), so the contact
-  // tolerance holds at every step all the same.
+  // tolerance holds at every step all the same. (90 robots, 27%, now settle without it.)
   SimulationSpec spec;
   spec.arena = testing::open_room(0.6);
-  spec.robots = 90;
+  spec.robots = 130;
   spec.seed = 5;
   auto sim = Simulation::create(spec, constant_controllers({6.28, 6.0}));
   ASSERT_TRUE(sim.ok());
@@ -203,7 +203,7 @@ TEST(BulletWorld, DenseJamStaysWithinToleranceByStallingTheJam) {
   // the fallback really ran here, and stalled only a minority of the robot-substeps
   EXPECT_GT(h.unresolved_contacts, 0);
   EXPECT_GT(h.stalled_robots, 0);
-  EXPECT_LT(h.stalled_robots, 90 * 400 / 5);
+  EXPECT_LT(h.stalled_robots, 130 * 400 / 5);
 }
 
 }  // namespace

@@ -91,7 +91,7 @@ TEST(Determinism, GoldenTrajectoryHash) {
   const auto spec = busy_spec(2026);
   const uint64_t h = run_hash(spec, random_walk_controllers(spec.epuck, 0.1), 300);
   std::printf("golden trajectory hash: 0x%016llx\n", static_cast<unsigned long long>(h));
-  EXPECT_EQ(h, 0x571ecb1f8cd36f69ULL);
+  EXPECT_EQ(h, 0xf63a2904b4aacd02ULL);
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ TEST(ThreadPoolEvaluator, GoldenEvolutionHash) {
   // physics, the sensors, the mapping or the GA change on purpose.
   const uint64_t h = evolution_hash(quick(2), 2);
   std::printf("golden evolution hash: 0x%016llx\n", static_cast<unsigned long long>(h));
-  EXPECT_EQ(h, 0x4fed27b2e2652facULL);
+  EXPECT_EQ(h, 0xaeaf06bc751f5c1fULL);
 }
 
 TEST(ThreadPoolEvaluator, ResultsComeBackInGenomeOrder) {
