@@ -61,6 +61,48 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   max_ = units(p_.max_log_odds);
   const IrResponse far = ir_response(range_m_);
   no_return_raw_ = far.value * (1.0 + 3.0 * far.relative_noise_sd * ir.noise_scale);
+  tiles_x_ = (grid_.width + (1 << kTileShift) - 1) >> kTileShift;
+  tiles_y_ = (grid_.height + (1 << kTileShift) - 1) >> kTileShift;
+  tile_saturated_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, 0);
+  tile_touched_.assign(tile_saturated_.size(), 0);
+}
+
+bool SharedMapper::all_saturated(int i0, int j0, int i1, int j1) const {
+  for (int tj = j0 >> kTileShift; tj <= j1 >> kTileShift; ++tj)
+    for (int ti = i0 >> kTileShift; ti <= i1 >> kTileShift; ++ti)
+      if (!tile_saturated_[tj * tiles_x_ + ti]) return false;
+  return true;
+}
+
+void SharedMapper::touch(int i0, int j0, int i1, int j1) {
+  for (int tj = j0 >> kTileShift; tj <= j1 >> kTileShift; ++tj)
+    for (int ti = i0 >> kTileShift; ti <= i1 >> kTileShift; ++ti) {
+      const int t = tj * tiles_x_ + ti;
+      if (tile_touched_[t] || tile_saturated_[t]) continue;
+      tile_touched_[t] = 1;
+      touched_.push_back(t);
+    }
+}
+
+void SharedMapper::check_touched_tiles() {
+  // most touched tiles are far from saturated: the scan stops at their first live cell
+  const int n = 1 << kTileShift;
+  for (int t : touched_) {
+    tile_touched_[t] = 0;
+    const int i0 = (t % tiles_x_) * n, j0 = (t / tiles_x_) * n;
+    const int i1 = std::min(i0 + n, grid_.width), j1 = std::min(j0 + n, grid_.height);
+    bool saturated = true;
+    for (int j = j0; j < j1 && saturated; ++j) {
+      const int16_t* row = &grid_.log_odds[grid_.index(0, j)];
+      for (int i = i0; i < i1; ++i)
+        if (row[i] != min_) {
+          saturated = false;
+          break;
+        }
+    }
+    tile_saturated_[t] = saturated;
+  }
+  touched_.clear();
 }
 
 void SharedMapper::add(int i, int j, int delta) {
@@ -80,7 +122,10 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
     // near the grid's edge: the general traversal, which skips cells outside
     const int hi = grid_.cell_x(to.x), hj = grid_.cell_y(to.y);
     for_each_cell_on_segment(grid_, from, to, [&](int i, int j) {
-      add(i, j, hit && i == hi && j == hj ? hit_ : free_);
+      const bool h = hit && i == hi && j == hj;
+      if (h) tile_saturated_[tile_of(i, j)] = 0;
+      add(i, j, h ? hit_ : free_);
+      touch(i, j, i, j);
     });
     return;
   }
@@ -91,6 +136,21 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   // selects with bit masks instead of branching.
   const int i = static_cast<int>(fx), j = static_cast<int>(fy);
   const int ie = static_cast<int>(tx), je = static_cast<int>(ty);
+  const int bi0 = std::min(i, ie), bi1 = std::max(i, ie);
+  const int bj0 = std::min(j, je), bj1 = std::max(j, je);
+  if (hit) {
+    // a hit can lift a saturated cell: its tile is live again
+    tile_saturated_[tile_of(ie, je)] = 0;
+  }
+  if (all_saturated(bi0, bj0, bi1, bj1)) {
+    // every cell the walk would cross is at the free clamp: only the hit cell can change
+    if (hit) {
+      update(grid_.log_odds[grid_.index(ie, je)], hit_);
+      touch(ie, je, ie, je);
+    }
+    return;
+  }
+  touch(bi0, bj0, bi1, bj1);
   const double dx = tx - fx, dy = ty - fy;
   // the directions are as random as the headings: arithmetic, not branches
   const int px = dx > 0, py = dy > 0;
@@ -198,6 +258,7 @@ void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec
     }
   }
   mark_footprints(poses_after);
+  check_touched_tiles();
 }
 
 }  // namespace swarm

@@ -56,6 +56,14 @@ class SharedMapper final : public StepObserver {
   }
   void trace(Vec2 from, Vec2 to, bool hit);
   void mark_span(int j, int i0, int i1);
+  // Saturated tiles (kTile x kTile cells all at the free clamp): a free ray through nothing
+  // but such tiles changes no cell, so it is not walked. A tile is flagged when a check finds
+  // it saturated and unflagged by any hit in it; free updates keep it saturated.
+  static constexpr int kTileShift = 3;  // 8 x 8 cells
+  int tile_of(int i, int j) const { return (j >> kTileShift) * tiles_x_ + (i >> kTileShift); }
+  bool all_saturated(int i0, int j0, int i1, int j1) const;
+  void touch(int i0, int j0, int i1, int j1);
+  void check_touched_tiles();
 
   MappingParams p_;
   int hit_, free_, min_, max_;     // the log-odds parameters in the grid's integer units
@@ -68,6 +76,10 @@ class SharedMapper final : public StepObserver {
   double radius_m_;
   double range_m_;
   double no_return_raw_;  // readings at or below this are no return
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<uint8_t> tile_saturated_;
+  std::vector<uint8_t> tile_touched_;  // walked since the last check (and not saturated)
+  std::vector<int> touched_;           // their indices
   OccupancyGrid grid_;
 };
 
