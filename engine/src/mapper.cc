@@ -61,8 +61,11 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   max_ = units(p_.max_log_odds);
   const IrResponse far = ir_response(range_m_);
   no_return_raw_ = far.value * (1.0 + 3.0 * far.relative_noise_sd * ir.noise_scale);
-  tiles_x_ = (grid_.width + (1 << kTileShift) - 1) >> kTileShift;
-  tiles_y_ = (grid_.height + (1 << kTileShift) - 1) >> kTileShift;
+  pw_ = grid_.width + 2 * kPad;
+  ph_ = grid_.height + 2 * kPad;
+  log_odds_.assign(static_cast<size_t>(pw_) * ph_, 0);
+  tiles_x_ = (pw_ + (1 << kTileShift) - 1) >> kTileShift;
+  tiles_y_ = (ph_ + (1 << kTileShift) - 1) >> kTileShift;
   tile_saturated_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, 0);
   tile_touched_.assign(tile_saturated_.size(), 0);
 }
@@ -90,10 +93,10 @@ void SharedMapper::check_touched_tiles() {
   for (int t : touched_) {
     tile_touched_[t] = 0;
     const int i0 = (t % tiles_x_) * n, j0 = (t / tiles_x_) * n;
-    const int i1 = std::min(i0 + n, grid_.width), j1 = std::min(j0 + n, grid_.height);
+    const int i1 = std::min(i0 + n, pw_), j1 = std::min(j0 + n, ph_);
     bool saturated = true;
     for (int j = j0; j < j1 && saturated; ++j) {
-      const int16_t* row = &grid_.log_odds[grid_.index(0, j)];
+      const int16_t* row = &log_odds_[static_cast<size_t>(j) * pw_];
       for (int i = i0; i < i1; ++i)
         if (row[i] != min_) {
           saturated = false;
@@ -106,77 +109,64 @@ void SharedMapper::check_touched_tiles() {
 }
 
 void SharedMapper::add(int i, int j, int delta) {
-  update(grid_.log_odds[grid_.index(i, j)], delta);
+  update(cell(i, j), delta);
+}
+
+const OccupancyGrid& SharedMapper::grid() const {
+  if (dirty_) {
+    for (int j = 0; j < grid_.height; ++j)
+      std::copy_n(&log_odds_[static_cast<size_t>(j + kPad) * pw_ + kPad], grid_.width,
+                  &grid_.log_odds[grid_.index(0, j)]);
+    dirty_ = false;
+  }
+  return grid_;
 }
 
 void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
+  dirty_ = true;
+  // in cells of the padded working grid
   const double inv = inv_res_;
-  const double fx = (from.x - grid_.origin_x_m) * inv, fy = (from.y - grid_.origin_y_m) * inv;
-  const double tx = (to.x - grid_.origin_x_m) * inv, ty = (to.y - grid_.origin_y_m) * inv;
+  const double fx = (from.x - grid_.origin_x_m) * inv + kPad;
+  const double fy = (from.y - grid_.origin_y_m) * inv + kPad;
+  const double tx = (to.x - grid_.origin_x_m) * inv + kPad;
+  const double ty = (to.y - grid_.origin_y_m) * inv + kPad;
   // the fast walk needs a margin of one cell around both ends: at a near-tie its rounding may
   // step to a diagonal neighbour of the exact path, and it must never leave the grid's memory
-  const double lo = 1.0, hx = grid_.width - 1.0, hy = grid_.height - 1.0;
+  const double lo = 1.0, hx = pw_ - 1.0, hy = ph_ - 1.0;
   const bool inside =
       fx >= lo && fy >= lo && tx >= lo && ty >= lo && fx < hx && tx < hx && fy < hy && ty < hy;
   if (!inside) {
-    // near the grid's edge: the general traversal, which skips cells outside
+    // beyond the margin (rare): the general traversal, which skips cells outside the map
     const int hi = grid_.cell_x(to.x), hj = grid_.cell_y(to.y);
     for_each_cell_on_segment(grid_, from, to, [&](int i, int j) {
       const bool h = hit && i == hi && j == hj;
-      if (h) tile_saturated_[tile_of(i, j)] = 0;
+      if (h) tile_saturated_[tile_of(i + kPad, j + kPad)] = 0;
       add(i, j, h ? hit_ : free_);
-      touch(i, j, i, j);
+      touch(i + kPad, j + kPad, i + kPad, j + kPad);
     });
     return;
   }
-  // both ends inside (the grid is convex, so is the segment): Amanatides & Woo in cell units
-  // with a pointer walk and no bounds checks. Which axis the walk steps along next is
-  // unpredictable, and a mispredicted branch per cell was most of its cost (callgrind: 16% of
-  // its branches missed): the crossing parameters run in 2^-40 fixed point so that each step
-  // selects with bit masks instead of branching.
   const int i = static_cast<int>(fx), j = static_cast<int>(fy);
   const int ie = static_cast<int>(tx), je = static_cast<int>(ty);
   const int bi0 = std::min(i, ie), bi1 = std::max(i, ie);
   const int bj0 = std::min(j, je), bj1 = std::max(j, je);
-  if (hit) {
-    // a hit can lift a saturated cell: its tile is live again
-    tile_saturated_[tile_of(ie, je)] = 0;
-  }
+  int16_t* first = &log_odds_[static_cast<size_t>(j) * pw_ + i];
+  if (hit) tile_saturated_[tile_of(ie, je)] = 0;  // a hit can lift a saturated cell
   if (all_saturated(bi0, bj0, bi1, bj1)) {
     // every cell the walk would cross is at the free clamp: only the hit cell can change
     if (hit) {
-      update(grid_.log_odds[grid_.index(ie, je)], hit_);
+      update(log_odds_[static_cast<size_t>(je) * pw_ + ie], hit_);
       touch(ie, je, ie, je);
     }
     return;
   }
   touch(bi0, bj0, bi1, bj1);
-  const double dx = tx - fx, dy = ty - fy;
-  // the directions are as random as the headings: arithmetic, not branches
-  const int px = dx > 0, py = dy > 0;
-  const int si = 2 * px - 1, sj = 2 * py - 1;
-  // parameters beyond the segment's end (t > 1) all act alike: cap them so they fit
-  constexpr double kOne = 1099511627776.0;  // 2^40
-  constexpr double kCap = 4.0;
-  auto fixed = [&](double t) { return static_cast<int64_t>(std::min(t, kCap) * kOne); };
-  const double ax = std::abs(dx), ay = std::abs(dy);
-  const double rx = fx - i, ry = fy - j;  // position within the first cell, [0, 1)
-  // distance to the first boundary ahead: 1 - r going up, r going down
-  const double bx = px ? 1.0 - rx : rx, by = py ? 1.0 - ry : ry;
-  int64_t t_x = fixed(ax > 0 ? bx / ax : kCap);
-  int64_t t_y = fixed(ay > 0 ? by / ay : kCap);
-  const int64_t d_x = fixed(ax > 0 ? 1.0 / ax : kCap), d_y = fixed(ay > 0 ? 1.0 / ay : kCap);
-  int16_t* cell = &grid_.log_odds[grid_.index(i, j)];
-  const int64_t step_x = si, step_y = static_cast<int64_t>(sj) * grid_.width;
-  const int n = std::abs(ie - i) + std::abs(je - j);
-  for (int k = n; k > 0; --k) {
-    update(*cell, free_);
-    const int64_t x_next = -static_cast<int64_t>(t_x < t_y);  // all ones when x steps next
-    cell += (step_x & x_next) | (step_y & ~x_next);
-    t_x += d_x & x_next;
-    t_y += d_y & ~x_next;
-  }
-  update(*cell, hit ? hit_ : free_);
+  // Amanatides & Woo with a pointer walk and no bounds checks (mapper_inl.h): which axis the
+  // walk steps along next is unpredictable, and a mispredicted branch per cell was most of its
+  // cost, so it selects with masks
+  const int64_t last =
+      fast_cell_walk(fx, fy, tx, ty, pw_, [&](int64_t k) { update(first[k], free_); });
+  update(first[last], hit ? hit_ : free_);
 }
 
 void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
@@ -212,11 +202,12 @@ void SharedMapper::mark_span(int j, int i0, int i1) {
     const uint64_t mask = (~uint64_t{0} >> (63 - hi)) & (~uint64_t{0} << lo);
     uint64_t fresh = mask & ~row[w];
     row[w] |= mask;
+    if (fresh != 0) dirty_ = true;
     while (fresh != 0) {
-      const int k = grid_.index(64 * w + __builtin_ctzll(fresh), j);
+      const int i = 64 * w + __builtin_ctzll(fresh);
       fresh &= fresh - 1;
-      grid_.visited[k] = 1;
-      update(grid_.log_odds[k], free_);
+      grid_.visited[grid_.index(i, j)] = 1;
+      update(cell(i, j), free_);
     }
   }
 }

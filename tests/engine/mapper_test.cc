@@ -40,6 +40,52 @@ TEST(GridTraversal, VisitsExactlyTheCellsTheSegmentCrossesInOrder) {
   }
 }
 
+TEST(GridTraversal, TheFastWalkMatchesTheExactOneOnRandomRays) {
+  // the mapper's branch-free walk against the exact traversal: same cells in the same order on
+  // all but near-tie rays, and there only the order of two cells the segment passes between
+  // within rounding may differ; never a cell off the segment
+  OccupancyGrid g = make_grid(open_room(0.5), 0.01);
+  Rng rng(11);
+  int differing = 0;
+  const int rays = 20000;
+  for (int t = 0; t < rays; ++t) {
+    // both ends well inside the grid, as the mapper ensures before it takes the fast walk
+    const Vec2 a{rng.uniform(-0.35, 0.35), rng.uniform(-0.35, 0.35)};
+    const double ang = rng.uniform(-kPi, kPi), len = rng.uniform(0.0, 0.1);
+    Vec2 b = a + Vec2{std::cos(ang), std::sin(ang)} * len;
+    if (t % 50 == 0) b = Vec2{a.x, b.y};  // axis-parallel rays too
+    if (t % 50 == 1) b = Vec2{b.x, a.y};
+    std::vector<std::pair<int, int>> exact;
+    for_each_cell_on_segment(g, a, b, [&](int i, int j) { exact.push_back({i, j}); });
+    const double ax = (a.x - g.origin_x_m) / g.resolution_m,
+                 ay = (a.y - g.origin_y_m) / g.resolution_m;
+    const double bx = (b.x - g.origin_x_m) / g.resolution_m,
+                 by = (b.y - g.origin_y_m) / g.resolution_m;
+    const int i0 = static_cast<int>(ax), j0 = static_cast<int>(ay);
+    std::vector<std::pair<int, int>> fast;
+    auto cell_at = [&](int64_t off) {
+      const int64_t k = static_cast<int64_t>(j0) * g.width + i0 + off;
+      return std::make_pair(static_cast<int>(k % g.width), static_cast<int>(k / g.width));
+    };
+    const int64_t last =
+        fast_cell_walk(ax, ay, bx, by, g.width, [&](int64_t off) { fast.push_back(cell_at(off)); });
+    fast.push_back(cell_at(last));
+    ASSERT_EQ(fast.size(), exact.size()) << "ray " << t;
+    EXPECT_EQ(fast.front(), exact.front());
+    EXPECT_EQ(fast.back(), exact.back()) << "ray " << t;
+    if (fast == exact) continue;
+    ++differing;
+    // every cell of the fast walk lies within rounding of the segment
+    for (const auto& c : fast) {
+      const double cx = c.first + 0.5, cy = c.second + 0.5;  // cell centre, cell units
+      const double dx = bx - ax, dy = by - ay, l = std::hypot(dx, dy);
+      const double dist = std::abs((cx - ax) * dy - (cy - ay) * dx) / l;
+      EXPECT_LE(dist, std::sqrt(0.5) + 1e-6) << "ray " << t;
+    }
+  }
+  EXPECT_LE(differing, rays / 1000) << "near-ties should be rare";
+}
+
 SharedMapper map_one_step(const SimulationSpec& spec) {
   auto sim = Simulation::create(spec, constant_controllers({0.0, 0.0}));
   EXPECT_TRUE(sim.ok());

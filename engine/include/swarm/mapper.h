@@ -44,9 +44,15 @@ class SharedMapper final : public StepObserver {
               const std::vector<SensorFrame>& frames, const std::vector<Pose2>& poses_after);
   // Marks footprints of the start poses (call once before the first step, optional).
   void mark_footprints(const std::vector<Pose2>& poses);
-  const OccupancyGrid& grid() const { return grid_; }
+  // The map so far (copied out of the mapper's working grid when it changed).
+  const OccupancyGrid& grid() const;
 
  private:
+  // The working log-odds carry a margin of kPad cells on every side, so that every ray that
+  // hits the outer walls (whose cells are the grid's outermost) takes the fast walk; what
+  // lands in the margin is outside the map and never copied out.
+  static constexpr int kPad = 8;
+  int16_t& cell(int i, int j) { return log_odds_[static_cast<size_t>(j + kPad) * pw_ + i + kPad]; }
   void add(int i, int j, int delta);
   void update(int16_t& cell, int delta) const {
     int l = std::min(std::max(cell + delta, min_), max_);
@@ -59,7 +65,7 @@ class SharedMapper final : public StepObserver {
   // Saturated tiles (kTile x kTile cells all at the free clamp): a free ray through nothing
   // but such tiles changes no cell, so it is not walked. A tile is flagged when a check finds
   // it saturated and unflagged by any hit in it; free updates keep it saturated.
-  static constexpr int kTileShift = 3;  // 8 x 8 cells
+  static constexpr int kTileShift = 3;  // 8 x 8 cells (of the padded working grid)
   int tile_of(int i, int j) const { return (j >> kTileShift) * tiles_x_ + (i >> kTileShift); }
   bool all_saturated(int i0, int j0, int i1, int j1) const;
   void touch(int i0, int j0, int i1, int j1);
@@ -80,13 +86,25 @@ class SharedMapper final : public StepObserver {
   std::vector<uint8_t> tile_saturated_;
   std::vector<uint8_t> tile_touched_;  // walked since the last check (and not saturated)
   std::vector<int> touched_;           // their indices
-  OccupancyGrid grid_;
+  int pw_ = 0, ph_ = 0;                // padded width and height
+  std::vector<int16_t> log_odds_;      // padded, row-major
+  mutable bool dirty_ = false;         // log_odds_ changed since grid_ was copied out
+  mutable OccupancyGrid grid_;
 };
 
 // Calls f(i, j) for every grid cell the segment a-b crosses, in order from a to b (Amanatides &
 // Woo); the cell containing b comes last. Cells outside the grid are skipped.
 template <class F>
 void for_each_cell_on_segment(const OccupancyGrid& g, Vec2 a, Vec2 b, F&& f);
+
+// The mapper's fast walk of the same cells, in cell units (a = (ax, ay) from the grid's corner)
+// on a row-major grid `width` cells wide, both ends at least one cell from its edge: f(offset)
+// for each cell before the last, as an offset from the first cell; returns the last cell's
+// offset. Branch-free (fixed-point crossing parameters, masks instead of an axis branch); at a
+// near-tie its rounding may take the other of two cells that the exact walk would order
+// differently, never a cell off the segment by more than rounding.
+template <class F>
+int64_t fast_cell_walk(double ax, double ay, double bx, double by, int width, F&& f);
 
 }  // namespace swarm
 
