@@ -1,8 +1,9 @@
 // A generation's recorded trial (swarm::TrialRecord) as bytes for the store: a small header,
 // then zlib-deflated little-endian fields. The grid is kept exactly (log-odds and visited per
-// cell); paths are stored as float32 (for pictures: 0.1 µm in a 10 m arena), final poses and
+// cell); paths are stored as float32 (for pictures: about 1 µm in a 10 m arena), final poses and
 // metrics as float64. Sizes are bounded by the engine's limits (4M map cells, 200k recorded
-// poses): at most about 14.4 MB before compression. A `report` generation: ~13 KB.
+// poses): at most about 15 MB before compression. A `report` generation: 41 KB on average
+// (the float paths deflate little).
 #pragma once
 
 #include <optional>
