@@ -102,7 +102,7 @@ add_library(swarm_dds STATIC
   dds/subscriber.cc
 )
 target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_dds PUBLIC swarm_jobs CycloneDDS::ddsc nlohmann_json::nlohmann_json
+target_link_libraries(swarm_dds PUBLIC swarm_engine CycloneDDS::ddsc nlohmann_json::nlohmann_json
                       PRIVATE swarm_idl)
 
 # the server's job and replay runners (on the store)

@@ -4,7 +4,6 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
-#include "jobs/results.h"
 
 namespace swarm::api {
 
