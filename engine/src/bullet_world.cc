@@ -1,5 +1,6 @@
 #include "swarm/bullet_world.h"
 
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
 #include <btBulletCollisionCommon.h>
 #include <algorithm>
@@ -33,10 +34,93 @@ void set_contact_threshold_once() {
   std::call_once(once, [] { gContactBreakingThreshold = 1e-4; });
 }
 
+namespace {
+
+// Takes Bullet's contact points straight into our list instead of its persistent manifolds:
+// the algorithms compute what they did, and where Bullet refreshes a new manifold point
+// (sphere-box: btManifoldResult::addContactPoint, then refreshContactPoints: local points,
+// back to world, distance along the normal, the two validity tests) the collector does the same
+// arithmetic, so the contacts are bit for bit those of the manifolds (sphere-sphere clears its
+// manifold instead and keeps the algorithm's depth); but no manifold point is stored.
+class ContactCollector final : public btManifoldResult {
+ public:
+  // `a`, `b`: the manifold's bodies as Bullet orders them (sphere first for sphere-box)
+  ContactCollector(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
+                   const btCollisionObject* a, const btCollisionObject* b, bool refresh,
+                   std::vector<Contact>& out)
+      : btManifoldResult(w0, w1), a_(a), b_(b), refresh_(refresh), out_(out) {}
+  void addContactPoint(const btVector3& normal_on_b, const btVector3& point_on_b,
+                       btScalar depth) override {
+    btScalar dist = depth;
+    if (refresh_) {
+      // the manifold's threshold: Bullet scales the global one by each shape's motion disc
+      const btScalar threshold =
+          std::min(a_->getCollisionShape()->getContactBreakingThreshold(gContactBreakingThreshold),
+                   b_->getCollisionShape()->getContactBreakingThreshold(gContactBreakingThreshold));
+      if (depth > threshold) return;
+      const btTransform& ta = a_->getWorldTransform();
+      const btTransform& tb = b_->getWorldTransform();
+      const btVector3 point_a = point_on_b + normal_on_b * depth;
+      const btVector3 on_a = ta(ta.invXform(point_a));
+      const btVector3 on_b = tb(tb.invXform(point_on_b));
+      dist = (on_a - on_b).dot(normal_on_b);
+      if (dist > threshold) return;
+      const btVector3 drift = on_b - (on_a - normal_on_b * dist);
+      if (drift.dot(drift) > threshold * threshold) return;
+    }
+    if (!(dist < 0.0)) return;
+    Vec2 n{normal_on_b.x(), normal_on_b.y()};  // from b to a
+    int ia = a_->getUserIndex(), ib = b_->getUserIndex();
+    if (ia > ib) {
+      std::swap(ia, ib);
+      n = n * -1.0;
+    }
+    // the plane is exact: renormalise the in-plane normal
+    const double len = length(n);
+    if (len > 0.0) n = n * (1.0 / len);
+    out_.push_back({ia, ib, n, -dist});
+  }
+
+ private:
+  const btCollisionObject* a_;
+  const btCollisionObject* b_;
+  bool refresh_;
+  std::vector<Contact>& out_;
+};
+
+struct Dispatcher final : btCollisionDispatcher {
+  explicit Dispatcher(btCollisionConfiguration* c) : btCollisionDispatcher(c) {}
+  std::vector<Contact>* out = nullptr;  // where the current detection pass collects
+};
+
+// Bullet's default near callback, with the collector as the result.
+void collect_near_pair(btBroadphasePair& pair, btCollisionDispatcher& dispatcher,
+                       const btDispatcherInfo& info) {
+  auto* o0 = static_cast<btCollisionObject*>(pair.m_pProxy0->m_clientObject);
+  auto* o1 = static_cast<btCollisionObject*>(pair.m_pProxy1->m_clientObject);
+  if (!dispatcher.needsCollision(o0, o1)) return;
+  btCollisionObjectWrapper w0(nullptr, o0->getCollisionShape(), o0, o0->getWorldTransform(), -1,
+                              -1);
+  btCollisionObjectWrapper w1(nullptr, o1->getCollisionShape(), o1, o1->getWorldTransform(), -1,
+                              -1);
+  if (!pair.m_algorithm)
+    pair.m_algorithm = dispatcher.findAlgorithm(&w0, &w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+  if (!pair.m_algorithm) return;
+  // the sphere-box algorithm's manifold has the sphere first whatever the pair's order; the
+  // sphere-sphere one the pair's order
+  const bool box0 = o0->getCollisionShape()->getShapeType() == BOX_SHAPE_PROXYTYPE;
+  const bool box = box0 || o1->getCollisionShape()->getShapeType() == BOX_SHAPE_PROXYTYPE;
+  ContactCollector result(&w0, &w1, box0 ? o1 : o0, box0 ? o0 : o1, box,
+                          *static_cast<Dispatcher&>(dispatcher).out);
+  pair.m_algorithm->processCollision(&w0, &w1, info, &result);
+}
+
+}  // namespace
+
 struct BulletWorld::Impl {
   int robots = 0;
   btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
+  Dispatcher dispatcher{&config};
   btSphereBoxCollisionAlgorithm::CreateFunc sphere_box;
   btSphereBoxCollisionAlgorithm::CreateFunc box_sphere;
   std::unique_ptr<btAxisSweep3> broadphase;
@@ -104,33 +188,9 @@ struct BulletWorld::Impl {
 
   void detect(std::vector<Contact>& out) {
     out.clear();
-    // fresh points every pass: a persistent manifold would carry stale points across moves
-    const int nm = dispatcher.getNumManifolds();
-    for (int m = 0; m < nm; ++m) dispatcher.getManifoldByIndexInternal(m)->clearManifold();
+    dispatcher.out = &out;
     world->performDiscreteCollisionDetection();
-    const int n = dispatcher.getNumManifolds();
-    for (int m = 0; m < n; ++m) {
-      const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(m);
-      const int np = man->getNumContacts();
-      if (np == 0) continue;
-      int ia = man->getBody0()->getUserIndex();
-      int ib = man->getBody1()->getUserIndex();
-      for (int k = 0; k < np; ++k) {
-        const btManifoldPoint& pt = man->getContactPoint(k);
-        const double dist = pt.getDistance();
-        if (!(dist < 0.0)) continue;
-        Vec2 nrm{pt.m_normalWorldOnB.x(), pt.m_normalWorldOnB.y()};  // from body1 to body0
-        int a = ia, b = ib;
-        if (a > b) {
-          std::swap(a, b);
-          nrm = nrm * -1.0;
-        }
-        // the plane is exact: renormalise the in-plane normal
-        const double len = length(nrm);
-        if (len > 0.0) nrm = nrm * (1.0 / len);
-        out.push_back({a, b, nrm, -dist});
-      }
-    }
+    dispatcher.out = nullptr;
     std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
       return x.a != y.a ? x.a < y.a : x.b < y.b;
     });
@@ -149,6 +209,7 @@ BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double ro
                                            &w.sphere_box);
   w.dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
                                            &w.box_sphere);
+  w.dispatcher.setNearCallback(&collect_near_pair);
   const double pad = 1.0;
   const int handles = robots + static_cast<int>(statics.size()) + 8;
   w.broadphase =
