@@ -23,6 +23,9 @@
 
 namespace {
 
+// jobs whose latest map and progress DDS hands to late joiners after a restart
+constexpr int kRepublishJobs = 100;
+
 constexpr const char* kUsage =
     "usage: swarmmapd [--config FILE] [--bind ADDR] [--port N] [--data-dir DIR] "
     "[--workers N]\n"
@@ -91,6 +94,7 @@ int run(const std::vector<std::string>& argv) {
     publisher = dds::Publisher::create(cfg.dds, error);
     if (publisher) {
       bridge = std::make_unique<dds::Bridge>(*publisher, *db);
+      bridge->republish(kRepublishJobs);
       manager.add_listener(bridge.get());
       replays.set_listener(bridge.get());
     } else {

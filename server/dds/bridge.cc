@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "dds/best_map.h"
+#include "store/trial_record_codec.h"
 
 namespace swarm::dds {
 
@@ -22,6 +23,34 @@ ProgressSample progress_of(const store::JobRecord& j) {
   return p;
 }
 }  // namespace
+
+void Bridge::republish(int max_jobs) {
+  std::vector<store::JobRecord> jobs;
+  for (int64_t after = 0;;) {
+    auto page = store_.jobs(after, 1000, std::nullopt);
+    if (page.empty()) break;
+    for (auto& j : page)
+      if (j.generations_done > 0) jobs.push_back(std::move(j));
+    after = page.back().seq;
+  }
+  const size_t from = jobs.size() > static_cast<size_t>(max_jobs) ? jobs.size() - max_jobs : 0;
+  for (size_t k = from; k < jobs.size(); ++k) {
+    const store::JobRecord& j = jobs[k];
+    on_job_state(j);
+    const int g = j.generations_done - 1;
+    auto bytes = store_.trial_record(j.id, g);
+    if (!bytes) continue;  // a generation recorded before schema 2
+    auto t = store::decode_trial_record(*bytes);
+    if (!t) continue;
+    MapSample m;
+    m.job_id = j.id;
+    m.generation = t->generation;
+    m.genome_index = t->genome_index;
+    m.metrics = t->result.map;
+    m.grid = &t->grid;
+    publisher_.publish(m);
+  }
+}
 
 void Bridge::on_job_state(const store::JobRecord& job) {
   ProgressSample p = progress_of(job);

@@ -22,6 +22,9 @@ class Bridge final : public jobs::JobListener, public jobs::ReplayListener {
                      const std::shared_ptr<const GenerationResult>& result) override;
   void on_replay_step(const std::string& replay_id, int run, const std::string& arena, int64_t seed,
                       const Step& step) override;
+  // At start: the progress and the recorded latest map of the `max_jobs` most recent jobs that
+  // have generations, from the store (a late joiner after a restart gets them as before it).
+  void republish(int max_jobs);
   // Ends every wait for the simulated rate (at shutdown).
   void shutdown();
 

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -43,9 +44,11 @@ std::string bin(const std::string& name) {
 // swarmmapd on `domain` with the built-in loopback DDS configuration.
 class Server {
  public:
-  Server(const std::string& name, int domain)
+  // `data`: a data directory to keep (empty: a fresh one)
+  Server(const std::string& name, int domain, const fs::path& data = {})
       : proc_(bin("swarmmapd") + " --port 0 --workers 2 --data-dir " +
-                  temp_path(name + "_data").string() + " --dds-domain " + std::to_string(domain),
+                  (data.empty() ? temp_path(name + "_data") : data).string() + " --dds-domain " +
+                  std::to_string(domain),
               temp_path(name + "_log")) {
     port_ = proc_.wait_for_port();
   }
@@ -71,6 +74,10 @@ class Server {
     return j;
   }
   std::string log() const { return proc_.log(); }
+  int stop() {
+    proc_.signal(SIGINT);
+    return proc_.wait(30);
+  }
 
  private:
   Process proc_;
@@ -117,6 +124,38 @@ TEST(Dds, ALateSubscriberGetsTheLatestMapEqualToTheRestApis) {
   const CommandRun none = run(sub(kDomain, "--topic map --job job-999999 --once --timeout 1"));
   EXPECT_EQ(none.code, 3) << none.output;
   EXPECT_NE(none.output.find("timed out"), std::string::npos);
+}
+
+TEST(Dds, AfterARestartALateSubscriberGetsTheStoredMap) {
+  // the map of a job that finished before the restart comes from its stored record: the same
+  // cells as the REST API's (and as before the restart), nothing simulated
+  constexpr int kDomain = 156;
+  const fs::path data = temp_path("restart_data");
+  std::string id;
+  json before;
+  {
+    Server s("restart1", kDomain, data);
+    ASSERT_GT(s.port(), 0) << s.log();
+    id = s.post("/v1/jobs",
+                read_file(std::string(SWARM_SOURCE_DIR) + "/configs/jobs/quick.json"))["id"];
+    s.wait_state("/v1/jobs/" + id, "SUCCEEDED");
+    before = s.get("/v1/jobs/" + id + "/map");
+    ASSERT_EQ(s.stop(), 0) << s.log();
+  }
+  Server s("restart2", kDomain, data);
+  ASSERT_GT(s.port(), 0) << s.log();
+  const fs::path received = temp_path("restart_map.json");
+  const CommandRun m = run(
+      sub(kDomain, "--topic map --job " + id + " --once --timeout 20 --json " + received.string()));
+  ASSERT_EQ(m.code, 0) << m.output << s.log();
+  const json got = json::parse(read_file(received));
+  EXPECT_EQ(got["generation"], 7);
+  EXPECT_EQ(got["cells"], before["cells"]);
+  EXPECT_EQ(got["cells"], s.get("/v1/jobs/" + id + "/map")["cells"]);
+  const CommandRun p =
+      run(sub(kDomain, "--topic progress --job " + id + " --until-done --timeout 20"));
+  EXPECT_NE(p.output.find("progress " + id + " SUCCEEDED generation 8/8"), std::string::npos)
+      << p.output;
 }
 
 TEST(Dds, Ros2TopicsCarryRosTypesAndAValidGrid) {
