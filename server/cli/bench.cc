@@ -1,12 +1,12 @@
 // `swarmmap bench`: robot-steps per second on the `bench` arena, one thread.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/enki_workload.h"
+#include "cli/timed_steps.h"
 #include "config/arena_json.h"
 #include "config/job_json.h"
 #include "jobs/generation_loop.h"
@@ -43,16 +43,9 @@ RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping, int
   }
   sim.run(20);  // warm-up: caches, first allocations
   std::vector<RobotStats> before = sim.robot_stats();
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  double elapsed = 0.0;
-  int64_t done = 0;
-  while (steps > 0 ? done < steps : elapsed < seconds) {
-    const int64_t chunk = steps > 0 ? std::min<int64_t>(50, steps - done) : 50;
-    sim.run(chunk);
-    done += chunk;
-    elapsed = std::chrono::duration<double>(clock::now() - t0).count();
-  }
+  const TimedSteps timed = run_timed(seconds, steps, [&](int64_t k) { sim.run(k); });
+  const int64_t done = timed.steps;
+  const double elapsed = timed.seconds;
   RunResult r{spec.robots * done / elapsed, done, sim.health().max_penetration_m,
               sim.health().unresolved_contacts};
   double path = 0.0, contact = 0.0, collisions = 0.0;

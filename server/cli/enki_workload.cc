@@ -6,10 +6,10 @@
 #include <enki/PhysicalEngine.h>
 #include <enki/robots/e-puck/EPuck.h>
 
-#include <chrono>
 #include <cmath>
 #include <memory>
 
+#include "cli/timed_steps.h"
 #include "swarm/controller.h"
 #include "swarm/epuck.h"
 #endif
@@ -117,16 +117,11 @@ EnkiRun run_enki(const ArenaSpec& arena, const std::vector<Pose2>& start, double
   };
   for (int k = 0; k < 20; ++k) step();  // warm-up, as for ours
   path_cm = 0.0;
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  double elapsed = 0.0;
-  int64_t done = 0;
-  while (steps > 0 ? done < steps : elapsed < seconds) {
-    const int64_t chunk = steps > 0 ? std::min<int64_t>(50, steps - done) : 50;
-    for (int64_t k = 0; k < chunk; ++k) step();
-    done += chunk;
-    elapsed = std::chrono::duration<double>(clock::now() - t0).count();
-  }
+  const TimedSteps timed = run_timed(seconds, steps, [&](int64_t n) {
+    for (int64_t k = 0; k < n; ++k) step();
+  });
+  const int64_t done = timed.steps;
+  const double elapsed = timed.seconds;
   EnkiRun out;
   out.steps = done;
   out.robot_steps_per_s = static_cast<double>(start.size()) * done / elapsed;

@@ -48,12 +48,6 @@ CREATE TABLE generations (
   metrics TEXT NOT NULL,
   PRIMARY KEY (job_id, generation)
 ) WITHOUT ROWID;
-CREATE TABLE generation_results (
-  job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
-  generation INTEGER NOT NULL,
-  trial_record BLOB NOT NULL,
-  PRIMARY KEY (job_id, generation)
-) WITHOUT ROWID;
 CREATE TABLE replays (
   id TEXT PRIMARY KEY,
   seq INTEGER NOT NULL UNIQUE,
@@ -67,15 +61,15 @@ CREATE TABLE replays (
 );
 )sql";
 
-// Version 1 had no recorded trials: its generations keep none (their maps answer 404).
-constexpr const char* kMigrate1To2 = R"sql(
+// Added in version 2; version 1 databases get it at start (their generations keep no record:
+// their maps answer 404).
+constexpr const char* kGenerationResults = R"sql(
 CREATE TABLE generation_results (
   job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
   generation INTEGER NOT NULL,
   trial_record BLOB NOT NULL,
   PRIMARY KEY (job_id, generation)
 ) WITHOUT ROWID;
-PRAGMA user_version=2;
 )sql";
 
 // A prepared statement, finalized on scope exit; binds are 1-based as in SQLite.
@@ -317,6 +311,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir) {
     exec(s->db_, "PRAGMA journal_mode=WAL");
     Transaction t(s->db_);
     exec(s->db_, kSchema);
+    exec(s->db_, kGenerationResults);
     exec(s->db_, ("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
     exec(s->db_, ("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
     t.commit();
@@ -326,7 +321,8 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir) {
                        std::to_string(app_id) + "); move it away to start with an empty one");
     if (version == 1) {
       Transaction t(s->db_);
-      exec(s->db_, kMigrate1To2);
+      exec(s->db_, kGenerationResults);
+      exec(s->db_, "PRAGMA user_version=2");
       t.commit();
       version = 2;
     }

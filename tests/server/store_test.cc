@@ -187,6 +187,35 @@ TEST(Store, RefusesAnotherProgramsDatabase) {
   sqlite3_close(db);
 }
 
+TEST(Store, GenerationsKeepTheirRecordAndVersion1DatabasesAreMigrated) {
+  const auto dir = fresh_dir("records");
+  std::string id;
+  {
+    auto s = Store::open(dir);
+    id = s->create_job("a", "{}", "", 3, "t").id;
+    const std::vector<Genome> pop(2, Genome(4, 0.5));
+    s->commit_generation(id, generation(0, 1.0), pop, std::string("rec\0ord", 7));
+    s->commit_generation(id, generation(1, 1.0), pop);               // none
+    EXPECT_EQ(*s->trial_record(id, 0), std::string("rec\0ord", 7));  // bytes, not text
+    EXPECT_FALSE(s->trial_record(id, 1));
+    EXPECT_FALSE(s->trial_record(id, 2));
+  }
+  // make it a version 1 database: no generation_results table
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE generation_results; PRAGMA user_version=1;", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  auto s = Store::open(dir);
+  EXPECT_FALSE(s->trial_record(id, 0));  // what version 1 had: no record
+  EXPECT_EQ(s->generations(id, 0, 10).size(), 2u);
+  s->commit_generation(id, generation(2, 1.0), std::vector<Genome>(2, Genome(4, 0.5)), "new");
+  EXPECT_EQ(*s->trial_record(id, 2), "new");
+  EXPECT_TRUE(s->delete_job(id));
+  EXPECT_FALSE(s->trial_record(id, 2));
+}
+
 TEST(Store, RefusesACorruptDatabase) {
   const auto dir = fresh_dir("corrupt");
   {
