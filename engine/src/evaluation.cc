@@ -55,7 +55,6 @@ const char* failure_name(TrialFailure f) {
 
 ExperimentModel::ExperimentModel(const Experiment& e)
     : e_(e),
-      statics_(static_boxes(e.sim.arena)),
       truth_(ground_truth_occupancy(make_grid(e.sim.arena, e.mapping.resolution_m), e.sim.arena)) {}
 
 bool fitness_reads_map(FitnessKind kind) {

@@ -57,6 +57,8 @@ TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int 
   if (rec.paths.size() < start.size()) rec.paths.resize(start.size());
   for (size_t r = 0; r < start.size(); ++r) rec.paths[r].insert(rec.paths[r].begin(), start[r]);
   if (rec.final_poses.empty()) rec.final_poses = start;
+  // a trial that could not place its robots has no map: record the blank one
+  if (rec.grid.size() == 0) rec.grid = make_grid(e.sim.arena, e.mapping.resolution_m);
   return rec;
 }
 

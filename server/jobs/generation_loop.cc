@@ -12,7 +12,8 @@ std::shared_ptr<const GenerationResult> run_generation(Evolution& evo, Evaluator
   GenerationStats stats = evo.step(evaluator);
   auto result =
       std::make_shared<GenerationResult>(record_generation(evo.model(), std::move(stats)));
-  // the generation's time includes its recording (about 1/population of the evaluation)
+  // the generation's time includes its recording (the best genome's trials again, with maps:
+  // 2-4% of a `report` generation)
   result->wall_s = std::chrono::duration<double>(clock::now() - t0).count();
   result->end_unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                             std::chrono::system_clock::now().time_since_epoch())

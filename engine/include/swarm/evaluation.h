@@ -53,19 +53,19 @@ struct TrialResult {
 };
 
 // What every trial of an experiment shares, built once and then only read (by any number of
-// threads): the experiment itself, the arena's static boxes and the ground truth on the map's
-// grid. A trial's own state (the simulation, its mapper) holds only what changes.
+// threads): the experiment itself and the ground truth on the map's grid (it was computed per
+// genome). A trial's own state (the simulation, its mapper) holds only what changes. Building a
+// simulation (28 us, mostly Bullet's dispatcher and pools) stays per trial: about 1% of a
+// `report` trial, and a Bullet world reused between trials would carry its pair cache along.
 class ExperimentModel {
  public:
   explicit ExperimentModel(const Experiment& e);
   const Experiment& experiment() const { return e_; }
-  const std::vector<Box2>& statics() const { return statics_; }
   // 1 where a map cell's centre lies in a wall or an obstacle (the metrics' reference)
   const std::vector<uint8_t>& truth() const { return truth_; }
 
  private:
   Experiment e_;
-  std::vector<Box2> statics_;
   std::vector<uint8_t> truth_;
 };
 

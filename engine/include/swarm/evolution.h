@@ -38,7 +38,6 @@ class Evolution {
   const std::vector<Genome>& population() const { return population_; }
   bool done() const { return generation_ >= model_->experiment().generations; }
   const ExperimentModel& model() const { return *model_; }
-  const std::shared_ptr<const ExperimentModel>& shared_model() const { return model_; }
 
  private:
   std::shared_ptr<const ExperimentModel> model_;
