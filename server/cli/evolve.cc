@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -139,21 +138,13 @@ int evolve_main(const std::vector<std::string>& argv) {
   };
   progress("RUNNING", nullptr, 0.0, 0.0);
 
-  // what `evolve` does with each generation: a CSV row, the best genome's files when it
-  // improved, DDS samples, a console line
-  class FileSink final : public jobs::GenerationSink {
-   public:
-    std::function<void(const GenerationResult&)> handle;
-    void on_generation(const std::shared_ptr<const GenerationResult>& r,
-                       const Evolution&) override {
-      handle(*r);
-    }
-  } sink;
   const double evals_per_gen = static_cast<double>(e.ga.population) * e.trials;
   double best_ever = -1.0;
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
-  sink.handle = [&](const GenerationResult& r) {
+  // what `evolve` does with each generation: a CSV row, the best genome's files when it
+  // improved, DDS samples, a console line
+  jobs::CallbackSink sink([&](const GenerationResult& r) {
     const GenerationStats& s = r.stats;
     const double wall = r.wall_s;
     const double total = std::chrono::duration<double>(clock::now() - start).count();
@@ -197,7 +188,7 @@ int evolve_main(const std::vector<std::string>& argv) {
           s.failed_genomes ? ("  (" + std::to_string(s.failed_genomes) + " failed)").c_str() : "");
       std::fflush(stdout);
     }
-  };
+  });
 
   jobs::ThreadPoolEvaluator evaluator(threads);
   Evolution evo(e);

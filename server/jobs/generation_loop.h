@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "swarm/evolution.h"
@@ -20,6 +21,19 @@ class GenerationSink {
   // population is the checkpoint to resume from). Exceptions end the loop and propagate.
   virtual void on_generation(const std::shared_ptr<const GenerationResult>& result,
                              const Evolution& evo) = 0;
+};
+
+// A sink that calls f(const GenerationResult&), for a listener written as a lambda.
+template <class F>
+class CallbackSink final : public GenerationSink {
+ public:
+  explicit CallbackSink(F f) : f_(std::move(f)) {}
+  void on_generation(const std::shared_ptr<const GenerationResult>& r, const Evolution&) override {
+    f_(*r);
+  }
+
+ private:
+  F f_;
 };
 
 enum class LoopEnd { kFinished, kStopped };
