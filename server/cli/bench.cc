@@ -84,6 +84,12 @@ double median_of(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+ArenaSpec bench_arena() {
+  auto arena = config::load_arena("bench");
+  if (!arena.ok()) throw std::runtime_error("built-in arena 'bench' is broken");
+  return arena.value;
+}
+
 // Ours and Enki's on the same workload, interleaved run by run in this process, one thread
 // each: N = 4, 20, 100 in the bench arena, N = 1000 in the bench arena tiled 5 x 2.
 int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64_t steps, int runs,
@@ -94,8 +100,7 @@ int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64
                  "libenki-dev (scripts/setup-deps does) and rebuild\n");
     return kExitFailure;
   }
-  auto bench = config::load_arena("bench");
-  if (!bench.ok()) throw std::runtime_error("built-in arena 'bench' is broken");
+  const ArenaSpec bench = bench_arena();
   if (!as_json)
     std::printf(
         "Braitenberg, dt 0.1 s, IR and wheel noise on, R&B off, 1 thread each, interleaved, "
@@ -105,10 +110,11 @@ int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64
         "Enki rays");
   for (int64_t n : counts) {
     SimulationSpec spec;
-    spec.arena = n > 250 ? tiled(bench.value, 5, 2) : bench.value;
+    spec.arena = n > 250 ? tiled(bench, 5, 2) : bench;
     spec.robots = static_cast<int>(n);
     spec.motors.wheel_noise_fraction = 0.05;  // Enki's e-puck: 5% per wheel
     std::vector<double> ours, theirs, speed, enki_speed;
+    int enki_rays = 0;
     for (int r = 0; r < runs; ++r) {
       spec.seed = 1 + static_cast<uint64_t>(r);
       auto start = place_robots(spec.arena, spec.robots, spec.epuck.body_radius_m,
@@ -121,6 +127,7 @@ int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64
       theirs.push_back(b.robot_steps_per_s);
       speed.push_back(a.mean_speed_m_s);
       enki_speed.push_back(b.mean_speed_m_s);
+      enki_rays = b.rays_per_robot_step;
       if (as_json) {
         nlohmann::json j = {{"robots", n},
                             {"arena", spec.arena.name},
@@ -147,7 +154,7 @@ int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64
       std::printf("%6lld %10s %14.0f %14.0f %6.2fx %12.3f %12.3f %9d %9d\n",
                   static_cast<long long>(n), spec.arena.name.c_str(), median_of(ours),
                   median_of(theirs), median_of(ours) / median_of(theirs), median_of(speed),
-                  median_of(enki_speed), kNumIr, 24);
+                  median_of(enki_speed), kNumIr, enki_rays);
     std::fflush(stdout);
   }
   return kExitOk;
@@ -172,10 +179,6 @@ int bench_generation(const std::string& job_arg, int runs, int threads, int gene
     for (int g = 0; g < generations; ++g)
       times[g].push_back(jobs::run_generation(evo, evaluator)->wall_s);
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   if (!as_json)
     std::printf(
         "'%s': %.0f robot-steps per generation, R&B %s, mapping in evaluation %s, %d threads, "
@@ -184,7 +187,7 @@ int bench_generation(const std::string& job_arg, int runs, int threads, int gene
         fitness_reads_map(e.fitness.kind) ? "on" : "off", evaluator.threads(), runs, "generation",
         "seconds", "robot-steps/s");
   for (int g = 0; g < generations; ++g) {
-    const double m = median(times[g]);
+    const double m = median_of(times[g]);
     if (as_json) {
       nlohmann::json j = {{"job", e.name},
                           {"generation", g},
@@ -224,8 +227,7 @@ int bench_main(const std::vector<std::string>& argv) {
   const double seconds = args.number("seconds", 3.0, 0.01, 600.0);
   const int runs = static_cast<int>(args.integer("runs", 3, 1, 51));
   const bool as_json = args.flag("json");
-  auto arena = config::load_arena("bench");
-  if (!arena.ok()) throw std::runtime_error("built-in arena 'bench' is broken");
+  const ArenaSpec arena = bench_arena();
 
   if (!as_json)
     std::printf(
@@ -235,7 +237,7 @@ int bench_main(const std::vector<std::string>& argv) {
         "steps/run", "max overlap mm");
   for (int64_t n : counts) {
     SimulationSpec spec;
-    spec.arena = arena.value;
+    spec.arena = arena;
     spec.robots = static_cast<int>(n);
     spec.rab.enabled = rab;
     std::vector<RunResult> results;
@@ -251,9 +253,7 @@ int bench_main(const std::vector<std::string>& argv) {
       max_pen = std::max(max_pen, r.max_penetration_m);
       unresolved += r.unresolved;
     }
-    std::vector<double> sorted = rates;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted[sorted.size() / 2];
+    const double median = median_of(rates);
     if (as_json) {
       nlohmann::json j = {{"robots", n},
                           {"rab", rab},

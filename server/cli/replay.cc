@@ -36,9 +36,7 @@ int replay_main(const std::vector<std::string>& argv) {
       throw UsageError(msg);
     }
     e = g.value.job;
-    auto net = std::make_shared<const NeuralNetwork>(e.network,
-                                                     weights_from_genes(e.network, g.value.genes));
-    factory = neural_controllers(net, e.sim.epuck);
+    factory = genome_controllers(e, g.value.genes);
     controller_name = "genome";
   } else {
     // baselines run with a job's sensors and mapping (default: the report preset)

@@ -40,15 +40,7 @@ void Bridge::republish(int max_jobs) {
     const int g = j.generations_done - 1;
     auto bytes = store_.trial_record(j.id, g);
     if (!bytes) continue;  // a generation recorded before schema 2
-    auto t = store::decode_trial_record(*bytes);
-    if (!t) continue;
-    MapSample m;
-    m.job_id = j.id;
-    m.generation = t->generation;
-    m.genome_index = t->genome_index;
-    m.metrics = t->result.map;
-    m.grid = &t->grid;
-    publisher_.publish(m);
+    if (auto t = store::decode_trial_record(*bytes)) publish_recorded_map(publisher_, j.id, *t, 0);
   }
 }
 

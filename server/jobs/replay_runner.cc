@@ -21,9 +21,7 @@ ControllerFactory controllers_for(const config::ReplayRequest& q, const Experime
   if (q.controller == "braitenberg") return braitenberg_controllers(e.sim.epuck);
   if (q.controller == "random")
     return random_walk_controllers(e.sim.epuck, e.sim.physics.control_period_s);
-  auto net = std::make_shared<const NeuralNetwork>(e.network,
-                                                   weights_from_genes(e.network, q.genome->genes));
-  return neural_controllers(net, e.sim.epuck);
+  return genome_controllers(e, q.genome->genes);
 }
 
 // Records the trajectory (if asked) and tells the listener (if any) of each step.
