@@ -169,6 +169,27 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   update(first[last], hit ? hit_ : free_);
 }
 
+namespace {
+// The bits of cells i0..i1 that fall in word w of a row.
+uint64_t span_mask(int w, int i0, int i1) {
+  const int lo = std::max(i0 - 64 * w, 0), hi = std::min(i1 - 64 * w, 63);
+  return (~uint64_t{0} >> (63 - hi)) & (~uint64_t{0} << lo);
+}
+}  // namespace
+
+inline bool SharedMapper::span_visited(int j, int i0, int i1) const {
+  const uint64_t* row = &visited_bits_[static_cast<size_t>(j) * words_per_row_];
+  if ((i0 >> 6) == (i1 >> 6)) {  // the common case: one word
+    const uint64_t mask = (~uint64_t{0} >> (63 - (i1 & 63))) & (~uint64_t{0} << (i0 & 63));
+    return (row[i0 >> 6] & mask) == mask;
+  }
+  for (int w = i0 >> 6; w <= i1 >> 6; ++w) {
+    const uint64_t mask = span_mask(w, i0, i1);
+    if ((row[w] & mask) != mask) return false;
+  }
+  return true;
+}
+
 void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
   // the cells whose centres lie within the body: row by row, the span of i is solved directly
   // (in cell units, so there is no division in the loop)
@@ -183,7 +204,12 @@ void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
     const double cy = (q.y_m - grid_.origin_y_m) * inv_res_ - 0.5;
     const int j0 = std::max(0, ceil_int(cy - r));
     const int j1 = std::min(grid_.height - 1, floor_int(cy + r));
+    // the body's bounding columns: a row whose cells there are all visited has nothing new
+    // (most rows: a step moves the body about one cell), so its exact span is not solved
+    const int bi0 = std::max(0, ceil_int(cx - r));
+    const int bi1 = std::min(grid_.width - 1, floor_int(cx + r));
     for (int j = j0; j <= j1; ++j) {
+      if (bi0 <= bi1 && span_visited(j, bi0, bi1)) continue;
       const double dy = j - cy;
       const double half2 = r2 - dy * dy;
       if (half2 < 0.0) continue;
@@ -198,8 +224,7 @@ void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
 void SharedMapper::mark_span(int j, int i0, int i1) {
   uint64_t* row = &visited_bits_[static_cast<size_t>(j) * words_per_row_];
   for (int w = i0 >> 6; w <= i1 >> 6; ++w) {
-    const int lo = std::max(i0 - 64 * w, 0), hi = std::min(i1 - 64 * w, 63);
-    const uint64_t mask = (~uint64_t{0} >> (63 - hi)) & (~uint64_t{0} << lo);
+    const uint64_t mask = span_mask(w, i0, i1);
     uint64_t fresh = mask & ~row[w];
     row[w] |= mask;
     if (fresh != 0) dirty_ = true;

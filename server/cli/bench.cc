@@ -225,6 +225,7 @@ int bench_main(const std::vector<std::string>& argv) {
   const auto counts = args.integer_list("robots", {4, 20, 100}, 1, 400, 16);
   const bool rab = args.on_off("rab", false);
   const double seconds = args.number("seconds", 3.0, 0.01, 600.0);
+  const int64_t steps = args.integer("steps", 0, 0, 1000000);
   const int runs = static_cast<int>(args.integer("runs", 3, 1, 51));
   const bool as_json = args.flag("json");
   const ArenaSpec arena = bench_arena();
@@ -232,9 +233,10 @@ int bench_main(const std::vector<std::string>& argv) {
   if (!as_json)
     std::printf(
         "bench arena, Braitenberg, dt 0.1 s, 8 IR, R&B %s, mapping %s, 1 thread, median of %d "
-        "runs of >= %g s\n%8s %18s %12s %14s\n",
-        rab ? "on" : "off", mapping ? "on" : "off", runs, seconds, "robots", "robot-steps/s",
-        "steps/run", "max overlap mm");
+        "runs%s\n%8s %18s %12s %14s\n",
+        rab ? "on" : "off", mapping ? "on" : "off", runs,
+        steps > 0 ? "" : (" of >= " + format_double(seconds) + " s").c_str(), "robots",
+        "robot-steps/s", "steps/run", "max overlap mm");
   for (int64_t n : counts) {
     SimulationSpec spec;
     spec.arena = arena;
@@ -243,7 +245,7 @@ int bench_main(const std::vector<std::string>& argv) {
     std::vector<RunResult> results;
     for (int r = 0; r < runs; ++r) {
       spec.seed = 1 + static_cast<uint64_t>(r);
-      results.push_back(run_once(spec, seconds, mapping));
+      results.push_back(run_once(spec, seconds, mapping, steps));
     }
     std::vector<double> rates;
     double max_pen = 0.0;

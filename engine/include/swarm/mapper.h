@@ -62,6 +62,7 @@ class SharedMapper final : public StepObserver {
   }
   void trace(Vec2 from, Vec2 to, bool hit);
   void mark_span(int j, int i0, int i1);
+  bool span_visited(int j, int i0, int i1) const;  // cells i0..i1 of row j all visited
   // Saturated tiles (kTile x kTile cells all at the free clamp): a free ray through nothing
   // but such tiles changes no cell, so it is not walked. A tile is flagged when a check finds
   // it saturated and unflagged by any hit in it; free updates keep it saturated.
