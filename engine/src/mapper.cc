@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace swarm {
@@ -66,13 +67,29 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   log_odds_.assign(static_cast<size_t>(pw_) * ph_, 0);
   tiles_x_ = (pw_ + (1 << kTileShift) - 1) >> kTileShift;
   tiles_y_ = (ph_ + (1 << kTileShift) - 1) >> kTileShift;
-  tile_saturated_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, 0);
+  tile_saturated_.assign(static_cast<size_t>(tiles_x_) * tiles_y_ + 3, 0);
   tile_touched_.assign(tile_saturated_.size(), 0);
 }
 
-bool SharedMapper::all_saturated(int i0, int j0, int i1, int j1) const {
-  for (int tj = j0 >> kTileShift; tj <= j1 >> kTileShift; ++tj)
-    for (int ti = i0 >> kTileShift; ti <= i1 >> kTileShift; ++ti)
+inline bool SharedMapper::all_saturated(int i0, int j0, int i1, int j1) const {
+  const int ti0 = i0 >> kTileShift, tj0 = j0 >> kTileShift;
+  const int di = (i1 >> kTileShift) - ti0, dj = (j1 >> kTileShift) - tj0;
+  if (std::max(di, dj) <= 2) {
+    // the common case (a ray up to two tiles long spans at most 3 x 3 tiles): per tile row
+    // one 4-byte load masked to the span, and no branch on the flags, whose pattern is as
+    // random as the headings (the flag array carries 3 bytes of slack at its end)
+    const uint8_t* t = &tile_saturated_[static_cast<size_t>(tj0) * tiles_x_ + ti0];
+    const uint32_t mask = 0xFFFFFFu >> (8 * (2 - di));  // bytes 0..di
+    const uint32_t want = 0x010101u & mask;
+    auto row = [&](int r) {
+      uint32_t v;
+      std::memcpy(&v, t + static_cast<ptrdiff_t>(r) * tiles_x_, sizeof v);
+      return (v & mask) == want;
+    };
+    return row(0) & row(std::min(dj, 1)) & row(dj);
+  }
+  for (int tj = tj0; tj <= j1 >> kTileShift; ++tj)
+    for (int ti = ti0; ti <= i1 >> kTileShift; ++ti)
       if (!tile_saturated_[tj * tiles_x_ + ti]) return false;
   return true;
 }
@@ -88,8 +105,10 @@ void SharedMapper::touch(int i0, int j0, int i1, int j1) {
 }
 
 void SharedMapper::check_touched_tiles() {
-  // most touched tiles are far from saturated: the scan stops at their first live cell
+  // most touched tiles are far from saturated: the scan stops at their first live row
   const int n = 1 << kTileShift;
+  static_assert(kTileShift == 2, "a tile row is one 64-bit word of four cells");
+  const uint64_t clamp_row = 0x0001000100010001ull * static_cast<uint16_t>(min_);
   for (int t : touched_) {
     tile_touched_[t] = 0;
     const int i0 = (t % tiles_x_) * n, j0 = (t / tiles_x_) * n;
@@ -97,11 +116,13 @@ void SharedMapper::check_touched_tiles() {
     bool saturated = true;
     for (int j = j0; j < j1 && saturated; ++j) {
       const int16_t* row = &log_odds_[static_cast<size_t>(j) * pw_];
-      for (int i = i0; i < i1; ++i)
-        if (row[i] != min_) {
-          saturated = false;
-          break;
-        }
+      if (i1 - i0 == n) {
+        uint64_t cells;
+        std::memcpy(&cells, row + i0, sizeof cells);
+        saturated = cells == clamp_row;
+      } else {
+        for (int i = i0; i < i1; ++i) saturated &= row[i] == min_;
+      }
     }
     tile_saturated_[t] = saturated;
   }
@@ -133,8 +154,9 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   // the fast walk needs a margin of one cell around both ends: at a near-tie its rounding may
   // step to a diagonal neighbour of the exact path, and it must never leave the grid's memory
   const double lo = 1.0, hx = pw_ - 1.0, hy = ph_ - 1.0;
-  const bool inside =
-      fx >= lo && fy >= lo && tx >= lo && ty >= lo && fx < hx && tx < hx && fy < hy && ty < hy;
+  // (non-short-circuit &: one well-predicted branch instead of eight)
+  const bool inside = (fx >= lo) & (fy >= lo) & (tx >= lo) & (ty >= lo) & (fx < hx) & (tx < hx) &
+                      (fy < hy) & (ty < hy);
   if (!inside) {
     // beyond the margin (rare): the general traversal, which skips cells outside the map
     const int hi = grid_.cell_x(to.x), hj = grid_.cell_y(to.y);
@@ -154,19 +176,27 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   if (hit) tile_saturated_[tile_of(ie, je)] = 0;  // a hit can lift a saturated cell
   if (all_saturated(bi0, bj0, bi1, bj1)) {
     // every cell the walk would cross is at the free clamp: only the hit cell can change
-    if (hit) {
-      update(log_odds_[static_cast<size_t>(je) * pw_ + ie], hit_);
-      touch(ie, je, ie, je);
-    }
+    // (and a hit cannot saturate its tile)
+    if (hit) update(log_odds_[static_cast<size_t>(je) * pw_ + ie], hit_);
     return;
   }
-  touch(bi0, bj0, bi1, bj1);
   // Amanatides & Woo with a pointer walk and no bounds checks (mapper_inl.h): which axis the
   // walk steps along next is unpredictable, and a mispredicted branch per cell was most of its
   // cost, so it selects with masks
-  const int64_t last =
-      fast_cell_walk(fx, fy, tx, ty, pw_, [&](int64_t k) { update(first[k], free_); });
-  update(first[last], hit ? hit_ : free_);
+  int changed = 0;  // whether a free update changed a cell (only that can saturate a tile)
+  const int64_t last = fast_cell_walk(fx, fy, tx, ty, pw_, [&](int64_t k) {
+    const int16_t old = first[k];
+    update_free(first[k]);
+    changed |= old ^ first[k];
+  });
+  if (hit) {
+    update(first[last], hit_);
+  } else {
+    const int16_t old = first[last];
+    update_free(first[last]);
+    changed |= old ^ first[last];
+  }
+  if (changed) touch(bi0, bj0, bi1, bj1);
 }
 
 namespace {

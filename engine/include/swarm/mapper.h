@@ -60,13 +60,20 @@ class SharedMapper final : public StepObserver {
     if (l == 0) l = delta > 0 ? 1 : -1;
     cell = static_cast<int16_t>(l);
   }
+  // update(cell, free_) without branches (the cell walk's inner loop): a free update never
+  // reaches the upper clamp, and lands on 0 only from above
+  void update_free(int16_t& cell) const {
+    int l = std::max(cell + free_, min_);
+    l -= l == 0;
+    cell = static_cast<int16_t>(l);
+  }
   void trace(Vec2 from, Vec2 to, bool hit);
   void mark_span(int j, int i0, int i1);
   bool span_visited(int j, int i0, int i1) const;  // cells i0..i1 of row j all visited
   // Saturated tiles (kTile x kTile cells all at the free clamp): a free ray through nothing
   // but such tiles changes no cell, so it is not walked. A tile is flagged when a check finds
   // it saturated and unflagged by any hit in it; free updates keep it saturated.
-  static constexpr int kTileShift = 3;  // 8 x 8 cells (of the padded working grid)
+  static constexpr int kTileShift = 2;  // 4 x 4 cells (of the padded working grid)
   int tile_of(int i, int j) const { return (j >> kTileShift) * tiles_x_ + (i >> kTileShift); }
   bool all_saturated(int i0, int j0, int i1, int j1) const;
   void touch(int i0, int j0, int i1, int j1);
