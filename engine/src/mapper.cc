@@ -69,6 +69,10 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   tiles_y_ = (ph_ + (1 << kTileShift) - 1) >> kTileShift;
   tile_saturated_.assign(static_cast<size_t>(tiles_x_) * tiles_y_ + 3, 0);
   tile_touched_.assign(tile_saturated_.size(), 0);
+  const Aabb2 bounds{{grid_.origin_x_m, grid_.origin_y_m},
+                     {grid_.origin_x_m + grid_.width * grid_.resolution_m,
+                      grid_.origin_y_m + grid_.height * grid_.resolution_m}};
+  mates_grid_ = UniformGrid(bounds, 2.0 * (radius_m_ + p_.teammate_margin_m));
 }
 
 inline bool SharedMapper::all_saturated(int i0, int j0, int i1, int j1) const {
@@ -279,6 +283,13 @@ void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec
   const auto& mounts = epuck_ir_mounts();
   const int n = static_cast<int>(poses.size());
   const double mate_r = radius_m_ + p_.teammate_margin_m;
+  // in a big swarm, the team-mates near a return come from a grid (the same test, fewer pairs)
+  const bool use_mates_grid = n >= kMatesGridMinRobots;
+  if (use_mates_grid) {
+    mate_positions_.resize(n);
+    for (int m = 0; m < n; ++m) mate_positions_[m] = poses[m].position();
+    mates_grid_.build(mate_positions_);
+  }
   for (int r = 0; r < n; ++r) {
     const Pose2& q = poses[r];
     const double c = headings[r].x, s = headings[r].y;
@@ -293,8 +304,14 @@ void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec
       const double dist = std::min(ir_distance_from_raw(raw), range_m_);
       const Vec2 p = o + d * dist;
       bool teammate = false;
-      for (int m = 0; m < n && !teammate; ++m)
+      auto near = [&](int m) {
         if (m != r && length(p - poses[m].position()) <= mate_r) teammate = true;
+      };
+      if (use_mates_grid) {
+        mates_grid_.query(p, mate_r, near);
+      } else {
+        for (int m = 0; m < n && !teammate; ++m) near(m);
+      }
       if (teammate) {
         // free up to the team-mate, nothing written at it
         if (dist > grid_.resolution_m) trace(o, o + d * (dist - grid_.resolution_m), false);

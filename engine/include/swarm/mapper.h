@@ -15,6 +15,7 @@
 
 #include "swarm/occupancy_grid.h"
 #include "swarm/problem.h"
+#include "swarm/ray_caster.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
@@ -94,9 +95,12 @@ class SharedMapper final : public StepObserver {
   std::vector<uint8_t> tile_saturated_;
   std::vector<uint8_t> tile_touched_;  // walked since the last check (and not saturated)
   std::vector<int> touched_;           // their indices
-  int pw_ = 0, ph_ = 0;                // padded width and height
-  std::vector<int16_t> log_odds_;      // padded, row-major
-  mutable bool dirty_ = false;         // log_odds_ changed since grid_ was copied out
+  static constexpr int kMatesGridMinRobots = 24;
+  UniformGrid mates_grid_;  // the sensed positions, for the team-mate test of returns
+  std::vector<Vec2> mate_positions_;
+  int pw_ = 0, ph_ = 0;            // padded width and height
+  std::vector<int16_t> log_odds_;  // padded, row-major
+  mutable bool dirty_ = false;     // log_odds_ changed since grid_ was copied out
   mutable OccupancyGrid grid_;
 };
 
