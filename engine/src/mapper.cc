@@ -64,6 +64,8 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   no_return_raw_ = far.value * (1.0 + 3.0 * far.relative_noise_sd * ir.noise_scale);
   pw_ = grid_.width + 2 * kPad;
   ph_ = grid_.height + 2 * kPad;
+  fast_max_x_ = pw_ - 1.0;
+  fast_max_y_ = ph_ - 1.0;
   log_odds_.assign(static_cast<size_t>(pw_) * ph_, 0);
   tiles_x_ = (pw_ + (1 << kTileShift) - 1) >> kTileShift;
   tiles_y_ = (ph_ + (1 << kTileShift) - 1) >> kTileShift;
@@ -157,7 +159,7 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   const double ty = (to.y - grid_.origin_y_m) * inv + kPad;
   // the fast walk needs a margin of one cell around both ends: at a near-tie its rounding may
   // step to a diagonal neighbour of the exact path, and it must never leave the grid's memory
-  const double lo = 1.0, hx = pw_ - 1.0, hy = ph_ - 1.0;
+  const double lo = 1.0, hx = fast_max_x_, hy = fast_max_y_;
   // (non-short-circuit &: one well-predicted branch instead of eight)
   const bool inside = (fx >= lo) & (fy >= lo) & (tx >= lo) & (ty >= lo) & (fx < hx) & (tx < hx) &
                       (fy < hy) & (ty < hy);

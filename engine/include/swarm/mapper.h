@@ -98,9 +98,10 @@ class SharedMapper final : public StepObserver {
   static constexpr int kMatesGridMinRobots = 24;
   UniformGrid mates_grid_;  // the sensed positions, for the team-mate test of returns
   std::vector<Vec2> mate_positions_;
-  int pw_ = 0, ph_ = 0;            // padded width and height
-  std::vector<int16_t> log_odds_;  // padded, row-major
-  mutable bool dirty_ = false;     // log_odds_ changed since grid_ was copied out
+  int pw_ = 0, ph_ = 0;                         // padded width and height
+  double fast_max_x_ = 0.0, fast_max_y_ = 0.0;  // ray ends below these (cells) walk fast
+  std::vector<int16_t> log_odds_;               // padded, row-major
+  mutable bool dirty_ = false;                  // log_odds_ changed since grid_ was copied out
   mutable OccupancyGrid grid_;
 };
 
