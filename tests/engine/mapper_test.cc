@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
+#include "swarm/controller.h"
 #include "swarm/rng.h"
 #include "test_util.h"
 
@@ -212,6 +214,161 @@ TEST(OccupancyGrid, CoversTheArenaAndItsWalls) {
   const auto truth = ground_truth_occupancy(g, a);
   EXPECT_EQ(truth[g.index(0, 100)], 1);   // in the left wall
   EXPECT_EQ(truth[g.index(60, 100)], 0);  // the middle of the floor
+}
+
+// The mapper's rules applied without any of its shortcuts (no saturated tile skipped, every
+// footprint row solved, every team-mate tested, a robot that did not move marked again), with
+// the same arithmetic: the shortcuts claim to change nothing, so the maps must agree bit for bit.
+class ReferenceMapper final : public StepObserver {
+ public:
+  ReferenceMapper(const ArenaSpec& arena, const MappingParams& p, const EpuckParams& epuck,
+                  const IrParams& ir)
+      : p_(p),
+        radius_(epuck.body_radius_m),
+        range_(ir.range_m),
+        g_(make_grid(arena, p.resolution_m)) {
+    auto units = [](float v) { return static_cast<int>(std::lround(v * kLogOddsScale)); };
+    hit_ = std::max(1, units(p.hit_log_odds));
+    free_ = std::min(-1, units(p.free_log_odds));
+    min_ = units(p.min_log_odds);
+    max_ = units(p.max_log_odds);
+    const IrResponse far = ir_response(range_);
+    no_return_ = far.value * (1.0 + 3.0 * far.relative_noise_sd * ir.noise_scale);
+    pw_ = g_.width + 2 * kPad;
+    ph_ = g_.height + 2 * kPad;
+    cells_.assign(static_cast<size_t>(pw_) * ph_, 0);
+  }
+
+  void on_step(const Simulation& sim) override {
+    const auto& poses = sim.sensed_poses();
+    const auto& mounts = epuck_ir_mounts();
+    const int n = static_cast<int>(poses.size());
+    const double mate_r = radius_ + p_.teammate_margin_m;
+    for (int r = 0; r < n; ++r) {
+      const double c = sim.sensed_headings()[r].x, s = sim.sensed_headings()[r].y;
+      for (int k = 0; k < kNumIr; ++k) {
+        const Vec2 o = poses[r].position() + rotate(mounts[k].position_m, c, s);
+        const Vec2 d = rotate(mounts[k].direction, c, s);
+        const double raw = sim.frames()[r].ir_raw[k];
+        if (raw <= no_return_) {
+          trace(o, o + d * range_, false);
+          continue;
+        }
+        const double dist = std::min(ir_distance_from_raw(raw), range_);
+        const Vec2 p = o + d * dist;
+        bool mate = false;
+        for (int m = 0; m < n; ++m)
+          mate = mate || (m != r && length(p - poses[m].position()) <= mate_r);
+        if (!mate)
+          trace(o, p, true);
+        else if (dist > g_.resolution_m)
+          trace(o, o + d * (dist - g_.resolution_m), false);
+      }
+    }
+    const double inv = 1.0 / g_.resolution_m, rc = radius_ * inv, r2 = rc * rc;
+    for (const Pose2& q : sim.poses()) {
+      const double cx = (q.x_m - g_.origin_x_m) * inv - 0.5;
+      const double cy = (q.y_m - g_.origin_y_m) * inv - 0.5;
+      for (int j = std::max(0, static_cast<int>(std::ceil(cy - rc)));
+           j <= std::min(g_.height - 1, static_cast<int>(std::floor(cy + rc))); ++j) {
+        const double half2 = r2 - (j - cy) * (j - cy);
+        if (half2 < 0.0) continue;
+        const double half = std::sqrt(half2);
+        for (int i = std::max(0, static_cast<int>(std::ceil(cx - half)));
+             i <= std::min(g_.width - 1, static_cast<int>(std::floor(cx + half))); ++i) {
+          if (g_.visited[g_.index(i, j)]) continue;
+          g_.visited[g_.index(i, j)] = 1;
+          add(at(i + kPad, j + kPad), free_);
+        }
+      }
+    }
+  }
+
+  OccupancyGrid grid() const {
+    OccupancyGrid g = g_;
+    for (int j = 0; j < g.height; ++j)
+      for (int i = 0; i < g.width; ++i)
+        g.log_odds[g.index(i, j)] = cells_[static_cast<size_t>(j + kPad) * pw_ + i + kPad];
+    return g;
+  }
+  int saturated_cells() const {
+    int n = 0;
+    for (int16_t v : cells_) n += v == min_;
+    return n;
+  }
+
+ private:
+  static constexpr int kPad = 8;  // the mapper's working margin (the same rays walk fast)
+  int16_t& at(int i, int j) { return cells_[static_cast<size_t>(j) * pw_ + i]; }
+  void add(int16_t& cell, int delta) const {
+    int l = std::min(std::max(cell + delta, min_), max_);
+    if (l == 0) l = delta > 0 ? 1 : -1;
+    cell = static_cast<int16_t>(l);
+  }
+  void trace(Vec2 from, Vec2 to, bool hit) {
+    const double inv = 1.0 / g_.resolution_m;
+    const double fx = (from.x - g_.origin_x_m) * inv + kPad;
+    const double fy = (from.y - g_.origin_y_m) * inv + kPad;
+    const double tx = (to.x - g_.origin_x_m) * inv + kPad;
+    const double ty = (to.y - g_.origin_y_m) * inv + kPad;
+    const double hx = pw_ - 1.0, hy = ph_ - 1.0;
+    if (fx >= 1.0 && fy >= 1.0 && tx >= 1.0 && ty >= 1.0 && fx < hx && tx < hx && fy < hy &&
+        ty < hy) {
+      int16_t* first = &at(static_cast<int>(fx), static_cast<int>(fy));
+      const int64_t last =
+          fast_cell_walk(fx, fy, tx, ty, pw_, [&](int64_t k) { add(first[k], free_); });
+      add(first[last], hit ? hit_ : free_);
+      return;
+    }
+    const int hi = g_.cell_x(to.x), hj = g_.cell_y(to.y);
+    for_each_cell_on_segment(g_, from, to, [&](int i, int j) {
+      add(at(i + kPad, j + kPad), hit && i == hi && j == hj ? hit_ : free_);
+    });
+  }
+
+  MappingParams p_;
+  double radius_, range_, no_return_ = 0.0;
+  int hit_ = 0, free_ = 0, min_ = 0, max_ = 0, pw_ = 0, ph_ = 0;
+  OccupancyGrid g_;
+  std::vector<int16_t> cells_;
+};
+
+TEST(Mapper, ItsShortcutsChangeNoCellAgainstTheRulesAppliedInFull) {
+  // Braitenberg swarms long enough to saturate most of the floor (the tile shortcut), small and
+  // big (the team-mate grid from 24 robots on), and at resolutions where rays hitting the walls
+  // leave the working margin (the general walk)
+  struct Case {
+    int robots;
+    double resolution_m;
+    int steps;
+  };
+  for (const Case& c :
+       {Case{4, 0.01, 4000}, Case{30, 0.01, 1500}, Case{12, 0.004, 1500}, Case{8, 0.02, 2000}}) {
+    SCOPED_TRACE(::testing::Message() << c.robots << " robots at " << c.resolution_m << " m");
+    SimulationSpec spec;
+    spec.arena = open_room(0.5);
+    spec.arena.obstacles = {{"a", {-0.2, 0.15}, {0.15, 0.15}, 0.3},
+                            {"b", {0.25, -0.2}, {0.1, 0.3}, 0.0}};
+    spec.robots = c.robots;
+    spec.seed = 7;
+    auto sim = Simulation::create(spec, braitenberg_controllers(spec.epuck));
+    ASSERT_TRUE(sim.ok());
+    MappingParams p;
+    p.resolution_m = c.resolution_m;
+    SharedMapper fast(spec.arena, p, spec.epuck, spec.ir);
+    ReferenceMapper full(spec.arena, p, spec.epuck, spec.ir);
+    sim.value->add_observer(&fast);
+    sim.value->add_observer(&full);
+    sim.value->run(c.steps);
+    const OccupancyGrid a = fast.grid(), b = full.grid();
+    ASSERT_EQ(a.size(), b.size());
+    int differing = 0;
+    for (size_t k = 0; k < a.size(); ++k)
+      differing += a.log_odds[k] != b.log_odds[k] || a.visited[k] != b.visited[k];
+    EXPECT_EQ(differing, 0);
+    // the shortcuts were taken: most of the floor is at the free clamp
+    EXPECT_GT(full.saturated_cells(), static_cast<int>(0.3 * a.size()));
+  }
 }
 
 }  // namespace
