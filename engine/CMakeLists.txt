@@ -19,6 +19,7 @@ add_library(swarm_engine STATIC
   src/rng.cc
   src/simulation.cc
   src/trajectory.cc
+  src/uniform_grid.cc
 )
 target_include_directories(swarm_engine PUBLIC include)
 target_link_libraries(swarm_engine PRIVATE PkgConfig::BULLET)
