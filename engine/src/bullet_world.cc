@@ -8,6 +8,8 @@
 #include <limits>
 #include <mutex>
 
+#include "swarm/uniform_grid.h"
+
 namespace swarm {
 
 namespace {
@@ -133,6 +135,102 @@ struct BulletWorld::Impl {
   std::vector<Contact> held;                                // scratch: contacts of earlier passes
   std::vector<Contact> merged;                              // scratch
 
+  // Which robots can touch something (our own conservative test, before Bullet): in free
+  // space most robots touch nothing, and updating their bounding boxes in Bullet's broadphase
+  // was most of a pass. A robot that cannot touch anything sleeps for the pass, so Bullet
+  // leaves its box alone: every pair it is in has no contact, whatever its stale box says.
+  std::vector<Box2> statics;
+  double radius = 0.0;
+  Aabb2 near_bounds{};  // the static index covers this; a centre outside it counts as near
+  double near_inv_cell = 1.0;
+  int near_nx = 1, near_ny = 1;
+  std::vector<int> near_start, near_items;  // static boxes within reach of each cell
+  UniformGrid robot_grid;                   // for the pair test of a big swarm
+  std::vector<uint8_t> near;                // per robot, this pass
+  std::vector<uint8_t> awake;               // per robot: its Bullet activation state
+
+  static constexpr double kNearSlack_m = 1e-7;   // far beyond Bullet's rounding
+  static constexpr double kNearCell_m = 0.1;     // of the static index
+  static constexpr int kPairGridMinRobots = 24;  // below, every pair is tested
+
+  void build_static_index(Aabb2 bounds) {
+    const double pad = 2.0 * radius + kNearCell_m;
+    near_bounds = {{bounds.min.x - pad, bounds.min.y - pad},
+                   {bounds.max.x + pad, bounds.max.y + pad}};
+    near_inv_cell = 1.0 / kNearCell_m;
+    near_nx = std::max(
+        1, static_cast<int>(std::ceil((near_bounds.max.x - near_bounds.min.x) * near_inv_cell)));
+    near_ny = std::max(
+        1, static_cast<int>(std::ceil((near_bounds.max.y - near_bounds.min.y) * near_inv_cell)));
+    // each box goes to every cell its box, grown by a radius, overlaps (two passes: counts, then
+    // items in box order)
+    const double grow = radius + kNearSlack_m;
+    auto cells_of = [&](const Box2& b, auto&& f) {
+      const Aabb2 a = aabb_of(b);
+      const int x0 = near_cell(a.min.x - grow, near_bounds.min.x, near_nx);
+      const int x1 = near_cell(a.max.x + grow, near_bounds.min.x, near_nx);
+      const int y0 = near_cell(a.min.y - grow, near_bounds.min.y, near_ny);
+      const int y1 = near_cell(a.max.y + grow, near_bounds.min.y, near_ny);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) f(y * near_nx + x);
+    };
+    near_start.assign(static_cast<size_t>(near_nx) * near_ny + 1, 0);
+    for (const Box2& b : statics) cells_of(b, [&](int c) { ++near_start[c + 1]; });
+    for (size_t c = 1; c < near_start.size(); ++c) near_start[c] += near_start[c - 1];
+    near_items.resize(near_start.back());
+    std::vector<int> cursor(near_start.begin(), near_start.end() - 1);
+    for (size_t k = 0; k < statics.size(); ++k)
+      cells_of(statics[k], [&](int c) { near_items[cursor[c]++] = static_cast<int>(k); });
+  }
+  int near_cell(double v, double lo, int n) const {
+    return std::clamp(static_cast<int>(std::floor((v - lo) * near_inv_cell)), 0, n - 1);
+  }
+
+  // Marks the robots whose body comes within slack of a box or another robot; true if any.
+  bool mark_near(const std::vector<Vec2>& p) {
+    near.assign(robots, 0);
+    const double reach = radius + kNearSlack_m;
+    for (int i = 0; i < robots; ++i) {
+      const Vec2 c = p[i];
+      if (!(c.x >= near_bounds.min.x && c.x < near_bounds.max.x && c.y >= near_bounds.min.y &&
+            c.y < near_bounds.max.y)) {
+        near[i] = 1;  // far outside (or not finite): leave it to Bullet
+        continue;
+      }
+      const int cell = near_cell(c.y, near_bounds.min.y, near_ny) * near_nx +
+                       near_cell(c.x, near_bounds.min.x, near_nx);
+      for (int k = near_start[cell]; k < near_start[cell + 1]; ++k)
+        if (point_box_distance(c, statics[near_items[k]]) <= reach) {
+          near[i] = 1;
+          break;
+        }
+    }
+    const double pair2 = (2.0 * radius + kNearSlack_m) * (2.0 * radius + kNearSlack_m);
+    auto test = [&](int i, int j) {
+      const Vec2 d = p[i] - p[j];
+      if (dot(d, d) <= pair2) near[i] = near[j] = 1;
+    };
+    if (robots < kPairGridMinRobots) {
+      for (int i = 0; i < robots; ++i)
+        for (int j = i + 1; j < robots; ++j) test(i, j);
+    } else {
+      robot_grid.build(p);
+      for (int i = 0; i < robots; ++i)
+        robot_grid.query(p[i], 2.0 * radius + kNearSlack_m, [&](int j) {
+          if (j > i) test(i, j);
+        });
+    }
+    bool any = false;
+    for (int i = 0; i < robots; ++i) {
+      any |= near[i] != 0;
+      if (near[i] != awake[i]) {
+        objects[i]->forceActivationState(near[i] ? DISABLE_DEACTIVATION : ISLAND_SLEEPING);
+        awake[i] = near[i];
+      }
+    }
+    return any;
+  }
+
   std::vector<int> level;                   // per robot, scratch
   std::vector<int> queue;                   // scratch
   std::vector<int> adj_start, adj, cursor;  // scratch: the contact graph
@@ -186,8 +284,9 @@ struct BulletWorld::Impl {
     }
   }
 
-  void detect(std::vector<Contact>& out) {
+  void detect(std::vector<Contact>& out, const std::vector<Vec2>& p) {
     out.clear();
+    if (!mark_near(p)) return;  // no robot can touch anything: nothing for Bullet to find
     dispatcher.out = &out;
     world->performDiscreteCollisionDetection();
     dispatcher.out = nullptr;
@@ -257,6 +356,11 @@ BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double ro
   }
   w.world->updateAabbs();
   w.moved.resize(robots);
+  w.statics = statics;
+  w.radius = robot_radius_m;
+  w.build_static_index(bounds);
+  w.robot_grid = UniformGrid(w.near_bounds, 2.0 * robot_radius_m + Impl::kNearSlack_m);
+  w.awake.assign(robots, 1);
 }
 
 BulletWorld::~BulletWorld() {
@@ -271,7 +375,7 @@ int BulletWorld::num_robots() const {
 
 void BulletWorld::detect(const std::vector<Vec2>& positions, std::vector<Contact>& out) {
   impl_->set_positions(positions);
-  impl_->detect(out);
+  impl_->detect(out, positions);
 }
 
 ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, int max_passes,
@@ -282,7 +386,7 @@ ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, 
   w.held.clear();
   for (int pass = 0;; ++pass) {
     w.set_positions(p);
-    w.detect(cs);
+    w.detect(cs, p);
     r.iterations = pass + 1;
     if (pass == 0 && first) *first = cs;
     // Contacts of earlier passes that Bullet no longer reports (they were resolved) stay as

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "swarm/rng.h"
 #include "swarm/simulation.h"
 #include "test_util.h"
@@ -58,6 +60,66 @@ TEST(BulletWorld, ContactDepthsMatchExactGeometry) {
     }
   }
   EXPECT_GT(checked, 300);
+}
+
+TEST(BulletWorld, MovingSwarmsOfEverySizeHaveEveryContactFound) {
+  // Robots that can touch nothing sleep in Bullet for a pass (their boxes go stale) and wake
+  // when they come near something: over random walks, small swarms (every pair tested) and big
+  // ones (pairs from a grid), among rotated boxes, every overlap exact geometry sees is found
+  // and no other
+  for (int n : {6, 40}) {
+    SCOPED_TRACE(n);
+    Rng rng(11 + n);
+    std::vector<Box2> boxes = {make_box({0, 0}, {0.1, 0.05}, 0.4),
+                               make_box({0.3, 0.1}, {0.02, 0.2}, 0),
+                               make_box({-0.3, -0.2}, {0.06, 0.06}, 1.1)};
+    BulletWorld world(boxes, n, kR, {{-0.6, -0.6}, {0.6, 0.6}});
+    std::vector<Vec2> p(n);
+    for (Vec2& q : p) q = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
+    std::vector<Contact> contacts;
+    int robot_pairs = 0, with_boxes = 0, asleep_then_touching = 0;
+    std::vector<int> near_before(n, 1);
+    for (int step = 0; step < 400; ++step) {
+      for (Vec2& q : p) {
+        q.x = std::clamp(q.x + rng.uniform(-0.015, 0.015), -0.5, 0.5);
+        q.y = std::clamp(q.y + rng.uniform(-0.015, 0.015), -0.5, 0.5);
+      }
+      world.detect(p, contacts);
+      std::vector<int> near(n, 0);
+      for (int i = 0; i < n; ++i) {
+        for (size_t k = 0; k < boxes.size(); ++k) {
+          const double depth = kR - point_box_distance(p[i], boxes[k]);
+          bool found = false;
+          for (const auto& c : contacts)
+            found = found || (c.a == i && c.b == n + static_cast<int>(k));
+          if (depth > 1e-9) {
+            ASSERT_TRUE(found) << "missed robot-box contact, depth " << depth;
+            ++with_boxes;
+            near[i] = 1;
+          } else if (depth < -1e-9) {
+            ASSERT_FALSE(found);
+          }
+        }
+        for (int j = i + 1; j < n; ++j) {
+          const double depth = 2 * kR - length(p[i] - p[j]);
+          bool found = false;
+          for (const auto& c : contacts) found = found || (c.a == i && c.b == j);
+          if (depth > 1e-9) {
+            ASSERT_TRUE(found) << "missed robot pair " << i << "," << j << ", depth " << depth;
+            ++robot_pairs;
+            near[i] = near[j] = 1;
+          } else if (depth < -1e-9) {
+            ASSERT_FALSE(found);
+          }
+        }
+      }
+      for (int i = 0; i < n; ++i) asleep_then_touching += near[i] && !near_before[i];
+      near_before = near;
+    }
+    EXPECT_GT(robot_pairs, 20);
+    EXPECT_GT(with_boxes, 20);
+    EXPECT_GT(asleep_then_touching, 10);  // robots came out of free space into contacts
+  }
 }
 
 TEST(BulletWorld, WallStopsARobot) {
