@@ -37,6 +37,7 @@ swarm_test(server_tests
   server/cli_test.cc
   server/job_json_test.cc
   server/render_test.cc
+  server/server_json_test.cc
   server/thread_pool_evaluator_test.cc
   server/transport_rule_test.cc
 )

@@ -17,7 +17,7 @@ Result<ServerConfig> server_from_json(const json& j) {
   ServerConfig& c = res.value;
   Reader r(j, "", res.problems);
   if (!r.expect_object({"schema_version", "bind", "port", "data_dir", "workers", "max_running_jobs",
-                        "web_root", "limits"}))
+                        "web_root", "limits", "dds"}))
     return res;
   int64_t version = 1;
   r.integer_in("schema_version", version, 1, 1);
@@ -32,7 +32,7 @@ Result<ServerConfig> server_from_json(const json& j) {
     ServerLimits& m = c.limits;
     if (l.expect_object({"max_body_bytes", "max_queued_jobs", "max_page_size", "default_page_size",
                          "max_event_streams", "max_replay_runs", "max_replay_robot_steps",
-                         "max_queued_replays", "http_threads", "max_png_px"})) {
+                         "max_queued_replays", "http_threads", "max_png_px", "max_database_mb"})) {
       int64_t body = static_cast<int64_t>(m.max_body_bytes);
       l.integer_in("max_body_bytes", body, 1024, 64 << 20);
       m.max_body_bytes = static_cast<size_t>(body);
@@ -45,6 +45,7 @@ Result<ServerConfig> server_from_json(const json& j) {
       read_int(l, "max_queued_replays", m.max_queued_replays, 1, 100000);
       read_int(l, "http_threads", m.http_threads, 2, 1024);
       read_int(l, "max_png_px", m.max_png_px, 16, 16384);
+      read_int(l, "max_database_mb", m.max_database_mb, 0, 16 << 20);
       if (m.max_event_streams > m.http_threads - 8)
         l.problem("max_event_streams", "must leave 8 of http_threads for other requests");
       if (m.default_page_size > m.max_page_size)

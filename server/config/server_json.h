@@ -21,6 +21,8 @@ struct ServerLimits {
   int max_queued_replays = 100;
   int http_threads = 48;  // connections served at once (SSE streams hold one each)
   int max_png_px = 4096;  // reserved for rendered images
+  int max_database_mb =
+      0;  // the database's size quota (0 = none): beyond it writes fail as on a full disk
 };
 
 struct ServerConfig {

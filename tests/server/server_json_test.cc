@@ -1,0 +1,48 @@
+// Tests for server/config/server_json.cc: the server configuration file.
+#include "config/server_json.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace swarm::config {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(ServerConfig, TheShippedFileParsesToItsDocumentedValues) {
+  const auto c =
+      parse_server_config(read_file(std::string(SWARM_SOURCE_DIR) + "/configs/server.json"));
+  ASSERT_TRUE(c.ok()) << to_string(c.problems.front());
+  EXPECT_EQ(c.value.bind, "127.0.0.1");
+  EXPECT_EQ(c.value.port, 8080);
+  EXPECT_EQ(c.value.limits.http_threads, 48);
+  EXPECT_EQ(c.value.limits.max_event_streams, 32);
+  EXPECT_TRUE(c.value.dds.enabled);
+  EXPECT_TRUE(c.value.dds.ros2);
+  EXPECT_EQ(c.value.limits.max_database_mb, 0);
+}
+
+TEST(ServerConfig, UnknownKeysAndOutOfRangeValuesAreNamed) {
+  auto c = parse_server_config(R"({"schema_version": 1, "colour": "red"})");
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.problems.front().path, "colour");
+  c = parse_server_config(R"({"schema_version": 1, "limits": {"max_database_mb": -1}})");
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.problems.front().path, "limits.max_database_mb");
+  c = parse_server_config(R"({"schema_version": 1, "dds": {"domain_id": 5000}})");
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.problems.front().path, "dds.domain_id");
+  c = parse_server_config(R"({"schema_version": 1, "limits": {"max_database_mb": 64}})");
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c.value.limits.max_database_mb, 64);
+}
+
+}  // namespace
+}  // namespace swarm::config
