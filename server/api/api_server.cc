@@ -92,6 +92,13 @@ void ApiServer::Impl::routes() {
     std::string what = "unknown exception";
     try {
       if (ep) std::rethrow_exception(ep);
+    } catch (const store::StoreError& e) {
+      if (e.storage_unavailable()) {
+        send_error(res, storage_unavailable(e.full(), e.what()));
+        res.set_header("Retry-After", "5");
+        return;
+      }
+      what = e.what();
     } catch (const std::exception& e) {
       what = e.what();
     } catch (...) {
@@ -102,7 +109,15 @@ void ApiServer::Impl::routes() {
     send_error(res, {500, "internal error", {}});
   });
 
-  svr.Get("/healthz", [](const Request&, Response& res) {
+  svr.Get("/healthz", [this](const Request&, Response& res) {
+    // degraded while the store's writes fail (a full disk or quota, an I/O error): jobs wait
+    // for it, and submissions get 507/503
+    const store::WriteHealth h = store.write_health();
+    if (!h.ok)
+      return send_json(res, 503,
+                       {{"status", "degraded"},
+                        {"reason", "the database cannot be written: " + h.reason},
+                        {"since", h.since}});
     send_json(res, 200, {{"status", "ok"}});
   });
   svr.Get("/metrics", [this](const Request&, Response& res) {

@@ -18,6 +18,8 @@ const char* status_name(int code, bool aborted) {
       return "RESOURCE_EXHAUSTED";
     case 503:
       return "UNAVAILABLE";
+    case 507:
+      return "RESOURCE_EXHAUSTED";
     default:
       return code >= 500 ? "INTERNAL" : "UNKNOWN";
   }

@@ -29,5 +29,13 @@ inline ApiError invalid_field(const std::string& field, const std::string& descr
 inline ApiError not_found(const std::string& what) {
   return {404, what + " not found", {}};
 }
+// A write the storage refused: 507 Insufficient Storage when the disk or the database quota is
+// full, 503 for another storage failure (both pass when the storage recovers).
+inline ApiError storage_unavailable(bool full, const std::string& reason) {
+  return {full ? 507 : 503,
+          std::string(full ? "insufficient storage" : "storage unavailable") +
+              ": the request could not be saved (" + reason + "); try again later",
+          {}};
+}
 
 }  // namespace swarm::api

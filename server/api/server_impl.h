@@ -48,6 +48,10 @@ struct ApiServer::Impl {
         send_error(res, e);
       } catch (const Conflict& c) {
         send_error(res, {409, c.message, {}}, c.aborted);
+      } catch (const store::StoreError& e) {
+        if (!e.storage_unavailable()) throw;  // a defect: the exception handler answers 500
+        send_error(res, storage_unavailable(e.full(), e.what()));
+        res.set_header("Retry-After", "5");
       }
     };
   }
@@ -58,7 +62,12 @@ struct ApiServer::Impl {
     return *j;
   }
   json job_resource(const store::JobRecord& j, bool with_spec = true) {
-    return job_json(j, j.state == JobState::kQueued ? jobs.queue_position(j.id) : 0, with_spec);
+    json out = job_json(j, j.state == JobState::kQueued ? jobs.queue_position(j.id) : 0, with_spec);
+    if (j.state == JobState::kRunning) {
+      const std::string waiting = jobs.waiting_for_storage(j.id);
+      if (!waiting.empty()) out["waiting_for_storage"] = waiting;
+    }
+    return out;
   }
   // a committed generation's best genome file (written by the job manager, so it parses)
   config::GenomeFile stored_genome(const store::GenerationRecord& g) {

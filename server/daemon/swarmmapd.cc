@@ -78,6 +78,7 @@ int run(const std::vector<std::string>& argv) {
   std::unique_ptr<store::Store> db;
   try {
     db = store::Store::open(cfg.data_dir);
+    db->set_max_bytes(static_cast<int64_t>(cfg.limits.max_database_mb) << 20);
   } catch (const store::StoreError& e) {
     std::fprintf(stderr, "swarmmapd: %s\n", e.what());
     return cli::kExitFailure;

@@ -1,12 +1,14 @@
 #include "jobs/job_manager.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "jobs/generation_loop.h"
 #include "jobs/results.h"
+#include "jobs/storage_retry.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "store/trial_record_codec.h"
 #include "swarm/evolution.h"
@@ -159,6 +161,39 @@ int JobManager::running_jobs() {
   return n;
 }
 
+namespace {
+constexpr auto kStorageRetry = std::chrono::seconds(1);
+
+// Thrown out of the generation loop when the runner is stopped while a commit waits for the
+// storage: the generation is not committed, the job resumes from its last checkpoint.
+struct StorageWaitInterrupted {};
+}  // namespace
+
+template <class F>
+bool JobManager::write_or_wait(Runner& runner, F&& write) {
+  const bool done = jobs::write_or_wait(write, [&](const std::string& reason, bool first) {
+    std::unique_lock<std::mutex> lock(mu_);
+    runner.waiting = reason;
+    if (first)
+      std::fprintf(stderr, "swarmmapd: job %s waits for the storage (%s); retrying every second\n",
+                   runner.job_id.c_str(), reason.c_str());
+    return !wake_.wait_for(lock, kStorageRetry,
+                           [&] { return stopping_ || runner.interrupt.load(); });
+  });
+  std::lock_guard<std::mutex> lock(mu_);
+  if (done && !runner.waiting.empty())
+    std::fprintf(stderr, "swarmmapd: job %s: the storage takes writes again; going on\n",
+                 runner.job_id.c_str());
+  runner.waiting.clear();
+  return done;
+}
+
+std::string JobManager::waiting_for_storage(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Runner* r = runner_of(id);
+  return r ? r->waiting : std::string();
+}
+
 void JobManager::run(Runner& runner) {
   for (;;) {
     std::string id;
@@ -185,7 +220,8 @@ void JobManager::run(Runner& runner) {
 // transaction, then tells the event hub and the listeners.
 class JobManager::CommitSink final : public GenerationSink {
  public:
-  CommitSink(JobManager& m, const std::string& id) : m_(m), id_(id) {}
+  CommitSink(JobManager& m, Runner& runner, const std::string& id)
+      : m_(m), runner_(runner), id_(id) {}
   void on_generation(const std::shared_ptr<const GenerationResult>& r,
                      const Evolution& evo) override {
     const GenerationStats& s = r->stats;
@@ -213,8 +249,10 @@ class JobManager::CommitSink final : public GenerationSink {
                    "swarmmapd: job %s generation %d: the recorded best trial did not reproduce "
                    "its evaluated fitness (nondeterminism)\n",
                    id_.c_str(), s.generation);
-    m_.store_.commit_generation(id_, g, evo.population(),
-                                store::encode_trial_record(r->best_trial));
+    const std::string record = store::encode_trial_record(r->best_trial);
+    if (!m_.write_or_wait(runner_,
+                          [&] { m_.store_.commit_generation(id_, g, evo.population(), record); }))
+      throw StorageWaitInterrupted{};
     ++m_.generations_committed_;
     m_.hub_.notify(id_);
     if (!m_.listeners_.empty())
@@ -224,13 +262,17 @@ class JobManager::CommitSink final : public GenerationSink {
 
  private:
   JobManager& m_;
+  Runner& runner_;
   const std::string& id_;
 };
 
 void JobManager::run_job(Runner& runner, const std::string& id) {
   std::optional<JobRecord> job;
   Experiment e;
-  {
+  bool go = false;
+  // (under the lock, so that no action interleaves; a write the storage refuses is retried
+  // outside it)
+  const bool written = write_or_wait(runner, [&] {
     std::lock_guard<std::mutex> lock(mu_);
     job = store_.job(id);
     // cancelled, paused or deleted while it waited
@@ -241,14 +283,15 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
       store_.set_job_state(
           id, JobState::kFailed, job->started_at, store::now_rfc3339(),
           "the stored spec no longer validates: " + to_string(parsed.problems.front()));
-      hub_.notify(id);
       return;
     }
     e = parsed.value;
     store_.set_job_state(id, JobState::kRunning,
                          job->started_at.empty() ? store::now_rfc3339() : job->started_at, "", "");
-  }
+    go = true;
+  });
   hub_.notify(id);
+  if (!written || !go) return;
 
   std::string error;
   bool finished = false;
@@ -262,23 +305,28 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
     } else {
       evo = std::make_unique<Evolution>(model);
     }
-    CommitSink sink(*this, id);
+    CommitSink sink(*this, runner, id);
     finished =
         run_generations(*evo, *runner.evaluator, runner.interrupt, sink) == LoopEnd::kFinished;
+  } catch (const StorageWaitInterrupted&) {
+    return;  // stopped while waiting for the storage: it resumes from its last checkpoint
   } catch (const std::exception& ex) {
     error = ex.what();
     std::fprintf(stderr, "swarmmapd: job %s failed: %s\n", id.c_str(), error.c_str());
   }
-  std::lock_guard<std::mutex> lock(mu_);
-  auto now = store_.job(id);
-  // an action (cancel, pause) or a delete decided the state meanwhile: it stands
-  if (!now || now->state != JobState::kRunning) return;
-  if (!error.empty())
-    store_.set_job_state(id, JobState::kFailed, now->started_at, store::now_rfc3339(),
-                         "internal error while evolving (see the server log)");
-  else if (finished)
-    store_.set_job_state(id, JobState::kSucceeded, now->started_at, store::now_rfc3339(), "");
-  // else: stopping; it stays RUNNING and resumes from its checkpoint at the next start
+  // (a stop while this waits for the storage leaves it RUNNING: it ends at the next start)
+  write_or_wait(runner, [&] {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto now = store_.job(id);
+    // an action (cancel, pause) or a delete decided the state meanwhile: it stands
+    if (!now || now->state != JobState::kRunning) return;
+    if (!error.empty())
+      store_.set_job_state(id, JobState::kFailed, now->started_at, store::now_rfc3339(),
+                           "internal error while evolving (see the server log)");
+    else if (finished)
+      store_.set_job_state(id, JobState::kSucceeded, now->started_at, store::now_rfc3339(), "");
+    // else: stopping; it stays RUNNING and resumes from its checkpoint at the next start
+  });
 }
 
 }  // namespace swarm::jobs

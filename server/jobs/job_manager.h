@@ -53,6 +53,10 @@ class JobManager {
   // 1-based position in the queue (0 when not queued).
   int queue_position(const std::string& id);
   int running_jobs();
+  // Why a running job is waiting for the storage (a write failed: disk or quota full, I/O
+  // error), or "" when it is not. It retries every second and goes on when a write succeeds,
+  // with nothing lost: the generation waiting to be committed is held in memory.
+  std::string waiting_for_storage(const std::string& id);
   int64_t generations_committed() const { return generations_committed_.load(); }
 
  private:
@@ -60,8 +64,13 @@ class JobManager {
     std::thread thread;
     std::unique_ptr<Evaluator> evaluator;
     std::atomic<bool> interrupt{false};
-    std::string job_id;  // guarded by mu_
+    std::string job_id;   // guarded by mu_
+    std::string waiting;  // guarded by mu_: why it waits for the storage, "" = it does not
   };
+  // Runs a store write for the runner's job; while the storage cannot take it, waits and
+  // retries. False when the runner was told to stop while waiting (the write did not happen).
+  template <class F>
+  bool write_or_wait(Runner& runner, F&& write);
   class CommitSink;
   void run(Runner& runner);
   void run_job(Runner& runner, const std::string& id);

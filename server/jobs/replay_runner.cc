@@ -1,10 +1,12 @@
 #include "jobs/replay_runner.h"
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
 
 #include "config/map_json.h"
 #include "jobs/results.h"
+#include "jobs/storage_retry.h"
 #include "swarm/trajectory.h"
 
 namespace swarm::jobs {
@@ -151,21 +153,34 @@ void ReplayRunner::run() {
     }
     auto rec = store_.replay(id);
     if (!rec) continue;
-    store_.start_replay(id, store::now_rfc3339());
+    // a write the storage refuses (full, I/O error) waits and is retried; a stop while it waits
+    // leaves the replay as it was stored, to run again at the next start
+    auto wait = [&](const std::string& reason, bool first) {
+      if (first)
+        std::fprintf(stderr, "swarmmapd: replay %s waits for the storage (%s)\n", id.c_str(),
+                     reason.c_str());
+      std::unique_lock<std::mutex> lock(mu_);
+      return !wake_.wait_for(lock, std::chrono::seconds(1), [&] { return stop_.load(); });
+    };
+    if (!write_or_wait([&] { store_.start_replay(id, store::now_rfc3339()); }, wait)) return;
     hub_.notify(id);
+    std::string result_json, error;
     try {
       auto parsed = config::replay_request_from_json(nlohmann::json::parse(rec->request_json));
       if (!parsed.ok()) throw std::runtime_error(to_string(parsed.problems.front()));
-      const nlohmann::json result = run_replay(parsed.value, &stop_, listener_, id);
-      store_.finish_replay(id, JobState::kSucceeded, result.dump(), "", store::now_rfc3339());
-      ++completed_;
+      result_json = run_replay(parsed.value, &stop_, listener_, id).dump();
     } catch (const ReplayStopped&) {
       return;  // stays RUNNING: it runs again at the next start
     } catch (const std::exception& e) {
       std::fprintf(stderr, "swarmmapd: replay %s failed: %s\n", id.c_str(), e.what());
-      store_.finish_replay(id, JobState::kFailed, "", "internal error while replaying",
-                           store::now_rfc3339());
+      error = "internal error while replaying";
     }
+    const JobState state = error.empty() ? JobState::kSucceeded : JobState::kFailed;
+    if (!write_or_wait(
+            [&] { store_.finish_replay(id, state, result_json, error, store::now_rfc3339()); },
+            wait))
+      return;
+    if (error.empty()) ++completed_;
     hub_.notify(id);
   }
 }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstring>
 #include <ctime>
+#include <type_traits>
 
 namespace swarm::store {
 
@@ -77,7 +78,7 @@ class Stmt {
  public:
   Stmt(sqlite3* db, const char* sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
-      throw StoreError(std::string("database: ") + sqlite3_errmsg(db));
+      throw StoreError(std::string("database: ") + sqlite3_errmsg(db), sqlite3_errcode(db) & 0xff);
   }
   ~Stmt() { sqlite3_finalize(s_); }
   Stmt& bind(int i, const std::string& v) {
@@ -106,7 +107,7 @@ class Stmt {
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw StoreError(std::string("database: ") + sqlite3_errmsg(db_));
+    throw StoreError(std::string("database: ") + sqlite3_errmsg(db_), rc & 0xff);
   }
   void run() {
     while (step()) {
@@ -130,7 +131,8 @@ class Stmt {
 
  private:
   void check(int rc) {
-    if (rc != SQLITE_OK) throw StoreError(std::string("database: ") + sqlite3_errmsg(db_));
+    if (rc != SQLITE_OK)
+      throw StoreError(std::string("database: ") + sqlite3_errmsg(db_), rc & 0xff);
   }
   sqlite3* db_;
   sqlite3_stmt* s_ = nullptr;
@@ -138,10 +140,11 @@ class Stmt {
 
 void exec(sqlite3* db, const char* sql) {
   char* err = nullptr;
-  if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+  const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &err);
+  if (rc != SQLITE_OK) {
     std::string msg = err ? err : sqlite3_errmsg(db);
     sqlite3_free(err);
-    throw StoreError("database: " + msg);
+    throw StoreError("database: " + msg, rc & 0xff);
   }
 }
 
@@ -358,36 +361,89 @@ int64_t Store::next_seq(const char* key) {
   return q.i64(0);
 }
 
+bool StoreError::full() const {
+  return code == SQLITE_FULL;
+}
+
+bool StoreError::storage_unavailable() const {
+  return code == SQLITE_FULL || code == SQLITE_IOERR || code == SQLITE_READONLY ||
+         code == SQLITE_CANTOPEN;
+}
+
+template <class F>
+auto Store::tracked_write(F&& write) {
+  auto note = [this](bool ok, const char* reason) {
+    std::lock_guard<std::mutex> lock(health_mu_);
+    if (ok) {
+      health_ = WriteHealth{};
+    } else {
+      if (health_.ok) health_.since = now_rfc3339();
+      health_.ok = false;
+      health_.reason = reason;
+    }
+  };
+  try {
+    if constexpr (std::is_void_v<decltype(write())>) {
+      write();
+      note(true, "");
+    } else {
+      auto result = write();
+      note(true, "");
+      return result;
+    }
+  } catch (const StoreError& e) {
+    if (e.storage_unavailable()) note(false, e.what());
+    throw;
+  }
+}
+
+WriteHealth Store::write_health() {
+  std::lock_guard<std::mutex> lock(health_mu_);
+  return health_;
+}
+
+void Store::set_max_bytes(int64_t bytes) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "PRAGMA page_size");
+  q.step();
+  const int64_t page = std::max<int64_t>(512, q.i64(0));
+  // 0 = no quota: SQLite's own maximum
+  const int64_t pages = bytes > 0 ? std::max<int64_t>(1, bytes / page) : 4294967294;
+  Stmt(db_, ("PRAGMA max_page_count = " + std::to_string(pages)).c_str()).run();
+}
+
 JobRecord Store::create_job(const std::string& name, const std::string& spec_json,
                             const std::string& request_id, int total_generations,
                             const std::string& now) {
   std::lock_guard<std::mutex> lock(mu_);
-  Transaction t(db_);
-  JobRecord j;
-  j.seq = next_seq("job");
-  char id[32];
-  std::snprintf(id, sizeof id, "job-%06lld", static_cast<long long>(j.seq));
-  j.id = id;
-  j.name = name;
-  j.request_id = request_id;
-  j.spec_json = spec_json;
-  j.total_generations = total_generations;
-  j.created_at = now;
-  Stmt ins(db_,
-           "INSERT INTO jobs(id, seq, name, request_id, state, spec, total_generations, "
-           "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-  ins.bind(1, j.id).bind(2, j.seq).bind(3, name);
-  if (request_id.empty())
-    ins.bind_null(4);
-  else
-    ins.bind(4, request_id);
-  ins.bind(5, std::string(state_name(JobState::kQueued)))
-      .bind(6, spec_json)
-      .bind(7, total_generations)
-      .bind(8, now);
-  ins.run();
-  t.commit();
-  return j;
+  return tracked_write([&] {
+    Transaction t(db_);
+    JobRecord j;
+    j.seq = next_seq("job");
+    char id[32];
+    std::snprintf(id, sizeof id, "job-%06lld", static_cast<long long>(j.seq));
+    j.id = id;
+    j.name = name;
+    j.request_id = request_id;
+    j.spec_json = spec_json;
+    j.total_generations = total_generations;
+    j.created_at = now;
+    Stmt ins(db_,
+             "INSERT INTO jobs(id, seq, name, request_id, state, spec, total_generations, "
+             "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    ins.bind(1, j.id).bind(2, j.seq).bind(3, name);
+    if (request_id.empty())
+      ins.bind_null(4);
+    else
+      ins.bind(4, request_id);
+    ins.bind(5, std::string(state_name(JobState::kQueued)))
+        .bind(6, spec_json)
+        .bind(7, total_generations)
+        .bind(8, now);
+    ins.run();
+    t.commit();
+    return j;
+  });
 }
 
 std::optional<JobRecord> Store::job(const std::string& id) {
@@ -432,24 +488,28 @@ int64_t Store::count_jobs(std::optional<JobState> state) {
 void Store::set_job_state(const std::string& id, JobState state, const std::string& started_at,
                           const std::string& ended_at, const std::string& error) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt(db_, "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
-      .bind(1, std::string(state_name(state)))
-      .bind(2, started_at)
-      .bind(3, ended_at)
-      .bind(4, error)
-      .bind(5, id)
-      .run();
+  return tracked_write([&] {
+    Stmt(db_, "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
+        .bind(1, std::string(state_name(state)))
+        .bind(2, started_at)
+        .bind(3, ended_at)
+        .bind(4, error)
+        .bind(5, id)
+        .run();
+  });
 }
 
 bool Store::delete_job(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
-  Transaction t(db_);
-  Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
-  Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
-  Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
-  const bool deleted = sqlite3_changes(db_) > 0;
-  t.commit();
-  return deleted;
+  return tracked_write([&] {
+    Transaction t(db_);
+    Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
+    Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
+    Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
+    const bool deleted = sqlite3_changes(db_) > 0;
+    t.commit();
+    return deleted;
+  });
 }
 
 void Store::commit_generation(const std::string& job_id, const GenerationRecord& g,
@@ -457,45 +517,47 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
                               const std::string& trial_record) {
   const std::string blob = encode_population(next_population);
   std::lock_guard<std::mutex> lock(mu_);
-  Transaction t(db_);
-  Stmt(db_,
-       "INSERT INTO generations(job_id, generation, best, mean, worst, std, wall_s, "
-       "evals_per_s, best_index, failed_genomes, best_genome, metrics) "
-       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
-      .bind(1, job_id)
-      .bind(2, g.generation)
-      .bind(3, g.best)
-      .bind(4, g.mean)
-      .bind(5, g.worst)
-      .bind(6, g.std)
-      .bind(7, g.wall_s)
-      .bind(8, g.evals_per_s)
-      .bind(9, g.best_index)
-      .bind(10, g.failed_genomes)
-      .bind(11, g.best_genome_json)
-      .bind(12, g.metrics_json)
-      .run();
-  Stmt up(db_,
-          "UPDATE jobs SET generations_done = ?, population = ?, "
-          "best_fitness = max(COALESCE(best_fitness, ?), ?), last_mean_fitness = ?, "
-          "evals_per_s = ?, run_wall_s = run_wall_s + ? WHERE id = ?");
-  up.bind(1, g.generation + 1)
-      .bind_blob(2, blob.data(), blob.size())
-      .bind(3, g.best)
-      .bind(4, g.best)
-      .bind(5, g.mean)
-      .bind(6, g.evals_per_s)
-      .bind(7, g.wall_s)
-      .bind(8, job_id);
-  up.run();
-  if (sqlite3_changes(db_) != 1) throw StoreError("commit_generation: no job " + job_id);
-  if (!trial_record.empty())
-    Stmt(db_, "INSERT INTO generation_results(job_id, generation, trial_record) VALUES (?, ?, ?)")
+  return tracked_write([&] {
+    Transaction t(db_);
+    Stmt(db_,
+         "INSERT INTO generations(job_id, generation, best, mean, worst, std, wall_s, "
+         "evals_per_s, best_index, failed_genomes, best_genome, metrics) "
+         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
         .bind(1, job_id)
         .bind(2, g.generation)
-        .bind_blob(3, trial_record.data(), trial_record.size())
+        .bind(3, g.best)
+        .bind(4, g.mean)
+        .bind(5, g.worst)
+        .bind(6, g.std)
+        .bind(7, g.wall_s)
+        .bind(8, g.evals_per_s)
+        .bind(9, g.best_index)
+        .bind(10, g.failed_genomes)
+        .bind(11, g.best_genome_json)
+        .bind(12, g.metrics_json)
         .run();
-  t.commit();
+    Stmt up(db_,
+            "UPDATE jobs SET generations_done = ?, population = ?, "
+            "best_fitness = max(COALESCE(best_fitness, ?), ?), last_mean_fitness = ?, "
+            "evals_per_s = ?, run_wall_s = run_wall_s + ? WHERE id = ?");
+    up.bind(1, g.generation + 1)
+        .bind_blob(2, blob.data(), blob.size())
+        .bind(3, g.best)
+        .bind(4, g.best)
+        .bind(5, g.mean)
+        .bind(6, g.evals_per_s)
+        .bind(7, g.wall_s)
+        .bind(8, job_id);
+    up.run();
+    if (sqlite3_changes(db_) != 1) throw StoreError("commit_generation: no job " + job_id);
+    if (!trial_record.empty())
+      Stmt(db_, "INSERT INTO generation_results(job_id, generation, trial_record) VALUES (?, ?, ?)")
+          .bind(1, job_id)
+          .bind(2, g.generation)
+          .bind_blob(3, trial_record.data(), trial_record.size())
+          .run();
+    t.commit();
+  });
 }
 
 std::optional<std::string> Store::trial_record(const std::string& job_id, int generation) {
@@ -561,23 +623,25 @@ std::optional<GenerationRecord> Store::best_generation(const std::string& job_id
 
 ReplayRecord Store::create_replay(const std::string& request_json, const std::string& now) {
   std::lock_guard<std::mutex> lock(mu_);
-  Transaction t(db_);
-  ReplayRecord r;
-  r.seq = next_seq("replay");
-  char id[32];
-  std::snprintf(id, sizeof id, "replay-%06lld", static_cast<long long>(r.seq));
-  r.id = id;
-  r.request_json = request_json;
-  r.created_at = now;
-  Stmt(db_, "INSERT INTO replays(id, seq, state, request, created_at) VALUES (?, ?, ?, ?, ?)")
-      .bind(1, r.id)
-      .bind(2, r.seq)
-      .bind(3, std::string(state_name(JobState::kQueued)))
-      .bind(4, request_json)
-      .bind(5, now)
-      .run();
-  t.commit();
-  return r;
+  return tracked_write([&] {
+    Transaction t(db_);
+    ReplayRecord r;
+    r.seq = next_seq("replay");
+    char id[32];
+    std::snprintf(id, sizeof id, "replay-%06lld", static_cast<long long>(r.seq));
+    r.id = id;
+    r.request_json = request_json;
+    r.created_at = now;
+    Stmt(db_, "INSERT INTO replays(id, seq, state, request, created_at) VALUES (?, ?, ?, ?, ?)")
+        .bind(1, r.id)
+        .bind(2, r.seq)
+        .bind(3, std::string(state_name(JobState::kQueued)))
+        .bind(4, request_json)
+        .bind(5, now)
+        .run();
+    t.commit();
+    return r;
+  });
 }
 
 std::optional<ReplayRecord> Store::replay(const std::string& id) {
@@ -601,23 +665,27 @@ std::vector<ReplayRecord> Store::replays_in_state(JobState state) {
 
 void Store::start_replay(const std::string& id, const std::string& started_at) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt(db_, "UPDATE replays SET state = ?, started_at = ? WHERE id = ?")
-      .bind(1, std::string(state_name(JobState::kRunning)))
-      .bind(2, started_at)
-      .bind(3, id)
-      .run();
+  return tracked_write([&] {
+    Stmt(db_, "UPDATE replays SET state = ?, started_at = ? WHERE id = ?")
+        .bind(1, std::string(state_name(JobState::kRunning)))
+        .bind(2, started_at)
+        .bind(3, id)
+        .run();
+  });
 }
 
 void Store::finish_replay(const std::string& id, JobState state, const std::string& result_json,
                           const std::string& error, const std::string& ended_at) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt(db_, "UPDATE replays SET state = ?, result = ?, error = ?, ended_at = ? WHERE id = ?")
-      .bind(1, std::string(state_name(state)))
-      .bind(2, result_json)
-      .bind(3, error)
-      .bind(4, ended_at)
-      .bind(5, id)
-      .run();
+  return tracked_write([&] {
+    Stmt(db_, "UPDATE replays SET state = ?, result = ?, error = ?, ended_at = ? WHERE id = ?")
+        .bind(1, std::string(state_name(state)))
+        .bind(2, result_json)
+        .bind(3, error)
+        .bind(4, ended_at)
+        .bind(5, id)
+        .run();
+  });
 }
 
 }  // namespace swarm::store

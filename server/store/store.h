@@ -58,8 +58,22 @@ struct ReplayRecord {
 };
 
 // Opening failures (a foreign or corrupt database, a locked directory) and failed writes.
+// `code` is SQLite's primary result code when SQLite failed (0 otherwise).
 struct StoreError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit StoreError(const std::string& what, int code = 0)
+      : std::runtime_error(what), code(code) {}
+  int code;
+  // The disk or the quota is full (HTTP 507); the storage cannot be written for another reason
+  // (I/O error, read-only): both pass when the storage recovers, unlike a corrupt database.
+  bool full() const;
+  bool storage_unavailable() const;
+};
+
+// Whether the last write reached the database (/healthz reports degraded while writes fail).
+struct WriteHealth {
+  bool ok = true;
+  std::string reason;  // of the last failed write
+  std::string since;   // RFC 3339: the first failure of the current run of failures
 };
 
 class Store {
@@ -72,6 +86,10 @@ class Store {
   Store& operator=(const Store&) = delete;
 
   const std::filesystem::path& database_path() const { return db_path_; }
+
+  // A size quota for the database (0 = none): writes beyond it fail as on a full disk.
+  void set_max_bytes(int64_t bytes);
+  WriteHealth write_health();
 
   // Jobs. create_job assigns id and seq.
   JobRecord create_job(const std::string& name, const std::string& spec_json,
@@ -111,6 +129,12 @@ class Store {
  private:
   Store() = default;
   int64_t next_seq(const char* key);
+  // Runs a write, noting in write_health() whether the storage took it.
+  template <class F>
+  auto tracked_write(F&& write);
+
+  std::mutex health_mu_;
+  WriteHealth health_;
 
   std::filesystem::path dir_, db_path_;
   int lock_fd_ = -1;

@@ -154,6 +154,62 @@ class ApiTest : public ::testing::Test {
   int port_ = 0;
 };
 
+// Polls `f` until it returns true; a timeout fails the test.
+template <class F>
+bool eventually(F&& f, double timeout_s = 120) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < until) {
+    if (f()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ADD_FAILURE() << "condition not reached in " << timeout_s << " s";
+  return false;
+}
+
+TEST_F(ApiTest, AFullStorageMakesTheJobWaitAndItGoesOnWithTheSameHistory) {
+  // the database quota stands in for a full disk: SQLite refuses the writes with SQLITE_FULL,
+  // exactly as when the file system is full
+  start();
+  const std::string spec = quick_spec(6);
+  const Reply created = call("POST", "/v1/jobs", spec);
+  ASSERT_EQ(created.status, 201) << created.text;
+  const std::string id = created.body["id"];
+  ASSERT_TRUE(eventually([&] { return call("GET", "/v1/jobs/" + id).body["generation"] >= 1; }));
+  store_->set_max_bytes(1);  // no more growth
+  // the job waits (RUNNING, saying why), the server says it is degraded, submissions get 507
+  json waiting;
+  ASSERT_TRUE(eventually([&] {
+    waiting = call("GET", "/v1/jobs/" + id).body;
+    return waiting.contains("waiting_for_storage");
+  }));
+  EXPECT_EQ(waiting["state"], "RUNNING");
+  EXPECT_NE(waiting["waiting_for_storage"].get<std::string>().find("full"), std::string::npos)
+      << waiting.dump();
+  const Reply health = call("GET", "/healthz");
+  EXPECT_EQ(health.status, 503);
+  EXPECT_EQ(health.body["status"], "degraded");
+  EXPECT_NE(health.body["reason"].get<std::string>().find("full"), std::string::npos);
+  const int stuck_at = waiting["generation"];
+  Reply refused;
+  for (int i = 0; i < 3 && refused.status != 507; ++i)  // until a submission needs a new page
+    refused = call("POST", "/v1/jobs", quick_spec(2));
+  expect_error(refused, 507, "RESOURCE_EXHAUSTED");
+  EXPECT_EQ(refused.headers.count("Retry-After"), 1u);
+  EXPECT_EQ(call("GET", "/v1/jobs/" + id).body["generation"], stuck_at);  // nothing committed
+
+  store_->set_max_bytes(0);  // space returns
+  const json done = wait_for_state(id, "SUCCEEDED");
+  EXPECT_FALSE(done.contains("waiting_for_storage"));
+  EXPECT_EQ(call("GET", "/healthz").status, 200);
+  const auto ref = reference_run(spec);
+  const Reply gens = call("GET", "/v1/jobs/" + id + "/generations");
+  ASSERT_EQ(gens.body["generations"].size(), ref.size());
+  for (size_t g = 0; g < ref.size(); ++g) {
+    EXPECT_EQ(gens.body["generations"][g]["best"].get<double>(), ref[g].best);
+    EXPECT_EQ(gens.body["generations"][g]["mean"].get<double>(), ref[g].mean);
+  }
+}
+
 TEST_F(ApiTest, HealthArenasAndPresets) {
   start(false);
   EXPECT_EQ(call("GET", "/healthz").body["status"], "ok");
