@@ -268,17 +268,26 @@ json job_to_json(const Experiment& e) {
   return j;
 }
 
+namespace {
+Result<Experiment> builtin_job(const std::string& name, const char* hint) {
+  for (const auto& f : builtin_job_files())
+    if (f.name == name) return parse_job(f.text);
+  Result<Experiment> res;
+  std::string known;
+  for (const auto& f : builtin_job_files()) known += (known.empty() ? "" : ", ") + f.name;
+  res.problems.push_back(
+      {"", "unknown job preset '" + name + "' (built-in: " + known + hint + ")"});
+  return res;
+}
+}  // namespace
+
+Result<Experiment> load_builtin_job(const std::string& name) {
+  return builtin_job(name, "");
+}
+
 Result<Experiment> load_job(const std::string& arg) {
   Result<Experiment> res;
-  if (!names_a_file(arg)) {
-    for (const auto& f : builtin_job_files())
-      if (f.name == arg) return parse_job(f.text);
-    std::string known;
-    for (const auto& f : builtin_job_files()) known += (known.empty() ? "" : ", ") + f.name;
-    res.problems.push_back({"", "unknown job preset '" + arg + "' (built-in: " + known +
-                                    "; or give a path to a .json file)"});
-    return res;
-  }
+  if (!names_a_file(arg)) return builtin_job(arg, "; or give a path to a .json file");
   std::string text;
   if (!read_text_file(arg, "job", text, res.problems)) return res;
   return parse_job(text);

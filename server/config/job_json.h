@@ -27,5 +27,7 @@ nlohmann::json job_to_json(const Experiment& e);
 const std::vector<EmbeddedFile>& builtin_job_files();
 // A preset name or a path to a .json file (as load_arena).
 Result<Experiment> load_job(const std::string& name_or_file);
+// A built-in preset by name only (what requests may name: never a path).
+Result<Experiment> load_builtin_job(const std::string& name);
 
 }  // namespace swarm::config

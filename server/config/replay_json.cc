@@ -106,7 +106,7 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   }
   r.boolean("trajectories", q.trajectories);
   if (pr.empty() && baseline && !q.base && q.job_id.empty()) {
-    auto preset = load_job(q.preset);
+    auto preset = load_builtin_job(q.preset);  // a name, never a path
     if (preset.ok())
       q.base = preset.value;
     else

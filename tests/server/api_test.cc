@@ -595,6 +595,27 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
   expect_error(
       call("POST", "/v1/replays", R"({"job": ")" + id + R"(", "arenas": ["/etc/passwd"]})"), 400,
       "INVALID_ARGUMENT", "arenas[0]");
+  // a preset is a built-in name, never a path: no file is opened (a FIFO or /dev/stdin would
+  // block the thread; any file's existence or content would leak through the error)
+  for (const char* p : {"/etc/passwd", "/dev/stdin", "configs/jobs/report.json", "../report",
+                        "report.json", "nosuch"}) {
+    const Reply r = call("POST", "/v1/replays",
+                         json{{"controller", "braitenberg"},
+                              {"preset", p},
+                              {"arenas", {"empty"}},
+                              {"seeds", {1}},
+                              {"steps", 10}}
+                             .dump());
+    expect_error(r, 400, "INVALID_ARGUMENT", "preset");
+    EXPECT_NE(r.body["error"]["message"].get<std::string>().find("unknown job preset"),
+              std::string::npos)
+        << r.text;
+    EXPECT_EQ(r.body["error"]["message"].get<std::string>().find("root"), std::string::npos);
+  }
+  const Reply named = call("POST", "/v1/replays",
+                           R"({"controller": "braitenberg", "preset": "quick", "arenas": ["empty"],
+                               "seeds": [1], "steps": 10})");
+  EXPECT_EQ(named.status, 201) << named.text;
   expect_error(call("POST", "/v1/replays",
                     R"({"job": ")" + id + R"(", "arenas": ["empty"], "seeds": [-1]})"),
                400, "INVALID_ARGUMENT", "seeds[0]");
