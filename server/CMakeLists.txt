@@ -126,6 +126,7 @@ add_library(swarm_api STATIC
   api/replay_routes.cc
   api/prometheus.cc
   api/resources.cc
+  api/static_files.cc
   api/trial_cache.cc
 )
 target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -49,14 +49,9 @@ void ApiServer::Impl::routes() {
   svr.set_write_timeout(10, 0);
   svr.set_keep_alive_timeout(5);
 
-  svr.set_pre_routing_handler([](const Request& req, Response& res) {
+  svr.set_pre_routing_handler([](const Request&, Response&) {
     t_request_start = std::chrono::steady_clock::now();
     t_request_started = true;
-    // the web root holds the dashboard; its npm tree and package files are not for serving
-    if (req.path.rfind("/node_modules", 0) == 0 || req.path.rfind("/package", 0) == 0) {
-      send_error(res, not_found("no such resource: " + req.path));
-      return httplib::Server::HandlerResponse::Handled;
-    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   svr.set_logger([this](const Request&, const Response& res) {
@@ -131,8 +126,14 @@ void ApiServer::Impl::routes() {
   more_event_routes();
   replay_routes();
 
-  if (!cfg.web_root.empty() && std::filesystem::is_directory(cfg.web_root))
-    svr.set_mount_point("/", cfg.web_root);
+  // last: every other GET is the dashboard's (static_files.h says what is served)
+  svr.Get(R"(/.*)", [this](const Request& req, Response& res) {
+    auto file = web.find(req.path);
+    if (!file) return send_error(res, not_found("no such resource: " + req.path));
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Content-Type-Options", "nosniff");
+    res.set_content(std::move(file->body), file->content_type);
+  });
 }
 
 std::string ApiServer::Impl::metrics_text() {

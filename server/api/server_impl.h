@@ -12,6 +12,7 @@
 #include "api/http_util.h"
 #include "api/prometheus.h"
 #include "api/resources.h"
+#include "api/static_files.h"
 #include "api/trial_cache.h"
 #include "config/genome_json.h"
 #include "store/trial_record_codec.h"
@@ -34,10 +35,11 @@ struct ApiServer::Impl {
   std::mutex map_mu;
   std::deque<std::pair<std::string, std::string>> map_cache;  // "job/generation" -> JSON text
   TrialCache trials{kTrialCacheBytes};
+  StaticFiles web;
 
   Impl(const config::ServerConfig& c, store::Store& s, jobs::JobManager& j, jobs::ReplayRunner& r,
        jobs::EventHub& h, const dds::Publisher* d, render::RenderService* rs)
-      : cfg(c), store(s), jobs(j), replays(r), hub(h), dds(d), renderer(rs) {}
+      : cfg(c), store(s), jobs(j), replays(r), hub(h), dds(d), renderer(rs), web(c.web_root) {}
 
   using Handler = std::function<void(const Request&, Response&)>;
   Handler wrap(Handler f) {

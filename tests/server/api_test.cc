@@ -766,6 +766,16 @@ TEST_F(ApiTest, TheJobListStreamsChanges) {
   EXPECT_EQ(call("GET", "/node_modules/uplot/package.json").status, 404);
   EXPECT_EQ(call("GET", "/package.json").status, 404);
   EXPECT_EQ(call("GET", "/package-lock.json").status, 404);
+  // the deny list holds after normalisation
+  for (const char* p : {"/./package.json", "//node_modules/uplot/package.json",
+                        "/css/../package.json", "/js/%2e%2e/package.json"}) {
+    const Reply r = call("GET", p);
+    EXPECT_EQ(r.status, 404) << p;
+    EXPECT_EQ(r.body["error"]["status"], "NOT_FOUND") << p;
+  }
+  EXPECT_EQ(call("GET", "/").text.find("<!DOCTYPE html>") != std::string::npos ||
+                call("GET", "/").text.find("<html") != std::string::npos,
+            true);
   const Reply up = call("GET", "/../CMakeLists.txt");
   EXPECT_TRUE(up.status == 404 || up.status == 400) << up.status;
   const Reply up2 = call("GET", "/%2e%2e/CMakeLists.txt");
