@@ -1,6 +1,8 @@
 // The server itself: construction, binding, the routes table, health, metrics and the catalogue.
 #include "api/server_impl.h"
 
+#include <sys/socket.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +13,8 @@
 namespace swarm::api {
 
 namespace {
+constexpr int kListenBacklog = 1024;  // the kernel caps it at net.core.somaxconn
+constexpr int kKeepAliveMaxRequests = 1000;
 thread_local std::chrono::steady_clock::time_point t_request_start;
 thread_local bool t_request_started = false;
 }  // namespace
@@ -28,8 +32,22 @@ ApiServer::~ApiServer() {
 
 int ApiServer::bind() {
   auto& svr = impl_->svr;
-  if (impl_->cfg.port == 0) return svr.bind_to_any_port(impl_->cfg.bind);
-  return svr.bind_to_port(impl_->cfg.bind, impl_->cfg.port) ? impl_->cfg.port : -1;
+  // Exclusive: SO_REUSEADDR only (restarts need it) and no SO_REUSEPORT, which cpp-httplib sets
+  // by default and which lets a second server on the port take half the connections. The
+  // socket is kept to widen the listen backlog below.
+  int sock = -1;
+  svr.set_socket_options([&sock](socket_t fd) {
+    int yes = 1;
+    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    sock = fd;
+  });
+  const int port = impl_->cfg.port == 0 ? svr.bind_to_any_port(impl_->cfg.bind)
+                   : svr.bind_to_port(impl_->cfg.bind, impl_->cfg.port) ? impl_->cfg.port
+                                                                        : -1;
+  // Debian's compiled cpp-httplib listens with a backlog of 5: bursts of reconnects overflowed
+  // it (each overflow a 1 s or 3 s SYN retry for the client). listen() again widens it.
+  if (port > 0 && sock >= 0) ::listen(sock, kListenBacklog);
+  return port;
 }
 
 void ApiServer::serve() {
@@ -48,6 +66,8 @@ void ApiServer::Impl::routes() {
   svr.set_read_timeout(10, 0);
   svr.set_write_timeout(10, 0);
   svr.set_keep_alive_timeout(5);
+  // (the default, 5 requests per connection, made busy clients reconnect all the time)
+  svr.set_keep_alive_max_count(kKeepAliveMaxRequests);
 
   svr.set_pre_routing_handler([](const Request&, Response&) {
     t_request_start = std::chrono::steady_clock::now();

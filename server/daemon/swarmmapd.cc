@@ -109,7 +109,9 @@ int run(const std::vector<std::string>& argv) {
   api::ApiServer server(cfg, *db, manager, replays, hub, publisher.get(), &renderer);
   const int port = server.bind();
   if (port < 0) {
-    std::fprintf(stderr, "swarmmapd: cannot listen on %s:%d (in use, or not an address here)\n",
+    std::fprintf(stderr,
+                 "swarmmapd: cannot listen on %s port %d: the port is in use (another server?) or "
+                 "the address is not one of this machine's\n",
                  cfg.bind.c_str(), cfg.port);
     return cli::kExitFailure;
   }

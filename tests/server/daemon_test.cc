@@ -1,8 +1,14 @@
 // Tests for server/daemon: swarmmapd as a process. Killed with SIGKILL in the middle of a job,
 // or stopped with SIGINT, it resumes at the next start and ends with exactly the history of an
 // uninterrupted `swarmmap evolve` of the same spec. Bad start-ups fail with a clear message.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <httplib.h>
+#include <algorithm>
 
 #include <chrono>
 #include <filesystem>
@@ -33,14 +39,15 @@ class Daemon : public swarm::testing::ChildProcess {
   static std::vector<std::string> args(const fs::path& data_dir,
                                        const std::vector<std::string>& extra) {
     std::vector<std::string> a = {swarm::testing::binary("swarmmapd"),
-                                  "--port",
-                                  "0",
                                   "--data-dir",
                                   data_dir.string(),
                                   "--workers",
                                   "2",
                                   "--dds",
                                   "off"};
+    // any free port unless the test names one (a flag given twice is refused)
+    if (std::find(extra.begin(), extra.end(), "--port") == extra.end())
+      a.insert(a.end(), {"--port", "0"});
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -208,6 +215,7 @@ TEST(Daemon, BadStartupsFailWithAClearMessage) {
     Daemon d(temp_path("port"), log, {"--port", "99999"});
     EXPECT_EQ(d.exit_code(30), 2);
     EXPECT_NE(d.log().find("--port"), std::string::npos) << d.log();
+    EXPECT_EQ(d.log().find("given twice"), std::string::npos) << d.log();
   }
   {
     const fs::path log = temp_path("config_log");
@@ -222,6 +230,32 @@ TEST(Daemon, BadStartupsFailWithAClearMessage) {
     Daemon second(data, temp_path("twice_log2"));
     EXPECT_EQ(second.exit_code(30), 1);
     EXPECT_NE(second.log().find("in use by another swarmmapd"), std::string::npos) << second.log();
+  }
+  {
+    // a second server on a port in use exits 1 naming it (no SO_REUSEPORT: it took half the
+    // connections before), and the first goes on serving
+    // (both on a named port: the kernel already refuses a port that the first got from port 0)
+    const int free_port = [] {
+      const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+      sockaddr_in a{};
+      a.sin_family = AF_INET;
+      a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      socklen_t len = sizeof a;
+      ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+      ::close(fd);
+      return static_cast<int>(ntohs(a.sin_port));
+    }();
+    Daemon first(temp_path("port_a"), temp_path("port_a_log"),
+                 {"--port", std::to_string(free_port)});
+    const int port = first.wait_for_port();
+    ASSERT_EQ(port, free_port);
+    Daemon second(temp_path("port_b"), temp_path("port_b_log"), {"--port", std::to_string(port)});
+    EXPECT_EQ(second.exit_code(30), 1);
+    EXPECT_NE(second.log().find("port " + std::to_string(port) + ": the port is in use"),
+              std::string::npos)
+        << second.log();
+    EXPECT_EQ(get(port, "/healthz").value("status", ""), "ok");
   }
 }
 
