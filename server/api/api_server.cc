@@ -69,9 +69,17 @@ void ApiServer::Impl::routes() {
   // (the default, 5 requests per connection, made busy clients reconnect all the time)
   svr.set_keep_alive_max_count(kKeepAliveMaxRequests);
 
-  svr.set_pre_routing_handler([](const Request&, Response&) {
+  svr.set_pre_routing_handler([this](const Request& req, Response& res) {
     t_request_start = std::chrono::steady_clock::now();
     t_request_started = true;
+    // Before the body is read: a body the server would refuse is refused at once, instead of
+    // after the read timeout (a POST without Content-Length waited 10 s for a 400), and the
+    // connection is closed since its body was not read.
+    if (auto refusal = refuse_before_body(req, cfg.limits.max_body_bytes)) {
+      send_error(res, *refusal);
+      res.set_header("Connection", "close");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   svr.set_logger([this](const Request&, const Response& res) {

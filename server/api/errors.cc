@@ -12,6 +12,7 @@ const char* status_name(int code, bool aborted) {
       return "UNIMPLEMENTED";
     case 409:
       return aborted ? "ABORTED" : "FAILED_PRECONDITION";
+    case 411:
     case 413:
       return "INVALID_ARGUMENT";
     case 429:

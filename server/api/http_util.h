@@ -45,6 +45,34 @@ struct Conflict {
   bool aborted = false;
 };
 
+// What a request's headers already say is wrong with its body (nullopt: read it): a method
+// with a body needs Content-Length (or chunked transfer), which must be a plain decimal number.
+// A body over the limit is still read and dropped by cpp-httplib before its 413, so that the
+// client, still sending, gets the answer instead of a reset; one announced far over it (more
+// than 4x: no client sends that by mistake, and dropping it would hold a thread as long as the
+// sender likes) is refused at once.
+inline std::optional<ApiError> refuse_before_body(const Request& req, size_t max_body_bytes) {
+  const bool has_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
+  const bool chunked = req.has_header("Transfer-Encoding");
+  if (!req.has_header("Content-Length")) {
+    if (has_body && !chunked)
+      return ApiError{411, "Content-Length required (0 for an action without a body)", {}};
+    return std::nullopt;
+  }
+  const std::string v = req.get_header_value("Content-Length");
+  uint64_t n = 0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), n);
+  if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size())
+    return ApiError{
+        400, "Content-Length must be a decimal number of bytes, got '" + v.substr(0, 32) + "'", {}};
+  if (n / 4 > max_body_bytes)
+    return ApiError{413,
+                    "request body of " + v + " bytes is larger than the server's limit of " +
+                        std::to_string(max_body_bytes),
+                    {}};
+  return std::nullopt;
+}
+
 // Strict non-negative integer query parameters; absent = fallback.
 inline int64_t query_int(const Request& req, const char* name, int64_t fallback, int64_t lo,
                          int64_t hi) {

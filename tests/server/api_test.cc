@@ -2,8 +2,11 @@
 // transitions, paging, events, replays), against the engine run directly.
 #include "api/api_server.h"
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -208,6 +211,57 @@ TEST_F(ApiTest, AFullStorageMakesTheJobWaitAndItGoesOnWithTheSameHistory) {
     EXPECT_EQ(gens.body["generations"][g]["best"].get<double>(), ref[g].best);
     EXPECT_EQ(gens.body["generations"][g]["mean"].get<double>(), ref[g].mean);
   }
+}
+
+// Sends raw bytes on a fresh connection and returns what the server answers until it closes
+// (or 30 s pass).
+std::string raw_exchange(int port, const std::string& bytes) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return "";
+  }
+  timeval tv{30, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) {
+    out.append(buf, static_cast<size_t>(n));
+    const size_t end = out.find("\r\n\r\n");
+    if (end == std::string::npos) continue;
+    const size_t cl = out.find("Content-Length: ");
+    const size_t body = cl == std::string::npos || cl > end ? 0 : std::stoul(out.substr(cl + 16));
+    if (out.size() >= end + 4 + body) break;
+  }
+  ::close(fd);
+  return out;
+}
+
+TEST_F(ApiTest, BodiesTheServerWouldRefuseAreRefusedBeforeTheyAreRead) {
+  start(false);
+  // no Content-Length on a POST: 411 at once (it waited for the read timeout, then said 400)
+  std::string r = raw_exchange(port_, "POST /v1/jobs/job-000001:pause HTTP/1.1\r\nHost: x\r\n\r\n");
+  EXPECT_EQ(r.rfind("HTTP/1.1 411", 0), 0u) << r;
+  EXPECT_NE(r.find("Content-Length required"), std::string::npos) << r;
+  // a body announced larger than the limit, and never sent: 413 naming the limit, then closed
+  r = raw_exchange(port_,
+                   "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 99999999999\r\n\r\n");
+  EXPECT_EQ(r.rfind("HTTP/1.1 413", 0), 0u) << r;
+  EXPECT_NE(r.find("limit of 1048576"), std::string::npos) << r;
+  // not a number
+  r = raw_exchange(port_, "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 1e15\r\n\r\n");
+  EXPECT_EQ(r.rfind("HTTP/1.1 400", 0), 0u) << r;
+  EXPECT_NE(r.find("Content-Length must be a decimal number"), std::string::npos) << r;
+  // Content-Length: 0 is an action without a body, as before
+  r = raw_exchange(port_,
+                   "POST /v1/jobs/job-000001:pause HTTP/1.1\r\nHost: x\r\nContent-Length: "
+                   "0\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(r.rfind("HTTP/1.1 404", 0), 0u) << r;
 }
 
 TEST_F(ApiTest, HealthArenasAndPresets) {
