@@ -6,6 +6,62 @@
 
 namespace swarm::api {
 
+namespace {
+// A stream says something at least this often, so that a client that left is noticed (by the
+// failed write) within it, whatever the job does.
+constexpr auto kHeartbeat = std::chrono::seconds(5);
+
+// Writes a stream's events and remembers when it last wrote.
+class SseWriter {
+ public:
+  explicit SseWriter(httplib::DataSink& sink) : sink_(sink) {}
+  bool send(const std::string& text) {
+    last_ = std::chrono::steady_clock::now();
+    return sink_.write(text.data(), text.size());
+  }
+  // A comment line when the stream has been quiet for a heartbeat; false when the client left.
+  bool heartbeat() {
+    if (std::chrono::steady_clock::now() - last_ < kHeartbeat) return true;
+    return send(": keep-alive\n\n");
+  }
+
+ private:
+  httplib::DataSink& sink_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+}  // namespace
+
+void ApiServer::Impl::open_stream(const Request& req, Response& res) {
+  std::lock_guard<std::mutex> lock(streams_mu);
+  const int per_client = cfg.limits.max_event_streams_per_client;
+  int& mine = client_streams[req.remote_addr];
+  if (streams.load() >= cfg.limits.max_event_streams || mine >= per_client) {
+    if (mine == 0) client_streams.erase(req.remote_addr);
+    // closed after the answer: a refused client must not hold an HTTP thread while it idles
+    res.set_header("Connection", "close");
+    res.set_header("Retry-After", "2");
+    throw ApiError{429,
+                   streams.load() >= cfg.limits.max_event_streams
+                       ? "too many open event streams (limits.max_event_streams = " +
+                             std::to_string(cfg.limits.max_event_streams) + "); retry later"
+                       : "too many event streams from this client "
+                         "(limits.max_event_streams_per_client = " +
+                             std::to_string(per_client) + ")",
+                   {}};
+  }
+  ++mine;
+  ++streams;
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("X-Accel-Buffering", "no");
+}
+
+void ApiServer::Impl::close_stream(const std::string& client) {
+  std::lock_guard<std::mutex> lock(streams_mu);
+  --streams;
+  auto it = client_streams.find(client);
+  if (it != client_streams.end() && --it->second <= 0) client_streams.erase(it);
+}
+
 void ApiServer::Impl::events_route() {
   svr.Get(
       std::string("/v1/jobs/") + kId + "/events", wrap([this](const Request& req, Response& res) {
@@ -17,21 +73,14 @@ void ApiServer::Impl::events_route() {
           const auto r = std::from_chars(v.data(), v.data() + v.size(), last);
           if (r.ec == std::errc() && r.ptr == v.data() + v.size() && last >= 0) from = last + 1;
         }
-        const int max_streams = cfg.limits.max_event_streams;
-        if (++streams > max_streams) {
-          --streams;
-          throw ApiError{429, "too many open event streams; retry later", {}};
-        }
-        res.set_header("Cache-Control", "no-cache");
-        res.set_header("X-Accel-Buffering", "no");
+        open_stream(req, res);
         const std::string id = j.id;
         res.set_chunked_content_provider(
             "text/event-stream",
             [this, id, next = from, last_state = std::string()](size_t,
                                                                 httplib::DataSink& sink) mutable {
-              auto send = [&](const std::string& text) {
-                return sink.write(text.data(), text.size());
-              };
+              SseWriter out(sink);
+              auto send = [&](const std::string& text) { return out.send(text); };
               // a retry hint for EventSource, then the backlog, then live events
               if (!send("retry: 2000\n\n")) return false;
               for (;;) {
@@ -62,36 +111,29 @@ void ApiServer::Impl::events_route() {
                   send("event: end\ndata: {}\n\n");
                   break;
                 }
-                if (hub.wait(id, seen, std::chrono::seconds(15)) == seen && !hub.is_shutdown()) {
-                  if (!send(": keep-alive\n\n")) return false;
-                }
+                hub.wait(id, seen, kHeartbeat);
+                // (also while generations come that this client skips: Last-Event-ID ahead)
+                if (!hub.is_shutdown() && !out.heartbeat()) return false;
               }
               sink.done();
               return true;
             },
-            [this](bool) { --streams; });
+            [this, client = req.remote_addr](bool) { close_stream(client); });
       }));
 }
 
 // The other event streams: every job (the dashboard's list) and one replay. Both re-read the
 // store when the hub says something changed, like the job stream.
 void ApiServer::Impl::more_event_routes() {
-  auto open_stream = [this](Response& res) {
-    if (++streams > cfg.limits.max_event_streams) {
-      --streams;
-      throw ApiError{429, "too many open event streams; retry later", {}};
-    }
-    res.set_header("Cache-Control", "no-cache");
-    res.set_header("X-Accel-Buffering", "no");
-  };
   svr.Get(
-      "/v1/events", wrap([this, open_stream](const Request& req, Response& res) {
+      "/v1/events", wrap([this](const Request& req, Response& res) {
         const int size = page_size(req, cfg.limits);
-        open_stream(res);
+        open_stream(req, res);
         res.set_chunked_content_provider(
             "text/event-stream",
             [this, size](size_t, httplib::DataSink& sink) {
-              auto send = [&](const std::string& t) { return sink.write(t.data(), t.size()); };
+              SseWriter out(sink);
+              auto send = [&](const std::string& t) { return out.send(t); };
               if (!send("retry: 2000\n\n")) return false;
               while (!hub.is_shutdown()) {
                 const uint64_t seen = hub.version(jobs::EventHub::kAny);
@@ -100,8 +142,8 @@ void ApiServer::Impl::more_event_routes() {
                   list.push_back(job_resource(j, false));
                 const json body = {{"jobs", list}, {"total_size", store.count_jobs(std::nullopt)}};
                 if (!send("event: jobs\ndata: " + body.dump() + "\n\n")) return false;
-                if (hub.wait(jobs::EventHub::kAny, seen, std::chrono::seconds(15)) == seen) {
-                  if (!hub.is_shutdown() && !send(": keep-alive\n\n")) return false;
+                if (hub.wait(jobs::EventHub::kAny, seen, kHeartbeat) == seen) {
+                  if (!hub.is_shutdown() && !out.heartbeat()) return false;
                 } else {
                   // a burst of changes (generations of quick jobs) becomes one update
                   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -110,17 +152,18 @@ void ApiServer::Impl::more_event_routes() {
               sink.done();
               return true;
             },
-            [this](bool) { --streams; });
+            [this, client = req.remote_addr](bool) { close_stream(client); });
       }));
   svr.Get(std::string("/v1/replays/") + kId + "/events",
-          wrap([this, open_stream](const Request& req, Response& res) {
+          wrap([this](const Request& req, Response& res) {
             const std::string id = req.matches[1];
             if (!store.replay(id)) throw not_found("replay " + id);
-            open_stream(res);
+            open_stream(req, res);
             res.set_chunked_content_provider(
                 "text/event-stream",
                 [this, id, last = std::string()](size_t, httplib::DataSink& sink) mutable {
-                  auto send = [&](const std::string& t) { return sink.write(t.data(), t.size()); };
+                  SseWriter out(sink);
+                  auto send = [&](const std::string& t) { return out.send(t); };
                   if (!send("retry: 2000\n\n")) return false;
                   while (!hub.is_shutdown()) {
                     const uint64_t seen = hub.version(id);
@@ -136,14 +179,13 @@ void ApiServer::Impl::more_event_routes() {
                       send("event: end\ndata: {}\n\n");
                       break;
                     }
-                    if (hub.wait(id, seen, std::chrono::seconds(15)) == seen &&
-                        !hub.is_shutdown() && !send(": keep-alive\n\n"))
-                      return false;
+                    hub.wait(id, seen, kHeartbeat);
+                    if (!hub.is_shutdown() && !out.heartbeat()) return false;
                   }
                   sink.done();
                   return true;
                 },
-                [this](bool) { --streams; });
+                [this, client = req.remote_addr](bool) { close_stream(client); });
           }));
 }
 

@@ -7,6 +7,7 @@
 #include <functional>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 
 #include "api/api_server.h"
 #include "api/http_util.h"
@@ -32,6 +33,8 @@ struct ApiServer::Impl {
   httplib::Server svr;
   HttpMetrics http;
   std::atomic<int> streams{0};
+  std::mutex streams_mu;                                // guards client_streams (and the checks)
+  std::unordered_map<std::string, int> client_streams;  // open streams per remote address
   std::mutex map_mu;
   std::deque<std::pair<std::string, std::string>> map_cache;  // "job/generation" -> JSON text
   TrialCache trials{kTrialCacheBytes};
@@ -119,6 +122,9 @@ struct ApiServer::Impl {
                 std::function<render::Image(render::GlRenderer&)> draw);
   void jobs_routes();
   void job_result_routes();
+  // Counts an event stream in (429 beyond the limits, in all or per client) and out.
+  void open_stream(const Request& req, Response& res);
+  void close_stream(const std::string& client);
   void events_route();
   void more_event_routes();
   void replay_routes();

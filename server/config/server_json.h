@@ -15,9 +15,10 @@ struct ServerLimits {
   int max_queued_jobs = 100;        // then POST /v1/jobs gets 429
   int max_page_size = 1000;
   int default_page_size = 50;
-  int max_event_streams = 32;           // concurrent SSE clients; more get 429
-  int max_replay_runs = 100;            // arenas x seeds in one replay
-  double max_replay_robot_steps = 5e7;  // robots x steps x runs in one replay
+  int max_event_streams = 32;            // concurrent SSE clients; more get 429
+  int max_event_streams_per_client = 8;  // from one remote address
+  int max_replay_runs = 100;             // arenas x seeds in one replay
+  double max_replay_robot_steps = 5e7;   // robots x steps x runs in one replay
   int max_queued_replays = 100;
   int http_threads = 48;  // connections served at once (SSE streams hold one each)
   int max_png_px = 4096;  // reserved for rendered images

@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -515,6 +516,66 @@ TEST_F(ApiTest, ActionsFollowTheLegalTransitions) {
   EXPECT_EQ(call("DELETE", job).status, 200);
   expect_error(call("GET", job), 404, "NOT_FOUND");
   expect_error(call("DELETE", job), 404, "NOT_FOUND");
+}
+
+// The server's count of open event streams (from /metrics).
+int open_streams(httplib::Client& c) {
+  auto r = c.Get("/metrics");
+  if (!r) return -1;
+  const std::string key = "\nswarmmap_event_streams ";
+  const size_t at = r->body.find(key);
+  return at == std::string::npos ? -1 : std::stoi(r->body.substr(at + key.size()));
+}
+
+TEST_F(ApiTest, EventStreamsBeatWhileQuietAndAreCountedPerClient) {
+  config::ServerConfig cfg;
+  cfg.limits.max_event_streams_per_client = 3;
+  start(true, cfg);
+  const std::string id = call("POST", "/v1/jobs", quick_spec(400, 300)).body["id"];
+  wait_for_state(id, "RUNNING");
+  // a client far ahead (Last-Event-ID) gets no generation, but a heartbeat all the same: the
+  // stream writes, so a client that left is noticed
+  {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(30, 0);
+    std::string text;
+    c.Get(("/v1/jobs/" + id + "/events").c_str(), {{"Last-Event-ID", "1000000"}},
+          [&](const char* d, size_t n) {
+            text.append(d, n);
+            return text.find(": keep-alive") == std::string::npos;
+          });
+    EXPECT_NE(text.find(": keep-alive"), std::string::npos) << text;
+    EXPECT_EQ(text.find("event: generation"), std::string::npos) << text;
+  }
+  // ... and its slot is given back (the write to the departed client fails)
+  httplib::Client metrics("127.0.0.1", port_);
+  EXPECT_TRUE(eventually([&] { return open_streams(metrics) == 0; }, 60));
+  // three streams from this client are served; the fourth gets 429 and its connection closed
+  std::atomic<bool> quit{false};
+  std::atomic<int> opened{0};
+  std::vector<std::thread> holders;
+  for (int k = 0; k < 3; ++k)
+    holders.emplace_back([&] {
+      httplib::Client c("127.0.0.1", port_);
+      c.set_read_timeout(30, 0);
+      bool counted = false;
+      c.Get("/v1/events", [&](const char*, size_t) {
+        if (!counted) ++opened, counted = true;
+        return !quit.load();
+      });
+    });
+  ASSERT_TRUE(eventually([&] { return opened.load() == 3; }));
+  const Reply refused = call("GET", "/v1/events");
+  expect_error(refused, 429, "RESOURCE_EXHAUSTED");
+  EXPECT_NE(refused.body["error"]["message"].get<std::string>().find("per_client"),
+            std::string::npos);
+  bool closes = false;
+  for (const auto& [k, v] : refused.headers) closes = closes || (k == "Connection" && v == "close");
+  EXPECT_TRUE(closes);
+  quit = true;
+  for (auto& t : holders) t.join();
+  EXPECT_TRUE(eventually([&] { return open_streams(metrics) == 0; }, 60));
+  call("POST", "/v1/jobs/" + id + ":cancel", "{}");
 }
 
 TEST_F(ApiTest, AFullQueueRefusesWith429) {
