@@ -125,6 +125,7 @@ add_library(swarm_api STATIC
   api/job_routes.cc
   api/replay_routes.cc
   api/prometheus.cc
+  api/request_guard.cc
   api/resources.cc
   api/static_files.cc
   api/trial_cache.cc

@@ -1,4 +1,5 @@
 // The server itself: construction, binding, the routes table, health, metrics and the catalogue.
+#include "api/request_guard.h"
 #include "api/server_impl.h"
 
 #include <sys/socket.h>
@@ -59,6 +60,8 @@ void ApiServer::stop() {
 }
 
 void ApiServer::Impl::routes() {
+  // bound to a loopback address: only loopback Host names are served (DNS rebinding)
+  loopback_only = is_loopback_host(cfg.bind) || cfg.bind == "::1";
   const int threads = cfg.limits.http_threads;
   svr.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   svr.set_tcp_nodelay(true);
@@ -78,6 +81,10 @@ void ApiServer::Impl::routes() {
     if (auto refusal = refuse_before_body(req, cfg.limits.max_body_bytes)) {
       send_error(res, *refusal);
       res.set_header("Connection", "close");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (auto refusal = refuse_cross_site(req, loopback_only)) {
+      send_error(res, *refusal);
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;

@@ -6,6 +6,8 @@ const char* status_name(int code, bool aborted) {
   switch (code) {
     case 400:
       return "INVALID_ARGUMENT";
+    case 403:
+      return "PERMISSION_DENIED";
     case 404:
       return "NOT_FOUND";
     case 405:
@@ -14,6 +16,8 @@ const char* status_name(int code, bool aborted) {
       return aborted ? "ABORTED" : "FAILED_PRECONDITION";
     case 411:
     case 413:
+    case 415:
+    case 421:
       return "INVALID_ARGUMENT";
     case 429:
       return "RESOURCE_EXHAUSTED";

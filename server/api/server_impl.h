@@ -39,6 +39,7 @@ struct ApiServer::Impl {
   std::deque<std::pair<std::string, std::string>> map_cache;  // "job/generation" -> JSON text
   TrialCache trials{kTrialCacheBytes};
   StaticFiles web;
+  bool loopback_only = true;  // set by routes() from the bind address
 
   Impl(const config::ServerConfig& c, store::Store& s, jobs::JobManager& j, jobs::ReplayRunner& r,
        jobs::EventHub& h, const dds::Publisher* d, render::RenderService* rs)

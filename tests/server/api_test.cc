@@ -246,23 +246,59 @@ std::string raw_exchange(int port, const std::string& bytes) {
 TEST_F(ApiTest, BodiesTheServerWouldRefuseAreRefusedBeforeTheyAreRead) {
   start(false);
   // no Content-Length on a POST: 411 at once (it waited for the read timeout, then said 400)
-  std::string r = raw_exchange(port_, "POST /v1/jobs/job-000001:pause HTTP/1.1\r\nHost: x\r\n\r\n");
+  std::string r =
+      raw_exchange(port_, "POST /v1/jobs/job-000001:pause HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
   EXPECT_EQ(r.rfind("HTTP/1.1 411", 0), 0u) << r;
   EXPECT_NE(r.find("Content-Length required"), std::string::npos) << r;
   // a body announced larger than the limit, and never sent: 413 naming the limit, then closed
-  r = raw_exchange(port_,
-                   "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 99999999999\r\n\r\n");
+  r = raw_exchange(
+      port_, "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 99999999999\r\n\r\n");
   EXPECT_EQ(r.rfind("HTTP/1.1 413", 0), 0u) << r;
   EXPECT_NE(r.find("limit of 1048576"), std::string::npos) << r;
   // not a number
-  r = raw_exchange(port_, "POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 1e15\r\n\r\n");
+  r = raw_exchange(port_,
+                   "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 1e15\r\n\r\n");
   EXPECT_EQ(r.rfind("HTTP/1.1 400", 0), 0u) << r;
   EXPECT_NE(r.find("Content-Length must be a decimal number"), std::string::npos) << r;
   // Content-Length: 0 is an action without a body, as before
   r = raw_exchange(port_,
-                   "POST /v1/jobs/job-000001:pause HTTP/1.1\r\nHost: x\r\nContent-Length: "
-                   "0\r\nConnection: close\r\n\r\n");
+                   "POST /v1/jobs/job-000001:pause HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: "
+                   "0\r\nContent-Type: application/json\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(r.rfind("HTTP/1.1 404", 0), 0u) << r;
+}
+
+TEST_F(ApiTest, OtherPagesCannotActAndRebindingIsRefused) {
+  start(false);
+  const std::string spec = quick_spec(2);
+  auto post = [&](const httplib::Headers& h, const std::string& type) {
+    auto c = client();
+    auto r = c.Post("/v1/jobs", h, spec, type.c_str());
+    Reply out;
+    if (r) out = {r->status, json::parse(r->body, nullptr, false), r->body, r->headers};
+    return out;
+  };
+  // a cross-site form post: text/plain with a foreign Origin (it got 201 before)
+  expect_error(post({{"Origin", "http://evil.example"}}, "text/plain"), 403, "PERMISSION_DENIED");
+  // the same origin but not JSON (what a form can send without a preflight)
+  expect_error(post({}, "text/plain"), 415, "INVALID_ARGUMENT");
+  expect_error(post({}, "application/x-www-form-urlencoded"), 415, "INVALID_ARGUMENT");
+  // a rebound DNS name pointing at us: its Host is not a loopback name (reads too)
+  expect_error(post({{"Host", "evil.example:8080"}}, "application/json"), 421, "INVALID_ARGUMENT");
+  auto c = client();
+  auto got = c.Get("/v1/jobs", {{"Host", "evil.example"}});
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->status, 421);
+  // a DELETE from another origin
+  auto del = c.Delete("/v1/jobs/job-000001", {{"Origin", "http://evil.example"}});
+  ASSERT_TRUE(del);
+  EXPECT_EQ(del->status, 403);
+  // this server's own pages (same Origin as Host), tools without Origin, JSON: served
+  const std::string self = "http://127.0.0.1:" + std::to_string(port_);
+  EXPECT_EQ(post({{"Origin", self}}, "application/json").status, 201);
+  EXPECT_EQ(post({}, "application/json; charset=utf-8").status, 201);
+  auto local = c.Get("/v1/jobs", {{"Host", "localhost:" + std::to_string(port_)}});
+  ASSERT_TRUE(local);
+  EXPECT_EQ(local->status, 200);
 }
 
 TEST_F(ApiTest, HealthArenasAndPresets) {

@@ -23,7 +23,7 @@ const base = await new Promise((resolve) => {
 const spec = { schema_version: 1, arena: 'empty', swarm: { robots: 1 },
   evolution: { population: 2, elite: 0, generations: 1 }, evaluation: { trials: 1, steps: 1 } };
 for (let k = 0; k < 100; ++k)
-  await fetch(`${base}/v1/jobs`, { method: 'POST', body: JSON.stringify({ ...spec, name: `load-${k}` }) });
+  await fetch(`${base}/v1/jobs`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ ...spec, name: `load-${k}` }) });
 for (;;) {
   const list = await (await fetch(`${base}/v1/jobs?filter=state=SUCCEEDED&page_size=1`)).json();
   if (list.total_size === 100) break;

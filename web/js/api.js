@@ -1,6 +1,9 @@
 // Talking to swarmmapd: JSON in and out, AIP-193 errors turned into messages and field details.
 export async function api(method, path, body) {
   const init = { method, headers: {} };
+  // the server takes POSTs only as JSON, also actions without a body (a defence against other
+  // pages' cross-site form posts)
+  if (method === 'POST') init.headers['Content-Type'] = 'application/json';
   if (body !== undefined) {
     init.body = typeof body === 'string' ? body : JSON.stringify(body);
     init.headers['Content-Type'] = 'application/json';
