@@ -160,9 +160,32 @@ int run(const std::vector<std::string>& argv) {
 
 }  // namespace
 
+constexpr const char* kHelp =
+    "swarmmapd: the swarmmap job server (REST API, event streams, dashboard, DDS)\n"
+    "\n"
+    "  --config FILE        server config (JSON, see configs/server.json); flags override it\n"
+    "  --bind ADDR          address to listen on (default 127.0.0.1)\n"
+    "  --port N             port (default 8080; 0 = any free port, printed at start)\n"
+    "  --data-dir DIR       where the database lives (default ./data)\n"
+    "  --workers N          evaluation threads (default 0 = all cores)\n"
+    "  --max-running-jobs N jobs evolving at once (default 1)\n"
+    "  --web-root DIR       the dashboard's files (default web)\n"
+    "  --submit PRESET      submit a built-in preset or a job file at start (once)\n"
+    "  --dds on|off         publish progress, maps and poses over DDS (default on)\n"
+    "  --dds-domain N       DDS domain id (default 0)\n"
+    "  --dds-config URI     Cyclone DDS configuration\n"
+    "\n"
+    "exit codes: 0 after a clean stop (SIGINT, SIGTERM), 1 when the data directory or the port\n"
+    "cannot be used, 2 for bad flags or config";
+
 int main(int argc, char** argv) {
   try {
-    return run(std::vector<std::string>(argv + 1, argv + argc));
+    const std::vector<std::string> argv_list(argv + 1, argv + argc);
+    if (argv_list.size() == 1 && (argv_list[0] == "--help" || argv_list[0] == "-h")) {
+      std::cout << kUsage << "\n\n" << kHelp << "\n";
+      return 0;
+    }
+    return run(argv_list);
   } catch (const swarm::cli::UsageError& e) {
     std::cerr << "swarmmapd: " << e.what() << "\n" << kUsage << "\n";
     return swarm::cli::kExitUsage;

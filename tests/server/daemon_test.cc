@@ -199,6 +199,16 @@ TEST(Daemon, SubmitFlagIsIdempotentAcrossRestarts) {
   EXPECT_NE(second_log.find("already have job job-000001"), std::string::npos) << second_log;
 }
 
+TEST(Daemon, HelpListsEveryFlagAndExitsZero) {
+  swarm::testing::ChildProcess help({swarm::testing::binary("swarmmapd"), "--help"},
+                                    temp_path("help_log"));
+  EXPECT_EQ(help.exit_code(30), 0);
+  for (const char* flag :
+       {"--config", "--bind", "--port", "--data-dir", "--workers", "--max-running-jobs",
+        "--web-root", "--submit", "--dds ", "--dds-domain", "--dds-config", "exit codes"})
+    EXPECT_NE(help.log().find(flag), std::string::npos) << flag << " in\n" << help.log();
+}
+
 TEST(Daemon, BadStartupsFailWithAClearMessage) {
   {
     const fs::path data = temp_path("garbage");
