@@ -30,14 +30,14 @@ constexpr const char* kUsage =
     "usage: swarmmapd [--config FILE] [--bind ADDR] [--port N] [--data-dir DIR] "
     "[--workers N]\n"
     "                 [--max-running-jobs N] [--web-root DIR] [--submit PRESET]\n"
-    "                 [--dds on|off] [--dds-domain N] [--dds-config URI]";
+    "                 [--dds on|off] [--dds-domain N] [--dds-config URI] [--init]";
 
 int run(const std::vector<std::string>& argv) {
   using namespace swarm;
   const cli::Args args(argv,
                        {"config", "bind", "port", "data-dir", "workers", "max-running-jobs",
                         "web-root", "submit", "dds", "dds-domain", "dds-config"},
-                       {});
+                       {"init"});
   config::ServerConfig cfg;
   if (args.has("config")) {
     auto c = config::load_server_config(args.required("config"));
@@ -77,7 +77,7 @@ int run(const std::vector<std::string>& argv) {
 
   std::unique_ptr<store::Store> db;
   try {
-    db = store::Store::open(cfg.data_dir);
+    db = store::Store::open(cfg.data_dir, args.flag("init"));
     db->set_max_bytes(static_cast<int64_t>(cfg.limits.max_database_mb) << 20);
   } catch (const store::StoreError& e) {
     std::fprintf(stderr, "swarmmapd: %s\n", e.what());
@@ -174,6 +174,8 @@ constexpr const char* kHelp =
     "  --dds on|off         publish progress, maps and poses over DDS (default on)\n"
     "  --dds-domain N       DDS domain id (default 0)\n"
     "  --dds-config URI     Cyclone DDS configuration\n"
+    "  --init               start although the database is empty (0 bytes) or lost its\n"
+    "                       write-ahead log after a crash (refused without it)\n"
     "\n"
     "exit codes: 0 after a clean stop (SIGINT, SIGTERM), 1 when the data directory or the port\n"
     "cannot be used, 2 for bad flags or config";

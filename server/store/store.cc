@@ -262,7 +262,7 @@ std::string now_rfc3339() {
   return buf;
 }
 
-std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir) {
+std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool init) {
   std::unique_ptr<Store> s(new Store());
   std::error_code ec;
   std::filesystem::create_directories(data_dir, ec);
@@ -282,6 +282,22 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir) {
   const bool existed = std::filesystem::exists(s->db_path_);
   if (existed && !std::filesystem::is_regular_file(s->db_path_))
     throw StoreError(s->db_path_.string() + " is not a regular file");
+  // Two ways a database loses data silently, because SQLite opens both without complaint: a
+  // file truncated to nothing (it would start as a new, empty database) and a write-ahead log
+  // removed after a crash (every generation committed since the last checkpoint is in it).
+  s->open_marker_ = data_dir / "OPEN";
+  if (existed && !init) {
+    const std::string db = s->db_path_.string();
+    if (std::filesystem::file_size(s->db_path_, ec) == 0 && !ec)
+      throw StoreError(db +
+                       " is empty (0 bytes): its jobs are gone. Restore it from a backup, or "
+                       "start with --init to begin with an empty database");
+    if (std::filesystem::exists(s->open_marker_) && !std::filesystem::exists(db + "-wal"))
+      throw StoreError(
+          "the last swarmmapd did not close " + db + " and its write-ahead log (" + db +
+          "-wal) is missing: the generations committed since its last checkpoint are in it. "
+          "Restore the file, or start with --init to go on from the database as it is");
+  }
   if (sqlite3_open_v2(s->db_path_.c_str(), &s->db_,
                       SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
                       nullptr) != SQLITE_OK)
@@ -340,11 +356,22 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir) {
   // a committed generation survives a crash of the process and of the machine
   exec(s->db_, "PRAGMA synchronous=FULL");
   exec(s->db_, "PRAGMA foreign_keys=ON");
+  // until the destructor closes the database (a crash leaves it: see above)
+  {
+    const int fd = ::open(s->open_marker_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd >= 0) ::close(fd);
+  }
   return s;
 }
 
 Store::~Store() {
-  if (db_) sqlite3_close_v2(db_);
+  // the last connection's close checkpoints the log into the database
+  const bool closed = db_ && sqlite3_close(db_) == SQLITE_OK;
+  if (db_ && !closed) sqlite3_close_v2(db_);
+  if (closed && !open_marker_.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(open_marker_, ec);
+  }
   if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 

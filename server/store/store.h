@@ -79,8 +79,11 @@ struct WriteHealth {
 class Store {
  public:
   // Creates the directory and the database if missing, else checks that the database is ours
-  // and intact; holds an exclusive lock on the directory while open. Throws StoreError.
-  static std::unique_ptr<Store> open(const std::filesystem::path& data_dir);
+  // and intact; holds an exclusive lock on the directory while open. Throws StoreError. A
+  // database file of 0 bytes, or one whose last user did not close it and whose write-ahead log
+  // is gone (the latest commits with it), is refused unless `init`: then it starts empty, or as
+  // the file is.
+  static std::unique_ptr<Store> open(const std::filesystem::path& data_dir, bool init = false);
   ~Store();
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
@@ -138,6 +141,7 @@ class Store {
 
   std::filesystem::path dir_, db_path_;
   int lock_fd_ = -1;
+  std::filesystem::path open_marker_;  // exists while a server has the database open
   sqlite3* db_ = nullptr;
   std::mutex mu_;
 };

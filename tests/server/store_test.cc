@@ -167,6 +167,40 @@ TEST(Store, RefusesAFileThatIsNotADatabase) {
   EXPECT_EQ(line, "these are someone's notes, not a database");
 }
 
+TEST(Store, RefusesAnEmptyFileUnlessToldToStartAfresh) {
+  const auto dir = fresh_dir("zero");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "swarmmap.db");  // truncated to nothing: SQLite would take it as new
+  const std::string err = open_error(dir);
+  EXPECT_NE(err.find("is empty (0 bytes)"), std::string::npos) << err;
+  EXPECT_NE(err.find("--init"), std::string::npos) << err;
+  EXPECT_EQ(std::filesystem::file_size(dir / "swarmmap.db"), 0u);  // left alone
+  auto s = Store::open(dir, true);
+  EXPECT_EQ(s->create_job("a", "{}", "", 1, "t").id, "job-000001");
+}
+
+TEST(Store, RefusesADatabaseThatLostItsLogAfterACrash) {
+  const auto dir = fresh_dir("walless");
+  {
+    auto s = Store::open(dir);
+    s->create_job("kept", "{}", "", 1, "t");
+  }
+  // a clean close checkpoints the log and says so: it opens again
+  EXPECT_FALSE(std::filesystem::exists(dir / "OPEN"));
+  EXPECT_EQ(Store::open(dir)->count_jobs(std::nullopt), 1);
+  // a crash leaves the marker and the log; the log then removed (the latest commits with it)
+  std::ofstream(dir / "OPEN");
+  ASSERT_FALSE(std::filesystem::exists(dir / "swarmmap.db-wal"));
+  const std::string err = open_error(dir);
+  EXPECT_NE(err.find("write-ahead log"), std::string::npos) << err;
+  EXPECT_NE(err.find("--init"), std::string::npos) << err;
+  EXPECT_EQ(Store::open(dir, true)->count_jobs(std::nullopt), 1);  // as the file is
+  // after a crash that kept its log, it opens (the daemon's kill -9 test goes through this)
+  std::ofstream(dir / "OPEN");
+  std::ofstream(dir / "swarmmap.db-wal");
+  EXPECT_EQ(Store::open(dir)->count_jobs(std::nullopt), 1);
+}
+
 TEST(Store, RefusesAnotherProgramsDatabase) {
   const auto dir = fresh_dir("foreign");
   std::filesystem::create_directories(dir);
