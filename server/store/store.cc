@@ -326,7 +326,8 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     if (q.step()) tables = q.i64(0);
   }
   if (tables == 0 && app_id == 0 && version == 0) {
-    // new (or empty) database
+    // new (or empty) database; auto_vacuum must precede the first table
+    exec(s->db_, "PRAGMA auto_vacuum=INCREMENTAL");
     exec(s->db_, "PRAGMA journal_mode=WAL");
     Transaction t(s->db_);
     exec(s->db_, kSchema);
@@ -516,13 +517,19 @@ void Store::set_job_state(const std::string& id, JobState state, const std::stri
                           const std::string& ended_at, const std::string& error) {
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
-    Stmt(db_, "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
+    // a finished job never resumes: its checkpoint (a whole population) is dropped
+    Stmt(db_,
+         is_terminal(state)
+             ? "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ?, population = "
+               "NULL WHERE id = ?"
+             : "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
         .bind(1, std::string(state_name(state)))
         .bind(2, started_at)
         .bind(3, ended_at)
         .bind(4, error)
         .bind(5, id)
         .run();
+    if (is_terminal(state)) exec(db_, "PRAGMA incremental_vacuum");
   });
 }
 
@@ -535,6 +542,9 @@ bool Store::delete_job(const std::string& id) {
     Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
     const bool deleted = sqlite3_changes(db_) > 0;
     t.commit();
+    // give the freed pages back to the file system (databases made before auto_vacuum was set
+    // keep them for reuse until a VACUUM)
+    exec(db_, "PRAGMA incremental_vacuum");
     return deleted;
   });
 }

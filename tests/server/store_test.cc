@@ -100,6 +100,40 @@ TEST(Store, JobsPersistAcrossReopenWithBitExactCheckpoint) {
   EXPECT_EQ(s->generation(a->id, 1)->best, 0.125);
 }
 
+TEST(Store, FinishedJobsDropTheirCheckpointAndDeletesShrinkTheFile) {
+  const auto dir = fresh_dir("prune");
+  const std::vector<Genome> pop(2000, Genome(100, 0.5));  // 1.6 MB of genes
+  auto size_after_close = [&] {
+    return std::filesystem::file_size(dir / "swarmmap.db");  // a clean close checkpoints
+  };
+  {
+    auto s = Store::open(dir);
+    const JobRecord a = s->create_job("a", "{}", "", 10, "t");
+    s->set_job_state(a.id, JobState::kRunning, "t", "", "");
+    s->commit_generation(a.id, generation(0, 0.5), pop);
+  }
+  const auto with_checkpoint = size_after_close();
+  EXPECT_GT(with_checkpoint, 1'600'000u);
+  {
+    auto s = Store::open(dir);
+    ASSERT_TRUE(s->checkpoint("job-000001", 100));
+    s->set_job_state("job-000001", JobState::kSucceeded, "t", "t", "");
+    EXPECT_FALSE(s->checkpoint("job-000001", 100));        // nothing to resume from
+    EXPECT_EQ(s->generation("job-000001", 0)->best, 0.5);  // the history stays
+  }
+  const auto finished = size_after_close();
+  EXPECT_LT(finished, with_checkpoint - 1'500'000) << finished;
+  {
+    auto s = Store::open(dir);
+    s->create_job("b", "{}", "", 10, "t");
+    s->set_job_state("job-000002", JobState::kRunning, "t", "", "");
+    s->commit_generation("job-000002", generation(0, 0.5), pop);
+  }
+  const auto two = size_after_close();
+  Store::open(dir)->delete_job("job-000002");
+  EXPECT_LT(size_after_close(), two - 1'500'000);
+}
+
 TEST(Store, ListsPageInSubmissionOrderAndFilterByState) {
   auto s = Store::open(fresh_dir("list"));
   for (int i = 0; i < 5; ++i) s->create_job("j" + std::to_string(i), "{}", "", 1, "t");
