@@ -108,6 +108,7 @@ target_link_libraries(swarm_dds PUBLIC swarm_engine CycloneDDS::ddsc nlohmann_js
 # the server's job and replay runners (on the store)
 add_library(swarm_service STATIC
   jobs/job_manager.cc
+  jobs/log.cc
   jobs/replay_runner.cc
 )
 target_include_directories(swarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -17,6 +17,7 @@
 #include "dds/publisher.h"
 #include "jobs/event_hub.h"
 #include "jobs/job_manager.h"
+#include "jobs/log.h"
 #include "jobs/replay_runner.h"
 #include "render/render_service.h"
 #include "store/store.h"
@@ -30,14 +31,16 @@ constexpr const char* kUsage =
     "usage: swarmmapd [--config FILE] [--bind ADDR] [--port N] [--data-dir DIR] "
     "[--workers N]\n"
     "                 [--max-running-jobs N] [--web-root DIR] [--submit PRESET]\n"
-    "                 [--dds on|off] [--dds-domain N] [--dds-config URI] [--init]";
+    "                 [--dds on|off] [--dds-domain N] [--dds-config URI] [--init]\n"
+    "                 [--log-format text|json] [--log-every N]";
 
 int run(const std::vector<std::string>& argv) {
   using namespace swarm;
-  const cli::Args args(argv,
-                       {"config", "bind", "port", "data-dir", "workers", "max-running-jobs",
-                        "web-root", "submit", "dds", "dds-domain", "dds-config"},
-                       {"init"});
+  const cli::Args args(
+      argv,
+      {"config", "bind", "port", "data-dir", "workers", "max-running-jobs", "web-root", "submit",
+       "dds", "dds-domain", "dds-config", "log-format", "log-every"},
+      {"init"});
   config::ServerConfig cfg;
   if (args.has("config")) {
     auto c = config::load_server_config(args.required("config"));
@@ -59,6 +62,11 @@ int run(const std::vector<std::string>& argv) {
   cfg.dds.domain_id =
       static_cast<int>(args.integer("dds-domain", cfg.dds.domain_id, 0, dds::kMaxDomainId));
   cfg.dds.config_uri = args.str("dds-config", cfg.dds.config_uri);
+  const std::string log_format = args.str("log-format", "text");
+  if (log_format != "text" && log_format != "json")
+    throw cli::UsageError("--log-format: must be text or json, got '" + log_format + "'");
+  jobs::set_log_format(log_format == "json" ? jobs::LogFormat::kJson : jobs::LogFormat::kText);
+  const int log_every = static_cast<int>(args.integer("log-every", 10, 0, 1000000));
   std::optional<Experiment> preset;
   if (args.has("submit")) {
     auto job = config::load_job(args.required("submit"));
@@ -84,8 +92,8 @@ int run(const std::vector<std::string>& argv) {
     return cli::kExitFailure;
   }
   jobs::EventHub hub;
-  jobs::JobManager manager(*db, hub,
-                           {cfg.workers, cfg.max_running_jobs, cfg.limits.max_queued_jobs});
+  jobs::JobManager manager(
+      *db, hub, {cfg.workers, cfg.max_running_jobs, cfg.limits.max_queued_jobs, log_every});
   jobs::ReplayRunner replays(*db, hub, cfg.limits.max_queued_replays);
   // DDS is a window on the jobs, not a part of them: if it cannot start, say so and go on
   std::unique_ptr<dds::Publisher> publisher;
@@ -176,6 +184,8 @@ constexpr const char* kHelp =
     "  --dds-config URI     Cyclone DDS configuration\n"
     "  --init               start although the database is empty (0 bytes) or lost its\n"
     "                       write-ahead log after a crash (refused without it)\n"
+    "  --log-format F       text (default) or json: one object per line\n"
+    "  --log-every N        a log line every N generations of a job (default 10; 0 = none)\n"
     "\n"
     "exit codes: 0 after a clean stop (SIGINT, SIGTERM), 1 when the data directory or the port\n"
     "cannot be used, 2 for bad flags or config";

@@ -7,6 +7,7 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "jobs/generation_loop.h"
+#include "jobs/log.h"
 #include "jobs/results.h"
 #include "jobs/storage_retry.h"
 #include "jobs/thread_pool_evaluator.h"
@@ -254,6 +255,14 @@ class JobManager::CommitSink final : public GenerationSink {
                           [&] { m_.store_.commit_generation(id_, g, evo.population(), record); }))
       throw StorageWaitInterrupted{};
     ++m_.generations_committed_;
+    const int every = m_.options_.log_every_generations;
+    if (every > 0 && ((s.generation + 1) % every == 0 || s.generation + 1 == e.generations))
+      log_event("generation", id_,
+                {{"generation", s.generation},
+                 {"of", e.generations},
+                 {"best", s.best},
+                 {"mean", s.mean},
+                 {"seconds", r->wall_s}});
     m_.hub_.notify(id_);
     if (!m_.listeners_.empty())
       if (auto rec = m_.store_.job(id_))
@@ -292,6 +301,8 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
   });
   hub_.notify(id);
   if (!written || !go) return;
+  log_event(job->generations_done > 0 ? "job_resumed" : "job_started", id,
+            {{"name", job->name}, {"generation", job->generations_done}, {"of", e.generations}});
 
   std::string error;
   bool finished = false;
@@ -312,7 +323,6 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
     return;  // stopped while waiting for the storage: it resumes from its last checkpoint
   } catch (const std::exception& ex) {
     error = ex.what();
-    std::fprintf(stderr, "swarmmapd: job %s failed: %s\n", id.c_str(), error.c_str());
   }
   // (a stop while this waits for the storage leaves it RUNNING: it ends at the next start)
   write_or_wait(runner, [&] {
@@ -327,6 +337,17 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
       store_.set_job_state(id, JobState::kSucceeded, now->started_at, store::now_rfc3339(), "");
     // else: stopping; it stays RUNNING and resumes from its checkpoint at the next start
   });
+  if (auto end = store_.job(id)) {
+    if (!error.empty())
+      log_event("job_failed", id, {{"reason", error}, {"generation", end->generations_done}});
+    else if (end->state != JobState::kRunning)
+      log_event("job_ended", id,
+                {{"state", store::state_name(end->state)},
+                 {"generation", end->generations_done},
+                 {"best", end->best_fitness}});
+    else
+      log_event("job_stopped", id, {{"generation", end->generations_done}});
+  }
 }
 
 }  // namespace swarm::jobs

@@ -20,9 +20,10 @@
 namespace swarm::jobs {
 
 struct JobManagerOptions {
-  int workers = 0;            // evaluation threads in all; 0 = one per hardware thread
-  int max_running_jobs = 1;   // jobs evolving at once (the workers are split between them)
-  int max_queued_jobs = 100;  // submissions beyond this are refused (HTTP 429)
+  int workers = 0;                 // evaluation threads in all; 0 = one per hardware thread
+  int max_running_jobs = 1;        // jobs evolving at once (the workers are split between them)
+  int max_queued_jobs = 100;       // submissions beyond this are refused (HTTP 429)
+  int log_every_generations = 10;  // a log line every N generations (and the last); 0 = none
 };
 
 // The outcome of an API action on a job.

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "config/map_json.h"
+#include "jobs/log.h"
 #include "jobs/results.h"
 #include "jobs/storage_retry.h"
 #include "swarm/trajectory.h"
@@ -172,7 +173,7 @@ void ReplayRunner::run() {
     } catch (const ReplayStopped&) {
       return;  // stays RUNNING: it runs again at the next start
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "swarmmapd: replay %s failed: %s\n", id.c_str(), e.what());
+      log_event("replay_failed", id, {{"reason", e.what()}});
       error = "internal error while replaying";
     }
     const JobState state = error.empty() ? JobState::kSucceeded : JobState::kFailed;
@@ -180,7 +181,10 @@ void ReplayRunner::run() {
             [&] { store_.finish_replay(id, state, result_json, error, store::now_rfc3339()); },
             wait))
       return;
-    if (error.empty()) ++completed_;
+    if (error.empty()) {
+      ++completed_;
+      log_event("replay_ended", id, {{"state", "SUCCEEDED"}});
+    }
     hub_.notify(id);
   }
 }

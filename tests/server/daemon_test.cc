@@ -199,6 +199,36 @@ TEST(Daemon, SubmitFlagIsIdempotentAcrossRestarts) {
   EXPECT_NE(second_log.find("already have job job-000001"), std::string::npos) << second_log;
 }
 
+TEST(Daemon, LogsEachJobsStartGenerationsAndEndAsJsonLines) {
+  const fs::path log = temp_path("json_log");
+  Daemon d(temp_path("json"), log, {"--log-format", "json", "--log-every", "1"});
+  const int port = d.wait_for_port();
+  ASSERT_GT(port, 0);
+  std::string spec = long_spec();
+  spec.replace(spec.find("\"generations\": 60"), 17, "\"generations\": 3");
+  int status = 0;
+  const json job = post(port, "/v1/jobs", spec, &status);
+  ASSERT_EQ(status, 201) << job.dump();
+  const std::string id = job["id"];
+  wait_until(port, id, [](const json& j) { return j["state"] == "SUCCEEDED"; });
+  ASSERT_TRUE(d.wait_for("\"job_ended\"", 30)) << d.log();
+  std::vector<json> events;
+  std::istringstream lines(d.log());
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] == '{') events.push_back(json::parse(line));
+  std::vector<std::string> seen;
+  for (const json& e : events)
+    if (e.value("subject", "") == id) seen.push_back(e["event"]);
+  EXPECT_EQ(seen, (std::vector<std::string>{"job_started", "generation", "generation", "generation",
+                                            "job_ended"}));
+  for (const json& e : events)
+    if (e["event"] == "job_ended") {
+      EXPECT_EQ(e["state"], "SUCCEEDED");
+      EXPECT_EQ(e["generation"], 3);
+      EXPECT_TRUE(e.contains("time"));
+    }
+}
+
 TEST(Daemon, HelpListsEveryFlagAndExitsZero) {
   swarm::testing::ChildProcess help({swarm::testing::binary("swarmmapd"), "--help"},
                                     temp_path("help_log"));
@@ -226,6 +256,12 @@ TEST(Daemon, BadStartupsFailWithAClearMessage) {
     EXPECT_EQ(d.exit_code(30), 2);
     EXPECT_NE(d.log().find("--port"), std::string::npos) << d.log();
     EXPECT_EQ(d.log().find("given twice"), std::string::npos) << d.log();
+  }
+  {
+    const fs::path log = temp_path("log_format_log");
+    Daemon d(temp_path("log_format"), log, {"--log-format", "xml"});
+    EXPECT_EQ(d.exit_code(30), 2);
+    EXPECT_NE(d.log().find("--log-format"), std::string::npos) << d.log();
   }
   {
     const fs::path log = temp_path("config_log");
