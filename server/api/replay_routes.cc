@@ -58,6 +58,25 @@ void ApiServer::Impl::replay_routes() {
              res.set_header("Location", "/v1/replays/" + rec.id);
              send_json(res, 201, replay_json(rec, true));
            }));
+  svr.Post(std::string("/v1/replays/") + kId + ":cancel",
+           wrap([this](const Request& req, Response& res) {
+             const std::string id = req.matches[1];
+             store::ReplayRecord rec;
+             const auto r = replays.cancel(id, rec);
+             if (r == jobs::ReplayActionResult::kNotFound) throw not_found("replay " + id);
+             if (r == jobs::ReplayActionResult::kIllegal)
+               throw Conflict{"replay " + id + " has ended (" + store::state_name(rec.state) +
+                              "): nothing to cancel"};
+             send_json(res, 200, replay_json(rec, false));
+           }));
+  svr.Delete(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
+               const std::string id = req.matches[1];
+               const auto r = replays.remove(id);
+               if (r == jobs::ReplayActionResult::kNotFound) throw not_found("replay " + id);
+               if (r == jobs::ReplayActionResult::kIllegal)
+                 throw Conflict{"replay " + id + " is RUNNING: cancel it first"};
+               send_json(res, 200, json::object());
+             }));
   svr.Get(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
             const std::string id = req.matches[1];
             std::string view = req.has_param("view") ? req.get_param_value("view") : "FULL";

@@ -1,5 +1,6 @@
 #include "jobs/replay_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -128,6 +129,7 @@ void ReplayRunner::stop() {
   {
     std::lock_guard<std::mutex> lock(mu_);
     stop_ = true;
+    interrupt_ = true;
   }
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
@@ -142,6 +144,36 @@ bool ReplayRunner::submit(const config::ReplayRequest& request, store::ReplayRec
   return true;
 }
 
+ReplayActionResult ReplayRunner::cancel(const std::string& id, store::ReplayRecord& out) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto rec = store_.replay(id);
+  if (!rec) return ReplayActionResult::kNotFound;
+  if (store::is_terminal(rec->state)) {
+    out = *rec;
+    return ReplayActionResult::kIllegal;
+  }
+  store_.finish_replay(id, JobState::kCancelled, "", "", store::now_rfc3339());
+  queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+  if (running_ == id) {
+    running_cancelled_ = true;  // its result, if it ends first, is not stored over this
+    interrupt_ = true;
+  }
+  out = *store_.replay(id);
+  hub_.notify(id);
+  return ReplayActionResult::kOk;
+}
+
+ReplayActionResult ReplayRunner::remove(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto rec = store_.replay(id);
+  if (!rec) return ReplayActionResult::kNotFound;
+  if (rec->state == JobState::kRunning || running_ == id) return ReplayActionResult::kIllegal;
+  queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+  store_.delete_replay(id);
+  hub_.notify(id);
+  return ReplayActionResult::kOk;
+}
+
 void ReplayRunner::run() {
   for (;;) {
     std::string id;
@@ -151,9 +183,20 @@ void ReplayRunner::run() {
       if (stop_) return;
       id = queue_.front();
       queue_.pop_front();
+      running_ = id;
+      running_cancelled_ = false;
+      interrupt_ = stop_.load();
     }
+    // (every way out of this iteration clears running_)
+    struct Clear {
+      ReplayRunner& r;
+      ~Clear() {
+        std::lock_guard<std::mutex> lock(r.mu_);
+        r.running_.clear();
+      }
+    } clear{*this};
     auto rec = store_.replay(id);
-    if (!rec) continue;
+    if (!rec || store::is_terminal(rec->state)) continue;
     // a write the storage refuses (full, I/O error) waits and is retried; a stop while it waits
     // leaves the replay as it was stored, to run again at the next start
     auto wait = [&](const std::string& reason, bool first) {
@@ -163,24 +206,41 @@ void ReplayRunner::run() {
       std::unique_lock<std::mutex> lock(mu_);
       return !wake_.wait_for(lock, std::chrono::seconds(1), [&] { return stop_.load(); });
     };
-    if (!write_or_wait([&] { store_.start_replay(id, store::now_rfc3339()); }, wait)) return;
+    bool cancelled = false;
+    if (!write_or_wait(
+            [&] {
+              std::lock_guard<std::mutex> lock(mu_);
+              cancelled = running_cancelled_;
+              if (!cancelled) store_.start_replay(id, store::now_rfc3339());
+            },
+            wait))
+      return;
+    if (cancelled) continue;
     hub_.notify(id);
     std::string result_json, error;
     try {
       auto parsed = config::replay_request_from_json(nlohmann::json::parse(rec->request_json));
       if (!parsed.ok()) throw std::runtime_error(to_string(parsed.problems.front()));
-      result_json = run_replay(parsed.value, &stop_, listener_, id).dump();
+      result_json = run_replay(parsed.value, &interrupt_, listener_, id).dump();
     } catch (const ReplayStopped&) {
-      return;  // stays RUNNING: it runs again at the next start
+      if (stop_) return;  // stays RUNNING: it runs again at the next start
+      hub_.notify(id);    // cancelled: cancel() stored that
+      continue;
     } catch (const std::exception& e) {
       log_event("replay_failed", id, {{"reason", e.what()}});
       error = "internal error while replaying";
     }
     const JobState state = error.empty() ? JobState::kSucceeded : JobState::kFailed;
     if (!write_or_wait(
-            [&] { store_.finish_replay(id, state, result_json, error, store::now_rfc3339()); },
+            [&] {
+              std::lock_guard<std::mutex> lock(mu_);
+              cancelled = running_cancelled_;
+              if (!cancelled)
+                store_.finish_replay(id, state, result_json, error, store::now_rfc3339());
+            },
             wait))
       return;
+    if (cancelled) continue;
     if (error.empty()) {
       ++completed_;
       log_event("replay_ended", id, {{"state", "SUCCEEDED"}});

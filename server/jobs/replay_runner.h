@@ -27,6 +27,8 @@ nlohmann::json run_replay(const config::ReplayRequest& request,
                           const std::atomic<bool>* stop = nullptr,
                           ReplayListener* listener = nullptr, const std::string& replay_id = "");
 
+enum class ReplayActionResult { kOk, kNotFound, kIllegal };
+
 class ReplayRunner {
  public:
   ReplayRunner(store::Store& store, EventHub& hub, int max_queued);
@@ -38,6 +40,11 @@ class ReplayRunner {
   // Stores a resolved request and queues it; false when the queue is full.
   bool submit(const config::ReplayRequest& request, store::ReplayRecord& out);
   int64_t completed() const { return completed_.load(); }
+  // A queued replay is CANCELLED at once; a running one stops between its runs and is
+  // CANCELLED; an ended one cannot be (kIllegal).
+  ReplayActionResult cancel(const std::string& id, store::ReplayRecord& out);
+  // Removes an ended or queued replay and its result; a running one cannot be (kIllegal).
+  ReplayActionResult remove(const std::string& id);
 
  private:
   void run();
@@ -49,6 +56,9 @@ class ReplayRunner {
   std::condition_variable wake_;
   std::deque<std::string> queue_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> interrupt_{false};  // the running replay stops: stop_ or its cancel
+  std::string running_;                 // guarded by mu_: the replay being run, "" = none
+  bool running_cancelled_ = false;      // guarded by mu_
   bool started_ = false;
   std::thread thread_;
   std::atomic<int64_t> completed_{0};

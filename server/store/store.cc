@@ -700,6 +700,16 @@ std::vector<ReplayRecord> Store::replays_in_state(JobState state) {
   return out;
 }
 
+bool Store::delete_replay(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return tracked_write([&] {
+    Stmt(db_, "DELETE FROM replays WHERE id = ?").bind(1, id).run();
+    const bool deleted = sqlite3_changes(db_) > 0;
+    exec(db_, "PRAGMA incremental_vacuum");
+    return deleted;
+  });
+}
+
 void Store::start_replay(const std::string& id, const std::string& started_at) {
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {

@@ -128,6 +128,7 @@ class Store {
   void finish_replay(const std::string& id, JobState state, const std::string& result_json,
                      const std::string& error, const std::string& ended_at);
   void start_replay(const std::string& id, const std::string& started_at);
+  bool delete_replay(const std::string& id);
 
  private:
   Store() = default;

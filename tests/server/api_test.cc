@@ -267,6 +267,39 @@ TEST_F(ApiTest, BodiesTheServerWouldRefuseAreRefusedBeforeTheyAreRead) {
   EXPECT_EQ(r.rfind("HTTP/1.1 404", 0), 0u) << r;
 }
 
+TEST_F(ApiTest, ReplaysCanBeCancelledAndDeleted) {
+  start(false);
+  // long enough to be caught running: 40 runs of 3000 steps
+  const std::string slow = R"({"controller": "braitenberg", "arenas": ["env_c_central"],
+      "seeds": [1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,
+                31,32,33,34,35,36,37,38,39,40], "steps": 3000, "trajectories": false})";
+  const std::string a = call("POST", "/v1/replays", slow).body["id"];
+  const std::string b = call("POST", "/v1/replays", slow).body["id"];  // queued behind a
+  ASSERT_TRUE(
+      eventually([&] { return call("GET", "/v1/replays/" + a).body["state"] == "RUNNING"; }));
+  expect_error(call("DELETE", "/v1/replays/" + a), 409, "FAILED_PRECONDITION");
+  // the queued one: cancelled at once, then deleted
+  const Reply cb = call("POST", "/v1/replays/" + b + ":cancel", "{}");
+  ASSERT_EQ(cb.status, 200) << cb.text;
+  EXPECT_EQ(cb.body["state"], "CANCELLED");
+  EXPECT_EQ(call("DELETE", "/v1/replays/" + b).status, 200);
+  expect_error(call("GET", "/v1/replays/" + b), 404, "NOT_FOUND");
+  // the running one stops between its runs and stays CANCELLED
+  EXPECT_EQ(call("POST", "/v1/replays/" + a + ":cancel", "{}").body["state"], "CANCELLED");
+  expect_error(call("POST", "/v1/replays/" + a + ":cancel", "{}"), 409, "FAILED_PRECONDITION");
+  // the runner is free again: a small replay after it succeeds, and a is still CANCELLED
+  const std::string c = call("POST", "/v1/replays",
+                             R"({"controller": "braitenberg", "arenas": ["empty"], "seeds": [1],
+                                 "steps": 10, "trajectories": false})")
+                            .body["id"];
+  ASSERT_TRUE(
+      eventually([&] { return call("GET", "/v1/replays/" + c).body["state"] == "SUCCEEDED"; }));
+  EXPECT_EQ(call("GET", "/v1/replays/" + a).body["state"], "CANCELLED");
+  EXPECT_EQ(call("DELETE", "/v1/replays/" + a).status, 200);
+  expect_error(call("DELETE", "/v1/replays/" + a), 404, "NOT_FOUND");
+  expect_error(call("POST", "/v1/replays/replay-999999:cancel", "{}"), 404, "NOT_FOUND");
+}
+
 TEST_F(ApiTest, OtherPagesCannotActAndRebindingIsRefused) {
   start(false);
   const std::string spec = quick_spec(2);
