@@ -42,6 +42,21 @@ void ApiServer::Impl::replay_routes() {
                throw invalid_field("seeds", "arenas x seeds = " + std::to_string(int64_t(runs)) +
                                                 " runs; at most " +
                                                 std::to_string(cfg.limits.max_replay_runs));
+             // every run keeps its map in the result: bound the cells all runs hold together
+             double map_cells = 0.0;
+             for (const ArenaSpec& arena : q.arenas)
+               map_cells +=
+                   static_cast<double>(
+                       make_grid(arena, config::replay_experiment(q, arena).mapping.resolution_m)
+                           .size()) *
+                   q.seeds.size();
+             if (map_cells > cfg.limits.max_replay_map_cells)
+               throw invalid_field(
+                   "seeds", "the runs' maps would hold " + std::to_string(int64_t(map_cells)) +
+                                " cells in all (arena cells x seeds); at most " +
+                                std::to_string(int64_t(cfg.limits.max_replay_map_cells)) +
+                                " (limits.max_replay_map_cells): ask for fewer seeds or arenas, "
+                                "or a coarser map");
              const Experiment e0 = config::replay_experiment(q, q.arenas.front());
              const double robot_steps = runs * e0.sim.robots * e0.steps;
              if (robot_steps > cfg.limits.max_replay_robot_steps)

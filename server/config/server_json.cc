@@ -33,7 +33,7 @@ Result<ServerConfig> server_from_json(const json& j) {
     if (l.expect_object({"max_body_bytes", "max_queued_jobs", "max_page_size", "default_page_size",
                          "max_event_streams", "max_replay_runs", "max_replay_robot_steps",
                          "max_queued_replays", "http_threads", "max_png_px", "max_database_mb",
-                         "max_event_streams_per_client"})) {
+                         "max_event_streams_per_client", "max_replay_map_cells"})) {
       int64_t body = static_cast<int64_t>(m.max_body_bytes);
       l.integer_in("max_body_bytes", body, 1024, 64 << 20);
       m.max_body_bytes = static_cast<size_t>(body);
@@ -44,6 +44,7 @@ Result<ServerConfig> server_from_json(const json& j) {
       read_int(l, "max_event_streams_per_client", m.max_event_streams_per_client, 1, 10000);
       read_int(l, "max_replay_runs", m.max_replay_runs, 1, 100000);
       l.number_in("max_replay_robot_steps", m.max_replay_robot_steps, 1, 1e12);
+      l.number_in("max_replay_map_cells", m.max_replay_map_cells, 1, 1e10);
       read_int(l, "max_queued_replays", m.max_queued_replays, 1, 100000);
       read_int(l, "http_threads", m.http_threads, 2, 1024);
       read_int(l, "max_png_px", m.max_png_px, 16, 16384);

@@ -19,6 +19,7 @@ struct ServerLimits {
   int max_event_streams_per_client = 8;  // from one remote address
   int max_replay_runs = 100;             // arenas x seeds in one replay
   double max_replay_robot_steps = 5e7;   // robots x steps x runs in one replay
+  double max_replay_map_cells = 2e7;     // map cells x runs in one replay (its result holds them)
   int max_queued_replays = 100;
   int http_threads = 48;  // connections served at once (SSE streams hold one each)
   int max_png_px = 4096;  // reserved for rendered images

@@ -267,6 +267,23 @@ TEST_F(ApiTest, BodiesTheServerWouldRefuseAreRefusedBeforeTheyAreRead) {
   EXPECT_EQ(r.rfind("HTTP/1.1 404", 0), 0u) << r;
 }
 
+TEST_F(ApiTest, AReplaysMapsAreBoundedInCells) {
+  config::ServerConfig cfg;
+  cfg.limits.max_replay_map_cells = 50'000;  // env_c_central at 1 cm: about 25,000 cells a run
+  start(false, cfg);
+  const Reply big = call("POST", "/v1/replays",
+                         R"({"controller": "braitenberg", "arenas": ["env_c_central"],
+                             "seeds": [1, 2, 3], "steps": 10, "trajectories": false})");
+  expect_error(big, 400, "INVALID_ARGUMENT", "seeds");
+  EXPECT_NE(big.body["error"]["message"].get<std::string>().find("max_replay_map_cells"),
+            std::string::npos)
+      << big.text;
+  const Reply one = call("POST", "/v1/replays",
+                         R"({"controller": "braitenberg", "arenas": ["env_c_central"],
+                             "seeds": [1], "steps": 10, "trajectories": false})");
+  EXPECT_EQ(one.status, 201) << one.text;
+}
+
 TEST_F(ApiTest, ReplaysCanBeCancelledAndDeleted) {
   start(false);
   // long enough to be caught running: 40 runs of 3000 steps
