@@ -8,6 +8,7 @@
 #include <limits>
 #include <mutex>
 
+#include "swarm/box_index.h"
 #include "swarm/uniform_grid.h"
 
 namespace swarm {
@@ -141,13 +142,10 @@ struct BulletWorld::Impl {
   // leaves its box alone: every pair it is in has no contact, whatever its stale box says.
   std::vector<Box2> statics;
   double radius = 0.0;
-  Aabb2 near_bounds{};  // the static index covers this; a centre outside it counts as near
-  double near_inv_cell = 1.0;
-  int near_nx = 1, near_ny = 1;
-  std::vector<int> near_start, near_items;  // static boxes within reach of each cell
-  UniformGrid robot_grid;                   // for the pair test of a big swarm
-  std::vector<uint8_t> near;                // per robot, this pass
-  std::vector<uint8_t> awake;               // per robot: its Bullet activation state
+  BoxIndex near_statics;       // boxes near each cell; a centre outside it counts as near
+  UniformGrid robot_grid;      // for the pair test of a big swarm
+  std::vector<uint8_t> near;   // per robot, this pass
+  std::vector<uint8_t> awake;  // per robot: its Bullet activation state
 
   static constexpr double kNearSlack_m = 1e-7;   // far beyond Bullet's rounding
   static constexpr double kNearCell_m = 0.1;     // of the static index
@@ -155,35 +153,10 @@ struct BulletWorld::Impl {
 
   void build_static_index(Aabb2 bounds) {
     const double pad = 2.0 * radius + kNearCell_m;
-    near_bounds = {{bounds.min.x - pad, bounds.min.y - pad},
-                   {bounds.max.x + pad, bounds.max.y + pad}};
-    near_inv_cell = 1.0 / kNearCell_m;
-    near_nx = std::max(
-        1, static_cast<int>(std::ceil((near_bounds.max.x - near_bounds.min.x) * near_inv_cell)));
-    near_ny = std::max(
-        1, static_cast<int>(std::ceil((near_bounds.max.y - near_bounds.min.y) * near_inv_cell)));
-    // each box goes to every cell its box, grown by a radius, overlaps (two passes: counts, then
-    // items in box order)
-    const double grow = radius + kNearSlack_m;
-    auto cells_of = [&](const Box2& b, auto&& f) {
-      const Aabb2 a = aabb_of(b);
-      const int x0 = near_cell(a.min.x - grow, near_bounds.min.x, near_nx);
-      const int x1 = near_cell(a.max.x + grow, near_bounds.min.x, near_nx);
-      const int y0 = near_cell(a.min.y - grow, near_bounds.min.y, near_ny);
-      const int y1 = near_cell(a.max.y + grow, near_bounds.min.y, near_ny);
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) f(y * near_nx + x);
-    };
-    near_start.assign(static_cast<size_t>(near_nx) * near_ny + 1, 0);
-    for (const Box2& b : statics) cells_of(b, [&](int c) { ++near_start[c + 1]; });
-    for (size_t c = 1; c < near_start.size(); ++c) near_start[c] += near_start[c - 1];
-    near_items.resize(near_start.back());
-    std::vector<int> cursor(near_start.begin(), near_start.end() - 1);
-    for (size_t k = 0; k < statics.size(); ++k)
-      cells_of(statics[k], [&](int c) { near_items[cursor[c]++] = static_cast<int>(k); });
-  }
-  int near_cell(double v, double lo, int n) const {
-    return std::clamp(static_cast<int>(std::floor((v - lo) * near_inv_cell)), 0, n - 1);
+    near_statics = BoxIndex(
+        statics,
+        {{bounds.min.x - pad, bounds.min.y - pad}, {bounds.max.x + pad, bounds.max.y + pad}},
+        kNearCell_m, radius + kNearSlack_m);
   }
 
   // Marks the robots whose body comes within slack of a box or another robot; true if any.
@@ -192,18 +165,13 @@ struct BulletWorld::Impl {
     const double reach = radius + kNearSlack_m;
     for (int i = 0; i < robots; ++i) {
       const Vec2 c = p[i];
-      if (!(c.x >= near_bounds.min.x && c.x < near_bounds.max.x && c.y >= near_bounds.min.y &&
-            c.y < near_bounds.max.y)) {
+      if (!near_statics.contains(c)) {
         near[i] = 1;  // far outside (or not finite): leave it to Bullet
         continue;
       }
-      const int cell = near_cell(c.y, near_bounds.min.y, near_ny) * near_nx +
-                       near_cell(c.x, near_bounds.min.x, near_nx);
-      for (int k = near_start[cell]; k < near_start[cell + 1]; ++k)
-        if (point_box_distance(c, statics[near_items[k]]) <= reach) {
-          near[i] = 1;
-          break;
-        }
+      near_statics.for_each_near(c, [&](int k) {
+        if (point_box_distance(c, statics[k]) <= reach) near[i] = 1;
+      });
     }
     const double pair2 = (2.0 * radius + kNearSlack_m) * (2.0 * radius + kNearSlack_m);
     auto test = [&](int i, int j) {
@@ -359,7 +327,7 @@ BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double ro
   w.statics = statics;
   w.radius = robot_radius_m;
   w.build_static_index(bounds);
-  w.robot_grid = UniformGrid(w.near_bounds, 2.0 * robot_radius_m + Impl::kNearSlack_m);
+  w.robot_grid = UniformGrid(bounds, 2.0 * robot_radius_m + Impl::kNearSlack_m);
   w.awake.assign(robots, 1);
 }
 

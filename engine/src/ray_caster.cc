@@ -16,21 +16,7 @@ RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, do
   for (const Box2& b : statics_) static_aabbs_.push_back(aabb_of(b));
   robot_grid_ = UniformGrid(bounds, std::max(0.05, reach_m_ + radius_m_));
   // static boxes per cell: every box within reach of some point of the cell
-  snx_ = std::max(1, static_cast<int>(std::ceil((bounds.max.x - bounds.min.x) / static_cell_m_)));
-  sny_ = std::max(1, static_cast<int>(std::ceil((bounds.max.y - bounds.min.y) / static_cell_m_)));
-  static_cells_.assign(static_cast<size_t>(snx_) * sny_, {});
-  for (int cy = 0; cy < sny_; ++cy)
-    for (int cx = 0; cx < snx_; ++cx) {
-      const Vec2 lo{bounds.min.x + cx * static_cell_m_ - reach_m_,
-                    bounds.min.y + cy * static_cell_m_ - reach_m_};
-      const Vec2 hi{bounds.min.x + (cx + 1) * static_cell_m_ + reach_m_,
-                    bounds.min.y + (cy + 1) * static_cell_m_ + reach_m_};
-      for (size_t k = 0; k < statics_.size(); ++k) {
-        const Aabb2& a = static_aabbs_[k];
-        if (a.max.x >= lo.x && a.min.x <= hi.x && a.max.y >= lo.y && a.min.y <= hi.y)
-          static_cells_[cy * snx_ + cx].push_back(static_cast<int>(k));
-      }
-    }
+  static_index_ = BoxIndex(statics_, bounds, kStaticCell_m, reach_m_);
 }
 
 void RayCaster::set_robots(const std::vector<Vec2>& centres) {
@@ -49,10 +35,9 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
   std::vector<int>& mates = mate_candidates_;
   boxes.clear();
   mates.clear();
-  const int cx = std::clamp(static_cast<int>((c.x - bounds_.min.x) / static_cell_m_), 0, snx_ - 1);
-  const int cy = std::clamp(static_cast<int>((c.y - bounds_.min.y) / static_cell_m_), 0, sny_ - 1);
-  for (int k : static_cells_[cy * snx_ + cx])
+  static_index_.for_each_near(c, [&](int k) {
     if (point_box_distance(c, statics_[k]) <= reach_m_) boxes.push_back(k);
+  });
   const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
   auto consider = [&](int j) {
     if (j == self) return;

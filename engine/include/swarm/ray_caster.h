@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "swarm/box_index.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
 #include "swarm/uniform_grid.h"
@@ -50,9 +51,8 @@ class RayCaster {
   bool use_grid_ = false;
   // static boxes near each cell (within reach of any centre in the cell)
   Aabb2 bounds_{};
-  double static_cell_m_ = 0.25;
-  int snx_ = 1, sny_ = 1;
-  std::vector<std::vector<int>> static_cells_;
+  static constexpr double kStaticCell_m = 0.25;
+  BoxIndex static_index_;
   std::vector<int> box_candidates_;   // scratch for cast_ir
   std::vector<int> mate_candidates_;  // scratch for cast_ir
 };
