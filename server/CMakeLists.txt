@@ -122,6 +122,7 @@ add_library(swarm_api STATIC
   api/api_server.cc
   api/errors.cc
   api/event_routes.cc
+  api/guarded_server.cc
   api/image_routes.cc
   api/job_routes.cc
   api/replay_routes.cc

@@ -50,6 +50,7 @@ swarm_test(service_tests
   server/api_test.cc
   server/daemon_test.cc
   server/dds_test.cc
+  server/guarded_server_test.cc
   server/static_files_test.cc
   server/store_test.cc
   server/trial_record_codec_test.cc

@@ -2,8 +2,6 @@
 #include "api/request_guard.h"
 #include "api/server_impl.h"
 
-#include <sys/socket.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,8 +12,6 @@
 namespace swarm::api {
 
 namespace {
-constexpr int kListenBacklog = 1024;  // the kernel caps it at net.core.somaxconn
-constexpr int kKeepAliveMaxRequests = 1000;
 thread_local std::chrono::steady_clock::time_point t_request_start;
 thread_local bool t_request_started = false;
 }  // namespace
@@ -32,27 +28,12 @@ ApiServer::~ApiServer() {
 }
 
 int ApiServer::bind() {
-  auto& svr = impl_->svr;
-  // Exclusive: SO_REUSEADDR only (restarts need it) and no SO_REUSEPORT, which cpp-httplib sets
-  // by default and which lets a second server on the port take half the connections. The
-  // socket is kept to widen the listen backlog below.
-  int sock = -1;
-  svr.set_socket_options([&sock](socket_t fd) {
-    int yes = 1;
-    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-    sock = fd;
-  });
-  const int port = impl_->cfg.port == 0 ? svr.bind_to_any_port(impl_->cfg.bind)
-                   : svr.bind_to_port(impl_->cfg.bind, impl_->cfg.port) ? impl_->cfg.port
-                                                                        : -1;
-  // Debian's compiled cpp-httplib listens with a backlog of 5: bursts of reconnects overflowed
-  // it (each overflow a 1 s or 3 s SYN retry for the client). listen() again widens it.
-  if (port > 0 && sock >= 0) ::listen(sock, kListenBacklog);
-  return port;
+  return impl_->svr.bind_exclusive(impl_->cfg.bind, impl_->cfg.port);
 }
 
 void ApiServer::serve() {
   impl_->svr.listen_after_bind();
+  impl_->svr.close_connections();
 }
 
 void ApiServer::stop() {
@@ -62,15 +43,9 @@ void ApiServer::stop() {
 void ApiServer::Impl::routes() {
   // bound to a loopback address: only loopback Host names are served (DNS rebinding)
   loopback_only = is_loopback_host(cfg.bind) || cfg.bind == "::1";
-  const int threads = cfg.limits.http_threads;
-  svr.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // (threads, timeouts and keep-alive are the connection loop's: guarded_server.h)
   svr.set_tcp_nodelay(true);
   svr.set_payload_max_length(cfg.limits.max_body_bytes);
-  svr.set_read_timeout(10, 0);
-  svr.set_write_timeout(10, 0);
-  svr.set_keep_alive_timeout(5);
-  // (the default, 5 requests per connection, made busy clients reconnect all the time)
-  svr.set_keep_alive_max_count(kKeepAliveMaxRequests);
 
   svr.set_pre_routing_handler([this](const Request& req, Response& res) {
     t_request_start = std::chrono::steady_clock::now();
@@ -173,7 +148,7 @@ void ApiServer::Impl::routes() {
 
 std::string ApiServer::Impl::metrics_text() {
   std::string out = http.text();
-  char line[512];
+  char line[1024];
   out += "# HELP swarmmap_jobs Jobs by state.\n# TYPE swarmmap_jobs gauge\n";
   for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kPaused, JobState::kSucceeded,
                      JobState::kFailed, JobState::kCancelled}) {
@@ -204,6 +179,25 @@ std::string ApiServer::Impl::metrics_text() {
                 "# HELP swarmmap_event_streams Open event streams.\n"
                 "# TYPE swarmmap_event_streams gauge\nswarmmap_event_streams %d\n",
                 streams.load());
+  out += line;
+  const ConnectionCounters cc = svr.counters();
+  std::snprintf(line, sizeof line,
+                "# HELP swarmmap_http_connections Open HTTP connections.\n"
+                "# TYPE swarmmap_http_connections gauge\nswarmmap_http_connections %d\n"
+                "# HELP swarmmap_http_connections_accepted_total Connections accepted.\n"
+                "# TYPE swarmmap_http_connections_accepted_total counter\n"
+                "swarmmap_http_connections_accepted_total %llu\n"
+                "# HELP swarmmap_http_refused_total Requests the connection loop refused, by "
+                "reason.\n# TYPE swarmmap_http_refused_total counter\n"
+                "swarmmap_http_refused_total{reason=\"max_connections\"} %llu\n"
+                "swarmmap_http_refused_total{reason=\"timeout\"} %llu\n"
+                "swarmmap_http_refused_total{reason=\"header_too_large\"} %llu\n"
+                "swarmmap_http_refused_total{reason=\"body_too_large\"} %llu\n",
+                cc.open, static_cast<unsigned long long>(cc.accepted),
+                static_cast<unsigned long long>(cc.busy),
+                static_cast<unsigned long long>(cc.header_timeout),
+                static_cast<unsigned long long>(cc.header_too_large),
+                static_cast<unsigned long long>(cc.body_too_large));
   out += line;
   if (dds) {
     const dds::PublishCounters c = dds->counters();

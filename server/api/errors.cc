@@ -12,12 +12,15 @@ const char* status_name(int code, bool aborted) {
       return "NOT_FOUND";
     case 405:
       return "UNIMPLEMENTED";
+    case 408:
+      return "DEADLINE_EXCEEDED";
     case 409:
       return aborted ? "ABORTED" : "FAILED_PRECONDITION";
     case 411:
     case 413:
     case 415:
     case 421:
+    case 431:
       return "INVALID_ARGUMENT";
     case 429:
       return "RESOURCE_EXHAUSTED";

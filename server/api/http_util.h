@@ -46,16 +46,15 @@ struct Conflict {
 };
 
 // What a request's headers already say is wrong with its body (nullopt: read it): a method
-// with a body needs Content-Length (or chunked transfer), which must be a plain decimal number.
-// A body over the limit is still read and dropped by cpp-httplib before its 413, so that the
-// client, still sending, gets the answer instead of a reset; one announced far over it (more
-// than 4x: no client sends that by mistake, and dropping it would hold a thread as long as the
-// sender likes) is refused at once.
+// with a body needs Content-Length (chunked request bodies are refused: their length, and so
+// the time they may take, is unknown), which must be a plain decimal number within the limit.
+// (The connection loop, guarded_server.h, answers an announced body over the limit itself.)
 inline std::optional<ApiError> refuse_before_body(const Request& req, size_t max_body_bytes) {
   const bool has_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
-  const bool chunked = req.has_header("Transfer-Encoding");
+  if (req.has_header("Transfer-Encoding"))
+    return ApiError{411, "Content-Length required (chunked request bodies are not accepted)", {}};
   if (!req.has_header("Content-Length")) {
-    if (has_body && !chunked)
+    if (has_body)
       return ApiError{411, "Content-Length required (0 for an action without a body)", {}};
     return std::nullopt;
   }
@@ -65,7 +64,7 @@ inline std::optional<ApiError> refuse_before_body(const Request& req, size_t max
   if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size())
     return ApiError{
         400, "Content-Length must be a decimal number of bytes, got '" + v.substr(0, 32) + "'", {}};
-  if (n / 4 > max_body_bytes)
+  if (n > max_body_bytes)
     return ApiError{413,
                     "request body of " + v + " bytes is larger than the server's limit of " +
                         std::to_string(max_body_bytes),

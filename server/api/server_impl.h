@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "api/api_server.h"
+#include "api/guarded_server.h"
 #include "api/http_util.h"
 #include "api/prometheus.h"
 #include "api/resources.h"
@@ -30,7 +31,7 @@ struct ApiServer::Impl {
   jobs::EventHub& hub;
   const dds::Publisher* dds;
   render::RenderService* renderer;
-  httplib::Server svr;
+  GuardedServer svr;
   HttpMetrics http;
   std::atomic<int> streams{0};
   std::mutex streams_mu;                                // guards client_streams (and the checks)
@@ -43,7 +44,31 @@ struct ApiServer::Impl {
 
   Impl(const config::ServerConfig& c, store::Store& s, jobs::JobManager& j, jobs::ReplayRunner& r,
        jobs::EventHub& h, const dds::Publisher* d, render::RenderService* rs)
-      : cfg(c), store(s), jobs(j), replays(r), hub(h), dds(d), renderer(rs), web(c.web_root) {}
+      : cfg(c),
+        store(s),
+        jobs(j),
+        replays(r),
+        hub(h),
+        dds(d),
+        renderer(rs),
+        svr(connection_limits(c.limits),
+            [](int status, const std::string& message) {
+              return error_body(ApiError{status, message, {}}).dump();
+            }),
+        web(c.web_root) {}
+
+  static ConnectionLimits connection_limits(const config::ServerLimits& l) {
+    ConnectionLimits c;
+    c.header_timeout_s = l.header_timeout_s;
+    c.keep_alive_timeout_s = l.keep_alive_timeout_s;
+    c.body_min_bytes_per_s = l.body_min_bytes_per_s;
+    c.max_header_bytes = static_cast<size_t>(l.max_header_bytes);
+    c.max_header_count = l.max_header_count;
+    c.max_body_bytes = l.max_body_bytes;
+    c.max_connections = l.max_connections;
+    c.threads = l.http_threads;
+    return c;
+  }
 
   using Handler = std::function<void(const Request&, Response&)>;
   Handler wrap(Handler f) {

@@ -3,7 +3,9 @@
 // generation as checkpoint and resume at the next start.
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <iostream>
@@ -114,6 +116,21 @@ int run(const std::vector<std::string>& argv) {
   render::RenderService renderer;
   if (!renderer.available())
     std::fprintf(stderr, "swarmmapd: images off: %s\n", renderer.error().c_str());
+  // every connection is a descriptor: the usual soft limit (1024) is below max_connections
+  // plus what the store, DDS and the workers hold
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) == 0) {
+    const rlim_t want = static_cast<rlim_t>(cfg.limits.max_connections) + 512;
+    if (files.rlim_cur < want) {
+      files.rlim_cur = std::min(want, files.rlim_max);
+      ::setrlimit(RLIMIT_NOFILE, &files);
+    }
+    if (files.rlim_cur < want)
+      std::fprintf(stderr,
+                   "swarmmapd: only %llu open files allowed (ulimit -n): fewer than "
+                   "limits.max_connections = %d connections can be served\n",
+                   static_cast<unsigned long long>(files.rlim_cur), cfg.limits.max_connections);
+  }
   api::ApiServer server(cfg, *db, manager, replays, hub, publisher.get(), &renderer);
   const int port = server.bind();
   if (port < 0) {

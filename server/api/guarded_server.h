@@ -1,0 +1,71 @@
+// cpp-httplib's server with connections read by an epoll loop of our own.
+//
+// cpp-httplib gives each connection a thread from accept to close, so a client that sends its
+// headers a byte every few seconds (slowloris), trickles a body, or idles on keep-alive holds a
+// thread: 60 of them blocked all 48. Here one thread reads every request head and body, with a
+// deadline for the head, a minimum rate for the body and bounds on header bytes and lines,
+// answering 408, 413 and 431 itself; a complete request goes to a worker, which runs
+// cpp-httplib's own request processing (routing, handlers, responses) on the bytes read; a
+// keep-alive connection goes back to the loop between requests, so idle clients hold no thread.
+// Included only by api/*.cc (it brings in httplib.h).
+#pragma once
+
+#include <httplib.h>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace swarm::api {
+
+struct ConnectionLimits {
+  double header_timeout_s = 5;          // a request's head, from its first byte to its blank line
+  double keep_alive_timeout_s = 5;      // an idle connection between requests, then closed
+  double body_min_bytes_per_s = 16384;  // the body's deadline: head timeout + length / rate
+  size_t max_header_bytes = 16384;      // request line and headers; more get 431
+  int max_header_count = 64;            // header lines; more get 431
+  size_t max_body_bytes = 1 << 20;      // an announced larger body gets 413 (not read)
+  int max_connections = 1024;           // open at once; more get 503 and are closed
+  int max_requests_per_connection = 1000;
+  int threads = 48;          // requests handled at once (an event stream holds one)
+  double io_timeout_s = 10;  // a write that makes no progress for this long fails
+};
+
+// Since start, for /metrics.
+struct ConnectionCounters {
+  int open = 0;
+  uint64_t accepted = 0;
+  uint64_t busy = 0;            // 503: max_connections open
+  uint64_t header_timeout = 0;  // 408 for a head (or body) not complete in time
+  uint64_t header_too_large = 0;
+  uint64_t body_too_large = 0;
+};
+
+class GuardedServer : public httplib::Server {
+ public:
+  // `error_body(status, message)`: the JSON body of the loop's own answers.
+  GuardedServer(ConnectionLimits limits,
+                std::function<std::string(int, const std::string&)> error_body);
+  ~GuardedServer() override;
+  GuardedServer(const GuardedServer&) = delete;
+  GuardedServer& operator=(const GuardedServer&) = delete;
+
+  // Binds host:port (0 = any free port) exclusively, with a wide listen backlog; returns the
+  // port, or -1. (Use it instead of bind_to_port / bind_to_any_port.)
+  int bind_exclusive(const std::string& host, int port);
+  // After stop(): closes every connection and waits for the requests being handled (an event
+  // stream ends when its hub shuts down). Idempotent.
+  void close_connections();
+  ConnectionCounters counters() const;
+
+ private:
+  // called by cpp-httplib's accept loop for each new connection: hands it to the loop
+  bool process_and_close_socket(socket_t sock) override;
+
+  struct Loop;
+  std::unique_ptr<Loop> loop_;
+};
+
+}  // namespace swarm::api
