@@ -2,7 +2,10 @@
 #   docker build -f docker/Dockerfile -t swarmmap .
 #   docker run --rm -p 127.0.0.1:8080:8080 -v swarmmap-data:/data swarmmap
 # The server listens on all interfaces inside the container (its own network namespace); publish
-# the port on 127.0.0.1 as above unless you mean to expose it. DDS stays on the container's
+# the port on 127.0.0.1 as above unless you mean to expose it. It needs a token there: the first
+# start writes one to /data/token and prints it (docker logs), or give your own with
+#   -e SWARMMAP_TOKEN_FILE=/run/secrets/swarmmap_token (a file of >= 16 characters); extra
+# arguments go to swarmmapd (e.g. --auth-reads to require the token for reads too). DDS stays on the container's
 # loopback unless CYCLONEDDS_URI names another configuration (e.g. with --network host).
 
 FROM debian:12 AS build
@@ -26,6 +29,7 @@ RUN apt-get update -q \
  && useradd --system --create-home --home-dir /data swarmmap
 COPY --from=build /src/build/swarmmap /src/build/swarmmapd /usr/local/bin/
 COPY --from=build /src/configs /etc/swarmmap
+COPY --from=build /src/docker/entrypoint.sh /usr/local/bin/swarmmap-entrypoint
 # the dashboard: its pages and the vendored chart library, without the npm tree
 COPY --from=build /src/web/index.html /src/web/job.html /src/web/compare.html /usr/share/swarmmap/web/
 COPY --from=build /src/web/css /usr/share/swarmmap/web/css
@@ -35,5 +39,4 @@ USER swarmmap
 VOLUME /data
 EXPOSE 8080
 HEALTHCHECK --interval=30s --timeout=3s CMD ["curl", "-fsS", "http://127.0.0.1:8080/healthz"]
-ENTRYPOINT ["/usr/local/bin/swarmmapd", "--bind", "0.0.0.0", "--port", "8080", "--data-dir", "/data", \
-            "--web-root", "/usr/share/swarmmap/web"]
+ENTRYPOINT ["/usr/local/bin/swarmmap-entrypoint"]

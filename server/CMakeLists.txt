@@ -83,6 +83,7 @@ target_link_libraries(swarmmap PRIVATE swarm_cli_lib)
 set_target_properties(swarmmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_library(swarm_store STATIC
+  store/backup.cc
   store/job_state.cc
   store/store.cc
   store/trial_record_codec.cc
@@ -120,6 +121,7 @@ target_link_libraries(swarm_dds_bridge PUBLIC swarm_dds swarm_service)
 
 add_library(swarm_api STATIC
   api/api_server.cc
+  api/auth.cc
   api/errors.cc
   api/event_routes.cc
   api/guarded_server.cc

@@ -43,6 +43,7 @@ void ApiServer::stop() {
 void ApiServer::Impl::routes() {
   // bound to a loopback address: only loopback Host names are served (DNS rebinding)
   loopback_only = is_loopback_host(cfg.bind) || cfg.bind == "::1";
+  auth = {cfg.auth.token, cfg.auth.reads};
   // (threads, timeouts and keep-alive are the connection loop's: guarded_server.h)
   svr.set_tcp_nodelay(true);
   svr.set_payload_max_length(cfg.limits.max_body_bytes);
@@ -60,6 +61,11 @@ void ApiServer::Impl::routes() {
     }
     if (auto refusal = refuse_cross_site(req, loopback_only)) {
       send_error(res, *refusal);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (auto refusal = refuse_unauthenticated(req, auth)) {
+      send_error(res, *refusal);
+      res.set_header("WWW-Authenticate", www_authenticate(req));
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
@@ -124,6 +130,14 @@ void ApiServer::Impl::routes() {
                         {"reason", "the database cannot be written: " + h.reason},
                         {"since", h.since}});
     send_json(res, 200, {{"status", "ok"}});
+  });
+  // what a client must present (the dashboard asks for the token when it is needed)
+  svr.Get("/v1/auth", [this](const Request& req, Response& res) {
+    const std::string given = presented_token(req);
+    send_json(res, 200,
+              {{"token_required",
+                {{"writes", !auth.token.empty()}, {"reads", !auth.token.empty() && auth.reads}}},
+               {"authenticated", !given.empty() && token_matches(given, auth.token)}});
   });
   svr.Get("/metrics", [this](const Request&, Response& res) {
     res.set_content(metrics_text(), "text/plain; version=0.0.4");

@@ -6,6 +6,8 @@ const char* status_name(int code, bool aborted) {
   switch (code) {
     case 400:
       return "INVALID_ARGUMENT";
+    case 401:
+      return "UNAUTHENTICATED";
     case 403:
       return "PERMISSION_DENIED";
     case 404:

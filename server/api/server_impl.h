@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "api/api_server.h"
+#include "api/auth.h"
 #include "api/guarded_server.h"
 #include "api/http_util.h"
 #include "api/prometheus.h"
@@ -41,6 +42,7 @@ struct ApiServer::Impl {
   TrialCache trials{kTrialCacheBytes};
   StaticFiles web;
   bool loopback_only = true;  // set by routes() from the bind address
+  AuthPolicy auth;            // set by routes() from cfg.auth
 
   Impl(const config::ServerConfig& c, store::Store& s, jobs::JobManager& j, jobs::ReplayRunner& r,
        jobs::EventHub& h, const dds::Publisher* d, render::RenderService* rs)

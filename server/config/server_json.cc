@@ -17,7 +17,7 @@ Result<ServerConfig> server_from_json(const json& j) {
   ServerConfig& c = res.value;
   Reader r(j, "", res.problems);
   if (!r.expect_object({"schema_version", "bind", "port", "data_dir", "workers", "max_running_jobs",
-                        "web_root", "limits", "dds"}))
+                        "web_root", "limits", "auth", "dds"}))
     return res;
   int64_t version = 1;
   r.integer_in("schema_version", version, 1, 1);
@@ -61,6 +61,13 @@ Result<ServerConfig> server_from_json(const json& j) {
         l.problem("max_event_streams", "must leave 8 of http_threads for other requests");
       if (m.default_page_size > m.max_page_size)
         l.problem("default_page_size", "must not exceed max_page_size");
+    }
+  }
+  if (r.has("auth")) {
+    Reader a(r.at("auth"), "auth", res.problems);
+    if (a.expect_object({"token_file", "reads"})) {
+      a.string("token_file", c.auth.token_file, false, 4096);
+      a.boolean("reads", c.auth.reads);
     }
   }
   if (r.has("dds")) {

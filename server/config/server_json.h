@@ -35,6 +35,12 @@ struct ServerLimits {
       0;  // the database's size quota (0 = none): beyond it writes fail as on a full disk
 };
 
+struct AuthConfig {
+  std::string token_file;  // empty: no token (mutating calls need same-origin JSON only)
+  bool reads = false;      // the token is needed to read the API too
+  std::string token;       // read from token_file by swarmmapd (never from JSON)
+};
+
 struct ServerConfig {
   std::string bind = "127.0.0.1";
   int port = 8080;  // 0 = any free port (printed at start)
@@ -43,6 +49,7 @@ struct ServerConfig {
   int max_running_jobs = 1;
   std::string web_root = "web";
   ServerLimits limits;
+  AuthConfig auth;
   dds::DdsOptions dds;
 };
 

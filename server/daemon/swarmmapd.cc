@@ -12,6 +12,8 @@
 #include <thread>
 
 #include "api/api_server.h"
+#include "api/auth.h"
+#include "api/request_guard.h"
 #include "cli/args.h"
 #include "config/job_json.h"
 #include "config/server_json.h"
@@ -22,6 +24,7 @@
 #include "jobs/log.h"
 #include "jobs/replay_runner.h"
 #include "render/render_service.h"
+#include "store/backup.h"
 #include "store/store.h"
 
 namespace {
@@ -34,15 +37,17 @@ constexpr const char* kUsage =
     "[--workers N]\n"
     "                 [--max-running-jobs N] [--web-root DIR] [--submit PRESET]\n"
     "                 [--dds on|off] [--dds-domain N] [--dds-config URI] [--init]\n"
-    "                 [--log-format text|json] [--log-every N]";
+    "                 [--log-format text|json] [--log-every N]\n"
+    "                 [--token-file FILE] [--auth-reads] [--insecure-no-token]\n"
+    "       swarmmapd --backup FILE [--data-dir DIR]";
 
 int run(const std::vector<std::string>& argv) {
   using namespace swarm;
   const cli::Args args(
       argv,
       {"config", "bind", "port", "data-dir", "workers", "max-running-jobs", "web-root", "submit",
-       "dds", "dds-domain", "dds-config", "log-format", "log-every"},
-      {"init"});
+       "dds", "dds-domain", "dds-config", "log-format", "log-every", "token-file", "backup"},
+      {"init", "auth-reads", "insecure-no-token"});
   config::ServerConfig cfg;
   if (args.has("config")) {
     auto c = config::load_server_config(args.required("config"));
@@ -64,6 +69,37 @@ int run(const std::vector<std::string>& argv) {
   cfg.dds.domain_id =
       static_cast<int>(args.integer("dds-domain", cfg.dds.domain_id, 0, dds::kMaxDomainId));
   cfg.dds.config_uri = args.str("dds-config", cfg.dds.config_uri);
+  if (args.has("backup")) {
+    // a copy of the database, also while a server runs on it; nothing else is started
+    try {
+      const store::BackupResult b = store::backup_database(cfg.data_dir, args.required("backup"));
+      std::printf(
+          "swarmmapd: backed up %s/swarmmap.db to %s: %d jobs, %d generations, %lld bytes "
+          "(integrity check ok)\n",
+          cfg.data_dir.c_str(), args.required("backup").c_str(), b.jobs, b.generations,
+          static_cast<long long>(b.bytes));
+      return cli::kExitOk;
+    } catch (const store::StoreError& e) {
+      std::fprintf(stderr, "swarmmapd: --backup: %s\n", e.what());
+      return cli::kExitFailure;
+    }
+  }
+  cfg.auth.token_file = args.str("token-file", cfg.auth.token_file);
+  if (args.flag("auth-reads")) cfg.auth.reads = true;
+  if (!cfg.auth.token_file.empty()) {
+    std::string error;
+    if (!api::read_token_file(cfg.auth.token_file, cfg.auth.token, error))
+      throw cli::UsageError("--token-file: " + error);
+  } else if (cfg.auth.reads) {
+    throw cli::UsageError("--auth-reads: needs a token (--token-file or auth.token_file)");
+  }
+  // anyone who can reach a non-loopback address could submit, cancel and delete jobs
+  if (cfg.auth.token.empty() && !api::is_loopback_host(cfg.bind) && cfg.bind != "::1" &&
+      !args.flag("insecure-no-token"))
+    throw cli::UsageError("--bind " + cfg.bind +
+                          ": a non-loopback address needs a token (--token-file FILE or "
+                          "auth.token_file), or --insecure-no-token to serve anyone who can "
+                          "reach it");
   const std::string log_format = args.str("log-format", "text");
   if (log_format != "text" && log_format != "json")
     throw cli::UsageError("--log-format: must be text or json, got '" + log_format + "'");
@@ -203,6 +239,13 @@ constexpr const char* kHelp =
     "                       write-ahead log after a crash (refused without it)\n"
     "  --log-format F       text (default) or json: one object per line\n"
     "  --log-every N        a log line every N generations of a job (default 10; 0 = none)\n"
+    "  --token-file FILE    a bearer token (first line, >= 16 characters) that every mutating\n"
+    "                       call must present (Authorization: Bearer TOKEN)\n"
+    "  --auth-reads         the token is needed to read the API too (not /healthz, not the\n"
+    "                       dashboard's files)\n"
+    "  --insecure-no-token  allow a non-loopback --bind without a token (refused otherwise)\n"
+    "  --backup FILE        copy the database of --data-dir to FILE (a new file) and exit;\n"
+    "                       safe while a swarmmapd runs on it (SQLite's backup API)\n"
     "\n"
     "exit codes: 0 after a clean stop (SIGINT, SIGTERM), 1 when the data directory or the port\n"
     "cannot be used, 2 for bad flags or config";

@@ -349,8 +349,13 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +
                        ", this swarmmapd reads version " + std::to_string(kSchemaVersion));
-    Stmt q(s->db_, "PRAGMA quick_check");
-    std::string result = q.step() ? q.text(0) : "no answer";
+    std::string result = "no answer";
+    {
+      // (finished before the journal mode changes: a live statement is an open transaction,
+      // and a database in another mode, such as a --backup copy, could not be switched)
+      Stmt q(s->db_, "PRAGMA quick_check");
+      if (q.step()) result = q.text(0);
+    }
     if (result != "ok") throw StoreError(where + " is corrupt (quick_check: " + result + ")");
     exec(s->db_, "PRAGMA journal_mode=WAL");
   }

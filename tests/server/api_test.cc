@@ -1,6 +1,7 @@
 // Tests for server/api: the REST API in process, over real HTTP (status codes, bodies, state
 // transitions, paging, events, replays), against the engine run directly.
 #include "api/api_server.h"
+#include "api/auth.h"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -349,6 +351,82 @@ TEST_F(ApiTest, OtherPagesCannotActAndRebindingIsRefused) {
   auto local = c.Get("/v1/jobs", {{"Host", "localhost:" + std::to_string(port_)}});
   ASSERT_TRUE(local);
   EXPECT_EQ(local->status, 200);
+}
+
+TEST_F(ApiTest, WithATokenMutatingCallsAndOptionallyReadsNeedIt) {
+  config::ServerConfig cfg;
+  cfg.auth.token = "s3cret-token-0123456789";
+  start(false, cfg);
+  const std::string spec = quick_spec(2);
+  auto c = client();
+  auto submit = [&](const httplib::Headers& h) {
+    auto r = c.Post("/v1/jobs", h, spec, "application/json");
+    Reply out;
+    if (r) out = {r->status, json::parse(r->body, nullptr, false), r->body, r->headers};
+    return out;
+  };
+  Reply r = submit({});
+  expect_error(r, 401, "UNAUTHENTICATED");
+  EXPECT_EQ(r.headers.find("WWW-Authenticate")->second, "Bearer realm=\"swarmmapd\"");
+  r = submit({{"Authorization", "Bearer s3cret-token-012345678"}});  // one character short
+  expect_error(r, 401, "UNAUTHENTICATED");
+  EXPECT_NE(r.headers.find("WWW-Authenticate")->second.find("invalid_token"), std::string::npos);
+  // (a token in the query is for reads: a link must not be able to act)
+  auto q = c.Post("/v1/jobs?access_token=s3cret-token-0123456789", spec, "application/json");
+  ASSERT_TRUE(q);
+  EXPECT_EQ(q->status, 401);
+  r = submit({{"Authorization", "Bearer s3cret-token-0123456789"}});
+  ASSERT_EQ(r.status, 201) << r.text;
+  auto del = c.Delete("/v1/jobs/" + r.body["id"].get<std::string>());
+  ASSERT_TRUE(del);
+  EXPECT_EQ(del->status, 401);
+  // reads stay open unless auth.reads
+  EXPECT_EQ(call("GET", "/v1/jobs").status, 200);
+  const Reply who = call("GET", "/v1/auth");
+  EXPECT_EQ(who.body["token_required"]["writes"], true) << who.text;
+  EXPECT_EQ(who.body["token_required"]["reads"], false) << who.text;
+  EXPECT_EQ(who.body["authenticated"], false) << who.text;
+  EXPECT_EQ(call("GET", "/v1/auth?access_token=s3cret-token-0123456789").body["authenticated"],
+            true);
+}
+
+TEST_F(ApiTest, WithTokenReadsTheApiNeedsItButHealthAndTheDashboardDoNot) {
+  config::ServerConfig cfg;
+  cfg.auth.token = "s3cret-token-0123456789";
+  cfg.auth.reads = true;
+  start(false, cfg);
+  expect_error(call("GET", "/v1/jobs"), 401, "UNAUTHENTICATED");
+  expect_error(call("GET", "/metrics"), 401, "UNAUTHENTICATED");
+  EXPECT_EQ(call("GET", "/v1/jobs?access_token=s3cret-token-0123456789").status, 200);
+  auto c = client();
+  auto h = c.Get("/v1/arenas", {{"Authorization", "Bearer s3cret-token-0123456789"}});
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->status, 200);
+  EXPECT_EQ(call("GET", "/healthz").status, 200);
+  EXPECT_EQ(call("GET", "/v1/auth").body["token_required"]["reads"], true);
+  // (no web root here: the dashboard's paths answer 404, not 401)
+  EXPECT_EQ(call("GET", "/index.html").status, 404);
+}
+
+TEST(Auth, TokensAreComparedWhole) {
+  EXPECT_TRUE(token_matches("abcdefghijklmnop", "abcdefghijklmnop"));
+  EXPECT_FALSE(token_matches("abcdefghijklmnoq", "abcdefghijklmnop"));
+  EXPECT_FALSE(token_matches("abcdefghijklmno", "abcdefghijklmnop"));
+  EXPECT_FALSE(token_matches("abcdefghijklmnopq", "abcdefghijklmnop"));
+  EXPECT_FALSE(token_matches("", ""));  // no token configured is never a match
+  const std::string dir = ::testing::TempDir() + "/swarmmap_token_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  std::string token, error;
+  std::ofstream(dir + "/good") << "  0123456789abcdefXYZ \nsecond line ignored\n";
+  EXPECT_TRUE(read_token_file(dir + "/good", token, error)) << error;
+  EXPECT_EQ(token, "0123456789abcdefXYZ");
+  std::ofstream(dir + "/short") << "tooshort\n";
+  EXPECT_FALSE(read_token_file(dir + "/short", token, error));
+  EXPECT_NE(error.find("16 to 4096 characters, it has 8"), std::string::npos) << error;
+  std::ofstream(dir + "/space") << "0123456789 abcdefgh\n";
+  EXPECT_FALSE(read_token_file(dir + "/space", token, error));
+  EXPECT_FALSE(read_token_file(dir + "/missing", token, error));
+  EXPECT_NE(error.find("not a readable file"), std::string::npos) << error;
 }
 
 TEST_F(ApiTest, HealthArenasAndPresets) {

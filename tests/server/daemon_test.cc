@@ -162,6 +162,44 @@ TEST(Daemon, RecoversFromSigkillWithTheUninterruptedHistory) {
   expect_same_history(port, id, cli_evolve(spec, temp_path("kill_cli")));
 }
 
+TEST(Daemon, ABackupTakenWhileAJobRunsResumesToTheUninterruptedHistory) {
+  const fs::path data = temp_path("backup_data");
+  const fs::path copy = temp_path("backup_copy");
+  fs::create_directories(copy);
+  const std::string spec = long_spec();
+  std::string id;
+  {
+    Daemon d(data, temp_path("backup_log1"));
+    const int port = d.wait_for_port();
+    ASSERT_GT(port, 0) << d.log();
+    int status = 0;
+    id = post(port, "/v1/jobs", spec, &status)["id"];
+    ASSERT_EQ(status, 201);
+    wait_until(port, id, [](const json& j) { return j["generation"] >= 3; });
+    const swarm::testing::CommandRun b = swarm::testing::run_command(
+        swarm::testing::binary("swarmmapd") + " --backup " + (copy / "swarmmap.db").string() +
+        " --data-dir " + data.string());
+    EXPECT_EQ(b.code, 0) << b.output;
+    EXPECT_NE(b.output.find("integrity check ok"), std::string::npos) << b.output;
+    // never over an existing file
+    const swarm::testing::CommandRun again = swarm::testing::run_command(
+        swarm::testing::binary("swarmmapd") + " --backup " + (copy / "swarmmap.db").string() +
+        " --data-dir " + data.string());
+    EXPECT_EQ(again.code, 1) << again.output;
+    EXPECT_NE(again.output.find("exists"), std::string::npos) << again.output;
+    const json j = get(port, "/v1/jobs/" + id);
+    ASSERT_LT(j["generation"].get<int>(), 60) << "the job ended before the backup was checked";
+    d.signal(SIGKILL);
+    EXPECT_EQ(d.exit_code(10), 128 + SIGKILL);
+  }
+  // the copy is a database of its own: the job resumes from the checkpoint it holds
+  Daemon d(copy, temp_path("backup_log2"));
+  const int port = d.wait_for_port();
+  ASSERT_GT(port, 0) << d.log();
+  wait_until(port, id, [](const json& j) { return j["state"] == "SUCCEEDED"; });
+  expect_same_history(port, id, cli_evolve(spec, temp_path("backup_cli")));
+}
+
 TEST(Daemon, SigintCheckpointsStopsAndResumes) {
   const fs::path data = temp_path("int_data");
   const std::string spec = long_spec();
@@ -235,7 +273,8 @@ TEST(Daemon, HelpListsEveryFlagAndExitsZero) {
   EXPECT_EQ(help.exit_code(30), 0);
   for (const char* flag :
        {"--config", "--bind", "--port", "--data-dir", "--workers", "--max-running-jobs",
-        "--web-root", "--submit", "--dds ", "--dds-domain", "--dds-config", "exit codes"})
+        "--web-root", "--submit", "--dds ", "--dds-domain", "--dds-config", "--token-file",
+        "--auth-reads", "--insecure-no-token", "--backup", "exit codes"})
     EXPECT_NE(help.log().find(flag), std::string::npos) << flag << " in\n" << help.log();
 }
 
@@ -268,6 +307,21 @@ TEST(Daemon, BadStartupsFailWithAClearMessage) {
     Daemon d(temp_path("config"), log, {"--config", "/nonexistent/server.json"});
     EXPECT_EQ(d.exit_code(30), 2);
     EXPECT_NE(d.log().find("--config"), std::string::npos) << d.log();
+  }
+  {
+    // anyone on the network could act: refused without a token unless said so
+    const fs::path log = temp_path("open_bind_log");
+    Daemon d(temp_path("open_bind"), log, {"--bind", "0.0.0.0"});
+    EXPECT_EQ(d.exit_code(30), 2);
+    EXPECT_NE(d.log().find("a non-loopback address needs a token"), std::string::npos) << d.log();
+  }
+  {
+    const fs::path token = temp_path("short_token");
+    std::ofstream(token) << "short\n";
+    const fs::path log = temp_path("short_token_log");
+    Daemon d(temp_path("short_token_data"), log, {"--token-file", token.string()});
+    EXPECT_EQ(d.exit_code(30), 2);
+    EXPECT_NE(d.log().find("--token-file: token file"), std::string::npos) << d.log();
   }
   {
     const fs::path data = temp_path("twice");

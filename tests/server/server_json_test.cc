@@ -27,6 +27,17 @@ TEST(ServerConfig, TheShippedFileParsesToItsDocumentedValues) {
   EXPECT_TRUE(c.value.dds.enabled);
   EXPECT_TRUE(c.value.dds.ros2);
   EXPECT_EQ(c.value.limits.max_database_mb, 0);
+  // the shipped file says what the defaults are (a test that the two agree)
+  const ServerLimits d;
+  EXPECT_EQ(c.value.limits.header_timeout_s, d.header_timeout_s);
+  EXPECT_EQ(c.value.limits.keep_alive_timeout_s, d.keep_alive_timeout_s);
+  EXPECT_EQ(c.value.limits.body_min_bytes_per_s, d.body_min_bytes_per_s);
+  EXPECT_EQ(c.value.limits.max_header_bytes, d.max_header_bytes);
+  EXPECT_EQ(c.value.limits.max_header_count, d.max_header_count);
+  EXPECT_EQ(c.value.limits.max_connections, d.max_connections);
+  EXPECT_EQ(c.value.limits.max_replay_map_cells, d.max_replay_map_cells);
+  EXPECT_EQ(c.value.auth.token_file, "");
+  EXPECT_FALSE(c.value.auth.reads);
 }
 
 TEST(ServerConfig, UnknownKeysAndOutOfRangeValuesAreNamed) {
@@ -39,6 +50,17 @@ TEST(ServerConfig, UnknownKeysAndOutOfRangeValuesAreNamed) {
   c = parse_server_config(R"({"schema_version": 1, "dds": {"domain_id": 5000}})");
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.problems.front().path, "dds.domain_id");
+  c = parse_server_config(R"({"schema_version": 1, "limits": {"header_timeout_s": 0}})");
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.problems.front().path, "limits.header_timeout_s");
+  c = parse_server_config(R"({"schema_version": 1, "auth": {"token": "inline"}})");
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.problems.front().path, "auth.token");
+  c = parse_server_config(
+      R"({"schema_version": 1, "auth": {"token_file": "/run/t", "reads": true}})");
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c.value.auth.token_file, "/run/t");
+  EXPECT_TRUE(c.value.auth.reads);
   c = parse_server_config(R"({"schema_version": 1, "limits": {"max_database_mb": 64}})");
   ASSERT_TRUE(c.ok());
   EXPECT_EQ(c.value.limits.max_database_mb, 64);

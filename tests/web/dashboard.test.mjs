@@ -1,10 +1,11 @@
 // Browser test of the dashboard: a real swarmmapd with a temporary data directory, Debian's
 // Chromium driven by playwright-core. Submits a quick job from the form, waits for the chart to
 // show every generation and the map image to load (and not be blank), checks that a bad spec's
-// error appears next to its field, runs a replay, opens the compare page, and saves screenshots.
+// error appears next to its field, runs a replay, opens the compare page, and saves screenshots;
+// then, on a server with a token, that the dashboard asks for it once and works with it.
 // Any console error fails the test. Usage: node dashboard.test.mjs SWARMMAPD WEB_ROOT SHOTS_DIR
 import { spawn } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
@@ -23,10 +24,10 @@ function check(ok, what) {
   if (!ok) failures.push(what);
 }
 
-function startServer() {
+function startServer(dir = dataDir, extra = []) {
   return new Promise((resolve, reject) => {
-    const proc = spawn(swarmmapd, ['--port', '0', '--data-dir', dataDir, '--web-root', webRoot,
-      '--dds', 'off', '--workers', '2'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    const proc = spawn(swarmmapd, ['--port', '0', '--data-dir', dir, '--web-root', webRoot,
+      '--dds', 'off', '--workers', '2', ...extra], { stdio: ['ignore', 'pipe', 'inherit'] });
     let out = '';
     const timer = setTimeout(() => reject(new Error(`swarmmapd did not start: ${out}`)), 30000);
     proc.stdout.on('data', (d) => {
@@ -53,6 +54,7 @@ async function imageColours(page, selector) {
 }
 
 let server;
+let tokenServer;
 let browser;
 try {
   server = await startServer();
@@ -142,6 +144,31 @@ try {
   check(await page.$eval(`#choices input[value="${jobId}"]`, (i) => i.checked), 'the compare page charts the job');
   await page.screenshot({ path: join(shots, 'compare.png'), fullPage: true });
 
+  // --- a server with a token for reads and writes: asked for once, kept for the session ---
+  const tokenDir = join(dataDir, 'token-server');
+  mkdirSync(tokenDir);
+  writeFileSync(join(tokenDir, 'token'), 'dashboard-test-token-0123456789\n', { mode: 0o600 });
+  tokenServer = await startServer(tokenDir, ['--token-file', join(tokenDir, 'token'), '--auth-reads']);
+  const tpage = await browser.newPage({ viewport: { width: 1366, height: 900 } });
+  tpage.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(`${tpage.url()}: ${m.text()}`); });
+  tpage.on('pageerror', (e) => consoleErrors.push(`${tpage.url()}: ${e.message}`));
+  await tpage.goto(`${tokenServer.base}/`);
+  await tpage.waitForSelector('#token-dialog[open]');
+  check(true, 'a server that wants its token for reads: the dashboard asks for it');
+  await tpage.fill('#token-input', 'dashboard-test-token-0123456789');
+  await tpage.click('#token-ok');
+  await tpage.waitForSelector('#preset option[value="quick"]', { state: 'attached' });
+  await tpage.waitForSelector('#live:has-text("live")');
+  check(true, 'with the token it reads presets and the live job list');
+  await tpage.click('#submit-button');
+  await tpage.waitForSelector('#new-job', { timeout: 20000 });
+  const tokenJob = await tpage.$eval('#new-job', (a) => a.textContent);
+  await tpage.waitForSelector(`tr[data-job="${tokenJob}"]`, { timeout: 20000 });
+  check(true, `and submits with it (${tokenJob}), without asking again`);
+  await tpage.click('#new-job');
+  await tpage.waitForSelector('#chart canvas');
+  check((await tpage.$$('#token-dialog')).length === 0, 'another page of the session does not ask again');
+
   check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? `: ${consoleErrors.join(' | ')}` : ''}`);
 } catch (e) {
   failures.push(String(e.stack || e));
@@ -149,6 +176,7 @@ try {
 } finally {
   if (browser) await browser.close();
   if (server) server.proc.kill('SIGTERM');
+  if (tokenServer) tokenServer.proc.kill('SIGTERM');
   rmSync(dataDir, { recursive: true, force: true });
 }
 console.log(failures.length ? `${failures.length} failure(s)` : 'all dashboard checks passed');

@@ -1,5 +1,57 @@
-// Talking to swarmmapd: JSON in and out, AIP-193 errors turned into messages and field details.
-export async function api(method, path, body) {
+// Talking to swarmmapd: JSON in and out, AIP-193 errors turned into messages and field details,
+// and the server's token (when it has one) asked for once and kept for the browser session.
+const TOKEN_KEY = 'swarmmap.token';
+
+export function token() { return sessionStorage.getItem(TOKEN_KEY) || ''; }
+
+// EventSource and <img> cannot send headers: the token goes in the query (GET only).
+export function authed(url) {
+  const t = token();
+  if (!t) return url;
+  return `${url}${url.includes('?') ? '&' : '?'}access_token=${encodeURIComponent(t)}`;
+}
+
+// Asks for the token in a modal dialog; true if one was given.
+function askToken(message) {
+  return new Promise((resolve) => {
+    const input = el('input', { type: 'password', id: 'token-input', autocomplete: 'off', size: 48,
+      'aria-label': 'API token' });
+    const dialog = el('dialog', { id: 'token-dialog' },
+      el('form', { method: 'dialog' },
+        el('p', {}, message),
+        el('label', {}, 'token ', input),
+        el('menu', {}, el('button', { value: 'cancel', type: 'submit' }, 'cancel'),
+          el('button', { value: 'ok', type: 'submit', id: 'token-ok' }, 'use token'))));
+    dialog.addEventListener('close', () => {
+      const t = input.value.trim();
+      dialog.remove();
+      if (dialog.returnValue === 'ok' && t) {
+        sessionStorage.setItem(TOKEN_KEY, t);
+        resolve(true);
+      } else resolve(false);
+    });
+    document.body.append(dialog);
+    dialog.showModal();
+  });
+}
+
+let asking = null;  // one dialog for all the requests that need it at once
+function askOnce(message) {
+  if (!asking) asking = askToken(message).finally(() => { asking = null; });
+  return asking;
+}
+
+// Before a page reads anything: when the server wants the token for reads too, have it.
+export async function ensureAccess() {
+  const a = await api('GET', '/v1/auth');
+  if (a.token_required.reads && !a.authenticated) {
+    if (token()) sessionStorage.removeItem(TOKEN_KEY);  // a stale one
+    if (await askOnce('This server needs its API token to be read.')) return ensureAccess();
+    throw new Error('this server needs its API token');
+  }
+}
+
+export async function api(method, path, body, retried = false) {
   const init = { method, headers: {} };
   // the server takes POSTs only as JSON, also actions without a body (a defence against other
   // pages' cross-site form posts)
@@ -8,10 +60,17 @@ export async function api(method, path, body) {
     init.body = typeof body === 'string' ? body : JSON.stringify(body);
     init.headers['Content-Type'] = 'application/json';
   }
+  if (token()) init.headers.Authorization = `Bearer ${token()}`;
   const res = await fetch(path, init);
   const text = await res.text();
   let data = null;
   try { data = text ? JSON.parse(text) : null; } catch { data = null; }
+  if (res.status === 401 && !retried) {
+    const message = token() ? 'The token was refused: enter the server\'s API token.'
+      : 'This action needs the server\'s API token.';
+    if (token()) sessionStorage.removeItem(TOKEN_KEY);
+    if (await askOnce(message)) return api(method, path, body, true);
+  }
   if (!res.ok) {
     const e = (data && data.error) || {};
     const err = new Error(e.message || `${res.status} ${res.statusText}`);

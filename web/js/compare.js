@@ -1,5 +1,5 @@
 // The compare page: the fitness curves of two or more jobs on one chart.
-import { api, el } from './api.js';
+import { api, el, ensureAccess } from './api.js';
 
 const palette = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#17becf'];
 const params = new URLSearchParams(location.search);
@@ -47,6 +47,7 @@ async function draw() {
 
 async function init() {
   try {
+    await ensureAccess();
     const jobs = (await api('GET', '/v1/jobs?page_size=1000')).jobs.filter((j) => j.generation > 0);
     if (chosen.size === 0) jobs.slice(-2).forEach((j) => chosen.add(j.id));
     document.getElementById('choices').replaceChildren(...jobs.map((j) => el('label', {},

@@ -1,6 +1,6 @@
 // The job page: live chart from the job's event stream, the map per generation, metrics,
 // actions, the spec, genome download and replays (whose results also arrive as events).
-import { api, el, fmt, stateBadge, actionButtons } from './api.js';
+import { api, authed, el, ensureAccess, fmt, stateBadge, actionButtons } from './api.js';
 
 const id = new URLSearchParams(location.search).get('id');
 const errorBox = document.getElementById('error');
@@ -54,7 +54,7 @@ const mapImg = document.getElementById('map');
 async function showGeneration(g) {
   slider.value = g;
   document.getElementById('generation-value').textContent = String(g);
-  mapImg.src = `/v1/jobs/${id}/map.png?generation=${g}&size=512&overlay=${overlay.checked ? 1 : 0}`;
+  mapImg.src = authed(`/v1/jobs/${id}/map.png?generation=${g}&size=512&overlay=${overlay.checked ? 1 : 0}`);
   try {
     const m = await api('GET', `/v1/jobs/${id}/metrics?generation=${g}`);
     const rows = [['fitness', m.fitness], ['coverage', m.mean.coverage],
@@ -79,7 +79,7 @@ function onGeneration(g) {
 }
 
 function followEvents() {
-  const source = new EventSource(`/v1/jobs/${id}/events`);
+  const source = new EventSource(authed(`/v1/jobs/${id}/events`));
   source.addEventListener('generation', (ev) => {
     const g = JSON.parse(ev.data);
     if (g.generation >= done) onGeneration(g);  // a reconnect replays nothing twice
@@ -110,7 +110,7 @@ async function setupReplay() {
     try {
       status.textContent = 'queued…';
       const r = await api('POST', '/v1/replays', body);
-      const source = new EventSource(`/v1/replays/${r.id}/events`);
+      const source = new EventSource(authed(`/v1/replays/${r.id}/events`));
       source.addEventListener('state', (e) => { status.textContent = `${r.id}: ${JSON.parse(e.data).state}`; });
       source.addEventListener('end', async () => {
         source.close();
@@ -135,7 +135,7 @@ function showReplay(r) {
   el('tbody', {}, r.result.matrix.map((m) => el('tr', {}, el('td', {}, m.arena),
     el('td', { class: 'num' }, m.seeds), cols.map((c) => el('td', { class: 'num' }, fmt(m.mean[c], 3)))))));
   const maps = el('div', { class: 'replay-maps' }, r.result.runs.map((run, k) => el('figure', {},
-    el('img', { src: `/v1/replays/${r.id}/map.png?run=${k}&size=300`, alt: `map of ${run.arena} seed ${run.seed}`, loading: 'lazy' }),
+    el('img', { src: authed(`/v1/replays/${r.id}/map.png?run=${k}&size=300`), alt: `map of ${run.arena} seed ${run.seed}`, loading: 'lazy' }),
     el('figcaption', { class: 'muted' }, `${run.arena} · seed ${run.seed} · coverage ${fmt(run.coverage, 3)}`))));
   box.replaceChildren(el('h3', {}, `${r.id}`), matrix, maps);
 }
@@ -143,11 +143,12 @@ function showReplay(r) {
 async function init() {
   if (!id) { showError('no job id in the address (job.html?id=job-000001)'); return; }
   try {
+    await ensureAccess();
     renderJob(await api('GET', `/v1/jobs/${id}`));
   } catch (e) { showError(e); return; }
   document.getElementById('spec').textContent = JSON.stringify(job.spec, null, 2);
-  document.getElementById('genome').href = `/v1/jobs/${id}/genomes/best`;
-  document.getElementById('fitness-png').href = `/v1/jobs/${id}/fitness.png`;
+  document.getElementById('genome').href = authed(`/v1/jobs/${id}/genomes/best`);
+  document.getElementById('fitness-png').href = authed(`/v1/jobs/${id}/fitness.png`);
   makeChart();
   followEvents();
   setupReplay().catch(showError);

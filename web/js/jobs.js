@@ -1,5 +1,5 @@
 // The jobs page: the list, live from GET /v1/events (no polling), and the submit form.
-import { api, el, fmt, stateBadge, actionButtons } from './api.js';
+import { api, authed, el, ensureAccess, fmt, stateBadge, actionButtons } from './api.js';
 
 const tbody = document.querySelector('#jobs tbody');
 const listError = document.getElementById('list-error');
@@ -22,7 +22,7 @@ function renderJobs(jobs) {
 }
 
 function follow() {
-  const source = new EventSource('/v1/events?page_size=200');
+  const source = new EventSource(authed('/v1/events?page_size=200'));
   source.addEventListener('jobs', (ev) => {
     live.textContent = '· live';
     listError.textContent = '';
@@ -126,6 +126,7 @@ document.getElementById('submit').addEventListener('submit', async (ev) => {
 });
 
 async function init() {
+  try { await ensureAccess(); } catch (e) { listError.textContent = e.message; return; }
   follow();  // the list does not wait for the form
   try {
     presets = (await api('GET', '/v1/presets')).presets;
