@@ -59,6 +59,7 @@ add_library(swarm_cli_lib STATIC
   cli/bench.cc
   cli/enki_workload.cc
   cli/evolve.cc
+  cli/http_load.cc
   cli/replay.cc
   cli/render.cc
   cli/simulate.cc

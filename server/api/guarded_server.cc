@@ -154,19 +154,38 @@ class BufferedSocketStream final : public httplib::Stream {
 
 }  // namespace
 
+// Every connection is registered with one epoll set, one-shot: whichever worker thread the
+// kernel wakes for it reads it and, once a request is complete, handles it right there (no hand
+// over between threads, as in a thread-per-connection server), then re-arms it. A timer thread
+// enforces the deadlines of the connections no worker holds.
 struct GuardedServer::Loop {
   enum class Phase { kHead, kBody, kDrain };
+  enum class Step { kIncomplete, kComplete, kRefused };
   struct Conn {
+    std::mutex mu;  // held by the thread that reads or serves it (a worker, or the timer)
+    uint64_t id = 0;
     int fd = -1;
+    bool dead = false;
     std::string buf;  // read, not yet handled
     Phase phase = Phase::kHead;
     bool head_started = false;  // a byte of the next request came (else: idle on keep-alive)
-    Clock::time_point deadline;
+    std::atomic<int64_t> deadline_ns{0};  // steady clock (read by the timer without mu)
     size_t need = 0;           // bytes of the request (head and body) at the start of buf
-    bool close_after = false;  // its body length is unknown: no request may follow on it
+    bool close_after = false;  // its body length is unknown, or the client closed its side
     int requests = 0;
+
+    void set_deadline(Clock::time_point t) {
+      deadline_ns =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+    }
+    bool due(Clock::time_point now) const {
+      return std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count() >=
+             deadline_ns.load();
+    }
   };
+  using ConnPtr = std::shared_ptr<Conn>;
   using Process = std::function<bool(httplib::Stream&, bool, bool&)>;
+  static constexpr uint64_t kWakeId = 0;
 
   ConnectionLimits lim;
   std::function<std::string(int, const std::string&)> error_body;
@@ -178,53 +197,69 @@ struct GuardedServer::Loop {
   std::atomic<int> open{0};
   std::atomic<uint64_t> accepted{0}, busy{0}, timeouts{0}, big_head{0}, big_body{0};
 
-  std::mutex in_mu;
-  std::vector<Conn> incoming;  // new connections, and keep-alive ones back from the workers
-  std::unordered_map<int, Conn> conns;  // the loop's own (its thread only)
+  std::mutex table_mu;
+  std::unordered_map<uint64_t, ConnPtr> table;
+  uint64_t next_id = 1;
 
-  std::mutex work_mu;
-  std::condition_variable work_cv;
-  std::deque<Conn> work;
+  std::mutex timer_mu;
+  std::condition_variable timer_cv;
   std::vector<std::thread> workers;
-  std::thread loop;
+  std::thread timer;
 
   Loop(ConnectionLimits l, std::function<std::string(int, const std::string&)> eb, Process p)
       : lim(l), error_body(std::move(eb)), process(std::move(p)) {
     epfd = ::epoll_create1(EPOLL_CLOEXEC);
     wakefd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+    // level-triggered and never read once written: every worker sees it and ends
     epoll_event ev{};
     ev.events = EPOLLIN;
-    ev.data.fd = wakefd;
+    ev.data.u64 = kWakeId;
     ::epoll_ctl(epfd, EPOLL_CTL_ADD, wakefd, &ev);
-    loop = std::thread([this] { run(); });
-    for (int i = 0; i < lim.threads; ++i) workers.emplace_back([this] { work_loop(); });
+    for (int i = 0; i < lim.threads; ++i) workers.emplace_back([this] { work(); });
+    timer = std::thread([this] { watch_deadlines(); });
   }
 
   void stop() {
     if (stopping.exchange(true)) return;
-    wake();
-    work_cv.notify_all();
-    if (loop.joinable()) loop.join();
+    const uint64_t one = 1;
+    (void)!::write(wakefd, &one, sizeof one);
+    timer_cv.notify_all();
+    if (timer.joinable()) timer.join();
     for (auto& w : workers)
       if (w.joinable()) w.join();
-    for (auto& c : work) close_conn(c);
-    work.clear();
-    for (auto& c : incoming) close_conn(c);  // handed back while the loop ended
-    incoming.clear();
+    std::lock_guard<std::mutex> lock(table_mu);
+    for (auto& [id, c] : table) {
+      ::close(c->fd);
+      --open;
+    }
+    table.clear();
     ::close(epfd);
     ::close(wakefd);
   }
 
-  void wake() {
-    const uint64_t one = 1;
-    (void)!::write(wakefd, &one, sizeof one);
+  ConnPtr find(uint64_t id) {
+    std::lock_guard<std::mutex> lock(table_mu);
+    auto it = table.find(id);
+    return it == table.end() ? nullptr : it->second;
   }
 
+  // (c.mu held) the next event of the connection goes to a worker
+  void arm(Conn& c) {
+    epoll_event ev{};
+    ev.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
+    ev.data.u64 = c.id;
+    if (::epoll_ctl(epfd, EPOLL_CTL_MOD, c.fd, &ev) != 0) close_conn(c);
+  }
+
+  // (c.mu held; the caller holds a ConnPtr to it)
   void close_conn(Conn& c) {
-    if (c.fd < 0) return;
+    if (c.dead) return;
+    c.dead = true;
+    ::epoll_ctl(epfd, EPOLL_CTL_DEL, c.fd, nullptr);
     ::close(c.fd);
-    c.fd = -1;
     --open;
+    std::lock_guard<std::mutex> lock(table_mu);
+    table.erase(c.id);
   }
 
   // A new connection, from cpp-httplib's accept loop.
@@ -241,22 +276,22 @@ struct GuardedServer::Loop {
       return;
     }
     ++open;
-    const int flags = O_NONBLOCK;
-    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | flags);
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
     int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-    Conn c;
-    c.fd = fd;
-    c.deadline = Clock::now() + seconds(lim.keep_alive_timeout_s);
-    hand_to_loop(std::move(c));
-  }
-
-  void hand_to_loop(Conn c) {
+    auto c = std::make_shared<Conn>();
+    c->fd = fd;
+    c->set_deadline(Clock::now() + seconds(lim.keep_alive_timeout_s));
     {
-      std::lock_guard<std::mutex> lock(in_mu);
-      incoming.push_back(std::move(c));
+      std::lock_guard<std::mutex> lock(table_mu);
+      c->id = next_id++;
+      table[c->id] = c;
     }
-    wake();
+    std::lock_guard<std::mutex> lock(c->mu);
+    epoll_event ev{};
+    ev.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
+    ev.data.u64 = c->id;
+    if (::epoll_ctl(epfd, EPOLL_CTL_ADD, fd, &ev) != 0) close_conn(*c);
   }
 
   std::string answer(int status, const std::string& message) const {
@@ -272,71 +307,30 @@ struct GuardedServer::Loop {
 
   // Answers and closes: the write side at once, the connection once the client has stopped
   // sending (or in 2 s), so that the client reads the answer instead of a reset.
-  void refuse(Conn& c, int status, const std::string& message) {
+  Step refuse(Conn& c, int status, const std::string& message) {
     send_now(c.fd, answer(status, message));
     ::shutdown(c.fd, SHUT_WR);
     c.phase = Phase::kDrain;
     c.buf.clear();
-    c.deadline = Clock::now() + std::chrono::seconds(2);
+    c.set_deadline(Clock::now() + std::chrono::seconds(2));
+    return Step::kRefused;
   }
 
-  void run() {
-    std::vector<epoll_event> events(256);
-    auto next_scan = Clock::now();
+  void work() {
     while (!stopping) {
-      const int n = ::epoll_wait(epfd, events.data(), static_cast<int>(events.size()), 250);
-      for (int i = 0; i < n; ++i) {
-        const int fd = events[i].data.fd;
-        if (fd == wakefd) {
-          uint64_t v;
-          (void)!::read(wakefd, &v, sizeof v);
-          continue;
-        }
-        auto it = conns.find(fd);
-        if (it != conns.end()) on_readable(it->second);
-      }
-      take_incoming();
-      if (Clock::now() >= next_scan) {
-        expire();
-        next_scan = Clock::now() + std::chrono::milliseconds(100);
-      }
-    }
-    for (auto& [fd, c] : conns) close_conn(c);
-    conns.clear();
-    std::lock_guard<std::mutex> lock(in_mu);
-    for (auto& c : incoming) close_conn(c);
-    incoming.clear();
-  }
-
-  void take_incoming() {
-    std::vector<Conn> got;
-    {
-      std::lock_guard<std::mutex> lock(in_mu);
-      got.swap(incoming);
-    }
-    for (auto& c : got) {
-      const int fd = c.fd;
       epoll_event ev{};
-      ev.events = EPOLLIN | EPOLLRDHUP;
-      ev.data.fd = fd;
-      if (::epoll_ctl(epfd, EPOLL_CTL_ADD, fd, &ev) != 0) {
-        close_conn(c);
-        continue;
-      }
-      Conn& mine = conns[fd] = std::move(c);
-      // a keep-alive connection may hold the next (pipelined) request already
-      if (!mine.buf.empty()) advance(mine);
+      const int n = ::epoll_wait(epfd, &ev, 1, 1000);
+      if (n <= 0) continue;
+      if (ev.data.u64 == kWakeId) break;
+      const ConnPtr c = find(ev.data.u64);
+      if (!c) continue;
+      std::lock_guard<std::mutex> lock(c->mu);
+      if (!c->dead) on_event(*c);
     }
   }
 
-  void drop(Conn& c) {
-    const int fd = c.fd;
-    ::epoll_ctl(epfd, EPOLL_CTL_DEL, fd, nullptr);
-    close_conn(c);
-    conns.erase(fd);
-  }
-
-  void on_readable(Conn& c) {
+  // (c.mu held) Reads what came; serves every complete request; re-arms or closes.
+  void on_event(Conn& c) {
     char chunk[16384];
     bool eof = false;
     for (;;) {
@@ -352,54 +346,51 @@ struct GuardedServer::Loop {
       if (r < 0) {
         if (errno == EINTR) continue;
         if (errno == EAGAIN || errno == EWOULDBLOCK) break;
-        return drop(c);
+        return close_conn(c);
       }
       if (c.phase == Phase::kDrain) continue;
       c.buf.append(chunk, static_cast<size_t>(r));
       if (c.phase == Phase::kHead && c.buf.size() > lim.max_header_bytes) break;
       if (c.phase == Phase::kBody && c.buf.size() >= c.need) break;
     }
-    if (c.phase == Phase::kDrain) {
-      if (eof) drop(c);
-      return;
-    }
-    const int fd = c.fd;
     // a client that sent its request and closed its side still gets the answer
     if (eof) c.close_after = true;
-    advance(c);
-    if (!eof) return;
-    auto it = conns.find(fd);  // not handed to a worker: nothing complete will come
-    if (it != conns.end()) drop(it->second);
+    while (c.phase != Phase::kDrain && advance(c) == Step::kComplete) {
+      if (!serve(c)) return close_conn(c);
+    }
+    // a closed side: nothing more will complete (after a refusal: the client read it)
+    if (eof) return close_conn(c);
+    arm(c);
   }
 
-  // Moves a connection on with what it has read: a complete request goes to a worker.
-  void advance(Conn& c) {
+  // (c.mu held) What the connection has read: a complete request, not yet one, or refused.
+  Step advance(Conn& c) {
     if (c.phase == Phase::kHead) {
-      if (c.buf.empty()) return;
+      if (c.buf.empty()) return Step::kIncomplete;
       if (!c.head_started) {
         c.head_started = true;
-        c.deadline = Clock::now() + seconds(lim.header_timeout_s);
+        c.set_deadline(Clock::now() + seconds(lim.header_timeout_s));
       }
       const size_t end = c.buf.find("\r\n\r\n");
       if (end == std::string::npos || end + 4 > lim.max_header_bytes) {
         if (c.buf.size() > lim.max_header_bytes || end != std::string::npos) {
           ++big_head;
-          refuse(c, 431,
-                 "request line and headers larger than " + std::to_string(lim.max_header_bytes) +
-                     " bytes");
+          return refuse(c, 431,
+                        "request line and headers larger than " +
+                            std::to_string(lim.max_header_bytes) + " bytes");
         }
-        return;
+        return Step::kIncomplete;
       }
-      if (!read_head(c, end)) return;
-      if (c.phase == Phase::kDrain) return;
+      const Step s = read_head(c, end);
+      if (s != Step::kComplete) return s;
     }
-    if (c.phase == Phase::kBody && c.buf.size() < c.need) return;
-    dispatch(c);
+    return c.buf.size() >= c.need ? Step::kComplete : Step::kIncomplete;
   }
 
   // The head is complete (ends at `end`): checks its lines, learns the body's length.
-  bool read_head(Conn& c, size_t end) {
-    std::string_view head(c.buf.data(), end);
+  // kComplete: the phase is now kBody (or the request is whole).
+  Step read_head(Conn& c, size_t end) {
+    const std::string_view head(c.buf.data(), end);
     int lines = 0;
     std::optional<uint64_t> length;
     bool unknown_length = false;
@@ -408,7 +399,7 @@ struct GuardedServer::Loop {
     size_t at = head.find("\r\n");
     while (at != std::string_view::npos) {
       const size_t start = at + 2;
-      size_t stop = head.find("\r\n", start);
+      const size_t stop = head.find("\r\n", start);
       const std::string_view line =
           head.substr(start, (stop == std::string_view::npos ? head.size() : stop) - start);
       ++lines;
@@ -435,24 +426,23 @@ struct GuardedServer::Loop {
     }
     if (lines > lim.max_header_count) {
       ++big_head;
-      refuse(c, 431, "more than " + std::to_string(lim.max_header_count) + " header lines");
-      return false;
+      return refuse(c, 431, "more than " + std::to_string(lim.max_header_count) + " header lines");
     }
     size_t head_len = end + 4;
     if (unknown_length) {
       // cpp-httplib's handling (and the API's pre-routing checks) answer it; nothing may follow
       c.need = head_len;
       c.close_after = true;
-      return true;
+      c.phase = Phase::kBody;
+      return Step::kComplete;
     }
     const uint64_t body = length.value_or(0);
     if (body > lim.max_body_bytes) {
       ++big_body;
-      refuse(c, 413,
-             "request body of " + std::to_string(body) +
-                 " bytes is larger than the server's limit of " +
-                 std::to_string(lim.max_body_bytes));
-      return false;
+      return refuse(c, 413,
+                    "request body of " + std::to_string(body) +
+                        " bytes is larger than the server's limit of " +
+                        std::to_string(lim.max_body_bytes));
     }
     if (expect_continue) {
       // answered here: the request handed on no longer expects it
@@ -461,85 +451,63 @@ struct GuardedServer::Loop {
       if (c.buf.size() < head_len + body) send_now(c.fd, "HTTP/1.1 100 Continue\r\n\r\n");
     }
     c.need = head_len + static_cast<size_t>(body);
-    if (c.buf.size() < c.need) {
-      c.phase = Phase::kBody;
-      c.deadline = Clock::now() + seconds(lim.header_timeout_s +
-                                          static_cast<double>(body) / lim.body_min_bytes_per_s);
-    }
-    return true;
+    c.phase = Phase::kBody;
+    if (c.buf.size() < c.need)
+      c.set_deadline(Clock::now() + seconds(lim.header_timeout_s +
+                                            static_cast<double>(body) / lim.body_min_bytes_per_s));
+    return Step::kComplete;
   }
 
-  void dispatch(Conn& c) {
-    const int fd = c.fd;
-    ::epoll_ctl(epfd, EPOLL_CTL_DEL, fd, nullptr);
-    {
-      std::lock_guard<std::mutex> lock(work_mu);
-      work.push_back(std::move(c));
-    }
-    conns.erase(fd);
-    work_cv.notify_one();
-  }
-
-  void expire() {
-    const auto now = Clock::now();
-    std::vector<int> gone;
-    for (auto& [fd, c] : conns) {
-      if (now < c.deadline) continue;
-      if (c.phase == Phase::kHead && !c.head_started) {
-        gone.push_back(fd);  // idle on keep-alive: closed without a word
-      } else if (c.phase == Phase::kDrain) {
-        gone.push_back(fd);
-      } else {
-        ++timeouts;
-        refuse(c, 408,
-               c.phase == Phase::kHead
-                   ? "request headers not complete within " + fmt(lim.header_timeout_s) + " s"
-                   : "request body not received at " + fmt(lim.body_min_bytes_per_s) +
-                         " bytes/s or faster");
-      }
-    }
-    for (int fd : gone) drop(conns[fd]);
-  }
-
-  static std::string fmt(double x) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", x);
-    return b;
-  }
-
-  void work_loop() {
-    for (;;) {
-      Conn c;
-      {
-        std::unique_lock<std::mutex> lock(work_mu);
-        work_cv.wait(lock, [&] { return stopping || !work.empty(); });
-        if (work.empty()) return;  // stopping
-        c = std::move(work.front());
-        work.pop_front();
-      }
-      serve(c);
-    }
-  }
-
-  // One request through cpp-httplib; the connection then goes back to the loop or is closed.
-  void serve(Conn& c) {
+  // (c.mu held) One complete request through cpp-httplib; false: close the connection.
+  bool serve(Conn& c) {
     const bool last = ++c.requests >= lim.max_requests_per_connection;
     BufferedSocketStream s(c.fd, c.buf, Clock::now() + seconds(lim.header_timeout_s),
                            static_cast<int>(lim.io_timeout_s * 1000));
     bool closed = false;
     const bool ok = process(s, last || c.close_after, closed);
     // (a request whose body was not read, as after a refusal before it, ends the connection)
-    if (ok && !closed && !last && !c.close_after && s.consumed() >= c.need && !stopping) {
-      c.buf.erase(0, s.consumed());
-      c.phase = Phase::kHead;
-      c.head_started = false;
-      c.need = 0;
-      c.deadline = Clock::now() + seconds(lim.keep_alive_timeout_s);
-      hand_to_loop(std::move(c));
-      return;
+    if (!ok || closed || last || c.close_after || s.consumed() < c.need || stopping) return false;
+    c.buf.erase(0, s.consumed());
+    c.phase = Phase::kHead;
+    c.head_started = false;
+    c.need = 0;
+    c.set_deadline(Clock::now() + seconds(lim.keep_alive_timeout_s));
+    return true;
+  }
+
+  void watch_deadlines() {
+    std::unique_lock<std::mutex> wait_lock(timer_mu);
+    while (!stopping) {
+      timer_cv.wait_for(wait_lock, std::chrono::milliseconds(100));
+      const auto now = Clock::now();
+      std::vector<ConnPtr> due;
+      {
+        std::lock_guard<std::mutex> lock(table_mu);
+        for (auto& [id, c] : table)
+          if (c->due(now)) due.push_back(c);
+      }
+      for (auto& c : due) {
+        // a connection a worker holds is being read or served: its deadline waits
+        std::unique_lock<std::mutex> lock(c->mu, std::try_to_lock);
+        if (!lock || c->dead || !c->due(now)) continue;
+        if ((c->phase == Phase::kHead && !c->head_started) || c->phase == Phase::kDrain) {
+          close_conn(*c);  // idle on keep-alive, or done with a refusal: closed without a word
+        } else {
+          ++timeouts;
+          refuse(*c, 408,
+                 c->phase == Phase::kHead
+                     ? "request headers not complete within " + fmt(lim.header_timeout_s) + " s"
+                     : "request body not received at " + fmt(lim.body_min_bytes_per_s) +
+                           " bytes/s or faster");
+        }
+      }
     }
-    ::shutdown(c.fd, SHUT_RDWR);
-    close_conn(c);
+  }
+
+  static std::string fmt(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", x);
+    return b;
   }
 };
 

@@ -1,12 +1,13 @@
-// cpp-httplib's server with connections read by an epoll loop of our own.
+// cpp-httplib's server with connections read by an epoll set of our own.
 //
 // cpp-httplib gives each connection a thread from accept to close, so a client that sends its
 // headers a byte every few seconds (slowloris), trickles a body, or idles on keep-alive holds a
-// thread: 60 of them blocked all 48. Here one thread reads every request head and body, with a
-// deadline for the head, a minimum rate for the body and bounds on header bytes and lines,
-// answering 408, 413 and 431 itself; a complete request goes to a worker, which runs
-// cpp-httplib's own request processing (routing, handlers, responses) on the bytes read; a
-// keep-alive connection goes back to the loop between requests, so idle clients hold no thread.
+// thread: 60 of them blocked all 48. Here the worker threads wait on one epoll set and read a
+// connection only when it has sent something, with a deadline for a request's head, a minimum
+// rate for its body and bounds on header bytes and lines (408, 413 and 431 answered here); once a
+// request is complete, the thread that read its last bytes runs cpp-httplib's own request
+// processing on them (routing, handlers, responses) and re-arms the connection, so idle and slow
+// clients hold no thread.
 // Included only by api/*.cc (it brings in httplib.h).
 #pragma once
 

@@ -6,6 +6,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/enki_workload.h"
+#include "cli/http_load.h"
 #include "cli/timed_steps.h"
 #include "config/arena_json.h"
 #include "config/job_json.h"
@@ -207,8 +208,20 @@ int bench_generation(const std::string& job_arg, int runs, int threads, int gene
 int bench_main(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"robots", "rab", "seconds", "runs", "mapping", "generation", "generations",
-                   "threads", "compare", "steps"},
+                   "threads", "compare", "steps", "http", "rate", "paths", "connections"},
                   {"json"});
+  if (args.has("http")) {
+    std::vector<std::string> paths;
+    const std::string list = args.str("paths", "/healthz");
+    for (size_t at = 0; at <= list.size();) {
+      const size_t comma = std::min(list.find(',', at), list.size());
+      paths.push_back(list.substr(at, comma - at));
+      at = comma + 1;
+    }
+    return bench_http(args.str("http", ""), paths, args.number("rate", 500, 1, 100000),
+                      args.number("seconds", 30, 1, 3600),
+                      static_cast<int>(args.integer("connections", 8, 1, 1000)), args.flag("json"));
+  }
   if (args.has("compare")) {
     if (args.str("compare", "") != "enki") throw UsageError("--compare: only 'enki' is known");
     return bench_compare_enki(args.integer_list("robots", {4, 20, 100, 1000}, 1, 1000, 16),
