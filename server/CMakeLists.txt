@@ -86,11 +86,13 @@ set_target_properties(swarmmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 add_library(swarm_store STATIC
   store/backup.cc
   store/job_state.cc
+  store/replay_run_codec.cc
   store/store.cc
   store/trial_record_codec.cc
 )
 target_include_directories(swarm_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_store PUBLIC swarm_engine PRIVATE SQLite::SQLite3 ZLIB::ZLIB)
+target_link_libraries(swarm_store PUBLIC swarm_engine PRIVATE SQLite::SQLite3 ZLIB::ZLIB
+                                          nlohmann_json::nlohmann_json)
 
 # DDS (Cyclone DDS, C API): types generated from idl/ at build time; the generated C is compiled
 # into this library only (linked privately), the rest of the code sees plain C++ headers

@@ -53,6 +53,7 @@ swarm_test(service_tests
   server/guarded_server_test.cc
   server/static_files_test.cc
   server/store_test.cc
+  server/replay_run_codec_test.cc
   server/trial_record_codec_test.cc
 )
 target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB)

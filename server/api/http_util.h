@@ -26,7 +26,6 @@ inline constexpr const char* kId = "([A-Za-z0-9_-]{1,64})";
 inline constexpr size_t kMaxRequestIdBytes = 128;
 inline constexpr double kMaxTrajectoryRows =
     5e5;  // robots x steps x runs kept in a replay's result
-inline constexpr size_t kMapCacheEntries = 32;
 inline constexpr size_t kTrialCacheBytes = 64u << 20;  // decoded recorded trials
 
 inline void send_json(Response& res, int code, const json& body) {

@@ -4,6 +4,7 @@
 #include "config/arena_json.h"
 #include "config/genome_json.h"
 #include "render/map_scene.h"
+#include "store/replay_run_codec.h"
 #include "swarm/rng.h"
 #include "swarm/simulation.h"
 
@@ -93,7 +94,7 @@ void ApiServer::Impl::image_routes() {
         if (r->state != JobState::kSucceeded)
           throw Conflict{"replay " + id + " is " + store::state_name(r->state) +
                          ": its maps come when it has SUCCEEDED"};
-        const json result = json::parse(r->result_json);
+        const json result = json::parse(r->result_json);  // the summary: small
         const json request = json::parse(r->request_json);
         const int64_t run = query_int(req, "run", 0, 0, 1000000);
         if (run >= static_cast<int64_t>(result["runs"].size()))
@@ -104,25 +105,35 @@ void ApiServer::Impl::image_routes() {
         o.long_side_px = static_cast<int>(query_int(req, "size", 512, render::kMinImagePx, max_px));
         o.overlay = flag(req, "overlay", true);
         const json& rj = result["runs"][run];
-        auto scene = render::map_scene_from_json(rj["map"]);
-        if (!scene.ok()) throw std::runtime_error("stored replay map does not parse");
+        auto blobs = store.replay_run(id, static_cast<int>(run));
+        std::optional<store::RosMap> map;
+        if (blobs) map = store::decode_ros_map(blobs->map);
+        if (!map) throw std::runtime_error("stored replay map does not decode");
+        render::MapScene scene;
+        scene.width = map->width;
+        scene.height = map->height;
+        scene.resolution_m = map->resolution_m;
+        scene.origin_m = {map->origin_x_m, map->origin_y_m};
+        scene.cells = std::move(map->cells);
         auto arena = config::arena_from_json(request["arenas"][rj["arena_index"].get<size_t>()]);
         if (arena.ok()) {
-          scene.value.arena = arena.value;
-          scene.value.has_arena = true;
+          scene.arena = arena.value;
+          scene.has_arena = true;
         }
-        if (rj.contains("trajectory")) {
-          const json& poses = rj["trajectory"]["poses"];
-          std::vector<std::vector<Pose2>> paths(rj["trajectory"]["robots"].get<size_t>());
-          for (const auto& step : poses)
+        if (!blobs->trajectory.empty()) {
+          auto text = store::inflate_text(blobs->trajectory);
+          if (!text) throw std::runtime_error("stored replay trajectory does not decode");
+          const json t = json::parse(*text);
+          std::vector<std::vector<Pose2>> paths(t["robots"].get<size_t>());
+          for (const auto& step : t["poses"])
             for (size_t k = 0; k < step.size() && k < paths.size(); ++k)
               paths[k].push_back(
                   {step[k][0].get<double>(), step[k][1].get<double>(), step[k][2].get<double>()});
-          render::set_paths(scene.value, paths);
+          render::set_paths(scene, paths);
         }
         const std::string key = "replaymap/" + id + "/" + std::to_string(run) + "/" +
                                 std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
-        const render::MapScene s = scene.value;
+        const render::MapScene s = std::move(scene);
         send_png(req, res, key, true, [s, o](render::GlRenderer& gl) { return gl.map(s, o); });
       }));
   svr.Get("/v1/arenas/([A-Za-z0-9_-]{1,64})\\.png",

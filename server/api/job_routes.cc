@@ -112,23 +112,18 @@ void ApiServer::Impl::jobs_routes() {
            }));
 }
 
-std::string ApiServer::Impl::map_text(const std::string& job_id, const store::GenerationRecord& g) {
-  const std::string key = job_id + "/" + std::to_string(g.generation);
-  {
-    std::lock_guard<std::mutex> lock(map_mu);
-    for (const auto& [k, v] : map_cache)
-      if (k == key) return v;
-  }
-  const std::shared_ptr<const TrialRecord> t = recorded_trial(job_id, g);
-  json doc = config::map_to_json(t->grid);
-  doc["job"] = job_id;
-  doc["generation"] = g.generation;
-  doc["genome_index"] = g.best_index;
-  std::string text = doc.dump();
-  std::lock_guard<std::mutex> lock(map_mu);
-  map_cache.emplace_back(key, text);
-  if (map_cache.size() > kMapCacheEntries) map_cache.pop_front();
-  return text;
+void ApiServer::Impl::stream_map(Response& res, std::shared_ptr<const std::vector<int8_t>> cells,
+                                 int width, int height, double resolution_m, double origin_x_m,
+                                 double origin_y_m, json extra) {
+  res.status = 200;
+  res.set_chunked_content_provider(
+      kJson, [=, extra = std::move(extra)](size_t, httplib::DataSink& sink) {
+        const bool ok = config::write_map_json(
+            width, height, resolution_m, origin_x_m, origin_y_m, cells->data(), extra,
+            [&](std::string_view piece) { return sink.write(piece.data(), piece.size()); });
+        if (ok) sink.done();
+        return ok;
+      });
 }
 
 void ApiServer::Impl::job_result_routes() {
@@ -175,8 +170,11 @@ void ApiServer::Impl::job_result_routes() {
   svr.Get(job + "/map", wrap([this](const Request& req, Response& res) {
             const store::JobRecord j = job_or_404(req.matches[1]);
             const store::GenerationRecord g = generation_of(req, j);
-            res.status = 200;
-            res.set_content(map_text(j.id, g), kJson);
+            const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
+            stream_map(
+                res, std::make_shared<const std::vector<int8_t>>(ros_map(t->grid)), t->grid.width,
+                t->grid.height, t->grid.resolution_m, t->grid.origin_x_m, t->grid.origin_y_m,
+                {{"job", j.id}, {"generation", g.generation}, {"genome_index", g.best_index}});
           }));
   svr.Get(job + "/metrics", wrap([this](const Request& req, Response& res) {
             const store::JobRecord j = job_or_404(req.matches[1]);

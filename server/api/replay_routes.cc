@@ -3,7 +3,9 @@
 
 #include "config/genome_json.h"
 #include "config/job_json.h"
+#include "config/map_json.h"
 #include "config/replay_json.h"
+#include "store/replay_run_codec.h"
 
 namespace swarm::api {
 
@@ -99,8 +101,57 @@ void ApiServer::Impl::replay_routes() {
               throw invalid_field("view", "must be BASIC or FULL");
             auto r = store.replay(id);
             if (!r) throw not_found("replay " + id);
+            if (view == "FULL" && r->state == JobState::kSucceeded) return send_replay(res, *r);
             send_json(res, 200, replay_json(*r, view == "FULL"));
           }));
+}
+
+// A succeeded replay in full: its summary with every run's map and trajectories put back in,
+// streamed one run at a time (a replay may hold 2e7 map cells: as one JSON value that was
+// gigabytes per request).
+void ApiServer::Impl::send_replay(Response& res, const store::ReplayRecord& r) {
+  json head = replay_json(r, true);
+  json result = std::move(head["result"]);
+  head.erase("result");
+  auto runs = std::make_shared<json>(std::move(result["runs"]));
+  result.erase("runs");
+  std::string prefix = head.dump();
+  prefix.pop_back();  // the closing brace: "result" follows
+  prefix += ",\"result\":";
+  std::string members = result.dump();
+  members.pop_back();
+  prefix += members + (result.empty() ? "" : ",") + "\"runs\":[";
+  res.status = 200;
+  res.set_chunked_content_provider(kJson, [this, id = r.id, runs, prefix, next = size_t(0)](
+                                              size_t, httplib::DataSink& sink) mutable {
+    auto write = [&](std::string_view s) { return sink.write(s.data(), s.size()); };
+    if (next == 0 && !write(prefix)) return false;
+    if (next == runs->size()) {
+      if (!write("]}}")) return false;
+      sink.done();
+      return true;
+    }
+    const size_t k = next++;
+    auto blobs = store.replay_run(id, static_cast<int>(k));
+    std::optional<store::RosMap> map;
+    if (blobs) map = store::decode_ros_map(blobs->map);
+    if (!map) {
+      std::fprintf(stderr, "swarmmapd: replay %s: run %zu has no readable map\n", id.c_str(), k);
+      return false;  // the client sees a cut-off document, not a wrong one
+    }
+    std::string run = (*runs)[k].dump();
+    run.pop_back();
+    if (!write((k ? "," : "") + run + ",\"map\":")) return false;
+    if (!config::write_map_json(map->width, map->height, map->resolution_m, map->origin_x_m,
+                                map->origin_y_m, map->cells.data(), json::object(), write))
+      return false;
+    if (!blobs->trajectory.empty()) {
+      auto text = store::inflate_text(blobs->trajectory);
+      if (!text) return false;
+      if (!write(",\"trajectory\":") || !write(*text)) return false;
+    }
+    return write("}");
+  });
 }
 
 }  // namespace swarm::api

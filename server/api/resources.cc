@@ -52,15 +52,9 @@ nlohmann::json replay_json(const store::ReplayRecord& r, bool full) {
   put_time(out, "end_time", r.ended_at);
   if (r.state == store::JobState::kFailed) out["error"] = r.error;
   if (full) out["request"] = nlohmann::json::parse(r.request_json);
-  if (r.state == store::JobState::kSucceeded && !r.result_json.empty()) {
-    nlohmann::json result = nlohmann::json::parse(r.result_json);
-    if (!full)
-      for (auto& run : result["runs"]) {
-        run.erase("map");
-        run.erase("trajectory");
-      }
-    out["result"] = std::move(result);
-  }
+  // the summary: the runs' maps and trajectories are streamed by GET /v1/replays/{id}
+  if (r.state == store::JobState::kSucceeded && !r.result_json.empty())
+    out["result"] = nlohmann::json::parse(r.result_json);
   return out;
 }
 

@@ -37,8 +37,6 @@ struct ApiServer::Impl {
   std::atomic<int> streams{0};
   std::mutex streams_mu;                                // guards client_streams (and the checks)
   std::unordered_map<std::string, int> client_streams;  // open streams per remote address
-  std::mutex map_mu;
-  std::deque<std::pair<std::string, std::string>> map_cache;  // "job/generation" -> JSON text
   TrialCache trials{kTrialCacheBytes};
   StaticFiles web;
   bool loopback_only = true;  // set by routes() from the bind address
@@ -157,7 +155,11 @@ struct ApiServer::Impl {
   void more_event_routes();
   void replay_routes();
   void catalogue_routes();
-  std::string map_text(const std::string& job_id, const store::GenerationRecord& g);
+  // Streams a map document (write_map_json) as the response: never held whole.
+  void stream_map(Response& res, std::shared_ptr<const std::vector<int8_t>> cells, int width,
+                  int height, double resolution_m, double origin_x_m, double origin_y_m,
+                  json extra);
+  void send_replay(Response& res, const store::ReplayRecord& r);
   std::string metrics_text();
 };
 

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "config/map_json.h"
 #include "jobs/log.h"
 #include "jobs/results.h"
 #include "jobs/storage_retry.h"
+#include "store/replay_run_codec.h"
 #include "swarm/trajectory.h"
 
 namespace swarm::jobs {
@@ -67,8 +67,9 @@ nlohmann::json trajectory_json(const std::vector<TrajectoryRow>& rows, int robot
 
 }  // namespace
 
-nlohmann::json run_replay(const config::ReplayRequest& q, const std::atomic<bool>* stop,
-                          ReplayListener* listener, const std::string& replay_id) {
+ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>* stop,
+                        ReplayListener* listener, const std::string& replay_id) {
+  ReplayOutput out;
   nlohmann::json runs = nlohmann::json::array();
   nlohmann::json matrix = nlohmann::json::array();
   for (size_t a = 0; a < q.arenas.size(); ++a) {
@@ -81,32 +82,30 @@ nlohmann::json run_replay(const config::ReplayRequest& q, const std::atomic<bool
       TrajectoryRecorder recorder;
       RunObserver observer(q.trajectories ? &recorder : nullptr, listener, replay_id,
                            static_cast<int>(runs.size()), e.sim.arena.name, seed);
-      TrialOutputs out;
-      out.grid = &grid;
-      out.observer = &observer;
-      const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), out);
+      TrialOutputs outputs;
+      outputs.grid = &grid;
+      outputs.observer = &observer;
+      const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), outputs);
       nlohmann::json run = replay_run_json(seed, r);
       arena_runs.push_back(run);
       run["arena"] = e.sim.arena.name;
       run["arena_index"] = a;
-      run["map"] = config::map_to_json(grid);
-      if (q.trajectories) run["trajectory"] = trajectory_json(recorder.rows(), e.sim.robots);
       runs.push_back(std::move(run));
+      store::ReplayRunBlobs blobs;
+      blobs.map = store::encode_ros_map(store::ros_map_of(grid));
+      if (q.trajectories)
+        blobs.trajectory =
+            store::deflate_text(trajectory_json(recorder.rows(), e.sim.robots).dump());
+      out.runs.push_back(std::move(blobs));
     }
     matrix.push_back({{"arena", e.sim.arena.name},
                       {"arena_index", a},
                       {"seeds", q.seeds.size()},
                       {"mean", replay_mean_json(arena_runs)}});
   }
-  nlohmann::json all = nlohmann::json::array();
-  for (const auto& r : runs) {
-    nlohmann::json m = r;
-    m.erase("map");
-    m.erase("trajectory");
-    all.push_back(std::move(m));
-  }
-  return {
-      {"runs", std::move(runs)}, {"matrix", std::move(matrix)}, {"mean", replay_mean_json(all)}};
+  const nlohmann::json mean = replay_mean_json(runs);
+  out.summary = {{"runs", std::move(runs)}, {"matrix", std::move(matrix)}, {"mean", mean}};
+  return out;
 }
 
 ReplayRunner::ReplayRunner(store::Store& store, EventHub& hub, int max_queued)
@@ -152,7 +151,7 @@ ReplayActionResult ReplayRunner::cancel(const std::string& id, store::ReplayReco
     out = *rec;
     return ReplayActionResult::kIllegal;
   }
-  store_.finish_replay(id, JobState::kCancelled, "", "", store::now_rfc3339());
+  store_.finish_replay(id, JobState::kCancelled, "", {}, "", store::now_rfc3339());
   queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
   if (running_ == id) {
     running_cancelled_ = true;  // its result, if it ends first, is not stored over this
@@ -218,10 +217,13 @@ void ReplayRunner::run() {
     if (cancelled) continue;
     hub_.notify(id);
     std::string result_json, error;
+    std::vector<store::ReplayRunBlobs> run_blobs;
     try {
       auto parsed = config::replay_request_from_json(nlohmann::json::parse(rec->request_json));
       if (!parsed.ok()) throw std::runtime_error(to_string(parsed.problems.front()));
-      result_json = run_replay(parsed.value, &interrupt_, listener_, id).dump();
+      ReplayOutput out = run_replay(parsed.value, &interrupt_, listener_, id);
+      result_json = out.summary.dump();
+      run_blobs = std::move(out.runs);
     } catch (const ReplayStopped&) {
       if (stop_) return;  // stays RUNNING: it runs again at the next start
       hub_.notify(id);    // cancelled: cancel() stored that
@@ -236,7 +238,8 @@ void ReplayRunner::run() {
               std::lock_guard<std::mutex> lock(mu_);
               cancelled = running_cancelled_;
               if (!cancelled)
-                store_.finish_replay(id, state, result_json, error, store::now_rfc3339());
+                store_.finish_replay(id, state, result_json, run_blobs, error,
+                                     store::now_rfc3339());
             },
             wait))
       return;

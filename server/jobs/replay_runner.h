@@ -19,13 +19,18 @@
 
 namespace swarm::jobs {
 
-// Runs a resolved request to its result document: per run (arena x seed) the metrics, the map
-// in the ROS convention and, if asked, the trajectories; per arena the means (the
-// generalisation matrix); the overall mean. `stop` is checked between runs (nullptr: never);
-// `listener` hears of every step, as replay `replay_id`.
-nlohmann::json run_replay(const config::ReplayRequest& request,
-                          const std::atomic<bool>* stop = nullptr,
-                          ReplayListener* listener = nullptr, const std::string& replay_id = "");
+// Runs a resolved request to its result: a summary document (per run (arena x seed) the
+// metrics; per arena the means, the generalisation matrix; the overall mean) and per run its map
+// in the ROS convention and, if asked, its trajectories, encoded as stored
+// (store/replay_run_codec.h): a run's map is never held as a JSON value. `stop` is checked
+// between runs (nullptr: never); `listener` hears of every step, as replay `replay_id`.
+struct ReplayOutput {
+  nlohmann::json summary;
+  std::vector<store::ReplayRunBlobs> runs;
+};
+ReplayOutput run_replay(const config::ReplayRequest& request,
+                        const std::atomic<bool>* stop = nullptr, ReplayListener* listener = nullptr,
+                        const std::string& replay_id = "");
 
 enum class ReplayActionResult { kOk, kNotFound, kIllegal };
 

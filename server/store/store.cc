@@ -8,14 +8,17 @@
 #include <chrono>
 #include <cstring>
 #include <ctime>
+#include <nlohmann/json.hpp>
 #include <type_traits>
+
+#include "store/replay_run_codec.h"
 
 namespace swarm::store {
 
 namespace {
 
 constexpr int kApplicationId = 0x53574d50;  // "SWMP"
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -73,6 +76,18 @@ CREATE TABLE generation_results (
 ) WITHOUT ROWID;
 )sql";
 
+// Added in version 3: a replay run's map and trajectories (replay_run_codec.h), which the
+// replay's result (then a summary) held inline before; version 2 databases are split at start.
+constexpr const char* kReplayRuns = R"sql(
+CREATE TABLE replay_runs (
+  replay_id TEXT NOT NULL REFERENCES replays(id) ON DELETE CASCADE,
+  run INTEGER NOT NULL,
+  map BLOB NOT NULL,
+  trajectory BLOB NOT NULL DEFAULT x'',
+  PRIMARY KEY (replay_id, run)
+);
+)sql";
+
 // A prepared statement, finalized on scope exit; binds are 1-based as in SQLite.
 class Stmt {
  public:
@@ -97,6 +112,9 @@ class Stmt {
   Stmt& bind_blob(int i, const void* data, size_t n) {
     check(sqlite3_bind_blob64(s_, i, data, n, SQLITE_TRANSIENT));
     return *this;
+  }
+  Stmt& bind_blob(int i, const std::string& bytes) {
+    return bind_blob(i, bytes.data(), bytes.size());
   }
   Stmt& bind_null(int i) {
     check(sqlite3_bind_null(s_, i));
@@ -123,6 +141,11 @@ class Stmt {
   int i32(int c) const { return static_cast<int>(sqlite3_column_int64(s_, c)); }
   double real(int c) const { return sqlite3_column_double(s_, c); }
   bool is_null(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
+  std::string blob(int c) const {
+    size_t n = 0;
+    const void* p = blob(c, n);
+    return p ? std::string(static_cast<const char*>(p), n) : std::string();
+  }
   const void* blob(int c, size_t& n) const {
     const void* p = sqlite3_column_blob(s_, c);
     n = static_cast<size_t>(sqlite3_column_bytes(s_, c));
@@ -332,6 +355,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     Transaction t(s->db_);
     exec(s->db_, kSchema);
     exec(s->db_, kGenerationResults);
+    exec(s->db_, kReplayRuns);
     exec(s->db_, ("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
     exec(s->db_, ("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
     t.commit();
@@ -345,6 +369,14 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       exec(s->db_, "PRAGMA user_version=2");
       t.commit();
       version = 2;
+    }
+    if (version == 2) {
+      Transaction t(s->db_);
+      exec(s->db_, kReplayRuns);
+      s->split_replay_results();
+      exec(s->db_, "PRAGMA user_version=3");
+      t.commit();
+      version = 3;
     }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +
@@ -726,18 +758,80 @@ void Store::start_replay(const std::string& id, const std::string& started_at) {
   });
 }
 
-void Store::finish_replay(const std::string& id, JobState state, const std::string& result_json,
-                          const std::string& error, const std::string& ended_at) {
+void Store::finish_replay(const std::string& id, JobState state, const std::string& summary_json,
+                          const std::vector<ReplayRunBlobs>& runs, const std::string& error,
+                          const std::string& ended_at) {
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
+    Transaction t(db_);
     Stmt(db_, "UPDATE replays SET state = ?, result = ?, error = ?, ended_at = ? WHERE id = ?")
         .bind(1, std::string(state_name(state)))
-        .bind(2, result_json)
+        .bind(2, summary_json)
         .bind(3, error)
         .bind(4, ended_at)
         .bind(5, id)
         .run();
+    // (a replay that ran again after a restart replaces what an earlier attempt left)
+    Stmt(db_, "DELETE FROM replay_runs WHERE replay_id = ?").bind(1, id).run();
+    for (size_t k = 0; k < runs.size(); ++k)
+      Stmt(db_, "INSERT INTO replay_runs(replay_id, run, map, trajectory) VALUES (?, ?, ?, ?)")
+          .bind(1, id)
+          .bind(2, static_cast<int64_t>(k))
+          .bind_blob(3, runs[k].map)
+          .bind_blob(4, runs[k].trajectory)
+          .run();
+    t.commit();
   });
+}
+
+std::optional<ReplayRunBlobs> Store::replay_run(const std::string& id, int run) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "SELECT map, trajectory FROM replay_runs WHERE replay_id = ? AND run = ?");
+  q.bind(1, id).bind(2, static_cast<int64_t>(run));
+  if (!q.step()) return std::nullopt;
+  return ReplayRunBlobs{q.blob(0), q.blob(1)};
+}
+
+void Store::split_replay_results() {
+  std::vector<std::pair<std::string, std::string>> rows;
+  {
+    Stmt q(db_, "SELECT id, result FROM replays WHERE result != ''");
+    while (q.step()) rows.emplace_back(q.text(0), q.text(1));
+  }
+  for (auto& [id, text] : rows) {
+    nlohmann::json result = nlohmann::json::parse(text, nullptr, false);
+    if (!result.is_object() || !result.contains("runs") || !result["runs"].is_array()) continue;
+    int k = 0;
+    for (auto& run : result["runs"]) {
+      ReplayRunBlobs b;
+      if (run.contains("map")) {
+        const nlohmann::json& m = run["map"];
+        RosMap map;
+        map.width = m.value("width", 0);
+        map.height = m.value("height", 0);
+        map.resolution_m = m.value("resolution_m", 0.0);
+        map.origin_x_m = m["origin_m"][0].get<double>();
+        map.origin_y_m = m["origin_m"][1].get<double>();
+        for (const auto& c : m["cells"]) map.cells.push_back(static_cast<int8_t>(c.get<int>()));
+        b.map = encode_ros_map(map);
+        run.erase("map");
+      }
+      if (run.contains("trajectory")) {
+        b.trajectory = deflate_text(run["trajectory"].dump());
+        run.erase("trajectory");
+      }
+      Stmt(db_, "INSERT INTO replay_runs(replay_id, run, map, trajectory) VALUES (?, ?, ?, ?)")
+          .bind(1, id)
+          .bind(2, static_cast<int64_t>(k++))
+          .bind_blob(3, b.map)
+          .bind_blob(4, b.trajectory)
+          .run();
+    }
+    Stmt(db_, "UPDATE replays SET result = ? WHERE id = ?")
+        .bind(1, result.dump())
+        .bind(2, id)
+        .run();
+  }
 }
 
 }  // namespace swarm::store

@@ -52,9 +52,16 @@ struct ReplayRecord {
   int64_t seq = 0;
   JobState state = JobState::kQueued;
   std::string request_json;  // the resolved request
-  std::string result_json;   // when SUCCEEDED
+  std::string result_json;   // when SUCCEEDED: the summary (runs without maps and trajectories)
   std::string error;
   std::string created_at, started_at, ended_at;
+};
+
+// A replay run's large parts, encoded (replay_run_codec.h): its map and, if recorded, its
+// trajectories (empty if not).
+struct ReplayRunBlobs {
+  std::string map;
+  std::string trajectory;
 };
 
 // Opening failures (a foreign or corrupt database, a locked directory) and failed writes.
@@ -125,14 +132,20 @@ class Store {
   ReplayRecord create_replay(const std::string& request_json, const std::string& now);
   std::optional<ReplayRecord> replay(const std::string& id);
   std::vector<ReplayRecord> replays_in_state(JobState state);
-  void finish_replay(const std::string& id, JobState state, const std::string& result_json,
-                     const std::string& error, const std::string& ended_at);
+  // A replay's end: its summary result and, per run, its map and trajectories (kept in
+  // replay_runs, read one run at a time with replay_run()).
+  void finish_replay(const std::string& id, JobState state, const std::string& summary_json,
+                     const std::vector<ReplayRunBlobs>& runs, const std::string& error,
+                     const std::string& ended_at);
+  std::optional<ReplayRunBlobs> replay_run(const std::string& id, int run);
   void start_replay(const std::string& id, const std::string& started_at);
   bool delete_replay(const std::string& id);
 
  private:
   Store() = default;
   int64_t next_seq(const char* key);
+  // schema 2 -> 3: results with inline maps and trajectories become summaries and replay_runs
+  void split_replay_results();
   // Runs a write, noting in write_health() whether the storage took it.
   template <class F>
   auto tracked_write(F&& write);

@@ -18,6 +18,9 @@
 #include <thread>
 
 #include "config/job_json.h"
+#include "config/replay_json.h"
+#include "jobs/replay_runner.h"
+#include "store/replay_run_codec.h"
 #include "store/trial_record_codec.h"
 #include "swarm/evolution.h"
 #include "swarm/generation_result.h"
@@ -851,6 +854,17 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
               run["map"]["width"].get<size_t>() * run["map"]["height"].get<size_t>());
     EXPECT_GT(run["coverage"].get<double>(), 0.0);
   }
+  // the streamed document holds what the replay computed: the runner's own map of run 3
+  auto q = config::replay_request_from_json(created.body["request"]);
+  ASSERT_TRUE(q.ok());
+  const jobs::ReplayOutput direct = jobs::run_replay(q.value);
+  const auto map3 = store::decode_ros_map(direct.runs[3].map);
+  ASSERT_TRUE(map3);
+  EXPECT_EQ(result["runs"][3]["map"]["cells"].get<std::vector<int>>(),
+            std::vector<int>(map3->cells.begin(), map3->cells.end()));
+  EXPECT_EQ(result["runs"][3]["map"]["width"], map3->width);
+  EXPECT_EQ(result["runs"][3]["trajectory"],
+            json::parse(*store::inflate_text(direct.runs[3].trajectory)));
   // the same request again: the same numbers (runs are seeded, not timed)
   const json again = wait_replay(this, get, call("POST", "/v1/replays", req).body["id"]);
   EXPECT_EQ(again["result"], result);

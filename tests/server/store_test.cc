@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
+#include "store/replay_run_codec.h"
 
 namespace swarm::store {
 namespace {
@@ -170,13 +172,64 @@ TEST(Store, ReplaysKeepTheirRequestAndResult) {
   EXPECT_EQ(s->replays_in_state(JobState::kQueued).size(), 1u);
   s->start_replay(r.id, "t1");
   EXPECT_EQ(s->replays_in_state(JobState::kRunning).size(), 1u);
-  s->finish_replay(r.id, JobState::kSucceeded, "{\"mean\":{}}", "", "t2");
+  s->finish_replay(r.id, JobState::kSucceeded, "{\"mean\":{}}",
+                   {{"map0", std::string("traj\0bytes", 10)}, {"map1", ""}}, "", "t2");
   auto back = s->replay(r.id);
   ASSERT_TRUE(back);
   EXPECT_EQ(back->state, JobState::kSucceeded);
   EXPECT_EQ(back->request_json, "{\"seeds\":[1]}");
   EXPECT_EQ(back->result_json, "{\"mean\":{}}");
   EXPECT_EQ(back->ended_at, "t2");
+  // the runs' parts, one at a time, as bytes
+  EXPECT_EQ(s->replay_run(r.id, 0)->map, "map0");
+  EXPECT_EQ(s->replay_run(r.id, 0)->trajectory, std::string("traj\0bytes", 10));
+  EXPECT_EQ(s->replay_run(r.id, 1)->trajectory, "");
+  EXPECT_FALSE(s->replay_run(r.id, 2));
+  // a second finish (the replay ran again after a restart) replaces them
+  s->finish_replay(r.id, JobState::kSucceeded, "{}", {{"again", ""}}, "", "t3");
+  EXPECT_EQ(s->replay_run(r.id, 0)->map, "again");
+  EXPECT_FALSE(s->replay_run(r.id, 1));
+  EXPECT_TRUE(s->delete_replay(r.id));
+  EXPECT_FALSE(s->replay_run(r.id, 0));  // deleted with it
+}
+
+TEST(Store, Version2ReplayResultsAreSplitIntoSummariesAndRuns) {
+  const auto dir = fresh_dir("replay_v2");
+  std::string id;
+  {
+    auto s = Store::open(dir);
+    id = s->create_replay("{}", "t0").id;
+  }
+  // a version 2 database: the result holds each run's map and trajectory inline
+  const std::string result = R"({"mean": {"coverage": 0.5}, "runs": [
+      {"seed": 1, "coverage": 0.5, "map": {"convention": "ros", "frame": "map",
+       "resolution_m": 0.5, "origin_m": [-1.0, 2.0], "width": 2, "height": 2,
+       "cells": [-1, 0, 100, 42]},
+       "trajectory": {"robots": 1, "steps": 1, "poses": [[[0.1, 0.2, 0.3]]]}}]})";
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+  const std::string sql =
+      "DROP TABLE replay_runs; PRAGMA user_version=2; UPDATE replays SET "
+      "state = 'SUCCEEDED', result = '" +
+      result + "';";
+  ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  auto s = Store::open(dir);
+  const nlohmann::json summary = nlohmann::json::parse(s->replay(id)->result_json);
+  EXPECT_EQ(summary["mean"]["coverage"], 0.5);
+  EXPECT_EQ(summary["runs"][0]["seed"], 1);
+  EXPECT_FALSE(summary["runs"][0].contains("map"));
+  EXPECT_FALSE(summary["runs"][0].contains("trajectory"));
+  const auto run = s->replay_run(id, 0);
+  ASSERT_TRUE(run);
+  const auto map = decode_ros_map(run->map);
+  ASSERT_TRUE(map);
+  EXPECT_EQ(map->width, 2);
+  EXPECT_EQ(map->resolution_m, 0.5);
+  EXPECT_EQ(map->origin_x_m, -1.0);
+  EXPECT_EQ(map->origin_y_m, 2.0);
+  EXPECT_EQ(map->cells, (std::vector<int8_t>{-1, 0, 100, 42}));
+  EXPECT_EQ(nlohmann::json::parse(*inflate_text(run->trajectory))["poses"][0][0][2], 0.3);
 }
 
 std::string open_error(const std::filesystem::path& dir) {
@@ -268,11 +321,13 @@ TEST(Store, GenerationsKeepTheirRecordAndVersion1DatabasesAreMigrated) {
     EXPECT_FALSE(s->trial_record(id, 1));
     EXPECT_FALSE(s->trial_record(id, 2));
   }
-  // make it a version 1 database: no generation_results table
+  // make it a version 1 database: no generation_results (nor replay_runs) table
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "DROP TABLE generation_results; PRAGMA user_version=1;", nullptr,
-                         nullptr, nullptr),
+  ASSERT_EQ(sqlite3_exec(db,
+                         "DROP TABLE generation_results; DROP TABLE replay_runs; "
+                         "PRAGMA user_version=1;",
+                         nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
   auto s = Store::open(dir);
