@@ -135,7 +135,6 @@ add_library(swarm_api STATIC
   api/request_guard.cc
   api/resources.cc
   api/static_files.cc
-  api/trial_cache.cc
 )
 target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds swarm_render PRIVATE PkgConfig::HTTPLIB)

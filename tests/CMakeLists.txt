@@ -36,6 +36,7 @@ swarm_test(server_tests
   server/arena_json_test.cc
   server/cli_test.cc
   server/job_json_test.cc
+  server/json_reader_test.cc
   server/render_test.cc
   server/server_json_test.cc
   server/thread_pool_evaluator_test.cc
@@ -54,6 +55,7 @@ swarm_test(service_tests
   server/static_files_test.cc
   server/store_test.cc
   server/replay_run_codec_test.cc
+  server/shared_cache_test.cc
   server/trial_record_codec_test.cc
 )
 target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB)

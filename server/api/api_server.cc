@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "config/arena_json.h"
 #include "config/job_json.h"
@@ -194,6 +195,23 @@ std::string ApiServer::Impl::metrics_text() {
                 "# TYPE swarmmap_event_streams gauge\nswarmmap_event_streams %d\n",
                 streams.load());
   out += line;
+  // the process's memory (Prometheus' standard name; VmHWM: the peak since start)
+  {
+    std::ifstream status("/proc/self/status");
+    long long rss_kb = -1, hwm_kb = -1;
+    for (std::string l; std::getline(status, l);) {
+      if (l.rfind("VmRSS:", 0) == 0) rss_kb = std::atoll(l.c_str() + 6);
+      if (l.rfind("VmHWM:", 0) == 0) hwm_kb = std::atoll(l.c_str() + 6);
+    }
+    std::snprintf(line, sizeof line,
+                  "# HELP process_resident_memory_bytes Resident memory size in bytes.\n"
+                  "# TYPE process_resident_memory_bytes gauge\nprocess_resident_memory_bytes "
+                  "%lld\n# HELP swarmmap_process_peak_resident_memory_bytes The largest resident "
+                  "memory size since start.\n# TYPE swarmmap_process_peak_resident_memory_bytes "
+                  "gauge\nswarmmap_process_peak_resident_memory_bytes %lld\n",
+                  rss_kb * 1024, hwm_kb * 1024);
+    out += line;
+  }
   const ConnectionCounters cc = svr.counters();
   std::snprintf(line, sizeof line,
                 "# HELP swarmmap_http_connections Open HTTP connections.\n"

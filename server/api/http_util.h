@@ -26,7 +26,8 @@ inline constexpr const char* kId = "([A-Za-z0-9_-]{1,64})";
 inline constexpr size_t kMaxRequestIdBytes = 128;
 inline constexpr double kMaxTrajectoryRows =
     5e5;  // robots x steps x runs kept in a replay's result
-inline constexpr size_t kTrialCacheBytes = 64u << 20;  // decoded recorded trials
+inline constexpr size_t kTrialCacheBytes = 64u << 20;   // decoded recorded trials
+inline constexpr size_t kRosMapCacheBytes = 32u << 20;  // their maps' cells (ROS convention)
 
 inline void send_json(Response& res, int code, const json& body) {
   res.status = code;

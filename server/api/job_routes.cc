@@ -171,9 +171,13 @@ void ApiServer::Impl::job_result_routes() {
             const store::JobRecord j = job_or_404(req.matches[1]);
             const store::GenerationRecord g = generation_of(req, j);
             const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
+            // (the cells made once per generation: ros_map() holds 5 bytes a cell meanwhile)
+            auto cells = ros_maps.get(j.id + "/" + std::to_string(g.generation), [&] {
+              return std::make_shared<const std::vector<int8_t>>(ros_map(t->grid));
+            });
             stream_map(
-                res, std::make_shared<const std::vector<int8_t>>(ros_map(t->grid)), t->grid.width,
-                t->grid.height, t->grid.resolution_m, t->grid.origin_x_m, t->grid.origin_y_m,
+                res, std::move(cells), t->grid.width, t->grid.height, t->grid.resolution_m,
+                t->grid.origin_x_m, t->grid.origin_y_m,
                 {{"job", j.id}, {"generation", g.generation}, {"genome_index", g.best_index}});
           }));
   svr.Get(job + "/metrics", wrap([this](const Request& req, Response& res) {

@@ -145,11 +145,9 @@ void ApiServer::Impl::send_replay(Response& res, const store::ReplayRecord& r) {
     if (!config::write_map_json(map->width, map->height, map->resolution_m, map->origin_x_m,
                                 map->origin_y_m, map->cells.data(), json::object(), write))
       return false;
-    if (!blobs->trajectory.empty()) {
-      auto text = store::inflate_text(blobs->trajectory);
-      if (!text) return false;
-      if (!write(",\"trajectory\":") || !write(*text)) return false;
-    }
+    if (!blobs->trajectory.empty() &&
+        (!write(",\"trajectory\":") || !store::inflate_text_to(blobs->trajectory, write)))
+      return false;
     return write("}");
   });
 }

@@ -15,8 +15,8 @@
 #include "api/http_util.h"
 #include "api/prometheus.h"
 #include "api/resources.h"
+#include "api/shared_cache.h"
 #include "api/static_files.h"
-#include "api/trial_cache.h"
 #include "config/genome_json.h"
 #include "store/trial_record_codec.h"
 
@@ -37,7 +37,9 @@ struct ApiServer::Impl {
   std::atomic<int> streams{0};
   std::mutex streams_mu;                                // guards client_streams (and the checks)
   std::unordered_map<std::string, int> client_streams;  // open streams per remote address
-  TrialCache trials{kTrialCacheBytes};
+  SharedCache<TrialRecord> trials{kTrialCacheBytes, footprint};
+  SharedCache<std::vector<int8_t>> ros_maps{kRosMapCacheBytes,
+                                            [](const std::vector<int8_t>& v) { return v.size(); }};
   StaticFiles web;
   bool loopback_only = true;  // set by routes() from the bind address
   AuthPolicy auth;            // set by routes() from cfg.auth
@@ -85,6 +87,14 @@ struct ApiServer::Impl {
         res.set_header("Retry-After", "5");
       }
     };
+  }
+
+  // What a decoded recorded trial holds in memory, roughly (the grid and the paths).
+  static size_t footprint(const TrialRecord& t) {
+    size_t n =
+        sizeof(TrialRecord) + t.grid.log_odds.size() * sizeof(int16_t) + t.grid.visited.size();
+    for (const auto& p : t.paths) n += p.size() * sizeof(Pose2);
+    return n + t.final_poses.size() * sizeof(Pose2);
   }
 
   store::JobRecord job_or_404(const std::string& id) {

@@ -10,8 +10,12 @@ namespace swarm::config {
 namespace {
 
 // Rejects deep nesting before nlohmann's recursive parser sees it.
-bool nesting_ok(std::string_view text, int max_depth) {
+// Depth and size of the structure, before it is parsed: a document's values cost some 16-50
+// bytes each as a JSON value (a megabyte of "[0,0,..." would be 10+ MB per request).
+enum class Structure { kOk, kTooDeep, kTooMany };
+Structure check_structure(std::string_view text, int max_depth, size_t max_values) {
   int depth = 0;
+  size_t values = 0;  // containers and separators: about the values and keys
   bool in_string = false;
   bool escaped = false;
   for (char c : text) {
@@ -27,12 +31,15 @@ bool nesting_ok(std::string_view text, int max_depth) {
     if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
-      if (++depth > max_depth) return false;
+      if (++depth > max_depth) return Structure::kTooDeep;
+      ++values;
     } else if (c == ']' || c == '}') {
       --depth;
+    } else if (c == ',' || c == ':') {
+      if (++values > max_values) return Structure::kTooMany;
     }
   }
-  return true;
+  return values > max_values ? Structure::kTooMany : Structure::kOk;
 }
 
 // Strict UTF-8 (no overlongs, no surrogates, at most U+10FFFF): JSON text must be UTF-8
@@ -80,9 +87,17 @@ bool parse_document(std::string_view text, json& out, Problems& problems) {
     problems.push_back({"", "not valid UTF-8"});
     return false;
   }
-  if (!nesting_ok(text, kMaxNestingDepth)) {
-    problems.push_back({"", "nesting deeper than " + std::to_string(kMaxNestingDepth) + " levels"});
-    return false;
+  switch (check_structure(text, kMaxNestingDepth, kMaxDocumentValues)) {
+    case Structure::kTooDeep:
+      problems.push_back(
+          {"", "nesting deeper than " + std::to_string(kMaxNestingDepth) + " levels"});
+      return false;
+    case Structure::kTooMany:
+      problems.push_back(
+          {"", "more than " + std::to_string(kMaxDocumentValues) + " values (keys included)"});
+      return false;
+    case Structure::kOk:
+      break;
   }
   try {
     out = json::parse(text.begin(), text.end());

@@ -18,6 +18,7 @@ using nlohmann::json;
 
 constexpr size_t kMaxDocumentBytes = 1 << 20;  // 1 MiB
 constexpr int kMaxNestingDepth = 32;
+constexpr size_t kMaxDocumentValues = 200000;  // values and keys in one document
 
 // Parses text into `out`; on failure returns false and adds a problem at `path` ("" = document).
 bool parse_document(std::string_view text, json& out, Problems& problems);

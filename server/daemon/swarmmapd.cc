@@ -1,6 +1,7 @@
 // swarmmapd: the long-running job server. Flags override configs/server.json (or the built-in
 // defaults); SIGINT/SIGTERM shut it down cleanly: running jobs keep their last committed
 // generation as checkpoint and resume at the next start.
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -167,6 +168,10 @@ int run(const std::vector<std::string>& argv) {
                    "limits.max_connections = %d connections can be served\n",
                    static_cast<unsigned long long>(files.rlim_cur), cfg.limits.max_connections);
   }
+  // Large buffers (a map's cells, a stream's piece) come from and go back to the system: with
+  // glibc's adaptive threshold they stayed in the 48 threads' arenas after use (RSS 373 MB
+  // after a burst of 48 replay downloads, freed but not returned).
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   api::ApiServer server(cfg, *db, manager, replays, hub, publisher.get(), &renderer);
   const int port = server.bind();
   if (port < 0) {

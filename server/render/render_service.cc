@@ -16,7 +16,7 @@ std::string etag_of(const std::string& bytes) {
   return buf;
 }
 
-RenderService::RenderService(size_t cache_entries) : capacity_(cache_entries) {
+RenderService::RenderService(size_t cache_bytes) : capacity_bytes_(cache_bytes) {
   thread_ = std::thread([this] { run(); });
   std::unique_lock<std::mutex> lock(mu_);
   ready_.wait(lock, [&] { return started_; });
@@ -92,11 +92,14 @@ std::shared_ptr<const Png> RenderService::render(const std::string& key,
   wake_.notify_one();
   std::shared_ptr<const Png> png = result.get();
   std::lock_guard<std::mutex> lock(mu_);
-  if (!cache_.count(key)) {
+  if (!cache_.count(key) && png->bytes.size() <= capacity_bytes_) {
     lru_.push_front(key);
     cache_[key] = {png, lru_.begin()};
-    if (cache_.size() > capacity_) {
-      cache_.erase(lru_.back());
+    cached_bytes_ += png->bytes.size();
+    while (cached_bytes_ > capacity_bytes_) {
+      auto last = cache_.find(lru_.back());
+      cached_bytes_ -= last->second.first->bytes.size();
+      cache_.erase(last);
       lru_.pop_back();
     }
   }

@@ -1,6 +1,6 @@
 // The server's renderer: GL work on one thread of its own (the OSMesa context lives there), PNG
 // encoding there too, and a cache of encoded images by key (job, generation, options, ...), each
-// with an ETag, so a repeated request costs a lookup.
+// with an ETag, so a repeated request costs a lookup; the cache is bounded in bytes.
 #pragma once
 
 #include <condition_variable>
@@ -25,7 +25,8 @@ struct Png {
 
 class RenderService {
  public:
-  explicit RenderService(size_t cache_entries = 128);
+  // `cache_bytes`: the encoded images kept, in bytes (least recently used go first)
+  explicit RenderService(size_t cache_bytes = 64u << 20);
   ~RenderService();
   RenderService(const RenderService&) = delete;
   RenderService& operator=(const RenderService&) = delete;
@@ -46,7 +47,8 @@ class RenderService {
   std::deque<std::packaged_task<std::shared_ptr<const Png>(GlRenderer&)>> tasks_;
   bool stop_ = false, started_ = false, ok_ = false;
   std::string error_;
-  size_t capacity_;
+  size_t capacity_bytes_;
+  size_t cached_bytes_ = 0;
   std::list<std::string> lru_;  // most recent first
   std::map<std::string, std::pair<std::shared_ptr<const Png>, std::list<std::string>::iterator>>
       cache_;

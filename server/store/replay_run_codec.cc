@@ -28,18 +28,18 @@ std::string pack(const char magic[4], const std::string& raw) {
   return out;
 }
 
-std::optional<std::string> unpack(const char magic[4], std::string_view bytes) {
-  if (bytes.size() < 12 || std::memcmp(bytes.data(), magic, 4) != 0) return std::nullopt;
+// into any byte container (a map's cells are inflated in place: no second copy of them)
+template <class Bytes>
+bool unpack_into(const char magic[4], std::string_view bytes, Bytes& raw) {
+  if (bytes.size() < 12 || std::memcmp(bytes.data(), magic, 4) != 0) return false;
   uint64_t n = 0;
   std::memcpy(&n, bytes.data() + 4, 8);
-  if (n > kMaxRawBytes) return std::nullopt;
-  std::string raw(n, '\0');
+  if (n > kMaxRawBytes) return false;
+  raw.resize(n);
   uLongf got = n;
-  if (uncompress(reinterpret_cast<Bytef*>(raw.data()), &got,
-                 reinterpret_cast<const Bytef*>(bytes.data() + 12), bytes.size() - 12) != Z_OK ||
-      got != n)
-    return std::nullopt;
-  return raw;
+  return uncompress(reinterpret_cast<Bytef*>(raw.data()), &got,
+                    reinterpret_cast<const Bytef*>(bytes.data() + 12), bytes.size() - 12) == Z_OK &&
+         got == n;
 }
 
 template <class T>
@@ -47,7 +47,7 @@ void put(std::string& s, T v) {
   s.append(reinterpret_cast<const char*>(&v), sizeof v);
 }
 template <class T>
-T get(const std::string& s, size_t& at) {
+T get(const std::vector<int8_t>& s, size_t& at) {
   T v;
   std::memcpy(&v, s.data() + at, sizeof v);
   at += sizeof v;
@@ -80,21 +80,20 @@ std::string encode_ros_map(const RosMap& map) {
 }
 
 std::optional<RosMap> decode_ros_map(std::string_view bytes) {
-  auto raw = unpack(kMapMagic, bytes);
-  if (!raw || raw->size() < 4 + kMapFields) return std::nullopt;
-  size_t at = 0;
-  if (get<uint32_t>(*raw, at) != kMapFormat) return std::nullopt;
   RosMap m;
-  m.width = get<int32_t>(*raw, at);
-  m.height = get<int32_t>(*raw, at);
-  m.resolution_m = get<double>(*raw, at);
-  m.origin_x_m = get<double>(*raw, at);
-  m.origin_y_m = get<double>(*raw, at);
+  std::vector<int8_t>& raw = m.cells;  // the header, then the cells
+  if (!unpack_into(kMapMagic, bytes, raw) || raw.size() < 4 + kMapFields) return std::nullopt;
+  size_t at = 0;
+  if (get<uint32_t>(raw, at) != kMapFormat) return std::nullopt;
+  m.width = get<int32_t>(raw, at);
+  m.height = get<int32_t>(raw, at);
+  m.resolution_m = get<double>(raw, at);
+  m.origin_x_m = get<double>(raw, at);
+  m.origin_y_m = get<double>(raw, at);
   if (m.width < 1 || m.height < 1 || !(m.resolution_m > 0) ||
-      static_cast<uint64_t>(m.width) * static_cast<uint64_t>(m.height) != raw->size() - at)
+      static_cast<uint64_t>(m.width) * static_cast<uint64_t>(m.height) != raw.size() - at)
     return std::nullopt;
-  m.cells.assign(reinterpret_cast<const int8_t*>(raw->data() + at),
-                 reinterpret_cast<const int8_t*>(raw->data() + raw->size()));
+  raw.erase(raw.begin(), raw.begin() + static_cast<std::ptrdiff_t>(at));
   for (int8_t c : m.cells)
     if (c < -1 || c > 100) return std::nullopt;
   return m;
@@ -105,7 +104,36 @@ std::string deflate_text(std::string_view text) {
 }
 
 std::optional<std::string> inflate_text(std::string_view bytes) {
-  return unpack(kTextMagic, bytes);
+  std::string raw;
+  if (!unpack_into(kTextMagic, bytes, raw)) return std::nullopt;
+  return raw;
+}
+
+bool inflate_text_to(std::string_view bytes, const std::function<bool(std::string_view)>& out) {
+  if (bytes.size() < 12 || std::memcmp(bytes.data(), kTextMagic, 4) != 0) return false;
+  uint64_t n = 0;
+  std::memcpy(&n, bytes.data() + 4, 8);
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) return false;
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data() + 12));
+  z.avail_in = static_cast<uInt>(bytes.size() - 12);
+  std::string piece(64 * 1024, '\0');
+  uint64_t total = 0;
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(piece.data());
+    z.avail_out = static_cast<uInt>(piece.size());
+    rc = inflate(&z, Z_NO_FLUSH);
+    const size_t got = piece.size() - z.avail_out;
+    total += got;
+    if ((rc != Z_OK && rc != Z_STREAM_END) || total > n ||
+        (got > 0 && !out(std::string_view(piece.data(), got)))) {
+      inflateEnd(&z);
+      return false;
+    }
+  }
+  inflateEnd(&z);
+  return rc == Z_STREAM_END && total == n;
 }
 
 }  // namespace swarm::store

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -34,5 +35,8 @@ std::optional<RosMap> decode_ros_map(std::string_view bytes);
 // Text deflated with its length in front; inflate_text gives nullopt for anything else.
 std::string deflate_text(std::string_view text);
 std::optional<std::string> inflate_text(std::string_view bytes);
+// The same, in pieces of at most 64 KiB (never the whole text at once); false for bytes that
+// are not deflated text, or when `out` returns false.
+bool inflate_text_to(std::string_view bytes, const std::function<bool(std::string_view)>& out);
 
 }  // namespace swarm::store

@@ -265,21 +265,30 @@ TEST_F(GlTest, FitnessPlotDrawsEverySeries) {
 }
 
 TEST(RenderService, CachesByKeyAndReportsErrors) {
-  RenderService service(2);
-  ASSERT_TRUE(service.available()) << service.error();
   int draws = 0;
   auto draw = [&](GlRenderer& gl) {
     ++draws;
     return gl.fitness_plot({{"best", {0, 0, 255}, {1, 2}}}, {100, 80});
   };
+  size_t one = 0;  // the bytes of one such image
+  {
+    RenderService probe;
+    ASSERT_TRUE(probe.available()) << probe.error();
+    one = probe.render("k", draw)->bytes.size();
+    draws = 0;
+  }
+  RenderService service(2 * one + one / 2);  // room for two
+  ASSERT_TRUE(service.available()) << service.error();
   auto a = service.render("k1", draw);
   auto b = service.render("k1", draw);
   EXPECT_EQ(draws, 1);
   EXPECT_EQ(a, b);
   EXPECT_EQ(decode_png(a->bytes).width, 100);
   service.render("k2", draw);
-  service.render("k3", draw);  // evicts k1 (capacity 2)
+  service.render("k3", draw);  // evicts k1 (the least recently used: two fit)
   EXPECT_FALSE(service.cached("k1"));
+  EXPECT_TRUE(service.cached("k2"));
+  EXPECT_TRUE(service.cached("k3"));
   EXPECT_THROW(service.render("bad", [](GlRenderer&) -> Image { throw std::runtime_error("x"); }),
                std::runtime_error);
   EXPECT_TRUE(service.render("k4", draw));  // still working after a failed draw

@@ -57,6 +57,25 @@ TEST(ReplayRunCodec, MalformedBytesAreRefused) {
   EXPECT_FALSE(inflate_text(bytes));
 }
 
+TEST(ReplayRunCodec, TextInflatesInPieces) {
+  std::string text;
+  for (int i = 0; i < 100000; ++i) text += "[" + std::to_string(i * 0.001) + "],";
+  const std::string bytes = deflate_text(text);
+  std::string back;
+  size_t largest = 0;
+  ASSERT_TRUE(inflate_text_to(bytes, [&](std::string_view p) {
+    back += p;
+    largest = std::max(largest, p.size());
+    return true;
+  }));
+  EXPECT_EQ(back, text);
+  EXPECT_LE(largest, 64u * 1024);
+  EXPECT_GT(text.size(), 64u * 1024);
+  EXPECT_FALSE(inflate_text_to(bytes.substr(0, bytes.size() / 2),
+                               [](std::string_view) { return true; }));  // cut short
+  EXPECT_FALSE(inflate_text_to(bytes, [](std::string_view) { return false; }));
+}
+
 TEST(MapJson, TheStreamedDocumentIsTheDocument) {
   const OccupancyGrid g = small_grid();
   const std::vector<int8_t> cells = ros_map(g);
