@@ -77,6 +77,12 @@ set_tests_properties(service_bench_smoke PROPERTIES LABELS bench)
 # the dashboard in a real browser (Debian's chromium, playwright-core from npm: scripts/test
 # installs both); screenshots go to build/screenshots/
 find_program(NODE_EXECUTABLE node REQUIRED)
+# the curl + jq API suite (tests/api/run.sh, also for checking a deployment) against a server
+# without and one with a token
+add_test(NAME api_suite COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/ctest.sh
+         $<TARGET_FILE:swarmmapd> ${PROJECT_SOURCE_DIR}/web)
+set_tests_properties(api_suite PROPERTIES TIMEOUT 600 LABELS api)
+
 add_test(NAME dashboard_browser
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/web/dashboard.test.mjs
                  $<TARGET_FILE:swarmmapd> ${PROJECT_SOURCE_DIR}/web ${PROJECT_BINARY_DIR}/screenshots)

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# ctest's run of the API suite: a swarmmapd without a token, then one with a token for reads
+# and writes, each on a fresh data directory and any free port; run.sh against each.
+#   tests/api/ctest.sh SWARMMAPD WEB_ROOT
+set -euo pipefail
+swarmmapd="$1"
+web="$2"
+here="$(cd "$(dirname "$0")" && pwd)"
+work="$(mktemp -d)"
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+# start NAME ARGS...: sets PORT (fails if the server does not say where it listens in 30 s)
+start() {
+  local name="$1"
+  shift
+  "$swarmmapd" --port 0 --data-dir "$work/$name" --web-root "$web" --dds off --workers 2 "$@" \
+    > "$work/$name.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 1 300); do
+    PORT=$(sed -nE 's#.*listening on http://127\.0\.0\.1:([0-9]+)/.*#\1#p' "$work/$name.log")
+    [ -n "$PORT" ] && return 0
+    sleep 0.1
+  done
+  echo "ctest.sh: swarmmapd ($name) did not start:" >&2
+  cat "$work/$name.log" >&2
+  return 1
+}
+
+start open
+REQUIRE_IMAGES=1 "$here/run.sh" "http://127.0.0.1:$PORT"
+token="ctest-token-$RANDOM-$RANDOM-0123456789"
+printf '%s\n' "$token" > "$work/token"
+chmod 600 "$work/token"
+start guarded --token-file "$work/token" --auth-reads
+REQUIRE_IMAGES=1 "$here/run.sh" "http://127.0.0.1:$PORT" "$token"

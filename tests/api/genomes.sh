@@ -1,0 +1,18 @@
+# Genomes: the best one and any generation's, as genome files.
+echo "== genomes"
+api GET "/v1/jobs/$DONE_JOB/genomes/best"
+expect_status 200 "the best genome"
+expect_jq '(.genes | length) == 43 and (.generation | type) == "number"' \
+  "a genome file of the 8-3-4 network (43 genes)"
+expect_header Content-Disposition 'attachment; filename="job-[0-9]+-best-genome.json"' \
+  "offered as a download"
+best_gen=$(jqr .generation)
+api GET "/v1/jobs/$DONE_JOB/genomes/$best_gen"
+expect_jq ".generation == $best_gen" "the same generation by number"
+api GET "/v1/jobs/$DONE_JOB/genomes/3"
+expect_error 404 NOT_FOUND "a generation not done"
+api GET "/v1/jobs/$DONE_JOB/genomes/x"
+expect_error 400 INVALID_ARGUMENT "not a number"
+api GET "/v1/jobs/$DONE_JOB/metrics"
+expect_jq '(.mean | has("coverage")) and (.trials | length) == 1 and .job != null' \
+  "the best genome's metrics"

@@ -1,0 +1,45 @@
+# Replays: a controller on arenas x seeds, its generalisation matrix, maps, cancel and delete.
+echo "== replays"
+api POST /v1/replays '{"controller": "braitenberg", "arenas": ["env_c_central"],
+                       "seeds": [1, 2], "steps": 100}'
+expect_status 201 "submit a Braitenberg replay"
+rep=$(jqr .id)
+wait_until "/v1/replays/$rep?view=BASIC" '.state == "SUCCEEDED"' 300 "it SUCCEEDS"
+expect_jq '(.result.runs | length) == 2 and (.result.matrix | length) == 1 and
+           (.result.runs[0] | has("map") | not)' "BASIC: 2 runs, the matrix, no maps"
+api GET "/v1/replays/$rep"
+expect_jq '(.result.runs | length) == 2 and
+           (.result.runs | all((.map.cells | length) == .map.width * .map.height)) and
+           (.result.runs[0].trajectory.steps == 100) and .request.controller == "braitenberg"' \
+  "FULL: every run's map and trajectories, and the request"
+api GET "/v1/replays/$rep/map.png?run=1&size=128"
+if [ "$STATUS" = 503 ] && [ "${REQUIRE_IMAGES:-0}" != 1 ]; then
+  echo "SKIP replay map.png: no renderer"
+else expect_status 200 "run 1's map picture"; fi
+api GET "/v1/replays/$rep/map.png?run=2"
+expect_error 404 NOT_FOUND "a run it does not have"
+stream=$(curl -s -N --max-time 20 ${TOKEN:+-H "Authorization: Bearer $TOKEN"} \
+  "$BASE/v1/replays/$rep/events" || true)
+if printf '%s' "$stream" | grep -q '^event: end'; then ok "its event stream ends"
+else fail "replay stream: ${stream:0:200}"; fi
+# a long one, cancelled (at once if queued, between runs if running), then deleted
+api POST /v1/replays '{"controller": "random", "arenas": ["env_c_central"],
+                       "seeds": [1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20],
+                       "steps": 3000, "trajectories": false}'
+expect_status 201 "submit a long replay"
+long=$(jqr .id)
+api POST "/v1/replays/$long:cancel" ""
+expect_status 200 "cancel it"
+wait_until "/v1/replays/$long?view=BASIC" '.state == "CANCELLED"' 120 "it is CANCELLED"
+api POST "/v1/replays/$long:cancel" ""
+expect_error 409 FAILED_PRECONDITION "cancelling it again"
+api DELETE "/v1/replays/$long"
+expect_status 200 "DELETE it"
+api GET "/v1/replays/$long"
+expect_error 404 NOT_FOUND "it is gone"
+api POST /v1/replays '{"controller": "braitenberg", "arenas": ["atlantis"], "seeds": [1]}'
+expect_error 400 INVALID_ARGUMENT "an unknown arena"
+expect_jq '.error.details[0].field == "arenas[0]"' "naming the field"
+api POST /v1/replays '{"controller": "braitenberg", "preset": "/etc/passwd",
+                       "arenas": ["empty"], "seeds": [1]}'
+expect_error 400 INVALID_ARGUMENT "a preset given as a path"
