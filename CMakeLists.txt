@@ -13,6 +13,8 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g")
 
 option(SWARM_BUILD_TESTS "Build the tests" ON)
 option(SWARM_SANITIZE "Build with ASan and UBSan" OFF)
+option(SWARM_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
+set(SWARM_FUZZ_SECONDS 10 CACHE STRING "How long ctest runs each libFuzzer target")
 option(SWARM_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -22,6 +24,10 @@ endif()
 if(SWARM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SWARM_FUZZ)
+  # coverage for libFuzzer in every library the targets reach
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -77,6 +77,37 @@ set_tests_properties(service_bench_smoke PROPERTIES LABELS bench)
 # the dashboard in a real browser (Debian's chromium, playwright-core from npm: scripts/test
 # installs both); screenshots go to build/screenshots/
 find_program(NODE_EXECUTABLE node REQUIRED)
+# fuzz targets, one per parser and one for HTTP request handling (tests/fuzz). With
+# SWARM_FUZZ (clang: scripts/test --sanitize) they are libFuzzer binaries that ctest runs for
+# 10 s each from the committed seed corpus (new inputs go to the build directory); otherwise a
+# driver of our own runs each once on every seed, as a regression test.
+set(SWARM_FUZZERS job arena replay genome server_config http)
+foreach(name ${SWARM_FUZZERS})
+  if(SWARM_FUZZ)
+    add_executable(fuzz_${name} fuzz/fuzz_${name}.cc)
+    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    set(found ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus/${name})
+    file(MAKE_DIRECTORY ${found})
+    add_test(NAME fuzz_${name}
+             COMMAND fuzz_${name} -max_total_time=${SWARM_FUZZ_SECONDS} -timeout=25
+                     -rss_limit_mb=4096 -print_final_stats=1 ${found}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+    set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+  else()
+    add_executable(fuzz_${name} fuzz/fuzz_${name}.cc fuzz/corpus_main.cc)
+    add_test(NAME fuzz_${name}_corpus
+             COMMAND fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+    set_tests_properties(fuzz_${name}_corpus PROPERTIES LABELS fuzz)
+  endif()
+  target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+  if(name STREQUAL "http")
+    target_link_libraries(fuzz_${name} PRIVATE swarm_api)
+  else()
+    target_link_libraries(fuzz_${name} PRIVATE swarm_config)
+  endif()
+endforeach()
+
 # the curl + jq API suite (tests/api/run.sh, also for checking a deployment) against a server
 # without and one with a token
 add_test(NAME api_suite COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/ctest.sh

@@ -37,6 +37,10 @@ void ApiServer::serve() {
   impl_->svr.close_connections();
 }
 
+void ApiServer::adopt_connection(int fd) {
+  impl_->svr.adopt(fd);
+}
+
 void ApiServer::stop() {
   if (impl_->svr.is_running()) impl_->svr.stop();
 }

@@ -33,6 +33,9 @@ class ApiServer {
   // Serves until stop() (from another thread or a signal handler's watcher).
   void serve();
   void stop();
+  // Serves an already connected socket (one end of a socketpair) as if it had connected: for
+  // in-process clients (the HTTP fuzzer). Works before serve() too.
+  void adopt_connection(int fd);
 
  private:
   struct Impl;

@@ -566,6 +566,10 @@ int GuardedServer::bind_exclusive(const std::string& host, int port) {
   return bound;
 }
 
+void GuardedServer::adopt(int fd) {
+  loop_->accept(fd);
+}
+
 bool GuardedServer::process_and_close_socket(socket_t sock) {
   loop_->accept(sock);
   return true;

@@ -56,6 +56,8 @@ class GuardedServer : public httplib::Server {
   // Binds host:port (0 = any free port) exclusively, with a wide listen backlog; returns the
   // port, or -1. (Use it instead of bind_to_port / bind_to_any_port.)
   int bind_exclusive(const std::string& host, int port);
+  // Serves an already connected socket as if accepted (in-process clients: tests, fuzzers).
+  void adopt(int fd);
   // After stop(): closes every connection and waits for the requests being handled (an event
   // stream ends when its hub shuts down). Idempotent.
   void close_connections();

@@ -1,0 +1,81 @@
+// Fuzz target: HTTP request handling, bytes in through a socket pair: the connection loop
+// (heads, bodies, pipelining, 100-continue), cpp-httplib's parsing, the API's checks (Host,
+// Origin, Content-Type, lengths) and its routes (POST /v1/jobs:validate reads the whole job
+// parser; jobs are stored, never run). Every input gets HTTP answers or a closed connection,
+// within the loop's deadlines, never a crash.
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "api/api_server.h"
+#include "fuzz_util.h"
+
+namespace {
+
+struct Server {
+  std::filesystem::path dir;
+  std::unique_ptr<swarm::store::Store> store;
+  swarm::jobs::EventHub hub;
+  std::unique_ptr<swarm::jobs::JobManager> jobs;
+  std::unique_ptr<swarm::jobs::ReplayRunner> replays;
+  std::unique_ptr<swarm::api::ApiServer> api;
+  Server() {
+    dir =
+        std::filesystem::temp_directory_path() / ("swarmmap_fuzz_http_" + std::to_string(getpid()));
+    std::filesystem::remove_all(dir);
+    store = swarm::store::Store::open(dir);
+    jobs = std::make_unique<swarm::jobs::JobManager>(
+        *store, hub, swarm::jobs::JobManagerOptions{1, 1, 20});  // never started: no job runs
+    replays = std::make_unique<swarm::jobs::ReplayRunner>(*store, hub, 20);
+    hub.shutdown();  // event streams end at once instead of waiting for events
+    swarm::config::ServerConfig cfg;
+    cfg.web_root = "";
+    cfg.limits.header_timeout_s = 1;
+    cfg.limits.http_threads = 8;
+    cfg.limits.max_event_streams = 4;
+    api = std::make_unique<swarm::api::ApiServer>(cfg, *store, *jobs, *replays, hub);
+  }
+  ~Server() {
+    api.reset();
+    std::filesystem::remove_all(dir);
+  }
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static Server server;
+  int sv[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) return 0;
+  server.api->adopt_connection(sv[0]);
+  // the request, then the end of it: the server answers what is complete and closes
+  size_t sent = 0;
+  while (sent < size) {
+    const ssize_t n = ::send(sv[1], data + sent, size - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;  // the server closed early (a refusal): fine
+    sent += static_cast<size_t>(n);
+  }
+  ::shutdown(sv[1], SHUT_WR);
+  std::string answer;
+  for (;;) {
+    pollfd p{sv[1], POLLIN, 0};
+    // (the loop's deadlines are 1 s for a head, 2 s to drain after a refusal)
+    if (::poll(&p, 1, 20000) <= 0)
+      swarm::fuzz::violated("the server answers and closes within 20 s",
+                            std::string(reinterpret_cast<const char*>(data), size));
+    char buf[65536];
+    const ssize_t n = ::recv(sv[1], buf, sizeof buf, 0);
+    if (n <= 0) break;
+    answer.append(buf, static_cast<size_t>(n));
+  }
+  ::close(sv[1]);
+  if (!answer.empty() && answer.rfind("HTTP/1.1 ", 0) != 0)
+    swarm::fuzz::violated("what comes back is HTTP", answer);
+  return 0;
+}

@@ -1,0 +1,28 @@
+// Fuzz target: replay requests (config/replay_json), as POST /v1/replays reads them: answered,
+// never a crash; an accepted request round-trips.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "config/json_reader.h"
+#include "config/replay_json.h"
+#include "fuzz_util.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  nlohmann::json j;
+  swarm::Problems problems;
+  if (!swarm::config::parse_document(text, j, problems)) return 0;
+  auto q = swarm::config::replay_request_from_json(j);
+  if (!q.ok()) {
+    if (q.problems.empty()) swarm::fuzz::violated("a refusal names a problem", std::string(text));
+    return 0;
+  }
+  (void)swarm::config::validate_replay(q.value);
+  const nlohmann::json written = swarm::config::replay_request_to_json(q.value);
+  auto again = swarm::config::replay_request_from_json(written);
+  if (!again.ok()) swarm::fuzz::violated("a written request is read back", written.dump());
+  if (swarm::config::replay_request_to_json(again.value) != written)
+    swarm::fuzz::violated("read back, it is the same request", written.dump());
+  return 0;
+}
