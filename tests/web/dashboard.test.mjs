@@ -63,7 +63,11 @@ try {
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking'],
   });
   const page = await browser.newPage({ viewport: { width: 1366, height: 900 } });
-  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(`${page.url()}: ${m.text()}`); });
+  // (the missing job's own 404 is expected: any other error fails)
+  page.on('console', (m) => {
+    if (m.type() === 'error' && !(m.location()?.url || '').includes('job-999999'))
+      consoleErrors.push(`${page.url()}: ${m.text()}`);
+  });
   page.on('pageerror', (e) => consoleErrors.push(`${page.url()}: ${e.message}`));
 
   // --- jobs page: submit the quick preset from the form ---
@@ -101,6 +105,32 @@ try {
   await page.$eval('#generation', (s) => { s.value = '2'; s.dispatchEvent(new Event('input')); });
   await page.waitForFunction(() => document.getElementById('map').src.includes('generation=2'));
   await page.screenshot({ path: join(shots, 'job.png'), fullPage: true });
+
+  // the slider moved twice quickly: the metrics shown are the last one's (they raced before)
+  await page.$eval('#generation', (s) => {
+    s.value = '3'; s.dispatchEvent(new Event('input'));
+    s.value = '5'; s.dispatchEvent(new Event('input'));
+  });
+  await page.waitForFunction(() => document.getElementById('metrics-title').textContent.includes('generation 5'));
+  check(true, 'moving the slider twice shows the metrics of the second generation');
+  check((await page.$$('.legend li')).length === 4, 'the map has a colour legend');
+
+  // --- reopening the finished job: one picture, not one per past generation ---
+  const pictures = [];
+  const countPictures = (r) => { if (r.url().includes('/map.png')) pictures.push(r.url()); };
+  page.on('request', countPictures);
+  await page.goto(`${server.base}/job.html?id=${jobId}`);
+  await page.waitForFunction(() => document.getElementById('chart-count').textContent === '8 generations');
+  await page.waitForFunction(() => document.getElementById('metrics-title').textContent.includes('generation 7'));
+  page.off('request', countPictures);
+  check(pictures.length === 1, `opening a job of 8 generations asks for ${pictures.length} map picture(s) (1)`);
+
+  // --- a job that does not exist: a message, no broken picture, no buttons ---
+  await page.goto(`${server.base}/job.html?id=job-999999`);
+  await page.waitForFunction(() => document.getElementById('error').textContent.includes('no such job'));
+  check(await page.$eval('#content', (c) => c.hidden), 'a missing job shows only its message');
+  await page.goto(`${server.base}/job.html?id=${jobId}`);
+  await page.waitForSelector('#chart canvas');
 
   // --- a replay from the job page ---
   await page.fill('#r-seeds', '1,2');

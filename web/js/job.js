@@ -51,22 +51,48 @@ const follow = document.getElementById('follow');
 const overlay = document.getElementById('overlay');
 const mapImg = document.getElementById('map');
 
+let shown = 0;  // the latest generation asked for: an answer for an earlier one is dropped
 async function showGeneration(g) {
+  const mine = ++shown;
   slider.value = g;
   document.getElementById('generation-value').textContent = String(g);
   mapImg.src = authed(`/v1/jobs/${id}/map.png?generation=${g}&size=512&overlay=${overlay.checked ? 1 : 0}`);
   try {
     const m = await api('GET', `/v1/jobs/${id}/metrics?generation=${g}`);
+    if (mine !== shown) return;  // (answers can come out of order: it raced before)
     const rows = [['fitness', m.fitness], ['coverage', m.mean.coverage],
       ['occupied precision', m.mean.occupied_precision], ['occupied recall', m.mean.occupied_recall],
       ['connected fraction', m.mean.connected_fraction]];
+    document.getElementById('metrics-title').textContent = `metrics of generation ${m.generation}'s best genome`;
     document.getElementById('metrics').replaceChildren(...rows.flatMap(([k, v]) =>
       [el('dt', {}, k), el('dd', {}, fmt(v))]));
-  } catch (e) { showError(e); }
+  } catch (e) { if (mine === shown) showError(e); }
+}
+
+// Following the latest generation: the backlog of a job opened late (and bursts of quick
+// generations) would ask for a picture and metrics per generation; only the last one asked
+// within 150 ms is shown.
+let followTimer = null;
+let followWanted = 0;
+function followTo(g) {
+  followWanted = g;
+  if (followTimer) return;
+  followTimer = setTimeout(() => { followTimer = null; showGeneration(followWanted); }, 150);
+}
+
+// The summary line (generations, best, speed, ETA) while the job runs: the job again, at most
+// once a second, after generations come in.
+let refreshTimer = null;
+function refreshJobSoon() {
+  if (refreshTimer) return;
+  refreshTimer = setTimeout(async () => {
+    refreshTimer = null;
+    try { renderJob(await api('GET', `/v1/jobs/${id}`)); } catch (e) { showError(e); }
+  }, 1000);
 }
 slider.addEventListener('input', () => { follow.checked = Number(slider.value) === done - 1; showGeneration(Number(slider.value)); });
 overlay.addEventListener('change', () => showGeneration(Number(slider.value)));
-follow.addEventListener('change', () => { if (follow.checked && done > 0) showGeneration(done - 1); });
+follow.addEventListener('change', () => { if (follow.checked && done > 0) followTo(done - 1); });
 
 function onGeneration(g) {
   data[0].push(g.generation); data[1].push(g.best); data[2].push(g.mean); data[3].push(g.worst);
@@ -75,7 +101,8 @@ function onGeneration(g) {
   document.getElementById('chart-count').textContent = `${done} generation${done === 1 ? '' : 's'}`;
   slider.max = String(done - 1);
   slider.disabled = false;
-  if (follow.checked) showGeneration(g.generation);
+  if (follow.checked) followTo(g.generation);
+  if (job && g.generation >= job.generation) refreshJobSoon();  // (not for the backlog)
 }
 
 function followEvents() {
@@ -86,7 +113,11 @@ function followEvents() {
   });
   source.addEventListener('state', (ev) => renderJob(JSON.parse(ev.data)));
   source.addEventListener('end', () => source.close());
-  source.addEventListener('deleted', () => { source.close(); showError(`${id} was deleted`); });
+  source.addEventListener('deleted', () => {
+    source.close();
+    showError(`${id} was deleted`);
+    document.getElementById('content').hidden = true;
+  });
 }
 
 // --- replays ---
@@ -141,11 +172,18 @@ function showReplay(r) {
 }
 
 async function init() {
+  // (the page's sections stay hidden until there is a job to show: a missing one showed a
+  // broken picture and live buttons)
   if (!id) { showError('no job id in the address (job.html?id=job-000001)'); return; }
   try {
     await ensureAccess();
     renderJob(await api('GET', `/v1/jobs/${id}`));
-  } catch (e) { showError(e); return; }
+  } catch (e) {
+    showError(e.status === 404 ? `${id}: no such job (it may have been deleted)` : e);
+    document.title = 'swarmmap · no such job';
+    return;
+  }
+  document.getElementById('content').hidden = false;
   document.getElementById('spec').textContent = JSON.stringify(job.spec, null, 2);
   document.getElementById('genome').href = authed(`/v1/jobs/${id}/genomes/best`);
   document.getElementById('fitness-png').href = authed(`/v1/jobs/${id}/fitness.png`);
