@@ -120,7 +120,8 @@ void ApiServer::Impl::image_routes() {
           scene.arena = arena.value;
           scene.has_arena = true;
         }
-        if (!blobs->trajectory.empty()) {
+        // paths=0: the map and the walls only (the dashboard's player draws the robots)
+        if (!blobs->trajectory.empty() && flag(req, "paths", true)) {
           auto text = store::inflate_text(blobs->trajectory);
           if (!text) throw std::runtime_error("stored replay trajectory does not decode");
           const json t = json::parse(*text);
@@ -132,7 +133,8 @@ void ApiServer::Impl::image_routes() {
           render::set_paths(scene, paths);
         }
         const std::string key = "replaymap/" + id + "/" + std::to_string(run) + "/" +
-                                std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
+                                std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0") +
+                                (flag(req, "paths", true) ? "" : "/nopaths");
         const render::MapScene s = std::move(scene);
         send_png(req, res, key, true, [s, o](render::GlRenderer& gl) { return gl.map(s, o); });
       }));

@@ -170,6 +170,7 @@ struct ApiServer::Impl {
                   int height, double resolution_m, double origin_x_m, double origin_y_m,
                   json extra);
   void send_replay(Response& res, const store::ReplayRecord& r);
+  void replay_run_trajectory_route();
   std::string metrics_text();
 };
 

@@ -865,6 +865,17 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
   EXPECT_EQ(result["runs"][3]["map"]["width"], map3->width);
   EXPECT_EQ(result["runs"][3]["trajectory"],
             json::parse(*store::inflate_text(direct.runs[3].trajectory)));
+  // one run's poses for playing it back, with its map's geometry
+  const Reply played =
+      call("GET", "/v1/replays/" + done["id"].get<std::string>() + "/runs/3/trajectory");
+  ASSERT_EQ(played.status, 200) << played.text.substr(0, 300);
+  EXPECT_EQ(played.body["trajectory"], result["runs"][3]["trajectory"]);
+  EXPECT_EQ(played.body["map"]["width"], result["runs"][3]["map"]["width"]);
+  EXPECT_EQ(played.body["map"]["origin_m"], result["runs"][3]["map"]["origin_m"]);
+  EXPECT_EQ(played.body["step_s"], 0.1);
+  EXPECT_EQ(played.body["seed"], 2);
+  expect_error(call("GET", "/v1/replays/" + done["id"].get<std::string>() + "/runs/4/trajectory"),
+               404, "NOT_FOUND");
   // the same request again: the same numbers (runs are seeded, not timed)
   const json again = wait_replay(this, get, call("POST", "/v1/replays", req).body["id"]);
   EXPECT_EQ(again["result"], result);
@@ -880,6 +891,8 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
   const json b = wait_replay(this, get, base.body["id"]);
   EXPECT_EQ(b["state"], "SUCCEEDED");
   EXPECT_FALSE(b["result"]["runs"][0].contains("trajectory"));
+  expect_error(call("GET", "/v1/replays/" + b["id"].get<std::string>() + "/runs/0/trajectory"), 404,
+               "NOT_FOUND");
 
   expect_error(call("POST", "/v1/replays", R"({"job": ")" + id + R"("})"), 400, "INVALID_ARGUMENT",
                "arenas");

@@ -142,6 +142,19 @@ try {
   await page.waitForFunction(() => [...document.querySelectorAll('.replay-maps img')]
     .every((i) => i.complete && i.naturalWidth > 0), null, { timeout: 30000 });
   check((await page.$$('.replay-maps img')).length === 2, 'a replay map per seed');
+  // the player: a run's robots moving on its map, from the recorded poses
+  await page.click('.play-run');
+  await page.waitForSelector('#player-canvas');
+  await page.waitForFunction(() => /step [1-9][0-9]* \//.test(document.getElementById('player-clock').textContent),
+    null, { timeout: 20000 });
+  await page.click('#player-play');  // pause, then scrub
+  await page.$eval('#player-time', (s) => { s.value = '10'; s.dispatchEvent(new Event('input')); });
+  const before = await page.$eval('#player-canvas', (c) => c.toDataURL());
+  await page.$eval('#player-time', (s) => { s.value = '150'; s.dispatchEvent(new Event('input')); });
+  const after = await page.$eval('#player-canvas', (c) => c.toDataURL());
+  check(before !== after, 'the replay player shows the robots moving (another step, another picture)');
+  const clockText = await page.$eval('#player-clock', (c) => c.textContent);
+  check(/^step 150 \/ 199 · 15\.0 s$/.test(clockText), `its clock says which recorded step it shows (${clockText})`);
   await page.screenshot({ path: join(shots, 'replay.png'), fullPage: true });
 
   // --- a bad spec: the error next to its field ---

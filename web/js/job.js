@@ -1,6 +1,7 @@
 // The job page: live chart from the job's event stream, the map per generation, metrics,
 // actions, the spec, genome download and replays (whose results also arrive as events).
 import { api, authed, el, ensureAccess, fmt, stateBadge, actionButtons } from './api.js';
+import { openPlayer } from './player.js';
 
 const id = new URLSearchParams(location.search).get('id');
 const errorBox = document.getElementById('error');
@@ -165,10 +166,13 @@ function showReplay(r) {
     'Generalisation matrix: means over the seeds'), el('thead', {}, head),
   el('tbody', {}, r.result.matrix.map((m) => el('tr', {}, el('td', {}, m.arena),
     el('td', { class: 'num' }, m.seeds), cols.map((c) => el('td', { class: 'num' }, fmt(m.mean[c], 3)))))));
+  const player = el('div', { id: 'player', class: 'player' });
   const maps = el('div', { class: 'replay-maps' }, r.result.runs.map((run, k) => el('figure', {},
     el('img', { src: authed(`/v1/replays/${r.id}/map.png?run=${k}&size=300`), alt: `map of ${run.arena} seed ${run.seed}`, loading: 'lazy' }),
-    el('figcaption', { class: 'muted' }, `${run.arena} · seed ${run.seed} · coverage ${fmt(run.coverage, 3)}`))));
-  box.replaceChildren(el('h3', {}, `${r.id}`), matrix, maps);
+    el('figcaption', { class: 'muted' }, `${run.arena} · seed ${run.seed} · coverage ${fmt(run.coverage, 3)} `,
+      el('button', { type: 'button', class: 'play-run', 'aria-label': `play ${run.arena} seed ${run.seed}`,
+        onclick: () => openPlayer(player, r.id, k, `${run.arena} · seed ${run.seed}`).catch(showError) }, '▶ play')))));
+  box.replaceChildren(el('h3', {}, `${r.id}`), matrix, maps, player);
 }
 
 async function init() {
