@@ -1,7 +1,9 @@
 // Server-Sent Events: one job's generations and states, the job list, one replay's states.
 #include "api/server_impl.h"
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <thread>
 
 namespace swarm::api {
@@ -29,6 +31,25 @@ class SseWriter {
   httplib::DataSink& sink_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
+// Waits up to a heartbeat for a change of `id` (its new version, or `seen`), looking every
+// second whether the client is still there: one that left frees its stream slot within a second
+// (it held it for up to 5 s, and a dashboard reloading 8 times got 429). nullopt: it left.
+std::optional<uint64_t> wait_for_change(jobs::EventHub& hub, const std::string& id, uint64_t seen,
+                                        httplib::DataSink& sink) {
+  const auto until = std::chrono::steady_clock::now() + kHeartbeat;
+  for (;;) {
+    const auto left = until - std::chrono::steady_clock::now();
+    if (left <= std::chrono::steady_clock::duration::zero() || hub.is_shutdown()) return seen;
+    const auto slice =
+        std::max(std::chrono::milliseconds(1),
+                 std::chrono::duration_cast<std::chrono::milliseconds>(
+                     std::min<std::chrono::steady_clock::duration>(left, std::chrono::seconds(1))));
+    const uint64_t v = hub.wait(id, seen, slice);
+    // (also after a change: a stream that skips the changes, Last-Event-ID ahead, writes nothing)
+    if (!sink.is_writable()) return std::nullopt;
+    if (v != seen) return v;
+  }
+}
 }  // namespace
 
 void ApiServer::Impl::open_stream(const Request& req, Response& res) {
@@ -111,7 +132,7 @@ void ApiServer::Impl::events_route() {
                   send("event: end\ndata: {}\n\n");
                   break;
                 }
-                hub.wait(id, seen, kHeartbeat);
+                if (!wait_for_change(hub, id, seen, sink)) return false;
                 // (also while generations come that this client skips: Last-Event-ID ahead)
                 if (!hub.is_shutdown() && !out.heartbeat()) return false;
               }
@@ -142,7 +163,9 @@ void ApiServer::Impl::more_event_routes() {
                   list.push_back(job_resource(j, false));
                 const json body = {{"jobs", list}, {"total_size", store.count_jobs(std::nullopt)}};
                 if (!send("event: jobs\ndata: " + body.dump() + "\n\n")) return false;
-                if (hub.wait(jobs::EventHub::kAny, seen, kHeartbeat) == seen) {
+                const auto changed = wait_for_change(hub, jobs::EventHub::kAny, seen, sink);
+                if (!changed) return false;
+                if (*changed == seen) {
                   if (!hub.is_shutdown() && !out.heartbeat()) return false;
                 } else {
                   // a burst of changes (generations of quick jobs) becomes one update
@@ -179,7 +202,7 @@ void ApiServer::Impl::more_event_routes() {
                       send("event: end\ndata: {}\n\n");
                       break;
                     }
-                    hub.wait(id, seen, kHeartbeat);
+                    if (!wait_for_change(hub, id, seen, sink)) return false;
                     if (!hub.is_shutdown() && !out.heartbeat()) return false;
                   }
                   sink.done();

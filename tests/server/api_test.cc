@@ -745,6 +745,31 @@ TEST_F(ApiTest, EventStreamsBeatWhileQuietAndAreCountedPerClient) {
   call("POST", "/v1/jobs/" + id + ":cancel", "{}");
 }
 
+TEST_F(ApiTest, ADepartedClientsStreamIsFreedWithinASecondOrTwo) {
+  config::ServerConfig cfg;
+  cfg.limits.max_event_streams_per_client = 1;
+  start(true, cfg);
+  const std::string id = call("POST", "/v1/jobs", quick_spec(400, 300)).body["id"];
+  wait_for_state(id, "RUNNING");
+  // a status of a stream of the job from this client: read its head, then leave
+  auto open_and_leave = [&] {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(30, 0);
+    auto r = c.Get(("/v1/jobs/" + id + "/events").c_str(), {{"Last-Event-ID", "1000000"}},
+                   [](const char*, size_t) { return false; });
+    return r ? r->status : (r.error() == httplib::Error::Canceled ? 200 : 0);
+  };
+  ASSERT_EQ(open_and_leave(), 200);
+  // (the stream writes nothing while generations come that it skips: before, it learnt that its
+  // client had left only at its next heartbeat, up to 5 s later)
+  httplib::Client metrics("127.0.0.1", port_);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(eventually([&] { return open_streams(metrics) == 0; }, 2.5));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.5);
+  EXPECT_EQ(open_and_leave(), 200);
+  call("POST", "/v1/jobs/" + id + ":cancel", "{}");
+}
+
 TEST_F(ApiTest, AFullQueueRefusesWith429) {
   config::ServerConfig cfg;
   cfg.limits.max_queued_jobs = 2;
