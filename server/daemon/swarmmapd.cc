@@ -146,13 +146,13 @@ int run(const std::vector<std::string>& argv) {
       manager.add_listener(bridge.get());
       replays.set_listener(bridge.get());
     } else {
-      std::fprintf(stderr, "swarmmapd: DDS off: %s\n", error.c_str());
+      jobs::log_event("dds_off", "swarmmapd", {{"reason", error}});
     }
   }
   // images: one render thread with its OSMesa context; without it the PNG endpoints answer 503
   render::RenderService renderer;
   if (!renderer.available())
-    std::fprintf(stderr, "swarmmapd: images off: %s\n", renderer.error().c_str());
+    jobs::log_event("images_off", "swarmmapd", {{"reason", renderer.error()}});
   // every connection is a descriptor: the usual soft limit (1024) is below max_connections
   // plus what the store, DDS and the workers hold
   rlimit files{};
@@ -163,10 +163,10 @@ int run(const std::vector<std::string>& argv) {
       ::setrlimit(RLIMIT_NOFILE, &files);
     }
     if (files.rlim_cur < want)
-      std::fprintf(stderr,
-                   "swarmmapd: only %llu open files allowed (ulimit -n): fewer than "
-                   "limits.max_connections = %d connections can be served\n",
-                   static_cast<unsigned long long>(files.rlim_cur), cfg.limits.max_connections);
+      jobs::log_event("open_files_limited", "swarmmapd",
+                      {{"open_files", static_cast<uint64_t>(files.rlim_cur)},
+                       {"max_connections", cfg.limits.max_connections},
+                       {"reason", "ulimit -n is below limits.max_connections"}});
   }
   // Large buffers (a map's cells, a stream's piece) come from and go back to the system: with
   // glibc's adaptive threshold they stayed in the 48 threads' arenas after use (RSS 373 MB
@@ -196,6 +196,15 @@ int run(const std::vector<std::string>& argv) {
       publisher ? "DDS domain " + std::to_string(cfg.dds.domain_id) +
                       (cfg.dds.config_uri.empty() ? "" : " (" + cfg.dds.config_uri + ")")
                 : std::string("DDS off");
+  jobs::log_event("server_started", "swarmmapd",
+                  {{"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
+                   {"database", db->database_path().string()},
+                   {"workers", cfg.workers},
+                   {"dds", dds_text},
+                   {"token", cfg.auth.token.empty() ? "none"
+                             : cfg.auth.reads       ? "all"
+                                                    : "writes"}});
+  // (the line scripts and tests read the port from, whatever the log format)
   std::printf("swarmmapd: listening on http://%s:%d/ (data %s, %s, %s)\n", cfg.bind.c_str(), port,
               db->database_path().c_str(),
               cfg.workers ? (std::to_string(cfg.workers) + " workers").c_str() : "all cores",

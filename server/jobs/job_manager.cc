@@ -175,16 +175,12 @@ bool JobManager::write_or_wait(Runner& runner, F&& write) {
   const bool done = jobs::write_or_wait(write, [&](const std::string& reason, bool first) {
     std::unique_lock<std::mutex> lock(mu_);
     runner.waiting = reason;
-    if (first)
-      std::fprintf(stderr, "swarmmapd: job %s waits for the storage (%s); retrying every second\n",
-                   runner.job_id.c_str(), reason.c_str());
+    if (first) log_event("storage_wait", runner.job_id, {{"reason", reason}, {"retry_s", 1}});
     return !wake_.wait_for(lock, kStorageRetry,
                            [&] { return stopping_ || runner.interrupt.load(); });
   });
   std::lock_guard<std::mutex> lock(mu_);
-  if (done && !runner.waiting.empty())
-    std::fprintf(stderr, "swarmmapd: job %s: the storage takes writes again; going on\n",
-                 runner.job_id.c_str());
+  if (done && !runner.waiting.empty()) log_event("storage_recovered", runner.job_id);
   runner.waiting.clear();
   return done;
 }
@@ -246,10 +242,11 @@ class JobManager::CommitSink final : public GenerationSink {
     m["reproduced"] = r->reproduced;
     g.metrics_json = m.dump();
     if (!r->reproduced)
-      std::fprintf(stderr,
-                   "swarmmapd: job %s generation %d: the recorded best trial did not reproduce "
-                   "its evaluated fitness (nondeterminism)\n",
-                   id_.c_str(), s.generation);
+      log_event("not_reproduced", id_,
+                {{"generation", s.generation},
+                 {"reason",
+                  "the recorded best trial did not reproduce its evaluated fitness "
+                  "(nondeterminism)"}});
     const std::string record = store::encode_trial_record(r->best_trial);
     if (!m_.write_or_wait(runner_,
                           [&] { m_.store_.commit_generation(id_, g, evo.population(), record); }))

@@ -199,9 +199,7 @@ void ReplayRunner::run() {
     // a write the storage refuses (full, I/O error) waits and is retried; a stop while it waits
     // leaves the replay as it was stored, to run again at the next start
     auto wait = [&](const std::string& reason, bool first) {
-      if (first)
-        std::fprintf(stderr, "swarmmapd: replay %s waits for the storage (%s)\n", id.c_str(),
-                     reason.c_str());
+      if (first) log_event("storage_wait", id, {{"reason", reason}, {"retry_s", 1}});
       std::unique_lock<std::mutex> lock(mu_);
       return !wake_.wait_for(lock, std::chrono::seconds(1), [&] { return stop_.load(); });
     };
