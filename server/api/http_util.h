@@ -29,9 +29,16 @@ inline constexpr double kMaxTrajectoryRows =
 inline constexpr size_t kTrialCacheBytes = 64u << 20;   // decoded recorded trials
 inline constexpr size_t kRosMapCacheBytes = 32u << 20;  // their maps' cells (ROS convention)
 
+// JSON text of an answer: bytes from the request that are not UTF-8 (a path, a header value
+// echoed in an error, one cut at a length limit) become U+FFFD instead of an exception, which
+// from an error handler ended the process.
+inline std::string json_text(const json& j) {
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 inline void send_json(Response& res, int code, const json& body) {
   res.status = code;
-  res.set_content(body.dump(), kJson);
+  res.set_content(json_text(body), kJson);
 }
 
 inline void send_error(Response& res, const ApiError& e, bool aborted = false) {

@@ -55,7 +55,7 @@ struct ApiServer::Impl {
         renderer(rs),
         svr(connection_limits(c.limits),
             [](int status, const std::string& message) {
-              return error_body(ApiError{status, message, {}}).dump();
+              return json_text(error_body(ApiError{status, message, {}}));
             }),
         web(c.web_root) {}
 

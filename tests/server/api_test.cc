@@ -272,6 +272,22 @@ TEST_F(ApiTest, BodiesTheServerWouldRefuseAreRefusedBeforeTheyAreRead) {
   EXPECT_EQ(r.rfind("HTTP/1.1 404", 0), 0u) << r;
 }
 
+TEST_F(ApiTest, BytesThatAreNotUtf8InAnErrorAreReplacedNotFatal) {
+  start(false);
+  // found by fuzz_http: the 404 message echoes the path, and dumping it as JSON threw from the
+  // error handler, which ended the process
+  std::string r = raw_exchange(port_,
+                               "GET /v1/caf\xe9 HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                               "Connection: close\r\n\r\n");
+  EXPECT_EQ(r.rfind("HTTP/1.1 404", 0), 0u) << r;
+  EXPECT_NE(r.find("caf\xef\xbf\xbd"), std::string::npos) << r;  // U+FFFD
+  r = raw_exchange(port_,
+                   "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: "
+                   "text/\xff\xfe\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(r.rfind("HTTP/1.1 415", 0), 0u) << r;
+  EXPECT_EQ(call("GET", "/healthz").status, 200);
+}
+
 TEST_F(ApiTest, AReplaysMapsAreBoundedInCells) {
   config::ServerConfig cfg;
   cfg.limits.max_replay_map_cells = 50'000;  // env_c_central at 1 cm: about 25,000 cells a run
