@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -66,9 +67,38 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (;;) {
     pollfd p{sv[1], POLLIN, 0};
     // (the loop's deadlines are 1 s for a head, 2 s to drain after a refusal)
-    if (::poll(&p, 1, 20000) <= 0)
-      swarm::fuzz::violated("the server answers and closes within 20 s",
-                            std::string(reinterpret_cast<const char*>(data), size));
+    if (::poll(&p, 1, 20000) <= 0) {
+      // is the server stuck, or only this connection? (what it said so far, and a new request)
+      int probe[2];
+      std::string health = "no socket";
+      if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, probe) == 0) {
+        server.api->adopt_connection(probe[0]);
+        const char req[] = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+        (void)!::send(probe[1], req, sizeof req - 1, MSG_NOSIGNAL);
+        pollfd q{probe[1], POLLIN, 0};
+        char b[256] = {};
+        health = ::poll(&q, 1, 5000) > 0 && ::recv(probe[1], b, sizeof b - 1, 0) > 0
+                     ? std::string(b).substr(0, 40)
+                     : "no answer in 5 s";
+        ::close(probe[1]);
+      }
+      if (const char* dump = std::getenv("SWARM_FUZZ_STACKS"))  // (debugging a hang)
+        (void)!std::system(("gdb -p " + std::to_string(getpid()) +
+                            " -batch -ex 'thread apply all bt 25' > " + dump + " 2>&1")
+                               .c_str());
+      // (and the server's end of this connection: still open? the same socket?)
+      char self[64], link0[256] = {}, link1[256] = {};
+      std::snprintf(self, sizeof self, "/proc/self/fd/%d", sv[0]);
+      (void)!::readlink(self, link0, sizeof link0 - 1);
+      std::snprintf(self, sizeof self, "/proc/self/fd/%d", sv[1]);
+      (void)!::readlink(self, link1, sizeof link1 - 1);
+      answer += std::string("[fds ") + std::to_string(sv[0]) + "=" + link0 + " " +
+                std::to_string(sv[1]) + "=" + link1 + "]";
+      swarm::fuzz::violated(
+          "the server answers and closes within 20 s",
+          "answered so far: " + answer.substr(0, 200) + "\nhealthz now: " + health +
+              "\ninput: " + std::string(reinterpret_cast<const char*>(data), size));
+    }
     char buf[65536];
     const ssize_t n = ::recv(sv[1], buf, sizeof buf, 0);
     if (n <= 0) break;
