@@ -7,6 +7,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -64,10 +66,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   ::shutdown(sv[1], SHUT_WR);
   std::string answer;
+  // (the loop's deadlines are 1 s for a head, 2 s to drain after a refusal)
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   for (;;) {
     pollfd p{sv[1], POLLIN, 0};
-    // (the loop's deadlines are 1 s for a head, 2 s to drain after a refusal)
-    if (::poll(&p, 1, 20000) <= 0) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          until - std::chrono::steady_clock::now())
+                          .count();
+    const int ready = left > 0 ? ::poll(&p, 1, static_cast<int>(left)) : 0;
+    // libFuzzer's -timeout watchdog is a SIGALRM: a poll it interrupts is tried again (taking
+    // EINTR for a timeout made a "hang" once a minute or so of fuzzing)
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
       // is the server stuck, or only this connection? (what it said so far, and a new request)
       int probe[2];
       std::string health = "no socket";
@@ -101,6 +111,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     char buf[65536];
     const ssize_t n = ::recv(sv[1], buf, sizeof buf, 0);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     answer.append(buf, static_cast<size_t>(n));
   }
