@@ -89,26 +89,19 @@ void ApiServer::Impl::image_routes() {
       std::string("/v1/replays/") + kId + "/map.png",
       wrap([this, max_px, flag](const Request& req, Response& res) {
         const std::string id = req.matches[1];
-        auto r = store.replay(id);
-        if (!r) throw not_found("replay " + id);
-        if (r->state != JobState::kSucceeded)
-          throw Conflict{"replay " + id + " is " + store::state_name(r->state) +
-                         ": its maps come when it has SUCCEEDED"};
-        const json result = json::parse(r->result_json);  // the summary: small
-        const json request = json::parse(r->request_json);
+        const SucceededReplay rs = succeeded_replay(id, "maps");
+        const json& result = rs.summary;
+        const json request = json::parse(rs.record.request_json);
         const int64_t run = query_int(req, "run", 0, 0, 1000000);
-        if (run >= static_cast<int64_t>(result["runs"].size()))
-          throw ApiError{404,
-                         "replay " + id + " has no run " + std::to_string(run),
-                         {{"run", "out of range"}}};
+        rs.require_run(run);
         render::MapImageOptions o;
         o.long_side_px = static_cast<int>(query_int(req, "size", 512, render::kMinImagePx, max_px));
         o.overlay = flag(req, "overlay", true);
         const json& rj = result["runs"][run];
-        auto blobs = store.replay_run(id, static_cast<int>(run));
-        std::optional<store::RosMap> map;
-        if (blobs) map = store::decode_ros_map(blobs->map);
-        if (!map) throw std::runtime_error("stored replay map does not decode");
+        auto stored = stored_run(id, run);
+        if (!stored) throw std::runtime_error("stored replay map does not decode");
+        const store::ReplayRunBlobs* blobs = &stored->blobs;
+        store::RosMap* map = &stored->map;
         render::MapScene scene;
         scene.width = map->width;
         scene.height = map->height;

@@ -107,61 +107,81 @@ void ApiServer::Impl::replay_routes() {
           }));
 }
 
+ApiServer::Impl::SucceededReplay ApiServer::Impl::succeeded_replay(const std::string& id,
+                                                                   const std::string& what) {
+  auto r = store.replay(id);
+  if (!r) throw not_found("replay " + id);
+  if (r->state != JobState::kSucceeded)
+    throw Conflict{"replay " + id + " is " + store::state_name(r->state) + ": its " + what +
+                   " come when it has SUCCEEDED"};
+  json summary = json::parse(r->result_json);  // small: the runs' parts are stored apart
+  return {std::move(*r), std::move(summary)};
+}
+
+void ApiServer::Impl::SucceededReplay::require_run(int64_t k) const {
+  if (k >= static_cast<int64_t>(summary["runs"].size()))
+    throw ApiError{
+        404, "replay " + record.id + " has no run " + std::to_string(k), {{"run", "out of range"}}};
+}
+
+std::optional<ApiServer::Impl::StoredRun> ApiServer::Impl::stored_run(const std::string& id,
+                                                                      int64_t k) {
+  auto blobs = store.replay_run(id, static_cast<int>(k));
+  if (!blobs) return std::nullopt;
+  auto map = store::decode_ros_map(blobs->map);
+  if (!map) return std::nullopt;
+  return StoredRun{std::move(*blobs), std::move(*map)};
+}
+
 // One run's recorded poses with its map's geometry, for playing the run back (the dashboard's
 // replay player), streamed from the stored trajectory.
 void ApiServer::Impl::replay_run_trajectory_route() {
-  svr.Get(
-      std::string("/v1/replays/") + kId + "/runs/([0-9]{1,6})/trajectory",
-      wrap([this](const Request& req, Response& res) {
-        const std::string id = req.matches[1];
-        const int k = std::stoi(req.matches[2]);
-        auto r = store.replay(id);
-        if (!r) throw not_found("replay " + id);
-        if (r->state != JobState::kSucceeded)
-          throw Conflict{"replay " + id + " is " + store::state_name(r->state) +
-                         ": its runs come when it has SUCCEEDED"};
-        const json summary = json::parse(r->result_json);
-        if (k >= static_cast<int>(summary["runs"].size()))
-          throw ApiError{
-              404, "replay " + id + " has no run " + std::to_string(k), {{"run", "out of range"}}};
-        auto blobs = store.replay_run(id, k);
-        std::optional<store::RosMap> map;
-        if (blobs) map = store::decode_ros_map(blobs->map);
-        if (!map) throw std::runtime_error("stored replay map does not decode");
-        if (blobs->trajectory.empty())
-          throw ApiError{404,
-                         "run " + std::to_string(k) + " of replay " + id +
-                             " has no recorded poses (it was asked with trajectories: false)",
-                         {{"run", "no trajectory"}}};
-        auto q = config::replay_request_from_json(json::parse(r->request_json));
-        if (!q.ok()) throw std::runtime_error("stored replay request does not parse");
-        const json& run = summary["runs"][k];
-        const Experiment e =
-            config::replay_experiment(q.value, q.value.arenas[run["arena_index"].get<size_t>()]);
-        const json head = {{"replay", id},
-                           {"run", k},
-                           {"arena", run["arena"]},
-                           {"seed", run["seed"]},
-                           {"step_s", e.sim.physics.control_period_s},
-                           {"robot_radius_m", e.sim.epuck.body_radius_m},
-                           {"map",
-                            {{"resolution_m", map->resolution_m},
-                             {"origin_m", {map->origin_x_m, map->origin_y_m}},
-                             {"width", map->width},
-                             {"height", map->height}}}};
-        std::string prefix = head.dump();
-        prefix.pop_back();
-        prefix += ",\"trajectory\":";
-        res.status = 200;
-        res.set_chunked_content_provider(
-            kJson, [prefix, traj = std::move(blobs->trajectory)](size_t, httplib::DataSink& sink) {
+  svr.Get(std::string("/v1/replays/") + kId + "/runs/([0-9]{1,6})/trajectory",
+          wrap([this](const Request& req, Response& res) {
+            const std::string id = req.matches[1];
+            const int k = std::stoi(req.matches[2]);
+            const SucceededReplay rs = succeeded_replay(id, "runs");
+            rs.require_run(k);
+            const store::ReplayRecord* r = &rs.record;
+            const json& summary = rs.summary;
+            auto stored = stored_run(id, k);
+            if (!stored) throw std::runtime_error("stored replay map does not decode");
+            const store::RosMap* map = &stored->map;
+            store::ReplayRunBlobs* blobs = &stored->blobs;
+            if (blobs->trajectory.empty())
+              throw ApiError{404,
+                             "run " + std::to_string(k) + " of replay " + id +
+                                 " has no recorded poses (it was asked with trajectories: false)",
+                             {{"run", "no trajectory"}}};
+            auto q = config::replay_request_from_json(json::parse(r->request_json));
+            if (!q.ok()) throw std::runtime_error("stored replay request does not parse");
+            const json& run = summary["runs"][k];
+            const Experiment e = config::replay_experiment(
+                q.value, q.value.arenas[run["arena_index"].get<size_t>()]);
+            const json head = {{"replay", id},
+                               {"run", k},
+                               {"arena", run["arena"]},
+                               {"seed", run["seed"]},
+                               {"step_s", e.sim.physics.control_period_s},
+                               {"robot_radius_m", e.sim.epuck.body_radius_m},
+                               {"map",
+                                {{"resolution_m", map->resolution_m},
+                                 {"origin_m", {map->origin_x_m, map->origin_y_m}},
+                                 {"width", map->width},
+                                 {"height", map->height}}}};
+            std::string prefix = head.dump();
+            prefix.pop_back();
+            prefix += ",\"trajectory\":";
+            res.status = 200;
+            res.set_chunked_content_provider(kJson, [prefix, traj = std::move(blobs->trajectory)](
+                                                        size_t, httplib::DataSink& sink) {
               auto write = [&](std::string_view s) { return sink.write(s.data(), s.size()); };
               if (!write(prefix) || !store::inflate_text_to(traj, write) || !write("}"))
                 return false;
               sink.done();
               return true;
             });
-      }));
+          }));
 }
 
 // A succeeded replay in full: its summary with every run's map and trajectories put back in,
@@ -190,13 +210,13 @@ void ApiServer::Impl::send_replay(Response& res, const store::ReplayRecord& r) {
       return true;
     }
     const size_t k = next++;
-    auto blobs = store.replay_run(id, static_cast<int>(k));
-    std::optional<store::RosMap> map;
-    if (blobs) map = store::decode_ros_map(blobs->map);
-    if (!map) {
+    auto stored = stored_run(id, static_cast<int64_t>(k));
+    if (!stored) {
       std::fprintf(stderr, "swarmmapd: replay %s: run %zu has no readable map\n", id.c_str(), k);
       return false;  // the client sees a cut-off document, not a wrong one
     }
+    const store::RosMap* map = &stored->map;
+    const store::ReplayRunBlobs* blobs = &stored->blobs;
     std::string run = (*runs)[k].dump();
     run.pop_back();
     if (!write((k ? "," : "") + run + ",\"map\":")) return false;

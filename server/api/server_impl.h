@@ -18,6 +18,7 @@
 #include "api/shared_cache.h"
 #include "api/static_files.h"
 #include "config/genome_json.h"
+#include "store/replay_run_codec.h"
 #include "store/trial_record_codec.h"
 
 namespace swarm::api {
@@ -170,6 +171,20 @@ struct ApiServer::Impl {
                   int height, double resolution_m, double origin_x_m, double origin_y_m,
                   json extra);
   void send_replay(Response& res, const store::ReplayRecord& r);
+  // A succeeded replay with its summary (404, or 409 naming `what` comes when it has SUCCEEDED);
+  // require_run: 404 unless it has run k.
+  struct SucceededReplay {
+    store::ReplayRecord record;
+    json summary;
+    void require_run(int64_t k) const;
+  };
+  SucceededReplay succeeded_replay(const std::string& id, const std::string& what);
+  // Run k's stored parts with its map decoded; nullopt if missing or unreadable.
+  struct StoredRun {
+    store::ReplayRunBlobs blobs;
+    store::RosMap map;
+  };
+  std::optional<StoredRun> stored_run(const std::string& id, int64_t k);
   void replay_run_trajectory_route();
   std::string metrics_text();
 };
