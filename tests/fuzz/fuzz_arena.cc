@@ -15,10 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       swarm::fuzz::violated("a refusal names a problem", std::string(text));
     return 0;
   }
-  const nlohmann::json written = swarm::config::arena_to_json(arena.value);
-  auto again = swarm::config::arena_from_json(written);
-  if (!again.ok()) swarm::fuzz::violated("a written arena is read back", written.dump());
-  if (swarm::config::arena_to_json(again.value) != written)
-    swarm::fuzz::violated("read back, it is the same arena", written.dump());
+  swarm::fuzz::check_round_trip(
+      arena.value, [](const auto& a) { return swarm::config::arena_to_json(a); },
+      [](const nlohmann::json& j) { return swarm::config::arena_from_json(j); });
   return 0;
 }

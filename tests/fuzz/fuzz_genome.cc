@@ -18,10 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (g.problems.empty()) swarm::fuzz::violated("a refusal names a problem", std::string(text));
     return 0;
   }
-  const nlohmann::json written = swarm::config::genome_to_json(g.value);
-  auto again = swarm::config::genome_from_json(written, false);
-  if (!again.ok()) swarm::fuzz::violated("a written genome is read back", written.dump());
-  if (swarm::config::genome_to_json(again.value) != written)
-    swarm::fuzz::violated("read back, it is the same genome", written.dump());
+  swarm::fuzz::check_round_trip(
+      g.value, [](const auto& v) { return swarm::config::genome_to_json(v); },
+      [](const nlohmann::json& j) { return swarm::config::genome_from_json(j, false); });
   return 0;
 }

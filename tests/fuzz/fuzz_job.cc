@@ -14,10 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (job.problems.empty()) swarm::fuzz::violated("a refusal names a problem", std::string(text));
     return 0;
   }
-  const nlohmann::json written = swarm::config::job_to_json(job.value);
-  auto again = swarm::config::job_from_json(written, false);
-  if (!again.ok()) swarm::fuzz::violated("a written spec is read back", written.dump());
-  if (swarm::config::job_to_json(again.value) != written)
-    swarm::fuzz::violated("read back, it is the same spec", written.dump());
+  swarm::fuzz::check_round_trip(
+      job.value, [](const auto& e) { return swarm::config::job_to_json(e); },
+      [](const nlohmann::json& j) { return swarm::config::job_from_json(j, false); });
   return 0;
 }

@@ -19,10 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   (void)swarm::config::validate_replay(q.value);
-  const nlohmann::json written = swarm::config::replay_request_to_json(q.value);
-  auto again = swarm::config::replay_request_from_json(written);
-  if (!again.ok()) swarm::fuzz::violated("a written request is read back", written.dump());
-  if (swarm::config::replay_request_to_json(again.value) != written)
-    swarm::fuzz::violated("read back, it is the same request", written.dump());
+  swarm::fuzz::check_round_trip(
+      q.value, [](const auto& r) { return swarm::config::replay_request_to_json(r); },
+      [](const nlohmann::json& j) { return swarm::config::replay_request_from_json(j); });
   return 0;
 }
