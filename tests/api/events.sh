@@ -8,25 +8,26 @@ sse() {  # sse PATH SECONDS [extra curl arguments]: the stream's text until it e
     || true
 }
 stream=$(sse "/v1/jobs/$DONE_JOB/events" 30)
-n=$(printf '%s' "$stream" | grep -c '^event: generation')
+n=$(grep -c '^event: generation' <<<"$stream")
 if [ "$n" = 3 ]; then ok "a finished job's stream: its 3 generations"; else fail "got $n generation events"; fi
-if printf '%s' "$stream" | grep -q '^id: 2$'; then ok "each with its id"; else fail "no 'id: 2'"; fi
-if printf '%s' "$stream" | grep -q '^event: end'; then ok "then end (and the stream closes)"
+if grep -q '^id: 2$' <<<"$stream"; then ok "each with its id"; else fail "no 'id: 2'"; fi
+if grep -q '^event: end' <<<"$stream"; then ok "then end (and the stream closes)"
 else fail "no end event in: ${stream:0:300}"; fi
-if printf '%s' "$stream" | grep '^event: state' -A1 | grep -q '"state":"SUCCEEDED"'; then
+states=$(grep '^event: state' -A1 <<<"$stream")
+if grep -q '"state":"SUCCEEDED"' <<<"$states"; then
   ok "a state event with the job"
 else
   fail "no SUCCEEDED state event"
 fi
 resumed=$(sse "/v1/jobs/$DONE_JOB/events" 30 -H 'Last-Event-ID: 1')
-n=$(printf '%s' "$resumed" | grep -c '^event: generation')
-if [ "$n" = 1 ] && printf '%s' "$resumed" | grep -q '^id: 2$'; then
+n=$(grep -c '^event: generation' <<<"$resumed")
+if [ "$n" = 1 ] && grep -q '^id: 2$' <<<"$resumed"; then
   ok "Last-Event-ID: 1 resumes at generation 2"
 else
   fail "after Last-Event-ID 1: $n generation events"
 fi
 list=$(sse "/v1/events?page_size=5" 3)
-if printf '%s' "$list" | grep -q '^event: jobs'; then ok "the job list stream"
+if grep -q '^event: jobs' <<<"$list"; then ok "the job list stream"
 else fail "no jobs event in /v1/events: ${list:0:200}"; fi
 api GET /v1/jobs/job-999999/events
 expect_error 404 NOT_FOUND "the stream of no job"

@@ -20,7 +20,7 @@ api GET "/v1/replays/$rep/map.png?run=2"
 expect_error 404 NOT_FOUND "a run it does not have"
 stream=$(curl -s -N --max-time 20 ${TOKEN:+-H "Authorization: Bearer $TOKEN"} \
   "$BASE/v1/replays/$rep/events" || true)
-if printf '%s' "$stream" | grep -q '^event: end'; then ok "its event stream ends"
+if grep -q '^event: end' <<<"$stream"; then ok "its event stream ends"
 else fail "replay stream: ${stream:0:200}"; fi
 # a long one, cancelled (at once if queued, between runs if running), then deleted
 api POST /v1/replays '{"controller": "random", "arenas": ["env_c_central"],
