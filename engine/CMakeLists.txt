@@ -18,6 +18,7 @@ add_library(swarm_engine STATIC
   src/neural_network.cc
   src/ray_caster.cc
   src/rng.cc
+  src/rooms.cc
   src/simulation.cc
   src/trajectory.cc
   src/uniform_grid.cc

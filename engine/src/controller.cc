@@ -65,6 +65,53 @@ WheelCommand RandomWalkController::act(const SensorFrame& f) {
   return {v, v};
 }
 
+CohesiveController::CohesiveController(const EpuckParams& epuck, double rab_range_m,
+                                       double control_period_s, CohesiveParams params)
+    : epuck_(epuck),
+      range_m_(rab_range_m),
+      dt_s_(control_period_s),
+      p_(params),
+      avoid_(epuck, params.avoid) {}
+
+WheelCommand CohesiveController::steer_to(double bearing_rad) const {
+  const double max = epuck_.max_wheel_speed_rad_s;
+  const double turn = std::clamp(bearing_rad / p_.steer_full_rad, -1.0, 1.0);
+  const double v = p_.return_speed_fraction;
+  // a positive bearing is to the left: the right wheel runs faster
+  return {max * std::clamp(v - p_.steer_gain * turn, -1.0, 1.0),
+          max * std::clamp(v + p_.steer_gain * turn, -1.0, 1.0)};
+}
+
+void CohesiveController::turned(const WheelCommand& c) {
+  // the robot's own rotation this step turns the remembered bearing the other way
+  const double yaw_rate =
+      (c.right_rad_s - c.left_rad_s) * epuck_.wheel_radius_m / epuck_.axle_length_m;
+  last_bearing_rad_ = std::remainder(last_bearing_rad_ - yaw_rate * dt_s_, 2.0 * kPi);
+}
+
+WheelCommand CohesiveController::act(const SensorFrame& f) {
+  const WheelCommand avoid = avoid_.act(f);  // (keeps its turn state up to date)
+  const auto& ir = f.ir_raw;
+  const double front = std::max({ir[0], ir[1], ir[6], ir[7]});
+  WheelCommand out = avoid;
+  if (!f.rab.empty()) {
+    double nearest = f.rab.front().range_m, cx = 0.0, cy = 0.0;
+    for (const RabMessage& m : f.rab) {
+      nearest = std::min(nearest, m.range_m);
+      cx += m.range_m * std::cos(m.bearing_rad);
+      cy += m.range_m * std::sin(m.bearing_rad);
+    }
+    heard_ever_ = true;
+    last_bearing_rad_ = std::atan2(cy, cx);
+    if (front <= p_.avoid.turn_threshold_raw && nearest > p_.weak_fraction * range_m_)
+      out = steer_to(last_bearing_rad_);
+  } else if (heard_ever_ && front <= p_.avoid.turn_threshold_raw) {
+    out = steer_to(last_bearing_rad_);
+  }
+  turned(out);
+  return out;
+}
+
 ControllerFactory constant_controllers(WheelCommand command) {
   return [command](int, uint64_t) { return std::make_unique<ConstantController>(command); };
 }
@@ -80,6 +127,27 @@ ControllerFactory random_walk_controllers(const EpuckParams& epuck, double contr
   return [epuck, control_period_s, params](int, uint64_t seed) {
     return std::make_unique<RandomWalkController>(epuck, seed, control_period_s, params);
   };
+}
+
+ControllerFactory cohesive_controllers(const EpuckParams& epuck, double rab_range_m,
+                                       double control_period_s, CohesiveParams params) {
+  return [=](int, uint64_t) {
+    return std::make_unique<CohesiveController>(epuck, rab_range_m, control_period_s, params);
+  };
+}
+
+bool is_baseline(const std::string& name) {
+  for (const char* b : kBaselineNames)
+    if (name == b) return true;
+  return false;
+}
+
+ControllerFactory baseline_controllers(const std::string& name, const EpuckParams& epuck,
+                                       double rab_range_m, double control_period_s) {
+  if (name == "braitenberg") return braitenberg_controllers(epuck);
+  if (name == "random") return random_walk_controllers(epuck, control_period_s);
+  if (name == "cohesive") return cohesive_controllers(epuck, rab_range_m, control_period_s);
+  return nullptr;
 }
 
 }  // namespace swarm

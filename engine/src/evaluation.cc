@@ -17,6 +17,8 @@ void add_prefixed(Problems& out, Problems in, const std::string& prefix) {
 Problems validate(const Experiment& e) {
   Problems out = validate(e.sim);
   add_prefixed(out, validate(e.network), "controller");
+  if (e.network.rab_inputs && !e.sim.rab.enabled)
+    out.push_back({"controller.rab_inputs", "needs R&B (sensors.rab.enabled)"});
   add_prefixed(out, validate(e.ga), "evolution");
   if (e.generations < 1 || e.generations > kMaxGenerations)
     out.push_back(
@@ -27,6 +29,26 @@ Problems validate(const Experiment& e) {
     out.push_back({"evaluation.steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
   add_prefixed(out, validate(e.fitness, e.sim), "fitness");
   if (validate(e.sim.arena).empty()) add_prefixed(out, validate(e.mapping, e.sim.arena), "mapping");
+  // the training set: every entry valid, at most kMaxTrainingArenas arenas, each one that the
+  // swarm and the map fit (the generated arenas are valid by construction but may be small)
+  for (size_t k = 0; k < e.training.generated.size(); ++k)
+    add_prefixed(out, validate(e.training.generated[k]),
+                 "arenas[" + std::to_string(e.training.fixed.size() + k) + "]");
+  if (!out.empty()) return out;
+  if (e.training.size() > kMaxTrainingArenas) {
+    out.push_back({"arenas", "at most " + std::to_string(kMaxTrainingArenas) + " arenas in all"});
+    return out;
+  }
+  for (int k = 1; k < e.training.size(); ++k) {
+    SimulationSpec sim = e.sim;
+    sim.arena = e.training.at(k);
+    Problems more = validate(sim);
+    if (validate(sim.arena).empty()) add_prefixed(more, validate(e.mapping, sim.arena), "mapping");
+    for (Problem& p : more) {
+      p.message = "arena " + std::to_string(k) + " (" + sim.arena.name + "): " + p.message;
+      out.push_back(p);
+    }
+  }
   return out;
 }
 
@@ -53,19 +75,56 @@ const char* failure_name(TrialFailure f) {
   return "?";
 }
 
-ExperimentModel::ExperimentModel(const Experiment& e)
-    : e_(e),
-      truth_(ground_truth_occupancy(make_grid(e.sim.arena, e.mapping.resolution_m), e.sim.arena)) {}
+int ArenaSet::size() const {
+  int n = static_cast<int>(fixed.size());
+  for (const RoomsParams& g : generated) n += g.count;
+  return n;
+}
+
+ArenaSpec ArenaSet::at(int k) const {
+  if (k < static_cast<int>(fixed.size())) return fixed[k];
+  k -= static_cast<int>(fixed.size());
+  for (const RoomsParams& g : generated) {
+    if (k < g.count) return generate_rooms(g, k);
+    k -= g.count;
+  }
+  return {};
+}
+
+int trial_arena(const Experiment& e, int generation, int trial) {
+  const int n = e.training.size();
+  if (n <= 1) return 0;
+  return static_cast<int>(
+      derive_seed(e.seed, {stream_id(Stream::kArena), static_cast<uint64_t>(generation),
+                           static_cast<uint64_t>(trial)}) %
+      static_cast<uint64_t>(n));
+}
+
+ArenaSpec trial_arena_spec(const Experiment& e, int generation, int trial) {
+  return e.training.empty() ? e.sim.arena : e.training.at(trial_arena(e, generation, trial));
+}
+
+ExperimentModel::ExperimentModel(const Experiment& e) : e_(e) {
+  if (e.training.empty()) {
+    arenas_.push_back(e.sim.arena);
+  } else {
+    for (int k = 0; k < e.training.size(); ++k) arenas_.push_back(e.training.at(k));
+  }
+  for (const ArenaSpec& a : arenas_)
+    truths_.push_back(ground_truth_occupancy(make_grid(a, e.mapping.resolution_m), a));
+}
 
 bool fitness_reads_map(FitnessKind kind) {
-  return kind == FitnessKind::kCoverage;
+  return kind == FitnessKind::kCoverage || kind == FitnessKind::kExploration;
 }
 
 TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
-                      TrialOutputs outputs) {
+                      TrialOutputs outputs, int arena) {
   const Experiment& e = m.experiment();
   TrialResult res;
+  res.arena = arena;
   SimulationSpec spec = e.sim;
+  spec.arena = m.arena(arena);
   spec.seed = seed;
   auto created = Simulation::create(spec, controllers);
   if (!created.ok()) {
@@ -75,16 +134,22 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
   }
   Simulation& sim = *created.value;
   if (outputs.initial_poses) *outputs.initial_poses = sim.poses();
+  const std::vector<uint8_t>& truth = m.truth(arena);
   // the map costs more than the simulation: build it only where something reads it
   std::unique_ptr<SharedMapper> mapper;
+  ConnectivityTracker links;
+  std::unique_ptr<ExplorationTracker> exploration;
   if (fitness_reads_map(e.fitness.kind) || outputs.grid || outputs.map_metrics) {
     mapper = std::make_unique<SharedMapper>(spec.arena, e.mapping, spec.epuck, spec.ir);
     mapper->mark_footprints(sim.poses());
     sim.add_observer(mapper.get());
   }
-  ConnectivityTracker links;
-  auto fitness = make_fitness(e.fitness, spec, mapper.get(), &links, &m.truth());
   sim.add_observer(&links);
+  if (mapper) {
+    exploration = std::make_unique<ExplorationTracker>(*mapper, links, truth);
+    sim.add_observer(exploration.get());
+  }
+  auto fitness = make_fitness(e.fitness, spec, {mapper.get(), &links, &truth, exploration.get()});
   sim.add_observer(fitness.get());
   if (outputs.observer) sim.add_observer(outputs.observer);
   for (int k = 0; k < e.steps; ++k) {
@@ -94,7 +159,8 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
   res.health = sim.health();
   if (mapper) {
     res.mapped = true;
-    res.map = score_map(mapper->grid(), m.truth());
+    res.map = score_map(mapper->grid(), truth);
+    res.coverage_while_connected = exploration->value();
   }
   res.connected_fraction = links.fraction();
   for (const RobotStats& s : sim.robot_stats()) res.path_length_m.push_back(s.distance_m);
@@ -120,7 +186,7 @@ TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers,
 
 ControllerFactory genome_controllers(const Experiment& e, const Genome& genes) {
   auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
-  return neural_controllers(net, e.sim.epuck);
+  return neural_controllers(net, e.sim.epuck, RabInputScale{e.sim.rab.range_m, e.sim.robots});
 }
 
 GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int generation,
@@ -130,7 +196,8 @@ GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int 
   const ControllerFactory controllers = genome_controllers(e, genes);
   double sum = 0.0;
   for (int t = 0; t < e.trials; ++t) {
-    TrialResult r = run_trial(m, controllers, trial_seed(e.seed, generation, index, t), outputs);
+    TrialResult r = run_trial(m, controllers, trial_seed(e.seed, generation, index, t), outputs,
+                              trial_arena(e, generation, t));
     if (r.failure != TrialFailure::kNone) ++g.failed_trials;
     sum += r.fitness;
     g.trials.push_back(std::move(r));

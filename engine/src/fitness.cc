@@ -17,6 +17,8 @@ const char* fitness_name(FitnessKind k) {
       return "graded_comms";
     case FitnessKind::kCoverage:
       return "coverage";
+    case FitnessKind::kExploration:
+      return "exploration";
   }
   return "?";
 }
@@ -24,7 +26,7 @@ const char* fitness_name(FitnessKind k) {
 bool parse_fitness_name(const std::string& name, FitnessKind& kind) {
   for (FitnessKind k :
        {FitnessKind::kFloreano, FitnessKind::kFloreanoProgress, FitnessKind::kReportFinal,
-        FitnessKind::kGradedComms, FitnessKind::kCoverage})
+        FitnessKind::kGradedComms, FitnessKind::kCoverage, FitnessKind::kExploration})
     if (name == fitness_name(k)) {
       kind = k;
       return true;
@@ -35,7 +37,7 @@ bool parse_fitness_name(const std::string& name, FitnessKind& kind) {
 Problems validate(const FitnessSpec& f, const SimulationSpec& sim) {
   Problems out;
   const bool comms = f.kind == FitnessKind::kReportFinal || f.kind == FitnessKind::kGradedComms ||
-                     f.kind == FitnessKind::kCoverage;
+                     f.kind == FitnessKind::kCoverage || f.kind == FitnessKind::kExploration;
   if (comms && !sim.rab.enabled && sim.robots > 1)
     out.push_back({"name", std::string(fitness_name(f.kind)) + " needs R&B (sensors.rab.enabled)"});
   if (f.kind == FitnessKind::kGradedComms) {
@@ -126,7 +128,8 @@ class StepMean : public FitnessFunction {
         return report_motion(l, r, imax) * comms(s, i) *
                (spec_.progress ? progress(y, sim_.arena) : 1.0);
       case FitnessKind::kCoverage:
-        return 0.0;
+      case FitnessKind::kExploration:
+        return 0.0;  // (not step means: see below)
     }
     return 0.0;
   }
@@ -141,27 +144,34 @@ class StepMean : public FitnessFunction {
 // Explored share of the free floor at the end, times the share of steps the swarm was connected.
 class Coverage : public FitnessFunction {
  public:
-  Coverage(const SharedMapper* mapper, const ConnectivityTracker* links,
-           const std::vector<uint8_t>* truth)
-      : mapper_(mapper), links_(links), truth_(truth) {}
+  explicit Coverage(const TrialTrackers& t) : t_(t) {}
   void on_step(const Simulation&) override {}
   double result() const override {
-    return score_map(mapper_->grid(), *truth_).coverage * links_->fraction();
+    return score_map(t_.mapper->grid(), *t_.truth).coverage * t_.links->fraction();
   }
 
  private:
-  const SharedMapper* mapper_;
-  const ConnectivityTracker* links_;
-  const std::vector<uint8_t>* truth_;
+  TrialTrackers t_;
+};
+
+// The free floor explored while the swarm was connected (ExplorationTracker's E).
+class Exploration : public FitnessFunction {
+ public:
+  explicit Exploration(const ExplorationTracker* e) : e_(e) {}
+  void on_step(const Simulation&) override {}
+  double result() const override { return std::max(0.0, e_->value()); }
+
+ private:
+  const ExplorationTracker* e_;
 };
 
 }  // namespace
 
 std::unique_ptr<FitnessFunction> make_fitness(const FitnessSpec& spec, const SimulationSpec& sim,
-                                              const SharedMapper* mapper,
-                                              const ConnectivityTracker* links,
-                                              const std::vector<uint8_t>* truth) {
-  if (spec.kind == FitnessKind::kCoverage) return std::make_unique<Coverage>(mapper, links, truth);
+                                              const TrialTrackers& trackers) {
+  if (spec.kind == FitnessKind::kCoverage) return std::make_unique<Coverage>(trackers);
+  if (spec.kind == FitnessKind::kExploration)
+    return std::make_unique<Exploration>(trackers.exploration);
   return std::make_unique<StepMean>(spec, sim);
 }
 

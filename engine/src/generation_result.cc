@@ -52,13 +52,14 @@ TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int 
   out.map_metrics = true;
   std::vector<Pose2> start;
   out.initial_poses = &start;
-  rec.result = run_trial(model, genome_controllers(e, genes), rec.seed, out);
+  const int arena = trial_arena(e, generation, trial);
+  rec.result = run_trial(model, genome_controllers(e, genes), rec.seed, out, arena);
   recorder.finish();
   if (rec.paths.size() < start.size()) rec.paths.resize(start.size());
   for (size_t r = 0; r < start.size(); ++r) rec.paths[r].insert(rec.paths[r].begin(), start[r]);
   if (rec.final_poses.empty()) rec.final_poses = start;
   // a trial that could not place its robots has no map: record the blank one
-  if (rec.grid.size() == 0) rec.grid = make_grid(e.sim.arena, e.mapping.resolution_m);
+  if (rec.grid.size() == 0) rec.grid = make_grid(model.arena(arena), e.mapping.resolution_m);
   return rec;
 }
 
@@ -75,9 +76,10 @@ GenerationResult record_generation(const ExperimentModel& model, GenerationStats
       TrialOutputs scored;
       scored.map_metrics = true;
       for (size_t t = 1; t < best.trials.size(); ++t) {
-        TrialResult r = run_trial(
-            model, controllers,
-            trial_seed(e.seed, stats.generation, stats.best_index, static_cast<int>(t)), scored);
+        const int trial = static_cast<int>(t);
+        TrialResult r = run_trial(model, controllers,
+                                  trial_seed(e.seed, stats.generation, stats.best_index, trial),
+                                  scored, trial_arena(e, stats.generation, trial));
         g.reproduced = g.reproduced && r.fitness == best.trials[t].fitness;
         best.trials[t] = std::move(r);
       }

@@ -1,5 +1,6 @@
 #include "swarm/map_metrics.h"
 
+#include <algorithm>
 #include <numeric>
 
 namespace swarm {
@@ -72,6 +73,32 @@ bool comm_connected(const std::vector<SensorFrame>& frames, std::vector<int>* sc
       }
     }
   return components == 1;
+}
+
+ExplorationTracker::ExplorationTracker(const SharedMapper& mapper, const ConnectivityTracker& links,
+                                       const std::vector<uint8_t>& truth, int interval_steps)
+    : mapper_(mapper), links_(links), truth_(truth), interval_steps_(std::max(1, interval_steps)) {
+  for (uint8_t t : truth) free_cells_ += t == 0;
+  last_coverage_ = coverage();
+}
+
+double ExplorationTracker::coverage() const {
+  return free_cells_ ? static_cast<double>(mapper_.explored_free_cells(truth_)) / free_cells_ : 0.0;
+}
+
+void ExplorationTracker::on_step(const Simulation&) {
+  ++steps_;
+  connected_ += links_.last_connected();
+  if (steps_ < interval_steps_) return;
+  const double c = coverage();
+  sum_ += (c - last_coverage_) * connected_ / steps_;
+  last_coverage_ = c;
+  steps_ = connected_ = 0;
+}
+
+double ExplorationTracker::value() const {
+  if (steps_ == 0) return sum_;
+  return sum_ + (coverage() - last_coverage_) * connected_ / steps_;
 }
 
 }  // namespace swarm

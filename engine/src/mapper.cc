@@ -149,6 +149,19 @@ const OccupancyGrid& SharedMapper::grid() const {
   return grid_;
 }
 
+int64_t SharedMapper::explored_free_cells(const std::vector<uint8_t>& truth) const {
+  int64_t n = 0;
+  for (int j = 0; j < grid_.height; ++j) {
+    const int16_t* l = &log_odds_[static_cast<size_t>(j + kPad) * pw_ + kPad];
+    const uint8_t* t = &truth[grid_.index(0, j)];
+    const uint8_t* v = &grid_.visited[grid_.index(0, j)];
+    // (no branches: the loop vectorises)
+    for (int i = 0; i < grid_.width; ++i)
+      n += (t[i] == 0) & ((l[i] < 0) | ((l[i] == 0) & (v[i] != 0)));
+  }
+  return n;
+}
+
 void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   dirty_ = true;
   // in cells of the padded working grid

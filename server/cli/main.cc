@@ -38,7 +38,7 @@ const char* kUsage =
     "      evolve a controller; writes job.json, generations.csv, best_genome.json,\n"
     "      best_map.png, best_metrics.json (JOB may be a preset: report, coverage, quick);\n"
     "      with --dds also publishes progress and maps as swarmmapd does\n"
-    "  replay GENOME.json|--controller braitenberg|random --arena NAME|FILE [--robots N]\n"
+    "  replay GENOME.json|--controller braitenberg|random|cohesive --arena NAME|FILE [--robots N]\n"
     "         [--steps K] [--seeds S1,S2,...] --out DIR\n"
     "      run a genome (or a baseline) on several seeds; maps, trajectories, metrics\n"
     "  sub --topic progress|map|poses|ros-progress|ros-map|ros-poses [--job ID] [--once]\n"

@@ -44,17 +44,16 @@ int replay_main(const std::vector<std::string>& argv) {
     if (!job.ok()) throw UsageError("--job: " + to_string(job.problems.front()));
     e = job.value;
     controller_name = args.required("controller");
-    if (controller_name == "braitenberg")
-      factory = braitenberg_controllers(e.sim.epuck);
-    else if (controller_name == "random")
-      factory = random_walk_controllers(e.sim.epuck, e.sim.physics.control_period_s);
-    else
-      throw UsageError("--controller: expected braitenberg or random, got '" + controller_name +
-                       "'");
+    factory = baseline_controllers(controller_name, e.sim.epuck, e.sim.rab.range_m,
+                                   e.sim.physics.control_period_s);
+    if (!factory)
+      throw UsageError("--controller: expected braitenberg, random or cohesive, got '" +
+                       controller_name + "'");
   }
   auto arena = config::load_arena(args.required("arena"));
   if (!arena.ok()) throw UsageError("--arena: " + to_string(arena.problems.front()));
   e.sim.arena = arena.value;
+  e.training = {};
   e.sim.robots = static_cast<int>(args.integer("robots", e.sim.robots, 1, kMaxRobots));
   e.steps = static_cast<int>(args.integer("steps", e.steps, 1, kMaxSteps));
   const auto seeds = args.integer_list("seeds", {1}, 0, INT64_MAX, 1000);

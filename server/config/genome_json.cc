@@ -24,17 +24,26 @@ nlohmann::json genome_to_json(const GenomeFile& g) {
   j["format"] = "swarmmap.genome";
   j["schema_version"] = 1;
   j["engine_version"] = kEngineVersion;
-  j["network"] = {{"type", "feedforward"},
-                  {"inputs", s.inputs},
-                  {"hidden", s.hidden},
-                  {"outputs", s.outputs},
-                  {"activation", "sigmoid"},
-                  {"weight_bounds", {s.weight_min, s.weight_max}},
-                  {"input_scaling", "ir_raw / 4095"},
-                  {"wheels", "left = (o0 - o1) x max, right = (o2 - o3) x max"},
-                  {"layout",
-                   "per hidden unit: weights from inputs 0..n-1 then bias; per output "
-                   "unit: weights from hidden 0..h-1 then bias"}};
+  const bool elman = s.type == NetworkType::kElman;
+  j["network"] = {
+      {"type", network_type_name(s.type)},
+      {"inputs", s.inputs},
+      {"hidden", s.hidden},
+      {"outputs", s.outputs},
+      {"activation", "sigmoid"},
+      {"weight_bounds", {s.weight_min, s.weight_max}},
+      {"input_scaling",
+       s.rab_inputs ? "inputs 0-7: ir_raw / 4095; 8-11: per R&B bearing sector (front, left, "
+                      "back, right, 90 degrees each) 1 - range / R&B range of the nearest "
+                      "team-mate heard, 0 if none; 12: team-mates heard / (robots - 1)"
+                    : "ir_raw / 4095"},
+      {"wheels", "left = (o0 - o1) x max, right = (o2 - o3) x max"},
+      {"layout", elman ? "per hidden unit: weights from inputs 0..n-1, then from the previous "
+                         "step's hidden 0..h-1 (0 at the start of a trial), then bias; per "
+                         "output unit: weights from hidden 0..h-1 then bias"
+                       : "per hidden unit: weights from inputs 0..n-1 then bias; per output "
+                         "unit: weights from hidden 0..h-1 then bias"}};
+  if (s.rab_inputs) j["network"]["rab_inputs"] = true;
   j["genes"] = g.genes;
   j["weights"] = weights_from_genes(s, g.genes);
   j["fitness"] = g.fitness;

@@ -45,6 +45,73 @@ void read_float(Reader& r, const char* key, float& out) {
   out = static_cast<float>(v);
 }
 
+// One entry of "arenas": a built-in name, an inline arena or a generator.
+void read_arena_entry(const json& v, const std::string& path, bool allow_arena_files, ArenaSet& set,
+                      Problems& pr) {
+  if (v.is_string()) {
+    const std::string name = v.get<std::string>();
+    if (!allow_arena_files && names_a_file(name)) {
+      pr.push_back({path, "must be a built-in arena name, an inline arena or a generator"});
+      return;
+    }
+    auto a = allow_arena_files ? load_arena(name) : load_builtin_arena(name);
+    if (a.ok())
+      set.fixed.push_back(a.value);
+    else
+      for (auto& p : a.problems) pr.push_back({path, to_string(p)});
+    return;
+  }
+  if (v.is_object() && v.contains("generator")) {
+    Reader g(v, path, pr);
+    if (!g.expect_object(
+            {"generator", "seed", "count", "size_m", "boxes", "door_m", "open_wall_probability"}))
+      return;
+    std::string kind;
+    g.string("generator", kind, true, 32);
+    if (kind != "rooms") {
+      g.problem("generator", "must be \"rooms\"; got \"" + kind + "\"");
+      return;
+    }
+    RoomsParams p;
+    int64_t seed = 0, count = 1;
+    g.integer_in("seed", seed, 0, INT64_MAX, true);
+    g.integer_in("count", count, 1, kMaxGeneratedArenas);
+    p.seed = static_cast<uint64_t>(seed);
+    p.count = static_cast<int>(count);
+    g.pair("size_m", p.size_min_m, p.size_max_m);
+    if (g.has("boxes")) {
+      const json& b = g.at("boxes");
+      if (b.is_array() && b.size() == 2 && b[0].is_number_integer() && b[1].is_number_integer() &&
+          b[0].get<int64_t>() >= 0 && b[1].get<int64_t>() <= 6) {
+        p.boxes_min = b[0].get<int>();
+        p.boxes_max = b[1].get<int>();
+      } else {
+        g.problem("boxes", "must be [min, max], integers with 0 <= min <= max <= 6");
+      }
+    }
+    g.pair("door_m", p.door_min_m, p.door_max_m);
+    g.number("open_wall_probability", p.open_wall_probability);
+    Problems more = validate(p);
+    prefix_paths(more, path);
+    pr.insert(pr.end(), more.begin(), more.end());
+    set.generated.push_back(p);
+    return;
+  }
+  auto a = arena_from_json(v, path);
+  pr.insert(pr.end(), a.problems.begin(), a.problems.end());
+  if (a.ok()) set.fixed.push_back(a.value);
+}
+
+json arena_entry_json(const RoomsParams& p) {
+  return {{"generator", "rooms"},
+          {"seed", p.seed},
+          {"count", p.count},
+          {"size_m", {p.size_min_m, p.size_max_m}},
+          {"boxes", {p.boxes_min, p.boxes_max}},
+          {"door_m", {p.door_min_m, p.door_max_m}},
+          {"open_wall_probability", p.open_wall_probability}};
+}
+
 }  // namespace
 
 Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
@@ -54,7 +121,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   // the swarm communicates: R&B is on unless a job turns it off
   e.sim.rab.enabled = true;
   Reader r(j, "", pr);
-  if (!r.expect_object({"schema_version", "name", "description", "seed", "arena", "swarm",
+  if (!r.expect_object({"schema_version", "name", "description", "seed", "arena", "arenas", "swarm",
                         "sensors", "controller", "evolution", "evaluation", "fitness", "mapping",
                         "output"}))
     return res;
@@ -71,10 +138,31 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
       r.problem("seed", "must be an integer in [0, 2^64)");
   }
 
-  // arena: a built-in name or an inline arena document
+  // arena: a built-in name or an inline arena document; or arenas: a list of those and of
+  // generators, for training on many
   bool arena_ok = false;
-  if (!r.has("arena")) {
-    r.problem("arena", "is required (a built-in name or an arena object)");
+  if (r.has("arenas")) {
+    const json& list = r.at("arenas");
+    if (r.has("arena")) {
+      r.problem("arena", "give either \"arena\" or \"arenas\", not both");
+    } else if (!list.is_array() || list.empty() ||
+               list.size() > static_cast<size_t>(kMaxTrainingArenas)) {
+      r.problem("arenas", "must be an array of 1 to " + std::to_string(kMaxTrainingArenas) +
+                              " arenas (names, arena objects or generators)");
+    } else {
+      const size_t before = pr.size();
+      ArenaSet set;
+      // index k runs over the fixed arenas (names, inline) first, then the generated ones
+      for (size_t i = 0; i < list.size(); ++i)
+        read_arena_entry(list[i], index("arenas", i), allow_arena_files, set, pr);
+      if (pr.size() == before) {
+        e.training = std::move(set);
+        e.sim.arena = e.training.at(0);
+        arena_ok = true;
+      }
+    }
+  } else if (!r.has("arena")) {
+    r.problem("arena", "is required (a built-in name or an arena object), or give \"arenas\"");
   } else if (r.at("arena").is_string() && !allow_arena_files &&
              names_a_file(r.at("arena").get<std::string>())) {
     r.problem("arena", "must be a built-in arena name or an inline arena object, not a file path");
@@ -139,11 +227,14 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   }
   if (r.has("controller")) {
     Reader c(r.at("controller"), "controller", pr);
-    if (c.expect_object({"type", "hidden", "weight_bounds"})) {
-      std::string type = "feedforward";
+    if (c.expect_object({"type", "hidden", "rab_inputs", "weight_bounds"})) {
+      std::string type = network_type_name(e.network.type);
       c.string("type", type);
-      if (type != "feedforward") c.problem("type", "must be \"feedforward\"");
+      if (!parse_network_type(type, e.network.type))
+        c.problem("type", "must be \"feedforward\" or \"elman\"; got \"" + type + "\"");
       read_int(c, "hidden", e.network.hidden);
+      c.boolean("rab_inputs", e.network.rab_inputs);
+      e.network.inputs = input_count(e.network.rab_inputs);
       c.pair("weight_bounds", e.network.weight_min, e.network.weight_max);
     }
   }
@@ -205,7 +296,10 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   // keep their defaults, so this adds no duplicates)
   if (arena_ok) {
     for (Problem p : validate(e)) {
-      if (p.path.compare(0, 6, "arena.") == 0 && r.at("arena").is_string()) p.path = "arena";
+      if (p.path.compare(0, 6, "arena.") == 0 && r.has("arena") && r.at("arena").is_string())
+        p.path = "arena";
+      else if (p.path.compare(0, 6, "arena.") == 0 && r.has("arenas"))
+        p.path = "arenas";  // (the problem names the arena)
       p.path = job_path(p.path);
       pr.push_back(p);
     }
@@ -226,7 +320,14 @@ json job_to_json(const Experiment& e) {
   j["schema_version"] = kJobSchemaVersion;
   j["name"] = e.name;
   j["seed"] = e.seed;
-  j["arena"] = arena_to_json(e.sim.arena);
+  if (e.training.empty()) {
+    j["arena"] = arena_to_json(e.sim.arena);
+  } else {
+    json list = json::array();
+    for (const ArenaSpec& a : e.training.fixed) list.push_back(arena_to_json(a));
+    for (const RoomsParams& p : e.training.generated) list.push_back(arena_entry_json(p));
+    j["arenas"] = list;
+  }
   j["swarm"] = {{"robots", e.sim.robots},
                 {"wheel_noise_fraction", e.sim.motors.wheel_noise_fraction},
                 {"epuck",
@@ -242,9 +343,12 @@ json job_to_json(const Experiment& e) {
                     {"bearing_noise_rad", e.sim.rab.bearing_noise_rad},
                     {"loss_probability", e.sim.rab.loss_probability},
                     {"occlusion", e.sim.rab.occlusion}}}};
-  j["controller"] = {{"type", "feedforward"},
+  j["controller"] = {{"type", network_type_name(e.network.type)},
                      {"hidden", e.network.hidden},
                      {"weight_bounds", {e.network.weight_min, e.network.weight_max}}};
+  // fields added after schema 1 are written only when they differ from their default, so a spec
+  // that does not use them keeps its text (and spec_hash)
+  if (e.network.rab_inputs) j["controller"]["rab_inputs"] = true;
   j["evolution"] = {{"population", e.ga.population},
                     {"elite", e.ga.elite},
                     {"mutation_rate", e.ga.mutation_rate},

@@ -20,9 +20,9 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
                         "robots", "steps", "seeds", "trajectories"}))
     return res;
   r.string("controller", q.controller, false, 32);
-  const bool baseline = q.controller == "braitenberg" || q.controller == "random";
+  const bool baseline = is_baseline(q.controller);
   if (!baseline && q.controller != "genome")
-    r.problem("controller", "must be genome, braitenberg or random");
+    r.problem("controller", "must be genome, braitenberg, random or cohesive");
   if (r.has("genome")) {
     auto g = genome_from_json(r.at("genome"), false);
     prefix_paths(g.problems, "genome");
@@ -136,6 +136,7 @@ Problems validate_replay(const ReplayRequest& q) {
 Experiment replay_experiment(const ReplayRequest& r, const ArenaSpec& a) {
   Experiment e = r.genome ? r.genome->job : r.base.value_or(Experiment{});
   e.sim.arena = a;
+  e.training = {};  // a replay runs in the arenas it names, not in those the genome trained on
   if (r.robots) e.sim.robots = *r.robots;
   if (r.steps) e.steps = *r.steps;
   return e;

@@ -22,9 +22,9 @@ struct ReplayStopped : std::runtime_error {
 };
 
 ControllerFactory controllers_for(const config::ReplayRequest& q, const Experiment& e) {
-  if (q.controller == "braitenberg") return braitenberg_controllers(e.sim.epuck);
-  if (q.controller == "random")
-    return random_walk_controllers(e.sim.epuck, e.sim.physics.control_period_s);
+  if (is_baseline(q.controller))
+    return baseline_controllers(q.controller, e.sim.epuck, e.sim.rab.range_m,
+                                e.sim.physics.control_period_s);
   return genome_controllers(e, q.genome->genes);
 }
 

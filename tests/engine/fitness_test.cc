@@ -50,7 +50,7 @@ double two_still_robots(FitnessKind kind, double d, double y = 0.5) {
   EXPECT_TRUE(sim.ok());
   FitnessSpec f;
   f.kind = kind;
-  auto fit = make_fitness(f, spec, nullptr, nullptr, nullptr);
+  auto fit = make_fitness(f, spec, {});
   sim.value->add_observer(fit.get());
   sim.value->run(10);
   return fit->result();
@@ -81,7 +81,7 @@ TEST(Fitness, FloreanoRewardsDrivingStraightInTheOpen) {
   ASSERT_TRUE(sim.ok());
   FitnessSpec f;
   f.kind = FitnessKind::kFloreano;
-  auto fit = make_fitness(f, spec, nullptr, nullptr, nullptr);
+  auto fit = make_fitness(f, spec, {});
   sim.value->add_observer(fit.get());
   sim.value->run(50);  // 0.64 m, stays clear of the far wall
   const double ir = ir_response(0.07).value / kIrMaxValue;

@@ -34,7 +34,7 @@ TEST(NeuralNetwork, ForwardMatchesAHandComputation) {
   NeuralNetwork net(s, w);
   const double in[8] = {0.1, 0.2, 0.0, 0.5, 1.0, 0.0, 0.3, 0.9};
   double h[3], out[4];
-  net.forward(in, out, h);
+  net.forward(in, nullptr, h, out);
   double hid[3];
   for (int j = 0; j < 3; ++j) {
     double sum = w[j * 9 + 8];
@@ -55,9 +55,9 @@ TEST(NeuralNetwork, NoStateLeaksBetweenCalls) {
   NeuralNetwork net(s, w);
   const double a[8] = {1, 0, 0, 0, 0, 0, 0, 0}, b[8] = {0, 0, 0, 0, 0, 0, 0, 1};
   double h[3], o1[4], o2[4], o3[4];
-  net.forward(a, o1, h);
-  net.forward(b, o2, h);
-  net.forward(a, o3, h);
+  net.forward(a, nullptr, h, o1);
+  net.forward(b, nullptr, h, o2);
+  net.forward(a, nullptr, h, o3);
   for (int k = 0; k < 4; ++k) EXPECT_EQ(o1[k], o3[k]);
 }
 
@@ -91,6 +91,125 @@ TEST(NeuralNetwork, ValidationNamesTheField) {
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p[0].path, "hidden");
   EXPECT_EQ(p[1].path, "weight_bounds");
+}
+
+TEST(NeuralNetwork, ElmanCountsItsContextWeights) {
+  NetworkShape s;
+  s.type = NetworkType::kElman;
+  s.rab_inputs = true;
+  s.inputs = input_count(true);
+  EXPECT_EQ(s.inputs, 13);
+  // per hidden unit 13 inputs + 3 context + bias, then (3 + 1) x 4
+  EXPECT_EQ(weight_count(s), (13 + 3 + 1) * 3 + 4 * 4);
+  EXPECT_TRUE(validate(s).empty());
+  s.hidden = 0;
+  ASSERT_EQ(validate(s).size(), 1u);
+  EXPECT_EQ(validate(s)[0].path, "hidden");
+  s.hidden = 3;
+  s.inputs = 8;  // inconsistent with rab_inputs
+  ASSERT_EQ(validate(s).size(), 1u);
+  EXPECT_EQ(validate(s)[0].path, "inputs");
+}
+
+TEST(NeuralNetwork, ElmanHiddenUnitsSeeTheirPreviousActivations) {
+  NetworkShape s;
+  s.type = NetworkType::kElman;
+  s.hidden = 2;
+  const int n = weight_count(s);
+  ASSERT_EQ(n, (8 + 2 + 1) * 2 + 3 * 4);
+  std::vector<double> w(n);
+  for (int k = 0; k < n; ++k) w[k] = 0.05 * (k % 7) - 0.1;
+  NeuralNetwork net(s, w);
+  const double in[8] = {0.1, 0.2, 0.0, 0.5, 1.0, 0.0, 0.3, 0.9};
+  const double ctx[2] = {0.25, 0.75};
+  double h[2], out[4];
+  net.forward(in, ctx, h, out);
+  for (int u = 0; u < 2; ++u) {
+    const double* wu = &w[u * 11];
+    double sum = wu[10];
+    for (int k = 0; k < 8; ++k) sum += wu[k] * in[k];
+    sum += wu[8] * ctx[0] + wu[9] * ctx[1];
+    EXPECT_NEAR(h[u], 1.0 / (1.0 + std::exp(-sum)), 1e-15) << u;
+  }
+  // another context gives other activations: the memory is used
+  const double ctx2[2] = {0.0, 0.0};
+  double h2[2], out2[4];
+  net.forward(in, ctx2, h2, out2);
+  EXPECT_NE(h[0], h2[0]);
+}
+
+TEST(NeuralController, ElmanContextStartsAtZeroAndCarriesTheHiddenLayer) {
+  NetworkShape s;
+  s.type = NetworkType::kElman;
+  s.hidden = 3;
+  std::vector<double> w(weight_count(s), 0.4);
+  auto net = std::make_shared<const NeuralNetwork>(s, w);
+  SensorFrame f;
+  f.ir_raw.fill(500);
+  NeuralController a(net, EpuckParams{});
+  EXPECT_EQ(a.context(), std::vector<double>(3, 0.0));
+  const WheelCommand first = a.act(f);
+  std::vector<double> in(8, 500 / kIrMaxValue), h(3), out(4);
+  const std::vector<double> zero(3, 0.0);
+  net->forward(in.data(), zero.data(), h.data(), out.data());
+  EXPECT_EQ(a.context(), h);  // the context is the last hidden layer
+  a.act(f);
+  // a fresh controller (a new trial) starts again from zero: its first command is the same
+  NeuralController b(net, EpuckParams{});
+  EXPECT_EQ(b.act(f), first);
+}
+
+SensorFrame frame_with(std::vector<RabMessage> rab) {
+  SensorFrame f;
+  f.rab = std::move(rab);
+  return f;
+}
+
+TEST(RabInputs, SectorsHoldTheNearestTeamMateAndTheShareHeard) {
+  const RabInputScale scale{0.8, 5};
+  double v[kRabInputs];
+  // nobody heard: all zero
+  rab_inputs(frame_with({}), scale, v);
+  for (double x : v) EXPECT_EQ(x, 0.0);
+  // one ahead at 0.2 m, two to the left (the nearer wins), one behind (bearing near -pi)
+  rab_inputs(
+      frame_with(
+          {{1, 0.2, 0.1}, {2, 0.6, kPi / 2}, {3, 0.4, kPi / 2 + 0.3}, {4, 0.8, -kPi + 0.01}}),
+      scale, v);
+  EXPECT_DOUBLE_EQ(v[0], 1.0 - 0.2 / 0.8);
+  EXPECT_DOUBLE_EQ(v[1], 1.0 - 0.4 / 0.8);
+  EXPECT_DOUBLE_EQ(v[2], 0.0);  // at the range exactly: strength 0
+  EXPECT_EQ(v[3], 0.0);         // nobody to the right
+  EXPECT_DOUBLE_EQ(v[4], 4.0 / 4.0);
+  // a team-mate at -80 degrees is on the right; sector edges at +-45 degrees
+  rab_inputs(frame_with({{1, 0.4, -80 * kPi / 180}}), scale, v);
+  EXPECT_DOUBLE_EQ(v[3], 0.5);
+  EXPECT_DOUBLE_EQ(v[4], 0.25);
+  rab_inputs(frame_with({{1, 0.4, 44 * kPi / 180}}), scale, v);
+  EXPECT_DOUBLE_EQ(v[0], 0.5);
+  rab_inputs(frame_with({{1, 0.4, 46 * kPi / 180}}), scale, v);
+  EXPECT_DOUBLE_EQ(v[1], 0.5);
+  // a noisy range beyond the nominal range is clamped to 0, never negative
+  rab_inputs(frame_with({{1, 0.85, 0.0}}), scale, v);
+  EXPECT_EQ(v[0], 0.0);
+}
+
+TEST(NeuralController, RabInputsReachTheNetwork) {
+  // a network without hidden layer whose left wheel follows the front R&B sector only
+  NetworkShape s;
+  s.rab_inputs = true;
+  s.inputs = input_count(true);
+  s.hidden = 0;
+  std::vector<double> w(weight_count(s), 0.0);
+  w[kNumIr + 0] = 10.0;  // output 0 from the front sector
+  w[13] = -5.0;          // its bias
+  auto net = std::make_shared<const NeuralNetwork>(s, w);
+  NeuralController c(net, EpuckParams{}, RabInputScale{0.8, 2});
+  const WheelCommand alone = c.act(frame_with({}));
+  const WheelCommand near = c.act(frame_with({{1, 0.0, 0.0}}));
+  EXPECT_LT(alone.left_rad_s, 0.0);  // sigmoid(-5) - 0.5 < 0
+  EXPECT_GT(near.left_rad_s, 0.0);   // sigmoid(+5) - 0.5 > 0
+  EXPECT_DOUBLE_EQ(alone.right_rad_s, near.right_rad_s);
 }
 
 }  // namespace

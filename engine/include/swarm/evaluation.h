@@ -11,13 +11,29 @@
 #include "swarm/map_metrics.h"
 #include "swarm/mapper.h"
 #include "swarm/neural_network.h"
+#include "swarm/rooms.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
 
+// The arenas a job trains on, when more than its one: fixed arenas (built-in or inline), then
+// the arenas of each generator entry, in order. Index k runs over all of them.
+struct ArenaSet {
+  std::vector<ArenaSpec> fixed;
+  std::vector<RoomsParams> generated;
+  int size() const;
+  ArenaSpec at(int k) const;  // 0 <= k < size()
+  bool empty() const { return size() == 0; }
+};
+
+constexpr int kMaxTrainingArenas = 200;
+
 // Everything one evolution job needs (immutable once validated; share it between threads).
 struct Experiment {
   SimulationSpec sim;  // arena, swarm, sensors, physics; sim.seed is set per trial
+  // when not empty, each trial runs in training.at(trial_arena(...)) and sim.arena is
+  // training.at(0) (what a picture of the job shows by default)
+  ArenaSet training;
   NetworkShape network;
   GaParams ga;
   int generations = 100;
@@ -38,6 +54,11 @@ Problems validate(const Experiment& e);
 // Seeds from identities: the same (job seed, generation, genome, trial) gives the same trial.
 uint64_t trial_seed(uint64_t job_seed, int generation, int genome, int trial);
 uint64_t ga_seed(uint64_t job_seed, int generation);
+// The training arena of a trial: the same for every genome of a generation (they are compared
+// on the same arenas), drawn from (job seed, generation, trial). 0 without a training set.
+int trial_arena(const Experiment& e, int generation, int trial);
+// That arena itself (sim.arena without a training set).
+ArenaSpec trial_arena_spec(const Experiment& e, int generation, int trial);
 
 enum class TrialFailure { kNone = 0, kInvalidCommand, kEscaped, kNoStartPoses };
 const char* failure_name(TrialFailure f);
@@ -47,6 +68,8 @@ struct TrialResult {
   TrialFailure failure = TrialFailure::kNone;
   bool mapped = false;  // the map was built: `map` holds its scores (else zeros)
   MapMetrics map;
+  double coverage_while_connected = 0.0;  // ExplorationTracker's E (when mapped)
+  int arena = 0;                          // index in the experiment's arenas
   double connected_fraction = 0.0;
   std::vector<double> path_length_m;  // per robot
   StepHealth health;
@@ -61,15 +84,19 @@ class ExperimentModel {
  public:
   explicit ExperimentModel(const Experiment& e);
   const Experiment& experiment() const { return e_; }
+  // the arenas trials run in (sim.arena alone without a training set)
+  int num_arenas() const { return static_cast<int>(arenas_.size()); }
+  const ArenaSpec& arena(int k) const { return arenas_[k]; }
   // 1 where a map cell's centre lies in a wall or an obstacle (the metrics' reference)
-  const std::vector<uint8_t>& truth() const { return truth_; }
+  const std::vector<uint8_t>& truth(int k = 0) const { return truths_[k]; }
 
  private:
   Experiment e_;
-  std::vector<uint8_t> truth_;
+  std::vector<ArenaSpec> arenas_;
+  std::vector<std::vector<uint8_t>> truths_;
 };
 
-// True for the fitness functions that read the shared map (only `coverage` so far): the others
+// True for the fitness functions that read the shared map (coverage, exploration): the others
 // are evaluated without a mapper.
 bool fitness_reads_map(FitnessKind kind);
 
@@ -81,10 +108,11 @@ struct TrialOutputs {
   std::vector<Pose2>* initial_poses = nullptr;  // where the robots started
 };
 
-// Runs one trial of `controllers` (a fresh simulation: reset = rebuild). The map is built, and
-// TrialResult::map scored, only where the fitness reads it or `outputs` asks for it.
+// Runs one trial of `controllers` (a fresh simulation: reset = rebuild) in the model's arena
+// `arena`. The map is built, and TrialResult::map scored, only where the fitness reads it or
+// `outputs` asks for it.
 TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
-                      TrialOutputs outputs = {});
+                      TrialOutputs outputs = {}, int arena = 0);
 // The same with a model built for this one trial (replays).
 TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
                       TrialOutputs outputs = {});

@@ -13,7 +13,14 @@
 
 namespace swarm {
 
-enum class FitnessKind { kFloreano, kFloreanoProgress, kReportFinal, kGradedComms, kCoverage };
+enum class FitnessKind {
+  kFloreano,
+  kFloreanoProgress,
+  kReportFinal,
+  kGradedComms,
+  kCoverage,
+  kExploration
+};
 
 struct FitnessSpec {
   FitnessKind kind = FitnessKind::kReportFinal;
@@ -26,7 +33,8 @@ struct FitnessSpec {
 };
 
 const char* fitness_name(FitnessKind kind);
-// false if `name` is not one of floreano, floreano_progress, report_final, graded_comms, coverage
+// false if `name` is not one of floreano, floreano_progress, report_final, graded_comms,
+// coverage, exploration
 bool parse_fitness_name(const std::string& name, FitnessKind& kind);
 
 Problems validate(const FitnessSpec& spec, const SimulationSpec& sim);
@@ -36,12 +44,18 @@ class FitnessFunction : public StepObserver {
   virtual double result() const = 0;
 };
 
-// Builds the function for one trial. `mapper` and `links` are needed by coverage only (they are
-// the trial's own observers, registered before this one).
+// The trial's own observers a fitness may read (registered before it; null where absent).
+struct TrialTrackers {
+  const SharedMapper* mapper = nullptr;  // coverage
+  const ConnectivityTracker* links = nullptr;
+  const std::vector<uint8_t>* truth = nullptr;
+  const ExplorationTracker* exploration = nullptr;  // exploration
+};
+
+// Builds the function for one trial. coverage needs the mapper, links and truth; exploration its
+// tracker (fitness_reads_map() says which).
 std::unique_ptr<FitnessFunction> make_fitness(const FitnessSpec& spec, const SimulationSpec& sim,
-                                              const SharedMapper* mapper,
-                                              const ConnectivityTracker* links,
-                                              const std::vector<uint8_t>* truth);
+                                              const TrialTrackers& trackers);
 
 // The per-robot per-step terms, exposed for tests.
 namespace fitness_terms {

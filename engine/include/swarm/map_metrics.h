@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "swarm/mapper.h"
 #include "swarm/occupancy_grid.h"
 #include "swarm/simulation.h"
 
@@ -31,15 +32,49 @@ class ConnectivityTracker final : public StepObserver {
  public:
   void on_step(const Simulation& sim) override {
     ++steps_;
-    connected_ += comm_connected(sim.frames(), &scratch_);
+    last_ = comm_connected(sim.frames(), &scratch_);
+    connected_ += last_;
   }
   double fraction() const { return steps_ ? static_cast<double>(connected_) / steps_ : 0.0; }
   int64_t steps() const { return steps_; }
+  bool last_connected() const { return last_; }
 
  private:
   int64_t steps_ = 0;
   int64_t connected_ = 0;
+  bool last_ = false;
   std::vector<int> scratch_;
+};
+
+// Coverage while connected: the share of the free floor the swarm explored while its comm graph
+// was connected. The trial is cut into intervals of interval_steps steps (the last may be
+// shorter); the coverage an interval added counts in proportion to the share of its steps that
+// were connected:
+//   E = sum_i (C_i - C_(i-1)) k_i / K_i
+// with C_i the explored share at the end of interval i (C_0: the start, footprints only), k_i
+// its connected steps and K_i its steps. E <= the final coverage, with equality when the swarm
+// was connected throughout. Sampling the map every second (10 steps), not every step, keeps it
+// at a few per cent of a trial. Register after the mapper and the tracker.
+class ExplorationTracker final : public StepObserver {
+ public:
+  static constexpr int kDefaultIntervalSteps = 10;
+  ExplorationTracker(const SharedMapper& mapper, const ConnectivityTracker& links,
+                     const std::vector<uint8_t>& truth, int interval_steps = kDefaultIntervalSteps);
+  void on_step(const Simulation& sim) override;
+  // E so far (the interval under way included)
+  double value() const;
+
+ private:
+  double coverage() const;
+  const SharedMapper& mapper_;
+  const ConnectivityTracker& links_;
+  const std::vector<uint8_t>& truth_;
+  int interval_steps_;
+  int64_t free_cells_ = 0;
+  double sum_ = 0.0;
+  double last_coverage_ = 0.0;  // C at the end of the last whole interval
+  int steps_ = 0;               // in the interval under way
+  int connected_ = 0;
 };
 
 }  // namespace swarm

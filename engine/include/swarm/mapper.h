@@ -47,6 +47,9 @@ class SharedMapper final : public StepObserver {
   void mark_footprints(const std::vector<Pose2>& poses);
   // The map so far (copied out of the mapper's working grid when it changed).
   const OccupancyGrid& grid() const;
+  // Cells explored free (known and not occupied, as score_map counts them) among the cells
+  // free in `truth` (the grid's ground truth), counted on the working grid without copying it.
+  int64_t explored_free_cells(const std::vector<uint8_t>& truth) const;
 
  private:
   // The working log-odds carry a margin of kPad cells on every side, so that every ray that

@@ -1,13 +1,19 @@
-// The evolved controller: a feed-forward network (report section 2).
+// The evolved controller: a feed-forward network (report section 2) or an Elman network (its
+// hidden layer also sees its own previous activations).
+//
+// Inputs: the 8 IR readings (raw / 4095), then, with R&B inputs on, kRabInputs values derived
+// from the messages received this step (rab_inputs()).
 //
 // Layout of the weights (and of the genes, one gene per weight): for each hidden unit, its
-// weights from inputs 0..n-1 then its bias; then for each output unit, its weights from hidden
-// units 0..h-1 (or from the inputs when there is no hidden layer) then its bias. 8-3-4 has
-// (8+1)*3 + (3+1)*4 = 43 weights. Sigmoid units throughout.
+// weights from inputs 0..n-1, then (Elman only) from the previous hidden activations 0..h-1,
+// then its bias; then for each output unit, its weights from hidden units 0..h-1 (or from the
+// inputs when there is no hidden layer) then its bias. 8-3-4 has (8+1)*3 + (3+1)*4 = 43
+// weights. Sigmoid units throughout.
 #pragma once
 
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "swarm/controller.h"
@@ -15,15 +21,31 @@
 
 namespace swarm {
 
+enum class NetworkType { kFeedforward, kElman };
+
+const char* network_type_name(NetworkType t);
+bool parse_network_type(const std::string& name, NetworkType& t);
+
+// R&B inputs: per 90-degree bearing sector (front, left, back, right, centred on 0, +90, 180,
+// -90 degrees) the strength 1 - range / R&B range of the nearest team-mate heard there (0 when
+// none), then the share of team-mates heard, n_heard / (robots - 1).
+constexpr int kRabInputs = 5;
+
 struct NetworkShape {
-  int inputs = 8;            // the IR sensors
-  int hidden = 3;            // 0 = no hidden layer
+  NetworkType type = NetworkType::kFeedforward;
+  bool rab_inputs = false;   // add the kRabInputs R&B inputs after the IR ones
+  int inputs = 8;            // 8 IR (+ kRabInputs): always input_count(rab_inputs)
+  int hidden = 3;            // 0 = no hidden layer (feed-forward only)
   int outputs = 4;           // wheels = (o0 - o1, o2 - o3) x max speed
   double weight_min = -5.0;  // a gene of 0 maps to this weight
   double weight_max = 5.0;   // a gene of 1 maps to this one
 };
 
 constexpr int kMaxHidden = 64;
+
+constexpr int input_count(bool rab_inputs) {
+  return kNumIr + (rab_inputs ? kRabInputs : 0);
+}
 
 Problems validate(const NetworkShape& shape);
 
@@ -41,10 +63,10 @@ class NeuralNetwork {
   const NetworkShape& shape() const { return shape_; }
   const std::vector<double>& weights() const { return weights_; }
 
-  // Pure function of the weights and the input: `hidden_scratch` holds the hidden activations
-  // (size shape().hidden), so no state survives between calls and many threads may share one
-  // network.
-  void forward(const double* input, double* output, double* hidden_scratch) const;
+  // Pure function of the weights, the input and (Elman) `context`, the previous hidden
+  // activations (size shape().hidden; unused by a feed-forward network): `hidden` receives the
+  // new ones, so the network holds no state and many threads may share it.
+  void forward(const double* input, const double* context, double* hidden, double* output) const;
 
  private:
   NetworkShape shape_;
@@ -55,20 +77,35 @@ inline double sigmoid(double x) {
   return 1.0 / (1.0 + std::exp(-x));
 }
 
-// A robot driven by a (shared, read-only) network: inputs = IR raw / 4095.
+// What the R&B inputs are computed against.
+struct RabInputScale {
+  double range_m = 0.8;  // the R&B range: a team-mate at 0 m gives 1, at the range 0
+  int robots = 1;        // swarm size: the share heard is over robots - 1
+};
+
+// The kRabInputs R&B inputs of one frame (see kRabInputs).
+void rab_inputs(const SensorFrame& frame, const RabInputScale& scale, double* out);
+
+// A robot driven by a (shared, read-only) network. An Elman network's context starts at 0 and
+// lives in this controller: one per robot per trial, so it is reset with every trial.
 class NeuralController final : public Controller {
  public:
-  NeuralController(std::shared_ptr<const NeuralNetwork> net, const EpuckParams& epuck);
+  NeuralController(std::shared_ptr<const NeuralNetwork> net, const EpuckParams& epuck,
+                   RabInputScale rab = {});
   WheelCommand act(const SensorFrame& frame) override;
+  const std::vector<double>& context() const { return context_; }
 
  private:
   std::shared_ptr<const NeuralNetwork> net_;
   double max_rad_s_;
+  RabInputScale rab_;
+  std::vector<double> in_;
+  std::vector<double> context_;
   std::vector<double> hidden_;
   std::vector<double> out_;
 };
 
 ControllerFactory neural_controllers(std::shared_ptr<const NeuralNetwork> net,
-                                     const EpuckParams& epuck);
+                                     const EpuckParams& epuck, RabInputScale rab = {});
 
 }  // namespace swarm

@@ -44,6 +44,7 @@ enum class Stream : uint64_t {
   kInitialPopulation = 0x696e,  // "in"
   kGa = 0x6761,                 // "ga": breeding one generation
   kTrial = 0x7472,              // "tr": one trial of one genome
+  kArena = 0x6172,              // "ar": the training arena of one trial
 };
 
 inline uint64_t stream_id(Stream s) {

@@ -1,0 +1,41 @@
+// The `rooms` arena generator: random rectangular rooms with doors, and rotated boxes inside,
+// valid by construction and reproducible from (seed, index).
+//
+// An arena W x D is cut into a grid of up to 3 x 3 rooms (each at least kMinRoomSide_m). Every
+// wall between two neighbouring rooms either is left out (the rooms merge) or has one door at
+// least door_m[0] wide, away from the wall's ends. Boxes keep kBoxClearance_m from every wall
+// line, from each other and from the spawn region: more than a robot's diameter, so a box never
+// closes a passage and all free floor stays reachable (rectangles less disjoint inner discs are
+// connected, and the doors join the rooms). The spawn region is a patch of one room.
+#pragma once
+
+#include <cstdint>
+
+#include "swarm/arena.h"
+#include "swarm/problem.h"
+
+namespace swarm {
+
+struct RoomsParams {
+  uint64_t seed = 1;
+  int count = 1;            // arenas this entry makes: index 0..count-1
+  double size_min_m = 1.2;  // width and depth each uniform in [min, max]
+  double size_max_m = 2.4;  //   (rounded to 5 cm)
+  int boxes_min = 0;        // boxes per room, uniform in [min, max]
+  int boxes_max = 2;
+  double door_min_m = 0.18;  // door width, uniform in [min, max]
+  double door_max_m = 0.30;
+  double open_wall_probability = 0.2;  // a wall between two rooms left out
+};
+
+constexpr double kMinRoomSide_m = 0.5;
+constexpr double kBoxClearance_m = 0.16;
+constexpr double kInnerWallThickness_m = 0.02;
+constexpr int kMaxGeneratedArenas = 200;
+
+Problems validate(const RoomsParams& p);
+
+// The index-th arena of the entry (p must be valid, 0 <= index < p.count).
+ArenaSpec generate_rooms(const RoomsParams& p, int index);
+
+}  // namespace swarm
