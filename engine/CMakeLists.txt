@@ -20,6 +20,7 @@ add_library(swarm_engine STATIC
   src/rng.cc
   src/rooms.cc
   src/simulation.cc
+  src/statistics.cc
   src/trajectory.cc
   src/uniform_grid.cc
 )

@@ -28,6 +28,8 @@ swarm_test(engine_tests
   engine/ray_caster_test.cc
   engine/rng_test.cc
   engine/simulation_test.cc
+  engine/statistics_test.cc
+  engine/rooms_test.cc
   engine/uniform_grid_test.cc
 )
 target_include_directories(engine_tests PRIVATE engine)

@@ -79,7 +79,6 @@ ExplorationTracker::ExplorationTracker(const SharedMapper& mapper, const Connect
                                        const std::vector<uint8_t>& truth, int interval_steps)
     : mapper_(mapper), links_(links), truth_(truth), interval_steps_(std::max(1, interval_steps)) {
   for (uint8_t t : truth) free_cells_ += t == 0;
-  last_coverage_ = coverage();
 }
 
 double ExplorationTracker::coverage() const {

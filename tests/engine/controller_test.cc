@@ -103,5 +103,58 @@ TEST(RandomWalk, TurnsWhenSomethingIsAhead) {
   EXPECT_GT(w.right_rad_s, 0.0);
 }
 
+// Robot 0 runs `lead` (a factory's robot 0), robot 1 stands still at the origin; returns the
+// largest distance between them over `steps` and robot 0's path length.
+std::pair<double, double> away_from_a_still_mate(const ControllerFactory& lead, int steps) {
+  SimulationSpec spec = testing::quiet_spec(testing::open_room(1.5), {{0.45, 0, 0}, {0, 0, 0}});
+  spec.rab.enabled = true;
+  spec.rab.range_m = 0.6;
+  auto factory = [lead](int robot, uint64_t seed) -> std::unique_ptr<Controller> {
+    if (robot == 0) return lead(robot, seed);
+    return std::make_unique<ConstantController>(WheelCommand{});
+  };
+  auto sim = Simulation::create(spec, factory);
+  EXPECT_TRUE(sim.ok());
+  double worst = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    sim.value->step();
+    worst = std::max(worst, length(sim.value->poses()[0].position()));
+  }
+  return {worst, sim.value->robot_stats()[0].distance_m};
+}
+
+TEST(Cohesive, StaysInRangeOfATeamMateWhereBraitenbergLeaves) {
+  const EpuckParams ep;
+  // 0.45 m away, facing away, R&B range 0.6 m (the link weakens beyond 0.42 m)
+  const auto [braitenberg_far, braitenberg_path] =
+      away_from_a_still_mate(braitenberg_controllers(ep), 600);
+  EXPECT_GT(braitenberg_far, 0.9);  // it drives off to the walls
+  const auto [cohesive_far, cohesive_path] =
+      away_from_a_still_mate(cohesive_controllers(ep, 0.6, 0.1), 600);
+  EXPECT_LT(cohesive_far, 0.6);   // never out of range
+  EXPECT_GT(cohesive_path, 1.0);  // and it keeps moving (60 s at up to 0.1 m/s)
+}
+
+TEST(Cohesive, TurnsTowardWhereItLastHeardItsTeam) {
+  const EpuckParams ep;
+  CohesiveController c(ep, 0.6, 0.1);
+  SensorFrame f = clear_frame();
+  f.rab = {{1, 0.5, kPi / 2}};  // weak link, team-mate to the left
+  WheelCommand w = c.act(f);
+  EXPECT_GT(w.right_rad_s, w.left_rad_s);  // turns left
+  f.rab.clear();                           // lost: still turns toward it
+  w = c.act(f);
+  EXPECT_GT(w.right_rad_s, w.left_rad_s);
+  // a strong link: explores straight ahead as Braitenberg does
+  CohesiveController d(ep, 0.6, 0.1);
+  f.rab = {{1, 0.2, kPi / 2}};
+  w = d.act(f);
+  EXPECT_EQ(w, BraitenbergController(ep).act(f));
+  // an obstacle ahead comes first, whatever the link
+  f.rab = {{1, 0.5, -kPi / 2}};
+  f.ir_raw[0] = f.ir_raw[7] = 2000;
+  EXPECT_EQ(d.act(f), BraitenbergController(ep).act(f));
+}
+
 }  // namespace
 }  // namespace swarm

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "swarm/evaluation.h"
 #include "test_util.h"
 
 namespace swarm {
@@ -91,13 +92,70 @@ TEST(Fitness, FloreanoRewardsDrivingStraightInTheOpen) {
 TEST(Fitness, NamesRoundTrip) {
   for (FitnessKind k :
        {FitnessKind::kFloreano, FitnessKind::kFloreanoProgress, FitnessKind::kReportFinal,
-        FitnessKind::kGradedComms, FitnessKind::kCoverage}) {
+        FitnessKind::kGradedComms, FitnessKind::kCoverage, FitnessKind::kExploration}) {
     FitnessKind back;
     ASSERT_TRUE(parse_fitness_name(fitness_name(k), back));
     EXPECT_EQ(back, k);
   }
   FitnessKind x;
   EXPECT_FALSE(parse_fitness_name("fastest", x));
+}
+
+// A trial of the exploration fitness in an open room with explicit start poses and one
+// constant command per robot; returns its result (fitness and map scores).
+TrialResult exploration_trial(std::vector<Pose2> poses, std::vector<WheelCommand> commands,
+                              int steps, double range_m = 0.6) {
+  Experiment e;
+  e.sim = testing::quiet_spec(testing::open_room(), std::move(poses));
+  e.sim.rab.enabled = true;
+  e.sim.rab.range_m = range_m;
+  e.fitness.kind = FitnessKind::kExploration;
+  e.steps = steps;
+  auto factory = [commands](int robot, uint64_t) {
+    return std::make_unique<ConstantController>(commands[robot]);
+  };
+  TrialOutputs out;
+  out.map_metrics = true;
+  return run_trial(e, factory, 1, out);
+}
+
+TEST(Fitness, ExplorationIsTheCoverageOfASwarmConnectedThroughout) {
+  // two robots spinning in place 0.3 m apart (R&B range 0.6 m): always connected
+  const WheelCommand spin{-3.0, 3.0};
+  const TrialResult r = exploration_trial({{-0.15, 0, 0}, {0.15, 0, 0}}, {spin, spin}, 45);
+  ASSERT_EQ(r.failure, TrialFailure::kNone);
+  EXPECT_DOUBLE_EQ(r.connected_fraction, 1.0);
+  EXPECT_GT(r.map.coverage, 0.01);
+  EXPECT_NEAR(r.fitness, r.map.coverage, 1e-12);
+  EXPECT_NEAR(r.coverage_while_connected, r.map.coverage, 1e-12);
+}
+
+TEST(Fitness, ExplorationCountsNothingExploredWhileDisconnected) {
+  // the same 0.7 m apart: out of range, the map grows but the fitness stays 0
+  const WheelCommand spin{-3.0, 3.0};
+  const TrialResult r = exploration_trial({{-0.35, 0, 0}, {0.35, 0, 0}}, {spin, spin}, 45);
+  EXPECT_EQ(r.connected_fraction, 0.0);
+  EXPECT_GT(r.map.coverage, 0.01);
+  EXPECT_EQ(r.fitness, 0.0);
+}
+
+TEST(Fitness, ExplorationStopsCountingWhenTheLinkBreaks) {
+  // two robots drive apart from 0.2 m at 0.064 m/s each: beyond 0.6 m after about 3.1 s
+  // (31 steps); what they map afterwards does not count
+  const double v = 0.5 * EpuckParams{}.max_wheel_speed_rad_s;
+  const std::vector<Pose2> poses{{-0.1, 0, kPi}, {0.1, 0, 0}};
+  const std::vector<WheelCommand> drive{{v, v}, {v, v}};
+  const TrialResult full = exploration_trial(poses, drive, 100);
+  EXPECT_GT(full.connected_fraction, 0.2);
+  EXPECT_LT(full.connected_fraction, 0.4);
+  const int cut = static_cast<int>(std::lround(full.connected_fraction * 100));
+  // the interval (10 steps) with the break counts in part: between the coverage 10 steps before
+  // and 10 steps after it
+  const double before = exploration_trial(poses, drive, cut - 10).map.coverage;
+  const double after = exploration_trial(poses, drive, cut + 10).map.coverage;
+  EXPECT_GT(full.fitness, before);
+  EXPECT_LT(full.fitness, after);
+  EXPECT_LT(after, full.map.coverage);  // and the rest of the run mapped more
 }
 
 }  // namespace

@@ -51,10 +51,11 @@ class ConnectivityTracker final : public StepObserver {
 // shorter); the coverage an interval added counts in proportion to the share of its steps that
 // were connected:
 //   E = sum_i (C_i - C_(i-1)) k_i / K_i
-// with C_i the explored share at the end of interval i (C_0: the start, footprints only), k_i
-// its connected steps and K_i its steps. E <= the final coverage, with equality when the swarm
-// was connected throughout. Sampling the map every second (10 steps), not every step, keeps it
-// at a few per cent of a trial. Register after the mapper and the tracker.
+// with C_i the explored share at the end of interval i (C_0 = 0: the start footprints count in
+// the first interval), k_i its connected steps and K_i its steps. E is the final coverage when
+// the swarm was connected throughout, 0 when it never was. Sampling the map every second (10
+// steps), not every step, keeps it at a few per cent of a trial. Register after the mapper and the
+// tracker.
 class ExplorationTracker final : public StepObserver {
  public:
   static constexpr int kDefaultIntervalSteps = 10;
@@ -72,7 +73,7 @@ class ExplorationTracker final : public StepObserver {
   int interval_steps_;
   int64_t free_cells_ = 0;
   double sum_ = 0.0;
-  double last_coverage_ = 0.0;  // C at the end of the last whole interval
+  double last_coverage_ = 0.0;  // C at the end of the last whole interval (C_0 = 0)
   int steps_ = 0;               // in the interval under way
   int connected_ = 0;
 };
