@@ -1,6 +1,7 @@
 # The simulation core: no I/O, no JSON, no threads. Bullet stays private.
 add_library(swarm_engine STATIC
   src/arena.cc
+  src/benchmark.cc
   src/box_index.cc
   src/bullet_world.cc
   src/controller.cc

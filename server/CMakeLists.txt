@@ -15,6 +15,8 @@ swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_arenas.cc builtin_arena_files
             ${PROJECT_SOURCE_DIR}/configs/arenas/*.json)
 swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc builtin_job_files
             ${PROJECT_SOURCE_DIR}/configs/jobs/*.json)
+swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_suites.cc builtin_suite_files
+            ${PROJECT_SOURCE_DIR}/configs/suites/*.json)
 
 add_library(swarm_config STATIC
   config/arena_json.cc
@@ -24,13 +26,16 @@ add_library(swarm_config STATIC
   config/map_json.cc
   config/replay_json.cc
   config/server_json.cc
+  config/suite_json.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_arenas.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_suites.cc
 )
 target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_config PUBLIC swarm_engine nlohmann_json::nlohmann_json)
 
 add_library(swarm_jobs STATIC
+  jobs/benchmark_report.cc
   jobs/generation_loop.cc
   jobs/results.cc
   jobs/thread_pool_evaluator.cc
@@ -61,6 +66,7 @@ add_library(swarm_cli_lib STATIC
   cli/evolve.cc
   cli/http_load.cc
   cli/replay.cc
+  cli/benchmark.cc
   cli/render.cc
   cli/simulate.cc
   cli/sub.cc

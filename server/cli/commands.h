@@ -12,6 +12,7 @@ int arenas_main(const std::vector<std::string>& args);
 int validate_main(const std::vector<std::string>& args);
 int evolve_main(const std::vector<std::string>& args);
 int replay_main(const std::vector<std::string>& args);
+int benchmark_main(const std::vector<std::string>& args);
 int sub_main(const std::vector<std::string>& args);
 int render_main(const std::vector<std::string>& args);
 

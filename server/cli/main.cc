@@ -41,6 +41,11 @@ const char* kUsage =
     "  replay GENOME.json|--controller braitenberg|random|cohesive --arena NAME|FILE [--robots N]\n"
     "         [--steps K] [--seeds S1,S2,...] --out DIR\n"
     "      run a genome (or a baseline) on several seeds; maps, trajectories, metrics\n"
+    "  benchmark GENOME.json|--controller braitenberg|random|cohesive [--suite NAME|FILE]\n"
+    "            [--baselines braitenberg,random,cohesive] [--job PRESET] [--json FILE]\n"
+    "      the held-out benchmark (default suite: heldout): per arena and overall mean +- std\n"
+    "      of coverage, occupied recall, connected fraction and coverage while connected, and\n"
+    "      exact paired tests (Wilcoxon signed-rank, sign) against each baseline\n"
     "  sub --topic progress|map|poses|ros-progress|ros-map|ros-poses [--job ID] [--once]\n"
     "      [--count N] [--until-done] [--generation N] [--png FILE] [--json FILE]\n"
     "      [--timeout S] [--domain N] [--dds-config URI] [--quiet]\n"
@@ -100,6 +105,7 @@ int main(int argc, char** argv) {
     if (cmd == "validate") return validate_main(rest);
     if (cmd == "evolve") return evolve_main(rest);
     if (cmd == "replay") return replay_main(rest);
+    if (cmd == "benchmark") return benchmark_main(rest);
     if (cmd == "sub") return sub_main(rest);
     if (cmd == "render") return render_main(rest);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {

@@ -114,6 +114,34 @@ json arena_entry_json(const RoomsParams& p) {
 
 }  // namespace
 
+bool arena_set_from_json(const json& list, const std::string& path, bool allow_arena_files,
+                         ArenaSet& out, Problems& pr) {
+  if (!list.is_array() || list.empty() || list.size() > static_cast<size_t>(kMaxTrainingArenas)) {
+    pr.push_back({path, "must be an array of 1 to " + std::to_string(kMaxTrainingArenas) +
+                            " arenas (names, arena objects or generators)"});
+    return false;
+  }
+  const size_t before = pr.size();
+  ArenaSet set;
+  // index k runs over the fixed arenas (names, inline) first, then the generated ones
+  for (size_t i = 0; i < list.size(); ++i)
+    read_arena_entry(list[i], index(path, i), allow_arena_files, set, pr);
+  if (pr.size() != before) return false;
+  if (set.size() > kMaxTrainingArenas) {
+    pr.push_back({path, "at most " + std::to_string(kMaxTrainingArenas) + " arenas in all"});
+    return false;
+  }
+  out = std::move(set);
+  return true;
+}
+
+json arena_set_to_json(const ArenaSet& set) {
+  json list = json::array();
+  for (const ArenaSpec& a : set.fixed) list.push_back(arena_to_json(a));
+  for (const RoomsParams& p : set.generated) list.push_back(arena_entry_json(p));
+  return list;
+}
+
 Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   Result<Experiment> res;
   Experiment& e = res.value;
@@ -142,24 +170,11 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   // generators, for training on many
   bool arena_ok = false;
   if (r.has("arenas")) {
-    const json& list = r.at("arenas");
     if (r.has("arena")) {
       r.problem("arena", "give either \"arena\" or \"arenas\", not both");
-    } else if (!list.is_array() || list.empty() ||
-               list.size() > static_cast<size_t>(kMaxTrainingArenas)) {
-      r.problem("arenas", "must be an array of 1 to " + std::to_string(kMaxTrainingArenas) +
-                              " arenas (names, arena objects or generators)");
-    } else {
-      const size_t before = pr.size();
-      ArenaSet set;
-      // index k runs over the fixed arenas (names, inline) first, then the generated ones
-      for (size_t i = 0; i < list.size(); ++i)
-        read_arena_entry(list[i], index("arenas", i), allow_arena_files, set, pr);
-      if (pr.size() == before) {
-        e.training = std::move(set);
-        e.sim.arena = e.training.at(0);
-        arena_ok = true;
-      }
+    } else if (arena_set_from_json(r.at("arenas"), "arenas", allow_arena_files, e.training, pr)) {
+      e.sim.arena = e.training.at(0);
+      arena_ok = true;
     }
   } else if (!r.has("arena")) {
     r.problem("arena", "is required (a built-in name or an arena object), or give \"arenas\"");
@@ -323,10 +338,7 @@ json job_to_json(const Experiment& e) {
   if (e.training.empty()) {
     j["arena"] = arena_to_json(e.sim.arena);
   } else {
-    json list = json::array();
-    for (const ArenaSpec& a : e.training.fixed) list.push_back(arena_to_json(a));
-    for (const RoomsParams& p : e.training.generated) list.push_back(arena_entry_json(p));
-    j["arenas"] = list;
+    j["arenas"] = arena_set_to_json(e.training);
   }
   j["swarm"] = {{"robots", e.sim.robots},
                 {"wheel_noise_fraction", e.sim.motors.wheel_noise_fraction},

@@ -23,6 +23,12 @@ Result<Experiment> job_from_json(const nlohmann::json& j, bool allow_arena_files
 // The fully resolved document: every field, the arena inline (round-trips through parse_job).
 nlohmann::json job_to_json(const Experiment& e);
 
+// A list of arenas as "arenas" takes it (built-in names, inline arena objects, generator
+// objects): false, with problems under `path`, when any entry is bad.
+bool arena_set_from_json(const nlohmann::json& list, const std::string& path,
+                         bool allow_arena_files, ArenaSet& out, Problems& problems);
+nlohmann::json arena_set_to_json(const ArenaSet& set);
+
 // The job presets shipped in configs/jobs, embedded at build time.
 const std::vector<EmbeddedFile>& builtin_job_files();
 // A preset name or a path to a .json file (as load_arena).

@@ -1,0 +1,82 @@
+// The held-out benchmark: a controller and the baselines on a fixed suite of arenas and seeds,
+// paired by (arena, seed) (the same start poses for every controller), with per-arena and
+// overall statistics and a paired test of the first controller against each of the others.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "swarm/evaluation.h"
+#include "swarm/statistics.h"
+
+namespace swarm {
+
+enum class BenchMetric { kCoverage, kOccupiedRecall, kConnected, kCoverageWhileConnected };
+constexpr BenchMetric kBenchMetrics[] = {BenchMetric::kCoverage, BenchMetric::kOccupiedRecall,
+                                         BenchMetric::kConnected,
+                                         BenchMetric::kCoverageWhileConnected};
+const char* metric_name(BenchMetric m);
+double metric_of(const TrialResult& r, BenchMetric m);
+
+// What a suite fixes: the arenas, the seeds, and the task (swarm size, length, comm range).
+struct BenchmarkSuite {
+  std::string name;
+  std::string description;
+  ArenaSet arenas;
+  std::vector<uint64_t> seeds;
+  int robots = 4;
+  int steps = 1000;
+  double rab_range_m = 0.0;  // 0: the controller's job's own
+};
+
+constexpr int kMaxSuiteSeeds = 100;
+
+Problems validate(const BenchmarkSuite& s);
+
+// The experiment a suite run uses: `base` (the genome's job: sensors, physics, mapping) in arena
+// `arena` with the suite's swarm size, steps and range.
+Experiment suite_experiment(const Experiment& base, const BenchmarkSuite& suite,
+                            const ArenaSpec& arena);
+
+struct Contender {
+  std::string name;  // "genome", "braitenberg", ...
+  // its controllers in a given experiment (a genome's network needs the swarm size and range)
+  std::function<ControllerFactory(const Experiment&)> controllers;
+};
+
+struct BenchmarkResults {
+  std::vector<std::string> contenders;
+  std::vector<std::string> arenas;  // names, in suite order
+  std::vector<uint64_t> seeds;
+  // runs[c][a * seeds.size() + s]
+  std::vector<std::vector<TrialResult>> runs;
+};
+
+// Runs every contender on every (arena, seed); `keep_going` (optional) is asked before each run
+// and stops the benchmark early (the results are then partial: check runs' sizes).
+BenchmarkResults run_benchmark(const Experiment& base, const BenchmarkSuite& suite,
+                               const std::vector<Contender>& contenders,
+                               const std::function<bool()>& keep_going = {});
+
+struct PairedComparison {
+  std::string against;  // the other contender
+  BenchMetric metric;
+  double mean_difference = 0.0;  // first - other, over all pairs
+  int wins = 0, losses = 0, ties = 0;
+  SignedRankResult wilcoxon;
+  double sign_p = 1.0;
+};
+
+struct BenchmarkSummary {
+  // [c][metric index]: over all runs; [c][a][metric index]: per arena
+  std::vector<std::vector<MeanStd>> overall;
+  std::vector<std::vector<std::vector<MeanStd>>> per_arena;
+  // the first contender against each other one, for every metric
+  std::vector<PairedComparison> comparisons;
+};
+
+BenchmarkSummary summarize(const BenchmarkResults& r);
+
+}  // namespace swarm

@@ -1,0 +1,138 @@
+#include "swarm/benchmark.h"
+
+#include <string>
+
+namespace swarm {
+
+const char* metric_name(BenchMetric m) {
+  switch (m) {
+    case BenchMetric::kCoverage:
+      return "coverage";
+    case BenchMetric::kOccupiedRecall:
+      return "occupied_recall";
+    case BenchMetric::kConnected:
+      return "connected_fraction";
+    case BenchMetric::kCoverageWhileConnected:
+      return "coverage_while_connected";
+  }
+  return "?";
+}
+
+double metric_of(const TrialResult& r, BenchMetric m) {
+  switch (m) {
+    case BenchMetric::kCoverage:
+      return r.map.coverage;
+    case BenchMetric::kOccupiedRecall:
+      return r.map.occupied_recall;
+    case BenchMetric::kConnected:
+      return r.connected_fraction;
+    case BenchMetric::kCoverageWhileConnected:
+      return r.coverage_while_connected;
+  }
+  return 0.0;
+}
+
+Problems validate(const BenchmarkSuite& s) {
+  Problems out;
+  if (s.arenas.empty()) out.push_back({"arenas", "must list at least one arena"});
+  if (s.arenas.size() > kMaxTrainingArenas)
+    out.push_back({"arenas", "at most " + std::to_string(kMaxTrainingArenas) + " arenas"});
+  for (size_t k = 0; k < s.arenas.generated.size(); ++k) {
+    Problems more = validate(s.arenas.generated[k]);
+    prefix_paths(more, "arenas[" + std::to_string(s.arenas.fixed.size() + k) + "]");
+    out.insert(out.end(), more.begin(), more.end());
+  }
+  if (s.seeds.empty() || s.seeds.size() > static_cast<size_t>(kMaxSuiteSeeds))
+    out.push_back({"seeds", "must list 1 to " + std::to_string(kMaxSuiteSeeds) + " seeds"});
+  if (s.robots < 1 || s.robots > kMaxRobots)
+    out.push_back({"robots", "must be in [1, " + std::to_string(kMaxRobots) + "]"});
+  if (s.steps < 1 || s.steps > kMaxSteps)
+    out.push_back({"steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
+  if (!(s.rab_range_m >= 0.0) || s.rab_range_m > 10.0)
+    out.push_back({"rab_range_m", "must be in [0, 10] (0: the controller's own)"});
+  return out;
+}
+
+Experiment suite_experiment(const Experiment& base, const BenchmarkSuite& suite,
+                            const ArenaSpec& arena) {
+  Experiment e = base;
+  e.sim.arena = arena;
+  e.training = {};
+  e.sim.start_poses.clear();
+  e.sim.robots = suite.robots;
+  e.steps = suite.steps;
+  e.sim.rab.enabled = true;
+  if (suite.rab_range_m > 0.0) e.sim.rab.range_m = suite.rab_range_m;
+  return e;
+}
+
+BenchmarkResults run_benchmark(const Experiment& base, const BenchmarkSuite& suite,
+                               const std::vector<Contender>& contenders,
+                               const std::function<bool()>& keep_going) {
+  BenchmarkResults out;
+  out.seeds = suite.seeds;
+  for (const Contender& c : contenders) out.contenders.push_back(c.name);
+  out.runs.resize(contenders.size());
+  for (int a = 0; a < suite.arenas.size(); ++a) {
+    const ArenaSpec arena = suite.arenas.at(a);
+    out.arenas.push_back(arena.name);
+    // one model per arena (its ground truth), shared by every contender and seed
+    const ExperimentModel model(suite_experiment(base, suite, arena));
+    for (size_t c = 0; c < contenders.size(); ++c) {
+      const ControllerFactory factory = contenders[c].controllers(model.experiment());
+      for (uint64_t seed : suite.seeds) {
+        if (keep_going && !keep_going()) return out;
+        TrialOutputs outputs;
+        outputs.map_metrics = true;
+        out.runs[c].push_back(run_trial(model, factory, seed, outputs));
+      }
+    }
+  }
+  return out;
+}
+
+BenchmarkSummary summarize(const BenchmarkResults& r) {
+  BenchmarkSummary s;
+  const size_t seeds = r.seeds.size();
+  for (size_t c = 0; c < r.runs.size(); ++c) {
+    std::vector<MeanStd> overall;
+    std::vector<std::vector<MeanStd>> arenas(r.arenas.size());
+    for (BenchMetric m : kBenchMetrics) {
+      std::vector<double> all;
+      for (size_t a = 0; a < r.arenas.size(); ++a) {
+        std::vector<double> v;
+        for (size_t k = a * seeds; k < (a + 1) * seeds && k < r.runs[c].size(); ++k)
+          v.push_back(metric_of(r.runs[c][k], m));
+        all.insert(all.end(), v.begin(), v.end());
+        arenas[a].push_back(mean_std(v));
+      }
+      overall.push_back(mean_std(all));
+    }
+    s.overall.push_back(overall);
+    s.per_arena.push_back(arenas);
+  }
+  for (size_t c = 1; c < r.runs.size(); ++c)
+    for (BenchMetric m : kBenchMetrics) {
+      PairedComparison p;
+      p.against = r.contenders[c];
+      p.metric = m;
+      std::vector<double> d;
+      const size_t n = std::min(r.runs[0].size(), r.runs[c].size());
+      for (size_t k = 0; k < n; ++k) d.push_back(metric_of(r.runs[0][k], m) - metric_of(r.runs[c][k], m));
+      p.mean_difference = mean_std(d).mean;
+      for (double x : d) {
+        if (x > 1e-12)
+          ++p.wins;
+        else if (x < -1e-12)
+          ++p.losses;
+        else
+          ++p.ties;
+      }
+      p.wilcoxon = wilcoxon_signed_rank(d);
+      p.sign_p = sign_test_p(p.wins, p.losses);
+      s.comparisons.push_back(p);
+    }
+  return s;
+}
+
+}  // namespace swarm

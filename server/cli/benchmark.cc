@@ -1,0 +1,103 @@
+// `swarmmap benchmark`: a genome (or a baseline) against the baselines on a held-out suite.
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "config/genome_json.h"
+#include "config/job_json.h"
+#include "config/suite_json.h"
+#include "jobs/benchmark_report.h"
+#include "swarm/benchmark.h"
+
+namespace swarm::cli {
+
+namespace {
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+Contender baseline_contender(const std::string& name) {
+  return {name, [name](const Experiment& e) {
+            return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m,
+                                        e.sim.physics.control_period_s);
+          }};
+}
+
+}  // namespace
+
+int benchmark_main(const std::vector<std::string>& argv) {
+  std::vector<std::string> rest = argv;
+  std::string genome_path;
+  if (!rest.empty() && rest[0].rfind("--", 0) != 0) {
+    genome_path = rest[0];
+    rest.erase(rest.begin());
+  }
+  const Args args(rest, {"suite", "baselines", "controller", "job", "json"}, {"quiet"});
+  Experiment base;
+  std::vector<Contender> contenders;
+  if (!genome_path.empty()) {
+    if (args.has("controller")) throw UsageError("give either GENOME.json or --controller");
+    auto g = config::load_genome(genome_path);
+    if (!g.ok()) {
+      std::string msg = genome_path + ":";
+      for (const auto& p : g.problems) msg += "\n  " + to_string(p);
+      throw UsageError(msg);
+    }
+    base = g.value.job;
+    const Genome genes = g.value.genes;
+    contenders.push_back(
+        {"genome", [genes](const Experiment& e) { return genome_controllers(e, genes); }});
+  } else {
+    const std::string name = args.required("controller");
+    if (!is_baseline(name))
+      throw UsageError("--controller: expected braitenberg, random or cohesive, got '" + name +
+                       "'");
+    auto job = config::load_job(args.str("job", "explore"));
+    if (!job.ok()) throw UsageError("--job: " + to_string(job.problems.front()));
+    base = job.value;
+    contenders.push_back(baseline_contender(name));
+  }
+  for (const std::string& b : split_names(args.str("baselines", "braitenberg,random,cohesive"))) {
+    if (!is_baseline(b))
+      throw UsageError("--baselines: '" + b + "' is not one of braitenberg, random, cohesive");
+    if (b != contenders.front().name) contenders.push_back(baseline_contender(b));
+  }
+  auto suite = config::load_suite(args.str("suite", "heldout"));
+  if (!suite.ok()) {
+    std::string msg = "--suite:";
+    for (const auto& p : suite.problems) msg += "\n  " + to_string(p);
+    throw UsageError(msg);
+  }
+  for (int a = 0; a < suite.value.arenas.size(); ++a)
+    for (Problem p : validate(suite_experiment(base, suite.value, suite.value.arenas.at(a))))
+      throw UsageError("suite arena " + suite.value.arenas.at(a).name + ": " + to_string(p));
+
+  const BenchmarkResults results = run_benchmark(base, suite.value, contenders);
+  const BenchmarkSummary summary = summarize(results);
+  if (args.has("json")) {
+    std::ofstream out(args.str("json", ""));
+    nlohmann::json doc = jobs::benchmark_json(results, summary);
+    doc["suite"] = config::suite_to_json(suite.value);
+    if (!genome_path.empty()) doc["genome"] = genome_path;
+    out << doc.dump(1) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + args.str("json", ""));
+  }
+  if (!args.flag("quiet")) {
+    std::printf("suite %s: %d arenas x %zu seeds, %d robots, %d steps\n",
+                suite.value.name.c_str(), suite.value.arenas.size(), suite.value.seeds.size(),
+                suite.value.robots, suite.value.steps);
+    std::fputs(jobs::benchmark_text(results, summary).c_str(), stdout);
+  }
+  return kExitOk;
+}
+
+}  // namespace swarm::cli

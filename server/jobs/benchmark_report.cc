@@ -1,0 +1,113 @@
+#include "jobs/benchmark_report.h"
+
+#include <cstdarg>
+#include <cstdio>
+
+namespace swarm::jobs {
+
+namespace {
+
+nlohmann::json mean_std_json(const MeanStd& m) {
+  return {{"mean", m.mean}, {"std", m.std}, {"n", m.n}};
+}
+
+nlohmann::json metrics_json(const std::vector<MeanStd>& v) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t k = 0; k < v.size(); ++k) j[metric_name(kBenchMetrics[k])] = mean_std_json(v[k]);
+  return j;
+}
+
+std::string cell(const MeanStd& m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f +- %.3f", m.mean, m.std);
+  return buf;
+}
+
+std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* f, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(buf, sizeof buf, f, ap);
+  va_end(ap);
+  return buf;
+}
+
+}  // namespace
+
+nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary& s) {
+  nlohmann::json overall = nlohmann::json::object();
+  for (size_t c = 0; c < r.contenders.size(); ++c)
+    overall[r.contenders[c]] = metrics_json(s.overall[c]);
+  nlohmann::json per_arena = nlohmann::json::array();
+  for (size_t a = 0; a < r.arenas.size(); ++a) {
+    nlohmann::json row = {{"arena", r.arenas[a]}};
+    for (size_t c = 0; c < r.contenders.size(); ++c)
+      row[r.contenders[c]] = metrics_json(s.per_arena[c][a]);
+    per_arena.push_back(row);
+  }
+  nlohmann::json comparisons = nlohmann::json::array();
+  for (const PairedComparison& p : s.comparisons)
+    comparisons.push_back({{"contender", r.contenders.front()},
+                           {"against", p.against},
+                           {"metric", metric_name(p.metric)},
+                           {"mean_difference", p.mean_difference},
+                           {"wins", p.wins},
+                           {"losses", p.losses},
+                           {"ties", p.ties},
+                           {"wilcoxon",
+                            {{"n", p.wilcoxon.n},
+                             {"w_plus", p.wilcoxon.w_plus},
+                             {"w_minus", p.wilcoxon.w_minus},
+                             {"p_two_sided", p.wilcoxon.p_two_sided}}},
+                           {"sign_test_p", p.sign_p}});
+  nlohmann::json runs = nlohmann::json::array();
+  const size_t seeds = r.seeds.size();
+  for (size_t c = 0; c < r.contenders.size(); ++c)
+    for (size_t k = 0; k < r.runs[c].size(); ++k) {
+      const TrialResult& t = r.runs[c][k];
+      nlohmann::json run = {{"contender", r.contenders[c]},
+                            {"arena", r.arenas[k / seeds]},
+                            {"seed", r.seeds[k % seeds]},
+                            {"failure", failure_name(t.failure)}};
+      for (BenchMetric m : kBenchMetrics) run[metric_name(m)] = metric_of(t, m);
+      runs.push_back(run);
+    }
+  return {{"contenders", r.contenders}, {"arenas", r.arenas},         {"seeds", r.seeds},
+          {"overall", overall},         {"per_arena", per_arena},     {"comparisons", comparisons},
+          {"runs", runs}};
+}
+
+std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s) {
+  std::string out;
+  for (size_t k = 0; k < std::size(kBenchMetrics); ++k) {
+    out += fmt("\n%s (mean +- std over %zu seeds)\n", metric_name(kBenchMetrics[k]),
+               r.seeds.size());
+    out += fmt("  %-18s", "arena");
+    for (const auto& c : r.contenders) out += fmt(" %17s", c.c_str());
+    out += "\n";
+    for (size_t a = 0; a < r.arenas.size(); ++a) {
+      out += fmt("  %-18s", r.arenas[a].c_str());
+      for (size_t c = 0; c < r.contenders.size(); ++c)
+        out += fmt(" %17s", cell(s.per_arena[c][a][k]).c_str());
+      out += "\n";
+    }
+    out += fmt("  %-18s", "overall");
+    for (size_t c = 0; c < r.contenders.size(); ++c)
+      out += fmt(" %17s", cell(s.overall[c][k]).c_str());
+    out += "\n";
+  }
+  if (!s.comparisons.empty()) {
+    out += fmt("\npaired: %s against each, over arenas x seeds (two-sided exact p)\n",
+               r.contenders.front().c_str());
+    out += fmt("  %-12s %-26s %10s %12s %12s %12s\n", "against", "metric", "mean diff",
+               "wins/losses", "Wilcoxon p", "sign test p");
+    for (const PairedComparison& p : s.comparisons)
+      out += fmt("  %-12s %-26s %+10.4f %5d/%-6d %12.3g %12.3g\n", p.against.c_str(),
+                 metric_name(p.metric), p.mean_difference, p.wins, p.losses,
+                 p.wilcoxon.p_two_sided, p.sign_p);
+  }
+  return out;
+}
+
+}  // namespace swarm::jobs
