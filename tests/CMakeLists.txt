@@ -13,6 +13,7 @@ endfunction()
 
 swarm_test(engine_tests
   engine/arena_test.cc
+  engine/benchmark_test.cc
   engine/bullet_world_test.cc
   engine/controller_test.cc
   engine/determinism_test.cc
@@ -38,6 +39,7 @@ swarm_test(server_tests
   server/arena_json_test.cc
   server/cli_test.cc
   server/job_json_test.cc
+  server/suite_json_test.cc
   server/json_reader_test.cc
   server/render_test.cc
   server/server_json_test.cc

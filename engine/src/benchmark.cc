@@ -118,7 +118,8 @@ BenchmarkSummary summarize(const BenchmarkResults& r) {
       p.metric = m;
       std::vector<double> d;
       const size_t n = std::min(r.runs[0].size(), r.runs[c].size());
-      for (size_t k = 0; k < n; ++k) d.push_back(metric_of(r.runs[0][k], m) - metric_of(r.runs[c][k], m));
+      for (size_t k = 0; k < n; ++k)
+        d.push_back(metric_of(r.runs[0][k], m) - metric_of(r.runs[c][k], m));
       p.mean_difference = mean_std(d).mean;
       for (double x : d) {
         if (x > 1e-12)

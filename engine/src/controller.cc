@@ -65,10 +65,11 @@ WheelCommand RandomWalkController::act(const SensorFrame& f) {
   return {v, v};
 }
 
-CohesiveController::CohesiveController(const EpuckParams& epuck, double rab_range_m,
+CohesiveController::CohesiveController(const EpuckParams& epuck, double rab_range_m, int robots,
                                        double control_period_s, CohesiveParams params)
     : epuck_(epuck),
       range_m_(rab_range_m),
+      needed_(robots / 2),  // ceil((n - 1) / 2)
       dt_s_(control_period_s),
       p_(params),
       avoid_(epuck, params.avoid) {}
@@ -92,20 +93,25 @@ void CohesiveController::turned(const WheelCommand& c) {
 WheelCommand CohesiveController::act(const SensorFrame& f) {
   const WheelCommand avoid = avoid_.act(f);  // (keeps its turn state up to date)
   const auto& ir = f.ir_raw;
-  const double front = std::max({ir[0], ir[1], ir[6], ir[7]});
+  const bool clear = std::max({ir[0], ir[1], ir[6], ir[7]}) <= p_.avoid.turn_threshold_raw;
   WheelCommand out = avoid;
   if (!f.rab.empty()) {
-    double nearest = f.rab.front().range_m, cx = 0.0, cy = 0.0;
+    double cx = 0.0, cy = 0.0;
+    ranges_.clear();
     for (const RabMessage& m : f.rab) {
-      nearest = std::min(nearest, m.range_m);
+      ranges_.push_back(m.range_m);
       cx += m.range_m * std::cos(m.bearing_rad);
       cy += m.range_m * std::sin(m.bearing_rad);
     }
     heard_ever_ = true;
     last_bearing_rad_ = std::atan2(cy, cx);
-    if (front <= p_.avoid.turn_threshold_raw && nearest > p_.weak_fraction * range_m_)
-      out = steer_to(last_bearing_rad_);
-  } else if (heard_ever_ && front <= p_.avoid.turn_threshold_raw) {
+    bool weak = static_cast<int>(ranges_.size()) < needed_;
+    if (!weak && needed_ > 0) {
+      std::nth_element(ranges_.begin(), ranges_.begin() + (needed_ - 1), ranges_.end());
+      weak = ranges_[needed_ - 1] > p_.weak_fraction * range_m_;
+    }
+    if (clear && weak) out = steer_to(last_bearing_rad_);
+  } else if (heard_ever_ && clear && needed_ > 0) {
     out = steer_to(last_bearing_rad_);
   }
   turned(out);
@@ -129,10 +135,11 @@ ControllerFactory random_walk_controllers(const EpuckParams& epuck, double contr
   };
 }
 
-ControllerFactory cohesive_controllers(const EpuckParams& epuck, double rab_range_m,
+ControllerFactory cohesive_controllers(const EpuckParams& epuck, double rab_range_m, int robots,
                                        double control_period_s, CohesiveParams params) {
   return [=](int, uint64_t) {
-    return std::make_unique<CohesiveController>(epuck, rab_range_m, control_period_s, params);
+    return std::make_unique<CohesiveController>(epuck, rab_range_m, robots, control_period_s,
+                                                params);
   };
 }
 
@@ -143,10 +150,10 @@ bool is_baseline(const std::string& name) {
 }
 
 ControllerFactory baseline_controllers(const std::string& name, const EpuckParams& epuck,
-                                       double rab_range_m, double control_period_s) {
+                                       double rab_range_m, int robots, double control_period_s) {
   if (name == "braitenberg") return braitenberg_controllers(epuck);
   if (name == "random") return random_walk_controllers(epuck, control_period_s);
-  if (name == "cohesive") return cohesive_controllers(epuck, rab_range_m, control_period_s);
+  if (name == "cohesive") return cohesive_controllers(epuck, rab_range_m, robots, control_period_s);
   return nullptr;
 }
 

@@ -27,7 +27,7 @@ std::vector<std::string> split_names(const std::string& text) {
 
 Contender baseline_contender(const std::string& name) {
   return {name, [name](const Experiment& e) {
-            return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m,
+            return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
                                         e.sim.physics.control_period_s);
           }};
 }
@@ -92,9 +92,9 @@ int benchmark_main(const std::vector<std::string>& argv) {
     if (!out) throw std::runtime_error("cannot write " + args.str("json", ""));
   }
   if (!args.flag("quiet")) {
-    std::printf("suite %s: %d arenas x %zu seeds, %d robots, %d steps\n",
-                suite.value.name.c_str(), suite.value.arenas.size(), suite.value.seeds.size(),
-                suite.value.robots, suite.value.steps);
+    std::printf("suite %s: %d arenas x %zu seeds, %d robots, %d steps\n", suite.value.name.c_str(),
+                suite.value.arenas.size(), suite.value.seeds.size(), suite.value.robots,
+                suite.value.steps);
     std::fputs(jobs::benchmark_text(results, summary).c_str(), stdout);
   }
   return kExitOk;

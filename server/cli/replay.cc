@@ -44,9 +44,7 @@ int replay_main(const std::vector<std::string>& argv) {
     if (!job.ok()) throw UsageError("--job: " + to_string(job.problems.front()));
     e = job.value;
     controller_name = args.required("controller");
-    factory = baseline_controllers(controller_name, e.sim.epuck, e.sim.rab.range_m,
-                                   e.sim.physics.control_period_s);
-    if (!factory)
+    if (!is_baseline(controller_name))
       throw UsageError("--controller: expected braitenberg, random or cohesive, got '" +
                        controller_name + "'");
   }
@@ -58,6 +56,9 @@ int replay_main(const std::vector<std::string>& argv) {
   e.steps = static_cast<int>(args.integer("steps", e.steps, 1, kMaxSteps));
   const auto seeds = args.integer_list("seeds", {1}, 0, INT64_MAX, 1000);
   for (Problem p : validate(e)) throw UsageError(to_string(p));
+  if (!factory)  // a baseline, for the swarm as it now is
+    factory = baseline_controllers(controller_name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
+                                   e.sim.physics.control_period_s);
 
   const std::filesystem::path dir(args.required("out"));
   std::error_code ec;

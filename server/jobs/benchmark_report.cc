@@ -73,16 +73,20 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
       for (BenchMetric m : kBenchMetrics) run[metric_name(m)] = metric_of(t, m);
       runs.push_back(run);
     }
-  return {{"contenders", r.contenders}, {"arenas", r.arenas},         {"seeds", r.seeds},
-          {"overall", overall},         {"per_arena", per_arena},     {"comparisons", comparisons},
+  return {{"contenders", r.contenders},
+          {"arenas", r.arenas},
+          {"seeds", r.seeds},
+          {"overall", overall},
+          {"per_arena", per_arena},
+          {"comparisons", comparisons},
           {"runs", runs}};
 }
 
 std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s) {
   std::string out;
   for (size_t k = 0; k < std::size(kBenchMetrics); ++k) {
-    out += fmt("\n%s (mean +- std over %zu seeds)\n", metric_name(kBenchMetrics[k]),
-               r.seeds.size());
+    out +=
+        fmt("\n%s (mean +- std over %zu seeds)\n", metric_name(kBenchMetrics[k]), r.seeds.size());
     out += fmt("  %-18s", "arena");
     for (const auto& c : r.contenders) out += fmt(" %17s", c.c_str());
     out += "\n";
@@ -104,8 +108,8 @@ std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s)
                "wins/losses", "Wilcoxon p", "sign test p");
     for (const PairedComparison& p : s.comparisons)
       out += fmt("  %-12s %-26s %+10.4f %5d/%-6d %12.3g %12.3g\n", p.against.c_str(),
-                 metric_name(p.metric), p.mean_difference, p.wins, p.losses,
-                 p.wilcoxon.p_two_sided, p.sign_p);
+                 metric_name(p.metric), p.mean_difference, p.wins, p.losses, p.wilcoxon.p_two_sided,
+                 p.sign_p);
   }
   return out;
 }

@@ -23,7 +23,7 @@ struct ReplayStopped : std::runtime_error {
 
 ControllerFactory controllers_for(const config::ReplayRequest& q, const Experiment& e) {
   if (is_baseline(q.controller))
-    return baseline_controllers(q.controller, e.sim.epuck, e.sim.rab.range_m,
+    return baseline_controllers(q.controller, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
                                 e.sim.physics.control_period_s);
   return genome_controllers(e, q.genome->genes);
 }

@@ -130,14 +130,14 @@ TEST(Cohesive, StaysInRangeOfATeamMateWhereBraitenbergLeaves) {
       away_from_a_still_mate(braitenberg_controllers(ep), 600);
   EXPECT_GT(braitenberg_far, 0.9);  // it drives off to the walls
   const auto [cohesive_far, cohesive_path] =
-      away_from_a_still_mate(cohesive_controllers(ep, 0.6, 0.1), 600);
+      away_from_a_still_mate(cohesive_controllers(ep, 0.6, 2, 0.1), 600);
   EXPECT_LT(cohesive_far, 0.6);   // never out of range
   EXPECT_GT(cohesive_path, 1.0);  // and it keeps moving (60 s at up to 0.1 m/s)
 }
 
 TEST(Cohesive, TurnsTowardWhereItLastHeardItsTeam) {
   const EpuckParams ep;
-  CohesiveController c(ep, 0.6, 0.1);
+  CohesiveController c(ep, 0.6, 2, 0.1);
   SensorFrame f = clear_frame();
   f.rab = {{1, 0.5, kPi / 2}};  // weak link, team-mate to the left
   WheelCommand w = c.act(f);
@@ -146,7 +146,7 @@ TEST(Cohesive, TurnsTowardWhereItLastHeardItsTeam) {
   w = c.act(f);
   EXPECT_GT(w.right_rad_s, w.left_rad_s);
   // a strong link: explores straight ahead as Braitenberg does
-  CohesiveController d(ep, 0.6, 0.1);
+  CohesiveController d(ep, 0.6, 2, 0.1);
   f.rab = {{1, 0.2, kPi / 2}};
   w = d.act(f);
   EXPECT_EQ(w, BraitenbergController(ep).act(f));

@@ -14,7 +14,7 @@ using swarm::testing::all_problems;
 using swarm::testing::has_problem;
 
 TEST(JobJson, PresetsAreValidAndMatchTheReport) {
-  for (const char* name : {"report", "coverage", "quick"}) {
+  for (const char* name : {"report", "coverage", "quick", "explore"}) {
     auto j = load_job(name);
     ASSERT_TRUE(j.ok()) << name << ": " << all_problems(j.problems);
   }
@@ -42,6 +42,67 @@ TEST(JobJson, ResolvedDocumentRoundTrips) {
   ASSERT_TRUE(back.ok()) << all_problems(back.problems);
   EXPECT_EQ(job_to_json(back.value), doc);
   EXPECT_EQ(spec_hash(back.value), spec_hash(e));
+}
+
+TEST(JobJson, ExploreUsesTheNewControllerFitnessAndArenas) {
+  const Experiment e = load_job("explore").value;
+  EXPECT_EQ(e.network.type, NetworkType::kElman);
+  EXPECT_TRUE(e.network.rab_inputs);
+  EXPECT_EQ(e.network.inputs, 13);
+  EXPECT_EQ(weight_count(e.network), (13 + 6 + 1) * 6 + 7 * 4);
+  EXPECT_EQ(e.fitness.kind, FitnessKind::kExploration);
+  ASSERT_EQ(e.training.fixed.size(), 1u);
+  ASSERT_EQ(e.training.generated.size(), 1u);
+  EXPECT_EQ(e.training.generated[0].seed, 1000u);
+  EXPECT_EQ(e.sim.arena.name, "environment_1");  // the first, for pictures
+  // the resolved document round-trips, generator entries and all
+  const auto doc = job_to_json(e);
+  EXPECT_TRUE(doc.contains("arenas"));
+  EXPECT_FALSE(doc.contains("arena"));
+  auto back = job_from_json(doc);
+  ASSERT_TRUE(back.ok()) << all_problems(back.problems);
+  EXPECT_EQ(job_to_json(back.value), doc);
+  EXPECT_EQ(back.value.training.size(), 41);
+}
+
+TEST(JobJson, OldSpecsKeepTheirText) {
+  // fields added later are written only when used, so older genomes keep their spec_hash
+  const auto doc = job_to_json(load_job("report").value);
+  EXPECT_FALSE(doc["controller"].contains("rab_inputs"));
+  EXPECT_EQ(doc["controller"]["type"], "feedforward");
+  EXPECT_TRUE(doc.contains("arena"));
+  EXPECT_FALSE(doc.contains("arenas"));
+}
+
+TEST(JobJson, NewFieldsAreCheckedByPath) {
+  auto r = parse_job(R"({
+    "schema_version": 1, "arena": "environment_1", "arenas": ["environment_1"],
+    "sensors": {"rab": {"enabled": false}},
+    "controller": {"type": "lstm", "rab_inputs": true},
+    "fitness": {"name": "exploration"}
+  })");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(has_problem(r.problems, "arena", "not both")) << all_problems(r.problems);
+  EXPECT_TRUE(has_problem(r.problems, "controller.type", "elman")) << all_problems(r.problems);
+  auto g = parse_job(R"({
+    "schema_version": 1,
+    "arenas": ["environment_1", "/etc/passwd", {"generator": "mazes", "seed": 1},
+               {"generator": "rooms", "seed": 3, "count": 0, "door_m": [0.01, 0.2]}]
+  })",
+                     false);
+  ASSERT_FALSE(g.ok());
+  EXPECT_TRUE(has_problem(g.problems, "arenas[1]", "built-in")) << all_problems(g.problems);
+  EXPECT_TRUE(has_problem(g.problems, "arenas[2].generator", "rooms")) << all_problems(g.problems);
+  EXPECT_TRUE(has_problem(g.problems, "arenas[3].count", "")) << all_problems(g.problems);
+  EXPECT_TRUE(has_problem(g.problems, "arenas[3].door_m", "")) << all_problems(g.problems);
+  auto e = parse_job(R"({"schema_version": 1, "arena": "environment_1",
+                         "sensors": {"rab": {"enabled": false}},
+                         "controller": {"type": "elman", "hidden": 0, "rab_inputs": true},
+                         "fitness": {"name": "exploration"}})");
+  ASSERT_FALSE(e.ok());
+  EXPECT_TRUE(has_problem(e.problems, "controller.hidden", "elman")) << all_problems(e.problems);
+  EXPECT_TRUE(has_problem(e.problems, "controller.rab_inputs", "R&B")) << all_problems(e.problems);
+  EXPECT_TRUE(has_problem(e.problems, "fitness.name", "R&B")) << all_problems(e.problems);
 }
 
 TEST(JobJson, RejectsEveryProblemByPath) {

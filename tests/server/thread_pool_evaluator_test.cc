@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <set>
 
 #include "config/job_json.h"
 #include "swarm/evolution.h"
@@ -53,6 +54,64 @@ TEST(ThreadPoolEvaluator, SameResultsWithOneOrTwoThreadsAndAcrossRuns) {
   Experiment other = e;
   other.seed = 2;
   EXPECT_NE(evolution_hash(other, 2), one);
+}
+
+// The explore preset cut down: Elman network with R&B inputs, exploration fitness, trials in
+// arenas drawn from environment_1 and generated rooms.
+Experiment mini_explore() {
+  Experiment e = config::load_job("explore").value;
+  e.ga.population = 6;
+  e.ga.elite = 2;
+  e.trials = 3;
+  e.steps = 60;
+  e.generations = 3;
+  return e;
+}
+
+TEST(ThreadPoolEvaluator, ExploreIsTheSameWhateverTheThreads) {
+  const Experiment e = mini_explore();
+  std::vector<GenerationStats> stats;
+  const uint64_t one = evolution_hash(e, 1, &stats);
+  EXPECT_EQ(evolution_hash(e, 2), one);
+  EXPECT_EQ(evolution_hash(e, 3), one);
+  // the trials really ran in several arenas, the same for every genome of a generation
+  std::set<int> arenas;
+  for (const GenerationStats& g : stats)
+    for (size_t t = 0; t < g.best_result.trials.size(); ++t) {
+      EXPECT_EQ(g.best_result.trials[t].arena, trial_arena(e, g.generation, static_cast<int>(t)));
+      arenas.insert(g.best_result.trials[t].arena);
+    }
+  EXPECT_GT(arenas.size(), 3u);
+  EXPECT_GT(stats.back().best, 0.0);
+}
+
+TEST(Evaluation, TrialArenasComeFromIdentities) {
+  const Experiment e = config::load_job("explore").value;
+  ASSERT_EQ(e.training.size(), 41);
+  std::set<int> seen;
+  for (int g = 0; g < 20; ++g)
+    for (int t = 0; t < 6; ++t) {
+      const int a = trial_arena(e, g, t);
+      ASSERT_GE(a, 0);
+      ASSERT_LT(a, 41);
+      EXPECT_EQ(trial_arena(e, g, t), a);
+      seen.insert(a);
+    }
+  EXPECT_GT(seen.size(), 30u);  // 120 draws reach most of the 41
+  Experiment other = e;
+  other.seed = 2;
+  int same = 0;
+  for (int t = 0; t < 40; ++t) same += trial_arena(other, 0, t) == trial_arena(e, 0, t);
+  EXPECT_LT(same, 10);
+  // one arena: always 0
+  EXPECT_EQ(trial_arena(config::load_job("quick").value, 5, 3), 0);
+  // the model holds every arena with its own ground truth
+  const ExperimentModel m(e);
+  ASSERT_EQ(m.num_arenas(), 41);
+  EXPECT_EQ(m.arena(0).name, "environment_1");
+  EXPECT_EQ(m.arena(1).name, "rooms-1000-0");
+  EXPECT_NE(m.truth(1).size(), 0u);
+  EXPECT_EQ(trial_arena_spec(e, 0, 0).name, m.arena(trial_arena(e, 0, 0)).name);
 }
 
 TEST(ThreadPoolEvaluator, GoldenEvolutionHash) {

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "swarm/epuck.h"
 #include "swarm/rng.h"
@@ -84,21 +85,23 @@ class RandomWalkController final : public Controller {
 
 struct CohesiveParams {
   BraitenbergParams avoid;             // obstacle avoidance, as the Braitenberg baseline
-  double weak_fraction = 0.7;          // of the R&B range: a nearest team-mate beyond it pulls
+  double weak_fraction = 0.7;          // of the R&B range: a link beyond it is weak
   double return_speed_fraction = 0.5;  // forward speed while steering back, fraction of max
   double steer_gain = 0.8;             // wheel difference at full steering, fraction of max
   double steer_full_rad = kPi / 2;     // a bearing this far off gives full steering
 };
 
 // The hand-written explorer that stays connected: Braitenberg obstacle avoidance, plus R&B
-// cohesion. When the nearest team-mate heard is farther than weak_fraction x the R&B range, it
-// steers toward the centroid of the team-mates it hears; when it hears none, toward where it
-// last heard them (that bearing turned by its own rotation since, from its wheel commands).
-// Otherwise it explores as Braitenberg does. Obstacles always come first.
+// cohesion. Each robot keeps at least k = ceil((n - 1) / 2) team-mates within weak_fraction x
+// the R&B range (n robots): when every robot hears k or more, the comm graph is connected (two
+// components would each need more than k members). With fewer heard, or the k-th nearest
+// farther than that, it steers toward the centroid of those it hears, or, hearing none, toward
+// where it last heard them (that bearing turned by its own rotation since, from its wheel
+// commands). Otherwise it explores as Braitenberg does. Obstacles always come first.
 class CohesiveController final : public Controller {
  public:
-  CohesiveController(const EpuckParams& epuck, double rab_range_m, double control_period_s,
-                     CohesiveParams params = {});
+  CohesiveController(const EpuckParams& epuck, double rab_range_m, int robots,
+                     double control_period_s, CohesiveParams params = {});
   WheelCommand act(const SensorFrame& frame) override;
 
  private:
@@ -107,11 +110,13 @@ class CohesiveController final : public Controller {
 
   EpuckParams epuck_;
   double range_m_;
+  int needed_;  // k
   double dt_s_;
   CohesiveParams p_;
   BraitenbergController avoid_;
   bool heard_ever_ = false;
   double last_bearing_rad_ = 0.0;  // of the team-mates' centroid, in the robot's frame
+  std::vector<double> ranges_;     // scratch
 };
 
 // Factories for the built-in controllers, one instance per robot.
@@ -119,14 +124,15 @@ ControllerFactory constant_controllers(WheelCommand command);
 ControllerFactory braitenberg_controllers(const EpuckParams& epuck, BraitenbergParams params = {});
 ControllerFactory random_walk_controllers(const EpuckParams& epuck, double control_period_s,
                                           RandomWalkParams params = {});
-ControllerFactory cohesive_controllers(const EpuckParams& epuck, double rab_range_m,
+ControllerFactory cohesive_controllers(const EpuckParams& epuck, double rab_range_m, int robots,
                                        double control_period_s, CohesiveParams params = {});
 
 // The hand-written baselines every benchmark compares with.
 constexpr const char* kBaselineNames[] = {"braitenberg", "random", "cohesive"};
 bool is_baseline(const std::string& name);
-// The baseline's controllers for robots with these parameters (null for an unknown name).
+// The baseline's controllers for a swarm of `robots` with these parameters (null for an unknown
+// name).
 ControllerFactory baseline_controllers(const std::string& name, const EpuckParams& epuck,
-                                       double rab_range_m, double control_period_s);
+                                       double rab_range_m, int robots, double control_period_s);
 
 }  // namespace swarm
