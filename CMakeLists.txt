@@ -40,6 +40,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)  # the store deflates recorded maps
 find_package(CycloneDDS REQUIRED)  # with idlc_generate() (needs cyclonedds-tools)
+find_package(pagmo REQUIRED)  # CMA-ES and xNES (libpagmo-dev; pulls Boost and Eigen)
 
 add_subdirectory(engine)
 add_subdirectory(server)

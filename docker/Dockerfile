@@ -24,7 +24,8 @@ ENV DEBIAN_FRONTEND=noninteractive
 # runtime libraries only
 RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
-      libbullet3.24 libpng16-16 libsqlite3-0 libcpp-httplib0.11 libddsc0debian libosmesa6 curl \
+      libbullet3.24 libpng16-16 libsqlite3-0 libcpp-httplib0.11 libddsc0debian libosmesa6 \
+      libpagmo8 libboost-serialization1.74.0 libtbb12 curl \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --create-home --home-dir /data swarmmap
 COPY --from=build /src/build/swarmmap /src/build/swarmmapd /usr/local/bin/

@@ -16,6 +16,8 @@ add_library(swarm_engine STATIC
   src/map_metrics.cc
   src/mapper.cc
   src/occupancy_grid.cc
+  src/optimizer.cc
+  src/pagmo_optimizer.cc
   src/neural_network.cc
   src/ray_caster.cc
   src/rng.cc
@@ -26,6 +28,6 @@ add_library(swarm_engine STATIC
   src/uniform_grid.cc
 )
 target_include_directories(swarm_engine PUBLIC include)
-target_link_libraries(swarm_engine PRIVATE PkgConfig::BULLET)
+target_link_libraries(swarm_engine PRIVATE PkgConfig::BULLET Pagmo::pagmo)
 # bit-identical results need the same arithmetic: no fused multiply-add contraction
 target_compile_options(swarm_engine PRIVATE -ffp-contract=off)

@@ -17,6 +17,8 @@ swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc builtin_job_files
             ${PROJECT_SOURCE_DIR}/configs/jobs/*.json)
 swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_suites.cc builtin_suite_files
             ${PROJECT_SOURCE_DIR}/configs/suites/*.json)
+swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_genomes.cc builtin_genome_files
+            ${PROJECT_SOURCE_DIR}/configs/genomes/*.json)
 
 add_library(swarm_config STATIC
   config/arena_json.cc
@@ -30,6 +32,7 @@ add_library(swarm_config STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_arenas.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_suites.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_genomes.cc
 )
 target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_config PUBLIC swarm_engine nlohmann_json::nlohmann_json)

@@ -25,6 +25,7 @@ swarm_test(engine_tests
   engine/map_metrics_test.cc
   engine/mapper_test.cc
   engine/neural_network_test.cc
+  engine/optimizer_test.cc
   engine/geometry_test.cc
   engine/ray_caster_test.cc
   engine/rng_test.cc
@@ -40,6 +41,7 @@ swarm_test(server_tests
   server/cli_test.cc
   server/job_json_test.cc
   server/suite_json_test.cc
+  server/shipped_genomes_test.cc
   server/json_reader_test.cc
   server/render_test.cc
   server/server_json_test.cc

@@ -1,5 +1,6 @@
 #include "swarm/evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -19,7 +20,14 @@ Problems validate(const Experiment& e) {
   add_prefixed(out, validate(e.network), "controller");
   if (e.network.rab_inputs && !e.sim.rab.enabled)
     out.push_back({"controller.rab_inputs", "needs R&B (sensors.rab.enabled)"});
-  add_prefixed(out, validate(e.ga), "evolution");
+  // the elite and the rates are the GA's: other optimisers use only the population size
+  Problems ga = validate(e.ga);
+  if (e.optimizer.algorithm != Algorithm::kGa)
+    ga.erase(std::remove_if(ga.begin(), ga.end(),
+                            [](const Problem& p) { return p.path != "population"; }),
+             ga.end());
+  add_prefixed(out, ga, "evolution");
+  add_prefixed(out, validate(e.optimizer, e.ga), "evolution");
   if (e.generations < 1 || e.generations > kMaxGenerations)
     out.push_back(
         {"evolution.generations", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});

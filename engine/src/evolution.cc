@@ -6,18 +6,32 @@ namespace swarm {
 
 Evolution::Evolution(const Experiment& e) : Evolution(std::make_shared<ExperimentModel>(e)) {}
 
-Evolution::Evolution(const Experiment& e, int generation, std::vector<Genome> population)
-    : Evolution(std::make_shared<ExperimentModel>(e), generation, std::move(population)) {}
+Evolution::Evolution(const Experiment& e, int generation, std::vector<Genome> population,
+                     const std::string& optimizer_state)
+    : Evolution(std::make_shared<ExperimentModel>(e), generation, std::move(population),
+                optimizer_state) {}
 
-Evolution::Evolution(std::shared_ptr<const ExperimentModel> model) : model_(std::move(model)) {
+namespace {
+std::unique_ptr<Optimizer> optimizer_of(const Experiment& e) {
+  return make_optimizer(e.optimizer, e.ga, e.seed, weight_count(e.network));
+}
+}  // namespace
+
+Evolution::Evolution(std::shared_ptr<const ExperimentModel> model)
+    : model_(std::move(model)), optimizer_(optimizer_of(model_->experiment())) {
   const Experiment& e = model_->experiment();
   Rng rng(derive_seed(e.seed, {stream_id(Stream::kInitialPopulation)}));
   population_ = random_population(e.ga.population, weight_count(e.network), rng);
 }
 
 Evolution::Evolution(std::shared_ptr<const ExperimentModel> model, int generation,
-                     std::vector<Genome> population)
-    : model_(std::move(model)), generation_(generation), population_(std::move(population)) {}
+                     std::vector<Genome> population, const std::string& optimizer_state)
+    : model_(std::move(model)),
+      optimizer_(optimizer_of(model_->experiment())),
+      generation_(generation),
+      population_(std::move(population)) {
+  optimizer_->restore(optimizer_state);
+}
 
 GenerationStats summarize(int generation, const std::vector<Genome>& pop,
                           std::vector<GenomeResult> results) {
@@ -58,13 +72,11 @@ GenerationStats summarize(int generation, const std::vector<Genome>& pop,
 }
 
 GenerationStats Evolution::step(Evaluator& evaluator) {
-  const Experiment& e = model_->experiment();
   std::vector<GenomeResult> results = evaluator.evaluate(*model_, generation_, population_);
   std::vector<double> fitness;
   for (const GenomeResult& r : results) fitness.push_back(r.fitness);
   GenerationStats stats = summarize(generation_, population_, std::move(results));
-  Rng rng(ga_seed(e.seed, generation_));
-  population_ = next_generation(population_, fitness, e.ga, rng);
+  population_ = optimizer_->next(population_, fitness, generation_);
   ++generation_;
   return stats;
 }

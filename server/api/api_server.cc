@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "config/arena_json.h"
+#include "config/genome_json.h"
 #include "config/job_json.h"
 
 namespace swarm::api {
@@ -254,6 +255,27 @@ std::string ApiServer::Impl::metrics_text() {
   return out;
 }
 
+namespace {
+// What a list of genomes shows of each.
+json genome_summary_json(const std::string& name, const config::GenomeFile& g) {
+  const NetworkShape& n = g.job.network;
+  return {{"name", name},
+          {"job", g.job.name},
+          {"fitness", g.fitness},
+          {"fitness_function", fitness_name(g.job.fitness.kind)},
+          {"network",
+           {{"type", network_type_name(n.type)},
+            {"inputs", n.inputs},
+            {"hidden", n.hidden},
+            {"outputs", n.outputs},
+            {"rab_inputs", n.rab_inputs}}},
+          {"robots", g.job.sim.robots},
+          {"seed", g.job.seed},
+          {"generation", g.generation},
+          {"provenance", g.provenance}};
+}
+}  // namespace
+
 void ApiServer::Impl::catalogue_routes() {
   svr.Get("/v1/arenas", wrap([](const Request&, Response& res) {
             json list = json::array();
@@ -284,6 +306,24 @@ void ApiServer::Impl::catalogue_routes() {
                    {"spec", resolved.ok() ? config::job_to_json(resolved.value) : json(nullptr)}});
             }
             send_json(res, 200, {{"presets", list}});
+          }));
+  // the genomes shipped in configs/genomes: a summary each, then the documents by name
+  svr.Get("/v1/genomes", wrap([](const Request&, Response& res) {
+            json list = json::array();
+            for (const auto& name : config::builtin_genome_names()) {
+              auto g = config::load_builtin_genome(name);
+              if (g.ok()) list.push_back(genome_summary_json(name, g.value));
+            }
+            send_json(res, 200, {{"genomes", list}});
+          }));
+  svr.Get("/v1/genomes/([A-Za-z0-9_-]{1,64})", wrap([](const Request& req, Response& res) {
+            const std::string name = req.matches[1];
+            for (const auto& known : config::builtin_genome_names())
+              if (known == name) {
+                auto g = config::load_builtin_genome(name);
+                if (g.ok()) return send_json(res, 200, config::genome_to_json(g.value));
+              }
+            throw not_found("genome " + name);
           }));
 }
 

@@ -49,7 +49,8 @@ void ApiServer::Impl::image_routes() {
                                     std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
             const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
             const config::GenomeFile file = stored_genome(g);
-            const ArenaSpec arena = file.job.sim.arena;
+            // the arena this trial ran in (a job may train on many)
+            const ArenaSpec arena = trial_arena_spec(file.job, t->generation, t->trial);
             const double radius_m = file.job.sim.epuck.body_radius_m;
             send_png(req, res, key, req.has_param("generation"),
                      [t, arena, radius_m, o](render::GlRenderer& gl) {

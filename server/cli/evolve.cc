@@ -160,7 +160,13 @@ int evolve_main(const std::vector<std::string>& argv) {
                    s.generation);
     if (s.best > best_ever) {
       best_ever = s.best;
-      config::GenomeFile g{e, s.best_genome, s.best, s.generation, s.best_index};
+      config::GenomeFile g{e, s.best_genome, s.best, s.generation, s.best_index, {}};
+      g.provenance = {
+          {"made_by", "swarmmap evolve " + argv[0] + " --seed " + std::to_string(e.seed) +
+                          " --generations " + std::to_string(e.generations)},
+          {"generations", e.generations},
+          {"chosen", "the best training fitness of any generation so far"},
+          {"engine_version", config::kEngineVersion}};
       write_atomically(dir / "best_genome.json", config::genome_to_json(g).dump(2) + "\n");
       nlohmann::json m = jobs::genome_metrics_json(s.best_result);
       m["generation"] = s.generation;

@@ -8,6 +8,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "config/arena_json.h"
+#include "config/genome_json.h"
 
 namespace swarm::cli {
 namespace {
@@ -57,6 +58,9 @@ const char* kUsage =
     "      the server's images from result files (off-screen OpenGL, OSMesa)\n"
     "  arenas [NAME|FILE]\n"
     "      list the built-in arenas, or validate one and print its resolved JSON\n"
+    "  genomes [NAME]\n"
+    "      list the shipped genomes (configs/genomes), or print one; a NAME works wherever\n"
+    "      a GENOME.json does (replay, benchmark)\n"
     "  help\n"
     "\n"
     "exit codes: 0 ok, 1 failure while running, 2 bad arguments or input, 3 sub timed out\n";
@@ -82,6 +86,28 @@ int arenas(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+int genomes(const std::vector<std::string>& args) {
+  if (args.size() > 1) throw UsageError("genomes takes at most one NAME");
+  if (args.empty()) {
+    for (const auto& name : config::builtin_genome_names()) {
+      auto g = config::load_builtin_genome(name);
+      if (!g.ok()) continue;
+      const NetworkShape& n = g.value.job.network;
+      std::printf("%-12s %-12s fitness %.4f (%s)  %s %d-%d-%d%s  %d robots  gen %d, seed %llu\n",
+                  name.c_str(), g.value.job.name.c_str(), g.value.fitness,
+                  fitness_name(g.value.job.fitness.kind), network_type_name(n.type), n.inputs,
+                  n.hidden, n.outputs, n.rab_inputs ? " (IR + R&B)" : " (IR)",
+                  g.value.job.sim.robots, g.value.generation,
+                  static_cast<unsigned long long>(g.value.job.seed));
+    }
+    return kExitOk;
+  }
+  auto g = config::load_builtin_genome(args[0]);
+  if (!g.ok()) throw UsageError(to_string(g.problems.front()));
+  std::printf("%s\n", config::genome_to_json(g.value).dump(2).c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 int arenas_main(const std::vector<std::string>& args) {
@@ -102,6 +128,7 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return simulate_main(rest);
     if (cmd == "bench") return bench_main(rest);
     if (cmd == "arenas") return arenas_main(rest);
+    if (cmd == "genomes") return genomes(rest);
     if (cmd == "validate") return validate_main(rest);
     if (cmd == "evolve") return evolve_main(rest);
     if (cmd == "replay") return replay_main(rest);

@@ -53,6 +53,7 @@ nlohmann::json genome_to_json(const GenomeFile& g) {
   j["seed"] = g.job.seed;
   j["spec_hash"] = spec_hash(g.job);
   j["job"] = job_to_json(g.job);
+  if (!g.provenance.is_null()) j["provenance"] = g.provenance;
   return j;
 }
 
@@ -62,7 +63,7 @@ Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
   Reader r(j, "", pr);
   if (!r.expect_object({"format", "schema_version", "engine_version", "network", "genes", "weights",
                         "fitness", "fitness_function", "generation", "index", "seed", "spec_hash",
-                        "job"}))
+                        "job", "provenance"}))
     return res;
   std::string format;
   r.string("format", format, true);
@@ -79,6 +80,13 @@ Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
   }
   if (!job.ok()) return res;
   res.value.job = job.value;
+  if (r.has("provenance")) {
+    const json& p = r.at("provenance");
+    if (!p.is_object() || p.size() > 16)
+      r.problem("provenance", "must be an object of at most 16 keys");
+    else
+      res.value.provenance = p;
+  }
   r.number("fitness", res.value.fitness);
   int64_t v = 0;
   r.integer_in("generation", v, 0, kMaxGenerations);
@@ -108,11 +116,30 @@ Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
   return res;
 }
 
-Result<GenomeFile> load_genome(const std::string& path) {
+Result<GenomeFile> load_genome(const std::string& arg) {
+  if (!names_a_file(arg)) return load_builtin_genome(arg);
   Result<GenomeFile> res;
   std::string text;
-  if (!read_text_file(path, "genome", text, res.problems)) return res;
+  if (!read_text_file(arg, "genome", text, res.problems)) return res;
   return parse_with<GenomeFile>(text, [](const json& j) { return genome_from_json(j); });
+}
+
+std::vector<std::string> builtin_genome_names() {
+  std::vector<std::string> names;
+  for (const auto& f : builtin_genome_files()) names.push_back(f.name);
+  return names;
+}
+
+Result<GenomeFile> load_builtin_genome(const std::string& name) {
+  for (const auto& f : builtin_genome_files())
+    if (f.name == name)
+      return parse_with<GenomeFile>(f.text, [](const json& j) { return genome_from_json(j); });
+  Result<GenomeFile> res;
+  std::string known;
+  for (const auto& n : builtin_genome_names()) known += (known.empty() ? "" : ", ") + n;
+  res.problems.push_back({"", "unknown genome '" + name + "' (shipped: " + known +
+                                  "; or give a path to a .json file)"});
+  return res;
 }
 
 }  // namespace swarm::config

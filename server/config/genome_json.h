@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
+
+#include "config/arena_json.h"
 
 #include "swarm/evaluation.h"
 
@@ -17,6 +20,9 @@ struct GenomeFile {
   double fitness = 0.0;
   int generation = 0;
   int index = 0;
+  // how it was made, for shipped genomes (the command, the generations run, the time taken, a
+  // note); kept as given, an object of at most a few keys
+  nlohmann::json provenance;
 };
 
 // FNV-1a of the canonical resolved job document, as 16 hex digits.
@@ -25,6 +31,13 @@ std::string spec_hash(const Experiment& e);
 nlohmann::json genome_to_json(const GenomeFile& g);
 // allow_arena_files as for job_from_json (false for documents from the network)
 Result<GenomeFile> genome_from_json(const nlohmann::json& j, bool allow_arena_files = true);
-Result<GenomeFile> load_genome(const std::string& path);
+// A path to a genome file, or the name of a shipped genome (configs/genomes).
+Result<GenomeFile> load_genome(const std::string& path_or_name);
+
+// The genomes shipped in configs/genomes, embedded at build time.
+const std::vector<EmbeddedFile>& builtin_genome_files();
+std::vector<std::string> builtin_genome_names();
+// A shipped genome by name only (what requests may name).
+Result<GenomeFile> load_builtin_genome(const std::string& name);
 
 }  // namespace swarm::config

@@ -248,8 +248,9 @@ class JobManager::CommitSink final : public GenerationSink {
                   "the recorded best trial did not reproduce its evaluated fitness "
                   "(nondeterminism)"}});
     const std::string record = store::encode_trial_record(r->best_trial);
-    if (!m_.write_or_wait(runner_,
-                          [&] { m_.store_.commit_generation(id_, g, evo.population(), record); }))
+    if (!m_.write_or_wait(runner_, [&] {
+          m_.store_.commit_generation(id_, g, evo.population(), record, evo.optimizer_state());
+        }))
       throw StorageWaitInterrupted{};
     ++m_.generations_committed_;
     const int every = m_.options_.log_every_generations;
@@ -309,7 +310,8 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
     if (job->generations_done > 0) {
       auto pop = store_.checkpoint(id, weight_count(e.network));
       if (!pop) throw store::StoreError("job " + id + " has generations but no checkpoint");
-      evo = std::make_unique<Evolution>(model, job->generations_done, std::move(*pop));
+      evo = std::make_unique<Evolution>(model, job->generations_done, std::move(*pop),
+                                        store_.optimizer_state(id));
     } else {
       evo = std::make_unique<Evolution>(model);
     }

@@ -18,7 +18,7 @@ namespace swarm::store {
 namespace {
 
 constexpr int kApplicationId = 0x53574d50;  // "SWMP"
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -37,6 +37,7 @@ CREATE TABLE jobs (
   error TEXT NOT NULL DEFAULT '',
   generations_done INTEGER NOT NULL DEFAULT 0,
   population BLOB,
+  optimizer_state BLOB,
   best_fitness REAL,
   last_mean_fitness REAL,
   evals_per_s REAL NOT NULL DEFAULT 0,
@@ -378,6 +379,20 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       t.commit();
       version = 3;
     }
+    if (version == 3) {
+      // 4: the optimiser's state beside the population (CMA-ES, xNES)
+      Transaction t(s->db_);
+      bool has = false;
+      {
+        Stmt q(s->db_, "SELECT count(*) FROM pragma_table_info('jobs') WHERE name = ?");
+        q.bind(1, std::string("optimizer_state"));
+        has = q.step() && q.i64(0) > 0;
+      }
+      if (!has) exec(s->db_, "ALTER TABLE jobs ADD COLUMN optimizer_state BLOB");
+      exec(s->db_, "PRAGMA user_version=4");
+      t.commit();
+      version = 4;
+    }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +
                        ", this swarmmapd reads version " + std::to_string(kSchemaVersion));
@@ -558,7 +573,7 @@ void Store::set_job_state(const std::string& id, JobState state, const std::stri
     Stmt(db_,
          is_terminal(state)
              ? "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ?, population = "
-               "NULL WHERE id = ?"
+               "NULL, optimizer_state = NULL WHERE id = ?"
              : "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
         .bind(1, std::string(state_name(state)))
         .bind(2, started_at)
@@ -588,7 +603,7 @@ bool Store::delete_job(const std::string& id) {
 
 void Store::commit_generation(const std::string& job_id, const GenerationRecord& g,
                               const std::vector<Genome>& next_population,
-                              const std::string& trial_record) {
+                              const std::string& trial_record, const std::string& optimizer_state) {
   const std::string blob = encode_population(next_population);
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
@@ -611,17 +626,18 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
         .bind(12, g.metrics_json)
         .run();
     Stmt up(db_,
-            "UPDATE jobs SET generations_done = ?, population = ?, "
+            "UPDATE jobs SET generations_done = ?, population = ?, optimizer_state = ?, "
             "best_fitness = max(COALESCE(best_fitness, ?), ?), last_mean_fitness = ?, "
             "evals_per_s = ?, run_wall_s = run_wall_s + ? WHERE id = ?");
     up.bind(1, g.generation + 1)
         .bind_blob(2, blob.data(), blob.size())
-        .bind(3, g.best)
+        .bind_blob(3, optimizer_state.data(), optimizer_state.size())
         .bind(4, g.best)
-        .bind(5, g.mean)
-        .bind(6, g.evals_per_s)
-        .bind(7, g.wall_s)
-        .bind(8, job_id);
+        .bind(5, g.best)
+        .bind(6, g.mean)
+        .bind(7, g.evals_per_s)
+        .bind(8, g.wall_s)
+        .bind(9, job_id);
     up.run();
     if (sqlite3_changes(db_) != 1) throw StoreError("commit_generation: no job " + job_id);
     if (!trial_record.empty())
@@ -661,6 +677,16 @@ std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id, 
   for (uint32_t i = 0; i < count; ++i)
     std::memcpy(pop[i].data(), p + 8 + static_cast<size_t>(i) * len * 8, len * 8);
   return pop;
+}
+
+std::string Store::optimizer_state(const std::string& job_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "SELECT optimizer_state FROM jobs WHERE id = ?");
+  q.bind(1, job_id);
+  if (!q.step() || q.is_null(0)) return {};
+  size_t n = 0;
+  const void* p = q.blob(0, n);
+  return std::string(static_cast<const char*>(p), n);
 }
 
 std::vector<GenerationRecord> Store::generations(const std::string& job_id, int from, int limit) {

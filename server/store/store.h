@@ -119,10 +119,13 @@ class Store {
   // (store/trial_record_codec.h; "" = none).
   void commit_generation(const std::string& job_id, const GenerationRecord& g,
                          const std::vector<Genome>& next_population,
-                         const std::string& trial_record = "");
+                         const std::string& trial_record = "",
+                         const std::string& optimizer_state = "");
   // The encoded trial record of a generation (nullopt: none, e.g. from schema version 1).
   std::optional<std::string> trial_record(const std::string& job_id, int generation);
   std::optional<std::vector<Genome>> checkpoint(const std::string& job_id, int genome_length);
+  // The optimiser's state committed with the checkpoint (empty: none, as for the GA).
+  std::string optimizer_state(const std::string& job_id);
   std::vector<GenerationRecord> generations(const std::string& job_id, int from, int limit);
   std::optional<GenerationRecord> generation(const std::string& job_id, int generation);
   // The generation with the highest best fitness (the earliest on ties).

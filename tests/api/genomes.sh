@@ -16,3 +16,15 @@ expect_error 400 INVALID_ARGUMENT "not a number"
 api GET "/v1/jobs/$DONE_JOB/metrics"
 expect_jq '(.mean | has("coverage")) and (.trials | length) == 1 and .job != null' \
   "the best genome's metrics"
+# the genomes shipped with the product
+api GET /v1/genomes
+expect_status 200 "the shipped genomes"
+expect_jq '[.genomes[].name] | index("explore") != null and index("report") != null and index("coverage") != null' \
+  "explore, report and coverage among them"
+expect_jq 'all(.genomes[]; (.provenance | type) == "object" and (.fitness | type) == "number")' \
+  "each with its fitness and provenance"
+api GET /v1/genomes/explore
+expect_jq '.format == "swarmmap.genome" and .network.type == "elman" and .job.fitness.name == "exploration"' \
+  "the explore genome: an Elman network evolved for exploration"
+api GET /v1/genomes/nothing
+expect_error 404 NOT_FOUND "a genome not shipped"

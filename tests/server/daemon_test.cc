@@ -135,13 +135,14 @@ void expect_same_history(int port, const std::string& id, const CliRun& cli) {
   EXPECT_EQ(best["genes"].get<std::vector<double>>(), cli.best_genes);
 }
 
-TEST(Daemon, RecoversFromSigkillWithTheUninterruptedHistory) {
-  const fs::path data = temp_path("kill_data");
-  const std::string spec = long_spec();
+// Runs `spec` in swarmmapd, SIGKILLs it after 3 generations, restarts it on the same data and
+// expects the history the CLI gives without interruption.
+void kill_resume_and_compare(const std::string& spec, const std::string& tag) {
+  const fs::path data = temp_path(tag + "_data");
   std::string id;
   int killed_at = 0;
   {
-    Daemon d(data, temp_path("kill_log1"));
+    Daemon d(data, temp_path(tag + "_log1"));
     const int port = d.wait_for_port();
     ASSERT_GT(port, 0) << d.log();
     int status = 0;
@@ -152,14 +153,28 @@ TEST(Daemon, RecoversFromSigkillWithTheUninterruptedHistory) {
     EXPECT_EQ(d.exit_code(10), 128 + SIGKILL);
     killed_at = j["generation"];
   }
-  Daemon d(data, temp_path("kill_log2"));
+  Daemon d(data, temp_path(tag + "_log2"));
   const int port = d.wait_for_port();
   ASSERT_GT(port, 0) << d.log();
   const json resumed = get(port, "/v1/jobs/" + id);
   ASSERT_LT(resumed["generation"].get<int>(), 60) << "the job ended before the kill";
   EXPECT_GE(resumed["generation"].get<int>(), killed_at);  // nothing committed was lost
   wait_until(port, id, [](const json& j) { return j["state"] == "SUCCEEDED"; });
-  expect_same_history(port, id, cli_evolve(spec, temp_path("kill_cli")));
+  expect_same_history(port, id, cli_evolve(spec, temp_path(tag + "_cli")));
+}
+
+TEST(Daemon, RecoversFromSigkillWithTheUninterruptedHistory) {
+  kill_resume_and_compare(long_spec(), "kill");
+}
+
+TEST(Daemon, CmaesAndXnesResumeFromSigkillBitForBit) {
+  // their checkpoint holds the algorithm's state (mean, covariance, step size, generator)
+  for (const char* algorithm : {"cmaes", "xnes"}) {
+    SCOPED_TRACE(algorithm);
+    json spec = json::parse(long_spec());
+    spec["evolution"] = {{"algorithm", algorithm}, {"population", 12}, {"generations", 60}};
+    kill_resume_and_compare(spec.dump(), std::string("kill_") + algorithm);
+  }
 }
 
 TEST(Daemon, ABackupTakenWhileAJobRunsResumesToTheUninterruptedHistory) {

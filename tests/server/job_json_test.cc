@@ -65,6 +65,33 @@ TEST(JobJson, ExploreUsesTheNewControllerFitnessAndArenas) {
   EXPECT_EQ(back.value.training.size(), 41);
 }
 
+TEST(JobJson, CmaesAndXnesTakeOnlyTheirOwnFieldsAndRoundTrip) {
+  for (const char* algorithm : {"cmaes", "xnes"}) {
+    auto j = parse_job(std::string(R"({"schema_version": 1, "arena": "environment_1",
+        "evolution": {"algorithm": ")") +
+                       algorithm + R"(", "population": 12, "sigma0": 0.2}})");
+    ASSERT_TRUE(j.ok()) << all_problems(j.problems);
+    EXPECT_EQ(j.value.optimizer.sigma0, 0.2);
+    const auto doc = job_to_json(j.value);
+    EXPECT_FALSE(doc["evolution"].contains("elite"));
+    auto back = job_from_json(doc);
+    ASSERT_TRUE(back.ok()) << all_problems(back.problems);
+    EXPECT_EQ(job_to_json(back.value), doc);
+  }
+  auto bad = parse_job(R"({"schema_version": 1, "arena": "environment_1",
+      "evolution": {"algorithm": "cmaes", "population": 4, "elite": 2, "sigma0": 2}})");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_TRUE(has_problem(bad.problems, "evolution.elite", "only for"))
+      << all_problems(bad.problems);
+  EXPECT_TRUE(has_problem(bad.problems, "evolution.sigma0", "")) << all_problems(bad.problems);
+  EXPECT_TRUE(has_problem(bad.problems, "evolution.population", "at least 5"))
+      << all_problems(bad.problems);
+  auto ga = parse_job(R"({"schema_version": 1, "arena": "environment_1",
+      "evolution": {"algorithm": "simplex", "sigma0": 0.1}})");
+  EXPECT_TRUE(has_problem(ga.problems, "evolution.algorithm", "cmaes"))
+      << all_problems(ga.problems);
+}
+
 TEST(JobJson, OldSpecsKeepTheirText) {
   // fields added later are written only when used, so older genomes keep their spec_hash
   const auto doc = job_to_json(load_job("report").value);

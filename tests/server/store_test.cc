@@ -232,6 +232,31 @@ TEST(Store, Version2ReplayResultsAreSplitIntoSummariesAndRuns) {
   EXPECT_EQ(nlohmann::json::parse(*inflate_text(run->trajectory))["poses"][0][0][2], 0.3);
 }
 
+TEST(Store, AVersion3DatabaseGainsTheOptimizerStateAndKeepsItsJobs) {
+  const auto dir = fresh_dir("optimizer_v3");
+  std::string id;
+  {
+    auto s = Store::open(dir);
+    id = s->create_job("j", "{}", "", 3, "t0").id;
+    s->commit_generation(id, GenerationRecord{}, {{0.25, 0.5}}, "", std::string("\x01\x00z", 3));
+    EXPECT_EQ(s->optimizer_state(id), std::string("\x01\x00z", 3));  // bytes, zeros and all
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE jobs DROP COLUMN optimizer_state; PRAGMA user_version=3;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  auto s = Store::open(dir);
+  ASSERT_TRUE(s->job(id));
+  EXPECT_EQ(s->optimizer_state(id), "");  // none yet: the GA's
+  EXPECT_EQ(s->checkpoint(id, 2), (std::vector<Genome>{{0.25, 0.5}}));
+  GenerationRecord g1;
+  g1.generation = 1;
+  s->commit_generation(id, g1, {{0.5, 0.5}}, "", "state");
+  EXPECT_EQ(s->optimizer_state(id), "state");
+}
+
 std::string open_error(const std::filesystem::path& dir) {
   try {
     Store::open(dir);

@@ -11,6 +11,7 @@
 #include "swarm/map_metrics.h"
 #include "swarm/mapper.h"
 #include "swarm/neural_network.h"
+#include "swarm/optimizer.h"
 #include "swarm/rooms.h"
 #include "swarm/simulation.h"
 
@@ -35,7 +36,8 @@ struct Experiment {
   // training.at(0) (what a picture of the job shows by default)
   ArenaSet training;
   NetworkShape network;
-  GaParams ga;
+  GaParams ga;  // population (all optimisers); elite, rates (the GA)
+  OptimizerParams optimizer;
   int generations = 100;
   int trials = 5;    // per genome, each from its own start poses
   int steps = 1000;  // per trial

@@ -1,12 +1,15 @@
 // The evolution loop: evaluate a generation through an Evaluator, record its statistics, breed
-// the next one. The whole state is (generation, population): the GA's generator is derived from
-// (job seed, generation), so a checkpoint needs nothing else.
+// the next one with the job's optimiser. The whole state is (generation, population, optimiser
+// state): the GA's generator is derived from (job seed, generation), so for it the state is
+// empty; CMA-ES and xNES remember their distribution.
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "swarm/evaluation.h"
+#include "swarm/optimizer.h"
 
 namespace swarm {
 
@@ -25,22 +28,27 @@ struct GenerationStats {
 class Evolution {
  public:
   explicit Evolution(const Experiment& e);  // generation 0, random population
-  Evolution(const Experiment& e, int generation, std::vector<Genome> population);  // resume
+  // resume: the population to evaluate next and the optimiser's state() as it was then
+  Evolution(const Experiment& e, int generation, std::vector<Genome> population,
+            const std::string& optimizer_state = {});
   // the same on a model shared with others (built once per job)
   explicit Evolution(std::shared_ptr<const ExperimentModel> model);
   Evolution(std::shared_ptr<const ExperimentModel> model, int generation,
-            std::vector<Genome> population);
+            std::vector<Genome> population, const std::string& optimizer_state = {});
 
   // Evaluates the current generation, then breeds the next.
   GenerationStats step(Evaluator& evaluator);
 
   int generation() const { return generation_; }
   const std::vector<Genome>& population() const { return population_; }
+  // what a checkpoint keeps besides the population (empty for the GA)
+  std::string optimizer_state() const { return optimizer_->state(); }
   bool done() const { return generation_ >= model_->experiment().generations; }
   const ExperimentModel& model() const { return *model_; }
 
  private:
   std::shared_ptr<const ExperimentModel> model_;
+  std::unique_ptr<Optimizer> optimizer_;
   int generation_ = 0;
   std::vector<Genome> population_;
 };
