@@ -39,14 +39,17 @@ void ApiServer::Impl::replay_routes() {
                Problems more = config::validate_replay(q);
                if (!more.empty()) throw invalid_problems("replay request", more);
              }
-             const double runs = static_cast<double>(q.arenas.size()) * q.seeds.size();
+             // a suite runs the controller and each baseline on every arena and seed
+             const double contenders =
+                 q.suite ? 1.0 + static_cast<double>(q.baselines.size()) : 1.0;
+             const double runs = static_cast<double>(q.arenas.size()) * q.seeds.size() * contenders;
              if (runs > cfg.limits.max_replay_runs)
                throw invalid_field("seeds", "arenas x seeds = " + std::to_string(int64_t(runs)) +
                                                 " runs; at most " +
                                                 std::to_string(cfg.limits.max_replay_runs));
              // every run keeps its map in the result: bound the cells all runs hold together
              double map_cells = 0.0;
-             for (const ArenaSpec& arena : q.arenas)
+             for (const ArenaSpec& arena : q.suite ? std::vector<ArenaSpec>{} : q.arenas)
                map_cells +=
                    static_cast<double>(
                        make_grid(arena, config::replay_experiment(q, arena).mapping.resolution_m)

@@ -3,6 +3,7 @@
 #include "config/arena_json.h"
 #include "config/job_json.h"
 #include "config/json_reader.h"
+#include "config/suite_json.h"
 
 namespace swarm::config {
 
@@ -17,13 +18,52 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   Problems& pr = res.problems;
   Reader r(j, "", pr);
   if (!r.expect_object({"controller", "genome", "job", "generation", "spec", "preset", "arenas",
-                        "robots", "steps", "seeds", "trajectories"}))
+                        "robots", "steps", "seeds", "trajectories", "suite", "baselines"}))
     return res;
+  if (r.has("suite")) {
+    // a built-in suite by name, or an inline suite document (arenas by name or inline)
+    const json& s = r.at("suite");
+    auto suite =
+        s.is_string() ? load_builtin_suite(s.get<std::string>()) : suite_from_json(s, false);
+    if (s.is_string() && names_a_file(s.get<std::string>()))
+      r.problem("suite", "must be a built-in suite name or an inline suite, not a file path");
+    else if (!suite.ok())
+      for (Problem p : suite.problems)
+        pr.push_back({p.path.empty() ? "suite" : "suite." + p.path, p.message});
+    else
+      q.suite = suite.value;
+    for (const char* key : {"arenas", "seeds", "robots", "steps"})
+      if (r.has(key)) r.problem(key, "the suite fixes it: give either \"suite\" or this");
+    q.trajectories = false;
+    if (r.has("trajectories")) r.problem("trajectories", "not kept for a suite");
+    if (r.has("baselines")) {
+      const json& b = r.at("baselines");
+      if (!b.is_array() || b.size() > 3) {
+        r.problem("baselines", "must be an array of braitenberg, random, cohesive");
+      } else {
+        q.baselines.clear();
+        for (size_t i = 0; i < b.size(); ++i)
+          if (!b[i].is_string() || !is_baseline(b[i].get<std::string>()))
+            pr.push_back({index("baselines", i), "must be braitenberg, random or cohesive"});
+          else
+            q.baselines.push_back(b[i].get<std::string>());
+      }
+    }
+  } else if (r.has("baselines")) {
+    r.problem("baselines", "only with \"suite\"");
+  }
   r.string("controller", q.controller, false, 32);
   const bool baseline = is_baseline(q.controller);
   if (!baseline && q.controller != "genome")
     r.problem("controller", "must be genome, braitenberg, random or cohesive");
-  if (r.has("genome")) {
+  if (r.has("genome") && r.at("genome").is_string()) {
+    // a shipped genome by name
+    auto g = load_builtin_genome(r.at("genome").get<std::string>());
+    if (g.ok())
+      q.genome = std::move(g.value);
+    else
+      r.problem("genome", to_string(g.problems.front()));
+  } else if (r.has("genome")) {
     auto g = genome_from_json(r.at("genome"), false);
     prefix_paths(g.problems, "genome");
     pr.insert(pr.end(), g.problems.begin(), g.problems.end());
@@ -50,8 +90,12 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   } else if (r.has("genome")) {
     r.problem("genome", "only for controller \"genome\"");
   }
-  if (!r.has("arenas")) {
-    r.problem("arenas", "is required (built-in arena names or inline arena objects)");
+  if (q.suite) {
+    for (int k = 0; k < q.suite->arenas.size(); ++k) q.arenas.push_back(q.suite->arenas.at(k));
+    q.seeds.clear();
+    for (uint64_t seed : q.suite->seeds) q.seeds.push_back(static_cast<int64_t>(seed));
+  } else if (!r.has("arenas")) {
+    r.problem("arenas", "is required (built-in arena names or inline arena objects), or a suite");
   } else if (!r.at("arenas").is_array() || r.at("arenas").empty() ||
              r.at("arenas").size() > kMaxArenas) {
     r.problem("arenas", "must be an array of 1 to " + std::to_string(kMaxArenas) + " arenas");
@@ -135,6 +179,7 @@ Problems validate_replay(const ReplayRequest& q) {
 
 Experiment replay_experiment(const ReplayRequest& r, const ArenaSpec& a) {
   Experiment e = r.genome ? r.genome->job : r.base.value_or(Experiment{});
+  if (r.suite) return suite_experiment(e, *r.suite, a);
   e.sim.arena = a;
   e.training = {};  // a replay runs in the arenas it names, not in those the genome trained on
   if (r.robots) e.sim.robots = *r.robots;
@@ -154,6 +199,13 @@ json replay_request_to_json(const ReplayRequest& r) {
   if (r.steps) j["steps"] = *r.steps;
   j["seeds"] = r.seeds;
   j["trajectories"] = r.trajectories;
+  if (r.suite) {
+    j.erase("arenas");
+    j.erase("seeds");
+    j.erase("trajectories");
+    j["suite"] = suite_to_json(*r.suite);
+    j["baselines"] = r.baselines;
+  }
   return j;
 }
 

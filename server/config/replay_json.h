@@ -14,6 +14,7 @@
 
 #include "config/genome_json.h"
 #include "swarm/arena.h"
+#include "swarm/benchmark.h"
 #include "swarm/evaluation.h"
 
 namespace swarm::config {
@@ -29,6 +30,10 @@ struct ReplayRequest {
   std::optional<int> robots, steps;   // default: the genome's / spec's
   std::vector<int64_t> seeds{1};
   bool trajectories = true;  // include robot poses per step in the result
+  // a held-out benchmark instead: the suite fixes arenas, seeds, robots and steps; the
+  // controller runs against `baselines`, paired by (arena, seed), with the paired tests
+  std::optional<BenchmarkSuite> suite;
+  std::vector<std::string> baselines{"braitenberg", "random", "cohesive"};
 };
 
 // Reads a request (from the network: arenas by built-in name or inline, never files).

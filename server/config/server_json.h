@@ -17,7 +17,7 @@ struct ServerLimits {
   int default_page_size = 50;
   int max_event_streams = 32;            // concurrent SSE clients; more get 429
   int max_event_streams_per_client = 8;  // from one remote address
-  int max_replay_runs = 100;             // arenas x seeds in one replay
+  int max_replay_runs = 500;             // arenas x seeds (x contenders, suites) in one replay
   double max_replay_robot_steps = 5e7;   // robots x steps x runs in one replay
   double max_replay_map_cells = 2e7;     // map cells x runs in one replay (its result holds them)
   int max_queued_replays = 100;

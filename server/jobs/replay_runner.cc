@@ -1,5 +1,7 @@
 #include "jobs/replay_runner.h"
 
+#include "jobs/benchmark_report.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -67,8 +69,43 @@ nlohmann::json trajectory_json(const std::vector<TrajectoryRow>& rows, int robot
 
 }  // namespace
 
+namespace {
+
+// A suite replay: the controller and the baselines on the suite's arenas and seeds, paired;
+// the summary is the benchmark (no maps or trajectories are kept).
+ReplayOutput run_suite(const config::ReplayRequest& q, const std::atomic<bool>* stop) {
+  const Experiment base = q.genome ? q.genome->job : q.base.value_or(Experiment{});
+  std::vector<Contender> contenders;
+  auto baseline = [](const std::string& name) {
+    return Contender{name, [name](const Experiment& e) {
+                       return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m,
+                                                   e.sim.robots, e.sim.physics.control_period_s);
+                     }};
+  };
+  if (q.genome) {
+    const Genome genes = q.genome->genes;
+    contenders.push_back(
+        {"genome", [genes](const Experiment& e) { return genome_controllers(e, genes); }});
+  } else {
+    contenders.push_back(baseline(q.controller));
+  }
+  for (const std::string& b : q.baselines)
+    if (b != contenders.front().name) contenders.push_back(baseline(b));
+  const BenchmarkResults results =
+      run_benchmark(base, *q.suite, contenders, [stop] { return !(stop && stop->load()); });
+  if (stop && stop->load()) throw ReplayStopped();
+  ReplayOutput out;
+  nlohmann::json bench = benchmark_json(results, summarize(results));
+  out.summary = {
+      {"runs", nlohmann::json::array()}, {"suite", q.suite->name}, {"benchmark", std::move(bench)}};
+  return out;
+}
+
+}  // namespace
+
 ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>* stop,
                         ReplayListener* listener, const std::string& replay_id) {
+  if (q.suite) return run_suite(q, stop);
   ReplayOutput out;
   nlohmann::json runs = nlohmann::json::array();
   nlohmann::json matrix = nlohmann::json::array();

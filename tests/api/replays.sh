@@ -43,3 +43,21 @@ expect_jq '.error.details[0].field == "arenas[0]"' "naming the field"
 api POST /v1/replays '{"controller": "braitenberg", "preset": "/etc/passwd",
                        "arenas": ["empty"], "seeds": [1]}'
 expect_error 400 INVALID_ARGUMENT "a preset given as a path"
+# the held-out benchmark as a replay: a shipped genome against the baselines on a suite
+api POST /v1/replays '{"genome": "explore", "suite": "heldout"}'
+expect_status 201 "submit the explore genome on the heldout suite"
+bench=$(jqr .id)
+wait_until "/v1/replays/$bench?view=BASIC" '.state == "SUCCEEDED"' 300 "the benchmark SUCCEEDS"
+expect_jq '.result.benchmark.contenders == ["genome", "braitenberg", "random", "cohesive"] and
+           (.result.benchmark.per_arena | length) == 7 and
+           (.result.benchmark.runs | length) == 280' \
+  "every contender on 7 arenas x 10 seeds"
+expect_jq '(.result.benchmark.comparisons | length) == 12 and
+           all(.result.benchmark.comparisons[]; .wilcoxon.p_two_sided >= 0 and
+               .wilcoxon.p_two_sided <= 1 and .sign_test_p <= 1)' \
+  "paired tests against each baseline, for each metric"
+api POST /v1/replays '{"controller": "cohesive", "suite": "heldout", "arenas": ["env_c_central"]}'
+expect_error 400 INVALID_ARGUMENT "a suite with arenas of its own"
+expect_jq '[.error.details[].field] | index("arenas") != null' "naming arenas"
+api POST /v1/replays '{"controller": "cohesive", "suite": "../configs/suites/heldout.json"}'
+expect_error 400 INVALID_ARGUMENT "a suite given as a path"
