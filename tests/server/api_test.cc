@@ -973,8 +973,9 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
                "genome");
   expect_error(call("POST", "/v1/replays", R"({"controller": "dance", "arenas": ["empty"]})"), 400,
                "INVALID_ARGUMENT", "controller");
-  json many = {{"job", id}, {"arenas", {"empty"}}, {"seeds", json::array()}};
-  for (int s = 0; s < 101; ++s) many["seeds"].push_back(s);
+  // more runs than max_replay_runs (500): 2 arenas x 251 seeds
+  json many = {{"job", id}, {"arenas", {"empty", "empty"}}, {"seeds", json::array()}};
+  for (int s = 0; s < 251; ++s) many["seeds"].push_back(s);
   expect_error(call("POST", "/v1/replays", many.dump()), 400, "INVALID_ARGUMENT", "seeds");
   expect_error(call("POST", "/v1/replays",
                     R"({"job": ")" + id +

@@ -205,7 +205,8 @@ TEST_F(GuardedServerTest, KeepAliveServesPipelinedRequestsAndClosesWhenIdle) {
       "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
       "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
       "POST /echo HTTP/1.1\r\nHost: x\r\nContent-Length: 3\r\n\r\nabc");
-  std::string r = c.read(5, "HTTP/1.1 200", 3);
+  // (until the third answer's body: its head may come in a read of its own)
+  std::string r = c.read(5, "echo:abc", 1);
   EXPECT_EQ(c.count("HTTP/1.1 200"), 3) << r;
   EXPECT_NE(r.find("echo:abc"), std::string::npos) << r;
   // the same connection serves one more after a pause, then is closed when idle
