@@ -32,6 +32,17 @@ double metric_of(const TrialResult& r, BenchMetric m) {
   return 0.0;
 }
 
+Contender baseline_contender(const std::string& name) {
+  return {name, [name](const Experiment& e) {
+            return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
+                                        e.sim.physics.control_period_s);
+          }};
+}
+
+Contender genome_contender(const Genome& genes, const std::string& name) {
+  return {name, [genes](const Experiment& e) { return genome_controllers(e, genes); }};
+}
+
 Problems validate(const BenchmarkSuite& s) {
   Problems out;
   if (s.arenas.empty()) out.push_back({"arenas", "must list at least one arena"});

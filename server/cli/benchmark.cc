@@ -25,13 +25,6 @@ std::vector<std::string> split_names(const std::string& text) {
   return out;
 }
 
-Contender baseline_contender(const std::string& name) {
-  return {name, [name](const Experiment& e) {
-            return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
-                                        e.sim.physics.control_period_s);
-          }};
-}
-
 }  // namespace
 
 int benchmark_main(const std::vector<std::string>& argv) {
@@ -46,16 +39,9 @@ int benchmark_main(const std::vector<std::string>& argv) {
   std::vector<Contender> contenders;
   if (!genome_path.empty()) {
     if (args.has("controller")) throw UsageError("give either GENOME.json or --controller");
-    auto g = config::load_genome(genome_path);
-    if (!g.ok()) {
-      std::string msg = genome_path + ":";
-      for (const auto& p : g.problems) msg += "\n  " + to_string(p);
-      throw UsageError(msg);
-    }
-    base = g.value.job;
-    const Genome genes = g.value.genes;
-    contenders.push_back(
-        {"genome", [genes](const Experiment& e) { return genome_controllers(e, genes); }});
+    const config::GenomeFile g = load_genome_or_usage(genome_path);
+    base = g.job;
+    contenders.push_back(genome_contender(g.genes));
   } else {
     const std::string name = args.required("controller");
     if (!is_baseline(name))

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "config/genome_json.h"
+
 namespace swarm::cli {
 
 int simulate_main(const std::vector<std::string>& args);
@@ -15,6 +17,9 @@ int replay_main(const std::vector<std::string>& args);
 int benchmark_main(const std::vector<std::string>& args);
 int sub_main(const std::vector<std::string>& args);
 int render_main(const std::vector<std::string>& args);
+
+// A genome file or a shipped genome's name; bad ones are a UsageError listing every problem.
+config::GenomeFile load_genome_or_usage(const std::string& path_or_name);
 
 // Shortest text that reads back as the same double (std::to_chars).
 std::string format_double(double v);

@@ -16,6 +16,16 @@
 
 namespace swarm::cli {
 
+config::GenomeFile load_genome_or_usage(const std::string& path_or_name) {
+  auto g = config::load_genome(path_or_name);
+  if (!g.ok()) {
+    std::string msg = path_or_name + ":";
+    for (const auto& p : g.problems) msg += "\n  " + to_string(p);
+    throw UsageError(msg);
+  }
+  return std::move(g.value);
+}
+
 int replay_main(const std::vector<std::string>& argv) {
   std::vector<std::string> rest = argv;
   std::string genome_path;
@@ -29,14 +39,9 @@ int replay_main(const std::vector<std::string>& argv) {
   std::string controller_name;
   if (!genome_path.empty()) {
     if (args.has("controller")) throw UsageError("give either GENOME.json or --controller");
-    auto g = config::load_genome(genome_path);
-    if (!g.ok()) {
-      std::string msg = genome_path + ":";
-      for (const auto& p : g.problems) msg += "\n  " + to_string(p);
-      throw UsageError(msg);
-    }
-    e = g.value.job;
-    factory = genome_controllers(e, g.value.genes);
+    const config::GenomeFile g = load_genome_or_usage(genome_path);
+    e = g.job;
+    factory = genome_controllers(e, g.genes);
     controller_name = "genome";
   } else {
     // baselines run with a job's sensors and mapping (default: the report preset)

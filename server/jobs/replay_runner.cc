@@ -75,22 +75,10 @@ namespace {
 // the summary is the benchmark (no maps or trajectories are kept).
 ReplayOutput run_suite(const config::ReplayRequest& q, const std::atomic<bool>* stop) {
   const Experiment base = q.genome ? q.genome->job : q.base.value_or(Experiment{});
-  std::vector<Contender> contenders;
-  auto baseline = [](const std::string& name) {
-    return Contender{name, [name](const Experiment& e) {
-                       return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m,
-                                                   e.sim.robots, e.sim.physics.control_period_s);
-                     }};
-  };
-  if (q.genome) {
-    const Genome genes = q.genome->genes;
-    contenders.push_back(
-        {"genome", [genes](const Experiment& e) { return genome_controllers(e, genes); }});
-  } else {
-    contenders.push_back(baseline(q.controller));
-  }
+  std::vector<Contender> contenders{q.genome ? genome_contender(q.genome->genes)
+                                             : baseline_contender(q.controller)};
   for (const std::string& b : q.baselines)
-    if (b != contenders.front().name) contenders.push_back(baseline(b));
+    if (b != contenders.front().name) contenders.push_back(baseline_contender(b));
   const BenchmarkResults results =
       run_benchmark(base, *q.suite, contenders, [stop] { return !(stop && stop->load()); });
   if (stop && stop->load()) throw ReplayStopped();

@@ -28,10 +28,7 @@ BenchmarkSuite small_suite() {
 Contender named(const std::string& name) {
   if (name == "still")
     return {name, [](const Experiment&) { return constant_controllers({0.0, 0.0}); }};
-  return {name, [name](const Experiment& e) {
-            return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
-                                        e.sim.physics.control_period_s);
-          }};
+  return baseline_contender(name);
 }
 
 TEST(Benchmark, EveryContenderRunsEveryArenaAndSeed) {

@@ -46,6 +46,10 @@ struct Contender {
   std::function<ControllerFactory(const Experiment&)> controllers;
 };
 
+// The usual contenders: a baseline by name (braitenberg, random, cohesive), or a genome.
+Contender baseline_contender(const std::string& name);
+Contender genome_contender(const Genome& genes, const std::string& name = "genome");
+
 struct BenchmarkResults {
   std::vector<std::string> contenders;
   std::vector<std::string> arenas;  // names, in suite order
