@@ -27,7 +27,8 @@ struct Disc {
   double r;
 };
 
-// Splits [lo, hi] into n parts of at least kMinRoomSide_m, jittered around equal parts.
+// Splits [lo, hi] into n parts, each edge jittered by up to 15% of a part (less when parts are
+// short) around equal parts: parts are at least 0.6 m (see max_nx), so rooms at least 0.42 m.
 std::vector<double> splits(double lo, double hi, int n, Rng& rng) {
   std::vector<double> edges{lo};
   const double part = (hi - lo) / n;
@@ -93,7 +94,7 @@ ArenaSpec generate_rooms(const RoomsParams& p, int index) {
   a.y_min_m = 0.0;
   a.y_max_m = d;
   a.wall_thickness_m = 0.02;
-  // up to 3 x 3 rooms, each side at least kMinRoomSide_m plus room for jitter
+  // up to 3 x 3 rooms, at least 0.6 m apart before the jitter
   const int max_nx = std::clamp(static_cast<int>(w / (kMinRoomSide_m + 0.1)), 1, 3);
   const int max_ny = std::clamp(static_cast<int>(d / (kMinRoomSide_m + 0.1)), 1, 3);
   const int nx = 1 + static_cast<int>(rng.below(max_nx));

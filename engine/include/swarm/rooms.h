@@ -1,7 +1,8 @@
 // The `rooms` arena generator: random rectangular rooms with doors, and rotated boxes inside,
 // valid by construction and reproducible from (seed, index).
 //
-// An arena W x D is cut into a grid of up to 3 x 3 rooms (each at least kMinRoomSide_m). Every
+// An arena W x D is cut into a grid of up to 3 x 3 rooms (0.6 m or more before a jitter of up to
+// 15%: each side at least 0.42 m). Every
 // wall between two neighbouring rooms either is left out (the rooms merge) or has one door at
 // least door_m[0] wide, away from the wall's ends. Boxes keep kBoxClearance_m from every wall
 // line, from each other and from the spawn region: more than a robot's diameter, so a box never
