@@ -287,11 +287,8 @@ void ApiServer::Impl::catalogue_routes() {
           }));
   svr.Get("/v1/arenas/([A-Za-z0-9_-]{1,64})", wrap([](const Request& req, Response& res) {
             const std::string name = req.matches[1];
-            for (const auto& known : config::builtin_arena_names())
-              if (known == name) {
-                auto a = config::load_arena(name);
-                if (a.ok()) return send_json(res, 200, config::arena_to_json(a.value));
-              }
+            auto a = config::load_builtin_arena(name);  // (a name only: never a file)
+            if (a.ok()) return send_json(res, 200, config::arena_to_json(a.value));
             throw not_found("arena " + name);
           }));
   svr.Get("/v1/presets", wrap([](const Request&, Response& res) {
@@ -318,11 +315,8 @@ void ApiServer::Impl::catalogue_routes() {
           }));
   svr.Get("/v1/genomes/([A-Za-z0-9_-]{1,64})", wrap([](const Request& req, Response& res) {
             const std::string name = req.matches[1];
-            for (const auto& known : config::builtin_genome_names())
-              if (known == name) {
-                auto g = config::load_builtin_genome(name);
-                if (g.ok()) return send_json(res, 200, config::genome_to_json(g.value));
-              }
+            auto g = config::load_builtin_genome(name);
+            if (g.ok()) return send_json(res, 200, config::genome_to_json(g.value));
             throw not_found("genome " + name);
           }));
 }

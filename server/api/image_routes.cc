@@ -135,11 +135,10 @@ void ApiServer::Impl::image_routes() {
   svr.Get("/v1/arenas/([A-Za-z0-9_-]{1,64})\\.png",
           wrap([this, max_px](const Request& req, Response& res) {
             const std::string name = req.matches[1];
-            bool known = false;
-            for (const auto& n : config::builtin_arena_names()) known = known || n == name;
-            if (!known) throw not_found("arena " + name);
+            auto arena = config::load_builtin_arena(name);
+            if (!arena.ok()) throw not_found("arena " + name);
             render::ArenaScene scene;
-            scene.arena = config::load_arena(name).value;
+            scene.arena = arena.value;
             render::ArenaImageOptions o;
             o.width_px = static_cast<int>(
                 query_int(req, "width", 800, render::kMinImagePx, std::min(max_px, 2048)));

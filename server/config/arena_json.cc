@@ -108,26 +108,39 @@ json arena_to_json(const ArenaSpec& a) {
   return j;
 }
 
-std::vector<std::string> builtin_arena_names() {
+const EmbeddedFile* find_embedded(const std::vector<EmbeddedFile>& files, const std::string& name) {
+  for (const auto& f : files)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+std::vector<std::string> embedded_names(const std::vector<EmbeddedFile>& files) {
   std::vector<std::string> names;
-  for (const auto& f : builtin_arena_files()) names.push_back(f.name);
+  for (const auto& f : files) names.push_back(f.name);
   return names;
+}
+
+std::string joined_names(const std::vector<EmbeddedFile>& files) {
+  std::string known;
+  for (const auto& f : files) known += (known.empty() ? "" : ", ") + f.name;
+  return known;
+}
+
+std::vector<std::string> builtin_arena_names() {
+  return embedded_names(builtin_arena_files());
 }
 
 namespace {
 // A built-in arena by name; an unknown name lists the built-ins, then `hint`.
 Result<ArenaSpec> builtin_arena(const std::string& name, const std::string& hint) {
   Result<ArenaSpec> res;
-  for (const auto& f : builtin_arena_files()) {
-    if (f.name == name) {
-      res = parse_arena(f.text);
-      prefix_paths(res.problems, "arena '" + name + "'");
-      return res;
-    }
+  if (const EmbeddedFile* f = find_embedded(builtin_arena_files(), name)) {
+    res = parse_arena(f->text);
+    prefix_paths(res.problems, "arena '" + name + "'");
+    return res;
   }
-  std::string known;
-  for (const auto& n : builtin_arena_names()) known += (known.empty() ? "" : ", ") + n;
-  res.problems.push_back({"", "unknown arena '" + name + "' (built-in: " + known + hint + ")"});
+  res.problems.push_back({"", "unknown arena '" + name + "' (built-in: " +
+                                  joined_names(builtin_arena_files()) + hint + ")"});
   return res;
 }
 }  // namespace

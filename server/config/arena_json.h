@@ -28,6 +28,12 @@ struct EmbeddedFile {
 const std::vector<EmbeddedFile>& builtin_arena_files();
 std::vector<std::string> builtin_arena_names();
 
+// For every kind of embedded file (arenas, jobs, suites, genomes): the one named `name` (null if
+// none), their names in order, and those names joined for a message ("a, b, c").
+const EmbeddedFile* find_embedded(const std::vector<EmbeddedFile>& files, const std::string& name);
+std::vector<std::string> embedded_names(const std::vector<EmbeddedFile>& files);
+std::string joined_names(const std::vector<EmbeddedFile>& files);
+
 // Resolves a built-in arena name, or reads a JSON file when the argument is a path (contains a
 // '/' or ends in ".json"). Problems name the argument.
 Result<ArenaSpec> load_arena(const std::string& name_or_file);

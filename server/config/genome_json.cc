@@ -125,19 +125,15 @@ Result<GenomeFile> load_genome(const std::string& arg) {
 }
 
 std::vector<std::string> builtin_genome_names() {
-  std::vector<std::string> names;
-  for (const auto& f : builtin_genome_files()) names.push_back(f.name);
-  return names;
+  return embedded_names(builtin_genome_files());
 }
 
 Result<GenomeFile> load_builtin_genome(const std::string& name) {
-  for (const auto& f : builtin_genome_files())
-    if (f.name == name)
-      return parse_with<GenomeFile>(f.text, [](const json& j) { return genome_from_json(j); });
+  if (const EmbeddedFile* f = find_embedded(builtin_genome_files(), name))
+    return parse_with<GenomeFile>(f->text, [](const json& j) { return genome_from_json(j); });
   Result<GenomeFile> res;
-  std::string known;
-  for (const auto& n : builtin_genome_names()) known += (known.empty() ? "" : ", ") + n;
-  res.problems.push_back({"", "unknown genome '" + name + "' (shipped: " + known +
+  res.problems.push_back({"", "unknown genome '" + name +
+                                  "' (shipped: " + joined_names(builtin_genome_files()) +
                                   "; or give a path to a .json file)"});
   return res;
 }

@@ -400,13 +400,10 @@ json job_to_json(const Experiment& e) {
 
 namespace {
 Result<Experiment> builtin_job(const std::string& name, const char* hint) {
-  for (const auto& f : builtin_job_files())
-    if (f.name == name) return parse_job(f.text);
+  if (const EmbeddedFile* f = find_embedded(builtin_job_files(), name)) return parse_job(f->text);
   Result<Experiment> res;
-  std::string known;
-  for (const auto& f : builtin_job_files()) known += (known.empty() ? "" : ", ") + f.name;
-  res.problems.push_back(
-      {"", "unknown job preset '" + name + "' (built-in: " + known + hint + ")"});
+  res.problems.push_back({"", "unknown job preset '" + name + "' (built-in: " +
+                                  joined_names(builtin_job_files()) + hint + ")"});
   return res;
 }
 }  // namespace

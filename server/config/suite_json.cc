@@ -64,18 +64,15 @@ json suite_to_json(const BenchmarkSuite& s) {
 }
 
 std::vector<std::string> builtin_suite_names() {
-  std::vector<std::string> names;
-  for (const auto& f : builtin_suite_files()) names.push_back(f.name);
-  return names;
+  return embedded_names(builtin_suite_files());
 }
 
 Result<BenchmarkSuite> load_builtin_suite(const std::string& name) {
-  for (const auto& f : builtin_suite_files())
-    if (f.name == name) return parse_suite(f.text);
+  if (const EmbeddedFile* f = find_embedded(builtin_suite_files(), name))
+    return parse_suite(f->text);
   Result<BenchmarkSuite> res;
-  std::string known;
-  for (const auto& n : builtin_suite_names()) known += (known.empty() ? "" : ", ") + n;
-  res.problems.push_back({"", "unknown suite '" + name + "' (built-in: " + known + ")"});
+  res.problems.push_back(
+      {"", "unknown suite '" + name + "' (built-in: " + joined_names(builtin_suite_files()) + ")"});
   return res;
 }
 
