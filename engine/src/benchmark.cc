@@ -46,13 +46,8 @@ Contender genome_contender(const Genome& genes, const std::string& name) {
 Problems validate(const BenchmarkSuite& s) {
   Problems out;
   if (s.arenas.empty()) out.push_back({"arenas", "must list at least one arena"});
-  if (s.arenas.size() > kMaxTrainingArenas)
-    out.push_back({"arenas", "at most " + std::to_string(kMaxTrainingArenas) + " arenas"});
-  for (size_t k = 0; k < s.arenas.generated.size(); ++k) {
-    Problems more = validate(s.arenas.generated[k]);
-    prefix_paths(more, "arenas[" + std::to_string(s.arenas.fixed.size() + k) + "]");
-    out.insert(out.end(), more.begin(), more.end());
-  }
+  Problems arenas = validate(s.arenas);
+  out.insert(out.end(), arenas.begin(), arenas.end());
   if (s.seeds.empty() || s.seeds.size() > static_cast<size_t>(kMaxSuiteSeeds))
     out.push_back({"seeds", "must list 1 to " + std::to_string(kMaxSuiteSeeds) + " seeds"});
   if (s.robots < 1 || s.robots > kMaxRobots)

@@ -37,16 +37,11 @@ Problems validate(const Experiment& e) {
     out.push_back({"evaluation.steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
   add_prefixed(out, validate(e.fitness, e.sim), "fitness");
   if (validate(e.sim.arena).empty()) add_prefixed(out, validate(e.mapping, e.sim.arena), "mapping");
-  // the training set: every entry valid, at most kMaxTrainingArenas arenas, each one that the
-  // swarm and the map fit (the generated arenas are valid by construction but may be small)
-  for (size_t k = 0; k < e.training.generated.size(); ++k)
-    add_prefixed(out, validate(e.training.generated[k]),
-                 "arenas[" + std::to_string(e.training.fixed.size() + k) + "]");
+  // the training set: its entries, then each arena one that the swarm and the map fit (the
+  // generated arenas are valid by construction but may be small)
+  Problems set = validate(e.training);
+  out.insert(out.end(), set.begin(), set.end());
   if (!out.empty()) return out;
-  if (e.training.size() > kMaxTrainingArenas) {
-    out.push_back({"arenas", "at most " + std::to_string(kMaxTrainingArenas) + " arenas in all"});
-    return out;
-  }
   for (int k = 1; k < e.training.size(); ++k) {
     SimulationSpec sim = e.sim;
     sim.arena = e.training.at(k);
@@ -97,6 +92,16 @@ ArenaSpec ArenaSet::at(int k) const {
     k -= g.count;
   }
   return {};
+}
+
+Problems validate(const ArenaSet& set) {
+  Problems out;
+  for (size_t k = 0; k < set.generated.size(); ++k)
+    add_prefixed(out, validate(set.generated[k]),
+                 "arenas[" + std::to_string(set.fixed.size() + k) + "]");
+  if (out.empty() && set.size() > kMaxTrainingArenas)
+    out.push_back({"arenas", "at most " + std::to_string(kMaxTrainingArenas) + " arenas in all"});
+  return out;
 }
 
 int trial_arena(const Experiment& e, int generation, int trial) {

@@ -127,10 +127,10 @@ bool arena_set_from_json(const json& list, const std::string& path, bool allow_a
   for (size_t i = 0; i < list.size(); ++i)
     read_arena_entry(list[i], index(path, i), allow_arena_files, set, pr);
   if (pr.size() != before) return false;
-  if (set.size() > kMaxTrainingArenas) {
-    pr.push_back({path, "at most " + std::to_string(kMaxTrainingArenas) + " arenas in all"});
-    return false;
-  }
+  // (each entry is valid by now: what is left is the count in all)
+  Problems more = validate(set);
+  for (Problem& p : more) pr.push_back({path, p.message});
+  if (!more.empty()) return false;
   out = std::move(set);
   return true;
 }

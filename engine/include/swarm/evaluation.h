@@ -29,6 +29,10 @@ struct ArenaSet {
 
 constexpr int kMaxTrainingArenas = 200;
 
+// Every generator entry valid (paths "arenas[k]..." with k its place in the pool order: fixed
+// entries first), and at most kMaxTrainingArenas arenas in all.
+Problems validate(const ArenaSet& set);
+
 // Everything one evolution job needs (immutable once validated; share it between threads).
 struct Experiment {
   SimulationSpec sim;  // arena, swarm, sensors, physics; sim.seed is set per trial
