@@ -5,10 +5,17 @@
 
 namespace swarm {
 
+namespace {
+// The strongest of the four front sensors (ps0, ps1, ps6, ps7): what every baseline turns on.
+double front_raw(const std::array<double, kNumIr>& ir) {
+  return std::max({ir[0], ir[1], ir[6], ir[7]});
+}
+}  // namespace
+
 WheelCommand BraitenbergController::act(const SensorFrame& f) {
   const auto& ir = f.ir_raw;
   // right side: ps0, ps1, ps2; left side: ps5, ps6, ps7
-  const double front = std::max({ir[0], ir[1], ir[6], ir[7]});
+  const double front = front_raw(ir);
   const double right = ir[0] + ir[1] + 0.5 * ir[2];
   const double left = ir[7] + ir[6] + 0.5 * ir[5];
   if (front > p_.turn_threshold_raw) {
@@ -47,7 +54,7 @@ void RandomWalkController::start_turn(int direction) {
 
 WheelCommand RandomWalkController::act(const SensorFrame& f) {
   const auto& ir = f.ir_raw;
-  const double front = std::max({ir[0], ir[1], ir[6], ir[7]});
+  const double front = front_raw(ir);
   if (turn_direction_ == 0 && front > p_.avoid_threshold_raw) {
     start_turn(ir[0] + ir[1] > ir[6] + ir[7] ? +1 : -1);
   } else if (steps_left_ <= 0) {
@@ -92,8 +99,7 @@ void CohesiveController::turned(const WheelCommand& c) {
 
 WheelCommand CohesiveController::act(const SensorFrame& f) {
   const WheelCommand avoid = avoid_.act(f);  // (keeps its turn state up to date)
-  const auto& ir = f.ir_raw;
-  const bool clear = std::max({ir[0], ir[1], ir[6], ir[7]}) <= p_.avoid.turn_threshold_raw;
+  const bool clear = front_raw(f.ir_raw) <= p_.avoid.turn_threshold_raw;
   WheelCommand out = avoid;
   if (!f.rab.empty()) {
     double cx = 0.0, cy = 0.0;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "swarm/evaluation.h"  // ga_seed()
 #include "swarm/rng.h"
 
 namespace swarm {
@@ -50,7 +51,7 @@ class GaOptimizer final : public Optimizer {
   GaOptimizer(const GaParams& ga, uint64_t seed) : ga_(ga), seed_(seed) {}
   std::vector<Genome> next(const std::vector<Genome>& evaluated, const std::vector<double>& fitness,
                            int generation) override {
-    Rng rng(derive_seed(seed_, {stream_id(Stream::kGa), static_cast<uint64_t>(generation)}));
+    Rng rng(ga_seed(seed_, generation));
     return next_generation(evaluated, fitness, ga_, rng);
   }
   std::string state() const override { return {}; }
