@@ -18,6 +18,7 @@ add_library(swarm_engine STATIC
   src/occupancy_grid.cc
   src/optimizer.cc
   src/pagmo_optimizer.cc
+  src/pareto.cc
   src/neural_network.cc
   src/ray_caster.cc
   src/rng.cc

@@ -131,6 +131,10 @@ bool fitness_reads_map(FitnessKind kind) {
   return kind == FitnessKind::kCoverage || kind == FitnessKind::kExploration;
 }
 
+bool reads_map(const Experiment& e) {
+  return fitness_reads_map(e.fitness.kind) || e.optimizer.algorithm == Algorithm::kNsga2;
+}
+
 TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
                       TrialOutputs outputs, int arena) {
   const Experiment& e = m.experiment();
@@ -152,7 +156,7 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
   std::unique_ptr<SharedMapper> mapper;
   ConnectivityTracker links;
   std::unique_ptr<ExplorationTracker> exploration;
-  if (fitness_reads_map(e.fitness.kind) || outputs.grid || outputs.map_metrics) {
+  if (reads_map(e) || outputs.grid || outputs.map_metrics) {
     mapper = std::make_unique<SharedMapper>(spec.arena, e.mapping, spec.epuck, spec.ir);
     mapper->mark_footprints(sim.poses());
     sim.add_observer(mapper.get());

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "swarm/pareto.h"
+
 namespace swarm {
 
 Evolution::Evolution(const Experiment& e) : Evolution(std::make_shared<ExperimentModel>(e)) {}
@@ -71,12 +73,30 @@ GenerationStats summarize(int generation, const std::vector<Genome>& pop,
   return s;
 }
 
+Objectives objectives(Algorithm a, const GenomeResult& r) {
+  if (a != Algorithm::kNsga2) return {r.fitness};
+  if (r.failed_trials > 0 || r.trials.empty()) return {0.0, 0.0};
+  double coverage = 0.0, connected = 0.0;
+  for (const TrialResult& t : r.trials) {
+    coverage += t.map.coverage;
+    connected += t.connected_fraction;
+  }
+  const double n = static_cast<double>(r.trials.size());
+  return {coverage / n, connected / n};
+}
+
 GenerationStats Evolution::step(Evaluator& evaluator) {
   std::vector<GenomeResult> results = evaluator.evaluate(*model_, generation_, population_);
-  std::vector<double> fitness;
-  for (const GenomeResult& r : results) fitness.push_back(r.fitness);
+  const Algorithm algorithm = model_->experiment().optimizer.algorithm;
+  std::vector<Objectives> objs;
+  for (const GenomeResult& r : results) objs.push_back(objectives(algorithm, r));
+  std::vector<FrontPoint> front;
+  if (algorithm == Algorithm::kNsga2)
+    for (int i : non_dominated(objs))
+      front.push_back({i, objs[i][0], objs[i][1], results[i].fitness, population_[i]});
   GenerationStats stats = summarize(generation_, population_, std::move(results));
-  population_ = optimizer_->next(population_, fitness, generation_);
+  stats.front = std::move(front);
+  population_ = optimizer_->next(population_, objs, generation_);
   ++generation_;
   return stats;
 }

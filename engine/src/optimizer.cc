@@ -19,12 +19,14 @@ const char* algorithm_name(Algorithm a) {
       return "cmaes";
     case Algorithm::kXnes:
       return "xnes";
+    case Algorithm::kNsga2:
+      return "nsga2";
   }
   return "?";
 }
 
 bool parse_algorithm(const std::string& name, Algorithm& a) {
-  for (Algorithm k : {Algorithm::kGa, Algorithm::kCmaes, Algorithm::kXnes})
+  for (Algorithm k : {Algorithm::kGa, Algorithm::kCmaes, Algorithm::kXnes, Algorithm::kNsga2})
     if (name == algorithm_name(k)) {
       a = k;
       return true;
@@ -32,9 +34,17 @@ bool parse_algorithm(const std::string& name, Algorithm& a) {
   return false;
 }
 
+int objective_count(Algorithm a) {
+  return a == Algorithm::kNsga2 ? 2 : 1;
+}
+
 Problems validate(const OptimizerParams& p, const GaParams& ga) {
   Problems out;
-  if (p.algorithm != Algorithm::kGa) {
+  if (p.algorithm == Algorithm::kNsga2) {
+    // pagmo's NSGA-II breeds in fours (two tournaments, two children)
+    if (ga.population < 8 || ga.population % 4 != 0)
+      out.push_back({"population", "nsga2 needs a population that is a multiple of 4, at least 8"});
+  } else if (p.algorithm != Algorithm::kGa) {
     if (!std::isfinite(p.sigma0) || !(p.sigma0 > 0.0) || p.sigma0 > 1.0)
       out.push_back({"sigma0", "must be in (0, 1] (genes span [0, 1])"});
     if (ga.population < 5)
@@ -49,8 +59,10 @@ namespace {
 class GaOptimizer final : public Optimizer {
  public:
   GaOptimizer(const GaParams& ga, uint64_t seed) : ga_(ga), seed_(seed) {}
-  std::vector<Genome> next(const std::vector<Genome>& evaluated, const std::vector<double>& fitness,
-                           int generation) override {
+  std::vector<Genome> next(const std::vector<Genome>& evaluated,
+                           const std::vector<Objectives>& objectives, int generation) override {
+    std::vector<double> fitness;
+    for (const Objectives& o : objectives) fitness.push_back(o.at(0));
     Rng rng(ga_seed(seed_, generation));
     return next_generation(evaluated, fitness, ga_, rng);
   }

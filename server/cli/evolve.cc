@@ -109,6 +109,13 @@ int evolve_main(const std::vector<std::string>& argv) {
   std::ofstream csv(dir / "generations.csv", std::ios::binary | std::ios::trunc);
   csv << "generation,best,mean,worst,std,wall_s\n";
   csv.flush();
+  // NSGA-II: every generation's front, and the latest one's genomes to replay
+  const bool nsga2 = e.optimizer.algorithm == Algorithm::kNsga2;
+  std::ofstream pareto;
+  if (nsga2) {
+    pareto.open(dir / "pareto.csv", std::ios::binary | std::ios::trunc);
+    pareto << "generation,index,coverage,connected_fraction,fitness\n";
+  }
 
   // --dds: the same topics as swarmmapd, as job "cli-<spec hash>"
   std::unique_ptr<dds::Publisher> publisher;
@@ -153,6 +160,22 @@ int evolve_main(const std::vector<std::string>& argv) {
         << '\n';
     csv.flush();
     if (!csv) throw std::runtime_error("cannot write generations.csv");
+    if (nsga2) {
+      nlohmann::json genomes = nlohmann::json::array();
+      for (const FrontPoint& p : s.front) {
+        pareto << s.generation << ',' << p.index << ',' << format_double(p.coverage) << ','
+               << format_double(p.connected_fraction) << ',' << format_double(p.fitness) << '\n';
+        genomes.push_back({{"coverage", p.coverage},
+                           {"connected_fraction", p.connected_fraction},
+                           {"genome", config::genome_to_json(
+                                          {e, p.genes, p.fitness, s.generation, p.index, {}})}});
+      }
+      pareto.flush();
+      if (!pareto) throw std::runtime_error("cannot write pareto.csv");
+      write_atomically(
+          dir / "pareto_front.json",
+          nlohmann::json{{"generation", s.generation}, {"front", genomes}}.dump(2) + "\n");
+    }
     if (!r.reproduced)
       std::fprintf(stderr,
                    "warning: generation %d: the recorded best trial did not reproduce its "
@@ -217,8 +240,8 @@ int evolve_main(const std::vector<std::string>& argv) {
   }
   std::printf(
       "outputs in %s: job.json generations.csv best_genome.json best_map.png "
-      "best_metrics.json\n",
-      dir.c_str());
+      "best_metrics.json%s\n",
+      dir.c_str(), nsga2 ? " pareto.csv pareto_front.json" : "");
   return kExitOk;
 }
 

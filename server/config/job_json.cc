@@ -260,12 +260,14 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
       std::string algorithm = algorithm_name(e.optimizer.algorithm);
       v.string("algorithm", algorithm);
       if (!parse_algorithm(algorithm, e.optimizer.algorithm))
-        v.problem("algorithm", "must be one of ga, cmaes, xnes; got \"" + algorithm + "\"");
+        v.problem("algorithm", "must be one of ga, cmaes, xnes, nsga2; got \"" + algorithm + "\"");
       v.number("sigma0", e.optimizer.sigma0);
       const bool ga = e.optimizer.algorithm == Algorithm::kGa;
       for (const char* key : {"elite", "mutation_rate", "crossover_rate", "selection"})
         if (!ga && v.has(key)) v.problem(key, "only for algorithm \"ga\"");
-      if (ga && v.has("sigma0")) v.problem("sigma0", "only for algorithms cmaes and xnes");
+      const bool sampler =
+          e.optimizer.algorithm == Algorithm::kCmaes || e.optimizer.algorithm == Algorithm::kXnes;
+      if (!sampler && v.has("sigma0")) v.problem("sigma0", "only for algorithms cmaes and xnes");
       read_int(v, "population", e.ga.population);
       read_int(v, "elite", e.ga.elite);
       v.number("mutation_rate", e.ga.mutation_rate);
@@ -376,11 +378,12 @@ json job_to_json(const Experiment& e) {
                     {"crossover_rate", e.ga.crossover_rate},
                     {"selection", "roulette"},
                     {"generations", e.generations}};
-  if (e.optimizer.algorithm != Algorithm::kGa)  // (the GA's own fields do not apply)
+  if (e.optimizer.algorithm != Algorithm::kGa) {  // (the GA's own fields do not apply)
     j["evolution"] = {{"algorithm", algorithm_name(e.optimizer.algorithm)},
                       {"population", e.ga.population},
-                      {"sigma0", e.optimizer.sigma0},
                       {"generations", e.generations}};
+    if (e.optimizer.algorithm != Algorithm::kNsga2) j["evolution"]["sigma0"] = e.optimizer.sigma0;
+  }
   j["evaluation"] = {{"trials", e.trials},
                      {"steps", e.steps},
                      {"control_period_s", e.sim.physics.control_period_s}};

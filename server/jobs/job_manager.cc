@@ -240,6 +240,7 @@ class JobManager::CommitSink final : public GenerationSink {
     m["generation"] = s.generation;
     m["index"] = s.best_index;
     m["reproduced"] = r->reproduced;
+    if (e.optimizer.algorithm == Algorithm::kNsga2) m["pareto_front"] = front_json(s.front);
     g.metrics_json = m.dump();
     if (!r->reproduced)
       log_event("not_reproduced", id_,

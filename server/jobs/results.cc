@@ -29,6 +29,16 @@ nlohmann::json genome_metrics_json(const GenomeResult& r) {
           {"trials", trials}};
 }
 
+nlohmann::json front_json(const std::vector<FrontPoint>& front) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const FrontPoint& p : front)
+    out.push_back({{"index", p.index},
+                   {"coverage", p.coverage},
+                   {"connected_fraction", p.connected_fraction},
+                   {"fitness", p.fitness}});
+  return out;
+}
+
 nlohmann::json replay_run_json(int64_t seed, const TrialResult& r) {
   double path = 0;
   for (double p : r.path_length_m) path += p;

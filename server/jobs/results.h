@@ -6,12 +6,17 @@
 #include <nlohmann/json.hpp>
 
 #include "swarm/evaluation.h"
+#include "swarm/evolution.h"
 #include "swarm/occupancy_grid.h"
 
 namespace swarm::jobs {
 
 // A genome's evaluation: fitness, failures, per-trial map quality and their means.
 nlohmann::json genome_metrics_json(const GenomeResult& r);
+
+// A generation's Pareto front (NSGA-II): per genome its index, coverage, connected fraction and
+// fitness (not its genes: a front is recorded every generation).
+nlohmann::json front_json(const std::vector<FrontPoint>& front);
 
 // One replay run: the metrics of a trial on `seed` (fitness, failure, coverage, precision,
 // recall, connectivity, path lengths).

@@ -1,5 +1,6 @@
-// Tests for engine/src/optimizer.cc and pagmo_optimizer.cc: CMA-ES and xNES through our
-// evaluation loop optimise, are deterministic, and resume bit for bit from their state.
+// Tests for engine/src/optimizer.cc, pagmo_optimizer.cc and pareto.cc: CMA-ES, xNES and NSGA-II
+// through our evaluation loop optimise, are deterministic, and resume bit for bit from their
+// state; NSGA-II's fronts are non-dominated and approach the true one.
 #include "swarm/optimizer.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "swarm/pareto.h"
 #include "swarm/rng.h"
 
 namespace swarm {
@@ -18,9 +20,16 @@ double sphere(const Genome& g) {  // maximum 0 at genes 0.3
   return -s;
 }
 
-std::vector<double> scores(const std::vector<Genome>& pop) {
-  std::vector<double> f;
-  for (const Genome& g : pop) f.push_back(sphere(g));
+// Two objectives at odds: gene 0 itself, and 1 - gene0^2 less the others' distance to 0.3. The
+// true front: the other genes at 0.3, points (a, 1 - a^2) for a in [0, 1].
+Objectives two_objectives(const Genome& g) {
+  return {g[0], 1.0 - g[0] * g[0] + sphere(Genome(g.begin() + 1, g.end()))};
+}
+
+std::vector<Objectives> scores(const std::vector<Genome>& pop, Algorithm a = Algorithm::kCmaes) {
+  std::vector<Objectives> f;
+  for (const Genome& g : pop)
+    f.push_back(objective_count(a) == 2 ? two_objectives(g) : Objectives{sphere(g)});
   return f;
 }
 
@@ -30,20 +39,22 @@ std::vector<Genome> start(int n, int len) {
 }
 
 class PagmoOptimizers : public ::testing::TestWithParam<Algorithm> {};
+// (NSGA-II has its own optimisation test below)
+class SingleObjective : public ::testing::TestWithParam<Algorithm> {};
 
-TEST_P(PagmoOptimizers, OptimiseThroughOurEvaluationLoop) {
+TEST_P(SingleObjective, OptimiseThroughOurEvaluationLoop) {
   OptimizerParams p;
   p.algorithm = GetParam();
   GaParams ga;
   ga.population = 16;
   auto opt = make_optimizer(p, ga, 7, 10);
   std::vector<Genome> pop = start(16, 10);
-  const std::vector<double> f0 = scores(pop);
-  const double first = *std::max_element(f0.begin(), f0.end());
+  double first = -1e9;
+  for (const Objectives& o : scores(pop)) first = std::max(first, o[0]);
   double best = first;
   for (int g = 0; g < 150; ++g) {
-    const std::vector<double> f = scores(pop);
-    for (double v : f) best = std::max(best, v);
+    const std::vector<Objectives> f = scores(pop);
+    for (const Objectives& o : f) best = std::max(best, o[0]);
     pop = opt->next(pop, f, g);
     ASSERT_EQ(pop.size(), 16u);
     for (const Genome& x : pop)
@@ -62,8 +73,8 @@ TEST_P(PagmoOptimizers, SameSeedSameGenerationsAndResumeIsBitExact) {
   auto b = make_optimizer(p, ga, 3, 6);
   std::vector<Genome> pa = start(8, 6), pb = pa;
   for (int g = 0; g < 10; ++g) {
-    pa = a->next(pa, scores(pa), g);
-    pb = b->next(pb, scores(pb), g);
+    pa = a->next(pa, scores(pa, p.algorithm), g);
+    pb = b->next(pb, scores(pb, p.algorithm), g);
     ASSERT_EQ(pa, pb);
   }
   // a checkpoint: the state and the genomes still to evaluate; a fresh optimiser takes it on
@@ -73,17 +84,17 @@ TEST_P(PagmoOptimizers, SameSeedSameGenerationsAndResumeIsBitExact) {
   c->restore(state);
   std::vector<Genome> pc = pa;
   for (int g = 10; g < 20; ++g) {
-    pa = a->next(pa, scores(pa), g);
-    pc = c->next(pc, scores(pc), g);
+    pa = a->next(pa, scores(pa, p.algorithm), g);
+    pc = c->next(pc, scores(pc, p.algorithm), g);
     ASSERT_EQ(pa, pc) << "generation " << g;
   }
   // another seed, other genomes
   auto d = make_optimizer(p, ga, 4, 6);
   std::vector<Genome> pd = start(8, 6);
-  pd = d->next(pd, scores(pd), 0);
+  pd = d->next(pd, scores(pd, p.algorithm), 0);
   auto e = make_optimizer(p, ga, 3, 6);
   std::vector<Genome> pe = start(8, 6);
-  pe = e->next(pe, scores(pe), 0);
+  pe = e->next(pe, scores(pe, p.algorithm), 0);
   EXPECT_NE(pd, pe);
 }
 
@@ -94,14 +105,62 @@ TEST_P(PagmoOptimizers, RefusesAGenerationItDidNotSample) {
   ga.population = 8;
   auto opt = make_optimizer(p, ga, 3, 6);
   std::vector<Genome> pop = start(8, 6);
-  pop = opt->next(pop, scores(pop), 0);
+  pop = opt->next(pop, scores(pop, p.algorithm), 0);
   pop[3][2] = 0.5;  // not what the algorithm asked for
-  EXPECT_THROW(opt->next(pop, scores(pop), 1), std::logic_error);
+  EXPECT_THROW(opt->next(pop, scores(pop, p.algorithm), 1), std::logic_error);
 }
 
-INSTANTIATE_TEST_SUITE_P(CmaesAndXnes, PagmoOptimizers,
+INSTANTIATE_TEST_SUITE_P(Pagmo, PagmoOptimizers,
+                         ::testing::Values(Algorithm::kCmaes, Algorithm::kXnes, Algorithm::kNsga2),
+                         [](const auto& info) { return std::string(algorithm_name(info.param)); });
+INSTANTIATE_TEST_SUITE_P(Pagmo, SingleObjective,
                          ::testing::Values(Algorithm::kCmaes, Algorithm::kXnes),
                          [](const auto& info) { return std::string(algorithm_name(info.param)); });
+
+TEST(Pareto, DominanceAndTheNonDominatedSet) {
+  EXPECT_TRUE(dominates({1, 2}, {1, 1}));
+  EXPECT_TRUE(dominates({2, 2}, {1, 1}));
+  EXPECT_FALSE(dominates({1, 1}, {1, 1}));  // equal: neither
+  EXPECT_FALSE(dominates({2, 0}, {1, 1}));  // a trade-off: neither
+  EXPECT_FALSE(dominates({1, 1}, {2, 0}));
+  // (0.5, 0.5) and the duplicate (0.9, 0.1)s are on the front; (0.4, 0.4) and (0.1, 0.1) not
+  const std::vector<Objectives> pts = {{0.4, 0.4}, {0.5, 0.5}, {0.9, 0.1},
+                                       {0.1, 0.1}, {0.9, 0.1}, {0.2, 0.95}};
+  EXPECT_EQ(non_dominated(pts), (std::vector<int>{1, 2, 4, 5}));
+  EXPECT_TRUE(non_dominated({}).empty());
+}
+
+TEST(Nsga2, ApproachesTheTrueFrontWithNonDominatedFronts) {
+  OptimizerParams p;
+  p.algorithm = Algorithm::kNsga2;
+  GaParams ga;
+  ga.population = 40;
+  auto opt = make_optimizer(p, ga, 11, 6);
+  std::vector<Genome> pop = start(40, 6);
+  auto gap = [](const Objectives& o) { return 1.0 - o[0] * o[0] - o[1]; };  // >= 0, 0 on it
+  double first_gap = 0.0;
+  std::vector<Objectives> f;
+  for (int g = 0; g < 200; ++g) {
+    f = scores(pop, p.algorithm);
+    const std::vector<int> front = non_dominated(f);
+    ASSERT_FALSE(front.empty());
+    for (int i : front)
+      for (const Objectives& o : f) ASSERT_FALSE(dominates(o, f[i]));
+    if (g == 0)
+      for (int i : front) first_gap = std::max(first_gap, gap(f[i]));
+    pop = opt->next(pop, f, g);
+    ASSERT_EQ(pop.size(), 40u);
+  }
+  double worst_gap = 0.0, lo = 1.0, hi = 0.0;
+  for (int i : non_dominated(f)) {
+    worst_gap = std::max(worst_gap, gap(f[i]));
+    lo = std::min(lo, f[i][0]);
+    hi = std::max(hi, f[i][0]);
+  }
+  EXPECT_GT(first_gap, 0.1);
+  EXPECT_LT(worst_gap, 0.02);  // on the true front...
+  EXPECT_GT(hi - lo, 0.6);     // ...and spread along it, not one point
+}
 
 TEST(Optimizer, GaIsTheReportsGaWithNoState) {
   GaParams ga;
@@ -109,9 +168,10 @@ TEST(Optimizer, GaIsTheReportsGaWithNoState) {
   ga.elite = 2;
   auto opt = make_optimizer(OptimizerParams{}, ga, 9, 5);
   const std::vector<Genome> pop = start(10, 5);
-  const std::vector<double> f = scores(pop);
+  std::vector<double> f;
+  for (const Genome& g : pop) f.push_back(sphere(g));
   Rng rng(derive_seed(9, {stream_id(Stream::kGa), 4}));
-  EXPECT_EQ(opt->next(pop, f, 4), next_generation(pop, f, ga, rng));
+  EXPECT_EQ(opt->next(pop, scores(pop), 4), next_generation(pop, f, ga, rng));
   EXPECT_TRUE(opt->state().empty());
 }
 
@@ -128,7 +188,19 @@ TEST(Optimizer, ValidationNamesTheField) {
   Algorithm a;
   EXPECT_TRUE(parse_algorithm("xnes", a));
   EXPECT_EQ(a, Algorithm::kXnes);
+  EXPECT_TRUE(parse_algorithm("nsga2", a));
+  EXPECT_EQ(a, Algorithm::kNsga2);
   EXPECT_FALSE(parse_algorithm("nsga3", a));
+  // NSGA-II breeds in fours
+  p.algorithm = Algorithm::kNsga2;
+  for (int n : {4, 10, 30}) {
+    ga.population = n;
+    const Problems q = validate(p, ga);
+    ASSERT_EQ(q.size(), 1u) << n;  // (sigma0 is not NSGA-II's)
+    EXPECT_EQ(q[0].path, "population");
+  }
+  ga.population = 8;
+  EXPECT_TRUE(validate(p, ga).empty());
 }
 
 }  // namespace

@@ -323,6 +323,64 @@ TEST(Cli, EvolveWritesEveryOutput) {
   EXPECT_EQ(std::string(sig + 1, 3), "PNG");
 }
 
+TEST(Cli, Nsga2WritesEveryGenerationsFrontAndTheLatestFrontsGenomes) {
+  const std::string dir = temp_dir("nsga2");
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream job(dir + "/job_in.json");
+    job << R"({"schema_version": 1, "name": "quick-nsga2", "arena": "environment_1",
+               "swarm": {"robots": 3}, "sensors": {"rab": {"enabled": true, "range_m": 0.6}},
+               "controller": {"hidden": 3},
+               "evolution": {"algorithm": "nsga2", "population": 12, "generations": 3},
+               "evaluation": {"trials": 2, "steps": 200}, "fitness": {"name": "report_final"}})";
+  }
+  const CliRun r = swarmmap("evolve " + dir + "/job_in.json --threads 2 --quiet --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("pareto.csv"), std::string::npos) << r.output;
+  std::ifstream csv(dir + "/pareto.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "generation,index,coverage,connected_fraction,fitness");
+  std::vector<std::array<double, 2>> last;
+  int generations_seen = -1, last_generation = -1;
+  while (std::getline(csv, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    std::vector<double> v;
+    while (std::getline(row, cell, ',')) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 5u) << line;
+    if (static_cast<int>(v[0]) != last_generation) {
+      ++generations_seen;
+      last_generation = static_cast<int>(v[0]);
+      last.clear();
+    }
+    EXPECT_GT(v[2], 0.0) << "coverage is mapped for NSGA-II even with a fitness that does not map";
+    last.push_back({v[2], v[3]});
+  }
+  EXPECT_EQ(generations_seen, 2);  // generations 0..2
+  // the front of a generation: no point dominates another
+  for (const auto& a : last)
+    for (const auto& b : last)
+      EXPECT_FALSE(a[0] >= b[0] && a[1] >= b[1] && (a[0] > b[0] || a[1] > b[1]));
+  std::ifstream fj(dir + "/pareto_front.json");
+  const auto front = nlohmann::json::parse(fj);
+  EXPECT_EQ(front["generation"], 2);
+  ASSERT_EQ(front["front"].size(), last.size());
+  // each front genome replays as a genome file of its own
+  {
+    std::ofstream g(dir + "/front0.json");
+    g << front["front"][0]["genome"].dump();
+  }
+  const CliRun replay =
+      swarmmap("replay " + dir + "/front0.json --arena environment_1 --steps 50 --seeds 1 --out " +
+               dir + "/replay0");
+  EXPECT_EQ(replay.code, 0) << replay.output;
+  // the GA writes no front
+  const std::string ga = temp_dir("ga_nofront");
+  ASSERT_EQ(swarmmap("evolve quick --generations 1 --quiet --out " + ga).code, 0);
+  EXPECT_FALSE(std::filesystem::exists(ga + "/pareto.csv"));
+}
+
 TEST(Cli, EvolveIsReproducibleWhateverTheThreads) {
   const std::string a = temp_dir("evo_a"), b = temp_dir("evo_b");
   ASSERT_EQ(swarmmap("evolve quick --generations 2 --threads 1 --quiet --out " + a).code, 0);

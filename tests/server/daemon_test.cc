@@ -93,6 +93,7 @@ struct CliRun {
   std::vector<std::vector<double>> rows;  // best, mean, worst, std per generation
   std::vector<double> best_genes;
   int best_generation = -1;
+  json last_front;  // NSGA-II: pareto_front.json
 };
 
 CliRun cli_evolve(const std::string& spec, const fs::path& dir) {
@@ -117,6 +118,8 @@ CliRun cli_evolve(const std::string& spec, const fs::path& dir) {
   const json genome = json::parse(read_file(dir / "out" / "best_genome.json"));
   run.best_genes = genome["genes"].get<std::vector<double>>();
   run.best_generation = genome["generation"];
+  if (fs::exists(dir / "out" / "pareto_front.json"))
+    run.last_front = json::parse(read_file(dir / "out" / "pareto_front.json"));
   return run;
 }
 
@@ -133,6 +136,19 @@ void expect_same_history(int port, const std::string& id, const CliRun& cli) {
   const json best = get(port, "/v1/jobs/" + id + "/genomes/best");
   EXPECT_EQ(best["generation"], cli.best_generation);
   EXPECT_EQ(best["genes"].get<std::vector<double>>(), cli.best_genes);
+  if (!cli.last_front.is_null()) {
+    // NSGA-II: the last generation's front, point for point
+    const int last = cli.last_front["generation"];
+    const json m = get(port, "/v1/jobs/" + id + "/metrics?generation=" + std::to_string(last));
+    const json& front = m["pareto_front"];
+    ASSERT_EQ(front.size(), cli.last_front["front"].size()) << m.dump();
+    for (size_t k = 0; k < front.size(); ++k) {
+      const json& c = cli.last_front["front"][k];
+      EXPECT_EQ(front[k]["coverage"], c["coverage"]);
+      EXPECT_EQ(front[k]["connected_fraction"], c["connected_fraction"]);
+      EXPECT_EQ(front[k]["index"], c["genome"]["index"]);
+    }
+  }
 }
 
 // Runs `spec` in swarmmapd, SIGKILLs it after 3 generations, restarts it on the same data and
@@ -167,9 +183,10 @@ TEST(Daemon, RecoversFromSigkillWithTheUninterruptedHistory) {
   kill_resume_and_compare(long_spec(), "kill");
 }
 
-TEST(Daemon, CmaesAndXnesResumeFromSigkillBitForBit) {
-  // their checkpoint holds the algorithm's state (mean, covariance, step size, generator)
-  for (const char* algorithm : {"cmaes", "xnes"}) {
+TEST(Daemon, PagmoAlgorithmsResumeFromSigkillBitForBit) {
+  // their checkpoint holds the algorithm's state (CMA-ES, xNES: mean, covariance, step size,
+  // generator; NSGA-II: its generator and the population it selects from)
+  for (const char* algorithm : {"cmaes", "xnes", "nsga2"}) {
     SCOPED_TRACE(algorithm);
     json spec = json::parse(long_spec());
     spec["evolution"] = {{"algorithm", algorithm}, {"population", 12}, {"generations", 60}};

@@ -92,6 +92,29 @@ TEST(JobJson, CmaesAndXnesTakeOnlyTheirOwnFieldsAndRoundTrip) {
       << all_problems(ga.problems);
 }
 
+TEST(JobJson, Nsga2TakesAPopulationInFoursAndNoStepSize) {
+  auto j = parse_job(R"({"schema_version": 1, "arena": "environment_1",
+      "evolution": {"algorithm": "nsga2", "population": 16}})");
+  ASSERT_TRUE(j.ok()) << all_problems(j.problems);
+  EXPECT_EQ(j.value.optimizer.algorithm, Algorithm::kNsga2);
+  const auto doc = job_to_json(j.value);
+  EXPECT_EQ(doc["evolution"]["algorithm"], "nsga2");
+  EXPECT_FALSE(doc["evolution"].contains("sigma0"));
+  EXPECT_FALSE(doc["evolution"].contains("elite"));
+  auto back = job_from_json(doc);
+  ASSERT_TRUE(back.ok()) << all_problems(back.problems);
+  EXPECT_EQ(job_to_json(back.value), doc);
+  auto bad = parse_job(R"({"schema_version": 1, "arena": "environment_1",
+      "evolution": {"algorithm": "nsga2", "population": 18, "sigma0": 0.2, "elite": 2}})");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_TRUE(has_problem(bad.problems, "evolution.population", "multiple of 4"))
+      << all_problems(bad.problems);
+  EXPECT_TRUE(has_problem(bad.problems, "evolution.sigma0", "only for"))
+      << all_problems(bad.problems);
+  EXPECT_TRUE(has_problem(bad.problems, "evolution.elite", "only for"))
+      << all_problems(bad.problems);
+}
+
 TEST(JobJson, OldSpecsKeepTheirText) {
   // fields added later are written only when used, so older genomes keep their spec_hash
   const auto doc = job_to_json(load_job("report").value);

@@ -11,6 +11,7 @@
 
 #include "config/job_json.h"
 #include "swarm/evolution.h"
+#include "swarm/pareto.h"
 
 namespace swarm {
 namespace {
@@ -39,6 +40,11 @@ uint64_t evolution_hash(const Experiment& e, int threads,
                          m.occupied_recall};
     mix(v, sizeof v);
     mix(s.best_genome.data(), s.best_genome.size() * sizeof(double));
+    for (const FrontPoint& p : s.front) {
+      const double f[4] = {static_cast<double>(p.index), p.coverage, p.connected_fraction,
+                           p.fitness};
+      mix(f, sizeof f);
+    }
     if (out) out->push_back(s);
   }
   for (const Genome& g : evo.population()) mix(g.data(), g.size() * sizeof(double));
@@ -83,6 +89,41 @@ TEST(ThreadPoolEvaluator, ExploreIsTheSameWhateverTheThreads) {
     }
   EXPECT_GT(arenas.size(), 3u);
   EXPECT_GT(stats.back().best, 0.0);
+}
+
+TEST(ThreadPoolEvaluator, EveryOptimiserIsTheSameWhateverTheThreads) {
+  for (Algorithm a : {Algorithm::kCmaes, Algorithm::kXnes, Algorithm::kNsga2}) {
+    SCOPED_TRACE(algorithm_name(a));
+    Experiment e = mini_explore();
+    e.optimizer.algorithm = a;
+    e.ga.population = 8;
+    std::vector<GenerationStats> stats;
+    const uint64_t one = evolution_hash(e, 1, &stats);
+    EXPECT_EQ(evolution_hash(e, 2), one);
+    EXPECT_EQ(evolution_hash(e, 3), one);
+    Experiment ga = e;
+    ga.optimizer.algorithm = Algorithm::kGa;
+    EXPECT_NE(evolution_hash(ga, 2), one);  // the algorithm is really another
+    for (const GenerationStats& g : stats) {
+      if (a != Algorithm::kNsga2) {
+        EXPECT_TRUE(g.front.empty());
+        continue;
+      }
+      // the front: non-dominated among itself, and the best genome's objectives not above it
+      ASSERT_FALSE(g.front.empty());
+      for (const FrontPoint& p : g.front) {
+        EXPECT_GT(p.coverage, 0.0);  // the trials were mapped
+        for (const FrontPoint& q : g.front)
+          EXPECT_FALSE(
+              dominates({q.coverage, q.connected_fraction}, {p.coverage, p.connected_fraction}));
+      }
+      const Objectives best = objectives(a, g.best_result);
+      bool covered = false;
+      for (const FrontPoint& p : g.front)
+        covered = covered || !dominates(best, {p.coverage, p.connected_fraction});
+      EXPECT_TRUE(covered);
+    }
+  }
 }
 
 TEST(Evaluation, TrialArenasComeFromIdentities) {

@@ -105,6 +105,9 @@ class ExperimentModel {
 // True for the fitness functions that read the shared map (coverage, exploration): the others
 // are evaluated without a mapper.
 bool fitness_reads_map(FitnessKind kind);
+// ...and the experiments whose trials build the map: those, and NSGA-II's (its objectives are
+// coverage and connected fraction)
+bool reads_map(const Experiment& e);
 
 // What a trial can hand back besides its result (each optional).
 struct TrialOutputs {

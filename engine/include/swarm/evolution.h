@@ -13,6 +13,16 @@
 
 namespace swarm {
 
+// A genome on a generation's Pareto front (NSGA-II): its place in the generation and its
+// objectives, the means over its trials.
+struct FrontPoint {
+  int index = 0;
+  double coverage = 0.0;
+  double connected_fraction = 0.0;
+  double fitness = 0.0;  // the job's fitness, for reference
+  Genome genes;
+};
+
 struct GenerationStats {
   int generation = 0;
   double best = 0.0, mean = 0.0, worst = 0.0, std = 0.0;
@@ -23,7 +33,14 @@ struct GenerationStats {
   int failed_trials_invalid = 0;  // by reason
   int failed_trials_escaped = 0;
   int failed_trials_placement = 0;
+  // NSGA-II: the generation's genomes no other of the generation dominates in (coverage,
+  // connected fraction), by index; empty for the other algorithms
+  std::vector<FrontPoint> front;
 };
+
+// What the optimiser is told of a genome: {fitness}, or for NSGA-II {mean coverage, mean
+// connected fraction} over its trials ({0, 0} when a trial failed, as the fitness is then 0).
+Objectives objectives(Algorithm a, const GenomeResult& r);
 
 class Evolution {
  public:

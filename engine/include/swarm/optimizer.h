@@ -1,8 +1,9 @@
-// The optimisers that breed genomes from evaluated ones: the report's GA (table 2.1), and CMA-ES
-// and xNES from pagmo 2. Evaluation stays ours: an optimiser proposes a generation's genomes,
-// the Evaluator scores them (threads, identities, seeds as ever), and the optimiser is told.
+// The optimisers that breed genomes from evaluated ones: the report's GA (table 2.1), and CMA-ES,
+// xNES and NSGA-II from pagmo 2. Evaluation stays ours: an optimiser proposes a generation's
+// genomes, the Evaluator scores them (threads, identities, seeds as ever), and the optimiser is
+// told their objectives: the job's fitness, or for NSGA-II (coverage, connected fraction).
 //
-// pagmo's CMA-ES and xNES (2.18) evaluate inside evolve(), one individual after another. To keep
+// pagmo's algorithms (2.18) evaluate inside evolve(), one individual after another. To keep
 // our evaluator, each generation is sampled twice from the same state: a copy of the algorithm
 // evolves once against a problem that only records the candidates it is asked about (they are
 // the generation's genomes); after our evaluation, the algorithm itself evolves against a
@@ -19,13 +20,20 @@
 
 namespace swarm {
 
-enum class Algorithm { kGa, kCmaes, kXnes };
+enum class Algorithm { kGa, kCmaes, kXnes, kNsga2 };
 const char* algorithm_name(Algorithm a);
 bool parse_algorithm(const std::string& name, Algorithm& a);
+// 2 for NSGA-II, which optimises (coverage, connected fraction); 1 for the others (the fitness)
+int objective_count(Algorithm a);
+
+// A genome's objectives, all to maximise.
+using Objectives = std::vector<double>;
 
 struct OptimizerParams {
   Algorithm algorithm = Algorithm::kGa;
   double sigma0 = 0.15;  // CMA-ES / xNES: initial step size, in gene units (genes span [0, 1])
+  // NSGA-II uses pagmo's defaults (crossover 0.95, eta_c 10, eta_m 50) with a mutation
+  // probability of 1 / genome length per gene
 };
 
 Problems validate(const OptimizerParams& p, const GaParams& ga);
@@ -34,9 +42,9 @@ class Optimizer {
  public:
   virtual ~Optimizer() = default;
   // The genomes of generation `generation` + 1, from generation `generation` evaluated
-  // (`fitness` is ours: higher is better).
+  // (`objectives[i]` of genome i, objective_count() of them: higher is better).
   virtual std::vector<Genome> next(const std::vector<Genome>& evaluated,
-                                   const std::vector<double>& fitness, int generation) = 0;
+                                   const std::vector<Objectives>& objectives, int generation) = 0;
   // Everything it remembers besides the genomes, as bytes (empty for the GA, whose next
   // generation depends only on the evaluated one and identities); restore() takes it back.
   virtual std::string state() const = 0;
