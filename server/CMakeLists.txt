@@ -65,7 +65,9 @@ target_link_libraries(swarm_render PUBLIC swarm_engine nlohmann_json::nlohmann_j
 add_library(swarm_cli_lib STATIC
   cli/args.cc
   cli/bench.cc
+  cli/enki_trial.cc
   cli/enki_workload.cc
+  cli/enki_world.cc
   cli/evolve.cc
   cli/http_load.cc
   cli/replay.cc

@@ -90,6 +90,7 @@ BenchmarkResults run_benchmark(const Experiment& base, const BenchmarkSuite& sui
         if (keep_going && !keep_going()) return out;
         TrialOutputs outputs;
         outputs.map_metrics = true;
+        outputs.physics = contenders[c].physics;
         out.runs[c].push_back(run_trial(model, factory, seed, outputs));
       }
     }

@@ -169,8 +169,13 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
   auto fitness = make_fitness(e.fitness, spec, {mapper.get(), &links, &truth, exploration.get()});
   sim.add_observer(fitness.get());
   if (outputs.observer) sim.add_observer(outputs.observer);
+  const std::function<void(Simulation&)> step =
+      outputs.physics ? outputs.physics(sim) : std::function<void(Simulation&)>();
   for (int k = 0; k < e.steps; ++k) {
-    sim.step();
+    if (step)
+      step(sim);
+    else
+      sim.step();
     if (sim.health().failed()) break;  // a broken trial is not worth finishing
   }
   res.health = sim.health();

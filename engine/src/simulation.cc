@@ -13,6 +13,14 @@ namespace swarm {
 // ---------------------------------------------------------------------------------------------
 // The tick. Everything a control step does, in order.
 
+namespace {
+// a centre outside the walls means the physics failed; the trial is not to be trusted
+bool escaped(const Pose2& p, const ArenaSpec& a) {
+  return !std::isfinite(p.x_m) || !std::isfinite(p.y_m) || p.x_m < a.x_min_m || p.x_m > a.x_max_m ||
+         p.y_m < a.y_min_m || p.y_m > a.y_max_m;
+}
+}  // namespace
+
 void Simulation::step() {
   // sense: IR rays and R&B from the current poses
   sense();
@@ -24,6 +32,22 @@ void Simulation::step() {
   move();
   ++step_;
   // observers: trajectory now; mapping and fitness later
+  for (StepObserver* o : observers_) o->on_step(*this);
+}
+
+void Simulation::step_with(const FrameEdit& inputs, const ExternalPhysics& physics) {
+  sense();
+  if (inputs) inputs(frames_);
+  for (int i = 0; i < spec_.robots; ++i) commands_[i] = controllers_[i]->act(frames_[i]);
+  actuate();
+  const std::vector<Pose2> after = physics(commands_);
+  for (int i = 0; i < spec_.robots && i < static_cast<int>(after.size()); ++i) {
+    stats_[i].distance_m += length(after[i].position() - poses_[i].position());
+    poses_[i] = after[i];
+    headings_[i] = {std::cos(after[i].yaw_rad), std::sin(after[i].yaw_rad)};
+    if (escaped(poses_[i], spec_.arena)) ++health_.escaped_robots;
+  }
+  ++step_;
   for (StepObserver* o : observers_) o->on_step(*this);
 }
 
@@ -388,11 +412,7 @@ void Simulation::move() {
       if (!std::binary_search(before.begin(), before.end(), id)) ++stats_[i].collisions;
     if (!now.empty()) ++stats_[i].contact_steps;
     touching_[i].swap(now);
-    // a centre outside the walls means the physics failed; the trial is not to be trusted
-    const Pose2& p = poses_[i];
-    if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m) || p.x_m < a.x_min_m || p.x_m > a.x_max_m ||
-        p.y_m < a.y_min_m || p.y_m > a.y_max_m)
-      ++health_.escaped_robots;
+    if (escaped(poses_[i], a)) ++health_.escaped_robots;
   }
 }
 

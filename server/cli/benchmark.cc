@@ -6,6 +6,8 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/enki_trial.h"
+#include "cli/enki_workload.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/suite_json.h"
@@ -34,7 +36,16 @@ int benchmark_main(const std::vector<std::string>& argv) {
     genome_path = rest[0];
     rest.erase(rest.begin());
   }
-  const Args args(rest, {"suite", "baselines", "controller", "job", "json"}, {"quiet"});
+  const Args args(rest, {"suite", "baselines", "controller", "job", "json", "compare", "enki-ir"},
+                  {"quiet"});
+  const std::string compare = args.str("compare", "");
+  if (args.has("compare") && compare != "enki")
+    throw UsageError("--compare: expected enki, got '" + compare + "'");
+  if (!compare.empty() && !enki_available())
+    throw UsageError("--compare enki: this swarmmap was built without Enki (install libenki-dev)");
+  EnkiIr enki_ir = EnkiIr::kDistance;
+  if (args.has("enki-ir") && (compare.empty() || !parse_enki_ir(args.str("enki-ir", ""), enki_ir)))
+    throw UsageError("--enki-ir: expected distance or value, with --compare enki");
   Experiment base;
   std::vector<Contender> contenders;
   if (!genome_path.empty()) {
@@ -57,6 +68,13 @@ int benchmark_main(const std::vector<std::string>& argv) {
       throw UsageError("--baselines: '" + b + "' is not one of braitenberg, random, cohesive");
     if (b != contenders.front().name) contenders.push_back(baseline_contender(b));
   }
+  if (!compare.empty()) {
+    // the same controller in Enki, second: the paired test against it is the engines' gap
+    Contender other = contenders.front();
+    other.name += "@enki";
+    other.physics = enki_physics(enki_ir);
+    contenders.insert(contenders.begin() + 1, std::move(other));
+  }
   auto suite = config::load_suite(args.str("suite", "heldout"));
   if (!suite.ok()) {
     std::string msg = "--suite:";
@@ -74,6 +92,7 @@ int benchmark_main(const std::vector<std::string>& argv) {
     nlohmann::json doc = jobs::benchmark_json(results, summary);
     doc["suite"] = config::suite_to_json(suite.value);
     if (!genome_path.empty()) doc["genome"] = genome_path;
+    if (!compare.empty()) doc["enki_ir"] = enki_ir == EnkiIr::kDistance ? "distance" : "value";
     out << doc.dump(1) << "\n";
     if (!out) throw std::runtime_error("cannot write " + args.str("json", ""));
   }

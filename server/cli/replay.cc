@@ -6,6 +6,8 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/enki_trial.h"
+#include "cli/enki_workload.h"
 #include "cli/trajectory_csv.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
@@ -33,7 +35,17 @@ int replay_main(const std::vector<std::string>& argv) {
     genome_path = rest[0];
     rest.erase(rest.begin());
   }
-  const Args args(rest, {"controller", "arena", "robots", "steps", "seeds", "out", "job"}, {});
+  const Args args(
+      rest, {"controller", "arena", "robots", "steps", "seeds", "out", "job", "engine", "enki-ir"},
+      {});
+  const std::string engine = args.str("engine", "ours");
+  if (engine != "ours" && engine != "enki")
+    throw UsageError("--engine: expected ours or enki, got '" + engine + "'");
+  if (engine == "enki" && !enki_available())
+    throw UsageError("--engine enki: this swarmmap was built without Enki (install libenki-dev)");
+  EnkiIr enki_ir = EnkiIr::kDistance;
+  if (args.has("enki-ir") && (engine != "enki" || !parse_enki_ir(args.str("enki-ir", ""), enki_ir)))
+    throw UsageError("--enki-ir: expected distance or value, with --engine enki");
   Experiment e;
   ControllerFactory factory;
   std::string controller_name;
@@ -80,6 +92,7 @@ int replay_main(const std::vector<std::string>& argv) {
     TrialOutputs out;
     out.grid = &grid;
     out.observer = &csv;
+    if (engine == "enki") out.physics = enki_physics(enki_ir);
     const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), out);
     csv.finish();
     std::string err;
@@ -99,9 +112,11 @@ int replay_main(const std::vector<std::string>& argv) {
                             {"arena", e.sim.arena.name},
                             {"robots", e.sim.robots},
                             {"steps", e.steps},
+                            {"engine", engine},
                             {"fitness_function", fitness_name(e.fitness.kind)},
                             {"seeds", per_seed},
                             {"mean", mean}};
+  if (engine == "enki") summary["enki_ir"] = enki_ir == EnkiIr::kDistance ? "distance" : "value";
   std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
   std::printf(
       "mean over %zu seeds: fitness %.4f coverage %.3f precision %.3f recall %.3f "

@@ -172,6 +172,53 @@ struct CountingObserver : StepObserver {
   void on_step(const Simulation& sim) override { steps.push_back(sim.steps_done()); }
 };
 
+TEST(Simulation, StepWithAnotherPhysicsKeepsTheRestOfTheTick) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.3, 0.0, kPi / 2}});
+  spec.rab.enabled = true;
+  spec.motors.wheel_noise_fraction = 0.0;
+  // commands beyond the motors' limit: actuate() clips them before the other physics sees them
+  auto created = Simulation::create(spec, constant_controllers({100.0, 50.0}));
+  ASSERT_TRUE(created.ok());
+  Simulation& sim = *created.value;
+  CountingObserver obs;
+  sim.add_observer(&obs);
+  std::vector<WheelCommand> seen;
+  auto edit = [&](std::vector<SensorFrame>& frames) {
+    ASSERT_EQ(frames.size(), 2u);
+    EXPECT_EQ(frames[0].rab.size(), 1u);  // our R&B, from the current poses
+    frames[0].ir_raw[0] = 1234.0;         // the other engine's IR
+  };
+  // the other physics: every robot 1 cm along +x per step, turning 0.1 rad
+  auto physics = [&](const std::vector<WheelCommand>& c) {
+    seen = c;
+    std::vector<Pose2> next = sim.poses();
+    for (Pose2& p : next) {
+      p.x_m += 0.01;
+      p.yaw_rad += 0.1;
+    }
+    return next;
+  };
+  for (int k = 0; k < 5; ++k) sim.step_with(edit, physics);
+  EXPECT_EQ(sim.steps_done(), 5);
+  EXPECT_EQ(obs.steps, (std::vector<int64_t>{1, 2, 3, 4, 5}));
+  EXPECT_NEAR(sim.poses()[0].x_m, 0.05, 1e-12);
+  EXPECT_NEAR(sim.poses()[1].yaw_rad, kPi / 2 + 0.5, 1e-12);
+  EXPECT_NEAR(sim.robot_stats()[0].distance_m, 0.05, 1e-12);
+  EXPECT_EQ(sim.frames()[0].ir_raw[0], 1234.0);  // what the controller acted on
+  EXPECT_EQ(sim.frames()[0].step, 4);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].left_rad_s, spec.epuck.max_wheel_speed_rad_s);
+  EXPECT_EQ(seen[0].right_rad_s, spec.epuck.max_wheel_speed_rad_s);
+  EXPECT_FALSE(sim.health().failed());
+  // a robot the other physics puts outside the walls has escaped
+  sim.step_with(nullptr, [&](const std::vector<WheelCommand>&) {
+    std::vector<Pose2> next = sim.poses();
+    next[1].x_m = 5.0;
+    return next;
+  });
+  EXPECT_EQ(sim.health().escaped_robots, 1);
+}
+
 TEST(Simulation, ObserversRunAfterPhysicsOncePerStep) {
   auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}});
   auto sim = still(spec);

@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -253,6 +254,93 @@ TEST(Cli, BenchComparesWithEnkiOnTheSameWorkload) {
   }
   EXPECT_EQ(n, 2);
   EXPECT_EQ(swarmmap("bench --compare argos").code, 2);
+}
+
+// The first data row of each robot in a trajectories.csv: x, y.
+std::vector<std::array<double, 2>> first_positions(const std::string& csv_path) {
+  std::ifstream in(csv_path);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<std::array<double, 2>> out;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string step, robot, x, y;
+    std::getline(row, step, ',');
+    std::getline(row, robot, ',');
+    std::getline(row, x, ',');
+    std::getline(row, y, ',');
+    if (step != "1") break;
+    out.push_back({std::stod(x), std::stod(y)});
+  }
+  return out;
+}
+
+TEST(Cli, ReplayInEnkiMovesTheRobotsAndMaps) {
+#ifndef SWARM_HAVE_ENKI
+  GTEST_SKIP() << "built without Enki (libenki-dev; scripts/setup-deps installs it)";
+#endif
+  const std::string ours = temp_dir("enki_ours"), enki = temp_dir("enki_enki"),
+                    value = temp_dir("enki_value");
+  const std::string common = "replay explore --arena heldout_office --steps 300 --seeds 1,2 ";
+  ASSERT_EQ(swarmmap(common + "--out " + ours).code, 0);
+  const CliRun r = swarmmap(common + "--engine enki --out " + enki);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream s(enki + "/summary.json");
+  const auto summary = nlohmann::json::parse(s);
+  EXPECT_EQ(summary["engine"], "enki");
+  EXPECT_EQ(summary["enki_ir"], "distance");
+  for (const auto& run : summary["seeds"]) {
+    EXPECT_EQ(run["failure"], "none");
+    // 30 s at up to 0.129 m/s: the robots really drive in Enki...
+    EXPECT_GT(run["mean_path_length_m"].get<double>(), 1.0) << run.dump();
+    EXPECT_LT(run["mean_path_length_m"].get<double>(), 3.9) << run.dump();
+    // ...and our mapper maps from what Enki's robots sensed where Enki moved them
+    EXPECT_GT(run["coverage"].get<double>(), 0.05) << run.dump();
+    EXPECT_GT(run["occupied_recall"].get<double>(), 0.0) << run.dump();
+  }
+  // the same start poses as ours: after one step (at most 1.3 cm each) both are near them
+  const auto a = first_positions(ours + "/seed_1/trajectories.csv");
+  const auto b = first_positions(enki + "/seed_1/trajectories.csv");
+  ASSERT_EQ(a.size(), 4u);
+  ASSERT_EQ(b.size(), a.size());
+  for (size_t i = 0; i < a.size(); ++i)
+    EXPECT_LT(std::hypot(a[i][0] - b[i][0], a[i][1] - b[i][1]), 0.027) << "robot " << i;
+  // another physics: not our trajectory
+  std::ifstream ta(ours + "/seed_1/trajectories.csv"), tb(enki + "/seed_1/trajectories.csv");
+  std::stringstream sa, sb;
+  sa << ta.rdbuf();
+  sb << tb.rdbuf();
+  EXPECT_NE(sa.str(), sb.str());
+  EXPECT_EQ(swarmmap(common + "--engine enki --enki-ir value --out " + value).code, 0);
+  EXPECT_EQ(swarmmap(common + "--engine bullet --out " + value).code, 2);
+  EXPECT_EQ(swarmmap(common + "--enki-ir value --out " + value).code, 2);  // needs --engine enki
+  EXPECT_EQ(swarmmap(common + "--engine enki --enki-ir raw --out " + value).code, 2);
+}
+
+TEST(Cli, BenchmarkComparesTheEnginesPairedBySeed) {
+#ifndef SWARM_HAVE_ENKI
+  GTEST_SKIP() << "built without Enki (libenki-dev; scripts/setup-deps installs it)";
+#endif
+  const std::string dir = temp_dir("enki_gap");
+  std::filesystem::create_directories(dir);
+  const CliRun r = swarmmap(
+      "benchmark explore --compare enki --baselines cohesive --quiet --json " + dir + "/gap.json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(dir + "/gap.json");
+  const auto doc = nlohmann::json::parse(in);
+  EXPECT_EQ(doc["contenders"], nlohmann::json({"genome", "genome@enki", "cohesive"}));
+  EXPECT_EQ(doc["enki_ir"], "distance");
+  int gaps = 0;
+  for (const auto& c : doc["comparisons"])
+    if (c["against"] == "genome@enki") {
+      ++gaps;
+      EXPECT_GT(c["wilcoxon"]["p_two_sided"].get<double>(), 0.0);
+      EXPECT_LE(c["wilcoxon"]["p_two_sided"].get<double>(), 1.0);
+      EXPECT_EQ(c["wins"].get<int>() + c["losses"].get<int>() + c["ties"].get<int>(), 70);
+    }
+  EXPECT_EQ(gaps, 4);  // one per metric
+  EXPECT_EQ(swarmmap("benchmark explore --compare argos").code, 2);
+  EXPECT_EQ(swarmmap("benchmark explore --enki-ir value").code, 2);
 }
 
 TEST(Cli, ArenasListsTheBuiltins) {

@@ -44,6 +44,7 @@ struct Contender {
   std::string name;  // "genome", "braitenberg", ...
   // its controllers in a given experiment (a genome's network needs the swarm size and range)
   std::function<ControllerFactory(const Experiment&)> controllers;
+  PhysicsFactory physics;  // empty: ours (another engine's for the gap between engines)
 };
 
 // The usual contenders: a baseline by name (braitenberg, random, cohesive), or a genome.

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -109,12 +110,17 @@ bool fitness_reads_map(FitnessKind kind);
 // coverage and connected fraction)
 bool reads_map(const Experiment& e);
 
-// What a trial can hand back besides its result (each optional).
+// Another physics engine for a trial (the Enki replay): given the simulation just created (its
+// arena, start poses), returns what takes each control step (by Simulation::step_with()).
+using PhysicsFactory = std::function<std::function<void(Simulation&)>(const Simulation&)>;
+
+// What a trial can hand back besides its result (each optional), and the physics it steps with.
 struct TrialOutputs {
   OccupancyGrid* grid = nullptr;     // the final map (turns mapping on)
   StepObserver* observer = nullptr;  // e.g. a trajectory recorder, called after the others
   bool map_metrics = false;          // map and score it even if the fitness does not need it
   std::vector<Pose2>* initial_poses = nullptr;  // where the robots started
+  PhysicsFactory physics;                       // empty: ours (Simulation::step())
 };
 
 // Runs one trial of `controllers` (a fresh simulation: reset = rebuild) in the model's arena

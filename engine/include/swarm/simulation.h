@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -107,6 +108,14 @@ class Simulation {
   void step();
   // `steps` control steps.
   void run(int64_t steps);
+
+  // One control step whose physics is another engine's (the Enki replay): sense; `inputs` may
+  // replace what the frames hold (the other engine's IR); control and actuate as in step();
+  // `physics` moves the robots by the applied commands and returns their poses after the step;
+  // path lengths, the escape check and the observers as in step(). No contacts are counted.
+  using FrameEdit = std::function<void(std::vector<SensorFrame>& frames)>;
+  using ExternalPhysics = std::function<std::vector<Pose2>(const std::vector<WheelCommand>&)>;
+  void step_with(const FrameEdit& inputs, const ExternalPhysics& physics);
 
   void add_observer(StepObserver* observer) { observers_.push_back(observer); }
 
