@@ -1,7 +1,8 @@
 // Browser test of the dashboard: a real swarmmapd with a temporary data directory, Debian's
 // Chromium driven by playwright-core. Submits a quick job from the form, waits for the chart to
 // show every generation and the map image to load (and not be blank), checks that a bad spec's
-// error appears next to its field, runs a replay, opens the compare page, and saves screenshots;
+// error appears next to its field, runs a replay and the held-out benchmark, draws an NSGA-II
+// job's Pareto front, opens the compare page, and saves screenshots;
 // then, on a server with a token, that the dashboard asks for it once and works with it.
 // Any console error fails the test. Usage: node dashboard.test.mjs SWARMMAPD WEB_ROOT SHOTS_DIR
 import { spawn } from 'node:child_process';
@@ -156,6 +157,51 @@ try {
   const clockText = await page.$eval('#player-clock', (c) => c.textContent);
   check(/^step 150 \/ 199 · 15\.0 s$/.test(clockText), `its clock says which recorded step it shows (${clockText})`);
   await page.screenshot({ path: join(shots, 'replay.png'), fullPage: true });
+
+  // --- the held-out benchmark from the same form: a suite replay's tables ---
+  await page.check('#r-suite');
+  check(await page.$eval('#r-seeds', (i) => i.disabled), 'the suite fixes seeds, steps and robots');
+  await page.click('#replay-button');
+  await page.waitForSelector('#benchmark tbody tr', { timeout: 180000 });
+  const contenders = await page.$$eval('#benchmark tbody tr td:first-child', (t) => t.map((x) => x.textContent));
+  check(JSON.stringify(contenders) === JSON.stringify(['genome', 'braitenberg', 'random', 'cohesive']),
+    `the benchmark table lists the genome and the baselines (${contenders.join(', ')})`);
+  const cells = await page.$$eval('#benchmark tbody td.num', (t) => t.map((x) => x.textContent));
+  check(cells.length === 16 && cells.every((c) => /^\d\.\d{3} ± \d\.\d{3}$/.test(c)),
+    `each of 4 metrics as mean ± std (${cells[0]})`);
+  const pairs = await page.$$eval('#benchmark-paired tbody tr', (r) => r.length);
+  check(pairs === 12, `a paired test per baseline and metric (${pairs})`);
+  const bench = await page.$eval('#replay-result h3', (h) => h.textContent);
+  const stored = await page.evaluate(async (rid) => (await fetch(`/v1/replays/${rid}`)).json(), bench);
+  const shownP = await page.$eval('#benchmark-paired tbody tr td:nth-child(5)', (t) => t.textContent);
+  check(Number(shownP) === Number(stored.result.benchmark.comparisons[0].wilcoxon.p_two_sided.toPrecision(3)),
+    `the table shows the recorded p-values (${shownP})`);
+  await page.screenshot({ path: join(shots, 'benchmark.png'), fullPage: true });
+  await page.uncheck('#r-suite');
+
+  // --- an NSGA-II job: its page draws each generation's Pareto front ---
+  const nsga = await page.evaluate(async () => (await fetch('/v1/jobs', { method: 'POST',
+    headers: { 'Content-Type': 'application/json' },
+    body: JSON.stringify({ schema_version: 1, name: 'front', arena: 'environment_1', swarm: { robots: 3 },
+      sensors: { rab: { enabled: true, range_m: 0.6 } }, controller: { hidden: 3 },
+      evolution: { algorithm: 'nsga2', population: 12, generations: 3 },
+      evaluation: { trials: 2, steps: 200 }, fitness: { name: 'report_final' } }) })).json());
+  await page.goto(`${server.base}/job.html?id=${nsga.id}`);
+  await page.waitForSelector('#state .state.SUCCEEDED', { timeout: 60000 });
+  await page.waitForFunction(() => document.getElementById('pareto-caption').textContent.startsWith('generation 2'),
+    null, { timeout: 30000 });
+  const points = await page.$$eval('#pareto circle.front-point', (c) => c.length);
+  const listed = await page.$$eval('#pareto-table tbody tr', (r) => r.length);
+  const metrics = await page.evaluate(async (jid) => (await fetch(`/v1/jobs/${jid}/metrics?generation=2`)).json(), nsga.id);
+  check(points > 0 && points === listed && points === metrics.pareto_front.length,
+    `the Pareto front: ${points} points drawn and listed, as recorded`);
+  await page.$eval('#generation', (s) => { s.value = '0'; s.dispatchEvent(new Event('input')); });
+  await page.waitForFunction(() => document.getElementById('pareto-caption').textContent.startsWith('generation 0'));
+  check(true, 'the slider shows an earlier generation\'s front');
+  await page.screenshot({ path: join(shots, 'pareto.png'), fullPage: true });
+  await page.goto(`${server.base}/job.html?id=${jobId}`);
+  await page.waitForFunction(() => document.getElementById('metrics-title').textContent.includes('generation 7'));
+  check(await page.$eval('#pareto-card', (c) => c.hidden), 'a GA job has no Pareto card');
 
   // --- a bad spec: the error next to its field ---
   await page.goto(`${server.base}/index.html`);

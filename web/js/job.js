@@ -67,7 +67,51 @@ async function showGeneration(g) {
     document.getElementById('metrics-title').textContent = `metrics of generation ${m.generation}'s best genome`;
     document.getElementById('metrics').replaceChildren(...rows.flatMap(([k, v]) =>
       [el('dt', {}, k), el('dd', {}, fmt(v))]));
+    if (m.pareto_front) showFront(m.generation, m.pareto_front);
   } catch (e) { if (mine === shown) showError(e); }
+}
+
+// --- NSGA-II: the generation's Pareto front, coverage against connected fraction ---
+const SVG = 'http://www.w3.org/2000/svg';
+function svg(tag, attrs = {}, text = '') {
+  const e = document.createElementNS(SVG, tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text) e.textContent = text;
+  return e;
+}
+
+function showFront(generation, front) {
+  document.getElementById('pareto-card').hidden = false;
+  document.getElementById('pareto-caption').textContent =
+    `generation ${generation}: ${front.length} genome${front.length === 1 ? '' : 's'} no other of the generation beats in both coverage and connected fraction (means over its trials)`;
+  const W = 420, H = 300, L = 50, B = 40, T = 10, R = 10;
+  const x = (v) => L + v * (W - L - R);
+  const y = (v) => H - B - v * (H - B - T);
+  const plot = svg('svg', { viewBox: `0 0 ${W} ${H}`, width: W, height: H });
+  plot.append(svg('rect', { x: L, y: T, width: W - L - R, height: H - B - T, fill: 'none', stroke: '#999' }));
+  for (const t of [0, 0.25, 0.5, 0.75, 1]) {
+    plot.append(svg('text', { x: x(t), y: H - B + 16, 'text-anchor': 'middle', 'font-size': 11 }, String(t)));
+    plot.append(svg('text', { x: L - 6, y: y(t) + 4, 'text-anchor': 'end', 'font-size': 11 }, String(t)));
+  }
+  plot.append(svg('text', { x: (L + W - R) / 2, y: H - 6, 'text-anchor': 'middle', 'font-size': 12 }, 'coverage'));
+  plot.append(svg('text', { x: 12, y: (T + H - B) / 2, 'text-anchor': 'middle', 'font-size': 12,
+    transform: `rotate(-90 12 ${(T + H - B) / 2})` }, 'connected fraction'));
+  const sorted = [...front].sort((a, b) => a.coverage - b.coverage);
+  if (sorted.length > 1) {
+    // the front as a staircase: what the generation can trade between the objectives
+    let d = `M ${x(sorted[0].coverage)} ${y(sorted[0].connected_fraction)}`;
+    for (const p of sorted.slice(1)) d += ` H ${x(p.coverage)} V ${y(p.connected_fraction)}`;
+    plot.append(svg('path', { d, fill: 'none', stroke: '#1f77b4', 'stroke-dasharray': '3 3' }));
+  }
+  for (const p of sorted) {
+    const c = svg('circle', { cx: x(p.coverage), cy: y(p.connected_fraction), r: 4, fill: '#1f77b4', class: 'front-point' });
+    c.append(svg('title', {}, `genome ${p.index}: coverage ${fmt(p.coverage, 3)}, connected ${fmt(p.connected_fraction, 3)}`));
+    plot.append(c);
+  }
+  document.getElementById('pareto').replaceChildren(plot);
+  document.querySelector('#pareto-table tbody').replaceChildren(...sorted.map((p) => el('tr', {},
+    el('td', { class: 'num' }, String(p.index)), el('td', { class: 'num' }, fmt(p.coverage, 3)),
+    el('td', { class: 'num' }, fmt(p.connected_fraction, 3)), el('td', { class: 'num' }, fmt(p.fitness, 4)))));
 }
 
 // Following the latest generation: the backlog of a job opened late (and bursts of quick
@@ -122,6 +166,13 @@ function followEvents() {
 }
 
 // --- replays ---
+const suite = document.getElementById('r-suite');
+suite.addEventListener('change', () => {
+  // the suite fixes arenas, swarm size, steps and seeds
+  for (const f of ['r-custom', 'r-sizes']) document.getElementById(f).disabled = suite.checked;
+  for (const i of document.querySelectorAll('#r-sizes input')) i.disabled = suite.checked;
+});
+
 async function setupReplay() {
   const arenas = (await api('GET', '/v1/arenas')).arenas;
   document.getElementById('arenas').replaceChildren(...arenas.map((a, k) => el('label', {},
@@ -135,7 +186,7 @@ async function setupReplay() {
     errors.replaceChildren();
     const chosen = [...document.querySelectorAll('input[name=arena]:checked')].map((i) => i.value);
     const num = (v) => (v.trim() === '' ? undefined : Number(v));
-    const body = { job: id, arenas: chosen, trajectories: true,
+    const body = suite.checked ? { job: id, suite: 'heldout' } : { job: id, arenas: chosen, trajectories: true,
       robots: num(document.getElementById('r-robots').value),
       steps: num(document.getElementById('r-steps').value),
       seeds: document.getElementById('r-seeds').value.split(',').map((s) => s.trim()).filter(Boolean).map(Number) };
@@ -156,9 +207,36 @@ async function setupReplay() {
   });
 }
 
+// The held-out benchmark of a suite replay: each contender's overall mean +- std, and the
+// paired tests of the genome against each baseline (p < 0.05 marked).
+const METRICS = ['coverage', 'occupied_recall', 'connected_fraction', 'coverage_while_connected'];
+function showBenchmark(box, r) {
+  const b = r.result.benchmark;
+  const label = (m) => m.replaceAll('_', ' ');
+  const overall = el('table', { id: 'benchmark' }, el('caption', { class: 'muted' },
+    `Suite ${r.result.suite}: ${b.arenas.length} arenas × ${b.seeds.length} seeds, mean ± std over all runs`),
+  el('thead', {}, el('tr', {}, el('th', {}, 'controller'), METRICS.map((m) => el('th', { class: 'num' }, label(m))))),
+  el('tbody', {}, b.contenders.map((c) => el('tr', {}, el('td', {}, c), METRICS.map((m) =>
+    el('td', { class: 'num' }, `${fmt(b.overall[c][m].mean, 3)} ± ${fmt(b.overall[c][m].std, 3)}`))))));
+  const paired = el('table', { id: 'benchmark-paired' }, el('caption', { class: 'muted' },
+    `${b.contenders[0]} against each, paired by arena and seed (two-sided exact p; bold: p < 0.05)`),
+  el('thead', {}, el('tr', {}, ['against', 'metric', 'mean difference', 'wins / losses', 'Wilcoxon p', 'sign test p']
+    .map((h, k) => el('th', k > 1 ? { class: 'num' } : {}, h)))),
+  el('tbody', {}, b.comparisons.map((c) => {
+    const p = c.wilcoxon.p_two_sided;
+    return el('tr', { class: p < 0.05 ? 'significant' : '' }, el('td', {}, c.against), el('td', {}, label(c.metric)),
+      el('td', { class: 'num' }, (c.mean_difference >= 0 ? '+' : '') + fmt(c.mean_difference, 3)),
+      el('td', { class: 'num' }, `${c.wins} / ${c.losses}`),
+      el('td', { class: 'num' }, p < 0.05 ? el('strong', {}, p.toPrecision(3)) : p.toPrecision(3)),
+      el('td', { class: 'num' }, c.sign_test_p.toPrecision(3)));
+  })));
+  box.replaceChildren(el('h3', {}, `${r.id}`), overall, paired);
+}
+
 function showReplay(r) {
   const box = document.getElementById('replay-result');
   if (r.state !== 'SUCCEEDED') { box.replaceChildren(el('p', { class: 'errors' }, `${r.id}: ${r.state} ${r.error || ''}`)); return; }
+  if (r.result.benchmark) { showBenchmark(box, r); return; }
   const cols = ['coverage', 'occupied_precision', 'occupied_recall', 'connected_fraction', 'fitness'];
   const head = el('tr', {}, el('th', {}, 'arena'), el('th', { class: 'num' }, 'seeds'),
     cols.map((c) => el('th', { class: 'num' }, c.replace('_', ' '))));
