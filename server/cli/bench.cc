@@ -184,9 +184,8 @@ int bench_generation(const std::string& job_arg, int runs, int threads, int gene
     std::printf(
         "'%s': %.0f robot-steps per generation, R&B %s, mapping in evaluation %s, %d threads, "
         "median of %d runs\n%10s %12s %16s\n",
-        e.name.c_str(), robot_steps, e.sim.rab.enabled ? "on" : "off",
-        reads_map(e) ? "on" : "off", evaluator.threads(), runs, "generation",
-        "seconds", "robot-steps/s");
+        e.name.c_str(), robot_steps, e.sim.rab.enabled ? "on" : "off", reads_map(e) ? "on" : "off",
+        evaluator.threads(), runs, "generation", "seconds", "robot-steps/s");
   for (int g = 0; g < generations; ++g) {
     const double m = median_of(times[g]);
     if (as_json) {

@@ -92,7 +92,7 @@ int benchmark_main(const std::vector<std::string>& argv) {
     nlohmann::json doc = jobs::benchmark_json(results, summary);
     doc["suite"] = config::suite_to_json(suite.value);
     if (!genome_path.empty()) doc["genome"] = genome_path;
-    if (!compare.empty()) doc["enki_ir"] = enki_ir == EnkiIr::kDistance ? "distance" : "value";
+    if (!compare.empty()) doc["enki_ir"] = enki_ir_name(enki_ir);
     out << doc.dump(1) << "\n";
     if (!out) throw std::runtime_error("cannot write " + args.str("json", ""));
   }

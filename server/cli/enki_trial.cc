@@ -20,6 +20,10 @@ bool parse_enki_ir(const std::string& name, EnkiIr& mode) {
   return true;
 }
 
+const char* enki_ir_name(EnkiIr mode) {
+  return mode == EnkiIr::kDistance ? "distance" : "value";
+}
+
 #ifndef SWARM_HAVE_ENKI
 
 PhysicsFactory enki_physics(EnkiIr) {

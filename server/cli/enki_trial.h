@@ -17,6 +17,7 @@ namespace swarm::cli {
 //  - value: Enki's response scaled by 4095 / 3731, its curve as it is (as bench --compare enki).
 enum class EnkiIr { kDistance, kValue };
 bool parse_enki_ir(const std::string& name, EnkiIr& mode);
+const char* enki_ir_name(EnkiIr mode);
 
 // Throws std::runtime_error when built without Enki (enki_available() says so).
 PhysicsFactory enki_physics(EnkiIr mode = EnkiIr::kDistance);

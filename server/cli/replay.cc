@@ -116,7 +116,7 @@ int replay_main(const std::vector<std::string>& argv) {
                             {"fitness_function", fitness_name(e.fitness.kind)},
                             {"seeds", per_seed},
                             {"mean", mean}};
-  if (engine == "enki") summary["enki_ir"] = enki_ir == EnkiIr::kDistance ? "distance" : "value";
+  if (engine == "enki") summary["enki_ir"] = enki_ir_name(enki_ir);
   std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
   std::printf(
       "mean over %zu seeds: fitness %.4f coverage %.3f precision %.3f recall %.3f "
