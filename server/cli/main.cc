@@ -38,7 +38,7 @@ const char* kUsage =
     "         [--dds] [--dds-domain N] [--dds-config URI]\n"
     "      evolve a controller; writes job.json, generations.csv, best_genome.json,\n"
     "      best_map.png, best_metrics.json (JOB may be a preset: report, coverage, quick,\n"
-    "      explore, explore_nsga2);\n"
+    "      explore, explore_ga, explore_nsga2);\n"
     "      with --dds also publishes progress and maps as swarmmapd does\n"
     "  replay GENOME.json|--controller braitenberg|random|cohesive --arena NAME|FILE [--robots N]\n"
     "         [--steps K] [--seeds S1,S2,...] [--engine ours|enki [--enki-ir distance|value]]\n"

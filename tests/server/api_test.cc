@@ -468,7 +468,8 @@ TEST_F(ApiTest, HealthArenasAndPresets) {
     names.push_back(p["name"]);
     EXPECT_TRUE(p["spec"].is_object());  // resolved, ready to POST
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"coverage", "explore", "explore_nsga2", "quick", "report"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"coverage", "explore", "explore_ga", "explore_nsga2",
+                                             "quick", "report"}));
   expect_error(call("GET", "/v1/nothing"), 404, "NOT_FOUND");
 }
 

@@ -14,7 +14,8 @@ using swarm::testing::all_problems;
 using swarm::testing::has_problem;
 
 TEST(JobJson, PresetsAreValidAndMatchTheReport) {
-  for (const char* name : {"report", "coverage", "quick", "explore"}) {
+  for (const char* name :
+       {"report", "coverage", "quick", "explore", "explore_ga", "explore_nsga2"}) {
     auto j = load_job(name);
     ASSERT_TRUE(j.ok()) << name << ": " << all_problems(j.problems);
   }
@@ -51,6 +52,18 @@ TEST(JobJson, ExploreUsesTheNewControllerFitnessAndArenas) {
   EXPECT_EQ(e.network.inputs, 13);
   EXPECT_EQ(weight_count(e.network), (13 + 6 + 1) * 6 + 7 * 4);
   EXPECT_EQ(e.fitness.kind, FitnessKind::kExploration);
+  EXPECT_EQ(e.optimizer.algorithm, Algorithm::kCmaes);
+  EXPECT_EQ(e.trials, 10);
+  // explore_ga and explore_nsga2 differ from it only in the optimiser (and the GA's 6 trials)
+  for (const char* other : {"explore_ga", "explore_nsga2"}) {
+    Experiment o = load_job(other).value;
+    EXPECT_EQ(o.trials, 6) << other;
+    o.name = e.name;
+    o.optimizer = e.optimizer;
+    o.ga = e.ga;
+    o.trials = e.trials;
+    EXPECT_EQ(job_to_json(o).dump(), job_to_json(e).dump()) << other;
+  }
   ASSERT_EQ(e.training.fixed.size(), 1u);
   ASSERT_EQ(e.training.generated.size(), 1u);
   EXPECT_EQ(e.training.generated[0].seed, 1000u);
