@@ -44,6 +44,18 @@ TEST(SuiteJson, NoPresetTrainsInAHeldOutArena) {
   }
 }
 
+TEST(SuiteJson, ValidationIsExploresTrainingSet) {
+  // choosing a genome on it never looks at the held-out arenas
+  auto v = load_suite("validation");
+  ASSERT_TRUE(v.ok()) << all_problems(v.problems);
+  const Experiment e = load_job("explore").value;
+  ASSERT_EQ(v.value.arenas.size(), e.training.size());
+  for (int k = 0; k < e.training.size(); ++k)
+    EXPECT_EQ(v.value.arenas.at(k).name, e.training.at(k).name);
+  EXPECT_EQ(v.value.robots, e.sim.robots);
+  EXPECT_EQ(v.value.steps, e.steps);
+}
+
 TEST(SuiteJson, ProblemsByPathAndNamesNotPaths) {
   auto r = parse_suite(R"({"schema_version": 1, "name": "x", "arenas": [],
                            "seeds": [1, -2], "robots": 0, "colour": 1})");
