@@ -7,7 +7,6 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/enki_trial.h"
-#include "cli/enki_workload.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/suite_json.h"
@@ -41,11 +40,7 @@ int benchmark_main(const std::vector<std::string>& argv) {
   const std::string compare = args.str("compare", "");
   if (args.has("compare") && compare != "enki")
     throw UsageError("--compare: expected enki, got '" + compare + "'");
-  if (!compare.empty() && !enki_available())
-    throw UsageError("--compare enki: this swarmmap was built without Enki (install libenki-dev)");
-  EnkiIr enki_ir = EnkiIr::kDistance;
-  if (args.has("enki-ir") && (compare.empty() || !parse_enki_ir(args.str("enki-ir", ""), enki_ir)))
-    throw UsageError("--enki-ir: expected distance or value, with --compare enki");
+  const EnkiIr enki_ir = enki_ir_option(args, !compare.empty(), "--compare enki");
   Experiment base;
   std::vector<Contender> contenders;
   if (!genome_path.empty()) {

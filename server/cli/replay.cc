@@ -7,7 +7,6 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/enki_trial.h"
-#include "cli/enki_workload.h"
 #include "cli/trajectory_csv.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
@@ -41,11 +40,7 @@ int replay_main(const std::vector<std::string>& argv) {
   const std::string engine = args.str("engine", "ours");
   if (engine != "ours" && engine != "enki")
     throw UsageError("--engine: expected ours or enki, got '" + engine + "'");
-  if (engine == "enki" && !enki_available())
-    throw UsageError("--engine enki: this swarmmap was built without Enki (install libenki-dev)");
-  EnkiIr enki_ir = EnkiIr::kDistance;
-  if (args.has("enki-ir") && (engine != "enki" || !parse_enki_ir(args.str("enki-ir", ""), enki_ir)))
-    throw UsageError("--enki-ir: expected distance or value, with --engine enki");
+  const EnkiIr enki_ir = enki_ir_option(args, engine == "enki", "--engine enki");
   Experiment e;
   ControllerFactory factory;
   std::string controller_name;
