@@ -53,15 +53,11 @@ PhysicsFactory enki_physics(EnkiIr mode) {
     return [world, mode, wheel_radius_m, dt](Simulation& s) {
       s.step_with(
           [&](std::vector<SensorFrame>& frames) {
-            for (size_t i = 0; i < frames.size(); ++i)
-              for (int k = 0; k < kNumIr; ++k) {
-                const int r = static_cast<int>(i);
-                frames[i].ir_raw[k] =
-                    mode == EnkiIr::kDistance
-                        ? ir_response(world->ir_distance_m(r, k)).value
-                        : std::clamp(world->ir_value(r, k) / kEnkiIrMax * kIrMaxValue, 0.0,
-                                     kIrMaxValue);
-              }
+            for (int r = 0; r < world->robots(); ++r)
+              for (int k = 0; k < kNumIr; ++k)
+                frames[r].ir_raw[k] = mode == EnkiIr::kDistance
+                                          ? ir_response(world->ir_distance_m(r, k)).value
+                                          : std::clamp(world->ir_scaled(r, k), 0.0, kIrMaxValue);
           },
           [&](const std::vector<WheelCommand>& commands) {
             for (int i = 0; i < world->robots(); ++i)

@@ -40,8 +40,7 @@ EnkiRun run_enki(const ArenaSpec& arena, const std::vector<Pose2>& start, double
   double path_m = 0.0;
   auto step = [&] {
     for (int i = 0; i < world.robots(); ++i) {
-      for (int k = 0; k < kNumIr; ++k)
-        frame.ir_raw[k] = world.ir_value(i, k) / kEnkiIrMax * kIrMaxValue;
+      for (int k = 0; k < kNumIr; ++k) frame.ir_raw[k] = world.ir_scaled(i, k);
       world.set_command(i, brains[i].act(frame), wheel_radius_m);
     }
     world.step(0.1);

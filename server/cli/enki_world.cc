@@ -26,8 +26,8 @@ EnkiWorld::EnkiWorld(const ArenaSpec& arena, const std::vector<Pose2>& start, un
     box->angle = o.rotation_rad;
     world_->addObject(box);
   }
-  // Enki's e-puck sensor layout (EPuck.cpp): position (cm), orientation, range 12 cm, m 3731,
-  // x0 0.3, c 0.7, noise sd 10 (ir_distance_m() inverts that response)
+  // Enki's e-puck sensor layout (EPuck.cpp): position (cm), orientation; its response (above)
+  // and noise sd 10
   const double pos[8][2] = {{3.35, -1.05}, {2.3, -2.6}, {0.0, -3.3}, {-3.0, -1.8},
                             {-3.0, 1.8},   {0.0, 3.3},  {2.3, 2.6},  {3.35, 1.05}};
   const double dir[8] = {-18, -45, -90, -142, 142, 90, 45, 18};
@@ -37,7 +37,7 @@ EnkiWorld::EnkiWorld(const ArenaSpec& arena, const std::vector<Pose2>& start, un
     for (int k = 0; k < kNumIr; ++k) {
       r.ir.push_back(std::make_unique<ResettingIrSensor>(r.body, Enki::Vector(pos[k][0], pos[k][1]),
                                                          2.5, deg(dir[k]), kEnkiIrRange_m * kCm,
-                                                         kEnkiIrMax, 0.3, 0.7, 10));
+                                                         kEnkiIrMax, kEnkiIrX0_cm, kEnkiIrC, 10));
       r.body->addLocalInteraction(r.ir.back().get());
     }
     r.body->pos = Enki::Point((start[i].x_m - x0_m_) * kCm, (start[i].y_m - y0_m_) * kCm);
@@ -64,7 +64,7 @@ double EnkiWorld::ir_distance_m(int robot, int k) const {
   // Enki's own inverse (IRSensor.h: F-1(v) = x0 + sqrt((x0^2 - c)(1 - m/v))), with its ends
   // made explicit: its getDist() is NaN both above m (nearer than x0) and below 0 (noise, far)
   const double v = robots_[robot].ir[k]->getValue();
-  const double m = kEnkiIrMax, x0 = 0.3, c = 0.7;
+  const double m = kEnkiIrMax, x0 = kEnkiIrX0_cm, c = kEnkiIrC;
   if (!(v > 0.0)) return kEnkiIrRange_m;
   if (v >= m) return 0.0;
   const double d_cm = x0 + std::sqrt((x0 * x0 - c) * (1.0 - m / v));

@@ -19,7 +19,11 @@
 
 namespace swarm::cli {
 
-constexpr double kEnkiIrMax = 3731.0;  // Enki's e-puck IR response maximum (its m)
+// Enki's e-puck IR response (EPuck.cpp): maximum m, position of the maximum x0 and shape c (cm),
+// range; ir_distance_m() inverts it with the same numbers
+constexpr double kEnkiIrMax = 3731.0;
+constexpr double kEnkiIrX0_cm = 0.3;
+constexpr double kEnkiIrC = 0.7;
 constexpr double kEnkiIrRange_m = 0.12;
 
 // Debian's Enki 1.6.99 never clears a sensor's ray values between steps (IRSensor::init fills
@@ -46,6 +50,8 @@ class EnkiWorld {
   // after a step: sensor k's response (0..3731) and the distance Enki infers from it (m, at
   // most its 12 cm range)
   double ir_value(int robot, int k) const { return robots_[robot].ir[k]->getValue(); }
+  // that response on our raw scale (x 4095 / 3731), not clipped
+  double ir_scaled(int robot, int k) const { return ir_value(robot, k) / kEnkiIrMax * kIrMaxValue; }
   double ir_distance_m(int robot, int k) const;
 
  private:
