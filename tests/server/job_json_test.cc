@@ -13,6 +13,15 @@ namespace {
 using swarm::testing::all_problems;
 using swarm::testing::has_problem;
 
+// Reads a resolved job document back, checks that it gives the same document again, and returns
+// what it read.
+Experiment expect_round_trip(const nlohmann::json& doc) {
+  auto back = job_from_json(doc);
+  EXPECT_TRUE(back.ok()) << all_problems(back.problems);
+  EXPECT_EQ(job_to_json(back.value), doc);
+  return back.value;
+}
+
 TEST(JobJson, PresetsAreValidAndMatchTheReport) {
   for (const char* name :
        {"report", "coverage", "quick", "explore", "explore_ga", "explore_nsga2"}) {
@@ -38,11 +47,7 @@ TEST(JobJson, PresetsAreValidAndMatchTheReport) {
 
 TEST(JobJson, ResolvedDocumentRoundTrips) {
   const Experiment e = load_job("report").value;
-  const auto doc = job_to_json(e);
-  auto back = job_from_json(doc);
-  ASSERT_TRUE(back.ok()) << all_problems(back.problems);
-  EXPECT_EQ(job_to_json(back.value), doc);
-  EXPECT_EQ(spec_hash(back.value), spec_hash(e));
+  EXPECT_EQ(spec_hash(expect_round_trip(job_to_json(e))), spec_hash(e));
 }
 
 TEST(JobJson, ExploreUsesTheNewControllerFitnessAndArenas) {
@@ -72,10 +77,7 @@ TEST(JobJson, ExploreUsesTheNewControllerFitnessAndArenas) {
   const auto doc = job_to_json(e);
   EXPECT_TRUE(doc.contains("arenas"));
   EXPECT_FALSE(doc.contains("arena"));
-  auto back = job_from_json(doc);
-  ASSERT_TRUE(back.ok()) << all_problems(back.problems);
-  EXPECT_EQ(job_to_json(back.value), doc);
-  EXPECT_EQ(back.value.training.size(), 41);
+  EXPECT_EQ(expect_round_trip(doc).training.size(), 41);
 }
 
 TEST(JobJson, CmaesAndXnesTakeOnlyTheirOwnFieldsAndRoundTrip) {
@@ -87,9 +89,7 @@ TEST(JobJson, CmaesAndXnesTakeOnlyTheirOwnFieldsAndRoundTrip) {
     EXPECT_EQ(j.value.optimizer.sigma0, 0.2);
     const auto doc = job_to_json(j.value);
     EXPECT_FALSE(doc["evolution"].contains("elite"));
-    auto back = job_from_json(doc);
-    ASSERT_TRUE(back.ok()) << all_problems(back.problems);
-    EXPECT_EQ(job_to_json(back.value), doc);
+    expect_round_trip(doc);
   }
   auto bad = parse_job(R"({"schema_version": 1, "arena": "environment_1",
       "evolution": {"algorithm": "cmaes", "population": 4, "elite": 2, "sigma0": 2}})");
@@ -114,9 +114,7 @@ TEST(JobJson, Nsga2TakesAPopulationInFoursAndNoStepSize) {
   EXPECT_EQ(doc["evolution"]["algorithm"], "nsga2");
   EXPECT_FALSE(doc["evolution"].contains("sigma0"));
   EXPECT_FALSE(doc["evolution"].contains("elite"));
-  auto back = job_from_json(doc);
-  ASSERT_TRUE(back.ok()) << all_problems(back.problems);
-  EXPECT_EQ(job_to_json(back.value), doc);
+  expect_round_trip(doc);
   auto bad = parse_job(R"({"schema_version": 1, "arena": "environment_1",
       "evolution": {"algorithm": "nsga2", "population": 18, "sigma0": 0.2, "elite": 2}})");
   ASSERT_FALSE(bad.ok());
