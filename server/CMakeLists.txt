@@ -46,6 +46,24 @@ add_library(swarm_jobs STATIC
 target_include_directories(swarm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_jobs PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads)
 
+# the MPI evaluator's message format (no MPI needed, so that it is tested in every build)
+add_library(swarm_wire STATIC mpi/wire.cc)
+target_include_directories(swarm_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_wire PUBLIC swarm_engine)
+
+# MPI (Debian's libopenmpi-dev), for --evaluator mpi: optional at build time
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  message(STATUS "MPI found: ${MPI_C_LIBRARIES} (--evaluator mpi)")
+  add_library(swarm_mpi STATIC mpi/coordinator.cc mpi/session.cc mpi/worker.cc)
+  target_include_directories(swarm_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(swarm_mpi PUBLIC swarm_wire swarm_jobs swarm_config MPI::MPI_C)
+  # the C API only (mpi.h pulls in the deprecated C++ bindings otherwise)
+  target_compile_definitions(swarm_mpi PUBLIC SWARM_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+else()
+  message(STATUS "MPI not found: --evaluator mpi will say so (install libopenmpi-dev)")
+endif()
+
 find_package(PNG REQUIRED)
 # OSMesa: off-screen GL on the CPU (llvmpipe). Link libOSMesa only, never libGL as well.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -70,6 +88,7 @@ add_library(swarm_cli_lib STATIC
   cli/enki_world.cc
   cli/evolve.cc
   cli/http_load.cc
+  cli/mpi_run.cc
   cli/replay.cc
   cli/benchmark.cc
   cli/render.cc
@@ -77,7 +96,10 @@ add_library(swarm_cli_lib STATIC
   cli/sub.cc
 )
 target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render swarm_dds)
+target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render swarm_dds swarm_wire)
+if(TARGET swarm_mpi)
+  target_link_libraries(swarm_cli_lib PUBLIC swarm_mpi)
+endif()
 # Enki (Debian's libenki-dev), for `bench --compare enki` only: optional at build time
 find_path(ENKI_INCLUDE_DIR enki/PhysicalEngine.h)
 find_library(ENKI_LIBRARY enki)

@@ -1,4 +1,5 @@
 // `swarmmap validate` and `swarmmap evolve`.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -10,6 +11,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/mpi_run.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
@@ -90,15 +92,22 @@ int evolve_main(const std::vector<std::string>& argv) {
   if (argv.empty() || argv[0].rfind("--", 0) == 0)
     throw UsageError(
         "usage: swarmmap evolve JOB.json --out DIR [--threads N] [--seed S] "
-        "[--generations G]");
-  const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()),
-                  {"out", "threads", "seed", "generations", "dds-domain", "dds-config"},
+        "[--generations G] [--evaluator threads|mpi [--mpi-batch N]]");
+  std::vector<std::string> with_value = {"out",         "threads",    "seed",
+                                         "generations", "dds-domain", "dds-config"};
+  with_value.insert(with_value.end(), kEvaluatorOptions.begin(), kEvaluatorOptions.end());
+  const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), with_value,
                   {"quiet", "dds"});
   Experiment e = load_or_usage(argv[0]);
   e.seed = args.u64("seed", e.seed);
   e.generations = static_cast<int>(args.integer("generations", e.generations, 1, kMaxGenerations));
+  // with --evaluator mpi: the threads of each worker rank
   const int threads = static_cast<int>(args.integer("threads", 0, 0, 256));
   const bool quiet = args.flag("quiet");
+  (void)args.required("out");
+  // every rank of an MPI run gets here with the same arguments; the workers serve rank 0
+  MpiRun mpi(args);
+  if (mpi.worker()) return mpi.serve(threads);
   const std::filesystem::path dir(args.required("out"));
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -219,12 +228,48 @@ int evolve_main(const std::vector<std::string>& argv) {
     }
   });
 
-  jobs::ThreadPoolEvaluator evaluator(threads);
+  std::unique_ptr<Evaluator> evaluator;
+  if (mpi.mpi()) {
+    evaluator = mpi.evaluator(&g_stop);
+    std::printf("MPI: evaluating on %s\n", mpi.describe().c_str());
+  } else {
+    evaluator = std::make_unique<jobs::ThreadPoolEvaluator>(threads);
+  }
   Evolution evo(e);
   g_stop = false;
   std::signal(SIGINT, on_sigint);
-  jobs::run_generations(evo, evaluator, g_stop, sink);
+  const auto evolve_start = clock::now();
+  jobs::run_generations(evo, *evaluator, g_stop, sink);
   std::signal(SIGINT, SIG_DFL);
+  if (mpi.mpi()) {
+    // the figures of the MPI run (README: distributed evaluation)
+    const mpi::CoordinatorStats s = mpi.stats();
+    const double wall = std::chrono::duration<double>(clock::now() - evolve_start).count();
+    const double genomes = std::max<double>(1.0, static_cast<double>(s.genomes));
+    const int gens = std::max(1, evo.generation());
+    std::printf(
+        "MPI: %llu genomes in %llu batches, %.0f B sent and %.0f B received per genome (%llu "
+        "specs sent), coordinator thread CPU %.3f ms per generation, workers busy %.1f%%\n",
+        static_cast<unsigned long long>(s.genomes), static_cast<unsigned long long>(s.batches),
+        static_cast<double>(s.bytes_sent) / genomes,
+        static_cast<double>(s.bytes_received) / genomes,
+        static_cast<unsigned long long>(s.specs_sent), 1e3 * s.thread_cpu_s / gens,
+        wall > 0 ? 100.0 * s.busy_s / (wall * s.worker_threads) : 0.0);
+    write_atomically(dir / "mpi_stats.json",
+                     nlohmann::json{{"workers", s.workers},
+                                    {"worker_threads", s.worker_threads},
+                                    {"generations", evo.generation()},
+                                    {"genomes", s.genomes},
+                                    {"batches", s.batches},
+                                    {"specs_sent", s.specs_sent},
+                                    {"bytes_sent", s.bytes_sent},
+                                    {"bytes_received", s.bytes_received},
+                                    {"worker_busy_s", s.busy_s},
+                                    {"coordinator_thread_cpu_s", s.thread_cpu_s},
+                                    {"wall_s", wall}}
+                             .dump(2) +
+                         "\n");
+  }
   if (g_stop) std::printf("stopped after generation %d (Ctrl-C)\n", evo.generation() - 1);
   if (publisher) {
     dds::ProgressSample p;

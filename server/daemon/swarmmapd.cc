@@ -16,6 +16,7 @@
 #include "api/auth.h"
 #include "api/request_guard.h"
 #include "cli/args.h"
+#include "cli/mpi_run.h"
 #include "config/job_json.h"
 #include "config/server_json.h"
 #include "dds/bridge.h"
@@ -40,15 +41,17 @@ constexpr const char* kUsage =
     "                 [--dds on|off] [--dds-domain N] [--dds-config URI] [--init]\n"
     "                 [--log-format text|json] [--log-every N]\n"
     "                 [--token-file FILE] [--auth-reads] [--insecure-no-token]\n"
+    "                 [--evaluator threads|mpi [--mpi-batch N]]\n"
     "       swarmmapd --backup FILE [--data-dir DIR]";
 
 int run(const std::vector<std::string>& argv) {
   using namespace swarm;
-  const cli::Args args(
-      argv,
-      {"config", "bind", "port", "data-dir", "workers", "max-running-jobs", "web-root", "submit",
-       "dds", "dds-domain", "dds-config", "log-format", "log-every", "token-file", "backup"},
-      {"init", "auth-reads", "insecure-no-token"});
+  std::vector<std::string> with_value = {
+      "config",           "bind",       "port",      "data-dir",   "workers",
+      "max-running-jobs", "web-root",   "submit",    "dds",        "dds-domain",
+      "dds-config",       "log-format", "log-every", "token-file", "backup"};
+  with_value.insert(with_value.end(), cli::kEvaluatorOptions.begin(), cli::kEvaluatorOptions.end());
+  const cli::Args args(argv, with_value, {"init", "auth-reads", "insecure-no-token"});
   config::ServerConfig cfg;
   if (args.has("config")) {
     auto c = config::load_server_config(args.required("config"));
@@ -121,6 +124,14 @@ int run(const std::vector<std::string>& argv) {
   sigaddset(&signals, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
+  // Under mpirun every rank gets here with the same flags: ranks 1..K-1 serve as evaluation
+  // workers (--workers threads each, 0 = their cores) and open nothing else; rank 0 is the
+  // server. (After the mask, which MPI's own threads inherit: a signal reaches our watcher.)
+  cli::MpiRun mpi(args);
+  if (mpi.worker()) {
+    pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);  // mpirun's SIGTERM ends a worker
+    return mpi.serve(cfg.workers);
+  }
 
   std::unique_ptr<store::Store> db;
   try {
@@ -131,8 +142,16 @@ int run(const std::vector<std::string>& argv) {
     return cli::kExitFailure;
   }
   jobs::EventHub hub;
+  jobs::EvaluatorFactory evaluator;
+  if (mpi.mpi()) {
+    // every running job's evaluator shares the worker ranks
+    evaluator = [&mpi](int, const std::atomic<bool>* cancel) { return mpi.evaluator(cancel); };
+    (void)mpi.evaluator(nullptr);  // waits for the workers' hellos before serving
+    jobs::log_event("mpi_workers", "swarmmapd", {{"workers", mpi.describe()}});
+  }
   jobs::JobManager manager(
-      *db, hub, {cfg.workers, cfg.max_running_jobs, cfg.limits.max_queued_jobs, log_every});
+      *db, hub,
+      {cfg.workers, cfg.max_running_jobs, cfg.limits.max_queued_jobs, log_every, evaluator});
   jobs::ReplayRunner replays(*db, hub, cfg.limits.max_queued_replays);
   // DDS is a window on the jobs, not a part of them: if it cannot start, say so and go on
   std::unique_ptr<dds::Publisher> publisher;
@@ -207,7 +226,9 @@ int run(const std::vector<std::string>& argv) {
   // (the line scripts and tests read the port from, whatever the log format)
   std::printf("swarmmapd: listening on http://%s:%d/ (data %s, %s, %s)\n", cfg.bind.c_str(), port,
               db->database_path().c_str(),
-              cfg.workers ? (std::to_string(cfg.workers) + " workers").c_str() : "all cores",
+              mpi.mpi()     ? ("MPI: " + mpi.describe()).c_str()
+              : cfg.workers ? (std::to_string(cfg.workers) + " workers").c_str()
+                            : "all cores",
               dds_text.c_str());
   std::fflush(stdout);
 
@@ -260,6 +281,10 @@ constexpr const char* kHelp =
     "  --insecure-no-token  allow a non-loopback --bind without a token (refused otherwise)\n"
     "  --backup FILE        copy the database of --data-dir to FILE (a new file) and exit;\n"
     "                       safe while a swarmmapd runs on it (SQLite's backup API)\n"
+    "  --evaluator E        threads (default): evaluate on this machine's cores; mpi: under\n"
+    "                       mpirun -np K, rank 0 serves and ranks 1..K-1 evaluate, each with\n"
+    "                       --workers threads (0 = all its cores)\n"
+    "  --mpi-batch N        genomes per batch sent to a worker at most (default: its threads)\n"
     "\n"
     "exit codes: 0 after a clean stop (SIGINT, SIGTERM), 1 when the data directory or the port\n"
     "cannot be used, 2 for bad flags or config";

@@ -48,9 +48,13 @@ void JobManager::start() {
     auto runner = std::make_unique<Runner>();
     // the workers split as evenly as they go; the first runners get the remainder
     const int threads = options_.workers / n + (r < options_.workers % n ? 1 : 0);
-    auto evaluator = std::make_unique<ThreadPoolEvaluator>(threads);
-    evaluator->set_cancel_flag(&runner->interrupt);
-    runner->evaluator = std::move(evaluator);
+    if (options_.evaluator) {
+      runner->evaluator = options_.evaluator(threads, &runner->interrupt);
+    } else {
+      auto evaluator = std::make_unique<ThreadPoolEvaluator>(threads);
+      evaluator->set_cancel_flag(&runner->interrupt);
+      runner->evaluator = std::move(evaluator);
+    }
     runners_.push_back(std::move(runner));
   }
   for (auto& r : runners_) {

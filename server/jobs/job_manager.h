@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -19,11 +20,17 @@
 
 namespace swarm::jobs {
 
+// Makes a running job's evaluator: `threads` is its share of the workers, and while *cancel is
+// true its evaluate() throws EvaluationCancelled.
+using EvaluatorFactory =
+    std::function<std::unique_ptr<Evaluator>(int threads, const std::atomic<bool>* cancel)>;
+
 struct JobManagerOptions {
   int workers = 0;                 // evaluation threads in all; 0 = one per hardware thread
   int max_running_jobs = 1;        // jobs evolving at once (the workers are split between them)
   int max_queued_jobs = 100;       // submissions beyond this are refused (HTTP 429)
   int log_every_generations = 10;  // a log line every N generations (and the last); 0 = none
+  EvaluatorFactory evaluator;      // empty: a thread pool of `threads` threads (all in-process)
 };
 
 // The outcome of an API action on a job.

@@ -4,7 +4,8 @@
 
 #include <cstring>
 #include <stdexcept>
-#include <type_traits>
+
+#include "store/bytes.h"
 
 namespace swarm::store {
 
@@ -14,56 +15,8 @@ constexpr char kMagic[4] = {'S', 'W', 'T', 'R'};
 constexpr size_t kHeader = 16;  // magic, format, raw size (u64)
 constexpr uint64_t kMaxRaw = 64ull << 20;
 
-class Writer {
- public:
-  template <class T>
-  void put(T v) {
-    static_assert(std::is_arithmetic_v<T>);
-    const size_t n = out_.size();
-    out_.resize(n + sizeof(T));
-    std::memcpy(&out_[n], &v, sizeof(T));
-  }
-  template <class T>
-  void put_array(const T* p, size_t count) {
-    const size_t n = out_.size();
-    out_.resize(n + count * sizeof(T));
-    if (count) std::memcpy(&out_[n], p, count * sizeof(T));
-  }
-  std::string& bytes() { return out_; }
-
- private:
-  std::string out_;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::string& s) : s_(s) {}
-  template <class T>
-  T get() {
-    T v{};
-    if (pos_ + sizeof(T) > s_.size()) {
-      ok_ = false;
-      return v;
-    }
-    std::memcpy(&v, &s_[pos_], sizeof(T));
-    pos_ += sizeof(T);
-    return v;
-  }
-  template <class T>
-  bool get_array(T* p, size_t count) {
-    if (count > (s_.size() - pos_) / sizeof(T)) return ok_ = false;
-    if (count) std::memcpy(p, &s_[pos_], count * sizeof(T));
-    pos_ += count * sizeof(T);
-    return true;
-  }
-  bool ok() const { return ok_; }
-  bool at_end() const { return pos_ == s_.size(); }
-
- private:
-  const std::string& s_;
-  size_t pos_ = 0;
-  bool ok_ = true;
-};
+using Writer = ByteWriter;
+using Reader = ByteReader;
 
 void put_pose(Writer& w, const Pose2& p) {
   w.put(p.x_m);

@@ -1,0 +1,152 @@
+#include "cli/mpi_run.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+
+#ifdef SWARM_HAVE_MPI
+#include "mpi/coordinator.h"
+#include "mpi/mpi_evaluator.h"
+#include "mpi/session.h"
+#include "mpi/worker.h"
+#endif
+
+namespace swarm::cli {
+
+namespace {
+
+// The ranks of the MPI run this process is part of, from the launcher's environment (Open
+// MPI's mpirun, or srun --mpi=pmi2); 1 when it is not under such a launcher.
+int launched_ranks() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* v = std::getenv(name)) return std::max(1, std::atoi(v));
+  return 1;
+}
+
+// Under mpirun with --evaluator threads, every rank would run the whole job on its own.
+void refuse_threads_under_mpirun() {
+  const int ranks = launched_ranks();
+  if (ranks > 1)
+    throw UsageError("--evaluator: this process is one of " + std::to_string(ranks) +
+                     " MPI ranks, and with --evaluator threads each would run the whole job "
+                     "alone; add --evaluator mpi");
+}
+
+}  // namespace
+
+#ifdef SWARM_HAVE_MPI
+
+bool mpi_built() {
+  return true;
+}
+
+struct MpiRun::Impl {
+  std::unique_ptr<mpi::Session> session;
+  mpi::CoordinatorOptions options;
+  std::unique_ptr<mpi::Coordinator> coordinator;  // rank 0, from the first evaluator()
+};
+
+MpiRun::MpiRun(const Args& args) {
+  const std::string kind = args.str("evaluator", "threads");
+  if (kind != "threads" && kind != "mpi")
+    throw UsageError("--evaluator: must be threads or mpi, got '" + kind + "'");
+  mpi_ = kind == "mpi";
+  if (args.has("mpi-batch") && !mpi_) throw UsageError("--mpi-batch: needs --evaluator mpi");
+  if (!mpi_) {
+    refuse_threads_under_mpirun();
+    return;
+  }
+  impl_ = std::make_unique<Impl>();
+  impl_->options.max_batch = static_cast<int>(args.integer("mpi-batch", 0, 1, kMaxPopulation));
+  std::string error;
+  impl_->session = mpi::Session::start(error);
+  if (!impl_->session) throw UsageError("--evaluator mpi: " + error);
+  if (impl_->session->size() < 2)
+    throw UsageError(
+        "--evaluator mpi: no worker ranks; run it under mpirun -np K with K >= 2 (rank 0 "
+        "coordinates, ranks 1..K-1 evaluate)");
+}
+
+MpiRun::~MpiRun() {
+  if (!impl_) return;
+  // rank 0 tells the workers to stop before MPI_Finalize, also when the command ended before
+  // it needed them (the workers wait for that)
+  if (impl_->session->rank() == 0 && !impl_->coordinator) {
+    try {
+      impl_->coordinator = std::make_unique<mpi::Coordinator>(*impl_->session, impl_->options);
+    } catch (const std::exception&) {
+    }
+  }
+  impl_->coordinator.reset();
+}
+
+bool MpiRun::worker() const {
+  return impl_ && impl_->session->rank() != 0;
+}
+
+int MpiRun::serve(int worker_threads, double sleep_per_genome_s) {
+  return mpi::serve_worker(*impl_->session, {worker_threads, sleep_per_genome_s});
+}
+
+std::unique_ptr<Evaluator> MpiRun::evaluator(const std::atomic<bool>* cancel) {
+  if (!impl_->coordinator)
+    impl_->coordinator = std::make_unique<mpi::Coordinator>(*impl_->session, impl_->options);
+  return std::make_unique<mpi::MpiEvaluator>(*impl_->coordinator, cancel);
+}
+
+std::string MpiRun::describe() const {
+  if (!impl_ || !impl_->coordinator) return "";
+  const mpi::CoordinatorStats s = impl_->coordinator->stats();
+  std::map<std::string, int> hosts;
+  for (const auto& h : impl_->coordinator->worker_hosts()) ++hosts[h];
+  std::string where;
+  for (const auto& [h, n] : hosts)
+    where += (where.empty() ? "" : ", ") + h + (n > 1 ? " x" + std::to_string(n) : "");
+  return std::to_string(s.workers) + " worker rank" + (s.workers == 1 ? "" : "s") + ", " +
+         std::to_string(s.worker_threads) + " threads (" + where + ")";
+}
+
+mpi::CoordinatorStats MpiRun::stats() const {
+  return impl_ && impl_->coordinator ? impl_->coordinator->stats() : mpi::CoordinatorStats{};
+}
+
+#else  // built without MPI
+
+bool mpi_built() {
+  return false;
+}
+
+struct MpiRun::Impl {};
+
+MpiRun::MpiRun(const Args& args) {
+  const std::string kind = args.str("evaluator", "threads");
+  if (kind == "mpi")
+    throw UsageError(
+        "--evaluator mpi: this build has no MPI (install libopenmpi-dev and openmpi-bin, "
+        "then rebuild)");
+  if (kind != "threads")
+    throw UsageError("--evaluator: must be threads or mpi, got '" + kind + "'");
+  if (args.has("mpi-batch")) throw UsageError("--mpi-batch: needs --evaluator mpi");
+  refuse_threads_under_mpirun();
+}
+
+MpiRun::~MpiRun() = default;
+bool MpiRun::worker() const {
+  return false;
+}
+int MpiRun::serve(int, double) {
+  return 1;
+}
+std::unique_ptr<Evaluator> MpiRun::evaluator(const std::atomic<bool>*) {
+  return nullptr;
+}
+std::string MpiRun::describe() const {
+  return "";
+}
+mpi::CoordinatorStats MpiRun::stats() const {
+  return {};
+}
+
+#endif
+
+}  // namespace swarm::cli

@@ -1,0 +1,66 @@
+// One process's part in an MPI run (Open MPI): initialisation, its rank, and the two ways our
+// ranks talk, a receive that never blocks and sends that never block (so that two ranks sending
+// each other large messages cannot deadlock). Only one thread at a time calls into MPI: the
+// coordinator's thread on rank 0, the main thread on a worker.
+#pragma once
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace swarm::mpi {
+
+class Session {
+ public:
+  // MPI_Init_thread (MPI_THREAD_SERIALIZED), once per process; nullptr and `error` when MPI
+  // cannot start or gives less thread support than we need.
+  static std::unique_ptr<Session> start(std::string& error);
+  ~Session();  // MPI_Finalize
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  const std::string& host() const { return host_; }
+  // Ends every rank of the run (MPI_Abort) after printing `why` on this one's stderr.
+  [[noreturn]] static void abort(const std::string& why);
+
+ private:
+  Session() = default;
+  int rank_ = 0;
+  int size_ = 1;
+  std::string host_;
+};
+
+struct Message {
+  int source = 0;
+  int tag = 0;
+  std::string bytes;
+};
+
+// The next message from `source` (MPI_ANY_SOURCE: anyone), if one has arrived.
+std::optional<Message> try_receive(int source = MPI_ANY_SOURCE);
+
+// Sends in flight: each keeps its buffer until MPI says it went.
+class Outbox {
+ public:
+  ~Outbox();  // waits for what is still in flight
+  void send(int dest, int tag, std::string bytes);
+  // Completes what has gone; true when nothing is in flight any more.
+  bool progress();
+  uint64_t bytes_sent() const { return bytes_sent_; }
+
+ private:
+  struct Pending {
+    std::string bytes;
+    MPI_Request request;
+  };
+  std::list<Pending> pending_;
+  uint64_t bytes_sent_ = 0;
+};
+
+}  // namespace swarm::mpi
