@@ -67,6 +67,11 @@ swarm_test(service_tests
 target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB)
 add_dependencies(service_tests swarmmap swarmmapd)
 
+# --evaluator mpi: the message format, and the binaries under mpirun (where it is installed)
+swarm_test(mpi_tests server/mpi_test.cc)
+target_link_libraries(mpi_tests PRIVATE PkgConfig::HTTPLIB)
+add_dependencies(mpi_tests swarmmap swarmmapd)
+
 # micro-benchmarks (Google Benchmark): built with the tests, smoke-run by ctest so they keep working
 find_package(benchmark REQUIRED)
 add_executable(engine_bench bench/engine_bench.cc)

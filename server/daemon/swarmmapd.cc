@@ -239,6 +239,11 @@ int run(const std::vector<std::string>& argv) {
     signalled = true;
     if (sig == SIGUSR1) return;  // serve() ended on its own
     std::printf("swarmmapd: signal %d: checkpointing and stopping\n", sig);
+    // mpirun ends every rank with SIGTERM when one of them died
+    if (mpi.mpi())
+      std::printf(
+          "swarmmapd: under mpirun, a SIGTERM also comes when a worker rank died (mpirun says "
+          "which); running jobs resume from their last generation at the next start\n");
     std::fflush(stdout);
     hub.shutdown();  // ends event streams
     if (bridge) bridge->shutdown();

@@ -59,13 +59,47 @@ inline CommandRun run_command(const std::string& cmd) {
   return r;
 }
 
-// A process in the background, its stdout and stderr appended to `log`; killed (SIGKILL) when
-// the object goes unless it has ended.
+// The processes `pid` started, and those they started, from /proc (mpirun's ranks are in
+// process groups of their own).
+inline std::vector<pid_t> descendants(pid_t pid) {
+  std::vector<std::pair<pid_t, pid_t>> parent_of;  // (pid, ppid)
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const size_t close = line.rfind(')');  // the command name may hold spaces
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    parent_of.push_back({static_cast<pid_t>(std::stoi(name)), ppid});
+  }
+  std::vector<pid_t> found;
+  std::vector<pid_t> todo = {pid};
+  while (!todo.empty()) {
+    const pid_t p = todo.back();
+    todo.pop_back();
+    for (const auto& [child, parent] : parent_of)
+      if (parent == p) {
+        found.push_back(child);
+        todo.push_back(child);
+      }
+  }
+  return found;
+}
+
+// A process in the background, its stdout and stderr appended to `log`, in a process group of
+// its own (with whatever it starts); the group is killed (SIGKILL) when the object goes unless
+// the process has ended.
 class ChildProcess {
  public:
   ChildProcess(std::vector<std::string> argv, const fs::path& log) : log_(log) {
     pid_ = fork();
     if (pid_ == 0) {
+      setpgid(0, 0);
       const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
       dup2(fd, 1);
       dup2(fd, 2);
@@ -75,6 +109,7 @@ class ChildProcess {
       execv(args[0], args.data());
       _exit(127);
     }
+    if (pid_ > 0) setpgid(pid_, pid_);  // (also here: the group exists before any kill)
   }
   // A shell command line.
   static std::vector<std::string> shell(const std::string& cmd) {
@@ -82,7 +117,7 @@ class ChildProcess {
   }
   ~ChildProcess() {
     if (pid_ > 0 && code_ < 0) {
-      ::kill(pid_, SIGKILL);
+      signal_tree(SIGKILL);
       waitpid(pid_, nullptr, 0);
     }
   }
@@ -105,6 +140,13 @@ class ChildProcess {
     return code_;
   }
   void signal(int sig) { ::kill(pid_, sig); }
+  // The process and everything it started (mpirun and its ranks, say), all at once.
+  void signal_tree(int sig) {
+    const std::vector<pid_t> tree = descendants(pid_);
+    ::kill(-pid_, sig);
+    for (pid_t p : tree) ::kill(p, sig);
+  }
+  pid_t pid() const { return pid_; }
   std::string log() const { return read_file(log_); }
   // Waits until the log contains `text` (false on timeout or when the process ended first).
   bool wait_for(const std::string& text, double timeout_s) {

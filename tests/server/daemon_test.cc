@@ -18,138 +18,14 @@
 #include <thread>
 
 #include "child_process.h"
+#include "daemon_helpers.h"
 
 namespace {
 
 using nlohmann::json;
 using swarm::testing::read_file;
+using namespace swarm::testing::daemon;
 namespace fs = std::filesystem;
-
-fs::path temp_path(const std::string& name) {
-  return swarm::testing::temp_path("swarmmapd", name);
-}
-
-// swarmmapd on `data_dir`, without DDS, on a free port.
-class Daemon : public swarm::testing::ChildProcess {
- public:
-  Daemon(const fs::path& data_dir, const fs::path& log, std::vector<std::string> extra = {})
-      : ChildProcess(args(data_dir, extra), log) {}
-
- private:
-  static std::vector<std::string> args(const fs::path& data_dir,
-                                       const std::vector<std::string>& extra) {
-    std::vector<std::string> a = {swarm::testing::binary("swarmmapd"),
-                                  "--data-dir",
-                                  data_dir.string(),
-                                  "--workers",
-                                  "2",
-                                  "--dds",
-                                  "off"};
-    // any free port unless the test names one (a flag given twice is refused)
-    if (std::find(extra.begin(), extra.end(), "--port") == extra.end())
-      a.insert(a.end(), {"--port", "0"});
-    a.insert(a.end(), extra.begin(), extra.end());
-    return a;
-  }
-};
-
-json get(int port, const std::string& path) {
-  httplib::Client c("127.0.0.1", port);
-  c.set_read_timeout(30, 0);
-  auto r = c.Get(path.c_str());
-  return r ? json::parse(r->body, nullptr, false) : json();
-}
-
-json post(int port, const std::string& path, const std::string& body, int* status = nullptr) {
-  httplib::Client c("127.0.0.1", port);
-  auto r = c.Post(path.c_str(), body, "application/json");
-  if (status) *status = r ? r->status : 0;
-  return r ? json::parse(r->body, nullptr, false) : json();
-}
-
-// Long enough to be killed in the middle: 60 generations of about 40 ms on 2 cores.
-std::string long_spec() {
-  return R"({"schema_version": 1, "name": "recovery", "seed": 11, "arena": "environment_1",
-    "swarm": {"robots": 3}, "sensors": {"rab": {"enabled": true, "range_m": 0.6}},
-    "evolution": {"population": 12, "elite": 2, "generations": 60},
-    "evaluation": {"trials": 2, "steps": 600}, "fitness": {"name": "report_final"}})";
-}
-
-json wait_until(int port, const std::string& id, const std::function<bool(const json&)>& done,
-                double timeout_s = 300) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  json j;
-  while (std::chrono::steady_clock::now() < until) {
-    j = get(port, "/v1/jobs/" + id);
-    if (j.is_object() && done(j)) return j;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ADD_FAILURE() << "timed out; last " << j.dump();
-  return j;
-}
-
-// What `swarmmap evolve` writes for the spec: generations.csv rows and the best genome.
-struct CliRun {
-  std::vector<std::vector<double>> rows;  // best, mean, worst, std per generation
-  std::vector<double> best_genes;
-  int best_generation = -1;
-  json last_front;  // NSGA-II: pareto_front.json
-};
-
-CliRun cli_evolve(const std::string& spec, const fs::path& dir) {
-  fs::create_directories(dir);
-  std::ofstream(dir / "spec.json") << spec;
-  const std::string cmd = std::string(SWARM_BINARY_DIR) + "/swarmmap evolve " +
-                          (dir / "spec.json").string() + " --out " + (dir / "out").string() +
-                          " --threads 1 --quiet > /dev/null 2>&1";
-  EXPECT_EQ(std::system(cmd.c_str()), 0);
-  CliRun run;
-  std::ifstream csv(dir / "out" / "generations.csv");
-  std::string line;
-  std::getline(csv, line);  // header
-  while (std::getline(csv, line)) {
-    std::stringstream s(line);
-    std::string cell;
-    std::vector<double> row;
-    std::getline(s, cell, ',');  // generation
-    for (int k = 0; k < 4 && std::getline(s, cell, ','); ++k) row.push_back(std::stod(cell));
-    run.rows.push_back(row);
-  }
-  const json genome = json::parse(read_file(dir / "out" / "best_genome.json"));
-  run.best_genes = genome["genes"].get<std::vector<double>>();
-  run.best_generation = genome["generation"];
-  if (fs::exists(dir / "out" / "pareto_front.json"))
-    run.last_front = json::parse(read_file(dir / "out" / "pareto_front.json"));
-  return run;
-}
-
-void expect_same_history(int port, const std::string& id, const CliRun& cli) {
-  const json gens = get(port, "/v1/jobs/" + id + "/generations?page_size=1000");
-  ASSERT_EQ(gens["generations"].size(), cli.rows.size());
-  for (size_t g = 0; g < cli.rows.size(); ++g) {
-    const json& s = gens["generations"][g];
-    EXPECT_EQ(s["best"].get<double>(), cli.rows[g][0]) << "generation " << g;
-    EXPECT_EQ(s["mean"].get<double>(), cli.rows[g][1]) << "generation " << g;
-    EXPECT_EQ(s["worst"].get<double>(), cli.rows[g][2]) << "generation " << g;
-    EXPECT_EQ(s["std"].get<double>(), cli.rows[g][3]) << "generation " << g;
-  }
-  const json best = get(port, "/v1/jobs/" + id + "/genomes/best");
-  EXPECT_EQ(best["generation"], cli.best_generation);
-  EXPECT_EQ(best["genes"].get<std::vector<double>>(), cli.best_genes);
-  if (!cli.last_front.is_null()) {
-    // NSGA-II: the last generation's front, point for point
-    const int last = cli.last_front["generation"];
-    const json m = get(port, "/v1/jobs/" + id + "/metrics?generation=" + std::to_string(last));
-    const json& front = m["pareto_front"];
-    ASSERT_EQ(front.size(), cli.last_front["front"].size()) << m.dump();
-    for (size_t k = 0; k < front.size(); ++k) {
-      const json& c = cli.last_front["front"][k];
-      EXPECT_EQ(front[k]["coverage"], c["coverage"]);
-      EXPECT_EQ(front[k]["connected_fraction"], c["connected_fraction"]);
-      EXPECT_EQ(front[k]["index"], c["genome"]["index"]);
-    }
-  }
-}
 
 // Runs `spec` in swarmmapd, SIGKILLs it after 3 generations, restarts it on the same data and
 // expects the history the CLI gives without interruption.
