@@ -7,6 +7,8 @@
 #   -e SWARMMAP_TOKEN_FILE=/run/secrets/swarmmap_token (a file of >= 16 characters); extra
 # arguments go to swarmmapd (e.g. --auth-reads to require the token for reads too). DDS stays on the container's
 # loopback unless CYCLONEDDS_URI names another configuration (e.g. with --network host).
+# The image also holds Open MPI's mpirun for --evaluator mpi; docker/cluster/ makes a cluster of
+# such containers.
 
 FROM debian:12 AS build
 ENV DEBIAN_FRONTEND=noninteractive
@@ -26,6 +28,7 @@ RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
       libbullet3.24 libpng16-16 libsqlite3-0 libcpp-httplib0.11 libddsc0debian libosmesa6 \
       libpagmo8 libboost-serialization1.74.0 libtbb12 curl \
+      libopenmpi3 openmpi-bin openssh-client \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --create-home --home-dir /data swarmmap
 COPY --from=build /src/build/swarmmap /src/build/swarmmapd /usr/local/bin/

@@ -1,5 +1,8 @@
 #include "cli/mpi_run.h"
 
+#include <pthread.h>
+#include <signal.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <map>
@@ -58,8 +61,18 @@ MpiRun::MpiRun(const Args& args) {
   }
   impl_ = std::make_unique<Impl>();
   impl_->options.max_batch = static_cast<int>(args.integer("mpi-batch", 0, 1, kMaxPopulation));
+  // Workers end when rank 0 says so (or are killed): SIGINT and SIGTERM, which mpirun and
+  // Slurm send every rank, are blocked for them and for the threads MPI starts, so that rank 0
+  // can checkpoint and stop them cleanly. Rank 0 gets its own mask back.
+  sigset_t stop_signals, before;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, &before);
   std::string error;
   impl_->session = mpi::Session::start(error);
+  if (!impl_->session || impl_->session->rank() == 0)
+    pthread_sigmask(SIG_SETMASK, &before, nullptr);
   if (!impl_->session) throw UsageError("--evaluator mpi: " + error);
   if (impl_->session->size() < 2)
     throw UsageError(

@@ -126,12 +126,10 @@ int run(const std::vector<std::string>& argv) {
   signal(SIGPIPE, SIG_IGN);
   // Under mpirun every rank gets here with the same flags: ranks 1..K-1 serve as evaluation
   // workers (--workers threads each, 0 = their cores) and open nothing else; rank 0 is the
-  // server. (After the mask, which MPI's own threads inherit: a signal reaches our watcher.)
+  // server. (After the mask, which MPI's own threads inherit: a signal reaches our watcher.
+  // mpirun and Slurm send SIGTERM to every rank: rank 0 checkpoints, then stops the workers.)
   cli::MpiRun mpi(args);
-  if (mpi.worker()) {
-    pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);  // mpirun's SIGTERM ends a worker
-    return mpi.serve(cfg.workers);
-  }
+  if (mpi.worker()) return mpi.serve(cfg.workers);  // (until rank 0 stops it)
 
   std::unique_ptr<store::Store> db;
   try {

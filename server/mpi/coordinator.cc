@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "config/job_json.h"
@@ -174,14 +175,23 @@ void Coordinator::loop() {
   // stop: every worker replies to kStop with its last message; results in flight are dropped
   for (const Worker& w : workers_) out_.send(w.rank, kStop, "");
   lock.unlock();
-  for (size_t replied = 0; replied < workers_.size();) {
+  // (bounded: a worker that died never replies, and mpirun is then ending the run anyway)
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  size_t replied = 0;
+  while (replied < workers_.size() && std::chrono::steady_clock::now() < until) {
     if (auto m = try_receive())
       replied += m->tag == kStop;
     else
       std::this_thread::sleep_for(microseconds(200));
     out_.progress();
   }
-  while (!out_.progress()) std::this_thread::sleep_for(microseconds(200));
+  while (!out_.progress() && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(microseconds(200));
+  if (replied < workers_.size())
+    std::fprintf(stderr,
+                 "swarmmap mpi rank 0: %zu of %zu worker ranks did not answer the stop within "
+                 "10 s\n",
+                 workers_.size() - replied, workers_.size());
 }
 
 bool Coordinator::receive() {

@@ -56,7 +56,11 @@ std::optional<Message> try_receive(int source) {
 }
 
 Outbox::~Outbox() {
-  for (Pending& p : pending_) MPI_Wait(&p.request, MPI_STATUS_IGNORE);
+  if (progress()) return;
+  // Sends that never went (their receiver died): MPI may still read their buffers, so they are
+  // left to the end of the process rather than waited for.
+  auto* left = new std::list<Pending>(std::move(pending_));
+  for (Pending& p : *left) MPI_Request_free(&p.request);
 }
 
 void Outbox::send(int dest, int tag, std::string bytes) {

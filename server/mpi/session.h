@@ -48,7 +48,7 @@ std::optional<Message> try_receive(int source = MPI_ANY_SOURCE);
 // Sends in flight: each keeps its buffer until MPI says it went.
 class Outbox {
  public:
-  ~Outbox();  // waits for what is still in flight
+  ~Outbox();  // what is still in flight is left to finish (or not) on its own
   void send(int dest, int tag, std::string bytes);
   // Completes what has gone; true when nothing is in flight any more.
   bool progress();
