@@ -63,26 +63,38 @@ TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int 
   return rec;
 }
 
-GenerationResult record_generation(const ExperimentModel& model, GenerationStats stats) {
+GenerationResult record_generation(const ExperimentModel& model, GenerationStats stats,
+                                   const TaskRunner& run) {
   const Experiment& e = model.experiment();
   GenerationResult g;
-  g.best_trial = record_trial(model, stats.best_genome, stats.generation, stats.best_index, 0);
   GenomeResult& best = stats.best_result;
+  // trials whose maps were not built in the evaluation run again, scored
+  const bool rescore = best.trials.size() > 1 && !best.trials[1].mapped;
+  std::vector<TrialResult> scored(rescore ? best.trials.size() : 0);
+  std::vector<std::function<void()>> tasks;
+  tasks.push_back([&] {
+    g.best_trial = record_trial(model, stats.best_genome, stats.generation, stats.best_index, 0);
+  });
+  for (size_t t = 1; t < scored.size(); ++t)
+    tasks.push_back([&, t] {
+      const int trial = static_cast<int>(t);
+      TrialOutputs out;
+      out.map_metrics = true;
+      scored[t] = run_trial(model, genome_controllers(e, stats.best_genome),
+                            trial_seed(e.seed, stats.generation, stats.best_index, trial), out,
+                            trial_arena(e, stats.generation, trial));
+    });
+  if (run) {
+    run(tasks);
+  } else {
+    for (const auto& task : tasks) task();
+  }
   if (!best.trials.empty()) {
     g.reproduced = g.best_trial.result.fitness == best.trials[0].fitness;
     best.trials[0] = g.best_trial.result;
-    if (best.trials.size() > 1 && !best.trials[1].mapped) {
-      const ControllerFactory controllers = genome_controllers(e, stats.best_genome);
-      TrialOutputs scored;
-      scored.map_metrics = true;
-      for (size_t t = 1; t < best.trials.size(); ++t) {
-        const int trial = static_cast<int>(t);
-        TrialResult r = run_trial(model, controllers,
-                                  trial_seed(e.seed, stats.generation, stats.best_index, trial),
-                                  scored, trial_arena(e, stats.generation, trial));
-        g.reproduced = g.reproduced && r.fitness == best.trials[t].fitness;
-        best.trials[t] = std::move(r);
-      }
+    for (size_t t = 1; t < scored.size(); ++t) {
+      g.reproduced = g.reproduced && scored[t].fitness == best.trials[t].fitness;
+      best.trials[t] = std::move(scored[t]);
     }
   }
   g.stats = std::move(stats);

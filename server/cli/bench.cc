@@ -1,4 +1,6 @@
 // `swarmmap bench`: robot-steps per second on the `bench` arena, one thread.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -7,6 +9,7 @@
 #include "cli/commands.h"
 #include "cli/enki_workload.h"
 #include "cli/http_load.h"
+#include "cli/mpi_run.h"
 #include "cli/timed_steps.h"
 #include "config/arena_json.h"
 #include "config/job_json.h"
@@ -78,6 +81,14 @@ ArenaSpec tiled(const ArenaSpec& a, int nx, int ny) {
       }
   t.spawn = {t.x_min_m, t.x_max_m, t.y_min_m, t.y_max_m, a.spawn.yaw_min_rad, a.spawn.yaw_max_rad};
   return t;
+}
+
+// This process's CPU time (all its threads), user and system.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double median_of(std::vector<double> v) {
@@ -163,52 +174,110 @@ int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64
 
 }  // namespace
 
-// Generations 0..G-1 of a job on all cores, each timed as the job loop runs it (evaluation,
-// breeding, recording the best trial); per generation the median of `runs` evolutions.
-int bench_generation(const std::string& job_arg, int runs, int threads, int generations,
-                     bool as_json) {
+// Generations 0..G-1 of a job, each timed as the job loop runs it (evaluation, breeding,
+// recording the best trial); per generation the median of `runs` evolutions. With MPI (`mpi`
+// given: rank 0 of an mpirun), also what went over the wire per genome, the coordinator's own
+// CPU and rank 0's CPU per generation, and how busy the workers' threads were.
+int bench_generation(const std::string& job_arg, int runs, int generations, bool as_json,
+                     Evaluator& evaluator, int threads, const std::string& evaluator_text,
+                     const MpiRun* mpi) {
   auto job = config::load_job(job_arg);
   if (!job.ok()) throw UsageError("--generation: " + to_string(job.problems.front()));
   Experiment e = job.value;
   e.generations = std::max(e.generations, generations);
-  jobs::ThreadPoolEvaluator evaluator(threads);
   const double robot_steps =
       static_cast<double>(e.ga.population) * e.trials * e.steps * e.sim.robots;
-  std::vector<std::vector<double>> times(generations);
+  std::vector<std::vector<double>> times(generations), record(generations);
+  std::vector<double> busy, rank0_cpu;  // per timed generation (MPI)
+  const mpi::CoordinatorStats before = mpi ? mpi->stats() : mpi::CoordinatorStats{};
+  const double cpu_before = process_cpu_s();
   for (int r = 0; r < runs; ++r) {
     Evolution evo(e);
-    for (int g = 0; g < generations; ++g)
-      times[g].push_back(jobs::run_generation(evo, evaluator)->wall_s);
+    for (int g = 0; g < generations; ++g) {
+      const mpi::CoordinatorStats s0 = mpi ? mpi->stats() : mpi::CoordinatorStats{};
+      const double c0 = process_cpu_s();
+      const auto result = jobs::run_generation(evo, evaluator);
+      const double wall = result->wall_s;
+      times[g].push_back(wall);
+      record[g].push_back(result->record_s);
+      if (mpi) {
+        const mpi::CoordinatorStats s1 = mpi->stats();
+        busy.push_back((s1.busy_s - s0.busy_s) / (wall * s1.worker_threads));
+        rank0_cpu.push_back(process_cpu_s() - c0);
+      }
+    }
   }
-  if (!as_json)
+  const int timed = runs * generations;
+  nlohmann::json wire;
+  if (mpi) {
+    const mpi::CoordinatorStats s = mpi->stats();
+    const double genomes = std::max<double>(1.0, static_cast<double>(s.genomes - before.genomes));
+    wire = {
+        {"workers", s.workers},
+        {"worker_threads", s.worker_threads},
+        {"bytes_sent_per_genome", static_cast<double>(s.bytes_sent - before.bytes_sent) / genomes},
+        {"bytes_received_per_genome",
+         static_cast<double>(s.bytes_received - before.bytes_received) / genomes},
+        {"batches_per_generation", static_cast<double>(s.batches - before.batches) / timed},
+        {"coordinator_thread_cpu_s_per_generation", (s.thread_cpu_s - before.thread_cpu_s) / timed},
+        {"rank0_cpu_s_per_generation", median_of(rank0_cpu)},
+        {"rank0_cpu_s_total", process_cpu_s() - cpu_before},
+        {"worker_busy_fraction", median_of(busy)},
+        {"worker_eval_s_per_genome", (s.busy_s - before.busy_s) / genomes}};
+  }
+  if (!as_json) {
     std::printf(
-        "'%s': %.0f robot-steps per generation, R&B %s, mapping in evaluation %s, %d threads, "
-        "median of %d runs\n%10s %12s %16s\n",
+        "'%s': %.0f robot-steps per generation, R&B %s, mapping in evaluation %s, %s, median of "
+        "%d runs\n%10s %12s %16s %12s\n",
         e.name.c_str(), robot_steps, e.sim.rab.enabled ? "on" : "off", reads_map(e) ? "on" : "off",
-        evaluator.threads(), runs, "generation", "seconds", "robot-steps/s");
+        evaluator_text.c_str(), runs, "generation", "seconds", "robot-steps/s", "recording s");
+  }
   for (int g = 0; g < generations; ++g) {
     const double m = median_of(times[g]);
     if (as_json) {
       nlohmann::json j = {{"job", e.name},
                           {"generation", g},
-                          {"threads", evaluator.threads()},
+                          {"threads", threads},
+                          {"evaluator", evaluator_text},
                           {"generation_s", m},
+                          {"record_s", median_of(record[g])},
                           {"runs_s", times[g]},
                           {"robot_steps", robot_steps},
                           {"robot_steps_per_s", robot_steps / m}};
+      if (mpi) j["mpi"] = wire;
       std::printf("%s\n", j.dump().c_str());
     } else {
-      std::printf("%10d %12.3f %16.0f\n", g, m, robot_steps / m);
+      std::printf("%10d %12.3f %16.0f %12.3f\n", g, m, robot_steps / m, median_of(record[g]));
     }
   }
+  if (mpi && !as_json)
+    std::printf(
+        "MPI: %.0f B sent and %.0f B received per genome, %.1f batches per generation; "
+        "coordinator thread CPU %.2f ms and rank 0 CPU %.1f ms per generation (median); worker "
+        "threads busy %.1f%% (median), %.2f ms per genome\n",
+        wire["bytes_sent_per_genome"].get<double>(),
+        wire["bytes_received_per_genome"].get<double>(),
+        wire["batches_per_generation"].get<double>(),
+        1e3 * wire["coordinator_thread_cpu_s_per_generation"].get<double>(),
+        1e3 * wire["rank0_cpu_s_per_generation"].get<double>(),
+        100 * wire["worker_busy_fraction"].get<double>(),
+        1e3 * wire["worker_eval_s_per_genome"].get<double>());
   return kExitOk;
 }
 
 int bench_main(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  {"robots", "rab", "seconds", "runs", "mapping", "generation", "generations",
-                   "threads", "compare", "steps", "http", "rate", "paths", "connections"},
-                  {"json"});
+  std::vector<std::string> with_value = {
+      "robots",  "rab",   "seconds", "runs", "mapping", "generation",  "generations", "threads",
+      "compare", "steps", "http",    "rate", "paths",   "connections", "sleep-ms"};
+  with_value.insert(with_value.end(), kEvaluatorOptions.begin(), kEvaluatorOptions.end());
+  const Args args(argv, with_value, {"json"});
+  // --generation with --evaluator mpi under mpirun: the workers serve rank 0's generations
+  MpiRun mpi(args);
+  if (mpi.mpi() && !args.has("generation"))
+    throw UsageError("--evaluator mpi: only with --generation");
+  if (args.has("sleep-ms") && !mpi.mpi()) throw UsageError("--sleep-ms: needs --evaluator mpi");
+  const int threads = static_cast<int>(args.integer("threads", 0, 0, 256));
+  if (mpi.worker()) return mpi.serve(threads, 1e-3 * args.number("sleep-ms", 0.0, 0.0, 600000.0));
   if (args.has("http")) {
     std::vector<std::string> paths;
     const std::string list = args.str("paths", "/healthz");
@@ -228,11 +297,23 @@ int bench_main(const std::vector<std::string>& argv) {
                               args.integer("steps", 0, 0, 1000000),
                               static_cast<int>(args.integer("runs", 3, 1, 51)), args.flag("json"));
   }
-  if (args.has("generation"))
-    return bench_generation(
-        args.str("generation", ""), static_cast<int>(args.integer("runs", 3, 1, 51)),
-        static_cast<int>(args.integer("threads", 0, 0, 256)),
-        static_cast<int>(args.integer("generations", 1, 1, 1000)), args.flag("json"));
+  if (args.has("generation")) {
+    const int runs = static_cast<int>(args.integer("runs", 3, 1, 51));
+    const int generations = static_cast<int>(args.integer("generations", 1, 1, 1000));
+    if (mpi.mpi()) {
+      auto evaluator = mpi.evaluator(nullptr);
+      std::string text = "MPI: " + mpi.describe();
+      if (args.has("sleep-ms"))
+        text += ", workers sleep " + format_double(args.number("sleep-ms", 0, 0, 600000)) +
+                " ms per genome instead of evaluating";
+      return bench_generation(args.str("generation", ""), runs, generations, args.flag("json"),
+                              *evaluator, mpi.stats().worker_threads, text, &mpi);
+    }
+    jobs::ThreadPoolEvaluator evaluator(threads);
+    return bench_generation(args.str("generation", ""), runs, generations, args.flag("json"),
+                            evaluator, evaluator.threads(),
+                            std::to_string(evaluator.threads()) + " threads", nullptr);
+  }
   const bool mapping = args.on_off("mapping", false);
   const auto counts = args.integer_list("robots", {4, 20, 100}, 1, 400, 16);
   const bool rab = args.on_off("rab", false);

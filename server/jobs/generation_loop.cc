@@ -1,19 +1,47 @@
 #include "jobs/generation_loop.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <thread>
 
 #include "jobs/thread_pool_evaluator.h"
 
 namespace swarm::jobs {
 
+void run_in_parallel(const std::vector<std::function<void()>>& tasks) {
+  const size_t n =
+      std::min<size_t>(tasks.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<size_t> next{0};
+  std::vector<std::exception_ptr> errors(tasks.size());
+  auto work = [&] {
+    for (size_t k; (k = next++) < tasks.size();) {
+      try {
+        tasks[k]();
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (size_t t = 1; t < n; ++t) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
 std::shared_ptr<const GenerationResult> run_generation(Evolution& evo, Evaluator& evaluator) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   GenerationStats stats = evo.step(evaluator);
-  auto result =
-      std::make_shared<GenerationResult>(record_generation(evo.model(), std::move(stats)));
-  // the generation's time includes its recording (the best genome's trials again, with maps:
-  // 2-4% of a `report` generation)
+  const auto t1 = clock::now();
+  auto result = std::make_shared<GenerationResult>(
+      record_generation(evo.model(), std::move(stats), run_in_parallel));
+  result->record_s = std::chrono::duration<double>(clock::now() - t1).count();
+  // the generation's time includes its recording (the best genome's trials again, with maps,
+  // each on its own thread: the evaluator's threads, here or on other machines, wait meanwhile)
   result->wall_s = std::chrono::duration<double>(clock::now() - t0).count();
   result->end_unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                             std::chrono::system_clock::now().time_since_epoch())

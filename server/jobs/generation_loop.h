@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -37,6 +38,10 @@ class CallbackSink final : public GenerationSink {
 };
 
 enum class LoopEnd { kFinished, kStopped };
+
+// Runs tasks on up to one thread per core (the calling one among them); rethrows the first
+// task's exception after all have ended. (record_generation()'s TaskRunner.)
+void run_in_parallel(const std::vector<std::function<void()>>& tasks);
 
 // One generation: evaluated, bred, recorded and timed. Throws EvaluationCancelled when the
 // evaluator was cancelled (the generation is dropped; the population is unchanged).

@@ -1,5 +1,6 @@
 #include "mpi/worker.h"
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -103,12 +104,28 @@ class Pool {
   std::vector<std::thread> threads_;
 };
 
+// The CPUs this process may run on (its affinity mask), at least 1.
+int usable_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0)
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, CPU_COUNT(&set));
+}
+
 }  // namespace
 
 int serve_worker(const Session& session, const WorkerOptions& options) {
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // "all its cores" are the CPUs this process may run on: mpirun binds each rank to one core by
+  // default when it starts 2 ranks or fewer, to a socket above that (--bind-to none frees it)
+  const int cpus = usable_cpus();
+  const int threads = options.threads > 0 ? options.threads : cpus;
+  if (threads > cpus)
+    std::fprintf(stderr,
+                 "swarmmap: MPI worker rank %d: %d threads on %d CPU%s (mpirun binds ranks to "
+                 "cores by default): run mpirun with --bind-to none, or give each rank its cores "
+                 "with --map-by ppr:1:node:PE=%d\n",
+                 session.rank(), threads, cpus, cpus == 1 ? "" : "s", threads);
   std::fprintf(stderr, "swarmmap: MPI worker rank %d of %d on %s, pid %d, %d threads\n",
                session.rank(), session.size(), session.host().c_str(), static_cast<int>(getpid()),
                threads);

@@ -8,7 +8,7 @@
 namespace swarm::mpi {
 
 struct WorkerOptions {
-  int threads = 0;  // evaluation threads; 0 = one per hardware thread
+  int threads = 0;  // evaluation threads; 0 = one per CPU this process may run on
   // > 0: the benchmark's stand-in for evaluation (`swarmmap bench --mpi --sleep-ms`): each
   // genome sleeps this long and answers zeros of a real result's size
   double sleep_per_genome_s = 0.0;

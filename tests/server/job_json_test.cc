@@ -24,10 +24,18 @@ Experiment expect_round_trip(const nlohmann::json& doc) {
 
 TEST(JobJson, PresetsAreValidAndMatchTheReport) {
   for (const char* name :
-       {"report", "coverage", "quick", "explore", "explore_ga", "explore_nsga2"}) {
+       {"report", "coverage", "quick", "explore", "explore_ga", "explore_nsga2", "swarm100"}) {
     auto j = load_job(name);
     ASSERT_TRUE(j.ok()) << name << ": " << all_problems(j.problems);
   }
+  // the large swarm for distributed evaluation: the report's job with 100 robots in 2 x 2 m
+  const Experiment big = load_job("swarm100").value;
+  EXPECT_EQ(big.sim.robots, 100);
+  EXPECT_EQ(big.sim.arena.name, "empty");
+  EXPECT_EQ(big.ga.population, 100);
+  EXPECT_EQ(big.trials, 5);
+  EXPECT_EQ(big.steps, 1000);
+  EXPECT_EQ(big.fitness.kind, FitnessKind::kReportFinal);
   const Experiment e = load_job("report").value;
   EXPECT_EQ(e.sim.arena.name, "environment_1");
   EXPECT_EQ(e.sim.robots, 4);

@@ -3,6 +3,8 @@
 // generation is evaluated; everything that shows a generation (HTTP, pictures, DDS) reads it.
 #pragma once
 
+#include <functional>
+
 #include <cstdint>
 #include <vector>
 
@@ -38,12 +40,20 @@ struct GenerationResult {
   bool reproduced = true;
   // set by the runner that timed it
   double wall_s = 0.0;
+  double record_s = 0.0;  // of wall_s, the recording (after the evaluation, on one thread)
   int64_t end_unix_ns = 0;
 };
 
+// Runs independent tasks, in any order and on any threads, and returns when all are done. The
+// engine starts no threads: the job loop passes a runner that runs them in parallel.
+using TaskRunner = std::function<void(const std::vector<std::function<void()>>& tasks)>;
+
 // Runs the trials of `stats`' best genome again where their maps were not built (fitness that
-// does not read the map), scoring every map, and records the first trial in full.
-GenerationResult record_generation(const ExperimentModel& model, GenerationStats stats);
+// does not read the map), scoring every map, and records the first trial in full: one task per
+// trial, given to `run` (empty: one after the other on this thread). The result does not
+// depend on how they ran.
+GenerationResult record_generation(const ExperimentModel& model, GenerationStats stats,
+                                   const TaskRunner& run = {});
 
 // Records one trial of a genome in full (what record_generation() does for trial 0).
 TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int generation,
