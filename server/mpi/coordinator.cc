@@ -256,8 +256,10 @@ bool Coordinator::dispatch() {
     const size_t wi = (next_worker_ + n) % workers_.size();
     Worker& w = workers_[wi];
     const int cap = options_.max_batch > 0 ? options_.max_batch : w.threads;
+    // a genome for each thread and one batch more, queued behind them
+    const int hold = w.threads + cap;
     for (;;) {
-      if (w.outstanding >= 2 * cap) break;
+      if (w.outstanding >= hold) break;
       // the next request with genomes left to hand out
       std::shared_ptr<Request> r;
       for (size_t k = 0; k < requests_.size() && !r; ++k) {
@@ -272,7 +274,7 @@ bool Coordinator::dispatch() {
       const auto share = static_cast<size_t>(std::ceil(
           static_cast<double>(left) * w.threads / (2.0 * static_cast<double>(total_threads_))));
       const size_t size = std::min({left, static_cast<size_t>(cap), std::max<size_t>(1, share),
-                                    static_cast<size_t>(2 * cap - w.outstanding)});
+                                    static_cast<size_t>(hold - w.outstanding)});
       BatchMessage b;
       b.batch_id = next_batch_++;
       b.spec_id = r->spec_id;

@@ -2,12 +2,12 @@
 // asked to evaluate to the worker ranks in batches, and collects their results. Any number of
 // evaluators (one per running job) share it.
 //
-// Scheduling: a worker with T threads is kept at most 2 batches ahead (up to 2 x cap genomes
-// sent and not yet answered, cap = T genomes or the --mpi-batch size), so its threads never wait
-// for a round trip; near a generation's end the batches shrink (guided: a batch is at most the
-// worker's share of half of what is left), so that a slow node does not hold the generation
-// back. Which worker evaluated what never changes a result: a genome's result depends only on
-// (spec, genes, generation, index).
+// Scheduling: a worker with T threads holds at most T + cap genomes sent and not answered
+// (cap = T genomes, or the --mpi-batch size): one for each thread and a batch queued behind
+// them, so that its threads never wait for a round trip. A batch is at most the worker's share
+// of half of what is left (guided), so batches shrink near a generation's end and a slow node
+// does not hold the generation back. Which worker evaluated what never changes a result: a
+// genome's result depends only on (spec, genes, generation, index).
 #pragma once
 
 #include <atomic>
