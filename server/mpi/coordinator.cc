@@ -151,9 +151,6 @@ void Coordinator::send_spec_if_needed(Worker& w, uint64_t id) {
 void Coordinator::loop() {
   clockid_t cpu_clock{};
   pthread_getcpuclockid(pthread_self(), &cpu_clock);
-  // MPI is polled: Open MPI's blocking waits spin a core. The pause grows while nothing
-  // happens, up to 1 ms (a `report` genome takes about 10 ms).
-  auto pause = microseconds(20);
   std::unique_lock<std::mutex> lock(mu_);
   while (!stop_) {
     lock.unlock();
@@ -163,14 +160,12 @@ void Coordinator::loop() {
     busy = dispatch() || busy;
     out_.progress();
     stats_.thread_cpu_s = thread_cpu_s(cpu_clock);
-    if (busy) {
-      pause = microseconds(20);
-    } else if (requests_.empty() && in_flight_.empty()) {
+    const auto pause = pause_.next(busy);
+    if (busy) continue;
+    if (requests_.empty() && in_flight_.empty())
       wake_.wait(lock, [&] { return stop_ || !requests_.empty(); });
-    } else {
+    else
       wake_.wait_for(lock, pause);
-      pause = std::min(pause * 2, microseconds(1000));
-    }
   }
   // stop: every worker replies to kStop with its last message; results in flight are dropped
   for (const Worker& w : workers_) out_.send(w.rank, kStop, "");
@@ -214,7 +209,10 @@ bool Coordinator::receive() {
     w.outstanding -= static_cast<int>(n);
     stats_.genomes += n;
     ++stats_.batches;
-    for (double s : res->eval_s) stats_.busy_s += s;
+    for (double s : res->eval_s) {
+      stats_.busy_s += s;
+      pause_.observe(s);
+    }
     if (!r.cancelled) {
       for (size_t k = 0; k < n; ++k) {
         const size_t i = static_cast<size_t>(res->indices[k]);

@@ -74,7 +74,8 @@ class Coordinator {
   std::vector<Worker> workers_;
   std::vector<std::string> hosts_;
   int total_threads_ = 0;
-  Outbox out_;  // (the thread's)
+  Outbox out_;       // (the thread's)
+  PollPause pause_;  // (the thread's)
 
   mutable std::mutex mu_;
   std::condition_variable wake_;  // a request came or stop

@@ -6,6 +6,8 @@
 
 #include <mpi.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <list>
 #include <memory>
@@ -44,6 +46,30 @@ struct Message {
 
 // The next message from `source` (MPI_ANY_SOURCE: anyone), if one has arrived.
 std::optional<Message> try_receive(int source = MPI_ANY_SOURCE);
+
+// How long a rank that polls MPI pauses when nothing happened (Open MPI's blocking waits spin a
+// core, which the evaluation threads need): from 20 us, doubling while nothing happens, up to
+// 1/20 of a genome's evaluation time (a running mean of what was measured) within 0.2-10 ms.
+// Results are then noticed at most 5% of a genome late, and a poll (20-40 us of Open MPI's
+// progress engine over TCP here) costs little when genomes take seconds.
+class PollPause {
+ public:
+  std::chrono::microseconds next(bool busy) {
+    pause_ = busy ? std::chrono::microseconds(20) : std::min(pause_ * 2, ceiling_);
+    return pause_;
+  }
+  void observe(double eval_s) {
+    mean_s_ = seen_++ ? mean_s_ + 0.1 * (eval_s - mean_s_) : eval_s;
+    const auto us = static_cast<int64_t>(1e6 * mean_s_ / 20);
+    ceiling_ = std::chrono::microseconds(std::clamp<int64_t>(us, 200, 10000));
+  }
+
+ private:
+  std::chrono::microseconds pause_{20};
+  std::chrono::microseconds ceiling_{1000};  // until a genome was timed
+  double mean_s_ = 0.0;
+  int64_t seen_ = 0;
+};
 
 // Sends in flight: each keeps its buffer until MPI says it went.
 class Outbox {

@@ -134,9 +134,7 @@ int serve_worker(const Session& session, const WorkerOptions& options) {
   out.send(0, kHello, encode(Hello{threads, session.host()}));
   std::map<uint64_t, std::shared_ptr<const ExperimentModel>> specs;
   Pool pool(threads, options.sleep_per_genome_s);
-  // MPI is polled, not waited on: Open MPI's blocking calls spin a core, which the evaluation
-  // threads need. The pause grows while nothing happens, up to 1 ms.
-  auto pause = std::chrono::microseconds(20);
+  PollPause pause;
   for (;;) {
     bool busy = false;
     while (auto m = try_receive(0)) {
@@ -180,13 +178,13 @@ int serve_worker(const Session& session, const WorkerOptions& options) {
         Session::abort("an unknown message (tag " + std::to_string(m->tag) + ") from rank 0");
       }
     }
-    for (const auto& b : pool.finished(busy ? std::chrono::microseconds(0) : pause)) {
+    for (const auto& b : pool.finished(busy ? std::chrono::microseconds(0) : pause.next(false))) {
       busy = true;
+      for (double s : b->results.eval_s) pause.observe(s);
       out.send(0, kResults, encode(b->results));
     }
     out.progress();
-    pause =
-        busy ? std::chrono::microseconds(20) : std::min(pause * 2, std::chrono::microseconds(1000));
+    if (busy) pause.next(true);
   }
 }
 
