@@ -230,7 +230,7 @@ int evolve_main(const std::vector<std::string>& argv) {
 
   std::unique_ptr<Evaluator> evaluator;
   if (mpi.mpi()) {
-    evaluator = mpi.evaluator(&g_stop);
+    evaluator = mpi.evaluator(nullptr);  // (Ctrl-C ends after the generation, as with threads)
     std::printf("MPI: evaluating on %s\n", mpi.describe().c_str());
   } else {
     evaluator = std::make_unique<jobs::ThreadPoolEvaluator>(threads);

@@ -352,6 +352,12 @@ TEST(MpiDaemon, ACancelMidGenerationFreesTheWorkersAtOnce) {
   // the dropped batches' late results do not leak into the next job
   wait_until(port, id2, [](const json& j) { return j["state"] == "SUCCEEDED"; });
   expect_same_history(port, id2, cli_evolve(next, temp_path("mpic_cli")));
+  // SIGTERM to mpirun (as a user or Slurm sends it) reaches every rank: the workers wait, rank 0
+  // stops them and every rank ends cleanly (mpirun itself exits non-zero when signalled)
+  d.signal(SIGTERM);
+  EXPECT_GE(d.exit_code(60), 0) << d.log();
+  EXPECT_NE(d.log().find("swarmmapd: stopped"), std::string::npos) << d.log();
+  EXPECT_EQ(d.log().find("did not answer the stop"), std::string::npos) << d.log();
 }
 
 TEST(MpiDaemon, SigkillOfTheWholeRunAndARestartGiveTheUninterruptedHistory) {
