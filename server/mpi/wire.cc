@@ -1,6 +1,7 @@
 #include "mpi/wire.h"
 
 #include "store/bytes.h"
+#include "store/trial_result_bytes.h"
 
 namespace swarm::mpi {
 
@@ -11,56 +12,17 @@ using store::ByteWriter;
 
 constexpr uint32_t kMagic = 0x314d5753;  // "SWM1": a message of this format
 
+// the store's fields of a trial's result, then the two it does not keep
 void put_trial(ByteWriter& w, const TrialResult& t) {
-  w.put<double>(t.fitness);
-  w.put<int32_t>(static_cast<int32_t>(t.failure));
-  w.put<uint8_t>(t.mapped);
-  w.put<double>(t.map.coverage);
-  w.put<double>(t.map.occupied_precision);
-  w.put<double>(t.map.occupied_recall);
-  w.put<int64_t>(t.map.mapped_occupied);
-  w.put<int64_t>(t.map.true_surface);
+  store::put_trial_result(w, t);
   w.put<double>(t.coverage_while_connected);
   w.put<int32_t>(t.arena);
-  w.put<double>(t.connected_fraction);
-  w.put<uint32_t>(static_cast<uint32_t>(t.path_length_m.size()));
-  w.put_array(t.path_length_m.data(), t.path_length_m.size());
-  const StepHealth& h = t.health;
-  w.put<int64_t>(h.invalid_commands);
-  w.put<int64_t>(h.unresolved_contacts);
-  w.put<int64_t>(h.stalled_robots);
-  w.put<int64_t>(h.escaped_robots);
-  w.put<double>(h.max_penetration_m);
-  w.put<int32_t>(h.max_projection_passes);
-  w.put<int64_t>(h.projection_passes);
 }
 
 bool get_trial(ByteReader& r, TrialResult& t) {
-  t.fitness = r.get<double>();
-  const int32_t failure = r.get<int32_t>();
-  if (failure < 0 || failure > static_cast<int32_t>(TrialFailure::kNoStartPoses)) return false;
-  t.failure = static_cast<TrialFailure>(failure);
-  t.mapped = r.get<uint8_t>() != 0;
-  t.map.coverage = r.get<double>();
-  t.map.occupied_precision = r.get<double>();
-  t.map.occupied_recall = r.get<double>();
-  t.map.mapped_occupied = r.get<int64_t>();
-  t.map.true_surface = r.get<int64_t>();
+  if (!store::get_trial_result(r, t)) return false;
   t.coverage_while_connected = r.get<double>();
   t.arena = r.get<int32_t>();
-  t.connected_fraction = r.get<double>();
-  const uint32_t robots = r.get<uint32_t>();
-  if (!r.ok() || robots > static_cast<uint32_t>(kMaxRobots)) return false;
-  t.path_length_m.resize(robots);
-  if (!r.get_array(t.path_length_m.data(), robots)) return false;
-  StepHealth& h = t.health;
-  h.invalid_commands = r.get<int64_t>();
-  h.unresolved_contacts = r.get<int64_t>();
-  h.stalled_robots = r.get<int64_t>();
-  h.escaped_robots = r.get<int64_t>();
-  h.max_penetration_m = r.get<double>();
-  h.max_projection_passes = r.get<int32_t>();
-  h.projection_passes = r.get<int64_t>();
   return r.ok();
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "store/bytes.h"
+#include "store/trial_result_bytes.h"
 
 namespace swarm::store {
 
@@ -41,26 +42,7 @@ std::string encode_trial_record(const TrialRecord& t) {
   w.put<uint64_t>(t.seed);
   w.put<int64_t>(t.steps);
   w.put<int32_t>(t.path_stride_steps);
-  const TrialResult& r = t.result;
-  w.put<double>(r.fitness);
-  w.put<int32_t>(static_cast<int32_t>(r.failure));
-  w.put<uint8_t>(r.mapped);
-  w.put<double>(r.map.coverage);
-  w.put<double>(r.map.occupied_precision);
-  w.put<double>(r.map.occupied_recall);
-  w.put<int64_t>(r.map.mapped_occupied);
-  w.put<int64_t>(r.map.true_surface);
-  w.put<double>(r.connected_fraction);
-  w.put<uint32_t>(static_cast<uint32_t>(r.path_length_m.size()));
-  w.put_array(r.path_length_m.data(), r.path_length_m.size());
-  const StepHealth& h = r.health;
-  w.put<int64_t>(h.invalid_commands);
-  w.put<int64_t>(h.unresolved_contacts);
-  w.put<int64_t>(h.stalled_robots);
-  w.put<int64_t>(h.escaped_robots);
-  w.put<double>(h.max_penetration_m);
-  w.put<int32_t>(h.max_projection_passes);
-  w.put<int64_t>(h.projection_passes);
+  put_trial_result(w, t.result);
   const OccupancyGrid& g = t.grid;
   w.put<double>(g.origin_x_m);
   w.put<double>(g.origin_y_m);
@@ -118,31 +100,7 @@ std::optional<TrialRecord> decode_trial_record(const std::string& bytes) {
   t.seed = r.get<uint64_t>();
   t.steps = r.get<int64_t>();
   t.path_stride_steps = r.get<int32_t>();
-  TrialResult& res = t.result;
-  res.fitness = r.get<double>();
-  const int32_t failure = r.get<int32_t>();
-  if (failure < 0 || failure > static_cast<int32_t>(TrialFailure::kNoStartPoses))
-    return std::nullopt;
-  res.failure = static_cast<TrialFailure>(failure);
-  res.mapped = r.get<uint8_t>() != 0;
-  res.map.coverage = r.get<double>();
-  res.map.occupied_precision = r.get<double>();
-  res.map.occupied_recall = r.get<double>();
-  res.map.mapped_occupied = r.get<int64_t>();
-  res.map.true_surface = r.get<int64_t>();
-  res.connected_fraction = r.get<double>();
-  const uint32_t robots = r.get<uint32_t>();
-  if (!r.ok() || robots > static_cast<uint32_t>(kMaxRobots)) return std::nullopt;
-  res.path_length_m.resize(robots);
-  r.get_array(res.path_length_m.data(), robots);
-  StepHealth& h = res.health;
-  h.invalid_commands = r.get<int64_t>();
-  h.unresolved_contacts = r.get<int64_t>();
-  h.stalled_robots = r.get<int64_t>();
-  h.escaped_robots = r.get<int64_t>();
-  h.max_penetration_m = r.get<double>();
-  h.max_projection_passes = r.get<int32_t>();
-  h.projection_passes = r.get<int64_t>();
+  if (!get_trial_result(r, t.result)) return std::nullopt;
   OccupancyGrid& g = t.grid;
   g.origin_x_m = r.get<double>();
   g.origin_y_m = r.get<double>();
