@@ -167,7 +167,11 @@ void Coordinator::loop() {
     else
       wake_.wait_for(lock, pause);
   }
-  // stop: every worker replies to kStop with its last message; results in flight are dropped
+  // stop: a request still waiting (its evaluator outlived the coordinator) ends as cancelled;
+  // every worker replies to kStop with its last message; results in flight are dropped
+  for (auto& r : requests_) r->cancelled = true;
+  requests_.clear();
+  done_.notify_all();
   for (const Worker& w : workers_) out_.send(w.rank, kStop, "");
   lock.unlock();
   // (bounded: a worker that died never replies, and mpirun is then ending the run anyway)
@@ -203,9 +207,16 @@ bool Coordinator::receive() {
     if (it == in_flight_.end() || workers_[it->second.worker].rank != m->source)
       Session::abort("rank 0: results for a batch rank " + std::to_string(m->source) +
                      " was not given");
-    Worker& w = workers_[it->second.worker];
-    Request& r = *it->second.request;
+    const InFlight& sent = it->second;
     const size_t n = res->results.size();
+    bool as_sent = n == sent.count;
+    for (size_t k = 0; as_sent && k < n; ++k)
+      as_sent = static_cast<size_t>(res->indices[k]) == sent.first + k;
+    if (!as_sent)
+      Session::abort("rank 0: rank " + std::to_string(m->source) +
+                     " answered a batch with other genomes than it was sent");
+    Worker& w = workers_[sent.worker];
+    Request& r = *sent.request;
     w.outstanding -= static_cast<int>(n);
     stats_.genomes += n;
     ++stats_.batches;
@@ -214,14 +225,10 @@ bool Coordinator::receive() {
       pause_.observe(s);
     }
     if (!r.cancelled) {
-      for (size_t k = 0; k < n; ++k) {
-        const size_t i = static_cast<size_t>(res->indices[k]);
-        if (i >= r.count) Session::abort("rank 0: a result for a genome it did not send");
-        r.results[i] = std::move(res->results[k]);
-      }
+      for (size_t k = 0; k < n; ++k) r.results[sent.first + k] = std::move(res->results[k]);
       r.answered += n;
       if (r.finished()) {
-        requests_.erase(std::find(requests_.begin(), requests_.end(), it->second.request));
+        requests_.erase(std::find(requests_.begin(), requests_.end(), sent.request));
         done_.notify_all();
       }
     }
@@ -285,7 +292,7 @@ bool Coordinator::dispatch() {
       std::string bytes = encode(b);
       stats_.bytes_sent += bytes.size();
       out_.send(w.rank, kBatch, std::move(bytes));
-      in_flight_[b.batch_id] = {r, wi};
+      in_flight_[b.batch_id] = {r, wi, r->next, size};
       w.outstanding += static_cast<int>(size);
       r->next += size;
       any = true;

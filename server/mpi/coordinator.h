@@ -61,6 +61,8 @@ class Coordinator {
   struct InFlight {
     std::shared_ptr<Request> request;
     size_t worker = 0;
+    size_t first = 0;  // the batch is genomes first..first+count-1 of its request
+    size_t count = 0;
   };
   void loop();
   bool receive();
