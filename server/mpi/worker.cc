@@ -165,6 +165,11 @@ int serve_worker(const Session& session, const WorkerOptions& options) {
           Session::abort("a batch for spec " + std::to_string(batch->message.spec_id) +
                          " that rank 0 never sent");
         batch->model = it->second;
+        const size_t genes = static_cast<size_t>(weight_count(it->second->experiment().network));
+        for (const Genome& g : batch->message.genomes)
+          if (g.size() != genes)
+            Session::abort("a genome of " + std::to_string(g.size()) + " genes for a network of " +
+                           std::to_string(genes) + " weights");
         batch->results.batch_id = batch->message.batch_id;
         batch->results.indices = batch->message.indices;
         batch->results.results.resize(batch->message.genomes.size());
