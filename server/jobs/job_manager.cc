@@ -24,7 +24,11 @@ JobManager::JobManager(store::Store& store, EventHub& hub, JobManagerOptions opt
     : store_(store), hub_(hub), options_(options) {
   if (options_.workers <= 0)
     options_.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  options_.max_running_jobs = std::max(1, std::min(options_.max_running_jobs, options_.workers));
+  // (a thread pool's workers are split between the running jobs; an evaluator from a factory,
+  // MPI's, shares its workers instead)
+  options_.max_running_jobs =
+      std::max(1, options_.evaluator ? options_.max_running_jobs
+                                     : std::min(options_.max_running_jobs, options_.workers));
 }
 
 JobManager::~JobManager() {

@@ -262,8 +262,14 @@ TEST(MpiEvolve, BadEvaluatorFlagsExitTwoNamingTheFlag) {
 // swarmmapd under mpirun -np 3: rank 0 serves, 2 workers of 1 thread
 class MpiDaemon : public Daemon {
  public:
-  MpiDaemon(const fs::path& data, const fs::path& log)
-      : Daemon(data, log, {"--evaluator", "mpi", "--workers", "1"}, words(mpirun(3))) {}
+  MpiDaemon(const fs::path& data, const fs::path& log, std::vector<std::string> extra = {})
+      : Daemon(data, log, with_mpi(std::move(extra)), words(mpirun(3))) {}
+
+ private:
+  static std::vector<std::string> with_mpi(std::vector<std::string> extra) {
+    extra.insert(extra.end(), {"--evaluator", "mpi", "--workers", "1"});
+    return extra;
+  }
 };
 
 // Waits until none of `pids` is alive any more (zombies count as gone); fails after 30 s.
@@ -315,6 +321,28 @@ TEST(MpiDaemon, ServesTheApiAndFinishesAJobWithTheThreadPoolsHistory) {
   ::kill(rank0, SIGTERM);
   EXPECT_EQ(d.exit_code(60), 0) << d.log();
   EXPECT_NE(d.log().find("swarmmapd: stopped"), std::string::npos) << d.log();
+}
+
+TEST(MpiDaemon, TwoRunningJobsShareTheWorkersEachWithItsOwnHistory) {
+  REQUIRE_MPIRUN();
+  const std::string a = long_spec();  // 60 generations: still running when b starts
+  json b = json::parse(spec_with(8, "cmaes"));
+  b["seed"] = 12;
+  MpiDaemon d(temp_path("mpi2_data"), temp_path("mpi2_log"), {"--max-running-jobs", "2"});
+  const int port = d.wait_for_port(60);
+  ASSERT_GT(port, 0) << d.log();
+  int status = 0;
+  const std::string id_a = post(port, "/v1/jobs", a, &status)["id"];
+  ASSERT_EQ(status, 201);
+  const std::string id_b = post(port, "/v1/jobs", b.dump(), &status)["id"];
+  ASSERT_EQ(status, 201);
+  // both run at once: b does not wait in the queue for a to end
+  wait_until(port, id_b, [](const json& j) { return j["state"] != "QUEUED"; });
+  EXPECT_EQ(get(port, "/v1/jobs/" + id_a)["state"], "RUNNING");
+  for (const std::string& id : {id_a, id_b})
+    wait_until(port, id, [](const json& j) { return j["state"] == "SUCCEEDED"; });
+  expect_same_history(port, id_a, cli_evolve(a, temp_path("mpi2_cli_a")));
+  expect_same_history(port, id_b, cli_evolve(b.dump(), temp_path("mpi2_cli_b")));
 }
 
 TEST(MpiDaemon, ACancelMidGenerationFreesTheWorkersAtOnce) {
