@@ -98,16 +98,16 @@ int evolve_main(const std::vector<std::string>& argv) {
   with_value.insert(with_value.end(), kEvaluatorOptions.begin(), kEvaluatorOptions.end());
   const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), with_value,
                   {"quiet", "dds"});
+  // with --evaluator mpi: the threads of each worker rank
+  const int threads = static_cast<int>(args.integer("threads", 0, 0, 256));
+  // Every rank of an MPI run gets here with the same arguments. The workers serve rank 0 and
+  // read nothing else: the job file need only be on rank 0's machine (its spec travels).
+  MpiRun mpi(args);
+  if (mpi.worker()) return mpi.serve(threads);
   Experiment e = load_or_usage(argv[0]);
   e.seed = args.u64("seed", e.seed);
   e.generations = static_cast<int>(args.integer("generations", e.generations, 1, kMaxGenerations));
-  // with --evaluator mpi: the threads of each worker rank
-  const int threads = static_cast<int>(args.integer("threads", 0, 0, 256));
   const bool quiet = args.flag("quiet");
-  (void)args.required("out");
-  // every rank of an MPI run gets here with the same arguments; the workers serve rank 0
-  MpiRun mpi(args);
-  if (mpi.worker()) return mpi.serve(threads);
   const std::filesystem::path dir(args.required("out"));
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -52,6 +52,22 @@ int run(const std::vector<std::string>& argv) {
       "dds-config",       "log-format", "log-every", "token-file", "backup"};
   with_value.insert(with_value.end(), cli::kEvaluatorOptions.begin(), cli::kEvaluatorOptions.end());
   const cli::Args args(argv, with_value, {"init", "auth-reads", "insecure-no-token"});
+  // signals go to one waiting thread, not to whichever thread they happen to hit (set before
+  // MPI starts its threads, which inherit the mask)
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+  // Under mpirun every rank gets here with the same flags. Ranks 1..K-1 serve as evaluation
+  // workers with --workers threads each (0 = their cores; the flag, not the config file, which
+  // like every other file is read on rank 0 only) and open nothing else; rank 0 is the server.
+  // mpirun and Slurm send SIGTERM to every rank: rank 0 checkpoints, then stops the workers.
+  cli::MpiRun mpi(args);
+  if (mpi.worker())  // (until rank 0 stops it)
+    return mpi.serve(static_cast<int>(args.integer("workers", 0, 0, 1024)));
   config::ServerConfig cfg;
   if (args.has("config")) {
     auto c = config::load_server_config(args.required("config"));
@@ -115,21 +131,6 @@ int run(const std::vector<std::string>& argv) {
     if (!job.ok()) throw cli::UsageError("--submit: " + to_string(job.problems.front()));
     preset = job.value;
   }
-
-  // signals go to one waiting thread, not to whichever thread they happen to hit
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGUSR1);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  signal(SIGPIPE, SIG_IGN);
-  // Under mpirun every rank gets here with the same flags: ranks 1..K-1 serve as evaluation
-  // workers (--workers threads each, 0 = their cores) and open nothing else; rank 0 is the
-  // server. (After the mask, which MPI's own threads inherit: a signal reaches our watcher.
-  // mpirun and Slurm send SIGTERM to every rank: rank 0 checkpoints, then stops the workers.)
-  cli::MpiRun mpi(args);
-  if (mpi.worker()) return mpi.serve(cfg.workers);  // (until rank 0 stops it)
 
   std::unique_ptr<store::Store> db;
   try {
