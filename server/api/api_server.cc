@@ -42,6 +42,10 @@ void ApiServer::adopt_connection(int fd) {
   impl_->svr.adopt(fd);
 }
 
+void ApiServer::add_metrics(std::function<std::string()> text) {
+  impl_->extra_metrics.push_back(std::move(text));
+}
+
 void ApiServer::stop() {
   if (impl_->svr.is_running()) impl_->svr.stop();
 }
@@ -252,6 +256,7 @@ std::string ApiServer::Impl::metrics_text() {
                   static_cast<unsigned long long>(c.failures));
     out += line;
   }
+  for (const auto& extra : extra_metrics) out += extra();
   return out;
 }
 

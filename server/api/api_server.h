@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -33,6 +34,9 @@ class ApiServer {
   // Serves until stop() (from another thread or a signal handler's watcher).
   void serve();
   void stop();
+  // Before serve(): more families for GET /metrics, appended to ours (e.g. the MPI
+  // evaluator's counters), called on each scrape from an HTTP thread.
+  void add_metrics(std::function<std::string()> text);
   // Serves an already connected socket (one end of a socketpair) as if it had connected: for
   // in-process clients (the HTTP fuzzer). Works before serve() too.
   void adopt_connection(int fd);

@@ -187,6 +187,7 @@ struct ApiServer::Impl {
   std::optional<StoredRun> stored_run(const std::string& id, int64_t k);
   void replay_run_trajectory_route();
   std::string metrics_text();
+  std::vector<std::function<std::string()>> extra_metrics;  // (set before serving)
 };
 
 }  // namespace swarm::api

@@ -191,6 +191,7 @@ int run(const std::vector<std::string>& argv) {
   // after a burst of 48 replay downloads, freed but not returned).
   mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   api::ApiServer server(cfg, *db, manager, replays, hub, publisher.get(), &renderer);
+  if (mpi.mpi()) server.add_metrics([&mpi] { return mpi::prometheus_text(mpi.stats()); });
   const int port = server.bind();
   if (port < 0) {
     std::fprintf(stderr,

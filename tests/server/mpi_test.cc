@@ -310,6 +310,13 @@ TEST(MpiDaemon, ServesTheApiAndFinishesAJobWithTheThreadPoolsHistory) {
   ASSERT_EQ(status, 201);
   wait_until(port, id, [](const json& j) { return j["state"] == "SUCCEEDED"; });
   expect_same_history(port, id, cli_evolve(spec, temp_path("mpid_cli")));
+  // /metrics counts what the workers did: 10 generations of 12 genomes, the spec once each
+  httplib::Client c("127.0.0.1", port);
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_NE(m->body.find("swarmmap_mpi_workers 2\n"), std::string::npos) << m->body;
+  EXPECT_NE(m->body.find("swarmmap_mpi_genomes_total 120\n"), std::string::npos) << m->body;
+  EXPECT_NE(m->body.find("swarmmap_mpi_specs_sent_total 2\n"), std::string::npos) << m->body;
   // SIGTERM to rank 0 (the rank that is not a worker) stops the workers too, and every rank
   // ends cleanly: mpirun exits 0
   pid_t rank0 = 0;
