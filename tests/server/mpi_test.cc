@@ -259,6 +259,40 @@ TEST(MpiEvolve, BadEvaluatorFlagsExitTwoNamingTheFlag) {
   EXPECT_NE(r.output.find("add --evaluator mpi"), std::string::npos) << r.output;
 }
 
+TEST(MpiEvolve, BenchReportsTheWireAndTheWorkersAndCanSleepInsteadOfEvaluating) {
+  REQUIRE_MPIRUN();
+  const std::string bench = swarm::testing::binary("swarmmap") +
+                            " bench --generation quick --generations 2 --runs 1 --json --evaluator "
+                            "mpi --threads 1";
+  for (const bool sleeping : {false, true}) {
+    SCOPED_TRACE(sleeping ? "sleeping workers" : "evaluating workers");
+    const auto r = run_command(mpirun(3) + " " + bench + (sleeping ? " --sleep-ms 5" : ""));
+    ASSERT_EQ(r.code, 0) << r.output;
+    // (one JSON object per generation, one per line: the first)
+    const size_t at = r.output.find("{\"");
+    ASSERT_NE(at, std::string::npos) << r.output;
+    const json j = json::parse(r.output.substr(at, r.output.find('\n', at) - at), nullptr, false);
+    ASSERT_TRUE(j.is_object()) << r.output;
+    const json& m = j["mpi"];
+    EXPECT_EQ(m["workers"], 2);
+    EXPECT_EQ(j["threads"], 2);
+    // quick: 24 genomes of 2 trials of 3 robots; each answer holds both trials
+    EXPECT_GT(m["bytes_received_per_genome"].get<double>(), 2 * 3 * 8);
+    EXPECT_GT(m["bytes_sent_per_genome"].get<double>(), 8.0 * 35);  // its genes at least
+    const double per_genome = m["worker_eval_s_per_genome"];
+    if (sleeping) {
+      EXPECT_GE(per_genome, 0.005);  // what the workers reported: the sleep
+      EXPECT_LT(per_genome, 0.5);
+    } else {
+      EXPECT_GT(per_genome, 0.0);
+    }
+  }
+  const auto r =
+      run_command(swarm::testing::binary("swarmmap") + " bench --generation quick --sleep-ms 5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--sleep-ms: needs --evaluator mpi"), std::string::npos) << r.output;
+}
+
 // swarmmapd under mpirun -np 3: rank 0 serves, 2 workers of 1 thread
 class MpiDaemon : public Daemon {
  public:
