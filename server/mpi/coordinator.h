@@ -41,7 +41,7 @@ class Coordinator {
   Coordinator& operator=(const Coordinator&) = delete;
 
   // A generation's genomes, evaluated by the workers; results in genome order. While *cancel
-  // is true (checked every millisecond or so) it hands out nothing more and throws
+  // is true (checked at every poll, at most 10 ms apart) it hands out nothing more and throws
   // jobs::EvaluationCancelled at once: the workers finish the batch they hold and their results
   // are dropped.
   std::vector<GenomeResult> evaluate(const ExperimentModel& m, int generation,
