@@ -35,6 +35,16 @@ void refuse_threads_under_mpirun() {
                      "alone; add --evaluator mpi");
 }
 
+// --evaluator (threads or mpi) and --mpi-batch only with mpi; true for mpi.
+bool wants_mpi(const Args& args) {
+  const std::string kind = args.str("evaluator", "threads");
+  if (kind != "threads" && kind != "mpi")
+    throw UsageError("--evaluator: must be threads or mpi, got '" + kind + "'");
+  if (args.has("mpi-batch") && kind != "mpi")
+    throw UsageError("--mpi-batch: needs --evaluator mpi");
+  return kind == "mpi";
+}
+
 }  // namespace
 
 #ifdef SWARM_HAVE_MPI
@@ -50,11 +60,7 @@ struct MpiRun::Impl {
 };
 
 MpiRun::MpiRun(const Args& args) {
-  const std::string kind = args.str("evaluator", "threads");
-  if (kind != "threads" && kind != "mpi")
-    throw UsageError("--evaluator: must be threads or mpi, got '" + kind + "'");
-  mpi_ = kind == "mpi";
-  if (args.has("mpi-batch") && !mpi_) throw UsageError("--mpi-batch: needs --evaluator mpi");
+  mpi_ = wants_mpi(args);
   if (!mpi_) {
     refuse_threads_under_mpirun();
     return;
@@ -132,14 +138,10 @@ bool mpi_built() {
 struct MpiRun::Impl {};
 
 MpiRun::MpiRun(const Args& args) {
-  const std::string kind = args.str("evaluator", "threads");
-  if (kind == "mpi")
+  if (wants_mpi(args))
     throw UsageError(
         "--evaluator mpi: this build has no MPI (install libopenmpi-dev and openmpi-bin, "
         "then rebuild)");
-  if (kind != "threads")
-    throw UsageError("--evaluator: must be threads or mpi, got '" + kind + "'");
-  if (args.has("mpi-batch")) throw UsageError("--mpi-batch: needs --evaluator mpi");
   refuse_threads_under_mpirun();
 }
 

@@ -3,9 +3,8 @@
 // generation is evaluated; everything that shows a generation (HTTP, pictures, DDS) reads it.
 #pragma once
 
-#include <functional>
-
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "swarm/evolution.h"
@@ -40,7 +39,7 @@ struct GenerationResult {
   bool reproduced = true;
   // set by the runner that timed it
   double wall_s = 0.0;
-  double record_s = 0.0;  // of wall_s, the recording (after the evaluation, on one thread)
+  double record_s = 0.0;  // of wall_s, the recording (after the evaluation, which waits for it)
   int64_t end_unix_ns = 0;
 };
 
