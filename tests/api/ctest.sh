@@ -19,11 +19,14 @@ trap cleanup EXIT
 start() {
   local name="$1"
   shift
+  # the log exists before the server starts: the background child opens it on its own time, and
+  # a read of a file not yet made would end this script under set -e (issue 20, item 0)
+  : > "$work/$name.log"
   "$swarmmapd" --port 0 --data-dir "$work/$name" --web-root "$web" --dds off --workers 2 "$@" \
     > "$work/$name.log" 2>&1 &
   pids+=($!)
   for _ in $(seq 1 300); do
-    PORT=$(sed -nE 's#.*listening on http://127\.0\.0\.1:([0-9]+)/.*#\1#p' "$work/$name.log")
+    PORT=$(sed -nE 's#.*listening on http://127\.0\.0\.1:([0-9]+)/.*#\1#p' "$work/$name.log" || true)
     [ -n "$PORT" ] && return 0
     sleep 0.1
   done
