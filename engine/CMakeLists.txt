@@ -19,6 +19,7 @@ add_library(swarm_engine STATIC
   src/optimizer.cc
   src/pagmo_optimizer.cc
   src/pareto.cc
+  src/placement.cc
   src/neural_network.cc
   src/ray_caster.cc
   src/rng.cc

@@ -26,6 +26,7 @@ swarm_test(engine_tests
   engine/mapper_test.cc
   engine/neural_network_test.cc
   engine/optimizer_test.cc
+  engine/placement_test.cc
   engine/geometry_test.cc
   engine/ray_caster_test.cc
   engine/rng_test.cc

@@ -1,6 +1,9 @@
 #include "swarm/benchmark.h"
 
+#include <algorithm>
 #include <string>
+
+#include "swarm/placement.h"
 
 namespace swarm {
 
@@ -56,6 +59,11 @@ Problems validate(const BenchmarkSuite& s) {
     out.push_back({"steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
   if (!(s.rab_range_m >= 0.0) || s.rab_range_m > 10.0)
     out.push_back({"rab_range_m", "must be in [0, 10] (0: the controller's own)"});
+  // the swarm must fit every arena (with the e-puck's body; a job's own is checked with it)
+  if (out.empty())
+    for (int a = 0; a < s.arenas.size(); ++a)
+      for (Problem& p : validate_placement(s.arenas.at(a), s.robots, EpuckParams{}.body_radius_m))
+        out.push_back(p);
   return out;
 }
 
@@ -98,6 +106,12 @@ BenchmarkResults run_benchmark(const Experiment& base, const BenchmarkSuite& sui
   return out;
 }
 
+int BenchmarkSummary::total_failed_runs() const {
+  int n = 0;
+  for (int f : failed_runs) n += f;
+  return n;
+}
+
 BenchmarkSummary summarize(const BenchmarkResults& r) {
   BenchmarkSummary s;
   const size_t seeds = r.seeds.size();
@@ -117,6 +131,9 @@ BenchmarkSummary summarize(const BenchmarkResults& r) {
     }
     s.overall.push_back(overall);
     s.per_arena.push_back(arenas);
+    s.failed_runs.push_back(static_cast<int>(
+        std::count_if(r.runs[c].begin(), r.runs[c].end(),
+                      [](const TrialResult& t) { return t.failure != TrialFailure::kNone; })));
   }
   for (size_t c = 1; c < r.runs.size(); ++c)
     for (BenchMetric m : kBenchMetrics) {

@@ -6,6 +6,7 @@
 
 #include "swarm/bullet_world.h"
 #include "swarm/differential_drive.h"
+#include "swarm/placement.h"
 #include "swarm/ray_caster.h"
 
 namespace swarm {
@@ -107,6 +108,9 @@ Problems validate(const SimulationSpec& s) {
     out.push_back({"physics.max_projection_iterations", "must be in [1, 1000]"});
   if (!(p.max_substep_travel_fraction > 0.0) || !finite_in(p.max_substep_travel_fraction, 0.0, 1.0))
     out.push_back({"physics.max_substep_travel_fraction", "must be in (0, 1]"});
+  // the swarm must fit where it starts: checked up front, so that no trial fails to start
+  if (s.start_poses.empty() && out.empty())
+    for (Problem& p : validate_placement(s.arena, s.robots, e.body_radius_m)) out.push_back(p);
   if (!s.start_poses.empty() && out.empty()) {
     if (static_cast<int>(s.start_poses.size()) != s.robots) {
       out.push_back({"start_poses", "needs exactly one pose per robot"});
@@ -133,43 +137,6 @@ Problems validate(const SimulationSpec& s) {
     }
   }
   return out;
-}
-
-Result<std::vector<Pose2>> place_robots(const ArenaSpec& arena, int robots, double r,
-                                        uint64_t seed) {
-  Result<std::vector<Pose2>> res;
-  Rng rng(seed);
-  const auto boxes = static_boxes(arena);
-  const SpawnRegion& s = arena.spawn;
-  const double clearance = 0.001;
-  const int attempts = 20000;
-  for (int i = 0; i < robots; ++i) {
-    bool placed = false;
-    for (int k = 0; k < attempts && !placed; ++k) {
-      const Vec2 p{rng.uniform(s.x_min_m, s.x_max_m), rng.uniform(s.y_min_m, s.y_max_m)};
-      bool ok = true;
-      for (const Box2& b : boxes)
-        if (circle_overlaps_box(p, r, b, clearance)) {
-          ok = false;
-          break;
-        }
-      for (int j = 0; ok && j < i; ++j)
-        if (length(res.value[j].position() - p) < 2.0 * r + clearance) ok = false;
-      if (ok) {
-        const double yaw = s.yaw_max_rad > s.yaw_min_rad ? rng.uniform(s.yaw_min_rad, s.yaw_max_rad)
-                                                         : s.yaw_min_rad;
-        res.value.push_back({p.x, p.y, wrap_angle(yaw)});
-        placed = true;
-      }
-    }
-    if (!placed) {
-      res.problems.push_back(
-          {"robots", "cannot place robot " + std::to_string(i) + " of " + std::to_string(robots) +
-                         " without overlap in the spawn region of arena '" + arena.name + "'"});
-      return res;
-    }
-  }
-  return res;
 }
 
 Simulation::Simulation(const SimulationSpec& spec) : spec_(spec) {}

@@ -5,6 +5,7 @@
 #include "config/genome_json.h"
 #include "render/map_scene.h"
 #include "store/replay_run_codec.h"
+#include "swarm/placement.h"
 #include "swarm/rng.h"
 #include "swarm/simulation.h"
 
@@ -153,9 +154,7 @@ void ApiServer::Impl::image_routes() {
               auto placed = place_robots(
                   scene.arena, static_cast<int>(robots), epuck.body_radius_m,
                   derive_seed(static_cast<uint64_t>(seed), {stream_id(Stream::kPlacement)}));
-              if (!placed.ok())
-                throw invalid_field("robots", "cannot place " + std::to_string(robots) +
-                                                  " robots in this arena's spawn region");
+              if (!placed.ok()) throw invalid_field("robots", placed.problems.front().message);
               scene.robots = placed.value;
             }
             const std::string key = "arena/" + name + "/" + std::to_string(o.width_px) + "x" +

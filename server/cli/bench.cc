@@ -17,6 +17,7 @@
 #include "jobs/thread_pool_evaluator.h"
 #include "swarm/evolution.h"
 #include "swarm/mapper.h"
+#include "swarm/placement.h"
 #include "swarm/rng.h"
 #include "swarm/simulation.h"
 

@@ -97,6 +97,11 @@ int benchmark_main(const std::vector<std::string>& argv) {
                 suite.value.steps);
     std::fputs(jobs::benchmark_text(results, summary).c_str(), stdout);
   }
+  if (summary.total_failed_runs() > 0) {
+    std::fprintf(stderr, "error: %d runs of the benchmark failed: it is not a result\n",
+                 summary.total_failed_runs());
+    return kExitFailure;
+  }
   return kExitOk;
 }
 

@@ -73,13 +73,11 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
       for (BenchMetric m : kBenchMetrics) run[metric_name(m)] = metric_of(t, m);
       runs.push_back(run);
     }
-  return {{"contenders", r.contenders},
-          {"arenas", r.arenas},
-          {"seeds", r.seeds},
-          {"overall", overall},
-          {"per_arena", per_arena},
-          {"comparisons", comparisons},
-          {"runs", runs}};
+  nlohmann::json failed = nlohmann::json::object();
+  for (size_t c = 0; c < r.contenders.size(); ++c) failed[r.contenders[c]] = s.failed_runs[c];
+  return {{"contenders", r.contenders}, {"failed_runs", failed}, {"arenas", r.arenas},
+          {"seeds", r.seeds},           {"overall", overall},    {"per_arena", per_arena},
+          {"comparisons", comparisons}, {"runs", runs}};
 }
 
 std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s) {
@@ -111,6 +109,12 @@ std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s)
                  metric_name(p.metric), p.mean_difference, p.wins, p.losses, p.wilcoxon.p_two_sided,
                  p.sign_p);
   }
+  for (size_t c = 0; c < r.contenders.size(); ++c)
+    if (s.failed_runs[c] > 0)
+      out +=
+          fmt("\nFAILED: %d of %zu runs of %s failed (see the runs' \"failure\" in --json); "
+              "their metrics are in the tables as they stood\n",
+              s.failed_runs[c], r.runs[c].size(), r.contenders[c].c_str());
   return out;
 }
 

@@ -118,6 +118,12 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
       runs.push_back(std::move(run));
       store::ReplayRunBlobs blobs;
       blobs.map = store::encode_ros_map(store::ros_map_of(grid));
+      // never store what cannot be read back: the replay fails instead, saying why
+      if (!store::decode_ros_map(blobs.map))
+        throw std::runtime_error("run " + std::to_string(runs.size() - 1) + " (arena " +
+                                 e.sim.arena.name + ", seed " + std::to_string(seed) +
+                                 ") left no map to store (failure: " + failure_name(r.failure) +
+                                 ")");
       if (q.trajectories)
         blobs.trajectory =
             store::deflate_text(trajectory_json(recorder.rows(), e.sim.robots).dump());

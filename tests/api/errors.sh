@@ -6,6 +6,16 @@ api POST /v1/jobs "$(quick_job | jq '.evolution.population = -3')"
 expect_error 400 INVALID_ARGUMENT "a bad spec"
 expect_jq '[.error.details[].field] | index("evolution.population") != null' \
   "naming evolution.population"
+# a swarm the spawn region cannot hold is refused up front (it used to run, fail every trial and
+# store results that did not read back)
+api POST /v1/jobs "$(quick_job | jq '.arena = "env_c_central" | .swarm.robots = 60')"
+expect_error 400 INVALID_ARGUMENT "a swarm too large for its spawn region"
+expect_jq '.error.details[] | select(.field == "swarm.robots") | .description |
+  test("at most [0-9]+ fit")' "naming swarm.robots and the most that fit"
+api POST /v1/replays '{"controller":"random","arenas":["env_c_central"],"robots":60,"steps":10}'
+expect_error 400 INVALID_ARGUMENT "a replay with a swarm too large for its arena"
+expect_jq '.error.details[] | select(.field == "robots") | .description | test("at most [0-9]+ fit")' \
+  "naming robots and the most that fit"
 api POST /v1/jobs '{"schema_version": 1, '
 expect_error 400 INVALID_ARGUMENT "JSON cut short"
 api POST /v1/jobs "$(quick_job)" -H 'Content-Type: text/plain'

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "test_util.h"
 
 namespace swarm {
@@ -100,6 +102,30 @@ TEST(Benchmark, SuiteValidationNamesTheField) {
   EXPECT_EQ(p[0].path, "seeds");
   EXPECT_EQ(p[1].path, "robots");
   EXPECT_EQ(p[2].path, "steps");
+}
+
+TEST(Benchmark, SuiteValidationRefusesASwarmAnArenaCannotHold) {
+  BenchmarkSuite s = small_suite();
+  s.robots = 1000;
+  const Problems p = validate(s);
+  ASSERT_EQ(p.size(), 2u);  // one for each arena
+  EXPECT_EQ(p[0].path, "robots");
+  EXPECT_NE(p[0].message.find("arena 'room_a': at most"), std::string::npos) << p[0].message;
+  EXPECT_NE(p[1].message.find("arena 'room_b': at most"), std::string::npos) << p[1].message;
+}
+
+TEST(Benchmark, CountsTheFailedRunsOfEachContender) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Contender broken{"broken", [nan](const Experiment&) {
+                           return constant_controllers({nan, nan});
+                         }};
+  const BenchmarkResults r = run_benchmark(Experiment{}, small_suite(), {named("still"), broken});
+  const BenchmarkSummary s = summarize(r);
+  ASSERT_EQ(s.failed_runs.size(), 2u);
+  EXPECT_EQ(s.failed_runs[0], 0);
+  EXPECT_EQ(s.failed_runs[1], 10);
+  EXPECT_EQ(s.total_failed_runs(), 10);
+  EXPECT_EQ(r.runs[1][0].failure, TrialFailure::kInvalidCommand);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <deque>
 
 #include "swarm/epuck.h"
+#include "swarm/placement.h"
 #include "swarm/simulation.h"
 
 namespace swarm {

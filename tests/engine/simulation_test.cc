@@ -1,4 +1,4 @@
-// Tests for engine/src/simulation.cc: validation, placement, Range & Bearing, health.
+// Tests for engine/src/simulation.cc: validation, Range & Bearing, health.
 #include "swarm/simulation.h"
 
 #include <gtest/gtest.h>
@@ -99,31 +99,6 @@ TEST(RangeAndBearing, OffByDefault) {
   auto sim = still(spec);
   sim->sense();
   EXPECT_TRUE(sim->frames()[0].rab.empty());
-}
-
-TEST(Placement, PlacesWithoutOverlapInsideTheSpawnRegion) {
-  ArenaSpec a = open_room(0.6);
-  a.obstacles = {{"b", {0.0, 0.0}, {0.3, 0.3}, 0.5}};
-  a.spawn = {-0.6, 0.6, -0.6, 0.6, 0.0, 0.5};
-  auto placed = place_robots(a, 60, 0.037, 123);
-  ASSERT_TRUE(placed.ok());
-  const auto boxes = static_boxes(a);
-  for (size_t i = 0; i < placed.value.size(); ++i) {
-    const Pose2& p = placed.value[i];
-    EXPECT_GE(p.yaw_rad, 0.0);
-    EXPECT_LT(p.yaw_rad, 0.5);
-    for (const Box2& b : boxes) EXPECT_GE(point_box_distance(p.position(), b), 0.037);
-    for (size_t j = 0; j < i; ++j)
-      EXPECT_GE(length(p.position() - placed.value[j].position()), 0.074);
-  }
-}
-
-TEST(Placement, ReportsARegionTooSmall) {
-  ArenaSpec a = open_room(0.2);
-  auto placed = place_robots(a, 200, 0.037, 1);
-  ASSERT_FALSE(placed.ok());
-  EXPECT_EQ(placed.problems[0].path, "robots");
-  EXPECT_NE(placed.problems[0].message.find("cannot place robot"), std::string::npos);
 }
 
 TEST(Validation, ListsEveryProblemWithItsPath) {

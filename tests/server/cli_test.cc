@@ -339,8 +339,45 @@ TEST(Cli, BenchmarkComparesTheEnginesPairedBySeed) {
       EXPECT_EQ(c["wins"].get<int>() + c["losses"].get<int>() + c["ties"].get<int>(), 70);
     }
   EXPECT_EQ(gaps, 4);  // one per metric
+  EXPECT_EQ(doc["failed_runs"],
+            nlohmann::json({{"genome", 0}, {"genome@enki", 0}, {"cohesive", 0}}));
   EXPECT_EQ(swarmmap("benchmark explore --compare argos").code, 2);
   EXPECT_EQ(swarmmap("benchmark explore --enki-ir value").code, 2);
+}
+
+// A swarm its spawn region cannot hold is bad input (exit 2 naming the field and the most that
+// fit), not a run whose every trial fails.
+TEST(Cli, ASwarmTooLargeForItsSpawnRegionIsRefusedUpFront) {
+  const std::string dir = temp_dir("too_many");
+  std::filesystem::create_directories(dir);
+  const std::string fit = "do not fit the spawn region of arena 'env_c_central': at most 54 fit";
+  CliRun r = swarmmap(
+      "simulate --arena env_c_central --robots 60 --controller random --steps 5 "
+      "--out " +
+      dir + "/sim");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--robots: 60 robots " + fit), std::string::npos) << r.output;
+  r = swarmmap("replay --controller random --arena env_c_central --robots 60 --steps 5 --out " +
+               dir + "/replay");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(fit), std::string::npos) << r.output;
+  EXPECT_TRUE(swarmmap("replay --controller random --arena env_c_central --robots 54 --steps 5 "
+                       "--out " +
+                       dir + "/replay")
+                  .code == 0);
+  std::ofstream(dir + "/job.json")
+      << R"({"schema_version": 1, "name": "big", "arena": "env_c_central", "swarm": {"robots": 60},
+             "evolution": {"population": 4, "elite": 1, "generations": 1},
+             "evaluation": {"trials": 1, "steps": 5}, "fitness": {"name": "report_final"}})";
+  r = swarmmap("evolve " + dir + "/job.json --out " + dir + "/evolve");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("swarm.robots: 60 robots " + fit), std::string::npos) << r.output;
+  std::ofstream(dir + "/suite.json")
+      << R"({"schema_version": 1, "name": "big", "arenas": ["env_c_central"], "seeds": [1],
+             "robots": 1000, "steps": 5})";
+  r = swarmmap("benchmark --controller random --suite " + dir + "/suite.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("robots: 1000 robots do not fit"), std::string::npos) << r.output;
 }
 
 TEST(Cli, ArenasListsTheBuiltins) {

@@ -80,6 +80,10 @@ struct BenchmarkSummary {
   std::vector<std::vector<std::vector<MeanStd>>> per_arena;
   // the first contender against each other one, for every metric
   std::vector<PairedComparison> comparisons;
+  // [c]: runs that failed (a non-finite command, a robot out of the arena, ...): their metrics
+  // enter the tables as they stood, so a benchmark with any is not a result
+  std::vector<int> failed_runs;
+  int total_failed_runs() const;
 };
 
 BenchmarkSummary summarize(const BenchmarkResults& r);

@@ -188,8 +188,4 @@ class Simulation {
   std::vector<std::vector<int>> touching_now_;  // per robot, this step
 };
 
-// Random, non-overlapping start poses in the arena's spawn region (1 mm clearance to everything).
-Result<std::vector<Pose2>> place_robots(const ArenaSpec& arena, int robots, double radius_m,
-                                        uint64_t seed);
-
 }  // namespace swarm
