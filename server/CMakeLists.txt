@@ -119,6 +119,8 @@ set_target_properties(swarmmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 add_library(swarm_store STATIC
   store/backup.cc
   store/job_state.cc
+  store/ledger.cc
+  store/record_checksum.cc
   store/replay_run_codec.cc
   store/store.cc
   store/trial_record_codec.cc

@@ -59,6 +59,7 @@ swarm_test(service_tests
   server/daemon_test.cc
   server/dds_test.cc
   server/guarded_server_test.cc
+  server/log_test.cc
   server/static_files_test.cc
   server/store_test.cc
   server/replay_run_codec_test.cc

@@ -1,6 +1,7 @@
 // The server itself: construction, binding, the routes table, health, metrics and the catalogue.
 #include "api/request_guard.h"
 #include "api/server_impl.h"
+#include "jobs/log.h"
 
 #include <chrono>
 #include <cstdio>
@@ -113,6 +114,9 @@ void ApiServer::Impl::routes() {
     std::string what = "unknown exception";
     try {
       if (ep) std::rethrow_exception(ep);
+    } catch (const store::DataLoss& e) {
+      send_error(res, data_loss(e.record, e.what()));
+      return;
     } catch (const store::StoreError& e) {
       if (e.storage_unavailable()) {
         send_error(res, storage_unavailable(e.full(), e.what()));
@@ -125,8 +129,7 @@ void ApiServer::Impl::routes() {
     } catch (...) {
     }
     // the log gets the details; the client gets no paths or internals
-    std::fprintf(stderr, "swarmmapd: %s %s failed: %s\n", req.method.c_str(), req.path.c_str(),
-                 what.c_str());
+    jobs::log_event("request_failed", req.method + " " + req.path, {{"error", what}});
     send_error(res, {500, "internal error", {}});
   });
 
@@ -139,7 +142,11 @@ void ApiServer::Impl::routes() {
                        {{"status", "degraded"},
                         {"reason", "the database cannot be written: " + h.reason},
                         {"since", h.since}});
-    send_json(res, 200, {{"status", "ok"}});
+    json body = {{"status", "ok"}};
+    // records that failed their checksum (at the start-up scan or when read): not served
+    const std::vector<std::string> damaged = store.damaged_records();
+    if (!damaged.empty()) body["damaged_records"] = damaged;
+    send_json(res, 200, body);
   });
   // what a client must present (the dashboard asks for the token when it is needed)
   svr.Get("/v1/auth", [this](const Request& req, Response& res) {

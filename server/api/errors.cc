@@ -41,8 +41,9 @@ nlohmann::json error_body(const ApiError& e, bool aborted) {
     details.push_back({{"@type", "type.googleapis.com/google.rpc.BadRequest.FieldViolation"},
                        {"field", p.path},
                        {"description", p.message}});
-  nlohmann::json err = {
-      {"code", e.code}, {"status", status_name(e.code, aborted)}, {"message", e.message}};
+  nlohmann::json err = {{"code", e.code},
+                        {"status", e.status ? e.status : status_name(e.code, aborted)},
+                        {"message", e.message}};
   if (!details.empty()) err["details"] = details;
   return {{"error", err}};
 }

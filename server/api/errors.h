@@ -12,7 +12,8 @@ namespace swarm::api {
 struct ApiError {
   int code = 500;
   std::string message;
-  Problems fields;  // -> details [{"field", "description"}]
+  Problems fields;               // -> details [{"field", "description"}]
+  const char* status = nullptr;  // the canonical status when not the code's own (DATA_LOSS)
 };
 
 // The canonical status name of an HTTP code: 400 INVALID_ARGUMENT, 404 NOT_FOUND, ...; 409 is
@@ -36,6 +37,11 @@ inline ApiError storage_unavailable(bool full, const std::string& reason) {
           std::string(full ? "insufficient storage" : "storage unavailable") +
               ": the request could not be saved (" + reason + "); try again later",
           {}};
+}
+
+// A stored record that fails its checksum (store::DataLoss): 500 DATA_LOSS naming it.
+inline ApiError data_loss(const std::string& record, const std::string& message) {
+  return {500, message, {{"record", record}}, "DATA_LOSS"};
 }
 
 }  // namespace swarm::api

@@ -79,6 +79,9 @@ void ApiServer::Impl::jobs_routes() {
             for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
               list.push_back(job_resource(page[i], false));
             json out = {{"jobs", list}, {"total_size", store.count_jobs(state)}};
+            // left out of the list: they failed their checksum (GET one for its DATA_LOSS)
+            const std::vector<std::string> damaged = store.damaged_records();
+            if (!damaged.empty()) out["damaged_records"] = damaged;
             if (static_cast<int>(page.size()) > size)
               out["next_page_token"] = make_token("jobs", page[size - 1].seq, context);
             send_json(res, 200, out);

@@ -82,6 +82,8 @@ struct ApiServer::Impl {
         send_error(res, e);
       } catch (const Conflict& c) {
         send_error(res, {409, c.message, {}}, c.aborted);
+      } catch (const store::DataLoss& e) {
+        send_error(res, data_loss(e.record, e.what()));
       } catch (const store::StoreError& e) {
         if (!e.storage_unavailable()) throw;  // a defect: the exception handler answers 500
         send_error(res, storage_unavailable(e.full(), e.what()));

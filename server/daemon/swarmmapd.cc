@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -42,7 +43,8 @@ constexpr const char* kUsage =
     "                 [--log-format text|json] [--log-every N]\n"
     "                 [--token-file FILE] [--auth-reads] [--insecure-no-token]\n"
     "                 [--evaluator threads|mpi [--mpi-batch N]]\n"
-    "       swarmmapd --backup FILE [--data-dir DIR]";
+    "       swarmmapd --backup FILE [--data-dir DIR]\n"
+    "       swarmmapd --check [--data-dir DIR]";
 
 int run(const std::vector<std::string>& argv) {
   using namespace swarm;
@@ -51,7 +53,7 @@ int run(const std::vector<std::string>& argv) {
       "max-running-jobs", "web-root",   "submit",    "dds",        "dds-domain",
       "dds-config",       "log-format", "log-every", "token-file", "backup"};
   with_value.insert(with_value.end(), cli::kEvaluatorOptions.begin(), cli::kEvaluatorOptions.end());
-  const cli::Args args(argv, with_value, {"init", "auth-reads", "insecure-no-token"});
+  const cli::Args args(argv, with_value, {"init", "auth-reads", "insecure-no-token", "check"});
   // signals go to one waiting thread, not to whichever thread they happen to hit (set before
   // MPI starts its threads, which inherit the mask)
   sigset_t signals;
@@ -137,8 +139,30 @@ int run(const std::vector<std::string>& argv) {
     db = store::Store::open(cfg.data_dir, args.flag("init"));
     db->set_max_bytes(static_cast<int64_t>(cfg.limits.max_database_mb) << 20);
   } catch (const store::StoreError& e) {
-    std::fprintf(stderr, "swarmmapd: %s\n", e.what());
+    std::fprintf(stderr, "swarmmapd: %s\n", jobs::log_text(e.what()).c_str());
     return cli::kExitFailure;
+  }
+  for (const std::string& note : db->open_notes())
+    jobs::log_event("store_opened", "swarmmapd", {{"note", note}});
+  {
+    // every record's checksum: the damaged ones are named now, and answer DATA_LOSS when read
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<std::string> damaged = db->check();
+    const double scan_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const std::string& r : damaged)
+      jobs::log_event("record_damaged", r,
+                      {{"action",
+                        "it is not served; restore the data directory from a --backup "
+                        "copy (swarmmapd --backup FILE made one)"}});
+    if (args.flag("check")) {
+      std::printf("swarmmapd: --check: %s: %zu damaged records (%.2f s)\n",
+                  db->database_path().c_str(), damaged.size(), scan_s);
+      return damaged.empty() ? cli::kExitOk : cli::kExitFailure;
+    }
+    if (!damaged.empty())
+      jobs::log_event("records_damaged", "swarmmapd",
+                      {{"count", damaged.size()}, {"scan_s", scan_s}});
   }
   jobs::EventHub hub;
   jobs::EvaluatorFactory evaluator;
@@ -275,8 +299,10 @@ constexpr const char* kHelp =
     "  --dds on|off         publish progress, maps and poses over DDS (default on)\n"
     "  --dds-domain N       DDS domain id (default 0)\n"
     "  --dds-config URI     Cyclone DDS configuration\n"
-    "  --init               start although the database is empty (0 bytes) or lost its\n"
-    "                       write-ahead log after a crash (refused without it)\n"
+    "  --init               start although the database is empty (0 bytes), missing, lost\n"
+    "                       its write-ahead log after a crash, or is older than what was\n"
+    "                       acknowledged (rolled back; refused without it): it goes on from\n"
+    "                       the database as it is, and ids are never handed out twice\n"
     "  --log-format F       text (default) or json: one object per line\n"
     "  --log-every N        a log line every N generations of a job (default 10; 0 = none)\n"
     "  --token-file FILE    a bearer token (first line, >= 16 characters) that every mutating\n"
@@ -284,6 +310,8 @@ constexpr const char* kHelp =
     "  --auth-reads         the token is needed to read the API too (not /healthz, not the\n"
     "                       dashboard's files)\n"
     "  --insecure-no-token  allow a non-loopback --bind without a token (refused otherwise)\n"
+    "  --check              verify every stored record's checksum, name the damaged ones and\n"
+    "                       exit (0: none; 1: some); a normal start runs the same scan\n"
     "  --backup FILE        copy the database of --data-dir to FILE (a new file) and exit;\n"
     "                       safe while a swarmmapd runs on it (SQLite's backup API)\n"
     "  --evaluator E        threads (default): evaluate on this machine's cores; mpi: under\n"

@@ -311,7 +311,7 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
   log_event(job->generations_done > 0 ? "job_resumed" : "job_started", id,
             {{"name", job->name}, {"generation", job->generations_done}, {"of", e.generations}});
 
-  std::string error;
+  std::string error, stated = "internal error while evolving (see the server log)";
   bool finished = false;
   try {
     auto model = std::make_shared<const ExperimentModel>(e);
@@ -329,6 +329,9 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
         run_generations(*evo, *runner.evaluator, runner.interrupt, sink) == LoopEnd::kFinished;
   } catch (const StorageWaitInterrupted&) {
     return;  // stopped while waiting for the storage: it resumes from its last checkpoint
+  } catch (const store::DataLoss& ex) {
+    error = ex.what();
+    stated = error;  // (its checkpoint: the job says why it cannot go on)
   } catch (const std::exception& ex) {
     error = ex.what();
   }
@@ -339,8 +342,7 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
     // an action (cancel, pause) or a delete decided the state meanwhile: it stands
     if (!now || now->state != JobState::kRunning) return;
     if (!error.empty())
-      store_.set_job_state(id, JobState::kFailed, now->started_at, store::now_rfc3339(),
-                           "internal error while evolving (see the server log)");
+      store_.set_job_state(id, JobState::kFailed, now->started_at, store::now_rfc3339(), stated);
     else if (finished)
       store_.set_job_state(id, JobState::kSucceeded, now->started_at, store::now_rfc3339(), "");
     // else: stopping; it stays RUNNING and resumes from its checkpoint at the next start

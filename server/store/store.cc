@@ -5,12 +5,15 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <ctime>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
+#include "store/record_checksum.h"
 #include "store/replay_run_codec.h"
 
 namespace swarm::store {
@@ -18,7 +21,7 @@ namespace swarm::store {
 namespace {
 
 constexpr int kApplicationId = 0x53574d50;  // "SWMP"
-constexpr int kSchemaVersion = 4;
+constexpr int kSchemaVersion = 5;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -88,6 +91,66 @@ CREATE TABLE replay_runs (
   PRIMARY KEY (replay_id, run)
 );
 )sql";
+
+// Added in version 5: a checksum of every record (record_checksum.h), kept by triggers and
+// checked on every read. A job has two: its description and progress, and its checkpoint
+// (which is large, and read only to resume).
+struct Seal {
+  const char* table;
+  const char* crc;      // the column holding the checksum
+  const char* columns;  // the columns it covers
+  const char* row;      // the row a trigger reseals
+  const char* name;     // the record's name in messages
+};
+constexpr Seal kSeals[] = {
+    {"counters", "crc", "name, value", "name = NEW.name", "'counter ' || name"},
+    {"jobs", "crc",
+     "id, seq, name, request_id, state, spec, total_generations, created_at, started_at, "
+     "ended_at, error, generations_done, best_fitness, last_mean_fitness, evals_per_s, "
+     "run_wall_s",
+     "rowid = NEW.rowid", "id"},
+    {"jobs", "checkpoint_crc", "population, optimizer_state", "rowid = NEW.rowid",
+     "id || ' checkpoint'"},
+    {"generations", "crc",
+     "job_id, generation, best, mean, worst, std, wall_s, evals_per_s, best_index, "
+     "failed_genomes, best_genome, metrics",
+     "job_id = NEW.job_id AND generation = NEW.generation",
+     "job_id || ' generation ' || generation"},
+    {"generation_results", "crc", "job_id, generation, trial_record",
+     "job_id = NEW.job_id AND generation = NEW.generation",
+     "job_id || ' generation ' || generation || ' recorded trial'"},
+    {"replays", "crc", "id, seq, state, request, result, error, created_at, started_at, ended_at",
+     "rowid = NEW.rowid", "id"},
+    {"replay_runs", "crc", "replay_id, run, map, trajectory", "rowid = NEW.rowid",
+     "replay_id || ' run ' || run"},
+};
+
+const Seal& seal(const char* table, const char* crc = "crc") {
+  for (const Seal& s : kSeals)
+    if (std::strcmp(s.table, table) == 0 && std::strcmp(s.crc, crc) == 0) return s;
+  throw std::logic_error(std::string("no seal for ") + table);
+}
+
+// The expression a read selects beside a record: 1 when its checksum holds.
+std::string intact(const Seal& s) {
+  return std::string("(") + s.crc + " IS swarm_crc(" + s.columns + "))";
+}
+
+// 4 -> 5: a checksum column and its triggers per seal, then every existing row sealed.
+std::string sealing_sql() {
+  std::string sql;
+  for (const Seal& s : kSeals) {
+    const std::string set = std::string("UPDATE ") + s.table + " SET " + s.crc + " = swarm_crc(" +
+                            s.columns + ") WHERE " + s.row + "; END;\n";
+    const std::string trigger = std::string("CREATE TRIGGER seal_") + s.table + "_" + s.crc;
+    sql += std::string("ALTER TABLE ") + s.table + " ADD COLUMN " + s.crc + " INTEGER;\n";
+    sql += trigger + "_insert AFTER INSERT ON " + s.table + " BEGIN " + set;
+    sql += trigger + "_update AFTER UPDATE OF " + s.columns + " ON " + s.table + " BEGIN " + set;
+    sql +=
+        std::string("UPDATE ") + s.table + " SET " + s.crc + " = swarm_crc(" + s.columns + ");\n";
+  }
+  return sql;
+}
 
 // A prepared statement, finalized on scope exit; binds are 1-based as in SQLite.
 class Stmt {
@@ -189,12 +252,19 @@ class Transaction {
   bool done_ = false;
 };
 
-const char* kJobColumns =
+const std::string kJobColumns =
     "id, seq, name, COALESCE(request_id, ''), state, spec, total_generations, created_at, "
     "started_at, ended_at, error, generations_done, best_fitness, last_mean_fitness, "
-    "evals_per_s, run_wall_s";
+    "evals_per_s, run_wall_s, " +
+    intact(seal("jobs"));
+
+// A record whose checksum fails, named as stored (printable: the name may be what is damaged).
+[[noreturn]] void damaged(const std::string& name) {
+  throw DataLoss(printable(name));
+}
 
 JobRecord read_job(const Stmt& s) {
+  if (!s.i64(16)) damaged(s.text(0));
   JobRecord j;
   j.id = s.text(0);
   j.seq = s.i64(1);
@@ -216,11 +286,13 @@ JobRecord read_job(const Stmt& s) {
   return j;
 }
 
-const char* kGenerationColumns =
+const std::string kGenerationColumns =
     "generation, best, mean, worst, std, wall_s, evals_per_s, best_index, failed_genomes, "
-    "best_genome, metrics";
+    "best_genome, metrics, job_id, " +
+    intact(seal("generations"));
 
 GenerationRecord read_generation(const Stmt& s) {
+  if (!s.i64(12)) damaged(s.text(11) + " generation " + std::to_string(s.i64(0)));
   GenerationRecord g;
   g.generation = s.i32(0);
   g.best = s.real(1);
@@ -236,10 +308,12 @@ GenerationRecord read_generation(const Stmt& s) {
   return g;
 }
 
-const char* kReplayColumns =
-    "id, seq, state, request, result, error, created_at, started_at, ended_at";
+const std::string kReplayColumns =
+    "id, seq, state, request, result, error, created_at, started_at, ended_at, " +
+    intact(seal("replays"));
 
 ReplayRecord read_replay(const Stmt& s) {
+  if (!s.i64(9)) damaged(s.text(0));
   ReplayRecord r;
   r.id = s.text(0);
   r.seq = s.i64(1);
@@ -269,6 +343,41 @@ std::string encode_population(const std::vector<Genome>& pop) {
     at += len * 8;
   }
   return out;
+}
+
+// What a database at `db` lacks of what the ledger acknowledged.
+std::string lost_since(const Ledger& acked, const Ledger& db) {
+  std::string s = std::to_string(acked.commits) + " commits were acknowledged";
+  if (db.commits > 0 || acked.commits == db.commits)
+    s += ", the database holds " + std::to_string(db.commits);
+  if (acked.job_seq > db.job_seq)
+    s += "; jobs " + record_id("job", db.job_seq + 1) +
+         (acked.job_seq > db.job_seq + 1 ? " to " + record_id("job", acked.job_seq) : "") +
+         " are missing";
+  if (acked.replay_seq > db.replay_seq)
+    s += "; replays " + record_id("replay", db.replay_seq + 1) +
+         (acked.replay_seq > db.replay_seq + 1 ? " to " + record_id("replay", acked.replay_seq)
+                                                : "") +
+         " are missing";
+  if (acked.job_seq <= db.job_seq && acked.replay_seq <= db.replay_seq)
+    s += "; every job is there, but later generations or state changes of some are not";
+  return s;
+}
+
+std::string restore_hint(const std::filesystem::path& dir) {
+  return ". Stop the server and copy a backup (made by swarmmapd --backup FILE) to " +
+         (dir / kDatabaseFile).string() + ", removing its -wal and -shm files";
+}
+
+// A SQLite file whose header carries our application id (big-endian at offset 68).
+bool looks_like_ours(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char header[72] = {};
+  in.read(header, sizeof header);
+  if (in.gcount() < 72 || std::memcmp(header, "SQLite format 3", 16) != 0) return false;
+  const auto* b = reinterpret_cast<const unsigned char*>(header + 68);
+  return ((uint32_t{b[0]} << 24) | (uint32_t{b[1]} << 16) | (uint32_t{b[2]} << 8) | b[3]) ==
+         static_cast<uint32_t>(kApplicationId);
 }
 
 }  // namespace
@@ -306,6 +415,21 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
   const bool existed = std::filesystem::exists(s->db_path_);
   if (existed && !std::filesystem::is_regular_file(s->db_path_))
     throw StoreError(s->db_path_.string() + " is not a regular file");
+  s->ledger_.open(data_dir / "LEDGER");
+  const bool acknowledged =
+      s->ledger_.state() == LedgerFile::State::kOk && s->ledger_.last().commits > 0;
+  // (the marker and the log outlive a database deleted under them, as the ledger does)
+  const bool had_one = acknowledged || std::filesystem::exists(data_dir / "OPEN") ||
+                       std::filesystem::exists(s->db_path_.string() + "-wal");
+  if (!existed && had_one && !init)
+    throw StoreError(s->db_path_.string() + " is missing, but " +
+                     (acknowledged ? "this directory's ledger says " +
+                                         lost_since(s->ledger_.last(), Ledger{})
+                                   : std::string("a server left its OPEN marker or write-ahead "
+                                                 "log here")) +
+                     restore_hint(data_dir) +
+                     ", or start with --init to begin with an empty database (ids go on after "
+                     "the last ones handed out)");
   // Two ways a database loses data silently, because SQLite opens both without complaint: a
   // file truncated to nothing (it would start as a new, empty database) and a write-ahead log
   // removed after a crash (every generation committed since the last checkpoint is in it).
@@ -329,6 +453,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
                      (s->db_ ? sqlite3_errmsg(s->db_) : "out of memory") + ")");
   sqlite3_busy_timeout(s->db_, 5000);
   sqlite3_extended_result_codes(s->db_, 1);
+  register_checksum_function(s->db_);
   const std::string where = s->db_path_.string();
   int app_id = 0, version = 0;
   try {
@@ -341,6 +466,10 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       if (q.step()) version = q.i32(0);
     }
   } catch (const StoreError& e) {
+    if (acknowledged || looks_like_ours(s->db_path_))
+      throw StoreError(where + " is a damaged swarmmap database (" + e.what() +
+                       "): it was cut short or overwritten" + restore_hint(data_dir) +
+                       ", or move it away and start with --init to begin with an empty one");
     throw StoreError(where + " is not a swarmmap database (" + e.what() +
                      "); move it away to start with an empty one");
   }
@@ -357,6 +486,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     exec(s->db_, kSchema);
     exec(s->db_, kGenerationResults);
     exec(s->db_, kReplayRuns);
+    exec(s->db_, sealing_sql().c_str());
     exec(s->db_, ("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
     exec(s->db_, ("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
     t.commit();
@@ -393,6 +523,14 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       t.commit();
       version = 4;
     }
+    if (version == 4) {
+      // 5: a checksum of every record (what is there now is taken as it is)
+      Transaction t(s->db_);
+      exec(s->db_, sealing_sql().c_str());
+      exec(s->db_, "PRAGMA user_version=5");
+      t.commit();
+      version = 5;
+    }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +
                        ", this swarmmapd reads version " + std::to_string(kSchemaVersion));
@@ -409,6 +547,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
   // a committed generation survives a crash of the process and of the machine
   exec(s->db_, "PRAGMA synchronous=FULL");
   exec(s->db_, "PRAGMA foreign_keys=ON");
+  s->check_ledger(init);
   // until the destructor closes the database (a crash leaves it: see above)
   {
     const int fd = ::open(s->open_marker_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
@@ -435,9 +574,12 @@ int64_t Store::next_seq(const char* key) {
        "ON CONFLICT(name) DO UPDATE SET value = value + 1")
       .bind(1, std::string(key))
       .run();
-  Stmt q(db_, "SELECT value FROM counters WHERE name = ?");
+  Stmt q(db_,
+         ("SELECT value, " + intact(seal("counters")) + " FROM counters WHERE name = ?").c_str());
   q.bind(1, std::string(key));
   q.step();
+  // a damaged counter could hand out an id again
+  if (!q.i64(1)) damaged(std::string("counter ") + key);
   return q.i64(0);
 }
 
@@ -462,13 +604,35 @@ auto Store::tracked_write(F&& write) {
       health_.reason = reason;
     }
   };
+  // One transaction per write, which also counts the commit; the ledger follows it.
+  vacuum_after_ = false;
+  ledger_pending_ = ledger_now_;
+  std::string ledger_error;
+  auto commit = [&](Transaction& t) {
+    ledger_pending_.commits = static_cast<uint64_t>(next_seq("commits"));
+    t.commit();
+    ledger_now_ = ledger_pending_;
+    try {
+      ledger_.write(ledger_now_);
+    } catch (const StoreError& e) {
+      // the commit stands (a ledger behind the database is no rollback); /healthz says so
+      ledger_error = e.what();
+    }
+    // freed pages go back to the file system (databases made before auto_vacuum was set keep
+    // them for reuse until a VACUUM)
+    if (vacuum_after_) exec(db_, "PRAGMA incremental_vacuum");
+  };
   try {
     if constexpr (std::is_void_v<decltype(write())>) {
+      Transaction t(db_);
       write();
-      note(true, "");
+      commit(t);
+      note(ledger_error.empty(), ledger_error.c_str());
     } else {
+      Transaction t(db_);
       auto result = write();
-      note(true, "");
+      commit(t);
+      note(ledger_error.empty(), ledger_error.c_str());
       return result;
     }
   } catch (const StoreError& e) {
@@ -497,9 +661,9 @@ JobRecord Store::create_job(const std::string& name, const std::string& spec_jso
                             const std::string& now) {
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
-    Transaction t(db_);
     JobRecord j;
     j.seq = next_seq("job");
+    ledger_pending_.job_seq = j.seq;
     char id[32];
     std::snprintf(id, sizeof id, "job-%06lld", static_cast<long long>(j.seq));
     j.id = id;
@@ -521,7 +685,6 @@ JobRecord Store::create_job(const std::string& name, const std::string& spec_jso
         .bind(7, total_generations)
         .bind(8, now);
     ins.run();
-    t.commit();
     return j;
   });
 }
@@ -553,7 +716,13 @@ std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<J
   if (state) q.bind(k++, std::string(state_name(*state)));
   q.bind(k++, limit);
   std::vector<JobRecord> out;
-  while (q.step()) out.push_back(read_job(q));
+  while (q.step()) {
+    try {
+      out.push_back(read_job(q));
+    } catch (const DataLoss& e) {
+      note_damaged(e.record);
+    }
+  }
   return out;
 }
 
@@ -581,22 +750,20 @@ void Store::set_job_state(const std::string& id, JobState state, const std::stri
         .bind(4, error)
         .bind(5, id)
         .run();
-    if (is_terminal(state)) exec(db_, "PRAGMA incremental_vacuum");
+    if (is_terminal(state)) vacuum_after_ = true;
   });
 }
 
 bool Store::delete_job(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
-    Transaction t(db_);
     Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
     const bool deleted = sqlite3_changes(db_) > 0;
-    t.commit();
     // give the freed pages back to the file system (databases made before auto_vacuum was set
     // keep them for reuse until a VACUUM)
-    exec(db_, "PRAGMA incremental_vacuum");
+    vacuum_after_ = true;
     return deleted;
   });
 }
@@ -607,7 +774,6 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
   const std::string blob = encode_population(next_population);
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
-    Transaction t(db_);
     Stmt(db_,
          "INSERT INTO generations(job_id, generation, best, mean, worst, std, wall_s, "
          "evals_per_s, best_index, failed_genomes, best_genome, metrics) "
@@ -646,15 +812,17 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
           .bind(2, g.generation)
           .bind_blob(3, trial_record.data(), trial_record.size())
           .run();
-    t.commit();
   });
 }
 
 std::optional<std::string> Store::trial_record(const std::string& job_id, int generation) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt q(db_, "SELECT trial_record FROM generation_results WHERE job_id = ? AND generation = ?");
+  Stmt q(db_, ("SELECT trial_record, " + intact(seal("generation_results")) +
+               " FROM generation_results WHERE job_id = ? AND generation = ?")
+                  .c_str());
   q.bind(1, job_id).bind(2, generation);
   if (!q.step()) return std::nullopt;
+  if (!q.i64(1)) damaged(job_id + " generation " + std::to_string(generation) + " recorded trial");
   size_t n = 0;
   const void* p = q.blob(0, n);
   return std::string(static_cast<const char*>(p), n);
@@ -662,9 +830,13 @@ std::optional<std::string> Store::trial_record(const std::string& job_id, int ge
 
 std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id, int genome_length) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt q(db_, "SELECT population FROM jobs WHERE id = ?");
+  Stmt q(db_, ("SELECT population, " + intact(seal("jobs", "checkpoint_crc")) +
+               " FROM jobs WHERE id = ?")
+                  .c_str());
   q.bind(1, job_id);
-  if (!q.step() || q.is_null(0)) return std::nullopt;
+  if (!q.step()) return std::nullopt;
+  if (!q.i64(1)) damaged(job_id + " checkpoint");
+  if (q.is_null(0)) return std::nullopt;
   size_t n = 0;
   const auto* p = static_cast<const unsigned char*>(q.blob(0, n));
   uint32_t count = 0, len = 0;
@@ -681,9 +853,13 @@ std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id, 
 
 std::string Store::optimizer_state(const std::string& job_id) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt q(db_, "SELECT optimizer_state FROM jobs WHERE id = ?");
+  Stmt q(db_, ("SELECT optimizer_state, " + intact(seal("jobs", "checkpoint_crc")) +
+               " FROM jobs WHERE id = ?")
+                  .c_str());
   q.bind(1, job_id);
-  if (!q.step() || q.is_null(0)) return {};
+  if (!q.step()) return {};
+  if (!q.i64(1)) damaged(job_id + " checkpoint");
+  if (q.is_null(0)) return {};
   size_t n = 0;
   const void* p = q.blob(0, n);
   return std::string(static_cast<const char*>(p), n);
@@ -724,9 +900,9 @@ std::optional<GenerationRecord> Store::best_generation(const std::string& job_id
 ReplayRecord Store::create_replay(const std::string& request_json, const std::string& now) {
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
-    Transaction t(db_);
     ReplayRecord r;
     r.seq = next_seq("replay");
+    ledger_pending_.replay_seq = r.seq;
     char id[32];
     std::snprintf(id, sizeof id, "replay-%06lld", static_cast<long long>(r.seq));
     r.id = id;
@@ -739,7 +915,6 @@ ReplayRecord Store::create_replay(const std::string& request_json, const std::st
         .bind(4, request_json)
         .bind(5, now)
         .run();
-    t.commit();
     return r;
   });
 }
@@ -759,7 +934,13 @@ std::vector<ReplayRecord> Store::replays_in_state(JobState state) {
              .c_str());
   q.bind(1, std::string(state_name(state)));
   std::vector<ReplayRecord> out;
-  while (q.step()) out.push_back(read_replay(q));
+  while (q.step()) {
+    try {
+      out.push_back(read_replay(q));
+    } catch (const DataLoss& e) {
+      note_damaged(e.record);
+    }
+  }
   return out;
 }
 
@@ -768,7 +949,7 @@ bool Store::delete_replay(const std::string& id) {
   return tracked_write([&] {
     Stmt(db_, "DELETE FROM replays WHERE id = ?").bind(1, id).run();
     const bool deleted = sqlite3_changes(db_) > 0;
-    exec(db_, "PRAGMA incremental_vacuum");
+    vacuum_after_ = true;
     return deleted;
   });
 }
@@ -789,7 +970,6 @@ void Store::finish_replay(const std::string& id, JobState state, const std::stri
                           const std::string& ended_at) {
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
-    Transaction t(db_);
     Stmt(db_, "UPDATE replays SET state = ?, result = ?, error = ?, ended_at = ? WHERE id = ?")
         .bind(1, std::string(state_name(state)))
         .bind(2, summary_json)
@@ -806,16 +986,95 @@ void Store::finish_replay(const std::string& id, JobState state, const std::stri
           .bind_blob(3, runs[k].map)
           .bind_blob(4, runs[k].trajectory)
           .run();
-    t.commit();
   });
 }
 
 std::optional<ReplayRunBlobs> Store::replay_run(const std::string& id, int run) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt q(db_, "SELECT map, trajectory FROM replay_runs WHERE replay_id = ? AND run = ?");
+  Stmt q(db_, ("SELECT map, trajectory, " + intact(seal("replay_runs")) +
+               " FROM replay_runs WHERE replay_id = ? AND run = ?")
+                  .c_str());
   q.bind(1, id).bind(2, static_cast<int64_t>(run));
   if (!q.step()) return std::nullopt;
+  if (!q.i64(2)) damaged(id + " run " + std::to_string(run));
   return ReplayRunBlobs{q.blob(0), q.blob(1)};
+}
+
+Ledger Store::database_counts() {
+  Ledger l;
+  Stmt q(db_, "SELECT name, value FROM counters");
+  while (q.step()) {
+    const std::string name = q.text(0);
+    if (name == "commits") l.commits = static_cast<uint64_t>(q.i64(1));
+    if (name == "job") l.job_seq = q.i64(1);
+    if (name == "replay") l.replay_seq = q.i64(1);
+  }
+  return l;
+}
+
+void Store::check_ledger(bool init) {
+  Ledger db = database_counts();
+  if (ledger_.state() == LedgerFile::State::kDamaged)
+    notes_.push_back("the ledger (" + (dir_ / "LEDGER").string() +
+                     ") was damaged: it is written again from the database, so a rollback "
+                     "before this start could not be told");
+  const Ledger& acked = ledger_.last();
+  if (ledger_.state() == LedgerFile::State::kOk && db.commits < acked.commits) {
+    if (!init)
+      throw StoreError(db_path_.string() + " is older than what this server acknowledged: " +
+                       lost_since(acked, db) +
+                       ". A write-ahead log cut short or damaged after a crash, or an old copy "
+                       "put in its place, does this" +
+                       restore_hint(dir_) +
+                       ", or start with --init to go on from the database as it is (a backup "
+                       "you restored on purpose also needs --init once)");
+    // going on as it is: ids stay unique, and the count goes on from what was acknowledged
+    notes_.push_back("started on a rolled-back database (--init): " + lost_since(acked, db));
+    Transaction t(db_);
+    for (const auto& [name, value] : {std::pair<const char*, int64_t>{"job", acked.job_seq},
+                                      {"replay", acked.replay_seq},
+                                      {"commits", static_cast<int64_t>(acked.commits)}})
+      Stmt(db_,
+           "INSERT INTO counters(name, value) VALUES (?, ?) "
+           "ON CONFLICT(name) DO UPDATE SET value = max(value, excluded.value)")
+          .bind(1, std::string(name))
+          .bind(2, value)
+          .run();
+    t.commit();
+    db = database_counts();
+  }
+  ledger_now_ = db;
+  ledger_.write(ledger_now_);
+}
+
+std::vector<std::string> Store::open_notes() const {
+  return notes_;
+}
+
+void Store::note_damaged(const std::string& record) {
+  std::lock_guard<std::mutex> lock(health_mu_);
+  if (std::find(damaged_.begin(), damaged_.end(), record) == damaged_.end())
+    damaged_.push_back(record);
+}
+
+std::vector<std::string> Store::damaged_records() {
+  std::lock_guard<std::mutex> lock(health_mu_);
+  return damaged_;
+}
+
+std::vector<std::string> Store::check() {
+  std::vector<std::string> out;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (const Seal& seal : kSeals) {
+      Stmt q(db_, (std::string("SELECT ") + seal.name + " FROM " + seal.table + " WHERE NOT " +
+                   intact(seal))
+                      .c_str());
+      while (q.step()) out.push_back(printable(q.text(0)));
+    }
+  }
+  for (const std::string& r : out) note_damaged(r);
+  return out;
 }
 
 void Store::split_replay_results() {

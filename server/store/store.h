@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "store/job_state.h"
+#include "store/ledger.h"
 #include "swarm/genetic_algorithm.h"
 
 struct sqlite3;
@@ -76,6 +77,17 @@ struct StoreError : std::runtime_error {
   bool storage_unavailable() const;
 };
 
+// A record whose checksum does not match what is stored (a flipped byte on disk, a write the
+// storage lost): it is never served as data. `record` names it ("job-000002 generation 3").
+struct DataLoss : StoreError {
+  explicit DataLoss(const std::string& record)
+      : StoreError(record +
+                   " is damaged: its checksum does not match what is stored; restore "
+                   "the data directory from a --backup copy"),
+        record(record) {}
+  std::string record;
+};
+
 // Whether the last write reached the database (/healthz reports degraded while writes fail).
 struct WriteHealth {
   bool ok = true;
@@ -87,19 +99,29 @@ class Store {
  public:
   // Creates the directory and the database if missing, else checks that the database is ours
   // and intact; holds an exclusive lock on the directory while open. Throws StoreError. A
-  // database file of 0 bytes, or one whose last user did not close it and whose write-ahead log
-  // is gone (the latest commits with it), is refused unless `init`: then it starts empty, or as
-  // the file is.
+  // database file of 0 bytes, one whose last user did not close it and whose write-ahead log
+  // is gone (the latest commits with it), a missing one where a server kept one, and one older
+  // than the ledger (LEDGER, ledger.h) says was acknowledged, are refused unless `init`: then
+  // it starts empty, or as the file is, with the id counters raised to those acknowledged.
   static std::unique_ptr<Store> open(const std::filesystem::path& data_dir, bool init = false);
   ~Store();
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
 
   const std::filesystem::path& database_path() const { return db_path_; }
+  // What opening found and did that an operator should hear of (a damaged ledger, a rolled-back
+  // database started with init).
+  std::vector<std::string> open_notes() const;
 
   // A size quota for the database (0 = none): writes beyond it fail as on a full disk.
   void set_max_bytes(int64_t bytes);
   WriteHealth write_health();
+
+  // Every record's checksum (record_checksum.h): the names of the damaged ones. Reads check
+  // the records they read and throw DataLoss for a damaged one; lists leave damaged records out
+  // and note them here, with those check() found.
+  std::vector<std::string> check();
+  std::vector<std::string> damaged_records();
 
   // Jobs. create_job assigns id and seq.
   JobRecord create_job(const std::string& name, const std::string& spec_json,
@@ -147,6 +169,11 @@ class Store {
  private:
   Store() = default;
   int64_t next_seq(const char* key);
+  void note_damaged(const std::string& record);
+  // The counts the database holds (commits, last job and replay ids); the ledger's check at
+  // open: a database behind it is refused unless `init`.
+  Ledger database_counts();
+  void check_ledger(bool init);
   // schema 2 -> 3: results with inline maps and trajectories become summaries and replay_runs
   void split_replay_results();
   // Runs a write, noting in write_health() whether the storage took it.
@@ -155,6 +182,11 @@ class Store {
 
   std::mutex health_mu_;
   WriteHealth health_;
+  std::vector<std::string> damaged_;
+  LedgerFile ledger_;
+  Ledger ledger_now_, ledger_pending_;  // acknowledged; of the write in progress
+  bool vacuum_after_ = false;
+  std::vector<std::string> notes_;
 
   std::filesystem::path dir_, db_path_;
   int lock_fd_ = -1;

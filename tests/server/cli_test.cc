@@ -55,7 +55,7 @@ TEST(Cli, BadArgumentsExitTwoAndNameTheArgument) {
       {"simulate --robots 4 --controller constant" + out, "--arena"},
       {"simulate --arena environment_1 --robots 4 --controller constant", "--out"},
       {"simulate --arena environment_1 --robots 500 --controller constant" + out,
-       "--robots: cannot place"},
+       "--robots: 500 robots do not fit the spawn region of arena 'environment_1': at most 68"},
       {"simulate --arena environment_1 --robots 4 --controller constant --rab-range 0" + out,
        "--rab-range"},
       {"bench --robots 4,abc", "--robots"},

@@ -268,3 +268,80 @@ TEST(Daemon, BadStartupsFailWithAClearMessage) {
 }
 
 }  // namespace
+
+namespace swarm::testing::daemon {
+namespace {
+
+// Damaged storage (issue 20): bytes flipped inside the records of one job, with the server
+// stopped, pass SQLite's own checks; every read of them answers 500 DATA_LOSS naming the record
+// (never a 200 with the damaged bytes), the start-up scan and --check name them, the log stays
+// valid UTF-8, and the other job is served as before.
+TEST(Daemon, DamagedRecordsAnswerDataLossAndAreNamedAtStart) {
+  const fs::path data = temp_path("damage_data");
+  std::string spec = long_spec();
+  spec.replace(spec.find("\"generations\": 60"), 17, "\"generations\": 3");
+  std::string damaged_spec = spec;
+  damaged_spec.replace(damaged_spec.find("\"recovery\""), 10, "\"flip-me-please\"");
+  std::string ok_id, bad_id;
+  {
+    Daemon d(data, temp_path("damage_log1"));
+    const int port = d.wait_for_port();
+    ASSERT_GT(port, 0) << d.log();
+    bad_id = post(port, "/v1/jobs", damaged_spec)["id"];
+    ok_id = post(port, "/v1/jobs", spec)["id"];
+    for (const std::string& id : {bad_id, ok_id})
+      wait_until(port, id, [](const json& j) { return j["state"] == "SUCCEEDED"; });
+    d.signal(SIGTERM);
+    ASSERT_EQ(d.exit_code(60), 0) << d.log();
+  }
+  // every copy of the name: in the job's row, its spec and each generation's genome file
+  {
+    std::fstream f(data / "swarmmap.db", std::ios::in | std::ios::out | std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    int flipped = 0;
+    for (size_t at = bytes.find("flip-me-please"); at != std::string::npos;
+         at = bytes.find("flip-me-please", at + 1)) {
+      f.seekp(static_cast<std::streamoff>(at + 5));
+      f.put(static_cast<char>(0xff));  // not UTF-8 either
+      ++flipped;
+    }
+    ASSERT_GE(flipped, 5);
+  }
+  {
+    ChildProcess check({binary("swarmmapd"), "--check", "--data-dir", data.string()},
+                       temp_path("damage_check"));
+    EXPECT_EQ(check.exit_code(60), 1) << check.log();
+    EXPECT_NE(check.log().find("record_damaged"), std::string::npos) << check.log();
+    EXPECT_NE(check.log().find(bad_id + " generation 0"), std::string::npos) << check.log();
+  }
+  Daemon d(data, temp_path("damage_log2"));
+  const int port = d.wait_for_port();
+  ASSERT_GT(port, 0) << d.log();
+  EXPECT_NE(d.log().find("swarmmapd: " + bad_id + " record_damaged"), std::string::npos) << d.log();
+  httplib::Client c("127.0.0.1", port);
+  for (const std::string path :
+       {"/v1/jobs/" + bad_id, "/v1/jobs/" + bad_id + "/genomes/best",
+        "/v1/jobs/" + bad_id + "/generations", "/v1/jobs/" + bad_id + "/map.png",
+        "/v1/jobs/" + bad_id + "/metrics"}) {
+    auto r = c.Get(path.c_str());
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 500) << path << " " << r->body;
+    const json body = json::parse(r->body, nullptr, false);
+    EXPECT_EQ(body["error"]["status"], "DATA_LOSS") << path << " " << r->body;
+    EXPECT_NE(body["error"]["message"].get<std::string>().find(bad_id), std::string::npos);
+  }
+  const json list = get(port, "/v1/jobs");
+  ASSERT_EQ(list["jobs"].size(), 1u) << list.dump();
+  EXPECT_EQ(list["jobs"][0]["id"], ok_id);
+  EXPECT_EQ(list["damaged_records"][0], bad_id) << list.dump();
+  EXPECT_TRUE(get(port, "/healthz").contains("damaged_records"));
+  auto best = c.Get(("/v1/jobs/" + ok_id + "/genomes/best").c_str());
+  ASSERT_TRUE(best);
+  EXPECT_EQ(best->status, 200);
+  EXPECT_FALSE(json::parse(best->body, nullptr, false).is_discarded());
+  // the damaged bytes never reach the log (log_text escapes what any field holds)
+  EXPECT_EQ(d.log().find('\xff'), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swarm::testing::daemon

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include "store/record_checksum.h"
 #include "store/replay_run_codec.h"
 
 namespace swarm::store {
@@ -22,6 +23,27 @@ std::filesystem::path fresh_dir(const std::string& name) {
                  ("swarmmap_store_" + name + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(d);
   return d;
+}
+
+// Opens the database file directly and runs `sql` after taking it back to schema version 4
+// (without checksums, their columns and triggers), as older swarmmapd versions wrote it.
+void as_version_4_then(const std::filesystem::path& dir, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+  std::string unseal;
+  sqlite3_stmt* q = nullptr;
+  sqlite3_prepare_v2(db, "SELECT name FROM sqlite_master WHERE type = 'trigger'", -1, &q, nullptr);
+  while (sqlite3_step(q) == SQLITE_ROW)
+    unseal += std::string("DROP TRIGGER ") +
+              reinterpret_cast<const char*>(sqlite3_column_text(q, 0)) + ";";
+  sqlite3_finalize(q);
+  for (const char* t :
+       {"counters", "jobs", "generations", "generation_results", "replays", "replay_runs"})
+    unseal += std::string("ALTER TABLE ") + t + " DROP COLUMN crc;";
+  unseal += "ALTER TABLE jobs DROP COLUMN checkpoint_crc; PRAGMA user_version=4;";
+  ASSERT_EQ(sqlite3_exec(db, (unseal + sql).c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
 }
 
 GenerationRecord generation(int g, double best) {
@@ -206,14 +228,10 @@ TEST(Store, Version2ReplayResultsAreSplitIntoSummariesAndRuns) {
        "resolution_m": 0.5, "origin_m": [-1.0, 2.0], "width": 2, "height": 2,
        "cells": [-1, 0, 100, 42]},
        "trajectory": {"robots": 1, "steps": 1, "poses": [[[0.1, 0.2, 0.3]]]}}]})";
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
-  const std::string sql =
-      "DROP TABLE replay_runs; PRAGMA user_version=2; UPDATE replays SET "
-      "state = 'SUCCEEDED', result = '" +
-      result + "';";
-  ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
-  sqlite3_close(db);
+  as_version_4_then(dir,
+                    "DROP TABLE replay_runs; PRAGMA user_version=2; UPDATE replays SET "
+                    "state = 'SUCCEEDED', result = '" +
+                        result + "';");
   auto s = Store::open(dir);
   const nlohmann::json summary = nlohmann::json::parse(s->replay(id)->result_json);
   EXPECT_EQ(summary["mean"]["coverage"], 0.5);
@@ -241,12 +259,7 @@ TEST(Store, AVersion3DatabaseGainsTheOptimizerStateAndKeepsItsJobs) {
     s->commit_generation(id, GenerationRecord{}, {{0.25, 0.5}}, "", std::string("\x01\x00z", 3));
     EXPECT_EQ(s->optimizer_state(id), std::string("\x01\x00z", 3));  // bytes, zeros and all
   }
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE jobs DROP COLUMN optimizer_state; PRAGMA user_version=3;",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
+  as_version_4_then(dir, "ALTER TABLE jobs DROP COLUMN optimizer_state; PRAGMA user_version=3;");
   auto s = Store::open(dir);
   ASSERT_TRUE(s->job(id));
   EXPECT_EQ(s->optimizer_state(id), "");  // none yet: the GA's
@@ -347,14 +360,9 @@ TEST(Store, GenerationsKeepTheirRecordAndVersion1DatabasesAreMigrated) {
     EXPECT_FALSE(s->trial_record(id, 2));
   }
   // make it a version 1 database: no generation_results (nor replay_runs) table
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db,
-                         "DROP TABLE generation_results; DROP TABLE replay_runs; "
-                         "PRAGMA user_version=1;",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
+  as_version_4_then(dir,
+                    "DROP TABLE generation_results; DROP TABLE replay_runs; "
+                    "PRAGMA user_version=1;");
   auto s = Store::open(dir);
   EXPECT_FALSE(s->trial_record(id, 0));  // what version 1 had: no record
   EXPECT_EQ(s->generations(id, 0, 10).size(), 2u);
@@ -392,6 +400,195 @@ TEST(Store, OneServerPerDirectory) {
   EXPECT_NE(err.find("in use by another swarmmapd"), std::string::npos) << err;
   first.reset();
   EXPECT_NO_THROW(Store::open(dir));
+}
+
+}  // namespace
+}  // namespace swarm::store
+
+namespace swarm::store {
+namespace {
+
+TEST(RecordChecksum, IsCrc64Xz) {
+  EXPECT_EQ(crc64("123456789", 9), 0x995dc9bbdf1939faULL);  // the catalogue's check value
+  EXPECT_EQ(crc64("", 0), 0u);
+  // continuing over a split equals one pass
+  EXPECT_EQ(crc64("56789", 5, crc64("1234", 4)), crc64("123456789", 9));
+  EXPECT_EQ(printable(std::string("job-1\xff\n\\", 8)), "job-1\\xff\\x0a\\x5c");
+}
+
+// Flips one byte of the first occurrence of `marker` in the closed database file, as a disk or
+// a careless copy would: SQLite's own checks still pass.
+void flip_byte_of(const std::filesystem::path& dir, const std::string& marker) {
+  const auto path = dir / "swarmmap.db";
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const size_t at = bytes.find(marker);
+  ASSERT_NE(at, std::string::npos) << marker;
+  ASSERT_EQ(bytes.find(marker, at + 1), std::string::npos) << "the marker is not unique";
+  f.seekp(static_cast<std::streamoff>(at + 3));
+  f.put(static_cast<char>(bytes[at + 3] ^ 0x20));
+}
+
+TEST(Store, ADamagedRecordIsNeverReadAsData) {
+  const auto dir = fresh_dir("damaged");
+  std::string id, ok_id;
+  {
+    auto s = Store::open(dir);
+    id = s->create_job("a", "{\"spec\":\"SPEC-MARKER-1\"}", "", 3, "t0").id;
+    ok_id = s->create_job("b", "{}", "", 3, "t0").id;
+    GenerationRecord g = generation(0, 1.0);
+    g.best_genome_json = "{\"genes\":\"GENOME-MARKER-1\"}";
+    s->commit_generation(id, g, {{0.5}}, "TRIAL-MARKER-1");
+    s->commit_generation(id, generation(1, 0.5), {{0.25}});
+    const std::string replay = s->create_replay("{\"r\":\"REPLAY-MARKER-1\"}", "t0").id;
+    s->finish_replay(replay, JobState::kSucceeded, "{}", {{"MAP-MARKER-1", ""}}, "", "t1");
+    EXPECT_TRUE(s->check().empty());
+  }
+  for (const char* m :
+       {"SPEC-MARKER-1", "GENOME-MARKER-1", "TRIAL-MARKER-1", "REPLAY-MARKER-1", "MAP-MARKER-1"})
+    flip_byte_of(dir, m);
+  auto s = Store::open(dir);  // quick_check passes: the file's structure is intact
+  auto expect_loss = [](auto read, const std::string& record) {
+    try {
+      read();
+      ADD_FAILURE() << record << " was read as data";
+    } catch (const DataLoss& e) {
+      EXPECT_EQ(e.record, record);
+      EXPECT_NE(std::string(e.what()).find("--backup"), std::string::npos);
+    }
+  };
+  expect_loss([&] { s->job(id); }, id);
+  expect_loss([&] { s->generation(id, 0); }, id + " generation 0");
+  expect_loss([&] { s->generations(id, 0, 10); }, id + " generation 0");
+  expect_loss([&] { s->best_generation(id); }, id + " generation 0");
+  expect_loss([&] { s->trial_record(id, 0); }, id + " generation 0 recorded trial");
+  expect_loss([&] { s->replay("replay-000001"); }, "replay-000001");
+  expect_loss([&] { s->replay_run("replay-000001", 0); }, "replay-000001 run 0");
+  // what is intact still reads
+  EXPECT_TRUE(s->generation(id, 1));
+  EXPECT_EQ(s->checkpoint(id, 1), (std::vector<Genome>{{0.25}}));
+  EXPECT_TRUE(s->job(ok_id));
+  // a list leaves the damaged job out and notes it
+  const auto jobs = s->jobs(0, 10, std::nullopt);
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(jobs[0].id, ok_id);
+  EXPECT_EQ(s->check(),
+            (std::vector<std::string>{id, id + " generation 0", id + " generation 0 recorded trial",
+                                      "replay-000001", "replay-000001 run 0"}));
+  EXPECT_EQ(s->damaged_records().size(), 5u);
+}
+
+TEST(Store, AVersion4DatabaseIsSealedAsItStands) {
+  const auto dir = fresh_dir("seal_v4");
+  std::string id;
+  {
+    auto s = Store::open(dir);
+    id = s->create_job("j", "{}", "", 3, "t0").id;
+    s->commit_generation(id, generation(0, 1.0), {{0.5}}, "rec");
+  }
+  as_version_4_then(dir, "");
+  auto s = Store::open(dir);
+  EXPECT_TRUE(s->check().empty());
+  EXPECT_EQ(s->generation(id, 0)->best_genome_json, "{\"g\":0}");
+  EXPECT_EQ(*s->trial_record(id, 0), "rec");
+  // and later writes are sealed too
+  s->set_job_state(id, JobState::kSucceeded, "t1", "t2", "");
+  EXPECT_EQ(s->job(id)->state, JobState::kSucceeded);
+  EXPECT_EQ(s->create_job("k", "{}", "", 3, "t3").id, "job-000002");
+  EXPECT_TRUE(s->check().empty());
+}
+
+}  // namespace
+}  // namespace swarm::store
+
+namespace swarm::store {
+namespace {
+
+std::string open_failure(const std::filesystem::path& dir, bool init = false) {
+  try {
+    Store::open(dir, init);
+  } catch (const StoreError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A crash image of a running server's directory: the files as they are while it has them open.
+void copy_as_crashed(const std::filesystem::path& from, const std::filesystem::path& to) {
+  std::filesystem::create_directories(to);
+  for (const char* f : {"swarmmap.db", "swarmmap.db-wal", "LEDGER", "OPEN"})
+    if (std::filesystem::exists(from / f))
+      std::filesystem::copy_file(from / f, to / f,
+                                 std::filesystem::copy_options::overwrite_existing);
+}
+
+TEST(Store, AWriteAheadLogCutShortAfterACrashIsARollbackAndRefused) {
+  const auto dir = fresh_dir("rollback_live"), crashed = fresh_dir("rollback_crashed");
+  {
+    auto s = Store::open(dir);
+    const std::string a = s->create_job("a", "{}", "", 9, "t0").id;
+    s->commit_generation(a, generation(0, 1.0), {{0.5}});
+    const std::string b = s->create_job("b", "{}", "", 9, "t1").id;
+    for (int g = 0; g < 6; ++g) s->commit_generation(b, generation(g, 1.0), {{0.5}});
+    copy_as_crashed(dir, crashed);  // every commit is still in the log
+  }
+  // the log loses its last part: SQLite reads the database as it stood before it
+  const auto wal = crashed / "swarmmap.db-wal";
+  ASSERT_GT(std::filesystem::file_size(wal), 40000u);
+  std::filesystem::resize_file(wal, std::filesystem::file_size(wal) / 3);
+  const std::string err = open_failure(crashed);
+  EXPECT_NE(err.find("is older than what this server acknowledged"), std::string::npos) << err;
+  EXPECT_NE(err.find("9 commits were acknowledged"), std::string::npos) << err;
+  EXPECT_NE(err.find("--backup"), std::string::npos) << err;
+  EXPECT_NE(err.find("--init"), std::string::npos) << err;
+  // the operator says go on: the ids handed out are never handed out again
+  auto s = Store::open(crashed, true);
+  EXPECT_FALSE(s->open_notes().empty());
+  EXPECT_EQ(s->create_job("c", "{}", "", 9, "t2").id, "job-000003");
+}
+
+TEST(Store, AnOldCopyPutInPlaceNamesTheJobsItLacks) {
+  const auto dir = fresh_dir("rollback_copy"), old = fresh_dir("rollback_old");
+  {
+    auto s = Store::open(dir);
+    s->create_job("a", "{}", "", 9, "t0");
+  }
+  std::filesystem::create_directories(old);
+  std::filesystem::copy_file(dir / "swarmmap.db", old / "swarmmap.db");
+  {
+    auto s = Store::open(dir);
+    s->create_job("b", "{}", "", 9, "t1");
+    s->create_job("c", "{}", "", 9, "t1");
+  }
+  std::filesystem::copy_file(old / "swarmmap.db", dir / "swarmmap.db",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string err = open_failure(dir);
+  EXPECT_NE(err.find("jobs job-000002 to job-000003 are missing"), std::string::npos) << err;
+  auto s = Store::open(dir, true);
+  EXPECT_EQ(s->jobs(0, 10, std::nullopt).size(), 1u);
+  EXPECT_EQ(s->create_job("d", "{}", "", 9, "t2").id, "job-000004");
+}
+
+TEST(Store, ADeletedDatabaseIsRefusedAndATruncatedOneCalledDamaged) {
+  const auto dir = fresh_dir("deleted");
+  {
+    auto s = Store::open(dir);
+    s->create_job("a", "{}", "", 9, "t0");
+    s->create_job("b", "{}", "", 9, "t0");
+  }
+  std::filesystem::remove(dir / "swarmmap.db");
+  std::string err = open_failure(dir);
+  EXPECT_NE(err.find("is missing, but this directory's ledger says"), std::string::npos) << err;
+  EXPECT_NE(err.find("jobs job-000001 to job-000002 are missing"), std::string::npos) << err;
+  {
+    auto s = Store::open(dir, true);  // an empty database, ids going on
+    EXPECT_EQ(s->create_job("c", "{}", "", 9, "t1").id, "job-000003");
+    for (int k = 0; k < 50; ++k) s->create_job("filler", std::string(2000, 'x'), "", 9, "t1");
+  }
+  std::filesystem::resize_file(dir / "swarmmap.db", 2048);  // its header and one page left
+  err = open_failure(dir);
+  EXPECT_NE(err.find("is a damaged swarmmap database"), std::string::npos) << err;
+  EXPECT_NE(err.find("--backup"), std::string::npos) << err;
 }
 
 }  // namespace
