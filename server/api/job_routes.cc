@@ -46,7 +46,11 @@ void ApiServer::Impl::jobs_routes() {
              bool created = false;
              const auto r = jobs.submit(job.value, spec, request_id, rec, created);
              if (r == jobs::ActionResult::kQueueFull)
-               throw ApiError{429, "the job queue is full; retry later", {}};
+               throw ApiError{429,
+                              "too many jobs that have not ended (queued, running or paused; "
+                              "limits.max_queued_jobs): let some finish, or cancel or delete "
+                              "some, then retry",
+                              {}};
              if (!created && rec.spec_json != spec)
                throw Conflict{"request_id " + request_id + " was already used for job " + rec.id +
                                   " with a different spec",
@@ -106,8 +110,6 @@ void ApiServer::Impl::jobs_routes() {
              store::JobRecord rec;
              const auto r = jobs.act(id, action, rec);
              if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
-             if (r == jobs::ActionResult::kQueueFull)
-               throw ApiError{429, "the job queue is full; retry later", {}};
              if (r == jobs::ActionResult::kIllegal)
                throw Conflict{"cannot " + verb + " job " + id + " in state " +
                               store::state_name(rec.state)};

@@ -12,7 +12,7 @@ namespace swarm::config {
 
 struct ServerLimits {
   size_t max_body_bytes = 1 << 20;  // larger requests get 413
-  int max_queued_jobs = 100;        // then POST /v1/jobs gets 429
+  int max_queued_jobs = 100;        // jobs not ended (queued, running, paused); then 429
   int max_page_size = 1000;
   int default_page_size = 50;
   int max_event_streams = 32;            // concurrent SSE clients; more get 429
@@ -31,8 +31,8 @@ struct ServerLimits {
   int max_header_count = 64;            // header lines
   int max_connections = 1024;           // open at once
   int max_png_px = 4096;                // reserved for rendered images
-  int max_database_mb =
-      0;  // the database's size quota (0 = none): beyond it writes fail as on a full disk
+  // the database's size quota (0 = none): beyond it writes fail as on a full disk (507)
+  int max_database_mb = 10240;
 };
 
 struct AuthConfig {

@@ -102,8 +102,9 @@ ActionResult JobManager::submit(const Experiment& e, const std::string& spec_jso
         return ActionResult::kOk;
       }
     }
-    if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs)
-      return ActionResult::kQueueFull;
+    // every job that has not ended counts: paused ones too (submit-then-pause went around a
+    // cap on the queue alone)
+    if (store_.count_unfinished_jobs() >= options_.max_queued_jobs) return ActionResult::kQueueFull;
     out = store_.create_job(e.name.empty() ? "job" : e.name, spec_json, request_id, e.generations,
                             store::now_rfc3339());
     created = true;
@@ -125,8 +126,7 @@ ActionResult JobManager::act(const std::string& id, JobAction action, JobRecord&
       out = *j;
       return ActionResult::kIllegal;
     }
-    if (action == JobAction::kResume && static_cast<int>(queue_.size()) >= options_.max_queued_jobs)
-      return ActionResult::kQueueFull;
+    // (a resume needs no room: the paused job counts against the cap already)
     const std::string ended = store::is_terminal(*next) ? store::now_rfc3339() : std::string();
     store_.set_job_state(id, *next, j->started_at, ended, "");
     if (j->state == JobState::kQueued)

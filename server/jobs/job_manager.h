@@ -28,7 +28,7 @@ using EvaluatorFactory =
 struct JobManagerOptions {
   int workers = 0;                 // evaluation threads in all; 0 = one per hardware thread
   int max_running_jobs = 1;        // jobs evolving at once (the workers are split between them)
-  int max_queued_jobs = 100;       // submissions beyond this are refused (HTTP 429)
+  int max_queued_jobs = 100;       // jobs not ended beyond this: submissions refused (HTTP 429)
   int log_every_generations = 10;  // a log line every N generations (and the last); 0 = none
   EvaluatorFactory evaluator;      // empty: a thread pool of `threads` threads (all in-process)
 };

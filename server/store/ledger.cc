@@ -37,8 +37,7 @@ LedgerFile::~LedgerFile() {
 void LedgerFile::open(const std::filesystem::path& path) {
   const bool existed = std::filesystem::exists(path);
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw StoreError("cannot open " + path.string() + " (" + std::strerror(errno) + ")");
+  if (fd_ < 0) throw StoreError("cannot open " + path.string() + " (" + std::strerror(errno) + ")");
   if (!existed) {
     // the file's name is durable before anything relies on it
     const int dir = ::open(path.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

@@ -357,7 +357,7 @@ std::string lost_since(const Ledger& acked, const Ledger& db) {
   if (acked.replay_seq > db.replay_seq)
     s += "; replays " + record_id("replay", db.replay_seq + 1) +
          (acked.replay_seq > db.replay_seq + 1 ? " to " + record_id("replay", acked.replay_seq)
-                                                : "") +
+                                               : "") +
          " are missing";
   if (acked.job_seq <= db.job_seq && acked.replay_seq <= db.replay_seq)
     s += "; every job is there, but later generations or state changes of some are not";
@@ -422,14 +422,14 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
   const bool had_one = acknowledged || std::filesystem::exists(data_dir / "OPEN") ||
                        std::filesystem::exists(s->db_path_.string() + "-wal");
   if (!existed && had_one && !init)
-    throw StoreError(s->db_path_.string() + " is missing, but " +
-                     (acknowledged ? "this directory's ledger says " +
-                                         lost_since(s->ledger_.last(), Ledger{})
-                                   : std::string("a server left its OPEN marker or write-ahead "
-                                                 "log here")) +
-                     restore_hint(data_dir) +
-                     ", or start with --init to begin with an empty database (ids go on after "
-                     "the last ones handed out)");
+    throw StoreError(
+        s->db_path_.string() + " is missing, but " +
+        (acknowledged ? "this directory's ledger says " + lost_since(s->ledger_.last(), Ledger{})
+                      : std::string("a server left its OPEN marker or write-ahead "
+                                    "log here")) +
+        restore_hint(data_dir) +
+        ", or start with --init to begin with an empty database (ids go on after "
+        "the last ones handed out)");
   // Two ways a database loses data silently, because SQLite opens both without complaint: a
   // file truncated to nothing (it would start as a new, empty database) and a write-ahead log
   // removed after a crash (every generation committed since the last checkpoint is in it).
@@ -734,6 +734,16 @@ int64_t Store::count_jobs(std::optional<JobState> state) {
   return q.i64(0);
 }
 
+int64_t Store::count_unfinished_jobs() {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "SELECT count(*) FROM jobs WHERE state IN (?, ?, ?)");
+  q.bind(1, std::string(state_name(JobState::kQueued)))
+      .bind(2, std::string(state_name(JobState::kRunning)))
+      .bind(3, std::string(state_name(JobState::kPaused)));
+  q.step();
+  return q.i64(0);
+}
+
 void Store::set_job_state(const std::string& id, JobState state, const std::string& started_at,
                           const std::string& ended_at, const std::string& error) {
   std::lock_guard<std::mutex> lock(mu_);
@@ -1021,8 +1031,8 @@ void Store::check_ledger(bool init) {
   const Ledger& acked = ledger_.last();
   if (ledger_.state() == LedgerFile::State::kOk && db.commits < acked.commits) {
     if (!init)
-      throw StoreError(db_path_.string() + " is older than what this server acknowledged: " +
-                       lost_since(acked, db) +
+      throw StoreError(db_path_.string() +
+                       " is older than what this server acknowledged: " + lost_since(acked, db) +
                        ". A write-ahead log cut short or damaged after a crash, or an old copy "
                        "put in its place, does this" +
                        restore_hint(dir_) +

@@ -132,6 +132,8 @@ class Store {
   // Jobs with seq > after_seq in submission order, at most `limit`, optionally in one state.
   std::vector<JobRecord> jobs(int64_t after_seq, int limit, std::optional<JobState> state);
   int64_t count_jobs(std::optional<JobState> state);
+  // Jobs that have not ended: queued, running or paused.
+  int64_t count_unfinished_jobs();
   void set_job_state(const std::string& id, JobState state, const std::string& started_at,
                      const std::string& ended_at, const std::string& error);
   bool delete_job(const std::string& id);

@@ -796,6 +796,28 @@ TEST_F(ApiTest, AFullQueueRefusesWith429) {
   expect_error(call("POST", "/v1/jobs", quick_spec(2)), 429, "RESOURCE_EXHAUSTED");
 }
 
+// Paused jobs count against the cap: submitting and pausing at once made 300 paused jobs.
+TEST_F(ApiTest, PausedJobsCountAgainstTheCap) {
+  config::ServerConfig cfg;
+  cfg.limits.max_queued_jobs = 2;
+  start(false, cfg);
+  std::vector<std::string> ids;
+  for (int k = 0; k < 2; ++k) {
+    const Reply r = call("POST", "/v1/jobs", quick_spec(40, 600));
+    ASSERT_EQ(r.status, 201) << r.text;
+    ids.push_back(r.body["id"]);
+    ASSERT_EQ(call("POST", "/v1/jobs/" + ids.back() + ":pause", "{}").status, 200);
+  }
+  const Reply refused = call("POST", "/v1/jobs", quick_spec(2));
+  expect_error(refused, 429, "RESOURCE_EXHAUSTED");
+  EXPECT_NE(refused.text.find("paused"), std::string::npos) << refused.text;
+  // a resume needs no room (the job counts already); a cancel makes some
+  EXPECT_EQ(call("POST", "/v1/jobs/" + ids[0] + ":resume", "{}").status, 200);
+  EXPECT_EQ(call("POST", "/v1/jobs/" + ids[1] + ":cancel", "{}").status, 200);
+  EXPECT_EQ(call("POST", "/v1/jobs", quick_spec(2)).status, 201);
+  call("POST", "/v1/jobs/" + ids[0] + ":cancel", "{}");
+}
+
 TEST_F(ApiTest, PausingARunningJobAndResumingItChangesNothing) {
   start();
   const std::string spec = quick_spec(40, 600);

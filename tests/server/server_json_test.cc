@@ -26,7 +26,7 @@ TEST(ServerConfig, TheShippedFileParsesToItsDocumentedValues) {
   EXPECT_EQ(c.value.limits.max_event_streams, 32);
   EXPECT_TRUE(c.value.dds.enabled);
   EXPECT_TRUE(c.value.dds.ros2);
-  EXPECT_EQ(c.value.limits.max_database_mb, 0);
+  EXPECT_EQ(c.value.limits.max_database_mb, 10240);
   // the shipped file says what the defaults are (a test that the two agree)
   const ServerLimits d;
   EXPECT_EQ(c.value.limits.header_timeout_s, d.header_timeout_s);
