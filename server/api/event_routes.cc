@@ -156,21 +156,28 @@ void ApiServer::Impl::more_event_routes() {
               SseWriter out(sink);
               auto send = [&](const std::string& t) { return out.send(t); };
               if (!send("retry: 2000\n\n")) return false;
-              while (!hub.is_shutdown()) {
-                const uint64_t seen = hub.version(jobs::EventHub::kAny);
+              // the list at once, then again after every change, and only then: a quiet period
+              // gets keep-alive comments
+              auto send_list = [&] {
                 json list = json::array();
                 for (const auto& j : store.jobs(0, size, std::nullopt))
                   list.push_back(job_resource(j, false));
                 const json body = {{"jobs", list}, {"total_size", store.count_jobs(std::nullopt)}};
-                if (!send("event: jobs\ndata: " + body.dump() + "\n\n")) return false;
+                return send("event: jobs\ndata: " + body.dump() + "\n\n");
+              };
+              uint64_t seen = hub.version(jobs::EventHub::kAny);
+              if (!send_list()) return false;
+              while (!hub.is_shutdown()) {
                 const auto changed = wait_for_change(hub, jobs::EventHub::kAny, seen, sink);
                 if (!changed) return false;
                 if (*changed == seen) {
                   if (!hub.is_shutdown() && !out.heartbeat()) return false;
-                } else {
-                  // a burst of changes (generations of quick jobs) becomes one update
-                  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+                  continue;
                 }
+                // a burst of changes (generations of quick jobs) becomes one update
+                std::this_thread::sleep_for(std::chrono::milliseconds(200));
+                seen = hub.version(jobs::EventHub::kAny);
+                if (!send_list()) return false;
               }
               sink.done();
               return true;

@@ -1116,6 +1116,35 @@ TEST_F(ApiTest, ValidateIsADryRun) {
   expect_error(call("POST", "/v1/jobs:validate", "[1]"), 400, "INVALID_ARGUMENT");
 }
 
+// A quiet list stream sends the list once, then keep-alive comments; not the list again (it sent
+// the whole list every 5 s).
+TEST_F(ApiTest, TheJobListStreamIsQuietWhenNothingChanges) {
+  start();
+  const std::string id = call("POST", "/v1/jobs", quick_spec(2)).body["id"];
+  wait_for_state(id, "SUCCEEDED");
+  httplib::Client c("127.0.0.1", port_);
+  c.set_read_timeout(30, 0);
+  std::string text;
+  // (two quiet periods: the old loop sent the list again after each keep-alive)
+  auto beats = [&] {
+    size_t n = 0;
+    for (size_t at = text.find(": keep-alive"); at != std::string::npos;
+         at = text.find(": keep-alive", at + 1))
+      ++n;
+    return n;
+  };
+  c.Get("/v1/events", [&](const char* d, size_t n) {
+    text.append(d, n);
+    return beats() < 2;
+  });
+  ASSERT_EQ(beats(), 2u) << text;
+  size_t lists = 0;
+  for (size_t at = text.find("event: jobs"); at != std::string::npos;
+       at = text.find("event: jobs", at + 1))
+    ++lists;
+  EXPECT_EQ(lists, 1u) << text;
+}
+
 TEST_F(ApiTest, TheJobListStreamsChanges) {
   config::ServerConfig cfg;
   cfg.web_root = std::string(SWARM_SOURCE_DIR) + "/web";
