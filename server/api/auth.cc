@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 
@@ -31,9 +32,16 @@ bool token_matches(std::string_view given, std::string_view token) {
 
 std::string presented_token(const httplib::Request& req) {
   const std::string auth = req.get_header_value("Authorization");
-  constexpr std::string_view kBearer = "Bearer ";
-  if (auth.size() > kBearer.size() && auth.compare(0, kBearer.size(), kBearer) == 0)
-    return auth.substr(kBearer.size());
+  // "Bearer TOKEN"; the scheme is case-insensitive (RFC 7235, 2.1) and may be followed by more
+  // than one space
+  constexpr std::string_view kBearer = "bearer";
+  const size_t scheme_end = auth.find(' ');
+  if (scheme_end == kBearer.size() &&
+      std::equal(kBearer.begin(), kBearer.end(), auth.begin(),
+                 [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); })) {
+    const size_t start = auth.find_first_not_of(' ', scheme_end);
+    if (start != std::string::npos) return auth.substr(start);
+  }
   if (req.method == "GET" && req.has_param("access_token"))
     return req.get_param_value("access_token");
   return "";

@@ -444,6 +444,14 @@ struct GuardedServer::Loop {
                         " bytes is larger than the server's limit of " +
                         std::to_string(lim.max_body_bytes));
     }
+    if (!length) {
+      // no Content-Length and no Transfer-Encoding: no body (RFC 9112, 6.3). Said so to
+      // cpp-httplib, which would otherwise read a POST's body until the connection closes.
+      static constexpr std::string_view kNoBody = "\r\nContent-Length: 0";
+      c.buf.insert(end, kNoBody);
+      head_len += kNoBody.size();
+      if (expect_continue && expect_at > end) expect_at += kNoBody.size();
+    }
     if (expect_continue) {
       // answered here: the request handed on no longer expects it
       c.buf.erase(expect_at, expect_len);

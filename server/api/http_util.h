@@ -52,19 +52,17 @@ struct Conflict {
   bool aborted = false;
 };
 
-// What a request's headers already say is wrong with its body (nullopt: read it): a method
-// with a body needs Content-Length (chunked request bodies are refused: their length, and so
-// the time they may take, is unknown), which must be a plain decimal number within the limit.
+// What a request's headers already say is wrong with its body (nullopt: read it): a body needs
+// Content-Length (chunked request bodies are refused: their length, and so the time they may
+// take, is unknown), which must be a plain decimal number within the limit; a request with
+// neither has no body.
 // (The connection loop, guarded_server.h, answers an announced body over the limit itself.)
 inline std::optional<ApiError> refuse_before_body(const Request& req, size_t max_body_bytes) {
-  const bool has_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
   if (req.has_header("Transfer-Encoding"))
     return ApiError{411, "Content-Length required (chunked request bodies are not accepted)", {}};
-  if (!req.has_header("Content-Length")) {
-    if (has_body)
-      return ApiError{411, "Content-Length required (0 for an action without a body)", {}};
-    return std::nullopt;
-  }
+  // neither Content-Length nor Transfer-Encoding: no body (RFC 9112, 6.3), as curl and most
+  // clients send an action without one
+  if (!req.has_header("Content-Length")) return std::nullopt;
   const std::string v = req.get_header_value("Content-Length");
   uint64_t n = 0;
   const auto r = std::from_chars(v.data(), v.data() + v.size(), n);

@@ -23,6 +23,13 @@ expect_header WWW-Authenticate 'Bearer realm="swarmmapd"' "with WWW-Authenticate
 TOKEN="$TOKEN-wrong" api POST /v1/jobs "$(quick_job)"
 expect_error 401 UNAUTHENTICATED "with a wrong token"
 expect_header WWW-Authenticate '.*error="invalid_token"' "said to be invalid"
+# the scheme is case-insensitive (RFC 7235)
+TOKEN= api GET /v1/auth "" -H "Authorization: bearer $TOKEN"
+expect_jq '.authenticated == true' "'bearer' in lower case is the same scheme"
+TOKEN= api GET /v1/auth "" -H "Authorization: BEARER   $TOKEN"
+expect_jq '.authenticated == true' "and in upper case, with more than one space"
+TOKEN= api GET /v1/auth "" -H "Authorization: Basic $TOKEN"
+expect_jq '.authenticated == false' "another scheme is not it"
 TOKEN= api POST "/v1/jobs?access_token=$TOKEN" "$(quick_job)"
 expect_error 401 UNAUTHENTICATED "the token in the query, for a write"
 if [ "$reads" = true ]; then

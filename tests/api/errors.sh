@@ -22,12 +22,12 @@ api POST /v1/jobs "$(quick_job)" -H 'Content-Type: text/plain'
 expect_error 415 INVALID_ARGUMENT "a body that is not JSON (as a cross-site form sends)"
 api POST /v1/jobs "$(quick_job)" -H 'Origin: http://evil.example'
 expect_error 403 PERMISSION_DENIED "a POST from another origin"
-# no body and no Content-Length
+# no body and no Content-Length, as curl sends an action without -d: no body (409: it has ended)
 STATUS=$(curl -s -o "$TMP/body" -w '%{http_code}' -X POST --max-time 20 \
   ${TOKEN:+-H "Authorization: Bearer $TOKEN"} -H 'Content-Type: application/json' \
   "$BASE/v1/jobs/$DONE_JOB:pause")
 BODY=$(cat "$TMP/body")
-expect_error 411 INVALID_ARGUMENT "a POST without Content-Length, at once"
+expect_error 409 FAILED_PRECONDITION "a POST without Content-Length is an action without a body"
 head -c 2000000 /dev/zero | tr '\0' ' ' > "$TMP/big"
 STATUS=$(curl -s -o "$TMP/body" -w '%{http_code}' --max-time 30 \
   ${TOKEN:+-H "Authorization: Bearer $TOKEN"} -H 'Content-Type: application/json' \

@@ -250,11 +250,17 @@ std::string raw_exchange(int port, const std::string& bytes) {
 
 TEST_F(ApiTest, BodiesTheServerWouldRefuseAreRefusedBeforeTheyAreRead) {
   start(false);
-  // no Content-Length on a POST: 411 at once (it waited for the read timeout, then said 400)
-  std::string r =
-      raw_exchange(port_, "POST /v1/jobs/job-000001:pause HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  // no Content-Length on a POST: no body (as curl sends an action without -d), answered at once
+  // (it waited for the read timeout, then said 400; then it said 411)
+  std::string r = raw_exchange(port_,
+                               "POST /v1/jobs/job-000001:pause HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                               "Content-Type: application/json\r\n\r\n");
+  EXPECT_EQ(r.rfind("HTTP/1.1 404", 0), 0u) << r;
+  EXPECT_NE(r.find("job job-000001 not found"), std::string::npos) << r;
+  // a chunked body still gets 411 (its length, and so its time, is unknown)
+  r = raw_exchange(
+      port_, "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\n\r\n");
   EXPECT_EQ(r.rfind("HTTP/1.1 411", 0), 0u) << r;
-  EXPECT_NE(r.find("Content-Length required"), std::string::npos) << r;
   // a body announced larger than the limit, and never sent: 413 naming the limit, then closed
   r = raw_exchange(
       port_, "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 99999999999\r\n\r\n");
@@ -399,6 +405,10 @@ TEST_F(ApiTest, WithATokenMutatingCallsAndOptionallyReadsNeedIt) {
   auto del = c.Delete("/v1/jobs/" + r.body["id"].get<std::string>());
   ASSERT_TRUE(del);
   EXPECT_EQ(del->status, 401);
+  // the scheme is case-insensitive (RFC 7235, 2.1)
+  EXPECT_EQ(submit({{"Authorization", "bearer s3cret-token-0123456789"}}).status, 201);
+  EXPECT_EQ(submit({{"Authorization", "BEARER  s3cret-token-0123456789"}}).status, 201);
+  EXPECT_EQ(submit({{"Authorization", "Bearers3cret-token-0123456789"}}).status, 401);
   // reads stay open unless auth.reads
   EXPECT_EQ(call("GET", "/v1/jobs").status, 200);
   const Reply who = call("GET", "/v1/auth");
