@@ -14,6 +14,7 @@
 #include "api/errors.h"
 #include "config/json_reader.h"
 #include "config/server_json.h"
+#include "store/job_state.h"
 
 namespace swarm::api {
 
@@ -109,6 +110,36 @@ inline std::string make_token(const std::string& kind, int64_t position,
     out += hex[c & 15];
   }
   return out;
+}
+
+// The filter of GET /v1/jobs and /v1/replays: empty, or state=NAME (AIP-160's equality on one
+// field).
+inline std::optional<store::JobState> parse_filter(const std::string& text) {
+  static const std::regex re(R"re(^\s*state\s*=\s*"?([A-Za-z]+)"?\s*$)re");
+  std::smatch m;
+  if (text.find_first_not_of(" \t") == std::string::npos) return std::nullopt;
+  if (!std::regex_match(text, m, re))
+    throw invalid_field("filter", "must be empty or state=STATE (e.g. state=RUNNING)");
+  std::string name = m[1];
+  for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  auto s = store::parse_state(name);
+  if (!s)
+    throw invalid_field("filter",
+                        "unknown state '" + std::string(m[1]) +
+                            "' (QUEUED, RUNNING, PAUSED, SUCCEEDED, FAILED or CANCELLED)");
+  return s;
+}
+
+// order_by of a list (AIP-132): "seq" (submission order, the default) or "seq desc" (newest
+// first); "create_time" is the same order.
+inline bool newest_first(const Request& req) {
+  std::string v = req.has_param("order_by") ? req.get_param_value("order_by") : "";
+  for (char& c : v) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  static const std::regex re(R"re(^\s*(?:(seq|create_time)(\s+(asc|desc))?)?\s*$)re");
+  std::smatch m;
+  if (v.size() > 64 || !std::regex_match(v, m, re))
+    throw invalid_field("order_by", "must be seq, seq desc, create_time or create_time desc");
+  return m[3] == "desc";
 }
 
 inline int64_t read_token(const Request& req, const std::string& kind, const std::string& context) {

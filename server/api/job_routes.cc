@@ -7,23 +7,6 @@
 
 namespace swarm::api {
 
-// The filter of GET /v1/jobs: empty, or state=NAME (AIP-160's equality on one field).
-std::optional<JobState> parse_filter(const std::string& text) {
-  static const std::regex re(R"re(^\s*state\s*=\s*"?([A-Za-z]+)"?\s*$)re");
-  std::smatch m;
-  if (text.find_first_not_of(" \t") == std::string::npos) return std::nullopt;
-  if (!std::regex_match(text, m, re))
-    throw invalid_field("filter", "must be empty or state=STATE (e.g. state=RUNNING)");
-  std::string name = m[1];
-  for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  auto s = store::parse_state(name);
-  if (!s)
-    throw invalid_field("filter",
-                        "unknown state '" + std::string(m[1]) +
-                            "' (QUEUED, RUNNING, PAUSED, SUCCEEDED, FAILED or CANCELLED)");
-  return s;
-}
-
 void ApiServer::Impl::jobs_routes() {
   svr.Post("/v1/jobs", wrap([this](const Request& req, Response& res) {
              json body = parse_body(req);
@@ -75,10 +58,12 @@ void ApiServer::Impl::jobs_routes() {
             const std::string filter = raw_query_value(req, "filter");
             if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
             const auto state = parse_filter(filter);
-            const std::string context = state ? store::state_name(*state) : "";
+            const bool newest = newest_first(req);
+            const std::string context =
+                (state ? store::state_name(*state) : "") + std::string(newest ? "/desc" : "");
             const int size = page_size(req, cfg.limits);
             const int64_t after = std::max<int64_t>(0, read_token(req, "jobs", context));
-            auto page = store.jobs(after, size + 1, state);
+            auto page = store.jobs(after, size + 1, state, newest);
             json list = json::array();
             for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
               list.push_back(job_resource(page[i], false));

@@ -705,14 +705,16 @@ std::optional<JobRecord> Store::job_by_request_id(const std::string& request_id)
   return read_job(q);
 }
 
-std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<JobState> state) {
+std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<JobState> state,
+                                   bool newest_first) {
   std::lock_guard<std::mutex> lock(mu_);
-  std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE seq > ?";
+  std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE seq " +
+                    (newest_first ? "< ?" : "> ?");
   if (state) sql += " AND state = ?";
-  sql += " ORDER BY seq LIMIT ?";
+  sql += newest_first ? " ORDER BY seq DESC LIMIT ?" : " ORDER BY seq LIMIT ?";
   Stmt q(db_, sql.c_str());
   int k = 1;
-  q.bind(k++, after_seq);
+  q.bind(k++, newest_first && after_seq <= 0 ? INT64_MAX : after_seq);
   if (state) q.bind(k++, std::string(state_name(*state)));
   q.bind(k++, limit);
   std::vector<JobRecord> out;
@@ -935,6 +937,38 @@ std::optional<ReplayRecord> Store::replay(const std::string& id) {
   q.bind(1, id);
   if (!q.step()) return std::nullopt;
   return read_replay(q);
+}
+
+std::vector<ReplayRecord> Store::replays(int64_t after_seq, int limit,
+                                         std::optional<JobState> state, bool newest_first) {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::string sql = std::string("SELECT ") + kReplayColumns + " FROM replays WHERE seq " +
+                    (newest_first ? "< ?" : "> ?");
+  if (state) sql += " AND state = ?";
+  sql += newest_first ? " ORDER BY seq DESC LIMIT ?" : " ORDER BY seq LIMIT ?";
+  Stmt q(db_, sql.c_str());
+  int k = 1;
+  q.bind(k++, newest_first && after_seq <= 0 ? INT64_MAX : after_seq);
+  if (state) q.bind(k++, std::string(state_name(*state)));
+  q.bind(k++, limit);
+  std::vector<ReplayRecord> out;
+  while (q.step()) {
+    try {
+      out.push_back(read_replay(q));
+    } catch (const DataLoss& e) {
+      note_damaged(e.record);
+    }
+  }
+  return out;
+}
+
+int64_t Store::count_replays(std::optional<JobState> state) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_,
+         state ? "SELECT count(*) FROM replays WHERE state = ?" : "SELECT count(*) FROM replays");
+  if (state) q.bind(1, std::string(state_name(*state)));
+  q.step();
+  return q.i64(0);
 }
 
 std::vector<ReplayRecord> Store::replays_in_state(JobState state) {

@@ -129,8 +129,10 @@ class Store {
                        const std::string& now);
   std::optional<JobRecord> job(const std::string& id);
   std::optional<JobRecord> job_by_request_id(const std::string& request_id);
-  // Jobs with seq > after_seq in submission order, at most `limit`, optionally in one state.
-  std::vector<JobRecord> jobs(int64_t after_seq, int limit, std::optional<JobState> state);
+  // Jobs with seq > after_seq in submission order, at most `limit`, optionally in one state;
+  // `newest_first`: seq < after_seq (0: from the newest), newest first.
+  std::vector<JobRecord> jobs(int64_t after_seq, int limit, std::optional<JobState> state,
+                              bool newest_first = false);
   int64_t count_jobs(std::optional<JobState> state);
   // Jobs that have not ended: queued, running or paused.
   int64_t count_unfinished_jobs();
@@ -159,6 +161,10 @@ class Store {
   ReplayRecord create_replay(const std::string& request_json, const std::string& now);
   std::optional<ReplayRecord> replay(const std::string& id);
   std::vector<ReplayRecord> replays_in_state(JobState state);
+  // As jobs(): a page of replays, in submission order or newest first.
+  std::vector<ReplayRecord> replays(int64_t after_seq, int limit, std::optional<JobState> state,
+                                    bool newest_first = false);
+  int64_t count_replays(std::optional<JobState> state);
   // A replay's end: its summary result and, per run, its map and trajectories (kept in
   // replay_runs, read one run at a time with replay_run()).
   void finish_replay(const std::string& id, JobState state, const std::string& summary_json,

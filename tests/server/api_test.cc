@@ -344,6 +344,54 @@ TEST_F(ApiTest, ReplaysCanBeCancelledAndDeleted) {
   expect_error(call("POST", "/v1/replays/replay-999999:cancel", "{}"), 404, "NOT_FOUND");
 }
 
+// A lost replay id can be found again: the replays are listed, paged, filtered by state and in
+// either order (and the jobs in either order too).
+TEST_F(ApiTest, ReplaysAreListedPagedFilteredAndNewestFirst) {
+  start(false);
+  const std::string small = R"({"controller": "random", "arenas": ["empty"], "seeds": [1],
+                                "steps": 10, "trajectories": false})";
+  std::vector<std::string> ids;
+  for (int k = 0; k < 3; ++k) ids.push_back(call("POST", "/v1/replays", small).body["id"]);
+  ASSERT_TRUE(eventually(
+      [&] { return call("GET", "/v1/replays/" + ids[2]).body["state"] == "SUCCEEDED"; }));
+  ASSERT_EQ(call("POST", "/v1/replays/" + ids[1] + ":cancel", "{}").status, 409);  // it ended
+  Reply all = call("GET", "/v1/replays?page_size=2");
+  ASSERT_EQ(all.status, 200) << all.text;
+  EXPECT_EQ(all.body["total_size"], 3);
+  ASSERT_EQ(all.body["replays"].size(), 2u);
+  EXPECT_EQ(all.body["replays"][0]["id"], ids[0]);
+  EXPECT_FALSE(all.body["replays"][0].contains("result"));  // (GET one for it)
+  const std::string token = all.body["next_page_token"];
+  Reply rest = call("GET", "/v1/replays?page_size=2&page_token=" + token);
+  ASSERT_EQ(rest.body["replays"].size(), 1u) << rest.text;
+  EXPECT_EQ(rest.body["replays"][0]["id"], ids[2]);
+  EXPECT_FALSE(rest.body.contains("next_page_token"));
+  Reply newest = call("GET", "/v1/replays?order_by=seq%20desc&page_size=2");
+  ASSERT_EQ(newest.body["replays"].size(), 2u) << newest.text;
+  EXPECT_EQ(newest.body["replays"][0]["id"], ids[2]);
+  EXPECT_EQ(newest.body["replays"][1]["id"], ids[1]);
+  rest = call("GET", "/v1/replays?order_by=seq%20desc&page_size=2&page_token=" +
+                         newest.body["next_page_token"].get<std::string>());
+  ASSERT_EQ(rest.body["replays"].size(), 1u) << rest.text;
+  EXPECT_EQ(rest.body["replays"][0]["id"], ids[0]);
+  // a token of one order is not one of the other
+  expect_error(
+      call("GET", "/v1/replays?page_token=" + newest.body["next_page_token"].get<std::string>()),
+      400, "INVALID_ARGUMENT");
+  EXPECT_EQ(call("GET", "/v1/replays?filter=state=SUCCEEDED").body["total_size"], 3);
+  EXPECT_EQ(call("GET", "/v1/replays?filter=state=RUNNING").body["replays"].size(), 0u);
+  const Reply bad = call("GET", "/v1/replays?order_by=speed");
+  expect_error(bad, 400, "INVALID_ARGUMENT");
+  EXPECT_EQ(bad.body["error"]["details"][0]["field"], "order_by");
+  // jobs too
+  const std::string j1 = call("POST", "/v1/jobs", quick_spec(1)).body["id"];
+  const std::string j2 = call("POST", "/v1/jobs", quick_spec(1)).body["id"];
+  const Reply jobs = call("GET", "/v1/jobs?order_by=create_time%20desc");
+  ASSERT_EQ(jobs.body["jobs"].size(), 2u) << jobs.text;
+  EXPECT_EQ(jobs.body["jobs"][0]["id"], j2);
+  EXPECT_EQ(jobs.body["jobs"][1]["id"], j1);
+}
+
 TEST_F(ApiTest, OtherPagesCannotActAndRebindingIsRefused) {
   start(false);
   const std::string spec = quick_spec(2);
