@@ -9,10 +9,15 @@ namespace swarm {
 
 Problems validate(const GaParams& p) {
   Problems out;
-  if (p.population < 2 || p.population > kMaxPopulation)
-    out.push_back({"population", "must be in [2, " + std::to_string(kMaxPopulation) + "]"});
-  if (p.elite < 0 || p.elite >= p.population)
-    out.push_back({"elite", "must be in [0, population - 1]"});
+  const bool population_ok = p.population >= 2 && p.population <= kMaxPopulation;
+  if (!population_ok)
+    out.push_back({"population", "must be in [2, " + std::to_string(kMaxPopulation) + "], got " +
+                                     std::to_string(p.population)});
+  // (checked against a valid population only: a bad one is one problem, not two)
+  if (p.elite < 0 || (population_ok && p.elite >= p.population))
+    out.push_back({"elite", "must be in [0, population - 1] = [0, " +
+                                std::to_string(std::max(0, p.population - 1)) + "], got " +
+                                std::to_string(p.elite)});
   if (!std::isfinite(p.mutation_rate) || p.mutation_rate < 0.0 || p.mutation_rate > 1.0)
     out.push_back({"mutation_rate", "must be in [0, 1]"});
   if (!std::isfinite(p.crossover_rate) || p.crossover_rate < 0.0 || p.crossover_rate > 1.0)

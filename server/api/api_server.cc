@@ -11,6 +11,7 @@
 #include "config/arena_json.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
+#include "config/json_reader.h"
 
 namespace swarm::api {
 
@@ -89,13 +90,12 @@ void ApiServer::Impl::routes() {
     http.record(res.status, s, res.get_header_value("Content-Type") == "text/event-stream");
   });
   // no route, or httplib refused the request itself (413, 400): a JSON error all the same
-  svr.set_error_handler([](const Request& req, Response& res) {
+  svr.set_error_handler([this](const Request& req, Response& res) {
     if (!res.body.empty()) return;
     std::string msg;
     switch (res.status) {
       case 404:
-        msg = "no such resource: " + req.method + " " + req.path;
-        break;
+        return send_no_route(req, res);
       case 413:
         msg = "request body larger than the server's limit";
         break;
@@ -133,7 +133,7 @@ void ApiServer::Impl::routes() {
     send_error(res, {500, "internal error", {}});
   });
 
-  svr.Get("/healthz", [this](const Request&, Response& res) {
+  get("/healthz", [this](const Request&, Response& res) {
     // degraded while the store's writes fail (a full disk or quota, an I/O error): jobs wait
     // for it, and submissions get 507/503
     const store::WriteHealth h = store.write_health();
@@ -149,14 +149,14 @@ void ApiServer::Impl::routes() {
     send_json(res, 200, body);
   });
   // what a client must present (the dashboard asks for the token when it is needed)
-  svr.Get("/v1/auth", [this](const Request& req, Response& res) {
+  get("/v1/auth", [this](const Request& req, Response& res) {
     const std::string given = presented_token(req);
     send_json(res, 200,
               {{"token_required",
                 {{"writes", !auth.token.empty()}, {"reads", !auth.token.empty() && auth.reads}}},
                {"authenticated", !given.empty() && token_matches(given, auth.token)}});
   });
-  svr.Get("/metrics", [this](const Request&, Response& res) {
+  get("/metrics", [this](const Request&, Response& res) {
     res.set_content(metrics_text(), "text/plain; version=0.0.4");
   });
   image_routes();  // before the JSON routes: "/v1/arenas/x.png" is not an arena named "x.png"
@@ -170,11 +170,38 @@ void ApiServer::Impl::routes() {
   // last: every other GET is the dashboard's (static_files.h says what is served)
   svr.Get(R"(/.*)", [this](const Request& req, Response& res) {
     auto file = web.find(req.path);
-    if (!file) return send_error(res, not_found("no such resource: " + req.path));
+    if (!file) return send_no_route(req, res);
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Content-Type-Options", "nosniff");
     res.set_content(std::move(file->body), file->content_type);
   });
+}
+
+void ApiServer::Impl::send_no_route(const Request& req, Response& res) {
+  const std::string allowed = allowed_methods(req.path);
+  if (!allowed.empty()) {
+    res.set_header("Allow", allowed);
+    return send_error(res, {405,
+                            req.method + " is not allowed on " + jobs::log_text(req.path) +
+                                " (it takes " + allowed + ")",
+                            {}});
+  }
+  // the nearest collection, for a typo in it ("/v1/jbos/..." -> "/v1/jobs")
+  std::vector<std::string> collections;
+  for (const Route& r : api_routes) {
+    const size_t end = r.pattern.find_first_of("/:(", 4);
+    const std::string c = r.pattern.substr(0, end);
+    if (std::find(collections.begin(), collections.end(), c) == collections.end())
+      collections.push_back(c);
+  }
+  const size_t end = req.path.find_first_of("/:", 4);
+  const std::string near = config::closest_name(req.path.substr(0, end), collections);
+  send_error(res, {404,
+                   "no resource at " + jobs::log_text(req.path) +
+                       (near.empty() ? "" : "; did you mean " + near + "?") +
+                       " (the API is listed in README.md and at GET /v1/presets, /v1/jobs, "
+                       "/v1/replays, /v1/arenas, /v1/genomes)",
+                   {}});
 }
 
 std::string ApiServer::Impl::metrics_text() {
@@ -289,48 +316,48 @@ json genome_summary_json(const std::string& name, const config::GenomeFile& g) {
 }  // namespace
 
 void ApiServer::Impl::catalogue_routes() {
-  svr.Get("/v1/arenas", wrap([](const Request&, Response& res) {
-            json list = json::array();
-            for (const auto& name : config::builtin_arena_names()) {
-              auto a = config::load_arena(name);
-              if (a.ok()) list.push_back(config::arena_to_json(a.value));
-            }
-            send_json(res, 200, {{"arenas", list}});
-          }));
-  svr.Get("/v1/arenas/([A-Za-z0-9_-]{1,64})", wrap([](const Request& req, Response& res) {
-            const std::string name = req.matches[1];
-            auto a = config::load_builtin_arena(name);  // (a name only: never a file)
-            if (a.ok()) return send_json(res, 200, config::arena_to_json(a.value));
-            throw not_found("arena " + name);
-          }));
-  svr.Get("/v1/presets", wrap([](const Request&, Response& res) {
-            json list = json::array();
-            for (const auto& f : config::builtin_job_files()) {
-              json doc = json::parse(f.text);
-              auto resolved = config::parse_job(f.text);
-              list.push_back(
-                  {{"name", f.name},
-                   {"description", doc.value("description", "")},
-                   {"document", doc},
-                   {"spec", resolved.ok() ? config::job_to_json(resolved.value) : json(nullptr)}});
-            }
-            send_json(res, 200, {{"presets", list}});
-          }));
+  get("/v1/arenas", wrap([](const Request&, Response& res) {
+        json list = json::array();
+        for (const auto& name : config::builtin_arena_names()) {
+          auto a = config::load_arena(name);
+          if (a.ok()) list.push_back(config::arena_to_json(a.value));
+        }
+        send_json(res, 200, {{"arenas", list}});
+      }));
+  get("/v1/arenas/([A-Za-z0-9_-]{1,64})", wrap([](const Request& req, Response& res) {
+        const std::string name = req.matches[1];
+        auto a = config::load_builtin_arena(name);  // (a name only: never a file)
+        if (a.ok()) return send_json(res, 200, config::arena_to_json(a.value));
+        throw not_found("arena " + name);
+      }));
+  get("/v1/presets", wrap([](const Request&, Response& res) {
+        json list = json::array();
+        for (const auto& f : config::builtin_job_files()) {
+          json doc = json::parse(f.text);
+          auto resolved = config::parse_job(f.text);
+          list.push_back(
+              {{"name", f.name},
+               {"description", doc.value("description", "")},
+               {"document", doc},
+               {"spec", resolved.ok() ? config::job_to_json(resolved.value) : json(nullptr)}});
+        }
+        send_json(res, 200, {{"presets", list}});
+      }));
   // the genomes shipped in configs/genomes: a summary each, then the documents by name
-  svr.Get("/v1/genomes", wrap([](const Request&, Response& res) {
-            json list = json::array();
-            for (const auto& name : config::builtin_genome_names()) {
-              auto g = config::load_builtin_genome(name);
-              if (g.ok()) list.push_back(genome_summary_json(name, g.value));
-            }
-            send_json(res, 200, {{"genomes", list}});
-          }));
-  svr.Get("/v1/genomes/([A-Za-z0-9_-]{1,64})", wrap([](const Request& req, Response& res) {
-            const std::string name = req.matches[1];
-            auto g = config::load_builtin_genome(name);
-            if (g.ok()) return send_json(res, 200, config::genome_to_json(g.value));
-            throw not_found("genome " + name);
-          }));
+  get("/v1/genomes", wrap([](const Request&, Response& res) {
+        json list = json::array();
+        for (const auto& name : config::builtin_genome_names()) {
+          auto g = config::load_builtin_genome(name);
+          if (g.ok()) list.push_back(genome_summary_json(name, g.value));
+        }
+        send_json(res, 200, {{"genomes", list}});
+      }));
+  get("/v1/genomes/([A-Za-z0-9_-]{1,64})", wrap([](const Request& req, Response& res) {
+        const std::string name = req.matches[1];
+        auto g = config::load_builtin_genome(name);
+        if (g.ok()) return send_json(res, 200, config::genome_to_json(g.value));
+        throw not_found("genome " + name);
+      }));
 }
 
 }  // namespace swarm::api

@@ -84,8 +84,7 @@ void ApiServer::Impl::close_stream(const std::string& client) {
 }
 
 void ApiServer::Impl::events_route() {
-  svr.Get(
-      std::string("/v1/jobs/") + kId + "/events", wrap([this](const Request& req, Response& res) {
+  get(std::string("/v1/jobs/") + kId + "/events", wrap([this](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
         int from = 0;
         if (req.has_header("Last-Event-ID")) {
@@ -146,8 +145,7 @@ void ApiServer::Impl::events_route() {
 // The other event streams: every job (the dashboard's list) and one replay. Both re-read the
 // store when the hub says something changed, like the job stream.
 void ApiServer::Impl::more_event_routes() {
-  svr.Get(
-      "/v1/events", wrap([this](const Request& req, Response& res) {
+  get("/v1/events", wrap([this](const Request& req, Response& res) {
         const int size = page_size(req, cfg.limits);
         open_stream(req, res);
         res.set_chunked_content_provider(
@@ -184,39 +182,39 @@ void ApiServer::Impl::more_event_routes() {
             },
             [this, client = req.remote_addr](bool) { close_stream(client); });
       }));
-  svr.Get(std::string("/v1/replays/") + kId + "/events",
-          wrap([this](const Request& req, Response& res) {
-            const std::string id = req.matches[1];
-            if (!store.replay(id)) throw not_found("replay " + id);
-            open_stream(req, res);
-            res.set_chunked_content_provider(
-                "text/event-stream",
-                [this, id, last = std::string()](size_t, httplib::DataSink& sink) mutable {
-                  SseWriter out(sink);
-                  auto send = [&](const std::string& t) { return out.send(t); };
-                  if (!send("retry: 2000\n\n")) return false;
-                  while (!hub.is_shutdown()) {
-                    const uint64_t seen = hub.version(id);
-                    auto r = store.replay(id);
-                    if (!r) break;
-                    const std::string state = store::state_name(r->state);
-                    if (state != last) {
-                      if (!send("event: state\ndata: " + replay_json(*r, false).dump() + "\n\n"))
-                        return false;
-                      last = state;
-                    }
-                    if (store::is_terminal(r->state)) {
-                      send("event: end\ndata: {}\n\n");
-                      break;
-                    }
-                    if (!wait_for_change(hub, id, seen, sink)) return false;
-                    if (!hub.is_shutdown() && !out.heartbeat()) return false;
-                  }
-                  sink.done();
-                  return true;
-                },
-                [this, client = req.remote_addr](bool) { close_stream(client); });
-          }));
+  get(std::string("/v1/replays/") + kId + "/events",
+      wrap([this](const Request& req, Response& res) {
+        const std::string id = req.matches[1];
+        if (!store.replay(id)) throw not_found("replay " + id);
+        open_stream(req, res);
+        res.set_chunked_content_provider(
+            "text/event-stream",
+            [this, id, last = std::string()](size_t, httplib::DataSink& sink) mutable {
+              SseWriter out(sink);
+              auto send = [&](const std::string& t) { return out.send(t); };
+              if (!send("retry: 2000\n\n")) return false;
+              while (!hub.is_shutdown()) {
+                const uint64_t seen = hub.version(id);
+                auto r = store.replay(id);
+                if (!r) break;
+                const std::string state = store::state_name(r->state);
+                if (state != last) {
+                  if (!send("event: state\ndata: " + replay_json(*r, false).dump() + "\n\n"))
+                    return false;
+                  last = state;
+                }
+                if (store::is_terminal(r->state)) {
+                  send("event: end\ndata: {}\n\n");
+                  break;
+                }
+                if (!wait_for_change(hub, id, seen, sink)) return false;
+                if (!hub.is_shutdown() && !out.heartbeat()) return false;
+              }
+              sink.done();
+              return true;
+            },
+            [this, client = req.remote_addr](bool) { close_stream(client); });
+      }));
 }
 
 }  // namespace swarm::api

@@ -39,56 +39,53 @@ void ApiServer::Impl::image_routes() {
     throw invalid_field(name, "must be 0, 1, true or false");
   };
   const std::string job = std::string("/v1/jobs/") + kId;
-  svr.Get(job + "/map.png", wrap([this, max_px, flag](const Request& req, Response& res) {
-            const store::JobRecord j = job_or_404(req.matches[1]);
-            const store::GenerationRecord g = generation_of(req, j);
-            render::MapImageOptions o;
-            o.long_side_px =
-                static_cast<int>(query_int(req, "size", 512, render::kMinImagePx, max_px));
-            o.overlay = flag(req, "overlay", true);
-            const std::string key = "jobmap/" + j.id + "/" + std::to_string(g.generation) + "/" +
-                                    std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
-            const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
-            const config::GenomeFile file = stored_genome(g);
-            // the arena this trial ran in (a job may train on many)
-            const ArenaSpec arena = trial_arena_spec(file.job, t->generation, t->trial);
-            const double radius_m = file.job.sim.epuck.body_radius_m;
-            send_png(req, res, key, req.has_param("generation"),
-                     [t, arena, radius_m, o](render::GlRenderer& gl) {
-                       render::MapScene scene = render::map_scene(t->grid);
-                       scene.arena = arena;
-                       scene.has_arena = true;
-                       scene.robot_radius_m = radius_m;
-                       render::set_paths(scene, t->paths);
-                       return gl.map(scene, o);
-                     });
-          }));
-  svr.Get(job + "/fitness.png", wrap([this, max_px](const Request& req, Response& res) {
-            const store::JobRecord j = job_or_404(req.matches[1]);
-            render::PlotOptions o;
-            o.width_px = static_cast<int>(query_int(req, "width", 800, 64, max_px));
-            o.height_px = static_cast<int>(query_int(req, "height", 450, 64, max_px));
-            std::vector<render::PlotSeries> series = {{"best", {31, 119, 180}, {}},
-                                                      {"mean", {44, 160, 44}, {}},
-                                                      {"worst", {214, 39, 40}, {}}};
-            for (int from = 0;;) {
-              auto page = store.generations(j.id, from, 1000);
-              if (page.empty()) break;
-              for (const auto& g : page) {
-                series[0].y.push_back(g.best);
-                series[1].y.push_back(g.mean);
-                series[2].y.push_back(g.worst);
-              }
-              from = page.back().generation + 1;
-            }
-            const std::string key = "fitness/" + j.id + "/" + std::to_string(series[0].y.size()) +
-                                    "/" + std::to_string(o.width_px) + "x" +
-                                    std::to_string(o.height_px);
-            send_png(req, res, key, store::is_terminal(j.state),
-                     [series, o](render::GlRenderer& gl) { return gl.fitness_plot(series, o); });
-          }));
-  svr.Get(
-      std::string("/v1/replays/") + kId + "/map.png",
+  get(job + "/map.png", wrap([this, max_px, flag](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const store::GenerationRecord g = generation_of(req, j);
+        render::MapImageOptions o;
+        o.long_side_px = static_cast<int>(query_int(req, "size", 512, render::kMinImagePx, max_px));
+        o.overlay = flag(req, "overlay", true);
+        const std::string key = "jobmap/" + j.id + "/" + std::to_string(g.generation) + "/" +
+                                std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
+        const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
+        const config::GenomeFile file = stored_genome(g);
+        // the arena this trial ran in (a job may train on many)
+        const ArenaSpec arena = trial_arena_spec(file.job, t->generation, t->trial);
+        const double radius_m = file.job.sim.epuck.body_radius_m;
+        send_png(req, res, key, req.has_param("generation"),
+                 [t, arena, radius_m, o](render::GlRenderer& gl) {
+                   render::MapScene scene = render::map_scene(t->grid);
+                   scene.arena = arena;
+                   scene.has_arena = true;
+                   scene.robot_radius_m = radius_m;
+                   render::set_paths(scene, t->paths);
+                   return gl.map(scene, o);
+                 });
+      }));
+  get(job + "/fitness.png", wrap([this, max_px](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        render::PlotOptions o;
+        o.width_px = static_cast<int>(query_int(req, "width", 800, 64, max_px));
+        o.height_px = static_cast<int>(query_int(req, "height", 450, 64, max_px));
+        std::vector<render::PlotSeries> series = {{"best", {31, 119, 180}, {}},
+                                                  {"mean", {44, 160, 44}, {}},
+                                                  {"worst", {214, 39, 40}, {}}};
+        for (int from = 0;;) {
+          auto page = store.generations(j.id, from, 1000);
+          if (page.empty()) break;
+          for (const auto& g : page) {
+            series[0].y.push_back(g.best);
+            series[1].y.push_back(g.mean);
+            series[2].y.push_back(g.worst);
+          }
+          from = page.back().generation + 1;
+        }
+        const std::string key = "fitness/" + j.id + "/" + std::to_string(series[0].y.size()) + "/" +
+                                std::to_string(o.width_px) + "x" + std::to_string(o.height_px);
+        send_png(req, res, key, store::is_terminal(j.state),
+                 [series, o](render::GlRenderer& gl) { return gl.fitness_plot(series, o); });
+      }));
+  get(std::string("/v1/replays/") + kId + "/map.png",
       wrap([this, max_px, flag](const Request& req, Response& res) {
         const std::string id = req.matches[1];
         const SucceededReplay rs = succeeded_replay(id, "maps");
@@ -133,36 +130,36 @@ void ApiServer::Impl::image_routes() {
         const render::MapScene s = std::move(scene);
         send_png(req, res, key, true, [s, o](render::GlRenderer& gl) { return gl.map(s, o); });
       }));
-  svr.Get("/v1/arenas/([A-Za-z0-9_-]{1,64})\\.png",
-          wrap([this, max_px](const Request& req, Response& res) {
-            const std::string name = req.matches[1];
-            auto arena = config::load_builtin_arena(name);
-            if (!arena.ok()) throw not_found("arena " + name);
-            render::ArenaScene scene;
-            scene.arena = arena.value;
-            render::ArenaImageOptions o;
-            o.width_px = static_cast<int>(
-                query_int(req, "width", 800, render::kMinImagePx, std::min(max_px, 2048)));
-            o.height_px = static_cast<int>(
-                query_int(req, "height", 600, render::kMinImagePx, std::min(max_px, 2048)));
-            const int64_t robots = query_int(req, "robots", 4, 0, 100);
-            const int64_t seed = query_int(req, "seed", 1, 0, INT64_MAX);
-            if (robots > 0) {
-              // where a trial with this seed would start them
-              // (the start poses alone, from the same placement stream a trial uses; no simulation)
-              const EpuckParams epuck;
-              auto placed = place_robots(
-                  scene.arena, static_cast<int>(robots), epuck.body_radius_m,
-                  derive_seed(static_cast<uint64_t>(seed), {stream_id(Stream::kPlacement)}));
-              if (!placed.ok()) throw invalid_field("robots", placed.problems.front().message);
-              scene.robots = placed.value;
-            }
-            const std::string key = "arena/" + name + "/" + std::to_string(o.width_px) + "x" +
-                                    std::to_string(o.height_px) + "/" + std::to_string(robots) +
-                                    "/" + std::to_string(seed);
-            send_png(req, res, key, true,
-                     [scene, o](render::GlRenderer& gl) { return gl.arena(scene, o); });
-          }));
+  get("/v1/arenas/([A-Za-z0-9_-]{1,64})\\.png",
+      wrap([this, max_px](const Request& req, Response& res) {
+        const std::string name = req.matches[1];
+        auto arena = config::load_builtin_arena(name);
+        if (!arena.ok()) throw not_found("arena " + name);
+        render::ArenaScene scene;
+        scene.arena = arena.value;
+        render::ArenaImageOptions o;
+        o.width_px = static_cast<int>(
+            query_int(req, "width", 800, render::kMinImagePx, std::min(max_px, 2048)));
+        o.height_px = static_cast<int>(
+            query_int(req, "height", 600, render::kMinImagePx, std::min(max_px, 2048)));
+        const int64_t robots = query_int(req, "robots", 4, 0, 100);
+        const int64_t seed = query_int(req, "seed", 1, 0, INT64_MAX);
+        if (robots > 0) {
+          // where a trial with this seed would start them
+          // (the start poses alone, from the same placement stream a trial uses; no simulation)
+          const EpuckParams epuck;
+          auto placed = place_robots(
+              scene.arena, static_cast<int>(robots), epuck.body_radius_m,
+              derive_seed(static_cast<uint64_t>(seed), {stream_id(Stream::kPlacement)}));
+          if (!placed.ok()) throw invalid_field("robots", placed.problems.front().message);
+          scene.robots = placed.value;
+        }
+        const std::string key = "arena/" + name + "/" + std::to_string(o.width_px) + "x" +
+                                std::to_string(o.height_px) + "/" + std::to_string(robots) + "/" +
+                                std::to_string(seed);
+        send_png(req, res, key, true,
+                 [scene, o](render::GlRenderer& gl) { return gl.arena(scene, o); });
+      }));
 }
 
 }  // namespace swarm::api

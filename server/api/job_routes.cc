@@ -8,98 +8,98 @@
 namespace swarm::api {
 
 void ApiServer::Impl::jobs_routes() {
-  svr.Post("/v1/jobs", wrap([this](const Request& req, Response& res) {
-             json body = parse_body(req);
-             std::string request_id;
-             if (body.contains("request_id")) {
-               const json& r = body["request_id"];
-               static const std::regex ok("^[A-Za-z0-9._:-]+$");
-               if (!r.is_string() || r.get<std::string>().empty() ||
-                   r.get<std::string>().size() > kMaxRequestIdBytes ||
-                   !std::regex_match(r.get<std::string>(), ok))
-                 throw invalid_field("request_id",
-                                     "must be a string of 1 to 128 letters, digits or ._:-");
-               request_id = r.get<std::string>();
-               body.erase("request_id");
-             }
-             auto job = config::job_from_json(body, false);
-             if (!job.ok()) throw invalid_problems("job spec", job.problems);
-             const std::string spec = config::job_to_json(job.value).dump();
-             store::JobRecord rec;
-             bool created = false;
-             const auto r = jobs.submit(job.value, spec, request_id, rec, created);
-             if (r == jobs::ActionResult::kQueueFull)
-               throw ApiError{429,
-                              "too many jobs that have not ended (queued, running or paused; "
-                              "limits.max_queued_jobs): let some finish, or cancel or delete "
-                              "some, then retry",
-                              {}};
-             if (!created && rec.spec_json != spec)
-               throw Conflict{"request_id " + request_id + " was already used for job " + rec.id +
-                                  " with a different spec",
-                              true};
-             res.set_header("Location", "/v1/jobs/" + rec.id);
-             send_json(res, 201, job_resource(rec));
-           }));
+  post("/v1/jobs", wrap([this](const Request& req, Response& res) {
+         json body = parse_body(req);
+         std::string request_id;
+         if (body.contains("request_id")) {
+           const json& r = body["request_id"];
+           static const std::regex ok("^[A-Za-z0-9._:-]+$");
+           if (!r.is_string() || r.get<std::string>().empty() ||
+               r.get<std::string>().size() > kMaxRequestIdBytes ||
+               !std::regex_match(r.get<std::string>(), ok))
+             throw invalid_field("request_id",
+                                 "must be a string of 1 to 128 letters, digits or ._:-");
+           request_id = r.get<std::string>();
+           body.erase("request_id");
+         }
+         auto job = config::job_from_json(body, false);
+         if (!job.ok()) throw invalid_problems("job spec", job.problems);
+         const std::string spec = config::job_to_json(job.value).dump();
+         store::JobRecord rec;
+         bool created = false;
+         const auto r = jobs.submit(job.value, spec, request_id, rec, created);
+         if (r == jobs::ActionResult::kQueueFull)
+           throw ApiError{429,
+                          "too many jobs that have not ended (queued, running or paused; "
+                          "limits.max_queued_jobs): let some finish, or cancel or delete "
+                          "some, then retry",
+                          {}};
+         if (!created && rec.spec_json != spec)
+           throw Conflict{"request_id " + request_id + " was already used for job " + rec.id +
+                              " with a different spec",
+                          true};
+         res.set_header("Location", "/v1/jobs/" + rec.id);
+         send_json(res, 201, job_resource(rec));
+       }));
   // a dry run for forms: 200 with the verdict and every problem, so that a browser can show them
   // without a failed request; nothing is created
-  svr.Post("/v1/jobs:validate", wrap([](const Request& req, Response& res) {
-             json body = parse_body(req);
-             body.erase("request_id");
-             auto job = config::job_from_json(body, false);
-             json problems = json::array();
-             for (const Problem& p : job.problems)
-               problems.push_back({{"field", p.path}, {"description", p.message}});
-             json out = {{"valid", job.ok()}, {"problems", problems}};
-             if (job.ok()) out["spec"] = config::job_to_json(job.value);
-             send_json(res, 200, out);
-           }));
-  svr.Get("/v1/jobs", wrap([this](const Request& req, Response& res) {
-            const std::string filter = raw_query_value(req, "filter");
-            if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
-            const auto state = parse_filter(filter);
-            const bool newest = newest_first(req);
-            const std::string context =
-                (state ? store::state_name(*state) : "") + std::string(newest ? "/desc" : "");
-            const int size = page_size(req, cfg.limits);
-            const int64_t after = std::max<int64_t>(0, read_token(req, "jobs", context));
-            auto page = store.jobs(after, size + 1, state, newest);
-            json list = json::array();
-            for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
-              list.push_back(job_resource(page[i], false));
-            json out = {{"jobs", list}, {"total_size", store.count_jobs(state)}};
-            // left out of the list: they failed their checksum (GET one for its DATA_LOSS)
-            const std::vector<std::string> damaged = store.damaged_records();
-            if (!damaged.empty()) out["damaged_records"] = damaged;
-            if (static_cast<int>(page.size()) > size)
-              out["next_page_token"] = make_token("jobs", page[size - 1].seq, context);
-            send_json(res, 200, out);
-          }));
-  svr.Get(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {
-            send_json(res, 200, job_resource(job_or_404(req.matches[1])));
-          }));
-  svr.Delete(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {
-               const std::string id = req.matches[1];
-               const auto r = jobs.remove(id);
-               if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
-               if (r == jobs::ActionResult::kIllegal)
-                 throw Conflict{"job " + id + " is RUNNING: cancel or pause it first"};
-               send_json(res, 200, json::object());
-             }));
-  svr.Post(std::string("/v1/jobs/") + kId + ":(cancel|pause|resume)",
-           wrap([this](const Request& req, Response& res) {
-             const std::string id = req.matches[1], verb = req.matches[2];
-             const store::JobAction action = verb == "cancel"  ? store::JobAction::kCancel
-                                             : verb == "pause" ? store::JobAction::kPause
-                                                               : store::JobAction::kResume;
-             store::JobRecord rec;
-             const auto r = jobs.act(id, action, rec);
-             if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
-             if (r == jobs::ActionResult::kIllegal)
-               throw Conflict{"cannot " + verb + " job " + id + " in state " +
-                              store::state_name(rec.state)};
-             send_json(res, 200, job_resource(rec));
-           }));
+  post("/v1/jobs:validate", wrap([](const Request& req, Response& res) {
+         json body = parse_body(req);
+         body.erase("request_id");
+         auto job = config::job_from_json(body, false);
+         json problems = json::array();
+         for (const Problem& p : job.problems)
+           problems.push_back({{"field", p.path}, {"description", p.message}});
+         json out = {{"valid", job.ok()}, {"problems", problems}};
+         if (job.ok()) out["spec"] = config::job_to_json(job.value);
+         send_json(res, 200, out);
+       }));
+  get("/v1/jobs", wrap([this](const Request& req, Response& res) {
+        const std::string filter = raw_query_value(req, "filter");
+        if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
+        const auto state = parse_filter(filter);
+        const bool newest = newest_first(req);
+        const std::string context =
+            (state ? store::state_name(*state) : "") + std::string(newest ? "/desc" : "");
+        const int size = page_size(req, cfg.limits);
+        const int64_t after = std::max<int64_t>(0, read_token(req, "jobs", context));
+        auto page = store.jobs(after, size + 1, state, newest);
+        json list = json::array();
+        for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
+          list.push_back(job_resource(page[i], false));
+        json out = {{"jobs", list}, {"total_size", store.count_jobs(state)}};
+        // left out of the list: they failed their checksum (GET one for its DATA_LOSS)
+        const std::vector<std::string> damaged = store.damaged_records();
+        if (!damaged.empty()) out["damaged_records"] = damaged;
+        if (static_cast<int>(page.size()) > size)
+          out["next_page_token"] = make_token("jobs", page[size - 1].seq, context);
+        send_json(res, 200, out);
+      }));
+  get(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {
+        send_json(res, 200, job_resource(job_or_404(req.matches[1])));
+      }));
+  del(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {
+        const std::string id = req.matches[1];
+        const auto r = jobs.remove(id);
+        if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
+        if (r == jobs::ActionResult::kIllegal)
+          throw Conflict{"job " + id + " is RUNNING: cancel or pause it first"};
+        send_json(res, 200, json::object());
+      }));
+  post(std::string("/v1/jobs/") + kId + ":(cancel|pause|resume)",
+       wrap([this](const Request& req, Response& res) {
+         const std::string id = req.matches[1], verb = req.matches[2];
+         const store::JobAction action = verb == "cancel"  ? store::JobAction::kCancel
+                                         : verb == "pause" ? store::JobAction::kPause
+                                                           : store::JobAction::kResume;
+         store::JobRecord rec;
+         const auto r = jobs.act(id, action, rec);
+         if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
+         if (r == jobs::ActionResult::kIllegal)
+           throw Conflict{"cannot " + verb + " job " + id + " in state " +
+                          store::state_name(rec.state)};
+         send_json(res, 200, job_resource(rec));
+       }));
 }
 
 void ApiServer::Impl::stream_map(Response& res, std::shared_ptr<const std::vector<int8_t>> cells,
@@ -118,19 +118,19 @@ void ApiServer::Impl::stream_map(Response& res, std::shared_ptr<const std::vecto
 
 void ApiServer::Impl::job_result_routes() {
   const std::string job = std::string("/v1/jobs/") + kId;
-  svr.Get(job + "/generations", wrap([this](const Request& req, Response& res) {
-            const store::JobRecord j = job_or_404(req.matches[1]);
-            const int size = page_size(req, cfg.limits);
-            const int64_t from = std::max<int64_t>(0, read_token(req, "generations", j.id));
-            auto page = store.generations(j.id, static_cast<int>(from), size + 1);
-            json list = json::array();
-            for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
-              list.push_back(generation_json(page[i]));
-            json out = {{"generations", list}, {"total_size", j.generations_done}};
-            if (static_cast<int>(page.size()) > size)
-              out["next_page_token"] = make_token("generations", page[size].generation, j.id);
-            send_json(res, 200, out);
-          }));
+  get(job + "/generations", wrap([this](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const int size = page_size(req, cfg.limits);
+        const int64_t from = std::max<int64_t>(0, read_token(req, "generations", j.id));
+        auto page = store.generations(j.id, static_cast<int>(from), size + 1);
+        json list = json::array();
+        for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
+          list.push_back(generation_json(page[i]));
+        json out = {{"generations", list}, {"total_size", j.generations_done}};
+        if (static_cast<int>(page.size()) > size)
+          out["next_page_token"] = make_token("generations", page[size].generation, j.id);
+        send_json(res, 200, out);
+      }));
   auto send_genome = [](Response& res, const std::string& id, const store::GenerationRecord& g,
                         const std::string& label) {
     res.set_header("Content-Disposition",
@@ -138,51 +138,49 @@ void ApiServer::Impl::job_result_routes() {
     res.status = 200;
     res.set_content(g.best_genome_json, kJson);
   };
-  svr.Get(job + "/genomes/best", wrap([this, send_genome](const Request& req, Response& res) {
-            const store::JobRecord j = job_or_404(req.matches[1]);
-            auto g = store.best_generation(j.id);
-            if (!g) throw not_found("job " + j.id + " has no generation yet; its best genome");
-            send_genome(res, j.id, *g, "best");
-          }));
-  svr.Get(job + "/genomes/([^/]{1,32})",
-          wrap([this, send_genome](const Request& req, Response& res) {
-            const store::JobRecord j = job_or_404(req.matches[1]);
-            const std::string text = req.matches[2];
-            int64_t g = 0;
-            const auto r = std::from_chars(text.data(), text.data() + text.size(), g);
-            if (r.ec != std::errc() || r.ptr != text.data() + text.size() || g < 0)
-              throw invalid_field("generation", "must be \"best\" or a generation number >= 0");
-            auto rec =
-                g < j.generations_done ? store.generation(j.id, static_cast<int>(g)) : std::nullopt;
-            if (!rec) throw not_found("generation " + text + " of job " + j.id);
-            send_genome(res, j.id, *rec, "gen" + text);
-          }));
-  svr.Get(job + "/map", wrap([this](const Request& req, Response& res) {
-            const store::JobRecord j = job_or_404(req.matches[1]);
-            const store::GenerationRecord g = generation_of(req, j);
-            const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
-            // (the cells made once per generation: ros_map() holds 5 bytes a cell meanwhile)
-            auto cells = ros_maps.get(j.id + "/" + std::to_string(g.generation), [&] {
-              return std::make_shared<const std::vector<int8_t>>(ros_map(t->grid));
-            });
-            stream_map(
-                res, std::move(cells), t->grid.width, t->grid.height, t->grid.resolution_m,
-                t->grid.origin_x_m, t->grid.origin_y_m,
-                {{"job", j.id}, {"generation", g.generation}, {"genome_index", g.best_index}});
-          }));
-  svr.Get(job + "/metrics", wrap([this](const Request& req, Response& res) {
-            const store::JobRecord j = job_or_404(req.matches[1]);
-            std::optional<store::GenerationRecord> g;
-            if (req.has_param("generation")) {
-              g = generation_of(req, j);
-            } else {
-              g = store.best_generation(j.id);
-              if (!g) throw not_found("job " + j.id + " has no generation yet; its metrics");
-            }
-            json m = json::parse(g->metrics_json);
-            m["job"] = j.id;
-            send_json(res, 200, m);
-          }));
+  get(job + "/genomes/best", wrap([this, send_genome](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        auto g = store.best_generation(j.id);
+        if (!g) throw not_found("job " + j.id + " has no generation yet; its best genome");
+        send_genome(res, j.id, *g, "best");
+      }));
+  get(job + "/genomes/([^/]{1,32})", wrap([this, send_genome](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const std::string text = req.matches[2];
+        int64_t g = 0;
+        const auto r = std::from_chars(text.data(), text.data() + text.size(), g);
+        if (r.ec != std::errc() || r.ptr != text.data() + text.size() || g < 0)
+          throw invalid_field("generation", "must be \"best\" or a generation number >= 0");
+        auto rec =
+            g < j.generations_done ? store.generation(j.id, static_cast<int>(g)) : std::nullopt;
+        if (!rec) throw not_found("generation " + text + " of job " + j.id);
+        send_genome(res, j.id, *rec, "gen" + text);
+      }));
+  get(job + "/map", wrap([this](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const store::GenerationRecord g = generation_of(req, j);
+        const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
+        // (the cells made once per generation: ros_map() holds 5 bytes a cell meanwhile)
+        auto cells = ros_maps.get(j.id + "/" + std::to_string(g.generation), [&] {
+          return std::make_shared<const std::vector<int8_t>>(ros_map(t->grid));
+        });
+        stream_map(res, std::move(cells), t->grid.width, t->grid.height, t->grid.resolution_m,
+                   t->grid.origin_x_m, t->grid.origin_y_m,
+                   {{"job", j.id}, {"generation", g.generation}, {"genome_index", g.best_index}});
+      }));
+  get(job + "/metrics", wrap([this](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        std::optional<store::GenerationRecord> g;
+        if (req.has_param("generation")) {
+          g = generation_of(req, j);
+        } else {
+          g = store.best_generation(j.id);
+          if (!g) throw not_found("job " + j.id + " has no generation yet; its metrics");
+        }
+        json m = json::parse(g->metrics_json);
+        m["job"] = j.id;
+        send_json(res, 200, m);
+      }));
 }
 
 }  // namespace swarm::api

@@ -10,125 +10,123 @@
 namespace swarm::api {
 
 void ApiServer::Impl::replay_routes() {
-  svr.Post("/v1/replays", wrap([this](const Request& req, Response& res) {
-             const json body = parse_body(req);
-             auto parsed = config::replay_request_from_json(body);
-             if (!parsed.ok()) throw invalid_problems("replay request", parsed.problems);
-             config::ReplayRequest q = std::move(parsed.value);
-             if (!q.job_id.empty()) {
-               const store::JobRecord j = job_or_404(q.job_id);
-               if (q.controller == "genome") {
-                 auto g = q.generation ? (*q.generation < j.generations_done
-                                              ? store.generation(j.id, *q.generation)
-                                              : std::nullopt)
-                                       : store.best_generation(j.id);
-                 if (!g)
-                   throw ApiError{404,
-                                  q.generation ? "generation " + std::to_string(*q.generation) +
-                                                     " of job " + j.id + " not found"
-                                               : "job " + j.id + " has no generation yet",
-                                  {{"job", "has no such generation"}}};
-                 q.genome = stored_genome(*g);
-               } else {
-                 auto e = config::parse_job(j.spec_json, false);
-                 if (!e.ok()) throw std::runtime_error("stored spec does not parse");
-                 q.base = e.value;
-               }
-               q.job_id.clear();
-               q.generation.reset();
-               Problems more = config::validate_replay(q);
-               if (!more.empty()) throw invalid_problems("replay request", more);
-             }
-             // a suite runs the controller and each baseline on every arena and seed
-             const double contenders =
-                 q.suite ? 1.0 + static_cast<double>(q.baselines.size()) : 1.0;
-             const double runs = static_cast<double>(q.arenas.size()) * q.seeds.size() * contenders;
-             if (runs > cfg.limits.max_replay_runs)
-               throw invalid_field("seeds", "arenas x seeds = " + std::to_string(int64_t(runs)) +
-                                                " runs; at most " +
-                                                std::to_string(cfg.limits.max_replay_runs));
-             // every run keeps its map in the result: bound the cells all runs hold together
-             double map_cells = 0.0;
-             for (const ArenaSpec& arena : q.suite ? std::vector<ArenaSpec>{} : q.arenas)
-               map_cells +=
-                   static_cast<double>(
-                       make_grid(arena, config::replay_experiment(q, arena).mapping.resolution_m)
-                           .size()) *
-                   q.seeds.size();
-             if (map_cells > cfg.limits.max_replay_map_cells)
-               throw invalid_field(
-                   "seeds", "the runs' maps would hold " + std::to_string(int64_t(map_cells)) +
-                                " cells in all (arena cells x seeds); at most " +
-                                std::to_string(int64_t(cfg.limits.max_replay_map_cells)) +
-                                " (limits.max_replay_map_cells): ask for fewer seeds or arenas, "
-                                "or a coarser map");
-             const Experiment e0 = config::replay_experiment(q, q.arenas.front());
-             const double robot_steps = runs * e0.sim.robots * e0.steps;
-             if (robot_steps > cfg.limits.max_replay_robot_steps)
-               throw invalid_field("steps",
-                                   "robots x steps x runs exceeds the server's limit of " +
-                                       std::to_string(int64_t(cfg.limits.max_replay_robot_steps)));
-             if (q.trajectories && robot_steps > kMaxTrajectoryRows)
-               throw invalid_field("trajectories",
-                                   "robots x steps x runs above 500000 poses: set it false or "
-                                   "ask for fewer seeds or steps");
-             store::ReplayRecord rec;
-             if (!replays.submit(q, rec))
-               throw ApiError{429, "the replay queue is full; retry later", {}};
-             res.set_header("Location", "/v1/replays/" + rec.id);
-             send_json(res, 201, replay_json(rec, true));
-           }));
-  svr.Post(std::string("/v1/replays/") + kId + ":cancel",
-           wrap([this](const Request& req, Response& res) {
-             const std::string id = req.matches[1];
-             store::ReplayRecord rec;
-             const auto r = replays.cancel(id, rec);
-             if (r == jobs::ReplayActionResult::kNotFound) throw not_found("replay " + id);
-             if (r == jobs::ReplayActionResult::kIllegal)
-               throw Conflict{"replay " + id + " has ended (" + store::state_name(rec.state) +
-                              "): nothing to cancel"};
-             send_json(res, 200, replay_json(rec, false));
-           }));
-  svr.Delete(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
-               const std::string id = req.matches[1];
-               const auto r = replays.remove(id);
-               if (r == jobs::ReplayActionResult::kNotFound) throw not_found("replay " + id);
-               if (r == jobs::ReplayActionResult::kIllegal)
-                 throw Conflict{"replay " + id + " is RUNNING: cancel it first"};
-               send_json(res, 200, json::object());
-             }));
-  svr.Get("/v1/replays", wrap([this](const Request& req, Response& res) {
-            const std::string filter = raw_query_value(req, "filter");
-            if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
-            const auto state = parse_filter(filter);
-            const bool newest = newest_first(req);
-            const std::string context =
-                (state ? store::state_name(*state) : "") + std::string(newest ? "/desc" : "");
-            const int size = page_size(req, cfg.limits);
-            const int64_t after = std::max<int64_t>(0, read_token(req, "replays", context));
-            auto page = store.replays(after, size + 1, state, newest);
-            json list = json::array();
-            for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i) {
-              json r = replay_json(page[i], false);
-              r.erase("result");  // (a result can be large: GET the replay for it)
-              list.push_back(std::move(r));
-            }
-            json out = {{"replays", list}, {"total_size", store.count_replays(state)}};
-            if (static_cast<int>(page.size()) > size)
-              out["next_page_token"] = make_token("replays", page[size - 1].seq, context);
-            send_json(res, 200, out);
-          }));
+  post("/v1/replays", wrap([this](const Request& req, Response& res) {
+         const json body = parse_body(req);
+         auto parsed = config::replay_request_from_json(body);
+         if (!parsed.ok()) throw invalid_problems("replay request", parsed.problems);
+         config::ReplayRequest q = std::move(parsed.value);
+         if (!q.job_id.empty()) {
+           const store::JobRecord j = job_or_404(q.job_id);
+           if (q.controller == "genome") {
+             auto g = q.generation ? (*q.generation < j.generations_done
+                                          ? store.generation(j.id, *q.generation)
+                                          : std::nullopt)
+                                   : store.best_generation(j.id);
+             if (!g)
+               throw ApiError{404,
+                              q.generation ? "generation " + std::to_string(*q.generation) +
+                                                 " of job " + j.id + " not found"
+                                           : "job " + j.id + " has no generation yet",
+                              {{"job", "has no such generation"}}};
+             q.genome = stored_genome(*g);
+           } else {
+             auto e = config::parse_job(j.spec_json, false);
+             if (!e.ok()) throw std::runtime_error("stored spec does not parse");
+             q.base = e.value;
+           }
+           q.job_id.clear();
+           q.generation.reset();
+           Problems more = config::validate_replay(q);
+           if (!more.empty()) throw invalid_problems("replay request", more);
+         }
+         // a suite runs the controller and each baseline on every arena and seed
+         const double contenders = q.suite ? 1.0 + static_cast<double>(q.baselines.size()) : 1.0;
+         const double runs = static_cast<double>(q.arenas.size()) * q.seeds.size() * contenders;
+         if (runs > cfg.limits.max_replay_runs)
+           throw invalid_field("seeds", "arenas x seeds = " + std::to_string(int64_t(runs)) +
+                                            " runs; at most " +
+                                            std::to_string(cfg.limits.max_replay_runs));
+         // every run keeps its map in the result: bound the cells all runs hold together
+         double map_cells = 0.0;
+         for (const ArenaSpec& arena : q.suite ? std::vector<ArenaSpec>{} : q.arenas)
+           map_cells +=
+               static_cast<double>(
+                   make_grid(arena, config::replay_experiment(q, arena).mapping.resolution_m)
+                       .size()) *
+               q.seeds.size();
+         if (map_cells > cfg.limits.max_replay_map_cells)
+           throw invalid_field("seeds",
+                               "the runs' maps would hold " + std::to_string(int64_t(map_cells)) +
+                                   " cells in all (arena cells x seeds); at most " +
+                                   std::to_string(int64_t(cfg.limits.max_replay_map_cells)) +
+                                   " (limits.max_replay_map_cells): ask for fewer seeds or arenas, "
+                                   "or a coarser map");
+         const Experiment e0 = config::replay_experiment(q, q.arenas.front());
+         const double robot_steps = runs * e0.sim.robots * e0.steps;
+         if (robot_steps > cfg.limits.max_replay_robot_steps)
+           throw invalid_field("steps",
+                               "robots x steps x runs exceeds the server's limit of " +
+                                   std::to_string(int64_t(cfg.limits.max_replay_robot_steps)));
+         if (q.trajectories && robot_steps > kMaxTrajectoryRows)
+           throw invalid_field("trajectories",
+                               "robots x steps x runs above 500000 poses: set it false or "
+                               "ask for fewer seeds or steps");
+         store::ReplayRecord rec;
+         if (!replays.submit(q, rec))
+           throw ApiError{429, "the replay queue is full; retry later", {}};
+         res.set_header("Location", "/v1/replays/" + rec.id);
+         send_json(res, 201, replay_json(rec, true));
+       }));
+  post(std::string("/v1/replays/") + kId + ":cancel",
+       wrap([this](const Request& req, Response& res) {
+         const std::string id = req.matches[1];
+         store::ReplayRecord rec;
+         const auto r = replays.cancel(id, rec);
+         if (r == jobs::ReplayActionResult::kNotFound) throw not_found("replay " + id);
+         if (r == jobs::ReplayActionResult::kIllegal)
+           throw Conflict{"replay " + id + " has ended (" + store::state_name(rec.state) +
+                          "): nothing to cancel"};
+         send_json(res, 200, replay_json(rec, false));
+       }));
+  del(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
+        const std::string id = req.matches[1];
+        const auto r = replays.remove(id);
+        if (r == jobs::ReplayActionResult::kNotFound) throw not_found("replay " + id);
+        if (r == jobs::ReplayActionResult::kIllegal)
+          throw Conflict{"replay " + id + " is RUNNING: cancel it first"};
+        send_json(res, 200, json::object());
+      }));
+  get("/v1/replays", wrap([this](const Request& req, Response& res) {
+        const std::string filter = raw_query_value(req, "filter");
+        if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
+        const auto state = parse_filter(filter);
+        const bool newest = newest_first(req);
+        const std::string context =
+            (state ? store::state_name(*state) : "") + std::string(newest ? "/desc" : "");
+        const int size = page_size(req, cfg.limits);
+        const int64_t after = std::max<int64_t>(0, read_token(req, "replays", context));
+        auto page = store.replays(after, size + 1, state, newest);
+        json list = json::array();
+        for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i) {
+          json r = replay_json(page[i], false);
+          r.erase("result");  // (a result can be large: GET the replay for it)
+          list.push_back(std::move(r));
+        }
+        json out = {{"replays", list}, {"total_size", store.count_replays(state)}};
+        if (static_cast<int>(page.size()) > size)
+          out["next_page_token"] = make_token("replays", page[size - 1].seq, context);
+        send_json(res, 200, out);
+      }));
   replay_run_trajectory_route();
-  svr.Get(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
-            const std::string id = req.matches[1];
-            std::string view = req.has_param("view") ? req.get_param_value("view") : "FULL";
-            if (view != "FULL" && view != "BASIC")
-              throw invalid_field("view", "must be BASIC or FULL");
-            auto r = store.replay(id);
-            if (!r) throw not_found("replay " + id);
-            if (view == "FULL" && r->state == JobState::kSucceeded) return send_replay(res, *r);
-            send_json(res, 200, replay_json(*r, view == "FULL"));
-          }));
+  get(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
+        const std::string id = req.matches[1];
+        std::string view = req.has_param("view") ? req.get_param_value("view") : "FULL";
+        if (view != "FULL" && view != "BASIC") throw invalid_field("view", "must be BASIC or FULL");
+        auto r = store.replay(id);
+        if (!r) throw not_found("replay " + id);
+        if (view == "FULL" && r->state == JobState::kSucceeded) return send_replay(res, *r);
+        send_json(res, 200, replay_json(*r, view == "FULL"));
+      }));
 }
 
 ApiServer::Impl::SucceededReplay ApiServer::Impl::succeeded_replay(const std::string& id,
@@ -160,52 +158,52 @@ std::optional<ApiServer::Impl::StoredRun> ApiServer::Impl::stored_run(const std:
 // One run's recorded poses with its map's geometry, for playing the run back (the dashboard's
 // replay player), streamed from the stored trajectory.
 void ApiServer::Impl::replay_run_trajectory_route() {
-  svr.Get(std::string("/v1/replays/") + kId + "/runs/([0-9]{1,6})/trajectory",
-          wrap([this](const Request& req, Response& res) {
-            const std::string id = req.matches[1];
-            const int k = std::stoi(req.matches[2]);
-            const SucceededReplay rs = succeeded_replay(id, "runs");
-            rs.require_run(k);
-            const store::ReplayRecord* r = &rs.record;
-            const json& summary = rs.summary;
-            auto stored = stored_run(id, k);
-            if (!stored) throw std::runtime_error("stored replay map does not decode");
-            const store::RosMap* map = &stored->map;
-            store::ReplayRunBlobs* blobs = &stored->blobs;
-            if (blobs->trajectory.empty())
-              throw ApiError{404,
-                             "run " + std::to_string(k) + " of replay " + id +
-                                 " has no recorded poses (it was asked with trajectories: false)",
-                             {{"run", "no trajectory"}}};
-            auto q = config::replay_request_from_json(json::parse(r->request_json));
-            if (!q.ok()) throw std::runtime_error("stored replay request does not parse");
-            const json& run = summary["runs"][k];
-            const Experiment e = config::replay_experiment(
-                q.value, q.value.arenas[run["arena_index"].get<size_t>()]);
-            const json head = {{"replay", id},
-                               {"run", k},
-                               {"arena", run["arena"]},
-                               {"seed", run["seed"]},
-                               {"step_s", e.sim.physics.control_period_s},
-                               {"robot_radius_m", e.sim.epuck.body_radius_m},
-                               {"map",
-                                {{"resolution_m", map->resolution_m},
-                                 {"origin_m", {map->origin_x_m, map->origin_y_m}},
-                                 {"width", map->width},
-                                 {"height", map->height}}}};
-            std::string prefix = head.dump();
-            prefix.pop_back();
-            prefix += ",\"trajectory\":";
-            res.status = 200;
-            res.set_chunked_content_provider(kJson, [prefix, traj = std::move(blobs->trajectory)](
-                                                        size_t, httplib::DataSink& sink) {
+  get(std::string("/v1/replays/") + kId + "/runs/([0-9]{1,6})/trajectory",
+      wrap([this](const Request& req, Response& res) {
+        const std::string id = req.matches[1];
+        const int k = std::stoi(req.matches[2]);
+        const SucceededReplay rs = succeeded_replay(id, "runs");
+        rs.require_run(k);
+        const store::ReplayRecord* r = &rs.record;
+        const json& summary = rs.summary;
+        auto stored = stored_run(id, k);
+        if (!stored) throw std::runtime_error("stored replay map does not decode");
+        const store::RosMap* map = &stored->map;
+        store::ReplayRunBlobs* blobs = &stored->blobs;
+        if (blobs->trajectory.empty())
+          throw ApiError{404,
+                         "run " + std::to_string(k) + " of replay " + id +
+                             " has no recorded poses (it was asked with trajectories: false)",
+                         {{"run", "no trajectory"}}};
+        auto q = config::replay_request_from_json(json::parse(r->request_json));
+        if (!q.ok()) throw std::runtime_error("stored replay request does not parse");
+        const json& run = summary["runs"][k];
+        const Experiment e =
+            config::replay_experiment(q.value, q.value.arenas[run["arena_index"].get<size_t>()]);
+        const json head = {{"replay", id},
+                           {"run", k},
+                           {"arena", run["arena"]},
+                           {"seed", run["seed"]},
+                           {"step_s", e.sim.physics.control_period_s},
+                           {"robot_radius_m", e.sim.epuck.body_radius_m},
+                           {"map",
+                            {{"resolution_m", map->resolution_m},
+                             {"origin_m", {map->origin_x_m, map->origin_y_m}},
+                             {"width", map->width},
+                             {"height", map->height}}}};
+        std::string prefix = head.dump();
+        prefix.pop_back();
+        prefix += ",\"trajectory\":";
+        res.status = 200;
+        res.set_chunked_content_provider(
+            kJson, [prefix, traj = std::move(blobs->trajectory)](size_t, httplib::DataSink& sink) {
               auto write = [&](std::string_view s) { return sink.write(s.data(), s.size()); };
               if (!write(prefix) || !store::inflate_text_to(traj, write) || !write("}"))
                 return false;
               sink.done();
               return true;
             });
-          }));
+      }));
 }
 
 // A succeeded replay in full: its summary with every run's map and trajectories put back in,

@@ -6,6 +6,7 @@
 #include <deque>
 #include <functional>
 #include <mutex>
+#include <regex>
 #include <string>
 #include <unordered_map>
 
@@ -153,6 +154,42 @@ struct ApiServer::Impl {
                                  " of job " + job_id + " does not decode");
       return std::make_shared<const TrialRecord>(std::move(*t));
     });
+  }
+
+  // The API's routes, registered through these so that a method a path does not take is 405
+  // with Allow (cpp-httplib answers 404), and an unknown path can be told the nearest one.
+  struct Route {
+    std::string method, pattern;
+    std::regex path;
+  };
+  std::vector<Route> api_routes;
+  void note_route(const char* method, const std::string& pattern) {
+    api_routes.push_back({method, pattern, std::regex(pattern)});
+  }
+  template <class H>
+  void get(const std::string& pattern, H handler) {
+    note_route("GET", pattern);
+    svr.Get(pattern, std::move(handler));
+  }
+  template <class H>
+  void post(const std::string& pattern, H handler) {
+    note_route("POST", pattern);
+    svr.Post(pattern, std::move(handler));
+  }
+  template <class H>
+  void del(const std::string& pattern, H handler) {
+    note_route("DELETE", pattern);
+    svr.Delete(pattern, std::move(handler));
+  }
+  // 405 with Allow when another method takes the path, else 404 naming the nearest collection.
+  void send_no_route(const Request& req, Response& res);
+  // The methods `path` takes ("GET, DELETE"; "" = no route).
+  std::string allowed_methods(const std::string& path) const {
+    std::string out;
+    for (const Route& r : api_routes)
+      if (std::regex_match(path, r.path) && out.find(r.method) == std::string::npos)
+        out += (out.empty() ? "" : ", ") + r.method;
+    return out;
   }
 
   void routes();

@@ -113,6 +113,29 @@ Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
     }
     res.value.genes.push_back(genes[k].get<double>());
   }
+  // the genes are what runs; weights written beside them must be theirs (an edited weight
+  // would otherwise be ignored without a word)
+  if (pr.empty() && r.has("weights")) {
+    const json& w = r.at("weights");
+    const std::vector<double> expected = weights_from_genes(res.value.job.network, res.value.genes);
+    if (!w.is_array() || w.size() != expected.size()) {
+      r.problem("weights", "must be the " + std::to_string(expected.size()) +
+                               " weights the genes give (or left out: the genes are what runs)");
+      return res;
+    }
+    const double bound = std::max(std::abs(res.value.job.network.weight_min),
+                                  std::abs(res.value.job.network.weight_max));
+    for (size_t k = 0; k < w.size(); ++k)
+      if (!w[k].is_number() || std::abs(w[k].get<double>() - expected[k]) > 1e-9 * bound) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+                      "disagrees with genes[%zu], which gives %.17g: the genes are what runs; "
+                      "leave weights out or make them agree",
+                      k, expected[k]);
+        r.problem(index("weights", k), buf);
+        return res;
+      }
+  }
   return res;
 }
 

@@ -1,9 +1,11 @@
 #include "config/json_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <set>
+#include <vector>
 
 namespace swarm::config {
 
@@ -75,7 +77,33 @@ bool valid_utf8(std::string_view text) {
   return true;
 }
 
+// Levenshtein distance (insertions, deletions, substitutions), for "did you mean".
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
 }  // namespace
+
+std::string closest_name(const std::string& given, const std::vector<std::string>& names) {
+  std::string best;
+  size_t best_d = std::max<size_t>(2, given.size() / 3) + 1;  // a typo, not another word
+  for (const std::string& n : names) {
+    const size_t d = edit_distance(given, n);
+    if (d < best_d) best = n, best_d = d;
+  }
+  return best;
+}
 
 bool parse_document(std::string_view text, json& out, Problems& problems) {
   if (text.size() > kMaxDocumentBytes) {
@@ -180,12 +208,15 @@ bool Reader::expect_object(std::initializer_list<const char*> allowed) {
     problems_.push_back({path_, std::string("must be an object, got ") + type_name(j_)});
     return false;
   }
-  std::set<std::string> keys(allowed.begin(), allowed.end());
+  const std::vector<std::string> keys(allowed.begin(), allowed.end());
   for (const auto& item : j_.items()) {
-    if (!keys.count(item.key())) {
+    if (std::find(keys.begin(), keys.end(), item.key()) == keys.end()) {
       std::string list;
       for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
-      problems_.push_back({join(path_, item.key()), "unknown key (allowed: " + list + ")"});
+      const std::string near = closest_name(item.key(), keys);
+      problems_.push_back({join(path_, item.key()),
+                           "unknown key" + (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                               " (allowed: " + list + ")"});
     }
   }
   return true;
@@ -226,7 +257,19 @@ void Reader::integer_in(const char* key, int64_t& out, int64_t lo, int64_t hi, b
   if (!found) return;
   const json& v = *found;
   if (!v.is_number_integer()) {
-    problem(key, std::string("must be an integer, got ") + type_name(v));
+    if (v.is_number()) {
+      // 1e30 or 2.5: a number, but not written as an integer
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+      const bool bounded = lo > std::numeric_limits<int32_t>::min() ||
+                           hi < std::numeric_limits<int32_t>::max();  // (else the engine's)
+      problem(key, "must be an integer (digits only, no fraction or exponent)" +
+                       (bounded ? " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"
+                                : std::string()) +
+                       ", got " + buf);
+    } else {
+      problem(key, std::string("must be an integer, got ") + type_name(v));
+    }
     return;
   }
   int64_t x;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "swarm/geometry.h"
 #include "swarm/problem.h"
@@ -19,6 +20,9 @@ using nlohmann::json;
 constexpr size_t kMaxDocumentBytes = 1 << 20;  // 1 MiB
 constexpr int kMaxNestingDepth = 32;
 constexpr size_t kMaxDocumentValues = 200000;  // values and keys in one document
+
+// The name in `names` nearest to `given` when it looks like a typo of it ("" if none).
+std::string closest_name(const std::string& given, const std::vector<std::string>& names);
 
 // Parses text into `out`; on failure returns false and adds a problem at `path` ("" = document).
 bool parse_document(std::string_view text, json& out, Problems& problems);

@@ -16,6 +16,22 @@ api POST /v1/replays '{"controller":"random","arenas":["env_c_central"],"robots"
 expect_error 400 INVALID_ARGUMENT "a replay with a swarm too large for its arena"
 expect_jq '.error.details[] | select(.field == "robots") | .description | test("at most [0-9]+ fit")' \
   "naming robots and the most that fit"
+# what a typo gets: the nearest name, one problem per mistake, the method a path takes
+api PUT /v1/jobs/job-000001 '{}'
+expect_error 405 UNIMPLEMENTED "PUT on a job"
+expect_header Allow 'GET, DELETE' "with Allow naming what it takes"
+api GET /v1/jbos
+expect_error 404 NOT_FOUND "a typo in the path"
+expect_jq '.error.message | test("did you mean /v1/jobs\\?")' "suggests /v1/jobs"
+api POST /v1/jobs:validate "$(quick_job | jq '.swarm.robts = 3')"
+expect_jq '.problems[] | select(.field == "swarm.robts") | .description |
+  test("did you mean .robots.")' "an unknown key suggests the nearest one"
+api POST /v1/jobs:validate "$(quick_job | jq '.swarm.robots = 1e30')"
+expect_jq '.problems[0].description | test("must be an integer \\(digits only.*got 1e\\+30")' \
+  "1e30 for an integer says why it is not one"
+api POST /v1/jobs:validate "$(quick_job | jq '.evolution.population = -3')"
+expect_jq '[.problems[].field] == ["evolution.population"]' \
+  "a negative population is one problem (not the elite's too)"
 api POST /v1/jobs '{"schema_version": 1, '
 expect_error 400 INVALID_ARGUMENT "JSON cut short"
 api POST /v1/jobs "$(quick_job)" -H 'Content-Type: text/plain'

@@ -103,8 +103,16 @@ TEST(GeneticAlgorithm, ValidationNamesEveryField) {
   p.elite = 5;
   p.mutation_rate = 2;
   p.crossover_rate = -1;
-  EXPECT_EQ(validate(p).size(), 4u);
+  // the elite is checked against a valid population only: a bad one is one problem
+  EXPECT_EQ(validate(p).size(), 3u);
   EXPECT_EQ(validate(p)[0].path, "population");
+  p.population = 4;
+  ASSERT_EQ(validate(p).size(), 3u);
+  EXPECT_EQ(validate(p)[0].path, "elite");
+  EXPECT_EQ(validate(p)[0].message, "must be in [0, population - 1] = [0, 3], got 5");
+  p.elite = -1;
+  p.population = -3;
+  EXPECT_EQ(validate(p)[1].path, "elite");  // a negative elite is wrong for any population
 }
 
 }  // namespace

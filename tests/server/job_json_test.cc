@@ -271,5 +271,39 @@ TEST(GenomeJson, RoundTripsAndChecksTheGenes) {
   EXPECT_FALSE(genome_from_json(bad).ok());
 }
 
+// The genes run; weights written beside them that say otherwise are refused, not ignored.
+TEST(GenomeJson, WeightsThatDisagreeWithTheGenesAreRefused) {
+  GenomeFile g;
+  g.job = load_job("quick").value;
+  g.genes.assign(43, 0.25);
+  auto doc = genome_to_json(g);
+  doc["weights"][7] = 4.0;  // -2.5 from its gene
+  auto r = genome_from_json(doc);
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(has_problem(r.problems, "weights[7]", "disagrees with genes[7], which gives -2.5"))
+      << all_problems(r.problems);
+  doc["weights"] = std::vector<double>(3, 0.0);
+  EXPECT_TRUE(has_problem(genome_from_json(doc).problems, "weights", "the 43 weights"));
+  doc.erase("weights");  // the genes alone are a genome
+  EXPECT_TRUE(genome_from_json(doc).ok());
+}
+
+TEST(JobJson, AnUnknownKeySuggestsTheNearestAndABadPopulationIsOneProblem) {
+  auto r = parse_job(R"({"schema_version": 1, "swarm": {"robts": 3}})");
+  EXPECT_TRUE(has_problem(r.problems, "swarm.robts", "did you mean 'robots'?"))
+      << all_problems(r.problems);
+  r = parse_job(R"({"schema_version": 1, "swarm": {"zzzzzzzz": 3}})");
+  EXPECT_FALSE(has_problem(r.problems, "swarm.zzzzzzzz", "did you mean"))
+      << all_problems(r.problems);
+  r = parse_job(R"({"schema_version": 1, "swarm": {"robots": 1e30}})");
+  EXPECT_TRUE(has_problem(r.problems, "swarm.robots", "digits only, no fraction or exponent"))
+      << all_problems(r.problems);
+  r = parse_job(
+      R"({"schema_version": 1, "arena": "environment_1", "evolution": {"population": -3}})");
+  ASSERT_EQ(r.problems.size(), 1u) << all_problems(r.problems);
+  EXPECT_TRUE(has_problem(r.problems, "evolution.population", "got -3"))
+      << all_problems(r.problems);
+}
+
 }  // namespace
 }  // namespace swarm::config
