@@ -114,11 +114,11 @@ int replay_main(const std::vector<std::string>& argv) {
   if (engine == "enki") summary["enki_ir"] = enki_ir_name(enki_ir);
   std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
   std::printf(
-      "mean over %zu seeds: fitness %.4f coverage %.3f precision %.3f recall %.3f "
+      "mean over %zu seed%s: fitness %.4f coverage %.3f precision %.3f recall %.3f "
       "connected %.3f\noutputs in %s\n",
-      seeds.size(), mean["fitness"].get<double>(), mean["coverage"].get<double>(),
-      mean["occupied_precision"].get<double>(), mean["occupied_recall"].get<double>(),
-      mean["connected_fraction"].get<double>(), dir.c_str());
+      seeds.size(), seeds.size() == 1 ? "" : "s", mean["fitness"].get<double>(),
+      mean["coverage"].get<double>(), mean["occupied_precision"].get<double>(),
+      mean["occupied_recall"].get<double>(), mean["connected_fraction"].get<double>(), dir.c_str());
   return kExitOk;
 }
 

@@ -242,18 +242,24 @@ int run(const std::vector<std::string>& argv) {
   jobs::log_event("server_started", "swarmmapd",
                   {{"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
                    {"database", db->database_path().string()},
-                   {"workers", cfg.workers},
+                   // (0 asks for all cores: the number the job manager starts)
+                   {"workers", cfg.workers > 0 ? cfg.workers
+                                               : static_cast<int>(std::max(
+                                                     1u, std::thread::hardware_concurrency()))},
                    {"dds", dds_text},
                    {"token", cfg.auth.token.empty() ? "none"
                              : cfg.auth.reads       ? "all"
                                                     : "writes"}});
   // (the line scripts and tests read the port from, whatever the log format)
-  std::printf("swarmmapd: listening on http://%s:%d/ (data %s, %s, %s)\n", cfg.bind.c_str(), port,
-              db->database_path().c_str(),
-              mpi.mpi()     ? ("MPI: " + mpi.describe()).c_str()
-              : cfg.workers ? (std::to_string(cfg.workers) + " workers").c_str()
-                            : "all cores",
-              dds_text.c_str());
+  std::printf(
+      "swarmmapd: listening on http://%s:%d/ (data %s, %s, %s)\n", cfg.bind.c_str(), port,
+      db->database_path().c_str(),
+      mpi.mpi() ? ("MPI: " + mpi.describe()).c_str()
+      : cfg.workers
+          ? (std::to_string(cfg.workers) + " workers").c_str()
+          : ("all " + std::to_string(std::max(1u, std::thread::hardware_concurrency())) + " cores")
+                .c_str(),
+      dds_text.c_str());
   std::fflush(stdout);
 
   std::atomic<bool> signalled{false};

@@ -2,6 +2,7 @@
 # ctest's run of the API suite: a swarmmapd without a token, then one with a token for reads
 # and writes, each on a fresh data directory and any free port; run.sh against each.
 #   tests/api/ctest.sh SWARMMAPD WEB_ROOT
+# Then the README's curl examples (readme.sh) on a fresh server, in the order a reader runs them.
 set -euo pipefail
 swarmmapd="$1"
 web="$2"
@@ -42,3 +43,5 @@ printf '%s\n' "$token" > "$work/token"
 chmod 600 "$work/token"
 start guarded --token-file "$work/token" --auth-reads
 REQUIRE_IMAGES=1 "$here/run.sh" "http://127.0.0.1:$PORT" "$token"
+start readme
+"$here/readme.sh" "$here/../../README.md" "http://127.0.0.1:$PORT"

@@ -19,8 +19,6 @@ expect_jq '.spec.evolution.population == 8 and .generations == 1000' "with its r
 api GET "/v1/jobs?page_size=1000"
 expect_jq "[.jobs[].id] | index(\"$job\") != null" "the list holds it"
 expect_jq '.jobs | all(has("spec") | not)' "lists leave the spec out"
-api GET "/v1/jobs?filter=state=SUCCEEDED&page_size=1000"
-expect_jq '.jobs | all(.state == "SUCCEEDED")' "filter=state=SUCCEEDED lists only those"
 api GET "/v1/jobs?filter=colour=red"
 expect_error 400 INVALID_ARGUMENT "an unknown filter"
 api POST "/v1/jobs/$job:pause" ""
@@ -46,6 +44,13 @@ expect_error 404 NOT_FOUND "it is gone"
 api POST /v1/jobs "$(quick_job api-done 3)"
 expect_status 201 "submit a 3-generation job"
 DONE_JOB=$(jqr .id)
+echo "DONE_JOB=$DONE_JOB"  # (run.sh deletes it at the end)
 wait_until "/v1/jobs/$DONE_JOB" '.state == "SUCCEEDED"' 300 "it SUCCEEDS"
 expect_jq '.generation == 3 and .best_fitness != null and (.end_time | length > 0)' \
   "with 3 generations, a best fitness and an end time"
+api GET "/v1/jobs?filter=state=SUCCEEDED&page_size=1000"
+# (all() holds for an empty list: the job that just succeeded must be in it)
+expect_jq "(.jobs | length > 0) and (.jobs | all(.state == \"SUCCEEDED\")) and
+           ([.jobs[].id] | index(\"$DONE_JOB\") != null)" "filter=state=SUCCEEDED lists those, and only those"
+api GET "/v1/jobs?filter=state=CANCELLED&page_size=1000"
+expect_jq "[.jobs[].id] | index(\"$DONE_JOB\") == null" "and another state's filter leaves it out"

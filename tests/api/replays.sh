@@ -61,3 +61,8 @@ expect_error 400 INVALID_ARGUMENT "a suite with arenas of its own"
 expect_jq '[.error.details[].field] | index("arenas") != null' "naming arenas"
 api POST /v1/replays '{"controller": "cohesive", "suite": "../configs/suites/heldout.json"}'
 expect_error 400 INVALID_ARGUMENT "a suite given as a path"
+# what this suite made goes again: the server it checked is left as it was
+for r in "$rep" "$bench"; do
+  api DELETE "/v1/replays/$r"
+  expect_status 200 "DELETE replay $r (clean-up)"
+done

@@ -29,6 +29,13 @@ out="$TMP/log"
 for part in auth jobs generations genomes maps events replays errors; do
   source "$here/$part.sh"
 done 2>&1 | tee "$out"
+# clean-up: the job the scripts shared (the others delete what they made)
+done_job=$(sed -nE 's/^DONE_JOB=(job-[0-9]+)$/\1/p' "$out")
+if [ -n "$done_job" ]; then
+  api DELETE "/v1/jobs/$done_job"
+  if [ "$STATUS" = 200 ]; then echo "ok   DELETE $done_job (clean-up)" | tee -a "$out"
+  else echo "FAIL DELETE $done_job (clean-up): $STATUS $BODY" | tee -a "$out"; fi
+fi
 # (the loop ran in a subshell because of the pipe: count from its output)
 checks=$(grep -cE '^(ok|FAIL) ' "$out")
 failures=$(grep -c '^FAIL ' "$out")

@@ -361,10 +361,10 @@ TEST(Cli, ASwarmTooLargeForItsSpawnRegionIsRefusedUpFront) {
                dir + "/replay");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(fit), std::string::npos) << r.output;
-  EXPECT_TRUE(swarmmap("replay --controller random --arena env_c_central --robots 54 --steps 5 "
-                       "--out " +
-                       dir + "/replay")
-                  .code == 0);
+  r = swarmmap("replay --controller random --arena env_c_central --robots 54 --steps 5 --out " +
+               dir + "/replay");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("mean over 1 seed:"), std::string::npos) << r.output;
   std::ofstream(dir + "/job.json")
       << R"({"schema_version": 1, "name": "big", "arena": "env_c_central", "swarm": {"robots": 60},
              "evolution": {"population": 4, "elite": 1, "generations": 1},

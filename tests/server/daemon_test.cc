@@ -272,6 +272,16 @@ TEST(Daemon, BadStartupsFailWithAClearMessage) {
 namespace swarm::testing::daemon {
 namespace {
 
+// --workers 0 (all cores): the start-up line says how many, as the next one does (it said 0).
+TEST(Daemon, TheStartLineSaysHowManyWorkersAllCoresAre) {
+  Daemon d(temp_path("workers0"), temp_path("workers0_log"), {"--workers", "0"});
+  ASSERT_GT(d.wait_for_port(), 0) << d.log();
+  const std::string all = std::to_string(std::max(1u, std::thread::hardware_concurrency()));
+  EXPECT_NE(d.log().find(" workers=" + all + "\n"), std::string::npos) << d.log();
+  EXPECT_NE(d.log().find("all " + all + " cores"), std::string::npos) << d.log();
+  EXPECT_EQ(d.log().find("workers=0"), std::string::npos) << d.log();
+}
+
 // Damaged storage (issue 20): bytes flipped inside the records of one job, with the server
 // stopped, pass SQLite's own checks; every read of them answers 500 DATA_LOSS naming the record
 // (never a 200 with the damaged bytes), the start-up scan and --check name them, the log stays
