@@ -66,7 +66,7 @@ swarm_test(service_tests
   server/shared_cache_test.cc
   server/trial_record_codec_test.cc
 )
-target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB)
+target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB PNG::PNG)
 add_dependencies(service_tests swarmmap swarmmapd)
 
 # --evaluator mpi: the message format, and the binaries under mpirun (where it is installed)

@@ -147,10 +147,11 @@ void ApiServer::Impl::events_route() {
 void ApiServer::Impl::more_event_routes() {
   get("/v1/events", wrap([this](const Request& req, Response& res) {
         const int size = page_size(req, cfg.limits);
+        const bool newest = newest_first(req);
         open_stream(req, res);
         res.set_chunked_content_provider(
             "text/event-stream",
-            [this, size](size_t, httplib::DataSink& sink) {
+            [this, size, newest](size_t, httplib::DataSink& sink) {
               SseWriter out(sink);
               auto send = [&](const std::string& t) { return out.send(t); };
               if (!send("retry: 2000\n\n")) return false;
@@ -158,7 +159,7 @@ void ApiServer::Impl::more_event_routes() {
               // gets keep-alive comments
               auto send_list = [&] {
                 json list = json::array();
-                for (const auto& j : store.jobs(0, size, std::nullopt))
+                for (const auto& j : store.jobs(0, size, std::nullopt, newest))
                   list.push_back(job_resource(j, false));
                 const json body = {{"jobs", list}, {"total_size", store.count_jobs(std::nullopt)}};
                 return send("event: jobs\ndata: " + body.dump() + "\n\n");

@@ -54,12 +54,7 @@ void ApiServer::Impl::image_routes() {
         const double radius_m = file.job.sim.epuck.body_radius_m;
         send_png(req, res, key, req.has_param("generation"),
                  [t, arena, radius_m, o](render::GlRenderer& gl) {
-                   render::MapScene scene = render::map_scene(t->grid);
-                   scene.arena = arena;
-                   scene.has_arena = true;
-                   scene.robot_radius_m = radius_m;
-                   render::set_paths(scene, t->paths);
-                   return gl.map(scene, o);
+                   return gl.map(render::recorded_trial_scene(*t, arena, radius_m), o);
                  });
       }));
   get(job + "/fitness.png", wrap([this, max_px](const Request& req, Response& res) {

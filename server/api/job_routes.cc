@@ -170,14 +170,9 @@ void ApiServer::Impl::job_result_routes() {
       }));
   get(job + "/metrics", wrap([this](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
-        std::optional<store::GenerationRecord> g;
-        if (req.has_param("generation")) {
-          g = generation_of(req, j);
-        } else {
-          g = store.best_generation(j.id);
-          if (!g) throw not_found("job " + j.id + " has no generation yet; its metrics");
-        }
-        json m = json::parse(g->metrics_json);
+        // (the latest generation by default, as /map and map.png: generation=best for the best)
+        const store::GenerationRecord g = generation_of(req, j);
+        json m = json::parse(g.metrics_json);
         m["job"] = j.id;
         send_json(res, 200, m);
       }));

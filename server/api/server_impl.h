@@ -123,8 +123,15 @@ struct ApiServer::Impl {
     return genome.value;
   }
   // generation query parameter (default: the latest done), checked against what is done
+  // generation=best: the job's best generation (the one genomes/best downloads). One meaning
+  // of "best" in every view: a generation's best genome, and the job's best generation.
   store::GenerationRecord generation_of(const Request& req, const store::JobRecord& j) {
     if (j.generations_done == 0) throw not_found("job " + j.id + " has no generation yet; it");
+    if (req.has_param("generation") && req.get_param_value("generation") == "best") {
+      auto best = store.best_generation(j.id);
+      if (!best) throw not_found("job " + j.id + " has no generation yet; it");
+      return *best;
+    }
     const int64_t g = query_int(req, "generation", j.generations_done - 1, 0, kMaxGenerations);
     if (g >= j.generations_done)
       throw ApiError{404,

@@ -254,8 +254,12 @@ Image GlRenderer::map(const MapScene& s, const MapImageOptions& o) {
       fit_viewport(s.origin_m.x, s.origin_m.y, s.origin_m.x + s.width * s.resolution_m,
                    s.origin_m.y + s.height * s.resolution_m, o.long_side_px);
   const int W = v.width_px, H = v.height_px;
-  begin(W, H);
-  start_2d(W, H);
+  // the scale bar has a band of its own below the map: over the map it hid what was there (a
+  // robot's final pose, a corner of the floor)
+  const double cap = std::max(7.0, o.long_side_px / 50.0);
+  const int band = o.scale_bar ? static_cast<int>(std::ceil(cap * 3.2)) : 0;
+  begin(W, H + band);
+  start_2d(W, H + band);
 
   // the grid: one texel per cell, nearest filtering (cells stay crisp squares)
   const Image tex = grid_to_rgba(s.width, s.height, s.cells);
@@ -327,25 +331,13 @@ Image GlRenderer::map(const MapScene& s, const MapImageOptions& o) {
     glEnd();
   }
   if (o.scale_bar) {
-    // bottom left: a bar of a round length, at most a quarter of the width
+    // in the band below the map, left: a bar of a round length, at most a quarter of the width
     const double len_m = scale_bar_length(0.25 * (v.x1 - v.x0));
     const double len_px = len_m * v.px_per_m;
-    const double cap = std::max(7.0, o.long_side_px / 50.0);
     char label[32];
-    if (len_m >= 1)
-      std::snprintf(label, sizeof label, "%g m", len_m);
-    else
-      std::snprintf(label, sizeof label, "%g m", len_m);
-    const double pad = cap * 0.6, x0 = pad * 1.5, y0 = H - pad * 1.5;
-    const double box_w = std::max(len_px, text_width(label, cap)) + 2 * pad;
+    std::snprintf(label, sizeof label, "%g m", len_m);
+    const double pad = cap * 0.6, x0 = pad * 1.5, y0 = H + band - pad * 1.2;
     glDisable(GL_LINE_SMOOTH);
-    glColor4d(1, 1, 1, 0.8);
-    glBegin(GL_QUADS);
-    glVertex2d(x0 - pad, y0 + pad);
-    glVertex2d(x0 - pad + box_w, y0 + pad);
-    glVertex2d(x0 - pad + box_w, y0 - 2.8 * cap);
-    glVertex2d(x0 - pad, y0 - 2.8 * cap);
-    glEnd();
     glColor4d(0, 0, 0, 1);
     const double bar_h = std::max(2.0, cap / 3);
     glBegin(GL_QUADS);

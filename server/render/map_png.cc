@@ -9,14 +9,15 @@ namespace swarm::render {
 
 namespace {
 
-// Scales a width x height cell colouring up by `scale` into RGB pixels.
+// Scales a width x height cell colouring up by `scale` into RGB pixels, north up: the top row
+// is the grid's highest y, as every other picture of swarmmap draws it.
 template <class Colour>
 std::vector<uint8_t> paint(int width, int height, int scale, Colour&& colour) {
   const int w = width * scale, h = height * scale;
   std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      colour(x / scale, y / scale, &rgb[(static_cast<size_t>(y) * w + x) * 3]);
+      colour(x / scale, height - 1 - y / scale, &rgb[(static_cast<size_t>(y) * w + x) * 3]);
   return rgb;
 }
 

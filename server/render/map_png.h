@@ -1,7 +1,7 @@
 // A shared map as a plain PNG (libpng): one pixel per cell (times `scale`), unknown grey, free
-// white, occupied black, visited cells light blue. Row 0 is the lowest y, so y grows downwards as
-// the report draws its arena (the CLI's best_map.png; the server's pictures come from
-// gl_renderer.h).
+// white, occupied black, visited cells light blue; north up (the top row is the highest y), as
+// gl_renderer.h draws the server's pictures (the CLI's replay map.png and `swarmmap sub --png`;
+// best_map.png is drawn by gl_renderer.h, and by this only where OSMesa cannot start).
 #pragma once
 
 #include <cstdint>

@@ -70,4 +70,13 @@ void set_paths(MapScene& s, const std::vector<std::vector<Pose2>>& paths) {
   }
 }
 
+MapScene recorded_trial_scene(const TrialRecord& t, const ArenaSpec& arena, double robot_radius_m) {
+  MapScene scene = map_scene(t.grid);
+  scene.arena = arena;
+  scene.has_arena = true;
+  scene.robot_radius_m = robot_radius_m;
+  set_paths(scene, t.paths);
+  return scene;
+}
+
 }  // namespace swarm::render

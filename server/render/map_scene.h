@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "render/scenes.h"
+#include "swarm/generation_result.h"
 #include "swarm/occupancy_grid.h"
 #include "swarm/problem.h"
 
@@ -17,5 +18,8 @@ MapScene map_scene(const OccupancyGrid& grid);
 Result<MapScene> map_scene_from_json(const nlohmann::json& map);
 // Per robot, its poses in order: the trajectories and the final poses.
 void set_paths(MapScene& scene, const std::vector<std::vector<Pose2>>& paths);
+// A generation's recorded trial as the server's map.png and the CLI's best_map.png draw it: its
+// map, the arena it ran in (true walls and obstacles), the robots' paths and final poses.
+MapScene recorded_trial_scene(const TrialRecord& t, const ArenaSpec& arena, double robot_radius_m);
 
 }  // namespace swarm::render

@@ -13,7 +13,7 @@ api GET "/v1/jobs/$DONE_JOB/genomes/3"
 expect_error 404 NOT_FOUND "a generation not done"
 api GET "/v1/jobs/$DONE_JOB/genomes/x"
 expect_error 400 INVALID_ARGUMENT "not a number"
-api GET "/v1/jobs/$DONE_JOB/metrics"
+api GET "/v1/jobs/$DONE_JOB/metrics?generation=best"
 expect_jq '(.mean | has("coverage")) and (.trials | length) == 1 and .job != null' \
   "the best genome's metrics"
 # the genomes shipped with the product

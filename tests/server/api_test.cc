@@ -591,7 +591,10 @@ TEST_F(ApiTest, AJobRunsToTheSameHistoryAsTheEngine) {
   expect_error(call("GET", "/v1/jobs/" + id + "/map?generation=9"), 404, "NOT_FOUND");
   expect_error(call("GET", "/v1/jobs/" + id + "/map?generation=-1"), 400, "INVALID_ARGUMENT",
                "generation");
-  const Reply metrics = call("GET", "/v1/jobs/" + id + "/metrics");
+  // the latest generation by default, as the map; generation=best the job's best, everywhere
+  EXPECT_EQ(call("GET", "/v1/jobs/" + id + "/metrics").body["generation"], 3);
+  EXPECT_EQ(call("GET", "/v1/jobs/" + id + "/map?generation=best").body["generation"], best_gen);
+  const Reply metrics = call("GET", "/v1/jobs/" + id + "/metrics?generation=best");
   ASSERT_EQ(metrics.status, 200);
   EXPECT_EQ(metrics.body["generation"], best_gen);
   EXPECT_EQ(metrics.body["fitness"].get<double>(), best);

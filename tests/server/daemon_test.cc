@@ -3,9 +3,12 @@
 // uninterrupted `swarmmap evolve` of the same spec. Bad start-ups fail with a clear message.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
+
 #include <netinet/in.h>
+#include <png.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <cstring>
 
 #include <httplib.h>
 #include <algorithm>
@@ -280,6 +283,46 @@ TEST(Daemon, TheStartLineSaysHowManyWorkersAllCoresAre) {
   EXPECT_NE(d.log().find(" workers=" + all + "\n"), std::string::npos) << d.log();
   EXPECT_NE(d.log().find("all " + all + " cores"), std::string::npos) << d.log();
   EXPECT_EQ(d.log().find("workers=0"), std::string::npos) << d.log();
+}
+
+// One renderer, one orientation: the CLI's best_map.png is the server's map.png of the same
+// genome's recorded trial, byte for byte (it was drawn upside down, without walls or paths).
+TEST(Daemon, TheCliBestMapIsTheServersMapPicture) {
+  std::string spec = long_spec();
+  spec.replace(spec.find("\"generations\": 60"), 17, "\"generations\": 4");
+  Daemon d(temp_path("samemap"), temp_path("samemap_log"));
+  const int port = d.wait_for_port();
+  ASSERT_GT(port, 0) << d.log();
+  const std::string id = post(port, "/v1/jobs", spec)["id"];
+  wait_until(port, id, [](const json& j) { return j["state"] == "SUCCEEDED"; });
+  const fs::path cli_dir = temp_path("samemap_cli");
+  const CliRun cli = cli_evolve(spec, cli_dir);
+  httplib::Client c("127.0.0.1", port);
+  auto png = c.Get(("/v1/jobs/" + id + "/map.png?generation=best").c_str());
+  ASSERT_TRUE(png);
+  ASSERT_EQ(png->status, 200) << png->body;
+  EXPECT_EQ(get(port, "/v1/jobs/" + id + "/metrics?generation=best")["generation"],
+            cli.best_generation);
+  const std::string file = read_file(cli_dir / "out" / "best_map.png");
+  // the same picture: its size, and all but a few pixels (the store keeps a trial's poses as
+  // float32, so a robot's disc edge may land a pixel apart); drawn upside down, most would differ
+  auto decode = [](const std::string& bytes, png_image& img, std::vector<uint8_t>& rgba) {
+    img = png_image{};
+    img.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_memory(&img, bytes.data(), bytes.size())) return false;
+    img.format = PNG_FORMAT_RGBA;
+    rgba.resize(PNG_IMAGE_SIZE(img));
+    return png_image_finish_read(&img, nullptr, rgba.data(), 0, nullptr) != 0;
+  };
+  png_image a, b;
+  std::vector<uint8_t> pa, pb;
+  ASSERT_TRUE(decode(file, a, pa)) << file.size() << " bytes";
+  ASSERT_TRUE(decode(png->body, b, pb));
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  size_t differ = 0;
+  for (size_t k = 0; k < pa.size(); k += 4) differ += std::memcmp(&pa[k], &pb[k], 4) != 0;
+  EXPECT_LE(differ, pa.size() / 4 / 1000) << differ << " of " << pa.size() / 4 << " pixels differ";
 }
 
 // Damaged storage (issue 20): bytes flipped inside the records of one job, with the server

@@ -194,16 +194,25 @@ TEST_F(GlTest, OverlayTrajectoriesAndPosesAreDrawnInTheirColours) {
   EXPECT_FALSE(found(gl_->map(s, o), 200, 276, 284, {217, 38, 26}, 70));
 }
 
-TEST_F(GlTest, ScaleBarIsDrawnBottomLeft) {
+TEST_F(GlTest, ScaleBarIsDrawnInABandBelowTheMap) {
   MapImageOptions o;
   o.long_side_px = 400;
   MapScene s = known_map();
   const Image with = gl_->map(s, o);
-  // 0.2 m bar (1 m map: at most a quarter) = 80 px, from x = 12 at the bottom
+  // the map keeps its 400 x 400 px; the bar has a band of its own below it
+  ASSERT_EQ(with.width, 400);
+  ASSERT_GT(with.height, 400 + 20);
+  // 0.2 m bar (1 m map: at most a quarter) = 80 px, from x = 12, in the band
   int dark = 0;
   for (int x = 0; x < 120; ++x)
-    for (int y = 360; y < 400; ++y) dark += rgb(with, x, y)[0] < 60;
+    for (int y = 400; y < with.height; ++y) dark += rgb(with, x, y)[0] < 60;
   EXPECT_GT(dark, 80 * 2);
+  // and the map's bottom-left corner (free floor) is the map's, not a box over it
+  for (int x = 0; x < 120; ++x)
+    for (int y = 360; y < 400; ++y)
+      ASSERT_EQ(rgb(with, x, y), (std::array<int, 3>{255, 255, 255})) << x << " " << y;
+  o.scale_bar = false;
+  EXPECT_EQ(gl_->map(s, o).height, 400);
 }
 
 TEST_F(GlTest, ArenaViewIsLitAndShowsTheCentralObstacle) {

@@ -6,7 +6,7 @@
 // then, on a server with a token, that the dashboard asks for it once and works with it.
 // Any console error fails the test. Usage: node dashboard.test.mjs SWARMMAPD WEB_ROOT SHOTS_DIR
 import { spawn } from 'node:child_process';
-import { mkdtempSync, mkdirSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, mkdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
@@ -83,6 +83,8 @@ try {
   check(/^job-\d+$/.test(jobId), `the form submitted ${jobId}`);
   await page.waitForSelector(`tr[data-job="${jobId}"]`, { timeout: 20000 });
   check(true, 'the list shows it (live, from the event stream)');
+  await page.waitForFunction(() => /^jobs 1–1 of 1, newest first \(live\)$/.test(document.getElementById('page-info').textContent));
+  check(true, 'the list says what it shows: jobs 1–1 of 1, newest first');
 
   // --- job page: the chart fills up, the map loads ---
   await page.click('#new-job');
@@ -99,6 +101,33 @@ try {
   await page.waitForSelector('#state .state.SUCCEEDED', { timeout: 30000 });
   check(true, 'the state badge follows the job to SUCCEEDED');
   check((await page.$$eval('#metrics dd', (d) => d.length)) === 5, 'the metrics are listed');
+  // one meaning of "best": the map shows a generation's best genome and says which; the download
+  // is the job's best generation's, and says which
+  const mapTitle = await page.$eval('#map-title', (h) => h.textContent);
+  check(mapTitle.startsWith("Shared map of generation 7's best genome"), `the map says whose it is ("${mapTitle}")`);
+  const gens = await page.evaluate(async (j) => (await fetch(`/v1/jobs/${j}/generations`)).json(), jobId);
+  let bestGen = 0;
+  gens.generations.forEach((g, k) => { if (g.best > gens.generations[bestGen].best) bestGen = k; });
+  const download = await page.$eval('#genome', (a) => a.textContent);
+  check(download.includes(`generation ${bestGen},`), `the download names the job's best generation (${download})`);
+  await page.click('#show-best');
+  await page.waitForFunction((b) => document.getElementById('map').src.includes(`generation=${b}&`) &&
+    document.getElementById('metrics-title').textContent.includes(`generation ${b}`), bestGen);
+  check(true, `"show the job's best" shows generation ${bestGen}'s map and metrics`);
+  const apiBest = await page.evaluate(async (j) => (await fetch(`/v1/jobs/${j}/metrics?generation=best`)).json(), jobId);
+  check(apiBest.generation === bestGen, 'and the API\'s generation=best is the same generation');
+  // the map fills its card at its own resolution (it was 311 px, scaled)
+  await page.waitForFunction(() => document.getElementById('map').complete);
+  const fit = await page.$eval('#map', (i) => ({ natural: i.naturalWidth, shown: i.clientWidth,
+    card: i.parentElement.clientWidth }));
+  check(fit.shown > 0.8 * fit.card && fit.natural >= fit.shown,
+    `the map fills its card without upscaling (${fit.shown} px shown of ${fit.card}, ${fit.natural} px picture)`);
+  // the chart's legend shows the latest values without hovering
+  const legend = await page.$$eval('.u-legend .u-value', (v) => v.map((x) => x.textContent));
+  check(legend.length >= 4 && legend.every((v) => v !== '--'), `the legend shows values without hovering (${legend.join(' ')})`);
+  // the replay form starts from what the job trained with (quick: 3 robots, 300 steps)
+  check(await page.$eval('#r-robots', (i) => i.value) === '3' && await page.$eval('#r-steps', (i) => i.value) === '300',
+    'the replay form starts with the job\'s swarm size and steps');
   const genomeHref = await page.$eval('#genome', (a) => a.getAttribute('href'));
   const genome = await page.evaluate(async (h) => (await fetch(h)).json(), genomeHref);
   check(Array.isArray(genome.genes) && genome.genes.length === 43, 'the genome download is the genome file');
@@ -176,6 +205,13 @@ try {
   const shownP = await page.$eval('#benchmark-paired tbody tr td:nth-child(5)', (t) => t.textContent);
   check(Number(shownP) === Number(stored.result.benchmark.comparisons[0].wilcoxon.p_two_sided.toPrecision(3)),
     `the table shows the recorded p-values (${shownP})`);
+  // p-values one way: 3 digits, exponent form below 0.001; both tests marked at p < 0.05
+  const ps = await page.$$eval('#benchmark-paired tbody tr td:nth-child(n+5)', (t) => t.map((x) => x.textContent));
+  check(ps.every((p) => (Number(p) < 0.001 ? /^\d\.\d\de-\d+$/ : /^(0\.\d{3,}|1\.00)$/).test(p)),
+    `the p-values are written one way (${ps.slice(0, 4).join(', ')}, ...)`);
+  const signMarked = await page.$$eval('#benchmark-paired tbody tr td:nth-child(6)', (t) => t.every((x) =>
+    (Number(x.textContent) < 0.05) === (x.querySelector('strong') !== null)));
+  check(signMarked, 'a sign-test p < 0.05 is marked as the Wilcoxon one is');
   await page.screenshot({ path: join(shots, 'benchmark.png'), fullPage: true });
   await page.uncheck('#r-suite');
 
@@ -232,6 +268,23 @@ try {
   await page.waitForSelector('#chart canvas');
   check(await page.$eval(`#choices input[value="${jobId}"]`, (i) => i.checked), 'the compare page charts the job');
   await page.screenshot({ path: join(shots, 'compare.png'), fullPage: true });
+
+  // --- ?static=1: a screenshot tool's virtual time ends (the live streams kept it going) ---
+  for (const [name, path] of [['static-jobs', '/?static=1'], ['static-job', `/job.html?id=${jobId}&static=1`]]) {
+    const file = join(shots, `${name}.png`);
+    const ended = await new Promise((resolve) => {
+      const p = spawn('/usr/bin/chromium', ['--headless', '--no-sandbox', '--disable-gpu',
+        '--window-size=1366,1400', '--virtual-time-budget=10000', `--screenshot=${file}`, `${server.base}${path}`],
+      { stdio: 'ignore' });
+      const timer = setTimeout(() => { p.kill('SIGKILL'); resolve(false); }, 90000);
+      p.on('exit', () => { clearTimeout(timer); resolve(true); });
+    });
+    check(ended && existsSync(file), `chromium --virtual-time-budget renders ${path} once and ends`);
+  }
+  await page.goto(`${server.base}/job.html?id=${jobId}&static=1`);
+  await page.waitForFunction(() => document.getElementById('chart-count').textContent === '8 generations' &&
+    document.getElementById('metrics-title').textContent.includes('generation 7'));
+  check(true, 'the static job page reads every generation without the stream');
 
   // --- a server with a token for reads and writes: asked for once, kept for the session ---
   const tokenDir = join(dataDir, 'token-server');

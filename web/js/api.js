@@ -81,6 +81,16 @@ export async function api(method, path, body, retried = false) {
   return data;
 }
 
+// ?static=1 renders a page once from plain GETs, without the live event streams (a screenshot
+// tool's virtual time never ends while a stream is open).
+export const staticMode = new URLSearchParams(location.search).has('static');
+
+// A p-value, one way everywhere: 3 significant digits, in exponent form below 0.001.
+export function fmtP(p) {
+  if (p === undefined || p === null || Number.isNaN(p)) return '–';
+  return p < 0.001 ? p.toExponential(2) : p.toPrecision(3);
+}
+
 export function fmt(x, digits = 4) {
   if (x === undefined || x === null || Number.isNaN(x)) return '–';
   return Number(x).toFixed(digits);

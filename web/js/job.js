@@ -1,6 +1,6 @@
 // The job page: live chart from the job's event stream, the map per generation, metrics,
 // actions, the spec, genome download and replays (whose results also arrive as events).
-import { api, authed, el, ensureAccess, fmt, stateBadge, actionButtons } from './api.js';
+import { api, authed, el, ensureAccess, fmt, fmtP, stateBadge, actionButtons, staticMode } from './api.js';
 import { openPlayer } from './player.js';
 
 const id = new URLSearchParams(location.search).get('id');
@@ -34,7 +34,7 @@ function renderJob(j) {
   document.getElementById('title').textContent = `${j.id} · ${j.name}`;
   document.getElementById('state').replaceChildren(stateBadge(j.state));
   const parts = [`${j.generation} / ${j.generations} generations`];
-  if (j.best_fitness !== undefined) parts.push(`best ${fmt(j.best_fitness)}`);
+  if (j.best_fitness !== undefined) parts.push(`best so far ${fmt(j.best_fitness)}`);
   if (j.evaluations_per_second) parts.push(`${Math.round(j.evaluations_per_second)} trials/s`);
   if (j.eta_seconds !== undefined && j.state === 'RUNNING') parts.push(`ETA ${Math.round(j.eta_seconds)} s`);
   if (j.queue_position) parts.push(`#${j.queue_position} in the queue`);
@@ -52,12 +52,50 @@ const follow = document.getElementById('follow');
 const overlay = document.getElementById('overlay');
 const mapImg = document.getElementById('map');
 
+// The map is asked for at the size it is shown (the card's width in device pixels, in steps of
+// 64 so that pictures are shared by similar windows), never scaled up.
+// `size` is the picture's long side: for a tall arena that is its height, so the width asked for
+// is scaled by the last picture's long side over its width (the arena's bounds before one came).
+let longOverWidth = 1;
+let askedSize = 0;
+const neededWidth = () => (mapImg.parentElement.clientWidth || 512) * (window.devicePixelRatio || 1);
+function mapSize() {
+  askedSize = Math.min(2048, Math.max(128, Math.ceil((neededWidth() * longOverWidth) / 64) * 64));
+  return askedSize;
+}
+mapImg.addEventListener('load', () => {
+  longOverWidth = Math.max(1, askedSize / mapImg.naturalWidth);
+  // narrower than its card (another arena's shape): once more, at the size that fits
+  if (mapImg.naturalWidth < 0.98 * neededWidth() && askedSize < 2048) showGeneration(Number(slider.value));
+});
+
+// "Best" has one meaning: each generation's best genome is what the map and the metrics show;
+// the job's best genome is the one of its best generation (highest best fitness, the earliest
+// on ties, as the server picks it), which the download gives.
+let bestGeneration = -1;
+function noteBest() {
+  let b = -1;
+  for (let k = 0; k < data[1].length; ++k) if (b < 0 || data[1][k] > data[1][b]) b = k;
+  if (b < 0 || data[0][b] === bestGeneration) return;
+  bestGeneration = data[0][b];
+  const f = fmt(data[1][b]);
+  document.getElementById('genome').textContent = `Download the job's best genome (generation ${bestGeneration}, fitness ${f})`;
+  document.getElementById('best-note').textContent =
+    `Each generation's best genome; the job's best so far is generation ${bestGeneration}'s (fitness ${f}), the one the download gives.`;
+}
+document.getElementById('show-best').addEventListener('click', () => {
+  if (bestGeneration < 0) return;
+  follow.checked = false;
+  showGeneration(bestGeneration);
+});
+
 let shown = 0;  // the latest generation asked for: an answer for an earlier one is dropped
 async function showGeneration(g) {
   const mine = ++shown;
   slider.value = g;
   document.getElementById('generation-value').textContent = String(g);
-  mapImg.src = authed(`/v1/jobs/${id}/map.png?generation=${g}&size=512&overlay=${overlay.checked ? 1 : 0}`);
+  document.getElementById('map-title').textContent = `Shared map of generation ${g}'s best genome${g === bestGeneration ? ' (the job\'s best)' : ''}`;
+  mapImg.src = authed(`/v1/jobs/${id}/map.png?generation=${g}&size=${mapSize()}&overlay=${overlay.checked ? 1 : 0}`);
   try {
     const m = await api('GET', `/v1/jobs/${id}/metrics?generation=${g}`);
     if (mine !== shown) return;  // (answers can come out of order: it raced before)
@@ -139,15 +177,36 @@ slider.addEventListener('input', () => { follow.checked = Number(slider.value) =
 overlay.addEventListener('change', () => showGeneration(Number(slider.value)));
 follow.addEventListener('change', () => { if (follow.checked && done > 0) followTo(done - 1); });
 
-function onGeneration(g) {
+function onGeneration(g, many = false) {
   data[0].push(g.generation); data[1].push(g.best); data[2].push(g.mean); data[3].push(g.worst);
-  chart.setData(data);
+  if (!many) updateChart();
   done = g.generation + 1;
   document.getElementById('chart-count').textContent = `${done} generation${done === 1 ? '' : 's'}`;
   slider.max = String(done - 1);
   slider.disabled = false;
   if (follow.checked) followTo(g.generation);
   if (job && g.generation >= job.generation) refreshJobSoon();  // (not for the backlog)
+}
+
+// The chart and its legend: the legend shows the latest generation's values unless the
+// pointer is on the chart (uPlot's legend said "--" until then).
+function updateChart() {
+  chart.setData(data);
+  if (chart.cursor.idx === null || chart.cursor.idx === undefined)
+    chart.setLegend({ idx: data[0].length - 1 });
+  noteBest();
+}
+
+// ?static=1: every generation from the paged list, once, and no stream.
+async function loadGenerations() {
+  let token = '';
+  do {
+    const page = await api('GET', `/v1/jobs/${id}/generations?page_size=1000${token ? `&page_token=${token}` : ''}`);
+    for (const g of page.generations) onGeneration(g, true);
+    token = page.next_page_token || '';
+  } while (token);
+  updateChart();
+  if (done > 0) showGeneration(done - 1);
 }
 
 function followEvents() {
@@ -219,16 +278,16 @@ function showBenchmark(box, r) {
   el('tbody', {}, b.contenders.map((c) => el('tr', {}, el('td', {}, c), METRICS.map((m) =>
     el('td', { class: 'num' }, `${fmt(b.overall[c][m].mean, 3)} ± ${fmt(b.overall[c][m].std, 3)}`))))));
   const paired = el('table', { id: 'benchmark-paired' }, el('caption', { class: 'muted' },
-    `${b.contenders[0]} against each, paired by arena and seed (two-sided exact p; bold: p < 0.05)`),
+    `${b.contenders[0]} against each, paired by arena and seed (two-sided exact p, in exponent form below 0.001; bold: p < 0.05)`),
   el('thead', {}, el('tr', {}, ['against', 'metric', 'mean difference', 'wins / losses', 'Wilcoxon p', 'sign test p']
     .map((h, k) => el('th', k > 1 ? { class: 'num' } : {}, h)))),
   el('tbody', {}, b.comparisons.map((c) => {
     const p = c.wilcoxon.p_two_sided;
-    return el('tr', { class: p < 0.05 ? 'significant' : '' }, el('td', {}, c.against), el('td', {}, label(c.metric)),
+    const s = c.sign_test_p;
+    const cell = (v) => el('td', { class: 'num' }, v < 0.05 ? el('strong', {}, fmtP(v)) : fmtP(v));
+    return el('tr', { class: p < 0.05 || s < 0.05 ? 'significant' : '' }, el('td', {}, c.against), el('td', {}, label(c.metric)),
       el('td', { class: 'num' }, (c.mean_difference >= 0 ? '+' : '') + fmt(c.mean_difference, 3)),
-      el('td', { class: 'num' }, `${c.wins} / ${c.losses}`),
-      el('td', { class: 'num' }, p < 0.05 ? el('strong', {}, p.toPrecision(3)) : p.toPrecision(3)),
-      el('td', { class: 'num' }, c.sign_test_p.toPrecision(3)));
+      el('td', { class: 'num' }, `${c.wins} / ${c.losses}`), cell(p), cell(s));
   })));
   box.replaceChildren(el('h3', {}, `${r.id}`), overall, paired);
 }
@@ -269,8 +328,17 @@ async function init() {
   document.getElementById('spec').textContent = JSON.stringify(job.spec, null, 2);
   document.getElementById('genome').href = authed(`/v1/jobs/${id}/genomes/best`);
   document.getElementById('fitness-png').href = authed(`/v1/jobs/${id}/fitness.png`);
+  const b = job.spec?.arena?.bounds_m;
+  if (b) {
+    const w = b.x[1] - b.x[0], h = b.y[1] - b.y[0];
+    if (w > 0 && h > 0) longOverWidth = Math.max(w, h) / w;
+  }
+  // the replay form starts from what the job trained with
+  document.getElementById('r-robots').value = String(job.spec?.swarm?.robots ?? 4);
+  document.getElementById('r-steps').value = String(job.spec?.evaluation?.steps ?? 500);
   makeChart();
-  followEvents();
+  if (staticMode) loadGenerations().catch(showError);
+  else followEvents();
   setupReplay().catch(showError);
 }
 init();

@@ -1,5 +1,5 @@
 // The jobs page: the list, live from GET /v1/events (no polling), and the submit form.
-import { api, authed, el, ensureAccess, fmt, stateBadge, actionButtons } from './api.js';
+import { api, authed, el, ensureAccess, fmt, stateBadge, actionButtons, staticMode } from './api.js';
 
 const tbody = document.querySelector('#jobs tbody');
 const listError = document.getElementById('list-error');
@@ -21,12 +21,50 @@ function renderJobs(jobs) {
   )));
 }
 
+// Newest first, a page at a time. The first page is live (the event stream, or one GET with
+// ?static=1); older pages are read with GET and their page tokens.
+const PAGE = 50;
+const LIST = `page_size=${PAGE}&order_by=seq%20desc`;
+const pageTokens = [''];  // the token of each page shown so far ('' = the first)
+let page = 0;
+let total = 0;
+
+function showPage(jobs, totalSize, nextToken) {
+  total = totalSize;
+  renderJobs(jobs);
+  const first = page * PAGE + 1;
+  document.getElementById('page-info').textContent = jobs.length
+    ? `jobs ${first}–${first + jobs.length - 1} of ${total}, newest first${page === 0 && !staticMode ? ' (live)' : ''}`
+    : '';
+  document.getElementById('newer').disabled = page === 0;
+  document.getElementById('older').disabled = !nextToken && first + jobs.length - 1 >= total;
+  if (nextToken) pageTokens[page + 1] = nextToken;
+}
+
+async function loadPage(k) {
+  try {
+    if (k > 0 && !pageTokens[k]) {
+      // the first page's token (the live stream does not carry one)
+      const firstPage = await api('GET', `/v1/jobs?${LIST}`);
+      pageTokens[1] = firstPage.next_page_token;
+    }
+    page = k;
+    const r = await api('GET', `/v1/jobs?${LIST}${pageTokens[k] ? `&page_token=${pageTokens[k]}` : ''}`);
+    showPage(r.jobs, r.total_size, r.next_page_token);
+  } catch (e) { listError.textContent = e.message; }
+}
+document.getElementById('older').addEventListener('click', () => loadPage(page + 1));
+document.getElementById('newer').addEventListener('click', () => loadPage(page - 1));
+
 function follow() {
-  const source = new EventSource(authed('/v1/events?page_size=200'));
+  if (staticMode) { loadPage(0); return; }
+  const source = new EventSource(authed(`/v1/events?${LIST}`));
   source.addEventListener('jobs', (ev) => {
     live.textContent = '· live';
     listError.textContent = '';
-    renderJobs(JSON.parse(ev.data).jobs);
+    if (page !== 0) return;  // (an older page stays as it was read)
+    const body = JSON.parse(ev.data);
+    showPage(body.jobs, body.total_size, null);
   });
   source.onerror = () => { live.textContent = '· reconnecting…'; };
 }
