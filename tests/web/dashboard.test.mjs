@@ -269,6 +269,28 @@ try {
   check(await page.$eval(`#choices input[value="${jobId}"]`, (i) => i.checked), 'the compare page charts the job');
   await page.screenshot({ path: join(shots, 'compare.png'), fullPage: true });
 
+  // --- the job list: newest first, 50 a page, older pages on demand ---
+  await page.evaluate(async () => {
+    for (let k = 0; k < 51; ++k)
+      await fetch('/v1/jobs', { method: 'POST', headers: { 'Content-Type': 'application/json' },
+        body: JSON.stringify({ schema_version: 1, name: `tiny-${k}`, arena: 'empty',
+          evolution: { population: 4, elite: 1, generations: 1 }, evaluation: { trials: 1, steps: 5 },
+          fitness: { name: 'report_final' } }) });
+  });
+  await page.goto(`${server.base}/`);
+  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 1–50 of 53'));
+  const firstRow = await page.$eval('#jobs tbody tr', (r) => r.dataset.job);
+  check(firstRow === 'job-000053', `the newest job comes first (${firstRow})`);
+  await page.click('#older');
+  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 51–53 of 53'));
+  const lastRows = await page.$$eval('#jobs tbody tr', (r) => r.map((x) => x.dataset.job));
+  check(JSON.stringify(lastRows) === JSON.stringify(['job-000003', 'job-000002', 'job-000001']),
+    `the older page holds the oldest (${lastRows.join(', ')})`);
+  check(await page.$eval('#older', (b) => b.disabled), 'and there is nothing older');
+  await page.click('#newer');
+  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 1–50 of 53'));
+  check(true, 'Newer goes back to the first page');
+
   // --- ?static=1: a screenshot tool's virtual time ends (the live streams kept it going) ---
   for (const [name, path] of [['static-jobs', '/?static=1'], ['static-job', `/job.html?id=${jobId}&static=1`]]) {
     const file = join(shots, `${name}.png`);
