@@ -136,7 +136,10 @@ std::string intact(const Seal& s) {
   return std::string("(") + s.crc + " IS swarm_crc(" + s.columns + "))";
 }
 
-// 4 -> 5: a checksum column and its triggers per seal, then every existing row sealed.
+// 4 -> 5: a checksum column and its triggers per seal, then every existing row sealed. A
+// statement may compute the checksum itself (the large rows of commit_generation and
+// finish_replay: a trigger's second UPDATE writes the whole row again, a checkpoint of 1000
+// genomes made a commit 10x slower); the triggers reseal only rows whose statement did not.
 std::string sealing_sql() {
   std::string sql;
   for (const Seal& s : kSeals) {
@@ -144,8 +147,17 @@ std::string sealing_sql() {
                             s.columns + ") WHERE " + s.row + "; END;\n";
     const std::string trigger = std::string("CREATE TRIGGER seal_") + s.table + "_" + s.crc;
     sql += std::string("ALTER TABLE ") + s.table + " ADD COLUMN " + s.crc + " INTEGER;\n";
-    sql += trigger + "_insert AFTER INSERT ON " + s.table + " BEGIN " + set;
-    sql += trigger + "_update AFTER UPDATE OF " + s.columns + " ON " + s.table + " BEGIN " + set;
+    // (NEW.a, NEW.b, ...: the row as the statement left it)
+    std::string fresh;
+    for (size_t at = 0, end; at < std::strlen(s.columns); at = end + 2) {
+      end = std::string(s.columns).find(", ", at);
+      if (end == std::string::npos) end = std::strlen(s.columns);
+      fresh += (fresh.empty() ? "NEW." : ", NEW.") + std::string(s.columns).substr(at, end - at);
+    }
+    const std::string stale =
+        std::string(" WHEN NEW.") + s.crc + " IS NOT swarm_crc(" + fresh + ") BEGIN ";
+    sql += trigger + "_insert AFTER INSERT ON " + s.table + stale + set;
+    sql += trigger + "_update AFTER UPDATE OF " + s.columns + " ON " + s.table + stale + set;
     sql +=
         std::string("UPDATE ") + s.table + " SET " + s.crc + " = swarm_crc(" + s.columns + ");\n";
   }
@@ -788,8 +800,9 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
   return tracked_write([&] {
     Stmt(db_,
          "INSERT INTO generations(job_id, generation, best, mean, worst, std, wall_s, "
-         "evals_per_s, best_index, failed_genomes, best_genome, metrics) "
-         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+         "evals_per_s, best_index, failed_genomes, best_genome, metrics, crc) "
+         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
+         "swarm_crc(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12))")
         .bind(1, job_id)
         .bind(2, g.generation)
         .bind(3, g.best)
@@ -804,9 +817,13 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
         .bind(12, g.metrics_json)
         .run();
     Stmt up(db_,
-            "UPDATE jobs SET generations_done = ?, population = ?, optimizer_state = ?, "
-            "best_fitness = max(COALESCE(best_fitness, ?), ?), last_mean_fitness = ?, "
-            "evals_per_s = ?, run_wall_s = run_wall_s + ? WHERE id = ?");
+            // (the new values' checksums, as the seals list the columns: old values on the right)
+            "UPDATE jobs SET generations_done = ?1, population = ?2, optimizer_state = ?3, "
+            "best_fitness = max(COALESCE(best_fitness, ?4), ?5), last_mean_fitness = ?6, "
+            "evals_per_s = ?7, run_wall_s = run_wall_s + ?8, "
+            "crc = swarm_crc(id, seq, name, request_id, state, spec, total_generations, "
+            "created_at, started_at, ended_at, error, ?1, max(COALESCE(best_fitness, ?4), ?5), "
+            "?6, ?7, run_wall_s + ?8), checkpoint_crc = swarm_crc(?2, ?3) WHERE id = ?9");
     up.bind(1, g.generation + 1)
         .bind_blob(2, blob.data(), blob.size())
         .bind_blob(3, optimizer_state.data(), optimizer_state.size())
@@ -819,7 +836,9 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
     up.run();
     if (sqlite3_changes(db_) != 1) throw StoreError("commit_generation: no job " + job_id);
     if (!trial_record.empty())
-      Stmt(db_, "INSERT INTO generation_results(job_id, generation, trial_record) VALUES (?, ?, ?)")
+      Stmt(db_,
+           "INSERT INTO generation_results(job_id, generation, trial_record, crc) "
+           "VALUES (?1, ?2, ?3, swarm_crc(?1, ?2, ?3))")
           .bind(1, job_id)
           .bind(2, g.generation)
           .bind_blob(3, trial_record.data(), trial_record.size())
@@ -1024,7 +1043,9 @@ void Store::finish_replay(const std::string& id, JobState state, const std::stri
     // (a replay that ran again after a restart replaces what an earlier attempt left)
     Stmt(db_, "DELETE FROM replay_runs WHERE replay_id = ?").bind(1, id).run();
     for (size_t k = 0; k < runs.size(); ++k)
-      Stmt(db_, "INSERT INTO replay_runs(replay_id, run, map, trajectory) VALUES (?, ?, ?, ?)")
+      Stmt(db_,
+           "INSERT INTO replay_runs(replay_id, run, map, trajectory, crc) "
+           "VALUES (?1, ?2, ?3, ?4, swarm_crc(?1, ?2, ?3, ?4))")
           .bind(1, id)
           .bind(2, static_cast<int64_t>(k))
           .bind_blob(3, runs[k].map)

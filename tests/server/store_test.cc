@@ -593,3 +593,26 @@ TEST(Store, ADeletedDatabaseIsRefusedAndATruncatedOneCalledDamaged) {
 
 }  // namespace
 }  // namespace swarm::store
+
+namespace swarm::store {
+namespace {
+
+// The sliced loop equals the bitwise definition for every length and alignment.
+TEST(RecordChecksum, SlicedEqualsBitwise) {
+  auto bitwise = [](const std::string& s) {
+    uint64_t c = ~0ULL;
+    for (unsigned char b : s) {
+      c ^= b;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? (c >> 1) ^ 0xC96C5795D7870F42ULL : c >> 1;
+    }
+    return ~c;
+  };
+  std::string text;
+  for (int i = 0; i < 100; ++i) text += static_cast<char>(i * 37 + 11);
+  for (size_t from = 0; from < 9; ++from)
+    for (size_t n = 0; from + n <= text.size(); n += 7)
+      EXPECT_EQ(crc64(text.data() + from, n), bitwise(text.substr(from, n))) << from << " " << n;
+}
+
+}  // namespace
+}  // namespace swarm::store
