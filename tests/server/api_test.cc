@@ -286,7 +286,7 @@ TEST_F(ApiTest, BytesThatAreNotUtf8InAnErrorAreReplacedNotFatal) {
                                "GET /v1/caf\xe9 HTTP/1.1\r\nHost: 127.0.0.1\r\n"
                                "Connection: close\r\n\r\n");
   EXPECT_EQ(r.rfind("HTTP/1.1 404", 0), 0u) << r;
-  EXPECT_NE(r.find("caf\xef\xbf\xbd"), std::string::npos) << r;  // U+FFFD
+  EXPECT_NE(r.find("caf\\\\xe9"), std::string::npos) << r;  // escaped as \xe9 (JSON: \\xe9)
   r = raw_exchange(port_,
                    "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: "
                    "text/\xff\xfe\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");

@@ -613,8 +613,9 @@ TEST(Cli, RenderMakesTheServersPicturesFromResultFiles) {
       swarmmap("render map " + run + "/seed_1/map.json --arena env_c_central " + "--trajectories " +
                run + "/seed_1/trajectories.csv --size 300 " + "--out " + out + "/map.png");
   ASSERT_EQ(map.code, 0) << map.output;
-  // the arena's aspect ratio kept: 1.24 x 2.04 m incl. walls, 300 px on the long side
-  EXPECT_EQ(png_size(out + "/map.png"), std::make_pair(182, 300));
+  // the arena's aspect ratio kept: 1.24 x 2.04 m incl. walls, 300 px on the long side, and the
+  // scale bar's band below it (3.2 x its 7 px text: 23 px)
+  EXPECT_EQ(png_size(out + "/map.png"), std::make_pair(182, 300 + 23));
   const CliRun fit =
       swarmmap("render fitness " + evo + "/generations.csv --width 400 --height 200 " + "--out " +
                out + "/fitness.png");
