@@ -97,10 +97,15 @@ int run(const std::vector<std::string>& argv) {
       const store::BackupResult b = store::backup_database(cfg.data_dir, args.required("backup"));
       std::printf(
           "swarmmapd: backed up %s/swarmmap.db to %s: %d jobs, %d generations, %lld bytes "
-          "(integrity check ok)\n",
+          "(integrity check ok, %zu damaged records)\n",
           cfg.data_dir.c_str(), args.required("backup").c_str(), b.jobs, b.generations,
-          static_cast<long long>(b.bytes));
-      return cli::kExitOk;
+          static_cast<long long>(b.bytes), b.damaged.size());
+      for (const std::string& r : b.damaged)
+        std::fprintf(stderr,
+                     "swarmmapd: --backup: %s is damaged; copied as it is (it answers "
+                     "DATA_LOSS there too)\n",
+                     r.c_str());
+      return b.damaged.empty() ? cli::kExitOk : cli::kExitFailure;
     } catch (const store::StoreError& e) {
       std::fprintf(stderr, "swarmmapd: --backup: %s\n", e.what());
       return cli::kExitFailure;

@@ -6,6 +6,7 @@
 #include <string>
 #include <system_error>
 
+#include "store/record_checksum.h"
 #include "store/store.h"
 
 namespace swarm::store {
@@ -78,6 +79,8 @@ BackupResult backup_database(const std::filesystem::path& data_dir,
     check = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
   sqlite3_finalize(st);
   if (check != "ok") fail("the copy does not pass integrity_check: " + check, SQLITE_CORRUPT);
+  register_checksum_function(dst.get());
+  if (count(dst.get(), "PRAGMA user_version") >= 5) out.damaged = damaged_records_in(dst.get());
   out.jobs = static_cast<int>(count(dst.get(), "SELECT count(*) FROM jobs"));
   out.generations = static_cast<int>(count(dst.get(), "SELECT count(*) FROM generations"));
   dst.reset();

@@ -1127,16 +1127,22 @@ std::vector<std::string> Store::damaged_records() {
   return damaged_;
 }
 
+std::vector<std::string> damaged_records_in(sqlite3* db) {
+  std::vector<std::string> out;
+  for (const Seal& seal : kSeals) {
+    Stmt q(db, (std::string("SELECT ") + seal.name + " FROM " + seal.table + " WHERE NOT " +
+                intact(seal))
+                   .c_str());
+    while (q.step()) out.push_back(printable(q.text(0)));
+  }
+  return out;
+}
+
 std::vector<std::string> Store::check() {
   std::vector<std::string> out;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    for (const Seal& seal : kSeals) {
-      Stmt q(db_, (std::string("SELECT ") + seal.name + " FROM " + seal.table + " WHERE NOT " +
-                   intact(seal))
-                      .c_str());
-      while (q.step()) out.push_back(printable(q.text(0)));
-    }
+    out = damaged_records_in(db_);
   }
   for (const std::string& r : out) note_damaged(r);
   return out;

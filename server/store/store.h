@@ -203,6 +203,10 @@ class Store {
   std::mutex mu_;
 };
 
+// The names of the records of a swarmmap database (schema 5 or later, swarm_crc registered on
+// `db`: record_checksum.h) whose checksum fails; Store::check() on an open store.
+std::vector<std::string> damaged_records_in(sqlite3* db);
+
 // "2026-12-12T08:56:54.123Z"
 std::string now_rfc3339();
 

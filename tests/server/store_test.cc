@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include "store/backup.h"
 #include "store/record_checksum.h"
 #include "store/replay_run_codec.h"
 
@@ -447,6 +448,15 @@ TEST(Store, ADamagedRecordIsNeverReadAsData) {
   for (const char* m :
        {"SPEC-MARKER-1", "GENOME-MARKER-1", "TRIAL-MARKER-1", "REPLAY-MARKER-1", "MAP-MARKER-1"})
     flip_byte_of(dir, m);
+  {
+    // a backup of it passes integrity_check and names the damaged records it copied
+    const auto copy = dir.parent_path() / (dir.filename().string() + "_backup.db");
+    std::filesystem::remove(copy);
+    const BackupResult b = backup_database(dir, copy);
+    EXPECT_EQ(b.damaged.size(), 5u);
+    EXPECT_EQ(b.jobs, 2);
+    std::filesystem::remove(copy);
+  }
   auto s = Store::open(dir);  // quick_check passes: the file's structure is intact
   auto expect_loss = [](auto read, const std::string& record) {
     try {
