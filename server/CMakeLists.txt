@@ -88,6 +88,7 @@ add_library(swarm_cli_lib STATIC
   cli/enki_world.cc
   cli/evolve.cc
   cli/http_load.cc
+  cli/map_picture.cc
   cli/mpi_run.cc
   cli/replay.cc
   cli/benchmark.cc

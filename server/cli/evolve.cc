@@ -11,6 +11,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/map_picture.h"
 #include "cli/mpi_run.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
@@ -20,8 +21,6 @@
 #include "jobs/generation_loop.h"
 #include "jobs/results.h"
 #include "jobs/thread_pool_evaluator.h"
-#include "render/gl_renderer.h"
-#include "render/map_png.h"
 #include "render/map_scene.h"
 #include "swarm/evolution.h"
 
@@ -58,33 +57,6 @@ void write_atomically(const std::filesystem::path& file, const std::string& text
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
   }
   std::filesystem::rename(tmp, file);
-}
-
-// The best genome's map as the server's map.png draws it (one renderer, one orientation: north
-// up, true walls, paths, final poses, scale bar); the plain cell picture only where OSMesa
-// cannot start, saying so once.
-void write_best_map_png(const std::filesystem::path& file, const TrialRecord& t,
-                        const Experiment& e) {
-  static std::unique_ptr<render::GlRenderer> gl;
-  static std::string gl_error;
-  if (!gl && gl_error.empty()) {
-    gl = render::GlRenderer::create(gl_error);
-    if (!gl)
-      std::fprintf(stderr, "warning: best_map.png without walls and paths (OSMesa: %s)\n",
-                   gl_error.c_str());
-  }
-  if (!gl) {
-    std::string err;
-    const auto tmp = file.string() + ".tmp";
-    if (!render::write_map_png(t.grid, tmp, &err)) throw std::runtime_error(err);
-    std::filesystem::rename(tmp, file);
-    return;
-  }
-  const ArenaSpec arena = trial_arena_spec(e, t.generation, t.trial);
-  render::MapImageOptions o;  // (the server's default size)
-  write_atomically(
-      file, render::encode_png(
-                gl->map(render::recorded_trial_scene(t, arena, e.sim.epuck.body_radius_m), o)));
 }
 
 std::string format_eta(double s) {
@@ -235,7 +207,12 @@ int evolve_main(const std::vector<std::string>& argv) {
       write_atomically(dir / "best_metrics.json", m.dump(2) + "\n");
       // the best genome's map: its first trial, as the generation recorded it
       const OccupancyGrid& grid = r.best_trial.grid;
-      write_best_map_png(dir / "best_map.png", r.best_trial, e);
+      // (drawn as the server's map.png of this generation)
+      write_map_picture(
+          dir / "best_map.png",
+          render::recorded_trial_scene(
+              r.best_trial, trial_arena_spec(e, r.best_trial.generation, r.best_trial.trial),
+              e.sim.epuck.body_radius_m));
       write_atomically(dir / "best_map.json", config::map_to_json(grid).dump() + "\n");
     }
     if (publisher) {

@@ -1,4 +1,5 @@
 // `swarmmap replay`: a genome (or a baseline controller) on several seeds in any arena.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -7,12 +8,13 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/enki_trial.h"
+#include "cli/map_picture.h"
 #include "cli/trajectory_csv.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
 #include "jobs/results.h"
-#include "render/map_png.h"
+#include "render/map_scene.h"
 #include "swarm/evaluation.h"
 
 namespace swarm::cli {
@@ -26,6 +28,32 @@ config::GenomeFile load_genome_or_usage(const std::string& path_or_name) {
   }
   return std::move(g.value);
 }
+
+namespace {
+
+// Writes the trajectories file and keeps the robots' poses for the map picture's paths: after
+// every `stride`-th step and the last, at most about 200,000 poses in all (as the server's
+// recorded trials), whatever the swarm and the length.
+class PathsAndCsv final : public StepObserver {
+ public:
+  PathsAndCsv(CsvTrajectoryWriter& csv, int64_t robots, int64_t steps)
+      : csv_(csv), steps_(steps), stride_(std::max<int64_t>(1, robots * steps / 200000 + 1)) {}
+  void on_step(const Simulation& sim) override {
+    csv_.on_step(sim);
+    ++step_;
+    if (step_ % stride_ != 0 && step_ != steps_) return;
+    const std::vector<Pose2>& poses = sim.poses();
+    paths.resize(poses.size());
+    for (size_t r = 0; r < poses.size(); ++r) paths[r].push_back(poses[r]);
+  }
+  std::vector<std::vector<Pose2>> paths;  // per robot, in order
+
+ private:
+  CsvTrajectoryWriter& csv_;
+  int64_t steps_, stride_, step_ = 0;
+};
+
+}  // namespace
 
 int replay_main(const std::vector<std::string>& argv) {
   std::vector<std::string> rest = argv;
@@ -83,16 +111,20 @@ int replay_main(const std::vector<std::string>& argv) {
     const std::filesystem::path sub = dir / ("seed_" + std::to_string(seed));
     std::filesystem::create_directories(sub);
     CsvTrajectoryWriter csv(sub / "trajectories.csv");
+    PathsAndCsv observer(csv, e.sim.robots, e.steps);
     OccupancyGrid grid;
     TrialOutputs out;
     out.grid = &grid;
-    out.observer = &csv;
+    out.observer = &observer;
     if (engine == "enki") out.physics = enki_physics(enki_ir);
     const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), out);
     csv.finish();
-    std::string err;
-    if (!render::write_map_png(grid, (sub / "map.png").string(), &err))
-      throw std::runtime_error(err);
+    render::MapScene scene = render::map_scene(grid);
+    scene.arena = e.sim.arena;
+    scene.has_arena = true;
+    scene.robot_radius_m = e.sim.epuck.body_radius_m;
+    render::set_paths(scene, observer.paths);
+    write_map_picture(sub / "map.png", scene);
     const nlohmann::json m = jobs::replay_run_json(seed, r);
     std::ofstream(sub / "metrics.json") << m.dump(2) << "\n";
     std::ofstream(sub / "map.json") << config::map_to_json(grid).dump() << "\n";

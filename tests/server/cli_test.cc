@@ -345,6 +345,8 @@ TEST(Cli, BenchmarkComparesTheEnginesPairedBySeed) {
   EXPECT_EQ(swarmmap("benchmark explore --enki-ir value").code, 2);
 }
 
+std::pair<int, int> png_size(const std::string& path);  // (below)
+
 // A swarm its spawn region cannot hold is bad input (exit 2 naming the field and the most that
 // fit), not a run whose every trial fails.
 TEST(Cli, ASwarmTooLargeForItsSpawnRegionIsRefusedUpFront) {
@@ -365,6 +367,9 @@ TEST(Cli, ASwarmTooLargeForItsSpawnRegionIsRefusedUpFront) {
                dir + "/replay");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("mean over 1 seed:"), std::string::npos) << r.output;
+  // its map.png is the server's picture (512 px map and the scale bar's band), not 2 px a cell
+  const auto size = png_size(dir + "/replay/seed_1/map.png");
+  EXPECT_EQ(std::max(size.first, size.second - 33), 512) << size.first << "x" << size.second;
   std::ofstream(dir + "/job.json")
       << R"({"schema_version": 1, "name": "big", "arena": "env_c_central", "swarm": {"robots": 60},
              "evolution": {"population": 4, "elite": 1, "generations": 1},
