@@ -211,7 +211,13 @@ void JobManager::run(Runner& runner) {
       runner.job_id = id;
       runner.interrupt = false;
     }
-    run_job(runner, id);
+    try {
+      run_job(runner, id);
+    } catch (const store::DataLoss& e) {
+      // its record was damaged under the running server: it is not run, and reads of it answer
+      // DATA_LOSS (the runner goes on with the next job)
+      log_event("job_not_run", id, {{"reason", e.what()}});
+    }
     {
       std::lock_guard<std::mutex> lock(mu_);
       runner.job_id.clear();

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "jobs/log.h"
 #include "jobs/results.h"
@@ -225,7 +226,13 @@ void ReplayRunner::run() {
         r.running_.clear();
       }
     } clear{*this};
-    auto rec = store_.replay(id);
+    std::optional<store::ReplayRecord> rec;
+    try {
+      rec = store_.replay(id);
+    } catch (const store::DataLoss& e) {
+      log_event("replay_not_run", id, {{"reason", e.what()}});  // (reads of it say DATA_LOSS)
+      continue;
+    }
     if (!rec || store::is_terminal(rec->state)) continue;
     // a write the storage refuses (full, I/O error) waits and is retried; a stop while it waits
     // leaves the replay as it was stored, to run again at the next start

@@ -6,6 +6,7 @@
 
 #include <netinet/in.h>
 #include <png.h>
+#include <sqlite3.h>
 #include <sys/socket.h>
 #include <unistd.h>
 #include <cstring>
@@ -323,6 +324,40 @@ TEST(Daemon, TheCliBestMapIsTheServersMapPicture) {
   size_t differ = 0;
   for (size_t k = 0; k < pa.size(); k += 4) differ += std::memcmp(&pa[k], &pb[k], 4) != 0;
   EXPECT_LE(differ, pa.size() / 4 / 1000) << differ << " of " << pa.size() / 4 << " pixels differ";
+}
+
+// A queued job's record damaged while the server runs: it is not run, the runner goes on with
+// the next job and the server stays up (the DataLoss from its read ended the process).
+TEST(Daemon, AJobDamagedWhileQueuedIsNotRunAndTheServerGoesOn) {
+  const fs::path data = temp_path("damaged_live");
+  Daemon d(data, temp_path("damaged_live_log"));
+  const int port = d.wait_for_port();
+  ASSERT_GT(port, 0) << d.log();
+  const std::string running = post(port, "/v1/jobs", long_spec())["id"];
+  wait_until(port, running, [](const json& j) { return j["state"] == "RUNNING"; });
+  const std::string queued = post(port, "/v1/jobs", long_spec())["id"];
+  {
+    // a wrong checksum is what a flipped byte leaves (only crc changes: no trigger reseals it)
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((data / "swarmmap.db").c_str(), &db), SQLITE_OK);
+    sqlite3_busy_timeout(db, 10000);
+    const std::string sql = "UPDATE jobs SET crc = crc + 1 WHERE id = '" + queued + "'";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+        << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  httplib::Client c("127.0.0.1", port);
+  auto r = c.Get(("/v1/jobs/" + queued).c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 500);
+  EXPECT_NE(r->body.find("DATA_LOSS"), std::string::npos) << r->body;
+  ASSERT_EQ(post(port, "/v1/jobs/" + running + ":cancel", "{}")["state"], "CANCELLED");
+  ASSERT_TRUE(d.wait_for("job_not_run", 60)) << d.log();
+  std::string quick = long_spec();
+  quick.replace(quick.find("\"generations\": 60"), 17, "\"generations\": 2");
+  const std::string next = post(port, "/v1/jobs", quick)["id"];
+  wait_until(port, next, [](const json& j) { return j["state"] == "SUCCEEDED"; });
+  EXPECT_EQ(d.exit_code(0), -1) << "the server ended: " << d.log();
 }
 
 // Damaged storage (issue 20): bytes flipped inside the records of one job, with the server
