@@ -63,6 +63,7 @@ function follow() {
     live.textContent = '· live';
     listError.textContent = '';
     if (page !== 0) return;  // (an older page stays as it was read)
+    pageTokens.length = 1;  // the first page moved: older pages start after its new last job
     const body = JSON.parse(ev.data);
     showPage(body.jobs, body.total_size, null);
   });
