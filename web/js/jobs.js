@@ -42,14 +42,18 @@ function showPage(jobs, totalSize, nextToken) {
 }
 
 async function loadPage(k) {
+  // at once: a live update of the first page arriving meanwhile must not be shown, nor drop the
+  // token this page is read with (it did, and the older page showed the first one again)
+  page = k;
   try {
-    if (k > 0 && !pageTokens[k]) {
+    let token = pageTokens[k] || '';
+    if (k === 1 && !token) {
       // the first page's token (the live stream does not carry one)
-      const firstPage = await api('GET', `/v1/jobs?${LIST}`);
-      pageTokens[1] = firstPage.next_page_token;
+      token = (await api('GET', `/v1/jobs?${LIST}`)).next_page_token || '';
     }
-    page = k;
-    const r = await api('GET', `/v1/jobs?${LIST}${pageTokens[k] ? `&page_token=${pageTokens[k]}` : ''}`);
+    const r = await api('GET', `/v1/jobs?${LIST}${token ? `&page_token=${token}` : ''}`);
+    if (page !== k) return;  // another page was asked for meanwhile
+    pageTokens[k] = token;
     showPage(r.jobs, r.total_size, r.next_page_token);
   } catch (e) { listError.textContent = e.message; }
 }
