@@ -55,24 +55,18 @@ void ApiServer::Impl::jobs_routes() {
          send_json(res, 200, out);
        }));
   get("/v1/jobs", wrap([this](const Request& req, Response& res) {
-        const std::string filter = raw_query_value(req, "filter");
-        if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
-        const auto state = parse_filter(filter);
-        const bool newest = newest_first(req);
-        const std::string context =
-            (state ? store::state_name(*state) : "") + std::string(newest ? "/desc" : "");
-        const int size = page_size(req, cfg.limits);
-        const int64_t after = std::max<int64_t>(0, read_token(req, "jobs", context));
-        auto page = store.jobs(after, size + 1, state, newest);
+        const ListQuery q = list_query(req, "jobs");
+        const int size = q.size;
+        auto page = store.jobs(q.after, size + 1, q.state, q.newest);
         json list = json::array();
         for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
           list.push_back(job_resource(page[i], false));
-        json out = {{"jobs", list}, {"total_size", store.count_jobs(state)}};
+        json out = {{"jobs", list}, {"total_size", store.count_jobs(q.state)}};
         // left out of the list: they failed their checksum (GET one for its DATA_LOSS)
         const std::vector<std::string> damaged = store.damaged_records();
         if (!damaged.empty()) out["damaged_records"] = damaged;
         if (static_cast<int>(page.size()) > size)
-          out["next_page_token"] = make_token("jobs", page[size - 1].seq, context);
+          out["next_page_token"] = make_token("jobs", page[size - 1].seq, q.context);
         send_json(res, 200, out);
       }));
   get(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {

@@ -97,24 +97,18 @@ void ApiServer::Impl::replay_routes() {
         send_json(res, 200, json::object());
       }));
   get("/v1/replays", wrap([this](const Request& req, Response& res) {
-        const std::string filter = raw_query_value(req, "filter");
-        if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
-        const auto state = parse_filter(filter);
-        const bool newest = newest_first(req);
-        const std::string context =
-            (state ? store::state_name(*state) : "") + std::string(newest ? "/desc" : "");
-        const int size = page_size(req, cfg.limits);
-        const int64_t after = std::max<int64_t>(0, read_token(req, "replays", context));
-        auto page = store.replays(after, size + 1, state, newest);
+        const ListQuery q = list_query(req, "replays");
+        const int size = q.size;
+        auto page = store.replays(q.after, size + 1, q.state, q.newest);
         json list = json::array();
         for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i) {
           json r = replay_json(page[i], false);
           r.erase("result");  // (a result can be large: GET the replay for it)
           list.push_back(std::move(r));
         }
-        json out = {{"replays", list}, {"total_size", store.count_replays(state)}};
+        json out = {{"replays", list}, {"total_size", store.count_replays(q.state)}};
         if (static_cast<int>(page.size()) > size)
-          out["next_page_token"] = make_token("replays", page[size - 1].seq, context);
+          out["next_page_token"] = make_token("replays", page[size - 1].seq, q.context);
         send_json(res, 200, out);
       }));
   replay_run_trajectory_route();

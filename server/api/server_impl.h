@@ -123,6 +123,28 @@ struct ApiServer::Impl {
     return genome.value;
   }
   // generation query parameter (default: the latest done), checked against what is done
+  // What a list request asks for (GET /v1/jobs, /v1/replays): `filter`, `order_by`, the page
+  // size and where the page_token of this list `kind` says to go on (its context: the filter
+  // and the order, so a token serves only the list it came from).
+  struct ListQuery {
+    std::optional<JobState> state;
+    bool newest = false;
+    std::string context;
+    int size = 0;
+    int64_t after = 0;
+  };
+  ListQuery list_query(const Request& req, const char* kind) {
+    ListQuery q;
+    const std::string filter = raw_query_value(req, "filter");
+    if (filter.size() > 256) throw invalid_field("filter", "is longer than 256 bytes");
+    q.state = parse_filter(filter);
+    q.newest = newest_first(req);
+    q.context = (q.state ? store::state_name(*q.state) : "") + std::string(q.newest ? "/desc" : "");
+    q.size = page_size(req, cfg.limits);
+    q.after = std::max<int64_t>(0, read_token(req, kind, q.context));
+    return q;
+  }
+
   // generation=best: the job's best generation (the one genomes/best downloads). One meaning
   // of "best" in every view: a generation's best genome, and the job's best generation.
   store::GenerationRecord generation_of(const Request& req, const store::JobRecord& j) {

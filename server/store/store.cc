@@ -139,7 +139,7 @@ std::string intact(const Seal& s) {
 // 4 -> 5: a checksum column and its triggers per seal, then every existing row sealed. A
 // statement may compute the checksum itself (the large rows of commit_generation and
 // finish_replay: a trigger's second UPDATE writes the whole row again, a checkpoint of 1000
-// genomes made a commit 10x slower); the triggers reseal only rows whose statement did not.
+// genomes made a commit 10x slower); the triggers seal only rows whose statement did not.
 std::string sealing_sql() {
   std::string sql;
   for (const Seal& s : kSeals) {
@@ -154,10 +154,12 @@ std::string sealing_sql() {
       if (end == std::string::npos) end = std::strlen(s.columns);
       fresh += (fresh.empty() ? "NEW." : ", NEW.") + std::string(s.columns).substr(at, end - at);
     }
-    const std::string stale =
-        std::string(" WHEN NEW.") + s.crc + " IS NOT swarm_crc(" + fresh + ") BEGIN ";
-    sql += trigger + "_insert AFTER INSERT ON " + s.table + stale + set;
-    sql += trigger + "_update AFTER UPDATE OF " + s.columns + " ON " + s.table + stale + set;
+    // an insert that brings no checksum is sealed; an update whose row's checksum no longer
+    // holds is resealed (checked once more: an UPDATE cannot tell which columns it set)
+    sql += trigger + "_insert AFTER INSERT ON " + s.table + " WHEN NEW." + s.crc +
+           " IS NULL BEGIN " + set;
+    sql += trigger + "_update AFTER UPDATE OF " + s.columns + " ON " + s.table + " WHEN NEW." +
+           s.crc + " IS NOT swarm_crc(" + fresh + ") BEGIN " + set;
     sql +=
         std::string("UPDATE ") + s.table + " SET " + s.crc + " = swarm_crc(" + s.columns + ");\n";
   }
@@ -717,11 +719,13 @@ std::optional<JobRecord> Store::job_by_request_id(const std::string& request_id)
   return read_job(q);
 }
 
-std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<JobState> state,
-                                   bool newest_first) {
+template <class Record, class Read>
+std::vector<Record> Store::page(const std::string& columns, const char* table, int64_t after_seq,
+                                int limit, std::optional<JobState> state, bool newest_first,
+                                Read read) {
   std::lock_guard<std::mutex> lock(mu_);
-  std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE seq " +
-                    (newest_first ? "< ?" : "> ?");
+  std::string sql =
+      "SELECT " + columns + " FROM " + table + " WHERE seq " + (newest_first ? "< ?" : "> ?");
   if (state) sql += " AND state = ?";
   sql += newest_first ? " ORDER BY seq DESC LIMIT ?" : " ORDER BY seq LIMIT ?";
   Stmt q(db_, sql.c_str());
@@ -729,23 +733,34 @@ std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<J
   q.bind(k++, newest_first && after_seq <= 0 ? INT64_MAX : after_seq);
   if (state) q.bind(k++, std::string(state_name(*state)));
   q.bind(k++, limit);
-  std::vector<JobRecord> out;
+  std::vector<Record> out;
   while (q.step()) {
     try {
-      out.push_back(read_job(q));
+      out.push_back(read(q));
     } catch (const DataLoss& e) {
-      note_damaged(e.record);
+      note_damaged(e.record);  // (left out of the list, named in damaged_records())
     }
   }
   return out;
 }
 
-int64_t Store::count_jobs(std::optional<JobState> state) {
+int64_t Store::count_in(const char* table, std::optional<JobState> state) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt q(db_, state ? "SELECT count(*) FROM jobs WHERE state = ?" : "SELECT count(*) FROM jobs");
+  Stmt q(
+      db_,
+      (std::string("SELECT count(*) FROM ") + table + (state ? " WHERE state = ?" : "")).c_str());
   if (state) q.bind(1, std::string(state_name(*state)));
   q.step();
   return q.i64(0);
+}
+
+std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<JobState> state,
+                                   bool newest_first) {
+  return page<JobRecord>(kJobColumns, "jobs", after_seq, limit, state, newest_first, read_job);
+}
+
+int64_t Store::count_jobs(std::optional<JobState> state) {
+  return count_in("jobs", state);
 }
 
 int64_t Store::count_unfinished_jobs() {
@@ -960,34 +975,12 @@ std::optional<ReplayRecord> Store::replay(const std::string& id) {
 
 std::vector<ReplayRecord> Store::replays(int64_t after_seq, int limit,
                                          std::optional<JobState> state, bool newest_first) {
-  std::lock_guard<std::mutex> lock(mu_);
-  std::string sql = std::string("SELECT ") + kReplayColumns + " FROM replays WHERE seq " +
-                    (newest_first ? "< ?" : "> ?");
-  if (state) sql += " AND state = ?";
-  sql += newest_first ? " ORDER BY seq DESC LIMIT ?" : " ORDER BY seq LIMIT ?";
-  Stmt q(db_, sql.c_str());
-  int k = 1;
-  q.bind(k++, newest_first && after_seq <= 0 ? INT64_MAX : after_seq);
-  if (state) q.bind(k++, std::string(state_name(*state)));
-  q.bind(k++, limit);
-  std::vector<ReplayRecord> out;
-  while (q.step()) {
-    try {
-      out.push_back(read_replay(q));
-    } catch (const DataLoss& e) {
-      note_damaged(e.record);
-    }
-  }
-  return out;
+  return page<ReplayRecord>(kReplayColumns, "replays", after_seq, limit, state, newest_first,
+                            read_replay);
 }
 
 int64_t Store::count_replays(std::optional<JobState> state) {
-  std::lock_guard<std::mutex> lock(mu_);
-  Stmt q(db_,
-         state ? "SELECT count(*) FROM replays WHERE state = ?" : "SELECT count(*) FROM replays");
-  if (state) q.bind(1, std::string(state_name(*state)));
-  q.step();
-  return q.i64(0);
+  return count_in("replays", state);
 }
 
 std::vector<ReplayRecord> Store::replays_in_state(JobState state) {

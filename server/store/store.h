@@ -177,6 +177,12 @@ class Store {
  private:
   Store() = default;
   int64_t next_seq(const char* key);
+  // A page of jobs or replays (store.cc: jobs(), replays()) read with `read`; damaged records
+  // are left out and noted. count_in: the rows of `table`, optionally in one state.
+  template <class Record, class Read>
+  std::vector<Record> page(const std::string& columns, const char* table, int64_t after_seq,
+                           int limit, std::optional<JobState> state, bool newest_first, Read read);
+  int64_t count_in(const char* table, std::optional<JobState> state);
   void note_damaged(const std::string& record);
   // The counts the database holds (commits, last job and replay ids); the ledger's check at
   // open: a database behind it is refused unless `init`.
