@@ -13,6 +13,7 @@ add_library(swarm_engine STATIC
   src/generation_result.cc
   src/genetic_algorithm.cc
   src/geometry.cc
+  src/map_inputs.cc
   src/map_metrics.cc
   src/mapper.cc
   src/occupancy_grid.cc

@@ -41,6 +41,12 @@ Problems validate(const Experiment& e) {
   // generated arenas are valid by construction but may be small)
   Problems set = validate(e.training);
   out.insert(out.end(), set.begin(), set.end());
+  if (static_cast<int>(e.robot_counts.size()) > kMaxRobotCounts)
+    out.push_back({"robots", "at most " + std::to_string(kMaxRobotCounts) + " swarm sizes"});
+  for (size_t k = 0; k < e.robot_counts.size(); ++k)
+    if (e.robot_counts[k] < 1 || e.robot_counts[k] > e.sim.robots)
+      out.push_back({"robots", "swarm size " + std::to_string(k) + " must be in [1, " +
+                                   std::to_string(e.sim.robots) + "] (the largest is sim.robots)"});
   if (!out.empty()) return out;
   for (int k = 1; k < e.training.size(); ++k) {
     SimulationSpec sim = e.sim;
@@ -113,6 +119,16 @@ int trial_arena(const Experiment& e, int generation, int trial) {
       static_cast<uint64_t>(n));
 }
 
+int trial_robots(const Experiment& e, int generation, int trial) {
+  const int n = static_cast<int>(e.robot_counts.size());
+  if (n == 0) return e.sim.robots;
+  if (n == 1) return e.robot_counts[0];
+  return e.robot_counts[derive_seed(e.seed, {stream_id(Stream::kSwarmSize),
+                                             static_cast<uint64_t>(generation),
+                                             static_cast<uint64_t>(trial)}) %
+                        static_cast<uint64_t>(n)];
+}
+
 ArenaSpec trial_arena_spec(const Experiment& e, int generation, int trial) {
   return e.training.empty() ? e.sim.arena : e.training.at(trial_arena(e, generation, trial));
 }
@@ -132,17 +148,20 @@ bool fitness_reads_map(FitnessKind kind) {
 }
 
 bool reads_map(const Experiment& e) {
-  return fitness_reads_map(e.fitness.kind) || e.optimizer.algorithm == Algorithm::kNsga2;
+  return fitness_reads_map(e.fitness.kind) || e.optimizer.algorithm == Algorithm::kNsga2 ||
+         e.network.map.sectors > 0;
 }
 
 TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
-                      TrialOutputs outputs, int arena) {
+                      TrialOutputs outputs, int arena, int robots) {
   const Experiment& e = m.experiment();
   TrialResult res;
   res.arena = arena;
   SimulationSpec spec = e.sim;
   spec.arena = m.arena(arena);
   spec.seed = seed;
+  if (robots > 0) spec.robots = robots;
+  res.robots = spec.robots;
   auto created = Simulation::create(spec, controllers);
   if (!created.ok()) {
     // placement can fail for an unlucky seed in a crowded spawn region: a failed trial
@@ -160,6 +179,7 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
     mapper = std::make_unique<SharedMapper>(spec.arena, e.mapping, spec.epuck, spec.ir);
     mapper->mark_footprints(sim.poses());
     sim.add_observer(mapper.get());
+    sim.set_shared_map(mapper.get());
   }
   sim.add_observer(&links);
   if (mapper) {
@@ -208,7 +228,7 @@ TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers,
 
 ControllerFactory genome_controllers(const Experiment& e, const Genome& genes) {
   auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
-  return neural_controllers(net, e.sim.epuck, RabInputScale{e.sim.rab.range_m, e.sim.robots});
+  return neural_controllers(net, e.sim.epuck, RabInputScale{e.sim.rab.range_m, 0});
 }
 
 GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int generation,
@@ -219,7 +239,7 @@ GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int 
   double sum = 0.0;
   for (int t = 0; t < e.trials; ++t) {
     TrialResult r = run_trial(m, controllers, trial_seed(e.seed, generation, index, t), outputs,
-                              trial_arena(e, generation, t));
+                              trial_arena(e, generation, t), trial_robots(e, generation, t));
     if (r.failure != TrialFailure::kNone) ++g.failed_trials;
     sum += r.fitness;
     g.trials.push_back(std::move(r));

@@ -42,7 +42,7 @@ TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int 
   rec.genome_index = genome_index;
   rec.trial = trial;
   rec.seed = trial_seed(e.seed, generation, genome_index, trial);
-  const int64_t poses = static_cast<int64_t>(e.steps + 1) * e.sim.robots;
+  const int64_t poses = static_cast<int64_t>(e.steps + 1) * trial_robots(e, generation, trial);
   rec.path_stride_steps =
       static_cast<int>(std::max<int64_t>(1, (poses + kMaxRecordedPoses - 1) / kMaxRecordedPoses));
   PathRecorder recorder(rec);
@@ -53,7 +53,8 @@ TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int 
   std::vector<Pose2> start;
   out.initial_poses = &start;
   const int arena = trial_arena(e, generation, trial);
-  rec.result = run_trial(model, genome_controllers(e, genes), rec.seed, out, arena);
+  rec.result = run_trial(model, genome_controllers(e, genes), rec.seed, out, arena,
+                         trial_robots(e, generation, trial));
   recorder.finish();
   if (rec.paths.size() < start.size()) rec.paths.resize(start.size());
   for (size_t r = 0; r < start.size(); ++r) rec.paths[r].insert(rec.paths[r].begin(), start[r]);

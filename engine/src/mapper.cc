@@ -71,6 +71,24 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   tiles_y_ = (ph_ + (1 << kTileShift) - 1) >> kTileShift;
   tile_saturated_.assign(static_cast<size_t>(tiles_x_) * tiles_y_ + 3, 0);
   tile_touched_.assign(tile_saturated_.size(), 0);
+  // the coarse view starts with every cell outside the map known
+  blocks_x_ = (tiles_x_ + kTilesPerBlock - 1) / kTilesPerBlock;
+  blocks_y_ = (tiles_y_ + kTilesPerBlock - 1) / kTilesPerBlock;
+  // (a block at the far edges is partly beyond the last tiles: that part counts as known)
+  block_known_.assign(static_cast<size_t>(blocks_x_) * blocks_y_, kBlockCells * kBlockCells);
+  for (int t = 0; t < tiles_x_ * tiles_y_; ++t) {
+    const int bx = (t % tiles_x_) / kTilesPerBlock, by = (t / tiles_x_) / kTilesPerBlock;
+    block_known_[static_cast<size_t>(by) * blocks_x_ + bx] -= 1 << (2 * kTileShift);
+  }
+  tile_known_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, 0);
+  for (int t = 0; t < tiles_x_ * tiles_y_; ++t) {
+    tile_known_[t] = static_cast<uint8_t>(count_known(t));
+    const int bx = (t % tiles_x_) / kTilesPerBlock, by = (t / tiles_x_) / kTilesPerBlock;
+    block_known_[static_cast<size_t>(by) * blocks_x_ + bx] += tile_known_[t];
+  }
+  block_origin_x_m_ = grid_.origin_x_m - kPad * grid_.resolution_m;
+  block_origin_y_m_ = grid_.origin_y_m - kPad * grid_.resolution_m;
+  inv_block_m_ = 1.0 / block_size_m();
   const Aabb2 bounds{{grid_.origin_x_m, grid_.origin_y_m},
                      {grid_.origin_x_m + grid_.width * grid_.resolution_m,
                       grid_.origin_y_m + grid_.height * grid_.resolution_m}};
@@ -110,13 +128,44 @@ void SharedMapper::touch(int i0, int j0, int i1, int j1) {
     }
 }
 
+int SharedMapper::count_known(int t) const {
+  const int n = 1 << kTileShift;
+  const int i0 = (t % tiles_x_) * n, j0 = (t / tiles_x_) * n;
+  const int mi0 = kPad, mj0 = kPad, mi1 = kPad + grid_.width, mj1 = kPad + grid_.height;
+  const bool inside = i0 >= mi0 && j0 >= mj0 && i0 + n <= mi1 && j0 + n <= mj1;
+  int known = 0;
+  for (int j = j0; j < j0 + n; ++j) {
+    if (inside) {
+      // one word of four cells: count its nonzero 16-bit lanes
+      uint64_t cells;
+      std::memcpy(&cells, &log_odds_[static_cast<size_t>(j) * pw_ + i0], sizeof cells);
+      const uint64_t lo = 0x00FF00FF00FF00FFull;
+      const uint64_t m = (cells | (cells >> 8)) & lo;
+      known += __builtin_popcountll((m + lo) & 0x0100010001000100ull);
+      continue;
+    }
+    for (int i = i0; i < i0 + n; ++i) {
+      const bool in_map = i >= mi0 && j >= mj0 && i < mi1 && j < mj1;
+      known += !in_map || log_odds_[static_cast<size_t>(j) * pw_ + i] != 0;
+    }
+  }
+  return known;
+}
+
 void SharedMapper::check_touched_tiles() {
   // most touched tiles are far from saturated: the scan stops at their first live row
   const int n = 1 << kTileShift;
   static_assert(kTileShift == 2, "a tile row is one 64-bit word of four cells");
   const uint64_t clamp_row = 0x0001000100010001ull * static_cast<uint16_t>(min_);
+  const int full = n * n;
   for (int t : touched_) {
     tile_touched_[t] = 0;
+    if (tile_known_[t] != full) {
+      const int known = count_known(t);
+      const int bx = (t % tiles_x_) / kTilesPerBlock, by = (t / tiles_x_) / kTilesPerBlock;
+      block_known_[static_cast<size_t>(by) * blocks_x_ + bx] += known - tile_known_[t];
+      tile_known_[t] = static_cast<uint8_t>(known);
+    }
     const int i0 = (t % tiles_x_) * n, j0 = (t / tiles_x_) * n;
     const int i1 = std::min(i0 + n, pw_), j1 = std::min(j0 + n, ph_);
     bool saturated = true;
@@ -209,6 +258,7 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
     changed |= old ^ first[k];
   });
   if (hit) {
+    changed |= first[last] == 0;  // a first return makes its cell known
     update(first[last], hit_);
   } else {
     const int16_t old = first[last];
@@ -268,6 +318,7 @@ void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
       if (i0 <= i1) mark_span(j, i0, i1);
     }
   }
+  check_touched_tiles();
 }
 
 void SharedMapper::mark_span(int j, int i0, int i1) {
@@ -276,7 +327,10 @@ void SharedMapper::mark_span(int j, int i0, int i1) {
     const uint64_t mask = span_mask(w, i0, i1);
     uint64_t fresh = mask & ~row[w];
     row[w] |= mask;
-    if (fresh != 0) dirty_ = true;
+    if (fresh != 0) {
+      dirty_ = true;
+      touch(std::max(i0, 64 * w) + kPad, j + kPad, std::min(i1, 64 * w + 63) + kPad, j + kPad);
+    }
     while (fresh != 0) {
       const int i = 64 * w + __builtin_ctzll(fresh);
       fresh &= fresh - 1;
@@ -335,8 +389,7 @@ void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec
       trace(o, p, true);
     }
   }
-  mark_footprints(poses_after);
-  check_touched_tiles();
+  mark_footprints(poses_after);  // (then checks the touched tiles)
 }
 
 }  // namespace swarm

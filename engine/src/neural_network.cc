@@ -21,9 +21,13 @@ bool parse_network_type(const std::string& name, NetworkType& t) {
 
 Problems validate(const NetworkShape& s) {
   Problems out;
-  if (s.inputs != input_count(s.rab_inputs))
-    out.push_back({"inputs", "must be " + std::to_string(input_count(s.rab_inputs)) +
-                                 (s.rab_inputs ? " (8 IR + 5 R&B)" : " (the IR sensors)")});
+  if (s.inputs != input_count(s))
+    out.push_back({"inputs", "must be " + std::to_string(input_count(s)) + " (8 IR" +
+                                 (s.rab_inputs ? " + 5 R&B" : "") +
+                                 (s.map.sectors > 0 ? " + map sectors" : "") + ")"});
+  Problems map = validate(s.map);
+  prefix_paths(map, "map_inputs");
+  out.insert(out.end(), map.begin(), map.end());
   if (s.hidden < 0 || s.hidden > kMaxHidden)
     out.push_back({"hidden", "must be in [0, " + std::to_string(kMaxHidden) + "]"});
   else if (s.type == NetworkType::kElman && s.hidden == 0)
@@ -94,7 +98,8 @@ void rab_inputs(const SensorFrame& f, const RabInputScale& scale, double* out) {
     const double strength = std::clamp(1.0 - m.range_m / scale.range_m, 0.0, 1.0);
     out[sector] = std::max(out[sector], strength);
   }
-  const int others = scale.robots - 1;
+  const int robots = scale.robots > 0 ? scale.robots : f.swarm ? f.swarm->robots() : 1;
+  const int others = robots - 1;
   out[4] = others > 0 ? std::min(1.0, static_cast<double>(f.rab.size()) / others) : 1.0;
 }
 
@@ -103,6 +108,7 @@ NeuralController::NeuralController(std::shared_ptr<const NeuralNetwork> net,
     : net_(std::move(net)),
       max_rad_s_(epuck.max_wheel_speed_rad_s),
       rab_(rab),
+      map_(net_->shape().map),
       in_(net_->shape().inputs),
       context_(net_->shape().type == NetworkType::kElman ? net_->shape().hidden : 0, 0.0),
       hidden_(net_->shape().hidden),
@@ -110,7 +116,12 @@ NeuralController::NeuralController(std::shared_ptr<const NeuralNetwork> net,
 
 WheelCommand NeuralController::act(const SensorFrame& f) {
   for (int s = 0; s < kNumIr; ++s) in_[s] = f.ir_raw[s] / kIrMaxValue;
-  if (net_->shape().rab_inputs) rab_inputs(f, rab_, in_.data() + kNumIr);
+  double* next = in_.data() + kNumIr;
+  if (net_->shape().rab_inputs) {
+    rab_inputs(f, rab_, next);
+    next += kRabInputs;
+  }
+  if (map_.count() > 0) map_.compute(f, next);
   net_->forward(in_.data(), context_.data(), hidden_.data(), out_.data());
   if (!context_.empty()) std::copy(hidden_.begin(), hidden_.end(), context_.begin());
   return {(out_[0] - out_[1]) * max_rad_s_, (out_[2] - out_[3]) * max_rad_s_};

@@ -189,7 +189,12 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
     s.controllers_.push_back(std::move(c));
   }
   s.frames_.resize(n);
-  for (int i = 0; i < n; ++i) s.frames_[i].robot = i;
+  s.view_.poses = &s.sensed_poses_;
+  s.view_.headings = &s.sensed_headings_;
+  for (int i = 0; i < n; ++i) {
+    s.frames_[i].robot = i;
+    s.frames_[i].swarm = &s.view_;
+  }
   s.ir_hits_.resize(n);
   s.commands_.resize(n);
   s.stats_.resize(n);

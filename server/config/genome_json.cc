@@ -18,6 +18,28 @@ std::string spec_hash(const Experiment& e) {
   return buf;
 }
 
+namespace {
+std::string input_scaling_text(const NetworkShape& s) {
+  if (!s.rab_inputs && s.map.sectors == 0) return "ir_raw / 4095";
+  std::string t = "inputs 0-7: ir_raw / 4095";
+  int next = kNumIr;
+  if (s.rab_inputs) {
+    t += "; 8-11: per R&B bearing sector (front, left, back, right, 90 degrees each) 1 - range / "
+         "R&B range of the nearest team-mate heard, 0 if none; 12: team-mates heard / (robots - 1)";
+    next += kRabInputs;
+  }
+  if (s.map.sectors > 0) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "; %d-%d: per map sector (%d sectors from straight ahead, counter-clockwise) "
+                  "the share of unknown map within %.3g m",
+                  next, next + s.map.sectors - 1, s.map.sectors, s.map.radius_m);
+    t += buf;
+  }
+  return t;
+}
+}  // namespace
+
 nlohmann::json genome_to_json(const GenomeFile& g) {
   const NetworkShape& s = g.job.network;
   json j;
@@ -32,11 +54,7 @@ nlohmann::json genome_to_json(const GenomeFile& g) {
       {"outputs", s.outputs},
       {"activation", "sigmoid"},
       {"weight_bounds", {s.weight_min, s.weight_max}},
-      {"input_scaling",
-       s.rab_inputs ? "inputs 0-7: ir_raw / 4095; 8-11: per R&B bearing sector (front, left, "
-                      "back, right, 90 degrees each) 1 - range / R&B range of the nearest "
-                      "team-mate heard, 0 if none; 12: team-mates heard / (robots - 1)"
-                    : "ir_raw / 4095"},
+      {"input_scaling", input_scaling_text(s)},
       {"wheels", "left = (o0 - o1) x max, right = (o2 - o3) x max"},
       {"layout", elman ? "per hidden unit: weights from inputs 0..n-1, then from the previous "
                          "step's hidden 0..h-1 (0 at the start of a trial), then bias; per "
@@ -44,6 +62,8 @@ nlohmann::json genome_to_json(const GenomeFile& g) {
                        : "per hidden unit: weights from inputs 0..n-1 then bias; per output "
                          "unit: weights from hidden 0..h-1 then bias"}};
   if (s.rab_inputs) j["network"]["rab_inputs"] = true;
+  if (s.map.sectors > 0)
+    j["network"]["map_inputs"] = {{"sectors", s.map.sectors}, {"radius_m", s.map.radius_m}};
   j["genes"] = g.genes;
   j["weights"] = weights_from_genes(s, g.genes);
   j["fitness"] = g.fitness;

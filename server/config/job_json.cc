@@ -1,5 +1,6 @@
 #include "config/job_json.h"
 
+#include <algorithm>
 #include <climits>
 #include <fstream>
 #include <utility>
@@ -202,7 +203,25 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   if (r.has("swarm")) {
     Reader s(r.at("swarm"), "swarm", pr);
     if (s.expect_object({"robots", "wheel_noise_fraction", "epuck"})) {
-      read_int(s, "robots", e.sim.robots);
+      if (s.has("robots") && s.at("robots").is_array()) {
+        // a list of swarm sizes: each trial draws one; the swarm is specified for the largest
+        const json& list = s.at("robots");
+        bool ok = !list.empty() && list.size() <= static_cast<size_t>(kMaxRobotCounts);
+        for (const json& v : list)
+          ok = ok && v.is_number_integer() && v.get<int64_t>() >= 1 &&
+               v.get<int64_t>() <= kMaxRobots;
+        if (!ok) {
+          s.problem("robots", "must be an integer or a list of 1 to " +
+                                  std::to_string(kMaxRobotCounts) + " integers in [1, " +
+                                  std::to_string(kMaxRobots) + "]");
+        } else {
+          e.robot_counts.clear();
+          for (const json& v : list) e.robot_counts.push_back(v.get<int>());
+          e.sim.robots = *std::max_element(e.robot_counts.begin(), e.robot_counts.end());
+        }
+      } else {
+        read_int(s, "robots", e.sim.robots);
+      }
       s.number("wheel_noise_fraction", e.sim.motors.wheel_noise_fraction);
       if (s.has("epuck")) {
         Reader ep(s.at("epuck"), "swarm.epuck", pr);
@@ -242,14 +261,21 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   }
   if (r.has("controller")) {
     Reader c(r.at("controller"), "controller", pr);
-    if (c.expect_object({"type", "hidden", "rab_inputs", "weight_bounds"})) {
+    if (c.expect_object({"type", "hidden", "rab_inputs", "map_inputs", "weight_bounds"})) {
       std::string type = network_type_name(e.network.type);
       c.string("type", type);
       if (!parse_network_type(type, e.network.type))
         c.problem("type", "must be \"feedforward\" or \"elman\"; got \"" + type + "\"");
       read_int(c, "hidden", e.network.hidden);
       c.boolean("rab_inputs", e.network.rab_inputs);
-      e.network.inputs = input_count(e.network.rab_inputs);
+      if (c.has("map_inputs")) {
+        Reader m(c.at("map_inputs"), "controller.map_inputs", pr);
+        if (m.expect_object({"sectors", "radius_m"})) {
+          read_int(m, "sectors", e.network.map.sectors);
+          m.number("radius_m", e.network.map.radius_m);
+        }
+      }
+      e.network.inputs = input_count(e.network);
       c.pair("weight_bounds", e.network.weight_min, e.network.weight_max);
     }
   }
@@ -330,6 +356,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
       pr.push_back(p);
     }
     const double work = static_cast<double>(e.ga.population) * e.trials * e.steps * e.sim.robots;
+    // (with a list of swarm sizes, bounded by the largest)
     if (work > kMaxRobotStepsPerGeneration)
       pr.push_back({"evaluation", "population x trials x steps x robots must be at most 2e9"});
   }
@@ -351,7 +378,7 @@ json job_to_json(const Experiment& e) {
   } else {
     j["arenas"] = arena_set_to_json(e.training);
   }
-  j["swarm"] = {{"robots", e.sim.robots},
+  j["swarm"] = {{"robots", e.robot_counts.empty() ? json(e.sim.robots) : json(e.robot_counts)},
                 {"wheel_noise_fraction", e.sim.motors.wheel_noise_fraction},
                 {"epuck",
                  {{"body_radius_m", e.sim.epuck.body_radius_m},
@@ -372,6 +399,9 @@ json job_to_json(const Experiment& e) {
   // fields added after schema 1 are written only when they differ from their default, so a spec
   // that does not use them keeps its text (and spec_hash)
   if (e.network.rab_inputs) j["controller"]["rab_inputs"] = true;
+  if (e.network.map.sectors > 0)
+    j["controller"]["map_inputs"] = {{"sectors", e.network.map.sectors},
+                                     {"radius_m", e.network.map.radius_m}};
   j["evolution"] = {{"population", e.ga.population},
                     {"elite", e.ga.elite},
                     {"mutation_rate", e.ga.mutation_rate},

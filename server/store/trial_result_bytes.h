@@ -46,6 +46,7 @@ inline bool get_trial_result(ByteReader& r, TrialResult& res) {
   const uint32_t robots = r.get<uint32_t>();
   if (!r.ok() || robots > static_cast<uint32_t>(kMaxRobots)) return false;
   res.path_length_m.resize(robots);
+  res.robots = static_cast<int>(robots);
   if (!r.get_array(res.path_length_m.data(), robots)) return false;
   StepHealth& h = res.health;
   h.invalid_commands = r.get<int64_t>();

@@ -371,5 +371,55 @@ TEST(Mapper, ItsShortcutsChangeNoCellAgainstTheRulesAppliedInFull) {
   }
 }
 
+TEST(Mapper, TheCoarseViewCountsTheUnknownCellsOfEveryBlock) {
+  // the blocks' counts, kept up as cells change, against a count of the finished map's cells
+  // (a cell outside the map counts as known), at every step of a run and at two resolutions
+  for (double res : {0.01, 0.02}) {
+    SCOPED_TRACE(res);
+    SimulationSpec spec;
+    spec.arena = open_room(0.45);
+    spec.arena.obstacles = {{"a", {-0.2, 0.15}, {0.15, 0.15}, 0.3}};
+    spec.robots = 4;
+    spec.seed = 3;
+    auto sim = Simulation::create(spec, braitenberg_controllers(spec.epuck));
+    ASSERT_TRUE(sim.ok());
+    MappingParams p;
+    p.resolution_m = res;
+    SharedMapper mapper(spec.arena, p, spec.epuck, spec.ir);
+    sim.value->add_observer(&mapper);
+    const int n = SharedMapper::kBlockCells;
+    auto brute = [&](int bx, int by) {
+      const OccupancyGrid& g = mapper.grid();
+      const Vec2 o = mapper.block_origin_m();
+      int unknown = 0;
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          const Vec2 c = o + Vec2{(bx * n + x + 0.5) * res, (by * n + y + 0.5) * res};
+          const int i = g.cell_x(c.x), j = g.cell_y(c.y);
+          unknown += g.contains(i, j) && !g.is_known(g.index(i, j));
+        }
+      return unknown / double(n * n);
+    };
+    double first = 0.0, last = 0.0;
+    for (int step = 0; step <= 600; ++step) {
+      if (step > 0) sim.value->step();
+      if (step % 100 != 0) continue;
+      double total = 0.0;
+      for (int by = 0; by < mapper.blocks_y(); ++by)
+        for (int bx = 0; bx < mapper.blocks_x(); ++bx) {
+          const Vec2 centre =
+              mapper.block_origin_m() + Vec2{(bx + 0.5) * n * res, (by + 0.5) * n * res};
+          const double want = brute(bx, by);
+          ASSERT_DOUBLE_EQ(mapper.unknown_share_at(centre), want)
+              << "block " << bx << ", " << by << " at step " << step;
+          total += want;
+        }
+      (step == 0 ? first : last) = total;
+    }
+    EXPECT_LT(last, 0.8 * first);                         // the run explored: the counts moved
+    EXPECT_EQ(mapper.unknown_share_at({5.0, 5.0}), 0.0);  // outside the grid
+  }
+}
+
 }  // namespace
 }  // namespace swarm

@@ -174,6 +174,59 @@ TEST(JobJson, NewFieldsAreCheckedByPath) {
   EXPECT_TRUE(has_problem(e.problems, "fitness.name", "R&B")) << all_problems(e.problems);
 }
 
+TEST(JobJson, SwarmSizeListsAndMapInputsRoundTripAndAreChecked) {
+  auto r = parse_job(R"({
+    "schema_version": 1, "arenas": ["environment_1"],
+    "swarm": {"robots": [4, 8, 16]},
+    "sensors": {"rab": {"enabled": true}},
+    "controller": {"type": "elman", "hidden": 4, "rab_inputs": true,
+                   "map_inputs": {"sectors": 8, "radius_m": 0.4}},
+    "fitness": {"name": "exploration"}
+  })");
+  ASSERT_TRUE(r.ok()) << all_problems(r.problems);
+  const Experiment& e = r.value;
+  EXPECT_EQ(e.robot_counts, (std::vector<int>{4, 8, 16}));
+  EXPECT_EQ(e.sim.robots, 16);  // the largest: what placement and validation check
+  EXPECT_EQ(e.network.inputs, 8 + 5 + 8);
+  EXPECT_DOUBLE_EQ(e.network.map.radius_m, 0.4);
+  EXPECT_TRUE(reads_map(e));  // map inputs need the map
+  const Experiment back = expect_round_trip(job_to_json(e));
+  EXPECT_EQ(back.robot_counts, e.robot_counts);
+  // every size is drawn, each trial's from (seed, generation, trial) alone
+  std::vector<int> seen(17, 0);
+  for (int g = 0; g < 20; ++g)
+    for (int t = 0; t < 10; ++t) {
+      const int n = trial_robots(e, g, t);
+      ASSERT_TRUE(n == 4 || n == 8 || n == 16) << n;
+      ++seen[n];
+      EXPECT_EQ(trial_robots(e, g, t), n);
+    }
+  EXPECT_GT(seen[4], 30);
+  EXPECT_GT(seen[8], 30);
+  EXPECT_GT(seen[16], 30);
+  // an old spec has no list: its trials all use its one size
+  EXPECT_EQ(trial_robots(load_job("explore").value, 3, 2), 4);
+  for (const char* bad : {R"([])", R"([4, 0])", R"([4, "8"])", R"([4, 2000])"}) {
+    auto b = parse_job(std::string(R"({"schema_version": 1, "arena": "environment_1",
+                                        "swarm": {"robots": )") +
+                       bad + "}}");
+    ASSERT_FALSE(b.ok()) << bad;
+    EXPECT_TRUE(has_problem(b.problems, "swarm.robots", "list")) << all_problems(b.problems);
+  }
+  // the largest size must fit the arena like a single size
+  auto big = parse_job(R"({"schema_version": 1, "arena": "environment_1",
+                           "swarm": {"robots": [4, 500]}})");
+  ASSERT_FALSE(big.ok());
+  EXPECT_TRUE(has_problem(big.problems, "swarm.robots", "fit")) << all_problems(big.problems);
+  auto m = parse_job(R"({"schema_version": 1, "arena": "environment_1",
+                         "controller": {"map_inputs": {"sectors": 1, "radius": 2}}})");
+  ASSERT_FALSE(m.ok());
+  EXPECT_TRUE(has_problem(m.problems, "controller.map_inputs.sectors", "[2, 16]"))
+      << all_problems(m.problems);
+  EXPECT_TRUE(has_problem(m.problems, "controller.map_inputs.radius", "unknown key"))
+      << all_problems(m.problems);
+}
+
 TEST(JobJson, RejectsEveryProblemByPath) {
   auto r = parse_job(R"({
     "schema_version": 1, "arena": "environment_1", "colour": 3,

@@ -40,6 +40,9 @@ struct Experiment {
   // when not empty, each trial runs in training.at(trial_arena(...)) and sim.arena is
   // training.at(0) (what a picture of the job shows by default)
   ArenaSet training;
+  // when not empty, each trial's swarm size is drawn from these (as arenas are: the same for
+  // every genome of a generation) and sim.robots is the largest
+  std::vector<int> robot_counts;
   NetworkShape network;
   GaParams ga;  // population (all optimisers); elite, rates (the GA)
   OptimizerParams optimizer;
@@ -66,6 +69,10 @@ uint64_t ga_seed(uint64_t job_seed, int generation);
 int trial_arena(const Experiment& e, int generation, int trial);
 // That arena itself (sim.arena without a training set).
 ArenaSpec trial_arena_spec(const Experiment& e, int generation, int trial);
+// The swarm size of a trial: drawn from robot_counts by (job seed, generation, trial), or
+// sim.robots without a list.
+int trial_robots(const Experiment& e, int generation, int trial);
+constexpr int kMaxRobotCounts = 16;
 
 enum class TrialFailure { kNone = 0, kInvalidCommand, kEscaped, kNoStartPoses };
 const char* failure_name(TrialFailure f);
@@ -77,6 +84,7 @@ struct TrialResult {
   MapMetrics map;
   double coverage_while_connected = 0.0;  // ExplorationTracker's E (when mapped)
   int arena = 0;                          // index in the experiment's arenas
+  int robots = 0;                         // swarm size
   double connected_fraction = 0.0;
   std::vector<double> path_length_m;  // per robot
   StepHealth health;
@@ -124,10 +132,10 @@ struct TrialOutputs {
 };
 
 // Runs one trial of `controllers` (a fresh simulation: reset = rebuild) in the model's arena
-// `arena`. The map is built, and TrialResult::map scored, only where the fitness reads it or
-// `outputs` asks for it.
+// `arena` with `robots` robots (0: sim.robots). The map is built, and TrialResult::map scored,
+// only where the fitness or the controllers read it or `outputs` asks for it.
 TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
-                      TrialOutputs outputs = {}, int arena = 0);
+                      TrialOutputs outputs = {}, int arena = 0, int robots = 0);
 // The same with a model built for this one trial (replays).
 TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
                       TrialOutputs outputs = {});

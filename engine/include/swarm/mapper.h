@@ -51,6 +51,25 @@ class SharedMapper final : public StepObserver {
   // free in `truth` (the grid's ground truth), counted on the working grid without copying it.
   int64_t explored_free_cells(const std::vector<uint8_t>& truth) const;
 
+  // The coarse view controllers read (map inputs, the frontier planner): the map in blocks of
+  // kBlockCells x kBlockCells cells of the working grid, each with how many of its cells are
+  // known (observed or visited). Cells outside the map count as known: there is nothing to
+  // explore there. Kept up to date as cells change, so a read costs one load.
+  static constexpr int kBlockCells = 16;
+  double block_size_m() const { return kBlockCells * grid_.resolution_m; }
+  Vec2 block_origin_m() const { return {block_origin_x_m_, block_origin_y_m_}; }  // block (0, 0)
+  int blocks_x() const { return blocks_x_; }
+  int blocks_y() const { return blocks_y_; }
+  // Share of still-unknown cells in the block containing world point p, in [0, 1]; 0 outside
+  // the working grid.
+  double unknown_share_at(Vec2 p) const {
+    const double bx = (p.x - block_origin_x_m_) * inv_block_m_;
+    const double by = (p.y - block_origin_y_m_) * inv_block_m_;
+    if (!(bx >= 0.0) || !(by >= 0.0) || bx >= blocks_x_ || by >= blocks_y_) return 0.0;
+    const int k = static_cast<int>(by) * blocks_x_ + static_cast<int>(bx);
+    return 1.0 - block_known_[k] * (1.0 / (kBlockCells * kBlockCells));
+  }
+
  private:
   // The working log-odds carry a margin of kPad cells on every side, so that every ray that
   // hits the outer walls (whose cells are the grid's outermost) takes the fast walk; what
@@ -82,6 +101,7 @@ class SharedMapper final : public StepObserver {
   bool all_saturated(int i0, int j0, int i1, int j1) const;
   void touch(int i0, int j0, int i1, int j1);
   void check_touched_tiles();
+  int count_known(int t) const;  // known cells of tile t, outside-map cells included
 
   MappingParams p_;
   int hit_, free_, min_, max_;     // the log-odds parameters in the grid's integer units
@@ -98,6 +118,13 @@ class SharedMapper final : public StepObserver {
   std::vector<uint8_t> tile_saturated_;
   std::vector<uint8_t> tile_touched_;  // walked since the last check (and not saturated)
   std::vector<int> touched_;           // their indices
+  // the coarse view: known cells per tile and per block (blocks are kBlockCells / 4 tiles on a
+  // side); tiles whose cells are all known are not counted again
+  static constexpr int kTilesPerBlock = kBlockCells >> kTileShift;
+  std::vector<uint8_t> tile_known_;
+  std::vector<uint16_t> block_known_;
+  int blocks_x_ = 0, blocks_y_ = 0;
+  double block_origin_x_m_ = 0.0, block_origin_y_m_ = 0.0, inv_block_m_ = 0.0;
   static constexpr int kMatesGridMinRobots = 24;
   UniformGrid mates_grid_;  // the sensed positions, for the team-mate test of returns
   std::vector<Vec2> mate_positions_;

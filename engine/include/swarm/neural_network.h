@@ -2,7 +2,8 @@
 // hidden layer also sees its own previous activations).
 //
 // Inputs: the 8 IR readings (raw / 4095), then, with R&B inputs on, kRabInputs values derived
-// from the messages received this step (rab_inputs()).
+// from the messages received this step (rab_inputs()), then, with map inputs on, one value per
+// map sector (map_inputs.h).
 //
 // Layout of the weights (and of the genes, one gene per weight): for each hidden unit, its
 // weights from inputs 0..n-1, then (Elman only) from the previous hidden activations 0..h-1,
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "swarm/controller.h"
+#include "swarm/map_inputs.h"
 #include "swarm/problem.h"
 
 namespace swarm {
@@ -28,13 +30,15 @@ bool parse_network_type(const std::string& name, NetworkType& t);
 
 // R&B inputs: per 90-degree bearing sector (front, left, back, right, centred on 0, +90, 180,
 // -90 degrees) the strength 1 - range / R&B range of the nearest team-mate heard there (0 when
-// none), then the share of team-mates heard, n_heard / (robots - 1).
+// none), then the share of team-mates heard, n_heard / (robots - 1), with robots the trial's
+// own swarm size: the same meaning whatever the size (a job may train on several).
 constexpr int kRabInputs = 5;
 
 struct NetworkShape {
   NetworkType type = NetworkType::kFeedforward;
   bool rab_inputs = false;   // add the kRabInputs R&B inputs after the IR ones
-  int inputs = 8;            // 8 IR (+ kRabInputs): always input_count(rab_inputs)
+  MapInputsSpec map;         // map inputs after the R&B ones (sectors 0: none)
+  int inputs = 8;            // 8 IR (+ kRabInputs) (+ map sectors): always input_count(*this)
   int hidden = 3;            // 0 = no hidden layer (feed-forward only)
   int outputs = 4;           // wheels = (o0 - o1, o2 - o3) x max speed
   double weight_min = -5.0;  // a gene of 0 maps to this weight
@@ -43,8 +47,11 @@ struct NetworkShape {
 
 constexpr int kMaxHidden = 64;
 
-constexpr int input_count(bool rab_inputs) {
-  return kNumIr + (rab_inputs ? kRabInputs : 0);
+constexpr int input_count(bool rab_inputs, int map_sectors = 0) {
+  return kNumIr + (rab_inputs ? kRabInputs : 0) + map_sectors;
+}
+inline int input_count(const NetworkShape& s) {
+  return input_count(s.rab_inputs, s.map.sectors);
 }
 
 Problems validate(const NetworkShape& shape);
@@ -80,7 +87,7 @@ inline double sigmoid(double x) {
 // What the R&B inputs are computed against.
 struct RabInputScale {
   double range_m = 0.8;  // the R&B range: a team-mate at 0 m gives 1, at the range 0
-  int robots = 1;        // swarm size: the share heard is over robots - 1
+  int robots = 0;        // swarm size (the share heard is over robots - 1); 0: the frame's own
 };
 
 // The kRabInputs R&B inputs of one frame (see kRabInputs).
@@ -99,6 +106,7 @@ class NeuralController final : public Controller {
   std::shared_ptr<const NeuralNetwork> net_;
   double max_rad_s_;
   RabInputScale rab_;
+  MapInputs map_;
   std::vector<double> in_;
   std::vector<double> context_;
   std::vector<double> hidden_;

@@ -45,6 +45,8 @@ enum class Stream : uint64_t {
   kGa = 0x6761,                 // "ga": breeding one generation
   kTrial = 0x7472,              // "tr": one trial of one genome
   kArena = 0x6172,              // "ar": the training arena of one trial
+  kSwarmSize = 0x737a,          // "sz": the swarm size of one trial
+  kRandomisation = 0x6472,      // "dr": one trial's domain randomisation
 };
 
 inline uint64_t stream_id(Stream s) {

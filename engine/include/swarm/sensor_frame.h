@@ -6,8 +6,21 @@
 #include <vector>
 
 #include "swarm/epuck.h"
+#include "swarm/geometry.h"
 
 namespace swarm {
+
+class SharedMapper;
+
+// What the swarm shares beyond one robot's sensors, as the mapper knows it: every robot's pose
+// (the poses the frames are sensed at, which the mapper uses) and the shared map as it stood at
+// the start of the control step (the mapper writes after the step). Read-only for controllers.
+struct SwarmView {
+  const std::vector<Pose2>* poses = nullptr;    // one per robot
+  const std::vector<Vec2>* headings = nullptr;  // (cos yaw, sin yaw) of those poses
+  const SharedMapper* map = nullptr;            // null when the trial builds no map
+  int robots() const { return poses ? static_cast<int>(poses->size()) : 0; }
+};
 
 // One message received over Range & Bearing from a team-mate in range and in line of sight.
 struct RabMessage {
@@ -21,6 +34,7 @@ struct SensorFrame {
   int64_t step = 0;                     // the control step this frame is sensed at
   std::array<double, kNumIr> ir_raw{};  // ps0..ps7, raw 0..4095 (controller input = raw / 4095)
   std::vector<RabMessage> rab;          // sorted by sender; empty when R&B is off
+  const SwarmView* swarm = nullptr;     // set by the simulation
 };
 
 struct WheelCommand {

@@ -118,6 +118,8 @@ class Simulation {
   void step_with(const FrameEdit& inputs, const ExternalPhysics& physics);
 
   void add_observer(StepObserver* observer) { observers_.push_back(observer); }
+  // The shared map the frames' SwarmView shows (map inputs, planners); null for none.
+  void set_shared_map(const SharedMapper* map) { view_.map = map; }
 
   const SimulationSpec& spec() const { return spec_; }
   int num_robots() const { return spec_.robots; }
@@ -161,6 +163,7 @@ class Simulation {
   std::vector<Vec2> sensed_headings_;
   std::vector<Vec2> headings_;  // (cos yaw, sin yaw) per robot, carried by the integrator
   IrResponse no_hit_{};         // the reading of a ray that hits nothing
+  SwarmView view_;              // every frame points here
   std::vector<SensorFrame> frames_;
   std::vector<std::array<IrHit, kNumIr>> ir_hits_;
   std::vector<WheelCommand> commands_;

@@ -1,0 +1,48 @@
+#include "swarm/map_inputs.h"
+
+#include <cmath>
+#include <string>
+
+#include "swarm/mapper.h"
+
+namespace swarm {
+
+Problems validate(const MapInputsSpec& s) {
+  Problems out;
+  if (s.sectors != 0 && (s.sectors < 2 || s.sectors > kMaxMapSectors))
+    out.push_back({"sectors", "must be 0 (off) or in [2, " + std::to_string(kMaxMapSectors) + "]"});
+  if (!std::isfinite(s.radius_m) || s.radius_m < 0.05 || s.radius_m > 2.0)
+    out.push_back({"radius_m", "must be in [0.05, 2]"});
+  return out;
+}
+
+MapInputs::MapInputs(const MapInputsSpec& spec) : spec_(spec) {
+  const double width = 2.0 * kPi / std::max(1, spec.sectors);
+  for (int s = 0; s < spec.sectors; ++s)
+    for (double ring : {0.5, 1.0})
+      for (double side : {-0.25, 0.25}) {
+        const double a = (s + side) * width;
+        offsets_.push_back(
+            {ring * spec.radius_m * std::cos(a), ring * spec.radius_m * std::sin(a)});
+      }
+}
+
+void MapInputs::compute(const SensorFrame& f, double* out) const {
+  const SwarmView* v = f.swarm;
+  if (!v || !v->map || f.robot >= v->robots()) {
+    for (int s = 0; s < spec_.sectors; ++s) out[s] = 0.0;
+    return;
+  }
+  const Vec2 p = (*v->poses)[f.robot].position();
+  const Vec2 h = (*v->headings)[f.robot];
+  const SharedMapper& map = *v->map;
+  const Vec2* o = offsets_.data();
+  for (int s = 0; s < spec_.sectors; ++s) {
+    double sum = 0.0;
+    for (int k = 0; k < kSamplesPerSector; ++k, ++o)
+      sum += map.unknown_share_at(p + rotate(*o, h.x, h.y));
+    out[s] = sum * (1.0 / kSamplesPerSector);
+  }
+}
+
+}  // namespace swarm
