@@ -24,6 +24,7 @@ add_library(swarm_engine STATIC
   src/neural_network.cc
   src/ray_caster.cc
   src/rng.cc
+  src/floor_layouts.cc
   src/rooms.cc
   src/simulation.cc
   src/statistics.cc

@@ -65,7 +65,8 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
   if (v.is_object() && v.contains("generator")) {
     Reader g(v, path, pr);
     if (!g.expect_object(
-            {"generator", "seed", "count", "size_m", "boxes", "door_m", "open_wall_probability"}))
+            {"generator", "seed", "count", "size_m", "boxes", "door_m", "open_wall_probability",
+             "layouts"}))
       return;
     std::string kind;
     g.string("generator", kind, true, 32);
@@ -92,6 +93,21 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
     }
     g.pair("door_m", p.door_min_m, p.door_max_m);
     g.number("open_wall_probability", p.open_wall_probability);
+    if (g.has("layouts")) {
+      const json& l = g.at("layouts");
+      std::vector<FloorLayout> layouts;
+      bool ok = l.is_array() && !l.empty() && l.size() <= 16;
+      for (size_t k = 0; ok && k < l.size(); ++k) {
+        FloorLayout one;
+        ok = l[k].is_string() && parse_layout(l[k].get<std::string>(), one);
+        layouts.push_back(one);
+      }
+      if (ok)
+        p.layouts = layouts;
+      else
+        g.problem("layouts",
+                  "must be a list of 1 to 16 of grid, long_walls, corridors, l_shape, divided");
+    }
     Problems more = validate(p);
     prefix_paths(more, path);
     pr.insert(pr.end(), more.begin(), more.end());
@@ -104,13 +120,20 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
 }
 
 json arena_entry_json(const RoomsParams& p) {
-  return {{"generator", "rooms"},
-          {"seed", p.seed},
-          {"count", p.count},
-          {"size_m", {p.size_min_m, p.size_max_m}},
-          {"boxes", {p.boxes_min, p.boxes_max}},
-          {"door_m", {p.door_min_m, p.door_max_m}},
-          {"open_wall_probability", p.open_wall_probability}};
+  json j = {{"generator", "rooms"},
+            {"seed", p.seed},
+            {"count", p.count},
+            {"size_m", {p.size_min_m, p.size_max_m}},
+            {"boxes", {p.boxes_min, p.boxes_max}},
+            {"door_m", {p.door_min_m, p.door_max_m}},
+            {"open_wall_probability", p.open_wall_probability}};
+  // (written only when not the grid alone, so older specs keep their text)
+  if (p.layouts != std::vector<FloorLayout>{FloorLayout::kGrid}) {
+    json l = json::array();
+    for (FloorLayout x : p.layouts) l.push_back(layout_name(x));
+    j["layouts"] = l;
+  }
+  return j;
 }
 
 }  // namespace

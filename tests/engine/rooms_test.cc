@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <deque>
+#include <set>
 
 #include "swarm/epuck.h"
 #include "swarm/placement.h"
+#include "swarm/rng.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
@@ -110,6 +112,59 @@ TEST(Rooms, ThousandArenasAreValidWithAClearSpawnAndAllFloorReachable) {
   EXPECT_GT(multi_room, 500);
   EXPECT_GT(with_boxes, 500);
   EXPECT_GT(with_walls, 900);
+}
+
+TEST(Rooms, OcclusionHeavyLayoutsAreValidHold16RobotsAndKeepAllFloorReachable) {
+  const double radius = EpuckParams{}.body_radius_m;
+  for (FloorLayout layout : kFloorLayouts) {
+    if (layout == FloorLayout::kGrid) continue;
+    SCOPED_TRACE(layout_name(layout));
+    for (const auto& [lo, hi] : {std::pair{0.8, 1.6}, std::pair{1.2, 3.6}}) {
+      RoomsParams p;
+      p.seed = 7;
+      p.count = 60;
+      p.size_min_m = lo;
+      p.size_max_m = hi;
+      p.boxes_max = 3;
+      p.layouts = {layout};
+      ASSERT_TRUE(validate(p).empty());
+      int blocked = 0, pairs = 0;
+      for (int k = 0; k < p.count; ++k) {
+        const ArenaSpec a = generate_rooms(p, k);
+        SCOPED_TRACE(a.name + ": " + a.description);
+        ASSERT_TRUE(validate(a).empty()) << to_string(validate(a).front());
+        ASSERT_GE(spawn_capacity(a, radius, 16), 16);
+        const SpawnRegion& s = a.spawn;
+        const FreeSpace f = free_space(a, radius);
+        ASSERT_EQ(unreachable(f, {0.5 * (s.x_min_m + s.x_max_m), 0.5 * (s.y_min_m + s.y_max_m)}),
+                  0);
+        // the point of these layouts: walls hide much of the floor from much of the rest
+        const std::vector<Box2> boxes = static_boxes(a);
+        Rng rng(k);
+        for (int t = 0; t < 200; ++t) {
+          const Vec2 u{rng.uniform(a.x_min_m, a.x_max_m), rng.uniform(a.y_min_m, a.y_max_m)};
+          const Vec2 v{rng.uniform(a.x_min_m, a.x_max_m), rng.uniform(a.y_min_m, a.y_max_m)};
+          bool hidden = false;
+          for (size_t b = kNumWalls; b < boxes.size() && !hidden; ++b)
+            hidden = segment_hits_box(u, v, boxes[b]);
+          blocked += hidden;
+          ++pairs;
+        }
+      }
+      EXPECT_GT(blocked, pairs / 5) << "of " << pairs;
+    }
+  }
+  // several layouts in one entry: each arena draws one, and all are drawn
+  RoomsParams mix;
+  mix.count = 100;
+  mix.layouts = {FloorLayout::kGrid, FloorLayout::kLongWalls, FloorLayout::kCorridors,
+                 FloorLayout::kLShape, FloorLayout::kDivided};
+  std::set<std::string> kinds;
+  for (int k = 0; k < mix.count; ++k) {
+    const std::string d = generate_rooms(mix, k).description;
+    kinds.insert(d.find("layout") == std::string::npos ? "grid" : d.substr(d.find("): ") + 3, 8));
+  }
+  EXPECT_EQ(kinds.size(), 5u);
 }
 
 TEST(Rooms, SameSeedAndIndexGiveTheSameArena) {

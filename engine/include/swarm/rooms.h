@@ -8,14 +8,30 @@
 // line, from each other and from the spawn region: more than a robot's diameter, so a box never
 // closes a passage and all free floor stays reachable (rectangles less disjoint inner discs are
 // connected, and the doors join the rooms). The spawn region is a patch of one room.
+//
+// Besides that grid of rooms, an entry may draw each arena's layout from a list of
+// occlusion-heavy ones (floor_layouts.cc), so that a swarm learns to regroup after a wall splits
+// it: long walls (a serpentine of parallel walls, each open at alternate ends), corridors (a
+// corridor with rooms on both sides, a door each), an L-shaped floor (a solid block fills one
+// corner; a wall with a door may cut a leg) and a divided floor (one wall across the whole
+// floor with one door). Every gap is at least door_m[0], so all free floor stays reachable.
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "swarm/arena.h"
 #include "swarm/problem.h"
 
 namespace swarm {
+
+enum class FloorLayout { kGrid, kLongWalls, kCorridors, kLShape, kDivided };
+constexpr FloorLayout kFloorLayouts[] = {FloorLayout::kGrid, FloorLayout::kLongWalls,
+                                         FloorLayout::kCorridors, FloorLayout::kLShape,
+                                         FloorLayout::kDivided};
+const char* layout_name(FloorLayout l);
+bool parse_layout(const std::string& name, FloorLayout& out);
 
 struct RoomsParams {
   uint64_t seed = 1;
@@ -27,6 +43,9 @@ struct RoomsParams {
   double door_min_m = 0.18;  // door width, uniform in [min, max]
   double door_max_m = 0.30;
   double open_wall_probability = 0.2;  // a wall between two rooms left out
+  // each arena's layout, drawn from these (the grid alone draws nothing: older entries keep
+  // their arenas)
+  std::vector<FloorLayout> layouts{FloorLayout::kGrid};
 };
 
 constexpr double kMinRoomSide_m = 0.5;

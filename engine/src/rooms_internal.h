@@ -1,0 +1,46 @@
+// Shared by the rooms generator's two files (rooms.cc: the grid of rooms; floor_layouts.cc:
+// the occlusion-heavy layouts). Not part of the engine's public surface.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "swarm/arena.h"
+#include "swarm/rng.h"
+#include "swarm/rooms.h"
+
+namespace swarm::rooms_detail {
+
+inline double round_to(double v, double step) {
+  return std::round(v / step) * step;
+}
+
+// A wall along one axis from a to b at `at` (vertical: x = at, y from a to b), with an optional
+// door [d0, d1]; pieces overlap their neighbours by half a thickness to seal the corners.
+inline void add_wall(ArenaSpec& arena, bool vertical, double at, double a, double b, double d0,
+                     double d1, bool door, const std::string& name) {
+  const double t = kInnerWallThickness_m;
+  auto piece = [&](double from, double to, const char* suffix) {
+    if (to - from < 0.01) return;
+    const double len = to - from;
+    const double mid = 0.5 * (from + to);
+    ObstacleSpec o;
+    o.name = name + suffix;
+    o.center_m = vertical ? Vec2{at, mid} : Vec2{mid, at};
+    o.size_m = vertical ? Vec2{t, len} : Vec2{len, t};
+    arena.obstacles.push_back(o);
+  };
+  const double lo = a - 0.5 * t, hi = b + 0.5 * t;
+  if (!door) {
+    piece(lo, hi, "");
+  } else {
+    piece(lo, d0, "_a");
+    piece(d1, hi, "_b");
+  }
+}
+
+// Lays out the floor of `a` (its bounds set) in an occlusion-heavy layout: walls, the spawn
+// region, boxes (floor_layouts.cc).
+void lay_out(FloorLayout layout, const RoomsParams& p, ArenaSpec& a, Rng& rng);
+
+}  // namespace swarm::rooms_detail
