@@ -24,6 +24,7 @@ swarm_test(engine_tests
   engine/genetic_algorithm_test.cc
   engine/map_metrics_test.cc
   engine/map_inputs_test.cc
+  engine/randomisation_test.cc
   engine/mapper_test.cc
   engine/neural_network_test.cc
   engine/optimizer_test.cc

@@ -2,12 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
 namespace swarm {
 
 namespace {
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 void add_prefixed(Problems& out, Problems in, const std::string& prefix) {
   prefix_paths(in, prefix);
@@ -36,6 +43,7 @@ Problems validate(const Experiment& e) {
   if (e.steps < 1 || e.steps > kMaxSteps)
     out.push_back({"evaluation.steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
   add_prefixed(out, validate(e.fitness, e.sim), "fitness");
+  add_prefixed(out, validate(e.randomisation), "randomisation");
   if (validate(e.sim.arena).empty()) add_prefixed(out, validate(e.mapping, e.sim.arena), "mapping");
   // the training set: its entries, then each arena one that the swarm and the map fit (the
   // generated arenas are valid by construction but may be small)
@@ -59,6 +67,36 @@ Problems validate(const Experiment& e) {
     }
   }
   return out;
+}
+
+Problems validate(const Randomisation& r) {
+  Problems out;
+  auto range = [&](const double* v, double lo, double hi, const char* path) {
+    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || v[0] < lo || v[1] > hi || v[0] > v[1])
+      out.push_back({path, "must be [min, max] with " + format_number(lo) +
+                               " <= min <= max <= " + format_number(hi)});
+  };
+  range(r.ir_gain, 0.1, 10.0, "ir_gain");
+  range(r.ir_noise_scale, 0.0, 10.0, "ir_noise_scale");
+  range(r.wheel_gain, 0.1, 10.0, "wheel_gain");
+  range(r.wheel_noise, 0.0, 0.99, "wheel_noise");
+  range(r.rab_range_noise_m, 0.0, 10.0, "rab_range_noise_m");
+  range(r.rab_loss, 0.0, 1.0, "rab_loss");
+  return out;
+}
+
+SimulationSpec randomised(const SimulationSpec& sim, const Randomisation& r, uint64_t seed) {
+  if (!r.enabled) return sim;
+  SimulationSpec s = sim;
+  Rng rng(derive_seed(seed, {stream_id(Stream::kRandomisation)}));
+  auto draw = [&](const double* v) { return rng.uniform(v[0], v[1]); };
+  s.ir.gain = draw(r.ir_gain);
+  s.ir.noise_scale = draw(r.ir_noise_scale);
+  s.motors.wheel_gain = draw(r.wheel_gain);
+  s.motors.wheel_noise_fraction = draw(r.wheel_noise);
+  s.rab.range_noise_sd_m = draw(r.rab_range_noise_m);
+  s.rab.loss_probability = draw(r.rab_loss);
+  return s;
 }
 
 uint64_t trial_seed(uint64_t job_seed, int generation, int genome, int trial) {
@@ -157,7 +195,7 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
   const Experiment& e = m.experiment();
   TrialResult res;
   res.arena = arena;
-  SimulationSpec spec = e.sim;
+  SimulationSpec spec = randomised(e.sim, e.randomisation, seed);
   spec.arena = m.arena(arena);
   spec.seed = seed;
   if (robots > 0) spec.robots = robots;

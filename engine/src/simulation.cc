@@ -89,6 +89,9 @@ Problems validate(const SimulationSpec& s) {
     out.push_back({"ir.range_m", "must be in (0, 0.5]"});
   if (!finite_in(s.ir.noise_scale, 0.0, 10.0))
     out.push_back({"ir.noise_scale", "must be in [0, 10]"});
+  if (!finite_in(s.ir.gain, 0.1, 10.0)) out.push_back({"ir.gain", "must be in [0.1, 10]"});
+  if (!finite_in(s.motors.wheel_gain, 0.1, 10.0))
+    out.push_back({"motors.wheel_gain", "must be in [0.1, 10]"});
   if (!(s.rab.range_m > 0.0) || !finite_in(s.rab.range_m, 0.0, 100.0))
     out.push_back({"rab.range_m", "must be in (0, 100]"});
   if (!finite_in(s.rab.range_noise_sd_m, 0.0, 10.0))
@@ -215,6 +218,7 @@ void Simulation::sense() {
 
   // IR: exact rays, then the Webots table and its relative noise
   const double noise = spec_.ir.noise_scale;
+  const double gain = spec_.ir.gain;
   for (int i = 0; i < n; ++i) {
     SensorFrame& f = frames_[i];
     f.step = step_;
@@ -222,7 +226,7 @@ void Simulation::sense() {
     for (int s = 0; s < kNumIr; ++s) {
       const IrHit& hit = ir_hits_[i][s];
       const IrResponse resp = hit.kind == IrHit::kNone ? no_hit_ : ir_response(hit.distance_m);
-      double v = resp.value;
+      double v = resp.value * gain;
       if (noise > 0.0) v *= 1.0 + noise * resp.relative_noise_sd * ir_rng_[i].normal();
       f.ir_raw[s] = std::clamp(v, 0.0, kIrMaxValue);
     }
@@ -294,6 +298,8 @@ void Simulation::actuate() {
       ++health_.invalid_commands;
       c = {};
     }
+    c.left_rad_s *= spec_.motors.wheel_gain;
+    c.right_rad_s *= spec_.motors.wheel_gain;
     if (noise > 0.0) {
       c.left_rad_s *= wheel_rng_[i].uniform(1.0 - noise, 1.0 + noise);
       c.right_rad_s *= wheel_rng_[i].uniform(1.0 - noise, 1.0 + noise);

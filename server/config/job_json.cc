@@ -19,6 +19,7 @@ const std::pair<const char*, const char*> kPathMap[] = {
     {"robots", "swarm.robots"},
     {"epuck.", "swarm.epuck."},
     {"motors.wheel_noise_fraction", "swarm.wheel_noise_fraction"},
+    {"motors.wheel_gain", "swarm.wheel_gain"},
     {"ir.", "sensors.ir."},
     {"rab.", "sensors.rab."},
     {"physics.control_period_s", "evaluation.control_period_s"},
@@ -175,6 +176,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   Reader r(j, "", pr);
   if (!r.expect_object({"schema_version", "name", "description", "seed", "arena", "arenas", "swarm",
                         "sensors", "controller", "evolution", "evaluation", "fitness", "mapping",
+                        "randomisation",
                         "output"}))
     return res;
   int64_t version = 0;
@@ -225,7 +227,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
 
   if (r.has("swarm")) {
     Reader s(r.at("swarm"), "swarm", pr);
-    if (s.expect_object({"robots", "wheel_noise_fraction", "epuck"})) {
+    if (s.expect_object({"robots", "wheel_noise_fraction", "wheel_gain", "epuck"})) {
       if (s.has("robots") && s.at("robots").is_array()) {
         // a list of swarm sizes: each trial draws one; the swarm is specified for the largest
         const json& list = s.at("robots");
@@ -246,6 +248,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
         read_int(s, "robots", e.sim.robots);
       }
       s.number("wheel_noise_fraction", e.sim.motors.wheel_noise_fraction);
+      s.number("wheel_gain", e.sim.motors.wheel_gain);
       if (s.has("epuck")) {
         Reader ep(s.at("epuck"), "swarm.epuck", pr);
         if (ep.expect_object(
@@ -263,9 +266,10 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
     if (s.expect_object({"ir", "rab"})) {
       if (s.has("ir")) {
         Reader ir(s.at("ir"), "sensors.ir", pr);
-        if (ir.expect_object({"range_m", "noise_scale"})) {
+        if (ir.expect_object({"range_m", "noise_scale", "gain"})) {
           ir.number("range_m", e.sim.ir.range_m);
           ir.number("noise_scale", e.sim.ir.noise_scale);
+          ir.number("gain", e.sim.ir.gain);
         }
       }
       if (s.has("rab")) {
@@ -362,6 +366,21 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
       m.number("teammate_margin_m", e.mapping.teammate_margin_m);
     }
   }
+  if (r.has("randomisation")) {
+    Reader d(r.at("randomisation"), "randomisation", pr);
+    Randomisation& dr = e.randomisation;
+    if (d.expect_object({"enabled", "ir_gain", "ir_noise_scale", "wheel_gain", "wheel_noise",
+                         "rab_range_noise_m", "rab_loss"})) {
+      dr.enabled = true;  // (naming the section turns it on unless it says otherwise)
+      d.boolean("enabled", dr.enabled);
+      d.pair("ir_gain", dr.ir_gain[0], dr.ir_gain[1]);
+      d.pair("ir_noise_scale", dr.ir_noise_scale[0], dr.ir_noise_scale[1]);
+      d.pair("wheel_gain", dr.wheel_gain[0], dr.wheel_gain[1]);
+      d.pair("wheel_noise", dr.wheel_noise[0], dr.wheel_noise[1]);
+      d.pair("rab_range_noise_m", dr.rab_range_noise_m[0], dr.rab_range_noise_m[1]);
+      d.pair("rab_loss", dr.rab_loss[0], dr.rab_loss[1]);
+    }
+  }
   if (r.has("output")) {
     Reader o(r.at("output"), "output", pr);
     o.expect_object({});  // nothing configurable yet
@@ -450,6 +469,19 @@ json job_to_json(const Experiment& e) {
                   {"min_log_odds", e.mapping.min_log_odds},
                   {"max_log_odds", e.mapping.max_log_odds},
                   {"teammate_margin_m", e.mapping.teammate_margin_m}};
+  if (e.sim.ir.gain != 1.0) j["sensors"]["ir"]["gain"] = e.sim.ir.gain;
+  if (e.sim.motors.wheel_gain != 1.0) j["swarm"]["wheel_gain"] = e.sim.motors.wheel_gain;
+  if (e.randomisation.enabled) {
+    const Randomisation& d = e.randomisation;
+    auto pair = [](const double* v) { return json::array({v[0], v[1]}); };
+    j["randomisation"] = {{"enabled", true},
+                          {"ir_gain", pair(d.ir_gain)},
+                          {"ir_noise_scale", pair(d.ir_noise_scale)},
+                          {"wheel_gain", pair(d.wheel_gain)},
+                          {"wheel_noise", pair(d.wheel_noise)},
+                          {"rab_range_noise_m", pair(d.rab_range_noise_m)},
+                          {"rab_loss", pair(d.rab_loss)}};
+  }
   j["output"] = json::object();
   return j;
 }

@@ -34,6 +34,23 @@ constexpr int kMaxTrainingArenas = 200;
 // entries first), and at most kMaxTrainingArenas arenas in all.
 Problems validate(const ArenaSet& set);
 
+// Domain randomisation: each trial draws its sensor and motor parameters uniformly from these
+// ranges (from its own seed), so that a controller does not learn one simulator's exact numbers.
+// A range [a, a] fixes the value; disabled, the trial keeps the job's own values.
+struct Randomisation {
+  bool enabled = false;
+  double ir_gain[2] = {0.8, 1.2};            // sensors.ir.gain
+  double ir_noise_scale[2] = {0.5, 2.0};     // sensors.ir.noise_scale
+  double wheel_gain[2] = {0.9, 1.1};         // swarm.wheel_gain
+  double wheel_noise[2] = {0.0, 0.1};        // swarm.wheel_noise_fraction
+  double rab_range_noise_m[2] = {0.0, 0.05};  // sensors.rab.range_noise_sd_m
+  double rab_loss[2] = {0.0, 0.2};           // sensors.rab.loss_probability
+};
+
+Problems validate(const Randomisation& r);
+// The spec of one trial under `r` (sim unchanged when r is disabled).
+SimulationSpec randomised(const SimulationSpec& sim, const Randomisation& r, uint64_t trial_seed);
+
 // Everything one evolution job needs (immutable once validated; share it between threads).
 struct Experiment {
   SimulationSpec sim;  // arena, swarm, sensors, physics; sim.seed is set per trial
@@ -43,6 +60,7 @@ struct Experiment {
   // when not empty, each trial's swarm size is drawn from these (as arenas are: the same for
   // every genome of a generation) and sim.robots is the largest
   std::vector<int> robot_counts;
+  Randomisation randomisation;
   NetworkShape network;
   GaParams ga;  // population (all optimisers); elite, rates (the GA)
   OptimizerParams optimizer;

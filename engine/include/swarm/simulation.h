@@ -25,6 +25,7 @@ namespace swarm {
 struct IrParams {
   double range_m = kIrRange_m;  // ray length from the sensor; the table ends at 0.07 m
   double noise_scale = 1.0;     // multiplies the table's relative noise; 0 turns noise off
+  double gain = 1.0;            // multiplies every reading (a sensor reading high or low)
 };
 
 struct RabParams {
@@ -39,6 +40,7 @@ struct RabParams {
 struct MotorParams {
   // Each wheel command is multiplied by U[1 - n, 1 + n) (Enki uses 0.05), then clipped.
   double wheel_noise_fraction = 0.0;
+  double wheel_gain = 1.0;  // multiplies every wheel command (a wheel a little larger or smaller)
 };
 
 struct PhysicsOptions {
