@@ -9,6 +9,7 @@ add_library(swarm_engine STATIC
   src/epuck.cc
   src/evaluation.cc
   src/evolution.cc
+  src/field_metrics.cc
   src/fitness.cc
   src/generation_result.cc
   src/genetic_algorithm.cc

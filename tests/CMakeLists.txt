@@ -23,6 +23,7 @@ swarm_test(engine_tests
   engine/generation_result_test.cc
   engine/genetic_algorithm_test.cc
   engine/map_metrics_test.cc
+  engine/field_metrics_test.cc
   engine/map_inputs_test.cc
   engine/randomisation_test.cc
   engine/mapper_test.cc

@@ -17,6 +17,12 @@ const char* metric_name(BenchMetric m) {
       return "connected_fraction";
     case BenchMetric::kCoverageWhileConnected:
       return "coverage_while_connected";
+    case BenchMetric::kLcnMean:
+      return "lcn_mean_m2";
+    case BenchMetric::kLcnFinal:
+      return "lcn_final_m2";
+    case BenchMetric::kOverlap:
+      return "overlap_rate";
   }
   return "?";
 }
@@ -31,6 +37,12 @@ double metric_of(const TrialResult& r, BenchMetric m) {
       return r.connected_fraction;
     case BenchMetric::kCoverageWhileConnected:
       return r.coverage_while_connected;
+    case BenchMetric::kLcnMean:
+      return r.field.lcn_mean_m2;
+    case BenchMetric::kLcnFinal:
+      return r.field.lcn_final_m2;
+    case BenchMetric::kOverlap:
+      return r.field.overlap_rate;
   }
   return 0.0;
 }
@@ -158,6 +170,23 @@ BenchmarkSummary summarize(const BenchmarkResults& r) {
       s.comparisons.push_back(p);
     }
   return s;
+}
+
+TimeToShare time_to_share(const std::vector<TrialResult>& runs, bool t90) {
+  TimeToShare out;
+  std::vector<double> times;
+  for (const TrialResult& r : runs) {
+    ++out.runs;
+    const double t = t90 ? r.field.t90_s : r.field.t50_s;
+    if (t >= 0.0) times.push_back(t);
+  }
+  out.reached = static_cast<int>(times.size());
+  if (!times.empty()) {
+    std::sort(times.begin(), times.end());
+    const size_t m = times.size() / 2;
+    out.median_s = times.size() % 2 ? times[m] : 0.5 * (times[m - 1] + times[m]);
+  }
+  return out;
 }
 
 }  // namespace swarm

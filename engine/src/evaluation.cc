@@ -220,9 +220,16 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
     sim.set_shared_map(mapper.get());
   }
   sim.add_observer(&links);
+  std::unique_ptr<FieldMetricsTracker> field;
   if (mapper) {
     exploration = std::make_unique<ExplorationTracker>(*mapper, links, truth);
     sim.add_observer(exploration.get());
+    // the overlap costs a footprint per robot and step: only where the map is looked at
+    field = std::make_unique<FieldMetricsTracker>(
+        spec.arena, e.mapping.resolution_m, spec.epuck.body_radius_m, spec.rab.range_m,
+        exploration.get(), outputs.map_metrics || outputs.grid,
+        ExplorationTracker::kDefaultIntervalSteps);
+    sim.add_observer(field.get());
   }
   auto fitness = make_fitness(e.fitness, spec, {mapper.get(), &links, &truth, exploration.get()});
   sim.add_observer(fitness.get());
@@ -241,6 +248,7 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
     res.mapped = true;
     res.map = score_map(mapper->grid(), truth);
     res.coverage_while_connected = exploration->value();
+    res.field = field->result();
   }
   res.connected_fraction = links.fraction();
   for (const RobotStats& s : sim.robot_stats()) res.path_length_m.push_back(s.distance_m);

@@ -71,13 +71,25 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
                             {"seed", r.seeds[k % seeds]},
                             {"failure", failure_name(t.failure)}};
       for (BenchMetric m : kBenchMetrics) run[metric_name(m)] = metric_of(t, m);
+      // (null: not reached in the run)
+      run["t50_s"] = t.field.t50_s >= 0.0 ? nlohmann::json(t.field.t50_s) : nlohmann::json();
+      run["t90_s"] = t.field.t90_s >= 0.0 ? nlohmann::json(t.field.t90_s) : nlohmann::json();
       runs.push_back(run);
     }
   nlohmann::json failed = nlohmann::json::object();
   for (size_t c = 0; c < r.contenders.size(); ++c) failed[r.contenders[c]] = s.failed_runs[c];
-  return {{"contenders", r.contenders}, {"failed_runs", failed}, {"arenas", r.arenas},
-          {"seeds", r.seeds},           {"overall", overall},    {"per_arena", per_arena},
-          {"comparisons", comparisons}, {"runs", runs}};
+  nlohmann::json times = nlohmann::json::object();
+  for (size_t c = 0; c < r.contenders.size(); ++c)
+    for (bool t90 : {false, true}) {
+      const TimeToShare t = time_to_share(r.runs[c], t90);
+      times[r.contenders[c]][t90 ? "t90_s" : "t50_s"] = {
+          {"reached", t.reached},
+          {"runs", t.runs},
+          {"median_s", t.median_s >= 0.0 ? nlohmann::json(t.median_s) : nlohmann::json()}};
+    }
+  return {{"contenders", r.contenders}, {"failed_runs", failed},       {"arenas", r.arenas},
+          {"seeds", r.seeds},           {"overall", overall},          {"per_arena", per_arena},
+          {"comparisons", comparisons}, {"time_to_coverage", times},   {"runs", runs}};
 }
 
 std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s) {
@@ -98,6 +110,16 @@ std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s)
     for (size_t c = 0; c < r.contenders.size(); ++c)
       out += fmt(" %17s", cell(s.overall[c][k]).c_str());
     out += "\n";
+  }
+  out += "\ntime to 50% / 90% coverage (runs that reached it; median of those)\n";
+  for (size_t c = 0; c < r.contenders.size(); ++c) {
+    const TimeToShare a = time_to_share(r.runs[c], false), b = time_to_share(r.runs[c], true);
+    auto one = [](const TimeToShare& t) {
+      return t.reached ? fmt("%d/%d, %.0f s", t.reached, t.runs, t.median_s)
+                       : fmt("%d/%d", t.reached, t.runs);
+    };
+    out += fmt("  %-18s T50 %-16s T90 %s\n", r.contenders[c].c_str(), one(a).c_str(),
+               one(b).c_str());
   }
   if (!s.comparisons.empty()) {
     out += fmt("\npaired: %s against each, over arenas x seeds (two-sided exact p)\n",

@@ -2,17 +2,33 @@
 
 namespace swarm::jobs {
 
+namespace {
+// The field's metrics of one trial (null times: not reached).
+void add_field_metrics(nlohmann::json& j, const TrialResult& t) {
+  if (!t.mapped) return;
+  j["coverage_while_connected"] = t.coverage_while_connected;
+  j["lcn_mean_m2"] = t.field.lcn_mean_m2;
+  j["lcn_final_m2"] = t.field.lcn_final_m2;
+  j["t50_s"] = t.field.t50_s >= 0.0 ? nlohmann::json(t.field.t50_s) : nlohmann::json();
+  j["t90_s"] = t.field.t90_s >= 0.0 ? nlohmann::json(t.field.t90_s) : nlohmann::json();
+  j["overlap_rate"] = t.field.overlap_rate;
+}
+}  // namespace
+
 nlohmann::json genome_metrics_json(const GenomeResult& r) {
   nlohmann::json trials = nlohmann::json::array();
   double cov = 0, prec = 0, rec = 0, conn = 0;
   for (const TrialResult& t : r.trials) {
-    trials.push_back({{"fitness", t.fitness},
-                      {"failure", failure_name(t.failure)},
-                      {"coverage", t.map.coverage},
-                      {"occupied_precision", t.map.occupied_precision},
-                      {"occupied_recall", t.map.occupied_recall},
-                      {"connected_fraction", t.connected_fraction},
-                      {"path_length_m", t.path_length_m}});
+    nlohmann::json one = {{"fitness", t.fitness},
+                          {"failure", failure_name(t.failure)},
+                          {"robots", t.robots},
+                          {"coverage", t.map.coverage},
+                          {"occupied_precision", t.map.occupied_precision},
+                          {"occupied_recall", t.map.occupied_recall},
+                          {"connected_fraction", t.connected_fraction},
+                          {"path_length_m", t.path_length_m}};
+    add_field_metrics(one, t);
+    trials.push_back(one);
     cov += t.map.coverage;
     prec += t.map.occupied_precision;
     rec += t.map.occupied_recall;
@@ -43,23 +59,31 @@ nlohmann::json replay_run_json(int64_t seed, const TrialResult& r) {
   double path = 0;
   for (double p : r.path_length_m) path += p;
   path /= r.path_length_m.empty() ? 1.0 : static_cast<double>(r.path_length_m.size());
-  return {{"seed", seed},
-          {"fitness", r.fitness},
-          {"failure", failure_name(r.failure)},
-          {"coverage", r.map.coverage},
-          {"occupied_precision", r.map.occupied_precision},
-          {"occupied_recall", r.map.occupied_recall},
-          {"connected_fraction", r.connected_fraction},
-          {"mean_path_length_m", path},
-          {"path_length_m", r.path_length_m}};
+  nlohmann::json j = {{"seed", seed},
+                      {"fitness", r.fitness},
+                      {"failure", failure_name(r.failure)},
+                      {"coverage", r.map.coverage},
+                      {"occupied_precision", r.map.occupied_precision},
+                      {"occupied_recall", r.map.occupied_recall},
+                      {"connected_fraction", r.connected_fraction},
+                      {"mean_path_length_m", path},
+                      {"path_length_m", r.path_length_m}};
+  add_field_metrics(j, r);
+  return j;
 }
 
 nlohmann::json replay_mean_json(const nlohmann::json& runs) {
   nlohmann::json mean = nlohmann::json::object();
   for (const char* key : {"fitness", "coverage", "occupied_precision", "occupied_recall",
-                          "connected_fraction", "mean_path_length_m"}) {
+                          "connected_fraction", "mean_path_length_m", "coverage_while_connected",
+                          "lcn_mean_m2", "overlap_rate"}) {
     double sum = 0;
-    for (const auto& r : runs) sum += r.at(key).get<double>();
+    bool all = true;
+    for (const auto& r : runs) {
+      all = all && r.contains(key);
+      if (r.contains(key)) sum += r.at(key).get<double>();
+    }
+    if (!all) continue;  // (runs recorded before the key existed)
     mean[key] = runs.empty() ? 0.0 : sum / static_cast<double>(runs.size());
   }
   return mean;

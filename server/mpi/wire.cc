@@ -15,13 +15,12 @@ constexpr uint32_t kMagic = 0x314d5753;  // "SWM1": a message of this format
 // the store's fields of a trial's result, then the two it does not keep
 void put_trial(ByteWriter& w, const TrialResult& t) {
   store::put_trial_result(w, t);
-  w.put<double>(t.coverage_while_connected);
+  store::put_field_metrics(w, t);
   w.put<int32_t>(t.arena);
 }
 
 bool get_trial(ByteReader& r, TrialResult& t) {
-  if (!store::get_trial_result(r, t)) return false;
-  t.coverage_while_connected = r.get<double>();
+  if (!store::get_trial_result(r, t) || !store::get_field_metrics(r, t)) return false;
   t.arena = r.get<int32_t>();
   return r.ok();
 }

@@ -62,6 +62,7 @@ std::string encode_trial_record(const TrialRecord& t) {
   }
   w.put<uint32_t>(static_cast<uint32_t>(t.final_poses.size()));
   for (const Pose2& p : t.final_poses) put_pose(w, p);
+  put_field_metrics(w, t.result);
 
   const std::string& raw = w.bytes();
   uLongf packed_size = compressBound(raw.size());
@@ -85,7 +86,7 @@ std::optional<TrialRecord> decode_trial_record(const std::string& bytes) {
   uint64_t raw_size = 0;
   std::memcpy(&format, &bytes[4], 4);
   std::memcpy(&raw_size, &bytes[8], 8);
-  if (format != kTrialRecordFormat || raw_size > kMaxRaw) return std::nullopt;
+  if (format < 1 || format > kTrialRecordFormat || raw_size > kMaxRaw) return std::nullopt;
   std::string raw(raw_size, '\0');
   uLongf got = raw_size;
   if (uncompress(reinterpret_cast<Bytef*>(raw.data()), &got,
@@ -131,6 +132,7 @@ std::optional<TrialRecord> decode_trial_record(const std::string& bytes) {
   if (!r.ok() || finals > static_cast<uint32_t>(kMaxRobots)) return std::nullopt;
   t.final_poses.resize(finals);
   for (Pose2& p : t.final_poses) p = get_pose(r);
+  if (format >= 2 && !get_field_metrics(r, t.result)) return std::nullopt;
   if (!r.ok() || !r.at_end()) return std::nullopt;
   return t;
 }

@@ -13,7 +13,8 @@
 
 namespace swarm::store {
 
-constexpr int kTrialRecordFormat = 1;
+// 2 appends the field metrics (FieldMetrics) and the coverage while connected; 1 is still read
+constexpr int kTrialRecordFormat = 2;
 
 std::string encode_trial_record(const TrialRecord& r);
 // nullopt on anything malformed (wrong magic or format, truncated, sizes out of bounds).

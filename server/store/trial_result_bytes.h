@@ -59,4 +59,24 @@ inline bool get_trial_result(ByteReader& r, TrialResult& res) {
   return r.ok();
 }
 
+// What format 2 of the records adds, and the MPI messages carry.
+inline void put_field_metrics(ByteWriter& w, const TrialResult& r) {
+  w.put<double>(r.coverage_while_connected);
+  w.put<double>(r.field.lcn_final_m2);
+  w.put<double>(r.field.lcn_mean_m2);
+  w.put<double>(r.field.t50_s);
+  w.put<double>(r.field.t90_s);
+  w.put<double>(r.field.overlap_rate);
+}
+
+inline bool get_field_metrics(ByteReader& r, TrialResult& res) {
+  res.coverage_while_connected = r.get<double>();
+  res.field.lcn_final_m2 = r.get<double>();
+  res.field.lcn_mean_m2 = r.get<double>();
+  res.field.t50_s = r.get<double>();
+  res.field.t90_s = r.get<double>();
+  res.field.overlap_rate = r.get<double>();
+  return r.ok();
+}
+
 }  // namespace swarm::store

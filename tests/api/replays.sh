@@ -52,10 +52,13 @@ expect_jq '.result.benchmark.contenders == ["genome", "braitenberg", "random", "
            (.result.benchmark.per_arena | length) == 7 and
            (.result.benchmark.runs | length) == 280' \
   "every contender on 7 arenas x 10 seeds"
-expect_jq '(.result.benchmark.comparisons | length) == 12 and
+expect_jq '(.result.benchmark.comparisons | length) == 21 and
            all(.result.benchmark.comparisons[]; .wilcoxon.p_two_sided >= 0 and
                .wilcoxon.p_two_sided <= 1 and .sign_test_p <= 1)' \
   "paired tests against each baseline, for each metric"
+expect_jq '.result.benchmark.time_to_coverage.genome.t50_s.runs == 70 and
+           (.result.benchmark.runs[0] | has("lcn_mean_m2") and has("t50_s") and has("overlap_rate"))' \
+  "the field's metrics: LCN, overlap and T50/T90 per run and per contender"
 api POST /v1/replays '{"controller": "cohesive", "suite": "heldout", "arenas": ["env_c_central"]}'
 expect_error 400 INVALID_ARGUMENT "a suite with arenas of its own"
 expect_jq '[.error.details[].field] | index("arenas") != null' "naming arenas"

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include "child_process.h"
+#include "swarm/benchmark.h"
 #include "swarm/trajectory.h"
 
 namespace {
@@ -338,7 +339,7 @@ TEST(Cli, BenchmarkComparesTheEnginesPairedBySeed) {
       EXPECT_LE(c["wilcoxon"]["p_two_sided"].get<double>(), 1.0);
       EXPECT_EQ(c["wins"].get<int>() + c["losses"].get<int>() + c["ties"].get<int>(), 70);
     }
-  EXPECT_EQ(gaps, 4);  // one per metric
+  EXPECT_EQ(gaps, static_cast<int>(std::size(swarm::kBenchMetrics)));  // one per metric
   EXPECT_EQ(doc["failed_runs"],
             nlohmann::json({{"genome", 0}, {"genome@enki", 0}, {"cohesive", 0}}));
   EXPECT_EQ(swarmmap("benchmark explore --compare argos").code, 2);

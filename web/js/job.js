@@ -268,15 +268,24 @@ async function setupReplay() {
 
 // The held-out benchmark of a suite replay: each contender's overall mean +- std, and the
 // paired tests of the genome against each baseline (p < 0.05 marked).
-const METRICS = ['coverage', 'occupied_recall', 'connected_fraction', 'coverage_while_connected'];
+// (then the field's: AutoMoDe's LCN in m² over the run and at its end, Explore-Bench's overlap
+// rate, and its times to 50% and 90% coverage: runs that reached it, median of those)
+const METRICS = ['coverage', 'occupied_recall', 'connected_fraction', 'coverage_while_connected',
+  'lcn_mean_m2', 'lcn_final_m2', 'overlap_rate'];
+function timeCell(t) {
+  if (!t) return el('td', { class: 'time' }, '–');
+  return el('td', { class: 'time' }, t.reached ? `${t.reached}/${t.runs} · ${fmt(t.median_s, 0)} s` : `0/${t.runs}`);
+}
 function showBenchmark(box, r) {
   const b = r.result.benchmark;
   const label = (m) => m.replaceAll('_', ' ');
   const overall = el('table', { id: 'benchmark' }, el('caption', { class: 'muted' },
     `Suite ${r.result.suite}: ${b.arenas.length} arenas × ${b.seeds.length} seeds, mean ± std over all runs`),
-  el('thead', {}, el('tr', {}, el('th', {}, 'controller'), METRICS.map((m) => el('th', { class: 'num' }, label(m))))),
+  el('thead', {}, el('tr', {}, el('th', {}, 'controller'), METRICS.map((m) => el('th', { class: 'num' }, label(m))),
+    el('th', {}, 'T50'), el('th', {}, 'T90'))),
   el('tbody', {}, b.contenders.map((c) => el('tr', {}, el('td', {}, c), METRICS.map((m) =>
-    el('td', { class: 'num' }, `${fmt(b.overall[c][m].mean, 3)} ± ${fmt(b.overall[c][m].std, 3)}`))))));
+    el('td', { class: 'num' }, `${fmt(b.overall[c][m].mean, 3)} ± ${fmt(b.overall[c][m].std, 3)}`)),
+  timeCell(b.time_to_coverage?.[c]?.t50_s), timeCell(b.time_to_coverage?.[c]?.t90_s)))));
   const paired = el('table', { id: 'benchmark-paired' }, el('caption', { class: 'muted' },
     `${b.contenders[0]} against each, paired by arena and seed (two-sided exact p, in exponent form below 0.001; bold: p < 0.05)`),
   el('thead', {}, el('tr', {}, ['against', 'metric', 'mean difference', 'wins / losses', 'Wilcoxon p', 'sign test p']

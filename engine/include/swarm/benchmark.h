@@ -13,10 +13,21 @@
 
 namespace swarm {
 
-enum class BenchMetric { kCoverage, kOccupiedRecall, kConnected, kCoverageWhileConnected };
-constexpr BenchMetric kBenchMetrics[] = {BenchMetric::kCoverage, BenchMetric::kOccupiedRecall,
-                                         BenchMetric::kConnected,
-                                         BenchMetric::kCoverageWhileConnected};
+// Ours, then the field's (field_metrics.h): LCN over the run and at its end, the overlap rate.
+// T50 and T90 are per run (not reached in many runs, so no mean): see time_to_share().
+enum class BenchMetric {
+  kCoverage,
+  kOccupiedRecall,
+  kConnected,
+  kCoverageWhileConnected,
+  kLcnMean,
+  kLcnFinal,
+  kOverlap
+};
+constexpr BenchMetric kBenchMetrics[] = {
+    BenchMetric::kCoverage,  BenchMetric::kOccupiedRecall, BenchMetric::kConnected,
+    BenchMetric::kCoverageWhileConnected, BenchMetric::kLcnMean, BenchMetric::kLcnFinal,
+    BenchMetric::kOverlap};
 const char* metric_name(BenchMetric m);
 double metric_of(const TrialResult& r, BenchMetric m);
 
@@ -87,5 +98,12 @@ struct BenchmarkSummary {
 };
 
 BenchmarkSummary summarize(const BenchmarkResults& r);
+
+// T50 or T90 of a contender's runs: how many reached the share, and the median time of those.
+struct TimeToShare {
+  int reached = 0, runs = 0;
+  double median_s = -1.0;  // -1 when none reached
+};
+TimeToShare time_to_share(const std::vector<TrialResult>& runs, bool t90);
 
 }  // namespace swarm

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/field_metrics.h"
 #include "swarm/fitness.h"
 #include "swarm/genetic_algorithm.h"
 #include "swarm/map_metrics.h"
@@ -101,6 +102,7 @@ struct TrialResult {
   bool mapped = false;  // the map was built: `map` holds its scores (else zeros)
   MapMetrics map;
   double coverage_while_connected = 0.0;  // ExplorationTracker's E (when mapped)
+  FieldMetrics field;                     // (when mapped; the overlap when map_metrics)
   int arena = 0;                          // index in the experiment's arenas
   int robots = 0;                         // swarm size
   double connected_fraction = 0.0;

@@ -64,6 +64,8 @@ class ExplorationTracker final : public StepObserver {
   void on_step(const Simulation& sim) override;
   // E so far (the interval under way included)
   double value() const;
+  // C at the end of the last whole interval
+  double last_coverage() const { return last_coverage_; }
 
  private:
   double coverage() const;
