@@ -12,6 +12,7 @@ add_library(swarm_engine STATIC
   src/field_metrics.cc
   src/fitness.cc
   src/generation_result.cc
+  src/frontier.cc
   src/genetic_algorithm.cc
   src/geometry.cc
   src/map_inputs.cc

@@ -24,6 +24,7 @@ swarm_test(engine_tests
   engine/genetic_algorithm_test.cc
   engine/map_metrics_test.cc
   engine/field_metrics_test.cc
+  engine/frontier_test.cc
   engine/map_inputs_test.cc
   engine/randomisation_test.cc
   engine/mapper_test.cc

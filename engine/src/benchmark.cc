@@ -83,6 +83,10 @@ Experiment suite_experiment(const Experiment& base, const BenchmarkSuite& suite,
                             const ArenaSpec& arena) {
   Experiment e = base;
   e.sim.arena = arena;
+  // the suite fixes the task: one swarm size, nominal sensors and motors (a job's training-time
+  // randomisation and its list of sizes do not apply)
+  e.robot_counts.clear();
+  e.randomisation.enabled = false;
   e.training = {};
   e.sim.start_poses.clear();
   e.sim.robots = suite.robots;

@@ -1,5 +1,7 @@
 #include "swarm/controller.h"
 
+#include "swarm/frontier.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -160,6 +162,9 @@ ControllerFactory baseline_controllers(const std::string& name, const EpuckParam
   if (name == "braitenberg") return braitenberg_controllers(epuck);
   if (name == "random") return random_walk_controllers(epuck, control_period_s);
   if (name == "cohesive") return cohesive_controllers(epuck, rab_range_m, robots, control_period_s);
+  if (name == "frontier") return frontier_controllers(epuck, rab_range_m, control_period_s, false);
+  if (name == "frontier_connected")
+    return frontier_controllers(epuck, rab_range_m, control_period_s, true);
   return nullptr;
 }
 

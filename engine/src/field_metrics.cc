@@ -101,7 +101,8 @@ FieldMetricsTracker::FieldMetricsTracker(const ArenaSpec& arena, double resoluti
 void FieldMetricsTracker::mark(int robot, const Pose2& p) {
   std::vector<uint64_t>& own = own_[robot];
   const double inv = 1.0 / grid_.resolution_m;
-  const double cx = (p.x_m - grid_.origin_x_m) * inv - 0.5, cy = (p.y_m - grid_.origin_y_m) * inv - 0.5;
+  const double cx = (p.x_m - grid_.origin_x_m) * inv - 0.5,
+               cy = (p.y_m - grid_.origin_y_m) * inv - 0.5;
   const double r = radius_m_ * inv;
   const int j0 = std::max(0, static_cast<int>(std::ceil(cy - r)));
   const int j1 = std::min(grid_.height - 1, static_cast<int>(std::floor(cy + r)));

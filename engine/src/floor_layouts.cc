@@ -201,7 +201,8 @@ void place_boxes(ArenaSpec& a, Rng& rng, int n) {
                    round_to(rng.uniform(a.y_min_m + m, a.y_max_m - m), 0.001)};
       bool ok = true;
       for (const Box2& q : solid) ok = ok && !circle_overlaps_box(c, m, q);
-      for (const Disc& q : placed) ok = ok && std::hypot(c.x - q.c.x, c.y - q.c.y) > rb + q.r + kBoxClearance_m;
+      for (const Disc& q : placed)
+        ok = ok && std::hypot(c.x - q.c.x, c.y - q.c.y) > rb + q.r + kBoxClearance_m;
       if (!ok) continue;
       placed.push_back({c, rb});
       ObstacleSpec o;

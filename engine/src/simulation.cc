@@ -194,6 +194,8 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
   s.frames_.resize(n);
   s.view_.poses = &s.sensed_poses_;
   s.view_.headings = &s.sensed_headings_;
+  s.goals_.assign(n, Vec2{std::nan(""), std::nan("")});
+  s.view_.goals = &s.goals_;
   for (int i = 0; i < n; ++i) {
     s.frames_[i].robot = i;
     s.frames_[i].swarm = &s.view_;

@@ -51,8 +51,10 @@ int benchmark_main(const std::vector<std::string>& argv) {
   } else {
     const std::string name = args.required("controller");
     if (!is_baseline(name))
-      throw UsageError("--controller: expected braitenberg, random or cohesive, got '" + name +
-                       "'");
+      throw UsageError(
+          "--controller: expected braitenberg, random, cohesive, frontier or frontier_connected, "
+          "got '" +
+          name + "'");
     auto job = config::load_job(args.str("job", "explore"));
     if (!job.ok()) throw UsageError("--job: " + to_string(job.problems.front()));
     base = job.value;
@@ -60,7 +62,9 @@ int benchmark_main(const std::vector<std::string>& argv) {
   }
   for (const std::string& b : split_names(args.str("baselines", "braitenberg,random,cohesive"))) {
     if (!is_baseline(b))
-      throw UsageError("--baselines: '" + b + "' is not one of braitenberg, random, cohesive");
+      throw UsageError(
+          "--baselines: '" + b +
+          "' is not one of braitenberg, random, cohesive, frontier, frontier_connected");
     if (b != contenders.front().name) contenders.push_back(baseline_contender(b));
   }
   if (!compare.empty()) {

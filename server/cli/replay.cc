@@ -85,13 +85,17 @@ int replay_main(const std::vector<std::string>& argv) {
     e = job.value;
     controller_name = args.required("controller");
     if (!is_baseline(controller_name))
-      throw UsageError("--controller: expected braitenberg, random or cohesive, got '" +
-                       controller_name + "'");
+      throw UsageError(
+          "--controller: expected braitenberg, random, cohesive, frontier or frontier_connected, "
+          "got '" +
+          controller_name + "'");
   }
   auto arena = config::load_arena(args.required("arena"));
   if (!arena.ok()) throw UsageError("--arena: " + to_string(arena.problems.front()));
   e.sim.arena = arena.value;
   e.training = {};
+  e.robot_counts.clear();  // one swarm size (the job's largest unless given), nominal sensors
+  e.randomisation.enabled = false;
   e.sim.robots = static_cast<int>(args.integer("robots", e.sim.robots, 1, kMaxRobots));
   e.steps = static_cast<int>(args.integer("steps", e.steps, 1, kMaxSteps));
   const auto seeds = args.integer_list("seeds", {1}, 0, INT64_MAX, 1000);

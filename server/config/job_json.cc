@@ -65,9 +65,8 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
   }
   if (v.is_object() && v.contains("generator")) {
     Reader g(v, path, pr);
-    if (!g.expect_object(
-            {"generator", "seed", "count", "size_m", "boxes", "door_m", "open_wall_probability",
-             "layouts"}))
+    if (!g.expect_object({"generator", "seed", "count", "size_m", "boxes", "door_m",
+                          "open_wall_probability", "layouts"}))
       return;
     std::string kind;
     g.string("generator", kind, true, 32);
@@ -176,8 +175,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   Reader r(j, "", pr);
   if (!r.expect_object({"schema_version", "name", "description", "seed", "arena", "arenas", "swarm",
                         "sensors", "controller", "evolution", "evaluation", "fitness", "mapping",
-                        "randomisation",
-                        "output"}))
+                        "randomisation", "output"}))
     return res;
   int64_t version = 0;
   r.integer_in("schema_version", version, kJobSchemaVersion, kJobSchemaVersion, true);

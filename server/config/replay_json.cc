@@ -39,12 +39,15 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
     if (r.has("baselines")) {
       const json& b = r.at("baselines");
       if (!b.is_array() || b.size() > 3) {
-        r.problem("baselines", "must be an array of braitenberg, random, cohesive");
+        r.problem(
+            "baselines",
+            "must be an array of braitenberg, random, cohesive, frontier, frontier_connected");
       } else {
         q.baselines.clear();
         for (size_t i = 0; i < b.size(); ++i)
           if (!b[i].is_string() || !is_baseline(b[i].get<std::string>()))
-            pr.push_back({index("baselines", i), "must be braitenberg, random or cohesive"});
+            pr.push_back({index("baselines", i),
+                          "must be braitenberg, random, cohesive, frontier or frontier_connected"});
           else
             q.baselines.push_back(b[i].get<std::string>());
       }
@@ -182,6 +185,9 @@ Experiment replay_experiment(const ReplayRequest& r, const ArenaSpec& a) {
   if (r.suite) return suite_experiment(e, *r.suite, a);
   e.sim.arena = a;
   e.training = {};  // a replay runs in the arenas it names, not in those the genome trained on
+  // ...with one swarm size (the job's largest unless given) and nominal sensors and motors
+  e.robot_counts.clear();
+  e.randomisation.enabled = false;
   if (r.robots) e.sim.robots = *r.robots;
   if (r.steps) e.steps = *r.steps;
   return e;

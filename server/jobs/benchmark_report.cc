@@ -87,9 +87,9 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
           {"runs", t.runs},
           {"median_s", t.median_s >= 0.0 ? nlohmann::json(t.median_s) : nlohmann::json()}};
     }
-  return {{"contenders", r.contenders}, {"failed_runs", failed},       {"arenas", r.arenas},
-          {"seeds", r.seeds},           {"overall", overall},          {"per_arena", per_arena},
-          {"comparisons", comparisons}, {"time_to_coverage", times},   {"runs", runs}};
+  return {{"contenders", r.contenders}, {"failed_runs", failed},     {"arenas", r.arenas},
+          {"seeds", r.seeds},           {"overall", overall},        {"per_arena", per_arena},
+          {"comparisons", comparisons}, {"time_to_coverage", times}, {"runs", runs}};
 }
 
 std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s) {
@@ -118,8 +118,8 @@ std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s)
       return t.reached ? fmt("%d/%d, %.0f s", t.reached, t.runs, t.median_s)
                        : fmt("%d/%d", t.reached, t.runs);
     };
-    out += fmt("  %-18s T50 %-16s T90 %s\n", r.contenders[c].c_str(), one(a).c_str(),
-               one(b).c_str());
+    out +=
+        fmt("  %-18s T50 %-16s T90 %s\n", r.contenders[c].c_str(), one(a).c_str(), one(b).c_str());
   }
   if (!s.comparisons.empty()) {
     out += fmt("\npaired: %s against each, over arenas x seeds (two-sided exact p)\n",

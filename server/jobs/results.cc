@@ -74,9 +74,9 @@ nlohmann::json replay_run_json(int64_t seed, const TrialResult& r) {
 
 nlohmann::json replay_mean_json(const nlohmann::json& runs) {
   nlohmann::json mean = nlohmann::json::object();
-  for (const char* key : {"fitness", "coverage", "occupied_precision", "occupied_recall",
-                          "connected_fraction", "mean_path_length_m", "coverage_while_connected",
-                          "lcn_mean_m2", "overlap_rate"}) {
+  for (const char* key :
+       {"fitness", "coverage", "occupied_precision", "occupied_recall", "connected_fraction",
+        "mean_path_length_m", "coverage_while_connected", "lcn_mean_m2", "overlap_rate"}) {
     double sum = 0;
     bool all = true;
     for (const auto& r : runs) {

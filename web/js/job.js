@@ -245,7 +245,9 @@ async function setupReplay() {
     errors.replaceChildren();
     const chosen = [...document.querySelectorAll('input[name=arena]:checked')].map((i) => i.value);
     const num = (v) => (v.trim() === '' ? undefined : Number(v));
-    const body = suite.checked ? { job: id, suite: 'heldout' } : { job: id, arenas: chosen, trajectories: true,
+    const baselines = [...document.querySelectorAll('input[name=r-baseline]:checked')].map((b) => b.value);
+    const body = suite.checked ? { job: id, suite: document.getElementById('r-suite-name').value, baselines }
+      : { job: id, arenas: chosen, trajectories: true,
       robots: num(document.getElementById('r-robots').value),
       steps: num(document.getElementById('r-steps').value),
       seeds: document.getElementById('r-seeds').value.split(',').map((s) => s.trim()).filter(Boolean).map(Number) };

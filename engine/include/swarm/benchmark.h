@@ -25,8 +25,9 @@ enum class BenchMetric {
   kOverlap
 };
 constexpr BenchMetric kBenchMetrics[] = {
-    BenchMetric::kCoverage,  BenchMetric::kOccupiedRecall, BenchMetric::kConnected,
-    BenchMetric::kCoverageWhileConnected, BenchMetric::kLcnMean, BenchMetric::kLcnFinal,
+    BenchMetric::kCoverage,  BenchMetric::kOccupiedRecall,
+    BenchMetric::kConnected, BenchMetric::kCoverageWhileConnected,
+    BenchMetric::kLcnMean,   BenchMetric::kLcnFinal,
     BenchMetric::kOverlap};
 const char* metric_name(BenchMetric m);
 double metric_of(const TrialResult& r, BenchMetric m);

@@ -128,7 +128,9 @@ ControllerFactory cohesive_controllers(const EpuckParams& epuck, double rab_rang
                                        double control_period_s, CohesiveParams params = {});
 
 // The hand-written baselines every benchmark compares with.
-constexpr const char* kBaselineNames[] = {"braitenberg", "random", "cohesive"};
+// (the frontier planners, frontier.h, are the upper anchor: they know every pose and the map)
+constexpr const char* kBaselineNames[] = {"braitenberg", "random", "cohesive", "frontier",
+                                          "frontier_connected"};
 bool is_baseline(const std::string& name);
 // The baseline's controllers for a swarm of `robots` with these parameters (null for an unknown
 // name).

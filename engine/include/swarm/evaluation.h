@@ -40,12 +40,12 @@ Problems validate(const ArenaSet& set);
 // A range [a, a] fixes the value; disabled, the trial keeps the job's own values.
 struct Randomisation {
   bool enabled = false;
-  double ir_gain[2] = {0.8, 1.2};            // sensors.ir.gain
-  double ir_noise_scale[2] = {0.5, 2.0};     // sensors.ir.noise_scale
-  double wheel_gain[2] = {0.9, 1.1};         // swarm.wheel_gain
-  double wheel_noise[2] = {0.0, 0.1};        // swarm.wheel_noise_fraction
+  double ir_gain[2] = {0.8, 1.2};             // sensors.ir.gain
+  double ir_noise_scale[2] = {0.5, 2.0};      // sensors.ir.noise_scale
+  double wheel_gain[2] = {0.9, 1.1};          // swarm.wheel_gain
+  double wheel_noise[2] = {0.0, 0.1};         // swarm.wheel_noise_fraction
   double rab_range_noise_m[2] = {0.0, 0.05};  // sensors.rab.range_noise_sd_m
-  double rab_loss[2] = {0.0, 0.2};           // sensors.rab.loss_probability
+  double rab_loss[2] = {0.0, 0.2};            // sensors.rab.loss_probability
 };
 
 Problems validate(const Randomisation& r);

@@ -56,6 +56,13 @@ class SharedMapper final : public StepObserver {
   // known (observed or visited). Cells outside the map count as known: there is nothing to
   // explore there. Kept up to date as cells change, so a read costs one load.
   static constexpr int kBlockCells = 16;
+  // The working grid's log-odds of map cell (i, j) (0: unknown, > 0 occupied, < 0 free), as the
+  // map stands now; the cell must be in the map (grid().contains(i, j)).
+  int log_odds_at(int i, int j) const {
+    return log_odds_[static_cast<size_t>(j + kPad) * pw_ + i + kPad];
+  }
+  // The map's geometry (its cells are not copied out: use log_odds_at).
+  const OccupancyGrid& geometry() const { return grid_; }
   double block_size_m() const { return kBlockCells * grid_.resolution_m; }
   Vec2 block_origin_m() const { return {block_origin_x_m_, block_origin_y_m_}; }  // block (0, 0)
   int blocks_x() const { return blocks_x_; }

@@ -19,6 +19,11 @@ struct SwarmView {
   const std::vector<Pose2>* poses = nullptr;    // one per robot
   const std::vector<Vec2>* headings = nullptr;  // (cos yaw, sin yaw) of those poses
   const SharedMapper* map = nullptr;            // null when the trial builds no map
+  // each robot's announced goal (NaN when it has none): what multi-robot planners share over
+  // the network so that two robots do not take the same frontier. Robot i's controller writes
+  // slot i only; controllers act in robot order, so robot i sees this step's goals of robots
+  // before it and last step's of those after it.
+  std::vector<Vec2>* goals = nullptr;
   int robots() const { return poses ? static_cast<int>(poses->size()) : 0; }
 };
 

@@ -166,6 +166,7 @@ class Simulation {
   std::vector<Vec2> headings_;  // (cos yaw, sin yaw) per robot, carried by the integrator
   IrResponse no_hit_{};         // the reading of a ray that hits nothing
   SwarmView view_;              // every frame points here
+  std::vector<Vec2> goals_;     // the view's announced goals
   std::vector<SensorFrame> frames_;
   std::vector<std::array<IrHit, kNumIr>> ir_hits_;
   std::vector<WheelCommand> commands_;
