@@ -11,7 +11,7 @@ Problems validate(const MapInputsSpec& s) {
   Problems out;
   if (s.sectors != 0 && (s.sectors < 2 || s.sectors > kMaxMapSectors))
     out.push_back({"sectors", "must be 0 (off) or in [2, " + std::to_string(kMaxMapSectors) + "]"});
-  if (!std::isfinite(s.radius_m) || s.radius_m < 0.05 || s.radius_m > 2.0)
+  if (!std::isfinite(s.radius_m) || s.radius_m < 0.05 || s.radius_m > SharedMapper::kBlockRing_m)
     out.push_back({"radius_m", "must be in [0.05, 2]"});
   return out;
 }
@@ -35,13 +35,16 @@ void MapInputs::compute(const SensorFrame& f, double* out) const {
   }
   const Vec2 p = (*v->poses)[f.robot].position();
   const Vec2 h = (*v->headings)[f.robot];
-  const SharedMapper& map = *v->map;
+  // (the blocks' ring keeps every sample within the array: radius_m <= kBlockRing_m)
+  const SharedMapper::BlockView b = v->map->blocks();
   const Vec2* o = offsets_.data();
+  constexpr double kPerSample =
+      1.0 / (kSamplesPerSector * SharedMapper::kBlockCells * SharedMapper::kBlockCells);
   for (int s = 0; s < spec_.sectors; ++s) {
-    double sum = 0.0;
+    int known = 0;
     for (int k = 0; k < kSamplesPerSector; ++k, ++o)
-      sum += map.unknown_share_at(p + rotate(*o, h.x, h.y));
-    out[s] = sum * (1.0 / kSamplesPerSector);
+      known += b.known[b.index(p + rotate(*o, h.x, h.y))];
+    out[s] = 1.0 - known * kPerSample;
   }
 }
 

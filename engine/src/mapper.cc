@@ -74,20 +74,23 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   // the coarse view starts with every cell outside the map known
   blocks_x_ = (tiles_x_ + kTilesPerBlock - 1) / kTilesPerBlock;
   blocks_y_ = (tiles_y_ + kTilesPerBlock - 1) / kTilesPerBlock;
+  ring_ = static_cast<int>(std::ceil(kBlockRing_m / (kBlockCells * grid_.resolution_m))) + 1;
+  blocks_w_ = blocks_x_ + 2 * ring_;
+  blocks_h_ = blocks_y_ + 2 * ring_;
   // (a block at the far edges is partly beyond the last tiles: that part counts as known)
-  block_known_.assign(static_cast<size_t>(blocks_x_) * blocks_y_, kBlockCells * kBlockCells);
+  block_known_.assign(static_cast<size_t>(blocks_w_) * blocks_h_, kBlockCells * kBlockCells);
   for (int t = 0; t < tiles_x_ * tiles_y_; ++t) {
     const int bx = (t % tiles_x_) / kTilesPerBlock, by = (t / tiles_x_) / kTilesPerBlock;
-    block_known_[static_cast<size_t>(by) * blocks_x_ + bx] -= 1 << (2 * kTileShift);
+    block_known_[block_slot(bx, by)] -= 1 << (2 * kTileShift);
   }
   tile_known_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, 0);
   for (int t = 0; t < tiles_x_ * tiles_y_; ++t) {
     tile_known_[t] = static_cast<uint8_t>(count_known(t));
     const int bx = (t % tiles_x_) / kTilesPerBlock, by = (t / tiles_x_) / kTilesPerBlock;
-    block_known_[static_cast<size_t>(by) * blocks_x_ + bx] += tile_known_[t];
+    block_known_[block_slot(bx, by)] += tile_known_[t];
   }
-  block_origin_x_m_ = grid_.origin_x_m - kPad * grid_.resolution_m;
-  block_origin_y_m_ = grid_.origin_y_m - kPad * grid_.resolution_m;
+  block_origin_x_m_ = grid_.origin_x_m - kPad * grid_.resolution_m - ring_ * block_size_m();
+  block_origin_y_m_ = grid_.origin_y_m - kPad * grid_.resolution_m - ring_ * block_size_m();
   inv_block_m_ = 1.0 / block_size_m();
   const Aabb2 bounds{{grid_.origin_x_m, grid_.origin_y_m},
                      {grid_.origin_x_m + grid_.width * grid_.resolution_m,
@@ -163,7 +166,7 @@ void SharedMapper::check_touched_tiles() {
     if (tile_known_[t] != full) {
       const int known = count_known(t);
       const int bx = (t % tiles_x_) / kTilesPerBlock, by = (t / tiles_x_) / kTilesPerBlock;
-      block_known_[static_cast<size_t>(by) * blocks_x_ + bx] += known - tile_known_[t];
+      block_known_[block_slot(bx, by)] += known - tile_known_[t];
       tile_known_[t] = static_cast<uint8_t>(known);
     }
     const int i0 = (t % tiles_x_) * n, j0 = (t / tiles_x_) * n;

@@ -16,6 +16,7 @@
 #include "jobs/generation_loop.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "swarm/evolution.h"
+#include "swarm/map_inputs.h"
 #include "swarm/mapper.h"
 #include "swarm/placement.h"
 #include "swarm/rng.h"
@@ -35,9 +36,36 @@ struct RunResult {
   double collisions_per_robot_s = 0.0;  // contacts begun
 };
 
-// `steps` > 0: exactly that many timed steps instead of `seconds` of wall time.
-RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping, int64_t steps = 0) {
-  auto created = Simulation::create(spec, braitenberg_controllers(spec.epuck));
+// Braitenberg that also reads the map inputs every step (and drives as Braitenberg does): what
+// the inputs cost, apart from anything a network does with them.
+class MapReadingBraitenberg final : public Controller {
+ public:
+  MapReadingBraitenberg(const EpuckParams& e, const MapInputsSpec& m) : drive_(e), inputs_(m) {
+    values_.resize(m.sectors);
+  }
+  WheelCommand act(const SensorFrame& f) override {
+    inputs_.compute(f, values_.data());
+    sink_ += values_[0];
+    return drive_.act(f);
+  }
+
+ private:
+  BraitenbergController drive_;
+  MapInputs inputs_;
+  std::vector<double> values_;
+  volatile double sink_ = 0.0;  // (so that the reads are not optimised away)
+};
+
+// `steps` > 0: exactly that many timed steps instead of `seconds` of wall time; map_sectors > 0
+// (with mapping): the controllers read that many map inputs every step.
+RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping, int64_t steps = 0,
+                   MapInputsSpec map_inputs = {}) {
+  ControllerFactory controllers = braitenberg_controllers(spec.epuck);
+  if (map_inputs.sectors > 0)
+    controllers = [&](int, uint64_t) {
+      return std::make_unique<MapReadingBraitenberg>(spec.epuck, map_inputs);
+    };
+  auto created = Simulation::create(spec, controllers);
   if (!created.ok()) throw UsageError(to_string(created.problems.front()));
   Simulation& sim = *created.value;
   std::unique_ptr<SharedMapper> mapper;
@@ -45,6 +73,7 @@ RunResult run_once(const SimulationSpec& spec, double seconds, bool mapping, int
     mapper = std::make_unique<SharedMapper>(spec.arena, MappingParams{}, spec.epuck, spec.ir);
     mapper->mark_footprints(sim.poses());
     sim.add_observer(mapper.get());
+    sim.set_shared_map(mapper.get());
   }
   sim.run(20);  // warm-up: caches, first allocations
   std::vector<RobotStats> before = sim.robot_stats();
@@ -268,8 +297,9 @@ int bench_generation(const std::string& job_arg, int runs, int generations, bool
 
 int bench_main(const std::vector<std::string>& argv) {
   std::vector<std::string> with_value = {
-      "robots",  "rab",   "seconds", "runs", "mapping", "generation",  "generations", "threads",
-      "compare", "steps", "http",    "rate", "paths",   "connections", "sleep-ms"};
+      "robots",      "rab",         "seconds",  "runs",       "mapping",   "generation",
+      "generations", "threads",     "compare",  "steps",      "http",      "rate",
+      "paths",       "connections", "sleep-ms", "map-inputs", "map-radius"};
   with_value.insert(with_value.end(), kEvaluatorOptions.begin(), kEvaluatorOptions.end());
   const Args args(argv, with_value, {"json"});
   // --generation with --evaluator mpi under mpirun: the workers serve rank 0's generations
@@ -316,6 +346,11 @@ int bench_main(const std::vector<std::string>& argv) {
                             std::to_string(evaluator.threads()) + " threads", nullptr);
   }
   const bool mapping = args.on_off("mapping", false);
+  MapInputsSpec map_inputs;
+  map_inputs.sectors = static_cast<int>(args.integer("map-inputs", 0, 0, kMaxMapSectors));
+  map_inputs.radius_m = args.number("map-radius", map_inputs.radius_m, 0.05, 2.0);
+  if (map_inputs.sectors > 0 && !mapping) throw UsageError("--map-inputs: needs --mapping on");
+  if (map_inputs.sectors == 1) throw UsageError("--map-inputs: 0 (off) or 2 to 16 sectors");
   const auto counts = args.integer_list("robots", {4, 20, 100}, 1, 400, 16);
   const bool rab = args.on_off("rab", false);
   const double seconds = args.number("seconds", 3.0, 0.01, 600.0);
@@ -326,9 +361,9 @@ int bench_main(const std::vector<std::string>& argv) {
 
   if (!as_json)
     std::printf(
-        "bench arena, Braitenberg, dt 0.1 s, 8 IR, R&B %s, mapping %s, 1 thread, median of %d "
-        "runs%s\n%8s %18s %12s %14s\n",
-        rab ? "on" : "off", mapping ? "on" : "off", runs,
+        "bench arena, Braitenberg, dt 0.1 s, 8 IR, R&B %s, mapping %s, map inputs %d, 1 thread, "
+        "median of %d runs%s\n%8s %18s %12s %14s\n",
+        rab ? "on" : "off", mapping ? "on" : "off", map_inputs.sectors, runs,
         steps > 0 ? "" : (" of >= " + format_double(seconds) + " s").c_str(), "robots",
         "robot-steps/s", "steps/run", "max overlap mm");
   for (int64_t n : counts) {
@@ -339,7 +374,7 @@ int bench_main(const std::vector<std::string>& argv) {
     std::vector<RunResult> results;
     for (int r = 0; r < runs; ++r) {
       spec.seed = 1 + static_cast<uint64_t>(r);
-      results.push_back(run_once(spec, seconds, mapping, steps));
+      results.push_back(run_once(spec, seconds, mapping, steps, map_inputs));
     }
     std::vector<double> rates;
     double max_pen = 0.0;
@@ -354,6 +389,7 @@ int bench_main(const std::vector<std::string>& argv) {
       nlohmann::json j = {{"robots", n},
                           {"rab", rab},
                           {"mapping", mapping},
+                          {"map_inputs", map_inputs.sectors},
                           {"robot_steps_per_s", median},
                           {"runs", rates},
                           {"seconds_per_run", seconds},

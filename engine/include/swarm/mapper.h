@@ -64,16 +64,41 @@ class SharedMapper final : public StepObserver {
   // The map's geometry (its cells are not copied out: use log_odds_at).
   const OccupancyGrid& geometry() const { return grid_; }
   double block_size_m() const { return kBlockCells * grid_.resolution_m; }
-  Vec2 block_origin_m() const { return {block_origin_x_m_, block_origin_y_m_}; }  // block (0, 0)
+  // the first block of the map itself (inside the ring)
+  Vec2 block_origin_m() const {
+    return {block_origin_x_m_ + ring_ * block_size_m(), block_origin_y_m_ + ring_ * block_size_m()};
+  }
   int blocks_x() const { return blocks_x_; }
   int blocks_y() const { return blocks_y_; }
+  // The blocks' known counts as an array, with a ring of at least kBlockRing_m of all-known
+  // blocks around the map: a point within that distance of the map reads without a bounds test
+  // that could fail (MapInputs reads it so).
+  static constexpr double kBlockRing_m = 2.0;
+  struct BlockView {
+    const uint16_t* known;  // row-major, width x height
+    int width, height;
+    double origin_x_m, origin_y_m;  // the corner of block (0, 0), the ring's included
+    double inv_block_m;
+    // the block containing p (clamped into the array)
+    int index(Vec2 p) const {
+      const int x =
+          std::min(std::max(static_cast<int>((p.x - origin_x_m) * inv_block_m), 0), width - 1);
+      const int y =
+          std::min(std::max(static_cast<int>((p.y - origin_y_m) * inv_block_m), 0), height - 1);
+      return y * width + x;
+    }
+  };
+  BlockView blocks() const {
+    return {block_known_.data(), blocks_w_,         blocks_h_,
+            block_origin_x_m_,   block_origin_y_m_, inv_block_m_};
+  }
   // Share of still-unknown cells in the block containing world point p, in [0, 1]; 0 outside
   // the working grid.
   double unknown_share_at(Vec2 p) const {
     const double bx = (p.x - block_origin_x_m_) * inv_block_m_;
     const double by = (p.y - block_origin_y_m_) * inv_block_m_;
-    if (!(bx >= 0.0) || !(by >= 0.0) || bx >= blocks_x_ || by >= blocks_y_) return 0.0;
-    const int k = static_cast<int>(by) * blocks_x_ + static_cast<int>(bx);
+    if (!(bx >= 0.0) || !(by >= 0.0) || bx >= blocks_w_ || by >= blocks_h_) return 0.0;
+    const int k = static_cast<int>(by) * blocks_w_ + static_cast<int>(bx);
     return 1.0 - block_known_[k] * (1.0 / (kBlockCells * kBlockCells));
   }
 
@@ -130,7 +155,11 @@ class SharedMapper final : public StepObserver {
   static constexpr int kTilesPerBlock = kBlockCells >> kTileShift;
   std::vector<uint8_t> tile_known_;
   std::vector<uint16_t> block_known_;
-  int blocks_x_ = 0, blocks_y_ = 0;
+  int blocks_x_ = 0, blocks_y_ = 0;             // the map's blocks
+  int ring_ = 0, blocks_w_ = 0, blocks_h_ = 0;  // the ring's width in blocks; the array's size
+  size_t block_slot(int bx, int by) const {
+    return static_cast<size_t>(by + ring_) * blocks_w_ + bx + ring_;
+  }
   double block_origin_x_m_ = 0.0, block_origin_y_m_ = 0.0, inv_block_m_ = 0.0;
   static constexpr int kMatesGridMinRobots = 24;
   UniformGrid mates_grid_;  // the sensed positions, for the team-mate test of returns
