@@ -28,12 +28,17 @@ TEST(SuiteJson, HeldoutIsWhatTheReadmePromises) {
   EXPECT_EQ(suite_to_json(back.value), suite_to_json(s.value));
 }
 
-TEST(SuiteJson, NoPresetTrainsInAHeldOutArena) {
-  const BenchmarkSuite suite = load_suite("heldout").value;
+TEST(SuiteJson, NoPresetTrainsInAHeldOutArenaAndNoValidationSuiteHoldsOne) {
   std::set<std::string> held;
-  for (int k = 0; k < suite.arenas.size(); ++k) held.insert(suite.arenas.at(k).name);
   std::set<uint64_t> held_seeds;
-  for (const RoomsParams& g : suite.arenas.generated) held_seeds.insert(g.seed);
+  for (const char* name : {"heldout", "heldout8", "heldout16"}) {
+    auto suite = load_suite(name);
+    ASSERT_TRUE(suite.ok()) << name << ": " << all_problems(suite.problems);
+    for (int k = 0; k < suite.value.arenas.size(); ++k)
+      held.insert(suite.value.arenas.at(k).name);
+    for (const RoomsParams& g : suite.value.arenas.generated) held_seeds.insert(g.seed);
+  }
+  EXPECT_GE(held.size(), 7u + 8u + 6u - 2u);  // (heldout8 shares the two hand-made floors)
   for (const auto& f : builtin_job_files()) {
     const Experiment e = parse_job(f.text).value;
     SCOPED_TRACE(f.name);
@@ -42,6 +47,20 @@ TEST(SuiteJson, NoPresetTrainsInAHeldOutArena) {
       EXPECT_EQ(held.count(e.training.at(k).name), 0u) << e.training.at(k).name;
     for (const RoomsParams& g : e.training.generated) EXPECT_EQ(held_seeds.count(g.seed), 0u);
   }
+  // the suites a genome is chosen on look at no held-out floor either, nor at training floors
+  const Experiment map_job = load_job("explore_map").value;
+  std::set<std::string> trained;
+  for (int k = 0; k < map_job.training.size(); ++k) trained.insert(map_job.training.at(k).name);
+  for (const char* name : {"validation_floors", "validation8", "validation16"}) {
+    auto v = load_suite(name);
+    ASSERT_TRUE(v.ok()) << name << ": " << all_problems(v.problems);
+    for (int k = 0; k < v.value.arenas.size(); ++k) {
+      EXPECT_EQ(held.count(v.value.arenas.at(k).name), 0u) << name;
+      EXPECT_EQ(trained.count(v.value.arenas.at(k).name), 0u) << name;
+    }
+  }
+  EXPECT_EQ(load_suite("heldout8").value.robots, 8);
+  EXPECT_EQ(load_suite("heldout16").value.robots, 16);
 }
 
 TEST(SuiteJson, ValidationIsExploresTrainingSet) {
