@@ -1,4 +1,5 @@
 // `swarmmap`: runs the engine headless from the command line.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -109,11 +110,17 @@ int genomes(const std::vector<std::string>& args) {
       auto g = config::load_builtin_genome(name);
       if (!g.ok()) continue;
       const NetworkShape& n = g.value.job.network;
-      std::printf("%-12s %-12s fitness %.4f (%s)  %s %d-%d-%d%s  %d robots  gen %d, seed %llu\n",
+      const std::vector<int>& sizes = g.value.job.robot_counts;
+      const std::string robots =
+          sizes.empty() ? std::to_string(g.value.job.sim.robots)
+                        : std::to_string(*std::min_element(sizes.begin(), sizes.end())) + "-" +
+                              std::to_string(g.value.job.sim.robots);
+      const std::string inputs = std::string(" (IR") + (n.rab_inputs ? " + R&B" : "") +
+                                 (n.map.sectors > 0 ? " + map" : "") + ")";
+      std::printf("%-12s %-12s fitness %.4f (%s)  %s %d-%d-%d%s  %s robots  gen %d, seed %llu\n",
                   name.c_str(), g.value.job.name.c_str(), g.value.fitness,
                   fitness_name(g.value.job.fitness.kind), network_type_name(n.type), n.inputs,
-                  n.hidden, n.outputs, n.rab_inputs ? " (IR + R&B)" : " (IR)",
-                  g.value.job.sim.robots, g.value.generation,
+                  n.hidden, n.outputs, inputs.c_str(), robots.c_str(), g.value.generation,
                   static_cast<unsigned long long>(g.value.job.seed));
     }
     return kExitOk;

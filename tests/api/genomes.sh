@@ -19,8 +19,8 @@ expect_jq '(.mean | has("coverage")) and (.trials | length) == 1 and .job != nul
 # the genomes shipped with the product
 api GET /v1/genomes
 expect_status 200 "the shipped genomes"
-expect_jq '[.genomes[].name] | index("explore") != null and index("report") != null and index("coverage") != null' \
-  "explore, report and coverage among them"
+expect_jq '[.genomes[].name] | index("explore") != null and index("explore_map") != null and index("report") != null and index("coverage") != null' \
+  "explore, explore_map, report and coverage among them"
 expect_jq 'all(.genomes[]; (.provenance | type) == "object" and (.fitness | type) == "number")' \
   "each with its fitness and provenance"
 api GET /v1/genomes/explore

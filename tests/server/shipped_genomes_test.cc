@@ -8,9 +8,9 @@
 namespace swarm::config {
 namespace {
 
-TEST(ShippedGenomes, ExploreReportAndCoverageAreShipped) {
+TEST(ShippedGenomes, ExploreExploreMapReportAndCoverageAreShipped) {
   const std::vector<std::string> names = builtin_genome_names();
-  for (const char* want : {"explore", "report", "coverage"})
+  for (const char* want : {"explore", "explore_map", "report", "coverage"})
     EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want;
 }
 
