@@ -191,10 +191,8 @@ void place_boxes(ArenaSpec& a, Rng& rng, int n) {
   int id = 0;
   for (int b = 0; b < n; ++b)
     for (int attempt = 0; attempt < kBoxAttempts; ++attempt) {
-      const double bw = round_to(rng.uniform(0.06, 0.20), 0.001);
-      const double bd = round_to(rng.uniform(0.06, 0.20), 0.001);
-      const double rot = round_to(rng.uniform(0.0, kPi), 0.001);
-      const double rb = 0.5 * std::hypot(bw, bd);
+      const BoxShape box = draw_box(rng);
+      const double rb = box.r;
       const double m = rb + kBoxClearance_m;
       if (a.x_max_m - a.x_min_m <= 2 * m || a.y_max_m - a.y_min_m <= 2 * m) break;
       const Vec2 c{round_to(rng.uniform(a.x_min_m + m, a.x_max_m - m), 0.001),
@@ -205,12 +203,7 @@ void place_boxes(ArenaSpec& a, Rng& rng, int n) {
         ok = ok && std::hypot(c.x - q.c.x, c.y - q.c.y) > rb + q.r + kBoxClearance_m;
       if (!ok) continue;
       placed.push_back({c, rb});
-      ObstacleSpec o;
-      o.name = "box" + std::to_string(id++);
-      o.center_m = c;
-      o.size_m = {bw, bd};
-      o.rotation_rad = rot;
-      a.obstacles.push_back(o);
+      add_box(a, id, c, box);
       break;
     }
 }

@@ -160,10 +160,8 @@ ArenaSpec generate_rooms(const RoomsParams& p, int index) {
       const int n = p.boxes_min + static_cast<int>(rng.below(p.boxes_max - p.boxes_min + 1));
       for (int b = 0; b < n; ++b) {
         for (int attempt = 0; attempt < kBoxAttempts; ++attempt) {
-          const double bw = round_to(rng.uniform(0.06, 0.20), 0.001);
-          const double bd = round_to(rng.uniform(0.06, 0.20), 0.001);
-          const double rot = round_to(rng.uniform(0.0, kPi), 0.001);
-          const double rb = 0.5 * std::hypot(bw, bd);
+          const rooms_detail::BoxShape box = rooms_detail::draw_box(rng);
+          const double rb = box.r;
           const double m = rb + kBoxClearance_m + 0.5 * kInnerWallThickness_m;
           if (xs[c + 1] - xs[c] <= 2 * m || ys[r + 1] - ys[r] <= 2 * m) continue;
           const Vec2 ctr{round_to(rng.uniform(xs[c] + m, xs[c + 1] - m), 0.001),
@@ -173,12 +171,7 @@ ArenaSpec generate_rooms(const RoomsParams& p, int index) {
             ok = ok && std::hypot(ctr.x - q.c.x, ctr.y - q.c.y) > rb + q.r + kBoxClearance_m;
           if (!ok) continue;
           placed.push_back({ctr, rb});
-          ObstacleSpec o;
-          o.name = "box" + std::to_string(box_id++);
-          o.center_m = ctr;
-          o.size_m = {bw, bd};
-          o.rotation_rad = rot;
-          a.obstacles.push_back(o);
+          rooms_detail::add_box(a, box_id, ctr, box);
           break;
         }
       }

@@ -39,6 +39,28 @@ inline void add_wall(ArenaSpec& arena, bool vertical, double at, double a, doubl
   }
 }
 
+// A box as both generators draw it: 6-20 cm a side, any rotation, rounded to 1 mm; `r` is the
+// radius of the disc around it.
+struct BoxShape {
+  double w, d, rot, r;
+};
+inline BoxShape draw_box(Rng& rng) {
+  BoxShape b;
+  b.w = round_to(rng.uniform(0.06, 0.20), 0.001);
+  b.d = round_to(rng.uniform(0.06, 0.20), 0.001);
+  b.rot = round_to(rng.uniform(0.0, kPi), 0.001);
+  b.r = 0.5 * std::hypot(b.w, b.d);
+  return b;
+}
+inline void add_box(ArenaSpec& a, int& id, Vec2 centre, const BoxShape& b) {
+  ObstacleSpec o;
+  o.name = "box" + std::to_string(id++);
+  o.center_m = centre;
+  o.size_m = {b.w, b.d};
+  o.rotation_rad = b.rot;
+  a.obstacles.push_back(o);
+}
+
 // Lays out the floor of `a` (its bounds set) in an occlusion-heavy layout: walls, the spawn
 // region, boxes (floor_layouts.cc).
 void lay_out(FloorLayout layout, const RoomsParams& p, ArenaSpec& a, Rng& rng);
