@@ -34,8 +34,7 @@ TEST(SuiteJson, NoPresetTrainsInAHeldOutArenaAndNoValidationSuiteHoldsOne) {
   for (const char* name : {"heldout", "heldout8", "heldout16"}) {
     auto suite = load_suite(name);
     ASSERT_TRUE(suite.ok()) << name << ": " << all_problems(suite.problems);
-    for (int k = 0; k < suite.value.arenas.size(); ++k)
-      held.insert(suite.value.arenas.at(k).name);
+    for (int k = 0; k < suite.value.arenas.size(); ++k) held.insert(suite.value.arenas.at(k).name);
     for (const RoomsParams& g : suite.value.arenas.generated) held_seeds.insert(g.seed);
   }
   EXPECT_GE(held.size(), 7u + 8u + 6u - 2u);  // (heldout8 shares the two hand-made floors)
