@@ -345,7 +345,9 @@ async function init() {
     if (w > 0 && h > 0) longOverWidth = Math.max(w, h) / w;
   }
   // the replay form starts from what the job trained with
-  document.getElementById('r-robots').value = String(job.spec?.swarm?.robots ?? 4);
+  // (a job that trains on several swarm sizes replays its largest by default)
+  const robots = job.spec?.swarm?.robots ?? 4;
+  document.getElementById('r-robots').value = String(Array.isArray(robots) ? Math.max(...robots) : robots);
   document.getElementById('r-steps').value = String(job.spec?.evaluation?.steps ?? 500);
   makeChart();
   if (staticMode) loadGenerations().catch(showError);
