@@ -58,7 +58,8 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   r.string("controller", q.controller, false, 32);
   const bool baseline = is_baseline(q.controller);
   if (!baseline && q.controller != "genome")
-    r.problem("controller", "must be genome, braitenberg, random or cohesive");
+    r.problem("controller",
+              "must be genome, braitenberg, random, cohesive, frontier or frontier_connected");
   if (r.has("genome") && r.at("genome").is_string()) {
     // a shipped genome by name
     auto g = load_builtin_genome(r.at("genome").get<std::string>());

@@ -22,6 +22,15 @@ stream=$(curl -s -N --max-time 20 ${TOKEN:+-H "Authorization: Bearer $TOKEN"} \
   "$BASE/v1/replays/$rep/events" || true)
 if grep -q '^event: end' <<<"$stream"; then ok "its event stream ends"
 else fail "replay stream: ${stream:0:200}"; fi
+# the frontier planners are baselines like the others, and every run has the field's metrics
+api POST /v1/replays '{"controller": "frontier_connected", "arenas": ["env_c_central"],
+                       "seeds": [1, 2], "steps": 300, "trajectories": false}'
+expect_status 201 "submit a frontier_connected replay"
+fr=$(jqr .id)
+wait_until "/v1/replays/$fr?view=BASIC" '.state == "SUCCEEDED"' 300 "it SUCCEEDS"
+expect_jq '(.result.runs | length) == 2 and all(.result.runs[]; .coverage > 0.05 and
+           .lcn_mean_m2 > 0 and has("t50_s") and .overlap_rate >= 0)' \
+  "it explores, with LCN, T50 and the overlap per run"
 # a long one, cancelled (at once if queued, between runs if running), then deleted
 api POST /v1/replays '{"controller": "random", "arenas": ["env_c_central"],
                        "seeds": [1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20],
