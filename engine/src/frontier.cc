@@ -233,15 +233,12 @@ WheelCommand FrontierController::act(const SensorFrame& f) {
     const int start = pl.cell_of(at);
     pl.search(start);
     const double link = p_.link_fraction * range_m_;
-    // within range of a team-mate where it is, or where it announced it is going
-    auto linked = [&](Vec2 g, double within, bool goals_too) {
+    // within range of a team-mate where it is now, in line of sight on the planning grid (its
+    // announced goal would let a chain drift apart: tried, connected 0.49 against 0.70)
+    auto linked = [&](Vec2 g, double within) {
       for (int j = 0; j < v->robots(); ++j) {
-        if (j == f.robot) continue;
-        for (Vec2 q : {poses[j].position(), (*v->goals)[j]}) {
-          if (!std::isfinite(q.x)) continue;
-          if (length(q - g) <= within && pl.clear_line(q, g)) return true;
-          if (!goals_too) break;
-        }
+        const Vec2 q = poses[j].position();
+        if (j != f.robot && length(q - g) <= within && pl.clear_line(q, g)) return true;
       }
       return false;
     };
@@ -303,7 +300,7 @@ WheelCommand FrontierController::act(const SensorFrame& f) {
         bool banned = false;
         for (const Vec2& b : pl.blacklist) banned = banned || length(b - g) < 2 * pl.cell;
         if (banned) continue;
-        if (p_.keep_connected && !lead && !linked(g, link, false)) continue;
+        if (p_.keep_connected && !lead && !linked(g, link)) continue;
         bool taken = false;
         for (int j = 0; j < v->robots() && !taken; ++j) {
           const Vec2 other = (*v->goals)[j];
@@ -328,7 +325,7 @@ WheelCommand FrontierController::act(const SensorFrame& f) {
     if (best < 0) best = best_claimed;
     if (best >= 0) {
       pl.take_path(best);
-    } else if (p_.keep_connected && !linked(at, range_m_, false)) {
+    } else if (p_.keep_connected && !linked(at, range_m_)) {
       // cut off: back toward the nearest team-mate it can reach
       int mate = -1;
       double nearest = kInf;
