@@ -1,7 +1,9 @@
 // The controller interface and the built-in controllers (tests, baselines).
 //
-// A controller sees only its robot's SensorFrame and returns wheel speeds. One instance per robot;
-// instances hold no shared or static state, so many run at once on many threads.
+// A controller sees only its robot's SensorFrame and returns wheel speeds. The frame's SwarmView
+// shows what the swarm shares (the map, every pose, announced goals): the evolved network reads
+// only its map inputs there, the frontier planners all of it. One instance per robot; instances
+// hold no shared or static state, so many run at once on many threads.
 #pragma once
 
 #include <cstdint>
