@@ -10,6 +10,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -79,13 +80,12 @@ class SharedMapper final : public StepObserver {
     int width, height;
     double origin_x_m, origin_y_m;  // the corner of block (0, 0), the ring's included
     double inv_block_m;
-    // the block containing p (clamped into the array)
+    // the block containing p (a finite point; clamped into the array)
     int index(Vec2 p) const {
-      const int x =
-          std::min(std::max(static_cast<int>((p.x - origin_x_m) * inv_block_m), 0), width - 1);
-      const int y =
-          std::min(std::max(static_cast<int>((p.y - origin_y_m) * inv_block_m), 0), height - 1);
-      return y * width + x;
+      // (clamped before the conversion, so that any finite point is safe)
+      const double x = std::min(std::max((p.x - origin_x_m) * inv_block_m, 0.0), width - 1.0);
+      const double y = std::min(std::max((p.y - origin_y_m) * inv_block_m, 0.0), height - 1.0);
+      return static_cast<int>(y) * width + static_cast<int>(x);
     }
   };
   BlockView blocks() const {
@@ -95,11 +95,10 @@ class SharedMapper final : public StepObserver {
   // Share of still-unknown cells in the block containing world point p, in [0, 1]; 0 outside
   // the working grid.
   double unknown_share_at(Vec2 p) const {
-    const double bx = (p.x - block_origin_x_m_) * inv_block_m_;
-    const double by = (p.y - block_origin_y_m_) * inv_block_m_;
-    if (!(bx >= 0.0) || !(by >= 0.0) || bx >= blocks_w_ || by >= blocks_h_) return 0.0;
-    const int k = static_cast<int>(by) * blocks_w_ + static_cast<int>(bx);
-    return 1.0 - block_known_[k] * (1.0 / (kBlockCells * kBlockCells));
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return 0.0;
+    // (a point beyond the ring is clamped onto it: all known, as outside the grid should be)
+    const BlockView b = blocks();
+    return 1.0 - b.known[b.index(p)] * (1.0 / (kBlockCells * kBlockCells));
   }
 
  private:
