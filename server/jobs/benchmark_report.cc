@@ -1,5 +1,7 @@
 #include "jobs/benchmark_report.h"
 
+#include "jobs/results.h"
+
 #include <cstdarg>
 #include <cstdio>
 
@@ -71,9 +73,8 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
                             {"seed", r.seeds[k % seeds]},
                             {"failure", failure_name(t.failure)}};
       for (BenchMetric m : kBenchMetrics) run[metric_name(m)] = metric_of(t, m);
-      // (null: not reached in the run)
-      run["t50_s"] = t.field.t50_s >= 0.0 ? nlohmann::json(t.field.t50_s) : nlohmann::json();
-      run["t90_s"] = t.field.t90_s >= 0.0 ? nlohmann::json(t.field.t90_s) : nlohmann::json();
+      run["t50_s"] = time_or_null(t.field.t50_s);
+      run["t90_s"] = time_or_null(t.field.t90_s);
       runs.push_back(run);
     }
   nlohmann::json failed = nlohmann::json::object();
@@ -83,9 +84,7 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
     for (bool t90 : {false, true}) {
       const TimeToShare t = time_to_share(r.runs[c], t90);
       times[r.contenders[c]][t90 ? "t90_s" : "t50_s"] = {
-          {"reached", t.reached},
-          {"runs", t.runs},
-          {"median_s", t.median_s >= 0.0 ? nlohmann::json(t.median_s) : nlohmann::json()}};
+          {"reached", t.reached}, {"runs", t.runs}, {"median_s", time_or_null(t.median_s)}};
     }
   return {{"contenders", r.contenders}, {"failed_runs", failed},     {"arenas", r.arenas},
           {"seeds", r.seeds},           {"overall", overall},        {"per_arena", per_arena},

@@ -3,14 +3,14 @@
 namespace swarm::jobs {
 
 namespace {
-// The field's metrics of one trial (null times: not reached).
+// The field's metrics of one trial.
 void add_field_metrics(nlohmann::json& j, const TrialResult& t) {
   if (!t.mapped) return;
   j["coverage_while_connected"] = t.coverage_while_connected;
   j["lcn_mean_m2"] = t.field.lcn_mean_m2;
   j["lcn_final_m2"] = t.field.lcn_final_m2;
-  j["t50_s"] = t.field.t50_s >= 0.0 ? nlohmann::json(t.field.t50_s) : nlohmann::json();
-  j["t90_s"] = t.field.t90_s >= 0.0 ? nlohmann::json(t.field.t90_s) : nlohmann::json();
+  j["t50_s"] = time_or_null(t.field.t50_s);
+  j["t90_s"] = time_or_null(t.field.t90_s);
   j["overlap_rate"] = t.field.overlap_rate;
 }
 }  // namespace

@@ -14,6 +14,11 @@ namespace swarm::jobs {
 // A genome's evaluation: fitness, failures, per-trial map quality and their means.
 nlohmann::json genome_metrics_json(const GenomeResult& r);
 
+// A time that may not have been reached (T50, T90: negative when not): the seconds, or null.
+inline nlohmann::json time_or_null(double t_s) {
+  return t_s >= 0.0 ? nlohmann::json(t_s) : nlohmann::json();
+}
+
 // A generation's Pareto front (NSGA-II): per genome its index, coverage, connected fraction and
 // fitness (not its genes: a front is recorded every generation).
 nlohmann::json front_json(const std::vector<FrontPoint>& front);
