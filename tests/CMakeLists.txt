@@ -21,6 +21,7 @@ swarm_test(engine_tests
   engine/epuck_test.cc
   engine/fitness_test.cc
   engine/generation_result_test.cc
+  engine/evolution_test.cc
   engine/genetic_algorithm_test.cc
   engine/map_metrics_test.cc
   engine/field_metrics_test.cc

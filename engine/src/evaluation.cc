@@ -35,6 +35,17 @@ Problems validate(const Experiment& e) {
              ga.end());
   add_prefixed(out, ga, "evolution");
   add_prefixed(out, validate(e.optimizer, e.ga), "evolution");
+  if (!e.initial_genes.empty()) {
+    if (static_cast<int>(e.initial_genes.size()) != weight_count(e.network))
+      out.push_back({"evolution.initial_genome", "has " + std::to_string(e.initial_genes.size()) +
+                                                     " genes, the network " +
+                                                     std::to_string(weight_count(e.network))});
+    for (double g : e.initial_genes)
+      if (!(g >= 0.0 && g <= 1.0)) {
+        out.push_back({"evolution.initial_genome", "genes must be in [0, 1]"});
+        break;
+      }
+  }
   if (e.generations < 1 || e.generations > kMaxGenerations)
     out.push_back(
         {"evolution.generations", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});

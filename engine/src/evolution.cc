@@ -24,6 +24,7 @@ Evolution::Evolution(std::shared_ptr<const ExperimentModel> model)
   const Experiment& e = model_->experiment();
   Rng rng(derive_seed(e.seed, {stream_id(Stream::kInitialPopulation)}));
   population_ = random_population(e.ga.population, weight_count(e.network), rng);
+  if (!e.initial_genes.empty() && !population_.empty()) population_[0] = e.initial_genes;
 }
 
 Evolution::Evolution(std::shared_ptr<const ExperimentModel> model, int generation,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace swarm {
 
@@ -51,6 +52,63 @@ std::vector<double> weights_from_genes(const NetworkShape& s, const std::vector<
   const double span = s.weight_max - s.weight_min;
   for (size_t k = 0; k < genes.size(); ++k) w[k] = s.weight_min + genes[k] * span;
   return w;
+}
+
+namespace {
+// Where input k of `s` reads from, as (kind, index within the kind): 0 IR, 1 R&B, 2 map.
+std::pair<int, int> input_source(const NetworkShape& s, int k) {
+  if (k < kNumIr) return {0, k};
+  k -= kNumIr;
+  if (s.rab_inputs) {
+    if (k < kRabInputs) return {1, k};
+    k -= kRabInputs;
+  }
+  return {2, k};
+}
+}  // namespace
+
+Problems grow_genes(const NetworkShape& from, const std::vector<double>& genes,
+                    const NetworkShape& to, std::vector<double>& out) {
+  Problems p;
+  if (from.type != to.type) p.push_back({"type", "must be the genome's network type"});
+  if (from.hidden != to.hidden || from.outputs != to.outputs)
+    p.push_back({"hidden", "must be the genome's (" + std::to_string(from.hidden) + ")"});
+  if (from.weight_min != to.weight_min || from.weight_max != to.weight_max)
+    p.push_back({"weight_bounds", "must be the genome's"});
+  if (from.rab_inputs && !to.rab_inputs)
+    p.push_back({"rab_inputs", "must be on: the genome reads R&B"});
+  if (from.map.sectors > 0 &&
+      (from.map.sectors != to.map.sectors || from.map.radius_m != to.map.radius_m))
+    p.push_back({"map_inputs", "must be the genome's"});
+  if (!p.empty()) return p;
+  if (static_cast<int>(genes.size()) != weight_count(from))
+    return {{"genes", "the genome has " + std::to_string(genes.size()) + " genes, its network " +
+                          std::to_string(weight_count(from))}};
+  // the gene of a zero weight
+  const double zero = -to.weight_min / (to.weight_max - to.weight_min);
+  if (!(zero >= 0.0 && zero <= 1.0))
+    return {{"weight_bounds", "must include 0 (an added input's weight starts at 0)"}};
+  std::vector<int> old_of(to.inputs, -1);  // to's input k is from's input old_of[k], or new
+  for (int k = 0; k < to.inputs; ++k)
+    for (int j = 0; j < from.inputs; ++j)
+      if (input_source(to, k) == input_source(from, j)) old_of[k] = j;
+  out.clear();
+  out.reserve(weight_count(to));
+  size_t g = 0;  // the next gene of `from`
+  // a unit that reads the inputs: its input weights, then `rest` more (context, bias) as they were
+  auto input_unit = [&](int rest) {
+    for (int k = 0; k < to.inputs; ++k) out.push_back(old_of[k] >= 0 ? genes[g + old_of[k]] : zero);
+    g += from.inputs;
+    for (int k = 0; k < rest; ++k) out.push_back(genes[g++]);
+  };
+  if (to.hidden == 0) {
+    for (int o = 0; o < to.outputs; ++o) input_unit(1);
+  } else {
+    const int context = to.type == NetworkType::kElman ? to.hidden : 0;
+    for (int u = 0; u < to.hidden; ++u) input_unit(context + 1);
+    out.insert(out.end(), genes.begin() + static_cast<std::ptrdiff_t>(g), genes.end());
+  }
+  return {};
 }
 
 NeuralNetwork::NeuralNetwork(NetworkShape shape, std::vector<double> weights)

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <utility>
 
+#include "config/genome_json.h"
 #include "config/json_reader.h"
 
 namespace swarm::config {
@@ -134,6 +135,46 @@ json arena_entry_json(const RoomsParams& p) {
     j["layouts"] = l;
   }
   return j;
+}
+
+// evolution.initial_genome: a shipped genome's name, grown into this job's network (which may
+// add inputs: grow_genes); or, as a resolved spec writes it, {"name", "genes"} with the genes in
+// this network's layout. Only shipped names: a request names no file.
+void read_initial_genome(Reader& v, Problems& pr, Experiment& e) {
+  const json& g = v.at("initial_genome");
+  if (g.is_string()) {
+    const std::string name = g.get<std::string>();
+    Result<GenomeFile> file = load_builtin_genome(name);
+    if (!file.ok()) return v.problem("initial_genome", file.problems.front().message);
+    Problems grown =
+        grow_genes(file.value.job.network, file.value.genes, e.network, e.initial_genes);
+    for (const Problem& p : grown)
+      v.problem("initial_genome",
+                "genome '" + name + "' does not fit controller." + p.path + ": " + p.message);
+    if (grown.empty()) e.initial_genome = name;
+    return;
+  }
+  if (!g.is_object() || !g.contains("genes") || !g.at("genes").is_array())
+    return v.problem("initial_genome",
+                     "must be a shipped genome's name or {\"name\", \"genes\": [...]}");
+  Reader r(g, v.path_of("initial_genome"), pr);
+  if (r.expect_object({"name", "genes"})) {
+    r.string("name", e.initial_genome);
+    const json& genes = g.at("genes");
+    if (static_cast<int>(genes.size()) != weight_count(e.network))
+      r.problem("genes", "must have " + std::to_string(weight_count(e.network)) +
+                             " values for this network, got " + std::to_string(genes.size()));
+    else
+      for (size_t k = 0; k < genes.size(); ++k) {
+        const bool ok =
+            genes[k].is_number() && genes[k].get<double>() >= 0.0 && genes[k].get<double>() <= 1.0;
+        if (!ok) {
+          r.problem(index("genes", k), "must be a number in [0, 1]");
+          break;
+        }
+        e.initial_genes.push_back(genes[k].get<double>());
+      }
+  }
 }
 
 }  // namespace
@@ -307,7 +348,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   if (r.has("evolution")) {
     Reader v(r.at("evolution"), "evolution", pr);
     if (v.expect_object({"algorithm", "population", "elite", "mutation_rate", "crossover_rate",
-                         "selection", "sigma0", "generations"})) {
+                         "selection", "sigma0", "generations", "initial_genome"})) {
       std::string algorithm = algorithm_name(e.optimizer.algorithm);
       v.string("algorithm", algorithm);
       if (!parse_algorithm(algorithm, e.optimizer.algorithm))
@@ -327,6 +368,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
       v.string("selection", selection);
       if (selection != "roulette") v.problem("selection", "must be \"roulette\"");
       read_int(v, "generations", e.generations);
+      if (v.has("initial_genome")) read_initial_genome(v, pr, e);
     }
   }
   if (r.has("evaluation")) {
@@ -454,6 +496,8 @@ json job_to_json(const Experiment& e) {
                       {"generations", e.generations}};
     if (e.optimizer.algorithm != Algorithm::kNsga2) j["evolution"]["sigma0"] = e.optimizer.sigma0;
   }
+  if (!e.initial_genes.empty())
+    j["evolution"]["initial_genome"] = {{"name", e.initial_genome}, {"genes", e.initial_genes}};
   j["evaluation"] = {{"trials", e.trials},
                      {"steps", e.steps},
                      {"control_period_s", e.sim.physics.control_period_s}};

@@ -212,5 +212,77 @@ TEST(NeuralController, RabInputsReachTheNetwork) {
   EXPECT_DOUBLE_EQ(alone.right_rad_s, near.right_rad_s);
 }
 
+// A genome grown into a network with more inputs computes bit for bit what it did, whatever the
+// added inputs read: each weight kept, each added one 0.
+TEST(GrowGenes, TheGrownNetworkIgnoresItsAddedInputs) {
+  for (NetworkType type : {NetworkType::kElman, NetworkType::kFeedforward}) {
+    for (int hidden : {0, 3}) {
+      if (type == NetworkType::kElman && hidden == 0) continue;
+      NetworkShape from;  // IR only
+      from.type = type;
+      from.hidden = hidden;
+      NetworkShape to = from;  // + R&B + 3 map sectors
+      to.rab_inputs = true;
+      to.map.sectors = 3;
+      to.inputs = input_count(to);
+      std::vector<double> genes(weight_count(from));
+      for (size_t k = 0; k < genes.size(); ++k) genes[k] = 0.1 + 0.8 * ((k * 37) % 11) / 10.0;
+      std::vector<double> grown;
+      ASSERT_TRUE(grow_genes(from, genes, to, grown).empty());
+      ASSERT_EQ(static_cast<int>(grown.size()), weight_count(to));
+      NeuralNetwork a(from, weights_from_genes(from, genes));
+      NeuralNetwork b(to, weights_from_genes(to, grown));
+      std::vector<double> in(to.inputs);
+      double ctx[3] = {0.2, 0.9, 0.4}, ha[3], hb[3], oa[4], ob[4];
+      for (int trial = 0; trial < 20; ++trial) {
+        for (int k = 0; k < to.inputs; ++k) in[k] = ((trial * 13 + k * 7) % 17) / 16.0;
+        a.forward(in.data(), ctx, ha, oa);  // reads the 8 IR values only
+        b.forward(in.data(), ctx, hb, ob);
+        for (int o = 0; o < 4; ++o) ASSERT_EQ(oa[o], ob[o]) << hidden << " " << trial;
+        for (int u = 0; u < hidden; ++u) ASSERT_EQ(ha[u], hb[u]);
+      }
+      // the added inputs are there to be evolved: a non-zero weight on one changes the output
+      const int first_added = kNumIr;  // unit 0's weight from R&B input 0
+      grown[first_added] = 1.0;
+      NeuralNetwork c(to, weights_from_genes(to, grown));
+      in[first_added] = 1.0;
+      b.forward(in.data(), ctx, hb, ob);
+      c.forward(in.data(), ctx, ha, oa);
+      EXPECT_NE(hidden ? ha[0] : oa[0], hidden ? hb[0] : ob[0]);
+    }
+  }
+}
+
+TEST(GrowGenes, RefusesANetworkThatIsNotALargerOneOfTheSameKind) {
+  NetworkShape from;
+  from.type = NetworkType::kElman;
+  from.rab_inputs = true;
+  from.inputs = input_count(from);
+  const std::vector<double> genes(weight_count(from), 0.5);
+  std::vector<double> out;
+  NetworkShape to = from;
+  to.hidden = 4;
+  auto p = grow_genes(from, genes, to, out);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].path, "hidden");
+  to = from;
+  to.rab_inputs = false;
+  to.inputs = input_count(to);
+  p = grow_genes(from, genes, to, out);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].path, "rab_inputs");
+  to = from;
+  to.weight_min = 0.5;  // no zero weight to start the added inputs at
+  to.map.sectors = 2;
+  to.inputs = input_count(to);
+  p = grow_genes(from, genes, to, out);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].path, "weight_bounds");
+  p = grow_genes(from, std::vector<double>(3, 0.5), from, out);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].path, "genes");
+  EXPECT_TRUE(out.empty());
+}
+
 }  // namespace
 }  // namespace swarm

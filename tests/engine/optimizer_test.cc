@@ -175,6 +175,22 @@ TEST(Optimizer, GaIsTheReportsGaWithNoState) {
   EXPECT_TRUE(opt->state().empty());
 }
 
+// An evolution that goes on from a genome (evolution.initial_genome puts it at index 0 of
+// generation 0): CMA-ES and xNES centre their first distribution on generation 0's best.
+TEST_P(SingleObjective, SamplerStartsAtGenerationZerosBest) {
+  OptimizerParams p;
+  p.algorithm = GetParam();
+  p.sigma0 = 0.02;
+  GaParams ga;
+  ga.population = 16;
+  auto opt = make_optimizer(p, ga, 7, 10);
+  std::vector<Genome> pop = start(16, 10);
+  pop[0] = Genome(10, 0.31);  // the best by far (sphere's optimum is at 0.3)
+  const std::vector<Genome> next = opt->next(pop, scores(pop), 0);
+  for (const Genome& x : next)
+    for (double v : x) EXPECT_NEAR(v, 0.31, 0.15);  // 7 sigma: sampled around it
+}
+
 TEST(Optimizer, ValidationNamesTheField) {
   OptimizerParams p;
   p.algorithm = Algorithm::kCmaes;

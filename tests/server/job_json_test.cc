@@ -304,6 +304,47 @@ TEST(JobJson, InlineArenaProblemsArePrefixed) {
   EXPECT_TRUE(has_problem(r.problems, "arena.wall", "unknown key")) << all_problems(r.problems);
 }
 
+// evolution.initial_genome: a shipped genome grown into the job's network (here explore's
+// 13-input Elman network into explore_map's 17 inputs), written back as genes, refused by name
+// when it is unknown or does not fit.
+TEST(JobJson, InitialGenomeIsAShippedGenomeGrownIntoTheNetwork) {
+  auto preset = load_job("explore_map");
+  ASSERT_TRUE(preset.ok()) << all_problems(preset.problems);
+  nlohmann::json doc = job_to_json(preset.value);
+  doc["evolution"]["initial_genome"] = "explore";
+  auto job = job_from_json(doc);
+  ASSERT_TRUE(job.ok()) << all_problems(job.problems);
+  const Experiment& e = job.value;
+  EXPECT_EQ(e.initial_genome, "explore");
+  ASSERT_EQ(static_cast<int>(e.initial_genes.size()), weight_count(e.network));
+  auto explore = load_builtin_genome("explore");
+  ASSERT_TRUE(explore.ok());
+  // hidden unit 0: explore's 13 input weights, then 4 map-input weights of 0 (gene 0.5)
+  for (int k = 0; k < 13; ++k) EXPECT_EQ(e.initial_genes[k], explore.value.genes[k]);
+  for (int k = 13; k < 17; ++k) EXPECT_EQ(e.initial_genes[k], 0.5);
+  EXPECT_EQ(e.initial_genes.back(), explore.value.genes.back());
+  // a resolved spec carries the genes themselves: it reads back the same
+  const nlohmann::json resolved = job_to_json(e);
+  EXPECT_EQ(resolved["evolution"]["initial_genome"]["name"], "explore");
+  const Experiment back = expect_round_trip(resolved);
+  EXPECT_EQ(back.initial_genes, e.initial_genes);
+  EXPECT_NE(spec_hash(back), spec_hash(preset.value));
+
+  doc["evolution"]["initial_genome"] = "no_such_genome";
+  EXPECT_TRUE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "unknown"));
+  doc["evolution"]["initial_genome"] = "../../etc/passwd";  // names only, never a file
+  EXPECT_TRUE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "unknown"));
+  doc["evolution"]["initial_genome"] = "explore";
+  doc["controller"]["hidden"] = 5;
+  EXPECT_TRUE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "hidden"));
+  doc["controller"]["hidden"] = 6;
+  doc["evolution"]["initial_genome"] = {{"name", "x"}, {"genes", {0.5, 0.5}}};
+  EXPECT_TRUE(
+      has_problem(job_from_json(doc).problems, "evolution.initial_genome.genes", "must have"));
+  doc["evolution"]["initial_genome"] = 3;
+  EXPECT_TRUE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "name"));
+}
+
 TEST(GenomeJson, RoundTripsAndChecksTheGenes) {
   GenomeFile g;
   g.job = load_job("quick").value;

@@ -65,6 +65,11 @@ struct Experiment {
   NetworkShape network;
   GaParams ga;  // population (all optimisers); elite, rates (the GA)
   OptimizerParams optimizer;
+  // when not empty, genome 0 of generation 0 (the others are random): an evolution that goes on
+  // from an evolved genome (CMA-ES and xNES centre their first distribution on generation 0's
+  // best); initial_genome names where it came from
+  Genome initial_genes;
+  std::string initial_genome;
   int generations = 100;
   int trials = 5;    // per genome, each from its own start poses
   int steps = 1000;  // per trial

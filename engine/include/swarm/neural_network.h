@@ -62,6 +62,15 @@ int weight_count(const NetworkShape& shape);
 // Genes in [0, 1] scaled linearly to weights in [weight_min, weight_max].
 std::vector<double> weights_from_genes(const NetworkShape& shape, const std::vector<double>& genes);
 
+// The genes of network `from` as genes of network `to`, which must have the same type, hidden
+// and output units and weight bounds, and every input of `from` (it may add the R&B inputs or
+// the map inputs): every weight keeps its value and every weight from an added input is 0, so
+// the grown network computes exactly what `from` did, whatever the added inputs read. It is
+// how an evolution starts from a genome evolved with fewer inputs (evolution.initial_genome).
+// Problems name `to`'s fields; `out` is set only when there are none.
+Problems grow_genes(const NetworkShape& from, const std::vector<double>& genes,
+                    const NetworkShape& to, std::vector<double>& out);
+
 class NeuralNetwork {
  public:
   // `weights` must have weight_count(shape) entries.
