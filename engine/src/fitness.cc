@@ -40,6 +40,12 @@ Problems validate(const FitnessSpec& f, const SimulationSpec& sim) {
                      f.kind == FitnessKind::kCoverage || f.kind == FitnessKind::kExploration;
   if (comms && !sim.rab.enabled && sim.robots > 1)
     out.push_back({"name", std::string(fitness_name(f.kind)) + " needs R&B (sensors.rab.enabled)"});
+  if (!std::isfinite(f.connected_power) || f.connected_power < 0.0 ||
+      f.connected_power > kMaxConnectedPower)
+    out.push_back(
+        {"connected_power", "must be in [0, " + std::to_string(kMaxConnectedPower) + "]"});
+  else if (f.connected_power != 0.0 && f.kind != FitnessKind::kExploration)
+    out.push_back({"connected_power", "only for fitness \"exploration\""});
   if (f.kind == FitnessKind::kGradedComms) {
     const double max_m = f.max_range_m > 0 ? f.max_range_m : sim.rab.range_m;
     if (!std::isfinite(f.soft_range_m) || !(f.soft_range_m > 0.0))
@@ -154,15 +160,20 @@ class Coverage : public FitnessFunction {
   TrialTrackers t_;
 };
 
-// The free floor explored while the swarm was connected (ExplorationTracker's E).
+// The free floor explored while the swarm was connected (ExplorationTracker's E), times the
+// connected share of steps to connected_power.
 class Exploration : public FitnessFunction {
  public:
-  explicit Exploration(const ExplorationTracker* e) : e_(e) {}
+  Exploration(const TrialTrackers& t, double power) : t_(t), power_(power) {}
   void on_step(const Simulation&) override {}
-  double result() const override { return std::max(0.0, e_->value()); }
+  double result() const override {
+    const double e = std::max(0.0, t_.exploration->value());
+    return power_ == 0.0 ? e : e * std::pow(t_.links->fraction(), power_);
+  }
 
  private:
-  const ExplorationTracker* e_;
+  TrialTrackers t_;
+  double power_;
 };
 
 }  // namespace
@@ -171,7 +182,7 @@ std::unique_ptr<FitnessFunction> make_fitness(const FitnessSpec& spec, const Sim
                                               const TrialTrackers& trackers) {
   if (spec.kind == FitnessKind::kCoverage) return std::make_unique<Coverage>(trackers);
   if (spec.kind == FitnessKind::kExploration)
-    return std::make_unique<Exploration>(trackers.exploration);
+    return std::make_unique<Exploration>(trackers, spec.connected_power);
   return std::make_unique<StepMean>(spec, sim);
 }
 

@@ -381,17 +381,18 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
   }
   if (r.has("fitness")) {
     Reader f(r.at("fitness"), "fitness", pr);
-    if (f.expect_object({"name", "soft_range_m", "max_range_m", "progress"})) {
+    if (f.expect_object({"name", "soft_range_m", "max_range_m", "progress", "connected_power"})) {
       std::string name = fitness_name(e.fitness.kind);
       f.string("name", name, true);
       if (!parse_fitness_name(name, e.fitness.kind))
         f.problem("name",
                   "must be one of floreano, floreano_progress, report_final, "
-                  "graded_comms, coverage; got \"" +
+                  "graded_comms, coverage, exploration; got \"" +
                       name + "\"");
       f.number("soft_range_m", e.fitness.soft_range_m);
       f.number("max_range_m", e.fitness.max_range_m);
       f.boolean("progress", e.fitness.progress);
+      f.number("connected_power", e.fitness.connected_power);
     }
   }
   if (r.has("mapping")) {
@@ -505,6 +506,7 @@ json job_to_json(const Experiment& e) {
                   {"soft_range_m", e.fitness.soft_range_m},
                   {"max_range_m", e.fitness.max_range_m},
                   {"progress", e.fitness.progress}};
+  if (e.fitness.connected_power != 0.0) j["fitness"]["connected_power"] = e.fitness.connected_power;
   j["mapping"] = {{"resolution_m", e.mapping.resolution_m},
                   {"hit_log_odds", e.mapping.hit_log_odds},
                   {"free_log_odds", e.mapping.free_log_odds},

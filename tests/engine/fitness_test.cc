@@ -104,12 +104,13 @@ TEST(Fitness, NamesRoundTrip) {
 // A trial of the exploration fitness in an open room with explicit start poses and one
 // constant command per robot; returns its result (fitness and map scores).
 TrialResult exploration_trial(std::vector<Pose2> poses, std::vector<WheelCommand> commands,
-                              int steps, double range_m = 0.6) {
+                              int steps, double range_m = 0.6, double connected_power = 0.0) {
   Experiment e;
   e.sim = testing::quiet_spec(testing::open_room(), std::move(poses));
   e.sim.rab.enabled = true;
   e.sim.rab.range_m = range_m;
   e.fitness.kind = FitnessKind::kExploration;
+  e.fitness.connected_power = connected_power;
   e.steps = steps;
   auto factory = [commands](int robot, uint64_t) {
     return std::make_unique<ConstantController>(commands[robot]);
@@ -156,6 +157,30 @@ TEST(Fitness, ExplorationStopsCountingWhenTheLinkBreaks) {
   EXPECT_GT(full.fitness, before);
   EXPECT_LT(full.fitness, after);
   EXPECT_LT(after, full.map.coverage);  // and the rest of the run mapped more
+  // connected_power: the same E, times the connected share to that power
+  for (double p : {1.0, 2.0}) {
+    const TrialResult powered = exploration_trial(poses, drive, 100, 0.6, p);
+    EXPECT_EQ(powered.coverage_while_connected, full.coverage_while_connected);
+    EXPECT_DOUBLE_EQ(powered.fitness, full.fitness * std::pow(full.connected_fraction, p));
+  }
+}
+
+TEST(Fitness, ConnectedPowerIsOnlyForExplorationAndBounded) {
+  SimulationSpec sim;
+  sim.rab.enabled = true;
+  FitnessSpec f;
+  f.kind = FitnessKind::kExploration;
+  f.connected_power = 2.0;
+  EXPECT_TRUE(validate(f, sim).empty());
+  f.connected_power = kMaxConnectedPower + 1;
+  ASSERT_EQ(validate(f, sim).size(), 1u);
+  EXPECT_EQ(validate(f, sim)[0].path, "connected_power");
+  f.connected_power = -1;
+  EXPECT_EQ(validate(f, sim).size(), 1u);
+  f.connected_power = 1;
+  f.kind = FitnessKind::kCoverage;
+  ASSERT_EQ(validate(f, sim).size(), 1u);
+  EXPECT_EQ(validate(f, sim)[0].path, "connected_power");
 }
 
 }  // namespace

@@ -345,6 +345,19 @@ TEST(JobJson, InitialGenomeIsAShippedGenomeGrownIntoTheNetwork) {
   EXPECT_TRUE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "name"));
 }
 
+TEST(JobJson, ConnectedPowerIsWrittenOnlyWhenUsed) {
+  auto preset = load_job("explore_map");
+  ASSERT_TRUE(preset.ok());
+  nlohmann::json doc = job_to_json(preset.value);
+  EXPECT_FALSE(doc["fitness"].contains("connected_power"));  // (older specs keep their hash)
+  doc["fitness"]["connected_power"] = 2.0;
+  EXPECT_EQ(expect_round_trip(doc).fitness.connected_power, 2.0);
+  doc["fitness"]["connected_power"] = -1.0;
+  EXPECT_TRUE(has_problem(job_from_json(doc).problems, "fitness.connected_power", "must be in"));
+  doc["fitness"] = {{"name", "coverage"}, {"connected_power", 1.0}};
+  EXPECT_TRUE(has_problem(job_from_json(doc).problems, "fitness.connected_power", "exploration"));
+}
+
 TEST(GenomeJson, RoundTripsAndChecksTheGenes) {
   GenomeFile g;
   g.job = load_job("quick").value;

@@ -30,7 +30,12 @@ struct FitnessSpec {
   double max_range_m = 0.0;
   // graded_comms: multiply by the progress term pos_y as report_final does
   bool progress = true;
+  // exploration: E times (the share of steps connected)^connected_power. E rewards only the
+  // floor explored while connected, so a swarm that splits once little floor is left loses
+  // nothing; a power > 0 makes every step apart cost (0: E alone, as before)
+  double connected_power = 0.0;
 };
+constexpr double kMaxConnectedPower = 8.0;
 
 const char* fitness_name(FitnessKind kind);
 // false if `name` is not one of floreano, floreano_progress, report_final, graded_comms,
