@@ -308,9 +308,13 @@ TEST(JobJson, InlineArenaProblemsArePrefixed) {
 // 13-input Elman network into explore_map's 17 inputs), written back as genes, refused by name
 // when it is unknown or does not fit.
 TEST(JobJson, InitialGenomeIsAShippedGenomeGrownIntoTheNetwork) {
-  auto preset = load_job("explore_map");
+  auto preset = load_job("explore_map");  // (which starts from explore itself)
   ASSERT_TRUE(preset.ok()) << all_problems(preset.problems);
   nlohmann::json doc = job_to_json(preset.value);
+  doc["evolution"].erase("initial_genome");
+  auto plain = job_from_json(doc);
+  ASSERT_TRUE(plain.ok()) << all_problems(plain.problems);
+  EXPECT_TRUE(plain.value.initial_genes.empty());
   doc["evolution"]["initial_genome"] = "explore";
   auto job = job_from_json(doc);
   ASSERT_TRUE(job.ok()) << all_problems(job.problems);
@@ -328,7 +332,8 @@ TEST(JobJson, InitialGenomeIsAShippedGenomeGrownIntoTheNetwork) {
   EXPECT_EQ(resolved["evolution"]["initial_genome"]["name"], "explore");
   const Experiment back = expect_round_trip(resolved);
   EXPECT_EQ(back.initial_genes, e.initial_genes);
-  EXPECT_NE(spec_hash(back), spec_hash(preset.value));
+  EXPECT_EQ(spec_hash(back), spec_hash(preset.value));
+  EXPECT_NE(spec_hash(back), spec_hash(plain.value));
 
   doc["evolution"]["initial_genome"] = "no_such_genome";
   EXPECT_TRUE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "unknown"));
@@ -346,7 +351,7 @@ TEST(JobJson, InitialGenomeIsAShippedGenomeGrownIntoTheNetwork) {
 }
 
 TEST(JobJson, ConnectedPowerIsWrittenOnlyWhenUsed) {
-  auto preset = load_job("explore_map");
+  auto preset = load_job("explore");
   ASSERT_TRUE(preset.ok());
   nlohmann::json doc = job_to_json(preset.value);
   EXPECT_FALSE(doc["fitness"].contains("connected_power"));  // (older specs keep their hash)
