@@ -132,6 +132,20 @@ ArenaSpec bench_arena() {
   return arena.value;
 }
 
+// The bench workload's swarm of n robots, started from the placement of run r (seed 1 + r).
+SimulationSpec bench_swarm(const ArenaSpec& bench, int64_t n, int r) {
+  SimulationSpec spec;
+  spec.arena = n > 250 ? tiled(bench, 5, 2) : bench;
+  spec.robots = static_cast<int>(n);
+  spec.motors.wheel_noise_fraction = 0.05;  // Enki's e-puck: 5% per wheel
+  spec.seed = 1 + static_cast<uint64_t>(r);
+  auto start = place_robots(spec.arena, spec.robots, spec.epuck.body_radius_m,
+                            derive_seed(spec.seed, {stream_id(Stream::kPlacement)}));
+  if (!start.ok()) throw UsageError(to_string(start.problems.front()));
+  spec.start_poses = start.value;
+  return spec;
+}
+
 // Ours and Enki's on the same workload, interleaved run by run in this process, one thread
 // each: N = 4, 20, 100 in the bench arena, N = 1000 in the bench arena tiled 5 x 2.
 int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64_t steps, int runs,
@@ -151,20 +165,13 @@ int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64
         "arena", "swarmmap r-s/s", "Enki r-s/s", "ratio", "speed m/s", "Enki m/s", "rays",
         "Enki rays");
   for (int64_t n : counts) {
-    SimulationSpec spec;
-    spec.arena = n > 250 ? tiled(bench, 5, 2) : bench;
-    spec.robots = static_cast<int>(n);
-    spec.motors.wheel_noise_fraction = 0.05;  // Enki's e-puck: 5% per wheel
     std::vector<double> ours, theirs, speed, enki_speed;
     int enki_rays = 0;
+    SimulationSpec spec;
     for (int r = 0; r < runs; ++r) {
-      spec.seed = 1 + static_cast<uint64_t>(r);
-      auto start = place_robots(spec.arena, spec.robots, spec.epuck.body_radius_m,
-                                derive_seed(spec.seed, {stream_id(Stream::kPlacement)}));
-      if (!start.ok()) throw UsageError(to_string(start.problems.front()));
-      spec.start_poses = start.value;
+      spec = bench_swarm(bench, n, r);
       const RunResult a = run_once(spec, seconds, false, steps);
-      const EnkiRun b = run_enki(spec.arena, start.value, seconds, steps);
+      const EnkiRun b = run_enki(spec.arena, spec.start_poses, seconds, steps);
       ours.push_back(a.robot_steps_per_s);
       theirs.push_back(b.robot_steps_per_s);
       speed.push_back(a.mean_speed_m_s);
@@ -210,13 +217,22 @@ int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64
 // CPU and rank 0's CPU per generation, and how busy the workers' threads were.
 int bench_generation(const std::string& job_arg, int runs, int generations, bool as_json,
                      Evaluator& evaluator, int threads, const std::string& evaluator_text,
-                     const MpiRun* mpi) {
+                     const MpiRun* mpi, double enki_seconds) {
   auto job = config::load_job(job_arg);
   if (!job.ok()) throw UsageError("--generation: " + to_string(job.problems.front()));
+  if (enki_seconds > 0 && !enki_available())
+    throw UsageError("--compare enki: this swarmmap was built without Enki (libenki-dev)");
   Experiment e = job.value;
   e.generations = std::max(e.generations, generations);
-  const double robot_steps =
-      static_cast<double>(e.ga.population) * e.trials * e.steps * e.sim.robots;
+  // a generation's robot-steps: every trial at its own swarm size (a job may draw sizes)
+  std::vector<double> robot_steps(generations, 0.0);
+  for (int g = 0; g < generations; ++g)
+    for (int t = 0; t < e.trials; ++t)
+      robot_steps[g] += static_cast<double>(e.ga.population) * e.steps * trial_robots(e, g, t);
+  // Enki's robot-steps/s on the bench workload, N = 4, one thread, run after each generation
+  // (interleaved, so that both see the same machine)
+  const ArenaSpec bench = enki_seconds > 0 ? bench_arena() : ArenaSpec{};
+  std::vector<double> enki;
   std::vector<std::vector<double>> times(generations), record(generations);
   std::vector<double> busy, rank0_cpu;  // per timed generation (MPI)
   const mpi::CoordinatorStats before = mpi ? mpi->stats() : mpi::CoordinatorStats{};
@@ -235,8 +251,13 @@ int bench_generation(const std::string& job_arg, int runs, int generations, bool
         busy.push_back((s1.busy_s - s0.busy_s) / (wall * s1.worker_threads));
         rank0_cpu.push_back(process_cpu_s() - c0);
       }
+      if (enki_seconds > 0) {
+        const SimulationSpec spec = bench_swarm(bench, 4, static_cast<int>(enki.size()) % 5);
+        enki.push_back(run_enki(spec.arena, spec.start_poses, enki_seconds, 0).robot_steps_per_s);
+      }
     }
   }
+  const double enki_rate = enki.empty() ? 0.0 : median_of(enki);
   const int timed = runs * generations;
   nlohmann::json wire;
   if (mpi) {
@@ -257,13 +278,23 @@ int bench_generation(const std::string& job_arg, int runs, int generations, bool
   }
   if (!as_json) {
     std::printf(
-        "'%s': %.0f robot-steps per generation, R&B %s, mapping in evaluation %s, %s, median of "
-        "%d runs\n%10s %12s %16s %12s\n",
-        e.name.c_str(), robot_steps, e.sim.rab.enabled ? "on" : "off", reads_map(e) ? "on" : "off",
-        evaluator_text.c_str(), runs, "generation", "seconds", "robot-steps/s", "recording s");
+        "'%s': %.0f robot-steps in generation 0, R&B %s, mapping in evaluation %s, %s, median "
+        "of %d runs\n",
+        e.name.c_str(), robot_steps[0], e.sim.rab.enabled ? "on" : "off",
+        reads_map(e) ? "on" : "off", evaluator_text.c_str(), runs);
+    if (enki_seconds > 0)
+      std::printf(
+          "Enki, bench workload, N = 4, 1 thread, after each generation: %.0f "
+          "robot-steps/s (median of %zu runs of %s s)\n",
+          enki_rate, enki.size(), format_double(enki_seconds).c_str());
+    std::printf("%10s %12s %16s %12s%s\n", "generation", "seconds", "robot-steps/s", "recording s",
+                enki_seconds > 0 ? "   x Enki N=4" : "");
   }
+  std::vector<double> ratios;
   for (int g = 0; g < generations; ++g) {
     const double m = median_of(times[g]);
+    const double rate = robot_steps[g] / m;
+    if (enki_rate > 0) ratios.push_back(rate / enki_rate);
     if (as_json) {
       nlohmann::json j = {{"job", e.name},
                           {"generation", g},
@@ -272,14 +303,22 @@ int bench_generation(const std::string& job_arg, int runs, int generations, bool
                           {"generation_s", m},
                           {"record_s", median_of(record[g])},
                           {"runs_s", times[g]},
-                          {"robot_steps", robot_steps},
-                          {"robot_steps_per_s", robot_steps / m}};
+                          {"robot_steps", robot_steps[g]},
+                          {"robot_steps_per_s", rate}};
       if (mpi) j["mpi"] = wire;
+      if (enki_rate > 0) {
+        j["enki_n4_robot_steps_per_s"] = enki_rate;
+        j["ratio_to_enki_n4"] = rate / enki_rate;
+      }
       std::printf("%s\n", j.dump().c_str());
     } else {
-      std::printf("%10d %12.3f %16.0f %12.3f\n", g, m, robot_steps / m, median_of(record[g]));
+      std::printf("%10d %12.3f %16.0f %12.3f", g, m, rate, median_of(record[g]));
+      if (enki_rate > 0) std::printf("   %10.2fx", rate / enki_rate);
+      std::printf("\n");
     }
   }
+  if (!ratios.empty() && !as_json)
+    std::printf("median over generations: %.2fx Enki N = 4 on one thread\n", median_of(ratios));
   if (mpi && !as_json)
     std::printf(
         "MPI: %.0f B sent and %.0f B received per genome, %.1f batches per generation; "
@@ -321,8 +360,9 @@ int bench_main(const std::vector<std::string>& argv) {
                       args.number("seconds", 30, 1, 3600),
                       static_cast<int>(args.integer("connections", 8, 1, 1000)), args.flag("json"));
   }
-  if (args.has("compare")) {
-    if (args.str("compare", "") != "enki") throw UsageError("--compare: only 'enki' is known");
+  if (args.has("compare") && args.str("compare", "") != "enki")
+    throw UsageError("--compare: only 'enki' is known");
+  if (args.has("compare") && !args.has("generation")) {
     return bench_compare_enki(args.integer_list("robots", {4, 20, 100, 1000}, 1, 1000, 16),
                               args.number("seconds", 3.0, 0.01, 600.0),
                               args.integer("steps", 0, 0, 1000000),
@@ -331,6 +371,8 @@ int bench_main(const std::vector<std::string>& argv) {
   if (args.has("generation")) {
     const int runs = static_cast<int>(args.integer("runs", 3, 1, 51));
     const int generations = static_cast<int>(args.integer("generations", 1, 1, 1000));
+    // with --compare enki: Enki's N = 4 run after each generation lasts --seconds (default 2)
+    const double enki_s = args.has("compare") ? args.number("seconds", 2.0, 0.01, 600.0) : 0.0;
     if (mpi.mpi()) {
       auto evaluator = mpi.evaluator(nullptr);
       std::string text = "MPI: " + mpi.describe();
@@ -338,12 +380,12 @@ int bench_main(const std::vector<std::string>& argv) {
         text += ", workers sleep " + format_double(args.number("sleep-ms", 0, 0, 600000)) +
                 " ms per genome instead of evaluating";
       return bench_generation(args.str("generation", ""), runs, generations, args.flag("json"),
-                              *evaluator, mpi.stats().worker_threads, text, &mpi);
+                              *evaluator, mpi.stats().worker_threads, text, &mpi, enki_s);
     }
     jobs::ThreadPoolEvaluator evaluator(threads);
     return bench_generation(args.str("generation", ""), runs, generations, args.flag("json"),
                             evaluator, evaluator.threads(),
-                            std::to_string(evaluator.threads()) + " threads", nullptr);
+                            std::to_string(evaluator.threads()) + " threads", nullptr, enki_s);
   }
   const bool mapping = args.on_off("mapping", false);
   MapInputsSpec map_inputs;

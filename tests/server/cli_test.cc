@@ -257,6 +257,45 @@ TEST(Cli, BenchComparesWithEnkiOnTheSameWorkload) {
   EXPECT_EQ(swarmmap("bench --compare argos").code, 2);
 }
 
+// bench --generation --compare enki: Enki's N = 4 bench run after each generation and each
+// generation's ratio to it; a generation's robot-steps count each trial at its own swarm size.
+TEST(Cli, BenchGenerationComparesWithEnkiAndCountsEachTrialsSwarmSize) {
+#ifndef SWARM_HAVE_ENKI
+  GTEST_SKIP() << "built without Enki (libenki-dev; scripts/setup-deps installs it)";
+#endif
+  const std::string dir = temp_dir("bench_sizes");
+  std::filesystem::create_directories(dir);
+  nlohmann::json job =
+      nlohmann::json::parse(std::ifstream(SWARM_SOURCE_DIR "/configs/jobs/quick.json"));
+  job["swarm"]["robots"] = {1, 3};
+  job["evaluation"]["trials"] = 6;
+  std::ofstream(dir + "/sizes.json") << job.dump();
+  const CliRun r = swarmmap("bench --generation " + dir +
+                            "/sizes.json --generations 2 --runs 1 --compare enki --seconds 0.05 "
+                            "--json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::stringstream ss(r.output);
+  std::string line;
+  std::vector<double> robot_steps;
+  while (std::getline(ss, line)) {
+    if (line.empty() || line[0] != '{') continue;
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_GT(j["enki_n4_robot_steps_per_s"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(
+        j["ratio_to_enki_n4"].get<double>(),
+        j["robot_steps_per_s"].get<double>() / j["enki_n4_robot_steps_per_s"].get<double>());
+    robot_steps.push_back(j["robot_steps"].get<double>());
+  }
+  ASSERT_EQ(robot_steps.size(), 2u);
+  for (double steps : robot_steps) {
+    // 24 genomes x 300 steps x six trials of 1 or 3 robots each, not all of 3
+    const double robots = steps / (24.0 * 300);
+    EXPECT_EQ(robots, std::round(robots));
+    EXPECT_GE(robots, 6.0);
+    EXPECT_LT(robots, 18.0);
+  }
+}
+
 // The first data row of each robot in a trajectories.csv: x, y.
 std::vector<std::array<double, 2>> first_positions(const std::string& csv_path) {
   std::ifstream in(csv_path);
