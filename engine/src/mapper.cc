@@ -96,6 +96,37 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
                      {grid_.origin_x_m + grid_.width * grid_.resolution_m,
                       grid_.origin_y_m + grid_.height * grid_.resolution_m}};
   mates_grid_ = UniformGrid(bounds, 2.0 * (radius_m_ + p_.teammate_margin_m));
+  count_w_ = (grid_.width + (1 << kCountShift) - 1) >> kCountShift;
+  count_h_ = (grid_.height + (1 << kCountShift) - 1) >> kCountShift;
+  count_dirty_.assign(static_cast<size_t>(count_w_) * count_h_, 0);
+  block_explored_.assign(count_dirty_.size(), 0);
+}
+
+void SharedMapper::mark_dirty(int i0, int j0, int i1, int j1) {
+  const int bi0 = std::max(i0, 0) >> kCountShift, bj0 = std::max(j0, 0) >> kCountShift;
+  const int bi1 = std::min(i1, grid_.width - 1) >> kCountShift;
+  const int bj1 = std::min(j1, grid_.height - 1) >> kCountShift;
+  for (int bj = bj0; bj <= bj1; ++bj)
+    for (int bi = bi0; bi <= bi1; ++bi) {
+      const int b = bj * count_w_ + bi;
+      if (count_dirty_[b]) continue;
+      count_dirty_[b] = 1;
+      dirty_blocks_.push_back(b);
+    }
+}
+
+int64_t SharedMapper::count_explored(int b, const uint8_t* truth) const {
+  const int n = 1 << kCountShift;
+  const int i0 = (b % count_w_) * n, j0 = (b / count_w_) * n;
+  const int i1 = std::min(i0 + n, grid_.width), j1 = std::min(j0 + n, grid_.height);
+  int64_t count = 0;
+  for (int j = j0; j < j1; ++j) {
+    const int16_t* l = &log_odds_[static_cast<size_t>(j + kPad) * pw_ + kPad];
+    const uint8_t* t = &truth[grid_.index(0, j)];
+    const uint8_t* v = &grid_.visited[grid_.index(0, j)];
+    for (int i = i0; i < i1; ++i) count += (t[i] == 0) & ((l[i] < 0) | ((l[i] == 0) & (v[i] != 0)));
+  }
+  return count;
 }
 
 inline bool SharedMapper::all_saturated(int i0, int j0, int i1, int j1) const {
@@ -189,6 +220,7 @@ void SharedMapper::check_touched_tiles() {
 
 void SharedMapper::add(int i, int j, int delta) {
   update(cell(i, j), delta);
+  mark_dirty(i, j, i, j);
 }
 
 const OccupancyGrid& SharedMapper::grid() const {
@@ -202,16 +234,23 @@ const OccupancyGrid& SharedMapper::grid() const {
 }
 
 int64_t SharedMapper::explored_free_cells(const std::vector<uint8_t>& truth) const {
-  int64_t n = 0;
-  for (int j = 0; j < grid_.height; ++j) {
-    const int16_t* l = &log_odds_[static_cast<size_t>(j + kPad) * pw_ + kPad];
-    const uint8_t* t = &truth[grid_.index(0, j)];
-    const uint8_t* v = &grid_.visited[grid_.index(0, j)];
-    // (no branches: the loop vectorises)
-    for (int i = 0; i < grid_.width; ++i)
-      n += (t[i] == 0) & ((l[i] < 0) | ((l[i] == 0) & (v[i] != 0)));
+  if (counted_truth_ != truth.data()) {  // another truth (or the first call): count every block
+    counted_truth_ = truth.data();
+    explored_total_ = 0;
+    for (size_t b = 0; b < block_explored_.size(); ++b) {
+      block_explored_[b] = static_cast<int>(count_explored(static_cast<int>(b), truth.data()));
+      explored_total_ += block_explored_[b];
+    }
+  } else {
+    for (int b : dirty_blocks_) {
+      const int now = static_cast<int>(count_explored(b, truth.data()));
+      explored_total_ += now - block_explored_[b];
+      block_explored_[b] = now;
+    }
   }
-  return n;
+  for (int b : dirty_blocks_) count_dirty_[b] = 0;
+  dirty_blocks_.clear();
+  return explored_total_;
 }
 
 void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
@@ -248,9 +287,14 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   if (all_saturated(bi0, bj0, bi1, bj1)) {
     // every cell the walk would cross is at the free clamp: only the hit cell can change
     // (and a hit cannot saturate its tile)
-    if (hit) update(log_odds_[static_cast<size_t>(je) * pw_ + ie], hit_);
+    if (hit) {
+      update(log_odds_[static_cast<size_t>(je) * pw_ + ie], hit_);
+      mark_dirty(ie - kPad, je - kPad, ie - kPad, je - kPad);
+    }
     return;
   }
+  // (the walk may step to a diagonal neighbour of the box: one cell more each side)
+  mark_dirty(bi0 - kPad - 1, bj0 - kPad - 1, bi1 - kPad + 1, bj1 - kPad + 1);
   // Amanatides & Woo with a pointer walk and no bounds checks (mapper_inl.h): which axis the
   // walk steps along next is unpredictable, and a mispredicted branch per cell was most of its
   // cost, so it selects with masks
@@ -333,6 +377,7 @@ void SharedMapper::mark_span(int j, int i0, int i1) {
     if (fresh != 0) {
       dirty_ = true;
       touch(std::max(i0, 64 * w) + kPad, j + kPad, std::min(i1, 64 * w + 63) + kPad, j + kPad);
+      mark_dirty(std::max(i0, 64 * w), j, std::min(i1, 64 * w + 63), j);
     }
     while (fresh != 0) {
       const int i = 64 * w + __builtin_ctzll(fresh);

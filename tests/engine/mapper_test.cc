@@ -371,6 +371,54 @@ TEST(Mapper, ItsShortcutsChangeNoCellAgainstTheRulesAppliedInFull) {
   }
 }
 
+// explored_free_cells() counts again only the blocks written since its last call: at every step
+// of noisy runs (false returns flip explored floor to occupied and back), at two resolutions and
+// with calls 1 and 10 steps apart, it equals a count of the whole map.
+TEST(Mapper, TheExploredCountKeptPerBlockIsACountOfTheWholeMap) {
+  for (double res : {0.005, 0.01, 0.02})
+    for (int every : {1, 10})
+      for (bool spin : {false, true}) {
+        SCOPED_TRACE(std::to_string(res) + " every " + std::to_string(every) +
+                     (spin ? " spin" : ""));
+        SimulationSpec spec;
+        spec.arena = open_room(0.45);
+        spec.arena.obstacles = {{"a", {-0.2, 0.15}, {0.15, 0.15}, 0.3}};
+        spec.robots = 4;
+        spec.seed = 5;
+        spec.ir.noise_scale = 3.0;  // more false returns on open floor
+        // spinning in place by walls and the box, robots change the map only through their rays
+        if (spin)
+          spec.start_poses = {{-0.38, 0, 0}, {0.38, 0.1, 0}, {-0.2, -0.01, 0}, {0.1, 0.38, 0}};
+        ControllerFactory drive = braitenberg_controllers(spec.epuck);
+        if (spin)
+          drive = [](int, uint64_t) {
+            return std::make_unique<ConstantController>(WheelCommand{-2, 2});
+          };
+        auto sim = Simulation::create(spec, drive);
+        ASSERT_TRUE(sim.ok());
+        MappingParams p;
+        p.resolution_m = res;
+        // spinning, a low free clamp: one return lifts a saturated free cell to occupied
+        if (spin) p.min_log_odds = -0.5f;
+        SharedMapper mapper(spec.arena, p, spec.epuck, spec.ir);
+        sim.value->add_observer(&mapper);
+        const std::vector<uint8_t> truth = ground_truth_occupancy(mapper.grid(), spec.arena);
+        int64_t last = 0;
+        for (int step = 0; step <= 800; ++step) {
+          if (step > 0) sim.value->step();
+          if (step % every != 0) continue;
+          const OccupancyGrid& g = mapper.grid();
+          int64_t want = 0;
+          for (size_t k = 0; k < truth.size(); ++k)
+            want += truth[k] == 0 && (g.log_odds[k] < 0 || (g.log_odds[k] == 0 && g.visited[k]));
+          last = mapper.explored_free_cells(truth);
+          ASSERT_EQ(last, want) << "step " << step;
+        }
+        // the run explored: over 0.1 m2 driving, over 0.02 m2 spinning
+        EXPECT_GT(last, (spin ? 200 : 1000) * 0.0001 / (res * res));
+      }
+}
+
 TEST(Mapper, TheCoarseViewCountsTheUnknownCellsOfEveryBlock) {
   // the blocks' counts, kept up as cells change, against a count of the finished map's cells
   // (a cell outside the map counts as known), at every step of a run and at two resolutions

@@ -50,6 +50,8 @@ class SharedMapper final : public StepObserver {
   const OccupancyGrid& grid() const;
   // Cells explored free (known and not occupied, as score_map counts them) among the cells
   // free in `truth` (the grid's ground truth), counted on the working grid without copying it.
+  // Only the 16 x 16 blocks written since the last call are counted again (the first call, or
+  // one with another truth, counts them all): its cost follows the robots, not the floor area.
   int64_t explored_free_cells(const std::vector<uint8_t>& truth) const;
 
   // The coarse view controllers read (map inputs, the frontier planner): the map in blocks of
@@ -122,6 +124,19 @@ class SharedMapper final : public StepObserver {
     cell = static_cast<int16_t>(l);
   }
   void trace(Vec2 from, Vec2 to, bool hit);
+  // The explored free cells, counted per 16 x 16 block of the map: a block is counted again only
+  // when a write may have changed one of its cells (dirty), so explored_free_cells() costs the
+  // blocks the robots reached since the last call, not the whole grid. Cells i0..i1 x j0..j1 of
+  // the map (clamped to it).
+  void mark_dirty(int i0, int j0, int i1, int j1);
+  int64_t count_explored(int block, const uint8_t* truth) const;
+  static constexpr int kCountShift = 4;
+  int count_w_ = 0, count_h_ = 0;
+  mutable std::vector<uint8_t> count_dirty_;  // (bookkeeping: explored_free_cells() clears it)
+  mutable std::vector<int> dirty_blocks_;
+  mutable std::vector<int> block_explored_;
+  mutable int64_t explored_total_ = 0;
+  mutable const uint8_t* counted_truth_ = nullptr;  // the truth the counts are of
   void mark_span(int j, int i0, int i1);
   bool span_visited(int j, int i0, int i1) const;  // cells i0..i1 of row j all visited
   // Saturated tiles (kTile x kTile cells all at the free clamp): a free ray through nothing
