@@ -77,6 +77,30 @@ nlohmann::json genome_to_json(const GenomeFile& g) {
   return j;
 }
 
+bool read_genes(Reader& r, const char* key, const NetworkShape& network, Genome& out) {
+  const int n = weight_count(network);
+  if (!r.has(key) || !r.at(key).is_array()) {
+    r.problem(key, "must be an array of numbers in [0, 1]");
+    return false;
+  }
+  const json& genes = r.at(key);
+  if (static_cast<int>(genes.size()) != n) {
+    r.problem(key, "must have " + std::to_string(n) + " values for this network, got " +
+                       std::to_string(genes.size()));
+    return false;
+  }
+  out.clear();
+  for (size_t k = 0; k < genes.size(); ++k) {
+    if (!genes[k].is_number() || !std::isfinite(genes[k].get<double>()) ||
+        genes[k].get<double>() < 0.0 || genes[k].get<double>() > 1.0) {
+      r.problem(index(key, k), "must be a number in [0, 1]");
+      continue;
+    }
+    out.push_back(genes[k].get<double>());
+  }
+  return static_cast<int>(out.size()) == n;
+}
+
 Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
   Result<GenomeFile> res;
   Problems& pr = res.problems;
@@ -114,25 +138,7 @@ Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
   v = 0;
   r.integer_in("index", v, 0, kMaxPopulation);
   res.value.index = static_cast<int>(v);
-  const int n = weight_count(res.value.job.network);
-  if (!r.has("genes") || !r.at("genes").is_array()) {
-    r.problem("genes", "must be an array of numbers in [0, 1]");
-    return res;
-  }
-  const json& genes = r.at("genes");
-  if (static_cast<int>(genes.size()) != n) {
-    r.problem("genes", "must have " + std::to_string(n) + " values for this network, got " +
-                           std::to_string(genes.size()));
-    return res;
-  }
-  for (size_t k = 0; k < genes.size(); ++k) {
-    if (!genes[k].is_number() || !std::isfinite(genes[k].get<double>()) ||
-        genes[k].get<double>() < 0.0 || genes[k].get<double>() > 1.0) {
-      r.problem(index("genes", k), "must be a number in [0, 1]");
-      continue;
-    }
-    res.value.genes.push_back(genes[k].get<double>());
-  }
+  if (!read_genes(r, "genes", res.value.job.network, res.value.genes)) return res;
   // the genes are what runs; weights written beside them must be theirs (an edited weight
   // would otherwise be ignored without a word)
   if (pr.empty() && r.has("weights")) {

@@ -14,6 +14,13 @@ namespace swarm::config {
 
 constexpr const char* kEngineVersion = "0.1.0";
 
+class Reader;
+
+// `key` of r: exactly weight_count(network) genes, each a number in [0, 1], into `out`; false,
+// with a problem for each that is not, otherwise. What a genome file holds, and a resolved
+// spec's evolution.initial_genome.
+bool read_genes(Reader& r, const char* key, const NetworkShape& network, Genome& out);
+
 struct GenomeFile {
   Experiment job;  // the job that evolved it (sensors, swarm, mapping as evolved)
   Genome genes;

@@ -154,26 +154,13 @@ void read_initial_genome(Reader& v, Problems& pr, Experiment& e) {
     if (grown.empty()) e.initial_genome = name;
     return;
   }
-  if (!g.is_object() || !g.contains("genes") || !g.at("genes").is_array())
+  if (!g.is_object())
     return v.problem("initial_genome",
                      "must be a shipped genome's name or {\"name\", \"genes\": [...]}");
   Reader r(g, v.path_of("initial_genome"), pr);
   if (r.expect_object({"name", "genes"})) {
     r.string("name", e.initial_genome);
-    const json& genes = g.at("genes");
-    if (static_cast<int>(genes.size()) != weight_count(e.network))
-      r.problem("genes", "must have " + std::to_string(weight_count(e.network)) +
-                             " values for this network, got " + std::to_string(genes.size()));
-    else
-      for (size_t k = 0; k < genes.size(); ++k) {
-        const bool ok =
-            genes[k].is_number() && genes[k].get<double>() >= 0.0 && genes[k].get<double>() <= 1.0;
-        if (!ok) {
-          r.problem(index("genes", k), "must be a number in [0, 1]");
-          break;
-        }
-        e.initial_genes.push_back(genes[k].get<double>());
-      }
+    read_genes(r, "genes", e.network, e.initial_genes);
   }
 }
 
