@@ -195,15 +195,21 @@ TEST(Cli, ConstantControllerDrivesStraight) {
   EXPECT_NEAR(s["robots"][0]["distance_m"].get<double>(), 3 * 0.0205 * 1.0, 1e-9);
 }
 
+// The JSON documents of a --json output, one per line (lines not starting with '{' skipped).
+std::vector<nlohmann::json> json_lines(const std::string& output) {
+  std::stringstream ss(output);
+  std::string line;
+  std::vector<nlohmann::json> docs;
+  while (std::getline(ss, line))
+    if (!line.empty() && line[0] == '{') docs.push_back(nlohmann::json::parse(line));
+  return docs;
+}
+
 TEST(Cli, BenchPrintsJsonLines) {
   const CliRun r = swarmmap("bench --robots 4,8 --seconds 0.05 --runs 1 --json");
   ASSERT_EQ(r.code, 0) << r.output;
-  std::stringstream ss(r.output);
-  std::string line;
   int n = 0;
-  while (std::getline(ss, line)) {
-    if (line.empty() || line[0] != '{') continue;
-    const auto j = nlohmann::json::parse(line);
+  for (const nlohmann::json& j : json_lines(r.output)) {
     EXPECT_EQ(j["robots"].get<int>(), n == 0 ? 4 : 8);
     EXPECT_FALSE(j["rab"].get<bool>());
     EXPECT_GT(j["robot_steps_per_s"].get<double>(), 0.0);
@@ -237,17 +243,13 @@ TEST(Cli, BenchComparesWithEnkiOnTheSameWorkload) {
   // Braitenberg speed (0.8 x 0.129 m/s, less the turns); no timing is asserted
   const CliRun r = swarmmap("bench --compare enki --robots 4,20 --steps 300 --runs 1 --json");
   ASSERT_EQ(r.code, 0) << r.output;
-  std::stringstream ss(r.output);
-  std::string line;
   int n = 0;
-  while (std::getline(ss, line)) {
-    if (line.empty() || line[0] != '{') continue;
-    const auto j = nlohmann::json::parse(line);
+  for (const nlohmann::json& j : json_lines(r.output)) {
     EXPECT_EQ(j["robots"].get<int>(), n == 0 ? 4 : 20);
     for (const char* engine : {"swarmmap", "enki"}) {
       EXPECT_EQ(j[engine]["steps"].get<int>(), 300) << engine;
-      EXPECT_GT(j[engine]["mean_speed_m_s"].get<double>(), 0.06) << engine << ": " << line;
-      EXPECT_LT(j[engine]["mean_speed_m_s"].get<double>(), 0.13) << engine << ": " << line;
+      EXPECT_GT(j[engine]["mean_speed_m_s"].get<double>(), 0.06) << engine << ": " << j.dump();
+      EXPECT_LT(j[engine]["mean_speed_m_s"].get<double>(), 0.13) << engine << ": " << j.dump();
       EXPECT_GT(j[engine]["robot_steps_per_s"].get<double>(), 0.0) << engine;
     }
     EXPECT_LE(j["swarmmap"]["max_overlap_m"].get<double>(), 2e-4);
@@ -274,12 +276,8 @@ TEST(Cli, BenchGenerationComparesWithEnkiAndCountsEachTrialsSwarmSize) {
                             "/sizes.json --generations 2 --runs 1 --compare enki --seconds 0.05 "
                             "--json");
   ASSERT_EQ(r.code, 0) << r.output;
-  std::stringstream ss(r.output);
-  std::string line;
   std::vector<double> robot_steps;
-  while (std::getline(ss, line)) {
-    if (line.empty() || line[0] != '{') continue;
-    const auto j = nlohmann::json::parse(line);
+  for (const nlohmann::json& j : json_lines(r.output)) {
     EXPECT_GT(j["enki_n4_robot_steps_per_s"].get<double>(), 0.0);
     EXPECT_DOUBLE_EQ(
         j["ratio_to_enki_n4"].get<double>(),
