@@ -97,8 +97,8 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
                       grid_.origin_y_m + grid_.height * grid_.resolution_m}};
   mates_grid_ = UniformGrid(bounds, 2.0 * (radius_m_ + p_.teammate_margin_m));
   count_w_ = (grid_.width + (1 << kCountShift) - 1) >> kCountShift;
-  count_h_ = (grid_.height + (1 << kCountShift) - 1) >> kCountShift;
-  count_dirty_.assign(static_cast<size_t>(count_w_) * count_h_, 0);
+  const int count_h = (grid_.height + (1 << kCountShift) - 1) >> kCountShift;
+  count_dirty_.assign(static_cast<size_t>(count_w_) * count_h, 0);
   block_explored_.assign(count_dirty_.size(), 0);
 }
 

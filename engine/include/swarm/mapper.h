@@ -131,7 +131,7 @@ class SharedMapper final : public StepObserver {
   void mark_dirty(int i0, int j0, int i1, int j1);
   int64_t count_explored(int block, const uint8_t* truth) const;
   static constexpr int kCountShift = 4;
-  int count_w_ = 0, count_h_ = 0;
+  int count_w_ = 0;                           // blocks per row
   mutable std::vector<uint8_t> count_dirty_;  // (bookkeeping: explored_free_cells() clears it)
   mutable std::vector<int> dirty_blocks_;
   mutable std::vector<int> block_explored_;
