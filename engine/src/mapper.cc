@@ -5,6 +5,10 @@
 #include <cstring>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace swarm {
 
 namespace {
@@ -120,6 +124,33 @@ int64_t SharedMapper::count_explored(int b, const uint8_t* truth) const {
   const int i0 = (b % count_w_) * n, j0 = (b / count_w_) * n;
   const int i1 = std::min(i0 + n, grid_.width), j1 = std::min(j0 + n, grid_.height);
   int64_t count = 0;
+#if defined(__SSE2__)
+  if (i1 - i0 == n) {
+    // a whole block row is 16 cells: two 8-lane compares of the log-odds against the truth and
+    // visited bytes widened to 16 bits (SSE2 is part of x86-64, so every such CPU runs this)
+    static_assert(kCountShift == 4, "a block row is two registers of eight 16-bit cells");
+    const __m128i zero = _mm_setzero_si128();
+    __m128i sum = zero;  // per byte lane, explored cells of up to 16 rows (no overflow)
+    for (int j = j0; j < j1; ++j) {
+      const int16_t* l = &log_odds_[static_cast<size_t>(j + kPad) * pw_ + kPad + i0];
+      const size_t g = grid_.index(i0, j);
+      const __m128i t = _mm_loadu_si128(reinterpret_cast<const __m128i*>(truth + g));
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&grid_.visited[g]));
+      auto half = [&](__m128i lv, __m128i tv, __m128i vv) {
+        const __m128i free_truth = _mm_cmpeq_epi16(tv, zero);
+        const __m128i seen = _mm_andnot_si128(_mm_cmpeq_epi16(vv, zero), _mm_cmpeq_epi16(lv, zero));
+        return _mm_and_si128(free_truth, _mm_or_si128(_mm_cmplt_epi16(lv, zero), seen));
+      };
+      const __m128i lo = half(_mm_loadu_si128(reinterpret_cast<const __m128i*>(l)),
+                              _mm_unpacklo_epi8(t, zero), _mm_unpacklo_epi8(v, zero));
+      const __m128i hi = half(_mm_loadu_si128(reinterpret_cast<const __m128i*>(l + 8)),
+                              _mm_unpackhi_epi8(t, zero), _mm_unpackhi_epi8(v, zero));
+      sum = _mm_sub_epi8(sum, _mm_packs_epi16(lo, hi));  // each explored lane is -1
+    }
+    const __m128i sad = _mm_sad_epu8(sum, zero);
+    return _mm_cvtsi128_si32(sad) + _mm_extract_epi16(sad, 4);
+  }
+#endif
   for (int j = j0; j < j1; ++j) {
     const int16_t* l = &log_odds_[static_cast<size_t>(j + kPad) * pw_ + kPad];
     const uint8_t* t = &truth[grid_.index(0, j)];
@@ -175,7 +206,9 @@ int SharedMapper::count_known(int t) const {
       std::memcpy(&cells, &log_odds_[static_cast<size_t>(j) * pw_ + i0], sizeof cells);
       const uint64_t lo = 0x00FF00FF00FF00FFull;
       const uint64_t m = (cells | (cells >> 8)) & lo;
-      known += __builtin_popcountll((m + lo) & 0x0100010001000100ull);
+      // (the four lane bits summed by a multiply: without -mpopcnt, popcount is a library call)
+      const uint64_t lanes = ((m + lo) >> 8) & 0x0001000100010001ull;
+      known += static_cast<int>((lanes * 0x0001000100010001ull) >> 48);
       continue;
     }
     for (int i = i0; i < i0 + n; ++i) {
