@@ -33,6 +33,7 @@ swarm_test(engine_tests
   engine/optimizer_test.cc
   engine/placement_test.cc
   engine/geometry_test.cc
+  engine/ray_batch_test.cc
   engine/ray_caster_test.cc
   engine/rng_test.cc
   engine/simulation_test.cc
@@ -40,7 +41,8 @@ swarm_test(engine_tests
   engine/rooms_test.cc
   engine/uniform_grid_test.cc
 )
-target_include_directories(engine_tests PRIVATE engine)
+# (engine/src too: internal headers such as ray_batch.h are tested directly)
+target_include_directories(engine_tests PRIVATE engine ${PROJECT_SOURCE_DIR}/engine/src)
 
 swarm_test(server_tests
   server/arena_json_test.cc

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ray_batch.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
@@ -53,19 +54,42 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
 
   const double cs = heading.x, sn = heading.y;
   const auto& mounts = epuck_ir_mounts();
+  // the eight rays as arrays, so that one box is tested against all of them at once; each ray
+  // still meets the boxes in their order and then the team-mates, as one ray at a time would
+  alignas(16) double ox[kNumIr], oy[kNumIr], dx[kNumIr], dy[kNumIr], dist[kNumIr];
+  IrHit::Kind kind[kNumIr];
+  int id[kNumIr];
   for (int s = 0; s < kNumIr; ++s) {
     const Vec2 o = c + rotate(mounts[s].position_m, cs, sn);
     const Vec2 d = rotate(mounts[s].direction, cs, sn);
-    IrHit& h = out[s];
-    for (int k : boxes) {
-      const double t = ray_box(o, d, h.distance_m, statics_[k]);
-      if (t >= 0.0 && (h.kind == IrHit::kNone || t < h.distance_m)) h = {t, IrHit::kStatic, k};
-    }
-    for (int j : mates) {
-      const double t = ray_circle(o, d, h.distance_m, robots_[j], radius_m_);
-      if (t >= 0.0 && (h.kind == IrHit::kNone || t < h.distance_m)) h = {t, IrHit::kRobot, j};
-    }
+    ox[s] = o.x, oy[s] = o.y, dx[s] = d.x, dy[s] = d.y;
+    dist[s] = range_m_, kind[s] = IrHit::kNone, id[s] = -1;
   }
+  auto offer = [&](int s, double t, IrHit::Kind k, int i) {
+    if (t >= 0.0 && (kind[s] == IrHit::kNone || t < dist[s])) dist[s] = t, kind[s] = k, id[s] = i;
+  };
+  bool have_inverse = false;
+  alignas(16) double inv_x[kNumIr], inv_y[kNumIr];
+  for (int k : boxes) {
+    const Box2& b = statics_[k];
+    if (b.cos_yaw == 1.0 && b.sin_yaw == 0.0) {
+      // an axis-aligned box (every wall): its frame only shifts the rays, so their local
+      // directions are their own and one reciprocal per ray serves every such box
+      if (!have_inverse) {
+        for (int s = 0; s < kNumIr; ++s) inv_x[s] = 1.0 / dx[s], inv_y[s] = 1.0 / dy[s];
+        have_inverse = true;
+      }
+      aligned_box_hits(b, ox, oy, dx, dy, inv_x, inv_y, dist,
+                       [&](int s, double t) { offer(s, t, IrHit::kStatic, k); });
+      continue;
+    }
+    for (int s = 0; s < kNumIr; ++s)
+      offer(s, ray_box({ox[s], oy[s]}, {dx[s], dy[s]}, dist[s], b), IrHit::kStatic, k);
+  }
+  for (int j : mates)
+    circle_hits(robots_[j], radius_m_, ox, oy, dx, dy, dist,
+                [&](int s, double t) { offer(s, t, IrHit::kRobot, j); });
+  for (int s = 0; s < kNumIr; ++s) out[s] = IrHit{dist[s], kind[s], id[s]};
 }
 
 bool RayCaster::line_of_sight(Vec2 a, Vec2 b) const {
