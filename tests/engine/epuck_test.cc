@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 namespace swarm {
 namespace {
 
@@ -25,6 +28,25 @@ TEST(IrTable, InterpolatesLinearlyBetweenRows) {
     EXPECT_LE(v, last + 1e-9);
     last = v;
   }
+}
+
+TEST(IrTable, InterpolatesBetweenTheRowsAroundTheDistanceEvenAtTheirBoundaries) {
+  // the row lookup guesses and then corrects: it must land on the rows a search finds, bit for
+  // bit, also one ulp either side of every row's distance
+  const auto& t = webots_ir_table();
+  auto searched = [&](double d) {
+    int i = 1;
+    while (d > t[i].distance_m) ++i;
+    const double f = (d - t[i - 1].distance_m) / (t[i].distance_m - t[i - 1].distance_m);
+    return t[i - 1].value + f * (t[i].value - t[i - 1].value);
+  };
+  std::vector<double> ds;
+  for (int k = 1; k < kIrTableRows - 1; ++k)
+    for (double d : {t[k].distance_m, std::nextafter(t[k].distance_m, 0.0),
+                     std::nextafter(t[k].distance_m, 1.0)})
+      ds.push_back(d);
+  for (double d = 1e-6; d < t[kIrTableRows - 1].distance_m; d += 1.3e-5) ds.push_back(d);
+  for (double d : ds) EXPECT_EQ(ir_response(d).value, searched(d)) << d;
 }
 
 TEST(IrTable, ClampsAtBothEnds) {
