@@ -146,6 +146,7 @@ struct BulletWorld::Impl {
   UniformGrid robot_grid;      // for the pair test of a big swarm
   std::vector<uint8_t> near;   // per robot, this pass
   std::vector<uint8_t> awake;  // per robot: its Bullet activation state
+  bool confirm_by_geometry = true;
 
   static constexpr double kNearSlack_m = 1e-7;   // far beyond Bullet's rounding
   static constexpr double kNearCell_m = 0.1;     // of the static index
@@ -198,6 +199,63 @@ struct BulletWorld::Impl {
     }
     return any;
   }
+
+  // After a pass's moves: whether the next detection pass could only end the projection. It
+  // could when no robot that moved has come near a body it had no contact with (the near test's
+  // reach) and every known contact is, by its exact depth now and by its linearised one, below
+  // the tolerance by far more than our geometry and Bullet's differ in rounding: Bullet would
+  // then report those pairs only, the pass would find the deepest within the tolerance, and it
+  // would move nothing. `deepest` gets what that pass would report (within rounding).
+  bool confirms_without_bullet(const std::vector<Vec2>& p, const std::vector<Contact>& known,
+                               double tolerance_m, double& deepest) {
+    const double limit = tolerance_m - kConfirmMargin_m;
+    deepest = 0.0;
+    for (const Contact& c : known) {
+      const double exact = c.b < robots
+                               ? 2.0 * radius - length(p[c.a] - p[c.b])
+                               : radius - point_box_distance(p[c.a], statics[c.b - robots]);
+      if (exact > limit || c.depth_m > limit) return false;
+      // (a pair still overlapping is detected again with its own depth; the others keep the
+      // linearised one)
+      deepest = std::max(deepest, exact > 0.0 ? exact : c.depth_m);
+    }
+    auto known_pair = [&](int a, int b) {
+      const Contact key{a, b, {}, 0.0};
+      return std::binary_search(known.begin(), known.end(), key, by_pair);
+    };
+    const double reach = radius + kNearSlack_m;
+    const double pair_reach = 2.0 * radius + kNearSlack_m;
+    const bool grid = robots >= kPairGridMinRobots;
+    if (grid) robot_grid.build(p);
+    for (int i = 0; i < robots; ++i) {
+      if (moved[i].x == 0.0 && moved[i].y == 0.0) continue;  // its pairs are as they were
+      const Vec2 c = p[i];
+      if (!near_statics.contains(c)) return false;
+      bool fresh = false;
+      near_statics.for_each_near(c, [&](int k) {
+        if (!fresh && point_box_distance(c, statics[k]) <= reach)
+          fresh = !known_pair(i, robots + k);
+      });
+      auto test = [&](int j) {
+        if (fresh || j == i) return;
+        const Vec2 d = p[i] - p[j];
+        if (dot(d, d) <= pair_reach * pair_reach)
+          fresh = !known_pair(std::min(i, j), std::max(i, j));
+      };
+      if (grid) {
+        robot_grid.query(c, pair_reach, test);
+      } else {
+        for (int j = 0; j < robots; ++j) test(j);
+      }
+      if (fresh) return false;
+    }
+    return true;
+  }
+  static bool by_pair(const Contact& x, const Contact& y) {
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
+  }
+  // far above the rounding of a depth in a metre-sized arena (~1e-15 m), far below the tolerance
+  static constexpr double kConfirmMargin_m = 1e-9;
 
   std::vector<int> level;                   // per robot, scratch
   std::vector<int> queue;                   // scratch
@@ -337,6 +395,10 @@ BulletWorld::~BulletWorld() {
   }
 }
 
+void BulletWorld::set_confirm_by_geometry(bool on) {
+  impl_->confirm_by_geometry = on;
+}
+
 int BulletWorld::num_robots() const {
   return impl_->robots;
 }
@@ -450,9 +512,15 @@ ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, 
       c.depth_m -= dot(rel, c.normal);
       w.held.push_back(c);
     }
-    std::sort(w.held.begin(), w.held.end(), [](const Contact& x, const Contact& y) {
-      return x.a != y.a ? x.a < y.a : x.b < y.b;
-    });
+    std::sort(w.held.begin(), w.held.end(), Impl::by_pair);
+    // the pass that would only confirm the moves is left out (two of every three passes of an
+    // evolved report generation were such passes); whatever else the moves did, Bullet detects
+    double left = 0.0;
+    if (w.confirm_by_geometry && w.confirms_without_bullet(p, w.held, tolerance_m, left)) {
+      r.max_depth_m = left;
+      r.converged = true;
+      return r;
+    }
   }
 }
 

@@ -122,6 +122,50 @@ TEST(BulletWorld, MovingSwarmsOfEverySizeHaveEveryContactFound) {
   }
 }
 
+TEST(BulletWorld, LeavingOutTheConfirmingPassMovesEveryRobotAsBulletDoes) {
+  // Robots pushed into walls, rotated boxes and each other, resolved twice: once with every
+  // detection pass in Bullet and once with the passes that could only confirm the last moves
+  // left out. The positions must be the same bit for bit at every step (a wrong "nothing left"
+  // would leave an overlap the other run resolves), and passes must have been left out.
+  for (int n : {6, 40}) {
+    SCOPED_TRACE(n);
+    Rng rng(21 + n);
+    const std::vector<Box2> boxes = {
+        make_box({0, 0}, {0.1, 0.05}, 0.4), make_box({0.3, 0.1}, {0.02, 0.2}, 0),
+        make_box({-0.3, -0.2}, {0.06, 0.06}, 1.1), make_box({0, -0.55}, {0.6, 0.05}, 0),
+        make_box({-0.55, 0}, {0.05, 0.6}, 0)};
+    BulletWorld every(boxes, n, kR, {{-0.6, -0.6}, {0.6, 0.6}});
+    BulletWorld fewer(boxes, n, kR, {{-0.6, -0.6}, {0.6, 0.6}});
+    every.set_confirm_by_geometry(false);
+    std::vector<Vec2> p(n);
+    for (Vec2& q : p) q = {rng.uniform(-0.45, 0.45), rng.uniform(-0.45, 0.45)};
+    int passes_every = 0, passes_fewer = 0, contact_steps = 0;
+    for (int step = 0; step < 600; ++step) {
+      // a drift towards the lower left corner keeps robots pressed on the walls and each other
+      for (Vec2& q : p) {
+        q.x = std::clamp(q.x + rng.uniform(-0.012, 0.008), -0.5, 0.5);
+        q.y = std::clamp(q.y + rng.uniform(-0.012, 0.008), -0.5, 0.5);
+      }
+      std::vector<Vec2> a = p, b = p;
+      std::vector<Contact> first;
+      const ProjectionResult ra = every.resolve(a, 2e-4, 256, &first);
+      const ProjectionResult rb = fewer.resolve(b, 2e-4, 256, nullptr);
+      for (int i = 0; i < n; ++i) {
+        ASSERT_EQ(a[i].x, b[i].x) << "step " << step << " robot " << i;
+        ASSERT_EQ(a[i].y, b[i].y) << "step " << step << " robot " << i;
+      }
+      ASSERT_EQ(ra.converged, rb.converged);
+      EXPECT_NEAR(ra.max_depth_m, rb.max_depth_m, 1e-12);
+      passes_every += ra.iterations;
+      passes_fewer += rb.iterations;
+      contact_steps += !first.empty();
+      p = a;
+    }
+    EXPECT_GT(contact_steps, 400);
+    EXPECT_LT(passes_fewer, passes_every - contact_steps / 2);
+  }
+}
+
 TEST(BulletWorld, WallStopsARobot) {
   // drive straight at the right wall of a 2 x 2 m room for 30 s
   auto spec = quiet_spec(open_room(), {{0.5, 0.0, 0.0}});

@@ -46,6 +46,10 @@ class BulletWorld {
   ProjectionResult resolve(std::vector<Vec2>& positions, double tolerance_m, int max_passes,
                            std::vector<Contact>* first);
 
+  // Whether resolve() may leave out a detection pass that could only confirm its last moves
+  // (on by default; off runs every pass in Bullet, for tests that compare the two).
+  void set_confirm_by_geometry(bool on);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
