@@ -7,6 +7,7 @@
 
 #include "swarm/mapper.h"
 #include "swarm/neural_network.h"
+#include "swarm/rng.h"
 #include "test_util.h"
 
 namespace swarm {
@@ -74,6 +75,47 @@ TEST(MapInputs, SectorsAreInTheRobotsFrame) {
     EXPECT_LT(v[known_sector], 0.8);
     EXPECT_GT(v[(known_sector + 2) % 4], 0.99);  // opposite: all but a block corner unknown
   }
+}
+
+TEST(MapInputs, ReadTheBlocksOfTheirSamplePointsBitForBit) {
+  // compute() takes its samples two at a time; every input must be what the documented rule
+  // gives, one sample at a time with unknown_share_at(): over a partly explored floor, every
+  // sector count and radius, and poses near and beyond the map's edge (clamped samples)
+  Scene s({0.0, 0.0, 0.0});
+  Rng rng(5);
+  for (int k = 0; k < 40; ++k)
+    s.drive({rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9)},
+            {rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9)});
+  int partly_known = 0;
+  for (int round = 0; round < 3000; ++round) {
+    const int sectors = 2 + static_cast<int>(rng.below(kMaxMapSectors - 1));
+    const double radius = rng.uniform(0.05, 0.9);
+    const double yaw = rng.uniform(-kPi, kPi);
+    s.poses[0] = {rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4), yaw};
+    s.headings[0] = {std::cos(yaw), std::sin(yaw)};
+    MapInputs in({sectors, radius});
+    double got[kMaxMapSectors];
+    in.compute(s.frame, got);
+    const double width = 2.0 * kPi / sectors;
+    for (int sec = 0; sec < sectors; ++sec) {
+      double unknown = 0.0;
+      int known = 0;
+      for (double ring : {0.5, 1.0})
+        for (double side : {-0.25, 0.25}) {
+          const double a = (sec + side) * width;
+          const Vec2 o{ring * radius * std::cos(a), ring * radius * std::sin(a)};
+          const Vec2 q = s.poses[0].position() + rotate(o, s.headings[0].x, s.headings[0].y);
+          const SharedMapper::BlockView b = s.mapper.blocks();
+          known += b.known[b.index(q)];
+          unknown += s.mapper.unknown_share_at(q);
+        }
+      const double want = 1.0 - known * (1.0 / (4 * 16 * 16));
+      ASSERT_EQ(got[sec], want) << "round " << round << " sector " << sec;
+      EXPECT_NEAR(got[sec], unknown / 4.0, 1e-12);
+      partly_known += want > 0.05 && want < 0.95;
+    }
+  }
+  EXPECT_GT(partly_known, 1000);
 }
 
 TEST(MapInputs, AMapSectorReachesTheNetwork) {
