@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
+
+#include "swarm/rng.h"
 
 namespace swarm {
 namespace {
@@ -45,6 +48,45 @@ TEST(NeuralNetwork, ForwardMatchesAHandComputation) {
     double sum = w[27 + o * 4 + 3];
     for (int j = 0; j < 3; ++j) sum += w[27 + o * 4 + j] * hid[j];
     EXPECT_NEAR(out[o], 1.0 / (1.0 + std::exp(-sum)), 1e-15) << o;
+  }
+}
+
+TEST(NeuralNetwork, TwoUnitsAtATimeGiveTheOneUnitAtATimeOutputsBitForBit) {
+  // forward() runs a layer's units in pairs: its outputs must be the documented sums, each
+  // taken in input order (inputs, then the context, then the bias), one unit at a time
+  Rng rng(7);
+  for (int round = 0; round < 400; ++round) {
+    NetworkShape s;
+    s.type = round % 2 ? NetworkType::kElman : NetworkType::kFeedforward;
+    s.rab_inputs = round % 3 == 0;
+    s.inputs = input_count(s);
+    s.hidden = static_cast<int>(rng.below(8)) + (s.type == NetworkType::kElman);
+    std::vector<double> w(weight_count(s));
+    for (double& x : w) x = rng.uniform(-5, 5);
+    std::vector<double> in(s.inputs), context(s.hidden), hidden(s.hidden), out(s.outputs);
+    for (double& x : in) x = rng.uniform(0, 1);
+    for (double& x : context) x = rng.uniform(0, 1);
+    const NeuralNetwork net(s, w);
+    net.forward(in.data(), context.data(), hidden.data(), out.data());
+    // the reference
+    const double* p = w.data();
+    std::vector<double> layer = in, next;
+    auto unit = [&](const std::vector<double>& x, const std::vector<double>& x2) {
+      double sum = 0.0;
+      for (double v : x) sum += *p++ * v;
+      for (double v : x2) sum += *p++ * v;
+      sum += *p++;
+      return sigmoid(sum);
+    };
+    if (s.hidden > 0) {
+      const std::vector<double> none;
+      for (int u = 0; u < s.hidden; ++u)
+        next.push_back(unit(in, s.type == NetworkType::kElman ? context : none));
+      for (int u = 0; u < s.hidden; ++u) ASSERT_EQ(hidden[u], next[u]) << round << " unit " << u;
+      layer = next;
+    }
+    for (int o = 0; o < s.outputs; ++o) ASSERT_EQ(out[o], unit(layer, {})) << round << " out " << o;
+    ASSERT_EQ(p, w.data() + w.size());
   }
 }
 
