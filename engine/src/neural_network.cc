@@ -202,7 +202,10 @@ void rab_inputs(const SensorFrame& f, const RabInputScale& scale, double* out) {
   for (const RabMessage& m : f.rab) {
     // sector k covers bearings within 45 degrees of k x 90 degrees (front, left, back, right)
     const double turns = m.bearing_rad / (0.5 * kPi);
-    const int sector = static_cast<int>(std::floor(turns + 0.5)) & 3;
+    // floor without a libm call (baseline x86-64 has no rounding instruction); exact
+    const double x = turns + 0.5;
+    const int whole = static_cast<int>(x);
+    const int sector = (whole - (x < whole)) & 3;
     const double strength = std::clamp(1.0 - m.range_m / scale.range_m, 0.0, 1.0);
     out[sector] = std::max(out[sector], strength);
   }

@@ -12,6 +12,16 @@
 
 namespace swarm {
 
+// out[s] = 1 / v[s] for the eight rays (IEEE division in both paths: the same values).
+inline void reciprocals(const double* v, double* out) {
+#if defined(__SSE2__)
+  const __m128d one = _mm_set1_pd(1.0);
+  for (int s = 0; s < kNumIr; s += 2) _mm_store_pd(out + s, _mm_div_pd(one, _mm_load_pd(v + s)));
+#else
+  for (int s = 0; s < kNumIr; ++s) out[s] = 1.0 / v[s];
+#endif
+}
+
 // ray_box() for an axis-aligned box on all eight rays, with the rays' reciprocal directions
 // given. Calls hit(s, t) for each ray s that enters the box
 // within [0, max_t[s]]. The arrays hold kNumIr values each and are 16-byte aligned.

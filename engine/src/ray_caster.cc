@@ -76,7 +76,8 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
       // an axis-aligned box (every wall): its frame only shifts the rays, so their local
       // directions are their own and one reciprocal per ray serves every such box
       if (!have_inverse) {
-        for (int s = 0; s < kNumIr; ++s) inv_x[s] = 1.0 / dx[s], inv_y[s] = 1.0 / dy[s];
+        reciprocals(dx, inv_x);
+        reciprocals(dy, inv_y);
         have_inverse = true;
       }
       aligned_box_hits(b, ox, oy, dx, dy, inv_x, inv_y, dist,

@@ -39,8 +39,14 @@ Rays random_rays(Rng& rng, Vec2 centre) {
       default:
         break;
     }
-    r.inv_x[s] = 1.0 / r.dx[s], r.inv_y[s] = 1.0 / r.dy[s];
     r.max_t[s] = rng.uniform(0.0, 0.15);
+  }
+  // (reciprocals() as cast_ir takes them; a division either way, so the same values)
+  reciprocals(r.dx, r.inv_x);
+  reciprocals(r.dy, r.inv_y);
+  for (int s = 0; s < kNumIr; ++s) {
+    EXPECT_EQ(r.inv_x[s], 1.0 / r.dx[s]);
+    EXPECT_EQ(r.inv_y[s], 1.0 / r.dy[s]);
   }
   return r;
 }
