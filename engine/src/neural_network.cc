@@ -5,10 +5,6 @@
 #include <string>
 #include <utility>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace swarm {
 
 const char* network_type_name(NetworkType t) {
@@ -115,86 +111,40 @@ Problems grow_genes(const NetworkShape& from, const std::vector<double>& genes,
   return {};
 }
 
-namespace {
-
-// Units u and u + 1 of a layer whose units have `inputs` weights and a bias each (row-major
-// from w), interleaved: w_u[0], w_u+1[0], w_u[1], ..., then the two biases.
-std::vector<double> unit_pairs(const double* w, int inputs, int units) {
-  std::vector<double> out;
-  for (int u = 0; u + 1 < units; u += 2) {
-    const double* a = w + static_cast<ptrdiff_t>(u) * (inputs + 1);
-    const double* b = a + inputs + 1;
-    for (int k = 0; k <= inputs; ++k) {
-      out.push_back(a[k]);
-      out.push_back(b[k]);
-    }
-  }
-  return out;
-}
-
-// One layer: y[u] = sigmoid(w_u . (x, then x2) + bias_u), each sum taken in input order from
-// 0.0, as one unit at a time would (two units at a time with SSE2: each lane does the same
-// multiplies and additions in the same order, so the outputs are the same bit for bit). x2 (n2
-// values) is the Elman context, after the inputs.
-void layer(const double* x, int n, const double* x2, int n2, int units, const double* w,
-           const double* pairs, double* y) {
-  const int inputs = n + n2;
-  int u = 0;
-#if defined(__SSE2__)
-  for (; u + 1 < units; u += 2, pairs += 2 * (inputs + 1)) {
-    __m128d sum = _mm_setzero_pd();
-    const double* pw = pairs;
-    for (int k = 0; k < n; ++k, pw += 2)
-      sum = _mm_add_pd(sum, _mm_mul_pd(_mm_loadu_pd(pw), _mm_set1_pd(x[k])));
-    for (int k = 0; k < n2; ++k, pw += 2)
-      sum = _mm_add_pd(sum, _mm_mul_pd(_mm_loadu_pd(pw), _mm_set1_pd(x2[k])));
-    sum = _mm_add_pd(sum, _mm_loadu_pd(pw));  // the biases
-    alignas(16) double s[2];
-    _mm_store_pd(s, sum);
-    y[u] = sigmoid(s[0]);
-    y[u + 1] = sigmoid(s[1]);
-  }
-#else
-  (void)pairs;
-#endif
-  for (; u < units; ++u) {
-    const double* wu = w + static_cast<ptrdiff_t>(u) * (inputs + 1);
-    double sum = 0.0;
-    for (int k = 0; k < n; ++k) sum += wu[k] * x[k];
-    for (int k = 0; k < n2; ++k) sum += wu[n + k] * x2[k];
-    sum += wu[inputs];  // bias
-    y[u] = sigmoid(sum);
-  }
-}
-
-}  // namespace
-
 NeuralNetwork::NeuralNetwork(NetworkShape shape, std::vector<double> weights)
-    : shape_(shape), weights_(std::move(weights)) {
-  const int n = shape_.inputs, h = shape_.hidden;
-  const int context = shape_.type == NetworkType::kElman ? h : 0;
-  if (h > 0) {
-    hidden_pairs_ = unit_pairs(weights_.data(), n + context, h);
-    output_pairs_ = unit_pairs(weights_.data() + static_cast<ptrdiff_t>(h) * (n + context + 1), h,
-                               shape_.outputs);
-  } else {
-    output_pairs_ = unit_pairs(weights_.data(), n, shape_.outputs);
-  }
-}
+    : shape_(shape), weights_(std::move(weights)) {}
 
 void NeuralNetwork::forward(const double* in, const double* context, double* hidden,
                             double* out) const {
   const double* w = weights_.data();
   const int n = shape_.inputs;
   const int h = shape_.hidden;
-  if (h == 0) {
-    layer(in, n, nullptr, 0, shape_.outputs, w, output_pairs_.data(), out);
-    return;
+  const bool elman = shape_.type == NetworkType::kElman;
+  const double* layer = in;
+  int width = n;
+  if (h > 0) {
+    for (int u = 0; u < h; ++u) {
+      double sum = 0.0;
+      for (int k = 0; k < n; ++k) sum += w[k] * in[k];
+      w += n;
+      if (elman) {
+        for (int k = 0; k < h; ++k) sum += w[k] * context[k];
+        w += h;
+      }
+      sum += w[0];  // bias
+      hidden[u] = sigmoid(sum);
+      w += 1;
+    }
+    layer = hidden;
+    width = h;
   }
-  const int c = shape_.type == NetworkType::kElman ? h : 0;
-  layer(in, n, context, c, h, w, hidden_pairs_.data(), hidden);
-  layer(hidden, h, nullptr, 0, shape_.outputs, w + static_cast<ptrdiff_t>(h) * (n + c + 1),
-        output_pairs_.data(), out);
+  for (int o = 0; o < shape_.outputs; ++o) {
+    double sum = 0.0;
+    for (int k = 0; k < width; ++k) sum += w[k] * layer[k];
+    sum += w[width];
+    out[o] = sigmoid(sum);
+    w += width + 1;
+  }
 }
 
 void rab_inputs(const SensorFrame& f, const RabInputScale& scale, double* out) {

@@ -51,9 +51,10 @@ TEST(NeuralNetwork, ForwardMatchesAHandComputation) {
   }
 }
 
-TEST(NeuralNetwork, TwoUnitsAtATimeGiveTheOneUnitAtATimeOutputsBitForBit) {
-  // forward() runs a layer's units in pairs: its outputs must be the documented sums, each
-  // taken in input order (inputs, then the context, then the bias), one unit at a time
+TEST(NeuralNetwork, ForwardTakesEachUnitsSumInTheDocumentedOrder) {
+  // the outputs must be the documented sums bit for bit, each taken in input order (inputs,
+  // then the context, then the bias), whatever the shape (a forward() that reorders them, e.g.
+  // to run units in SIMD lanes, must keep that order)
   Rng rng(7);
   for (int round = 0; round < 400; ++round) {
     NetworkShape s;

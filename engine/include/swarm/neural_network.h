@@ -87,9 +87,6 @@ class NeuralNetwork {
  private:
   NetworkShape shape_;
   std::vector<double> weights_;
-  // the weights again with the units of each layer in pairs, for forward()'s two lanes: per
-  // pair, the two units' weights interleaved input by input, then their biases
-  std::vector<double> hidden_pairs_, output_pairs_;
 };
 
 inline double sigmoid(double x) {
