@@ -251,6 +251,7 @@ struct BulletWorld::Impl {
     }
     return true;
   }
+  // the order contacts are kept in: by robot, then by the other body
   static bool by_pair(const Contact& x, const Contact& y) {
     return x.a != y.a ? x.a < y.a : x.b < y.b;
   }
@@ -316,9 +317,7 @@ struct BulletWorld::Impl {
     dispatcher.out = &out;
     world->performDiscreteCollisionDetection();
     dispatcher.out = nullptr;
-    std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) {
-      return x.a != y.a ? x.a < y.a : x.b < y.b;
-    });
+    std::sort(out.begin(), out.end(), by_pair);
   }
 };
 
@@ -427,9 +426,7 @@ ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, 
     if (!w.held.empty()) {
       w.merged.clear();
       size_t i = 0, j = 0;
-      auto less = [](const Contact& x, const Contact& y) {
-        return x.a != y.a ? x.a < y.a : x.b < y.b;
-      };
+      const auto less = Impl::by_pair;
       while (i < cs.size() || j < w.held.size()) {
         if (j == w.held.size() || (i < cs.size() && less(cs[i], w.held[j]))) {
           w.merged.push_back(cs[i++]);
@@ -466,7 +463,7 @@ ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, 
     std::sort(cs.begin(), cs.end(), [&](const Contact& x, const Contact& y) {
       const int lx = w.contact_level(x), ly = w.contact_level(y);
       if (lx != ly) return lx < ly;
-      return x.a != y.a ? x.a < y.a : x.b < y.b;
+      return Impl::by_pair(x, y);
     });
     // Gauss-Seidel sweeps over this pass's contacts, linearised (a contact's depth shrinks by
     // the relative move along its normal), while they keep converging: two robots wedged

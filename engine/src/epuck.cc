@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "int_rounding.h"
+
 namespace swarm {
 
 namespace {
@@ -47,11 +49,8 @@ IrResponse ir_response(double d) {
   if (d >= t[kIrTableRows - 1].distance_m)
     return {t[kIrTableRows - 1].value, t[kIrTableRows - 1].relative_noise_sd};
   // rows are 5 mm apart up to 2 cm, then 1 cm apart: guess the upper row directly (the guards
-  // below then find the one row, whatever the guess, so it needs no exact division or ceil:
-  // baseline x86-64 has no rounding instruction, and std::ceil was a libm call per ray)
-  const double row = d <= 0.02 ? d * 200.0 : 4.0 + (d - 0.02) * 100.0;
-  int i = static_cast<int>(row);
-  i += row > i;
+  // below then find the one row, whatever the guess, so it needs no exact division)
+  int i = ceil_int(d <= 0.02 ? d * 200.0 : 4.0 + (d - 0.02) * 100.0);
   i = i < 1 ? 1 : (i > kIrTableRows - 1 ? kIrTableRows - 1 : i);
   while (i > 1 && d <= t[i - 1].distance_m) --i;  // guard against rounding at row boundaries
   while (i < kIrTableRows - 1 && d > t[i].distance_m) ++i;

@@ -9,21 +9,12 @@
 #include <emmintrin.h>
 #endif
 
+#include "int_rounding.h"
+
 namespace swarm {
 
 namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// floor() and ceil() for values well within int range, without a libm call (baseline x86-64 has
-// no rounding instruction, and these run for every footprint row)
-int floor_int(double x) {
-  const int i = static_cast<int>(x);
-  return i - (x < i);
-}
-int ceil_int(double x) {
-  const int i = static_cast<int>(x);
-  return i + (x > i);
-}
 }  // namespace
 
 Problems validate(const MappingParams& p, const ArenaSpec& a) {

@@ -5,6 +5,8 @@
 #include <string>
 #include <utility>
 
+#include "int_rounding.h"
+
 namespace swarm {
 
 const char* network_type_name(NetworkType t) {
@@ -152,10 +154,7 @@ void rab_inputs(const SensorFrame& f, const RabInputScale& scale, double* out) {
   for (const RabMessage& m : f.rab) {
     // sector k covers bearings within 45 degrees of k x 90 degrees (front, left, back, right)
     const double turns = m.bearing_rad / (0.5 * kPi);
-    // floor without a libm call (baseline x86-64 has no rounding instruction); exact
-    const double x = turns + 0.5;
-    const int whole = static_cast<int>(x);
-    const int sector = (whole - (x < whole)) & 3;
+    const int sector = floor_int(turns + 0.5) & 3;
     const double strength = std::clamp(1.0 - m.range_m / scale.range_m, 0.0, 1.0);
     out[sector] = std::max(out[sector], strength);
   }
