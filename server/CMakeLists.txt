@@ -83,6 +83,7 @@ target_link_libraries(swarm_render PUBLIC swarm_engine nlohmann_json::nlohmann_j
 add_library(swarm_cli_lib STATIC
   cli/args.cc
   cli/bench.cc
+  cli/diverge.cc
   cli/enki_trial.cc
   cli/enki_workload.cc
   cli/enki_world.cc
@@ -95,6 +96,7 @@ add_library(swarm_cli_lib STATIC
   cli/render.cc
   cli/simulate.cc
   cli/sub.cc
+  cli/trajectory_diff.cc
 )
 target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render swarm_dds swarm_wire)

@@ -54,6 +54,7 @@ swarm_test(server_tests
   server/render_test.cc
   server/server_json_test.cc
   server/thread_pool_evaluator_test.cc
+  server/trajectory_diff_test.cc
   server/transport_rule_test.cc
 )
 find_package(PNG REQUIRED)

@@ -48,14 +48,20 @@ double metric_of(const TrialResult& r, BenchMetric m) {
 }
 
 Contender baseline_contender(const std::string& name) {
-  return {name, [name](const Experiment& e) {
-            return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
-                                        e.sim.physics.control_period_s);
-          }};
+  Contender c;
+  c.name = name;
+  c.controllers = [name](const Experiment& e) {
+    return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
+                                e.sim.physics.control_period_s);
+  };
+  return c;
 }
 
 Contender genome_contender(const Genome& genes, const std::string& name) {
-  return {name, [genes](const Experiment& e) { return genome_controllers(e, genes); }};
+  Contender c;
+  c.name = name;
+  c.controllers = [genes](const Experiment& e) { return genome_controllers(e, genes); };
+  return c;
 }
 
 Problems validate(const BenchmarkSuite& s) {

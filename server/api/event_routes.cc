@@ -9,41 +9,49 @@
 namespace swarm::api {
 
 namespace {
-// A stream says something at least this often, so that a client that left is noticed (by the
-// failed write) within it, whatever the job does.
-constexpr auto kHeartbeat = std::chrono::seconds(5);
+using Clock = std::chrono::steady_clock;
+
+// A stream says something at least once a heartbeat (limits.event_heartbeat_s), so that a
+// client that left is noticed (by the failed write) within it, whatever the job does.
+Clock::duration heartbeat_of(const config::ServerLimits& l) {
+  return std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(l.event_heartbeat_s));
+}
 
 // Writes a stream's events and remembers when it last wrote.
 class SseWriter {
  public:
-  explicit SseWriter(httplib::DataSink& sink) : sink_(sink) {}
+  SseWriter(httplib::DataSink& sink, Clock::duration heartbeat)
+      : sink_(sink), heartbeat_(heartbeat) {}
   bool send(const std::string& text) {
-    last_ = std::chrono::steady_clock::now();
+    last_ = Clock::now();
     return sink_.write(text.data(), text.size());
   }
   // A comment line when the stream has been quiet for a heartbeat; false when the client left.
   bool heartbeat() {
-    if (std::chrono::steady_clock::now() - last_ < kHeartbeat) return true;
+    if (Clock::now() - last_ < heartbeat_) return true;
     return send(": keep-alive\n\n");
   }
+  Clock::duration period() const { return heartbeat_; }
 
  private:
   httplib::DataSink& sink_;
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  const Clock::duration heartbeat_;
+  Clock::time_point last_ = Clock::now();
 };
 // Waits up to a heartbeat for a change of `id` (its new version, or `seen`), looking every
 // second whether the client is still there: one that left frees its stream slot within a second
-// (it held it for up to 5 s, and a dashboard reloading 8 times got 429). nullopt: it left.
+// (it held it for up to a heartbeat, and a dashboard reloading 8 times got 429). nullopt: it
+// left.
 std::optional<uint64_t> wait_for_change(jobs::EventHub& hub, const std::string& id, uint64_t seen,
-                                        httplib::DataSink& sink) {
-  const auto until = std::chrono::steady_clock::now() + kHeartbeat;
+                                        httplib::DataSink& sink, Clock::duration heartbeat) {
+  const auto until = Clock::now() + heartbeat;
   for (;;) {
-    const auto left = until - std::chrono::steady_clock::now();
-    if (left <= std::chrono::steady_clock::duration::zero() || hub.is_shutdown()) return seen;
-    const auto slice =
-        std::max(std::chrono::milliseconds(1),
-                 std::chrono::duration_cast<std::chrono::milliseconds>(
-                     std::min<std::chrono::steady_clock::duration>(left, std::chrono::seconds(1))));
+    const auto left = until - Clock::now();
+    if (left <= Clock::duration::zero() || hub.is_shutdown()) return seen;
+    const auto slice = std::max(std::chrono::milliseconds(1),
+                                std::chrono::duration_cast<std::chrono::milliseconds>(
+                                    std::min<Clock::duration>(left, std::chrono::seconds(1))));
     const uint64_t v = hub.wait(id, seen, slice);
     // (also after a change: a stream that skips the changes, Last-Event-ID ahead, writes nothing)
     if (!sink.is_writable()) return std::nullopt;
@@ -99,7 +107,7 @@ void ApiServer::Impl::events_route() {
             "text/event-stream",
             [this, id, next = from, last_state = std::string()](size_t,
                                                                 httplib::DataSink& sink) mutable {
-              SseWriter out(sink);
+              SseWriter out(sink, heartbeat_of(cfg.limits));
               auto send = [&](const std::string& text) { return out.send(text); };
               // a retry hint for EventSource, then the backlog, then live events
               if (!send("retry: 2000\n\n")) return false;
@@ -131,7 +139,7 @@ void ApiServer::Impl::events_route() {
                   send("event: end\ndata: {}\n\n");
                   break;
                 }
-                if (!wait_for_change(hub, id, seen, sink)) return false;
+                if (!wait_for_change(hub, id, seen, sink, out.period())) return false;
                 // (also while generations come that this client skips: Last-Event-ID ahead)
                 if (!hub.is_shutdown() && !out.heartbeat()) return false;
               }
@@ -152,7 +160,7 @@ void ApiServer::Impl::more_event_routes() {
         res.set_chunked_content_provider(
             "text/event-stream",
             [this, size, newest](size_t, httplib::DataSink& sink) {
-              SseWriter out(sink);
+              SseWriter out(sink, heartbeat_of(cfg.limits));
               auto send = [&](const std::string& t) { return out.send(t); };
               if (!send("retry: 2000\n\n")) return false;
               // the list at once, then again after every change, and only then: a quiet period
@@ -167,7 +175,8 @@ void ApiServer::Impl::more_event_routes() {
               uint64_t seen = hub.version(jobs::EventHub::kAny);
               if (!send_list()) return false;
               while (!hub.is_shutdown()) {
-                const auto changed = wait_for_change(hub, jobs::EventHub::kAny, seen, sink);
+                const auto changed =
+                    wait_for_change(hub, jobs::EventHub::kAny, seen, sink, out.period());
                 if (!changed) return false;
                 if (*changed == seen) {
                   if (!hub.is_shutdown() && !out.heartbeat()) return false;
@@ -191,7 +200,7 @@ void ApiServer::Impl::more_event_routes() {
         res.set_chunked_content_provider(
             "text/event-stream",
             [this, id, last = std::string()](size_t, httplib::DataSink& sink) mutable {
-              SseWriter out(sink);
+              SseWriter out(sink, heartbeat_of(cfg.limits));
               auto send = [&](const std::string& t) { return out.send(t); };
               if (!send("retry: 2000\n\n")) return false;
               while (!hub.is_shutdown()) {
@@ -208,7 +217,7 @@ void ApiServer::Impl::more_event_routes() {
                   send("event: end\ndata: {}\n\n");
                   break;
                 }
-                if (!wait_for_change(hub, id, seen, sink)) return false;
+                if (!wait_for_change(hub, id, seen, sink, out.period())) return false;
                 if (!hub.is_shutdown() && !out.heartbeat()) return false;
               }
               sink.done();

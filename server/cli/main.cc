@@ -81,6 +81,11 @@ const char* kUsage =
     "  genomes [NAME]\n"
     "      list the shipped genomes (configs/genomes), or print one; a NAME works wherever\n"
     "      a GENOME.json does (replay, benchmark)\n"
+    "  diverge A B [--tolerance-m M] [--tolerance-rad R] [--json]\n"
+    "      two runs' trajectories.csv (or the directories holding them): the first step whose\n"
+    "      poses or IR readings differ and the largest pose differences; exit 0 when they\n"
+    "      have the same steps and every pose is within the tolerances (default 0: the same\n"
+    "      poses), 1 when not\n"
     "  help\n"
     "\n"
     "exit codes: 0 ok, 1 failure while running, 2 bad arguments or input, 3 sub timed out\n";
@@ -158,6 +163,7 @@ int main(int argc, char** argv) {
     if (cmd == "validate") return validate_main(rest);
     if (cmd == "evolve") return evolve_main(rest);
     if (cmd == "replay") return replay_main(rest);
+    if (cmd == "diverge") return diverge_main(rest);
     if (cmd == "benchmark") return benchmark_main(rest);
     if (cmd == "sub") return sub_main(rest);
     if (cmd == "render") return render_main(rest);

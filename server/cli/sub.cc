@@ -131,6 +131,9 @@ int sub_main(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "swarmmap sub: %s\n", error.c_str());
     return kExitFailure;
   }
+  // (a line a script or test can wait on: from here on, writers are discovered)
+  std::fprintf(stderr, "swarmmap sub: reading %s on domain %d\n", dds::topic_name(topic),
+               options.domain_id);
   using clock = std::chrono::steady_clock;
   const auto deadline = clock::now() + std::chrono::duration<double>(timeout);
   const bool ros = topic == dds::Topic::kRosMap || topic == dds::Topic::kRosPoses ||

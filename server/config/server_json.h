@@ -17,9 +17,11 @@ struct ServerLimits {
   int default_page_size = 50;
   int max_event_streams = 32;            // concurrent SSE clients; more get 429
   int max_event_streams_per_client = 8;  // from one remote address
-  int max_replay_runs = 500;             // arenas x seeds (x contenders, suites) in one replay
-  double max_replay_robot_steps = 5e7;   // robots x steps x runs in one replay
-  double max_replay_map_cells = 2e7;     // map cells x runs in one replay (its result holds them)
+  // a quiet event stream writes a comment this often, so that a client that left is noticed
+  double event_heartbeat_s = 5;
+  int max_replay_runs = 500;            // arenas x seeds (x contenders, suites) in one replay
+  double max_replay_robot_steps = 5e7;  // robots x steps x runs in one replay
+  double max_replay_map_cells = 2e7;    // map cells x runs in one replay (its result holds them)
   int max_queued_replays = 100;
   int http_threads = 48;  // requests handled at once (SSE streams hold one each)
   // Connections (api/guarded_server.h): read by one loop, so that slow or idle clients hold no

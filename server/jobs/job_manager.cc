@@ -248,8 +248,13 @@ class JobManager::CommitSink final : public GenerationSink {
         r->wall_s > 0 ? static_cast<double>(e.ga.population) * e.trials / r->wall_s : 0.0;
     g.best_index = s.best_index;
     g.failed_genomes = s.failed_genomes;
-    g.best_genome_json =
-        config::genome_to_json({e, s.best_genome, s.best, s.generation, s.best_index}).dump();
+    config::GenomeFile best;
+    best.job = e;
+    best.genes = s.best_genome;
+    best.fitness = s.best;
+    best.generation = s.generation;
+    best.index = s.best_index;
+    g.best_genome_json = config::genome_to_json(best).dump();
     nlohmann::json m = genome_metrics_json(s.best_result);
     m["generation"] = s.generation;
     m["index"] = s.best_index;

@@ -28,9 +28,11 @@ BenchmarkSuite small_suite() {
 }
 
 Contender named(const std::string& name) {
-  if (name == "still")
-    return {name, [](const Experiment&) { return constant_controllers({0.0, 0.0}); }};
-  return baseline_contender(name);
+  if (name != "still") return baseline_contender(name);
+  Contender c;
+  c.name = name;
+  c.controllers = [](const Experiment&) { return constant_controllers({0.0, 0.0}); };
+  return c;
 }
 
 TEST(Benchmark, EveryContenderRunsEveryArenaAndSeed) {
@@ -116,9 +118,9 @@ TEST(Benchmark, SuiteValidationRefusesASwarmAnArenaCannotHold) {
 
 TEST(Benchmark, CountsTheFailedRunsOfEachContender) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const Contender broken{"broken", [nan](const Experiment&) {
-                           return constant_controllers({nan, nan});
-                         }};
+  Contender broken;
+  broken.name = "broken";
+  broken.controllers = [nan](const Experiment&) { return constant_controllers({nan, nan}); };
   const BenchmarkResults r = run_benchmark(Experiment{}, small_suite(), {named("still"), broken});
   const BenchmarkSummary s = summarize(r);
   ASSERT_EQ(s.failed_runs.size(), 2u);

@@ -77,7 +77,9 @@ TEST(FieldMetrics, T50AndT90FollowTheCoverage) {
     ASSERT_TRUE(r.mapped);
     // reached exactly when the final coverage (at the last whole second) is past the mark
     EXPECT_EQ(r.field.t50_s >= 0.0, r.map.coverage >= 0.5) << r.map.coverage;
-    if (r.field.t90_s >= 0.0) EXPECT_GE(r.field.t90_s, r.field.t50_s);
+    if (r.field.t90_s >= 0.0) {
+      EXPECT_GE(r.field.t90_s, r.field.t50_s);
+    }
     if (r.field.t50_s >= 0.0) {
       EXPECT_GT(r.field.t50_s, 0.0);
       EXPECT_EQ(std::fmod(r.field.t50_s + 1e-9, 1.0) < 1e-6, true) << r.field.t50_s;  // whole s

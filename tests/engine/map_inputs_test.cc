@@ -70,8 +70,11 @@ TEST(MapInputs, SectorsAreInTheRobotsFrame) {
     double v[4];
     in.compute(s.frame, v);
     // (blocks are 16 cm: the sectors beside it see a little of that floor too)
-    for (int k = 0; k < 4; ++k)
-      if (k != known_sector) EXPECT_GT(v[k], v[known_sector] + 0.1) << "sector " << k;
+    for (int k = 0; k < 4; ++k) {
+      if (k != known_sector) {
+        EXPECT_GT(v[k], v[known_sector] + 0.1) << "sector " << k;
+      }
+    }
     EXPECT_LT(v[known_sector], 0.8);
     EXPECT_GT(v[(known_sector + 2) % 4], 0.99);  // opposite: all but a block corner unknown
   }

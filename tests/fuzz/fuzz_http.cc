@@ -33,8 +33,10 @@ struct Server {
         std::filesystem::temp_directory_path() / ("swarmmap_fuzz_http_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir);
     store = swarm::store::Store::open(dir);
-    jobs = std::make_unique<swarm::jobs::JobManager>(
-        *store, hub, swarm::jobs::JobManagerOptions{1, 1, 20});  // never started: no job runs
+    swarm::jobs::JobManagerOptions options;
+    options.workers = 1;
+    options.max_queued_jobs = 20;
+    jobs = std::make_unique<swarm::jobs::JobManager>(*store, hub, options);  // never started
     replays = std::make_unique<swarm::jobs::ReplayRunner>(*store, hub, 20);
     hub.shutdown();  // event streams end at once instead of waiting for events
     swarm::config::ServerConfig cfg;

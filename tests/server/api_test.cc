@@ -65,8 +65,11 @@ class ApiTest : public ::testing::Test {
     if (cfg.web_root == config::ServerConfig{}.web_root) cfg.web_root = "";  // no dashboard
     cfg_ = cfg;
     store_ = store::Store::open(dir_);
-    jobs_ = std::make_unique<jobs::JobManager>(
-        *store_, *hub_, jobs::JobManagerOptions{2, 1, cfg.limits.max_queued_jobs});
+    jobs::JobManagerOptions options;
+    options.workers = 2;
+    options.max_running_jobs = 1;
+    options.max_queued_jobs = cfg.limits.max_queued_jobs;
+    jobs_ = std::make_unique<jobs::JobManager>(*store_, *hub_, options);
     replays_ = std::make_unique<jobs::ReplayRunner>(*store_, *hub_, 10);
     if (images) renderer_ = std::make_unique<render::RenderService>();
     api_ = std::make_unique<ApiServer>(cfg, *store_, *jobs_, *replays_, *hub_, nullptr,
@@ -823,9 +826,11 @@ TEST_F(ApiTest, EventStreamsBeatWhileQuietAndAreCountedPerClient) {
   call("POST", "/v1/jobs/" + id + ":cancel", "{}");
 }
 
-TEST_F(ApiTest, ADepartedClientsStreamIsFreedWithinASecondOrTwo) {
+TEST_F(ApiTest, ADepartedClientsStreamIsFreedBeforeItsNextHeartbeat) {
   config::ServerConfig cfg;
   cfg.limits.max_event_streams_per_client = 1;
+  // a heartbeat far longer than the wait below: a slot freed only at the next heartbeat fails
+  cfg.limits.event_heartbeat_s = 3600;
   start(true, cfg);
   const std::string id = call("POST", "/v1/jobs", quick_spec(400, 300)).body["id"];
   wait_for_state(id, "RUNNING");
@@ -839,11 +844,9 @@ TEST_F(ApiTest, ADepartedClientsStreamIsFreedWithinASecondOrTwo) {
   };
   ASSERT_EQ(open_and_leave(), 200);
   // (the stream writes nothing while generations come that it skips: before, it learnt that its
-  // client had left only at its next heartbeat, up to 5 s later)
+  // client had left only at its next heartbeat)
   httplib::Client metrics("127.0.0.1", port_);
-  const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_TRUE(eventually([&] { return open_streams(metrics) == 0; }, 2.5));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.5);
+  EXPECT_TRUE(eventually([&] { return open_streams(metrics) == 0; }, 120));
   EXPECT_EQ(open_and_leave(), 200);
   call("POST", "/v1/jobs/" + id + ":cancel", "{}");
 }
@@ -881,22 +884,29 @@ TEST_F(ApiTest, PausedJobsCountAgainstTheCap) {
 
 TEST_F(ApiTest, PausingARunningJobAndResumingItChangesNothing) {
   start();
-  const std::string spec = quick_spec(40, 600);
+  // (60 generations take about a second here: far longer than the poll that sees it run)
+  const std::string spec = quick_spec(60, 600);
   const std::string id = call("POST", "/v1/jobs", spec).body["id"];
   const std::string job = "/v1/jobs/" + id;
   wait_for_state(id, "RUNNING");
   expect_error(call("DELETE", job), 409, "FAILED_PRECONDITION");
   const Reply paused = call("POST", job + ":pause");
   ASSERT_EQ(paused.status, 200) << paused.text;
-  // unless it finished first, it is paused and stays there
-  if (paused.body["state"] == "PAUSED") {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    const json p = call("GET", job).body;
-    EXPECT_EQ(p["state"], "PAUSED");
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    EXPECT_EQ(call("GET", job).body["generation"], p["generation"]);
-    EXPECT_EQ(call("POST", job + ":resume").body["state"], "QUEUED");
-  }
+  ASSERT_EQ(paused.body["state"], "PAUSED") << paused.text;
+  // the genomes already running finish (and may complete a generation); the one runner is
+  // free, and another job can start, only once the paused job has stopped
+  const std::string other = call("POST", "/v1/jobs", quick_spec(3)).body["id"];
+  ASSERT_TRUE(
+      eventually([&] { return call("GET", "/v1/jobs/" + other).body["state"] != "QUEUED"; }));
+  const json p = call("GET", job).body;
+  ASSERT_EQ(p["state"], "PAUSED");
+  ASSERT_LT(p["generation"].get<int>(), 60);
+  // it stays paused while the runner it gave back runs the other job to its end
+  wait_for_state(other, "SUCCEEDED");
+  const json still = call("GET", job).body;
+  EXPECT_EQ(still["state"], "PAUSED");
+  EXPECT_EQ(still["generation"], p["generation"]);
+  EXPECT_EQ(call("POST", job + ":resume").body["state"], "QUEUED");
   wait_for_state(id, "SUCCEEDED");
   const auto ref = reference_run(spec);
   const Reply gens = call("GET", "/v1/jobs/" + id + "/generations?page_size=100");
@@ -942,15 +952,13 @@ TEST_F(ApiTest, EventsFollowAJobGenerationByGeneration) {
   expect_error(call("GET", "/v1/jobs/job-999999/events"), 404, "NOT_FOUND");
 }
 
-json wait_replay(ApiTest* t, const std::function<json(const std::string&)>& get,
-                 const std::string& id) {
+// Polls a replay until it has ended; a timeout fails the test.
+json wait_replay(const std::function<json(const std::string&)>& get, const std::string& id) {
   json r;
-  for (int i = 0; i < 3000; ++i) {
+  eventually([&] {
     r = get(id);
-    if (r.value("state", "") == "SUCCEEDED" || r.value("state", "") == "FAILED") return r;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  (void)t;
+    return r.value("state", "") == "SUCCEEDED" || r.value("state", "") == "FAILED";
+  });
   return r;
 }
 
@@ -965,7 +973,7 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
   const Reply created = call("POST", "/v1/replays", req);
   ASSERT_EQ(created.status, 201) << created.text;
   EXPECT_TRUE(created.body["request"]["genome"].is_object());  // resolved and stored
-  const json done = wait_replay(this, get, created.body["id"]);
+  const json done = wait_replay(get, created.body["id"]);
   ASSERT_EQ(done["state"], "SUCCEEDED") << done.dump().substr(0, 500);
   const json& result = done["result"];
   ASSERT_EQ(result["runs"].size(), 4u);
@@ -1002,7 +1010,7 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
   expect_error(call("GET", "/v1/replays/" + done["id"].get<std::string>() + "/runs/4/trajectory"),
                404, "NOT_FOUND");
   // the same request again: the same numbers (runs are seeded, not timed)
-  const json again = wait_replay(this, get, call("POST", "/v1/replays", req).body["id"]);
+  const json again = wait_replay(get, call("POST", "/v1/replays", req).body["id"]);
   EXPECT_EQ(again["result"], result);
   const json basic =
       call("GET", "/v1/replays/" + done["id"].get<std::string>() + "?view=BASIC").body;
@@ -1013,7 +1021,7 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
                           R"({"controller": "braitenberg", "arenas": ["env_c_central"],
                               "seeds": [1], "steps": 50, "trajectories": false})");
   ASSERT_EQ(base.status, 201) << base.text;
-  const json b = wait_replay(this, get, base.body["id"]);
+  const json b = wait_replay(get, base.body["id"]);
   EXPECT_EQ(b["state"], "SUCCEEDED");
   EXPECT_FALSE(b["result"]["runs"][0].contains("trajectory"));
   expect_error(call("GET", "/v1/replays/" + b["id"].get<std::string>() + "/runs/0/trajectory"), 404,
@@ -1078,17 +1086,15 @@ TEST_F(ApiTest, MetricsInPrometheusFormat) {
   // a request is counted just after its response is sent: poll until the counts are in
   auto c = client();
   std::string m;
-  for (int i = 0; i < 200; ++i) {
+  EXPECT_TRUE(eventually([&] {
     auto r = c.Get("/metrics");
-    ASSERT_TRUE(r);
+    if (!r) return false;
     EXPECT_EQ(r->status, 200);
     EXPECT_EQ(r->get_header_value("Content-Type"), "text/plain; version=0.0.4");
     m = r->body;
-    if (m.find("swarmmap_http_requests_total{code=\"404\"} 1\n") != std::string::npos &&
-        m.find("swarmmap_http_requests_total{code=\"201\"} 1\n") != std::string::npos)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+    return m.find("swarmmap_http_requests_total{code=\"404\"} 1\n") != std::string::npos &&
+           m.find("swarmmap_http_requests_total{code=\"201\"} 1\n") != std::string::npos;
+  }));
   EXPECT_NE(m.find("swarmmap_jobs{state=\"QUEUED\"} 1\n"), std::string::npos) << m;
   EXPECT_NE(m.find("swarmmap_http_requests_total{code=\"404\"} 1\n"), std::string::npos) << m;
   EXPECT_NE(m.find("swarmmap_http_requests_total{code=\"201\"} 1\n"), std::string::npos) << m;
@@ -1144,11 +1150,9 @@ TEST_F(ApiTest, ImagesArePngsWithEtagsAndBadOptionsAreRefused) {
   const json r =
       call("POST", "/v1/replays", R"({"controller": "random", "arenas": ["empty"], "steps": 50})")
           .body;
-  for (int i = 0;
-       i < 500 &&
-       call("GET", "/v1/replays/" + r["id"].get<std::string>()).body["state"] != "SUCCEEDED";
-       ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(eventually([&] {
+    return call("GET", "/v1/replays/" + r["id"].get<std::string>()).body["state"] == "SUCCEEDED";
+  }));
   auto rmap = c.Get(("/v1/replays/" + r["id"].get<std::string>() + "/map.png?run=0").c_str());
   EXPECT_EQ(rmap->status, 200);
   expect_error(call("GET", "/v1/replays/" + r["id"].get<std::string>() + "/map.png?run=1"), 404,

@@ -183,6 +183,46 @@ TEST(Cli, SimulateIsReproducible) {
   EXPECT_EQ(slurp(a + "/summary.json"), slurp(b + "/summary.json"));
 }
 
+TEST(Cli, DivergeFindsWhereTwoRunsPart) {
+  const std::string a = temp_dir("div_a"), b = temp_dir("div_b"), c = temp_dir("div_c");
+  const std::string args =
+      "simulate --arena env_a_angled --robots 3 --controller braitenberg --steps 300 --seed 4 ";
+  ASSERT_EQ(swarmmap(args + "--out " + a).code, 0);
+  ASSERT_EQ(swarmmap(args + "--out " + b).code, 0);
+  // IR noise scaled by a hair: the readings differ, and the poses once the robots steer by them
+  ASSERT_EQ(swarmmap(args + "--ir-noise 1.001 --out " + c).code, 0);
+  const CliRun same = swarmmap("diverge " + a + " " + b + "/trajectories.csv");
+  EXPECT_EQ(same.code, 0) << same.output;
+  EXPECT_NE(same.output.find("300 steps x 3 robots compared"), std::string::npos) << same.output;
+  EXPECT_NE(same.output.find("identical"), std::string::npos) << same.output;
+  const CliRun other = swarmmap("diverge " + a + " " + c + " --json");
+  EXPECT_EQ(other.code, 1) << other.output;
+  const auto j = nlohmann::json::parse(other.output);
+  EXPECT_FALSE(j["identical"].get<bool>());
+  EXPECT_GE(j["first_ir_step"].get<int>(), 1);
+  EXPECT_GE(j["first_pose_step"].get<int>(), 1);
+  const double largest = j["max_position_m"]["value"];
+  EXPECT_GT(largest, 0.0);
+  // within a tolerance of the largest difference: exit 0
+  const CliRun tolerated =
+      swarmmap("diverge " + a + " " + c + " --tolerance-m 1 --tolerance-rad 4");
+  EXPECT_EQ(tolerated.code, 0) << tolerated.output;
+  EXPECT_NE(tolerated.output.find("within 1 m and 4 rad: yes"), std::string::npos)
+      << tolerated.output;
+  EXPECT_NE(tolerated.output.find("first pose difference: step "), std::string::npos);
+  // bad input: exit 2, naming the file or the option
+  EXPECT_EQ(swarmmap("diverge " + a).code, 2);
+  const CliRun missing = swarmmap("diverge " + a + " " + a + "/none.csv");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("B: cannot read"), std::string::npos) << missing.output;
+  const CliRun not_csv = swarmmap("diverge " + a + " " + a + "/summary.json");
+  EXPECT_EQ(not_csv.code, 2);
+  EXPECT_NE(not_csv.output.find("B ("), std::string::npos) << not_csv.output;
+  const CliRun bad_tol = swarmmap("diverge " + a + " " + b + " --tolerance-m -1");
+  EXPECT_EQ(bad_tol.code, 2);
+  EXPECT_NE(bad_tol.output.find("--tolerance-m"), std::string::npos) << bad_tol.output;
+}
+
 TEST(Cli, ConstantControllerDrivesStraight) {
   const std::string dir = temp_dir("const");
   const CliRun r = swarmmap(

@@ -407,7 +407,7 @@ TEST(Daemon, DamagedRecordsAnswerDataLossAndAreNamedAtStart) {
   ASSERT_GT(port, 0) << d.log();
   EXPECT_NE(d.log().find("swarmmapd: " + bad_id + " record_damaged"), std::string::npos) << d.log();
   httplib::Client c("127.0.0.1", port);
-  for (const std::string path :
+  for (const std::string& path :
        {"/v1/jobs/" + bad_id, "/v1/jobs/" + bad_id + "/genomes/best",
         "/v1/jobs/" + bad_id + "/generations", "/v1/jobs/" + bad_id + "/map.png",
         "/v1/jobs/" + bad_id + "/metrics"}) {

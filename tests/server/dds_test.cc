@@ -222,8 +222,10 @@ TEST(Dds, EvolveWithDdsPublishesTheSameTopics) {
   Process progress(sub(kDomain, "--topic progress --until-done --timeout 90"),
                    temp_path("cli_sub"));
   Process maps(sub(kDomain, "--topic map --generation 7 --timeout 90"), temp_path("cli_maps"));
-  // give discovery a moment: the CLI's writers are transient-local, but leave when it ends
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // the readers must exist before the CLI starts: its writers are transient-local, but leave
+  // when it ends
+  ASSERT_TRUE(progress.wait_for("swarmmap sub: reading", 30)) << progress.log();
+  ASSERT_TRUE(maps.wait_for("swarmmap sub: reading", 30)) << maps.log();
   const CommandRun evolve =
       run(bin("swarmmap") + " evolve quick --quiet --dds --dds-domain " + std::to_string(kDomain) +
           " --out " + temp_path("cli_out").string());

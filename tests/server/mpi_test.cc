@@ -403,18 +403,23 @@ TEST(MpiDaemon, ACancelMidGenerationFreesTheWorkersAtOnce) {
   ASSERT_EQ(status, 201);
   // generation 1 has just begun when generation 0 is committed
   wait_until(port, id, [](const json& j) { return j["generation"] >= 1; });
-  const auto cancelled_at = std::chrono::steady_clock::now();
   post(port, "/v1/jobs/" + id + ":cancel", "{}", &status);
   ASSERT_EQ(status, 200);
-  // the next job runs as soon as the runner is free: well before the cancelled generation
-  // could have ended (the runner waits for no batch)
+  // the next job runs as soon as the runner is free, before the cancelled generation's batches
+  // have come back (the runner waits for no batch): when it has started, rank 0 has the
+  // results of generation 0's 8 genomes and not yet those of all 8 of generation 1
   wait_until(port, id2, [](const json& j) { return j["state"] != "QUEUED"; });
-  const double waited =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - cancelled_at).count();
+  httplib::Client c("127.0.0.1", port);
+  const auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  const std::string key = "\nswarmmap_mpi_genomes_total ";
+  const size_t at = m->body.find(key);
+  ASSERT_NE(at, std::string::npos) << m->body;
+  const long answered = std::stol(m->body.substr(at + key.size()));
+  EXPECT_GE(answered, 8);
+  EXPECT_LT(answered, 16);
   const json gens = get(port, "/v1/jobs/" + id + "/generations?page_size=10");
   ASSERT_GE(gens["generations"].size(), 1u);
-  const double generation_s = gens["generations"][0]["wall_s"];
-  EXPECT_LT(waited, generation_s / 2) << "generation 0 took " << generation_s << " s";
   const json j = get(port, "/v1/jobs/" + id);
   EXPECT_EQ(j["state"], "CANCELLED");
   EXPECT_EQ(j["generation"], gens["generations"].size());  // the cancelled generation dropped

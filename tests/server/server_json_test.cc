@@ -31,6 +31,7 @@ TEST(ServerConfig, TheShippedFileParsesToItsDocumentedValues) {
   const ServerLimits d;
   EXPECT_EQ(c.value.limits.header_timeout_s, d.header_timeout_s);
   EXPECT_EQ(c.value.limits.keep_alive_timeout_s, d.keep_alive_timeout_s);
+  EXPECT_EQ(c.value.limits.event_heartbeat_s, d.event_heartbeat_s);
   EXPECT_EQ(c.value.limits.body_min_bytes_per_s, d.body_min_bytes_per_s);
   EXPECT_EQ(c.value.limits.max_header_bytes, d.max_header_bytes);
   EXPECT_EQ(c.value.limits.max_header_count, d.max_header_count);
