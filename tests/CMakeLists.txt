@@ -44,6 +44,9 @@ swarm_test(engine_tests
 # (engine/src too: internal headers such as ray_batch.h are tested directly)
 target_include_directories(engine_tests PRIVATE engine ${PROJECT_SOURCE_DIR}/engine/src)
 
+# README.md and docs/: no dead relative link, a README of at most 200 lines
+swarm_test(docs_tests docs/links_test.cc)
+
 swarm_test(server_tests
   server/arena_json_test.cc
   server/cli_test.cc

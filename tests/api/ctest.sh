@@ -2,7 +2,8 @@
 # ctest's run of the API suite: a swarmmapd without a token, then one with a token for reads
 # and writes, each on a fresh data directory and any free port; run.sh against each.
 #   tests/api/ctest.sh SWARMMAPD WEB_ROOT
-# Then the README's curl examples (readme.sh) on a fresh server, in the order a reader runs them.
+# Then the curl examples of the README and of the docs' REST and operations pages (readme.sh),
+# each on a fresh server, in the order a reader runs them.
 set -euo pipefail
 swarmmapd="$1"
 web="$2"
@@ -44,4 +45,8 @@ chmod 600 "$work/token"
 start guarded --token-file "$work/token" --auth-reads
 REQUIRE_IMAGES=1 "$here/run.sh" "http://127.0.0.1:$PORT" "$token"
 start readme
-"$here/readme.sh" "$here/../../README.md" "http://127.0.0.1:$PORT"
+MIN_EXAMPLES=3 "$here/readme.sh" "$here/../../README.md" "http://127.0.0.1:$PORT"
+start rest_docs
+"$here/readme.sh" "$here/../../docs/rest-api.md" "http://127.0.0.1:$PORT"
+start operations_docs
+MIN_EXAMPLES=1 "$here/readme.sh" "$here/../../docs/operations.md" "http://127.0.0.1:$PORT"

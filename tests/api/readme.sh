@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Runs every curl command of README.md's shell examples against a fresh swarmmapd, in order, as
-# a reader would: each must answer 2xx, or the status its comment names ("409 here").
-#   tests/api/readme.sh README.md http://127.0.0.1:PORT [TOKEN]
+# Runs every curl command of a page's shell examples (README.md, docs/rest-api.md, ...) against a
+# fresh swarmmapd, in order, as a reader would: each must answer 2xx, or the status its comment
+# names ("409 here"). MIN_EXAMPLES (default 4): fewer found is a failure (a broken extraction).
+#   tests/api/readme.sh PAGE.md http://127.0.0.1:PORT [TOKEN]
 # The examples assume scripts/run's report job is job-000001: a stand-in is submitted first.
 set -uo pipefail
 readme="$1"
@@ -23,7 +24,7 @@ awk '/^ *```sh/{f=1; next} /^ *```/{f=0} f' "$readme" |
          if (line ~ /\\$/) { sub(/\\$/, "", line); cont = 1 } else { cont = 0; print line } }' |
   grep -E '^curl ' > "$work/examples"
 n=$(wc -l < "$work/examples")
-[ "$n" -ge 4 ] || { echo "FAIL only $n curl examples found in $readme"; exit 1; }
+[ "$n" -ge "${MIN_EXAMPLES:-4}" ] || { echo "FAIL only $n curl examples found in $readme"; exit 1; }
 failures=0
 while IFS= read -r example; do
   want='2[0-9][0-9]'
@@ -44,5 +45,5 @@ while IFS= read -r example; do
     failures=$((failures + 1))
   fi
 done < "$work/examples"
-echo "$n README examples, $failures failed"
+echo "$n examples of $(basename "$readme"), $failures failed"
 [ "$failures" = 0 ]
