@@ -19,6 +19,10 @@ swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_suites.cc builtin_suite_files
             ${PROJECT_SOURCE_DIR}/configs/suites/*.json)
 swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_genomes.cc builtin_genome_files
             ${PROJECT_SOURCE_DIR}/configs/genomes/*.json)
+swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_openapi.cc builtin_openapi_files
+            ${PROJECT_SOURCE_DIR}/docs/openapi.json)
+swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cc builtin_schema_files
+            ${PROJECT_SOURCE_DIR}/docs/schemas/*.json)
 
 add_library(swarm_config STATIC
   config/arena_json.cc
@@ -33,6 +37,8 @@ add_library(swarm_config STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_jobs.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_suites.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_genomes.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_openapi.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cc
 )
 target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_config PUBLIC swarm_engine nlohmann_json::nlohmann_json)
@@ -97,6 +103,7 @@ add_library(swarm_cli_lib STATIC
   cli/simulate.cc
   cli/sub.cc
   cli/trajectory_diff.cc
+  cli/validate.cc
 )
 target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render swarm_dds swarm_wire)
@@ -163,6 +170,7 @@ target_link_libraries(swarm_dds_bridge PUBLIC swarm_dds swarm_service)
 add_library(swarm_api STATIC
   api/api_server.cc
   api/auth.cc
+  api/contract_routes.cc
   api/errors.cc
   api/event_routes.cc
   api/guarded_server.cc

@@ -135,8 +135,22 @@ endforeach()
 # the curl + jq API suite (tests/api/run.sh, also for checking a deployment) against a server
 # without and one with a token
 add_test(NAME api_suite COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/ctest.sh
-         $<TARGET_FILE:swarmmapd> ${PROJECT_SOURCE_DIR}/web)
+         $<TARGET_FILE:swarmmapd> ${PROJECT_SOURCE_DIR}/web ${NODE_EXECUTABLE})
 set_tests_properties(api_suite PROPERTIES TIMEOUT 600 LABELS api)
+
+# the machine-readable contracts (npm packages in tests/contracts, installed by scripts/test):
+# the OpenAPI document linted by Redocly's strict rules; the JSON Schemas against every shipped
+# file and, beside swarmmap validate, the fuzz corpora
+add_test(NAME openapi_lint
+         COMMAND ${NODE_EXECUTABLE}
+                 ${PROJECT_SOURCE_DIR}/tests/contracts/node_modules/@redocly/cli/bin/cli.js lint
+                 --extends recommended-strict ${PROJECT_SOURCE_DIR}/docs/openapi.json)
+set_tests_properties(openapi_lint PROPERTIES TIMEOUT 120 LABELS contracts
+                     ENVIRONMENT "REDOCLY_TELEMETRY=off;REDOCLY_SUPPRESS_UPDATE_NOTICE=true")
+add_test(NAME json_schemas
+         COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/schemas.mjs
+                 $<TARGET_FILE:swarmmap>)
+set_tests_properties(json_schemas PROPERTIES TIMEOUT 300 LABELS contracts)
 
 add_test(NAME dashboard_browser
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/web/dashboard.test.mjs

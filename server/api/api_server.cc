@@ -161,6 +161,7 @@ void ApiServer::Impl::routes() {
   });
   image_routes();  // before the JSON routes: "/v1/arenas/x.png" is not an arena named "x.png"
   catalogue_routes();
+  contract_routes();
   jobs_routes();
   job_result_routes();
   events_route();

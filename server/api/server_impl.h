@@ -234,6 +234,7 @@ struct ApiServer::Impl {
   void more_event_routes();
   void replay_routes();
   void catalogue_routes();
+  void contract_routes();
   // Streams a map document (write_map_json) as the response: never held whole.
   void stream_map(Response& res, std::shared_ptr<const std::vector<int8_t>> cells, int width,
                   int height, double resolution_m, double origin_x_m, double origin_y_m,

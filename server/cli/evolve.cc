@@ -74,21 +74,6 @@ std::string format_eta(double s) {
 
 }  // namespace
 
-int validate_main(const std::vector<std::string>& argv) {
-  if (argv.size() != 1 || argv[0].rfind("--", 0) == 0)
-    throw UsageError("usage: swarmmap validate JOB.json");
-  auto job = config::load_job(argv[0]);
-  if (!job.ok()) {
-    std::cerr << argv[0] << ": " << job.problems.size() << " problem"
-              << (job.problems.size() == 1 ? "" : "s") << problems_text(job.problems) << "\n";
-    return kExitUsage;
-  }
-  std::printf("%s: valid (%s, %d robots, population %d, %d generations)\n", argv[0].c_str(),
-              fitness_name(job.value.fitness.kind), job.value.sim.robots, job.value.ga.population,
-              job.value.generations);
-  return kExitOk;
-}
-
 int evolve_main(const std::vector<std::string>& argv) {
   if (argv.empty() || argv[0].rfind("--", 0) == 0)
     throw UsageError(

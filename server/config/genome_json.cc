@@ -111,7 +111,7 @@ Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
     return res;
   std::string format;
   r.string("format", format, true);
-  if (!format.empty() && format != "swarmmap.genome")
+  if (r.has("format") && r.at("format").is_string() && format != "swarmmap.genome")
     r.problem("format", "must be \"swarmmap.genome\"");
   if (!r.has("job")) {
     r.problem("job", "is required");

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # ctest's run of the API suite: a swarmmapd without a token, then one with a token for reads
 # and writes, each on a fresh data directory and any free port; run.sh against each.
-#   tests/api/ctest.sh SWARMMAPD WEB_ROOT
-# Then the curl examples of the README and of the docs' REST and operations pages (readme.sh),
+#   tests/api/ctest.sh SWARMMAPD WEB_ROOT [NODE]
+# Every answer the two runs get is then checked against docs/openapi.json (with NODE:
+# tests/contracts/responses.mjs, every JSON operation exercised). Then the curl examples of the README and of the docs' REST and operations pages (readme.sh),
 # each on a fresh server, in the order a reader runs them.
 set -euo pipefail
 swarmmapd="$1"
 web="$2"
+node="${3:-}"
 here="$(cd "$(dirname "$0")" && pwd)"
 work="$(mktemp -d)"
 pids=()
@@ -38,12 +40,17 @@ start() {
 }
 
 start open
+export RECORD_DIR="$work/records"
 REQUIRE_IMAGES=1 "$here/run.sh" "http://127.0.0.1:$PORT"
 token="ctest-token-$RANDOM-$RANDOM-0123456789"
 printf '%s\n' "$token" > "$work/token"
 chmod 600 "$work/token"
 start guarded --token-file "$work/token" --auth-reads
 REQUIRE_IMAGES=1 "$here/run.sh" "http://127.0.0.1:$PORT" "$token"
+unset RECORD_DIR
+if [ -n "$node" ]; then
+  REQUIRE_ALL=1 "$node" "$here/../contracts/responses.mjs" "$work/records"
+fi
 start readme
 MIN_EXAMPLES=3 "$here/readme.sh" "$here/../../README.md" "http://127.0.0.1:$PORT"
 start rest_docs

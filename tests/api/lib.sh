@@ -20,6 +20,22 @@ api() {
   STATUS=$(curl "${args[@]}" "$BASE$path" || echo 000)
   BODY=$(tr -d '\0' < "$TMP/body")  # (text; an image's bytes are checked from the file)
   HEADERS="$TMP/headers"
+  record "$method" "$path"
+}
+
+# With RECORD_DIR set, every answer is kept there (N.body, and a line of N.meta: method, path,
+# status, content type) for tests/contracts/responses.mjs to check against the OpenAPI document.
+record() {
+  [ -n "${RECORD_DIR:-}" ] || return 0
+  mkdir -p "$RECORD_DIR"
+  local n
+  n=$(find "$RECORD_DIR" -name '*.meta' | wc -l)
+  n=$(printf '%05d-%s' "$n" "$$")
+  cp "$TMP/body" "$RECORD_DIR/$n.body" 2>/dev/null || : > "$RECORD_DIR/$n.body"
+  local type
+  type=$(grep -i '^content-type:' "$HEADERS" 2>/dev/null | tail -1 | cut -d' ' -f2- | tr -d '\r')
+  jq -cn --arg m "$1" --arg p "$2" --arg s "$STATUS" --arg t "$type" \
+    '{method: $m, path: $p, status: ($s | tonumber), content_type: $t}' > "$RECORD_DIR/$n.meta"
 }
 
 ok() { CHECKS=$((CHECKS + 1)); echo "ok   $*"; }

@@ -490,6 +490,35 @@ TEST(Cli, ValidateAcceptsPresetsAndListsEveryProblem) {
   EXPECT_EQ(swarmmap("validate /no/such/job.json").code, 2);
 }
 
+TEST(Cli, ValidateReadsEveryKindOfFile) {
+  const std::string src = SWARM_SOURCE_DIR;
+  struct Case {
+    std::string args;
+    int code;
+    std::string mention;
+  };
+  const std::string dir = temp_dir("validate_kinds");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/arena.json") << R"({"schema_version": 1, "name": "a", "bounds": 3})";
+  std::ofstream(dir + "/server.json") << R"({"schema_version": 1, "port": 70000})";
+  for (const Case& c : std::vector<Case>{
+           {src + "/configs/arenas/env_b_corridor.json --as arena", 0, "valid (arena"},
+           {src + "/configs/genomes/report.json --as genome", 0, "valid (genome, 43 genes"},
+           {src + "/configs/suites/heldout.json --as suite", 0, "valid (suite"},
+           {src + "/configs/server.json --as server-config", 0, "valid (server config"},
+           {src + "/configs/jobs/quick.json --as job", 0, "valid (job, "},
+           {dir + "/arena.json --as arena", 2, "bounds"},
+           {dir + "/server.json --as server-config", 2, "port"},
+           // a job is not an arena
+           {src + "/configs/jobs/quick.json --as arena", 2, "problem"},
+           {src + "/configs/jobs/quick.json --as floor", 2, "--as"},
+       }) {
+    const CliRun r = swarmmap("validate " + c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.mention), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
 TEST(Cli, EvolveWritesEveryOutput) {
   const std::string dir = temp_dir("evolve");
   const CliRun r = swarmmap("evolve quick --generations 3 --threads 2 --out " + dir);

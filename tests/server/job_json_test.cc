@@ -400,6 +400,21 @@ TEST(GenomeJson, WeightsThatDisagreeWithTheGenesAreRefused) {
   EXPECT_TRUE(genome_from_json(doc).ok());
 }
 
+// The format is "swarmmap.genome" exactly (an empty one was let through; the schema says so too).
+TEST(GenomeJson, TheFormatIsSwarmmapGenome) {
+  GenomeFile g;
+  g.job = load_job("quick").value;
+  g.genes.assign(43, 0.25);
+  auto doc = genome_to_json(g);
+  EXPECT_EQ(doc["format"], "swarmmap.genome");
+  for (const char* other : {"", "onnx"}) {
+    doc["format"] = other;
+    EXPECT_TRUE(has_problem(genome_from_json(doc).problems, "format", "swarmmap.genome")) << other;
+  }
+  doc.erase("format");
+  EXPECT_TRUE(has_problem(genome_from_json(doc).problems, "format", "required"));
+}
+
 TEST(JobJson, AnUnknownKeySuggestsTheNearestAndABadPopulationIsOneProblem) {
   auto r = parse_job(R"({"schema_version": 1, "swarm": {"robts": 3}})");
   EXPECT_TRUE(has_problem(r.problems, "swarm.robts", "did you mean 'robots'?"))

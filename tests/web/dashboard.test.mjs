@@ -245,6 +245,26 @@ try {
   // --- a bad spec: the error next to its field ---
   await page.goto(`${server.base}/index.html`);
   await page.waitForSelector('#preset option[value="quick"]', { state: 'attached' });
+  // the editor's hints come from the job schema: the field at the caret, its object's keys
+  await page.waitForFunction(() => document.getElementById('spec').value.includes('"population"'));
+  await page.$eval('#spec', (t) => {
+    t.focus();
+    const at = t.value.indexOf('"population"') + '"population": '.length;  // in its value
+    t.setSelectionRange(at, at);
+    t.dispatchEvent(new Event('keyup'));
+  });
+  await page.waitForSelector('#spec-hints p[data-path="evolution.population"]');
+  const hint = await page.$eval('#spec-hints', (h) => h.textContent);
+  check(/Genomes per generation/.test(hint) && /evolution takes: algorithm, population, elite/.test(hint),
+    `the editor hints at the field under the caret from the job schema ("${hint.slice(0, 80)}…")`);
+  await page.$eval('#spec', (t) => {
+    t.value = t.value.replace('"evolution"', '"evolutoin"');
+    t.dispatchEvent(new Event('input'));
+  });
+  await page.waitForSelector('#spec-hints .unknown-keys');
+  check((await page.$eval('#spec-hints .unknown-keys', (p) => p.textContent)).includes('evolutoin'),
+    'and names the keys the schema does not know');
+  await page.selectOption('#preset', 'quick');
   await page.fill('#f-population', '-3');
   await page.click('#submit-button');
   await page.waitForFunction(() => document.getElementById('err-evolution.population').textContent !== '');

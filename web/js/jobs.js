@@ -1,5 +1,6 @@
 // The jobs page: the list, live from GET /v1/events (no polling), and the submit form.
 import { api, authed, el, ensureAccess, fmt, stateBadge, actionButtons, staticMode } from './api.js';
+import { hintsAt } from './spec_hints.js';
 
 const tbody = document.querySelector('#jobs tbody');
 const listError = document.getElementById('list-error');
@@ -113,6 +114,20 @@ for (const input of inputs) {
 }
 spec.addEventListener('input', fillInputs);
 
+// hints from the job schema at the caret (GET /v1/schemas/job.json; none if it cannot be read)
+let jobSchema = null;
+function showHints() {
+  const box = document.getElementById('spec-hints');
+  if (!jobSchema) { box.replaceChildren(); return; }
+  const { lines, unknown } = hintsAt(jobSchema, spec.value, spec.selectionStart);
+  const items = lines.map((l) => el('p', { 'data-path': l.path }, el('strong', {}, l.path), ': ', l.text));
+  if (unknown.length)
+    items.push(el('p', { class: 'unknown-keys' }, el('strong', {}, 'not in the job schema'), ': ',
+      unknown.join(', ')));
+  box.replaceChildren(...items);
+}
+for (const ev of ['input', 'click', 'keyup', 'focus']) spec.addEventListener(ev, showHints);
+
 presetSelect.addEventListener('change', () => {
   const p = presets.find((x) => x.name === presetSelect.value);
   if (p) { spec.value = JSON.stringify(p.document, null, 2); fillInputs(); clearErrors(); }
@@ -171,6 +186,7 @@ document.getElementById('submit').addEventListener('submit', async (ev) => {
 async function init() {
   try { await ensureAccess(); } catch (e) { listError.textContent = e.message; return; }
   follow();  // the list does not wait for the form
+  api('GET', '/v1/schemas/job.json').then((s) => { jobSchema = s; showHints(); }).catch(() => {});
   try {
     presets = (await api('GET', '/v1/presets')).presets;
     presetSelect.replaceChildren(...presets.map((p) => el('option', { value: p.name }, p.name)));

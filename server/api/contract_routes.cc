@@ -1,0 +1,37 @@
+// The machine-readable contracts: the OpenAPI document of this API and the JSON Schemas of the
+// files swarmmap reads, served as the repository's docs/ holds them (so the document's
+// relative references, schemas/job.json, resolve here as they do there).
+#include "api/server_impl.h"
+#include "config/contract_files.h"
+
+namespace swarm::api {
+
+void ApiServer::Impl::contract_routes() {
+  get("/v1/openapi.json", wrap([](const Request&, Response& res) {
+        const auto& files = config::builtin_openapi_files();
+        res.status = 200;
+        res.set_content(std::string(files.at(0).text), "application/json");
+      }));
+  get("/v1/schemas", wrap([](const Request&, Response& res) {
+        json list = json::array();
+        for (const auto& f : config::builtin_schema_files()) {
+          const json schema = json::parse(f.text);
+          list.push_back({{"name", f.name},
+                          {"url", "/v1/schemas/" + f.name + ".json"},
+                          {"title", schema.value("title", "")}});
+        }
+        send_json(res, 200, {{"schemas", list}});
+      }));
+  get("/v1/schemas/([a-z-]{1,32})\\.json", wrap([](const Request& req, Response& res) {
+        const std::string name = req.matches[1];
+        for (const auto& f : config::builtin_schema_files())
+          if (f.name == name) {
+            res.status = 200;
+            res.set_content(std::string(f.text), "application/json");
+            return;
+          }
+        throw not_found("schema " + name + ".json");
+      }));
+}
+
+}  // namespace swarm::api

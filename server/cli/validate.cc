@@ -1,0 +1,70 @@
+// `swarmmap validate FILE [--as KIND]`: checks a job, arena, genome, suite or server config
+// file as swarmmap and swarmmapd read it, listing every problem by its path.
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "config/arena_json.h"
+#include "config/genome_json.h"
+#include "config/job_json.h"
+#include "config/server_json.h"
+#include "config/suite_json.h"
+
+namespace swarm::cli {
+namespace {
+
+template <class T>
+int report(const std::string& file, const Result<T>& r, const std::string& summary) {
+  if (!r.ok()) {
+    std::cerr << file << ": " << r.problems.size() << " problem"
+              << (r.problems.size() == 1 ? "" : "s");
+    for (const auto& p : r.problems) std::cerr << "\n  " << to_string(p);
+    std::cerr << "\n";
+    return kExitUsage;
+  }
+  std::printf("%s: valid (%s)\n", file.c_str(), summary.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int validate_main(const std::vector<std::string>& argv) {
+  const std::string usage =
+      "usage: swarmmap validate FILE [--as job|arena|genome|suite|server-config]";
+  if (argv.empty() || argv[0].rfind("--", 0) == 0) throw UsageError(usage);
+  const std::string file = argv[0];
+  const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), {"as"}, {});
+  const std::string kind = args.str("as", "job");
+  if (kind == "job") {
+    auto r = config::load_job(file);
+    return report(file, r,
+                  r.ok() ? std::string("job, ") + fitness_name(r.value.fitness.kind) + ", " +
+                               std::to_string(r.value.sim.robots) + " robots, population " +
+                               std::to_string(r.value.ga.population) + ", " +
+                               std::to_string(r.value.generations) + " generations"
+                         : "");
+  }
+  if (kind == "arena") {
+    auto r = config::load_arena(file);
+    return report(
+        file, r, r.ok() ? "arena, " + std::to_string(r.value.obstacles.size()) + " obstacles" : "");
+  }
+  if (kind == "genome") {
+    auto r = config::load_genome(file);
+    return report(file, r,
+                  r.ok() ? "genome, " + std::to_string(r.value.genes.size()) + " genes" : "");
+  }
+  if (kind == "suite") {
+    auto r = config::load_suite(file);
+    return report(file, r, r.ok() ? "suite" : "");
+  }
+  if (kind == "server-config") {
+    auto r = config::load_server_config(file);
+    return report(file, r, r.ok() ? "server config" : "");
+  }
+  throw UsageError("--as: expected job, arena, genome, suite or server-config, got '" + kind + "'");
+}
+
+}  // namespace swarm::cli
