@@ -27,7 +27,7 @@ ENV DEBIAN_FRONTEND=noninteractive
 RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
       libbullet3.24 libpng16-16 libsqlite3-0 libcpp-httplib0.11 libddsc0debian libosmesa6 \
-      libpagmo8 libboost-serialization1.74.0 libtbb12 curl \
+      libpagmo8 libboost-serialization1.74.0 libtbb12 libenki2 curl \
       libopenmpi3 openmpi-bin openssh-client \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --create-home --home-dir /data swarmmap

@@ -132,6 +132,9 @@ add_library(swarm_store STATIC
   store/ledger.cc
   store/record_checksum.cc
   store/replay_run_codec.cc
+  store/jobs_table.cc
+  store/replays_table.cc
+  store/schema.cc
   store/store.cc
   store/trial_record_codec.cc
 )

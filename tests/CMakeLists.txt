@@ -66,7 +66,11 @@ add_dependencies(server_tests swarmmap)
 
 # swarmmapd: the store, the API in process, and the daemon as a process (kill and recover)
 swarm_test(service_tests
-  server/api_test.cc
+  server/api_events_test.cc
+  server/api_images_test.cc
+  server/api_jobs_test.cc
+  server/api_replays_test.cc
+  server/api_service_test.cc
   server/daemon_test.cc
   server/dds_test.cc
   server/guarded_server_test.cc

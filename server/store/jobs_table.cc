@@ -1,0 +1,326 @@
+// The jobs and generations tables: a job's record, its state, its committed generations and
+// its checkpoint.
+#include "store/store.h"
+
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "store/store_internal.h"
+
+namespace swarm::store {
+
+namespace {
+
+const std::string kJobColumns =
+    "id, seq, name, COALESCE(request_id, ''), state, spec, total_generations, created_at, "
+    "started_at, ended_at, error, generations_done, best_fitness, last_mean_fitness, "
+    "evals_per_s, run_wall_s, " +
+    intact(seal("jobs"));
+
+JobRecord read_job(const Stmt& s) {
+  if (!s.i64(16)) damaged(s.text(0));
+  JobRecord j;
+  j.id = s.text(0);
+  j.seq = s.i64(1);
+  j.name = s.text(2);
+  j.request_id = s.text(3);
+  j.state = parse_state(s.text(4)).value_or(JobState::kFailed);
+  j.spec_json = s.text(5);
+  j.total_generations = s.i32(6);
+  j.created_at = s.text(7);
+  j.started_at = s.text(8);
+  j.ended_at = s.text(9);
+  j.error = s.text(10);
+  j.generations_done = s.i32(11);
+  j.has_stats = !s.is_null(12);
+  j.best_fitness = s.real(12);
+  j.last_mean_fitness = s.real(13);
+  j.evals_per_s = s.real(14);
+  j.run_wall_s = s.real(15);
+  return j;
+}
+
+const std::string kGenerationColumns =
+    "generation, best, mean, worst, std, wall_s, evals_per_s, best_index, failed_genomes, "
+    "best_genome, metrics, job_id, " +
+    intact(seal("generations"));
+
+GenerationRecord read_generation(const Stmt& s) {
+  if (!s.i64(12)) damaged(s.text(11) + " generation " + std::to_string(s.i64(0)));
+  GenerationRecord g;
+  g.generation = s.i32(0);
+  g.best = s.real(1);
+  g.mean = s.real(2);
+  g.worst = s.real(3);
+  g.std = s.real(4);
+  g.wall_s = s.real(5);
+  g.evals_per_s = s.real(6);
+  g.best_index = s.i32(7);
+  g.failed_genomes = s.i32(8);
+  g.best_genome_json = s.text(9);
+  g.metrics_json = s.text(10);
+  return g;
+}
+
+// The checkpoint: genome count and length (uint32 each), then the genes as IEEE doubles, all
+// little-endian: bit-exact, so a resumed job continues exactly.
+std::string encode_population(const std::vector<Genome>& pop) {
+  static_assert(sizeof(double) == 8, "IEEE doubles");
+  const uint32_t n = static_cast<uint32_t>(pop.size());
+  const uint32_t len = n ? static_cast<uint32_t>(pop[0].size()) : 0;
+  std::string out(8 + static_cast<size_t>(n) * len * 8, '\0');
+  std::memcpy(&out[0], &n, 4);
+  std::memcpy(&out[4], &len, 4);
+  size_t at = 8;
+  for (const Genome& g : pop) {
+    if (g.size() != len) throw StoreError("checkpoint: genomes of different lengths");
+    std::memcpy(&out[at], g.data(), len * 8);
+    at += len * 8;
+  }
+  return out;
+}
+
+}  // namespace
+
+JobRecord Store::create_job(const std::string& name, const std::string& spec_json,
+                            const std::string& request_id, int total_generations,
+                            const std::string& now) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return tracked_write([&] {
+    JobRecord j;
+    j.seq = next_seq("job");
+    ledger_pending_.job_seq = j.seq;
+    char id[32];
+    std::snprintf(id, sizeof id, "job-%06lld", static_cast<long long>(j.seq));
+    j.id = id;
+    j.name = name;
+    j.request_id = request_id;
+    j.spec_json = spec_json;
+    j.total_generations = total_generations;
+    j.created_at = now;
+    Stmt ins(db_,
+             "INSERT INTO jobs(id, seq, name, request_id, state, spec, total_generations, "
+             "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    ins.bind(1, j.id).bind(2, j.seq).bind(3, name);
+    if (request_id.empty())
+      ins.bind_null(4);
+    else
+      ins.bind(4, request_id);
+    ins.bind(5, std::string(state_name(JobState::kQueued)))
+        .bind(6, spec_json)
+        .bind(7, total_generations)
+        .bind(8, now);
+    ins.run();
+    return j;
+  });
+}
+
+std::optional<JobRecord> Store::job(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?").c_str());
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return read_job(q);
+}
+
+std::optional<JobRecord> Store::job_by_request_id(const std::string& request_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE request_id = ?").c_str());
+  q.bind(1, request_id);
+  if (!q.step()) return std::nullopt;
+  return read_job(q);
+}
+
+std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<JobState> state,
+                                   bool newest_first) {
+  return page<JobRecord>(kJobColumns, "jobs", after_seq, limit, state, newest_first, read_job);
+}
+
+int64_t Store::count_jobs(std::optional<JobState> state) {
+  return count_in("jobs", state);
+}
+
+int64_t Store::count_unfinished_jobs() {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "SELECT count(*) FROM jobs WHERE state IN (?, ?, ?)");
+  q.bind(1, std::string(state_name(JobState::kQueued)))
+      .bind(2, std::string(state_name(JobState::kRunning)))
+      .bind(3, std::string(state_name(JobState::kPaused)));
+  q.step();
+  return q.i64(0);
+}
+
+void Store::set_job_state(const std::string& id, JobState state, const std::string& started_at,
+                          const std::string& ended_at, const std::string& error) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return tracked_write([&] {
+    // a finished job never resumes: its checkpoint (a whole population) is dropped
+    Stmt(db_,
+         is_terminal(state)
+             ? "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ?, population = "
+               "NULL, optimizer_state = NULL WHERE id = ?"
+             : "UPDATE jobs SET state = ?, started_at = ?, ended_at = ?, error = ? WHERE id = ?")
+        .bind(1, std::string(state_name(state)))
+        .bind(2, started_at)
+        .bind(3, ended_at)
+        .bind(4, error)
+        .bind(5, id)
+        .run();
+    if (is_terminal(state)) vacuum_after_ = true;
+  });
+}
+
+bool Store::delete_job(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return tracked_write([&] {
+    Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
+    Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
+    Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
+    const bool deleted = sqlite3_changes(db_) > 0;
+    // give the freed pages back to the file system (databases made before auto_vacuum was set
+    // keep them for reuse until a VACUUM)
+    vacuum_after_ = true;
+    return deleted;
+  });
+}
+
+void Store::commit_generation(const std::string& job_id, const GenerationRecord& g,
+                              const std::vector<Genome>& next_population,
+                              const std::string& trial_record, const std::string& optimizer_state) {
+  const std::string blob = encode_population(next_population);
+  std::lock_guard<std::mutex> lock(mu_);
+  return tracked_write([&] {
+    Stmt(db_,
+         "INSERT INTO generations(job_id, generation, best, mean, worst, std, wall_s, "
+         "evals_per_s, best_index, failed_genomes, best_genome, metrics, crc) "
+         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
+         "swarm_crc(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12))")
+        .bind(1, job_id)
+        .bind(2, g.generation)
+        .bind(3, g.best)
+        .bind(4, g.mean)
+        .bind(5, g.worst)
+        .bind(6, g.std)
+        .bind(7, g.wall_s)
+        .bind(8, g.evals_per_s)
+        .bind(9, g.best_index)
+        .bind(10, g.failed_genomes)
+        .bind(11, g.best_genome_json)
+        .bind(12, g.metrics_json)
+        .run();
+    Stmt up(db_,
+            // (the new values' checksums, as the seals list the columns: old values on the right)
+            "UPDATE jobs SET generations_done = ?1, population = ?2, optimizer_state = ?3, "
+            "best_fitness = max(COALESCE(best_fitness, ?4), ?5), last_mean_fitness = ?6, "
+            "evals_per_s = ?7, run_wall_s = run_wall_s + ?8, "
+            "crc = swarm_crc(id, seq, name, request_id, state, spec, total_generations, "
+            "created_at, started_at, ended_at, error, ?1, max(COALESCE(best_fitness, ?4), ?5), "
+            "?6, ?7, run_wall_s + ?8), checkpoint_crc = swarm_crc(?2, ?3) WHERE id = ?9");
+    up.bind(1, g.generation + 1)
+        .bind_blob(2, blob.data(), blob.size())
+        .bind_blob(3, optimizer_state.data(), optimizer_state.size())
+        .bind(4, g.best)
+        .bind(5, g.best)
+        .bind(6, g.mean)
+        .bind(7, g.evals_per_s)
+        .bind(8, g.wall_s)
+        .bind(9, job_id);
+    up.run();
+    if (sqlite3_changes(db_) != 1) throw StoreError("commit_generation: no job " + job_id);
+    if (!trial_record.empty())
+      Stmt(db_,
+           "INSERT INTO generation_results(job_id, generation, trial_record, crc) "
+           "VALUES (?1, ?2, ?3, swarm_crc(?1, ?2, ?3))")
+          .bind(1, job_id)
+          .bind(2, g.generation)
+          .bind_blob(3, trial_record.data(), trial_record.size())
+          .run();
+  });
+}
+
+std::optional<std::string> Store::trial_record(const std::string& job_id, int generation) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, ("SELECT trial_record, " + intact(seal("generation_results")) +
+               " FROM generation_results WHERE job_id = ? AND generation = ?")
+                  .c_str());
+  q.bind(1, job_id).bind(2, generation);
+  if (!q.step()) return std::nullopt;
+  if (!q.i64(1)) damaged(job_id + " generation " + std::to_string(generation) + " recorded trial");
+  size_t n = 0;
+  const void* p = q.blob(0, n);
+  return std::string(static_cast<const char*>(p), n);
+}
+
+std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id, int genome_length) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, ("SELECT population, " + intact(seal("jobs", "checkpoint_crc")) +
+               " FROM jobs WHERE id = ?")
+                  .c_str());
+  q.bind(1, job_id);
+  if (!q.step()) return std::nullopt;
+  if (!q.i64(1)) damaged(job_id + " checkpoint");
+  if (q.is_null(0)) return std::nullopt;
+  size_t n = 0;
+  const auto* p = static_cast<const unsigned char*>(q.blob(0, n));
+  uint32_t count = 0, len = 0;
+  if (n < 8) throw StoreError("checkpoint of " + job_id + " is truncated");
+  std::memcpy(&count, p, 4);
+  std::memcpy(&len, p + 4, 4);
+  if (static_cast<int>(len) != genome_length || n != 8 + static_cast<size_t>(count) * len * 8)
+    throw StoreError("checkpoint of " + job_id + " does not match its spec");
+  std::vector<Genome> pop(count, Genome(len));
+  for (uint32_t i = 0; i < count; ++i)
+    std::memcpy(pop[i].data(), p + 8 + static_cast<size_t>(i) * len * 8, len * 8);
+  return pop;
+}
+
+std::string Store::optimizer_state(const std::string& job_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, ("SELECT optimizer_state, " + intact(seal("jobs", "checkpoint_crc")) +
+               " FROM jobs WHERE id = ?")
+                  .c_str());
+  q.bind(1, job_id);
+  if (!q.step()) return {};
+  if (!q.i64(1)) damaged(job_id + " checkpoint");
+  if (q.is_null(0)) return {};
+  size_t n = 0;
+  const void* p = q.blob(0, n);
+  return std::string(static_cast<const char*>(p), n);
+}
+
+std::vector<GenerationRecord> Store::generations(const std::string& job_id, int from, int limit) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kGenerationColumns +
+               " FROM generations WHERE job_id = ? AND generation >= ? ORDER BY generation "
+               "LIMIT ?")
+                  .c_str());
+  q.bind(1, job_id).bind(2, from).bind(3, limit);
+  std::vector<GenerationRecord> out;
+  while (q.step()) out.push_back(read_generation(q));
+  return out;
+}
+
+std::optional<GenerationRecord> Store::generation(const std::string& job_id, int generation) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kGenerationColumns +
+               " FROM generations WHERE job_id = ? AND generation = ?")
+                  .c_str());
+  q.bind(1, job_id).bind(2, generation);
+  if (!q.step()) return std::nullopt;
+  return read_generation(q);
+}
+
+std::optional<GenerationRecord> Store::best_generation(const std::string& job_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, (std::string("SELECT ") + kGenerationColumns +
+               " FROM generations WHERE job_id = ? ORDER BY best DESC, generation LIMIT 1")
+                  .c_str());
+  q.bind(1, job_id);
+  if (!q.step()) return std::nullopt;
+  return read_generation(q);
+}
+
+}  // namespace swarm::store
