@@ -79,6 +79,7 @@ swarm_test(service_tests
   server/store_test.cc
   server/replay_run_codec_test.cc
   server/shared_cache_test.cc
+  server/stored_records_test.cc
   server/trial_record_codec_test.cc
 )
 target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB PNG::PNG)

@@ -27,8 +27,9 @@ inline constexpr const char* kId = "([A-Za-z0-9_-]{1,64})";
 inline constexpr size_t kMaxRequestIdBytes = 128;
 inline constexpr double kMaxTrajectoryRows =
     5e5;  // robots x steps x runs kept in a replay's result
-inline constexpr size_t kTrialCacheBytes = 64u << 20;   // decoded recorded trials
-inline constexpr size_t kRosMapCacheBytes = 32u << 20;  // their maps' cells (ROS convention)
+inline constexpr size_t kTrialCacheBytes = 64u << 20;       // decoded recorded trials
+inline constexpr size_t kRosMapCacheBytes = 32u << 20;      // their maps' cells (ROS convention)
+inline constexpr size_t kExperimentCacheBytes = 16u << 20;  // jobs' experiments, from their specs
 
 // JSON text of an answer: bytes from the request that are not UTF-8 (a path, a header value
 // echoed in an error, one cut at a length limit) become U+FFFD instead of an exception, which

@@ -48,10 +48,11 @@ void ApiServer::Impl::image_routes() {
         const std::string key = "jobmap/" + j.id + "/" + std::to_string(g.generation) + "/" +
                                 std::to_string(o.long_side_px) + "/" + (o.overlay ? "1" : "0");
         const std::shared_ptr<const TrialRecord> t = recorded_trial(j.id, g);
-        const config::GenomeFile file = stored_genome(g);
-        // the arena this trial ran in (a job may train on many)
-        const ArenaSpec arena = trial_arena_spec(file.job, t->generation, t->trial);
-        const double radius_m = file.job.sim.epuck.body_radius_m;
+        // the arena this trial ran in (a job may train on many), from the job's experiment as
+        // read once (no JSON is parsed here)
+        const std::shared_ptr<const Experiment> e = job_experiment(j);
+        const ArenaSpec arena = trial_arena_spec(*e, t->generation, t->trial);
+        const double radius_m = e->sim.epuck.body_radius_m;
         send_png(req, res, key, req.has_param("generation"),
                  [t, arena, radius_m, o](render::GlRenderer& gl) {
                    return gl.map(render::recorded_trial_scene(*t, arena, radius_m), o);

@@ -27,7 +27,7 @@ void ApiServer::Impl::jobs_routes() {
          const std::string spec = config::job_to_json(job.value).dump();
          store::JobRecord rec;
          bool created = false;
-         const auto r = jobs.submit(job.value, spec, request_id, rec, created);
+         const auto r = jobs.submit(job.value, request_id, rec, created);
          if (r == jobs::ActionResult::kQueueFull)
            throw ApiError{429,
                           "too many jobs that have not ended (queued, running or paused; "
@@ -125,18 +125,19 @@ void ApiServer::Impl::job_result_routes() {
           out["next_page_token"] = make_token("generations", page[size].generation, j.id);
         send_json(res, 200, out);
       }));
-  auto send_genome = [](Response& res, const std::string& id, const store::GenerationRecord& g,
-                        const std::string& label) {
+  // (the genome file is made here, from the generation's genes and the job's experiment)
+  auto send_genome = [this](Response& res, const store::JobRecord& j,
+                            const store::GenerationRecord& g, const std::string& label) {
     res.set_header("Content-Disposition",
-                   "attachment; filename=\"" + id + "-" + label + "-genome.json\"");
+                   "attachment; filename=\"" + j.id + "-" + label + "-genome.json\"");
     res.status = 200;
-    res.set_content(g.best_genome_json, kJson);
+    res.set_content(config::genome_to_json(stored_genome(j, g)).dump(), kJson);
   };
   get(job + "/genomes/best", wrap([this, send_genome](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
         auto g = store.best_generation(j.id);
         if (!g) throw not_found("job " + j.id + " has no generation yet; its best genome");
-        send_genome(res, j.id, *g, "best");
+        send_genome(res, j, *g, "best");
       }));
   get(job + "/genomes/([^/]{1,32})", wrap([this, send_genome](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
@@ -148,7 +149,7 @@ void ApiServer::Impl::job_result_routes() {
         auto rec =
             g < j.generations_done ? store.generation(j.id, static_cast<int>(g)) : std::nullopt;
         if (!rec) throw not_found("generation " + text + " of job " + j.id);
-        send_genome(res, j.id, *rec, "gen" + text);
+        send_genome(res, j, *rec, "gen" + text);
       }));
   get(job + "/map", wrap([this](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);

@@ -28,11 +28,9 @@ void ApiServer::Impl::replay_routes() {
                                                  " of job " + j.id + " not found"
                                            : "job " + j.id + " has no generation yet",
                               {{"job", "has no such generation"}}};
-             q.genome = stored_genome(*g);
+             q.genome = stored_genome(j, *g);
            } else {
-             auto e = config::parse_job(j.spec_json, false);
-             if (!e.ok()) throw std::runtime_error("stored spec does not parse");
-             q.base = e.value;
+             q.base = *job_experiment(j);
            }
            q.job_id.clear();
            q.generation.reset();

@@ -19,6 +19,7 @@
 #include "api/shared_cache.h"
 #include "api/static_files.h"
 #include "config/genome_json.h"
+#include "config/job_json.h"
 #include "store/replay_run_codec.h"
 #include "store/trial_record_codec.h"
 
@@ -42,6 +43,13 @@ struct ApiServer::Impl {
   SharedCache<TrialRecord> trials{kTrialCacheBytes, footprint};
   SharedCache<std::vector<int8_t>> ros_maps{kRosMapCacheBytes,
                                             [](const std::vector<int8_t>& v) { return v.size(); }};
+  // each job's experiment, read once from its stored spec (config::read_stored_job)
+  SharedCache<Experiment> experiments{kExperimentCacheBytes, [](const Experiment& e) {
+                                        size_t n = sizeof e;
+                                        for (const ArenaSpec& a : e.training.fixed)
+                                          n += sizeof a + a.obstacles.size() * sizeof(ObstacleSpec);
+                                        return n + e.initial_genes.size() * sizeof(double);
+                                      }};
   StaticFiles web;
   bool loopback_only = true;  // set by routes() from the bind address
   AuthPolicy auth;            // set by routes() from cfg.auth
@@ -114,13 +122,26 @@ struct ApiServer::Impl {
     }
     return out;
   }
-  // a committed generation's best genome file (written by the job manager, so it parses)
-  config::GenomeFile stored_genome(const store::GenerationRecord& g) {
-    auto genome = config::genome_from_json(json::parse(g.best_genome_json), false);
-    if (!genome.ok())
-      throw std::runtime_error("stored genome of generation " + std::to_string(g.generation) +
-                               " does not parse");
-    return genome.value;
+  // A job's experiment, from its stored spec, read once per job (jobs' specs never change).
+  std::shared_ptr<const Experiment> job_experiment(const store::JobRecord& j) {
+    return experiments.get(j.id, [&] {
+      auto e = config::read_stored_job(j.spec_json);
+      if (!e.ok())
+        throw std::runtime_error("the stored spec of " + j.id +
+                                 " cannot be read: " + to_string(e.problems.front()));
+      return std::make_shared<const Experiment>(std::move(e.value));
+    });
+  }
+  // A committed generation's best genome as a genome file: its genes with the job's experiment
+  // (the file is made here, at export; the store keeps the genes alone).
+  config::GenomeFile stored_genome(const store::JobRecord& j, const store::GenerationRecord& g) {
+    config::GenomeFile file;
+    file.job = *job_experiment(j);
+    file.genes = g.best_genes;
+    file.fitness = g.best;
+    file.generation = g.generation;
+    file.index = g.best_index;
+    return file;
   }
   // generation query parameter (default: the latest done), checked against what is done
   // What a list request asks for (GET /v1/jobs, /v1/replays): `filter`, `order_by`, the page

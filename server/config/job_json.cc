@@ -1,8 +1,10 @@
 #include "config/job_json.h"
 
 #include <algorithm>
+#include <atomic>
 #include <climits>
 #include <fstream>
+#include <iterator>
 #include <utility>
 
 #include "config/genome_json.h"
@@ -194,7 +196,7 @@ json arena_set_to_json(const ArenaSet& set) {
   return list;
 }
 
-Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
+Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool check_ranges) {
   Result<Experiment> res;
   Experiment& e = res.value;
   Problems& pr = res.problems;
@@ -416,7 +418,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
 
   // the engine's own checks, with paths as the job file spells them (fields that failed to read
   // keep their defaults, so this adds no duplicates)
-  if (arena_ok) {
+  if (arena_ok && check_ranges) {
     for (Problem p : validate(e)) {
       if (p.path.compare(0, 6, "arena.") == 0 && r.has("arena") && r.at("arena").is_string())
         p.path = "arena";
@@ -431,6 +433,42 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files) {
       pr.push_back({"evaluation", "population x trials x steps x robots must be at most 2e9"});
   }
   return res;
+}
+
+namespace {
+std::atomic<uint64_t> g_stored_job_reads{0};
+
+// The upgrades of stored specs: kStoredUpgrades[v - 1] turns a spec of schema version v into
+// one of version v + 1; the last entry, the current version's, is none. Version 1 is the only
+// one so far: a change of the job format adds its upgrade here, and the stored specs of older
+// versions keep reading.
+using Upgrade = void (*)(json&);
+constexpr Upgrade kStoredUpgrades[] = {nullptr};
+static_assert(std::size(kStoredUpgrades) == kJobSchemaVersion, "one upgrade per older version");
+}  // namespace
+
+Result<Experiment> read_stored_job(std::string_view spec_json) {
+  ++g_stored_job_reads;
+  Result<Experiment> res;
+  json j;
+  if (!parse_document(spec_json, j, res.problems)) return res;
+  const int64_t version =
+      j.is_object() && j.contains("schema_version") && j["schema_version"].is_number_integer()
+          ? j["schema_version"].get<int64_t>()
+          : 0;
+  if (version < 1 || version > kJobSchemaVersion) {
+    res.problems.push_back({"schema_version", "a stored spec of version " +
+                                                  std::to_string(version) +
+                                                  "; this swarmmap reads versions 1 to " +
+                                                  std::to_string(kJobSchemaVersion)});
+    return res;
+  }
+  for (int64_t v = version; v < kJobSchemaVersion; ++v) kStoredUpgrades[v - 1](j);
+  return job_from_json(j, false, false);
+}
+
+uint64_t stored_job_reads() {
+  return g_stored_job_reads.load();
 }
 
 Result<Experiment> parse_job(std::string_view text, bool allow_arena_files) {

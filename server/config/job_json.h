@@ -19,7 +19,19 @@ constexpr double kMaxRobotStepsPerGeneration = 2e9;
 // Parses and validates a job document. With allow_arena_files false (documents from the
 // network), "arena" must be a built-in name or an inline arena, never a path to read.
 Result<Experiment> parse_job(std::string_view text, bool allow_arena_files = true);
-Result<Experiment> job_from_json(const nlohmann::json& j, bool allow_arena_files = true);
+// check_ranges false: the structure and types only, without the engine's range checks (for
+// specs the store holds, which were valid when submitted: read_stored_job).
+Result<Experiment> job_from_json(const nlohmann::json& j, bool allow_arena_files = true,
+                                 bool check_ranges = true);
+
+// A job spec as the store holds it (job_to_json of a spec valid when it was submitted), read
+// through the upgrades of its schema version and never through the range checks, which a
+// later swarmmap may tighten: a job stays readable, and its generations served, whatever the
+// validator says of new submissions. Refuses a spec of a newer schema version, or one whose
+// structure is damaged.
+Result<Experiment> read_stored_job(std::string_view spec_json);
+// How many stored specs this process has read (a test's evidence that pictures read none).
+uint64_t stored_job_reads();
 // The fully resolved document: every field, the arena inline (round-trips through parse_job).
 nlohmann::json job_to_json(const Experiment& e);
 

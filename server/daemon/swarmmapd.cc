@@ -234,9 +234,8 @@ int run(const std::vector<std::string>& argv) {
   if (preset) {
     store::JobRecord rec;
     bool created = false;
-    const std::string spec = config::job_to_json(*preset).dump();
     // idempotent: a restart does not submit the preset again
-    manager.submit(*preset, spec, "submit-" + args.required("submit"), rec, created);
+    manager.submit(*preset, "submit-" + args.required("submit"), rec, created);
     std::printf("swarmmapd: %s job %s (%s)\n", created ? "submitted" : "already have",
                 rec.id.c_str(), rec.name.c_str());
   }

@@ -91,8 +91,9 @@ void JobManager::tell_state(const std::string& id) {
     for (JobListener* l : listeners_) l->on_job_state(*j);
 }
 
-ActionResult JobManager::submit(const Experiment& e, const std::string& spec_json,
-                                const std::string& request_id, JobRecord& out, bool& created) {
+ActionResult JobManager::submit(const Experiment& e, const std::string& request_id, JobRecord& out,
+                                bool& created) {
+  const std::string spec_json = config::job_to_json(e).dump();
   created = false;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -248,13 +249,7 @@ class JobManager::CommitSink final : public GenerationSink {
         r->wall_s > 0 ? static_cast<double>(e.ga.population) * e.trials / r->wall_s : 0.0;
     g.best_index = s.best_index;
     g.failed_genomes = s.failed_genomes;
-    config::GenomeFile best;
-    best.job = e;
-    best.genes = s.best_genome;
-    best.fitness = s.best;
-    best.generation = s.generation;
-    best.index = s.best_index;
-    g.best_genome_json = config::genome_to_json(best).dump();
+    g.best_genes = s.best_genome;
     nlohmann::json m = genome_metrics_json(s.best_result);
     m["generation"] = s.generation;
     m["index"] = s.best_index;
@@ -304,12 +299,12 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
     job = store_.job(id);
     // cancelled, paused or deleted while it waited
     if (!job || (job->state != JobState::kQueued && job->state != JobState::kRunning)) return;
-    auto parsed = config::parse_job(job->spec_json, false);
+    // (through the stored-spec upgrades, not the validator of new submissions)
+    auto parsed = config::read_stored_job(job->spec_json);
     if (!parsed.ok()) {
-      // a spec that validated when submitted no longer does (an engine change): say so
-      store_.set_job_state(
-          id, JobState::kFailed, job->started_at, store::now_rfc3339(),
-          "the stored spec no longer validates: " + to_string(parsed.problems.front()));
+      // a damaged spec, or one of a newer swarmmap: say so
+      store_.set_job_state(id, JobState::kFailed, job->started_at, store::now_rfc3339(),
+                           "the stored spec cannot be read: " + to_string(parsed.problems.front()));
       return;
     }
     e = parsed.value;

@@ -51,10 +51,11 @@ class JobManager {
   // stays their checkpoint and they stay RUNNING, to resume at the next start), joins threads.
   void stop();
 
-  // A new job from a validated experiment and its resolved spec document. With a request id
-  // that was already used, returns that job instead (idempotent retry; `created` false).
-  ActionResult submit(const Experiment& e, const std::string& spec_json,
-                      const std::string& request_id, store::JobRecord& out, bool& created);
+  // A new job from a validated experiment, stored once as its resolved spec document
+  // (config::job_to_json). With a request id that was already used, returns that job instead
+  // (idempotent retry; `created` false).
+  ActionResult submit(const Experiment& e, const std::string& request_id, store::JobRecord& out,
+                      bool& created);
   ActionResult act(const std::string& id, store::JobAction action, store::JobRecord& out);
   ActionResult remove(const std::string& id);
 

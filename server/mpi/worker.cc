@@ -148,9 +148,9 @@ int serve_worker(const Session& session, const WorkerOptions& options) {
       if (m->tag == kSpec) {
         auto spec = decode_spec(m->bytes);
         if (!spec) Session::abort("a malformed job spec message from rank 0");
-        auto job = config::parse_job(spec->spec_json, false);
+        auto job = config::read_stored_job(spec->spec_json);
         if (!job.ok())
-          Session::abort("the job spec from rank 0 does not validate here (" +
+          Session::abort("the job spec from rank 0 cannot be read here (" +
                          to_string(job.problems.front()) +
                          "): are the same swarmmap binaries on every node?");
         specs[spec->spec_id] = std::make_shared<const ExperimentModel>(job.value);

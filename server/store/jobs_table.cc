@@ -48,6 +48,32 @@ const std::string kGenerationColumns =
     "best_genome, metrics, job_id, " +
     intact(seal("generations"));
 
+// generations.best_genome: since schema 6 the best genome's genes, IEEE doubles little-endian
+// (a BLOB); before, the whole genome file with its job (TEXT), whose genes are read from it
+// as they are (the file was written by the job manager itself).
+std::string encode_genes(const Genome& genes) {
+  std::string out(genes.size() * 8, '\0');
+  if (!genes.empty()) std::memcpy(&out[0], genes.data(), out.size());
+  return out;
+}
+
+Genome best_genes(const Stmt& s, int c) {
+  if (s.is_blob(c)) {
+    size_t n = 0;
+    const void* p = s.blob(c, n);
+    if (n % 8 != 0) throw StoreError("a generation's genes are " + std::to_string(n) + " bytes");
+    Genome g(n / 8);
+    if (n > 0) std::memcpy(g.data(), p, n);
+    return g;
+  }
+  const nlohmann::json file = nlohmann::json::parse(s.text(c), nullptr, false);
+  if (!file.is_object() || !file.contains("genes") || !file["genes"].is_array())
+    throw StoreError("a generation's genome file (schema 5) has no genes");
+  Genome g;
+  for (const auto& v : file["genes"]) g.push_back(v.get<double>());
+  return g;
+}
+
 GenerationRecord read_generation(const Stmt& s) {
   if (!s.i64(12)) damaged(s.text(11) + " generation " + std::to_string(s.i64(0)));
   GenerationRecord g;
@@ -60,7 +86,7 @@ GenerationRecord read_generation(const Stmt& s) {
   g.evals_per_s = s.real(6);
   g.best_index = s.i32(7);
   g.failed_genomes = s.i32(8);
-  g.best_genome_json = s.text(9);
+  g.best_genes = best_genes(s, 9);
   g.metrics_json = s.text(10);
   return g;
 }
@@ -208,7 +234,7 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
         .bind(8, g.evals_per_s)
         .bind(9, g.best_index)
         .bind(10, g.failed_genomes)
-        .bind(11, g.best_genome_json)
+        .bind_blob(11, encode_genes(g.best_genes))
         .bind(12, g.metrics_json)
         .run();
     Stmt up(db_,

@@ -22,7 +22,9 @@ namespace swarm::store {
 namespace {
 
 constexpr int kApplicationId = 0x53574d50;  // "SWMP"
-constexpr int kSchemaVersion = 5;
+// 6: generations.best_genome holds the genes (a BLOB) instead of the genome file; rows of
+// version 5 keep their text, which reads as before (jobs_table.cc)
+constexpr int kSchemaVersion = 6;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -333,6 +335,11 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       exec(s->db_, "PRAGMA user_version=5");
       t.commit();
       version = 5;
+    }
+    if (version == 5) {
+      // 6: new generation rows store their genes alone (the old rows stay as they are)
+      exec(s->db_, "PRAGMA user_version=6");
+      version = 6;
     }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +

@@ -66,6 +66,7 @@ class Stmt {
   int i32(int c) const { return static_cast<int>(sqlite3_column_int64(s_, c)); }
   double real(int c) const { return sqlite3_column_double(s_, c); }
   bool is_null(int c) const { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
+  bool is_blob(int c) const { return sqlite3_column_type(s_, c) == SQLITE_BLOB; }
   std::string blob(int c) const {
     size_t n = 0;
     const void* p = blob(c, n);

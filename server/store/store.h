@@ -44,7 +44,8 @@ struct GenerationRecord {
   double wall_s = 0.0, evals_per_s = 0.0;
   int best_index = 0;
   int failed_genomes = 0;
-  std::string best_genome_json;  // the self-describing genome file
+  // the best genome's genes; the genome file (with the job) is made only when exported
+  Genome best_genes;
   std::string metrics_json;      // the best genome's metrics
 };
 

@@ -36,7 +36,7 @@ void BM_CommitGeneration(benchmark::State& state) {
     const auto job = store->create_job("bench", "{}", "", 1000000, "t");
     std::vector<swarm::Genome> pop(population, swarm::Genome(43, 0.123456789));
     swarm::store::GenerationRecord g;
-    g.best_genome_json = std::string(5000, 'g');  // a report genome file is about 5 KB
+    g.best_genes.assign(43, 0.123456789);  // a report genome's genes
     g.metrics_json = std::string(1500, 'm');
     const std::string record =
         state.range(1) ? swarm::store::encode_trial_record(report_record()) : "";

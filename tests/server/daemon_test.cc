@@ -382,7 +382,8 @@ TEST(Daemon, DamagedRecordsAnswerDataLossAndAreNamedAtStart) {
     d.signal(SIGTERM);
     ASSERT_EQ(d.exit_code(60), 0) << d.log();
   }
-  // every copy of the name: in the job's row, its spec and each generation's genome file
+  // every copy of the name: in the job's row and its spec (since schema 6 a generation row
+  // holds its genes, not a genome file with a copy of the job)
   {
     std::fstream f(data / "swarmmap.db", std::ios::in | std::ios::out | std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -393,14 +394,15 @@ TEST(Daemon, DamagedRecordsAnswerDataLossAndAreNamedAtStart) {
       f.put(static_cast<char>(0xff));  // not UTF-8 either
       ++flipped;
     }
-    ASSERT_GE(flipped, 5);
+    ASSERT_EQ(flipped, 2);
   }
   {
     ChildProcess check({binary("swarmmapd"), "--check", "--data-dir", data.string()},
                        temp_path("damage_check"));
     EXPECT_EQ(check.exit_code(60), 1) << check.log();
     EXPECT_NE(check.log().find("record_damaged"), std::string::npos) << check.log();
-    EXPECT_NE(check.log().find(bad_id + " generation 0"), std::string::npos) << check.log();
+    EXPECT_NE(check.log().find(bad_id), std::string::npos) << check.log();
+    EXPECT_EQ(check.log().find(ok_id), std::string::npos) << check.log();
   }
   Daemon d(data, temp_path("damage_log2"));
   const int port = d.wait_for_port();

@@ -434,3 +434,37 @@ TEST(JobJson, AnUnknownKeySuggestsTheNearestAndABadPopulationIsOneProblem) {
 
 }  // namespace
 }  // namespace swarm::config
+
+namespace swarm::config {
+namespace {
+
+using nlohmann::json;
+using swarm::testing::all_problems;
+using swarm::testing::has_problem;
+
+// A stored spec is read through its version's upgrades, never through the validator of new
+// submissions: one that a tightened validator would refuse still reads; damage does not.
+TEST(StoredJob, RangesTheValidatorRefusesStillReadButDamageAndNewerVersionsDoNot) {
+  json spec = job_to_json(load_job("quick").value);
+  ASSERT_TRUE(read_stored_job(spec.dump()).ok());
+  spec["evolution"]["population"] = 1;  // (the validator wants at least 2)
+  EXPECT_TRUE(has_problem(parse_job(spec.dump(), false).problems, "evolution.population", "["));
+  const auto stored = read_stored_job(spec.dump());
+  ASSERT_TRUE(stored.ok()) << all_problems(stored.problems);
+  EXPECT_EQ(stored.value.ga.population, 1);
+  json newer = spec;
+  newer["schema_version"] = kJobSchemaVersion + 1;
+  EXPECT_TRUE(has_problem(read_stored_job(newer.dump()).problems, "schema_version",
+                          "this swarmmap reads versions 1 to"));
+  json damaged = spec;
+  damaged["evolution"]["populaton"] = 3;
+  EXPECT_TRUE(
+      has_problem(read_stored_job(damaged.dump()).problems, "evolution.populaton", "unknown key"));
+  EXPECT_FALSE(read_stored_job("{\"schema_version\": 1, \"arena\": ").ok());
+  const uint64_t before = stored_job_reads();
+  read_stored_job(spec.dump());
+  EXPECT_EQ(stored_job_reads(), before + 1);
+}
+
+}  // namespace
+}  // namespace swarm::config

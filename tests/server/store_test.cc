@@ -57,7 +57,7 @@ GenerationRecord generation(int g, double best) {
   r.wall_s = 0.5;
   r.evals_per_s = 1000;
   r.best_index = g;
-  r.best_genome_json = "{\"g\":" + std::to_string(g) + "}";
+  r.best_genes = {static_cast<double>(g), 0.5};
   r.metrics_json = "{}";
   return r;
 }
@@ -116,7 +116,7 @@ TEST(Store, JobsPersistAcrossReopenWithBitExactCheckpoint) {
   auto gens = s->generations(a->id, 1, 10);
   ASSERT_EQ(gens.size(), 1u);
   EXPECT_EQ(gens[0].best, 0.125);
-  EXPECT_EQ(gens[0].best_genome_json, "{\"g\":1}");
+  EXPECT_EQ(gens[0].best_genes, (Genome{1.0, 0.5}));
   EXPECT_EQ(s->job_by_request_id("req-1")->id, "job-000002");
   EXPECT_FALSE(s->job_by_request_id("req-2"));
   // a generation is committed once: a second commit of it fails and changes nothing
@@ -438,7 +438,9 @@ TEST(Store, ADamagedRecordIsNeverReadAsData) {
     id = s->create_job("a", "{\"spec\":\"SPEC-MARKER-1\"}", "", 3, "t0").id;
     ok_id = s->create_job("b", "{}", "", 3, "t0").id;
     GenerationRecord g = generation(0, 1.0);
-    g.best_genome_json = "{\"genes\":\"GENOME-MARKER-1\"}";
+    // (16 bytes of genes that spell the marker)
+    g.best_genes.assign(2, 0.0);
+    std::memcpy(g.best_genes.data(), "GENOME-MARKER-1", 16);
     s->commit_generation(id, g, {{0.5}}, "TRIAL-MARKER-1");
     s->commit_generation(id, generation(1, 0.5), {{0.25}});
     const std::string replay = s->create_replay("{\"r\":\"REPLAY-MARKER-1\"}", "t0").id;
@@ -499,7 +501,7 @@ TEST(Store, AVersion4DatabaseIsSealedAsItStands) {
   as_version_4_then(dir, "");
   auto s = Store::open(dir);
   EXPECT_TRUE(s->check().empty());
-  EXPECT_EQ(s->generation(id, 0)->best_genome_json, "{\"g\":0}");
+  EXPECT_EQ(s->generation(id, 0)->best_genes, (Genome{0.0, 0.5}));
   EXPECT_EQ(*s->trial_record(id, 0), "rec");
   // and later writes are sealed too
   s->set_job_state(id, JobState::kSucceeded, "t1", "t2", "");
