@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 namespace {
@@ -140,13 +142,14 @@ int ArenaSet::size() const {
 }
 
 ArenaSpec ArenaSet::at(int k) const {
+  SWARM_ASSERT(k >= 0 && k < size(), "an arena index outside the set");
   if (k < static_cast<int>(fixed.size())) return fixed[k];
   k -= static_cast<int>(fixed.size());
   for (const RoomsParams& g : generated) {
     if (k < g.count) return generate_rooms(g, k);
     k -= g.count;
   }
-  return {};
+  throw AssertionFailure("ArenaSet::at: unreachable");  // (size() counts what the loops see)
 }
 
 Problems validate(const ArenaSet& set) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "swarm/assert.h"
 #include "swarm/bullet_world.h"
 #include "swarm/differential_drive.h"
 #include "swarm/placement.h"
@@ -23,33 +24,43 @@ bool escaped(const Pose2& p, const ArenaSpec& a) {
 }  // namespace
 
 void Simulation::step() {
+  tick(nullptr, nullptr);
+}
+
+void Simulation::step_with(const FrameEdit& inputs, const ExternalPhysics& physics) {
+  SWARM_ASSERT(static_cast<bool>(physics), "step_with needs a physics");
+  tick(&inputs, &physics);
+}
+
+// The tick order, written once for step() and step_with().
+void Simulation::tick(const FrameEdit* inputs, const ExternalPhysics* physics) {
   // sense: IR rays and R&B from the current poses
   sense();
+  // (step_with: the frames as another source gives them)
+  if (inputs && *inputs) (*inputs)(frames_);
   // control: each controller sees only its own frame
   for (int i = 0; i < spec_.robots; ++i) commands_[i] = controllers_[i]->act(frames_[i]);
   // actuate: reject non-finite commands, motor noise, motor limits
   actuate();
-  // physics: arcs in substeps, contacts detected by Bullet and projected out
-  move();
+  // physics: arcs in substeps, contacts detected by Bullet and projected out; or another engine's
+  if (physics)
+    move_with(*physics);
+  else
+    move();
   ++step_;
   // observers: trajectory now; mapping and fitness later
   for (StepObserver* o : observers_) o->on_step(*this);
 }
 
-void Simulation::step_with(const FrameEdit& inputs, const ExternalPhysics& physics) {
-  sense();
-  if (inputs) inputs(frames_);
-  for (int i = 0; i < spec_.robots; ++i) commands_[i] = controllers_[i]->act(frames_[i]);
-  actuate();
+void Simulation::move_with(const ExternalPhysics& physics) {
   const std::vector<Pose2> after = physics(commands_);
-  for (int i = 0; i < spec_.robots && i < static_cast<int>(after.size()); ++i) {
+  SWARM_ASSERT(after.size() == poses_.size(), "an external physics must give one pose per robot");
+  for (int i = 0; i < spec_.robots; ++i) {
     stats_[i].distance_m += length(after[i].position() - poses_[i].position());
     poses_[i] = after[i];
     headings_[i] = {std::cos(after[i].yaw_rad), std::sin(after[i].yaw_rad)};
     if (escaped(poses_[i], spec_.arena)) ++health_.escaped_robots;
   }
-  ++step_;
-  for (StepObserver* o : observers_) o->on_step(*this);
 }
 
 void Simulation::run(int64_t steps) {

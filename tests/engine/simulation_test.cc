@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "swarm/assert.h"
+#include "swarm/evaluation.h"
 #include "test_util.h"
 
 namespace swarm {
@@ -192,6 +194,34 @@ TEST(Simulation, StepWithAnotherPhysicsKeepsTheRestOfTheTick) {
     return next;
   });
   EXPECT_EQ(sim.health().escaped_robots, 1);
+}
+
+// A caller's mistake at an entry point stops with SWARM_ASSERT's message; it was clipped or
+// answered with an empty value before.
+TEST(Simulation, AnotherPhysicsThatLosesARobotAndABadArenaIndexAreRefused) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.3, 0.0, 0.0}});
+  auto created = Simulation::create(spec, constant_controllers({1.0, 1.0}));
+  ASSERT_TRUE(created.ok());
+  Simulation& sim = *created.value;
+  try {
+    sim.step_with(nullptr, [&](const std::vector<WheelCommand>&) {
+      return std::vector<Pose2>{sim.poses()[0]};
+    });
+    ADD_FAILURE() << "one pose for two robots was taken";
+  } catch (const AssertionFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("one pose per robot"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("simulation.cc"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sim.step_with(nullptr, Simulation::ExternalPhysics()), AssertionFailure);
+  ArenaSet set;
+  set.fixed = {open_room()};
+  set.generated.push_back(RoomsParams{});
+  set.generated.back().count = 2;
+  ASSERT_EQ(set.size(), 3);
+  EXPECT_EQ(set.at(0).name, open_room().name);
+  EXPECT_EQ(set.at(2).name, "rooms-1-1");
+  EXPECT_THROW(set.at(3), AssertionFailure);
+  EXPECT_THROW(set.at(-1), AssertionFailure);
 }
 
 TEST(Simulation, ObserversRunAfterPhysicsOncePerStep) {

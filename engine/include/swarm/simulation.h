@@ -149,6 +149,9 @@ class Simulation {
  private:
   Simulation(const SimulationSpec& spec);
   void actuate();
+  // the tick order of step() and step_with(): null inputs and physics for step()
+  void tick(const FrameEdit* inputs, const ExternalPhysics* physics);
+  void move_with(const ExternalPhysics& physics);
   void move();
   double stall_jammed_robots();
 
