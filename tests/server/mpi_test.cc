@@ -1,6 +1,6 @@
 // Tests for server/mpi and --evaluator mpi: the message format (no MPI needed), and the
-// binaries under `mpirun --oversubscribe -np 3 --mca btl tcp,self` (skipped, saying so, only
-// where mpirun is absent): the CLI's generations and best genome equal the thread pool's for
+// binaries under `mpirun --oversubscribe -np 3 --mca btl tcp,self` on loopback (skipped, saying so,
+// only where mpirun is absent): the CLI's generations and best genome equal the thread pool's for
 // any worker count and batch size; swarmmapd under mpirun serves the API and finishes a job
 // with the thread pool's history; a cancel mid-generation frees the workers at once; SIGKILL of
 // the whole run, or of one worker, and a restart resume with the uninterrupted history.
@@ -151,13 +151,15 @@ TEST(MpiWire, TruncatedExtendedOrOutOfBoundsMessagesAreRefused) {
 
 // ---- under mpirun ----
 
-// "mpirun --oversubscribe -np N --mca btl tcp,self" (with --allow-run-as-root as root), or ""
-// when mpirun is absent.
+// "mpirun --oversubscribe -np N --mca btl tcp,self" on loopback only (with --allow-run-as-root
+// as root), or "" when mpirun is absent. (Loopback: a run on every interface hung when Docker
+// took down a bridge network during it, its ranks never answering a batch.)
 std::string mpirun(int ranks) {
   const auto found = run_command("command -v mpirun");
   if (found.code != 0 || found.output.empty()) return "";
   std::string path = found.output.substr(0, found.output.find('\n'));
-  return path + " --oversubscribe -np " + std::to_string(ranks) + " --mca btl tcp,self" +
+  return path + " --oversubscribe -np " + std::to_string(ranks) +
+         " --mca btl tcp,self --mca btl_tcp_if_include lo --mca oob_tcp_if_include lo" +
          (getuid() == 0 ? " --allow-run-as-root" : "");
 }
 
