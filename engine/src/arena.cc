@@ -26,8 +26,10 @@ void check_range(Problems& out, const std::string& path, double lo_m, double hi_
 
 Problems validate(const ArenaSpec& a) {
   Problems out;
-  check_range(out, "bounds_m.x", a.x_min_m, a.x_max_m);
-  check_range(out, "bounds_m.y", a.y_min_m, a.y_max_m);
+  // (problems name the engine's fields: [x_min_m, x_max_m] is "x_min_m"; the config layer
+  // maps them to the file's names)
+  check_range(out, "x_min_m", a.x_min_m, a.x_max_m);
+  check_range(out, "y_min_m", a.y_min_m, a.y_max_m);
   if (!finite(a.wall_thickness_m) || a.wall_thickness_m < kMinObstacleSide_m ||
       a.wall_thickness_m > 1.0)
     out.push_back({"wall_thickness_m", "must be in [0.005, 1]"});
@@ -50,7 +52,7 @@ Problems validate(const ArenaSpec& a) {
       }
     }
     if (!finite(o.rotation_rad)) {
-      out.push_back({p + ".rotation_deg", "must be finite"});
+      out.push_back({p + ".rotation_rad", "must be finite"});
       ok = false;
     }
     if (ok && bounds_ok) {
@@ -61,8 +63,8 @@ Problems validate(const ArenaSpec& a) {
     }
   }
   const SpawnRegion& s = a.spawn;
-  check_range(out, "spawn.x_m", s.x_min_m, s.x_max_m);
-  check_range(out, "spawn.y_m", s.y_min_m, s.y_max_m);
+  check_range(out, "spawn.x_min_m", s.x_min_m, s.x_max_m);
+  check_range(out, "spawn.y_min_m", s.y_min_m, s.y_max_m);
   if (bounds_ok && finite(s.x_min_m) && finite(s.x_max_m) && finite(s.y_min_m) &&
       finite(s.y_max_m) &&
       (s.x_min_m < a.x_min_m || s.x_max_m > a.x_max_m || s.y_min_m < a.y_min_m ||
@@ -70,7 +72,8 @@ Problems validate(const ArenaSpec& a) {
     out.push_back({"spawn", "must lie inside the arena bounds"});
   if (!finite(s.yaw_min_rad) || !finite(s.yaw_max_rad) || s.yaw_min_rad > s.yaw_max_rad ||
       s.yaw_max_rad - s.yaw_min_rad > 2.0 * kPi + 1e-9)
-    out.push_back({"spawn.yaw_deg", "must be [min, max] with min <= max and a span <= 360"});
+    out.push_back(
+        {"spawn.yaw_min_rad", "must be [min, max] with min <= max and a span <= 360 deg"});
   return out;
 }
 

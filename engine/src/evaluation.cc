@@ -25,36 +25,37 @@ void add_prefixed(Problems& out, Problems in, const std::string& prefix) {
 }  // namespace
 
 Problems validate(const Experiment& e) {
-  Problems out = validate(e.sim);
-  add_prefixed(out, validate(e.network), "controller");
+  // (problems name the Experiment's fields; the config layer maps them to the job file's)
+  Problems out;
+  add_prefixed(out, validate(e.sim), "sim");
+  add_prefixed(out, validate(e.network), "network");
   if (e.network.rab_inputs && !e.sim.rab.enabled)
-    out.push_back({"controller.rab_inputs", "needs R&B (sensors.rab.enabled)"});
+    out.push_back({"network.rab_inputs", "needs R&B to be enabled"});
   // the elite and the rates are the GA's: other optimisers use only the population size
   Problems ga = validate(e.ga);
   if (e.optimizer.algorithm != Algorithm::kGa)
     ga.erase(std::remove_if(ga.begin(), ga.end(),
                             [](const Problem& p) { return p.path != "population"; }),
              ga.end());
-  add_prefixed(out, ga, "evolution");
-  add_prefixed(out, validate(e.optimizer, e.ga), "evolution");
+  add_prefixed(out, ga, "ga");
+  add_prefixed(out, validate(e.optimizer, e.ga), "optimizer");
   if (!e.initial_genes.empty()) {
     if (static_cast<int>(e.initial_genes.size()) != weight_count(e.network))
-      out.push_back({"evolution.initial_genome", "has " + std::to_string(e.initial_genes.size()) +
-                                                     " genes, the network " +
-                                                     std::to_string(weight_count(e.network))});
+      out.push_back({"initial_genes", "has " + std::to_string(e.initial_genes.size()) +
+                                          " genes, the network " +
+                                          std::to_string(weight_count(e.network))});
     for (double g : e.initial_genes)
       if (!(g >= 0.0 && g <= 1.0)) {
-        out.push_back({"evolution.initial_genome", "genes must be in [0, 1]"});
+        out.push_back({"initial_genes", "genes must be in [0, 1]"});
         break;
       }
   }
   if (e.generations < 1 || e.generations > kMaxGenerations)
-    out.push_back(
-        {"evolution.generations", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});
+    out.push_back({"generations", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});
   if (e.trials < 1 || e.trials > kMaxTrials)
-    out.push_back({"evaluation.trials", "must be in [1, " + std::to_string(kMaxTrials) + "]"});
+    out.push_back({"trials", "must be in [1, " + std::to_string(kMaxTrials) + "]"});
   if (e.steps < 1 || e.steps > kMaxSteps)
-    out.push_back({"evaluation.steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
+    out.push_back({"steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
   add_prefixed(out, validate(e.fitness, e.sim), "fitness");
   add_prefixed(out, validate(e.randomisation), "randomisation");
   if (validate(e.sim.arena).empty()) add_prefixed(out, validate(e.mapping, e.sim.arena), "mapping");
@@ -63,16 +64,17 @@ Problems validate(const Experiment& e) {
   Problems set = validate(e.training);
   out.insert(out.end(), set.begin(), set.end());
   if (static_cast<int>(e.robot_counts.size()) > kMaxRobotCounts)
-    out.push_back({"robots", "at most " + std::to_string(kMaxRobotCounts) + " swarm sizes"});
+    out.push_back({"robot_counts", "at most " + std::to_string(kMaxRobotCounts) + " swarm sizes"});
   for (size_t k = 0; k < e.robot_counts.size(); ++k)
     if (e.robot_counts[k] < 1 || e.robot_counts[k] > e.sim.robots)
-      out.push_back({"robots", "swarm size " + std::to_string(k) + " must be in [1, " +
-                                   std::to_string(e.sim.robots) + "] (the largest is sim.robots)"});
+      out.push_back({"robot_counts", "swarm size " + std::to_string(k) + " must be in [1, " +
+                                         std::to_string(e.sim.robots) + "] (the largest size)"});
   if (!out.empty()) return out;
   for (int k = 1; k < e.training.size(); ++k) {
     SimulationSpec sim = e.sim;
     sim.arena = e.training.at(k);
-    Problems more = validate(sim);
+    Problems more;
+    add_prefixed(more, validate(sim), "sim");
     if (validate(sim.arena).empty()) add_prefixed(more, validate(e.mapping, sim.arena), "mapping");
     for (Problem& p : more) {
       p.message = "arena " + std::to_string(k) + " (" + sim.arena.name + "): " + p.message;

@@ -81,8 +81,10 @@ int benchmark_main(const std::vector<std::string>& argv) {
     throw UsageError(msg);
   }
   for (int a = 0; a < suite.value.arenas.size(); ++a)
-    for (Problem p : validate(suite_experiment(base, suite.value, suite.value.arenas.at(a))))
+    for (Problem p : validate(suite_experiment(base, suite.value, suite.value.arenas.at(a)))) {
+      p.path = config::job_path(p.path);
       throw UsageError("suite arena " + suite.value.arenas.at(a).name + ": " + to_string(p));
+    }
 
   const BenchmarkResults results = run_benchmark(base, suite.value, contenders);
   const BenchmarkSummary summary = summarize(results);

@@ -99,7 +99,10 @@ int replay_main(const std::vector<std::string>& argv) {
   e.sim.robots = static_cast<int>(args.integer("robots", e.sim.robots, 1, kMaxRobots));
   e.steps = static_cast<int>(args.integer("steps", e.steps, 1, kMaxSteps));
   const auto seeds = args.integer_list("seeds", {1}, 0, INT64_MAX, 1000);
-  for (Problem p : validate(e)) throw UsageError(to_string(p));
+  for (Problem p : validate(e)) {
+    p.path = config::job_path(p.path);  // (as the job file names it)
+    throw UsageError(to_string(p));
+  }
   if (!factory)  // a baseline, for the swarm as it now is
     factory = baseline_controllers(controller_name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
                                    e.sim.physics.control_period_s);

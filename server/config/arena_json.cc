@@ -12,6 +12,25 @@ namespace {
 constexpr double kDegToRad = kPi / 180.0;
 }  // namespace
 
+std::string arena_path(const std::string& engine_path) {
+  // the engine's field -> the file's key (the engine names the first field of a range)
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"x_min_m", "bounds_m.x"},
+      {"y_min_m", "bounds_m.y"},
+      {"spawn.x_min_m", "spawn.x_m"},
+      {"spawn.y_min_m", "spawn.y_m"},
+      {"spawn.yaw_min_rad", "spawn.yaw_deg"},
+  };
+  for (const auto& [from, to] : kNames)
+    if (engine_path == from) return to;
+  // obstacles[i].rotation_rad -> obstacles[i].rotation_deg
+  const std::string rad = ".rotation_rad";
+  if (engine_path.size() > rad.size() &&
+      engine_path.compare(engine_path.size() - rad.size(), rad.size(), rad) == 0)
+    return engine_path.substr(0, engine_path.size() - rad.size()) + ".rotation_deg";
+  return engine_path;
+}
+
 Result<ArenaSpec> arena_from_json(const json& j, const std::string& path) {
   Result<ArenaSpec> res;
   ArenaSpec& a = res.value;
@@ -75,6 +94,7 @@ Result<ArenaSpec> arena_from_json(const json& j, const std::string& path) {
   // semantic checks only on a structurally sound document, so that paths stay meaningful
   if (pr.empty()) {
     Problems sem = validate(a);
+    for (Problem& p : sem) p.path = arena_path(p.path);
     if (!path.empty()) prefix_paths(sem, path);
     pr.insert(pr.end(), sem.begin(), sem.end());
   }

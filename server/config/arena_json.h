@@ -15,6 +15,9 @@ constexpr int kArenaSchemaVersion = 1;
 
 // Parses and validates an arena document; every problem is reported with its path.
 Result<ArenaSpec> parse_arena(std::string_view text);
+// The path of an arena file's key for an engine problem's path (validate(ArenaSpec) names the
+// engine's fields: x_min_m -> bounds_m.x, spawn.yaw_min_rad -> spawn.yaw_deg, ...).
+std::string arena_path(const std::string& engine_path);
 // Reads an arena from an already parsed JSON value (paths are prefixed with `path`).
 Result<ArenaSpec> arena_from_json(const nlohmann::json& j, const std::string& path = "");
 // The canonical document of an arena (round-trips through parse_arena).

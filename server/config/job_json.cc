@@ -17,26 +17,48 @@ namespace {
 constexpr int64_t kIntMax = INT_MAX;
 constexpr int64_t kIntMin = INT_MIN;
 
-// engine validation paths -> job file paths
+// The engine's names in validate(Experiment) -> the job file's keys, each for a field and what
+// lies under it (the first that applies)
 const std::pair<const char*, const char*> kPathMap[] = {
-    {"robots", "swarm.robots"},
-    {"epuck.", "swarm.epuck."},
-    {"motors.wheel_noise_fraction", "swarm.wheel_noise_fraction"},
-    {"motors.wheel_gain", "swarm.wheel_gain"},
-    {"ir.", "sensors.ir."},
-    {"rab.", "sensors.rab."},
-    {"physics.control_period_s", "evaluation.control_period_s"},
-    {"physics.", "evaluation.physics."},
-    {"start_poses", "swarm.start_poses"},
+    {"sim.robots", "swarm.robots"},
+    {"sim.epuck", "swarm.epuck"},
+    {"sim.motors.wheel_noise_fraction", "swarm.wheel_noise_fraction"},
+    {"sim.motors.wheel_gain", "swarm.wheel_gain"},
+    {"sim.ir", "sensors.ir"},
+    {"sim.rab", "sensors.rab"},
+    {"sim.physics.control_period_s", "evaluation.control_period_s"},
+    {"sim.physics", "evaluation.physics"},
+    {"sim.start_poses", "swarm.start_poses"},
+    {"robot_counts", "swarm.robots"},
+    {"network", "controller"},
+    {"ga", "evolution"},
+    {"optimizer", "evolution"},
+    {"initial_genes", "evolution.initial_genome"},
+    {"generations", "evolution.generations"},
+    {"trials", "evaluation.trials"},
+    {"steps", "evaluation.steps"},
 };
 
+// `path` is `field` or lies under it (field.x, field[k])
+bool under(const std::string& path, const std::string& field) {
+  return path.compare(0, field.size(), field) == 0 &&
+         (path.size() == field.size() || path[field.size()] == '.' || path[field.size()] == '[');
+}
+
+}  // namespace
+
 std::string job_path(const std::string& engine_path) {
-  for (const auto& [from, to] : kPathMap) {
-    const std::string f = from;
-    if (engine_path.compare(0, f.size(), f) == 0) return to + engine_path.substr(f.size());
+  // the arena: its own keys (arena_path), under "arena"
+  if (under(engine_path, "sim.arena")) {
+    const std::string rest = engine_path.substr(std::string("sim.arena").size());
+    return rest.empty() ? "arena" : "arena." + arena_path(rest.substr(1));
   }
+  for (const auto& [from, to] : kPathMap)
+    if (under(engine_path, from)) return to + engine_path.substr(std::string(from).size());
   return engine_path;
 }
+
+namespace {
 
 void read_int(Reader& r, const char* key, int& out) {
   int64_t v = out;
@@ -420,11 +442,11 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
   // keep their defaults, so this adds no duplicates)
   if (arena_ok && check_ranges) {
     for (Problem p : validate(e)) {
+      p.path = job_path(p.path);
       if (p.path.compare(0, 6, "arena.") == 0 && r.has("arena") && r.at("arena").is_string())
         p.path = "arena";
       else if (p.path.compare(0, 6, "arena.") == 0 && r.has("arenas"))
         p.path = "arenas";  // (the problem names the arena)
-      p.path = job_path(p.path);
       pr.push_back(p);
     }
     const double work = static_cast<double>(e.ga.population) * e.trials * e.steps * e.sim.robots;

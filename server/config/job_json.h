@@ -35,6 +35,11 @@ uint64_t stored_job_reads();
 // The fully resolved document: every field, the arena inline (round-trips through parse_job).
 nlohmann::json job_to_json(const Experiment& e);
 
+// The job file's path for a path of validate(Experiment), which names the Experiment's fields
+// (sim.robots -> swarm.robots, network.hidden -> controller.hidden, sim.arena.x_min_m ->
+// arena.bounds_m.x, ...): the one place they are mapped.
+std::string job_path(const std::string& engine_path);
+
 // A list of arenas as "arenas" takes it (built-in names, inline arena objects, generator
 // objects): false, with problems under `path`, when any entry is bad.
 bool arena_set_from_json(const nlohmann::json& list, const std::string& path,

@@ -172,10 +172,14 @@ Problems validate_replay(const ReplayRequest& q) {
   Problems pr;
   for (size_t i = 0; i < q.arenas.size(); ++i)
     for (Problem p : validate(replay_experiment(q, q.arenas[i]))) {
+      // the request's own fields (arenas, robots, steps); the rest is the controller's job
+      p.path = job_path(p.path);
       if (p.path.rfind("arena", 0) == 0)
         p.path = index("arenas", i) + p.path.substr(5);
       else if (p.path == "evaluation.steps")
         p.path = "steps";
+      else if (p.path == "swarm.robots")
+        p.path = "robots";
       pr.push_back(p);
     }
   return pr;

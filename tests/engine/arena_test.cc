@@ -44,9 +44,9 @@ TEST(Arena, ValidationNamesEachBadField) {
   const Problems p = validate(a);
   std::vector<std::string> paths;
   for (const auto& q : p) paths.push_back(q.path);
-  EXPECT_NE(std::find(paths.begin(), paths.end(), "bounds_m.x"), paths.end());
+  EXPECT_NE(std::find(paths.begin(), paths.end(), "x_min_m"), paths.end());
   EXPECT_NE(std::find(paths.begin(), paths.end(), "wall_thickness_m"), paths.end());
-  EXPECT_NE(std::find(paths.begin(), paths.end(), "spawn.yaw_deg"), paths.end());
+  EXPECT_NE(std::find(paths.begin(), paths.end(), "spawn.yaw_min_rad"), paths.end());
 }
 
 TEST(Arena, RejectsObstaclesOutsideAndSpawnOutside) {

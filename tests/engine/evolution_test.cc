@@ -36,12 +36,12 @@ TEST(Evolution, AnInitialGenomeOfTheWrongLengthOrRangeIsAProblem) {
   e.initial_genes.assign(3, 0.5);
   auto p = validate(e);
   ASSERT_EQ(p.size(), 1u);
-  EXPECT_EQ(p[0].path, "evolution.initial_genome");
+  EXPECT_EQ(p[0].path, "initial_genes");
   e.initial_genes.assign(weight_count(e.network), 0.5);
   e.initial_genes[2] = 1.5;
   p = validate(e);
   ASSERT_EQ(p.size(), 1u);
-  EXPECT_EQ(p[0].path, "evolution.initial_genome");
+  EXPECT_EQ(p[0].path, "initial_genes");
 }
 
 }  // namespace

@@ -468,3 +468,47 @@ TEST(StoredJob, RangesTheValidatorRefusesStillReadButDamageAndNewerVersionsDoNot
 
 }  // namespace
 }  // namespace swarm::config
+
+namespace swarm::config {
+namespace {
+
+using nlohmann::json;
+using swarm::testing::all_problems;
+using swarm::testing::has_problem;
+
+// The engine names its own fields; the config layer maps them to the file's keys in one place.
+TEST(JobPath, EngineFieldsMapToTheJobFilesKeys) {
+  for (const auto& [engine, file] : std::vector<std::pair<std::string, std::string>>{
+           {"sim.robots", "swarm.robots"},
+           {"sim.epuck.axle_length_m", "swarm.epuck.axle_length_m"},
+           {"sim.rab.range_m", "sensors.rab.range_m"},
+           {"sim.physics.control_period_s", "evaluation.control_period_s"},
+           {"sim.arena.x_min_m", "arena.bounds_m.x"},
+           {"sim.arena.spawn.yaw_min_rad", "arena.spawn.yaw_deg"},
+           {"sim.arena.obstacles[2].rotation_rad", "arena.obstacles[2].rotation_deg"},
+           {"network.hidden", "controller.hidden"},
+           {"ga.population", "evolution.population"},
+           {"optimizer.sigma0", "evolution.sigma0"},
+           {"initial_genes", "evolution.initial_genome"},
+           {"generations", "evolution.generations"},
+           {"steps", "evaluation.steps"},
+           {"robot_counts", "swarm.robots"},
+           {"fitness.name", "fitness.name"},
+           {"stepsize", "stepsize"},  // (a prefix alone is not a field)
+       })
+    EXPECT_EQ(job_path(engine), file) << engine;
+  // and what a user sees: the file's keys
+  json spec = json::parse(R"({"schema_version": 1, "arena": {"schema_version": 1, "name": "a",
+    "bounds_m": {"x": [0, 1], "y": [0, 1]}, "spawn": {"x_m": [0.2, 0.8], "y_m": [0.2, 0.8],
+    "yaw_deg": [90, -90]}}})");
+  const auto r = parse_job(spec.dump());
+  EXPECT_TRUE(has_problem(r.problems, "arena.spawn.yaw_deg", "min <= max"))
+      << all_problems(r.problems);
+  const auto q = parse_job(R"({"schema_version": 1, "arena": "empty", "controller": {"hidden": -1},
+    "evaluation": {"steps": 0}})");
+  EXPECT_TRUE(has_problem(q.problems, "controller.hidden", "")) << all_problems(q.problems);
+  EXPECT_TRUE(has_problem(q.problems, "evaluation.steps", "")) << all_problems(q.problems);
+}
+
+}  // namespace
+}  // namespace swarm::config
