@@ -86,17 +86,37 @@ target_include_directories(swarm_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_render PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE PNG::PNG PkgConfig::OSMESA)
 
+# app/: the flags and the MPI run both binaries share (and, below, their wiring)
+add_library(swarm_app STATIC app/args.cc app/mpi_run.cc)
+target_include_directories(swarm_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_app PUBLIC swarm_config swarm_jobs swarm_wire)
+if(TARGET swarm_mpi)
+  target_link_libraries(swarm_app PUBLIC swarm_mpi)
+endif()
+
+# enki/: Enki (Debian's libenki-dev) as a second physics and the bench workload in it, for the
+# CLI's replay, benchmark and bench: optional at build time (linked privately)
+add_library(swarm_enki STATIC enki/enki_trial.cc enki/enki_workload.cc enki/enki_world.cc)
+target_include_directories(swarm_enki PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_enki PUBLIC swarm_engine)
+find_path(ENKI_INCLUDE_DIR enki/PhysicalEngine.h)
+find_library(ENKI_LIBRARY enki)
+if(ENKI_INCLUDE_DIR AND ENKI_LIBRARY)
+  message(STATUS "Enki found: ${ENKI_LIBRARY} (bench --compare enki)")
+  target_compile_definitions(swarm_enki PUBLIC SWARM_HAVE_ENKI)
+  target_include_directories(swarm_enki PRIVATE ${ENKI_INCLUDE_DIR})
+  target_link_libraries(swarm_enki PRIVATE ${ENKI_LIBRARY})
+else()
+  message(STATUS "Enki not found: bench --compare enki will say so (install libenki-dev)")
+endif()
+
+# cli/: the commands of `swarmmap`
 add_library(swarm_cli_lib STATIC
-  cli/args.cc
   cli/bench.cc
   cli/diverge.cc
-  cli/enki_trial.cc
-  cli/enki_workload.cc
-  cli/enki_world.cc
   cli/evolve.cc
   cli/http_load.cc
   cli/map_picture.cc
-  cli/mpi_run.cc
   cli/replay.cc
   cli/benchmark.cc
   cli/render.cc
@@ -106,23 +126,10 @@ add_library(swarm_cli_lib STATIC
   cli/validate.cc
 )
 target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_cli_lib PUBLIC swarm_config swarm_jobs swarm_render swarm_dds swarm_wire)
-if(TARGET swarm_mpi)
-  target_link_libraries(swarm_cli_lib PUBLIC swarm_mpi)
-endif()
-# Enki (Debian's libenki-dev), for `bench --compare enki` only: optional at build time
-find_path(ENKI_INCLUDE_DIR enki/PhysicalEngine.h)
-find_library(ENKI_LIBRARY enki)
-if(ENKI_INCLUDE_DIR AND ENKI_LIBRARY)
-  message(STATUS "Enki found: ${ENKI_LIBRARY} (bench --compare enki)")
-  target_compile_definitions(swarm_cli_lib PUBLIC SWARM_HAVE_ENKI)
-  target_include_directories(swarm_cli_lib PRIVATE ${ENKI_INCLUDE_DIR})
-  target_link_libraries(swarm_cli_lib PRIVATE ${ENKI_LIBRARY})
-else()
-  message(STATUS "Enki not found: bench --compare enki will say so (install libenki-dev)")
-endif()
+target_link_libraries(swarm_cli_lib PUBLIC swarm_app swarm_enki swarm_config swarm_jobs
+                      swarm_render swarm_dds)
 
-add_executable(swarmmap cli/main.cc)
+add_executable(swarmmap app/swarmmap.cc)
 target_link_libraries(swarmmap PRIVATE swarm_cli_lib)
 set_target_properties(swarmmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
@@ -166,8 +173,9 @@ add_library(swarm_service STATIC
 target_include_directories(swarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config)
 
-# the DDS side of swarmmapd: job and replay events to the publisher
-add_library(swarm_dds_bridge STATIC dds/bridge.cc)
+# the DDS side of swarmmapd, wiring of app/: job and replay events to the publisher
+add_library(swarm_dds_bridge STATIC app/dds_bridge.cc)
+target_include_directories(swarm_dds_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_dds_bridge PUBLIC swarm_dds swarm_service)
 
 add_library(swarm_api STATIC
@@ -188,6 +196,7 @@ add_library(swarm_api STATIC
 target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds swarm_render PRIVATE PkgConfig::HTTPLIB)
 
-add_executable(swarmmapd daemon/swarmmapd.cc)
-target_link_libraries(swarmmapd PRIVATE swarm_api swarm_dds_bridge swarm_cli_lib)
+# (not the CLI's library: swarmmapd has no Enki and no HTTP load tool)
+add_executable(swarmmapd app/swarmmapd.cc)
+target_link_libraries(swarmmapd PRIVATE swarm_api swarm_dds_bridge swarm_app)
 set_target_properties(swarmmapd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -5,12 +5,12 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
-#include "cli/enki_workload.h"
+#include "enki/enki_workload.h"
 #include "cli/http_load.h"
-#include "cli/mpi_run.h"
-#include "cli/timed_steps.h"
+#include "app/mpi_run.h"
+#include "enki/timed_steps.h"
 #include "config/arena_json.h"
 #include "config/job_json.h"
 #include "jobs/generation_loop.h"

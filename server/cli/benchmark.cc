@@ -4,9 +4,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
-#include "cli/enki_trial.h"
+#include "cli/enki_options.h"
+#include "enki/enki_trial.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/suite_json.h"

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
 #include "cli/trajectory_diff.h"
 

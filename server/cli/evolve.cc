@@ -9,10 +9,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
 #include "cli/map_picture.h"
-#include "cli/mpi_run.h"
+#include "app/mpi_run.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"

@@ -26,7 +26,7 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/args.h"
+#include "app/args.h"
 
 namespace swarm::cli {
 

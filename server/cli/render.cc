@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
 #include "config/arena_json.h"
 #include "config/json_reader.h"

@@ -5,9 +5,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
-#include "cli/enki_trial.h"
+#include "cli/enki_options.h"
+#include "enki/enki_trial.h"
 #include "cli/map_picture.h"
 #include "cli/trajectory_csv.h"
 #include "config/genome_json.h"

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
 #include "cli/trajectory_csv.h"
 #include "config/arena_json.h"

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
 #include "dds/subscriber.h"
 #include "render/map_png.h"

@@ -4,7 +4,7 @@
 #include <iostream>
 #include <string>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "cli/commands.h"
 #include "config/arena_json.h"
 #include "config/genome_json.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "dds/dds_options.h"
+#include "config/dds_options.h"
 #include "swarm/problem.h"
 
 namespace swarm::config {

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "dds/dds_options.h"
+#include "config/dds_options.h"
 
 namespace swarm::dds {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dds/dds_options.h"
+#include "config/dds_options.h"
 #include "swarm/geometry.h"
 #include "swarm/map_metrics.h"
 #include "swarm/occupancy_grid.h"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dds/dds_options.h"
+#include "config/dds_options.h"
 
 namespace swarm::dds {
 

@@ -15,7 +15,7 @@
 #include <regex>
 
 #include "child_process.h"
-#include "cli/mpi_run.h"
+#include "app/mpi_run.h"
 #include "daemon_helpers.h"
 #include "mpi/wire.h"
 

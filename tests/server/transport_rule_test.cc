@@ -1,5 +1,6 @@
-// The transport rule: HTTP (server/api), the renderer (server/render) and DDS (server/dds) show
-// what a job recorded; no file there builds a simulation, runs a trial or evaluates a genome.
+// The transport rule: HTTP (server/api), the renderer (server/render) and DDS (server/dds and
+// the bridge in server/app) show what a job recorded; no file there builds a simulation, runs a
+// trial or evaluates a genome.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -45,18 +46,23 @@ TEST(TransportRule, TheScanFindsASimulatingCall) {
 TEST(TransportRule, ApiRenderAndDdsNeverSimulate) {
   const std::filesystem::path root = SWARM_SOURCE_DIR;
   int files = 0;
-  for (const char* dir : {"server/api", "server/render", "server/dds"}) {
-    for (const auto& entry : std::filesystem::directory_iterator(root / dir)) {
-      const auto ext = entry.path().extension();
-      if (ext != ".cc" && ext != ".h") continue;
-      std::ifstream in(entry.path());
-      std::stringstream text;
-      text << in.rdbuf();
-      ++files;
-      for (const std::string& name : uses(text.str()))
-        ADD_FAILURE() << entry.path().lexically_relative(root).string() << " uses " << name
-                      << ": transports read recorded results (GenerationResult, TrialRecord)";
-    }
+  // (and the DDS bridge, which is wiring in server/app beside the binaries, which do simulate)
+  std::vector<std::filesystem::path> paths = {root / "server/app/dds_bridge.cc",
+                                              root / "server/app/dds_bridge.h"};
+  for (const char* dir : {"server/api", "server/render", "server/dds"})
+    for (const auto& entry : std::filesystem::directory_iterator(root / dir))
+      paths.push_back(entry.path());
+  for (const auto& path : paths) {
+    const auto ext = path.extension();
+    if (ext != ".cc" && ext != ".h") continue;
+    std::ifstream in(path);
+    ASSERT_TRUE(in) << path;
+    std::stringstream text;
+    text << in.rdbuf();
+    ++files;
+    for (const std::string& name : uses(text.str()))
+      ADD_FAILURE() << path.lexically_relative(root).string() << " uses " << name
+                    << ": transports read recorded results (GenerationResult, TrialRecord)";
   }
   EXPECT_GE(files, 30);  // the directories were really read
 }

@@ -1,4 +1,4 @@
-#include "cli/args.h"
+#include "app/args.h"
 
 #include <algorithm>
 #include <cerrno>

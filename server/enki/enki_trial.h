@@ -19,12 +19,6 @@ enum class EnkiIr { kDistance, kValue };
 bool parse_enki_ir(const std::string& name, EnkiIr& mode);
 const char* enki_ir_name(EnkiIr mode);
 
-class Args;
-// The Enki options of a command: `enki` says whether the command's own flag (`flag`, for the
-// messages: "--engine enki", "--compare enki") turned Enki on. UsageError when it did and this
-// build has no Enki, or for an --enki-ir without it or not distance|value.
-EnkiIr enki_ir_option(const Args& args, bool enki, const std::string& flag);
-
 // Throws std::runtime_error when built without Enki (enki_available() says so).
 PhysicsFactory enki_physics(EnkiIr mode = EnkiIr::kDistance);
 

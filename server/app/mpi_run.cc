@@ -1,4 +1,4 @@
-#include "cli/mpi_run.h"
+#include "app/mpi_run.h"
 
 #include <pthread.h>
 #include <signal.h>

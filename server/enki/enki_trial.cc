@@ -1,12 +1,11 @@
-#include "cli/enki_trial.h"
+#include "enki/enki_trial.h"
 
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
 
-#include "cli/args.h"
-#include "cli/enki_workload.h"
-#include "cli/enki_world.h"
+#include "enki/enki_workload.h"
+#include "enki/enki_world.h"
 #include "swarm/epuck.h"
 
 namespace swarm::cli {
@@ -20,15 +19,6 @@ bool parse_enki_ir(const std::string& name, EnkiIr& mode) {
     return false;
   }
   return true;
-}
-
-EnkiIr enki_ir_option(const Args& args, bool enki, const std::string& flag) {
-  if (enki && !enki_available())
-    throw UsageError(flag + ": this swarmmap was built without Enki (install libenki-dev)");
-  EnkiIr mode = EnkiIr::kDistance;
-  if (args.has("enki-ir") && (!enki || !parse_enki_ir(args.str("enki-ir", ""), mode)))
-    throw UsageError("--enki-ir: expected distance or value, with " + flag);
-  return mode;
 }
 
 const char* enki_ir_name(EnkiIr mode) {

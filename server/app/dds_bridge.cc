@@ -1,4 +1,4 @@
-#include "dds/bridge.h"
+#include "app/dds_bridge.h"
 
 #include <thread>
 

@@ -1,4 +1,4 @@
-#include "cli/enki_world.h"
+#include "enki/enki_world.h"
 
 #ifdef SWARM_HAVE_ENKI
 

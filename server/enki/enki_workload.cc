@@ -1,4 +1,4 @@
-#include "cli/enki_workload.h"
+#include "enki/enki_workload.h"
 
 #include <stdexcept>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <memory>
 
-#include "cli/enki_world.h"
-#include "cli/timed_steps.h"
+#include "enki/enki_world.h"
+#include "enki/timed_steps.h"
 #include "swarm/controller.h"
 #include "swarm/epuck.h"
 #endif

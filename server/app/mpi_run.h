@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "cli/args.h"
+#include "app/args.h"
 #include "mpi/coordinator_stats.h"
 #include "swarm/evaluation.h"
 
