@@ -26,11 +26,14 @@ TEST_F(ApiTest, EventsFollowAJobGenerationByGeneration) {
 TEST_F(ApiTest, EventStreamsBeatWhileQuietAndAreCountedPerClient) {
   config::ServerConfig cfg;
   cfg.limits.max_event_streams_per_client = 3;
+  // (a heartbeat far shorter than the job: with the default 5 s, a fast machine finished the
+  // job, and ended the stream, before the first one)
+  cfg.limits.event_heartbeat_s = 0.2;
   start(true, cfg);
   const std::string id = call("POST", "/v1/jobs", quick_spec(400, 300)).body["id"];
   wait_for_state(id, "RUNNING");
-  // a client far ahead (Last-Event-ID) gets no generation, but a heartbeat all the same: the
-  // stream writes, so a client that left is noticed
+  // a client far ahead (Last-Event-ID) gets no generation, but a heartbeat all the same while
+  // the job's generations come: the stream writes, so a client that left is noticed
   {
     httplib::Client c("127.0.0.1", port_);
     c.set_read_timeout(30, 0);
