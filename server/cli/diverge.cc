@@ -42,12 +42,9 @@ int diverge_main(const std::vector<std::string>& argv) {
   std::ifstream a = open_trajectories(files[0], "A"), b = open_trajectories(files[1], "B");
   TrajectoryDiff d;
   try {
-    d = diff_trajectories(a, b);
+    d = diff_trajectories(a, b, "A (" + files[0] + ")", "B (" + files[1] + ")");
   } catch (const std::invalid_argument& e) {
-    std::string what = e.what();
-    if (what.rfind("a, ", 0) == 0) what = "A (" + files[0] + ")" + what.substr(1);
-    if (what.rfind("b, ", 0) == 0) what = "B (" + files[1] + ")" + what.substr(1);
-    throw UsageError(what);
+    throw UsageError(e.what());
   }
   const bool within = d.within(tol_m, tol_rad);
   if (args.flag("json")) {

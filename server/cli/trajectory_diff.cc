@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 #include "swarm/sensor_frame.h"
 
@@ -22,7 +23,7 @@ struct Row {
 // Reads one file's rows in order, checking its header and every field.
 class RowReader {
  public:
-  RowReader(std::istream& in, const char* name) : in_(in), name_(name) {
+  RowReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {
     std::string want = "step,robot,x,y,yaw";
     for (int s = 0; s < kNumIr; ++s) want += ",ir" + std::to_string(s);
     line_no_ = 1;
@@ -55,8 +56,7 @@ class RowReader {
     return true;
   }
   [[noreturn]] void fail(const std::string& why) const {
-    throw std::invalid_argument(std::string(name_) + ", line " + std::to_string(line_no_) + ": " +
-                                why);
+    throw std::invalid_argument(name_ + ", line " + std::to_string(line_no_) + ": " + why);
   }
 
  private:
@@ -66,7 +66,7 @@ class RowReader {
     return v;
   }
   std::istream& in_;
-  const char* name_;
+  const std::string name_;
   std::string line_;
   int64_t line_no_ = 0;
 };
@@ -81,8 +81,9 @@ void keep_larger(DiffAt& d, double value, const Row& r) {
 
 }  // namespace
 
-TrajectoryDiff diff_trajectories(std::istream& a, std::istream& b) {
-  RowReader ra(a, "a"), rb(b, "b");
+TrajectoryDiff diff_trajectories(std::istream& a, std::istream& b, const std::string& name_a,
+                                 const std::string& name_b) {
+  RowReader ra(a, name_a), rb(b, name_b);
   TrajectoryDiff d;
   Row x, y;
   bool more_a = ra.next(x), more_b = rb.next(y);

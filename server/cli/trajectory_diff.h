@@ -37,8 +37,9 @@ struct TrajectoryDiff {
 };
 
 // Compares two trajectories.csv streams (header step,robot,x,y,yaw,ir0..ir7) row by row, over
-// the steps both have. Throws std::invalid_argument naming the file ("a" or "b") and line of a
-// malformed row, or when the two files do not hold the same robots.
-TrajectoryDiff diff_trajectories(std::istream& a, std::istream& b);
+// the steps both have. Throws std::invalid_argument naming the file (`name_a` or `name_b`) and
+// line of a malformed row, or when the two files do not hold the same robots.
+TrajectoryDiff diff_trajectories(std::istream& a, std::istream& b, const std::string& name_a = "a",
+                                 const std::string& name_b = "b");
 
 }  // namespace swarm::cli

@@ -53,12 +53,16 @@ inline std::vector<GenerationStats> reference_run(const std::string& spec) {
 
 class ApiTest : public ::testing::Test {
  protected:
+  // The data directory start() opens: one per test (and process).
+  static std::filesystem::path data_dir() {
+    return std::filesystem::path(::testing::TempDir()) /
+           ("swarmmap_api_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
   // start_jobs false: jobs stay queued (for the queue, paging and action tests)
   void start(bool start_jobs = true, config::ServerConfig cfg = {}, bool images = false,
              bool keep_data = false) {
-    dir_ = std::filesystem::path(::testing::TempDir()) /
-           ("swarmmap_api_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = data_dir();
     if (!keep_data) std::filesystem::remove_all(dir_);
     cfg.port = 0;
     cfg.workers = 2;

@@ -10,6 +10,7 @@
 namespace swarm::config {
 namespace {
 
+using nlohmann::json;
 using swarm::testing::all_problems;
 using swarm::testing::has_problem;
 
@@ -432,16 +433,6 @@ TEST(JobJson, AnUnknownKeySuggestsTheNearestAndABadPopulationIsOneProblem) {
       << all_problems(r.problems);
 }
 
-}  // namespace
-}  // namespace swarm::config
-
-namespace swarm::config {
-namespace {
-
-using nlohmann::json;
-using swarm::testing::all_problems;
-using swarm::testing::has_problem;
-
 // A stored spec is read through its version's upgrades, never through the validator of new
 // submissions: one that a tightened validator would refuse still reads; damage does not.
 TEST(StoredJob, RangesTheValidatorRefusesStillReadButDamageAndNewerVersionsDoNot) {
@@ -465,16 +456,6 @@ TEST(StoredJob, RangesTheValidatorRefusesStillReadButDamageAndNewerVersionsDoNot
   read_stored_job(spec.dump());
   EXPECT_EQ(stored_job_reads(), before + 1);
 }
-
-}  // namespace
-}  // namespace swarm::config
-
-namespace swarm::config {
-namespace {
-
-using nlohmann::json;
-using swarm::testing::all_problems;
-using swarm::testing::has_problem;
 
 // The engine names its own fields; the config layer maps them to the file's keys in one place.
 TEST(JobPath, EngineFieldsMapToTheJobFilesKeys) {

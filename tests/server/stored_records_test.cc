@@ -22,9 +22,7 @@ bool is_png(const std::string& body) {
 
 TEST_F(ApiTest, ADatabaseOfSchema5IsServedWhole) {
   // (the fixture's files where start() opens its data directory)
-  const auto dir = std::filesystem::path(::testing::TempDir()) /
-                   ("swarmmap_api_" + std::to_string(getpid()) + "_" +
-                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const auto dir = data_dir();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   for (const char* f : {"swarmmap.db", "LEDGER"}) std::filesystem::copy_file(kFixture / f, dir / f);
