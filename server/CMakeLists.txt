@@ -52,18 +52,21 @@ add_library(swarm_jobs STATIC
 target_include_directories(swarm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_jobs PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads)
 
-# the MPI evaluator's message format (no MPI needed, so that it is tested in every build)
-add_library(swarm_wire STATIC mpi/wire.cc)
-target_include_directories(swarm_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_wire PUBLIC swarm_engine)
+# metrics/: the metrics registry and the one writer of the Prometheus text format
+add_library(swarm_metrics STATIC metrics/registry.cc)
+target_include_directories(swarm_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# MPI (Debian's libopenmpi-dev), for --evaluator mpi: optional at build time
+# mpi/: the MPI evaluator. Its message format needs no MPI, so that it is built and tested in
+# every build; the session, rank 0's coordinator and the worker loop need Open MPI (Debian's
+# libopenmpi-dev), for --evaluator mpi: optional at build time
+add_library(swarm_mpi STATIC mpi/wire.cc)
+target_include_directories(swarm_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_mpi PUBLIC swarm_engine swarm_metrics)
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)
   message(STATUS "MPI found: ${MPI_C_LIBRARIES} (--evaluator mpi)")
-  add_library(swarm_mpi STATIC mpi/coordinator.cc mpi/session.cc mpi/worker.cc)
-  target_include_directories(swarm_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(swarm_mpi PUBLIC swarm_wire swarm_jobs swarm_config MPI::MPI_C)
+  target_sources(swarm_mpi PRIVATE mpi/coordinator.cc mpi/session.cc mpi/worker.cc)
+  target_link_libraries(swarm_mpi PUBLIC swarm_jobs swarm_config MPI::MPI_C)
   # the C API only (mpi.h pulls in the deprecated C++ bindings otherwise)
   target_compile_definitions(swarm_mpi PUBLIC SWARM_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 else()
@@ -85,14 +88,6 @@ add_library(swarm_render STATIC
 target_include_directories(swarm_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_render PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE PNG::PNG PkgConfig::OSMESA)
-
-# app/: the flags and the MPI run both binaries share (and, below, their wiring)
-add_library(swarm_app STATIC app/args.cc app/mpi_run.cc)
-target_include_directories(swarm_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_app PUBLIC swarm_config swarm_jobs swarm_wire)
-if(TARGET swarm_mpi)
-  target_link_libraries(swarm_app PUBLIC swarm_mpi)
-endif()
 
 # enki/: Enki (Debian's libenki-dev) as a second physics and the bench workload in it, for the
 # CLI's replay, benchmark and bench: optional at build time (linked privately)
@@ -164,19 +159,15 @@ target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_dds PUBLIC swarm_engine CycloneDDS::ddsc nlohmann_json::nlohmann_json
                       PRIVATE swarm_idl)
 
-# the server's job and replay runners (on the store)
+# service/: the server's queues of jobs and replays on the store, its events and its log
 add_library(swarm_service STATIC
-  jobs/job_manager.cc
-  jobs/log.cc
-  jobs/replay_runner.cc
+  service/job_manager.cc
+  service/log.cc
+  service/replay_runner.cc
+  service/work_queue.cc
 )
 target_include_directories(swarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config)
-
-# the DDS side of swarmmapd, wiring of app/: job and replay events to the publisher
-add_library(swarm_dds_bridge STATIC app/dds_bridge.cc)
-target_include_directories(swarm_dds_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_dds_bridge PUBLIC swarm_dds swarm_service)
 
 add_library(swarm_api STATIC
   api/api_server.cc
@@ -188,15 +179,22 @@ add_library(swarm_api STATIC
   api/image_routes.cc
   api/job_routes.cc
   api/replay_routes.cc
-  api/prometheus.cc
+  api/http_metrics.cc
   api/request_guard.cc
   api/resources.cc
   api/static_files.cc
 )
 target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds swarm_render PRIVATE PkgConfig::HTTPLIB)
+target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds swarm_render swarm_metrics
+                      PRIVATE PkgConfig::HTTPLIB)
+
+# app/: the flags and the MPI run both binaries share, and the DDS side of swarmmapd (the job and
+# replay events to the publisher); swarmmap.cc and swarmmapd.cc, the two binaries' wiring
+add_library(swarm_app STATIC app/args.cc app/dds_bridge.cc app/mpi_run.cc)
+target_include_directories(swarm_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_app PUBLIC swarm_config swarm_jobs swarm_mpi swarm_dds swarm_service)
 
 # (not the CLI's library: swarmmapd has no Enki and no HTTP load tool)
 add_executable(swarmmapd app/swarmmapd.cc)
-target_link_libraries(swarmmapd PRIVATE swarm_api swarm_dds_bridge swarm_app)
+target_link_libraries(swarmmapd PRIVATE swarm_api swarm_app)
 set_target_properties(swarmmapd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -76,12 +76,14 @@ swarm_test(service_tests
   server/dds_test.cc
   server/guarded_server_test.cc
   server/log_test.cc
+  server/metrics_registry_test.cc
   server/static_files_test.cc
   server/store_test.cc
   server/replay_run_codec_test.cc
   server/shared_cache_test.cc
   server/stored_records_test.cc
   server/trial_record_codec_test.cc
+  server/work_queue_test.cc
 )
 target_link_libraries(service_tests PRIVATE swarm_api SQLite::SQLite3 PkgConfig::HTTPLIB PNG::PNG)
 add_dependencies(service_tests swarmmap swarmmapd)

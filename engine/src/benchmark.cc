@@ -3,28 +3,24 @@
 #include <algorithm>
 #include <string>
 
+#include "swarm/enum_names.h"
 #include "swarm/placement.h"
 
 namespace swarm {
 
+namespace {
+constexpr EnumName<BenchMetric> kMetricNames[] = {
+    {BenchMetric::kCoverage, "coverage"},
+    {BenchMetric::kOccupiedRecall, "occupied_recall"},
+    {BenchMetric::kConnected, "connected_fraction"},
+    {BenchMetric::kCoverageWhileConnected, "coverage_while_connected"},
+    {BenchMetric::kLcnMean, "lcn_mean_m2"},
+    {BenchMetric::kLcnFinal, "lcn_final_m2"},
+    {BenchMetric::kOverlap, "overlap_rate"}};
+}  // namespace
+
 const char* metric_name(BenchMetric m) {
-  switch (m) {
-    case BenchMetric::kCoverage:
-      return "coverage";
-    case BenchMetric::kOccupiedRecall:
-      return "occupied_recall";
-    case BenchMetric::kConnected:
-      return "connected_fraction";
-    case BenchMetric::kCoverageWhileConnected:
-      return "coverage_while_connected";
-    case BenchMetric::kLcnMean:
-      return "lcn_mean_m2";
-    case BenchMetric::kLcnFinal:
-      return "lcn_final_m2";
-    case BenchMetric::kOverlap:
-      return "overlap_rate";
-  }
-  return "?";
+  return name_of(kMetricNames, m);
 }
 
 double metric_of(const TrialResult& r, BenchMetric m) {

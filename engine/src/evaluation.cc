@@ -7,6 +7,7 @@
 #include <string>
 
 #include "swarm/assert.h"
+#include "swarm/enum_names.h"
 
 namespace swarm {
 
@@ -123,18 +124,16 @@ uint64_t ga_seed(uint64_t job_seed, int generation) {
   return derive_seed(job_seed, {stream_id(Stream::kGa), static_cast<uint64_t>(generation)});
 }
 
+namespace {
+constexpr EnumName<TrialFailure> kFailureNames[] = {
+    {TrialFailure::kNone, "none"},
+    {TrialFailure::kInvalidCommand, "invalid_command"},
+    {TrialFailure::kEscaped, "escaped_arena"},
+    {TrialFailure::kNoStartPoses, "no_start_poses"}};
+}  // namespace
+
 const char* failure_name(TrialFailure f) {
-  switch (f) {
-    case TrialFailure::kNone:
-      return "none";
-    case TrialFailure::kInvalidCommand:
-      return "invalid_command";
-    case TrialFailure::kEscaped:
-      return "escaped_arena";
-    case TrialFailure::kNoStartPoses:
-      return "no_start_poses";
-  }
-  return "?";
+  return name_of(kFailureNames, f);
 }
 
 int ArenaSet::size() const {

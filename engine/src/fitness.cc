@@ -3,35 +3,26 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarm/enum_names.h"
+
 namespace swarm {
 
+namespace {
+constexpr EnumName<FitnessKind> kFitnessNames[] = {
+    {FitnessKind::kFloreano, "floreano"},
+    {FitnessKind::kFloreanoProgress, "floreano_progress"},
+    {FitnessKind::kReportFinal, "report_final"},
+    {FitnessKind::kGradedComms, "graded_comms"},
+    {FitnessKind::kCoverage, "coverage"},
+    {FitnessKind::kExploration, "exploration"}};
+}  // namespace
+
 const char* fitness_name(FitnessKind k) {
-  switch (k) {
-    case FitnessKind::kFloreano:
-      return "floreano";
-    case FitnessKind::kFloreanoProgress:
-      return "floreano_progress";
-    case FitnessKind::kReportFinal:
-      return "report_final";
-    case FitnessKind::kGradedComms:
-      return "graded_comms";
-    case FitnessKind::kCoverage:
-      return "coverage";
-    case FitnessKind::kExploration:
-      return "exploration";
-  }
-  return "?";
+  return name_of(kFitnessNames, k);
 }
 
 bool parse_fitness_name(const std::string& name, FitnessKind& kind) {
-  for (FitnessKind k :
-       {FitnessKind::kFloreano, FitnessKind::kFloreanoProgress, FitnessKind::kReportFinal,
-        FitnessKind::kGradedComms, FitnessKind::kCoverage, FitnessKind::kExploration})
-    if (name == fitness_name(k)) {
-      kind = k;
-      return true;
-    }
-  return false;
+  return value_of(kFitnessNames, name, kind);
 }
 
 Problems validate(const FitnessSpec& f, const SimulationSpec& sim) {

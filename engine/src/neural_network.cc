@@ -6,20 +6,21 @@
 #include <utility>
 
 #include "int_rounding.h"
+#include "swarm/enum_names.h"
 
 namespace swarm {
 
+namespace {
+constexpr EnumName<NetworkType> kNetworkTypeNames[] = {{NetworkType::kFeedforward, "feedforward"},
+                                                       {NetworkType::kElman, "elman"}};
+}  // namespace
+
 const char* network_type_name(NetworkType t) {
-  return t == NetworkType::kElman ? "elman" : "feedforward";
+  return name_of(kNetworkTypeNames, t);
 }
 
 bool parse_network_type(const std::string& name, NetworkType& t) {
-  for (NetworkType k : {NetworkType::kFeedforward, NetworkType::kElman})
-    if (name == network_type_name(k)) {
-      t = k;
-      return true;
-    }
-  return false;
+  return value_of(kNetworkTypeNames, name, t);
 }
 
 Problems validate(const NetworkShape& s) {

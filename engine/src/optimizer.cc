@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "swarm/enum_names.h"
 #include "swarm/evaluation.h"  // ga_seed()
 #include "swarm/rng.h"
 
@@ -11,27 +12,19 @@ namespace swarm {
 std::unique_ptr<Optimizer> make_pagmo_optimizer(const OptimizerParams& p, const GaParams& ga,
                                                 uint64_t seed, int genome_length);
 
+namespace {
+constexpr EnumName<Algorithm> kAlgorithmNames[] = {{Algorithm::kGa, "ga"},
+                                                   {Algorithm::kCmaes, "cmaes"},
+                                                   {Algorithm::kXnes, "xnes"},
+                                                   {Algorithm::kNsga2, "nsga2"}};
+}  // namespace
+
 const char* algorithm_name(Algorithm a) {
-  switch (a) {
-    case Algorithm::kGa:
-      return "ga";
-    case Algorithm::kCmaes:
-      return "cmaes";
-    case Algorithm::kXnes:
-      return "xnes";
-    case Algorithm::kNsga2:
-      return "nsga2";
-  }
-  return "?";
+  return name_of(kAlgorithmNames, a);
 }
 
 bool parse_algorithm(const std::string& name, Algorithm& a) {
-  for (Algorithm k : {Algorithm::kGa, Algorithm::kCmaes, Algorithm::kXnes, Algorithm::kNsga2})
-    if (name == algorithm_name(k)) {
-      a = k;
-      return true;
-    }
-  return false;
+  return value_of(kAlgorithmNames, name, a);
 }
 
 int objective_count(Algorithm a) {

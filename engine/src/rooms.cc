@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rooms_internal.h"
+#include "swarm/enum_names.h"
 #include "swarm/rng.h"
 
 namespace swarm {
@@ -41,29 +42,20 @@ std::vector<double> splits(double lo, double hi, int n, Rng& rng) {
 
 }  // namespace
 
+namespace {
+constexpr EnumName<FloorLayout> kLayoutNames[] = {{FloorLayout::kGrid, "grid"},
+                                                  {FloorLayout::kLongWalls, "long_walls"},
+                                                  {FloorLayout::kCorridors, "corridors"},
+                                                  {FloorLayout::kLShape, "l_shape"},
+                                                  {FloorLayout::kDivided, "divided"}};
+}  // namespace
+
 const char* layout_name(FloorLayout l) {
-  switch (l) {
-    case FloorLayout::kGrid:
-      return "grid";
-    case FloorLayout::kLongWalls:
-      return "long_walls";
-    case FloorLayout::kCorridors:
-      return "corridors";
-    case FloorLayout::kLShape:
-      return "l_shape";
-    case FloorLayout::kDivided:
-      return "divided";
-  }
-  return "?";
+  return name_of(kLayoutNames, l);
 }
 
 bool parse_layout(const std::string& name, FloorLayout& out) {
-  for (FloorLayout l : kFloorLayouts)
-    if (name == layout_name(l)) {
-      out = l;
-      return true;
-    }
-  return false;
+  return value_of(kLayoutNames, name, out);
 }
 
 Problems validate(const RoomsParams& p) {

@@ -1,7 +1,7 @@
 // The server itself: construction, binding, the routes table, health, metrics and the catalogue.
 #include "api/request_guard.h"
 #include "api/server_impl.h"
-#include "jobs/log.h"
+#include "service/log.h"
 
 #include <chrono>
 #include <cstdio>
@@ -21,10 +21,12 @@ thread_local bool t_request_started = false;
 }  // namespace
 
 ApiServer::ApiServer(const config::ServerConfig& config, store::Store& store,
-                     jobs::JobManager& jobs, jobs::ReplayRunner& replays, jobs::EventHub& hub,
-                     const dds::Publisher* dds, render::RenderService* renderer)
+                     service::JobManager& jobs, service::ReplayRunner& replays,
+                     service::EventHub& hub, const dds::Publisher* dds,
+                     render::RenderService* renderer)
     : impl_(std::make_unique<Impl>(config, store, jobs, replays, hub, dds, renderer)) {
   impl_->routes();
+  impl_->add_collectors();
 }
 
 ApiServer::~ApiServer() {
@@ -44,8 +46,8 @@ void ApiServer::adopt_connection(int fd) {
   impl_->svr.adopt(fd);
 }
 
-void ApiServer::add_metrics(std::function<std::string()> text) {
-  impl_->extra_metrics.push_back(std::move(text));
+void ApiServer::add_metrics(metrics::Registry::Collector collector) {
+  impl_->registry.add(std::move(collector));
 }
 
 void ApiServer::stop() {
@@ -129,7 +131,7 @@ void ApiServer::Impl::routes() {
     } catch (...) {
     }
     // the log gets the details; the client gets no paths or internals
-    jobs::log_event("request_failed", req.method + " " + req.path, {{"error", what}});
+    service::log_event("request_failed", req.method + " " + req.path, {{"error", what}});
     send_error(res, {500, "internal error", {}});
   });
 
@@ -157,7 +159,7 @@ void ApiServer::Impl::routes() {
                {"authenticated", !given.empty() && token_matches(given, auth.token)}});
   });
   get("/metrics", [this](const Request&, Response& res) {
-    res.set_content(metrics_text(), "text/plain; version=0.0.4");
+    res.set_content(registry.text(), "text/plain; version=0.0.4");
   });
   image_routes();  // before the JSON routes: "/v1/arenas/x.png" is not an arena named "x.png"
   catalogue_routes();
@@ -183,7 +185,7 @@ void ApiServer::Impl::send_no_route(const Request& req, Response& res) {
   if (!allowed.empty()) {
     res.set_header("Allow", allowed);
     return send_error(res, {405,
-                            req.method + " is not allowed on " + jobs::log_text(req.path) +
+                            req.method + " is not allowed on " + service::log_text(req.path) +
                                 " (it takes " + allowed + ")",
                             {}});
   }
@@ -198,101 +200,67 @@ void ApiServer::Impl::send_no_route(const Request& req, Response& res) {
   const size_t end = req.path.find_first_of("/:", 4);
   const std::string near = config::closest_name(req.path.substr(0, end), collections);
   send_error(res, {404,
-                   "no resource at " + jobs::log_text(req.path) +
+                   "no resource at " + service::log_text(req.path) +
                        (near.empty() ? "" : "; did you mean " + near + "?") +
                        " (the API is listed in README.md and at GET /v1/presets, /v1/jobs, "
                        "/v1/replays, /v1/arenas, /v1/genomes)",
                    {}});
 }
 
-std::string ApiServer::Impl::metrics_text() {
-  std::string out = http.text();
-  char line[1024];
-  out += "# HELP swarmmap_jobs Jobs by state.\n# TYPE swarmmap_jobs gauge\n";
-  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kPaused, JobState::kSucceeded,
-                     JobState::kFailed, JobState::kCancelled}) {
-    std::snprintf(line, sizeof line, "swarmmap_jobs{state=\"%s\"} %lld\n", store::state_name(s),
-                  static_cast<long long>(store.count_jobs(s)));
-    out += line;
-  }
-  double eps = 0.0;
-  for (const auto& j : store.jobs(0, 1000, JobState::kRunning)) eps += j.evals_per_s;
-  std::snprintf(line, sizeof line,
-                "# HELP swarmmap_generations_total Generations committed by this process.\n"
-                "# TYPE swarmmap_generations_total counter\nswarmmap_generations_total %lld\n",
-                static_cast<long long>(jobs.generations_committed()));
-  out += line;
-  std::snprintf(line, sizeof line,
-                "# HELP swarmmap_evaluations_per_second Trials per second of the running "
-                "jobs' latest generations.\n# TYPE swarmmap_evaluations_per_second gauge\n"
-                "swarmmap_evaluations_per_second %.6g\n",
-                eps);
-  out += line;
-  std::snprintf(line, sizeof line,
-                "# HELP swarmmap_replays_completed_total Replays finished by this process.\n"
-                "# TYPE swarmmap_replays_completed_total counter\n"
-                "swarmmap_replays_completed_total %lld\n",
-                static_cast<long long>(replays.completed()));
-  out += line;
-  std::snprintf(line, sizeof line,
-                "# HELP swarmmap_event_streams Open event streams.\n"
-                "# TYPE swarmmap_event_streams gauge\nswarmmap_event_streams %d\n",
-                streams.load());
-  out += line;
+void ApiServer::Impl::add_collectors() {
+  using metrics::Type;
+  using metrics::Writer;
+  registry.add([this](Writer& out) { http.collect(out); });
+  registry.add([this](Writer& out) {
+    out.family("swarmmap_jobs", "Jobs by state.", Type::kGauge);
+    for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kPaused,
+                       JobState::kSucceeded, JobState::kFailed, JobState::kCancelled})
+      out.sample(static_cast<double>(store.count_jobs(s)), {{"state", store::state_name(s)}});
+    double eps = 0.0;
+    for (const auto& j : store.jobs(0, 1000, JobState::kRunning)) eps += j.evals_per_s;
+    out.counter("swarmmap_generations_total", "Generations committed by this process.",
+                static_cast<double>(jobs.generations_committed()));
+    out.gauge("swarmmap_evaluations_per_second",
+              "Trials per second of the running jobs' latest generations.", eps);
+    out.counter("swarmmap_replays_completed_total", "Replays finished by this process.",
+                static_cast<double>(replays.completed()));
+    out.gauge("swarmmap_event_streams", "Open event streams.", streams.load());
+  });
   // the process's memory (Prometheus' standard name; VmHWM: the peak since start)
-  {
+  registry.add([](Writer& out) {
     std::ifstream status("/proc/self/status");
     long long rss_kb = -1, hwm_kb = -1;
     for (std::string l; std::getline(status, l);) {
       if (l.rfind("VmRSS:", 0) == 0) rss_kb = std::atoll(l.c_str() + 6);
       if (l.rfind("VmHWM:", 0) == 0) hwm_kb = std::atoll(l.c_str() + 6);
     }
-    std::snprintf(line, sizeof line,
-                  "# HELP process_resident_memory_bytes Resident memory size in bytes.\n"
-                  "# TYPE process_resident_memory_bytes gauge\nprocess_resident_memory_bytes "
-                  "%lld\n# HELP swarmmap_process_peak_resident_memory_bytes The largest resident "
-                  "memory size since start.\n# TYPE swarmmap_process_peak_resident_memory_bytes "
-                  "gauge\nswarmmap_process_peak_resident_memory_bytes %lld\n",
-                  rss_kb * 1024, hwm_kb * 1024);
-    out += line;
-  }
-  const ConnectionCounters cc = svr.counters();
-  std::snprintf(line, sizeof line,
-                "# HELP swarmmap_http_connections Open HTTP connections.\n"
-                "# TYPE swarmmap_http_connections gauge\nswarmmap_http_connections %d\n"
-                "# HELP swarmmap_http_connections_accepted_total Connections accepted.\n"
-                "# TYPE swarmmap_http_connections_accepted_total counter\n"
-                "swarmmap_http_connections_accepted_total %llu\n"
-                "# HELP swarmmap_http_refused_total Requests the connection loop refused, by "
-                "reason.\n# TYPE swarmmap_http_refused_total counter\n"
-                "swarmmap_http_refused_total{reason=\"max_connections\"} %llu\n"
-                "swarmmap_http_refused_total{reason=\"timeout\"} %llu\n"
-                "swarmmap_http_refused_total{reason=\"header_too_large\"} %llu\n"
-                "swarmmap_http_refused_total{reason=\"body_too_large\"} %llu\n",
-                cc.open, static_cast<unsigned long long>(cc.accepted),
-                static_cast<unsigned long long>(cc.busy),
-                static_cast<unsigned long long>(cc.header_timeout),
-                static_cast<unsigned long long>(cc.header_too_large),
-                static_cast<unsigned long long>(cc.body_too_large));
-  out += line;
-  if (dds) {
+    out.gauge("process_resident_memory_bytes", "Resident memory size in bytes.",
+              static_cast<double>(rss_kb * 1024));
+    out.gauge("swarmmap_process_peak_resident_memory_bytes",
+              "The largest resident memory size since start.", static_cast<double>(hwm_kb * 1024));
+  });
+  registry.add([this](Writer& out) {
+    const ConnectionCounters cc = svr.counters();
+    out.gauge("swarmmap_http_connections", "Open HTTP connections.", cc.open);
+    out.counter("swarmmap_http_connections_accepted_total", "Connections accepted.",
+                static_cast<double>(cc.accepted));
+    out.family("swarmmap_http_refused_total", "Requests the connection loop refused, by reason.",
+               Type::kCounter)
+        .sample(static_cast<double>(cc.busy), {{"reason", "max_connections"}})
+        .sample(static_cast<double>(cc.header_timeout), {{"reason", "timeout"}})
+        .sample(static_cast<double>(cc.header_too_large), {{"reason", "header_too_large"}})
+        .sample(static_cast<double>(cc.body_too_large), {{"reason", "body_too_large"}});
+  });
+  registry.add([this](Writer& out) {
+    if (!dds) return;
     const dds::PublishCounters c = dds->counters();
-    std::snprintf(line, sizeof line,
-                  "# HELP swarmmap_dds_samples_total Samples published over DDS, by kind.\n"
-                  "# TYPE swarmmap_dds_samples_total counter\n"
-                  "swarmmap_dds_samples_total{kind=\"progress\"} %llu\n"
-                  "swarmmap_dds_samples_total{kind=\"map\"} %llu\n"
-                  "swarmmap_dds_samples_total{kind=\"poses\"} %llu\n"
-                  "# HELP swarmmap_dds_write_failures_total Failed DDS writes.\n"
-                  "# TYPE swarmmap_dds_write_failures_total counter\n"
-                  "swarmmap_dds_write_failures_total %llu\n",
-                  static_cast<unsigned long long>(c.progress),
-                  static_cast<unsigned long long>(c.maps), static_cast<unsigned long long>(c.poses),
-                  static_cast<unsigned long long>(c.failures));
-    out += line;
-  }
-  for (const auto& extra : extra_metrics) out += extra();
-  return out;
+    out.family("swarmmap_dds_samples_total", "Samples published over DDS, by kind.", Type::kCounter)
+        .sample(static_cast<double>(c.progress), {{"kind", "progress"}})
+        .sample(static_cast<double>(c.maps), {{"kind", "map"}})
+        .sample(static_cast<double>(c.poses), {{"kind", "poses"}});
+    out.counter("swarmmap_dds_write_failures_total", "Failed DDS writes.",
+                static_cast<double>(c.failures));
+  });
 }
 
 namespace {

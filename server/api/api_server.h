@@ -10,10 +10,11 @@
 
 #include "config/server_json.h"
 #include "dds/publisher.h"
-#include "jobs/event_hub.h"
-#include "jobs/job_manager.h"
-#include "jobs/replay_runner.h"
+#include "metrics/registry.h"
 #include "render/render_service.h"
+#include "service/event_hub.h"
+#include "service/job_manager.h"
+#include "service/replay_runner.h"
 #include "store/store.h"
 
 namespace swarm::api {
@@ -22,9 +23,9 @@ class ApiServer {
  public:
   // `dds` (may be null) for its counters in /metrics; `renderer` (may be null: images then
   // answer 503) for the PNG endpoints.
-  ApiServer(const config::ServerConfig& config, store::Store& store, jobs::JobManager& jobs,
-            jobs::ReplayRunner& replays, jobs::EventHub& hub, const dds::Publisher* dds = nullptr,
-            render::RenderService* renderer = nullptr);
+  ApiServer(const config::ServerConfig& config, store::Store& store, service::JobManager& jobs,
+            service::ReplayRunner& replays, service::EventHub& hub,
+            const dds::Publisher* dds = nullptr, render::RenderService* renderer = nullptr);
   ~ApiServer();
   ApiServer(const ApiServer&) = delete;
   ApiServer& operator=(const ApiServer&) = delete;
@@ -36,7 +37,7 @@ class ApiServer {
   void stop();
   // Before serve(): more families for GET /metrics, appended to ours (e.g. the MPI
   // evaluator's counters), called on each scrape from an HTTP thread.
-  void add_metrics(std::function<std::string()> text);
+  void add_metrics(metrics::Registry::Collector collector);
   // Serves an already connected socket (one end of a socketpair) as if it had connected: for
   // in-process clients (the HTTP fuzzer). Works before serve() too.
   void adopt_connection(int fd);

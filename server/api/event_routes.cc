@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <thread>
 
@@ -43,8 +44,9 @@ class SseWriter {
 // second whether the client is still there: one that left frees its stream slot within a second
 // (it held it for up to a heartbeat, and a dashboard reloading 8 times got 429). nullopt: it
 // left.
-std::optional<uint64_t> wait_for_change(jobs::EventHub& hub, const std::string& id, uint64_t seen,
-                                        httplib::DataSink& sink, Clock::duration heartbeat) {
+std::optional<uint64_t> wait_for_change(service::EventHub& hub, const std::string& id,
+                                        uint64_t seen, httplib::DataSink& sink,
+                                        Clock::duration heartbeat) {
   const auto until = Clock::now() + heartbeat;
   for (;;) {
     const auto left = until - Clock::now();
@@ -57,6 +59,37 @@ std::optional<uint64_t> wait_for_change(jobs::EventHub& hub, const std::string& 
     if (!sink.is_writable()) return std::nullopt;
     if (v != seen) return v;
   }
+}
+
+// What a stream's emit step did: wrote what changed and goes on, wrote its last event, or
+// found the client gone (a write failed).
+enum class Emitted { kMore, kEnd, kGone };
+
+// The one event-stream loop: a retry hint, then emit() at once and after every change of
+// `watch` in the hub (re-reading the store: nothing is queued per client), keep-alive comments
+// while quiet, until emit() ends the stream, the client leaves or the hub shuts down. A burst of
+// changes is gathered for `coalesce` before emit() runs again.
+bool run_stream(service::EventHub& hub, httplib::DataSink& sink, const std::string& watch,
+                Clock::duration heartbeat, Clock::duration coalesce,
+                const std::function<Emitted(SseWriter&)>& emit) {
+  SseWriter out(sink, heartbeat);
+  if (!out.send("retry: 2000\n\n")) return false;
+  // (the version is read before the store, so that no change between them is missed)
+  uint64_t seen = hub.version(watch);
+  for (Emitted e = emit(out); e != Emitted::kEnd;) {
+    if (e == Emitted::kGone) return false;
+    if (hub.is_shutdown()) break;
+    const auto now = wait_for_change(hub, watch, seen, sink, out.period());
+    if (!now) return false;
+    // (also while changes come that this client skips: Last-Event-ID ahead)
+    if (!hub.is_shutdown() && !out.heartbeat()) return false;
+    if (*now == seen) continue;
+    if (coalesce > Clock::duration::zero()) std::this_thread::sleep_for(coalesce);
+    seen = hub.version(watch);
+    e = emit(out);
+  }
+  sink.done();
+  return true;
 }
 }  // namespace
 
@@ -107,44 +140,36 @@ void ApiServer::Impl::events_route() {
             "text/event-stream",
             [this, id, next = from, last_state = std::string()](size_t,
                                                                 httplib::DataSink& sink) mutable {
-              SseWriter out(sink, heartbeat_of(cfg.limits));
-              auto send = [&](const std::string& text) { return out.send(text); };
-              // a retry hint for EventSource, then the backlog, then live events
-              if (!send("retry: 2000\n\n")) return false;
-              for (;;) {
-                if (hub.is_shutdown()) break;
-                const uint64_t seen = hub.version(id);
+              // the backlog, then live events
+              return run_stream(hub, sink, id, heartbeat_of(cfg.limits), {}, [&](SseWriter& out) {
                 auto job = store.job(id);
                 if (!job) {
-                  send("event: deleted\ndata: {\"id\":\"" + id + "\"}\n\n");
-                  break;
+                  out.send("event: deleted\ndata: {\"id\":\"" + id + "\"}\n\n");
+                  return Emitted::kEnd;
                 }
                 for (;;) {
                   auto gens = store.generations(id, next, 100);
                   if (gens.empty()) break;
                   for (const auto& g : gens) {
-                    if (!send("id: " + std::to_string(g.generation) +
-                              "\nevent: generation\ndata: " + generation_json(g).dump() + "\n\n"))
-                      return false;
+                    if (!out.send("id: " + std::to_string(g.generation) +
+                                  "\nevent: generation\ndata: " + generation_json(g).dump() +
+                                  "\n\n"))
+                      return Emitted::kGone;
                     next = g.generation + 1;
                   }
                 }
                 const std::string state = store::state_name(job->state);
                 if (state != last_state) {
-                  if (!send("event: state\ndata: " + job_resource(*job, false).dump() + "\n\n"))
-                    return false;
+                  if (!out.send("event: state\ndata: " + job_resource(*job, false).dump() + "\n\n"))
+                    return Emitted::kGone;
                   last_state = state;
                 }
                 if (store::is_terminal(job->state) && next >= job->generations_done) {
-                  send("event: end\ndata: {}\n\n");
-                  break;
+                  out.send("event: end\ndata: {}\n\n");
+                  return Emitted::kEnd;
                 }
-                if (!wait_for_change(hub, id, seen, sink, out.period())) return false;
-                // (also while generations come that this client skips: Last-Event-ID ahead)
-                if (!hub.is_shutdown() && !out.heartbeat()) return false;
-              }
-              sink.done();
-              return true;
+                return Emitted::kMore;
+              });
             },
             [this, client = req.remote_addr](bool) { close_stream(client); });
       }));
@@ -160,35 +185,20 @@ void ApiServer::Impl::more_event_routes() {
         res.set_chunked_content_provider(
             "text/event-stream",
             [this, size, newest](size_t, httplib::DataSink& sink) {
-              SseWriter out(sink, heartbeat_of(cfg.limits));
-              auto send = [&](const std::string& t) { return out.send(t); };
-              if (!send("retry: 2000\n\n")) return false;
               // the list at once, then again after every change, and only then: a quiet period
-              // gets keep-alive comments
-              auto send_list = [&] {
-                json list = json::array();
-                for (const auto& j : store.jobs(0, size, std::nullopt, newest))
-                  list.push_back(job_resource(j, false));
-                const json body = {{"jobs", list}, {"total_size", store.count_jobs(std::nullopt)}};
-                return send("event: jobs\ndata: " + body.dump() + "\n\n");
-              };
-              uint64_t seen = hub.version(jobs::EventHub::kAny);
-              if (!send_list()) return false;
-              while (!hub.is_shutdown()) {
-                const auto changed =
-                    wait_for_change(hub, jobs::EventHub::kAny, seen, sink, out.period());
-                if (!changed) return false;
-                if (*changed == seen) {
-                  if (!hub.is_shutdown() && !out.heartbeat()) return false;
-                  continue;
-                }
-                // a burst of changes (generations of quick jobs) becomes one update
-                std::this_thread::sleep_for(std::chrono::milliseconds(200));
-                seen = hub.version(jobs::EventHub::kAny);
-                if (!send_list()) return false;
-              }
-              sink.done();
-              return true;
+              // gets keep-alive comments; a burst of changes (generations of quick jobs) becomes
+              // one update
+              return run_stream(
+                  hub, sink, service::EventHub::kAny, heartbeat_of(cfg.limits),
+                  std::chrono::milliseconds(200), [&](SseWriter& out) {
+                    json list = json::array();
+                    for (const auto& j : store.jobs(0, size, std::nullopt, newest))
+                      list.push_back(job_resource(j, false));
+                    const json body = {{"jobs", list},
+                                       {"total_size", store.count_jobs(std::nullopt)}};
+                    return out.send("event: jobs\ndata: " + body.dump() + "\n\n") ? Emitted::kMore
+                                                                                  : Emitted::kGone;
+                  });
             },
             [this, client = req.remote_addr](bool) { close_stream(client); });
       }));
@@ -200,28 +210,21 @@ void ApiServer::Impl::more_event_routes() {
         res.set_chunked_content_provider(
             "text/event-stream",
             [this, id, last = std::string()](size_t, httplib::DataSink& sink) mutable {
-              SseWriter out(sink, heartbeat_of(cfg.limits));
-              auto send = [&](const std::string& t) { return out.send(t); };
-              if (!send("retry: 2000\n\n")) return false;
-              while (!hub.is_shutdown()) {
-                const uint64_t seen = hub.version(id);
+              return run_stream(hub, sink, id, heartbeat_of(cfg.limits), {}, [&](SseWriter& out) {
                 auto r = store.replay(id);
-                if (!r) break;
+                if (!r) return Emitted::kEnd;
                 const std::string state = store::state_name(r->state);
                 if (state != last) {
-                  if (!send("event: state\ndata: " + replay_json(*r, false).dump() + "\n\n"))
-                    return false;
+                  if (!out.send("event: state\ndata: " + replay_json(*r, false).dump() + "\n\n"))
+                    return Emitted::kGone;
                   last = state;
                 }
                 if (store::is_terminal(r->state)) {
-                  send("event: end\ndata: {}\n\n");
-                  break;
+                  out.send("event: end\ndata: {}\n\n");
+                  return Emitted::kEnd;
                 }
-                if (!wait_for_change(hub, id, seen, sink, out.period())) return false;
-                if (!hub.is_shutdown() && !out.heartbeat()) return false;
-              }
-              sink.done();
-              return true;
+                return Emitted::kMore;
+              });
             },
             [this, client = req.remote_addr](bool) { close_stream(client); });
       }));

@@ -28,7 +28,7 @@ void ApiServer::Impl::jobs_routes() {
          store::JobRecord rec;
          bool created = false;
          const auto r = jobs.submit(job.value, request_id, rec, created);
-         if (r == jobs::ActionResult::kQueueFull)
+         if (r == service::ActionResult::kQueueFull)
            throw ApiError{429,
                           "too many jobs that have not ended (queued, running or paused; "
                           "limits.max_queued_jobs): let some finish, or cancel or delete "
@@ -75,8 +75,8 @@ void ApiServer::Impl::jobs_routes() {
   del(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {
         const std::string id = req.matches[1];
         const auto r = jobs.remove(id);
-        if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
-        if (r == jobs::ActionResult::kIllegal)
+        if (r == service::ActionResult::kNotFound) throw not_found("job " + id);
+        if (r == service::ActionResult::kIllegal)
           throw Conflict{"job " + id + " is RUNNING: cancel or pause it first"};
         send_json(res, 200, json::object());
       }));
@@ -88,8 +88,8 @@ void ApiServer::Impl::jobs_routes() {
                                                            : store::JobAction::kResume;
          store::JobRecord rec;
          const auto r = jobs.act(id, action, rec);
-         if (r == jobs::ActionResult::kNotFound) throw not_found("job " + id);
-         if (r == jobs::ActionResult::kIllegal)
+         if (r == service::ActionResult::kNotFound) throw not_found("job " + id);
+         if (r == service::ActionResult::kIllegal)
            throw Conflict{"cannot " + verb + " job " + id + " in state " +
                           store::state_name(rec.state)};
          send_json(res, 200, job_resource(rec));

@@ -80,8 +80,8 @@ void ApiServer::Impl::replay_routes() {
          const std::string id = req.matches[1];
          store::ReplayRecord rec;
          const auto r = replays.cancel(id, rec);
-         if (r == jobs::ReplayActionResult::kNotFound) throw not_found("replay " + id);
-         if (r == jobs::ReplayActionResult::kIllegal)
+         if (r == service::ReplayActionResult::kNotFound) throw not_found("replay " + id);
+         if (r == service::ReplayActionResult::kIllegal)
            throw Conflict{"replay " + id + " has ended (" + store::state_name(rec.state) +
                           "): nothing to cancel"};
          send_json(res, 200, replay_json(rec, false));
@@ -89,8 +89,8 @@ void ApiServer::Impl::replay_routes() {
   del(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
         const std::string id = req.matches[1];
         const auto r = replays.remove(id);
-        if (r == jobs::ReplayActionResult::kNotFound) throw not_found("replay " + id);
-        if (r == jobs::ReplayActionResult::kIllegal)
+        if (r == service::ReplayActionResult::kNotFound) throw not_found("replay " + id);
+        if (r == service::ReplayActionResult::kIllegal)
           throw Conflict{"replay " + id + " is RUNNING: cancel it first"};
         send_json(res, 200, json::object());
       }));

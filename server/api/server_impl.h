@@ -13,8 +13,8 @@
 #include "api/api_server.h"
 #include "api/auth.h"
 #include "api/guarded_server.h"
+#include "api/http_metrics.h"
 #include "api/http_util.h"
-#include "api/prometheus.h"
 #include "api/resources.h"
 #include "api/shared_cache.h"
 #include "api/static_files.h"
@@ -30,9 +30,9 @@ using store::JobState;
 struct ApiServer::Impl {
   config::ServerConfig cfg;
   store::Store& store;
-  jobs::JobManager& jobs;
-  jobs::ReplayRunner& replays;
-  jobs::EventHub& hub;
+  service::JobManager& jobs;
+  service::ReplayRunner& replays;
+  service::EventHub& hub;
   const dds::Publisher* dds;
   render::RenderService* renderer;
   GuardedServer svr;
@@ -54,8 +54,9 @@ struct ApiServer::Impl {
   bool loopback_only = true;  // set by routes() from the bind address
   AuthPolicy auth;            // set by routes() from cfg.auth
 
-  Impl(const config::ServerConfig& c, store::Store& s, jobs::JobManager& j, jobs::ReplayRunner& r,
-       jobs::EventHub& h, const dds::Publisher* d, render::RenderService* rs)
+  Impl(const config::ServerConfig& c, store::Store& s, service::JobManager& j,
+       service::ReplayRunner& r, service::EventHub& h, const dds::Publisher* d,
+       render::RenderService* rs)
       : cfg(c),
         store(s),
         jobs(j),
@@ -276,8 +277,10 @@ struct ApiServer::Impl {
   };
   std::optional<StoredRun> stored_run(const std::string& id, int64_t k);
   void replay_run_trajectory_route();
-  std::string metrics_text();
-  std::vector<std::function<std::string()>> extra_metrics;  // (set before serving)
+  // GET /metrics: the server's own collectors (add_collectors(), at construction), then those
+  // added before serving (MPI's)
+  metrics::Registry registry;
+  void add_collectors();
 };
 
 }  // namespace swarm::api

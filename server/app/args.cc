@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
-namespace swarm::cli {
+namespace swarm::app {
 
 Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>& with_value,
            const std::vector<std::string>& switches) {
@@ -146,4 +146,4 @@ bool Args::on_off(const std::string& name, bool fallback) const {
   throw UsageError("--" + name + ": expected 'on' or 'off', got '" + it->second + "'");
 }
 
-}  // namespace swarm::cli
+}  // namespace swarm::app

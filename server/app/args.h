@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace swarm::cli {
+namespace swarm::app {
 
 // Bad usage: printed with the command's usage hint, exit code 2.
 struct UsageError : std::runtime_error {
@@ -49,4 +49,4 @@ class Args {
 int64_t parse_integer(const std::string& text, const std::string& what, int64_t lo, int64_t hi);
 double parse_number(const std::string& text, const std::string& what, double lo, double hi);
 
-}  // namespace swarm::cli
+}  // namespace swarm::app

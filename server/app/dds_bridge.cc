@@ -5,13 +5,14 @@
 #include "dds/best_map.h"
 #include "store/trial_record_codec.h"
 
-namespace swarm::dds {
+namespace swarm::app {
 
-Bridge::Bridge(Publisher& publisher, store::Store& store) : publisher_(publisher), store_(store) {}
+DdsBridge::DdsBridge(dds::Publisher& publisher, store::Store& store)
+    : publisher_(publisher), store_(store) {}
 
 namespace {
-ProgressSample progress_of(const store::JobRecord& j) {
-  ProgressSample p;
+dds::ProgressSample progress_of(const store::JobRecord& j) {
+  dds::ProgressSample p;
   p.job_id = j.id;
   p.name = j.name;
   p.state = store::state_name(j.state);
@@ -24,7 +25,7 @@ ProgressSample progress_of(const store::JobRecord& j) {
 }
 }  // namespace
 
-void Bridge::republish(int max_jobs) {
+void DdsBridge::republish(int max_jobs) {
   std::vector<store::JobRecord> jobs;
   for (int64_t after = 0;;) {
     auto page = store_.jobs(after, 1000, std::nullopt);
@@ -40,12 +41,13 @@ void Bridge::republish(int max_jobs) {
     const int g = j.generations_done - 1;
     auto bytes = store_.trial_record(j.id, g);
     if (!bytes) continue;  // a generation recorded before schema 2
-    if (auto t = store::decode_trial_record(*bytes)) publish_recorded_map(publisher_, j.id, *t, 0);
+    if (auto t = store::decode_trial_record(*bytes))
+      dds::publish_recorded_map(publisher_, j.id, *t, 0);
   }
 }
 
-void Bridge::on_job_state(const store::JobRecord& job) {
-  ProgressSample p = progress_of(job);
+void DdsBridge::on_job_state(const store::JobRecord& job) {
+  dds::ProgressSample p = progress_of(job);
   if (job.generations_done > 0)
     if (auto g = store_.generation(job.id, job.generations_done - 1)) {
       p.best = g->best;
@@ -55,20 +57,20 @@ void Bridge::on_job_state(const store::JobRecord& job) {
   publisher_.publish(p);
 }
 
-void Bridge::on_generation(const store::JobRecord& job,
-                           const std::shared_ptr<const GenerationResult>& result) {
+void DdsBridge::on_generation(const store::JobRecord& job,
+                              const std::shared_ptr<const GenerationResult>& result) {
   const GenerationStats& s = result->stats;
-  ProgressSample p = progress_of(job);
+  dds::ProgressSample p = progress_of(job);
   p.best = s.best;
   p.mean = s.mean;
   p.worst = s.worst;
   publisher_.publish(p);
-  publish_best_map(publisher_, job.id, *result);
+  dds::publish_best_map(publisher_, job.id, *result);
 }
 
-void Bridge::on_replay_step(const std::string& replay_id, int run, const std::string& arena,
-                            int64_t seed, const Step& st) {
-  const DdsOptions& o = publisher_.options();
+void DdsBridge::on_replay_step(const std::string& replay_id, int run, const std::string& arena,
+                               int64_t seed, const Step& st) {
+  const dds::DdsOptions& o = publisher_.options();
   const int64_t step = st.step;
   if (o.poses_every_steps > 1 && step % o.poses_every_steps != 0) return;
   if (o.poses_realtime_factor > 0) {
@@ -85,7 +87,7 @@ void Bridge::on_replay_step(const std::string& replay_id, int run, const std::st
             std::chrono::duration<double>(step * st.control_period_s / o.poses_realtime_factor));
     cv_.wait_until(lock, due, [&] { return shutdown_; });
   }
-  PosesSample p;
+  dds::PosesSample p;
   p.replay_id = replay_id;
   p.run = run;
   p.arena = arena;
@@ -96,7 +98,7 @@ void Bridge::on_replay_step(const std::string& replay_id, int run, const std::st
   publisher_.publish(p);
 }
 
-void Bridge::shutdown() {
+void DdsBridge::shutdown() {
   {
     std::lock_guard<std::mutex> lock(mu_);
     shutdown_ = true;
@@ -104,4 +106,4 @@ void Bridge::shutdown() {
   cv_.notify_all();
 }
 
-}  // namespace swarm::dds
+}  // namespace swarm::app

@@ -9,14 +9,14 @@
 #include <mutex>
 
 #include "dds/publisher.h"
-#include "jobs/listeners.h"
+#include "service/listeners.h"
 #include "store/store.h"
 
-namespace swarm::dds {
+namespace swarm::app {
 
-class Bridge final : public jobs::JobListener, public jobs::ReplayListener {
+class DdsBridge final : public service::JobListener, public service::ReplayListener {
  public:
-  Bridge(Publisher& publisher, store::Store& store);
+  DdsBridge(dds::Publisher& publisher, store::Store& store);
   void on_job_state(const store::JobRecord& job) override;
   void on_generation(const store::JobRecord& job,
                      const std::shared_ptr<const GenerationResult>& result) override;
@@ -29,7 +29,7 @@ class Bridge final : public jobs::JobListener, public jobs::ReplayListener {
   void shutdown();
 
  private:
-  Publisher& publisher_;
+  dds::Publisher& publisher_;
   store::Store& store_;
   std::mutex mu_;
   std::condition_variable cv_;
@@ -39,4 +39,4 @@ class Bridge final : public jobs::JobListener, public jobs::ReplayListener {
   std::chrono::steady_clock::time_point run_start_;
 };
 
-}  // namespace swarm::dds
+}  // namespace swarm::app

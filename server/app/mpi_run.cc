@@ -14,7 +14,7 @@
 #include "mpi/worker.h"
 #endif
 
-namespace swarm::cli {
+namespace swarm::app {
 
 namespace {
 
@@ -164,4 +164,4 @@ mpi::CoordinatorStats MpiRun::stats() const {
 
 #endif
 
-}  // namespace swarm::cli
+}  // namespace swarm::app

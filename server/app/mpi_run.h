@@ -12,7 +12,7 @@
 #include "mpi/coordinator_stats.h"
 #include "swarm/evaluation.h"
 
-namespace swarm::cli {
+namespace swarm::app {
 
 // The option names this adds to a command's Args.
 inline const std::vector<std::string> kEvaluatorOptions = {"evaluator", "mpi-batch"};
@@ -49,4 +49,4 @@ class MpiRun {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace swarm::cli
+}  // namespace swarm::app

@@ -17,16 +17,16 @@
 #include "api/auth.h"
 #include "api/request_guard.h"
 #include "app/args.h"
+#include "app/dds_bridge.h"
 #include "app/mpi_run.h"
 #include "config/job_json.h"
 #include "config/server_json.h"
-#include "app/dds_bridge.h"
 #include "dds/publisher.h"
-#include "jobs/event_hub.h"
-#include "jobs/job_manager.h"
-#include "jobs/log.h"
-#include "jobs/replay_runner.h"
 #include "render/render_service.h"
+#include "service/event_hub.h"
+#include "service/job_manager.h"
+#include "service/log.h"
+#include "service/replay_runner.h"
 #include "store/backup.h"
 #include "store/store.h"
 
@@ -52,8 +52,8 @@ int run(const std::vector<std::string>& argv) {
       "config",           "bind",       "port",      "data-dir",   "workers",
       "max-running-jobs", "web-root",   "submit",    "dds",        "dds-domain",
       "dds-config",       "log-format", "log-every", "token-file", "backup"};
-  with_value.insert(with_value.end(), cli::kEvaluatorOptions.begin(), cli::kEvaluatorOptions.end());
-  const cli::Args args(argv, with_value, {"init", "auth-reads", "insecure-no-token", "check"});
+  with_value.insert(with_value.end(), app::kEvaluatorOptions.begin(), app::kEvaluatorOptions.end());
+  const app::Args args(argv, with_value, {"init", "auth-reads", "insecure-no-token", "check"});
   // signals go to one waiting thread, not to whichever thread they happen to hit (set before
   // MPI starts its threads, which inherit the mask)
   sigset_t signals;
@@ -67,7 +67,7 @@ int run(const std::vector<std::string>& argv) {
   // workers with --workers threads each (0 = their cores; the flag, not the config file, which
   // like every other file is read on rank 0 only) and open nothing else; rank 0 is the server.
   // mpirun and Slurm send SIGTERM to every rank: rank 0 checkpoints, then stops the workers.
-  cli::MpiRun mpi(args);
+  app::MpiRun mpi(args);
   if (mpi.worker())  // (until rank 0 stops it)
     return mpi.serve(static_cast<int>(args.integer("workers", 0, 0, 1024)));
   config::ServerConfig cfg;
@@ -76,7 +76,7 @@ int run(const std::vector<std::string>& argv) {
     if (!c.ok()) {
       std::string msg = "--config:";
       for (const auto& p : c.problems) msg += "\n  " + to_string(p);
-      throw cli::UsageError(msg);
+      throw app::UsageError(msg);
     }
     cfg = c.value;
   }
@@ -105,10 +105,10 @@ int run(const std::vector<std::string>& argv) {
                      "swarmmapd: --backup: %s is damaged; copied as it is (it answers "
                      "DATA_LOSS there too)\n",
                      r.c_str());
-      return b.damaged.empty() ? cli::kExitOk : cli::kExitFailure;
+      return b.damaged.empty() ? app::kExitOk : app::kExitFailure;
     } catch (const store::StoreError& e) {
       std::fprintf(stderr, "swarmmapd: --backup: %s\n", e.what());
-      return cli::kExitFailure;
+      return app::kExitFailure;
     }
   }
   cfg.auth.token_file = args.str("token-file", cfg.auth.token_file);
@@ -116,26 +116,27 @@ int run(const std::vector<std::string>& argv) {
   if (!cfg.auth.token_file.empty()) {
     std::string error;
     if (!api::read_token_file(cfg.auth.token_file, cfg.auth.token, error))
-      throw cli::UsageError("--token-file: " + error);
+      throw app::UsageError("--token-file: " + error);
   } else if (cfg.auth.reads) {
-    throw cli::UsageError("--auth-reads: needs a token (--token-file or auth.token_file)");
+    throw app::UsageError("--auth-reads: needs a token (--token-file or auth.token_file)");
   }
   // anyone who can reach a non-loopback address could submit, cancel and delete jobs
   if (cfg.auth.token.empty() && !api::is_loopback_host(cfg.bind) && cfg.bind != "::1" &&
       !args.flag("insecure-no-token"))
-    throw cli::UsageError("--bind " + cfg.bind +
+    throw app::UsageError("--bind " + cfg.bind +
                           ": a non-loopback address needs a token (--token-file FILE or "
                           "auth.token_file), or --insecure-no-token to serve anyone who can "
                           "reach it");
   const std::string log_format = args.str("log-format", "text");
   if (log_format != "text" && log_format != "json")
-    throw cli::UsageError("--log-format: must be text or json, got '" + log_format + "'");
-  jobs::set_log_format(log_format == "json" ? jobs::LogFormat::kJson : jobs::LogFormat::kText);
+    throw app::UsageError("--log-format: must be text or json, got '" + log_format + "'");
+  service::set_log_format(log_format == "json" ? service::LogFormat::kJson
+                                               : service::LogFormat::kText);
   const int log_every = static_cast<int>(args.integer("log-every", 10, 0, 1000000));
   std::optional<Experiment> preset;
   if (args.has("submit")) {
     auto job = config::load_job(args.required("submit"));
-    if (!job.ok()) throw cli::UsageError("--submit: " + to_string(job.problems.front()));
+    if (!job.ok()) throw app::UsageError("--submit: " + to_string(job.problems.front()));
     preset = job.value;
   }
 
@@ -144,11 +145,11 @@ int run(const std::vector<std::string>& argv) {
     db = store::Store::open(cfg.data_dir, args.flag("init"));
     db->set_max_bytes(static_cast<int64_t>(cfg.limits.max_database_mb) << 20);
   } catch (const store::StoreError& e) {
-    std::fprintf(stderr, "swarmmapd: %s\n", jobs::log_text(e.what()).c_str());
-    return cli::kExitFailure;
+    std::fprintf(stderr, "swarmmapd: %s\n", service::log_text(e.what()).c_str());
+    return app::kExitFailure;
   }
   for (const std::string& note : db->open_notes())
-    jobs::log_event("store_opened", "swarmmapd", {{"note", note}});
+    service::log_event("store_opened", "swarmmapd", {{"note", note}});
   {
     // every record's checksum: the damaged ones are named now, and answer DATA_LOSS when read
     const auto t0 = std::chrono::steady_clock::now();
@@ -156,50 +157,50 @@ int run(const std::vector<std::string>& argv) {
     const double scan_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const std::string& r : damaged)
-      jobs::log_event("record_damaged", r,
-                      {{"action",
-                        "it is not served; restore the data directory from a --backup "
-                        "copy (swarmmapd --backup FILE made one)"}});
+      service::log_event("record_damaged", r,
+                         {{"action",
+                           "it is not served; restore the data directory from a --backup "
+                           "copy (swarmmapd --backup FILE made one)"}});
     if (args.flag("check")) {
       std::printf("swarmmapd: --check: %s: %zu damaged records (%.2f s)\n",
                   db->database_path().c_str(), damaged.size(), scan_s);
-      return damaged.empty() ? cli::kExitOk : cli::kExitFailure;
+      return damaged.empty() ? app::kExitOk : app::kExitFailure;
     }
     if (!damaged.empty())
-      jobs::log_event("records_damaged", "swarmmapd",
-                      {{"count", damaged.size()}, {"scan_s", scan_s}});
+      service::log_event("records_damaged", "swarmmapd",
+                         {{"count", damaged.size()}, {"scan_s", scan_s}});
   }
-  jobs::EventHub hub;
-  jobs::EvaluatorFactory evaluator;
+  service::EventHub hub;
+  service::EvaluatorFactory evaluator;
   if (mpi.mpi()) {
     // every running job's evaluator shares the worker ranks
     evaluator = [&mpi](int, const std::atomic<bool>* cancel) { return mpi.evaluator(cancel); };
     (void)mpi.evaluator(nullptr);  // waits for the workers' hellos before serving
-    jobs::log_event("mpi_workers", "swarmmapd", {{"workers", mpi.describe()}});
+    service::log_event("mpi_workers", "swarmmapd", {{"workers", mpi.describe()}});
   }
-  jobs::JobManager manager(
+  service::JobManager manager(
       *db, hub,
       {cfg.workers, cfg.max_running_jobs, cfg.limits.max_queued_jobs, log_every, evaluator});
-  jobs::ReplayRunner replays(*db, hub, cfg.limits.max_queued_replays);
+  service::ReplayRunner replays(*db, hub, cfg.limits.max_queued_replays);
   // DDS is a window on the jobs, not a part of them: if it cannot start, say so and go on
   std::unique_ptr<dds::Publisher> publisher;
-  std::unique_ptr<dds::Bridge> bridge;
+  std::unique_ptr<app::DdsBridge> bridge;
   if (cfg.dds.enabled) {
     std::string error;
     publisher = dds::Publisher::create(cfg.dds, error);
     if (publisher) {
-      bridge = std::make_unique<dds::Bridge>(*publisher, *db);
+      bridge = std::make_unique<app::DdsBridge>(*publisher, *db);
       bridge->republish(kRepublishJobs);
       manager.add_listener(bridge.get());
       replays.set_listener(bridge.get());
     } else {
-      jobs::log_event("dds_off", "swarmmapd", {{"reason", error}});
+      service::log_event("dds_off", "swarmmapd", {{"reason", error}});
     }
   }
   // images: one render thread with its OSMesa context; without it the PNG endpoints answer 503
   render::RenderService renderer;
   if (!renderer.available())
-    jobs::log_event("images_off", "swarmmapd", {{"reason", renderer.error()}});
+    service::log_event("images_off", "swarmmapd", {{"reason", renderer.error()}});
   // every connection is a descriptor: the usual soft limit (1024) is below max_connections
   // plus what the store, DDS and the workers hold
   rlimit files{};
@@ -210,24 +211,25 @@ int run(const std::vector<std::string>& argv) {
       ::setrlimit(RLIMIT_NOFILE, &files);
     }
     if (files.rlim_cur < want)
-      jobs::log_event("open_files_limited", "swarmmapd",
-                      {{"open_files", static_cast<uint64_t>(files.rlim_cur)},
-                       {"max_connections", cfg.limits.max_connections},
-                       {"reason", "ulimit -n is below limits.max_connections"}});
+      service::log_event("open_files_limited", "swarmmapd",
+                         {{"open_files", static_cast<uint64_t>(files.rlim_cur)},
+                          {"max_connections", cfg.limits.max_connections},
+                          {"reason", "ulimit -n is below limits.max_connections"}});
   }
   // Large buffers (a map's cells, a stream's piece) come from and go back to the system: with
   // glibc's adaptive threshold they stayed in the 48 threads' arenas after use (RSS 373 MB
   // after a burst of 48 replay downloads, freed but not returned).
   mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   api::ApiServer server(cfg, *db, manager, replays, hub, publisher.get(), &renderer);
-  if (mpi.mpi()) server.add_metrics([&mpi] { return mpi::prometheus_text(mpi.stats()); });
+  if (mpi.mpi())
+    server.add_metrics([&mpi](metrics::Writer& out) { mpi::collect(mpi.stats(), out); });
   const int port = server.bind();
   if (port < 0) {
     std::fprintf(stderr,
                  "swarmmapd: cannot listen on %s port %d: the port is in use (another server?) or "
                  "the address is not one of this machine's\n",
                  cfg.bind.c_str(), cfg.port);
-    return cli::kExitFailure;
+    return app::kExitFailure;
   }
   manager.start();
   replays.start();
@@ -243,17 +245,17 @@ int run(const std::vector<std::string>& argv) {
       publisher ? "DDS domain " + std::to_string(cfg.dds.domain_id) +
                       (cfg.dds.config_uri.empty() ? "" : " (" + cfg.dds.config_uri + ")")
                 : std::string("DDS off");
-  jobs::log_event("server_started", "swarmmapd",
-                  {{"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
-                   {"database", db->database_path().string()},
-                   // (0 asks for all cores: the number the job manager starts)
-                   {"workers", cfg.workers > 0 ? cfg.workers
-                                               : static_cast<int>(std::max(
-                                                     1u, std::thread::hardware_concurrency()))},
-                   {"dds", dds_text},
-                   {"token", cfg.auth.token.empty() ? "none"
-                             : cfg.auth.reads       ? "all"
-                                                    : "writes"}});
+  service::log_event("server_started", "swarmmapd",
+                     {{"url", "http://" + cfg.bind + ":" + std::to_string(port) + "/"},
+                      {"database", db->database_path().string()},
+                      // (0 asks for all cores: the number the job manager starts)
+                      {"workers", cfg.workers > 0 ? cfg.workers
+                                                  : static_cast<int>(std::max(
+                                                        1u, std::thread::hardware_concurrency()))},
+                      {"dds", dds_text},
+                      {"token", cfg.auth.token.empty() ? "none"
+                                : cfg.auth.reads       ? "all"
+                                                       : "writes"}});
   // (the line scripts and tests read the port from, whatever the log format)
   std::printf(
       "swarmmapd: listening on http://%s:%d/ (data %s, %s, %s)\n", cfg.bind.c_str(), port,
@@ -290,7 +292,7 @@ int run(const std::vector<std::string>& argv) {
   if (!signalled) pthread_kill(watcher.native_handle(), SIGUSR1);
   watcher.join();
   std::printf("swarmmapd: stopped\n");
-  return cli::kExitOk;
+  return app::kExitOk;
 }
 
 }  // namespace
@@ -340,11 +342,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     return run(argv_list);
-  } catch (const swarm::cli::UsageError& e) {
+  } catch (const swarm::app::UsageError& e) {
     std::cerr << "swarmmapd: " << e.what() << "\n" << kUsage << "\n";
-    return swarm::cli::kExitUsage;
+    return swarm::app::kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "swarmmapd: " << e.what() << "\n";
-    return swarm::cli::kExitFailure;
+    return swarm::app::kExitFailure;
   }
 }

@@ -6,13 +6,13 @@
 #include <nlohmann/json.hpp>
 
 #include "app/args.h"
-#include "cli/commands.h"
-#include "enki/enki_workload.h"
-#include "cli/http_load.h"
 #include "app/mpi_run.h"
-#include "enki/timed_steps.h"
+#include "cli/commands.h"
+#include "cli/http_load.h"
 #include "config/arena_json.h"
 #include "config/job_json.h"
+#include "enki/enki_workload.h"
+#include "enki/timed_steps.h"
 #include "jobs/generation_loop.h"
 #include "jobs/thread_pool_evaluator.h"
 #include "swarm/evolution.h"
@@ -217,7 +217,7 @@ int bench_compare_enki(const std::vector<int64_t>& counts, double seconds, int64
 // CPU and rank 0's CPU per generation, and how busy the workers' threads were.
 int bench_generation(const std::string& job_arg, int runs, int generations, bool as_json,
                      Evaluator& evaluator, int threads, const std::string& evaluator_text,
-                     const MpiRun* mpi, double enki_seconds) {
+                     const app::MpiRun* mpi, double enki_seconds) {
   auto job = config::load_job(job_arg);
   if (!job.ok()) throw UsageError("--generation: " + to_string(job.problems.front()));
   if (enki_seconds > 0 && !enki_available())
@@ -339,10 +339,10 @@ int bench_main(const std::vector<std::string>& argv) {
       "robots",      "rab",         "seconds",  "runs",       "mapping",   "generation",
       "generations", "threads",     "compare",  "steps",      "http",      "rate",
       "paths",       "connections", "sleep-ms", "map-inputs", "map-radius"};
-  with_value.insert(with_value.end(), kEvaluatorOptions.begin(), kEvaluatorOptions.end());
+  with_value.insert(with_value.end(), app::kEvaluatorOptions.begin(), app::kEvaluatorOptions.end());
   const Args args(argv, with_value, {"json"});
   // --generation with --evaluator mpi under mpirun: the workers serve rank 0's generations
-  MpiRun mpi(args);
+  app::MpiRun mpi(args);
   if (mpi.mpi() && !args.has("generation"))
     throw UsageError("--evaluator mpi: only with --generation");
   if (args.has("sleep-ms") && !mpi.mpi()) throw UsageError("--sleep-ms: needs --evaluator mpi");

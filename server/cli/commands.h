@@ -4,9 +4,19 @@
 #include <string>
 #include <vector>
 
+#include "app/args.h"
 #include "config/genome_json.h"
 
 namespace swarm::cli {
+
+// (the flags and exit codes are app/'s, shared with swarmmapd)
+using app::Args;
+using app::kExitFailure;
+using app::kExitOk;
+using app::kExitUsage;
+using app::parse_integer;
+using app::parse_number;
+using app::UsageError;
 
 int simulate_main(const std::vector<std::string>& args);
 int bench_main(const std::vector<std::string>& args);

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "app/args.h"
+#include "cli/commands.h"
 #include "enki/enki_trial.h"
 #include "enki/enki_workload.h"
 

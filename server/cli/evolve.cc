@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/args.h"
+#include "app/mpi_run.h"
 #include "cli/commands.h"
 #include "cli/map_picture.h"
-#include "app/mpi_run.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
@@ -81,14 +81,14 @@ int evolve_main(const std::vector<std::string>& argv) {
         "[--generations G] [--evaluator threads|mpi [--mpi-batch N]]");
   std::vector<std::string> with_value = {"out",         "threads",    "seed",
                                          "generations", "dds-domain", "dds-config"};
-  with_value.insert(with_value.end(), kEvaluatorOptions.begin(), kEvaluatorOptions.end());
+  with_value.insert(with_value.end(), app::kEvaluatorOptions.begin(), app::kEvaluatorOptions.end());
   const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), with_value,
                   {"quiet", "dds"});
   // with --evaluator mpi: the threads of each worker rank
   const int threads = static_cast<int>(args.integer("threads", 0, 0, 256));
   // Every rank of an MPI run gets here with the same arguments. The workers serve rank 0 and
   // read nothing else: the job file need only be on rank 0's machine (its spec travels).
-  MpiRun mpi(args);
+  app::MpiRun mpi(args);
   if (mpi.worker()) return mpi.serve(threads);
   Experiment e = load_or_usage(argv[0]);
   e.seed = args.u64("seed", e.seed);

@@ -26,7 +26,7 @@
 #include <sstream>
 #include <thread>
 
-#include "app/args.h"
+#include "cli/commands.h"
 
 namespace swarm::cli {
 

@@ -6,6 +6,7 @@
 
 #include "enki/enki_workload.h"
 #include "enki/enki_world.h"
+#include "swarm/enum_names.h"
 #include "swarm/epuck.h"
 
 namespace swarm::cli {
@@ -21,8 +22,13 @@ bool parse_enki_ir(const std::string& name, EnkiIr& mode) {
   return true;
 }
 
+namespace {
+constexpr EnumName<EnkiIr> kEnkiIrNames[] = {{EnkiIr::kDistance, "distance"},
+                                             {EnkiIr::kValue, "value"}};
+}  // namespace
+
 const char* enki_ir_name(EnkiIr mode) {
-  return mode == EnkiIr::kDistance ? "distance" : "value";
+  return name_of(kEnkiIrNames, mode);
 }
 
 #ifndef SWARM_HAVE_ENKI

@@ -1,30 +1,24 @@
 #include "store/job_state.h"
 
+#include "swarm/enum_names.h"
+
 namespace swarm::store {
 
+namespace {
+constexpr EnumName<JobState> kStateNames[] = {
+    {JobState::kQueued, "QUEUED"}, {JobState::kRunning, "RUNNING"},
+    {JobState::kPaused, "PAUSED"}, {JobState::kSucceeded, "SUCCEEDED"},
+    {JobState::kFailed, "FAILED"}, {JobState::kCancelled, "CANCELLED"}};
+}  // namespace
+
 const char* state_name(JobState s) {
-  switch (s) {
-    case JobState::kQueued:
-      return "QUEUED";
-    case JobState::kRunning:
-      return "RUNNING";
-    case JobState::kPaused:
-      return "PAUSED";
-    case JobState::kSucceeded:
-      return "SUCCEEDED";
-    case JobState::kFailed:
-      return "FAILED";
-    case JobState::kCancelled:
-      return "CANCELLED";
-  }
-  return "?";
+  return name_of(kStateNames, s);
 }
 
 std::optional<JobState> parse_state(const std::string& name) {
-  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kPaused, JobState::kSucceeded,
-                     JobState::kFailed, JobState::kCancelled})
-    if (name == state_name(s)) return s;
-  return std::nullopt;
+  JobState s;
+  if (!value_of(kStateNames, name, s)) return std::nullopt;
+  return s;
 }
 
 bool is_terminal(JobState s) {

@@ -24,20 +24,20 @@ namespace {
 struct Server {
   std::filesystem::path dir;
   std::unique_ptr<swarm::store::Store> store;
-  swarm::jobs::EventHub hub;
-  std::unique_ptr<swarm::jobs::JobManager> jobs;
-  std::unique_ptr<swarm::jobs::ReplayRunner> replays;
+  swarm::service::EventHub hub;
+  std::unique_ptr<swarm::service::JobManager> jobs;
+  std::unique_ptr<swarm::service::ReplayRunner> replays;
   std::unique_ptr<swarm::api::ApiServer> api;
   Server() {
     dir =
         std::filesystem::temp_directory_path() / ("swarmmap_fuzz_http_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir);
     store = swarm::store::Store::open(dir);
-    swarm::jobs::JobManagerOptions options;
+    swarm::service::JobManagerOptions options;
     options.workers = 1;
     options.max_queued_jobs = 20;
-    jobs = std::make_unique<swarm::jobs::JobManager>(*store, hub, options);  // never started
-    replays = std::make_unique<swarm::jobs::ReplayRunner>(*store, hub, 20);
+    jobs = std::make_unique<swarm::service::JobManager>(*store, hub, options);  // never started
+    replays = std::make_unique<swarm::service::ReplayRunner>(*store, hub, 20);
     hub.shutdown();  // event streams end at once instead of waiting for events
     swarm::config::ServerConfig cfg;
     cfg.web_root = "";

@@ -20,7 +20,7 @@
 
 #include "config/job_json.h"
 #include "config/replay_json.h"
-#include "jobs/replay_runner.h"
+#include "service/replay_runner.h"
 #include "store/replay_run_codec.h"
 #include "store/trial_record_codec.h"
 #include "swarm/evolution.h"
@@ -69,12 +69,12 @@ class ApiTest : public ::testing::Test {
     if (cfg.web_root == config::ServerConfig{}.web_root) cfg.web_root = "";  // no dashboard
     cfg_ = cfg;
     store_ = store::Store::open(dir_);
-    jobs::JobManagerOptions options;
+    service::JobManagerOptions options;
     options.workers = 2;
     options.max_running_jobs = 1;
     options.max_queued_jobs = cfg.limits.max_queued_jobs;
-    jobs_ = std::make_unique<jobs::JobManager>(*store_, *hub_, options);
-    replays_ = std::make_unique<jobs::ReplayRunner>(*store_, *hub_, 10);
+    jobs_ = std::make_unique<service::JobManager>(*store_, *hub_, options);
+    replays_ = std::make_unique<service::ReplayRunner>(*store_, *hub_, 10);
     if (images) renderer_ = std::make_unique<render::RenderService>();
     api_ = std::make_unique<ApiServer>(cfg, *store_, *jobs_, *replays_, *hub_, nullptr,
                                        renderer_.get());
@@ -105,7 +105,7 @@ class ApiTest : public ::testing::Test {
     replays_.reset();
     renderer_.reset();
     store_.reset();
-    hub_ = std::make_unique<jobs::EventHub>();
+    hub_ = std::make_unique<service::EventHub>();
     start(true, {}, images, true);
   }
   httplib::Client client() {
@@ -161,9 +161,9 @@ class ApiTest : public ::testing::Test {
   std::filesystem::path dir_;
   config::ServerConfig cfg_;
   std::unique_ptr<store::Store> store_;
-  std::unique_ptr<jobs::EventHub> hub_ = std::make_unique<jobs::EventHub>();
-  std::unique_ptr<jobs::JobManager> jobs_;
-  std::unique_ptr<jobs::ReplayRunner> replays_;
+  std::unique_ptr<service::EventHub> hub_ = std::make_unique<service::EventHub>();
+  std::unique_ptr<service::JobManager> jobs_;
+  std::unique_ptr<service::ReplayRunner> replays_;
   std::unique_ptr<render::RenderService> renderer_;
   std::unique_ptr<ApiServer> api_;
   std::thread serving_;

@@ -35,7 +35,7 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
   // the streamed document holds what the replay computed: the runner's own map of run 3
   auto q = config::replay_request_from_json(created.body["request"]);
   ASSERT_TRUE(q.ok());
-  const jobs::ReplayOutput direct = jobs::run_replay(q.value);
+  const service::ReplayOutput direct = service::run_replay(q.value);
   const auto map3 = store::decode_ros_map(direct.runs[3].map);
   ASSERT_TRUE(map3);
   EXPECT_EQ(result["runs"][3]["map"]["cells"].get<std::vector<int>>(),

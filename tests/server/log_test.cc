@@ -1,9 +1,9 @@
-// Tests for server/jobs/log.cc: every log line is valid UTF-8 whatever its fields hold.
-#include "jobs/log.h"
+// Tests for server/service/log.cc: every log line is valid UTF-8 whatever its fields hold.
+#include "service/log.h"
 
 #include <gtest/gtest.h>
 
-namespace swarm::jobs {
+namespace swarm::service {
 namespace {
 
 TEST(Log, TextKeepsUtf8AndEscapesEverythingElse) {
@@ -23,4 +23,4 @@ TEST(Log, TextKeepsUtf8AndEscapesEverythingElse) {
 }
 
 }  // namespace
-}  // namespace swarm::jobs
+}  // namespace swarm::service

@@ -14,8 +14,8 @@
 #include <limits>
 #include <regex>
 
-#include "child_process.h"
 #include "app/mpi_run.h"
+#include "child_process.h"
 #include "daemon_helpers.h"
 #include "mpi/wire.h"
 
@@ -248,10 +248,10 @@ TEST(MpiEvolve, BadEvaluatorFlagsExitTwoNamingTheFlag) {
   // mpi without mpirun: no worker ranks (or, built without MPI, no MPI at all)
   r = run_command(evolve + " --evaluator mpi");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find(swarm::cli::mpi_built() ? "no worker ranks" : "this build has no MPI"),
+  EXPECT_NE(r.output.find(swarm::app::mpi_built() ? "no worker ranks" : "this build has no MPI"),
             std::string::npos)
       << r.output;
-  if (mpirun(2).empty() || !swarm::cli::mpi_built()) return;
+  if (mpirun(2).empty() || !swarm::app::mpi_built()) return;
   r = run_command(evolve + " --evaluator mpi --mpi-batch 0");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--mpi-batch"), std::string::npos) << r.output;

@@ -1,23 +1,20 @@
-// Runs replay requests (a controller on seeds x arenas) one after another on a thread of its
-// own, next to the evolution jobs. Requests are stored resolved, so one that was queued or
+// Runs replay requests (a controller on seeds x arenas) one after another on a queue slot of
+// its own, next to the evolution jobs. Requests are stored resolved, so one that was queued or
 // running when the server stopped runs again from scratch at the next start, with the same
 // result.
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
-#include <deque>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <thread>
 
 #include "config/replay_json.h"
-#include "jobs/event_hub.h"
-#include "jobs/listeners.h"
+#include "service/event_hub.h"
+#include "service/listeners.h"
+#include "service/work_queue.h"
 #include "store/store.h"
 
-namespace swarm::jobs {
+namespace swarm::service {
 
 // Runs a resolved request to its result: a summary document (per run (arena x seed) the
 // metrics; per arena the means, the generalisation matrix; the overall mean) and per run its map
@@ -52,22 +49,15 @@ class ReplayRunner {
   ReplayActionResult remove(const std::string& id);
 
  private:
-  void run();
+  void run(WorkQueue::Slot& slot, const std::string& id);
 
   store::Store& store_;
   EventHub& hub_;
   int max_queued_;
-  std::mutex mu_;
-  std::condition_variable wake_;
-  std::deque<std::string> queue_;
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> interrupt_{false};  // the running replay stops: stop_ or its cancel
-  std::string running_;                 // guarded by mu_: the replay being run, "" = none
-  bool running_cancelled_ = false;      // guarded by mu_
-  bool started_ = false;
-  std::thread thread_;
+  WorkQueue queue_;                 // one slot
+  bool running_cancelled_ = false;  // guarded by queue_.mutex(): the running one was cancelled
   std::atomic<int64_t> completed_{0};
   ReplayListener* listener_ = nullptr;
 };
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service

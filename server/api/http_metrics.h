@@ -1,19 +1,20 @@
-// The server's own measurements for GET /metrics, in the Prometheus text format (0.0.4).
+// The HTTP side of GET /metrics: requests by status code and the latency histogram.
 #pragma once
 
 #include <array>
-#include <atomic>
+#include <cstdint>
 #include <map>
 #include <mutex>
-#include <string>
+
+#include "metrics/registry.h"
 
 namespace swarm::api {
 
 class HttpMetrics {
  public:
   void record(int status, double seconds, bool streaming);
-  // The http_* families (requests by code, latency histogram).
-  std::string text();
+  // The http_* families (a metrics::Registry collector).
+  void collect(metrics::Writer& out);
 
   static constexpr std::array<double, 12> kBuckets{0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025,
                                                    0.05,   0.1,   0.25,   0.5,   1.0,  2.5};

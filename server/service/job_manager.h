@@ -4,21 +4,18 @@
 #pragma once
 
 #include <atomic>
-#include <deque>
 #include <functional>
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "jobs/event_hub.h"
-#include "jobs/listeners.h"
+#include "service/event_hub.h"
+#include "service/listeners.h"
+#include "service/work_queue.h"
 #include "store/store.h"
 #include "swarm/evaluation.h"
 
-namespace swarm::jobs {
+namespace swarm::service {
 
 // Makes a running job's evaluator: `threads` is its share of the workers, and while *cancel is
 // true its evaluate() throws EvaluationCancelled.
@@ -69,34 +66,18 @@ class JobManager {
   int64_t generations_committed() const { return generations_committed_.load(); }
 
  private:
-  struct Runner {
-    std::thread thread;
-    std::unique_ptr<Evaluator> evaluator;
-    std::atomic<bool> interrupt{false};
-    std::string job_id;   // guarded by mu_
-    std::string waiting;  // guarded by mu_: why it waits for the storage, "" = it does not
-  };
-  // Runs a store write for the runner's job; while the storage cannot take it, waits and
-  // retries. False when the runner was told to stop while waiting (the write did not happen).
-  template <class F>
-  bool write_or_wait(Runner& runner, F&& write);
+  using Slot = WorkQueue::Slot;
   class CommitSink;
-  void run(Runner& runner);
-  void run_job(Runner& runner, const std::string& id);
-  Runner* runner_of(const std::string& id);
+  void run_job(Slot& slot, const std::string& id);
   void tell_state(const std::string& id);
 
   store::Store& store_;
   EventHub& hub_;
   JobManagerOptions options_;
-  std::mutex mu_;
-  std::condition_variable wake_;
-  std::deque<std::string> queue_;
-  std::vector<std::unique_ptr<Runner>> runners_;
-  bool stopping_ = false;
-  bool started_ = false;
+  WorkQueue queue_;  // one slot per running job; its mutex orders actions and runs
+  std::vector<std::unique_ptr<Evaluator>> evaluators_;  // per slot
   std::atomic<int64_t> generations_committed_{0};
   std::vector<JobListener*> listeners_;
 };
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service

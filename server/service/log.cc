@@ -1,4 +1,4 @@
-#include "jobs/log.h"
+#include "service/log.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -6,7 +6,7 @@
 
 #include "store/store.h"
 
-namespace swarm::jobs {
+namespace swarm::service {
 
 namespace {
 
@@ -86,4 +86,4 @@ void log_event(const std::string& event, const std::string& subject, const nlohm
   std::fwrite(line.data(), 1, line.size(), stderr);  // one write: lines do not interleave
 }
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service

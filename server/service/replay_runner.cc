@@ -1,4 +1,4 @@
-#include "jobs/replay_runner.h"
+#include "service/replay_runner.h"
 
 #include "jobs/benchmark_report.h"
 
@@ -8,14 +8,16 @@
 #include <memory>
 #include <optional>
 
-#include "jobs/log.h"
 #include "jobs/results.h"
-#include "jobs/storage_retry.h"
+#include "service/log.h"
 #include "store/replay_run_codec.h"
 #include "swarm/trajectory.h"
 
-namespace swarm::jobs {
+namespace swarm::service {
 
+using jobs::benchmark_json;
+using jobs::replay_mean_json;
+using jobs::replay_run_json;
 using store::JobState;
 
 namespace {
@@ -141,42 +143,33 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
 }
 
 ReplayRunner::ReplayRunner(store::Store& store, EventHub& hub, int max_queued)
-    : store_(store), hub_(hub), max_queued_(max_queued) {}
+    : store_(store), hub_(hub), max_queued_(max_queued), queue_(1, "replay") {}
 
 ReplayRunner::~ReplayRunner() {
   stop();
 }
 
 void ReplayRunner::start() {
-  std::lock_guard<std::mutex> lock(mu_);
-  if (started_) return;
-  started_ = true;
+  std::vector<std::string> first;
   for (JobState s : {JobState::kRunning, JobState::kQueued})
-    for (const auto& r : store_.replays_in_state(s)) queue_.push_back(r.id);
-  thread_ = std::thread([this] { run(); });
+    for (const auto& r : store_.replays_in_state(s)) first.push_back(r.id);
+  queue_.start(first, [this](WorkQueue::Slot& slot, const std::string& id) { run(slot, id); });
 }
 
 void ReplayRunner::stop() {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    stop_ = true;
-    interrupt_ = true;
-  }
-  wake_.notify_all();
-  if (thread_.joinable()) thread_.join();
+  queue_.stop();
 }
 
 bool ReplayRunner::submit(const config::ReplayRequest& request, store::ReplayRecord& out) {
-  std::lock_guard<std::mutex> lock(mu_);
-  if (static_cast<int>(queue_.size()) >= max_queued_) return false;
+  std::lock_guard<std::mutex> lock(queue_.mutex());
+  if (queue_.queued_locked() >= max_queued_) return false;
   out = store_.create_replay(config::replay_request_to_json(request).dump(), store::now_rfc3339());
-  queue_.push_back(out.id);
-  wake_.notify_all();
+  queue_.push_locked(out.id);
   return true;
 }
 
 ReplayActionResult ReplayRunner::cancel(const std::string& id, store::ReplayRecord& out) {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<std::mutex> lock(queue_.mutex());
   auto rec = store_.replay(id);
   if (!rec) return ReplayActionResult::kNotFound;
   if (store::is_terminal(rec->state)) {
@@ -184,10 +177,10 @@ ReplayActionResult ReplayRunner::cancel(const std::string& id, store::ReplayReco
     return ReplayActionResult::kIllegal;
   }
   store_.finish_replay(id, JobState::kCancelled, "", {}, "", store::now_rfc3339());
-  queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
-  if (running_ == id) {
+  queue_.erase_locked(id);
+  if (WorkQueue::Slot* running = queue_.slot_of_locked(id)) {
     running_cancelled_ = true;  // its result, if it ends first, is not stored over this
-    interrupt_ = true;
+    running->interrupt = true;
   }
   out = *store_.replay(id);
   hub_.notify(id);
@@ -195,97 +188,71 @@ ReplayActionResult ReplayRunner::cancel(const std::string& id, store::ReplayReco
 }
 
 ReplayActionResult ReplayRunner::remove(const std::string& id) {
-  std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<std::mutex> lock(queue_.mutex());
   auto rec = store_.replay(id);
   if (!rec) return ReplayActionResult::kNotFound;
-  if (rec->state == JobState::kRunning || running_ == id) return ReplayActionResult::kIllegal;
-  queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+  if (rec->state == JobState::kRunning || queue_.slot_of_locked(id))
+    return ReplayActionResult::kIllegal;
+  queue_.erase_locked(id);
   store_.delete_replay(id);
   hub_.notify(id);
   return ReplayActionResult::kOk;
 }
 
-void ReplayRunner::run() {
-  for (;;) {
-    std::string id;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
-      if (stop_) return;
-      id = queue_.front();
-      queue_.pop_front();
-      running_ = id;
-      running_cancelled_ = false;
-      interrupt_ = stop_.load();
-    }
-    // (every way out of this iteration clears running_)
-    struct Clear {
-      ReplayRunner& r;
-      ~Clear() {
-        std::lock_guard<std::mutex> lock(r.mu_);
-        r.running_.clear();
-      }
-    } clear{*this};
-    std::optional<store::ReplayRecord> rec;
-    try {
-      rec = store_.replay(id);
-    } catch (const store::DataLoss& e) {
-      log_event("replay_not_run", id, {{"reason", e.what()}});  // (reads of it say DATA_LOSS)
-      continue;
-    }
-    if (!rec || store::is_terminal(rec->state)) continue;
-    // a write the storage refuses (full, I/O error) waits and is retried; a stop while it waits
-    // leaves the replay as it was stored, to run again at the next start
-    auto wait = [&](const std::string& reason, bool first) {
-      if (first) log_event("storage_wait", id, {{"reason", reason}, {"retry_s", 1}});
-      std::unique_lock<std::mutex> lock(mu_);
-      return !wake_.wait_for(lock, std::chrono::seconds(1), [&] { return stop_.load(); });
-    };
-    bool cancelled = false;
-    if (!write_or_wait(
-            [&] {
-              std::lock_guard<std::mutex> lock(mu_);
-              cancelled = running_cancelled_;
-              if (!cancelled) store_.start_replay(id, store::now_rfc3339());
-            },
-            wait))
-      return;
-    if (cancelled) continue;
-    hub_.notify(id);
-    std::string result_json, error;
-    std::vector<store::ReplayRunBlobs> run_blobs;
-    try {
-      auto parsed = config::replay_request_from_json(nlohmann::json::parse(rec->request_json));
-      if (!parsed.ok()) throw std::runtime_error(to_string(parsed.problems.front()));
-      ReplayOutput out = run_replay(parsed.value, &interrupt_, listener_, id);
-      result_json = out.summary.dump();
-      run_blobs = std::move(out.runs);
-    } catch (const ReplayStopped&) {
-      if (stop_) return;  // stays RUNNING: it runs again at the next start
-      hub_.notify(id);    // cancelled: cancel() stored that
-      continue;
-    } catch (const std::exception& e) {
-      log_event("replay_failed", id, {{"reason", e.what()}});
-      error = "internal error while replaying";
-    }
-    const JobState state = error.empty() ? JobState::kSucceeded : JobState::kFailed;
-    if (!write_or_wait(
-            [&] {
-              std::lock_guard<std::mutex> lock(mu_);
-              cancelled = running_cancelled_;
-              if (!cancelled)
-                store_.finish_replay(id, state, result_json, run_blobs, error,
-                                     store::now_rfc3339());
-            },
-            wait))
-      return;
-    if (cancelled) continue;
-    if (error.empty()) {
-      ++completed_;
-      log_event("replay_ended", id, {{"state", "SUCCEEDED"}});
-    }
-    hub_.notify(id);
+void ReplayRunner::run(WorkQueue::Slot& slot, const std::string& id) {
+  {
+    std::lock_guard<std::mutex> lock(queue_.mutex());
+    running_cancelled_ = false;
   }
+  std::optional<store::ReplayRecord> rec;
+  try {
+    rec = store_.replay(id);
+  } catch (const store::DataLoss& e) {
+    log_event("replay_not_run", id, {{"reason", e.what()}});  // (reads of it say DATA_LOSS)
+    return;
+  }
+  if (!rec || store::is_terminal(rec->state)) return;
+  // a write the storage refuses (full, I/O error) waits and is retried; a stop while it waits
+  // leaves the replay as it was stored, to run again at the next start (a cancel, as cancelled)
+  bool cancelled = false;
+  if (!queue_.write_or_wait(slot, [&] {
+        std::lock_guard<std::mutex> lock(queue_.mutex());
+        cancelled = running_cancelled_;
+        if (!cancelled) store_.start_replay(id, store::now_rfc3339());
+      }))
+    return;
+  if (cancelled) return;
+  hub_.notify(id);
+  std::string result_json, error;
+  std::vector<store::ReplayRunBlobs> run_blobs;
+  try {
+    auto parsed = config::replay_request_from_json(nlohmann::json::parse(rec->request_json));
+    if (!parsed.ok()) throw std::runtime_error(to_string(parsed.problems.front()));
+    ReplayOutput out = run_replay(parsed.value, &slot.interrupt, listener_, id);
+    result_json = out.summary.dump();
+    run_blobs = std::move(out.runs);
+  } catch (const ReplayStopped&) {
+    // stopped: it stays RUNNING and runs again at the next start; cancelled: cancel() stored that
+    hub_.notify(id);
+    return;
+  } catch (const std::exception& e) {
+    log_event("replay_failed", id, {{"reason", e.what()}});
+    error = "internal error while replaying";
+  }
+  const JobState state = error.empty() ? JobState::kSucceeded : JobState::kFailed;
+  if (!queue_.write_or_wait(slot, [&] {
+        std::lock_guard<std::mutex> lock(queue_.mutex());
+        cancelled = running_cancelled_;
+        if (!cancelled)
+          store_.finish_replay(id, state, result_json, run_blobs, error, store::now_rfc3339());
+      }))
+    return;
+  if (cancelled) return;
+  if (error.empty()) {
+    ++completed_;
+    log_event("replay_ended", id, {{"state", "SUCCEEDED"}});
+  }
+  hub_.notify(id);
 }
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <string>
 
-namespace swarm::jobs {
+namespace swarm::service {
 
 class EventHub {
  public:
@@ -57,4 +57,4 @@ class EventHub {
   bool shutdown_ = false;
 };
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service

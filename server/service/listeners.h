@@ -11,7 +11,7 @@
 #include "swarm/evolution.h"
 #include "swarm/generation_result.h"
 
-namespace swarm::jobs {
+namespace swarm::service {
 
 class JobListener {
  public:
@@ -38,4 +38,4 @@ class ReplayListener {
                               int64_t seed, const Step& step) = 0;
 };
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service

@@ -7,7 +7,7 @@
 
 #include "store/store.h"
 
-namespace swarm::jobs {
+namespace swarm::service {
 
 // Runs write(); while it throws a StoreError whose storage is unavailable, calls
 // wait(reason, first) (false = stop waiting) and runs it again. Other errors propagate.
@@ -25,4 +25,4 @@ bool write_or_wait(Write&& write, Wait&& wait) {
   }
 }
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service

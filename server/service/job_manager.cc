@@ -1,4 +1,4 @@
-#include "jobs/job_manager.h"
+#include "service/job_manager.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,28 +7,56 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "jobs/generation_loop.h"
-#include "jobs/log.h"
 #include "jobs/results.h"
-#include "jobs/storage_retry.h"
 #include "jobs/thread_pool_evaluator.h"
+#include "service/log.h"
 #include "store/trial_record_codec.h"
 #include "swarm/evolution.h"
 
-namespace swarm::jobs {
+namespace swarm::service {
 
+using jobs::front_json;
+using jobs::GenerationSink;
+using jobs::genome_metrics_json;
+using jobs::LoopEnd;
+using jobs::run_generations;
+using jobs::ThreadPoolEvaluator;
 using store::JobAction;
 using store::JobRecord;
 using store::JobState;
 
+namespace {
+// (a thread pool's workers are split between the running jobs; an evaluator from a factory,
+// MPI's, shares its workers instead)
+int running_jobs_of(const JobManagerOptions& o) {
+  return std::max(1, o.evaluator ? o.max_running_jobs : std::min(o.max_running_jobs, o.workers));
+}
+JobManagerOptions resolved(JobManagerOptions o) {
+  if (o.workers <= 0)
+    o.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.max_running_jobs = running_jobs_of(o);
+  return o;
+}
+}  // namespace
+
 JobManager::JobManager(store::Store& store, EventHub& hub, JobManagerOptions options)
-    : store_(store), hub_(hub), options_(options) {
-  if (options_.workers <= 0)
-    options_.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  // (a thread pool's workers are split between the running jobs; an evaluator from a factory,
-  // MPI's, shares its workers instead)
-  options_.max_running_jobs =
-      std::max(1, options_.evaluator ? options_.max_running_jobs
-                                     : std::min(options_.max_running_jobs, options_.workers));
+    : store_(store),
+      hub_(hub),
+      options_(resolved(std::move(options))),
+      queue_(options_.max_running_jobs, "job") {
+  const int n = queue_.slots();
+  for (int r = 0; r < n; ++r) {
+    Slot& slot = queue_.slot(r);
+    // the workers split as evenly as they go; the first slots get the remainder
+    const int threads = options_.workers / n + (r < options_.workers % n ? 1 : 0);
+    if (options_.evaluator) {
+      evaluators_.push_back(options_.evaluator(threads, &slot.interrupt));
+    } else {
+      auto evaluator = std::make_unique<ThreadPoolEvaluator>(threads);
+      evaluator->set_cancel_flag(&slot.interrupt);
+      evaluators_.push_back(std::move(evaluator));
+    }
+  }
 }
 
 JobManager::~JobManager() {
@@ -36,53 +64,34 @@ JobManager::~JobManager() {
 }
 
 void JobManager::start() {
-  std::lock_guard<std::mutex> lock(mu_);
-  if (started_) return;
-  started_ = true;
   // jobs that were running when the last process ended come first, then the queue
+  std::vector<std::string> first;
   for (JobState s : {JobState::kRunning, JobState::kQueued})
     for (int64_t after = 0;;) {
       auto page = store_.jobs(after, 1000, s);
       if (page.empty()) break;
-      for (const JobRecord& j : page) queue_.push_back(j.id);
+      for (const JobRecord& j : page) first.push_back(j.id);
       after = page.back().seq;
     }
-  const int n = options_.max_running_jobs;
-  for (int r = 0; r < n; ++r) {
-    auto runner = std::make_unique<Runner>();
-    // the workers split as evenly as they go; the first runners get the remainder
-    const int threads = options_.workers / n + (r < options_.workers % n ? 1 : 0);
-    if (options_.evaluator) {
-      runner->evaluator = options_.evaluator(threads, &runner->interrupt);
-    } else {
-      auto evaluator = std::make_unique<ThreadPoolEvaluator>(threads);
-      evaluator->set_cancel_flag(&runner->interrupt);
-      runner->evaluator = std::move(evaluator);
-    }
-    runners_.push_back(std::move(runner));
-  }
-  for (auto& r : runners_) {
-    Runner* raw = r.get();
-    raw->thread = std::thread([this, raw] { run(*raw); });
-  }
+  queue_.start(
+      first,
+      [this](Slot& slot, const std::string& id) {
+        try {
+          run_job(slot, id);
+        } catch (const store::DataLoss& e) {
+          // its record was damaged under the running server: it is not run, and reads of it
+          // answer DATA_LOSS (the slot goes on with the next job)
+          log_event("job_not_run", id, {{"reason", e.what()}});
+        }
+      },
+      [this](const std::string& id) {
+        hub_.notify(id);
+        tell_state(id);
+      });
 }
 
 void JobManager::stop() {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (stopping_) return;
-    stopping_ = true;
-    for (auto& r : runners_) r->interrupt = true;
-  }
-  wake_.notify_all();
-  for (auto& r : runners_)
-    if (r->thread.joinable()) r->thread.join();
-}
-
-JobManager::Runner* JobManager::runner_of(const std::string& id) {
-  for (auto& r : runners_)
-    if (r->job_id == id) return r.get();
-  return nullptr;
+  queue_.stop();
 }
 
 void JobManager::tell_state(const std::string& id) {
@@ -96,7 +105,7 @@ ActionResult JobManager::submit(const Experiment& e, const std::string& request_
   const std::string spec_json = config::job_to_json(e).dump();
   created = false;
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<std::mutex> lock(queue_.mutex());
     if (!request_id.empty()) {
       if (auto j = store_.job_by_request_id(request_id)) {
         out = *j;
@@ -109,9 +118,8 @@ ActionResult JobManager::submit(const Experiment& e, const std::string& request_
     out = store_.create_job(e.name.empty() ? "job" : e.name, spec_json, request_id, e.generations,
                             store::now_rfc3339());
     created = true;
-    queue_.push_back(out.id);
+    queue_.push_locked(out.id);
   }
-  wake_.notify_all();
   hub_.notify(out.id);
   tell_state(out.id);
   return ActionResult::kOk;
@@ -119,7 +127,7 @@ ActionResult JobManager::submit(const Experiment& e, const std::string& request_
 
 ActionResult JobManager::act(const std::string& id, JobAction action, JobRecord& out) {
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<std::mutex> lock(queue_.mutex());
     auto j = store_.job(id);
     if (!j) return ActionResult::kNotFound;
     const auto next = store::apply(action, j->state);
@@ -130,14 +138,10 @@ ActionResult JobManager::act(const std::string& id, JobAction action, JobRecord&
     // (a resume needs no room: the paused job counts against the cap already)
     const std::string ended = store::is_terminal(*next) ? store::now_rfc3339() : std::string();
     store_.set_job_state(id, *next, j->started_at, ended, "");
-    if (j->state == JobState::kQueued)
-      queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+    if (j->state == JobState::kQueued) queue_.erase_locked(id);
     if (j->state == JobState::kRunning)
-      if (Runner* r = runner_of(id)) r->interrupt = true;  // it stops after its running genomes
-    if (*next == JobState::kQueued) {
-      queue_.push_back(id);
-      wake_.notify_all();
-    }
+      if (Slot* r = queue_.slot_of_locked(id)) r->interrupt = true;  // after its running genomes
+    if (*next == JobState::kQueued) queue_.push_locked(id);
     out = *store_.job(id);
   }
   hub_.notify(id);
@@ -147,11 +151,11 @@ ActionResult JobManager::act(const std::string& id, JobAction action, JobRecord&
 
 ActionResult JobManager::remove(const std::string& id) {
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<std::mutex> lock(queue_.mutex());
     auto j = store_.job(id);
     if (!j) return ActionResult::kNotFound;
     if (j->state == JobState::kRunning) return ActionResult::kIllegal;
-    queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+    queue_.erase_locked(id);
     store_.delete_job(id);
   }
   hub_.notify(id);
@@ -159,81 +163,32 @@ ActionResult JobManager::remove(const std::string& id) {
 }
 
 int JobManager::queue_position(const std::string& id) {
-  std::lock_guard<std::mutex> lock(mu_);
-  auto it = std::find(queue_.begin(), queue_.end(), id);
-  return it == queue_.end() ? 0 : static_cast<int>(it - queue_.begin()) + 1;
+  std::lock_guard<std::mutex> lock(queue_.mutex());
+  return queue_.position_locked(id);
 }
 
 int JobManager::running_jobs() {
-  std::lock_guard<std::mutex> lock(mu_);
-  int n = 0;
-  for (auto& r : runners_) n += !r->job_id.empty();
-  return n;
+  std::lock_guard<std::mutex> lock(queue_.mutex());
+  return queue_.busy_locked();
+}
+
+std::string JobManager::waiting_for_storage(const std::string& id) {
+  std::lock_guard<std::mutex> lock(queue_.mutex());
+  Slot* r = queue_.slot_of_locked(id);
+  return r ? r->waiting : std::string();
 }
 
 namespace {
-constexpr auto kStorageRetry = std::chrono::seconds(1);
-
 // Thrown out of the generation loop when the runner is stopped while a commit waits for the
 // storage: the generation is not committed, the job resumes from its last checkpoint.
 struct StorageWaitInterrupted {};
 }  // namespace
 
-template <class F>
-bool JobManager::write_or_wait(Runner& runner, F&& write) {
-  const bool done = jobs::write_or_wait(write, [&](const std::string& reason, bool first) {
-    std::unique_lock<std::mutex> lock(mu_);
-    runner.waiting = reason;
-    if (first) log_event("storage_wait", runner.job_id, {{"reason", reason}, {"retry_s", 1}});
-    return !wake_.wait_for(lock, kStorageRetry,
-                           [&] { return stopping_ || runner.interrupt.load(); });
-  });
-  std::lock_guard<std::mutex> lock(mu_);
-  if (done && !runner.waiting.empty()) log_event("storage_recovered", runner.job_id);
-  runner.waiting.clear();
-  return done;
-}
-
-std::string JobManager::waiting_for_storage(const std::string& id) {
-  std::lock_guard<std::mutex> lock(mu_);
-  Runner* r = runner_of(id);
-  return r ? r->waiting : std::string();
-}
-
-void JobManager::run(Runner& runner) {
-  for (;;) {
-    std::string id;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-      if (stopping_) return;
-      id = queue_.front();
-      queue_.pop_front();
-      runner.job_id = id;
-      runner.interrupt = false;
-    }
-    try {
-      run_job(runner, id);
-    } catch (const store::DataLoss& e) {
-      // its record was damaged under the running server: it is not run, and reads of it answer
-      // DATA_LOSS (the runner goes on with the next job)
-      log_event("job_not_run", id, {{"reason", e.what()}});
-    }
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      runner.job_id.clear();
-    }
-    hub_.notify(id);
-    tell_state(id);
-  }
-}
-
 // Commits each generation (statistics, best genome, checkpoint, recorded trial) in one
 // transaction, then tells the event hub and the listeners.
 class JobManager::CommitSink final : public GenerationSink {
  public:
-  CommitSink(JobManager& m, Runner& runner, const std::string& id)
-      : m_(m), runner_(runner), id_(id) {}
+  CommitSink(JobManager& m, Slot& slot, const std::string& id) : m_(m), slot_(slot), id_(id) {}
   void on_generation(const std::shared_ptr<const GenerationResult>& r,
                      const Evolution& evo) override {
     const GenerationStats& s = r->stats;
@@ -263,7 +218,7 @@ class JobManager::CommitSink final : public GenerationSink {
                   "the recorded best trial did not reproduce its evaluated fitness "
                   "(nondeterminism)"}});
     const std::string record = store::encode_trial_record(r->best_trial);
-    if (!m_.write_or_wait(runner_, [&] {
+    if (!m_.queue_.write_or_wait(slot_, [&] {
           m_.store_.commit_generation(id_, g, evo.population(), record, evo.optimizer_state());
         }))
       throw StorageWaitInterrupted{};
@@ -284,18 +239,18 @@ class JobManager::CommitSink final : public GenerationSink {
 
  private:
   JobManager& m_;
-  Runner& runner_;
+  Slot& slot_;
   const std::string& id_;
 };
 
-void JobManager::run_job(Runner& runner, const std::string& id) {
+void JobManager::run_job(Slot& slot, const std::string& id) {
   std::optional<JobRecord> job;
   Experiment e;
   bool go = false;
   // (under the lock, so that no action interleaves; a write the storage refuses is retried
   // outside it)
-  const bool written = write_or_wait(runner, [&] {
-    std::lock_guard<std::mutex> lock(mu_);
+  const bool written = queue_.write_or_wait(slot, [&] {
+    std::lock_guard<std::mutex> lock(queue_.mutex());
     job = store_.job(id);
     // cancelled, paused or deleted while it waited
     if (!job || (job->state != JobState::kQueued && job->state != JobState::kRunning)) return;
@@ -330,9 +285,9 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
     } else {
       evo = std::make_unique<Evolution>(model);
     }
-    CommitSink sink(*this, runner, id);
+    CommitSink sink(*this, slot, id);
     finished =
-        run_generations(*evo, *runner.evaluator, runner.interrupt, sink) == LoopEnd::kFinished;
+        run_generations(*evo, *evaluators_[slot.index], slot.interrupt, sink) == LoopEnd::kFinished;
   } catch (const StorageWaitInterrupted&) {
     return;  // stopped while waiting for the storage: it resumes from its last checkpoint
   } catch (const store::DataLoss& ex) {
@@ -342,8 +297,8 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
     error = ex.what();
   }
   // (a stop while this waits for the storage leaves it RUNNING: it ends at the next start)
-  write_or_wait(runner, [&] {
-    std::lock_guard<std::mutex> lock(mu_);
+  queue_.write_or_wait(slot, [&] {
+    std::lock_guard<std::mutex> lock(queue_.mutex());
     auto now = store_.job(id);
     // an action (cancel, pause) or a delete decided the state meanwhile: it stands
     if (!now || now->state != JobState::kRunning) return;
@@ -366,4 +321,4 @@ void JobManager::run_job(Runner& runner, const std::string& id) {
   }
 }
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service

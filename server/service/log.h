@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace swarm::jobs {
+namespace swarm::service {
 
 enum class LogFormat { kText, kJson };
 void set_log_format(LogFormat format);
@@ -21,4 +21,4 @@ std::string log_text(std::string_view s);
 void log_event(const std::string& event, const std::string& subject,
                const nlohmann::json& fields = nlohmann::json::object());
 
-}  // namespace swarm::jobs
+}  // namespace swarm::service
