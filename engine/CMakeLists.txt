@@ -1,39 +1,54 @@
-# The simulation core: no I/O, no JSON, no threads. Bullet stays private.
-add_library(swarm_engine STATIC
-  src/arena.cc
-  src/benchmark.cc
-  src/box_index.cc
-  src/bullet_world.cc
-  src/controller.cc
-  src/differential_drive.cc
-  src/epuck.cc
-  src/evaluation.cc
-  src/evolution.cc
-  src/field_metrics.cc
-  src/fitness.cc
-  src/generation_result.cc
-  src/frontier.cc
-  src/genetic_algorithm.cc
-  src/geometry.cc
-  src/map_inputs.cc
-  src/map_metrics.cc
-  src/mapper.cc
-  src/occupancy_grid.cc
-  src/optimizer.cc
-  src/pagmo_optimizer.cc
-  src/pareto.cc
-  src/placement.cc
-  src/neural_network.cc
-  src/ray_caster.cc
-  src/rng.cc
-  src/floor_layouts.cc
-  src/rooms.cc
-  src/simulation.cc
-  src/statistics.cc
-  src/trajectory.cc
-  src/uniform_grid.cc
+# The simulation and evolution core: no I/O, no JSON, no threads. Two libraries, each with its
+# public headers in include/swarm/ and its internals in src/ (as MuJoCo and Box2D keep theirs).
+# Bit-identical results need the same arithmetic: no fused multiply-add contraction in either.
+
+# internal/: header-only helpers both libraries use privately (integer rounding)
+add_library(swarm_engine_internal INTERFACE)
+target_include_directories(swarm_engine_internal INTERFACE internal)
+
+# sim/: the world, the robots, their sensors, the shared mapper and the metrics. Bullet private.
+add_library(swarm_sim STATIC
+  sim/src/arena.cc
+  sim/src/box_index.cc
+  sim/src/bullet_world.cc
+  sim/src/controller.cc
+  sim/src/differential_drive.cc
+  sim/src/epuck.cc
+  sim/src/field_metrics.cc
+  sim/src/floor_layouts.cc
+  sim/src/frontier.cc
+  sim/src/geometry.cc
+  sim/src/map_inputs.cc
+  sim/src/map_metrics.cc
+  sim/src/mapper.cc
+  sim/src/occupancy_grid.cc
+  sim/src/placement.cc
+  sim/src/ray_caster.cc
+  sim/src/rng.cc
+  sim/src/rooms.cc
+  sim/src/simulation.cc
+  sim/src/trajectory.cc
+  sim/src/uniform_grid.cc
 )
-target_include_directories(swarm_engine PUBLIC include)
-target_link_libraries(swarm_engine PRIVATE PkgConfig::BULLET Pagmo::pagmo)
-# bit-identical results need the same arithmetic: no fused multiply-add contraction
-target_compile_options(swarm_engine PRIVATE -ffp-contract=off)
+target_include_directories(swarm_sim PUBLIC sim/include PRIVATE sim/src)
+target_link_libraries(swarm_sim PRIVATE PkgConfig::BULLET swarm_engine_internal)
+target_compile_options(swarm_sim PRIVATE -ffp-contract=off)
+
+# evo/: the networks, the optimisers, fitness, trial evaluation, evolution and the held-out
+# benchmark. pagmo private.
+add_library(swarm_evo STATIC
+  evo/src/benchmark.cc
+  evo/src/evaluation.cc
+  evo/src/evolution.cc
+  evo/src/fitness.cc
+  evo/src/generation_result.cc
+  evo/src/genetic_algorithm.cc
+  evo/src/neural_network.cc
+  evo/src/optimizer.cc
+  evo/src/pagmo_optimizer.cc
+  evo/src/pareto.cc
+  evo/src/statistics.cc
+)
+target_include_directories(swarm_evo PUBLIC evo/include PRIVATE evo/src)
+target_link_libraries(swarm_evo PUBLIC swarm_sim PRIVATE Pagmo::pagmo swarm_engine_internal)
+target_compile_options(swarm_evo PRIVATE -ffp-contract=off)

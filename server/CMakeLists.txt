@@ -41,7 +41,7 @@ add_library(swarm_config STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cc
 )
 target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_config PUBLIC swarm_engine nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_config PUBLIC swarm_evo nlohmann_json::nlohmann_json)
 
 add_library(swarm_jobs STATIC
   jobs/benchmark_report.cc
@@ -50,7 +50,7 @@ add_library(swarm_jobs STATIC
   jobs/thread_pool_evaluator.cc
 )
 target_include_directories(swarm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_jobs PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(swarm_jobs PUBLIC swarm_evo nlohmann_json::nlohmann_json Threads::Threads)
 
 # metrics/: the metrics registry and the one writer of the Prometheus text format
 add_library(swarm_metrics STATIC metrics/registry.cc)
@@ -61,7 +61,7 @@ target_include_directories(swarm_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libopenmpi-dev), for --evaluator mpi: optional at build time
 add_library(swarm_mpi STATIC mpi/wire.cc)
 target_include_directories(swarm_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_mpi PUBLIC swarm_engine swarm_metrics)
+target_link_libraries(swarm_mpi PUBLIC swarm_evo swarm_metrics)
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)
   message(STATUS "MPI found: ${MPI_C_LIBRARIES} (--evaluator mpi)")
@@ -86,14 +86,14 @@ add_library(swarm_render STATIC
   render/stroke_font.cc
 )
 target_include_directories(swarm_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_render PUBLIC swarm_engine nlohmann_json::nlohmann_json Threads::Threads
+target_link_libraries(swarm_render PUBLIC swarm_evo nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE PNG::PNG PkgConfig::OSMESA)
 
 # enki/: Enki (Debian's libenki-dev) as a second physics and the bench workload in it, for the
 # CLI's replay, benchmark and bench: optional at build time (linked privately)
 add_library(swarm_enki STATIC enki/enki_trial.cc enki/enki_workload.cc enki/enki_world.cc)
 target_include_directories(swarm_enki PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_enki PUBLIC swarm_engine)
+target_link_libraries(swarm_enki PUBLIC swarm_evo)
 find_path(ENKI_INCLUDE_DIR enki/PhysicalEngine.h)
 find_library(ENKI_LIBRARY enki)
 if(ENKI_INCLUDE_DIR AND ENKI_LIBRARY)
@@ -141,7 +141,7 @@ add_library(swarm_store STATIC
   store/trial_record_codec.cc
 )
 target_include_directories(swarm_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_store PUBLIC swarm_engine PRIVATE SQLite::SQLite3 ZLIB::ZLIB
+target_link_libraries(swarm_store PUBLIC swarm_evo PRIVATE SQLite::SQLite3 ZLIB::ZLIB
                                           nlohmann_json::nlohmann_json)
 
 # DDS (Cyclone DDS, C API): types generated from idl/ at build time; the generated C is compiled
@@ -156,7 +156,7 @@ add_library(swarm_dds STATIC
   dds/subscriber.cc
 )
 target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_dds PUBLIC swarm_engine CycloneDDS::ddsc nlohmann_json::nlohmann_json
+target_link_libraries(swarm_dds PUBLIC swarm_evo CycloneDDS::ddsc nlohmann_json::nlohmann_json
                       PRIVATE swarm_idl)
 
 # service/: the server's queues of jobs and replays on the store, its events and its log

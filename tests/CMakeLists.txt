@@ -12,37 +12,39 @@ function(swarm_test name)
 endfunction()
 
 swarm_test(engine_tests
-  engine/arena_test.cc
-  engine/benchmark_test.cc
-  engine/bullet_world_test.cc
-  engine/controller_test.cc
-  engine/determinism_test.cc
-  engine/differential_drive_test.cc
-  engine/epuck_test.cc
-  engine/fitness_test.cc
-  engine/generation_result_test.cc
-  engine/evolution_test.cc
-  engine/genetic_algorithm_test.cc
-  engine/map_metrics_test.cc
-  engine/field_metrics_test.cc
-  engine/frontier_test.cc
-  engine/map_inputs_test.cc
-  engine/randomisation_test.cc
-  engine/mapper_test.cc
-  engine/neural_network_test.cc
-  engine/optimizer_test.cc
-  engine/placement_test.cc
-  engine/geometry_test.cc
-  engine/ray_batch_test.cc
-  engine/ray_caster_test.cc
-  engine/rng_test.cc
-  engine/simulation_test.cc
-  engine/statistics_test.cc
-  engine/rooms_test.cc
-  engine/uniform_grid_test.cc
+  engine/sim/arena_test.cc
+  engine/sim/bullet_world_test.cc
+  engine/sim/controller_test.cc
+  engine/sim/determinism_test.cc
+  engine/sim/differential_drive_test.cc
+  engine/sim/epuck_test.cc
+  engine/sim/field_metrics_test.cc
+  engine/sim/frontier_test.cc
+  engine/sim/geometry_test.cc
+  engine/sim/map_inputs_test.cc
+  engine/sim/map_metrics_test.cc
+  engine/sim/mapper_test.cc
+  engine/sim/placement_test.cc
+  engine/sim/ray_batch_test.cc
+  engine/sim/ray_caster_test.cc
+  engine/sim/rng_test.cc
+  engine/sim/rooms_test.cc
+  engine/sim/simulation_test.cc
+  engine/sim/uniform_grid_test.cc
+  engine/evo/benchmark_test.cc
+  engine/evo/evolution_test.cc
+  engine/evo/fitness_test.cc
+  engine/evo/generation_result_test.cc
+  engine/evo/genetic_algorithm_test.cc
+  engine/evo/neural_network_test.cc
+  engine/evo/optimizer_test.cc
+  engine/evo/randomisation_test.cc
+  engine/evo/statistics_test.cc
 )
-# (engine/src too: internal headers such as ray_batch.h are tested directly)
-target_include_directories(engine_tests PRIVATE engine ${PROJECT_SOURCE_DIR}/engine/src)
+# (the libraries' src/ too: internal headers such as ray_batch.h and bullet_world.h are tested
+# directly)
+target_include_directories(engine_tests PRIVATE engine ${PROJECT_SOURCE_DIR}/engine/sim/src
+                           ${PROJECT_SOURCE_DIR}/engine/evo/src ${PROJECT_SOURCE_DIR}/engine/internal)
 
 # README.md and docs/: no dead relative link, a README of at most 200 lines
 swarm_test(docs_tests docs/links_test.cc)
@@ -97,6 +99,7 @@ add_dependencies(mpi_tests swarmmap swarmmapd)
 find_package(benchmark REQUIRED)
 add_executable(engine_bench bench/engine_bench.cc)
 target_link_libraries(engine_bench PRIVATE swarm_config benchmark::benchmark)
+target_include_directories(engine_bench PRIVATE ${PROJECT_SOURCE_DIR}/engine/sim/src)  # BulletWorld
 add_test(NAME engine_bench_smoke
          COMMAND engine_bench --benchmark_min_time=0.001 --benchmark_filter=robots:4)
 set_tests_properties(engine_bench_smoke PROPERTIES LABELS bench)

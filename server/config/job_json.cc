@@ -53,6 +53,9 @@ std::string job_path(const std::string& engine_path) {
     const std::string rest = engine_path.substr(std::string("sim.arena").size());
     return rest.empty() ? "arena" : "arena." + arena_path(rest.substr(1));
   }
+  // (the file's list mixes names, inline arenas and generators in its own order: a problem of the
+  // training set names the list)
+  if (under(engine_path, "training")) return "arenas";
   for (const auto& [from, to] : kPathMap)
     if (under(engine_path, from)) return to + engine_path.substr(std::string(from).size());
   return engine_path;

@@ -2,8 +2,8 @@
 // time goes: `build/tests/engine_bench` (add --benchmark_filter=... to pick).
 #include <benchmark/benchmark.h>
 
+#include "bullet_world.h"
 #include "config/arena_json.h"
-#include "swarm/bullet_world.h"
 #include "swarm/simulation.h"
 
 namespace swarm {

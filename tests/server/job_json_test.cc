@@ -474,6 +474,8 @@ TEST(JobPath, EngineFieldsMapToTheJobFilesKeys) {
            {"generations", "evolution.generations"},
            {"steps", "evaluation.steps"},
            {"robot_counts", "swarm.robots"},
+           {"training.generated[1].count", "arenas"},
+           {"training.size", "arenas"},
            {"fitness.name", "fitness.name"},
            {"stepsize", "stepsize"},  // (a prefix alone is not a field)
        })

@@ -1,0 +1,196 @@
+// Evaluating genomes: trials of a swarm that shares one genome, with seeds from identities.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swarm/field_metrics.h"
+#include "swarm/fitness.h"
+#include "swarm/genetic_algorithm.h"
+#include "swarm/map_metrics.h"
+#include "swarm/mapper.h"
+#include "swarm/neural_network.h"
+#include "swarm/optimizer.h"
+#include "swarm/rooms.h"
+#include "swarm/simulation.h"
+
+namespace swarm {
+
+// The arenas a job trains on, when more than its one: fixed arenas (built-in or inline), then
+// the arenas of each generator entry, in order. Index k runs over all of them.
+struct ArenaSet {
+  std::vector<ArenaSpec> fixed;
+  std::vector<RoomsParams> generated;
+  int size() const;
+  ArenaSpec at(int k) const;  // 0 <= k < size()
+  bool empty() const { return size() == 0; }
+};
+
+constexpr int kMaxTrainingArenas = 200;
+
+// Every generator valid (paths "generated[k]...") and at most kMaxTrainingArenas arenas in all
+// ("size").
+Problems validate(const ArenaSet& set);
+
+// Domain randomisation: each trial draws its sensor and motor parameters uniformly from these
+// ranges (from its own seed), so that a controller does not learn one simulator's exact numbers.
+// A range [a, a] fixes the value; disabled, the trial keeps the job's own values.
+struct Randomisation {
+  bool enabled = false;
+  double ir_gain[2] = {0.8, 1.2};             // sensors.ir.gain
+  double ir_noise_scale[2] = {0.5, 2.0};      // sensors.ir.noise_scale
+  double wheel_gain[2] = {0.9, 1.1};          // swarm.wheel_gain
+  double wheel_noise[2] = {0.0, 0.1};         // swarm.wheel_noise_fraction
+  double rab_range_noise_m[2] = {0.0, 0.05};  // sensors.rab.range_noise_sd_m
+  double rab_loss[2] = {0.0, 0.2};            // sensors.rab.loss_probability
+};
+
+Problems validate(const Randomisation& r);
+// The spec of one trial under `r` (sim unchanged when r is disabled).
+SimulationSpec randomised(const SimulationSpec& sim, const Randomisation& r, uint64_t trial_seed);
+
+// Everything one evolution job needs (immutable once validated; share it between threads).
+struct Experiment {
+  SimulationSpec sim;  // arena, swarm, sensors, physics; sim.seed is set per trial
+  // when not empty, each trial runs in training.at(trial_arena(...)) and sim.arena is
+  // training.at(0) (what a picture of the job shows by default)
+  ArenaSet training;
+  // when not empty, each trial's swarm size is drawn from these (as arenas are: the same for
+  // every genome of a generation) and sim.robots is the largest
+  std::vector<int> robot_counts;
+  Randomisation randomisation;
+  NetworkShape network;
+  GaParams ga;  // population (all optimisers); elite, rates (the GA)
+  OptimizerParams optimizer;
+  // when not empty, genome 0 of generation 0 (the others are random): an evolution that goes on
+  // from an evolved genome (CMA-ES and xNES centre their first distribution on generation 0's
+  // best); initial_genome names where it came from
+  Genome initial_genes;
+  std::string initial_genome;
+  int generations = 100;
+  int trials = 5;    // per genome, each from its own start poses
+  int steps = 1000;  // per trial
+  FitnessSpec fitness;
+  MappingParams mapping;
+  uint64_t seed = 1;  // the job seed every other seed derives from
+  std::string name;   // for humans
+};
+
+constexpr int kMaxGenerations = 100000;
+constexpr int kMaxTrials = 100;
+constexpr int kMaxSteps = 100000;
+
+Problems validate(const Experiment& e);
+
+// Seeds from identities: the same (job seed, generation, genome, trial) gives the same trial.
+uint64_t trial_seed(uint64_t job_seed, int generation, int genome, int trial);
+uint64_t ga_seed(uint64_t job_seed, int generation);
+// The training arena of a trial: the same for every genome of a generation (they are compared
+// on the same arenas), drawn from (job seed, generation, trial). 0 without a training set.
+int trial_arena(const Experiment& e, int generation, int trial);
+// That arena itself (sim.arena without a training set).
+ArenaSpec trial_arena_spec(const Experiment& e, int generation, int trial);
+// The swarm size of a trial: drawn from robot_counts by (job seed, generation, trial), or
+// sim.robots without a list.
+int trial_robots(const Experiment& e, int generation, int trial);
+constexpr int kMaxRobotCounts = 16;
+
+enum class TrialFailure { kNone = 0, kInvalidCommand, kEscaped, kNoStartPoses };
+const char* failure_name(TrialFailure f);
+
+struct TrialResult {
+  double fitness = 0.0;  // 0 (the worst) when the trial failed
+  TrialFailure failure = TrialFailure::kNone;
+  bool mapped = false;  // the map was built: `map` holds its scores (else zeros)
+  MapMetrics map;
+  double coverage_while_connected = 0.0;  // ExplorationTracker's E (when mapped)
+  FieldMetrics field;                     // (when mapped; the overlap when map_metrics)
+  int arena = 0;                          // index in the experiment's arenas
+  int robots = 0;                         // swarm size
+  double connected_fraction = 0.0;
+  std::vector<double> path_length_m;  // per robot
+  StepHealth health;
+};
+
+// What every trial of an experiment shares, built once and then only read (by any number of
+// threads): the experiment itself and the ground truth on the map's grid (it was computed per
+// genome). A trial's own state (the simulation, its mapper) holds only what changes. Building a
+// simulation (28 us, mostly Bullet's dispatcher and pools) stays per trial: about 1% of a
+// `report` trial, and a Bullet world reused between trials would carry its pair cache along.
+class ExperimentModel {
+ public:
+  explicit ExperimentModel(const Experiment& e);
+  const Experiment& experiment() const { return e_; }
+  // the arenas trials run in (sim.arena alone without a training set)
+  int num_arenas() const { return static_cast<int>(arenas_.size()); }
+  const ArenaSpec& arena(int k) const { return arenas_[k]; }
+  // 1 where a map cell's centre lies in a wall or an obstacle (the metrics' reference)
+  const std::vector<uint8_t>& truth(int k = 0) const { return truths_[k]; }
+
+ private:
+  Experiment e_;
+  std::vector<ArenaSpec> arenas_;
+  std::vector<std::vector<uint8_t>> truths_;
+};
+
+// True for the fitness functions that read the shared map (coverage, exploration): the others
+// are evaluated without a mapper.
+bool fitness_reads_map(FitnessKind kind);
+// ...and the experiments whose trials build the map: those, and NSGA-II's (its objectives are
+// coverage and connected fraction)
+bool reads_map(const Experiment& e);
+
+// Another physics engine for a trial (the Enki replay): given the simulation just created (its
+// arena, start poses), returns what takes each control step (by Simulation::step_with()).
+using PhysicsFactory = std::function<std::function<void(Simulation&)>(const Simulation&)>;
+
+// What a trial can hand back besides its result (each optional), and the physics it steps with.
+struct TrialOutputs {
+  OccupancyGrid* grid = nullptr;     // the final map (turns mapping on)
+  StepObserver* observer = nullptr;  // e.g. a trajectory recorder, called after the others
+  bool map_metrics = false;          // map and score it even if the fitness does not need it
+  std::vector<Pose2>* initial_poses = nullptr;  // where the robots started
+  PhysicsFactory physics;                       // empty: ours (Simulation::step())
+};
+
+// Runs one trial of `controllers` (a fresh simulation: reset = rebuild) in the model's arena
+// `arena` with `robots` robots (0: sim.robots). The map is built, and TrialResult::map scored,
+// only where the fitness or the controllers read it or `outputs` asks for it.
+TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
+                      TrialOutputs outputs = {}, int arena = 0, int robots = 0);
+// The same with a model built for this one trial (replays).
+TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
+                      TrialOutputs outputs = {});
+
+struct GenomeResult {
+  double fitness = 0.0;  // mean over trials
+  int failed_trials = 0;
+  std::vector<TrialResult> trials;
+};
+
+// All trials of one genome of one generation (`outputs` applies to every trial).
+GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int generation,
+                             int index, TrialOutputs outputs = {});
+
+// The controllers of a genome: every robot runs the same network.
+ControllerFactory genome_controllers(const Experiment& e, const Genome& genes);
+
+// Evaluates a batch of genomes; results in genome order. Implementations may use threads,
+// processes or machines: each result depends only on (experiment, genes, generation, index).
+class Evaluator {
+ public:
+  virtual ~Evaluator() = default;
+  virtual std::vector<GenomeResult> evaluate(const ExperimentModel& m, int generation,
+                                             const std::vector<Genome>& genomes) = 0;
+};
+
+class SerialEvaluator final : public Evaluator {
+ public:
+  std::vector<GenomeResult> evaluate(const ExperimentModel& m, int generation,
+                                     const std::vector<Genome>& genomes) override;
+};
+
+}  // namespace swarm

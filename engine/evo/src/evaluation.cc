@@ -1,0 +1,319 @@
+#include "swarm/evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "swarm/assert.h"
+#include "swarm/enum_names.h"
+
+namespace swarm {
+
+namespace {
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+void add_prefixed(Problems& out, Problems in, const std::string& prefix) {
+  prefix_paths(in, prefix);
+  out.insert(out.end(), in.begin(), in.end());
+}
+}  // namespace
+
+Problems validate(const Experiment& e) {
+  // (problems name the Experiment's fields; the config layer maps them to the job file's)
+  Problems out;
+  add_prefixed(out, validate(e.sim), "sim");
+  add_prefixed(out, validate(e.network), "network");
+  if (e.network.rab_inputs && !e.sim.rab.enabled)
+    out.push_back({"network.rab_inputs", "needs R&B to be enabled"});
+  // the elite and the rates are the GA's: other optimisers use only the population size
+  Problems ga = validate(e.ga);
+  if (e.optimizer.algorithm != Algorithm::kGa)
+    ga.erase(std::remove_if(ga.begin(), ga.end(),
+                            [](const Problem& p) { return p.path != "population"; }),
+             ga.end());
+  add_prefixed(out, ga, "ga");
+  add_prefixed(out, validate(e.optimizer, e.ga), "optimizer");
+  if (!e.initial_genes.empty()) {
+    if (static_cast<int>(e.initial_genes.size()) != weight_count(e.network))
+      out.push_back({"initial_genes", "has " + std::to_string(e.initial_genes.size()) +
+                                          " genes, the network " +
+                                          std::to_string(weight_count(e.network))});
+    for (double g : e.initial_genes)
+      if (!(g >= 0.0 && g <= 1.0)) {
+        out.push_back({"initial_genes", "genes must be in [0, 1]"});
+        break;
+      }
+  }
+  if (e.generations < 1 || e.generations > kMaxGenerations)
+    out.push_back({"generations", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});
+  if (e.trials < 1 || e.trials > kMaxTrials)
+    out.push_back({"trials", "must be in [1, " + std::to_string(kMaxTrials) + "]"});
+  if (e.steps < 1 || e.steps > kMaxSteps)
+    out.push_back({"steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
+  add_prefixed(out, validate(e.fitness, e.sim), "fitness");
+  add_prefixed(out, validate(e.randomisation), "randomisation");
+  if (validate(e.sim.arena).empty()) add_prefixed(out, validate(e.mapping, e.sim.arena), "mapping");
+  // the training set: its entries, then each arena one that the swarm and the map fit (the
+  // generated arenas are valid by construction but may be small)
+  add_prefixed(out, validate(e.training), "training");
+  if (static_cast<int>(e.robot_counts.size()) > kMaxRobotCounts)
+    out.push_back({"robot_counts", "at most " + std::to_string(kMaxRobotCounts) + " swarm sizes"});
+  for (size_t k = 0; k < e.robot_counts.size(); ++k)
+    if (e.robot_counts[k] < 1 || e.robot_counts[k] > e.sim.robots)
+      out.push_back({"robot_counts", "swarm size " + std::to_string(k) + " must be in [1, " +
+                                         std::to_string(e.sim.robots) + "] (the largest size)"});
+  if (!out.empty()) return out;
+  for (int k = 1; k < e.training.size(); ++k) {
+    SimulationSpec sim = e.sim;
+    sim.arena = e.training.at(k);
+    Problems more;
+    add_prefixed(more, validate(sim), "sim");
+    if (validate(sim.arena).empty()) add_prefixed(more, validate(e.mapping, sim.arena), "mapping");
+    for (Problem& p : more) {
+      p.message = "arena " + std::to_string(k) + " (" + sim.arena.name + "): " + p.message;
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+Problems validate(const Randomisation& r) {
+  Problems out;
+  auto range = [&](const double* v, double lo, double hi, const char* path) {
+    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || v[0] < lo || v[1] > hi || v[0] > v[1])
+      out.push_back({path, "must be [min, max] with " + format_number(lo) +
+                               " <= min <= max <= " + format_number(hi)});
+  };
+  range(r.ir_gain, 0.1, 10.0, "ir_gain");
+  range(r.ir_noise_scale, 0.0, 10.0, "ir_noise_scale");
+  range(r.wheel_gain, 0.1, 10.0, "wheel_gain");
+  range(r.wheel_noise, 0.0, 0.99, "wheel_noise");
+  range(r.rab_range_noise_m, 0.0, 10.0, "rab_range_noise_m");
+  range(r.rab_loss, 0.0, 1.0, "rab_loss");
+  return out;
+}
+
+SimulationSpec randomised(const SimulationSpec& sim, const Randomisation& r, uint64_t seed) {
+  if (!r.enabled) return sim;
+  SimulationSpec s = sim;
+  Rng rng(derive_seed(seed, {stream_id(Stream::kRandomisation)}));
+  auto draw = [&](const double* v) { return rng.uniform(v[0], v[1]); };
+  s.ir.gain = draw(r.ir_gain);
+  s.ir.noise_scale = draw(r.ir_noise_scale);
+  s.motors.wheel_gain = draw(r.wheel_gain);
+  s.motors.wheel_noise_fraction = draw(r.wheel_noise);
+  s.rab.range_noise_sd_m = draw(r.rab_range_noise_m);
+  s.rab.loss_probability = draw(r.rab_loss);
+  return s;
+}
+
+uint64_t trial_seed(uint64_t job_seed, int generation, int genome, int trial) {
+  return derive_seed(job_seed, {stream_id(Stream::kTrial), static_cast<uint64_t>(generation),
+                                static_cast<uint64_t>(genome), static_cast<uint64_t>(trial)});
+}
+
+uint64_t ga_seed(uint64_t job_seed, int generation) {
+  return derive_seed(job_seed, {stream_id(Stream::kGa), static_cast<uint64_t>(generation)});
+}
+
+namespace {
+constexpr EnumName<TrialFailure> kFailureNames[] = {
+    {TrialFailure::kNone, "none"},
+    {TrialFailure::kInvalidCommand, "invalid_command"},
+    {TrialFailure::kEscaped, "escaped_arena"},
+    {TrialFailure::kNoStartPoses, "no_start_poses"}};
+}  // namespace
+
+const char* failure_name(TrialFailure f) {
+  return name_of(kFailureNames, f);
+}
+
+int ArenaSet::size() const {
+  int n = static_cast<int>(fixed.size());
+  for (const RoomsParams& g : generated) n += g.count;
+  return n;
+}
+
+ArenaSpec ArenaSet::at(int k) const {
+  SWARM_ASSERT(k >= 0 && k < size(), "an arena index outside the set");
+  if (k < static_cast<int>(fixed.size())) return fixed[k];
+  k -= static_cast<int>(fixed.size());
+  for (const RoomsParams& g : generated) {
+    if (k < g.count) return generate_rooms(g, k);
+    k -= g.count;
+  }
+  throw AssertionFailure("ArenaSet::at: unreachable");  // (size() counts what the loops see)
+}
+
+Problems validate(const ArenaSet& set) {
+  Problems out;
+  for (size_t k = 0; k < set.generated.size(); ++k)
+    add_prefixed(out, validate(set.generated[k]), "generated[" + std::to_string(k) + "]");
+  if (out.empty() && set.size() > kMaxTrainingArenas)
+    out.push_back({"size", "at most " + std::to_string(kMaxTrainingArenas) + " arenas in all"});
+  return out;
+}
+
+int trial_arena(const Experiment& e, int generation, int trial) {
+  const int n = e.training.size();
+  if (n <= 1) return 0;
+  return static_cast<int>(
+      derive_seed(e.seed, {stream_id(Stream::kArena), static_cast<uint64_t>(generation),
+                           static_cast<uint64_t>(trial)}) %
+      static_cast<uint64_t>(n));
+}
+
+int trial_robots(const Experiment& e, int generation, int trial) {
+  const int n = static_cast<int>(e.robot_counts.size());
+  if (n == 0) return e.sim.robots;
+  if (n == 1) return e.robot_counts[0];
+  return e.robot_counts[derive_seed(e.seed, {stream_id(Stream::kSwarmSize),
+                                             static_cast<uint64_t>(generation),
+                                             static_cast<uint64_t>(trial)}) %
+                        static_cast<uint64_t>(n)];
+}
+
+ArenaSpec trial_arena_spec(const Experiment& e, int generation, int trial) {
+  return e.training.empty() ? e.sim.arena : e.training.at(trial_arena(e, generation, trial));
+}
+
+ExperimentModel::ExperimentModel(const Experiment& e) : e_(e) {
+  if (e.training.empty()) {
+    arenas_.push_back(e.sim.arena);
+  } else {
+    for (int k = 0; k < e.training.size(); ++k) arenas_.push_back(e.training.at(k));
+  }
+  for (const ArenaSpec& a : arenas_)
+    truths_.push_back(ground_truth_occupancy(make_grid(a, e.mapping.resolution_m), a));
+}
+
+bool fitness_reads_map(FitnessKind kind) {
+  return kind == FitnessKind::kCoverage || kind == FitnessKind::kExploration;
+}
+
+bool reads_map(const Experiment& e) {
+  return fitness_reads_map(e.fitness.kind) || e.optimizer.algorithm == Algorithm::kNsga2 ||
+         e.network.map.sectors > 0;
+}
+
+TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
+                      TrialOutputs outputs, int arena, int robots) {
+  const Experiment& e = m.experiment();
+  TrialResult res;
+  res.arena = arena;
+  SimulationSpec spec = randomised(e.sim, e.randomisation, seed);
+  spec.arena = m.arena(arena);
+  spec.seed = seed;
+  if (robots > 0) spec.robots = robots;
+  res.robots = spec.robots;
+  auto created = Simulation::create(spec, controllers);
+  if (!created.ok()) {
+    // placement can fail for an unlucky seed in a crowded spawn region: a failed trial
+    res.failure = TrialFailure::kNoStartPoses;
+    return res;
+  }
+  Simulation& sim = *created.value;
+  if (outputs.initial_poses) *outputs.initial_poses = sim.poses();
+  const std::vector<uint8_t>& truth = m.truth(arena);
+  // the map costs more than the simulation: build it only where something reads it
+  std::unique_ptr<SharedMapper> mapper;
+  ConnectivityTracker links;
+  std::unique_ptr<ExplorationTracker> exploration;
+  if (reads_map(e) || outputs.grid || outputs.map_metrics) {
+    mapper = std::make_unique<SharedMapper>(spec.arena, e.mapping, spec.epuck, spec.ir);
+    mapper->mark_footprints(sim.poses());
+    sim.add_observer(mapper.get());
+    sim.set_shared_map(mapper.get());
+  }
+  sim.add_observer(&links);
+  std::unique_ptr<FieldMetricsTracker> field;
+  if (mapper) {
+    exploration = std::make_unique<ExplorationTracker>(*mapper, links, truth);
+    sim.add_observer(exploration.get());
+    // the overlap costs a footprint per robot and step: only where the map is looked at
+    field = std::make_unique<FieldMetricsTracker>(
+        spec.arena, e.mapping.resolution_m, spec.epuck.body_radius_m, spec.rab.range_m,
+        exploration.get(), outputs.map_metrics || outputs.grid,
+        ExplorationTracker::kDefaultIntervalSteps);
+    sim.add_observer(field.get());
+  }
+  auto fitness = make_fitness(e.fitness, spec, {mapper.get(), &links, &truth, exploration.get()});
+  sim.add_observer(fitness.get());
+  if (outputs.observer) sim.add_observer(outputs.observer);
+  const std::function<void(Simulation&)> step =
+      outputs.physics ? outputs.physics(sim) : std::function<void(Simulation&)>();
+  for (int k = 0; k < e.steps; ++k) {
+    if (step)
+      step(sim);
+    else
+      sim.step();
+    if (sim.health().failed()) break;  // a broken trial is not worth finishing
+  }
+  res.health = sim.health();
+  if (mapper) {
+    res.mapped = true;
+    res.map = score_map(mapper->grid(), truth);
+    res.coverage_while_connected = exploration->value();
+    res.field = field->result();
+  }
+  res.connected_fraction = links.fraction();
+  for (const RobotStats& s : sim.robot_stats()) res.path_length_m.push_back(s.distance_m);
+  if (res.health.invalid_commands > 0) {
+    res.failure = TrialFailure::kInvalidCommand;
+  } else if (res.health.escaped_robots > 0) {
+    res.failure = TrialFailure::kEscaped;
+  } else {
+    res.fitness = fitness->result();
+    if (!std::isfinite(res.fitness)) {
+      res.fitness = 0.0;
+      res.failure = TrialFailure::kInvalidCommand;
+    }
+  }
+  if (outputs.grid && mapper) *outputs.grid = mapper->grid();
+  return res;
+}
+
+TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers, uint64_t seed,
+                      TrialOutputs outputs) {
+  return run_trial(ExperimentModel(e), controllers, seed, outputs);
+}
+
+ControllerFactory genome_controllers(const Experiment& e, const Genome& genes) {
+  auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
+  return neural_controllers(net, e.sim.epuck, RabInputScale{e.sim.rab.range_m, 0});
+}
+
+GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int generation,
+                             int index, TrialOutputs outputs) {
+  const Experiment& e = m.experiment();
+  GenomeResult g;
+  const ControllerFactory controllers = genome_controllers(e, genes);
+  double sum = 0.0;
+  for (int t = 0; t < e.trials; ++t) {
+    TrialResult r = run_trial(m, controllers, trial_seed(e.seed, generation, index, t), outputs,
+                              trial_arena(e, generation, t), trial_robots(e, generation, t));
+    if (r.failure != TrialFailure::kNone) ++g.failed_trials;
+    sum += r.fitness;
+    g.trials.push_back(std::move(r));
+  }
+  // one failed trial makes the genome the worst: a controller that breaks the physics is unfit
+  g.fitness = g.failed_trials > 0 ? 0.0 : sum / e.trials;
+  return g;
+}
+
+std::vector<GenomeResult> SerialEvaluator::evaluate(const ExperimentModel& m, int generation,
+                                                    const std::vector<Genome>& genomes) {
+  std::vector<GenomeResult> out;
+  for (size_t i = 0; i < genomes.size(); ++i)
+    out.push_back(evaluate_genome(m, genomes[i], generation, static_cast<int>(i)));
+  return out;
+}
+
+}  // namespace swarm

@@ -1,0 +1,191 @@
+// A swarm of e-pucks in an arena: built from a SimulationSpec and a seed, then only stepped.
+//
+// Reset = rebuild: build a fresh Simulation for every trial. The tick order (sense -> control ->
+// actuate -> physics -> observers) lives in Simulation::step().
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "swarm/arena.h"
+#include "swarm/controller.h"
+#include "swarm/epuck.h"
+#include "swarm/geometry.h"
+#include "swarm/problem.h"
+#include "swarm/sensor_frame.h"
+
+namespace swarm {
+
+struct IrParams {
+  double range_m = kIrRange_m;  // ray length from the sensor; the table ends at 0.07 m
+  double noise_scale = 1.0;     // multiplies the table's relative noise; 0 turns noise off
+  double gain = 1.0;            // multiplies every reading (a sensor reading high or low)
+};
+
+struct RabParams {
+  bool enabled = false;
+  double range_m = 0.8;             // maximum centre-to-centre range (hardware about 0.8 m)
+  double range_noise_sd_m = 0.02;   // Gaussian, added to the true range
+  double bearing_noise_rad = 0.15;  // uniform in [-b, b], as in the report's simulator
+  double loss_probability = 0.0;    // each message independently lost
+  bool occlusion = true;            // walls and obstacles block the line of sight
+};
+
+struct MotorParams {
+  // Each wheel command is multiplied by U[1 - n, 1 + n) (Enki uses 0.05), then clipped.
+  double wheel_noise_fraction = 0.0;
+  double wheel_gain = 1.0;  // multiplies every wheel command (a wheel a little larger or smaller)
+};
+
+struct PhysicsOptions {
+  double control_period_s = 0.1;      // one control step (10 Hz)
+  double contact_tolerance_m = 2e-4;  // deepest overlap left after a step
+  // cap on contact detection passes per substep; a jam that needs more has its robots stalled
+  int max_projection_iterations = 256;
+  // a substep moves a robot by at most this fraction of its radius, so nothing tunnels
+  double max_substep_travel_fraction = 0.5;
+};
+
+struct SimulationSpec {
+  ArenaSpec arena;
+  int robots = 4;
+  EpuckParams epuck;
+  IrParams ir;
+  RabParams rab;
+  MotorParams motors;
+  PhysicsOptions physics;
+  // explicit start poses (one per robot); empty = random, non-overlapping, in the spawn region
+  std::vector<Pose2> start_poses;
+  uint64_t seed = 0;
+};
+
+constexpr int kMaxRobots = 1000;
+
+// Every problem in the spec (arena included, with an "arena." prefix).
+Problems validate(const SimulationSpec& spec);
+
+// Numerical health of the run; a trial with failed() should be discarded, not trusted.
+struct StepHealth {
+  int64_t invalid_commands = 0;     // NaN or infinite wheel commands (replaced by 0)
+  int64_t unresolved_contacts = 0;  // substeps that hit the projection pass cap (dense jams)
+  int64_t stalled_robots = 0;       // robot-substeps kept in place to resolve such a jam
+  int64_t escaped_robots = 0;       // robot centres found outside the arena bounds
+  double max_penetration_m = 0.0;   // deepest overlap left after any substep
+  int max_projection_passes = 0;    // most contact detection passes one substep needed
+  int64_t projection_passes = 0;    // contact detection passes in all (one per substep at best)
+  bool failed() const { return invalid_commands > 0 || escaped_robots > 0; }
+};
+
+struct RobotStats {
+  double distance_m = 0.0;    // path length actually travelled
+  int64_t collisions = 0;     // contacts begun (with a wall, an obstacle or a robot)
+  int64_t contact_steps = 0;  // control steps with at least one contact
+};
+
+class Simulation;
+
+// Called after every step, in the order given.
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  virtual void on_step(const Simulation& sim) = 0;
+};
+
+class Simulation {
+ public:
+  // Builds the world (placing robots unless start poses are given) and one controller per robot.
+  static Result<std::unique_ptr<Simulation>> create(const SimulationSpec& spec,
+                                                    const ControllerFactory& controllers);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // One control step: sense -> control -> actuate -> physics -> observers.
+  void step();
+  // `steps` control steps.
+  void run(int64_t steps);
+
+  // One control step whose physics is another engine's (the Enki replay): sense; `inputs` may
+  // replace what the frames hold (the other engine's IR); control and actuate as in step();
+  // `physics` moves the robots by the applied commands and returns their poses after the step;
+  // path lengths, the escape check and the observers as in step(). No contacts are counted.
+  using FrameEdit = std::function<void(std::vector<SensorFrame>& frames)>;
+  using ExternalPhysics = std::function<std::vector<Pose2>(const std::vector<WheelCommand>&)>;
+  void step_with(const FrameEdit& inputs, const ExternalPhysics& physics);
+
+  void add_observer(StepObserver* observer) { observers_.push_back(observer); }
+  // The shared map the frames' SwarmView shows (map inputs, planners); null for none.
+  void set_shared_map(const SharedMapper* map) { view_.map = map; }
+
+  const SimulationSpec& spec() const { return spec_; }
+  int num_robots() const { return spec_.robots; }
+  int64_t steps_done() const { return step_; }
+  double time_s() const { return step_ * spec_.physics.control_period_s; }
+  const std::vector<Box2>& static_geometry() const { return statics_; }
+
+  // State after the last step (or the initial state before the first).
+  const std::vector<Pose2>& poses() const { return poses_; }
+  // The poses the last frames were sensed at (the poses before the last step moved).
+  const std::vector<Pose2>& sensed_poses() const { return sensed_poses_; }
+  // (cos yaw, sin yaw) of sensed_poses(), as the sensors used them
+  const std::vector<Vec2>& sensed_headings() const { return sensed_headings_; }
+  // The frames sensed at the start of the last step (what the controllers acted on).
+  const std::vector<SensorFrame>& frames() const { return frames_; }
+  const std::vector<std::array<IrHit, kNumIr>>& ir_hits() const { return ir_hits_; }
+  // Wheel speeds applied in the last step (after noise and clipping).
+  const std::vector<WheelCommand>& commands() const { return commands_; }
+  const std::vector<RobotStats>& robot_stats() const { return stats_; }
+  const StepHealth& health() const { return health_; }
+
+  // Senses without stepping (fills frames() and ir_hits() for the current poses).
+  void sense();
+
+ private:
+  Simulation(const SimulationSpec& spec);
+  void actuate();
+  // the tick order of step() and step_with(): null inputs and physics for step()
+  void tick(const FrameEdit* inputs, const ExternalPhysics* physics);
+  void move_with(const ExternalPhysics& physics);
+  void move();
+  double stall_jammed_robots();
+
+  // Bullet, the ray caster, the R&B grid and their scratch (engine/sim/src/simulation_internals.h)
+  struct Internals;
+
+  SimulationSpec spec_;
+  std::vector<Box2> statics_;
+  std::unique_ptr<Internals> in_;
+  std::vector<std::unique_ptr<Controller>> controllers_;
+  std::vector<StepObserver*> observers_;
+
+  int64_t step_ = 0;
+  std::vector<Pose2> poses_;
+  std::vector<Pose2> sensed_poses_;
+  std::vector<Vec2> sensed_headings_;
+  std::vector<Vec2> headings_;  // (cos yaw, sin yaw) per robot, carried by the integrator
+  IrResponse no_hit_{};         // the reading of a ray that hits nothing
+  SwarmView view_;              // every frame points here
+  std::vector<Vec2> goals_;     // the view's announced goals
+  std::vector<SensorFrame> frames_;
+  std::vector<std::array<IrHit, kNumIr>> ir_hits_;
+  std::vector<WheelCommand> commands_;
+  std::vector<RobotStats> stats_;
+  StepHealth health_;
+
+  // one stream per robot and purpose, seeded from (seed, purpose, robot)
+  std::vector<Rng> ir_rng_;
+  std::vector<Rng> wheel_rng_;
+  std::vector<Rng> rab_rng_;
+
+  // scratch, reused every step
+  std::vector<Vec2> positions_;
+  std::vector<Vec2> start_positions_;
+  std::vector<uint8_t> stalled_;
+  std::vector<std::vector<int>> touching_;      // per robot, sorted ids in contact last step
+  std::vector<std::vector<int>> touching_now_;  // per robot, this step
+};
+
+}  // namespace swarm

@@ -1,0 +1,525 @@
+#include "bullet_world.h"
+
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
+#include <BulletCollision/CollisionDispatch/btSphereBoxCollisionAlgorithm.h>
+#include <btBulletCollisionCommon.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include "box_index.h"
+#include "uniform_grid.h"
+
+namespace swarm {
+
+namespace {
+constexpr double kBoxHalfHeight_m = 0.1;  // boxes extend above and below the sensor plane
+constexpr int kMaxSweeps = 64;            // projection sweeps per detection pass
+}  // namespace
+
+// Bullet's default pools hold 4096 manifolds and algorithms (several MB, cleared at creation):
+// most of the cost of building a world. A swarm needs about one per overlapping pair; Bullet
+// falls back to the heap if a pool runs out.
+btDefaultCollisionConstructionInfo pool_sizes(int robots, int statics) {
+  btDefaultCollisionConstructionInfo info;
+  const int pairs = std::min(4096, 16 + 4 * robots + robots / 2 + statics);
+  info.m_defaultMaxPersistentManifoldPoolSize = pairs;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = pairs;
+  return info;
+}
+
+// Bullet inflates every bounding box by a global contact-breaking threshold (2 cm by default)
+// and then processes all pairs that near, although only overlaps matter here. A small threshold
+// skips that work; it is one process-wide constant, set once before the first world exists.
+void set_contact_threshold_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { gContactBreakingThreshold = 1e-4; });
+}
+
+namespace {
+
+// Takes Bullet's contact points straight into our list instead of its persistent manifolds:
+// the algorithms compute what they did, and where Bullet refreshes a new manifold point
+// (sphere-box: btManifoldResult::addContactPoint, then refreshContactPoints: local points,
+// back to world, distance along the normal, the two validity tests) the collector does the same
+// arithmetic, so the contacts are bit for bit those of the manifolds (sphere-sphere clears its
+// manifold instead and keeps the algorithm's depth); but no manifold point is stored.
+class ContactCollector final : public btManifoldResult {
+ public:
+  // `a`, `b`: the manifold's bodies as Bullet orders them (sphere first for sphere-box)
+  ContactCollector(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
+                   const btCollisionObject* a, const btCollisionObject* b, bool refresh,
+                   std::vector<Contact>& out)
+      : btManifoldResult(w0, w1), a_(a), b_(b), refresh_(refresh), out_(out) {}
+  void addContactPoint(const btVector3& normal_on_b, const btVector3& point_on_b,
+                       btScalar depth) override {
+    btScalar dist = depth;
+    if (refresh_) {
+      // the manifold's threshold: Bullet scales the global one by each shape's motion disc
+      const btScalar threshold =
+          std::min(a_->getCollisionShape()->getContactBreakingThreshold(gContactBreakingThreshold),
+                   b_->getCollisionShape()->getContactBreakingThreshold(gContactBreakingThreshold));
+      if (depth > threshold) return;
+      const btTransform& ta = a_->getWorldTransform();
+      const btTransform& tb = b_->getWorldTransform();
+      const btVector3 point_a = point_on_b + normal_on_b * depth;
+      const btVector3 on_a = ta(ta.invXform(point_a));
+      const btVector3 on_b = tb(tb.invXform(point_on_b));
+      dist = (on_a - on_b).dot(normal_on_b);
+      if (dist > threshold) return;
+      const btVector3 drift = on_b - (on_a - normal_on_b * dist);
+      if (drift.dot(drift) > threshold * threshold) return;
+    }
+    if (!(dist < 0.0)) return;
+    Vec2 n{normal_on_b.x(), normal_on_b.y()};  // from b to a
+    int ia = a_->getUserIndex(), ib = b_->getUserIndex();
+    if (ia > ib) {
+      std::swap(ia, ib);
+      n = n * -1.0;
+    }
+    // the plane is exact: renormalise the in-plane normal
+    const double len = length(n);
+    if (len > 0.0) n = n * (1.0 / len);
+    out_.push_back({ia, ib, n, -dist});
+  }
+
+ private:
+  const btCollisionObject* a_;
+  const btCollisionObject* b_;
+  bool refresh_;
+  std::vector<Contact>& out_;
+};
+
+struct Dispatcher final : btCollisionDispatcher {
+  explicit Dispatcher(btCollisionConfiguration* c) : btCollisionDispatcher(c) {}
+  std::vector<Contact>* out = nullptr;  // where the current detection pass collects
+};
+
+// Bullet's default near callback, with the collector as the result.
+void collect_near_pair(btBroadphasePair& pair, btCollisionDispatcher& dispatcher,
+                       const btDispatcherInfo& info) {
+  auto* o0 = static_cast<btCollisionObject*>(pair.m_pProxy0->m_clientObject);
+  auto* o1 = static_cast<btCollisionObject*>(pair.m_pProxy1->m_clientObject);
+  if (!dispatcher.needsCollision(o0, o1)) return;
+  btCollisionObjectWrapper w0(nullptr, o0->getCollisionShape(), o0, o0->getWorldTransform(), -1,
+                              -1);
+  btCollisionObjectWrapper w1(nullptr, o1->getCollisionShape(), o1, o1->getWorldTransform(), -1,
+                              -1);
+  if (!pair.m_algorithm)
+    pair.m_algorithm = dispatcher.findAlgorithm(&w0, &w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+  if (!pair.m_algorithm) return;
+  // the sphere-box algorithm's manifold has the sphere first whatever the pair's order; the
+  // sphere-sphere one the pair's order
+  const bool box0 = o0->getCollisionShape()->getShapeType() == BOX_SHAPE_PROXYTYPE;
+  const bool box = box0 || o1->getCollisionShape()->getShapeType() == BOX_SHAPE_PROXYTYPE;
+  ContactCollector result(&w0, &w1, box0 ? o1 : o0, box0 ? o0 : o1, box,
+                          *static_cast<Dispatcher&>(dispatcher).out);
+  pair.m_algorithm->processCollision(&w0, &w1, info, &result);
+}
+
+}  // namespace
+
+struct BulletWorld::Impl {
+  int robots = 0;
+  btDefaultCollisionConfiguration config;
+  Dispatcher dispatcher{&config};
+  btSphereBoxCollisionAlgorithm::CreateFunc sphere_box;
+  btSphereBoxCollisionAlgorithm::CreateFunc box_sphere;
+  std::unique_ptr<btAxisSweep3> broadphase;
+  std::unique_ptr<btCollisionWorld> world;
+  btSphereShape sphere;
+  std::vector<std::unique_ptr<btBoxShape>> box_shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> objects;  // robots first, then statics
+  std::vector<Vec2> moved;                                  // per robot, scratch
+  std::vector<Contact> contacts;                            // scratch
+  std::vector<Contact> held;                                // scratch: contacts of earlier passes
+  std::vector<Contact> merged;                              // scratch
+
+  // Which robots can touch something (our own conservative test, before Bullet): in free
+  // space most robots touch nothing, and updating their bounding boxes in Bullet's broadphase
+  // was most of a pass. A robot that cannot touch anything sleeps for the pass, so Bullet
+  // leaves its box alone: every pair it is in has no contact, whatever its stale box says.
+  std::vector<Box2> statics;
+  double radius = 0.0;
+  BoxIndex near_statics;       // boxes near each cell; a centre outside it counts as near
+  UniformGrid robot_grid;      // for the pair test of a big swarm
+  std::vector<uint8_t> near;   // per robot, this pass
+  std::vector<uint8_t> awake;  // per robot: its Bullet activation state
+  bool confirm_by_geometry = true;
+
+  static constexpr double kNearSlack_m = 1e-7;   // far beyond Bullet's rounding
+  static constexpr double kNearCell_m = 0.1;     // of the static index
+  static constexpr int kPairGridMinRobots = 24;  // below, every pair is tested
+
+  void build_static_index(Aabb2 bounds) {
+    const double pad = 2.0 * radius + kNearCell_m;
+    near_statics = BoxIndex(
+        statics,
+        {{bounds.min.x - pad, bounds.min.y - pad}, {bounds.max.x + pad, bounds.max.y + pad}},
+        kNearCell_m, radius + kNearSlack_m);
+  }
+
+  // Marks the robots whose body comes within slack of a box or another robot; true if any.
+  bool mark_near(const std::vector<Vec2>& p) {
+    near.assign(robots, 0);
+    const double reach = radius + kNearSlack_m;
+    for (int i = 0; i < robots; ++i) {
+      const Vec2 c = p[i];
+      if (!near_statics.contains(c)) {
+        near[i] = 1;  // far outside (or not finite): leave it to Bullet
+        continue;
+      }
+      near_statics.for_each_near(c, [&](int k) {
+        if (point_box_distance(c, statics[k]) <= reach) near[i] = 1;
+      });
+    }
+    const double pair2 = (2.0 * radius + kNearSlack_m) * (2.0 * radius + kNearSlack_m);
+    auto test = [&](int i, int j) {
+      const Vec2 d = p[i] - p[j];
+      if (dot(d, d) <= pair2) near[i] = near[j] = 1;
+    };
+    if (robots < kPairGridMinRobots) {
+      for (int i = 0; i < robots; ++i)
+        for (int j = i + 1; j < robots; ++j) test(i, j);
+    } else {
+      robot_grid.build(p);
+      for (int i = 0; i < robots; ++i)
+        robot_grid.query(p[i], 2.0 * radius + kNearSlack_m, [&](int j) {
+          if (j > i) test(i, j);
+        });
+    }
+    bool any = false;
+    for (int i = 0; i < robots; ++i) {
+      any |= near[i] != 0;
+      if (near[i] != awake[i]) {
+        objects[i]->forceActivationState(near[i] ? DISABLE_DEACTIVATION : ISLAND_SLEEPING);
+        awake[i] = near[i];
+      }
+    }
+    return any;
+  }
+
+  // After a pass's moves: whether the next detection pass could only end the projection. It
+  // could when no robot that moved has come near a body it had no contact with (the near test's
+  // reach) and every known contact is, by its exact depth now and by its linearised one, below
+  // the tolerance by far more than our geometry and Bullet's differ in rounding: Bullet would
+  // then report those pairs only, the pass would find the deepest within the tolerance, and it
+  // would move nothing. `deepest` gets what that pass would report (within rounding).
+  bool confirms_without_bullet(const std::vector<Vec2>& p, const std::vector<Contact>& known,
+                               double tolerance_m, double& deepest) {
+    const double limit = tolerance_m - kConfirmMargin_m;
+    deepest = 0.0;
+    for (const Contact& c : known) {
+      const double exact = c.b < robots
+                               ? 2.0 * radius - length(p[c.a] - p[c.b])
+                               : radius - point_box_distance(p[c.a], statics[c.b - robots]);
+      if (exact > limit || c.depth_m > limit) return false;
+      // (a pair still overlapping is detected again with its own depth; the others keep the
+      // linearised one)
+      deepest = std::max(deepest, exact > 0.0 ? exact : c.depth_m);
+    }
+    auto known_pair = [&](int a, int b) {
+      const Contact key{a, b, {}, 0.0};
+      return std::binary_search(known.begin(), known.end(), key, by_pair);
+    };
+    const double reach = radius + kNearSlack_m;
+    const double pair_reach = 2.0 * radius + kNearSlack_m;
+    const bool grid = robots >= kPairGridMinRobots;
+    if (grid) robot_grid.build(p);
+    for (int i = 0; i < robots; ++i) {
+      if (moved[i].x == 0.0 && moved[i].y == 0.0) continue;  // its pairs are as they were
+      const Vec2 c = p[i];
+      if (!near_statics.contains(c)) return false;
+      bool fresh = false;
+      near_statics.for_each_near(c, [&](int k) {
+        if (!fresh && point_box_distance(c, statics[k]) <= reach)
+          fresh = !known_pair(i, robots + k);
+      });
+      auto test = [&](int j) {
+        if (fresh || j == i) return;
+        const Vec2 d = p[i] - p[j];
+        if (dot(d, d) <= pair_reach * pair_reach)
+          fresh = !known_pair(std::min(i, j), std::max(i, j));
+      };
+      if (grid) {
+        robot_grid.query(c, pair_reach, test);
+      } else {
+        for (int j = 0; j < robots; ++j) test(j);
+      }
+      if (fresh) return false;
+    }
+    return true;
+  }
+  // the order contacts are kept in: by robot, then by the other body
+  static bool by_pair(const Contact& x, const Contact& y) {
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
+  }
+  // far above the rounding of a depth in a metre-sized arena (~1e-15 m), far below the tolerance
+  static constexpr double kConfirmMargin_m = 1e-9;
+
+  std::vector<int> level;                   // per robot, scratch
+  std::vector<int> queue;                   // scratch
+  std::vector<int> adj_start, adj, cursor;  // scratch: the contact graph
+
+  Impl(double radius, int n, int statics) : config(pool_sizes(n, statics)), sphere(radius) {}
+
+  static constexpr int kFree = 1 << 30;  // not connected to any wall or obstacle
+
+  // Breadth-first levels over the contact graph, from the robots touching statics. The robot
+  // pairs become a compressed adjacency list first, so this is linear in the contacts.
+  void compute_levels(const std::vector<Contact>& cs) {
+    adj_start.assign(robots + 1, 0);
+    for (const Contact& c : cs)
+      if (c.b < robots) {
+        ++adj_start[c.a + 1];
+        ++adj_start[c.b + 1];
+      }
+    for (int i = 0; i < robots; ++i) adj_start[i + 1] += adj_start[i];
+    adj.resize(adj_start[robots]);
+    cursor.assign(adj_start.begin(), adj_start.end() - 1);
+    for (const Contact& c : cs)
+      if (c.b < robots) {
+        adj[cursor[c.a]++] = c.b;
+        adj[cursor[c.b]++] = c.a;
+      }
+    level.assign(robots, kFree);
+    queue.clear();
+    for (const Contact& c : cs)
+      if (c.b >= robots && level[c.a] != 0) {
+        level[c.a] = 0;
+        queue.push_back(c.a);
+      }
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const int r = queue[head];
+      for (int k = adj_start[r]; k < adj_start[r + 1]; ++k)
+        if (level[adj[k]] == kFree) {
+          level[adj[k]] = level[r] + 1;
+          queue.push_back(adj[k]);
+        }
+    }
+  }
+
+  int contact_level(const Contact& c) const {
+    return c.b >= robots ? -1 : std::min(level[c.a], level[c.b]);
+  }
+
+  void set_positions(const std::vector<Vec2>& p) {
+    for (int i = 0; i < robots; ++i) {
+      btTransform& t = objects[i]->getWorldTransform();
+      t.setOrigin(btVector3(p[i].x, p[i].y, 0.0));
+    }
+  }
+
+  void detect(std::vector<Contact>& out, const std::vector<Vec2>& p) {
+    out.clear();
+    if (!mark_near(p)) return;  // no robot can touch anything: nothing for Bullet to find
+    dispatcher.out = &out;
+    world->performDiscreteCollisionDetection();
+    dispatcher.out = nullptr;
+    std::sort(out.begin(), out.end(), by_pair);
+  }
+};
+
+BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double robot_radius_m,
+                         Aabb2 bounds)
+    : impl_((set_contact_threshold_once(),
+             std::make_unique<Impl>(robot_radius_m, robots, static_cast<int>(statics.size())))) {
+  Impl& w = *impl_;
+  w.robots = robots;
+  // exact sphere-box depths: Bullet leaves this algorithm unregistered by default
+  w.box_sphere.m_swapped = true;
+  w.dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE,
+                                           &w.sphere_box);
+  w.dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
+                                           &w.box_sphere);
+  w.dispatcher.setNearCallback(&collect_near_pair);
+  const double pad = 1.0;
+  const int handles = robots + static_cast<int>(statics.size()) + 8;
+  w.broadphase =
+      std::make_unique<btAxisSweep3>(btVector3(bounds.min.x - pad, bounds.min.y - pad, -1.0),
+                                     btVector3(bounds.max.x + pad, bounds.max.y + pad, 1.0),
+                                     static_cast<unsigned short>(std::min(handles, 65000)), nullptr,
+                                     /*disableRaycastAccelerator=*/true);
+  w.world = std::make_unique<btCollisionWorld>(&w.dispatcher, w.broadphase.get(), &w.config);
+  w.world->setForceUpdateAllAabbs(false);
+
+  // robots, in index order (a stable order keeps Bullet's pair cache deterministic)
+  for (int i = 0; i < robots; ++i) {
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(&w.sphere);
+    obj->setUserIndex(i);
+    obj->setActivationState(DISABLE_DEACTIVATION);
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(btVector3(bounds.min.x - 0.5 * pad, bounds.min.y - 0.5 * pad, 0.0));
+    obj->setWorldTransform(t);
+    w.world->addCollisionObject(obj.get(), btBroadphaseProxy::DefaultFilter,
+                                btBroadphaseProxy::AllFilter);
+    w.objects.push_back(std::move(obj));
+  }
+  // statics never move: they sleep, so their bounding boxes are not recomputed every pass
+  for (size_t k = 0; k < statics.size(); ++k) {
+    const Box2& b = statics[k];
+    auto shape = std::make_unique<btBoxShape>(
+        btVector3(b.half_extents.x, b.half_extents.y, kBoxHalfHeight_m));
+    shape->setMargin(0.0);  // keeps the outer extents; corners become sharp
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(shape.get());
+    obj->setUserIndex(robots + static_cast<int>(k));
+    obj->setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(btVector3(b.center.x, b.center.y, 0.0));
+    t.setRotation(btQuaternion(btVector3(0, 0, 1), b.yaw_rad));
+    obj->setWorldTransform(t);
+    w.world->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
+                                btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    obj->setActivationState(ISLAND_SLEEPING);
+    w.box_shapes.push_back(std::move(shape));
+    w.objects.push_back(std::move(obj));
+  }
+  w.world->updateAabbs();
+  w.moved.resize(robots);
+  w.statics = statics;
+  w.radius = robot_radius_m;
+  w.build_static_index(bounds);
+  w.robot_grid = UniformGrid(bounds, 2.0 * robot_radius_m + Impl::kNearSlack_m);
+  w.awake.assign(robots, 1);
+}
+
+BulletWorld::~BulletWorld() {
+  if (impl_ && impl_->world) {
+    for (auto& obj : impl_->objects) impl_->world->removeCollisionObject(obj.get());
+  }
+}
+
+void BulletWorld::set_confirm_by_geometry(bool on) {
+  impl_->confirm_by_geometry = on;
+}
+
+int BulletWorld::num_robots() const {
+  return impl_->robots;
+}
+
+void BulletWorld::detect(const std::vector<Vec2>& positions, std::vector<Contact>& out) {
+  impl_->set_positions(positions);
+  impl_->detect(out, positions);
+}
+
+ProjectionResult BulletWorld::resolve(std::vector<Vec2>& p, double tolerance_m, int max_passes,
+                                      std::vector<Contact>* first) {
+  Impl& w = *impl_;
+  ProjectionResult r;
+  std::vector<Contact>& cs = w.contacts;
+  w.held.clear();
+  for (int pass = 0;; ++pass) {
+    w.set_positions(p);
+    w.detect(cs, p);
+    r.iterations = pass + 1;
+    if (pass == 0 && first) *first = cs;
+    // Contacts of earlier passes that Bullet no longer reports (they were resolved) stay as
+    // one-sided constraints with their linearised depth (<= 0 once separated): a robot pushed
+    // out of a wall into a team-mate is then still held by the wall while the pair resolves,
+    // instead of the two contacts taking turns and halving the overlap each pass (evolved
+    // robots pressed into corners took 7 passes a step that way).
+    if (!w.held.empty()) {
+      w.merged.clear();
+      size_t i = 0, j = 0;
+      const auto less = Impl::by_pair;
+      while (i < cs.size() || j < w.held.size()) {
+        if (j == w.held.size() || (i < cs.size() && less(cs[i], w.held[j]))) {
+          w.merged.push_back(cs[i++]);
+        } else if (i == cs.size() || less(w.held[j], cs[i])) {
+          w.merged.push_back(w.held[j++]);
+        } else {
+          w.merged.push_back(cs[i++]);  // detected again: Bullet's depth and normal
+          ++j;
+        }
+      }
+      cs.swap(w.merged);
+    }
+    double deepest = 0.0;
+    for (const Contact& c : cs) deepest = std::max(deepest, c.depth_m);
+    r.max_depth_m = deepest;
+    if (deepest <= tolerance_m) {
+      r.converged = true;
+      return r;
+    }
+    if (pass + 1 >= max_passes) {
+      r.converged = false;
+      return r;
+    }
+    // shock propagation: a robot's level is its distance (in contacts) from a wall or obstacle;
+    // a robot yields fully to one nearer the walls, equals share. Contacts are solved from the
+    // walls outwards (Gauss-Seidel), so a jammed chain resolves in one pass instead of
+    // quadratically many.
+    // levels from the overlaps only: a held contact constrains but does not make its robot
+    // one that the others must yield to
+    w.merged.clear();
+    for (const Contact& c : cs)
+      if (c.depth_m > 0.0) w.merged.push_back(c);
+    w.compute_levels(w.merged);
+    std::sort(cs.begin(), cs.end(), [&](const Contact& x, const Contact& y) {
+      const int lx = w.contact_level(x), ly = w.contact_level(y);
+      if (lx != ly) return lx < ly;
+      return Impl::by_pair(x, y);
+    });
+    // Gauss-Seidel sweeps over this pass's contacts, linearised (a contact's depth shrinks by
+    // the relative move along its normal), while they keep converging: two robots wedged
+    // between walls settle in one detection pass instead of one pass per sweep. A jam that
+    // stops converging is left to further passes (and the stall fallback), and no robot moves
+    // farther in a pass than a quarter of its radius, so a correction cannot carry it through
+    // a wall. Bullet re-detects after every pass: whatever the moves created is still found.
+    std::fill(w.moved.begin(), w.moved.end(), Vec2{});
+    const double settled = 0.25 * tolerance_m;
+    const double max_move2 = 0.0625 * w.sphere.getRadius() * w.sphere.getRadius();
+    double last_residual = std::numeric_limits<double>::infinity();
+    for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
+      double residual = 0.0;
+      for (const Contact& c : cs) {
+        const bool robot_pair = c.b < w.robots;
+        const Vec2 rel = robot_pair ? w.moved[c.a] - w.moved[c.b] : w.moved[c.a];
+        const double depth = c.depth_m - dot(rel, c.normal);
+        if (depth <= 0.0) continue;
+        residual = std::max(residual, depth);
+        if (!robot_pair) {
+          w.moved[c.a] += c.normal * depth;
+        } else if (w.level[c.a] < w.level[c.b]) {
+          w.moved[c.b] -= c.normal * depth;
+        } else if (w.level[c.b] < w.level[c.a]) {
+          w.moved[c.a] += c.normal * depth;
+        } else {
+          w.moved[c.a] += c.normal * (0.5 * depth);
+          w.moved[c.b] -= c.normal * (0.5 * depth);
+        }
+      }
+      for (Vec2& m : w.moved) {
+        const double m2 = dot(m, m);
+        if (m2 > max_move2) m = m * std::sqrt(max_move2 / m2);
+      }
+      if (residual <= settled || !(residual < 0.95 * last_residual)) break;
+      last_residual = residual;
+    }
+    for (int i = 0; i < w.robots; ++i) p[i] += w.moved[i];
+    // what each contact has left after the moves, for the next pass
+    w.held.clear();
+    for (Contact c : cs) {
+      const Vec2 rel = c.b < w.robots ? w.moved[c.a] - w.moved[c.b] : w.moved[c.a];
+      c.depth_m -= dot(rel, c.normal);
+      w.held.push_back(c);
+    }
+    std::sort(w.held.begin(), w.held.end(), Impl::by_pair);
+    // the pass that would only confirm the moves is left out (20 robots driving into walls:
+    // 8,381 passes in 3,000 steps with it, 5,410 without); whatever else the moves did, Bullet
+    // detects
+    double left = 0.0;
+    if (w.confirm_by_geometry && w.confirms_without_bullet(p, w.held, tolerance_m, left)) {
+      r.max_depth_m = left;
+      r.converged = true;
+      return r;
+    }
+  }
+}
+
+}  // namespace swarm

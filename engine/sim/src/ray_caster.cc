@@ -1,0 +1,107 @@
+#include "ray_caster.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ray_batch.h"
+#include "swarm/simulation.h"
+
+namespace swarm {
+
+RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, double ir_range_m,
+                     Aabb2 bounds)
+    : statics_(statics), radius_m_(robot_radius_m), range_m_(ir_range_m), bounds_(bounds) {
+  double mount_r = 0.0;
+  for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));
+  reach_m_ = mount_r + range_m_;
+  for (const Box2& b : statics_) static_aabbs_.push_back(aabb_of(b));
+  robot_grid_ = UniformGrid(bounds, std::max(0.05, reach_m_ + radius_m_));
+  // static boxes per cell: every box within reach of some point of the cell
+  static_index_ = BoxIndex(statics_, bounds, kStaticCell_m, reach_m_);
+}
+
+void RayCaster::set_robots(const std::vector<Vec2>& centres) {
+  robots_ = centres;
+  // a linear scan beats the grid for small swarms
+  use_grid_ = robots_.size() > kGridMinRobots;
+  if (use_grid_) robot_grid_.build(robots_);
+}
+
+void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<IrHit, kNumIr>& out) {
+  const Vec2 c = pose.position();
+  for (auto& h : out) h = IrHit{range_m_, IrHit::kNone, -1};
+
+  // candidates: boxes and robots whose nearest point lies within reach of the centre
+  std::vector<int>& boxes = box_candidates_;
+  std::vector<int>& mates = mate_candidates_;
+  boxes.clear();
+  mates.clear();
+  static_index_.for_each_near(c, [&](int k) {
+    if (point_box_distance(c, statics_[k]) <= reach_m_) boxes.push_back(k);
+  });
+  const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
+  auto consider = [&](int j) {
+    if (j == self) return;
+    const Vec2 d = robots_[j] - c;
+    if (dot(d, d) <= near2) mates.push_back(j);
+  };
+  if (use_grid_) {
+    robot_grid_.query(c, reach_m_ + radius_m_, consider);
+  } else {
+    for (int j = 0; j < static_cast<int>(robots_.size()); ++j) consider(j);
+  }
+  if (boxes.empty() && mates.empty()) return;
+
+  const double cs = heading.x, sn = heading.y;
+  const auto& mounts = epuck_ir_mounts();
+  // the eight rays as arrays, so that one box is tested against all of them at once; each ray
+  // still meets the boxes in their order and then the team-mates, as one ray at a time would
+  alignas(16) double ox[kNumIr], oy[kNumIr], dx[kNumIr], dy[kNumIr], dist[kNumIr];
+  IrHit::Kind kind[kNumIr];
+  int id[kNumIr];
+  for (int s = 0; s < kNumIr; ++s) {
+    const Vec2 o = c + rotate(mounts[s].position_m, cs, sn);
+    const Vec2 d = rotate(mounts[s].direction, cs, sn);
+    ox[s] = o.x, oy[s] = o.y, dx[s] = d.x, dy[s] = d.y;
+    dist[s] = range_m_, kind[s] = IrHit::kNone, id[s] = -1;
+  }
+  auto offer = [&](int s, double t, IrHit::Kind k, int i) {
+    if (t >= 0.0 && (kind[s] == IrHit::kNone || t < dist[s])) dist[s] = t, kind[s] = k, id[s] = i;
+  };
+  bool have_inverse = false;
+  alignas(16) double inv_x[kNumIr], inv_y[kNumIr];
+  for (int k : boxes) {
+    const Box2& b = statics_[k];
+    if (b.cos_yaw == 1.0 && b.sin_yaw == 0.0) {
+      // an axis-aligned box (every wall): its frame only shifts the rays, so their local
+      // directions are their own and one reciprocal per ray serves every such box
+      if (!have_inverse) {
+        reciprocals(dx, inv_x);
+        reciprocals(dy, inv_y);
+        have_inverse = true;
+      }
+      aligned_box_hits(b, ox, oy, dx, dy, inv_x, inv_y, dist,
+                       [&](int s, double t) { offer(s, t, IrHit::kStatic, k); });
+      continue;
+    }
+    for (int s = 0; s < kNumIr; ++s)
+      offer(s, ray_box({ox[s], oy[s]}, {dx[s], dy[s]}, dist[s], b), IrHit::kStatic, k);
+  }
+  for (int j : mates)
+    circle_hits(robots_[j], radius_m_, ox, oy, dx, dy, dist,
+                [&](int s, double t) { offer(s, t, IrHit::kRobot, j); });
+  for (int s = 0; s < kNumIr; ++s) out[s] = IrHit{dist[s], kind[s], id[s]};
+}
+
+bool RayCaster::line_of_sight(Vec2 a, Vec2 b) const {
+  const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
+  const double y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+  for (size_t k = 0; k < statics_.size(); ++k) {
+    const Aabb2& bb = static_aabbs_[k];
+    if (bb.max.x < x0 || bb.min.x > x1 || bb.max.y < y0 || bb.min.y > y1) continue;
+    if (segment_hits_box(a, b, statics_[k])) return false;
+  }
+  return true;
+}
+
+}  // namespace swarm

@@ -1,0 +1,289 @@
+// Tests for engine/sim/src/simulation.cc: validation, Range & Bearing, health.
+#include "swarm/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include "swarm/assert.h"
+#include "swarm/evaluation.h"
+#include "test_util.h"
+
+namespace swarm {
+namespace {
+
+using testing::open_room;
+using testing::quiet_spec;
+
+std::unique_ptr<Simulation> still(SimulationSpec spec) {
+  auto sim = Simulation::create(spec, constant_controllers({0.0, 0.0}));
+  EXPECT_TRUE(sim.ok()) << (sim.ok() ? "" : to_string(sim.problems.front()));
+  return std::move(sim.value);
+}
+
+TEST(RangeAndBearing, RangeLimit) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.59, 0.0, 0.0}, {0.0, 0.61, 0.0}});
+  spec.rab.enabled = true;
+  spec.rab.range_m = 0.6;
+  auto sim = still(spec);
+  sim->sense();
+  const auto& f0 = sim->frames()[0].rab;
+  ASSERT_EQ(f0.size(), 1u);
+  EXPECT_EQ(f0[0].sender, 1);
+  EXPECT_NEAR(f0[0].range_m, 0.59, 1e-12);
+  EXPECT_NEAR(f0[0].bearing_rad, 0.0, 1e-12);
+  // robot 2 hears nobody: 0.61 m from robot 0 and farther from robot 1
+  EXPECT_TRUE(sim->frames()[2].rab.empty());
+}
+
+TEST(RangeAndBearing, BearingIsInTheReceiversFrame) {
+  // receiver faces +y; the sender lies on the +x axis, i.e. on the receiver's right
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, kPi / 2}, {0.3, 0.0, 0.0}});
+  spec.rab.enabled = true;
+  auto sim = still(spec);
+  sim->sense();
+  ASSERT_EQ(sim->frames()[0].rab.size(), 1u);
+  EXPECT_NEAR(sim->frames()[0].rab[0].bearing_rad, -kPi / 2, 1e-12);
+  ASSERT_EQ(sim->frames()[1].rab.size(), 1u);
+  EXPECT_NEAR(std::abs(sim->frames()[1].rab[0].bearing_rad), kPi, 1e-12);
+}
+
+TEST(RangeAndBearing, BoxesOccludeTheLineOfSight) {
+  ArenaSpec a = open_room();
+  a.obstacles = {{"wall", {0.0, 0.0}, {0.05, 0.4}, 0.0}};
+  auto spec = quiet_spec(a, {{-0.3, 0.0, 0.0}, {0.3, 0.0, 0.0}, {-0.3, 0.5, 0.0}});
+  spec.rab.enabled = true;
+  auto sim = still(spec);
+  sim->sense();
+  // 0 and 1 are hidden from each other; 2 sees both over the box's end
+  auto senders = [&](int i) {
+    std::vector<int> s;
+    for (const auto& m : sim->frames()[i].rab) s.push_back(m.sender);
+    return s;
+  };
+  EXPECT_EQ(senders(0), std::vector<int>{2});
+  EXPECT_EQ(senders(1), std::vector<int>{2});
+  EXPECT_EQ(senders(2), (std::vector<int>{0, 1}));
+  // without occlusion everyone hears everyone
+  spec.rab.occlusion = false;
+  sim = still(spec);
+  sim->sense();
+  EXPECT_EQ(senders(0), (std::vector<int>{1, 2}));
+}
+
+TEST(RangeAndBearing, NoiseAndLossFollowTheirParameters) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.4, 0.0, 0.0}});
+  spec.rab.enabled = true;
+  spec.rab.range_noise_sd_m = 0.02;
+  spec.rab.bearing_noise_rad = 0.15;
+  spec.rab.loss_probability = 0.25;
+  auto sim = still(spec);
+  const int n = 20000;
+  int received = 0;
+  double sum = 0, sum2 = 0, max_bearing = 0;
+  for (int k = 0; k < n; ++k) {
+    sim->sense();
+    for (const auto& m : sim->frames()[0].rab) {
+      ++received;
+      sum += m.range_m;
+      sum2 += m.range_m * m.range_m;
+      max_bearing = std::max(max_bearing, std::abs(m.bearing_rad));
+    }
+  }
+  EXPECT_NEAR(received / double(n), 0.75, 0.015);
+  const double mean = sum / received;
+  EXPECT_NEAR(mean, 0.4, 0.001);
+  EXPECT_NEAR(std::sqrt(sum2 / received - mean * mean), 0.02, 0.001);
+  EXPECT_LE(max_bearing, 0.15);
+  EXPECT_GT(max_bearing, 0.14);  // the uniform noise reaches its bounds
+}
+
+TEST(RangeAndBearing, OffByDefault) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.1, 0.0, 0.0}});
+  auto sim = still(spec);
+  sim->sense();
+  EXPECT_TRUE(sim->frames()[0].rab.empty());
+}
+
+TEST(Validation, ListsEveryProblemWithItsPath) {
+  SimulationSpec s;
+  s.arena = open_room();
+  s.arena.obstacles = {{"bad", {0, 0}, {-1, 0.1}, 0}};
+  s.robots = 0;
+  s.ir.range_m = -1;
+  s.rab.loss_probability = 2;
+  s.physics.control_period_s = 0;
+  const Problems p = validate(s);
+  auto has = [&](const std::string& path) {
+    for (const auto& q : p)
+      if (q.path == path) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("arena.obstacles[0].size_m[0]"));
+  EXPECT_TRUE(has("robots"));
+  EXPECT_TRUE(has("ir.range_m"));
+  EXPECT_TRUE(has("rab.loss_probability"));
+  EXPECT_TRUE(has("physics.control_period_s"));
+}
+
+TEST(Validation, RejectsOverlappingStartPoses) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.05, 0.0, 0.0}, {0.99, 0.0, 0.0}});
+  const Problems p = validate(spec);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].path, "start_poses[1]");
+  EXPECT_EQ(p[1].path, "start_poses[2]");
+  auto sim = Simulation::create(spec, constant_controllers({}));
+  EXPECT_FALSE(sim.ok());
+  EXPECT_EQ(sim.value, nullptr);
+}
+
+TEST(Simulation, FramesCarryTheStepTheyWereSensedAt) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}});
+  auto sim = still(spec);
+  sim->run(3);
+  EXPECT_EQ(sim->steps_done(), 3);
+  EXPECT_EQ(sim->frames()[0].step, 2);
+  EXPECT_DOUBLE_EQ(sim->time_s(), 0.3);
+}
+
+struct CountingObserver : StepObserver {
+  std::vector<int64_t> steps;
+  void on_step(const Simulation& sim) override { steps.push_back(sim.steps_done()); }
+};
+
+TEST(Simulation, StepWithAnotherPhysicsKeepsTheRestOfTheTick) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.3, 0.0, kPi / 2}});
+  spec.rab.enabled = true;
+  spec.motors.wheel_noise_fraction = 0.0;
+  // commands beyond the motors' limit: actuate() clips them before the other physics sees them
+  auto created = Simulation::create(spec, constant_controllers({100.0, 50.0}));
+  ASSERT_TRUE(created.ok());
+  Simulation& sim = *created.value;
+  CountingObserver obs;
+  sim.add_observer(&obs);
+  std::vector<WheelCommand> seen;
+  auto edit = [&](std::vector<SensorFrame>& frames) {
+    ASSERT_EQ(frames.size(), 2u);
+    EXPECT_EQ(frames[0].rab.size(), 1u);  // our R&B, from the current poses
+    frames[0].ir_raw[0] = 1234.0;         // the other engine's IR
+  };
+  // the other physics: every robot 1 cm along +x per step, turning 0.1 rad
+  auto physics = [&](const std::vector<WheelCommand>& c) {
+    seen = c;
+    std::vector<Pose2> next = sim.poses();
+    for (Pose2& p : next) {
+      p.x_m += 0.01;
+      p.yaw_rad += 0.1;
+    }
+    return next;
+  };
+  for (int k = 0; k < 5; ++k) sim.step_with(edit, physics);
+  EXPECT_EQ(sim.steps_done(), 5);
+  EXPECT_EQ(obs.steps, (std::vector<int64_t>{1, 2, 3, 4, 5}));
+  EXPECT_NEAR(sim.poses()[0].x_m, 0.05, 1e-12);
+  EXPECT_NEAR(sim.poses()[1].yaw_rad, kPi / 2 + 0.5, 1e-12);
+  EXPECT_NEAR(sim.robot_stats()[0].distance_m, 0.05, 1e-12);
+  EXPECT_EQ(sim.frames()[0].ir_raw[0], 1234.0);  // what the controller acted on
+  EXPECT_EQ(sim.frames()[0].step, 4);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].left_rad_s, spec.epuck.max_wheel_speed_rad_s);
+  EXPECT_EQ(seen[0].right_rad_s, spec.epuck.max_wheel_speed_rad_s);
+  EXPECT_FALSE(sim.health().failed());
+  // a robot the other physics puts outside the walls has escaped
+  sim.step_with(nullptr, [&](const std::vector<WheelCommand>&) {
+    std::vector<Pose2> next = sim.poses();
+    next[1].x_m = 5.0;
+    return next;
+  });
+  EXPECT_EQ(sim.health().escaped_robots, 1);
+}
+
+// A caller's mistake at an entry point stops with SWARM_ASSERT's message; it was clipped or
+// answered with an empty value before.
+TEST(Simulation, AnotherPhysicsThatLosesARobotAndABadArenaIndexAreRefused) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}, {0.3, 0.0, 0.0}});
+  auto created = Simulation::create(spec, constant_controllers({1.0, 1.0}));
+  ASSERT_TRUE(created.ok());
+  Simulation& sim = *created.value;
+  try {
+    sim.step_with(nullptr, [&](const std::vector<WheelCommand>&) {
+      return std::vector<Pose2>{sim.poses()[0]};
+    });
+    ADD_FAILURE() << "one pose for two robots was taken";
+  } catch (const AssertionFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("one pose per robot"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("simulation.cc"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sim.step_with(nullptr, Simulation::ExternalPhysics()), AssertionFailure);
+  ArenaSet set;
+  set.fixed = {open_room()};
+  set.generated.push_back(RoomsParams{});
+  set.generated.back().count = 2;
+  ASSERT_EQ(set.size(), 3);
+  EXPECT_EQ(set.at(0).name, open_room().name);
+  EXPECT_EQ(set.at(2).name, "rooms-1-1");
+  EXPECT_THROW(set.at(3), AssertionFailure);
+  EXPECT_THROW(set.at(-1), AssertionFailure);
+  // its problems name the engine's fields (the config layer maps them to the file's keys)
+  set.generated.back().count = 0;
+  const Problems p = validate(set);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p.front().path, "generated[0].count");
+}
+
+TEST(Simulation, ObserversRunAfterPhysicsOncePerStep) {
+  auto spec = quiet_spec(open_room(), {{0.0, 0.0, 0.0}});
+  auto sim = still(spec);
+  CountingObserver obs;
+  sim->add_observer(&obs);
+  sim->run(4);
+  EXPECT_EQ(obs.steps, (std::vector<int64_t>{1, 2, 3, 4}));
+}
+
+}  // namespace
+}  // namespace swarm
+
+namespace swarm {
+namespace {
+
+TEST(RangeAndBearing, GridAndBruteForceAgreeInALargeArena) {
+  // 80 robots in a 6 x 6 m arena with boxes: the spatial grid is used; the messages must be
+  // exactly the pairs that exact geometry says are within range and in line of sight
+  SimulationSpec spec;
+  spec.arena = testing::open_room(3.0);
+  spec.arena.obstacles = {{"a", {0.0, 0.0}, {1.0, 0.1}, 0.3}, {"b", {1.5, -1.0}, {0.2, 1.5}, 0.0}};
+  spec.robots = 80;
+  spec.seed = 31;
+  spec.rab.enabled = true;
+  spec.rab.range_m = 0.7;
+  spec.rab.range_noise_sd_m = 0.0;
+  spec.rab.bearing_noise_rad = 0.0;
+  auto sim = Simulation::create(spec, random_walk_controllers(spec.epuck, 0.1));
+  ASSERT_TRUE(sim.ok());
+  int links = 0;
+  for (int k = 0; k < 20; ++k) {
+    sim.value->step();
+    // frames are sensed at the start of a step: sense again at the current poses
+    const auto& p = sim.value->poses();
+    sim.value->sense();
+    for (int i = 0; i < spec.robots; ++i) {
+      std::vector<int> want;
+      for (int j = 0; j < spec.robots; ++j) {
+        if (j == i || length(p[j].position() - p[i].position()) > 0.7) continue;
+        bool blocked = false;
+        for (const Box2& b : sim.value->static_geometry())
+          blocked = blocked || segment_hits_box(p[i].position(), p[j].position(), b);
+        if (!blocked) want.push_back(j);
+      }
+      std::vector<int> got;
+      for (const auto& m : sim.value->frames()[i].rab) {
+        got.push_back(m.sender);
+        EXPECT_NEAR(m.range_m, length(p[m.sender].position() - p[i].position()), 1e-12);
+      }
+      EXPECT_EQ(got, want) << "robot " << i << " step " << k;
+      links += static_cast<int>(got.size());
+    }
+  }
+  EXPECT_GT(links, 100);
+}
+
+}  // namespace
+}  // namespace swarm
