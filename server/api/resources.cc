@@ -15,6 +15,8 @@ nlohmann::json job_json(const store::JobRecord& j, int queue_position, bool with
                         {"generation", j.generations_done},
                         {"generations", j.total_generations}};
   if (!j.request_id.empty()) out["request_id"] = j.request_id;
+  out["spec_hash"] = j.spec_hash;
+  out["spec_version"] = j.spec_version;
   if (queue_position > 0) out["queue_position"] = queue_position;
   put_time(out, "create_time", j.created_at);
   put_time(out, "start_time", j.started_at);

@@ -31,7 +31,7 @@ std::string arena_path(const std::string& engine_path) {
   return engine_path;
 }
 
-Result<ArenaSpec> arena_from_json(const json& j, const std::string& path) {
+Result<ArenaSpec> arena_from_json(const json& j, const std::string& path, bool check_ranges) {
   Result<ArenaSpec> res;
   ArenaSpec& a = res.value;
   Problems& pr = res.problems;
@@ -92,7 +92,7 @@ Result<ArenaSpec> arena_from_json(const json& j, const std::string& path) {
   }
 
   // semantic checks only on a structurally sound document, so that paths stay meaningful
-  if (pr.empty()) {
+  if (pr.empty() && check_ranges) {
     Problems sem = validate(a);
     for (Problem& p : sem) p.path = arena_path(p.path);
     if (!path.empty()) prefix_paths(sem, path);

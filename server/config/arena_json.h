@@ -18,8 +18,11 @@ Result<ArenaSpec> parse_arena(std::string_view text);
 // The path of an arena file's key for an engine problem's path (validate(ArenaSpec) names the
 // engine's fields: x_min_m -> bounds_m.x, spawn.yaw_min_rad -> spawn.yaw_deg, ...).
 std::string arena_path(const std::string& engine_path);
-// Reads an arena from an already parsed JSON value (paths are prefixed with `path`).
-Result<ArenaSpec> arena_from_json(const nlohmann::json& j, const std::string& path = "");
+// Reads an arena from an already parsed JSON value (paths are prefixed with `path`). Without
+// `check_ranges` only its structure is checked, not the engine's rules (a stored spec's arena:
+// a rule tightened later must not make a stored job unreadable).
+Result<ArenaSpec> arena_from_json(const nlohmann::json& j, const std::string& path = "",
+                                  bool check_ranges = true);
 // The canonical document of an arena (round-trips through parse_arena).
 nlohmann::json arena_to_json(const ArenaSpec& arena);
 

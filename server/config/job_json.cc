@@ -76,8 +76,8 @@ void read_float(Reader& r, const char* key, float& out) {
 }
 
 // One entry of "arenas": a built-in name, an inline arena or a generator.
-void read_arena_entry(const json& v, const std::string& path, bool allow_arena_files, ArenaSet& set,
-                      Problems& pr) {
+void read_arena_entry(const json& v, const std::string& path, bool allow_arena_files,
+                      bool check_ranges, ArenaSet& set, Problems& pr) {
   if (v.is_string()) {
     const std::string name = v.get<std::string>();
     if (!allow_arena_files && names_a_file(name)) {
@@ -136,13 +136,15 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
         g.problem("layouts",
                   "must be a list of 1 to 16 of grid, long_walls, corridors, l_shape, divided");
     }
-    Problems more = validate(p);
-    prefix_paths(more, path);
-    pr.insert(pr.end(), more.begin(), more.end());
+    if (check_ranges) {
+      Problems more = validate(p);
+      prefix_paths(more, path);
+      pr.insert(pr.end(), more.begin(), more.end());
+    }
     set.generated.push_back(p);
     return;
   }
-  auto a = arena_from_json(v, path);
+  auto a = arena_from_json(v, path, check_ranges);
   pr.insert(pr.end(), a.problems.begin(), a.problems.end());
   if (a.ok()) set.fixed.push_back(a.value);
 }
@@ -194,7 +196,7 @@ void read_initial_genome(Reader& v, Problems& pr, Experiment& e) {
 }  // namespace
 
 bool arena_set_from_json(const json& list, const std::string& path, bool allow_arena_files,
-                         ArenaSet& out, Problems& pr) {
+                         ArenaSet& out, Problems& pr, bool check_ranges) {
   if (!list.is_array() || list.empty() || list.size() > static_cast<size_t>(kMaxTrainingArenas)) {
     pr.push_back({path, "must be an array of 1 to " + std::to_string(kMaxTrainingArenas) +
                             " arenas (names, arena objects or generators)"});
@@ -204,10 +206,10 @@ bool arena_set_from_json(const json& list, const std::string& path, bool allow_a
   ArenaSet set;
   // index k runs over the fixed arenas (names, inline) first, then the generated ones
   for (size_t i = 0; i < list.size(); ++i)
-    read_arena_entry(list[i], index(path, i), allow_arena_files, set, pr);
+    read_arena_entry(list[i], index(path, i), allow_arena_files, check_ranges, set, pr);
   if (pr.size() != before) return false;
   // (each entry is valid by now: what is left is the count in all)
-  Problems more = validate(set);
+  Problems more = check_ranges ? validate(set) : Problems{};
   for (Problem& p : more) pr.push_back({path, p.message});
   if (!more.empty()) return false;
   out = std::move(set);
@@ -251,7 +253,8 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
   if (r.has("arenas")) {
     if (r.has("arena")) {
       r.problem("arena", "give either \"arena\" or \"arenas\", not both");
-    } else if (arena_set_from_json(r.at("arenas"), "arenas", allow_arena_files, e.training, pr)) {
+    } else if (arena_set_from_json(r.at("arenas"), "arenas", allow_arena_files, e.training, pr,
+                                   check_ranges)) {
       e.sim.arena = e.training.at(0);
       arena_ok = true;
     }
@@ -270,7 +273,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
       for (auto p : a.problems) pr.push_back({"arena", to_string(p)});
     }
   } else {
-    auto a = arena_from_json(r.at("arena"), "arena");
+    auto a = arena_from_json(r.at("arena"), "arena", check_ranges);
     if (a.ok()) {
       e.sim.arena = a.value;
       arena_ok = true;

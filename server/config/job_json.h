@@ -41,9 +41,11 @@ nlohmann::json job_to_json(const Experiment& e);
 std::string job_path(const std::string& engine_path);
 
 // A list of arenas as "arenas" takes it (built-in names, inline arena objects, generator
-// objects): false, with problems under `path`, when any entry is bad.
+// objects): false, with problems under `path`, when any entry is bad. Without `check_ranges`,
+// the structure only (a stored spec's list; see arena_from_json).
 bool arena_set_from_json(const nlohmann::json& list, const std::string& path,
-                         bool allow_arena_files, ArenaSet& out, Problems& problems);
+                         bool allow_arena_files, ArenaSet& out, Problems& problems,
+                         bool check_ranges = true);
 nlohmann::json arena_set_to_json(const ArenaSet& set);
 
 // The job presets shipped in configs/jobs, embedded at build time.

@@ -18,7 +18,7 @@ const std::string kJobColumns =
     "id, seq, name, COALESCE(request_id, ''), state, spec, total_generations, created_at, "
     "started_at, ended_at, error, generations_done, best_fitness, last_mean_fitness, "
     "evals_per_s, run_wall_s, " +
-    intact(seal("jobs"));
+    intact(seal("jobs")) + ", spec_hash, spec_version";
 
 JobRecord read_job(const Stmt& s) {
   if (!s.i64(16)) damaged(s.text(0));
@@ -40,6 +40,8 @@ JobRecord read_job(const Stmt& s) {
   j.last_mean_fitness = s.real(13);
   j.evals_per_s = s.real(14);
   j.run_wall_s = s.real(15);
+  j.spec_hash = s.text(17);
+  j.spec_version = s.i32(18);
   return j;
 }
 
@@ -111,6 +113,36 @@ std::string encode_population(const std::vector<Genome>& pop) {
 
 }  // namespace
 
+std::string spec_text_hash(std::string_view spec_json) {
+  uint64_t h = 0xCBF29CE484222325ULL;
+  for (unsigned char c : spec_json) h = (h ^ c) * 0x100000001B3ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+int spec_schema_version(std::string_view spec_json) {
+  const nlohmann::json j = nlohmann::json::parse(spec_json, nullptr, false);
+  if (!j.is_object() || !j.contains("schema_version") || !j["schema_version"].is_number_integer())
+    return 0;
+  const int64_t v = j["schema_version"].get<int64_t>();
+  return v > 0 && v < (1 << 30) ? static_cast<int>(v) : 0;
+}
+
+void Store::fill_spec_identities() {
+  std::vector<std::pair<std::string, std::string>> rows;  // (id, spec)
+  {
+    Stmt q(db_, "SELECT id, spec FROM jobs");
+    while (q.step()) rows.emplace_back(q.text(0), q.text(1));
+  }
+  for (const auto& [id, spec] : rows)
+    Stmt(db_, "UPDATE jobs SET spec_hash = ?, spec_version = ? WHERE id = ?")
+        .bind(1, spec_text_hash(spec))
+        .bind(2, spec_schema_version(spec))
+        .bind(3, id)
+        .run();
+}
+
 JobRecord Store::create_job(const std::string& name, const std::string& spec_json,
                             const std::string& request_id, int total_generations,
                             const std::string& now) {
@@ -125,11 +157,13 @@ JobRecord Store::create_job(const std::string& name, const std::string& spec_jso
     j.name = name;
     j.request_id = request_id;
     j.spec_json = spec_json;
+    j.spec_hash = spec_text_hash(spec_json);
+    j.spec_version = spec_schema_version(spec_json);
     j.total_generations = total_generations;
     j.created_at = now;
     Stmt ins(db_,
              "INSERT INTO jobs(id, seq, name, request_id, state, spec, total_generations, "
-             "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+             "created_at, spec_hash, spec_version) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     ins.bind(1, j.id).bind(2, j.seq).bind(3, name);
     if (request_id.empty())
       ins.bind_null(4);
@@ -138,7 +172,9 @@ JobRecord Store::create_job(const std::string& name, const std::string& spec_jso
     ins.bind(5, std::string(state_name(JobState::kQueued)))
         .bind(6, spec_json)
         .bind(7, total_generations)
-        .bind(8, now);
+        .bind(8, now)
+        .bind(9, j.spec_hash)
+        .bind(10, j.spec_version);
     ins.run();
     return j;
   });

@@ -24,7 +24,8 @@ namespace {
 constexpr int kApplicationId = 0x53574d50;  // "SWMP"
 // 6: generations.best_genome holds the genes (a BLOB) instead of the genome file; rows of
 // version 5 keep their text, which reads as before (jobs_table.cc)
-constexpr int kSchemaVersion = 6;
+// 7: jobs.spec_hash and jobs.spec_version, the spec's identity, filled in for older rows
+constexpr int kSchemaVersion = 7;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -47,8 +48,11 @@ CREATE TABLE jobs (
   best_fitness REAL,
   last_mean_fitness REAL,
   evals_per_s REAL NOT NULL DEFAULT 0,
-  run_wall_s REAL NOT NULL DEFAULT 0
+  run_wall_s REAL NOT NULL DEFAULT 0,
+  spec_hash TEXT NOT NULL DEFAULT '',
+  spec_version INTEGER NOT NULL DEFAULT 0
 );
+CREATE INDEX jobs_by_spec_hash ON jobs(spec_hash);
 CREATE TABLE generations (
   job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
   generation INTEGER NOT NULL,
@@ -340,6 +344,18 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       // 6: new generation rows store their genes alone (the old rows stay as they are)
       exec(s->db_, "PRAGMA user_version=6");
       version = 6;
+    }
+    if (version == 6) {
+      // 7: the spec's identity beside it, computed from the stored text (which stays as it is)
+      Transaction t(s->db_);
+      exec(s->db_,
+           "ALTER TABLE jobs ADD COLUMN spec_hash TEXT NOT NULL DEFAULT '';\n"
+           "ALTER TABLE jobs ADD COLUMN spec_version INTEGER NOT NULL DEFAULT 0;\n"
+           "CREATE INDEX IF NOT EXISTS jobs_by_spec_hash ON jobs(spec_hash);");
+      s->fill_spec_identities();
+      exec(s->db_, "PRAGMA user_version=7");
+      t.commit();
+      version = 7;
     }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +

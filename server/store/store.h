@@ -10,6 +10,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "store/job_state.h"
@@ -27,6 +28,10 @@ struct JobRecord {
   std::string request_id;  // "" = none
   JobState state = JobState::kQueued;
   std::string spec_json;  // the fully resolved spec
+  // who the spec is: FNV-1a (64 bits, 16 hex digits) of spec_json's text, which is what a
+  // genome file's spec_hash says of its job; and the spec's schema_version (0: unreadable)
+  std::string spec_hash;
+  int spec_version = 0;
   int total_generations = 0;
   std::string created_at, started_at, ended_at;  // RFC 3339, "" = not yet
   std::string error;                             // when FAILED
@@ -38,6 +43,10 @@ struct JobRecord {
   double run_wall_s = 0.0;                       // time spent evaluating, all generations
 };
 
+// JobRecord::spec_hash and spec_version of a stored spec's text.
+std::string spec_text_hash(std::string_view spec_json);
+int spec_schema_version(std::string_view spec_json);
+
 struct GenerationRecord {
   int generation = 0;
   double best = 0.0, mean = 0.0, worst = 0.0, std = 0.0;
@@ -46,7 +55,7 @@ struct GenerationRecord {
   int failed_genomes = 0;
   // the best genome's genes; the genome file (with the job) is made only when exported
   Genome best_genes;
-  std::string metrics_json;      // the best genome's metrics
+  std::string metrics_json;  // the best genome's metrics
 };
 
 struct ReplayRecord {
@@ -191,6 +200,8 @@ class Store {
   void check_ledger(bool init);
   // schema 2 -> 3: results with inline maps and trajectories become summaries and replay_runs
   void split_replay_results();
+  // schema 6 -> 7: every job's spec_hash and spec_version from its stored spec
+  void fill_spec_identities();
   // Runs a write, noting in write_health() whether the storage took it.
   template <class F>
   auto tracked_write(F&& write);

@@ -16,6 +16,9 @@ TEST_F(ApiTest, AJobRunsToTheSameHistoryAsTheEngine) {
   EXPECT_EQ(created.body["generations"], 4);
   EXPECT_EQ(created.body["spec"]["evolution"]["population"], 12);
   EXPECT_EQ(created.body["spec"]["arena"]["name"], "environment_1");  // resolved inline
+  // the stored spec's identity: the hash its genome files carry, and its schema version
+  EXPECT_EQ(created.body["spec_hash"], config::spec_hash(config::parse_job(spec).value));
+  EXPECT_EQ(created.body["spec_version"], config::kJobSchemaVersion);
   const json done = wait_for_state(id, "SUCCEEDED");
   EXPECT_EQ(done["generation"], 4);
   EXPECT_TRUE(done.contains("end_time"));

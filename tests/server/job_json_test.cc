@@ -457,6 +457,33 @@ TEST(StoredJob, RangesTheValidatorRefusesStillReadButDamageAndNewerVersionsDoNot
   EXPECT_EQ(stored_job_reads(), before + 1);
 }
 
+// ... and so do its arenas, inline ones and generators: an arena rule tightened later (here, a
+// spawn region outside the walls; a generator's room too small) leaves stored jobs readable.
+TEST(StoredJob, ArenasTheValidatorRefusesStillRead) {
+  json spec = job_to_json(load_job("quick").value);
+  ASSERT_TRUE(spec.contains("arena")) << spec.dump();
+  spec["arena"]["spawn"]["x_m"] = {5.0, 6.0};
+  EXPECT_TRUE(has_problem(parse_job(spec.dump(), false).problems, "arena.spawn", "inside"))
+      << all_problems(parse_job(spec.dump(), false).problems);
+  const auto stored = read_stored_job(spec.dump());
+  ASSERT_TRUE(stored.ok()) << all_problems(stored.problems);
+  EXPECT_EQ(stored.value.sim.arena.spawn.x_min_m, 5.0);
+
+  json listed = job_to_json(load_job("quick").value);
+  listed["arenas"] =
+      json::array({listed["arena"], {{"generator", "rooms"}, {"seed", 1}, {"size_m", {0.1, 0.2}}}});
+  listed.erase("arena");
+  EXPECT_FALSE(parse_job(listed.dump(), false).ok());
+  const auto stored_list = read_stored_job(listed.dump());
+  ASSERT_TRUE(stored_list.ok()) << all_problems(stored_list.problems);
+  ASSERT_EQ(stored_list.value.training.generated.size(), 1u);
+  EXPECT_EQ(stored_list.value.training.generated[0].size_min_m, 0.1);
+  // (structure still counts: a damaged arena does not read)
+  json damaged = spec;
+  damaged["arena"]["bounds_m"] = "wide";
+  EXPECT_FALSE(read_stored_job(damaged.dump()).ok());
+}
+
 // The engine names its own fields; the config layer maps them to the file's keys in one place.
 TEST(JobPath, EngineFieldsMapToTheJobFilesKeys) {
   for (const auto& [engine, file] : std::vector<std::pair<std::string, std::string>>{

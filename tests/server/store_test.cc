@@ -27,7 +27,8 @@ std::filesystem::path fresh_dir(const std::string& name) {
 }
 
 // Opens the database file directly and runs `sql` after taking it back to schema version 4
-// (without checksums, their columns and triggers), as older swarmmapd versions wrote it.
+// (without checksums, their columns and triggers, and without the specs' identities), as older
+// swarmmapd versions wrote it.
 void as_version_4_then(const std::filesystem::path& dir, const std::string& sql) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
@@ -41,7 +42,10 @@ void as_version_4_then(const std::filesystem::path& dir, const std::string& sql)
   for (const char* t :
        {"counters", "jobs", "generations", "generation_results", "replays", "replay_runs"})
     unseal += std::string("ALTER TABLE ") + t + " DROP COLUMN crc;";
-  unseal += "ALTER TABLE jobs DROP COLUMN checkpoint_crc; PRAGMA user_version=4;";
+  unseal +=
+      "ALTER TABLE jobs DROP COLUMN checkpoint_crc; DROP INDEX jobs_by_spec_hash;"
+      "ALTER TABLE jobs DROP COLUMN spec_hash; ALTER TABLE jobs DROP COLUMN spec_version;"
+      "PRAGMA user_version=4;";
   ASSERT_EQ(sqlite3_exec(db, (unseal + sql).c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
       << sqlite3_errmsg(db);
   sqlite3_close(db);

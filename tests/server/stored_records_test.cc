@@ -32,6 +32,9 @@ TEST_F(ApiTest, ADatabaseOfSchema5IsServedWhole) {
   EXPECT_EQ(job.body["state"], "SUCCEEDED");
   EXPECT_EQ(job.body["generation"], 3);
   EXPECT_EQ(job.body["spec"]["name"], "fixture");
+  // schema 7 filled in its spec's identity from the stored text: the hash its genome files carry
+  EXPECT_EQ(job.body["spec_version"], 1);
+  EXPECT_EQ(job.body["spec_hash"], read_json(kFixture / "expected/genome_best.json")["spec_hash"]);
   const Reply gens = call("GET", "/v1/jobs/job-000001/generations");
   ASSERT_EQ(gens.status, 200);
   ASSERT_EQ(gens.body["generations"].size(), 3u);
