@@ -6,6 +6,21 @@
 
 namespace swarm::api {
 
+namespace {
+// The list of schemas with their titles, read once: the embedded files never change.
+const json& schema_list() {
+  static const json list = [] {
+    json out = json::array();
+    for (const auto& f : config::builtin_schema_files())
+      out.push_back({{"name", f.name},
+                     {"url", "/v1/schemas/" + f.name + ".json"},
+                     {"title", json::parse(f.text).value("title", "")}});
+    return out;
+  }();
+  return list;
+}
+}  // namespace
+
 void ApiServer::Impl::contract_routes() {
   get("/v1/openapi.json", wrap([](const Request&, Response& res) {
         const auto& files = config::builtin_openapi_files();
@@ -13,14 +28,7 @@ void ApiServer::Impl::contract_routes() {
         res.set_content(std::string(files.at(0).text), "application/json");
       }));
   get("/v1/schemas", wrap([](const Request&, Response& res) {
-        json list = json::array();
-        for (const auto& f : config::builtin_schema_files()) {
-          const json schema = json::parse(f.text);
-          list.push_back({{"name", f.name},
-                          {"url", "/v1/schemas/" + f.name + ".json"},
-                          {"title", schema.value("title", "")}});
-        }
-        send_json(res, 200, {{"schemas", list}});
+        send_json(res, 200, {{"schemas", schema_list()}});
       }));
   get("/v1/schemas/([a-z-]{1,32})\\.json", wrap([](const Request& req, Response& res) {
         const std::string name = req.matches[1];

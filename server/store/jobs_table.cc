@@ -50,12 +50,26 @@ const std::string kGenerationColumns =
     "best_genome, metrics, job_id, " +
     intact(seal("generations"));
 
-// generations.best_genome: since schema 6 the best genome's genes, IEEE doubles little-endian
-// (a BLOB); before, the whole genome file with its job (TEXT), whose genes are read from it
-// as they are (the file was written by the job manager itself).
+// Genes as stored, in a generation's row and in the checkpoint: IEEE doubles, little-endian,
+// bit-exact (so that a resumed job continues exactly).
+static_assert(sizeof(double) == 8, "IEEE doubles");
+void append_genes(std::string& out, const Genome& genes) {
+  const size_t at = out.size();
+  out.resize(at + genes.size() * 8);
+  if (!genes.empty()) std::memcpy(&out[at], genes.data(), genes.size() * 8);
+}
+Genome genes_at(const void* p, size_t count) {
+  Genome g(count);
+  if (count > 0) std::memcpy(g.data(), p, count * 8);
+  return g;
+}
+
+// generations.best_genome: since schema 6 the best genome's genes (a BLOB); before, the whole
+// genome file with its job (TEXT), whose genes are read from it as they are (the file was
+// written by the job manager itself).
 std::string encode_genes(const Genome& genes) {
-  std::string out(genes.size() * 8, '\0');
-  if (!genes.empty()) std::memcpy(&out[0], genes.data(), out.size());
+  std::string out;
+  append_genes(out, genes);
   return out;
 }
 
@@ -64,9 +78,7 @@ Genome best_genes(const Stmt& s, int c) {
     size_t n = 0;
     const void* p = s.blob(c, n);
     if (n % 8 != 0) throw StoreError("a generation's genes are " + std::to_string(n) + " bytes");
-    Genome g(n / 8);
-    if (n > 0) std::memcpy(g.data(), p, n);
-    return g;
+    return genes_at(p, n / 8);
   }
   const nlohmann::json file = nlohmann::json::parse(s.text(c), nullptr, false);
   if (!file.is_object() || !file.contains("genes") || !file["genes"].is_array())
@@ -93,20 +105,17 @@ GenerationRecord read_generation(const Stmt& s) {
   return g;
 }
 
-// The checkpoint: genome count and length (uint32 each), then the genes as IEEE doubles, all
-// little-endian: bit-exact, so a resumed job continues exactly.
+// The checkpoint: genome count and length (uint32 each, little-endian), then each genome's genes.
 std::string encode_population(const std::vector<Genome>& pop) {
-  static_assert(sizeof(double) == 8, "IEEE doubles");
   const uint32_t n = static_cast<uint32_t>(pop.size());
   const uint32_t len = n ? static_cast<uint32_t>(pop[0].size()) : 0;
-  std::string out(8 + static_cast<size_t>(n) * len * 8, '\0');
+  std::string out(8, '\0');
+  out.reserve(8 + static_cast<size_t>(n) * len * 8);
   std::memcpy(&out[0], &n, 4);
   std::memcpy(&out[4], &len, 4);
-  size_t at = 8;
   for (const Genome& g : pop) {
     if (g.size() != len) throw StoreError("checkpoint: genomes of different lengths");
-    std::memcpy(&out[at], g.data(), len * 8);
-    at += len * 8;
+    append_genes(out, g);
   }
   return out;
 }
@@ -333,9 +342,10 @@ std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id, 
   std::memcpy(&len, p + 4, 4);
   if (static_cast<int>(len) != genome_length || n != 8 + static_cast<size_t>(count) * len * 8)
     throw StoreError("checkpoint of " + job_id + " does not match its spec");
-  std::vector<Genome> pop(count, Genome(len));
+  std::vector<Genome> pop;
+  pop.reserve(count);
   for (uint32_t i = 0; i < count; ++i)
-    std::memcpy(pop[i].data(), p + 8 + static_cast<size_t>(i) * len * 8, len * 8);
+    pop.push_back(genes_at(p + 8 + static_cast<size_t>(i) * len * 8, len));
   return pop;
 }
 

@@ -5,20 +5,16 @@
 // Also lists the documented operations no recorded answer exercised; with REQUIRE_ALL=1 (ctest)
 // any such JSON operation is a failure. Exit 1 on any failure.
 import { readdirSync, readFileSync } from "node:fs";
-import { dirname, join } from "node:path";
-import { fileURLToPath } from "node:url";
-import Ajv2020 from "ajv/dist/2020.js";
+import { join } from "node:path";
+import { root, schemaSet } from "./schema_set.mjs";
 
-const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
 const dir = process.argv[2];
 if (!dir) {
   console.error("usage: node tests/contracts/responses.mjs RECORD_DIR");
   process.exit(2);
 }
 const api = JSON.parse(readFileSync(join(root, "docs/openapi.json"), "utf8"));
-const ajv = new Ajv2020({ strict: true, strictRequired: false, allErrors: true });
-for (const k of ["job", "arena", "genome", "suite", "server-config"])
-  ajv.addSchema(JSON.parse(readFileSync(join(root, "docs/schemas", `${k}.json`), "utf8")));
+const ajv = schemaSet();
 // the document's references: components within it, schemas/NAME.json beside it
 const rewrite = (v) => {
   if (Array.isArray(v)) return v.map(rewrite);

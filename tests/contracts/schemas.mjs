@@ -9,21 +9,16 @@
 import { execFileSync } from "node:child_process";
 import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
-import { dirname, join } from "node:path";
-import { fileURLToPath } from "node:url";
-import Ajv2020 from "ajv/dist/2020.js";
+import { join } from "node:path";
+import { kinds, root, schemaSet } from "./schema_set.mjs";
 
-const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
 const swarmmap = process.argv[2];
 if (!swarmmap) {
   console.error("usage: node tests/contracts/schemas.mjs SWARMMAP");
   process.exit(2);
 }
 
-const kinds = ["job", "arena", "genome", "suite", "server-config"];
-const ajv = new Ajv2020({ strict: true, strictRequired: false, allErrors: true });
-for (const k of kinds)
-  ajv.addSchema(JSON.parse(readFileSync(join(root, "docs/schemas", `${k}.json`), "utf8")));
+const ajv = schemaSet();
 const check = Object.fromEntries(kinds.map((k) => [k, ajv.getSchema(`${k}.json`)]));
 
 const failures = [];
