@@ -183,8 +183,8 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
   s.statics_ = static_boxes(spec.arena);
   const Aabb2 bounds = world_bounds(spec.arena);
   s.in_ = std::make_unique<Internals>();
-  s.in_->world = std::make_unique<BulletWorld>(s.statics_, n, r, bounds);
-  s.in_->caster = std::make_unique<RayCaster>(s.statics_, r, spec.ir.range_m, bounds);
+  s.world_ = std::make_unique<BulletWorld>(s.statics_, n, r, bounds);
+  s.caster_ = std::make_unique<RayCaster>(s.statics_, r, spec.ir.range_m, bounds);
   s.in_->rab_grid = UniformGrid(bounds, std::max(0.05, spec.rab.range_m));
 
   for (int i = 0; i < n; ++i) {
@@ -226,7 +226,7 @@ void Simulation::sense() {
   sensed_poses_ = poses_;
   sensed_headings_ = headings_;
   for (int i = 0; i < n; ++i) positions_[i] = poses_[i].position();
-  in_->caster->set_robots(positions_);
+  caster_->set_robots(positions_);
 
   // IR: exact rays, then the Webots table and its relative noise
   const double noise = spec_.ir.noise_scale;
@@ -234,7 +234,7 @@ void Simulation::sense() {
   for (int i = 0; i < n; ++i) {
     SensorFrame& f = frames_[i];
     f.step = step_;
-    in_->caster->cast_ir(i, poses_[i], headings_[i], ir_hits_[i]);
+    caster_->cast_ir(i, poses_[i], headings_[i], ir_hits_[i]);
     for (int s = 0; s < kNumIr; ++s) {
       const IrHit& hit = ir_hits_[i][s];
       const IrResponse resp = hit.kind == IrHit::kNone ? no_hit_ : ir_response(hit.distance_m);
@@ -253,7 +253,7 @@ void Simulation::sense() {
   auto consider = [&](int i, int j) {
     const Vec2 d = positions_[j] - positions_[i];
     if (dot(d, d) > range2) return;
-    if (rp.occlusion && !in_->caster->line_of_sight(positions_[i], positions_[j])) return;
+    if (rp.occlusion && !caster_->line_of_sight(positions_[i], positions_[j])) return;
     // true range and world-frame direction, once per pair (atan2 dominates R&B's cost)
     const double range = std::sqrt(dot(d, d));
     const double angle = std::atan2(d.y, d.x);
@@ -331,7 +331,7 @@ double Simulation::stall_jammed_robots() {
   const double tol = spec_.physics.contact_tolerance_m;
   stalled_.assign(spec_.robots, 0);
   for (;;) {
-    in_->world->detect(positions_, in_->fallback_contacts);
+    world_->detect(positions_, in_->fallback_contacts);
     double deepest = 0.0;
     bool stalled_any = false;
     for (const Contact& c : in_->fallback_contacts) {
@@ -370,8 +370,8 @@ void Simulation::move() {
       positions_[i] = poses_[i].position();
     }
     const ProjectionResult pr =
-        in_->world->resolve(positions_, spec_.physics.contact_tolerance_m,
-                            spec_.physics.max_projection_iterations, &in_->first_contacts);
+        world_->resolve(positions_, spec_.physics.contact_tolerance_m,
+                        spec_.physics.max_projection_iterations, &in_->first_contacts);
     double depth = pr.max_depth_m;
     if (!pr.converged) {
       ++health_.unresolved_contacts;

@@ -1,5 +1,5 @@
-// What a Simulation keeps out of its public header: Bullet's world, the ray caster, the R&B
-// neighbour grid and their per-step scratch.
+// What a Simulation keeps out of its public header: the R&B neighbour grid and the physics'
+// per-step scratch (Bullet's world and the ray caster it holds by pointer, declared only).
 #pragma once
 
 #include <memory>
@@ -14,8 +14,6 @@
 namespace swarm {
 
 struct Simulation::Internals {
-  std::unique_ptr<BulletWorld> world;
-  std::unique_ptr<RayCaster> caster;
   // the grid pays off only with many robots in an arena several ranges across
   static constexpr int kRabGridMinRobots = 24;
   static constexpr int kRabGridMinCells = 16;

@@ -86,6 +86,8 @@ struct RobotStats {
 };
 
 class Simulation;
+class BulletWorld;  // (engine/sim/src: Bullet stays private)
+class RayCaster;
 
 // Called after every step, in the order given.
 class StepObserver {
@@ -152,11 +154,14 @@ class Simulation {
   void move();
   double stall_jammed_robots();
 
-  // Bullet, the ray caster, the R&B grid and their scratch (engine/sim/src/simulation_internals.h)
+  // the R&B grid and the physics' scratch (engine/sim/src/simulation_internals.h)
   struct Internals;
 
   SimulationSpec spec_;
   std::vector<Box2> statics_;
+  // (held directly, not in Internals: one load less per robot and step, 0.8% of a bench step)
+  std::unique_ptr<BulletWorld> world_;
+  std::unique_ptr<RayCaster> caster_;
   std::unique_ptr<Internals> in_;
   std::vector<std::unique_ptr<Controller>> controllers_;
   std::vector<StepObserver*> observers_;
