@@ -22,6 +22,7 @@ add_library(swarm_sim STATIC
   sim/src/map_metrics.cc
   sim/src/mapper.cc
   sim/src/occupancy_grid.cc
+  sim/src/odometry.cc
   sim/src/placement.cc
   sim/src/ray_caster.cc
   sim/src/rng.cc

@@ -24,6 +24,7 @@ swarm_test(engine_tests
   engine/sim/map_inputs_test.cc
   engine/sim/map_metrics_test.cc
   engine/sim/mapper_test.cc
+  engine/sim/odometry_test.cc
   engine/sim/placement_test.cc
   engine/sim/ray_batch_test.cc
   engine/sim/ray_caster_test.cc
