@@ -6,16 +6,12 @@
 
 #include "config/job_json.h"
 #include "config/json_reader.h"
+#include "swarm/fnv1a.h"
 
 namespace swarm::config {
 
 std::string spec_hash(const Experiment& e) {
-  const std::string text = job_to_json(e).dump();
-  uint64_t h = 0xCBF29CE484222325ULL;
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001B3ULL;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return fnv1a_hex(job_to_json(e).dump());
 }
 
 namespace {

@@ -1,19 +1,13 @@
 #include "render/render_service.h"
 
-#include <cstdio>
 #include <stdexcept>
+
+#include "swarm/fnv1a.h"
 
 namespace swarm::render {
 
 std::string etag_of(const std::string& bytes) {
-  uint64_t h = 0xCBF29CE484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001B3ULL;
-  }
-  char buf[24];
-  std::snprintf(buf, sizeof buf, "\"%016llx\"", static_cast<unsigned long long>(h));
-  return buf;
+  return "\"" + fnv1a_hex(bytes) + "\"";
 }
 
 RenderService::RenderService(size_t cache_bytes) : capacity_bytes_(cache_bytes) {

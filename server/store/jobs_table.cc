@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "store/store_internal.h"
+#include "swarm/fnv1a.h"
 
 namespace swarm::store {
 
@@ -123,11 +124,7 @@ std::string encode_population(const std::vector<Genome>& pop) {
 }  // namespace
 
 std::string spec_text_hash(std::string_view spec_json) {
-  uint64_t h = 0xCBF29CE484222325ULL;
-  for (unsigned char c : spec_json) h = (h ^ c) * 0x100000001B3ULL;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return fnv1a_hex(spec_json);
 }
 
 int spec_schema_version(std::string_view spec_json) {

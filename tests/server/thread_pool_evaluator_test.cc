@@ -11,6 +11,7 @@
 
 #include "config/job_json.h"
 #include "swarm/evolution.h"
+#include "swarm/fnv1a.h"
 #include "swarm/pareto.h"
 
 namespace swarm {
@@ -27,11 +28,8 @@ uint64_t evolution_hash(const Experiment& e, int threads,
                         std::vector<GenerationStats>* out = nullptr) {
   jobs::ThreadPoolEvaluator ev(threads);
   Evolution evo(e);
-  uint64_t h = 0xCBF29CE484222325ULL;
-  auto mix = [&](const void* p, size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 0x100000001B3ULL;
-  };
+  uint64_t h = kFnv1aBasis;
+  auto mix = [&](const void* p, size_t n) { h = fnv1a(h, p, n); };
   while (!evo.done()) {
     // the generation as the job loop makes it: the best genome's trials recorded with maps
     const GenerationStats s = jobs::run_generation(evo, ev)->stats;

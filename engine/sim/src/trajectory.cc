@@ -1,23 +1,15 @@
 #include "swarm/trajectory.h"
 
+#include "swarm/fnv1a.h"
+
 namespace swarm {
 
-namespace {
-void fnv(uint64_t& h, const void* data, size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (size_t k = 0; k < n; ++k) {
-    h ^= p[k];
-    h *= 0x100000001B3ULL;
-  }
-}
-}  // namespace
-
 void TrajectoryHash::add(const TrajectoryRow& r) {
-  fnv(h_, &r.step, sizeof r.step);
-  fnv(h_, &r.robot, sizeof r.robot);
+  h_ = fnv1a(h_, &r.step, sizeof r.step);
+  h_ = fnv1a(h_, &r.robot, sizeof r.robot);
   const double pose[3] = {r.pose.x_m, r.pose.y_m, r.pose.yaw_rad};
-  fnv(h_, pose, sizeof pose);
-  fnv(h_, r.ir_raw.data(), sizeof(double) * r.ir_raw.size());
+  h_ = fnv1a(h_, pose, sizeof pose);
+  h_ = fnv1a(h_, r.ir_raw.data(), sizeof(double) * r.ir_raw.size());
 }
 
 void current_rows(const Simulation& sim, std::vector<TrajectoryRow>& out) {

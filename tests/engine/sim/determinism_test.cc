@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "swarm/fnv1a.h"
 #include "swarm/simulation.h"
 #include "swarm/trajectory.h"
 #include "test_util.h"
@@ -26,12 +27,9 @@ SimulationSpec busy_spec(uint64_t seed) {
 
 // Folds every R&B message (sender, noisy range and bearing) into a hash.
 struct RabHasher : StepObserver {
-  uint64_t h = 0xCBF29CE484222325ULL;
+  uint64_t h = kFnv1aBasis;
   int64_t messages = 0;
-  void mix(const void* p, size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 0x100000001B3ULL;
-  }
+  void mix(const void* p, size_t n) { h = fnv1a(h, p, n); }
   void on_step(const Simulation& sim) override {
     for (const SensorFrame& f : sim.frames())
       for (const RabMessage& m : f.rab) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "swarm/fnv1a.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
@@ -24,7 +25,7 @@ class TrajectoryHash {
   uint64_t value() const { return h_; }
 
  private:
-  uint64_t h_ = 0xCBF29CE484222325ULL;
+  uint64_t h_ = kFnv1aBasis;
 };
 
 // The rows of the step that just ended, in robot order.
