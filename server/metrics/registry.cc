@@ -4,20 +4,13 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "swarm/enum_names.h"
+
 namespace swarm::metrics {
 
 namespace {
-const char* type_name(Type t) {
-  switch (t) {
-    case Type::kCounter:
-      return "counter";
-    case Type::kGauge:
-      return "gauge";
-    case Type::kHistogram:
-      return "histogram";
-  }
-  return "untyped";
-}
+constexpr EnumName<Type> kTypeNames[] = {
+    {Type::kCounter, "counter"}, {Type::kGauge, "gauge"}, {Type::kHistogram, "histogram"}};
 }  // namespace
 
 std::string format_value(double v) {
@@ -50,7 +43,8 @@ std::string escape_label(const std::string& v) {
 
 Writer& Writer::family(const std::string& name, const std::string& help, Type type) {
   family_ = name;
-  out_ += "# HELP " + name + " " + help + "\n# TYPE " + name + " " + type_name(type) + "\n";
+  out_ +=
+      "# HELP " + name + " " + help + "\n# TYPE " + name + " " + name_of(kTypeNames, type) + "\n";
   return *this;
 }
 
@@ -59,7 +53,7 @@ Writer& Writer::sample(double value, const Labels& labels, const std::string& su
   if (!labels.empty()) {
     out_ += '{';
     for (size_t i = 0; i < labels.size(); ++i)
-      out_ += (i ? ",": "") + labels[i].first + "=\"" + escape_label(labels[i].second) + "\"";
+      out_ += (i ? "," : "") + labels[i].first + "=\"" + escape_label(labels[i].second) + "\"";
     out_ += '}';
   }
   out_ += " " + format_value(value) + "\n";

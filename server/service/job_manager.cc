@@ -26,15 +26,13 @@ using store::JobRecord;
 using store::JobState;
 
 namespace {
-// (a thread pool's workers are split between the running jobs; an evaluator from a factory,
-// MPI's, shares its workers instead)
-int running_jobs_of(const JobManagerOptions& o) {
-  return std::max(1, o.evaluator ? o.max_running_jobs : std::min(o.max_running_jobs, o.workers));
-}
 JobManagerOptions resolved(JobManagerOptions o) {
   if (o.workers <= 0)
     o.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  o.max_running_jobs = running_jobs_of(o);
+  // (a thread pool's workers are split between the running jobs; an evaluator from a factory,
+  // MPI's, shares its workers instead)
+  o.max_running_jobs =
+      std::max(1, o.evaluator ? o.max_running_jobs : std::min(o.max_running_jobs, o.workers));
   return o;
 }
 }  // namespace
