@@ -74,6 +74,7 @@ add_dependencies(server_tests swarmmap)
 
 # swarmmapd: the store, the API in process, and the daemon as a process (kill and recover)
 swarm_test(service_tests
+  server/api_damaged_records_test.cc
   server/api_events_test.cc
   server/api_images_test.cc
   server/api_jobs_test.cc

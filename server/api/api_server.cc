@@ -50,6 +50,12 @@ void ApiServer::add_metrics(metrics::Registry::Collector collector) {
   impl_->registry.add(std::move(collector));
 }
 
+std::vector<std::pair<std::string, std::string>> ApiServer::route_table() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const Impl::Route& r : impl_->api_routes) out.emplace_back(r.method, r.pattern);
+  return out;
+}
+
 void ApiServer::stop() {
   if (impl_->svr.is_running()) impl_->svr.stop();
 }
@@ -217,7 +223,7 @@ void ApiServer::Impl::add_collectors() {
                        JobState::kSucceeded, JobState::kFailed, JobState::kCancelled})
       out.sample(static_cast<double>(store.count_jobs(s)), {{"state", store::state_name(s)}});
     double eps = 0.0;
-    for (const auto& j : store.jobs(0, 1000, JobState::kRunning)) eps += j.evals_per_s;
+    for (const auto& j : store.jobs(0, 1000, JobState::kRunning).records) eps += j.evals_per_s;
     out.counter("swarmmap_generations_total", "Generations committed by this process.",
                 static_cast<double>(jobs.generations_committed()));
     out.gauge("swarmmap_evaluations_per_second",
@@ -247,9 +253,11 @@ void ApiServer::Impl::add_collectors() {
     out.family("swarmmap_http_refused_total", "Requests the connection loop refused, by reason.",
                Type::kCounter)
         .sample(static_cast<double>(cc.busy), {{"reason", "max_connections"}})
+        .sample(static_cast<double>(cc.client_busy), {{"reason", "max_connections_per_client"}})
         .sample(static_cast<double>(cc.header_timeout), {{"reason", "timeout"}})
         .sample(static_cast<double>(cc.header_too_large), {{"reason", "header_too_large"}})
-        .sample(static_cast<double>(cc.body_too_large), {{"reason", "body_too_large"}});
+        .sample(static_cast<double>(cc.body_too_large), {{"reason", "body_too_large"}})
+        .sample(static_cast<double>(cc.malformed), {{"reason", "malformed"}});
   });
   registry.add([this](Writer& out) {
     if (!dds) return;

@@ -7,6 +7,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "config/server_json.h"
 #include "dds/publisher.h"
@@ -41,6 +43,9 @@ class ApiServer {
   // Serves an already connected socket (one end of a socketpair) as if it had connected: for
   // in-process clients (the HTTP fuzzer). Works before serve() too.
   void adopt_connection(int fd);
+  // The API's routes as registered, (method, path pattern as a regular expression): for the
+  // tests that go over every route.
+  std::vector<std::pair<std::string, std::string>> route_table() const;
 
  private:
   struct Impl;

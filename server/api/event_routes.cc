@@ -1,5 +1,6 @@
 // Server-Sent Events: one job's generations and states, the job list, one replay's states.
 #include "api/server_impl.h"
+#include "service/log.h"
 
 #include <algorithm>
 #include <chrono>
@@ -61,6 +62,12 @@ std::optional<uint64_t> wait_for_change(service::EventHub& hub, const std::strin
   }
 }
 
+// A damaged record on a stream: an `error` event with the API's error body (DATA_LOSS naming
+// the record), as a request for it would answer.
+std::string error_event(const ApiError& e) {
+  return "event: error\ndata: " + error_body(e).dump() + "\n\n";
+}
+
 // What a stream's emit step did: wrote what changed and goes on, wrote its last event, or
 // found the client gone (a write failed).
 enum class Emitted { kMore, kEnd, kGone };
@@ -68,11 +75,23 @@ enum class Emitted { kMore, kEnd, kGone };
 // The one event-stream loop: a retry hint, then emit() at once and after every change of
 // `watch` in the hub (re-reading the store: nothing is queued per client), keep-alive comments
 // while quiet, until emit() ends the stream, the client leaves or the hub shuts down. A burst of
-// changes is gathered for `coalesce` before emit() runs again.
+// changes is gathered for `coalesce` before emit() runs again. A record that emit() cannot read
+// (damaged, or a defect) ends the stream with an error event; the server goes on.
 bool run_stream(service::EventHub& hub, httplib::DataSink& sink, const std::string& watch,
                 Clock::duration heartbeat, Clock::duration coalesce,
-                const std::function<Emitted(SseWriter&)>& emit) {
+                const std::function<Emitted(SseWriter&)>& emit_step) {
   SseWriter out(sink, heartbeat);
+  auto emit = [&](SseWriter& w) {
+    try {
+      return emit_step(w);
+    } catch (const store::DataLoss& e) {
+      w.send(error_event(data_loss(e.record, e.what())));
+    } catch (const std::exception& e) {
+      service::log_event("stream_failed", watch, {{"error", e.what()}});
+      w.send(error_event({500, "internal error", {}}));
+    }
+    return Emitted::kEnd;
+  };
   if (!out.send("retry: 2000\n\n")) return false;
   // (the version is read before the store, so that no change between them is missed)
   uint64_t seen = hub.version(watch);
@@ -138,39 +157,47 @@ void ApiServer::Impl::events_route() {
         const std::string id = j.id;
         res.set_chunked_content_provider(
             "text/event-stream",
-            [this, id, next = from, last_state = std::string()](size_t,
-                                                                httplib::DataSink& sink) mutable {
-              // the backlog, then live events
-              return run_stream(hub, sink, id, heartbeat_of(cfg.limits), {}, [&](SseWriter& out) {
-                auto job = store.job(id);
-                if (!job) {
-                  out.send("event: deleted\ndata: {\"id\":\"" + id + "\"}\n\n");
-                  return Emitted::kEnd;
-                }
-                for (;;) {
-                  auto gens = store.generations(id, next, 100);
-                  if (gens.empty()) break;
-                  for (const auto& g : gens) {
-                    if (!out.send("id: " + std::to_string(g.generation) +
-                                  "\nevent: generation\ndata: " + generation_json(g).dump() +
-                                  "\n\n"))
-                      return Emitted::kGone;
-                    next = g.generation + 1;
-                  }
-                }
-                const std::string state = store::state_name(job->state);
-                if (state != last_state) {
-                  if (!out.send("event: state\ndata: " + job_resource(*job, false).dump() + "\n\n"))
-                    return Emitted::kGone;
-                  last_state = state;
-                }
-                if (store::is_terminal(job->state) && next >= job->generations_done) {
-                  out.send("event: end\ndata: {}\n\n");
-                  return Emitted::kEnd;
-                }
-                return Emitted::kMore;
-              });
-            },
+            never_throws(
+                "job " + id + " events",
+                [this, id, next = from, last_state = std::string()](
+                    size_t, httplib::DataSink& sink) mutable {
+                  // the backlog, then live events
+                  return run_stream(
+                      hub, sink, id, heartbeat_of(cfg.limits), {}, [&](SseWriter& out) {
+                        auto job = store.job(id);
+                        if (!job) {
+                          out.send("event: deleted\ndata: {\"id\":\"" + id + "\"}\n\n");
+                          return Emitted::kEnd;
+                        }
+                        for (;;) {
+                          const auto gens = store.generations(id, next, 100);
+                          // (a damaged generation is named in its place and skipped)
+                          for (const std::string& record : gens.damaged)
+                            if (!out.send(
+                                    error_event(data_loss(record, store::DataLoss(record).what()))))
+                              return Emitted::kGone;
+                          for (const auto& g : gens.records)
+                            if (!out.send("id: " + std::to_string(g.generation) +
+                                          "\nevent: generation\ndata: " +
+                                          generation_json(g).dump() + "\n\n"))
+                              return Emitted::kGone;
+                          next = static_cast<int>(gens.last_key) + 1;
+                          if (!gens.more) break;
+                        }
+                        const std::string state = store::state_name(job->state);
+                        if (state != last_state) {
+                          if (!out.send("event: state\ndata: " + job_resource(*job, false).dump() +
+                                        "\n\n"))
+                            return Emitted::kGone;
+                          last_state = state;
+                        }
+                        if (store::is_terminal(job->state) && next >= job->generations_done) {
+                          out.send("event: end\ndata: {}\n\n");
+                          return Emitted::kEnd;
+                        }
+                        return Emitted::kMore;
+                      });
+                }),
             [this, client = req.remote_addr](bool) { close_stream(client); });
       }));
 }
@@ -184,22 +211,26 @@ void ApiServer::Impl::more_event_routes() {
         open_stream(req, res);
         res.set_chunked_content_provider(
             "text/event-stream",
-            [this, size, newest](size_t, httplib::DataSink& sink) {
-              // the list at once, then again after every change, and only then: a quiet period
-              // gets keep-alive comments; a burst of changes (generations of quick jobs) becomes
-              // one update
-              return run_stream(
-                  hub, sink, service::EventHub::kAny, heartbeat_of(cfg.limits),
-                  std::chrono::milliseconds(200), [&](SseWriter& out) {
-                    json list = json::array();
-                    for (const auto& j : store.jobs(0, size, std::nullopt, newest))
-                      list.push_back(job_resource(j, false));
-                    const json body = {{"jobs", list},
-                                       {"total_size", store.count_jobs(std::nullopt)}};
-                    return out.send("event: jobs\ndata: " + body.dump() + "\n\n") ? Emitted::kMore
-                                                                                  : Emitted::kGone;
-                  });
-            },
+            never_throws("job list events",
+                         [this, size, newest](size_t, httplib::DataSink& sink) {
+                           // the list at once, then again after every change, and only then: a
+                           // quiet period gets keep-alive comments; a burst of changes (generations
+                           // of quick jobs) becomes one update
+                           return run_stream(
+                               hub, sink, service::EventHub::kAny, heartbeat_of(cfg.limits),
+                               std::chrono::milliseconds(200), [&](SseWriter& out) {
+                                 json list = json::array();
+                                 const auto page = store.jobs(0, size, std::nullopt, newest);
+                                 for (const auto& j : page.records)
+                                   list.push_back(job_resource(j, false));
+                                 json body = {{"jobs", list},
+                                              {"total_size", store.count_jobs(std::nullopt)}};
+                                 if (!page.damaged.empty()) body["damaged_records"] = page.damaged;
+                                 return out.send("event: jobs\ndata: " + body.dump() + "\n\n")
+                                            ? Emitted::kMore
+                                            : Emitted::kGone;
+                               });
+                         }),
             [this, client = req.remote_addr](bool) { close_stream(client); });
       }));
   get(std::string("/v1/replays/") + kId + "/events",
@@ -209,25 +240,32 @@ void ApiServer::Impl::more_event_routes() {
         open_stream(req, res);
         res.set_chunked_content_provider(
             "text/event-stream",
-            [this, id, last = std::string()](size_t, httplib::DataSink& sink) mutable {
-              return run_stream(hub, sink, id, heartbeat_of(cfg.limits), {}, [&](SseWriter& out) {
-                auto r = store.replay(id);
-                if (!r) return Emitted::kEnd;
-                const std::string state = store::state_name(r->state);
-                if (state != last) {
-                  if (!out.send("event: state\ndata: " + replay_json(*r, false).dump() + "\n\n"))
-                    return Emitted::kGone;
-                  last = state;
-                }
-                if (store::is_terminal(r->state)) {
-                  out.send("event: end\ndata: {}\n\n");
-                  return Emitted::kEnd;
-                }
-                return Emitted::kMore;
-              });
-            },
+            never_throws("replay " + id + " events",
+                         [this, id, last = std::string()](size_t, httplib::DataSink& sink) mutable {
+                           return run_stream(
+                               hub, sink, id, heartbeat_of(cfg.limits), {}, [&](SseWriter& out) {
+                                 auto r = store.replay(id);
+                                 if (!r) return Emitted::kEnd;
+                                 const std::string state = store::state_name(r->state);
+                                 if (state != last) {
+                                   if (!out.send("event: state\ndata: " +
+                                                 replay_json(*r, false).dump() + "\n\n"))
+                                     return Emitted::kGone;
+                                   last = state;
+                                 }
+                                 if (store::is_terminal(r->state)) {
+                                   out.send("event: end\ndata: {}\n\n");
+                                   return Emitted::kEnd;
+                                 }
+                                 return Emitted::kMore;
+                               });
+                         }),
             [this, client = req.remote_addr](bool) { close_stream(client); });
       }));
+}
+
+void ApiServer::Impl::log_stream_failure(const std::string& what, const std::string& error) {
+  service::log_event("stream_failed", what, {{"error", error}});
 }
 
 }  // namespace swarm::api

@@ -54,6 +54,24 @@ void send_now(int fd, const std::string& bytes) {
   (void)::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
 }
 
+// cpp-httplib's line reader takes a header line of at most this many bytes with its CRLF.
+constexpr size_t kMaxHeaderLineBytes = 8192;
+
+bool known_method(std::string_view m) {
+  for (const char* k :
+       {"GET", "HEAD", "POST", "PUT", "DELETE", "OPTIONS", "PATCH", "CONNECT", "TRACE"})
+    if (m == k) return true;
+  return false;
+}
+
+// A method as it may be quoted in a message: at most 32 bytes of visible ASCII.
+std::string printable_token(std::string_view s) {
+  std::string out;
+  for (char ch : s.substr(0, 32))
+    out += (ch > 32 && ch < 127 && ch != '"' && ch != '\\') ? ch : '?';
+  return out;
+}
+
 bool iequals(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return std::tolower(static_cast<unsigned char>(x)) ==
@@ -165,6 +183,7 @@ struct GuardedServer::Loop {
     std::mutex mu;  // held by the thread that reads or serves it (a worker, or the timer)
     uint64_t id = 0;
     int fd = -1;
+    std::string client;  // the remote address (its share of connections is counted)
     bool dead = false;
     std::string buf;  // read, not yet handled
     Phase phase = Phase::kHead;
@@ -195,10 +214,12 @@ struct GuardedServer::Loop {
   int wakefd = -1;
   std::atomic<bool> stopping{false};
   std::atomic<int> open{0};
-  std::atomic<uint64_t> accepted{0}, busy{0}, timeouts{0}, big_head{0}, big_body{0};
+  std::atomic<uint64_t> accepted{0}, busy{0}, client_busy{0}, timeouts{0}, big_head{0}, big_body{0},
+      malformed{0};
 
   std::mutex table_mu;
   std::unordered_map<uint64_t, ConnPtr> table;
+  std::unordered_map<std::string, int> per_client;  // open connections per remote address
   uint64_t next_id = 1;
 
   std::mutex timer_mu;
@@ -233,6 +254,7 @@ struct GuardedServer::Loop {
       --open;
     }
     table.clear();
+    per_client.clear();
     ::close(epfd);
     ::close(wakefd);
   }
@@ -260,6 +282,19 @@ struct GuardedServer::Loop {
     --open;
     std::lock_guard<std::mutex> lock(table_mu);
     table.erase(c.id);
+    auto it = per_client.find(c.client);
+    if (it != per_client.end() && --it->second <= 0) per_client.erase(it);
+  }
+
+  // The remote address of a connection ("" when the socket cannot tell: counted together).
+  static std::string remote_address(int fd) {
+    sockaddr_storage a{};
+    socklen_t len = sizeof a;
+    char host[NI_MAXHOST] = "";
+    if (::getpeername(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+      ::getnameinfo(reinterpret_cast<const sockaddr*>(&a), len, host, sizeof host, nullptr, 0,
+                    NI_NUMERICHOST);
+    return host;
   }
 
   // A new connection, from cpp-httplib's accept loop.
@@ -275,18 +310,31 @@ struct GuardedServer::Loop {
       ::close(fd);
       return;
     }
-    ++open;
-    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
-    int one = 1;
-    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     auto c = std::make_shared<Conn>();
     c->fd = fd;
-    c->set_deadline(Clock::now() + seconds(lim.keep_alive_timeout_s));
+    c->client = remote_address(fd);
     {
       std::lock_guard<std::mutex> lock(table_mu);
+      int& mine = per_client[c->client];
+      if (mine >= lim.max_connections_per_client) {
+        ++client_busy;
+        send_now(fd, answer(429,
+                            "too many connections from this address (limits."
+                            "max_connections_per_client = " +
+                                std::to_string(lim.max_connections_per_client) +
+                                "); close some, or retry later"));
+        ::close(fd);
+        return;
+      }
+      ++mine;
+      ++open;
       c->id = next_id++;
       table[c->id] = c;
     }
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
+    int one = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    c->set_deadline(Clock::now() + seconds(lim.keep_alive_timeout_s));
     std::lock_guard<std::mutex> lock(c->mu);
     epoll_event ev{};
     ev.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
@@ -296,13 +344,17 @@ struct GuardedServer::Loop {
 
   std::string answer(int status, const std::string& message) const {
     const std::string body = error_body(status, message);
-    const char* reason = status == 408   ? "Request Timeout"
+    const char* reason = status == 400   ? "Bad Request"
+                         : status == 501 ? "Not Implemented"
+                         : status == 408 ? "Request Timeout"
                          : status == 413 ? "Payload Too Large"
                          : status == 431 ? "Request Header Fields Too Large"
+                         : status == 429 ? "Too Many Requests"
                                          : "Service Unavailable";
     return "HTTP/1.1 " + std::to_string(status) + " " + reason +
            "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
-           (status == 503 ? "\r\nRetry-After: 1" : "") + "\r\nConnection: close\r\n\r\n" + body;
+           (status == 503 || status == 429 ? "\r\nRetry-After: 1" : "") +
+           "\r\nConnection: close\r\n\r\n" + body;
   }
 
   // Answers and closes: the write side at once, the connection once the client has stopped
@@ -397,16 +449,42 @@ struct GuardedServer::Loop {
     bool expect_continue = false;
     size_t expect_at = 0, expect_len = 0;
     size_t at = head.find("\r\n");
+    // the method: one cpp-httplib knows, else 501 (RFC 9110, 9.1; it answered 400 "malformed")
+    const std::string_view method = head.substr(0, std::min(head.find(' '), at));
+    if (method.size() < head.size() && !known_method(method)) {
+      ++malformed;
+      return refuse(c, 501,
+                    "method " + printable_token(method) +
+                        " is not implemented (this server takes GET, HEAD, POST and DELETE)");
+    }
+    int content_lengths = 0, hosts = 0, origins = 0;
     while (at != std::string_view::npos) {
       const size_t start = at + 2;
       const size_t stop = head.find("\r\n", start);
       const std::string_view line =
           head.substr(start, (stop == std::string_view::npos ? head.size() : stop) - start);
       ++lines;
+      if (line.size() + 2 > kMaxHeaderLineBytes) {
+        // cpp-httplib reads a line of at most 8 KiB and answered a longer one 400
+        ++big_head;
+        return refuse(
+            c, 431,
+            "a header line longer than " + std::to_string(kMaxHeaderLineBytes - 2) + " bytes");
+      }
       const size_t colon = line.find(':');
       if (colon != std::string_view::npos) {
         const std::string_view name = line.substr(0, colon);
         const std::string_view value = trim(line.substr(colon + 1));
+        // two of these are refused: two lengths are how requests are smuggled past a proxy
+        // (RFC 9112, 6.3), two Hosts or Origins make the checks of either one meaningless
+        hosts += iequals(name, "Host");
+        origins += iequals(name, "Origin");
+        content_lengths += iequals(name, "Content-Length");
+        if (hosts > 1 || origins > 1 || content_lengths > 1) {
+          ++malformed;
+          return refuse(c, 400,
+                        "two " + std::string(name) + " headers in one request (one is allowed)");
+        }
         if (iequals(name, "Content-Length")) {
           uint64_t n = 0;
           const auto r = std::from_chars(value.data(), value.data() + value.size(), n);
@@ -552,6 +630,8 @@ ConnectionCounters GuardedServer::counters() const {
   c.open = loop_->open.load();
   c.accepted = loop_->accepted.load();
   c.busy = loop_->busy.load();
+  c.client_busy = loop_->client_busy.load();
+  c.malformed = loop_->malformed.load();
   c.header_timeout = loop_->timeouts.load();
   c.header_too_large = loop_->big_head.load();
   c.body_too_large = loop_->big_body.load();

@@ -29,6 +29,10 @@ struct ConnectionLimits {
   int max_header_count = 64;            // header lines; more get 431
   size_t max_body_bytes = 1 << 20;      // an announced larger body gets 413 (not read)
   int max_connections = 1024;           // open at once; more get 503 and are closed
+  // open at once from one remote address; more get 429 and are closed, so that one client
+  // cannot take every connection from the others (1,030 unfinished heads from one address
+  // kept /healthz at 503 for everyone)
+  int max_connections_per_client = 256;
   int max_requests_per_connection = 1000;
   int threads = 48;          // requests handled at once (an event stream holds one)
   double io_timeout_s = 10;  // a write that makes no progress for this long fails
@@ -39,9 +43,11 @@ struct ConnectionCounters {
   int open = 0;
   uint64_t accepted = 0;
   uint64_t busy = 0;            // 503: max_connections open
+  uint64_t client_busy = 0;     // 429: max_connections_per_client open from its address
   uint64_t header_timeout = 0;  // 408 for a head (or body) not complete in time
   uint64_t header_too_large = 0;
   uint64_t body_too_large = 0;
+  uint64_t malformed = 0;  // 400 (two Content-Length, Host or Origin headers), 501 (a method)
 };
 
 class GuardedServer : public httplib::Server {

@@ -68,13 +68,15 @@ void ApiServer::Impl::image_routes() {
                                                   {"worst", {214, 39, 40}, {}}};
         for (int from = 0;;) {
           auto page = store.generations(j.id, from, 1000);
-          if (page.empty()) break;
-          for (const auto& g : page) {
+          // (a plot of what is intact would be a different curve: a gap is no plot)
+          if (!page.damaged.empty()) throw store::DataLoss(page.damaged.front());
+          for (const auto& g : page.records) {
             series[0].y.push_back(g.best);
             series[1].y.push_back(g.mean);
             series[2].y.push_back(g.worst);
           }
-          from = page.back().generation + 1;
+          if (!page.more) break;
+          from = static_cast<int>(page.last_key) + 1;
         }
         const std::string key = "fitness/" + j.id + "/" + std::to_string(series[0].y.size()) + "/" +
                                 std::to_string(o.width_px) + "x" + std::to_string(o.height_px);

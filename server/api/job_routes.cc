@@ -4,6 +4,7 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
+#include "swarm/neural_network.h"
 
 namespace swarm::api {
 
@@ -23,6 +24,7 @@ void ApiServer::Impl::jobs_routes() {
            body.erase("request_id");
          }
          auto job = config::job_from_json(body, false);
+         if (job.ok()) job.problems = beyond_limits(job.value);
          if (!job.ok()) throw invalid_problems("job spec", job.problems);
          const std::string spec = config::job_to_json(job.value).dump();
          store::JobRecord rec;
@@ -43,10 +45,11 @@ void ApiServer::Impl::jobs_routes() {
        }));
   // a dry run for forms: 200 with the verdict and every problem, so that a browser can show them
   // without a failed request; nothing is created
-  post("/v1/jobs:validate", wrap([](const Request& req, Response& res) {
+  post("/v1/jobs:validate", wrap([this](const Request& req, Response& res) {
          json body = parse_body(req);
          body.erase("request_id");
          auto job = config::job_from_json(body, false);
+         if (job.ok()) job.problems = beyond_limits(job.value);
          json problems = json::array();
          for (const Problem& p : job.problems)
            problems.push_back({{"field", p.path}, {"description", p.message}});
@@ -57,16 +60,11 @@ void ApiServer::Impl::jobs_routes() {
   get("/v1/jobs", wrap([this](const Request& req, Response& res) {
         const ListQuery q = list_query(req, "jobs");
         const int size = q.size;
-        auto page = store.jobs(q.after, size + 1, q.state, q.newest);
+        const auto page = store.jobs(q.after, size, q.state, q.newest);
         json list = json::array();
-        for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
-          list.push_back(job_resource(page[i], false));
+        for (const store::JobRecord& j : page.records) list.push_back(job_resource(j, false));
         json out = {{"jobs", list}, {"total_size", store.count_jobs(q.state)}};
-        // left out of the list: they failed their checksum (GET one for its DATA_LOSS)
-        const std::vector<std::string> damaged = store.damaged_records();
-        if (!damaged.empty()) out["damaged_records"] = damaged;
-        if (static_cast<int>(page.size()) > size)
-          out["next_page_token"] = make_token("jobs", page[size - 1].seq, q.context);
+        add_paging(out, page, "jobs", q.context);
         send_json(res, 200, out);
       }));
   get(std::string("/v1/jobs/") + kId, wrap([this](const Request& req, Response& res) {
@@ -96,18 +94,36 @@ void ApiServer::Impl::jobs_routes() {
        }));
 }
 
+Problems ApiServer::Impl::beyond_limits(const Experiment& e) const {
+  Problems out;
+  const double genes = static_cast<double>(weight_count(e.network));
+  const double held = static_cast<double>(e.ga.population) * genes;
+  if (held > cfg.limits.max_job_genes) {
+    const std::string why =
+        "population x genes = " + std::to_string(e.ga.population) + " x " +
+        std::to_string(static_cast<int64_t>(genes)) + " = " +
+        std::to_string(static_cast<int64_t>(held)) +
+        " genes, beyond this server's limits.max_job_genes = " +
+        std::to_string(static_cast<int64_t>(cfg.limits.max_job_genes)) +
+        " (a checkpoint holds 8 bytes a gene): a smaller population or network";
+    out.push_back({"evolution.population", why});
+    out.push_back({"controller", why});
+  }
+  return out;
+}
+
 void ApiServer::Impl::stream_map(Response& res, std::shared_ptr<const std::vector<int8_t>> cells,
                                  int width, int height, double resolution_m, double origin_x_m,
                                  double origin_y_m, json extra) {
   res.status = 200;
   res.set_chunked_content_provider(
-      kJson, [=, extra = std::move(extra)](size_t, httplib::DataSink& sink) {
+      kJson, never_throws("map", [=, extra = std::move(extra)](size_t, httplib::DataSink& sink) {
         const bool ok = config::write_map_json(
             width, height, resolution_m, origin_x_m, origin_y_m, cells->data(), extra,
             [&](std::string_view piece) { return sink.write(piece.data(), piece.size()); });
         if (ok) sink.done();
         return ok;
-      });
+      }));
 }
 
 void ApiServer::Impl::job_result_routes() {
@@ -116,13 +132,13 @@ void ApiServer::Impl::job_result_routes() {
         const store::JobRecord j = job_or_404(req.matches[1]);
         const int size = page_size(req, cfg.limits);
         const int64_t from = std::max<int64_t>(0, read_token(req, "generations", j.id));
-        auto page = store.generations(j.id, static_cast<int>(from), size + 1);
+        auto page = store.generations(j.id, static_cast<int>(from), size);
         json list = json::array();
-        for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i)
-          list.push_back(generation_json(page[i]));
+        for (const store::GenerationRecord& g : page.records) list.push_back(generation_json(g));
         json out = {{"generations", list}, {"total_size", j.generations_done}};
-        if (static_cast<int>(page.size()) > size)
-          out["next_page_token"] = make_token("generations", page[size].generation, j.id);
+        // (the token says where the next page starts: the generation after this page's last)
+        page.last_key += 1;
+        add_paging(out, page, "generations", j.id);
         send_json(res, 200, out);
       }));
   // (the genome file is made here, from the generation's genes and the job's experiment)

@@ -97,16 +97,15 @@ void ApiServer::Impl::replay_routes() {
   get("/v1/replays", wrap([this](const Request& req, Response& res) {
         const ListQuery q = list_query(req, "replays");
         const int size = q.size;
-        auto page = store.replays(q.after, size + 1, q.state, q.newest);
+        const auto page = store.replays(q.after, size, q.state, q.newest);
         json list = json::array();
-        for (int i = 0; i < std::min<int>(size, static_cast<int>(page.size())); ++i) {
-          json r = replay_json(page[i], false);
+        for (const store::ReplayRecord& rec : page.records) {
+          json r = replay_json(rec, false);
           r.erase("result");  // (a result can be large: GET the replay for it)
           list.push_back(std::move(r));
         }
         json out = {{"replays", list}, {"total_size", store.count_replays(q.state)}};
-        if (static_cast<int>(page.size()) > size)
-          out["next_page_token"] = make_token("replays", page[size - 1].seq, q.context);
+        add_paging(out, page, "replays", q.context);
         send_json(res, 200, out);
       }));
   replay_run_trajectory_route();
@@ -188,13 +187,16 @@ void ApiServer::Impl::replay_run_trajectory_route() {
         prefix += ",\"trajectory\":";
         res.status = 200;
         res.set_chunked_content_provider(
-            kJson, [prefix, traj = std::move(blobs->trajectory)](size_t, httplib::DataSink& sink) {
-              auto write = [&](std::string_view s) { return sink.write(s.data(), s.size()); };
-              if (!write(prefix) || !store::inflate_text_to(traj, write) || !write("}"))
-                return false;
-              sink.done();
-              return true;
-            });
+            kJson,
+            never_throws(
+                "replay " + id + " run " + std::to_string(k) + " trajectory",
+                [prefix, traj = std::move(blobs->trajectory)](size_t, httplib::DataSink& sink) {
+                  auto write = [&](std::string_view s) { return sink.write(s.data(), s.size()); };
+                  if (!write(prefix) || !store::inflate_text_to(traj, write) || !write("}"))
+                    return false;
+                  sink.done();
+                  return true;
+                }));
       }));
 }
 
@@ -202,6 +204,10 @@ void ApiServer::Impl::replay_run_trajectory_route() {
 // streamed one run at a time (a replay may hold 2e7 map cells: as one JSON value that was
 // gigabytes per request).
 void ApiServer::Impl::send_replay(Response& res, const store::ReplayRecord& r) {
+  // every run is checked before the 200 goes out: a damaged one is a DATA_LOSS answer, never a
+  // 200 with a body cut off where it lies
+  const std::vector<std::string> damaged = store.damaged_runs(r.id);
+  if (!damaged.empty()) throw store::DataLoss(damaged.front());
   json head = replay_json(r, true);
   json result = std::move(head["result"]);
   head.erase("result");
@@ -214,34 +220,36 @@ void ApiServer::Impl::send_replay(Response& res, const store::ReplayRecord& r) {
   members.pop_back();
   prefix += members + (result.empty() ? "" : ",") + "\"runs\":[";
   res.status = 200;
-  res.set_chunked_content_provider(kJson, [this, id = r.id, runs, prefix, next = size_t(0)](
-                                              size_t, httplib::DataSink& sink) mutable {
-    auto write = [&](std::string_view s) { return sink.write(s.data(), s.size()); };
-    if (next == 0 && !write(prefix)) return false;
-    if (next == runs->size()) {
-      if (!write("]}}")) return false;
-      sink.done();
-      return true;
-    }
-    const size_t k = next++;
-    auto stored = stored_run(id, static_cast<int64_t>(k));
-    if (!stored) {
-      std::fprintf(stderr, "swarmmapd: replay %s: run %zu has no readable map\n", id.c_str(), k);
-      return false;  // the client sees a cut-off document, not a wrong one
-    }
-    const store::RosMap* map = &stored->map;
-    const store::ReplayRunBlobs* blobs = &stored->blobs;
-    std::string run = (*runs)[k].dump();
-    run.pop_back();
-    if (!write((k ? "," : "") + run + ",\"map\":")) return false;
-    if (!config::write_map_json(map->width, map->height, map->resolution_m, map->origin_x_m,
-                                map->origin_y_m, map->cells.data(), json::object(), write))
-      return false;
-    if (!blobs->trajectory.empty() &&
-        (!write(",\"trajectory\":") || !store::inflate_text_to(blobs->trajectory, write)))
-      return false;
-    return write("}");
-  });
+  res.set_chunked_content_provider(
+      kJson, never_throws("replay " + r.id, [this, id = r.id, runs, prefix, next = size_t(0)](
+                                                size_t, httplib::DataSink& sink) mutable {
+        auto write = [&](std::string_view s) { return sink.write(s.data(), s.size()); };
+        if (next == 0 && !write(prefix)) return false;
+        if (next == runs->size()) {
+          if (!write("]}}")) return false;
+          sink.done();
+          return true;
+        }
+        const size_t k = next++;
+        auto stored = stored_run(id, static_cast<int64_t>(k));
+        if (!stored) {
+          std::fprintf(stderr, "swarmmapd: replay %s: run %zu has no readable map\n", id.c_str(),
+                       k);
+          return false;  // the client sees a cut-off document, not a wrong one
+        }
+        const store::RosMap* map = &stored->map;
+        const store::ReplayRunBlobs* blobs = &stored->blobs;
+        std::string run = (*runs)[k].dump();
+        run.pop_back();
+        if (!write((k ? "," : "") + run + ",\"map\":")) return false;
+        if (!config::write_map_json(map->width, map->height, map->resolution_m, map->origin_x_m,
+                                    map->origin_y_m, map->cells.data(), json::object(), write))
+          return false;
+        if (!blobs->trajectory.empty() &&
+            (!write(",\"trajectory\":") || !store::inflate_text_to(blobs->trajectory, write)))
+          return false;
+        return write("}");
+      }));
 }
 
 }  // namespace swarm::api

@@ -79,6 +79,7 @@ struct ApiServer::Impl {
     c.max_header_count = l.max_header_count;
     c.max_body_bytes = l.max_body_bytes;
     c.max_connections = l.max_connections;
+    c.max_connections_per_client = l.max_connections_per_client;
     c.threads = l.http_threads;
     return c;
   }
@@ -101,6 +102,25 @@ struct ApiServer::Impl {
       }
     };
   }
+
+  // A streamed body's provider that lets no exception out: cpp-httplib calls it after the route
+  // returned, outside wrap()'s try, where one that escapes ends the process. What is sent by
+  // then stands; the body is cut off (the client sees a failed transfer) and the cause logged.
+  template <class F>
+  static httplib::ContentProviderWithoutLength never_throws(std::string what, F provider) {
+    return [what = std::move(what), provider = std::move(provider)](
+               size_t offset, httplib::DataSink& sink) mutable {
+      try {
+        return provider(offset, sink);
+      } catch (const std::exception& e) {
+        log_stream_failure(what, e.what());
+      } catch (...) {
+        log_stream_failure(what, "unknown exception");
+      }
+      return false;
+    };
+  }
+  static void log_stream_failure(const std::string& what, const std::string& error);
 
   // What a decoded recorded trial holds in memory, roughly (the grid and the paths).
   static size_t footprint(const TrialRecord& t) {
@@ -165,6 +185,15 @@ struct ApiServer::Impl {
     q.size = page_size(req, cfg.limits);
     q.after = std::max<int64_t>(0, read_token(req, kind, q.context));
     return q;
+  }
+
+  // A list page's damaged_records (the records it left out: GET one for its DATA_LOSS) and its
+  // next_page_token (from the page's last key, so that paging goes on past a damaged record).
+  template <class Record>
+  static void add_paging(json& out, const store::Page<Record>& page, const char* kind,
+                         const std::string& context) {
+    if (!page.damaged.empty()) out["damaged_records"] = page.damaged;
+    if (page.more) out["next_page_token"] = make_token(kind, page.last_key, context);
   }
 
   // generation=best: the job's best generation (the one genomes/best downloads). One meaning
@@ -242,6 +271,10 @@ struct ApiServer::Impl {
         out += (out.empty() ? "" : ", ") + r.method;
     return out;
   }
+
+  // What a valid job asks beyond this server's limits (limits.max_job_genes), as problems
+  // naming the job file's fields.
+  Problems beyond_limits(const Experiment& e) const;
 
   void routes();
   void image_routes();

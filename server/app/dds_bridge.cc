@@ -29,10 +29,10 @@ void DdsBridge::republish(int max_jobs) {
   std::vector<store::JobRecord> jobs;
   for (int64_t after = 0;;) {
     auto page = store_.jobs(after, 1000, std::nullopt);
-    if (page.empty()) break;
-    for (auto& j : page)
+    for (auto& j : page.records)
       if (j.generations_done > 0) jobs.push_back(std::move(j));
-    after = page.back().seq;
+    if (!page.more) break;
+    after = page.last_key;
   }
   const size_t from = jobs.size() > static_cast<size_t>(max_jobs) ? jobs.size() - max_jobs : 0;
   for (size_t k = from; k < jobs.size(); ++k) {

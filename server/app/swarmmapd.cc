@@ -162,9 +162,10 @@ int run(const std::vector<std::string>& argv) {
                            "it is not served; restore the data directory from a --backup "
                            "copy (swarmmapd --backup FILE made one)"}});
     if (args.flag("check")) {
-      std::printf("swarmmapd: --check: %s: %zu damaged records (%.2f s)\n",
-                  db->database_path().c_str(), damaged.size(), scan_s);
-      return damaged.empty() ? app::kExitOk : app::kExitFailure;
+      std::printf("swarmmapd: --check: %s: %zu damaged records%s (%.2f s)\n",
+                  db->database_path().c_str(), damaged.size(),
+                  db->rebuilt_indexes() ? ", damaged indexes rebuilt" : "", scan_s);
+      return damaged.empty() && !db->rebuilt_indexes() ? app::kExitOk : app::kExitFailure;
     }
     if (!damaged.empty())
       service::log_event("records_damaged", "swarmmapd",

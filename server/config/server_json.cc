@@ -39,7 +39,8 @@ Result<ServerConfig> server_from_json(const json& j) {
                          "max_replay_map_cells",   "header_timeout_s",
                          "keep_alive_timeout_s",   "body_min_bytes_per_s",
                          "max_header_bytes",       "max_header_count",
-                         "max_connections",        "event_heartbeat_s"})) {
+                         "max_connections",        "event_heartbeat_s",
+                         "max_connections_per_client", "max_job_genes"})) {
       int64_t body = static_cast<int64_t>(m.max_body_bytes);
       l.integer_in("max_body_bytes", body, 1024, 64 << 20);
       m.max_body_bytes = static_cast<size_t>(body);
@@ -62,6 +63,10 @@ Result<ServerConfig> server_from_json(const json& j) {
       read_int(l, "max_header_bytes", m.max_header_bytes, 1024, 1 << 20);
       read_int(l, "max_header_count", m.max_header_count, 8, 10000);
       read_int(l, "max_connections", m.max_connections, 16, 1 << 20);
+      read_int(l, "max_connections_per_client", m.max_connections_per_client, 4, 1 << 20);
+      l.number_in("max_job_genes", m.max_job_genes, 1, 1e10);
+      if (m.max_connections_per_client > m.max_connections)
+        l.problem("max_connections_per_client", "must not exceed max_connections");
       if (m.max_event_streams > m.http_threads - 8)
         l.problem("max_event_streams", "must leave 8 of http_threads for other requests");
       if (m.default_page_size > m.max_page_size)

@@ -23,6 +23,9 @@ struct ServerLimits {
   double max_replay_robot_steps = 5e7;  // robots x steps x runs in one replay
   double max_replay_map_cells = 2e7;    // map cells x runs in one replay (its result holds them)
   int max_queued_replays = 100;
+  // population x genes of one job (what its checkpoint holds: 8 bytes a gene; 4e6 is 32 MB):
+  // beyond it a submission gets 400 naming evolution.population and controller
+  double max_job_genes = 4e6;
   int http_threads = 48;  // requests handled at once (SSE streams hold one each)
   // Connections (api/guarded_server.h): read by one loop, so that slow or idle clients hold no
   // thread; beyond these they get 408, 431 or 503.
@@ -32,6 +35,7 @@ struct ServerLimits {
   int max_header_bytes = 16384;         // request line and headers
   int max_header_count = 64;            // header lines
   int max_connections = 1024;           // open at once
+  int max_connections_per_client = 256;  // open at once from one remote address
   int max_png_px = 4096;                // reserved for rendered images
   // the database's size quota (0 = none): beyond it writes fail as on a full disk (507)
   int max_database_mb = 10240;

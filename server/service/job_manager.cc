@@ -67,9 +67,9 @@ void JobManager::start() {
   for (JobState s : {JobState::kRunning, JobState::kQueued})
     for (int64_t after = 0;;) {
       auto page = store_.jobs(after, 1000, s);
-      if (page.empty()) break;
-      for (const JobRecord& j : page) first.push_back(j.id);
-      after = page.back().seq;
+      for (const JobRecord& j : page.records) first.push_back(j.id);
+      if (!page.more) break;
+      after = page.last_key;
     }
   queue_.start(
       first,

@@ -202,8 +202,8 @@ std::optional<JobRecord> Store::job_by_request_id(const std::string& request_id)
   return read_job(q);
 }
 
-std::vector<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<JobState> state,
-                                   bool newest_first) {
+Page<JobRecord> Store::jobs(int64_t after_seq, int limit, std::optional<JobState> state,
+                            bool newest_first) {
   return page<JobRecord>(kJobColumns, "jobs", after_seq, limit, state, newest_first, read_job);
 }
 
@@ -288,7 +288,8 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
             "created_at, started_at, ended_at, error, ?1, max(COALESCE(best_fitness, ?4), ?5), "
             "?6, ?7, run_wall_s + ?8), checkpoint_crc = swarm_crc(?2, ?3) WHERE id = ?9");
     up.bind(1, g.generation + 1)
-        .bind_blob(2, blob.data(), blob.size())
+        // (the checkpoint is the largest value a commit writes: bound without a copy)
+        .bind_blob_unowned(2, blob.data(), blob.size())
         .bind_blob(3, optimizer_state.data(), optimizer_state.size())
         .bind(4, g.best)
         .bind(5, g.best)
@@ -360,15 +361,27 @@ std::string Store::optimizer_state(const std::string& job_id) {
   return std::string(static_cast<const char*>(p), n);
 }
 
-std::vector<GenerationRecord> Store::generations(const std::string& job_id, int from, int limit) {
+Page<GenerationRecord> Store::generations(const std::string& job_id, int from, int limit) {
   std::lock_guard<std::mutex> lock(mu_);
   Stmt q(db_, (std::string("SELECT ") + kGenerationColumns +
-               " FROM generations WHERE job_id = ? AND generation >= ? ORDER BY generation "
-               "LIMIT ?")
+               " FROM generations WHERE job_id = ? AND generation >= ? ORDER BY generation")
                   .c_str());
-  q.bind(1, job_id).bind(2, from).bind(3, limit);
-  std::vector<GenerationRecord> out;
-  while (q.step()) out.push_back(read_generation(q));
+  q.bind(1, job_id).bind(2, from);
+  Page<GenerationRecord> out;
+  out.last_key = from - 1;
+  while (q.step()) {
+    if (static_cast<int>(out.records.size()) >= limit) {
+      out.more = true;
+      break;
+    }
+    out.last_key = q.i64(0);
+    try {
+      out.records.push_back(read_generation(q));
+    } catch (const DataLoss& e) {
+      out.damaged.push_back(e.record);
+      note_damaged(e.record);
+    }
+  }
   return out;
 }
 

@@ -51,7 +51,7 @@ void LedgerFile::open(const std::filesystem::path& path) {
   std::string bytes(kRecordBytes, '\0');
   const ssize_t n = ::pread(fd_, &bytes[0], kRecordBytes, 0);
   if (n == 0) {
-    state_ = State::kMissing;  // made, never written (a crash right after the first open)
+    state_ = State::kEmpty;  // made, never written (a crash right after the first open), or emptied
     return;
   }
   ByteReader r(bytes);

@@ -29,7 +29,9 @@ class LedgerFile {
 
   // Opens (creating if missing) the file; throws StoreError if it cannot.
   void open(const std::filesystem::path& path);
-  enum class State { kMissing, kDamaged, kOk };
+  // kEmpty: the file is there with no record (0 bytes), which a server that wrote one never
+  // leaves: its first record is written before the first commit.
+  enum class State { kMissing, kEmpty, kDamaged, kOk };
   // What the file held when opened.
   State state() const { return state_; }
   const Ledger& last() const { return last_; }

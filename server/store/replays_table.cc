@@ -64,8 +64,8 @@ std::optional<ReplayRecord> Store::replay(const std::string& id) {
   return read_replay(q);
 }
 
-std::vector<ReplayRecord> Store::replays(int64_t after_seq, int limit,
-                                         std::optional<JobState> state, bool newest_first) {
+Page<ReplayRecord> Store::replays(int64_t after_seq, int limit, std::optional<JobState> state,
+                                  bool newest_first) {
   return page<ReplayRecord>(kReplayColumns, "replays", after_seq, limit, state, newest_first,
                             read_replay);
 }
@@ -147,6 +147,18 @@ std::optional<ReplayRunBlobs> Store::replay_run(const std::string& id, int run) 
   if (!q.step()) return std::nullopt;
   if (!q.i64(2)) damaged(id + " run " + std::to_string(run));
   return ReplayRunBlobs{q.blob(0), q.blob(1)};
+}
+
+std::vector<std::string> Store::damaged_runs(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, ("SELECT run FROM replay_runs WHERE replay_id = ? AND NOT " +
+               intact(seal("replay_runs")) + " ORDER BY run")
+                  .c_str());
+  q.bind(1, id);
+  std::vector<std::string> out;
+  while (q.step()) out.push_back(printable(id + " run " + std::to_string(q.i64(0))));
+  for (const std::string& r : out) note_damaged(r);
+  return out;
 }
 
 }  // namespace swarm::store

@@ -186,6 +186,19 @@ std::string lost_since(const Ledger& acked, const Ledger& db) {
   return s;
 }
 
+// What PRAGMA integrity_check finds, one line each (none: the file's structure and every index
+// agree with the tables). Finished before it returns: a live statement is an open transaction,
+// and a database in another journal mode, such as a --backup copy, could not be switched.
+std::vector<std::string> integrity_problems(sqlite3* db) {
+  std::vector<std::string> out;
+  Stmt q(db, "PRAGMA integrity_check(20)");
+  while (q.step()) {
+    const std::string line = q.text(0);
+    if (line != "ok") out.push_back(line);
+  }
+  return out;
+}
+
 std::string restore_hint(const std::filesystem::path& dir) {
   return ". Stop the server and copy a backup (made by swarmmapd --backup FILE) to " +
          (dir / kDatabaseFile).string() + ", removing its -wal and -shm files";
@@ -360,14 +373,22 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +
                        ", this swarmmapd reads version " + std::to_string(kSchemaVersion));
-    std::string result = "no answer";
-    {
-      // (finished before the journal mode changes: a live statement is an open transaction,
-      // and a database in another mode, such as a --backup copy, could not be switched)
-      Stmt q(s->db_, "PRAGMA quick_check");
-      if (q.step()) result = q.text(0);
+    // integrity_check, not quick_check: only it compares each index with its table (a flipped
+    // byte in the jobs' id index passed quick_check, and GET of a listed job answered 404).
+    // Damage to indexes alone is repaired from the tables, saying so; any other is refused.
+    std::vector<std::string> problems = integrity_problems(s->db_);
+    if (!problems.empty() && std::all_of(problems.begin(), problems.end(), [](const auto& p) {
+          return p.find(" index ") != std::string::npos;
+        })) {
+      exec(s->db_, "REINDEX");
+      s->notes_.push_back(
+          "the database's indexes were damaged (integrity_check: " + problems.front() +
+          (problems.size() > 1 ? ", ..." : "") + "): rebuilt from the tables with REINDEX");
+      s->reindexed_ = true;
+      problems = integrity_problems(s->db_);
     }
-    if (result != "ok") throw StoreError(where + " is corrupt (quick_check: " + result + ")");
+    if (!problems.empty())
+      throw StoreError(where + " is corrupt (integrity_check: " + problems.front() + ")");
     exec(s->db_, "PRAGMA journal_mode=WAL");
   }
   // a committed generation survives a crash of the process and of the machine
@@ -396,10 +417,26 @@ Ledger Store::database_counts() {
 
 void Store::check_ledger(bool init) {
   Ledger db = database_counts();
-  if (ledger_.state() == LedgerFile::State::kDamaged)
-    notes_.push_back("the ledger (" + (dir_ / "LEDGER").string() +
-                     ") was damaged: it is written again from the database, so a rollback "
-                     "before this start could not be told");
+  // An empty or unreadable ledger beside a database that has commits cannot say whether the
+  // database is what was acknowledged (an emptied ledger and a cut write-ahead log handed out
+  // an id a second time): refused like a missing database. (No ledger at all is a backup put
+  // in a fresh directory, or a database older than the ledger: its counts start the ledger.)
+  const LedgerFile::State ls = ledger_.state();
+  if ((ls == LedgerFile::State::kEmpty || ls == LedgerFile::State::kDamaged) && db.commits > 0) {
+    const std::string what = "the ledger (" + (dir_ / "LEDGER").string() + ") is " +
+                             (ls == LedgerFile::State::kEmpty ? "empty" : "damaged");
+    if (!init)
+      throw StoreError(what + ", so whether " + db_path_.string() +
+                       " still holds every commit this server acknowledged cannot be told "
+                       "(it holds " +
+                       std::to_string(db.commits) + " commits, jobs up to " +
+                       record_id("job", db.job_seq) + ")" + restore_hint(dir_) +
+                       ", or start with --init to go on from the database as it is");
+    notes_.push_back(what + ": started with --init from the database as it is (" +
+                     std::to_string(db.commits) +
+                     " commits); a rollback before this start "
+                     "could not be told");
+  }
   const Ledger& acked = ledger_.last();
   if (ledger_.state() == LedgerFile::State::kOk && db.commits < acked.commits) {
     if (!init)

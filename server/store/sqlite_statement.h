@@ -38,6 +38,11 @@ class Stmt {
     check(sqlite3_bind_blob64(s_, i, data, n, SQLITE_TRANSIENT));
     return *this;
   }
+  // Without SQLite's own copy: `data` must outlive the statement's last step.
+  Stmt& bind_blob_unowned(int i, const void* data, size_t n) {
+    check(sqlite3_bind_blob64(s_, i, data, n, SQLITE_STATIC));
+    return *this;
+  }
   Stmt& bind_blob(int i, const std::string& bytes) {
     return bind_blob(i, bytes.data(), bytes.size());
   }

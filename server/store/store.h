@@ -98,6 +98,17 @@ struct DataLoss : StoreError {
   std::string record;
 };
 
+// A page of a list (jobs, replays, a job's generations): its intact records in order, the
+// damaged ones met on the way (left out, named), and where the next page starts. A damaged
+// record never ends a list early: paging goes on past it.
+template <class Record>
+struct Page {
+  std::vector<Record> records;
+  std::vector<std::string> damaged;
+  int64_t last_key = 0;  // seq (generation) of the last row this page read, intact or not
+  bool more = false;     // rows follow last_key
+};
+
 // Whether the last write reached the database (/healthz reports degraded while writes fail).
 struct WriteHealth {
   bool ok = true;
@@ -122,6 +133,8 @@ class Store {
   // What opening found and did that an operator should hear of (a damaged ledger, a rolled-back
   // database started with init).
   std::vector<std::string> open_notes() const;
+  // Whether opening found damaged indexes and rebuilt them (REINDEX; also in open_notes()).
+  bool rebuilt_indexes() const { return reindexed_; }
 
   // A size quota for the database (0 = none): writes beyond it fail as on a full disk.
   void set_max_bytes(int64_t bytes);
@@ -139,10 +152,10 @@ class Store {
                        const std::string& now);
   std::optional<JobRecord> job(const std::string& id);
   std::optional<JobRecord> job_by_request_id(const std::string& request_id);
-  // Jobs with seq > after_seq in submission order, at most `limit`, optionally in one state;
-  // `newest_first`: seq < after_seq (0: from the newest), newest first.
-  std::vector<JobRecord> jobs(int64_t after_seq, int limit, std::optional<JobState> state,
-                              bool newest_first = false);
+  // Jobs with seq > after_seq in submission order, at most `limit` intact ones, optionally in
+  // one state; `newest_first`: seq < after_seq (0: from the newest), newest first.
+  Page<JobRecord> jobs(int64_t after_seq, int limit, std::optional<JobState> state,
+                       bool newest_first = false);
   int64_t count_jobs(std::optional<JobState> state);
   // Jobs that have not ended: queued, running or paused.
   int64_t count_unfinished_jobs();
@@ -162,7 +175,8 @@ class Store {
   std::optional<std::vector<Genome>> checkpoint(const std::string& job_id, int genome_length);
   // The optimiser's state committed with the checkpoint (empty: none, as for the GA).
   std::string optimizer_state(const std::string& job_id);
-  std::vector<GenerationRecord> generations(const std::string& job_id, int from, int limit);
+  // Generations >= from, at most `limit` intact ones (last_key: a generation number).
+  Page<GenerationRecord> generations(const std::string& job_id, int from, int limit);
   std::optional<GenerationRecord> generation(const std::string& job_id, int generation);
   // The generation with the highest best fitness (the earliest on ties).
   std::optional<GenerationRecord> best_generation(const std::string& job_id);
@@ -172,8 +186,8 @@ class Store {
   std::optional<ReplayRecord> replay(const std::string& id);
   std::vector<ReplayRecord> replays_in_state(JobState state);
   // As jobs(): a page of replays, in submission order or newest first.
-  std::vector<ReplayRecord> replays(int64_t after_seq, int limit, std::optional<JobState> state,
-                                    bool newest_first = false);
+  Page<ReplayRecord> replays(int64_t after_seq, int limit, std::optional<JobState> state,
+                             bool newest_first = false);
   int64_t count_replays(std::optional<JobState> state);
   // A replay's end: its summary result and, per run, its map and trajectories (kept in
   // replay_runs, read one run at a time with replay_run()).
@@ -181,6 +195,9 @@ class Store {
                      const std::vector<ReplayRunBlobs>& runs, const std::string& error,
                      const std::string& ended_at);
   std::optional<ReplayRunBlobs> replay_run(const std::string& id, int run);
+  // The names of a replay's runs whose checksum fails ("replay-000001 run 3"), without
+  // reading them out: what a response checks before it starts streaming them.
+  std::vector<std::string> damaged_runs(const std::string& id);
   void start_replay(const std::string& id, const std::string& started_at);
   bool delete_replay(const std::string& id);
 
@@ -190,8 +207,8 @@ class Store {
   // A page of jobs or replays (store.cc: jobs(), replays()) read with `read`; damaged records
   // are left out and noted. count_in: the rows of `table`, optionally in one state.
   template <class Record, class Read>
-  std::vector<Record> page(const std::string& columns, const char* table, int64_t after_seq,
-                           int limit, std::optional<JobState> state, bool newest_first, Read read);
+  Page<Record> page(const std::string& columns, const char* table, int64_t after_seq, int limit,
+                    std::optional<JobState> state, bool newest_first, Read read);
   int64_t count_in(const char* table, std::optional<JobState> state);
   void note_damaged(const std::string& record);
   // The counts the database holds (commits, last job and replay ids); the ledger's check at
@@ -212,6 +229,7 @@ class Store {
   LedgerFile ledger_;
   Ledger ledger_now_, ledger_pending_;  // acknowledged; of the write in progress
   bool vacuum_after_ = false;
+  bool reindexed_ = false;
   std::vector<std::string> notes_;
 
   std::filesystem::path dir_, db_path_;

@@ -63,25 +63,31 @@ auto Store::tracked_write(F&& write) {
 }
 
 template <class Record, class Read>
-std::vector<Record> Store::page(const std::string& columns, const char* table, int64_t after_seq,
-                                int limit, std::optional<JobState> state, bool newest_first,
-                                Read read) {
+Page<Record> Store::page(const std::string& columns, const char* table, int64_t after_seq,
+                         int limit, std::optional<JobState> state, bool newest_first, Read read) {
   std::lock_guard<std::mutex> lock(mu_);
   std::string sql =
       "SELECT " + columns + " FROM " + table + " WHERE seq " + (newest_first ? "< ?" : "> ?");
   if (state) sql += " AND state = ?";
-  sql += newest_first ? " ORDER BY seq DESC LIMIT ?" : " ORDER BY seq LIMIT ?";
+  // (no LIMIT: damaged rows do not count towards it; the rows are stepped through lazily)
+  sql += newest_first ? " ORDER BY seq DESC" : " ORDER BY seq";
   Stmt q(db_, sql.c_str());
   int k = 1;
   q.bind(k++, newest_first && after_seq <= 0 ? INT64_MAX : after_seq);
   if (state) q.bind(k++, std::string(state_name(*state)));
-  q.bind(k++, limit);
-  std::vector<Record> out;
+  Page<Record> out;
+  out.last_key = after_seq;
   while (q.step()) {
+    if (static_cast<int>(out.records.size()) >= limit) {
+      out.more = true;
+      break;
+    }
+    out.last_key = q.i64(1);  // (column 1 is seq in both tables)
     try {
-      out.push_back(read(q));
+      out.records.push_back(read(q));
     } catch (const DataLoss& e) {
-      note_damaged(e.record);  // (left out of the list, named in damaged_records())
+      out.damaged.push_back(e.record);
+      note_damaged(e.record);  // (also named in damaged_records())
     }
   }
   return out;

@@ -144,6 +144,26 @@ TEST_F(ApiTest, ValidateIsADryRun) {
   expect_error(call("POST", "/v1/jobs:validate", "[1]"), 400, "INVALID_ARGUMENT");
 }
 
+// A valid job that would hold gigabytes (an Elman net of 64 hidden units with population
+// 10,000: its checkpoint alone was 500 MB a commit, server memory 2.6 GB) is refused naming the
+// fields that make it so; the limit is the server's (limits.max_job_genes).
+TEST_F(ApiTest, AJobBeyondTheGeneLimitIsRefusedNamingItsFields) {
+  start(false);
+  json big = json::parse(quick_spec(2));
+  big["controller"] = {{"type", "elman"}, {"hidden", 64}, {"rab_inputs", true}};
+  big["evolution"]["population"] = 10000;
+  const Reply r = call("POST", "/v1/jobs", big.dump());
+  expect_error(r, 400, "INVALID_ARGUMENT", "evolution.population");
+  expect_error(r, 400, "INVALID_ARGUMENT", "controller");
+  EXPECT_NE(r.text.find("limits.max_job_genes = 4000000"), std::string::npos) << r.text;
+  EXPECT_EQ(store_->count_jobs(std::nullopt), 0);
+  const Reply v = call("POST", "/v1/jobs:validate", big.dump());
+  EXPECT_EQ(v.body["valid"], false) << v.text;
+  // the same job with a population that fits is taken
+  big["evolution"]["population"] = 100;
+  EXPECT_EQ(call("POST", "/v1/jobs", big.dump()).status, 201);
+}
+
 TEST_F(ApiTest, RequestIdMakesRetriesIdempotent) {
   start(false);
   json body = json::parse(quick_spec(2));

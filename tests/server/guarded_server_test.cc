@@ -22,7 +22,14 @@ using Clock = std::chrono::steady_clock;
 // A client socket with reads that give up at a deadline.
 class Raw {
  public:
-  explicit Raw(int port) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+  // `from`: the local address to connect from (another client on loopback: 127.0.0.2)
+  explicit Raw(int port, const char* from = nullptr) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+    if (from) {
+      sockaddr_in local{};
+      local.sin_family = AF_INET;
+      ::inet_pton(AF_INET, from, &local.sin_addr);
+      (void)::bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local);
+    }
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<uint16_t>(port));
@@ -250,6 +257,78 @@ TEST_F(GuardedServerTest, ConnectionsBeyondTheLimitGet503) {
   idle.pop_back();
   for (int i = 0; i < 400 && svr_->counters().open >= 16; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_TRUE(starts_with(healthz(), "HTTP/1.1 200"));
+}
+
+// One address flooding the server with unfinished heads takes at most its share of connections
+// (429 beyond it, counted in client_busy); another address is served all the while. Before,
+// 1,030 heads from one address kept /healthz at 503 for everyone.
+TEST_F(GuardedServerTest, OneAddressCannotTakeEveryConnection) {
+  ConnectionLimits lim;
+  lim.max_connections = 64;
+  lim.max_connections_per_client = 16;
+  lim.header_timeout_s = 30;
+  lim.keep_alive_timeout_s = 30;
+  start(lim);
+  std::vector<std::unique_ptr<Raw>> flood;
+  for (int i = 0; i < 100; ++i) {
+    flood.push_back(std::make_unique<Raw>(port_, "127.0.0.2"));
+    ASSERT_TRUE(flood.back()->connected());
+    flood.back()->send("GET /healthz HTTP/1.1\r\nHost: x\r\n");  // never finished
+  }
+  for (int i = 0; i < 400 && svr_->counters().accepted < 100; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(svr_->counters().accepted, 100u);
+  EXPECT_EQ(svr_->counters().open, 16);
+  EXPECT_EQ(svr_->counters().client_busy, 84u);
+  int refused = 0;
+  for (auto& c : flood) {
+    const std::string r = c->read(0.05);
+    if (starts_with(r, "HTTP/1.1 429")) {
+      ++refused;
+      EXPECT_NE(r.find("max_connections_per_client = 16"), std::string::npos) << r;
+    }
+  }
+  EXPECT_EQ(refused, 84);
+  // the flood goes on (its refused connections come back) while 127.0.0.1 is served
+  for (int probe = 0; probe < 10; ++probe) {
+    Raw again(port_, "127.0.0.2");
+    again.send("GET /healthz HTTP/1.1\r\nHost: x\r\n");
+    EXPECT_TRUE(starts_with(again.read(5), "HTTP/1.1 429"));
+    EXPECT_TRUE(starts_with(healthz(), "HTTP/1.1 200"));
+  }
+}
+
+// RFC 9110 and 9112 where cpp-httplib answered a plain 400 "malformed": an unknown method is
+// 501, a header line over cpp-httplib's 8 KiB line is 431 like any head over the bounds, and
+// two Content-Length (request smuggling), Host or Origin headers are refused.
+TEST_F(GuardedServerTest, UnknownMethodsLongLinesAndDuplicateHeadersGetTheirOwnAnswers) {
+  start(ConnectionLimits{});
+  auto exchange = [&](const std::string& request) {
+    Raw c(port_);
+    c.send(request);
+    return c.read(5);
+  };
+  std::string r = exchange("FOO /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
+  EXPECT_TRUE(starts_with(r, "HTTP/1.1 501 Not Implemented")) << r;
+  EXPECT_NE(r.find("method FOO is not implemented"), std::string::npos) << r;
+  r = exchange("GET /healthz HTTP/1.1\r\nHost: x\r\nX-Long: " + std::string(9000, 'a') +
+               "\r\n\r\n");
+  EXPECT_TRUE(starts_with(r, "HTTP/1.1 431")) << r.substr(0, 200);
+  EXPECT_NE(r.find("header line longer than 8190 bytes"), std::string::npos) << r;
+  // a line of 8 KiB less a little is still served (the head is within its 16 KiB)
+  r = exchange("GET /healthz HTTP/1.1\r\nHost: x\r\nX-Long: " + std::string(8000, 'a') +
+               "\r\nConnection: close\r\n\r\n");
+  EXPECT_TRUE(starts_with(r, "HTTP/1.1 200")) << r.substr(0, 200);
+  for (const std::string& twice :
+       {std::string("Content-Length: 4\r\nContent-Length: 5"), std::string("Host: y"),
+        std::string("Origin: http://a\r\nOrigin: http://b")}) {
+    r = exchange("POST /echo HTTP/1.1\r\nHost: x\r\n" + twice + "\r\n\r\nabcde");
+    EXPECT_TRUE(starts_with(r, "HTTP/1.1 400 Bad Request")) << twice << ": " << r;
+    EXPECT_NE(r.find("headers in one request"), std::string::npos) << r;
+  }
+  EXPECT_EQ(svr_->counters().malformed, 4u);
+  // and a well-formed request is still served after them
   EXPECT_TRUE(starts_with(healthz(), "HTTP/1.1 200"));
 }
 

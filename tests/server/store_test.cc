@@ -117,7 +117,7 @@ TEST(Store, JobsPersistAcrossReopenWithBitExactCheckpoint) {
       EXPECT_EQ(std::memcmp(&(*cp)[i][k], &pop[i][k], sizeof(double)), 0);
   EXPECT_THROW(s->checkpoint(a->id, 4), StoreError);  // the spec says another length
   EXPECT_EQ(s->best_generation(a->id)->generation, 0);
-  auto gens = s->generations(a->id, 1, 10);
+  auto gens = s->generations(a->id, 1, 10).records;
   ASSERT_EQ(gens.size(), 1u);
   EXPECT_EQ(gens[0].best, 0.125);
   EXPECT_EQ(gens[0].best_genes, (Genome{1.0, 0.5}));
@@ -169,12 +169,15 @@ TEST(Store, ListsPageInSubmissionOrderAndFilterByState) {
   s->set_job_state("job-000002", JobState::kCancelled, "", "t", "");
   s->set_job_state("job-000004", JobState::kCancelled, "", "t", "");
   auto first = s->jobs(0, 2, std::nullopt);
-  ASSERT_EQ(first.size(), 2u);
-  EXPECT_EQ(first[1].id, "job-000002");
-  auto next = s->jobs(first.back().seq, 10, std::nullopt);
-  ASSERT_EQ(next.size(), 3u);
-  EXPECT_EQ(next[0].id, "job-000003");
-  auto cancelled = s->jobs(0, 10, JobState::kCancelled);
+  ASSERT_EQ(first.records.size(), 2u);
+  EXPECT_EQ(first.records[1].id, "job-000002");
+  EXPECT_TRUE(first.more);
+  EXPECT_EQ(first.last_key, first.records.back().seq);
+  auto next = s->jobs(first.last_key, 10, std::nullopt);
+  ASSERT_EQ(next.records.size(), 3u);
+  EXPECT_FALSE(next.more);
+  EXPECT_EQ(next.records[0].id, "job-000003");
+  auto cancelled = s->jobs(0, 10, JobState::kCancelled).records;
   ASSERT_EQ(cancelled.size(), 2u);
   EXPECT_EQ(cancelled[1].id, "job-000004");
   EXPECT_EQ(s->count_jobs(JobState::kQueued), 3);
@@ -188,7 +191,7 @@ TEST(Store, DeleteRemovesGenerationsAndIdsAreNeverReused) {
   EXPECT_TRUE(s->delete_job(a.id));
   EXPECT_FALSE(s->delete_job(a.id));
   EXPECT_FALSE(s->job(a.id));
-  EXPECT_TRUE(s->generations(a.id, 0, 10).empty());
+  EXPECT_TRUE(s->generations(a.id, 0, 10).records.empty());
   EXPECT_EQ(s->create_job("b", "{}", "", 3, "t").id, "job-000002");
 }
 
@@ -370,7 +373,7 @@ TEST(Store, GenerationsKeepTheirRecordAndVersion1DatabasesAreMigrated) {
                     "PRAGMA user_version=1;");
   auto s = Store::open(dir);
   EXPECT_FALSE(s->trial_record(id, 0));  // what version 1 had: no record
-  EXPECT_EQ(s->generations(id, 0, 10).size(), 2u);
+  EXPECT_EQ(s->generations(id, 0, 10).records.size(), 2u);
   s->commit_generation(id, generation(2, 1.0), std::vector<Genome>(2, Genome(4, 0.5)), "new");
   EXPECT_EQ(*s->trial_record(id, 2), "new");
   EXPECT_TRUE(s->delete_job(id));
@@ -475,7 +478,6 @@ TEST(Store, ADamagedRecordIsNeverReadAsData) {
   };
   expect_loss([&] { s->job(id); }, id);
   expect_loss([&] { s->generation(id, 0); }, id + " generation 0");
-  expect_loss([&] { s->generations(id, 0, 10); }, id + " generation 0");
   expect_loss([&] { s->best_generation(id); }, id + " generation 0");
   expect_loss([&] { s->trial_record(id, 0); }, id + " generation 0 recorded trial");
   expect_loss([&] { s->replay("replay-000001"); }, "replay-000001");
@@ -486,12 +488,65 @@ TEST(Store, ADamagedRecordIsNeverReadAsData) {
   EXPECT_TRUE(s->job(ok_id));
   // a list leaves the damaged job out and notes it
   const auto jobs = s->jobs(0, 10, std::nullopt);
-  ASSERT_EQ(jobs.size(), 1u);
-  EXPECT_EQ(jobs[0].id, ok_id);
+  ASSERT_EQ(jobs.records.size(), 1u);
+  EXPECT_EQ(jobs.records[0].id, ok_id);
+  EXPECT_EQ(jobs.damaged, (std::vector<std::string>{id}));
+  // a page of generations skips the damaged one and names it
+  const auto gens = s->generations(id, 0, 10);
+  ASSERT_EQ(gens.records.size(), 1u);
+  EXPECT_EQ(gens.records[0].generation, 1);
+  EXPECT_EQ(gens.damaged, (std::vector<std::string>{id + " generation 0"}));
+  EXPECT_EQ(s->damaged_runs("replay-000001"), (std::vector<std::string>{"replay-000001 run 0"}));
   EXPECT_EQ(s->check(),
             (std::vector<std::string>{id, id + " generation 0", id + " generation 0 recorded trial",
                                       "replay-000001", "replay-000001 run 0"}));
   EXPECT_EQ(s->damaged_records().size(), 5u);
+}
+
+// A damaged record never ends a list: paging in either order goes on past it and names it on
+// the page that met it (a page of 1 stopped at job-000002 before, job-000003 never reached).
+TEST(Store, PagesGoOnPastADamagedRecordAndNameIt) {
+  const auto dir = fresh_dir("damaged_paging");
+  {
+    auto s = Store::open(dir);
+    s->create_job("a", "{}", "", 3, "t0");
+    const std::string id = s->create_job("b", "{\"spec\":\"PAGE-MARKER-2\"}", "", 3, "t0").id;
+    s->create_job("c", "{}", "", 3, "t0");
+    for (int g = 0; g < 3; ++g) {
+      GenerationRecord r = generation(g, 1.0 + g);
+      if (g == 1) {
+        r.best_genes.assign(2, 0.0);
+        std::memcpy(r.best_genes.data(), "GENOME-MARKER-2", 16);
+      }
+      s->commit_generation(id, r, {{0.5}});
+    }
+  }
+  flip_byte_of(dir, "PAGE-MARKER-2");
+  flip_byte_of(dir, "GENOME-MARKER-2");
+  auto s = Store::open(dir);
+  for (bool newest : {false, true}) {
+    SCOPED_TRACE(newest ? "newest first" : "oldest first");
+    const auto first = s->jobs(0, 1, std::nullopt, newest);
+    ASSERT_EQ(first.records.size(), 1u);
+    EXPECT_EQ(first.records[0].id, newest ? "job-000003" : "job-000001");
+    EXPECT_TRUE(first.damaged.empty());
+    ASSERT_TRUE(first.more);
+    const auto second = s->jobs(first.last_key, 1, std::nullopt, newest);
+    ASSERT_EQ(second.records.size(), 1u);
+    EXPECT_EQ(second.records[0].id, newest ? "job-000001" : "job-000003");
+    EXPECT_EQ(second.damaged, (std::vector<std::string>{"job-000002"}));
+    EXPECT_FALSE(second.more);
+  }
+  // a page of the intact generation 0 does not fail on the damaged generation 1 after it
+  const auto g0 = s->generations("job-000002", 0, 1);
+  ASSERT_EQ(g0.records.size(), 1u);
+  EXPECT_TRUE(g0.damaged.empty());
+  EXPECT_TRUE(g0.more);
+  const auto g1 = s->generations("job-000002", static_cast<int>(g0.last_key) + 1, 1);
+  ASSERT_EQ(g1.records.size(), 1u);
+  EXPECT_EQ(g1.records[0].generation, 2);
+  EXPECT_EQ(g1.damaged, (std::vector<std::string>{"job-000002 generation 1"}));
+  EXPECT_FALSE(g1.more);
 }
 
 TEST(Store, AVersion4DatabaseIsSealedAsItStands) {
@@ -581,8 +636,85 @@ TEST(Store, AnOldCopyPutInPlaceNamesTheJobsItLacks) {
   const std::string err = open_failure(dir);
   EXPECT_NE(err.find("jobs job-000002 to job-000003 are missing"), std::string::npos) << err;
   auto s = Store::open(dir, true);
-  EXPECT_EQ(s->jobs(0, 10, std::nullopt).size(), 1u);
+  EXPECT_EQ(s->jobs(0, 10, std::nullopt).records.size(), 1u);
   EXPECT_EQ(s->create_job("d", "{}", "", 9, "t2").id, "job-000004");
+}
+
+// An emptied or damaged LEDGER beside a database with commits is refused like a missing
+// database (an emptied one plus a cut log started without a word and gave an id out again);
+// no LEDGER at all is a backup put in a fresh directory, and opens.
+TEST(Store, AnEmptyOrDamagedLedgerIsRefusedUnlessInit) {
+  const auto dir = fresh_dir("ledger_emptied");
+  {
+    auto s = Store::open(dir);
+    s->create_job("a", "{}", "", 9, "t0");
+    s->create_job("b", "{}", "", 9, "t0");
+  }
+  std::filesystem::resize_file(dir / "LEDGER", 0);
+  std::string err = open_failure(dir);
+  EXPECT_NE(err.find("LEDGER) is empty"), std::string::npos) << err;
+  EXPECT_NE(err.find("jobs up to job-000002"), std::string::npos) << err;
+  EXPECT_NE(err.find("--backup"), std::string::npos) << err;
+  EXPECT_NE(err.find("--init"), std::string::npos) << err;
+  {
+    auto s = Store::open(dir, true);
+    ASSERT_EQ(s->open_notes().size(), 1u);
+    EXPECT_NE(s->open_notes()[0].find("is empty"), std::string::npos);
+    EXPECT_EQ(s->create_job("c", "{}", "", 9, "t1").id, "job-000003");
+  }
+  {
+    // one flipped byte of its 40
+    std::fstream f(dir / "LEDGER", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(12);
+    f.put('\x5a');
+  }
+  err = open_failure(dir);
+  EXPECT_NE(err.find("LEDGER) is damaged"), std::string::npos) << err;
+  std::filesystem::remove(dir / "LEDGER");
+  EXPECT_EQ(Store::open(dir)->create_job("d", "{}", "", 9, "t1").id, "job-000004");
+}
+
+// A flipped byte inside the jobs' id index (not in any row) passes quick_check; the job stays
+// in the list while a GET of it finds nothing. Opening runs integrity_check, rebuilds the
+// indexes from the tables and says so.
+TEST(Store, ADamagedIndexIsFoundAtOpenAndRebuilt) {
+  const auto dir = fresh_dir("damaged_index");
+  {
+    auto s = Store::open(dir);
+    for (const char* n : {"a", "b", "c"}) s->create_job(n, "{}", "", 9, "t0");
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+    int64_t root = 0, page = 0;
+    auto one = [&](const char* sql, int64_t& out) {
+      sqlite3_stmt* st = nullptr;
+      ASSERT_EQ(sqlite3_prepare_v2(db, sql, -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+      ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+      out = sqlite3_column_int64(st, 0);
+      sqlite3_finalize(st);
+    };
+    one("SELECT rootpage FROM sqlite_master WHERE name = 'sqlite_autoindex_jobs_1'", root);
+    one("PRAGMA page_size", page);
+    sqlite3_close(db);
+    ASSERT_GT(root, 0);
+    std::fstream f(dir / "swarmmap.db", std::ios::in | std::ios::out | std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::string index_page = bytes.substr((root - 1) * page, page);
+    const size_t at = index_page.find("job-000001");
+    ASSERT_NE(at, std::string::npos);
+    f.seekp(static_cast<std::streamoff>((root - 1) * page + at + 9));
+    f.put('0');  // the index now says job-000000
+  }
+  auto s = Store::open(dir);
+  EXPECT_TRUE(s->rebuilt_indexes());
+  ASSERT_EQ(s->open_notes().size(), 1u);
+  EXPECT_NE(s->open_notes()[0].find("REINDEX"), std::string::npos) << s->open_notes()[0];
+  ASSERT_TRUE(s->job("job-000001"));
+  EXPECT_EQ(s->job("job-000001")->name, "a");
+  EXPECT_TRUE(s->check().empty());
+  s.reset();
+  EXPECT_FALSE(Store::open(dir)->rebuilt_indexes());  // repaired for good
 }
 
 TEST(Store, ADeletedDatabaseIsRefusedAndATruncatedOneCalledDamaged) {
