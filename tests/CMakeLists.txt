@@ -58,6 +58,7 @@ swarm_test(server_tests
   server/job_json_test.cc
   server/localisation_json_test.cc
   server/epuck2_export_test.cc
+  server/replay_json_test.cc
   server/robot_model_test.cc
   server/suite_json_test.cc
   server/shipped_genomes_test.cc

@@ -201,8 +201,11 @@ inline std::string raw_query_value(const Request& req, const std::string& key) {
 inline json parse_body(const Request& req) {
   Problems problems;
   json j;
-  if (!config::parse_document(req.body, j, problems))
-    throw invalid("request body: " + problems.front().message);
+  if (!config::parse_document(req.body, j, problems)) {
+    const Problem& p = problems.front();
+    if (p.path.empty()) throw invalid("request body: " + p.message);
+    throw invalid("request body: " + to_string(p), problems);  // (a key given twice)
+  }
   if (!j.is_object()) throw invalid("request body: must be a JSON object");
   return j;
 }

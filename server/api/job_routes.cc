@@ -99,13 +99,12 @@ Problems ApiServer::Impl::beyond_limits(const Experiment& e) const {
   const double genes = static_cast<double>(weight_count(e.network));
   const double held = static_cast<double>(e.ga.population) * genes;
   if (held > cfg.limits.max_job_genes) {
-    const std::string why =
-        "population x genes = " + std::to_string(e.ga.population) + " x " +
-        std::to_string(static_cast<int64_t>(genes)) + " = " +
-        std::to_string(static_cast<int64_t>(held)) +
-        " genes, beyond this server's limits.max_job_genes = " +
-        std::to_string(static_cast<int64_t>(cfg.limits.max_job_genes)) +
-        " (a checkpoint holds 8 bytes a gene): a smaller population or network";
+    const std::string why = "population x genes = " + std::to_string(e.ga.population) + " x " +
+                            std::to_string(static_cast<int64_t>(genes)) + " = " +
+                            std::to_string(static_cast<int64_t>(held)) +
+                            " genes, beyond this server's limits.max_job_genes = " +
+                            std::to_string(static_cast<int64_t>(cfg.limits.max_job_genes)) +
+                            " (a checkpoint holds 8 bytes a gene): a smaller population or network";
     out.push_back({"evolution.population", why});
     out.push_back({"controller", why});
   }

@@ -136,7 +136,17 @@ struct ApiServer::Impl {
     return *j;
   }
   json job_resource(const store::JobRecord& j, bool with_spec = true) {
-    json out = job_json(j, j.state == JobState::kQueued ? jobs.queue_position(j.id) : 0, with_spec);
+    const int position = j.state == JobState::kQueued ? jobs.queue_position(j.id) : 0;
+    json out = job_json(j, position, with_spec);
+    if (position > 0) {
+      // why it waits, where a user looks (a submitted job sat 44 s in QUEUED with no word)
+      const int max = jobs.max_running_jobs(), ahead = position - 1;
+      out["queue_note"] =
+          "this server runs " + std::to_string(max) + (max == 1 ? " job" : " jobs") +
+          " at a time (max_running_jobs); " + std::to_string(jobs.running_jobs()) + " running" +
+          (ahead > 0 ? ", " + std::to_string(ahead) + " queued ahead of this one" : "") +
+          ": it starts when a running job ends";
+    }
     if (j.state == JobState::kRunning) {
       const std::string waiting = jobs.waiting_for_storage(j.id);
       if (!waiting.empty()) out["waiting_for_storage"] = waiting;

@@ -112,7 +112,9 @@ int sub_main(const std::vector<std::string>& argv) {
   const int64_t count = args.integer("count", args.flag("once") ? 1 : 0, 1, 1000000000);
   const bool until_done = args.flag("until-done");
   const int64_t generation = args.integer("generation", -1, 0, 1000000);
-  const double timeout = args.number("timeout", 30, 0.1, 86400);
+  // --until-done waits as long as the job runs (a queued job may wait long for its turn);
+  // otherwise 30 s. --timeout 0: no limit.
+  const double timeout = args.number("timeout", until_done ? 0 : 30, 0, 31536000);
   const std::string png = args.str("png", ""), json = args.str("json", "");
   const bool is_map = topic == dds::Topic::kMap || topic == dds::Topic::kRosMap;
   const bool is_progress = topic == dds::Topic::kProgress || topic == dds::Topic::kRosProgress;
@@ -135,7 +137,12 @@ int sub_main(const std::vector<std::string>& argv) {
   std::fprintf(stderr, "swarmmap sub: reading %s on domain %d\n", dds::topic_name(topic),
                options.domain_id);
   using clock = std::chrono::steady_clock;
-  const auto deadline = clock::now() + std::chrono::duration<double>(timeout);
+  const auto deadline = timeout > 0 ? clock::now() + std::chrono::duration_cast<clock::duration>(
+                                                         std::chrono::duration<double>(timeout))
+                                    : clock::time_point::max();
+  // --until-done without --job follows the first job it hears of that has not ended, and says
+  // which (it ended at the first sample of any job, often another than the one submitted)
+  std::string following = job;
   const bool ros = topic == dds::Topic::kRosMap || topic == dds::Topic::kRosPoses ||
                    topic == dds::Topic::kRosProgress;
   bool told_type = false;
@@ -150,14 +157,21 @@ int sub_main(const std::vector<std::string>& argv) {
   dds::Sample last;
   std::vector<dds::Sample> samples;
   while (clock::now() < deadline) {
-    const double left = std::chrono::duration<double>(deadline - clock::now()).count();
+    const double left =
+        timeout > 0 ? std::chrono::duration<double>(deadline - clock::now()).count() : 1.0;
     samples.clear();
     sub->take(std::min(left, 0.25), samples);
     if (!told_type) tell_types();
     for (const dds::Sample& s : samples) {
       // ROS maps and poses carry no job id: every sample counts
       const std::string id = s.data.value(topic == dds::Topic::kPoses ? "replay_id" : "job_id", "");
-      if (!job.empty() && !(ros && !is_progress) && id != job) continue;
+      if (until_done && following.empty()) {
+        if (is_terminal(s.data.value("state", ""))) continue;  // (an ended job, heard late)
+        following = id;
+        std::fprintf(stderr, "swarmmap sub: following %s until it ends (--job names one)\n",
+                     id.c_str());
+      }
+      if (!following.empty() && !(ros && !is_progress) && id != following) continue;
       if (!quiet) print(topic, s);
       std::fflush(stdout);
       last = s;

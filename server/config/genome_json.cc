@@ -162,7 +162,7 @@ Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
 }
 
 Result<GenomeFile> load_genome(const std::string& arg) {
-  if (!names_a_file(arg)) return load_builtin_genome(arg);
+  if (!names_a_file(arg)) return load_builtin_genome(arg, "; or give a path to a .json file");
   Result<GenomeFile> res;
   std::string text;
   if (!read_text_file(arg, "genome", text, res.problems)) return res;
@@ -173,13 +173,12 @@ std::vector<std::string> builtin_genome_names() {
   return embedded_names(builtin_genome_files());
 }
 
-Result<GenomeFile> load_builtin_genome(const std::string& name) {
+Result<GenomeFile> load_builtin_genome(const std::string& name, const char* otherwise) {
   if (const EmbeddedFile* f = find_embedded(builtin_genome_files(), name))
     return parse_with<GenomeFile>(f->text, [](const json& j) { return genome_from_json(j); });
   Result<GenomeFile> res;
-  res.problems.push_back({"", "unknown genome '" + name +
-                                  "' (shipped: " + joined_names(builtin_genome_files()) +
-                                  "; or give a path to a .json file)"});
+  res.problems.push_back({"", "unknown genome '" + name + "' (shipped: " +
+                                  joined_names(builtin_genome_files()) + otherwise + ")"});
   return res;
 }
 

@@ -44,7 +44,8 @@ Result<GenomeFile> load_genome(const std::string& path_or_name);
 // The genomes shipped in configs/genomes, embedded at build time.
 const std::vector<EmbeddedFile>& builtin_genome_files();
 std::vector<std::string> builtin_genome_names();
-// A shipped genome by name only (what requests may name).
-Result<GenomeFile> load_builtin_genome(const std::string& name);
+// A shipped genome by name only (what requests and job files may name); `otherwise` ends the
+// message for an unknown name (load_genome's: "; or give a path to a .json file").
+Result<GenomeFile> load_builtin_genome(const std::string& name, const char* otherwise = "");
 
 }  // namespace swarm::config

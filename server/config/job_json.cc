@@ -226,7 +226,39 @@ json arena_set_to_json(const ArenaSet& set) {
   return list;
 }
 
+namespace {
+// "preset": a shipped job preset as the base, with the document's other keys merged over it (a
+// JSON merge patch, RFC 7386: an object merges key by key, null removes a key); the result says
+// which preset it came from in "from_preset" (a label, which the resolved spec keeps).
+bool merged_over_preset(const json& j, json& out, Problems& pr) {
+  const json& p = j.at("preset");
+  const EmbeddedFile* f =
+      p.is_string() ? find_embedded(builtin_job_files(), p.get<std::string>()) : nullptr;
+  if (!f) {
+    pr.push_back({"preset", "must be the name of a shipped job preset (" +
+                                joined_names(builtin_job_files()) + ")"});
+    return false;
+  }
+  if (j.contains("from_preset")) {
+    pr.push_back({"from_preset", "is what a resolved spec says it came from: give \"preset\""});
+    return false;
+  }
+  if (!parse_document(f->text, out, pr)) return false;
+  json patch = j;
+  patch.erase("preset");
+  out.merge_patch(patch);
+  out["from_preset"] = p;
+  return true;
+}
+}  // namespace
+
 Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool check_ranges) {
+  if (j.is_object() && j.contains("preset")) {
+    json merged;
+    Result<Experiment> res;
+    if (!merged_over_preset(j, merged, res.problems)) return res;
+    return job_from_json(merged, allow_arena_files, check_ranges);
+  }
   Result<Experiment> res;
   Experiment& e = res.value;
   Problems& pr = res.problems;
@@ -235,11 +267,12 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
   Reader r(j, "", pr);
   if (!r.expect_object({"schema_version", "name", "description", "seed", "arena", "arenas", "swarm",
                         "sensors", "controller", "evolution", "evaluation", "fitness", "mapping",
-                        "randomisation", "localisation", "robot_model", "output"}))
+                        "randomisation", "localisation", "robot_model", "output", "from_preset"}))
     return res;
   int64_t version = 0;
   r.integer_in("schema_version", version, kJobSchemaVersion, kJobSchemaVersion, true);
   r.string("name", e.name, false, 64);
+  r.string("from_preset", e.preset, false, 64);
   std::string description;
   r.string("description", description, false, 4096);
   if (r.has("seed")) {
@@ -533,6 +566,7 @@ json job_to_json(const Experiment& e) {
   json j;
   j["schema_version"] = kJobSchemaVersion;
   j["name"] = e.name;
+  if (!e.preset.empty()) j["from_preset"] = e.preset;
   j["seed"] = e.seed;
   if (e.training.empty()) {
     j["arena"] = arena_to_json(e.sim.arena);

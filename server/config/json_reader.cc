@@ -127,8 +127,44 @@ bool parse_document(std::string_view text, json& out, Problems& problems) {
     case Structure::kOk:
       break;
   }
+  // A key twice in one object is refused, naming it: JSON leaves which one counts undefined, and
+  // nlohmann's last-wins would silently drop the other (RFC 8259, 4).
+  struct Frame {
+    bool array = false;
+    size_t index = 0;  // (an array's values seen)
+    std::string key;   // (an object's latest key)
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> open;
+  std::string duplicate;
+  auto where = [&](const std::string& key) {
+    std::string path;
+    for (size_t k = 0; k + 1 < open.size(); ++k)
+      path = open[k].array ? index(path, open[k].index - 1) : join(path, open[k].key);
+    return join(path, key);
+  };
+  auto seen = [&](int, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    if ((event == E::object_start || event == E::array_start || event == E::value) &&
+        !open.empty() && open.back().array)
+      ++open.back().index;
+    if (event == E::object_start || event == E::array_start) {
+      open.push_back({event == E::array_start, 0, {}, {}});
+    } else if (event == E::object_end || event == E::array_end) {
+      if (!open.empty()) open.pop_back();
+    } else if (event == E::key && !open.empty()) {
+      const std::string key = parsed.get<std::string>();
+      open.back().key = key;
+      if (!open.back().keys.insert(key).second && duplicate.empty()) duplicate = where(key);
+    }
+    return true;
+  };
   try {
-    out = json::parse(text.begin(), text.end());
+    out = json::parse(text.begin(), text.end(), seen);
+    if (!duplicate.empty()) {
+      problems.push_back({duplicate, "is given twice in one object (give each key once)"});
+      return false;
+    }
   } catch (const json::exception& e) {
     // e.what() reads "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
     std::string what = e.what();

@@ -101,7 +101,9 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
     q.seeds.clear();
     for (uint64_t seed : q.suite->seeds) q.seeds.push_back(static_cast<int64_t>(seed));
   } else if (!r.has("arenas")) {
-    r.problem("arenas", "is required (built-in arena names or inline arena objects), or a suite");
+    // (a suite that did not read is its own problem: "arenas is required" would mislead)
+    if (!r.has("suite"))
+      r.problem("arenas", "is required (built-in arena names or inline arena objects), or a suite");
   } else if (!r.at("arenas").is_array() || r.at("arenas").empty() ||
              r.at("arenas").size() > kMaxArenas) {
     r.problem("arenas", "must be an array of 1 to " + std::to_string(kMaxArenas) + " arenas");

@@ -30,17 +30,28 @@ Result<ServerConfig> server_from_json(const json& j) {
   if (r.has("limits")) {
     Reader l(r.at("limits"), "limits", res.problems);
     ServerLimits& m = c.limits;
-    if (l.expect_object({"max_body_bytes",         "max_queued_jobs",
-                         "max_page_size",          "default_page_size",
-                         "max_event_streams",      "max_replay_runs",
-                         "max_replay_robot_steps", "max_queued_replays",
-                         "http_threads",           "max_png_px",
-                         "max_database_mb",        "max_event_streams_per_client",
-                         "max_replay_map_cells",   "header_timeout_s",
-                         "keep_alive_timeout_s",   "body_min_bytes_per_s",
-                         "max_header_bytes",       "max_header_count",
-                         "max_connections",        "event_heartbeat_s",
-                         "max_connections_per_client", "max_job_genes"})) {
+    if (l.expect_object({"max_body_bytes",
+                         "max_queued_jobs",
+                         "max_page_size",
+                         "default_page_size",
+                         "max_event_streams",
+                         "max_replay_runs",
+                         "max_replay_robot_steps",
+                         "max_queued_replays",
+                         "http_threads",
+                         "max_png_px",
+                         "max_database_mb",
+                         "max_event_streams_per_client",
+                         "max_replay_map_cells",
+                         "header_timeout_s",
+                         "keep_alive_timeout_s",
+                         "body_min_bytes_per_s",
+                         "max_header_bytes",
+                         "max_header_count",
+                         "max_connections",
+                         "event_heartbeat_s",
+                         "max_connections_per_client",
+                         "max_job_genes"})) {
       int64_t body = static_cast<int64_t>(m.max_body_bytes);
       l.integer_in("max_body_bytes", body, 1024, 64 << 20);
       m.max_body_bytes = static_cast<size_t>(body);

@@ -59,6 +59,7 @@ class JobManager {
   // 1-based position in the queue (0 when not queued).
   int queue_position(const std::string& id);
   int running_jobs();
+  int max_running_jobs() const { return options_.max_running_jobs; }
   // Why a running job is waiting for the storage (a write failed: disk or quota full, I/O
   // error), or "" when it is not. It retries every second and goes on when a write succeeds,
   // with nothing lost: the generation waiting to be committed is held in memory.

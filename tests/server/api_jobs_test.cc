@@ -164,6 +164,23 @@ TEST_F(ApiTest, AJobBeyondTheGeneLimitIsRefusedNamingItsFields) {
   EXPECT_EQ(call("POST", "/v1/jobs", big.dump()).status, 201);
 }
 
+// A submission may name a preset, as the CLI does, with overrides merged over it; the job's
+// spec says which preset it came from.
+TEST_F(ApiTest, AJobMayBeAPresetWithOverrides) {
+  start(false);
+  const Reply r =
+      call("POST", "/v1/jobs", R"({"preset": "quick", "evolution": {"generations": 2}})");
+  ASSERT_EQ(r.status, 201) << r.text;
+  EXPECT_EQ(r.body["spec"]["from_preset"], "quick");
+  EXPECT_EQ(r.body["spec"]["evolution"]["generations"], 2);
+  EXPECT_EQ(r.body["generations"], 2);
+  expect_error(call("POST", "/v1/jobs", R"({"preset": "quik"})"), 400, "INVALID_ARGUMENT",
+               "preset");
+  const Reply v = call("POST", "/v1/jobs:validate", R"({"preset": "report"})");
+  EXPECT_EQ(v.body["valid"], true) << v.text;
+  EXPECT_EQ(v.body["spec"]["from_preset"], "report");
+}
+
 TEST_F(ApiTest, RequestIdMakesRetriesIdempotent) {
   start(false);
   json body = json::parse(quick_spec(2));

@@ -305,6 +305,47 @@ TEST(JobJson, InlineArenaProblemsArePrefixed) {
   EXPECT_TRUE(has_problem(r.problems, "arena.wall", "unknown key")) << all_problems(r.problems);
 }
 
+// "preset": a shipped preset with the document's other keys merged over it (as the CLI takes a
+// preset's name, and POST /v1/jobs {"preset": "quick"} took nothing); the resolved spec says
+// which preset it came from (from_preset) and reads back as it is, never merged again.
+TEST(JobJson, APresetWithOverridesMergesOverTheShippedPreset) {
+  auto quick = load_builtin_job("quick");
+  ASSERT_TRUE(quick.ok());
+  nlohmann::json doc = {
+      {"preset", "quick"}, {"evolution", {{"generations", 3}}}, {"swarm", {{"robots", 5}}}};
+  auto job = job_from_json(doc);
+  ASSERT_TRUE(job.ok()) << all_problems(job.problems);
+  const Experiment& e = job.value;
+  EXPECT_EQ(e.preset, "quick");
+  EXPECT_EQ(e.generations, 3);
+  EXPECT_EQ(e.sim.robots, 5);
+  // the rest is the preset's
+  EXPECT_EQ(e.ga.population, quick.value.ga.population);
+  EXPECT_EQ(e.steps, quick.value.steps);
+  EXPECT_EQ(e.seed, quick.value.seed);
+  EXPECT_EQ(e.name, quick.value.name);
+  const nlohmann::json resolved = job_to_json(e);
+  EXPECT_EQ(resolved["from_preset"], "quick");
+  EXPECT_FALSE(resolved.contains("preset"));
+  const Experiment back = expect_round_trip(resolved);
+  EXPECT_EQ(back.preset, "quick");
+  EXPECT_EQ(spec_hash(back), spec_hash(e));
+  // the preset alone is the preset, labelled
+  auto plain = job_from_json({{"preset", "quick"}});
+  ASSERT_TRUE(plain.ok()) << all_problems(plain.problems);
+  Experiment unlabelled = plain.value;
+  unlabelled.preset.clear();
+  EXPECT_EQ(spec_hash(unlabelled), spec_hash(quick.value));
+  EXPECT_TRUE(has_problem(job_from_json({{"preset", "nope"}}).problems, "preset", "shipped"));
+  EXPECT_TRUE(has_problem(job_from_json({{"preset", 3}}).problems, "preset", "shipped"));
+  EXPECT_TRUE(has_problem(job_from_json({{"preset", "quick"}, {"from_preset", "x"}}).problems,
+                          "from_preset"));
+  // overrides are checked as any field is
+  EXPECT_TRUE(has_problem(
+      job_from_json({{"preset", "quick"}, {"evolution", {{"population", -1}}}}).problems,
+      "evolution.population"));
+}
+
 // evolution.initial_genome: a shipped genome grown into the job's network (here explore's
 // 13-input Elman network into explore_map's 17 inputs), written back as genes, refused by name
 // when it is unknown or does not fit.
@@ -338,6 +379,9 @@ TEST(JobJson, InitialGenomeIsAShippedGenomeGrownIntoTheNetwork) {
 
   doc["evolution"]["initial_genome"] = "no_such_genome";
   EXPECT_TRUE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "unknown"));
+  // (a name only: the message offers no path, which would be refused)
+  EXPECT_FALSE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "path"))
+      << all_problems(job_from_json(doc).problems);
   doc["evolution"]["initial_genome"] = "../../etc/passwd";  // names only, never a file
   EXPECT_TRUE(has_problem(job_from_json(doc).problems, "evolution.initial_genome", "unknown"));
   doc["evolution"]["initial_genome"] = "explore";

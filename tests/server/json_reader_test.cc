@@ -31,5 +31,29 @@ TEST(ParseDocument, SizeDepthAndValueCountAreBoundedBeforeParsing) {
   EXPECT_NE(p.front().message.find("larger than"), std::string::npos);
 }
 
+// A key given twice in one object is refused naming where (nlohmann took the last silently).
+TEST(ParseDocument, AKeyGivenTwiceIsRefusedNamingIt) {
+  json j;
+  Problems p;
+  EXPECT_FALSE(parse_document(R"({"seed": 1, "seed": 2})", j, p));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p.front().path, "seed");
+  EXPECT_NE(p.front().message.find("twice"), std::string::npos);
+  p.clear();
+  EXPECT_FALSE(parse_document(
+      R"({"evolution": {"population": 4}, "arenas": [{"name": "a"}, {"x": 1, "y": [], "x": 2}]})",
+      j, p));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p.front().path, "arenas[1].x");
+  p.clear();
+  EXPECT_FALSE(parse_document(R"({"a": {"b": {"c": 1, "c": 1}}})", j, p));
+  EXPECT_EQ(p.front().path, "a.b.c");
+  // the same key in sibling objects, or a key equal to a value, is fine
+  p.clear();
+  EXPECT_TRUE(parse_document(R"({"a": {"k": 1}, "b": {"k": 2}, "c": ["k", "k"], "k": "k"})", j, p))
+      << (p.empty() ? "" : to_string(p.front()));
+  EXPECT_EQ(j["b"]["k"], 2);
+}
+
 }  // namespace
 }  // namespace swarm::config

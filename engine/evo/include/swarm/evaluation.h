@@ -75,8 +75,9 @@ struct Experiment {
   int steps = 1000;  // per trial
   FitnessSpec fitness;
   MappingParams mapping;
-  uint64_t seed = 1;  // the job seed every other seed derives from
-  std::string name;   // for humans
+  uint64_t seed = 1;   // the job seed every other seed derives from
+  std::string name;    // for humans
+  std::string preset;  // the shipped job preset it was made from ("": none), for humans
 };
 
 constexpr int kMaxGenerations = 100000;
