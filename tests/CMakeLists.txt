@@ -155,6 +155,11 @@ endforeach()
 add_test(NAME api_suite COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/ctest.sh
          $<TARGET_FILE:swarmmapd> ${PROJECT_SOURCE_DIR}/web ${NODE_EXECUTABLE})
 set_tests_properties(api_suite PROPERTIES TIMEOUT 600 LABELS api)
+# the README's five-minute tour, every command line of it in order (curl and build/swarmmap),
+# against a swarmmapd with DDS on, from a folder of the reader's own
+add_test(NAME readme_tour COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/tour.sh
+         ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(readme_tour PROPERTIES TIMEOUT 900 LABELS api)
 
 # the machine-readable contracts (npm packages in tests/contracts, installed by scripts/test):
 # the OpenAPI document linted by Redocly's strict rules; the JSON Schemas against every shipped

@@ -3,8 +3,9 @@
 # and writes, each on a fresh data directory and any free port; run.sh against each.
 #   tests/api/ctest.sh SWARMMAPD WEB_ROOT [NODE]
 # Every answer the two runs get is then checked against docs/openapi.json (with NODE:
-# tests/contracts/responses.mjs, every JSON operation exercised). Then the curl examples of the README and of the docs' REST and operations pages (readme.sh),
-# each on a fresh server, in the order a reader runs them.
+# tests/contracts/responses.mjs, every JSON operation exercised). Then the curl examples of the
+# README and of the docs' REST, operations and localisation pages (readme.sh), each on a fresh
+# server, in the order a reader runs them.
 set -euo pipefail
 swarmmapd="$1"
 web="$2"
@@ -57,3 +58,5 @@ start rest_docs
 "$here/readme.sh" "$here/../../docs/rest-api.md" "http://127.0.0.1:$PORT"
 start operations_docs
 MIN_EXAMPLES=1 "$here/readme.sh" "$here/../../docs/operations.md" "http://127.0.0.1:$PORT"
+start localisation_docs
+MIN_EXAMPLES=1 "$here/readme.sh" "$here/../../docs/localisation.md" "http://127.0.0.1:$PORT"
