@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -68,6 +69,14 @@ Pairs read_csv(const std::string& path) {
   return p;
 }
 
+// A fitted value to 10 significant digits: its last bits are the arithmetic's (a mean of readings
+// 3068.79 came out as 3068.790000000001), and the file should say what was measured.
+double rounded(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return std::strtod(buf, nullptr);
+}
+
 // Per distance, the mean reading and its relative deviation, made strictly falling: readings
 // that do not fall (the far plateau, noise) are pooled with the row before (pool adjacent
 // violators), and equal neighbours merged into the nearer one.
@@ -104,7 +113,7 @@ IrTable fit_ir(const std::map<double, std::vector<double>>& ir) {
     const double var = b.n > 1 ? std::max(0.0, (b.sum2 - b.n * mean * mean) / (b.n - 1)) : 0.0;
     const double rel = mean > 0.0 ? std::min(1.0, std::sqrt(var) / mean) : 0.0;
     if (!t.empty() && !(mean < t.back().value)) continue;  // (a saturated row at 0 m)
-    t.push_back({b.distance_m, mean, rel});
+    t.push_back({b.distance_m, rounded(mean), rounded(rel)});
   }
   return t;
 }
@@ -128,7 +137,9 @@ config::RobotModel::Rab fit_rab(const std::vector<std::pair<double, double>>& pa
     const double e = y - (r.range_offset_m + r.range_scale * x);
     ss += e * e;
   }
-  r.range_noise_sd_m = pairs.size() > 2 ? std::sqrt(ss / (n - 2)) : 0.0;
+  r.range_noise_sd_m = pairs.size() > 2 ? rounded(std::sqrt(ss / (n - 2))) : 0.0;
+  r.range_scale = rounded(r.range_scale);
+  r.range_offset_m = rounded(r.range_offset_m);
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include "config/arena_json.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
+#include "config/robot_model_json.h"
 #include "config/server_json.h"
 #include "config/suite_json.h"
 
@@ -32,7 +33,7 @@ int report(const std::string& file, const Result<T>& r, const std::string& summa
 
 int validate_main(const std::vector<std::string>& argv) {
   const std::string usage =
-      "usage: swarmmap validate FILE [--as job|arena|genome|suite|server-config]";
+      "usage: swarmmap validate FILE [--as job|arena|genome|suite|robot-model|server-config]";
   if (argv.empty() || argv[0].rfind("--", 0) == 0) throw UsageError(usage);
   const std::string file = argv[0];
   const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), {"as"}, {});
@@ -48,8 +49,10 @@ int validate_main(const std::vector<std::string>& argv) {
   }
   if (kind == "arena") {
     auto r = config::load_arena(file);
-    return report(
-        file, r, r.ok() ? "arena, " + std::to_string(r.value.obstacles.size()) + " obstacles" : "");
+    return report(file, r,
+                  r.ok() ? "arena, " + std::to_string(r.value.obstacles.size()) +
+                               (r.value.obstacles.size() == 1 ? " obstacle" : " obstacles")
+                         : "");
   }
   if (kind == "genome") {
     auto r = config::load_genome(file);
@@ -60,11 +63,23 @@ int validate_main(const std::vector<std::string>& argv) {
     auto r = config::load_suite(file);
     return report(file, r, r.ok() ? "suite" : "");
   }
+  if (kind == "robot-model") {
+    auto r = config::load_robot_model(file);
+    return report(
+        file, r,
+        r.ok() ? "robot model" +
+                     (r.value.ir_table
+                          ? ", IR table of " + std::to_string(r.value.ir_table->size()) + " rows"
+                          : std::string()) +
+                     (r.value.rab ? ", R&B range line" : "")
+               : "");
+  }
   if (kind == "server-config") {
     auto r = config::load_server_config(file);
     return report(file, r, r.ok() ? "server config" : "");
   }
-  throw UsageError("--as: expected job, arena, genome, suite or server-config, got '" + kind + "'");
+  throw UsageError("--as: expected job, arena, genome, suite, robot-model or server-config, got '" +
+                   kind + "'");
 }
 
 }  // namespace swarm::cli

@@ -166,6 +166,7 @@ Result<GenomeFile> load_genome(const std::string& arg) {
   Result<GenomeFile> res;
   std::string text;
   if (!read_text_file(arg, "genome", text, res.problems)) return res;
+  const DocumentFolder folder(arg);  // (its job's files are beside it)
   return parse_with<GenomeFile>(text, [](const json& j) { return genome_from_json(j); });
 }
 

@@ -87,7 +87,7 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
       pr.push_back({path, "must be a built-in arena name, an inline arena or a generator"});
       return;
     }
-    auto a = allow_arena_files ? load_arena(name) : load_builtin_arena(name);
+    auto a = allow_arena_files ? load_arena(beside_document(name)) : load_builtin_arena(name);
     if (a.ok())
       set.fixed.push_back(a.value);
     else
@@ -301,7 +301,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
     r.problem("arena", "must be a built-in arena name or an inline arena object, not a file path");
   } else if (r.at("arena").is_string()) {
     const std::string name = r.at("arena").get<std::string>();
-    auto a = allow_arena_files ? load_arena(name) : load_builtin_arena(name);
+    auto a = allow_arena_files ? load_arena(beside_document(name)) : load_builtin_arena(name);
     if (a.ok()) {
       e.sim.arena = a.value;
       arena_ok = true;
@@ -488,8 +488,9 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
     if (m.is_string() && !allow_arena_files) {
       r.problem("robot_model", "must be an inline robot model here (requests name no files)");
     } else {
-      Result<RobotModel> model = m.is_string() ? load_robot_model(m.get<std::string>())
-                                               : robot_model_from_json(m, "robot_model");
+      Result<RobotModel> model = m.is_string()
+                                     ? load_robot_model(beside_document(m.get<std::string>()))
+                                     : robot_model_from_json(m, "robot_model");
       if (m.is_string())  // (a file's problems name the file's own keys: under robot_model)
         for (Problem& p : model.problems)
           p = {"robot_model", (p.path.empty() ? "" : p.path + ": ") + p.message};
@@ -669,6 +670,7 @@ Result<Experiment> load_job(const std::string& arg) {
   if (!names_a_file(arg)) return builtin_job(arg, "; or give a path to a .json file");
   std::string text;
   if (!read_text_file(arg, "job", text, res.problems)) return res;
+  const DocumentFolder folder(arg);  // (its arena and robot_model files are beside it)
   return parse_job(text);
 }
 

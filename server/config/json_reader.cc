@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -182,11 +183,35 @@ bool names_a_file(const std::string& arg) {
          (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0);
 }
 
+namespace {
+thread_local std::string t_document_folder;
+}  // namespace
+
+DocumentFolder::DocumentFolder(const std::string& file_path) : previous_(t_document_folder) {
+  t_document_folder = std::filesystem::path(file_path).parent_path().string();
+}
+
+DocumentFolder::~DocumentFolder() {
+  t_document_folder = previous_;
+}
+
+std::string beside_document(const std::string& path) {
+  const std::filesystem::path p(path);
+  if (!names_a_file(path) || p.is_absolute() || t_document_folder.empty()) return path;
+  return (std::filesystem::path(t_document_folder) / p).lexically_normal().string();
+}
+
 bool read_text_file(const std::string& path, const char* what, std::string& out,
                     Problems& problems) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    problems.push_back({"", std::string("cannot read ") + what + " file '" + path + "'"});
+    std::error_code ec;
+    const std::filesystem::path looked = std::filesystem::absolute(path, ec);
+    problems.push_back(
+        {"", std::string("cannot read ") + what + " file '" + path + "'" +
+                 (ec || path == looked.string()
+                      ? std::string()
+                      : " (looked for " + looked.lexically_normal().string() + ")")});
     return false;
   }
   out.clear();

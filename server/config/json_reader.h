@@ -40,8 +40,26 @@ Result<T> parse_with(std::string_view text, F&& from_json) {
 // '/' or ends in ".json".
 bool names_a_file(const std::string& arg);
 
+// The folder of a document being read from a file: the files it names (a job's arena and
+// robot_model files, a suite's arena files, a genome file's job's) are taken beside it, not in
+// the working directory. Set for the reading of one file (this thread, this scope); a file named
+// inside it takes its own folder while it is read.
+class DocumentFolder {
+ public:
+  explicit DocumentFolder(const std::string& file_path);
+  ~DocumentFolder();
+  DocumentFolder(const DocumentFolder&) = delete;
+  DocumentFolder& operator=(const DocumentFolder&) = delete;
+
+ private:
+  std::string previous_;
+};
+// A file as the document being read names it: beside that document (absolute paths, paths read
+// outside any file, and built-in names, !names_a_file, as they are).
+std::string beside_document(const std::string& path);
+
 // Reads a whole text file of at most kMaxDocumentBytes (+1, so that parsing reports the size);
-// on failure returns false and adds a problem naming `what` and the path.
+// on failure returns false and adds a problem naming `what`, the path and where it looked.
 bool read_text_file(const std::string& path, const char* what, std::string& out,
                     Problems& problems);
 

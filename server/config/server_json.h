@@ -29,14 +29,14 @@ struct ServerLimits {
   int http_threads = 48;  // requests handled at once (SSE streams hold one each)
   // Connections (api/guarded_server.h): read by one loop, so that slow or idle clients hold no
   // thread; beyond these they get 408, 431 or 503.
-  double header_timeout_s = 5;          // a request's headers, from its first byte
-  double keep_alive_timeout_s = 5;      // idle between requests, then closed
-  double body_min_bytes_per_s = 16384;  // a body's deadline: header_timeout_s + length / this
-  int max_header_bytes = 16384;         // request line and headers
-  int max_header_count = 64;            // header lines
-  int max_connections = 1024;           // open at once
+  double header_timeout_s = 5;           // a request's headers, from its first byte
+  double keep_alive_timeout_s = 5;       // idle between requests, then closed
+  double body_min_bytes_per_s = 16384;   // a body's deadline: header_timeout_s + length / this
+  int max_header_bytes = 16384;          // request line and headers
+  int max_header_count = 64;             // header lines
+  int max_connections = 1024;            // open at once
   int max_connections_per_client = 256;  // open at once from one remote address
-  int max_png_px = 4096;                // reserved for rendered images
+  int max_png_px = 4096;                 // reserved for rendered images
   // the database's size quota (0 = none): beyond it writes fail as on a full disk (507)
   int max_database_mb = 10240;
 };

@@ -81,6 +81,7 @@ Result<BenchmarkSuite> load_suite(const std::string& arg) {
   Result<BenchmarkSuite> res;
   std::string text;
   if (!read_text_file(arg, "suite", text, res.problems)) return res;
+  const DocumentFolder folder(arg);  // (its arena files are beside it)
   return parse_suite(text);
 }
 

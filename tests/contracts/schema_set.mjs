@@ -6,7 +6,7 @@ import { fileURLToPath } from "node:url";
 import Ajv2020 from "ajv/dist/2020.js";
 
 export const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
-export const kinds = ["job", "arena", "genome", "suite", "server-config"];
+export const kinds = ["job", "arena", "genome", "suite", "robot-model", "server-config"];
 
 // An ajv holding every schema under its $id (job.json, ...).
 export function schemaSet() {

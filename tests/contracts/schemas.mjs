@@ -1,7 +1,8 @@
 // The JSON Schemas of docs/schemas/ against the files swarmmap reads:
 //   node tests/contracts/schemas.mjs SWARMMAP
 // - each schema compiles (ajv, draft 2020-12, strict);
-// - every shipped file (configs/) passes its schema and `swarmmap validate --as KIND`;
+// - every shipped file (configs/) passes its schema and `swarmmap validate --as KIND`, and so
+//   does a robot model made by `swarmmap calibrate`;
 // - every fuzz-corpus file that `swarmmap validate` accepts passes the schema, so what the schema
 //   refuses, validate refuses too (the schema is never stricter than swarmmap);
 // - documents with known mistakes are refused by both (the schema is not vacuous).
@@ -88,8 +89,26 @@ for (const [kind, dir] of Object.entries(corpora)) {
 }
 expect(accepted >= 10 && refused >= 1, `the corpora gave ${accepted} accepted, ${refused} refused`);
 
-// known mistakes: both refuse
 const work = mkdtempSync(join(tmpdir(), "swarmmap_schemas_"));
+// a robot model as swarmmap calibrate writes it (none is shipped: each robot has its own)
+const csv = join(work, "pairs.csv");
+const rows = ["kind,distance_m,reading"];
+[0.005, 0.01, 0.02, 0.03, 0.05, 0.07].forEach((d, k) => {
+  for (let i = 0; i < 5; ++i) rows.push(`ir,${d},${3000 - 450 * k + 7 * i}`);
+});
+for (const d of [0.1, 0.3, 0.5, 0.7]) rows.push(`rab,${d},${0.02 + 1.1 * d + 0.001}`);
+writeFileSync(csv, rows.join("\n") + "\n");
+const robotFile = join(work, "robot.json");
+execFileSync(swarmmap, ["calibrate", csv, "--out", robotFile], { stdio: "pipe" });
+{
+  const s = schemaVerdict("robot-model", readFileSync(robotFile, "utf8"));
+  expect(s.ok, `calibrate's robot model: refused by the schema: ${s.why}`);
+  const v = validateVerdict("robot-model", robotFile);
+  expect(v.ok, `calibrate's robot model: refused by swarmmap validate: ${v.why}`);
+}
+const robot = JSON.parse(readFileSync(robotFile, "utf8"));
+
+// known mistakes: both refuse
 const quick = JSON.parse(readFileSync(join(root, "configs/jobs/quick.json"), "utf8"));
 const arena = JSON.parse(readFileSync(join(root, "configs/arenas/env_b_corridor.json"), "utf8"));
 const genome = JSON.parse(readFileSync(join(root, "configs/genomes/report.json"), "utf8"));
@@ -117,6 +136,9 @@ const bad = [
   ["genome", "a gene above 1", edit(genome, (g) => (g.genes[0] = 1.5))],
   ["genome", "another format", edit(genome, (g) => (g.format = "onnx"))],
   ["genome", "no job", edit(genome, (g) => delete g.job)],
+  ["robot-model", "an R&B scale of 3", edit(robot, (m) => (m.rab.range_scale = 3))],
+  ["robot-model", "an IR table of one row", edit(robot, (m) => (m.ir.table = [m.ir.table[0]]))],
+  ["robot-model", "another format", edit(robot, (m) => (m.format = "webots"))],
   ["server-config", "a port out of range", edit(server, (c) => (c.port = 70000))],
   ["server-config", "an unknown limit", edit(server, (c) => (c.limits.max_jobs = 3))],
 ];

@@ -5,11 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 
 #include "cli_helpers.h"
+#include "config/arena_json.h"
 #include "config/job_json.h"
 #include "problems_matchers.h"
 
@@ -120,6 +124,64 @@ TEST(RobotModel, AJobNamesItAndCarriesItResolved) {
   inline_job["robot_model"]["ir"]["table"][3]["value"] = 5000;
   EXPECT_TRUE(
       has_problem(job_from_json(inline_job, false).problems, "robot_model.ir.table[3].value"));
+}
+
+// A job file's robot_model and arena files are read beside the job file, whatever the working
+// directory (they were read from the working directory); a file that is not there is named with
+// the place looked at. validate --as robot-model checks a model file alone.
+TEST(RobotModel, AJobFilesFilesAreReadBesideIt) {
+  const std::string dir = temp_dir("robot_model_beside");
+  std::filesystem::create_directories(dir + "/jobs/arenas");
+  ASSERT_EQ(
+      swarmmap("calibrate " + write_measurements(dir) + " --out " + dir + "/jobs/robot.json").code,
+      0);
+  std::filesystem::copy_file(std::string(SWARM_SOURCE_DIR) + "/configs/arenas/env_c_central.json",
+                             dir + "/jobs/arenas/room.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir + "/jobs/job.json")
+      << R"({"schema_version": 1, "arena": "arenas/room.json", "robot_model": "robot.json"})";
+  auto e = load_job(dir + "/jobs/job.json");  // (the tests run in the build directory)
+  ASSERT_TRUE(e.ok()) << all_problems(e.problems);
+  EXPECT_EQ(e.value.sim.ir.table.size(), 10u);
+  EXPECT_EQ(e.value.sim.arena.obstacles.size(), load_arena("env_c_central").value.obstacles.size());
+  // the same through the CLI, from another directory
+  const auto v = swarmmap("validate " + dir + "/jobs/job.json");
+  EXPECT_EQ(v.code, 0) << v.output;
+  std::ofstream(dir + "/jobs/missing.json")
+      << R"({"schema_version": 1, "arena": "empty", "robot_model": "nowhere.json"})";
+  auto missing = load_job(dir + "/jobs/missing.json");
+  // (named where it was looked for: beside the job file)
+  EXPECT_TRUE(
+      has_problem(missing.problems, "robot_model",
+                  std::filesystem::path(dir).lexically_normal().string() + "/jobs/nowhere.json"))
+      << all_problems(missing.problems);
+  auto m = swarmmap("validate " + dir + "/jobs/robot.json --as robot-model");
+  EXPECT_EQ(m.code, 0) << m.output;
+  EXPECT_NE(m.output.find("IR table of 10 rows, R&B range line"), std::string::npos) << m.output;
+  m = swarmmap("validate " + dir + "/jobs/job.json --as robot-model");
+  EXPECT_EQ(m.code, 2) << m.output;
+}
+
+// calibrate writes what was measured, not the arithmetic's last bits (3068.790000000001): every
+// number in the file has at most 10 significant digits.
+TEST(RobotModel, CalibrateWritesShortNumbers) {
+  const std::string dir = temp_dir("calibrate_short");
+  ASSERT_EQ(swarmmap("calibrate " + write_measurements(dir) + " --out " + dir + "/robot.json").code,
+            0);
+  std::ifstream f(dir + "/robot.json");
+  const json doc = json::parse(f);
+  int numbers = 0;
+  std::function<void(const json&)> walk = [&](const json& v) {
+    if (v.is_number_float()) {
+      ++numbers;
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.10g", v.get<double>());
+      EXPECT_EQ(std::strtod(buf, nullptr), v.get<double>()) << v.dump();
+    }
+    for (const json& c : v) walk(c);
+  };
+  for (const json& c : doc) walk(c);
+  EXPECT_GT(numbers, 20);
 }
 
 }  // namespace
