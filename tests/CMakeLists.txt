@@ -53,6 +53,7 @@ swarm_test(docs_tests docs/links_test.cc)
 
 swarm_test(server_tests
   server/arena_json_test.cc
+  server/benchmark_report_test.cc
   server/cli_engines_test.cc
   server/cli_test.cc
   server/job_json_test.cc

@@ -102,9 +102,10 @@ int arenas(const std::vector<std::string>& args) {
   if (args.empty()) {
     for (const auto& f : config::builtin_arena_files()) {
       auto a = config::parse_arena(f.text);
-      std::printf("%-16s %5.2f x %4.2f m, %zu obstacles\n", f.name.c_str(),
-                  a.value.x_max_m - a.value.x_min_m, a.value.y_max_m - a.value.y_min_m,
-                  a.value.obstacles.size());
+      const size_t n = a.value.obstacles.size();
+      std::printf("%-16s %5.2f x %4.2f m, %zu %s\n", f.name.c_str(),
+                  a.value.x_max_m - a.value.x_min_m, a.value.y_max_m - a.value.y_min_m, n,
+                  n == 1 ? "obstacle" : "obstacles");
     }
     return kExitOk;
   }

@@ -35,6 +35,19 @@ std::string fmt(const char* f, ...) {
   return buf;
 }
 
+// Whether any run mapped from beliefs (its pose error is not 0): else the pose-error metrics are
+// rows of 0.000 with p = 1, and are left out of the text (and marked for the dashboard).
+bool localised(const BenchmarkResults& r) {
+  for (const auto& runs : r.runs)
+    for (const TrialResult& t : runs)
+      if (t.pose_error.mean_m != 0.0 || t.pose_error.final_m != 0.0) return true;
+  return false;
+}
+
+bool shown(BenchMetric m, bool with_pose_error) {
+  return with_pose_error || (m != BenchMetric::kPoseErrorMean && m != BenchMetric::kPoseErrorFinal);
+}
+
 }  // namespace
 
 nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary& s) {
@@ -86,16 +99,20 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
       times[r.contenders[c]][t90 ? "t90_s" : "t50_s"] = {
           {"reached", t.reached}, {"runs", t.runs}, {"median_s", time_or_null(t.median_s)}};
     }
-  return {{"contenders", r.contenders}, {"failed_runs", failed},     {"arenas", r.arenas},
-          {"seeds", r.seeds},           {"overall", overall},        {"per_arena", per_arena},
-          {"comparisons", comparisons}, {"time_to_coverage", times}, {"runs", runs}};
+  return {{"contenders", r.contenders}, {"localised", localised(r)},
+          {"failed_runs", failed},      {"arenas", r.arenas},
+          {"seeds", r.seeds},           {"overall", overall},
+          {"per_arena", per_arena},     {"comparisons", comparisons},
+          {"time_to_coverage", times},  {"runs", runs}};
 }
 
 std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s) {
   std::string out;
+  const bool with_pose_error = localised(r);
   for (size_t k = 0; k < std::size(kBenchMetrics); ++k) {
-    out +=
-        fmt("\n%s (mean +- std over %zu seeds)\n", metric_name(kBenchMetrics[k]), r.seeds.size());
+    if (!shown(kBenchMetrics[k], with_pose_error)) continue;
+    out += fmt("\n%s (mean +- std: per arena over %zu seeds, overall over %zu runs)\n",
+               metric_name(kBenchMetrics[k]), r.seeds.size(), r.seeds.size() * r.arenas.size());
     out += fmt("  %-18s", "arena");
     for (const auto& c : r.contenders) out += fmt(" %17s", c.c_str());
     out += "\n";
@@ -126,10 +143,14 @@ std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s)
     out += fmt("  %-12s %-26s %10s %12s %12s %12s\n", "against", "metric", "mean diff",
                "wins/losses", "Wilcoxon p", "sign test p");
     for (const PairedComparison& p : s.comparisons)
-      out += fmt("  %-12s %-26s %+10.4f %5d/%-6d %12.3g %12.3g\n", p.against.c_str(),
-                 metric_name(p.metric), p.mean_difference, p.wins, p.losses, p.wilcoxon.p_two_sided,
-                 p.sign_p);
+      if (shown(p.metric, with_pose_error))
+        out += fmt("  %-12s %-26s %+10.4f %5d/%-6d %12.3g %12.3g\n", p.against.c_str(),
+                   metric_name(p.metric), p.mean_difference, p.wins, p.losses,
+                   p.wilcoxon.p_two_sided, p.sign_p);
   }
+  if (!with_pose_error)
+    out +=
+        "\n(every run mapped from the true poses: the pose-error metrics, all 0, are left out)\n";
   for (size_t c = 0; c < r.contenders.size(); ++c)
     if (s.failed_runs[c] > 0)
       out +=
