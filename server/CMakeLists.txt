@@ -80,6 +80,7 @@ find_package(PNG REQUIRED)
 # OSMesa: off-screen GL on the CPU (llvmpipe). Link libOSMesa only, never libGL as well.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(swarm_render STATIC
+  render/benchmark_charts.cc
   render/gl_renderer.cc
   render/image.cc
   render/map_png.cc

@@ -1,5 +1,6 @@
 // `swarmmap benchmark`: a genome (or a baseline) against the baselines on a held-out suite.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -13,6 +14,9 @@
 #include "config/suite_json.h"
 #include "enki/enki_trial.h"
 #include "jobs/benchmark_report.h"
+#include "render/benchmark_charts.h"
+#include "render/gl_renderer.h"
+#include "render/image.h"
 #include "swarm/benchmark.h"
 
 namespace swarm::cli {
@@ -37,10 +41,10 @@ int benchmark_main(const std::vector<std::string>& argv) {
     genome_path = rest[0];
     rest.erase(rest.begin());
   }
-  const Args args(
-      rest,
-      {"suite", "baselines", "controller", "job", "json", "compare", "enki-ir", "localisation"},
-      {"quiet"});
+  const Args args(rest,
+                  {"suite", "baselines", "controller", "job", "json", "compare", "enki-ir",
+                   "localisation", "plots"},
+                  {"quiet"});
   const std::string compare = args.str("compare", "");
   if (args.has("compare") && compare != "enki")
     throw UsageError("--compare: expected enki, got '" + compare + "'");
@@ -110,6 +114,30 @@ int benchmark_main(const std::vector<std::string>& argv) {
                 suite.value.robots, suite.value.steps,
                 localisation_name(base.sim.localisation.mode));
     std::fputs(jobs::benchmark_text(results, summary).c_str(), stdout);
+  }
+  if (args.has("plots")) {
+    // coverage over time and coverage against connected fraction, as PNGs
+    const std::string dir = args.str("plots", "");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw std::runtime_error("--plots: cannot make " + dir + ": " + ec.message());
+    std::string error;
+    auto gl = render::GlRenderer::create(error);
+    if (!gl) throw std::runtime_error("--plots: " + error);
+    render::PlotOptions o;
+    o.width_px = 1000;
+    o.height_px = 600;
+    const std::pair<const char*, render::Chart> charts[] = {
+        {"coverage_over_time.png", render::coverage_over_time_chart(results)},
+        {"coverage_vs_connected.png", render::coverage_against_connected_chart(results)}};
+    for (const auto& [name, chart] : charts) {
+      const std::string path = (std::filesystem::path(dir) / name).string();
+      const std::string bytes = render::encode_png(gl->chart(chart, o));
+      std::ofstream f(path, std::ios::binary);
+      f << bytes;
+      if (!f) throw std::runtime_error("--plots: cannot write " + path);
+      if (!args.flag("quiet")) std::printf("wrote %s (%zu bytes)\n", path.c_str(), bytes.size());
+    }
   }
   if (summary.total_failed_runs() > 0) {
     std::fprintf(stderr, "error: %d runs of the benchmark failed: it is not a result\n",

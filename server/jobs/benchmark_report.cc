@@ -2,6 +2,7 @@
 
 #include "jobs/results.h"
 
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 
@@ -88,6 +89,12 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
       for (BenchMetric m : kBenchMetrics) run[metric_name(m)] = metric_of(t, m);
       run["t50_s"] = time_or_null(t.field.t50_s);
       run["t90_s"] = time_or_null(t.field.t90_s);
+      if (c < r.coverage_curves.size() && k < r.coverage_curves[c].size()) {
+        // (4 decimals: the plot's resolution, and a suite's 350 runs stay a few hundred KB)
+        nlohmann::json curve = nlohmann::json::array();
+        for (float v : r.coverage_curves[c][k]) curve.push_back(std::round(v * 1e4) / 1e4);
+        run["coverage_curve"] = std::move(curve);
+      }
       runs.push_back(run);
     }
   nlohmann::json failed = nlohmann::json::object();
@@ -99,11 +106,17 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
       times[r.contenders[c]][t90 ? "t90_s" : "t50_s"] = {
           {"reached", t.reached}, {"runs", t.runs}, {"median_s", time_or_null(t.median_s)}};
     }
-  return {{"contenders", r.contenders}, {"localised", localised(r)},
-          {"failed_runs", failed},      {"arenas", r.arenas},
-          {"seeds", r.seeds},           {"overall", overall},
-          {"per_arena", per_arena},     {"comparisons", comparisons},
-          {"time_to_coverage", times},  {"runs", runs}};
+  return {{"contenders", r.contenders},
+          {"localised", localised(r)},
+          {"curve_interval_s", r.curve_interval_s},
+          {"failed_runs", failed},
+          {"arenas", r.arenas},
+          {"seeds", r.seeds},
+          {"overall", overall},
+          {"per_arena", per_arena},
+          {"comparisons", comparisons},
+          {"time_to_coverage", times},
+          {"runs", runs}};
 }
 
 std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s) {

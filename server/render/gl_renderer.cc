@@ -433,39 +433,82 @@ Image GlRenderer::arena(const ArenaScene& s, const ArenaImageOptions& o) {
 }
 
 Image GlRenderer::fitness_plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
+  Chart c;
+  c.x_label = "generation";
+  c.y_label = "fitness";
+  c.integer_x = true;
+  for (const PlotSeries& s : series) {
+    ChartSeries line;
+    line.name = s.name;
+    line.colour = s.colour;
+    line.y = s.y;
+    for (size_t g = 0; g < s.y.size(); ++g) line.x.push_back(static_cast<double>(g));
+    c.series.push_back(std::move(line));
+  }
+  return chart(c, o);
+}
+
+namespace {
+// The span of a chart's axis over the finite values `each` gives (fixed when lo < hi).
+template <class Each>
+void span(double fixed_lo, double fixed_hi, Each each, double& lo, double& hi) {
+  if (fixed_lo < fixed_hi) {
+    lo = fixed_lo;
+    hi = fixed_hi;
+    return;
+  }
+  bool any = false;
+  each([&](double v) {
+    if (!std::isfinite(v)) return;
+    lo = any ? std::min(lo, v) : v;
+    hi = any ? std::max(hi, v) : v;
+    any = true;
+  });
+  if (!any) lo = 0, hi = 1;
+  if (hi - lo < 1e-12) hi = lo + (lo == 0 ? 1 : std::abs(lo) * 0.1);
+}
+}  // namespace
+
+Image GlRenderer::chart(const Chart& c, const PlotOptions& o) {
   const int W = o.width_px, H = o.height_px;
   begin(W, H);
   start_2d(W, H);
   const double cap = std::max(7.0, H / 45.0);
   const double left = cap * 9, right = cap * 2, top = cap * 3, bottom = cap * 5;
   const double pw = W - left - right, ph = H - top - bottom;
-  size_t n = 0;
-  double lo = 0, hi = 0;
-  bool any = false;
-  for (const auto& s : series)
-    for (double y : s.y)
-      if (std::isfinite(y)) {
-        lo = any ? std::min(lo, y) : y;
-        hi = any ? std::max(hi, y) : y;
-        any = true;
-      }
-  for (const auto& s : series) n = std::max(n, s.y.size());
-  if (!any) lo = 0, hi = 1;
-  if (hi - lo < 1e-12) hi = lo + (lo == 0 ? 1 : std::abs(lo) * 0.1);
+  double xlo = 0, xhi = 1, lo = 0, hi = 1;
+  span(
+      c.x_lo, c.x_hi,
+      [&](auto f) {
+        for (const auto& s : c.series)
+          for (double v : s.x) f(v);
+      },
+      xlo, xhi);
+  span(
+      c.y_lo, c.y_hi,
+      [&](auto f) {
+        for (const auto& s : c.series) {
+          for (double v : s.y) f(v);
+          for (double v : s.lo) f(v);
+          for (double v : s.hi) f(v);
+        }
+      },
+      lo, hi);
   const double step = scale_bar_length((hi - lo) / 3.0);
-  lo = std::floor(lo / step) * step;
-  hi = std::ceil(hi / step) * step;
-  const double xmax = std::max<double>(1, static_cast<double>(n) - 1);
-  auto px = [&](double g, double y) {
-    return Vec2{left + g / xmax * pw, top + (hi - y) / (hi - lo) * ph};
+  if (!(c.y_lo < c.y_hi)) {
+    lo = std::floor(lo / step) * step;
+    hi = std::ceil(hi / step) * step;
+  }
+  auto px = [&](double x, double y) {
+    return Vec2{left + (x - xlo) / (xhi - xlo) * pw, top + (hi - y) / (hi - lo) * ph};
   };
   // grid and axes
   glLineWidth(1);
   glColor3d(0.9, 0.9, 0.9);
   glBegin(GL_LINES);
   for (double y = lo; y <= hi + step / 2; y += step) {
-    glVertex2d(left, px(0, y).y);
-    glVertex2d(left + pw, px(0, y).y);
+    glVertex2d(left, px(xlo, y).y);
+    glVertex2d(left + pw, px(xlo, y).y);
   }
   glEnd();
   smooth_lines(std::max(1.0, cap / 7));
@@ -477,34 +520,85 @@ Image GlRenderer::fitness_plot(const std::vector<PlotSeries>& series, const Plot
   glEnd();
   for (double y = lo; y <= hi + step / 2; y += step) {
     const std::string t = format_tick(std::abs(y) < step * 1e-9 ? 0 : y);
-    text(t, {left - cap - text_width(t, cap), px(0, y).y + cap / 2}, cap);
+    text(t, {left - cap - text_width(t, cap), px(xlo, y).y + cap / 2}, cap);
   }
-  const double gstep = std::max(1.0, scale_bar_length(xmax / 4.0));
-  for (double g = 0; g <= xmax + 1e-9; g += gstep) {
-    const std::string t = format_tick(g);
-    text(t, {px(g, lo).x - text_width(t, cap) / 2, top + ph + cap * 2}, cap);
+  double xstep = scale_bar_length((xhi - xlo) / 4.0);
+  if (c.integer_x) xstep = std::max(1.0, xstep);
+  for (double x = std::ceil(xlo / xstep - 1e-9) * xstep; x <= xhi + xstep * 1e-9; x += xstep) {
+    const std::string t = format_tick(std::abs(x) < xstep * 1e-9 ? 0 : x);
+    text(t, {px(x, lo).x - text_width(t, cap) / 2, top + ph + cap * 2}, cap);
   }
-  text("generation", {left + pw / 2 - text_width("generation", cap) / 2, H - cap}, cap);
-  text("fitness", {cap, top - cap}, cap);
-  // the series, and a legend at the top right
+  text(c.x_label, {left + pw / 2 - text_width(c.x_label, cap) / 2, H - cap}, cap);
+  text(c.y_label, {cap, top - cap}, cap);
+  // bands first (translucent), then lines, dots and markers; the legend at the top right
+  for (const ChartSeries& s : c.series) {
+    if (s.style != ChartSeries::Style::kLine || s.lo.size() != s.x.size() ||
+        s.hi.size() != s.x.size())
+      continue;
+    colour(s.colour, 0.18);
+    glBegin(GL_TRIANGLE_STRIP);
+    for (size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.lo[k]) || !std::isfinite(s.hi[k])) continue;
+      const Vec2 a = px(s.x[k], s.lo[k]), b = px(s.x[k], s.hi[k]);
+      glVertex2d(a.x, a.y);
+      glVertex2d(b.x, b.y);
+    }
+    glEnd();
+  }
   double lx = left + pw;
-  for (size_t k = series.size(); k-- > 0;) {
-    const PlotSeries& s = series[k];
-    smooth_lines(std::max(1.5, H / 200.0));
+  for (size_t k = c.series.size(); k-- > 0;) {
+    const ChartSeries& s = c.series[k];
     colour(s.colour);
-    glBegin(GL_LINE_STRIP);
-    for (size_t g = 0; g < s.y.size(); ++g)
-      if (std::isfinite(s.y[g])) {
-        const Vec2 p = px(static_cast<double>(g), s.y[g]);
-        glVertex2d(p.x, p.y);
+    if (s.style == ChartSeries::Style::kLine) {
+      smooth_lines(std::max(1.5, H / 200.0));
+      glBegin(GL_LINE_STRIP);
+      for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
+          const Vec2 p = px(s.x[i], s.y[i]);
+          glVertex2d(p.x, p.y);
+        }
+      glEnd();
+    } else {
+      const double r = s.style == ChartSeries::Style::kDots ? cap * 0.3 : cap * 0.8;
+      for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+        const Vec2 p = px(s.x[i], s.y[i]);
+        if (s.style == ChartSeries::Style::kDots) {
+          colour(s.colour, 0.7);
+          disc(p, r, 12);
+        } else {
+          colour(s.colour);
+          glBegin(GL_QUADS);
+          glVertex2d(p.x - r, p.y - r);
+          glVertex2d(p.x + r, p.y - r);
+          glVertex2d(p.x + r, p.y + r);
+          glVertex2d(p.x - r, p.y + r);
+          glEnd();
+          smooth_lines(std::max(1.0, cap / 7));
+          glColor3d(0.1, 0.1, 0.1);
+          glBegin(GL_LINE_LOOP);
+          glVertex2d(p.x - r, p.y - r);
+          glVertex2d(p.x + r, p.y - r);
+          glVertex2d(p.x + r, p.y + r);
+          glVertex2d(p.x - r, p.y + r);
+          glEnd();
+        }
       }
-    glEnd();
+    }
+    if (s.name.empty()) continue;
     lx -= text_width(s.name, cap) + cap * 4;
-    glBegin(GL_LINES);
-    glVertex2d(lx, top - cap * 1.5);
-    glVertex2d(lx + cap * 2, top - cap * 1.5);
-    glEnd();
+    colour(s.colour);
+    if (s.style == ChartSeries::Style::kLine) {
+      smooth_lines(std::max(1.5, H / 200.0));
+      glBegin(GL_LINES);
+      glVertex2d(lx, top - cap * 1.5);
+      glVertex2d(lx + cap * 2, top - cap * 1.5);
+      glEnd();
+    } else {
+      disc({lx + cap, top - cap * 1.5}, cap * 0.5, 12);
+    }
     smooth_lines(std::max(1.0, cap / 7));
+    glColor3d(0.2, 0.2, 0.2);
     text(s.name, {lx + cap * 2.5, top - cap}, cap);
   }
   return finish();

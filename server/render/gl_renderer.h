@@ -23,6 +23,7 @@ class GlRenderer {
   Image map(const MapScene& scene, const MapImageOptions& options);
   Image arena(const ArenaScene& scene, const ArenaImageOptions& options);
   Image fitness_plot(const std::vector<PlotSeries>& series, const PlotOptions& options);
+  Image chart(const Chart& chart, const PlotOptions& options);
 
  private:
   GlRenderer() = default;

@@ -57,6 +57,24 @@ struct PlotOptions {
   int width_px = 800, height_px = 450;
 };
 
+// A chart of series over x: lines (with an optional band from lo to hi), dots (one per point,
+// e.g. a run), or markers (one large square per point, e.g. a mean). Axes span the data unless
+// a range is given (lo < hi).
+struct ChartSeries {
+  enum class Style { kLine, kDots, kMarker };
+  std::string name;  // "": not in the legend
+  std::array<uint8_t, 3> colour{0, 0, 0};
+  Style style = Style::kLine;
+  std::vector<double> x, y;
+  std::vector<double> lo, hi;  // kLine: a band under the line (empty: none; else as long as x)
+};
+struct Chart {
+  std::string x_label, y_label;
+  std::vector<ChartSeries> series;
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;  // lo < hi: fixed; else the data's
+  bool integer_x = false;                         // ticks on whole numbers (generations)
+};
+
 // The colour of robot i's trajectory and pose (distinct for the first ten, then repeating).
 std::array<uint8_t, 3> robot_colour(int i);
 

@@ -525,6 +525,34 @@ TEST(Cli, ReplayAndBenchmarkRunAnyControllerUnderEachLocalisation) {
   EXPECT_GT(doc["overall"]["cohesive"]["pose_error_mean_m"]["mean"].get<double>(), 0.0);
 }
 
+// --plots DIR: the benchmark's coverage over time and coverage against connected fraction as
+// PNGs; the JSON carries each run's coverage curve (a sample a second) for the dashboard's.
+TEST(Cli, BenchmarkPlotsAreWrittenAndItsRunsCarryCoverageCurves) {
+  const std::string out = temp_dir("bench_plots");
+  std::filesystem::create_directories(out);
+  const CliRun bench =
+      swarmmap("benchmark --controller cohesive --baselines random --suite heldout --plots " + out +
+               "/plots --json " + out + "/bench.json --quiet");
+  ASSERT_EQ(bench.code, 0) << bench.output;
+  for (const char* f : {"coverage_over_time.png", "coverage_vs_connected.png"}) {
+    const auto size = png_size(out + "/plots/" + f);
+    EXPECT_EQ(size.first, 1000) << f;
+    EXPECT_EQ(size.second, 600) << f;
+  }
+  std::ifstream bj(out + "/bench.json");
+  const auto doc = nlohmann::json::parse(bj);
+  EXPECT_EQ(doc["curve_interval_s"], 1.0);
+  ASSERT_FALSE(doc["runs"].empty());
+  for (const auto& run : doc["runs"]) {
+    const auto& curve = run["coverage_curve"];
+    ASSERT_EQ(curve.size(), 100u);  // 1000 steps of 0.1 s: a sample a second
+    // (coverage may dip by a cell or two as evidence changes a cell back to unknown)
+    for (size_t k = 1; k < curve.size(); ++k) EXPECT_GE(curve[k], curve[k - 1] - 0.01);
+    EXPECT_NEAR(curve.back().get<double>(), run["coverage"].get<double>(), 0.02);
+  }
+  EXPECT_EQ(doc["localised"], false);
+}
+
 TEST(Cli, RenderMakesTheServersPicturesFromResultFiles) {
   const std::string run = temp_dir("render_run"), evo = temp_dir("render_evo"),
                     out = temp_dir("render_out");

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "config/arena_json.h"
+#include "render/benchmark_charts.h"
 #include "render/gl_renderer.h"
 #include "render/image.h"
 #include "render/map_raster.h"
@@ -301,6 +302,74 @@ TEST(RenderService, CachesByKeyAndReportsErrors) {
   EXPECT_THROW(service.render("bad", [](GlRenderer&) -> Image { throw std::runtime_error("x"); }),
                std::runtime_error);
   EXPECT_TRUE(service.render("k4", draw));  // still working after a failed draw
+}
+
+// The benchmark's two plots from its results: coverage over time is each contender's mean over
+// its runs with a band of one standard deviation (a run cut short holds its last value), on
+// seconds; coverage against connected fraction is a dot per run and a square per mean.
+TEST(BenchmarkCharts, CoverageOverTimeIsTheRunsMeanAndBand) {
+  BenchmarkResults r;
+  r.contenders = {"genome", "random"};
+  r.curve_interval_s = 1.0;
+  r.coverage_curves = {{{0.1f, 0.3f, 0.5f}, {0.3f, 0.5f, 0.7f}}, {{0.2f, 0.2f}, {0.2f, 0.4f}}};
+  r.runs.resize(2);
+  for (int c = 0; c < 2; ++c)
+    for (int k = 0; k < 2; ++k) {
+      TrialResult t;
+      t.mapped = true;
+      t.map.coverage = 0.5 + 0.1 * c + 0.2 * k;
+      t.connected_fraction = 0.25 * (k + 1);
+      r.runs[c].push_back(t);
+    }
+  const Chart time = coverage_over_time_chart(r);
+  ASSERT_EQ(time.series.size(), 2u);
+  const ChartSeries& g = time.series[0];
+  EXPECT_EQ(g.name, "genome");
+  EXPECT_EQ(g.x, (std::vector<double>{1, 2, 3}));
+  ASSERT_EQ(g.y.size(), 3u);
+  EXPECT_NEAR(g.y[1], 0.4, 1e-6);
+  const double sd = std::sqrt(0.02);  // (0.3 and 0.5: deviations of 0.1, n - 1 = 1)
+  EXPECT_NEAR(g.hi[1] - g.y[1], sd, 1e-6);
+  EXPECT_NEAR(g.y[1] - g.lo[1], sd, 1e-6);
+  // random's first run stopped after 2 samples: its third is its last
+  ASSERT_EQ(time.series[1].y.size(), 2u);
+  const Chart scatter = coverage_against_connected_chart(r);
+  ASSERT_EQ(scatter.series.size(), 4u);  // dots of each, then the means on top
+  EXPECT_EQ(scatter.series[0].style, ChartSeries::Style::kDots);
+  EXPECT_EQ(scatter.series[0].x, (std::vector<double>{0.25, 0.5}));
+  EXPECT_EQ(scatter.series[2].style, ChartSeries::Style::kMarker);
+  EXPECT_NEAR(scatter.series[3].y[0], 0.7, 1e-12);
+  EXPECT_NEAR(scatter.series[3].x[0], 0.375, 1e-12);
+}
+
+// A chart draws each series in its colour: a band, a line, dots and markers land where their
+// values say (x 0..1 and y 0..1 fixed).
+TEST_F(GlTest, AChartDrawsEachSeriesWhereItsValuesSay) {
+  Chart c;
+  c.x_label = "x";
+  c.y_label = "y";
+  c.x_lo = c.y_lo = 0;
+  c.x_hi = c.y_hi = 1;
+  ChartSeries line{"line",     {200, 0, 0}, ChartSeries::Style::kLine, {0, 1}, {0.5, 0.5},
+                   {0.3, 0.3}, {0.7, 0.7}};
+  ChartSeries marker{"mean", {0, 0, 200}, ChartSeries::Style::kMarker, {0.25}, {0.9}, {}, {}};
+  c.series = {line, marker};
+  PlotOptions o;
+  o.width_px = 400;
+  o.height_px = 300;
+  const Image img = gl_->chart(c, o);
+  ASSERT_EQ(img.width, 400);
+  // the plot area: cap = max(7, 300 / 45) = 7; left 63, right 14, top 21, bottom 35
+  const double left = 63, pw = 400 - 63 - 14, top = 21, ph = 300 - 21 - 35;
+  auto at = [&](double x, double y) {
+    return rgb(img, static_cast<int>(left + x * pw), static_cast<int>(top + (1 - y) * ph));
+  };
+  EXPECT_TRUE(near(at(0.6, 0.5), {200, 0, 0}, 60));  // the line
+  const auto band = at(0.6, 0.62);                   // the band: a light red
+  EXPECT_GT(band[0], 200);
+  EXPECT_LT(band[1], 245);
+  EXPECT_EQ(at(0.6, 0.85), (std::array<int, 3>{255, 255, 255}));  // above it, nothing
+  EXPECT_TRUE(near(at(0.25, 0.9), {0, 0, 200}, 10));              // the marker's middle
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // The job page: live chart from the job's event stream, the map per generation, metrics,
 // actions, the spec, genome download and replays (whose results also arrive as events).
 import { api, authed, el, ensureAccess, fmt, fmtP, stateBadge, actionButtons, staticMode } from './api.js';
-import { openPlayer } from './player.js';
+import { showReplay } from './replay_view.js';
 
 const id = new URLSearchParams(location.search).get('id');
 const errorBox = document.getElementById('error');
@@ -258,7 +258,10 @@ async function setupReplay() {
       source.addEventListener('state', (e) => { status.textContent = `${r.id}: ${JSON.parse(e.data).state}`; });
       source.addEventListener('end', async () => {
         source.close();
-        showReplay(await api('GET', `/v1/replays/${r.id}?view=BASIC`));
+        status.replaceChildren(`${r.id}: done · `,
+          el('a', { href: `replay.html?id=${encodeURIComponent(r.id)}` }, 'its own page'),
+          ' (listed on the jobs page)');
+        showReplay(document.getElementById('replay-result'), await api('GET', `/v1/replays/${r.id}?view=BASIC`));
       });
     } catch (e) {
       status.textContent = '';
@@ -266,65 +269,6 @@ async function setupReplay() {
         errors.append(el('li', {}, d.field ? el('strong', {}, d.field) : '', d.field ? ': ' : '', d.description));
     }
   });
-}
-
-// The held-out benchmark of a suite replay: each contender's overall mean +- std, and the
-// paired tests of the genome against each baseline (p < 0.05 marked).
-// (then the field's: AutoMoDe's LCN in m² over the run and at its end, Explore-Bench's overlap
-// rate, and its times to 50% and 90% coverage: runs that reached it, median of those; then the
-// map's precision and the localisation's error, 0 under ground truth)
-const METRICS = ['coverage', 'occupied_recall', 'connected_fraction', 'coverage_while_connected',
-  'lcn_mean_m2', 'lcn_final_m2', 'overlap_rate', 'occupied_precision', 'pose_error_mean_m',
-  'pose_error_final_m'];
-function timeCell(t) {
-  if (!t) return el('td', { class: 'time' }, '–');
-  return el('td', { class: 'time' }, t.reached ? `${t.reached}/${t.runs} · ${fmt(t.median_s, 0)} s` : `0/${t.runs}`);
-}
-function showBenchmark(box, r) {
-  const b = r.result.benchmark;
-  const label = (m) => m.replaceAll('_', ' ');
-  const overall = el('table', { id: 'benchmark' }, el('caption', { class: 'muted' },
-    `Suite ${r.result.suite}: ${b.arenas.length} arenas × ${b.seeds.length} seeds, mean ± std over all runs`),
-  el('thead', {}, el('tr', {}, el('th', {}, 'controller'), METRICS.map((m) => el('th', { class: 'num' }, label(m))),
-    el('th', {}, 'T50'), el('th', {}, 'T90'))),
-  el('tbody', {}, b.contenders.map((c) => el('tr', {}, el('td', {}, c), METRICS.map((m) =>
-    el('td', { class: 'num' }, `${fmt(b.overall[c][m].mean, 3)} ± ${fmt(b.overall[c][m].std, 3)}`)),
-  timeCell(b.time_to_coverage?.[c]?.t50_s), timeCell(b.time_to_coverage?.[c]?.t90_s)))));
-  const paired = el('table', { id: 'benchmark-paired' }, el('caption', { class: 'muted' },
-    `${b.contenders[0]} against each, paired by arena and seed (two-sided exact p, in exponent form below 0.001; bold: p < 0.05)`),
-  el('thead', {}, el('tr', {}, ['against', 'metric', 'mean difference', 'wins / losses', 'Wilcoxon p', 'sign test p']
-    .map((h, k) => el('th', k > 1 ? { class: 'num' } : {}, h)))),
-  el('tbody', {}, b.comparisons.map((c) => {
-    const p = c.wilcoxon.p_two_sided;
-    const s = c.sign_test_p;
-    const cell = (v) => el('td', { class: 'num' }, v < 0.05 ? el('strong', {}, fmtP(v)) : fmtP(v));
-    return el('tr', { class: p < 0.05 || s < 0.05 ? 'significant' : '' }, el('td', {}, c.against), el('td', {}, label(c.metric)),
-      el('td', { class: 'num' }, (c.mean_difference >= 0 ? '+' : '') + fmt(c.mean_difference, 3)),
-      el('td', { class: 'num' }, `${c.wins} / ${c.losses}`), cell(p), cell(s));
-  })));
-  box.replaceChildren(el('h3', {}, `${r.id}`), overall, paired);
-}
-
-function showReplay(r) {
-  const box = document.getElementById('replay-result');
-  if (r.state !== 'SUCCEEDED') { box.replaceChildren(el('p', { class: 'errors' }, `${r.id}: ${r.state} ${r.error || ''}`)); return; }
-  if (r.result.benchmark) { showBenchmark(box, r); return; }
-  const cols = ['coverage', 'occupied_precision', 'occupied_recall', 'connected_fraction', 'fitness'];
-  // (the beliefs' error, when the robots mapped from odometry)
-  if ((r.request?.localisation ?? 'ground_truth') !== 'ground_truth') cols.push('pose_error_mean_m');
-  const head = el('tr', {}, el('th', {}, 'arena'), el('th', { class: 'num' }, 'seeds'),
-    cols.map((c) => el('th', { class: 'num' }, c.replace('_', ' '))));
-  const matrix = el('table', { id: 'matrix' }, el('caption', { class: 'muted' },
-    'Generalisation matrix: means over the seeds'), el('thead', {}, head),
-  el('tbody', {}, r.result.matrix.map((m) => el('tr', {}, el('td', {}, m.arena),
-    el('td', { class: 'num' }, m.seeds), cols.map((c) => el('td', { class: 'num' }, fmt(m.mean[c], 3)))))));
-  const player = el('div', { id: 'player', class: 'player' });
-  const maps = el('div', { class: 'replay-maps' }, r.result.runs.map((run, k) => el('figure', {},
-    el('img', { src: authed(`/v1/replays/${r.id}/map.png?run=${k}&size=300`), alt: `map of ${run.arena} seed ${run.seed}`, loading: 'lazy' }),
-    el('figcaption', { class: 'muted' }, `${run.arena} · seed ${run.seed} · coverage ${fmt(run.coverage, 3)} `,
-      el('button', { type: 'button', class: 'play-run', 'aria-label': `play ${run.arena} seed ${run.seed}`,
-        onclick: () => openPlayer(player, r.id, k, `${run.arena} · seed ${run.seed}`).catch(showError) }, '▶ play')))));
-  box.replaceChildren(el('h3', {}, `${r.id}`), matrix, maps, player);
 }
 
 async function init() {

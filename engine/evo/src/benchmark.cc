@@ -114,11 +114,13 @@ BenchmarkResults run_benchmark(const Experiment& base, const BenchmarkSuite& sui
   out.seeds = suite.seeds;
   for (const Contender& c : contenders) out.contenders.push_back(c.name);
   out.runs.resize(contenders.size());
+  out.coverage_curves.resize(contenders.size());
   for (int a = 0; a < suite.arenas.size(); ++a) {
     const ArenaSpec arena = suite.arenas.at(a);
     out.arenas.push_back(arena.name);
     // one model per arena (its ground truth), shared by every contender and seed
     const ExperimentModel model(suite_experiment(base, suite, arena));
+    out.curve_interval_s = kCoverageCurveSteps * model.experiment().sim.physics.control_period_s;
     for (size_t c = 0; c < contenders.size(); ++c) {
       const ControllerFactory factory = contenders[c].controllers(model.experiment());
       for (uint64_t seed : suite.seeds) {
@@ -126,7 +128,10 @@ BenchmarkResults run_benchmark(const Experiment& base, const BenchmarkSuite& sui
         TrialOutputs outputs;
         outputs.map_metrics = true;
         outputs.physics = contenders[c].physics;
+        std::vector<float> curve;
+        outputs.coverage_curve = &curve;
         out.runs[c].push_back(run_trial(model, factory, seed, outputs));
+        out.coverage_curves[c].push_back(std::move(curve));
       }
     }
   }

@@ -203,6 +203,27 @@ bool reads_map(const Experiment& e) {
          e.network.map.sectors > 0;
 }
 
+namespace {
+// Samples the tracker's coverage at the end of each of its intervals (it is registered before
+// this one, so it has sampled this step).
+class CoverageCurve final : public StepObserver {
+ public:
+  CoverageCurve(const ExplorationTracker& tracker, std::vector<float>& out)
+      : tracker_(tracker), out_(out) {}
+  void on_step(const Simulation&) override {
+    if (++steps_ % kCoverageCurveSteps == 0)
+      out_.push_back(static_cast<float>(tracker_.last_coverage()));
+  }
+
+ private:
+  const ExplorationTracker& tracker_;
+  std::vector<float>& out_;
+  int steps_ = 0;
+};
+static_assert(kCoverageCurveSteps == ExplorationTracker::kDefaultIntervalSteps,
+              "the curve samples where the tracker does");
+}  // namespace
+
 TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
                       TrialOutputs outputs, int arena, int robots) {
   const Experiment& e = m.experiment();
@@ -226,7 +247,7 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
   std::unique_ptr<SharedMapper> mapper;
   ConnectivityTracker links;
   std::unique_ptr<ExplorationTracker> exploration;
-  if (reads_map(e) || outputs.grid || outputs.map_metrics) {
+  if (reads_map(e) || outputs.grid || outputs.map_metrics || outputs.coverage_curve) {
     mapper = std::make_unique<SharedMapper>(spec.arena, e.mapping, spec.epuck, spec.ir);
     mapper->mark_footprints(sim.poses());
     sim.add_observer(mapper.get());
@@ -243,6 +264,12 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
         exploration.get(), outputs.map_metrics || outputs.grid,
         ExplorationTracker::kDefaultIntervalSteps);
     sim.add_observer(field.get());
+  }
+  std::unique_ptr<CoverageCurve> curve;
+  if (outputs.coverage_curve && exploration) {
+    outputs.coverage_curve->clear();
+    curve = std::make_unique<CoverageCurve>(*exploration, *outputs.coverage_curve);
+    sim.add_observer(curve.get());
   }
   auto fitness = make_fitness(e.fitness, spec, {mapper.get(), &links, &truth, exploration.get()});
   sim.add_observer(fitness.get());

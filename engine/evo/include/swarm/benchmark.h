@@ -75,6 +75,10 @@ struct BenchmarkResults {
   std::vector<uint64_t> seeds;
   // runs[c][a * seeds.size() + s]
   std::vector<std::vector<TrialResult>> runs;
+  // coverage_curves[c][a * seeds.size() + s]: the run's coverage every curve_interval_s
+  // (TrialOutputs::coverage_curve), for coverage-over-time plots
+  std::vector<std::vector<std::vector<float>>> coverage_curves;
+  double curve_interval_s = 0.0;
 };
 
 // Runs every contender on every (arena, seed); `keep_going` (optional) is asked before each run

@@ -156,7 +156,11 @@ struct TrialOutputs {
   bool map_metrics = false;          // map and score it even if the fitness does not need it
   std::vector<Pose2>* initial_poses = nullptr;  // where the robots started
   PhysicsFactory physics;                       // empty: ours (Simulation::step())
+  // the explored share of the free floor every kCoverageCurveSteps steps (ExplorationTracker's
+  // C at each interval's end; turns mapping on): coverage over time, as exploration papers draw
+  std::vector<float>* coverage_curve = nullptr;
 };
+constexpr int kCoverageCurveSteps = 10;
 
 // Runs one trial of `controllers` (a fresh simulation: reset = rebuild) in the model's arena
 // `arena` with `robots` robots (0: sim.robots). The map is built, and TrialResult::map scored,
