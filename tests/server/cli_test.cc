@@ -547,7 +547,8 @@ TEST(Cli, BenchmarkPlotsAreWrittenAndItsRunsCarryCoverageCurves) {
     const auto& curve = run["coverage_curve"];
     ASSERT_EQ(curve.size(), 100u);  // 1000 steps of 0.1 s: a sample a second
     // (coverage may dip by a cell or two as evidence changes a cell back to unknown)
-    for (size_t k = 1; k < curve.size(); ++k) EXPECT_GE(curve[k], curve[k - 1] - 0.01);
+    for (size_t k = 1; k < curve.size(); ++k)
+      EXPECT_GE(curve[k].get<double>(), curve[k - 1].get<double>() - 0.01);
     EXPECT_NEAR(curve.back().get<double>(), run["coverage"].get<double>(), 0.02);
   }
   EXPECT_EQ(doc["localised"], false);
