@@ -224,7 +224,9 @@ void ApiServer::Impl::more_event_routes() {
                                  for (const auto& j : page.records)
                                    list.push_back(job_resource(j, false));
                                  json body = {{"jobs", list},
-                                              {"total_size", store.count_jobs(std::nullopt)}};
+                                              {"total_size", store.count_jobs(std::nullopt)},
+                                              {"running_jobs", jobs.running_jobs()},
+                                              {"max_running_jobs", jobs.max_running_jobs()}};
                                  if (!page.damaged.empty()) body["damaged_records"] = page.damaged;
                                  return out.send("event: jobs\ndata: " + body.dump() + "\n\n")
                                             ? Emitted::kMore

@@ -63,7 +63,10 @@ void ApiServer::Impl::jobs_routes() {
         const auto page = store.jobs(q.after, size, q.state, q.newest);
         json list = json::array();
         for (const store::JobRecord& j : page.records) list.push_back(job_resource(j, false));
-        json out = {{"jobs", list}, {"total_size", store.count_jobs(q.state)}};
+        json out = {{"jobs", list},
+                    {"total_size", store.count_jobs(q.state)},
+                    {"running_jobs", jobs.running_jobs()},
+                    {"max_running_jobs", jobs.max_running_jobs()}};
         add_paging(out, page, "jobs", q.context);
         send_json(res, 200, out);
       }));

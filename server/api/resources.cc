@@ -47,13 +47,45 @@ nlohmann::json generation_json(const store::GenerationRecord& g) {
           {"failed_genomes", g.failed_genomes}};
 }
 
+namespace {
+// What a replay ran, in a line for lists: the controller (a genome's job and generation, or a
+// baseline), then the suite or the arenas and seeds.
+std::string replay_summary(const nlohmann::json& q) {
+  if (!q.is_object()) return "";
+  std::string who = q.value("controller", "genome");
+  if (who == "genome" && q.contains("genome") && q["genome"].is_object()) {
+    const nlohmann::json& g = q["genome"];
+    who = "genome of " +
+          (g.contains("job") && g["job"].is_object() ? g["job"].value("name", "a job") : "a job");
+    if (g.contains("generation") && g["generation"].is_number_integer())
+      who += " (generation " + std::to_string(g["generation"].get<int64_t>()) + ")";
+  }
+  std::string where;
+  if (q.contains("suite")) {
+    const nlohmann::json& s = q["suite"];
+    where = "suite " + (s.is_string() ? s.get<std::string>()
+                                      : (s.is_object() ? s.value("name", "inline") : "inline"));
+  } else {
+    for (const nlohmann::json& a : q.value("arenas", nlohmann::json::array()))
+      where += (where.empty() ? "" : ", ") +
+               (a.is_string() ? a.get<std::string>()
+                              : (a.is_object() ? a.value("name", "an inline arena") : "?"));
+    const size_t seeds = q.value("seeds", nlohmann::json::array()).size();
+    where += " x " + std::to_string(seeds) + (seeds == 1 ? " seed" : " seeds");
+  }
+  return who + " on " + where;
+}
+}  // namespace
+
 nlohmann::json replay_json(const store::ReplayRecord& r, bool full) {
   nlohmann::json out = {{"id", r.id}, {"state", store::state_name(r.state)}};
+  const nlohmann::json request = nlohmann::json::parse(r.request_json, nullptr, false);
+  out["summary"] = replay_summary(request);
   put_time(out, "create_time", r.created_at);
   put_time(out, "start_time", r.started_at);
   put_time(out, "end_time", r.ended_at);
   if (r.state == store::JobState::kFailed) out["error"] = r.error;
-  if (full) out["request"] = nlohmann::json::parse(r.request_json);
+  if (full) out["request"] = request;
   // the summary: the runs' maps and trajectories are streamed by GET /v1/replays/{id}
   if (r.state == store::JobState::kSucceeded && !r.result_json.empty())
     out["result"] = nlohmann::json::parse(r.result_json);

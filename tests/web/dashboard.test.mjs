@@ -135,6 +135,15 @@ try {
   await page.$eval('#generation', (s) => { s.value = '2'; s.dispatchEvent(new Event('input')); });
   await page.waitForFunction(() => document.getElementById('map').src.includes('generation=2'));
   await page.screenshot({ path: join(shots, 'job.png'), fullPage: true });
+  // the fitness card spans the page, its chart filling it (it sat beside the tall map card, 60%
+  // empty)
+  const card = await page.$eval('#chart', (c) => {
+    const s = c.closest('section').getBoundingClientRect();
+    return { chart: c.getBoundingClientRect().height, card: s.height, width: s.width,
+      main: document.querySelector('main').clientWidth };
+  });
+  check(card.width > 0.9 * (card.main - 40) && card.chart > 0.6 * card.card,
+    `the fitness card spans the page and its chart fills it (${Math.round(card.chart)} of ${Math.round(card.card)} px)`);
 
   // the slider moved twice quickly: the metrics shown are the last one's (they raced before)
   await page.$eval('#generation', (s) => {
@@ -172,6 +181,14 @@ try {
   await page.waitForFunction(() => [...document.querySelectorAll('.replay-maps img')]
     .every((i) => i.complete && i.naturalWidth > 0), null, { timeout: 30000 });
   check((await page.$$('.replay-maps img')).length === 2, 'a replay map per seed');
+  // each asked for at the width it is shown (a 220 px thumbnail in a wide card, its scale bar
+  // unreadable, before)
+  const thumbs = await page.$$eval('.replay-maps img', (i) => i.map((x) => [x.naturalWidth, x.clientWidth]));
+  check(thumbs.every(([n, w]) => w >= 250 && n >= w * 0.9),
+    `replay maps fill their cells at their own resolution (${thumbs.map((t) => t.join('/')).join(', ')} px)`);
+  const firstReplay = await page.$eval('#replay-result h3', (h) => h.textContent);
+  check(await page.$eval('#replay-status a', (a) => a.getAttribute('href')) === `replay.html?id=${firstReplay}`,
+    'the finished replay links to its own page');
   // the player: a run's robots moving on its map, from the recorded poses
   await page.click('.play-run');
   await page.waitForSelector('#player-canvas');
@@ -195,16 +212,43 @@ try {
   const contenders = await page.$$eval('#benchmark tbody tr td:first-child', (t) => t.map((x) => x.textContent));
   check(JSON.stringify(contenders) === JSON.stringify(['genome', 'braitenberg', 'random', 'cohesive']),
     `the benchmark table lists the genome and the baselines (${contenders.join(', ')})`);
+  const bench = await page.$eval('#replay-result h3', (h) => h.textContent);
+  const stored = await page.evaluate(async (rid) => (await fetch(`/v1/replays/${rid}`)).json(), bench);
+  // on the true poses the two pose-error metrics are all 0: not shown (10 columns of 0.000 before)
+  const b = stored.result.benchmark;
+  const metricCount = b.localised ? 10 : 8;
+  check(b.localised === false, 'a ground-truth benchmark says so (localised: false)');
+  const heads = await page.$$eval('#benchmark thead th', (t) => t.map((x) => x.textContent));
+  check(!heads.some((h) => h.includes('pose')), `no pose-error columns on the true poses (${heads.length} headings)`);
+  const lcnTitle = await page.$eval('#benchmark thead th[title*="LCN"]', (t) => t.getAttribute('title'));
+  check(/largest connected group/.test(lcnTitle), 'the LCN heading explains LCN in its tooltip');
   const cells = await page.$$eval('#benchmark tbody td.num', (t) => t.map((x) => x.textContent));
-  check(cells.length === 40 && cells.every((c) => /^\d\.\d{3} ± \d\.\d{3}$/.test(c)),
-    `each of 10 metrics as mean ± std (${cells[0]})`);
+  check(cells.length === 4 * metricCount && cells.every((c) => /^\d\.\d{3} ± \d\.\d{3}$/.test(c)),
+    `each of ${metricCount} metrics as mean ± std (${cells[0]})`);
+  const wraps = await page.$$eval('#benchmark tbody td', (t) => t.filter((x) => x.getClientRects().length > 1
+    || x.scrollHeight > 1.8 * parseFloat(getComputedStyle(x).lineHeight || '18')).length);
+  check(wraps === 0, `no benchmark cell wraps onto more lines (${wraps})`);
   const times = await page.$$eval('#benchmark tbody td.time', (t) => t.map((x) => x.textContent));
   check(times.length === 8 && times.every((c) => /^\d+\/\d+( · \d+ s)?$/.test(c)),
     `T50 and T90 as runs reached and median (${times[0]}, ${times[1]})`);
   const pairs = await page.$$eval('#benchmark-paired tbody tr', (r) => r.length);
-  check(pairs === 30, `a paired test per baseline and metric (${pairs})`);
-  const bench = await page.$eval('#replay-result h3', (h) => h.textContent);
-  const stored = await page.evaluate(async (rid) => (await fetch(`/v1/replays/${rid}`)).json(), bench);
+  check(pairs === 3 * metricCount, `a paired test per baseline and metric (${pairs})`);
+  // a significant row is coloured by direction: green where the genome is better, red where worse
+  // (`report` losing every run to braitenberg was shaded green)
+  const lower = new Set(['overlap', 'pose error mean m', 'pose error final m']);
+  const coloured = await page.$$eval('#benchmark-paired tbody tr', (r) => r.map((x) => ({
+    cls: x.className, metric: x.children[1].textContent, diff: Number(x.children[2].textContent) })));
+  const wrong = coloured.filter((r) => (r.cls === 'better' || r.cls === 'worse')
+    && ((r.diff > 0) !== !lower.has(r.metric)) !== (r.cls === 'worse'));
+  check(coloured.some((r) => r.cls) && wrong.length === 0,
+    `significant rows coloured by direction (${coloured.filter((r) => r.cls === 'better').length} better, `
+    + `${coloured.filter((r) => r.cls === 'worse').length} worse, ${wrong.length} wrong)`);
+  // the two plots of the field: coverage over time and coverage against connected fraction
+  const lines = await page.$$eval('#coverage-over-time path.mean-line', (p) => p.length);
+  check(lines === 4, `coverage over time: a mean line per controller (${lines})`);
+  const dots = await page.$$eval('#coverage-vs-connected circle.run-dot', (c) => c.length);
+  const squares = await page.$$eval('#coverage-vs-connected rect.mean-marker', (c) => c.length);
+  check(dots === b.runs.length && squares === 4, `coverage against connected: ${dots} runs, ${squares} means`);
   const shownP = await page.$eval('#benchmark-paired tbody tr td:nth-child(5)', (t) => t.textContent);
   check(Number(shownP) === Number(stored.result.benchmark.comparisons[0].wilcoxon.p_two_sided.toPrecision(3)),
     `the table shows the recorded p-values (${shownP})`);
@@ -217,6 +261,25 @@ try {
   check(signMarked, 'a sign-test p < 0.05 is marked as the Wilcoxon one is');
   await page.screenshot({ path: join(shots, 'benchmark.png'), fullPage: true });
   await page.uncheck('#r-suite');
+
+  // --- the replays: listed on the jobs page, newest first, each with a page that survives reload ---
+  await page.goto(`${server.base}/index.html`);
+  await page.waitForSelector('#replays tbody tr');
+  const listedReplays = await page.$$eval('#replays tbody tr', (r) => r.map((x) => x.dataset.replay));
+  check(listedReplays[0] === bench && listedReplays.includes(firstReplay),
+    `the replays list, newest first (${listedReplays.join(', ')})`);
+  const summaries = await page.$$eval('#replays tbody tr td:nth-child(2)', (t) => t.map((x) => x.textContent));
+  check(/suite heldout/.test(summaries[0]) && /env_c_central x 2 seeds/.test(summaries[1]),
+    `each says what it ran (${summaries.join(' | ')})`);
+  await page.click(`#replays a[href="replay.html?id=${firstReplay}"]`);
+  await page.waitForSelector('#matrix tbody tr');
+  await page.reload();
+  await page.waitForSelector('#matrix tbody tr');
+  check((await page.$$('.replay-maps img')).length === 2, 'a replay\'s page shows its result again after a reload');
+  await page.screenshot({ path: join(shots, 'replay_page.png'), fullPage: true });
+  await page.goto(`${server.base}/replay.html?id=${bench}`);
+  await page.waitForSelector('#benchmark tbody tr');
+  check(true, 'a suite replay\'s page shows its benchmark');
 
   // --- an NSGA-II job: its page draws each generation's Pareto front ---
   const nsga = await page.evaluate(async () => (await fetch('/v1/jobs', { method: 'POST',

@@ -37,7 +37,7 @@ function renderJob(j) {
   if (j.best_fitness !== undefined) parts.push(`best so far ${fmt(j.best_fitness)}`);
   if (j.evaluations_per_second) parts.push(`${Math.round(j.evaluations_per_second)} trials/s`);
   if (j.eta_seconds !== undefined && j.state === 'RUNNING') parts.push(`ETA ${Math.round(j.eta_seconds)} s`);
-  if (j.queue_position) parts.push(`#${j.queue_position} in the queue`);
+  if (j.queue_position) parts.push(`#${j.queue_position} in the queue: ${j.queue_note || ''}`);
   if (j.error) parts.push(`error: ${j.error}`);
   document.getElementById('summary').textContent = parts.join(' · ');
   document.getElementById('actions').replaceChildren(actionButtons(j, async (a) => {

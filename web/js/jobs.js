@@ -12,7 +12,7 @@ function renderJobs(jobs) {
     el('td', {}, el('a', { href: `job.html?id=${encodeURIComponent(j.id)}` }, j.id)),
     el('td', {}, j.name),
     el('td', {}, stateBadge(j.state),
-      j.queue_position ? el('span', { class: 'muted' }, ` #${j.queue_position} in queue`) : null),
+      j.queue_position ? el('span', { class: 'muted', title: j.queue_note || '' }, ` #${j.queue_position} in queue`) : null),
     el('td', {}, el('progress', { max: j.generations, value: j.generation,
       'aria-label': `${j.generation} of ${j.generations} generations` }),
       ` ${j.generation} / ${j.generations}`),
@@ -29,6 +29,14 @@ const LIST = `page_size=${PAGE}&order_by=seq%20desc`;
 const pageTokens = [''];  // the token of each page shown so far ('' = the first)
 let page = 0;
 let total = 0;
+
+// (how many jobs run at once, said beside the submit button: a job waited 44 s in QUEUED with no
+// word of why)
+function noteQueue(body) {
+  const n = body.max_running_jobs;
+  if (!n) return;
+  document.getElementById('max-running').textContent = n === 1 ? 'one job' : `${n} jobs`;
+}
 
 function showPage(jobs, totalSize, nextToken) {
   total = totalSize;
@@ -54,6 +62,7 @@ async function loadPage(k) {
     }
     const r = await api('GET', `/v1/jobs?${LIST}${token ? `&page_token=${token}` : ''}`);
     if (page !== k) return;  // another page was asked for meanwhile
+    noteQueue(r);
     pageTokens[k] = token;
     showPage(r.jobs, r.total_size, r.next_page_token);
   } catch (e) { listError.textContent = e.message; }
@@ -70,6 +79,7 @@ function follow() {
     if (page !== 0) return;  // (an older page stays as it was read)
     pageTokens.length = 1;  // the first page moved: older pages start after its new last job
     const body = JSON.parse(ev.data);
+    noteQueue(body);
     showPage(body.jobs, body.total_size, null);
   });
   source.onerror = () => { live.textContent = '· reconnecting…'; };
@@ -183,9 +193,40 @@ document.getElementById('submit').addEventListener('submit', async (ev) => {
   }
 });
 
+// --- the replays: newest first, a page at a time, each linking to its own page ---
+const REPLAYS = 20;
+const replayTokens = [''];
+let replayPage = 0;
+async function loadReplays(k) {
+  replayPage = k;
+  const box = document.getElementById('replays-error');
+  try {
+    const token = replayTokens[k] || '';
+    const r = await api('GET', `/v1/replays?page_size=${REPLAYS}&order_by=seq%20desc${token ? `&page_token=${token}` : ''}`);
+    if (replayPage !== k) return;
+    box.textContent = '';
+    if (r.next_page_token) replayTokens[k + 1] = r.next_page_token;
+    document.getElementById('replays-empty').hidden = r.replays.length > 0;
+    document.querySelector('#replays tbody').replaceChildren(...r.replays.map((x) => el('tr', { 'data-replay': x.id },
+      el('td', {}, el('a', { href: `replay.html?id=${encodeURIComponent(x.id)}` }, x.id)),
+      el('td', {}, x.summary || ''),
+      el('td', {}, stateBadge(x.state)),
+      el('td', {}, x.create_time ? new Date(x.create_time).toLocaleString() : ''))));
+    const first = k * REPLAYS + 1;
+    document.getElementById('replays-info').textContent = r.replays.length
+      ? `replays ${first}–${first + r.replays.length - 1} of ${r.total_size}, newest first` : '';
+    document.getElementById('replays-newer').disabled = k === 0;
+    document.getElementById('replays-older').disabled = !r.next_page_token;
+  } catch (e) { box.textContent = e.message; }
+}
+document.getElementById('replays-older').addEventListener('click', () => loadReplays(replayPage + 1));
+document.getElementById('replays-newer').addEventListener('click', () => loadReplays(replayPage - 1));
+document.getElementById('replays-refresh').addEventListener('click', () => loadReplays(replayPage));
+
 async function init() {
   try { await ensureAccess(); } catch (e) { listError.textContent = e.message; return; }
   follow();  // the list does not wait for the form
+  loadReplays(0);
   api('GET', '/v1/schemas/job.json').then((s) => { jobSchema = s; showHints(); }).catch(() => {});
   try {
     presets = (await api('GET', '/v1/presets')).presets;

@@ -79,14 +79,25 @@ function showBenchmark(box, r) {
 }
 
 // A picture of a run's map, asked for at the width its place in the grid has (in device
-// pixels, in steps of 64), so that the scale bar stays readable.
+// pixels, in steps of 64), so that the scale bar stays readable. `size` is the picture's long
+// side: a tall arena's first picture is narrower than its cell, and is asked for once more at
+// the size that fits.
 function mapPicture(r, k, run) {
   const img = el('img', { alt: `map of ${run.arena} seed ${run.seed}`, loading: 'lazy' });
-  requestAnimationFrame(() => {
-    const px = (img.parentElement?.clientWidth || 300) * (window.devicePixelRatio || 1);
-    const size = Math.min(2048, Math.max(128, Math.ceil(px / 64) * 64));
-    img.src = authed(`/v1/replays/${r.id}/map.png?run=${k}&size=${size}`);
+  let longOverWidth = 1, asked = 0;
+  const needed = () => (img.parentElement?.clientWidth || 300) * (window.devicePixelRatio || 1);
+  const ask = () => {
+    asked = Math.min(2048, Math.max(128, Math.ceil((needed() * longOverWidth) / 64) * 64));
+    img.src = authed(`/v1/replays/${r.id}/map.png?run=${k}&size=${asked}`);
+  };
+  img.addEventListener('load', () => {
+    const ratio = Math.max(1, asked / img.naturalWidth);
+    if (img.naturalWidth < 0.98 * needed() && asked < 2048 && ratio > longOverWidth * 1.01) {
+      longOverWidth = ratio;
+      ask();
+    }
   });
+  requestAnimationFrame(ask);
   return img;
 }
 
@@ -115,16 +126,4 @@ export function showReplay(box, r) {
           player.replaceChildren(el('p', { class: 'errors' }, e.message || String(e)));
         }) }, '▶ play')))));
   box.replaceChildren(el('h3', {}, `${r.id}`), el('div', { class: 'table-scroll' }, matrix), maps, player);
-}
-
-// What a replay ran, in a line: the controller (a genome's job and generation, or a baseline),
-// then the suite or the arenas and seeds.
-export function replaySubject(r) {
-  const q = r.request || {};
-  const who = q.controller && q.controller !== 'genome' ? q.controller
-    : q.genome ? `genome of ${q.genome.job?.name ?? 'a job'}${q.genome.generation !== undefined ? ` (generation ${q.genome.generation})` : ''}`
-      : 'genome';
-  const where = q.suite ? `suite ${typeof q.suite === 'string' ? q.suite : q.suite.name}`
-    : `${(q.arenas || []).map((a) => (typeof a === 'string' ? a : a.name || 'inline arena')).join(', ')} × ${(q.seeds || []).length} seeds`;
-  return `${who} on ${where}`;
 }
