@@ -6,15 +6,7 @@
 namespace swarm::render {
 
 std::array<uint8_t, 3> contender_colour(size_t c) {
-  static constexpr std::array<std::array<uint8_t, 3>, 8> kPalette = {{{31, 119, 180},
-                                                                      {255, 127, 14},
-                                                                      {44, 160, 44},
-                                                                      {214, 39, 40},
-                                                                      {148, 103, 189},
-                                                                      {140, 86, 75},
-                                                                      {227, 119, 194},
-                                                                      {23, 190, 207}}};
-  return kPalette[c % kPalette.size()];
+  return robot_colour(static_cast<int>(c));  // (the same ten: the dashboard's too)
 }
 
 Chart coverage_over_time_chart(const BenchmarkResults& r) {

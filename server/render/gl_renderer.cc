@@ -567,21 +567,21 @@ Image GlRenderer::chart(const Chart& c, const PlotOptions& o) {
           colour(s.colour, 0.7);
           disc(p, r, 12);
         } else {
-          colour(s.colour);
-          glBegin(GL_QUADS);
-          glVertex2d(p.x - r, p.y - r);
-          glVertex2d(p.x + r, p.y - r);
-          glVertex2d(p.x + r, p.y + r);
-          glVertex2d(p.x - r, p.y + r);
-          glEnd();
-          smooth_lines(std::max(1.0, cap / 7));
-          glColor3d(0.1, 0.1, 0.1);
-          glBegin(GL_LINE_LOOP);
-          glVertex2d(p.x - r, p.y - r);
-          glVertex2d(p.x + r, p.y - r);
-          glVertex2d(p.x + r, p.y + r);
-          glVertex2d(p.x - r, p.y + r);
-          glEnd();
+          // a filled square, outlined
+          for (const GLenum mode : {GL_QUADS, GL_LINE_LOOP}) {
+            if (mode == GL_QUADS) {
+              colour(s.colour);
+            } else {
+              smooth_lines(std::max(1.0, cap / 7));
+              glColor3d(0.1, 0.1, 0.1);
+            }
+            glBegin(mode);
+            glVertex2d(p.x - r, p.y - r);
+            glVertex2d(p.x + r, p.y - r);
+            glVertex2d(p.x + r, p.y + r);
+            glVertex2d(p.x - r, p.y + r);
+            glEnd();
+          }
         }
       }
     }

@@ -178,7 +178,8 @@ TEST(RobotModel, CalibrateWritesShortNumbers) {
       std::snprintf(buf, sizeof buf, "%.10g", v.get<double>());
       EXPECT_EQ(std::strtod(buf, nullptr), v.get<double>()) << v.dump();
     }
-    for (const json& c : v) walk(c);
+    if (v.is_structured())
+      for (const json& c : v) walk(c);
   };
   for (const json& c : doc) walk(c);
   EXPECT_GT(numbers, 20);

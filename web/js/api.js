@@ -108,6 +108,14 @@ export function el(tag, attrs = {}, ...children) {
   return e;
 }
 
+// An SVG element (plots): attributes as given, text inside.
+export function svg(tag, attrs = {}, text = '') {
+  const e = document.createElementNS('http://www.w3.org/2000/svg', tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text) e.textContent = text;
+  return e;
+}
+
 export function stateBadge(state) { return el('span', { class: `state ${state}` }, state); }
 
 // The actions a job's state allows (the server enforces the same transitions).

@@ -1,17 +1,10 @@
 // A benchmark's two plots as SVG, as swarmmap benchmark --plots draws them: coverage over time
 // per contender (the mean over its runs, a band of one standard deviation), and coverage against
 // connected fraction (a dot per run, a square per contender's mean).
-import { el, fmt } from './api.js';
+import { el, fmt, svg } from './api.js';
 
 // The CLI's palette (render/benchmark_charts.cc), contender by contender.
 const PALETTE = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#17becf'];
-const SVG = 'http://www.w3.org/2000/svg';
-function svg(tag, attrs = {}, text = '') {
-  const e = document.createElementNS(SVG, tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text) e.textContent = text;
-  return e;
-}
 
 // A frame with axes from 0 to xMax and 0 to 1, ticks and labels; returns the plot and the
 // value-to-pixel maps.

@@ -1,6 +1,6 @@
 // The job page: live chart from the job's event stream, the map per generation, metrics,
 // actions, the spec, genome download and replays (whose results also arrive as events).
-import { api, authed, el, ensureAccess, fmt, fmtP, stateBadge, actionButtons, staticMode } from './api.js';
+import { api, authed, el, ensureAccess, fmt, stateBadge, svg, actionButtons, staticMode } from './api.js';
 import { showReplay } from './replay_view.js';
 
 const id = new URLSearchParams(location.search).get('id');
@@ -110,13 +110,6 @@ async function showGeneration(g) {
 }
 
 // --- NSGA-II: the generation's Pareto front, coverage against connected fraction ---
-const SVG = 'http://www.w3.org/2000/svg';
-function svg(tag, attrs = {}, text = '') {
-  const e = document.createElementNS(SVG, tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text) e.textContent = text;
-  return e;
-}
 
 function showFront(generation, front) {
   document.getElementById('pareto-card').hidden = false;
