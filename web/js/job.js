@@ -209,6 +209,9 @@ function followEvents() {
     if (g.generation >= done) onGeneration(g);  // a reconnect replays nothing twice
   });
   source.addEventListener('state', (ev) => renderJob(JSON.parse(ev.data)));
+  // a record the server cannot read (DATA_LOSS, naming it): said, and the stream goes on
+  // (a connection's own errors come without data: EventSource reconnects by itself)
+  source.addEventListener('error', (ev) => { if (ev.data) showError(JSON.parse(ev.data).error.message); });
   source.addEventListener('end', () => source.close());
   source.addEventListener('deleted', () => {
     source.close();
