@@ -39,21 +39,30 @@ void DdsBridge::republish(int max_jobs) {
     const store::JobRecord& j = jobs[k];
     on_job_state(j);
     const int g = j.generations_done - 1;
-    auto bytes = store_.trial_record(j.id, g);
-    if (!bytes) continue;  // a generation recorded before schema 2
-    if (auto t = store::decode_trial_record(*bytes))
-      dds::publish_recorded_map(publisher_, j.id, *t, 0);
+    try {
+      auto bytes = store_.trial_record(j.id, g);
+      if (!bytes) continue;  // a generation recorded before schema 2
+      if (auto t = store::decode_trial_record(*bytes))
+        dds::publish_recorded_map(publisher_, j.id, *t, 0);
+    } catch (const store::DataLoss&) {
+      // (a damaged record is not served, here either: the start-up scan has named it; it
+      // ended swarmmapd at every start with DDS on)
+    }
   }
 }
 
 void DdsBridge::on_job_state(const store::JobRecord& job) {
   dds::ProgressSample p = progress_of(job);
-  if (job.generations_done > 0)
-    if (auto g = store_.generation(job.id, job.generations_done - 1)) {
-      p.best = g->best;
-      p.mean = g->mean;
-      p.worst = g->worst;
-    }
+  try {
+    if (job.generations_done > 0)
+      if (auto g = store_.generation(job.id, job.generations_done - 1)) {
+        p.best = g->best;
+        p.mean = g->mean;
+        p.worst = g->worst;
+      }
+  } catch (const store::DataLoss&) {
+    // (the latest generation is damaged: the progress goes out with the job's own figures)
+  }
   publisher_.publish(p);
 }
 

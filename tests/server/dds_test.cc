@@ -4,6 +4,7 @@
 // cell, the ROS 2 topics carry the ROS type names, replays stream poses.
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <sqlite3.h>
 
 #include <array>
 #include <chrono>
@@ -156,6 +157,41 @@ TEST(Dds, AfterARestartALateSubscriberGetsTheStoredMap) {
       run(sub(kDomain, "--topic progress --job " + id + " --until-done --timeout 20"));
   EXPECT_NE(p.output.find("progress " + id + " SUCCEEDED generation 8/8"), std::string::npos)
       << p.output;
+}
+
+// A job whose latest generation and its recorded trial are damaged: swarmmapd with DDS on still
+// starts (republishing the stored maps read them and the DataLoss ended it at every start), the
+// job's progress still goes out, and the damage answers DATA_LOSS over REST.
+TEST(Dds, ADamagedRecordDoesNotStopTheStartWithDdsOn) {
+  constexpr int kDomain = 157;
+  const fs::path data = temp_path("damaged_dds_data");
+  std::string id;
+  {
+    Server s("damaged_dds1", kDomain, data);
+    ASSERT_GT(s.port(), 0) << s.log();
+    id = s.post("/v1/jobs",
+                read_file(std::string(SWARM_SOURCE_DIR) + "/configs/jobs/quick.json"))["id"];
+    s.wait_state("/v1/jobs/" + id, "SUCCEEDED");
+    ASSERT_EQ(s.stop(), 0) << s.log();
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((data / "swarmmap.db").c_str(), &db), SQLITE_OK);
+    for (const char* table : {"generations", "generation_results"}) {
+      const std::string sql = std::string("UPDATE ") + table +
+                              " SET crc = crc + 1 WHERE job_id = '" + id + "' AND generation = 7";
+      ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    }
+    sqlite3_close(db);
+  }
+  Server s("damaged_dds2", kDomain, data);
+  ASSERT_GT(s.port(), 0) << s.log();
+  EXPECT_EQ(s.get("/healthz")["status"], "ok") << s.log();
+  EXPECT_EQ(s.get("/v1/jobs/" + id + "/map")["error"]["status"], "DATA_LOSS");
+  const CommandRun p =
+      run(sub(kDomain, "--topic progress --job " + id + " --until-done --timeout 20"));
+  EXPECT_NE(p.output.find("progress " + id + " SUCCEEDED generation 8/8"), std::string::npos)
+      << p.output << s.log();
 }
 
 TEST(Dds, Ros2TopicsCarryRosTypesAndAValidGrid) {
