@@ -2,6 +2,7 @@
 
 #include "jobs/results.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -45,6 +46,17 @@ bool localised(const BenchmarkResults& r) {
   return false;
 }
 
+// Every how many samples a run's coverage curve is written: at most kCurvePoints a run (a suite
+// of 1,000-step runs keeps all its 100; one of 100,000-step runs would have stored 10,000 a run,
+// megabytes in a replay's result).
+constexpr size_t kCurvePoints = 200;
+size_t curve_stride(const BenchmarkResults& r) {
+  size_t n = 0;
+  for (const auto& runs : r.coverage_curves)
+    for (const auto& curve : runs) n = std::max(n, curve.size());
+  return std::max<size_t>(1, (n + kCurvePoints - 1) / kCurvePoints);
+}
+
 bool shown(BenchMetric m, bool with_pose_error) {
   return with_pose_error || (m != BenchMetric::kPoseErrorMean && m != BenchMetric::kPoseErrorFinal);
 }
@@ -79,6 +91,7 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
                            {"sign_test_p", p.sign_p}});
   nlohmann::json runs = nlohmann::json::array();
   const size_t seeds = r.seeds.size();
+  const size_t stride = curve_stride(r);
   for (size_t c = 0; c < r.contenders.size(); ++c)
     for (size_t k = 0; k < r.runs[c].size(); ++k) {
       const TrialResult& t = r.runs[c][k];
@@ -90,9 +103,12 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
       run["t50_s"] = time_or_null(t.field.t50_s);
       run["t90_s"] = time_or_null(t.field.t90_s);
       if (c < r.coverage_curves.size() && k < r.coverage_curves[c].size()) {
-        // (4 decimals: the plot's resolution, and a suite's 350 runs stay a few hundred KB)
+        // (4 decimals: the plot's resolution, and a suite's 350 runs stay a few hundred KB; the
+        // sample at the end of each stride)
+        const std::vector<float>& v = r.coverage_curves[c][k];
         nlohmann::json curve = nlohmann::json::array();
-        for (float v : r.coverage_curves[c][k]) curve.push_back(std::round(v * 1e4) / 1e4);
+        for (size_t i = stride - 1; i < v.size(); i += stride)
+          curve.push_back(std::round(v[i] * 1e4) / 1e4);
         run["coverage_curve"] = std::move(curve);
       }
       runs.push_back(run);
@@ -108,7 +124,7 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
     }
   return {{"contenders", r.contenders},
           {"localised", localised(r)},
-          {"curve_interval_s", r.curve_interval_s},
+          {"curve_interval_s", r.curve_interval_s * static_cast<double>(curve_stride(r))},
           {"failed_runs", failed},
           {"arenas", r.arenas},
           {"seeds", r.seeds},

@@ -43,5 +43,28 @@ TEST(BenchmarkReport, PoseErrorIsShownOnlyWhenARunMappedFromBeliefs) {
   EXPECT_EQ(benchmark_json(beliefs, summarize(beliefs))["localised"], true);
 }
 
+// A run's coverage curve is written with at most 200 points (long runs' curves are thinned to
+// the sample at the end of each stride, and the interval says so): a replay's result stays small.
+TEST(BenchmarkReport, CoverageCurvesAreThinnedToTwoHundredPoints) {
+  BenchmarkResults r = results(false);
+  r.curve_interval_s = 1.0;
+  r.coverage_curves.assign(2, std::vector<std::vector<float>>(6));
+  for (auto& runs : r.coverage_curves)
+    for (auto& curve : runs)
+      for (int k = 0; k < 1000; ++k) curve.push_back(static_cast<float>(k) / 1000.0f);
+  const nlohmann::json doc = benchmark_json(r, summarize(r));
+  EXPECT_EQ(doc["curve_interval_s"], 5.0);
+  const auto& curve = doc["runs"][0]["coverage_curve"];
+  ASSERT_EQ(curve.size(), 200u);
+  EXPECT_NEAR(curve[0].get<double>(), 0.004, 1e-9);  // the 5th sample (t = 5 s)
+  EXPECT_NEAR(curve[199].get<double>(), 0.999, 1e-9);
+  // short curves are kept whole
+  for (auto& runs : r.coverage_curves)
+    for (auto& c : runs) c.resize(100);
+  const nlohmann::json short_doc = benchmark_json(r, summarize(r));
+  EXPECT_EQ(short_doc["curve_interval_s"], 1.0);
+  EXPECT_EQ(short_doc["runs"][0]["coverage_curve"].size(), 100u);
+}
+
 }  // namespace
 }  // namespace swarm::jobs
