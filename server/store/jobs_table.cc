@@ -4,6 +4,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -107,16 +108,30 @@ GenerationRecord read_generation(const Stmt& s) {
 }
 
 // The checkpoint: genome count and length (uint32 each, little-endian), then each genome's genes.
-std::string encode_population(const std::vector<Genome>& pop) {
-  const uint32_t n = static_cast<uint32_t>(pop.size());
-  const uint32_t len = n ? static_cast<uint32_t>(pop[0].size()) : 0;
+// Up to kCheckpointChunkBytes of genes it is one value in jobs.population; a larger one keeps
+// only the 8-byte header there and its genes in checkpoint_chunks, about that many bytes a row,
+// so that a commit builds one chunk at a time, never the whole population (schema 8).
+constexpr size_t kCheckpointChunkBytes = 1 << 20;
+
+std::string population_header(uint32_t n, uint32_t len) {
   std::string out(8, '\0');
-  out.reserve(8 + static_cast<size_t>(n) * len * 8);
   std::memcpy(&out[0], &n, 4);
   std::memcpy(&out[4], &len, 4);
-  for (const Genome& g : pop) {
-    if (g.size() != len) throw StoreError("checkpoint: genomes of different lengths");
-    append_genes(out, g);
+  return out;
+}
+
+// Genomes per chunk row for genomes of `len` genes (one at least).
+size_t genomes_per_chunk(uint32_t len) {
+  return std::max<size_t>(1, kCheckpointChunkBytes / (std::max<uint32_t>(len, 1) * 8));
+}
+
+// The genes of genomes [from, to) of `pop`, as stored.
+std::string encode_genomes(const std::vector<Genome>& pop, size_t from, size_t to, uint32_t len) {
+  std::string out;
+  out.reserve((to - from) * len * 8);
+  for (size_t i = from; i < to; ++i) {
+    if (pop[i].size() != len) throw StoreError("checkpoint: genomes of different lengths");
+    append_genes(out, pop[i]);
   }
   return out;
 }
@@ -237,7 +252,10 @@ void Store::set_job_state(const std::string& id, JobState state, const std::stri
         .bind(4, error)
         .bind(5, id)
         .run();
-    if (is_terminal(state)) vacuum_after_ = true;
+    if (is_terminal(state)) {
+      Stmt(db_, "DELETE FROM checkpoint_chunks WHERE job_id = ?").bind(1, id).run();
+      vacuum_after_ = true;
+    }
   });
 }
 
@@ -245,6 +263,7 @@ bool Store::delete_job(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
     Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
+    Stmt(db_, "DELETE FROM checkpoint_chunks WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
     const bool deleted = sqlite3_changes(db_) > 0;
@@ -258,7 +277,12 @@ bool Store::delete_job(const std::string& id) {
 void Store::commit_generation(const std::string& job_id, const GenerationRecord& g,
                               const std::vector<Genome>& next_population,
                               const std::string& trial_record, const std::string& optimizer_state) {
-  const std::string blob = encode_population(next_population);
+  const uint32_t n = static_cast<uint32_t>(next_population.size());
+  const uint32_t len = n ? static_cast<uint32_t>(next_population[0].size()) : 0;
+  const bool chunked = static_cast<size_t>(n) * len * 8 > kCheckpointChunkBytes;
+  // whole: header and genes; chunked: the header alone (the chunks are written below)
+  const std::string blob = population_header(n, len) +
+                           (chunked ? std::string() : encode_genomes(next_population, 0, n, len));
   std::lock_guard<std::mutex> lock(mu_);
   return tracked_write([&] {
     Stmt(db_,
@@ -299,6 +323,21 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
         .bind(9, job_id);
     up.run();
     if (sqlite3_changes(db_) != 1) throw StoreError("commit_generation: no job " + job_id);
+    Stmt(db_, "DELETE FROM checkpoint_chunks WHERE job_id = ?").bind(1, job_id).run();
+    if (chunked) {
+      const size_t per = genomes_per_chunk(len);
+      for (size_t from = 0, k = 0; from < n; from += per, ++k) {
+        const std::string genes =
+            encode_genomes(next_population, from, std::min<size_t>(n, from + per), len);
+        Stmt(db_,
+             "INSERT INTO checkpoint_chunks(job_id, chunk, genes, crc) "
+             "VALUES (?1, ?2, ?3, swarm_crc(?1, ?2, ?3))")
+            .bind(1, job_id)
+            .bind(2, static_cast<int64_t>(k))
+            .bind_blob_unowned(3, genes.data(), genes.size())
+            .run();
+      }
+    }
     if (!trial_record.empty())
       Stmt(db_,
            "INSERT INTO generation_results(job_id, generation, trial_record, crc) "
@@ -338,12 +377,33 @@ std::optional<std::vector<Genome>> Store::checkpoint(const std::string& job_id, 
   if (n < 8) throw StoreError("checkpoint of " + job_id + " is truncated");
   std::memcpy(&count, p, 4);
   std::memcpy(&len, p + 4, 4);
-  if (static_cast<int>(len) != genome_length || n != 8 + static_cast<size_t>(count) * len * 8)
+  if (static_cast<int>(len) != genome_length)
     throw StoreError("checkpoint of " + job_id + " does not match its spec");
   std::vector<Genome> pop;
   pop.reserve(count);
-  for (uint32_t i = 0; i < count; ++i)
-    pop.push_back(genes_at(p + 8 + static_cast<size_t>(i) * len * 8, len));
+  if (n == 8 + static_cast<size_t>(count) * len * 8) {
+    for (uint32_t i = 0; i < count; ++i)
+      pop.push_back(genes_at(p + 8 + static_cast<size_t>(i) * len * 8, len));
+    return pop;
+  }
+  if (n != 8) throw StoreError("checkpoint of " + job_id + " does not match its spec");
+  // in chunks (schema 8): each row sealed on its own, the rows in order, every genome there
+  Stmt c(db_, ("SELECT chunk, genes, " + intact(seal("checkpoint_chunks")) +
+               " FROM checkpoint_chunks WHERE job_id = ? ORDER BY chunk")
+                  .c_str());
+  c.bind(1, job_id);
+  for (int64_t k = 0; c.step(); ++k) {
+    if (!c.i64(2)) damaged(job_id + " checkpoint");
+    size_t bytes = 0;
+    const auto* g = static_cast<const unsigned char*>(c.blob(1, bytes));
+    if (c.i64(0) != k || len == 0 || bytes % (static_cast<size_t>(len) * 8) != 0)
+      throw StoreError("checkpoint of " + job_id + " has a chunk missing or cut");
+    for (size_t at = 0; at < bytes; at += static_cast<size_t>(len) * 8)
+      pop.push_back(genes_at(g + at, len));
+  }
+  if (pop.size() != count)
+    throw StoreError("checkpoint of " + job_id + " holds " + std::to_string(pop.size()) +
+                     " genomes of " + std::to_string(count));
   return pop;
 }
 

@@ -25,7 +25,7 @@ constexpr int kApplicationId = 0x53574d50;  // "SWMP"
 // 6: generations.best_genome holds the genes (a BLOB) instead of the genome file; rows of
 // version 5 keep their text, which reads as before (jobs_table.cc)
 // 7: jobs.spec_hash and jobs.spec_version, the spec's identity, filled in for older rows
-constexpr int kSchemaVersion = 7;
+constexpr int kSchemaVersion = 8;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -120,6 +120,8 @@ constexpr Seal kSeals[] = {
      "rowid = NEW.rowid", "id"},
     {"replay_runs", "crc", "replay_id, run, map, trajectory", "rowid = NEW.rowid",
      "replay_id || ' run ' || run"},
+    {"checkpoint_chunks", "crc", "job_id, chunk, genes",
+     "job_id = NEW.job_id AND chunk = NEW.chunk", "job_id || ' checkpoint chunk ' || chunk", 8},
 };
 
 }  // namespace
@@ -141,9 +143,10 @@ namespace {
 // statement may compute the checksum itself (the large rows of commit_generation and
 // finish_replay: a trigger's second UPDATE writes the whole row again, a checkpoint of 1000
 // genomes made a commit 10x slower); the triggers seal only rows whose statement did not.
-std::string sealing_sql() {
+std::string sealing_sql(int from_version, int to_version) {
   std::string sql;
   for (const Seal& s : kSeals) {
+    if (s.version <= from_version || s.version > to_version) continue;
     const std::string set = std::string("UPDATE ") + s.table + " SET " + s.crc + " = swarm_crc(" +
                             s.columns + ") WHERE " + s.row + "; END;\n";
     const std::string trigger = std::string("CREATE TRIGGER seal_") + s.table + "_" + s.crc;
@@ -203,6 +206,17 @@ std::string restore_hint(const std::filesystem::path& dir) {
   return ". Stop the server and copy a backup (made by swarmmapd --backup FILE) to " +
          (dir / kDatabaseFile).string() + ", removing its -wal and -shm files";
 }
+
+// Added in version 8: a checkpoint's genomes in chunks of about 1 MiB (jobs.population then
+// holds its 8-byte header), so that a commit never builds the whole population as one value.
+constexpr const char* kCheckpointChunks = R"sql(
+CREATE TABLE checkpoint_chunks (
+  job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  chunk INTEGER NOT NULL,
+  genes BLOB NOT NULL,
+  PRIMARY KEY (job_id, chunk)
+) WITHOUT ROWID;
+)sql";
 
 // A SQLite file whose header carries our application id (big-endian at offset 68).
 bool looks_like_ours(const std::filesystem::path& path) {
@@ -308,7 +322,8 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     exec(s->db_, kSchema);
     exec(s->db_, kGenerationResults);
     exec(s->db_, kReplayRuns);
-    exec(s->db_, sealing_sql().c_str());
+    exec(s->db_, kCheckpointChunks);
+    exec(s->db_, sealing_sql(0, kSchemaVersion).c_str());
     exec(s->db_, ("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
     exec(s->db_, ("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
     t.commit();
@@ -348,7 +363,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     if (version == 4) {
       // 5: a checksum of every record (what is there now is taken as it is)
       Transaction t(s->db_);
-      exec(s->db_, sealing_sql().c_str());
+      exec(s->db_, sealing_sql(4, 5).c_str());
       exec(s->db_, "PRAGMA user_version=5");
       t.commit();
       version = 5;
@@ -369,6 +384,15 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       exec(s->db_, "PRAGMA user_version=7");
       t.commit();
       version = 7;
+    }
+    if (version == 7) {
+      // 8: new checkpoints in chunks (a checkpoint stored whole stays as it is until the next)
+      Transaction t(s->db_);
+      exec(s->db_, kCheckpointChunks);
+      exec(s->db_, sealing_sql(7, 8).c_str());
+      exec(s->db_, "PRAGMA user_version=8");
+      t.commit();
+      version = 8;
     }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +
@@ -484,6 +508,12 @@ std::vector<std::string> Store::damaged_records() {
 std::vector<std::string> damaged_records_in(sqlite3* db) {
   std::vector<std::string> out;
   for (const Seal& seal : kSeals) {
+    {
+      // (a --backup copy of an older schema has no tables of later ones)
+      Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?");
+      t.bind(1, std::string(seal.table));
+      if (!t.step() || t.i64(0) == 0) continue;
+    }
     Stmt q(db, (std::string("SELECT ") + seal.name + " FROM " + seal.table + " WHERE NOT " +
                 intact(seal))
                    .c_str());

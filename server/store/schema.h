@@ -16,6 +16,7 @@ struct Seal {
   const char* columns;  // the columns it covers
   const char* row;      // the row a trigger reseals
   const char* name;     // the record's name in messages
+  int version = 5;      // the schema version that added the table's seal
 };
 
 // The seal of a table's checksum column.

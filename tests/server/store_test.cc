@@ -43,6 +43,7 @@ void as_version_4_then(const std::filesystem::path& dir, const std::string& sql)
        {"counters", "jobs", "generations", "generation_results", "replays", "replay_runs"})
     unseal += std::string("ALTER TABLE ") + t + " DROP COLUMN crc;";
   unseal +=
+      "DROP TABLE checkpoint_chunks;"
       "ALTER TABLE jobs DROP COLUMN checkpoint_crc; DROP INDEX jobs_by_spec_hash;"
       "ALTER TABLE jobs DROP COLUMN spec_hash; ALTER TABLE jobs DROP COLUMN spec_version;"
       "PRAGMA user_version=4;";
@@ -127,6 +128,68 @@ TEST(Store, JobsPersistAcrossReopenWithBitExactCheckpoint) {
   EXPECT_THROW(s->commit_generation(a->id, generation(1, 0.9), pop), StoreError);
   EXPECT_EQ(s->job(a->id)->generations_done, 2);
   EXPECT_EQ(s->generation(a->id, 1)->best, 0.125);
+}
+
+// A checkpoint over 1 MiB is written a chunk of genomes at a time (checkpoint_chunks, schema 8)
+// and reads back bit for bit; each chunk is sealed (a damaged one is DATA_LOSS, named by the
+// scan), a smaller checkpoint goes back to one value, and an ended job drops its chunks.
+TEST(Store, ALargeCheckpointIsWrittenInChunksAndReadBackExactly) {
+  const auto dir = fresh_dir("chunked_checkpoint");
+  std::vector<Genome> pop(300, Genome(500));
+  for (size_t i = 0; i < pop.size(); ++i)
+    for (size_t k = 0; k < pop[i].size(); ++k) pop[i][k] = std::sin(1.0 + i * 500.0 + k) / 3.0;
+  auto chunks = [&](const std::string& id) {  // (read as another process would)
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* q = nullptr;
+    sqlite3_prepare_v2(
+        db, ("SELECT count(*) FROM checkpoint_chunks WHERE job_id = '" + id + "'").c_str(), -1, &q,
+        nullptr);
+    sqlite3_step(q);
+    const int n = sqlite3_column_int(q, 0);
+    sqlite3_finalize(q);
+    sqlite3_close(db);
+    return n;
+  };
+  std::string id;
+  {
+    auto s = Store::open(dir);
+    id = s->create_job("big", "{}", "", 9, "t0").id;
+    s->commit_generation(id, generation(0, 1.0), pop);  // 300 x 500 x 8 = 1.2 MB
+    EXPECT_EQ(chunks(id), 2);                           // 262 genomes a chunk
+    EXPECT_TRUE(s->check().empty());
+  }
+  auto s = Store::open(dir);
+  const auto back = s->checkpoint(id, 500);
+  ASSERT_TRUE(back);
+  ASSERT_EQ(back->size(), pop.size());
+  for (size_t i = 0; i < pop.size(); ++i)
+    ASSERT_EQ(std::memcmp((*back)[i].data(), pop[i].data(), 500 * sizeof(double)), 0) << i;
+  EXPECT_THROW(s->checkpoint(id, 499), StoreError);
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+    sqlite3_busy_timeout(db, 5000);
+    const std::string sql =
+        "UPDATE checkpoint_chunks SET crc = crc + 1 WHERE job_id = '" + id + "' AND chunk = 1";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  EXPECT_EQ(s->check(), (std::vector<std::string>{id + " checkpoint chunk 1"}));
+  try {
+    s->checkpoint(id, 500);
+    ADD_FAILURE() << "a damaged chunk was read as data";
+  } catch (const DataLoss& e) {
+    EXPECT_EQ(e.record, id + " checkpoint");
+  }
+  // a small checkpoint is one value again; the chunks are gone
+  s->commit_generation(id, generation(1, 1.0), {{0.25, 0.5}});
+  EXPECT_EQ(chunks(id), 0);
+  EXPECT_EQ(s->checkpoint(id, 2), (std::vector<Genome>{{0.25, 0.5}}));
+  s->commit_generation(id, generation(2, 1.0), pop);
+  EXPECT_EQ(chunks(id), 2);
+  s->set_job_state(id, JobState::kSucceeded, "t0", "t1", "");
+  EXPECT_EQ(chunks(id), 0);
 }
 
 TEST(Store, FinishedJobsDropTheirCheckpointAndDeletesShrinkTheFile) {
