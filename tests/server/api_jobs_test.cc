@@ -181,6 +181,25 @@ TEST_F(ApiTest, AJobMayBeAPresetWithOverrides) {
   EXPECT_EQ(v.body["spec"]["from_preset"], "report");
 }
 
+// A job that waits says why: how many jobs run at a time here, how many run, how many are ahead
+// (a submitted job sat 44 s in QUEUED with no word); the list says the server's limit.
+TEST_F(ApiTest, AQueuedJobSaysWhyItWaits) {
+  start(false);  // (the runner is not started: every job stays queued)
+  const Reply a = call("POST", "/v1/jobs", quick_spec(1));
+  const Reply b = call("POST", "/v1/jobs", quick_spec(1));
+  ASSERT_EQ(b.status, 201) << b.text;
+  EXPECT_EQ(b.body["queue_position"], 2);
+  const std::string note = b.body.value("queue_note", "");
+  EXPECT_NE(note.find("runs 1 job at a time (max_running_jobs)"), std::string::npos) << note;
+  EXPECT_NE(note.find("1 queued ahead of this one"), std::string::npos) << note;
+  EXPECT_EQ(a.body.value("queue_note", "").find("ahead"), std::string::npos);
+  const Reply list = call("GET", "/v1/jobs");
+  EXPECT_EQ(list.body["max_running_jobs"], 1);
+  EXPECT_EQ(list.body["running_jobs"], 0);
+  const Reply cancelled = call("POST", "/v1/jobs/" + a.body["id"].get<std::string>() + ":cancel");
+  EXPECT_FALSE(cancelled.body.contains("queue_note"));  // (only while QUEUED)
+}
+
 TEST_F(ApiTest, RequestIdMakesRetriesIdempotent) {
   start(false);
   json body = json::parse(quick_spec(2));
