@@ -54,6 +54,19 @@ void send_now(int fd, const std::string& bytes) {
   (void)::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
 }
 
+// A socket's numeric address and port: its peer's (`remote`) or its own; left as they are when the
+// socket cannot tell.
+void socket_name(int fd, bool remote, std::string& ip, int& port) {
+  sockaddr_storage a{};
+  socklen_t len = sizeof a;
+  auto* sa = reinterpret_cast<sockaddr*>(&a);
+  if ((remote ? ::getpeername(fd, sa, &len) : ::getsockname(fd, sa, &len)) != 0) return;
+  char host[NI_MAXHOST];
+  if (::getnameinfo(sa, len, host, sizeof host, nullptr, 0, NI_NUMERICHOST) == 0) ip = host;
+  if (a.ss_family == AF_INET) port = ntohs(reinterpret_cast<const sockaddr_in&>(a).sin_port);
+  if (a.ss_family == AF_INET6) port = ntohs(reinterpret_cast<const sockaddr_in6&>(a).sin6_port);
+}
+
 // cpp-httplib's line reader takes a header line of at most this many bytes with its CRLF.
 constexpr size_t kMaxHeaderLineBytes = 8192;
 
@@ -135,26 +148,14 @@ class BufferedSocketStream final : public httplib::Stream {
     return static_cast<ssize_t>(size);
   }
   void get_remote_ip_and_port(std::string& ip, int& port) const override {
-    sockaddr_storage a{};
-    socklen_t len = sizeof a;
-    if (::getpeername(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) name(a, len, ip, port);
+    socket_name(fd_, true, ip, port);
   }
   void get_local_ip_and_port(std::string& ip, int& port) const override {
-    sockaddr_storage a{};
-    socklen_t len = sizeof a;
-    if (::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) == 0) name(a, len, ip, port);
+    socket_name(fd_, false, ip, port);
   }
   socket_t socket() const override { return fd_; }
 
  private:
-  static void name(const sockaddr_storage& a, socklen_t len, std::string& ip, int& port) {
-    char host[NI_MAXHOST];
-    if (::getnameinfo(reinterpret_cast<const sockaddr*>(&a), len, host, sizeof host, nullptr, 0,
-                      NI_NUMERICHOST) == 0)
-      ip = host;
-    if (a.ss_family == AF_INET) port = ntohs(reinterpret_cast<const sockaddr_in&>(a).sin_port);
-    if (a.ss_family == AF_INET6) port = ntohs(reinterpret_cast<const sockaddr_in6&>(a).sin6_port);
-  }
   // an event stream learns that its client left from this (as with cpp-httplib's own stream)
   bool peer_still_there() const {
     if (!wait_for(fd_, POLLIN, 0)) return true;
@@ -288,13 +289,10 @@ struct GuardedServer::Loop {
 
   // The remote address of a connection ("" when the socket cannot tell: counted together).
   static std::string remote_address(int fd) {
-    sockaddr_storage a{};
-    socklen_t len = sizeof a;
-    char host[NI_MAXHOST] = "";
-    if (::getpeername(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
-      ::getnameinfo(reinterpret_cast<const sockaddr*>(&a), len, host, sizeof host, nullptr, 0,
-                    NI_NUMERICHOST);
-    return host;
+    std::string ip;
+    int port = 0;
+    socket_name(fd, true, ip, port);
+    return ip;
   }
 
   // A new connection, from cpp-httplib's accept loop.

@@ -124,7 +124,7 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
     }
   return {{"contenders", r.contenders},
           {"localised", localised(r)},
-          {"curve_interval_s", r.curve_interval_s * static_cast<double>(curve_stride(r))},
+          {"curve_interval_s", r.curve_interval_s * static_cast<double>(stride)},
           {"failed_runs", failed},
           {"arenas", r.arenas},
           {"seeds", r.seeds},

@@ -1,7 +1,8 @@
 #include "render/benchmark_charts.h"
 
 #include <algorithm>
-#include <cmath>
+
+#include "swarm/statistics.h"
 
 namespace swarm::render {
 
@@ -22,25 +23,17 @@ Chart coverage_over_time_chart(const BenchmarkResults& r) {
     ChartSeries s;
     s.name = r.contenders[c];
     s.colour = contender_colour(c);
+    std::vector<double> at;
     for (size_t k = 0; k < n; ++k) {
       // (a run cut short, a failed one, holds its last value: it covered nothing more)
-      double sum = 0, sum2 = 0;
-      int runs = 0;
-      for (const auto& v : curves) {
-        if (v.empty()) continue;
-        const double x = v[std::min(k, v.size() - 1)];
-        sum += x;
-        sum2 += x * x;
-        ++runs;
-      }
-      if (runs == 0) continue;
-      const double mean = sum / runs;
-      const double sd =
-          runs > 1 ? std::sqrt(std::max(0.0, (sum2 - runs * mean * mean) / (runs - 1))) : 0.0;
+      at.clear();
+      for (const auto& v : curves)
+        if (!v.empty()) at.push_back(v[std::min(k, v.size() - 1)]);
+      const MeanStd m = mean_std(at);
       s.x.push_back(static_cast<double>(k + 1) * r.curve_interval_s);
-      s.y.push_back(mean);
-      s.lo.push_back(std::max(0.0, mean - sd));
-      s.hi.push_back(std::min(1.0, mean + sd));
+      s.y.push_back(m.mean);
+      s.lo.push_back(std::max(0.0, m.mean - m.std));
+      s.hi.push_back(std::min(1.0, m.mean + m.std));
     }
     chart.series.push_back(std::move(s));
   }
@@ -62,18 +55,13 @@ Chart coverage_against_connected_chart(const BenchmarkResults& r) {
     dots.colour = mean.colour = contender_colour(c);
     dots.style = ChartSeries::Style::kDots;
     mean.style = ChartSeries::Style::kMarker;
-    double sx = 0, sy = 0;
     for (const TrialResult& t : r.runs[c]) {
-      const double connected = metric_of(t, BenchMetric::kConnected);
-      const double coverage = metric_of(t, BenchMetric::kCoverage);
-      dots.x.push_back(connected);
-      dots.y.push_back(coverage);
-      sx += connected;
-      sy += coverage;
+      dots.x.push_back(metric_of(t, BenchMetric::kConnected));
+      dots.y.push_back(metric_of(t, BenchMetric::kCoverage));
     }
     if (!r.runs[c].empty()) {
-      mean.x.push_back(sx / r.runs[c].size());
-      mean.y.push_back(sy / r.runs[c].size());
+      mean.x.push_back(mean_std(dots.x).mean);
+      mean.y.push_back(mean_std(dots.y).mean);
     }
     chart.series.push_back(std::move(dots));
     means.push_back(std::move(mean));

@@ -427,22 +427,7 @@ Page<GenerationRecord> Store::generations(const std::string& job_id, int from, i
                " FROM generations WHERE job_id = ? AND generation >= ? ORDER BY generation")
                   .c_str());
   q.bind(1, job_id).bind(2, from);
-  Page<GenerationRecord> out;
-  out.last_key = from - 1;
-  while (q.step()) {
-    if (static_cast<int>(out.records.size()) >= limit) {
-      out.more = true;
-      break;
-    }
-    out.last_key = q.i64(0);
-    try {
-      out.records.push_back(read_generation(q));
-    } catch (const DataLoss& e) {
-      out.damaged.push_back(e.record);
-      note_damaged(e.record);
-    }
-  }
-  return out;
+  return read_page<GenerationRecord>(q, limit, 0, from - 1, read_generation);
 }
 
 std::optional<GenerationRecord> Store::generation(const std::string& job_id, int generation) {

@@ -21,6 +21,8 @@ struct sqlite3;
 
 namespace swarm::store {
 
+class Stmt;  // (sqlite_statement.h)
+
 struct JobRecord {
   std::string id;
   int64_t seq = 0;  // submission order: the queue and the listing follow it
@@ -209,6 +211,11 @@ class Store {
   template <class Record, class Read>
   Page<Record> page(const std::string& columns, const char* table, int64_t after_seq, int limit,
                     std::optional<JobState> state, bool newest_first, Read read);
+  // The rows of `q` read with `read` into a page of at most `limit` intact records (the row after
+  // them only tells that more follow); damaged ones are left out and noted. last_key: the
+  // `key_column` of the last row read (start_key when none was).
+  template <class Record, class Read>
+  Page<Record> read_page(Stmt& q, int limit, int key_column, int64_t start_key, Read read);
   int64_t count_in(const char* table, std::optional<JobState> state);
   void note_damaged(const std::string& record);
   // The counts the database holds (commits, last job and replay ids); the ledger's check at

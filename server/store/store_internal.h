@@ -75,14 +75,20 @@ Page<Record> Store::page(const std::string& columns, const char* table, int64_t 
   int k = 1;
   q.bind(k++, newest_first && after_seq <= 0 ? INT64_MAX : after_seq);
   if (state) q.bind(k++, std::string(state_name(*state)));
+  // (column 1 is seq in both tables)
+  return read_page<Record>(q, limit, 1, after_seq, read);
+}
+
+template <class Record, class Read>
+Page<Record> Store::read_page(Stmt& q, int limit, int key_column, int64_t start_key, Read read) {
   Page<Record> out;
-  out.last_key = after_seq;
+  out.last_key = start_key;
   while (q.step()) {
     if (static_cast<int>(out.records.size()) >= limit) {
       out.more = true;
       break;
     }
-    out.last_key = q.i64(1);  // (column 1 is seq in both tables)
+    out.last_key = q.i64(key_column);
     try {
       out.records.push_back(read(q));
     } catch (const DataLoss& e) {

@@ -44,19 +44,6 @@ struct Case {
   std::string record;  // the damaged record it meets ("" for kOk)
 };
 
-// The events of a stream until `stop` is seen in them (or the server ends it).
-std::string events_until(int port, const std::string& path, const std::string& stop, int& status) {
-  httplib::Client c("127.0.0.1", port);
-  c.set_read_timeout(60, 0);
-  std::string text;
-  auto r = c.Get(path.c_str(), [&](const char* data, size_t n) {
-    text.append(data, n);
-    return text.find(stop) == std::string::npos;
-  });
-  status = r ? r->status : 200;  // (a stream the client stopped reports no response)
-  return text;
-}
-
 TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
   start(true, {}, /*images=*/true);
   // three jobs (the middle one's record damaged) and two replays (one's run damaged, the
@@ -137,8 +124,9 @@ TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
     if (k.expect == Expect::kStreamError || k.expect == Expect::kStreamNames ||
         k.expect == Expect::kStreamOk) {
       int status = 0;
-      const std::string text = events_until(
-          port_, k.path, k.expect == Expect::kStreamNames ? "event: jobs" : "event: end", status);
+      const std::string text =
+          read_events(port_, k.path, {},
+                      k.expect == Expect::kStreamNames ? "event: jobs" : "event: end", &status);
       EXPECT_EQ(status, 200);
       if (k.expect == Expect::kStreamOk) {
         EXPECT_NE(text.find("event: end"), std::string::npos) << text;

@@ -220,16 +220,25 @@ inline int open_streams(httplib::Client& c) {
   return at == std::string::npos ? -1 : std::stoi(r->body.substr(at + key.size()));
 }
 
-// Reads an event stream to its end (or `limit` bytes); returns the raw text.
+// Reads an event stream until `stop` is in it (or the server ends it); returns the raw text, and
+// in *status (when given) the answer's status (0: none came).
 inline std::string read_events(int port, const std::string& path,
-                               const httplib::Headers& headers = {}) {
+                               const httplib::Headers& headers = {},
+                               const std::string& stop = "event: end", int* status = nullptr) {
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(60, 0);
   std::string text;
-  auto r = c.Get(path.c_str(), headers, [&](const char* data, size_t n) {
-    text.append(data, n);
-    return text.find("event: end") == std::string::npos;
-  });
+  if (status) *status = 0;
+  c.Get(
+      path.c_str(), headers,
+      [&](const httplib::Response& r) {
+        if (status) *status = r.status;
+        return true;
+      },
+      [&](const char* data, size_t n) {
+        text.append(data, n);
+        return text.find(stop) == std::string::npos;
+      });
   return text;
 }
 

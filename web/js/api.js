@@ -108,6 +108,33 @@ export function el(tag, attrs = {}, ...children) {
   return e;
 }
 
+// The size to ask a map picture for: the width its place shows it at (in device pixels, in steps
+// of 64 so that pictures are shared by similar windows, 128 to 2048), never scaled up. `size` is
+// the picture's long side: for a tall arena that is its height, so the width asked for is scaled
+// by the last picture's long side over its width (longOverWidth, 1 until one came).
+export class PictureSize {
+  constructor(img, fallbackWidth) {
+    this.img = img;
+    this.fallbackWidth = fallbackWidth;
+    this.longOverWidth = 1;
+    this.asked = 0;
+  }
+
+  needed() { return (this.img.parentElement?.clientWidth || this.fallbackWidth) * (window.devicePixelRatio || 1); }
+
+  next() {
+    this.asked = Math.min(2048, Math.max(128, Math.ceil((this.needed() * this.longOverWidth) / 64) * 64));
+    return this.asked;
+  }
+
+  // After a picture loaded: its shape learnt; true when it is narrower than its place (another
+  // shape than assumed) and should be asked for once more.
+  learn() {
+    this.longOverWidth = Math.max(1, this.asked / this.img.naturalWidth);
+    return this.img.naturalWidth < 0.98 * this.needed() && this.asked < 2048;
+  }
+}
+
 // An SVG element (plots): attributes as given, text inside.
 export function svg(tag, attrs = {}, text = '') {
   const e = document.createElementNS('http://www.w3.org/2000/svg', tag);

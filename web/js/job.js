@@ -1,6 +1,6 @@
 // The job page: live chart from the job's event stream, the map per generation, metrics,
 // actions, the spec, genome download and replays (whose results also arrive as events).
-import { api, authed, el, ensureAccess, fmt, stateBadge, svg, actionButtons, staticMode } from './api.js';
+import { api, authed, el, ensureAccess, fmt, stateBadge, svg, actionButtons, staticMode, PictureSize } from './api.js';
 import { showReplay } from './replay_view.js';
 
 const id = new URLSearchParams(location.search).get('id');
@@ -52,21 +52,12 @@ const follow = document.getElementById('follow');
 const overlay = document.getElementById('overlay');
 const mapImg = document.getElementById('map');
 
-// The map is asked for at the size it is shown (the card's width in device pixels, in steps of
-// 64 so that pictures are shared by similar windows), never scaled up.
-// `size` is the picture's long side: for a tall arena that is its height, so the width asked for
-// is scaled by the last picture's long side over its width (the arena's bounds before one came).
-let longOverWidth = 1;
-let askedSize = 0;
-const neededWidth = () => (mapImg.parentElement.clientWidth || 512) * (window.devicePixelRatio || 1);
-function mapSize() {
-  askedSize = Math.min(2048, Math.max(128, Math.ceil((neededWidth() * longOverWidth) / 64) * 64));
-  return askedSize;
-}
+// The map is asked for at the size it is shown, its card's width (the arena's bounds give its
+// shape before a picture came).
+const mapSize = new PictureSize(mapImg, 512);
 mapImg.addEventListener('load', () => {
-  longOverWidth = Math.max(1, askedSize / mapImg.naturalWidth);
   // narrower than its card (another arena's shape): once more, at the size that fits
-  if (mapImg.naturalWidth < 0.98 * neededWidth() && askedSize < 2048) showGeneration(Number(slider.value));
+  if (mapSize.learn()) showGeneration(Number(slider.value));
 });
 
 // "Best" has one meaning: each generation's best genome is what the map and the metrics show;
@@ -95,7 +86,7 @@ async function showGeneration(g) {
   slider.value = g;
   document.getElementById('generation-value').textContent = String(g);
   document.getElementById('map-title').textContent = `Shared map of generation ${g}'s best genome${g === bestGeneration ? ' (the job\'s best)' : ''}`;
-  mapImg.src = authed(`/v1/jobs/${id}/map.png?generation=${g}&size=${mapSize()}&overlay=${overlay.checked ? 1 : 0}`);
+  mapImg.src = authed(`/v1/jobs/${id}/map.png?generation=${g}&size=${mapSize.next()}&overlay=${overlay.checked ? 1 : 0}`);
   try {
     const m = await api('GET', `/v1/jobs/${id}/metrics?generation=${g}`);
     if (mine !== shown) return;  // (answers can come out of order: it raced before)
@@ -286,7 +277,7 @@ async function init() {
   const b = job.spec?.arena?.bounds_m;
   if (b) {
     const w = b.x[1] - b.x[0], h = b.y[1] - b.y[0];
-    if (w > 0 && h > 0) longOverWidth = Math.max(w, h) / w;
+    if (w > 0 && h > 0) mapSize.longOverWidth = Math.max(w, h) / w;
   }
   // the replay form starts from what the job trained with
   // (a job that trains on several swarm sizes replays its largest by default)

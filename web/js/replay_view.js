@@ -1,7 +1,7 @@
 // A replay's result, shown on the job page that ran it and on the replay's own page: the
 // generalisation matrix with each run's map (and its player), or a suite's benchmark tables and
 // plots.
-import { authed, el, fmt, fmtP } from './api.js';
+import { authed, el, fmt, fmtP, PictureSize } from './api.js';
 import { openPlayer } from './player.js';
 import { coverageOverTime, coverageAgainstConnected } from './bench_plots.js';
 
@@ -78,25 +78,13 @@ function showBenchmark(box, r) {
   plots.append(coverageOverTime(b), coverageAgainstConnected(b));
 }
 
-// A picture of a run's map, asked for at the width its place in the grid has (in device
-// pixels, in steps of 64), so that the scale bar stays readable. `size` is the picture's long
-// side: a tall arena's first picture is narrower than its cell, and is asked for once more at
-// the size that fits.
+// A picture of a run's map, asked for at the width its place in the grid has, so that the scale
+// bar stays readable (a tall arena's first picture is asked for once more at the size that fits).
 function mapPicture(r, k, run) {
   const img = el('img', { alt: `map of ${run.arena} seed ${run.seed}`, loading: 'lazy' });
-  let longOverWidth = 1, asked = 0;
-  const needed = () => (img.parentElement?.clientWidth || 300) * (window.devicePixelRatio || 1);
-  const ask = () => {
-    asked = Math.min(2048, Math.max(128, Math.ceil((needed() * longOverWidth) / 64) * 64));
-    img.src = authed(`/v1/replays/${r.id}/map.png?run=${k}&size=${asked}`);
-  };
-  img.addEventListener('load', () => {
-    const ratio = Math.max(1, asked / img.naturalWidth);
-    if (img.naturalWidth < 0.98 * needed() && asked < 2048 && ratio > longOverWidth * 1.01) {
-      longOverWidth = ratio;
-      ask();
-    }
-  });
+  const size = new PictureSize(img, 300);
+  const ask = () => { img.src = authed(`/v1/replays/${r.id}/map.png?run=${k}&size=${size.next()}`); };
+  img.addEventListener('load', () => { if (size.learn()) ask(); });
   requestAnimationFrame(ask);
   return img;
 }
