@@ -12,6 +12,7 @@ add_library(swarm_sim STATIC
   sim/src/arena.cc
   sim/src/box_index.cc
   sim/src/bullet_world.cc
+  sim/src/connectivity_layer.cc
   sim/src/controller.cc
   sim/src/differential_drive.cc
   sim/src/epuck.cc

@@ -14,6 +14,7 @@ endfunction()
 swarm_test(engine_tests
   engine/sim/arena_test.cc
   engine/sim/bullet_world_test.cc
+  engine/sim/connectivity_layer_test.cc
   engine/sim/controller_test.cc
   engine/sim/determinism_test.cc
   engine/sim/differential_drive_test.cc

@@ -7,6 +7,7 @@
 
 #include "app/args.h"
 #include "cli/commands.h"
+#include "cli/connectivity_option.h"
 #include "cli/enki_options.h"
 #include "cli/localisation_option.h"
 #include "config/genome_json.h"
@@ -43,7 +44,7 @@ int benchmark_main(const std::vector<std::string>& argv) {
   }
   const Args args(rest,
                   {"suite", "baselines", "controller", "job", "json", "compare", "enki-ir",
-                   "localisation", "plots"},
+                   "localisation", "plots", "connectivity"},
                   {"quiet"});
   const std::string compare = args.str("compare", "");
   if (args.has("compare") && compare != "enki")
@@ -59,10 +60,7 @@ int benchmark_main(const std::vector<std::string>& argv) {
   } else {
     const std::string name = args.required("controller");
     if (!is_baseline(name))
-      throw UsageError(
-          "--controller: expected braitenberg, random, cohesive, frontier or frontier_connected, "
-          "got '" +
-          name + "'");
+      throw UsageError("--controller: expected " + baseline_names_text() + ", got '" + name + "'");
     auto job = config::load_job(args.str("job", "explore"));
     if (!job.ok()) throw UsageError("--job: " + to_string(job.problems.front()));
     base = job.value;
@@ -70,12 +68,20 @@ int benchmark_main(const std::vector<std::string>& argv) {
   }
   // every contender runs under the same localisation (the genome's job's unless given)
   base.sim.localisation.mode = localisation_option(args, base.sim.localisation.mode);
+  // --connectivity: every contender under that layer (else the genome as it was evolved, the
+  // baselines bare)
+  ConnectivityParams layer;
+  if (args.has("connectivity")) {
+    layer = connectivity_option(args);
+    base.connectivity = layer;
+    if (layer.mode != ConnectivityMode::kNone) base.sim.rab.enabled = true;
+    if (!contenders.empty() && contenders.front().name != "genome")
+      contenders.front() = baseline_contender(contenders.front().name, layer);
+  }
   for (const std::string& b : split_names(args.str("baselines", "braitenberg,random,cohesive"))) {
     if (!is_baseline(b))
-      throw UsageError(
-          "--baselines: '" + b +
-          "' is not one of braitenberg, random, cohesive, frontier, frontier_connected");
-    if (b != contenders.front().name) contenders.push_back(baseline_contender(b));
+      throw UsageError("--baselines: '" + b + "' is not one of " + baseline_names_text(", "));
+    if (b != contenders.front().name) contenders.push_back(baseline_contender(b, layer));
   }
   if (!compare.empty()) {
     // the same controller in Enki, second: the paired test against it is the engines' gap
@@ -105,14 +111,19 @@ int benchmark_main(const std::vector<std::string>& argv) {
     if (!genome_path.empty()) doc["genome"] = genome_path;
     if (!compare.empty()) doc["enki_ir"] = enki_ir_name(enki_ir);
     doc["localisation"] = localisation_name(base.sim.localisation.mode);
+    if (args.has("connectivity")) doc["connectivity"] = connectivity_mode_name(layer.mode);
     out << doc.dump(1) << "\n";
     if (!out) throw std::runtime_error("cannot write " + args.str("json", ""));
   }
   if (!args.flag("quiet")) {
-    std::printf("suite %s: %d arenas x %zu seeds, %d robots, %d steps, localisation %s\n",
-                suite.value.name.c_str(), suite.value.arenas.size(), suite.value.seeds.size(),
-                suite.value.robots, suite.value.steps,
-                localisation_name(base.sim.localisation.mode));
+    std::printf(
+        "suite %s: %d arenas x %zu seeds, %d robots, %d steps, localisation %s, connectivity %s\n",
+        suite.value.name.c_str(), suite.value.arenas.size(), suite.value.seeds.size(),
+        suite.value.robots, suite.value.steps, localisation_name(base.sim.localisation.mode),
+        args.has("connectivity") ? connectivity_mode_name(layer.mode)
+                                 : (std::string(connectivity_mode_name(base.connectivity.mode)) +
+                                    " (genome), none (baselines)")
+                                       .c_str());
     std::fputs(jobs::benchmark_text(results, summary).c_str(), stdout);
   }
   if (args.has("plots")) {

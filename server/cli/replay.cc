@@ -7,6 +7,7 @@
 
 #include "app/args.h"
 #include "cli/commands.h"
+#include "cli/connectivity_option.h"
 #include "cli/enki_options.h"
 #include "cli/localisation_option.h"
 #include "cli/map_picture.h"
@@ -17,6 +18,7 @@
 #include "enki/enki_trial.h"
 #include "jobs/results.h"
 #include "render/map_scene.h"
+#include "swarm/benchmark.h"
 #include "swarm/evaluation.h"
 
 namespace swarm::cli {
@@ -66,20 +68,20 @@ int replay_main(const std::vector<std::string>& argv) {
   }
   const Args args(rest,
                   {"controller", "arena", "robots", "steps", "seeds", "out", "job", "engine",
-                   "enki-ir", "localisation"},
+                   "enki-ir", "localisation", "connectivity"},
                   {});
   const std::string engine = args.str("engine", "ours");
   if (engine != "ours" && engine != "enki")
     throw UsageError("--engine: expected ours or enki, got '" + engine + "'");
   const EnkiIr enki_ir = enki_ir_option(args, engine == "enki", "--engine enki");
   Experiment e;
-  ControllerFactory factory;
+  Genome genes;
   std::string controller_name;
   if (!genome_path.empty()) {
     if (args.has("controller")) throw UsageError("give either GENOME.json or --controller");
     const config::GenomeFile g = load_genome_or_usage(genome_path);
     e = g.job;
-    factory = genome_controllers(e, g.genes);
+    genes = g.genes;
     controller_name = "genome";
   } else {
     // baselines run with a job's sensors and mapping (default: the report preset)
@@ -88,10 +90,8 @@ int replay_main(const std::vector<std::string>& argv) {
     e = job.value;
     controller_name = args.required("controller");
     if (!is_baseline(controller_name))
-      throw UsageError(
-          "--controller: expected braitenberg, random, cohesive, frontier or frontier_connected, "
-          "got '" +
-          controller_name + "'");
+      throw UsageError("--controller: expected " + baseline_names_text() + ", got '" +
+                       controller_name + "'");
   }
   auto arena = config::load_arena(args.required("arena"));
   if (!arena.ok()) throw UsageError("--arena: " + to_string(arena.problems.front()));
@@ -102,14 +102,20 @@ int replay_main(const std::vector<std::string>& argv) {
   e.sim.robots = static_cast<int>(args.integer("robots", e.sim.robots, 1, kMaxRobots));
   e.steps = static_cast<int>(args.integer("steps", e.steps, 1, kMaxSteps));
   e.sim.localisation.mode = localisation_option(args, e.sim.localisation.mode);
+  // the layer: the genome's (or the job's) unless given
+  if (args.has("connectivity")) {
+    e.connectivity = connectivity_option(args);
+    if (e.connectivity.mode != ConnectivityMode::kNone) e.sim.rab.enabled = true;
+  }
   const auto seeds = args.integer_list("seeds", {1}, 0, INT64_MAX, 1000);
   for (Problem p : validate(e)) {
     p.path = config::job_path(p.path);  // (as the job file names it)
     throw UsageError(to_string(p));
   }
-  if (!factory)  // a baseline, for the swarm as it now is
-    factory = baseline_controllers(controller_name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
-                                   e.sim.physics.control_period_s);
+  // (a baseline's, for the swarm as it now is)
+  const ControllerFactory factory = controller_name == "genome"
+                                        ? genome_controllers(e, genes)
+                                        : baseline_controllers(controller_name, e, e.connectivity);
 
   const std::filesystem::path dir(args.required("out"));
   std::error_code ec;

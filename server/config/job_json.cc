@@ -34,6 +34,7 @@ const std::pair<const char*, const char*> kPathMap[] = {
     {"sim.localisation", "localisation"},
     {"robot_counts", "swarm.robots"},
     {"network", "controller"},
+    {"connectivity", "controller.connectivity"},
     {"ga", "evolution"},
     {"optimizer", "evolution"},
     {"initial_genes", "evolution.initial_genome"},
@@ -49,6 +50,63 @@ bool under(const std::string& path, const std::string& field) {
 }
 
 }  // namespace
+
+void read_connectivity(Reader& parent, const char* key, ConnectivityParams& out) {
+  const json& v = parent.at(key);
+  std::string mode = connectivity_mode_name(out.mode);
+  auto set_mode = [&](const std::string& sub) {
+    if (!parse_connectivity_mode(mode, out.mode))
+      parent.problem(
+          sub, "must be \"none\", \"tether\" or \"k_nearest\"; got \"" + mode.substr(0, 32) + "\"");
+  };
+  if (v.is_string()) {
+    mode = v.get<std::string>();
+    set_mode(key);
+    return;
+  }
+  Problems& pr = parent.problems();
+  Reader c(v, parent.path_of(key), pr);
+  if (!c.expect_object({"mode", "safe_fraction", "gain_per_s", "memory_s", "stale_s", "retrace_s",
+                        "search_s", "overshoot_s", "turn_gain"}))
+    return;
+  c.string("mode", mode, false, 32);
+  set_mode(join(key, "mode"));
+  c.number("safe_fraction", out.safe_fraction);
+  c.number("gain_per_s", out.gain_per_s);
+  c.number("memory_s", out.memory_s);
+  c.number("stale_s", out.stale_s);
+  c.number("retrace_s", out.retrace_s);
+  c.number("search_s", out.search_s);
+  c.number("overshoot_s", out.overshoot_s);
+  c.number("turn_gain", out.turn_gain);
+}
+
+Problems connectivity_from_text(const std::string& text, ConnectivityParams& out) {
+  Problems pr;
+  json doc = {{"connectivity", text}};
+  if (!text.empty() && text.front() == '{') {
+    doc["connectivity"] = json::parse(text, nullptr, false);
+    if (doc["connectivity"].is_discarded()) return {{"connectivity", "is not valid JSON"}};
+  }
+  Reader r(doc, "", pr);
+  read_connectivity(r, "connectivity", out);
+  Problems more = validate(out);
+  prefix_paths(more, "connectivity");
+  pr.insert(pr.end(), more.begin(), more.end());
+  return pr;
+}
+
+json connectivity_to_json(const ConnectivityParams& p) {
+  return {{"mode", connectivity_mode_name(p.mode)},
+          {"safe_fraction", p.safe_fraction},
+          {"gain_per_s", p.gain_per_s},
+          {"memory_s", p.memory_s},
+          {"stale_s", p.stale_s},
+          {"retrace_s", p.retrace_s},
+          {"search_s", p.search_s},
+          {"overshoot_s", p.overshoot_s},
+          {"turn_gain", p.turn_gain}};
+}
 
 std::string job_path(const std::string& engine_path) {
   // the arena: its own keys (arena_path), under "arena"
@@ -384,7 +442,8 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
   }
   if (r.has("controller")) {
     Reader c(r.at("controller"), "controller", pr);
-    if (c.expect_object({"type", "hidden", "rab_inputs", "map_inputs", "weight_bounds"})) {
+    if (c.expect_object(
+            {"type", "hidden", "rab_inputs", "map_inputs", "weight_bounds", "connectivity"})) {
       std::string type = network_type_name(e.network.type);
       c.string("type", type);
       if (!parse_network_type(type, e.network.type))
@@ -400,6 +459,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
       }
       e.network.inputs = input_count(e.network);
       c.pair("weight_bounds", e.network.weight_min, e.network.weight_max);
+      if (c.has("connectivity")) read_connectivity(c, "connectivity", e.connectivity);
     }
   }
   if (r.has("evolution")) {
@@ -598,6 +658,8 @@ json job_to_json(const Experiment& e) {
   if (e.network.map.sectors > 0)
     j["controller"]["map_inputs"] = {{"sectors", e.network.map.sectors},
                                      {"radius_m", e.network.map.radius_m}};
+  if (e.connectivity.mode != ConnectivityMode::kNone)
+    j["controller"]["connectivity"] = connectivity_to_json(e.connectivity);
   j["evolution"] = {{"population", e.ga.population},
                     {"elite", e.ga.elite},
                     {"mutation_rate", e.ga.mutation_rate},

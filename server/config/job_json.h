@@ -11,6 +11,8 @@
 
 namespace swarm::config {
 
+class Reader;
+
 constexpr int kJobSchemaVersion = 1;
 // a generation may not ask for more simulated robot-steps than this (population x trials x
 // steps x robots); the report's settings need 2e6
@@ -39,6 +41,15 @@ nlohmann::json job_to_json(const Experiment& e);
 // (sim.robots -> swarm.robots, network.hidden -> controller.hidden, sim.arena.x_min_m ->
 // arena.bounds_m.x, ...): the one place they are mapped.
 std::string job_path(const std::string& engine_path);
+
+// A connectivity layer as "controller.connectivity" (and a replay's "connectivity") takes it:
+// a mode name ("none", "tether", "k_nearest"), or an object of "mode" and the layer's numbers
+// (ConnectivityParams); `j` is `key` of `parent`. Ranges are the engine's to check.
+void read_connectivity(Reader& parent, const char* key, ConnectivityParams& out);
+nlohmann::json connectivity_to_json(const ConnectivityParams& p);
+// A command line's --connectivity: a mode name, or that object as JSON text; the layer's
+// problems (named "connectivity...") otherwise.
+Problems connectivity_from_text(const std::string& text, ConnectivityParams& out);
 
 // A list of arenas as "arenas" takes it (built-in names, inline arena objects, generator
 // objects): false, with problems under `path`, when any entry is bad. Without `check_ranges`,

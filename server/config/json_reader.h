@@ -92,6 +92,7 @@ class Reader {
   }
 
   void problem(const std::string& sub_path, const std::string& message);
+  Problems& problems() { return problems_; }
 
  private:
   // the value at `key`, or null (reporting a problem when `required`)

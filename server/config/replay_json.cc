@@ -20,7 +20,7 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   Reader r(j, "", pr);
   if (!r.expect_object({"controller", "genome", "job", "generation", "spec", "preset", "arenas",
                         "robots", "steps", "seeds", "trajectories", "suite", "baselines",
-                        "localisation"}))
+                        "localisation", "connectivity"}))
     return res;
   if (r.has("suite")) {
     // a built-in suite by name, or an inline suite document (arenas by name or inline)
@@ -41,15 +41,12 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
     if (r.has("baselines")) {
       const json& b = r.at("baselines");
       if (!b.is_array() || b.size() > 3) {
-        r.problem(
-            "baselines",
-            "must be an array of braitenberg, random, cohesive, frontier, frontier_connected");
+        r.problem("baselines", "must be an array of at most 3 of " + baseline_names_text(", "));
       } else {
         q.baselines.clear();
         for (size_t i = 0; i < b.size(); ++i)
           if (!b[i].is_string() || !is_baseline(b[i].get<std::string>()))
-            pr.push_back({index("baselines", i),
-                          "must be braitenberg, random, cohesive, frontier or frontier_connected"});
+            pr.push_back({index("baselines", i), "must be " + baseline_names_text()});
           else
             q.baselines.push_back(b[i].get<std::string>());
       }
@@ -60,8 +57,7 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   r.string("controller", q.controller, false, 32);
   const bool baseline = is_baseline(q.controller);
   if (!baseline && q.controller != "genome")
-    r.problem("controller",
-              "must be genome, braitenberg, random, cohesive, frontier or frontier_connected");
+    r.problem("controller", "must be genome, " + baseline_names_text());
   if (r.has("genome") && r.at("genome").is_string()) {
     // a shipped genome by name
     auto g = load_builtin_genome(r.at("genome").get<std::string>());
@@ -162,6 +158,17 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
     if (read_localisation_mode(r.at("localisation"), "localisation", mode, pr))
       q.localisation = mode;
   }
+  if (r.has("connectivity")) {
+    std::string mode;
+    r.string("connectivity", mode, false, 32);
+    ConnectivityMode m = ConnectivityMode::kNone;
+    if (r.at("connectivity").is_string()) {
+      if (parse_connectivity_mode(mode, m))
+        q.connectivity = m;
+      else
+        r.problem("connectivity", "must be \"none\", \"tether\" or \"k_nearest\"");
+    }
+  }
   if (pr.empty() && baseline && !q.base && q.job_id.empty()) {
     auto preset = load_builtin_job(q.preset);  // a name, never a path
     if (preset.ok())
@@ -199,6 +206,10 @@ Problems validate_replay(const ReplayRequest& q) {
 Experiment replay_base(const ReplayRequest& r) {
   Experiment e = r.genome ? r.genome->job : r.base.value_or(Experiment{});
   if (r.localisation) e.sim.localisation.mode = *r.localisation;
+  if (r.connectivity) {
+    e.connectivity.mode = *r.connectivity;
+    if (*r.connectivity != ConnectivityMode::kNone) e.sim.rab.enabled = true;  // the layer hears
+  }
   return e;
 }
 
@@ -228,6 +239,7 @@ json replay_request_to_json(const ReplayRequest& r) {
   j["seeds"] = r.seeds;
   j["trajectories"] = r.trajectories;
   if (r.localisation) j["localisation"] = localisation_name(*r.localisation);
+  if (r.connectivity) j["connectivity"] = connectivity_mode_name(*r.connectivity);
   if (r.suite) {
     j.erase("arenas");
     j.erase("seeds");

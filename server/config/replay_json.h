@@ -31,6 +31,9 @@ struct ReplayRequest {
   std::vector<int64_t> seeds{1};
   // where the robots believe they are (default: the genome's / spec's own)
   std::optional<Localisation> localisation;
+  // the connectivity layer every contender runs under (default: the genome's own; the baselines
+  // then run bare, or under their spec's)
+  std::optional<ConnectivityMode> connectivity;
   bool trajectories = true;  // include robot poses per step in the result
   // a held-out benchmark instead: the suite fixes arenas, seeds, robots and steps; the
   // controller runs against `baselines`, paired by (arena, seed), with the paired tests

@@ -57,9 +57,23 @@ size_t curve_stride(const BenchmarkResults& r) {
   return std::max<size_t>(1, (n + kCurvePoints - 1) / kCurvePoints);
 }
 
-bool shown(BenchMetric m, bool with_pose_error) {
-  return with_pose_error || (m != BenchMetric::kPoseErrorMean && m != BenchMetric::kPoseErrorFinal);
+// Whether any run ran under a connectivity layer that changed a command (else its share is a row
+// of 0.000, left out as the pose errors are).
+bool layered(const BenchmarkResults& r) {
+  for (const auto& runs : r.runs)
+    for (const TrialResult& t : runs)
+      if (t.layer_intervention != 0.0) return true;
+  return false;
 }
+
+struct Shown {
+  bool pose_error, layer;
+  bool operator()(BenchMetric m) const {
+    if (m == BenchMetric::kPoseErrorMean || m == BenchMetric::kPoseErrorFinal) return pose_error;
+    if (m == BenchMetric::kLayerIntervention) return layer;
+    return true;
+  }
+};
 
 }  // namespace
 
@@ -124,6 +138,7 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
     }
   return {{"contenders", r.contenders},
           {"localised", localised(r)},
+          {"layered", layered(r)},
           {"curve_interval_s", r.curve_interval_s * static_cast<double>(stride)},
           {"failed_runs", failed},
           {"arenas", r.arenas},
@@ -138,8 +153,9 @@ nlohmann::json benchmark_json(const BenchmarkResults& r, const BenchmarkSummary&
 std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s) {
   std::string out;
   const bool with_pose_error = localised(r);
+  const Shown shown{with_pose_error, layered(r)};
   for (size_t k = 0; k < std::size(kBenchMetrics); ++k) {
-    if (!shown(kBenchMetrics[k], with_pose_error)) continue;
+    if (!shown(kBenchMetrics[k])) continue;
     out += fmt("\n%s (mean +- std: per arena over %zu seeds, overall over %zu runs)\n",
                metric_name(kBenchMetrics[k]), r.seeds.size(), r.seeds.size() * r.arenas.size());
     out += fmt("  %-18s", "arena");
@@ -172,7 +188,7 @@ std::string benchmark_text(const BenchmarkResults& r, const BenchmarkSummary& s)
     out += fmt("  %-12s %-26s %10s %12s %12s %12s\n", "against", "metric", "mean diff",
                "wins/losses", "Wilcoxon p", "sign test p");
     for (const PairedComparison& p : s.comparisons)
-      if (shown(p.metric, with_pose_error))
+      if (shown(p.metric))
         out += fmt("  %-12s %-26s %+10.4f %5d/%-6d %12.3g %12.3g\n", p.against.c_str(),
                    metric_name(p.metric), p.mean_difference, p.wins, p.losses,
                    p.wilcoxon.p_two_sided, p.sign_p);

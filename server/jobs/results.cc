@@ -26,6 +26,7 @@ nlohmann::json genome_metrics_json(const GenomeResult& r) {
                           {"occupied_precision", t.map.occupied_precision},
                           {"occupied_recall", t.map.occupied_recall},
                           {"connected_fraction", t.connected_fraction},
+                          {"layer_intervention", t.layer_intervention},
                           {"path_length_m", t.path_length_m}};
     add_field_metrics(one, t);
     trials.push_back(one);
@@ -66,6 +67,7 @@ nlohmann::json replay_run_json(int64_t seed, const TrialResult& r) {
                       {"occupied_precision", r.map.occupied_precision},
                       {"occupied_recall", r.map.occupied_recall},
                       {"connected_fraction", r.connected_fraction},
+                      {"layer_intervention", r.layer_intervention},
                       {"mean_path_length_m", path},
                       {"path_length_m", r.path_length_m},
                       {"pose_error_mean_m", r.pose_error.mean_m},
@@ -79,7 +81,7 @@ nlohmann::json replay_mean_json(const nlohmann::json& runs) {
   for (const char* key :
        {"fitness", "coverage", "occupied_precision", "occupied_recall", "connected_fraction",
         "mean_path_length_m", "coverage_while_connected", "lcn_mean_m2", "overlap_rate",
-        "pose_error_mean_m", "pose_error_final_m"}) {
+        "pose_error_mean_m", "pose_error_final_m", "layer_intervention"}) {
     double sum = 0;
     bool all = true;
     for (const auto& r : runs) {

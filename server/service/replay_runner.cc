@@ -27,9 +27,7 @@ struct ReplayStopped : std::runtime_error {
 };
 
 ControllerFactory controllers_for(const config::ReplayRequest& q, const Experiment& e) {
-  if (is_baseline(q.controller))
-    return baseline_controllers(q.controller, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
-                                e.sim.physics.control_period_s);
+  if (is_baseline(q.controller)) return baseline_controllers(q.controller, e, e.connectivity);
   return genome_controllers(e, q.genome->genes);
 }
 
@@ -78,10 +76,14 @@ namespace {
 // the summary is the benchmark (no maps or trajectories are kept).
 ReplayOutput run_suite(const config::ReplayRequest& q, const std::atomic<bool>* stop) {
   const Experiment base = config::replay_base(q);
+  // (the request's connectivity puts every contender under the layer; without it the genome
+  // runs as evolved and the baselines bare)
+  ConnectivityParams layer;
+  if (q.connectivity) layer.mode = *q.connectivity;
   std::vector<Contender> contenders{q.genome ? genome_contender(q.genome->genes)
-                                             : baseline_contender(q.controller)};
+                                             : baseline_contender(q.controller, layer)};
   for (const std::string& b : q.baselines)
-    if (b != contenders.front().name) contenders.push_back(baseline_contender(b));
+    if (b != contenders.front().name) contenders.push_back(baseline_contender(b, layer));
   const BenchmarkResults results =
       run_benchmark(base, *q.suite, contenders, [stop] { return !(stop && stop->load()); });
   if (stop && stop->load()) throw ReplayStopped();

@@ -79,20 +79,36 @@ expect_jq '.result.benchmark.contenders == ["genome", "braitenberg", "random", "
            (.result.benchmark.per_arena | length) == 7 and
            (.result.benchmark.runs | length) == 280' \
   "every contender on 7 arenas x 10 seeds"
-expect_jq '(.result.benchmark.comparisons | length) == 30 and
+expect_jq '(.result.benchmark.comparisons | length) == 33 and
            all(.result.benchmark.comparisons[]; .wilcoxon.p_two_sided >= 0 and
                .wilcoxon.p_two_sided <= 1 and .sign_test_p <= 1)' \
   "paired tests against each baseline, for each metric"
 expect_jq '.result.benchmark.time_to_coverage.genome.t50_s.runs == 70 and
            (.result.benchmark.runs[0] | has("lcn_mean_m2") and has("t50_s") and has("overlap_rate"))' \
   "the field's metrics: LCN, overlap and T50/T90 per run and per contender"
+# every contender under the connectivity layer: its share of steps is reported, and the
+# tethered frontier planner is a baseline like the others
+api POST /v1/replays '{"controller": "braitenberg", "suite": "validation_floors",
+                       "connectivity": "tether", "baselines": ["frontier_tethered"]}'
+expect_status 201 "submit braitenberg and frontier_tethered under the tether layer"
+teth=$(jqr .id)
+wait_until "/v1/replays/$teth?view=BASIC" '.state == "SUCCEEDED"' 300 "the tethered benchmark SUCCEEDS"
+api GET "/v1/replays/$teth"
+expect_jq '.request.connectivity == "tether" and .result.benchmark.layered == true and
+           .result.benchmark.contenders == ["braitenberg", "frontier_tethered"] and
+           .result.benchmark.overall.braitenberg.layer_intervention.mean > 0 and
+           .result.benchmark.overall.braitenberg.connected_fraction.mean > 0.8' \
+  "both ran under the layer, which changed some commands and kept the swarm connected"
+api POST /v1/replays '{"controller": "cohesive", "arenas": ["env_c_central"], "connectivity": "rope"}'
+expect_error 400 INVALID_ARGUMENT "an unknown connectivity mode"
+expect_jq '.error.details[0].field == "connectivity"' "the error names the field connectivity"
 api POST /v1/replays '{"controller": "cohesive", "suite": "heldout", "arenas": ["env_c_central"]}'
 expect_error 400 INVALID_ARGUMENT "a suite with arenas of its own"
 expect_jq '[.error.details[].field] | index("arenas") != null' "naming arenas"
 api POST /v1/replays '{"controller": "cohesive", "suite": "../configs/suites/heldout.json"}'
 expect_error 400 INVALID_ARGUMENT "a suite given as a path"
 # what this suite made goes again: the server it checked is left as it was
-for r in "$rep" "$bench"; do
+for r in "$rep" "$bench" "$teth"; do
   api DELETE "/v1/replays/$r"
   expect_status 200 "DELETE replay $r (clean-up)"
 done

@@ -408,6 +408,39 @@ TEST(JobJson, ConnectedPowerIsWrittenOnlyWhenUsed) {
   EXPECT_TRUE(has_problem(job_from_json(doc).problems, "fitness.connected_power", "exploration"));
 }
 
+TEST(JobJson, AConnectivityLayerIsReadByNameOrObjectCheckedByPathAndWrittenOnlyWhenOn) {
+  auto preset = load_job("explore");
+  ASSERT_TRUE(preset.ok());
+  nlohmann::json doc = job_to_json(preset.value);
+  EXPECT_FALSE(doc["controller"].contains("connectivity"));  // (older specs keep their hash)
+  doc["controller"]["connectivity"] = "tether";
+  Experiment e = job_from_json(doc).value;
+  EXPECT_EQ(e.connectivity.mode, ConnectivityMode::kTether);
+  expect_round_trip(job_to_json(e));
+  EXPECT_EQ(job_to_json(e)["controller"]["connectivity"]["mode"], "tether");
+  doc["controller"]["connectivity"] = {{"mode", "k_nearest"}, {"safe_fraction", 0.6}};
+  e = job_from_json(doc).value;
+  expect_round_trip(job_to_json(e));
+  EXPECT_EQ(e.connectivity.mode, ConnectivityMode::kKNearest);
+  EXPECT_EQ(e.connectivity.safe_fraction, 0.6);
+  // the genome's controllers then run under it
+  auto robot = genome_controllers(e, Genome(weight_count(e.network), 0.7))(0, 1);
+  EXPECT_NE(dynamic_cast<const ConnectivityLayer*>(robot.get()), nullptr);
+  doc["controller"]["connectivity"] = {{"mode", "tether"}, {"safe_fraction", 2}, {"gain", 1}};
+  auto bad = job_from_json(doc);
+  EXPECT_TRUE(has_problem(bad.problems, "controller.connectivity.safe_fraction", "[0.1, 0.95]"))
+      << all_problems(bad.problems);
+  EXPECT_TRUE(has_problem(bad.problems, "controller.connectivity.gain", "unknown key"))
+      << all_problems(bad.problems);
+  doc["controller"]["connectivity"] = "tethered";
+  EXPECT_TRUE(has_problem(job_from_json(doc).problems, "controller.connectivity", "k_nearest"));
+  doc["controller"]["connectivity"] = "tether";
+  doc["sensors"]["rab"]["enabled"] = false;
+  doc["controller"].erase("rab_inputs");
+  EXPECT_TRUE(has_problem(job_from_json(doc).problems, "controller.connectivity.mode", "R&B"))
+      << all_problems(job_from_json(doc).problems);
+}
+
 TEST(GenomeJson, RoundTripsAndChecksTheGenes) {
   GenomeFile g;
   g.job = load_job("quick").value;

@@ -24,6 +24,8 @@ export const METRICS = [
   { key: 'occupied_precision', label: 'occupied precision', higher: true },
   { key: 'pose_error_mean_m', label: 'pose error mean m', higher: false, pose: true },
   { key: 'pose_error_final_m', label: 'pose error final m', higher: false, pose: true },
+  { key: 'layer_intervention', label: 'layer share', higher: false, layer: true,
+    title: 'the share of robot-steps in which the connectivity layer changed the controller\'s command' },
 ];
 function LCN_TITLE(when) {
   return `LCN (AutoMoDe, Francesca et al. 2014): the area covered by the largest connected group of robots, each a disc of radius 0.25 m, linked within the R&B range; ${when}`;
@@ -40,7 +42,8 @@ function timeCell(t) {
 function showBenchmark(box, r) {
   const b = r.result.benchmark;
   // (every run on the true poses: the pose errors are all 0, ten columns of 0.000 and p = 1)
-  const shown = METRICS.filter((m) => !m.pose || b.localised);
+  // (no run under a connectivity layer: its share is a column of 0.000)
+  const shown = METRICS.filter((m) => (!m.pose || b.localised) && (!m.layer || b.layered));
   const runs = b.arenas.length * b.seeds.length;
   const overall = el('table', { id: 'benchmark' }, el('caption', { class: 'muted' },
     `Suite ${r.result.suite}: ${b.arenas.length} arenas × ${b.seeds.length} seeds, mean ± std over the ${runs} runs of each controller`
@@ -52,7 +55,8 @@ function showBenchmark(box, r) {
   el('tbody', {}, b.contenders.map((c) => el('tr', {}, el('td', {}, c), shown.map((m) =>
     el('td', { class: 'num' }, `${fmt(b.overall[c][m.key].mean, 3)} ± ${fmt(b.overall[c][m.key].std, 3)}`)),
   timeCell(b.time_to_coverage?.[c]?.t50_s), timeCell(b.time_to_coverage?.[c]?.t90_s)))));
-  const rows = b.comparisons.filter((c) => !byKey[c.metric]?.pose || b.localised);
+  const rows = b.comparisons.filter((c) => (!byKey[c.metric]?.pose || b.localised)
+    && (!byKey[c.metric]?.layer || b.layered));
   const paired = el('table', { id: 'benchmark-paired' }, el('caption', { class: 'muted' },
     `${b.contenders[0]} against each, paired by arena and seed (two-sided exact p, in exponent form below 0.001; bold: p < 0.05; `,
     el('span', { class: 'better-key' }, 'green'), `: ${b.contenders[0]} significantly better, `,

@@ -19,7 +19,8 @@ constexpr EnumName<BenchMetric> kMetricNames[] = {
     {BenchMetric::kOverlap, "overlap_rate"},
     {BenchMetric::kOccupiedPrecision, "occupied_precision"},
     {BenchMetric::kPoseErrorMean, "pose_error_mean_m"},
-    {BenchMetric::kPoseErrorFinal, "pose_error_final_m"}};
+    {BenchMetric::kPoseErrorFinal, "pose_error_final_m"},
+    {BenchMetric::kLayerIntervention, "layer_intervention"}};
 }  // namespace
 
 const char* metric_name(BenchMetric m) {
@@ -48,16 +49,26 @@ double metric_of(const TrialResult& r, BenchMetric m) {
       return r.pose_error.mean_m;
     case BenchMetric::kPoseErrorFinal:
       return r.pose_error.final_m;
+    case BenchMetric::kLayerIntervention:
+      return r.layer_intervention;
   }
   return 0.0;
 }
 
-Contender baseline_contender(const std::string& name) {
+ControllerFactory baseline_controllers(const std::string& name, const Experiment& e,
+                                       const ConnectivityParams& layer) {
+  ControllerFactory bare = baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
+                                                e.sim.physics.control_period_s);
+  if (name == "frontier_tethered") return bare;
+  return with_connectivity(std::move(bare), layer, e.sim.epuck, e.sim.rab.range_m,
+                           e.sim.physics.control_period_s);
+}
+
+Contender baseline_contender(const std::string& name, const ConnectivityParams& layer) {
   Contender c;
   c.name = name;
-  c.controllers = [name](const Experiment& e) {
-    return baseline_controllers(name, e.sim.epuck, e.sim.rab.range_m, e.sim.robots,
-                                e.sim.physics.control_period_s);
+  c.controllers = [name, layer](const Experiment& e) {
+    return baseline_controllers(name, e, layer);
   };
   return c;
 }

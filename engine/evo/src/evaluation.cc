@@ -30,6 +30,9 @@ Problems validate(const Experiment& e) {
   Problems out;
   add_prefixed(out, validate(e.sim), "sim");
   add_prefixed(out, validate(e.network), "network");
+  add_prefixed(out, validate(e.connectivity), "connectivity");
+  if (e.connectivity.mode != ConnectivityMode::kNone && !e.sim.rab.enabled)
+    out.push_back({"connectivity.mode", "needs R&B to be enabled (the layer hears team-mates)"});
   if (e.network.rab_inputs && !e.sim.rab.enabled)
     out.push_back({"network.rab_inputs", "needs R&B to be enabled"});
   // the elite and the rates are the GA's: other optimisers use only the population size
@@ -291,6 +294,7 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
     res.field = field->result();
   }
   res.connected_fraction = links.fraction();
+  res.layer_intervention = connectivity_intervention_share(sim);
   res.pose_error = sim.pose_error();
   for (const RobotStats& s : sim.robot_stats()) res.path_length_m.push_back(s.distance_m);
   if (res.health.invalid_commands > 0) {
@@ -315,7 +319,9 @@ TrialResult run_trial(const Experiment& e, const ControllerFactory& controllers,
 
 ControllerFactory genome_controllers(const Experiment& e, const Genome& genes) {
   auto net = std::make_shared<const NeuralNetwork>(e.network, weights_from_genes(e.network, genes));
-  return neural_controllers(net, e.sim.epuck, RabInputScale{e.sim.rab.range_m, 0});
+  return with_connectivity(
+      neural_controllers(net, e.sim.epuck, RabInputScale{e.sim.rab.range_m, 0}), e.connectivity,
+      e.sim.epuck, e.sim.rab.range_m, e.sim.physics.control_period_s);
 }
 
 GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int generation,

@@ -1,5 +1,7 @@
 #include "swarm/controller.h"
 
+#include "swarm/connectivity_layer.h"
+
 #include "frontier.h"
 
 #include <algorithm>
@@ -157,6 +159,16 @@ bool is_baseline(const std::string& name) {
   return false;
 }
 
+std::string baseline_names_text(const char* last) {
+  std::string out;
+  const size_t n = std::size(kBaselineNames);
+  for (size_t k = 0; k < n; ++k) {
+    if (k > 0) out += k + 1 == n ? last : ", ";
+    out += kBaselineNames[k];
+  }
+  return out;
+}
+
 ControllerFactory baseline_controllers(const std::string& name, const EpuckParams& epuck,
                                        double rab_range_m, int robots, double control_period_s) {
   if (name == "braitenberg") return braitenberg_controllers(epuck);
@@ -165,6 +177,12 @@ ControllerFactory baseline_controllers(const std::string& name, const EpuckParam
   if (name == "frontier") return frontier_controllers(epuck, rab_range_m, control_period_s, false);
   if (name == "frontier_connected")
     return frontier_controllers(epuck, rab_range_m, control_period_s, true);
+  if (name == "frontier_tethered") {
+    ConnectivityParams tether;
+    tether.mode = ConnectivityMode::kTether;
+    return with_connectivity(frontier_controllers(epuck, rab_range_m, control_period_s, false),
+                             tether, epuck, rab_range_m, control_period_s);
+  }
   return nullptr;
 }
 

@@ -40,6 +40,8 @@ void Simulation::tick(const FrameEdit* inputs, const ExternalPhysics* physics) {
   if (inputs && *inputs) (*inputs)(frames_);
   // control: each controller sees only its own frame
   for (int i = 0; i < spec_.robots; ++i) commands_[i] = controllers_[i]->act(frames_[i]);
+  // broadcast: what each board sends with the messages the others hear next step
+  for (int i = 0; i < spec_.robots; ++i) payloads_[i] = controllers_[i]->broadcast();
   // actuate: reject non-finite commands, motor noise, motor limits
   actuate();
   // physics: arcs in substeps, contacts detected by Bullet and projected out; or another engine's
@@ -243,6 +245,7 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
   }
   s.ir_hits_.resize(n);
   s.commands_.resize(n);
+  s.payloads_.assign(n, 0);
   s.stats_.resize(n);
   s.positions_.resize(n);
   s.start_positions_.resize(n);
@@ -291,8 +294,8 @@ void Simulation::sense() {
     const double range = std::sqrt(dot(d, d));
     const double angle = std::atan2(d.y, d.x);
     // (the world-frame direction is turned into the receiver's bearing below)
-    frames_[i].rab.push_back({j, range, angle});
-    frames_[j].rab.push_back({i, range, wrap_angle(angle + kPi)});
+    frames_[i].rab.push_back({j, range, angle, payloads_[j]});
+    frames_[j].rab.push_back({i, range, wrap_angle(angle + kPi), payloads_[i]});
   };
   if (n > Internals::kRabGridMinRobots &&
       in_->rab_grid.num_cells() >= Internals::kRabGridMinCells) {

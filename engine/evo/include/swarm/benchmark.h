@@ -15,8 +15,8 @@ namespace swarm {
 
 // Ours, then the field's (field_metrics.h): LCN over the run and at its end, the overlap rate;
 // then the map's precision and the localisation's error (both meaningful once the robots map
-// from odometry: under ground truth the error is 0). T50 and T90 are per run (not reached in
-// many runs, so no mean): see time_to_share().
+// from odometry: under ground truth the error is 0), then the connectivity layer's share. T50 and
+// T90 are per run (not reached in many runs, so no mean): see time_to_share().
 enum class BenchMetric {
   kCoverage,
   kOccupiedRecall,
@@ -27,14 +27,16 @@ enum class BenchMetric {
   kOverlap,
   kOccupiedPrecision,
   kPoseErrorMean,
-  kPoseErrorFinal
+  kPoseErrorFinal,
+  kLayerIntervention  // the share of robot-steps a connectivity layer changed the command
 };
 constexpr BenchMetric kBenchMetrics[] = {
-    BenchMetric::kCoverage,      BenchMetric::kOccupiedRecall,
-    BenchMetric::kConnected,     BenchMetric::kCoverageWhileConnected,
-    BenchMetric::kLcnMean,       BenchMetric::kLcnFinal,
-    BenchMetric::kOverlap,       BenchMetric::kOccupiedPrecision,
-    BenchMetric::kPoseErrorMean, BenchMetric::kPoseErrorFinal};
+    BenchMetric::kCoverage,         BenchMetric::kOccupiedRecall,
+    BenchMetric::kConnected,        BenchMetric::kCoverageWhileConnected,
+    BenchMetric::kLcnMean,          BenchMetric::kLcnFinal,
+    BenchMetric::kOverlap,          BenchMetric::kOccupiedPrecision,
+    BenchMetric::kPoseErrorMean,    BenchMetric::kPoseErrorFinal,
+    BenchMetric::kLayerIntervention};
 const char* metric_name(BenchMetric m);
 double metric_of(const TrialResult& r, BenchMetric m);
 
@@ -65,8 +67,14 @@ struct Contender {
   PhysicsFactory physics;  // empty: ours (another engine's for the gap between engines)
 };
 
-// The usual contenders: a baseline by name (braitenberg, random, cohesive), or a genome.
-Contender baseline_contender(const std::string& name);
+// A baseline's controllers in experiment `e` under `layer` (frontier_tethered keeps its own
+// tether; null for an unknown name).
+ControllerFactory baseline_controllers(const std::string& name, const Experiment& e,
+                                       const ConnectivityParams& layer);
+
+// The usual contenders: a baseline by name (braitenberg, random, cohesive, ...), under `layer`
+// (frontier_tethered keeps its own tether), or a genome (under its experiment's connectivity).
+Contender baseline_contender(const std::string& name, const ConnectivityParams& layer = {});
 Contender genome_contender(const Genome& genes, const std::string& name = "genome");
 
 struct BenchmarkResults {

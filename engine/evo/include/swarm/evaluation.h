@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/connectivity_layer.h"
 #include "swarm/field_metrics.h"
 #include "swarm/fitness.h"
 #include "swarm/genetic_algorithm.h"
@@ -63,6 +64,9 @@ struct Experiment {
   std::vector<int> robot_counts;
   Randomisation randomisation;
   NetworkShape network;
+  // the layer every robot's controller runs under (the genome's; a benchmark may set the
+  // baselines' own): mode none by default
+  ConnectivityParams connectivity;
   GaParams ga;  // population (all optimisers); elite, rates (the GA)
   OptimizerParams optimizer;
   // when not empty, genome 0 of generation 0 (the others are random): an evolution that goes on
@@ -112,6 +116,8 @@ struct TrialResult {
   int arena = 0;                          // index in the experiment's arenas
   int robots = 0;                         // swarm size
   double connected_fraction = 0.0;
+  // the share of robot-steps in which a connectivity layer changed the command (0 without one)
+  double layer_intervention = 0.0;
   PoseError pose_error;               // beliefs against the truth (zeros under ground truth)
   std::vector<double> path_length_m;  // per robot
   StepHealth health;
@@ -181,7 +187,7 @@ struct GenomeResult {
 GenomeResult evaluate_genome(const ExperimentModel& m, const Genome& genes, int generation,
                              int index, TrialOutputs outputs = {});
 
-// The controllers of a genome: every robot runs the same network.
+// The controllers of a genome: every robot runs the same network, under e.connectivity.
 ControllerFactory genome_controllers(const Experiment& e, const Genome& genes);
 
 // Evaluates a batch of genomes; results in genome order. Implementations may use threads,

@@ -22,6 +22,9 @@ class Controller {
  public:
   virtual ~Controller() = default;
   virtual WheelCommand act(const SensorFrame& frame) = 0;
+  // The data this robot's R&B board sends with its next message (after act(); team-mates that
+  // hear it next step read it as RabMessage::payload). Most controllers send nothing.
+  virtual uint32_t broadcast() const { return 0; }
 };
 
 // Makes the controller of one robot. `seed` is derived from (simulation seed, robot index).
@@ -130,10 +133,13 @@ ControllerFactory cohesive_controllers(const EpuckParams& epuck, double rab_rang
                                        double control_period_s, CohesiveParams params = {});
 
 // The hand-written baselines every benchmark compares with.
-// (the frontier planners, frontier.h, are the upper anchor: they know every pose and the map)
-constexpr const char* kBaselineNames[] = {"braitenberg", "random", "cohesive", "frontier",
-                                          "frontier_connected"};
+// (the frontier planners, frontier.h, are the upper anchor: they know every pose and the map;
+// frontier_tethered is the frontier planner under the connectivity layer's tether mode)
+constexpr const char* kBaselineNames[] = {
+    "braitenberg", "random", "cohesive", "frontier", "frontier_connected", "frontier_tethered"};
 bool is_baseline(const std::string& name);
+// "braitenberg, random, ... or frontier_tethered" (`last` joins the last two), for messages
+std::string baseline_names_text(const char* last = " or ");
 // The baseline's controllers for a swarm of `robots` with these parameters (null for an unknown
 // name).
 ControllerFactory baseline_controllers(const std::string& name, const EpuckParams& epuck,

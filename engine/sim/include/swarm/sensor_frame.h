@@ -32,6 +32,9 @@ struct RabMessage {
   int sender = 0;            // robot index of the emitter
   double range_m = 0.0;      // noisy centre-to-centre distance
   double bearing_rad = 0.0;  // noisy direction of the sender in the receiver's frame, [-pi, pi)
+  // what the sender's controller broadcast after its last control step (Controller::broadcast;
+  // 0 before its first): 32 bits of data, as a real board's message carries a few bytes
+  uint32_t payload = 0;
 };
 
 struct SensorFrame {

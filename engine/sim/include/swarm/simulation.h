@@ -149,6 +149,9 @@ class Simulation {
   // Wheel speeds applied in the last step (after noise and clipping).
   const std::vector<WheelCommand>& commands() const { return commands_; }
   const std::vector<RobotStats>& robot_stats() const { return stats_; }
+  // robot i's controller (read-only: what a layer counted, e.g. the connectivity layer's
+  // interventions)
+  const Controller& controller(int i) const { return *controllers_[i]; }
   const StepHealth& health() const { return health_; }
 
   // Localisation: the poses the robots believe in. Under ground truth these are poses(),
@@ -210,6 +213,7 @@ class Simulation {
   std::vector<SensorFrame> frames_;
   std::vector<std::array<IrHit, kNumIr>> ir_hits_;
   std::vector<WheelCommand> commands_;
+  std::vector<uint32_t> payloads_;  // Controller::broadcast() after the last control step
   std::vector<RobotStats> stats_;
   StepHealth health_;
 
