@@ -143,8 +143,9 @@ TEST(ConnectivityLayer, KeepsALinkWithinTheSafeRangeAgainstAControllerThatDrives
   EXPECT_GT(bare_range, 1.0);
   EXPECT_GT(bare_unheard, 50);
   EXPECT_EQ(layered_unheard, 0);
-  EXPECT_LT(layered_range, 0.8 * 0.6) << "safe range 0.42 m";
-  EXPECT_GT(layered_range, 0.35);  // it let the robot go as far as it safely could
+  const double safe_m = ConnectivityParams{}.safe_fraction * 0.6;
+  EXPECT_LT(layered_range, safe_m + 0.03) << "safe range " << safe_m << " m";
+  EXPECT_GT(layered_range, safe_m - 0.05);  // it let the robot go as far as it safely could
   // robot 1 was held back at nearly every step, and robot 0 came along (each end takes half)
   EXPECT_GT(share, 0.6);
 }
@@ -258,8 +259,19 @@ TEST(ConnectivityLayer, TetherKeepsFourBraitenbergRobotsConnectedWhereTheySplitB
   EXPECT_LT(r.bare_connected, 0.6);
   EXPECT_GT(r.layered_connected, 0.9);
   EXPECT_GT(r.layered_worst, 0.75);
-  EXPECT_GT(r.layered_coverage, 0.15);  // and they still explore
+  EXPECT_GT(r.layered_coverage, 0.3);  // and they still explore
   std::printf("braitenberg connected %.3f -> %.3f (worst %.3f), coverage %.3f -> %.3f\n",
+              r.bare_connected, r.layered_connected, r.layered_worst, r.bare_coverage,
+              r.layered_coverage);
+}
+
+TEST(ConnectivityLayer, TheTetheredFrontierPlannerStaysConnectedWhereThePlainOneSplits) {
+  // (frontier_tethered is the frontier baseline under the default tether layer)
+  const Pair r = compare_on_floors("frontier", tether(), 4);
+  EXPECT_LT(r.bare_connected, 0.6);
+  EXPECT_GT(r.layered_connected, 0.9);
+  EXPECT_GT(r.layered_coverage, 0.25);
+  std::printf("frontier connected %.3f -> %.3f (worst %.3f), coverage %.3f -> %.3f\n",
               r.bare_connected, r.layered_connected, r.layered_worst, r.bare_coverage,
               r.layered_coverage);
 }

@@ -44,14 +44,14 @@ bool parse_connectivity_mode(const std::string& name, ConnectivityMode& out);
 
 struct ConnectivityParams {
   ConnectivityMode mode = ConnectivityMode::kNone;
-  double safe_fraction = 0.7;  // of the R&B range: a needed link is kept within it
-  double gain_per_s = 2.0;     // how fast a needed link may approach the safe range
-  double memory_s = 0.2;       // a team-mate not heard for longer is no longer known
-  double stale_s = 1.0;        // tether: a root counter not advancing this long means cut off
-  double retrace_s = 10.0;     // the length of own path remembered, to back along when lost
-  double search_s = 3.0;       // how long it backs along it for a needed team-mate gone silent
-  double overshoot_s = 1.0;    // and how much longer once heard again
-  double turn_gain = 3.0;      // rad/s of turn per rad of bearing, toward a link beyond safe
+  double safe_fraction = 0.85;  // of the R&B range: a needed link is kept within it
+  double gain_per_s = 8.0;      // how fast a needed link may approach the safe range
+  double memory_s = 0.2;        // a team-mate not heard for longer is no longer known
+  double stale_s = 1.0;         // tether: a root counter not advancing this long means cut off
+  double retrace_s = 10.0;      // the length of own path remembered, to back along when lost
+  double search_s = 3.0;        // how long it backs along it for a needed team-mate gone silent
+  double overshoot_s = 1.0;     // and how much longer once heard again
+  double turn_gain = 3.0;       // rad/s of turn per rad of bearing, toward a link beyond safe
 };
 
 Problems validate(const ConnectivityParams& p);
