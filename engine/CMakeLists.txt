@@ -46,6 +46,7 @@ add_library(swarm_evo STATIC
   evo/src/evolution.cc
   evo/src/fitness.cc
   evo/src/generation_result.cc
+  evo/src/validation.cc
   evo/src/genetic_algorithm.cc
   evo/src/neural_network.cc
   evo/src/optimizer.cc

@@ -43,6 +43,7 @@ swarm_test(engine_tests
   engine/evo/optimizer_test.cc
   engine/evo/randomisation_test.cc
   engine/evo/statistics_test.cc
+  engine/evo/validation_test.cc
 )
 # (the libraries' src/ too: internal headers such as ray_batch.h and bullet_world.h are tested
 # directly)

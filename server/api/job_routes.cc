@@ -157,6 +157,30 @@ void ApiServer::Impl::job_result_routes() {
         if (!g) throw not_found("job " + j.id + " has no generation yet; its best genome");
         send_genome(res, j, *g, "best");
       }));
+  get(job + "/genomes/champion", wrap([this](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        auto file = champion_genome(j);
+        if (!file)
+          throw not_found(
+              "job " + j.id + " has no " +
+              (job_experiment(j)->validation ? "validated generation yet" : "generation yet") +
+              "; its champion");
+        res.set_header("Content-Disposition",
+                       "attachment; filename=\"" + j.id + "-champion-genome.json\"");
+        res.status = 200;
+        res.set_content(config::genome_to_json(*file).dump(), kJson);
+      }));
+  get(job + "/validations", wrap([this](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        json list = json::array();
+        for (const store::ValidationRecord& v : store.validations(j.id))
+          list.push_back(validation_json(v));
+        json out = {{"validations", list}};
+        if (auto c = store.champion(j.id)) out["champion"] = validation_json(*c);
+        if (const auto e = job_experiment(j); e->validation)
+          out["suite"] = e->validation->suite.name;
+        send_json(res, 200, out);
+      }));
   get(job + "/genomes/([^/]{1,32})", wrap([this, send_genome](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
         const std::string text = req.matches[2];

@@ -17,17 +17,21 @@ void ApiServer::Impl::replay_routes() {
          config::ReplayRequest q = std::move(parsed.value);
          if (!q.job_id.empty()) {
            const store::JobRecord j = job_or_404(q.job_id);
-           if (q.controller == "genome") {
-             auto g = q.generation ? (*q.generation < j.generations_done
-                                          ? store.generation(j.id, *q.generation)
-                                          : std::nullopt)
-                                   : store.best_generation(j.id);
-             if (!g)
+           if (q.controller == "genome" && !q.generation) {
+             // (no generation: the job's champion, as genomes/champion gives it)
+             q.genome = champion_genome(j);
+             if (!q.genome)
                throw ApiError{404,
-                              q.generation ? "generation " + std::to_string(*q.generation) +
-                                                 " of job " + j.id + " not found"
-                                           : "job " + j.id + " has no generation yet",
-                              {{"job", "has no such generation"}}};
+                              "job " + j.id + " has no champion yet",
+                              {{"job", "has no validated generation yet"}}};
+           } else if (q.controller == "genome") {
+             auto g = *q.generation < j.generations_done ? store.generation(j.id, *q.generation)
+                                                         : std::nullopt;
+             if (!g)
+               throw ApiError{
+                   404,
+                   "generation " + std::to_string(*q.generation) + " of job " + j.id + " not found",
+                   {{"job", "has no such generation"}}};
              q.genome = stored_genome(j, *g);
            } else {
              q.base = *job_experiment(j);

@@ -47,6 +47,16 @@ nlohmann::json generation_json(const store::GenerationRecord& g) {
           {"failed_genomes", g.failed_genomes}};
 }
 
+nlohmann::json validation_json(const store::ValidationRecord& v) {
+  nlohmann::json candidates = nlohmann::json::parse(v.candidates_json, nullptr, false);
+  return {{"generation", v.generation},
+          {"candidate", v.candidate},
+          {"score", v.score},
+          {"connected_fraction", v.connected},
+          {"eligible", v.eligible},
+          {"candidates", candidates.is_array() ? candidates : nlohmann::json::array()}};
+}
+
 namespace {
 // What a replay ran, in a line for lists: the controller (a genome's job and generation, or a
 // baseline), then the suite or the arenas and seeds.

@@ -174,6 +174,42 @@ struct ApiServer::Impl {
     file.index = g.best_index;
     return file;
   }
+  // The job's champion: with evolution.validation, its best validated candidate (nullopt until a
+  // generation is validated); without, the best training fitness (nullopt before a generation).
+  std::optional<config::GenomeFile> champion_genome(const store::JobRecord& j) {
+    const std::shared_ptr<const Experiment> e = job_experiment(j);
+    if (!e->validation) {
+      auto g = store.best_generation(j.id);
+      if (!g) return std::nullopt;
+      config::GenomeFile file = stored_genome(j, *g);
+      file.provenance = {{"chosen",
+                          "the best training fitness of any generation (the job has "
+                          "no evolution.validation)"}};
+      return file;
+    }
+    auto v = store.champion(j.id);
+    if (!v) return std::nullopt;
+    config::GenomeFile file;
+    file.job = *e;
+    file.genes = v->genes;
+    file.generation = v->generation;
+    file.index = std::max(0, v->candidate);
+    const nlohmann::json candidates = nlohmann::json::parse(v->candidates_json, nullptr, false);
+    if (candidates.is_array() && !candidates.empty() &&
+        candidates[0].value("fitness", json()).is_number())
+      file.fitness = candidates[0]["fitness"].get<double>();
+    file.provenance = {
+        {"chosen", "the validation champion: the best coverage while connected on suite " +
+                       e->validation->suite.name + " of every validated generation"},
+        {"validation",
+         {{"suite", e->validation->suite.name},
+          {"generation", v->generation},
+          {"candidate", v->candidate < 0 ? json("centroid") : json(v->candidate)},
+          {"score", v->score},
+          {"connected_fraction", v->connected},
+          {"eligible", v->eligible}}}};
+    return file;
+  }
   // generation query parameter (default: the latest done), checked against what is done
   // What a list request asks for (GET /v1/jobs, /v1/replays): `filter`, `order_by`, the page
   // size and where the page_token of this list `kind` says to go on (its context: the filter

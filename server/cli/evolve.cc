@@ -2,12 +2,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/args.h"
 #include "app/mpi_run.h"
@@ -142,6 +144,13 @@ int evolve_main(const std::vector<std::string>& argv) {
 
   const double evals_per_gen = static_cast<double>(e.ga.population) * e.trials;
   double best_ever = -1.0;
+  std::optional<ValidationCandidate> champion;  // evolution.validation's, so far
+  int champion_generation = 0;
+  std::ofstream vcsv;
+  if (e.validation) {
+    vcsv.open(dir / "validation.csv");
+    vcsv << "generation,candidate,score,connected_fraction,eligible\n";
+  }
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   // what `evolve` does with each generation: a CSV row, the best genome's files when it
@@ -199,6 +208,40 @@ int evolve_main(const std::vector<std::string>& argv) {
               r.best_trial, trial_arena_spec(e, r.best_trial.generation, r.best_trial.trial),
               e.sim.epuck.body_radius_m));
       write_atomically(dir / "best_map.json", config::map_to_json(grid).dump() + "\n");
+    }
+    if (r.validation) {
+      // the champion: the best validated candidate so far (an earlier one wins ties)
+      const ValidationCandidate& c = r.validation->champion();
+      if (!champion || beats(c, s.generation, *champion, champion_generation)) {
+        champion = c;
+        champion_generation = s.generation;
+        config::GenomeFile g{
+            e, c.genes, std::isnan(c.fitness) ? 0.0 : c.fitness, s.generation, std::max(0, c.index),
+            {}};
+        g.provenance = {
+            {"made_by", "swarmmap evolve " + argv[0] + " --seed " + std::to_string(e.seed) +
+                            " --generations " + std::to_string(e.generations)},
+            {"generations", e.generations},
+            {"chosen", "the validation champion: the best coverage while connected on suite " +
+                           e.validation->suite.name + " of every validated generation"},
+            {"validation",
+             {{"suite", e.validation->suite.name},
+              {"generation", s.generation},
+              {"candidate", c.index < 0 ? nlohmann::json("centroid") : nlohmann::json(c.index)},
+              {"score", c.score},
+              {"connected_fraction", c.connected},
+              {"eligible", c.eligible}}},
+            {"engine_version", config::kEngineVersion}};
+        write_atomically(dir / "champion_genome.json", config::genome_to_json(g).dump(2) + "\n");
+      }
+      vcsv << s.generation << ',' << c.index << ',' << format_double(c.score) << ','
+           << format_double(c.connected) << ',' << (c.eligible ? 1 : 0) << '\n';
+      vcsv.flush();
+      if (!vcsv) throw std::runtime_error("cannot write validation.csv");
+      if (!quiet)
+        std::printf("gen %4d validation: best candidate %d, cwc %.4f, connected %.3f%s\n",
+                    s.generation, c.index, c.score, c.connected,
+                    champion_generation == s.generation ? "  (new champion)" : "");
     }
     if (publisher) {
       progress("RUNNING", &s, std::max(best_ever, s.best), evals_per_gen / wall);
@@ -273,8 +316,9 @@ int evolve_main(const std::vector<std::string>& argv) {
   }
   std::printf(
       "outputs in %s: job.json generations.csv best_genome.json best_map.png "
-      "best_metrics.json%s\n",
-      dir.c_str(), nsga2 ? " pareto.csv pareto_front.json" : "");
+      "best_metrics.json%s%s\n",
+      dir.c_str(), nsga2 ? " pareto.csv pareto_front.json" : "",
+      e.validation ? " validation.csv champion_genome.json (the job's result)" : "");
   return kExitOk;
 }
 

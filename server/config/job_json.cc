@@ -11,6 +11,8 @@
 #include "config/json_reader.h"
 #include "config/localisation_json.h"
 #include "config/robot_model_json.h"
+#include "config/suite_json.h"
+#include "swarm/validation.h"
 
 namespace swarm::config {
 
@@ -38,6 +40,7 @@ const std::pair<const char*, const char*> kPathMap[] = {
     {"ga", "evolution"},
     {"optimizer", "evolution"},
     {"initial_genes", "evolution.initial_genome"},
+    {"validation", "evolution.validation"},
     {"generations", "evolution.generations"},
     {"trials", "evaluation.trials"},
     {"steps", "evaluation.steps"},
@@ -254,6 +257,34 @@ void read_initial_genome(Reader& v, Problems& pr, Experiment& e) {
   }
 }
 
+// evolution.validation: {"suite": NAME | {suite document}, "every", "top", "seeds",
+// "min_connected"}; a resolved spec writes the suite inline, so a stored job needs no file. A
+// request names only shipped suites.
+void read_validation(Reader& v, Problems& pr, bool allow_files, Experiment& e) {
+  Reader r(v.at("validation"), v.path_of("validation"), pr);
+  if (!r.expect_object({"suite", "every", "top", "seeds", "min_connected"})) return;
+  auto spec = std::make_shared<ValidationSpec>();
+  if (!r.has("suite")) {
+    r.problem("suite", "is required (a suite's name, e.g. \"validation_floors\")");
+  } else if (r.at("suite").is_string()) {
+    const std::string name = r.at("suite").get<std::string>();
+    auto suite = allow_files ? load_suite(beside_document(name)) : load_builtin_suite(name);
+    if (!suite.ok())
+      r.problem("suite", suite.problems.front().message);
+    else
+      spec->suite = suite.value;
+  } else {
+    auto suite = suite_from_json(r.at("suite"), false);
+    for (Problem p : suite.problems) r.problem(join("suite", p.path), p.message);
+    if (suite.ok()) spec->suite = suite.value;
+  }
+  read_int(r, "every", spec->every);
+  read_int(r, "top", spec->top);
+  read_int(r, "seeds", spec->seeds);
+  r.number("min_connected", spec->min_connected);
+  if (pr.empty()) e.validation = spec;
+}
+
 }  // namespace
 
 bool arena_set_from_json(const json& list, const std::string& path, bool allow_arena_files,
@@ -465,7 +496,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
   if (r.has("evolution")) {
     Reader v(r.at("evolution"), "evolution", pr);
     if (v.expect_object({"algorithm", "population", "elite", "mutation_rate", "crossover_rate",
-                         "selection", "sigma0", "generations", "initial_genome"})) {
+                         "selection", "sigma0", "generations", "initial_genome", "validation"})) {
       std::string algorithm = algorithm_name(e.optimizer.algorithm);
       v.string("algorithm", algorithm);
       if (!parse_algorithm(algorithm, e.optimizer.algorithm))
@@ -486,6 +517,7 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
       if (selection != "roulette") v.problem("selection", "must be \"roulette\"");
       read_int(v, "generations", e.generations);
       if (v.has("initial_genome")) read_initial_genome(v, pr, e);
+      if (v.has("validation")) read_validation(v, pr, allow_arena_files, e);
     }
   }
   if (r.has("evaluation")) {
@@ -674,6 +706,12 @@ json job_to_json(const Experiment& e) {
   }
   if (!e.initial_genes.empty())
     j["evolution"]["initial_genome"] = {{"name", e.initial_genome}, {"genes", e.initial_genes}};
+  if (e.validation)
+    j["evolution"]["validation"] = {{"suite", suite_to_json(e.validation->suite)},
+                                    {"every", e.validation->every},
+                                    {"top", e.validation->top},
+                                    {"seeds", e.validation->seeds},
+                                    {"min_connected", e.validation->min_connected}};
   j["evaluation"] = {{"trials", e.trials},
                      {"steps", e.steps},
                      {"control_period_s", e.sim.physics.control_period_s}};

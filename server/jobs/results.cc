@@ -1,5 +1,7 @@
 #include "jobs/results.h"
 
+#include <cmath>
+
 namespace swarm::jobs {
 
 namespace {
@@ -44,6 +46,22 @@ nlohmann::json genome_metrics_json(const GenomeResult& r) {
             {"occupied_recall", rec / n},
             {"connected_fraction", conn / n}}},
           {"trials", trials}};
+}
+
+nlohmann::json validation_candidates_json(const ValidationResult& v) {
+  nlohmann::json out = nlohmann::json::array();
+  auto one = [&](const ValidationCandidate& c) {
+    out.push_back(
+        {{"index", c.index},
+         {"fitness", std::isnan(c.fitness) ? nlohmann::json() : nlohmann::json(c.fitness)},
+         {"score", c.score},
+         {"connected_fraction", c.connected},
+         {"eligible", c.eligible}});
+  };
+  one(v.champion());
+  for (size_t k = 0; k < v.candidates.size(); ++k)
+    if (static_cast<int>(k) != v.best) one(v.candidates[k]);
+  return out;
 }
 
 nlohmann::json front_json(const std::vector<FrontPoint>& front) {

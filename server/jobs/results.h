@@ -19,6 +19,10 @@ inline nlohmann::json time_or_null(double t_s) {
   return t_s >= 0.0 ? nlohmann::json(t_s) : nlohmann::json();
 }
 
+// A validated generation's candidates: [{"index" (-1: the centroid), "fitness" (null for the
+// centroid), "score", "connected_fraction", "eligible"}, ...], the generation's best first.
+nlohmann::json validation_candidates_json(const ValidationResult& v);
+
 // A generation's Pareto front (NSGA-II): per genome its index, coverage, connected fraction and
 // fitness (not its genes: a front is recorded every generation).
 nlohmann::json front_json(const std::vector<FrontPoint>& front);

@@ -21,6 +21,7 @@ using jobs::genome_metrics_json;
 using jobs::LoopEnd;
 using jobs::run_generations;
 using jobs::ThreadPoolEvaluator;
+using jobs::validation_candidates_json;
 using store::JobAction;
 using store::JobRecord;
 using store::JobState;
@@ -216,8 +217,20 @@ class JobManager::CommitSink final : public GenerationSink {
                   "the recorded best trial did not reproduce its evaluated fitness "
                   "(nondeterminism)"}});
     const std::string record = store::encode_trial_record(r->best_trial);
+    std::optional<store::ValidationRecord> validation;
+    if (r->validation) {
+      const ValidationCandidate& c = r->validation->champion();
+      validation = store::ValidationRecord{s.generation,
+                                           c.eligible,
+                                           c.score,
+                                           c.connected,
+                                           c.index,
+                                           c.genes,
+                                           validation_candidates_json(*r->validation).dump()};
+    }
     if (!m_.queue_.write_or_wait(slot_, [&] {
-          m_.store_.commit_generation(id_, g, evo.population(), record, evo.optimizer_state());
+          m_.store_.commit_generation(id_, g, evo.population(), record, evo.optimizer_state(),
+                                      validation ? &*validation : nullptr);
         }))
       throw StorageWaitInterrupted{};
     ++m_.generations_committed_;

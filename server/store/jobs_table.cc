@@ -265,6 +265,7 @@ bool Store::delete_job(const std::string& id) {
     Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM checkpoint_chunks WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
+    Stmt(db_, "DELETE FROM validations WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
     const bool deleted = sqlite3_changes(db_) > 0;
     // give the freed pages back to the file system (databases made before auto_vacuum was set
@@ -276,7 +277,8 @@ bool Store::delete_job(const std::string& id) {
 
 void Store::commit_generation(const std::string& job_id, const GenerationRecord& g,
                               const std::vector<Genome>& next_population,
-                              const std::string& trial_record, const std::string& optimizer_state) {
+                              const std::string& trial_record, const std::string& optimizer_state,
+                              const ValidationRecord* validation) {
   const uint32_t n = static_cast<uint32_t>(next_population.size());
   const uint32_t len = n ? static_cast<uint32_t>(next_population[0].size()) : 0;
   const bool chunked = static_cast<size_t>(n) * len * 8 > kCheckpointChunkBytes;
@@ -337,6 +339,22 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
             .bind_blob_unowned(3, genes.data(), genes.size())
             .run();
       }
+    }
+    if (validation) {
+      const std::string genes = encode_genes(validation->genes);
+      Stmt(db_,
+           "INSERT INTO validations(job_id, generation, eligible, score, connected, candidate, "
+           "genes, candidates, crc) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+           "swarm_crc(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8))")
+          .bind(1, job_id)
+          .bind(2, g.generation)
+          .bind(3, validation->eligible ? 1 : 0)
+          .bind(4, validation->score)
+          .bind(5, validation->connected)
+          .bind(6, validation->candidate)
+          .bind_blob(7, genes.data(), genes.size())
+          .bind(8, validation->candidates_json)
+          .run();
     }
     if (!trial_record.empty())
       Stmt(db_,
@@ -448,6 +466,51 @@ std::optional<GenerationRecord> Store::best_generation(const std::string& job_id
   q.bind(1, job_id);
   if (!q.step()) return std::nullopt;
   return read_generation(q);
+}
+
+namespace {
+const std::string kValidationColumns =
+    "generation, eligible, score, connected, candidate, "
+    "candidates, job_id, " +
+    intact(seal("validations"));
+ValidationRecord read_validation(const Stmt& s) {
+  if (!s.i64(7)) damaged(s.text(6) + " generation " + std::to_string(s.i64(0)) + " validation");
+  ValidationRecord v;
+  v.generation = s.i32(0);
+  v.eligible = s.i64(1) != 0;
+  v.score = s.real(2);
+  v.connected = s.real(3);
+  v.candidate = s.i32(4);
+  v.candidates_json = s.text(5);
+  return v;
+}
+}  // namespace
+
+std::optional<ValidationRecord> Store::champion(const std::string& job_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, ("SELECT " + kValidationColumns +
+               ", genes FROM validations WHERE job_id = ? "
+               "ORDER BY eligible DESC, score DESC, generation LIMIT 1")
+                  .c_str());
+  q.bind(1, job_id);
+  if (!q.step()) return std::nullopt;
+  ValidationRecord v = read_validation(q);
+  size_t n = 0;
+  const void* p = q.blob(8, n);
+  if (n % 8 != 0) damaged(job_id + " generation " + std::to_string(v.generation) + " validation");
+  v.genes = genes_at(p, n / 8);
+  return v;
+}
+
+std::vector<ValidationRecord> Store::validations(const std::string& job_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_,
+         ("SELECT " + kValidationColumns + " FROM validations WHERE job_id = ? ORDER BY generation")
+             .c_str());
+  q.bind(1, job_id);
+  std::vector<ValidationRecord> out;
+  while (q.step()) out.push_back(read_validation(q));
+  return out;
 }
 
 }  // namespace swarm::store

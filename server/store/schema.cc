@@ -25,7 +25,7 @@ constexpr int kApplicationId = 0x53574d50;  // "SWMP"
 // 6: generations.best_genome holds the genes (a BLOB) instead of the genome file; rows of
 // version 5 keep their text, which reads as before (jobs_table.cc)
 // 7: jobs.spec_hash and jobs.spec_version, the spec's identity, filled in for older rows
-constexpr int kSchemaVersion = 8;
+constexpr int kSchemaVersion = 9;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -122,6 +122,11 @@ constexpr Seal kSeals[] = {
      "replay_id || ' run ' || run"},
     {"checkpoint_chunks", "crc", "job_id, chunk, genes",
      "job_id = NEW.job_id AND chunk = NEW.chunk", "job_id || ' checkpoint chunk ' || chunk", 8},
+    {"validations", "crc",
+     "job_id, generation, eligible, score, connected, candidate, genes, "
+     "candidates",
+     "job_id = NEW.job_id AND generation = NEW.generation",
+     "job_id || ' generation ' || generation || ' validation'", 9},
 };
 
 }  // namespace
@@ -215,6 +220,22 @@ CREATE TABLE checkpoint_chunks (
   chunk INTEGER NOT NULL,
   genes BLOB NOT NULL,
   PRIMARY KEY (job_id, chunk)
+) WITHOUT ROWID;
+)sql";
+
+// Added in version 9: a validated generation's candidates (evolution.validation) and its best,
+// from which the job's champion is chosen.
+constexpr const char* kValidations = R"sql(
+CREATE TABLE validations (
+  job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  generation INTEGER NOT NULL,
+  eligible INTEGER NOT NULL,
+  score REAL NOT NULL,
+  connected REAL NOT NULL,
+  candidate INTEGER NOT NULL,
+  genes BLOB NOT NULL,
+  candidates TEXT NOT NULL,
+  PRIMARY KEY (job_id, generation)
 ) WITHOUT ROWID;
 )sql";
 
@@ -323,6 +344,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     exec(s->db_, kGenerationResults);
     exec(s->db_, kReplayRuns);
     exec(s->db_, kCheckpointChunks);
+    exec(s->db_, kValidations);
     exec(s->db_, sealing_sql(0, kSchemaVersion).c_str());
     exec(s->db_, ("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
     exec(s->db_, ("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
@@ -393,6 +415,15 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       exec(s->db_, "PRAGMA user_version=8");
       t.commit();
       version = 8;
+    }
+    if (version == 8) {
+      // 9: validations (jobs of before have none: their champion is the best training fitness)
+      Transaction t(s->db_);
+      exec(s->db_, kValidations);
+      exec(s->db_, sealing_sql(8, 9).c_str());
+      exec(s->db_, "PRAGMA user_version=9");
+      t.commit();
+      version = 9;
     }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +

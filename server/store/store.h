@@ -60,6 +60,18 @@ struct GenerationRecord {
   std::string metrics_json;  // the best genome's metrics
 };
 
+// A validated generation (evolution.validation): its best candidate and every candidate's scores.
+struct ValidationRecord {
+  int generation = 0;
+  bool eligible = true;  // its mean connected fraction reached the job's floor
+  double score = 0.0;    // mean coverage while connected on the validation suite
+  double connected = 0.0;
+  int candidate = 0;  // its genome index in the generation (-1: the samples' centroid)
+  Genome genes;       // (empty where a listing leaves them out)
+  // [{"index", "fitness", "score", "connected", "eligible"}, ...] of every candidate
+  std::string candidates_json;
+};
+
 struct ReplayRecord {
   std::string id;
   int64_t seq = 0;
@@ -171,7 +183,8 @@ class Store {
   void commit_generation(const std::string& job_id, const GenerationRecord& g,
                          const std::vector<Genome>& next_population,
                          const std::string& trial_record = "",
-                         const std::string& optimizer_state = "");
+                         const std::string& optimizer_state = "",
+                         const ValidationRecord* validation = nullptr);
   // The encoded trial record of a generation (nullopt: none, e.g. from schema version 1).
   std::optional<std::string> trial_record(const std::string& job_id, int generation);
   std::optional<std::vector<Genome>> checkpoint(const std::string& job_id, int genome_length);
@@ -182,6 +195,11 @@ class Store {
   std::optional<GenerationRecord> generation(const std::string& job_id, int generation);
   // The generation with the highest best fitness (the earliest on ties).
   std::optional<GenerationRecord> best_generation(const std::string& job_id);
+  // The job's champion: the validated generation whose best candidate is eligible and scores
+  // highest (the earliest on ties); nullopt when no generation was validated.
+  std::optional<ValidationRecord> champion(const std::string& job_id);
+  // Every validated generation in order, without genes (the fitness chart's second curve).
+  std::vector<ValidationRecord> validations(const std::string& job_id);
 
   // Replays.
   ReplayRecord create_replay(const std::string& request_json, const std::string& now);

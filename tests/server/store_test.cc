@@ -43,7 +43,7 @@ void as_version_4_then(const std::filesystem::path& dir, const std::string& sql)
        {"counters", "jobs", "generations", "generation_results", "replays", "replay_runs"})
     unseal += std::string("ALTER TABLE ") + t + " DROP COLUMN crc;";
   unseal +=
-      "DROP TABLE checkpoint_chunks;"
+      "DROP TABLE checkpoint_chunks; DROP TABLE validations;"
       "ALTER TABLE jobs DROP COLUMN checkpoint_crc; DROP INDEX jobs_by_spec_hash;"
       "ALTER TABLE jobs DROP COLUMN spec_hash; ALTER TABLE jobs DROP COLUMN spec_version;"
       "PRAGMA user_version=4;";
@@ -190,6 +190,58 @@ TEST(Store, ALargeCheckpointIsWrittenInChunksAndReadBackExactly) {
   EXPECT_EQ(chunks(id), 2);
   s->set_job_state(id, JobState::kSucceeded, "t0", "t1", "");
   EXPECT_EQ(chunks(id), 0);
+}
+
+TEST(Store, TheChampionIsTheBestEligibleValidationAcrossReopenAndADamagedOneIsNamed) {
+  const auto dir = fresh_dir("validations");
+  auto validation = [](int g, bool eligible, double score, int candidate) {
+    ValidationRecord v{g, eligible, score, 0.9, candidate, Genome{0.125 * g, 0.5}, "[]"};
+    return v;
+  };
+  std::string id;
+  {
+    auto s = Store::open(dir);
+    id = s->create_job("validated", "{}", "", 9, "t0").id;
+    EXPECT_FALSE(s->champion(id));
+    const ValidationRecord v0 = validation(0, true, 0.30, 2), v2 = validation(2, false, 0.80, 0),
+                           v3 = validation(3, true, 0.45, -1), v5 = validation(5, true, 0.45, 1);
+    s->commit_generation(id, generation(0, 0.9), {{0.5, 0.5}}, "", "", &v0);
+    s->commit_generation(id, generation(1, 0.9), {{0.5, 0.5}});
+    s->commit_generation(id, generation(2, 0.9), {{0.5, 0.5}}, "", "", &v2);
+    s->commit_generation(id, generation(3, 0.1), {{0.5, 0.5}}, "", "", &v3);
+    s->commit_generation(id, generation(5, 0.1), {{0.5, 0.5}}, "", "", &v5);
+    EXPECT_TRUE(s->check().empty());
+  }
+  auto s = Store::open(dir);
+  // not generation 2 (the highest score, but below the connected floor), and 3 before 5
+  auto c = s->champion(id);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->generation, 3);
+  EXPECT_EQ(c->candidate, -1);
+  EXPECT_EQ(c->genes, (Genome{0.375, 0.5}));
+  const auto all = s->validations(id);
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[1].generation, 2);
+  EXPECT_FALSE(all[1].eligible);
+  EXPECT_TRUE(all[1].genes.empty());  // (a listing leaves the genes out)
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+    sqlite3_busy_timeout(db, 5000);
+    const std::string sql =
+        "UPDATE validations SET crc = crc + 1 WHERE job_id = '" + id + "' AND generation = 3";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  EXPECT_EQ(s->check(), (std::vector<std::string>{id + " generation 3 validation"}));
+  try {
+    s->champion(id);
+    ADD_FAILURE() << "a damaged validation was read as the champion";
+  } catch (const DataLoss& e) {
+    EXPECT_EQ(e.record, id + " generation 3 validation");
+  }
+  EXPECT_TRUE(s->delete_job(id));
+  EXPECT_TRUE(s->check().empty());
 }
 
 TEST(Store, FinishedJobsDropTheirCheckpointAndDeletesShrinkTheFile) {

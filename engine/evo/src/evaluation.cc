@@ -8,6 +8,7 @@
 
 #include "swarm/assert.h"
 #include "swarm/enum_names.h"
+#include "swarm/validation.h"
 
 namespace swarm {
 
@@ -62,6 +63,11 @@ Problems validate(const Experiment& e) {
     out.push_back({"steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
   add_prefixed(out, validate(e.fitness, e.sim), "fitness");
   add_prefixed(out, validate(e.randomisation), "randomisation");
+  if (e.validation) {
+    add_prefixed(out, validate(*e.validation), "validation");
+    if (e.optimizer.algorithm == Algorithm::kNsga2)
+      out.push_back({"validation", "not for nsga2 (its result is a front, not one champion)"});
+  }
   if (validate(e.sim.arena).empty()) add_prefixed(out, validate(e.mapping, e.sim.arena), "mapping");
   // the training set: its entries, then each arena one that the swarm and the map fit (the
   // generated arenas are valid by construction but may be small)

@@ -95,8 +95,15 @@ GenerationStats Evolution::step(Evaluator& evaluator) {
   if (algorithm == Algorithm::kNsga2)
     for (int i : non_dominated(objs))
       front.push_back({i, objs[i][0], objs[i][1], results[i].fitness, population_[i]});
+  std::vector<ValidationCandidate> candidates;
+  if (validates_at(model_->experiment(), generation_)) {
+    std::vector<double> fitness;
+    for (const GenomeResult& r : results) fitness.push_back(r.fitness);
+    candidates = validation_candidates(model_->experiment(), population_, fitness);
+  }
   GenerationStats stats = summarize(generation_, population_, std::move(results));
   stats.front = std::move(front);
+  stats.validation_candidates = std::move(candidates);
   population_ = optimizer_->next(population_, objs, generation_);
   ++generation_;
   return stats;

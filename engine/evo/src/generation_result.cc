@@ -98,6 +98,8 @@ GenerationResult record_generation(const ExperimentModel& model, GenerationStats
       best.trials[t] = std::move(scored[t]);
     }
   }
+  if (!stats.validation_candidates.empty())
+    g.validation = run_validation(e, stats.generation, std::move(stats.validation_candidates), run);
   g.stats = std::move(stats);
   return g;
 }

@@ -20,6 +20,12 @@
 
 namespace swarm {
 
+struct ValidationSpec;  // validation.h
+
+// Runs independent tasks, in any order and on any threads, and returns when all are done. The
+// engine starts no threads: the job loop passes a runner that runs them in parallel.
+using TaskRunner = std::function<void(const std::vector<std::function<void()>>& tasks)>;
+
 // The arenas a job trains on, when more than its one: fixed arenas (built-in or inline), then
 // the arenas of each generator entry, in order. Index k runs over all of them.
 struct ArenaSet {
@@ -78,6 +84,9 @@ struct Experiment {
   int trials = 5;    // per genome, each from its own start poses
   int steps = 1000;  // per trial
   FitnessSpec fitness;
+  // evolution.validation: the suite the job's champion is chosen on (null: none; the champion is
+  // then the best training fitness)
+  std::shared_ptr<const ValidationSpec> validation;
   MappingParams mapping;
   uint64_t seed = 1;   // the job seed every other seed derives from
   std::string name;    // for humans

@@ -10,6 +10,7 @@
 
 #include "swarm/evaluation.h"
 #include "swarm/optimizer.h"
+#include "swarm/validation.h"
 
 namespace swarm {
 
@@ -36,6 +37,8 @@ struct GenerationStats {
   // NSGA-II: the generation's genomes no other of the generation dominates in (coverage,
   // connected fraction), by index; empty for the other algorithms
   std::vector<FrontPoint> front;
+  // the genomes to validate when this generation is one of those validated (validates_at)
+  std::vector<ValidationCandidate> validation_candidates;
 };
 
 // What the optimiser is told of a genome: {fitness}, or for NSGA-II {mean coverage, mean

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "swarm/evolution.h"
@@ -37,19 +38,18 @@ struct GenerationResult {
   // the recording gave exactly the fitness the evaluation gave (it must: trials are seeded
   // from identities); false points at nondeterminism and is reported, not hidden
   bool reproduced = true;
+  // the generation's validation (evolution.validation), when it was one of those validated
+  std::optional<ValidationResult> validation;
   // set by the runner that timed it
   double wall_s = 0.0;
   double record_s = 0.0;  // of wall_s, the recording (after the evaluation, which waits for it)
   int64_t end_unix_ns = 0;
 };
 
-// Runs independent tasks, in any order and on any threads, and returns when all are done. The
-// engine starts no threads: the job loop passes a runner that runs them in parallel.
-using TaskRunner = std::function<void(const std::vector<std::function<void()>>& tasks)>;
-
 // Runs the trials of `stats`' best genome again where their maps were not built (fitness that
-// does not read the map), scoring every map, and records the first trial in full: one task per
-// trial, given to `run` (empty: one after the other on this thread). The result does not
+// does not read the map), scoring every map, and records the first trial in full; and runs
+// stats.validation_candidates on the validation suite (validation.h): one task per trial and per
+// candidate, given to `run` (empty: one after the other on this thread). The result does not
 // depend on how they ran.
 GenerationResult record_generation(const ExperimentModel& model, GenerationStats stats,
                                    const TaskRunner& run = {});

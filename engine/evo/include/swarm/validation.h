@@ -1,0 +1,68 @@
+// A champion chosen on validation (evolution.validation). Every `every` generations (and at the
+// last), the generation's `top` genomes by training fitness, and for CMA-ES and xNES also the
+// centroid of the generation's samples (the distribution's mean as the samples estimate it:
+// pagmo keeps the mean itself private), run on a fixed validation suite with fixed seeds (the
+// suite's first `seeds`), as the benchmark runs them. A candidate's score is its mean coverage
+// while connected; one whose mean connected fraction is below `min_connected` is not eligible.
+// The job's champion is the best validated candidate of all its generations: eligible first,
+// then the higher score, then the earlier generation, then the candidate's order (the best by
+// fitness first). Every run's seed comes from the suite, so a validation depends only on the
+// genomes: the same whatever the threads, the ranks, or a resume.
+#pragma once
+
+#include <limits>
+#include <vector>
+
+#include "swarm/benchmark.h"
+
+namespace swarm {
+
+struct ValidationSpec {
+  BenchmarkSuite suite;  // arenas, seeds, robots, steps, range
+  int every = 10;        // generations between two validations
+  int top = 3;           // genomes by training fitness
+  int seeds = 2;         // the suite's first seeds
+  double min_connected = 0.0;
+};
+
+constexpr int kMaxValidationTop = 10;
+
+Problems validate(const ValidationSpec& v);
+
+// Whether generation `generation` (0-based) of `e` is validated.
+bool validates_at(const Experiment& e, int generation);
+
+constexpr int kCentroidCandidate = -1;
+
+struct ValidationCandidate {
+  int index = 0;  // its genome index in the generation; kCentroidCandidate for the centroid
+  double fitness = std::numeric_limits<double>::quiet_NaN();  // training (NaN: the centroid)
+  Genome genes;
+  double score = 0.0;      // mean coverage while connected over the suite's runs
+  double connected = 0.0;  // mean connected fraction
+  bool eligible = true;    // connected >= min_connected
+};
+
+struct ValidationResult {
+  int generation = 0;
+  std::vector<ValidationCandidate> candidates;  // scored
+  int best = 0;                                 // the generation's best candidate
+  const ValidationCandidate& champion() const { return candidates[best]; }
+};
+
+// Whether candidate a of generation ga beats b of generation gb (a listed before b in its
+// generation when they share one).
+bool beats(const ValidationCandidate& a, int ga, const ValidationCandidate& b, int gb);
+
+// The candidates of a generation: its `top` genomes by training fitness (ties: lower index
+// first), then the centroid for CMA-ES and xNES. Not yet scored.
+std::vector<ValidationCandidate> validation_candidates(const Experiment& e,
+                                                       const std::vector<Genome>& population,
+                                                       const std::vector<double>& fitness);
+
+// Scores the candidates on the suite (one task per candidate, given to `run`; empty: in turn).
+ValidationResult run_validation(const Experiment& e, int generation,
+                                std::vector<ValidationCandidate> candidates,
+                                const TaskRunner& run = {});
+
+}  // namespace swarm

@@ -1,0 +1,108 @@
+#include "swarm/validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "swarm/assert.h"
+
+namespace swarm {
+
+Problems validate(const ValidationSpec& v) {
+  Problems out;
+  Problems suite = validate(v.suite);
+  prefix_paths(suite, "suite");
+  out.insert(out.end(), suite.begin(), suite.end());
+  if (v.every < 1 || v.every > kMaxGenerations)
+    out.push_back({"every", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});
+  if (v.top < 1 || v.top > kMaxValidationTop)
+    out.push_back({"top", "must be in [1, " + std::to_string(kMaxValidationTop) + "]"});
+  if (v.seeds < 1 || v.seeds > static_cast<int>(v.suite.seeds.size()))
+    out.push_back({"seeds", "must be in [1, " + std::to_string(v.suite.seeds.size()) +
+                                "] (the suite's seeds)"});
+  if (!(v.min_connected >= 0.0 && v.min_connected <= 1.0))
+    out.push_back({"min_connected", "must be in [0, 1]"});
+  return out;
+}
+
+bool validates_at(const Experiment& e, int generation) {
+  if (!e.validation) return false;
+  return (generation + 1) % e.validation->every == 0 || generation + 1 == e.generations;
+}
+
+bool beats(const ValidationCandidate& a, int ga, const ValidationCandidate& b, int gb) {
+  if (a.eligible != b.eligible) return a.eligible;
+  if (a.score != b.score) return a.score > b.score;
+  return ga < gb;  // (within a generation the first listed wins: callers keep it)
+}
+
+std::vector<ValidationCandidate> validation_candidates(const Experiment& e,
+                                                       const std::vector<Genome>& population,
+                                                       const std::vector<double>& fitness) {
+  std::vector<ValidationCandidate> out;
+  if (!e.validation || population.empty()) return out;
+  std::vector<int> order(population.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return fitness[a] > fitness[b]; });
+  const size_t top = std::min<size_t>(e.validation->top, order.size());
+  for (size_t k = 0; k < top; ++k) {
+    ValidationCandidate c;
+    c.index = order[k];
+    c.fitness = fitness[order[k]];
+    c.genes = population[order[k]];
+    out.push_back(std::move(c));
+  }
+  const Algorithm a = e.optimizer.algorithm;
+  if (a == Algorithm::kCmaes || a == Algorithm::kXnes) {
+    ValidationCandidate c;
+    c.index = kCentroidCandidate;
+    c.genes.assign(population[0].size(), 0.0);
+    for (const Genome& g : population)
+      for (size_t i = 0; i < g.size(); ++i) c.genes[i] += g[i];
+    for (double& v : c.genes) v = std::clamp(v / static_cast<double>(population.size()), 0.0, 1.0);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+ValidationResult run_validation(const Experiment& e, int generation,
+                                std::vector<ValidationCandidate> candidates,
+                                const TaskRunner& run) {
+  SWARM_ASSERT(e.validation, "run_validation needs evolution.validation");
+  BenchmarkSuite suite = e.validation->suite;
+  suite.seeds.resize(std::min<size_t>(suite.seeds.size(), e.validation->seeds));
+  // the genome as it was trained (its network and layer), in the suite's task
+  Experiment base = e;
+  base.training = {};
+  base.robot_counts.clear();
+  base.randomisation.enabled = false;
+  std::vector<std::function<void()>> tasks;
+  for (ValidationCandidate& c : candidates)
+    tasks.push_back([&base, &suite, &c, &e] {
+      const BenchmarkResults r = run_benchmark(base, suite, {genome_contender(c.genes)});
+      double score = 0.0, connected = 0.0;
+      for (const TrialResult& t : r.runs[0]) {
+        score += metric_of(t, BenchMetric::kCoverageWhileConnected);
+        connected += t.connected_fraction;
+      }
+      const double n = std::max<size_t>(1, r.runs[0].size());
+      c.score = score / n;
+      c.connected = connected / n;
+      c.eligible = c.connected >= e.validation->min_connected;
+    });
+  if (run)
+    run(tasks);
+  else
+    for (auto& t : tasks) t();
+  ValidationResult out;
+  out.generation = generation;
+  out.candidates = std::move(candidates);
+  for (size_t k = 1; k < out.candidates.size(); ++k)
+    if (beats(out.candidates[k], generation, out.candidates[out.best], generation))
+      out.best = static_cast<int>(k);
+  return out;
+}
+
+}  // namespace swarm
