@@ -99,6 +99,9 @@ TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
       {"/v1/jobs/" + a + "/genomes/best", Expect::kDataLoss, gen_best},
       {"/v1/jobs/" + a + "/genomes/" + g_best, Expect::kDataLoss, gen_best},
       {"/v1/jobs/" + a + "/genomes/" + g_other, Expect::kOk, ""},
+      // (a job without evolution.validation: its champion is its best generation)
+      {"/v1/jobs/" + a + "/genomes/champion", Expect::kDataLoss, gen_best},
+      {"/v1/jobs/" + a + "/validations", Expect::kOk, ""},
       {"/v1/jobs/" + a + "/metrics?generation=" + g_best, Expect::kDataLoss, gen_best},
       {"/v1/jobs/" + a + "/metrics?generation=" + g_other, Expect::kOk, ""},
       {"/v1/jobs/" + a + "/map?generation=" + g_other, Expect::kDataLoss, trial_other},

@@ -5,7 +5,10 @@ import { showReplay } from './replay_view.js';
 
 const id = new URLSearchParams(location.search).get('id');
 const errorBox = document.getElementById('error');
-const data = [[], [], [], []];  // generation, best, mean, worst
+const data = [[], [], [], [], []];  // generation, best, mean, worst, validation (or null)
+// evolution.validation: each validated generation's best candidate's score, and the champion
+let validated = false;
+let validationByGeneration = new Map();
 let chart = null;
 let job = null;
 let done = 0;  // generations done
@@ -22,7 +25,10 @@ function makeChart() {
     series: [{ label: 'generation' },
       { label: 'best', stroke: '#1f77b4', width: 2 },
       { label: 'mean', stroke: '#2ca02c', width: 2 },
-      { label: 'worst', stroke: '#d62728', width: 2 }],
+      { label: 'worst', stroke: '#d62728', width: 2 },
+      // (a point per validated generation, joined across the generations between)
+      { label: 'validation (coverage while connected)', stroke: '#9467bd', width: 2, dash: [6, 4],
+        spanGaps: true, points: { show: true, size: 6 }, show: validated }],
   }, data, box);
   new ResizeObserver(() => chart.setSize({ width: Math.max(300, box.clientWidth), height: 300 }))
     .observe(box);
@@ -70,7 +76,8 @@ function noteBest() {
   if (b < 0 || data[0][b] === bestGeneration) return;
   bestGeneration = data[0][b];
   const f = fmt(data[1][b]);
-  document.getElementById('genome').textContent = `Download the job's best genome (generation ${bestGeneration}, fitness ${f})`;
+  if (!validated)
+    document.getElementById('genome').textContent = `Download the job's best genome (generation ${bestGeneration}, fitness ${f})`;
   document.getElementById('best-note').textContent =
     `Each generation's best genome; the job's best so far is generation ${bestGeneration}'s (fitness ${f}), the one the download gives.`;
 }
@@ -161,8 +168,29 @@ slider.addEventListener('input', () => { follow.checked = Number(slider.value) =
 overlay.addEventListener('change', () => showGeneration(Number(slider.value)));
 follow.addEventListener('change', () => { if (follow.checked && done > 0) followTo(done - 1); });
 
+// The validated generations' scores, and the champion the download gives (the job's result).
+let validationsAsked = false;
+async function loadValidations() {
+  if (!validated) return;
+  const v = await api('GET', `/v1/jobs/${id}/validations`);
+  validationByGeneration = new Map(v.validations.map((x) => [x.generation, x.score]));
+  for (let k = 0; k < data[0].length; ++k) data[4][k] = validationByGeneration.get(data[0][k]) ?? null;
+  updateChart();
+  const c = v.champion;
+  document.getElementById('genome').textContent = c
+    ? `Download the job's champion (validation on ${v.suite}: generation ${c.generation}, coverage while connected ${fmt(c.score, 3)}, connected ${fmt(c.connected_fraction, 3)})`
+    : `The job's champion: none yet (no generation validated on ${v.suite})`;
+}
+function validationsSoon() {
+  if (!validated || validationsAsked) return;
+  validationsAsked = true;
+  setTimeout(() => { validationsAsked = false; loadValidations().catch(showError); }, 1000);
+}
+
 function onGeneration(g, many = false) {
   data[0].push(g.generation); data[1].push(g.best); data[2].push(g.mean); data[3].push(g.worst);
+  data[4].push(validationByGeneration.get(g.generation) ?? null);
+  if (!many) validationsSoon();
   if (!many) updateChart();
   done = g.generation + 1;
   document.getElementById('chart-count').textContent = `${done} generation${done === 1 ? '' : 's'}`;
@@ -272,7 +300,9 @@ async function init() {
   }
   document.getElementById('content').hidden = false;
   document.getElementById('spec').textContent = JSON.stringify(job.spec, null, 2);
-  document.getElementById('genome').href = authed(`/v1/jobs/${id}/genomes/best`);
+  // the job's result: its validation champion (evolution.validation), else its best genome
+  validated = !!job.spec?.evolution?.validation;
+  document.getElementById('genome').href = authed(`/v1/jobs/${id}/genomes/${validated ? 'champion' : 'best'}`);
   document.getElementById('fitness-png').href = authed(`/v1/jobs/${id}/fitness.png`);
   const b = job.spec?.arena?.bounds_m;
   if (b) {
@@ -285,8 +315,9 @@ async function init() {
   document.getElementById('r-robots').value = String(Array.isArray(robots) ? Math.max(...robots) : robots);
   document.getElementById('r-steps').value = String(job.spec?.evaluation?.steps ?? 500);
   makeChart();
-  if (staticMode) loadGenerations().catch(showError);
+  if (staticMode) loadGenerations().then(loadValidations).catch(showError);
   else followEvents();
+  loadValidations().catch(showError);
   setupReplay().catch(showError);
 }
 init();
