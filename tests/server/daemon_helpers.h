@@ -96,6 +96,10 @@ struct CliRun {
   std::vector<double> best_genes;
   int best_generation = -1;
   json last_front;  // NSGA-II: pareto_front.json
+  // evolution.validation: validation.csv's rows (generation, candidate, score, connected,
+  // eligible) and champion_genome.json's genes
+  std::vector<std::vector<double>> validation_rows;
+  std::vector<double> champion_genes;
 };
 
 // `extra`: more flags for swarmmap evolve; `launcher` goes before it (mpirun and its flags)
@@ -126,6 +130,19 @@ inline CliRun cli_evolve(const std::string& spec, const fs::path& dir,
   run.best_generation = genome["generation"];
   if (fs::exists(dir / "out" / "pareto_front.json"))
     run.last_front = json::parse(read_file(dir / "out" / "pareto_front.json"));
+  if (fs::exists(dir / "out" / "validation.csv")) {
+    std::ifstream v(dir / "out" / "validation.csv");
+    std::getline(v, line);  // header
+    while (std::getline(v, line)) {
+      std::stringstream s(line);
+      std::string cell;
+      std::vector<double> row;
+      while (std::getline(s, cell, ',')) row.push_back(std::stod(cell));
+      run.validation_rows.push_back(row);
+    }
+    run.champion_genes = json::parse(read_file(dir / "out" / "champion_genome.json"))["genes"]
+                             .get<std::vector<double>>();
+  }
   return run;
 }
 
@@ -138,6 +155,21 @@ inline void expect_same_history(int port, const std::string& id, const CliRun& c
     EXPECT_EQ(s["mean"].get<double>(), cli.rows[g][1]) << "generation " << g;
     EXPECT_EQ(s["worst"].get<double>(), cli.rows[g][2]) << "generation " << g;
     EXPECT_EQ(s["std"].get<double>(), cli.rows[g][3]) << "generation " << g;
+  }
+  if (!cli.validation_rows.empty()) {
+    // every validated generation's best candidate, score for score, and the same champion
+    const json v = get(port, "/v1/jobs/" + id + "/validations");
+    ASSERT_EQ(v["validations"].size(), cli.validation_rows.size()) << v.dump();
+    for (size_t k = 0; k < cli.validation_rows.size(); ++k) {
+      const json& s = v["validations"][k];
+      const std::vector<double>& row = cli.validation_rows[k];
+      EXPECT_EQ(s["generation"].get<double>(), row[0]);
+      EXPECT_EQ(s["candidate"].get<double>(), row[1]) << "generation " << row[0];
+      EXPECT_EQ(s["score"].get<double>(), row[2]) << "generation " << row[0];
+      EXPECT_EQ(s["connected_fraction"].get<double>(), row[3]) << "generation " << row[0];
+    }
+    const json champion = get(port, "/v1/jobs/" + id + "/genomes/champion");
+    EXPECT_EQ(champion["genes"].get<std::vector<double>>(), cli.champion_genes);
   }
   const json best = get(port, "/v1/jobs/" + id + "/genomes/best");
   EXPECT_EQ(best["generation"], cli.best_generation);

@@ -74,6 +74,16 @@ TEST(Daemon, PagmoAlgorithmsResumeFromSigkillBitForBit) {
   }
 }
 
+TEST(Daemon, ValidationScoresAndTheChampionResumeFromSigkillBitForBit) {
+  // validated every 4 generations on a shipped suite: what was validated before the kill and
+  // after the restart is what an uninterrupted `swarmmap evolve` validated, and the same champion
+  json spec = json::parse(long_spec());
+  spec["swarm"]["robots"] = 4;
+  spec["evolution"]["validation"] = {
+      {"suite", "validation_floors"}, {"every", 4}, {"top", 2}, {"seeds", 1}};
+  kill_resume_and_compare(spec.dump(), "kill_validation");
+}
+
 TEST(Daemon, ABackupTakenWhileAJobRunsResumesToTheUninterruptedHistory) {
   const fs::path data = temp_path("backup_data");
   const fs::path copy = temp_path("backup_copy");

@@ -189,6 +189,8 @@ void expect_same_run(const CliRun& a, const CliRun& b) {
   EXPECT_EQ(a.best_genes, b.best_genes);
   EXPECT_EQ(a.best_generation, b.best_generation);
   EXPECT_EQ(a.last_front, b.last_front);
+  EXPECT_EQ(a.validation_rows, b.validation_rows);
+  EXPECT_EQ(a.champion_genes, b.champion_genes);
 }
 
 TEST(MpiEvolve, EqualsTheThreadPoolBitForBitForAnyWorkerCountAndBatchSize) {
@@ -232,6 +234,22 @@ TEST(MpiEvolve, PagmoAlgorithmsRunUnchangedOnTop) {
     const CliRun run = cli_evolve(spec, temp_path(std::string("mpi_m_") + algorithm),
                                   "--evaluator mpi", mpirun(3));
     ASSERT_EQ(run.rows.size(), 6u);
+    expect_same_run(run, threads);
+  }
+}
+
+TEST(MpiEvolve, ValidationScoresAndTheChampionAreTheThreadPoolsOnAnyRankCount) {
+  REQUIRE_MPIRUN();
+  json spec = json::parse(spec_with(6));
+  spec["swarm"]["robots"] = 4;
+  spec["evolution"]["validation"] = {
+      {"suite", "validation_floors"}, {"every", 2}, {"top", 2}, {"seeds", 1}};
+  const CliRun threads = cli_evolve(spec.dump(), temp_path("mpi_v_threads"), "--threads 2");
+  ASSERT_EQ(threads.validation_rows.size(), 3u);  // generations 1, 3, 5
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    const CliRun run = cli_evolve(spec.dump(), temp_path("mpi_v_" + std::to_string(ranks)),
+                                  "--evaluator mpi", mpirun(ranks));
     expect_same_run(run, threads);
   }
 }
