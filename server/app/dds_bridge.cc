@@ -11,7 +11,7 @@ DdsBridge::DdsBridge(dds::Publisher& publisher, store::Store& store)
     : publisher_(publisher), store_(store) {}
 
 namespace {
-dds::ProgressSample progress_of(const store::JobRecord& j) {
+dds::ProgressSample job_progress(const store::JobRecord& j) {
   dds::ProgressSample p;
   p.job_id = j.id;
   p.name = j.name;
@@ -24,6 +24,20 @@ dds::ProgressSample progress_of(const store::JobRecord& j) {
   return p;
 }
 }  // namespace
+
+dds::ProgressSample DdsBridge::progress_of(const store::JobRecord& j) {
+  dds::ProgressSample p = job_progress(j);
+  try {
+    if (auto c = store_.champion(j.id)) {
+      p.champion_generation = c->generation;
+      p.champion_score = c->score;
+      p.champion_connected_fraction = c->connected;
+    }
+  } catch (const store::DataLoss&) {
+    // (a damaged validation is not served: the progress goes out without a champion)
+  }
+  return p;
+}
 
 void DdsBridge::republish(int max_jobs) {
   std::vector<store::JobRecord> jobs;

@@ -29,6 +29,8 @@ class DdsBridge final : public service::JobListener, public service::ReplayListe
   void shutdown();
 
  private:
+  // the job's progress, with its validation champion (the job's result) when it has one
+  dds::ProgressSample progress_of(const store::JobRecord& j);
   dds::Publisher& publisher_;
   store::Store& store_;
   std::mutex mu_;

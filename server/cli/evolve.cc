@@ -126,6 +126,8 @@ int evolve_main(const std::vector<std::string>& argv) {
     if (!publisher) throw std::runtime_error("DDS: " + error);
     std::printf("DDS: publishing job %s on domain %d\n", job_id.c_str(), o.domain_id);
   }
+  std::optional<ValidationCandidate> champion;  // evolution.validation's, so far
+  int champion_generation = 0;
   auto progress = [&](const char* state, const GenerationStats* s, double best_so_far,
                       double evals_per_s) {
     if (!publisher) return;
@@ -138,14 +140,17 @@ int evolve_main(const std::vector<std::string>& argv) {
     if (s) p.best = s->best, p.mean = s->mean, p.worst = s->worst;
     p.best_so_far = best_so_far;
     p.evaluations_per_second = evals_per_s;
+    if (champion) {
+      p.champion_generation = champion_generation;
+      p.champion_score = champion->score;
+      p.champion_connected_fraction = champion->connected;
+    }
     publisher->publish(p);
   };
   progress("RUNNING", nullptr, 0.0, 0.0);
 
   const double evals_per_gen = static_cast<double>(e.ga.population) * e.trials;
   double best_ever = -1.0;
-  std::optional<ValidationCandidate> champion;  // evolution.validation's, so far
-  int champion_generation = 0;
   std::ofstream vcsv;
   if (e.validation) {
     vcsv.open(dir / "validation.csv");

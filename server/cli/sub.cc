@@ -30,10 +30,16 @@ void print(dds::Topic t, const dds::Sample& s) {
     case dds::Topic::kRosProgress:
       std::printf(
           "progress %s %s generation %d/%d best %.6g mean %.6g best_so_far %.6g "
-          "latency_ms %.3f\n",
+          "latency_ms %.3f",
           d.value("job_id", "?").c_str(), d.value("state", "?").c_str(), d.value("generation", 0),
           d.value("generations", 0), d.value("best", 0.0), d.value("mean", 0.0),
           d.value("best_so_far", 0.0), ms(s.received_ns - d.value("stamp_ns", int64_t{0})));
+      // (the validation champion, the job's result, once a generation is validated)
+      if (d.value("champion_generation", -1) >= 0)
+        std::printf(" champion generation %d score %.6g connected %.4g",
+                    d.value("champion_generation", -1), d.value("champion_score", 0.0),
+                    d.value("champion_connected_fraction", 0.0));
+      std::printf("\n");
       break;
     case dds::Topic::kMap:
       std::printf(

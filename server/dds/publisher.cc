@@ -104,6 +104,9 @@ bool Publisher::publish(const ProgressSample& s) {
   m.worst = s.worst;
   m.best_so_far = s.best_so_far;
   m.evaluations_per_second = s.evaluations_per_second;
+  m.champion_generation = s.champion_generation;
+  m.champion_score = s.champion_score;
+  m.champion_connected_fraction = s.champion_connected_fraction;
   m.stamp_ns = now;
   bool ok = check(dds_write(e_->progress, &m), kProgressTopic);
   if (e_->ros_progress > 0) {
@@ -118,6 +121,9 @@ bool Publisher::publish(const ProgressSample& s) {
         {"worst", s.worst},
         {"best_so_far", s.best_so_far},
         {"evaluations_per_second", s.evaluations_per_second},
+        {"champion_generation", s.champion_generation},
+        {"champion_score", s.champion_score},
+        {"champion_connected_fraction", s.champion_connected_fraction},
         {"stamp_ns", now}}.dump();
     std_msgs_msg_dds__String_ r{};
     r.data = c_str(json);

@@ -21,6 +21,9 @@ struct ProgressSample {
   std::string job_id, name, state;
   int generation = 0, generations = 0;
   double best = 0, mean = 0, worst = 0, best_so_far = 0, evaluations_per_second = 0;
+  // the validation champion (evolution.validation; generation -1: none)
+  int champion_generation = -1;
+  double champion_score = 0, champion_connected_fraction = 0;
 };
 
 struct MapSample {

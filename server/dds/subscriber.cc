@@ -54,6 +54,9 @@ Sample convert(Topic t, const void* raw) {
            {"worst", m->worst},
            {"best_so_far", m->best_so_far},
            {"evaluations_per_second", m->evaluations_per_second},
+           {"champion_generation", m->champion_generation},
+           {"champion_score", m->champion_score},
+           {"champion_connected_fraction", m->champion_connected_fraction},
            {"stamp_ns", m->stamp_ns}};
       break;
     }

@@ -127,6 +127,33 @@ TEST(Dds, ALateSubscriberGetsTheLatestMapEqualToTheRestApis) {
   EXPECT_NE(none.output.find("timed out"), std::string::npos);
 }
 
+TEST(Dds, ProgressNamesTheValidationChampionAsTheRestApiDoes) {
+  constexpr int kDomain = 161;
+  Server s("champion", kDomain);
+  ASSERT_GT(s.port(), 0) << s.log();
+  json spec = json::parse(read_file(std::string(SWARM_SOURCE_DIR) + "/configs/jobs/quick.json"));
+  spec["swarm"]["robots"] = 4;
+  spec["sensors"]["rab"]["enabled"] = true;
+  spec["evolution"]["generations"] = 4;
+  spec["evolution"]["validation"] = {
+      {"suite", "validation_floors"}, {"every", 2}, {"top", 2}, {"seeds", 1}};
+  const json posted = s.post("/v1/jobs", spec.dump());
+  ASSERT_TRUE(posted.contains("id")) << posted.dump();
+  const std::string id = posted["id"];
+  s.wait_state("/v1/jobs/" + id, "SUCCEEDED");
+  const fs::path received = temp_path("champion_progress.json");
+  const CommandRun p =
+      run(sub(kDomain, "--topic progress --job " + id + " --until-done --timeout 20 --json " +
+                           received.string()));
+  ASSERT_EQ(p.code, 0) << p.output;
+  const json got = json::parse(read_file(received));
+  const json served = s.get("/v1/jobs/" + id + "/validations");
+  ASSERT_TRUE(served.contains("champion")) << served.dump();
+  EXPECT_EQ(got["champion_generation"], served["champion"]["generation"]);
+  EXPECT_EQ(got["champion_score"], served["champion"]["score"]);
+  EXPECT_NE(p.output.find("champion generation"), std::string::npos) << p.output;
+}
+
 TEST(Dds, AfterARestartALateSubscriberGetsTheStoredMap) {
   // the map of a job that finished before the restart comes from its stored record: the same
   // cells as the REST API's (and as before the restart), nothing simulated
