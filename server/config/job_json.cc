@@ -198,7 +198,8 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
         p.layouts = layouts;
       else
         g.problem("layouts",
-                  "must be a list of 1 to 16 of grid, long_walls, corridors, l_shape, divided");
+                  "must be a list of 1 to 16 of grid, long_walls, corridors, l_shape, divided, "
+                  "cluttered, pillars");
     }
     if (check_ranges) {
       Problems more = validate(p);

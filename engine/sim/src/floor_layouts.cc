@@ -176,6 +176,29 @@ void divided(const Frame& f, const RoomsParams& p, Rng& rng, std::string& what) 
   what = "a floor divided by one wall with one door";
 }
 
+// A hall of square pillars on a regular grid, none within kBoxClearance_m of a wall or the spawn
+// patch (in a corner region of the floor).
+void pillars(const Frame& f, Rng& rng, std::string& what) {
+  spawn_in(f, f.u0, f.u0 + 0.6 * (f.u1 - f.u0), f.v0, f.v1, rng);
+  const double pitch = round_to(rng.uniform(0.40, 0.50), 0.01);
+  const double side = round_to(rng.uniform(0.10, 0.14), 0.005);
+  const SpawnRegion& s = f.a.spawn;
+  const Box2 spawn = make_box({0.5 * (s.x_min_m + s.x_max_m), 0.5 * (s.y_min_m + s.y_max_m)},
+                              {0.5 * (s.x_max_m - s.x_min_m), 0.5 * (s.y_max_m - s.y_min_m)}, 0.0);
+  const double margin = kBoxClearance_m + side;
+  const double u_start = f.u0 + rng.uniform(margin, margin + pitch / 2);
+  const double v_start = f.v0 + rng.uniform(margin, margin + pitch / 2);
+  int n = 0;
+  for (double u = u_start; u < f.u1 - margin; u += pitch)
+    for (double v = v_start; v < f.v1 - margin; v += pitch) {
+      const Vec2 c = f.xy(u, v);
+      if (circle_overlaps_box(c, kBoxClearance_m + side, spawn)) continue;
+      f.block(u - side / 2, u + side / 2, v - side / 2, v + side / 2,
+              "pillar" + std::to_string(n++));
+    }
+  what = "a hall of " + std::to_string(n) + " pillars";
+}
+
 // Boxes anywhere kBoxClearance_m clear of every wall, obstacle, box and the spawn region (so
 // no box closes a passage).
 void place_boxes(ArenaSpec& a, Rng& rng, int n) {
@@ -233,8 +256,18 @@ void lay_out(FloorLayout layout, const RoomsParams& p, ArenaSpec& a, Rng& rng) {
     case FloorLayout::kGrid:  // (the grid is rooms.cc's own)
       divided(f, p, rng, what);
       break;
+    case FloorLayout::kCluttered:
+      spawn_in(f, f.u0, f.u1, f.v0, f.v1, rng);
+      what = "a cluttered floor";
+      break;
+    case FloorLayout::kPillars:
+      pillars(f, rng, what);
+      break;
   }
-  const int n = 2 * (p.boxes_min + static_cast<int>(rng.below(p.boxes_max - p.boxes_min + 1)));
+  int n = 2 * (p.boxes_min + static_cast<int>(rng.below(p.boxes_max - p.boxes_min + 1)));
+  // (furniture: about one box per 0.15 m2, whatever the entry's boxes say)
+  if (layout == FloorLayout::kCluttered)
+    n = std::clamp(static_cast<int>((f.u1 - f.u0) * (f.v1 - f.v0) / 0.15), 6, 60);
   place_boxes(a, rng, n);
   a.description = what + ", and boxes.";
 }

@@ -47,7 +47,9 @@ constexpr EnumName<FloorLayout> kLayoutNames[] = {{FloorLayout::kGrid, "grid"},
                                                   {FloorLayout::kLongWalls, "long_walls"},
                                                   {FloorLayout::kCorridors, "corridors"},
                                                   {FloorLayout::kLShape, "l_shape"},
-                                                  {FloorLayout::kDivided, "divided"}};
+                                                  {FloorLayout::kDivided, "divided"},
+                                                  {FloorLayout::kCluttered, "cluttered"},
+                                                  {FloorLayout::kPillars, "pillars"}};
 }  // namespace
 
 const char* layout_name(FloorLayout l) {

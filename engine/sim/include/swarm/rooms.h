@@ -15,6 +15,10 @@
 // corridor with rooms on both sides, a door each), an L-shaped floor (a solid block fills one
 // corner; a wall with a door may cut a leg) and a divided floor (one wall across the whole
 // floor with one door). Every gap is at least door_m[0], so all free floor stays reachable.
+// Two more come from real indoor plans whose occlusion is by many small things, not walls: a
+// cluttered floor (a lab or a store room: one box per 0.15 m2 or so, as furniture stands) and a
+// hall of pillars (a warehouse, a car park or an atrium: square pillars 10-14 cm on a grid 40-50 cm
+// apart). Their clearances are the boxes' own, so all free floor stays reachable there too.
 #pragma once
 
 #include <cstdint>
@@ -26,10 +30,10 @@
 
 namespace swarm {
 
-enum class FloorLayout { kGrid, kLongWalls, kCorridors, kLShape, kDivided };
-constexpr FloorLayout kFloorLayouts[] = {FloorLayout::kGrid, FloorLayout::kLongWalls,
-                                         FloorLayout::kCorridors, FloorLayout::kLShape,
-                                         FloorLayout::kDivided};
+enum class FloorLayout { kGrid, kLongWalls, kCorridors, kLShape, kDivided, kCluttered, kPillars };
+constexpr FloorLayout kFloorLayouts[] = {
+    FloorLayout::kGrid,    FloorLayout::kLongWalls, FloorLayout::kCorridors, FloorLayout::kLShape,
+    FloorLayout::kDivided, FloorLayout::kCluttered, FloorLayout::kPillars};
 const char* layout_name(FloorLayout l);
 bool parse_layout(const std::string& name, FloorLayout& out);
 
