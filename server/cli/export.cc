@@ -19,6 +19,14 @@ int export_main(const std::vector<std::string>& argv) {
   const std::string target = args.required("target");
   if (target != "epuck2") throw UsageError("--target: expected epuck2, got '" + target + "'");
   const config::GenomeFile g = load_genome_or_usage(genome_path);
+  // (the module is the network alone: a genome evolved under the connectivity layer would not
+  // drive as it was trained)
+  if (g.job.connectivity.mode != ConnectivityMode::kNone)
+    throw UsageError(
+        "the e-puck2 export does not carry the connectivity layer yet (the genome's "
+        "job.controller.connectivity is \"" +
+        std::string(connectivity_mode_name(g.job.connectivity.mode)) +
+        "\"): the module would not drive as the genome was trained");
   const exporter::Epuck2Module m = exporter::export_epuck2(g, genome_path);
 
   const std::filesystem::path dir(args.required("out"));

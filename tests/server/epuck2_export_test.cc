@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <filesystem>
 
 #include "cli_helpers.h"
@@ -58,6 +60,15 @@ TEST(Epuck2Export, TheCommandWritesTheFourFilesAndRefusesBadArguments) {
   EXPECT_NE(target.output.find("--target"), std::string::npos) << target.output;
   EXPECT_EQ(swarmmap("export /no/genome.json --target epuck2 --out " + out).code, 2);
   EXPECT_EQ(swarmmap("export explore_map --out " + out).code, 2);
+  // a genome evolved under the connectivity layer: refused, since the module has no layer yet
+  nlohmann::json tethered = config::genome_to_json(config::load_genome("explore_map").value);
+  tethered["job"]["controller"]["connectivity"] = "tether";
+  tethered.erase("spec_hash");
+  const std::string file = out + "/tethered.json";
+  std::ofstream(file) << tethered.dump();
+  const auto layer = swarmmap("export " + file + " --target epuck2 --out " + out + "/t");
+  EXPECT_EQ(layer.code, 2) << layer.output;
+  EXPECT_NE(layer.output.find("connectivity layer"), std::string::npos) << layer.output;
 }
 
 }  // namespace

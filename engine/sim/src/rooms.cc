@@ -43,13 +43,11 @@ std::vector<double> splits(double lo, double hi, int n, Rng& rng) {
 }  // namespace
 
 namespace {
-constexpr EnumName<FloorLayout> kLayoutNames[] = {{FloorLayout::kGrid, "grid"},
-                                                  {FloorLayout::kLongWalls, "long_walls"},
-                                                  {FloorLayout::kCorridors, "corridors"},
-                                                  {FloorLayout::kLShape, "l_shape"},
-                                                  {FloorLayout::kDivided, "divided"},
-                                                  {FloorLayout::kCluttered, "cluttered"},
-                                                  {FloorLayout::kPillars, "pillars"}};
+constexpr EnumName<FloorLayout> kLayoutNames[] = {
+    {FloorLayout::kGrid, "grid"},           {FloorLayout::kLongWalls, "long_walls"},
+    {FloorLayout::kCorridors, "corridors"}, {FloorLayout::kLShape, "l_shape"},
+    {FloorLayout::kDivided, "divided"},     {FloorLayout::kCluttered, "cluttered"},
+    {FloorLayout::kPillars, "pillars"}};
 }  // namespace
 
 const char* layout_name(FloorLayout l) {

@@ -153,8 +153,7 @@ TEST(Rooms, OcclusionHeavyLayoutsAreValidHold16RobotsAndKeepAllFloorReachable) {
       }
       // (a hall of pillars hides less than walls do, and more in a large hall: its thin
       // occluders cut a team-mate off for a moment, not for good)
-      EXPECT_GT(blocked, layout == FloorLayout::kPillars ? pairs / 8 : pairs / 5)
-          << "of " << pairs;
+      EXPECT_GT(blocked, layout == FloorLayout::kPillars ? pairs / 8 : pairs / 5) << "of " << pairs;
     }
   }
   // several layouts in one entry: each arena draws one, and all are drawn
