@@ -48,7 +48,7 @@ const char* kUsage =
     "         [--mpi-batch N]\n"
     "      evolve a controller; writes job.json, generations.csv, best_genome.json,\n"
     "      best_map.png, best_metrics.json (JOB may be a preset: report, coverage, quick,\n"
-    "      explore, explore_ga, explore_map, explore_nsga2, swarm100);\n"
+    "      explore, explore_ga, explore_map, explore_nsga2, explore_tether, swarm100);\n"
     "      with --dds also publishes progress and maps as swarmmapd does; under\n"
     "      mpirun -np K with --evaluator mpi, ranks 1..K-1 evaluate (--threads each) and rank 0\n"
     "      writes the outputs and mpi_stats.json, bit-identical to the thread pool\n"

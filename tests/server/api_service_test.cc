@@ -28,7 +28,8 @@ TEST_F(ApiTest, HealthArenasAndPresets) {
     EXPECT_TRUE(p["spec"].is_object());  // resolved, ready to POST
   }
   EXPECT_EQ(names, (std::vector<std::string>{"coverage", "explore", "explore_ga", "explore_map",
-                                             "explore_nsga2", "quick", "report", "swarm100"}));
+                                             "explore_nsga2", "explore_tether", "quick", "report",
+                                             "swarm100"}));
   expect_error(call("GET", "/v1/nothing"), 404, "NOT_FOUND");
 }
 
