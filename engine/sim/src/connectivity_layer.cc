@@ -148,7 +148,7 @@ bool ConnectivityLayer::tether_links(const SensorFrame& f, int robots) {
     if (j != parent_ && known(j, f.step) && parent_of(mates_[j].payload) == me &&
         hops_of(mates_[j].payload) >= 0 && hops_of(mates_[j].payload) < kLostHops)
       link(j);
-  // joined: with a parent (the root: with any child, or alone in a swarm of one)
+  // joined: with a parent (the root: with any child)
   return me == 0 ? !links_.empty() : has_parent && hops_ != kLostHops;
 }
 
@@ -159,7 +159,7 @@ bool ConnectivityLayer::nearest_links(const SensorFrame& f, int robots) {
       const Mate& m = mates_[j];
       links_.push_back({j, std::hypot(m.x_m, m.y_m), std::atan2(m.y_m, m.x_m)});
     }
-  const size_t k = static_cast<size_t>((robots - 1 + 1) / 2);
+  const size_t k = static_cast<size_t>(robots / 2);  // = ceil((n - 1) / 2)
   if (links_.size() > k) {
     std::nth_element(links_.begin(), links_.begin() + (k - 1), links_.end(),
                      [](const Link& a, const Link& b) { return a.range_m < b.range_m; });

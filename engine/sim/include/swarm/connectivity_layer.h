@@ -16,15 +16,18 @@
 //      keeps k within range the graph is connected: two components would each need more than k
 //      members), as the cohesive baseline's rule.
 // 3. filters the proposed command as little as it can, as a control-barrier function on the
-//    link ranges does (Capelli and Sabattini 2020): the robot's own motion may lengthen a needed
-//    link by at most gain_per_s x (safe range - range) / 2 per second (each end takes half), which
-//    bounds its forward speed from above or below; a link beyond the safe range also turns the
-//    robot toward the team-mate, more the nearer the link is to breaking. It never pushes the robot
-//    forward faster than the controller did while the front IR sees an obstacle;
-// 4. when it has lost the swarm (no team-mate heard within memory_s, or, tethered, cut off from
-//    the root), it backs along its own recent path (its last retrace_s of commands, reversed:
-//    what hid a team-mate behind a wall is undone the way it was done), and with that path
-//    spent, heads where it last heard the swarm, avoiding obstacles as the Braitenberg baseline.
+//    link ranges does (Capelli and Sabattini 2020): the asked velocity, (v, 0) in the robot's
+//    frame, is projected into one half-plane per needed link (the robot's own speed away from
+//    that team-mate at most gain_per_s x (safe range - range) / 2: each end takes half), by
+//    cyclic projections that also give a compromise when the swarm is overstretched; the robot
+//    then drives the corrected velocity's forward part and turns toward it. It never pushes the
+//    robot into an obstacle its front (rear) IR sees faster than the controller did;
+// 4. when a needed team-mate falls silent (for up to search_s) or it has lost the swarm (no
+//    team-mate heard within memory_s, or, tethered, cut off from the root), it backs along its
+//    own recent path (its last retrace_s of commands, reversed: what hid a team-mate behind a
+//    wall is undone the way it was done), overshoot_s more once heard again; with that path
+//    spent, it heads where it last heard the swarm, avoiding obstacles as the Braitenberg
+//    baseline.
 // Otherwise the controller drives freely. interventions() counts the steps the command changed.
 #pragma once
 
