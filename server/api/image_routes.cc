@@ -63,9 +63,9 @@ void ApiServer::Impl::image_routes() {
         render::PlotOptions o;
         o.width_px = static_cast<int>(query_int(req, "width", 800, 64, max_px));
         o.height_px = static_cast<int>(query_int(req, "height", 450, 64, max_px));
-        std::vector<render::PlotSeries> series = {{"best", {31, 119, 180}, {}},
-                                                  {"mean", {44, 160, 44}, {}},
-                                                  {"worst", {214, 39, 40}, {}}};
+        std::vector<render::PlotSeries> series = {{"best", {31, 119, 180}, {}, {}},
+                                                  {"mean", {44, 160, 44}, {}, {}},
+                                                  {"worst", {214, 39, 40}, {}, {}}};
         for (int from = 0;;) {
           auto page = store.generations(j.id, from, 1000);
           // (a plot of what is intact would be a different curve: a gap is no plot)
@@ -77,6 +77,15 @@ void ApiServer::Impl::image_routes() {
           }
           if (!page.more) break;
           from = static_cast<int>(page.last_key) + 1;
+        }
+        // the validated generations' scores (evolution.validation), where there are any
+        if (job_experiment(j)->validation) {
+          render::PlotSeries v{"validation (coverage while connected)", {148, 103, 189}, {}, {}};
+          for (const store::ValidationRecord& r : store.validations(j.id)) {
+            v.x.push_back(r.generation);
+            v.y.push_back(r.score);
+          }
+          if (!v.y.empty()) series.push_back(std::move(v));
         }
         const std::string key = "fitness/" + j.id + "/" + std::to_string(series[0].y.size()) + "/" +
                                 std::to_string(o.width_px) + "x" + std::to_string(o.height_px);

@@ -127,8 +127,9 @@ int render_fitness(const std::vector<std::string>& argv) {
   render::PlotOptions o;
   o.width_px = static_cast<int>(args.integer("width", 800, 64, render::kMaxImagePx));
   o.height_px = static_cast<int>(args.integer("height", 450, 64, render::kMaxImagePx));
-  std::vector<render::PlotSeries> series = {
-      {"best", {31, 119, 180}, {}}, {"mean", {44, 160, 44}, {}}, {"worst", {214, 39, 40}, {}}};
+  std::vector<render::PlotSeries> series = {{"best", {31, 119, 180}, {}, {}},
+                                            {"mean", {44, 160, 44}, {}, {}},
+                                            {"worst", {214, 39, 40}, {}, {}}};
   for (const auto& row : read_csv(argv[0], {"best", "mean", "worst"}, "generations.csv"))
     for (int k = 0; k < 3; ++k) series[k].y.push_back(number(row[k], "generations.csv"));
   return write_png(renderer()->fitness_plot(series, o), args.required("out"));

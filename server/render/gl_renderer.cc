@@ -442,7 +442,9 @@ Image GlRenderer::fitness_plot(const std::vector<PlotSeries>& series, const Plot
     line.name = s.name;
     line.colour = s.colour;
     line.y = s.y;
-    for (size_t g = 0; g < s.y.size(); ++g) line.x.push_back(static_cast<double>(g));
+    line.x = s.x;
+    if (line.x.empty())
+      for (size_t g = 0; g < s.y.size(); ++g) line.x.push_back(static_cast<double>(g));
     c.series.push_back(std::move(line));
   }
   return chart(c, o);

@@ -51,6 +51,7 @@ struct PlotSeries {
   std::string name;
   std::array<uint8_t, 3> colour{0, 0, 0};
   std::vector<double> y;  // one value per generation
+  std::vector<double> x;  // the generations of y (empty: 0, 1, 2, ...): a sparse series
 };
 
 struct PlotOptions {

@@ -260,9 +260,9 @@ TEST_F(GlTest, ArenaRobotsAppearInTheirColours) {
 }
 
 TEST_F(GlTest, FitnessPlotDrawsEverySeries) {
-  std::vector<PlotSeries> series = {{"best", {31, 119, 180}, {0.1, 0.2, 0.3, 0.4}},
-                                    {"mean", {44, 160, 44}, {0.05, 0.1, 0.15, 0.2}},
-                                    {"worst", {214, 39, 40}, {0, 0.01, 0.02, 0.03}}};
+  std::vector<PlotSeries> series = {{"best", {31, 119, 180}, {0.1, 0.2, 0.3, 0.4}, {}},
+                                    {"mean", {44, 160, 44}, {0.05, 0.1, 0.15, 0.2}, {}},
+                                    {"worst", {214, 39, 40}, {0, 0.01, 0.02, 0.03}, {}}};
   const Image img = gl_->fitness_plot(series, {640, 360});
   ASSERT_EQ(img.width, 640);
   int counts[3] = {0, 0, 0};
@@ -272,13 +272,23 @@ TEST_F(GlTest, FitnessPlotDrawsEverySeries) {
         counts[k] += near(rgb(img, x, y),
                           {series[k].colour[0], series[k].colour[1], series[k].colour[2]}, 30);
   for (int k = 0; k < 3; ++k) EXPECT_GT(counts[k], 200) << series[k].name;
+  // a sparse series (the validated generations): drawn at its generations, in the right half
+  // only when they all lie there
+  series.push_back({"validation", {148, 103, 189}, {0.25, 0.35}, {2, 3}});
+  const Image with = gl_->fitness_plot(series, {640, 360});
+  int left = 0, right = 0;
+  for (int y = 0; y < with.height; ++y)
+    for (int x = 0; x < with.width; ++x)
+      if (near(rgb(with, x, y), {148, 103, 189}, 30)) ++(x < with.width / 2 ? left : right);
+  EXPECT_GT(right, 100);
+  EXPECT_LT(left, right / 4) << "left " << left << ", right " << right;
 }
 
 TEST(RenderService, CachesByKeyAndReportsErrors) {
   int draws = 0;
   auto draw = [&](GlRenderer& gl) {
     ++draws;
-    return gl.fitness_plot({{"best", {0, 0, 255}, {1, 2}}}, {100, 80});
+    return gl.fitness_plot({{"best", {0, 0, 255}, {1, 2}, {}}}, {100, 80});
   };
   size_t one = 0;  // the bytes of one such image
   {
