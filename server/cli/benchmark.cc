@@ -116,14 +116,16 @@ int benchmark_main(const std::vector<std::string>& argv) {
     if (!out) throw std::runtime_error("cannot write " + args.str("json", ""));
   }
   if (!args.flag("quiet")) {
+    // (without --connectivity a genome runs as evolved, every baseline bare)
+    std::string layers = connectivity_mode_name(layer.mode);
+    if (!args.has("connectivity") && !genome_path.empty())
+      layers = std::string(connectivity_mode_name(base.connectivity.mode)) +
+               " (genome), none (baselines)";
     std::printf(
         "suite %s: %d arenas x %zu seeds, %d robots, %d steps, localisation %s, connectivity %s\n",
         suite.value.name.c_str(), suite.value.arenas.size(), suite.value.seeds.size(),
         suite.value.robots, suite.value.steps, localisation_name(base.sim.localisation.mode),
-        args.has("connectivity") ? connectivity_mode_name(layer.mode)
-                                 : (std::string(connectivity_mode_name(base.connectivity.mode)) +
-                                    " (genome), none (baselines)")
-                                       .c_str());
+        layers.c_str());
     std::fputs(jobs::benchmark_text(results, summary).c_str(), stdout);
   }
   if (args.has("plots")) {

@@ -190,7 +190,10 @@ function validationsSoon() {
 function onGeneration(g, many = false) {
   data[0].push(g.generation); data[1].push(g.best); data[2].push(g.mean); data[3].push(g.worst);
   data[4].push(validationByGeneration.get(g.generation) ?? null);
-  if (!many) validationsSoon();
+  // (a generation the job validates: every `every`-th and the last)
+  const v = job?.spec?.evolution?.validation;
+  if (!many && v && ((g.generation + 1) % (v.every ?? 10) === 0 || g.generation + 1 === job.generations))
+    validationsSoon();
   if (!many) updateChart();
   done = g.generation + 1;
   document.getElementById('chart-count').textContent = `${done} generation${done === 1 ? '' : 's'}`;

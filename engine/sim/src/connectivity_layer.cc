@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "differential_drive.h"
 #include "swarm/enum_names.h"
 #include "swarm/simulation.h"
 
@@ -168,12 +169,11 @@ bool ConnectivityLayer::nearest_links(const SensorFrame& f, int robots) {
   return !links_.empty();
 }
 
-WheelCommand ConnectivityLayer::filter(const WheelCommand& want, const SensorFrame& f,
-                                       bool& changed) const {
+WheelCommand ConnectivityLayer::filter(const WheelCommand& want, const SensorFrame& f) const {
   const double rw = epuck_.wheel_radius_m, axle = epuck_.axle_length_m;
   const double v_max = rw * epuck_.max_wheel_speed_rad_s;
-  const double v = rw * (want.left_rad_s + want.right_rad_s) / 2.0;
-  const double w = rw * (want.right_rad_s - want.left_rad_s) / axle;
+  const BodyVelocity asked_body = body_velocity(want, epuck_);
+  const double v = asked_body.forward_m_s, w = asked_body.yaw_rate_rad_s;
   const double safe = p_.safe_fraction * range_m_;
   // The velocity the controller asks for, (v, 0) in the robot's frame, moved as little as it
   // can into the links' half-planes u . e >= -budget (its own radial speed away from a
@@ -197,8 +197,7 @@ WheelCommand ConnectivityLayer::filter(const WheelCommand& want, const SensorFra
   const double speed = length(u);
   if (speed > v_max) u = u * (v_max / speed);
   const double correction = length(u - asked);
-  changed = correction > 1e-9;
-  if (!changed) return want;
+  if (correction <= 1e-9) return want;
   // a unicycle follows u: its forward part now, and turns toward it (its back toward it when
   // backing), taking the turn over from the controller as the correction grows
   double v_out = u.x;
@@ -209,7 +208,7 @@ WheelCommand ConnectivityLayer::filter(const WheelCommand& want, const SensorFra
   const double w_out = (1.0 - share) * w + share * std::clamp(p_.turn_gain * aim, -w_max, w_max);
   // never drive into an obstacle faster than the controller chose to
   const double threshold = BraitenbergParams{}.turn_threshold_raw;
-  const double front = std::max({f.ir_raw[0], f.ir_raw[1], f.ir_raw[6], f.ir_raw[7]});
+  const double front = front_raw(f.ir_raw);
   const double back = std::max(f.ir_raw[3], f.ir_raw[4]);
   if (v_out > std::max(v, 0.0) && front > threshold) v_out = std::max(v, 0.0);
   if (v_out < std::min(v, 0.0) && back > threshold) v_out = std::min(v, 0.0);
@@ -230,8 +229,7 @@ WheelCommand ConnectivityLayer::regroup(const SensorFrame& f) {
     return {-c.left_rad_s, -c.right_rad_s};
   }
   WheelCommand out = avoid_.act(f);
-  const double front = std::max({f.ir_raw[0], f.ir_raw[1], f.ir_raw[6], f.ir_raw[7]});
-  if (!heard_ever_ || front > BraitenbergParams{}.turn_threshold_raw) return out;
+  if (!heard_ever_ || front_raw(f.ir_raw) > BraitenbergParams{}.turn_threshold_raw) return out;
   // steer toward where the swarm was last heard
   const double bearing = std::atan2(last_swarm_.y, last_swarm_.x);
   const double max = epuck_.max_wheel_speed_rad_s;
@@ -241,9 +239,8 @@ WheelCommand ConnectivityLayer::regroup(const SensorFrame& f) {
 }
 
 void ConnectivityLayer::moved(const WheelCommand& c) {
-  const double rw = epuck_.wheel_radius_m;
-  const double ds = rw * (c.left_rad_s + c.right_rad_s) / 2.0 * dt_s_;
-  const double dth = rw * (c.right_rad_s - c.left_rad_s) / epuck_.axle_length_m * dt_s_;
+  const BodyVelocity b = body_velocity(c, epuck_);
+  const double ds = b.forward_m_s * dt_s_, dth = b.yaw_rate_rad_s * dt_s_;
   const double cs = std::cos(dth), sn = std::sin(dth);
   auto carry = [&](double& x, double& y) {
     const double px = x - ds, py = y;
@@ -280,7 +277,6 @@ WheelCommand ConnectivityLayer::act(const SensorFrame& f) {
       p_.mode == ConnectivityMode::kTether ? tether_links(f, robots) : nearest_links(f, robots);
   track_missing(f.step);
   WheelCommand out = want;
-  bool changed = false;
   // back on in: go on backing a little, so that the robot is well inside the line of sight
   // before its controller takes it out the way it came
   if (joined && missing_.empty() && backing_) {
@@ -290,10 +286,9 @@ WheelCommand ConnectivityLayer::act(const SensorFrame& f) {
   if (joined && missing_.empty() && overshoot_ > 0 && path_size_ > 0) {
     --overshoot_;
     out = regroup(f);
-    changed = true;
   } else if (joined && missing_.empty()) {
     overshoot_ = 0;
-    out = filter(want, f, changed);
+    out = filter(want, f);
     if (!path_.empty()) {  // remember the way back
       path_[path_head_] = out;
       path_head_ = (path_head_ + 1) % path_.size();
@@ -307,9 +302,8 @@ WheelCommand ConnectivityLayer::act(const SensorFrame& f) {
     // lost the swarm, or a team-mate it was keeping: back the way it came
     out = regroup(f);
     backing_ = true;
-    changed = true;
   }  // (never joined yet, at the start: the controller drives until the tree has formed)
-  if (changed && !(out == want)) ++interventions_;
+  if (!(out == want)) ++interventions_;
   moved(out);
   return out;
 }

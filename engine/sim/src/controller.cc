@@ -9,13 +9,6 @@
 
 namespace swarm {
 
-namespace {
-// The strongest of the four front sensors (ps0, ps1, ps6, ps7): what every baseline turns on.
-double front_raw(const std::array<double, kNumIr>& ir) {
-  return std::max({ir[0], ir[1], ir[6], ir[7]});
-}
-}  // namespace
-
 WheelCommand BraitenbergController::act(const SensorFrame& f) {
   const auto& ir = f.ir_raw;
   // right side: ps0, ps1, ps2; left side: ps5, ps6, ps7

@@ -351,7 +351,7 @@ WheelCommand FrontierController::follow(const SensorFrame& f, const Pose2& pose)
   // IR avoidance first (the Braitenberg baseline's, which keeps its turn state)
   const WheelCommand avoid = avoid_.act(f);
   const auto& ir = f.ir_raw;
-  if (std::max({ir[0], ir[1], ir[6], ir[7]}) > p_.avoid.turn_threshold_raw) return avoid;
+  if (front_raw(ir) > p_.avoid.turn_threshold_raw) return avoid;
   Planner& pl = *planner_;
   const Vec2 at = pose.position();
   // pure pursuit: the first path point at least the look-ahead away

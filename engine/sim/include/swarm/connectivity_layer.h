@@ -89,7 +89,7 @@ class ConnectivityLayer final : public Controller {
   bool known(int j, int64_t step) const;
   bool tether_links(const SensorFrame& f, int robots);
   bool nearest_links(const SensorFrame& f, int robots);
-  WheelCommand filter(const WheelCommand& want, const SensorFrame& f, bool& changed) const;
+  WheelCommand filter(const WheelCommand& want, const SensorFrame& f) const;  // want if unchanged
   WheelCommand regroup(const SensorFrame& f);
   void moved(const WheelCommand& c);  // carries the remembered team-mates along
   void track_missing(int64_t step);

@@ -6,6 +6,8 @@
 // hold no shared or static state, so many run at once on many threads.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -26,6 +28,12 @@ class Controller {
   // hear it next step read it as RabMessage::payload). Most controllers send nothing.
   virtual uint32_t broadcast() const { return 0; }
 };
+
+// The strongest of the four front sensors (ps0, ps1, ps6, ps7): what every obstacle avoidance
+// here turns on.
+inline double front_raw(const std::array<double, kNumIr>& ir) {
+  return std::max({ir[0], ir[1], ir[6], ir[7]});
+}
 
 // Makes the controller of one robot. `seed` is derived from (simulation seed, robot index).
 using ControllerFactory = std::function<std::unique_ptr<Controller>(int robot, uint64_t seed)>;
