@@ -160,12 +160,13 @@ bool ConnectivityLayer::nearest_links(const SensorFrame& f, int robots) {
       const Mate& m = mates_[j];
       links_.push_back({j, std::hypot(m.x_m, m.y_m), std::atan2(m.y_m, m.x_m)});
     }
+  // nearest first, ties by index: an order any port can repeat (the projections and the way
+  // back depend on it)
+  std::sort(links_.begin(), links_.end(), [](const Link& a, const Link& b) {
+    return a.range_m != b.range_m ? a.range_m < b.range_m : a.mate < b.mate;
+  });
   const size_t k = static_cast<size_t>(robots / 2);  // = ceil((n - 1) / 2)
-  if (links_.size() > k) {
-    std::nth_element(links_.begin(), links_.begin() + (k - 1), links_.end(),
-                     [](const Link& a, const Link& b) { return a.range_m < b.range_m; });
-    links_.resize(k);
-  }
+  if (links_.size() > k) links_.resize(k);
   return !links_.empty();
 }
 
