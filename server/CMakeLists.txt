@@ -111,7 +111,7 @@ endif()
 
 # cli/: the commands of `swarmmap`
 # export/: genomes as code for real robots (the e-puck2's main processor)
-add_library(swarm_export STATIC export/epuck2_export.cc)
+add_library(swarm_export STATIC export/epuck2_export.cc export/epuck2_layer.cc)
 target_include_directories(swarm_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_export PUBLIC swarm_config)
 

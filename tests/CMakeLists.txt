@@ -183,25 +183,39 @@ add_test(NAME dashboard_browser
                  $<TARGET_FILE:swarmmapd> ${PROJECT_SOURCE_DIR}/web ${PROJECT_BINARY_DIR}/screenshots)
 set_tests_properties(dashboard_browser PROPERTIES TIMEOUT 600 LABELS browser)
 
-# the e-puck2 export (tests/export): two shipped genomes exported at build time by the swarmmap
-# just built (explore_map: Elman with R&B and map inputs; report: feed-forward, IR only). Each
-# module is built natively into a test of its own (the C symbols are the same) and
-# cross-compiled for the e-puck2's Cortex-M4F, with its code and stack sizes reported.
-foreach(genome explore_map report)
-  set(dir ${CMAKE_CURRENT_BINARY_DIR}/epuck2_${genome})
+# the e-puck2 export (tests/export): shipped genomes exported at build time by the swarmmap just
+# built (explore_map: Elman with R&B and map inputs; report: feed-forward, IR only;
+# explore_tether: trained under the tether layer; explore_map_k_nearest: explore_map given the
+# k_nearest layer at export). Each module is built natively into a test of its own (the C
+# symbols are the same) and cross-compiled for the e-puck2's Cortex-M4F, with its code, stack
+# and state sizes reported.
+foreach(variant explore_map report explore_tether explore_map:k_nearest)
+  string(REPLACE ":" ";" parts ${variant})
+  list(GET parts 0 genome)
+  set(layer "")
+  set(layer_flag "")
+  set(name ${genome})
+  list(LENGTH parts n)
+  if(n GREATER 1)
+    list(GET parts 1 layer)
+    set(layer_flag --connectivity ${layer})
+    set(name ${genome}_${layer})
+  endif()
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/epuck2_${name})
   add_custom_command(
     OUTPUT ${dir}/swarm_controller.c ${dir}/swarm_controller.h
-    COMMAND $<TARGET_FILE:swarmmap> export ${genome} --target epuck2 --out ${dir}
+    COMMAND $<TARGET_FILE:swarmmap> export ${genome} --target epuck2 ${layer_flag} --out ${dir}
     DEPENDS swarmmap ${PROJECT_SOURCE_DIR}/configs/genomes/${genome}.json
-    COMMENT "swarmmap export ${genome} --target epuck2")
-  add_library(epuck2_${genome} STATIC ${dir}/swarm_controller.c)
-  target_include_directories(epuck2_${genome} PUBLIC ${dir})
-  target_compile_options(epuck2_${genome} PRIVATE -std=c99 -Wall -Wextra -Werror -Wpedantic)
-  target_link_libraries(epuck2_${genome} PUBLIC m)
-  swarm_test(epuck2_${genome}_tests export/epuck2_module_test.cc)
-  target_link_libraries(epuck2_${genome}_tests PRIVATE epuck2_${genome})
-  target_compile_definitions(epuck2_${genome}_tests PRIVATE SWARM_EXPORTED_GENOME="${genome}")
-  add_test(NAME epuck2_${genome}_cross_compile
+    COMMENT "swarmmap export ${genome} --target epuck2 ${layer_flag}")
+  add_library(epuck2_${name} STATIC ${dir}/swarm_controller.c)
+  target_include_directories(epuck2_${name} PUBLIC ${dir})
+  target_compile_options(epuck2_${name} PRIVATE -std=c99 -Wall -Wextra -Werror -Wpedantic)
+  target_link_libraries(epuck2_${name} PUBLIC m)
+  swarm_test(epuck2_${name}_tests export/epuck2_module_test.cc)
+  target_link_libraries(epuck2_${name}_tests PRIVATE epuck2_${name})
+  target_compile_definitions(epuck2_${name}_tests PRIVATE SWARM_EXPORTED_GENOME="${genome}"
+                                                          SWARM_EXPORTED_CONNECTIVITY="${layer}")
+  add_test(NAME epuck2_${name}_cross_compile
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export/cross_compile.sh ${dir})
-  set_tests_properties(epuck2_${genome}_cross_compile PROPERTIES LABELS export)
+  set_tests_properties(epuck2_${name}_cross_compile PROPERTIES LABELS export)
 endforeach()

@@ -5,6 +5,7 @@
 
 #include "app/args.h"
 #include "cli/commands.h"
+#include "cli/connectivity_option.h"
 #include "export/epuck2_export.h"
 
 namespace swarm::cli {
@@ -15,18 +16,19 @@ int export_main(const std::vector<std::string>& argv) {
     throw UsageError("export: give a GENOME.json (or a shipped genome's name) first");
   const std::string genome_path = rest[0];
   rest.erase(rest.begin());
-  const Args args(rest, {"target", "out"}, {});
+  const Args args(rest, {"target", "out", "connectivity"}, {});
   const std::string target = args.required("target");
   if (target != "epuck2") throw UsageError("--target: expected epuck2, got '" + target + "'");
-  const config::GenomeFile g = load_genome_or_usage(genome_path);
-  // (the module is the network alone: a genome evolved under the connectivity layer would not
-  // drive as it was trained)
-  if (g.job.connectivity.mode != ConnectivityMode::kNone)
-    throw UsageError(
-        "the e-puck2 export does not carry the connectivity layer yet (the genome's "
-        "job.controller.connectivity is \"" +
+  config::GenomeFile g = load_genome_or_usage(genome_path);
+  // the layer the genome was trained with, unless given (as replay and benchmark take it)
+  if (args.has("connectivity")) {
+    const ConnectivityParams trained = g.job.connectivity;
+    g.job.connectivity = connectivity_option(args);
+    if (!g.provenance.is_object()) g.provenance = nlohmann::json::object();
+    g.provenance["connectivity_at_export"] =
         std::string(connectivity_mode_name(g.job.connectivity.mode)) +
-        "\"): the module would not drive as the genome was trained");
+        " (given to swarmmap export; trained with " + connectivity_mode_name(trained.mode) + ")";
+  }
   const exporter::Epuck2Module m = exporter::export_epuck2(g, genome_path);
 
   const std::filesystem::path dir(args.required("out"));

@@ -4,20 +4,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "export/c_literals.h"
+#include "export/epuck2_layer.h"
 #include "swarm/neural_network.h"
 
 namespace swarm::exporter {
 
 namespace {
-
-// A float32 literal that reads back as the float nearest to `v` (9 significant digits suffice).
-std::string flt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)));
-  std::string s = buf;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s + "f";
-}
 
 // Text that is safe inside a C block comment: no "*/" to end it, no "/*" (-Wcomment), printable
 // ASCII only.
@@ -78,6 +71,7 @@ std::string provenance(const config::GenomeFile& g, const std::string& name) {
 std::string header(const config::GenomeFile& g, const std::string& name) {
   const NetworkShape& s = g.job.network;
   const int rab = s.rab_inputs ? kRabInputs : 0;
+  const bool layered = g.job.connectivity.mode != ConnectivityMode::kNone;
   const double max_steps_s = g.job.sim.epuck.max_wheel_speed_rad_s * kStepsPerTurn / (2.0 * kPi);
   std::string h =
       "/* swarm_controller.h: an evolved swarmmap controller for the e-puck2 main processor\n"
@@ -87,10 +81,14 @@ std::string header(const config::GenomeFile& g, const std::string& name) {
   h +=
       " *\n"
       " * C99, float32, no heap, no state but the caller's smc_state (the network's hidden "
-      "layer).\n"
+      "layer" +
+      std::string(layered ? ", and the connectivity layer's memory" : "") +
+      ").\n"
       " * Each control step (SMC_CONTROL_PERIOD_MS):\n"
       " *   smc_wheels w = smc_step(&state, prox, rab, rab_count, swarm_size, map_inputs);\n"
       " *   left_motor_set_speed(w.left_steps_s_int); right_motor_set_speed(w.right_steps_s_int);\n"
+      " *   then broadcast smc_broadcast(&state) over R&B (when SMC_LAYER: the team-mates need "
+      "it).\n"
       " * Inputs, in the network's order:\n"
       " *   0-7  ps0..ps7: (get_calibrated_prox(i) + SMC_PROX_NO_RETURN) / 4095, clamped to [0, "
       "1].\n"
@@ -109,6 +107,12 @@ std::string header(const config::GenomeFile& g, const std::string& name) {
          " from straight ahead, counter-clockwise) the share of\n"
          " *        still-unknown map within " +
          num(s.map.radius_m) + " m, in [0, 1], from the robot's own map (see README.md).\n";
+  if (layered)
+    h += " * The connectivity layer (" +
+         std::string(connectivity_mode_name(g.job.connectivity.mode)) +
+         ") then filters the network's command to keep the\n"
+         " * swarm's R&B graph connected, as in training: it needs each message's sender and\n"
+         " * payload, this robot's id (smc_init) and smc_broadcast() sent after every step.\n";
   h += " * Outputs: wheel speeds in steps/s (1000 steps per wheel turn), clamped at\n"
        " * SMC_MOTOR_SPEED_LIMIT.\n */\n"
        "#ifndef SWARM_CONTROLLER_H\n#define SWARM_CONTROLLER_H\n\n#include <stdint.h>\n\n";
@@ -123,25 +127,33 @@ std::string header(const config::GenomeFile& g, const std::string& name) {
   h += "#define SMC_CONTROL_PERIOD_MS " +
        std::to_string(static_cast<int>(std::lround(g.job.sim.physics.control_period_s * 1000.0))) +
        "\n";
-  h += "#define SMC_PROX_NO_RETURN " + flt(kProxNoReturnRaw) + "\n";
-  h += "#define SMC_RAB_RANGE_M " + flt(g.job.sim.rab.range_m) +
+  h += "#define SMC_PROX_NO_RETURN " + c_float(kProxNoReturnRaw) + "\n";
+  h += "#define SMC_RAB_RANGE_M " + c_float(g.job.sim.rab.range_m) +
        " /* the range it evolved with */\n";
-  h += "#define SMC_MAX_STEPS_S " + flt(max_steps_s) + " /* an output of 1 */\n";
+  h += "#define SMC_MAX_STEPS_S " + c_float(max_steps_s) + " /* an output of 1 */\n";
   h += "#define SMC_MOTOR_SPEED_LIMIT " + std::to_string(kMotorSpeedLimitSteps) +
-       " /* the firmware's MOTOR_SPEED_LIMIT, steps/s */\n\n";
+       " /* the firmware's MOTOR_SPEED_LIMIT, steps/s */\n";
+  h += layer_defines(g.job.connectivity, g.job.sim.epuck, g.job.sim.rab.range_m,
+                     g.job.sim.physics.control_period_s) +
+       "\n";
   h +=
       "/* One message of the R&B board: the sender's range (m) and bearing (rad, "
       "counter-clockwise\n"
-      " * from straight ahead, in [-pi, pi)) as the board's driver reports them. */\n"
-      "typedef struct {\n  float range_m;\n  float bearing_rad;\n} smc_rab_message;\n\n"
-      "/* The controller's memory: one per robot, smc_init() at the start of a run. */\n"
-      "typedef struct {\n  float context[SMC_NUM_HIDDEN > 0 ? SMC_NUM_HIDDEN : 1];\n} "
-      "smc_state;\n\n"
+      " * from straight ahead, in [-pi, pi)) as the board's driver reports them, the sender's id\n"
+      " * and the 32 bits it broadcast (smc_broadcast() of its last step; 0 before its first). */\n"
+      "typedef struct {\n  float range_m;\n  float bearing_rad;\n  int sender;\n  uint32_t "
+      "payload;\n} smc_rab_message;\n\n";
+  h += layer_types();
+  h += "/* The controller's memory: one per robot, smc_init() at the start of a run. */\n"
+       "typedef struct {\n  float context[SMC_NUM_HIDDEN > 0 ? SMC_NUM_HIDDEN : 1];\n" +
+       layer_state_fields() + "} smc_state;\n\n";
+  h +=
       "typedef struct {\n"
       "  float left_steps_s, right_steps_s; /* clamped at +-SMC_MOTOR_SPEED_LIMIT */\n"
       "  int left_steps_s_int, right_steps_s_int; /* the same rounded, for *_motor_set_speed() */\n"
       "} smc_wheels;\n\n"
-      "void smc_init(smc_state* state);\n"
+      "/* robot_id: this robot's R&B id, 0..swarm_size-1 (the layer's tree is rooted at 0). */\n"
+      "void smc_init(smc_state* state, int robot_id);\n"
       "/* The network's inputs from the robot's readings. `rab` (rab_count messages) and\n"
       " * `map_inputs` (SMC_NUM_MAP_INPUTS values) may be null when the network has no such "
       "inputs. */\n"
@@ -153,10 +165,13 @@ std::string header(const config::GenomeFile& g, const std::string& name) {
       "void smc_network(smc_state* state, const float inputs[SMC_NUM_INPUTS], float outputs[4]);\n"
       "/* left = (o0 - o1), right = (o2 - o3), times SMC_MAX_STEPS_S. */\n"
       "smc_wheels smc_wheel_speeds(const float outputs[4]);\n"
-      "/* All three. */\n"
+      "/* All three, and the connectivity layer when SMC_LAYER. */\n"
       "smc_wheels smc_step(smc_state* state, const int prox[SMC_NUM_PROX], const smc_rab_message* "
       "rab,\n"
-      "                    int rab_count, int swarm_size, const float* map_inputs);\n\n"
+      "                    int rab_count, int swarm_size, const float* map_inputs);\n"
+      "/* What this robot broadcasts over R&B after smc_step (0 without the layer, or with\n"
+      " * k_nearest, which needs no payload). */\n"
+      "uint32_t smc_broadcast(const smc_state* state);\n\n"
       "#endif /* SWARM_CONTROLLER_H */\n";
   return h;
 }
@@ -174,16 +189,23 @@ std::string source(const config::GenomeFile& g) {
       "static const float smc_weights[SMC_NUM_WEIGHTS] = {";
   for (size_t k = 0; k < w.size(); ++k) {
     if (k % 6 == 0) c += "\n   ";
-    c += " " + flt(w[k]) + (k + 1 < w.size() ? "," : "");
+    c += " " + c_float(w[k]) + (k + 1 < w.size() ? "," : "");
   }
   c += "\n};\n\n";
   c += R"(static float smc_sigmoid(float x) { return 1.0f / (1.0f + expf(-x)); }
 
 static float smc_clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-void smc_init(smc_state* state) {
+)";
+  c += layer_source();
+  c += R"(void smc_init(smc_state* state, int robot_id) {
   int k;
   for (k = 0; k < (SMC_NUM_HIDDEN > 0 ? SMC_NUM_HIDDEN : 1); ++k) state->context[k] = 0.0f;
+#if SMC_LAYER
+  smc_layer_init(state, robot_id);
+#else
+  (void)robot_id;
+#endif
 }
 
 void smc_scale_inputs(const int prox[SMC_NUM_PROX], const smc_rab_message* rab, int rab_count,
@@ -255,14 +277,19 @@ void smc_network(smc_state* state, const float inputs[SMC_NUM_INPUTS], float out
 
 static int smc_round(float v) { return (int)(v >= 0.0f ? v + 0.5f : v - 0.5f); }
 
-smc_wheels smc_wheel_speeds(const float outputs[4]) {
+static smc_wheels smc_wheels_of(float left_steps_s, float right_steps_s) {
   smc_wheels w;
   const float limit = (float)SMC_MOTOR_SPEED_LIMIT;
-  w.left_steps_s = smc_clamp((outputs[0] - outputs[1]) * SMC_MAX_STEPS_S, -limit, limit);
-  w.right_steps_s = smc_clamp((outputs[2] - outputs[3]) * SMC_MAX_STEPS_S, -limit, limit);
+  w.left_steps_s = smc_clamp(left_steps_s, -limit, limit);
+  w.right_steps_s = smc_clamp(right_steps_s, -limit, limit);
   w.left_steps_s_int = smc_round(w.left_steps_s);
   w.right_steps_s_int = smc_round(w.right_steps_s);
   return w;
+}
+
+smc_wheels smc_wheel_speeds(const float outputs[4]) {
+  return smc_wheels_of((outputs[0] - outputs[1]) * SMC_MAX_STEPS_S,
+                       (outputs[2] - outputs[3]) * SMC_MAX_STEPS_S);
 }
 
 smc_wheels smc_step(smc_state* state, const int prox[SMC_NUM_PROX], const smc_rab_message* rab,
@@ -271,7 +298,32 @@ smc_wheels smc_step(smc_state* state, const int prox[SMC_NUM_PROX], const smc_ra
   float outputs[4];
   smc_scale_inputs(prox, rab, rab_count, swarm_size, map_inputs, inputs);
   smc_network(state, inputs, outputs);
+#if SMC_LAYER
+  {
+    /* the layer works in wheel rad/s on the raw IR, as in training */
+    float ir[SMC_NUM_PROX];
+    smc_command want, out;
+    int i;
+    for (i = 0; i < SMC_NUM_PROX; ++i)
+      ir[i] = smc_clamp((float)prox[i] + SMC_PROX_NO_RETURN, 0.0f, 4095.0f);
+    want.left_rad_s = (outputs[0] - outputs[1]) * SMC_MAX_WHEEL_RAD_S;
+    want.right_rad_s = (outputs[2] - outputs[3]) * SMC_MAX_WHEEL_RAD_S;
+    out = smc_layer_act(state, want, ir, rab, rab_count, swarm_size);
+    ++state->step;
+    return smc_wheels_of(out.left_rad_s * SMC_STEPS_PER_RAD, out.right_rad_s * SMC_STEPS_PER_RAD);
+  }
+#else
   return smc_wheel_speeds(outputs);
+#endif
+}
+
+uint32_t smc_broadcast(const smc_state* state) {
+#if SMC_LAYER
+  return smc_layer_payload(state);
+#else
+  (void)state;
+  return 0u;
+#endif
 }
 )";
   return c;
@@ -282,7 +334,7 @@ std::string example_main() {
  * firmware (github.com/e-puck2/e-puck2_main-processor). NOT BUILT by swarmmap: the firmware
  * cannot be fetched where swarmmap is built. Copy swarm_controller.{h,c} and this file into a
  * project made from the firmware (e.g. its "Create_Eclipse_e-puck2" or EPFL's VSCode template),
- * add them to the Makefile's CSRC, and provide the three functions marked USER below.
+ * add them to the Makefile's CSRC, and provide the functions and numbers marked USER below.
  *
  * The firmware's calls used: messagebus_init(), proximity_start(), calibrate_ir(),
  * get_calibrated_prox(), motors_init(), left_motor_set_speed(), right_motor_set_speed().
@@ -301,33 +353,41 @@ MUTEX_DECL(bus_lock);
 CONDVAR_DECL(bus_condvar);
 
 #define SWARM_SIZE 4         /* USER: the robots in the swarm (the share of team-mates heard) */
+#define ROBOT_ID 0           /* USER: this robot's R&B id, 0..SWARM_SIZE-1 (0: the layer's root) */
 #define MAX_RAB_MESSAGES 16  /* at most this many messages per control step */
 
 /* USER: the messages the R&B board received since the last call, range in m and bearing in
  * rad (counter-clockwise from straight ahead), converted with the board's calibration
- * (docs/reality-gap.md, "R&B range against distance"); returns how many. */
+ * (docs/reality-gap.md, "R&B range against distance"), with each sender's id and payload;
+ * returns how many. */
 extern int swarm_read_rab(smc_rab_message* out, int max_count);
+/* USER: broadcasts this robot's id and the 32-bit payload over the R&B board until the next
+ * call (with the connectivity layer the team-mates' layers read it; the e-RandB board carries
+ * 16 bits per frame: send it as two). */
+extern void swarm_send_rab(int robot_id, uint32_t payload);
 /* USER: the map inputs from the robot's own map, SMC_NUM_MAP_INPUTS values in [0, 1] (only when
  * the network has them; see README.md). */
 extern void swarm_map_inputs(float* out);
+
+static smc_state state; /* (with the layer a few KB: not on the thread's stack) */
 
 static THD_WORKING_AREA(swarm_thread_wa, 1024);
 static THD_FUNCTION(swarm_thread, arg) {
   (void)arg;
   chRegSetThreadName("swarm");
-  smc_state state;
-  smc_init(&state);
+  smc_init(&state, ROBOT_ID);
   int prox[SMC_NUM_PROX];
   smc_rab_message rab[MAX_RAB_MESSAGES];
   float map_inputs[SMC_NUM_MAP_INPUTS > 0 ? SMC_NUM_MAP_INPUTS : 1];
   systime_t time = chVTGetSystemTime();
   while (1) {
     for (int i = 0; i < SMC_NUM_PROX; ++i) prox[i] = get_calibrated_prox(i);
-    const int n = SMC_NUM_RAB_INPUTS > 0 ? swarm_read_rab(rab, MAX_RAB_MESSAGES) : 0;
+    const int n = SMC_NUM_RAB_INPUTS > 0 || SMC_LAYER ? swarm_read_rab(rab, MAX_RAB_MESSAGES) : 0;
     if (SMC_NUM_MAP_INPUTS > 0) swarm_map_inputs(map_inputs);
     const smc_wheels w = smc_step(&state, prox, rab, n, SWARM_SIZE, map_inputs);
     left_motor_set_speed(w.left_steps_s_int);
     right_motor_set_speed(w.right_steps_s_int);
+    swarm_send_rab(ROBOT_ID, smc_broadcast(&state));
     /* the period the controller evolved with */
     time += MS2ST(SMC_CONTROL_PERIOD_MS);
     chThdSleepUntil(time);
@@ -340,7 +400,7 @@ int main(void) {
   mpu_init();
   messagebus_init(&bus, &bus_lock, &bus_condvar);
   /* SLOW_UPDATE with the R&B extension (its IR would disturb the proximity sensors' pulses) */
-  proximity_start(SMC_NUM_RAB_INPUTS > 0 ? SLOW_UPDATE : FAST_UPDATE);
+  proximity_start(SMC_NUM_RAB_INPUTS > 0 || SMC_LAYER ? SLOW_UPDATE : FAST_UPDATE);
   calibrate_ir(); /* with nothing within 10 cm of the robot */
   motors_init();
   chThdCreateStatic(swarm_thread_wa, sizeof(swarm_thread_wa), NORMALPRIO, swarm_thread, NULL);
@@ -351,6 +411,7 @@ int main(void) {
 
 std::string readme(const config::GenomeFile& g, const std::string& name) {
   const NetworkShape& s = g.job.network;
+  const bool layered = g.job.connectivity.mode != ConnectivityMode::kNone;
   std::string r = "# " + name + " for the e-puck2\n\n";
   r += "Generated by `swarmmap export " + name +
        " --target epuck2`. The network: " + network_type_name(s.type) + ", " +
@@ -361,13 +422,27 @@ std::string readme(const config::GenomeFile& g, const std::string& name) {
   r +=
       "- `swarm_controller.h`, `swarm_controller.c`: C99, float32, no heap. The only state is the\n"
       "  caller's `smc_state`. Build them with the firmware's flags (`-mcpu=cortex-m4 -mthumb\n"
-      "  -mfloat-abi=hard -mfpu=fpv4-sp-d16`); they need `expf` and `floorf` from `math.h`.\n"
+      "  -mfloat-abi=hard -mfpu=fpv4-sp-d16`); they need `expf` and `floorf` from `math.h`" +
+      std::string(layered
+                      ? ",\n  and for the connectivity layer `sqrtf`, `sinf`, `cosf` and `atan2f`"
+                      : "") +
+      ".\n"
       "- `main_example.c`: a ChibiOS thread that reads the sensors, steps the controller and sets\n"
       "  the motors. It is documented but not built here (see its header).\n\n"
-      "What the inputs mean is in the header. Two of them need the robot's own code:\n"
+      "What the inputs mean is in the header. These need the robot's own code:\n"
       "- **R&B**: the e-puck range-and-bearing board's driver gives each message's bearing and a\n"
       "  received intensity. Convert the intensity into metres with your board's calibration\n"
       "  (`swarmmap calibrate`, docs/reality-gap.md).\n";
+  if (layered)
+    r += "- **The connectivity layer** (`" +
+         std::string(connectivity_mode_name(g.job.connectivity.mode)) +
+         "`, docs/connectivity.md): it runs after the network, as\n"
+         "  in training, and needs each message's sender id and 32-bit payload, the robot's own "
+         "id\n"
+         "  (`smc_init`; robot 0 roots the tether's tree), and `smc_broadcast()` sent after every\n"
+         "  step. Its memory (team-mates heard, the path to back along) is in `smc_state`: "
+         "senders\n"
+         "  0 to `SMC_MAX_ROBOTS` - 1 (32 unless built with `-DSMC_MAX_ROBOTS=N`).\n";
   if (s.map.sectors > 0)
     r += "- **Map inputs**: the share of still-unknown cells per sector of the robot's own map,\n"
          "  around its odometry pose, as `docs/exploration.md` defines them (4 samples per sector "

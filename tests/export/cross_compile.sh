@@ -2,8 +2,9 @@
 # Cross-compiles an exported e-puck2 module (DIR/swarm_controller.c) for the e-puck2's main
 # processor (STM32F407: Cortex-M4F, hard float) with warnings as errors, and reports its code,
 # data and stack sizes. Fails when Debian's gcc-arm-none-eabi is missing (scripts/setup-deps
-# --test installs it), when the module needs more than the C library's expf and floorf (no
-# malloc, no stdio), or when it has data or bss (its only state is the caller's).
+# --test installs it), when the module needs more of the C library than expf and floorf (and,
+# with the connectivity layer, sqrtf, sinf, cosf and atan2f: no malloc, no stdio), or when it
+# has data or bss (its only state is the caller's smc_state, whose size it reports).
 set -euo pipefail
 dir=$1
 cc=arm-none-eabi-gcc
@@ -31,7 +32,15 @@ echo "needs: $undefined"
 for sym in $undefined; do
   case "$sym" in
     expf | floorf) ;;
-    *) echo "FAIL: the module needs $sym (only expf and floorf are allowed)" >&2; exit 1 ;;
+    sqrtf | sinf | cosf | atan2f) grep -q '^#define SMC_LAYER 1' "$dir/swarm_controller.h" ||
+      { echo "FAIL: the module needs $sym without the connectivity layer" >&2; exit 1; } ;;
+    *) echo "FAIL: the module needs $sym (only expf, floorf and the layer's sqrtf, sinf, cosf," \
+         "atan2f are allowed)" >&2; exit 1 ;;
   esac
 done
+# the caller's state per robot, as the target lays it out
+printf '#include "swarm_controller.h"\nconst smc_state smc_state_size_probe;\n' >"$out/probe.c"
+"$cc" "${flags[@]}" -I"$dir" -c "$out/probe.c" -o "$out/probe.o"
+size=$(arm-none-eabi-nm -S "$out/probe.o" | awk '/smc_state_size_probe/ {print $2}')
+echo "smc_state (per robot): $((16#$size)) bytes"
 echo "ok: cross-compiled for the Cortex-M4F with -Werror"

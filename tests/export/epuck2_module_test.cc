@@ -9,7 +9,9 @@
 #include <memory>
 
 #include "config/genome_json.h"
+#include "config/job_json.h"
 #include "export/epuck2_export.h"
+#include "swarm/connectivity_layer.h"
 #include "swarm/evaluation.h"
 #include "swarm/map_inputs.h"
 #include "swarm/rooms.h"
@@ -22,9 +24,15 @@ extern "C" {
 namespace swarm {
 namespace {
 
+// The genome as exported: with the layer given to `swarmmap export --connectivity`, if any.
 config::GenomeFile genome() {
   auto g = config::load_builtin_genome(SWARM_EXPORTED_GENOME);
   EXPECT_TRUE(g.ok());
+  const std::string layer = SWARM_EXPORTED_CONNECTIVITY;
+  if (!layer.empty()) {
+    EXPECT_TRUE(config::connectivity_from_text(layer, g.value.job.connectivity).empty()) << layer;
+    g.value.job.sim.rab.enabled = true;
+  }
   return g.value;
 }
 
@@ -47,7 +55,8 @@ ModuleInputs module_inputs(const SensorFrame& f, const MapInputs& map) {
   for (int s = 0; s < kNumIr; ++s) in.prox[s] = calibrated_prox(f.ir_raw[s]);
   for (const RabMessage& m : f.rab) {
     if (in.rab_count == 64) break;
-    in.rab[in.rab_count++] = {static_cast<float>(m.range_m), static_cast<float>(m.bearing_rad)};
+    in.rab[in.rab_count++] = {static_cast<float>(m.range_m), static_cast<float>(m.bearing_rad),
+                              m.sender, m.payload};
   }
   double values[kMaxMapSectors] = {};
   if (map.count() > 0) map.compute(f, values);
@@ -57,50 +66,76 @@ ModuleInputs module_inputs(const SensorFrame& f, const MapInputs& map) {
 
 constexpr double kRadPerStep = 2.0 * kPi / exporter::kStepsPerTurn;
 
-// Our controller on frames whose IR is quantised as the robot's ADC is, and the module beside it
-// on the same readings: records the largest difference per wheel (rad/s). With `mirror`, the
-// module starts each step from our controller's hidden state; without, it carries its own (in
-// float32, as on the robot).
+// What the module did differently from our controller over a run.
+struct Differences {
+  double worst_rad_s = 0.0;  // the largest difference per wheel
+  int64_t frames = 0;
+  int64_t apart = 0;            // frames whose wheels differ by more than 0.1 motor step/s
+  int64_t payloads_differ = 0;  // frames after which the two broadcast different payloads
+  int64_t interventions = 0;    // the module's layer's, summed over robots
+  int64_t our_interventions = 0;
+};
+
+// Our controller (under the genome's layer, if any) on frames whose IR is quantised as the
+// robot's ADC is, and the module beside it on the same readings. With `mirror`, the module
+// starts each step from our network's hidden state; without, it carries its own (in float32, as
+// on the robot). The layer's memory the module always carries itself.
 class SideBySide final : public Controller {
  public:
-  SideBySide(std::unique_ptr<Controller> ours, const MapInputsSpec& map, bool mirror, double* worst,
-             int64_t* frames)
-      : ours_(std::move(ours)), map_(map), mirror_(mirror), worst_(worst), frames_(frames) {
-    smc_init(&state_);
+  SideBySide(std::unique_ptr<Controller> ours, int robot, const MapInputsSpec& map, bool mirror,
+             Differences* d)
+      : ours_(std::move(ours)), map_(map), mirror_(mirror), d_(d) {
+    smc_init(&state_, robot);
+    const auto* layer = dynamic_cast<const ConnectivityLayer*>(ours_.get());
+    layer_ = layer;
+    network_ = dynamic_cast<const NeuralController*>(layer ? &layer->inner() : ours_.get());
+  }
+  ~SideBySide() override {
+#if SMC_LAYER
+    d_->interventions += state_.interventions;
+    if (layer_) d_->our_interventions += layer_->interventions();
+#endif
+  }
+  uint32_t broadcast() const override {
+    return ours_->broadcast();
   }
   WheelCommand act(const SensorFrame& frame) override {
     SensorFrame f = frame;
     for (double& raw : f.ir_raw)
       raw = std::clamp(calibrated_prox(raw) + exporter::kProxNoReturnRaw, 0.0, kIrMaxValue);
     if (mirror_) {
-      // the hidden state as ours holds it (in double): compares the step alone
-      const auto* n = dynamic_cast<const NeuralController*>(ours_.get());
-      for (size_t k = 0; k < n->context().size(); ++k)
-        state_.context[k] = static_cast<float>(n->context()[k]);
+      // the hidden state as ours holds it (in double): compares the network's step alone
+      for (size_t k = 0; k < network_->context().size(); ++k)
+        state_.context[k] = static_cast<float>(network_->context()[k]);
     }
     const WheelCommand c = ours_->act(f);
     ModuleInputs in = module_inputs(f, map_);
     const smc_wheels w =
         smc_step(&state_, in.prox, in.rab, in.rab_count, f.swarm->robots(), in.map);
-    *worst_ = std::max({*worst_, std::abs(w.left_steps_s * kRadPerStep - c.left_rad_s),
-                        std::abs(w.right_steps_s * kRadPerStep - c.right_rad_s)});
-    ++*frames_;
+    const double diff = std::max(std::abs(w.left_steps_s * kRadPerStep - c.left_rad_s),
+                                 std::abs(w.right_steps_s * kRadPerStep - c.right_rad_s));
+    d_->worst_rad_s = std::max(d_->worst_rad_s, diff);
+    if (diff > 0.1 * kRadPerStep) ++d_->apart;
+    if (smc_broadcast(&state_) != ours_->broadcast()) ++d_->payloads_differ;
+    ++d_->frames;
     return c;
   }
 
  private:
   std::unique_ptr<Controller> ours_;
+  const ConnectivityLayer* layer_ = nullptr;
+  const NeuralController* network_ = nullptr;
   MapInputs map_;
   bool mirror_;
   smc_state state_;
-  double* worst_;
-  int64_t* frames_;
+  Differences* d_;
 };
 
 // The module alone, as on the robot: whole-count proximity in, whole steps/s out.
 class ModuleController final : public Controller {
  public:
-  explicit ModuleController(const MapInputsSpec& map) : map_(map) { smc_init(&state_); }
+  ModuleController(int robot, const MapInputsSpec& map) : map_(map) { smc_init(&state_, robot); }
+  uint32_t broadcast() const override { return smc_broadcast(&state_); }
   WheelCommand act(const SensorFrame& f) override {
     ModuleInputs in = module_inputs(f, map_);
     const smc_wheels w =
@@ -136,33 +171,64 @@ TEST(Epuck2Module, DescribesTheGenomesNetwork) {
   EXPECT_FLOAT_EQ(SMC_RAB_RANGE_M, static_cast<float>(g.job.sim.rab.range_m));
   // an output of 1 is the e-puck's top speed: 6.28 rad/s, 1000 steps per turn
   EXPECT_NEAR(SMC_MAX_STEPS_S, g.job.sim.epuck.max_wheel_speed_rad_s / kRadPerStep, 1e-3);
+  const ConnectivityParams& layer = g.job.connectivity;
+#if SMC_LAYER
+  EXPECT_NE(layer.mode, ConnectivityMode::kNone);
+  EXPECT_EQ(SMC_LAYER_TETHER, layer.mode == ConnectivityMode::kTether ? 1 : 0);
+  EXPECT_FLOAT_EQ(SMC_SAFE_RANGE_M,
+                  static_cast<float>(layer.safe_fraction * g.job.sim.rab.range_m));
+  EXPECT_FLOAT_EQ(SMC_GAIN_PER_S, static_cast<float>(layer.gain_per_s));
+  EXPECT_EQ(SMC_RETRACE_STEPS, std::llround(layer.retrace_s / 0.1));
+  EXPECT_EQ(SMC_SEARCH_STEPS, std::llround(layer.search_s / 0.1));
+  EXPECT_EQ(SMC_MEMORY_STEPS, std::llround(layer.memory_s / 0.1));
+#else
+  EXPECT_EQ(layer.mode, ConnectivityMode::kNone);
+#endif
 }
 
 // 4 robots x 2500 steps in a held-out floor: the module beside our controller on each frame
-double largest_difference(bool mirror) {
+Differences side_by_side(bool mirror) {
   const config::GenomeFile g = genome();
   const Experiment e = in_rooms(g.job, 4, 2500, 0);
   const ControllerFactory ours = genome_controllers(e, g.genes);
-  double worst = 0.0;
-  int64_t frames = 0;
+  Differences d;
   const ControllerFactory both = [&](int robot, uint64_t seed) -> std::unique_ptr<Controller> {
-    return std::make_unique<SideBySide>(ours(robot, seed), e.network.map, mirror, &worst, &frames);
+    return std::make_unique<SideBySide>(ours(robot, seed), robot, e.network.map, mirror, &d);
   };
   TrialOutputs outputs;
   outputs.map_metrics = true;  // (the map inputs read the shared map)
   const TrialResult r = run_trial(e, both, 7, outputs);
   EXPECT_EQ(r.failure, TrialFailure::kNone);
-  EXPECT_EQ(frames, 10000);
-  std::printf("largest difference per wheel over %lld frames%s: %.3g rad/s\n",
-              static_cast<long long>(frames), mirror ? " (our hidden state)" : "", worst);
-  return worst;
+  EXPECT_EQ(d.frames, 10000);
+  std::printf(
+      "over %lld frames%s: largest difference per wheel %.3g rad/s, %lld frames apart by more "
+      "than 0.1 step/s, %lld payloads differ; layer interventions %lld (module) %lld (ours)\n",
+      static_cast<long long>(d.frames), mirror ? " (our hidden state)" : "", d.worst_rad_s,
+      static_cast<long long>(d.apart), static_cast<long long>(d.payloads_differ),
+      static_cast<long long>(d.interventions), static_cast<long long>(d.our_interventions));
+  return d;
 }
 
 TEST(Epuck2Module, OutputsEqualOurControllersOnTenThousandFrames) {
-  EXPECT_LT(largest_difference(true), 1e-5) << "rad/s";
+  const Differences mirrored = side_by_side(true);
+  const Differences own = side_by_side(false);
+#if SMC_LAYER
+  // the layer in float32 beside ours in double: the same links, the same way back, the same
+  // payloads, and the same steps changed. Its rounding stays below half a motor step/s, less
+  // than the robot's own rounding to whole steps/s changes (measured: 0.05 step/s under tether,
+  // 0.13 under k_nearest, whose projections near the safe range are sharper)
+  for (const Differences* d : {&mirrored, &own}) {
+    EXPECT_GT(d->our_interventions, 1000) << "the run must exercise the layer";
+    EXPECT_EQ(d->interventions, d->our_interventions);
+    EXPECT_EQ(d->payloads_differ, 0);
+    EXPECT_LT(d->worst_rad_s, 0.5 * kRadPerStep) << "rad/s";
+  }
+#else
+  EXPECT_LT(mirrored.worst_rad_s, 1e-5) << "rad/s";
   // carrying its own float32 state, the Elman network's rounding feeds back: still below a
   // tenth of a motor step per second (0.1 x 2 pi / 1000 rad/s)
-  EXPECT_LT(largest_difference(false), 0.1 * kRadPerStep) << "rad/s";
+  EXPECT_LT(own.worst_rad_s, 0.1 * kRadPerStep) << "rad/s";
+#endif
 }
 
 TEST(Epuck2Module, DrivesOurRobotsWithTheGenomesMetrics) {
@@ -173,8 +239,8 @@ TEST(Epuck2Module, DrivesOurRobotsWithTheGenomesMetrics) {
   std::vector<double> ours_cov, module_cov, ours_conn, module_conn;
   for (int arena = 0; arena < 5; ++arena) {
     const Experiment e = in_rooms(g.job, 4, 1000, arena);
-    const ControllerFactory module = [&](int, uint64_t) -> std::unique_ptr<Controller> {
-      return std::make_unique<ModuleController>(e.network.map);
+    const ControllerFactory module = [&](int robot, uint64_t) -> std::unique_ptr<Controller> {
+      return std::make_unique<ModuleController>(robot, e.network.map);
     };
     TrialOutputs outputs;
     outputs.map_metrics = true;

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "cli_helpers.h"
 
@@ -60,15 +60,26 @@ TEST(Epuck2Export, TheCommandWritesTheFourFilesAndRefusesBadArguments) {
   EXPECT_NE(target.output.find("--target"), std::string::npos) << target.output;
   EXPECT_EQ(swarmmap("export /no/genome.json --target epuck2 --out " + out).code, 2);
   EXPECT_EQ(swarmmap("export explore_map --out " + out).code, 2);
-  // a genome evolved under the connectivity layer: refused, since the module has no layer yet
-  nlohmann::json tethered = config::genome_to_json(config::load_genome("explore_map").value);
-  tethered["job"]["controller"]["connectivity"] = "tether";
-  tethered.erase("spec_hash");
-  const std::string file = out + "/tethered.json";
-  std::ofstream(file) << tethered.dump();
-  const auto layer = swarmmap("export " + file + " --target epuck2 --out " + out + "/t");
-  EXPECT_EQ(layer.code, 2) << layer.output;
-  EXPECT_NE(layer.output.find("connectivity layer"), std::string::npos) << layer.output;
+  // a genome trained under the layer exports with it; --connectivity gives another (or none)
+  const auto tether = swarmmap("export explore_tether --target epuck2 --out " + out + "/t");
+  ASSERT_EQ(tether.code, 0) << tether.output;
+  std::ifstream header(out + "/t/" + kHeaderFile);
+  const std::string text((std::istreambuf_iterator<char>(header)), {});
+  EXPECT_NE(text.find("#define SMC_LAYER 1"), std::string::npos);
+  EXPECT_NE(text.find("#define SMC_LAYER_TETHER 1"), std::string::npos);
+  const auto k =
+      swarmmap("export explore_map --target epuck2 --connectivity k_nearest --out " + out + "/k");
+  ASSERT_EQ(k.code, 0) << k.output;
+  std::ifstream kheader(out + "/k/" + kHeaderFile);
+  const std::string ktext((std::istreambuf_iterator<char>(kheader)), {});
+  EXPECT_NE(ktext.find("#define SMC_LAYER_TETHER 0"), std::string::npos);
+  EXPECT_NE(ktext.find("connectivity_at_export: k_nearest (given to swarmmap export; trained "
+                       "with none)"),
+            std::string::npos);
+  const auto bad =
+      swarmmap("export explore_map --target epuck2 --connectivity sideways --out " + out + "/b");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--connectivity"), std::string::npos) << bad.output;
 }
 
 }  // namespace
