@@ -177,8 +177,7 @@ void ApiServer::Impl::job_result_routes() {
           list.push_back(validation_json(v));
         json out = {{"validations", list}};
         if (auto c = store.champion(j.id)) out["champion"] = validation_json(*c);
-        if (const auto e = job_experiment(j); e->validation)
-          out["suite"] = e->validation->suite.name;
+        if (const auto e = job_experiment(j); e->validation) out["suite"] = e->validation->name();
         send_json(res, 200, out);
       }));
   get(job + "/genomes/([^/]{1,32})", wrap([this, send_genome](const Request& req, Response& res) {

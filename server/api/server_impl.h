@@ -200,9 +200,9 @@ struct ApiServer::Impl {
       file.fitness = candidates[0]["fitness"].get<double>();
     file.provenance = {
         {"chosen", "the validation champion: the best coverage while connected on suite " +
-                       e->validation->suite.name + " of every validated generation"},
+                       e->validation->name() + " of every validated generation"},
         {"validation",
-         {{"suite", e->validation->suite.name},
+         {{"suite", e->validation->name()},
           {"generation", v->generation},
           {"candidate", v->candidate < 0 ? json("centroid") : json(v->candidate)},
           {"score", v->score},

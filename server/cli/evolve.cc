@@ -228,9 +228,9 @@ int evolve_main(const std::vector<std::string>& argv) {
                             " --generations " + std::to_string(e.generations)},
             {"generations", e.generations},
             {"chosen", "the validation champion: the best coverage while connected on suite " +
-                           e.validation->suite.name + " of every validated generation"},
+                           e.validation->name() + " of every validated generation"},
             {"validation",
-             {{"suite", e.validation->suite.name},
+             {{"suite", e.validation->name()},
               {"generation", s.generation},
               {"candidate", c.index < 0 ? nlohmann::json("centroid") : nlohmann::json(c.index)},
               {"score", c.score},

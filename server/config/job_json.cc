@@ -258,26 +258,41 @@ void read_initial_genome(Reader& v, Problems& pr, Experiment& e) {
   }
 }
 
-// evolution.validation: {"suite": NAME | {suite document}, "every", "top", "seeds",
-// "min_connected"}; a resolved spec writes the suite inline, so a stored job needs no file. A
-// request names only shipped suites.
+// evolution.validation: {"suite": NAME | {suite document} or "suites": [...], "every", "top",
+// "seeds", "min_connected"}; a resolved spec writes the suites inline, so a stored job needs no
+// file. A request names only shipped suites.
 void read_validation(Reader& v, Problems& pr, bool allow_files, Experiment& e) {
   Reader r(v.at("validation"), v.path_of("validation"), pr);
-  if (!r.expect_object({"suite", "every", "top", "seeds", "min_connected"})) return;
+  if (!r.expect_object({"suite", "suites", "every", "top", "seeds", "min_connected"})) return;
   auto spec = std::make_shared<ValidationSpec>();
-  if (!r.has("suite")) {
-    r.problem("suite", "is required (a suite's name, e.g. \"validation_floors\")");
-  } else if (r.at("suite").is_string()) {
-    const std::string name = r.at("suite").get<std::string>();
-    auto suite = allow_files ? load_suite(beside_document(name)) : load_builtin_suite(name);
-    if (!suite.ok())
-      r.problem("suite", suite.problems.front().message);
-    else
-      spec->suite = suite.value;
+  auto one = [&](const nlohmann::json& doc, const std::string& path) {
+    if (doc.is_string()) {
+      const std::string name = doc.get<std::string>();
+      auto suite = allow_files ? load_suite(beside_document(name)) : load_builtin_suite(name);
+      if (!suite.ok())
+        r.problem(path, suite.problems.front().message);
+      else
+        spec->suites.push_back(suite.value);
+    } else {
+      auto suite = suite_from_json(doc, false);
+      for (Problem p : suite.problems) r.problem(join(path, p.path), p.message);
+      if (suite.ok()) spec->suites.push_back(suite.value);
+    }
+  };
+  if (r.has("suite") == r.has("suites")) {
+    r.problem(r.has("suite") ? "suites" : "suite",
+              r.has("suite") ? "give \"suite\" or \"suites\", not both"
+                             : "is required (a suite's name, e.g. \"validation_floors\", or "
+                               "\"suites\": a list of them)");
+  } else if (r.has("suite")) {
+    one(r.at("suite"), "suite");
+  } else if (!r.at("suites").is_array() || r.at("suites").empty() ||
+             r.at("suites").size() > kMaxValidationSuites) {
+    r.problem("suites", "must be a list of 1 to " + std::to_string(kMaxValidationSuites) +
+                            " suites (names or suite documents)");
   } else {
-    auto suite = suite_from_json(r.at("suite"), false);
-    for (Problem p : suite.problems) r.problem(join("suite", p.path), p.message);
-    if (suite.ok()) spec->suite = suite.value;
+    for (size_t k = 0; k < r.at("suites").size(); ++k)
+      one(r.at("suites")[k], "suites[" + std::to_string(k) + "]");
   }
   read_int(r, "every", spec->every);
   read_int(r, "top", spec->top);
@@ -707,12 +722,20 @@ json job_to_json(const Experiment& e) {
   }
   if (!e.initial_genes.empty())
     j["evolution"]["initial_genome"] = {{"name", e.initial_genome}, {"genes", e.initial_genes}};
-  if (e.validation)
-    j["evolution"]["validation"] = {{"suite", suite_to_json(e.validation->suite)},
-                                    {"every", e.validation->every},
-                                    {"top", e.validation->top},
-                                    {"seeds", e.validation->seeds},
-                                    {"min_connected", e.validation->min_connected}};
+  if (e.validation) {
+    nlohmann::json& v = j["evolution"]["validation"];
+    v = {{"every", e.validation->every},
+         {"top", e.validation->top},
+         {"seeds", e.validation->seeds},
+         {"min_connected", e.validation->min_connected}};
+    // one suite as "suite", as jobs have written it (their spec hashes stay)
+    if (e.validation->suites.size() == 1) {
+      v["suite"] = suite_to_json(e.validation->suites[0]);
+    } else {
+      v["suites"] = nlohmann::json::array();
+      for (const BenchmarkSuite& s : e.validation->suites) v["suites"].push_back(suite_to_json(s));
+    }
+  }
   j["evaluation"] = {{"trials", e.trials},
                      {"steps", e.steps},
                      {"control_period_s", e.sim.physics.control_period_s}};

@@ -51,12 +51,18 @@ nlohmann::json genome_metrics_json(const GenomeResult& r) {
 nlohmann::json validation_candidates_json(const ValidationResult& v) {
   nlohmann::json out = nlohmann::json::array();
   auto one = [&](const ValidationCandidate& c) {
-    out.push_back(
-        {{"index", c.index},
-         {"fitness", std::isnan(c.fitness) ? nlohmann::json() : nlohmann::json(c.fitness)},
-         {"score", c.score},
-         {"connected_fraction", c.connected},
-         {"eligible", c.eligible}});
+    nlohmann::json j = {
+        {"index", c.index},
+        {"fitness", std::isnan(c.fitness) ? nlohmann::json() : nlohmann::json(c.fitness)},
+        {"score", c.score},
+        {"connected_fraction", c.connected},
+        {"eligible", c.eligible}};
+    if (c.per_suite.size() > 1) {  // (with one suite, the candidate's own figures)
+      j["per_suite"] = nlohmann::json::array();
+      for (const SuiteScore& s : c.per_suite)
+        j["per_suite"].push_back({{"score", s.score}, {"connected_fraction", s.connected}});
+    }
+    out.push_back(std::move(j));
   };
   one(v.champion());
   for (size_t k = 0; k < v.candidates.size(); ++k)

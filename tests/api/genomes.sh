@@ -16,22 +16,28 @@ expect_jq ".generation == $best_gen and (.provenance.chosen | test(\"training fi
   "is its best genome, chosen by training fitness"
 api GET "/v1/jobs/$DONE_JOB/validations"
 expect_jq '.validations == [] and (has("champion") | not)' "and it has no validations"
-# a job validated every 2 generations on a shipped suite: the champion is its validation best
+# a job validated every 2 generations on two shipped suites (4 and 8 robots): the champion is
+# its validation best, a candidate's score the suites' mean, its connected fraction the lower
 api POST /v1/jobs "$(quick_job api-validated 4 | jq '.swarm.robots = 4 |
-  .evolution.validation = {"suite": "validation_floors", "every": 2, "top": 2, "seeds": 1}')"
+  .evolution.validation = {"suites": ["validation_floors", "validation8"], "every": 2, "top": 2,
+                           "seeds": 1}')"
 expect_status 201 "submit a job with evolution.validation"
 vjob=$(jqr .id)
 wait_until "/v1/jobs/$vjob" '.state == "SUCCEEDED"' 300 "it SUCCEEDS"
 api GET "/v1/jobs/$vjob/validations"
 expect_status 200 "its validations"
-expect_jq '.suite == "validation_floors" and ([.validations[].generation] == [1, 3]) and
+expect_jq '.suite == "validation_floors+validation8" and ([.validations[].generation] == [1, 3]) and
            all(.validations[]; (.candidates | length) == 2 and .candidates[0].score == .score) and
            (.champion.score == ([.validations[].score] | max))' \
   "generations 1 and 3, two candidates each, the champion the best score"
+expect_jq 'all(.validations[].candidates[]; (.per_suite | length) == 2 and
+             (.score - (.per_suite | map(.score) | add / 2) | fabs) < 1e-12 and
+             .connected_fraction == (.per_suite | map(.connected_fraction) | min))' \
+  "each candidate's score the two suites' mean, its connected fraction the lower"
 champ_gen=$(jqr .champion.generation)
 api GET "/v1/jobs/$vjob/genomes/champion"
 expect_status 200 "the validation champion"
-expect_jq ".generation == $champ_gen and .provenance.validation.suite == \"validation_floors\" and
+expect_jq ".generation == $champ_gen and .provenance.validation.suite == \"validation_floors+validation8\" and
            (.provenance.chosen | test(\"validation champion\"))" "is the generation its validation chose"
 expect_header Content-Disposition 'attachment; filename="job-[0-9]+-champion-genome.json"' \
   "offered as a download"

@@ -6,6 +6,7 @@
 #include "problems_matchers.h"
 
 #include "config/genome_json.h"
+#include "swarm/validation.h"
 
 namespace swarm::config {
 namespace {
@@ -406,6 +407,47 @@ TEST(JobJson, ConnectedPowerIsWrittenOnlyWhenUsed) {
   EXPECT_TRUE(has_problem(job_from_json(doc).problems, "fitness.connected_power", "must be in"));
   doc["fitness"] = {{"name", "coverage"}, {"connected_power", 1.0}};
   EXPECT_TRUE(has_problem(job_from_json(doc).problems, "fitness.connected_power", "exploration"));
+}
+
+TEST(JobJson, ValidationTakesOneSuiteOrAListAndWritesOneAsBefore) {
+  auto preset = load_job("explore");
+  ASSERT_TRUE(preset.ok());
+  nlohmann::json doc = job_to_json(preset.value);
+  doc["evolution"]["validation"] = {{"suite", "validation_floors"}, {"seeds", 2}};
+  Experiment one = job_from_json(doc).value;
+  ASSERT_TRUE(one.validation);
+  ASSERT_EQ(one.validation->suites.size(), 1u);
+  // one suite is written as "suite", as before lists were taken (older specs keep their hash)
+  EXPECT_TRUE(job_to_json(one)["evolution"]["validation"].contains("suite"));
+  EXPECT_FALSE(job_to_json(one)["evolution"]["validation"].contains("suites"));
+  expect_round_trip(job_to_json(one));
+  doc["evolution"]["validation"] = {
+      {"suites", {"validation_floors", "validation8", "validation16"}}, {"seeds", 2}};
+  const Experiment three = job_from_json(doc).value;
+  ASSERT_TRUE(three.validation);
+  ASSERT_EQ(three.validation->suites.size(), 3u);
+  EXPECT_EQ(three.validation->suites[2].robots, 16);
+  EXPECT_EQ(three.validation->name(), "validation_floors+validation8+validation16");
+  EXPECT_EQ(job_to_json(three)["evolution"]["validation"]["suites"].size(), 3u);
+  expect_round_trip(job_to_json(three));
+  EXPECT_NE(spec_hash(one), spec_hash(three));
+  // bad input, by path
+  auto problems = [&](const nlohmann::json& v) {
+    doc["evolution"]["validation"] = v;
+    return job_from_json(doc).problems;
+  };
+  auto p = problems({{"suite", "validation_floors"}, {"suites", {"validation8"}}});
+  EXPECT_TRUE(has_problem(p, "evolution.validation.suites", "not both")) << all_problems(p);
+  p = problems({{"every", 2}});
+  EXPECT_TRUE(has_problem(p, "evolution.validation.suite", "required")) << all_problems(p);
+  p = problems({{"suites", nlohmann::json::array()}});
+  EXPECT_TRUE(has_problem(p, "evolution.validation.suites", "1 to 4")) << all_problems(p);
+  p = problems({{"suites", {"heldout", "heldout", "heldout", "heldout", "heldout"}}});
+  EXPECT_TRUE(has_problem(p, "evolution.validation.suites", "1 to 4")) << all_problems(p);
+  p = problems({{"suites", {"validation_floors", "no_such_suite"}}});
+  EXPECT_TRUE(has_problem(p, "evolution.validation.suites[1]", "")) << all_problems(p);
+  p = problems({{"suites", {"validation_floors", {{"name", "x"}, {"seeds", {1}}}}}, {"seeds", 2}});
+  EXPECT_FALSE(p.empty());
 }
 
 TEST(JobJson, AConnectivityLayerIsReadByNameOrObjectCheckedByPathAndWrittenOnlyWhenOn) {

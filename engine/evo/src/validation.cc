@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <string>
 
@@ -9,18 +10,31 @@
 
 namespace swarm {
 
+std::string ValidationSpec::name() const {
+  std::string out;
+  for (const BenchmarkSuite& s : suites) out += (out.empty() ? "" : "+") + s.name;
+  return out;
+}
+
 Problems validate(const ValidationSpec& v) {
   Problems out;
-  Problems suite = validate(v.suite);
-  prefix_paths(suite, "suite");
-  out.insert(out.end(), suite.begin(), suite.end());
+  if (v.suites.empty() || v.suites.size() > kMaxValidationSuites)
+    out.push_back({"suites", "must hold 1 to " + std::to_string(kMaxValidationSuites) + " suites"});
+  size_t fewest_seeds = SIZE_MAX;
+  for (size_t k = 0; k < v.suites.size(); ++k) {
+    Problems suite = validate(v.suites[k]);
+    prefix_paths(suite, v.suites.size() == 1 ? "suite" : "suites[" + std::to_string(k) + "]");
+    out.insert(out.end(), suite.begin(), suite.end());
+    fewest_seeds = std::min(fewest_seeds, v.suites[k].seeds.size());
+  }
+  if (v.suites.empty()) fewest_seeds = 0;
   if (v.every < 1 || v.every > kMaxGenerations)
     out.push_back({"every", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});
   if (v.top < 1 || v.top > kMaxValidationTop)
     out.push_back({"top", "must be in [1, " + std::to_string(kMaxValidationTop) + "]"});
-  if (v.seeds < 1 || v.seeds > static_cast<int>(v.suite.seeds.size()))
-    out.push_back({"seeds", "must be in [1, " + std::to_string(v.suite.seeds.size()) +
-                                "] (the suite's seeds)"});
+  if (v.seeds < 1 || v.seeds > static_cast<int>(fewest_seeds))
+    out.push_back({"seeds", "must be in [1, " + std::to_string(fewest_seeds) +
+                                "] (the fewest seeds of a suite)"});
   if (!(v.min_connected >= 0.0 && v.min_connected <= 1.0))
     out.push_back({"min_connected", "must be in [0, 1]"});
   return out;
@@ -71,31 +85,43 @@ ValidationResult run_validation(const Experiment& e, int generation,
                                 std::vector<ValidationCandidate> candidates,
                                 const TaskRunner& run) {
   SWARM_ASSERT(e.validation, "run_validation needs evolution.validation");
-  BenchmarkSuite suite = e.validation->suite;
-  suite.seeds.resize(std::min<size_t>(suite.seeds.size(), e.validation->seeds));
-  // the genome as it was trained (its network and layer), in the suite's task
+  const ValidationSpec& spec = *e.validation;
+  std::vector<BenchmarkSuite> suites = spec.suites;
+  for (BenchmarkSuite& s : suites) s.seeds.resize(std::min<size_t>(s.seeds.size(), spec.seeds));
+  // the genome as it was trained (its network and layer), in each suite's task
   Experiment base = e;
   base.training = {};
   base.robot_counts.clear();
   base.randomisation.enabled = false;
+  for (ValidationCandidate& c : candidates) c.per_suite.assign(suites.size(), {});
   std::vector<std::function<void()>> tasks;
   for (ValidationCandidate& c : candidates)
-    tasks.push_back([&base, &suite, &c, &e] {
-      const BenchmarkResults r = run_benchmark(base, suite, {genome_contender(c.genes)});
-      double score = 0.0, connected = 0.0;
-      for (const TrialResult& t : r.runs[0]) {
-        score += metric_of(t, BenchMetric::kCoverageWhileConnected);
-        connected += t.connected_fraction;
-      }
-      const double n = std::max<size_t>(1, r.runs[0].size());
-      c.score = score / n;
-      c.connected = connected / n;
-      c.eligible = c.connected >= e.validation->min_connected;
-    });
+    for (size_t k = 0; k < suites.size(); ++k)
+      tasks.push_back([&base, &suite = suites[k], &out = c.per_suite[k], &c] {
+        const BenchmarkResults r = run_benchmark(base, suite, {genome_contender(c.genes)});
+        double score = 0.0, connected = 0.0;
+        for (const TrialResult& t : r.runs[0]) {
+          score += metric_of(t, BenchMetric::kCoverageWhileConnected);
+          connected += t.connected_fraction;
+        }
+        const double n = std::max<size_t>(1, r.runs[0].size());
+        out = {score / n, connected / n};
+      });
   if (run)
     run(tasks);
   else
     for (auto& t : tasks) t();
+  for (ValidationCandidate& c : candidates) {
+    // (one suite: its figures as they are, bit for bit)
+    double score = 0.0;
+    c.connected = c.per_suite.empty() ? 0.0 : c.per_suite[0].connected;
+    for (const SuiteScore& s : c.per_suite) {
+      score += s.score;
+      c.connected = std::min(c.connected, s.connected);
+    }
+    c.score = score / static_cast<double>(std::max<size_t>(1, c.per_suite.size()));
+    c.eligible = c.connected >= spec.min_connected;
+  }
   ValidationResult out;
   out.generation = generation;
   out.candidates = std::move(candidates);

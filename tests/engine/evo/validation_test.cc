@@ -24,15 +24,17 @@ Experiment validated_job(int every, int top, Algorithm algorithm = Algorithm::kG
   e.steps = 100;
   e.optimizer.algorithm = algorithm;
   auto v = std::make_shared<ValidationSpec>();
-  v->suite.name = "test_suite";
+  v->suites.resize(1);
+  BenchmarkSuite& suite = v->suites[0];
+  suite.name = "test_suite";
   RoomsParams rooms;
   rooms.seed = 515;
   rooms.count = 2;
-  v->suite.arenas.generated = {rooms};
-  v->suite.seeds = {1, 2, 3};
-  v->suite.robots = 4;
-  v->suite.steps = 300;
-  v->suite.rab_range_m = 0.6;
+  suite.arenas.generated = {rooms};
+  suite.seeds = {1, 2, 3};
+  suite.robots = 4;
+  suite.steps = 300;
+  suite.rab_range_m = 0.6;
   v->every = every;
   v->top = top;
   v->seeds = 2;
@@ -103,6 +105,54 @@ TEST(ChampionValidation, TheChampionIsTheValidationBestNotTheTrainingBest) {
   EXPECT_TRUE(s.candidates[0].eligible);  // standing still, they stay together
   EXPECT_FALSE(s.candidates[1].eligible) << s.candidates[1].connected;
   EXPECT_EQ(s.best, 0);
+}
+
+TEST(ChampionValidation, SeveralSuitesAverageTheScoresAndTakeTheLowestConnected) {
+  // a 4-robot suite and an 8-robot one: each suite scored as alone, the score their mean, the
+  // connected fraction the lower (a floor between the two holds on one suite, not on both)
+  const Experiment four = validated_job(1, 2);
+  Experiment eight = four;
+  auto spec8 = std::make_shared<ValidationSpec>(*four.validation);
+  spec8->suites[0].name = "test_suite8";
+  spec8->suites[0].robots = 8;
+  eight.validation = spec8;
+  Experiment both = four;
+  auto spec = std::make_shared<ValidationSpec>(*four.validation);
+  spec->suites.push_back(spec8->suites[0]);
+  both.validation = spec;
+  EXPECT_EQ(spec->name(), "test_suite+test_suite8");
+  const std::vector<Genome> pop = {standing(four), driving(four)};
+  const std::vector<double> fitness = {0.9, 0.1};
+  const ValidationResult a = run_validation(four, 0, validation_candidates(four, pop, fitness));
+  const ValidationResult b = run_validation(eight, 0, validation_candidates(eight, pop, fitness));
+  const ValidationResult ab = run_validation(both, 0, validation_candidates(both, pop, fitness));
+  const ValidationCandidate &d4 = a.candidates[1], &d8 = b.candidates[1], &d = ab.candidates[1];
+  ASSERT_EQ(d.per_suite.size(), 2u);
+  EXPECT_EQ(d.per_suite[0].score, d4.score);
+  EXPECT_EQ(d.per_suite[1].score, d8.score);
+  EXPECT_EQ(d.per_suite[1].connected, d8.connected);
+  EXPECT_DOUBLE_EQ(d.score, (d4.score + d8.score) / 2.0);
+  EXPECT_EQ(d.connected, std::min(d4.connected, d8.connected));
+  ASSERT_NE(d4.connected, d8.connected) << "the suites must tell the driving genome apart";
+  auto floor = std::make_shared<ValidationSpec>(*spec);
+  floor->min_connected = (d4.connected + d8.connected) / 2.0;
+  Experiment floored = both;
+  floored.validation = floor;
+  const ValidationResult f =
+      run_validation(floored, 0, validation_candidates(floored, pop, fitness));
+  EXPECT_FALSE(f.candidates[1].eligible);
+  // checks: no suite, too many, seeds beyond the fewest
+  ValidationSpec bad = *spec;
+  bad.suites.clear();
+  EXPECT_FALSE(validate(bad).empty());
+  bad = *spec;
+  bad.suites.assign(kMaxValidationSuites + 1, spec->suites[0]);
+  EXPECT_FALSE(validate(bad).empty());
+  bad = *spec;
+  bad.suites[1].seeds = {1};
+  ASSERT_EQ(validate(bad).size(), 1u);
+  EXPECT_EQ(validate(bad)[0].path, "seeds");
+  EXPECT_TRUE(validate(*spec).empty());
 }
 
 TEST(ChampionValidation, BeatsOrdersEligibleThenScoreThenTheEarlierGeneration) {

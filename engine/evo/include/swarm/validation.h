@@ -1,9 +1,11 @@
 // A champion chosen on validation (evolution.validation). Every `every` generations (and at the
 // last), the generation's `top` genomes by training fitness, and for CMA-ES and xNES also the
 // centroid of the generation's samples (the distribution's mean as the samples estimate it:
-// pagmo keeps the mean itself private), run on a fixed validation suite with fixed seeds (the
+// pagmo keeps the mean itself private), run on fixed validation suites with fixed seeds (each
 // suite's first `seeds`), as the benchmark runs them. A candidate's score is its mean coverage
-// while connected; one whose mean connected fraction is below `min_connected` is not eligible.
+// while connected, averaged over the suites (each suite counts the same, whatever its runs: a
+// 16-robot suite is not outvoted by a 4-robot one); its connected fraction is the lowest suite's
+// mean, and below `min_connected` it is not eligible (the floor holds at every swarm size).
 // The job's champion is the best validated candidate of all its generations: eligible first,
 // then the higher score, then the earlier generation, then the candidate's order (the best by
 // fitness first). Every run's seed comes from the suite, so a validation depends only on the
@@ -11,6 +13,7 @@
 #pragma once
 
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "swarm/benchmark.h"
@@ -18,14 +21,16 @@
 namespace swarm {
 
 struct ValidationSpec {
-  BenchmarkSuite suite;  // arenas, seeds, robots, steps, range
-  int every = 10;        // generations between two validations
-  int top = 3;           // genomes by training fitness
-  int seeds = 2;         // the suite's first seeds
+  std::vector<BenchmarkSuite> suites;  // arenas, seeds, robots, steps, range of each
+  int every = 10;                      // generations between two validations
+  int top = 3;                         // genomes by training fitness
+  int seeds = 2;                       // each suite's first seeds
   double min_connected = 0.0;
+  std::string name() const;  // the suites' names, joined by '+'
 };
 
 constexpr int kMaxValidationTop = 10;
+constexpr int kMaxValidationSuites = 4;
 
 Problems validate(const ValidationSpec& v);
 
@@ -34,13 +39,19 @@ bool validates_at(const Experiment& e, int generation);
 
 constexpr int kCentroidCandidate = -1;
 
+struct SuiteScore {
+  double score = 0.0;      // mean coverage while connected over the suite's runs
+  double connected = 0.0;  // mean connected fraction
+};
+
 struct ValidationCandidate {
   int index = 0;  // its genome index in the generation; kCentroidCandidate for the centroid
   double fitness = std::numeric_limits<double>::quiet_NaN();  // training (NaN: the centroid)
   Genome genes;
-  double score = 0.0;      // mean coverage while connected over the suite's runs
-  double connected = 0.0;  // mean connected fraction
-  bool eligible = true;    // connected >= min_connected
+  double score = 0.0;                 // the suites' mean coverage while connected, averaged
+  double connected = 0.0;             // the lowest suite's mean connected fraction
+  bool eligible = true;               // connected >= min_connected
+  std::vector<SuiteScore> per_suite;  // in the spec's order
 };
 
 struct ValidationResult {
@@ -60,7 +71,8 @@ std::vector<ValidationCandidate> validation_candidates(const Experiment& e,
                                                        const std::vector<Genome>& population,
                                                        const std::vector<double>& fitness);
 
-// Scores the candidates on the suite (one task per candidate, given to `run`; empty: in turn).
+// Scores the candidates on the suites (one task per candidate and suite, given to `run`; empty:
+// in turn).
 ValidationResult run_validation(const Experiment& e, int generation,
                                 std::vector<ValidationCandidate> candidates,
                                 const TaskRunner& run = {});
