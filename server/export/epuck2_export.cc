@@ -82,7 +82,7 @@ std::string header(const config::GenomeFile& g, const std::string& name) {
       " *\n"
       " * C99, float32, no heap, no state but the caller's smc_state (the network's hidden "
       "layer" +
-      std::string(layered ? ", and the connectivity layer's memory" : "") +
+      std::string(layered ? ",\n * and the connectivity layer's memory" : "") +
       ").\n"
       " * Each control step (SMC_CONTROL_PERIOD_MS):\n"
       " *   smc_wheels w = smc_step(&state, prox, rab, rab_count, swarm_size, map_inputs);\n"
