@@ -41,6 +41,7 @@ target_compile_options(swarm_sim PRIVATE -ffp-contract=off)
 # evo/: the networks, the optimisers, fitness, trial evaluation, evolution and the held-out
 # benchmark. pagmo private.
 add_library(swarm_evo STATIC
+  evo/src/archive.cc
   evo/src/benchmark.cc
   evo/src/evaluation.cc
   evo/src/evolution.cc
@@ -48,6 +49,7 @@ add_library(swarm_evo STATIC
   evo/src/generation_result.cc
   evo/src/validation.cc
   evo/src/genetic_algorithm.cc
+  evo/src/map_elites.cc
   evo/src/neural_network.cc
   evo/src/optimizer.cc
   evo/src/pagmo_optimizer.cc

@@ -25,6 +25,7 @@ swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cc builtin_schema_files
             ${PROJECT_SOURCE_DIR}/docs/schemas/*.json)
 
 add_library(swarm_config STATIC
+  config/archive_json.cc
   config/arena_json.cc
   config/genome_json.cc
   config/job_json.cc

@@ -39,6 +39,7 @@ swarm_test(engine_tests
   engine/evo/fitness_test.cc
   engine/evo/generation_result_test.cc
   engine/evo/genetic_algorithm_test.cc
+  engine/evo/map_elites_test.cc
   engine/evo/neural_network_test.cc
   engine/evo/optimizer_test.cc
   engine/evo/randomisation_test.cc

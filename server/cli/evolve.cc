@@ -15,6 +15,7 @@
 #include "app/mpi_run.h"
 #include "cli/commands.h"
 #include "cli/map_picture.h"
+#include "config/archive_json.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
@@ -126,6 +127,9 @@ int evolve_main(const std::vector<std::string>& argv) {
     if (!publisher) throw std::runtime_error("DDS: " + error);
     std::printf("DDS: publishing job %s on domain %d\n", job_id.c_str(), o.domain_id);
   }
+  // MAP-Elites: the archive, rebuilt from each generation's changes, written as archive.json
+  std::optional<Archive> archive;
+  if (e.archive) archive.emplace(*e.archive);
   std::optional<ValidationCandidate> champion;  // evolution.validation's, so far
   int champion_generation = 0;
   auto progress = [&](const char* state, const GenerationStats* s, double best_so_far,
@@ -247,6 +251,16 @@ int evolve_main(const std::vector<std::string>& argv) {
         std::printf("gen %4d validation: best candidate %d, cwc %.4f, connected %.3f%s\n",
                     s.generation, c.index, c.score, c.connected,
                     champion_generation == s.generation ? "  (new champion)" : "");
+    }
+    if (archive && s.archive) {
+      archive->apply(s.archive->changes);
+      write_atomically(dir / "archive.json",
+                       config::archive_file_json(e, *archive, s.generation).dump() + "\n");
+      if (!quiet)
+        std::printf("gen %4d archive: %zu of %d cells (%.1f%%), qd-score %.4f, %zu changed\n",
+                    s.generation, archive->cells().size(), archive->cell_count(),
+                    100.0 * archive->filled_share(), archive->qd_score(),
+                    s.archive->changes.size());
     }
     if (publisher) {
       progress("RUNNING", &s, std::max(best_ever, s.best), evals_per_gen / wall);

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <utility>
 
+#include "config/archive_json.h"
 #include "config/genome_json.h"
 #include "config/json_reader.h"
 #include "config/localisation_json.h"
@@ -41,6 +42,7 @@ const std::pair<const char*, const char*> kPathMap[] = {
     {"optimizer", "evolution"},
     {"initial_genes", "evolution.initial_genome"},
     {"validation", "evolution.validation"},
+    {"archive", "evolution.archive"},
     {"generations", "evolution.generations"},
     {"trials", "evaluation.trials"},
     {"steps", "evaluation.steps"},
@@ -512,11 +514,13 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
   if (r.has("evolution")) {
     Reader v(r.at("evolution"), "evolution", pr);
     if (v.expect_object({"algorithm", "population", "elite", "mutation_rate", "crossover_rate",
-                         "selection", "sigma0", "generations", "initial_genome", "validation"})) {
+                         "selection", "sigma0", "generations", "initial_genome", "validation",
+                         "archive"})) {
       std::string algorithm = algorithm_name(e.optimizer.algorithm);
       v.string("algorithm", algorithm);
       if (!parse_algorithm(algorithm, e.optimizer.algorithm))
-        v.problem("algorithm", "must be one of ga, cmaes, xnes, nsga2; got \"" + algorithm + "\"");
+        v.problem("algorithm",
+                  "must be one of ga, cmaes, xnes, nsga2, map_elites; got \"" + algorithm + "\"");
       v.number("sigma0", e.optimizer.sigma0);
       const bool ga = e.optimizer.algorithm == Algorithm::kGa;
       for (const char* key : {"elite", "mutation_rate", "crossover_rate", "selection"})
@@ -534,6 +538,12 @@ Result<Experiment> job_from_json(const json& j, bool allow_arena_files, bool che
       read_int(v, "generations", e.generations);
       if (v.has("initial_genome")) read_initial_genome(v, pr, e);
       if (v.has("validation")) read_validation(v, pr, allow_arena_files, e);
+      if (v.has("archive")) {
+        auto archive = std::make_shared<ArchiveSpec>();
+        const size_t before = pr.size();
+        read_archive(v.at("archive"), v.path_of("archive"), *archive, pr);
+        if (pr.size() == before) e.archive = archive;
+      }
     }
   }
   if (r.has("evaluation")) {
@@ -718,10 +728,12 @@ json job_to_json(const Experiment& e) {
     j["evolution"] = {{"algorithm", algorithm_name(e.optimizer.algorithm)},
                       {"population", e.ga.population},
                       {"generations", e.generations}};
-    if (e.optimizer.algorithm != Algorithm::kNsga2) j["evolution"]["sigma0"] = e.optimizer.sigma0;
+    if (e.optimizer.algorithm == Algorithm::kCmaes || e.optimizer.algorithm == Algorithm::kXnes)
+      j["evolution"]["sigma0"] = e.optimizer.sigma0;
   }
   if (!e.initial_genes.empty())
     j["evolution"]["initial_genome"] = {{"name", e.initial_genome}, {"genes", e.initial_genes}};
+  if (e.archive) j["evolution"]["archive"] = archive_to_json(*e.archive);
   if (e.validation) {
     nlohmann::json& v = j["evolution"]["validation"];
     v = {{"every", e.validation->every},

@@ -106,17 +106,17 @@ std::string closest_name(const std::string& given, const std::vector<std::string
   return best;
 }
 
-bool parse_document(std::string_view text, json& out, Problems& problems) {
-  if (text.size() > kMaxDocumentBytes) {
-    problems.push_back(
-        {"", "document larger than " + std::to_string(kMaxDocumentBytes) + " bytes"});
+bool parse_document(std::string_view text, json& out, Problems& problems, size_t max_bytes,
+                    size_t max_values) {
+  if (text.size() > max_bytes) {
+    problems.push_back({"", "document larger than " + std::to_string(max_bytes) + " bytes"});
     return false;
   }
   if (!valid_utf8(text)) {
     problems.push_back({"", "not valid UTF-8"});
     return false;
   }
-  switch (check_structure(text, kMaxNestingDepth, kMaxDocumentValues)) {
+  switch (check_structure(text, kMaxNestingDepth, max_values)) {
     case Structure::kTooDeep:
       problems.push_back(
           {"", "nesting deeper than " + std::to_string(kMaxNestingDepth) + " levels"});
@@ -201,8 +201,8 @@ std::string beside_document(const std::string& path) {
   return (std::filesystem::path(t_document_folder) / p).lexically_normal().string();
 }
 
-bool read_text_file(const std::string& path, const char* what, std::string& out,
-                    Problems& problems) {
+bool read_text_file(const std::string& path, const char* what, std::string& out, Problems& problems,
+                    size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     std::error_code ec;
@@ -218,7 +218,7 @@ bool read_text_file(const std::string& path, const char* what, std::string& out,
   char buf[65536];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     out.append(buf, static_cast<size_t>(in.gcount()));
-    if (out.size() > kMaxDocumentBytes) break;
+    if (out.size() > max_bytes) break;
   }
   return true;
 }

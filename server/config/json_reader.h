@@ -25,7 +25,8 @@ constexpr size_t kMaxDocumentValues = 200000;  // values and keys in one documen
 std::string closest_name(const std::string& given, const std::vector<std::string>& names);
 
 // Parses text into `out`; on failure returns false and adds a problem at `path` ("" = document).
-bool parse_document(std::string_view text, json& out, Problems& problems);
+bool parse_document(std::string_view text, json& out, Problems& problems,
+                    size_t max_bytes = kMaxDocumentBytes, size_t max_values = kMaxDocumentValues);
 
 // Parses a document and reads it with from_json(const json&) -> Result<T>.
 template <class T, class F>
@@ -60,8 +61,8 @@ std::string beside_document(const std::string& path);
 
 // Reads a whole text file of at most kMaxDocumentBytes (+1, so that parsing reports the size);
 // on failure returns false and adds a problem naming `what`, the path and where it looked.
-bool read_text_file(const std::string& path, const char* what, std::string& out,
-                    Problems& problems);
+bool read_text_file(const std::string& path, const char* what, std::string& out, Problems& problems,
+                    size_t max_bytes = kMaxDocumentBytes);
 
 // Joins a parent path and a key: join("spawn", "x_m") == "spawn.x_m".
 std::string join(const std::string& parent, const std::string& key);

@@ -6,6 +6,7 @@
 #include "problems_matchers.h"
 
 #include "config/genome_json.h"
+#include "swarm/archive.h"
 #include "swarm/validation.h"
 
 namespace swarm::config {
@@ -448,6 +449,55 @@ TEST(JobJson, ValidationTakesOneSuiteOrAListAndWritesOneAsBefore) {
   EXPECT_TRUE(has_problem(p, "evolution.validation.suites[1]", "")) << all_problems(p);
   p = problems({{"suites", {"validation_floors", {{"name", "x"}, {"seeds", {1}}}}}, {"seeds", 2}});
   EXPECT_FALSE(p.empty());
+}
+
+TEST(JobJson, AMapElitesArchiveIsReadCheckedByPathAndWrittenWithItsRanges) {
+  auto preset = load_job("explore");
+  ASSERT_TRUE(preset.ok());
+  nlohmann::json doc = job_to_json(preset.value);
+  doc["evolution"] = {{"algorithm", "map_elites"},
+                      {"population", 16},
+                      {"generations", 5},
+                      {"archive",
+                       {{"descriptors", {"connected_fraction", "dispersion_m"}},
+                        {"bins", {20, 10}},
+                        {"emitter", "gaussian"}}}};
+  const auto read = job_from_json(doc);
+  ASSERT_TRUE(read.ok()) << all_problems(read.problems);
+  const Experiment& e = read.value;
+  ASSERT_TRUE(e.archive);
+  EXPECT_EQ(e.optimizer.algorithm, Algorithm::kMapElites);
+  EXPECT_EQ(e.archive->descriptors[1], Descriptor::kDispersion);
+  EXPECT_EQ(e.archive->emitter, Emitter::kGaussian);
+  const nlohmann::json written = job_to_json(e)["evolution"];
+  EXPECT_FALSE(written.contains("sigma0"));
+  EXPECT_EQ(written["archive"]["ranges"][1], nlohmann::json({0.0, 1.0}));  // the natural range
+  expect_round_trip(job_to_json(e));
+  auto problems = [&](const nlohmann::json& archive) {
+    doc["evolution"]["archive"] = archive;
+    return job_from_json(doc).problems;
+  };
+  auto p = problems({{"descriptors", {"connected_fraction", "speed"}}, {"bins", {20, 10}}});
+  EXPECT_TRUE(has_problem(p, "evolution.archive.descriptors[1]", "dispersion_m"))
+      << all_problems(p);
+  p = problems({{"descriptors", {"coverage"}}, {"bins", {0}}});
+  EXPECT_TRUE(has_problem(p, "evolution.archive.bins[0]", "[1, 100]")) << all_problems(p);
+  p = problems({{"descriptors", {"coverage", "connected_fraction"}}, {"bins", {100, 101}}});
+  EXPECT_TRUE(has_problem(p, "evolution.archive.bins[1]", "")) << all_problems(p);
+  p = problems({{"descriptors", {"coverage", "connected_fraction", "overlap_rate"}},
+                {"bins", {30, 30, 30}}});
+  EXPECT_TRUE(has_problem(p, "evolution.archive.bins", "at most 10000")) << all_problems(p);
+  p = problems({{"descriptors", {"coverage"}}, {"bins", {5}}, {"ranges", {{1, 0}}}});
+  EXPECT_TRUE(has_problem(p, "evolution.archive.ranges[0]", "min < max")) << all_problems(p);
+  p = problems({{"descriptors", {"coverage"}}, {"bins", {5}}, {"emitter", "cma"}});
+  EXPECT_TRUE(has_problem(p, "evolution.archive.emitter", "iso_line")) << all_problems(p);
+  doc["evolution"].erase("archive");
+  p = job_from_json(doc).problems;
+  EXPECT_TRUE(has_problem(p, "evolution.archive", "required")) << all_problems(p);
+  doc["evolution"]["algorithm"] = "cmaes";
+  doc["evolution"]["archive"] = {{"descriptors", {"coverage"}}, {"bins", {5}}};
+  p = job_from_json(doc).problems;
+  EXPECT_TRUE(has_problem(p, "evolution.archive", "map_elites only")) << all_problems(p);
 }
 
 TEST(JobJson, AConnectivityLayerIsReadByNameOrObjectCheckedByPathAndWrittenOnlyWhenOn) {

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <memory>
 #include <string>
 
+#include "swarm/archive.h"
 #include "swarm/assert.h"
 #include "swarm/enum_names.h"
 #include "swarm/validation.h"
@@ -63,6 +65,13 @@ Problems validate(const Experiment& e) {
     out.push_back({"steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
   add_prefixed(out, validate(e.fitness, e.sim), "fitness");
   add_prefixed(out, validate(e.randomisation), "randomisation");
+  if (e.optimizer.algorithm == Algorithm::kMapElites && !e.archive)
+    out.push_back({"archive", "is required by map_elites (the descriptors and their bins)"});
+  if (e.archive) {
+    add_prefixed(out, validate(*e.archive), "archive");
+    if (e.optimizer.algorithm != Algorithm::kMapElites)
+      out.push_back({"archive", "is for map_elites only"});
+  }
   if (e.validation) {
     add_prefixed(out, validate(*e.validation), "validation");
     if (e.optimizer.algorithm == Algorithm::kNsga2)
@@ -207,9 +216,19 @@ bool fitness_reads_map(FitnessKind kind) {
   return kind == FitnessKind::kCoverage || kind == FitnessKind::kExploration;
 }
 
+namespace {
+bool describes_by(const Experiment& e, std::initializer_list<Descriptor> any) {
+  if (!e.archive) return false;
+  for (Descriptor d : e.archive->descriptors)
+    if (std::find(any.begin(), any.end(), d) != any.end()) return true;
+  return false;
+}
+}  // namespace
+
 bool reads_map(const Experiment& e) {
   return fitness_reads_map(e.fitness.kind) || e.optimizer.algorithm == Algorithm::kNsga2 ||
-         e.network.map.sectors > 0;
+         e.network.map.sectors > 0 ||
+         describes_by(e, {Descriptor::kCoverage, Descriptor::kLcnMean, Descriptor::kOverlapRate});
 }
 
 namespace {
@@ -229,6 +248,32 @@ class CoverageCurve final : public StepObserver {
   std::vector<float>& out_;
   int steps_ = 0;
 };
+// The mean distance of a robot to the swarm's centroid, over the steps (true poses).
+class DispersionTracker final : public StepObserver {
+ public:
+  void on_step(const Simulation& sim) override {
+    const std::vector<Pose2>& p = sim.poses();
+    if (p.empty()) return;
+    double cx = 0.0, cy = 0.0;
+    for (const Pose2& q : p) {
+      cx += q.x_m;
+      cy += q.y_m;
+    }
+    const double n = static_cast<double>(p.size());
+    cx /= n;
+    cy /= n;
+    double d = 0.0;
+    for (const Pose2& q : p) d += std::hypot(q.x_m - cx, q.y_m - cy);
+    sum_m_ += d / n;
+    ++steps_;
+  }
+  double mean_m() const { return steps_ ? sum_m_ / static_cast<double>(steps_) : 0.0; }
+
+ private:
+  double sum_m_ = 0.0;
+  int64_t steps_ = 0;
+};
+
 static_assert(kCoverageCurveSteps == ExplorationTracker::kDefaultIntervalSteps,
               "the curve samples where the tracker does");
 }  // namespace
@@ -270,7 +315,8 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
     // the overlap costs a footprint per robot and step: only where the map is looked at
     field = std::make_unique<FieldMetricsTracker>(
         spec.arena, e.mapping.resolution_m, spec.epuck.body_radius_m, spec.rab.range_m,
-        exploration.get(), outputs.map_metrics || outputs.grid,
+        exploration.get(),
+        outputs.map_metrics || outputs.grid || describes_by(e, {Descriptor::kOverlapRate}),
         ExplorationTracker::kDefaultIntervalSteps);
     sim.add_observer(field.get());
   }
@@ -283,6 +329,8 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
   auto fitness = make_fitness(e.fitness, spec, {mapper.get(), &links, &truth, exploration.get()});
   sim.add_observer(fitness.get());
   if (outputs.observer) sim.add_observer(outputs.observer);
+  DispersionTracker dispersion;
+  if (describes_by(e, {Descriptor::kDispersion})) sim.add_observer(&dispersion);
   const std::function<void(Simulation&)> step =
       outputs.physics ? outputs.physics(sim) : std::function<void(Simulation&)>();
   for (int k = 0; k < e.steps; ++k) {
@@ -293,6 +341,7 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
     if (sim.health().failed()) break;  // a broken trial is not worth finishing
   }
   res.health = sim.health();
+  res.dispersion_m = dispersion.mean_m();
   if (mapper) {
     res.mapped = true;
     res.map = score_map(mapper->grid(), truth);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "swarm/assert.h"
+#include "swarm/map_elites.h"
 #include "swarm/pareto.h"
 
 namespace swarm {
@@ -15,6 +17,10 @@ Evolution::Evolution(const Experiment& e, int generation, std::vector<Genome> po
 
 namespace {
 std::unique_ptr<Optimizer> optimizer_of(const Experiment& e) {
+  if (e.optimizer.algorithm == Algorithm::kMapElites) {
+    SWARM_ASSERT(e.archive, "map_elites needs evolution.archive");
+    return make_map_elites(*e.archive, e.ga.population, e.seed, weight_count(e.network));
+  }
   return make_optimizer(e.optimizer, e.ga, e.seed, weight_count(e.network));
 }
 }  // namespace
@@ -90,7 +96,10 @@ GenerationStats Evolution::step(Evaluator& evaluator) {
   std::vector<GenomeResult> results = evaluator.evaluate(*model_, generation_, population_);
   const Algorithm algorithm = model_->experiment().optimizer.algorithm;
   std::vector<Objectives> objs;
-  for (const GenomeResult& r : results) objs.push_back(objectives(algorithm, r));
+  for (const GenomeResult& r : results)
+    objs.push_back(algorithm == Algorithm::kMapElites
+                       ? map_elites_objectives(*model_->experiment().archive, r)
+                       : objectives(algorithm, r));
   std::vector<FrontPoint> front;
   if (algorithm == Algorithm::kNsga2)
     for (int i : non_dominated(objs))
@@ -105,6 +114,16 @@ GenerationStats Evolution::step(Evaluator& evaluator) {
   stats.front = std::move(front);
   stats.validation_candidates = std::move(candidates);
   population_ = optimizer_->next(population_, objs, generation_);
+  if (const Archive* a = optimizer_->archive()) {
+    stats.archive.emplace();
+    stats.archive->filled = static_cast<int>(a->cells().size());
+    stats.archive->filled_share = a->filled_share();
+    stats.archive->qd_score = a->qd_score();
+    for (int cell : optimizer_->changed_cells()) {
+      const Elite* e = a->at(cell);
+      stats.archive->changes.push_back({cell, e != nullptr, e ? *e : Elite{}});
+    }
+  }
   ++generation_;
   return stats;
 }

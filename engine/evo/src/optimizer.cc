@@ -16,7 +16,8 @@ namespace {
 constexpr EnumName<Algorithm> kAlgorithmNames[] = {{Algorithm::kGa, "ga"},
                                                    {Algorithm::kCmaes, "cmaes"},
                                                    {Algorithm::kXnes, "xnes"},
-                                                   {Algorithm::kNsga2, "nsga2"}};
+                                                   {Algorithm::kNsga2, "nsga2"},
+                                                   {Algorithm::kMapElites, "map_elites"}};
 }  // namespace
 
 const char* algorithm_name(Algorithm a) {
@@ -37,6 +38,9 @@ Problems validate(const OptimizerParams& p, const GaParams& ga) {
     // pagmo's NSGA-II breeds in fours (two tournaments, two children)
     if (ga.population < 8 || ga.population % 4 != 0)
       out.push_back({"population", "nsga2 needs a population that is a multiple of 4, at least 8"});
+  } else if (p.algorithm == Algorithm::kMapElites) {
+    if (ga.population < 2)
+      out.push_back({"population", "map_elites needs a batch (population) of at least 2"});
   } else if (p.algorithm != Algorithm::kGa) {
     if (!std::isfinite(p.sigma0) || !(p.sigma0 > 0.0) || p.sigma0 > 1.0)
       out.push_back({"sigma0", "must be in (0, 1] (genes span [0, 1])"});

@@ -21,6 +21,7 @@
 namespace swarm {
 
 struct ValidationSpec;  // validation.h
+struct ArchiveSpec;     // archive.h
 
 // Runs independent tasks, in any order and on any threads, and returns when all are done. The
 // engine starts no threads: the job loop passes a runner that runs them in parallel.
@@ -87,6 +88,8 @@ struct Experiment {
   // evolution.validation: the suite the job's champion is chosen on (null: none; the champion is
   // then the best training fitness)
   std::shared_ptr<const ValidationSpec> validation;
+  // evolution.archive: the grid MAP-Elites fills (required by map_elites, refused otherwise)
+  std::shared_ptr<const ArchiveSpec> archive;
   MappingParams mapping;
   uint64_t seed = 1;   // the job seed every other seed derives from
   std::string name;    // for humans
@@ -129,6 +132,9 @@ struct TrialResult {
   double layer_intervention = 0.0;
   PoseError pose_error;               // beliefs against the truth (zeros under ground truth)
   std::vector<double> path_length_m;  // per robot
+  // the mean distance of a robot to the swarm's centroid over the steps (true poses), m: only
+  // computed when an archive describes behaviours by it (else 0)
+  double dispersion_m = 0.0;
   StepHealth health;
 };
 

@@ -5,9 +5,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "swarm/archive.h"
 #include "swarm/evaluation.h"
 #include "swarm/optimizer.h"
 #include "swarm/validation.h"
@@ -22,6 +24,14 @@ struct FrontPoint {
   double connected_fraction = 0.0;
   double fitness = 0.0;  // the job's fitness, for reference
   Genome genes;
+};
+
+// MAP-Elites: the archive after a generation was offered to it, and what changed in it.
+struct ArchiveStats {
+  int filled = 0;
+  double filled_share = 0.0;
+  double qd_score = 0.0;
+  std::vector<ArchiveChange> changes;  // by cell
 };
 
 struct GenerationStats {
@@ -39,6 +49,7 @@ struct GenerationStats {
   std::vector<FrontPoint> front;
   // the genomes to validate when this generation is one of those validated (validates_at)
   std::vector<ValidationCandidate> validation_candidates;
+  std::optional<ArchiveStats> archive;  // MAP-Elites only
 };
 
 // What the optimiser is told of a genome: {fitness}, or for NSGA-II {mean coverage, mean

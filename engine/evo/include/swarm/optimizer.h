@@ -20,7 +20,9 @@
 
 namespace swarm {
 
-enum class Algorithm { kGa, kCmaes, kXnes, kNsga2 };
+class Archive;
+
+enum class Algorithm { kGa, kCmaes, kXnes, kNsga2, kMapElites };
 const char* algorithm_name(Algorithm a);
 bool parse_algorithm(const std::string& name, Algorithm& a);
 // 2 for NSGA-II, which optimises (coverage, connected fraction); 1 for the others (the fitness)
@@ -49,6 +51,10 @@ class Optimizer {
   // generation depends only on the evaluated one and identities); restore() takes it back.
   virtual std::string state() const = 0;
   virtual void restore(const std::string& state) = 0;
+  // MAP-Elites: its archive after the last next(), and the cells next() changed (filled, took,
+  // emptied), in order; null and empty for the others
+  virtual const Archive* archive() const { return nullptr; }
+  virtual std::vector<int> changed_cells() const { return {}; }
 };
 
 // `seed` is the job seed (the GA derives each generation's stream from it; the pagmo

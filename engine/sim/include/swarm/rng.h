@@ -49,6 +49,7 @@ enum class Stream : uint64_t {
   kArena = 0x6172,              // "ar": the training arena of one trial
   kSwarmSize = 0x737a,          // "sz": the swarm size of one trial
   kRandomisation = 0x6472,      // "dr": one trial's domain randomisation
+  kMapElites = 0x6d65,          // "me": one MAP-Elites batch
 };
 
 inline uint64_t stream_id(Stream s) {
