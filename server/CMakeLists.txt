@@ -121,6 +121,7 @@ add_library(swarm_cli_lib STATIC
   cli/calibrate.cc
   cli/diverge.cc
   cli/evolve.cc
+  cli/archive.cc
   cli/export.cc
   cli/http_load.cc
   cli/map_picture.cc

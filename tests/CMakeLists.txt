@@ -58,6 +58,7 @@ swarm_test(server_tests
   server/arena_json_test.cc
   server/benchmark_report_test.cc
   server/cli_engines_test.cc
+  server/archive_cli_test.cc
   server/cli_test.cc
   server/job_json_test.cc
   server/localisation_json_test.cc

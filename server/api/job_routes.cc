@@ -1,6 +1,7 @@
 // Jobs: submit, validate, list, get, delete, actions; their generations, genomes, maps, metrics.
 #include "api/server_impl.h"
 
+#include "config/archive_json.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
@@ -179,6 +180,56 @@ void ApiServer::Impl::job_result_routes() {
         if (auto c = store.champion(j.id)) out["champion"] = validation_json(*c);
         if (const auto e = job_experiment(j); e->validation) out["suite"] = e->validation->name();
         send_json(res, 200, out);
+      }));
+  // MAP-Elites: the archive as a generation left it (its stored changes applied in order)
+  auto archive_of = [this](const store::JobRecord& j, int up_to) {
+    const auto e = job_experiment(j);
+    if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
+    Archive a(*e->archive);
+    std::vector<ArchiveChange> changes;
+    for (const std::string& bytes : store.archive_changes(j.id, up_to)) {
+      if (!decode_changes(bytes, changes)) throw store::DataLoss(j.id + " archive");
+      a.apply(changes);
+    }
+    return a;
+  };
+  get(job + "/archive", wrap([this, archive_of](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const auto e = job_experiment(j);
+        if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
+        const store::GenerationRecord g = generation_of(req, j);
+        const Archive a = archive_of(j, g.generation);
+        send_json(res, 200,
+                  {{"job", j.id},
+                   {"generation", g.generation},
+                   {"archive", config::archive_to_json(a.spec())},
+                   {"cell_count", a.cell_count()},
+                   {"filled", a.cells().size()},
+                   {"filled_share", a.filled_share()},
+                   {"qd_score", a.qd_score()},
+                   {"cells", config::archive_cells_json(a, false)}});
+      }));
+  get(job + "/archive/cells/([0-9]{1,6})/genome",
+      wrap([this, archive_of](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const auto e = job_experiment(j);
+        if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
+        const int cell = std::stoi(req.matches[2]);
+        const store::GenerationRecord g = generation_of(req, j);
+        const Archive a = archive_of(j, g.generation);
+        const Elite* el = a.at(cell);
+        if (!el)
+          throw not_found("cell " + std::to_string(cell) + " of job " + j.id + "'s archive (" +
+                          std::to_string(a.cells().size()) + " of " +
+                          std::to_string(a.cell_count()) + " cells are filled)");
+        config::GenomeFile file{*e, el->genes, el->quality, el->generation, el->index, {}};
+        file.provenance = {{"chosen", "cell " + std::to_string(cell) + " of the job's archive"},
+                           {"job", j.id},
+                           {"cell", config::archive_cell_json(a, cell, *el, false)}};
+        res.set_header("Content-Disposition", "attachment; filename=\"" + j.id + "-cell" +
+                                                  std::to_string(cell) + "-genome.json\"");
+        res.status = 200;
+        res.set_content(config::genome_to_json(file).dump(), kJson);
       }));
   get(job + "/genomes/([^/]{1,32})", wrap([this, send_genome](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);

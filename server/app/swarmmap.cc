@@ -95,6 +95,11 @@ const char* kUsage =
     "  export GENOME.json|NAME --target epuck2 --out DIR\n"
     "      the genome as a C99 module for the e-puck2's main processor (float32, no heap):\n"
     "      swarm_controller.{h,c}, a ChibiOS main_example.c and README.md\n"
+    "  archive ARCHIVE.json [--front [--descriptors A,B] --out DIR]\n"
+    "          [--pick 'A>=x,B<y' [--maximise C] [--out FILE]]\n"
+    "      a MAP-Elites archive (evolve of a map_elites job): its cells; the Pareto front of\n"
+    "      two descriptors (default coverage, connected_fraction) as genome files; or the one\n"
+    "      cell meeting the conditions with the highest C (a descriptor or quality)\n"
     "  calibrate FILE.csv --out MODEL.json [--name NAME]\n"
     "      re-fit the IR table and the R&B range from measured pairs (kind,distance_m,reading)\n"
     "      into a robot-model file a job names with \"robot_model\"\n"
@@ -178,6 +183,7 @@ int main(int argc, char** argv) {
     if (cmd == "replay") return replay_main(rest);
     if (cmd == "diverge") return diverge_main(rest);
     if (cmd == "export") return export_main(rest);
+    if (cmd == "archive") return archive_main(rest);
     if (cmd == "calibrate") return calibrate_main(rest);
     if (cmd == "benchmark") return benchmark_main(rest);
     if (cmd == "sub") return sub_main(rest);

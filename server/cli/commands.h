@@ -29,6 +29,7 @@ int sub_main(const std::vector<std::string>& args);
 int render_main(const std::vector<std::string>& args);
 int diverge_main(const std::vector<std::string>& args);
 int export_main(const std::vector<std::string>& args);
+int archive_main(const std::vector<std::string>& args);
 int calibrate_main(const std::vector<std::string>& args);
 
 // A genome file or a shipped genome's name; bad ones are a UsageError listing every problem.

@@ -209,6 +209,14 @@ class JobManager::CommitSink final : public GenerationSink {
     m["index"] = s.best_index;
     m["reproduced"] = r->reproduced;
     if (e.optimizer.algorithm == Algorithm::kNsga2) m["pareto_front"] = front_json(s.front);
+    std::optional<std::string> archive;  // MAP-Elites: what the generation changed in it
+    if (s.archive) {
+      m["archive"] = {{"filled", s.archive->filled},
+                      {"filled_share", s.archive->filled_share},
+                      {"qd_score", s.archive->qd_score},
+                      {"changed", s.archive->changes.size()}};
+      archive = encode_changes(s.archive->changes);
+    }
     g.metrics_json = m.dump();
     if (!r->reproduced)
       log_event("not_reproduced", id_,
@@ -230,7 +238,8 @@ class JobManager::CommitSink final : public GenerationSink {
     }
     if (!m_.queue_.write_or_wait(slot_, [&] {
           m_.store_.commit_generation(id_, g, evo.population(), record, evo.optimizer_state(),
-                                      validation ? &*validation : nullptr);
+                                      validation ? &*validation : nullptr,
+                                      archive ? &*archive : nullptr);
         }))
       throw StorageWaitInterrupted{};
     ++m_.generations_committed_;

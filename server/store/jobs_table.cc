@@ -266,6 +266,7 @@ bool Store::delete_job(const std::string& id) {
     Stmt(db_, "DELETE FROM checkpoint_chunks WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM validations WHERE job_id = ?").bind(1, id).run();
+    Stmt(db_, "DELETE FROM archive_changes WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
     const bool deleted = sqlite3_changes(db_) > 0;
     // give the freed pages back to the file system (databases made before auto_vacuum was set
@@ -278,7 +279,8 @@ bool Store::delete_job(const std::string& id) {
 void Store::commit_generation(const std::string& job_id, const GenerationRecord& g,
                               const std::vector<Genome>& next_population,
                               const std::string& trial_record, const std::string& optimizer_state,
-                              const ValidationRecord* validation) {
+                              const ValidationRecord* validation,
+                              const std::string* archive_changes) {
   const uint32_t n = static_cast<uint32_t>(next_population.size());
   const uint32_t len = n ? static_cast<uint32_t>(next_population[0].size()) : 0;
   const bool chunked = static_cast<size_t>(n) * len * 8 > kCheckpointChunkBytes;
@@ -356,6 +358,14 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
           .bind(8, validation->candidates_json)
           .run();
     }
+    if (archive_changes)
+      Stmt(db_,
+           "INSERT INTO archive_changes(job_id, generation, changes, crc) "
+           "VALUES (?1, ?2, ?3, swarm_crc(?1, ?2, ?3))")
+          .bind(1, job_id)
+          .bind(2, g.generation)
+          .bind_blob(3, archive_changes->data(), archive_changes->size())
+          .run();
     if (!trial_record.empty())
       Stmt(db_,
            "INSERT INTO generation_results(job_id, generation, trial_record, crc) "
@@ -500,6 +510,22 @@ std::optional<ValidationRecord> Store::champion(const std::string& job_id) {
   if (n % 8 != 0) damaged(job_id + " generation " + std::to_string(v.generation) + " validation");
   v.genes = genes_at(p, n / 8);
   return v;
+}
+
+std::vector<std::string> Store::archive_changes(const std::string& job_id, int up_to) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, ("SELECT generation, changes, job_id, " + intact(seal("archive_changes")) +
+               " FROM archive_changes WHERE job_id = ? AND generation <= ? ORDER BY generation")
+                  .c_str());
+  q.bind(1, job_id).bind(2, up_to);
+  std::vector<std::string> out;
+  while (q.step()) {
+    if (!q.i64(3)) damaged(job_id + " generation " + std::to_string(q.i64(0)) + " archive");
+    size_t n = 0;
+    const void* p = q.blob(1, n);
+    out.emplace_back(static_cast<const char*>(p), n);
+  }
+  return out;
 }
 
 std::vector<ValidationRecord> Store::validations(const std::string& job_id) {

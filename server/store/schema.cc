@@ -25,7 +25,7 @@ constexpr int kApplicationId = 0x53574d50;  // "SWMP"
 // 6: generations.best_genome holds the genes (a BLOB) instead of the genome file; rows of
 // version 5 keep their text, which reads as before (jobs_table.cc)
 // 7: jobs.spec_hash and jobs.spec_version, the spec's identity, filled in for older rows
-constexpr int kSchemaVersion = 9;
+constexpr int kSchemaVersion = 10;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -127,6 +127,9 @@ constexpr Seal kSeals[] = {
      "candidates",
      "job_id = NEW.job_id AND generation = NEW.generation",
      "job_id || ' generation ' || generation || ' validation'", 9},
+    {"archive_changes", "crc", "job_id, generation, changes",
+     "job_id = NEW.job_id AND generation = NEW.generation",
+     "job_id || ' generation ' || generation || ' archive'", 10},
 };
 
 }  // namespace
@@ -239,6 +242,18 @@ CREATE TABLE validations (
 ) WITHOUT ROWID;
 )sql";
 
+// Added in version 10: what a generation changed in a MAP-Elites archive (evolution.archive):
+// the cells it filled, took or emptied, with their elites (swarm::encode_changes); the archive of
+// any generation is its changes applied in order.
+constexpr const char* kArchiveChanges = R"sql(
+CREATE TABLE archive_changes (
+  job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  generation INTEGER NOT NULL,
+  changes BLOB NOT NULL,
+  PRIMARY KEY (job_id, generation)
+) WITHOUT ROWID;
+)sql";
+
 // A SQLite file whose header carries our application id (big-endian at offset 68).
 bool looks_like_ours(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -345,6 +360,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     exec(s->db_, kReplayRuns);
     exec(s->db_, kCheckpointChunks);
     exec(s->db_, kValidations);
+    exec(s->db_, kArchiveChanges);
     exec(s->db_, sealing_sql(0, kSchemaVersion).c_str());
     exec(s->db_, ("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
     exec(s->db_, ("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
@@ -424,6 +440,15 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       exec(s->db_, "PRAGMA user_version=9");
       t.commit();
       version = 9;
+    }
+    if (version == 9) {
+      // 10: archive changes (jobs of before are not map_elites: they have none)
+      Transaction t(s->db_);
+      exec(s->db_, kArchiveChanges);
+      exec(s->db_, sealing_sql(9, 10).c_str());
+      exec(s->db_, "PRAGMA user_version=10");
+      t.commit();
+      version = 10;
     }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +

@@ -184,7 +184,8 @@ class Store {
                          const std::vector<Genome>& next_population,
                          const std::string& trial_record = "",
                          const std::string& optimizer_state = "",
-                         const ValidationRecord* validation = nullptr);
+                         const ValidationRecord* validation = nullptr,
+                         const std::string* archive_changes = nullptr);
   // The encoded trial record of a generation (nullopt: none, e.g. from schema version 1).
   std::optional<std::string> trial_record(const std::string& job_id, int generation);
   std::optional<std::vector<Genome>> checkpoint(const std::string& job_id, int genome_length);
@@ -200,6 +201,9 @@ class Store {
   std::optional<ValidationRecord> champion(const std::string& job_id);
   // Every validated generation in order, without genes (the fitness chart's second curve).
   std::vector<ValidationRecord> validations(const std::string& job_id);
+  // MAP-Elites: what generations 0..up_to changed in the archive, in order (encoded changes,
+  // swarm::decode_changes; applied in turn they give that generation's archive).
+  std::vector<std::string> archive_changes(const std::string& job_id, int up_to);
 
   // Replays.
   ReplayRecord create_replay(const std::string& request_json, const std::string& now);

@@ -26,7 +26,7 @@ if [ "$STATUS" != 200 ]; then
   exit 1
 fi
 out="$TMP/log"
-for part in auth jobs generations genomes maps events replays errors contracts; do
+for part in auth jobs generations genomes archive maps events replays errors contracts; do
   source "$here/$part.sh"
 done 2>&1 | tee "$out"
 # clean-up: the job the scripts shared (the others delete what they made)

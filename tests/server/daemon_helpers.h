@@ -100,6 +100,7 @@ struct CliRun {
   // eligible) and champion_genome.json's genes
   std::vector<std::vector<double>> validation_rows;
   std::vector<double> champion_genes;
+  json archive;  // MAP-Elites: archive.json
 };
 
 // `extra`: more flags for swarmmap evolve; `launcher` goes before it (mpirun and its flags)
@@ -130,6 +131,8 @@ inline CliRun cli_evolve(const std::string& spec, const fs::path& dir,
   run.best_generation = genome["generation"];
   if (fs::exists(dir / "out" / "pareto_front.json"))
     run.last_front = json::parse(read_file(dir / "out" / "pareto_front.json"));
+  if (fs::exists(dir / "out" / "archive.json"))
+    run.archive = json::parse(read_file(dir / "out" / "archive.json"));
   if (fs::exists(dir / "out" / "validation.csv")) {
     std::ifstream v(dir / "out" / "validation.csv");
     std::getline(v, line);  // header
@@ -170,6 +173,24 @@ inline void expect_same_history(int port, const std::string& id, const CliRun& c
     }
     const json champion = get(port, "/v1/jobs/" + id + "/genomes/champion");
     EXPECT_EQ(champion["genes"].get<std::vector<double>>(), cli.champion_genes);
+  }
+  if (!cli.archive.is_null()) {
+    // MAP-Elites: the archive the stored changes rebuild is the one evolve wrote, cell for cell
+    const json a = get(port, "/v1/jobs/" + id + "/archive");
+    EXPECT_EQ(a["generation"], cli.archive["generation"]);
+    EXPECT_EQ(a["qd_score"], cli.archive["qd_score"]);
+    ASSERT_EQ(a["cells"].size(), cli.archive["cells"].size()) << a.dump();
+    for (size_t k = 0; k < a["cells"].size(); ++k) {
+      json c = cli.archive["cells"][k];
+      const std::vector<double> genes = c["genes"];
+      c.erase("genes");
+      EXPECT_EQ(a["cells"][k], c) << "cell " << k;
+      if (k == 0) {  // its genome file, as the API gives it
+        const json g = get(port, "/v1/jobs/" + id + "/archive/cells/" +
+                                     std::to_string(c["index"].get<int>()) + "/genome");
+        EXPECT_EQ(g["genes"].get<std::vector<double>>(), genes);
+      }
+    }
   }
   const json best = get(port, "/v1/jobs/" + id + "/genomes/best");
   EXPECT_EQ(best["generation"], cli.best_generation);

@@ -84,6 +84,18 @@ TEST(Daemon, ValidationScoresAndTheChampionResumeFromSigkillBitForBit) {
   kill_resume_and_compare(spec.dump(), "kill_validation");
 }
 
+TEST(Daemon, AMapElitesArchiveResumesFromSigkillBitForBit) {
+  // its checkpoint holds the archive, the waiting challengers and the re-evaluation slots; the
+  // stored changes rebuild the archive `swarmmap evolve` ends with, uninterrupted
+  json spec = json::parse(long_spec());
+  spec["evolution"] = {
+      {"algorithm", "map_elites"},
+      {"population", 12},
+      {"generations", 60},
+      {"archive", {{"descriptors", {"connected_fraction", "path_length_m"}}, {"bins", {6, 6}}}}};
+  kill_resume_and_compare(spec.dump(), "kill_map_elites");
+}
+
 TEST(Daemon, ABackupTakenWhileAJobRunsResumesToTheUninterruptedHistory) {
   const fs::path data = temp_path("backup_data");
   const fs::path copy = temp_path("backup_copy");

@@ -43,7 +43,7 @@ void as_version_4_then(const std::filesystem::path& dir, const std::string& sql)
        {"counters", "jobs", "generations", "generation_results", "replays", "replay_runs"})
     unseal += std::string("ALTER TABLE ") + t + " DROP COLUMN crc;";
   unseal +=
-      "DROP TABLE checkpoint_chunks; DROP TABLE validations;"
+      "DROP TABLE checkpoint_chunks; DROP TABLE validations; DROP TABLE archive_changes;"
       "ALTER TABLE jobs DROP COLUMN checkpoint_crc; DROP INDEX jobs_by_spec_hash;"
       "ALTER TABLE jobs DROP COLUMN spec_hash; ALTER TABLE jobs DROP COLUMN spec_version;"
       "PRAGMA user_version=4;";
@@ -241,6 +241,68 @@ TEST(Store, TheChampionIsTheBestEligibleValidationAcrossReopenAndADamagedOneIsNa
     EXPECT_EQ(e.record, id + " generation 3 validation");
   }
   EXPECT_TRUE(s->delete_job(id));
+  EXPECT_TRUE(s->check().empty());
+}
+
+TEST(Store, ArchiveChangesAreKeptInOrderSealedAndAVersion9DatabaseGainsTheirTable) {
+  const auto dir = fresh_dir("archive_changes");
+  std::string id;
+  {
+    auto s = Store::open(dir);
+    id = s->create_job("qd", "{}", "", 9, "t0").id;
+    const std::string c0 = "gen0-changes", c2 = std::string("gen2\0changes", 12);
+    s->commit_generation(id, generation(0, 0.5), {{0.5, 0.5}}, "", "", nullptr, &c0);
+    s->commit_generation(id, generation(1, 0.5), {{0.5, 0.5}});
+    s->commit_generation(id, generation(2, 0.5), {{0.5, 0.5}}, "", "", nullptr, &c2);
+    EXPECT_TRUE(s->check().empty());
+  }
+  {
+    auto s = Store::open(dir);
+    EXPECT_EQ(s->archive_changes(id, 5),
+              (std::vector<std::string>{"gen0-changes", std::string("gen2\0changes", 12)}));
+    EXPECT_EQ(s->archive_changes(id, 1), std::vector<std::string>{"gen0-changes"});
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+    sqlite3_busy_timeout(db, 5000);
+    const std::string sql =
+        "UPDATE archive_changes SET crc = crc + 1 WHERE job_id = '" + id + "' AND generation = 2";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  {
+    auto s = Store::open(dir);
+    EXPECT_EQ(s->check(), (std::vector<std::string>{id + " generation 2 archive"}));
+    EXPECT_THROW(s->archive_changes(id, 5), DataLoss);
+    EXPECT_EQ(s->archive_changes(id, 1).size(), 1u);  // (what comes before it is intact)
+    EXPECT_TRUE(s->delete_job(id));
+  }
+  // a version 9 database (before MAP-Elites): it gains the table and keeps its jobs
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+    sqlite3_busy_timeout(db, 5000);
+    std::string sql;
+    sqlite3_stmt* q = nullptr;
+    sqlite3_prepare_v2(db,
+                       "SELECT name FROM sqlite_master WHERE type = 'trigger' AND tbl_name = "
+                       "'archive_changes'",
+                       -1, &q, nullptr);
+    while (sqlite3_step(q) == SQLITE_ROW)
+      sql += std::string("DROP TRIGGER ") +
+             reinterpret_cast<const char*>(sqlite3_column_text(q, 0)) + ";";
+    sqlite3_finalize(q);
+    sql += "DROP TABLE archive_changes; PRAGMA user_version=9;";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+        << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  auto s = Store::open(dir);
+  const std::string kept = s->create_job("after", "{}", "", 3, "t1").id;
+  const std::string c = "changes";
+  s->commit_generation(kept, generation(0, 0.5), {{0.5, 0.5}}, "", "", nullptr, &c);
+  EXPECT_EQ(s->archive_changes(kept, 0), std::vector<std::string>{"changes"});
   EXPECT_TRUE(s->check().empty());
 }
 

@@ -225,6 +225,31 @@ bool read_elite(const std::string& in, size_t& at, Elite& e) {
   return true;
 }
 
+std::string encode_changes(const std::vector<ArchiveChange>& changes) {
+  std::string out;
+  put_bytes<uint32_t>(out, static_cast<uint32_t>(changes.size()));
+  for (const ArchiveChange& c : changes) {
+    put_bytes<int32_t>(out, c.cell);
+    put_bytes<uint8_t>(out, c.filled ? 1 : 0);
+    if (c.filled) write_elite(out, c.elite);
+  }
+  return out;
+}
+
+bool decode_changes(const std::string& in, std::vector<ArchiveChange>& out) {
+  size_t at = 0;
+  uint32_t n = 0;
+  if (!get_bytes(in, at, n) || n > static_cast<uint32_t>(kMaxCells) * 2) return false;
+  out.assign(n, {});
+  for (ArchiveChange& c : out) {
+    uint8_t filled = 0;
+    if (!get_bytes(in, at, c.cell) || !get_bytes(in, at, filled) || filled > 1) return false;
+    c.filled = filled != 0;
+    if (c.filled && !read_elite(in, at, c.elite)) return false;
+  }
+  return at == in.size();
+}
+
 void Archive::write(std::string& out) const {
   put_bytes<uint32_t>(out, static_cast<uint32_t>(cells_.size()));
   for (const auto& [cell, e] : cells_) {
