@@ -254,6 +254,30 @@ TEST(MpiEvolve, ValidationScoresAndTheChampionAreTheThreadPoolsOnAnyRankCount) {
   }
 }
 
+TEST(MpiEvolve, AMapElitesArchiveIsTheThreadPoolsOnAnyRankCount) {
+  // the descriptors travel with the trials (the dispersion among them): the same archive.json
+  // on 1 and 2 threads and on 2 and 3 ranks
+  REQUIRE_MPIRUN();
+  json spec = json::parse(spec_with(6));
+  spec["evolution"] = {
+      {"algorithm", "map_elites"},
+      {"population", 12},
+      {"generations", 6},
+      {"archive", {{"descriptors", {"dispersion_m", "path_length_m"}}, {"bins", {8, 8}}}}};
+  const CliRun one = cli_evolve(spec.dump(), temp_path("mpi_me_1"), "--threads 1");
+  const CliRun threads = cli_evolve(spec.dump(), temp_path("mpi_me_threads"), "--threads 2");
+  ASSERT_FALSE(one.archive.is_null());
+  EXPECT_GT(one.archive["filled"].get<int>(), 3);
+  EXPECT_EQ(threads.archive, one.archive);
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    const CliRun run = cli_evolve(spec.dump(), temp_path("mpi_me_" + std::to_string(ranks)),
+                                  "--evaluator mpi", mpirun(ranks));
+    expect_same_run(run, threads);
+    EXPECT_EQ(run.archive, threads.archive);
+  }
+}
+
 TEST(MpiEvolve, BadEvaluatorFlagsExitTwoNamingTheFlag) {
   const std::string evolve =
       swarm::testing::binary("swarmmap") + " evolve quick --out " + temp_path("mpi_bad").string();
