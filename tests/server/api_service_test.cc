@@ -29,7 +29,8 @@ TEST_F(ApiTest, HealthArenasAndPresets) {
   }
   EXPECT_EQ(names, (std::vector<std::string>{"coverage", "explore", "explore_connected",
                                              "explore_ga", "explore_map", "explore_nsga2",
-                                             "explore_tether", "quick", "report", "swarm100"}));
+                                             "explore_qd", "explore_tether", "quick", "report",
+                                             "swarm100"}));
   expect_error(call("GET", "/v1/nothing"), 404, "NOT_FOUND");
 }
 
