@@ -1,15 +1,45 @@
-// Images: job and replay maps, 3D arena views, fitness plots (PNG, on the render thread).
+// Images: job and replay maps, 3D arena views, fitness plots, MAP-Elites archives (PNG, on the
+// render thread).
 #include "api/server_impl.h"
 
 #include "config/arena_json.h"
 #include "config/genome_json.h"
 #include "render/map_scene.h"
 #include "store/replay_run_codec.h"
+#include "swarm/pareto.h"
 #include "swarm/placement.h"
 #include "swarm/rng.h"
 #include "swarm/simulation.h"
 
 namespace swarm::api {
+
+namespace {
+// An archive's quality over its first two descriptors (the best over the others, if any), its
+// Pareto front of those two (both maximised) outlined.
+render::Heatmap archive_heatmap(const Archive& a) {
+  const ArchiveSpec& s = a.spec();
+  render::Heatmap h;
+  h.columns = s.bins[0];
+  h.rows = s.bins.size() > 1 ? s.bins[1] : 1;
+  std::tie(h.x_lo, h.x_hi) = s.range(0);
+  if (s.bins.size() > 1) std::tie(h.y_lo, h.y_hi) = s.range(1);
+  h.x_label = descriptor_name(s.descriptors[0]);
+  h.y_label = s.bins.size() > 1 ? descriptor_name(s.descriptors[1]) : "";
+  h.value_label = "quality";
+  h.values.assign(static_cast<size_t>(h.columns) * h.rows, std::nan(""));
+  std::vector<Objectives> points;
+  std::vector<int> at;
+  for (const auto& [cell, e] : a.cells()) {
+    const std::vector<int> b = a.bins_of(cell);
+    const int k = b[0] * h.rows + (b.size() > 1 ? b[1] : 0);
+    if (!(h.values[k] >= e.quality)) h.values[k] = e.quality;
+    points.push_back({e.descriptors[0], e.descriptors.size() > 1 ? e.descriptors[1] : 0.0});
+    at.push_back(k);
+  }
+  for (int i : non_dominated(points)) h.marked.push_back(at[i]);
+  return h;
+}
+}  // namespace
 
 // An image: from the cache or rendered now; 304 when the client has it already (ETag).
 void ApiServer::Impl::send_png(const Request& req, Response& res, const std::string& key,
@@ -91,6 +121,20 @@ void ApiServer::Impl::image_routes() {
                                 std::to_string(o.width_px) + "x" + std::to_string(o.height_px);
         send_png(req, res, key, store::is_terminal(j.state),
                  [series, o](render::GlRenderer& gl) { return gl.fitness_plot(series, o); });
+      }));
+  get(job + "/archive.png", wrap([this, max_px](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const auto e = job_experiment(j);
+        if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
+        render::PlotOptions o;
+        o.width_px = static_cast<int>(query_int(req, "width", 800, 64, max_px));
+        o.height_px = static_cast<int>(query_int(req, "height", 600, 64, max_px));
+        const store::GenerationRecord g = generation_of(req, j);
+        const render::Heatmap h = archive_heatmap(stored_archive(j, g.generation));
+        const std::string key = "archive/" + j.id + "/" + std::to_string(g.generation) + "/" +
+                                std::to_string(o.width_px) + "x" + std::to_string(o.height_px);
+        send_png(req, res, key, req.has_param("generation"),
+                 [h, o](render::GlRenderer& gl) { return gl.heatmap(h, o); });
       }));
   get(std::string("/v1/replays/") + kId + "/map.png",
       wrap([this, max_px, flag](const Request& req, Response& res) {

@@ -181,24 +181,12 @@ void ApiServer::Impl::job_result_routes() {
         if (const auto e = job_experiment(j); e->validation) out["suite"] = e->validation->name();
         send_json(res, 200, out);
       }));
-  // MAP-Elites: the archive as a generation left it (its stored changes applied in order)
-  auto archive_of = [this](const store::JobRecord& j, int up_to) {
-    const auto e = job_experiment(j);
-    if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
-    Archive a(*e->archive);
-    std::vector<ArchiveChange> changes;
-    for (const std::string& bytes : store.archive_changes(j.id, up_to)) {
-      if (!decode_changes(bytes, changes)) throw store::DataLoss(j.id + " archive");
-      a.apply(changes);
-    }
-    return a;
-  };
-  get(job + "/archive", wrap([this, archive_of](const Request& req, Response& res) {
+  get(job + "/archive", wrap([this](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
         const auto e = job_experiment(j);
         if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
         const store::GenerationRecord g = generation_of(req, j);
-        const Archive a = archive_of(j, g.generation);
+        const Archive a = stored_archive(j, g.generation);
         send_json(res, 200,
                   {{"job", j.id},
                    {"generation", g.generation},
@@ -209,14 +197,13 @@ void ApiServer::Impl::job_result_routes() {
                    {"qd_score", a.qd_score()},
                    {"cells", config::archive_cells_json(a, false)}});
       }));
-  get(job + "/archive/cells/([0-9]{1,6})/genome",
-      wrap([this, archive_of](const Request& req, Response& res) {
+  get(job + "/archive/cells/([0-9]{1,6})/genome", wrap([this](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
         const auto e = job_experiment(j);
         if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
         const int cell = std::stoi(req.matches[2]);
         const store::GenerationRecord g = generation_of(req, j);
-        const Archive a = archive_of(j, g.generation);
+        const Archive a = stored_archive(j, g.generation);
         const Elite* el = a.at(cell);
         if (!el)
           throw not_found("cell " + std::to_string(cell) + " of job " + j.id + "'s archive (" +

@@ -174,6 +174,19 @@ struct ApiServer::Impl {
     file.index = g.best_index;
     return file;
   }
+  // MAP-Elites: the job's archive as generation `up_to` left it (its stored changes applied in
+  // order); 404 for a job that is not map_elites.
+  Archive stored_archive(const store::JobRecord& j, int up_to) {
+    const auto e = job_experiment(j);
+    if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
+    Archive a(*e->archive);
+    std::vector<ArchiveChange> changes;
+    for (const std::string& bytes : store.archive_changes(j.id, up_to)) {
+      if (!decode_changes(bytes, changes)) throw store::DataLoss(j.id + " archive");
+      a.apply(changes);
+    }
+    return a;
+  }
   // The job's champion: with evolution.validation, its best validated candidate (nullopt until a
   // generation is validated); without, the best training fitness (nullopt before a generation).
   std::optional<config::GenomeFile> champion_genome(const store::JobRecord& j) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "render/map_raster.h"
 #include "render/stroke_font.h"
@@ -603,6 +604,118 @@ Image GlRenderer::chart(const Chart& c, const PlotOptions& o) {
     glColor3d(0.2, 0.2, 0.2);
     text(s.name, {lx + cap * 2.5, top - cap}, cap);
   }
+  return finish();
+}
+
+namespace {
+// viridis at nine stops (matplotlib's), linearly between them
+std::array<uint8_t, 3> viridis(double t) {
+  static const uint8_t stops[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},
+                                      {44, 113, 142}, {33, 144, 141}, {39, 173, 129},
+                                      {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 8.0;
+  const int k = std::min(7, static_cast<int>(t));
+  const double f = t - k;
+  std::array<uint8_t, 3> c{};
+  for (int i = 0; i < 3; ++i)
+    c[i] = static_cast<uint8_t>(std::lround(stops[k][i] + f * (stops[k + 1][i] - stops[k][i])));
+  return c;
+}
+}  // namespace
+
+Image GlRenderer::heatmap(const Heatmap& h, const PlotOptions& o) {
+  const int W = o.width_px, H = o.height_px;
+  begin(W, H);
+  start_2d(W, H);
+  const double cap = std::max(7.0, H / 45.0);
+  const double left = cap * 9, right = cap * 14, top = cap * 3, bottom = cap * 5;
+  const double pw = W - left - right, ph = H - top - bottom;
+  double vlo = h.v_lo, vhi = h.v_hi;
+  if (!(vlo < vhi)) {
+    vlo = std::numeric_limits<double>::infinity();
+    vhi = -vlo;
+    for (double v : h.values)
+      if (std::isfinite(v)) {
+        vlo = std::min(vlo, v);
+        vhi = std::max(vhi, v);
+      }
+    if (!(vlo < vhi)) {  // none, or all equal
+      vlo = std::isfinite(vlo) ? vlo - 0.5 : 0.0;
+      vhi = vlo + 1.0;
+    }
+  }
+  const int cols = std::max(1, h.columns), rows = std::max(1, h.rows);
+  auto cell_box = [&](int x, int y) {  // top-left and bottom-right, y up
+    return std::array<double, 4>{left + pw * x / cols, top + ph * (rows - y - 1) / rows,
+                                 left + pw * (x + 1) / cols, top + ph * (rows - y) / rows};
+  };
+  glBegin(GL_QUADS);
+  for (int x = 0; x < cols; ++x)
+    for (int y = 0; y < rows; ++y) {
+      const size_t k = static_cast<size_t>(x) * rows + y;
+      if (k >= h.values.size() || !std::isfinite(h.values[k])) continue;
+      colour(viridis((h.values[k] - vlo) / (vhi - vlo)));
+      const auto b = cell_box(x, y);
+      glVertex2d(b[0], b[1]);
+      glVertex2d(b[2], b[1]);
+      glVertex2d(b[2], b[3]);
+      glVertex2d(b[0], b[3]);
+    }
+  glEnd();
+  // the marked cells outlined, then the frame, ticks and labels
+  smooth_lines(std::max(1.5, cap / 4));
+  glColor3d(0.85, 0.1, 0.1);
+  for (int k : h.marked) {
+    if (k < 0 || k >= cols * rows) continue;
+    const auto b = cell_box(k / rows, k % rows);
+    glBegin(GL_LINE_LOOP);
+    glVertex2d(b[0] + 1, b[1] + 1);
+    glVertex2d(b[2] - 1, b[1] + 1);
+    glVertex2d(b[2] - 1, b[3] - 1);
+    glVertex2d(b[0] + 1, b[3] - 1);
+    glEnd();
+  }
+  smooth_lines(std::max(1.0, cap / 7));
+  glColor3d(0.2, 0.2, 0.2);
+  glBegin(GL_LINE_LOOP);
+  glVertex2d(left, top);
+  glVertex2d(left + pw, top);
+  glVertex2d(left + pw, top + ph);
+  glVertex2d(left, top + ph);
+  glEnd();
+  auto ticks = [&](double lo, double hi, auto at) {
+    const double step = scale_bar_length((hi - lo) / 4.0);
+    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step)
+      at(v, format_tick(std::abs(v) < step * 1e-9 ? 0 : v));
+  };
+  ticks(h.x_lo, h.x_hi, [&](double v, const std::string& t) {
+    const double x = left + (v - h.x_lo) / (h.x_hi - h.x_lo) * pw;
+    text(t, {x - text_width(t, cap) / 2, top + ph + cap * 2}, cap);
+  });
+  ticks(h.y_lo, h.y_hi, [&](double v, const std::string& t) {
+    const double y = top + (h.y_hi - v) / (h.y_hi - h.y_lo) * ph;
+    text(t, {left - cap - text_width(t, cap), y + cap / 2}, cap);
+  });
+  text(h.x_label, {left + pw / 2 - text_width(h.x_label, cap) / 2, H - cap}, cap);
+  text(h.y_label, {cap, top - cap}, cap);
+  // the colour scale: a bar at the right with its ticks and the value's name
+  const double bx = left + pw + cap * 2, bw = cap * 1.5;
+  glBegin(GL_QUADS);
+  for (int k = 0; k < 64; ++k) {
+    const double y0 = top + ph * (1.0 - k / 64.0), y1 = top + ph * (1.0 - (k + 1) / 64.0);
+    colour(viridis((k + 0.5) / 64.0));
+    glVertex2d(bx, y0);
+    glVertex2d(bx + bw, y0);
+    glVertex2d(bx + bw, y1);
+    glVertex2d(bx, y1);
+  }
+  glEnd();
+  glColor3d(0.2, 0.2, 0.2);
+  ticks(vlo, vhi, [&](double v, const std::string& t) {
+    const double y = top + (vhi - v) / (vhi - vlo) * ph;
+    text(t, {bx + bw + cap * 0.6, y + cap / 2}, cap);
+  });
+  text(h.value_label, {bx, top - cap}, cap);
   return finish();
 }
 

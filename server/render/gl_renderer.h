@@ -24,6 +24,7 @@ class GlRenderer {
   Image arena(const ArenaScene& scene, const ArenaImageOptions& options);
   Image fitness_plot(const std::vector<PlotSeries>& series, const PlotOptions& options);
   Image chart(const Chart& chart, const PlotOptions& options);
+  Image heatmap(const Heatmap& heatmap, const PlotOptions& options);
 
  private:
   GlRenderer() = default;

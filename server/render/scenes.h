@@ -76,6 +76,18 @@ struct Chart {
   bool integer_x = false;                         // ticks on whole numbers (generations)
 };
 
+// A grid of values over two axes (a MAP-Elites archive: quality over two descriptors), coloured
+// on a scale from v_lo to v_hi (viridis), empty cells (NaN) left white; `marked` cells are
+// outlined (e.g. a Pareto front).
+struct Heatmap {
+  std::string x_label, y_label, value_label;
+  int columns = 1, rows = 1;  // bins along x and y
+  double x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
+  std::vector<double> values;  // columns x rows, column-major: values[x * rows + y]
+  double v_lo = 0, v_hi = 0;   // lo < hi: fixed; else the values'
+  std::vector<int> marked;     // indices into values
+};
+
 // The colour of robot i's trajectory and pose (distinct for the first ten, then repeating).
 std::array<uint8_t, 3> robot_colour(int i);
 

@@ -28,6 +28,22 @@ if [ -n "$empty" ]; then
   api GET "/v1/jobs/$qjob/archive/cells/$empty/genome"
   expect_error 404 NOT_FOUND "an empty cell"
 fi
+png="$TMP/archive.png"
+STATUS=$(curl -s -o "$png" -D "$TMP/headers" -w '%{http_code}' \
+  ${TOKEN:+-H "Authorization: Bearer $TOKEN"} "$BASE/v1/jobs/$qjob/archive.png?width=400&height=300")
+HEADERS="$TMP/headers"
+if [ "$STATUS" = 503 ] && [ "${REQUIRE_IMAGES:-0}" != 1 ]; then
+  echo "SKIP archive.png: this server renders no images (503: OSMesa unavailable)"
+else
+  expect_status 200 "the archive's heatmap"
+  expect_header Content-Type 'image/png' "is a PNG"
+  # the IHDR's width and height, big-endian at bytes 16 to 23
+  if [ "$(od -An -tx1 -j16 -N8 "$png" | tr -d ' \n')" = 000001900000012c ]; then
+    ok "400 x 300 as asked"
+  else
+    fail "archive.png is not 400 x 300"
+  fi
+fi
 api GET "/v1/jobs/$DONE_JOB/archive"
 expect_error 404 NOT_FOUND "the archive of a job that is not map_elites"
 api POST /v1/jobs "$(quick_job api-bad-archive 4 | jq '.evolution = {"algorithm": "map_elites",
