@@ -36,15 +36,24 @@ nlohmann::json job_json(const store::JobRecord& j, int queue_position, bool with
 }
 
 nlohmann::json generation_json(const store::GenerationRecord& g) {
-  return {{"generation", g.generation},
-          {"best", g.best},
-          {"mean", g.mean},
-          {"worst", g.worst},
-          {"std", g.std},
-          {"wall_s", g.wall_s},
-          {"evaluations_per_second", g.evals_per_s},
-          {"best_index", g.best_index},
-          {"failed_genomes", g.failed_genomes}};
+  nlohmann::json out = {{"generation", g.generation},
+                        {"best", g.best},
+                        {"mean", g.mean},
+                        {"worst", g.worst},
+                        {"std", g.std},
+                        {"wall_s", g.wall_s},
+                        {"evaluations_per_second", g.evals_per_s},
+                        {"best_index", g.best_index},
+                        {"failed_genomes", g.failed_genomes}};
+  // MAP-Elites: the archive's figures after the generation (the metrics keep them)
+  if (g.metrics_json.find("\"archive\"") != std::string::npos) {
+    const nlohmann::json m = nlohmann::json::parse(g.metrics_json, nullptr, false);
+    if (m.is_object() && m.contains("archive") && m["archive"].is_object()) {
+      out["qd_score"] = m["archive"].value("qd_score", 0.0);
+      out["filled_share"] = m["archive"].value("filled_share", 0.0);
+    }
+  }
+  return out;
 }
 
 nlohmann::json validation_json(const store::ValidationRecord& v) {

@@ -15,6 +15,9 @@ expect_jq '.generation == 3 and .cell_count == 25 and (.cells | length) == .fill
                (.descriptors | keys) == ["connected_fraction", "path_length_m"])' \
   "the latest generation's cells: index from bin, qd-score the sum of qualities"
 cell=$(jqr '.cells[0].index')
+api GET "/v1/jobs/$qjob/generations"
+expect_jq '(.generations | length) == 4 and all(.generations[]; has("qd_score") and has("filled_share"))' \
+  "qd-score and filled share per generation"
 api GET "/v1/jobs/$qjob/archive?generation=0"
 expect_jq '.generation == 0 and .filled > 0' "generation 0's archive"
 api GET "/v1/jobs/$qjob/metrics"

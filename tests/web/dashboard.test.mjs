@@ -305,6 +305,40 @@ try {
   await page.waitForFunction(() => document.getElementById('metrics-title').textContent.includes('generation 7'));
   check(await page.$eval('#pareto-card', (c) => c.hidden), 'a GA job has no Pareto card');
 
+  // --- a map_elites job: the archive's heatmap, a cell's figures on hover, its replay on click ---
+  const qd = await page.evaluate(async () => (await fetch('/v1/jobs', { method: 'POST',
+    headers: { 'Content-Type': 'application/json' },
+    body: JSON.stringify({ schema_version: 1, name: 'dash-map-elites', seed: 3, arena: 'environment_1',
+      swarm: { robots: 3 }, sensors: { rab: { enabled: true, range_m: 0.6 } },
+      evolution: { algorithm: 'map_elites', population: 12, generations: 3,
+        archive: { descriptors: ['connected_fraction', 'path_length_m'], bins: [6, 6] } },
+      evaluation: { trials: 1, steps: 200 }, fitness: { name: 'report_final' } }) })).json());
+  await page.goto(`${server.base}/job.html?id=${qd.id}`);
+  await page.waitForSelector('#state .state.SUCCEEDED', { timeout: 60000 });
+  await page.waitForFunction(() => document.getElementById('archive-caption').textContent.startsWith('generation 2'),
+    null, { timeout: 30000 });
+  const served = await page.evaluate(async (jid) => (await fetch(`/v1/jobs/${jid}/archive`)).json(), qd.id);
+  const drawn = await page.$$eval('#archive rect.archive-cell', (r) => r.length);
+  check(drawn > 0 && drawn === served.filled, `the archive: ${drawn} cells drawn, ${served.filled} filled`);
+  const outlined = await page.$$eval('#archive rect.archive-cell[stroke="#d62728"]', (r) => r.length);
+  check(outlined > 0 && outlined <= drawn, `its Pareto front outlined (${outlined} cells)`);
+  const first = await page.$('#archive rect.archive-cell');
+  await first.hover();
+  await page.waitForFunction(() => document.getElementById('archive-status').textContent.startsWith('cell '));
+  check(true, 'hovering a cell shows its figures');
+  await first.click();
+  await page.waitForSelector('#archive-replay', { timeout: 60000 });
+  await page.waitForFunction(() => document.querySelector('#archive-pick [role=status]').textContent.endsWith('done'));
+  check(await page.$$eval('#archive-replay .replay-maps img', (i) => i.length) > 0,
+    "clicking a cell replays its genome and shows its map");
+  await page.waitForFunction(() => document.querySelector('#archive-replay .player')?.children.length > 0,
+    null, { timeout: 30000 });
+  check(true, 'and runs the replay player on it');
+  const qdPoints = await page.evaluate(async (jid) => (await (await fetch(`/v1/jobs/${jid}/generations`)).json())
+    .generations.filter((g) => g.qd_score !== undefined).length, qd.id);
+  check(qdPoints === 3, 'QD-score and filled share for each of its 3 generations');
+  await page.screenshot({ path: join(shots, 'archive.png'), fullPage: true });
+
   // --- a bad spec: the error next to its field ---
   await page.goto(`${server.base}/index.html`);
   await page.waitForSelector('#preset option[value="quick"]', { state: 'attached' });
@@ -364,17 +398,17 @@ try {
           fitness: { name: 'report_final' } }) });
   });
   await page.goto(`${server.base}/`);
-  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 1–50 of 53'));
+  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 1–50 of 54'));
   const firstRow = await page.$eval('#jobs tbody tr', (r) => r.dataset.job);
-  check(firstRow === 'job-000053', `the newest job comes first (${firstRow})`);
+  check(firstRow === 'job-000054', `the newest job comes first (${firstRow})`);
   await page.click('#older');
-  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 51–53 of 53'));
+  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 51–54 of 54'));
   const lastRows = await page.$$eval('#jobs tbody tr', (r) => r.map((x) => x.dataset.job));
-  check(JSON.stringify(lastRows) === JSON.stringify(['job-000003', 'job-000002', 'job-000001']),
+  check(JSON.stringify(lastRows) === JSON.stringify(['job-000004', 'job-000003', 'job-000002', 'job-000001']),
     `the older page holds the oldest (${lastRows.join(', ')})`);
   check(await page.$eval('#older', (b) => b.disabled), 'and there is nothing older');
   await page.click('#newer');
-  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 1–50 of 53'));
+  await page.waitForFunction(() => document.getElementById('page-info').textContent.startsWith('jobs 1–50 of 54'));
   check(true, 'Newer goes back to the first page');
 
   // --- ?static=1: a screenshot tool's virtual time ends (the live streams kept it going) ---

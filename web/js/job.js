@@ -2,6 +2,7 @@
 // actions, the spec, genome download and replays (whose results also arrive as events).
 import { api, authed, el, ensureAccess, fmt, stateBadge, svg, actionButtons, staticMode, PictureSize } from './api.js';
 import { showReplay } from './replay_view.js';
+import { ArchiveView } from './archive_view.js';
 
 const id = new URLSearchParams(location.search).get('id');
 const errorBox = document.getElementById('error');
@@ -12,6 +13,7 @@ let validationByGeneration = new Map();
 let chart = null;
 let job = null;
 let done = 0;  // generations done
+let archiveView = null;  // a map_elites job's archive
 
 function showError(e) { errorBox.textContent = e.message || String(e); }
 
@@ -190,6 +192,7 @@ function validationsSoon() {
 function onGeneration(g, many = false) {
   data[0].push(g.generation); data[1].push(g.best); data[2].push(g.mean); data[3].push(g.worst);
   data[4].push(validationByGeneration.get(g.generation) ?? null);
+  if (archiveView) archiveView.onGeneration(g);
   // (a generation the job validates: every `every`-th and the last)
   const v = job?.spec?.evolution?.validation;
   if (!many && v && ((g.generation + 1) % (v.every ?? 10) === 0 || g.generation + 1 === job.generations))
@@ -318,6 +321,13 @@ async function init() {
   document.getElementById('r-robots').value = String(Array.isArray(robots) ? Math.max(...robots) : robots);
   document.getElementById('r-steps').value = String(job.spec?.evaluation?.steps ?? 500);
   makeChart();
+  if (job.spec?.evolution?.algorithm === 'map_elites') {
+    archiveView = new ArchiveView(id, job.spec, () => ({
+      arenas: [...document.querySelectorAll('input[name=arena]:checked')].map((i) => i.value),
+      robots: Number(document.getElementById('r-robots').value) || undefined,
+      steps: Number(document.getElementById('r-steps').value) || undefined }));
+    archiveView.load().catch(showError);
+  }
   if (staticMode) loadGenerations().then(loadValidations).catch(showError);
   else followEvents();
   loadValidations().catch(showError);
