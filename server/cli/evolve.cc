@@ -149,6 +149,7 @@ int evolve_main(const std::vector<std::string>& argv) {
       p.champion_score = champion->score;
       p.champion_connected_fraction = champion->connected;
     }
+    if (archive) p.qd_score = archive->qd_score(), p.filled_share = archive->filled_share();
     publisher->publish(p);
   };
   progress("RUNNING", nullptr, 0.0, 0.0);
@@ -329,6 +330,7 @@ int evolve_main(const std::vector<std::string>& argv) {
     p.generation = evo.generation();
     p.generations = e.generations;
     p.best_so_far = best_ever;
+    if (archive) p.qd_score = archive->qd_score(), p.filled_share = archive->filled_share();
     publisher->publish(p);
     // let subscribers get the last samples before the writers go away with the process
     publisher->wait_for_acks(2.0);

@@ -107,6 +107,8 @@ bool Publisher::publish(const ProgressSample& s) {
   m.champion_generation = s.champion_generation;
   m.champion_score = s.champion_score;
   m.champion_connected_fraction = s.champion_connected_fraction;
+  m.qd_score = s.qd_score;
+  m.filled_share = s.filled_share;
   m.stamp_ns = now;
   bool ok = check(dds_write(e_->progress, &m), kProgressTopic);
   if (e_->ros_progress > 0) {
@@ -124,6 +126,8 @@ bool Publisher::publish(const ProgressSample& s) {
         {"champion_generation", s.champion_generation},
         {"champion_score", s.champion_score},
         {"champion_connected_fraction", s.champion_connected_fraction},
+        {"qd_score", s.qd_score},
+        {"filled_share", s.filled_share},
         {"stamp_ns", now}}.dump();
     std_msgs_msg_dds__String_ r{};
     r.data = c_str(json);

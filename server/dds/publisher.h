@@ -24,6 +24,8 @@ struct ProgressSample {
   // the validation champion (evolution.validation; generation -1: none)
   int champion_generation = -1;
   double champion_score = 0, champion_connected_fraction = 0;
+  // MAP-Elites: the archive after the latest generation (0 for other jobs)
+  double qd_score = 0, filled_share = 0;
 };
 
 struct MapSample {

@@ -57,6 +57,8 @@ Sample convert(Topic t, const void* raw) {
            {"champion_generation", m->champion_generation},
            {"champion_score", m->champion_score},
            {"champion_connected_fraction", m->champion_connected_fraction},
+           {"qd_score", m->qd_score},
+           {"filled_share", m->filled_share},
            {"stamp_ns", m->stamp_ns}};
       break;
     }

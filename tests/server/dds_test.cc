@@ -154,6 +154,32 @@ TEST(Dds, ProgressNamesTheValidationChampionAsTheRestApiDoes) {
   EXPECT_NE(p.output.find("champion generation"), std::string::npos) << p.output;
 }
 
+TEST(Dds, ProgressCarriesAMapElitesArchivesQdScoreAndFilledShare) {
+  constexpr int kDomain = 162;
+  Server s("map_elites", kDomain);
+  ASSERT_GT(s.port(), 0) << s.log();
+  json spec = json::parse(read_file(std::string(SWARM_SOURCE_DIR) + "/configs/jobs/quick.json"));
+  spec["evolution"] = {
+      {"algorithm", "map_elites"},
+      {"population", 8},
+      {"generations", 3},
+      {"archive", {{"descriptors", {"connected_fraction", "path_length_m"}}, {"bins", {5, 5}}}}};
+  const json posted = s.post("/v1/jobs", spec.dump());
+  ASSERT_TRUE(posted.contains("id")) << posted.dump();
+  const std::string id = posted["id"];
+  s.wait_state("/v1/jobs/" + id, "SUCCEEDED");
+  const fs::path received = temp_path("qd_progress.json");
+  const CommandRun p =
+      run(sub(kDomain, "--topic progress --job " + id + " --until-done --timeout 20 --json " +
+                           received.string()));
+  ASSERT_EQ(p.code, 0) << p.output;
+  const json got = json::parse(read_file(received));
+  const json served = s.get("/v1/jobs/" + id + "/archive");
+  EXPECT_EQ(got["qd_score"], served["qd_score"]);
+  EXPECT_EQ(got["filled_share"], served["filled_share"]);
+  EXPECT_GT(got["filled_share"].get<double>(), 0.0);
+}
+
 TEST(Dds, AfterARestartALateSubscriberGetsTheStoredMap) {
   // the map of a job that finished before the restart comes from its stored record: the same
   // cells as the REST API's (and as before the restart), nothing simulated
