@@ -51,7 +51,17 @@ TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
   const std::string a = call("POST", "/v1/jobs", quick_spec(3)).body["id"];
   const std::string b = call("POST", "/v1/jobs", quick_spec(1)).body["id"];
   const std::string c = call("POST", "/v1/jobs", quick_spec(1)).body["id"];
-  for (const std::string& id : {a, b, c}) wait_for_state(id, "SUCCEEDED");
+  // and a map_elites job, whose generation 1's archive changes are damaged
+  json qd = json::parse(quick_spec(3));
+  qd["evolution"] = {{"algorithm", "map_elites"},
+                     {"population", 8},
+                     {"generations", 3},
+                     {"archive", {{"descriptors", {"path_length_m"}}, {"bins", {8}}}}};
+  const std::string q = call("POST", "/v1/jobs", qd.dump()).body["id"];
+  for (const std::string& id : {a, b, c, q}) wait_for_state(id, "SUCCEEDED");
+  const json archive0 = call("GET", "/v1/jobs/" + q + "/archive?generation=0").body;
+  ASSERT_FALSE(archive0["cells"].empty()) << archive0.dump();
+  const std::string cell0 = std::to_string(archive0["cells"][0]["index"].get<int>());
   auto get = [this](const std::string& rid) { return call("GET", "/v1/replays/" + rid).body; };
   const std::string replay_req =
       R"({"job": ")" + a + R"(", "arenas": ["empty"], "seeds": [1, 2], "steps": 60})";
@@ -71,6 +81,8 @@ TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
   damage(db, "generation_results", "job_id = '" + a + "' AND generation = " + g_other);
   damage(db, "replay_runs", "replay_id = '" + r1 + "' AND run = 1");
   damage(db, "replays", "id = '" + r2 + "'");
+  damage(db, "archive_changes", "job_id = '" + q + "' AND generation = 1");
+  const std::string archive1 = q + " generation 1 archive";
   const std::string gen_best = a + " generation " + g_best;
   const std::string trial_other = a + " generation " + g_other + " recorded trial";
   const std::string run1 = r1 + " run 1";
@@ -111,6 +123,13 @@ TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
       {"/v1/jobs/" + a + "/map.png?generation=" + g_best, Expect::kDataLoss, gen_best},
       {"/v1/jobs/" + a + "/fitness.png", Expect::kDataLoss, gen_best},
       {"/v1/jobs/" + c + "/fitness.png", Expect::kOk, ""},
+      // (the archive of a generation is its changes applied in order: from generation 1 on)
+      {"/v1/jobs/" + q + "/archive", Expect::kDataLoss, archive1},
+      {"/v1/jobs/" + q + "/archive?generation=0", Expect::kOk, ""},
+      {"/v1/jobs/" + q + "/archive.png", Expect::kDataLoss, archive1},
+      {"/v1/jobs/" + q + "/archive.png?generation=0", Expect::kOk, ""},
+      {"/v1/jobs/" + q + "/archive/cells/" + cell0 + "/genome", Expect::kDataLoss, archive1},
+      {"/v1/jobs/" + q + "/archive/cells/" + cell0 + "/genome?generation=0", Expect::kOk, ""},
       {"/v1/replays", Expect::kListNames, r2},
       {"/v1/replays/" + r1, Expect::kDataLoss, run1},
       {"/v1/replays/" + r1 + "?view=BASIC", Expect::kOk, ""},
