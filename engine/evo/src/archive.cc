@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "state_bytes.h"
 #include "swarm/enum_names.h"
 
 namespace swarm {
@@ -23,20 +24,6 @@ bool finite_in(double v, double lo, double hi) {
   return std::isfinite(v) && v >= lo && v <= hi;
 }
 
-// little-endian bytes of plain values (the archive's part of the optimiser's state)
-template <class T>
-void put_bytes(std::string& out, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  out.append(b, sizeof(T));
-}
-template <class T>
-bool get_bytes(const std::string& in, size_t& at, T& v) {
-  if (at > in.size() || in.size() - at < sizeof(T)) return false;
-  std::memcpy(&v, in.data() + at, sizeof(T));
-  at += sizeof(T);
-  return true;
-}
 }  // namespace
 
 const char* descriptor_name(Descriptor d) {

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "state_bytes.h"
 #include "swarm/assert.h"
 #include "swarm/rng.h"
 
@@ -20,20 +21,6 @@ Objectives map_elites_objectives(const ArchiveSpec& spec, const GenomeResult& r)
 }
 
 namespace {
-
-template <class T>
-void put(std::string& out, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  out.append(b, sizeof(T));
-}
-template <class T>
-bool get(const std::string& in, size_t& at, T& v) {
-  if (at > in.size() || in.size() - at < sizeof(T)) return false;
-  std::memcpy(&v, in.data() + at, sizeof(T));
-  at += sizeof(T);
-  return true;
-}
 
 class MapElites final : public Optimizer {
  public:
@@ -65,13 +52,13 @@ class MapElites final : public Optimizer {
   std::string state() const override {
     std::string out;
     archive_.write(out);
-    put<uint32_t>(out, static_cast<uint32_t>(pending_.size()));
+    put_bytes<uint32_t>(out, static_cast<uint32_t>(pending_.size()));
     for (const auto& [cell, e] : pending_) {
-      put<int32_t>(out, cell);
+      put_bytes<int32_t>(out, cell);
       write_elite(out, e);
     }
-    put<uint32_t>(out, static_cast<uint32_t>(slots_.size()));
-    for (int s : slots_) put<int32_t>(out, s);
+    put_bytes<uint32_t>(out, static_cast<uint32_t>(slots_.size()));
+    for (int s : slots_) put_bytes<int32_t>(out, s);
     return out;
   }
 
@@ -79,17 +66,17 @@ class MapElites final : public Optimizer {
     if (state.empty()) return;  // generation 0
     size_t at = 0;
     uint32_t n = 0;
-    bool ok = archive_.read(state, at) && get(state, at, n);
+    bool ok = archive_.read(state, at) && get_bytes(state, at, n);
     pending_.clear();
     for (uint32_t k = 0; ok && k < n; ++k) {
       int32_t cell = 0;
       Elite e;
-      ok = get(state, at, cell) && read_elite(state, at, e);
+      ok = get_bytes(state, at, cell) && read_elite(state, at, e);
       pending_[cell] = std::move(e);
     }
-    ok = ok && get(state, at, n) && n <= static_cast<uint32_t>(batch_);
+    ok = ok && get_bytes(state, at, n) && n <= static_cast<uint32_t>(batch_);
     slots_.assign(ok ? n : 0, -1);
-    for (int& s : slots_) ok = ok && get(state, at, s);
+    for (int& s : slots_) ok = ok && get_bytes(state, at, s);
     SWARM_ASSERT(ok && at == state.size(), "a damaged map_elites state");
   }
 
