@@ -51,6 +51,7 @@ struct Condition {
 
 std::vector<Condition> parse_conditions(const ArchiveSpec& s, const std::string& text) {
   std::vector<Condition> out;
+  if (text.empty()) return out;  // (--maximise alone: over every cell)
   size_t at = 0;
   while (at <= text.size()) {
     size_t end = text.find(',', at);

@@ -96,6 +96,11 @@ TEST(ArchiveCli, PickWritesTheOneCellAUserAsksFor) {
   g = config::load_genome(dir + "/q.json");
   ASSERT_TRUE(g.ok());
   EXPECT_DOUBLE_EQ(g.value.genes[0], 0.3);
+  run = swarmmap("archive " + file + " --maximise coverage --out " + dir + "/r.json");
+  ASSERT_EQ(run.code, 0) << run.output;  // (over every cell)
+  g = config::load_genome(dir + "/r.json");
+  ASSERT_TRUE(g.ok());
+  EXPECT_DOUBLE_EQ(g.value.genes[0], 0.4);
   EXPECT_EQ(swarmmap("archive " + file + " --pick 'coverage>=0.99'").code, 1);
   EXPECT_EQ(swarmmap("archive " + file + " --pick 'coverage=0.5'").code, 2);
   EXPECT_EQ(swarmmap("archive " + file + " --pick 'coverage>=x'").code, 2);
