@@ -1,12 +1,11 @@
 #include "swarm/map_elites.h"
 
 #include <algorithm>
-#include <cstring>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "state_bytes.h"
-#include "swarm/assert.h"
 #include "swarm/rng.h"
 
 namespace swarm {
@@ -77,7 +76,9 @@ class MapElites final : public Optimizer {
     ok = ok && get_bytes(state, at, n) && n <= static_cast<uint32_t>(batch_);
     slots_.assign(ok ? n : 0, -1);
     for (int& s : slots_) ok = ok && get_bytes(state, at, s);
-    SWARM_ASSERT(ok && at == state.size(), "a damaged map_elites state");
+    // (as the pagmo optimisers: a state that does not read is an error of the job, not a crash)
+    if (!ok || at != state.size())
+      throw std::runtime_error("optimizer state: not a map_elites state of this archive");
   }
 
   const Archive* archive() const override { return &archive_; }

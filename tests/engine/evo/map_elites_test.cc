@@ -214,6 +214,10 @@ TEST(MapElites, TheEmittersDrawsComeFromTheGenerationAndTheStateResumesThem) {
     auto c = make_map_elites(s, 8, 21, 3);
     c->restore(b->state());
     EXPECT_NE(c->next(x, told(first), 8), a->next(x, told(first), 7));
+    // a state cut short is refused, not read as an archive
+    auto d = make_map_elites(s, 8, 21, 3);
+    const std::string state = a->state();
+    EXPECT_THROW(d->restore(state.substr(0, state.size() - 1)), std::runtime_error);
   }
 }
 
