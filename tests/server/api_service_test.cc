@@ -27,10 +27,10 @@ TEST_F(ApiTest, HealthArenasAndPresets) {
     names.push_back(p["name"]);
     EXPECT_TRUE(p["spec"].is_object());  // resolved, ready to POST
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"coverage", "explore", "explore_connected",
-                                             "explore_ga", "explore_map", "explore_nsga2",
-                                             "explore_qd", "explore_tether", "quick", "report",
-                                             "swarm100"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"coverage", "explore", "explore_connected", "explore_ga",
+                                      "explore_map", "explore_nsga2", "explore_qd",
+                                      "explore_tether", "quick", "report", "swarm100"}));
   expect_error(call("GET", "/v1/nothing"), 404, "NOT_FOUND");
 }
 

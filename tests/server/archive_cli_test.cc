@@ -135,7 +135,8 @@ TEST(ArchiveJson, TheShippedArchiveReadsBackWithItsPresetsJob) {
                                      "/configs/archives/explore_qd.json");
   ASSERT_TRUE(f.ok()) << to_string(f.problems.front());
   EXPECT_EQ(f.value.job.name, "explore_qd");
-  EXPECT_EQ(config::spec_hash(f.value.job), config::spec_hash(config::load_job("explore_qd").value));
+  EXPECT_EQ(config::spec_hash(f.value.job),
+            config::spec_hash(config::load_job("explore_qd").value));
   EXPECT_EQ(f.value.archive.cell_count(), 400);
   EXPECT_GT(f.value.archive.filled_share(), 0.5);
   for (const auto& [cell, e] : f.value.archive.cells())
