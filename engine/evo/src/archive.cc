@@ -20,10 +20,6 @@ constexpr EnumName<Descriptor> kDescriptorNames[] = {
 constexpr EnumName<Emitter> kEmitterNames[] = {{Emitter::kGaussian, "gaussian"},
                                                {Emitter::kIsoLine, "iso_line"}};
 
-bool finite_in(double v, double lo, double hi) {
-  return std::isfinite(v) && v >= lo && v <= hi;
-}
-
 }  // namespace
 
 const char* descriptor_name(Descriptor d) {

@@ -34,9 +34,6 @@ int newer(uint8_t a, uint8_t b) {
   return static_cast<int8_t>(static_cast<uint8_t>(a - b));
 }
 
-bool in(double v, double lo, double hi) {
-  return std::isfinite(v) && v >= lo && v <= hi;
-}
 }  // namespace
 
 const char* connectivity_mode_name(ConnectivityMode m) {
@@ -49,14 +46,15 @@ bool parse_connectivity_mode(const std::string& name, ConnectivityMode& out) {
 
 Problems validate(const ConnectivityParams& p) {
   Problems out;
-  if (!in(p.safe_fraction, 0.1, 0.95)) out.push_back({"safe_fraction", "must be in [0.1, 0.95]"});
-  if (!in(p.gain_per_s, 0.1, 100.0)) out.push_back({"gain_per_s", "must be in [0.1, 100]"});
-  if (!in(p.memory_s, 0.0, 10.0)) out.push_back({"memory_s", "must be in [0, 10]"});
-  if (!in(p.stale_s, 0.1, 10.0)) out.push_back({"stale_s", "must be in [0.1, 10]"});
-  if (!in(p.retrace_s, 0.0, 60.0)) out.push_back({"retrace_s", "must be in [0, 60]"});
-  if (!in(p.search_s, 0.0, 60.0)) out.push_back({"search_s", "must be in [0, 60]"});
-  if (!in(p.overshoot_s, 0.0, 10.0)) out.push_back({"overshoot_s", "must be in [0, 10]"});
-  if (!in(p.turn_gain, 0.1, 100.0)) out.push_back({"turn_gain", "must be in [0.1, 100]"});
+  if (!finite_in(p.safe_fraction, 0.1, 0.95))
+    out.push_back({"safe_fraction", "must be in [0.1, 0.95]"});
+  if (!finite_in(p.gain_per_s, 0.1, 100.0)) out.push_back({"gain_per_s", "must be in [0.1, 100]"});
+  if (!finite_in(p.memory_s, 0.0, 10.0)) out.push_back({"memory_s", "must be in [0, 10]"});
+  if (!finite_in(p.stale_s, 0.1, 10.0)) out.push_back({"stale_s", "must be in [0.1, 10]"});
+  if (!finite_in(p.retrace_s, 0.0, 60.0)) out.push_back({"retrace_s", "must be in [0, 60]"});
+  if (!finite_in(p.search_s, 0.0, 60.0)) out.push_back({"search_s", "must be in [0, 60]"});
+  if (!finite_in(p.overshoot_s, 0.0, 10.0)) out.push_back({"overshoot_s", "must be in [0, 10]"});
+  if (!finite_in(p.turn_gain, 0.1, 100.0)) out.push_back({"turn_gain", "must be in [0.1, 100]"});
   return out;
 }
 

@@ -80,10 +80,6 @@ Aabb2 world_bounds(const ArenaSpec& a) {
   return {{a.x_min_m - pad, a.y_min_m - pad}, {a.x_max_m + pad, a.y_max_m + pad}};
 }
 
-bool finite_in(double v, double lo, double hi) {
-  return std::isfinite(v) && v >= lo && v <= hi;
-}
-
 }  // namespace
 
 Problems validate(const SimulationSpec& s) {

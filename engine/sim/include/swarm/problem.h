@@ -1,6 +1,7 @@
 // Validation results: every problem with the path of the field it concerns.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,6 +27,11 @@ inline void prefix_paths(Problems& problems, const std::string& prefix) {
     else
       p.path = prefix + "." + p.path;
   }
+}
+
+// The check most ranges need: a finite v with lo <= v <= hi.
+inline bool finite_in(double v, double lo, double hi) {
+  return std::isfinite(v) && v >= lo && v <= hi;
 }
 
 // A value or the problems that prevented it.
