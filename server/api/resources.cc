@@ -1,5 +1,7 @@
 #include "api/resources.h"
 
+#include "jobs/results.h"
+
 namespace swarm::api {
 
 namespace {
@@ -46,12 +48,9 @@ nlohmann::json generation_json(const store::GenerationRecord& g) {
                         {"best_index", g.best_index},
                         {"failed_genomes", g.failed_genomes}};
   // MAP-Elites: the archive's figures after the generation (the metrics keep them)
-  if (g.metrics_json.find("\"archive\"") != std::string::npos) {
-    const nlohmann::json m = nlohmann::json::parse(g.metrics_json, nullptr, false);
-    if (m.is_object() && m.contains("archive") && m["archive"].is_object()) {
-      out["qd_score"] = m["archive"].value("qd_score", 0.0);
-      out["filled_share"] = m["archive"].value("filled_share", 0.0);
-    }
+  if (const auto a = jobs::archive_figures(g.metrics_json)) {
+    out["qd_score"] = a->qd_score;
+    out["filled_share"] = a->filled_share;
   }
   return out;
 }

@@ -1,9 +1,9 @@
 #include "app/dds_bridge.h"
 
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "dds/best_map.h"
+#include "jobs/results.h"
 #include "store/trial_record_codec.h"
 
 namespace swarm::app {
@@ -40,14 +40,11 @@ dds::ProgressSample DdsBridge::progress_of(const store::JobRecord& j) {
   // MAP-Elites: the archive's figures, as the latest generation's metrics keep them
   try {
     if (j.generations_done > 0)
-      if (auto g = store_.generation(j.id, j.generations_done - 1);
-          g && g->metrics_json.find("\"archive\"") != std::string::npos) {
-        const nlohmann::json m = nlohmann::json::parse(g->metrics_json, nullptr, false);
-        if (m.is_object() && m.contains("archive") && m["archive"].is_object()) {
-          p.qd_score = m["archive"].value("qd_score", 0.0);
-          p.filled_share = m["archive"].value("filled_share", 0.0);
+      if (auto g = store_.generation(j.id, j.generations_done - 1))
+        if (const auto a = jobs::archive_figures(g->metrics_json)) {
+          p.qd_score = a->qd_score;
+          p.filled_share = a->filled_share;
         }
-      }
   } catch (const store::DataLoss&) {
     // (a damaged generation is not served either)
   }

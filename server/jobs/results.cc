@@ -70,6 +70,22 @@ nlohmann::json validation_candidates_json(const ValidationResult& v) {
   return out;
 }
 
+nlohmann::json archive_metrics_json(const ArchiveStats& a) {
+  return {{"filled", a.filled},
+          {"filled_share", a.filled_share},
+          {"qd_score", a.qd_score},
+          {"changed", a.changes.size()}};
+}
+
+std::optional<ArchiveFigures> archive_figures(const std::string& metrics_json) {
+  // (most jobs have none: they are not parsed)
+  if (metrics_json.find("\"archive\"") == std::string::npos) return std::nullopt;
+  const nlohmann::json m = nlohmann::json::parse(metrics_json, nullptr, false);
+  if (!m.is_object() || !m.contains("archive") || !m["archive"].is_object()) return std::nullopt;
+  return ArchiveFigures{m["archive"].value("qd_score", 0.0),
+                        m["archive"].value("filled_share", 0.0)};
+}
+
 nlohmann::json front_json(const std::vector<FrontPoint>& front) {
   nlohmann::json out = nlohmann::json::array();
   for (const FrontPoint& p : front)

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "swarm/evaluation.h"
 #include "swarm/evolution.h"
@@ -22,6 +24,15 @@ inline nlohmann::json time_or_null(double t_s) {
 // A validated generation's candidates: [{"index" (-1: the centroid), "fitness" (null for the
 // centroid), "score", "connected_fraction", "eligible"}, ...], the generation's best first.
 nlohmann::json validation_candidates_json(const ValidationResult& v);
+
+// MAP-Elites: a generation's archive figures in its metrics ({"filled", "filled_share",
+// "qd_score", "changed"}), and read back from a stored generation's metrics (nullopt for a job
+// that is not map_elites).
+nlohmann::json archive_metrics_json(const ArchiveStats& a);
+struct ArchiveFigures {
+  double qd_score = 0.0, filled_share = 0.0;
+};
+std::optional<ArchiveFigures> archive_figures(const std::string& metrics_json);
 
 // A generation's Pareto front (NSGA-II): per genome its index, coverage, connected fraction and
 // fitness (not its genes: a front is recorded every generation).

@@ -15,6 +15,7 @@
 
 namespace swarm::service {
 
+using jobs::archive_metrics_json;
 using jobs::front_json;
 using jobs::GenerationSink;
 using jobs::genome_metrics_json;
@@ -211,10 +212,7 @@ class JobManager::CommitSink final : public GenerationSink {
     if (e.optimizer.algorithm == Algorithm::kNsga2) m["pareto_front"] = front_json(s.front);
     std::optional<std::string> archive;  // MAP-Elites: what the generation changed in it
     if (s.archive) {
-      m["archive"] = {{"filled", s.archive->filled},
-                      {"filled_share", s.archive->filled_share},
-                      {"qd_score", s.archive->qd_score},
-                      {"changed", s.archive->changes.size()}};
+      m["archive"] = archive_metrics_json(*s.archive);
       archive = encode_changes(s.archive->changes);
     }
     g.metrics_json = m.dump();
