@@ -1,8 +1,5 @@
 #include "export/epuck2_layer.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include "export/c_literals.h"
 #include "swarm/controller.h"
 
@@ -14,9 +11,6 @@ std::string define(const std::string& name, const std::string& value, const char
   if (why) d += std::string(" /* ") + why + " */";
   return d + "\n";
 }
-std::string steps(double seconds, double period_s, int64_t at_least = 0) {
-  return std::to_string(std::max<int64_t>(at_least, std::llround(seconds / period_s)));
-}
 }  // namespace
 
 std::string layer_defines(const ConnectivityParams& p, const EpuckParams& epuck, double rab_range_m,
@@ -24,6 +18,7 @@ std::string layer_defines(const ConnectivityParams& p, const EpuckParams& epuck,
   if (p.mode == ConnectivityMode::kNone)
     return define("SMC_LAYER", "0", "trained without the connectivity layer");
   const BraitenbergParams avoid{};
+  const ConnectivitySteps steps = connectivity_steps(p, control_period_s);
   std::string d = define("SMC_LAYER", "1", "the connectivity layer filters the network's command");
   d += define("SMC_LAYER_TETHER", p.mode == ConnectivityMode::kTether ? "1" : "0",
               "1: tether (a spanning tree rooted at robot 0), 0: k_nearest");
@@ -33,14 +28,14 @@ std::string layer_defines(const ConnectivityParams& p, const EpuckParams& epuck,
               "a needed link is kept within it");
   d += define("SMC_GAIN_PER_S", c_float(p.gain_per_s));
   d += define("SMC_TURN_GAIN", c_float(p.turn_gain), "rad/s per rad of bearing");
-  d += define("SMC_MEMORY_STEPS", steps(p.memory_s, control_period_s),
+  d += define("SMC_MEMORY_STEPS", std::to_string(steps.memory),
               "a team-mate not heard for longer is no longer known");
-  d += define("SMC_STALE_STEPS", steps(p.stale_s, control_period_s, 1),
+  d += define("SMC_STALE_STEPS", std::to_string(steps.stale),
               "tether: a root counter not advancing this long means cut off");
-  d += define("SMC_RETRACE_STEPS", steps(p.retrace_s, control_period_s),
+  d += define("SMC_RETRACE_STEPS", std::to_string(steps.retrace),
               "the commands remembered, to back along");
-  d += define("SMC_SEARCH_STEPS", steps(p.search_s, control_period_s));
-  d += define("SMC_OVERSHOOT_STEPS", steps(p.overshoot_s, control_period_s));
+  d += define("SMC_SEARCH_STEPS", std::to_string(steps.search));
+  d += define("SMC_OVERSHOOT_STEPS", std::to_string(steps.overshoot));
   d += define("SMC_WHEEL_RADIUS_M", c_float(epuck.wheel_radius_m));
   d += define("SMC_AXLE_M", c_float(epuck.axle_length_m));
   d += define("SMC_CONTROL_PERIOD_S", c_float(control_period_s));

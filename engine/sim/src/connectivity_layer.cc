@@ -58,6 +58,12 @@ Problems validate(const ConnectivityParams& p) {
   return out;
 }
 
+ConnectivitySteps connectivity_steps(const ConnectivityParams& p, double control_period_s) {
+  auto steps = [&](double s) { return static_cast<int64_t>(std::llround(s / control_period_s)); };
+  return {steps(p.memory_s), std::max<int64_t>(1, steps(p.stale_s)), steps(p.retrace_s),
+          steps(p.search_s), steps(p.overshoot_s)};
+}
+
 ConnectivityLayer::ConnectivityLayer(std::unique_ptr<Controller> inner,
                                      const ConnectivityParams& params, const EpuckParams& epuck,
                                      double rab_range_m, double control_period_s)
@@ -66,13 +72,9 @@ ConnectivityLayer::ConnectivityLayer(std::unique_ptr<Controller> inner,
       epuck_(epuck),
       range_m_(rab_range_m),
       dt_s_(control_period_s),
-      memory_steps_(std::llround(params.memory_s / control_period_s)),
-      stale_steps_(std::max<int64_t>(1, std::llround(params.stale_s / control_period_s))),
-      retrace_steps_(static_cast<size_t>(std::llround(params.retrace_s / control_period_s))),
-      search_steps_(std::llround(params.search_s / control_period_s)),
-      overshoot_steps_(static_cast<int>(std::llround(params.overshoot_s / control_period_s))),
+      durations_(connectivity_steps(params, control_period_s)),
       avoid_(epuck),
-      path_(retrace_steps_) {}
+      path_(static_cast<size_t>(durations_.retrace)) {}
 
 uint32_t ConnectivityLayer::broadcast() const {
   return p_.mode == ConnectivityMode::kTether ? pack(counter_, hops_, parent_) : 0;
@@ -91,7 +93,7 @@ void ConnectivityLayer::remember(const SensorFrame& f) {
 
 bool ConnectivityLayer::known(int j, int64_t step) const {
   return j >= 0 && j < static_cast<int>(mates_.size()) && mates_[j].heard_step >= 0 &&
-         step - mates_[j].heard_step <= memory_steps_;
+         step - mates_[j].heard_step <= durations_.memory;
 }
 
 bool ConnectivityLayer::tether_links(const SensorFrame& f, int robots) {
@@ -130,7 +132,7 @@ bool ConnectivityLayer::tether_links(const SensorFrame& f, int robots) {
           hops_ = hops_of(best->payload) + 1;
         }
       }
-      if (++stale_ > stale_steps_) {
+      if (++stale_ > durations_.stale) {
         hops_ = kLostHops;
         parent_ = -1;
       }
@@ -252,10 +254,11 @@ void ConnectivityLayer::moved(const WheelCommand& c) {
 }
 
 void ConnectivityLayer::track_missing(int64_t step) {
-  // a needed team-mate that has fallen silent stays missed for search_steps_, or until heard
+  // a needed team-mate that has fallen silent stays missed for durations_.search, or until heard
   missing_.erase(std::remove_if(missing_.begin(), missing_.end(),
                                 [&](const std::pair<int, int64_t>& m) {
-                                  return known(m.first, step) || step - m.second > search_steps_;
+                                  return known(m.first, step) ||
+                                         step - m.second > durations_.search;
                                 }),
                  missing_.end());
   for (int j : needed_)
@@ -280,7 +283,7 @@ WheelCommand ConnectivityLayer::act(const SensorFrame& f) {
   // before its controller takes it out the way it came
   if (joined && missing_.empty() && backing_) {
     backing_ = false;
-    overshoot_ = overshoot_steps_;
+    overshoot_ = static_cast<int>(durations_.overshoot);
   }
   if (joined && missing_.empty() && overshoot_ > 0 && path_size_ > 0) {
     --overshoot_;

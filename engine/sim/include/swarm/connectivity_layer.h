@@ -59,6 +59,16 @@ struct ConnectivityParams {
 
 Problems validate(const ConnectivityParams& p);
 
+// The layer's durations in control steps, as it counts them (the e-puck2 export writes the same).
+struct ConnectivitySteps {
+  int64_t memory = 0;     // memory_s
+  int64_t stale = 1;      // stale_s, at least 1
+  int64_t retrace = 0;    // retrace_s: the commands it remembers
+  int64_t search = 0;     // search_s
+  int64_t overshoot = 0;  // overshoot_s
+};
+ConnectivitySteps connectivity_steps(const ConnectivityParams& p, double control_period_s);
+
 class ConnectivityLayer final : public Controller {
  public:
   ConnectivityLayer(std::unique_ptr<Controller> inner, const ConnectivityParams& params,
@@ -99,12 +109,9 @@ class ConnectivityLayer final : public Controller {
   EpuckParams epuck_;
   double range_m_;
   double dt_s_;
-  int64_t memory_steps_, stale_steps_;
-  size_t retrace_steps_;
-  int64_t search_steps_;
-  int overshoot_steps_;
-  bool backing_ = false;  // backing along the path for a lost team-mate
-  int overshoot_ = 0;     // steps it goes on backing once heard again
+  ConnectivitySteps durations_;  // in control steps
+  bool backing_ = false;         // backing along the path for a lost team-mate
+  int overshoot_ = 0;            // steps it goes on backing once heard again
   BraitenbergController avoid_;
 
   std::vector<Mate> mates_;                       // by sender index
