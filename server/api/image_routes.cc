@@ -124,8 +124,7 @@ void ApiServer::Impl::image_routes() {
       }));
   get(job + "/archive.png", wrap([this, max_px](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
-        const auto e = job_experiment(j);
-        if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
+        map_elites_experiment(j);  // (404 before the options and the generation)
         render::PlotOptions o;
         o.width_px = static_cast<int>(query_int(req, "width", 800, 64, max_px));
         o.height_px = static_cast<int>(query_int(req, "height", 600, 64, max_px));

@@ -183,8 +183,7 @@ void ApiServer::Impl::job_result_routes() {
       }));
   get(job + "/archive", wrap([this](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
-        const auto e = job_experiment(j);
-        if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
+        map_elites_experiment(j);  // (404 before the generation is looked at)
         const store::GenerationRecord g = generation_of(req, j);
         const Archive a = stored_archive(j, g.generation);
         send_json(res, 200,
@@ -199,8 +198,7 @@ void ApiServer::Impl::job_result_routes() {
       }));
   get(job + "/archive/cells/([0-9]{1,6})/genome", wrap([this](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
-        const auto e = job_experiment(j);
-        if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
+        const auto e = map_elites_experiment(j);
         const int cell = std::stoi(req.matches[2]);
         const store::GenerationRecord g = generation_of(req, j);
         const Archive a = stored_archive(j, g.generation);

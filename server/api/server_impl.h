@@ -174,12 +174,15 @@ struct ApiServer::Impl {
     file.index = g.best_index;
     return file;
   }
-  // MAP-Elites: the job's archive as generation `up_to` left it (its stored changes applied in
-  // order); 404 for a job that is not map_elites.
-  Archive stored_archive(const store::JobRecord& j, int up_to) {
-    const auto e = job_experiment(j);
+  // MAP-Elites: the job's experiment, 404 for a job that is not map_elites (it has no archive).
+  std::shared_ptr<const Experiment> map_elites_experiment(const store::JobRecord& j) {
+    std::shared_ptr<const Experiment> e = job_experiment(j);
     if (!e->archive) throw not_found("job " + j.id + " is not a map_elites job; its archive");
-    Archive a(*e->archive);
+    return e;
+  }
+  // The job's archive as generation `up_to` left it (its stored changes applied in order).
+  Archive stored_archive(const store::JobRecord& j, int up_to) {
+    Archive a(*map_elites_experiment(j)->archive);
     std::vector<ArchiveChange> changes;
     for (const std::string& bytes : store.archive_changes(j.id, up_to)) {
       if (!decode_changes(bytes, changes)) throw store::DataLoss(j.id + " archive");
