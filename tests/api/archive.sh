@@ -31,10 +31,8 @@ if [ -n "$empty" ]; then
   api GET "/v1/jobs/$qjob/archive/cells/$empty/genome"
   expect_error 404 NOT_FOUND "an empty cell"
 fi
-png="$TMP/archive.png"
-STATUS=$(curl -s -o "$png" -D "$TMP/headers" -w '%{http_code}' \
-  ${TOKEN:+-H "Authorization: Bearer $TOKEN"} "$BASE/v1/jobs/$qjob/archive.png?width=400&height=300")
-HEADERS="$TMP/headers"
+api GET "/v1/jobs/$qjob/archive.png?width=400&height=300"
+png="$TMP/body"  # (the image's bytes, as api leaves them)
 if [ "$STATUS" = 503 ] && [ "${REQUIRE_IMAGES:-0}" != 1 ]; then
   echo "SKIP archive.png: this server renders no images (503: OSMesa unavailable)"
 else

@@ -6,10 +6,8 @@ expect_jq '.convention == "ros" and .generation == 1 and (.cells | length) == .w
            (.cells | all(. >= -1 and . <= 100))' "cells in the ROS convention, width x height"
 api GET "/v1/jobs/$DONE_JOB/map?generation=99"
 expect_error 404 NOT_FOUND "a generation not done"
-png="$TMP/map.png"
-STATUS=$(curl -s -o "$png" -D "$TMP/headers" -w '%{http_code}' \
-  ${TOKEN:+-H "Authorization: Bearer $TOKEN"} "$BASE/v1/jobs/$DONE_JOB/map.png?size=256")
-HEADERS="$TMP/headers"
+api GET "/v1/jobs/$DONE_JOB/map.png?size=256"
+png="$TMP/body"  # (the image's bytes, as api leaves them)
 if [ "$STATUS" = 503 ] && [ "${REQUIRE_IMAGES:-0}" != 1 ]; then
   echo "SKIP map.png: this server renders no images (503: OSMesa unavailable)"
 else
