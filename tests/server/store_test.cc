@@ -26,6 +26,17 @@ std::filesystem::path fresh_dir(const std::string& name) {
   return d;
 }
 
+// Runs `sql` on the database file directly, through a connection of its own (as another process
+// or a damaged disk would change it).
+void exec_on(const std::filesystem::path& dir, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
+  sqlite3_busy_timeout(db, 5000);
+  ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+}
+
 // Opens the database file directly and runs `sql` after taking it back to schema version 4
 // (without checksums, their columns and triggers, and without the specs' identities), as older
 // swarmmapd versions wrote it.
@@ -166,15 +177,8 @@ TEST(Store, ALargeCheckpointIsWrittenInChunksAndReadBackExactly) {
   for (size_t i = 0; i < pop.size(); ++i)
     ASSERT_EQ(std::memcmp((*back)[i].data(), pop[i].data(), 500 * sizeof(double)), 0) << i;
   EXPECT_THROW(s->checkpoint(id, 499), StoreError);
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
-    sqlite3_busy_timeout(db, 5000);
-    const std::string sql =
-        "UPDATE checkpoint_chunks SET crc = crc + 1 WHERE job_id = '" + id + "' AND chunk = 1";
-    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(exec_on(
+      dir, "UPDATE checkpoint_chunks SET crc = crc + 1 WHERE job_id = '" + id + "' AND chunk = 1"));
   EXPECT_EQ(s->check(), (std::vector<std::string>{id + " checkpoint chunk 1"}));
   try {
     s->checkpoint(id, 500);
@@ -224,15 +228,8 @@ TEST(Store, TheChampionIsTheBestEligibleValidationAcrossReopenAndADamagedOneIsNa
   EXPECT_EQ(all[1].generation, 2);
   EXPECT_FALSE(all[1].eligible);
   EXPECT_TRUE(all[1].genes.empty());  // (a listing leaves the genes out)
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
-    sqlite3_busy_timeout(db, 5000);
-    const std::string sql =
-        "UPDATE validations SET crc = crc + 1 WHERE job_id = '" + id + "' AND generation = 3";
-    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(exec_on(
+      dir, "UPDATE validations SET crc = crc + 1 WHERE job_id = '" + id + "' AND generation = 3"));
   EXPECT_EQ(s->check(), (std::vector<std::string>{id + " generation 3 validation"}));
   try {
     s->champion(id);
@@ -262,15 +259,8 @@ TEST(Store, ArchiveChangesAreKeptInOrderSealedAndAVersion9DatabaseGainsTheirTabl
               (std::vector<std::string>{"gen0-changes", std::string("gen2\0changes", 12)}));
     EXPECT_EQ(s->archive_changes(id, 1), std::vector<std::string>{"gen0-changes"});
   }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
-    sqlite3_busy_timeout(db, 5000);
-    const std::string sql =
-        "UPDATE archive_changes SET crc = crc + 1 WHERE job_id = '" + id + "' AND generation = 2";
-    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(exec_on(dir, "UPDATE archive_changes SET crc = crc + 1 WHERE job_id = '" +
+                                           id + "' AND generation = 2"));
   {
     auto s = Store::open(dir);
     EXPECT_EQ(s->check(), (std::vector<std::string>{id + " generation 2 archive"}));
@@ -282,7 +272,6 @@ TEST(Store, ArchiveChangesAreKeptInOrderSealedAndAVersion9DatabaseGainsTheirTabl
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "swarmmap.db").c_str(), &db), SQLITE_OK);
-    sqlite3_busy_timeout(db, 5000);
     std::string sql;
     sqlite3_stmt* q = nullptr;
     sqlite3_prepare_v2(db,
@@ -293,10 +282,9 @@ TEST(Store, ArchiveChangesAreKeptInOrderSealedAndAVersion9DatabaseGainsTheirTabl
       sql += std::string("DROP TRIGGER ") +
              reinterpret_cast<const char*>(sqlite3_column_text(q, 0)) + ";";
     sqlite3_finalize(q);
-    sql += "DROP TABLE archive_changes; PRAGMA user_version=9;";
-    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
-        << sqlite3_errmsg(db);
     sqlite3_close(db);
+    ASSERT_NO_FATAL_FAILURE(
+        exec_on(dir, sql + "DROP TABLE archive_changes; PRAGMA user_version=9;"));
   }
   auto s = Store::open(dir);
   const std::string kept = s->create_job("after", "{}", "", 3, "t1").id;
