@@ -20,6 +20,7 @@
 #include "api/static_files.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
+#include "jobs/results.h"
 #include "store/replay_run_codec.h"
 #include "store/trial_record_codec.h"
 
@@ -214,16 +215,8 @@ struct ApiServer::Impl {
     if (candidates.is_array() && !candidates.empty() &&
         candidates[0].value("fitness", json()).is_number())
       file.fitness = candidates[0]["fitness"].get<double>();
-    file.provenance = {
-        {"chosen", "the validation champion: the best coverage while connected on suite " +
-                       e->validation->name() + " of every validated generation"},
-        {"validation",
-         {{"suite", e->validation->name()},
-          {"generation", v->generation},
-          {"candidate", v->candidate < 0 ? json("centroid") : json(v->candidate)},
-          {"score", v->score},
-          {"connected_fraction", v->connected},
-          {"eligible", v->eligible}}}};
+    file.provenance = jobs::champion_provenance(*e->validation, v->generation, v->candidate,
+                                                v->score, v->connected, v->eligible);
     return file;
   }
   // generation query parameter (default: the latest done), checked against what is done

@@ -228,20 +228,13 @@ int evolve_main(const std::vector<std::string>& argv) {
         config::GenomeFile g{
             e, c.genes, std::isnan(c.fitness) ? 0.0 : c.fitness, s.generation, std::max(0, c.index),
             {}};
-        g.provenance = {
-            {"made_by", "swarmmap evolve " + argv[0] + " --seed " + std::to_string(e.seed) +
-                            " --generations " + std::to_string(e.generations)},
-            {"generations", e.generations},
-            {"chosen", "the validation champion: the best coverage while connected on suite " +
-                           e.validation->name() + " of every validated generation"},
-            {"validation",
-             {{"suite", e.validation->name()},
-              {"generation", s.generation},
-              {"candidate", c.index < 0 ? nlohmann::json("centroid") : nlohmann::json(c.index)},
-              {"score", c.score},
-              {"connected_fraction", c.connected},
-              {"eligible", c.eligible}}},
-            {"engine_version", config::kEngineVersion}};
+        g.provenance = jobs::champion_provenance(*e.validation, s.generation, c.index, c.score,
+                                                 c.connected, c.eligible);
+        g.provenance["made_by"] = "swarmmap evolve " + argv[0] + " --seed " +
+                                  std::to_string(e.seed) + " --generations " +
+                                  std::to_string(e.generations);
+        g.provenance["generations"] = e.generations;
+        g.provenance["engine_version"] = config::kEngineVersion;
         write_atomically(dir / "champion_genome.json", config::genome_to_json(g).dump(2) + "\n");
       }
       vcsv << s.generation << ',' << c.index << ',' << format_double(c.score) << ','

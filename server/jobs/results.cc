@@ -70,6 +70,19 @@ nlohmann::json validation_candidates_json(const ValidationResult& v) {
   return out;
 }
 
+nlohmann::json champion_provenance(const ValidationSpec& v, int generation, int candidate,
+                                   double score, double connected, bool eligible) {
+  return {{"chosen", "the validation champion: the best coverage while connected on suite " +
+                         v.name() + " of every validated generation"},
+          {"validation",
+           {{"suite", v.name()},
+            {"generation", generation},
+            {"candidate", candidate < 0 ? nlohmann::json("centroid") : nlohmann::json(candidate)},
+            {"score", score},
+            {"connected_fraction", connected},
+            {"eligible", eligible}}}};
+}
+
 nlohmann::json archive_metrics_json(const ArchiveStats& a) {
   return {{"filled", a.filled},
           {"filled_share", a.filled_share},

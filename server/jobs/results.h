@@ -25,6 +25,12 @@ inline nlohmann::json time_or_null(double t_s) {
 // centroid), "score", "connected_fraction", "eligible"}, ...], the generation's best first.
 nlohmann::json validation_candidates_json(const ValidationResult& v);
 
+// What a validation champion's genome file says of how it was chosen: {"chosen", "validation":
+// {"suite", "generation", "candidate" ("centroid" for -1), "score", "connected_fraction",
+// "eligible"}} (the API's genomes/champion and evolve's champion_genome.json).
+nlohmann::json champion_provenance(const ValidationSpec& v, int generation, int candidate,
+                                   double score, double connected, bool eligible);
+
 // MAP-Elites: a generation's archive figures in its metrics ({"filled", "filled_share",
 // "qd_score", "changed"}), and read back from a stored generation's metrics (nullopt for a job
 // that is not map_elites).
