@@ -73,8 +73,7 @@ int benchmark_main(const std::vector<std::string>& argv) {
   ConnectivityParams layer;
   if (args.has("connectivity")) {
     layer = connectivity_option(args);
-    base.connectivity = layer;
-    if (layer.mode != ConnectivityMode::kNone) base.sim.rab.enabled = true;
+    set_connectivity(base, layer);
     if (!contenders.empty() && contenders.front().name != "genome")
       contenders.front() = baseline_contender(contenders.front().name, layer);
   }

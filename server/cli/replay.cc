@@ -103,10 +103,7 @@ int replay_main(const std::vector<std::string>& argv) {
   e.steps = static_cast<int>(args.integer("steps", e.steps, 1, kMaxSteps));
   e.sim.localisation.mode = localisation_option(args, e.sim.localisation.mode);
   // the layer: the genome's (or the job's) unless given
-  if (args.has("connectivity")) {
-    e.connectivity = connectivity_option(args);
-    if (e.connectivity.mode != ConnectivityMode::kNone) e.sim.rab.enabled = true;
-  }
+  if (args.has("connectivity")) set_connectivity(e, connectivity_option(args));
   const auto seeds = args.integer_list("seeds", {1}, 0, INT64_MAX, 1000);
   for (Problem p : validate(e)) {
     p.path = config::job_path(p.path);  // (as the job file names it)

@@ -206,9 +206,10 @@ Problems validate_replay(const ReplayRequest& q) {
 Experiment replay_base(const ReplayRequest& r) {
   Experiment e = r.genome ? r.genome->job : r.base.value_or(Experiment{});
   if (r.localisation) e.sim.localisation.mode = *r.localisation;
-  if (r.connectivity) {
-    e.connectivity.mode = *r.connectivity;
-    if (*r.connectivity != ConnectivityMode::kNone) e.sim.rab.enabled = true;  // the layer hears
+  if (r.connectivity) {  // (the mode; the layer's numbers stay the genome's)
+    ConnectivityParams layer = e.connectivity;
+    layer.mode = *r.connectivity;
+    set_connectivity(e, layer);
   }
   return e;
 }

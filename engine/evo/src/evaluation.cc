@@ -212,6 +212,11 @@ ExperimentModel::ExperimentModel(const Experiment& e) : e_(e) {
     truths_.push_back(ground_truth_occupancy(make_grid(a, e.mapping.resolution_m), a));
 }
 
+void set_connectivity(Experiment& e, const ConnectivityParams& p) {
+  e.connectivity = p;
+  if (p.mode != ConnectivityMode::kNone) e.sim.rab.enabled = true;
+}
+
 bool fitness_reads_map(FitnessKind kind) {
   return kind == FitnessKind::kCoverage || kind == FitnessKind::kExploration;
 }

@@ -102,6 +102,10 @@ constexpr int kMaxSteps = 100000;
 
 Problems validate(const Experiment& e);
 
+// Runs every robot of `e` under the connectivity layer `p`, with R&B on when the layer has a mode
+// (it hears the team-mates), as replays and benchmarks given --connectivity do.
+void set_connectivity(Experiment& e, const ConnectivityParams& p);
+
 // Seeds from identities: the same (job seed, generation, genome, trial) gives the same trial.
 uint64_t trial_seed(uint64_t job_seed, int generation, int genome, int trial);
 uint64_t ga_seed(uint64_t job_seed, int generation);
