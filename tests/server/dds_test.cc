@@ -127,6 +127,28 @@ TEST(Dds, ALateSubscriberGetsTheLatestMapEqualToTheRestApis) {
   EXPECT_NE(none.output.find("timed out"), std::string::npos);
 }
 
+// Runs `spec` on `s` to its end and takes its last progress sample with `swarmmap sub` (the
+// job's id, the sample and the subscriber's run).
+struct FinalProgress {
+  std::string id;
+  json sample;
+  CommandRun sub;
+};
+FinalProgress final_progress(Server& s, int domain, const json& spec, const std::string& tag) {
+  FinalProgress out;
+  const json posted = s.post("/v1/jobs", spec.dump());
+  EXPECT_TRUE(posted.contains("id")) << posted.dump();
+  if (!posted.contains("id")) return out;
+  out.id = posted["id"];
+  s.wait_state("/v1/jobs/" + out.id, "SUCCEEDED");
+  const fs::path received = temp_path(tag + "_progress.json");
+  out.sub = run(sub(domain, "--topic progress --job " + out.id +
+                                " --until-done --timeout 20 --json " + received.string()));
+  EXPECT_EQ(out.sub.code, 0) << out.sub.output;
+  if (out.sub.code == 0) out.sample = json::parse(read_file(received));
+  return out;
+}
+
 TEST(Dds, ProgressNamesTheValidationChampionAsTheRestApiDoes) {
   constexpr int kDomain = 161;
   Server s("champion", kDomain);
@@ -137,16 +159,11 @@ TEST(Dds, ProgressNamesTheValidationChampionAsTheRestApiDoes) {
   spec["evolution"]["generations"] = 4;
   spec["evolution"]["validation"] = {
       {"suite", "validation_floors"}, {"every", 2}, {"top", 2}, {"seeds", 1}};
-  const json posted = s.post("/v1/jobs", spec.dump());
-  ASSERT_TRUE(posted.contains("id")) << posted.dump();
-  const std::string id = posted["id"];
-  s.wait_state("/v1/jobs/" + id, "SUCCEEDED");
-  const fs::path received = temp_path("champion_progress.json");
-  const CommandRun p =
-      run(sub(kDomain, "--topic progress --job " + id + " --until-done --timeout 20 --json " +
-                           received.string()));
-  ASSERT_EQ(p.code, 0) << p.output;
-  const json got = json::parse(read_file(received));
+  const FinalProgress f = final_progress(s, kDomain, spec, "champion");
+  ASSERT_EQ(f.sub.code, 0);
+  const std::string& id = f.id;
+  const json& got = f.sample;
+  const CommandRun& p = f.sub;
   const json served = s.get("/v1/jobs/" + id + "/validations");
   ASSERT_TRUE(served.contains("champion")) << served.dump();
   EXPECT_EQ(got["champion_generation"], served["champion"]["generation"]);
@@ -164,16 +181,10 @@ TEST(Dds, ProgressCarriesAMapElitesArchivesQdScoreAndFilledShare) {
       {"population", 8},
       {"generations", 3},
       {"archive", {{"descriptors", {"connected_fraction", "path_length_m"}}, {"bins", {5, 5}}}}};
-  const json posted = s.post("/v1/jobs", spec.dump());
-  ASSERT_TRUE(posted.contains("id")) << posted.dump();
-  const std::string id = posted["id"];
-  s.wait_state("/v1/jobs/" + id, "SUCCEEDED");
-  const fs::path received = temp_path("qd_progress.json");
-  const CommandRun p =
-      run(sub(kDomain, "--topic progress --job " + id + " --until-done --timeout 20 --json " +
-                           received.string()));
-  ASSERT_EQ(p.code, 0) << p.output;
-  const json got = json::parse(read_file(received));
+  const FinalProgress f = final_progress(s, kDomain, spec, "qd");
+  ASSERT_EQ(f.sub.code, 0);
+  const std::string& id = f.id;
+  const json& got = f.sample;
   const json served = s.get("/v1/jobs/" + id + "/archive");
   EXPECT_EQ(got["qd_score"], served["qd_score"]);
   EXPECT_EQ(got["filled_share"], served["filled_share"]);
