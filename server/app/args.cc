@@ -127,6 +127,16 @@ std::vector<int64_t> Args::integer_list(const std::string& name,
   return out;
 }
 
+std::vector<std::string> Args::names(const std::string& name, const std::string& fallback,
+                                     size_t max_items) const {
+  std::vector<std::string> out;
+  for (std::string& p : split(str(name, fallback), ','))
+    if (!p.empty()) out.push_back(std::move(p));
+  if (out.size() > max_items)
+    throw UsageError("--" + name + ": at most " + std::to_string(max_items) + " names");
+  return out;
+}
+
 std::vector<double> Args::number_list(const std::string& name, size_t count, double lo,
                                       double hi) const {
   const auto parts = split(required(name), ',');

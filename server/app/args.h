@@ -35,6 +35,9 @@ class Args {
   // "a,b,c" of integers in [lo, hi]
   std::vector<int64_t> integer_list(const std::string& name, const std::vector<int64_t>& fallback,
                                     int64_t lo, int64_t hi, size_t max_items) const;
+  // "a,b,c" of names (empty items dropped), at most max_items
+  std::vector<std::string> names(const std::string& name, const std::string& fallback,
+                                 size_t max_items) const;
   // "a,b" of numbers in [lo, hi]
   std::vector<double> number_list(const std::string& name, size_t count, double lo,
                                   double hi) const;

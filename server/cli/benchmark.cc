@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "app/args.h"
 #include "cli/commands.h"
@@ -21,19 +20,6 @@
 #include "swarm/benchmark.h"
 
 namespace swarm::cli {
-
-namespace {
-
-std::vector<std::string> split_names(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-}  // namespace
 
 int benchmark_main(const std::vector<std::string>& argv) {
   std::vector<std::string> rest = argv;
@@ -77,7 +63,7 @@ int benchmark_main(const std::vector<std::string>& argv) {
     if (!contenders.empty() && contenders.front().name != "genome")
       contenders.front() = baseline_contender(contenders.front().name, layer);
   }
-  for (const std::string& b : split_names(args.str("baselines", "braitenberg,random,cohesive"))) {
+  for (const std::string& b : args.names("baselines", "braitenberg,random,cohesive", 32)) {
     if (!is_baseline(b))
       throw UsageError("--baselines: '" + b + "' is not one of " + baseline_names_text(", "));
     if (b != contenders.front().name) contenders.push_back(baseline_contender(b, layer));

@@ -11,8 +11,13 @@
 namespace swarm::jobs {
 
 void run_in_parallel(const std::vector<std::function<void()>>& tasks) {
-  const size_t n =
-      std::min<size_t>(tasks.size(), std::max(1u, std::thread::hardware_concurrency()));
+  run_on_threads(tasks, 0);
+}
+
+void run_on_threads(const std::vector<std::function<void()>>& tasks, int threads) {
+  const size_t cores = threads > 0 ? static_cast<size_t>(threads)
+                                   : std::max(1u, std::thread::hardware_concurrency());
+  const size_t n = std::min<size_t>(tasks.size(), cores);
   std::atomic<size_t> next{0};
   std::vector<std::exception_ptr> errors(tasks.size());
   auto work = [&] {
@@ -24,10 +29,10 @@ void run_in_parallel(const std::vector<std::function<void()>>& tasks) {
       }
     }
   };
-  std::vector<std::thread> threads;
-  for (size_t t = 1; t < n; ++t) threads.emplace_back(work);
+  std::vector<std::thread> helpers;
+  for (size_t t = 1; t < n; ++t) helpers.emplace_back(work);
   work();
-  for (auto& t : threads) t.join();
+  for (auto& t : helpers) t.join();
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
 }

@@ -42,6 +42,8 @@ enum class LoopEnd { kFinished, kStopped };
 // Runs tasks on up to one thread per core (the calling one among them); rethrows the first
 // task's exception after all have ended. (record_generation()'s TaskRunner.)
 void run_in_parallel(const std::vector<std::function<void()>>& tasks);
+// The same on up to `threads` threads (0: one per core).
+void run_on_threads(const std::vector<std::function<void()>>& tasks, int threads);
 
 // One generation: evaluated, bred, recorded and timed. Throws EvaluationCancelled when the
 // evaluator was cancelled (the generation is dropped; the population is unchanged).

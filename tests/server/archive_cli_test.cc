@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "cli_helpers.h"
 #include "config/archive_json.h"
@@ -108,6 +109,99 @@ TEST(ArchiveCli, PickWritesTheOneCellAUserAsksFor) {
   const auto summary = swarmmap("archive " + file);
   EXPECT_EQ(summary.code, 0);
   EXPECT_NE(summary.output.find("4 of 25 cells"), std::string::npos) << summary.output;
+}
+
+// A suite of one arena and two seeds, short enough for a test.
+std::string write_suite(const std::string& dir) {
+  const std::string file = dir + "/tiny_suite.json";
+  std::ofstream(file) << R"({"schema_version": 1, "name": "tiny", "description": "for tests",
+    "arenas": ["environment_1"], "seeds": [5, 6], "robots": 3, "steps": 150,
+    "rab_range_m": 0.6})";
+  return file;
+}
+
+TEST(ArchiveCli, ValidateChoosesTheFrontOnTheSuitesFiguresAsTheBenchmarkMeasuresThem) {
+  const std::string dir = temp_dir("archive_validate");
+  const std::string file = write_archive(dir);
+  const std::string suite = write_suite(dir);
+  const auto run = swarmmap("archive " + file + " --front --validate " + suite + "," + suite +
+                            " --threads 2 --out " + dir + "/front");
+  ASSERT_EQ(run.code, 0) << run.output;
+  // validation.csv: every cell, with its training figures as the archive holds them
+  std::ifstream csv(dir + "/front/validation.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("cell,generation,evaluations,training_quality,training_coverage,", 0), 0u)
+      << header;
+  EXPECT_NE(header.find("validation_coverage,validation_connected_fraction,tiny_quality"),
+            std::string::npos)
+      << header;
+  std::vector<std::pair<double, double>> validated;  // (coverage, connected) per cell
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream in(line);
+    for (std::string item; std::getline(in, item, ',');) v.push_back(std::stod(item));
+    ASSERT_EQ(v.size(), 3u + 3u * 4u) << line;  // training, mean, two suites
+    validated.emplace_back(v[7], v[8]);
+    EXPECT_DOUBLE_EQ(v[7], v[10]);  // (the same suite twice: the mean is either)
+  }
+  ASSERT_EQ(validated.size(), 4u);
+  // the front files are the cells no other beats in both validated figures
+  size_t front = 0;
+  for (auto [c, k] : validated) {
+    bool beaten = false;
+    for (auto [c2, k2] : validated) beaten |= c2 >= c && k2 >= k && (c2 > c || k2 > k);
+    front += beaten ? 0 : 1;
+  }
+  for (size_t k = 0; k < front; ++k) {
+    char name[48];
+    std::snprintf(name, sizeof name, "/front/front_%02zu.json", k);
+    ASSERT_TRUE(std::filesystem::exists(dir + name)) << name << "\n" << run.output;
+  }
+  char past[48];
+  std::snprintf(past, sizeof past, "/front/front_%02zu.json", front);
+  EXPECT_FALSE(std::filesystem::exists(dir + past));
+  // a front genome's validated figures are what `swarmmap benchmark` measures on the suite
+  const auto g = config::load_genome(dir + "/front/front_00.json");
+  ASSERT_TRUE(g.ok());
+  const nlohmann::json& val = g.value.provenance["validation"];
+  ASSERT_EQ(val["per_suite"].size(), 2u);
+  EXPECT_EQ(val["per_suite"][0]["suite"], "tiny");
+  EXPECT_EQ(val["mean"]["trials"], 4);
+  const auto bench = swarmmap("benchmark " + dir + "/front/front_00.json --suite " + suite +
+                              " --baselines '' --quiet --json " + dir + "/bench.json");
+  ASSERT_EQ(bench.code, 0) << bench.output;
+  const nlohmann::json b = nlohmann::json::parse(std::ifstream(dir + "/bench.json"));
+  double coverage = 0.0, connected = 0.0;
+  int runs = 0;
+  for (const auto& r : b["runs"]) {
+    coverage += r["coverage"].get<double>();
+    connected += r["connected_fraction"].get<double>();
+    ++runs;
+  }
+  ASSERT_EQ(runs, 2);
+  EXPECT_DOUBLE_EQ(val["mean"]["descriptors"]["coverage"].get<double>(), coverage / runs);
+  EXPECT_DOUBLE_EQ(val["mean"]["descriptors"]["connected_fraction"].get<double>(),
+                   connected / runs);
+  EXPECT_GT(coverage, 0.0);
+  // --seeds 1: each suite's first seed only
+  const auto one = swarmmap("archive " + file + " --pick 'coverage>=0' --maximise coverage" +
+                            " --validate " + suite + " --seeds 1 --out " + dir + "/p.json");
+  ASSERT_EQ(one.code, 0) << one.output;
+  const auto p = config::load_genome(dir + "/p.json");
+  ASSERT_TRUE(p.ok());
+  EXPECT_EQ(p.value.provenance["validation"]["mean"]["trials"], 1);
+  // bad input is named before anything runs
+  auto bad = swarmmap("archive " + file + " --front --validate nowhere --out " + dir + "/x");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--validate"), std::string::npos) << bad.output;
+  bad = swarmmap("archive " + file + " --validate " + suite);
+  EXPECT_EQ(bad.code, 2);
+  bad = swarmmap("archive " + file + " --front --seeds 2 --out " + dir + "/x");
+  EXPECT_EQ(bad.code, 2);
+  bad = swarmmap("archive " + file + " --pick 'speed>1' --validate " + suite);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.output.find("validating"), std::string::npos) << bad.output;
 }
 
 TEST(ArchiveJson, TheFileReadsBackAndDamagedCellsAreNamed) {

@@ -81,6 +81,26 @@ std::vector<ValidationCandidate> validation_candidates(const Experiment& e,
   return out;
 }
 
+namespace {
+
+// the genome as it was trained (its network and layer), ready for each suite's task
+Experiment validation_base(const Experiment& e) {
+  Experiment base = e;
+  base.training = {};
+  base.robot_counts.clear();
+  base.randomisation.enabled = false;
+  return base;
+}
+
+void run_tasks(const std::vector<std::function<void()>>& tasks, const TaskRunner& run) {
+  if (run)
+    run(tasks);
+  else
+    for (auto& t : tasks) t();
+}
+
+}  // namespace
+
 ValidationResult run_validation(const Experiment& e, int generation,
                                 std::vector<ValidationCandidate> candidates,
                                 const TaskRunner& run) {
@@ -88,11 +108,7 @@ ValidationResult run_validation(const Experiment& e, int generation,
   const ValidationSpec& spec = *e.validation;
   std::vector<BenchmarkSuite> suites = spec.suites;
   for (BenchmarkSuite& s : suites) s.seeds.resize(std::min<size_t>(s.seeds.size(), spec.seeds));
-  // the genome as it was trained (its network and layer), in each suite's task
-  Experiment base = e;
-  base.training = {};
-  base.robot_counts.clear();
-  base.randomisation.enabled = false;
+  const Experiment base = validation_base(e);
   for (ValidationCandidate& c : candidates) c.per_suite.assign(suites.size(), {});
   std::vector<std::function<void()>> tasks;
   for (ValidationCandidate& c : candidates)
@@ -107,10 +123,7 @@ ValidationResult run_validation(const Experiment& e, int generation,
         const double n = std::max<size_t>(1, r.runs[0].size());
         out = {score / n, connected / n};
       });
-  if (run)
-    run(tasks);
-  else
-    for (auto& t : tasks) t();
+  run_tasks(tasks, run);
   for (ValidationCandidate& c : candidates) {
     // (one suite: its figures as they are, bit for bit)
     double score = 0.0;
@@ -129,6 +142,48 @@ ValidationResult run_validation(const Experiment& e, int generation,
     if (beats(out.candidates[k], generation, out.candidates[out.best], generation))
       out.best = static_cast<int>(k);
   return out;
+}
+
+std::vector<std::vector<Elite>> validate_elites(const Experiment& e,
+                                                const std::vector<BenchmarkSuite>& suites,
+                                                const std::vector<Genome>& genomes,
+                                                const TaskRunner& run) {
+  SWARM_ASSERT(e.archive, "validate_elites needs the archive's job (evolution.archive)");
+  const Experiment base = validation_base(e);
+  std::vector<std::vector<Elite>> out(genomes.size(), std::vector<Elite>(suites.size()));
+  std::vector<std::function<void()>> tasks;
+  for (size_t g = 0; g < genomes.size(); ++g)
+    for (size_t k = 0; k < suites.size(); ++k)
+      tasks.push_back([&base, &suite = suites[k], &genes = genomes[g], &elite = out[g][k]] {
+        const BenchmarkResults r = run_benchmark(base, suite, {genome_contender(genes)});
+        GenomeResult runs;
+        runs.trials = r.runs[0];
+        for (const TrialResult& t : runs.trials) {
+          runs.fitness += t.fitness;
+          if (t.failure != TrialFailure::kNone) ++runs.failed_trials;
+        }
+        runs.fitness /= static_cast<double>(std::max<size_t>(1, runs.trials.size()));
+        elite = elite_of(*base.archive, genes, runs, 0, 0);
+      });
+  run_tasks(tasks, run);
+  return out;
+}
+
+Elite mean_over_suites(const std::vector<Elite>& per_suite) {
+  SWARM_ASSERT(!per_suite.empty(), "mean_over_suites of no suite");
+  Elite m = per_suite[0];
+  m.trials = 0;
+  m.quality = 0.0;
+  m.descriptors.assign(m.descriptors.size(), 0.0);
+  for (const Elite& s : per_suite) {
+    m.quality += s.quality;
+    for (size_t k = 0; k < m.descriptors.size(); ++k) m.descriptors[k] += s.descriptors[k];
+    m.trials += s.trials;
+  }
+  const double n = static_cast<double>(per_suite.size());
+  m.quality /= n;
+  for (double& d : m.descriptors) d /= n;
+  return m;
 }
 
 }  // namespace swarm

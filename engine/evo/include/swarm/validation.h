@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/archive.h"
 #include "swarm/benchmark.h"
 
 namespace swarm {
@@ -76,5 +77,20 @@ std::vector<ValidationCandidate> validation_candidates(const Experiment& e,
 ValidationResult run_validation(const Experiment& e, int generation,
                                 std::vector<ValidationCandidate> candidates,
                                 const TaskRunner& run = {});
+
+// MAP-Elites' elites measured again on validation suites (swarmmap archive --validate), so that
+// a front or a pick is chosen on fixed re-evaluation, not on the training evaluations the archive
+// selected for luck. Per genome, per suite: its figures as the archive takes them (quality = the
+// mean fitness, descriptors = the means over the suite's runs, trials = its runs), on every seed
+// of the suite, run as the validation of a champion runs them. One task per genome and suite.
+// `e` is the archive's job (e.archive describes the descriptors).
+std::vector<std::vector<Elite>> validate_elites(const Experiment& e,
+                                                const std::vector<BenchmarkSuite>& suites,
+                                                const std::vector<Genome>& genomes,
+                                                const TaskRunner& run = {});
+
+// The suites' figures of one genome as one: each the mean of the suites' means (every suite
+// counts the same, as in a champion's validation score), trials summed.
+Elite mean_over_suites(const std::vector<Elite>& per_suite);
 
 }  // namespace swarm
