@@ -6,8 +6,8 @@ namespace swarm::config {
 
 void read_archive(const json& v, const std::string& path, ArchiveSpec& out, Problems& problems) {
   Reader r(v, path, problems);
-  if (!r.expect_object(
-          {"descriptors", "bins", "ranges", "emitter", "sigma", "line_sigma", "reevaluate"}))
+  if (!r.expect_object({"descriptors", "bins", "ranges", "emitter", "sigma", "line_sigma",
+                        "reevaluate", "resample"}))
     return;
   if (!r.has("descriptors") || !r.at("descriptors").is_array()) {
     r.problem("descriptors", "is required: a list of 1 to 3 of " + descriptor_names_text());
@@ -58,6 +58,9 @@ void read_archive(const json& v, const std::string& path, ArchiveSpec& out, Prob
   r.number("sigma", out.sigma);
   r.number("line_sigma", out.line_sigma);
   r.boolean("reevaluate", out.reevaluate);
+  int64_t resample = out.resample;
+  r.integer_in("resample", resample, 0, kMaxResample);
+  out.resample = static_cast<int>(resample);
 }
 
 json archive_to_json(const ArchiveSpec& s) {
@@ -67,10 +70,12 @@ json archive_to_json(const ArchiveSpec& s) {
     const auto [lo, hi] = s.range(k);
     ranges.push_back({lo, hi});
   }
-  return {{"descriptors", names},      {"bins", s.bins},
-          {"ranges", ranges},          {"emitter", emitter_name(s.emitter)},
-          {"sigma", s.sigma},          {"line_sigma", s.line_sigma},
-          {"reevaluate", s.reevaluate}};
+  json out = {{"descriptors", names},      {"bins", s.bins},
+              {"ranges", ranges},          {"emitter", emitter_name(s.emitter)},
+              {"sigma", s.sigma},          {"line_sigma", s.line_sigma},
+              {"reevaluate", s.reevaluate}};
+  if (s.resample != 0) out["resample"] = s.resample;  // (older specs keep their hash)
+  return out;
 }
 
 json archive_cell_json(const Archive& a, int cell, const Elite& e, bool genes) {

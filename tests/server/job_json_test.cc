@@ -491,6 +491,18 @@ TEST(JobJson, AMapElitesArchiveIsReadCheckedByPathAndWrittenWithItsRanges) {
   EXPECT_TRUE(has_problem(p, "evolution.archive.ranges[0]", "min < max")) << all_problems(p);
   p = problems({{"descriptors", {"coverage"}}, {"bins", {5}}, {"emitter", "cma"}});
   EXPECT_TRUE(has_problem(p, "evolution.archive.emitter", "iso_line")) << all_problems(p);
+  // resample: written only when given (older specs keep their hash), at most half the batch
+  EXPECT_FALSE(written["archive"].contains("resample"));
+  p = problems({{"descriptors", {"coverage"}}, {"bins", {5}}, {"resample", 9}});
+  EXPECT_TRUE(has_problem(p, "evolution.archive.resample", "half the population"))
+      << all_problems(p);
+  p = problems({{"descriptors", {"coverage"}}, {"bins", {5}}, {"resample", 1.5}});
+  EXPECT_TRUE(has_problem(p, "evolution.archive.resample", "")) << all_problems(p);
+  doc["evolution"]["archive"] = {{"descriptors", {"coverage"}}, {"bins", {5}}, {"resample", 8}};
+  const auto resampled = job_from_json(doc);
+  ASSERT_TRUE(resampled.ok()) << all_problems(resampled.problems);
+  EXPECT_EQ(resampled.value.archive->resample, 8);
+  EXPECT_EQ(job_to_json(resampled.value)["evolution"]["archive"]["resample"], 8);
   doc["evolution"].erase("archive");
   p = job_from_json(doc).problems;
   EXPECT_TRUE(has_problem(p, "evolution.archive", "required")) << all_problems(p);

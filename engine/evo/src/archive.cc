@@ -107,6 +107,8 @@ Problems validate(const ArchiveSpec& s) {
       out.push_back({"ranges[" + std::to_string(k) + "]", "must be [min, max] with min < max"});
   if (!finite_in(s.sigma, 1e-6, 1.0)) out.push_back({"sigma", "must be in [1e-6, 1]"});
   if (!finite_in(s.line_sigma, 0.0, 2.0)) out.push_back({"line_sigma", "must be in [0, 2]"});
+  if (s.resample < 0 || s.resample > kMaxResample)
+    out.push_back({"resample", "must be in [0, " + std::to_string(kMaxResample) + "]"});
   return out;
 }
 

@@ -71,6 +71,10 @@ Problems validate(const Experiment& e) {
     add_prefixed(out, validate(*e.archive), "archive");
     if (e.optimizer.algorithm != Algorithm::kMapElites)
       out.push_back({"archive", "is for map_elites only"});
+    if (e.archive->resample > e.ga.population / 2)
+      out.push_back({"archive.resample", "must be at most half the population (" +
+                                             std::to_string(e.ga.population / 2) +
+                                             "): a batch breeds new genomes too"});
   }
   if (e.validation) {
     add_prefixed(out, validate(*e.validation), "validation");

@@ -158,6 +158,23 @@ class MapElites final : public Optimizer {
       } else {
         ++it;
       }
+    // then `resample` elites, the least evaluated first (ties: the higher quality, then the
+    // lower cell), so that every elite's figures become means over several evaluations
+    std::vector<std::pair<int, const Elite*>> due;
+    for (const auto& [cell, e] : archive_.cells())
+      if (std::find(slots_.begin(), slots_.end(), cell) == slots_.end()) due.emplace_back(cell, &e);
+    std::sort(due.begin(), due.end(), [](const auto& x, const auto& y) {
+      if (x.second->evaluations != y.second->evaluations)
+        return x.second->evaluations < y.second->evaluations;
+      if (x.second->quality != y.second->quality) return x.second->quality > y.second->quality;
+      return x.first < y.first;
+    });
+    for (size_t k = 0; k < due.size() && k < static_cast<size_t>(archive_.spec().resample) &&
+                       static_cast<int>(batch.size()) < batch_;
+         ++k) {
+      batch.push_back(due[k].second->genes);
+      slots_.push_back(due[k].first);
+    }
     std::vector<const Elite*> elites;
     for (const auto& [cell, e] : archive_.cells()) elites.push_back(&e);
     Rng rng(derive_seed(seed_, {stream_id(Stream::kMapElites), static_cast<uint64_t>(generation)}));

@@ -274,5 +274,50 @@ TEST(MapElites, AnEvolutionFillsTheArchiveAndResumesFromItsStateBitForBit) {
   EXPECT_FALSE(validate(bad).empty());
 }
 
+TEST(MapElites, ResampleEvaluatesTheLeastEvaluatedElitesAgainEachBatch) {
+  ArchiveSpec s = grid_2d();
+  s.resample = 2;
+  auto me = make_map_elites(s, 5, 7, 2);
+  // three elites in three cells, then no new ones (every other slot fails)
+  const std::vector<Elite> first = {elite(0.3, 0.1, 0.1, 0.1), elite(0.5, 0.6, 0.1, 0.2),
+                                    elite(0.4, 0.9, 0.9, 0.3)};
+  std::vector<Genome> batch =
+      me->next({first[0].genes, first[1].genes, first[2].genes}, told(first), 0);
+  // the least evaluated (all once), the better first: 0.5, then 0.4
+  ASSERT_EQ(batch.size(), 5u);
+  EXPECT_EQ(batch[0], first[1].genes);
+  EXPECT_EQ(batch[1], first[2].genes);
+  std::vector<Objectives> objs(batch.size());
+  objs[0] = told({elite(0.1, 0.6, 0.1)})[0];
+  objs[1] = told({elite(0.1, 0.9, 0.9)})[0];
+  batch = me->next(batch, objs, 1);
+  // each of those now has two evaluations and its mean; the one left at one goes first
+  const Elite* b = me->archive()->at(me->archive()->cell_of({0.6, 0.1}));
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->evaluations, 2);
+  EXPECT_DOUBLE_EQ(b->quality, 0.3);
+  EXPECT_EQ(batch[0], first[0].genes);
+  EXPECT_EQ(batch[1], first[1].genes);  // (then the better of those evaluated twice: 0.3, 0.25)
+  // never more than the batch, and never the same elite twice in one
+  s.resample = 9;
+  auto all = make_map_elites(s, 2, 7, 2);
+  batch = all->next({first[0].genes, first[1].genes, first[2].genes}, told(first), 0);
+  ASSERT_EQ(batch.size(), 2u);
+  EXPECT_NE(batch[0], batch[1]);
+  // a job may give at most half its population
+  Experiment e = small_map_elites();  // (a population of 8)
+  s.resample = 5;
+  e.archive = std::make_shared<ArchiveSpec>(s);
+  bool named = false;
+  for (const Problem& p : validate(e)) named |= p.path == "archive.resample";
+  EXPECT_TRUE(named);
+  s.resample = 4;
+  e.archive = std::make_shared<ArchiveSpec>(s);
+  for (const Problem& p : validate(e)) EXPECT_NE(p.path, "archive.resample");
+  s.resample = -1;
+  ASSERT_EQ(validate(s).size(), 1u);
+  EXPECT_EQ(validate(s)[0].path, "resample");
+}
+
 }  // namespace
 }  // namespace swarm

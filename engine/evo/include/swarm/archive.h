@@ -47,6 +47,7 @@ struct ArchiveSpec {
   double sigma = 0.01;      // gaussian: per gene; iso_line: the isotropic part
   double line_sigma = 0.2;  // iso_line: along the line between two elites
   bool reevaluate = true;   // a challenged incumbent is evaluated again first (map_elites.h)
+  int resample = 0;         // elites evaluated again per batch, the least evaluated first
   std::pair<double, double> range(size_t k) const {
     return k < ranges.size() ? ranges[k] : natural_range(descriptors[k]);
   }
@@ -55,6 +56,7 @@ struct ArchiveSpec {
 constexpr int kMaxDescriptors = 3;
 constexpr int kMaxBinsPerDescriptor = 100;
 constexpr int kMaxCells = 10000;
+constexpr int kMaxResample = 1000;  // (and at most half the batch: evaluation.cc)
 
 Problems validate(const ArchiveSpec& s);
 
