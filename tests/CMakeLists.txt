@@ -13,6 +13,7 @@ endfunction()
 
 swarm_test(engine_tests
   engine/sim/arena_test.cc
+  engine/sim/assert_test.cc
   engine/sim/bullet_world_test.cc
   engine/sim/connectivity_layer_test.cc
   engine/sim/controller_test.cc

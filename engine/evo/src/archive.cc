@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "state_bytes.h"
+#include "swarm/assert.h"
 #include "swarm/enum_names.h"
 
 namespace swarm {
@@ -133,6 +134,7 @@ Archive::Archive(ArchiveSpec spec) : spec_(std::move(spec)) {
 }
 
 int Archive::cell_of(const std::vector<double>& d) const {
+  SWARM_ASSERT(d.size() == spec_.descriptors.size(), "one value per descriptor");
   int cell = 0;
   for (size_t k = 0; k < spec_.descriptors.size(); ++k) {
     const auto [lo, hi] = spec_.range(k);
@@ -146,6 +148,7 @@ int Archive::cell_of(const std::vector<double>& d) const {
 }
 
 std::vector<int> Archive::bins_of(int cell) const {
+  SWARM_ASSERT(cell >= 0 && cell < cells_total_, "a cell outside the archive");
   std::vector<int> out(spec_.descriptors.size());
   for (size_t k = out.size(); k-- > 0;) {
     out[k] = cell % spec_.bins[k];
@@ -168,6 +171,8 @@ bool Archive::offer(const Elite& e) {
 }
 
 void Archive::apply(const std::vector<ArchiveChange>& changes) {
+  for (const ArchiveChange& c : changes)
+    SWARM_ASSERT(c.cell >= 0 && c.cell < cells_total_, "a change outside the archive");
   for (const ArchiveChange& c : changes)
     if (c.filled)
       cells_[c.cell] = c.elite;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "swarm/assert.h"
 #include "swarm/enum_names.h"
 #include "swarm/placement.h"
 
@@ -121,6 +122,7 @@ Experiment suite_experiment(const Experiment& base, const BenchmarkSuite& suite,
 BenchmarkResults run_benchmark(const Experiment& base, const BenchmarkSuite& suite,
                                const std::vector<Contender>& contenders,
                                const std::function<bool()>& keep_going) {
+  SWARM_ASSERT(!contenders.empty(), "a benchmark needs a contender");
   BenchmarkResults out;
   out.seeds = suite.seeds;
   for (const Contender& c : contenders) out.contenders.push_back(c.name);
@@ -156,6 +158,7 @@ int BenchmarkSummary::total_failed_runs() const {
 }
 
 BenchmarkSummary summarize(const BenchmarkResults& r) {
+  SWARM_ASSERT(r.runs.size() == r.contenders.size(), "one list of runs per contender");
   BenchmarkSummary s;
   const size_t seeds = r.seeds.size();
   for (size_t c = 0; c < r.runs.size(); ++c) {

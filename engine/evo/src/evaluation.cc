@@ -289,6 +289,9 @@ static_assert(kCoverageCurveSteps == ExplorationTracker::kDefaultIntervalSteps,
 
 TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
                       TrialOutputs outputs, int arena, int robots) {
+  SWARM_ASSERT(arena >= 0 && arena < m.num_arenas(), "run_trial: no such arena");
+  SWARM_ASSERT(robots >= 0, "run_trial: robots >= 0 (0: the spec's)");
+  SWARM_ASSERT(static_cast<bool>(controllers), "run_trial needs controllers");
   const Experiment& e = m.experiment();
   TrialResult res;
   res.arena = arena;

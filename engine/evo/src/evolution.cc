@@ -94,6 +94,8 @@ Objectives objectives(Algorithm a, const GenomeResult& r) {
 
 GenerationStats Evolution::step(Evaluator& evaluator) {
   std::vector<GenomeResult> results = evaluator.evaluate(*model_, generation_, population_);
+  SWARM_ASSERT(results.size() == population_.size(),
+               "an evaluator must give one result per genome");
   const Algorithm algorithm = model_->experiment().optimizer.algorithm;
   std::vector<Objectives> objs;
   for (const GenomeResult& r : results)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarm/assert.h"
 #include "swarm/enum_names.h"
 
 namespace swarm {
@@ -171,6 +172,11 @@ class Exploration : public FitnessFunction {
 
 std::unique_ptr<FitnessFunction> make_fitness(const FitnessSpec& spec, const SimulationSpec& sim,
                                               const TrialTrackers& trackers) {
+  SWARM_ASSERT(
+      spec.kind != FitnessKind::kCoverage || (trackers.mapper && trackers.truth && trackers.links),
+      "coverage needs the trial's mapper, ground truth and links");
+  SWARM_ASSERT(spec.kind != FitnessKind::kExploration || trackers.exploration,
+               "exploration needs the trial's exploration tracker");
   if (spec.kind == FitnessKind::kCoverage) return std::make_unique<Coverage>(trackers);
   if (spec.kind == FitnessKind::kExploration)
     return std::make_unique<Exploration>(trackers, spec.connected_power);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 namespace {
@@ -37,6 +39,8 @@ class PathRecorder final : public StepObserver {
 TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int generation,
                          int genome_index, int trial) {
   const Experiment& e = model.experiment();
+  SWARM_ASSERT(genome_index >= 0 && trial >= 0 && trial < e.trials,
+               "record_trial: no such genome or trial");
   TrialRecord rec;
   rec.generation = generation;
   rec.genome_index = genome_index;

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <string>
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 Problems validate(const GaParams& p) {
@@ -26,6 +28,7 @@ Problems validate(const GaParams& p) {
 }
 
 std::vector<Genome> random_population(int size, int genome_length, Rng& rng) {
+  SWARM_ASSERT(size >= 0 && genome_length >= 0, "a population needs sizes >= 0");
   std::vector<Genome> pop(size, Genome(genome_length));
   for (Genome& g : pop)
     for (double& x : g) x = rng.uniform01();
@@ -40,6 +43,7 @@ std::vector<int> rank_by_fitness(const std::vector<double>& fitness) {
 }
 
 int roulette_pick(const std::vector<double>& fitness, double total, Rng& rng) {
+  SWARM_ASSERT(!fitness.empty(), "roulette_pick of no genome");
   const int n = static_cast<int>(fitness.size());
   if (!(total > 0.0)) return static_cast<int>(rng.below(n));
   const double target = rng.uniform01() * total;
@@ -56,6 +60,7 @@ int roulette_pick(const std::vector<double>& fitness, double total, Rng& rng) {
 }
 
 Genome crossover(const Genome& a, const Genome& b, Rng& rng) {
+  SWARM_ASSERT(a.size() == b.size(), "crossover of genomes of different lengths");
   const size_t n = a.size();
   if (n < 2) return a;
   const size_t cut = 1 + static_cast<size_t>(rng.below(n - 1));
@@ -77,6 +82,7 @@ int mutate(Genome& g, double rate, Rng& rng) {
 std::vector<Genome> next_generation(const std::vector<Genome>& pop,
                                     const std::vector<double>& fitness, const GaParams& p,
                                     Rng& rng) {
+  SWARM_ASSERT(pop.size() == fitness.size(), "one fitness per genome");
   std::vector<Genome> next;
   next.reserve(pop.size());
   const std::vector<int> ranked = rank_by_fitness(fitness);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "state_bytes.h"
+#include "swarm/assert.h"
 #include "swarm/rng.h"
 
 namespace swarm {
@@ -28,6 +29,7 @@ class MapElites final : public Optimizer {
 
   std::vector<Genome> next(const std::vector<Genome>& evaluated,
                            const std::vector<Objectives>& objectives, int generation) override {
+    SWARM_ASSERT(evaluated.size() == objectives.size(), "one objectives list per genome");
     changed_.clear();
     const size_t dims = archive_.spec().descriptors.size();
     for (size_t i = 0; i < evaluated.size(); ++i) {

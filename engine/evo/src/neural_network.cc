@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "int_rounding.h"
+#include "swarm/assert.h"
 #include "swarm/enum_names.h"
 
 namespace swarm {
@@ -51,6 +52,8 @@ int weight_count(const NetworkShape& s) {
 }
 
 std::vector<double> weights_from_genes(const NetworkShape& s, const std::vector<double>& genes) {
+  SWARM_ASSERT(static_cast<int>(genes.size()) == weight_count(s),
+               "a genome must have weight_count(shape) genes");
   std::vector<double> w(genes.size());
   const double span = s.weight_max - s.weight_min;
   for (size_t k = 0; k < genes.size(); ++k) w[k] = s.weight_min + genes[k] * span;
@@ -115,7 +118,10 @@ Problems grow_genes(const NetworkShape& from, const std::vector<double>& genes,
 }
 
 NeuralNetwork::NeuralNetwork(NetworkShape shape, std::vector<double> weights)
-    : shape_(shape), weights_(std::move(weights)) {}
+    : shape_(shape), weights_(std::move(weights)) {
+  SWARM_ASSERT(static_cast<int>(weights_.size()) == weight_count(shape_),
+               "a network's weights must be weight_count(shape) long");
+}
 
 void NeuralNetwork::forward(const double* in, const double* context, double* hidden,
                             double* out) const {
@@ -166,7 +172,7 @@ void rab_inputs(const SensorFrame& f, const RabInputScale& scale, double* out) {
 
 NeuralController::NeuralController(std::shared_ptr<const NeuralNetwork> net,
                                    const EpuckParams& epuck, RabInputScale rab)
-    : net_(std::move(net)),
+    : net_((SWARM_ASSERT(net, "a neural controller needs a network"), std::move(net))),
       max_rad_s_(epuck.max_wheel_speed_rad_s),
       rab_(rab),
       map_(net_->shape().map),

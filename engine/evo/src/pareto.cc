@@ -1,8 +1,11 @@
 #include "swarm/pareto.h"
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 bool dominates(const Objectives& a, const Objectives& b) {
+  SWARM_ASSERT(a.size() == b.size(), "dominates: points of different dimensions");
   bool better = false;
   for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
     if (a[i] < b[i]) return false;

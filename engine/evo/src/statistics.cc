@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 MeanStd mean_std(const std::vector<double>& v) {
@@ -69,6 +71,7 @@ SignedRankResult wilcoxon_signed_rank(const std::vector<double>& d) {
 }
 
 double sign_test_p(int positive, int negative) {
+  SWARM_ASSERT(positive >= 0 && negative >= 0, "sign test counts must be >= 0");
   const int n = positive + negative;
   if (n == 0) return 1.0;
   const int k = std::min(positive, negative);

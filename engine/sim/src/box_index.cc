@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 BoxIndex::BoxIndex(const std::vector<Box2>& boxes, Aabb2 bounds, double cell_m, double margin_m)
     : bounds_(bounds), cell_m_(cell_m) {
+  SWARM_ASSERT(cell_m > 0.0 && margin_m >= 0.0, "a box index needs cells of a size");
   nx_ = std::max(1, static_cast<int>(std::ceil((bounds.max.x - bounds.min.x) / cell_m_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((bounds.max.y - bounds.min.y) / cell_m_)));
   // a box belongs to every cell that its box, grown by the margin, touches (closed: a cell

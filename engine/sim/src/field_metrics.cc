@@ -5,6 +5,7 @@
 #include <numeric>
 #include <utility>
 
+#include "swarm/assert.h"
 #include "swarm/map_metrics.h"
 
 namespace swarm {
@@ -99,6 +100,7 @@ FieldMetricsTracker::FieldMetricsTracker(const ArenaSpec& arena, double resoluti
 }
 
 void FieldMetricsTracker::mark(int robot, const Pose2& p) {
+  SWARM_ASSERT(robot >= 0 && robot < static_cast<int>(own_.size()), "no such robot");
   std::vector<uint64_t>& own = own_[robot];
   const double inv = 1.0 / grid_.resolution_m;
   const double cx = (p.x_m - grid_.origin_x_m) * inv - 0.5,

@@ -7,6 +7,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "swarm/assert.h"
 #include "swarm/mapper.h"
 
 namespace swarm {
@@ -32,6 +33,7 @@ MapInputs::MapInputs(const MapInputsSpec& spec) : spec_(spec) {
 }
 
 void MapInputs::compute(const SensorFrame& f, double* out) const {
+  SWARM_ASSERT(out != nullptr, "map inputs need somewhere to go");
   const SwarmView* v = f.swarm;
   if (!v || !v->map || f.robot >= v->robots()) {
     for (int s = 0; s < spec_.sectors; ++s) out[s] = 0.0;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 namespace {
@@ -18,6 +20,8 @@ bool near_value(const std::vector<uint8_t>& v, const OccupancyGrid& g, int i, in
 }  // namespace
 
 MapMetrics score_map(const OccupancyGrid& g, const std::vector<uint8_t>& truth) {
+  SWARM_ASSERT(truth.size() == g.size() && g.log_odds.size() == g.size(),
+               "score_map: the grid and its ground truth differ in size");
   MapMetrics m;
   int64_t free_cells = 0, explored = 0, precise = 0, recalled = 0;
   auto is_true = [](const OccupancyGrid&, const std::vector<uint8_t>& t, size_t k) {

@@ -12,6 +12,8 @@
 #include "int_rounding.h"
 #include "uniform_grid.h"
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 namespace {
@@ -264,6 +266,7 @@ const OccupancyGrid& SharedMapper::grid() const {
 }
 
 int64_t SharedMapper::explored_free_cells(const std::vector<uint8_t>& truth) const {
+  SWARM_ASSERT(truth.size() == grid_.size(), "the ground truth of another grid");
   if (counted_truth_ != truth.data()) {  // another truth (or the first call): count every block
     counted_truth_ = truth.data();
     explored_total_ = 0;
@@ -367,6 +370,7 @@ inline bool SharedMapper::span_visited(int j, int i0, int i1) const {
 }
 
 void SharedMapper::mark_footprints(const std::vector<Pose2>& poses) {
+  SWARM_ASSERT(poses.size() <= static_cast<size_t>(kMaxRobots), "more poses than robots");
   // the cells whose centres lie within the body: row by row, the span of i is solved directly
   // (in cell units, so there is no division in the loop)
   const double r = radius_m_ * inv_res_, r2 = r * r;
@@ -429,6 +433,9 @@ void SharedMapper::on_step(const Simulation& sim) {
 void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec2>& headings,
                           const std::vector<SensorFrame>& frames,
                           const std::vector<Pose2>& poses_after) {
+  SWARM_ASSERT(headings.size() == poses.size() && frames.size() == poses.size() &&
+                   poses_after.size() == poses.size(),
+               "the mapper's update needs one heading, frame and pose after per robot");
   const auto& mounts = epuck_ir_mounts();
   const int n = static_cast<int>(poses.size());
   const double mate_r = radius_m_ + p_.teammate_margin_m;

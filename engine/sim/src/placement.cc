@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "swarm/assert.h"
 #include "swarm/rng.h"
 
 namespace swarm {
@@ -88,6 +89,7 @@ Problems validate_placement(const ArenaSpec& arena, int robots, double radius_m)
 
 Result<std::vector<Pose2>> place_robots(const ArenaSpec& arena, int robots, double r,
                                         uint64_t seed) {
+  SWARM_ASSERT(robots >= 0 && r > 0.0, "place_robots: robots >= 0 of a radius > 0");
   Result<std::vector<Pose2>> res;
   Rng rng(seed);
   const auto boxes = static_boxes(arena);

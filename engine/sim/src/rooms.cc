@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rooms_internal.h"
+#include "swarm/assert.h"
 #include "swarm/enum_names.h"
 #include "swarm/rng.h"
 
@@ -31,6 +32,7 @@ struct Disc {
 // Splits [lo, hi] into n parts, each edge jittered by up to 15% of a part (less when parts are
 // short) around equal parts: parts are at least 0.6 m (see max_nx), so rooms at least 0.42 m.
 std::vector<double> splits(double lo, double hi, int n, Rng& rng) {
+  SWARM_ASSERT(n >= 1 && lo < hi, "splits: at least one part of a span");
   std::vector<double> edges{lo};
   const double part = (hi - lo) / n;
   const double jitter = std::max(0.0, std::min(0.15 * part, part - kMinRoomSide_m));
@@ -79,6 +81,7 @@ Problems validate(const RoomsParams& p) {
 }
 
 ArenaSpec generate_rooms(const RoomsParams& p, int index) {
+  SWARM_ASSERT(index >= 0, "a generated floor's index is >= 0");
   Rng rng(derive_seed(p.seed, {kRoomsStream, static_cast<uint64_t>(index)}));
   // (one layout draws nothing, so an entry of the grid alone makes the arenas it always made)
   const FloorLayout layout =

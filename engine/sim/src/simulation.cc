@@ -170,6 +170,7 @@ Simulation::~Simulation() = default;
 
 Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spec,
                                                        const ControllerFactory& controllers) {
+  SWARM_ASSERT(static_cast<bool>(controllers), "a simulation needs controllers");
   Result<std::unique_ptr<Simulation>> res;
   res.problems = validate(spec);
   if (!res.ok()) return res;

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 UniformGrid::UniformGrid(Aabb2 bounds, double cell_m) : bounds_(bounds), inv_cell_(1.0 / cell_m) {
+  SWARM_ASSERT(cell_m > 0.0, "a grid's cells must have a size");
   nx_ = std::max(1, static_cast<int>(std::ceil((bounds.max.x - bounds.min.x) * inv_cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((bounds.max.y - bounds.min.y) * inv_cell_)));
   start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);

@@ -22,11 +22,16 @@ TEST(NeuralNetwork, Has43WeightsFor834) {
 
 TEST(NeuralNetwork, GenesScaleLinearlyToTheBounds) {
   NetworkShape s;
-  const auto w = weights_from_genes(s, {0.0, 0.5, 1.0, 0.25});
+  std::vector<double> genes(static_cast<size_t>(weight_count(s)), 0.5);
+  genes[0] = 0.0;
+  genes[2] = 1.0;
+  genes[3] = 0.25;
+  const auto w = weights_from_genes(s, genes);
   EXPECT_DOUBLE_EQ(w[0], -5.0);
   EXPECT_DOUBLE_EQ(w[1], 0.0);
   EXPECT_DOUBLE_EQ(w[2], 5.0);
   EXPECT_DOUBLE_EQ(w[3], -2.5);
+  // (a genome of another shape is a caller's mistake: engine/sim/assert_test.cc)
 }
 
 TEST(NeuralNetwork, ForwardMatchesAHandComputation) {

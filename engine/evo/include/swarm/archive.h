@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "swarm/assert.h"
 #include "swarm/evaluation.h"
 #include "swarm/genetic_algorithm.h"
 #include "swarm/problem.h"
@@ -102,7 +103,10 @@ class Archive {
   // Puts `e` in its cell when the cell is empty or `e` is better (a higher quality; ties keep
   // the incumbent). True when it took the cell.
   bool offer(const Elite& e);
-  void put(int cell, Elite e) { cells_[cell] = std::move(e); }  // (replaces whatever was there)
+  void put(int cell, Elite e) {  // (replaces whatever was there)
+    SWARM_ASSERT(cell >= 0 && cell < cells_total_, "a cell outside the archive");
+    cells_[cell] = std::move(e);
+  }
   void remove(int cell) { cells_.erase(cell); }
   // a generation's changes, in order (an archive rebuilt from them is the optimiser's)
   void apply(const std::vector<ArchiveChange>& changes);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/assert.h"
 #include "swarm/connectivity_layer.h"
 #include "swarm/field_metrics.h"
 #include "swarm/fitness.h"
@@ -153,9 +154,15 @@ class ExperimentModel {
   const Experiment& experiment() const { return e_; }
   // the arenas trials run in (sim.arena alone without a training set)
   int num_arenas() const { return static_cast<int>(arenas_.size()); }
-  const ArenaSpec& arena(int k) const { return arenas_[k]; }
+  const ArenaSpec& arena(int k) const {
+    SWARM_ASSERT(k >= 0 && k < num_arenas(), "an arena index outside the experiment's");
+    return arenas_[k];
+  }
   // 1 where a map cell's centre lies in a wall or an obstacle (the metrics' reference)
-  const std::vector<uint8_t>& truth(int k = 0) const { return truths_[k]; }
+  const std::vector<uint8_t>& truth(int k = 0) const {
+    SWARM_ASSERT(k >= 0 && k < static_cast<int>(truths_.size()), "no ground truth for that arena");
+    return truths_[k];
+  }
 
  private:
   Experiment e_;

@@ -69,6 +69,7 @@ class SharedMapper final : public StepObserver {
   // The working grid's log-odds of map cell (i, j) (0: unknown, > 0 occupied, < 0 free), as the
   // map stands now; the cell must be in the map (grid().contains(i, j)).
   int log_odds_at(int i, int j) const {
+    SWARM_ASSERT(grid_.contains(i, j), "log_odds_at: a cell outside the map");
     return log_odds_[static_cast<size_t>(j + kPad) * pw_ + i + kPad];
   }
   // The map's geometry (its cells are not copied out: use log_odds_at).
@@ -115,7 +116,11 @@ class SharedMapper final : public StepObserver {
   // hits the outer walls (whose cells are the grid's outermost) takes the fast walk; what
   // lands in the margin is outside the map and never copied out.
   static constexpr int kPad = 8;
-  int16_t& cell(int i, int j) { return log_odds_[static_cast<size_t>(j + kPad) * pw_ + i + kPad]; }
+  int16_t& cell(int i, int j) {
+    SWARM_ASSERT(i >= -kPad && j >= -kPad && i + kPad < pw_ && j + kPad < ph_,
+                 "a cell outside the working grid and its margin");
+    return log_odds_[static_cast<size_t>(j + kPad) * pw_ + i + kPad];
+  }
   void add(int i, int j, int delta);
   void update(int16_t& cell, int delta) const {
     int l = std::min(std::max(cell + delta, min_), max_);
@@ -180,6 +185,8 @@ class SharedMapper final : public StepObserver {
   int blocks_x_ = 0, blocks_y_ = 0;             // the map's blocks
   int ring_ = 0, blocks_w_ = 0, blocks_h_ = 0;  // the ring's width in blocks; the array's size
   size_t block_slot(int bx, int by) const {
+    SWARM_ASSERT(bx >= -ring_ && by >= -ring_ && bx + ring_ < blocks_w_ && by + ring_ < blocks_h_,
+                 "a block outside the coarse view");
     return static_cast<size_t>(by + ring_) * blocks_w_ + bx + ring_;
   }
   double block_origin_x_m_ = 0.0, block_origin_y_m_ = 0.0, inv_block_m_ = 0.0;

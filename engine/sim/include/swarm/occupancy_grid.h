@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "swarm/arena.h"
+#include "swarm/assert.h"
 #include "swarm/geometry.h"
 
 namespace swarm {
@@ -25,7 +26,10 @@ struct OccupancyGrid {
   std::vector<int16_t> log_odds;  // x 1/1000; 0 = unknown, > 0 occupied, < 0 free
   std::vector<uint8_t> visited;   // 1 where a robot's footprint has been
 
-  int index(int i, int j) const { return j * width + i; }
+  int index(int i, int j) const {
+    SWARM_ASSERT(contains(i, j), "a cell outside the grid");
+    return j * width + i;
+  }
   bool contains(int i, int j) const { return i >= 0 && j >= 0 && i < width && j < height; }
   // the cell containing a world point (may be outside the grid)
   int cell_x(double x) const {
@@ -39,8 +43,14 @@ struct OccupancyGrid {
   }
   size_t size() const { return static_cast<size_t>(width) * height; }
 
-  bool is_known(size_t k) const { return log_odds[k] != 0 || visited[k] != 0; }
-  bool is_occupied(size_t k) const { return log_odds[k] > 0; }
+  bool is_known(size_t k) const {
+    SWARM_ASSERT(k < log_odds.size() && k < visited.size(), "a cell index outside the grid");
+    return log_odds[k] != 0 || visited[k] != 0;
+  }
+  bool is_occupied(size_t k) const {
+    SWARM_ASSERT(k < log_odds.size(), "a cell index outside the grid");
+    return log_odds[k] > 0;
+  }
   bool is_free(size_t k) const { return !is_occupied(k) && is_known(k); }
 };
 

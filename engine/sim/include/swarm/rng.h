@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <initializer_list>
 
+#include "swarm/assert.h"
+
 namespace swarm {
 
 // One SplitMix64 step: advances `state` and returns a well-mixed 64-bit value.
@@ -96,6 +98,7 @@ class Rng {
 
   // Uniform integer in [0, n) without modulo bias (Lemire's method with rejection). n > 0.
   uint64_t below(uint64_t n) {
+    SWARM_ASSERT(n > 0, "below(0): no integer in [0, 0)");
     unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * n;
     uint64_t low = static_cast<uint64_t>(m);
     if (low < n) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "swarm/arena.h"
+#include "swarm/assert.h"
 #include "swarm/controller.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
@@ -151,7 +152,10 @@ class Simulation {
   const std::vector<RobotStats>& robot_stats() const { return stats_; }
   // robot i's controller (read-only: what a layer counted, e.g. the connectivity layer's
   // interventions)
-  const Controller& controller(int i) const { return *controllers_[i]; }
+  const Controller& controller(int i) const {
+    SWARM_ASSERT(i >= 0 && i < static_cast<int>(controllers_.size()), "no such robot");
+    return *controllers_[i];
+  }
   const StepHealth& health() const { return health_; }
 
   // Localisation: the poses the robots believe in. Under ground truth these are poses(),
