@@ -234,7 +234,6 @@ int archive_main(const std::vector<std::string>& argv) {
     throw UsageError("--seeds and --threads go with --validate");
   if (args.has("validate") && !args.flag("front") && !pick)
     throw UsageError("--validate: give it with --front or --pick");
-  if (args.flag("front") && !args.has("out")) throw UsageError("--front: give --out DIR");
   // every name is checked before --validate runs for minutes
   std::string a = "coverage", b = "connected_fraction";
   if (args.has("descriptors")) {
@@ -248,6 +247,13 @@ int archive_main(const std::vector<std::string>& argv) {
   const std::vector<Condition> conditions = parse_conditions(s, args.str("pick", ""));
   const std::string goal = args.str("maximise", "quality");
   need_name(s, "maximise", goal);
+  if (args.flag("front")) {  // (made before --validate runs)
+    const std::filesystem::path dir(args.required("out"));
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+      throw UsageError("--out: cannot create directory '" + dir.string() + "'");
+  }
   // the figures a front or a pick is chosen on: the training ones, or those of --validate
   std::optional<Validated> validated;
   if (args.has("validate")) validated = validate_cells(f, args);
@@ -267,10 +273,6 @@ int archive_main(const std::vector<std::string>& argv) {
       return points[x][0] != points[y][0] ? points[x][0] < points[y][0] : order[x] < order[y];
     });
     const std::filesystem::path dir(args.required("out"));
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec || !std::filesystem::is_directory(dir))
-      throw UsageError("--out: cannot create directory '" + dir.string() + "'");
     std::printf("%s: the front of %s and %s%s, %zu of %zu cells (both maximised)\n", file.c_str(),
                 a.c_str(), b.c_str(), on.c_str(), front.size(), cells.size());
     for (size_t k = 0; k < front.size(); ++k) {

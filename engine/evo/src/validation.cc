@@ -162,7 +162,11 @@ std::vector<std::vector<Elite>> validate_elites(const Experiment& e,
           runs.fitness += t.fitness;
           if (t.failure != TrialFailure::kNone) ++runs.failed_trials;
         }
-        runs.fitness /= static_cast<double>(std::max<size_t>(1, runs.trials.size()));
+        // (as in training: a run that broke the physics makes the genome the worst)
+        runs.fitness =
+            runs.failed_trials > 0
+                ? 0.0
+                : runs.fitness / static_cast<double>(std::max<size_t>(1, runs.trials.size()));
         elite = elite_of(*base.archive, genes, runs, 0, 0);
       });
   run_tasks(tasks, run);
