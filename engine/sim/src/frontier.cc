@@ -50,13 +50,16 @@ struct FrontierController::Planner {
     const OccupancyGrid& g = map.geometry();
     int free = 0, cells = 0;
     bool occupied = false;
-    for (int j = cy * k; j < std::min(g.height, cy * k + k); ++j)
-      for (int i = cx * k; i < std::min(g.width, cx * k + k); ++i) {
-        const int l = map.log_odds_at(i, j);
+    const int i_end = std::min(g.width, cx * k + k);
+    for (int j = cy * k; j < std::min(g.height, cy * k + k); ++j) {
+      const int16_t* row = map.log_odds_row(j);  // (i stays in [0, width): checked per row)
+      for (int i = cx * k; i < i_end; ++i) {
+        const int l = row[i];
         occupied = occupied || l > 0;
         free += l < 0;
         ++cells;
       }
+    }
     return occupied ? kOccupied : 3 * free >= cells ? kFree : kUnknown;
   }
 

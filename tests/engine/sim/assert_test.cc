@@ -38,6 +38,7 @@ TEST(Assert, GridAndMapperIndicesOutsideTheMapStop) {
   const SharedMapper m(testing::open_room(0.5), MappingParams{}, EpuckParams{}, IrParams{});
   EXPECT_EQ(m.log_odds_at(0, 0), 0);
   EXPECT_THROW(m.log_odds_at(-1, 0), AssertionFailure);
+  EXPECT_THROW(m.log_odds_row(m.geometry().height), AssertionFailure);
   EXPECT_THROW(m.explored_free_cells(std::vector<uint8_t>(3, 0)), AssertionFailure);
 }
 

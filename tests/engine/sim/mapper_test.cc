@@ -129,6 +129,12 @@ TEST(Mapper, MarksTheWallAheadOccupiedAndTheWayFree) {
       if (g.is_occupied(g.index(i, j))) {
         EXPECT_GT(g.cell_center(i, j).x, 0.97);
       }
+  // the working grid read cell by cell and row by row is the map copied out
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      ASSERT_EQ(m.log_odds_at(i, j), g.log_odds[g.index(i, j)]) << i << "," << j;
+      ASSERT_EQ(m.log_odds_row(j)[i], g.log_odds[g.index(i, j)]) << i << "," << j;
+    }
 }
 
 TEST(Mapper, TeamMatesAreNotWrittenAsObstacles) {

@@ -72,6 +72,12 @@ class SharedMapper final : public StepObserver {
     SWARM_ASSERT(grid_.contains(i, j), "log_odds_at: a cell outside the map");
     return log_odds_[static_cast<size_t>(j + kPad) * pw_ + i + kPad];
   }
+  // Row j of the working grid's log-odds: cells (0, j) .. (width - 1, j) of the map, for loops
+  // over a row that check the row once (log_odds_at checks every cell).
+  const int16_t* log_odds_row(int j) const {
+    SWARM_ASSERT(j >= 0 && j < grid_.height, "log_odds_row: a row outside the map");
+    return log_odds_.data() + static_cast<size_t>(j + kPad) * pw_ + kPad;
+  }
   // The map's geometry (its cells are not copied out: use log_odds_at).
   const OccupancyGrid& geometry() const { return grid_; }
   double block_size_m() const { return kBlockCells * grid_.resolution_m; }
