@@ -186,9 +186,7 @@ struct ApiServer::Impl {
     Archive a(*map_elites_experiment(j)->archive);
     std::vector<ArchiveChange> changes;
     for (const std::string& bytes : store.archive_changes(j.id, up_to)) {
-      if (!decode_changes(bytes, changes)) throw store::DataLoss(j.id + " archive");
-      for (const ArchiveChange& c : changes)  // (another spec's changes: not this archive's)
-        if (c.cell < 0 || c.cell >= a.cell_count()) throw store::DataLoss(j.id + " archive");
+      if (!decode_changes(bytes, a.cell_count(), changes)) throw store::DataLoss(j.id + " archive");
       a.apply(changes);
     }
     return a;

@@ -133,10 +133,9 @@ Validated validate_cells(const config::ArchiveFile& f, const Args& args) {
 }
 
 nlohmann::json figures_json(const ArchiveSpec& s, const Elite& e) {
-  nlohmann::json d = nlohmann::json::object();
-  for (size_t k = 0; k < s.descriptors.size(); ++k)
-    d[descriptor_name(s.descriptors[k])] = e.descriptors[k];
-  return {{"quality", e.quality}, {"descriptors", d}, {"trials", e.trials}};
+  return {{"quality", e.quality},
+          {"descriptors", config::archive_descriptors_json(s, e.descriptors)},
+          {"trials", e.trials}};
 }
 
 config::GenomeFile genome_of(const config::ArchiveFile& f, int cell, const Elite& e,
@@ -247,8 +246,9 @@ int archive_main(const std::vector<std::string>& argv) {
   const std::vector<Condition> conditions = parse_conditions(s, args.str("pick", ""));
   const std::string goal = args.str("maximise", "quality");
   need_name(s, "maximise", goal);
+  std::filesystem::path dir;
   if (args.flag("front")) {  // (made before --validate runs)
-    const std::filesystem::path dir(args.required("out"));
+    dir = args.required("out");
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec || !std::filesystem::is_directory(dir))
@@ -272,7 +272,6 @@ int archive_main(const std::vector<std::string>& argv) {
     std::sort(front.begin(), front.end(), [&](int x, int y) {
       return points[x][0] != points[y][0] ? points[x][0] < points[y][0] : order[x] < order[y];
     });
-    const std::filesystem::path dir(args.required("out"));
     std::printf("%s: the front of %s and %s%s, %zu of %zu cells (both maximised)\n", file.c_str(),
                 a.c_str(), b.c_str(), on.c_str(), front.size(), cells.size());
     for (size_t k = 0; k < front.size(); ++k) {

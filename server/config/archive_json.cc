@@ -78,14 +78,17 @@ json archive_to_json(const ArchiveSpec& s) {
   return out;
 }
 
+json archive_descriptors_json(const ArchiveSpec& s, const std::vector<double>& values) {
+  json out = json::object();
+  for (size_t k = 0; k < s.descriptors.size() && k < values.size(); ++k)
+    out[descriptor_name(s.descriptors[k])] = values[k];
+  return out;
+}
+
 json archive_cell_json(const Archive& a, int cell, const Elite& e, bool genes) {
-  const ArchiveSpec& s = a.spec();
-  json descriptors = json::object();
-  for (size_t k = 0; k < s.descriptors.size() && k < e.descriptors.size(); ++k)
-    descriptors[descriptor_name(s.descriptors[k])] = e.descriptors[k];
   json j = {{"index", cell},
             {"bin", a.bins_of(cell)},
-            {"descriptors", descriptors},
+            {"descriptors", archive_descriptors_json(a.spec(), e.descriptors)},
             {"quality", e.quality},
             {"generation", e.generation},
             {"genome_index", e.index},

@@ -20,6 +20,8 @@ json archive_to_json(const ArchiveSpec& s);
 // One cell as the API and archive.json give it: {"index", "bin": [...], "descriptors": {name:
 // value}, "quality", "generation", "genome_index", "evaluations", "trials"} and, with `genes`,
 // "genes".
+// {"name": value} of each descriptor of `s`
+json archive_descriptors_json(const ArchiveSpec& s, const std::vector<double>& values);
 json archive_cell_json(const Archive& a, int cell, const Elite& e, bool genes);
 // Every filled cell, by index.
 json archive_cells_json(const Archive& a, bool genes);

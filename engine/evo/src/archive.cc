@@ -171,13 +171,13 @@ bool Archive::offer(const Elite& e) {
 }
 
 void Archive::apply(const std::vector<ArchiveChange>& changes) {
-  for (const ArchiveChange& c : changes)
+  for (const ArchiveChange& c : changes) {
     SWARM_ASSERT(c.cell >= 0 && c.cell < cells_total_, "a change outside the archive");
-  for (const ArchiveChange& c : changes)
     if (c.filled)
       cells_[c.cell] = c.elite;
     else
       cells_.erase(c.cell);
+  }
 }
 
 double Archive::qd_score() const {
@@ -226,14 +226,16 @@ std::string encode_changes(const std::vector<ArchiveChange>& changes) {
   return out;
 }
 
-bool decode_changes(const std::string& in, std::vector<ArchiveChange>& out) {
+bool decode_changes(const std::string& in, int cell_count, std::vector<ArchiveChange>& out) {
   size_t at = 0;
   uint32_t n = 0;
   if (!get_bytes(in, at, n) || n > static_cast<uint32_t>(kMaxCells) * 2) return false;
   out.assign(n, {});
   for (ArchiveChange& c : out) {
     uint8_t filled = 0;
-    if (!get_bytes(in, at, c.cell) || !get_bytes(in, at, filled) || filled > 1) return false;
+    if (!get_bytes(in, at, c.cell) || c.cell < 0 || c.cell >= cell_count ||
+        !get_bytes(in, at, filled) || filled > 1)
+      return false;
     c.filled = filled != 0;
     if (c.filled && !read_elite(in, at, c.elite)) return false;
   }

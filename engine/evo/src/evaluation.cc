@@ -136,6 +136,13 @@ SimulationSpec randomised(const SimulationSpec& sim, const Randomisation& r, uin
   return s;
 }
 
+void run_tasks(const std::vector<std::function<void()>>& tasks, const TaskRunner& run) {
+  if (run)
+    run(tasks);
+  else
+    for (const auto& task : tasks) task();
+}
+
 uint64_t trial_seed(uint64_t job_seed, int generation, int genome, int trial) {
   return derive_seed(job_seed, {stream_id(Stream::kTrial), static_cast<uint64_t>(generation),
                                 static_cast<uint64_t>(genome), static_cast<uint64_t>(trial)});

@@ -89,11 +89,7 @@ GenerationResult record_generation(const ExperimentModel& model, GenerationStats
                             trial_seed(e.seed, stats.generation, stats.best_index, trial), out,
                             trial_arena(e, stats.generation, trial));
     });
-  if (run) {
-    run(tasks);
-  } else {
-    for (const auto& task : tasks) task();
-  }
+  run_tasks(tasks, run);
   if (!best.trials.empty()) {
     g.reproduced = g.best_trial.result.fitness == best.trials[0].fitness;
     best.trials[0] = g.best_trial.result;

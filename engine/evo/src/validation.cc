@@ -81,26 +81,6 @@ std::vector<ValidationCandidate> validation_candidates(const Experiment& e,
   return out;
 }
 
-namespace {
-
-// the genome as it was trained (its network and layer), ready for each suite's task
-Experiment validation_base(const Experiment& e) {
-  Experiment base = e;
-  base.training = {};
-  base.robot_counts.clear();
-  base.randomisation.enabled = false;
-  return base;
-}
-
-void run_tasks(const std::vector<std::function<void()>>& tasks, const TaskRunner& run) {
-  if (run)
-    run(tasks);
-  else
-    for (auto& t : tasks) t();
-}
-
-}  // namespace
-
 ValidationResult run_validation(const Experiment& e, int generation,
                                 std::vector<ValidationCandidate> candidates,
                                 const TaskRunner& run) {
@@ -108,13 +88,14 @@ ValidationResult run_validation(const Experiment& e, int generation,
   const ValidationSpec& spec = *e.validation;
   std::vector<BenchmarkSuite> suites = spec.suites;
   for (BenchmarkSuite& s : suites) s.seeds.resize(std::min<size_t>(s.seeds.size(), spec.seeds));
-  const Experiment base = validation_base(e);
   for (ValidationCandidate& c : candidates) c.per_suite.assign(suites.size(), {});
+  // (the genome as it was trained, its network and layer: run_benchmark's suite_experiment
+  // drops the job's training floors, swarm sizes and randomisation for the suite's task)
   std::vector<std::function<void()>> tasks;
   for (ValidationCandidate& c : candidates)
     for (size_t k = 0; k < suites.size(); ++k)
-      tasks.push_back([&base, &suite = suites[k], &out = c.per_suite[k], &c] {
-        const BenchmarkResults r = run_benchmark(base, suite, {genome_contender(c.genes)});
+      tasks.push_back([&e, &suite = suites[k], &out = c.per_suite[k], &c] {
+        const BenchmarkResults r = run_benchmark(e, suite, {genome_contender(c.genes)});
         double score = 0.0, connected = 0.0;
         for (const TrialResult& t : r.runs[0]) {
           score += metric_of(t, BenchMetric::kCoverageWhileConnected);
@@ -149,13 +130,12 @@ std::vector<std::vector<Elite>> validate_elites(const Experiment& e,
                                                 const std::vector<Genome>& genomes,
                                                 const TaskRunner& run) {
   SWARM_ASSERT(e.archive, "validate_elites needs the archive's job (evolution.archive)");
-  const Experiment base = validation_base(e);
   std::vector<std::vector<Elite>> out(genomes.size(), std::vector<Elite>(suites.size()));
   std::vector<std::function<void()>> tasks;
   for (size_t g = 0; g < genomes.size(); ++g)
     for (size_t k = 0; k < suites.size(); ++k)
-      tasks.push_back([&base, &suite = suites[k], &genes = genomes[g], &elite = out[g][k]] {
-        const BenchmarkResults r = run_benchmark(base, suite, {genome_contender(genes)});
+      tasks.push_back([&e, &suite = suites[k], &genes = genomes[g], &elite = out[g][k]] {
+        const BenchmarkResults r = run_benchmark(e, suite, {genome_contender(genes)});
         GenomeResult runs;
         runs.trials = r.runs[0];
         for (const TrialResult& t : runs.trials) {
@@ -167,7 +147,7 @@ std::vector<std::vector<Elite>> validate_elites(const Experiment& e,
             runs.failed_trials > 0
                 ? 0.0
                 : runs.fitness / static_cast<double>(std::max<size_t>(1, runs.trials.size()));
-        elite = elite_of(*base.archive, genes, runs, 0, 0);
+        elite = elite_of(*e.archive, genes, runs, 0, 0);
       });
   run_tasks(tasks, run);
   return out;

@@ -95,6 +95,17 @@ TEST(Archive, BytesAndChangesRebuildTheSameArchive) {
   c.apply(changes);
   EXPECT_EQ(c.cells().size(), a.cells().size() - 1);
   EXPECT_EQ(c.at(changes.front().cell), nullptr);
+  // as bytes: the same changes back, and none of a cell another archive does not have
+  std::vector<ArchiveChange> decoded;
+  const std::string encoded = encode_changes(changes);
+  ASSERT_TRUE(decode_changes(encoded, c.cell_count(), decoded));
+  ASSERT_EQ(decoded.size(), changes.size());
+  EXPECT_EQ(decoded.back().cell, changes.back().cell);
+  EXPECT_FALSE(decoded.back().filled);
+  int highest = 0;
+  for (const ArchiveChange& ch : changes) highest = std::max(highest, ch.cell);
+  EXPECT_FALSE(decode_changes(encoded, highest, decoded));
+  EXPECT_FALSE(decode_changes(encoded.substr(1), c.cell_count(), decoded));
 }
 
 TEST(Archive, SpecsAreChecked) {

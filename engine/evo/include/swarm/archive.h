@@ -85,9 +85,10 @@ struct ArchiveChange {
 // One elite as bytes appended to `out`, and read back (false on bytes that end too soon).
 void write_elite(std::string& out, const Elite& e);
 bool read_elite(const std::string& in, size_t& at, Elite& e);
-// A generation's changes as bytes, and back (false on damaged bytes).
+// A generation's changes as bytes, and back (false on damaged bytes, or on a cell outside an
+// archive of `cell_count` cells: another spec's changes).
 std::string encode_changes(const std::vector<ArchiveChange>& changes);
-bool decode_changes(const std::string& bytes, std::vector<ArchiveChange>& out);
+bool decode_changes(const std::string& bytes, int cell_count, std::vector<ArchiveChange>& out);
 
 class Archive {
  public:

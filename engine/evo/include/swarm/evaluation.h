@@ -27,6 +27,8 @@ struct ArchiveSpec;     // archive.h
 // Runs independent tasks, in any order and on any threads, and returns when all are done. The
 // engine starts no threads: the job loop passes a runner that runs them in parallel.
 using TaskRunner = std::function<void(const std::vector<std::function<void()>>& tasks)>;
+// The tasks given to `run`, or in turn when it is empty.
+void run_tasks(const std::vector<std::function<void()>>& tasks, const TaskRunner& run);
 
 // The arenas a job trains on, when more than its one: fixed arenas (built-in or inline), then
 // the arenas of each generator entry, in order. Index k runs over all of them.
