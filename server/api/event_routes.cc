@@ -215,7 +215,9 @@ void ApiServer::Impl::more_event_routes() {
                          [this, size, newest](size_t, httplib::DataSink& sink) {
                            // the list at once, then again after every change, and only then: a
                            // quiet period gets keep-alive comments; a burst of changes (generations
-                           // of quick jobs) becomes one update
+                           // of quick jobs) becomes one update; a change that leaves the list as it
+                           // was sent (a job's own late records) sends nothing
+                           std::string sent;
                            return run_stream(
                                hub, sink, service::EventHub::kAny, heartbeat_of(cfg.limits),
                                std::chrono::milliseconds(200), [&](SseWriter& out) {
@@ -228,9 +230,10 @@ void ApiServer::Impl::more_event_routes() {
                                               {"running_jobs", jobs.running_jobs()},
                                               {"max_running_jobs", jobs.max_running_jobs()}};
                                  if (!page.damaged.empty()) body["damaged_records"] = page.damaged;
-                                 return out.send("event: jobs\ndata: " + body.dump() + "\n\n")
-                                            ? Emitted::kMore
-                                            : Emitted::kGone;
+                                 std::string text = "event: jobs\ndata: " + body.dump() + "\n\n";
+                                 if (text == sent) return Emitted::kMore;
+                                 sent = std::move(text);
+                                 return out.send(sent) ? Emitted::kMore : Emitted::kGone;
                                });
                          }),
             [this, client = req.remote_addr](bool) { close_stream(client); });
