@@ -58,7 +58,7 @@ target_link_libraries(swarm_jobs PUBLIC swarm_evo nlohmann_json::nlohmann_json T
 # metrics/: the metrics registry and the one writer of the Prometheus text format
 add_library(swarm_metrics STATIC metrics/registry.cc)
 target_include_directories(swarm_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_metrics PRIVATE swarm_sim)  # (swarm/enum_names.h)
+target_link_libraries(swarm_metrics PRIVATE swarm_sim)  # (swarm/base.h)
 
 # mpi/: the MPI evaluator. Its message format needs no MPI, so that it is built and tested in
 # every build; the session, rank 0's coordinator and the worker loop need Open MPI (Debian's

@@ -36,6 +36,7 @@ swarm_test(engine_tests
   engine/sim/simulation_test.cc
   engine/sim/uniform_grid_test.cc
   engine/evo/benchmark_test.cc
+  engine/evo/evaluation_test.cc
   engine/evo/evolution_test.cc
   engine/evo/fitness_test.cc
   engine/evo/generation_result_test.cc
@@ -53,7 +54,7 @@ target_include_directories(engine_tests PRIVATE engine ${PROJECT_SOURCE_DIR}/eng
                            ${PROJECT_SOURCE_DIR}/engine/evo/src ${PROJECT_SOURCE_DIR}/engine/internal)
 
 # README.md and docs/: no dead relative link, a README of at most 200 lines
-swarm_test(docs_tests docs/links_test.cc)
+swarm_test(docs_tests docs/layout_test.cc docs/links_test.cc)
 
 swarm_test(server_tests
   server/arena_json_test.cc

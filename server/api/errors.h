@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "swarm/problem.h"
+#include "swarm/base.h"
 
 namespace swarm::api {
 

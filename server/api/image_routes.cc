@@ -6,8 +6,8 @@
 #include "config/genome_json.h"
 #include "render/map_scene.h"
 #include "store/replay_run_codec.h"
-#include "swarm/pareto.h"
-#include "swarm/placement.h"
+#include "swarm/arena.h"
+#include "swarm/optimizer.h"
 #include "swarm/rng.h"
 #include "swarm/simulation.h"
 

@@ -21,8 +21,8 @@
 #include "config/job_json.h"
 #include "config/suite_json.h"
 #include "jobs/generation_loop.h"
-#include "swarm/pareto.h"
-#include "swarm/validation.h"
+#include "swarm/benchmark.h"
+#include "swarm/optimizer.h"
 
 namespace swarm::cli {
 

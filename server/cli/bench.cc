@@ -15,10 +15,10 @@
 #include "enki/timed_steps.h"
 #include "jobs/generation_loop.h"
 #include "jobs/thread_pool_evaluator.h"
+#include "swarm/arena.h"
+#include "swarm/controller.h"
 #include "swarm/evolution.h"
-#include "swarm/map_inputs.h"
-#include "swarm/mapper.h"
-#include "swarm/placement.h"
+#include "swarm/mapping.h"
 #include "swarm/rng.h"
 #include "swarm/simulation.h"
 
@@ -47,6 +47,9 @@ class MapReadingBraitenberg final : public Controller {
     inputs_.compute(f, values_.data());
     sink_ += values_[0];
     return drive_.act(f);
+  }
+  std::unique_ptr<Controller> clone() const override {
+    return std::make_unique<MapReadingBraitenberg>(*this);
   }
 
  private:

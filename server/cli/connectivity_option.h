@@ -5,7 +5,7 @@
 
 #include "cli/commands.h"
 #include "config/job_json.h"
-#include "swarm/connectivity_layer.h"
+#include "swarm/controller.h"
 
 namespace swarm::cli {
 

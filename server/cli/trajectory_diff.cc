@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "swarm/sensor_frame.h"
+#include "swarm/controller.h"
 
 namespace swarm::cli {
 namespace {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "swarm/arena.h"
-#include "swarm/problem.h"
+#include "swarm/base.h"
 
 namespace swarm::config {
 

@@ -6,7 +6,7 @@
 
 #include "config/job_json.h"
 #include "config/json_reader.h"
-#include "swarm/fnv1a.h"
+#include "swarm/base.h"
 
 namespace swarm::config {
 

@@ -13,7 +13,7 @@
 #include "config/localisation_json.h"
 #include "config/robot_model_json.h"
 #include "config/suite_json.h"
-#include "swarm/validation.h"
+#include "swarm/benchmark.h"
 
 namespace swarm::config {
 

@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "swarm/base.h"
 #include "swarm/geometry.h"
-#include "swarm/problem.h"
 
 namespace swarm::config {
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "swarm/occupancy_grid.h"
+#include "swarm/mapping.h"
 
 namespace swarm::config {
 

@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "config/dds_options.h"
-#include "swarm/problem.h"
+#include "swarm/base.h"
 
 namespace swarm::config {
 

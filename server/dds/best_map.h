@@ -6,7 +6,7 @@
 #include <string>
 
 #include "dds/publisher.h"
-#include "swarm/generation_result.h"
+#include "swarm/evolution.h"
 
 namespace swarm::dds {
 

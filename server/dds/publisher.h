@@ -10,10 +10,9 @@
 #include <vector>
 
 #include "config/dds_options.h"
+#include "swarm/controller.h"
 #include "swarm/geometry.h"
-#include "swarm/map_metrics.h"
-#include "swarm/occupancy_grid.h"
-#include "swarm/sensor_frame.h"
+#include "swarm/mapping.h"
 
 namespace swarm::dds {
 

@@ -6,7 +6,7 @@
 
 #include "enki/enki_workload.h"
 #include "enki/enki_world.h"
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 #include "swarm/epuck.h"
 
 namespace swarm::cli {

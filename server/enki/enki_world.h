@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "swarm/arena.h"
+#include "swarm/controller.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
-#include "swarm/sensor_frame.h"
 
 namespace swarm::cli {
 

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "swarm/connectivity_layer.h"
+#include "swarm/controller.h"
 #include "swarm/epuck.h"
 
 namespace swarm::exporter {

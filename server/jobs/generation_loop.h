@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "swarm/evolution.h"
-#include "swarm/generation_result.h"
 
 namespace swarm::jobs {
 

@@ -9,7 +9,7 @@
 
 #include "swarm/evaluation.h"
 #include "swarm/evolution.h"
-#include "swarm/occupancy_grid.h"
+#include "swarm/mapping.h"
 
 namespace swarm::jobs {
 

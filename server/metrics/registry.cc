@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 
 namespace swarm::metrics {
 

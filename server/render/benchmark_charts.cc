@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "swarm/statistics.h"
+#include "swarm/benchmark.h"
 
 namespace swarm::render {
 

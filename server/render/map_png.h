@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "swarm/occupancy_grid.h"
+#include "swarm/mapping.h"
 
 namespace swarm::render {
 

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "render/scenes.h"
-#include "swarm/generation_result.h"
-#include "swarm/occupancy_grid.h"
-#include "swarm/problem.h"
+#include "swarm/base.h"
+#include "swarm/evolution.h"
+#include "swarm/mapping.h"
 
 namespace swarm::render {
 

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "swarm/fnv1a.h"
+#include "swarm/base.h"
 
 namespace swarm::render {
 

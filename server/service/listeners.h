@@ -9,7 +9,6 @@
 #include "store/store.h"
 #include "swarm/evaluation.h"
 #include "swarm/evolution.h"
-#include "swarm/generation_result.h"
 
 namespace swarm::service {
 

@@ -1,6 +1,6 @@
 #include "store/job_state.h"
 
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 
 namespace swarm::store {
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "store/store_internal.h"
-#include "swarm/fnv1a.h"
+#include "swarm/base.h"
 
 namespace swarm::store {
 

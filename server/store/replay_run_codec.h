@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "swarm/occupancy_grid.h"
+#include "swarm/mapping.h"
 
 namespace swarm::store {
 

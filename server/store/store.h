@@ -15,7 +15,7 @@
 
 #include "store/job_state.h"
 #include "store/ledger.h"
-#include "swarm/genetic_algorithm.h"
+#include "swarm/optimizer.h"
 
 struct sqlite3;
 

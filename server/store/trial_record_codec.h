@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "swarm/generation_result.h"
+#include "swarm/evolution.h"
 
 namespace swarm::store {
 

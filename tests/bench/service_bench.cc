@@ -12,7 +12,7 @@
 #include "render/map_scene.h"
 #include "store/store.h"
 #include "store/trial_record_codec.h"
-#include "swarm/generation_result.h"
+#include "swarm/evolution.h"
 
 namespace {
 

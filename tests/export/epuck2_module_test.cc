@@ -7,15 +7,15 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "export/epuck2_export.h"
-#include "swarm/connectivity_layer.h"
+#include "swarm/arena.h"
+#include "swarm/benchmark.h"
+#include "swarm/controller.h"
 #include "swarm/evaluation.h"
-#include "swarm/map_inputs.h"
-#include "swarm/rooms.h"
-#include "swarm/statistics.h"
 
 extern "C" {
 #include "swarm_controller.h"
@@ -99,6 +99,10 @@ class SideBySide final : public Controller {
   uint32_t broadcast() const override {
     return ours_->broadcast();
   }
+  // (it counts into its test's totals when destroyed: a copy would count twice)
+  std::unique_ptr<Controller> clone() const override {
+    throw std::logic_error("SideBySide is not copied");
+  }
   WheelCommand act(const SensorFrame& frame) override {
     SensorFrame f = frame;
     for (double& raw : f.ir_raw)
@@ -136,6 +140,9 @@ class ModuleController final : public Controller {
  public:
   ModuleController(int robot, const MapInputsSpec& map) : map_(map) { smc_init(&state_, robot); }
   uint32_t broadcast() const override { return smc_broadcast(&state_); }
+  std::unique_ptr<Controller> clone() const override {
+    return std::make_unique<ModuleController>(*this);
+  }
   WheelCommand act(const SensorFrame& f) override {
     ModuleInputs in = module_inputs(f, map_);
     const smc_wheels w =

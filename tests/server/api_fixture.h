@@ -24,7 +24,6 @@
 #include "store/replay_run_codec.h"
 #include "store/trial_record_codec.h"
 #include "swarm/evolution.h"
-#include "swarm/generation_result.h"
 
 namespace swarm::api::test_support {
 

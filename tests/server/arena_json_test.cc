@@ -7,7 +7,7 @@
 
 #include <fstream>
 
-#include "swarm/placement.h"
+#include "swarm/arena.h"
 #include "swarm/simulation.h"
 
 namespace swarm::config {

@@ -7,7 +7,7 @@
 
 #include "config/genome_json.h"
 #include "swarm/archive.h"
-#include "swarm/validation.h"
+#include "swarm/benchmark.h"
 
 namespace swarm::config {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "swarm/problem.h"
+#include "swarm/base.h"
 
 namespace swarm::testing {
 

@@ -10,9 +10,9 @@
 #include <set>
 
 #include "config/job_json.h"
+#include "swarm/base.h"
 #include "swarm/evolution.h"
-#include "swarm/fnv1a.h"
-#include "swarm/pareto.h"
+#include "swarm/optimizer.h"
 
 namespace swarm {
 namespace {

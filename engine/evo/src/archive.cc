@@ -5,8 +5,7 @@
 #include <cstring>
 
 #include "state_bytes.h"
-#include "swarm/assert.h"
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <string>
 
-#include "swarm/assert.h"
-#include "swarm/enum_names.h"
-#include "swarm/placement.h"
+#include "swarm/arena.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

@@ -5,12 +5,12 @@
 #include <cstdio>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "swarm/archive.h"
-#include "swarm/assert.h"
-#include "swarm/enum_names.h"
-#include "swarm/validation.h"
+#include "swarm/base.h"
+#include "swarm/benchmark.h"
 
 namespace swarm {
 
@@ -252,16 +252,16 @@ namespace {
 // this one, so it has sampled this step).
 class CoverageCurve final : public StepObserver {
  public:
-  CoverageCurve(const ExplorationTracker& tracker, std::vector<float>& out)
-      : tracker_(tracker), out_(out) {}
+  explicit CoverageCurve(const ExplorationTracker* tracker) : tracker_(tracker) {}
+  void rebind(const ExplorationTracker* tracker) { tracker_ = tracker; }
   void on_step(const Simulation&) override {
     if (++steps_ % kCoverageCurveSteps == 0)
-      out_.push_back(static_cast<float>(tracker_.last_coverage()));
+      values.push_back(static_cast<float>(tracker_->last_coverage()));
   }
+  std::vector<float> values;
 
  private:
-  const ExplorationTracker& tracker_;
-  std::vector<float>& out_;
+  const ExplorationTracker* tracker_;
   int steps_ = 0;
 };
 // The mean distance of a robot to the swarm's centroid, over the steps (true poses).
@@ -290,84 +290,190 @@ class DispersionTracker final : public StepObserver {
   int64_t steps_ = 0;
 };
 
+// Calls the observer it is pointed at, if any (the caller's, which a trial's copy does not keep).
+class ForwardingObserver final : public StepObserver {
+ public:
+  void on_step(const Simulation& sim) override {
+    if (target) target->on_step(sim);
+  }
+  StepObserver* target = nullptr;
+};
+
 static_assert(kCoverageCurveSteps == ExplorationTracker::kDefaultIntervalSteps,
               "the curve samples where the tracker does");
 }  // namespace
 
-TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
-                      TrialOutputs outputs, int arena, int robots) {
+// What a trial holds, in the order its observers run (the simulation's observers point here).
+struct Trial::Parts {
+  ControllerFactory controllers;
+  SimulationSpec spec;
+  int arena = 0;
+  bool placed = false;
+  std::unique_ptr<Simulation> sim;
+  std::optional<SharedMapper> mapper;
+  ConnectivityTracker links;
+  std::optional<ExplorationTracker> exploration;
+  std::optional<FieldMetricsTracker> field;
+  std::optional<CoverageCurve> curve;
+  std::unique_ptr<FitnessFunction> fitness;
+  ForwardingObserver observer;
+  std::optional<DispersionTracker> dispersion;
+  std::function<void(Simulation&)> physics;  // empty: ours
+};
+
+Trial::Trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
+             TrialOutputs outputs, int arena, int robots)
+    : m_(&m), p_(std::make_unique<Parts>()) {
   SWARM_ASSERT(arena >= 0 && arena < m.num_arenas(), "run_trial: no such arena");
   SWARM_ASSERT(robots >= 0, "run_trial: robots >= 0 (0: the spec's)");
   SWARM_ASSERT(static_cast<bool>(controllers), "run_trial needs controllers");
   const Experiment& e = m.experiment();
+  Parts& p = *p_;
+  p.controllers = controllers;
+  p.arena = arena;
+  p.spec = randomised(e.sim, e.randomisation, seed);
+  p.spec.arena = m.arena(arena);
+  p.spec.seed = seed;
+  if (robots > 0) p.spec.robots = robots;
+  auto created = Simulation::create(p.spec, controllers);
+  // placement can fail for an unlucky seed in a crowded spawn region: a failed trial
+  if (!created.ok()) return;
+  p.placed = true;
+  p.sim = std::move(created.value);
+  if (outputs.initial_poses) *outputs.initial_poses = p.sim->poses();
+  const std::vector<uint8_t>& truth = m.truth(arena);
+  // the map costs more than the simulation: build it only where something reads it
+  if (reads_map(e) || outputs.grid || outputs.map_metrics || outputs.coverage_curve) {
+    p.mapper.emplace(p.spec.arena, e.mapping, p.spec.epuck, p.spec.ir);
+    p.mapper->mark_footprints(p.sim->poses());
+    p.exploration.emplace(*p.mapper, p.links, truth);
+    // the overlap costs a footprint per robot and step: only where the map is looked at
+    p.field.emplace(
+        p.spec.arena, e.mapping.resolution_m, p.spec.epuck.body_radius_m, p.spec.rab.range_m,
+        &*p.exploration,
+        outputs.map_metrics || outputs.grid || describes_by(e, {Descriptor::kOverlapRate}),
+        ExplorationTracker::kDefaultIntervalSteps);
+    if (outputs.coverage_curve) p.curve.emplace(&*p.exploration);
+  }
+  p.fitness = make_fitness(e.fitness, p.spec,
+                           {p.mapper ? &*p.mapper : nullptr, &p.links, &truth,
+                            p.exploration ? &*p.exploration : nullptr});
+  p.observer.target = outputs.observer;
+  if (describes_by(e, {Descriptor::kDispersion})) p.dispersion.emplace();
+  wire();
+  if (outputs.physics) p.physics = outputs.physics(*p.sim);
+}
+
+Trial::Trial(const Trial& o) : m_(o.m_), p_(std::make_unique<Parts>()) {
+  const Parts& q = *o.p_;
+  SWARM_ASSERT(!q.physics, "a trial on another engine's physics is not copied");
+  Parts& p = *p_;
+  p.controllers = q.controllers;
+  p.spec = q.spec;
+  p.arena = q.arena;
+  p.placed = q.placed;
+  if (!p.placed) return;
+  auto created = Simulation::create(p.spec, p.controllers);
+  SWARM_ASSERT(created.ok(), "a trial's spec builds again");
+  p.sim = std::move(created.value);
+  p.sim->restore(q.sim->state());
+  p.mapper = q.mapper;
+  p.links = q.links;
+  p.exploration = q.exploration;
+  if (p.exploration) p.exploration->rebind(*p.mapper, p.links);
+  p.field = q.field;
+  if (p.field) p.field->rebind(&*p.exploration);
+  p.curve = q.curve;
+  if (p.curve) p.curve->rebind(&*p.exploration);
+  p.fitness = q.fitness->clone({p.mapper ? &*p.mapper : nullptr, &p.links, &m_->truth(p.arena),
+                                p.exploration ? &*p.exploration : nullptr});
+  p.dispersion = q.dispersion;
+  wire();
+}
+
+Trial::~Trial() = default;
+
+// the observers in the order they run: the map first, the trackers that read it, the fitness,
+// the caller's, then the descriptors'
+void Trial::wire() {
+  Parts& p = *p_;
+  if (p.mapper) {
+    p.sim->add_observer(&*p.mapper);
+    p.sim->set_shared_map(&*p.mapper);
+  }
+  p.sim->add_observer(&p.links);
+  if (p.exploration) p.sim->add_observer(&*p.exploration);
+  if (p.field) p.sim->add_observer(&*p.field);
+  if (p.curve) p.sim->add_observer(&*p.curve);
+  p.sim->add_observer(p.fitness.get());
+  p.sim->add_observer(&p.observer);
+  if (p.dispersion) p.sim->add_observer(&*p.dispersion);
+}
+
+bool Trial::ok() const {
+  return p_->placed;
+}
+
+bool Trial::done() const {
+  const Parts& p = *p_;
+  return !p.placed || p.sim->steps_done() >= m_->experiment().steps || p.sim->health().failed();
+}
+
+void Trial::step() {
+  Parts& p = *p_;
+  SWARM_ASSERT(p.placed, "a trial whose robots were not placed does not step");
+  if (p.physics)
+    p.physics(*p.sim);
+  else
+    p.sim->step();
+}
+
+void Trial::run() {
+  while (!done()) step();
+}
+
+Simulation& Trial::simulation() {
+  SWARM_ASSERT(p_->placed, "a trial whose robots were not placed has no simulation");
+  return *p_->sim;
+}
+
+const Simulation& Trial::simulation() const {
+  SWARM_ASSERT(p_->placed, "a trial whose robots were not placed has no simulation");
+  return *p_->sim;
+}
+
+const SharedMapper* Trial::mapper() const {
+  return p_->mapper ? &*p_->mapper : nullptr;
+}
+
+const std::vector<float>& Trial::coverage_curve() const {
+  static const std::vector<float> kNone;
+  return p_->curve ? p_->curve->values : kNone;
+}
+
+void Trial::set_observer(StepObserver* observer) {
+  p_->observer.target = observer;
+}
+
+TrialResult Trial::result() const {
+  const Parts& p = *p_;
   TrialResult res;
-  res.arena = arena;
-  SimulationSpec spec = randomised(e.sim, e.randomisation, seed);
-  spec.arena = m.arena(arena);
-  spec.seed = seed;
-  if (robots > 0) spec.robots = robots;
-  res.robots = spec.robots;
-  auto created = Simulation::create(spec, controllers);
-  if (!created.ok()) {
-    // placement can fail for an unlucky seed in a crowded spawn region: a failed trial
+  res.arena = p.arena;
+  res.robots = p.spec.robots;
+  if (!p.placed) {
     res.failure = TrialFailure::kNoStartPoses;
     return res;
   }
-  Simulation& sim = *created.value;
-  if (outputs.initial_poses) *outputs.initial_poses = sim.poses();
-  const std::vector<uint8_t>& truth = m.truth(arena);
-  // the map costs more than the simulation: build it only where something reads it
-  std::unique_ptr<SharedMapper> mapper;
-  ConnectivityTracker links;
-  std::unique_ptr<ExplorationTracker> exploration;
-  if (reads_map(e) || outputs.grid || outputs.map_metrics || outputs.coverage_curve) {
-    mapper = std::make_unique<SharedMapper>(spec.arena, e.mapping, spec.epuck, spec.ir);
-    mapper->mark_footprints(sim.poses());
-    sim.add_observer(mapper.get());
-    sim.set_shared_map(mapper.get());
-  }
-  sim.add_observer(&links);
-  std::unique_ptr<FieldMetricsTracker> field;
-  if (mapper) {
-    exploration = std::make_unique<ExplorationTracker>(*mapper, links, truth);
-    sim.add_observer(exploration.get());
-    // the overlap costs a footprint per robot and step: only where the map is looked at
-    field = std::make_unique<FieldMetricsTracker>(
-        spec.arena, e.mapping.resolution_m, spec.epuck.body_radius_m, spec.rab.range_m,
-        exploration.get(),
-        outputs.map_metrics || outputs.grid || describes_by(e, {Descriptor::kOverlapRate}),
-        ExplorationTracker::kDefaultIntervalSteps);
-    sim.add_observer(field.get());
-  }
-  std::unique_ptr<CoverageCurve> curve;
-  if (outputs.coverage_curve && exploration) {
-    outputs.coverage_curve->clear();
-    curve = std::make_unique<CoverageCurve>(*exploration, *outputs.coverage_curve);
-    sim.add_observer(curve.get());
-  }
-  auto fitness = make_fitness(e.fitness, spec, {mapper.get(), &links, &truth, exploration.get()});
-  sim.add_observer(fitness.get());
-  if (outputs.observer) sim.add_observer(outputs.observer);
-  DispersionTracker dispersion;
-  if (describes_by(e, {Descriptor::kDispersion})) sim.add_observer(&dispersion);
-  const std::function<void(Simulation&)> step =
-      outputs.physics ? outputs.physics(sim) : std::function<void(Simulation&)>();
-  for (int k = 0; k < e.steps; ++k) {
-    if (step)
-      step(sim);
-    else
-      sim.step();
-    if (sim.health().failed()) break;  // a broken trial is not worth finishing
-  }
+  const Simulation& sim = *p.sim;
   res.health = sim.health();
-  res.dispersion_m = dispersion.mean_m();
-  if (mapper) {
+  res.dispersion_m = p.dispersion ? p.dispersion->mean_m() : 0.0;
+  if (p.mapper) {
     res.mapped = true;
-    res.map = score_map(mapper->grid(), truth);
-    res.coverage_while_connected = exploration->value();
-    res.field = field->result();
+    res.map = score_map(p.mapper->grid(), m_->truth(p.arena));
+    res.coverage_while_connected = p.exploration->value();
+    res.field = p.field->result();
   }
-  res.connected_fraction = links.fraction();
+  res.connected_fraction = p.links.fraction();
   res.layer_intervention = connectivity_intervention_share(sim);
   res.pose_error = sim.pose_error();
   for (const RobotStats& s : sim.robot_stats()) res.path_length_m.push_back(s.distance_m);
@@ -376,13 +482,22 @@ TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& control
   } else if (res.health.escaped_robots > 0) {
     res.failure = TrialFailure::kEscaped;
   } else {
-    res.fitness = fitness->result();
+    res.fitness = p.fitness->result();
     if (!std::isfinite(res.fitness)) {
       res.fitness = 0.0;
       res.failure = TrialFailure::kInvalidCommand;
     }
   }
-  if (outputs.grid && mapper) *outputs.grid = mapper->grid();
+  return res;
+}
+
+TrialResult run_trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
+                      TrialOutputs outputs, int arena, int robots) {
+  Trial trial(m, controllers, seed, outputs, arena, robots);
+  trial.run();
+  TrialResult res = trial.result();
+  if (outputs.grid && trial.mapper()) *outputs.grid = trial.mapper()->grid();
+  if (outputs.coverage_curve && trial.ok()) *outputs.coverage_curve = trial.coverage_curve();
   return res;
 }
 

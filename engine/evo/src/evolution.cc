@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "swarm/assert.h"
-#include "swarm/map_elites.h"
-#include "swarm/pareto.h"
+#include "swarm/archive.h"
+#include "swarm/base.h"
+#include "swarm/optimizer.h"
 
 namespace swarm {
 

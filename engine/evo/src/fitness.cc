@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "swarm/assert.h"
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 
 namespace swarm {
 
@@ -97,6 +96,9 @@ class StepMean : public FitnessFunction {
     count_ += n;
   }
   double result() const override { return count_ ? sum_ / count_ : 0.0; }
+  std::unique_ptr<FitnessFunction> clone(const TrialTrackers&) const override {
+    return std::make_unique<StepMean>(*this);
+  }
 
  private:
   double comms(const Simulation& s, int i) const {
@@ -147,6 +149,9 @@ class Coverage : public FitnessFunction {
   double result() const override {
     return score_map(t_.mapper->grid(), *t_.truth).coverage * t_.links->fraction();
   }
+  std::unique_ptr<FitnessFunction> clone(const TrialTrackers& t) const override {
+    return std::make_unique<Coverage>(t);
+  }
 
  private:
   TrialTrackers t_;
@@ -161,6 +166,9 @@ class Exploration : public FitnessFunction {
   double result() const override {
     const double e = std::max(0.0, t_.exploration->value());
     return power_ == 0.0 ? e : e * std::pow(t_.links->fraction(), power_);
+  }
+  std::unique_ptr<FitnessFunction> clone(const TrialTrackers& t) const override {
+    return std::make_unique<Exploration>(t, power_);
   }
 
  private:

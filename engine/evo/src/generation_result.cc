@@ -1,8 +1,8 @@
-#include "swarm/generation_result.h"
+#include "swarm/evolution.h"
 
 #include <algorithm>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

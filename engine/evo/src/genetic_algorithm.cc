@@ -1,11 +1,11 @@
-#include "swarm/genetic_algorithm.h"
+#include "swarm/optimizer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

@@ -1,4 +1,4 @@
-#include "swarm/map_elites.h"
+#include "swarm/archive.h"
 
 #include <algorithm>
 #include <map>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "state_bytes.h"
-#include "swarm/assert.h"
+#include "swarm/base.h"
 #include "swarm/rng.h"
 
 namespace swarm {

@@ -6,8 +6,7 @@
 #include <utility>
 
 #include "int_rounding.h"
-#include "swarm/assert.h"
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

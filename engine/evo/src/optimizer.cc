@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 #include "swarm/evaluation.h"  // ga_seed()
 #include "swarm/rng.h"
 

@@ -1,6 +1,6 @@
-#include "swarm/pareto.h"
+#include "swarm/optimizer.h"
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

@@ -1,10 +1,10 @@
-#include "swarm/statistics.h"
+#include "swarm/benchmark.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

@@ -1,4 +1,4 @@
-#include "swarm/validation.h"
+#include "swarm/benchmark.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <numeric>
 #include <string>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

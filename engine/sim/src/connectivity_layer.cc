@@ -1,10 +1,10 @@
-#include "swarm/connectivity_layer.h"
+#include "swarm/controller.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "differential_drive.h"
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
@@ -75,6 +75,10 @@ ConnectivityLayer::ConnectivityLayer(std::unique_ptr<Controller> inner,
       durations_(connectivity_steps(params, control_period_s)),
       avoid_(epuck),
       path_(static_cast<size_t>(durations_.retrace)) {}
+
+std::unique_ptr<Controller> ConnectivityLayer::clone() const {
+  return std::make_unique<ConnectivityLayer>(*this);
+}
 
 uint32_t ConnectivityLayer::broadcast() const {
   return p_.mode == ConnectivityMode::kTether ? pack(counter_, hops_, parent_) : 0;

@@ -1,7 +1,5 @@
 #include "swarm/controller.h"
 
-#include "swarm/connectivity_layer.h"
-
 #include "frontier.h"
 
 #include <algorithm>

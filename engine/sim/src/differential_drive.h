@@ -1,9 +1,9 @@
 // Differential-drive kinematics of the e-puck (exact arc integration).
 #pragma once
 
+#include "swarm/controller.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
-#include "swarm/sensor_frame.h"
 
 namespace swarm {
 

@@ -1,12 +1,11 @@
-#include "swarm/field_metrics.h"
+#include "swarm/mapping.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <utility>
 
-#include "swarm/assert.h"
-#include "swarm/map_metrics.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

@@ -1,4 +1,4 @@
-// The rooms generator's occlusion-heavy layouts (rooms.h). Each is drawn in a frame (u, v) with
+// The rooms generator's occlusion-heavy layouts (arena.h). Each is drawn in a frame (u, v) with
 // u along the floor's longer side, then mapped to (x, y).
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <queue>
 #include <utility>
 
-#include "swarm/mapper.h"
+#include "swarm/mapping.h"
 
 namespace swarm {
 
@@ -198,9 +198,15 @@ FrontierController::FrontierController(const EpuckParams& epuck, double rab_rang
       dt_s_(control_period_s),
       p_(params),
       avoid_(epuck, params.avoid),
-      planner_(std::make_unique<Planner>()) {}
+      planner_(ValuePtr<Planner>(std::make_unique<Planner>())) {}
+
+FrontierController::FrontierController(const FrontierController&) = default;
 
 FrontierController::~FrontierController() = default;
+
+std::unique_ptr<Controller> FrontierController::clone() const {
+  return std::make_unique<FrontierController>(*this);
+}
 
 WheelCommand FrontierController::act(const SensorFrame& f) {
   const SwarmView* v = f.swarm;

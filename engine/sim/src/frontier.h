@@ -54,8 +54,11 @@ class FrontierController final : public Controller {
  public:
   FrontierController(const EpuckParams& epuck, double rab_range_m, double control_period_s,
                      FrontierParams params = {});
+  FrontierController(const FrontierController& other);  // (its planner's copy)
+  FrontierController& operator=(const FrontierController&) = delete;
   ~FrontierController() override;
   WheelCommand act(const SensorFrame& frame) override;
+  std::unique_ptr<Controller> clone() const override;
 
  private:
   struct Planner;
@@ -65,7 +68,7 @@ class FrontierController final : public Controller {
   double dt_s_;
   FrontierParams p_;
   BraitenbergController avoid_;
-  std::unique_ptr<Planner> planner_;
+  ValuePtr<Planner> planner_;
 };
 
 ControllerFactory frontier_controllers(const EpuckParams& epuck, double rab_range_m,

@@ -3,7 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

@@ -1,4 +1,4 @@
-#include "swarm/map_inputs.h"
+#include "swarm/controller.h"
 
 #include <cmath>
 #include <string>
@@ -7,8 +7,8 @@
 #include <emmintrin.h>
 #endif
 
-#include "swarm/assert.h"
-#include "swarm/mapper.h"
+#include "swarm/base.h"
+#include "swarm/mapping.h"
 
 namespace swarm {
 

@@ -1,9 +1,9 @@
-#include "swarm/map_metrics.h"
+#include "swarm/mapping.h"
 
 #include <algorithm>
 #include <numeric>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 
@@ -81,17 +81,21 @@ bool comm_connected(const std::vector<SensorFrame>& frames, std::vector<int>* sc
 
 ExplorationTracker::ExplorationTracker(const SharedMapper& mapper, const ConnectivityTracker& links,
                                        const std::vector<uint8_t>& truth, int interval_steps)
-    : mapper_(mapper), links_(links), truth_(truth), interval_steps_(std::max(1, interval_steps)) {
+    : mapper_(&mapper),
+      links_(&links),
+      truth_(&truth),
+      interval_steps_(std::max(1, interval_steps)) {
   for (uint8_t t : truth) free_cells_ += t == 0;
 }
 
 double ExplorationTracker::coverage() const {
-  return free_cells_ ? static_cast<double>(mapper_.explored_free_cells(truth_)) / free_cells_ : 0.0;
+  return free_cells_ ? static_cast<double>(mapper_->explored_free_cells(*truth_)) / free_cells_
+                     : 0.0;
 }
 
 void ExplorationTracker::on_step(const Simulation&) {
   ++steps_;
-  connected_ += links_.last_connected();
+  connected_ += links_->last_connected();
   if (steps_ < interval_steps_) return;
   const double c = coverage();
   sum_ += (c - last_coverage_) * connected_ / steps_;

@@ -1,4 +1,4 @@
-#include "swarm/mapper.h"
+#include "swarm/mapping.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "int_rounding.h"
 #include "uniform_grid.h"
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 
@@ -94,7 +94,8 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   const Aabb2 bounds{{grid_.origin_x_m, grid_.origin_y_m},
                      {grid_.origin_x_m + grid_.width * grid_.resolution_m,
                       grid_.origin_y_m + grid_.height * grid_.resolution_m}};
-  mates_grid_ = std::make_unique<UniformGrid>(bounds, 2.0 * (radius_m_ + p_.teammate_margin_m));
+  mates_grid_ = ValuePtr<UniformGrid>(
+      std::make_unique<UniformGrid>(bounds, 2.0 * (radius_m_ + p_.teammate_margin_m)));
   count_w_ = (grid_.width + (1 << kCountShift) - 1) >> kCountShift;
   const int count_h = (grid_.height + (1 << kCountShift) - 1) >> kCountShift;
   count_dirty_.assign(static_cast<size_t>(count_w_) * count_h, 0);
@@ -104,6 +105,8 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
 SharedMapper::~SharedMapper() = default;
 SharedMapper::SharedMapper(SharedMapper&&) noexcept = default;
 SharedMapper& SharedMapper::operator=(SharedMapper&&) noexcept = default;
+SharedMapper::SharedMapper(const SharedMapper&) = default;
+SharedMapper& SharedMapper::operator=(const SharedMapper&) = default;
 
 void SharedMapper::mark_dirty(int i0, int j0, int i1, int j1) {
   const int bi0 = std::max(i0, 0) >> kCountShift, bj0 = std::max(j0, 0) >> kCountShift;
@@ -328,7 +331,7 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   }
   // (the walk may step to a diagonal neighbour of the box: one cell more each side)
   mark_dirty(bi0 - kPad - 1, bj0 - kPad - 1, bi1 - kPad + 1, bj1 - kPad + 1);
-  // Amanatides & Woo with a pointer walk and no bounds checks (mapper_inl.h): which axis the
+  // Amanatides & Woo with a pointer walk and no bounds checks (mapping.h): which axis the
   // walk steps along next is unpredictable, and a mispredicted branch per cell was most of its
   // cost, so it selects with masks
   int changed = 0;  // whether a free update changed a cell (only that can saturate a tile)

@@ -1,4 +1,4 @@
-#include "swarm/occupancy_grid.h"
+#include "swarm/mapping.h"
 
 #include <algorithm>
 #include <cmath>

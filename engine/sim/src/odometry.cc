@@ -1,4 +1,4 @@
-#include "swarm/odometry.h"
+#include "swarm/localisation.h"
 
 #include <cmath>
 

@@ -1,9 +1,9 @@
-#include "swarm/placement.h"
+#include "swarm/arena.h"
 
 #include <cmath>
 #include <string>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 #include "swarm/rng.h"
 
 namespace swarm {

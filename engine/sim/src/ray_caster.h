@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "box_index.h"
+#include "swarm/controller.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
-#include "swarm/sensor_frame.h"
 #include "uniform_grid.h"
 
 namespace swarm {

@@ -1,4 +1,4 @@
-#include "swarm/rooms.h"
+#include "swarm/arena.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,7 @@
 #include <vector>
 
 #include "rooms_internal.h"
-#include "swarm/assert.h"
-#include "swarm/enum_names.h"
+#include "swarm/base.h"
 #include "swarm/rng.h"
 
 namespace swarm {

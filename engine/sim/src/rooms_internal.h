@@ -7,7 +7,6 @@
 
 #include "swarm/arena.h"
 #include "swarm/rng.h"
-#include "swarm/rooms.h"
 
 namespace swarm::rooms_detail {
 

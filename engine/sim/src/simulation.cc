@@ -5,8 +5,8 @@
 #include <string>
 
 #include "simulation_internals.h"
-#include "swarm/assert.h"
-#include "swarm/placement.h"
+#include "swarm/arena.h"
+#include "swarm/base.h"
 
 namespace swarm {
 
@@ -37,11 +37,11 @@ void Simulation::tick(const FrameEdit* inputs, const ExternalPhysics* physics) {
   // localise: the beliefs the frames are sensed at, corrected by this step's R&B
   if (localised_) correct_beliefs();
   // (step_with: the frames as another source gives them)
-  if (inputs && *inputs) (*inputs)(frames_);
+  if (inputs && *inputs) (*inputs)(st_.frames);
   // control: each controller sees only its own frame
-  for (int i = 0; i < spec_.robots; ++i) commands_[i] = controllers_[i]->act(frames_[i]);
+  for (int i = 0; i < spec_.robots; ++i) st_.commands[i] = st_.controllers[i]->act(st_.frames[i]);
   // broadcast: what each board sends with the messages the others hear next step
-  for (int i = 0; i < spec_.robots; ++i) payloads_[i] = controllers_[i]->broadcast();
+  for (int i = 0; i < spec_.robots; ++i) st_.payloads[i] = st_.controllers[i]->broadcast();
   // actuate: reject non-finite commands, motor noise, motor limits
   actuate();
   // physics: arcs in substeps, contacts detected by Bullet and projected out; or another engine's
@@ -51,20 +51,32 @@ void Simulation::tick(const FrameEdit* inputs, const ExternalPhysics* physics) {
     move();
   // odometry: each robot's belief moves by its wheels' counted turn
   if (localised_) dead_reckon();
-  ++step_;
+  ++st_.step;
   // observers: trajectory now; mapping and fitness later
   for (StepObserver* o : observers_) o->on_step(*this);
 }
 
 void Simulation::move_with(const ExternalPhysics& physics) {
-  const std::vector<Pose2> after = physics(commands_);
-  SWARM_ASSERT(after.size() == poses_.size(), "an external physics must give one pose per robot");
+  const std::vector<Pose2> after = physics(st_.commands);
+  SWARM_ASSERT(after.size() == st_.poses.size(),
+               "an external physics must give one pose per robot");
   for (int i = 0; i < spec_.robots; ++i) {
-    stats_[i].distance_m += length(after[i].position() - poses_[i].position());
-    poses_[i] = after[i];
-    headings_[i] = {std::cos(after[i].yaw_rad), std::sin(after[i].yaw_rad)};
-    if (escaped(poses_[i], spec_.arena)) ++health_.escaped_robots;
+    st_.stats[i].distance_m += length(after[i].position() - st_.poses[i].position());
+    st_.poses[i] = after[i];
+    st_.headings[i] = {std::cos(after[i].yaw_rad), std::sin(after[i].yaw_rad)};
+    if (escaped(st_.poses[i], spec_.arena)) ++st_.health.escaped_robots;
   }
+}
+
+void Simulation::restore(const SimulationState& s) {
+  const size_t n = static_cast<size_t>(spec_.robots);
+  SWARM_ASSERT(s.poses.size() == n && s.headings.size() == n && s.frames.size() == n &&
+                   s.controllers.size() == n && s.ir_rng.size() == n && s.touching.size() == n,
+               "restore: a snapshot of another swarm");
+  SWARM_ASSERT(s.odometry.size() == (localised_ ? n : 0),
+               "restore: a snapshot under another localisation");
+  st_ = s;
+  for (SensorFrame& f : st_.frames) f.swarm = &view_;
 }
 
 void Simulation::run(int64_t steps) {
@@ -75,12 +87,136 @@ void Simulation::run(int64_t steps) {
 
 namespace {
 
+// robot i's stream for `purpose`, seeded from (seed, purpose, robot)
+Rng robot_stream(uint64_t seed, Stream purpose, int i) {
+  return Rng(derive_seed(seed, {stream_id(purpose), static_cast<uint64_t>(i)}));
+}
+
+uint64_t controller_seed(uint64_t seed, int i) {
+  return derive_seed(seed, {stream_id(Stream::kController), static_cast<uint64_t>(i)});
+}
+
+// FNV-1a over values one field at a time (structs have padding whose bytes are not set)
+struct StateHasher {
+  uint64_t h = kFnv1aBasis;
+  void add(double v) { h = fnv1a(h, &v, sizeof v); }
+  void add(int64_t v) { h = fnv1a(h, &v, sizeof v); }
+  void add(uint64_t v) { h = fnv1a(h, &v, sizeof v); }
+  void add(const Pose2& p) {
+    add(p.x_m);
+    add(p.y_m);
+    add(p.yaw_rad);
+  }
+  void add(const Vec2& v) {
+    add(v.x);
+    add(v.y);
+  }
+  void add(const Rng& r) {
+    for (uint64_t w : r.words()) add(w);
+  }
+  template <class T>
+  void add(const std::vector<T>& v) {
+    add(static_cast<int64_t>(v.size()));
+    for (const T& x : v) add(x);
+  }
+};
+
 Aabb2 world_bounds(const ArenaSpec& a) {
   const double pad = a.wall_thickness_m + 0.05;
   return {{a.x_min_m - pad, a.y_min_m - pad}, {a.x_max_m + pad, a.y_max_m + pad}};
 }
 
 }  // namespace
+
+void reseed_noise(SimulationState& s, uint64_t seed) {
+  for (size_t i = 0; i < s.ir_rng.size(); ++i) {
+    const int r = static_cast<int>(i);
+    s.ir_rng[i] = robot_stream(seed, Stream::kIrNoise, r);
+    s.wheel_rng[i] = robot_stream(seed, Stream::kWheelNoise, r);
+    s.rab_rng[i] = robot_stream(seed, Stream::kRabNoise, r);
+  }
+  for (size_t i = 0; i < s.slip_rng.size(); ++i)
+    s.slip_rng[i] = robot_stream(seed, Stream::kOdometrySlip, static_cast<int>(i));
+}
+
+void replace_controllers(SimulationState& s, const ControllerFactory& controllers, uint64_t seed) {
+  SWARM_ASSERT(static_cast<bool>(controllers), "replace_controllers needs controllers");
+  for (size_t i = 0; i < s.controllers.size(); ++i) {
+    auto c = controllers(static_cast<int>(i), controller_seed(seed, static_cast<int>(i)));
+    SWARM_ASSERT(c != nullptr, "a controller factory gave no controller");
+    s.controllers[i] = std::move(c);
+  }
+  // what the old controllers broadcast was sent: the new ones are heard from their first step
+}
+
+uint64_t state_hash(const SimulationState& s) {
+  StateHasher h;
+  h.add(s.step);
+  h.add(s.poses);
+  h.add(s.headings);
+  h.add(s.sensed_poses);
+  h.add(s.sensed_headings);
+  for (const SensorFrame& f : s.frames) {
+    h.add(static_cast<int64_t>(f.robot));
+    h.add(f.step);
+    for (double v : f.ir_raw) h.add(v);
+    for (const RabMessage& m : f.rab) {
+      h.add(static_cast<int64_t>(m.sender));
+      h.add(m.range_m);
+      h.add(m.bearing_rad);
+      h.add(static_cast<uint64_t>(m.payload));
+    }
+  }
+  for (const auto& hits : s.ir_hits)
+    for (const IrHit& hit : hits) {
+      h.add(hit.distance_m);
+      h.add(static_cast<int64_t>(hit.kind) * 1000003 + hit.id);
+    }
+  for (const WheelCommand& c : s.commands) {
+    h.add(c.left_rad_s);
+    h.add(c.right_rad_s);
+  }
+  for (uint32_t p : s.payloads) h.add(static_cast<uint64_t>(p));
+  h.add(s.goals);
+  for (const RobotStats& r : s.stats) {
+    h.add(r.distance_m);
+    h.add(r.collisions);
+    h.add(r.contact_steps);
+  }
+  const StepHealth& hl = s.health;
+  for (int64_t v :
+       {hl.invalid_commands, hl.unresolved_contacts, hl.stalled_robots, hl.escaped_robots,
+        static_cast<int64_t>(hl.max_projection_passes), hl.projection_passes})
+    h.add(v);
+  h.add(hl.max_penetration_m);
+  for (const std::vector<int>& t : s.touching) {
+    h.add(static_cast<int64_t>(t.size()));
+    for (int id : t) h.add(static_cast<int64_t>(id));
+  }
+  h.add(s.ir_rng);
+  h.add(s.wheel_rng);
+  h.add(s.rab_rng);
+  for (const Odometry& o : s.odometry) {
+    h.add(o.pose());
+    h.add(o.left_steps());
+    h.add(o.right_steps());
+    h.add(o.last_left_m());
+    h.add(o.last_right_m());
+  }
+  h.add(s.slip_rng);
+  for (const PoseBelief& b : s.beliefs) {
+    h.add(b.pose);
+    for (double c : b.cov) h.add(c);
+  }
+  h.add(s.believed);
+  h.add(s.believed_sensed);
+  h.add(s.believed_sensed_headings);
+  h.add(s.error_sum_m);
+  h.add(s.error_steps);
+  h.add(s.corrections);
+  h.add(s.rejections);
+  return h.h;
+}
 
 Problems validate(const SimulationSpec& s) {
   Problems out = validate(s.arena);
@@ -186,13 +322,14 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
       res.problems = placed.problems;
       return res;
     }
-    s.poses_ = placed.value;
+    s.st_.poses = placed.value;
   } else {
-    s.poses_ = spec.start_poses;
-    for (Pose2& p : s.poses_) p.yaw_rad = wrap_angle(p.yaw_rad);
+    s.st_.poses = spec.start_poses;
+    for (Pose2& p : s.st_.poses) p.yaw_rad = wrap_angle(p.yaw_rad);
   }
 
-  for (const Pose2& p : s.poses_) s.headings_.push_back({std::cos(p.yaw_rad), std::sin(p.yaw_rad)});
+  for (const Pose2& p : s.st_.poses)
+    s.st_.headings.push_back({std::cos(p.yaw_rad), std::sin(p.yaw_rad)});
   s.no_hit_ = ir_response(spec.ir.table, spec.ir.range_m);
   s.table_ = !spec.ir.table.empty();
   s.statics_ = static_boxes(spec.arena);
@@ -203,18 +340,15 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
   s.in_->rab_grid = UniformGrid(bounds, std::max(0.05, spec.rab.range_m));
 
   for (int i = 0; i < n; ++i) {
-    const uint64_t id = static_cast<uint64_t>(i);
-    s.ir_rng_.emplace_back(derive_seed(spec.seed, {stream_id(Stream::kIrNoise), id}));
-    s.wheel_rng_.emplace_back(derive_seed(spec.seed, {stream_id(Stream::kWheelNoise), id}));
-    s.rab_rng_.emplace_back(derive_seed(spec.seed, {stream_id(Stream::kRabNoise), id}));
-    auto c = controllers
-                 ? controllers(i, derive_seed(spec.seed, {stream_id(Stream::kController), id}))
-                 : nullptr;
+    s.st_.ir_rng.push_back(robot_stream(spec.seed, Stream::kIrNoise, i));
+    s.st_.wheel_rng.push_back(robot_stream(spec.seed, Stream::kWheelNoise, i));
+    s.st_.rab_rng.push_back(robot_stream(spec.seed, Stream::kRabNoise, i));
+    auto c = controllers(i, controller_seed(spec.seed, i));
     if (!c) {
       res.problems.push_back({"controller", "no controller for robot " + std::to_string(i)});
       return res;
     }
-    s.controllers_.push_back(std::move(c));
+    s.st_.controllers.push_back(std::move(c));
   }
   s.localised_ = spec.localisation.mode != Localisation::kGroundTruth;
   if (s.localised_) {
@@ -222,57 +356,57 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
     for (int i = 0; i < n; ++i) {
       const uint64_t id = static_cast<uint64_t>(i);
       Rng errors(derive_seed(spec.seed, {stream_id(Stream::kOdometryErrors), id}));
-      s.odometry_.emplace_back(s.poses_[i], spec.epuck, spec.localisation.odometry, errors);
-      s.slip_rng_.emplace_back(derive_seed(spec.seed, {stream_id(Stream::kOdometrySlip), id}));
-      s.beliefs_.push_back({s.poses_[i], {}});
+      s.st_.odometry.emplace_back(s.st_.poses[i], spec.epuck, spec.localisation.odometry, errors);
+      s.st_.slip_rng.push_back(robot_stream(spec.seed, Stream::kOdometrySlip, i));
+      s.st_.beliefs.push_back({s.st_.poses[i], {}});
     }
-    s.believed_ = s.poses_;
-    s.believed_sensed_ = s.poses_;
-    s.believed_sensed_headings_ = s.headings_;
+    s.st_.believed = s.st_.poses;
+    s.st_.believed_sensed = s.st_.poses;
+    s.st_.believed_sensed_headings = s.st_.headings;
   }
-  s.frames_.resize(n);
+  s.st_.frames.resize(n);
   // the controllers see what the robots believe
-  s.view_.poses = s.localised_ ? &s.believed_sensed_ : &s.sensed_poses_;
-  s.view_.headings = s.localised_ ? &s.believed_sensed_headings_ : &s.sensed_headings_;
-  s.goals_.assign(n, Vec2{std::nan(""), std::nan("")});
-  s.view_.goals = &s.goals_;
+  s.view_.poses = s.localised_ ? &s.st_.believed_sensed : &s.st_.sensed_poses;
+  s.view_.headings = s.localised_ ? &s.st_.believed_sensed_headings : &s.st_.sensed_headings;
+  s.st_.goals.assign(n, Vec2{std::nan(""), std::nan("")});
+  s.view_.goals = &s.st_.goals;
   for (int i = 0; i < n; ++i) {
-    s.frames_[i].robot = i;
-    s.frames_[i].swarm = &s.view_;
+    s.st_.frames[i].robot = i;
+    s.st_.frames[i].swarm = &s.view_;
   }
-  s.ir_hits_.resize(n);
-  s.commands_.resize(n);
-  s.payloads_.assign(n, 0);
-  s.stats_.resize(n);
+  s.st_.ir_hits.resize(n);
+  s.st_.commands.resize(n);
+  s.st_.payloads.assign(n, 0);
+  s.st_.stats.resize(n);
   s.positions_.resize(n);
   s.start_positions_.resize(n);
   s.in_->velocities.resize(n);
-  s.touching_.resize(n);
+  s.st_.touching.resize(n);
   res.value = std::move(sim);
   return res;
 }
 
 void Simulation::sense() {
   const int n = spec_.robots;
-  sensed_poses_ = poses_;
-  sensed_headings_ = headings_;
-  for (int i = 0; i < n; ++i) positions_[i] = poses_[i].position();
+  st_.sensed_poses = st_.poses;
+  st_.sensed_headings = st_.headings;
+  for (int i = 0; i < n; ++i) positions_[i] = st_.poses[i].position();
   caster_->set_robots(positions_);
 
   // IR: exact rays, then the Webots table and its relative noise
   const double noise = spec_.ir.noise_scale;
   const double gain = spec_.ir.gain;
   for (int i = 0; i < n; ++i) {
-    SensorFrame& f = frames_[i];
-    f.step = step_;
-    caster_->cast_ir(i, poses_[i], headings_[i], ir_hits_[i]);
+    SensorFrame& f = st_.frames[i];
+    f.step = st_.step;
+    caster_->cast_ir(i, st_.poses[i], st_.headings[i], st_.ir_hits[i]);
     for (int s = 0; s < kNumIr; ++s) {
-      const IrHit& hit = ir_hits_[i][s];
+      const IrHit& hit = st_.ir_hits[i][s];
       const IrResponse resp = hit.kind == IrHit::kNone ? no_hit_
                               : table_                 ? ir_response(spec_.ir.table, hit.distance_m)
                                                        : ir_response(hit.distance_m);
       double v = resp.value * gain;
-      if (noise > 0.0) v *= 1.0 + noise * resp.relative_noise_sd * ir_rng_[i].normal();
+      if (noise > 0.0) v *= 1.0 + noise * resp.relative_noise_sd * st_.ir_rng[i].normal();
       f.ir_raw[s] = std::clamp(v, 0.0, kIrMaxValue);
     }
     f.rab.clear();
@@ -291,8 +425,8 @@ void Simulation::sense() {
     const double range = std::sqrt(dot(d, d));
     const double angle = std::atan2(d.y, d.x);
     // (the world-frame direction is turned into the receiver's bearing below)
-    frames_[i].rab.push_back({j, range, angle, payloads_[j]});
-    frames_[j].rab.push_back({i, range, wrap_angle(angle + kPi), payloads_[i]});
+    st_.frames[i].rab.push_back({j, range, angle, st_.payloads[j]});
+    st_.frames[j].rab.push_back({i, range, wrap_angle(angle + kPi), st_.payloads[i]});
   };
   if (n > Internals::kRabGridMinRobots &&
       in_->rab_grid.num_cells() >= Internals::kRabGridMinCells) {
@@ -303,7 +437,7 @@ void Simulation::sense() {
       });
     // the grid visits cells in order, not senders: restore sender order
     for (int i = 0; i < n; ++i) {
-      auto& m = frames_[i].rab;
+      auto& m = st_.frames[i].rab;
       std::sort(m.begin(), m.end(),
                 [](const RabMessage& x, const RabMessage& y) { return x.sender < y.sender; });
     }
@@ -313,15 +447,15 @@ void Simulation::sense() {
   }
   // noise and loss per receiver, in sender order, from the receiver's own stream
   for (int i = 0; i < n; ++i) {
-    auto& msgs = frames_[i].rab;
-    Rng& rng = rab_rng_[i];
+    auto& msgs = st_.frames[i].rab;
+    Rng& rng = st_.rab_rng[i];
     size_t kept = 0;
     for (size_t k = 0; k < msgs.size(); ++k) {
       RabMessage m = msgs[k];
       if (rp.loss_probability > 0.0 && rng.bernoulli(rp.loss_probability)) continue;
       // the board's calibration (exact for offset 0, scale 1), never below 0
       double range = std::max(0.0, rp.range_offset_m + rp.range_scale * m.range_m);
-      double bearing = m.bearing_rad - poses_[i].yaw_rad;  // world direction -> receiver frame
+      double bearing = m.bearing_rad - st_.poses[i].yaw_rad;  // world direction -> receiver frame
       if (rp.range_noise_sd_m > 0.0)
         range = std::max(0.0, range + rp.range_noise_sd_m * rng.normal());
       if (rp.bearing_noise_rad > 0.0)
@@ -340,21 +474,21 @@ void Simulation::correct_beliefs() {
   if (lp.mode == Localisation::kOdometryRab) {
     // every receiver is corrected against the beliefs as their senders broadcast them, in
     // receiver order and within it in sender order (the frames' order)
-    broadcast_ = beliefs_;
+    broadcast_ = st_.beliefs;
     for (int i = 0; i < n; ++i)
-      for (const RabMessage& m : frames_[i].rab) {
-        if (correct_belief(beliefs_[i], broadcast_[m.sender], m.range_m, m.bearing_rad,
+      for (const RabMessage& m : st_.frames[i].rab) {
+        if (correct_belief(st_.beliefs[i], broadcast_[m.sender], m.range_m, m.bearing_rad,
                            lp.cooperative))
-          ++corrections_;
+          ++st_.corrections;
         else
-          ++rejections_;
+          ++st_.rejections;
       }
-    for (int i = 0; i < n; ++i) odometry_[i].set_pose(beliefs_[i].pose);
+    for (int i = 0; i < n; ++i) st_.odometry[i].set_pose(st_.beliefs[i].pose);
   }
   for (int i = 0; i < n; ++i) {
-    const Pose2& b = beliefs_[i].pose;
-    believed_sensed_[i] = b;
-    believed_sensed_headings_[i] = {std::cos(b.yaw_rad), std::sin(b.yaw_rad)};
+    const Pose2& b = st_.beliefs[i].pose;
+    st_.believed_sensed[i] = b;
+    st_.believed_sensed_headings[i] = {std::cos(b.yaw_rad), std::sin(b.yaw_rad)};
   }
 }
 
@@ -366,28 +500,28 @@ void Simulation::dead_reckon() {
   for (int i = 0; i < n; ++i) {
     // the wheels turned as commanded (after noise and limits), whether or not the body moved:
     // a robot pushing a wall counts steps it did not travel
-    Odometry& o = odometry_[i];
-    PoseBelief& b = beliefs_[i];
+    Odometry& o = st_.odometry[i];
+    PoseBelief& b = st_.beliefs[i];
     const double yaw_before = b.pose.yaw_rad;
-    o.step(commands_[i].left_rad_s * dt, commands_[i].right_rad_s * dt, slip_rng_[i]);
+    o.step(st_.commands[i].left_rad_s * dt, st_.commands[i].right_rad_s * dt, st_.slip_rng[i]);
     b.pose = o.pose();
     if (lp.mode == Localisation::kOdometryRab)
       propagate_covariance(b.cov, yaw_before, o.last_left_m(), o.last_right_m(),
                            o.believed_axle_m(), lp.cooperative);
-    believed_[i] = b.pose;
-    error_m += length(b.pose.position() - poses_[i].position());
+    st_.believed[i] = b.pose;
+    error_m += length(b.pose.position() - st_.poses[i].position());
   }
-  error_sum_m_ += error_m / n;
-  ++error_steps_;
+  st_.error_sum_m += error_m / n;
+  ++st_.error_steps;
 }
 
 PoseError Simulation::pose_error() const {
   PoseError e;
   if (!localised_) return e;
-  if (error_steps_ > 0) e.mean_m = error_sum_m_ / error_steps_;
+  if (st_.error_steps > 0) e.mean_m = st_.error_sum_m / st_.error_steps;
   for (int i = 0; i < spec_.robots; ++i) {
-    e.final_m += length(believed_[i].position() - poses_[i].position());
-    e.final_yaw_rad += std::abs(wrap_angle(believed_[i].yaw_rad - poses_[i].yaw_rad));
+    e.final_m += length(st_.believed[i].position() - st_.poses[i].position());
+    e.final_yaw_rad += std::abs(wrap_angle(st_.believed[i].yaw_rad - st_.poses[i].yaw_rad));
   }
   e.final_m /= spec_.robots;
   e.final_yaw_rad /= spec_.robots;
@@ -400,16 +534,16 @@ void Simulation::actuate() {
   const double wmax = e.max_wheel_speed_rad_s;
   const double noise = spec_.motors.wheel_noise_fraction;
   for (int i = 0; i < n; ++i) {
-    WheelCommand& c = commands_[i];
+    WheelCommand& c = st_.commands[i];
     if (!std::isfinite(c.left_rad_s) || !std::isfinite(c.right_rad_s)) {
-      ++health_.invalid_commands;
+      ++st_.health.invalid_commands;
       c = {};
     }
     c.left_rad_s *= spec_.motors.wheel_gain;
     c.right_rad_s *= spec_.motors.wheel_gain;
     if (noise > 0.0) {
-      c.left_rad_s *= wheel_rng_[i].uniform(1.0 - noise, 1.0 + noise);
-      c.right_rad_s *= wheel_rng_[i].uniform(1.0 - noise, 1.0 + noise);
+      c.left_rad_s *= st_.wheel_rng[i].uniform(1.0 - noise, 1.0 + noise);
+      c.right_rad_s *= st_.wheel_rng[i].uniform(1.0 - noise, 1.0 + noise);
     }
     c.left_rad_s = std::clamp(c.left_rad_s, -wmax, wmax);
     c.right_rad_s = std::clamp(c.right_rad_s, -wmax, wmax);
@@ -435,7 +569,7 @@ double Simulation::stall_jammed_robots() {
         if (r >= spec_.robots || stalled_[r]) continue;
         stalled_[r] = 1;
         positions_[r] = start_positions_[r];
-        ++health_.stalled_robots;
+        ++st_.health.stalled_robots;
         stalled_any = true;
       }
     }
@@ -459,30 +593,30 @@ void Simulation::move() {
   for (auto& t : touching_now_) t.clear();
   for (int sub = 0; sub < substeps; ++sub) {
     for (int i = 0; i < n; ++i) {
-      start_positions_[i] = poses_[i].position();
-      poses_[i] = integrate_pose(poses_[i], headings_[i], vel[i], h);
-      positions_[i] = poses_[i].position();
+      start_positions_[i] = st_.poses[i].position();
+      st_.poses[i] = integrate_pose(st_.poses[i], st_.headings[i], vel[i], h);
+      positions_[i] = st_.poses[i].position();
     }
     const ProjectionResult pr =
         world_->resolve(positions_, spec_.physics.contact_tolerance_m,
                         spec_.physics.max_projection_iterations, &in_->first_contacts);
     double depth = pr.max_depth_m;
     if (!pr.converged) {
-      ++health_.unresolved_contacts;
+      ++st_.health.unresolved_contacts;
       depth = stall_jammed_robots();
     }
-    health_.max_penetration_m = std::max(health_.max_penetration_m, depth);
-    health_.max_projection_passes = std::max(health_.max_projection_passes, pr.iterations);
-    health_.projection_passes += pr.iterations;
+    st_.health.max_penetration_m = std::max(st_.health.max_penetration_m, depth);
+    st_.health.max_projection_passes = std::max(st_.health.max_projection_passes, pr.iterations);
+    st_.health.projection_passes += pr.iterations;
     for (const Contact& c : in_->first_contacts) {
       touching_now_[c.a].push_back(c.b);
       if (c.b < n) touching_now_[c.b].push_back(c.a);
     }
     for (int i = 0; i < n; ++i) {
       // the path length includes the projection: it is the path the body really took
-      stats_[i].distance_m += length(positions_[i] - start_positions_[i]);
-      poses_[i].x_m = positions_[i].x;
-      poses_[i].y_m = positions_[i].y;
+      st_.stats[i].distance_m += length(positions_[i] - start_positions_[i]);
+      st_.poses[i].x_m = positions_[i].x;
+      st_.poses[i].y_m = positions_[i].y;
     }
   }
 
@@ -492,12 +626,12 @@ void Simulation::move() {
     std::vector<int>& now = touching_now_[i];
     std::sort(now.begin(), now.end());
     now.erase(std::unique(now.begin(), now.end()), now.end());
-    const std::vector<int>& before = touching_[i];
+    const std::vector<int>& before = st_.touching[i];
     for (int id : now)
-      if (!std::binary_search(before.begin(), before.end(), id)) ++stats_[i].collisions;
-    if (!now.empty()) ++stats_[i].contact_steps;
-    touching_[i].swap(now);
-    if (escaped(poses_[i], a)) ++health_.escaped_robots;
+      if (!std::binary_search(before.begin(), before.end(), id)) ++st_.stats[i].collisions;
+    if (!now.empty()) ++st_.stats[i].contact_steps;
+    st_.touching[i].swap(now);
+    if (escaped(st_.poses[i], a)) ++st_.health.escaped_robots;
   }
 }
 

@@ -1,6 +1,6 @@
 #include "swarm/trajectory.h"
 
-#include "swarm/fnv1a.h"
+#include "swarm/base.h"
 
 namespace swarm {
 

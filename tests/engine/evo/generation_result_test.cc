@@ -1,7 +1,7 @@
 // Tests for engine/evo/src/generation_result.cc and the mapping choice in evaluation.cc: a fitness
 // that does not read the map is evaluated without one, and the generation's record fills the
 // map metrics in with the very trials the evaluation scored.
-#include "swarm/generation_result.h"
+#include "swarm/evolution.h"
 
 #include <gtest/gtest.h>
 

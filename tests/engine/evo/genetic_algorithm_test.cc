@@ -1,5 +1,5 @@
 // Tests for engine/evo/src/genetic_algorithm.cc: the GA operators.
-#include "swarm/genetic_algorithm.h"
+#include "swarm/optimizer.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Tests for engine/evo/src/archive.cc and map_elites.cc: the grid, the archive that keeps the
 // better genome per cell and never loses a filled one, the noise-aware rule, the emitters' draws
 // and the state a resume starts from.
-#include "swarm/map_elites.h"
+#include "swarm/archive.h"
 
 #include <gtest/gtest.h>
 

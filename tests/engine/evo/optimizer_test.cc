@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "swarm/pareto.h"
 #include "swarm/rng.h"
 
 namespace swarm {

@@ -1,5 +1,5 @@
 // Tests for engine/evo/src/statistics.cc against textbook examples.
-#include "swarm/statistics.h"
+#include "swarm/benchmark.h"
 
 #include <gtest/gtest.h>
 

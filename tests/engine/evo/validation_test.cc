@@ -1,13 +1,12 @@
 // Tests for engine/evo/src/validation.cc: which generations are validated, the candidates, and
 // a champion chosen on the validation suite rather than on training fitness.
-#include "swarm/validation.h"
+#include "swarm/benchmark.h"
 
 #include <gtest/gtest.h>
 
 #include <memory>
 
 #include "swarm/evolution.h"
-#include "swarm/generation_result.h"
 
 namespace swarm {
 namespace {

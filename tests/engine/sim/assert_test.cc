@@ -1,15 +1,14 @@
-// Tests for engine/sim/include/swarm/assert.h: SWARM_ASSERT stays on in this build type and
+// Tests for engine/sim/include/swarm/base.h: SWARM_ASSERT stays on in this build type and
 // stops a caller's mistake at the engine's entry points and index accessors with a message
 // naming the file, where the code below it would read out of bounds or divide by zero.
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 #include <gtest/gtest.h>
 
 #include "swarm/archive.h"
 #include "swarm/evaluation.h"
-#include "swarm/mapper.h"
+#include "swarm/mapping.h"
 #include "swarm/neural_network.h"
-#include "swarm/occupancy_grid.h"
 #include "swarm/rng.h"
 #include "test_util.h"
 

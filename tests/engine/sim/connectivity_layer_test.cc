@@ -1,16 +1,16 @@
 // Tests for engine/sim/src/connectivity_layer.cc: the payload the boards carry, the tree the
 // tether mode keeps, the filter's bound on a link, the way back when the swarm is lost, and a
 // swarm kept connected on floors where the bare controller splits.
-#include "swarm/connectivity_layer.h"
+#include "swarm/controller.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
 
+#include "swarm/arena.h"
 #include "swarm/benchmark.h"
 #include "swarm/evaluation.h"
-#include "swarm/rooms.h"
 #include "test_util.h"
 
 namespace swarm {
@@ -35,6 +35,7 @@ class Talker final : public Controller {
     return {};
   }
   uint32_t broadcast() const override { return word_; }
+  std::unique_ptr<Controller> clone() const override { return std::make_unique<Talker>(*this); }
   std::vector<uint32_t> heard;
 
  private:
@@ -178,6 +179,7 @@ TEST(ConnectivityLayer, ALostRobotBacksAlongItsOwnPath) {
    public:
     explicit Arc(int* k) : k_(k) {}
     WheelCommand act(const SensorFrame&) override { return {1.0 + 0.1 * *k_, 2.0}; }
+    std::unique_ptr<Controller> clone() const override { return std::make_unique<Arc>(*this); }
 
    private:
     int* k_;

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <thread>
 
-#include "swarm/fnv1a.h"
+#include "swarm/base.h"
 #include "swarm/simulation.h"
 #include "swarm/trajectory.h"
 #include "test_util.h"

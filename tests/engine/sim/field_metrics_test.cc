@@ -1,6 +1,6 @@
 // Tests for engine/sim/src/field_metrics.cc: LCN against geometry, T50/T90 against the coverage,
 // the overlap against robots that drive over each other's tracks.
-#include "swarm/field_metrics.h"
+#include "swarm/mapping.h"
 
 #include <gtest/gtest.h>
 

@@ -6,9 +6,9 @@
 
 #include <cmath>
 
+#include "swarm/arena.h"
 #include "swarm/evaluation.h"
-#include "swarm/mapper.h"
-#include "swarm/rooms.h"
+#include "swarm/mapping.h"
 #include "test_util.h"
 
 namespace swarm {

@@ -8,9 +8,9 @@
 
 #include <cmath>
 
+#include "swarm/arena.h"
 #include "swarm/controller.h"
-#include "swarm/mapper.h"
-#include "swarm/rooms.h"
+#include "swarm/mapping.h"
 #include "swarm/simulation.h"
 #include "test_util.h"
 
@@ -89,6 +89,7 @@ TEST(Localisation, TheViewAndTheMapperUseTheBeliefs) {
       seen->push_back((*f.swarm->poses)[f.robot]);
       return {5.0, 5.0};
     }
+    std::unique_ptr<Controller> clone() const override { return std::make_unique<Recorder>(*this); }
   };
   std::vector<Pose2> seen;
   auto sim = make(spec, [&](int, uint64_t) {

@@ -1,11 +1,11 @@
 // Tests for engine/sim/src/map_inputs.cc: what a robot reads of the shared map.
-#include "swarm/map_inputs.h"
+#include "swarm/controller.h"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "swarm/mapper.h"
+#include "swarm/mapping.h"
 #include "swarm/neural_network.h"
 #include "swarm/rng.h"
 #include "test_util.h"

@@ -1,5 +1,5 @@
 // Tests for engine/sim/src/map_metrics.cc on hand-made grids.
-#include "swarm/map_metrics.h"
+#include "swarm/mapping.h"
 
 #include <gtest/gtest.h>
 

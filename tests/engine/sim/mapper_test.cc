@@ -1,5 +1,5 @@
 // Tests for engine/sim/src/mapper.cc and occupancy_grid.cc: mapping known scenes.
-#include "swarm/mapper.h"
+#include "swarm/mapping.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Tests for engine/sim/src/odometry.cc: step counts against the wheels' turn, the pose against the
 // differential-drive kinematics, and the error model (per-robot geometry, slip).
-#include "swarm/odometry.h"
+#include "swarm/localisation.h"
 
 #include <gtest/gtest.h>
 

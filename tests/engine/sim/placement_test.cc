@@ -1,6 +1,6 @@
 // Tests for engine/sim/src/placement.cc: random start poses, the lattice they fall back on, the
 // capacity of a spawn region and the up-front check of a swarm's size.
-#include "swarm/placement.h"
+#include "swarm/arena.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Tests for engine/sim/src/rooms.cc: every generated arena is valid, its spawn region clear and all
 // of its free floor reachable by a robot.
-#include "swarm/rooms.h"
+#include "swarm/arena.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,6 @@
 #include <set>
 
 #include "swarm/epuck.h"
-#include "swarm/placement.h"
 #include "swarm/rng.h"
 #include "swarm/simulation.h"
 

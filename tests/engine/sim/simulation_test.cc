@@ -1,10 +1,16 @@
-// Tests for engine/sim/src/simulation.cc: validation, Range & Bearing, health.
+// Tests for engine/sim/src/simulation.cc: validation, Range & Bearing, health, snapshots.
 #include "swarm/simulation.h"
 
 #include <gtest/gtest.h>
 
-#include "swarm/assert.h"
+#include <functional>
+#include <string>
+
+#include "swarm/base.h"
+#include "swarm/benchmark.h"
 #include "swarm/evaluation.h"
+#include "swarm/mapping.h"
+#include "swarm/neural_network.h"
 #include "test_util.h"
 
 namespace swarm {
@@ -300,6 +306,176 @@ TEST(RangeAndBearing, GridAndBruteForceAgreeInALargeArena) {
     }
   }
   EXPECT_GT(links, 100);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Snapshots: a state copied at step K and stepped on gives the uninterrupted run.
+
+// A simulation of `spec` with `controllers` and a shared map the controllers read.
+struct MappedRun {
+  std::unique_ptr<Simulation> sim;
+  SharedMapper map;
+  MappedRun(const SimulationSpec& spec, const ControllerFactory& controllers)
+      : map(spec.arena, MappingParams{}, spec.epuck, spec.ir) {
+    auto created = Simulation::create(spec, controllers);
+    EXPECT_TRUE(created.ok()) << (created.ok() ? "" : to_string(created.problems.front()));
+    sim = std::move(created.value);
+    map.mark_footprints(sim->poses());
+    sim->add_observer(&map);
+    sim->set_shared_map(&map);
+  }
+  // the poses after each of `steps` steps
+  std::vector<std::vector<Pose2>> run(int steps) {
+    std::vector<std::vector<Pose2>> out;
+    for (int k = 0; k < steps; ++k) {
+      sim->step();
+      out.push_back(sim->poses());
+    }
+    return out;
+  }
+};
+
+// Six robots in a rooms floor with every noise on and R&B loss: what each controller kind does
+// over 300 steps from a snapshot at step 200.
+SimulationSpec noisy_rooms_spec(Localisation localisation) {
+  SimulationSpec spec;
+  RoomsParams rooms;
+  rooms.seed = 4242;
+  rooms.boxes_max = 3;
+  spec.arena = generate_rooms(rooms, 0);
+  spec.robots = 6;
+  spec.rab.enabled = true;
+  spec.rab.loss_probability = 0.1;
+  spec.motors.wheel_noise_fraction = 0.05;
+  spec.localisation.mode = localisation;
+  spec.seed = 77;
+  return spec;
+}
+
+void expect_snapshot_resumes(const SimulationSpec& spec, const ControllerFactory& controllers,
+                             const std::string& what) {
+  SCOPED_TRACE(what);
+  constexpr int kBefore = 200, kAfter = 300;
+  MappedRun a(spec, controllers);
+  a.run(kBefore);
+  const SimulationState snap = a.sim->snapshot();
+  const SharedMapper map_snap = a.map;
+  EXPECT_EQ(state_hash(snap), state_hash(a.sim->state()));
+  const auto want = a.run(kAfter);
+  ASSERT_NE(want.front(), want.back());  // (the robots move: the comparison means something)
+
+  // a fresh simulation of the same spec, restored, steps as the original went on
+  MappedRun b(spec, controllers);
+  b.map = map_snap;
+  b.sim->restore(snap);
+  EXPECT_EQ(b.sim->steps_done(), kBefore);
+  const auto got = b.run(kAfter);
+  for (int k = 0; k < kAfter; ++k) ASSERT_EQ(got[k], want[k]) << "step " << kBefore + k + 1;
+  EXPECT_EQ(state_hash(b.sim->state()), state_hash(a.sim->state()));
+  EXPECT_EQ(b.map.grid().log_odds, a.map.grid().log_odds);
+  EXPECT_EQ(b.sim->robot_stats()[0].collisions, a.sim->robot_stats()[0].collisions);
+  EXPECT_EQ(b.sim->pose_error().mean_m, a.sim->pose_error().mean_m);
+
+  // the snapshot is a copy: neither run going on changed it, so the original branches again
+  a.sim->restore(snap);
+  a.map = map_snap;
+  EXPECT_EQ(a.run(kAfter), want);
+}
+
+TEST(Snapshot, EveryControllerKindResumesBitForBitFromAStateCopiedAtStepK) {
+  Experiment e;
+  e.sim = noisy_rooms_spec(Localisation::kGroundTruth);
+  for (const char* name : kBaselineNames)
+    expect_snapshot_resumes(e.sim, baseline_controllers(name, e, {}), name);
+  // an Elman network (its context is memory) under the tether layer (more memory)
+  e.network.type = NetworkType::kElman;
+  Rng rng(5);
+  Genome genes(weight_count(e.network));
+  for (double& g : genes) g = rng.uniform01();
+  e.connectivity.mode = ConnectivityMode::kTether;
+  expect_snapshot_resumes(e.sim, genome_controllers(e, genes), "elman genome under tether");
+}
+
+TEST(Snapshot, BeliefsAndOdometryResumeToo) {
+  Experiment e;
+  e.sim = noisy_rooms_spec(Localisation::kOdometryRab);
+  expect_snapshot_resumes(e.sim, baseline_controllers("cohesive", e, {}), "odometry_rab");
+  e.sim.localisation.mode = Localisation::kOdometry;
+  expect_snapshot_resumes(e.sim, baseline_controllers("random", e, {}), "odometry");
+}
+
+TEST(Snapshot, ControllersThatStartAfreshGoAnotherWay) {
+  // what the test above relies on: the controllers' memory is in the state, and it matters
+  Experiment e;
+  e.sim = noisy_rooms_spec(Localisation::kGroundTruth);
+  const ControllerFactory random = baseline_controllers("random", e, {});
+  MappedRun a(e.sim, random);
+  a.run(200);
+  SimulationState snap = a.sim->snapshot();
+  const SharedMapper map_snap = a.map;
+  const auto want = a.run(300);
+  for (int i = 0; i < e.sim.robots; ++i) snap.controllers[i] = random(i, 12345);
+  MappedRun b(e.sim, random);
+  b.map = map_snap;
+  b.sim->restore(snap);
+  EXPECT_NE(b.run(300), want);
+}
+
+TEST(Snapshot, TheHashSeesEveryArrayAndARestoreChecksTheSwarm) {
+  Experiment e;
+  e.sim = noisy_rooms_spec(Localisation::kOdometry);
+  MappedRun a(e.sim, baseline_controllers("braitenberg", e, {}));
+  a.run(50);
+  const SimulationState s = a.sim->snapshot();
+  const uint64_t h = state_hash(s);
+  auto changed = [&](const std::function<void(SimulationState&)>& edit) {
+    SimulationState c = s;
+    edit(c);
+    return state_hash(c) != h;
+  };
+  EXPECT_TRUE(changed([](SimulationState& c) { c.poses[3].yaw_rad += 1e-15; }));
+  EXPECT_TRUE(changed([](SimulationState& c) { c.frames[1].ir_raw[4] += 1.0; }));
+  EXPECT_TRUE(changed([](SimulationState& c) { c.ir_rng[2].next_u64(); }));
+  EXPECT_TRUE(changed([](SimulationState& c) { ++c.stats[0].collisions; }));
+  EXPECT_TRUE(changed([](SimulationState& c) { c.touching[5].push_back(9); }));
+  EXPECT_TRUE(changed([](SimulationState& c) { c.beliefs[0].cov[4] = 0.5; }));
+  EXPECT_TRUE(changed([](SimulationState& c) { ++c.step; }));
+  EXPECT_FALSE(changed([](SimulationState&) {}));
+  // a snapshot of another swarm (or localisation) is refused, not half restored
+  SimulationSpec other = e.sim;
+  other.robots = 5;
+  MappedRun b(other, baseline_controllers("braitenberg", e, {}));
+  EXPECT_THROW(b.sim->restore(s), AssertionFailure);
+  other.robots = 6;
+  other.localisation.mode = Localisation::kGroundTruth;
+  MappedRun c(other, baseline_controllers("braitenberg", e, {}));
+  EXPECT_THROW(c.sim->restore(s), AssertionFailure);
+}
+
+TEST(Snapshot, ReseededNoiseAndNewControllersAreSeededAsASimulationOfThatSeed) {
+  Experiment e;
+  e.sim = noisy_rooms_spec(Localisation::kOdometry);
+  const ControllerFactory random = baseline_controllers("random", e, {});
+  MappedRun a(e.sim, random);
+  const SimulationState start = a.sim->snapshot();
+  const auto want = a.run(200);
+  // at step 0, the spec's own seed gives the streams and controllers the simulation has
+  SimulationState same = start;
+  reseed_noise(same, e.sim.seed);
+  replace_controllers(same, random, e.sim.seed);
+  EXPECT_EQ(state_hash(same), state_hash(start));
+  MappedRun b(e.sim, random);
+  b.sim->restore(same);
+  EXPECT_EQ(b.run(200), want);
+  // another seed: another draw of the noise, the same controllers (a branch)
+  SimulationState other = start;
+  reseed_noise(other, e.sim.seed + 1);
+  EXPECT_NE(state_hash(other), state_hash(start));
+  MappedRun c(e.sim, random);
+  c.sim->restore(other);
+  EXPECT_NE(c.run(200), want);
+  EXPECT_EQ(c.sim->odometry()[0].believed_left_radius_m(),
+            a.sim->odometry()[0].believed_left_radius_m());  // (its hardware stays)
 }
 
 }  // namespace

@@ -1,21 +1,24 @@
-// A MAP-Elites archive (Mouret and Clune 2015): a grid over 1 to 3 behaviour descriptors that
-// keeps the best genome found in each cell. A genome's descriptors and quality are the means
-// over its trials (and, once re-evaluated, over all its evaluations: see map_elites.h); the
-// quality is the job's fitness.
+// The MAP-Elites archive and the optimizer that fills it.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 #include "swarm/evaluation.h"
-#include "swarm/genetic_algorithm.h"
-#include "swarm/problem.h"
+#include "swarm/optimizer.h"
 
 namespace swarm {
+
+// ---------------------------------------------------------------------------------------------
+// A MAP-Elites archive (Mouret and Clune 2015): a grid over 1 to 3 behaviour descriptors that
+// keeps the best genome found in each cell. A genome's descriptors and quality are the means
+// over its trials (and, once re-evaluated, over all its evaluations: see the MAP-Elites section);
+// the quality is the job's fitness.
 
 // What a behaviour is described by, each a mean over a genome's trials.
 enum class Descriptor {
@@ -47,8 +50,8 @@ struct ArchiveSpec {
   Emitter emitter = Emitter::kIsoLine;
   double sigma = 0.01;      // gaussian: per gene; iso_line: the isotropic part
   double line_sigma = 0.2;  // iso_line: along the line between two elites
-  bool reevaluate = true;   // a challenged incumbent is evaluated again first (map_elites.h)
-  int resample = 0;         // elites evaluated again per batch, the least evaluated first
+  bool reevaluate = true;  // a challenged incumbent is evaluated again first (see MAP-Elites below)
+  int resample = 0;        // elites evaluated again per batch, the least evaluated first
   std::pair<double, double> range(size_t k) const {
     return k < ranges.size() ? ranges[k] : natural_range(descriptors[k]);
   }
@@ -127,5 +130,32 @@ class Archive {
   int cells_total_ = 1;
   std::map<int, Elite> cells_;  // filled cells by index
 };
+
+// ---------------------------------------------------------------------------------------------
+// MAP-Elites (evolution.algorithm "map_elites") as an Optimizer: each batch of the job's
+// population is bred from the archive's elites by the job's emitter (Gaussian mutation, or
+// iso+line, Vassiliades and Mouret 2018), evaluated as any generation is (the same trial seeds
+// from identities), and offered to the archive.
+//
+// Noise-aware elites (evolution.archive.reevaluate, on by default): a genome's first
+// evaluation is a few lucky or unlucky trials, and plain MAP-Elites keeps whatever was lucky.
+// We take the rule of Justesen et al. 2019 ("MAP-Elites for noisy domains by adaptive
+// sampling"): when a new genome beats a cell's incumbent, the incumbent is evaluated again
+// first, on fresh trial seeds (a slot of the next batch: its seeds come from that generation
+// and slot), and its quality and descriptors become the means over all its evaluations. The
+// challenger takes the cell only if it still beats that better estimate; an incumbent whose
+// descriptors' mean moves it to another cell moves there (competing as any genome). At most
+// half of a batch re-evaluates; challengers beyond wait for the next batch.
+//
+// The whole state (the archive, the pending challengers, which slots re-evaluate) is in
+// state(); every draw comes from a generator seeded by (job seed, generation), so a run is the
+// same whatever the threads, the ranks or a resume.
+
+// What MAP-Elites is told of a genome: {fitness, descriptors..., trials}; empty for a genome
+// with a failed trial (it is not offered).
+Objectives map_elites_objectives(const ArchiveSpec& spec, const GenomeResult& r);
+
+std::unique_ptr<Optimizer> make_map_elites(const ArchiveSpec& spec, int batch, uint64_t seed,
+                                           int genome_length);
 
 }  // namespace swarm

@@ -7,21 +7,18 @@
 #include <string>
 #include <vector>
 
-#include "swarm/assert.h"
-#include "swarm/connectivity_layer.h"
-#include "swarm/field_metrics.h"
+#include "swarm/arena.h"
+#include "swarm/base.h"
+#include "swarm/controller.h"
 #include "swarm/fitness.h"
-#include "swarm/genetic_algorithm.h"
-#include "swarm/map_metrics.h"
-#include "swarm/mapper.h"
+#include "swarm/mapping.h"
 #include "swarm/neural_network.h"
 #include "swarm/optimizer.h"
-#include "swarm/rooms.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
 
-struct ValidationSpec;  // validation.h
+struct ValidationSpec;  // benchmark.h
 struct ArchiveSpec;     // archive.h
 
 // Runs independent tasks, in any order and on any threads, and returns when all are done. The
@@ -195,6 +192,44 @@ struct TrialOutputs {
   std::vector<float>* coverage_curve = nullptr;
 };
 constexpr int kCoverageCurveSteps = 10;
+
+// One trial as run_trial runs it, a control step at a time: the simulation with its shared map
+// and the trackers its result comes from. A value: a copy is a snapshot of all of it, and
+// stepping the copy branches the run (the copy writes to none of the caller's outputs but the
+// coverage curve it keeps; give it an observer of its own). A trial on another engine's physics
+// is not copied.
+class Trial {
+ public:
+  // Trial `seed` of `controllers` in the model's arena `arena` with `robots` robots (0:
+  // sim.robots); the model must outlive it. ok() is false when the robots could not be placed.
+  Trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
+        TrialOutputs outputs = {}, int arena = 0, int robots = 0);
+  Trial(const Trial& other);
+  Trial& operator=(const Trial&) = delete;
+  ~Trial();
+
+  bool ok() const;
+  // its steps are done, or a broken simulation ended it (a broken trial is not worth finishing)
+  bool done() const;
+  void step();
+  void run();  // until done()
+  // what it measured so far (at done(): run_trial's result)
+  TrialResult result() const;
+
+  Simulation& simulation();  // (e.g. to restore an edited state: other controllers, reseeded noise)
+  const Simulation& simulation() const;
+  const SharedMapper* mapper() const;  // null when the trial builds no map
+  // the explored share every kCoverageCurveSteps steps so far (when the outputs asked for it)
+  const std::vector<float>& coverage_curve() const;
+  // called after the trial's own observers each step, in place of the outputs' observer
+  void set_observer(StepObserver* observer);
+
+ private:
+  struct Parts;
+  void wire();
+  const ExperimentModel* m_;
+  std::unique_ptr<Parts> p_;
+};
 
 // Runs one trial of `controllers` (a fresh simulation: reset = rebuild) in the model's arena
 // `arena` with `robots` robots (0: sim.robots). The map is built, and TrialResult::map scored,

@@ -6,9 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "swarm/map_metrics.h"
-#include "swarm/mapper.h"
-#include "swarm/problem.h"
+#include "swarm/base.h"
+#include "swarm/mapping.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
@@ -44,17 +43,19 @@ bool parse_fitness_name(const std::string& name, FitnessKind& kind);
 
 Problems validate(const FitnessSpec& spec, const SimulationSpec& sim);
 
-class FitnessFunction : public StepObserver {
- public:
-  virtual double result() const = 0;
-};
-
 // The trial's own observers a fitness may read (registered before it; null where absent).
 struct TrialTrackers {
   const SharedMapper* mapper = nullptr;  // coverage
   const ConnectivityTracker* links = nullptr;
   const std::vector<uint8_t>* truth = nullptr;
   const ExplorationTracker* exploration = nullptr;  // exploration
+};
+
+class FitnessFunction : public StepObserver {
+ public:
+  virtual double result() const = 0;
+  // A copy with what it summed so far that reads `trackers` (a trial's snapshot: the copy's).
+  virtual std::unique_ptr<FitnessFunction> clone(const TrialTrackers& trackers) const = 0;
 };
 
 // Builds the function for one trial. coverage needs the mapper, links and truth; exploration its

@@ -3,7 +3,7 @@
 //
 // Inputs: the 8 IR readings (raw / 4095), then, with R&B inputs on, kRabInputs values derived
 // from the messages received this step (rab_inputs()), then, with map inputs on, one value per
-// map sector (map_inputs.h).
+// map sector (controller.h).
 //
 // Layout of the weights (and of the genes, one gene per weight): for each hidden unit, its
 // weights from inputs 0..n-1, then (Elman only) from the previous hidden activations 0..h-1,
@@ -17,9 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "swarm/base.h"
 #include "swarm/controller.h"
-#include "swarm/map_inputs.h"
-#include "swarm/problem.h"
 
 namespace swarm {
 
@@ -109,6 +108,10 @@ class NeuralController final : public Controller {
   NeuralController(std::shared_ptr<const NeuralNetwork> net, const EpuckParams& epuck,
                    RabInputScale rab = {});
   WheelCommand act(const SensorFrame& frame) override;
+  // (the network stays shared; the context is copied)
+  std::unique_ptr<Controller> clone() const override {
+    return std::make_unique<NeuralController>(*this);
+  }
   const std::vector<double>& context() const { return context_; }
 
  private:

@@ -1,3 +1,57 @@
+// The optimisers: the genetic algorithm's operators, the optimizer interface and Pareto
+// dominance.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swarm/base.h"
+#include "swarm/rng.h"
+
+namespace swarm {
+
+// ---------------------------------------------------------------------------------------------
+// The genetic algorithm of the report's table 2.1: elitism, roulette-wheel selection, one-point
+// crossover, per-gene mutation to a fresh random value. Genes live in [0, 1].
+
+using Genome = std::vector<double>;
+
+struct GaParams {
+  int population = 100;
+  int elite = 20;               // copied unchanged into the next generation
+  double mutation_rate = 0.05;  // per gene: replaced by a new uniform value
+  double crossover_rate = 0.3;  // per child: one-point crossover of two roulette parents
+};
+
+constexpr int kMaxPopulation = 10000;
+
+Problems validate(const GaParams& params);
+
+// Uniform random genes.
+std::vector<Genome> random_population(int size, int genome_length, Rng& rng);
+
+// Indices sorted by fitness, best first; ties keep the lower index first (deterministic).
+std::vector<int> rank_by_fitness(const std::vector<double>& fitness);
+
+// Roulette-wheel (fitness-proportionate) choice of an index. Negative fitness counts as 0; when
+// every weight is 0 the choice is uniform.
+int roulette_pick(const std::vector<double>& fitness, double total, Rng& rng);
+
+// One-point crossover: a[0, cut) + b[cut, n) with cut uniform in [1, n-1].
+Genome crossover(const Genome& a, const Genome& b, Rng& rng);
+
+// Replaces each gene with probability `rate` by a new uniform value; returns how many changed.
+int mutate(Genome& g, double rate, Rng& rng);
+
+// The next generation: the elite (best first), then children of roulette parents, each crossed
+// over with probability crossover_rate and then mutated. `rng` is the generation's own stream.
+std::vector<Genome> next_generation(const std::vector<Genome>& population,
+                                    const std::vector<double>& fitness, const GaParams& params,
+                                    Rng& rng);
+
+// ---------------------------------------------------------------------------------------------
 // The optimisers that breed genomes from evaluated ones: the report's GA (table 2.1), and CMA-ES,
 // xNES and NSGA-II from pagmo 2. Evaluation stays ours: an optimiser proposes a generation's
 // genomes, the Evaluator scores them (threads, identities, seeds as ever), and the optimiser is
@@ -9,16 +63,6 @@
 // the generation's genomes); after our evaluation, the algorithm itself evolves against a
 // problem that answers with the fitness we computed, candidate by candidate (each checked to be
 // the one recorded). Sampling costs microseconds; a generation's simulations, seconds.
-#pragma once
-
-#include <memory>
-#include <string>
-#include <vector>
-
-#include "swarm/genetic_algorithm.h"
-#include "swarm/problem.h"
-
-namespace swarm {
 
 class Archive;
 
@@ -61,5 +105,14 @@ class Optimizer {
 // algorithms seed their own generator from it once). `genome_length` genes in [0, 1].
 std::unique_ptr<Optimizer> make_optimizer(const OptimizerParams& p, const GaParams& ga,
                                           uint64_t seed, int genome_length);
+
+// ---------------------------------------------------------------------------------------------
+// Pareto dominance among objective vectors, all maximised (NSGA-II's fronts).
+
+// a is at least as good as b in every objective and better in one.
+bool dominates(const Objectives& a, const Objectives& b);
+
+// The points no other point dominates (equal points are all kept), as ascending indices.
+std::vector<int> non_dominated(const std::vector<Objectives>& points);
 
 }  // namespace swarm

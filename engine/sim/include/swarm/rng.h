@@ -7,11 +7,12 @@
 // from order or time.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
 
-#include "swarm/assert.h"
+#include "swarm/base.h"
 
 namespace swarm {
 
@@ -52,6 +53,7 @@ enum class Stream : uint64_t {
   kSwarmSize = 0x737a,          // "sz": the swarm size of one trial
   kRandomisation = 0x6472,      // "dr": one trial's domain randomisation
   kMapElites = 0x6d65,          // "me": one MAP-Elites batch
+  kBranch = 0x6272,             // "br": one branch of a run from a snapshot
 };
 
 inline uint64_t stream_id(Stream s) {
@@ -125,6 +127,9 @@ class Rng {
     if (std::abs(u) < t.ratio[i]) return u * t.x[i];  // inside the layer's rectangle
     return normal_slow(i, u);
   }
+
+  // the generator's whole state (what a snapshot's hash reads)
+  std::array<uint64_t, 4> words() const { return {s_[0], s_[1], s_[2], s_[3]}; }
 
   bool operator==(const Rng& o) const {
     return s_[0] == o.s_[0] && s_[1] == o.s_[1] && s_[2] == o.s_[2] && s_[3] == o.s_[3];

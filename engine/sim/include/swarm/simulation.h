@@ -11,14 +11,11 @@
 #include <vector>
 
 #include "swarm/arena.h"
-#include "swarm/assert.h"
+#include "swarm/base.h"
 #include "swarm/controller.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
 #include "swarm/localisation.h"
-#include "swarm/odometry.h"
-#include "swarm/problem.h"
-#include "swarm/sensor_frame.h"
 
 namespace swarm {
 
@@ -95,6 +92,50 @@ struct RobotStats {
   int64_t contact_steps = 0;  // control steps with at least one contact
 };
 
+// Everything a simulation changes as it steps, in arrays over robots: what a snapshot copies
+// (Simulation::snapshot) and a simulation of the same spec resumes from (Simulation::restore).
+// Copying it copies the controllers with their memory; state_hash() hashes every array.
+struct SimulationState {
+  int64_t step = 0;                 // control steps done
+  std::vector<Pose2> poses;         // after the last step
+  std::vector<Vec2> headings;       // (cos yaw, sin yaw), carried by the integrator
+  std::vector<Pose2> sensed_poses;  // the poses the last frames were sensed at
+  std::vector<Vec2> sensed_headings;
+  std::vector<SensorFrame> frames;  // (their swarm pointers are the simulation's own)
+  std::vector<std::array<IrHit, kNumIr>> ir_hits;
+  std::vector<WheelCommand> commands;  // applied in the last step
+  std::vector<uint32_t> payloads;      // Controller::broadcast() after the last control step
+  std::vector<Vec2> goals;             // the SwarmView's announced goals
+  std::vector<RobotStats> stats;
+  StepHealth health;
+  std::vector<std::vector<int>> touching;  // per robot, sorted ids in contact last step
+  // one stream per robot and purpose, seeded from (seed, purpose, robot)
+  std::vector<Rng> ir_rng, wheel_rng, rab_rng;
+  std::vector<ControllerPtr> controllers;
+  // localisation (empty under ground truth)
+  std::vector<Odometry> odometry;
+  std::vector<Rng> slip_rng;
+  std::vector<PoseBelief> beliefs;
+  std::vector<Pose2> believed;
+  std::vector<Pose2> believed_sensed;
+  std::vector<Vec2> believed_sensed_headings;
+  double error_sum_m = 0.0;  // sum over steps of the mean position error
+  int64_t error_steps = 0;
+  int64_t corrections = 0, rejections = 0;
+};
+
+// FNV-1a over every array of the state but the controllers' memory and odometry's fractions
+// of a step (which show in what they lead to): two states with one hash step alike.
+uint64_t state_hash(const SimulationState& s);
+
+// For a branch of a run from a snapshot: the noise streams (IR, wheels, R&B, odometry slip)
+// seeded from `seed` as a simulation of that seed seeds them, so that from here on the noise is
+// another draw (a robot's odometry calibration errors stay: they are its hardware).
+void reseed_noise(SimulationState& s, uint64_t seed);
+// ...and each robot's controller made anew by `controllers`, seeded as a simulation of `seed`
+// seeds them (their memory starts empty; the robots are where the state has them).
+void replace_controllers(SimulationState& s, const ControllerFactory& controllers, uint64_t seed);
+
 class Simulation;
 class BulletWorld;  // (engine/sim/src: Bullet stays private)
 class RayCaster;
@@ -134,51 +175,58 @@ class Simulation {
 
   const SimulationSpec& spec() const { return spec_; }
   int num_robots() const { return spec_.robots; }
-  int64_t steps_done() const { return step_; }
-  double time_s() const { return step_ * spec_.physics.control_period_s; }
+  int64_t steps_done() const { return st_.step; }
+  double time_s() const { return st_.step * spec_.physics.control_period_s; }
   const std::vector<Box2>& static_geometry() const { return statics_; }
 
   // State after the last step (or the initial state before the first).
-  const std::vector<Pose2>& poses() const { return poses_; }
+  const std::vector<Pose2>& poses() const { return st_.poses; }
   // The poses the last frames were sensed at (the poses before the last step moved).
-  const std::vector<Pose2>& sensed_poses() const { return sensed_poses_; }
+  const std::vector<Pose2>& sensed_poses() const { return st_.sensed_poses; }
   // (cos yaw, sin yaw) of sensed_poses(), as the sensors used them
-  const std::vector<Vec2>& sensed_headings() const { return sensed_headings_; }
+  const std::vector<Vec2>& sensed_headings() const { return st_.sensed_headings; }
   // The frames sensed at the start of the last step (what the controllers acted on).
-  const std::vector<SensorFrame>& frames() const { return frames_; }
-  const std::vector<std::array<IrHit, kNumIr>>& ir_hits() const { return ir_hits_; }
+  const std::vector<SensorFrame>& frames() const { return st_.frames; }
+  const std::vector<std::array<IrHit, kNumIr>>& ir_hits() const { return st_.ir_hits; }
   // Wheel speeds applied in the last step (after noise and clipping).
-  const std::vector<WheelCommand>& commands() const { return commands_; }
-  const std::vector<RobotStats>& robot_stats() const { return stats_; }
+  const std::vector<WheelCommand>& commands() const { return st_.commands; }
+  const std::vector<RobotStats>& robot_stats() const { return st_.stats; }
   // robot i's controller (read-only: what a layer counted, e.g. the connectivity layer's
   // interventions)
   const Controller& controller(int i) const {
-    SWARM_ASSERT(i >= 0 && i < static_cast<int>(controllers_.size()), "no such robot");
-    return *controllers_[i];
+    SWARM_ASSERT(i >= 0 && i < static_cast<int>(st_.controllers.size()), "no such robot");
+    return *st_.controllers[i];
   }
-  const StepHealth& health() const { return health_; }
+  const StepHealth& health() const { return st_.health; }
 
   // Localisation: the poses the robots believe in. Under ground truth these are poses(),
   // sensed_poses() and sensed_headings() themselves.
   Localisation localisation() const { return spec_.localisation.mode; }
-  const std::vector<Pose2>& believed_poses() const { return localised_ ? believed_ : poses_; }
+  const std::vector<Pose2>& believed_poses() const { return localised_ ? st_.believed : st_.poses; }
   // the beliefs the last frames were sensed at (after that step's R&B corrections)
   const std::vector<Pose2>& believed_sensed_poses() const {
-    return localised_ ? believed_sensed_ : sensed_poses_;
+    return localised_ ? st_.believed_sensed : st_.sensed_poses;
   }
   const std::vector<Vec2>& believed_sensed_headings() const {
-    return localised_ ? believed_sensed_headings_ : sensed_headings_;
+    return localised_ ? st_.believed_sensed_headings : st_.sensed_headings;
   }
   // each robot's belief with its covariance (odometry_rab; the others' covariances stay 0)
-  const std::vector<PoseBelief>& beliefs() const { return beliefs_; }
-  const std::vector<Odometry>& odometry() const { return odometry_; }
+  const std::vector<PoseBelief>& beliefs() const { return st_.beliefs; }
+  const std::vector<Odometry>& odometry() const { return st_.odometry; }
   // zeros under ground truth
   PoseError pose_error() const;
-  int64_t rab_corrections() const { return corrections_; }  // messages the EKF took
-  int64_t rab_rejections() const { return rejections_; }    // messages its gate refused
+  int64_t rab_corrections() const { return st_.corrections; }  // messages the EKF took
+  int64_t rab_rejections() const { return st_.rejections; }    // messages its gate refused
 
   // Senses without stepping (fills frames() and ir_hits() for the current poses).
   void sense();
+
+  // The whole state after the last step, and a copy of it (controllers cloned).
+  const SimulationState& state() const { return st_; }
+  SimulationState snapshot() const { return st_; }
+  // Resumes from a snapshot of a simulation of the same spec (the same robots and seed, any
+  // step): stepping on gives, bit for bit, what the snapshotted simulation would have.
+  void restore(const SimulationState& snapshot);
 
  private:
   Simulation(const SimulationSpec& spec);
@@ -202,48 +250,19 @@ class Simulation {
   std::unique_ptr<BulletWorld> world_;
   std::unique_ptr<RayCaster> caster_;
   std::unique_ptr<Internals> in_;
-  std::vector<std::unique_ptr<Controller>> controllers_;
   std::vector<StepObserver*> observers_;
-
-  int64_t step_ = 0;
-  std::vector<Pose2> poses_;
-  std::vector<Pose2> sensed_poses_;
-  std::vector<Vec2> sensed_headings_;
-  std::vector<Vec2> headings_;  // (cos yaw, sin yaw) per robot, carried by the integrator
-  IrResponse no_hit_{};         // the reading of a ray that hits nothing
-  bool table_ = false;          // a table of the robot's own (else Webots')
-  SwarmView view_;              // every frame points here
-  std::vector<Vec2> goals_;     // the view's announced goals
-  std::vector<SensorFrame> frames_;
-  std::vector<std::array<IrHit, kNumIr>> ir_hits_;
-  std::vector<WheelCommand> commands_;
-  std::vector<uint32_t> payloads_;  // Controller::broadcast() after the last control step
-  std::vector<RobotStats> stats_;
-  StepHealth health_;
-
-  // one stream per robot and purpose, seeded from (seed, purpose, robot)
-  std::vector<Rng> ir_rng_;
-  std::vector<Rng> wheel_rng_;
-  std::vector<Rng> rab_rng_;
-
-  // localisation (empty under ground truth)
+  IrResponse no_hit_{};  // the reading of a ray that hits nothing
+  bool table_ = false;   // a table of the robot's own (else Webots')
   bool localised_ = false;
-  std::vector<Odometry> odometry_;
-  std::vector<Rng> slip_rng_;
-  std::vector<PoseBelief> beliefs_;
-  std::vector<PoseBelief> broadcast_;  // the beliefs as sent this step (scratch)
-  std::vector<Pose2> believed_;
-  std::vector<Pose2> believed_sensed_;
-  std::vector<Vec2> believed_sensed_headings_;
-  double error_sum_m_ = 0.0;  // sum over steps of the mean position error
-  int64_t error_steps_ = 0;
-  int64_t corrections_ = 0, rejections_ = 0;
+  SwarmView view_;  // every frame points here; it points into st_
+
+  SimulationState st_;
 
   // scratch, reused every step
+  std::vector<PoseBelief> broadcast_;  // the beliefs as sent this step
   std::vector<Vec2> positions_;
   std::vector<Vec2> start_positions_;
   std::vector<uint8_t> stalled_;
-  std::vector<std::vector<int>> touching_;      // per robot, sorted ids in contact last step
   std::vector<std::vector<int>> touching_now_;  // per robot, this step
 };
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "swarm/fnv1a.h"
+#include "swarm/base.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
