@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/args.h"
 #include "cli/commands.h"
@@ -57,6 +58,80 @@ class PathsAndCsv final : public StepObserver {
   int64_t steps_, stride_, step_ = 0;
 };
 
+// The map picture, metrics.json and map.json of one run (the trunk or a branch) in `dir`.
+nlohmann::json write_run(const std::filesystem::path& dir, const Experiment& e, int64_t seed,
+                         const TrialResult& r, const OccupancyGrid& grid,
+                         const std::vector<std::vector<Pose2>>& paths) {
+  render::MapScene scene = render::map_scene(grid);
+  scene.arena = e.sim.arena;
+  scene.has_arena = true;
+  scene.robot_radius_m = e.sim.epuck.body_radius_m;
+  render::set_paths(scene, paths);
+  write_map_picture(dir / "map.png", scene);
+  const nlohmann::json m = jobs::replay_run_json(seed, r);
+  std::ofstream(dir / "metrics.json") << m.dump(2) << "\n";
+  std::ofstream(dir / "map.json") << config::map_to_json(grid).dump() << "\n";
+  return m;
+}
+
+void print_run(const std::string& what, const TrialResult& r, const Experiment& e) {
+  std::printf("%s: fitness %.4f coverage %.3f precision %.3f recall %.3f connected %.3f",
+              what.c_str(), r.fitness, r.map.coverage, r.map.occupied_precision,
+              r.map.occupied_recall, r.connected_fraction);
+  if (e.sim.localisation.mode != Localisation::kGroundTruth)
+    std::printf(" pose error mean %.3f m final %.3f m", r.pose_error.mean_m, r.pose_error.final_m);
+  std::printf("\n");
+}
+
+// --from-step K: from the run's state at step K, other runs to the end (each its own
+// controllers or noise), beside the run itself.
+struct BranchPlan {
+  int64_t at_step = 0;  // 0: no branches
+  int count = 0;
+  bool redraw_noise = false;  // --branches N: each branch draws its noise anew
+  std::string then;           // --then: the controllers from K on (empty: the run's own)
+  ControllerFactory then_controllers;
+};
+
+BranchPlan branch_plan(const Args& args, const Experiment& e, const std::string& engine) {
+  BranchPlan plan;
+  if (!args.has("from-step")) {
+    for (const char* flag : {"branches", "then"})
+      if (args.has(flag)) throw UsageError(std::string("--") + flag + " needs --from-step");
+    return plan;
+  }
+  if (engine != "ours") throw UsageError("--from-step: branches run in our physics only");
+  plan.at_step = args.integer("from-step", 0, 1, e.steps - 1);
+  plan.redraw_noise = args.has("branches");
+  plan.count = static_cast<int>(args.integer("branches", 1, 1, 100));
+  plan.then = args.str("then", "");
+  if (plan.then.empty()) {
+    if (!plan.redraw_noise)
+      throw UsageError(
+          "--from-step: give --then GENOME|CONTROLLER or --branches N (else the "
+          "branch is the run itself)");
+  } else if (is_baseline(plan.then)) {
+    plan.then_controllers = baseline_controllers(plan.then, e, e.connectivity);
+  } else {
+    // another genome, with its own network and layer, in this run's world
+    config::GenomeFile g;
+    try {
+      g = load_genome_or_usage(plan.then);
+    } catch (const UsageError& err) {
+      throw UsageError("--then: expected a genome or " + baseline_names_text() + "; " + err.what());
+    }
+    Experiment t = e;
+    t.network = g.job.network;
+    t.connectivity = g.job.connectivity;
+    for (Problem p : validate(t)) {
+      p.path = config::job_path(p.path);
+      throw UsageError("--then: " + to_string(p));
+    }
+    plan.then_controllers = genome_controllers(t, g.genes);
+  }
+  return plan;
+}
+
 }  // namespace
 
 int replay_main(const std::vector<std::string>& argv) {
@@ -68,7 +143,7 @@ int replay_main(const std::vector<std::string>& argv) {
   }
   const Args args(rest,
                   {"controller", "arena", "robots", "steps", "seeds", "out", "job", "engine",
-                   "enki-ir", "localisation", "connectivity"},
+                   "enki-ir", "localisation", "connectivity", "from-step", "branches", "then"},
                   {});
   const std::string engine = args.str("engine", "ours");
   if (engine != "ours" && engine != "enki")
@@ -113,6 +188,8 @@ int replay_main(const std::vector<std::string>& argv) {
   const ControllerFactory factory = controller_name == "genome"
                                         ? genome_controllers(e, genes)
                                         : baseline_controllers(controller_name, e, e.connectivity);
+  const BranchPlan plan = branch_plan(args, e, engine);
+  const ExperimentModel model(e);
 
   const std::filesystem::path dir(args.required("out"));
   std::error_code ec;
@@ -128,28 +205,54 @@ int replay_main(const std::vector<std::string>& argv) {
     PathsAndCsv observer(csv, e.sim.robots, e.steps);
     OccupancyGrid grid;
     TrialOutputs out;
-    out.grid = &grid;
+    out.grid = &grid;  // (turns mapping on)
     out.observer = &observer;
     if (engine == "enki") out.physics = enki_physics(enki_ir);
-    const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), out);
+    Trial trunk(model, factory, static_cast<uint64_t>(seed), out);
+    while (!trunk.done() && trunk.simulation().steps_done() < plan.at_step) trunk.step();
+    // the snapshot the branches start from (a run that failed before K has none)
+    const bool branching = plan.at_step > 0 && trunk.ok() && !trunk.done();
+    std::optional<Trial> snapshot;
+    if (branching) snapshot.emplace(trunk);
+    trunk.run();
     csv.finish();
-    render::MapScene scene = render::map_scene(grid);
-    scene.arena = e.sim.arena;
-    scene.has_arena = true;
-    scene.robot_radius_m = e.sim.epuck.body_radius_m;
-    render::set_paths(scene, observer.paths);
-    write_map_picture(sub / "map.png", scene);
-    const nlohmann::json m = jobs::replay_run_json(seed, r);
-    std::ofstream(sub / "metrics.json") << m.dump(2) << "\n";
-    std::ofstream(sub / "map.json") << config::map_to_json(grid).dump() << "\n";
+    const TrialResult r = trunk.result();
+    if (trunk.mapper()) grid = trunk.mapper()->grid();
+    nlohmann::json m = write_run(sub, e, seed, r, grid, observer.paths);
+    print_run("seed " + std::to_string(seed), r, e);
+    if (plan.at_step > 0 && !branching)
+      std::printf("seed %lld: no branches (the run ended before step %lld)\n",
+                  static_cast<long long>(seed), static_cast<long long>(plan.at_step));
+    nlohmann::json branches = nlohmann::json::array();
+    for (int b = 1; branching && b <= plan.count; ++b) {
+      const std::filesystem::path bdir = sub / ("branch_" + std::to_string(b));
+      std::filesystem::create_directories(bdir);
+      Trial branch(*snapshot);
+      SimulationState s = branch.simulation().snapshot();
+      // a branch's own draws come from (seed, step, branch); without --branches it goes on
+      // with the run's own streams, so that it and the run differ by the controllers alone
+      const uint64_t draws =
+          plan.redraw_noise
+              ? derive_seed(static_cast<uint64_t>(seed),
+                            {stream_id(Stream::kBranch), static_cast<uint64_t>(plan.at_step),
+                             static_cast<uint64_t>(b)})
+              : static_cast<uint64_t>(seed);
+      if (plan.redraw_noise) reseed_noise(s, draws);
+      if (plan.then_controllers) replace_controllers(s, plan.then_controllers, draws);
+      branch.simulation().restore(s);
+      CsvTrajectoryWriter bcsv(bdir / "trajectories.csv");
+      PathsAndCsv bpaths(bcsv, e.sim.robots, e.steps - plan.at_step);
+      branch.set_observer(&bpaths);
+      branch.run();
+      bcsv.finish();
+      const TrialResult br = branch.result();
+      nlohmann::json bm = write_run(bdir, e, seed, br, branch.mapper()->grid(), bpaths.paths);
+      bm["branch"] = b;
+      branches.push_back(bm);
+      print_run("seed " + std::to_string(seed) + " branch " + std::to_string(b), br, e);
+    }
+    if (branching) m["branches"] = branches;
     per_seed.push_back(m);
-    std::printf("seed %lld: fitness %.4f coverage %.3f precision %.3f recall %.3f connected %.3f",
-                static_cast<long long>(seed), r.fitness, r.map.coverage, r.map.occupied_precision,
-                r.map.occupied_recall, r.connected_fraction);
-    if (e.sim.localisation.mode != Localisation::kGroundTruth)
-      std::printf(" pose error mean %.3f m final %.3f m", r.pose_error.mean_m,
-                  r.pose_error.final_m);
-    std::printf("\n");
   }
   const nlohmann::json mean = jobs::replay_mean_json(per_seed);
   nlohmann::json summary = {{"controller", controller_name},
@@ -163,6 +266,11 @@ int replay_main(const std::vector<std::string>& argv) {
                             {"seeds", per_seed},
                             {"mean", mean}};
   if (engine == "enki") summary["enki_ir"] = enki_ir_name(enki_ir);
+  if (plan.at_step > 0)
+    summary["branch"] = {{"at_step", plan.at_step},
+                         {"branches", plan.count},
+                         {"noise", plan.redraw_noise ? "redrawn" : "the run's"},
+                         {"then", plan.then.empty() ? controller_name : plan.then}};
   std::ofstream(dir / "summary.json") << summary.dump(2) << "\n";
   std::printf(
       "mean over %zu seed%s: fitness %.4f coverage %.3f precision %.3f recall %.3f "

@@ -497,6 +497,84 @@ TEST(Cli, ReplayRunsGenomesAndBaselinesOnSeveralSeeds) {
   EXPECT_EQ(swarmmap("replay /no/genome.json --arena empty --out " + base).code, 2);
 }
 
+// The rows of trajectories.csv at `step` (without the header).
+std::vector<std::string> csv_rows_at(const std::string& file, int step) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  std::string line;
+  const std::string prefix = std::to_string(step) + ",";
+  while (std::getline(in, line))
+    if (line.rfind(prefix, 0) == 0) out.push_back(line);
+  return out;
+}
+
+// the IR columns of a row (what the robot sensed before the step)
+std::string ir_columns(const std::string& row) {
+  size_t at = 0;
+  for (int comma = 0; comma < 5; ++comma) at = row.find(',', at) + 1;
+  return row.substr(at);
+}
+
+TEST(Cli, ReplayBranchesFromTheRunsStateAtStepK) {
+  const std::string plain = temp_dir("branch_plain"), out = temp_dir("branch_out");
+  const std::string run = "replay explore_map --arena heldout_hall --steps 300 --seeds 3 ";
+  ASSERT_EQ(swarmmap(run + "--out " + plain).code, 0);
+  const CliRun then = swarmmap(run + "--from-step 120 --then frontier --out " + out);
+  ASSERT_EQ(then.code, 0) << then.output;
+  EXPECT_NE(then.output.find("seed 3 branch 1: fitness"), std::string::npos) << then.output;
+  // the run itself is as without branches
+  const auto rows = [](const std::string& dir, int step) {
+    return csv_rows_at(dir + "/seed_3/trajectories.csv", step);
+  };
+  EXPECT_EQ(rows(plain, 300), rows(out, 300));
+  EXPECT_EQ(rows(plain, 120), rows(out, 120));
+  // the branch starts from the run's state at step 120: at step 121 its robots sensed what the
+  // run's did, then the frontier planner drove them elsewhere
+  const std::string branch = out + "/seed_3/branch_1";
+  const auto first = csv_rows_at(branch + "/trajectories.csv", 121);
+  const auto trunk = rows(out, 121);
+  ASSERT_EQ(first.size(), trunk.size());
+  ASSERT_FALSE(first.empty());
+  for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(ir_columns(first[i]), ir_columns(trunk[i]));
+  EXPECT_TRUE(csv_rows_at(branch + "/trajectories.csv", 120).empty());
+  EXPECT_EQ(csv_rows_at(branch + "/trajectories.csv", 300).size(), trunk.size());
+  EXPECT_NE(csv_rows_at(branch + "/trajectories.csv", 300), rows(out, 300));
+  for (const char* f : {"map.png", "map.json", "metrics.json"})
+    EXPECT_TRUE(std::filesystem::exists(branch + "/" + f)) << f;
+  std::ifstream s(out + "/summary.json");
+  const auto summary = nlohmann::json::parse(s);
+  EXPECT_EQ(summary["branch"]["at_step"], 120);
+  EXPECT_EQ(summary["branch"]["then"], "frontier");
+  EXPECT_EQ(summary["branch"]["noise"], "the run's");
+  ASSERT_EQ(summary["seeds"][0]["branches"].size(), 1u);
+  std::ifstream bm(branch + "/metrics.json");
+  EXPECT_EQ(nlohmann::json::parse(bm)["coverage"], summary["seeds"][0]["branches"][0]["coverage"]);
+
+  // --branches 2: the genome's own controllers, each branch with its noise drawn anew
+  const std::string luck = temp_dir("branch_luck");
+  const CliRun two = swarmmap(run + "--from-step 120 --branches 2 --out " + luck);
+  ASSERT_EQ(two.code, 0) << two.output;
+  const auto b1 = csv_rows_at(luck + "/seed_3/branch_1/trajectories.csv", 300);
+  const auto b2 = csv_rows_at(luck + "/seed_3/branch_2/trajectories.csv", 300);
+  ASSERT_FALSE(b1.empty());
+  EXPECT_NE(b1, b2);
+  EXPECT_NE(b1, rows(out, 300));
+  // and again: the same branches, bit for bit
+  const std::string again = temp_dir("branch_again");
+  ASSERT_EQ(swarmmap(run + "--from-step 120 --branches 2 --out " + again).code, 0);
+  EXPECT_EQ(csv_rows_at(again + "/seed_3/branch_2/trajectories.csv", 300), b2);
+
+  // refused, naming the option
+  for (const char* bad :
+       {"--then frontier", "--branches 2", "--from-step 0 --branches 2",
+        "--from-step 300 --branches 2", "--from-step 120", "--from-step 120 --then nosuch",
+        "--from-step 120 --branches 101", "--engine enki --from-step 120 --branches 2"}) {
+    const CliRun r = swarmmap(run + bad + " --out " + luck);
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find("--"), std::string::npos) << bad << "\n" << r.output;
+  }
+}
+
 TEST(Cli, ReplayAndBenchmarkRunAnyControllerUnderEachLocalisation) {
   const std::string out = temp_dir("replay_localisation");
   const CliRun odo = swarmmap(
