@@ -42,12 +42,17 @@ void ApiServer::Impl::replay_routes() {
            if (!more.empty()) throw invalid_problems("replay request", more);
          }
          // a suite runs the controller and each baseline on every arena and seed
+         // (and a branched run its branches after it)
          const double contenders = q.suite ? 1.0 + static_cast<double>(q.baselines.size()) : 1.0;
-         const double runs = static_cast<double>(q.arenas.size()) * q.seeds.size() * contenders;
+         const double per_run = q.branch ? 1.0 + q.branch->branches : 1.0;
+         const double runs =
+             static_cast<double>(q.arenas.size()) * q.seeds.size() * contenders * per_run;
          if (runs > cfg.limits.max_replay_runs)
-           throw invalid_field("seeds", "arenas x seeds = " + std::to_string(int64_t(runs)) +
-                                            " runs; at most " +
-                                            std::to_string(cfg.limits.max_replay_runs));
+           throw invalid_field(
+               q.branch ? "branch.branches" : "seeds",
+               (q.branch ? "arenas x seeds x (1 + branches) = " : "arenas x seeds = ") +
+                   std::to_string(int64_t(runs)) + " runs; at most " +
+                   std::to_string(cfg.limits.max_replay_runs));
          // every run keeps its map in the result: bound the cells all runs hold together
          double map_cells = 0.0;
          for (const ArenaSpec& arena : q.suite ? std::vector<ArenaSpec>{} : q.arenas)
@@ -55,7 +60,7 @@ void ApiServer::Impl::replay_routes() {
                static_cast<double>(
                    make_grid(arena, config::replay_experiment(q, arena).mapping.resolution_m)
                        .size()) *
-               q.seeds.size();
+               q.seeds.size() * per_run;
          if (map_cells > cfg.limits.max_replay_map_cells)
            throw invalid_field("seeds",
                                "the runs' maps would hold " + std::to_string(int64_t(map_cells)) +

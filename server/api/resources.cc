@@ -91,7 +91,17 @@ std::string replay_summary(const nlohmann::json& q) {
     const size_t seeds = q.value("seeds", nlohmann::json::array()).size();
     where += " x " + std::to_string(seeds) + (seeds == 1 ? " seed" : " seeds");
   }
-  return who + " on " + where;
+  // a branched replay: where its branches start and what they run
+  std::string branch;
+  if (q.contains("branch") && q["branch"].is_object()) {
+    const nlohmann::json& b = q["branch"];
+    branch = ", branched at step " + std::to_string(b.value("from_step", int64_t{0}));
+    if (b.contains("then") && b["then"].is_string())
+      branch += " to " + b["then"].get<std::string>();
+    if (b.contains("branches") && b["branches"].is_number_integer())
+      branch += " x " + std::to_string(b["branches"].get<int64_t>()) + " noise draws";
+  }
+  return who + " on " + where + branch;
 }
 }  // namespace
 

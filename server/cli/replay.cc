@@ -227,19 +227,10 @@ int replay_main(const std::vector<std::string>& argv) {
     for (int b = 1; branching && b <= plan.count; ++b) {
       const std::filesystem::path bdir = sub / ("branch_" + std::to_string(b));
       std::filesystem::create_directories(bdir);
+      // without --branches a branch goes on with the run's own noise, so that it and the run
+      // differ by the controllers alone
       Trial branch(*snapshot);
-      SimulationState s = branch.simulation().snapshot();
-      // a branch's own draws come from (seed, step, branch); without --branches it goes on
-      // with the run's own streams, so that it and the run differ by the controllers alone
-      const uint64_t draws =
-          plan.redraw_noise
-              ? derive_seed(static_cast<uint64_t>(seed),
-                            {stream_id(Stream::kBranch), static_cast<uint64_t>(plan.at_step),
-                             static_cast<uint64_t>(b)})
-              : static_cast<uint64_t>(seed);
-      if (plan.redraw_noise) reseed_noise(s, draws);
-      if (plan.then_controllers) replace_controllers(s, plan.then_controllers, draws);
-      branch.simulation().restore(s);
+      branch.branch(plan.then_controllers, plan.redraw_noise ? b : 0);
       CsvTrajectoryWriter bcsv(bdir / "trajectories.csv");
       PathsAndCsv bpaths(bcsv, e.sim.robots, e.steps - plan.at_step);
       branch.set_observer(&bpaths);

@@ -20,7 +20,7 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   Reader r(j, "", pr);
   if (!r.expect_object({"controller", "genome", "job", "generation", "spec", "preset", "arenas",
                         "robots", "steps", "seeds", "trajectories", "suite", "baselines",
-                        "localisation", "connectivity"}))
+                        "localisation", "connectivity", "branch"}))
     return res;
   if (r.has("suite")) {
     // a built-in suite by name, or an inline suite document (arenas by name or inline)
@@ -169,6 +169,29 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
         r.problem("connectivity", "must be \"none\", \"tether\" or \"k_nearest\"");
     }
   }
+  if (r.has("branch")) {
+    if (q.suite) {
+      r.problem("branch", "a suite replay does not branch");
+    } else {
+      Reader b(r.at("branch"), "branch", pr);
+      if (b.expect_object({"from_step", "then", "branches"})) {
+        ReplayBranch branch;
+        b.integer_in("from_step", branch.from_step, 1, kMaxSteps - 1, true);
+        b.string("then", branch.then, false, 32);
+        if (b.has("then") && b.at("then").is_string() && !is_baseline(branch.then))
+          b.problem("then", "must be " + baseline_names_text());
+        int64_t n = 1;
+        b.integer_in("branches", n, 1, kMaxBranches);
+        branch.branches = static_cast<int>(n);
+        branch.redraw_noise = b.has("branches");
+        if (!b.has("then") && !branch.redraw_noise)
+          b.problem("",
+                    "give \"then\" (a baseline) or \"branches\" (else the branch is the run "
+                    "itself)");
+        q.branch = branch;
+      }
+    }
+  }
   if (pr.empty() && baseline && !q.base && q.job_id.empty()) {
     auto preset = load_builtin_job(q.preset);  // a name, never a path
     if (preset.ok())
@@ -200,6 +223,13 @@ Problems validate_replay(const ReplayRequest& q) {
         p.path = "localisation";
       pr.push_back(p);
     }
+  // a branch starts before the run's last step (the steps are the genome's or spec's unless given)
+  if (q.branch && !q.arenas.empty()) {
+    const int steps = replay_experiment(q, q.arenas.front()).steps;
+    if (q.branch->from_step >= steps)
+      pr.push_back({"branch.from_step", "must be below the run's steps (" + std::to_string(steps) +
+                                            "), got " + std::to_string(q.branch->from_step)});
+  }
   return pr;
 }
 
@@ -241,6 +271,12 @@ json replay_request_to_json(const ReplayRequest& r) {
   j["trajectories"] = r.trajectories;
   if (r.localisation) j["localisation"] = localisation_name(*r.localisation);
   if (r.connectivity) j["connectivity"] = connectivity_mode_name(*r.connectivity);
+  if (r.branch) {
+    json b = {{"from_step", r.branch->from_step}};
+    if (!r.branch->then.empty()) b["then"] = r.branch->then;
+    if (r.branch->redraw_noise) b["branches"] = r.branch->branches;
+    j["branch"] = b;
+  }
   if (r.suite) {
     j.erase("arenas");
     j.erase("seeds");

@@ -19,6 +19,18 @@
 
 namespace swarm::config {
 
+// "branch": each run branches at from_step from a copy of its whole state (as swarmmap replay
+// --from-step does): each branch another run to the end, with `then`'s controllers from there
+// on (a baseline; empty: the run's own, made anew) and, with "branches", its noise drawn anew.
+struct ReplayBranch {
+  int64_t from_step = 0;
+  std::string then;
+  int branches = 1;
+  bool redraw_noise = false;  // "branches" given
+};
+
+constexpr int kMaxBranches = 100;  // per run (the server's max_replay_runs counts them all)
+
 struct ReplayRequest {
   std::string controller = "genome";  // "genome", "braitenberg" or "random"
   std::optional<GenomeFile> genome;   // inline genome (controller "genome")
@@ -39,6 +51,7 @@ struct ReplayRequest {
   // controller runs against `baselines`, paired by (arena, seed), with the paired tests
   std::optional<BenchmarkSuite> suite;
   std::vector<std::string> baselines{"braitenberg", "random", "cohesive"};
+  std::optional<ReplayBranch> branch;
 };
 
 // Reads a request (from the network: arenas by built-in name or inline, never files).

@@ -68,6 +68,22 @@ nlohmann::json trajectory_json(const std::vector<TrajectoryRow>& rows, int robot
   return {{"robots", robots}, {"steps", steps.size()}, {"poses", std::move(steps)}};
 }
 
+// What is stored of one run: its map (and its trajectory, when kept). Never what cannot be read
+// back: the replay fails instead, saying why.
+store::ReplayRunBlobs run_blobs(const OccupancyGrid& grid, const TrialResult& r,
+                                const std::vector<TrajectoryRow>& rows, const Experiment& e,
+                                bool trajectories, int index, int64_t seed) {
+  store::ReplayRunBlobs blobs;
+  blobs.map = store::encode_ros_map(store::ros_map_of(grid));
+  if (!store::decode_ros_map(blobs.map))
+    throw std::runtime_error("run " + std::to_string(index) + " (arena " + e.sim.arena.name +
+                             ", seed " + std::to_string(seed) +
+                             ") left no map to store (failure: " + failure_name(r.failure) + ")");
+  if (trajectories)
+    blobs.trajectory = store::deflate_text(trajectory_json(rows, e.sim.robots).dump());
+  return blobs;
+}
+
 }  // namespace
 
 namespace {
@@ -102,44 +118,78 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
   ReplayOutput out;
   nlohmann::json runs = nlohmann::json::array();
   nlohmann::json matrix = nlohmann::json::array();
+  nlohmann::json trunks = nlohmann::json::array();  // the runs without their branches (the means)
   for (size_t a = 0; a < q.arenas.size(); ++a) {
     const Experiment e = config::replay_experiment(q, q.arenas[a]);
     const ControllerFactory factory = controllers_for(q, e);
     nlohmann::json arena_runs = nlohmann::json::array();
+    const ExperimentModel model(e);
+    ControllerFactory then;
+    if (q.branch && !q.branch->then.empty())
+      then = baseline_controllers(q.branch->then, e, e.connectivity);
     for (int64_t seed : q.seeds) {
       if (stop && stop->load()) throw ReplayStopped();
       OccupancyGrid grid;
       TrajectoryRecorder recorder;
-      RunObserver observer(q.trajectories ? &recorder : nullptr, listener, replay_id,
-                           static_cast<int>(runs.size()), e.sim.arena.name, seed);
+      const int index = static_cast<int>(runs.size());
+      RunObserver observer(q.trajectories ? &recorder : nullptr, listener, replay_id, index,
+                           e.sim.arena.name, seed);
       TrialOutputs outputs;
-      outputs.grid = &grid;
+      outputs.grid = &grid;  // (turns mapping on)
       outputs.observer = &observer;
-      const TrialResult r = run_trial(e, factory, static_cast<uint64_t>(seed), outputs);
+      Trial trial(model, factory, static_cast<uint64_t>(seed), outputs);
+      const int64_t at = q.branch ? q.branch->from_step : 0;
+      while (!trial.done() && trial.simulation().steps_done() < at) trial.step();
+      // the state the branches start from (none when the run ended before the step)
+      std::optional<Trial> snapshot;
+      if (at > 0 && !trial.done()) snapshot.emplace(trial);
+      trial.run();
+      const TrialResult r = trial.result();
+      if (trial.mapper()) grid = trial.mapper()->grid();
       nlohmann::json run = replay_run_json(seed, r);
       arena_runs.push_back(run);
+      trunks.push_back(run);
       run["arena"] = e.sim.arena.name;
       run["arena_index"] = a;
       runs.push_back(std::move(run));
-      store::ReplayRunBlobs blobs;
-      blobs.map = store::encode_ros_map(store::ros_map_of(grid));
-      // never store what cannot be read back: the replay fails instead, saying why
-      if (!store::decode_ros_map(blobs.map))
-        throw std::runtime_error("run " + std::to_string(runs.size() - 1) + " (arena " +
-                                 e.sim.arena.name + ", seed " + std::to_string(seed) +
-                                 ") left no map to store (failure: " + failure_name(r.failure) +
-                                 ")");
-      if (q.trajectories)
-        blobs.trajectory =
-            store::deflate_text(trajectory_json(recorder.rows(), e.sim.robots).dump());
-      out.runs.push_back(std::move(blobs));
+      out.runs.push_back(run_blobs(grid, r, recorder.rows(), e, q.trajectories, index, seed));
+      for (int b = 1; snapshot && b <= q.branch->branches; ++b) {
+        if (stop && stop->load()) throw ReplayStopped();
+        const int bindex = static_cast<int>(runs.size());
+        // a branch's trajectory is the run's up to the step, then its own: it plays as a run
+        TrajectoryRecorder own;
+        RunObserver bobserver(q.trajectories ? &own : nullptr, listener, replay_id, bindex,
+                              e.sim.arena.name, seed);
+        Trial branch(*snapshot);
+        branch.set_observer(&bobserver);
+        branch.branch(then, q.branch->redraw_noise ? b : 0);
+        branch.run();
+        const TrialResult br = branch.result();
+        nlohmann::json brun = replay_run_json(seed, br);
+        brun["arena"] = e.sim.arena.name;
+        brun["arena_index"] = a;
+        brun["branch"] = {{"of_run", index},
+                          {"from_step", at},
+                          {"index", b},
+                          {"controller", q.branch->then.empty() ? q.controller : q.branch->then},
+                          {"noise", q.branch->redraw_noise ? "redrawn" : "the run's"}};
+        runs.push_back(std::move(brun));
+        std::vector<TrajectoryRow> rows;
+        if (q.trajectories) {
+          const size_t shared = static_cast<size_t>(at) * static_cast<size_t>(e.sim.robots);
+          rows.assign(recorder.rows().begin(), recorder.rows().begin() + shared);
+          rows.insert(rows.end(), own.rows().begin(), own.rows().end());
+        }
+        out.runs.push_back(
+            run_blobs(branch.mapper()->grid(), br, rows, e, q.trajectories, bindex, seed));
+      }
     }
     matrix.push_back({{"arena", e.sim.arena.name},
                       {"arena_index", a},
                       {"seeds", q.seeds.size()},
                       {"mean", replay_mean_json(arena_runs)}});
   }
-  const nlohmann::json mean = replay_mean_json(runs);
+  const nlohmann::json mean = replay_mean_json(trunks);
   out.summary = {{"runs", std::move(runs)}, {"matrix", std::move(matrix)}, {"mean", mean}};
   return out;
 }

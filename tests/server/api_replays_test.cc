@@ -124,6 +124,92 @@ TEST_F(ApiTest, ReplaysGiveAGeneralisationMatrix) {
                "INVALID_ARGUMENT", "view");
 }
 
+TEST_F(ApiTest, AReplayBranchesEachRunFromItsStateAtAStep) {
+  start();
+  auto get = [this](const std::string& rid) { return call("GET", "/v1/replays/" + rid).body; };
+  const std::string run =
+      R"("genome": "explore_map", "arenas": ["heldout_office"], "seeds": [1, 2], "steps": 200,
+         "robots": 4)";
+  const json plain = wait_replay(get, call("POST", "/v1/replays", "{" + run + "}").body["id"]);
+  ASSERT_EQ(plain["state"], "SUCCEEDED") << plain.dump().substr(0, 500);
+  const Reply created = call("POST", "/v1/replays",
+                             "{" + run + R"(, "branch": {"from_step": 80, "then": "frontier"}})");
+  ASSERT_EQ(created.status, 201) << created.text;
+  EXPECT_EQ(created.body["request"]["branch"],
+            json::parse(R"({"from_step": 80, "then": "frontier"})"));
+  EXPECT_EQ(
+      created.body["summary"],
+      "genome of explore_map (generation 120) on heldout_office x 2 seeds, branched at step 80 "
+      "to frontier");
+  const json done = wait_replay(get, created.body["id"]);
+  ASSERT_EQ(done["state"], "SUCCEEDED") << done.dump().substr(0, 500);
+  const json& runs = done["result"]["runs"];
+  ASSERT_EQ(runs.size(), 4u);  // each run, then its branch
+  // the runs are as without branches: the same runs, matrix and mean
+  const json& before = plain["result"]["runs"];
+  EXPECT_EQ(runs[0], before[0]);
+  EXPECT_EQ(runs[2], before[1]);
+  EXPECT_EQ(done["result"]["mean"], plain["result"]["mean"]);
+  EXPECT_EQ(done["result"]["matrix"], plain["result"]["matrix"]);
+  EXPECT_EQ(runs[1]["branch"], json::parse(R"({"of_run": 0, "from_step": 80, "index": 1,
+                                               "controller": "frontier", "noise": "the run's"})"));
+  EXPECT_EQ(runs[3]["branch"]["of_run"], 2);
+  EXPECT_EQ(runs[3]["seed"], 2);
+  // a branch plays as a run: the run's poses up to the step, then its own
+  const json& mine = runs[1]["trajectory"]["poses"];
+  const json& trunk = runs[0]["trajectory"]["poses"];
+  ASSERT_EQ(mine.size(), 200u);
+  for (int k = 0; k < 80; ++k) EXPECT_EQ(mine[k], trunk[k]) << k;
+  EXPECT_NE(mine[199], trunk[199]);
+  EXPECT_NE(runs[1]["map"]["cells"], runs[0]["map"]["cells"]);
+  const Reply played =
+      call("GET", "/v1/replays/" + done["id"].get<std::string>() + "/runs/1/trajectory");
+  ASSERT_EQ(played.status, 200) << played.text.substr(0, 300);
+  EXPECT_EQ(played.body["trajectory"], runs[1]["trajectory"]);
+  // branches: the genome's own controllers, each branch's noise drawn anew, and again the same
+  const std::string luck_req =
+      R"({"genome": "explore_map", "arenas": ["heldout_office"], "seeds": [1], "steps": 200,
+          "robots": 4, "branch": {"from_step": 80, "branches": 2}})";
+  const json two = wait_replay(get, call("POST", "/v1/replays", luck_req).body["id"]);
+  ASSERT_EQ(two["state"], "SUCCEEDED") << two.dump().substr(0, 500);
+  ASSERT_EQ(two["result"]["runs"].size(), 3u);
+  EXPECT_EQ(two["result"]["runs"][2]["branch"]["noise"], "redrawn");
+  EXPECT_EQ(two["result"]["runs"][2]["branch"]["controller"], "genome");
+  EXPECT_NE(two["result"]["runs"][1]["trajectory"]["poses"][199],
+            two["result"]["runs"][2]["trajectory"]["poses"][199]);
+  const json again = wait_replay(get, call("POST", "/v1/replays", luck_req).body["id"]);
+  EXPECT_EQ(again["result"], two["result"]);
+
+  // refused, naming the field
+  const std::string head = "{" + run + R"(, "branch": )";
+  expect_error(call("POST", "/v1/replays", head + R"({"from_step": 200, "then": "random"}})"), 400,
+               "INVALID_ARGUMENT", "branch.from_step");
+  expect_error(call("POST", "/v1/replays", head + R"({"from_step": 0, "then": "random"}})"), 400,
+               "INVALID_ARGUMENT", "branch.from_step");
+  expect_error(call("POST", "/v1/replays", head + R"({"from_step": 5, "then": "dance"}})"), 400,
+               "INVALID_ARGUMENT", "branch.then");
+  expect_error(call("POST", "/v1/replays", head + R"({"from_step": 5}})"), 400, "INVALID_ARGUMENT",
+               "branch");
+  expect_error(call("POST", "/v1/replays", head + R"({"from_step": 5, "branches": 101}})"), 400,
+               "INVALID_ARGUMENT", "branch.branches");
+  expect_error(
+      call("POST", "/v1/replays", head + R"({"from_step": 5, "then": "random", "at": 1}})"), 400,
+      "INVALID_ARGUMENT", "branch.at");
+  expect_error(
+      call(
+          "POST", "/v1/replays",
+          R"({"genome": "explore_map", "suite": "heldout", "branch": {"from_step": 5, "then": "random"}})"),
+      400, "INVALID_ARGUMENT", "branch");
+  // runs and their branches count against max_replay_runs (500)
+  std::string seeds = "[1";
+  for (int s = 2; s <= 200; ++s) seeds += "," + std::to_string(s);
+  seeds += "]";
+  expect_error(call("POST", "/v1/replays",
+                    R"({"genome": "explore_map", "arenas": ["empty"], "steps": 50, "seeds": )" +
+                        seeds + R"(, "branch": {"from_step": 5, "branches": 2}})"),
+               400, "INVALID_ARGUMENT", "branch.branches");
+}
+
 TEST_F(ApiTest, AReplaysMapsAreBoundedInCells) {
   config::ServerConfig cfg;
   cfg.limits.max_replay_map_cells = 50'000;  // env_c_central at 1 cm: about 25,000 cells a run

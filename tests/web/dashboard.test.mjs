@@ -281,6 +281,27 @@ try {
   await page.waitForSelector('#benchmark tbody tr');
   check(true, 'a suite replay\'s page shows its benchmark');
 
+  // --- the player branches a run at the step it shows: a replay of that run, on its own page ---
+  await page.goto(`${server.base}/replay.html?id=${firstReplay}`);
+  await page.waitForSelector('.play-run');
+  await page.click('.play-run');
+  await page.waitForSelector('#player-branch-go');
+  await page.click('#player-play');  // pause, then go to step 99 (the state after step 100)
+  await page.$eval('#player-time', (s) => { s.value = '99'; s.dispatchEvent(new Event('input')); });
+  await page.selectOption('#player-branch-then', 'frontier');
+  await Promise.all([page.waitForURL((u) => u.searchParams.get('id') !== firstReplay),
+    page.click('#player-branch-go')]);
+  await page.waitForSelector('#matrix tbody tr', { timeout: 60000 });
+  const branched = await page.$$eval('.replay-maps figcaption', (f) => f.map((x) => x.textContent));
+  check(branched.length === 2 && /seed 1 · coverage/.test(branched[0])
+    && /seed 1 · branch 1 at step 100: frontier/.test(branched[1]),
+  `the branch runs the seed's run and its branch from step 100 (${branched.join(' | ')})`);
+  await page.click('.replay-maps figure:nth-child(2) .play-run');
+  await page.waitForFunction(() => /a branch of run 0 from step 100/.test(
+    document.getElementById('player-branch')?.textContent || ''), null, { timeout: 20000 });
+  check(true, 'and plays the branch, saying what it is');
+  await page.screenshot({ path: join(shots, 'replay_branch.png'), fullPage: true });
+
   // --- an NSGA-II job: its page draws each generation's Pareto front ---
   const nsga = await page.evaluate(async () => (await fetch('/v1/jobs', { method: 'POST',
     headers: { 'Content-Type': 'application/json' },

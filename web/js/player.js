@@ -1,6 +1,25 @@
 // Plays a replay run back: the run's map (without paths) and its robots moving on it, from the
-// poses the replay recorded (GET /v1/replays/{id}/runs/{k}/trajectory), at a chosen speed.
-import { api, authed, el } from './api.js';
+// poses the replay recorded (GET /v1/replays/{id}/runs/{k}/trajectory), at a chosen speed; and
+// branches it at the step shown: a replay of that run whose branch goes on from the run's state
+// there with other controllers or other noise (the request's "branch"), opened on its own page.
+import { api, authed, el, staticMode } from './api.js';
+
+// what a branch can run from the step on: the run's own controllers with the noise drawn anew,
+// or a baseline with the run's noise going on
+const BRANCH_CHOICES = [['', 'its own, other noise'], ['braitenberg', 'braitenberg'], ['random', 'random'],
+  ['cohesive', 'cohesive'], ['frontier', 'frontier'], ['frontier_connected', 'frontier_connected'],
+  ['frontier_tethered', 'frontier_tethered']];
+
+// The request of run `run` of replay `replayId` alone, branched at `step` (the replay's own
+// resolved request: the same genome or spec, arena, seed, steps and robots).
+async function branchRequest(replayId, run, step, then) {
+  const r = await api('GET', `/v1/replays/${encodeURIComponent(replayId)}`);
+  const q = { ...r.request };
+  q.arenas = [q.arenas[run.arena_index]];
+  q.seeds = [run.seed];
+  q.branch = then ? { from_step: step, then } : { from_step: step, branches: 1 };
+  return q;
+}
 
 // the server's robot colours (render/gl_renderer.cc), so that the player matches the pictures
 const COLOURS = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2',
@@ -9,7 +28,7 @@ const TRAIL_STEPS = 60;
 
 let current = null;  // the player on screen: one at a time
 
-export async function openPlayer(box, replayId, k, label) {
+export async function openPlayer(box, replayId, k, label, run = {}) {
   if (current) current.stop();
   const [t, img] = await Promise.all([
     api('GET', `/v1/replays/${replayId}/runs/${k}/trajectory`),
@@ -93,8 +112,33 @@ export async function openPlayer(box, replayId, k, label) {
     }
   });
   time.addEventListener('input', () => { step = Number(time.value); draw(step); });
+  // a branch starts from a recorded step of a run that is not itself a branch
+  const branchBox = el('div', { class: 'player-controls', id: 'player-branch' });
+  if (!staticMode && !run.branch && run.arena_index !== undefined) {
+    const then = el('select', { id: 'player-branch-then', 'aria-label': 'the branch\'s controllers' },
+      BRANCH_CHOICES.map(([v, text]) => el('option', { value: v }, text)));
+    const status = el('span', { class: 'muted', id: 'player-branch-status' });
+    const go = el('button', { type: 'button', id: 'player-branch-go' }, 'branch here');
+    go.addEventListener('click', async () => {
+      // poses[s] is the state after step s + 1: the branch goes on from there
+      const at = Math.min(Math.max(1, Math.floor(step) + 1), poses.length - 1);
+      go.disabled = true;
+      status.textContent = `branching at step ${at}…`;
+      try {
+        const made = await api('POST', '/v1/replays', await branchRequest(replayId, run, at, then.value));
+        location.href = `replay.html?id=${encodeURIComponent(made.id)}`;
+      } catch (e) {
+        status.textContent = e.message || String(e);
+        go.disabled = false;
+      }
+    });
+    branchBox.append(el('span', {}, 'from this step on: '), then, go, status);
+  } else if (run.branch) {
+    branchBox.append(el('span', { class: 'muted' },
+      `a branch of run ${run.branch.of_run} from step ${run.branch.from_step}: ${run.branch.controller}, ${run.branch.noise} noise`));
+  }
   box.replaceChildren(el('h3', {}, `Playing ${label}`), canvas,
-    el('div', { class: 'player-controls' }, play, speed, time, clock));
+    el('div', { class: 'player-controls' }, play, speed, time, clock), branchBox);
   current = { stop: () => { playing = false; cancelAnimationFrame(frame); } };
   draw(0);
   frame = requestAnimationFrame(tick);

@@ -93,6 +93,12 @@ function mapPicture(r, k, run) {
   return img;
 }
 
+// "arena · seed 3", and for a branch what it ran from which step
+function runLabel(run) {
+  const b = run.branch;
+  return `${run.arena} · seed ${run.seed}` + (b ? ` · branch ${b.index} at step ${b.from_step}: ${b.controller}` : '');
+}
+
 // A replay that has SUCCEEDED (its BASIC view), or a word on why there is nothing to show.
 export function showReplay(box, r) {
   if (r.state !== 'SUCCEEDED') {
@@ -112,9 +118,9 @@ export function showReplay(box, r) {
   const player = el('div', { id: 'player', class: 'player' });
   const maps = el('div', { class: 'replay-maps' }, r.result.runs.map((run, k) => el('figure', {},
     mapPicture(r, k, run),
-    el('figcaption', { class: 'muted' }, `${run.arena} · seed ${run.seed} · coverage ${fmt(run.coverage, 3)} `,
+    el('figcaption', { class: 'muted' }, `${runLabel(run)} · coverage ${fmt(run.coverage, 3)} `,
       el('button', { type: 'button', class: 'play-run', 'aria-label': `play ${run.arena} seed ${run.seed}`,
-        onclick: () => openPlayer(player, r.id, k, `${run.arena} · seed ${run.seed}`).catch((e) => {
+        onclick: () => openPlayer(player, r.id, k, runLabel(run), run).catch((e) => {
           player.replaceChildren(el('p', { class: 'errors' }, e.message || String(e)));
         }) }, '▶ play')))));
   box.replaceChildren(el('h3', {}, `${r.id}`), el('div', { class: 'table-scroll' }, matrix), maps, player);

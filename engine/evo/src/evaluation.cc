@@ -455,6 +455,20 @@ void Trial::set_observer(StepObserver* observer) {
   p_->observer.target = observer;
 }
 
+void Trial::branch(const ControllerFactory& then, int draw) {
+  SWARM_ASSERT(draw >= 0, "a branch's draw is 0 (the run's) or from 1");
+  Simulation& sim = simulation();
+  SimulationState s = sim.snapshot();
+  const uint64_t seed = draw == 0
+                            ? p_->spec.seed
+                            : derive_seed(p_->spec.seed, {stream_id(Stream::kBranch),
+                                                          static_cast<uint64_t>(sim.steps_done()),
+                                                          static_cast<uint64_t>(draw)});
+  if (draw > 0) reseed_noise(s, seed);
+  if (then) replace_controllers(s, then, seed);
+  sim.restore(s);
+}
+
 TrialResult Trial::result() const {
   const Parts& p = *p_;
   TrialResult res;

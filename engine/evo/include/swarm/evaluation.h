@@ -224,6 +224,12 @@ class Trial {
   // called after the trial's own observers each step, in place of the outputs' observer
   void set_observer(StepObserver* observer);
 
+  // Makes this trial (a copy of a run at its current step) a branch of that run: with `draw`
+  // b >= 1 its noise streams are drawn anew from (seed, step, b), with 0 they go on as the
+  // run's; with `then`, every robot's controller is made anew by it (seeded from the same).
+  // (swarmmap replay --from-step, a replay request's "branch")
+  void branch(const ControllerFactory& then, int draw);
+
  private:
   struct Parts;
   void wire();
