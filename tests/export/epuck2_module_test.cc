@@ -56,7 +56,7 @@ ModuleInputs module_inputs(const SensorFrame& f, const MapInputs& map) {
   for (const RabMessage& m : f.rab) {
     if (in.rab_count == 64) break;
     in.rab[in.rab_count++] = {static_cast<float>(m.range_m), static_cast<float>(m.bearing_rad),
-                              m.sender, m.payload};
+                              m.sender, static_cast<uint32_t>(m.payload & kLayerPayloadBits)};
   }
   double values[kMaxMapSectors] = {};
   if (map.count() > 0) map.compute(f, values);
@@ -96,7 +96,7 @@ class SideBySide final : public Controller {
     if (layer_) d_->our_interventions += layer_->interventions();
 #endif
   }
-  uint32_t broadcast() const override {
+  uint64_t broadcast() const override {
     return ours_->broadcast();
   }
   // (it counts into its test's totals when destroyed: a copy would count twice)
@@ -114,8 +114,7 @@ class SideBySide final : public Controller {
     }
     const WheelCommand c = ours_->act(f);
     ModuleInputs in = module_inputs(f, map_);
-    const smc_wheels w =
-        smc_step(&state_, in.prox, in.rab, in.rab_count, f.swarm->robots(), in.map);
+    const smc_wheels w = smc_step(&state_, in.prox, in.rab, in.rab_count, f.swarm->robots, in.map);
     const double diff = std::max(std::abs(w.left_steps_s * kRadPerStep - c.left_rad_s),
                                  std::abs(w.right_steps_s * kRadPerStep - c.right_rad_s));
     d_->worst_rad_s = std::max(d_->worst_rad_s, diff);
@@ -139,14 +138,13 @@ class SideBySide final : public Controller {
 class ModuleController final : public Controller {
  public:
   ModuleController(int robot, const MapInputsSpec& map) : map_(map) { smc_init(&state_, robot); }
-  uint32_t broadcast() const override { return smc_broadcast(&state_); }
+  uint64_t broadcast() const override { return smc_broadcast(&state_); }
   std::unique_ptr<Controller> clone() const override {
     return std::make_unique<ModuleController>(*this);
   }
   WheelCommand act(const SensorFrame& f) override {
     ModuleInputs in = module_inputs(f, map_);
-    const smc_wheels w =
-        smc_step(&state_, in.prox, in.rab, in.rab_count, f.swarm->robots(), in.map);
+    const smc_wheels w = smc_step(&state_, in.prox, in.rab, in.rab_count, f.swarm->robots, in.map);
     return {w.left_steps_s_int * kRadPerStep, w.right_steps_s_int * kRadPerStep};
   }
 

@@ -164,7 +164,7 @@ void rab_inputs(const SensorFrame& f, const RabInputScale& scale, double* out) {
     const double strength = std::clamp(1.0 - m.range_m / scale.range_m, 0.0, 1.0);
     out[sector] = std::max(out[sector], strength);
   }
-  const int robots = scale.robots > 0 ? scale.robots : f.swarm ? f.swarm->robots() : 1;
+  const int robots = scale.robots > 0 ? scale.robots : f.swarm ? f.swarm->robots : 1;
   const int others = robots - 1;
   out[4] = others > 0 ? std::min(1.0, static_cast<double>(f.rab.size()) / others) : 1.0;
 }

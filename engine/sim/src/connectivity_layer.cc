@@ -14,11 +14,15 @@ constexpr EnumName<ConnectivityMode> kModeNames[] = {{ConnectivityMode::kNone, "
                                                      {ConnectivityMode::kTether, "tether"},
                                                      {ConnectivityMode::kKNearest, "k_nearest"}};
 
-// The payload: bits 0-7 the root's counter, 8-15 the hops to the root + 1 (0: no tree data, what
-// a robot sends before its first step), 16-31 the parent + 1 (0: none).
+// The layer's 32 bits of the payload (kLayerPayloadBits: the inner controller's own go above):
+// bits 0-7 the root's counter, 8-15 the hops to the root + 1 (0: no tree data, what a robot
+// sends before its first step), 16-31 the parent + 1 (0: none).
 uint32_t pack(uint8_t counter, int hops, int parent) {
   return static_cast<uint32_t>(counter) | (static_cast<uint32_t>((hops + 1) & 0xFF) << 8) |
          (static_cast<uint32_t>((parent + 1) & 0xFFFF) << 16);
+}
+uint32_t layer_bits(uint64_t payload) {
+  return static_cast<uint32_t>(payload & kLayerPayloadBits);
 }
 uint8_t counter_of(uint32_t p) {
   return static_cast<uint8_t>(p & 0xFF);
@@ -80,8 +84,9 @@ std::unique_ptr<Controller> ConnectivityLayer::clone() const {
   return std::make_unique<ConnectivityLayer>(*this);
 }
 
-uint32_t ConnectivityLayer::broadcast() const {
-  return p_.mode == ConnectivityMode::kTether ? pack(counter_, hops_, parent_) : 0;
+uint64_t ConnectivityLayer::broadcast() const {
+  const uint64_t own = p_.mode == ConnectivityMode::kTether ? pack(counter_, hops_, parent_) : 0;
+  return (inner_->broadcast() & ~kLayerPayloadBits) | own;  // (the inner controller's above)
 }
 
 void ConnectivityLayer::remember(const SensorFrame& f) {
@@ -91,7 +96,7 @@ void ConnectivityLayer::remember(const SensorFrame& f) {
     mate.heard_step = f.step;
     mate.x_m = m.range_m * std::cos(m.bearing_rad);
     mate.y_m = m.range_m * std::sin(m.bearing_rad);
-    mate.payload = m.payload;
+    mate.payload = layer_bits(m.payload);
   }
 }
 
@@ -112,28 +117,29 @@ bool ConnectivityLayer::tether_links(const SensorFrame& f, int robots) {
     const bool lost = hops_ == kLostHops;
     const RabMessage* best = nullptr;
     auto better = [&](const RabMessage& a, const RabMessage& b) {
-      const int da = newer(counter_of(a.payload), counter_of(b.payload));
+      const int da = newer(counter_of(layer_bits(a.payload)), counter_of(layer_bits(b.payload)));
       if (da != 0) return da > 0;
-      if (hops_of(a.payload) != hops_of(b.payload)) return hops_of(a.payload) < hops_of(b.payload);
+      if (hops_of(layer_bits(a.payload)) != hops_of(layer_bits(b.payload)))
+        return hops_of(layer_bits(a.payload)) < hops_of(layer_bits(b.payload));
       if ((a.sender == parent_) != (b.sender == parent_)) return a.sender == parent_;
       return a.range_m < b.range_m;
     };
     for (const RabMessage& m : f.rab) {
-      const int hops = hops_of(m.payload);
-      if (hops < 0 || hops >= kLostHops - 1 || parent_of(m.payload) == me) continue;
-      if (!lost && newer(counter_of(m.payload), counter_) < 0) continue;
+      const int hops = hops_of(layer_bits(m.payload));
+      if (hops < 0 || hops >= kLostHops - 1 || parent_of(layer_bits(m.payload)) == me) continue;
+      if (!lost && newer(counter_of(layer_bits(m.payload)), counter_) < 0) continue;
       if (!best || better(m, *best)) best = &m;
     }
-    if (best && (lost || newer(counter_of(best->payload), counter_) > 0)) {
-      counter_ = counter_of(best->payload);
+    if (best && (lost || newer(counter_of(layer_bits(best->payload)), counter_) > 0)) {
+      counter_ = counter_of(layer_bits(best->payload));
       stale_ = 0;
       parent_ = best->sender;
-      hops_ = hops_of(best->payload) + 1;
+      hops_ = hops_of(layer_bits(best->payload)) + 1;
     } else {
       if (best) {  // as fresh as ours: a parent that is still heard, or an equal one
         if (!known(parent_, f.step) || parent_ == best->sender) {
           parent_ = best->sender;
-          hops_ = hops_of(best->payload) + 1;
+          hops_ = hops_of(layer_bits(best->payload)) + 1;
         }
       }
       if (++stale_ > durations_.stale) {
@@ -276,7 +282,7 @@ void ConnectivityLayer::track_missing(int64_t step) {
 WheelCommand ConnectivityLayer::act(const SensorFrame& f) {
   const WheelCommand want = inner_->act(f);
   ++steps_;
-  const int robots = f.swarm ? f.swarm->robots() : 0;
+  const int robots = f.swarm ? f.swarm->robots : 0;
   if (p_.mode == ConnectivityMode::kNone || robots < 2) return want;
   remember(f);
   const bool joined =

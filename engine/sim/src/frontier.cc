@@ -16,6 +16,24 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kUnknownCost = 2.0;
 const Vec2 kNoGoal{std::numeric_limits<double>::quiet_NaN(),
                    std::numeric_limits<double>::quiet_NaN()};
+
+// A goal in the controller's 32 bits of the R&B payload (above the layer's): x and y from the
+// map's corner in centimetres + 1, 16 bits each; 0 is no goal. (Goals are planning-cell centres:
+// a centimetre is well below the claim radius.)
+constexpr double kGoalUnit_m = 0.01;
+uint64_t encode_goal(Vec2 g, const OccupancyGrid& map) {
+  if (!std::isfinite(g.x) || !std::isfinite(g.y)) return 0;
+  auto q = [](double d) {
+    return static_cast<uint64_t>(std::clamp(std::lround(d / kGoalUnit_m), 0L, 65534L) + 1);
+  };
+  return ((q(g.x - map.origin_x_m) << 16) | q(g.y - map.origin_y_m)) << 32;
+}
+Vec2 decode_goal(uint64_t payload, const OccupancyGrid& map) {
+  const uint64_t code = payload >> 32;
+  if (code == 0) return kNoGoal;
+  return {map.origin_x_m + (static_cast<double>(code >> 16) - 1.0) * kGoalUnit_m,
+          map.origin_y_m + (static_cast<double>(code & 0xFFFF) - 1.0) * kGoalUnit_m};
+}
 }  // namespace
 
 // One robot's planning state: the grid it last planned on, its goal and its path.
@@ -29,12 +47,22 @@ struct FrontierController::Planner {
   std::vector<int> cluster_of;
   // the goal
   bool has_goal = false, holding = false;
+  bool shared = false;  // every frontier was claimed: it took one a team-mate goes for too
   Vec2 goal = kNoGoal;
   std::vector<Vec2> path;
   size_t next = 0;
   int steps_since_plan = 0, steps_without_progress = 0;
   double best_distance = kInf;
   std::vector<Vec2> blacklist;
+  // the team-mates as their R&B messages told: where each was (in this robot's believed frame)
+  // and the goal it announced, when last heard
+  struct Mate {
+    int64_t heard_step = -1;  // -1: never heard
+    Vec2 at{0.0, 0.0};
+    Vec2 goal = kNoGoal;
+  };
+  std::vector<Mate> mates;
+  uint64_t payload = 0;  // this robot's announced goal, as broadcast() sends it
 
   int index(int x, int y) const { return y * nx + x; }
   Vec2 centre(int c) const { return {ox + (c % nx + 0.5) * cell, oy + (c / nx + 0.5) * cell}; }
@@ -208,18 +236,44 @@ std::unique_ptr<Controller> FrontierController::clone() const {
   return std::make_unique<FrontierController>(*this);
 }
 
+uint64_t FrontierController::broadcast() const {
+  return planner_->payload;
+}
+
 WheelCommand FrontierController::act(const SensorFrame& f) {
   const SwarmView* v = f.swarm;
   // without the shared map (a trial that builds none) there is nothing to plan on
-  if (!v || !v->map || f.robot >= v->robots()) return avoid_.act(f);
+  if (!v || !v->map) return avoid_.act(f);
   Planner& pl = *planner_;
-  const std::vector<Pose2>& poses = *v->poses;
-  const Pose2& pose = poses[f.robot];
+  const OccupancyGrid& geometry = v->map->geometry();
+  const Pose2& pose = f.pose;
   const Vec2 at = pose.position();
+  // what this step's messages tell of the team-mates: where they are, what they go for
+  for (const RabMessage& m : f.rab) {
+    if (m.sender >= static_cast<int>(pl.mates.size())) pl.mates.resize(m.sender + 1);
+    Planner::Mate& mate = pl.mates[m.sender];
+    mate.heard_step = f.step;
+    const double a = pose.yaw_rad + m.bearing_rad;
+    mate.at = at + Vec2{std::cos(a), std::sin(a)} * m.range_m;
+    mate.goal = decode_goal(m.payload, geometry);
+  }
+  const int memory_steps = std::max(1, static_cast<int>(std::lround(p_.memory_s / dt_s_)));
+  auto fresh = [&](const Planner::Mate& m) {
+    return m.heard_step >= 0 && f.step - m.heard_step <= memory_steps;
+  };
   const int replan_steps = std::max(1, static_cast<int>(std::lround(p_.replan_s / dt_s_)));
   const int stuck_steps = std::max(1, static_cast<int>(std::lround(p_.stuck_s / dt_s_)));
 
   bool replan = !pl.has_goal || ++pl.steps_since_plan >= replan_steps;
+  // two robots that chose one frontier before either heard the other's choice: the lower index
+  // keeps it, the other chooses again
+  if (pl.has_goal && !pl.holding && !pl.shared)
+    for (int j = 0; j < std::min(f.robot, static_cast<int>(pl.mates.size())); ++j) {
+      const Planner::Mate& m = pl.mates[j];
+      if (m.heard_step == f.step && std::isfinite(m.goal.x) &&
+          length(m.goal - pl.goal) < p_.claim_radius_m)
+        replan = true;
+    }
   if (pl.has_goal && !pl.holding) {
     const double d = length(pl.goal - at);
     if (d < p_.goal_reached_m) replan = true;
@@ -245,15 +299,13 @@ WheelCommand FrontierController::act(const SensorFrame& f) {
     // within range of a team-mate where it is now, in line of sight on the planning grid (its
     // announced goal would let a chain drift apart: tried, connected 0.49 against 0.70)
     auto linked = [&](Vec2 g, double within) {
-      for (int j = 0; j < v->robots(); ++j) {
-        const Vec2 q = poses[j].position();
-        if (j != f.robot && length(q - g) <= within && pl.clear_line(q, g)) return true;
-      }
+      for (const Planner::Mate& m : pl.mates)
+        if (fresh(m) && length(m.at - g) <= within && pl.clear_line(m.at, g)) return true;
       return false;
     };
     bool others_moving = false;
-    for (int j = 0; j < v->robots(); ++j)
-      others_moving = others_moving || (j != f.robot && std::isfinite((*v->goals)[j].x));
+    for (const Planner::Mate& m : pl.mates)
+      others_moving = others_moving || (fresh(m) && std::isfinite(m.goal.x));
     // when every robot holds, the first one leads (else the swarm would wait for ever)
     const bool lead = p_.keep_connected && !others_moving && f.robot == 0;
     int best_claimed = -1;
@@ -311,10 +363,9 @@ WheelCommand FrontierController::act(const SensorFrame& f) {
         if (banned) continue;
         if (p_.keep_connected && !lead && !linked(g, link)) continue;
         bool taken = false;
-        for (int j = 0; j < v->robots() && !taken; ++j) {
-          const Vec2 other = (*v->goals)[j];
-          taken = j != f.robot && std::isfinite(other.x) && length(other - g) < p_.claim_radius_m;
-        }
+        for (const Planner::Mate& m : pl.mates)
+          taken = taken ||
+                  (fresh(m) && std::isfinite(m.goal.x) && length(m.goal - g) < p_.claim_radius_m);
         const double cost = pl.dist[target] + cost0;
         if (taken) {
           if (cost < best_claimed_cost) {
@@ -331,16 +382,19 @@ WheelCommand FrontierController::act(const SensorFrame& f) {
       }
     }
     // every frontier claimed: share one rather than stand idle
+    pl.shared = best < 0 && best_claimed >= 0;
     if (best < 0) best = best_claimed;
     if (best >= 0) {
       pl.take_path(best);
     } else if (p_.keep_connected && !linked(at, range_m_)) {
       // cut off: back toward the nearest team-mate it can reach
+      // (where each was last heard, however long ago)
       int mate = -1;
       double nearest = kInf;
-      for (int j = 0; j < v->robots(); ++j) {
-        const int c = pl.cell_of(poses[j].position());
-        if (j != f.robot && pl.dist[c] < nearest) {
+      for (const Planner::Mate& m : pl.mates) {
+        if (m.heard_step < 0) continue;
+        const int c = pl.cell_of(m.at);
+        if (pl.dist[c] < nearest) {
           nearest = pl.dist[c];
           mate = c;
         }
@@ -350,7 +404,8 @@ WheelCommand FrontierController::act(const SensorFrame& f) {
       pl.holding = true;  // a relay for the others
     }
   }
-  (*v->goals)[f.robot] = pl.has_goal && !pl.holding ? pl.goal : kNoGoal;
+  // announced with the next messages (the team-mates hear it next step)
+  pl.payload = encode_goal(pl.has_goal && !pl.holding ? pl.goal : kNoGoal, geometry);
   if (pl.holding) return {0.0, 0.0};
   if (!pl.has_goal) return avoid_.act(f);  // nothing left to reach: wander
   return follow(f, pose);
@@ -379,6 +434,10 @@ WheelCommand FrontierController::follow(const SensorFrame& f, const Pose2& pose)
   double r = (v + 0.5 * omega * epuck_.axle_length_m) / epuck_.wheel_radius_m;
   const double scale = std::max({1.0, std::abs(l) / max, std::abs(r) / max});
   return {l / scale, r / scale};
+}
+
+Vec2 announced_goal(uint64_t payload, const OccupancyGrid& map) {
+  return decode_goal(payload, map);
 }
 
 ControllerFactory frontier_controllers(const EpuckParams& epuck, double rab_range_m,

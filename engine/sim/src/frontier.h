@@ -1,6 +1,9 @@
 // The frontier-exploration baselines: multi-robot frontier exploration after Yamauchi (1998),
-// as ROS explore_lite does it, on the swarm's shared map and knowing every pose (as the mapper
-// does). The upper anchor an evolved reactive swarm is measured against.
+// as ROS explore_lite does it, on the swarm's shared map. Each robot knows its own pose (its
+// localisation's) and of its team-mates what their R&B messages tell: where each is (range and
+// bearing) and the goal it announced (in the message's payload, heard the next step), subject to
+// the R&B model's range, occlusion and loss; a team-mate is counted while heard within memory_s.
+// The upper anchor an evolved reactive swarm is measured against.
 //
 // Each robot, when it needs a goal:
 // 1. reads the shared map into a planning grid of cell_m cells: occupied where any map cell is
@@ -15,7 +18,7 @@
 //    cost, as move_base plans with allow_unknown (A* with a zero heuristic: one search costs
 //    every candidate) and takes the cluster of least cost, path length minus
 //    gain_per_cell_m per frontier cell, that no team-mate has claimed (a goal within
-//    claim_radius_m of another robot's announced goal);
+//    claim_radius_m of a goal a team-mate announced);
 // 4. follows the path by pure pursuit (a look-ahead point lookahead_m along it), with the
 //    Braitenberg baseline's IR avoidance taking over when something is close ahead;
 // 5. replans when the goal is reached, when it is no longer a frontier or no longer reachable,
@@ -23,7 +26,7 @@
 //    for this robot, as explore_lite blacklists frontiers it cannot reach).
 // frontier_connected takes only goals within link_fraction x the R&B range of a team-mate's
 // position, in line of sight on the planning grid; with none it holds still as a relay, and a
-// robot out of range of every team-mate plans back toward the nearest one.
+// robot out of range of every team-mate plans back toward where it last heard the nearest one.
 #pragma once
 
 #include <memory>
@@ -31,6 +34,7 @@
 
 #include "swarm/controller.h"
 #include "swarm/geometry.h"
+#include "swarm/mapping.h"
 
 namespace swarm {
 
@@ -45,6 +49,7 @@ struct FrontierParams {
   double speed_fraction = 0.8;
   double replan_s = 5.0;
   double stuck_s = 6.0;
+  double memory_s = 1.0;  // a team-mate's position and goal count this long after it was heard
   bool keep_connected = false;
   double link_fraction = 0.8;
   BraitenbergParams avoid;
@@ -58,6 +63,7 @@ class FrontierController final : public Controller {
   FrontierController& operator=(const FrontierController&) = delete;
   ~FrontierController() override;
   WheelCommand act(const SensorFrame& frame) override;
+  uint64_t broadcast() const override;  // the announced goal (the controller's payload bits)
   std::unique_ptr<Controller> clone() const override;
 
  private:
@@ -70,6 +76,10 @@ class FrontierController final : public Controller {
   BraitenbergController avoid_;
   ValuePtr<Planner> planner_;
 };
+
+// The goal a frontier robot announced in its R&B payload (NaN when none), on the shared map whose
+// geometry is `map` (for tests and tools: the team-mates decode it so).
+Vec2 announced_goal(uint64_t payload, const OccupancyGrid& map);
 
 ControllerFactory frontier_controllers(const EpuckParams& epuck, double rab_range_m,
                                        double control_period_s, bool keep_connected);

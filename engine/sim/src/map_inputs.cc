@@ -35,12 +35,12 @@ MapInputs::MapInputs(const MapInputsSpec& spec) : spec_(spec) {
 void MapInputs::compute(const SensorFrame& f, double* out) const {
   SWARM_ASSERT(out != nullptr, "map inputs need somewhere to go");
   const SwarmView* v = f.swarm;
-  if (!v || !v->map || f.robot >= v->robots()) {
+  if (!v || !v->map) {
     for (int s = 0; s < spec_.sectors; ++s) out[s] = 0.0;
     return;
   }
-  const Vec2 p = (*v->poses)[f.robot].position();
-  const Vec2 h = (*v->headings)[f.robot];
+  const Vec2 p = f.pose.position();
+  const Vec2 h = f.heading;
   // (the blocks' ring keeps every sample within the array: radius_m <= kBlockRing_m)
   const SharedMapper::BlockView b = v->map->blocks();
   constexpr double kPerSample =

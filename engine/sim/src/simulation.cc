@@ -38,8 +38,14 @@ void Simulation::tick(const FrameEdit* inputs, const ExternalPhysics* physics) {
   if (localised_) correct_beliefs();
   // (step_with: the frames as another source gives them)
   if (inputs && *inputs) (*inputs)(st_.frames);
-  // control: each controller sees only its own frame
-  for (int i = 0; i < spec_.robots; ++i) st_.commands[i] = st_.controllers[i]->act(st_.frames[i]);
+  // control: each controller sees only its own frame (so any split of the robots gives the same)
+  auto control = [this](int begin, int end) {
+    for (int i = begin; i < end; ++i) st_.commands[i] = st_.controllers[i]->act(st_.frames[i]);
+  };
+  if (split_)
+    split_(spec_.robots, control);
+  else
+    control(0, spec_.robots);
   // broadcast: what each board sends with the messages the others hear next step
   for (int i = 0; i < spec_.robots; ++i) st_.payloads[i] = st_.controllers[i]->broadcast();
   // actuate: reject non-finite commands, motor noise, motor limits
@@ -160,6 +166,8 @@ uint64_t state_hash(const SimulationState& s) {
     h.add(static_cast<int64_t>(f.robot));
     h.add(f.step);
     for (double v : f.ir_raw) h.add(v);
+    h.add(f.pose);
+    h.add(f.heading);
     for (const RabMessage& m : f.rab) {
       h.add(static_cast<int64_t>(m.sender));
       h.add(m.range_m);
@@ -176,8 +184,7 @@ uint64_t state_hash(const SimulationState& s) {
     h.add(c.left_rad_s);
     h.add(c.right_rad_s);
   }
-  for (uint32_t p : s.payloads) h.add(static_cast<uint64_t>(p));
-  h.add(s.goals);
+  h.add(s.payloads);
   for (const RobotStats& r : s.stats) {
     h.add(r.distance_m);
     h.add(r.collisions);
@@ -365,11 +372,7 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
     s.st_.believed_sensed_headings = s.st_.headings;
   }
   s.st_.frames.resize(n);
-  // the controllers see what the robots believe
-  s.view_.poses = s.localised_ ? &s.st_.believed_sensed : &s.st_.sensed_poses;
-  s.view_.headings = s.localised_ ? &s.st_.believed_sensed_headings : &s.st_.sensed_headings;
-  s.st_.goals.assign(n, Vec2{std::nan(""), std::nan("")});
-  s.view_.goals = &s.st_.goals;
+  s.view_.robots = n;
   for (int i = 0; i < n; ++i) {
     s.st_.frames[i].robot = i;
     s.st_.frames[i].swarm = &s.view_;
@@ -399,6 +402,14 @@ void Simulation::sense() {
   for (int i = 0; i < n; ++i) {
     SensorFrame& f = st_.frames[i];
     f.step = st_.step;
+    // what the robot believes (correct_beliefs() then adds this step's R&B corrections)
+    if (localised_) {
+      f.pose = st_.beliefs[i].pose;
+      f.heading = {std::cos(f.pose.yaw_rad), std::sin(f.pose.yaw_rad)};
+    } else {
+      f.pose = st_.poses[i];
+      f.heading = st_.headings[i];
+    }
     caster_->cast_ir(i, st_.poses[i], st_.headings[i], st_.ir_hits[i]);
     for (int s = 0; s < kNumIr; ++s) {
       const IrHit& hit = st_.ir_hits[i][s];
@@ -489,6 +500,9 @@ void Simulation::correct_beliefs() {
     const Pose2& b = st_.beliefs[i].pose;
     st_.believed_sensed[i] = b;
     st_.believed_sensed_headings[i] = {std::cos(b.yaw_rad), std::sin(b.yaw_rad)};
+    // the controllers see what the robots believe
+    st_.frames[i].pose = b;
+    st_.frames[i].heading = st_.believed_sensed_headings[i];
   }
 }
 

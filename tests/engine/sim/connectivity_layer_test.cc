@@ -34,7 +34,7 @@ class Talker final : public Controller {
     for (const RabMessage& m : f.rab) heard.push_back(m.payload);
     return {};
   }
-  uint32_t broadcast() const override { return word_; }
+  uint64_t broadcast() const override { return word_; }
   std::unique_ptr<Controller> clone() const override { return std::make_unique<Talker>(*this); }
   std::vector<uint32_t> heard;
 
@@ -171,9 +171,8 @@ TEST(ConnectivityLayer, ALostRobotBacksAlongItsOwnPath) {
   // fed by hand: heard for 20 steps while its controller drives an arc, then never again; once
   // the memory runs out, it plays its commands back reversed, the last first
   EpuckParams epuck;
-  std::vector<Pose2> poses(2);
   SwarmView view;
-  view.poses = &poses;
+  view.robots = 2;
   int k = 0;
   class Arc final : public Controller {
    public:

@@ -83,9 +83,10 @@ TEST(Frontier, TheConnectedVariantStaysConnectedMoreOften) {
   EXPECT_GT(coverage / 6, 0.15);  // and it still explores, not only holds
 }
 
-TEST(Frontier, TwoRobotsDoNotAnnounceTheSameGoal) {
-  // the claims: at nearly every step the announced goals are a claim radius apart (they may
-  // share one only when every frontier is claimed)
+TEST(Frontier, TwoRobotsThatHearEachOtherDoNotAnnounceTheSameGoal) {
+  // the claims: goals travel in R&B messages, heard the next step, so two robots in range of
+  // each other announce goals a claim radius apart at nearly every step (they may share one
+  // only when every frontier is claimed); robots out of range know nothing of each other's
   const Experiment e = room_task(open_room(0.8), 4, 600);
   SimulationSpec spec = e.sim;
   spec.seed = 3;
@@ -96,21 +97,23 @@ TEST(Frontier, TwoRobotsDoNotAnnounceTheSameGoal) {
   sim.value->add_observer(&mapper);
   sim.value->set_shared_map(&mapper);
   const FrontierParams fp;
-  int steps_with_goals = 0, close = 0;
+  int heard_pairs_with_goals = 0, close = 0;
   for (int k = 0; k < e.steps; ++k) {
     sim.value->step();
-    const std::vector<Vec2>& goals = *sim.value->frames()[0].swarm->goals;
-    int announced = 0;
-    for (size_t i = 0; i < goals.size(); ++i) {
-      if (!std::isfinite(goals[i].x)) continue;
-      ++announced;
-      for (size_t j = i + 1; j < goals.size(); ++j)
-        close += std::isfinite(goals[j].x) && length(goals[i] - goals[j]) < fp.claim_radius_m;
-    }
-    steps_with_goals += announced >= 2;
+    // what each broadcast after this step, and who heard whom this step
+    std::vector<Vec2> goals;
+    for (uint64_t p : sim.value->state().payloads)
+      goals.push_back(announced_goal(p, mapper.geometry()));
+    for (size_t i = 0; i < goals.size(); ++i)
+      for (const RabMessage& m : sim.value->frames()[i].rab) {
+        const size_t j = static_cast<size_t>(m.sender);
+        if (j <= i || !std::isfinite(goals[i].x) || !std::isfinite(goals[j].x)) continue;
+        ++heard_pairs_with_goals;
+        close += length(goals[i] - goals[j]) < fp.claim_radius_m;
+      }
   }
-  EXPECT_GT(steps_with_goals, e.steps / 2);
-  EXPECT_LT(close, steps_with_goals / 10);
+  EXPECT_GT(heard_pairs_with_goals, e.steps);
+  EXPECT_LT(close, heard_pairs_with_goals / 20) << close << " of " << heard_pairs_with_goals;
 }
 
 TEST(Frontier, WithoutAMapItAvoidsObstaclesAsBraitenbergDoes) {

@@ -86,7 +86,7 @@ TEST(Localisation, TheViewAndTheMapperUseTheBeliefs) {
   struct Recorder final : Controller {
     std::vector<Pose2>* seen;
     WheelCommand act(const SensorFrame& f) override {
-      seen->push_back((*f.swarm->poses)[f.robot]);
+      seen->push_back(f.pose);
       return {5.0, 5.0};
     }
     std::unique_ptr<Controller> clone() const override { return std::make_unique<Recorder>(*this); }

@@ -18,16 +18,13 @@ using testing::open_room;
 struct Scene {
   ArenaSpec arena = open_room(1.0);
   SharedMapper mapper{arena, MappingParams{}, EpuckParams{}, IrParams{}};
-  std::vector<Pose2> poses;
-  std::vector<Vec2> headings;
   SwarmView view;
   SensorFrame frame;
   explicit Scene(Pose2 robot) {
-    poses = {robot};
-    headings = {{std::cos(robot.yaw_rad), std::sin(robot.yaw_rad)}};
-    view.poses = &poses;
-    view.headings = &headings;
     view.map = &mapper;
+    view.robots = 1;
+    frame.pose = robot;
+    frame.heading = {std::cos(robot.yaw_rad), std::sin(robot.yaw_rad)};
     frame.swarm = &view;
   }
   // footprints along a line: the floor a robot drove over becomes known
@@ -94,8 +91,8 @@ TEST(MapInputs, ReadTheBlocksOfTheirSamplePointsBitForBit) {
     const int sectors = 2 + static_cast<int>(rng.below(kMaxMapSectors - 1));
     const double radius = rng.uniform(0.05, 0.9);
     const double yaw = rng.uniform(-kPi, kPi);
-    s.poses[0] = {rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4), yaw};
-    s.headings[0] = {std::cos(yaw), std::sin(yaw)};
+    s.frame.pose = {rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4), yaw};
+    s.frame.heading = {std::cos(yaw), std::sin(yaw)};
     MapInputs in({sectors, radius});
     double got[kMaxMapSectors];
     in.compute(s.frame, got);
@@ -107,7 +104,7 @@ TEST(MapInputs, ReadTheBlocksOfTheirSamplePointsBitForBit) {
         for (double side : {-0.25, 0.25}) {
           const double a = (sec + side) * width;
           const Vec2 o{ring * radius * std::cos(a), ring * radius * std::sin(a)};
-          const Vec2 q = s.poses[0].position() + rotate(o, s.headings[0].x, s.headings[0].y);
+          const Vec2 q = s.frame.pose.position() + rotate(o, s.frame.heading.x, s.frame.heading.y);
           const SharedMapper::BlockView b = s.mapper.blocks();
           known += b.known[b.index(q)];
           unknown += s.mapper.unknown_share_at(q);
@@ -143,18 +140,15 @@ TEST(MapInputs, AMapSectorReachesTheNetwork) {
 }
 
 TEST(RabInputs, TheShareHeardIsOverTheTrialsOwnSwarmSize) {
-  std::vector<Pose2> poses(9);
-  std::vector<Vec2> headings(9, {1.0, 0.0});
   SwarmView view;
-  view.poses = &poses;
-  view.headings = &headings;
+  view.robots = 9;
   SensorFrame f;
   f.swarm = &view;
   f.rab = {{1, 0.2, 0.0}, {2, 0.2, 0.0}};
   double v[kRabInputs];
   rab_inputs(f, RabInputScale{0.8, 0}, v);
   EXPECT_DOUBLE_EQ(v[4], 2.0 / 8.0);
-  poses.resize(3);
+  view.robots = 3;
   rab_inputs(f, RabInputScale{0.8, 0}, v);
   EXPECT_DOUBLE_EQ(v[4], 1.0);
   rab_inputs(f, RabInputScale{0.8, 5}, v);  // a fixed size, when one is given

@@ -5,6 +5,9 @@
 
 #include <functional>
 #include <string>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "swarm/base.h"
 #include "swarm/benchmark.h"
@@ -476,6 +479,47 @@ TEST(Snapshot, ReseededNoiseAndNewControllersAreSeededAsASimulationOfThatSeed) {
   EXPECT_NE(c.run(200), want);
   EXPECT_EQ(c.sim->odometry()[0].believed_left_radius_m(),
             a.sim->odometry()[0].believed_left_radius_m());  // (its hardware stays)
+}
+
+// Controllers see only their own frames: the control stage gives the same, step for step,
+// whatever the robots' split among threads and the order the ranges run in.
+TEST(Simulation, TheControlStageGivesTheSameWhateverTheSplit) {
+  Experiment e;
+  e.sim = noisy_rooms_spec(Localisation::kOdometryRab);
+  e.network.type = NetworkType::kElman;
+  e.network.rab_inputs = true;
+  e.network.map.sectors = 4;
+  e.network.inputs = input_count(e.network);
+  Rng rng(3);
+  Genome genes(weight_count(e.network));
+  for (double& g : genes) g = rng.uniform01();
+  e.connectivity.mode = ConnectivityMode::kTether;
+  const std::vector<std::pair<std::string, ControllerFactory>> kinds = {
+      {"frontier", baseline_controllers("frontier", e, {})},
+      {"frontier_tethered", baseline_controllers("frontier_tethered", e, {})},
+      {"cohesive", baseline_controllers("cohesive", e, {})},
+      {"map-reading Elman genome under tether", genome_controllers(e, genes)}};
+  // `parts` ranges, the last first, each on a thread of its own
+  auto threads = [](int parts) {
+    return [parts](int n, const std::function<void(int, int)>& body) {
+      std::vector<std::thread> running;
+      for (int p = parts - 1; p >= 0; --p)
+        running.emplace_back(body, n * p / parts, n * (p + 1) / parts);
+      for (std::thread& t : running) t.join();
+    };
+  };
+  for (const auto& [name, controllers] : kinds) {
+    SCOPED_TRACE(name);
+    MappedRun serial(e.sim, controllers);
+    const auto want = serial.run(300);
+    ASSERT_NE(want.front(), want.back());
+    for (int parts : {2, 3, 6}) {
+      MappedRun split(e.sim, controllers);
+      split.sim->set_control_split(threads(parts));
+      EXPECT_EQ(split.run(300), want) << parts << " parts";
+      EXPECT_EQ(state_hash(split.sim->state()), state_hash(serial.sim->state()));
+    }
+  }
 }
 
 }  // namespace

@@ -22,19 +22,13 @@ namespace swarm {
 
 class SharedMapper;
 
-// What the swarm shares beyond one robot's sensors, as the mapper knows it: every robot's pose
-// (the poses the frames are sensed at, which the mapper uses) and the shared map as it stood at
-// the start of the control step (the mapper writes after the step). Read-only for controllers.
+// What the swarm shares beyond one robot's sensors: the shared map as it stood at the start of
+// the control step (the mapper writes after the step), read-only, and the swarm's size (a
+// parameter every robot is given). Nothing of a team-mate reaches a controller but its R&B
+// messages, so the control stage does not depend on robot order.
 struct SwarmView {
-  const std::vector<Pose2>* poses = nullptr;    // one per robot
-  const std::vector<Vec2>* headings = nullptr;  // (cos yaw, sin yaw) of those poses
-  const SharedMapper* map = nullptr;            // null when the trial builds no map
-  // each robot's announced goal (NaN when it has none): what multi-robot planners share over
-  // the network so that two robots do not take the same frontier. Robot i's controller writes
-  // slot i only; controllers act in robot order, so robot i sees this step's goals of robots
-  // before it and last step's of those after it.
-  std::vector<Vec2>* goals = nullptr;
-  int robots() const { return poses ? static_cast<int>(poses->size()) : 0; }
+  const SharedMapper* map = nullptr;  // null when the trial builds no map
+  int robots = 0;
 };
 
 // One message received over Range & Bearing from a team-mate in range and in line of sight.
@@ -43,16 +37,22 @@ struct RabMessage {
   double range_m = 0.0;      // noisy centre-to-centre distance
   double bearing_rad = 0.0;  // noisy direction of the sender in the receiver's frame, [-pi, pi)
   // what the sender's controller broadcast after its last control step (Controller::broadcast;
-  // 0 before its first): 32 bits of data, as a real board's message carries a few bytes
-  uint32_t payload = 0;
+  // 0 before its first): 64 bits, as a real board's message carries a few bytes. The low 32
+  // are the connectivity layer's (kLayerPayloadBits), the high 32 the controller's own.
+  uint64_t payload = 0;
 };
+constexpr uint64_t kLayerPayloadBits = 0xFFFFFFFFull;
 
 struct SensorFrame {
   int robot = 0;
   int64_t step = 0;                     // the control step this frame is sensed at
   std::array<double, kNumIr> ir_raw{};  // ps0..ps7, raw 0..4095 (controller input = raw / 4095)
   std::vector<RabMessage> rab;          // sorted by sender; empty when R&B is off
-  const SwarmView* swarm = nullptr;     // set by the simulation
+  // where the robot believes it is (its localisation's pose: the truth under ground_truth), with
+  // (cos yaw, sin yaw): what the map inputs and the planners place the robot by
+  Pose2 pose;
+  Vec2 heading{1.0, 0.0};
+  const SwarmView* swarm = nullptr;  // set by the simulation
 };
 
 struct WheelCommand {
@@ -74,10 +74,10 @@ struct IrHit {
 // ---------------------------------------------------------------------------------------------
 // The controller interface and the built-in controllers (tests, baselines).
 //
-// A controller sees only its robot's SensorFrame and returns wheel speeds. The frame's SwarmView
-// shows what the swarm shares (the map, every pose, announced goals): the evolved network reads
-// only its map inputs there, the frontier planners all of it. One instance per robot; instances
-// hold no shared or static state, so many run at once on many threads.
+// A controller sees only its robot's SensorFrame (its IR, its R&B messages, its believed pose and
+// the shared map as it stood at the step's start) and returns wheel speeds; what it tells its
+// team-mates goes in its R&B payload (broadcast()), heard the next step. One instance per robot;
+// instances hold no shared or static state, so any number run at once on any threads.
 
 class Controller {
  public:
@@ -85,7 +85,7 @@ class Controller {
   virtual WheelCommand act(const SensorFrame& frame) = 0;
   // The data this robot's R&B board sends with its next message (after act(); team-mates that
   // hear it next step read it as RabMessage::payload). Most controllers send nothing.
-  virtual uint32_t broadcast() const { return 0; }
+  virtual uint64_t broadcast() const { return 0; }
   // A copy with this controller's memory (for a simulation's snapshot): stepped on the same
   // frames, the copy gives the same commands and broadcasts as the original would.
   virtual std::unique_ptr<Controller> clone() const = 0;
@@ -236,8 +236,9 @@ ControllerFactory cohesive_controllers(const EpuckParams& epuck, double rab_rang
                                        double control_period_s, CohesiveParams params = {});
 
 // The hand-written baselines every benchmark compares with.
-// (the frontier planners, frontier.h, are the upper anchor: they know every pose and the map;
-// frontier_tethered is the frontier planner under the connectivity layer's tether mode)
+// (the frontier planners, frontier.h, are the upper anchor: they plan on the shared map, their
+// team-mates' positions and goals from R&B messages; frontier_tethered is the frontier planner
+// under the connectivity layer's tether mode)
 constexpr const char* kBaselineNames[] = {
     "braitenberg", "random", "cohesive", "frontier", "frontier_connected", "frontier_tethered"};
 bool is_baseline(const std::string& name);
@@ -346,7 +347,7 @@ class ConnectivityLayer final : public Controller {
   ConnectivityLayer(std::unique_ptr<Controller> inner, const ConnectivityParams& params,
                     const EpuckParams& epuck, double rab_range_m, double control_period_s);
   WheelCommand act(const SensorFrame& frame) override;
-  uint32_t broadcast() const override;
+  uint64_t broadcast() const override;
   std::unique_ptr<Controller> clone() const override;
 
   int64_t steps() const { return steps_; }

@@ -78,8 +78,8 @@ class Odometry {
 // Where a robot believes it is: ground truth (the report's choice), its own odometry, or its
 // odometry corrected by R&B range and bearing to team-mates (a cooperative EKF, one per robot).
 //
-// The believed poses are what the shared mapper writes from and what the controllers' SwarmView
-// shows (map inputs, planners); the true poses only move the bodies, cast the rays and score.
+// The believed poses are what the shared mapper writes from and what each controller's frame
+// carries (map inputs, planners); the true poses only move the bodies, cast the rays and score.
 // docs/localisation.md gives the estimator's equations and the error parameters' sources.
 
 enum class Localisation { kGroundTruth = 0, kOdometry = 1, kOdometryRab = 2 };

@@ -61,7 +61,7 @@ struct SimulationSpec {
   RabParams rab;
   MotorParams motors;
   PhysicsOptions physics;
-  // where the robots believe they are (what the mapper and the SwarmView use); ground truth by
+  // where the robots believe they are (what the mapper and the frames' poses use); ground truth by
   // default
   LocalisationParams localisation;
   // explicit start poses (one per robot); empty = random, non-overlapping, in the spawn region
@@ -104,8 +104,7 @@ struct SimulationState {
   std::vector<SensorFrame> frames;  // (their swarm pointers are the simulation's own)
   std::vector<std::array<IrHit, kNumIr>> ir_hits;
   std::vector<WheelCommand> commands;  // applied in the last step
-  std::vector<uint32_t> payloads;      // Controller::broadcast() after the last control step
-  std::vector<Vec2> goals;             // the SwarmView's announced goals
+  std::vector<uint64_t> payloads;      // Controller::broadcast() after the last control step
   std::vector<RobotStats> stats;
   StepHealth health;
   std::vector<std::vector<int>> touching;  // per robot, sorted ids in contact last step
@@ -170,6 +169,12 @@ class Simulation {
   void step_with(const FrameEdit& inputs, const ExternalPhysics& physics);
 
   void add_observer(StepObserver* observer) { observers_.push_back(observer); }
+  // How the control stage's robots are split: `split(n, body)` must call body(begin, end) over
+  // ranges that cover robots 0..n-1 once each, in any order and on any threads, and return when
+  // all are done. Controllers see only their own frames, so every split gives the same results
+  // (tested). Empty (the default): one range, on the caller's thread.
+  using ControlSplit = std::function<void(int n, const std::function<void(int, int)>& body)>;
+  void set_control_split(ControlSplit split) { split_ = std::move(split); }
   // The shared map the frames' SwarmView shows (map inputs, planners); null for none.
   void set_shared_map(const SharedMapper* map) { view_.map = map; }
 
@@ -254,7 +259,8 @@ class Simulation {
   IrResponse no_hit_{};  // the reading of a ray that hits nothing
   bool table_ = false;   // a table of the robot's own (else Webots')
   bool localised_ = false;
-  SwarmView view_;  // every frame points here; it points into st_
+  SwarmView view_;  // every frame points here
+  ControlSplit split_;
 
   SimulationState st_;
 
