@@ -8,16 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "doc_files.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using swarm::docs_test::read_file;
 
 // The link targets of a Markdown text: [text](target) and ![alt](target), outside code
 // (fenced blocks and `spans`), without a "title".

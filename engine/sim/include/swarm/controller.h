@@ -285,7 +285,7 @@ class MapInputs {
 // The connectivity layer: a filter between any controller and its wheels that keeps the swarm's
 // communication graph connected (controller.connectivity). It knows only what a real e-puck
 // knows: its own wheel commands and IR, and the R&B messages it hears (range, bearing, sender and
-// the sender's 32-bit payload), never the true poses or the shared map.
+// the layer's 32 bits of the sender's payload), never the true poses or the shared map.
 //
 // Each step the inner controller proposes a command; the layer
 // 1. remembers every team-mate it heard within memory_s (its relative position carried along by
