@@ -16,6 +16,7 @@
 #include "config/genome_json.h"
 #include "config/job_json.h"
 #include "config/map_json.h"
+#include "config/replay_json.h"
 #include "enki/enki_trial.h"
 #include "jobs/results.h"
 #include "render/map_scene.h"
@@ -103,7 +104,7 @@ BranchPlan branch_plan(const Args& args, const Experiment& e, const std::string&
   if (engine != "ours") throw UsageError("--from-step: branches run in our physics only");
   plan.at_step = args.integer("from-step", 0, 1, e.steps - 1);
   plan.redraw_noise = args.has("branches");
-  plan.count = static_cast<int>(args.integer("branches", 1, 1, 100));
+  plan.count = static_cast<int>(args.integer("branches", 1, 1, config::kMaxBranches));
   plan.then = args.str("then", "");
   if (plan.then.empty()) {
     if (!plan.redraw_noise)
@@ -203,21 +204,20 @@ int replay_main(const std::vector<std::string>& argv) {
     std::filesystem::create_directories(sub);
     CsvTrajectoryWriter csv(sub / "trajectories.csv");
     PathsAndCsv observer(csv, e.sim.robots, e.steps);
-    OccupancyGrid grid;
     TrialOutputs out;
-    out.grid = &grid;  // (turns mapping on)
+    out.map_metrics = true;  // (every run writes its map)
     out.observer = &observer;
     if (engine == "enki") out.physics = enki_physics(enki_ir);
     Trial trunk(model, factory, static_cast<uint64_t>(seed), out);
-    while (!trunk.done() && trunk.simulation().steps_done() < plan.at_step) trunk.step();
+    trunk.run_to(plan.at_step);
     // the snapshot the branches start from (a run that failed before K has none)
-    const bool branching = plan.at_step > 0 && trunk.ok() && !trunk.done();
+    const bool branching = plan.at_step > 0 && !trunk.done();
     std::optional<Trial> snapshot;
     if (branching) snapshot.emplace(trunk);
     trunk.run();
     csv.finish();
     const TrialResult r = trunk.result();
-    if (trunk.mapper()) grid = trunk.mapper()->grid();
+    const OccupancyGrid grid = trunk.mapper() ? trunk.mapper()->grid() : OccupancyGrid{};
     nlohmann::json m = write_run(sub, e, seed, r, grid, observer.paths);
     print_run("seed " + std::to_string(seed), r, e);
     if (plan.at_step > 0 && !branching)

@@ -129,23 +129,23 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
       then = baseline_controllers(q.branch->then, e, e.connectivity);
     for (int64_t seed : q.seeds) {
       if (stop && stop->load()) throw ReplayStopped();
-      OccupancyGrid grid;
       TrajectoryRecorder recorder;
       const int index = static_cast<int>(runs.size());
       RunObserver observer(q.trajectories ? &recorder : nullptr, listener, replay_id, index,
                            e.sim.arena.name, seed);
       TrialOutputs outputs;
-      outputs.grid = &grid;  // (turns mapping on)
+      outputs.map_metrics = true;  // (every run keeps its map)
       outputs.observer = &observer;
       Trial trial(model, factory, static_cast<uint64_t>(seed), outputs);
       const int64_t at = q.branch ? q.branch->from_step : 0;
-      while (!trial.done() && trial.simulation().steps_done() < at) trial.step();
+      trial.run_to(at);
       // the state the branches start from (none when the run ended before the step)
       std::optional<Trial> snapshot;
       if (at > 0 && !trial.done()) snapshot.emplace(trial);
       trial.run();
       const TrialResult r = trial.result();
-      if (trial.mapper()) grid = trial.mapper()->grid();
+      // (none when its robots could not be placed: run_blobs then says so)
+      const OccupancyGrid grid = trial.mapper() ? trial.mapper()->grid() : OccupancyGrid{};
       nlohmann::json run = replay_run_json(seed, r);
       arena_runs.push_back(run);
       trunks.push_back(run);

@@ -6,9 +6,8 @@ import { api, authed, el, staticMode } from './api.js';
 
 // what a branch can run from the step on: the run's own controllers with the noise drawn anew,
 // or a baseline with the run's noise going on
-const BRANCH_CHOICES = [['', 'its own, other noise'], ['braitenberg', 'braitenberg'], ['random', 'random'],
-  ['cohesive', 'cohesive'], ['frontier', 'frontier'], ['frontier_connected', 'frontier_connected'],
-  ['frontier_tethered', 'frontier_tethered']];
+const BASELINES = ['braitenberg', 'random', 'cohesive', 'frontier', 'frontier_connected', 'frontier_tethered'];
+const BRANCH_CHOICES = [['', 'its own, other noise'], ...BASELINES.map((b) => [b, b])];
 
 // The request of run `run` of replay `replayId` alone, branched at `step` (the replay's own
 // resolved request: the same genome or spec, arena, seed, steps and robots).

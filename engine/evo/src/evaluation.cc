@@ -319,6 +319,10 @@ struct Trial::Parts {
   ForwardingObserver observer;
   std::optional<DispersionTracker> dispersion;
   std::function<void(Simulation&)> physics;  // empty: ours
+  // what the fitness reads: this trial's own trackers
+  TrialTrackers trackers(const std::vector<uint8_t>& truth) const {
+    return {mapper ? &*mapper : nullptr, &links, &truth, exploration ? &*exploration : nullptr};
+  }
 };
 
 Trial::Trial(const ExperimentModel& m, const ControllerFactory& controllers, uint64_t seed,
@@ -355,9 +359,7 @@ Trial::Trial(const ExperimentModel& m, const ControllerFactory& controllers, uin
         ExplorationTracker::kDefaultIntervalSteps);
     if (outputs.coverage_curve) p.curve.emplace(&*p.exploration);
   }
-  p.fitness = make_fitness(e.fitness, p.spec,
-                           {p.mapper ? &*p.mapper : nullptr, &p.links, &truth,
-                            p.exploration ? &*p.exploration : nullptr});
+  p.fitness = make_fitness(e.fitness, p.spec, p.trackers(truth));
   p.observer.target = outputs.observer;
   if (describes_by(e, {Descriptor::kDispersion})) p.dispersion.emplace();
   wire();
@@ -385,8 +387,7 @@ Trial::Trial(const Trial& o) : m_(o.m_), p_(std::make_unique<Parts>()) {
   if (p.field) p.field->rebind(&*p.exploration);
   p.curve = q.curve;
   if (p.curve) p.curve->rebind(&*p.exploration);
-  p.fitness = q.fitness->clone({p.mapper ? &*p.mapper : nullptr, &p.links, &m_->truth(p.arena),
-                                p.exploration ? &*p.exploration : nullptr});
+  p.fitness = q.fitness->clone(p.trackers(m_->truth(p.arena)));
   p.dispersion = q.dispersion;
   wire();
 }
@@ -430,6 +431,10 @@ void Trial::step() {
 
 void Trial::run() {
   while (!done()) step();
+}
+
+void Trial::run_to(int64_t step_k) {
+  while (!done() && p_->sim->steps_done() < step_k) step();
 }
 
 Simulation& Trial::simulation() {

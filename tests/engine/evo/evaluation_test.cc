@@ -95,7 +95,7 @@ TEST(Trial, ACopyAtStepKFinishesAsTheOriginalAndAsRunTrial) {
     out.grid = nullptr;
     out.observer = &counted;
     Trial trial(m, controllers, 1234, out);
-    for (int k = 0; k < 250; ++k) trial.step();
+    trial.run_to(250);
     const Trial copy(trial);
     trial.run();
     EXPECT_TRUE(trial.done());

@@ -212,7 +212,8 @@ class Trial {
   // its steps are done, or a broken simulation ended it (a broken trial is not worth finishing)
   bool done() const;
   void step();
-  void run();  // until done()
+  void run();                 // until done()
+  void run_to(int64_t step);  // until `step` steps are done, or done()
   // what it measured so far (at done(): run_trial's result)
   TrialResult result() const;
 
