@@ -8,8 +8,9 @@
 namespace swarm {
 
 BoxIndex::BoxIndex(const std::vector<Box2>& boxes, Aabb2 bounds, double cell_m, double margin_m)
-    : bounds_(bounds), cell_m_(cell_m) {
+    : bounds_(bounds), cell_m_(cell_m), inv_cell_(1.0 / cell_m) {
   SWARM_ASSERT(cell_m > 0.0 && margin_m >= 0.0, "a box index needs cells of a size");
+  margin_m += kSlack_m;
   nx_ = std::max(1, static_cast<int>(std::ceil((bounds.max.x - bounds.min.x) / cell_m_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((bounds.max.y - bounds.min.y) / cell_m_)));
   // a box belongs to every cell that its box, grown by the margin, touches (closed: a cell
@@ -36,14 +37,6 @@ BoxIndex::BoxIndex(const std::vector<Box2>& boxes, Aabb2 bounds, double cell_m, 
   std::vector<int> cursor(start_.begin(), start_.end() - 1);
   for (size_t k = 0; k < boxes.size(); ++k)
     cells_of(boxes[k], [&](int c) { items_[cursor[c]++] = static_cast<int>(k); });
-}
-
-int BoxIndex::cell_x(double x) const {
-  return std::clamp(static_cast<int>((x - bounds_.min.x) / cell_m_), 0, nx_ - 1);
-}
-
-int BoxIndex::cell_y(double y) const {
-  return std::clamp(static_cast<int>((y - bounds_.min.y) / cell_m_), 0, ny_ - 1);
 }
 
 }  // namespace swarm

@@ -143,6 +143,7 @@ struct BulletWorld::Impl {
   std::vector<Box2> statics;
   double radius = 0.0;
   BoxIndex near_statics;       // boxes near each cell; a centre outside it counts as near
+  double near_reach2 = 0.0;    // max_square_within(radius + kNearSlack_m)
   UniformGrid robot_grid;      // for the pair test of a big swarm
   std::vector<uint8_t> near;   // per robot, this pass
   std::vector<uint8_t> awake;  // per robot: its Bullet activation state
@@ -153,6 +154,7 @@ struct BulletWorld::Impl {
   static constexpr int kPairGridMinRobots = 24;  // below, every pair is tested
 
   void build_static_index(Aabb2 bounds) {
+    near_reach2 = max_square_within(radius + kNearSlack_m);
     const double pad = 2.0 * radius + kNearCell_m;
     near_statics = BoxIndex(
         statics,
@@ -164,6 +166,7 @@ struct BulletWorld::Impl {
   bool mark_near(const std::vector<Vec2>& p) {
     near.assign(robots, 0);
     const double reach = radius + kNearSlack_m;
+    const double reach2 = near_reach2;
     for (int i = 0; i < robots; ++i) {
       const Vec2 c = p[i];
       if (!near_statics.contains(c)) {
@@ -171,7 +174,7 @@ struct BulletWorld::Impl {
         continue;
       }
       near_statics.for_each_near(c, [&](int k) {
-        if (point_box_distance(c, statics[k]) <= reach) near[i] = 1;
+        if (point_box_within(c, statics[k], reach, reach2)) near[i] = 1;
       });
     }
     const double pair2 = (2.0 * radius + kNearSlack_m) * (2.0 * radius + kNearSlack_m);
@@ -224,6 +227,7 @@ struct BulletWorld::Impl {
       return std::binary_search(known.begin(), known.end(), key, by_pair);
     };
     const double reach = radius + kNearSlack_m;
+    const double reach2 = near_reach2;
     const double pair_reach = 2.0 * radius + kNearSlack_m;
     const bool grid = robots >= kPairGridMinRobots;
     if (grid) robot_grid.build(p);
@@ -233,7 +237,7 @@ struct BulletWorld::Impl {
       if (!near_statics.contains(c)) return false;
       bool fresh = false;
       near_statics.for_each_near(c, [&](int k) {
-        if (!fresh && point_box_distance(c, statics[k]) <= reach)
+        if (!fresh && point_box_within(c, statics[k], reach, reach2))
           fresh = !known_pair(i, robots + k);
       });
       auto test = [&](int j) {

@@ -14,6 +14,7 @@ RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, do
   double mount_r = 0.0;
   for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));
   reach_m_ = mount_r + range_m_;
+  reach2_m2_ = max_square_within(reach_m_);
   for (const Box2& b : statics_) static_aabbs_.push_back(aabb_of(b));
   robot_grid_ = UniformGrid(bounds, std::max(0.05, reach_m_ + radius_m_));
   // static boxes per cell: every box within reach of some point of the cell
@@ -37,7 +38,7 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
   boxes.clear();
   mates.clear();
   static_index_.for_each_near(c, [&](int k) {
-    if (point_box_distance(c, statics_[k]) <= reach_m_) boxes.push_back(k);
+    if (point_box_within(c, statics_[k], reach_m_, reach2_m2_)) boxes.push_back(k);
   });
   const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
   auto consider = [&](int j) {

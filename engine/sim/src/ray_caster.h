@@ -37,7 +37,8 @@ class RayCaster {
   std::vector<Aabb2> static_aabbs_;
   double radius_m_;
   double range_m_;
-  double reach_m_;  // farthest point an IR ray can reach from the robot centre
+  double reach_m_;    // farthest point an IR ray can reach from the robot centre
+  double reach2_m2_;  // max_square_within(reach_m_)
   static constexpr size_t kGridMinRobots = 24;
   std::vector<Vec2> robots_;
   UniformGrid robot_grid_;

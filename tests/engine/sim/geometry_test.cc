@@ -120,6 +120,37 @@ TEST(PointBoxDistance, SignedAndExactAtCorners) {
   EXPECT_DOUBLE_EQ(point_box_distance({4.0, 4.5}, b), 5.0);  // 3-4-5 from the corner
 }
 
+TEST(PointBoxWithin, DecidesTheDistanceTestExactlyWithoutTheRoot) {
+  // the bound: the last q whose root is within r, and the next one's is not
+  for (double r : {0.0, 1e-300, 0.0285 + 1e-7, 0.07 + 0.0364, 0.1, 1.0 / 3.0, 7.25}) {
+    const double q = max_square_within(r);
+    EXPECT_LE(std::sqrt(q), r) << r;
+    EXPECT_GT(std::sqrt(std::nextafter(q, 1e300)), r) << r;
+  }
+  // against point_box_distance() <= r on points spread round boxes of every yaw, and on points
+  // placed at distance r itself (where a root-free test that rounds differently would differ)
+  Rng rng(36);
+  int disagreements = 0, near_ties = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const double yaw = n % 3 == 0 ? 0.0 : rng.uniform(-kPi, kPi);
+    const Box2 b = make_box({rng.uniform(-1, 1), rng.uniform(-1, 1)},
+                            {rng.uniform(0.001, 0.3), rng.uniform(0.001, 0.3)}, yaw);
+    const double r = rng.uniform(0.0, 0.2);
+    Vec2 p{rng.uniform(-1.6, 1.6), rng.uniform(-1.6, 1.6)};
+    if (n % 2 == 0) {
+      // on the rounded corner or a side at distance r, give or take an ulp of the offset
+      const double a = rng.uniform(-kPi, kPi);
+      const Vec2 corner{b.half_extents.x * (n % 4 == 0 ? 1 : -1), b.half_extents.y};
+      p = b.to_world(corner + Vec2{std::cos(a), std::sin(a)} * r);
+      near_ties += std::abs(point_box_distance(p, b) - r) < 1e-15;
+    }
+    disagreements +=
+        point_box_within(p, b, r, max_square_within(r)) != (point_box_distance(p, b) <= r);
+  }
+  EXPECT_EQ(disagreements, 0);
+  EXPECT_GT(near_ties, 10000);  // the ties were really tested
+}
+
 TEST(SegmentHitsBox, DetectsCrossingsAndMisses) {
   const Box2 b = make_box({0, 0}, {0.1, 0.1}, 0.3);
   EXPECT_TRUE(segment_hits_box({-1, 0}, {1, 0}, b));

@@ -157,6 +157,25 @@ inline double point_box_distance(Vec2 p, const Box2& box) {
   return std::sqrt(ox * ox + oy * oy) + (inside < 0.0 ? inside : 0.0);
 }
 
+// The largest q with sqrt(q) <= r (r >= 0): since sqrt is correctly rounded, hence monotone,
+// "q <= max_square_within(r)" decides "sqrt(q) <= r" exactly, without the square root.
+double max_square_within(double r);
+
+// point_box_distance(p, box) <= r, exactly, given q_max = max_square_within(r) and r >= 0: the
+// candidate tests of the IR rays and the contact pre-test, without a square root per box.
+inline bool point_box_within(Vec2 p, const Box2& box, double r, double q_max) {
+  const Vec2 l = box.to_local(p);
+  const double dx = std::abs(l.x) - box.half_extents.x;
+  const double dy = std::abs(l.y) - box.half_extents.y;
+  const double ox = dx > 0.0 ? dx : 0.0;
+  const double oy = dy > 0.0 ? dy : 0.0;
+  const double q = ox * ox + oy * oy;
+  if (q > 0.0) return q <= q_max;  // outside: the distance is sqrt(q)
+  // on or inside the box (or a NaN): the distance is sqrt(q) plus the negative depth
+  const double inside = dx > dy ? dx : dy;
+  return std::sqrt(q) + (inside < 0.0 ? inside : 0.0) <= r;
+}
+
 // True when the circle overlaps the box (touching counts as overlap when clearance_m > 0).
 inline bool circle_overlaps_box(Vec2 c, double r, const Box2& box, double clearance_m = 0.0) {
   return point_box_distance(c, box) < r + clearance_m;
