@@ -28,12 +28,20 @@ add_library(swarm_sim STATIC
   sim/src/odometry.cc
   sim/src/placement.cc
   sim/src/ray_caster.cc
+  sim/src/ray_lanes.cc
   sim/src/rng.cc
   sim/src/rooms.cc
   sim/src/simulation.cc
   sim/src/trajectory.cc
   sim/src/uniform_grid.cc
 )
+# the IR rays' AVX2 kernel: one file built with -mavx2 (no FMA: the same rounding), chosen at
+# run time where the CPU has AVX2; every x86-64 runs the SSE2 one, other CPUs the scalar one
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(swarm_sim PRIVATE sim/src/ray_lanes_avx2.cc)
+  set_source_files_properties(sim/src/ray_lanes_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
+  target_compile_definitions(swarm_sim PRIVATE SWARM_AVX2_KERNELS)
+endif()
 target_include_directories(swarm_sim PUBLIC sim/include PRIVATE sim/src)
 target_link_libraries(swarm_sim PRIVATE PkgConfig::BULLET Eigen3::Eigen swarm_engine_internal)
 target_compile_options(swarm_sim PRIVATE -ffp-contract=off)

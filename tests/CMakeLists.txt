@@ -29,7 +29,7 @@ swarm_test(engine_tests
   engine/sim/localisation_test.cc
   engine/sim/odometry_test.cc
   engine/sim/placement_test.cc
-  engine/sim/ray_batch_test.cc
+  engine/sim/ray_lanes_test.cc
   engine/sim/ray_caster_test.cc
   engine/sim/rng_test.cc
   engine/sim/rooms_test.cc
@@ -48,7 +48,7 @@ swarm_test(engine_tests
   engine/evo/statistics_test.cc
   engine/evo/validation_test.cc
 )
-# (the libraries' src/ too: internal headers such as ray_batch.h and bullet_world.h are tested
+# (the libraries' src/ too: internal headers such as ray_lanes.h and bullet_world.h are tested
 # directly)
 target_include_directories(engine_tests PRIVATE engine ${PROJECT_SOURCE_DIR}/engine/sim/src
                            ${PROJECT_SOURCE_DIR}/engine/evo/src ${PROJECT_SOURCE_DIR}/engine/internal)

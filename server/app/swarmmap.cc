@@ -26,6 +26,8 @@ const char* kUsage =
     "        [--map-radius M]]] [--seconds S | --steps K]\n"
     "        [--runs R] [--json]\n"
     "      robot-steps per second on the bench arena, one thread\n"
+    "      (any bench: --simd scalar|sse2|avx2 runs the IR kernels at that level, at most the\n"
+    "      CPU's; every level gives the same results)\n"
     "  bench --compare enki [--robots 4,20,100,1000] [--seconds S | --steps K] [--runs R]\n"
     "        [--json]\n"
     "      the same workload in Enki and in ours, interleaved in one run, and the ratio\n"

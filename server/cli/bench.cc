@@ -339,11 +339,25 @@ int bench_generation(const std::string& job_arg, int runs, int generations, bool
 
 int bench_main(const std::vector<std::string>& argv) {
   std::vector<std::string> with_value = {
-      "robots",      "rab",         "seconds",  "runs",       "mapping",   "generation",
-      "generations", "threads",     "compare",  "steps",      "http",      "rate",
-      "paths",       "connections", "sleep-ms", "map-inputs", "map-radius"};
+      "robots",      "rab",         "seconds",  "runs",       "mapping",    "generation",
+      "generations", "threads",     "compare",  "steps",      "http",       "rate",
+      "paths",       "connections", "sleep-ms", "map-inputs", "map-radius", "simd"};
   with_value.insert(with_value.end(), app::kEvaluatorOptions.begin(), app::kEvaluatorOptions.end());
   const Args args(argv, with_value, {"json"});
+  if (args.has("simd")) {
+    // the engine's kernels at a narrower level than the CPU's best (every level: same results)
+    const std::string want = args.str("simd", "");
+    SimdLevel level = SimdLevel::kScalar;
+    if (want == "sse2")
+      level = SimdLevel::kSse2;
+    else if (want == "avx2")
+      level = SimdLevel::kAvx2;
+    else if (want != "scalar")
+      throw UsageError("--simd: scalar, sse2 or avx2");
+    if (set_simd_level(level) != level)
+      throw UsageError(std::string("--simd: this CPU and build have at most ") +
+                       simd_level_name(best_simd_level()));
+  }
   // --generation with --evaluator mpi under mpirun: the workers serve rank 0's generations
   app::MpiRun mpi(args);
   if (mpi.mpi() && !args.has("generation"))
@@ -406,9 +420,10 @@ int bench_main(const std::vector<std::string>& argv) {
 
   if (!as_json)
     std::printf(
-        "bench arena, Braitenberg, dt 0.1 s, 8 IR, R&B %s, mapping %s, map inputs %d, 1 thread, "
-        "median of %d runs%s\n%8s %18s %12s %14s\n",
-        rab ? "on" : "off", mapping ? "on" : "off", map_inputs.sectors, runs,
+        "bench arena, Braitenberg, dt 0.1 s, 8 IR (%s), R&B %s, mapping %s, map inputs %d, 1 "
+        "thread, median of %d runs%s\n%8s %18s %12s %14s\n",
+        simd_level_name(simd_level()), rab ? "on" : "off", mapping ? "on" : "off",
+        map_inputs.sectors, runs,
         steps > 0 ? "" : (" of >= " + format_double(seconds) + " s").c_str(), "robots",
         "robot-steps/s", "steps/run", "max overlap mm");
   for (int64_t n : counts) {
@@ -435,6 +450,7 @@ int bench_main(const std::vector<std::string>& argv) {
                           {"rab", rab},
                           {"mapping", mapping},
                           {"map_inputs", map_inputs.sectors},
+                          {"simd", simd_level_name(simd_level())},
                           {"robot_steps_per_s", median},
                           {"runs", rates},
                           {"seconds_per_run", seconds},

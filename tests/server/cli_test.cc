@@ -50,6 +50,7 @@ TEST(Cli, BadArgumentsExitTwoAndNameTheArgument) {
        "--rab-range"},
       {"bench --robots 4,abc", "--robots"},
       {"bench --rab maybe", "--rab"},
+      {"bench --simd avx512", "--simd: scalar, sse2 or avx2"},
       {"frobnicate", "frobnicate"},
   };
   for (const Case& c : cases) {

@@ -3,14 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ray_batch.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
 
 RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, double ir_range_m,
                      Aabb2 bounds)
-    : statics_(statics), radius_m_(robot_radius_m), range_m_(ir_range_m), bounds_(bounds) {
+    : statics_(statics),
+      radius_m_(robot_radius_m),
+      range_m_(ir_range_m),
+      bounds_(bounds),
+      kernel_(cast_kernel(simd_level())) {
   double mount_r = 0.0;
   for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));
   reach_m_ = mount_r + range_m_;
@@ -53,45 +56,22 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
   }
   if (boxes.empty() && mates.empty()) return;
 
+  // the eight rays as lanes (ray_lanes.h): each ray still meets the boxes in their order and
+  // then the team-mates, as one ray at a time would
   const double cs = heading.x, sn = heading.y;
   const auto& mounts = epuck_ir_mounts();
-  // the eight rays as arrays, so that one box is tested against all of them at once; each ray
-  // still meets the boxes in their order and then the team-mates, as one ray at a time would
-  alignas(16) double ox[kNumIr], oy[kNumIr], dx[kNumIr], dy[kNumIr], dist[kNumIr];
-  IrHit::Kind kind[kNumIr];
-  int id[kNumIr];
+  RayLanes& r = lanes_;
   for (int s = 0; s < kNumIr; ++s) {
     const Vec2 o = c + rotate(mounts[s].position_m, cs, sn);
     const Vec2 d = rotate(mounts[s].direction, cs, sn);
-    ox[s] = o.x, oy[s] = o.y, dx[s] = d.x, dy[s] = d.y;
-    dist[s] = range_m_, kind[s] = IrHit::kNone, id[s] = -1;
+    r.ox[s] = o.x, r.oy[s] = o.y, r.dx[s] = d.x, r.dy[s] = d.y, r.dist[s] = range_m_;
   }
-  auto offer = [&](int s, double t, IrHit::Kind k, int i) {
-    if (t >= 0.0 && (kind[s] == IrHit::kNone || t < dist[s])) dist[s] = t, kind[s] = k, id[s] = i;
-  };
-  bool have_inverse = false;
-  alignas(16) double inv_x[kNumIr], inv_y[kNumIr];
-  for (int k : boxes) {
-    const Box2& b = statics_[k];
-    if (b.cos_yaw == 1.0 && b.sin_yaw == 0.0) {
-      // an axis-aligned box (every wall): its frame only shifts the rays, so their local
-      // directions are their own and one reciprocal per ray serves every such box
-      if (!have_inverse) {
-        reciprocals(dx, inv_x);
-        reciprocals(dy, inv_y);
-        have_inverse = true;
-      }
-      aligned_box_hits(b, ox, oy, dx, dy, inv_x, inv_y, dist,
-                       [&](int s, double t) { offer(s, t, IrHit::kStatic, k); });
-      continue;
-    }
-    for (int s = 0; s < kNumIr; ++s)
-      offer(s, ray_box({ox[s], oy[s]}, {dx[s], dy[s]}, dist[s], b), IrHit::kStatic, k);
-  }
-  for (int j : mates)
-    circle_hits(robots_[j], radius_m_, ox, oy, dx, dy, dist,
-                [&](int s, double t) { offer(s, t, IrHit::kRobot, j); });
-  for (int s = 0; s < kNumIr; ++s) out[s] = IrHit{dist[s], kind[s], id[s]};
+  kernel_(r, RayTargets{statics_.data(), boxes.data(), static_cast<int>(boxes.size()),
+                        robots_.data(), mates.data(), static_cast<int>(mates.size()), radius_m_});
+  for (int s = 0; s < kNumIr; ++s)
+    if (r.found[s] != 0.0)
+      out[s] = IrHit{r.dist[s], static_cast<IrHit::Kind>(static_cast<int>(r.kind[s])),
+                     static_cast<int>(r.id[s])};
 }
 
 bool RayCaster::line_of_sight(Vec2 a, Vec2 b) const {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "box_index.h"
+#include "ray_lanes.h"
 #include "swarm/controller.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
@@ -47,6 +48,8 @@ class RayCaster {
   Aabb2 bounds_{};
   static constexpr double kStaticCell_m = 0.25;
   BoxIndex static_index_;
+  CastKernel kernel_;                 // of the SIMD level in effect when the caster was made
+  RayLanes lanes_;                    // scratch for cast_ir
   std::vector<int> box_candidates_;   // scratch for cast_ir
   std::vector<int> mate_candidates_;  // scratch for cast_ir
 };

@@ -83,6 +83,25 @@ TEST(Determinism, UnaffectedByASimulationOnAnotherThread) {
   EXPECT_EQ(p2, alone);
 }
 
+TEST(Determinism, EverySimdLevelGivesTheSameTrajectory) {
+  // the IR kernels of each level this CPU has (ray_lanes.h), over a whole busy run: rotated
+  // obstacles, team-mates in each other's rays, R&B
+  const SimdLevel was = simd_level();
+  const auto spec = busy_spec(36);
+  const auto f = random_walk_controllers(spec.epuck, 0.1);
+  set_simd_level(best_simd_level());
+  const uint64_t best = run_hash(spec, f, 600);
+  for (SimdLevel level : {SimdLevel::kScalar, SimdLevel::kSse2}) {
+    if (set_simd_level(level) != level) continue;  // (a CPU without SSE2: scalar only)
+    EXPECT_EQ(run_hash(spec, f, 600), best)
+        << simd_level_name(level) << " against " << simd_level_name(best_simd_level());
+  }
+  set_simd_level(was);
+#if defined(__x86_64__)
+  EXPECT_NE(best_simd_level(), SimdLevel::kScalar);  // the comparison compared two paths
+#endif
+}
+
 TEST(Determinism, GoldenTrajectoryHash) {
   // Update deliberately when the physics, the sensors or the RNG change on purpose; the printed
   // value is the new golden. A change here without such an intent is a regression.

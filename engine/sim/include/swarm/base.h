@@ -1,5 +1,5 @@
-// The engine's base: assertions that stay on in every build, problems (what a validation
-// reports, by field path), enum names for messages and FNV-1a hashing.
+// The engine's base: assertions that stay on in every build, the SIMD level, problems (what a
+// validation reports, by field path), enum names for messages and FNV-1a hashing.
 #pragma once
 
 #include <cmath>
@@ -36,6 +36,19 @@ struct AssertionFailure : std::logic_error {
 #define SWARM_ASSERT(condition, message) \
   ((condition) ? static_cast<void>(0)    \
                : ::swarm::assertion_failed(#condition, message, __FILE__, __LINE__))
+
+// ---------------------------------------------------------------------------------------------
+// The widest vector instructions the engine's kernels use (today the IR rays). By default the
+// best this CPU and build have; a narrower level can be chosen for the simulations created
+// after it (to compare them: every level gives the same results bit for bit).
+
+enum class SimdLevel { kScalar, kSse2, kAvx2 };
+
+SimdLevel best_simd_level();
+SimdLevel simd_level();
+// Sets the level for simulations created from now on, at most best_simd_level(); returns it.
+SimdLevel set_simd_level(SimdLevel level);
+const char* simd_level_name(SimdLevel level);
 
 // ---------------------------------------------------------------------------------------------
 // An owned T that copies by T's copy constructor: for a member whose type the header only

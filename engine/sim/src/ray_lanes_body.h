@@ -1,0 +1,113 @@
+// The cast kernel, written once over a lane type V (ray_lanes.cc and ray_lanes_avx2.cc give
+// V for scalar, SSE2 and AVX2). V's types are in an unnamed namespace in each file, so every
+// instantiation is local to its file: the AVX2 file's code can never stand in for another's.
+//
+// V provides: D (W doubles) and M (W lane masks); load, store, set1, add, sub, mul, div, sqrt,
+// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, lt, le, ge, eq, band, bor,
+// bandnot(a, b) = !a & b, select(m, a, b) = m ? a : b, bits(m) (one bit per lane).
+#pragma once
+
+#include "ray_lanes.h"
+#include "swarm/controller.h"
+
+namespace swarm {
+namespace lanes {
+
+template <class V>
+struct CastBody {
+  using D = typename V::D;
+  using M = typename V::M;
+  static constexpr int W = V::kWidth;
+
+  // the nearest-hit rule: a hit at t >= 0 is taken where the ray has none yet or t is nearer
+  static void offer(RayLanes& r, int s, M lanes, D t, double kind, double id) {
+    const D zero = V::set1(0.0);
+    const D found = V::load(r.found + s), dist = V::load(r.dist + s);
+    const M none = V::eq(found, zero);
+    const M take = V::band(lanes, V::band(V::ge(t, zero), V::bor(none, V::lt(t, dist))));
+    if (V::bits(take) == 0) return;
+    V::store(r.dist + s, V::select(take, t, dist));
+    V::store(r.found + s, V::select(take, V::set1(1.0), found));
+    V::store(r.kind + s, V::select(take, V::set1(kind), V::load(r.kind + s)));
+    V::store(r.id + s, V::select(take, V::set1(id), V::load(r.id + s)));
+  }
+
+  // clip_slab() along one axis for W rays: narrows [enter, exit]; the lanes where some is left
+  static M clip(D o, D d, D inv, D h, D mh, D& enter, D& exit) {
+    const D t0 = V::mul(V::sub(mh, o), inv);
+    const D t1 = V::mul(V::sub(h, o), inv);
+    const D lo = V::min(t1, t0);  // t0 > t1 ? t1 : t0
+    const D hi = V::max(t0, t1);  // t0 > t1 ? t0 : t1
+    const M flat = V::eq(d, V::set1(0.0));
+    const M inside = V::band(V::ge(o, mh), V::le(o, h));
+    enter = V::select(flat, enter, V::max(lo, enter));  // lo > enter ? lo : enter
+    exit = V::select(flat, exit, V::min(hi, exit));     // hi < exit ? hi : exit
+    return V::bor(V::band(flat, inside), V::bandnot(flat, V::le(enter, exit)));
+  }
+
+  // ray_box() of an axis-aligned box, whose frame only shifts the rays
+  static void aligned_box(RayLanes& r, const Box2& b, double id) {
+    const D cx = V::set1(b.center.x), cy = V::set1(b.center.y);
+    const D hx = V::set1(b.half_extents.x), hy = V::set1(b.half_extents.y);
+    const D mhx = V::set1(-b.half_extents.x), mhy = V::set1(-b.half_extents.y);
+    for (int s = 0; s < kNumIr; s += W) {
+      const D lx = V::sub(V::load(r.ox + s), cx), ly = V::sub(V::load(r.oy + s), cy);
+      D enter = V::set1(0.0), exit = V::load(r.dist + s);
+      const M ok_x = clip(lx, V::load(r.dx + s), V::load(r.inv_x + s), hx, mhx, enter, exit);
+      const M ok_y = clip(ly, V::load(r.dy + s), V::load(r.inv_y + s), hy, mhy, enter, exit);
+      offer(r, s, V::band(ok_x, ok_y), enter, IrHit::kStatic, id);
+    }
+  }
+
+  // ray_circle() of a team-mate's body
+  static void circle(RayLanes& r, Vec2 centre, double radius, double id) {
+    const D zero = V::set1(0.0);
+    const D cx = V::set1(centre.x), cy = V::set1(centre.y), r2 = V::set1(radius * radius);
+    for (int s = 0; s < kNumIr; s += W) {
+      const D ocx = V::sub(V::load(r.ox + s), cx), ocy = V::sub(V::load(r.oy + s), cy);
+      const D c = V::sub(V::add(V::mul(ocx, ocx), V::mul(ocy, ocy)), r2);
+      const D b = V::add(V::mul(V::load(r.dx + s), ocx), V::mul(V::load(r.dy + s), ocy));
+      const D disc = V::sub(V::mul(b, b), c);
+      const M inside = V::le(c, zero);  // starts inside or on the circle: t = 0
+      // towards the circle and meeting it (lanes where disc < 0 take sqrt of a negative: masked)
+      const M meets = V::band(V::lt(b, zero), V::ge(disc, zero));
+      if (V::bits(V::bor(inside, meets)) == 0) continue;
+      const D t = V::div(c, V::add(V::sub(zero, b), V::sqrt(disc)));
+      const M within = V::band(meets, V::le(t, V::load(r.dist + s)));
+      offer(r, s, V::bor(inside, within), V::select(inside, zero, t), IrHit::kRobot, id);
+    }
+  }
+
+  static void cast(RayLanes& r, const RayTargets& g) {
+    for (int s = 0; s < kNumIr; ++s) r.found[s] = 0.0, r.kind[s] = IrHit::kNone, r.id[s] = -1.0;
+    bool have_inverse = false;
+    for (int n = 0; n < g.num_boxes; ++n) {
+      const int k = g.boxes[n];
+      const Box2& b = g.statics[k];
+      if (b.cos_yaw == 1.0 && b.sin_yaw == 0.0) {
+        if (!have_inverse) {  // one reciprocal per ray serves every axis-aligned box
+          const D one = V::set1(1.0);
+          for (int s = 0; s < kNumIr; s += W) {
+            V::store(r.inv_x + s, V::div(one, V::load(r.dx + s)));
+            V::store(r.inv_y + s, V::div(one, V::load(r.dy + s)));
+          }
+          have_inverse = true;
+        }
+        aligned_box(r, b, k);
+        continue;
+      }
+      for (int s = 0; s < kNumIr; ++s) {
+        const double t = ray_box_one({r.ox[s], r.oy[s]}, {r.dx[s], r.dy[s]}, r.dist[s], b);
+        if (t >= 0.0 && (r.found[s] == 0.0 || t < r.dist[s]))
+          r.dist[s] = t, r.found[s] = 1.0, r.kind[s] = IrHit::kStatic, r.id[s] = k;
+      }
+    }
+    for (int n = 0; n < g.num_mates; ++n) {
+      const int j = g.mates[n];
+      circle(r, g.robots[j], g.radius_m, j);
+    }
+  }
+};
+
+}  // namespace lanes
+}  // namespace swarm
