@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarm/base.h"
 #include "swarm/simulation.h"
 
 namespace swarm {
@@ -28,11 +29,27 @@ void RayCaster::set_robots(const std::vector<Vec2>& centres) {
   robots_ = centres;
   // a linear scan beats the grid for small swarms
   use_grid_ = robots_.size() > kGridMinRobots;
-  if (use_grid_) robot_grid_.build(robots_);
+  if (use_grid_) {
+    robot_grid_.build(robots_);
+    return;
+  }
+  // each pair once, as bits: robot i's team-mates within reach, read lowest index first, are
+  // the list a scan of all robots from i gives (and |a - b| = |b - a| exactly)
+  static_assert(kGridMinRobots <= 32, "a small swarm's pairs fit a 32-bit mask per robot");
+  const int n = static_cast<int>(robots_.size());
+  const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
+  near_mask_.assign(n, 0);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Vec2 d = robots_[j] - robots_[i];
+      if (dot(d, d) <= near2) near_mask_[i] |= 1u << j, near_mask_[j] |= 1u << i;
+    }
 }
 
 void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<IrHit, kNumIr>& out) {
   const Vec2 c = pose.position();
+  SWARM_ASSERT(self >= 0 && self < static_cast<int>(robots_.size()) && robots_[self] == c,
+               "cast_ir: a robot at another place than set_robots gave");
   for (auto& h : out) h = IrHit{range_m_, IrHit::kNone, -1};
 
   // candidates: boxes and robots whose nearest point lies within reach of the centre
@@ -52,7 +69,7 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
   if (use_grid_) {
     robot_grid_.query(c, reach_m_ + radius_m_, consider);
   } else {
-    for (int j = 0; j < static_cast<int>(robots_.size()); ++j) consider(j);
+    for (uint32_t m = near_mask_[self]; m != 0; m &= m - 1) mates.push_back(__builtin_ctz(m));
   }
   if (boxes.empty() && mates.empty()) return;
 

@@ -20,7 +20,8 @@ class RayCaster {
   RayCaster(const std::vector<Box2>& statics, double robot_radius_m, double ir_range_m,
             Aabb2 bounds);
 
-  // Indexes the robots at these positions; call before cast_ir() in a step.
+  // Indexes the robots at these positions (and, in a small swarm, lists each one's team-mates
+  // within reach); call before cast_ir() in a step, whose `self` is then an index of these.
   void set_robots(const std::vector<Vec2>& centres);
 
   // Casts ps0..ps7 of robot `self` at `pose` (heading = (cos yaw, sin yaw)): the nearest hit
@@ -52,6 +53,8 @@ class RayCaster {
   RayLanes lanes_;                    // scratch for cast_ir
   std::vector<int> box_candidates_;   // scratch for cast_ir
   std::vector<int> mate_candidates_;  // scratch for cast_ir
+  // without the grid: each robot's team-mates within reach (bit j: robot j), one test per pair
+  std::vector<uint32_t> near_mask_;
 };
 
 }  // namespace swarm
