@@ -22,6 +22,7 @@ add_library(swarm_sim STATIC
   sim/src/geometry.cc
   sim/src/localisation.cc
   sim/src/map_inputs.cc
+  sim/src/map_lanes.cc
   sim/src/map_metrics.cc
   sim/src/mapper.cc
   sim/src/occupancy_grid.cc
@@ -35,11 +36,12 @@ add_library(swarm_sim STATIC
   sim/src/trajectory.cc
   sim/src/uniform_grid.cc
 )
-# the IR rays' AVX2 kernel: one file built with -mavx2 (no FMA: the same rounding), chosen at
-# run time where the CPU has AVX2; every x86-64 runs the SSE2 one, other CPUs the scalar one
+# the AVX2 kernels (IR casting, the mapper's rays): one file built with -mavx2 (no FMA: the same
+# rounding), chosen at run time where the CPU has AVX2; every x86-64 runs the SSE2 ones, other
+# CPUs the scalar ones
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  target_sources(swarm_sim PRIVATE sim/src/ray_lanes_avx2.cc)
-  set_source_files_properties(sim/src/ray_lanes_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
+  target_sources(swarm_sim PRIVATE sim/src/lanes_avx2.cc)
+  set_source_files_properties(sim/src/lanes_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2")
   target_compile_definitions(swarm_sim PRIVATE SWARM_AVX2_KERNELS)
 endif()
 target_include_directories(swarm_sim PUBLIC sim/include PRIVATE sim/src)

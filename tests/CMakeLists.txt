@@ -29,6 +29,7 @@ swarm_test(engine_tests
   engine/sim/localisation_test.cc
   engine/sim/odometry_test.cc
   engine/sim/placement_test.cc
+  engine/sim/map_lanes_test.cc
   engine/sim/ray_lanes_test.cc
   engine/sim/ray_caster_test.cc
   engine/sim/rng_test.cc

@@ -10,6 +10,7 @@
 #endif
 
 #include "int_rounding.h"
+#include "map_lanes.h"
 #include "uniform_grid.h"
 
 #include "swarm/base.h"
@@ -19,6 +20,14 @@ namespace swarm {
 namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
+
+// A robot's rays set up in lanes (map_lanes.h), with the kernels of the SIMD level in effect
+// when the mapper was made.
+struct SharedMapper::Lanes {
+  MapLaneKernels kernels;
+  MapRayFrame frame;
+  MapRays rays;
+};
 
 Problems validate(const MappingParams& p, const ArenaSpec& a) {
   Problems out;
@@ -100,6 +109,18 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   const int count_h = (grid_.height + (1 << kCountShift) - 1) >> kCountShift;
   count_dirty_.assign(static_cast<size_t>(count_w_) * count_h, 0);
   block_explored_.assign(count_dirty_.size(), 0);
+  lanes_ = ValuePtr<Lanes>(std::make_unique<Lanes>());
+  lanes_->kernels = map_lane_kernels(simd_level());
+  MapRayFrame& f = lanes_->frame;
+  const auto& mounts = epuck_ir_mounts();
+  for (int k = 0; k < kNumIr; ++k) {
+    f.mount_x[k] = mounts[k].position_m.x, f.mount_y[k] = mounts[k].position_m.y;
+    f.dir_x[k] = mounts[k].direction.x, f.dir_y[k] = mounts[k].direction.y;
+  }
+  f.range_m = range_m_;
+  f.origin_x_m = grid_.origin_x_m, f.origin_y_m = grid_.origin_y_m;
+  f.inv_res = inv_res_, f.pad = kPad;
+  f.fast_max_x = fast_max_x_, f.fast_max_y = fast_max_y_;
 }
 
 SharedMapper::~SharedMapper() = default;
@@ -289,22 +310,14 @@ int64_t SharedMapper::explored_free_cells(const std::vector<uint8_t>& truth) con
   return explored_total_;
 }
 
-void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
+void SharedMapper::trace(int k, bool hit) {
   dirty_ = true;
-  // in cells of the padded working grid
-  const double inv = inv_res_;
-  const double fx = (from.x - grid_.origin_x_m) * inv + kPad;
-  const double fy = (from.y - grid_.origin_y_m) * inv + kPad;
-  const double tx = (to.x - grid_.origin_x_m) * inv + kPad;
-  const double ty = (to.y - grid_.origin_y_m) * inv + kPad;
-  // the fast walk needs a margin of one cell around both ends: at a near-tie its rounding may
-  // step to a diagonal neighbour of the exact path, and it must never leave the grid's memory
-  const double lo = 1.0, hx = fast_max_x_, hy = fast_max_y_;
-  // (non-short-circuit &: one well-predicted branch instead of eight)
-  const bool inside = (fx >= lo) & (fy >= lo) & (tx >= lo) & (ty >= lo) & (fx < hx) & (tx < hx) &
-                      (fy < hy) & (ty < hy);
-  if (!inside) {
-    // beyond the margin (rare): the general traversal, which skips cells outside the map
+  const MapRays& m = lanes_->rays;
+  // (the rays' cells and walk starts, from cells(): the scalar code's values in lanes)
+  if (!(m.inside >> k & 1)) {
+    // beyond the fast walk's margin of one cell (rare): the general traversal, which skips
+    // cells outside the map
+    const Vec2 from{m.ox[k], m.oy[k]}, to{m.ex[k], m.ey[k]};
     const int hi = grid_.cell_x(to.x), hj = grid_.cell_y(to.y);
     for_each_cell_on_segment(grid_, from, to, [&](int i, int j) {
       const bool h = hit && i == hi && j == hj;
@@ -314,8 +327,8 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
     });
     return;
   }
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  const int ie = static_cast<int>(tx), je = static_cast<int>(ty);
+  const int i = m.i[k], j = m.j[k];
+  const int ie = m.ie[k], je = m.je[k];
   const int bi0 = std::min(i, ie), bi1 = std::max(i, ie);
   const int bj0 = std::min(j, je), bj1 = std::max(j, je);
   int16_t* first = &log_odds_[static_cast<size_t>(j) * pw_ + i];
@@ -334,11 +347,18 @@ void SharedMapper::trace(Vec2 from, Vec2 to, bool hit) {
   // Amanatides & Woo with a pointer walk and no bounds checks (mapping.h): which axis the
   // walk steps along next is unpredictable, and a mispredicted branch per cell was most of its
   // cost, so it selects with masks
+  FastWalkStart w;
+  w.i = i, w.j = j, w.ie = ie, w.je = je;
+  w.t_x = static_cast<int64_t>(m.t_x[k]), w.t_y = static_cast<int64_t>(m.t_y[k]);
+  w.d_x = static_cast<int64_t>(m.d_x[k]), w.d_y = static_cast<int64_t>(m.d_y[k]);
+  w.si = m.tx[k] - m.fx[k] > 0 ? 1 : -1;
+  w.sj = m.ty[k] - m.fy[k] > 0 ? 1 : -1;
+  w.cells = std::abs(ie - i) + std::abs(je - j);
   int changed = 0;  // whether a free update changed a cell (only that can saturate a tile)
-  const int64_t last = fast_cell_walk(fx, fy, tx, ty, pw_, [&](int64_t k) {
-    const int16_t old = first[k];
-    update_free(first[k]);
-    changed |= old ^ first[k];
+  const int64_t last = fast_walk(w, pw_, [&](int64_t c) {
+    const int16_t old = first[c];
+    update_free(first[c]);
+    changed |= old ^ first[c];
   });
   if (hit) {
     changed |= first[last] == 0;  // a first return makes its cell known
@@ -439,7 +459,6 @@ void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec
   SWARM_ASSERT(headings.size() == poses.size() && frames.size() == poses.size() &&
                    poses_after.size() == poses.size(),
                "the mapper's update needs one heading, frame and pose after per robot");
-  const auto& mounts = epuck_ir_mounts();
   const int n = static_cast<int>(poses.size());
   const double mate_r = radius_m_ + p_.teammate_margin_m;
   // in a big swarm, the team-mates near a return come from a grid (the same test, fewer pairs)
@@ -449,35 +468,47 @@ void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec
     for (int m = 0; m < n; ++m) mate_positions_[m] = poses[m].position();
     mates_grid_->build(mate_positions_);
   }
+  Lanes& lanes = *lanes_;
+  MapRays& m = lanes.rays;
   for (int r = 0; r < n; ++r) {
-    const Pose2& q = poses[r];
-    const double c = headings[r].x, s = headings[r].y;
+    // every ray's origin, direction and end at full range, in lanes
+    lanes.kernels.ends(m, lanes.frame, poses[r].x_m, poses[r].y_m, headings[r].x, headings[r].y);
+    // where each ray ends, and whether in a return (the map is not read: all before any trace)
+    uint32_t traced = 0, hits = 0;
     for (int k = 0; k < kNumIr; ++k) {
-      const Vec2 o = q.position() + rotate(mounts[k].position_m, c, s);
-      const Vec2 d = rotate(mounts[k].direction, c, s);
       const double raw = frames[r].ir_raw[k];
-      if (raw <= no_return_raw_) {
-        trace(o, o + d * range_m_, false);
+      if (raw <= no_return_raw_) {  // free to the range
+        traced |= 1u << k;
         continue;
       }
       const double dist = std::min(ir_distance_from_raw(table_, raw), range_m_);
+      const Vec2 o{m.ox[k], m.oy[k]}, d{m.dx[k], m.dy[k]};
       const Vec2 p = o + d * dist;
       bool teammate = false;
-      auto near = [&](int m) {
-        if (m != r && length(p - poses[m].position()) <= mate_r) teammate = true;
+      auto near = [&](int t) {
+        if (t != r && length(p - poses[t].position()) <= mate_r) teammate = true;
       };
       if (use_mates_grid) {
         mates_grid_->query(p, mate_r, near);
       } else {
-        for (int m = 0; m < n && !teammate; ++m) near(m);
+        for (int t = 0; t < n && !teammate; ++t) near(t);
       }
       if (teammate) {
         // free up to the team-mate, nothing written at it
-        if (dist > grid_.resolution_m) trace(o, o + d * (dist - grid_.resolution_m), false);
+        if (dist > grid_.resolution_m) {
+          const Vec2 e = o + d * (dist - grid_.resolution_m);
+          m.ex[k] = e.x, m.ey[k] = e.y;
+          traced |= 1u << k;
+        }
         continue;
       }
-      trace(o, p, true);
+      m.ex[k] = p.x, m.ey[k] = p.y;
+      traced |= 1u << k, hits |= 1u << k;
     }
+    // their cells and walk starts, in lanes; then the walks, in ray order
+    lanes.kernels.cells(m, lanes.frame);
+    for (int k = 0; k < kNumIr; ++k)
+      if (traced >> k & 1) trace(k, hits >> k & 1);
   }
   mark_footprints(poses_after);  // (then checks the touched tiles)
 }

@@ -4,70 +4,12 @@
 #include <atomic>
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
+#include "lanes.h"
 #include "ray_lanes_body.h"
 
 namespace swarm {
 
 namespace {
-
-// one lane: the scalar tests' operations as written
-struct Scalar {
-  static constexpr int kWidth = 1;
-  using D = double;
-  using M = bool;
-  static D load(const double* p) { return *p; }
-  static void store(double* p, D v) { *p = v; }
-  static D set1(double v) { return v; }
-  static D add(D a, D b) { return a + b; }
-  static D sub(D a, D b) { return a - b; }
-  static D mul(D a, D b) { return a * b; }
-  static D div(D a, D b) { return a / b; }
-  static D sqrt(D a) { return __builtin_sqrt(a); }
-  static D min(D a, D b) { return a < b ? a : b; }
-  static D max(D a, D b) { return a > b ? a : b; }
-  static M lt(D a, D b) { return a < b; }
-  static M le(D a, D b) { return a <= b; }
-  static M ge(D a, D b) { return a >= b; }
-  static M eq(D a, D b) { return a == b; }
-  static M band(M a, M b) { return a && b; }
-  static M bor(M a, M b) { return a || b; }
-  static M bandnot(M a, M b) { return !a && b; }
-  static D select(M m, D a, D b) { return m ? a : b; }
-  static int bits(M m) { return m; }
-};
-
-#if defined(__SSE2__)
-// two lanes (minpd and maxpd return their second operand unless the first is less / greater:
-// min() and max() as defined above)
-struct Sse2 {
-  static constexpr int kWidth = 2;
-  using D = __m128d;
-  using M = __m128d;
-  static D load(const double* p) { return _mm_load_pd(p); }
-  static void store(double* p, D v) { _mm_store_pd(p, v); }
-  static D set1(double v) { return _mm_set1_pd(v); }
-  static D add(D a, D b) { return _mm_add_pd(a, b); }
-  static D sub(D a, D b) { return _mm_sub_pd(a, b); }
-  static D mul(D a, D b) { return _mm_mul_pd(a, b); }
-  static D div(D a, D b) { return _mm_div_pd(a, b); }
-  static D sqrt(D a) { return _mm_sqrt_pd(a); }
-  static D min(D a, D b) { return _mm_min_pd(a, b); }
-  static D max(D a, D b) { return _mm_max_pd(a, b); }
-  static M lt(D a, D b) { return _mm_cmplt_pd(a, b); }
-  static M le(D a, D b) { return _mm_cmple_pd(a, b); }
-  static M ge(D a, D b) { return _mm_cmpge_pd(a, b); }
-  static M eq(D a, D b) { return _mm_cmpeq_pd(a, b); }
-  static M band(M a, M b) { return _mm_and_pd(a, b); }
-  static M bor(M a, M b) { return _mm_or_pd(a, b); }
-  static M bandnot(M a, M b) { return _mm_andnot_pd(a, b); }
-  static D select(M m, D a, D b) { return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)); }
-  static int bits(M m) { return _mm_movemask_pd(m); }
-};
-#endif
 
 void cast_scalar(RayLanes& rays, const RayTargets& targets) {
   lanes::CastBody<Scalar>::cast(rays, targets);

@@ -44,7 +44,7 @@ double ray_box_one(Vec2 origin, Vec2 dir, double max_t, const Box2& box);
 }  // namespace lanes
 
 #if defined(SWARM_AVX2_KERNELS)
-extern const CastKernel kCastAvx2;  // ray_lanes_avx2.cc
+extern const CastKernel kCastAvx2;  // lanes_avx2.cc
 #endif
 
 }  // namespace swarm

@@ -1,10 +1,5 @@
-// The cast kernel, written once over a lane type V (ray_lanes.cc and ray_lanes_avx2.cc give
-// V for scalar, SSE2 and AVX2). V's types are in an unnamed namespace in each file, so every
-// instantiation is local to its file: the AVX2 file's code can never stand in for another's.
-//
-// V provides: D (W doubles) and M (W lane masks); load, store, set1, add, sub, mul, div, sqrt,
-// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, lt, le, ge, eq, band, bor,
-// bandnot(a, b) = !a & b, select(m, a, b) = m ? a : b, bits(m) (one bit per lane).
+// The cast kernel, written once over a lane type V of lanes.h (ray_lanes.cc instantiates it
+// scalar and SSE2, ray_lanes_avx2.cc AVX2).
 #pragma once
 
 #include "ray_lanes.h"

@@ -211,7 +211,10 @@ class SharedMapper final : public StepObserver {
     l -= l == 0;
     cell = static_cast<int16_t>(l);
   }
-  void trace(Vec2 from, Vec2 to, bool hit);
+  // Ray k of the robot whose rays the lanes hold (update()), ending in a return or not.
+  void trace(int k, bool hit);
+  struct Lanes;  // the rays of one robot, set up in lanes (mapper.cc)
+  ValuePtr<Lanes> lanes_;
   // The explored free cells, counted per 16 x 16 block of the map: a block is counted again only
   // when a write may have changed one of its cells (dirty), so explored_free_cells() costs the
   // blocks the robots reached since the last call, not the whole grid. Cells i0..i1 x j0..j1 of
@@ -290,6 +293,21 @@ void for_each_cell_on_segment(const OccupancyGrid& g, Vec2 a, Vec2 b, F&& f);
 template <class F>
 int64_t fast_cell_walk(double ax, double ay, double bx, double by, int width, F&& f);
 
+// fast_cell_walk() in two halves: its set-up (which the mapper does for a robot's eight rays at
+// once, in lanes) and the walk from it.
+struct FastWalkStart {
+  int i, j, ie, je;            // the first and last cells
+  int64_t t_x, t_y, d_x, d_y;  // crossing parameters, fixed point
+  int si, sj;                  // steps, +-1
+  int cells;                   // steps to take
+  // the fixed-point scale and the cap of parameters beyond the end (t > 1 all act alike)
+  static constexpr double kOne = 1099511627776.0;  // 2^40
+  static constexpr double kCap = 4.0;
+};
+FastWalkStart fast_walk_start(double fx, double fy, double tx, double ty);
+template <class F>
+int64_t fast_walk(const FastWalkStart& w, int width, F&& f);
+
 // ---------------------------------------------------------------------------------------------
 // The segment walks, defined (templates: the callers inline them).
 
@@ -327,29 +345,34 @@ void for_each_cell_on_segment(const OccupancyGrid& g, Vec2 a, Vec2 b, F&& f) {
   }
 }
 
-template <class F>
-int64_t fast_cell_walk(double fx, double fy, double tx, double ty, int width, F&& f) {
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  const int ie = static_cast<int>(tx), je = static_cast<int>(ty);
+inline FastWalkStart fast_walk_start(double fx, double fy, double tx, double ty) {
+  FastWalkStart w;
+  w.i = static_cast<int>(fx), w.j = static_cast<int>(fy);
+  w.ie = static_cast<int>(tx), w.je = static_cast<int>(ty);
   const double dx = tx - fx, dy = ty - fy;
   // the directions are as random as the headings: arithmetic, not branches
   const int px = dx > 0, py = dy > 0;
-  const int si = 2 * px - 1, sj = 2 * py - 1;
-  // parameters beyond the segment's end (t > 1) all act alike: cap them so they fit
-  constexpr double kOne = 1099511627776.0;  // 2^40
-  constexpr double kCap = 4.0;
+  w.si = 2 * px - 1, w.sj = 2 * py - 1;
+  constexpr double kOne = FastWalkStart::kOne, kCap = FastWalkStart::kCap;
   auto fixed = [&](double t) { return static_cast<int64_t>(std::min(t, kCap) * kOne); };
   const double ax = std::abs(dx), ay = std::abs(dy);
-  const double rx = fx - i, ry = fy - j;  // position within the first cell, [0, 1)
+  const double rx = fx - w.i, ry = fy - w.j;  // position within the first cell, [0, 1)
   // distance to the first boundary ahead: 1 - r going up, r going down
   const double bx = px ? 1.0 - rx : rx, by = py ? 1.0 - ry : ry;
-  int64_t t_x = fixed(ax > 0 ? bx / ax : kCap);
-  int64_t t_y = fixed(ay > 0 ? by / ay : kCap);
-  const int64_t d_x = fixed(ax > 0 ? 1.0 / ax : kCap), d_y = fixed(ay > 0 ? 1.0 / ay : kCap);
-  const int64_t step_x = si, step_y = static_cast<int64_t>(sj) * width;
-  const int n = std::abs(ie - i) + std::abs(je - j);
+  w.t_x = fixed(ax > 0 ? bx / ax : kCap);
+  w.t_y = fixed(ay > 0 ? by / ay : kCap);
+  w.d_x = fixed(ax > 0 ? 1.0 / ax : kCap), w.d_y = fixed(ay > 0 ? 1.0 / ay : kCap);
+  w.cells = std::abs(w.ie - w.i) + std::abs(w.je - w.j);
+  return w;
+}
+
+template <class F>
+int64_t fast_walk(const FastWalkStart& w, int width, F&& f) {
+  const int64_t step_x = w.si, step_y = static_cast<int64_t>(w.sj) * width;
+  int64_t t_x = w.t_x, t_y = w.t_y;
+  const int64_t d_x = w.d_x, d_y = w.d_y;
   int64_t at = 0;
-  for (int k = n; k > 0; --k) {
+  for (int k = w.cells; k > 0; --k) {
     f(at);
     const int64_t x_next = -static_cast<int64_t>(t_x < t_y);  // all ones when x steps next
     at += (step_x & x_next) | (step_y & ~x_next);
@@ -357,6 +380,11 @@ int64_t fast_cell_walk(double fx, double fy, double tx, double ty, int width, F&
     t_y += d_y & ~x_next;
   }
   return at;
+}
+
+template <class F>
+int64_t fast_cell_walk(double fx, double fy, double tx, double ty, int width, F&& f) {
+  return fast_walk(fast_walk_start(fx, fy, tx, ty), width, f);
 }
 
 // ---------------------------------------------------------------------------------------------
