@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "int_rounding.h"
 #include "simulation_internals.h"
 #include "swarm/arena.h"
 #include "swarm/base.h"
@@ -601,7 +602,8 @@ void Simulation::move() {
 
   // substeps small enough that no robot moves more than a fraction of its radius
   const double max_travel = spec_.physics.max_substep_travel_fraction * e.body_radius_m;
-  const int substeps = std::max(1, static_cast<int>(std::ceil(max_speed * dt / max_travel)));
+  // (ceil_int: the same integer as std::ceil, without a libm call every step)
+  const int substeps = std::max(1, ceil_int(max_speed * dt / max_travel));
   const double h = dt / substeps;
   touching_now_.resize(n);
   for (auto& t : touching_now_) t.clear();
