@@ -27,7 +27,10 @@ struct MapRayFrame {
   alignas(32) double mount_x[kNumIr], mount_y[kNumIr], dir_x[kNumIr], dir_y[kNumIr];
   double range_m;
   double origin_x_m, origin_y_m, inv_res, pad;  // cell = (world - origin) * inv_res + pad
-  double fast_max_x, fast_max_y;                // both ends in [1, max) walk fast
+  // both ends in [1, max) walk fast: the fast walk needs a cell of margin around both ends (at
+  // a near-tie its rounding may step to a diagonal neighbour of the exact path, and it must
+  // never leave the grid's memory)
+  double fast_max_x, fast_max_y;
 };
 
 struct MapLaneKernels {
