@@ -14,6 +14,10 @@ void cast_avx2(RayLanes& rays, const RayTargets& targets) {
   lanes::CastBody<Avx2>::cast(rays, targets);
 }
 
+void aim_avx2(RayLanes& rays, const RayAim& aim) {
+  lanes::CastBody<Avx2>::aim(rays, aim);
+}
+
 void map_ends_avx2(MapRays& rays, const MapRayFrame& frame, double x, double y, double c,
                    double s) {
   lanes::MapBody<Avx2>::ends(rays, frame, x, y, c, s);
@@ -27,6 +31,7 @@ void map_cells_avx2(MapRays& rays, const MapRayFrame& frame) {
 
 // (data, not functions: taking them runs no code of this file)
 extern const CastKernel kCastAvx2 = cast_avx2;
+extern const AimKernel kAimAvx2 = aim_avx2;
 extern const MapLaneKernels kMapLanesAvx2 = {map_ends_avx2, map_cells_avx2};
 
 }  // namespace swarm

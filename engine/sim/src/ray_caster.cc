@@ -14,7 +14,14 @@ RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, do
       radius_m_(robot_radius_m),
       range_m_(ir_range_m),
       bounds_(bounds),
-      kernel_(cast_kernel(simd_level())) {
+      kernel_(cast_kernel(simd_level())),
+      aim_kernel_(aim_kernel(simd_level())) {
+  const auto& mounts = epuck_ir_mounts();
+  for (int k = 0; k < kNumIr; ++k) {
+    aim_.mount_x[k] = mounts[k].position_m.x, aim_.mount_y[k] = mounts[k].position_m.y;
+    aim_.dir_x[k] = mounts[k].direction.x, aim_.dir_y[k] = mounts[k].direction.y;
+  }
+  aim_.range_m = range_m_;
   double mount_r = 0.0;
   for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));
   reach_m_ = mount_r + range_m_;
@@ -75,14 +82,9 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
 
   // the eight rays as lanes (ray_lanes.h): each ray still meets the boxes in their order and
   // then the team-mates, as one ray at a time would
-  const double cs = heading.x, sn = heading.y;
-  const auto& mounts = epuck_ir_mounts();
   RayLanes& r = lanes_;
-  for (int s = 0; s < kNumIr; ++s) {
-    const Vec2 o = c + rotate(mounts[s].position_m, cs, sn);
-    const Vec2 d = rotate(mounts[s].direction, cs, sn);
-    r.ox[s] = o.x, r.oy[s] = o.y, r.dx[s] = d.x, r.dy[s] = d.y, r.dist[s] = range_m_;
-  }
+  aim_.x = c.x, aim_.y = c.y, aim_.c = heading.x, aim_.s = heading.y;
+  aim_kernel_(r, aim_);
   kernel_(r, RayTargets{statics_.data(), boxes.data(), static_cast<int>(boxes.size()),
                         robots_.data(), mates.data(), static_cast<int>(mates.size()), radius_m_});
   for (int s = 0; s < kNumIr; ++s)

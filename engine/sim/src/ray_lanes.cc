@@ -15,9 +15,17 @@ void cast_scalar(RayLanes& rays, const RayTargets& targets) {
   lanes::CastBody<Scalar>::cast(rays, targets);
 }
 
+void aim_scalar(RayLanes& rays, const RayAim& aim) {
+  lanes::CastBody<Scalar>::aim(rays, aim);
+}
+
 #if defined(__SSE2__)
 void cast_sse2(RayLanes& rays, const RayTargets& targets) {
   lanes::CastBody<Sse2>::cast(rays, targets);
+}
+
+void aim_sse2(RayLanes& rays, const RayAim& aim) {
+  lanes::CastBody<Sse2>::aim(rays, aim);
 }
 #endif
 
@@ -83,6 +91,18 @@ CastKernel cast_kernel(SimdLevel level) {
 #endif
   (void)l;
   return cast_scalar;
+}
+
+AimKernel aim_kernel(SimdLevel level) {
+  const int l = std::min(static_cast<int>(level), static_cast<int>(best_simd_level()));
+#if defined(SWARM_AVX2_KERNELS)
+  if (l >= static_cast<int>(SimdLevel::kAvx2)) return kAimAvx2;
+#endif
+#if defined(__SSE2__)
+  if (l >= static_cast<int>(SimdLevel::kSse2)) return aim_sse2;
+#endif
+  (void)l;
+  return aim_scalar;
 }
 
 }  // namespace swarm

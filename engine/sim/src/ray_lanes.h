@@ -35,8 +35,18 @@ struct RayTargets {
 
 using CastKernel = void (*)(RayLanes& rays, const RayTargets& targets);
 
-// The kernel of a level (the scalar one for a level this build or CPU lacks).
+// Where a robot at (x, y) with heading (c, s) points its rays: origins p + rotate(mount),
+// directions rotate(direction), each at the full range (the scalar formulas, in lanes).
+struct RayAim {
+  alignas(32) double mount_x[kNumIr], mount_y[kNumIr], dir_x[kNumIr], dir_y[kNumIr];
+  double range_m;
+  double x, y, c, s;
+};
+using AimKernel = void (*)(RayLanes& rays, const RayAim& aim);
+
+// The kernels of a level (the best below it that this build and CPU have).
 CastKernel cast_kernel(SimdLevel level);
+AimKernel aim_kernel(SimdLevel level);
 
 namespace lanes {
 // ray_box() out of line, for rotated boxes (rare: the kernels take them one ray at a time)
@@ -45,6 +55,7 @@ double ray_box_one(Vec2 origin, Vec2 dir, double max_t, const Box2& box);
 
 #if defined(SWARM_AVX2_KERNELS)
 extern const CastKernel kCastAvx2;  // lanes_avx2.cc
+extern const AimKernel kAimAvx2;
 #endif
 
 }  // namespace swarm

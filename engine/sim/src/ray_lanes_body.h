@@ -73,6 +73,20 @@ struct CastBody {
     }
   }
 
+  static void aim(RayLanes& r, const RayAim& a) {
+    const D px = V::set1(a.x), py = V::set1(a.y), c = V::set1(a.c), s = V::set1(a.s);
+    const D range = V::set1(a.range_m);
+    for (int k = 0; k < kNumIr; k += W) {
+      const D mx = V::load(a.mount_x + k), my = V::load(a.mount_y + k);
+      const D ux = V::load(a.dir_x + k), uy = V::load(a.dir_y + k);
+      V::store(r.ox + k, V::add(px, V::sub(V::mul(c, mx), V::mul(s, my))));
+      V::store(r.oy + k, V::add(py, V::add(V::mul(s, mx), V::mul(c, my))));
+      V::store(r.dx + k, V::sub(V::mul(c, ux), V::mul(s, uy)));
+      V::store(r.dy + k, V::add(V::mul(s, ux), V::mul(c, uy)));
+      V::store(r.dist + k, range);
+    }
+  }
+
   static void cast(RayLanes& r, const RayTargets& g) {
     for (int s = 0; s < kNumIr; ++s) r.found[s] = 0.0, r.kind[s] = IrHit::kNone, r.id[s] = -1.0;
     bool have_inverse = false;

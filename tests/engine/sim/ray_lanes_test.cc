@@ -147,6 +147,35 @@ TEST(RayLanes, EveryLevelCastsAsTheScalarTestsBitForBit) {
   EXPECT_GT(rotated_hits, 2000);
 }
 
+TEST(RayLanes, EveryLevelAimsTheRaysAsTheScalarFormulas) {
+  RayAim aim;
+  const auto& mounts = epuck_ir_mounts();
+  for (int k = 0; k < kNumIr; ++k) {
+    aim.mount_x[k] = mounts[k].position_m.x, aim.mount_y[k] = mounts[k].position_m.y;
+    aim.dir_x[k] = mounts[k].direction.x, aim.dir_y[k] = mounts[k].direction.y;
+  }
+  aim.range_m = 0.07;
+  Rng rng(13);
+  for (int round = 0; round < 20000; ++round) {
+    const Vec2 p{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    const double yaw = rng.uniform(-kPi, kPi);
+    aim.x = p.x, aim.y = p.y, aim.c = std::cos(yaw), aim.s = std::sin(yaw);
+    for (SimdLevel level : levels()) {
+      RayLanes r;
+      aim_kernel(level)(r, aim);
+      for (int k = 0; k < kNumIr; ++k) {
+        // (the caster's and the mapper's scalar formulas)
+        const Vec2 o = p + rotate(mounts[k].position_m, aim.c, aim.s);
+        const Vec2 d = rotate(mounts[k].direction, aim.c, aim.s);
+        ASSERT_TRUE(same_bits(r.ox[k], o.x) && same_bits(r.oy[k], o.y) &&
+                    same_bits(r.dx[k], d.x) && same_bits(r.dy[k], d.y) &&
+                    same_bits(r.dist[k], aim.range_m))
+            << simd_level_name(level) << ", round " << round << ", ray " << k;
+      }
+    }
+  }
+}
+
 TEST(RayLanes, TheLevelIsChosenOncePerCasterAndClampedToTheCpu) {
   const SimdLevel was = simd_level();
   EXPECT_EQ(set_simd_level(SimdLevel::kScalar), SimdLevel::kScalar);
