@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "swarm/base.h"
 #include "swarm/simulation.h"
@@ -55,7 +56,9 @@ void RayCaster::set_robots(const std::vector<Vec2>& centres) {
 
 void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<IrHit, kNumIr>& out) {
   const Vec2 c = pose.position();
-  SWARM_ASSERT(self >= 0 && self < static_cast<int>(robots_.size()) && robots_[self] == c,
+  // (bit for bit: a robot that left the arena may be at NaN)
+  SWARM_ASSERT(self >= 0 && self < static_cast<int>(robots_.size()) &&
+                   std::memcmp(&robots_[self], &c, sizeof c) == 0,
                "cast_ir: a robot at another place than set_robots gave");
   for (auto& h : out) h = IrHit{range_m_, IrHit::kNone, -1};
 
