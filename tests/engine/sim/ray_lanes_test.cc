@@ -127,8 +127,9 @@ TEST(RayLanes, EveryLevelCastsAsTheScalarTestsBitForBit) {
         ASSERT_TRUE(same_bits(got[s].distance_m, want[s].distance_m) &&
                     got[s].kind == want[s].kind && got[s].id == want[s].id)
             << simd_level_name(level) << ", round " << round << ", ray " << s << ": "
-            << got[s].distance_m << " (" << int(got[s].kind) << " " << got[s].id << ") against "
-            << want[s].distance_m << " (" << int(want[s].kind) << " " << want[s].id << ")";
+            << got[s].distance_m << " (" << static_cast<int>(got[s].kind) << " " << got[s].id
+            << ") against " << want[s].distance_m << " (" << static_cast<int>(want[s].kind) << " "
+            << want[s].id << ")";
       }
     }
     for (int s = 0; s < kNumIr; ++s) {
@@ -167,9 +168,8 @@ TEST(RayLanes, EveryLevelAimsTheRaysAsTheScalarFormulas) {
         // (the caster's and the mapper's scalar formulas)
         const Vec2 o = p + rotate(mounts[k].position_m, aim.c, aim.s);
         const Vec2 d = rotate(mounts[k].direction, aim.c, aim.s);
-        ASSERT_TRUE(same_bits(r.ox[k], o.x) && same_bits(r.oy[k], o.y) &&
-                    same_bits(r.dx[k], d.x) && same_bits(r.dy[k], d.y) &&
-                    same_bits(r.dist[k], aim.range_m))
+        ASSERT_TRUE(same_bits(r.ox[k], o.x) && same_bits(r.oy[k], o.y) && same_bits(r.dx[k], d.x) &&
+                    same_bits(r.dy[k], d.y) && same_bits(r.dist[k], aim.range_m))
             << simd_level_name(level) << ", round " << round << ", ray " << k;
       }
     }
