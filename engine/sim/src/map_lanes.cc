@@ -1,9 +1,8 @@
 #include "map_lanes.h"
 
-#include <algorithm>
-
 #include "lanes.h"
 #include "map_lanes_body.h"
+#include "ray_lanes.h"
 
 namespace swarm {
 
@@ -20,15 +19,18 @@ MapLaneKernels kernels_of() {
 }  // namespace
 
 MapLaneKernels map_lane_kernels(SimdLevel level) {
-  const int l = std::min(static_cast<int>(level), static_cast<int>(best_simd_level()));
 #if defined(SWARM_AVX2_KERNELS)
-  if (l >= static_cast<int>(SimdLevel::kAvx2)) return kMapLanesAvx2;
+  const MapLaneKernels* avx2 = &kMapLanesAvx2;
+#else
+  const MapLaneKernels* avx2 = nullptr;
 #endif
+  static const MapLaneKernels scalar = kernels_of<Scalar>();
 #if defined(__SSE2__)
-  if (l >= static_cast<int>(SimdLevel::kSse2)) return kernels_of<Sse2>();
+  static const MapLaneKernels sse2 = kernels_of<Sse2>();
+  return *kernel_for<const MapLaneKernels*>(level, &scalar, &sse2, avx2);
+#else
+  return *kernel_for<const MapLaneKernels*>(level, &scalar, nullptr, avx2);
 #endif
-  (void)l;
-  return kernels_of<Scalar>();
 }
 
 }  // namespace swarm

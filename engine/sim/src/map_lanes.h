@@ -22,9 +22,8 @@ struct MapRays {
   int inside = 0;  // bit k: ray k starts and ends within the fast walk's margin
 };
 
-// What ends() and cells() need besides the rays: the mounts and the working grid's frame.
+// What ends() and cells() need besides the rays and the mounts: the working grid's frame.
 struct MapRayFrame {
-  alignas(32) double mount_x[kNumIr], mount_y[kNumIr], dir_x[kNumIr], dir_y[kNumIr];
   double range_m;
   double origin_x_m, origin_y_m, inv_res, pad;  // cell = (world - origin) * inv_res + pad
   // both ends in [1, max) walk fast: the fast walk needs a cell of margin around both ends (at

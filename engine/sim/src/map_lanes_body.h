@@ -5,6 +5,7 @@
 #pragma once
 
 #include "map_lanes.h"
+#include "ray_lanes_body.h"
 #include "swarm/mapping.h"
 
 namespace swarm {
@@ -17,20 +18,11 @@ struct MapBody {
   static constexpr int W = V::kWidth;
 
   static void ends(MapRays& r, const MapRayFrame& f, double x, double y, double c, double s) {
-    const D px = V::set1(x), py = V::set1(y), cv = V::set1(c), sv = V::set1(s);
+    aim_rays<V>(x, y, c, s, r.ox, r.oy, r.dx, r.dy);
     const D range = V::set1(f.range_m);
-    for (int k = 0; k < kNumIr; k += W) {
-      // o = p + rotate(mount, c, s), d = rotate(direction, c, s), end = o + d * range
-      const D mx = V::load(f.mount_x + k), my = V::load(f.mount_y + k);
-      const D ux = V::load(f.dir_x + k), uy = V::load(f.dir_y + k);
-      const D ox = V::add(px, V::sub(V::mul(cv, mx), V::mul(sv, my)));
-      const D oy = V::add(py, V::add(V::mul(sv, mx), V::mul(cv, my)));
-      const D dx = V::sub(V::mul(cv, ux), V::mul(sv, uy));
-      const D dy = V::add(V::mul(sv, ux), V::mul(cv, uy));
-      V::store(r.ox + k, ox), V::store(r.oy + k, oy), V::store(r.dx + k, dx);
-      V::store(r.dy + k, dy);
-      V::store(r.ex + k, V::add(ox, V::mul(dx, range)));
-      V::store(r.ey + k, V::add(oy, V::mul(dy, range)));
+    for (int k = 0; k < kNumIr; k += W) {  // end = o + d * range
+      V::store(r.ex + k, V::add(V::load(r.ox + k), V::mul(V::load(r.dx + k), range)));
+      V::store(r.ey + k, V::add(V::load(r.oy + k), V::mul(V::load(r.dy + k), range)));
     }
   }
 

@@ -112,11 +112,6 @@ SharedMapper::SharedMapper(const ArenaSpec& arena, const MappingParams& params,
   lanes_ = ValuePtr<Lanes>(std::make_unique<Lanes>());
   lanes_->kernels = map_lane_kernels(simd_level());
   MapRayFrame& f = lanes_->frame;
-  const auto& mounts = epuck_ir_mounts();
-  for (int k = 0; k < kNumIr; ++k) {
-    f.mount_x[k] = mounts[k].position_m.x, f.mount_y[k] = mounts[k].position_m.y;
-    f.dir_x[k] = mounts[k].direction.x, f.dir_y[k] = mounts[k].direction.y;
-  }
   f.range_m = range_m_;
   f.origin_x_m = grid_.origin_x_m, f.origin_y_m = grid_.origin_y_m;
   f.inv_res = inv_res_, f.pad = kPad;

@@ -17,11 +17,6 @@ RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, do
       bounds_(bounds),
       kernel_(cast_kernel(simd_level())),
       aim_kernel_(aim_kernel(simd_level())) {
-  const auto& mounts = epuck_ir_mounts();
-  for (int k = 0; k < kNumIr; ++k) {
-    aim_.mount_x[k] = mounts[k].position_m.x, aim_.mount_y[k] = mounts[k].position_m.y;
-    aim_.dir_x[k] = mounts[k].direction.x, aim_.dir_y[k] = mounts[k].direction.y;
-  }
   aim_.range_m = range_m_;
   double mount_r = 0.0;
   for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));

@@ -51,7 +51,7 @@ class RayCaster {
   BoxIndex static_index_;
   CastKernel kernel_;                 // of the SIMD level in effect when the caster was made
   AimKernel aim_kernel_;              // (the same level)
-  RayAim aim_;                        // the mounts; the pose set per cast
+  RayAim aim_;                        // the range; the pose set per cast
   RayLanes lanes_;                    // scratch for cast_ir
   std::vector<int> box_candidates_;   // scratch for cast_ir
   std::vector<int> mate_candidates_;  // scratch for cast_ir

@@ -81,28 +81,40 @@ const char* simd_level_name(SimdLevel level) {
   return "?";
 }
 
-CastKernel cast_kernel(SimdLevel level) {
-  const int l = std::min(static_cast<int>(level), static_cast<int>(best_simd_level()));
 #if defined(SWARM_AVX2_KERNELS)
-  if (l >= static_cast<int>(SimdLevel::kAvx2)) return kCastAvx2;
+const CastKernel kCastAvx2OrNone = kCastAvx2;
+const AimKernel kAimAvx2OrNone = kAimAvx2;
+#else
+const CastKernel kCastAvx2OrNone = nullptr;
+const AimKernel kAimAvx2OrNone = nullptr;
 #endif
 #if defined(__SSE2__)
-  if (l >= static_cast<int>(SimdLevel::kSse2)) return cast_sse2;
+const CastKernel kCastSse2 = cast_sse2;
+const AimKernel kAimSse2 = aim_sse2;
+#else
+const CastKernel kCastSse2 = nullptr;
+const AimKernel kAimSse2 = nullptr;
 #endif
-  (void)l;
-  return cast_scalar;
+
+CastKernel cast_kernel(SimdLevel level) {
+  return kernel_for<CastKernel>(level, cast_scalar, kCastSse2, kCastAvx2OrNone);
 }
 
 AimKernel aim_kernel(SimdLevel level) {
-  const int l = std::min(static_cast<int>(level), static_cast<int>(best_simd_level()));
-#if defined(SWARM_AVX2_KERNELS)
-  if (l >= static_cast<int>(SimdLevel::kAvx2)) return kAimAvx2;
-#endif
-#if defined(__SSE2__)
-  if (l >= static_cast<int>(SimdLevel::kSse2)) return aim_sse2;
-#endif
-  (void)l;
-  return aim_scalar;
+  return kernel_for<AimKernel>(level, aim_scalar, kAimSse2, kAimAvx2OrNone);
+}
+
+const IrMountLanes& ir_mount_lanes() {
+  static const IrMountLanes lanes = [] {
+    IrMountLanes m;
+    const auto& mounts = epuck_ir_mounts();
+    for (int k = 0; k < kNumIr; ++k) {
+      m.x[k] = mounts[k].position_m.x, m.y[k] = mounts[k].position_m.y;
+      m.dir_x[k] = mounts[k].direction.x, m.dir_y[k] = mounts[k].direction.y;
+    }
+    return m;
+  }();
+  return lanes;
 }
 
 }  // namespace swarm

@@ -4,6 +4,8 @@
 // rule) in their order, so every level gives the same results bit for bit.
 #pragma once
 
+#include <algorithm>
+
 #include "swarm/base.h"
 #include "swarm/epuck.h"
 #include "swarm/geometry.h"
@@ -35,10 +37,15 @@ struct RayTargets {
 
 using CastKernel = void (*)(RayLanes& rays, const RayTargets& targets);
 
+// The IR mounts (epuck_ir_mounts()) as lanes: positions and directions in the body frame.
+struct IrMountLanes {
+  alignas(32) double x[kNumIr], y[kNumIr], dir_x[kNumIr], dir_y[kNumIr];
+};
+const IrMountLanes& ir_mount_lanes();
+
 // Where a robot at (x, y) with heading (c, s) points its rays: origins p + rotate(mount),
 // directions rotate(direction), each at the full range (the scalar formulas, in lanes).
 struct RayAim {
-  alignas(32) double mount_x[kNumIr], mount_y[kNumIr], dir_x[kNumIr], dir_y[kNumIr];
   double range_m;
   double x, y, c, s;
 };
@@ -47,6 +54,16 @@ using AimKernel = void (*)(RayLanes& rays, const RayAim& aim);
 // The kernels of a level (the best below it that this build and CPU have).
 CastKernel cast_kernel(SimdLevel level);
 AimKernel aim_kernel(SimdLevel level);
+
+// The best of a kernel's builds at or below `level` and best_simd_level() (avx2 may be null:
+// a build without the AVX2 file).
+template <class K>
+K kernel_for(SimdLevel level, K scalar, K sse2, K avx2) {
+  const int l = std::min(static_cast<int>(level), static_cast<int>(best_simd_level()));
+  if (avx2 && l >= static_cast<int>(SimdLevel::kAvx2)) return avx2;
+  if (sse2 && l >= static_cast<int>(SimdLevel::kSse2)) return sse2;
+  return scalar;
+}
 
 namespace lanes {
 // ray_box() out of line, for rotated boxes (rare: the kernels take them one ray at a time)

@@ -8,6 +8,23 @@
 namespace swarm {
 namespace lanes {
 
+// Origins p + rotate(mount, c, s) and directions rotate(direction, c, s) of a robot's rays at
+// p = (x, y), as Vec2's operators compute them (the caster's and the mapper's rays alike).
+template <class V>
+void aim_rays(double x, double y, double c, double s, double* ox, double* oy, double* dx,
+              double* dy) {
+  const IrMountLanes& m = ir_mount_lanes();
+  const typename V::D px = V::set1(x), py = V::set1(y), cv = V::set1(c), sv = V::set1(s);
+  for (int k = 0; k < kNumIr; k += V::kWidth) {
+    const typename V::D mx = V::load(m.x + k), my = V::load(m.y + k);
+    const typename V::D ux = V::load(m.dir_x + k), uy = V::load(m.dir_y + k);
+    V::store(ox + k, V::add(px, V::sub(V::mul(cv, mx), V::mul(sv, my))));
+    V::store(oy + k, V::add(py, V::add(V::mul(sv, mx), V::mul(cv, my))));
+    V::store(dx + k, V::sub(V::mul(cv, ux), V::mul(sv, uy)));
+    V::store(dy + k, V::add(V::mul(sv, ux), V::mul(cv, uy)));
+  }
+}
+
 template <class V>
 struct CastBody {
   using D = typename V::D;
@@ -74,17 +91,9 @@ struct CastBody {
   }
 
   static void aim(RayLanes& r, const RayAim& a) {
-    const D px = V::set1(a.x), py = V::set1(a.y), c = V::set1(a.c), s = V::set1(a.s);
+    aim_rays<V>(a.x, a.y, a.c, a.s, r.ox, r.oy, r.dx, r.dy);
     const D range = V::set1(a.range_m);
-    for (int k = 0; k < kNumIr; k += W) {
-      const D mx = V::load(a.mount_x + k), my = V::load(a.mount_y + k);
-      const D ux = V::load(a.dir_x + k), uy = V::load(a.dir_y + k);
-      V::store(r.ox + k, V::add(px, V::sub(V::mul(c, mx), V::mul(s, my))));
-      V::store(r.oy + k, V::add(py, V::add(V::mul(s, mx), V::mul(c, my))));
-      V::store(r.dx + k, V::sub(V::mul(c, ux), V::mul(s, uy)));
-      V::store(r.dy + k, V::add(V::mul(s, ux), V::mul(c, uy)));
-      V::store(r.dist + k, range);
-    }
+    for (int k = 0; k < kNumIr; k += W) V::store(r.dist + k, range);
   }
 
   static void cast(RayLanes& r, const RayTargets& g) {

@@ -19,11 +19,6 @@ bool same_bits(double a, double b) {
 
 MapRayFrame test_frame() {
   MapRayFrame f;
-  const auto& mounts = epuck_ir_mounts();
-  for (int k = 0; k < kNumIr; ++k) {
-    f.mount_x[k] = mounts[k].position_m.x, f.mount_y[k] = mounts[k].position_m.y;
-    f.dir_x[k] = mounts[k].direction.x, f.dir_y[k] = mounts[k].direction.y;
-  }
   f.range_m = 0.07;
   f.origin_x_m = -0.63, f.origin_y_m = -1.03, f.inv_res = 1.0 / 0.01, f.pad = 8;
   f.fast_max_x = 141.0, f.fast_max_y = 221.0;  // a 1.26 x 2.06 m map of 1 cm cells, padded

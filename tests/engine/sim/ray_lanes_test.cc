@@ -151,10 +151,6 @@ TEST(RayLanes, EveryLevelCastsAsTheScalarTestsBitForBit) {
 TEST(RayLanes, EveryLevelAimsTheRaysAsTheScalarFormulas) {
   RayAim aim;
   const auto& mounts = epuck_ir_mounts();
-  for (int k = 0; k < kNumIr; ++k) {
-    aim.mount_x[k] = mounts[k].position_m.x, aim.mount_y[k] = mounts[k].position_m.y;
-    aim.dir_x[k] = mounts[k].direction.x, aim.dir_y[k] = mounts[k].direction.y;
-  }
   aim.range_m = 0.07;
   Rng rng(13);
   for (int round = 0; round < 20000; ++round) {
