@@ -1,5 +1,5 @@
 // The cast kernel, written once over a lane type V of lanes.h (ray_lanes.cc instantiates it
-// scalar and SSE2, ray_lanes_avx2.cc AVX2).
+// scalar and SSE2, lanes_avx2.cc AVX2).
 #pragma once
 
 #include "ray_lanes.h"

@@ -1,6 +1,6 @@
-// Tests for engine/sim/src/ray_lanes.cc and ray_lanes_avx2.cc: a robot's eight rays cast in
-// lanes give, at every SIMD level, exactly what the scalar ray_box() and ray_circle() give one
-// ray at a time with the nearest-hit rule.
+// Tests for engine/sim/src/ray_lanes.cc and its AVX2 kernels in lanes_avx2.cc: a robot's eight
+// rays cast in lanes give, at every SIMD level, exactly what the scalar ray_box() and
+// ray_circle() give one ray at a time with the nearest-hit rule.
 #include "ray_lanes.h"
 
 #include <gtest/gtest.h>
