@@ -24,14 +24,15 @@ uint32_t pack(uint8_t counter, int hops, int parent) {
 uint32_t layer_bits(uint64_t payload) {
   return static_cast<uint32_t>(payload & kLayerPayloadBits);
 }
-uint8_t counter_of(uint32_t p) {
-  return static_cast<uint8_t>(p & 0xFF);
+// (of a whole payload: each reads the layer's bits only)
+uint8_t counter_of(uint64_t payload) {
+  return static_cast<uint8_t>(layer_bits(payload) & 0xFF);
 }
-int hops_of(uint32_t p) {  // -1: no tree data
-  return static_cast<int>((p >> 8) & 0xFF) - 1;
+int hops_of(uint64_t payload) {  // -1: no tree data
+  return static_cast<int>((layer_bits(payload) >> 8) & 0xFF) - 1;
 }
-int parent_of(uint32_t p) {
-  return static_cast<int>(p >> 16) - 1;
+int parent_of(uint64_t payload) {
+  return static_cast<int>(layer_bits(payload) >> 16) - 1;
 }
 // how much newer counter a is than b (mod 256)
 int newer(uint8_t a, uint8_t b) {
@@ -117,29 +118,28 @@ bool ConnectivityLayer::tether_links(const SensorFrame& f, int robots) {
     const bool lost = hops_ == kLostHops;
     const RabMessage* best = nullptr;
     auto better = [&](const RabMessage& a, const RabMessage& b) {
-      const int da = newer(counter_of(layer_bits(a.payload)), counter_of(layer_bits(b.payload)));
+      const int da = newer(counter_of(a.payload), counter_of(b.payload));
       if (da != 0) return da > 0;
-      if (hops_of(layer_bits(a.payload)) != hops_of(layer_bits(b.payload)))
-        return hops_of(layer_bits(a.payload)) < hops_of(layer_bits(b.payload));
+      if (hops_of(a.payload) != hops_of(b.payload)) return hops_of(a.payload) < hops_of(b.payload);
       if ((a.sender == parent_) != (b.sender == parent_)) return a.sender == parent_;
       return a.range_m < b.range_m;
     };
     for (const RabMessage& m : f.rab) {
-      const int hops = hops_of(layer_bits(m.payload));
-      if (hops < 0 || hops >= kLostHops - 1 || parent_of(layer_bits(m.payload)) == me) continue;
-      if (!lost && newer(counter_of(layer_bits(m.payload)), counter_) < 0) continue;
+      const int hops = hops_of(m.payload);
+      if (hops < 0 || hops >= kLostHops - 1 || parent_of(m.payload) == me) continue;
+      if (!lost && newer(counter_of(m.payload), counter_) < 0) continue;
       if (!best || better(m, *best)) best = &m;
     }
-    if (best && (lost || newer(counter_of(layer_bits(best->payload)), counter_) > 0)) {
-      counter_ = counter_of(layer_bits(best->payload));
+    if (best && (lost || newer(counter_of(best->payload), counter_) > 0)) {
+      counter_ = counter_of(best->payload);
       stale_ = 0;
       parent_ = best->sender;
-      hops_ = hops_of(layer_bits(best->payload)) + 1;
+      hops_ = hops_of(best->payload) + 1;
     } else {
       if (best) {  // as fresh as ours: a parent that is still heard, or an equal one
         if (!known(parent_, f.step) || parent_ == best->sender) {
           parent_ = best->sender;
-          hops_ = hops_of(layer_bits(best->payload)) + 1;
+          hops_ = hops_of(best->payload) + 1;
         }
       }
       if (++stale_ > durations_.stale) {

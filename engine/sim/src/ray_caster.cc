@@ -22,6 +22,7 @@ RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, do
   for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));
   reach_m_ = mount_r + range_m_;
   reach2_m2_ = max_square_within(reach_m_);
+  near2_m2_ = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
   for (const Box2& b : statics_) static_aabbs_.push_back(aabb_of(b));
   robot_grid_ = UniformGrid(bounds, std::max(0.05, reach_m_ + radius_m_));
   // static boxes per cell: every box within reach of some point of the cell
@@ -40,12 +41,11 @@ void RayCaster::set_robots(const std::vector<Vec2>& centres) {
   // the list a scan of all robots from i gives (and |a - b| = |b - a| exactly)
   static_assert(kGridMinRobots <= 32, "a small swarm's pairs fit a 32-bit mask per robot");
   const int n = static_cast<int>(robots_.size());
-  const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
   near_mask_.assign(n, 0);
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       const Vec2 d = robots_[j] - robots_[i];
-      if (dot(d, d) <= near2) near_mask_[i] |= 1u << j, near_mask_[j] |= 1u << i;
+      if (dot(d, d) <= near2_m2_) near_mask_[i] |= 1u << j, near_mask_[j] |= 1u << i;
     }
 }
 
@@ -65,11 +65,10 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
   static_index_.for_each_near(c, [&](int k) {
     if (point_box_within(c, statics_[k], reach_m_, reach2_m2_)) boxes.push_back(k);
   });
-  const double near2 = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
   auto consider = [&](int j) {
     if (j == self) return;
     const Vec2 d = robots_[j] - c;
-    if (dot(d, d) <= near2) mates.push_back(j);
+    if (dot(d, d) <= near2_m2_) mates.push_back(j);
   };
   if (use_grid_) {
     robot_grid_.query(c, reach_m_ + radius_m_, consider);

@@ -41,6 +41,7 @@ class RayCaster {
   double range_m_;
   double reach_m_;    // farthest point an IR ray can reach from the robot centre
   double reach2_m2_;  // max_square_within(reach_m_)
+  double near2_m2_;   // a team-mate's centre within reach + radius: squared
   static constexpr size_t kGridMinRobots = 24;
   std::vector<Vec2> robots_;
   UniformGrid robot_grid_;

@@ -403,11 +403,9 @@ void Simulation::sense() {
   for (int i = 0; i < n; ++i) {
     SensorFrame& f = st_.frames[i];
     f.step = st_.step;
-    // what the robot believes (correct_beliefs() then adds this step's R&B corrections)
-    if (localised_) {
-      f.pose = st_.beliefs[i].pose;
-      f.heading = {std::cos(f.pose.yaw_rad), std::sin(f.pose.yaw_rad)};
-    } else {
+    // where the robot believes it is: the truth here; under localisation correct_beliefs(),
+    // which runs next, sets its belief with this step's R&B corrections
+    if (!localised_) {
       f.pose = st_.poses[i];
       f.heading = st_.headings[i];
     }
