@@ -219,8 +219,13 @@ ExperimentModel::ExperimentModel(const Experiment& e) : e_(e) {
   } else {
     for (int k = 0; k < e.training.size(); ++k) arenas_.push_back(e.training.at(k));
   }
-  for (const ArenaSpec& a : arenas_)
+  for (const ArenaSpec& a : arenas_) {
     truths_.push_back(ground_truth_occupancy(make_grid(a, e.mapping.resolution_m), a));
+    SimulationSpec spec = e.sim;
+    spec.arena = a;
+    auto model = SimulationModel::create(spec);
+    models_.push_back(model.ok() ? std::move(model.value) : nullptr);
+  }
 }
 
 void set_connectivity(Experiment& e, const ConnectivityParams& p) {
@@ -339,7 +344,7 @@ Trial::Trial(const ExperimentModel& m, const ControllerFactory& controllers, uin
   p.spec.arena = m.arena(arena);
   p.spec.seed = seed;
   if (robots > 0) p.spec.robots = robots;
-  auto created = Simulation::create(p.spec, controllers);
+  auto created = Simulation::create(p.spec, controllers, m.simulation_model(arena));
   // placement can fail for an unlucky seed in a crowded spawn region: a failed trial
   if (!created.ok()) return;
   p.placed = true;
@@ -375,7 +380,7 @@ Trial::Trial(const Trial& o) : m_(o.m_), p_(std::make_unique<Parts>()) {
   p.arena = q.arena;
   p.placed = q.placed;
   if (!p.placed) return;
-  auto created = Simulation::create(p.spec, p.controllers);
+  auto created = Simulation::create(p.spec, p.controllers, q.sim->model());
   SWARM_ASSERT(created.ok(), "a trial's spec builds again");
   p.sim = std::move(created.value);
   p.sim->restore(q.sim->state());

@@ -120,7 +120,30 @@ void collect_near_pair(btBroadphasePair& pair, btCollisionDispatcher& dispatcher
 
 }  // namespace
 
+struct ContactScene::Shapes {
+  std::vector<std::unique_ptr<btBoxShape>> boxes;
+};
+
+ContactScene::ContactScene(const std::vector<Box2>& statics, double robot_radius_m, Aabb2 bounds)
+    : statics_(statics), radius_m_(robot_radius_m), bounds_(bounds), shapes_(new Shapes) {
+  near_reach2_ = max_square_within(radius_m_ + kNearSlack_m);
+  const double pad = 2.0 * radius_m_ + kNearCell_m;
+  near_statics_ =
+      BoxIndex(statics_,
+               {{bounds.min.x - pad, bounds.min.y - pad}, {bounds.max.x + pad, bounds.max.y + pad}},
+               kNearCell_m, radius_m_ + kNearSlack_m);
+  for (const Box2& b : statics_) {
+    auto shape = std::make_unique<btBoxShape>(
+        btVector3(b.half_extents.x, b.half_extents.y, kBoxHalfHeight_m));
+    shape->setMargin(0.0);  // keeps the outer extents; corners become sharp
+    shapes_->boxes.push_back(std::move(shape));
+  }
+}
+
+ContactScene::~ContactScene() = default;
+
 struct BulletWorld::Impl {
+  std::shared_ptr<const ContactScene> scene;
   int robots = 0;
   btDefaultCollisionConfiguration config;
   Dispatcher dispatcher{&config};
@@ -129,7 +152,6 @@ struct BulletWorld::Impl {
   std::unique_ptr<btAxisSweep3> broadphase;
   std::unique_ptr<btCollisionWorld> world;
   btSphereShape sphere;
-  std::vector<std::unique_ptr<btBoxShape>> box_shapes;
   std::vector<std::unique_ptr<btCollisionObject>> objects;  // robots first, then statics
   std::vector<Vec2> moved;                                  // per robot, scratch
   std::vector<Contact> contacts;                            // scratch
@@ -140,27 +162,18 @@ struct BulletWorld::Impl {
   // space most robots touch nothing, and updating their bounding boxes in Bullet's broadphase
   // was most of a pass. A robot that cannot touch anything sleeps for the pass, so Bullet
   // leaves its box alone: every pair it is in has no contact, whatever its stale box says.
-  std::vector<Box2> statics;
-  double radius = 0.0;
-  BoxIndex near_statics;       // boxes near each cell; a centre outside it counts as near
-  double near_reach2 = 0.0;    // max_square_within(radius + kNearSlack_m)
+  // (the scene's, shared)
+  const std::vector<Box2>& statics;
+  const double radius;
+  const BoxIndex& near_statics;
+  const double near_reach2;
   UniformGrid robot_grid;      // for the pair test of a big swarm
   std::vector<uint8_t> near;   // per robot, this pass
   std::vector<uint8_t> awake;  // per robot: its Bullet activation state
   bool confirm_by_geometry = true;
 
-  static constexpr double kNearSlack_m = 1e-7;   // far beyond Bullet's rounding
-  static constexpr double kNearCell_m = 0.1;     // of the static index
+  static constexpr double kNearSlack_m = ContactScene::kNearSlack_m;
   static constexpr int kPairGridMinRobots = 24;  // below, every pair is tested
-
-  void build_static_index(Aabb2 bounds) {
-    near_reach2 = max_square_within(radius + kNearSlack_m);
-    const double pad = 2.0 * radius + kNearCell_m;
-    near_statics = BoxIndex(
-        statics,
-        {{bounds.min.x - pad, bounds.min.y - pad}, {bounds.max.x + pad, bounds.max.y + pad}},
-        kNearCell_m, radius + kNearSlack_m);
-  }
 
   // Marks the robots whose body comes within slack of a box or another robot; true if any.
   bool mark_near(const std::vector<Vec2>& p) {
@@ -266,7 +279,15 @@ struct BulletWorld::Impl {
   std::vector<int> queue;                   // scratch
   std::vector<int> adj_start, adj, cursor;  // scratch: the contact graph
 
-  Impl(double radius, int n, int statics) : config(pool_sizes(n, statics)), sphere(radius) {}
+  explicit Impl(std::shared_ptr<const ContactScene> s, int n)
+      : scene(std::move(s)),
+        robots(n),
+        config(pool_sizes(n, static_cast<int>(scene->statics_.size()))),
+        sphere(scene->radius_m_),
+        statics(scene->statics_),
+        radius(scene->radius_m_),
+        near_statics(scene->near_statics_),
+        near_reach2(scene->near_reach2_) {}
 
   static constexpr int kFree = 1 << 30;  // not connected to any wall or obstacle
 
@@ -327,10 +348,13 @@ struct BulletWorld::Impl {
 
 BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double robot_radius_m,
                          Aabb2 bounds)
-    : impl_((set_contact_threshold_once(),
-             std::make_unique<Impl>(robot_radius_m, robots, static_cast<int>(statics.size())))) {
+    : BulletWorld(std::make_shared<const ContactScene>(statics, robot_radius_m, bounds), robots) {}
+
+BulletWorld::BulletWorld(std::shared_ptr<const ContactScene> scene, int robots)
+    : impl_((set_contact_threshold_once(), std::make_unique<Impl>(std::move(scene), robots))) {
   Impl& w = *impl_;
-  w.robots = robots;
+  const ContactScene& sc = *w.scene;
+  const Aabb2 bounds = sc.bounds_;
   // exact sphere-box depths: Bullet leaves this algorithm unregistered by default
   w.box_sphere.m_swapped = true;
   w.dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE,
@@ -339,7 +363,7 @@ BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double ro
                                            &w.box_sphere);
   w.dispatcher.setNearCallback(&collect_near_pair);
   const double pad = 1.0;
-  const int handles = robots + static_cast<int>(statics.size()) + 8;
+  const int handles = robots + static_cast<int>(sc.statics_.size()) + 8;
   w.broadphase =
       std::make_unique<btAxisSweep3>(btVector3(bounds.min.x - pad, bounds.min.y - pad, -1.0),
                                      btVector3(bounds.max.x + pad, bounds.max.y + pad, 1.0),
@@ -363,13 +387,11 @@ BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double ro
     w.objects.push_back(std::move(obj));
   }
   // statics never move: they sleep, so their bounding boxes are not recomputed every pass
-  for (size_t k = 0; k < statics.size(); ++k) {
-    const Box2& b = statics[k];
-    auto shape = std::make_unique<btBoxShape>(
-        btVector3(b.half_extents.x, b.half_extents.y, kBoxHalfHeight_m));
-    shape->setMargin(0.0);  // keeps the outer extents; corners become sharp
+  for (size_t k = 0; k < sc.statics_.size(); ++k) {
+    const Box2& b = sc.statics_[k];
     auto obj = std::make_unique<btCollisionObject>();
-    obj->setCollisionShape(shape.get());
+    // (the scene's shape: a collision query only reads it)
+    obj->setCollisionShape(sc.shapes_->boxes[k].get());
     obj->setUserIndex(robots + static_cast<int>(k));
     obj->setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
     btTransform t;
@@ -380,15 +402,11 @@ BulletWorld::BulletWorld(const std::vector<Box2>& statics, int robots, double ro
     w.world->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
                                 btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
     obj->setActivationState(ISLAND_SLEEPING);
-    w.box_shapes.push_back(std::move(shape));
     w.objects.push_back(std::move(obj));
   }
   w.world->updateAabbs();
   w.moved.resize(robots);
-  w.statics = statics;
-  w.radius = robot_radius_m;
-  w.build_static_index(bounds);
-  w.robot_grid = UniformGrid(bounds, 2.0 * robot_radius_m + Impl::kNearSlack_m);
+  w.robot_grid = UniformGrid(bounds, 2.0 * sc.radius_m_ + Impl::kNearSlack_m);
   w.awake.assign(robots, 1);
 }
 

@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "box_index.h"
 #include "swarm/geometry.h"
 
 namespace swarm {
@@ -29,8 +30,40 @@ struct ProjectionResult {
   double max_depth_m = 0.0;  // deepest contact left
 };
 
+class BulletWorld;
+
+// What every BulletWorld of one arena and robot body shares and only reads: the static boxes,
+// their index for the near test, and Bullet's box shapes (a collision query only reads a
+// shape). Built once (SimulationModel holds one); any number of worlds on any threads share it.
+class ContactScene {
+ public:
+  ContactScene(const std::vector<Box2>& statics, double robot_radius_m, Aabb2 bounds);
+  ~ContactScene();
+  ContactScene(const ContactScene&) = delete;
+  ContactScene& operator=(const ContactScene&) = delete;
+
+  const std::vector<Box2>& statics() const { return statics_; }
+  double robot_radius_m() const { return radius_m_; }
+  Aabb2 bounds() const { return bounds_; }
+
+ private:
+  friend class BulletWorld;
+  struct Shapes;                                // Bullet's, one per box (bullet_world.cc)
+  static constexpr double kNearSlack_m = 1e-7;  // far beyond Bullet's rounding
+  static constexpr double kNearCell_m = 0.1;    // of the static index
+  std::vector<Box2> statics_;
+  double radius_m_;
+  Aabb2 bounds_;
+  BoxIndex near_statics_;     // boxes near each cell; a centre outside it counts as near
+  double near_reach2_ = 0.0;  // max_square_within(radius + kNearSlack_m)
+  std::unique_ptr<Shapes> shapes_;
+};
+
 class BulletWorld {
  public:
+  // A world of `robots` robots in a scene that any number of worlds share.
+  BulletWorld(std::shared_ptr<const ContactScene> scene, int robots);
+  // ...and in a scene of its own.
   BulletWorld(const std::vector<Box2>& statics, int robots, double robot_radius_m, Aabb2 bounds);
   ~BulletWorld();
   BulletWorld(const BulletWorld&) = delete;

@@ -9,24 +9,36 @@
 
 namespace swarm {
 
+IrScene::IrScene(const std::vector<Box2>& statics_in, double robot_radius_m, double ir_range_m,
+                 Aabb2 bounds_in)
+    : statics(statics_in), radius_m(robot_radius_m), range_m(ir_range_m), bounds(bounds_in) {
+  double mount_r = 0.0;
+  for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));
+  reach_m = mount_r + range_m;
+  reach2_m2 = max_square_within(reach_m);
+  near2_m2 = (reach_m + radius_m) * (reach_m + radius_m);
+  for (const Box2& b : statics) static_aabbs.push_back(aabb_of(b));
+  // static boxes per cell: every box within reach of some point of the cell
+  static_index = BoxIndex(statics, bounds, kStaticCell_m, reach_m);
+}
+
 RayCaster::RayCaster(const std::vector<Box2>& statics, double robot_radius_m, double ir_range_m,
                      Aabb2 bounds)
-    : statics_(statics),
-      radius_m_(robot_radius_m),
-      range_m_(ir_range_m),
-      bounds_(bounds),
+    : RayCaster(std::make_shared<const IrScene>(statics, robot_radius_m, ir_range_m, bounds)) {}
+
+RayCaster::RayCaster(std::shared_ptr<const IrScene> scene)
+    : scene_(std::move(scene)),
+      statics_(scene_->statics),
+      radius_m_(scene_->radius_m),
+      range_m_(scene_->range_m),
+      reach_m_(scene_->reach_m),
+      reach2_m2_(scene_->reach2_m2),
+      near2_m2_(scene_->near2_m2),
+      static_index_(scene_->static_index),
+      robot_grid_(scene_->bounds, std::max(0.05, scene_->reach_m + scene_->radius_m)),
       kernel_(cast_kernel(simd_level())),
       aim_kernel_(aim_kernel(simd_level())) {
   aim_.range_m = range_m_;
-  double mount_r = 0.0;
-  for (const IrMount& m : epuck_ir_mounts()) mount_r = std::max(mount_r, length(m.position_m));
-  reach_m_ = mount_r + range_m_;
-  reach2_m2_ = max_square_within(reach_m_);
-  near2_m2_ = (reach_m_ + radius_m_) * (reach_m_ + radius_m_);
-  for (const Box2& b : statics_) static_aabbs_.push_back(aabb_of(b));
-  robot_grid_ = UniformGrid(bounds, std::max(0.05, reach_m_ + radius_m_));
-  // static boxes per cell: every box within reach of some point of the cell
-  static_index_ = BoxIndex(statics_, bounds, kStaticCell_m, reach_m_);
 }
 
 void RayCaster::set_robots(const std::vector<Vec2>& centres) {
@@ -93,8 +105,9 @@ void RayCaster::cast_ir(int self, const Pose2& pose, Vec2 heading, std::array<Ir
 bool RayCaster::line_of_sight(Vec2 a, Vec2 b) const {
   const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
   const double y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+  const std::vector<Aabb2>& aabbs = scene_->static_aabbs;
   for (size_t k = 0; k < statics_.size(); ++k) {
-    const Aabb2& bb = static_aabbs_[k];
+    const Aabb2& bb = aabbs[k];
     if (bb.max.x < x0 || bb.min.x > x1 || bb.max.y < y0 || bb.min.y > y1) continue;
     if (segment_hits_box(a, b, statics_[k])) return false;
   }

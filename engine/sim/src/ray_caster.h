@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "box_index.h"
@@ -15,8 +16,29 @@
 
 namespace swarm {
 
+// What every RayCaster of one arena, robot body and IR range shares and only reads: the static
+// boxes with their bounding boxes (line of sight) and the index of the boxes each cell's rays
+// can reach. Built once (SimulationModel holds one); any number of casters on any threads share it.
+struct IrScene {
+  IrScene(const std::vector<Box2>& statics, double robot_radius_m, double ir_range_m, Aabb2 bounds);
+
+  static constexpr double kStaticCell_m = 0.25;
+  std::vector<Box2> statics;
+  std::vector<Aabb2> static_aabbs;
+  double radius_m;
+  double range_m;
+  double reach_m;    // farthest point an IR ray can reach from the robot centre
+  double reach2_m2;  // max_square_within(reach_m)
+  double near2_m2;   // a team-mate's centre within reach + radius: squared
+  Aabb2 bounds;
+  BoxIndex static_index;  // static boxes near each cell (within reach of any centre in the cell)
+};
+
 class RayCaster {
  public:
+  // A caster in a scene that any number of casters share.
+  explicit RayCaster(std::shared_ptr<const IrScene> scene);
+  // ...and in a scene of its own.
   RayCaster(const std::vector<Box2>& statics, double robot_radius_m, double ir_range_m,
             Aabb2 bounds);
 
@@ -32,24 +54,22 @@ class RayCaster {
   // True when no wall or obstacle crosses the segment a-b.
   bool line_of_sight(Vec2 a, Vec2 b) const;
 
-  double ir_reach_m() const { return reach_m_; }
+  double ir_reach_m() const { return scene_->reach_m; }
 
  private:
-  std::vector<Box2> statics_;
-  std::vector<Aabb2> static_aabbs_;
-  double radius_m_;
-  double range_m_;
-  double reach_m_;    // farthest point an IR ray can reach from the robot centre
-  double reach2_m2_;  // max_square_within(reach_m_)
-  double near2_m2_;   // a team-mate's centre within reach + radius: squared
+  std::shared_ptr<const IrScene> scene_;
+  // (the scene's, read every cast)
+  const std::vector<Box2>& statics_;
+  const double radius_m_;
+  const double range_m_;
+  const double reach_m_;
+  const double reach2_m2_;
+  const double near2_m2_;
+  const BoxIndex& static_index_;
   static constexpr size_t kGridMinRobots = 24;
   std::vector<Vec2> robots_;
   UniformGrid robot_grid_;
   bool use_grid_ = false;
-  // static boxes near each cell (within reach of any centre in the cell)
-  Aabb2 bounds_{};
-  static constexpr double kStaticCell_m = 0.25;
-  BoxIndex static_index_;
   CastKernel kernel_;                 // of the SIMD level in effect when the caster was made
   AimKernel aim_kernel_;              // (the same level)
   RayAim aim_;                        // the range; the pose set per cast

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "int_rounding.h"
@@ -308,16 +309,82 @@ Problems validate(const SimulationSpec& s) {
   return out;
 }
 
+namespace {
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+bool same_bits(Vec2 a, Vec2 b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y);
+}
+// the fields static_boxes() and world_bounds() read
+bool same_geometry(const ArenaSpec& a, const ArenaSpec& b) {
+  if (!same_bits(a.x_min_m, b.x_min_m) || !same_bits(a.x_max_m, b.x_max_m) ||
+      !same_bits(a.y_min_m, b.y_min_m) || !same_bits(a.y_max_m, b.y_max_m) ||
+      !same_bits(a.wall_thickness_m, b.wall_thickness_m) ||
+      a.obstacles.size() != b.obstacles.size())
+    return false;
+  for (size_t k = 0; k < a.obstacles.size(); ++k) {
+    const ObstacleSpec& p = a.obstacles[k];
+    const ObstacleSpec& q = b.obstacles[k];
+    if (!same_bits(p.center_m, q.center_m) || !same_bits(p.size_m, q.size_m) ||
+        !same_bits(p.rotation_rad, q.rotation_rad))
+      return false;
+  }
+  return true;
+}
+}  // namespace
+
+Result<std::shared_ptr<const SimulationModel>> SimulationModel::create(const SimulationSpec& spec) {
+  Result<std::shared_ptr<const SimulationModel>> res;
+  res.problems = validate(spec.arena);
+  prefix_paths(res.problems, "arena");
+  if (!finite_in(spec.epuck.body_radius_m, 0.005, 0.5))
+    res.problems.push_back({"epuck.body_radius_m", "must be in [0.005, 0.5]"});
+  if (!(spec.ir.range_m > 0.0) || !finite_in(spec.ir.range_m, 0.0, 0.5))
+    res.problems.push_back({"ir.range_m", "must be in (0, 0.5]"});
+  if (!res.ok()) return res;
+  std::shared_ptr<SimulationModel> m(new SimulationModel);
+  m->arena_ = spec.arena;
+  m->arena_.obstacles.shrink_to_fit();
+  m->body_radius_m_ = spec.epuck.body_radius_m;
+  m->ir_range_m_ = spec.ir.range_m;
+  m->statics_ = static_boxes(spec.arena);
+  m->bounds_ = world_bounds(spec.arena);
+  m->contacts_ = std::make_shared<const ContactScene>(m->statics_, m->body_radius_m_, m->bounds_);
+  m->ir_ =
+      std::make_shared<const IrScene>(m->statics_, m->body_radius_m_, m->ir_range_m_, m->bounds_);
+  res.value = std::move(m);
+  return res;
+}
+
+SimulationModel::~SimulationModel() = default;
+
+bool SimulationModel::fits(const SimulationSpec& spec) const {
+  return same_bits(spec.epuck.body_radius_m, body_radius_m_) &&
+         same_bits(spec.ir.range_m, ir_range_m_) && same_geometry(spec.arena, arena_);
+}
+
 Simulation::Simulation(const SimulationSpec& spec) : spec_(spec) {}
 
 Simulation::~Simulation() = default;
 
-Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spec,
-                                                       const ControllerFactory& controllers) {
+Result<std::unique_ptr<Simulation>> Simulation::create(
+    const SimulationSpec& spec, const ControllerFactory& controllers,
+    std::shared_ptr<const SimulationModel> model) {
   SWARM_ASSERT(static_cast<bool>(controllers), "a simulation needs controllers");
   Result<std::unique_ptr<Simulation>> res;
   res.problems = validate(spec);
   if (!res.ok()) return res;
+  if (model && !model->fits(spec)) {
+    res.problems.push_back(
+        {"model", "was built for another arena geometry, body radius or IR range"});
+    return res;
+  }
+  if (!model) {
+    auto built = SimulationModel::create(spec);
+    SWARM_ASSERT(built.ok(), "a valid spec's arena makes a model");
+    model = std::move(built.value);
+  }
   std::unique_ptr<Simulation> sim(new Simulation(spec));
   Simulation& s = *sim;
   const int n = spec.robots;
@@ -340,11 +407,11 @@ Result<std::unique_ptr<Simulation>> Simulation::create(const SimulationSpec& spe
     s.st_.headings.push_back({std::cos(p.yaw_rad), std::sin(p.yaw_rad)});
   s.no_hit_ = ir_response(spec.ir.table, spec.ir.range_m);
   s.table_ = !spec.ir.table.empty();
-  s.statics_ = static_boxes(spec.arena);
-  const Aabb2 bounds = world_bounds(spec.arena);
+  s.model_ = std::move(model);
+  const Aabb2 bounds = s.model_->bounds();
   s.in_ = std::make_unique<Internals>();
-  s.world_ = std::make_unique<BulletWorld>(s.statics_, n, r, bounds);
-  s.caster_ = std::make_unique<RayCaster>(s.statics_, r, spec.ir.range_m, bounds);
+  s.world_ = std::make_unique<BulletWorld>(s.model_->contacts_, n);
+  s.caster_ = std::make_unique<RayCaster>(s.model_->ir_);
   s.in_->rab_grid = UniformGrid(bounds, std::max(0.05, spec.rab.range_m));
 
   for (int i = 0; i < n; ++i) {

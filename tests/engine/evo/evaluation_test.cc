@@ -97,6 +97,10 @@ TEST(Trial, ACopyAtStepKFinishesAsTheOriginalAndAsRunTrial) {
     Trial trial(m, controllers, 1234, out);
     trial.run_to(250);
     const Trial copy(trial);
+    // every trial of the experiment's arena, and every copy, reads the model's one scene
+    ASSERT_NE(m.simulation_model(0), nullptr);
+    EXPECT_EQ(trial.simulation().model(), m.simulation_model(0));
+    EXPECT_EQ(copy.simulation().model(), m.simulation_model(0));
     trial.run();
     EXPECT_TRUE(trial.done());
     expect_same(trial.result(), whole);

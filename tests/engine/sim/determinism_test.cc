@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 #include <thread>
 
 #include "swarm/base.h"
@@ -41,8 +42,9 @@ struct RabHasher : StepObserver {
   }
 };
 
-uint64_t run_hash(const SimulationSpec& spec, const ControllerFactory& f, int steps) {
-  auto sim = Simulation::create(spec, f);
+uint64_t run_hash(const SimulationSpec& spec, const ControllerFactory& f, int steps,
+                  std::shared_ptr<const SimulationModel> model = nullptr) {
+  auto sim = Simulation::create(spec, f, std::move(model));
   EXPECT_TRUE(sim.ok());
   TrajectoryRecorder rec;
   RabHasher rab;
@@ -81,6 +83,34 @@ TEST(Determinism, UnaffectedByASimulationOnAnotherThread) {
   t2.join();
   EXPECT_EQ(p1, alone);
   EXPECT_EQ(p2, alone);
+}
+
+TEST(Determinism, OneModelSharedByTwoThreadsGivesWhatEachOwnModelGives) {
+  // one SimulationModel (boxes, indexes, Bullet's shapes) read by simulations of other seeds,
+  // swarm sizes and noise on two threads at once, against each with a model of its own
+  auto built = SimulationModel::create(busy_spec(0));
+  ASSERT_TRUE(built.ok());
+  const std::shared_ptr<const SimulationModel> shared = std::move(built.value);
+  std::vector<SimulationSpec> specs;
+  for (uint64_t seed = 40; seed < 46; ++seed) {
+    SimulationSpec s = busy_spec(seed);
+    s.robots = 6 + static_cast<int>(seed % 3) * 10;  // 6, 16, 26 (the grids of a big swarm)
+    s.ir.gain = 1.0 + 0.05 * static_cast<double>(seed % 2);
+    s.motors.wheel_noise_fraction = 0.02 * static_cast<double>(seed % 4);
+    specs.push_back(s);
+  }
+  const auto f = random_walk_controllers(specs[0].epuck, 0.1);
+  std::vector<uint64_t> own, with_shared(specs.size());
+  for (const SimulationSpec& s : specs) own.push_back(run_hash(s, f, 300));
+  auto half = [&](size_t first) {
+    for (size_t k = first; k < specs.size(); k += 2)
+      with_shared[k] = run_hash(specs[k], f, 300, shared);
+  };
+  std::thread a(half, 0), b(half, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(with_shared, own);
+  EXPECT_EQ(shared.use_count(), 1);  // no simulation kept it
 }
 
 TEST(Determinism, EverySimdLevelGivesTheSameTrajectory) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <thread>
@@ -159,6 +160,56 @@ TEST(Validation, RejectsOverlappingStartPoses) {
   auto sim = Simulation::create(spec, constant_controllers({}));
   EXPECT_FALSE(sim.ok());
   EXPECT_EQ(sim.value, nullptr);
+}
+
+TEST(SimulationModel, ServesSpecsOfItsGeometryAndRefusesOthersByName) {
+  SimulationSpec spec;
+  spec.arena = testing::open_room(0.5);
+  spec.arena.obstacles = {{"a", {0.1, 0.1}, {0.1, 0.2}, 0.3}};
+  spec.robots = 3;
+  auto built = SimulationModel::create(spec);
+  ASSERT_TRUE(built.ok());
+  const auto model = built.value;
+  EXPECT_EQ(model->statics().size(), static_boxes(spec.arena).size());
+  // what changes from trial to trial fits: robots, seed, noise, gains, the spawn region
+  SimulationSpec other = spec;
+  other.robots = 7;
+  other.seed = 99;
+  other.ir.gain = 1.2;
+  other.ir.noise_scale = 0.5;
+  other.motors.wheel_noise_fraction = 0.05;
+  other.arena.spawn.x_max_m = 0.1;
+  EXPECT_TRUE(model->fits(other));
+  auto sim = Simulation::create(other, constant_controllers({1.0, 1.0}), model);
+  ASSERT_TRUE(sim.ok());
+  EXPECT_EQ(sim.value->model(), model);
+  EXPECT_EQ(sim.value->static_geometry().data(), model->statics().data());
+  // the geometry does not, to the last bit
+  std::vector<SimulationSpec> refused(4, spec);
+  refused[0].arena.obstacles[0].rotation_rad = std::nextafter(0.3, 1.0);
+  refused[1].arena.x_max_m += 0.01;
+  refused[2].epuck.body_radius_m *= 1.01;
+  refused[3].ir.range_m = 0.05;
+  for (const SimulationSpec& s : refused) {
+    EXPECT_FALSE(model->fits(s));
+    auto bad = Simulation::create(s, constant_controllers({1.0, 1.0}), model);
+    ASSERT_EQ(bad.problems.size(), 1u);
+    EXPECT_EQ(bad.problems[0].path, "model");
+  }
+  // a spec's own problems come first, and a model is not built for a bad arena
+  SimulationSpec broken = spec;
+  broken.arena.x_max_m = broken.arena.x_min_m;
+  broken.ir.range_m = -1.0;
+  auto none = SimulationModel::create(broken);
+  EXPECT_FALSE(none.ok());
+  EXPECT_EQ(none.value, nullptr);
+  bool arena = false, range = false;
+  for (const Problem& p : none.problems) {
+    arena = arena || p.path.rfind("arena.", 0) == 0;
+    range = range || p.path == "ir.range_m";
+  }
+  EXPECT_TRUE(arena);
+  EXPECT_TRUE(range);
 }
 
 TEST(Simulation, FramesCarryTheStepTheyWereSensedAt) {

@@ -143,10 +143,10 @@ struct TrialResult {
 };
 
 // What every trial of an experiment shares, built once and then only read (by any number of
-// threads): the experiment itself and the ground truth on the map's grid (it was computed per
-// genome). A trial's own state (the simulation, its mapper) holds only what changes. Building a
-// simulation (28 us, mostly Bullet's dispatcher and pools) stays per trial: about 1% of a
-// `report` trial, and a Bullet world reused between trials would carry its pair cache along.
+// threads): the experiment itself, each arena's SimulationModel (its boxes, their indexes,
+// Bullet's shapes) and the ground truth on the map's grid. A trial's own state (the
+// simulation, its mapper) holds only what changes. Bullet's world (its broadphase, dispatcher
+// and pools) stays per trial: a world reused between trials would carry its pair cache along.
 class ExperimentModel {
  public:
   explicit ExperimentModel(const Experiment& e);
@@ -162,11 +162,18 @@ class ExperimentModel {
     SWARM_ASSERT(k >= 0 && k < static_cast<int>(truths_.size()), "no ground truth for that arena");
     return truths_[k];
   }
+  // what the simulations of arena k share (null for an arena that does not make one: its
+  // trials' simulations report its problems)
+  const std::shared_ptr<const SimulationModel>& simulation_model(int k) const {
+    SWARM_ASSERT(k >= 0 && k < num_arenas(), "an arena index outside the experiment's");
+    return models_[k];
+  }
 
  private:
   Experiment e_;
   std::vector<ArenaSpec> arenas_;
   std::vector<std::vector<uint8_t>> truths_;
+  std::vector<std::shared_ptr<const SimulationModel>> models_;
 };
 
 // True for the fitness functions that read the shared map (coverage, exploration): the others

@@ -1,7 +1,8 @@
 // A swarm of e-pucks in an arena: built from a SimulationSpec and a seed, then only stepped.
 //
-// Reset = rebuild: build a fresh Simulation for every trial. The tick order (sense -> control ->
-// actuate -> physics -> observers) lives in Simulation::step().
+// Reset = rebuild: build a fresh Simulation for every trial, in a SimulationModel that the
+// trials of one arena share. The tick order (sense -> control -> actuate -> physics ->
+// observers) lives in Simulation::tick().
 #pragma once
 
 #include <array>
@@ -138,6 +139,40 @@ void replace_controllers(SimulationState& s, const ControllerFactory& controller
 class Simulation;
 class BulletWorld;  // (engine/sim/src: Bullet stays private)
 class RayCaster;
+class ContactScene;
+struct IrScene;
+
+// What every simulation of one arena, robot body and IR range shares and only reads, as
+// MuJoCo's mjModel beside its mjData (our SimulationState): the static boxes, the box indexes of
+// the IR rays and of the contact pre-test, the line-of-sight boxes and Bullet's box shapes.
+// Built once (an ExperimentModel builds one per arena), then shared by const pointer among any
+// number of simulations on any threads; a simulation built without one builds its own.
+class SimulationModel {
+ public:
+  // For simulations of `spec`'s arena, body radius and IR range (its other fields may differ
+  // from one simulation to the next: robots, seed, noise, gains); the arena's problems if any.
+  static Result<std::shared_ptr<const SimulationModel>> create(const SimulationSpec& spec);
+  ~SimulationModel();
+  SimulationModel(const SimulationModel&) = delete;
+  SimulationModel& operator=(const SimulationModel&) = delete;
+
+  // Whether a simulation of `spec` may use it: the same walls and obstacles, bit for bit, the
+  // same body radius and IR range.
+  bool fits(const SimulationSpec& spec) const;
+  const std::vector<Box2>& statics() const { return statics_; }
+  Aabb2 bounds() const { return bounds_; }
+
+ private:
+  friend class Simulation;
+  SimulationModel() = default;
+  ArenaSpec arena_;
+  double body_radius_m_ = 0.0;
+  double ir_range_m_ = 0.0;
+  std::vector<Box2> statics_;
+  Aabb2 bounds_{};
+  std::shared_ptr<const ContactScene> contacts_;
+  std::shared_ptr<const IrScene> ir_;
+};
 
 // Called after every step, in the order given.
 class StepObserver {
@@ -148,9 +183,12 @@ class StepObserver {
 
 class Simulation {
  public:
-  // Builds the world (placing robots unless start poses are given) and one controller per robot.
-  static Result<std::unique_ptr<Simulation>> create(const SimulationSpec& spec,
-                                                    const ControllerFactory& controllers);
+  // Builds the world (placing robots unless start poses are given) and one controller per robot,
+  // in `model` (which must fit the spec: a "model" problem otherwise) or, without one, in a
+  // model of its own.
+  static Result<std::unique_ptr<Simulation>> create(
+      const SimulationSpec& spec, const ControllerFactory& controllers,
+      std::shared_ptr<const SimulationModel> model = nullptr);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -182,7 +220,8 @@ class Simulation {
   int num_robots() const { return spec_.robots; }
   int64_t steps_done() const { return st_.step; }
   double time_s() const { return st_.step * spec_.physics.control_period_s; }
-  const std::vector<Box2>& static_geometry() const { return statics_; }
+  const std::vector<Box2>& static_geometry() const { return model_->statics(); }
+  const std::shared_ptr<const SimulationModel>& model() const { return model_; }
 
   // State after the last step (or the initial state before the first).
   const std::vector<Pose2>& poses() const { return st_.poses; }
@@ -250,7 +289,7 @@ class Simulation {
   struct Internals;
 
   SimulationSpec spec_;
-  std::vector<Box2> statics_;
+  std::shared_ptr<const SimulationModel> model_;
   // (held directly, not in Internals: one load less per robot and step, 0.8% of a bench step)
   std::unique_ptr<BulletWorld> world_;
   std::unique_ptr<RayCaster> caster_;
