@@ -48,18 +48,22 @@ namespace {
 class ContactCollector final : public btManifoldResult {
  public:
   // `a`, `b`: the manifold's bodies as Bullet orders them (sphere first for sphere-box)
+  // `threshold`: the manifold's, for a refresh (Bullet scales the global one by each shape's
+  // motion disc and takes the smaller: a function of the two shapes, computed once per shape)
   ContactCollector(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
                    const btCollisionObject* a, const btCollisionObject* b, bool refresh,
-                   std::vector<Contact>& out)
-      : btManifoldResult(w0, w1), a_(a), b_(b), refresh_(refresh), out_(out) {}
+                   btScalar threshold, std::vector<Contact>& out)
+      : btManifoldResult(w0, w1),
+        a_(a),
+        b_(b),
+        refresh_(refresh),
+        threshold_(threshold),
+        out_(out) {}
   void addContactPoint(const btVector3& normal_on_b, const btVector3& point_on_b,
                        btScalar depth) override {
     btScalar dist = depth;
     if (refresh_) {
-      // the manifold's threshold: Bullet scales the global one by each shape's motion disc
-      const btScalar threshold =
-          std::min(a_->getCollisionShape()->getContactBreakingThreshold(gContactBreakingThreshold),
-                   b_->getCollisionShape()->getContactBreakingThreshold(gContactBreakingThreshold));
+      const btScalar threshold = threshold_;
       if (depth > threshold) return;
       const btTransform& ta = a_->getWorldTransform();
       const btTransform& tb = b_->getWorldTransform();
@@ -88,44 +92,20 @@ class ContactCollector final : public btManifoldResult {
   const btCollisionObject* a_;
   const btCollisionObject* b_;
   bool refresh_;
+  btScalar threshold_;
   std::vector<Contact>& out_;
 };
-
-struct Dispatcher final : btCollisionDispatcher {
-  explicit Dispatcher(btCollisionConfiguration* c) : btCollisionDispatcher(c) {}
-  std::vector<Contact>* out = nullptr;  // where the current detection pass collects
-};
-
-// Bullet's default near callback, with the collector as the result.
-void collect_near_pair(btBroadphasePair& pair, btCollisionDispatcher& dispatcher,
-                       const btDispatcherInfo& info) {
-  auto* o0 = static_cast<btCollisionObject*>(pair.m_pProxy0->m_clientObject);
-  auto* o1 = static_cast<btCollisionObject*>(pair.m_pProxy1->m_clientObject);
-  if (!dispatcher.needsCollision(o0, o1)) return;
-  btCollisionObjectWrapper w0(nullptr, o0->getCollisionShape(), o0, o0->getWorldTransform(), -1,
-                              -1);
-  btCollisionObjectWrapper w1(nullptr, o1->getCollisionShape(), o1, o1->getWorldTransform(), -1,
-                              -1);
-  if (!pair.m_algorithm)
-    pair.m_algorithm = dispatcher.findAlgorithm(&w0, &w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
-  if (!pair.m_algorithm) return;
-  // the sphere-box algorithm's manifold has the sphere first whatever the pair's order; the
-  // sphere-sphere one the pair's order
-  const bool box0 = o0->getCollisionShape()->getShapeType() == BOX_SHAPE_PROXYTYPE;
-  const bool box = box0 || o1->getCollisionShape()->getShapeType() == BOX_SHAPE_PROXYTYPE;
-  ContactCollector result(&w0, &w1, box0 ? o1 : o0, box0 ? o0 : o1, box,
-                          *static_cast<Dispatcher&>(dispatcher).out);
-  pair.m_algorithm->processCollision(&w0, &w1, info, &result);
-}
 
 }  // namespace
 
 struct ContactScene::Shapes {
   std::vector<std::unique_ptr<btBoxShape>> boxes;
+  std::vector<btScalar> thresholds;  // each box's contact-breaking threshold
 };
 
 ContactScene::ContactScene(const std::vector<Box2>& statics, double robot_radius_m, Aabb2 bounds)
     : statics_(statics), radius_m_(robot_radius_m), bounds_(bounds), shapes_(new Shapes) {
+  set_contact_threshold_once();
   near_reach2_ = max_square_within(radius_m_ + kNearSlack_m);
   const double pad = 2.0 * radius_m_ + kNearCell_m;
   near_statics_ =
@@ -136,6 +116,7 @@ ContactScene::ContactScene(const std::vector<Box2>& statics, double robot_radius
     auto shape = std::make_unique<btBoxShape>(
         btVector3(b.half_extents.x, b.half_extents.y, kBoxHalfHeight_m));
     shape->setMargin(0.0);  // keeps the outer extents; corners become sharp
+    shapes_->thresholds.push_back(shape->getContactBreakingThreshold(gContactBreakingThreshold));
     shapes_->boxes.push_back(std::move(shape));
   }
 }
@@ -146,54 +127,87 @@ struct BulletWorld::Impl {
   std::shared_ptr<const ContactScene> scene;
   int robots = 0;
   btDefaultCollisionConfiguration config;
-  Dispatcher dispatcher{&config};
+  btCollisionDispatcher dispatcher{&config};
   btSphereBoxCollisionAlgorithm::CreateFunc sphere_box;
-  btSphereBoxCollisionAlgorithm::CreateFunc box_sphere;
-  std::unique_ptr<btAxisSweep3> broadphase;
-  std::unique_ptr<btCollisionWorld> world;
+  btDispatcherInfo info;  // (neither algorithm reads it)
   btSphereShape sphere;
+  btScalar sphere_threshold = 0.0;
   std::vector<std::unique_ptr<btCollisionObject>> objects;  // robots first, then statics
-  std::vector<Vec2> moved;                                  // per robot, scratch
-  std::vector<Contact> contacts;                            // scratch
-  std::vector<Contact> held;                                // scratch: contacts of earlier passes
-  std::vector<Contact> merged;                              // scratch
+  // Bullet's algorithms keep no state between calls but their (empty) manifold, whose threshold
+  // depends on the two shapes only: one per box serves every robot, one every robot pair
+  std::vector<btCollisionAlgorithm*> box_algorithms;
+  btCollisionAlgorithm* pair_algorithm = nullptr;
+  std::vector<Vec2> moved;        // per robot, scratch
+  std::vector<Contact> contacts;  // scratch
+  std::vector<Contact> held;      // scratch: contacts of earlier passes
+  std::vector<Contact> merged;    // scratch
 
-  // Which robots can touch something (our own conservative test, before Bullet): in free
-  // space most robots touch nothing, and updating their bounding boxes in Bullet's broadphase
-  // was most of a pass. A robot that cannot touch anything sleeps for the pass, so Bullet
-  // leaves its box alone: every pair it is in has no contact, whatever its stale box says.
+  // The broadphase is ours: the pairs whose bodies come within a slack of touching (exact
+  // geometry, far beyond Bullet's rounding), each given to Bullet's own algorithm, which
+  // decides the contact. Bullet's broadphase found the same contacts by bounding boxes, but
+  // updated and re-sorted the box of every robot pressing on a wall every pass.
   // (the scene's, shared)
   const std::vector<Box2>& statics;
   const double radius;
   const BoxIndex& near_statics;
   const double near_reach2;
-  UniformGrid robot_grid;      // for the pair test of a big swarm
-  std::vector<uint8_t> near;   // per robot, this pass
-  std::vector<uint8_t> awake;  // per robot: its Bullet activation state
+  UniformGrid robot_grid;  // for the pair test of a big swarm
   bool confirm_by_geometry = true;
 
   static constexpr double kNearSlack_m = ContactScene::kNearSlack_m;
   static constexpr int kPairGridMinRobots = 24;  // below, every pair is tested
 
-  // Marks the robots whose body comes within slack of a box or another robot; true if any.
-  bool mark_near(const std::vector<Vec2>& p) {
-    near.assign(robots, 0);
+  ~Impl() {
+    for (btCollisionAlgorithm*& a : box_algorithms) release(a);
+    release(pair_algorithm);
+  }
+  void release(btCollisionAlgorithm*& a) {
+    if (!a) return;
+    a->~btCollisionAlgorithm();
+    dispatcher.freeCollisionAlgorithm(a);
+    a = nullptr;
+  }
+
+  // Bullet's narrow phase on one pair (o0 a robot, o1 a robot or a box): its contact, if any,
+  // into `out`, as its near callback would have given it.
+  void collide(btCollisionObject* o0, btCollisionObject* o1, btCollisionAlgorithm*& algorithm,
+               btScalar threshold, bool box, std::vector<Contact>& out) {
+    btCollisionObjectWrapper w0(nullptr, o0->getCollisionShape(), o0, o0->getWorldTransform(), -1,
+                                -1);
+    btCollisionObjectWrapper w1(nullptr, o1->getCollisionShape(), o1, o1->getWorldTransform(), -1,
+                                -1);
+    if (!algorithm)
+      algorithm = dispatcher.findAlgorithm(&w0, &w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+    if (!algorithm) return;
+    ContactCollector result(&w0, &w1, o0, o1, box, threshold, out);
+    algorithm->processCollision(&w0, &w1, info, &result);
+  }
+
+  void box_pair(int i, int k, std::vector<Contact>& out) {
+    collide(objects[i].get(), objects[robots + k].get(), box_algorithms[k],
+            std::min(sphere_threshold, scene->shapes_->thresholds[k]), true, out);
+  }
+
+  // Every pair within slack of touching, to Bullet's algorithms.
+  void collide_near(const std::vector<Vec2>& p, std::vector<Contact>& out) {
     const double reach = radius + kNearSlack_m;
     const double reach2 = near_reach2;
+    const int boxes = static_cast<int>(statics.size());
     for (int i = 0; i < robots; ++i) {
       const Vec2 c = p[i];
       if (!near_statics.contains(c)) {
-        near[i] = 1;  // far outside (or not finite): leave it to Bullet
+        for (int k = 0; k < boxes; ++k) box_pair(i, k, out);  // far outside: Bullet decides
         continue;
       }
       near_statics.for_each_near(c, [&](int k) {
-        if (point_box_within(c, statics[k], reach, reach2)) near[i] = 1;
+        if (point_box_within(c, statics[k], reach, reach2)) box_pair(i, k, out);
       });
     }
     const double pair2 = (2.0 * radius + kNearSlack_m) * (2.0 * radius + kNearSlack_m);
     auto test = [&](int i, int j) {
       const Vec2 d = p[i] - p[j];
-      if (dot(d, d) <= pair2) near[i] = near[j] = 1;
+      if (dot(d, d) <= pair2)
+        collide(objects[i].get(), objects[j].get(), pair_algorithm, sphere_threshold, false, out);
     };
     if (robots < kPairGridMinRobots) {
       for (int i = 0; i < robots; ++i)
@@ -205,15 +219,6 @@ struct BulletWorld::Impl {
           if (j > i) test(i, j);
         });
     }
-    bool any = false;
-    for (int i = 0; i < robots; ++i) {
-      any |= near[i] != 0;
-      if (near[i] != awake[i]) {
-        objects[i]->forceActivationState(near[i] ? DISABLE_DEACTIVATION : ISLAND_SLEEPING);
-        awake[i] = near[i];
-      }
-    }
-    return any;
   }
 
   // After a pass's moves: whether the next detection pass could only end the projection. It
@@ -284,6 +289,7 @@ struct BulletWorld::Impl {
         robots(n),
         config(pool_sizes(n, static_cast<int>(scene->statics_.size()))),
         sphere(scene->radius_m_),
+        sphere_threshold(sphere.getContactBreakingThreshold(gContactBreakingThreshold)),
         statics(scene->statics_),
         radius(scene->radius_m_),
         near_statics(scene->near_statics_),
@@ -338,10 +344,7 @@ struct BulletWorld::Impl {
 
   void detect(std::vector<Contact>& out, const std::vector<Vec2>& p) {
     out.clear();
-    if (!mark_near(p)) return;  // no robot can touch anything: nothing for Bullet to find
-    dispatcher.out = &out;
-    world->performDiscreteCollisionDetection();
-    dispatcher.out = nullptr;
+    collide_near(p, out);
     std::sort(out.begin(), out.end(), by_pair);
   }
 };
@@ -354,39 +357,19 @@ BulletWorld::BulletWorld(std::shared_ptr<const ContactScene> scene, int robots)
     : impl_((set_contact_threshold_once(), std::make_unique<Impl>(std::move(scene), robots))) {
   Impl& w = *impl_;
   const ContactScene& sc = *w.scene;
-  const Aabb2 bounds = sc.bounds_;
-  // exact sphere-box depths: Bullet leaves this algorithm unregistered by default
-  w.box_sphere.m_swapped = true;
+  // exact sphere-box depths: Bullet leaves this algorithm unregistered by default (a robot is
+  // always the pair's first body, so the swapped one is never asked for)
   w.dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE,
                                            &w.sphere_box);
-  w.dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
-                                           &w.box_sphere);
-  w.dispatcher.setNearCallback(&collect_near_pair);
-  const double pad = 1.0;
-  const int handles = robots + static_cast<int>(sc.statics_.size()) + 8;
-  w.broadphase =
-      std::make_unique<btAxisSweep3>(btVector3(bounds.min.x - pad, bounds.min.y - pad, -1.0),
-                                     btVector3(bounds.max.x + pad, bounds.max.y + pad, 1.0),
-                                     static_cast<unsigned short>(std::min(handles, 65000)), nullptr,
-                                     /*disableRaycastAccelerator=*/true);
-  w.world = std::make_unique<btCollisionWorld>(&w.dispatcher, w.broadphase.get(), &w.config);
-  w.world->setForceUpdateAllAabbs(false);
-
-  // robots, in index order (a stable order keeps Bullet's pair cache deterministic)
   for (int i = 0; i < robots; ++i) {
     auto obj = std::make_unique<btCollisionObject>();
     obj->setCollisionShape(&w.sphere);
     obj->setUserIndex(i);
-    obj->setActivationState(DISABLE_DEACTIVATION);
     btTransform t;
     t.setIdentity();
-    t.setOrigin(btVector3(bounds.min.x - 0.5 * pad, bounds.min.y - 0.5 * pad, 0.0));
     obj->setWorldTransform(t);
-    w.world->addCollisionObject(obj.get(), btBroadphaseProxy::DefaultFilter,
-                                btBroadphaseProxy::AllFilter);
     w.objects.push_back(std::move(obj));
   }
-  // statics never move: they sleep, so their bounding boxes are not recomputed every pass
   for (size_t k = 0; k < sc.statics_.size(); ++k) {
     const Box2& b = sc.statics_[k];
     auto obj = std::make_unique<btCollisionObject>();
@@ -399,22 +382,14 @@ BulletWorld::BulletWorld(std::shared_ptr<const ContactScene> scene, int robots)
     t.setOrigin(btVector3(b.center.x, b.center.y, 0.0));
     t.setRotation(btQuaternion(btVector3(0, 0, 1), b.yaw_rad));
     obj->setWorldTransform(t);
-    w.world->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
-                                btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-    obj->setActivationState(ISLAND_SLEEPING);
     w.objects.push_back(std::move(obj));
   }
-  w.world->updateAabbs();
+  w.box_algorithms.assign(sc.statics_.size(), nullptr);
   w.moved.resize(robots);
-  w.robot_grid = UniformGrid(bounds, 2.0 * sc.radius_m_ + Impl::kNearSlack_m);
-  w.awake.assign(robots, 1);
+  w.robot_grid = UniformGrid(sc.bounds_, 2.0 * sc.radius_m_ + Impl::kNearSlack_m);
 }
 
-BulletWorld::~BulletWorld() {
-  if (impl_ && impl_->world) {
-    for (auto& obj : impl_->objects) impl_->world->removeCollisionObject(obj.get());
-  }
-}
+BulletWorld::~BulletWorld() = default;
 
 void BulletWorld::set_confirm_by_geometry(bool on) {
   impl_->confirm_by_geometry = on;

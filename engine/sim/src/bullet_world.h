@@ -2,9 +2,11 @@
 //
 // Robots are Bullet spheres centred in the floor plane (z = 0): their cross-section there is the
 // exact body circle. Walls and obstacles are Bullet boxes with zero margin, so Bullet's sphere-box
-// algorithm reports exact depths. Robots are driven kinematically; after they move, Bullet detects
-// every contact and the robots are projected out along Bullet's contact normals (Gauss-Seidel,
-// robot pairs share the correction), re-detecting until the deepest contact is within tolerance.
+// algorithm reports exact depths. Robots are driven kinematically; after they move, our own
+// broadphase lists the pairs within a hair of touching (exact geometry, a box index), Bullet's
+// collision algorithms decide each pair's contact, and the robots are projected out along
+// Bullet's contact normals (Gauss-Seidel, robot pairs share the correction), re-detecting until
+// the deepest contact is within tolerance.
 // Only the normal component is removed, so robots slide along walls. Bullet headers stay in the
 // .cc file.
 #pragma once

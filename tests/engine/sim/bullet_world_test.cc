@@ -63,10 +63,10 @@ TEST(BulletWorld, ContactDepthsMatchExactGeometry) {
 }
 
 TEST(BulletWorld, MovingSwarmsOfEverySizeHaveEveryContactFound) {
-  // Robots that can touch nothing sleep in Bullet for a pass (their boxes go stale) and wake
-  // when they come near something: over random walks, small swarms (every pair tested) and big
-  // ones (pairs from a grid), among rotated boxes, every overlap exact geometry sees is found
-  // and no other
+  // Our broadphase gives Bullet's algorithms only the pairs within a hair of touching (from
+  // the box index, every robot pair tested or pairs from a grid): over random walks, small
+  // swarms and big ones, among rotated boxes, every overlap exact geometry sees is found and no
+  // other, as robots come out of free space and go back
   for (int n : {6, 40}) {
     SCOPED_TRACE(n);
     Rng rng(11 + n);
