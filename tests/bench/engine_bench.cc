@@ -54,6 +54,28 @@ void BM_ContactDetection(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactDetection)->Arg(4)->Arg(20)->Arg(100)->ArgName("robots");
 
+// Building a trial's simulation in a floor plan of many boxes (a cluttered `rooms` arena): with
+// a model of its own (arg 0) or in one every trial shares (arg 1, as an ExperimentModel does).
+void BM_CreateSimulation(benchmark::State& state) {
+  SimulationSpec spec;
+  RoomsParams rooms;
+  rooms.seed = 5;
+  rooms.boxes_max = 12;
+  spec.arena = generate_rooms(rooms, 0);
+  spec.robots = 4;
+  const bool shared = state.range(0) != 0;
+  const std::shared_ptr<const SimulationModel> model =
+      shared ? SimulationModel::create(spec).value : nullptr;
+  const ControllerFactory controllers = braitenberg_controllers(spec.epuck);
+  for (auto _ : state) {
+    ++spec.seed;
+    auto sim = Simulation::create(spec, controllers, model);
+    benchmark::DoNotOptimize(sim.value.get());
+  }
+  state.counters["boxes"] = static_cast<double>(static_boxes(spec.arena).size());
+}
+BENCHMARK(BM_CreateSimulation)->Arg(0)->Arg(1)->ArgName("shared_model");
+
 }  // namespace
 }  // namespace swarm
 
