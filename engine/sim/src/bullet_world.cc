@@ -19,13 +19,13 @@ constexpr int kMaxSweeps = 64;            // projection sweeps per detection pas
 }  // namespace
 
 // Bullet's default pools hold 4096 manifolds and algorithms (several MB, cleared at creation):
-// most of the cost of building a world. A swarm needs about one per overlapping pair; Bullet
-// falls back to the heap if a pool runs out.
-btDefaultCollisionConstructionInfo pool_sizes(int robots, int statics) {
+// most of the cost of building a world. A world needs one algorithm and one manifold per box
+// and one more for robot pairs; Bullet falls back to the heap if a pool runs out.
+btDefaultCollisionConstructionInfo pool_sizes(int statics) {
   btDefaultCollisionConstructionInfo info;
-  const int pairs = std::min(4096, 16 + 4 * robots + robots / 2 + statics);
-  info.m_defaultMaxPersistentManifoldPoolSize = pairs;
-  info.m_defaultMaxCollisionAlgorithmPoolSize = pairs;
+  const int algorithms = std::min(4096, statics + 2);
+  info.m_defaultMaxPersistentManifoldPoolSize = algorithms;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = algorithms;
   return info;
 }
 
@@ -287,7 +287,7 @@ struct BulletWorld::Impl {
   explicit Impl(std::shared_ptr<const ContactScene> s, int n)
       : scene(std::move(s)),
         robots(n),
-        config(pool_sizes(n, static_cast<int>(scene->statics_.size()))),
+        config(pool_sizes(static_cast<int>(scene->statics_.size()))),
         sphere(scene->radius_m_),
         sphere_threshold(sphere.getContactBreakingThreshold(gContactBreakingThreshold)),
         statics(scene->statics_),
