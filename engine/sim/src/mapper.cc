@@ -456,6 +456,8 @@ void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec
                "the mapper's update needs one heading, frame and pose after per robot");
   const int n = static_cast<int>(poses.size());
   const double mate_r = radius_m_ + p_.teammate_margin_m;
+  // "length <= mate_r" without a root per team-mate (exact: geometry.h)
+  const double mate_q_max = max_square_within(mate_r);
   // in a big swarm, the team-mates near a return come from a grid (the same test, fewer pairs)
   const bool use_mates_grid = n >= kMatesGridMinRobots;
   if (use_mates_grid) {
@@ -481,7 +483,8 @@ void SharedMapper::update(const std::vector<Pose2>& poses, const std::vector<Vec
       const Vec2 p = o + d * dist;
       bool teammate = false;
       auto near = [&](int t) {
-        if (t != r && length(p - poses[t].position()) <= mate_r) teammate = true;
+        const Vec2 d = p - poses[t].position();
+        if (t != r && dot(d, d) <= mate_q_max) teammate = true;
       };
       if (use_mates_grid) {
         mates_grid_->query(p, mate_r, near);
