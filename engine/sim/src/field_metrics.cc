@@ -17,23 +17,64 @@ int find(std::vector<int>& parent, int i) {
 }
 
 // Area of the union of discs of radius r at `centres`: per row, the union of the chords.
-double union_of_discs_m2(const std::vector<Vec2>& centres, double r) {
+// Each disc is tested only on the rows it can reach (a run of rows found from its centre row by
+// the very expression the rows use) and the discs are taken in x order, so that a row's chords
+// come nearly sorted: every row then has the chords, the sorted order and the sums a test of
+// every disc in any order gives, for a fraction of the tests and of the sort's moves.
+double union_of_discs_m2(std::vector<Vec2>& centres, double r) {
   constexpr double kRow_m = 0.005;
   double y0 = centres[0].y, y1 = centres[0].y;
+  bool finite = true;
   for (const Vec2& c : centres) {
     y0 = std::min(y0, c.y);
     y1 = std::max(y1, c.y);
+    finite = finite && std::isfinite(c.x) && std::isfinite(c.y);
   }
   y0 -= r;
   y1 += r;
   const int rows = static_cast<int>(std::ceil((y1 - y0) / kRow_m));
+  if (!(rows > 0)) return 0.0;
+  auto half2 = [&](const Vec2& c, int k) {
+    const double y = y0 + (k + 0.5) * kRow_m;  // the row's midpoint
+    const double dy = y - c.y;
+    return r * r - dy * dy;
+  };
+  // each disc's rows: all of them for a swarm with a robot at no finite place (as before);
+  // else the run around its centre row where half2 > 0 (with k it rises, then falls: every
+  // step is correctly rounded, so no later value passes an earlier one on either side)
+  struct Span {
+    int lo, hi;
+  };
+  std::vector<Span> spans(centres.size(), Span{0, rows - 1});
+  if (finite) {
+    std::sort(centres.begin(), centres.end(),
+              [](Vec2 a, Vec2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+    const int reach = static_cast<int>(r / kRow_m);
+    for (size_t d = 0; d < centres.size(); ++d) {
+      const Vec2& c = centres[d];
+      const int top =
+          std::clamp(static_cast<int>(std::lround((c.y - y0) / kRow_m - 0.5)), 0, rows - 1);
+      Span& s = spans[d];
+      if (!(half2(c, top) > 0.0)) {
+        s = {1, 0};  // (a disc thinner than a row: on no row)
+        continue;
+      }
+      s.lo = std::max(top - reach, 0);
+      while (s.lo < top && !(half2(c, s.lo) > 0.0)) ++s.lo;
+      while (s.lo > 0 && half2(c, s.lo - 1) > 0.0) --s.lo;
+      s.hi = std::min(top + reach, rows - 1);
+      while (s.hi > top && !(half2(c, s.hi) > 0.0)) --s.hi;
+      while (s.hi < rows - 1 && half2(c, s.hi + 1) > 0.0) ++s.hi;
+    }
+  }
   std::vector<std::pair<double, double>> chords;
   double area = 0.0;
   for (int k = 0; k < rows; ++k) {
-    const double y = y0 + (k + 0.5) * kRow_m;  // the row's midpoint
     chords.clear();
-    for (const Vec2& c : centres) {
-      const double dy = y - c.y, h2 = r * r - dy * dy;
+    for (size_t d = 0; d < centres.size(); ++d) {
+      if (k < spans[d].lo || k > spans[d].hi) continue;
+      const Vec2& c = centres[d];
+      const double h2 = half2(c, k);
       if (h2 <= 0.0) continue;
       const double h = std::sqrt(h2);
       chords.push_back({c.x - h, c.x + h});

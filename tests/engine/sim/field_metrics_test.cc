@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <utility>
+#include <vector>
 
 #include "swarm/controller.h"
 #include "swarm/evaluation.h"
@@ -36,6 +40,88 @@ TEST(Lcn, IsTheAreaOfTheLargestLinkedGroup) {
   // its own group
   EXPECT_NEAR(largest_covering_network_m2({{0, 0, 0}, {0.55, 0, 0}, {1.1, 0, 0}, {5, 5, 0}}, 0.6),
               3 * disc, 0.005 * disc);
+}
+
+// The LCN as first written (every disc tested on every row of its group, in robot order): the
+// definition the engine's faster row scan must give bit for bit.
+double lcn_every_disc_every_row(const std::vector<Pose2>& poses, double link_m, double r) {
+  const int n = static_cast<int>(poses.size());
+  if (n == 0) return 0.0;
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Vec2 d = poses[j].position() - poses[i].position();
+      if (dot(d, d) < link_m * link_m) parent[find(i)] = find(j);
+    }
+  double best = 0.0;
+  for (int root = 0; root < n; ++root) {
+    if (find(root) != root) continue;
+    std::vector<Vec2> group;
+    for (int i = 0; i < n; ++i)
+      if (find(i) == root) group.push_back(poses[i].position());
+    double y0 = group[0].y, y1 = group[0].y;
+    for (const Vec2& c : group) y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+    y0 -= r;
+    y1 += r;
+    const int rows = static_cast<int>(std::ceil((y1 - y0) / 0.005));
+    double area = 0.0;
+    for (int k = 0; k < rows; ++k) {
+      const double y = y0 + (k + 0.5) * 0.005;
+      std::vector<std::pair<double, double>> chords;
+      for (const Vec2& c : group) {
+        const double dy = y - c.y, h2 = r * r - dy * dy;
+        if (h2 <= 0.0) continue;
+        const double h = std::sqrt(h2);
+        chords.push_back({c.x - h, c.x + h});
+      }
+      std::sort(chords.begin(), chords.end());
+      double end = -1e300, length = 0.0;
+      for (const auto& [a, b] : chords) {
+        if (a > end) {
+          length += b - a;
+          end = b;
+        } else if (b > end) {
+          length += b - end;
+          end = b;
+        }
+      }
+      area += length * 0.005;
+    }
+    best = std::max(best, area);
+  }
+  return best;
+}
+
+TEST(Lcn, TheRowScanGivesTheDefinitionBitForBit) {
+  // swarms of 1 to 24 robots, spread or packed, some on a shared row or column and some with a
+  // centre on a row's midpoint or a disc's edge on one, and discs thinner than a row
+  Rng rng(36);
+  int linked_groups = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int n = 1 + static_cast<int>(rng.below(24));
+    const double spread = rng.uniform(0.05, 3.0);
+    const double r = trial % 10 == 9 ? rng.uniform(0.0005, 0.004) : kLcnDiscRadius_m;
+    std::vector<Pose2> poses;
+    for (int i = 0; i < n; ++i) {
+      Pose2 p{rng.uniform(-spread, spread), rng.uniform(-spread, spread), 0.0};
+      if (i > 0 && rng.bernoulli(0.2)) p.y_m = poses[rng.below(i)].y_m;  // a shared row
+      if (i > 0 && rng.bernoulli(0.1)) p.x_m = poses[rng.below(i)].x_m;
+      if (rng.bernoulli(0.1)) p.y_m = std::round(p.y_m / 0.005) * 0.005 + 0.0025;
+      poses.push_back(p);
+    }
+    const double link = rng.uniform(0.1, 1.5);
+    const double want = lcn_every_disc_every_row(poses, link, r);
+    const double got = largest_covering_network_m2(poses, link, r);
+    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0)
+        << "trial " << trial << ": " << got << " against " << want;
+    linked_groups += want > kPi * r * r * 1.01;
+  }
+  EXPECT_GT(linked_groups, 500);  // groups of overlapping discs, not only lone ones
 }
 
 TEST(FieldMetrics, OverlapCountsFloorCoveredTwice) {
