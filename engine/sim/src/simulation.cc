@@ -227,22 +227,33 @@ uint64_t state_hash(const SimulationState& s) {
   return h.h;
 }
 
+namespace {
+// what a SimulationModel is built from besides the arena (validate() lists them in their
+// places among the other fields)
+void body_radius_problems(const SimulationSpec& s, Problems& out) {
+  if (!finite_in(s.epuck.body_radius_m, 0.005, 0.5))
+    out.push_back({"epuck.body_radius_m", "must be in [0.005, 0.5]"});
+}
+void ir_range_problems(const SimulationSpec& s, Problems& out) {
+  if (!(s.ir.range_m > 0.0) || !finite_in(s.ir.range_m, 0.0, 0.5))
+    out.push_back({"ir.range_m", "must be in (0, 0.5]"});
+}
+}  // namespace
+
 Problems validate(const SimulationSpec& s) {
   Problems out = validate(s.arena);
   prefix_paths(out, "arena");
   if (s.robots < 1 || s.robots > kMaxRobots)
     out.push_back({"robots", "must be in [1, " + std::to_string(kMaxRobots) + "]"});
   const EpuckParams& e = s.epuck;
-  if (!finite_in(e.body_radius_m, 0.005, 0.5))
-    out.push_back({"epuck.body_radius_m", "must be in [0.005, 0.5]"});
+  body_radius_problems(s, out);
   if (!finite_in(e.wheel_radius_m, 0.001, 0.5))
     out.push_back({"epuck.wheel_radius_m", "must be in [0.001, 0.5]"});
   if (!finite_in(e.axle_length_m, 0.001, 1.0))
     out.push_back({"epuck.axle_length_m", "must be in [0.001, 1]"});
   if (!finite_in(e.max_wheel_speed_rad_s, 0.0, 100.0))
     out.push_back({"epuck.max_wheel_speed_rad_s", "must be in [0, 100]"});
-  if (!(s.ir.range_m > 0.0) || !finite_in(s.ir.range_m, 0.0, 0.5))
-    out.push_back({"ir.range_m", "must be in (0, 0.5]"});
+  ir_range_problems(s, out);
   if (!finite_in(s.ir.noise_scale, 0.0, 10.0))
     out.push_back({"ir.noise_scale", "must be in [0, 10]"});
   if (!finite_in(s.ir.gain, 0.1, 10.0)) out.push_back({"ir.gain", "must be in [0.1, 10]"});
@@ -338,10 +349,8 @@ Result<std::shared_ptr<const SimulationModel>> SimulationModel::create(const Sim
   Result<std::shared_ptr<const SimulationModel>> res;
   res.problems = validate(spec.arena);
   prefix_paths(res.problems, "arena");
-  if (!finite_in(spec.epuck.body_radius_m, 0.005, 0.5))
-    res.problems.push_back({"epuck.body_radius_m", "must be in [0.005, 0.5]"});
-  if (!(spec.ir.range_m > 0.0) || !finite_in(spec.ir.range_m, 0.0, 0.5))
-    res.problems.push_back({"ir.range_m", "must be in (0, 0.5]"});
+  body_radius_problems(spec, res.problems);
+  ir_range_problems(spec, res.problems);
   if (!res.ok()) return res;
   std::shared_ptr<SimulationModel> m(new SimulationModel);
   m->arena_ = spec.arena;

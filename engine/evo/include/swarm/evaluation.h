@@ -145,8 +145,8 @@ struct TrialResult {
 // What every trial of an experiment shares, built once and then only read (by any number of
 // threads): the experiment itself, each arena's SimulationModel (its boxes, their indexes,
 // Bullet's shapes) and the ground truth on the map's grid. A trial's own state (the
-// simulation, its mapper) holds only what changes. Bullet's world (its broadphase, dispatcher
-// and pools) stays per trial: a world reused between trials would carry its pair cache along.
+// simulation, its mapper) holds only what changes; so does Bullet's world (its collision
+// objects, dispatcher and pools: 11 us a simulation in all, engine_bench).
 class ExperimentModel {
  public:
   explicit ExperimentModel(const Experiment& e);
