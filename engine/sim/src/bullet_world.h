@@ -44,10 +44,6 @@ class ContactScene {
   ContactScene(const ContactScene&) = delete;
   ContactScene& operator=(const ContactScene&) = delete;
 
-  const std::vector<Box2>& statics() const { return statics_; }
-  double robot_radius_m() const { return radius_m_; }
-  Aabb2 bounds() const { return bounds_; }
-
  private:
   friend class BulletWorld;
   struct Shapes;                                // Bullet's, one per box (bullet_world.cc)

@@ -351,10 +351,13 @@ Result<std::shared_ptr<const SimulationModel>> SimulationModel::create(const Sim
   prefix_paths(res.problems, "arena");
   body_radius_problems(spec, res.problems);
   ir_range_problems(spec, res.problems);
-  if (!res.ok()) return res;
+  if (res.ok()) res.value = build(spec);
+  return res;
+}
+
+std::shared_ptr<const SimulationModel> SimulationModel::build(const SimulationSpec& spec) {
   std::shared_ptr<SimulationModel> m(new SimulationModel);
   m->arena_ = spec.arena;
-  m->arena_.obstacles.shrink_to_fit();
   m->body_radius_m_ = spec.epuck.body_radius_m;
   m->ir_range_m_ = spec.ir.range_m;
   m->statics_ = static_boxes(spec.arena);
@@ -362,8 +365,7 @@ Result<std::shared_ptr<const SimulationModel>> SimulationModel::create(const Sim
   m->contacts_ = std::make_shared<const ContactScene>(m->statics_, m->body_radius_m_, m->bounds_);
   m->ir_ =
       std::make_shared<const IrScene>(m->statics_, m->body_radius_m_, m->ir_range_m_, m->bounds_);
-  res.value = std::move(m);
-  return res;
+  return m;
 }
 
 SimulationModel::~SimulationModel() = default;
@@ -389,11 +391,7 @@ Result<std::unique_ptr<Simulation>> Simulation::create(
         {"model", "was built for another arena geometry, body radius or IR range"});
     return res;
   }
-  if (!model) {
-    auto built = SimulationModel::create(spec);
-    SWARM_ASSERT(built.ok(), "a valid spec's arena makes a model");
-    model = std::move(built.value);
-  }
+  if (!model) model = SimulationModel::build(spec);  // (validate() checked what it reads)
   std::unique_ptr<Simulation> sim(new Simulation(spec));
   Simulation& s = *sim;
   const int n = spec.robots;

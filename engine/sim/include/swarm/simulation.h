@@ -165,6 +165,8 @@ class SimulationModel {
  private:
   friend class Simulation;
   SimulationModel() = default;
+  // the model of a spec whose arena, body radius and IR range are valid
+  static std::shared_ptr<const SimulationModel> build(const SimulationSpec& spec);
   ArenaSpec arena_;
   double body_radius_m_ = 0.0;
   double ir_range_m_ = 0.0;
