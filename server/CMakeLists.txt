@@ -27,8 +27,13 @@ swarm_embed(${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cc builtin_schema_files
 add_library(swarm_config STATIC
   config/archive_json.cc
   config/arena_json.cc
+  config/arena_set_json.cc
+  config/connectivity_json.cc
+  config/field_table.cc
   config/genome_json.cc
+  config/job_entries.cc
   config/job_json.cc
+  config/job_table.cc
   config/json_reader.cc
   config/localisation_json.cc
   config/map_json.cc
@@ -126,6 +131,7 @@ add_library(swarm_cli_lib STATIC
   cli/http_load.cc
   cli/map_picture.cc
   cli/replay.cc
+  cli/schema.cc
   cli/benchmark.cc
   cli/render.cc
   cli/simulate.cc

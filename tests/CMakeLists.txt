@@ -64,6 +64,7 @@ swarm_test(server_tests
   server/archive_cli_test.cc
   server/cli_test.cc
   server/job_json_test.cc
+  server/job_table_test.cc
   server/localisation_json_test.cc
   server/epuck2_export_test.cc
   server/replay_json_test.cc
@@ -182,6 +183,12 @@ add_test(NAME json_schemas
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/schemas.mjs
                  $<TARGET_FILE:swarmmap>)
 set_tests_properties(json_schemas PROPERTIES TIMEOUT 300 LABELS contracts)
+# the served schemas against swarmmap validate on 1,100 random mutants of the shipped job files
+# (fixed seed): they agree but for the named cross-field rules
+add_test(NAME schema_agreement
+         COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/agreement.mjs
+                 $<TARGET_FILE:swarmmap>)
+set_tests_properties(schema_agreement PROPERTIES TIMEOUT 300 LABELS contracts)
 
 add_test(NAME dashboard_browser
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/web/dashboard.test.mjs

@@ -1,12 +1,26 @@
 // The machine-readable contracts: the OpenAPI document of this API and the JSON Schemas of the
 // files swarmmap reads, served as the repository's docs/ holds them (so the document's
 // relative references, schemas/job.json, resolve here as they do there).
+#include <optional>
+#include <string>
+
 #include "api/server_impl.h"
 #include "config/contract_files.h"
+#include "config/job_table.h"
 
 namespace swarm::api {
 
 namespace {
+// A schema's text: the job's as its field table makes it (docs/schemas/job.json is the same text,
+// by test), the others as docs/schemas/ holds them.
+std::optional<std::string> schema_text(const std::string& name) {
+  static const std::string job = config::job_schema().dump(2) + "\n";
+  if (name == "job") return job;
+  for (const auto& f : config::builtin_schema_files())
+    if (f.name == name) return std::string(f.text);
+  return std::nullopt;
+}
+
 // The list of schemas with their titles, read once: the embedded files never change.
 const json& schema_list() {
   static const json list = [] {
@@ -14,7 +28,7 @@ const json& schema_list() {
     for (const auto& f : config::builtin_schema_files())
       out.push_back({{"name", f.name},
                      {"url", "/v1/schemas/" + f.name + ".json"},
-                     {"title", json::parse(f.text).value("title", "")}});
+                     {"title", json::parse(*schema_text(f.name)).value("title", "")}});
     return out;
   }();
   return list;
@@ -32,13 +46,10 @@ void ApiServer::Impl::contract_routes() {
       }));
   get("/v1/schemas/([a-z-]{1,32})\\.json", wrap([](const Request& req, Response& res) {
         const std::string name = req.matches[1];
-        for (const auto& f : config::builtin_schema_files())
-          if (f.name == name) {
-            res.status = 200;
-            res.set_content(std::string(f.text), "application/json");
-            return;
-          }
-        throw not_found("schema " + name + ".json");
+        const std::optional<std::string> text = schema_text(name);
+        if (!text) throw not_found("schema " + name + ".json");
+        res.status = 200;
+        res.set_content(*text, "application/json");
       }));
 }
 

@@ -43,8 +43,11 @@ const char* kUsage =
     "  bench --http URL [--paths /healthz,/v1/jobs] [--rate R] [--seconds S] [--connections C]\n"
     "      a fixed-rate GET load on a running swarmmapd: latency quantiles from each request's\n"
     "      scheduled time, statuses, listen overflows (exit 1 if any answer was not 2xx)\n"
-    "  validate FILE [--as job|arena|genome|suite|server-config]\n"
-    "      check a job file (or another kind); exit 2 listing every problem by path\n"
+    "  validate FILE [FILE...] [--as job|arena|genome|suite|robot-model|server-config]\n"
+    "      check job files (or another kind); exit 2 listing every problem by path\n"
+    "  schema job [--markdown]\n"
+    "      the job file's JSON Schema, made from its field table (as /v1/schemas/job.json\n"
+    "      serves it), or the field table of docs/file-formats.md\n"
     "  evolve JOB.json --out DIR [--threads N] [--seed S] [--generations G] [--quiet]\n"
     "         [--dds] [--dds-domain N] [--dds-config URI] [--evaluator threads|mpi]\n"
     "         [--mpi-batch N]\n"
@@ -186,6 +189,7 @@ int main(int argc, char** argv) {
     if (cmd == "arenas") return arenas_main(rest);
     if (cmd == "genomes") return genomes(rest);
     if (cmd == "validate") return validate_main(rest);
+    if (cmd == "schema") return schema_main(rest);
     if (cmd == "evolve") return evolve_main(rest);
     if (cmd == "replay") return replay_main(rest);
     if (cmd == "diverge") return diverge_main(rest);

@@ -31,6 +31,7 @@ int diverge_main(const std::vector<std::string>& args);
 int export_main(const std::vector<std::string>& args);
 int archive_main(const std::vector<std::string>& args);
 int calibrate_main(const std::vector<std::string>& args);
+int schema_main(const std::vector<std::string>& args);
 
 // A genome file or a shipped genome's name; bad ones are a UsageError listing every problem.
 config::GenomeFile load_genome_or_usage(const std::string& path_or_name);

@@ -1,5 +1,5 @@
-// `swarmmap validate FILE [--as KIND]`: checks a job, arena, genome, suite or server config
-// file as swarmmap and swarmmapd read it, listing every problem by its path.
+// `swarmmap validate FILE [FILE...] [--as KIND]`: checks a job, arena, genome, suite or server
+// config file as swarmmap and swarmmapd read it, listing every problem by its path.
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -29,15 +29,7 @@ int report(const std::string& file, const Result<T>& r, const std::string& summa
   return kExitOk;
 }
 
-}  // namespace
-
-int validate_main(const std::vector<std::string>& argv) {
-  const std::string usage =
-      "usage: swarmmap validate FILE [--as job|arena|genome|suite|robot-model|server-config]";
-  if (argv.empty() || argv[0].rfind("--", 0) == 0) throw UsageError(usage);
-  const std::string file = argv[0];
-  const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), {"as"}, {});
-  const std::string kind = args.str("as", "job");
+int validate_one(const std::string& file, const std::string& kind) {
   if (kind == "job") {
     auto r = config::load_job(file);
     return report(file, r,
@@ -80,6 +72,26 @@ int validate_main(const std::vector<std::string>& argv) {
   }
   throw UsageError("--as: expected job, arena, genome, suite, robot-model or server-config, got '" +
                    kind + "'");
+}
+
+}  // namespace
+
+// Each file in turn: a line on stdout for each valid one, its problems on stderr for each other;
+// exit 2 when any is not valid.
+int validate_main(const std::vector<std::string>& argv) {
+  const std::string usage =
+      "usage: swarmmap validate FILE [FILE...] [--as "
+      "job|arena|genome|suite|robot-model|server-config]";
+  size_t files = 0;
+  while (files < argv.size() && argv[files].rfind("--", 0) != 0) ++files;
+  if (files == 0) throw UsageError(usage);
+  if (files > 100000) throw UsageError("validate: at most 100000 files at once");
+  const Args args(std::vector<std::string>(argv.begin() + files, argv.end()), {"as"}, {});
+  const std::string kind = args.str("as", "job");
+  int worst = kExitOk;
+  for (size_t k = 0; k < files; ++k)
+    if (validate_one(argv[k], kind) != kExitOk) worst = kExitUsage;
+  return worst;
 }
 
 }  // namespace swarm::cli

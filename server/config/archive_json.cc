@@ -205,4 +205,87 @@ Result<ArchiveFile> load_archive_file(const std::string& path) {
   return archive_file_from_json(doc);
 }
 
+json archive_schema() {
+  static const json schema = json::parse(R"json({
+ "type": "object",
+ "additionalProperties": false,
+ "required": [
+  "descriptors",
+  "bins"
+ ],
+ "properties": {
+  "descriptors": {
+   "type": "array",
+   "minItems": 1,
+   "maxItems": 3,
+   "uniqueItems": true,
+   "items": {
+    "enum": [
+     "connected_fraction",
+     "coverage",
+     "lcn_mean_m2",
+     "overlap_rate",
+     "dispersion_m",
+     "path_length_m"
+    ]
+   }
+  },
+  "bins": {
+   "type": "array",
+   "minItems": 1,
+   "maxItems": 3,
+   "items": {
+    "type": "integer",
+    "minimum": 1,
+    "maximum": 100
+   },
+   "description": "One count per descriptor; at most 10000 cells in all."
+  },
+  "ranges": {
+   "type": "array",
+   "maxItems": 3,
+   "items": {
+    "type": "array",
+    "minItems": 2,
+    "maxItems": 2,
+    "items": {
+     "type": "number"
+    }
+   },
+   "description": "[min, max] per descriptor (default: [0, 1] for shares, [0, 2] m^2 for lcn_mean_m2, [0, 1] m for dispersion_m, [0, 13] m for path_length_m)."
+  },
+  "emitter": {
+   "enum": [
+    "gaussian",
+    "iso_line"
+   ],
+   "description": "How a batch is bred from the elites (default iso_line: Vassiliades and Mouret 2018)."
+  },
+  "sigma": {
+   "type": "number",
+   "minimum": 1e-06,
+   "maximum": 1,
+   "description": "gaussian: the step per gene; iso_line: the isotropic part (default 0.01)."
+  },
+  "line_sigma": {
+   "type": "number",
+   "minimum": 0,
+   "maximum": 2,
+   "description": "iso_line: the step along the line between two elites (default 0.2)."
+  },
+  "reevaluate": {
+   "type": "boolean",
+   "description": "A challenged incumbent is evaluated again on fresh seeds before it is judged (default true)."
+  },
+  "resample": {
+   "type": "integer",
+   "minimum": 0,
+   "maximum": 1000,
+   "description": "Elites evaluated again on fresh seeds in every batch, the least evaluated first, so that none keeps one lucky evaluation (default 0; at most half the population)."
+  }
+ }
+})json");
+  return schema;
+}
+
 }  // namespace swarm::config

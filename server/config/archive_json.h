@@ -41,4 +41,7 @@ struct ArchiveFile {
 Result<ArchiveFile> archive_file_from_json(const json& doc);
 Result<ArchiveFile> load_archive_file(const std::string& path);
 
+// Its JSON Schema, as a job file's section (no description).
+json archive_schema();
+
 }  // namespace swarm::config

@@ -7,11 +7,12 @@
 #include <vector>
 
 #include "config/arena_json.h"
+#include "config/arena_set_json.h"
+#include "config/connectivity_json.h"
+#include "config/job_table.h"
 #include "swarm/evaluation.h"
 
 namespace swarm::config {
-
-class Reader;
 
 constexpr int kJobSchemaVersion = 1;
 // a generation may not ask for more simulated robot-steps than this (population x trials x
@@ -36,28 +37,6 @@ Result<Experiment> read_stored_job(std::string_view spec_json);
 uint64_t stored_job_reads();
 // The fully resolved document: every field, the arena inline (round-trips through parse_job).
 nlohmann::json job_to_json(const Experiment& e);
-
-// The job file's path for a path of validate(Experiment), which names the Experiment's fields
-// (sim.robots -> swarm.robots, network.hidden -> controller.hidden, sim.arena.x_min_m ->
-// arena.bounds_m.x, ...): the one place they are mapped.
-std::string job_path(const std::string& engine_path);
-
-// A connectivity layer as "controller.connectivity" (and a replay's "connectivity") takes it:
-// a mode name ("none", "tether", "k_nearest"), or an object of "mode" and the layer's numbers
-// (ConnectivityParams); `j` is `key` of `parent`. Ranges are the engine's to check.
-void read_connectivity(Reader& parent, const char* key, ConnectivityParams& out);
-nlohmann::json connectivity_to_json(const ConnectivityParams& p);
-// A command line's --connectivity: a mode name, or that object as JSON text; the layer's
-// problems (named "connectivity...") otherwise.
-Problems connectivity_from_text(const std::string& text, ConnectivityParams& out);
-
-// A list of arenas as "arenas" takes it (built-in names, inline arena objects, generator
-// objects): false, with problems under `path`, when any entry is bad. Without `check_ranges`,
-// the structure only (a stored spec's list; see arena_from_json).
-bool arena_set_from_json(const nlohmann::json& list, const std::string& path,
-                         bool allow_arena_files, ArenaSet& out, Problems& problems,
-                         bool check_ranges = true);
-nlohmann::json arena_set_to_json(const ArenaSet& set);
 
 // The job presets shipped in configs/jobs, embedded at build time.
 const std::vector<EmbeddedFile>& builtin_job_files();

@@ -264,7 +264,7 @@ void Reader::problem(const std::string& sub_path, const std::string& message) {
   problems_.push_back({sub_path.empty() ? path_ : join(path_, sub_path), message});
 }
 
-bool Reader::expect_object(std::initializer_list<const char*> allowed) {
+bool Reader::expect_object(const std::vector<const char*>& allowed) {
   if (!j_.is_object()) {
     problems_.push_back({path_, std::string("must be an object, got ") + type_name(j_)});
     return false;

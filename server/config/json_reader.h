@@ -74,7 +74,10 @@ class Reader {
       : j_(object), path_(std::move(path)), problems_(problems) {}
 
   // Reports a problem unless the value is an object with only the allowed keys.
-  bool expect_object(std::initializer_list<const char*> allowed);
+  bool expect_object(std::initializer_list<const char*> allowed) {
+    return expect_object(std::vector<const char*>(allowed));
+  }
+  bool expect_object(const std::vector<const char*>& allowed);
   bool has(const char* key) const { return j_.is_object() && j_.contains(key); }
   const json& at(const char* key) const { return j_.at(key); }
   std::string path_of(const char* key) const { return join(path_, key); }

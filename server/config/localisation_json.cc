@@ -83,4 +83,88 @@ json localisation_to_json(const LocalisationParams& p) {
   return j;
 }
 
+json localisation_schema() {
+  static const json schema = json::parse(R"json({
+ "oneOf": [
+  {
+   "enum": [
+    "ground_truth",
+    "odometry",
+    "odometry_rab"
+   ],
+   "description": "ground_truth: the mapper and the controllers' view use the true poses (the default). odometry: each robot integrates its wheel step counts. odometry_rab: the same, corrected by R&B range and bearing to team-mates (an EKF per robot; needs R&B)."
+  },
+  {
+   "type": "object",
+   "properties": {
+    "mode": {
+     "enum": [
+      "ground_truth",
+      "odometry",
+      "odometry_rab"
+     ],
+     "description": "ground_truth: the mapper and the controllers' view use the true poses (the default). odometry: each robot integrates its wheel step counts. odometry_rab: the same, corrected by R&B range and bearing to team-mates (an EKF per robot; needs R&B)."
+    },
+    "odometry": {
+     "type": "object",
+     "properties": {
+      "steps_per_turn": {
+       "type": "integer",
+       "minimum": 1,
+       "description": "Stepper steps per wheel turn (e-puck: 1000)."
+      },
+      "wheel_radius_error_sd": {
+       "type": "number",
+       "description": "Relative sd of each wheel's true radius from the nominal one, per robot (default 0.005)."
+      },
+      "axle_error_sd": {
+       "type": "number",
+       "description": "Relative sd of the true axle length, per robot (default 0.01)."
+      },
+      "slip_sd": {
+       "type": "number",
+       "description": "Relative sd of each wheel's slip, per control step (default 0.02)."
+      }
+     },
+     "additionalProperties": false,
+     "description": "The odometry's error model."
+    },
+    "cooperative": {
+     "type": "object",
+     "properties": {
+      "wheel_travel_sd": {
+       "type": "number",
+       "description": "The EKF's process noise: relative sd of each wheel's counted travel per step (default 0.03)."
+      },
+      "wheel_travel_floor_m": {
+       "type": "number",
+       "description": "Process noise added to every wheel's travel, m (default 1e-4)."
+      },
+      "range_sd_m": {
+       "type": "number",
+       "description": "The R&B range noise the EKF assumes, m (default 0.02)."
+      },
+      "bearing_sd_rad": {
+       "type": "number",
+       "description": "The R&B bearing noise the EKF assumes, rad (default 0.0866)."
+      },
+      "gate_chi2": {
+       "type": "number",
+       "description": "Messages whose squared Mahalanobis innovation exceeds this are rejected (default 1e6: off)."
+      }
+     },
+     "additionalProperties": false,
+     "description": "What the odometry_rab estimator assumes."
+    }
+   },
+   "required": [
+    "mode"
+   ],
+   "additionalProperties": false
+  }
+ ]
+})json");
+  return schema;
+}
+
 }  // namespace swarm::config

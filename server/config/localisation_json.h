@@ -23,4 +23,7 @@ void read_localisation(const json& v, const std::string& path, LocalisationParam
 // The mode's name alone when the parameters are the defaults, else the object.
 json localisation_to_json(const LocalisationParams& p);
 
+// Its JSON Schema, as a job file's section (no description).
+json localisation_schema();
+
 }  // namespace swarm::config

@@ -1,0 +1,130 @@
+#include "config/field_table.h"
+
+#include <charconv>
+#include <cstdlib>
+#include <string>
+
+namespace swarm::config {
+
+namespace {
+
+using nlohmann::json;
+
+// The shortest text that reads back as the same double (0.005, 1e-06, 10000).
+std::string number_text(double v) {
+  if (std::nearbyint(v) == v && std::fabs(v) < 1e15) return std::to_string(static_cast<int64_t>(v));
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+
+// A schema's number: an integral double as an integer, so that the document reads 1, not 1.0.
+json schema_number(double v) {
+  if (std::nearbyint(v) == v && std::fabs(v) < 9.007199254740992e15)
+    return json(static_cast<int64_t>(v));
+  return json(v);
+}
+
+void add_bounds(json& s, const Bounds& b) {
+  if (std::isfinite(b.min)) s[b.min_open ? "exclusiveMinimum" : "minimum"] = schema_number(b.min);
+  if (std::isfinite(b.max)) s[b.max_open ? "exclusiveMaximum" : "maximum"] = schema_number(b.max);
+}
+
+}  // namespace
+
+json file_path_schema() {
+  return {{"type", "string"}, {"pattern", "/|\\.json$"}};
+}
+
+json schema_numbers(const std::vector<double>& values) {
+  json out = json::array();
+  for (double v : values) out.push_back(schema_number(v));
+  return out;
+}
+
+json value_schema(FieldType type, const Bounds& b, const std::vector<std::string>& names,
+                  size_t max_length, bool ordered_pair) {
+  json s;
+  switch (type) {
+    case FieldType::kNumber:
+      s["type"] = "number";
+      add_bounds(s, b);
+      break;
+    case FieldType::kInteger:
+      s["type"] = "integer";
+      add_bounds(s, b);
+      break;
+    case FieldType::kBoolean:
+      s["type"] = "boolean";
+      break;
+    case FieldType::kString:
+      s = {{"type", "string"}, {"maxLength", max_length}};
+      break;
+    case FieldType::kEnum:
+      if (names.size() == 1)
+        s["const"] = names[0];
+      else
+        s["enum"] = names;
+      break;
+    case FieldType::kPair: {
+      json item = {{"type", "number"}};
+      add_bounds(item, b);
+      s = {{"type", "array"}, {"items", item}, {"minItems", 2}, {"maxItems", 2}};
+      // (min <= max is the engine's: a schema cannot compare two items)
+      (void)ordered_pair;
+      break;
+    }
+    case FieldType::kSection:
+    case FieldType::kCustom:
+      break;
+  }
+  return s;
+}
+
+std::string described(const std::string& doc, const std::string& unit, const json& def) {
+  std::string out = doc;
+  if (!unit.empty()) out += " Unit: " + unit + ".";
+  if (!def.is_null()) out += " Default: " + default_text(def) + ".";
+  return out;
+}
+
+std::string enum_problem(const std::vector<std::string>& names, const std::string& got) {
+  if (names.size() == 1) return "must be \"" + names[0] + "\"; got \"" + got + "\"";
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return "must be one of " + list + "; got \"" + got + "\"";
+}
+
+json shown_default(const json& v, bool single_precision) {
+  if (single_precision && v.is_number_float()) {
+    // the float's shortest digits (0.85f, not 0.8500000238418579)
+    char buf[32];
+    const auto end = std::to_chars(buf, buf + sizeof buf, static_cast<float>(v.get<double>())).ptr;
+    return json(std::strtod(std::string(buf, end).c_str(), nullptr));
+  }
+  if (v.is_primitive() || (v.is_array() && v.size() <= 2 && v.dump().size() <= 24)) return v;
+  return nullptr;
+}
+
+std::string default_text(const json& v) {
+  if (v.is_number_float()) return number_text(v.get<double>());
+  if (v.is_array()) {
+    std::string out = "[";
+    for (const json& x : v) out += (out.size() > 1 ? ", " : "") + default_text(x);
+    return out + "]";
+  }
+  return v.dump();
+}
+
+std::string bounds_text(FieldType type, const Bounds& b) {
+  if (type != FieldType::kNumber && type != FieldType::kInteger && type != FieldType::kPair)
+    return "";
+  const bool lo = std::isfinite(b.min), hi = std::isfinite(b.max);
+  if (!lo && !hi) return "";
+  if (lo && !hi) return (b.min_open ? "> " : ">= ") + number_text(b.min);
+  if (!lo) return (b.max_open ? "< " : "<= ") + number_text(b.max);
+  return std::string(b.min_open ? "(" : "[") + number_text(b.min) + ", " + number_text(b.max) +
+         (b.max_open ? ")" : "]");
+}
+
+}  // namespace swarm::config

@@ -1,0 +1,136 @@
+// The job file's field table: the schema and the docs it makes are the ones the repository
+// holds, each key is described once, and what it reads, writes and maps agrees with itself.
+#include "config/job_table.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "config/job_json.h"
+
+namespace swarm::config {
+namespace {
+
+std::string source_file(const std::string& path) {
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/" + path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <class T>
+void collect_keys(const Table<T>& t, const std::string& prefix, std::vector<std::string>& paths,
+                  std::set<std::string>& keys) {
+  std::set<std::string> here;
+  for (const Field<T>& f : t.fields) {
+    EXPECT_TRUE(here.insert(f.key).second) << "key " << f.key << " twice in " << prefix;
+    paths.push_back(join(prefix, f.key));
+    keys.insert(f.key);
+    if (f.type == FieldType::kSection) collect_keys(*f.section, join(prefix, f.key), paths, keys);
+  }
+}
+
+TEST(JobTable, TheSchemaInDocsIsTheOneTheTableMakes) {
+  // (regenerate with: build/swarmmap schema job > docs/schemas/job.json)
+  EXPECT_EQ(source_file("docs/schemas/job.json"), job_schema().dump(2) + "\n");
+}
+
+TEST(JobTable, TheDocsFieldTableIsTheOneTheTableMakes) {
+  const std::string doc = source_file("docs/file-formats.md");
+  const std::string begin = "<!-- job-fields: swarmmap schema job --markdown -->\n";
+  const std::string end = "<!-- job-fields end -->";
+  const size_t a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), job_fields_markdown());
+}
+
+TEST(JobTable, EachKeyOnceAndTheReaderSpellsNone) {
+  std::vector<std::string> paths;
+  std::set<std::string> keys;
+  collect_keys(job_table(), "", paths, keys);
+  EXPECT_GE(paths.size(), 80u);
+  // job_json.cc reads and writes by the table: of the job's keys it spells only those of the
+  // document as a whole (a preset's merge, a stored spec's version)
+  const std::string reader = source_file("server/config/job_json.cc");
+  const std::set<std::string> whole_document = {"preset", "from_preset", "schema_version"};
+  for (const std::string& k : keys) {
+    if (whole_document.count(k)) continue;
+    EXPECT_EQ(reader.find("\"" + k + "\""), std::string::npos)
+        << "job_json.cc spells \"" << k << "\"";
+  }
+}
+
+TEST(JobTable, EveryFieldTheEngineChecksMapsToItsKey) {
+  // a problem of validate(Experiment) at a field's member path comes back at the field's key
+  EXPECT_EQ(job_path("sim.ir.range_m"), "sensors.ir.range_m");
+  EXPECT_EQ(job_path("sim.motors.wheel_noise_fraction"), "swarm.wheel_noise_fraction");
+  EXPECT_EQ(job_path("sim.physics.control_period_s"), "evaluation.control_period_s");
+  EXPECT_EQ(job_path("ga.population"), "evolution.population");
+  EXPECT_EQ(job_path("optimizer.population"), "evolution.population");
+  EXPECT_EQ(job_path("network.map_inputs.sectors"), "controller.map_inputs.sectors");
+  EXPECT_EQ(job_path("network.weight_bounds"), "controller.weight_bounds");
+  EXPECT_EQ(job_path("robot_counts"), "swarm.robots");
+  EXPECT_EQ(job_path("sim.ir.table[3].value"), "sensors.ir.table[3].value");
+  EXPECT_EQ(job_path("connectivity.safe_fraction"), "controller.connectivity.safe_fraction");
+  EXPECT_EQ(job_path("initial_genes"), "evolution.initial_genome");
+  EXPECT_EQ(job_path("validation.seeds"), "evolution.validation.seeds");
+  EXPECT_EQ(job_path("sim.arena.x_min_m"), "arena.bounds_m.x");
+  EXPECT_EQ(job_path("training.size"), "arenas");
+  // and a field out of its range, read from a file, is named by its key
+  for (const auto& [key, value, path] : std::vector<std::tuple<std::string, json, std::string>>{
+           {"/sensors/ir/range_m", 0.9, "sensors.ir.range_m"},
+           {"/evolution/mutation_rate", -1, "evolution.mutation_rate"},
+           {"/controller/hidden", -4, "controller.hidden"},
+           {"/evaluation/trials", -7, "evaluation.trials"},
+           {"/mapping/resolution_m", 1e12, "mapping.resolution_m"},
+           {"/evolution/population", 0, "evolution.population"}}) {
+    json doc = job_to_json(load_builtin_job("quick").value);
+    doc[json::json_pointer(key)] = value;
+    const Result<Experiment> r = job_from_json(doc);
+    ASSERT_FALSE(r.ok()) << key;
+    bool named = false;
+    for (const Problem& p : r.problems) named = named || p.path == path;
+    EXPECT_TRUE(named) << key << ": " << to_string(r.problems.front());
+  }
+}
+
+TEST(JobTable, AFieldGivenWhereItDoesNotApplyIsNamed) {
+  json doc = job_to_json(load_builtin_job("quick").value);
+  doc["evolution"]["algorithm"] = "cmaes";
+  doc["evolution"]["sigma0"] = 0.2;  // (cmaes's own) but the GA's elite stays
+  const Result<Experiment> r = job_from_json(doc);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.problems.front().path, "evolution.elite");
+  EXPECT_EQ(r.problems.front().message, "only for algorithm \"ga\"");
+}
+
+TEST(JobTable, EveryShippedPresetWritesWhatItReads) {
+  for (const EmbeddedFile& f : builtin_job_files()) {
+    const Result<Experiment> e = load_builtin_job(f.name);
+    ASSERT_TRUE(e.ok()) << f.name;
+    const json written = job_to_json(e.value);
+    const Result<Experiment> back = job_from_json(written);
+    ASSERT_TRUE(back.ok()) << f.name << ": " << to_string(back.problems.front());
+    EXPECT_EQ(job_to_json(back.value), written) << f.name;
+  }
+}
+
+TEST(JobTable, EnumsTakeTheEngineNamesInOrder) {
+  const Table<Experiment>& t = job_table();
+  const Field<Experiment>* fitness = nullptr;
+  for (const auto& f : t.fields)
+    if (f.key == "fitness") fitness = &f.section->fields.front();
+  ASSERT_NE(fitness, nullptr);
+  ASSERT_EQ(fitness->type, FieldType::kEnum);
+  ASSERT_EQ(fitness->names.size(), 6u);
+  for (size_t k = 0; k < fitness->names.size(); ++k)
+    EXPECT_EQ(fitness->names[k], fitness_name(static_cast<FitnessKind>(k)));
+}
+
+}  // namespace
+}  // namespace swarm::config
