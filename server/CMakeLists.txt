@@ -1,4 +1,27 @@
-# Everything with I/O lives here. For now: config parsing and the `swarmmap` CLI.
+# Everything with I/O lives here: one module per folder, each a library.
+
+# swarm_module(TARGET FOLDER): FOLDER's headers are TARGET's public ones, and only they: its
+# include root holds FOLDER alone (a link to it), so a target that does not link TARGET (or a
+# library that links it publicly) cannot include "FOLDER/x.h". docs/layout.md draws the arrows.
+function(swarm_module target folder)
+  set(root ${PROJECT_BINARY_DIR}/modules/${folder})
+  if(NOT EXISTS ${root}/${folder})
+    file(MAKE_DIRECTORY ${root})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  endif()
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${root})
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
+endfunction()
+
+# codec/: the little-endian byte strings the store's records and the MPI wire share
+add_library(swarm_codec INTERFACE)
+swarm_module(swarm_codec codec)
+target_link_libraries(swarm_codec INTERFACE swarm_evo)
+
 # swarm_embed(OUT FUNC GLOB): generates OUT defining FUNC() from the JSON files matching GLOB
 function(swarm_embed out func pattern)
   file(GLOB files CONFIGURE_DEPENDS ${pattern})
@@ -29,7 +52,8 @@ add_library(swarm_config STATIC
   config/arena_json.cc
   config/arena_set_json.cc
   config/connectivity_json.cc
-  config/field_table.cc
+  config/document_file.cc
+  config/field.cc
   config/genome_json.cc
   config/job_entries.cc
   config/job_json.cc
@@ -48,7 +72,7 @@ add_library(swarm_config STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_openapi.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cc
 )
-target_include_directories(swarm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_config config)
 target_link_libraries(swarm_config PUBLIC swarm_evo nlohmann_json::nlohmann_json)
 
 add_library(swarm_jobs STATIC
@@ -57,20 +81,20 @@ add_library(swarm_jobs STATIC
   jobs/results.cc
   jobs/thread_pool_evaluator.cc
 )
-target_include_directories(swarm_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_jobs jobs)
 target_link_libraries(swarm_jobs PUBLIC swarm_evo nlohmann_json::nlohmann_json Threads::Threads)
 
 # metrics/: the metrics registry and the one writer of the Prometheus text format
 add_library(swarm_metrics STATIC metrics/registry.cc)
-target_include_directories(swarm_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_metrics metrics)
 target_link_libraries(swarm_metrics PRIVATE swarm_sim)  # (swarm/base.h)
 
 # mpi/: the MPI evaluator. Its message format needs no MPI, so that it is built and tested in
 # every build; the session, rank 0's coordinator and the worker loop need Open MPI (Debian's
 # libopenmpi-dev), for --evaluator mpi: optional at build time
 add_library(swarm_mpi STATIC mpi/wire.cc)
-target_include_directories(swarm_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_mpi PUBLIC swarm_evo swarm_metrics)
+swarm_module(swarm_mpi mpi)
+target_link_libraries(swarm_mpi PUBLIC swarm_evo swarm_metrics PRIVATE swarm_codec)
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)
   message(STATUS "MPI found: ${MPI_C_LIBRARIES} (--evaluator mpi)")
@@ -95,14 +119,14 @@ add_library(swarm_render STATIC
   render/render_service.cc
   render/stroke_font.cc
 )
-target_include_directories(swarm_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_render render)
 target_link_libraries(swarm_render PUBLIC swarm_evo nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE PNG::PNG PkgConfig::OSMESA)
 
 # enki/: Enki (Debian's libenki-dev) as a second physics and the bench workload in it, for the
 # CLI's replay, benchmark and bench: optional at build time (linked privately)
 add_library(swarm_enki STATIC enki/enki_trial.cc enki/enki_workload.cc enki/enki_world.cc)
-target_include_directories(swarm_enki PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_enki enki)
 target_link_libraries(swarm_enki PUBLIC swarm_evo)
 find_path(ENKI_INCLUDE_DIR enki/PhysicalEngine.h)
 find_library(ENKI_LIBRARY enki)
@@ -118,7 +142,7 @@ endif()
 # cli/: the commands of `swarmmap`
 # export/: genomes as code for real robots (the e-puck2's main processor)
 add_library(swarm_export STATIC export/epuck2_export.cc export/epuck2_layer.cc)
-target_include_directories(swarm_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_export export)
 target_link_libraries(swarm_export PUBLIC swarm_config)
 
 add_library(swarm_cli_lib STATIC
@@ -139,7 +163,7 @@ add_library(swarm_cli_lib STATIC
   cli/trajectory_diff.cc
   cli/validate.cc
 )
-target_include_directories(swarm_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_cli_lib cli)
 target_link_libraries(swarm_cli_lib PUBLIC swarm_app swarm_enki swarm_config swarm_jobs
                       swarm_render swarm_dds swarm_export)
 
@@ -159,8 +183,8 @@ add_library(swarm_store STATIC
   store/store.cc
   store/trial_record_codec.cc
 )
-target_include_directories(swarm_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_store PUBLIC swarm_evo PRIVATE SQLite::SQLite3 ZLIB::ZLIB
+swarm_module(swarm_store store)
+target_link_libraries(swarm_store PUBLIC swarm_evo PRIVATE swarm_codec SQLite::SQLite3 ZLIB::ZLIB
                                           nlohmann_json::nlohmann_json)
 
 # DDS (Cyclone DDS, C API): types generated from idl/ at build time; the generated C is compiled
@@ -174,7 +198,7 @@ add_library(swarm_dds STATIC
   dds/publisher.cc
   dds/subscriber.cc
 )
-target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_dds dds)
 target_link_libraries(swarm_dds PUBLIC swarm_evo CycloneDDS::ddsc nlohmann_json::nlohmann_json
                       PRIVATE swarm_idl)
 
@@ -185,7 +209,7 @@ add_library(swarm_service STATIC
   service/replay_runner.cc
   service/work_queue.cc
 )
-target_include_directories(swarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_service service)
 target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config)
 
 add_library(swarm_api STATIC
@@ -203,14 +227,14 @@ add_library(swarm_api STATIC
   api/resources.cc
   api/static_files.cc
 )
-target_include_directories(swarm_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_api api)
 target_link_libraries(swarm_api PUBLIC swarm_service swarm_dds swarm_render swarm_metrics
                       PRIVATE PkgConfig::HTTPLIB)
 
 # app/: the flags and the MPI run both binaries share, and the DDS side of swarmmapd (the job and
 # replay events to the publisher); swarmmap.cc and swarmmapd.cc, the two binaries' wiring
 add_library(swarm_app STATIC app/args.cc app/dds_bridge.cc app/mpi_run.cc)
-target_include_directories(swarm_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+swarm_module(swarm_app app)
 target_link_libraries(swarm_app PUBLIC swarm_config swarm_jobs swarm_mpi swarm_dds swarm_service)
 
 # (not the CLI's library: swarmmapd has no Enki and no HTTP load tool)

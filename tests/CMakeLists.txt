@@ -183,11 +183,12 @@ add_test(NAME json_schemas
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/schemas.mjs
                  $<TARGET_FILE:swarmmap>)
 set_tests_properties(json_schemas PROPERTIES TIMEOUT 300 LABELS contracts)
-# the served schemas against swarmmap validate on 1,100 random mutants of the shipped job files
-# (fixed seed): they agree but for the named cross-field rules
+# the served schemas against swarmmap validate on random mutants of the shipped files (fixed seed,
+# 1,000 or more per kind): they agree but for the named cross-field rules. The kinds whose schema
+# a field table makes (the others' are hand-written yet: docs/file-formats.md)
 add_test(NAME schema_agreement
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/agreement.mjs
-                 $<TARGET_FILE:swarmmap>)
+                 $<TARGET_FILE:swarmmap> --kinds job)
 set_tests_properties(schema_agreement PROPERTIES TIMEOUT 300 LABELS contracts)
 
 add_test(NAME dashboard_browser

@@ -5,17 +5,20 @@
 #include <string>
 
 #include "api/server_impl.h"
+#include "config/arena_json.h"
 #include "config/contract_files.h"
 #include "config/job_table.h"
 
 namespace swarm::api {
 
 namespace {
-// A schema's text: the job's as its field table makes it (docs/schemas/job.json is the same text,
-// by test), the others as docs/schemas/ holds them.
+// A schema's text: the job's and the arena's as their field tables make them (docs/schemas/ holds
+// the same texts, by test), the others as docs/schemas/ holds them.
 std::optional<std::string> schema_text(const std::string& name) {
   static const std::string job = config::job_schema().dump(2) + "\n";
+  static const std::string arena = config::arena_schema().dump(2) + "\n";
   if (name == "job") return job;
+  if (name == "arena") return arena;
   for (const auto& f : config::builtin_schema_files())
     if (f.name == name) return std::string(f.text);
   return std::nullopt;

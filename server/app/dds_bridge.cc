@@ -8,6 +8,19 @@
 
 namespace swarm::app {
 
+static_assert(config::kMaxDdsDomainId == dds::kMaxDomainId, "one domain limit");
+
+dds::DdsOptions dds_options(const config::DdsSettings& s) {
+  dds::DdsOptions o;
+  o.enabled = s.enabled;
+  o.domain_id = s.domain_id;
+  o.config_uri = s.config_uri;
+  o.ros2 = s.ros2;
+  o.poses_every_steps = s.poses_every_steps;
+  o.poses_realtime_factor = s.poses_realtime_factor;
+  return o;
+}
+
 DdsBridge::DdsBridge(dds::Publisher& publisher, store::Store& store)
     : publisher_(publisher), store_(store) {}
 

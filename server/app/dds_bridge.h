@@ -8,11 +8,15 @@
 #include <map>
 #include <mutex>
 
+#include "config/server_json.h"
 #include "dds/publisher.h"
 #include "service/listeners.h"
 #include "store/store.h"
 
 namespace swarm::app {
+
+// The DDS module's options from the server file's section.
+dds::DdsOptions dds_options(const config::DdsSettings& s);
 
 class DdsBridge final : public service::JobListener, public service::ReplayListener {
  public:

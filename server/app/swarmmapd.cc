@@ -188,7 +188,7 @@ int run(const std::vector<std::string>& argv) {
   std::unique_ptr<app::DdsBridge> bridge;
   if (cfg.dds.enabled) {
     std::string error;
-    publisher = dds::Publisher::create(cfg.dds, error);
+    publisher = dds::Publisher::create(app::dds_options(cfg.dds), error);
     if (publisher) {
       bridge = std::make_unique<app::DdsBridge>(*publisher, *db);
       bridge->republish(kRepublishJobs);

@@ -205,8 +205,8 @@ Result<ArchiveFile> load_archive_file(const std::string& path) {
   return archive_file_from_json(doc);
 }
 
-json archive_schema() {
-  static const json schema = json::parse(R"json({
+Schema archive_schema() {
+  static const Schema schema = Schema::parse(R"json({
  "type": "object",
  "additionalProperties": false,
  "required": [

@@ -42,6 +42,6 @@ Result<ArchiveFile> archive_file_from_json(const json& doc);
 Result<ArchiveFile> load_archive_file(const std::string& path);
 
 // Its JSON Schema, as a job file's section (no description).
-json archive_schema();
+Schema archive_schema();
 
 }  // namespace swarm::config

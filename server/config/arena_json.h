@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "config/json_reader.h"
 #include "swarm/arena.h"
 #include "swarm/base.h"
 
@@ -25,6 +26,10 @@ Result<ArenaSpec> arena_from_json(const nlohmann::json& j, const std::string& pa
                                   bool check_ranges = true);
 // The canonical document of an arena (round-trips through parse_arena).
 nlohmann::json arena_to_json(const ArenaSpec& arena);
+// The arena file's JSON Schema (docs/schemas/arena.json) and the docs' field table, from the
+// arena's field table (arena_json.cc).
+Schema arena_schema();
+std::string arena_fields_markdown();
 
 // The arenas shipped in configs/arenas, embedded in the binary at build time.
 struct EmbeddedFile {

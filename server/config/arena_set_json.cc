@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "config/arena_json.h"
-#include "config/field_table.h"
+#include "config/field.h"
 #include "config/json_reader.h"
 
 namespace swarm::config {
@@ -138,8 +138,8 @@ json arena_set_to_json(const ArenaSet& set) {
   return list;
 }
 
-json arena_name_schema() {
-  json names = json::array();
+Schema arena_name_schema() {
+  Schema names = Schema::array();
   for (const EmbeddedFile& f : builtin_arena_files()) names.push_back(f.name);
   return {{"anyOf", {{{"enum", names}}, file_path_schema()}},
           {"description",
@@ -147,8 +147,8 @@ json arena_name_schema() {
            "arena file's path."}};
 }
 
-json arena_set_schema() {
-  static const json schema = json::parse(R"json({
+Schema arena_set_schema() {
+  static const Schema schema = Schema::parse(R"json({
     "type": "array", "minItems": 1, "maxItems": 200,
     "items": {"oneOf": [
       {"$ref": "#/$defs/arena_name"},

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "config/json_reader.h"
 #include "swarm/evaluation.h"
 
 namespace swarm::config {
@@ -16,7 +17,7 @@ bool arena_set_from_json(const nlohmann::json& list, const std::string& path,
 nlohmann::json arena_set_to_json(const ArenaSet& set);
 // Its JSON Schema (arenas by name, arena.json's documents, generators). Names refer to
 // #/$defs/arena_name, which job_schema defines as arena_name_schema().
-nlohmann::json arena_set_schema();
-nlohmann::json arena_name_schema();
+Schema arena_set_schema();
+Schema arena_name_schema();
 
 }  // namespace swarm::config

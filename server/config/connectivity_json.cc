@@ -67,7 +67,7 @@ json connectivity_to_json(const ConnectivityParams& p) {
   return write_table(connectivity_table(), p, C{});
 }
 
-json connectivity_schema() {
+Schema connectivity_schema() {
   const Field<C>& mode = connectivity_table().fields.front();
   return {{"oneOf",
            {value_schema(mode.type, mode.bounds, mode.names, mode.max_length, false),

@@ -18,7 +18,7 @@ const Table<ConnectivityParams>& connectivity_table();
 void read_connectivity(Reader& parent, const char* key, ConnectivityParams& out);
 nlohmann::json connectivity_to_json(const ConnectivityParams& p);
 // Its JSON Schema: a mode name or the object.
-nlohmann::json connectivity_schema();
+Schema connectivity_schema();
 // A command line's --connectivity: a mode name, or that object as JSON text; the layer's
 // problems (named "connectivity...") otherwise.
 Problems connectivity_from_text(const std::string& text, ConnectivityParams& out);

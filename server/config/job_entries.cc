@@ -24,8 +24,8 @@ namespace {
 json never_written(const E&) {
   return nullptr;
 }
-json names_of(const std::vector<EmbeddedFile>& files) {
-  json names = json::array();
+Schema names_of(const std::vector<EmbeddedFile>& files) {
+  Schema names = Schema::array();
   for (const EmbeddedFile& f : files) names.push_back(f.name);
   return names;
 }
@@ -78,7 +78,8 @@ JobField seed_entry() {
 JobField arena_entry(JobReading reading) {
   return custom<E>(
       "arena", "name or arena", {"sim.arena"},
-      json::parse(R"json({"oneOf": [{"$ref": "#/$defs/arena_name"}, {"$ref": "arena.json"}]})json"),
+      Schema::parse(
+          R"json({"oneOf": [{"$ref": "#/$defs/arena_name"}, {"$ref": "arena.json"}]})json"),
       [reading](Reader& r, E& e) {
         if (r.has("arenas"))
           return r.problem("arena", "give either \"arena\" or \"arenas\", not both");
@@ -120,12 +121,12 @@ JobField arenas_entry(JobReading reading) {
 // a swarm size, or a list of sizes each trial draws one of (the swarm is specified for the
 // largest)
 JobField robots_entry() {
-  json schema = {{"oneOf",
-                  {{{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxRobots}},
-                   {{"type", "array"},
-                    {"minItems", 1},
-                    {"maxItems", kMaxRobotCounts},
-                    {"items", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxRobots}}}}}}};
+  Schema schema = {{"oneOf",
+                    {{{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxRobots}},
+                     {{"type", "array"},
+                      {"minItems", 1},
+                      {"maxItems", kMaxRobotCounts},
+                      {"items", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxRobots}}}}}}};
   return custom<E>(
       "robots", "integer or list", {"sim.robots", "robot_counts"}, schema,
       [](Reader& s, E& e) {
@@ -153,7 +154,7 @@ JobField robots_entry() {
 }
 
 JobField ir_table_entry() {
-  json schema = json::parse(R"json({"type": "array", "minItems": 2, "maxItems": 100,
+  Schema schema = Schema::parse(R"json({"type": "array", "minItems": 2, "maxItems": 100,
       "items": {"type": "object", "additionalProperties": false,
                 "required": ["distance_m", "value", "relative_noise_sd"],
                 "properties": {"distance_m": {"type": "number"}, "value": {"type": "number"},
@@ -195,7 +196,7 @@ JobField selection_entry() {
 // as a resolved spec writes it, {"name", "genes"} with the genes in this network's layout. Only
 // shipped names: a request names no file.
 JobField initial_genome_entry() {
-  json schema = json::parse(R"json({"oneOf": [{"enum": []},
+  Schema schema = Schema::parse(R"json({"oneOf": [{"enum": []},
       {"type": "object", "additionalProperties": false,
        "properties": {"name": {"type": "string", "maxLength": 256},
                       "genes": {"type": "array",
@@ -273,9 +274,9 @@ const Table<ValidationSpec>& validation_table() {
 }
 
 JobField validation_entry(JobReading reading) {
-  json schema = table_schema(validation_table(), ValidationSpec{});
+  Schema schema = table_schema(validation_table(), ValidationSpec{});
   schema.erase("description");
-  schema["oneOf"] = json::parse(R"json([{"required": ["suite"], "not": {"required": ["suites"]}},
+  schema["oneOf"] = Schema::parse(R"json([{"required": ["suite"], "not": {"required": ["suites"]}},
       {"required": ["suites"], "not": {"required": ["suite"]}}])json");
   return custom<E>(
       "validation", "object", {"validation"}, schema,
@@ -365,7 +366,7 @@ JobField localisation_entry() {
 JobField robot_model_entry(JobReading reading) {
   return custom<E>(
       "robot_model", "file or robot model", {},
-      json::parse(R"json({"oneOf": [{"type": "string"}, {"$ref": "robot-model.json"}]})json"),
+      Schema::parse(R"json({"oneOf": [{"type": "string"}, {"$ref": "robot-model.json"}]})json"),
       [reading](Reader& r, E& e) {
         const json& m = r.at("robot_model");
         if (m.is_string() && !reading.allow_files)

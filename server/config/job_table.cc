@@ -264,11 +264,11 @@ const Table<Experiment>& job_table(JobReading reading) {
   return tables[(reading.allow_files ? 2 : 0) + (reading.check_ranges ? 1 : 0)];
 }
 
-json job_schema() {
-  json s = table_schema(job_table(), job_defaults());
-  json out = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
-              {"$id", "job.json"},
-              {"title", "swarmmap job"}};
+Schema job_schema() {
+  Schema s = table_schema(job_table(), job_defaults());
+  Schema out = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+                {"$id", "job.json"},
+                {"title", "swarmmap job"}};
   out.update(s);
   out["$defs"] = {{"arena_name", arena_name_schema()}};
   // (schema_version is required of a whole document only: a preset's gives it; below)
@@ -276,7 +276,7 @@ json job_schema() {
   // the cross-field rules a schema can state: a preset's document may leave out what the preset
   // gives, and never says from_preset; a whole document gives its version and one of arena and
   // arenas
-  out.update(json::parse(R"json({
+  out.update(Schema::parse(R"json({
     "if": {"required": ["preset"]},
     "then": {"not": {"required": ["from_preset"]}},
     "else": {"required": ["schema_version"],

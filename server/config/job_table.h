@@ -24,7 +24,7 @@ const Table<Experiment>& job_table(JobReading reading = {});
 const Experiment& job_defaults();
 
 // The job file's JSON Schema, as served at /v1/schemas/job.json.
-nlohmann::json job_schema();
+Schema job_schema();
 // The docs' field table (docs/file-formats.md, between its job-fields markers).
 std::string job_fields_markdown();
 

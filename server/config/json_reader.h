@@ -16,6 +16,8 @@
 namespace swarm::config {
 
 using nlohmann::json;
+// A JSON Schema document: its keys in the order written (a table's order, which editors show).
+using Schema = nlohmann::ordered_json;
 
 constexpr size_t kMaxDocumentBytes = 1 << 20;  // 1 MiB
 constexpr int kMaxNestingDepth = 32;

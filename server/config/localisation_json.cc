@@ -83,8 +83,8 @@ json localisation_to_json(const LocalisationParams& p) {
   return j;
 }
 
-json localisation_schema() {
-  static const json schema = json::parse(R"json({
+Schema localisation_schema() {
+  static const Schema schema = Schema::parse(R"json({
  "oneOf": [
   {
    "enum": [

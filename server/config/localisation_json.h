@@ -24,6 +24,6 @@ void read_localisation(const json& v, const std::string& path, LocalisationParam
 json localisation_to_json(const LocalisationParams& p);
 
 // Its JSON Schema, as a job file's section (no description).
-json localisation_schema();
+Schema localisation_schema();
 
 }  // namespace swarm::config

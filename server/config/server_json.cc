@@ -93,10 +93,10 @@ Result<ServerConfig> server_from_json(const json& j) {
   }
   if (r.has("dds")) {
     Reader d(r.at("dds"), "dds", res.problems);
-    dds::DdsOptions& o = c.dds;
+    DdsSettings& o = c.dds;
     if (d.expect_object({"enabled", "domain_id", "config_uri", "ros2", "poses"})) {
       d.boolean("enabled", o.enabled);
-      read_int(d, "domain_id", o.domain_id, 0, dds::kMaxDomainId);
+      read_int(d, "domain_id", o.domain_id, 0, kMaxDdsDomainId);
       d.string("config_uri", o.config_uri, false, 4096);
       d.boolean("ros2", o.ros2);
       if (d.has("poses")) {

@@ -5,7 +5,6 @@
 #include <string>
 #include <string_view>
 
-#include "config/dds_options.h"
 #include "swarm/base.h"
 
 namespace swarm::config {
@@ -47,6 +46,18 @@ struct AuthConfig {
   std::string token;       // read from token_file by swarmmapd (never from JSON)
 };
 
+// The server file's "dds" section (the DDS module's own dds::DdsOptions are made from it by
+// app/dds_bridge.h: the config module knows no DDS).
+struct DdsSettings {
+  bool enabled = true;
+  int domain_id = 0;
+  std::string config_uri;  // "" = $CYCLONEDDS_URI
+  bool ros2 = true;
+  int poses_every_steps = 1;
+  double poses_realtime_factor = 0;
+};
+constexpr int kMaxDdsDomainId = 230;  // (dds::kMaxDomainId: app/dds_bridge.cc checks they agree)
+
 struct ServerConfig {
   std::string bind = "127.0.0.1";
   int port = 8080;  // 0 = any free port (printed at start)
@@ -56,7 +67,7 @@ struct ServerConfig {
   std::string web_root = "web";
   ServerLimits limits;
   AuthConfig auth;
-  dds::DdsOptions dds;
+  DdsSettings dds;
 };
 
 Result<ServerConfig> parse_server_config(std::string_view text);

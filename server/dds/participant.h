@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "config/dds_options.h"
+#include "dds/options.h"
 
 namespace swarm::dds {
 

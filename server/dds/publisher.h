@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "config/dds_options.h"
+#include "dds/options.h"
 #include "swarm/controller.h"
 #include "swarm/geometry.h"
 #include "swarm/mapping.h"

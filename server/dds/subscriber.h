@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "config/dds_options.h"
+#include "dds/options.h"
 
 namespace swarm::dds {
 

@@ -1,28 +1,28 @@
 #include "mpi/wire.h"
 
-#include "store/bytes.h"
-#include "store/trial_result_bytes.h"
+#include "codec/bytes.h"
+#include "codec/trial_result_bytes.h"
 
 namespace swarm::mpi {
 
 namespace {
 
-using store::ByteReader;
-using store::ByteWriter;
+using codec::ByteReader;
+using codec::ByteWriter;
 
 constexpr uint32_t kMagic = 0x324d5753;  // "SWM2": a message of this format
 
 // the store's fields of a trial's result, then those it does not keep (the dispersion: a
 // MAP-Elites descriptor)
 void put_trial(ByteWriter& w, const TrialResult& t) {
-  store::put_trial_result(w, t);
-  store::put_field_metrics(w, t);
+  codec::put_trial_result(w, t);
+  codec::put_field_metrics(w, t);
   w.put<int32_t>(t.arena);
   w.put<double>(t.dispersion_m);
 }
 
 bool get_trial(ByteReader& r, TrialResult& t) {
-  if (!store::get_trial_result(r, t) || !store::get_field_metrics(r, t)) return false;
+  if (!codec::get_trial_result(r, t) || !codec::get_field_metrics(r, t)) return false;
   t.arena = r.get<int32_t>();
   t.dispersion_m = r.get<double>();
   return r.ok();

@@ -7,13 +7,16 @@
 #include <cstdio>
 #include <cstring>
 
-#include "store/bytes.h"
+#include "codec/bytes.h"
 #include "store/record_checksum.h"
 #include "store/store.h"
 
 namespace swarm::store {
 
 namespace {
+
+using codec::ByteReader;
+using codec::ByteWriter;
 
 constexpr char kMagic[8] = {'S', 'W', 'M', 'L', 'D', 'G', '0', '1'};
 constexpr size_t kRecordBytes = 40;

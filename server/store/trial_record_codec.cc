@@ -5,8 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "store/bytes.h"
-#include "store/trial_result_bytes.h"
+#include "codec/bytes.h"
+#include "codec/trial_result_bytes.h"
 
 namespace swarm::store {
 
@@ -16,8 +16,12 @@ constexpr char kMagic[4] = {'S', 'W', 'T', 'R'};
 constexpr size_t kHeader = 16;  // magic, format, raw size (u64)
 constexpr uint64_t kMaxRaw = 64ull << 20;
 
-using Writer = ByteWriter;
-using Reader = ByteReader;
+using Writer = codec::ByteWriter;
+using Reader = codec::ByteReader;
+using codec::get_field_metrics;
+using codec::get_trial_result;
+using codec::put_field_metrics;
+using codec::put_trial_result;
 
 void put_pose(Writer& w, const Pose2& p) {
   w.put(p.x_m);

@@ -1,9 +1,11 @@
 // The served JSON Schema against `swarmmap validate`, on random mutants of the shipped files:
-//   node tests/contracts/agreement.mjs SWARMMAP [--per-file N] [--seed S] [--show K]
-// Each shipped job file gives N mutants (default 100; at least 1,000 in all): a value of another
+//   node tests/contracts/agreement.mjs SWARMMAP [--kinds job,arena,...] [--per-file N] [--seed S]
+//                                              [--show K]
+// Each shipped file of a kind (job, arena, genome, suite, server config) gives N mutants (default
+// 100, and at least 1,000 per kind, so a kind of one file gives 1,000): a value of another
 // type, a number out of range, a bad enum name, an unknown key, a deleted key, or a number
 // nudged (which often stays valid). Each mutant is judged by the schema (ajv, draft 2020-12)
-// and by `swarmmap validate --as job`. They must agree, except where validate names a
+// and by `swarmmap validate --as KIND`. They must agree, except where validate names a
 // cross-field rule a schema cannot state (the named list below; each is counted).
 // - validate accepts, the schema refuses: always a failure (the schema would refuse a good file);
 // - validate refuses, the schema accepts: a failure unless every problem is a named rule.
@@ -47,6 +49,11 @@ const rules = [
   ["placement", /^(swarm\.robots|arenas?)(\[\d+\])?: .*(place|fit|room|spawn)/i],
   ["the spawn inside the arena", /spawn.*must lie inside the arena bounds/],
   ["GA fields for the GA", /only for algorithms? /],
+  // arenas (also a job's inline arena)
+  ["an obstacle inside the bounds", /lies entirely outside the arena bounds/],
+  ["a range's minimum below its maximum", /minimum must be less than maximum/],
+  ["a side of at most 50 m", /must span at most/],
+  ["a heading range in order", /min <= max and a span <= 360 deg/],
 ];
 
 // mulberry32: a fixed stream, so that the mutants are the same on every run
@@ -145,7 +152,9 @@ function validateAll(files, kind) {
         current = [];
         verdicts.set(head[1], current);
       } else if (line.startsWith("  ") && current) {
-        current.push(line.slice(2));
+        // (a file's own problems may repeat its path: "  FILE: path: message")
+        const own = `${[...verdicts.keys()].pop()}: `;
+        current.push(line.slice(2).startsWith(own) ? line.slice(2 + own.length) : line.slice(2));
       }
     }
     for (const f of chunk)
@@ -154,19 +163,32 @@ function validateAll(files, kind) {
   return verdicts;
 }
 
+const kindsToCheck = [
+  ["job", "configs/jobs"],
+  ["arena", "configs/arenas"],
+  ["genome", "configs/genomes"],
+  ["suite", "configs/suites"],
+  ["server-config", "configs", "server.json"],
+].filter(
+  ([kind]) => !argv.includes("--kinds") || argv[argv.indexOf("--kinds") + 1].split(",").includes(kind),
+);
 const ajv = schemaSet();
 const failures = [];
-const counts = { mutants: 0, both_accept: 0, both_refuse: 0, rule: 0 };
+const counts = {};
 const byRule = Object.fromEntries(rules.map(([name]) => [name, 0]));
 const work = mkdtempSync(join(tmpdir(), "swarmmap_agreement_"));
 try {
-  for (const [kind, dir] of [["job", "configs/jobs"]]) {
+  for (const [kind, dir, only] of kindsToCheck) {
     const check = ajv.getSchema(`${kind}.json`);
     const files = [];
     const docs = new Map();
-    for (const name of readdirSync(join(root, dir)).filter((f) => f.endsWith(".json")).sort()) {
+    const names = readdirSync(join(root, dir))
+      .filter((f) => f.endsWith(".json") && (!only || f === only))
+      .sort();
+    const each = Math.max(perFile, Math.ceil(1000 / names.length));
+    for (const name of names) {
       const original = JSON.parse(readFileSync(join(root, dir, name), "utf8"));
-      for (let i = 0; i < perFile; ++i) {
+      for (let i = 0; i < each; ++i) {
         const { kind: how, doc } = mutate(original);
         const f = join(work, `${kind}-${name.replace(".json", "")}-${i}-${how}.json`);
         writeFileSync(f, JSON.stringify(doc));
@@ -175,19 +197,21 @@ try {
       }
     }
     const verdicts = validateAll(files, kind);
+    const c = (counts[kind] = { mutants: 0, both_accept: 0, both_refuse: 0, rule: 0, failures: 0 });
+    const failuresBefore = failures.length;
     for (const f of files) {
-      ++counts.mutants;
+      ++c.mutants;
       const problems = verdicts.get(f);
       const schemaOk = check(docs.get(f));
       const schemaWhy = schemaOk ? "" : ajv.errorsText(check.errors);
-      if (problems.length === 0 && schemaOk) ++counts.both_accept;
-      else if (problems.length > 0 && !schemaOk) ++counts.both_refuse;
+      if (problems.length === 0 && schemaOk) ++c.both_accept;
+      else if (problems.length > 0 && !schemaOk) ++c.both_refuse;
       else if (problems.length === 0)
         failures.push(`${f}: swarmmap validate accepts it, the schema refuses: ${schemaWhy}`);
       else {
         const named = problems.map((p) => rules.find(([, re]) => re.test(p)));
         if (named.every(Boolean)) {
-          ++counts.rule;
+          ++c.rule;
           for (const [name] of new Set(named)) ++byRule[name];
         } else {
           const unnamed = problems.filter((p, k) => !named[k]);
@@ -196,16 +220,17 @@ try {
       }
     }
     if (files.length < 1000) failures.push(`only ${files.length} ${kind} mutants (at least 1,000)`);
+    c.failures = failures.length - failuresBefore;
   }
 } finally {
   rmSync(work, { recursive: true, force: true });
 }
 for (const f of failures.slice(0, show)) console.log(`FAIL ${f}`);
 if (failures.length > show) console.log(`... and ${failures.length - show} more`);
-console.log(
-  `${counts.mutants} job mutants: ${counts.both_accept} accepted by both, ${counts.both_refuse} ` +
-    `refused by both, ${counts.rule} refused by a cross-field rule only, ${failures.length} ` +
-    `disagreements`,
-);
+for (const [kind, c] of Object.entries(counts))
+  console.log(
+    `${c.mutants} ${kind} mutants: ${c.both_accept} accepted by both, ${c.both_refuse} refused ` +
+      `by both, ${c.rule} refused by a cross-field rule only, ${c.failures} disagreements`,
+  );
 for (const [name, n] of Object.entries(byRule)) if (n) console.log(`  rule "${name}": ${n}`);
 process.exit(failures.length ? 1 : 0);

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "doc_files.h"
@@ -50,3 +52,43 @@ TEST(Layout, EveryPublicHeaderTheDocsNameExists) {
 }
 
 }  // namespace
+
+namespace {
+
+// "swarm_cli_lib" -> "cli", the engine's two -> "engine", the generated IDL types -> ""
+std::string module_of(const std::string& target) {
+  if (target == "swarm_sim" || target == "swarm_evo") return "engine";
+  if (target == "swarm_idl") return "";
+  std::string m = target.substr(std::string("swarm_").size());
+  if (m == "cli_lib") m = "cli";
+  return m;
+}
+
+}  // namespace
+
+TEST(Layout, ServerModulesLinkAsTheTableSays) {
+  const fs::path root = SWARM_SOURCE_DIR;
+  const std::string cmake = read_file(root / "server" / "CMakeLists.txt");
+  std::map<std::string, std::set<std::string>> links;
+  const std::regex call(R"(target_link_libraries\((swarm_\w+)([^)]*)\))");
+  const std::regex target(R"(swarm_\w+)");
+  for (std::sregex_iterator m(cmake.begin(), cmake.end(), call), end; m != end; ++m) {
+    const std::string args = (*m)[2].str();
+    std::set<std::string>& to = links[module_of((*m)[1].str())];
+    for (std::sregex_iterator t(args.begin(), args.end(), target); t != end; ++t)
+      if (!module_of(t->str()).empty()) to.insert(module_of(t->str()));
+  }
+  EXPECT_GE(links.size(), 12u);  // (the CMake file was read)
+  std::map<std::string, std::set<std::string>> table;
+  const std::string layout = read_file(root / "docs" / "layout.md");
+  const std::regex row(R"(\| `([a-z]+)` \| ([a-z, ]+) \|)");
+  for (std::sregex_iterator m(layout.begin(), layout.end(), row), end; m != end; ++m) {
+    std::stringstream list((*m)[2].str());
+    std::string name;
+    while (std::getline(list, name, ',')) {
+      name.erase(0, name.find_first_not_of(' '));
+      table[(*m)[1].str()].insert(name);
+    }
+  }
+  EXPECT_EQ(table, links);
+}

@@ -34,19 +34,25 @@ void collect_keys(const Table<T>& t, const std::string& prefix, std::vector<std:
   }
 }
 
-TEST(JobTable, TheSchemaInDocsIsTheOneTheTableMakes) {
-  // (regenerate with: build/swarmmap schema job > docs/schemas/job.json)
+TEST(JobTable, TheSchemasInDocsAreTheOnesTheTablesMake) {
+  // (regenerate with: build/swarmmap schema KIND > docs/schemas/KIND.json)
   EXPECT_EQ(source_file("docs/schemas/job.json"), job_schema().dump(2) + "\n");
+  EXPECT_EQ(source_file("docs/schemas/arena.json"), arena_schema().dump(2) + "\n");
 }
 
-TEST(JobTable, TheDocsFieldTableIsTheOneTheTableMakes) {
+TEST(JobTable, TheDocsFieldTablesAreTheOnesTheTablesMake) {
   const std::string doc = source_file("docs/file-formats.md");
-  const std::string begin = "<!-- job-fields: swarmmap schema job --markdown -->\n";
-  const std::string end = "<!-- job-fields end -->";
-  const size_t a = doc.find(begin), b = doc.find(end);
-  ASSERT_NE(a, std::string::npos);
-  ASSERT_NE(b, std::string::npos);
-  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), job_fields_markdown());
+  for (const auto& [kind, table] :
+       {std::pair<std::string, std::string>{"job", job_fields_markdown()},
+        {"arena", arena_fields_markdown()}}) {
+    const std::string begin =
+        "<!-- " + kind + "-fields: swarmmap schema " + kind + " --markdown -->\n";
+    const std::string end = "<!-- " + kind + "-fields end -->";
+    const size_t a = doc.find(begin), b = doc.find(end);
+    ASSERT_NE(a, std::string::npos) << kind;
+    ASSERT_NE(b, std::string::npos) << kind;
+    EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), table) << kind;
+  }
 }
 
 TEST(JobTable, EachKeyOnceAndTheReaderSpellsNone) {

@@ -1,4 +1,4 @@
-#include "config/field_table.h"
+#include "config/field.h"
 
 #include <charconv>
 #include <cstdlib>
@@ -19,32 +19,32 @@ std::string number_text(double v) {
 }
 
 // A schema's number: an integral double as an integer, so that the document reads 1, not 1.0.
-json schema_number(double v) {
+Schema schema_number(double v) {
   if (std::nearbyint(v) == v && std::fabs(v) < 9.007199254740992e15)
-    return json(static_cast<int64_t>(v));
-  return json(v);
+    return Schema(static_cast<int64_t>(v));
+  return Schema(v);
 }
 
-void add_bounds(json& s, const Bounds& b) {
+void add_bounds(Schema& s, const Bounds& b) {
   if (std::isfinite(b.min)) s[b.min_open ? "exclusiveMinimum" : "minimum"] = schema_number(b.min);
   if (std::isfinite(b.max)) s[b.max_open ? "exclusiveMaximum" : "maximum"] = schema_number(b.max);
 }
 
 }  // namespace
 
-json file_path_schema() {
+Schema file_path_schema() {
   return {{"type", "string"}, {"pattern", "/|\\.json$"}};
 }
 
-json schema_numbers(const std::vector<double>& values) {
-  json out = json::array();
+Schema schema_numbers(const std::vector<double>& values) {
+  Schema out = Schema::array();
   for (double v : values) out.push_back(schema_number(v));
   return out;
 }
 
-json value_schema(FieldType type, const Bounds& b, const std::vector<std::string>& names,
-                  size_t max_length, bool ordered_pair) {
-  json s;
+Schema value_schema(FieldType type, const Bounds& b, const std::vector<std::string>& names,
+                    size_t max_length, bool ordered_pair) {
+  Schema s;
   switch (type) {
     case FieldType::kNumber:
       s["type"] = "number";
@@ -67,7 +67,7 @@ json value_schema(FieldType type, const Bounds& b, const std::vector<std::string
         s["enum"] = names;
       break;
     case FieldType::kPair: {
-      json item = {{"type", "number"}};
+      Schema item = {{"type", "number"}};
       add_bounds(item, b);
       s = {{"type", "array"}, {"items", item}, {"minItems", 2}, {"maxItems", 2}};
       // (min <= max is the engine's: a schema cannot compare two items)

@@ -8,7 +8,7 @@
 #include <string>
 #include <type_traits>
 
-namespace swarm::store {
+namespace swarm::codec {
 
 class ByteWriter {
  public:
@@ -72,4 +72,4 @@ class ByteReader {
   bool ok_ = true;
 };
 
-}  // namespace swarm::store
+}  // namespace swarm::codec

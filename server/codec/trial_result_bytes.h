@@ -3,10 +3,10 @@
 // (coverage_while_connected and arena are not among them: the MPI messages add them.)
 #pragma once
 
-#include "store/bytes.h"
+#include "codec/bytes.h"
 #include "swarm/evaluation.h"
 
-namespace swarm::store {
+namespace swarm::codec {
 
 inline void put_trial_result(ByteWriter& w, const TrialResult& r) {
   w.put<double>(r.fitness);
@@ -79,4 +79,4 @@ inline bool get_field_metrics(ByteReader& r, TrialResult& res) {
   return r.ok();
 }
 
-}  // namespace swarm::store
+}  // namespace swarm::codec
