@@ -185,10 +185,10 @@ add_test(NAME json_schemas
 set_tests_properties(json_schemas PROPERTIES TIMEOUT 300 LABELS contracts)
 # the served schemas against swarmmap validate on random mutants of the shipped files (fixed seed,
 # 1,000 or more per kind): they agree but for the named cross-field rules. The kinds whose schema
-# a field table makes (the others' are hand-written yet: docs/file-formats.md)
+# a field table makes: job and arena (the others are hand-written yet)
 add_test(NAME schema_agreement
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/agreement.mjs
-                 $<TARGET_FILE:swarmmap> --kinds job)
+                 $<TARGET_FILE:swarmmap> --kinds job,arena)
 set_tests_properties(schema_agreement PROPERTIES TIMEOUT 300 LABELS contracts)
 
 add_test(NAME dashboard_browser

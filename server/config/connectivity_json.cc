@@ -70,7 +70,7 @@ json connectivity_to_json(const ConnectivityParams& p) {
 Schema connectivity_schema() {
   const Field<C>& mode = connectivity_table().fields.front();
   return {{"oneOf",
-           {value_schema(mode.type, mode.bounds, mode.names, mode.max_length, false),
+           {value_schema(mode.type, mode.bounds, mode.names, mode.max_length),
             table_schema(connectivity_table(), C{})}}};
 }
 

@@ -43,7 +43,7 @@ Schema schema_numbers(const std::vector<double>& values) {
 }
 
 Schema value_schema(FieldType type, const Bounds& b, const std::vector<std::string>& names,
-                    size_t max_length, bool ordered_pair) {
+                    size_t max_length) {
   Schema s;
   switch (type) {
     case FieldType::kNumber:
@@ -71,7 +71,6 @@ Schema value_schema(FieldType type, const Bounds& b, const std::vector<std::stri
       add_bounds(item, b);
       s = {{"type", "array"}, {"items", item}, {"minItems", 2}, {"maxItems", 2}};
       // (min <= max is the engine's: a schema cannot compare two items)
-      (void)ordered_pair;
       break;
     }
     case FieldType::kSection:

@@ -62,7 +62,6 @@ struct Field {
   std::string unit;                 // "m", "s", "rad/s"; "" for none
   Bounds bounds;                    // numbers, integers and each of a pair's
   std::vector<double> excluded;     // values inside the bounds the engine refuses
-  bool ordered_pair = false;        // a pair is [min, max] with min <= max
   std::vector<std::string> names;   // an enum's
   size_t max_length = 256;          // a string's
   std::vector<std::string> engine;  // validate()'s paths for it (and what lies under them)
@@ -107,18 +106,6 @@ struct Field {
     written_if = pred;
     return std::move(*this);
   }
-  Field&& engine_paths(std::vector<std::string> paths) && {
-    engine = std::move(paths);
-    return std::move(*this);
-  }
-  Field&& labelled(const char* label) && {
-    type_label = label;
-    return std::move(*this);
-  }
-  Field&& longest(size_t n) && {
-    max_length = n;
-    return std::move(*this);
-  }
 };
 
 template <class T>
@@ -131,11 +118,11 @@ struct Table {
   void (*check)(Reader&, const T&) = nullptr;
 };
 
-// ---- the parts that do not depend on the value type (field_table.cc)
+// ---- the parts that do not depend on the value type (field.cc)
 
 // The JSON Schema of one field's value (type, range, names, length), without the description.
 Schema value_schema(FieldType type, const Bounds& b, const std::vector<std::string>& names,
-                    size_t max_length, bool ordered_pair);
+                    size_t max_length);
 // A string that names a file, as names_a_file() tells one from a built-in name: it holds a '/'
 // or ends in ".json". (Whether the file exists is for the reader to say.)
 Schema file_path_schema();
@@ -245,16 +232,16 @@ Field<T> choice(const char* key, Get get, const char* engine, NameFn name_fn, co
   return f;
 }
 
-// [a, b]: two numbers (ordered: min <= max, which the engine checks).
+// [a, b]: two numbers (`ordered`: [min, max], whose order the engine checks; a schema cannot).
 template <class T, class GetA, class GetB>
 Field<T> pair_of(const char* key, GetA get_a, const char*, GetB get_b, const char*,
                  const char* engine, bool ordered, const char* doc) {
+  (void)ordered;  // (said at the call, for the reader of the table)
   Field<T> f;
   f.key = key;
   f.doc = doc;
   f.engine = {engine};
   f.type = FieldType::kPair;
-  f.ordered_pair = ordered;
   f.read = [key, get_a, get_b](Reader& r, T& t) { r.pair(key, get_a(t), get_b(t)); };
   f.write = [get_a, get_b](const T& t) { return nlohmann::json::array({get_a(t), get_b(t)}); };
   return f;

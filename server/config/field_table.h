@@ -80,7 +80,7 @@ Schema table_schema(const Table<T>& table, const T& defaults) {
       s = f.schema;
       s["description"] = described(f.doc, f.unit, shown_default(f.write(defaults)));
     } else {
-      s = value_schema(f.type, f.bounds, f.names, f.max_length, f.ordered_pair);
+      s = value_schema(f.type, f.bounds, f.names, f.max_length);
       if (!f.excluded.empty()) s["not"] = {{"enum", schema_numbers(f.excluded)}};
       s["description"] =
           described(f.doc, f.unit, shown_default(f.write(defaults), f.single_precision));
