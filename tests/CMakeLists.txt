@@ -183,12 +183,12 @@ add_test(NAME json_schemas
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/schemas.mjs
                  $<TARGET_FILE:swarmmap>)
 set_tests_properties(json_schemas PROPERTIES TIMEOUT 300 LABELS contracts)
-# the served schemas against swarmmap validate on random mutants of the shipped files (fixed seed,
-# 1,000 or more per kind): they agree but for the named cross-field rules. The kinds whose schema
-# a field table makes: job and arena (the others are hand-written yet)
+# the served schemas against swarmmap validate on random mutants of the shipped job, arena,
+# genome, suite and server-config files (fixed seed, 1,000 or more per kind): they agree but for
+# the named cross-field rules
 add_test(NAME schema_agreement
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/agreement.mjs
-                 $<TARGET_FILE:swarmmap> --kinds job,arena)
+                 $<TARGET_FILE:swarmmap>)
 set_tests_properties(schema_agreement PROPERTIES TIMEOUT 300 LABELS contracts)
 
 add_test(NAME dashboard_browser

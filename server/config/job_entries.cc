@@ -197,7 +197,7 @@ JobField selection_entry() {
 // shipped names: a request names no file.
 JobField initial_genome_entry() {
   Schema schema = Schema::parse(R"json({"oneOf": [{"enum": []},
-      {"type": "object", "additionalProperties": false,
+      {"type": "object", "additionalProperties": false, "required": ["genes"],
        "properties": {"name": {"type": "string", "maxLength": 256},
                       "genes": {"type": "array",
                                 "items": {"type": "number", "minimum": 0, "maximum": 1}}}}]})json");

@@ -46,7 +46,7 @@ const rules = [
   ["the archive's resampling", /^evolution\.archive\.resample: must be at most half/],
   ["no validation for nsga2", /not for nsga2/],
   ["a genome that fits", /(does not fit controller|^evolution\.initial_genome: has \d+ genes)/],
-  ["placement", /^(swarm\.robots|arenas?)(\[\d+\])?: .*(place|fit|room|spawn)/i],
+  ["placement", /^(job\.)?(swarm\.robots|arenas?)(\[\d+\])?: .*(place|fit|room|spawn)/i],
   ["the spawn inside the arena", /spawn.*must lie inside the arena bounds/],
   ["GA fields for the GA", /only for algorithms? /],
   // arenas (also a job's inline arena)
@@ -54,6 +54,13 @@ const rules = [
   ["a range's minimum below its maximum", /minimum must be less than maximum/],
   ["a side of at most 50 m", /must span at most/],
   ["a heading range in order", /min <= max and a span <= 360 deg/],
+  // genomes: the genes are what runs, the weights a copy for humans
+  ["weights that agree with the genes", /^weights(\[\d+\]: disagrees with genes|: must be the \d+ weights)/],
+  ["genes that fit the network", /genes: must have \d+ values for this network/],
+  // server config
+  ["the default page within the largest", /default_page_size: must not exceed max_page_size/],
+  ["event streams that leave threads for requests", /max_event_streams: must leave \d+ of http_threads/],
+  ["a client's connections within all", /max_connections_per_client: must not exceed max_connections/],
 ];
 
 // mulberry32: a fixed stream, so that the mutants are the same on every run
