@@ -41,10 +41,10 @@ const Table<O>& obstacle_table() {
           std::move(text<O>("name", SWARM_AT(name), 64, "For humans."))
               .written_when([](const O& o) { return !o.name.empty(); }),
           std::move(pair_of<O>("center_m", SWARM_AT(center_m.x), SWARM_AT(center_m.y), "center_m",
-                               false, "Its centre, world frame.")
+                               "Its centre, world frame.")
                         .unit_is("m"))
               .is_required(),
-          std::move(pair_of<O>("size_m", SWARM_AT(size_m.x), SWARM_AT(size_m.y), "size_m", false,
+          std::move(pair_of<O>("size_m", SWARM_AT(size_m.x), SWARM_AT(size_m.y), "size_m",
                                "Full width (local x) and depth (local y).")
                         .in(closed(kMinObstacleSide_m, kMaxArenaSide_m))
                         .unit_is("m"))
@@ -93,19 +93,19 @@ const Table<A>& arena_table() {
     auto bounds = arena_part(
         "The free floor inside the outer walls, world frame: [min, max] per axis, min < max, "
         "at most 50 m across.",
-        {std::move(pair_of<A>("x", SWARM_AT(x_min_m), SWARM_AT(x_max_m), "x_min_m", true,
-                              "[min, max] in x.")
-                       .in(closed(-1000, 1000))
-                       .unit_is("m"))
+        {std::move(
+             pair_of<A>("x", SWARM_AT(x_min_m), SWARM_AT(x_max_m), "x_min_m", "[min, max] in x.")
+                 .in(closed(-1000, 1000))
+                 .unit_is("m"))
              .is_required(),
-         std::move(pair_of<A>("y", SWARM_AT(y_min_m), SWARM_AT(y_max_m), "y_min_m", true,
-                              "[min, max] in y.")
-                       .in(closed(-1000, 1000))
-                       .unit_is("m"))
+         std::move(
+             pair_of<A>("y", SWARM_AT(y_min_m), SWARM_AT(y_max_m), "y_min_m", "[min, max] in y.")
+                 .in(closed(-1000, 1000))
+                 .unit_is("m"))
              .is_required()});
-    Field<A> yaw = pair_of<A>("yaw_deg", SWARM_AT(spawn.yaw_min_rad), SWARM_AT(spawn.yaw_max_rad),
-                              "spawn.yaw_min_rad", true,
-                              "[min, max] start heading, a span of at most 360 deg.");
+    Field<A> yaw =
+        pair_of<A>("yaw_deg", SWARM_AT(spawn.yaw_min_rad), SWARM_AT(spawn.yaw_max_rad),
+                   "spawn.yaw_min_rad", "[min, max] start heading, a span of at most 360 deg.");
     yaw.unit = "deg";
     yaw.read = [](Reader& r, A& a) {
       double lo = -180.0, hi = 180.0;
@@ -119,12 +119,12 @@ const Table<A>& arena_table() {
     auto spawn =
         arena_part("Where robots start: a rectangle inside the bounds and a heading range.",
                    {std::move(pair_of<A>("x_m", SWARM_AT(spawn.x_min_m), SWARM_AT(spawn.x_max_m),
-                                         "spawn.x_min_m", true, "[min, max] in x.")
+                                         "spawn.x_min_m", "[min, max] in x.")
                                   .in(closed(-1000, 1000))
                                   .unit_is("m"))
                         .is_required(),
                     std::move(pair_of<A>("y_m", SWARM_AT(spawn.y_min_m), SWARM_AT(spawn.y_max_m),
-                                         "spawn.y_min_m", true, "[min, max] in y.")
+                                         "spawn.y_min_m", "[min, max] in y.")
                                   .in(closed(-1000, 1000))
                                   .unit_is("m"))
                         .is_required(),
@@ -181,18 +181,11 @@ std::string arena_path(const std::string& engine_path) {
 }
 
 Schema arena_schema() {
-  Schema out = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
-                {"$id", "arena.json"},
-                {"title", "swarmmap arena"}};
-  out.update(table_schema(arena_table(), ArenaSpec{}));
-  return out;
+  return document_schema("arena.json", "swarmmap arena", arena_table(), ArenaSpec{});
 }
 
 std::string arena_fields_markdown() {
-  std::string out =
-      "| key | type | range | default | unit | meaning |\n|---|---|---|---|---|---|\n";
-  doc_rows(arena_table(), ArenaSpec{}, "", out);
-  return out;
+  return fields_markdown(arena_table(), ArenaSpec{});
 }
 
 Result<ArenaSpec> arena_from_json(const json& j, const std::string& path, bool check_ranges) {

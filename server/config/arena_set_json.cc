@@ -139,9 +139,7 @@ json arena_set_to_json(const ArenaSet& set) {
 }
 
 Schema arena_name_schema() {
-  Schema names = Schema::array();
-  for (const EmbeddedFile& f : builtin_arena_files()) names.push_back(f.name);
-  return {{"anyOf", {{{"enum", names}}, file_path_schema()}},
+  return {{"anyOf", {{{"enum", builtin_arena_names()}}, file_path_schema()}},
           {"description",
            "A built-in arena's name (swarmmap arenas lists them), or on the command line an "
            "arena file's path."}};

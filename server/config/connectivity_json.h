@@ -1,6 +1,7 @@
 // The connectivity layer's parameters (ConnectivityParams) as a job's "controller.connectivity"
-// and a replay's "connectivity" give them: one table (connectivity_table) for the reader, the
-// writer, the schema and the docs.
+// and a command line's --connectivity give them: one table (connectivity_table) for the reader,
+// the writer, the schema and the docs. (A replay request's "connectivity", a mode name only, is
+// still read by replay_json.cc with its own message.)
 #pragma once
 
 #include <nlohmann/json.hpp>

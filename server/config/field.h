@@ -232,11 +232,10 @@ Field<T> choice(const char* key, Get get, const char* engine, NameFn name_fn, co
   return f;
 }
 
-// [a, b]: two numbers (`ordered`: [min, max], whose order the engine checks; a schema cannot).
+// [a, b]: two numbers (a [min, max]'s order is the engine's to check: a schema cannot).
 template <class T, class GetA, class GetB>
 Field<T> pair_of(const char* key, GetA get_a, const char*, GetB get_b, const char*,
-                 const char* engine, bool ordered, const char* doc) {
-  (void)ordered;  // (said at the call, for the reader of the table)
+                 const char* engine, const char* doc) {
   Field<T> f;
   f.key = key;
   f.doc = doc;

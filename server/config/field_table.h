@@ -96,6 +96,16 @@ Schema table_schema(const Table<T>& table, const T& defaults) {
   return out;
 }
 
+// A file kind's whole schema document: its $id and title, then the table's object.
+template <class T>
+Schema document_schema(const char* id, const char* title, const Table<T>& table,
+                       const T& defaults) {
+  Schema out = {
+      {"$schema", "https://json-schema.org/draft/2020-12/schema"}, {"$id", id}, {"title", title}};
+  out.update(table_schema(table, defaults));
+  return out;
+}
+
 // (engine path, file path) for every field and section: a problem of validate() at an engine
 // path, or under it, belongs at the file path (the longest engine path that applies wins).
 template <class T>
@@ -109,7 +119,8 @@ void path_pairs(const Table<T>& table, const std::string& file_prefix,
   }
 }
 
-// The docs' rows: "| `key.path` | type | range | default | unit | doc |" for every field.
+// The docs' rows: "| `key.path` | type | range | default | unit | doc |" for every field (the
+// rows of fields_markdown, below).
 template <class T>
 void doc_rows(const Table<T>& table, const T& defaults, const std::string& prefix,
               std::string& out) {
@@ -141,6 +152,15 @@ void doc_rows(const Table<T>& table, const T& defaults, const std::string& prefi
     out += "| `" + path + "` | " + type + (f.required ? " (required)" : "") + " | " +
            bounds_text(f.type, f.bounds) + " | " + def + " | " + f.unit + " | " + doc + " |\n";
   }
+}
+
+// The docs' field table of a file kind: the header and a row for every field.
+template <class T>
+std::string fields_markdown(const Table<T>& table, const T& defaults) {
+  std::string out =
+      "| key | type | range | default | unit | meaning |\n|---|---|---|---|---|---|\n";
+  doc_rows(table, defaults, "", out);
+  return out;
 }
 
 }  // namespace swarm::config

@@ -24,15 +24,10 @@ namespace {
 json never_written(const E&) {
   return nullptr;
 }
-Schema names_of(const std::vector<EmbeddedFile>& files) {
-  Schema names = Schema::array();
-  for (const EmbeddedFile& f : files) names.push_back(f.name);
-  return names;
-}
 // a shipped suite's name, a suite file's path or a suite document
 json one_or_suite() {
   return {{"oneOf",
-           {{{"anyOf", {{{"enum", names_of(builtin_suite_files())}}, file_path_schema()}}},
+           {{{"anyOf", {{{"enum", embedded_names(builtin_suite_files())}}, file_path_schema()}}},
             {{"$ref", "suite.json"}}}}};
 }
 }  // namespace
@@ -40,7 +35,7 @@ json one_or_suite() {
 // "preset" is merged before the table is read (merged_over_preset): the table only names it.
 JobField preset_entry() {
   return custom<E>(
-      "preset", "name", {}, {{"enum", names_of(builtin_job_files())}}, [](Reader&, E&) {},
+      "preset", "name", {}, {{"enum", embedded_names(builtin_job_files())}}, [](Reader&, E&) {},
       never_written,
       "A shipped job preset as the base: the document's other keys are merged over it (a JSON "
       "merge patch, RFC 7386: objects key by key, null removes a key). The stored spec says "
@@ -201,7 +196,7 @@ JobField initial_genome_entry() {
        "properties": {"name": {"type": "string", "maxLength": 256},
                       "genes": {"type": "array",
                                 "items": {"type": "number", "minimum": 0, "maximum": 1}}}}]})json");
-  schema["oneOf"][0]["enum"] = names_of(builtin_genome_files());  // (requests name no file)
+  schema["oneOf"][0]["enum"] = embedded_names(builtin_genome_files());  // (requests name no file)
   return custom<E>(
       "initial_genome", "name or object", {"initial_genes"}, schema,
       [](Reader& v, E& e) {

@@ -116,7 +116,7 @@ Table<E> make_job_table(JobReading reading) {
       std::move(section<E>("map_inputs", map_inputs, {"network.map_inputs"}))
           .written_when([](const E& e) { return e.network.map.sectors > 0; }),
       pair_of<E>("weight_bounds", SWARM_AT(network.weight_min), SWARM_AT(network.weight_max),
-                 "network.weight_bounds", true,
+                 "network.weight_bounds",
                  "[min, max] of the weights the genes in [0, 1] map to (min < max).")
           .in(closed(-1000, 1000)),
       connectivity_entry());
@@ -191,7 +191,7 @@ Table<E> make_job_table(JobReading reading) {
           .unit_is("m"));
 #define SWARM_RANGE(key, member, lo, hi, doc)                                           \
   pair_of<E>(key, SWARM_AT(randomisation.member[0]), SWARM_AT(randomisation.member[1]), \
-             "randomisation." key, true, doc)                                           \
+             "randomisation." key, doc)                                                 \
       .in(closed(lo, hi))
   auto randomisation = part(
       "Domain randomisation, drawn per trial (naming the section turns it on).",
@@ -265,11 +265,7 @@ const Table<Experiment>& job_table(JobReading reading) {
 }
 
 Schema job_schema() {
-  Schema s = table_schema(job_table(), job_defaults());
-  Schema out = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
-                {"$id", "job.json"},
-                {"title", "swarmmap job"}};
-  out.update(s);
+  Schema out = document_schema("job.json", "swarmmap job", job_table(), job_defaults());
   out["$defs"] = {{"arena_name", arena_name_schema()}};
   // (schema_version is required of a whole document only: a preset's gives it; below)
   out.erase("required");
@@ -285,10 +281,7 @@ Schema job_schema() {
 }
 
 std::string job_fields_markdown() {
-  std::string out =
-      "| key | type | range | default | unit | meaning |\n|---|---|---|---|---|---|\n";
-  doc_rows(job_table(), job_defaults(), "", out);
-  return out;
+  return fields_markdown(job_table(), job_defaults());
 }
 
 namespace {
