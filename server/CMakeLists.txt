@@ -52,6 +52,7 @@ add_library(swarm_config STATIC
   config/arena_json.cc
   config/arena_set_json.cc
   config/connectivity_json.cc
+  config/contract_files.cc
   config/document_file.cc
   config/field.cc
   config/genome_json.cc
@@ -62,6 +63,7 @@ add_library(swarm_config STATIC
   config/localisation_json.cc
   config/map_json.cc
   config/replay_json.cc
+  config/replay_schema.cc
   config/robot_model_json.cc
   config/server_json.cc
   config/suite_json.cc

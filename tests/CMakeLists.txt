@@ -190,6 +190,13 @@ add_test(NAME schema_agreement
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/agreement.mjs
                  $<TARGET_FILE:swarmmap>)
 set_tests_properties(schema_agreement PROPERTIES TIMEOUT 300 LABELS contracts)
+# the OpenAPI document's request bodies against a swarmmapd of the test's own, on random mutants
+# of valid POST /v1/jobs and /v1/replays bodies (fixed seed, 1,000 or more each): the schema and
+# the server's 201 or 400 agree but for the named cross-field rules and the server's limits
+add_test(NAME request_agreement
+         COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/requests.mjs
+                 $<TARGET_FILE:swarmmapd>)
+set_tests_properties(request_agreement PROPERTIES TIMEOUT 300 LABELS contracts)
 
 add_test(NAME dashboard_browser
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/web/dashboard.test.mjs

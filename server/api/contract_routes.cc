@@ -1,24 +1,26 @@
 // The machine-readable contracts: the OpenAPI document of this API and the JSON Schemas of the
 // files swarmmap reads, served as the repository's docs/ holds them (so the document's
 // relative references, schemas/job.json, resolve here as they do there).
+#include <map>
 #include <optional>
 #include <string>
 
 #include "api/server_impl.h"
-#include "config/arena_json.h"
 #include "config/contract_files.h"
-#include "config/job_table.h"
 
 namespace swarm::api {
 
 namespace {
-// A schema's text: the job's and the arena's as their field tables make them (docs/schemas/ holds
-// the same texts, by test), the others as docs/schemas/ holds them.
+// A schema's text: the ones the code makes as it makes them (docs/schemas/ holds the same texts,
+// by test), the others as docs/schemas/ holds them.
 std::optional<std::string> schema_text(const std::string& name) {
-  static const std::string job = config::job_schema().dump(2) + "\n";
-  static const std::string arena = config::arena_schema().dump(2) + "\n";
-  if (name == "job") return job;
-  if (name == "arena") return arena;
+  static const auto made = [] {
+    std::map<std::string, std::string> out;
+    for (const std::string& kind : config::generated_schema_kinds())
+      out[kind] = config::generated_schema(kind)->dump(2) + "\n";
+    return out;
+  }();
+  if (auto it = made.find(name); it != made.end()) return it->second;
   for (const auto& f : config::builtin_schema_files())
     if (f.name == name) return std::string(f.text);
   return std::nullopt;

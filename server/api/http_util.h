@@ -24,7 +24,6 @@ using nlohmann::json;
 
 inline constexpr const char* kJson = "application/json";
 inline constexpr const char* kId = "([A-Za-z0-9_-]{1,64})";
-inline constexpr size_t kMaxRequestIdBytes = 128;
 inline constexpr double kMaxTrajectoryRows =
     5e5;  // robots x steps x runs kept in a replay's result
 inline constexpr size_t kTrialCacheBytes = 64u << 20;       // decoded recorded trials

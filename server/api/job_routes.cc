@@ -15,9 +15,9 @@ void ApiServer::Impl::jobs_routes() {
          std::string request_id;
          if (body.contains("request_id")) {
            const json& r = body["request_id"];
-           static const std::regex ok("^[A-Za-z0-9._:-]+$");
+           static const std::regex ok(config::kRequestIdPattern);
            if (!r.is_string() || r.get<std::string>().empty() ||
-               r.get<std::string>().size() > kMaxRequestIdBytes ||
+               r.get<std::string>().size() > config::kMaxRequestIdBytes ||
                !std::regex_match(r.get<std::string>(), ok))
              throw invalid_field("request_id",
                                  "must be a string of 1 to 128 letters, digits or ._:-");

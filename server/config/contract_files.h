@@ -2,15 +2,25 @@
 // the JSON Schemas of the files swarmmap reads (served under /v1/openapi.json and /v1/schemas/).
 #pragma once
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "config/arena_json.h"
+#include "config/json_reader.h"
 
 namespace swarm::config {
 
 // docs/openapi.json, named "openapi"
 const std::vector<EmbeddedFile>& builtin_openapi_files();
-// docs/schemas/*.json: job, arena, genome, suite, server-config
+// docs/schemas/*.json: job, arena, genome, suite, server-config, robot-model, replay-request
 const std::vector<EmbeddedFile>& builtin_schema_files();
+
+// The schemas the code makes (contract_files.cc), by kind: job and arena from their field tables,
+// replay-request from its reader's names and limits; nullopt for a kind docs/schemas/ holds as
+// written. A test keeps docs/schemas/ equal to them.
+std::optional<Schema> generated_schema(const std::string& kind);
+// Their kinds, in that order.
+std::vector<std::string> generated_schema_kinds();
 
 }  // namespace swarm::config

@@ -36,6 +36,41 @@ Schema file_path_schema() {
   return {{"type", "string"}, {"pattern", "/|\\.json$"}};
 }
 
+Schema nullable_keys(const Schema& object) {
+  Schema out = object;
+  if (!object.contains("properties")) return out;
+  for (auto& [key, value] : out["properties"].items()) {
+    value = nullable_keys(value);
+    // null beside what the key takes, in the key's own schema (so that its properties, range
+    // and description stay where editors look for them)
+    if (value.contains("type") && value["type"].is_string()) {
+      value["type"] = {value["type"], "null"};
+      if (value.contains("enum")) value["enum"].push_back(nullptr);
+    } else if (value.contains("enum")) {
+      value["enum"].push_back(nullptr);
+    } else if (value.contains("const")) {
+      value["enum"] = {value["const"], nullptr};
+      value.erase("const");
+    } else if (value.contains("anyOf") || value.contains("oneOf")) {
+      value[value.contains("anyOf") ? "anyOf" : "oneOf"].push_back({{"type", "null"}});
+    } else {
+      Schema inner = value;
+      inner.erase("description");
+      Schema wrapped;
+      if (value.contains("description")) wrapped["description"] = value["description"];
+      wrapped["anyOf"] = {inner, {{"type", "null"}}};
+      value = wrapped;
+    }
+  }
+  return out;
+}
+
+Schema no_nulls(const std::string& self) {
+  return {{"anyOf",
+           {{{"type", {"string", "number", "boolean", "array"}}},
+            {{"type", "object"}, {"additionalProperties", {{"$ref", self}}}}}}};
+}
+
 Schema schema_numbers(const std::vector<double>& values) {
   Schema out = Schema::array();
   for (double v : values) out.push_back(schema_number(v));

@@ -126,6 +126,12 @@ Schema value_schema(FieldType type, const Bounds& b, const std::vector<std::stri
 // A string that names a file, as names_a_file() tells one from a built-in name: it holds a '/'
 // or ends in ".json". (Whether the file exists is for the reader to say.)
 Schema file_path_schema();
+// An object schema's keys as a JSON merge patch (RFC 7386) may give them too: each key of it and
+// of the objects under it (not inside arrays or references) may be null, which removes the
+// value it patches. And the rule for a document that patches nothing: no null as the value of
+// any key at any depth (a schema that refers to itself as `self`, e.g. "#/$defs/no_nulls").
+Schema nullable_keys(const Schema& object);
+Schema no_nulls(const std::string& self);
 // Numbers as a schema writes them (integral ones as integers).
 Schema schema_numbers(const std::vector<double>& values);
 // The description the schema and the docs give: the doc line, the unit and the default.

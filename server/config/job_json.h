@@ -18,6 +18,9 @@ constexpr int kJobSchemaVersion = 1;
 // a generation may not ask for more simulated robot-steps than this (population x trials x
 // steps x robots); the report's settings need 2e6
 constexpr double kMaxRobotStepsPerGeneration = 2e9;
+// POST /v1/jobs's request_id (beside the spec): 1 to 128 of these characters
+constexpr size_t kMaxRequestIdBytes = 128;
+constexpr const char* kRequestIdPattern = "^[A-Za-z0-9._:-]+$";
 
 // Parses and validates a job document. With allow_arena_files false (documents from the
 // network), "arena" must be a built-in name or an inline arena, never a path to read.

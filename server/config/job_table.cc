@@ -265,18 +265,45 @@ const Table<Experiment>& job_table(JobReading reading) {
 }
 
 Schema job_schema() {
-  Schema out = document_schema("job.json", "swarmmap job", job_table(), job_defaults());
-  out["$defs"] = {{"arena_name", arena_name_schema()}};
+  Schema doc = document_schema("job.json", "swarmmap job", job_table(), job_defaults());
   // (schema_version is required of a whole document only: a preset's gives it; below)
-  out.erase("required");
+  doc.erase("required");
+  // over a preset, null removes a key of it (a merge patch)
+  Schema out = nullable_keys(doc);
+  out["properties"]["preset"] = doc["properties"]["preset"];  // (the base, not a patch's key)
+  out["$defs"] = {{"arena_name", arena_name_schema()}, {"no_nulls", no_nulls("#/$defs/no_nulls")}};
   // the cross-field rules a schema can state: a preset's document may leave out what the preset
   // gives, and never says from_preset; a whole document gives its version and one of arena and
-  // arenas
-  out.update(Schema::parse(R"json({
+  // arenas, and no nulls
+  Schema rules = Schema::parse(R"json({
     "if": {"required": ["preset"]},
     "then": {"not": {"required": ["from_preset"]}},
     "else": {"required": ["schema_version"],
-             "oneOf": [{"required": ["arena"]}, {"required": ["arenas"]}]}})json"));
+             "oneOf": [{"required": ["arena"]}, {"required": ["arenas"]}]}})json");
+  rules["else"]["$ref"] = "#/$defs/no_nulls";
+  out.update(rules);
+  // what POST /v1/jobs takes: the same keys and rules, and a request_id (a retry with the same
+  // id and spec gives the same job)
+  Schema keys = {{"request_id",
+                  {{"type", "string"},
+                   {"minLength", 1},
+                   {"maxLength", kMaxRequestIdBytes},
+                   {"pattern", kRequestIdPattern},
+                   {"description",
+                    "A retry with the same request_id and spec gives the same job (the "
+                    "request's, not the spec's: it is not stored in the spec)."}}}};
+  for (const auto& [key, value] : doc["properties"].items())
+    keys[key] = {{"$ref", "#/properties/" + key}};
+  Schema submission = {{"type", "object"},
+                       {"description",
+                        "A job spec as POST /v1/jobs takes it: a job document, and an optional "
+                        "request_id. \"preset\" names a shipped preset to merge the other keys "
+                        "over ({\"preset\": \"quick\"} is the quick preset); the stored spec "
+                        "says it in from_preset."},
+                       {"properties", keys},
+                       {"additionalProperties", false}};
+  submission.update(rules);
+  out["$defs"]["submission"] = submission;
   return out;
 }
 

@@ -8,11 +8,6 @@
 
 namespace swarm::config {
 
-namespace {
-constexpr size_t kMaxArenas = 100;
-constexpr size_t kMaxSeeds = 1000;
-}  // namespace
-
 Result<ReplayRequest> replay_request_from_json(const json& j) {
   Result<ReplayRequest> res;
   ReplayRequest& q = res.value;
@@ -101,8 +96,8 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
     if (!r.has("suite"))
       r.problem("arenas", "is required (built-in arena names or inline arena objects), or a suite");
   } else if (!r.at("arenas").is_array() || r.at("arenas").empty() ||
-             r.at("arenas").size() > kMaxArenas) {
-    r.problem("arenas", "must be an array of 1 to " + std::to_string(kMaxArenas) + " arenas");
+             r.at("arenas").size() > kMaxReplayArenas) {
+    r.problem("arenas", "must be an array of 1 to " + std::to_string(kMaxReplayArenas) + " arenas");
   } else {
     const json& arr = r.at("arenas");
     for (size_t i = 0; i < arr.size(); ++i) {
@@ -137,8 +132,9 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   }
   if (r.has("seeds")) {
     const json& s = r.at("seeds");
-    if (!s.is_array() || s.empty() || s.size() > kMaxSeeds) {
-      r.problem("seeds", "must be an array of 1 to " + std::to_string(kMaxSeeds) + " integers");
+    if (!s.is_array() || s.empty() || s.size() > kMaxReplaySeeds) {
+      r.problem("seeds",
+                "must be an array of 1 to " + std::to_string(kMaxReplaySeeds) + " integers");
     } else {
       q.seeds.clear();
       for (size_t i = 0; i < s.size(); ++i) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "config/genome_json.h"
+#include "config/json_reader.h"
 #include "swarm/arena.h"
 #include "swarm/benchmark.h"
 #include "swarm/evaluation.h"
@@ -30,6 +31,8 @@ struct ReplayBranch {
 };
 
 constexpr int kMaxBranches = 100;  // per run (the server's max_replay_runs counts them all)
+constexpr size_t kMaxReplayArenas = 100;
+constexpr size_t kMaxReplaySeeds = 1000;
 
 struct ReplayRequest {
   std::string controller = "genome";  // "genome", "braitenberg" or "random"
@@ -56,6 +59,10 @@ struct ReplayRequest {
 
 // Reads a request (from the network: arenas by built-in name or inline, never files).
 Result<ReplayRequest> replay_request_from_json(const nlohmann::json& j);
+
+// The request's JSON Schema (replay_schema.cc): served at /v1/schemas/replay-request.json, held
+// in docs/schemas/ and referred to by the OpenAPI document.
+Schema replay_request_schema();
 
 // Problems of the experiments a request with a genome or a base spec runs (robots, steps).
 Problems validate_replay(const ReplayRequest& r);

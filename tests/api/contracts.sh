@@ -16,9 +16,9 @@ fi
 
 api GET /v1/schemas
 expect_status 200 "GET /v1/schemas"
-expect_jq '[.schemas[].name] | sort == ["arena", "genome", "job", "robot-model", "server-config", "suite"]' \
-  "the six schemas, by name"
-for name in job arena genome suite robot-model server-config; do
+expect_jq '[.schemas[].name] | sort == ["arena", "genome", "job", "replay-request", "robot-model", "server-config", "suite"]' \
+  "the seven schemas, by name"
+for name in job arena genome suite robot-model server-config replay-request; do
   api GET "/v1/schemas/$name.json"
   expect_status 200 "GET /v1/schemas/$name.json"
   expect_jq ".\"\$schema\" == \"https://json-schema.org/draft/2020-12/schema\" and .\"\$id\" == \"$name.json\"" \

@@ -14,6 +14,8 @@ import { execFileSync } from "node:child_process";
 import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
+import { mutate, rng } from "./mutants.mjs";
+import { fileRules as rules } from "./rules.mjs";
 import { root, schemaSet } from "./schema_set.mjs";
 
 const argv = process.argv.slice(2);
@@ -29,107 +31,8 @@ if (!swarmmap) {
 const perFile = option("--per-file", 100);
 const show = option("--show", 20);
 
-// The cross-field rules: what validate may refuse that the schema accepts. Each matches a
-// problem line "path: message" of `swarmmap validate`.
-const rules = [
-  ["elite below the population", /^evolution\.elite: must be in \[0, population - 1\]/],
-  ["an optimiser's population", /^evolution\.population: \w+ needs a (population|batch)/],
-  ["R&B needed", /needs R&B/],
-  ["[min, max] in order", /must be \[min, max\] with/],
-  ["graded_comms' ranges", /^fitness\.(soft_range_m: must be > 0|max_range_m: must)/],
-  ["the map's cells", /gives more than 4,000,000 cells/],
-  ["validation seeds within the suites'", /^evolution\.validation\.seeds: must be in \[1, \d+\]/],
-  ["the work of a generation", /population x trials x steps x robots/],
-  ["an elman network's memory", /must be >= 1 for an elman network/],
-  ["connected_power for exploration", /only for fitness "exploration"/],
-  ["the archive for map_elites", /^evolution\.archive: is (required by|for) map_elites/],
-  ["the archive's resampling", /^evolution\.archive\.resample: must be at most half/],
-  ["no validation for nsga2", /not for nsga2/],
-  ["a genome that fits", /(does not fit controller|^evolution\.initial_genome: has \d+ genes)/],
-  ["placement", /^(job\.)?(swarm\.robots|arenas?)(\[\d+\])?: .*(place|fit|room|spawn)/i],
-  ["the spawn inside the arena", /spawn.*must lie inside the arena bounds/],
-  ["GA fields for the GA", /only for algorithms? /],
-  // arenas (also a job's inline arena)
-  ["an obstacle inside the bounds", /lies entirely outside the arena bounds/],
-  ["a range's minimum below its maximum", /minimum must be less than maximum/],
-  ["a side of at most 50 m", /must span at most/],
-  ["a heading range in order", /min <= max and a span <= 360 deg/],
-  // genomes: the genes are what runs, the weights a copy for humans
-  ["weights that agree with the genes", /^weights(\[\d+\]: disagrees with genes|: must be the \d+ weights)/],
-  ["genes that fit the network", /genes: must have \d+ values for this network/],
-  // server config
-  ["the default page within the largest", /default_page_size: must not exceed max_page_size/],
-  ["event streams that leave threads for requests", /max_event_streams: must leave \d+ of http_threads/],
-  ["a client's connections within all", /max_connections_per_client: must not exceed max_connections/],
-];
 
-// mulberry32: a fixed stream, so that the mutants are the same on every run
-function rng(seed) {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 const random = rng(option("--seed", 20261224));
-const pick = (list) => list[Math.floor(random() * list.length)];
-
-// every node below the root: [parent, key, value]
-function nodes(doc) {
-  const out = [];
-  const walk = (v) => {
-    if (v && typeof v === "object")
-      for (const k of Object.keys(v)) {
-        out.push([v, Array.isArray(v) ? Number(k) : k, v[k]]);
-        walk(v[k]);
-      }
-  };
-  walk(doc);
-  return out;
-}
-
-const kinds = ["type", "range", "enum", "unknown", "delete", "nudge"];
-function mutate(original) {
-  for (;;) {
-    const doc = structuredClone(original);
-    const all = nodes(doc);
-    const kind = pick(kinds);
-    if (kind === "unknown") {
-      const objects = [[null, null, doc], ...all].filter(([, , v]) => v && typeof v === "object" && !Array.isArray(v));
-      const [, , target] = pick(objects);
-      const keys = Object.keys(target);
-      const key = keys.length && random() < 0.5 ? pick(keys) + "s" : "unknown_key";
-      if (key in target) continue;
-      target[key] = pick([1, "x", true]);
-      return { kind, doc };
-    }
-    if (all.length === 0) continue;
-    const [parent, key, value] = pick(all);
-    if (kind === "delete") {
-      if (Array.isArray(parent)) continue;
-      delete parent[key];
-    } else if (kind === "type") {
-      const other = pick(["text", true, 17, 2.5, [], {}, null, [1, 2]]);
-      if (JSON.stringify(other) === JSON.stringify(value)) continue;
-      parent[key] = other;
-    } else if (kind === "range") {
-      if (typeof value !== "number") continue;
-      parent[key] = pick([-1, 0, -value, value * 1e6, 1e12, -1e12, value + 0.5, 2 ** 31, 2 ** 33,
-        -(2 ** 31) - 1, 1e-9, 1.5, 1e300]);
-    } else if (kind === "enum") {
-      if (typeof value !== "string") continue;
-      parent[key] = pick(["bogus", "", value.toUpperCase(), value + "x"]);
-    } else {
-      if (typeof value !== "number") continue;
-      parent[key] = pick([value * 0.5, value * 2, value + 1, value - 1, value * 0.9, value * 1.1]);
-    }
-    if (JSON.stringify(doc) === JSON.stringify(original)) continue;
-    return { kind, doc };
-  }
-}
 
 // swarmmap validate over many files at once: path -> problem lines ([] = valid)
 function validateAll(files, kind) {
@@ -196,7 +99,7 @@ try {
     for (const name of names) {
       const original = JSON.parse(readFileSync(join(root, dir, name), "utf8"));
       for (let i = 0; i < each; ++i) {
-        const { kind: how, doc } = mutate(original);
+        const { kind: how, doc } = mutate(original, random);
         const f = join(work, `${kind}-${name.replace(".json", "")}-${i}-${how}.json`);
         writeFileSync(f, JSON.stringify(doc));
         files.push(f);

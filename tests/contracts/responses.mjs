@@ -6,32 +6,14 @@
 // any such JSON operation is a failure. Exit 1 on any failure.
 import { readdirSync, readFileSync } from "node:fs";
 import { join } from "node:path";
-import { root, schemaSet } from "./schema_set.mjs";
+import { openapiSet } from "./schema_set.mjs";
 
 const dir = process.argv[2];
 if (!dir) {
   console.error("usage: node tests/contracts/responses.mjs RECORD_DIR");
   process.exit(2);
 }
-const api = JSON.parse(readFileSync(join(root, "docs/openapi.json"), "utf8"));
-const ajv = schemaSet();
-// the document's references: components within it, schemas/NAME.json beside it
-const rewrite = (v) => {
-  if (Array.isArray(v)) return v.map(rewrite);
-  if (v && typeof v === "object") {
-    const out = {};
-    for (const [k, x] of Object.entries(v)) {
-      if (k === "$ref" && typeof x === "string")
-        out[k] = x.startsWith("#/components/schemas/")
-          ? `openapi.json#/$defs/${x.slice("#/components/schemas/".length)}`
-          : x.replace(/^schemas\//, "");
-      else out[k] = rewrite(x);
-    }
-    return out;
-  }
-  return v;
-};
-ajv.addSchema({ $id: "openapi.json", $defs: rewrite(api.components.schemas) });
+const { api, ajv, rewrite } = openapiSet();
 
 // path templates as patterns: {param} is one segment, never across "/" or ":"
 const operations = [];

@@ -1,6 +1,7 @@
 // The job file's field table: the schema and the docs it makes are the ones the repository
 // holds, each key is described once, and what it reads, writes and maps agrees with itself.
 #include "config/job_table.h"
+#include "config/contract_files.h"
 
 #include <gtest/gtest.h>
 
@@ -34,10 +35,12 @@ void collect_keys(const Table<T>& t, const std::string& prefix, std::vector<std:
   }
 }
 
-TEST(JobTable, TheSchemasInDocsAreTheOnesTheTablesMake) {
+TEST(JobTable, TheSchemasInDocsAreTheOnesTheCodeMakes) {
   // (regenerate with: build/swarmmap schema KIND > docs/schemas/KIND.json)
-  EXPECT_EQ(source_file("docs/schemas/job.json"), job_schema().dump(2) + "\n");
-  EXPECT_EQ(source_file("docs/schemas/arena.json"), arena_schema().dump(2) + "\n");
+  for (const std::string& kind : generated_schema_kinds())
+    EXPECT_EQ(source_file("docs/schemas/" + kind + ".json"), generated_schema(kind)->dump(2) + "\n")
+        << kind;
+  EXPECT_EQ(generated_schema_kinds(), (std::vector<std::string>{"job", "arena", "replay-request"}));
 }
 
 TEST(JobTable, TheDocsFieldTablesAreTheOnesTheTablesMake) {

@@ -1,0 +1,19 @@
+#include "config/contract_files.h"
+
+#include "config/job_table.h"
+#include "config/replay_json.h"
+
+namespace swarm::config {
+
+std::vector<std::string> generated_schema_kinds() {
+  return {"job", "arena", "replay-request"};
+}
+
+std::optional<Schema> generated_schema(const std::string& kind) {
+  if (kind == "job") return job_schema();
+  if (kind == "arena") return arena_schema();
+  if (kind == "replay-request") return replay_request_schema();
+  return std::nullopt;
+}
+
+}  // namespace swarm::config
