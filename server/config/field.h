@@ -201,6 +201,31 @@ Field<T> field(const char* key, Get get, const char* engine, const char* doc) {
   return f;
 }
 
+// A number or an integer whose range the reader checks, with the reader's messages ("must be in
+// [lo, hi], got x"): for a file kind no engine check stands behind (the server config). Closed
+// bounds only.
+template <class T, class Get>
+Field<T> ranged(const char* key, Get get, const char* member, Bounds b, const char* doc) {
+  using V = detail::value_of_t<T, Get>;
+  Field<T> f = field<T>(key, get, member, doc);
+  f.bounds = b;
+  if constexpr (std::is_floating_point_v<V>) {
+    f.read = [key, get, b](Reader& r, T& t) {
+      double v = get(t);
+      r.number_in(key, v, b.min, b.max);
+      get(t) = static_cast<V>(v);
+    };
+  } else {
+    static_assert(std::is_integral_v<V> && !std::is_same_v<V, bool>, "a number or an integer");
+    f.read = [key, get, b](Reader& r, T& t) {
+      int64_t v = static_cast<int64_t>(get(t));
+      r.integer_in(key, v, static_cast<int64_t>(b.min), static_cast<int64_t>(b.max));
+      get(t) = static_cast<V>(v);
+    };
+  }
+  return f;
+}
+
 // A string of at most `max_length` characters.
 template <class T, class Get>
 Field<T> text(const char* key, Get get, const char* engine, size_t max_length, const char* doc) {

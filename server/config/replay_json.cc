@@ -1,6 +1,8 @@
 #include "config/replay_json.h"
 
 #include "config/arena_json.h"
+#include "config/connectivity_json.h"
+#include "config/field.h"
 #include "config/job_json.h"
 #include "config/json_reader.h"
 #include "config/localisation_json.h"
@@ -154,16 +156,15 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
     if (read_localisation_mode(r.at("localisation"), "localisation", mode, pr))
       q.localisation = mode;
   }
-  if (r.has("connectivity")) {
-    std::string mode;
-    r.string("connectivity", mode, false, 32);
+  if (r.has("connectivity")) {  // (the layer's mode only: its numbers stay the genome's)
+    std::string given;
+    const size_t before = pr.size();
+    r.string("connectivity", given, false, 32);
     ConnectivityMode m = ConnectivityMode::kNone;
-    if (r.at("connectivity").is_string()) {
-      if (parse_connectivity_mode(mode, m))
-        q.connectivity = m;
-      else
-        r.problem("connectivity", "must be \"none\", \"tether\" or \"k_nearest\"");
-    }
+    if (pr.size() == before && parse_connectivity_mode(given, m))
+      q.connectivity = m;
+    else if (pr.size() == before)
+      r.problem("connectivity", enum_problem(connectivity_table().fields.front().names, given));
   }
   if (r.has("branch")) {
     if (q.suite) {

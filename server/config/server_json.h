@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "config/json_reader.h"
 #include "swarm/base.h"
 
 namespace swarm::config {
@@ -72,5 +73,10 @@ struct ServerConfig {
 
 Result<ServerConfig> parse_server_config(std::string_view text);
 Result<ServerConfig> load_server_config(const std::string& path);
+
+// From the file's field table (server_json.cc): its JSON Schema (docs/schemas/server-config.json)
+// and its docs' field table (docs/operations.md).
+Schema server_config_schema();
+std::string server_config_fields_markdown();
 
 }  // namespace swarm::config

@@ -40,14 +40,16 @@ TEST(JobTable, TheSchemasInDocsAreTheOnesTheCodeMakes) {
   for (const std::string& kind : generated_schema_kinds())
     EXPECT_EQ(source_file("docs/schemas/" + kind + ".json"), generated_schema(kind)->dump(2) + "\n")
         << kind;
-  EXPECT_EQ(generated_schema_kinds(), (std::vector<std::string>{"job", "arena", "replay-request"}));
+  EXPECT_EQ(generated_schema_kinds(),
+            (std::vector<std::string>{"job", "arena", "server-config", "replay-request"}));
 }
 
 TEST(JobTable, TheDocsFieldTablesAreTheOnesTheTablesMake) {
-  const std::string doc = source_file("docs/file-formats.md");
-  for (const auto& [kind, table] :
-       {std::pair<std::string, std::string>{"job", job_fields_markdown()},
-        {"arena", arena_fields_markdown()}}) {
+  for (const auto& [kind, page] : {std::pair<std::string, std::string>{"job", "file-formats.md"},
+                                   {"arena", "file-formats.md"},
+                                   {"server-config", "operations.md"}}) {
+    const std::string doc = source_file("docs/" + page);
+    const std::string table = *generated_fields_markdown(kind);
     const std::string begin =
         "<!-- " + kind + "-fields: swarmmap schema " + kind + " --markdown -->\n";
     const std::string end = "<!-- " + kind + "-fields end -->";
