@@ -45,7 +45,7 @@ const char* kUsage =
     "      scheduled time, statuses, listen overflows (exit 1 if any answer was not 2xx)\n"
     "  validate FILE [FILE...] [--as job|arena|genome|suite|robot-model|server-config]\n"
     "      check job files (or another kind); exit 2 listing every problem by path\n"
-    "  schema job|arena|server-config|replay-request [--markdown]\n"
+    "  schema job|arena|suite|server-config|robot-model|replay-request [--markdown]\n"
     "      a kind's JSON Schema, made from its field table or reader (as /v1/schemas/KIND.json\n"
     "      serves it), or its field table in docs/file-formats.md\n"
     "  evolve JOB.json --out DIR [--threads N] [--seed S] [--generations G] [--quiet]\n"

@@ -1,6 +1,6 @@
-// `swarmmap schema job|arena|server-config|replay-request [--markdown]`: the JSON Schema the code
-// makes for a kind (as swarmmapd serves it at /v1/schemas/KIND.json), or its docs' field table
-// (job, arena, server-config).
+// `swarmmap schema job|arena|suite|server-config|robot-model|replay-request [--markdown]`: the JSON
+// Schema the code makes for a kind (as swarmmapd serves it at /v1/schemas/KIND.json), or its docs'
+// field table (job, arena, server-config).
 #include <cstdio>
 #include <string>
 
@@ -11,7 +11,8 @@ namespace swarm::cli {
 
 int schema_main(const std::vector<std::string>& argv) {
   const std::string usage =
-      "usage: swarmmap schema job|arena|server-config|replay-request [--markdown]";
+      "usage: swarmmap schema job|arena|suite|server-config|robot-model|replay-request "
+      "[--markdown]";
   if (argv.empty() || argv[0].rfind("--", 0) == 0) throw UsageError(usage);
   const Args args(std::vector<std::string>(argv.begin() + 1, argv.end()), {}, {"markdown"});
   const bool markdown = args.flag("markdown");
@@ -19,7 +20,8 @@ int schema_main(const std::vector<std::string>& argv) {
   const std::optional<config::Schema> schema = config::generated_schema(argv[0]);
   if (!schema)
     throw UsageError(
-        "schema: the kinds the code makes are job, arena, server-config and replay-request; got "
+        "schema: the kinds the code makes are job, arena, server-config, robot-model and "
+        "replay-request; got "
         "'" +
         argv[0] + "'");
   const std::optional<std::string> table = config::generated_fields_markdown(argv[0]);

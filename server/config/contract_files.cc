@@ -2,18 +2,22 @@
 
 #include "config/job_table.h"
 #include "config/replay_json.h"
+#include "config/robot_model_json.h"
 #include "config/server_json.h"
+#include "config/suite_json.h"
 
 namespace swarm::config {
 
 std::vector<std::string> generated_schema_kinds() {
-  return {"job", "arena", "server-config", "replay-request"};
+  return {"job", "arena", "suite", "server-config", "robot-model", "replay-request"};
 }
 
 std::optional<Schema> generated_schema(const std::string& kind) {
   if (kind == "job") return job_schema();
   if (kind == "arena") return arena_schema();
+  if (kind == "suite") return suite_schema();
   if (kind == "server-config") return server_config_schema();
+  if (kind == "robot-model") return robot_model_schema();
   if (kind == "replay-request") return replay_request_schema();
   return std::nullopt;
 }

@@ -76,14 +76,17 @@ Schema table_schema(const Table<T>& table, const T& defaults) {
     Schema s;
     if (f.type == FieldType::kSection) {
       s = table_schema(*f.section, defaults);
-    } else if (f.type == FieldType::kCustom) {
-      s = f.schema;
-      s["description"] = described(f.doc, f.unit, shown_default(f.write(defaults)));
     } else {
-      s = value_schema(f.type, f.bounds, f.names, f.max_length);
-      if (!f.excluded.empty()) s["not"] = {{"enum", schema_numbers(f.excluded)}};
-      s["description"] =
-          described(f.doc, f.unit, shown_default(f.write(defaults), f.single_precision));
+      // (a required field has no default to show)
+      const nlohmann::json shown =
+          f.required ? nlohmann::json() : shown_default(f.write(defaults), f.single_precision);
+      if (f.type == FieldType::kCustom) {
+        s = f.schema;
+      } else {
+        s = value_schema(f.type, f.bounds, f.names, f.max_length);
+        if (!f.excluded.empty()) s["not"] = {{"enum", schema_numbers(f.excluded)}};
+      }
+      s["description"] = described(f.doc, f.unit, shown);
     }
     props[f.key] = std::move(s);
     if (f.required) required.push_back(f.key);
@@ -139,7 +142,8 @@ void doc_rows(const Table<T>& table, const T& defaults, const std::string& prefi
       for (const std::string& n : f.names) type += (type.empty() ? "" : ", ") + ("`" + n + "`");
     }
     std::string def;  // (a default of more than a short value is the schema's to show)
-    const nlohmann::json d = shown_default(f.write(defaults), f.single_precision);
+    const nlohmann::json d =
+        f.required ? nlohmann::json() : shown_default(f.write(defaults), f.single_precision);
     if (!d.is_null())
       def = "`" +
             (d.is_string() && !d.get<std::string>().empty() ? d.get<std::string>()

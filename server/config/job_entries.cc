@@ -149,13 +149,8 @@ JobField robots_entry() {
 }
 
 JobField ir_table_entry() {
-  Schema schema = Schema::parse(R"json({"type": "array", "minItems": 2, "maxItems": 100,
-      "items": {"type": "object", "additionalProperties": false,
-                "required": ["distance_m", "value", "relative_noise_sd"],
-                "properties": {"distance_m": {"type": "number"}, "value": {"type": "number"},
-                               "relative_noise_sd": {"type": "number"}}}})json");
   JobField f = custom<E>(
-      "table", "list of rows", {"sim.ir.table"}, schema,
+      "table", "list of rows", {"sim.ir.table"}, ir_table_schema(),
       [](Reader& r, E& e) {
         read_ir_table(r.at("table"), r.path_of("table"), e.sim.ir.table, r.problems());
       },

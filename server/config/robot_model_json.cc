@@ -1,14 +1,137 @@
 #include "config/robot_model_json.h"
 
+#include <memory>
+
+#include "config/field_table.h"
+
 namespace swarm::config {
+
+namespace {
+
+using M = RobotModel;
+
+const Table<IrTableRow>& ir_row_table() {
+  static const Table<IrTableRow> table = [] {
+    Table<IrTableRow> t;
+    t.doc = "A row: the mean reading at a distance.";
+    t.fields.push_back(field<IrTableRow>("distance_m", SWARM_AT(distance_m),
+                                         "From the sensor to a flat obstacle: 0 in the first row, "
+                                         "rising row by row.")
+                           .in(closed(0, 0.5))
+                           .unit_is("m")
+                           .is_required());
+    t.fields.push_back(field<IrTableRow>("value", SWARM_AT(value),
+                                         "The mean reading there (get_calibrated_prox units, plus "
+                                         "the no-return level), falling row by row.")
+                           .in(closed(0, kIrMaxValue))
+                           .is_required());
+    t.fields.push_back(field<IrTableRow>("relative_noise_sd", SWARM_AT(relative_noise_sd),
+                                         "The readings' standard deviation over their mean.")
+                           .in(closed(0, 1))
+                           .is_required());
+    return t;
+  }();
+  return table;
+}
+
+// the table as the file has it, and as a robot model defaults to for the docs (no rows: the
+// job's table stays)
+json written_ir_table(const M& m) {
+  return m.ir_table && !m.ir_table->empty() ? ir_table_to_json(*m.ir_table) : json();
+}
+
+const Table<M>& robot_model_table() {
+  static const Table<M> table = [] {
+    auto ir = std::make_shared<Table<M>>();
+    ir->doc = "The IR sensors' calibration.";
+    ir->before_read = [](M& m) { m.ir_table.emplace(); };
+    ir->fields.push_back(
+        custom<M>(
+            "table", "list of rows", {}, ir_table_schema(),
+            [](Reader& r, M& m) {
+              read_ir_table(r.at("table"), r.path_of("table"), *m.ir_table, r.problems());
+            },
+            written_ir_table, "Replaces the IR lookup table (Webots' e-puck table by default).")
+            .is_required());
+    // the rows' order is the engine's to check (a rule across rows)
+    ir->check = [](Reader& r, const M& m) {
+      for (const auto& [sub, message] : ir_table_problems(*m.ir_table))
+        r.problems().push_back({r.path_of("table") + sub, message});
+    };
+    auto rab = std::make_shared<Table<M>>();
+    rab->doc = "The R&B board's range line.";
+    rab->before_read = [](M& m) { m.rab.emplace(); };
+    rab->fields.push_back(ranged<M>("range_scale", SWARM_AT(rab->range_scale), closed(0.5, 2.0),
+                                    "Reported range = range_offset_m + range_scale x true range."));
+    rab->fields.push_back(ranged<M>("range_offset_m", SWARM_AT(rab->range_offset_m),
+                                    closed(-0.5, 0.5), "The line's offset.")
+                              .unit_is("m"));
+    rab->fields.push_back(ranged<M>("range_noise_sd_m", SWARM_AT(rab->range_noise_sd_m),
+                                    closed(0.0, 10.0),
+                                    "The residuals' standard deviation about the line.")
+                              .unit_is("m"));
+    Table<M> t;
+    t.doc =
+        "One robot's own calibration, as swarmmap calibrate writes it: an IR table and an R&B "
+        "range line measured on the robot (docs/reality-gap.md). A job names it in robot_model "
+        "(a file beside the job file, or inline); it is applied over sensors.ir.table and "
+        "sensors.rab. Either section may be missing (that sensor keeps the job's model).";
+    t.fields.push_back(
+        custom<M>(
+            "format", kRobotModelFormat, {}, {{"const", kRobotModelFormat}},
+            [](Reader& r, M&) {
+              std::string format;
+              const size_t before = r.problems().size();
+              r.string("format", format, false, 64);
+              if (r.problems().size() == before && format != kRobotModelFormat)
+                r.problem("format", std::string("must be \"") + kRobotModelFormat + "\"");
+            },
+            [](const M&) { return json(kRobotModelFormat); }, "Always swarmmap.robot_model.")
+            .is_required());
+    t.fields.push_back(custom<M>(
+                           "schema_version", "1", {}, {{"const", 1}},
+                           [](Reader& r, M&) {
+                             int64_t version = 0;
+                             r.integer_in("schema_version", version, 1, 1);
+                           },
+                           [](const M&) { return json(1); }, "Always 1.")
+                           .is_required());
+    t.fields.push_back(text<M>("name", SWARM_AT(name), 64, "The robot's name."));
+    t.fields.push_back(text<M>("source", SWARM_AT(source), 4096,
+                               "Where the numbers came from (calibrate writes the measurements "
+                               "file and their counts).")
+                           .written_when([](const M& m) { return !m.source.empty(); }));
+    t.fields.push_back(
+        section<M>("ir", ir).written_when([](const M& m) { return m.ir_table.has_value(); }));
+    t.fields.push_back(
+        section<M>("rab", rab).written_when([](const M& m) { return m.rab.has_value(); }));
+    return t;
+  }();
+  return table;
+}
+
+// the value the docs and the schema show defaults of (both sections present)
+M shown_defaults() {
+  M m;
+  m.ir_table.emplace();
+  m.rab.emplace();
+  return m;
+}
+
+}  // namespace
 
 json ir_table_to_json(const IrTable& t) {
   json rows = json::array();
-  for (const IrTableRow& r : t)
-    rows.push_back({{"distance_m", r.distance_m},
-                    {"value", r.value},
-                    {"relative_noise_sd", r.relative_noise_sd}});
+  for (const IrTableRow& r : t) rows.push_back(write_table(ir_row_table(), r, IrTableRow{}));
   return rows;
+}
+
+Schema ir_table_schema() {
+  // (that the first row is at 0 m and the rows rise and fall is the engine's rule across rows)
+  return {{"type", "array"},
+          {"minItems", 2},
+          {"maxItems", 100},
+          {"items", table_schema(ir_row_table(), IrTableRow{})}};
 }
 
 void read_ir_table(const json& v, const std::string& path, IrTable& out, Problems& problems) {
@@ -20,10 +143,7 @@ void read_ir_table(const json& v, const std::string& path, IrTable& out, Problem
   for (size_t k = 0; k < v.size(); ++k) {
     Reader r(v[k], index(path, k), problems);
     IrTableRow row{0.0, 0.0, 0.0};
-    if (!r.expect_object({"distance_m", "value", "relative_noise_sd"})) return;
-    r.number("distance_m", row.distance_m, true);
-    r.number("value", row.value, true);
-    r.number("relative_noise_sd", row.relative_noise_sd, true);
+    if (!read_table(r, ir_row_table(), row)) return;
     t.push_back(row);
   }
   out = t;  // (the rows' order and ranges are the engine's to check: ir.table[k]...)
@@ -31,53 +151,18 @@ void read_ir_table(const json& v, const std::string& path, IrTable& out, Problem
 
 Result<RobotModel> robot_model_from_json(const json& j, const std::string& path) {
   Result<RobotModel> res;
-  RobotModel& m = res.value;
-  Problems& pr = res.problems;
-  Reader r(j, path, pr);
-  if (!r.expect_object({"format", "schema_version", "name", "source", "ir", "rab"})) return res;
-  std::string format;
-  r.string("format", format, true, 64);
-  if (!format.empty() && format != kRobotModelFormat)
-    r.problem("format", std::string("must be \"") + kRobotModelFormat + "\"");
-  int64_t version = 0;
-  r.integer_in("schema_version", version, 1, 1, true);
-  r.string("name", m.name, false, 64);
-  r.string("source", m.source, false, 4096);
-  if (r.has("ir")) {
-    Reader ir(r.at("ir"), r.path_of("ir"), pr);
-    if (ir.expect_object({"table"})) {
-      IrTable t;
-      if (ir.has("table"))
-        read_ir_table(ir.at("table"), ir.path_of("table"), t, pr);
-      else
-        ir.problem("table", "is required");
-      for (const auto& [sub, message] : ir_table_problems(t))
-        pr.push_back({ir.path_of("table") + sub, message});
-      m.ir_table = t;
-    }
-  }
-  if (r.has("rab")) {
-    Reader rb(r.at("rab"), r.path_of("rab"), pr);
-    RobotModel::Rab rab;
-    if (rb.expect_object({"range_scale", "range_offset_m", "range_noise_sd_m"})) {
-      rb.number_in("range_scale", rab.range_scale, 0.5, 2.0);
-      rb.number_in("range_offset_m", rab.range_offset_m, -0.5, 0.5);
-      rb.number_in("range_noise_sd_m", rab.range_noise_sd_m, 0.0, 10.0);
-      m.rab = rab;
-    }
-  }
+  Reader r(j, path, res.problems);
+  read_table(r, robot_model_table(), res.value);
   return res;
 }
 
 json robot_model_to_json(const RobotModel& m) {
-  json j = {{"format", kRobotModelFormat}, {"schema_version", 1}, {"name", m.name}};
-  if (!m.source.empty()) j["source"] = m.source;
-  if (m.ir_table) j["ir"] = {{"table", ir_table_to_json(*m.ir_table)}};
-  if (m.rab)
-    j["rab"] = {{"range_scale", m.rab->range_scale},
-                {"range_offset_m", m.rab->range_offset_m},
-                {"range_noise_sd_m", m.rab->range_noise_sd_m}};
-  return j;
+  return write_table(robot_model_table(), m, M{});
+}
+
+Schema robot_model_schema() {
+  return document_schema("robot-model.json", "swarmmap robot model", robot_model_table(),
+                         shown_defaults());
 }
 
 Result<RobotModel> load_robot_model(const std::string& path) {

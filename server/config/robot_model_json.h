@@ -35,8 +35,13 @@ Result<RobotModel> load_robot_model(const std::string& path);
 // The model's sensors into a simulation spec (what it does not give stays).
 void apply_robot_model(const RobotModel& m, SimulationSpec& sim);
 
-// The IR table as the job file writes it ("sensors.ir.table"), and back.
+// The IR table as the job file writes it ("sensors.ir.table"), and back; its JSON Schema (the
+// rows' fields and ranges, from one row table).
 json ir_table_to_json(const IrTable& t);
 void read_ir_table(const json& v, const std::string& path, IrTable& out, Problems& problems);
+Schema ir_table_schema();
+
+// The file's JSON Schema, made from its field table (docs/schemas/robot-model.json).
+Schema robot_model_schema();
 
 }  // namespace swarm::config

@@ -1,50 +1,95 @@
 #include "config/suite_json.h"
 
+#include <cstdint>
+#include <limits>
+
+#include "config/arena_set_json.h"
+#include "config/field_table.h"
 #include "config/job_json.h"
 #include "config/json_reader.h"
 
 namespace swarm::config {
 
+namespace {
+
+using S = BenchmarkSuite;
+
+// (one table per reading: whether the arenas may name files)
+Table<S> make_suite_table(bool allow_arena_files) {
+  Table<S> t;
+  t.doc =
+      "A benchmark suite: the arenas and seeds swarmmap benchmark runs each contender on "
+      "(configs/suites/*.json).";
+  t.fields.push_back(custom<S>(
+                         "schema_version", "1", {}, {{"const", kSuiteSchemaVersion}},
+                         [](Reader& r, S&) {
+                           int64_t version = 0;
+                           r.integer_in("schema_version", version, kSuiteSchemaVersion,
+                                        kSuiteSchemaVersion);
+                         },
+                         [](const S&) { return json(kSuiteSchemaVersion); }, "Always 1.")
+                         .is_required());
+  t.fields.push_back(text<S>("name", SWARM_AT(name), 64, "The suite's name.").is_required());
+  t.fields.push_back(text<S>("description", SWARM_AT(description), 4096, "Free text."));
+  t.fields.push_back(custom<S>(
+                         "arenas", "list", {"arenas"}, arena_set_schema(),
+                         [allow_arena_files](Reader& r, S& s) {
+                           arena_set_from_json(r.at("arenas"), "arenas", allow_arena_files,
+                                               s.arenas, r.problems());
+                         },
+                         [](const S& s) { return arena_set_to_json(s.arenas); },
+                         "Names, inline arenas and generators, as a job's arenas.")
+                         .is_required());
+  Schema seeds = {
+      {"type", "array"},
+      {"minItems", 1},
+      {"maxItems", kMaxSuiteSeeds},
+      {"items",
+       {{"type", "integer"}, {"minimum", 0}, {"maximum", std::numeric_limits<uint64_t>::max()}}}};
+  t.fields.push_back(
+      custom<S>(
+          "seeds", "list of integers", {"seeds"}, seeds,
+          [](Reader& r, S& s) {
+            const json& list = r.at("seeds");
+            if (!list.is_array())
+              return r.problem("seeds", "must be an array of integers in [0, 2^63)");
+            for (size_t i = 0; i < list.size(); ++i)
+              if (!list[i].is_number_integer() ||
+                  (!list[i].is_number_unsigned() && list[i].get<int64_t>() < 0))
+                r.problems().push_back({index("seeds", i), "must be an integer in [0, 2^63)"});
+              else
+                s.seeds.push_back(list[i].get<uint64_t>());
+          },
+          [](const S& s) { return json(s.seeds); }, "Simulation seeds, run in every arena.")
+          .is_required());
+  t.fields.push_back(ranged<S>("robots", SWARM_AT(robots), closed(1, kMaxRobots), "Swarm size."));
+  t.fields.push_back(
+      ranged<S>("steps", SWARM_AT(steps), closed(1, kMaxSteps), "Control steps per run."));
+  t.fields.push_back(
+      ranged<S>("rab_range_m", SWARM_AT(rab_range_m), closed(0.0, 10.0), "R&B range.")
+          .unit_is("m"));
+  return t;
+}
+
+const Table<S>& suite_table(bool allow_arena_files) {
+  static const Table<S> tables[2] = {make_suite_table(false), make_suite_table(true)};
+  return tables[allow_arena_files ? 1 : 0];
+}
+
+}  // namespace
+
 Result<BenchmarkSuite> suite_from_json(const json& j, bool allow_arena_files) {
   Result<BenchmarkSuite> res;
-  BenchmarkSuite& s = res.value;
-  Problems& pr = res.problems;
-  Reader r(j, "", pr);
-  if (!r.expect_object({"schema_version", "name", "description", "arenas", "seeds", "robots",
-                        "steps", "rab_range_m"}))
-    return res;
-  int64_t version = 0;
-  r.integer_in("schema_version", version, kSuiteSchemaVersion, kSuiteSchemaVersion, true);
-  r.string("name", s.name, true, 64);
-  r.string("description", s.description, false, 4096);
-  if (!r.has("arenas"))
-    r.problem("arenas", "is required");
-  else
-    arena_set_from_json(r.at("arenas"), "arenas", allow_arena_files, s.arenas, pr);
-  if (!r.has("seeds") || !r.at("seeds").is_array()) {
-    r.problem("seeds", "must be an array of integers in [0, 2^63)");
-  } else {
-    const json& seeds = r.at("seeds");
-    for (size_t i = 0; i < seeds.size(); ++i) {
-      if (!seeds[i].is_number_integer() ||
-          (!seeds[i].is_number_unsigned() && seeds[i].get<int64_t>() < 0))
-        pr.push_back({index("seeds", i), "must be an integer in [0, 2^63)"});
-      else
-        s.seeds.push_back(seeds[i].get<uint64_t>());
-    }
-  }
-  int64_t v = s.robots;
-  r.integer_in("robots", v, 1, kMaxRobots);
-  s.robots = static_cast<int>(v);
-  v = s.steps;
-  r.integer_in("steps", v, 1, kMaxSteps);
-  s.steps = static_cast<int>(v);
-  r.number_in("rab_range_m", s.rab_range_m, 0.0, 10.0);
-  if (pr.empty()) {
-    Problems more = validate(s);
-    pr.insert(pr.end(), more.begin(), more.end());
-  }
+  Reader r(j, "", res.problems);
+  if (!read_table(r, suite_table(allow_arena_files), res.value)) return res;
+  if (res.problems.empty()) res.problems = validate(res.value);
   return res;
+}
+
+Schema suite_schema() {
+  Schema out = document_schema("suite.json", "swarmmap benchmark suite", suite_table(true), S{});
+  out["$defs"] = {{"arena_name", arena_name_schema()}};
+  return out;
 }
 
 Result<BenchmarkSuite> parse_suite(std::string_view text, bool allow_arena_files) {
@@ -53,14 +98,7 @@ Result<BenchmarkSuite> parse_suite(std::string_view text, bool allow_arena_files
 }
 
 json suite_to_json(const BenchmarkSuite& s) {
-  return {{"schema_version", kSuiteSchemaVersion},
-          {"name", s.name},
-          {"description", s.description},
-          {"arenas", arena_set_to_json(s.arenas)},
-          {"seeds", s.seeds},
-          {"robots", s.robots},
-          {"steps", s.steps},
-          {"rab_range_m", s.rab_range_m}};
+  return write_table(suite_table(true), s, S{});
 }
 
 std::vector<std::string> builtin_suite_names() {

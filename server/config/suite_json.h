@@ -16,6 +16,8 @@ constexpr int kSuiteSchemaVersion = 1;
 Result<BenchmarkSuite> suite_from_json(const nlohmann::json& j, bool allow_arena_files = true);
 Result<BenchmarkSuite> parse_suite(std::string_view text, bool allow_arena_files = true);
 nlohmann::json suite_to_json(const BenchmarkSuite& s);
+// The file's JSON Schema, made from its field table (docs/schemas/suite.json).
+Schema suite_schema();
 
 // The suites shipped in configs/suites, embedded at build time.
 const std::vector<EmbeddedFile>& builtin_suite_files();

@@ -1,7 +1,8 @@
 // The served JSON Schema against `swarmmap validate`, on random mutants of the shipped files:
 //   node tests/contracts/agreement.mjs SWARMMAP [--kinds job,arena,...] [--per-file N] [--seed S]
 //                                              [--show K]
-// Each shipped file of a kind (job, arena, genome, suite, server config) gives N mutants (default
+// Each shipped file of a kind (job, arena, genome, suite, server config; and a robot model
+// `swarmmap calibrate` makes, none being shipped) gives N mutants (default
 // 100, and at least 1,000 per kind, so a kind of one file gives 1,000): a value of another
 // type, a number out of range, a bad enum name, an unknown key, a deleted key, or a number
 // nudged (which often stays valid). Each mutant is judged by the schema (ajv, draft 2020-12)
@@ -13,10 +14,10 @@
 import { execFileSync } from "node:child_process";
 import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
-import { join } from "node:path";
+import { basename, join } from "node:path";
 import { mutate, rng } from "./mutants.mjs";
 import { fileRules as rules } from "./rules.mjs";
-import { root, schemaSet } from "./schema_set.mjs";
+import { calibratedRobotModel, root, schemaSet } from "./schema_set.mjs";
 
 const argv = process.argv.slice(2);
 const swarmmap = argv[0];
@@ -73,12 +74,19 @@ function validateAll(files, kind) {
   return verdicts;
 }
 
+const work = mkdtempSync(join(tmpdir(), "swarmmap_agreement_"));
+const shipped = (dir) =>
+  readdirSync(join(root, dir))
+    .filter((f) => f.endsWith(".json"))
+    .sort()
+    .map((f) => join(root, dir, f));
 const kindsToCheck = [
-  ["job", "configs/jobs"],
-  ["arena", "configs/arenas"],
-  ["genome", "configs/genomes"],
-  ["suite", "configs/suites"],
-  ["server-config", "configs", "server.json"],
+  ["job", () => shipped("configs/jobs")],
+  ["arena", () => shipped("configs/arenas")],
+  ["genome", () => shipped("configs/genomes")],
+  ["suite", () => shipped("configs/suites")],
+  ["server-config", () => [join(root, "configs/server.json")]],
+  ["robot-model", () => [calibratedRobotModel(swarmmap, work)]],
 ].filter(
   ([kind]) => !argv.includes("--kinds") || argv[argv.indexOf("--kinds") + 1].split(",").includes(kind),
 );
@@ -86,18 +94,16 @@ const ajv = schemaSet();
 const failures = [];
 const counts = {};
 const byRule = Object.fromEntries(rules.map(([name]) => [name, 0]));
-const work = mkdtempSync(join(tmpdir(), "swarmmap_agreement_"));
 try {
-  for (const [kind, dir, only] of kindsToCheck) {
+  for (const [kind, sources] of kindsToCheck) {
     const check = ajv.getSchema(`${kind}.json`);
     const files = [];
     const docs = new Map();
-    const names = readdirSync(join(root, dir))
-      .filter((f) => f.endsWith(".json") && (!only || f === only))
-      .sort();
-    const each = Math.max(perFile, Math.ceil(1000 / names.length));
-    for (const name of names) {
-      const original = JSON.parse(readFileSync(join(root, dir, name), "utf8"));
+    const paths = sources();
+    const each = Math.max(perFile, Math.ceil(1000 / paths.length));
+    for (const path of paths) {
+      const name = basename(path);
+      const original = JSON.parse(readFileSync(path, "utf8"));
       for (let i = 0; i < each; ++i) {
         const { kind: how, doc } = mutate(original, random);
         const f = join(work, `${kind}-${name.replace(".json", "")}-${i}-${how}.json`);

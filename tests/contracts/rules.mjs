@@ -28,6 +28,9 @@ export const fileRules = [
   // genomes: the genes are what runs, the weights a copy for humans
   ["weights that agree with the genes", /^weights(\[\d+\]: disagrees with genes|: must be the \d+ weights)/],
   ["genes that fit the network", /genes: must have \d+ values for this network/],
+  // robot models (and a job's sensors.ir.table): the rows in order
+  ["an IR table that rises in distance and falls in value",
+    /ir\.table\[\d+\]\.(distance_m: must start at 0 and increase strictly|value: must fall strictly with distance)/],
   // server config
   ["the default page within the largest", /default_page_size: must not exceed max_page_size/],
   ["event streams that leave threads for requests", /max_event_streams: must leave \d+ of http_threads/],

@@ -1,7 +1,8 @@
 // The JSON Schemas of docs/schemas/ loaded into one ajv (draft 2020-12, strict but for union
 // types: job.json's keys take null over a preset, "type": ["number", "null"]), for both the
 // files' check (schemas.mjs) and the API answers' (responses.mjs).
-import { readFileSync } from "node:fs";
+import { execFileSync } from "node:child_process";
+import { readFileSync, writeFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 import Ajv2020 from "ajv/dist/2020.js";
@@ -40,4 +41,19 @@ export function openapiSet() {
   };
   ajv.addSchema({ $id: "openapi.json", $defs: rewrite(api.components.schemas) });
   return { api, ajv, rewrite };
+}
+
+// A robot model as `swarmmap calibrate` writes it, in `dir` (none is shipped: each robot has its
+// own): its path.
+export function calibratedRobotModel(swarmmap, dir) {
+  const csv = join(dir, "pairs.csv");
+  const rows = ["kind,distance_m,reading"];
+  [0.005, 0.01, 0.02, 0.03, 0.05, 0.07].forEach((d, k) => {
+    for (let i = 0; i < 5; ++i) rows.push(`ir,${d},${3000 - 450 * k + 7 * i}`);
+  });
+  for (const d of [0.1, 0.3, 0.5, 0.7]) rows.push(`rab,${d},${0.02 + 1.1 * d + 0.001}`);
+  writeFileSync(csv, rows.join("\n") + "\n");
+  const file = join(dir, "robot.json");
+  execFileSync(swarmmap, ["calibrate", csv, "--out", file], { stdio: "pipe" });
+  return file;
 }

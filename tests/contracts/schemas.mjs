@@ -11,7 +11,7 @@ import { execFileSync } from "node:child_process";
 import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
-import { kinds, root, schemaSet } from "./schema_set.mjs";
+import { calibratedRobotModel, kinds, root, schemaSet } from "./schema_set.mjs";
 
 const swarmmap = process.argv[2];
 if (!swarmmap) {
@@ -90,16 +90,7 @@ for (const [kind, dir] of Object.entries(corpora)) {
 expect(accepted >= 10 && refused >= 1, `the corpora gave ${accepted} accepted, ${refused} refused`);
 
 const work = mkdtempSync(join(tmpdir(), "swarmmap_schemas_"));
-// a robot model as swarmmap calibrate writes it (none is shipped: each robot has its own)
-const csv = join(work, "pairs.csv");
-const rows = ["kind,distance_m,reading"];
-[0.005, 0.01, 0.02, 0.03, 0.05, 0.07].forEach((d, k) => {
-  for (let i = 0; i < 5; ++i) rows.push(`ir,${d},${3000 - 450 * k + 7 * i}`);
-});
-for (const d of [0.1, 0.3, 0.5, 0.7]) rows.push(`rab,${d},${0.02 + 1.1 * d + 0.001}`);
-writeFileSync(csv, rows.join("\n") + "\n");
-const robotFile = join(work, "robot.json");
-execFileSync(swarmmap, ["calibrate", csv, "--out", robotFile], { stdio: "pipe" });
+const robotFile = calibratedRobotModel(swarmmap, work);
 {
   const s = schemaVerdict("robot-model", readFileSync(robotFile, "utf8"));
   expect(s.ok, `calibrate's robot model: refused by the schema: ${s.why}`);
