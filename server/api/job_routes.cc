@@ -1,6 +1,9 @@
 // Jobs: submit, validate, list, get, delete, actions; their generations, genomes, maps, metrics.
 #include "api/server_impl.h"
 
+#include <optional>
+#include <regex>
+
 #include "config/archive_json.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
@@ -9,21 +12,28 @@
 
 namespace swarm::api {
 
+namespace {
+// A submission's request_id, taken out of the spec's keys; the problem when it is not one.
+std::optional<Problem> take_request_id(json& body, std::string& out) {
+  if (!body.contains("request_id")) return std::nullopt;
+  const json r = body["request_id"];
+  body.erase("request_id");
+  static const std::regex ok(config::kRequestIdPattern);
+  if (!r.is_string() || r.get<std::string>().empty() ||
+      r.get<std::string>().size() > config::kMaxRequestIdBytes ||
+      !std::regex_match(r.get<std::string>(), ok))
+    return Problem{"request_id", "must be a string of 1 to 128 letters, digits or ._:-"};
+  out = r.get<std::string>();
+  return std::nullopt;
+}
+}  // namespace
+
 void ApiServer::Impl::jobs_routes() {
   post("/v1/jobs", wrap([this](const Request& req, Response& res) {
          json body = parse_body(req);
          std::string request_id;
-         if (body.contains("request_id")) {
-           const json& r = body["request_id"];
-           static const std::regex ok(config::kRequestIdPattern);
-           if (!r.is_string() || r.get<std::string>().empty() ||
-               r.get<std::string>().size() > config::kMaxRequestIdBytes ||
-               !std::regex_match(r.get<std::string>(), ok))
-             throw invalid_field("request_id",
-                                 "must be a string of 1 to 128 letters, digits or ._:-");
-           request_id = r.get<std::string>();
-           body.erase("request_id");
-         }
+         if (auto bad = take_request_id(body, request_id))
+           throw invalid_field(bad->path, bad->message);
          auto job = config::job_from_json(body, false);
          if (job.ok()) job.problems = beyond_limits(job.value);
          if (!job.ok()) throw invalid_problems("job spec", job.problems);
@@ -48,9 +58,11 @@ void ApiServer::Impl::jobs_routes() {
   // without a failed request; nothing is created
   post("/v1/jobs:validate", wrap([this](const Request& req, Response& res) {
          json body = parse_body(req);
-         body.erase("request_id");
+         std::string request_id;  // (checked as the submission checks it, then set aside)
+         const std::optional<Problem> bad = take_request_id(body, request_id);
          auto job = config::job_from_json(body, false);
          if (job.ok()) job.problems = beyond_limits(job.value);
+         if (bad) job.problems.insert(job.problems.begin(), *bad);
          json problems = json::array();
          for (const Problem& p : job.problems)
            problems.push_back({{"field", p.path}, {"description", p.message}});

@@ -7,6 +7,8 @@
 // 201 is an accept (the job or replay is cancelled at once), 400 a refusal with its details
 // ("field: description"); any other status is a failure. They must agree, except where the
 // server names a cross-field rule or one of its own limits (rules.mjs), as agreement.mjs asks.
+// Each job body also goes to POST /v1/jobs:validate first, whose verdict and problems must be
+// the submission's.
 import { spawn } from "node:child_process";
 import { mkdtempSync, readdirSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
@@ -89,7 +91,7 @@ try {
     const check = ajv.compile({ $id: `${kind}-request.json`, ...rewrite(body) });
     const seeds = bodies[kind];
     const each = Math.ceil(1000 / seeds.length);
-    const c = (counts[kind] = { mutants: 0, both_accept: 0, both_refuse: 0, rule: 0, failures: 0 });
+    const c = (counts[kind] = { mutants: 0, both_accept: 0, both_refuse: 0, rule: 0, failures: 0, dry_runs: 0 });
     const failuresBefore = failures.length;
     for (const original of seeds) {
       for (let i = 0; i < each; ++i) {
@@ -106,6 +108,18 @@ try {
         const answer = await res.json();
         const schemaOk = check(doc);
         const what = `${path} ${how} ${JSON.stringify(doc).slice(0, 300)}`;
+        if (kind === "jobs") {
+          // the form's dry run says what the submission did, with the same problems
+          const dry = await fetch(base + "/v1/jobs:validate", { method: "POST", headers: json, body: JSON.stringify(doc) });
+          const verdict = await dry.json();
+          const details = res.status === 400 ? answer.error.details || [] : [];
+          const lines = (list) => (list || []).map((d) => `${d.field}: ${d.description}`).join("\n");
+          if (dry.status !== 200 || verdict.valid !== (res.status === 201) ||
+              lines(verdict.problems) !== lines(details))
+            failures.push(`${what}: POST /v1/jobs:validate says ${JSON.stringify(verdict).slice(0, 300)}, ` +
+              `POST /v1/jobs ${res.status}`);
+          else ++c.dry_runs;
+        }
         if (res.status === 201) {
           const cancel = await fetch(`${base}${path}/${answer.id}:cancel`, { method: "POST", headers: json });
           // (409: it has ended already)
@@ -150,7 +164,8 @@ if (failures.length > show) console.log(`... and ${failures.length - show} more`
 for (const [kind, c] of Object.entries(counts))
   console.log(
     `${c.mutants} POST /v1/${kind} mutants: ${c.both_accept} accepted by both, ${c.both_refuse} ` +
-      `refused by both, ${c.rule} refused by a cross-field rule or limit only, ${c.failures} disagreements`,
+      `refused by both, ${c.rule} refused by a cross-field rule or limit only, ${c.failures} disagreements` +
+      (c.dry_runs ? `; POST /v1/jobs:validate agreed with the submission on ${c.dry_runs}` : ""),
   );
 for (const [name, n] of Object.entries(byRule)) if (n) console.log(`  rule "${name}": ${n}`);
 process.exit(failures.length ? 1 : 0);
