@@ -1,6 +1,5 @@
-// `swarmmap schema job|arena|suite|server-config|robot-model|replay-request [--markdown]`: the JSON
-// Schema the code makes for a kind (as swarmmapd serves it at /v1/schemas/KIND.json), or its docs'
-// field table (job, arena, server-config).
+// `swarmmap schema KIND [--markdown]`: the JSON Schema the code makes for a kind (as swarmmapd
+// serves it at /v1/schemas/KIND.json), or its docs' field table (job, arena, server-config).
 #include <cstdio>
 #include <string>
 
@@ -18,17 +17,15 @@ int schema_main(const std::vector<std::string>& argv) {
   const bool markdown = args.flag("markdown");
   std::string text;
   const std::optional<config::Schema> schema = config::generated_schema(argv[0]);
-  if (!schema)
-    throw UsageError(
-        "schema: the kinds the code makes are job, arena, server-config, robot-model and "
-        "replay-request; got "
-        "'" +
-        argv[0] + "'");
+  if (!schema) {
+    std::string kinds;
+    for (const std::string& k : config::generated_schema_kinds())
+      kinds += (kinds.empty() ? "" : ", ") + k;
+    throw UsageError("the kinds are " + kinds + "; got '" + argv[0] + "'");
+  }
   const std::optional<std::string> table = config::generated_fields_markdown(argv[0]);
   if (markdown && !table)
-    throw UsageError(
-        "schema: --markdown is for the kinds with a field table (job, arena, "
-        "server-config)");
+    throw UsageError("--markdown is for job, arena and server-config (the docs' tables)");
   text = markdown ? *table : schema->dump(2) + "\n";
   std::fputs(text.c_str(), stdout);
   return kExitOk;

@@ -1,6 +1,9 @@
 // The replay request's JSON Schema (docs/schemas/replay-request.json, /v1/schemas/
 // replay-request.json, the OpenAPI document's ReplayRequest): from the names and limits the
 // reader (replay_json.cc) uses, so that the two cannot drift.
+#include <cstdint>
+#include <limits>
+
 #include "config/arena_json.h"
 #include "config/field.h"
 #include "config/genome_json.h"
@@ -70,7 +73,8 @@ Schema replay_request_schema() {
       {"type", "array"},
       {"minItems", 1},
       {"maxItems", kMaxReplaySeeds},
-      {"items", value_schema(FieldType::kInteger, closed(0, 9223372036854775807.0), {}, 0)},
+      {"items",
+       {{"type", "integer"}, {"minimum", 0}, {"maximum", std::numeric_limits<int64_t>::max()}}},
       {"description", "One run per arena and seed. Default: [1]."}};
   p["trajectories"] = {{"type", "boolean"},
                        {"description",
