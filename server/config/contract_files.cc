@@ -1,5 +1,6 @@
 #include "config/contract_files.h"
 
+#include "config/genome_json.h"
 #include "config/job_table.h"
 #include "config/replay_json.h"
 #include "config/robot_model_json.h"
@@ -9,12 +10,13 @@
 namespace swarm::config {
 
 std::vector<std::string> generated_schema_kinds() {
-  return {"job", "arena", "suite", "server-config", "robot-model", "replay-request"};
+  return {"job", "arena", "genome", "suite", "server-config", "robot-model", "replay-request"};
 }
 
 std::optional<Schema> generated_schema(const std::string& kind) {
   if (kind == "job") return job_schema();
   if (kind == "arena") return arena_schema();
+  if (kind == "genome") return genome_schema();
   if (kind == "suite") return suite_schema();
   if (kind == "server-config") return server_config_schema();
   if (kind == "robot-model") return robot_model_schema();

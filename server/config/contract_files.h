@@ -16,9 +16,9 @@ const std::vector<EmbeddedFile>& builtin_openapi_files();
 // docs/schemas/*.json: job, arena, genome, suite, server-config, robot-model, replay-request
 const std::vector<EmbeddedFile>& builtin_schema_files();
 
-// The schemas the code makes (contract_files.cc), by kind: job, arena, suite, server-config and
-// robot-model from their field tables, replay-request from its reader's names and limits;
-// nullopt for a kind docs/schemas/ holds as written. A test keeps docs/schemas/ equal to them.
+// The schemas the code makes (contract_files.cc), by kind: job, arena, genome, suite,
+// server-config and robot-model from their field tables, replay-request from its reader's names
+// and limits; nullopt for another kind. A test keeps docs/schemas/ equal to them.
 std::optional<Schema> generated_schema(const std::string& kind);
 // Their kinds, in that order.
 std::vector<std::string> generated_schema_kinds();

@@ -74,7 +74,10 @@ struct Field {
   Schema schema;                            // a custom field's JSON Schema (no description)
   std::string type_label;                   // a custom field's type, as the docs name it
   bool single_precision = false;            // a float: its default shown as the float's
-  std::function<void(Reader&, T&)> read;    // reads `key` of the reader's object, when present
+  bool informative = false;                 // written for humans, read as anything (no default)
+  int read_rank = 0;            // fields are read by rank, then in table order: what others need
+  bool others_need_it = false;  // a problem with it ends the reading of its table
+  std::function<void(Reader&, T&)> read;  // reads `key` of the reader's object, when present
   std::function<nlohmann::json(const T&)> write;
 
   Field&& in(Bounds b) && {
@@ -104,6 +107,13 @@ struct Field {
   }
   Field&& written_when(bool (*pred)(const T&)) && {
     written_if = pred;
+    return std::move(*this);
+  }
+  // read in turn `rank` (after the fields of lower ranks); with `needed`, the fields after it
+  // are not read when it has a problem (they would only repeat it)
+  Field&& read_in_turn(int rank, bool needed = false) && {
+    read_rank = rank;
+    others_need_it = needed;
     return std::move(*this);
   }
 };
@@ -287,6 +297,23 @@ Field<T> section(const char* key, std::shared_ptr<const Table<T>> table,
   f.type = FieldType::kSection;
   f.section = std::move(table);
   f.engine = std::move(engine);
+  return f;
+}
+
+// A key written for humans beside what is read (a genome's engine_version, spec_hash, ...):
+// any value is accepted and none read.
+template <class T>
+Field<T> informative(const char* key, std::function<nlohmann::json(const T&)> write,
+                     const char* doc) {
+  Field<T> f;
+  f.key = key;
+  f.doc = doc;
+  f.type = FieldType::kCustom;
+  f.type_label = "any";
+  f.schema = Schema::object();
+  f.informative = true;
+  f.read = [](Reader&, T&) {};
+  f.write = std::move(write);
   return f;
 }
 

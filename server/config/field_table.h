@@ -2,6 +2,7 @@
 // the engine-to-file path pairs and the docs' rows.
 #pragma once
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -18,29 +19,34 @@ std::vector<const char*> keys_of(const Table<T>& table) {
   return keys;
 }
 
-// Reads the object `r` stands for: its keys, then each field that is given (a section through
-// its own table; a field given where it does not apply is a problem).
+// Reads the object `r` stands for: its keys, then each field that is given, by read rank (a
+// section through its own table; a field given where it does not apply is a problem).
 template <class T>
 bool read_table(Reader& r, const Table<T>& table, T& out) {
   const std::vector<const char*> keys = keys_of(table);
   if (!r.expect_object(keys)) return false;
   if (table.before_read) table.before_read(out);
-  for (const Field<T>& f : table.fields) {
+  std::vector<const Field<T>*> order;
+  for (const Field<T>& f : table.fields) order.push_back(&f);
+  std::stable_sort(order.begin(), order.end(), [](const Field<T>* a, const Field<T>* b) {
+    return a->read_rank < b->read_rank;
+  });
+  for (const Field<T>* field : order) {
+    const Field<T>& f = *field;
+    const size_t before = r.problems().size();
     if (f.required && !r.has(f.key.c_str())) {
       r.problem(f.key, "is required");
+    } else if (!r.has(f.key.c_str())) {
       continue;
-    }
-    if (!r.has(f.key.c_str())) continue;
-    if (f.applies && !f.applies(out)) {
+    } else if (f.applies && !f.applies(out)) {
       r.problem(f.key, f.applies_doc);
-      continue;
-    }
-    if (f.type == FieldType::kSection) {
+    } else if (f.type == FieldType::kSection) {
       Reader sub(r.at(f.key.c_str()), r.path_of(f.key.c_str()), r.problems());
       read_table(sub, *f.section, out);
     } else {
       f.read(r, out);
     }
+    if (f.others_need_it && r.problems().size() > before) return true;
   }
   if (table.after_read) table.after_read(out);
   if (table.check) table.check(r, out);
@@ -78,8 +84,9 @@ Schema table_schema(const Table<T>& table, const T& defaults) {
       s = table_schema(*f.section, defaults);
     } else {
       // (a required field has no default to show)
-      const nlohmann::json shown =
-          f.required ? nlohmann::json() : shown_default(f.write(defaults), f.single_precision);
+      const nlohmann::json shown = f.required || f.informative
+                                       ? nlohmann::json()
+                                       : shown_default(f.write(defaults), f.single_precision);
       if (f.type == FieldType::kCustom) {
         s = f.schema;
       } else {
@@ -142,8 +149,9 @@ void doc_rows(const Table<T>& table, const T& defaults, const std::string& prefi
       for (const std::string& n : f.names) type += (type.empty() ? "" : ", ") + ("`" + n + "`");
     }
     std::string def;  // (a default of more than a short value is the schema's to show)
-    const nlohmann::json d =
-        f.required ? nlohmann::json() : shown_default(f.write(defaults), f.single_precision);
+    const nlohmann::json d = f.required || f.informative
+                                 ? nlohmann::json()
+                                 : shown_default(f.write(defaults), f.single_precision);
     if (!d.is_null())
       def = "`" +
             (d.is_string() && !d.get<std::string>().empty() ? d.get<std::string>()

@@ -1,9 +1,11 @@
 #include "config/genome_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include "config/field_table.h"
 #include "config/job_json.h"
 #include "config/json_reader.h"
 #include "swarm/base.h"
@@ -34,16 +36,11 @@ std::string input_scaling_text(const NetworkShape& s) {
   }
   return t;
 }
-}  // namespace
 
-nlohmann::json genome_to_json(const GenomeFile& g) {
-  const NetworkShape& s = g.job.network;
-  json j;
-  j["format"] = "swarmmap.genome";
-  j["schema_version"] = 1;
-  j["engine_version"] = kEngineVersion;
+// the network as the file writes it for humans (the job's controller section is what is read)
+json network_text(const NetworkShape& s) {
   const bool elman = s.type == NetworkType::kElman;
-  j["network"] = {
+  json n = {
       {"type", network_type_name(s.type)},
       {"inputs", s.inputs},
       {"hidden", s.hidden},
@@ -57,21 +54,12 @@ nlohmann::json genome_to_json(const GenomeFile& g) {
                          "output unit: weights from hidden 0..h-1 then bias"
                        : "per hidden unit: weights from inputs 0..n-1 then bias; per output "
                          "unit: weights from hidden 0..h-1 then bias"}};
-  if (s.rab_inputs) j["network"]["rab_inputs"] = true;
+  if (s.rab_inputs) n["rab_inputs"] = true;
   if (s.map.sectors > 0)
-    j["network"]["map_inputs"] = {{"sectors", s.map.sectors}, {"radius_m", s.map.radius_m}};
-  j["genes"] = g.genes;
-  j["weights"] = weights_from_genes(s, g.genes);
-  j["fitness"] = g.fitness;
-  j["fitness_function"] = fitness_name(g.job.fitness.kind);
-  j["generation"] = g.generation;
-  j["index"] = g.index;
-  j["seed"] = g.job.seed;
-  j["spec_hash"] = spec_hash(g.job);
-  j["job"] = job_to_json(g.job);
-  if (!g.provenance.is_null()) j["provenance"] = g.provenance;
-  return j;
+    n["map_inputs"] = {{"sectors", s.map.sectors}, {"radius_m", s.map.radius_m}};
+  return n;
 }
+}  // namespace
 
 bool read_genes(Reader& r, const char* key, const NetworkShape& network, Genome& out) {
   const int n = weight_count(network);
@@ -97,68 +85,143 @@ bool read_genes(Reader& r, const char* key, const NetworkShape& network, Genome&
   return static_cast<int>(out.size()) == n;
 }
 
+namespace {
+
+using G = GenomeFile;
+
+// the genes are what runs; weights written beside them must be theirs (an edited weight would
+// otherwise be ignored without a word)
+void read_weights(Reader& r, G& g) {
+  if (!r.problems().empty()) return;
+  const json& w = r.at("weights");
+  const std::vector<double> expected = weights_from_genes(g.job.network, g.genes);
+  if (!w.is_array() || w.size() != expected.size())
+    return r.problem("weights",
+                     "must be the " + std::to_string(expected.size()) +
+                         " weights the genes give (or left out: the genes are what runs)");
+  const double bound =
+      std::max(std::abs(g.job.network.weight_min), std::abs(g.job.network.weight_max));
+  for (size_t k = 0; k < w.size(); ++k)
+    if (!w[k].is_number() || std::abs(w[k].get<double>() - expected[k]) > 1e-9 * bound) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "disagrees with genes[%zu], which gives %.17g: the genes are what runs; "
+                    "leave weights out or make them agree",
+                    k, expected[k]);
+      return r.problem(index("weights", k), buf);
+    }
+}
+
+// The file's fields in the order of its keys; read in turn: the job first (the genes need its
+// network), then what it gives, the genes, and last the weights they must agree with.
+Table<G> make_genome_table(bool allow_arena_files) {
+  Table<G> t;
+  t.doc =
+      "An evolved controller: the genes, the job that evolved them (sensors, swarm and network as "
+      "evolved), and where it came from. Written by swarmmap evolve and GET "
+      "/v1/jobs/{id}/genomes/...; read by replay and benchmark.";
+  auto& f = t.fields;
+  f.push_back(custom<G>(
+                  "format", kGenomeFormat, {}, {{"const", kGenomeFormat}},
+                  [](Reader& r, G&) {
+                    std::string format;
+                    const size_t before = r.problems().size();
+                    r.string("format", format, false);
+                    if (r.problems().size() == before && format != kGenomeFormat)
+                      r.problem("format", std::string("must be \"") + kGenomeFormat + "\"");
+                  },
+                  [](const G&) { return json(kGenomeFormat); }, "Always swarmmap.genome.")
+                  .is_required());
+  f.push_back(informative<G>(
+      "schema_version", [](const G&) { return json(1); }, "The file's version (informative)."));
+  f.push_back(informative<G>(
+      "engine_version", [](const G&) { return json(kEngineVersion); },
+      "The engine that wrote it (informative)."));
+  f.push_back(informative<G>(
+      "network", [](const G& g) { return network_text(g.job.network); },
+      "The network as written: inputs, layout, scaling (informative: the job's controller "
+      "section is what is read)."));
+  f.push_back(
+      custom<G>(
+          "genes", "list of numbers", {},
+          {{"type", "array"}, {"items", {{"type", "number"}, {"minimum", 0}, {"maximum", 1}}}},
+          [](Reader& r, G& g) { read_genes(r, "genes", g.job.network, g.genes); },
+          [](const G& g) { return json(g.genes); },
+          "The genes, each in [0, 1], in the layout network.layout describes.")
+          .is_required()
+          .read_in_turn(6, true));
+  f.push_back(custom<G>(
+                  "weights", "list of numbers", {},
+                  {{"type", "array"}, {"items", {{"type", "number"}}}}, read_weights,
+                  [](const G& g) { return json(weights_from_genes(g.job.network, g.genes)); },
+                  "The weights the genes give (optional; must agree with them).")
+                  .read_in_turn(7));
+  f.push_back(field<G>("fitness", SWARM_AT(fitness), "Its fitness when evolved.").read_in_turn(3));
+  f.push_back(informative<G>(
+      "fitness_function", [](const G& g) { return json(fitness_name(g.job.fitness.kind)); },
+      "The job's fitness function (informative)."));
+  f.push_back(ranged<G>("generation", SWARM_AT(generation), closed(0, kMaxGenerations),
+                        "The generation it came from.")
+                  .read_in_turn(4));
+  f.push_back(ranged<G>("index", SWARM_AT(index), closed(0, kMaxPopulation),
+                        "Its index in that generation.")
+                  .read_in_turn(5));
+  f.push_back(informative<G>(
+      "seed", [](const G& g) { return json(g.job.seed); },
+      "The job seed (informative: the job's seed is what is read)."));
+  f.push_back(informative<G>(
+      "spec_hash", [](const G& g) { return json(spec_hash(g.job)); },
+      "FNV-1a of the resolved job, 16 hex digits (informative)."));
+  f.push_back(custom<G>(
+                  "job", "job", {}, {{"$ref", "job.json"}},
+                  [allow_arena_files](Reader& r, G& g) {
+                    auto job = job_from_json(r.at("job"), allow_arena_files);
+                    for (Problem p : job.problems) {
+                      p.path = "job" + (p.path.empty() ? "" : "." + p.path);
+                      r.problems().push_back(p);
+                    }
+                    if (job.ok()) g.job = job.value;
+                  },
+                  [](const G& g) { return job_to_json(g.job); },
+                  "The job that evolved it, resolved (sensors, swarm and network as evolved).")
+                  .is_required()
+                  .read_in_turn(1, true));
+  f.push_back(custom<G>(
+                  "provenance", "object", {}, {{"type", "object"}, {"maxProperties", 16}},
+                  [](Reader& r, G& g) {
+                    const json& p = r.at("provenance");
+                    if (!p.is_object() || p.size() > 16)
+                      r.problem("provenance", "must be an object of at most 16 keys");
+                    else
+                      g.provenance = p;
+                  },
+                  [](const G& g) { return g.provenance; }, "How it was made (shipped genomes).")
+                  .read_in_turn(2));
+  return t;
+}
+
+const Table<G>& genome_table(bool allow_arena_files) {
+  static const Table<G> tables[2] = {make_genome_table(false), make_genome_table(true)};
+  return tables[allow_arena_files ? 1 : 0];
+}
+
+}  // namespace
+
+nlohmann::json genome_to_json(const GenomeFile& g) {
+  return write_table(genome_table(true), g, G{});
+}
+
 Result<GenomeFile> genome_from_json(const json& j, bool allow_arena_files) {
   Result<GenomeFile> res;
-  Problems& pr = res.problems;
-  Reader r(j, "", pr);
-  if (!r.expect_object({"format", "schema_version", "engine_version", "network", "genes", "weights",
-                        "fitness", "fitness_function", "generation", "index", "seed", "spec_hash",
-                        "job", "provenance"}))
-    return res;
-  std::string format;
-  r.string("format", format, true);
-  if (r.has("format") && r.at("format").is_string() && format != "swarmmap.genome")
-    r.problem("format", "must be \"swarmmap.genome\"");
-  if (!r.has("job")) {
-    r.problem("job", "is required");
-    return res;
-  }
-  auto job = job_from_json(r.at("job"), allow_arena_files);
-  for (Problem p : job.problems) {
-    p.path = "job" + (p.path.empty() ? "" : "." + p.path);
-    pr.push_back(p);
-  }
-  if (!job.ok()) return res;
-  res.value.job = job.value;
-  if (r.has("provenance")) {
-    const json& p = r.at("provenance");
-    if (!p.is_object() || p.size() > 16)
-      r.problem("provenance", "must be an object of at most 16 keys");
-    else
-      res.value.provenance = p;
-  }
-  r.number("fitness", res.value.fitness);
-  int64_t v = 0;
-  r.integer_in("generation", v, 0, kMaxGenerations);
-  res.value.generation = static_cast<int>(v);
-  v = 0;
-  r.integer_in("index", v, 0, kMaxPopulation);
-  res.value.index = static_cast<int>(v);
-  if (!read_genes(r, "genes", res.value.job.network, res.value.genes)) return res;
-  // the genes are what runs; weights written beside them must be theirs (an edited weight
-  // would otherwise be ignored without a word)
-  if (pr.empty() && r.has("weights")) {
-    const json& w = r.at("weights");
-    const std::vector<double> expected = weights_from_genes(res.value.job.network, res.value.genes);
-    if (!w.is_array() || w.size() != expected.size()) {
-      r.problem("weights", "must be the " + std::to_string(expected.size()) +
-                               " weights the genes give (or left out: the genes are what runs)");
-      return res;
-    }
-    const double bound = std::max(std::abs(res.value.job.network.weight_min),
-                                  std::abs(res.value.job.network.weight_max));
-    for (size_t k = 0; k < w.size(); ++k)
-      if (!w[k].is_number() || std::abs(w[k].get<double>() - expected[k]) > 1e-9 * bound) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf,
-                      "disagrees with genes[%zu], which gives %.17g: the genes are what runs; "
-                      "leave weights out or make them agree",
-                      k, expected[k]);
-        r.problem(index("weights", k), buf);
-        return res;
-      }
-  }
+  Reader r(j, "", res.problems);
+  read_table(r, genome_table(allow_arena_files), res.value);
   return res;
+}
+
+Schema genome_schema() {
+  G shown;  // (genes that fit its network, so that the weights they give can be written)
+  shown.genes.assign(static_cast<size_t>(weight_count(shown.job.network)), 0.5);
+  return document_schema("genome.json", "swarmmap genome file", genome_table(true), shown);
 }
 
 Result<GenomeFile> load_genome(const std::string& arg) {

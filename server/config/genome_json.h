@@ -7,12 +7,14 @@
 #include <vector>
 
 #include "config/arena_json.h"
+#include "config/json_reader.h"
 
 #include "swarm/evaluation.h"
 
 namespace swarm::config {
 
 constexpr const char* kEngineVersion = "0.1.0";
+constexpr const char* kGenomeFormat = "swarmmap.genome";
 
 class Reader;
 
@@ -38,6 +40,8 @@ std::string spec_hash(const Experiment& e);
 nlohmann::json genome_to_json(const GenomeFile& g);
 // allow_arena_files as for job_from_json (false for documents from the network)
 Result<GenomeFile> genome_from_json(const nlohmann::json& j, bool allow_arena_files = true);
+// The file's JSON Schema, made from its field table (docs/schemas/genome.json).
+Schema genome_schema();
 // A path to a genome file, or the name of a shipped genome (configs/genomes).
 Result<GenomeFile> load_genome(const std::string& path_or_name);
 

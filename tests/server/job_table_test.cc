@@ -41,8 +41,8 @@ TEST(JobTable, TheSchemasInDocsAreTheOnesTheCodeMakes) {
     EXPECT_EQ(source_file("docs/schemas/" + kind + ".json"), generated_schema(kind)->dump(2) + "\n")
         << kind;
   EXPECT_EQ(generated_schema_kinds(),
-            (std::vector<std::string>{"job", "arena", "suite", "server-config", "robot-model",
-                                      "replay-request"}));
+            (std::vector<std::string>{"job", "arena", "genome", "suite", "server-config",
+                                      "robot-model", "replay-request"}));
 }
 
 TEST(JobTable, TheDocsFieldTablesAreTheOnesTheTablesMake) {
