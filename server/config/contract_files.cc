@@ -27,7 +27,10 @@ std::optional<Schema> generated_schema(const std::string& kind) {
 std::optional<std::string> generated_fields_markdown(const std::string& kind) {
   if (kind == "job") return job_fields_markdown();
   if (kind == "arena") return arena_fields_markdown();
+  if (kind == "genome") return genome_fields_markdown();
+  if (kind == "suite") return suite_fields_markdown();
   if (kind == "server-config") return server_config_fields_markdown();
+  if (kind == "robot-model") return robot_model_fields_markdown();
   return std::nullopt;
 }
 

@@ -22,7 +22,7 @@ const std::vector<EmbeddedFile>& builtin_schema_files();
 std::optional<Schema> generated_schema(const std::string& kind);
 // Their kinds, in that order.
 std::vector<std::string> generated_schema_kinds();
-// The docs' field table of a kind made from a field table (job, arena, server-config).
+// The docs' field table of a kind made from a field table (all but replay-request).
 std::optional<std::string> generated_fields_markdown(const std::string& kind);
 
 }  // namespace swarm::config

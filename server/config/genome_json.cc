@@ -224,6 +224,12 @@ Schema genome_schema() {
   return document_schema("genome.json", "swarmmap genome file", genome_table(true), shown);
 }
 
+std::string genome_fields_markdown() {
+  G shown;
+  shown.genes.assign(static_cast<size_t>(weight_count(shown.job.network)), 0.5);
+  return fields_markdown(genome_table(true), shown);
+}
+
 Result<GenomeFile> load_genome(const std::string& arg) {
   if (!names_a_file(arg)) return load_builtin_genome(arg, "; or give a path to a .json file");
   Result<GenomeFile> res;

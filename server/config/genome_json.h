@@ -42,6 +42,7 @@ nlohmann::json genome_to_json(const GenomeFile& g);
 Result<GenomeFile> genome_from_json(const nlohmann::json& j, bool allow_arena_files = true);
 // The file's JSON Schema, made from its field table (docs/schemas/genome.json).
 Schema genome_schema();
+std::string genome_fields_markdown();  // (its docs' field table)
 // A path to a genome file, or the name of a shipped genome (configs/genomes).
 Result<GenomeFile> load_genome(const std::string& path_or_name);
 

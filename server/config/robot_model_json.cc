@@ -165,6 +165,10 @@ Schema robot_model_schema() {
                          shown_defaults());
 }
 
+std::string robot_model_fields_markdown() {
+  return fields_markdown(robot_model_table(), shown_defaults());
+}
+
 Result<RobotModel> load_robot_model(const std::string& path) {
   Result<RobotModel> res;
   std::string text;

@@ -43,5 +43,6 @@ Schema ir_table_schema();
 
 // The file's JSON Schema, made from its field table (docs/schemas/robot-model.json).
 Schema robot_model_schema();
+std::string robot_model_fields_markdown();  // (its docs' field table)
 
 }  // namespace swarm::config

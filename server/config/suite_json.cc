@@ -65,9 +65,9 @@ Table<S> make_suite_table(bool allow_arena_files) {
   t.fields.push_back(ranged<S>("robots", SWARM_AT(robots), closed(1, kMaxRobots), "Swarm size."));
   t.fields.push_back(
       ranged<S>("steps", SWARM_AT(steps), closed(1, kMaxSteps), "Control steps per run."));
-  t.fields.push_back(
-      ranged<S>("rab_range_m", SWARM_AT(rab_range_m), closed(0.0, 10.0), "R&B range.")
-          .unit_is("m"));
+  t.fields.push_back(ranged<S>("rab_range_m", SWARM_AT(rab_range_m), closed(0.0, 10.0),
+                               "R&B range (0: the controller's job's own).")
+                         .unit_is("m"));
   return t;
 }
 
@@ -90,6 +90,10 @@ Schema suite_schema() {
   Schema out = document_schema("suite.json", "swarmmap benchmark suite", suite_table(true), S{});
   out["$defs"] = {{"arena_name", arena_name_schema()}};
   return out;
+}
+
+std::string suite_fields_markdown() {
+  return fields_markdown(suite_table(true), S{});
 }
 
 Result<BenchmarkSuite> parse_suite(std::string_view text, bool allow_arena_files) {

@@ -18,6 +18,7 @@ Result<BenchmarkSuite> parse_suite(std::string_view text, bool allow_arena_files
 nlohmann::json suite_to_json(const BenchmarkSuite& s);
 // The file's JSON Schema, made from its field table (docs/schemas/suite.json).
 Schema suite_schema();
+std::string suite_fields_markdown();  // (its docs' field table)
 
 // The suites shipped in configs/suites, embedded at build time.
 const std::vector<EmbeddedFile>& builtin_suite_files();

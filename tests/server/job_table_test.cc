@@ -48,6 +48,9 @@ TEST(JobTable, TheSchemasInDocsAreTheOnesTheCodeMakes) {
 TEST(JobTable, TheDocsFieldTablesAreTheOnesTheTablesMake) {
   for (const auto& [kind, page] : {std::pair<std::string, std::string>{"job", "file-formats.md"},
                                    {"arena", "file-formats.md"},
+                                   {"robot-model", "file-formats.md"},
+                                   {"genome", "file-formats.md"},
+                                   {"suite", "file-formats.md"},
                                    {"server-config", "operations.md"}}) {
     const std::string doc = source_file("docs/" + page);
     const std::string table = *generated_fields_markdown(kind);
