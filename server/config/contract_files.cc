@@ -9,29 +9,47 @@
 
 namespace swarm::config {
 
+namespace {
+// each kind the code makes a schema for, once: its schema and its docs' field table (none for a
+// replay request, which is not a file)
+struct MadeKind {
+  const char* name;
+  Schema (*schema)();
+  std::string (*markdown)();
+};
+constexpr MadeKind kMadeKinds[] = {
+    {"job", job_schema, job_fields_markdown},
+    {"arena", arena_schema, arena_fields_markdown},
+    {"genome", genome_schema, genome_fields_markdown},
+    {"suite", suite_schema, suite_fields_markdown},
+    {"server-config", server_config_schema, server_config_fields_markdown},
+    {"robot-model", robot_model_schema, robot_model_fields_markdown},
+    {"replay-request", replay_request_schema, nullptr},
+};
+
+const MadeKind* made_kind(const std::string& kind) {
+  for (const MadeKind& k : kMadeKinds)
+    if (kind == k.name) return &k;
+  return nullptr;
+}
+}  // namespace
+
 std::vector<std::string> generated_schema_kinds() {
-  return {"job", "arena", "genome", "suite", "server-config", "robot-model", "replay-request"};
+  std::vector<std::string> out;
+  for (const MadeKind& k : kMadeKinds) out.push_back(k.name);
+  return out;
 }
 
 std::optional<Schema> generated_schema(const std::string& kind) {
-  if (kind == "job") return job_schema();
-  if (kind == "arena") return arena_schema();
-  if (kind == "genome") return genome_schema();
-  if (kind == "suite") return suite_schema();
-  if (kind == "server-config") return server_config_schema();
-  if (kind == "robot-model") return robot_model_schema();
-  if (kind == "replay-request") return replay_request_schema();
-  return std::nullopt;
+  const MadeKind* k = made_kind(kind);
+  if (!k) return std::nullopt;
+  return k->schema();
 }
 
 std::optional<std::string> generated_fields_markdown(const std::string& kind) {
-  if (kind == "job") return job_fields_markdown();
-  if (kind == "arena") return arena_fields_markdown();
-  if (kind == "genome") return genome_fields_markdown();
-  if (kind == "suite") return suite_fields_markdown();
-  if (kind == "server-config") return server_config_fields_markdown();
-  if (kind == "robot-model") return robot_model_fields_markdown();
-  return std::nullopt;
+  const MadeKind* k = made_kind(kind);
+  if (!k || !k->markdown) return std::nullopt;
+  return k->markdown();
 }
 
 }  // namespace swarm::config
