@@ -108,6 +108,10 @@ TEST_F(ApiTest, TheJobListStreamIsQuietWhenNothingChanges) {
   start();
   const std::string id = call("POST", "/v1/jobs", quick_spec(2)).body["id"];
   wait_for_state(id, "SUCCEEDED");
+  // the runner frees its slot just after it stores the end state: until then the list says
+  // running_jobs 1, and its change to 0 is a change the stream rightly sends
+  EXPECT_TRUE(
+      eventually([&] { return call("GET", "/v1/jobs").body.value("running_jobs", -1) == 0; }));
   httplib::Client c("127.0.0.1", port_);
   c.set_read_timeout(30, 0);
   std::string text;
