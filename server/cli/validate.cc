@@ -1,5 +1,6 @@
-// `swarmmap validate FILE [FILE...] [--as KIND]`: checks a job, arena, genome, suite or server
-// config file as swarmmap and swarmmapd read it, listing every problem by its path.
+// `swarmmap validate FILE [FILE...] [--as KIND]`: checks a job, arena, genome, suite, robot
+// model, server config or replay request file as swarmmap and swarmmapd read it, listing every
+// problem by its path.
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -9,6 +10,7 @@
 #include "config/arena_json.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
+#include "config/replay_json.h"
 #include "config/robot_model_json.h"
 #include "config/server_json.h"
 #include "config/suite_json.h"
@@ -70,8 +72,19 @@ int validate_one(const std::string& file, const std::string& kind) {
     auto r = config::load_server_config(file);
     return report(file, r, r.ok() ? "server config" : "");
   }
-  throw UsageError("--as: expected job, arena, genome, suite, robot-model or server-config, got '" +
-                   kind + "'");
+  if (kind == "replay-request") {
+    auto r = config::load_replay_request(file);
+    return report(file, r,
+                  r.ok() ? "replay request, " + r.value.controller + ", " +
+                               (r.value.suite ? std::string("a suite")
+                                              : std::to_string(r.value.arenas.size()) + " x " +
+                                                    std::to_string(r.value.seeds.size()) + " runs")
+                         : "");
+  }
+  throw UsageError(
+      "--as: expected job, arena, genome, suite, robot-model, server-config or replay-request, "
+      "got '" +
+      kind + "'");
 }
 
 }  // namespace
@@ -81,7 +94,7 @@ int validate_one(const std::string& file, const std::string& kind) {
 int validate_main(const std::vector<std::string>& argv) {
   const std::string usage =
       "usage: swarmmap validate FILE [FILE...] [--as "
-      "job|arena|genome|suite|robot-model|server-config]";
+      "job|arena|genome|suite|robot-model|server-config|replay-request]";
   size_t files = 0;
   while (files < argv.size() && argv[files].rfind("--", 0) != 0) ++files;
   if (files == 0) throw UsageError(usage);

@@ -204,6 +204,13 @@ Result<ReplayRequest> replay_request_from_json(const json& j) {
   return res;
 }
 
+Result<ReplayRequest> load_replay_request(const std::string& path) {
+  Result<ReplayRequest> res;
+  std::string text;
+  if (!read_text_file(path, "replay request", text, res.problems)) return res;
+  return parse_with<ReplayRequest>(text, replay_request_from_json);
+}
+
 Problems validate_replay(const ReplayRequest& q) {
   Problems pr;
   for (size_t i = 0; i < q.arenas.size(); ++i)

@@ -59,6 +59,9 @@ struct ReplayRequest {
 
 // Reads a request (from the network: arenas by built-in name or inline, never files).
 Result<ReplayRequest> replay_request_from_json(const nlohmann::json& j);
+// Reads a request from a file as the server reads its body (swarmmap validate --as
+// replay-request): a job it names is only checked for its form (the server resolves it).
+Result<ReplayRequest> load_replay_request(const std::string& path);
 
 // The request's JSON Schema (replay_schema.cc): served at /v1/schemas/replay-request.json, held
 // in docs/schemas/ and referred to by the OpenAPI document.

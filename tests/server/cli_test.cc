@@ -297,6 +297,9 @@ TEST(Cli, ValidateReadsEveryKindOfFile) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/arena.json") << R"({"schema_version": 1, "name": "a", "bounds": 3})";
   std::ofstream(dir + "/server.json") << R"({"schema_version": 1, "port": 70000})";
+  std::ofstream(dir + "/replay.json")
+      << R"({"controller": "braitenberg", "arenas": ["empty", "bench"], "seeds": [1, 2, 3]})";
+  std::ofstream(dir + "/bad_replay.json") << R"({"controller": "genome", "arenas": ["empty"]})";
   for (const Case& c : std::vector<Case>{
            {src + "/configs/arenas/env_b_corridor.json --as arena", 0, "valid (arena"},
            {src + "/configs/genomes/report.json --as genome", 0, "valid (genome, 43 genes"},
@@ -305,6 +308,9 @@ TEST(Cli, ValidateReadsEveryKindOfFile) {
            {src + "/configs/jobs/quick.json --as job", 0, "valid (job, "},
            {dir + "/arena.json --as arena", 2, "bounds"},
            {dir + "/server.json --as server-config", 2, "port"},
+           {dir + "/replay.json --as replay-request", 0,
+            "valid (replay request, braitenberg, 2 x 3 runs"},
+           {dir + "/bad_replay.json --as replay-request", 2, "genome: give exactly one of"},
            // a job is not an arena
            {src + "/configs/jobs/quick.json --as arena", 2, "problem"},
            {src + "/configs/jobs/quick.json --as floor", 2, "--as"},
