@@ -63,7 +63,7 @@ add_library(swarm_config STATIC
   config/localisation_json.cc
   config/map_json.cc
   config/replay_json.cc
-  config/replay_schema.cc
+  config/replay_table.cc
   config/robot_model_json.cc
   config/server_json.cc
   config/suite_json.cc

@@ -10,8 +10,7 @@
 namespace swarm::config {
 
 namespace {
-// each kind the code makes a schema for, once: its schema and its docs' field table (none for a
-// replay request, which is not a file)
+// each kind the code makes a schema for, once: its schema and its docs' field table
 struct MadeKind {
   const char* name;
   Schema (*schema)();
@@ -24,7 +23,7 @@ constexpr MadeKind kMadeKinds[] = {
     {"suite", suite_schema, suite_fields_markdown},
     {"server-config", server_config_schema, server_config_fields_markdown},
     {"robot-model", robot_model_schema, robot_model_fields_markdown},
-    {"replay-request", replay_request_schema, nullptr},
+    {"replay-request", replay_request_schema, replay_request_fields_markdown},
 };
 
 const MadeKind* made_kind(const std::string& kind) {

@@ -63,9 +63,11 @@ Result<ReplayRequest> replay_request_from_json(const nlohmann::json& j);
 // replay-request): a job it names is only checked for its form (the server resolves it).
 Result<ReplayRequest> load_replay_request(const std::string& path);
 
-// The request's JSON Schema (replay_schema.cc): served at /v1/schemas/replay-request.json, held
+// The request's JSON Schema (replay_table.cc): served at /v1/schemas/replay-request.json, held
 // in docs/schemas/ and referred to by the OpenAPI document.
 Schema replay_request_schema();
+// The docs' field table of a replay request (docs/rest-api.md).
+std::string replay_request_fields_markdown();
 
 // Problems of the experiments a request with a genome or a base spec runs (robots, steps).
 Problems validate_replay(const ReplayRequest& r);

@@ -51,7 +51,8 @@ TEST(JobTable, TheDocsFieldTablesAreTheOnesTheTablesMake) {
                                    {"robot-model", "file-formats.md"},
                                    {"genome", "file-formats.md"},
                                    {"suite", "file-formats.md"},
-                                   {"server-config", "operations.md"}}) {
+                                   {"server-config", "operations.md"},
+                                   {"replay-request", "rest-api.md"}}) {
     const std::string doc = source_file("docs/" + page);
     const std::string table = *generated_fields_markdown(kind);
     const std::string begin =
