@@ -1,81 +1,148 @@
 #include "config/archive_json.h"
 
+#include "config/field_table.h"
 #include "config/job_json.h"
 
 namespace swarm::config {
 
+namespace {
+
+using A = ArchiveSpec;
+
+std::vector<std::string> descriptor_names() {
+  return enum_names<Descriptor>(descriptor_name);
+}
+
+void read_descriptors(Reader& r, A& out) {
+  const json& list = r.at("descriptors");
+  if (!list.is_array())
+    return r.problem("descriptors", "is required: a list of 1 to 3 of " + descriptor_names_text());
+  for (size_t k = 0; k < list.size(); ++k) {
+    Descriptor d;
+    if (!list[k].is_string() || !parse_descriptor(list[k].get<std::string>(), d))
+      r.problem(index("descriptors", k), "must be one of " + descriptor_names_text());
+    else
+      out.descriptors.push_back(d);
+  }
+}
+
+void read_bins(Reader& r, A& out) {
+  const json& list = r.at("bins");
+  if (!list.is_array()) return r.problem("bins", "is required: one bin count per descriptor");
+  for (size_t k = 0; k < list.size(); ++k) {
+    if (!list[k].is_number_integer() || !kBinsRange.contains(list[k].get<double>())) {
+      r.problem(index("bins", k), "must be an integer in " + range_text(kBinsRange));
+      out.bins.push_back(1);
+    } else {
+      out.bins.push_back(list[k].get<int>());
+    }
+  }
+}
+
+void read_ranges(Reader& r, A& out) {
+  const json& list = r.at("ranges");
+  if (!list.is_array())
+    return r.problem("ranges", "must be a list of [min, max], one per descriptor");
+  for (size_t k = 0; k < list.size(); ++k) {
+    if (!list[k].is_array() || list[k].size() != 2 || !list[k][0].is_number() ||
+        !list[k][1].is_number()) {
+      r.problem(index("ranges", k), "must be [min, max]");
+      continue;
+    }
+    out.ranges.push_back({list[k][0].get<double>(), list[k][1].get<double>()});
+  }
+}
+
+// The archive's fields in the order its keys are listed (its counts and the cells they make are
+// validate(ArchiveSpec)'s, a rule between fields).
+const Table<A>& archive_table() {
+  static const Table<A> table = [] {
+    Table<A> t;
+    t.doc = "MAP-Elites' grid of behaviour descriptors.";
+    auto& f = t.fields;
+    f.push_back(
+        custom<A>(
+            "descriptors", "list of names", {},
+            {{"type", "array"},
+             {"minItems", 1},
+             {"maxItems", kMaxDescriptors},
+             {"uniqueItems", true},
+             {"items", {{"enum", descriptor_names()}}}},
+            read_descriptors,
+            [](const A& s) {
+              json names = json::array();
+              for (Descriptor d : s.descriptors) names.push_back(descriptor_name(d));
+              return names;
+            },
+            "1 to 3 behaviour descriptors, each a mean over a genome's trials.")
+            .is_required(("is required: a list of 1 to 3 of " + descriptor_names_text()).c_str()));
+    Schema bin = value_schema(FieldType::kInteger, kBinsRange, {}, 0);
+    f.push_back(
+        custom<A>(
+            "bins", "list of integers", {},
+            {{"type", "array"}, {"minItems", 1}, {"maxItems", kMaxDescriptors}, {"items", bin}},
+            read_bins, [](const A& s) { return json(s.bins); },
+            ("One count per descriptor; at most " + std::to_string(kMaxCells) + " cells in all.")
+                .c_str())
+            .is_required("is required: one bin count per descriptor"));
+    f.push_back(custom<A>(
+        "ranges", "list of [min, max]", {},
+        {{"type", "array"},
+         {"maxItems", kMaxDescriptors},
+         {"items",
+          {{"type", "array"}, {"minItems", 2}, {"maxItems", 2}, {"items", {{"type", "number"}}}}}},
+        read_ranges,
+        [](const A& s) {
+          json ranges = json::array();
+          for (size_t k = 0; k < s.descriptors.size(); ++k) {
+            const auto [lo, hi] = s.range(k);
+            ranges.push_back({lo, hi});
+          }
+          return ranges.empty() ? json() : ranges;
+        },
+        "[min, max] per descriptor (default: [0, 1] for shares, [0, 2] m^2 for lcn_mean_m2, "
+        "[0, 1] m for dispersion_m, [0, 13] m for path_length_m)."));
+    Field<A> emitter = custom<A>(
+        "emitter", "", {}, {},
+        [](Reader& r, A& s) {
+          std::string name = emitter_name(s.emitter);
+          r.string("emitter", name);
+          if (!parse_emitter(name, s.emitter))
+            r.problem("emitter", "must be one of gaussian, iso_line; got \"" + name + "\"");
+        },
+        [](const A& s) { return json(emitter_name(s.emitter)); },
+        "How a batch is bred from the elites (iso_line: Vassiliades and Mouret 2018).");
+    emitter.type = FieldType::kEnum;
+    emitter.names = enum_names<Emitter>(emitter_name);
+    f.push_back(std::move(emitter));
+    f.push_back(field<A>("sigma", SWARM_AT(sigma),
+                         "gaussian: the step per gene; iso_line: the isotropic part.")
+                    .in(kArchiveSigmaRange));
+    f.push_back(field<A>("line_sigma", SWARM_AT(line_sigma),
+                         "iso_line: the step along the line between two elites.")
+                    .in(kLineSigmaRange));
+    f.push_back(field<A>("reevaluate", SWARM_AT(reevaluate),
+                         "A challenged incumbent is evaluated again on fresh seeds before it is "
+                         "judged."));
+    f.push_back(ranged<A>("resample", SWARM_AT(resample), kResampleRange,
+                          "Elites evaluated again on fresh seeds in every batch, the least "
+                          "evaluated first, so that none keeps one lucky evaluation (at most "
+                          "half the population).")
+                    .omitted_when_default());  // (older specs keep their hash)
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
 void read_archive(const json& v, const std::string& path, ArchiveSpec& out, Problems& problems) {
   Reader r(v, path, problems);
-  if (!r.expect_object({"descriptors", "bins", "ranges", "emitter", "sigma", "line_sigma",
-                        "reevaluate", "resample"}))
-    return;
-  if (!r.has("descriptors") || !r.at("descriptors").is_array()) {
-    r.problem("descriptors", "is required: a list of 1 to 3 of " + descriptor_names_text());
-  } else {
-    const json& list = r.at("descriptors");
-    for (size_t k = 0; k < list.size(); ++k) {
-      Descriptor d;
-      if (!list[k].is_string() || !parse_descriptor(list[k].get<std::string>(), d))
-        r.problem(index("descriptors", k), "must be one of " + descriptor_names_text());
-      else
-        out.descriptors.push_back(d);
-    }
-  }
-  if (!r.has("bins") || !r.at("bins").is_array()) {
-    r.problem("bins", "is required: one bin count per descriptor");
-  } else {
-    const json& list = r.at("bins");
-    for (size_t k = 0; k < list.size(); ++k) {
-      if (!list[k].is_number_integer() || list[k].get<int64_t>() < 1 ||
-          list[k].get<int64_t>() > kMaxBinsPerDescriptor) {
-        r.problem(index("bins", k),
-                  "must be an integer in [1, " + std::to_string(kMaxBinsPerDescriptor) + "]");
-        out.bins.push_back(1);
-      } else {
-        out.bins.push_back(list[k].get<int>());
-      }
-    }
-  }
-  if (r.has("ranges")) {
-    const json& list = r.at("ranges");
-    if (!list.is_array()) {
-      r.problem("ranges", "must be a list of [min, max], one per descriptor");
-    } else {
-      for (size_t k = 0; k < list.size(); ++k) {
-        if (!list[k].is_array() || list[k].size() != 2 || !list[k][0].is_number() ||
-            !list[k][1].is_number()) {
-          r.problem(index("ranges", k), "must be [min, max]");
-          continue;
-        }
-        out.ranges.push_back({list[k][0].get<double>(), list[k][1].get<double>()});
-      }
-    }
-  }
-  std::string emitter = emitter_name(out.emitter);
-  r.string("emitter", emitter);
-  if (!parse_emitter(emitter, out.emitter))
-    r.problem("emitter", "must be one of gaussian, iso_line; got \"" + emitter + "\"");
-  r.number("sigma", out.sigma);
-  r.number("line_sigma", out.line_sigma);
-  r.boolean("reevaluate", out.reevaluate);
-  int64_t resample = out.resample;
-  r.integer_in("resample", resample, 0, kMaxResample);
-  out.resample = static_cast<int>(resample);
+  read_table(r, archive_table(), out);
 }
 
 json archive_to_json(const ArchiveSpec& s) {
-  json names = json::array(), ranges = json::array();
-  for (size_t k = 0; k < s.descriptors.size(); ++k) {
-    names.push_back(descriptor_name(s.descriptors[k]));
-    const auto [lo, hi] = s.range(k);
-    ranges.push_back({lo, hi});
-  }
-  json out = {{"descriptors", names},      {"bins", s.bins},
-              {"ranges", ranges},          {"emitter", emitter_name(s.emitter)},
-              {"sigma", s.sigma},          {"line_sigma", s.line_sigma},
-              {"reevaluate", s.reevaluate}};
-  if (s.resample != 0) out["resample"] = s.resample;  // (older specs keep their hash)
-  return out;
+  return write_table(archive_table(), s, ArchiveSpec{});
 }
 
 json archive_descriptors_json(const ArchiveSpec& s, const std::vector<double>& values) {
@@ -206,86 +273,9 @@ Result<ArchiveFile> load_archive_file(const std::string& path) {
 }
 
 Schema archive_schema() {
-  static const Schema schema = Schema::parse(R"json({
- "type": "object",
- "additionalProperties": false,
- "required": [
-  "descriptors",
-  "bins"
- ],
- "properties": {
-  "descriptors": {
-   "type": "array",
-   "minItems": 1,
-   "maxItems": 3,
-   "uniqueItems": true,
-   "items": {
-    "enum": [
-     "connected_fraction",
-     "coverage",
-     "lcn_mean_m2",
-     "overlap_rate",
-     "dispersion_m",
-     "path_length_m"
-    ]
-   }
-  },
-  "bins": {
-   "type": "array",
-   "minItems": 1,
-   "maxItems": 3,
-   "items": {
-    "type": "integer",
-    "minimum": 1,
-    "maximum": 100
-   },
-   "description": "One count per descriptor; at most 10000 cells in all."
-  },
-  "ranges": {
-   "type": "array",
-   "maxItems": 3,
-   "items": {
-    "type": "array",
-    "minItems": 2,
-    "maxItems": 2,
-    "items": {
-     "type": "number"
-    }
-   },
-   "description": "[min, max] per descriptor (default: [0, 1] for shares, [0, 2] m^2 for lcn_mean_m2, [0, 1] m for dispersion_m, [0, 13] m for path_length_m)."
-  },
-  "emitter": {
-   "enum": [
-    "gaussian",
-    "iso_line"
-   ],
-   "description": "How a batch is bred from the elites (default iso_line: Vassiliades and Mouret 2018)."
-  },
-  "sigma": {
-   "type": "number",
-   "minimum": 1e-06,
-   "maximum": 1,
-   "description": "gaussian: the step per gene; iso_line: the isotropic part (default 0.01)."
-  },
-  "line_sigma": {
-   "type": "number",
-   "minimum": 0,
-   "maximum": 2,
-   "description": "iso_line: the step along the line between two elites (default 0.2)."
-  },
-  "reevaluate": {
-   "type": "boolean",
-   "description": "A challenged incumbent is evaluated again on fresh seeds before it is judged (default true)."
-  },
-  "resample": {
-   "type": "integer",
-   "minimum": 0,
-   "maximum": 1000,
-   "description": "Elites evaluated again on fresh seeds in every batch, the least evaluated first, so that none keeps one lucky evaluation (default 0; at most half the population)."
-  }
- }
-})json");
-  return schema;
+  Schema s = table_schema(archive_table(), ArchiveSpec{});
+  s.erase("description");  // (the job's archive field has its own)
+  return s;
 }
 
 }  // namespace swarm::config

@@ -46,7 +46,7 @@ const Table<O>& obstacle_table() {
               .is_required(),
           std::move(pair_of<O>("size_m", SWARM_AT(size_m.x), SWARM_AT(size_m.y), "size_m",
                                "Full width (local x) and depth (local y).")
-                        .in(closed(kMinObstacleSide_m, kMaxArenaSide_m))
+                        .in(kObstacleSideRange)
                         .unit_is("m"))
               .is_required(),
           degrees<O>("rotation_deg", SWARM_AT(rotation_rad), "Counter-clockwise."),
@@ -95,12 +95,12 @@ const Table<A>& arena_table() {
         "at most 50 m across.",
         {std::move(
              pair_of<A>("x", SWARM_AT(x_min_m), SWARM_AT(x_max_m), "x_min_m", "[min, max] in x.")
-                 .in(closed(-1000, 1000))
+                 .in(kArenaCoordinateRange)
                  .unit_is("m"))
              .is_required(),
          std::move(
              pair_of<A>("y", SWARM_AT(y_min_m), SWARM_AT(y_max_m), "y_min_m", "[min, max] in y.")
-                 .in(closed(-1000, 1000))
+                 .in(kArenaCoordinateRange)
                  .unit_is("m"))
              .is_required()});
     Field<A> yaw =
@@ -120,12 +120,12 @@ const Table<A>& arena_table() {
         arena_part("Where robots start: a rectangle inside the bounds and a heading range.",
                    {std::move(pair_of<A>("x_m", SWARM_AT(spawn.x_min_m), SWARM_AT(spawn.x_max_m),
                                          "spawn.x_min_m", "[min, max] in x.")
-                                  .in(closed(-1000, 1000))
+                                  .in(kArenaCoordinateRange)
                                   .unit_is("m"))
                         .is_required(),
                     std::move(pair_of<A>("y_m", SWARM_AT(spawn.y_min_m), SWARM_AT(spawn.y_max_m),
                                          "spawn.y_min_m", "[min, max] in y.")
-                                  .in(closed(-1000, 1000))
+                                  .in(kArenaCoordinateRange)
                                   .unit_is("m"))
                         .is_required(),
                     std::move(yaw)});
@@ -151,7 +151,7 @@ const Table<A>& arena_table() {
     t.fields.push_back(std::move(section<A>("bounds_m", bounds)).is_required());
     t.fields.push_back(field<A>("wall_thickness_m", SWARM_AT(wall_thickness_m),
                                 "The outer walls' thickness, outside the bounds.")
-                           .in(closed(kMinObstacleSide_m, 1))
+                           .in(kWallThicknessRange)
                            .unit_is("m"));
     t.fields.push_back(obstacles_entry());
     t.fields.push_back(std::move(section<A>("spawn", spawn)).is_required());

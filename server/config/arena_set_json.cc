@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "config/arena_json.h"
-#include "config/field.h"
+#include "config/field_table.h"
 #include "config/json_reader.h"
 
 namespace swarm::config {
@@ -12,6 +12,112 @@ namespace swarm::config {
 using nlohmann::json;
 
 namespace {
+
+using P = RoomsParams;
+
+std::string layouts_problem() {
+  std::string names;
+  for (const std::string& n : enum_names<FloorLayout>(layout_name))
+    names += (names.empty() ? "" : ", ") + n;
+  return "must be a list of 1 to " + std::to_string(P::kMaxLayouts) + " of " + names;
+}
+
+// A generator entry's fields (their [min, max] orders and counts are validate(RoomsParams)'s).
+const Table<P>& rooms_table() {
+  static const Table<P> table = [] {
+    Table<P> t;
+    t.doc = "A generator entry: arenas drawn by the rooms generator.";
+    auto& f = t.fields;
+    f.push_back(custom<P>(
+                    "generator", "\"rooms\"", {}, {{"const", "rooms"}},
+                    [](Reader& g, P&) {
+                      std::string kind;
+                      g.string("generator", kind, true, 32);
+                      if (kind != "rooms")
+                        g.problem("generator", "must be \"rooms\"; got \"" + kind + "\"");
+                    },
+                    [](const P&) { return json("rooms"); }, "The rooms generator.")
+                    .is_required()
+                    .read_in_turn(0, true));  // (another generator's keys would mislead)
+    f.push_back(custom<P>(
+                    "seed", "integer", {},
+                    {{"type", "integer"}, {"minimum", 0}, {"maximum", INT64_MAX}},
+                    [](Reader& g, P& p) {
+                      int64_t seed = 0;
+                      g.integer_in("seed", seed, 0, INT64_MAX);
+                      p.seed = static_cast<uint64_t>(seed);
+                    },
+                    [](const P& p) { return json(p.seed); },
+                    "Generator seed: rooms-SEED-K is reproducible from (seed, K).")
+                    .is_required());
+    f.push_back(ranged<P>("count", SWARM_AT(count), kGeneratedCountRange, "How many arenas."));
+    f.push_back(pair_of<P>("size_m", SWARM_AT(size_min_m), SWARM_AT(size_max_m), "size_m",
+                           "[min, max] width and depth.")
+                    .in(P::kSizeRange)
+                    .unit_is("m"));
+    f.push_back(custom<P>(
+        "boxes", "[a, b] of integers", {},
+        {{"type", "array"},
+         {"items", value_schema(FieldType::kInteger, P::kBoxesRange, {}, 0)},
+         {"minItems", 2},
+         {"maxItems", 2}},
+        [](Reader& g, P& p) {
+          const json& b = g.at("boxes");
+          // (each in the range: a larger one would not fit an int; the order is validate()'s)
+          auto box_count = [](const json& n) {
+            return n.is_number_integer() && P::kBoxesRange.contains(n.get<double>());
+          };
+          if (b.is_array() && b.size() == 2 && box_count(b[0]) && box_count(b[1])) {
+            p.boxes_min = b[0].get<int>();
+            p.boxes_max = b[1].get<int>();
+          } else {
+            g.problem("boxes", "must be [min, max], integers with " +
+                                   range_number(P::kBoxesRange.min) +
+                                   " <= min <= max <= " + range_number(P::kBoxesRange.max));
+          }
+        },
+        [](const P& p) {
+          return json::array({p.boxes_min, p.boxes_max});
+        },
+        "[min, max] boxes per room."));
+    f.push_back(pair_of<P>("door_m", SWARM_AT(door_min_m), SWARM_AT(door_max_m), "door_m",
+                           "[min, max] door width.")
+                    .in(P::kDoorRange)
+                    .unit_is("m"));
+    f.push_back(field<P>("open_wall_probability", SWARM_AT(open_wall_probability),
+                         "Probability that a wall between two rooms is left out.")
+                    .in(kOpenWallProbabilityRange));
+    f.push_back(custom<P>(
+                    "layouts", "list of names", {},
+                    {{"type", "array"},
+                     {"minItems", 1},
+                     {"maxItems", P::kMaxLayouts},
+                     {"items", {{"enum", enum_names<FloorLayout>(layout_name)}}}},
+                    [](Reader& g, P& p) {
+                      const json& l = g.at("layouts");
+                      std::vector<FloorLayout> layouts;
+                      bool ok = l.is_array() && !l.empty() && l.size() <= P::kMaxLayouts;
+                      for (size_t k = 0; ok && k < l.size(); ++k) {
+                        FloorLayout one;
+                        ok = l[k].is_string() && parse_layout(l[k].get<std::string>(), one);
+                        layouts.push_back(one);
+                      }
+                      if (ok)
+                        p.layouts = layouts;
+                      else
+                        g.problem("layouts", layouts_problem());
+                    },
+                    [](const P& p) {
+                      json l = json::array();
+                      for (FloorLayout x : p.layouts) l.push_back(layout_name(x));
+                      return l;
+                    },
+                    "Floor layouts drawn from.")
+                    .omitted_when_default());  // (the grid alone: older specs keep their text)
+    return t;
+  }();
+  return table;
+}
 
 // One entry of "arenas": a built-in name, an inline arena or a generator.
 void read_arena_entry(const json& v, const std::string& path, bool allow_arena_files,
@@ -31,53 +137,8 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
   }
   if (v.is_object() && v.contains("generator")) {
     Reader g(v, path, pr);
-    if (!g.expect_object({"generator", "seed", "count", "size_m", "boxes", "door_m",
-                          "open_wall_probability", "layouts"}))
-      return;
-    std::string kind;
-    g.string("generator", kind, true, 32);
-    if (kind != "rooms") {
-      g.problem("generator", "must be \"rooms\"; got \"" + kind + "\"");
-      return;
-    }
     RoomsParams p;
-    int64_t seed = 0, count = 1;
-    g.integer_in("seed", seed, 0, INT64_MAX, true);
-    g.integer_in("count", count, 1, kMaxGeneratedArenas);
-    p.seed = static_cast<uint64_t>(seed);
-    p.count = static_cast<int>(count);
-    g.pair("size_m", p.size_min_m, p.size_max_m);
-    if (g.has("boxes")) {
-      const json& b = g.at("boxes");
-      auto box_count = [](const json& n) {  // (each in [0, 6]: a larger one would not fit an int)
-        return n.is_number_integer() && n.get<int64_t>() >= 0 && n.get<int64_t>() <= 6;
-      };
-      if (b.is_array() && b.size() == 2 && box_count(b[0]) &&
-          box_count(b[1])) {  // (order: validate)
-        p.boxes_min = b[0].get<int>();
-        p.boxes_max = b[1].get<int>();
-      } else {
-        g.problem("boxes", "must be [min, max], integers with 0 <= min <= max <= 6");
-      }
-    }
-    g.pair("door_m", p.door_min_m, p.door_max_m);
-    g.number("open_wall_probability", p.open_wall_probability);
-    if (g.has("layouts")) {
-      const json& l = g.at("layouts");
-      std::vector<FloorLayout> layouts;
-      bool ok = l.is_array() && !l.empty() && l.size() <= 16;
-      for (size_t k = 0; ok && k < l.size(); ++k) {
-        FloorLayout one;
-        ok = l[k].is_string() && parse_layout(l[k].get<std::string>(), one);
-        layouts.push_back(one);
-      }
-      if (ok)
-        p.layouts = layouts;
-      else
-        g.problem("layouts",
-                  "must be a list of 1 to 16 of grid, long_walls, corridors, l_shape, divided, "
-                  "cluttered, pillars");
-    }
+    if (!read_table(g, rooms_table(), p) || v["generator"] != "rooms") return;
     if (check_ranges) {
       Problems more = validate(p);
       prefix_paths(more, path);
@@ -89,23 +150,6 @@ void read_arena_entry(const json& v, const std::string& path, bool allow_arena_f
   auto a = arena_from_json(v, path, check_ranges);
   pr.insert(pr.end(), a.problems.begin(), a.problems.end());
   if (a.ok()) set.fixed.push_back(a.value);
-}
-
-json arena_entry_json(const RoomsParams& p) {
-  json j = {{"generator", "rooms"},
-            {"seed", p.seed},
-            {"count", p.count},
-            {"size_m", {p.size_min_m, p.size_max_m}},
-            {"boxes", {p.boxes_min, p.boxes_max}},
-            {"door_m", {p.door_min_m, p.door_max_m}},
-            {"open_wall_probability", p.open_wall_probability}};
-  // (written only when not the grid alone, so older specs keep their text)
-  if (p.layouts != std::vector<FloorLayout>{FloorLayout::kGrid}) {
-    json l = json::array();
-    for (FloorLayout x : p.layouts) l.push_back(layout_name(x));
-    j["layouts"] = l;
-  }
-  return j;
 }
 
 }  // namespace
@@ -134,7 +178,8 @@ bool arena_set_from_json(const json& list, const std::string& path, bool allow_a
 json arena_set_to_json(const ArenaSet& set) {
   json list = json::array();
   for (const ArenaSpec& a : set.fixed) list.push_back(arena_to_json(a));
-  for (const RoomsParams& p : set.generated) list.push_back(arena_entry_json(p));
+  for (const RoomsParams& p : set.generated)
+    list.push_back(write_table(rooms_table(), p, RoomsParams{}));
   return list;
 }
 
@@ -146,35 +191,11 @@ Schema arena_name_schema() {
 }
 
 Schema arena_set_schema() {
-  static const Schema schema = Schema::parse(R"json({
-    "type": "array", "minItems": 1, "maxItems": 200,
-    "items": {"oneOf": [
-      {"$ref": "#/$defs/arena_name"},
-      {"$ref": "arena.json"},
-      {"type": "object", "additionalProperties": false, "required": ["generator", "seed"],
-       "description": "A generator entry: arenas drawn by the rooms generator.",
-       "properties": {
-         "generator": {"const": "rooms", "description": "The rooms generator."},
-         "seed": {"type": "integer", "minimum": 0, "maximum": 9223372036854775807,
-                  "description": "Generator seed: rooms-SEED-K is reproducible from (seed, K)."},
-         "count": {"type": "integer", "minimum": 1, "maximum": 200,
-                   "description": "How many arenas. Default: 1."},
-         "size_m": {"type": "array", "items": {"type": "number", "minimum": 0.8, "maximum": 10},
-                    "minItems": 2, "maxItems": 2,
-                    "description": "[min, max] width and depth. Unit: m. Default: [1.2, 2.4]."},
-         "boxes": {"type": "array", "items": {"type": "integer", "minimum": 0, "maximum": 6},
-                   "minItems": 2, "maxItems": 2,
-                   "description": "[min, max] boxes per room. Default: [0, 2]."},
-         "door_m": {"type": "array", "items": {"type": "number", "minimum": 0.15, "maximum": 0.35},
-                    "minItems": 2, "maxItems": 2,
-                    "description": "[min, max] door width. Unit: m. Default: [0.18, 0.3]."},
-         "open_wall_probability": {"type": "number", "minimum": 0, "maximum": 1,
-           "description": "Probability that a wall between two rooms is left out. Default: 0.2."},
-         "layouts": {"type": "array", "minItems": 1, "maxItems": 16,
-                     "items": {"enum": ["grid", "long_walls", "corridors", "l_shape", "divided",
-                                        "cluttered", "pillars"]},
-                     "description": "Floor layouts drawn from. Default: [\"grid\"]."}}}]}})json");
-  return schema;
+  Schema entry = {{"oneOf",
+                   {{{"$ref", "#/$defs/arena_name"}},
+                    {{"$ref", "arena.json"}},
+                    table_schema(rooms_table(), RoomsParams{})}}};
+  return {{"type", "array"}, {"minItems", 1}, {"maxItems", kMaxTrainingArenas}, {"items", entry}};
 }
 
 }  // namespace swarm::config

@@ -16,33 +16,33 @@ const Table<C>& connectivity_table() {
                     "links kept to the nearest team-mates. Needs R&B."),
           field<C>("safe_fraction", SWARM_AT(safe_fraction),
                    "Of the R&B range: a needed link is kept within it.")
-              .in(closed(0.1, 0.95)),
+              .in(C::kSafeFractionRange),
           field<C>("gain_per_s", SWARM_AT(gain_per_s),
                    "How fast a needed link may approach the safe range.")
-              .in(closed(0.1, 100))
+              .in(C::kGainRange)
               .unit_is("1/s"),
           field<C>("memory_s", SWARM_AT(memory_s),
                    "A team-mate not heard for longer is no longer known.")
-              .in(closed(0, 10))
+              .in(C::kMemoryRange)
               .unit_is("s"),
           field<C>("stale_s", SWARM_AT(stale_s),
                    "tether: a root counter not advancing this long means cut off.")
-              .in(closed(0.1, 10))
+              .in(C::kStaleRange)
               .unit_is("s"),
           field<C>("retrace_s", SWARM_AT(retrace_s),
                    "The length of own path remembered, to back along when lost.")
-              .in(closed(0, 60))
+              .in(C::kRetraceRange)
               .unit_is("s"),
           field<C>("search_s", SWARM_AT(search_s),
                    "How long it backs along it for a needed team-mate gone silent.")
-              .in(closed(0, 60))
+              .in(C::kSearchRange)
               .unit_is("s"),
           field<C>("overshoot_s", SWARM_AT(overshoot_s), "And how much longer once heard again.")
-              .in(closed(0, 10))
+              .in(C::kOvershootRange)
               .unit_is("s"),
           field<C>("turn_gain", SWARM_AT(turn_gain),
                    "Turn rate per rad of bearing toward a link beyond the safe range.")
-              .in(closed(0.1, 100))
+              .in(C::kTurnGainRange)
               .unit_is("rad/s per rad"),
       }};
   return table;

@@ -12,10 +12,7 @@ using nlohmann::json;
 
 // The shortest text that reads back as the same double (0.005, 1e-06, 10000).
 std::string number_text(double v) {
-  if (std::nearbyint(v) == v && std::fabs(v) < 1e15) return std::to_string(static_cast<int64_t>(v));
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  return std::string(buf, end);
+  return range_number(v);  // (as validate()'s messages write their bounds)
 }
 
 // A schema's number: an integral double as an integer, so that the document reads 1, not 1.0.
@@ -153,12 +150,8 @@ std::string default_text(const json& v) {
 std::string bounds_text(FieldType type, const Bounds& b) {
   if (type != FieldType::kNumber && type != FieldType::kInteger && type != FieldType::kPair)
     return "";
-  const bool lo = std::isfinite(b.min), hi = std::isfinite(b.max);
-  if (!lo && !hi) return "";
-  if (lo && !hi) return (b.min_open ? "> " : ">= ") + number_text(b.min);
-  if (!lo) return (b.max_open ? "< " : "<= ") + number_text(b.max);
-  return std::string(b.min_open ? "(" : "[") + number_text(b.min) + ", " + number_text(b.max) +
-         (b.max_open ? ")" : "]");
+  if (!std::isfinite(b.min) && !std::isfinite(b.max)) return "";
+  return range_text(b);  // (as validate()'s messages write it)
 }
 
 }  // namespace swarm::config

@@ -4,8 +4,9 @@
 // Cyclone DDS's configuration elements do, ddsi__cfgelems.h).
 //
 // A field reads only its type: ranges are the engine's validate() to check, with its messages;
-// the table states the same ranges for the schema and the docs, and the schema-agreement test
-// (tests/contracts/agreement.mjs) holds the two together.
+// the table gives the schema and the docs the same Range constants validate() reads (each
+// declared beside the engine field it bounds), and the schema-agreement test
+// (tests/contracts/agreement.mjs) holds the rest together.
 #pragma once
 
 #include <cmath>
@@ -31,23 +32,9 @@ namespace swarm::config {
   }                       \
   , #member
 
-// The interval the engine's check accepts.
-struct Bounds {
-  double min = -HUGE_VAL, max = HUGE_VAL;
-  bool min_open = false, max_open = false;  // (min, ...: min itself is refused
-};
-constexpr Bounds closed(double lo, double hi) {
-  return {lo, hi, false, false};
-}
-constexpr Bounds left_open(double lo, double hi) {  // (lo, hi]
-  return {lo, hi, true, false};
-}
-constexpr Bounds right_open(double lo, double hi) {  // [lo, hi)
-  return {lo, hi, false, true};
-}
-constexpr Bounds at_least(double lo) {
-  return {lo, HUGE_VAL, false, false};
-}
+// The interval the engine's check accepts (swarm/base.h: stated beside the engine's value type,
+// read by its validate() and by the table).
+using Bounds = Range;
 
 enum class FieldType { kNumber, kInteger, kBoolean, kString, kEnum, kPair, kSection, kCustom };
 
@@ -66,6 +53,7 @@ struct Field {
   size_t max_length = 256;          // a string's
   std::vector<std::string> engine;  // validate()'s paths for it (and what lies under them)
   bool required = false;
+  std::string missing = "is required";  // the problem when a required field is not given
   bool omit_default = false;            // written only when not the default (added after schema 1)
   bool (*applies)(const T&) = nullptr;  // read and written only when this holds
   std::string applies_doc;              // the problem when given where it does not apply
@@ -92,8 +80,9 @@ struct Field {
     unit = u;
     return std::move(*this);
   }
-  Field&& is_required() && {
+  Field&& is_required(const char* problem = "is required") && {
     required = true;
+    missing = problem;
     return std::move(*this);
   }
   Field&& omitted_when_default() && {

@@ -35,7 +35,7 @@ bool read_table(Reader& r, const Table<T>& table, T& out) {
     const Field<T>& f = *field;
     const size_t before = r.problems().size();
     if (f.required && !r.has(f.key.c_str())) {
-      r.problem(f.key, "is required");
+      r.problem(f.key, f.missing);
     } else if (!r.has(f.key.c_str())) {
       continue;
     } else if (f.applies && !f.applies(out)) {

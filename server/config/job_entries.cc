@@ -250,15 +250,14 @@ const Table<ValidationSpec>& validation_table() {
           field<V>("every", SWARM_AT(every),
                    "Generations between two validations (the last generation is always "
                    "validated).")
-              .in(closed(1, kMaxGenerations)),
-          field<V>("top", SWARM_AT(top), "Genomes by training fitness.")
-              .in(closed(1, kMaxValidationTop)),
+              .in(kValidationEveryRange),
+          field<V>("top", SWARM_AT(top), "Genomes by training fitness.").in(kValidationTopRange),
           field<V>("seeds", SWARM_AT(seeds),
                    "Each suite's first seeds (at most as many as the suite with fewest has).")
-              .in(closed(1, kMaxSuiteSeeds)),
+              .in(kValidationSeedsRange),
           field<V>("min_connected", SWARM_AT(min_connected),
                    "A candidate below this mean connected fraction is not eligible.")
-              .in(closed(0, 1)),
+              .in(kMinConnectedRange),
       }};
   return table;
 }

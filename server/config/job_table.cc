@@ -36,63 +36,63 @@ bool sampler(const E& e) {
 Table<E> make_job_table(JobReading reading) {
   auto epuck = part("The robot's geometry.",
                     field<E>("body_radius_m", SWARM_AT(sim.epuck.body_radius_m), "Body radius.")
-                        .in(closed(0.005, 0.5))
+                        .in(EpuckParams::kBodyRadiusRange)
                         .unit_is("m"),
                     field<E>("wheel_radius_m", SWARM_AT(sim.epuck.wheel_radius_m), "Wheel radius.")
-                        .in(closed(0.001, 0.5))
+                        .in(EpuckParams::kWheelRadiusRange)
                         .unit_is("m"),
                     field<E>("axle_length_m", SWARM_AT(sim.epuck.axle_length_m), "Wheel spacing.")
-                        .in(closed(0.001, 1))
+                        .in(EpuckParams::kAxleLengthRange)
                         .unit_is("m"),
                     field<E>("max_wheel_speed_rad_s", SWARM_AT(sim.epuck.max_wheel_speed_rad_s),
                              "Top wheel speed.")
-                        .in(closed(0, 100))
+                        .in(EpuckParams::kMaxWheelSpeedRange)
                         .unit_is("rad/s"));
   auto swarm =
       part("The swarm.", robots_entry(),
            field<E>("wheel_noise_fraction", SWARM_AT(sim.motors.wheel_noise_fraction),
                     "Each wheel command multiplied by U[1-F, 1+F).")
-               .in(right_open(0, 1)),
+               .in(MotorParams::kWheelNoiseRange),
            field<E>("wheel_gain", SWARM_AT(sim.motors.wheel_gain), "Systematic gain of the wheels.")
-               .in(closed(0.1, 10))
+               .in(MotorParams::kWheelGainRange)
                .omitted_when_default(),
            section<E>("epuck", epuck, {"sim.epuck"}));
   auto ir = part(
       "The 8 IR proximity sensors.",
       field<E>("range_m", SWARM_AT(sim.ir.range_m), "IR ray length.")
-          .in(left_open(0, 0.5))
+          .in(IrParams::kRangeRange)
           .unit_is("m"),
       field<E>("noise_scale", SWARM_AT(sim.ir.noise_scale), "Scale of the calibrated IR noise.")
-          .in(closed(0, 10)),
+          .in(IrParams::kNoiseScaleRange),
       field<E>("gain", SWARM_AT(sim.ir.gain), "IR gain: multiplies every reading.")
-          .in(closed(0.1, 10))
+          .in(IrParams::kGainRange)
           .omitted_when_default(),
       std::move(ir_table_entry()).omitted_when_default());
   auto rab =
       part("The Range & Bearing board.",
            field<E>("enabled", SWARM_AT(sim.rab.enabled), "Range & Bearing on."),
            field<E>("range_m", SWARM_AT(sim.rab.range_m), "R&B range, centre to centre.")
-               .in(left_open(0, 100))
+               .in(RabParams::kRangeRange)
                .unit_is("m"),
            field<E>("range_noise_sd_m", SWARM_AT(sim.rab.range_noise_sd_m), "Range noise sd.")
-               .in(closed(0, 10))
+               .in(RabParams::kRangeNoiseRange)
                .unit_is("m"),
            field<E>("bearing_noise_rad", SWARM_AT(sim.rab.bearing_noise_rad),
                     "Bearing noise, uniform +-.")
-               .in(closed(0, M_PI))
+               .in(RabParams::kBearingNoiseRange)
                .unit_is("rad"),
            field<E>("loss_probability", SWARM_AT(sim.rab.loss_probability),
                     "Probability a message is lost.")
-               .in(closed(0, 1)),
+               .in(RabParams::kLossProbabilityRange),
            field<E>("occlusion", SWARM_AT(sim.rab.occlusion), "Walls and obstacles block R&B."),
            field<E>("range_scale", SWARM_AT(sim.rab.range_scale),
                     "The board's reported range = range_offset_m + range_scale x the true range (a "
                     "robot model's calibration).")
-               .in(closed(0.5, 2))
+               .in(RabParams::kRangeScaleRange)
                .omitted_when_default(),
            field<E>("range_offset_m", SWARM_AT(sim.rab.range_offset_m),
                     "The reported range's offset (a robot model's calibration).")
-               .in(closed(-0.5, 0.5))
+               .in(RabParams::kRangeOffsetRange)
                .unit_is("m")
                .omitted_when_default());
   auto sensors =
@@ -104,13 +104,13 @@ Table<E> make_job_table(JobReading reading) {
                .in(closed(0, kMaxMapSectors))
                .except({1}),
            field<E>("radius_m", SWARM_AT(network.map.radius_m), "How far around the robot.")
-               .in(closed(0.05, 2))
+               .in(MapInputsSpec::kRadiusRange)
                .unit_is("m"));
   auto controller = part(
       "The neural controller every robot runs.",
       choice<E>("type", SWARM_AT(network.type), network_type_name, "Network type."),
       field<E>("hidden", SWARM_AT(network.hidden), "Hidden units (an elman network needs one).")
-          .in(closed(0, kMaxHidden)),
+          .in(kHiddenRange),
       field<E>("rab_inputs", SWARM_AT(network.rab_inputs), "R&B inputs besides the IR.")
           .omitted_when_default(),
       std::move(section<E>("map_inputs", map_inputs, {"network.map_inputs"}))
@@ -118,7 +118,7 @@ Table<E> make_job_table(JobReading reading) {
       pair_of<E>("weight_bounds", SWARM_AT(network.weight_min), SWARM_AT(network.weight_max),
                  "network.weight_bounds",
                  "[min, max] of the weights the genes in [0, 1] map to (min < max).")
-          .in(closed(-1000, 1000)),
+          .in(kWeightBoundRange),
       connectivity_entry());
   controller->after_read = [](E& e) {  // (the inputs follow from the section)
     e.network.inputs = input_count(e.network);
@@ -130,32 +130,31 @@ Table<E> make_job_table(JobReading reading) {
                           "Optimiser. map_elites fills evolution.archive (docs/evolution.md)."))
           .omitted_when_default(),
       field<E>("population", SWARM_AT(ga.population), "Genomes per generation.")
-          .in(closed(2, kMaxPopulation)),
+          .in(kPopulationRange),
       std::move(field<E>("elite", SWARM_AT(ga.elite), "GA: genomes kept unchanged (< population).")
                     .in(closed(0, kMaxPopulation - 1)))
           .only_when(ga, "only for algorithm \"ga\""),
       std::move(field<E>("mutation_rate", SWARM_AT(ga.mutation_rate),
                          "GA: per-gene mutation probability.")
-                    .in(closed(0, 1)))
+                    .in(GaParams::kMutationRateRange))
           .only_when(ga, "only for algorithm \"ga\""),
       std::move(
           field<E>("crossover_rate", SWARM_AT(ga.crossover_rate), "GA: crossover probability.")
-              .in(closed(0, 1)))
+              .in(GaParams::kCrossoverRateRange))
           .only_when(ga, "only for algorithm \"ga\""),
       std::move(selection_entry()).only_when(ga, "only for algorithm \"ga\""),
       std::move(field<E>("sigma0", SWARM_AT(optimizer.sigma0),
                          "CMA-ES and xNES: initial step size, in gene units.")
-                    .in(left_open(0, 1)))
+                    .in(OptimizerParams::kSigma0Range))
           .only_when(sampler, "only for algorithms cmaes and xnes"),
-      field<E>("generations", SWARM_AT(generations), "Generations to run.")
-          .in(closed(1, kMaxGenerations)),
+      field<E>("generations", SWARM_AT(generations), "Generations to run.").in(kGenerationsRange),
       initial_genome_entry(), validation_entry(reading), archive_entry());
   auto evaluation =
       part("How each genome is evaluated.",
-           field<E>("trials", SWARM_AT(trials), "Trials per genome.").in(closed(1, kMaxTrials)),
-           field<E>("steps", SWARM_AT(steps), "Control steps per trial.").in(closed(1, kMaxSteps)),
+           field<E>("trials", SWARM_AT(trials), "Trials per genome.").in(kTrialsRange),
+           field<E>("steps", SWARM_AT(steps), "Control steps per trial.").in(kStepsRange),
            field<E>("control_period_s", SWARM_AT(sim.physics.control_period_s), "Control period.")
-               .in(left_open(0, 1))
+               .in(PhysicsOptions::kControlPeriodRange)
                .unit_is("s"));
   auto fitness =
       part("The fitness function.",
@@ -170,38 +169,41 @@ Table<E> make_job_table(JobReading reading) {
            field<E>("progress", SWARM_AT(fitness.progress), "graded_comms: reward progress."),
            field<E>("connected_power", SWARM_AT(fitness.connected_power),
                     "exploration: multiply by the connected share to this power.")
-               .in(closed(0, kMaxConnectedPower))
+               .in(kConnectedPowerRange)
                .omitted_when_default());
-  auto mapping = part(
-      "The shared occupancy-grid map.",
-      field<E>("resolution_m", SWARM_AT(mapping.resolution_m),
-               "Map cell size (at most 4,000,000 cells per arena).")
-          .in(closed(kMinMapResolution_m, 0.5))
-          .unit_is("m"),
-      field<E>("hit_log_odds", SWARM_AT(mapping.hit_log_odds), "Log-odds added on a hit.")
-          .in(left_open(0, 10)),
-      field<E>("free_log_odds", SWARM_AT(mapping.free_log_odds), "Log-odds added on a pass.")
-          .in(right_open(-10, 0)),
-      field<E>("min_log_odds", SWARM_AT(mapping.min_log_odds), "Lower clamp.")
-          .in(right_open(-30, 0)),
-      field<E>("max_log_odds", SWARM_AT(mapping.max_log_odds), "Upper clamp.").in(left_open(0, 30)),
-      field<E>("teammate_margin_m", SWARM_AT(mapping.teammate_margin_m),
-               "Returns within this of a team-mate's body are not walls.")
-          .in(closed(0, 0.1))
-          .unit_is("m"));
-#define SWARM_RANGE(key, member, lo, hi, doc)                                           \
+  auto mapping =
+      part("The shared occupancy-grid map.",
+           field<E>("resolution_m", SWARM_AT(mapping.resolution_m),
+                    "Map cell size (at most 4,000,000 cells per arena).")
+               .in(MappingParams::kResolutionRange)
+               .unit_is("m"),
+           field<E>("hit_log_odds", SWARM_AT(mapping.hit_log_odds), "Log-odds added on a hit.")
+               .in(MappingParams::kHitLogOddsRange),
+           field<E>("free_log_odds", SWARM_AT(mapping.free_log_odds), "Log-odds added on a pass.")
+               .in(MappingParams::kFreeLogOddsRange),
+           field<E>("min_log_odds", SWARM_AT(mapping.min_log_odds), "Lower clamp.")
+               .in(MappingParams::kMinLogOddsRange),
+           field<E>("max_log_odds", SWARM_AT(mapping.max_log_odds), "Upper clamp.")
+               .in(MappingParams::kMaxLogOddsRange),
+           field<E>("teammate_margin_m", SWARM_AT(mapping.teammate_margin_m),
+                    "Returns within this of a team-mate's body are not walls.")
+               .in(MappingParams::kTeammateMarginRange)
+               .unit_is("m"));
+#define SWARM_RANGE(key, member, range, doc)                                            \
   pair_of<E>(key, SWARM_AT(randomisation.member[0]), SWARM_AT(randomisation.member[1]), \
              "randomisation." key, doc)                                                 \
-      .in(closed(lo, hi))
+      .in(Randomisation::range)
   auto randomisation = part(
       "Domain randomisation, drawn per trial (naming the section turns it on).",
       field<E>("enabled", SWARM_AT(randomisation.enabled), "On."),
-      SWARM_RANGE("ir_gain", ir_gain, 0.1, 10, "[min, max] per-trial IR gain."),
-      SWARM_RANGE("ir_noise_scale", ir_noise_scale, 0, 10, "[min, max] IR noise scale."),
-      SWARM_RANGE("wheel_gain", wheel_gain, 0.1, 10, "[min, max] wheel gain."),
-      SWARM_RANGE("wheel_noise", wheel_noise, 0, 0.99, "[min, max] wheel noise fraction."),
-      SWARM_RANGE("rab_range_noise_m", rab_range_noise_m, 0, 10, "[min, max] R&B range noise, m."),
-      SWARM_RANGE("rab_loss", rab_loss, 0, 1, "[min, max] R&B loss probability."));
+      SWARM_RANGE("ir_gain", ir_gain, kIrGainRange, "[min, max] per-trial IR gain."),
+      SWARM_RANGE("ir_noise_scale", ir_noise_scale, kIrNoiseScaleRange,
+                  "[min, max] IR noise scale."),
+      SWARM_RANGE("wheel_gain", wheel_gain, kWheelGainRange, "[min, max] wheel gain."),
+      SWARM_RANGE("wheel_noise", wheel_noise, kWheelNoiseRange, "[min, max] wheel noise fraction."),
+      SWARM_RANGE("rab_range_noise_m", rab_range_noise_m, kRabRangeNoiseRange,
+                  "[min, max] R&B range noise, m."),
+      SWARM_RANGE("rab_loss", rab_loss, kRabLossRange, "[min, max] R&B loss probability."));
 #undef SWARM_RANGE
   randomisation->before_read = [](E& e) { e.randomisation.enabled = true; };
   auto output = part("Nothing configurable yet.");

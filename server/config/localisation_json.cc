@@ -1,22 +1,76 @@
 #include "config/localisation_json.h"
 
+#include "config/field_table.h"
+
 namespace swarm::config {
 
 namespace {
 
-json odometry_json(const OdometryParams& o) {
-  return {{"steps_per_turn", o.steps_per_turn},
-          {"wheel_radius_error_sd", o.wheel_radius_error_sd},
-          {"axle_error_sd", o.axle_error_sd},
-          {"slip_sd", o.slip_sd}};
-}
+using L = LocalisationParams;
 
-json cooperative_json(const CooperativeParams& c) {
-  return {{"wheel_travel_sd", c.wheel_travel_sd},
-          {"wheel_travel_floor_m", c.wheel_travel_floor_m},
-          {"range_sd_m", c.range_sd_m},
-          {"bearing_sd_rad", c.bearing_sd_rad},
-          {"gate_chi2", c.gate_chi2}};
+const Table<L>& localisation_table() {
+  static const Table<L> table = [] {
+    auto odometry = std::make_shared<Table<L>>();
+    odometry->doc = "The odometry's error model.";
+    odometry->fields = {
+        ranged<L>("steps_per_turn", SWARM_AT(odometry.steps_per_turn),
+                  OdometryParams::kStepsPerTurnRange,
+                  "Stepper steps per wheel turn (e-puck: 1000)."),
+        field<L>("wheel_radius_error_sd", SWARM_AT(odometry.wheel_radius_error_sd),
+                 "Relative sd of each wheel's true radius from the nominal one, per robot.")
+            .in(OdometryParams::kErrorSdRange),
+        field<L>("axle_error_sd", SWARM_AT(odometry.axle_error_sd),
+                 "Relative sd of the true axle length, per robot.")
+            .in(OdometryParams::kErrorSdRange),
+        field<L>("slip_sd", SWARM_AT(odometry.slip_sd),
+                 "Relative sd of each wheel's slip, per control step.")
+            .in(OdometryParams::kErrorSdRange),
+    };
+    auto cooperative = std::make_shared<Table<L>>();
+    cooperative->doc = "What the odometry_rab estimator assumes.";
+    using C = CooperativeParams;
+    cooperative->fields = {
+        field<L>("wheel_travel_sd", SWARM_AT(cooperative.wheel_travel_sd),
+                 "The EKF's process noise: relative sd of each wheel's counted travel per step.")
+            .in(C::kWheelTravelSdRange),
+        field<L>("wheel_travel_floor_m", SWARM_AT(cooperative.wheel_travel_floor_m),
+                 "Process noise added to every wheel's travel.")
+            .in(C::kWheelTravelFloorRange)
+            .unit_is("m"),
+        field<L>("range_sd_m", SWARM_AT(cooperative.range_sd_m),
+                 "The R&B range noise the EKF assumes.")
+            .in(C::kRangeSdRange)
+            .unit_is("m"),
+        field<L>("bearing_sd_rad", SWARM_AT(cooperative.bearing_sd_rad),
+                 "The R&B bearing noise the EKF assumes.")
+            .in(C::kBearingSdRange)
+            .unit_is("rad"),
+        field<L>("gate_chi2", SWARM_AT(cooperative.gate_chi2),
+                 "Messages whose squared Mahalanobis innovation exceeds this are rejected (1e6: "
+                 "off).")
+            .in(C::kGateChi2Range),
+    };
+    Table<L> t;
+    t.doc = "The mode and the error parameters.";
+    Field<L> mode;
+    mode.key = "mode";
+    mode.type = FieldType::kEnum;
+    mode.names = localisation_names();
+    mode.doc =
+        "ground_truth: the mapper and the controllers' view use the true poses (the default). "
+        "odometry: each robot integrates its wheel step counts. odometry_rab: the same, "
+        "corrected by R&B range and bearing to team-mates (an EKF per robot; needs R&B).";
+    mode.read = [](Reader& r, L& p) {
+      read_localisation_mode(r.at("mode"), r.path_of("mode"), p.mode, r.problems());
+    };
+    mode.write = [](const L& p) { return json(localisation_name(p.mode)); };
+    t.fields.push_back(std::move(mode).is_required());
+    // (each section written only when it is not the default: a mode alone is the mode's name)
+    t.fields.push_back(section<L>("odometry", odometry).omitted_when_default());
+    t.fields.push_back(section<L>("cooperative", cooperative).omitted_when_default());
+    return t;
+  }();
+  return table;
 }
 
 }  // namespace
@@ -41,130 +95,20 @@ void read_localisation(const json& v, const std::string& path, LocalisationParam
     return;
   }
   Reader r(v, path, problems);
-  if (!r.expect_object({"mode", "odometry", "cooperative"})) return;
-  if (r.has("mode"))
-    read_localisation_mode(r.at("mode"), r.path_of("mode"), out.mode, problems);
-  else
-    r.problem("mode", "is required");
-  if (r.has("odometry")) {
-    Reader o(r.at("odometry"), r.path_of("odometry"), problems);
-    if (o.expect_object({"steps_per_turn", "wheel_radius_error_sd", "axle_error_sd", "slip_sd"})) {
-      int64_t steps = out.odometry.steps_per_turn;
-      o.integer_in("steps_per_turn", steps, 1, 1000000);
-      out.odometry.steps_per_turn = static_cast<int>(steps);
-      o.number("wheel_radius_error_sd", out.odometry.wheel_radius_error_sd);
-      o.number("axle_error_sd", out.odometry.axle_error_sd);
-      o.number("slip_sd", out.odometry.slip_sd);
-    }
-  }
-  if (r.has("cooperative")) {
-    Reader c(r.at("cooperative"), r.path_of("cooperative"), problems);
-    CooperativeParams& p = out.cooperative;
-    if (c.expect_object({"wheel_travel_sd", "wheel_travel_floor_m", "range_sd_m", "bearing_sd_rad",
-                         "gate_chi2"})) {
-      c.number("wheel_travel_sd", p.wheel_travel_sd);
-      c.number("wheel_travel_floor_m", p.wheel_travel_floor_m);
-      c.number("range_sd_m", p.range_sd_m);
-      c.number("bearing_sd_rad", p.bearing_sd_rad);
-      c.number("gate_chi2", p.gate_chi2);
-    }
-  }
+  read_table(r, localisation_table(), out);
 }
 
 json localisation_to_json(const LocalisationParams& p) {
-  const LocalisationParams defaults;
-  const json odometry = odometry_json(p.odometry), cooperative = cooperative_json(p.cooperative);
-  const bool odometry_default = odometry == odometry_json(defaults.odometry);
-  const bool cooperative_default = cooperative == cooperative_json(defaults.cooperative);
-  if (odometry_default && cooperative_default) return localisation_name(p.mode);
-  json j = {{"mode", localisation_name(p.mode)}};
-  if (!odometry_default) j["odometry"] = odometry;
-  if (!cooperative_default) j["cooperative"] = cooperative;
-  return j;
+  json j = write_table(localisation_table(), p, LocalisationParams{});
+  return j.size() == 1 ? j["mode"] : j;
 }
 
 Schema localisation_schema() {
-  static const Schema schema = Schema::parse(R"json({
- "oneOf": [
-  {
-   "enum": [
-    "ground_truth",
-    "odometry",
-    "odometry_rab"
-   ],
-   "description": "ground_truth: the mapper and the controllers' view use the true poses (the default). odometry: each robot integrates its wheel step counts. odometry_rab: the same, corrected by R&B range and bearing to team-mates (an EKF per robot; needs R&B)."
-  },
-  {
-   "type": "object",
-   "properties": {
-    "mode": {
-     "enum": [
-      "ground_truth",
-      "odometry",
-      "odometry_rab"
-     ],
-     "description": "ground_truth: the mapper and the controllers' view use the true poses (the default). odometry: each robot integrates its wheel step counts. odometry_rab: the same, corrected by R&B range and bearing to team-mates (an EKF per robot; needs R&B)."
-    },
-    "odometry": {
-     "type": "object",
-     "properties": {
-      "steps_per_turn": {
-       "type": "integer",
-       "minimum": 1,
-       "description": "Stepper steps per wheel turn (e-puck: 1000)."
-      },
-      "wheel_radius_error_sd": {
-       "type": "number",
-       "description": "Relative sd of each wheel's true radius from the nominal one, per robot (default 0.005)."
-      },
-      "axle_error_sd": {
-       "type": "number",
-       "description": "Relative sd of the true axle length, per robot (default 0.01)."
-      },
-      "slip_sd": {
-       "type": "number",
-       "description": "Relative sd of each wheel's slip, per control step (default 0.02)."
-      }
-     },
-     "additionalProperties": false,
-     "description": "The odometry's error model."
-    },
-    "cooperative": {
-     "type": "object",
-     "properties": {
-      "wheel_travel_sd": {
-       "type": "number",
-       "description": "The EKF's process noise: relative sd of each wheel's counted travel per step (default 0.03)."
-      },
-      "wheel_travel_floor_m": {
-       "type": "number",
-       "description": "Process noise added to every wheel's travel, m (default 1e-4)."
-      },
-      "range_sd_m": {
-       "type": "number",
-       "description": "The R&B range noise the EKF assumes, m (default 0.02)."
-      },
-      "bearing_sd_rad": {
-       "type": "number",
-       "description": "The R&B bearing noise the EKF assumes, rad (default 0.0866)."
-      },
-      "gate_chi2": {
-       "type": "number",
-       "description": "Messages whose squared Mahalanobis innovation exceeds this are rejected (default 1e6: off)."
-      }
-     },
-     "additionalProperties": false,
-     "description": "What the odometry_rab estimator assumes."
-    }
-   },
-   "required": [
-    "mode"
-   ],
-   "additionalProperties": false
-  }
- ]
-})json");
-  return schema;
+  // a mode's name, or the object of the mode and its parameters
+  const Table<L>& t = localisation_table();
+  Schema name = value_schema(FieldType::kEnum, {}, t.fields.front().names, 0);
+  name["description"] = t.fields.front().doc;
+  return {{"oneOf", {name, table_schema(t, LocalisationParams{})}}};
 }
 
 }  // namespace swarm::config

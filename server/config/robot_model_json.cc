@@ -17,17 +17,17 @@ const Table<IrTableRow>& ir_row_table() {
     t.fields.push_back(field<IrTableRow>("distance_m", SWARM_AT(distance_m),
                                          "From the sensor to a flat obstacle: 0 in the first row, "
                                          "rising row by row.")
-                           .in(closed(0, 0.5))
+                           .in(IrTableRow::kDistanceRange)
                            .unit_is("m")
                            .is_required());
     t.fields.push_back(field<IrTableRow>("value", SWARM_AT(value),
                                          "The mean reading there (get_calibrated_prox units, plus "
                                          "the no-return level), falling row by row.")
-                           .in(closed(0, kIrMaxValue))
+                           .in(IrTableRow::kValueRange)
                            .is_required());
     t.fields.push_back(field<IrTableRow>("relative_noise_sd", SWARM_AT(relative_noise_sd),
                                          "The readings' standard deviation over their mean.")
-                           .in(closed(0, 1))
+                           .in(IrTableRow::kRelativeNoiseRange)
                            .is_required());
     return t;
   }();
@@ -61,13 +61,14 @@ const Table<M>& robot_model_table() {
     auto rab = std::make_shared<Table<M>>();
     rab->doc = "The R&B board's range line.";
     rab->before_read = [](M& m) { m.rab.emplace(); };
-    rab->fields.push_back(ranged<M>("range_scale", SWARM_AT(rab->range_scale), closed(0.5, 2.0),
+    rab->fields.push_back(ranged<M>("range_scale", SWARM_AT(rab->range_scale),
+                                    RabParams::kRangeScaleRange,
                                     "Reported range = range_offset_m + range_scale x true range."));
     rab->fields.push_back(ranged<M>("range_offset_m", SWARM_AT(rab->range_offset_m),
-                                    closed(-0.5, 0.5), "The line's offset.")
+                                    RabParams::kRangeOffsetRange, "The line's offset.")
                               .unit_is("m"));
     rab->fields.push_back(ranged<M>("range_noise_sd_m", SWARM_AT(rab->range_noise_sd_m),
-                                    closed(0.0, 10.0),
+                                    RabParams::kRangeNoiseRange,
                                     "The residuals' standard deviation about the line.")
                               .unit_is("m"));
     Table<M> t;

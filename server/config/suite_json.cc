@@ -62,10 +62,9 @@ Table<S> make_suite_table(bool allow_arena_files) {
           },
           [](const S& s) { return json(s.seeds); }, "Simulation seeds, run in every arena.")
           .is_required());
-  t.fields.push_back(ranged<S>("robots", SWARM_AT(robots), closed(1, kMaxRobots), "Swarm size."));
-  t.fields.push_back(
-      ranged<S>("steps", SWARM_AT(steps), closed(1, kMaxSteps), "Control steps per run."));
-  t.fields.push_back(ranged<S>("rab_range_m", SWARM_AT(rab_range_m), closed(0.0, 10.0),
+  t.fields.push_back(ranged<S>("robots", SWARM_AT(robots), kRobotsRange, "Swarm size."));
+  t.fields.push_back(ranged<S>("steps", SWARM_AT(steps), kStepsRange, "Control steps per run."));
+  t.fields.push_back(ranged<S>("rab_range_m", SWARM_AT(rab_range_m), BenchmarkSuite::kRabRangeRange,
                                "R&B range (0: the controller's job's own).")
                          .unit_is("m"));
   return t;

@@ -5,12 +5,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <string>
 
+#include "config/arena_json.h"
 #include "config/job_json.h"
 
 namespace swarm::config {
@@ -146,6 +150,120 @@ TEST(JobTable, EnumsTakeTheEngineNamesInOrder) {
   ASSERT_EQ(fitness->names.size(), 6u);
   for (size_t k = 0; k < fitness->names.size(); ++k)
     EXPECT_EQ(fitness->names[k], fitness_name(static_cast<FitnessKind>(k)));
+}
+
+// Every bound the served schemas state is the one the reader and validate() hold (both read the
+// engine's Range constants): a bounded number's ends are taken, and a step beyond either end is
+// refused at its own key. Each field is tried on the first shipped document where it applies.
+struct Bound {
+  std::string pointer;  // "/sensors/ir/range_m"; a pair's element: "/bounds_m/x" and its index
+  int item = -1;        // the element of a [min, max] pair, or -1
+  bool integer = false;
+  Schema limits;  // minimum, maximum, exclusiveMinimum, exclusiveMaximum
+};
+
+void bounded(const Schema& s, const std::string& pointer, std::vector<Bound>& out) {
+  if (!s.is_object()) return;
+  if (s.contains("properties"))
+    for (const auto& [key, sub] : s["properties"].items()) bounded(sub, pointer + "/" + key, out);
+  const auto has_limits = [](const Schema& x) {
+    return x.contains("minimum") || x.contains("maximum") || x.contains("exclusiveMinimum") ||
+           x.contains("exclusiveMaximum");
+  };
+  const std::string type = s.contains("type") && s["type"].is_array()
+                               ? s["type"][0].get<std::string>()
+                               : s.value("type", std::string());
+  if ((type == "number" || type == "integer") && has_limits(s))
+    out.push_back({pointer, -1, type == "integer", s});
+  if (type == "array" && s.value("minItems", 0) == 2 && s.value("maxItems", 0) == 2 &&
+      s.contains("items") && has_limits(s["items"]))
+    for (int k = 0; k < 2; ++k)
+      out.push_back({pointer, k, s["items"].value("type", "") == "integer", s["items"]});
+}
+
+// A value a step beyond `b` (outward: `up` beyond a maximum), as a float field stores it too.
+double beyond(double b, bool up, bool integer) {
+  if (integer) return up ? b + 1 : b - 1;
+  const double step = std::max(std::fabs(b) * 1e-6, 1e-9);
+  return up ? b + step : b - step;
+}
+
+std::string dotted(const Bound& b) {
+  std::string path = b.pointer.substr(1);
+  for (char& c : path)
+    if (c == '/') c = '.';
+  return path;
+}
+
+bool named_at(const Problems& problems, const std::string& path) {
+  for (const Problem& p : problems)
+    if (p.path == path) return true;
+  return false;
+}
+
+void expect_bounds_hold(const Schema& schema, const std::vector<json>& documents,
+                        const std::function<Problems(const json&)>& read,
+                        const std::set<std::string>& rule_at_the_end, size_t at_least) {
+  std::vector<Bound> bounds;
+  bounded(schema, "", bounds);
+  EXPECT_GE(bounds.size(), at_least);
+  for (const Bound& b : bounds) {
+    const std::string path = dotted(b);
+    // a document with the field at `v` (a pair's other element left inside)
+    auto with = [&](const json& base, double v) {
+      json doc = base;
+      const json::json_pointer at(b.pointer);
+      if (b.item < 0) {
+        doc[at] = b.integer ? json(static_cast<int64_t>(v)) : json(v);
+      } else {
+        // (the other element just inside it, so that min < max and a short span hold)
+        json pair = json::array({v, v});
+        pair[1 - b.item] = b.item == 0 ? v + 1e-3 : v - 1e-3;
+        doc[at] = pair;
+      }
+      return doc;
+    };
+    for (const bool upper : {false, true}) {
+      const char* closed_key = upper ? "maximum" : "minimum";
+      const char* open_key = upper ? "exclusiveMaximum" : "exclusiveMinimum";
+      if (!b.limits.contains(closed_key) && !b.limits.contains(open_key)) continue;
+      // (a pair's min at the top or its max at the bottom leaves no room for the other)
+      if (b.item == (upper ? 0 : 1)) continue;
+      const bool open = b.limits.contains(open_key);
+      const double end = b.limits[open ? open_key : closed_key].get<double>();
+      if (std::fabs(end) > 9007199254740992.0) continue;  // (an integer type's own span)
+      const double inside = open ? beyond(end, !upper, b.integer) : end;
+      const double outside = open ? end : beyond(end, upper, b.integer);
+      // (the first document it leaves valid; else the first it leaves valid at its key)
+      const json* base = nullptr;
+      for (const json& d : documents)
+        if (read(with(d, inside)).empty()) {
+          base = &d;
+          break;
+        }
+      for (const json& d : documents)
+        if (!base && !named_at(read(with(d, inside)), path)) base = &d;
+      if (rule_at_the_end.count(path) && upper) continue;  // (a rule between fields ends it)
+      ASSERT_NE(base, nullptr) << path << " = " << inside << " is refused in every document";
+      EXPECT_TRUE(named_at(read(with(*base, outside)), path))
+          << path << " = " << outside << " is taken, beyond the schema's " << closed_key;
+    }
+  }
+}
+
+TEST(JobTable, TheSchemasBoundsAreTheEnginesOwn) {
+  std::vector<json> jobs;
+  for (const EmbeddedFile& f : builtin_job_files())
+    jobs.push_back(job_to_json(load_builtin_job(f.name).value));
+  // (elite's and the validation seeds' upper ends are the population's and the suites')
+  expect_bounds_hold(
+      job_schema(), jobs, [](const json& d) { return job_from_json(d).problems; },
+      {"evolution.elite", "evolution.validation.seeds"}, 50);
+  std::vector<json> arenas;
+  for (const EmbeddedFile& f : builtin_arena_files())
+    arenas.push_back(arena_to_json(load_builtin_arena(f.name).value));
+  expect_bounds_hold(
+      arena_schema(), arenas, [](const json& d) { return arena_from_json(d).problems; }, {}, 6);
 }
 
 }  // namespace

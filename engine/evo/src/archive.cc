@@ -90,9 +90,7 @@ Problems validate(const ArchiveSpec& s) {
   } else {
     int64_t cells = 1;
     for (size_t k = 0; k < n; ++k) {
-      if (s.bins[k] < 1 || s.bins[k] > kMaxBinsPerDescriptor)
-        out.push_back({"bins[" + std::to_string(k) + "]",
-                       "must be in [1, " + std::to_string(kMaxBinsPerDescriptor) + "]"});
+      check_in(out, "bins[" + std::to_string(k) + "]", s.bins[k], kBinsRange);
       cells *= std::max(1, s.bins[k]);
     }
     if (cells > kMaxCells)
@@ -105,10 +103,9 @@ Problems validate(const ArchiveSpec& s) {
     if (!std::isfinite(s.ranges[k].first) || !std::isfinite(s.ranges[k].second) ||
         !(s.ranges[k].first < s.ranges[k].second))
       out.push_back({"ranges[" + std::to_string(k) + "]", "must be [min, max] with min < max"});
-  if (!finite_in(s.sigma, 1e-6, 1.0)) out.push_back({"sigma", "must be in [1e-6, 1]"});
-  if (!finite_in(s.line_sigma, 0.0, 2.0)) out.push_back({"line_sigma", "must be in [0, 2]"});
-  if (s.resample < 0 || s.resample > kMaxResample)
-    out.push_back({"resample", "must be in [0, " + std::to_string(kMaxResample) + "]"});
+  check_in(out, "sigma", s.sigma, kArchiveSigmaRange);
+  check_in(out, "line_sigma", s.line_sigma, kLineSigmaRange);
+  check_in(out, "resample", s.resample, kResampleRange);
   return out;
 }
 

@@ -87,12 +87,10 @@ Problems validate(const BenchmarkSuite& s) {
   out.insert(out.end(), arenas.begin(), arenas.end());
   if (s.seeds.empty() || s.seeds.size() > static_cast<size_t>(kMaxSuiteSeeds))
     out.push_back({"seeds", "must list 1 to " + std::to_string(kMaxSuiteSeeds) + " seeds"});
-  if (s.robots < 1 || s.robots > kMaxRobots)
-    out.push_back({"robots", "must be in [1, " + std::to_string(kMaxRobots) + "]"});
-  if (s.steps < 1 || s.steps > kMaxSteps)
-    out.push_back({"steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
-  if (!(s.rab_range_m >= 0.0) || s.rab_range_m > 10.0)
-    out.push_back({"rab_range_m", "must be in [0, 10] (0: the controller's own)"});
+  check_in(out, "robots", s.robots, kRobotsRange);
+  check_in(out, "steps", s.steps, kStepsRange);
+  check_in(out, "rab_range_m", s.rab_range_m, BenchmarkSuite::kRabRangeRange,
+           "(0: the controller's own)");
   // the swarm must fit every arena (with the e-puck's body; a job's own is checked with it)
   if (out.empty())
     for (int a = 0; a < s.arenas.size(); ++a)

@@ -16,12 +16,6 @@ namespace swarm {
 
 namespace {
 
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 void add_prefixed(Problems& out, Problems in, const std::string& prefix) {
   prefix_paths(in, prefix);
   out.insert(out.end(), in.begin(), in.end());
@@ -57,12 +51,9 @@ Problems validate(const Experiment& e) {
         break;
       }
   }
-  if (e.generations < 1 || e.generations > kMaxGenerations)
-    out.push_back({"generations", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});
-  if (e.trials < 1 || e.trials > kMaxTrials)
-    out.push_back({"trials", "must be in [1, " + std::to_string(kMaxTrials) + "]"});
-  if (e.steps < 1 || e.steps > kMaxSteps)
-    out.push_back({"steps", "must be in [1, " + std::to_string(kMaxSteps) + "]"});
+  check_in(out, "generations", e.generations, kGenerationsRange);
+  check_in(out, "trials", e.trials, kTrialsRange);
+  check_in(out, "steps", e.steps, kStepsRange);
   add_prefixed(out, validate(e.fitness, e.sim), "fitness");
   add_prefixed(out, validate(e.randomisation), "randomisation");
   if (e.optimizer.algorithm == Algorithm::kMapElites && !e.archive)
@@ -108,17 +99,18 @@ Problems validate(const Experiment& e) {
 
 Problems validate(const Randomisation& r) {
   Problems out;
-  auto range = [&](const double* v, double lo, double hi, const char* path) {
-    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || v[0] < lo || v[1] > hi || v[0] > v[1])
-      out.push_back({path, "must be [min, max] with " + format_number(lo) +
-                               " <= min <= max <= " + format_number(hi)});
+  auto range = [&](const double* v, const Range& in, const char* path) {
+    if (!in.contains(v[0]) || !in.contains(v[1]) || v[0] > v[1])
+      out.push_back({path, "must be [min, max] with " + range_number(in.min) +
+                               " <= min <= max <= " + range_number(in.max)});
   };
-  range(r.ir_gain, 0.1, 10.0, "ir_gain");
-  range(r.ir_noise_scale, 0.0, 10.0, "ir_noise_scale");
-  range(r.wheel_gain, 0.1, 10.0, "wheel_gain");
-  range(r.wheel_noise, 0.0, 0.99, "wheel_noise");
-  range(r.rab_range_noise_m, 0.0, 10.0, "rab_range_noise_m");
-  range(r.rab_loss, 0.0, 1.0, "rab_loss");
+  using R = Randomisation;
+  range(r.ir_gain, R::kIrGainRange, "ir_gain");
+  range(r.ir_noise_scale, R::kIrNoiseScaleRange, "ir_noise_scale");
+  range(r.wheel_gain, R::kWheelGainRange, "wheel_gain");
+  range(r.wheel_noise, R::kWheelNoiseRange, "wheel_noise");
+  range(r.rab_range_noise_m, R::kRabRangeNoiseRange, "rab_range_noise_m");
+  range(r.rab_loss, R::kRabLossRange, "rab_loss");
   return out;
 }
 

@@ -31,11 +31,8 @@ Problems validate(const FitnessSpec& f, const SimulationSpec& sim) {
                      f.kind == FitnessKind::kCoverage || f.kind == FitnessKind::kExploration;
   if (comms && !sim.rab.enabled && sim.robots > 1)
     out.push_back({"name", std::string(fitness_name(f.kind)) + " needs R&B (sensors.rab.enabled)"});
-  if (!std::isfinite(f.connected_power) || f.connected_power < 0.0 ||
-      f.connected_power > kMaxConnectedPower)
-    out.push_back(
-        {"connected_power", "must be in [0, " + std::to_string(kMaxConnectedPower) + "]"});
-  else if (f.connected_power != 0.0 && f.kind != FitnessKind::kExploration)
+  if (check_in(out, "connected_power", f.connected_power, kConnectedPowerRange) &&
+      f.connected_power != 0.0 && f.kind != FitnessKind::kExploration)
     out.push_back({"connected_power", "only for fitness \"exploration\""});
   if (f.kind == FitnessKind::kGradedComms) {
     const double max_m = f.max_range_m > 0 ? f.max_range_m : sim.rab.range_m;

@@ -11,19 +11,17 @@ namespace swarm {
 
 Problems validate(const GaParams& p) {
   Problems out;
-  const bool population_ok = p.population >= 2 && p.population <= kMaxPopulation;
+  const bool population_ok = kPopulationRange.contains(p.population);
   if (!population_ok)
-    out.push_back({"population", "must be in [2, " + std::to_string(kMaxPopulation) + "], got " +
-                                     std::to_string(p.population)});
+    out.push_back(
+        {"population", range_problem(kPopulationRange) + ", got " + std::to_string(p.population)});
   // (checked against a valid population only: a bad one is one problem, not two)
   if (p.elite < 0 || (population_ok && p.elite >= p.population))
     out.push_back({"elite", "must be in [0, population - 1] = [0, " +
                                 std::to_string(std::max(0, p.population - 1)) + "], got " +
                                 std::to_string(p.elite)});
-  if (!std::isfinite(p.mutation_rate) || p.mutation_rate < 0.0 || p.mutation_rate > 1.0)
-    out.push_back({"mutation_rate", "must be in [0, 1]"});
-  if (!std::isfinite(p.crossover_rate) || p.crossover_rate < 0.0 || p.crossover_rate > 1.0)
-    out.push_back({"crossover_rate", "must be in [0, 1]"});
+  check_in(out, "mutation_rate", p.mutation_rate, GaParams::kMutationRateRange);
+  check_in(out, "crossover_rate", p.crossover_rate, GaParams::kCrossoverRateRange);
   return out;
 }
 

@@ -32,14 +32,12 @@ Problems validate(const NetworkShape& s) {
   Problems map = validate(s.map);
   prefix_paths(map, "map_inputs");
   out.insert(out.end(), map.begin(), map.end());
-  if (s.hidden < 0 || s.hidden > kMaxHidden)
-    out.push_back({"hidden", "must be in [0, " + std::to_string(kMaxHidden) + "]"});
-  else if (s.type == NetworkType::kElman && s.hidden == 0)
+  if (check_in(out, "hidden", s.hidden, kHiddenRange) && s.type == NetworkType::kElman &&
+      s.hidden == 0)
     out.push_back({"hidden", "must be >= 1 for an elman network (its memory is the hidden layer)"});
   if (s.outputs != 4) out.push_back({"outputs", "must be 4 (two per wheel)"});
-  if (!std::isfinite(s.weight_min) || !std::isfinite(s.weight_max) ||
-      !(s.weight_min < s.weight_max) || std::abs(s.weight_min) > 1e3 ||
-      std::abs(s.weight_max) > 1e3)
+  if (!kWeightBoundRange.contains(s.weight_min) || !kWeightBoundRange.contains(s.weight_max) ||
+      !(s.weight_min < s.weight_max))
     out.push_back({"weight_bounds", "must be [min, max] with min < max, within +-1000"});
   return out;
 }

@@ -42,8 +42,7 @@ Problems validate(const OptimizerParams& p, const GaParams& ga) {
     if (ga.population < 2)
       out.push_back({"population", "map_elites needs a batch (population) of at least 2"});
   } else if (p.algorithm != Algorithm::kGa) {
-    if (!std::isfinite(p.sigma0) || !(p.sigma0 > 0.0) || p.sigma0 > 1.0)
-      out.push_back({"sigma0", "must be in (0, 1] (genes span [0, 1])"});
+    check_in(out, "sigma0", p.sigma0, OptimizerParams::kSigma0Range, "(genes span [0, 1])");
     if (ga.population < 5)
       out.push_back({"population", std::string(algorithm_name(p.algorithm)) +
                                        " needs a population of at least 5"});

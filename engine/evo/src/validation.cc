@@ -28,15 +28,12 @@ Problems validate(const ValidationSpec& v) {
     fewest_seeds = std::min(fewest_seeds, v.suites[k].seeds.size());
   }
   if (v.suites.empty()) fewest_seeds = 0;
-  if (v.every < 1 || v.every > kMaxGenerations)
-    out.push_back({"every", "must be in [1, " + std::to_string(kMaxGenerations) + "]"});
-  if (v.top < 1 || v.top > kMaxValidationTop)
-    out.push_back({"top", "must be in [1, " + std::to_string(kMaxValidationTop) + "]"});
+  check_in(out, "every", v.every, kValidationEveryRange);
+  check_in(out, "top", v.top, kValidationTopRange);
   if (v.seeds < 1 || v.seeds > static_cast<int>(fewest_seeds))
     out.push_back({"seeds", "must be in [1, " + std::to_string(fewest_seeds) +
                                 "] (the fewest seeds of a suite)"});
-  if (!(v.min_connected >= 0.0 && v.min_connected <= 1.0))
-    out.push_back({"min_connected", "must be in [0, 1]"});
+  check_in(out, "min_connected", v.min_connected, kMinConnectedRange);
   return out;
 }
 

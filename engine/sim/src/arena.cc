@@ -16,9 +16,10 @@ void check_range(Problems& out, const std::string& path, double lo_m, double hi_
     out.push_back({path, "must be finite"});
   } else if (!(lo_m < hi_m)) {
     out.push_back({path, "minimum must be less than maximum"});
-  } else if (hi_m - lo_m > kMaxArenaSide_m || std::abs(lo_m) > 1e3 || std::abs(hi_m) > 1e3) {
-    out.push_back(
-        {path, "must span at most " + std::to_string(kMaxArenaSide_m) + " m within +-1000 m"});
+  } else if (hi_m - lo_m > kMaxArenaSide_m || !kArenaCoordinateRange.contains(lo_m) ||
+             !kArenaCoordinateRange.contains(hi_m)) {
+    out.push_back({path, "must span at most " + range_number(kMaxArenaSide_m) + " m within +-" +
+                             range_number(kArenaCoordinateRange.max) + " m"});
   }
 }
 
@@ -30,9 +31,7 @@ Problems validate(const ArenaSpec& a) {
   // maps them to the file's names)
   check_range(out, "x_min_m", a.x_min_m, a.x_max_m);
   check_range(out, "y_min_m", a.y_min_m, a.y_max_m);
-  if (!finite(a.wall_thickness_m) || a.wall_thickness_m < kMinObstacleSide_m ||
-      a.wall_thickness_m > 1.0)
-    out.push_back({"wall_thickness_m", "must be in [0.005, 1]"});
+  check_in(out, "wall_thickness_m", a.wall_thickness_m, kWallThicknessRange);
   if (static_cast<int>(a.obstacles.size()) > kMaxObstacles)
     out.push_back({"obstacles", "at most " + std::to_string(kMaxObstacles) + " obstacles"});
   const bool bounds_ok = out.empty();
@@ -46,10 +45,7 @@ Problems validate(const ArenaSpec& a) {
     }
     for (int k = 0; k < 2; ++k) {
       const double s = k == 0 ? o.size_m.x : o.size_m.y;
-      if (!finite(s) || s < kMinObstacleSide_m || s > kMaxArenaSide_m) {
-        out.push_back({p + ".size_m[" + std::to_string(k) + "]", "must be in [0.005, 50]"});
-        ok = false;
-      }
+      ok = check_in(out, p + ".size_m[" + std::to_string(k) + "]", s, kObstacleSideRange) && ok;
     }
     if (!finite(o.rotation_rad)) {
       out.push_back({p + ".rotation_rad", "must be finite"});

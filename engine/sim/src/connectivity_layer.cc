@@ -50,16 +50,16 @@ bool parse_connectivity_mode(const std::string& name, ConnectivityMode& out) {
 }
 
 Problems validate(const ConnectivityParams& p) {
+  using P = ConnectivityParams;
   Problems out;
-  if (!finite_in(p.safe_fraction, 0.1, 0.95))
-    out.push_back({"safe_fraction", "must be in [0.1, 0.95]"});
-  if (!finite_in(p.gain_per_s, 0.1, 100.0)) out.push_back({"gain_per_s", "must be in [0.1, 100]"});
-  if (!finite_in(p.memory_s, 0.0, 10.0)) out.push_back({"memory_s", "must be in [0, 10]"});
-  if (!finite_in(p.stale_s, 0.1, 10.0)) out.push_back({"stale_s", "must be in [0.1, 10]"});
-  if (!finite_in(p.retrace_s, 0.0, 60.0)) out.push_back({"retrace_s", "must be in [0, 60]"});
-  if (!finite_in(p.search_s, 0.0, 60.0)) out.push_back({"search_s", "must be in [0, 60]"});
-  if (!finite_in(p.overshoot_s, 0.0, 10.0)) out.push_back({"overshoot_s", "must be in [0, 10]"});
-  if (!finite_in(p.turn_gain, 0.1, 100.0)) out.push_back({"turn_gain", "must be in [0.1, 100]"});
+  check_in(out, "safe_fraction", p.safe_fraction, P::kSafeFractionRange);
+  check_in(out, "gain_per_s", p.gain_per_s, P::kGainRange);
+  check_in(out, "memory_s", p.memory_s, P::kMemoryRange);
+  check_in(out, "stale_s", p.stale_s, P::kStaleRange);
+  check_in(out, "retrace_s", p.retrace_s, P::kRetraceRange);
+  check_in(out, "search_s", p.search_s, P::kSearchRange);
+  check_in(out, "overshoot_s", p.overshoot_s, P::kOvershootRange);
+  check_in(out, "turn_gain", p.turn_gain, P::kTurnGainRange);
   return out;
 }
 

@@ -106,15 +106,13 @@ std::vector<std::pair<std::string, std::string>> ir_table_problems(const IrTable
   for (size_t k = 0; k < t.size(); ++k) {
     const IrTableRow& r = t[k];
     const std::string at = "[" + std::to_string(k) + "]";
-    if (!std::isfinite(r.distance_m) || r.distance_m < 0.0 || r.distance_m > 0.5 ||
-        (k == 0 && r.distance_m != 0.0) || (k > 0 && !(r.distance_m > t[k - 1].distance_m)))
+    if (!IrTableRow::kDistanceRange.contains(r.distance_m) || (k == 0 && r.distance_m != 0.0) ||
+        (k > 0 && !(r.distance_m > t[k - 1].distance_m)))
       out.push_back({at + ".distance_m", "must start at 0 and increase strictly, up to 0.5 m"});
-    if (!std::isfinite(r.value) || r.value < 0.0 || r.value > kIrMaxValue ||
-        (k > 0 && !(r.value < t[k - 1].value)))
+    if (!IrTableRow::kValueRange.contains(r.value) || (k > 0 && !(r.value < t[k - 1].value)))
       out.push_back({at + ".value", "must fall strictly with distance, within [0, 4095]"});
-    if (!std::isfinite(r.relative_noise_sd) || r.relative_noise_sd < 0.0 ||
-        r.relative_noise_sd > 1.0)
-      out.push_back({at + ".relative_noise_sd", "must be in [0, 1]"});
+    if (!IrTableRow::kRelativeNoiseRange.contains(r.relative_noise_sd))
+      out.push_back({at + ".relative_noise_sd", range_problem(IrTableRow::kRelativeNoiseRange)});
   }
   return out;
 }

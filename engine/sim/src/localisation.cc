@@ -33,15 +33,13 @@ Problems validate(const LocalisationParams& p) {
   prefix_paths(odo, "odometry");
   out.insert(out.end(), odo.begin(), odo.end());
   const CooperativeParams& c = p.cooperative;
-  auto in = [&](double v, double lo, double hi, const char* path, const char* range) {
-    if (!std::isfinite(v) || v < lo || v > hi)
-      out.push_back({std::string("cooperative.") + path, std::string("must be in ") + range});
-  };
-  in(c.wheel_travel_sd, 0.0, 1.0, "wheel_travel_sd", "[0, 1]");
-  in(c.wheel_travel_floor_m, 0.0, 0.1, "wheel_travel_floor_m", "[0, 0.1]");
-  in(c.range_sd_m, 1e-4, 10.0, "range_sd_m", "[1e-4, 10]");
-  in(c.bearing_sd_rad, 1e-4, kPi, "bearing_sd_rad", "[1e-4, pi]");
-  in(c.gate_chi2, 0.1, 1e6, "gate_chi2", "[0.1, 1e6]");
+  using C = CooperativeParams;
+  check_in(out, "cooperative.wheel_travel_sd", c.wheel_travel_sd, C::kWheelTravelSdRange);
+  check_in(out, "cooperative.wheel_travel_floor_m", c.wheel_travel_floor_m,
+           C::kWheelTravelFloorRange);
+  check_in(out, "cooperative.range_sd_m", c.range_sd_m, C::kRangeSdRange);
+  check_in(out, "cooperative.bearing_sd_rad", c.bearing_sd_rad, C::kBearingSdRange);
+  check_in(out, "cooperative.gate_chi2", c.gate_chi2, C::kGateChi2Range);
   return out;
 }
 

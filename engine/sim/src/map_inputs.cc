@@ -16,8 +16,9 @@ Problems validate(const MapInputsSpec& s) {
   Problems out;
   if (s.sectors != 0 && (s.sectors < 2 || s.sectors > kMaxMapSectors))
     out.push_back({"sectors", "must be 0 (off) or in [2, " + std::to_string(kMaxMapSectors) + "]"});
-  if (!std::isfinite(s.radius_m) || s.radius_m < 0.05 || s.radius_m > SharedMapper::kBlockRing_m)
-    out.push_back({"radius_m", "must be in [0.05, 2]"});
+  // (the mapper keeps the unknown shares of the blocks within its ring: no farther)
+  static_assert(MapInputsSpec::kRadiusRange.max <= SharedMapper::kBlockRing_m);
+  check_in(out, "radius_m", s.radius_m, MapInputsSpec::kRadiusRange);
   return out;
 }
 

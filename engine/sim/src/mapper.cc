@@ -31,25 +31,18 @@ struct SharedMapper::Lanes {
 
 Problems validate(const MappingParams& p, const ArenaSpec& a) {
   Problems out;
-  if (!std::isfinite(p.resolution_m) || p.resolution_m < kMinMapResolution_m ||
-      p.resolution_m > 0.5) {
-    out.push_back({"resolution_m", "must be in [0.002, 0.5]"});
-  } else {
+  using P = MappingParams;
+  if (check_in(out, "resolution_m", p.resolution_m, P::kResolutionRange)) {
     const double w = (a.x_max_m - a.x_min_m + 2 * a.wall_thickness_m) / p.resolution_m;
     const double h = (a.y_max_m - a.y_min_m + 2 * a.wall_thickness_m) / p.resolution_m;
     if (w * h > static_cast<double>(kMaxMapCells))
       out.push_back({"resolution_m", "gives more than 4,000,000 cells for this arena"});
   }
-  if (!(p.hit_log_odds > 0.0f) || p.hit_log_odds > 10.0f)
-    out.push_back({"hit_log_odds", "must be in (0, 10]"});
-  if (!(p.free_log_odds < 0.0f) || p.free_log_odds < -10.0f)
-    out.push_back({"free_log_odds", "must be in [-10, 0)"});
-  if (!(p.min_log_odds < 0.0f) || p.min_log_odds < -30.0f)
-    out.push_back({"min_log_odds", "must be in [-30, 0)"});
-  if (!(p.max_log_odds > 0.0f) || p.max_log_odds > 30.0f)
-    out.push_back({"max_log_odds", "must be in (0, 30]"});
-  if (!std::isfinite(p.teammate_margin_m) || p.teammate_margin_m < 0.0 || p.teammate_margin_m > 0.1)
-    out.push_back({"teammate_margin_m", "must be in [0, 0.1]"});
+  check_in(out, "hit_log_odds", p.hit_log_odds, P::kHitLogOddsRange);
+  check_in(out, "free_log_odds", p.free_log_odds, P::kFreeLogOddsRange);
+  check_in(out, "min_log_odds", p.min_log_odds, P::kMinLogOddsRange);
+  check_in(out, "max_log_odds", p.max_log_odds, P::kMaxLogOddsRange);
+  check_in(out, "teammate_margin_m", p.teammate_margin_m, P::kTeammateMarginRange);
   return out;
 }
 

@@ -6,14 +6,11 @@ namespace swarm {
 
 Problems validate(const OdometryParams& p) {
   Problems out;
-  if (p.steps_per_turn < 1 || p.steps_per_turn > 1000000)
-    out.push_back({"steps_per_turn", "must be in [1, 1000000]"});
-  auto fraction = [&](double v, const char* path) {
-    if (!std::isfinite(v) || v < 0.0 || v > 0.2) out.push_back({path, "must be in [0, 0.2]"});
-  };
-  fraction(p.wheel_radius_error_sd, "wheel_radius_error_sd");
-  fraction(p.axle_error_sd, "axle_error_sd");
-  fraction(p.slip_sd, "slip_sd");
+  using P = OdometryParams;
+  check_in(out, "steps_per_turn", p.steps_per_turn, P::kStepsPerTurnRange);
+  check_in(out, "wheel_radius_error_sd", p.wheel_radius_error_sd, P::kErrorSdRange);
+  check_in(out, "axle_error_sd", p.axle_error_sd, P::kErrorSdRange);
+  check_in(out, "slip_sd", p.slip_sd, P::kErrorSdRange);
   return out;
 }
 

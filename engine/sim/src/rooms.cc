@@ -61,21 +61,20 @@ bool parse_layout(const std::string& name, FloorLayout& out) {
 
 Problems validate(const RoomsParams& p) {
   Problems out;
-  if (p.layouts.empty() || p.layouts.size() > 16)
-    out.push_back({"layouts", "must list 1 to 16 layouts"});
-  if (p.count < 1 || p.count > kMaxGeneratedArenas)
-    out.push_back({"count", "must be in [1, " + std::to_string(kMaxGeneratedArenas) + "]"});
-  if (!std::isfinite(p.size_min_m) || !std::isfinite(p.size_max_m) || p.size_min_m < 0.8 ||
-      p.size_max_m > 10.0 || p.size_min_m > p.size_max_m)
-    out.push_back({"size_m", "must be [min, max] with 0.8 <= min <= max <= 10"});
-  if (p.boxes_min < 0 || p.boxes_max > 6 || p.boxes_min > p.boxes_max)
-    out.push_back({"boxes", "must be [min, max] with 0 <= min <= max <= 6"});
-  if (!std::isfinite(p.door_min_m) || !std::isfinite(p.door_max_m) || p.door_min_m < 0.15 ||
-      p.door_max_m > 0.35 || p.door_min_m > p.door_max_m)
-    out.push_back({"door_m", "must be [min, max] with 0.15 <= min <= max <= 0.35"});
-  if (!std::isfinite(p.open_wall_probability) || p.open_wall_probability < 0.0 ||
-      p.open_wall_probability > 1.0)
-    out.push_back({"open_wall_probability", "must be in [0, 1]"});
+  using P = RoomsParams;
+  if (p.layouts.empty() || p.layouts.size() > static_cast<size_t>(P::kMaxLayouts))
+    out.push_back({"layouts", "must list 1 to " + std::to_string(P::kMaxLayouts) + " layouts"});
+  check_in(out, "count", p.count, kGeneratedCountRange);
+  // [min, max] inside `r`, in order
+  auto pair_in = [&](const char* path, double lo, double hi, const Range& r) {
+    if (!r.contains(lo) || !r.contains(hi) || lo > hi)
+      out.push_back({path, "must be [min, max] with " + range_number(r.min) +
+                               " <= min <= max <= " + range_number(r.max)});
+  };
+  pair_in("size_m", p.size_min_m, p.size_max_m, P::kSizeRange);
+  pair_in("boxes", p.boxes_min, p.boxes_max, P::kBoxesRange);
+  pair_in("door_m", p.door_min_m, p.door_max_m, P::kDoorRange);
+  check_in(out, "open_wall_probability", p.open_wall_probability, kOpenWallProbabilityRange);
   return out;
 }
 

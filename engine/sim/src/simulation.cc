@@ -231,59 +231,46 @@ namespace {
 // what a SimulationModel is built from besides the arena (validate() lists them in their
 // places among the other fields)
 void body_radius_problems(const SimulationSpec& s, Problems& out) {
-  if (!finite_in(s.epuck.body_radius_m, 0.005, 0.5))
-    out.push_back({"epuck.body_radius_m", "must be in [0.005, 0.5]"});
+  check_in(out, "epuck.body_radius_m", s.epuck.body_radius_m, EpuckParams::kBodyRadiusRange);
 }
 void ir_range_problems(const SimulationSpec& s, Problems& out) {
-  if (!(s.ir.range_m > 0.0) || !finite_in(s.ir.range_m, 0.0, 0.5))
-    out.push_back({"ir.range_m", "must be in (0, 0.5]"});
+  check_in(out, "ir.range_m", s.ir.range_m, IrParams::kRangeRange);
 }
 }  // namespace
 
 Problems validate(const SimulationSpec& s) {
   Problems out = validate(s.arena);
   prefix_paths(out, "arena");
-  if (s.robots < 1 || s.robots > kMaxRobots)
-    out.push_back({"robots", "must be in [1, " + std::to_string(kMaxRobots) + "]"});
+  check_in(out, "robots", s.robots, kRobotsRange);
   const EpuckParams& e = s.epuck;
   body_radius_problems(s, out);
-  if (!finite_in(e.wheel_radius_m, 0.001, 0.5))
-    out.push_back({"epuck.wheel_radius_m", "must be in [0.001, 0.5]"});
-  if (!finite_in(e.axle_length_m, 0.001, 1.0))
-    out.push_back({"epuck.axle_length_m", "must be in [0.001, 1]"});
-  if (!finite_in(e.max_wheel_speed_rad_s, 0.0, 100.0))
-    out.push_back({"epuck.max_wheel_speed_rad_s", "must be in [0, 100]"});
+  check_in(out, "epuck.wheel_radius_m", e.wheel_radius_m, EpuckParams::kWheelRadiusRange);
+  check_in(out, "epuck.axle_length_m", e.axle_length_m, EpuckParams::kAxleLengthRange);
+  check_in(out, "epuck.max_wheel_speed_rad_s", e.max_wheel_speed_rad_s,
+           EpuckParams::kMaxWheelSpeedRange);
   ir_range_problems(s, out);
-  if (!finite_in(s.ir.noise_scale, 0.0, 10.0))
-    out.push_back({"ir.noise_scale", "must be in [0, 10]"});
-  if (!finite_in(s.ir.gain, 0.1, 10.0)) out.push_back({"ir.gain", "must be in [0.1, 10]"});
-  if (!finite_in(s.motors.wheel_gain, 0.1, 10.0))
-    out.push_back({"motors.wheel_gain", "must be in [0.1, 10]"});
-  if (!(s.rab.range_m > 0.0) || !finite_in(s.rab.range_m, 0.0, 100.0))
-    out.push_back({"rab.range_m", "must be in (0, 100]"});
-  if (!finite_in(s.rab.range_scale, 0.5, 2.0))
-    out.push_back({"rab.range_scale", "must be in [0.5, 2]"});
-  if (!finite_in(s.rab.range_offset_m, -0.5, 0.5))
-    out.push_back({"rab.range_offset_m", "must be in [-0.5, 0.5]"});
+  check_in(out, "ir.noise_scale", s.ir.noise_scale, IrParams::kNoiseScaleRange);
+  check_in(out, "ir.gain", s.ir.gain, IrParams::kGainRange);
+  check_in(out, "motors.wheel_gain", s.motors.wheel_gain, MotorParams::kWheelGainRange);
+  check_in(out, "rab.range_m", s.rab.range_m, RabParams::kRangeRange);
+  check_in(out, "rab.range_scale", s.rab.range_scale, RabParams::kRangeScaleRange);
+  check_in(out, "rab.range_offset_m", s.rab.range_offset_m, RabParams::kRangeOffsetRange);
   for (const auto& [path, message] : ir_table_problems(s.ir.table))
     out.push_back({"ir.table" + path, message});
-  if (!finite_in(s.rab.range_noise_sd_m, 0.0, 10.0))
-    out.push_back({"rab.range_noise_sd_m", "must be in [0, 10]"});
-  if (!finite_in(s.rab.bearing_noise_rad, 0.0, kPi))
-    out.push_back({"rab.bearing_noise_rad", "must be in [0, pi]"});
-  if (!finite_in(s.rab.loss_probability, 0.0, 1.0))
-    out.push_back({"rab.loss_probability", "must be in [0, 1]"});
-  if (!finite_in(s.motors.wheel_noise_fraction, 0.0, 0.999))
-    out.push_back({"motors.wheel_noise_fraction", "must be in [0, 1)"});
+  check_in(out, "rab.range_noise_sd_m", s.rab.range_noise_sd_m, RabParams::kRangeNoiseRange);
+  check_in(out, "rab.bearing_noise_rad", s.rab.bearing_noise_rad, RabParams::kBearingNoiseRange);
+  check_in(out, "rab.loss_probability", s.rab.loss_probability, RabParams::kLossProbabilityRange);
+  check_in(out, "motors.wheel_noise_fraction", s.motors.wheel_noise_fraction,
+           MotorParams::kWheelNoiseRange);
   const PhysicsOptions& p = s.physics;
-  if (!(p.control_period_s > 0.0) || !finite_in(p.control_period_s, 0.0, 1.0))
-    out.push_back({"physics.control_period_s", "must be in (0, 1]"});
-  if (!finite_in(p.contact_tolerance_m, 1e-6, 0.01))
-    out.push_back({"physics.contact_tolerance_m", "must be in [1e-6, 0.01]"});
-  if (p.max_projection_iterations < 1 || p.max_projection_iterations > 1000)
-    out.push_back({"physics.max_projection_iterations", "must be in [1, 1000]"});
-  if (!(p.max_substep_travel_fraction > 0.0) || !finite_in(p.max_substep_travel_fraction, 0.0, 1.0))
-    out.push_back({"physics.max_substep_travel_fraction", "must be in (0, 1]"});
+  check_in(out, "physics.control_period_s", p.control_period_s,
+           PhysicsOptions::kControlPeriodRange);
+  check_in(out, "physics.contact_tolerance_m", p.contact_tolerance_m,
+           PhysicsOptions::kContactToleranceRange);
+  check_in(out, "physics.max_projection_iterations", p.max_projection_iterations,
+           PhysicsOptions::kProjectionIterationsRange);
+  check_in(out, "physics.max_substep_travel_fraction", p.max_substep_travel_fraction,
+           PhysicsOptions::kSubstepTravelRange);
   Problems loc = validate(s.localisation);
   prefix_paths(loc, "localisation");
   out.insert(out.end(), loc.begin(), loc.end());

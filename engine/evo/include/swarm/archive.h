@@ -61,6 +61,11 @@ constexpr int kMaxDescriptors = 3;
 constexpr int kMaxBinsPerDescriptor = 100;
 constexpr int kMaxCells = 10000;
 constexpr int kMaxResample = 1000;  // (and at most half the batch: evaluation.cc)
+// what validate() accepts (the job file's schema and docs state the same ranges)
+constexpr Range kBinsRange = closed(1, kMaxBinsPerDescriptor);
+constexpr Range kArchiveSigmaRange = closed(1e-6, 1);
+constexpr Range kLineSigmaRange = closed(0, 2);
+constexpr Range kResampleRange = closed(0, kMaxResample);
 
 Problems validate(const ArchiveSpec& s);
 

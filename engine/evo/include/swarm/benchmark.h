@@ -83,6 +83,8 @@ struct BenchmarkSuite {
   int robots = 4;
   int steps = 1000;
   double rab_range_m = 0.0;  // 0: the controller's job's own
+
+  static constexpr Range kRabRangeRange = closed(0, 10);
 };
 
 constexpr int kMaxSuiteSeeds = 100;
@@ -184,6 +186,12 @@ struct ValidationSpec {
 
 constexpr int kMaxValidationTop = 10;
 constexpr int kMaxValidationSuites = 4;
+// what validate() accepts (the job file's schema and docs state the same ranges; the seeds'
+// upper end is the suites' fewest, a rule between fields)
+constexpr Range kValidationEveryRange = closed(1, kMaxGenerations);
+constexpr Range kValidationTopRange = closed(1, kMaxValidationTop);
+constexpr Range kValidationSeedsRange = closed(1, kMaxSuiteSeeds);
+constexpr Range kMinConnectedRange = closed(0, 1);
 
 Problems validate(const ValidationSpec& v);
 

@@ -54,6 +54,14 @@ struct Randomisation {
   double wheel_noise[2] = {0.0, 0.1};         // swarm.wheel_noise_fraction
   double rab_range_noise_m[2] = {0.0, 0.05};  // sensors.rab.range_noise_sd_m
   double rab_loss[2] = {0.0, 0.2};            // sensors.rab.loss_probability
+
+  // where each [min, max] must lie (min <= max is a rule between the two)
+  static constexpr Range kIrGainRange = closed(0.1, 10);
+  static constexpr Range kIrNoiseScaleRange = closed(0, 10);
+  static constexpr Range kWheelGainRange = closed(0.1, 10);
+  static constexpr Range kWheelNoiseRange = closed(0, 0.99);
+  static constexpr Range kRabRangeNoiseRange = closed(0, 10);
+  static constexpr Range kRabLossRange = closed(0, 1);
 };
 
 Problems validate(const Randomisation& r);
@@ -99,6 +107,9 @@ struct Experiment {
 constexpr int kMaxGenerations = 100000;
 constexpr int kMaxTrials = 100;
 constexpr int kMaxSteps = 100000;
+constexpr Range kGenerationsRange = closed(1, kMaxGenerations);
+constexpr Range kTrialsRange = closed(1, kMaxTrials);
+constexpr Range kStepsRange = closed(1, kMaxSteps);
 
 Problems validate(const Experiment& e);
 

@@ -35,6 +35,7 @@ struct FitnessSpec {
   double connected_power = 0.0;
 };
 constexpr double kMaxConnectedPower = 8.0;
+constexpr Range kConnectedPowerRange = closed(0, kMaxConnectedPower);
 
 const char* fitness_name(FitnessKind kind);
 // false if `name` is not one of floreano, floreano_progress, report_final, graded_comms,

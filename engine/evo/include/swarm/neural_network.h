@@ -45,6 +45,9 @@ struct NetworkShape {
 };
 
 constexpr int kMaxHidden = 64;
+constexpr Range kHiddenRange = closed(0, kMaxHidden);
+// each of [weight_min, weight_max] (and min < max, a rule between the two)
+constexpr Range kWeightBoundRange = closed(-1000, 1000);
 
 constexpr int input_count(bool rab_inputs, int map_sectors = 0) {
   return kNumIr + (rab_inputs ? kRabInputs : 0) + map_sectors;

@@ -23,9 +23,15 @@ struct GaParams {
   int elite = 20;               // copied unchanged into the next generation
   double mutation_rate = 0.05;  // per gene: replaced by a new uniform value
   double crossover_rate = 0.3;  // per child: one-point crossover of two roulette parents
+
+  // what validate() accepts (the job file's schema and docs state the same ranges; elite's
+  // upper end is the population's, a rule between fields)
+  static constexpr Range kMutationRateRange = closed(0, 1);
+  static constexpr Range kCrossoverRateRange = closed(0, 1);
 };
 
 constexpr int kMaxPopulation = 10000;
+constexpr Range kPopulationRange = closed(2, kMaxPopulation);
 
 Problems validate(const GaParams& params);
 
@@ -78,6 +84,7 @@ using Objectives = std::vector<double>;
 struct OptimizerParams {
   Algorithm algorithm = Algorithm::kGa;
   double sigma0 = 0.15;  // CMA-ES / xNES: initial step size, in gene units (genes span [0, 1])
+  static constexpr Range kSigma0Range = left_open(0, 1);
   // NSGA-II uses pagmo's defaults (crossover 0.95, eta_c 10, eta_m 50) with a mutation
   // probability of 1 / genome length per gene
 };

@@ -47,6 +47,10 @@ struct ArenaSpec {
 constexpr double kMaxArenaSide_m = 50.0;
 constexpr int kMaxObstacles = 1000;
 constexpr double kMinObstacleSide_m = 0.005;
+// what validate() accepts (the arena file's schema and docs state the same ranges)
+constexpr Range kArenaCoordinateRange = closed(-1000, 1000);  // bounds and spawn, each end
+constexpr Range kWallThicknessRange = closed(kMinObstacleSide_m, 1);
+constexpr Range kObstacleSideRange = closed(kMinObstacleSide_m, kMaxArenaSide_m);
 
 // Every problem in the description, with paths relative to the arena.
 Problems validate(const ArenaSpec& arena);
@@ -100,12 +104,20 @@ struct RoomsParams {
   // each arena's layout, drawn from these (the grid alone draws nothing: older entries keep
   // their arenas)
   std::vector<FloorLayout> layouts{FloorLayout::kGrid};
+
+  // where each [min, max] must lie (what validate() accepts; min <= max is a rule between the two)
+  static constexpr Range kSizeRange = closed(0.8, 10);
+  static constexpr Range kBoxesRange = closed(0, 6);
+  static constexpr Range kDoorRange = closed(0.15, 0.35);
+  static constexpr int kMaxLayouts = 16;
 };
 
 constexpr double kMinRoomSide_m = 0.5;
 constexpr double kBoxClearance_m = 0.16;
 constexpr double kInnerWallThickness_m = 0.02;
 constexpr int kMaxGeneratedArenas = 200;
+constexpr Range kGeneratedCountRange = closed(1, kMaxGeneratedArenas);
+constexpr Range kOpenWallProbabilityRange = closed(0, 1);
 
 Problems validate(const RoomsParams& p);
 

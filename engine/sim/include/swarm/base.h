@@ -1,7 +1,9 @@
 // The engine's base: assertions that stay on in every build, the SIMD level, problems (what a
-// validation reports, by field path), enum names for messages and FNV-1a hashing.
+// validation reports, by field path) and the ranges it checks, enum names for messages and FNV-1a
+// hashing.
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -100,9 +102,73 @@ inline void prefix_paths(Problems& problems, const std::string& prefix) {
   }
 }
 
-// The check most ranges need: a finite v with lo <= v <= hi.
-inline bool finite_in(double v, double lo, double hi) {
-  return std::isfinite(v) && v >= lo && v <= hi;
+// ---------------------------------------------------------------------------------------------
+// Ranges: the interval a parameter must lie in, stated once beside the parameter it bounds.
+// validate() checks it and names it in its message, and the file tables (server/config) give the
+// same interval to the JSON Schema and the docs, so that the three cannot drift.
+
+struct Range {
+  double min = -HUGE_VAL, max = HUGE_VAL;
+  bool min_open = false, max_open = false;  // (min, ...: min itself is refused
+  const char* text = nullptr;  // how a message writes it where its numbers would not ("[0, pi]")
+
+  // finite and inside (NaN and the infinities never are)
+  bool contains(double v) const {
+    return std::isfinite(v) && (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
+  }
+};
+
+constexpr Range closed(double lo, double hi, const char* text = nullptr) {
+  return {lo, hi, false, false, text};
+}
+constexpr Range left_open(double lo, double hi) {  // (lo, hi]
+  return {lo, hi, true, false, nullptr};
+}
+constexpr Range right_open(double lo, double hi) {  // [lo, hi)
+  return {lo, hi, false, true, nullptr};
+}
+constexpr Range at_least(double lo) {
+  return {lo, HUGE_VAL, false, false, nullptr};
+}
+
+// A bound as a message writes it: integral values as integers, others in their shortest form
+// with a short exponent (0.005, 1e-6).
+inline std::string range_number(double v) {
+  if (std::nearbyint(v) == v && std::fabs(v) < 1e15) return std::to_string(static_cast<int64_t>(v));
+  char buf[32];
+  std::string s(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+  const size_t e = s.find('e');
+  if (e != std::string::npos) {
+    size_t digits = e + 1 + (s[e + 1] == '-' || s[e + 1] == '+');
+    if (s[e + 1] == '+') s.erase(e + 1, 1), --digits;
+    while (digits + 1 < s.size() && s[digits] == '0') s.erase(digits, 1);
+  }
+  return s;
+}
+
+// "[0.005, 0.5]", "(0, 1]", ">= 1": the interval as validate()'s messages write it.
+inline std::string range_text(const Range& r) {
+  if (r.text) return r.text;
+  const bool lo = std::isfinite(r.min), hi = std::isfinite(r.max);
+  if (lo && !hi) return (r.min_open ? "> " : ">= ") + range_number(r.min);
+  if (!lo && hi) return (r.max_open ? "< " : "<= ") + range_number(r.max);
+  return std::string(r.min_open ? "(" : "[") + range_number(r.min) + ", " + range_number(r.max) +
+         (r.max_open ? ")" : "]");
+}
+
+// "must be in [0, 1]" ("must be >= 1" for a range open on one side).
+inline std::string range_problem(const Range& r) {
+  return (std::isfinite(r.min) && std::isfinite(r.max) ? "must be in " : "must be ") +
+         range_text(r);
+}
+
+// Adds range_problem(r) (and " " + note) at `path` when v lies outside; returns whether it lies
+// inside.
+inline bool check_in(Problems& out, const std::string& path, double v, const Range& r,
+                     const std::string& note = "") {
+  if (r.contains(v)) return true;
+  out.push_back({path, range_problem(r) + (note.empty() ? "" : " " + note)});
+  return false;
 }
 
 // A value or the problems that prevented it.

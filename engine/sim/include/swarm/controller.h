@@ -262,6 +262,8 @@ ControllerFactory baseline_controllers(const std::string& name, const EpuckParam
 struct MapInputsSpec {
   int sectors = 0;        // 0: no map inputs
   double radius_m = 0.3;  // how far around the robot
+
+  static constexpr Range kRadiusRange = closed(0.05, 2);
 };
 
 constexpr int kMaxMapSectors = 16;
@@ -328,6 +330,16 @@ struct ConnectivityParams {
   double search_s = 3.0;        // how long it backs along it for a needed team-mate gone silent
   double overshoot_s = 1.0;     // and how much longer once heard again
   double turn_gain = 3.0;       // rad/s of turn per rad of bearing, toward a link beyond safe
+
+  // what validate() accepts (the job file's schema and docs state the same ranges)
+  static constexpr Range kSafeFractionRange = closed(0.1, 0.95);
+  static constexpr Range kGainRange = closed(0.1, 100);
+  static constexpr Range kMemoryRange = closed(0, 10);
+  static constexpr Range kStaleRange = closed(0.1, 10);
+  static constexpr Range kRetraceRange = closed(0, 60);
+  static constexpr Range kSearchRange = closed(0, 60);
+  static constexpr Range kOvershootRange = closed(0, 10);
+  static constexpr Range kTurnGainRange = closed(0.1, 100);
 };
 
 Problems validate(const ConnectivityParams& p);

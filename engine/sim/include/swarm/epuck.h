@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/base.h"
 #include "swarm/geometry.h"
 
 namespace swarm {
@@ -17,6 +18,12 @@ struct EpuckParams {
   double axle_length_m = 0.053;         // wheel spacing, ARGoS / e-puck.org
   double max_wheel_speed_rad_s = 6.28;  // 1000 motor steps/s, one wheel turn per second
   double max_speed_m_s() const { return wheel_radius_m * max_wheel_speed_rad_s; }
+
+  // what validate() accepts (the job file's schema and docs state the same ranges)
+  static constexpr Range kBodyRadiusRange = closed(0.005, 0.5);
+  static constexpr Range kWheelRadiusRange = closed(0.001, 0.5);
+  static constexpr Range kAxleLengthRange = closed(0.001, 1);
+  static constexpr Range kMaxWheelSpeedRange = closed(0, 100);
 };
 
 constexpr int kNumIr = 8;
@@ -31,18 +38,24 @@ struct IrMount {
 // ps0..ps7 from the Webots E-puck.proto (numbered clockwise seen from above, ps0 front-right).
 const std::array<IrMount, kNumIr>& epuck_ir_mounts();
 
+constexpr double kIrMaxValue = 4095.0;  // 12-bit ADC
+
 // One row of the Webots e-puck distance sensor lookup table.
 struct IrTableRow {
   double distance_m;
   double value;              // raw reading, 0..4095
   double relative_noise_sd;  // standard deviation as a fraction of the value
+
+  // each row's own (that distances rise and values fall row by row is a rule between rows)
+  static constexpr Range kDistanceRange = closed(0, 0.5);
+  static constexpr Range kValueRange = closed(0, kIrMaxValue);
+  static constexpr Range kRelativeNoiseRange = closed(0, 1);
 };
 
 constexpr int kIrTableRows = 10;
 const std::array<IrTableRow, kIrTableRows>& webots_ir_table();
 
-constexpr double kIrRange_m = 0.07;     // last row of the table
-constexpr double kIrMaxValue = 4095.0;  // 12-bit ADC
+constexpr double kIrRange_m = 0.07;  // last row of the table
 
 // Noise-free response and relative noise at a distance (linear interpolation, clamped at both
 // ends as WbLookupTable does: beyond the range the sensor still reads about 67).

@@ -33,6 +33,10 @@ struct OdometryParams {
   double wheel_radius_error_sd = 0.0;  // relative, per wheel and robot (0.01 = 1%)
   double axle_error_sd = 0.0;          // relative, per robot
   double slip_sd = 0.0;                // relative, per wheel and control step
+
+  // what validate() accepts (each of the three error sds)
+  static constexpr Range kStepsPerTurnRange = closed(1, 1000000);
+  static constexpr Range kErrorSdRange = closed(0, 0.2);
 };
 
 Problems validate(const OdometryParams& p);
@@ -100,6 +104,12 @@ struct CooperativeParams {
   // chi2(2)'s 99%). Off by default: R&B has no outliers here, and a gate keeps a robot whose
   // odometry a contact threw off from ever being corrected (docs/localisation.md)
   double gate_chi2 = 1e6;
+
+  static constexpr Range kWheelTravelSdRange = closed(0, 1);
+  static constexpr Range kWheelTravelFloorRange = closed(0, 0.1);
+  static constexpr Range kRangeSdRange = closed(1e-4, 10);
+  static constexpr Range kBearingSdRange = closed(1e-4, kPi, "[1e-4, pi]");
+  static constexpr Range kGateChi2Range = closed(0.1, 1e6, "[0.1, 1e6]");
 };
 
 // The e-puck's odometry errors (docs/localisation.md, "Error parameters", gives the sources).

@@ -97,9 +97,16 @@ struct MappingParams {
   float min_log_odds = -4.0f;   // clamps, so that the map can still change its mind
   float max_log_odds = 4.0f;
   double teammate_margin_m = 0.005;  // a return within radius + margin of a team-mate is skipped
+
+  // what validate() accepts (the job file's schema and docs state the same ranges)
+  static constexpr Range kResolutionRange = closed(0.002, 0.5);
+  static constexpr Range kHitLogOddsRange = left_open(0, 10);
+  static constexpr Range kFreeLogOddsRange = right_open(-10, 0);
+  static constexpr Range kMinLogOddsRange = right_open(-30, 0);
+  static constexpr Range kMaxLogOddsRange = left_open(0, 30);
+  static constexpr Range kTeammateMarginRange = closed(0, 0.1);
 };
 
-constexpr double kMinMapResolution_m = 0.002;
 constexpr size_t kMaxMapCells = 4'000'000;
 
 Problems validate(const MappingParams& params, const ArenaSpec& arena);

@@ -25,6 +25,11 @@ struct IrParams {
   double noise_scale = 1.0;     // multiplies the table's relative noise; 0 turns noise off
   double gain = 1.0;            // multiplies every reading (a sensor reading high or low)
   IrTable table;                // distance -> reading; empty: Webots' (a robot model's re-fit)
+
+  // what validate() accepts (the job file's schema and docs state the same ranges)
+  static constexpr Range kRangeRange = left_open(0, 0.5);
+  static constexpr Range kNoiseScaleRange = closed(0, 10);
+  static constexpr Range kGainRange = closed(0.1, 10);
 };
 
 struct RabParams {
@@ -37,12 +42,23 @@ struct RabParams {
   double bearing_noise_rad = 0.15;  // uniform in [-b, b], as in the report's simulator
   double loss_probability = 0.0;    // each message independently lost
   bool occlusion = true;            // walls and obstacles block the line of sight
+
+  static constexpr Range kRangeRange = left_open(0, 100);
+  static constexpr Range kRangeNoiseRange = closed(0, 10);
+  static constexpr Range kRangeScaleRange = closed(0.5, 2);
+  static constexpr Range kRangeOffsetRange = closed(-0.5, 0.5);
+  static constexpr Range kBearingNoiseRange = closed(0, kPi, "[0, pi]");
+  static constexpr Range kLossProbabilityRange = closed(0, 1);
 };
 
 struct MotorParams {
   // Each wheel command is multiplied by U[1 - n, 1 + n) (Enki uses 0.05), then clipped.
   double wheel_noise_fraction = 0.0;
   double wheel_gain = 1.0;  // multiplies every wheel command (a wheel a little larger or smaller)
+
+  // (a noise of 1 could stop a wheel dead or double it: below 1, and by a margin)
+  static constexpr Range kWheelNoiseRange = closed(0, 0.999);
+  static constexpr Range kWheelGainRange = closed(0.1, 10);
 };
 
 struct PhysicsOptions {
@@ -52,6 +68,11 @@ struct PhysicsOptions {
   int max_projection_iterations = 256;
   // a substep moves a robot by at most this fraction of its radius, so nothing tunnels
   double max_substep_travel_fraction = 0.5;
+
+  static constexpr Range kControlPeriodRange = left_open(0, 1);
+  static constexpr Range kContactToleranceRange = closed(1e-6, 0.01);
+  static constexpr Range kProjectionIterationsRange = closed(1, 1000);
+  static constexpr Range kSubstepTravelRange = left_open(0, 1);
 };
 
 struct SimulationSpec {
@@ -71,6 +92,7 @@ struct SimulationSpec {
 };
 
 constexpr int kMaxRobots = 1000;
+constexpr Range kRobotsRange = closed(1, kMaxRobots);  // a swarm's size
 
 // Every problem in the spec (arena included, with an "arena." prefix).
 Problems validate(const SimulationSpec& spec);
