@@ -10,11 +10,6 @@ namespace {
 
 using nlohmann::json;
 
-// The shortest text that reads back as the same double (0.005, 1e-06, 10000).
-std::string number_text(double v) {
-  return range_number(v);  // (as validate()'s messages write their bounds)
-}
-
 // A schema's number: an integral double as an integer, so that the document reads 1, not 1.0.
 Schema schema_number(double v) {
   if (std::nearbyint(v) == v && std::fabs(v) < 9.007199254740992e15)
@@ -138,7 +133,7 @@ json shown_default(const json& v, bool single_precision) {
 }
 
 std::string default_text(const json& v) {
-  if (v.is_number_float()) return number_text(v.get<double>());
+  if (v.is_number_float()) return range_number(v.get<double>());  // (as messages write numbers)
   if (v.is_array()) {
     std::string out = "[";
     for (const json& x : v) out += (out.size() > 1 ? ", " : "") + default_text(x);

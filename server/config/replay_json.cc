@@ -94,7 +94,7 @@ void read_seeds(Reader& r, ReplayRequest& q) {
         (v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX)))
       r.problems().push_back({index("seeds", i), "must be an integer in [0, 2^63)"});
     else
-      q.seeds.push_back(s[i].get<int64_t>());
+      q.seeds.push_back(v.get<int64_t>());
   }
 }
 

@@ -100,9 +100,7 @@ Problems validate(const Experiment& e) {
 Problems validate(const Randomisation& r) {
   Problems out;
   auto range = [&](const double* v, const Range& in, const char* path) {
-    if (!in.contains(v[0]) || !in.contains(v[1]) || v[0] > v[1])
-      out.push_back({path, "must be [min, max] with " + range_number(in.min) +
-                               " <= min <= max <= " + range_number(in.max)});
+    check_pair_in(out, path, v[0], v[1], in);
   };
   using R = Randomisation;
   range(r.ir_gain, R::kIrGainRange, "ir_gain");

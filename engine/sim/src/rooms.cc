@@ -65,15 +65,9 @@ Problems validate(const RoomsParams& p) {
   if (p.layouts.empty() || p.layouts.size() > static_cast<size_t>(P::kMaxLayouts))
     out.push_back({"layouts", "must list 1 to " + std::to_string(P::kMaxLayouts) + " layouts"});
   check_in(out, "count", p.count, kGeneratedCountRange);
-  // [min, max] inside `r`, in order
-  auto pair_in = [&](const char* path, double lo, double hi, const Range& r) {
-    if (!r.contains(lo) || !r.contains(hi) || lo > hi)
-      out.push_back({path, "must be [min, max] with " + range_number(r.min) +
-                               " <= min <= max <= " + range_number(r.max)});
-  };
-  pair_in("size_m", p.size_min_m, p.size_max_m, P::kSizeRange);
-  pair_in("boxes", p.boxes_min, p.boxes_max, P::kBoxesRange);
-  pair_in("door_m", p.door_min_m, p.door_max_m, P::kDoorRange);
+  check_pair_in(out, "size_m", p.size_min_m, p.size_max_m, P::kSizeRange);
+  check_pair_in(out, "boxes", p.boxes_min, p.boxes_max, P::kBoxesRange);
+  check_pair_in(out, "door_m", p.door_min_m, p.door_max_m, P::kDoorRange);
   check_in(out, "open_wall_probability", p.open_wall_probability, kOpenWallProbabilityRange);
   return out;
 }

@@ -171,6 +171,15 @@ inline bool check_in(Problems& out, const std::string& path, double v, const Ran
   return false;
 }
 
+// The same for a [min, max] pair: both inside r, in order.
+inline bool check_pair_in(Problems& out, const std::string& path, double lo, double hi,
+                          const Range& r) {
+  if (r.contains(lo) && r.contains(hi) && lo <= hi) return true;
+  out.push_back({path, "must be [min, max] with " + range_number(r.min) +
+                           " <= min <= max <= " + range_number(r.max)});
+  return false;
+}
+
 // A value or the problems that prevented it.
 template <class T>
 struct Result {
