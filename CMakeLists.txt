@@ -57,6 +57,9 @@ find_package(Threads REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)  # the store deflates recorded maps
+# an MCAP recording's chunks (libzstd-dev, liblz4-dev)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(CycloneDDS REQUIRED)  # with idlc_generate() (needs cyclonedds-tools)
 find_package(pagmo REQUIRED)  # CMA-ES and xNES (libpagmo-dev; pulls Boost and Eigen)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the cooperative localisation's EKF

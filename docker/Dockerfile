@@ -28,7 +28,7 @@ RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
       libbullet3.24 libpng16-16 libsqlite3-0 libcpp-httplib0.11 libddsc0debian libosmesa6 \
       libpagmo8 libboost-serialization1.74.0 libtbb12 libenki2 curl \
-      libopenmpi3 openmpi-bin openssh-client \
+      libopenmpi3 openmpi-bin openssh-client libzstd1 liblz4-1 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --create-home --home-dir /data swarmmap
 COPY --from=build /src/build/swarmmap /src/build/swarmmapd /usr/local/bin/

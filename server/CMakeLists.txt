@@ -77,6 +77,17 @@ add_library(swarm_config STATIC
 swarm_module(swarm_config config)
 target_link_libraries(swarm_config PUBLIC swarm_evo nlohmann_json::nlohmann_json)
 
+# mcap/: runs recorded as MCAP files of ROS 2 messages (the writer, CDR, the message types, the
+# recorder)
+add_library(swarm_mcap STATIC
+  mcap/mcap_writer.cc
+  mcap/ros2_messages.cc
+  mcap/run_recorder.cc
+)
+swarm_module(swarm_mcap mcap)
+target_link_libraries(swarm_mcap PUBLIC swarm_sim PRIVATE swarm_codec ZLIB::ZLIB PkgConfig::ZSTD
+                                         PkgConfig::LZ4)
+
 add_library(swarm_jobs STATIC
   jobs/benchmark_report.cc
   jobs/generation_loop.cc
@@ -84,7 +95,8 @@ add_library(swarm_jobs STATIC
   jobs/thread_pool_evaluator.cc
 )
 swarm_module(swarm_jobs jobs)
-target_link_libraries(swarm_jobs PUBLIC swarm_evo nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(swarm_jobs PUBLIC swarm_evo nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE swarm_mcap)
 
 # metrics/: the metrics registry and the one writer of the Prometheus text format
 add_library(swarm_metrics STATIC metrics/registry.cc)
@@ -167,7 +179,7 @@ add_library(swarm_cli_lib STATIC
 )
 swarm_module(swarm_cli_lib cli)
 target_link_libraries(swarm_cli_lib PUBLIC swarm_app swarm_enki swarm_config swarm_jobs
-                      swarm_render swarm_dds swarm_export)
+                      swarm_render swarm_dds swarm_export swarm_mcap)
 
 add_executable(swarmmap app/swarmmap.cc)
 target_link_libraries(swarmmap PRIVATE swarm_cli_lib)
@@ -212,7 +224,7 @@ add_library(swarm_service STATIC
   service/work_queue.cc
 )
 swarm_module(swarm_service service)
-target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config)
+target_link_libraries(swarm_service PUBLIC swarm_store swarm_jobs swarm_config PRIVATE swarm_mcap)
 
 add_library(swarm_api STATIC
   api/api_server.cc

@@ -66,6 +66,8 @@ swarm_test(server_tests
   server/job_json_test.cc
   server/job_table_test.cc
   server/localisation_json_test.cc
+  server/mcap_writer_test.cc
+  server/run_recorder_test.cc
   server/epuck2_export_test.cc
   server/replay_json_test.cc
   server/robot_model_test.cc
@@ -79,7 +81,7 @@ swarm_test(server_tests
   server/transport_rule_test.cc
 )
 find_package(PNG REQUIRED)
-target_link_libraries(server_tests PRIVATE PNG::PNG)
+target_link_libraries(server_tests PRIVATE PNG::PNG ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4)
 add_dependencies(server_tests swarmmap)
 
 # swarmmapd: the store, the API in process, and the daemon as a process (kill and recover)
@@ -197,6 +199,13 @@ add_test(NAME request_agreement
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/contracts/requests.mjs
                  $<TARGET_FILE:swarmmapd>)
 set_tests_properties(request_agreement PROPERTIES TIMEOUT 300 LABELS contracts)
+
+# MCAP recordings (simulate and replay --mcap) read by Foxglove's own libraries (npm packages in
+# tests/mcap, installed by scripts/test; the zstd and lz4 tools decompress the chunks)
+add_test(NAME mcap_recordings
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mcap/recordings.sh $<TARGET_FILE:swarmmap>
+                 ${NODE_EXECUTABLE})
+set_tests_properties(mcap_recordings PROPERTIES TIMEOUT 600 LABELS mcap)
 
 add_test(NAME dashboard_browser
          COMMAND ${NODE_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/web/dashboard.test.mjs

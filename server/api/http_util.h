@@ -42,6 +42,14 @@ inline void send_json(Response& res, int code, const json& body) {
   res.set_content(json_text(body), kJson);
 }
 
+// A run's recording (an MCAP file), as a download named `filename`
+inline constexpr const char* kMcap = "application/octet-stream";
+inline void send_recording(Response& res, const std::string& filename, std::string bytes) {
+  res.status = 200;
+  res.set_header("Content-Disposition", "attachment; filename=\"" + filename + "\"");
+  res.set_content(std::move(bytes), kMcap);
+}
+
 inline void send_error(Response& res, const ApiError& e, bool aborted = false) {
   send_json(res, e.code, error_body(e, aborted));
 }

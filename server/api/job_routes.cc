@@ -252,6 +252,21 @@ void ApiServer::Impl::job_result_routes() {
                    t->grid.origin_x_m, t->grid.origin_y_m,
                    {{"job", j.id}, {"generation", g.generation}, {"genome_index", g.best_index}});
       }));
+  // the generation's recorded trial as an MCAP file (made and stored with the generation)
+  get(job + "/generations/([0-9]{1,9})/recording.mcap",
+      wrap([this](const Request& req, Response& res) {
+        const store::JobRecord j = job_or_404(req.matches[1]);
+        const std::string text = req.matches[2];
+        const int64_t g = std::stoll(text);
+        if (g >= j.generations_done) throw not_found("generation " + text + " of job " + j.id);
+        auto bytes = store.generation_recording(j.id, static_cast<int>(g));
+        if (!bytes)
+          throw ApiError{404,
+                         "generation " + text + " of job " + j.id +
+                             " has no recording (it ran on a server that kept none)",
+                         {{"generation", "no recording"}}};
+        send_recording(res, j.id + "-gen" + text + ".mcap", std::move(*bytes));
+      }));
   get(job + "/metrics", wrap([this](const Request& req, Response& res) {
         const store::JobRecord j = job_or_404(req.matches[1]);
         // (the latest generation by default, as /map and map.png: generation=best for the best)

@@ -118,6 +118,21 @@ void ApiServer::Impl::replay_routes() {
         send_json(res, 200, out);
       }));
   replay_run_trajectory_route();
+  // a run as an MCAP file (made and stored as the replay ran)
+  get(std::string("/v1/replays/") + kId + "/runs/([0-9]{1,6})/recording.mcap",
+      wrap([this](const Request& req, Response& res) {
+        const std::string id = req.matches[1];
+        const int k = std::stoi(req.matches[2]);
+        const SucceededReplay rs = succeeded_replay(id, "runs");
+        rs.require_run(k);
+        auto bytes = store.replay_recording(id, k);
+        if (!bytes)
+          throw ApiError{404,
+                         "run " + std::to_string(k) + " of replay " + id +
+                             " has no recording (it ran on a server that kept none)",
+                         {{"run", "no recording"}}};
+        send_recording(res, id + "-run" + std::to_string(k) + ".mcap", std::move(*bytes));
+      }));
   get(std::string("/v1/replays/") + kId, wrap([this](const Request& req, Response& res) {
         const std::string id = req.matches[1];
         std::string view = req.has_param("view") ? req.get_param_value("view") : "FULL";

@@ -179,10 +179,12 @@ int run(const std::vector<std::string>& argv) {
     (void)mpi.evaluator(nullptr);  // waits for the workers' hellos before serving
     service::log_event("mpi_workers", "swarmmapd", {{"workers", mpi.describe()}});
   }
-  service::JobManager manager(
-      *db, hub,
-      {cfg.workers, cfg.max_running_jobs, cfg.limits.max_queued_jobs, log_every, evaluator});
+  service::JobManagerOptions jobs_options{cfg.workers, cfg.max_running_jobs,
+                                          cfg.limits.max_queued_jobs, log_every, evaluator};
+  jobs_options.record_mcap = cfg.recordings;
+  service::JobManager manager(*db, hub, jobs_options);
   service::ReplayRunner replays(*db, hub, cfg.limits.max_queued_replays);
+  replays.set_recordings(cfg.recordings);
   // DDS is a window on the jobs, not a part of them: if it cannot start, say so and go on
   std::unique_ptr<dds::Publisher> publisher;
   std::unique_ptr<app::DdsBridge> bridge;

@@ -12,6 +12,7 @@
 #include "cli/enki_options.h"
 #include "cli/localisation_option.h"
 #include "cli/map_picture.h"
+#include "cli/mcap_option.h"
 #include "cli/trajectory_csv.h"
 #include "config/genome_json.h"
 #include "config/job_json.h"
@@ -144,8 +145,9 @@ int replay_main(const std::vector<std::string>& argv) {
   }
   const Args args(rest,
                   {"controller", "arena", "robots", "steps", "seeds", "out", "job", "engine",
-                   "enki-ir", "localisation", "connectivity", "from-step", "branches", "then"},
-                  {});
+                   "enki-ir", "localisation", "connectivity", "from-step", "branches", "then",
+                   "mcap-compression", "mcap-every"},
+                  {"mcap"});
   const std::string engine = args.str("engine", "ours");
   if (engine != "ours" && engine != "enki")
     throw UsageError("--engine: expected ours or enki, got '" + engine + "'");
@@ -190,7 +192,19 @@ int replay_main(const std::vector<std::string>& argv) {
                                         ? genome_controllers(e, genes)
                                         : baseline_controllers(controller_name, e, e.connectivity);
   const BranchPlan plan = branch_plan(args, e, engine);
+  const McapOption mcap = mcap_option(args, e.steps);
   const ExperimentModel model(e);
+  // what each recording says it is (its metadata record)
+  auto identity = [&](int64_t seed) {
+    mcap::Metadata m{{"command", "swarmmap replay"},
+                     {"controller", controller_name},
+                     {"genome", genome_path},
+                     {"spec_hash", config::spec_hash(e)},
+                     {"engine", engine},
+                     {"run_seed", std::to_string(seed)}};
+    if (controller_name == "genome") m["genes"] = mcap::genes_text(genes);
+    return m;
+  };
 
   const std::filesystem::path dir(args.required("out"));
   std::error_code ec;
@@ -204,9 +218,12 @@ int replay_main(const std::vector<std::string>& argv) {
     std::filesystem::create_directories(sub);
     CsvTrajectoryWriter csv(sub / "trajectories.csv");
     PathsAndCsv observer(csv, e.sim.robots, e.steps);
+    std::optional<McapFile> recording;
+    if (mcap.enabled) recording.emplace(sub / "recording.mcap", mcap, e.steps, identity(seed));
+    BothObservers both(&observer, recording ? recording->observer() : nullptr);
     TrialOutputs out;
     out.map_metrics = true;  // (every run writes its map)
-    out.observer = &observer;
+    out.observer = &both;
     if (engine == "enki") out.physics = enki_physics(enki_ir);
     Trial trunk(model, factory, static_cast<uint64_t>(seed), out);
     trunk.run_to(plan.at_step);
@@ -216,6 +233,7 @@ int replay_main(const std::vector<std::string>& argv) {
     if (branching) snapshot.emplace(trunk);
     trunk.run();
     csv.finish();
+    if (recording) recording->finish();
     const TrialResult r = trunk.result();
     const OccupancyGrid grid = trunk.mapper() ? trunk.mapper()->grid() : OccupancyGrid{};
     nlohmann::json m = write_run(sub, e, seed, r, grid, observer.paths);
@@ -233,9 +251,18 @@ int replay_main(const std::vector<std::string>& argv) {
       branch.branch(plan.then_controllers, plan.redraw_noise ? b : 0);
       CsvTrajectoryWriter bcsv(bdir / "trajectories.csv");
       PathsAndCsv bpaths(bcsv, e.sim.robots, e.steps - plan.at_step);
-      branch.set_observer(&bpaths);
+      std::optional<McapFile> brec;
+      if (mcap.enabled) {
+        mcap::Metadata id = identity(seed);
+        id["branch"] = std::to_string(b);
+        id["branch_at_step"] = std::to_string(plan.at_step);
+        brec.emplace(bdir / "recording.mcap", mcap, e.steps, std::move(id));
+      }
+      BothObservers bboth(&bpaths, brec ? brec->observer() : nullptr);
+      branch.set_observer(&bboth);
       branch.run();
       bcsv.finish();
+      if (brec) brec->finish();
       const TrialResult br = branch.result();
       nlohmann::json bm = write_run(bdir, e, seed, br, branch.mapper()->grid(), bpaths.paths);
       bm["branch"] = b;

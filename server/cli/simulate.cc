@@ -6,11 +6,14 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/args.h"
 #include "cli/commands.h"
+#include "cli/mcap_option.h"
 #include "cli/trajectory_csv.h"
 #include "config/arena_json.h"
+#include "swarm/mapping.h"
 #include "swarm/simulation.h"
 #include "swarm/trajectory.h"
 
@@ -36,8 +39,8 @@ nlohmann::json pose_json(const Pose2& p) {
 int simulate_main(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"arena", "robots", "controller", "wheels", "steps", "seed", "out", "rab",
-                   "wheel-noise", "ir-noise", "rab-range"},
-                  {});
+                   "wheel-noise", "ir-noise", "rab-range", "mcap-compression", "mcap-every"},
+                  {"mcap"});
   SimulationSpec spec;
   auto arena = config::load_arena(args.required("arena"));
   if (!arena.ok()) {
@@ -56,6 +59,7 @@ int simulate_main(const std::vector<std::string>& argv) {
   spec.motors.wheel_noise_fraction = args.number("wheel-noise", 0.0, 0.0, 0.5);
   spec.ir.noise_scale = args.number("ir-noise", 1.0, 0.0, 10.0);
   const std::string out_dir = args.required("out");
+  const McapOption mcap = mcap_option(args, steps);
 
   const std::string kind = args.required("controller");
   ControllerFactory factory;
@@ -99,11 +103,24 @@ int simulate_main(const std::vector<std::string>& argv) {
   CsvTrajectoryWriter csv(dir / "trajectories.csv");
   if (!csv.ok()) throw UsageError("--out: cannot write in '" + out_dir + "'");
   sim.add_observer(&csv);
+  // the recording's map: the shared mapper at its defaults (these controllers do not read it)
+  std::optional<SharedMapper> mapper;
+  std::optional<McapFile> recording;
+  if (mcap.enabled) {
+    mapper.emplace(spec.arena, MappingParams{}, spec.epuck, spec.ir);
+    mapper->mark_footprints(sim.poses());
+    sim.add_observer(&*mapper);
+    sim.set_shared_map(&*mapper);
+    recording.emplace(dir / "recording.mcap", mcap, steps,
+                      mcap::Metadata{{"command", "swarmmap simulate"}, {"controller", kind}});
+    sim.add_observer(recording->observer());
+  }
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(steps);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   csv.finish();
+  if (recording) recording->finish();
 
   nlohmann::json summary;
   summary["arena"] = spec.arena.name;
@@ -144,6 +161,9 @@ int simulate_main(const std::vector<std::string>& argv) {
               wall_s > 0 ? sim.num_robots() * steps / wall_s : 0.0);
   std::printf("trajectories: %s\nsummary:      %s\n", (dir / "trajectories.csv").c_str(),
               (dir / "summary.json").c_str());
+  if (recording)
+    std::printf("recording:    %s (%.2f MB)\n", recording->path().c_str(),
+                recording->bytes() / 1e6);
   return h.failed() ? kExitFailure : kExitOk;
 }
 

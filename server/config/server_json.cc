@@ -143,6 +143,11 @@ const Table<C>& server_table() {
                                  "Jobs evolving at once."));
     t.fields.push_back(
         text<C>("web_root", SWARM_AT(web_root), 4096, "The dashboard's directory (empty: none)."));
+    t.fields.push_back(field<C>(
+        "recordings", SWARM_AT(recordings),
+        "Keep each generation's recorded trial and each replay run as an MCAP recording too (their "
+        "recording.mcap downloads: ROS 2 messages for Foxglove and rosbag2, about 1 MB for 4 "
+        "robots x 1000 steps)."));
     t.fields.push_back(section<C>("limits", limits_table()));
     t.fields.push_back(section<C>("auth", auth_table()));
     t.fields.push_back(section<C>("dds", dds_table()));

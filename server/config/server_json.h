@@ -66,6 +66,8 @@ struct ServerConfig {
   int workers = 0;  // evaluation threads; 0 = all cores
   int max_running_jobs = 1;
   std::string web_root = "web";
+  // each generation's recorded trial and each replay run kept as an MCAP recording too
+  bool recordings = true;
   ServerLimits limits;
   AuthConfig auth;
   DdsSettings dds;

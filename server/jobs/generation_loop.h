@@ -5,8 +5,11 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -44,13 +47,23 @@ void run_in_parallel(const std::vector<std::function<void()>>& tasks);
 // The same on up to `threads` threads (0: one per core).
 void run_on_threads(const std::vector<std::function<void()>>& tasks, int threads);
 
+// The recorded trial also as an MCAP file (GenerationResult::recording, server/mcap/): off
+// unless enabled, thinned to at most about max_poses recorded poses and max_map_cells map cells.
+struct RecordingSettings {
+  bool enabled = false;
+  std::map<std::string, std::string> identity;  // beside the generation's own (its metadata)
+  int64_t max_poses = 100'000;
+  int64_t max_map_cells = 20'000'000;
+};
+
 // One generation: evaluated, bred, recorded and timed. Throws EvaluationCancelled when the
 // evaluator was cancelled (the generation is dropped; the population is unchanged).
-std::shared_ptr<const GenerationResult> run_generation(Evolution& evo, Evaluator& evaluator);
+std::shared_ptr<const GenerationResult> run_generation(Evolution& evo, Evaluator& evaluator,
+                                                       const RecordingSettings& recording = {});
 
 // Generations until the job is done (kFinished) or `stop` is raised (kStopped: between two
 // generations, or in one through the evaluator's cancel flag, which drops that generation).
 LoopEnd run_generations(Evolution& evo, Evaluator& evaluator, const std::atomic<bool>& stop,
-                        GenerationSink& sink);
+                        GenerationSink& sink, const RecordingSettings& recording = {});
 
 }  // namespace swarm::jobs

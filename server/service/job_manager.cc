@@ -237,7 +237,7 @@ class JobManager::CommitSink final : public GenerationSink {
     if (!m_.queue_.write_or_wait(slot_, [&] {
           m_.store_.commit_generation(id_, g, evo.population(), record, evo.optimizer_state(),
                                       validation ? &*validation : nullptr,
-                                      archive ? &*archive : nullptr);
+                                      archive ? &*archive : nullptr, r->recording.get());
         }))
       throw StorageWaitInterrupted{};
     ++m_.generations_committed_;
@@ -304,8 +304,12 @@ void JobManager::run_job(Slot& slot, const std::string& id) {
       evo = std::make_unique<Evolution>(model);
     }
     CommitSink sink(*this, slot, id);
-    finished =
-        run_generations(*evo, *evaluators_[slot.index], slot.interrupt, sink) == LoopEnd::kFinished;
+    jobs::RecordingSettings recording;  // each generation's recorded trial as an MCAP file
+    recording.enabled = options_.record_mcap;
+    recording.identity = {
+        {"job", id}, {"spec_hash", config::spec_hash(e)}, {"job_seed", std::to_string(e.seed)}};
+    finished = run_generations(*evo, *evaluators_[slot.index], slot.interrupt, sink, recording) ==
+               LoopEnd::kFinished;
   } catch (const StorageWaitInterrupted&) {
     return;  // stopped while waiting for the storage: it resumes from its last checkpoint
   } catch (const store::DataLoss& ex) {

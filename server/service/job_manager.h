@@ -28,6 +28,8 @@ struct JobManagerOptions {
   int max_queued_jobs = 100;       // jobs not ended beyond this: submissions refused (HTTP 429)
   int log_every_generations = 10;  // a log line every N generations (and the last); 0 = none
   EvaluatorFactory evaluator;      // empty: a thread pool of `threads` threads (all in-process)
+  // each generation's recorded trial also stored as an MCAP file (its recording.mcap download)
+  bool record_mcap = true;
 };
 
 // The outcome of an API action on a job.

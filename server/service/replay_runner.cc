@@ -8,7 +8,9 @@
 #include <memory>
 #include <optional>
 
+#include "config/genome_json.h"
 #include "jobs/results.h"
+#include "mcap/run_recorder.h"
 #include "service/log.h"
 #include "store/replay_run_codec.h"
 #include "swarm/trajectory.h"
@@ -35,10 +37,17 @@ ControllerFactory controllers_for(const config::ReplayRequest& q, const Experime
 class RunObserver final : public StepObserver {
  public:
   RunObserver(TrajectoryRecorder* recorder, ReplayListener* listener, const std::string& id,
-              int run, const std::string& arena, int64_t seed)
-      : recorder_(recorder), listener_(listener), id_(id), run_(run), arena_(arena), seed_(seed) {}
+              int run, const std::string& arena, int64_t seed, StepObserver* recording)
+      : recorder_(recorder),
+        listener_(listener),
+        id_(id),
+        run_(run),
+        arena_(arena),
+        seed_(seed),
+        recording_(recording) {}
   void on_step(const Simulation& sim) override {
     if (recorder_) recorder_->on_step(sim);
+    if (recording_) recording_->on_step(sim);
     if (listener_)
       listener_->on_replay_step(
           id_, run_, arena_, seed_,
@@ -52,7 +61,49 @@ class RunObserver final : public StepObserver {
   int run_;
   const std::string& arena_;
   int64_t seed_;
+  StepObserver* recording_;
 };
+
+// A run recorded as an MCAP file in memory (thinned as a generation's recorded trial is)
+struct RunRecording {
+  RunRecording(const Experiment& e, const ExperimentModel& model, mcap::Metadata identity) {
+    const int64_t cells =
+        static_cast<int64_t>(make_grid(model.arena(0), e.mapping.resolution_m).size());
+    recorder.emplace(
+        [this](std::string_view b) {
+          bytes.append(b);
+          return true;
+        },
+        mcap::bounded_options(e.sim.robots, e.steps, e.sim.physics.control_period_s, cells,
+                              kMaxRecordingPoses, kMaxRecordingCells),
+        e.steps, std::move(identity));
+  }
+  RunRecording(const RunRecording&) = delete;
+  std::string finish() {
+    recorder->finish();
+    return std::move(bytes);
+  }
+  static constexpr int64_t kMaxRecordingPoses = 100'000;
+  static constexpr int64_t kMaxRecordingCells = 20'000'000;
+  std::string bytes;
+  std::optional<mcap::RunRecorder> recorder;
+};
+
+mcap::Metadata run_identity(const config::ReplayRequest& q, const Experiment& e,
+                            const std::string& replay_id, int run) {
+  mcap::Metadata m{{"replay", replay_id},
+                   {"run", std::to_string(run)},
+                   {"controller", q.controller},
+                   {"spec_hash", config::spec_hash(e)}};
+  if (!q.job_id.empty())
+    m["genome"] = q.job_id + (q.generation ? " generation " + std::to_string(*q.generation)
+                                           : std::string(" (its best)"));
+  else if (q.genome)
+    m["genome"] = "inline (generation " + std::to_string(q.genome->generation) + " index " +
+                  std::to_string(q.genome->index) + ")";
+  if (q.genome) m["genes"] = mcap::genes_text(q.genome->genes);
+  return m;
+}
 
 nlohmann::json trajectory_json(const std::vector<TrajectoryRow>& rows, int robots) {
   // poses[step][robot] = [x, y, yaw]
@@ -113,7 +164,7 @@ ReplayOutput run_suite(const config::ReplayRequest& q, const std::atomic<bool>* 
 }  // namespace
 
 ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>* stop,
-                        ReplayListener* listener, const std::string& replay_id) {
+                        ReplayListener* listener, const std::string& replay_id, bool record) {
   if (q.suite) return run_suite(q, stop);
   ReplayOutput out;
   nlohmann::json runs = nlohmann::json::array();
@@ -131,8 +182,10 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
       if (stop && stop->load()) throw ReplayStopped();
       TrajectoryRecorder recorder;
       const int index = static_cast<int>(runs.size());
+      std::optional<RunRecording> recording;
+      if (record) recording.emplace(e, model, run_identity(q, e, replay_id, index));
       RunObserver observer(q.trajectories ? &recorder : nullptr, listener, replay_id, index,
-                           e.sim.arena.name, seed);
+                           e.sim.arena.name, seed, recording ? &*recording->recorder : nullptr);
       TrialOutputs outputs;
       outputs.map_metrics = true;  // (every run keeps its map)
       outputs.observer = &observer;
@@ -153,13 +206,20 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
       run["arena_index"] = a;
       runs.push_back(std::move(run));
       out.runs.push_back(run_blobs(grid, r, recorder.rows(), e, q.trajectories, index, seed));
+      if (recording) out.runs.back().recording = recording->finish();
       for (int b = 1; snapshot && b <= q.branch->branches; ++b) {
         if (stop && stop->load()) throw ReplayStopped();
         const int bindex = static_cast<int>(runs.size());
         // a branch's trajectory is the run's up to the step, then its own: it plays as a run
         TrajectoryRecorder own;
+        // (its recording starts at the branch's step: the run's holds what came before)
+        mcap::Metadata bid = run_identity(q, e, replay_id, bindex);
+        bid["branch_of_run"] = std::to_string(index);
+        bid["branch_at_step"] = std::to_string(at);
+        std::optional<RunRecording> brec;
+        if (record) brec.emplace(e, model, std::move(bid));
         RunObserver bobserver(q.trajectories ? &own : nullptr, listener, replay_id, bindex,
-                              e.sim.arena.name, seed);
+                              e.sim.arena.name, seed, brec ? &*brec->recorder : nullptr);
         Trial branch(*snapshot);
         branch.set_observer(&bobserver);
         branch.branch(then, q.branch->redraw_noise ? b : 0);
@@ -182,6 +242,7 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
         }
         out.runs.push_back(
             run_blobs(branch.mapper()->grid(), br, rows, e, q.trajectories, bindex, seed));
+        if (brec) out.runs.back().recording = brec->finish();
       }
     }
     matrix.push_back({{"arena", e.sim.arena.name},
@@ -280,7 +341,7 @@ void ReplayRunner::run(WorkQueue::Slot& slot, const std::string& id) {
   try {
     auto parsed = config::replay_request_from_json(nlohmann::json::parse(rec->request_json));
     if (!parsed.ok()) throw std::runtime_error(to_string(parsed.problems.front()));
-    ReplayOutput out = run_replay(parsed.value, &slot.interrupt, listener_, id);
+    ReplayOutput out = run_replay(parsed.value, &slot.interrupt, listener_, id, record_);
     result_json = out.summary.dump();
     run_blobs = std::move(out.runs);
   } catch (const ReplayStopped&) {

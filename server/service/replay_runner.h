@@ -25,9 +25,10 @@ struct ReplayOutput {
   nlohmann::json summary;
   std::vector<store::ReplayRunBlobs> runs;
 };
+// `record`: each run also as an MCAP recording (ReplayRunBlobs::recording).
 ReplayOutput run_replay(const config::ReplayRequest& request,
                         const std::atomic<bool>* stop = nullptr, ReplayListener* listener = nullptr,
-                        const std::string& replay_id = "");
+                        const std::string& replay_id = "", bool record = true);
 
 enum class ReplayActionResult { kOk, kNotFound, kIllegal };
 
@@ -39,6 +40,8 @@ class ReplayRunner {
   void stop();
   // Before start(): who hears of every step of every replay.
   void set_listener(ReplayListener* listener) { listener_ = listener; }
+  // Before start(): whether runs are kept as MCAP recordings too (default yes).
+  void set_recordings(bool on) { record_ = on; }
   // Stores a resolved request and queues it; false when the queue is full.
   bool submit(const config::ReplayRequest& request, store::ReplayRecord& out);
   int64_t completed() const { return completed_.load(); }
@@ -58,6 +61,7 @@ class ReplayRunner {
   bool running_cancelled_ = false;  // guarded by queue_.mutex(): the running one was cancelled
   std::atomic<int64_t> completed_{0};
   ReplayListener* listener_ = nullptr;
+  bool record_ = true;
 };
 
 }  // namespace swarm::service

@@ -265,6 +265,7 @@ bool Store::delete_job(const std::string& id) {
     Stmt(db_, "DELETE FROM generations WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM checkpoint_chunks WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM generation_results WHERE job_id = ?").bind(1, id).run();
+    Stmt(db_, "DELETE FROM generation_recordings WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM validations WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM archive_changes WHERE job_id = ?").bind(1, id).run();
     Stmt(db_, "DELETE FROM jobs WHERE id = ?").bind(1, id).run();
@@ -280,7 +281,7 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
                               const std::vector<Genome>& next_population,
                               const std::string& trial_record, const std::string& optimizer_state,
                               const ValidationRecord* validation,
-                              const std::string* archive_changes) {
+                              const std::string* archive_changes, const std::string* recording) {
   const uint32_t n = static_cast<uint32_t>(next_population.size());
   const uint32_t len = n ? static_cast<uint32_t>(next_population[0].size()) : 0;
   const bool chunked = static_cast<size_t>(n) * len * 8 > kCheckpointChunkBytes;
@@ -374,7 +375,26 @@ void Store::commit_generation(const std::string& job_id, const GenerationRecord&
           .bind(2, g.generation)
           .bind_blob(3, trial_record.data(), trial_record.size())
           .run();
+    if (recording && !recording->empty())
+      Stmt(db_,
+           "INSERT INTO generation_recordings(job_id, generation, mcap, crc) "
+           "VALUES (?1, ?2, ?3, swarm_crc(?1, ?2, ?3))")
+          .bind(1, job_id)
+          .bind(2, g.generation)
+          .bind_blob(3, recording->data(), recording->size())
+          .run();
   });
+}
+
+std::optional<std::string> Store::generation_recording(const std::string& job_id, int generation) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, ("SELECT mcap, " + intact(seal("generation_recordings")) +
+               " FROM generation_recordings WHERE job_id = ? AND generation = ?")
+                  .c_str());
+  q.bind(1, job_id).bind(2, generation);
+  if (!q.step()) return std::nullopt;
+  if (!q.i64(1)) damaged(job_id + " generation " + std::to_string(generation) + " recording");
+  return q.blob(0);
 }
 
 std::optional<std::string> Store::trial_record(const std::string& job_id, int generation) {

@@ -126,7 +126,8 @@ void Store::finish_replay(const std::string& id, JobState state, const std::stri
         .run();
     // (a replay that ran again after a restart replaces what an earlier attempt left)
     Stmt(db_, "DELETE FROM replay_runs WHERE replay_id = ?").bind(1, id).run();
-    for (size_t k = 0; k < runs.size(); ++k)
+    Stmt(db_, "DELETE FROM replay_recordings WHERE replay_id = ?").bind(1, id).run();
+    for (size_t k = 0; k < runs.size(); ++k) {
       Stmt(db_,
            "INSERT INTO replay_runs(replay_id, run, map, trajectory, crc) "
            "VALUES (?1, ?2, ?3, ?4, swarm_crc(?1, ?2, ?3, ?4))")
@@ -135,7 +136,27 @@ void Store::finish_replay(const std::string& id, JobState state, const std::stri
           .bind_blob(3, runs[k].map)
           .bind_blob(4, runs[k].trajectory)
           .run();
+      if (!runs[k].recording.empty())
+        Stmt(db_,
+             "INSERT INTO replay_recordings(replay_id, run, mcap, crc) "
+             "VALUES (?1, ?2, ?3, swarm_crc(?1, ?2, ?3))")
+            .bind(1, id)
+            .bind(2, static_cast<int64_t>(k))
+            .bind_blob(3, runs[k].recording)
+            .run();
+    }
   });
+}
+
+std::optional<std::string> Store::replay_recording(const std::string& id, int run) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, ("SELECT mcap, " + intact(seal("replay_recordings")) +
+               " FROM replay_recordings WHERE replay_id = ? AND run = ?")
+                  .c_str());
+  q.bind(1, id).bind(2, static_cast<int64_t>(run));
+  if (!q.step()) return std::nullopt;
+  if (!q.i64(1)) damaged(id + " run " + std::to_string(run) + " recording");
+  return q.blob(0);
 }
 
 std::optional<ReplayRunBlobs> Store::replay_run(const std::string& id, int run) {
@@ -146,7 +167,7 @@ std::optional<ReplayRunBlobs> Store::replay_run(const std::string& id, int run) 
   q.bind(1, id).bind(2, static_cast<int64_t>(run));
   if (!q.step()) return std::nullopt;
   if (!q.i64(2)) damaged(id + " run " + std::to_string(run));
-  return ReplayRunBlobs{q.blob(0), q.blob(1)};
+  return ReplayRunBlobs{q.blob(0), q.blob(1), {}};
 }
 
 std::vector<std::string> Store::damaged_runs(const std::string& id) {

@@ -25,7 +25,7 @@ constexpr int kApplicationId = 0x53574d50;  // "SWMP"
 // 6: generations.best_genome holds the genes (a BLOB) instead of the genome file; rows of
 // version 5 keep their text, which reads as before (jobs_table.cc)
 // 7: jobs.spec_hash and jobs.spec_version, the spec's identity, filled in for older rows
-constexpr int kSchemaVersion = 10;
+constexpr int kSchemaVersion = 11;
 constexpr const char* kDatabaseFile = "swarmmap.db";
 
 constexpr const char* kSchema = R"sql(
@@ -130,6 +130,10 @@ constexpr Seal kSeals[] = {
     {"archive_changes", "crc", "job_id, generation, changes",
      "job_id = NEW.job_id AND generation = NEW.generation",
      "job_id || ' generation ' || generation || ' archive'", 10},
+    {"generation_recordings", "crc", "job_id, generation, mcap", "rowid = NEW.rowid",
+     "job_id || ' generation ' || generation || ' recording'", 11},
+    {"replay_recordings", "crc", "replay_id, run, mcap", "rowid = NEW.rowid",
+     "replay_id || ' run ' || run || ' recording'", 11},
 };
 
 }  // namespace
@@ -254,6 +258,23 @@ CREATE TABLE archive_changes (
 ) WITHOUT ROWID;
 )sql";
 
+// Added in version 11: runs recorded as MCAP files (server/mcap/): a generation's recorded trial
+// and a replay's runs, each its own row (a download reads one file and nothing else).
+constexpr const char* kRecordings = R"sql(
+CREATE TABLE generation_recordings (
+  job_id TEXT NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,
+  generation INTEGER NOT NULL,
+  mcap BLOB NOT NULL,
+  PRIMARY KEY (job_id, generation)
+);
+CREATE TABLE replay_recordings (
+  replay_id TEXT NOT NULL REFERENCES replays(id) ON DELETE CASCADE,
+  run INTEGER NOT NULL,
+  mcap BLOB NOT NULL,
+  PRIMARY KEY (replay_id, run)
+);
+)sql";
+
 // A SQLite file whose header carries our application id (big-endian at offset 68).
 bool looks_like_ours(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -361,6 +382,7 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
     exec(s->db_, kCheckpointChunks);
     exec(s->db_, kValidations);
     exec(s->db_, kArchiveChanges);
+    exec(s->db_, kRecordings);
     exec(s->db_, sealing_sql(0, kSchemaVersion).c_str());
     exec(s->db_, ("PRAGMA application_id=" + std::to_string(kApplicationId)).c_str());
     exec(s->db_, ("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
@@ -449,6 +471,15 @@ std::unique_ptr<Store> Store::open(const std::filesystem::path& data_dir, bool i
       exec(s->db_, "PRAGMA user_version=10");
       t.commit();
       version = 10;
+    }
+    if (version == 10) {
+      // 11: recordings (what ran before has none: its downloads answer 404)
+      Transaction t(s->db_);
+      exec(s->db_, kRecordings);
+      exec(s->db_, sealing_sql(10, 11).c_str());
+      exec(s->db_, "PRAGMA user_version=11");
+      t.commit();
+      version = 11;
     }
     if (version != kSchemaVersion)
       throw StoreError(where + " has schema version " + std::to_string(version) +

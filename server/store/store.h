@@ -87,6 +87,9 @@ struct ReplayRecord {
 struct ReplayRunBlobs {
   std::string map;
   std::string trajectory;
+  // the run as an MCAP file (server/mcap/; "" = none): stored in its own table, so replay_run()
+  // leaves it empty; replay_recording() reads it
+  std::string recording;
 };
 
 // Opening failures (a foreign or corrupt database, a locked directory) and failed writes.
@@ -185,7 +188,11 @@ class Store {
                          const std::string& trial_record = "",
                          const std::string& optimizer_state = "",
                          const ValidationRecord* validation = nullptr,
-                         const std::string* archive_changes = nullptr);
+                         const std::string* archive_changes = nullptr,
+                         const std::string* recording = nullptr);
+  // The generation's recorded trial as an MCAP file (nullopt: none, e.g. from before schema
+  // version 11, or a job whose server kept no recordings).
+  std::optional<std::string> generation_recording(const std::string& job_id, int generation);
   // The encoded trial record of a generation (nullopt: none, e.g. from schema version 1).
   std::optional<std::string> trial_record(const std::string& job_id, int generation);
   std::optional<std::vector<Genome>> checkpoint(const std::string& job_id, int genome_length);
@@ -219,6 +226,8 @@ class Store {
                      const std::vector<ReplayRunBlobs>& runs, const std::string& error,
                      const std::string& ended_at);
   std::optional<ReplayRunBlobs> replay_run(const std::string& id, int run);
+  // A run as an MCAP file (nullopt: none, e.g. a suite replay's or one from before version 11).
+  std::optional<std::string> replay_recording(const std::string& id, int run);
   // The names of a replay's runs whose checksum fails ("replay-000001 run 3"), without
   // reading them out: what a response checks before it starts streaming them.
   std::vector<std::string> damaged_runs(const std::string& id);

@@ -42,6 +42,8 @@ start() {
 
 start open
 export RECORD_DIR="$work/records"
+# (the recordings read by Foxglove's libraries, tests/mcap)
+[ -n "$node" ] && export MCAP_READER="$node $here/../mcap/read_recording.mjs"
 REQUIRE_IMAGES=1 "$here/run.sh" "http://127.0.0.1:$PORT"
 token="ctest-token-$RANDOM-$RANDOM-0123456789"
 printf '%s\n' "$token" > "$work/token"

@@ -17,3 +17,12 @@ api GET "/v1/jobs/$DONE_JOB/generations?page_size=-1"
 expect_error 400 INVALID_ARGUMENT "a negative page_size"
 api GET "/v1/jobs/$DONE_JOB/generations?page_size=100000"
 expect_jq '(.generations | length) == 3' "a page_size above the maximum is the maximum"
+# each generation's recorded trial as an MCAP file
+api GET "/v1/jobs/$DONE_JOB/generations/2/recording.mcap"
+expect_status 200 "generation 2's recording"
+expect_header Content-Disposition "attachment; filename=\"$DONE_JOB-gen2.mcap\"" "as a download"
+expect_mcap "generation 2's recording" --robots 3 --map --rab
+api GET "/v1/jobs/$DONE_JOB/generations/3/recording.mcap"
+expect_error 404 NOT_FOUND "the recording of a generation not done"
+api GET "/v1/jobs/job-999999/generations/0/recording.mcap"
+expect_error 404 NOT_FOUND "the recording of a job that does not exist"

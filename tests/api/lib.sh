@@ -67,6 +67,24 @@ expect_header() {
 
 jqr() { printf '%s' "$BODY" | jq -r "$1"; }
 
+# expect_mcap WHAT [READER OPTIONS...]: the body is an MCAP file (its magic at both ends); with
+# MCAP_READER set (ctest: node tests/mcap/read_recording.mjs) Foxglove's libraries read it whole
+expect_mcap() {
+  local what="$1"
+  shift
+  local magic
+  magic=$(head -c 8 "$TMP/body" | od -An -tx1 | tr -d ' \n')
+  if [ "$magic" = 894d434150300d0a ] && [ "$(tail -c 8 "$TMP/body" | od -An -tx1 | tr -d ' \n')" = "$magic" ]; then
+    ok "$what: an MCAP file"
+  else fail "$what: not an MCAP file (starts $magic)"; fi
+  if [ -n "${MCAP_READER:-}" ]; then
+    cp "$TMP/body" "$TMP/recording.mcap"
+    local said
+    if said=$($MCAP_READER "$TMP/recording.mcap" "$@" 2>&1); then ok "$what: ${said#*: }"
+    else fail "$what: $said"; fi
+  fi
+}
+
 # wait_until PATH FILTER SECONDS WHAT: GET PATH until the filter holds (fails the check at the
 # deadline)
 wait_until() {

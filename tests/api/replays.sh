@@ -18,6 +18,15 @@ if [ "$STATUS" = 503 ] && [ "${REQUIRE_IMAGES:-0}" != 1 ]; then
 else expect_status 200 "run 1's map picture"; fi
 api GET "/v1/replays/$rep/map.png?run=2"
 expect_error 404 NOT_FOUND "a run it does not have"
+api GET "/v1/replays/$rep/runs/1/trajectory"
+cp "$TMP/body" "$TMP/run1-trajectory.json"
+api GET "/v1/replays/$rep/runs/1/recording.mcap"
+expect_status 200 "run 1's recording"
+expect_header Content-Disposition "attachment; filename=\"$rep-run1.mcap\"" "as a download"
+# (its poses are the run's trajectory, pose for pose)
+expect_mcap "run 1's recording" --map --rab --trajectory "$TMP/run1-trajectory.json"
+api GET "/v1/replays/$rep/runs/2/recording.mcap"
+expect_error 404 NOT_FOUND "the recording of a run it does not have"
 stream=$(curl -s -N --max-time 20 ${TOKEN:+-H "Authorization: Bearer $TOKEN"} \
   "$BASE/v1/replays/$rep/events" || true)
 if grep -q '^event: end' <<<"$stream"; then ok "its event stream ends"

@@ -82,6 +82,10 @@ TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
   damage(db, "replay_runs", "replay_id = '" + r1 + "' AND run = 1");
   damage(db, "replays", "id = '" + r2 + "'");
   damage(db, "archive_changes", "job_id = '" + q + "' AND generation = 1");
+  damage(db, "generation_recordings", "job_id = '" + a + "' AND generation = " + g_other);
+  damage(db, "replay_recordings", "replay_id = '" + r1 + "' AND run = 0");
+  const std::string recording_other = a + " generation " + g_other + " recording";
+  const std::string recording_run0 = r1 + " run 0 recording";
   const std::string archive1 = q + " generation 1 archive";
   const std::string gen_best = a + " generation " + g_best;
   const std::string trial_other = a + " generation " + g_other + " recorded trial";
@@ -137,6 +141,12 @@ TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
       {"/v1/replays/" + r1 + "/map.png?run=1", Expect::kDataLoss, run1},
       {"/v1/replays/" + r1 + "/map.png?run=0", Expect::kOk, ""},
       {"/v1/replays/" + r1 + "/runs/1/trajectory", Expect::kDataLoss, run1},
+      {"/v1/jobs/" + a + "/generations/" + g_other + "/recording.mcap", Expect::kDataLoss,
+       recording_other},
+      {"/v1/jobs/" + a + "/generations/" + g_best + "/recording.mcap", Expect::kOk, ""},
+      {"/v1/replays/" + r1 + "/runs/0/recording.mcap", Expect::kDataLoss, recording_run0},
+      {"/v1/replays/" + r1 + "/runs/1/recording.mcap", Expect::kOk, ""},
+      {"/v1/replays/" + r2 + "/runs/0/recording.mcap", Expect::kDataLoss, r2},
       {"/v1/replays/" + r2, Expect::kDataLoss, r2},
       {"/v1/replays/" + r2 + "/events", Expect::kDataLoss, r2},
       {"/v1/replays/" + r2 + "/runs/0/trajectory", Expect::kDataLoss, r2},
@@ -171,7 +181,8 @@ TEST_F(ApiTest, EveryRouteThatReadsRecordsSurvivesADamagedOne) {
       if (k.expect == Expect::kDataLoss) {
         expect_error(r, 500, "DATA_LOSS", "record");
         EXPECT_NE(r.text.find(k.record), std::string::npos) << r.text;
-      } else if (k.path.find(".png") != std::string::npos) {
+      } else if (k.path.find(".png") != std::string::npos ||
+                 k.path.find(".mcap") != std::string::npos) {
         EXPECT_EQ(r.status, 200) << r.text.substr(0, 300);
       } else {
         ASSERT_EQ(r.status, 200) << r.text.substr(0, 300);

@@ -55,6 +55,7 @@ void as_version_4_then(const std::filesystem::path& dir, const std::string& sql)
     unseal += std::string("ALTER TABLE ") + t + " DROP COLUMN crc;";
   unseal +=
       "DROP TABLE checkpoint_chunks; DROP TABLE validations; DROP TABLE archive_changes;"
+      "DROP TABLE generation_recordings; DROP TABLE replay_recordings;"
       "ALTER TABLE jobs DROP COLUMN checkpoint_crc; DROP INDEX jobs_by_spec_hash;"
       "ALTER TABLE jobs DROP COLUMN spec_hash; ALTER TABLE jobs DROP COLUMN spec_version;"
       "PRAGMA user_version=4;";
@@ -110,9 +111,13 @@ TEST(Store, JobsPersistAcrossReopenWithBitExactCheckpoint) {
     EXPECT_LT(a.seq, b.seq);
     s->set_job_state(a.id, JobState::kRunning, "t2", "", "");
     s->commit_generation(a.id, generation(0, 0.25), pop);
-    s->commit_generation(a.id, generation(1, 0.125), pop);
+    const std::string rec = std::string("MCAP\0bytes", 10);
+    s->commit_generation(a.id, generation(1, 0.125), pop, "", "", nullptr, nullptr, &rec);
   }
   auto s = Store::open(dir);
+  // a generation's recording survives the reopen byte for byte; one committed without has none
+  EXPECT_EQ(s->generation_recording("job-000001", 1), std::string("MCAP\0bytes", 10));
+  EXPECT_FALSE(s->generation_recording("job-000001", 0));
   auto a = s->job("job-000001");
   ASSERT_TRUE(a);
   EXPECT_EQ(a->state, JobState::kRunning);
@@ -275,8 +280,8 @@ TEST(Store, ArchiveChangesAreKeptInOrderSealedAndAVersion9DatabaseGainsTheirTabl
     std::string sql;
     sqlite3_stmt* q = nullptr;
     sqlite3_prepare_v2(db,
-                       "SELECT name FROM sqlite_master WHERE type = 'trigger' AND tbl_name = "
-                       "'archive_changes'",
+                       "SELECT name FROM sqlite_master WHERE type = 'trigger' AND tbl_name IN "
+                       "('archive_changes', 'generation_recordings', 'replay_recordings')",
                        -1, &q, nullptr);
     while (sqlite3_step(q) == SQLITE_ROW)
       sql += std::string("DROP TRIGGER ") +
@@ -284,13 +289,18 @@ TEST(Store, ArchiveChangesAreKeptInOrderSealedAndAVersion9DatabaseGainsTheirTabl
     sqlite3_finalize(q);
     sqlite3_close(db);
     ASSERT_NO_FATAL_FAILURE(
-        exec_on(dir, sql + "DROP TABLE archive_changes; PRAGMA user_version=9;"));
+        exec_on(dir, sql + "DROP TABLE archive_changes; DROP TABLE generation_recordings; "
+                           "DROP TABLE replay_recordings; PRAGMA user_version=9;"));
   }
   auto s = Store::open(dir);
   const std::string kept = s->create_job("after", "{}", "", 3, "t1").id;
   const std::string c = "changes";
   s->commit_generation(kept, generation(0, 0.5), {{0.5, 0.5}}, "", "", nullptr, &c);
   EXPECT_EQ(s->archive_changes(kept, 0), std::vector<std::string>{"changes"});
+  // (and, through version 10, the recordings' tables)
+  const std::string rec = "recording";
+  s->commit_generation(kept, generation(1, 0.5), {{0.5, 0.5}}, "", "", nullptr, nullptr, &rec);
+  EXPECT_EQ(s->generation_recording(kept, 1), std::optional<std::string>("recording"));
   EXPECT_TRUE(s->check().empty());
 }
 
@@ -368,7 +378,7 @@ TEST(Store, ReplaysKeepTheirRequestAndResult) {
   s->start_replay(r.id, "t1");
   EXPECT_EQ(s->replays_in_state(JobState::kRunning).size(), 1u);
   s->finish_replay(r.id, JobState::kSucceeded, "{\"mean\":{}}",
-                   {{"map0", std::string("traj\0bytes", 10)}, {"map1", ""}}, "", "t2");
+                   {{"map0", std::string("traj\0bytes", 10), "rec0"}, {"map1", "", ""}}, "", "t2");
   auto back = s->replay(r.id);
   ASSERT_TRUE(back);
   EXPECT_EQ(back->state, JobState::kSucceeded);
@@ -380,12 +390,18 @@ TEST(Store, ReplaysKeepTheirRequestAndResult) {
   EXPECT_EQ(s->replay_run(r.id, 0)->trajectory, std::string("traj\0bytes", 10));
   EXPECT_EQ(s->replay_run(r.id, 1)->trajectory, "");
   EXPECT_FALSE(s->replay_run(r.id, 2));
+  // the recordings apart: run 0's, none for run 1 (nothing was given)
+  EXPECT_EQ(s->replay_run(r.id, 0)->recording, "") << "replay_run() does not read the recording";
+  EXPECT_EQ(s->replay_recording(r.id, 0), std::optional<std::string>("rec0"));
+  EXPECT_FALSE(s->replay_recording(r.id, 1));
   // a second finish (the replay ran again after a restart) replaces them
-  s->finish_replay(r.id, JobState::kSucceeded, "{}", {{"again", ""}}, "", "t3");
+  s->finish_replay(r.id, JobState::kSucceeded, "{}", {{"again", "", "rec again"}}, "", "t3");
   EXPECT_EQ(s->replay_run(r.id, 0)->map, "again");
+  EXPECT_EQ(s->replay_recording(r.id, 0), std::optional<std::string>("rec again"));
   EXPECT_FALSE(s->replay_run(r.id, 1));
   EXPECT_TRUE(s->delete_replay(r.id));
   EXPECT_FALSE(s->replay_run(r.id, 0));  // deleted with it
+  EXPECT_FALSE(s->replay_recording(r.id, 0));
 }
 
 TEST(Store, Version2ReplayResultsAreSplitIntoSummariesAndRuns) {
@@ -613,21 +629,23 @@ TEST(Store, ADamagedRecordIsNeverReadAsData) {
     // (16 bytes of genes that spell the marker)
     g.best_genes.assign(2, 0.0);
     std::memcpy(g.best_genes.data(), "GENOME-MARKER-1", 16);
-    s->commit_generation(id, g, {{0.5}}, "TRIAL-MARKER-1");
+    const std::string rec = "GENREC-MARKER-1";
+    s->commit_generation(id, g, {{0.5}}, "TRIAL-MARKER-1", "", nullptr, nullptr, &rec);
     s->commit_generation(id, generation(1, 0.5), {{0.25}});
     const std::string replay = s->create_replay("{\"r\":\"REPLAY-MARKER-1\"}", "t0").id;
-    s->finish_replay(replay, JobState::kSucceeded, "{}", {{"MAP-MARKER-1", ""}}, "", "t1");
+    s->finish_replay(replay, JobState::kSucceeded, "{}", {{"MAP-MARKER-1", "", "RUNREC-MARKER-1"}},
+                     "", "t1");
     EXPECT_TRUE(s->check().empty());
   }
-  for (const char* m :
-       {"SPEC-MARKER-1", "GENOME-MARKER-1", "TRIAL-MARKER-1", "REPLAY-MARKER-1", "MAP-MARKER-1"})
+  for (const char* m : {"SPEC-MARKER-1", "GENOME-MARKER-1", "TRIAL-MARKER-1", "REPLAY-MARKER-1",
+                        "MAP-MARKER-1", "GENREC-MARKER-1", "RUNREC-MARKER-1"})
     flip_byte_of(dir, m);
   {
     // a backup of it passes integrity_check and names the damaged records it copied
     const auto copy = dir.parent_path() / (dir.filename().string() + "_backup.db");
     std::filesystem::remove(copy);
     const BackupResult b = backup_database(dir, copy);
-    EXPECT_EQ(b.damaged.size(), 5u);
+    EXPECT_EQ(b.damaged.size(), 7u);
     EXPECT_EQ(b.jobs, 2);
     std::filesystem::remove(copy);
   }
@@ -647,6 +665,8 @@ TEST(Store, ADamagedRecordIsNeverReadAsData) {
   expect_loss([&] { s->trial_record(id, 0); }, id + " generation 0 recorded trial");
   expect_loss([&] { s->replay("replay-000001"); }, "replay-000001");
   expect_loss([&] { s->replay_run("replay-000001", 0); }, "replay-000001 run 0");
+  expect_loss([&] { s->generation_recording(id, 0); }, id + " generation 0 recording");
+  expect_loss([&] { s->replay_recording("replay-000001", 0); }, "replay-000001 run 0 recording");
   // what is intact still reads
   EXPECT_TRUE(s->generation(id, 1));
   EXPECT_EQ(s->checkpoint(id, 1), (std::vector<Genome>{{0.25}}));
@@ -662,10 +682,11 @@ TEST(Store, ADamagedRecordIsNeverReadAsData) {
   EXPECT_EQ(gens.records[0].generation, 1);
   EXPECT_EQ(gens.damaged, (std::vector<std::string>{id + " generation 0"}));
   EXPECT_EQ(s->damaged_runs("replay-000001"), (std::vector<std::string>{"replay-000001 run 0"}));
-  EXPECT_EQ(s->check(),
-            (std::vector<std::string>{id, id + " generation 0", id + " generation 0 recorded trial",
-                                      "replay-000001", "replay-000001 run 0"}));
-  EXPECT_EQ(s->damaged_records().size(), 5u);
+  EXPECT_EQ(s->check(), (std::vector<std::string>{
+                            id, id + " generation 0", id + " generation 0 recorded trial",
+                            "replay-000001", "replay-000001 run 0", id + " generation 0 recording",
+                            "replay-000001 run 0 recording"}));
+  EXPECT_EQ(s->damaged_records().size(), 7u);
 }
 
 // A damaged record never ends a list: paging in either order goes on past it and names it on

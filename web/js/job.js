@@ -96,6 +96,7 @@ async function showGeneration(g) {
   document.getElementById('generation-value').textContent = String(g);
   document.getElementById('map-title').textContent = `Shared map of generation ${g}'s best genome${g === bestGeneration ? ' (the job\'s best)' : ''}`;
   mapImg.src = authed(`/v1/jobs/${id}/map.png?generation=${g}&size=${mapSize.next()}&overlay=${overlay.checked ? 1 : 0}`);
+  document.getElementById('recording').href = authed(`/v1/jobs/${id}/generations/${g}/recording.mcap`);
   try {
     const m = await api('GET', `/v1/jobs/${id}/metrics?generation=${g}`);
     if (mine !== shown) return;  // (answers can come out of order: it raced before)

@@ -122,6 +122,9 @@ export function showReplay(box, r) {
       el('button', { type: 'button', class: 'play-run', 'aria-label': `play ${run.arena} seed ${run.seed}`,
         onclick: () => openPlayer(player, r.id, k, runLabel(run), run).catch((e) => {
           player.replaceChildren(el('p', { class: 'errors' }, e.message || String(e)));
-        }) }, '▶ play')))));
+        }) }, '▶ play'), ' ',
+      el('a', { class: 'recording', href: authed(`/v1/replays/${r.id}/runs/${k}/recording.mcap`), download: '',
+        title: 'the run as an MCAP file of ROS 2 messages (Foxglove, ros2 bag play)',
+        'aria-label': `download the recording of ${run.arena} seed ${run.seed}` }, '⬇ MCAP')))));
   box.replaceChildren(el('h3', {}, `${r.id}`), el('div', { class: 'table-scroll' }, matrix), maps, player);
 }

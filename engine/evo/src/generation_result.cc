@@ -11,8 +11,9 @@ namespace {
 // Keeps every robot's pose after every stride-th step (the start pose is added before).
 class PathRecorder final : public StepObserver {
  public:
-  explicit PathRecorder(TrialRecord& rec) : rec_(rec) {}
+  PathRecorder(TrialRecord& rec, StepObserver* next) : rec_(rec), next_(next) {}
   void on_step(const Simulation& sim) override {
+    if (next_) next_->on_step(sim);
     // the simulation ends with the trial: keep what the last step left (a few poses)
     rec_.final_poses = sim.poses();
     rec_.steps = sim.steps_done();
@@ -31,13 +32,14 @@ class PathRecorder final : public StepObserver {
 
  private:
   TrialRecord& rec_;
+  StepObserver* next_;
   int64_t recorded_step_ = -1;
 };
 
 }  // namespace
 
 TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int generation,
-                         int genome_index, int trial) {
+                         int genome_index, int trial, StepObserver* observer) {
   const Experiment& e = model.experiment();
   SWARM_ASSERT(genome_index >= 0 && trial >= 0 && trial < e.trials,
                "record_trial: no such genome or trial");
@@ -49,7 +51,7 @@ TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int 
   const int64_t poses = static_cast<int64_t>(e.steps + 1) * trial_robots(e, generation, trial);
   rec.path_stride_steps =
       static_cast<int>(std::max<int64_t>(1, (poses + kMaxRecordedPoses - 1) / kMaxRecordedPoses));
-  PathRecorder recorder(rec);
+  PathRecorder recorder(rec, observer);
   TrialOutputs out;
   out.grid = &rec.grid;
   out.observer = &recorder;
@@ -69,7 +71,7 @@ TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int 
 }
 
 GenerationResult record_generation(const ExperimentModel& model, GenerationStats stats,
-                                   const TaskRunner& run) {
+                                   const TaskRunner& run, StepObserver* best_trial_observer) {
   const Experiment& e = model.experiment();
   GenerationResult g;
   GenomeResult& best = stats.best_result;
@@ -78,7 +80,8 @@ GenerationResult record_generation(const ExperimentModel& model, GenerationStats
   std::vector<TrialResult> scored(rescore ? best.trials.size() : 0);
   std::vector<std::function<void()>> tasks;
   tasks.push_back([&] {
-    g.best_trial = record_trial(model, stats.best_genome, stats.generation, stats.best_index, 0);
+    g.best_trial = record_trial(model, stats.best_genome, stats.generation, stats.best_index, 0,
+                                best_trial_observer);
   });
   for (size_t t = 1; t < scored.size(); ++t)
     tasks.push_back([&, t] {

@@ -130,18 +130,23 @@ struct GenerationResult {
   double wall_s = 0.0;
   double record_s = 0.0;  // of wall_s, the recording (after the evaluation, which waits for it)
   int64_t end_unix_ns = 0;
+  // set by the runner that recorded it: the recorded trial as a file (an MCAP recording,
+  // server/mcap/); null for none
+  std::shared_ptr<const std::string> recording;
 };
 
 // Runs the trials of `stats`' best genome again where their maps were not built (fitness that
 // does not read the map), scoring every map, and records the first trial in full; and runs
 // stats.validation_candidates on the validation suite (benchmark.h): one task per trial and per
 // candidate, given to `run` (empty: one after the other on this thread). The result does not
-// depend on how they ran.
+// depend on how they ran. `best_trial_observer` is called each step of the recorded trial.
 GenerationResult record_generation(const ExperimentModel& model, GenerationStats stats,
-                                   const TaskRunner& run = {});
+                                   const TaskRunner& run = {},
+                                   StepObserver* best_trial_observer = nullptr);
 
-// Records one trial of a genome in full (what record_generation() does for trial 0).
+// Records one trial of a genome in full (what record_generation() does for trial 0);
+// `observer` is called each step as well.
 TrialRecord record_trial(const ExperimentModel& model, const Genome& genes, int generation,
-                         int genome_index, int trial);
+                         int genome_index, int trial, StepObserver* observer = nullptr);
 
 }  // namespace swarm

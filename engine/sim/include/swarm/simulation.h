@@ -239,6 +239,7 @@ class Simulation {
   void set_control_split(ControlSplit split) { split_ = std::move(split); }
   // The shared map the frames' SwarmView shows (map inputs, planners); null for none.
   void set_shared_map(const SharedMapper* map) { view_.map = map; }
+  const SharedMapper* shared_map() const { return view_.map; }
 
   const SimulationSpec& spec() const { return spec_; }
   int num_robots() const { return spec_.robots; }
