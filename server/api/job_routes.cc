@@ -263,7 +263,8 @@ void ApiServer::Impl::job_result_routes() {
         if (!bytes)
           throw ApiError{404,
                          "generation " + text + " of job " + j.id +
-                             " has no recording (it ran on a server that kept none)",
+                             " has no recording (it ran on a server that kept none, or one that "
+                             "kept every k-th generation's: recordings_every_generations)",
                          {{"generation", "no recording"}}};
         send_recording(res, j.id + "-gen" + text + ".mcap", std::move(*bytes));
       }));

@@ -129,7 +129,8 @@ void ApiServer::Impl::replay_routes() {
         if (!bytes)
           throw ApiError{404,
                          "run " + std::to_string(k) + " of replay " + id +
-                             " has no recording (it ran on a server that kept none)",
+                             " has no recording (it ran on a server that kept none, or after "
+                             "its replay's first 256 MB of recordings)",
                          {{"run", "no recording"}}};
         send_recording(res, id + "-run" + std::to_string(k) + ".mcap", std::move(*bytes));
       }));

@@ -182,6 +182,7 @@ int run(const std::vector<std::string>& argv) {
   service::JobManagerOptions jobs_options{cfg.workers, cfg.max_running_jobs,
                                           cfg.limits.max_queued_jobs, log_every, evaluator};
   jobs_options.record_mcap = cfg.recordings;
+  jobs_options.record_every_generations = cfg.recordings_every_generations;
   service::JobManager manager(*db, hub, jobs_options);
   service::ReplayRunner replays(*db, hub, cfg.limits.max_queued_replays);
   replays.set_recordings(cfg.recordings);

@@ -148,6 +148,11 @@ const Table<C>& server_table() {
         "Keep each generation's recorded trial and each replay run as an MCAP recording too (their "
         "recording.mcap downloads: ROS 2 messages for Foxglove and rosbag2, about 1 MB for 4 "
         "robots x 1000 steps)."));
+    t.fields.push_back(ranged<C>(
+        "recordings_every_generations", SWARM_AT(recordings_every_generations),
+        closed(1, 1000000),
+        "With recordings on, a job's generations 0, k, 2k, ... and its last are recorded (a "
+        "recording is 1 to 4 MB: 100 generations of the report preset keep about 110 MB)."));
     t.fields.push_back(section<C>("limits", limits_table()));
     t.fields.push_back(section<C>("auth", auth_table()));
     t.fields.push_back(section<C>("dds", dds_table()));

@@ -68,6 +68,7 @@ struct ServerConfig {
   std::string web_root = "web";
   // each generation's recorded trial and each replay run kept as an MCAP recording too
   bool recordings = true;
+  int recordings_every_generations = 1;  // of a job's generations: 0, k, 2k, ... and the last
   ServerLimits limits;
   AuthConfig auth;
   DdsSettings dds;

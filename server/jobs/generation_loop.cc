@@ -74,9 +74,11 @@ std::shared_ptr<const GenerationResult> run_generation(Evolution& evo, Evaluator
   GenerationStats stats = evo.step(evaluator);
   const auto t1 = clock::now();
   std::unique_ptr<TrialRecording> rec;
-  if (recording.enabled) {
-    const Experiment& e = evo.model().experiment();
-    const int arena = trial_arena(e, stats.generation, 0);
+  const Experiment& e = evo.model().experiment();
+  const int g = stats.generation;
+  if (recording.enabled &&
+      (g % std::max(1, recording.every_generations) == 0 || g + 1 == e.generations)) {
+    const int arena = trial_arena(e, g, 0);
     const int64_t cells =
         static_cast<int64_t>(make_grid(evo.model().arena(arena), e.mapping.resolution_m).size());
     rec = std::make_unique<TrialRecording>(e, stats, recording, cells);

@@ -51,6 +51,7 @@ void run_on_threads(const std::vector<std::function<void()>>& tasks, int threads
 // unless enabled, thinned to at most about max_poses recorded poses and max_map_cells map cells.
 struct RecordingSettings {
   bool enabled = false;
+  int every_generations = 1;  // generations 0, k, 2k, ... and the last are recorded
   std::map<std::string, std::string> identity;  // beside the generation's own (its metadata)
   int64_t max_poses = 100'000;
   int64_t max_map_cells = 20'000'000;

@@ -306,6 +306,7 @@ void JobManager::run_job(Slot& slot, const std::string& id) {
     CommitSink sink(*this, slot, id);
     jobs::RecordingSettings recording;  // each generation's recorded trial as an MCAP file
     recording.enabled = options_.record_mcap;
+    recording.every_generations = options_.record_every_generations;
     recording.identity = {
         {"job", id}, {"spec_hash", config::spec_hash(e)}, {"job_seed", std::to_string(e.seed)}};
     finished = run_generations(*evo, *evaluators_[slot.index], slot.interrupt, sink, recording) ==

@@ -30,6 +30,7 @@ struct JobManagerOptions {
   EvaluatorFactory evaluator;      // empty: a thread pool of `threads` threads (all in-process)
   // each generation's recorded trial also stored as an MCAP file (its recording.mcap download)
   bool record_mcap = true;
+  int record_every_generations = 1;  // (generations 0, k, 2k, ... and the last)
 };
 
 // The outcome of an API action on a job.

@@ -84,6 +84,9 @@ struct RunRecording {
     return std::move(bytes);
   }
   static constexpr int64_t kMaxRecordingPoses = 100'000;
+  // a replay holds its runs until it stores them: the runs after this many bytes of
+  // recordings have none
+  static constexpr size_t kMaxReplayBytes = 256u << 20;
   static constexpr int64_t kMaxRecordingCells = 20'000'000;
   std::string bytes;
   std::optional<mcap::RunRecorder> recorder;
@@ -167,6 +170,13 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
                         ReplayListener* listener, const std::string& replay_id, bool record) {
   if (q.suite) return run_suite(q, stop);
   ReplayOutput out;
+  size_t recorded = 0;  // bytes of recordings so far (RunRecording::kMaxReplayBytes)
+  auto recording_on = [&] { return record && recorded < RunRecording::kMaxReplayBytes; };
+  auto keep = [&](std::optional<RunRecording>& r) {
+    if (!r) return;
+    out.runs.back().recording = r->finish();
+    recorded += out.runs.back().recording.size();
+  };
   nlohmann::json runs = nlohmann::json::array();
   nlohmann::json matrix = nlohmann::json::array();
   nlohmann::json trunks = nlohmann::json::array();  // the runs without their branches (the means)
@@ -183,7 +193,7 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
       TrajectoryRecorder recorder;
       const int index = static_cast<int>(runs.size());
       std::optional<RunRecording> recording;
-      if (record) recording.emplace(e, model, run_identity(q, e, replay_id, index));
+      if (recording_on()) recording.emplace(e, model, run_identity(q, e, replay_id, index));
       RunObserver observer(q.trajectories ? &recorder : nullptr, listener, replay_id, index,
                            e.sim.arena.name, seed, recording ? &*recording->recorder : nullptr);
       TrialOutputs outputs;
@@ -206,7 +216,7 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
       run["arena_index"] = a;
       runs.push_back(std::move(run));
       out.runs.push_back(run_blobs(grid, r, recorder.rows(), e, q.trajectories, index, seed));
-      if (recording) out.runs.back().recording = recording->finish();
+      keep(recording);
       for (int b = 1; snapshot && b <= q.branch->branches; ++b) {
         if (stop && stop->load()) throw ReplayStopped();
         const int bindex = static_cast<int>(runs.size());
@@ -217,7 +227,7 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
         bid["branch_of_run"] = std::to_string(index);
         bid["branch_at_step"] = std::to_string(at);
         std::optional<RunRecording> brec;
-        if (record) brec.emplace(e, model, std::move(bid));
+        if (recording_on()) brec.emplace(e, model, std::move(bid));
         RunObserver bobserver(q.trajectories ? &own : nullptr, listener, replay_id, bindex,
                               e.sim.arena.name, seed, brec ? &*brec->recorder : nullptr);
         Trial branch(*snapshot);
@@ -242,7 +252,7 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
         }
         out.runs.push_back(
             run_blobs(branch.mapper()->grid(), br, rows, e, q.trajectories, bindex, seed));
-        if (brec) out.runs.back().recording = brec->finish();
+        keep(brec);
       }
     }
     matrix.push_back({{"arena", e.sim.arena.name},

@@ -525,12 +525,15 @@ TEST(MpiDaemon, AWorkerThatDiesEndsTheRunSayingSoAndARestartResumes) {
     id = post(port, "/v1/jobs", spec, &status)["id"];
     ASSERT_EQ(status, 201);
     wait_until(port, id, [](const json& j) { return j["generation"] >= 3; });
+    const std::vector<pid_t> ranks = swarm::testing::descendants(d.pid());
     ::kill(pid, SIGKILL);
     // Open MPI ends the run: rank 0 gets SIGTERM, checkpoints and says why it may have come
     const int code = d.exit_code(60);
     EXPECT_GT(code, 0) << d.log();
     EXPECT_NE(d.log().find("rank 1"), std::string::npos) << d.log();
     EXPECT_NE(d.log().find("exited on signal 9"), std::string::npos) << d.log();
+    // (mpirun can end before rank 0 has: the restart would find the data directory locked)
+    wait_for_exit(ranks);
   }
   MpiDaemon d(data, temp_path("mpiw_log2"));
   const int port = d.wait_for_port(60);

@@ -49,6 +49,40 @@ uint64_t evolution_hash(const Experiment& e, int threads,
   return h;
 }
 
+// A generation's recording (GenerationResult::recording, an MCAP file): made for generations 0,
+// k, 2k, ... and the last, the same bytes whatever the threads, and recording changes nothing.
+TEST(GenerationLoop, RecordingsAreKeptEveryKthAndLastAndAreTheSameWhateverTheThreads) {
+  const Experiment e = quick(4);
+  jobs::RecordingSettings rec;
+  rec.enabled = true;
+  rec.every_generations = 2;
+  rec.identity = {{"job", "job-000001"}};
+  auto run = [&](int threads, const jobs::RecordingSettings& r) {
+    jobs::ThreadPoolEvaluator ev(threads);
+    Evolution evo(e);
+    std::vector<std::shared_ptr<const GenerationResult>> out;
+    while (!evo.done()) out.push_back(jobs::run_generation(evo, ev, r));
+    return out;
+  };
+  const auto one = run(1, rec), two = run(2, rec), plain = run(2, {});
+  ASSERT_EQ(one.size(), 4u);
+  for (size_t g = 0; g < 4; ++g) {
+    SCOPED_TRACE(g);
+    const bool kept = g == 0 || g == 2 || g == 3;
+    ASSERT_EQ(static_cast<bool>(one[g]->recording), kept);
+    EXPECT_FALSE(plain[g]->recording);
+    EXPECT_EQ(one[g]->stats.best, plain[g]->stats.best);
+    EXPECT_EQ(one[g]->best_trial.final_poses.size(), plain[g]->best_trial.final_poses.size());
+    if (!kept) continue;
+    EXPECT_EQ(one[g]->recording->substr(0, 8), std::string("\x89MCAP0\r\n", 8));
+    EXPECT_GT(one[g]->recording->size(), 10'000u);
+    EXPECT_EQ(*one[g]->recording, *two[g]->recording) << "a recording depends on the threads";
+    // the metadata carries the identity given and the generation's own
+    EXPECT_NE(one[g]->recording->find("job-000001"), std::string::npos);
+    EXPECT_NE(one[g]->recording->find("genome_index"), std::string::npos);
+  }
+}
+
 TEST(ThreadPoolEvaluator, SameResultsWithOneOrTwoThreadsAndAcrossRuns) {
   const Experiment e = quick(3);
   const uint64_t one = evolution_hash(e, 1);
