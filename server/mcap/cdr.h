@@ -19,9 +19,9 @@ class CdrWriter {
   CdrWriter& put(T v) {
     static_assert(std::is_arithmetic_v<T>);
     align(sizeof(T));
-    const size_t n = b_.size();
-    b_.resize(n + sizeof(T));
-    std::memcpy(&b_[n], &v, sizeof(T));
+    char bytes[sizeof(T)];
+    std::memcpy(bytes, &v, sizeof(T));
+    b_.append(bytes, sizeof(T));
     return *this;
   }
   CdrWriter& str(std::string_view s) {
@@ -41,8 +41,8 @@ class CdrWriter {
 
  private:
   void align(size_t n) {
-    const size_t at = b_.size() - 4;
-    b_.append((n - at % n) % n, '\0');
+    const size_t pad = (n - (b_.size() - 4) % n) % n;
+    if (pad) b_.append(pad, '\0');
   }
   std::string b_;
 };

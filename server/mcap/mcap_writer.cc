@@ -4,6 +4,7 @@
 #include <zlib.h>
 #include <zstd.h>
 
+#include <cstring>
 #include <stdexcept>
 
 #include "codec/bytes.h"
@@ -179,13 +180,22 @@ void Writer::write_message(uint16_t channel_id, uint64_t log_time_ns, const std:
   if (finished_) throw std::logic_error("mcap: a message after finish()");
   if (channel_id == 0 || channel_id > channel_records_.size())
     throw std::invalid_argument("mcap: no such channel");
-  Fields f;
-  f.put(channel_id).put(sequence_[channel_id - 1]++).put(log_time_ns).put(log_time_ns).raw(data);
   if (chunk_index_.empty()) chunk_start_ns_ = chunk_end_ns_ = log_time_ns;
   chunk_start_ns_ = std::min(chunk_start_ns_, log_time_ns);
   chunk_end_ns_ = std::max(chunk_end_ns_, log_time_ns);
   chunk_index_[channel_id].emplace_back(log_time_ns, chunk_.size());
-  chunk_ += record(kMessage, f);
+  // (written in place: a recording is mostly small messages)
+  const uint32_t sequence = sequence_[channel_id - 1]++;
+  const uint64_t length = 2 + 4 + 8 + 8 + data.size();
+  char head[1 + 8 + 2 + 4 + 8 + 8];
+  head[0] = static_cast<char>(kMessage);
+  std::memcpy(head + 1, &length, 8);
+  std::memcpy(head + 9, &channel_id, 2);
+  std::memcpy(head + 11, &sequence, 4);
+  std::memcpy(head + 15, &log_time_ns, 8);
+  std::memcpy(head + 23, &log_time_ns, 8);
+  chunk_.append(head, sizeof head);
+  chunk_ += data;
   if (message_count_ == 0) start_ns_ = end_ns_ = log_time_ns;
   start_ns_ = std::min(start_ns_, log_time_ns);
   end_ns_ = std::max(end_ns_, log_time_ns);

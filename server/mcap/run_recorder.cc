@@ -38,7 +38,8 @@ std::string robot_frame(int k) {
 
 struct RunRecorder::Channels {
   uint16_t poses = 0, tf = 0, tf_static = 0, truth = 0, links = 0, connected = 0, map = 0;
-  std::vector<uint16_t> ir;  // per robot
+  std::vector<uint16_t> ir;                              // per robot
+  std::vector<std::string> robot_frames, sensor_frames;  // robot_K/base_link; robot_K/psN
   uint64_t period_ns = 0;
   int64_t map_every = 1;
   float ir_min_m = 0, ir_max_m = 0;
@@ -99,8 +100,12 @@ void RunRecorder::start(const Simulation& sim) {
   c.tf_static = w.add_channel(tf, "/tf_static", "cdr", {{"offered_qos_profiles", qos_yaml(true)}});
   if (spec.localisation.mode != Localisation::kGroundTruth)
     c.truth = w.add_channel(pose_array, "/truth/poses", "cdr", qos);
-  for (int k = 0; k < sim.num_robots(); ++k)
+  for (int k = 0; k < sim.num_robots(); ++k) {
     c.ir.push_back(w.add_channel(range, "/robot_" + std::to_string(k) + "/ir", "cdr", qos));
+    c.robot_frames.push_back(robot_frame(k));
+    for (int s = 0; s < kNumIr; ++s)
+      c.sensor_frames.push_back("robot_" + std::to_string(k) + "/ps" + std::to_string(s));
+  }
   if (spec.rab.enabled) {
     c.links = w.add_channel(schema("visualization_msgs/msg/MarkerArray"), "/rab/links", "cdr", qos);
     c.connected =
@@ -136,8 +141,8 @@ void RunRecorder::start(const Simulation& sim) {
   for (int k = 0; k < sim.num_robots(); ++k)
     for (int s = 0; s < kNumIr; ++s) {
       const IrMount& m = epuck_ir_mounts()[s];
-      mounts.push_back({robot_frame(k),
-                        "robot_" + std::to_string(k) + "/ps" + std::to_string(s),
+      mounts.push_back({c.robot_frames[k],
+                        c.sensor_frames[static_cast<size_t>(k) * kNumIr + s],
                         {m.position_m.x, m.position_m.y, m.yaw_rad}});
     }
   w.write_message(c.tf_static, 0, ros2::tf_message(0, mounts));
@@ -163,9 +168,8 @@ void RunRecorder::record_step(const Simulation& sim, uint64_t ns) {
   w.write_message(c.poses, ns, ros2::pose_array(ns, "map", pose2d(believed)));
   std::vector<ros2::TfEdge> edges;
   for (size_t k = 0; k < believed.size(); ++k)
-    edges.push_back({"map",
-                     robot_frame(static_cast<int>(k)),
-                     {believed[k].x_m, believed[k].y_m, believed[k].yaw_rad}});
+    edges.push_back(
+        {"map", c.robot_frames[k], {believed[k].x_m, believed[k].y_m, believed[k].yaw_rad}});
   w.write_message(c.tf, ns, ros2::tf_message(ns, edges));
   if (c.truth) w.write_message(c.truth, ns, ros2::pose_array(ns, "map", pose2d(sim.poses())));
   const std::vector<SensorFrame>& frames = sim.frames();
@@ -176,8 +180,8 @@ void RunRecorder::record_step(const Simulation& sim, uint64_t ns) {
       const float range =
           d >= c.ir_max_m ? std::numeric_limits<float>::infinity() : static_cast<float>(d);
       w.write_message(c.ir[k], ns,
-                      ros2::ir_range(ns, "robot_" + std::to_string(k) + "/ps" + std::to_string(s),
-                                     kIrFieldOfView_rad, c.ir_min_m, c.ir_max_m, range));
+                      ros2::ir_range(ns, c.sensor_frames[k * kNumIr + s], kIrFieldOfView_rad,
+                                     c.ir_min_m, c.ir_max_m, range));
     }
   if (c.links) {
     // a link = a pair; both ways heard or one way, at where the robots are

@@ -1,6 +1,7 @@
 #include "swarm/mapping.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace swarm {
@@ -39,10 +40,24 @@ std::vector<uint8_t> ternary_map(const OccupancyGrid& g) {
 }
 
 std::vector<int8_t> ros_map(const OccupancyGrid& g) {
+  // the percent probability_map() and lround give each log-odds value, worked out once (a
+  // recording converts a map every simulated second: the exp per cell was most of its cost)
+  static const std::array<int8_t, 65536> kPercent = [] {
+    std::array<int8_t, 65536> t{};
+    for (int l = -32768; l <= 32767; ++l)
+      t[static_cast<size_t>(l + 32768)] = static_cast<int8_t>(
+          std::lround(100.0 * static_cast<float>(probability(static_cast<int16_t>(l)))));
+    return t;
+  }();
   std::vector<int8_t> r(g.size());
-  const std::vector<float> p = probability_map(g);
+  const int16_t* lo = g.log_odds.data();
+  const uint8_t* seen = g.visited.data();
+  SWARM_ASSERT(g.log_odds.size() == g.size() && g.visited.size() == g.size(), "a torn grid");
+  // (is_known: log-odds not 0 or visited; is_occupied: log-odds above 0)
   for (size_t k = 0; k < g.size(); ++k)
-    r[k] = g.is_known(k) ? static_cast<int8_t>(std::lround(100.0 * p[k])) : int8_t{-1};
+    r[k] = lo[k] == 0 && !seen[k]  ? int8_t{-1}
+           : seen[k] && lo[k] <= 0 ? int8_t{0}
+                                   : kPercent[static_cast<size_t>(lo[k] + 32768)];
   return r;
 }
 

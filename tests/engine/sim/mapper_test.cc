@@ -475,5 +475,33 @@ TEST(Mapper, TheCoarseViewCountsTheUnknownCellsOfEveryBlock) {
   }
 }
 
+// ros_map() from its table gives, for every log-odds value (visited or not), the percent of
+// probability_map() rounded, and -1 where nothing is known.
+TEST(OccupancyGrid, RosMapIsTheProbabilityMapInPercentForEveryLogOdds) {
+  OccupancyGrid g;
+  g.width = 65536;
+  g.height = 2;
+  g.log_odds.resize(g.size());
+  g.visited.resize(g.size());
+  for (int row = 0; row < 2; ++row)
+    for (int l = -32768; l <= 32767; ++l) {
+      const size_t k = static_cast<size_t>(row) * 65536 + static_cast<size_t>(l + 32768);
+      g.log_odds[k] = static_cast<int16_t>(l);
+      g.visited[k] = static_cast<uint8_t>(row);
+    }
+  const std::vector<float> p = probability_map(g);
+  const std::vector<int8_t> r = ros_map(g);
+  ASSERT_EQ(r.size(), g.size());
+  int64_t differ = 0;
+  for (size_t k = 0; k < g.size(); ++k) {
+    const int8_t want = g.is_known(k) ? static_cast<int8_t>(std::lround(100.0 * p[k])) : int8_t{-1};
+    differ += r[k] != want;
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(r[32768], -1);         // log-odds 0, not visited: unknown
+  EXPECT_EQ(r[65536 + 32768], 0);  // visited and not occupied: free
+  EXPECT_EQ(r[65535], 100);        // the most occupied
+}
+
 }  // namespace
 }  // namespace swarm
