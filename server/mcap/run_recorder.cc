@@ -43,6 +43,7 @@ struct RunRecorder::Channels {
   uint64_t period_ns = 0;
   int64_t map_every = 1;
   float ir_min_m = 0, ir_max_m = 0;
+  double ir_far_m = 0;  // the table's far end, as ir_distance_from_raw() gives it
   IrTable ir_table;
 };
 
@@ -120,8 +121,9 @@ void RunRecorder::start(const Simulation& sim) {
   c.ir_table = spec.ir.table;
   c.ir_min_m = static_cast<float>(c.ir_table.empty() ? webots_ir_table().front().distance_m
                                                      : c.ir_table.front().distance_m);
-  c.ir_max_m = static_cast<float>(c.ir_table.empty() ? webots_ir_table().back().distance_m
-                                                     : c.ir_table.back().distance_m);
+  c.ir_far_m = c.ir_table.empty() ? webots_ir_table().back().distance_m
+                                  : c.ir_table.back().distance_m;
+  c.ir_max_m = static_cast<float>(c.ir_far_m);
 
   Metadata run = identity_;
   auto given = [&](const char* key, const std::string& value) { run.emplace(key, value); };
@@ -178,7 +180,7 @@ void RunRecorder::record_step(const Simulation& sim, uint64_t ns) {
       const double d = ir_distance_from_raw(c.ir_table, frames[k].ir_raw[s]);
       // nothing seen: the reading is the table's far end or below (REP 117: +inf)
       const float range =
-          d >= c.ir_max_m ? std::numeric_limits<float>::infinity() : static_cast<float>(d);
+          d >= c.ir_far_m ? std::numeric_limits<float>::infinity() : static_cast<float>(d);
       w.write_message(c.ir[k], ns,
                       ros2::ir_range(ns, c.sensor_frames[k * kNumIr + s], kIrFieldOfView_rad,
                                      c.ir_min_m, c.ir_max_m, range));

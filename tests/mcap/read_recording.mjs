@@ -211,6 +211,12 @@ if (opt("--csv")) {
   }
   check(compared === robots * poses.length, `compared ${compared} poses, recorded ${robots * poses.length}`);
   check(steps >= poses.length, "more pose messages than steps");
+  // a long run sees walls (finite ranges) and open floor (+inf: the reading at or below the
+  // table's far end)
+  if (pairs.length >= 8000) {
+    const inf = pairs.filter((p) => p[1] === Infinity).length;
+    check(inf > 0 && inf < pairs.length, `IR: ${inf} of ${pairs.length} ranges are +inf`);
+  }
   pairs.sort((a, b) => a[0] - b[0]);
   for (let i = 1; i < pairs.length; ++i)
     check(pairs[i][1] <= pairs[i - 1][1], `IR: reading ${pairs[i][0]} gives a longer range than ${pairs[i - 1][0]}`);
