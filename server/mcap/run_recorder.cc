@@ -121,8 +121,8 @@ void RunRecorder::start(const Simulation& sim) {
   c.ir_table = spec.ir.table;
   c.ir_min_m = static_cast<float>(c.ir_table.empty() ? webots_ir_table().front().distance_m
                                                      : c.ir_table.front().distance_m);
-  c.ir_far_m = c.ir_table.empty() ? webots_ir_table().back().distance_m
-                                  : c.ir_table.back().distance_m;
+  c.ir_far_m =
+      c.ir_table.empty() ? webots_ir_table().back().distance_m : c.ir_table.back().distance_m;
   c.ir_max_m = static_cast<float>(c.ir_far_m);
 
   Metadata run = identity_;
