@@ -131,6 +131,19 @@ try {
   const genomeHref = await page.$eval('#genome', (a) => a.getAttribute('href'));
   const genome = await page.evaluate(async (h) => (await fetch(h)).json(), genomeHref);
   check(Array.isArray(genome.genes) && genome.genes.length === 43, 'the genome download is the genome file');
+  // beside the map, the shown generation's recording: an MCAP file (Foxglove, rosbag2)
+  const mcapMagic = async (h) => page.evaluate(async (u) => {
+    const r = await fetch(u);
+    const b = new Uint8Array(await r.arrayBuffer());
+    return [r.status, r.headers.get('content-disposition'), Array.from(b.slice(0, 8))];
+  }, h);
+  const recHref = await page.$eval('#recording', (a) => a.getAttribute('href'));
+  check(recHref === `/v1/jobs/${jobId}/generations/${bestGen}/recording.mcap`,
+    `the recording link is the shown generation's (${recHref})`);
+  const [recStatus, recName, recHead] = await mcapMagic(recHref);
+  check(recStatus === 200 && recName.includes('.mcap') &&
+    JSON.stringify(recHead) === JSON.stringify([0x89, 0x4d, 0x43, 0x41, 0x50, 0x30, 0x0d, 0x0a]),
+    `the recording link downloads an MCAP file (${recStatus}, ${recName})`);
   // the slider shows an earlier generation's map
   await page.$eval('#generation', (s) => { s.value = '2'; s.dispatchEvent(new Event('input')); });
   await page.waitForFunction(() => document.getElementById('map').src.includes('generation=2'));
@@ -181,6 +194,11 @@ try {
   await page.waitForFunction(() => [...document.querySelectorAll('.replay-maps img')]
     .every((i) => i.complete && i.naturalWidth > 0), null, { timeout: 30000 });
   check((await page.$$('.replay-maps img')).length === 2, 'a replay map per seed');
+  const runRecs = await page.$$eval('.replay-maps a.recording', (a) => a.map((x) => x.getAttribute('href')));
+  check(runRecs.length === 2 && runRecs.every((h, k) => h.endsWith(`/runs/${k}/recording.mcap`)),
+    `a recording link beside each replay map (${runRecs.join(', ')})`);
+  const [runStatus, , runHead] = await mcapMagic(runRecs[1]);
+  check(runStatus === 200 && runHead[1] === 0x4d && runHead[4] === 0x50, 'and it downloads the run\'s MCAP file');
   // each asked for at the width it is shown (a 220 px thumbnail in a wide card, its scale bar
   // unreadable, before)
   const thumbs = await page.$$eval('.replay-maps img', (i) => i.map((x) => [x.naturalWidth, x.clientWidth]));
