@@ -41,29 +41,16 @@ void run_on_threads(const std::vector<std::function<void()>>& tasks, int threads
 
 namespace {
 
-// The best genome's trial 0 as record_trial() runs it, recorded into a string
-struct TrialRecording {
-  TrialRecording(const Experiment& e, const GenerationStats& s, const RecordingSettings& r,
-                 int64_t map_cells) {
-    const int robots = trial_robots(e, s.generation, 0);
-    mcap::RecordingOptions o = mcap::bounded_options(
-        robots, e.steps, e.sim.physics.control_period_s, map_cells, r.max_poses, r.max_map_cells);
-    mcap::Metadata id = r.identity;
-    id["generation"] = std::to_string(s.generation);
-    id["genome_index"] = std::to_string(s.best_index);
-    id["trial"] = "0";
-    id["genes"] = mcap::genes_text(s.best_genome);
-    recorder.emplace(
-        [this](std::string_view b) {
-          bytes.append(b);
-          return true;
-        },
-        o, e.steps, std::move(id));
-  }
-  TrialRecording(const TrialRecording&) = delete;
-  std::string bytes;
-  std::optional<mcap::RunRecorder> recorder;
-};
+// What the recording of the best genome's trial 0 says it is: the identity given and the
+// generation's own
+mcap::Metadata trial_identity(const GenerationStats& s, const RecordingSettings& r) {
+  mcap::Metadata id = r.identity;
+  id["generation"] = std::to_string(s.generation);
+  id["genome_index"] = std::to_string(s.best_index);
+  id["trial"] = "0";
+  id["genes"] = mcap::genes_text(s.best_genome);
+  return id;
+}
 
 }  // namespace
 
@@ -73,22 +60,15 @@ std::shared_ptr<const GenerationResult> run_generation(Evolution& evo, Evaluator
   const auto t0 = clock::now();
   GenerationStats stats = evo.step(evaluator);
   const auto t1 = clock::now();
-  std::unique_ptr<TrialRecording> rec;
+  std::optional<mcap::MemoryRecording> rec;
   const Experiment& e = evo.model().experiment();
   const int g = stats.generation;
   if (recording.enabled &&
-      (g % std::max(1, recording.every_generations) == 0 || g + 1 == e.generations)) {
-    const int arena = trial_arena(e, g, 0);
-    const int64_t cells =
-        static_cast<int64_t>(make_grid(evo.model().arena(arena), e.mapping.resolution_m).size());
-    rec = std::make_unique<TrialRecording>(e, stats, recording, cells);
-  }
+      (g % std::max(1, recording.every_generations) == 0 || g + 1 == e.generations))
+    rec.emplace(mcap::stored_recording_options(), e.steps, trial_identity(stats, recording));
   auto result = std::make_shared<GenerationResult>(record_generation(
-      evo.model(), std::move(stats), run_in_parallel, rec ? &*rec->recorder : nullptr));
-  if (rec) {
-    rec->recorder->finish();
-    result->recording = std::make_shared<const std::string>(std::move(rec->bytes));
-  }
+      evo.model(), std::move(stats), run_in_parallel, rec ? rec->observer() : nullptr));
+  if (rec) result->recording = std::make_shared<const std::string>(rec->finish());
   result->record_s = std::chrono::duration<double>(clock::now() - t1).count();
   // the generation's time includes its recording (the best genome's trials again, with maps,
   // each on its own thread: the evaluator's threads, here or on other machines, wait meanwhile)

@@ -48,13 +48,11 @@ void run_in_parallel(const std::vector<std::function<void()>>& tasks);
 void run_on_threads(const std::vector<std::function<void()>>& tasks, int threads);
 
 // The recorded trial also as an MCAP file (GenerationResult::recording, server/mcap/): off
-// unless enabled, thinned to at most about max_poses recorded poses and max_map_cells map cells.
+// unless enabled, thinned as the server stores recordings (mcap::stored_recording_options).
 struct RecordingSettings {
   bool enabled = false;
   int every_generations = 1;  // generations 0, k, 2k, ... and the last are recorded
   std::map<std::string, std::string> identity;  // beside the generation's own (its metadata)
-  int64_t max_poses = 100'000;
-  int64_t max_map_cells = 20'000'000;
 };
 
 // One generation: evaluated, bred, recorded and timed. Throws EvaluationCancelled when the

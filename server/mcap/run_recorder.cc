@@ -30,6 +30,11 @@ std::vector<ros2::Pose2D> pose2d(const std::vector<Pose2>& poses) {
   return out;
 }
 
+// control steps in a simulated second (the map's default stride)
+int64_t steps_per_second(double control_period_s) {
+  return std::max<int64_t>(1, std::llround(1.0 / control_period_s));
+}
+
 std::string robot_frame(int k) {
   return "robot_" + std::to_string(k) + "/base_link";
 }
@@ -62,10 +67,17 @@ RecordingOptions bounded_options(int robots, int64_t steps, double control_perio
   RecordingOptions o;
   const int64_t poses = std::max<int64_t>(1, robots) * std::max<int64_t>(1, steps);
   o.every_steps = std::max<int64_t>(1, (poses + max_poses - 1) / max_poses);
-  const int64_t second = std::max<int64_t>(1, std::llround(1.0 / control_period_s));
+  const int64_t second = steps_per_second(control_period_s);
   const int64_t maps = steps / second + 1;
   const int64_t fit = std::max<int64_t>(1, max_map_cells / std::max<int64_t>(1, map_cells));
   o.map_every_steps = maps <= fit ? second : second * ((maps + fit - 1) / fit);
+  return o;
+}
+
+RecordingOptions stored_recording_options() {
+  RecordingOptions o;
+  o.max_poses = 100'000;
+  o.max_map_cells = 20'000'000;
   return o;
 }
 
@@ -116,8 +128,20 @@ void RunRecorder::start(const Simulation& sim) {
     c.map = w.add_channel(schema("nav_msgs/msg/OccupancyGrid"), "/map", "cdr",
                           {{"offered_qos_profiles", qos_yaml(true)}});
   c.period_ns = static_cast<uint64_t>(std::llround(spec.physics.control_period_s * 1e9));
-  const int64_t second = std::max<int64_t>(1, std::llround(1.0 / spec.physics.control_period_s));
-  c.map_every = options_.map_every_steps > 0 ? options_.map_every_steps : second;
+  if (options_.max_poses > 0 || options_.max_map_cells > 0) {
+    const int64_t cells =
+        sim.shared_map() ? static_cast<int64_t>(sim.shared_map()->geometry().size()) : 0;
+    // (a bound of 0 is none: its stride is not taken)
+    const RecordingOptions b = bounded_options(
+        sim.num_robots(), steps_, spec.physics.control_period_s, cells,
+        std::max<int64_t>(1, options_.max_poses), std::max<int64_t>(1, options_.max_map_cells));
+    if (options_.max_poses > 0)
+      options_.every_steps = std::max(options_.every_steps, b.every_steps);
+    if (options_.max_map_cells > 0 && options_.map_every_steps == 0)
+      options_.map_every_steps = b.map_every_steps;
+  }
+  c.map_every = options_.map_every_steps > 0 ? options_.map_every_steps
+                                             : steps_per_second(spec.physics.control_period_s);
   c.ir_table = spec.ir.table;
   c.ir_min_m = static_cast<float>(c.ir_table.empty() ? webots_ir_table().front().distance_m
                                                      : c.ir_table.front().distance_m);
@@ -227,6 +251,19 @@ void RunRecorder::record_map(const Simulation& sim, uint64_t ns) {
 bool RunRecorder::finish() {
   writer_->finish();
   return writer_->ok();
+}
+
+MemoryRecording::MemoryRecording(RecordingOptions options, int64_t steps, Metadata identity)
+    : recorder_(
+          [this](std::string_view b) {
+            bytes_.append(b);
+            return true;
+          },
+          options, steps, std::move(identity)) {}
+
+std::string MemoryRecording::finish() {
+  recorder_.finish();
+  return std::move(bytes_);
 }
 
 }  // namespace swarm::mcap

@@ -31,12 +31,20 @@ struct RecordingOptions {
   // every map_every_steps-th (0: every simulated second). The last step is always recorded.
   int64_t every_steps = 1;
   int64_t map_every_steps = 0;
+  // bounds (0: none): the strides grow, as bounded_options() makes them for the run's swarm,
+  // length and map, so that about max_poses robot poses and max_map_cells map cells are recorded
+  int64_t max_poses = 0;
+  int64_t max_map_cells = 0;
 };
 
 // The strides that keep a recording of `robots` x `steps` within about `max_poses` recorded
-// poses and `max_map_cells` recorded map cells (the server's generation recordings).
+// poses and `max_map_cells` recorded map cells.
 RecordingOptions bounded_options(int robots, int64_t steps, double control_period_s,
                                  int64_t map_cells, int64_t max_poses, int64_t max_map_cells);
+
+// What the server stores of a run (a generation's recorded trial, a replay run): zstd, within
+// about 100,000 recorded poses and 2e7 recorded map cells.
+RecordingOptions stored_recording_options();
 
 // A genome's weights as a metadata value: comma-separated, each to 17 significant digits (read
 // back exactly)
@@ -67,6 +75,21 @@ class RunRecorder final : public StepObserver {
   std::unique_ptr<Channels> ch_;
   int64_t connected_steps_ = 0, seen_steps_ = 0;
   std::vector<int> scratch_;
+};
+
+// A run recorded into memory (what the server stores): a recorder writing into a string.
+class MemoryRecording {
+ public:
+  MemoryRecording(RecordingOptions options, int64_t steps, Metadata identity);
+  MemoryRecording(const MemoryRecording&) = delete;  // (the recorder writes through `this`)
+  MemoryRecording& operator=(const MemoryRecording&) = delete;
+  StepObserver* observer() { return &recorder_; }
+  // After the run: the file, closed.
+  std::string finish();
+
+ private:
+  std::string bytes_;
+  RunRecorder recorder_;
 };
 
 }  // namespace swarm::mcap

@@ -64,33 +64,9 @@ class RunObserver final : public StepObserver {
   StepObserver* recording_;
 };
 
-// A run recorded as an MCAP file in memory (thinned as a generation's recorded trial is)
-struct RunRecording {
-  RunRecording(const Experiment& e, const ExperimentModel& model, mcap::Metadata identity) {
-    const int64_t cells =
-        static_cast<int64_t>(make_grid(model.arena(0), e.mapping.resolution_m).size());
-    recorder.emplace(
-        [this](std::string_view b) {
-          bytes.append(b);
-          return true;
-        },
-        mcap::bounded_options(e.sim.robots, e.steps, e.sim.physics.control_period_s, cells,
-                              kMaxRecordingPoses, kMaxRecordingCells),
-        e.steps, std::move(identity));
-  }
-  RunRecording(const RunRecording&) = delete;
-  std::string finish() {
-    recorder->finish();
-    return std::move(bytes);
-  }
-  static constexpr int64_t kMaxRecordingPoses = 100'000;
-  // a replay holds its runs until it stores them: the runs after this many bytes of
-  // recordings have none
-  static constexpr size_t kMaxReplayBytes = 256u << 20;
-  static constexpr int64_t kMaxRecordingCells = 20'000'000;
-  std::string bytes;
-  std::optional<mcap::RunRecorder> recorder;
-};
+// a replay holds its runs until it stores them: the runs after this many bytes of recordings
+// have none
+constexpr size_t kMaxReplayRecordingBytes = 256u << 20;
 
 mcap::Metadata run_identity(const config::ReplayRequest& q, const Experiment& e,
                             const std::string& replay_id, int run) {
@@ -170,9 +146,9 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
                         ReplayListener* listener, const std::string& replay_id, bool record) {
   if (q.suite) return run_suite(q, stop);
   ReplayOutput out;
-  size_t recorded = 0;  // bytes of recordings so far (RunRecording::kMaxReplayBytes)
-  auto recording_on = [&] { return record && recorded < RunRecording::kMaxReplayBytes; };
-  auto keep = [&](std::optional<RunRecording>& r) {
+  size_t recorded = 0;  // bytes of recordings so far (kMaxReplayRecordingBytes)
+  auto recording_on = [&] { return record && recorded < kMaxReplayRecordingBytes; };
+  auto keep = [&](std::optional<mcap::MemoryRecording>& r) {
     if (!r) return;
     out.runs.back().recording = r->finish();
     recorded += out.runs.back().recording.size();
@@ -192,10 +168,12 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
       if (stop && stop->load()) throw ReplayStopped();
       TrajectoryRecorder recorder;
       const int index = static_cast<int>(runs.size());
-      std::optional<RunRecording> recording;
-      if (recording_on()) recording.emplace(e, model, run_identity(q, e, replay_id, index));
+      std::optional<mcap::MemoryRecording> recording;
+      if (recording_on())
+        recording.emplace(mcap::stored_recording_options(), e.steps,
+                          run_identity(q, e, replay_id, index));
       RunObserver observer(q.trajectories ? &recorder : nullptr, listener, replay_id, index,
-                           e.sim.arena.name, seed, recording ? &*recording->recorder : nullptr);
+                           e.sim.arena.name, seed, recording ? recording->observer() : nullptr);
       TrialOutputs outputs;
       outputs.map_metrics = true;  // (every run keeps its map)
       outputs.observer = &observer;
@@ -226,10 +204,10 @@ ReplayOutput run_replay(const config::ReplayRequest& q, const std::atomic<bool>*
         mcap::Metadata bid = run_identity(q, e, replay_id, bindex);
         bid["branch_of_run"] = std::to_string(index);
         bid["branch_at_step"] = std::to_string(at);
-        std::optional<RunRecording> brec;
-        if (recording_on()) brec.emplace(e, model, std::move(bid));
+        std::optional<mcap::MemoryRecording> brec;
+        if (recording_on()) brec.emplace(mcap::stored_recording_options(), e.steps, std::move(bid));
         RunObserver bobserver(q.trajectories ? &own : nullptr, listener, replay_id, bindex,
-                              e.sim.arena.name, seed, brec ? &*brec->recorder : nullptr);
+                              e.sim.arena.name, seed, brec ? brec->observer() : nullptr);
         Trial branch(*snapshot);
         branch.set_observer(&bobserver);
         branch.branch(then, q.branch->redraw_noise ? b : 0);

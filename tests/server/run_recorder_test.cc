@@ -113,6 +113,17 @@ TEST(RunRecorder, ThinsAsAskedButKeepsTheLastStep) {
   EXPECT_EQ(t.count("/rab/links"), 0u) << "R&B off: no links";
 }
 
+TEST(RunRecorder, BoundsThinARecordingAsBoundedOptionsSays) {
+  RecordingOptions o;
+  o.max_poses = 20;     // 2 robots x 22 steps = 44 poses: every 3rd step
+  o.max_map_cells = 1;  // a map at most: one map's worth of seconds
+  const Recorded r = record(2, 22, false, Localisation::kGroundTruth, o);
+  std::vector<uint64_t> want;
+  for (uint64_t k : {3, 6, 9, 12, 15, 18, 21, 22}) want.push_back(k * 100'000'000u);
+  EXPECT_EQ(r.read.times.at("/poses"), want);
+  EXPECT_EQ(r.read.times.at("/map"), std::vector<uint64_t>{2'200'000'000u}) << "the last only";
+}
+
 TEST(RunRecorder, BoundedOptionsKeepARecordingWithinItsBudget) {
   // 4 robots x 1000 steps: everything, the map every second
   RecordingOptions a = bounded_options(4, 1000, 0.1, 40'000, 100'000, 20'000'000);
